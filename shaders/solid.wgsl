@@ -1,0 +1,77 @@
+// Instanced solids (cylinders, spheres, boxes) with directional + ambient lighting.
+// Colours arrive linear; the target is Rgba8Unorm, so the output is encoded to sRGB here.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    eye: vec4<f32>,
+    light_dir: vec4<f32>,   // towards the light, world
+    // x: flat (1 = unlit id colours), y: ambient, z: alpha override (0 = none)
+    params: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+};
+
+struct InstanceIn {
+    @location(2) m0: vec4<f32>,
+    @location(3) m1: vec4<f32>,
+    @location(4) m2: vec4<f32>,
+    @location(5) m3: vec4<f32>,
+    @location(6) n0: vec4<f32>,
+    @location(7) n1: vec4<f32>,
+    @location(8) n2: vec4<f32>,
+    @location(9) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec4<f32>,
+};
+
+@vertex
+fn vs_main(v: VertexIn, i: InstanceIn) -> VertexOut {
+    let model = mat4x4<f32>(i.m0, i.m1, i.m2, i.m3);
+    let nmat = mat3x3<f32>(i.n0.xyz, i.n1.xyz, i.n2.xyz);
+    let world = model * vec4<f32>(v.position, 1.0);
+    var out: VertexOut;
+    out.clip = globals.view_proj * world;
+    out.world = world.xyz;
+    out.normal = normalize(nmat * v.normal);
+    out.color = i.color;
+    return out;
+}
+
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let lo = c * 12.92;
+    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, c <= vec3<f32>(0.0031308));
+}
+
+fn shade(world: vec3<f32>, normal: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
+    let n = normalize(normal);
+    let l = normalize(globals.light_dir.xyz);
+    let v = normalize(globals.eye.xyz - world);
+    let h = normalize(l + v);
+    // Two-sided: light the face towards the viewer.
+    let nv = select(-n, n, dot(n, v) >= 0.0);
+    let diffuse = max(dot(nv, l), 0.0);
+    let fill = 0.25 * max(dot(nv, -l), 0.0);
+    let spec = pow(max(dot(nv, h), 0.0), 48.0) * 0.25;
+    let ambient = globals.params.y;
+    return base * (ambient + (1.0 - ambient) * (diffuse + fill)) + vec3<f32>(spec);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    if (globals.params.x > 0.5) {
+        return vec4<f32>(linear_to_srgb(in.color.rgb), 1.0);
+    }
+    let c = shade(in.world, in.normal, in.color.rgb);
+    return vec4<f32>(linear_to_srgb(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}

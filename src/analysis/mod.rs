@@ -1,0 +1,7 @@
+//! Analyses over the task section: the workspace grid, sensitivity (MODEL.md §6),
+//! tolerance allocation (§7) and the Monte Carlo check (§8).
+
+pub mod allocation;
+pub mod montecarlo;
+pub mod sensitivity;
+pub mod workspace;

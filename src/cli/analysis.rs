@@ -1,0 +1,322 @@
+//! `sensitivity`, `allocate`, `montecarlo`.
+
+use super::Report;
+use super::table::Table;
+use anyhow::{Result, anyhow, bail};
+use fullcircle::analysis::allocation::{
+    self, Evaluation, Problem,
+    ga::{self, GaSettings},
+    optimum::{self, Constraint, Optimum},
+};
+use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
+use fullcircle::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS};
+use fullcircle::analysis::workspace::GridSize;
+use fullcircle::design::Design;
+use fullcircle::error_model::sources::{self, KINDS, kind_unit};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::{Value, json};
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+/// Allocation method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Method {
+    Ga,
+    Optimum,
+    Both,
+}
+
+fn progress_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(len);
+    bar.set_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_prefix(what.to_string());
+    bar
+}
+
+pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
+    let size = GridSize::parse(grid)?;
+    let g = GlobalIndices::compute(design, size);
+    if g.reachable() == 0 {
+        bail!("--grid {size}: no node of the task section is reachable");
+    }
+    let list: Vec<Value> = (0..48)
+        .map(|k| {
+            json!({
+                "name": sources::source_name(k),
+                "unit": sources::source_unit(k),
+                "mu_alpha": g.mu_alpha[k],
+                "mu_phi": g.mu_phi[k],
+                "mu_r": g.mu_r[k],
+                "inert": g.inert[k],
+            })
+        })
+        .collect();
+    let json = json!({"grid": [size.nr, size.nz], "unreachable": g.unreachable, "sources": list});
+    let text = if csv {
+        let mut s = String::from("name,unit,mu_alpha,mu_phi,mu_r,inert\n");
+        for k in 0..48 {
+            s.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                sources::source_name(k),
+                sources::source_unit(k),
+                g.mu_alpha[k],
+                g.mu_phi[k],
+                g.mu_r[k],
+                g.inert[k]
+            ));
+        }
+        s
+    } else {
+        let mut t = Table::new(&["source", "unit", "μ_α (µrad/u)", "μ_φ (µrad/u)", "μ_r (µm/u)", ""]);
+        for k in 0..48 {
+            t.row(vec![
+                sources::source_name(k).into(),
+                sources::source_unit(k).into(),
+                format!("{:.4}", g.mu_alpha[k]),
+                format!("{:.4}", g.mu_phi[k]),
+                format!("{:.4}", g.mu_r[k]),
+                if g.inert[k] { "inert".into() } else { String::new() },
+            ]);
+        }
+        format!(
+            "global sensitivity indices over the task section, grid {size} ({} unreachable nodes); u = the source's unit\n\n{}",
+            g.unreachable,
+            t.render()
+        )
+    };
+    Ok(Report { json, text })
+}
+
+/// Builds the allocation problem over a grid.
+fn problem(design: &Design, size: GridSize) -> Result<Problem> {
+    let kinds = KindGrid::compute(design, size);
+    if kinds.unreachable() == size.nodes() {
+        bail!("--grid {size}: no node of the task section is reachable");
+    }
+    Ok(Problem::new(design, &kinds))
+}
+
+fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS]) -> Vec<Value> {
+    (0..N_KINDS)
+        .map(|k| {
+            json!({
+                "name": KINDS[k],
+                "unit": kind_unit(k),
+                "sigma": sigma[k],
+                "tolerance": 3.0 * sigma[k],
+                "inert": problem.inert[k],
+            })
+        })
+        .collect()
+}
+
+fn evaluation_json(method: &str, problem: &Problem, e: &Evaluation, opt_cost: f64, seconds: f64, convergence: &[Option<f64>]) -> Value {
+    json!({
+        "method": method,
+        "kinds": kinds_json(problem, &e.sigma),
+        "cost": e.cost,
+        "max_sigma_alpha": e.max_sigma_alpha,
+        "max_sigma_phi": e.max_sigma_phi,
+        "feasible": e.feasible,
+        "slack_alpha": 1.0 - e.max_sigma_alpha / problem.sigma_alpha_max,
+        "slack_phi": 1.0 - e.max_sigma_phi / problem.sigma_phi_max,
+        "optimum_cost": opt_cost,
+        "cost_ratio": e.cost / opt_cost,
+        "seconds": seconds,
+        "convergence": convergence,
+    })
+}
+
+fn constraint_name(c: &Constraint) -> String {
+    match c {
+        Constraint::Alpha(p) => format!("sigma_alpha row {p}"),
+        Constraint::Phi(p) => format!("sigma_phi row {p}"),
+        Constraint::Upper(k) => format!("{} <= sup", KINDS[*k]),
+    }
+}
+
+fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
+    let mut v = evaluation_json("optimum", problem, &o.evaluation, o.evaluation.cost, seconds, &[]);
+    v["duality_gap"] = json!(o.duality_gap);
+    v["active_constraints"] = json!(o.active().iter().map(constraint_name).collect::<Vec<_>>());
+    v["rows_kept"] = json!(problem.alpha_rows.len() + problem.phi_rows.len());
+    v["rows_before_pruning"] = json!(problem.rows_before_pruning);
+    v
+}
+
+fn allocation_table(title: &str, problem: &Problem, e: &Evaluation, opt_cost: f64) -> String {
+    let mut t = Table::new(&["kind", "unit", "σ", "T = ±3σ", ""]);
+    for k in 0..N_KINDS {
+        t.row(vec![
+            KINDS[k].into(),
+            kind_unit(k).into(),
+            format!("{:.4}", e.sigma[k]),
+            format!("±{:.3}", 3.0 * e.sigma[k]),
+            if problem.inert[k] { "inert".into() } else { String::new() },
+        ]);
+    }
+    format!(
+        "{title}\n{}cost {:.6}   (optimum {:.6}, ratio {:.4})   {}\nmax σ(δα) = {:.4} µrad (bound {:.4})   max σ(δφ) = {:.4} µrad (bound {:.4})\n",
+        t.render(),
+        e.cost,
+        opt_cost,
+        e.cost / opt_cost,
+        if e.feasible { "feasible" } else { "INFEASIBLE" },
+        e.max_sigma_alpha,
+        problem.sigma_alpha_max,
+        e.max_sigma_phi,
+        problem.sigma_phi_max,
+    )
+}
+
+pub struct AllocateArgs<'a> {
+    pub method: Method,
+    pub seed: u64,
+    pub grid: &'a str,
+    pub tolerances: Option<&'a Path>,
+    pub population: usize,
+    pub generations: usize,
+    pub quiet: bool,
+}
+
+pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
+    let size = GridSize::parse(args.grid)?;
+    let problem = problem(design, size)?;
+    let t0 = Instant::now();
+    let opt = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
+    let opt_seconds = t0.elapsed().as_secs_f64();
+    let opt_cost = opt.evaluation.cost;
+    let opt_json = optimum_json(&problem, &opt, opt_seconds);
+    let mut text = String::new();
+    if let Some(path) = args.tolerances {
+        let sigma = allocation::read_tolerances(path).map_err(|e| anyhow!("--tolerances: {e}"))?;
+        let e = problem.evaluate(sigma);
+        let mut json = evaluation_json("given", &problem, &e, opt_cost, 0.0, &[]);
+        json["optimum"] = opt_json;
+        text.push_str(&allocation_table(&format!("given tolerances ({})", path.display()), &problem, &e, opt_cost));
+        return Ok(Report { json, text });
+    }
+    let opt_text = format!(
+        "{}duality gap {:.3e}, {} interior-point iterations, {} of {} grid rows kept after pruning dominated ones\n",
+        allocation_table("certified optimum (convex SOCP, Clarabel)", &problem, &opt.evaluation, opt_cost),
+        opt.duality_gap,
+        opt.iterations,
+        problem.alpha_rows.len() + problem.phi_rows.len(),
+        problem.rows_before_pruning
+    );
+    if args.method == Method::Optimum {
+        return Ok(Report { json: opt_json, text: opt_text });
+    }
+    let settings = GaSettings {
+        seed: args.seed,
+        population: args.population,
+        generations: args.generations,
+        ..GaSettings::default()
+    };
+    let bar = progress_bar(settings.generations as u64, "GA", args.quiet);
+    let t0 = Instant::now();
+    let result = ga::run(
+        &problem,
+        &settings,
+        &mut |p| {
+            bar.set_position(p.generation as u64);
+            if let Some(c) = p.best_cost {
+                bar.set_message(format!("best cost {c:.4}"));
+            }
+        },
+        &AtomicBool::new(false),
+    )
+    .map_err(|e| anyhow!("GA: {e}"))?;
+    bar.finish_and_clear();
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut json = evaluation_json("ga", &problem, &result.best, opt_cost, seconds, &result.convergence);
+    json["seed"] = json!(args.seed);
+    text.push_str(&allocation_table(
+        &format!("genetic algorithm (population {}, {} generations, seed {}, {:.3} s)", settings.population, settings.generations, args.seed, seconds),
+        &problem,
+        &result.best,
+        opt_cost,
+    ));
+    if args.method == Method::Both {
+        json["optimum"] = opt_json;
+        text.push('\n');
+        text.push_str(&opt_text);
+    }
+    Ok(Report { json, text })
+}
+
+pub struct MonteCarloArgs<'a> {
+    pub samples: usize,
+    pub seed: u64,
+    pub grid: &'a str,
+    pub tolerances: Option<&'a Path>,
+    pub quiet: bool,
+}
+
+pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
+    let size = GridSize::parse(args.grid)?;
+    let (sigma, source) = match args.tolerances {
+        Some(p) => (
+            allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
+            p.display().to_string(),
+        ),
+        None => {
+            let problem = problem(design, fullcircle::analysis::workspace::DEFAULT_GRID)?;
+            let o = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
+            (o.evaluation.sigma, "the certified optimum".to_string())
+        }
+    };
+    let settings = MonteCarloSettings {
+        samples: args.samples,
+        seed: args.seed,
+        grid: size,
+    };
+    let bar = progress_bar(args.samples as u64, "Monte Carlo", args.quiet);
+    let t0 = Instant::now();
+    let r = montecarlo::run(design, &sigma, &settings, &|d| bar.set_position(d as u64), &AtomicBool::new(false))?;
+    bar.finish_and_clear();
+    let seconds = t0.elapsed().as_secs_f64();
+    let json = json!({
+        "samples": r.samples,
+        "seed": args.seed,
+        "grid": [size.nr, size.nz],
+        "nodes": r.nodes,
+        "tolerances": source,
+        "sigma": KINDS.iter().zip(sigma).map(|(k, s)| (k.to_string(), json!(s))).collect::<serde_json::Map<_, _>>(),
+        "predicted": {"max_sigma_alpha": r.predicted_max_sigma_alpha, "max_sigma_phi": r.predicted_max_sigma_phi},
+        "empirical": {
+            "max_sigma_alpha": r.empirical_max_sigma_alpha,
+            "max_sigma_phi": r.empirical_max_sigma_phi,
+            "q9973_alpha": r.q9973_alpha,
+            "q9973_phi": r.q9973_phi,
+        },
+        "bounds": {"sigma_alpha": r.bound_alpha, "sigma_phi": r.bound_phi},
+        "nonlinearity": r.nonlinearity,
+        "ok": r.ok,
+        "seconds": seconds,
+    });
+    let mut t = Table::new(&["quantity (µrad)", "first order", "Monte Carlo", "bound"]);
+    t.row(vec!["max σ(δα)".into(), format!("{:.4}", r.predicted_max_sigma_alpha), format!("{:.4}", r.empirical_max_sigma_alpha), format!("{:.4}", r.bound_alpha)]);
+    t.row(vec!["max σ(δφ)".into(), format!("{:.4}", r.predicted_max_sigma_phi), format!("{:.4}", r.empirical_max_sigma_phi), format!("{:.4}", r.bound_phi)]);
+    t.row(vec!["max q99.73 |δα|".into(), String::new(), format!("{:.4}", r.q9973_alpha), String::new()]);
+    t.row(vec!["max q99.73 |δφ|".into(), String::new(), format!("{:.4}", r.q9973_phi), String::new()]);
+    let text = format!(
+        "Monte Carlo check of {source}: {} samples (seed {}) on grid {size} ({} nodes) through the exact solver, {:.2} s\n\n{}nonlinearity (RMS exact − first order, relative) {:.2e}\nallocation {}\n",
+        r.samples,
+        args.seed,
+        r.nodes,
+        seconds,
+        t.render(),
+        r.nonlinearity,
+        if r.ok { "confirmed (ok)" } else { "NOT confirmed: an empirical σ exceeds its bound beyond sampling error" },
+    );
+    Ok(Report { json, text })
+}

@@ -1,0 +1,121 @@
+//! `fullcircle --headless --snapshot out.png …`: the app's scene rendered off-screen.
+
+use anyhow::{Context, Result, anyhow, bail};
+use fullcircle::analysis::allocation::{self, Problem, optimum};
+use fullcircle::analysis::sensitivity::{KindGrid, N_KINDS};
+use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};
+use fullcircle::design::Design;
+use fullcircle::kinematics::{self, Configuration, Pose};
+use fullcircle::render::camera::{OrbitCamera, ViewPreset};
+use fullcircle::render::{self, Gpu, RenderOptions, Renderer};
+use fullcircle::scene::{FieldKind, RingField, Scene};
+use std::path::Path;
+use std::time::Instant;
+
+/// Grid the ring's field is sampled on.
+pub const RING_GRID: GridSize = GridSize { nr: 36, nz: 21 };
+
+/// The default configuration: mid task section at θ0 = 30°.
+pub fn default_config(design: &Design) -> Result<Configuration> {
+    let t = &design.task;
+    let pose = Pose {
+        theta0: 30f64.to_radians(),
+        rho: 0.5 * (t.rho_min + t.rho_max),
+        z: 0.5 * (t.z_min + t.z_max),
+    };
+    kinematics::inverse(design, pose).map_err(|e| anyhow!("default pose of the design: {e}"))
+}
+
+/// The certified optimum's σ on the default grid (the default tolerances of a map).
+pub fn optimum_sigma(design: &Design) -> Result<[f64; N_KINDS]> {
+    let kinds = KindGrid::compute(design, DEFAULT_GRID);
+    let o = optimum::solve(&Problem::new(design, &kinds)).map_err(|e| anyhow!("certified optimum: {e}"))?;
+    Ok(o.evaluation.sigma)
+}
+
+/// Arguments of a snapshot.
+pub struct SnapshotArgs<'a> {
+    pub out: &'a Path,
+    pub size: &'a str,
+    pub angles: Option<&'a str>,
+    pub pose: Option<&'a str>,
+    pub map: &'a str,
+    pub view: &'a str,
+    pub tolerances: Option<&'a Path>,
+    pub verbose: bool,
+}
+
+pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
+    let t0 = Instant::now();
+    // Everything that can be wrong with the input is checked before the GPU is touched
+    // and before any file is written.
+    let size = render::parse_size(args.size)?;
+    let config = match (args.angles, args.pose) {
+        (Some(a), _) => super::angles_config(design, a)?,
+        (None, Some(p)) => super::pose_config(design, p)?,
+        (None, None) => default_config(design)?,
+    };
+    let kind = FieldKind::parse(args.map)?;
+    let view = ViewPreset::parse(args.view)
+        .ok_or_else(|| anyhow!("--view '{}': expected iso, top, front or side", args.view))?;
+    let sigma = match args.tolerances {
+        Some(p) => allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
+        None => optimum_sigma(design)?,
+    };
+    if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        if !parent.is_dir() {
+            bail!("--snapshot '{}': folder '{}' does not exist", args.out.display(), parent.display());
+        }
+    }
+    let kinds = KindGrid::compute(design, RING_GRID);
+    let field = RingField::compute(design, &kinds, kind, &sigma);
+    let scene = Scene::new(design, &config, Some(field));
+    let camera = OrbitCamera::preset(view, scene.center, scene.radius, size.0 as f32 / size.1 as f32);
+    let t_scene = t0.elapsed();
+
+    let gpu = Gpu::headless()?;
+    if args.verbose {
+        eprintln!("adapter: {}, MSAA ×{}", gpu.describe(), gpu.samples);
+    }
+    let mut renderer = Renderer::new(&gpu.device, gpu.samples);
+    let caption = caption(design, &config);
+    let image = render::snapshot(&gpu, &mut renderer, &scene, &camera, size, &RenderOptions::default(), caption)?;
+    let t_render = t0.elapsed();
+    // Write next to the target and rename, so a failure never leaves a partial file.
+    let tmp = args.out.with_extension("png.partial");
+    image
+        .save_with_format(&tmp, image::ImageFormat::Png)
+        .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
+    std::fs::rename(&tmp, args.out).with_context(|| format!("--snapshot '{}'", args.out.display()))?;
+    if args.verbose {
+        eprintln!(
+            "scene {:.0} ms, GPU + render {:.0} ms, total {:.0} ms; wrote {}",
+            t_scene.as_secs_f64() * 1e3,
+            (t_render - t_scene).as_secs_f64() * 1e3,
+            t0.elapsed().as_secs_f64() * 1e3,
+            args.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// The caption lines of a view.
+pub fn caption(design: &Design, config: &Configuration) -> Vec<String> {
+    let phi = config.motors().0.map(f64::to_degrees);
+    let beta = config.betas().map(f64::to_degrees);
+    let p = config.pose.xyz();
+    vec![
+        format!("fullcircle — design '{}'", design.name),
+        format!(
+            "φ = ({:.2}°, {:.2}°, {:.2}°)   P = ({:.1}, {:.1}, {:.1}) mm   θ0 = {:.2}°",
+            phi[0],
+            phi[1],
+            phi[2],
+            p.x,
+            p.y,
+            p.z,
+            config.pose.theta0.to_degrees()
+        ),
+        format!("β = ({:.1}°, {:.1}°, {:.1}°)", beta[0], beta[1], beta[2]),
+    ]
+}

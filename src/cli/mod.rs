@@ -1,0 +1,420 @@
+//! Subcommand implementations: each computes a [`Report`] (JSON and a human table) before
+//! anything is printed, so a failure prints nothing on stdout.
+
+pub mod analysis;
+pub mod headless;
+mod table;
+
+use crate::{Cli, Command};
+use anyhow::{Context, Result, anyhow, bail};
+use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
+use fullcircle::design::Design;
+use fullcircle::error_model::sources::{self, N_POSITION};
+use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
+use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose, wrap_2pi};
+use serde_json::{Value, json};
+use std::path::Path;
+use table::Table;
+
+/// What a subcommand prints: JSON with `--json`, text without.
+pub struct Report {
+    pub json: Value,
+    pub text: String,
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    let design = load_design(cli.design.as_deref())?;
+    if cli.headless || cli.snapshot.is_some() {
+        if cli.command.is_some() {
+            bail!("--headless renders a snapshot and takes no subcommand");
+        }
+        let Some(out) = cli.snapshot.as_deref() else {
+            bail!("--headless needs --snapshot FILE.png");
+        };
+        return headless::snapshot(
+            &design,
+            headless::SnapshotArgs {
+                out,
+                size: &cli.size,
+                angles: cli.angles.as_deref(),
+                pose: cli.pose.as_deref(),
+                map: &cli.map,
+                view: &cli.view,
+                tolerances: cli.tolerances.as_deref(),
+                verbose: cli.verbose,
+            },
+        );
+    }
+    let Some(command) = cli.command else {
+        bail!("the desktop app is not built yet; use a subcommand (see --help)");
+    };
+    let report = match command {
+        Command::Ik { pose } => ik(&design, &pose)?,
+        Command::Fk { angles } => fk(&design, &angles)?,
+        Command::Errmap { pose } => errmap(&design, &pose)?,
+        Command::Exact { pose, errors } => exact_cmd(&design, &pose, &errors)?,
+        Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
+        Command::Sensitivity { grid, csv } => {
+            let r = analysis::sensitivity(&design, &grid, csv)?;
+            if csv && !cli.json {
+                print!("{}", r.text);
+                return Ok(());
+            }
+            r
+        }
+        Command::Allocate {
+            method,
+            seed,
+            grid,
+            tolerances,
+            population,
+            generations,
+        } => analysis::allocate(
+            &design,
+            analysis::AllocateArgs {
+                method,
+                seed,
+                grid: &grid,
+                tolerances: tolerances.as_deref(),
+                population: population as usize,
+                generations: generations as usize,
+                quiet: cli.json,
+            },
+        )?,
+        Command::Montecarlo {
+            samples,
+            seed,
+            grid,
+            tolerances,
+        } => analysis::montecarlo(
+            &design,
+            analysis::MonteCarloArgs {
+                samples: samples as usize,
+                seed,
+                grid: &grid,
+                tolerances: tolerances.as_deref(),
+                quiet: cli.json,
+            },
+        )?,
+    };
+    if cli.json {
+        check_finite(&report.json)?;
+        println!("{}", serde_json::to_string_pretty(&report.json)?);
+    } else {
+        print!("{}", report.text);
+    }
+    Ok(())
+}
+
+/// The design of `--design`, or the embedded default.
+pub fn load_design(path: Option<&Path>) -> Result<Design> {
+    match path {
+        Some(p) => Ok(Design::from_file(p).map_err(|e| anyhow!("--design: {e}"))?),
+        None => Ok(Design::embedded()),
+    }
+}
+
+/// Refuses to print a JSON document with a non-finite number (serde_json writes null).
+fn check_finite(v: &Value) -> Result<()> {
+    match v {
+        Value::Null => bail!("internal error: a result is not a finite number"),
+        Value::Array(a) => a.iter().try_for_each(check_finite),
+        Value::Object(o) => o
+            .iter()
+            .filter(|(k, _)| k.as_str() != "convergence")
+            .try_for_each(|(_, v)| check_finite(v)),
+        _ => Ok(()),
+    }
+}
+
+/// Parses `a,b,c` into three finite numbers; `flag` names the option in errors.
+pub fn parse_triple(flag: &str, text: &str) -> Result<[f64; 3]> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        bail!(
+            "{flag} '{text}': expected 3 comma-separated numbers, got {}",
+            parts.len()
+        );
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        let v: f64 = p
+            .parse()
+            .map_err(|_| anyhow!("{flag} '{text}': '{p}' is not a number"))?;
+        if !v.is_finite() {
+            bail!("{flag} '{text}': '{p}' is not a finite number");
+        }
+        *o = v;
+    }
+    Ok(out)
+}
+
+/// Parses `--pose x,y,z` and solves its inverse kinematics.
+pub fn pose_config(design: &Design, text: &str) -> Result<Configuration> {
+    let [x, y, z] = parse_triple("--pose", text)?;
+    let pose = Pose::from_xyz(x, y, z).map_err(|e| anyhow!("--pose {text}: {e}"))?;
+    kinematics::inverse(design, pose).map_err(|e| anyhow!("--pose {text}: {e}"))
+}
+
+/// Parses `--angles φ1,φ2,φ3` (degrees) and solves the forward kinematics.
+pub fn angles_config(design: &Design, text: &str) -> Result<Configuration> {
+    let deg = parse_triple("--angles", text)?;
+    if deg.iter().any(|d| d.abs() > 1e9) {
+        bail!("--angles '{text}': angles beyond ±1e9 degrees are not meaningful");
+    }
+    let motors = MotorAngles(deg.map(f64::to_radians));
+    kinematics::forward(design, motors).map_err(|e| anyhow!("--angles {text}: {e}"))
+}
+
+fn deg3(a: [f64; 3]) -> [f64; 3] {
+    a.map(f64::to_degrees)
+}
+
+fn wrapped_deg(a: f64) -> f64 {
+    let d = wrap_2pi(a).to_degrees();
+    if d >= 360.0 { 0.0 } else { d }
+}
+
+fn ik(design: &Design, pose: &str) -> Result<Report> {
+    let config = pose_config(design, pose)?;
+    Ok(config_report(design, &config))
+}
+
+/// The `ik` report of a configuration.
+fn config_report(design: &Design, config: &Configuration) -> Report {
+    let phi = config.motors().0.map(wrapped_deg);
+    let theta = config.theta.map(wrapped_deg);
+    let beta = deg3(config.betas());
+    let ok = config.beta_ok(design);
+    let p = config.pose.xyz();
+    let json = json!({
+        "theta0_deg": wrapped_deg(config.pose.theta0),
+        "rho_mm": config.pose.rho,
+        "z_mm": config.pose.z,
+        "x_mm": p.x,
+        "y_mm": p.y,
+        "phi_deg": phi,
+        "theta_deg": theta,
+        "beta_deg": beta,
+        "beta_ok": ok,
+    });
+    let mut text = format!(
+        "pose   x = {:.4} mm   y = {:.4} mm   z = {:.4} mm   θ0 = {:.4}°   ρ = {:.4} mm\n\n",
+        p.x,
+        p.y,
+        p.z,
+        wrapped_deg(config.pose.theta0),
+        config.pose.rho
+    );
+    let mut t = Table::new(&["chain", "θ (°)", "φ motor (°)", "β (°)", "β limit"]);
+    for i in 0..3 {
+        let limit = if i < 2 {
+            format!("≤ {}", design.limits.beta12_max_deg)
+        } else {
+            format!("≥ {}", design.limits.beta3_min_deg)
+        };
+        let limit = if ok[i] { limit } else { format!("{limit}  VIOLATED") };
+        t.row(vec![
+            format!("{}", i + 1),
+            format!("{:.6}", theta[i]),
+            format!("{:.6}", phi[i]),
+            format!("{:.4}", beta[i]),
+            limit,
+        ]);
+    }
+    text.push_str(&t.render());
+    Report { json, text }
+}
+
+fn fk(design: &Design, angles: &str) -> Result<Report> {
+    let config = angles_config(design, angles)?;
+    let p = config.pose.xyz();
+    let json = json!({
+        "x_mm": p.x,
+        "y_mm": p.y,
+        "z_mm": p.z,
+        "theta0_deg": wrapped_deg(config.pose.theta0),
+        "rho_mm": config.pose.rho,
+        "theta_deg": config.theta.map(wrapped_deg),
+        "beta_deg": deg3(config.betas()),
+        "beta_ok": config.beta_ok(design),
+    });
+    let text = config_report(design, &config).text;
+    Ok(Report { json, text })
+}
+
+fn maps_at(design: &Design, config: &Configuration, what: &str) -> Result<ErrorMaps> {
+    ErrorMaps::new(design, config).map_err(|e| anyhow!("{what}: {e}"))
+}
+
+fn errmap(design: &Design, pose: &str) -> Result<Report> {
+    let config = pose_config(design, pose)?;
+    let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
+    let zero = maps.zero_columns();
+    let rows3 = |m: &dyn Fn(usize, usize) -> f64, ncols: usize| -> Vec<Vec<f64>> {
+        (0..3).map(|r| (0..ncols).map(|c| m(r, c)).collect()).collect()
+    };
+    let inert: Vec<&str> = (0..48)
+        .filter(|&k| zero[k])
+        .map(sources::source_name)
+        .collect();
+    let json = json!({
+        "pose": {"theta0_deg": wrapped_deg(config.pose.theta0), "rho_mm": config.pose.rho, "z_mm": config.pose.z},
+        "orientation": {
+            "rows": ["theta_r", "theta_t", "theta_z"],
+            "sources": sources::ORIENTATION_SOURCES,
+            "J": rows3(&|r, c| maps.orientation[(r, c)], 15),
+        },
+        "position": {
+            "rows": ["dr_r", "dr_t", "dr_z"],
+            "sources": sources::all_sources().collect::<Vec<_>>(),
+            "J": rows3(&|r, c| maps.position[(r, c)], 48),
+        },
+        "inert_here": inert,
+    });
+    let mut text = format!(
+        "first-order error maps at θ0 = {:.4}°, ρ = {:.4} mm, z = {:.4} mm (local frame r, t, z)\n\n",
+        wrapped_deg(config.pose.theta0),
+        config.pose.rho,
+        config.pose.z
+    );
+    text.push_str("orientation J_θ (µrad per source unit)\n");
+    let mut t = Table::new(&["source", "unit", "θ_r", "θ_t", "θ_z", ""]);
+    for k in 0..15 {
+        let s = N_POSITION + k;
+        t.row(vec![
+            sources::ORIENTATION_SOURCES[k].to_string(),
+            sources::source_unit(s).to_string(),
+            format!("{:.6}", maps.orientation[(0, k)]),
+            format!("{:.6}", maps.orientation[(1, k)]),
+            format!("{:.6}", maps.orientation[(2, k)]),
+            if zero[s] { "inert".into() } else { String::new() },
+        ]);
+    }
+    text.push_str(&t.render());
+    text.push_str("\nposition J_r (µm per source unit)\n");
+    let mut t = Table::new(&["source", "unit", "Δr_r", "Δr_t", "Δr_z", ""]);
+    for k in 0..48 {
+        t.row(vec![
+            sources::source_name(k).to_string(),
+            sources::source_unit(k).to_string(),
+            format!("{:.6}", maps.position[(0, k)]),
+            format!("{:.6}", maps.position[(1, k)]),
+            format!("{:.6}", maps.position[(2, k)]),
+            if zero[k] { "inert".into() } else { String::new() },
+        ]);
+    }
+    text.push_str(&t.render());
+    Ok(Report { json, text })
+}
+
+fn read_errors(path: &Path) -> Result<PrimitiveErrors> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--errors '{}'", path.display()))?;
+    let is_json = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+        || text.trim_start().starts_with('{');
+    PrimitiveErrors::parse(&text, is_json).map_err(|e| anyhow!("--errors '{}': {e}", path.display()))
+}
+
+fn exact_cmd(design: &Design, pose: &str, errors: &Path) -> Result<Report> {
+    let config = pose_config(design, pose)?;
+    let errors = read_errors(errors)?;
+    let sol = exact::solve(design, &config, &errors).map_err(|e| anyhow!("exact: {e}"))?;
+    let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
+    let (dr1, th1) = maps.apply(&errors.sources());
+    let v = |x: &fullcircle::kinematics::Vec3| [x.x, x.y, x.z];
+    let json = json!({
+        "dr_um": v(&sol.dr_um),
+        "theta_urad": v(&sol.theta_urad),
+        "first_order": {"dr_um": v(&dr1), "theta_urad": v(&th1)},
+        "iterations": sol.iterations,
+    });
+    let mut t = Table::new(&["component", "exact", "first order", "difference"]);
+    let names = ["Δr_r (µm)", "Δr_t (µm)", "Δr_z (µm)", "θ_r (µrad)", "θ_t (µrad)", "θ_z (µrad)"];
+    let ex = [sol.dr_um, sol.theta_urad];
+    let fo = [dr1, th1];
+    for (n, name) in names.iter().enumerate() {
+        let (a, b) = (ex[n / 3][n % 3], fo[n / 3][n % 3]);
+        t.row(vec![
+            name.to_string(),
+            format!("{a:.6}"),
+            format!("{b:.6}"),
+            format!("{:.3e}", a - b),
+        ]);
+    }
+    let text = format!(
+        "exact perturbed pose error (local frame), Newton converged in {} iterations\n\n{}",
+        sol.iterations,
+        t.render()
+    );
+    Ok(Report { json, text })
+}
+
+fn check_design(file: &Path, grid: &str) -> Result<Report> {
+    let design = Design::from_file(file).map_err(|e| anyhow!("{e}"))?;
+    let size = GridSize::parse(grid)?;
+    let r = Reachability::of(&design, &TaskGrid::new(&design, size));
+    if r.reachable == 0 {
+        bail!(
+            "design '{}': no node of the task section (rho {}–{} mm, z {}–{} mm) is reachable",
+            file.display(),
+            design.task.rho_min,
+            design.task.rho_max,
+            design.task.z_min,
+            design.task.z_max
+        );
+    }
+    let mut warnings = Vec::new();
+    if r.reachable < r.nodes {
+        warnings.push(format!(
+            "{} of {} nodes ({:.1} %) of the task section are unreachable",
+            r.nodes - r.reachable,
+            r.nodes,
+            100.0 * (1.0 - r.share())
+        ));
+    }
+    if r.beta_warnings > 0 {
+        warnings.push(format!(
+            "{} reachable nodes have a joint angle beyond its limit",
+            r.beta_warnings
+        ));
+    }
+    let json = json!({
+        "name": design.name,
+        "valid": true,
+        "grid": [size.nr, size.nz],
+        "nodes": r.nodes,
+        "reachable": r.reachable,
+        "reachable_share": r.share(),
+        "beta12_range_deg": [r.beta12_range_deg.0, r.beta12_range_deg.1],
+        "beta3_range_deg": [r.beta3_range_deg.0, r.beta3_range_deg.1],
+        "beta_limit_violations": r.beta_warnings,
+        "warnings": warnings,
+    });
+    let mut text = format!(
+        "design '{}' ({}) is valid\ntask section ρ {}–{} mm, z {}–{} mm, grid {}: {} of {} nodes reachable ({:.1} %)\nβ1, β2 ∈ [{:.2}°, {:.2}°] (limit ≤ {}°), β3 ∈ [{:.2}°, {:.2}°] (limit ≥ {}°)\n",
+        design.name,
+        file.display(),
+        design.task.rho_min,
+        design.task.rho_max,
+        design.task.z_min,
+        design.task.z_max,
+        size,
+        r.reachable,
+        r.nodes,
+        100.0 * r.share(),
+        r.beta12_range_deg.0,
+        r.beta12_range_deg.1,
+        design.limits.beta12_max_deg,
+        r.beta3_range_deg.0,
+        r.beta3_range_deg.1,
+        design.limits.beta3_min_deg,
+    );
+    for w in &warnings {
+        text.push_str(&format!("warning: {w}\n"));
+    }
+    Ok(Report { json, text })
+}

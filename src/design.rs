@@ -1,0 +1,472 @@
+//! The design of the manipulator: the parameters of MODEL.md §1, read from TOML.
+//!
+//! Lengths are in mm, angles in degrees (converted to radians by the accessors),
+//! allocation bounds in µm / µrad. Every key of a design file is optional: a missing key
+//! takes the embedded default design's value (`assets/default-design.toml`); an unknown key
+//! is an error naming it.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The default design, embedded in the binary (MODEL.md §1, "Default design").
+pub const DEFAULT_DESIGN_TOML: &str = include_str!("../assets/default-design.toml");
+
+/// Why a design could not be read or is not valid. Every variant names the field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The file could not be read.
+    #[error("design file '{path}': {message}")]
+    Io { path: String, message: String },
+    /// The file is not valid TOML or has an unknown key / a value of the wrong type.
+    #[error("design file{where_}: {message}")]
+    Parse { where_: String, message: String },
+    /// A value is NaN or infinite.
+    #[error("design field '{field}' = {value} is not a finite number")]
+    NotFinite { field: &'static str, value: f64 },
+    /// A value that must be strictly positive is not.
+    #[error("design field '{field}' = {value} must be > 0")]
+    NotPositive { field: &'static str, value: f64 },
+    /// A value that must not be negative is.
+    #[error("design field '{field}' = {value} must be >= 0")]
+    Negative { field: &'static str, value: f64 },
+    /// The joint spacing is not shorter than a strut.
+    #[error(
+        "design field 'platform.joint_spacing' = {spacing} must be < '{field}' = {strut} (e < l2)"
+    )]
+    SpacingTooLarge {
+        field: &'static str,
+        spacing: f64,
+        strut: f64,
+    },
+    /// `rho_min >= rho_max` or `rho_min <= 0`.
+    #[error("design field 'task.rho_min' = {min} must satisfy 0 < rho_min < rho_max = {max}")]
+    TaskRho { min: f64, max: f64 },
+    /// `z_min >= z_max`.
+    #[error("design field 'task.z_min' = {min} must be < task.z_max = {max}")]
+    TaskZ { min: f64, max: f64 },
+    /// The β limits are not `0 < beta3_min < beta12_max < 180`.
+    #[error(
+        "design fields 'limits.beta3_min_deg' = {beta3_min}, 'limits.beta12_max_deg' = {beta12_max} must satisfy 0 < beta3_min < beta12_max < 180"
+    )]
+    BetaLimits { beta3_min: f64, beta12_max: f64 },
+}
+
+/// Chains 1 and 2 (identical by design).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Chain12 {
+    /// `l1`, active link length, mm.
+    pub active_length: f64,
+    /// `l2`, strut length, mm.
+    pub strut_length: f64,
+}
+
+/// Chain 3, on the carrier.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Chain3 {
+    /// `l13`, active link length, mm.
+    pub active_length: f64,
+    /// `l23`, strut length, mm.
+    pub strut_length: f64,
+    /// `h`, pivot height, mm.
+    pub pivot_height: f64,
+}
+
+/// The moving platform.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Platform {
+    /// `l0`, platform half-length (tangential), mm.
+    pub half_length: f64,
+    /// `b0`, chain-3 attachment height above `P`, mm.
+    pub attach_height: f64,
+    /// `s`, chain-3 attachment set-back from `P` (radially inwards), mm.
+    pub attach_setback: f64,
+    /// `e`, spherical-joint spacing of every parallelogram, mm.
+    pub joint_spacing: f64,
+}
+
+/// The task section: ρ × z, swept over every θ0 (a cylindrical ring).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TaskSection {
+    pub rho_min: f64,
+    pub rho_max: f64,
+    pub z_min: f64,
+    pub z_max: f64,
+}
+
+/// Joint-angle limits (MODEL.md §1): `β1, β2 ≤ beta12_max`, `β3 ≥ beta3_min`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    pub beta12_max_deg: f64,
+    pub beta3_min_deg: f64,
+}
+
+/// Tolerance-allocation settings (MODEL.md §7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AllocationSettings {
+    /// `[σ_α]`, µrad.
+    pub sigma_alpha_max_urad: f64,
+    /// `[σ_φ]`, µrad.
+    pub sigma_phi_max_urad: f64,
+    /// `sup σ`, µm or µrad.
+    pub sigma_upper: f64,
+    /// `s_k` for length kinds.
+    pub length_cost: f64,
+    /// `s_k` for angle kinds.
+    pub angle_cost: f64,
+}
+
+/// A complete design (MODEL.md §1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Design {
+    pub name: String,
+    pub chain12: Chain12,
+    pub chain3: Chain3,
+    pub platform: Platform,
+    pub task: TaskSection,
+    pub limits: Limits,
+    pub allocation: AllocationSettings,
+}
+
+impl Default for Chain12 {
+    fn default() -> Self {
+        Self {
+            active_length: 325.0,
+            strut_length: 425.0,
+        }
+    }
+}
+impl Default for Chain3 {
+    fn default() -> Self {
+        Self {
+            active_length: 300.0,
+            strut_length: 325.0,
+            pivot_height: 50.0,
+        }
+    }
+}
+impl Default for Platform {
+    fn default() -> Self {
+        Self {
+            half_length: 60.0,
+            attach_height: 40.0,
+            attach_setback: 80.0,
+            joint_spacing: 80.0,
+        }
+    }
+}
+impl Default for TaskSection {
+    fn default() -> Self {
+        Self {
+            rho_min: 300.0,
+            rho_max: 650.0,
+            z_min: 0.0,
+            z_max: 200.0,
+        }
+    }
+}
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            beta12_max_deg: 140.0,
+            beta3_min_deg: 40.0,
+        }
+    }
+}
+impl Default for AllocationSettings {
+    fn default() -> Self {
+        Self {
+            sigma_alpha_max_urad: 40.0 / 3.0,
+            sigma_phi_max_urad: 10.0,
+            sigma_upper: 6.0,
+            length_cost: 1.0,
+            angle_cost: 1.5,
+        }
+    }
+}
+
+impl Default for Design {
+    /// The default design of MODEL.md §1 (identical to `assets/default-design.toml`, which a
+    /// test checks).
+    fn default() -> Self {
+        Self {
+            name: "default".to_string(),
+            chain12: Chain12::default(),
+            chain3: Chain3::default(),
+            platform: Platform::default(),
+            task: TaskSection::default(),
+            limits: Limits::default(),
+            allocation: AllocationSettings::default(),
+        }
+    }
+}
+
+/// Turns a TOML error into one line that names the place and the problem.
+fn one_line_toml_error(text: &str, err: &toml::de::Error) -> DesignError {
+    let where_ = match err.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!(", line {line}")
+        }
+        None => String::new(),
+    };
+    let message = err
+        .message()
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
+    DesignError::Parse { where_, message }
+}
+
+impl Design {
+    /// The embedded default design, parsed from `assets/default-design.toml`.
+    pub fn embedded() -> Self {
+        // The embedded file is checked by the test `embedded_equals_default`; a failure
+        // here is a build defect, so fall back to the identical hard-coded default.
+        Self::from_toml_str(DEFAULT_DESIGN_TOML).unwrap_or_default()
+    }
+
+    /// Parses and validates a design from TOML text.
+    pub fn from_toml_str(text: &str) -> Result<Self, DesignError> {
+        let design: Design =
+            toml::from_str(text).map_err(|e| one_line_toml_error(text, &e))?;
+        design.validate()?;
+        Ok(design)
+    }
+
+    /// Reads, parses and validates a design file.
+    pub fn from_file(path: &Path) -> Result<Self, DesignError> {
+        let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml_str(&text).map_err(|e| match e {
+            DesignError::Parse { where_, message } => DesignError::Parse {
+                where_: format!(" '{}'{}", path.display(), where_),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Serialises the design to TOML.
+    pub fn to_toml_string(&self) -> String {
+        // Serialising plain structs of f64 and a String cannot fail.
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Every numeric field with its dotted name, in file order.
+    pub fn fields(&self) -> [(&'static str, f64); 20] {
+        [
+            ("chain12.active_length", self.chain12.active_length),
+            ("chain12.strut_length", self.chain12.strut_length),
+            ("chain3.active_length", self.chain3.active_length),
+            ("chain3.strut_length", self.chain3.strut_length),
+            ("chain3.pivot_height", self.chain3.pivot_height),
+            ("platform.half_length", self.platform.half_length),
+            ("platform.attach_height", self.platform.attach_height),
+            ("platform.attach_setback", self.platform.attach_setback),
+            ("platform.joint_spacing", self.platform.joint_spacing),
+            ("task.rho_min", self.task.rho_min),
+            ("task.rho_max", self.task.rho_max),
+            ("task.z_min", self.task.z_min),
+            ("task.z_max", self.task.z_max),
+            ("limits.beta12_max_deg", self.limits.beta12_max_deg),
+            ("limits.beta3_min_deg", self.limits.beta3_min_deg),
+            (
+                "allocation.sigma_alpha_max_urad",
+                self.allocation.sigma_alpha_max_urad,
+            ),
+            (
+                "allocation.sigma_phi_max_urad",
+                self.allocation.sigma_phi_max_urad,
+            ),
+            ("allocation.sigma_upper", self.allocation.sigma_upper),
+            ("allocation.length_cost", self.allocation.length_cost),
+            ("allocation.angle_cost", self.allocation.angle_cost),
+        ]
+    }
+
+    /// Checks the rules of MODEL.md §1 ("Design validation"), the first broken rule
+    /// returned as a typed error naming the field and value.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        for (field, value) in self.fields() {
+            if !value.is_finite() {
+                return Err(DesignError::NotFinite { field, value });
+            }
+        }
+        let positive = [
+            ("chain12.active_length", self.chain12.active_length),
+            ("chain12.strut_length", self.chain12.strut_length),
+            ("chain3.active_length", self.chain3.active_length),
+            ("chain3.strut_length", self.chain3.strut_length),
+            ("platform.half_length", self.platform.half_length),
+            ("platform.joint_spacing", self.platform.joint_spacing),
+            (
+                "allocation.sigma_alpha_max_urad",
+                self.allocation.sigma_alpha_max_urad,
+            ),
+            (
+                "allocation.sigma_phi_max_urad",
+                self.allocation.sigma_phi_max_urad,
+            ),
+            ("allocation.sigma_upper", self.allocation.sigma_upper),
+            ("allocation.length_cost", self.allocation.length_cost),
+            ("allocation.angle_cost", self.allocation.angle_cost),
+        ];
+        for (field, value) in positive {
+            if value <= 0.0 {
+                return Err(DesignError::NotPositive { field, value });
+            }
+        }
+        for (field, value) in [
+            ("platform.attach_setback", self.platform.attach_setback),
+            ("platform.attach_height", self.platform.attach_height),
+            ("chain3.pivot_height", self.chain3.pivot_height),
+        ] {
+            if value < 0.0 {
+                return Err(DesignError::Negative { field, value });
+            }
+        }
+        let e = self.platform.joint_spacing;
+        for (field, strut) in [
+            ("chain12.strut_length", self.chain12.strut_length),
+            ("chain3.strut_length", self.chain3.strut_length),
+        ] {
+            if e >= strut {
+                return Err(DesignError::SpacingTooLarge {
+                    field,
+                    spacing: e,
+                    strut,
+                });
+            }
+        }
+        let t = &self.task;
+        if !(t.rho_min > 0.0 && t.rho_min < t.rho_max) {
+            return Err(DesignError::TaskRho {
+                min: t.rho_min,
+                max: t.rho_max,
+            });
+        }
+        if t.z_min >= t.z_max {
+            return Err(DesignError::TaskZ {
+                min: t.z_min,
+                max: t.z_max,
+            });
+        }
+        let l = &self.limits;
+        if !(0.0 < l.beta3_min_deg && l.beta3_min_deg < l.beta12_max_deg && l.beta12_max_deg < 180.0)
+        {
+            return Err(DesignError::BetaLimits {
+                beta3_min: l.beta3_min_deg,
+                beta12_max: l.beta12_max_deg,
+            });
+        }
+        Ok(())
+    }
+
+    /// `l1`, mm.
+    pub fn l1(&self) -> f64 {
+        self.chain12.active_length
+    }
+    /// `l2`, mm.
+    pub fn l2(&self) -> f64 {
+        self.chain12.strut_length
+    }
+    /// `l13`, mm.
+    pub fn l13(&self) -> f64 {
+        self.chain3.active_length
+    }
+    /// `l23`, mm.
+    pub fn l23(&self) -> f64 {
+        self.chain3.strut_length
+    }
+    /// `h`, mm.
+    pub fn h(&self) -> f64 {
+        self.chain3.pivot_height
+    }
+    /// `l0`, mm.
+    pub fn l0(&self) -> f64 {
+        self.platform.half_length
+    }
+    /// `b0`, mm.
+    pub fn b0(&self) -> f64 {
+        self.platform.attach_height
+    }
+    /// `s`, mm.
+    pub fn s(&self) -> f64 {
+        self.platform.attach_setback
+    }
+    /// `e`, mm.
+    pub fn e(&self) -> f64 {
+        self.platform.joint_spacing
+    }
+    /// Strut length of chain `i` (0-based), mm.
+    pub fn strut_length(&self, chain: usize) -> f64 {
+        if chain < 2 { self.l2() } else { self.l23() }
+    }
+    /// Active link length of chain `i` (0-based), mm.
+    pub fn active_length(&self, chain: usize) -> f64 {
+        if chain < 2 { self.l1() } else { self.l13() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_equals_default() {
+        let parsed = Design::from_toml_str(DEFAULT_DESIGN_TOML).expect("embedded design parses");
+        assert_eq!(parsed, Design::default());
+    }
+
+    #[test]
+    fn missing_keys_take_defaults() {
+        let d = Design::from_toml_str("[chain12]\nactive_length = 330.0\n").unwrap();
+        assert_eq!(d.chain12.active_length, 330.0);
+        assert_eq!(d.chain12.strut_length, 425.0);
+        assert_eq!(d.task, TaskSection::default());
+    }
+
+    #[test]
+    fn unknown_key_is_named() {
+        let e = Design::from_toml_str("[chain12]\nactive_lenght = 330.0\n").unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains("active_lenght"), "{msg}");
+        assert!(!msg.contains('\n'), "{msg}");
+    }
+
+    #[test]
+    fn each_rule_names_its_field() {
+        let cases: &[(&str, &str)] = &[
+            ("[chain12]\nactive_length = -1.0", "chain12.active_length"),
+            ("[chain3]\nstrut_length = 0.0", "chain3.strut_length"),
+            ("[platform]\nattach_setback = -5.0", "platform.attach_setback"),
+            ("[platform]\njoint_spacing = 500.0", "platform.joint_spacing"),
+            ("[task]\nrho_min = 700.0", "task.rho_min"),
+            ("[task]\nz_min = 300.0", "task.z_min"),
+            ("[limits]\nbeta3_min_deg = 150.0", "limits.beta3_min_deg"),
+            ("[allocation]\nsigma_upper = 0.0", "allocation.sigma_upper"),
+            ("[chain3]\npivot_height = nan", "chain3.pivot_height"),
+        ];
+        for (text, field) in cases {
+            let msg = Design::from_toml_str(text).unwrap_err().to_string();
+            assert!(msg.contains(field), "{text}: {msg}");
+        }
+    }
+
+    #[test]
+    fn round_trip_toml() {
+        let d = Design::default();
+        assert_eq!(Design::from_toml_str(&d.to_toml_string()).unwrap(), d);
+    }
+}

@@ -1,0 +1,173 @@
+//! First-order error maps (MODEL.md §5, the article's vector-chain method).
+//!
+//! Everything is computed on the configuration's local components `(r̂, t̂, ẑ)`, which do
+//! not depend on θ0, and returned in user units: rows are µrad (orientation) or µm
+//! (position) of pose error; columns are per µm (length sources) or per µrad (angle
+//! sources).
+
+use super::sources::{N_ORIENTATION, N_POSITION, N_SOURCES};
+use crate::design::Design;
+use crate::kinematics::{Configuration, Vec3};
+use nalgebra::{Matrix3, SMatrix};
+
+/// `J_θ`: 3 × 15, orientation error per orientation source.
+pub type OrientationMap = SMatrix<f64, 3, N_ORIENTATION>;
+/// `J_rr`: 3 × 33, position error per position source at zero orientation error.
+pub type PositionOnlyMap = SMatrix<f64, 3, N_POSITION>;
+/// `J_r`: 3 × 48, position error per source (position sources then orientation sources).
+pub type PositionMap = SMatrix<f64, 3, N_SOURCES>;
+
+/// Condition number above which `A_θ` or `W` is singular (MODEL.md §5).
+pub const SINGULAR_CONDITION: f64 = 1e8;
+
+/// Why the maps do not exist.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FirstOrderError {
+    /// `A_θ` or `W` is (nearly) singular.
+    #[error("singular configuration: the {matrix} matrix has condition number {condition:.3e} (> 1e8)")]
+    Singular {
+        matrix: &'static str,
+        condition: f64,
+    },
+}
+
+/// The first-order error maps at one configuration, in user units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorMaps {
+    /// `J_θ` (3 × 15), rows `θ_r, θ_t, θ_z` in µrad.
+    pub orientation: OrientationMap,
+    /// `J_rr` (3 × 33), rows `Δr_r, Δr_t, Δr_z` in µm.
+    pub position_only: PositionOnlyMap,
+    /// `J_rθ` (3 × 3), µm of position per µrad of orientation error.
+    pub position_from_orientation: Matrix3<f64>,
+    /// `J_r = [J_rr, J_rθ J_θ]` (3 × 48), µm.
+    pub position: PositionMap,
+}
+
+/// Frobenius-norm condition number `‖M‖_F ‖M⁻¹‖_F` (an upper bound on the 2-norm one
+/// within a factor 3), or `None` if `M` is not invertible.
+fn inverse_and_condition(m: &Matrix3<f64>) -> Option<(Matrix3<f64>, f64)> {
+    let inv = m.try_inverse()?;
+    let cond = m.norm() * inv.norm();
+    cond.is_finite().then_some((inv, cond))
+}
+
+fn checked_inverse(m: &Matrix3<f64>, matrix: &'static str) -> Result<Matrix3<f64>, FirstOrderError> {
+    match inverse_and_condition(m) {
+        Some((inv, cond)) if cond <= SINGULAR_CONDITION => Ok(inv),
+        Some((_, condition)) => Err(FirstOrderError::Singular { matrix, condition }),
+        None => Err(FirstOrderError::Singular {
+            matrix,
+            condition: f64::INFINITY,
+        }),
+    }
+}
+
+/// Unit scale from internal (mm, rad) to user (µm, µrad) for an output row kind and a
+/// source kind: `out_factor × in_unit`.
+const ORIENT_PER_LENGTH: f64 = 1e3; // rad/mm -> µrad/µm
+const ORIENT_PER_ANGLE: f64 = 1.0; // rad/rad -> µrad/µrad
+const POS_PER_LENGTH: f64 = 1.0; // mm/mm -> µm/µm
+const POS_PER_ANGLE: f64 = 1e-3; // mm/rad -> µm/µrad
+
+impl ErrorMaps {
+    /// Computes `J_θ`, `J_rr`, `J_rθ` and `J_r` at a configuration (MODEL.md §5).
+    pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
+        let g = &config.local;
+        let e = design.e();
+        let nxw: [Vec3; 3] = std::array::from_fn(|i| g.n[i].cross(&g.w[i]));
+
+        // Orientation: A_θ θ = B_θ e_θ, A_θ = e [n_i × w_i]ᵀ.
+        let a_theta = Matrix3::from_rows(&[
+            (e * nxw[0]).transpose(),
+            (e * nxw[1]).transpose(),
+            (e * nxw[2]).transpose(),
+        ]);
+        let a_inv = checked_inverse(&a_theta, "orientation (A_theta)")?;
+        let mut orientation = OrientationMap::zeros();
+        for i in 0..3 {
+            // Column of B_θ for chain i's sources has its only entry in row i, so
+            // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].
+            let col = a_inv.column(i);
+            let b_row = [
+                ORIENT_PER_LENGTH,                       // Δld
+                ORIENT_PER_LENGTH * g.w[i].dot(&g.n[i]), // Δg (w·n)
+                ORIENT_PER_ANGLE * e * nxw[i].x,         // c_r
+                ORIENT_PER_ANGLE * e * nxw[i].y,         // c_t
+                ORIENT_PER_ANGLE * e * nxw[i].z,         // c_z
+            ];
+            for (m, b) in b_row.iter().enumerate() {
+                orientation.set_column(5 * i + m, &(col * *b));
+            }
+        }
+
+        // Position: W Δr = J'_rr e_r − K θ.
+        let w = Matrix3::from_rows(&[g.w[0].transpose(), g.w[1].transpose(), g.w[2].transpose()]);
+        let w_inv = checked_inverse(&w, "position (W)")?;
+        let mut position_only = PositionOnlyMap::zeros();
+        for i in 0..3 {
+            let col = w_inv.column(i);
+            let wi = g.w[i];
+            let arm = (g.c[i] - g.b[i]).cross(&wi);
+            let entries = [
+                POS_PER_LENGTH,                    // Δla
+                POS_PER_LENGTH * wi.x,             // Δb_r
+                POS_PER_LENGTH * wi.y,             // Δb_t
+                POS_PER_LENGTH * wi.z,             // Δb_z
+                -POS_PER_LENGTH * wi.x,            // Δa_r
+                -POS_PER_LENGTH * wi.y,            // Δa_t
+                -POS_PER_LENGTH * wi.z,            // Δa_z
+                POS_PER_LENGTH * wi.dot(&g.u[i]), // Δl1
+                POS_PER_ANGLE * arm.x,             // u_B,r
+                POS_PER_ANGLE * arm.y,             // u_B,t
+                POS_PER_ANGLE * arm.z,             // u_B,z
+            ];
+            for (m, v) in entries.iter().enumerate() {
+                position_only.set_column(11 * i + m, &(col * *v));
+            }
+        }
+        let k = Matrix3::from_rows(&[
+            (g.a[0] - g.p).cross(&g.w[0]).transpose(),
+            (g.a[1] - g.p).cross(&g.w[1]).transpose(),
+            (g.a[2] - g.p).cross(&g.w[2]).transpose(),
+        ]);
+        let position_from_orientation = -(w_inv * k) * POS_PER_ANGLE;
+        let mut position = PositionMap::zeros();
+        position
+            .fixed_view_mut::<3, N_POSITION>(0, 0)
+            .copy_from(&position_only);
+        position
+            .fixed_view_mut::<3, N_ORIENTATION>(0, N_POSITION)
+            .copy_from(&(position_from_orientation * orientation));
+        Ok(Self {
+            orientation,
+            position_only,
+            position_from_orientation,
+            position,
+        })
+    }
+
+    /// First-order pose error `(Δr µm, θ µrad)` for a vector of the 48 source values in
+    /// user units (position sources first, then orientation sources).
+    pub fn apply(&self, sources: &[f64; N_SOURCES]) -> (Vec3, Vec3) {
+        let all = SMatrix::<f64, N_SOURCES, 1>::from_column_slice(sources);
+        let orient = SMatrix::<f64, N_ORIENTATION, 1>::from_column_slice(&sources[N_POSITION..]);
+        (self.position * all, self.orientation * orient)
+    }
+
+    /// Indices (into the 48-column order) of sources whose column is zero at this
+    /// configuration: every entry `≤ 1e-12 ×` the map's largest entry (MODEL.md §5). A
+    /// position source is judged on `J_r`, an orientation source on both `J_θ` and `J_r`.
+    pub fn zero_columns(&self) -> [bool; N_SOURCES] {
+        let tol_r = 1e-12 * self.position.amax();
+        let tol_t = 1e-12 * self.orientation.amax();
+        std::array::from_fn(|k| {
+            let pos_zero = self.position.column(k).amax() <= tol_r;
+            if k < N_POSITION {
+                pos_zero
+            } else {
+                pos_zero && self.orientation.column(k - N_POSITION).amax() <= tol_t
+            }
+        })
+    }
+}

@@ -1,0 +1,10 @@
+//! fullcircle: accuracy design of a 3-DOF parallel manipulator with full-circle rotation.
+//!
+//! Data flows one way: design → kinematics → error model → analysis → scene → render → app.
+
+pub mod design;
+pub mod error_model;
+pub mod kinematics;
+pub mod analysis;
+pub mod scene;
+pub mod render;

@@ -1,0 +1,166 @@
+//! The `fullcircle` binary: command-line parsing (clap derive) and dispatch. No maths and
+//! no GPU code live here; see the library.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Accuracy design of a 3-DOF parallel manipulator with full-circle rotation.
+///
+/// With no subcommand, opens the desktop app on the design (default: the embedded one).
+#[derive(Debug, Parser)]
+#[command(name = "fullcircle", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// A TOML design file (default: the embedded default design).
+    #[arg(long, global = true, value_name = "FILE")]
+    pub design: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of tables.
+    #[arg(long, global = true)]
+    pub json: bool,
+    /// Render off-screen instead of opening a window (with --snapshot).
+    #[arg(long)]
+    pub headless: bool,
+    /// PNG file the headless mode writes.
+    #[arg(long, value_name = "FILE")]
+    pub snapshot: Option<PathBuf>,
+    /// Image size WIDTHxHEIGHT for --snapshot.
+    #[arg(long, value_name = "WxH", default_value = "1280x800")]
+    pub size: String,
+    /// Motor angles φ1,φ2,φ3 in degrees.
+    #[arg(long, value_name = "φ1,φ2,φ3", allow_hyphen_values = true, conflicts_with = "pose")]
+    pub angles: Option<String>,
+    /// Platform position x,y,z in mm.
+    #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
+    pub pose: Option<String>,
+    /// Field on the workspace ring: alpha, phi, position or source:NAME.
+    #[arg(long, value_name = "FIELD", default_value = "alpha")]
+    pub map: String,
+    /// Camera preset: iso, top, front or side.
+    #[arg(long, value_name = "VIEW", default_value = "iso")]
+    pub view: String,
+    /// Tolerances file for the map (default: the certified optimum).
+    #[arg(long, value_name = "FILE")]
+    pub tolerances: Option<PathBuf>,
+    /// Print more (the GPU adapter, timings) on stderr.
+    #[arg(long, global = true)]
+    pub verbose: bool,
+}
+
+/// The subcommands of INTERFACE.md.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Inverse kinematics of a pose.
+    Ik {
+        /// x,y,z of the platform point P, mm.
+        #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
+        pose: String,
+    },
+    /// Forward kinematics of motor angles.
+    Fk {
+        /// φ1,φ2,φ3, degrees.
+        #[arg(long, value_name = "φ1,φ2,φ3", allow_hyphen_values = true)]
+        angles: String,
+    },
+    /// First-order error maps J_θ and J_r at one configuration.
+    Errmap {
+        /// x,y,z of the platform point P, mm.
+        #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
+        pose: String,
+    },
+    /// Exact perturbed pose for given primitive errors.
+    Exact {
+        /// x,y,z of the platform point P, mm.
+        #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
+        pose: String,
+        /// Primitive errors, TOML or JSON (µm, µrad, local frame).
+        #[arg(long, value_name = "FILE")]
+        errors: PathBuf,
+    },
+    /// Global sensitivity indices over the task section.
+    Sensitivity {
+        /// Grid NRxNZ over the task section.
+        #[arg(long, default_value = "71x41")]
+        grid: String,
+        /// Print the indices as CSV instead of a table.
+        #[arg(long)]
+        csv: bool,
+    },
+    /// Tolerance allocation: the GA, the certified optimum, or both.
+    Allocate {
+        #[arg(long, value_enum, default_value = "both")]
+        method: cli::analysis::Method,
+        /// GA seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Grid NRxNZ over the task section.
+        #[arg(long, default_value = "71x41")]
+        grid: String,
+        /// Evaluate this tolerance set instead of allocating (TOML, [tolerance] or [sigma]).
+        #[arg(long, value_name = "FILE")]
+        tolerances: Option<PathBuf>,
+        /// GA population size.
+        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+        population: u64,
+        /// GA generations.
+        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        generations: u64,
+    },
+    /// Monte Carlo check of an allocation through the exact solver.
+    Montecarlo {
+        /// Number of samples.
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
+        samples: u64,
+        /// Seed of the random streams.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Grid NRxNZ of nodes.
+        #[arg(long, default_value = "15x9")]
+        grid: String,
+        /// Tolerances to check (default: the certified optimum).
+        #[arg(long, value_name = "FILE")]
+        tolerances: Option<PathBuf>,
+    },
+    /// Validates a design file and reports the reachable share of its task section.
+    CheckDesign {
+        /// The design file.
+        file: PathBuf,
+        /// Grid NRxNZ for the reachability check.
+        #[arg(long, default_value = "71x41")]
+        grid: String,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // One line: clap's first line, without its usage block.
+            let text = e.render().to_string();
+            let line: Vec<&str> = text
+                .lines()
+                .skip_while(|l| l.trim().is_empty())
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            eprintln!("{}", line.join(" "));
+            return ExitCode::from(2);
+        }
+    };
+    match cli::run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

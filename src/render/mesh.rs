@@ -1,0 +1,294 @@
+//! CPU-side geometry: the unit solids drawn instanced, their instance transforms, and the
+//! per-vertex-coloured meshes of the ring, the section plane and the ground grid.
+
+use crate::scene::{Part, RingField, Scene, Shape, colormap, srgb_to_linear};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Quat, Vec3};
+
+/// A vertex of a unit solid.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+}
+
+/// Per-instance data of a solid: model matrix, normal matrix (padded columns), colour.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct Instance {
+    pub model: [[f32; 4]; 4],
+    pub normal: [[f32; 4]; 3],
+    pub color: [f32; 4],
+}
+
+/// A vertex of a coloured mesh (ring, section, grid); a zero normal means unlit.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub color: [f32; 4],
+}
+
+/// Indexed triangles.
+#[derive(Debug, Clone, Default)]
+pub struct Mesh<V> {
+    pub vertices: Vec<V>,
+    pub indices: Vec<u32>,
+}
+
+/// Which unit solid an instance uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solid {
+    Cylinder,
+    Sphere,
+    Cube,
+}
+
+/// Unit cylinder along +Z from z = 0 to 1, radius 1, with caps.
+pub fn unit_cylinder(segments: u32) -> Mesh<Vertex> {
+    let mut m = Mesh::default();
+    for i in 0..=segments {
+        let a = i as f32 / segments as f32 * std::f32::consts::TAU;
+        let (s, c) = a.sin_cos();
+        m.vertices.push(Vertex { position: [c, s, 0.0], normal: [c, s, 0.0] });
+        m.vertices.push(Vertex { position: [c, s, 1.0], normal: [c, s, 0.0] });
+    }
+    for i in 0..segments {
+        let k = 2 * i;
+        m.indices.extend([k, k + 2, k + 1, k + 1, k + 2, k + 3]);
+    }
+    for (z, nz) in [(0.0f32, -1.0f32), (1.0, 1.0)] {
+        let center = m.vertices.len() as u32;
+        m.vertices.push(Vertex { position: [0.0, 0.0, z], normal: [0.0, 0.0, nz] });
+        for i in 0..=segments {
+            let a = i as f32 / segments as f32 * std::f32::consts::TAU;
+            let (s, c) = a.sin_cos();
+            m.vertices.push(Vertex { position: [c, s, z], normal: [0.0, 0.0, nz] });
+        }
+        for i in 0..segments {
+            let (a, b) = (center + 1 + i, center + 2 + i);
+            if nz > 0.0 {
+                m.indices.extend([center, a, b]);
+            } else {
+                m.indices.extend([center, b, a]);
+            }
+        }
+    }
+    m
+}
+
+/// Unit UV sphere.
+pub fn unit_sphere(segments: u32, rings: u32) -> Mesh<Vertex> {
+    let mut m = Mesh::default();
+    for r in 0..=rings {
+        let phi = r as f32 / rings as f32 * std::f32::consts::PI;
+        let (sp, cp) = phi.sin_cos();
+        for s in 0..=segments {
+            let th = s as f32 / segments as f32 * std::f32::consts::TAU;
+            let (st, ct) = th.sin_cos();
+            let p = [sp * ct, sp * st, cp];
+            m.vertices.push(Vertex { position: p, normal: p });
+        }
+    }
+    let w = segments + 1;
+    for r in 0..rings {
+        for s in 0..segments {
+            let a = r * w + s;
+            let b = a + w;
+            m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    m
+}
+
+/// Unit cube [−1, 1]³ with face normals.
+pub fn unit_cube() -> Mesh<Vertex> {
+    let mut m = Mesh::default();
+    let faces: [([f32; 3], [f32; 3], [f32; 3]); 6] = [
+        ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+        ([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+        ([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]),
+        ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ([0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]),
+    ];
+    for (n, u, v) in faces {
+        let (n, u, v) = (Vec3::from(n), Vec3::from(u), Vec3::from(v));
+        let base = m.vertices.len() as u32;
+        for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            let p = n + a * u + b * v;
+            m.vertices.push(Vertex { position: p.into(), normal: n.into() });
+        }
+        m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    }
+    m
+}
+
+/// The instance transform of a shape: which unit solid, model and normal matrices.
+pub fn instance(shape: &Shape, color: [f32; 4]) -> (Solid, Instance) {
+    let (solid, rot, scale, translate) = match *shape {
+        Shape::Cylinder { a, b, radius } => {
+            let d = b - a;
+            let len = d.length().max(1e-6);
+            let rot = Quat::from_rotation_arc(Vec3::Z, d / len);
+            (Solid::Cylinder, rot, Vec3::new(radius, radius, len), a)
+        }
+        Shape::Sphere { center, radius } => (Solid::Sphere, Quat::IDENTITY, Vec3::splat(radius), center),
+        Shape::Cuboid { center, half, rotation } => (Solid::Cube, rotation, half, center),
+    };
+    let model = Mat4::from_scale_rotation_translation(scale, rot, translate);
+    let nm = Mat3::from_quat(rot) * Mat3::from_diagonal(Vec3::ONE / scale.max(Vec3::splat(1e-6)));
+    let col = |c: Vec3| [c.x, c.y, c.z, 0.0];
+    (
+        solid,
+        Instance {
+            model: model.to_cols_array_2d(),
+            normal: [col(nm.x_axis), col(nm.y_axis), col(nm.z_axis)],
+            color,
+        },
+    )
+}
+
+/// Instances of the scene's parts grouped by solid (cylinders, spheres, cubes), each part
+/// coloured by `color_of`.
+pub fn part_instances(parts: &[Part], color_of: impl Fn(usize, &Part) -> [f32; 4]) -> [Vec<Instance>; 3] {
+    let mut out: [Vec<Instance>; 3] = Default::default();
+    for (i, p) in parts.iter().enumerate() {
+        let (solid, inst) = instance(&p.shape, color_of(i, p));
+        out[solid as usize].push(inst);
+    }
+    out
+}
+
+/// A flat identification colour for part `i` (distinct, exact in 8 bits after sRGB
+/// encoding of the linear value): used by tests to segment a render.
+pub fn id_color(i: usize) -> [f32; 4] {
+    let k = i as u32 + 1;
+    let r = ((k * 67) % 200 + 40) as f32 / 255.0;
+    let g = ((k * 131) % 200 + 40) as f32 / 255.0;
+    let b = ((k * 29) % 200 + 40) as f32 / 255.0;
+    [srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), 1.0]
+}
+
+/// The 8-bit sRGB colour [`id_color`] renders as.
+pub fn id_color_srgb8(i: usize) -> [u8; 3] {
+    let k = i as u32 + 1;
+    [((k * 67) % 200 + 40) as u8, ((k * 131) % 200 + 40) as u8, ((k * 29) % 200 + 40) as u8]
+}
+
+fn field_color(field: &RingField, u: f32, w: f32, alpha: f32) -> [f32; 4] {
+    match field.normalised(u, w) {
+        Some(t) => {
+            let c = colormap::viridis(t);
+            [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), alpha]
+        }
+        None => [0.55, 0.55, 0.55, 0.6 * alpha],
+    }
+}
+
+/// Angular segments of the ring.
+pub const RING_SEGMENTS: u32 = 160;
+
+/// The ring's four walls (outer, inner, top, bottom), colour-mapped by the field, and
+/// the radial section plane at the platform's azimuth.
+pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
+    let [r0, r1, z0, z1] = scene.task;
+    let mut m = Mesh::default();
+    let nu = (field.size.nr as u32 * 2).clamp(8, 96);
+    let nw = (field.size.nz as u32 * 2).clamp(4, 64);
+    let alpha = 0.42;
+    // A wall: for fixed (u or w), sweep θ and the other parameter.
+    let mut wall = |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
+        let base = m.vertices.len() as u32;
+        let cols = steps + 1;
+        for s in 0..=RING_SEGMENTS {
+            let th = s as f32 / RING_SEGMENTS as f32 * std::f32::consts::TAU;
+            let (st, ct) = th.sin_cos();
+            for k in 0..=steps {
+                let t = k as f32 / steps as f32;
+                let (u, w) = match (fixed_u, fixed_w) {
+                    (Some(u), _) => (u, t),
+                    (_, Some(w)) => (t, w),
+                    _ => (t, t),
+                };
+                let rho = r0 + (r1 - r0) * u;
+                let z = z0 + (z1 - z0) * w;
+                let normal = match (fixed_u, fixed_w) {
+                    (Some(u), _) => {
+                        let s = if u > 0.5 { 1.0 } else { -1.0 };
+                        [s * ct, s * st, 0.0]
+                    }
+                    (_, Some(w)) => [0.0, 0.0, if w > 0.5 { 1.0 } else { -1.0 }],
+                    _ => [0.0; 3],
+                };
+                m.vertices.push(MeshVertex {
+                    position: [rho * ct, rho * st, z],
+                    normal,
+                    color: field_color(field, u, w, alpha),
+                });
+            }
+        }
+        for s in 0..RING_SEGMENTS {
+            for k in 0..steps {
+                let a = base + s * cols + k;
+                let b = a + cols;
+                m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+            }
+        }
+    };
+    wall(Some(1.0), None, nw, &mut m);
+    wall(Some(0.0), None, nw, &mut m);
+    wall(None, Some(1.0), nu, &mut m);
+    wall(None, Some(0.0), nu, &mut m);
+    // The section plane at θ0.
+    let (st, ct) = scene.theta0.sin_cos();
+    let base = m.vertices.len() as u32;
+    for i in 0..=nu {
+        let u = i as f32 / nu as f32;
+        for j in 0..=nw {
+            let w = j as f32 / nw as f32;
+            let rho = r0 + (r1 - r0) * u;
+            let z = z0 + (z1 - z0) * w;
+            m.vertices.push(MeshVertex {
+                position: [rho * ct, rho * st, z],
+                normal: [-st, ct, 0.0],
+                color: field_color(field, u, w, 0.85),
+            });
+        }
+    }
+    for i in 0..nu {
+        for j in 0..nw {
+            let a = base + i * (nw + 1) + j;
+            let b = a + nw + 1;
+            m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    m
+}
+
+/// The ground grid (thin unlit quads every `step` mm) at height `z`.
+pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<MeshVertex> {
+    let mut m = Mesh::default();
+    let n = (extent / step).ceil() as i32;
+    let e = n as f32 * step;
+    let minor = [0.70, 0.72, 0.76, 1.0].map(srgb_to_linear);
+    let major = [0.55, 0.57, 0.62, 1.0].map(srgb_to_linear);
+    let w = (extent / 700.0).max(0.6);
+    let mut quad = |a: Vec3, b: Vec3, half_w: Vec3, color: [f32; 4]| {
+        let base = m.vertices.len() as u32;
+        for p in [a - half_w, b - half_w, b + half_w, a + half_w] {
+            m.vertices.push(MeshVertex { position: p.into(), normal: [0.0; 3], color });
+        }
+        m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    };
+    for i in -n..=n {
+        let t = i as f32 * step;
+        let (c, width) = if i % 5 == 0 { (major, 1.6 * w) } else { (minor, w) };
+        let c = [c[0], c[1], c[2], 1.0];
+        quad(Vec3::new(t, -e, z), Vec3::new(t, e, z), Vec3::new(width, 0.0, 0.0), c);
+        quad(Vec3::new(-e, t, z), Vec3::new(e, t, z), Vec3::new(0.0, width, 0.0), c);
+    }
+    m
+}

@@ -1,0 +1,753 @@
+//! The wgpu renderer: draws a [`Scene`] (instanced solids, the colour-mapped ring, the
+//! ground grid, an axis triad) and the egui overlay (legend) into an `Rgba8Unorm` texture.
+//! The headless snapshot reads that texture back to PNG; the app shows the same texture.
+//!
+//! The renderer knows nothing about the app: it is given a device and queue (its own for
+//! headless, eframe's in the window).
+
+pub mod camera;
+pub mod mesh;
+pub mod overlay;
+
+use crate::scene::{Scene, srgb_to_linear};
+use bytemuck::{Pod, Zeroable};
+use camera::OrbitCamera;
+use egui_wgpu::wgpu;
+use glam::Vec3;
+use mesh::{Instance, Mesh, MeshVertex, Solid, Vertex};
+use overlay::Overlay;
+use wgpu::util::DeviceExt;
+
+/// The colour format of every target.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Background (sRGB).
+pub const BACKGROUND: [f32; 3] = [0.945, 0.950, 0.960];
+
+/// Why rendering is not possible.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    #[error("no GPU adapter found (need Vulkan, e.g. Mesa lavapipe, or OpenGL/EGL, e.g. llvmpipe): {0}")]
+    NoAdapter(String),
+    #[error("could not open the GPU device: {0}")]
+    Device(String),
+    #[error("--size '{0}': expected WIDTHxHEIGHT, each 16 to 8192 pixels")]
+    Size(String),
+    #[error("reading back the image failed: {0}")]
+    Readback(String),
+    #[error("the GPU reported an error: {0}")]
+    Gpu(String),
+}
+
+/// A device of our own, for headless rendering.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    /// Largest MSAA sample count the adapter supports for our formats (≤ 4).
+    pub samples: u32,
+}
+
+/// Picks the sample count for the colour format (4 where supported, else 1).
+pub fn sample_count(adapter: &wgpu::Adapter) -> u32 {
+    let f = adapter.get_texture_format_features(COLOR_FORMAT).flags;
+    let d = adapter.get_texture_format_features(DEPTH_FORMAT).flags;
+    if f.sample_count_supported(4) && d.sample_count_supported(4) {
+        4
+    } else {
+        1
+    }
+}
+
+/// Whether an adapter is a software rasteriser.
+pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+        || ["llvmpipe", "lavapipe", "softpipe", "swiftshader"]
+            .iter()
+            .any(|n| info.name.to_lowercase().contains(n))
+}
+
+impl Gpu {
+    /// Opens whichever adapter exists (`WGPU_BACKEND=gl|vulkan` picks one), software
+    /// rasterisers included.
+    pub fn headless() -> Result<Self, RenderError> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: None,
+        }))
+        .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let info = adapter.get_info();
+        let samples = sample_count(&adapter);
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("fullcircle headless"),
+            required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| RenderError::Device(e.to_string()))?;
+        Ok(Self { device, queue, info, samples })
+    }
+
+    /// "name (backend, type)".
+    pub fn describe(&self) -> String {
+        describe_adapter(&self.info)
+    }
+}
+
+/// "name (backend, type)", noting a software rasteriser.
+pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
+    format!(
+        "{} ({:?}, {:?}{})",
+        info.name,
+        info.backend,
+        info.device_type,
+        if is_software(info) { ", software rasteriser" } else { "" }
+    )
+}
+
+/// Parses `WIDTHxHEIGHT`.
+pub fn parse_size(text: &str) -> Result<(u32, u32), RenderError> {
+    let bad = || RenderError::Size(text.to_string());
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u32 = w.trim().parse().map_err(|_| bad())?;
+    let h: u32 = h.trim().parse().map_err(|_| bad())?;
+    if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// What to draw.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    pub mechanism: bool,
+    pub ring: bool,
+    pub grid: bool,
+    pub overlay: bool,
+    /// Unlit, one flat identification colour per part ([`mesh::id_color`]): for tests.
+    pub flat_ids: bool,
+    /// Parts (by index) drawn highlighted (hover, collisions).
+    pub highlight: Option<usize>,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            mechanism: true,
+            ring: true,
+            grid: true,
+            overlay: true,
+            flat_ids: false,
+            highlight: None,
+        }
+    }
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    light_dir: [f32; 4],
+    params: [f32; 4],
+}
+
+/// A vertex/index buffer that grows (doubling) only when its contents outgrow it.
+struct GrowBuffer {
+    buffer: wgpu::Buffer,
+    capacity: u64,
+    usage: wgpu::BufferUsages,
+    label: &'static str,
+}
+
+impl GrowBuffer {
+    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, capacity: u64) -> Self {
+        let usage = usage | wgpu::BufferUsages::COPY_DST;
+        Self {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: capacity, usage, mapped_at_creation: false }),
+            capacity,
+            usage,
+            label,
+        }
+    }
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) {
+        let need = (data.len() as u64).max(4).next_multiple_of(4);
+        if need > self.capacity {
+            self.capacity = need.next_power_of_two();
+            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: self.capacity,
+                usage: self.usage,
+                mapped_at_creation: false,
+            });
+        }
+        if !data.is_empty() {
+            let len = data.len() & !3;
+            queue.write_buffer(&self.buffer, 0, &data[..len]);
+            if len < data.len() {
+                let mut tail = [0u8; 4];
+                tail[..data.len() - len].copy_from_slice(&data[len..]);
+                queue.write_buffer(&self.buffer, len as u64, &tail);
+            }
+        }
+    }
+}
+
+struct UnitMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+fn upload_unit(device: &wgpu::Device, mesh: &Mesh<Vertex>, label: &str) -> UnitMesh {
+    UnitMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&mesh.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        count: mesh.indices.len() as u32,
+    }
+}
+
+/// The textures one frame is drawn into.
+pub struct Target {
+    pub width: u32,
+    pub height: u32,
+    /// The resolved colour texture (what is shown / read back).
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
+    msaa_view: Option<wgpu::TextureView>,
+    depth_view: wgpu::TextureView,
+}
+
+impl Target {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Self {
+        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("fullcircle colour"),
+            size,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let msaa_view = (samples > 1).then(|| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("fullcircle msaa"),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: COLOR_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        });
+        let depth_view = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("fullcircle depth"),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format: DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        let color_view = color.create_view(&Default::default());
+        Self { width, height, color, color_view, msaa_view, depth_view }
+    }
+}
+
+/// The scene renderer.
+pub struct Renderer {
+    samples: u32,
+    solid_pipeline: wgpu::RenderPipeline,
+    mesh_opaque: wgpu::RenderPipeline,
+    mesh_transparent: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    units: [UnitMesh; 3],
+    instances: [GrowBuffer; 3],
+    instance_counts: [u32; 3],
+    mesh_vertices: GrowBuffer,
+    mesh_indices: GrowBuffer,
+    /// Index ranges in the mesh buffers: grid (opaque), ring (transparent).
+    grid_range: std::ops::Range<u32>,
+    ring_range: std::ops::Range<u32>,
+    grid_key: Option<[u32; 2]>,
+    ring_key: Option<u64>,
+    grid_mesh: Mesh<MeshVertex>,
+    ring_mesh: Mesh<MeshVertex>,
+    egui_renderer: egui_wgpu::Renderer,
+    egui_ctx: egui::Context,
+    target: Option<Target>,
+    readback: Option<(wgpu::Buffer, u64)>,
+}
+
+fn vertex_layout<'a>(stride: usize, step: wgpu::VertexStepMode, attrs: &'a [wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'a> {
+    wgpu::VertexBufferLayout { array_stride: stride as u64, step_mode: step, attributes: attrs }
+}
+
+impl Renderer {
+    /// Builds pipelines and the unit meshes for a device; `samples` is the MSAA count.
+    pub fn new(device: &wgpu::Device, samples: u32) -> Self {
+        let solid_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("solid.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/solid.wgsl").into()),
+        });
+        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &bgl,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("fullcircle"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attrs = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4
+        ];
+        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        let blend = wgpu::BlendState::ALPHA_BLENDING;
+        let make = |label: &str,
+                    module: &wgpu::ShaderModule,
+                    buffers: &[wgpu::VertexBufferLayout],
+                    depth_write: bool,
+                    blend: Option<wgpu::BlendState>,
+                    cull: Option<wgpu::Face>| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    cull_mode: cull,
+                    front_face: wgpu::FrontFace::Ccw,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: COLOR_FORMAT,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let solid_pipeline = make(
+            "solids",
+            &solid_shader,
+            &[
+                vertex_layout(std::mem::size_of::<Vertex>(), wgpu::VertexStepMode::Vertex, &vertex_attrs),
+                vertex_layout(std::mem::size_of::<Instance>(), wgpu::VertexStepMode::Instance, &instance_attrs),
+            ],
+            true,
+            None,
+            None,
+        );
+        let mesh_buffers = [vertex_layout(std::mem::size_of::<MeshVertex>(), wgpu::VertexStepMode::Vertex, &mesh_attrs)];
+        let mesh_opaque = make("grid", &mesh_shader, &mesh_buffers, true, None, None);
+        let mesh_transparent = make("ring", &mesh_shader, &mesh_buffers, false, Some(blend), None);
+        let units = [
+            upload_unit(device, &mesh::unit_cylinder(40), "cylinder"),
+            upload_unit(device, &mesh::unit_sphere(32, 20), "sphere"),
+            upload_unit(device, &mesh::unit_cube(), "cube"),
+        ];
+        let inst = |label| GrowBuffer::new(device, label, wgpu::BufferUsages::VERTEX, 64 * std::mem::size_of::<Instance>() as u64);
+        Self {
+            samples,
+            solid_pipeline,
+            mesh_opaque,
+            mesh_transparent,
+            globals,
+            bind_group,
+            units,
+            instances: [inst("cylinders"), inst("spheres"), inst("cubes")],
+            instance_counts: [0; 3],
+            mesh_vertices: GrowBuffer::new(device, "mesh vertices", wgpu::BufferUsages::VERTEX, 1 << 20),
+            mesh_indices: GrowBuffer::new(device, "mesh indices", wgpu::BufferUsages::INDEX, 1 << 20),
+            grid_range: 0..0,
+            ring_range: 0..0,
+            grid_key: None,
+            ring_key: None,
+            grid_mesh: Mesh::default(),
+            ring_mesh: Mesh::default(),
+            egui_renderer: egui_wgpu::Renderer::new(device, COLOR_FORMAT, egui_wgpu::RendererOptions::default()),
+            egui_ctx: egui::Context::default(),
+            target: None,
+            readback: None,
+        }
+    }
+
+    /// The current target (after a render).
+    pub fn target(&self) -> Option<&Target> {
+        self.target.as_ref()
+    }
+
+    /// The MSAA sample count.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// Height of the ground plane for a scene (just under the base).
+    pub fn ground_z(scene: &Scene) -> f32 {
+        scene
+            .parts
+            .first()
+            .map(|p| match p.shape {
+                crate::scene::Shape::Cylinder { a, b, .. } => a.z.min(b.z),
+                _ => 0.0,
+            })
+            .unwrap_or(0.0)
+    }
+
+    /// The overlay for a scene: legend of its field, axis labels at the triad's tips.
+    pub fn overlay_for(scene: &Scene, camera: &OrbitCamera, width: u32, height: u32, caption: Vec<String>) -> Overlay {
+        let legend = scene.ring.as_ref().map(|f| overlay::Legend {
+            label: f.kind.label(),
+            unit: f.kind.unit(),
+            min: f.min,
+            max: f.max,
+        });
+        let (origin, len) = Self::triad(scene);
+        let mut labels = Vec::new();
+        for (axis, name, color) in [
+            (Vec3::X, "X", egui::Color32::from_rgb(200, 40, 40)),
+            (Vec3::Y, "Y", egui::Color32::from_rgb(30, 150, 40)),
+            (Vec3::Z, "Z", egui::Color32::from_rgb(40, 70, 210)),
+        ] {
+            if let Some((x, y)) = camera.project(origin + axis * len * 1.25, width, height) {
+                labels.push((egui::pos2(x, y), name.to_string(), color));
+            }
+        }
+        Overlay { legend, caption, labels }
+    }
+
+    /// Where the axis triad stands and how long its arms are.
+    fn triad(scene: &Scene) -> (Vec3, f32) {
+        let r = scene.task[1];
+        (Vec3::new(-0.9 * r, -0.9 * r, Self::ground_z(scene)), 0.12 * r)
+    }
+
+    fn ensure_target(&mut self, device: &wgpu::Device, width: u32, height: u32) {
+        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height) {
+            self.target = Some(Target::new(device, width, height, self.samples));
+        }
+    }
+
+    /// Renders the scene into the renderer's own target of `width × height` and returns
+    /// it. Buffers are reused across frames; only meshes whose inputs changed are rebuilt.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
+        options: &RenderOptions,
+        overlay: Option<&Overlay>,
+    ) -> &Target {
+        self.ensure_target(device, width, height);
+        let aspect = width as f32 / height as f32;
+        let eye = camera.eye();
+        let light = (eye - camera.target).normalize() + Vec3::new(0.3, -0.2, 1.2);
+        let g = Globals {
+            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
+            eye: eye.extend(1.0).into(),
+            light_dir: light.normalize().extend(0.0).into(),
+            params: [if options.flat_ids { 1.0 } else { 0.0 }, 0.32, 0.0, 0.0],
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
+
+        // Instances.
+        let mut groups: [Vec<Instance>; 3] = Default::default();
+        if options.mechanism {
+            groups = mesh::part_instances(&scene.parts, |i, p| {
+                if options.flat_ids {
+                    mesh::id_color(i)
+                } else if options.highlight == Some(i) {
+                    let c = p.color;
+                    [c[0] * 0.5 + 0.5, c[1] * 0.5 + 0.5, c[2] * 0.5 + 0.45, 1.0]
+                } else {
+                    p.color
+                }
+            });
+        }
+        if options.grid && !options.flat_ids {
+            let (o, len) = Self::triad(scene);
+            for (axis, c) in [(Vec3::X, [0.8, 0.1, 0.1]), (Vec3::Y, [0.1, 0.6, 0.15]), (Vec3::Z, [0.15, 0.25, 0.85])] {
+                let shape = crate::scene::Shape::Cylinder { a: o, b: o + axis * len, radius: 0.04 * len };
+                let color = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), 1.0];
+                groups[Solid::Cylinder as usize].push(mesh::instance(&shape, color).1);
+            }
+        }
+        for (k, group) in groups.iter().enumerate() {
+            self.instances[k].write(device, queue, bytemuck::cast_slice(group));
+            self.instance_counts[k] = group.len() as u32;
+        }
+
+        // Grid and ring meshes, rebuilt only when their inputs change.
+        let ground = Self::ground_z(scene);
+        let grid_key = [scene.task[1].to_bits(), ground.to_bits()];
+        let ring_key = scene.ring.as_ref().filter(|_| options.ring).map(|f| {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            f.kind.hash(&mut h);
+            for v in &f.values {
+                v.map(f32::to_bits).hash(&mut h);
+            }
+            for t in scene.task {
+                t.to_bits().hash(&mut h);
+            }
+            scene.theta0.to_bits().hash(&mut h);
+            h.finish()
+        });
+        if self.grid_key != Some(grid_key) || self.ring_key != ring_key {
+            if self.grid_key != Some(grid_key) {
+                let extent = (scene.task[1] * 1.15 / 100.0).ceil() * 100.0;
+                self.grid_mesh = mesh::ground_grid(extent, 50.0, ground);
+                self.grid_key = Some(grid_key);
+            }
+            if self.ring_key != ring_key {
+                self.ring_mesh = match (&scene.ring, ring_key) {
+                    (Some(field), Some(_)) => mesh::ring_mesh(scene, field),
+                    _ => Mesh::default(),
+                };
+                self.ring_key = ring_key;
+            }
+            let mut vertices = self.grid_mesh.vertices.clone();
+            let mut indices = self.grid_mesh.indices.clone();
+            let offset = vertices.len() as u32;
+            vertices.extend_from_slice(&self.ring_mesh.vertices);
+            indices.extend(self.ring_mesh.indices.iter().map(|i| i + offset));
+            self.grid_range = 0..self.grid_mesh.indices.len() as u32;
+            self.ring_range = self.grid_range.end..indices.len() as u32;
+            self.mesh_vertices.write(device, queue, bytemuck::cast_slice(&vertices));
+            self.mesh_indices.write(device, queue, bytemuck::cast_slice(&indices));
+        }
+
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("fullcircle frame") });
+        let target = self.target.as_ref().expect("target ensured above");
+        {
+            let bg = BACKGROUND.map(|c| srgb_to_linear(c) as f64);
+            let _ = bg;
+            let clear = wgpu::Color { r: BACKGROUND[0] as f64, g: BACKGROUND[1] as f64, b: BACKGROUND[2] as f64, a: 1.0 };
+            let (view, resolve) = match &target.msaa_view {
+                Some(msaa) => (msaa, Some(&target.color_view)),
+                None => (&target.color_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            // 1. Ground grid (opaque).
+            pass.set_vertex_buffer(0, self.mesh_vertices.buffer.slice(..));
+            pass.set_index_buffer(self.mesh_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+            if options.grid && !options.flat_ids && !self.grid_range.is_empty() {
+                pass.set_pipeline(&self.mesh_opaque);
+                pass.draw_indexed(self.grid_range.clone(), 0, 0..1);
+            }
+            // 2. The ring and section plane: translucent, not writing depth, drawn before the
+            //    mechanism so the mechanism is never veiled by the map (its pixels do not
+            //    depend on the field shown).
+            if options.ring && !options.flat_ids && !self.ring_range.is_empty() {
+                pass.set_pipeline(&self.mesh_transparent);
+                pass.draw_indexed(self.ring_range.clone(), 0, 0..1);
+            }
+            // 3. The mechanism and the triad.
+            pass.set_pipeline(&self.solid_pipeline);
+            for k in 0..3 {
+                if self.instance_counts[k] == 0 {
+                    continue;
+                }
+                let unit = &self.units[k];
+                pass.set_vertex_buffer(0, unit.vertices.slice(..));
+                pass.set_vertex_buffer(1, self.instances[k].buffer.slice(..));
+                pass.set_index_buffer(unit.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..unit.count, 0, 0..self.instance_counts[k]);
+            }
+        }
+        // 4. The overlay (legend), painted by egui into the resolved texture.
+        let mut extra = Vec::new();
+        let mut textures_to_free = Vec::new();
+        let mut jobs = Vec::new();
+        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [width, height], pixels_per_point: 1.0 };
+        if let Some(ov) = overlay.filter(|_| options.overlay && !options.flat_ids) {
+            let input = egui::RawInput {
+                screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32))),
+                ..Default::default()
+            };
+            let out = self.egui_ctx.run_pass(input, |ctx| {
+                let painter = ctx.layer_painter(egui::LayerId::background());
+                overlay::paint(&painter, ctx.content_rect(), ov);
+            });
+            for (id, delta) in &out.textures_delta.set {
+                self.egui_renderer.update_texture(device, queue, *id, delta);
+            }
+            textures_to_free = out.textures_delta.free.clone();
+            jobs = self.egui_ctx.tessellate(out.shapes, 1.0);
+            extra = self.egui_renderer.update_buffers(device, queue, &mut encoder, &jobs, &screen);
+        }
+        if !jobs.is_empty() {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("overlay"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &target.color_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let mut pass = pass.forget_lifetime();
+            self.egui_renderer.render(&mut pass, &jobs, &screen);
+        }
+        extra.push(encoder.finish());
+        queue.submit(extra);
+        for id in textures_to_free {
+            self.egui_renderer.free_texture(&id);
+        }
+        self.target.as_ref().expect("target ensured above")
+    }
+
+    /// Copies the current target to CPU memory as tightly packed RGBA8 rows.
+    pub fn read_back(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<image::RgbaImage, RenderError> {
+        let target = self.target.as_ref().ok_or_else(|| RenderError::Readback("nothing rendered".into()))?;
+        let (w, h) = (target.width, target.height);
+        let unpadded = 4 * w;
+        let padded = unpadded.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let size = padded as u64 * h as u64;
+        if self.readback.as_ref().is_none_or(|(_, s)| *s != size) {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            self.readback = Some((buffer, size));
+        }
+        let (buffer, _) = self.readback.as_ref().expect("created above");
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo { texture: &target.color, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyBufferInfo {
+                buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        );
+        queue.submit([encoder.finish()]);
+        let slice = buffer.slice(..);
+        let (tx, rx) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let data = slice.get_mapped_range();
+        let mut pixels = Vec::with_capacity((unpadded * h) as usize);
+        for row in data.chunks(padded as usize) {
+            pixels.extend_from_slice(&row[..unpadded as usize]);
+        }
+        drop(data);
+        buffer.unmap();
+        image::RgbaImage::from_raw(w, h, pixels).ok_or_else(|| RenderError::Readback("short buffer".into()))
+    }
+}
+
+/// Renders one scene headless and returns the image.
+pub fn snapshot(
+    gpu: &Gpu,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    camera: &OrbitCamera,
+    size: (u32, u32),
+    options: &RenderOptions,
+    caption: Vec<String>,
+) -> Result<image::RgbaImage, RenderError> {
+    let overlay = Renderer::overlay_for(scene, camera, size.0, size.1, caption);
+    gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    renderer.render(&gpu.device, &gpu.queue, scene, camera, size, options, Some(&overlay));
+    if let Some(e) = pollster::block_on(gpu.device.pop_error_scope()) {
+        return Err(RenderError::Gpu(e.to_string()));
+    }
+    renderer.read_back(&gpu.device, &gpu.queue)
+}

@@ -1,0 +1,97 @@
+//! The 2D overlay drawn over the 3D view with egui's painter: the colour-map legend (bar,
+//! min, max, units, field name), a caption and the axis-triad labels. The headless
+//! snapshot and the app's viewport paint it with this same code.
+
+use crate::scene::colormap;
+use egui::{Align2, Color32, FontId, Pos2, Rect, Stroke, StrokeKind, Vec2, pos2, vec2};
+
+/// What the legend shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Legend {
+    pub label: String,
+    pub unit: String,
+    pub min: f32,
+    pub max: f32,
+}
+
+/// Everything the overlay paints.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Overlay {
+    pub legend: Option<Legend>,
+    /// Caption lines, top left.
+    pub caption: Vec<String>,
+    /// Screen-space labels (pixels, y down).
+    pub labels: Vec<(Pos2, String, Color32)>,
+}
+
+/// The legend's rectangle in a viewport of `size` points (bottom right).
+pub fn legend_rect(size: Vec2) -> Rect {
+    let w = (0.30 * size.x).clamp(200.0, 380.0);
+    let h = 64.0;
+    Rect::from_min_size(pos2(size.x - w - 16.0, size.y - h - 16.0), vec2(w, h))
+}
+
+/// Formats a legend value with 4 significant digits.
+pub fn format_value(v: f32) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.3e}")
+    } else {
+        let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
+/// Paints the overlay into `rect` (the viewport).
+pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
+    let text = Color32::from_rgb(30, 32, 38);
+    let origin = rect.min.to_vec2();
+    for (i, line) in overlay.caption.iter().enumerate() {
+        painter.text(
+            rect.min + vec2(14.0, 12.0 + 18.0 * i as f32),
+            Align2::LEFT_TOP,
+            line,
+            FontId::proportional(if i == 0 { 15.0 } else { 13.0 }),
+            text,
+        );
+    }
+    for (p, label, color) in &overlay.labels {
+        painter.text(*p + origin, Align2::CENTER_CENTER, label, FontId::proportional(14.0), *color);
+    }
+    let Some(legend) = &overlay.legend else {
+        return;
+    };
+    let r = legend_rect(rect.size()).translate(origin);
+    painter.rect_filled(r, 6.0, Color32::from_rgba_unmultiplied(255, 255, 255, 235));
+    painter.rect_stroke(r, 6.0, Stroke::new(1.0, Color32::from_gray(150)), StrokeKind::Inside);
+    painter.text(
+        r.min + vec2(10.0, 6.0),
+        Align2::LEFT_TOP,
+        format!("{}  [{}]", legend.label, legend.unit),
+        FontId::proportional(13.0),
+        text,
+    );
+    let bar = Rect::from_min_max(r.min + vec2(10.0, 24.0), pos2(r.max.x - 10.0, r.min.y + 40.0));
+    // The colour bar as a mesh of vertical strips.
+    let mut mesh = egui::Mesh::default();
+    let n = 64;
+    for i in 0..=n {
+        let t = i as f32 / n as f32;
+        let c = colormap::viridis(t);
+        let col = Color32::from_rgb((c[0] * 255.0).round() as u8, (c[1] * 255.0).round() as u8, (c[2] * 255.0).round() as u8);
+        let x = bar.min.x + t * bar.width();
+        mesh.colored_vertex(pos2(x, bar.min.y), col);
+        mesh.colored_vertex(pos2(x, bar.max.y), col);
+        if i > 0 {
+            let k = 2 * i as u32;
+            mesh.add_triangle(k - 2, k - 1, k);
+            mesh.add_triangle(k - 1, k + 1, k);
+        }
+    }
+    painter.add(egui::Shape::mesh(mesh));
+    painter.rect_stroke(bar, 0.0, Stroke::new(1.0, Color32::from_gray(90)), StrokeKind::Outside);
+    let font = FontId::proportional(12.0);
+    painter.text(pos2(bar.min.x, bar.max.y + 3.0), Align2::LEFT_TOP, format!("min {}", format_value(legend.min)), font.clone(), text);
+    painter.text(pos2(bar.max.x, bar.max.y + 3.0), Align2::RIGHT_TOP, format!("max {}", format_value(legend.max)), font, text);
+}

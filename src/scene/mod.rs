@@ -1,0 +1,344 @@
+//! The drawable scene: the mechanism at a configuration as simple solids (cylinders,
+//! spheres, boxes), and the colour-mapped workspace ring. Pure data (glam, f32, mm); the
+//! renderer draws it and the app hit-tests it.
+
+pub mod colormap;
+pub mod ring;
+
+use crate::design::Design;
+use crate::kinematics::{Configuration, Vec3 as DVec3};
+use glam::{Quat, Vec3};
+pub use ring::{FieldKind, RingField};
+
+/// A solid primitive, in world coordinates (mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// A cylinder from `a` to `b`.
+    Cylinder { a: Vec3, b: Vec3, radius: f32 },
+    /// A sphere.
+    Sphere { center: Vec3, radius: f32 },
+    /// A box with half extents along its rotated axes.
+    Cuboid {
+        center: Vec3,
+        half: Vec3,
+        rotation: Quat,
+    },
+}
+
+/// What a part is (for colour, hover text and tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Role {
+    Base,
+    Axis,
+    /// Chain 3's carrier (turns with θ0).
+    Carrier,
+    /// Active link of chain `i` (0-based).
+    ActiveLink(usize),
+    /// Strut `j` of chain `i`.
+    Strut(usize, usize),
+    /// A spherical joint of chain `i`.
+    Joint(usize),
+    /// The active joint (pivot) of chain `i`.
+    Pivot(usize),
+    Platform,
+    Spindle,
+}
+
+/// One drawable part.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    pub name: String,
+    pub role: Role,
+    pub shape: Shape,
+    /// Linear RGBA.
+    pub color: [f32; 4],
+    /// Shown on hover: length, joint angle.
+    pub info: String,
+}
+
+/// Part colours (sRGB, converted to linear when used).
+pub mod palette {
+    pub const BASE: [f32; 3] = [0.42, 0.44, 0.48];
+    pub const AXIS: [f32; 3] = [0.25, 0.25, 0.28];
+    pub const CHAIN: [[f32; 3]; 3] = [[0.16, 0.42, 0.80], [0.90, 0.45, 0.10], [0.20, 0.62, 0.30]];
+    pub const STRUT: [[f32; 3]; 3] = [[0.45, 0.65, 0.92], [0.97, 0.70, 0.42], [0.52, 0.82, 0.55]];
+    pub const JOINT: [f32; 3] = [0.30, 0.30, 0.33];
+    pub const WARNING: [f32; 3] = [0.92, 0.08, 0.08];
+    pub const PLATFORM: [f32; 3] = [0.86, 0.78, 0.20];
+    pub const SPINDLE: [f32; 3] = [0.60, 0.10, 0.60];
+    pub const CARRIER: [f32; 3] = [0.55, 0.58, 0.62];
+}
+
+/// sRGB component to linear.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn lin(c: [f32; 3]) -> [f32; 4] {
+    [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), 1.0]
+}
+
+fn v(p: &DVec3) -> Vec3 {
+    Vec3::new(p.x as f32, p.y as f32, p.z as f32)
+}
+
+/// The mechanism and the ring, ready to draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub parts: Vec<Part>,
+    pub ring: Option<RingField>,
+    /// Platform azimuth θ0 (rad): the section plane is drawn there.
+    pub theta0: f32,
+    /// Task-section extents (ρ min, ρ max, z min, z max), mm.
+    pub task: [f32; 4],
+    /// Centre and radius of a sphere holding the mechanism and the ring.
+    pub center: Vec3,
+    pub radius: f32,
+}
+
+/// Sizes of the drawn solids relative to the design (mm).
+struct Sizes {
+    link: f32,
+    strut: f32,
+    joint: f32,
+}
+
+impl Scene {
+    /// Builds the mechanism's parts at a configuration (MODEL.md §1 joint points); joints
+    /// whose β is beyond its limit are drawn in the warning colour.
+    pub fn new(design: &Design, config: &Configuration, ring: Option<RingField>) -> Self {
+        let g = config.world();
+        let e = design.e() as f32;
+        let sz = Sizes {
+            link: (0.12 * e).clamp(2.0, 14.0),
+            strut: (0.05 * e).clamp(1.0, 6.0),
+            joint: (0.11 * e).clamp(2.0, 11.0),
+        };
+        let frame = &config.frame;
+        let (r_hat, t_hat, z_hat) = (v(&frame.r), v(&frame.t), Vec3::Z);
+        let betas = config.betas();
+        let beta_ok = config.beta_ok(design);
+        let mut parts = Vec::new();
+        let task = &design.task;
+        let rho_max = task.rho_max as f32;
+        let h = design.h() as f32;
+
+        // Fixed base: a squat drum under the common Z axis, and the axis itself.
+        let base_r = (0.12 * rho_max).clamp(20.0, 80.0);
+        parts.push(Part {
+            name: "base".into(),
+            role: Role::Base,
+            shape: Shape::Cylinder {
+                a: Vec3::new(0.0, 0.0, -0.5 * base_r),
+                b: Vec3::new(0.0, 0.0, -0.1 * base_r),
+                radius: base_r,
+            },
+            color: lin(palette::BASE),
+            info: "fixed base".into(),
+        });
+        let top = (task.z_max as f32).max(h) + 0.4 * base_r;
+        parts.push(Part {
+            name: "Z axis".into(),
+            role: Role::Axis,
+            shape: Shape::Cylinder {
+                a: Vec3::new(0.0, 0.0, -0.1 * base_r),
+                b: Vec3::new(0.0, 0.0, top),
+                radius: 0.25 * sz.link.max(4.0),
+            },
+            color: lin(palette::AXIS),
+            info: "common axis Z of chains 1, 2 and the carrier".into(),
+        });
+        // Chain 3's carrier: an arm from the axis out to the pivot B3, turning with θ0.
+        let b3 = v(&g.b[2]);
+        parts.push(Part {
+            name: "carrier".into(),
+            role: Role::Carrier,
+            shape: Shape::Cuboid {
+                center: b3 - 0.5 * sz.link * z_hat,
+                half: Vec3::new(1.2 * sz.link, 1.2 * sz.link, 0.5 * sz.link),
+                rotation: Quat::from_rotation_z(config.pose.theta0 as f32),
+            },
+            color: lin(palette::CARRIER),
+            info: format!(
+                "chain-3 carrier at θ0 = {:.2}°, pivot height h = {:.1} mm",
+                config.pose.theta0.to_degrees(),
+                design.h()
+            ),
+        });
+
+        for i in 0..3 {
+            let (b, c, a) = (v(&g.b[i]), v(&g.c[i]), v(&g.a[i]));
+            let chain = i + 1;
+            parts.push(Part {
+                name: format!("pivot {chain}"),
+                role: Role::Pivot(i),
+                shape: Shape::Sphere {
+                    center: b,
+                    radius: 1.2 * sz.joint,
+                },
+                color: lin(palette::JOINT),
+                info: format!(
+                    "active joint of chain {chain}, θ{chain} = {:.3}°",
+                    config.theta[i].to_degrees()
+                ),
+            });
+            parts.push(Part {
+                name: format!("active link {chain}"),
+                role: Role::ActiveLink(i),
+                shape: Shape::Cylinder {
+                    a: b,
+                    b: c,
+                    radius: sz.link,
+                },
+                color: lin(palette::CHAIN[i]),
+                info: format!(
+                    "active link {chain}: l = {:.1} mm, θ{chain} = {:.3}°",
+                    design.active_length(i),
+                    config.theta[i].to_degrees()
+                ),
+            });
+            // Joint-pair cross bar at C_i and A_i.
+            let n = v(&g.n[i]);
+            let half = 0.5 * e * n;
+            let warn = !beta_ok[i];
+            let joint_color = if warn {
+                lin(palette::WARNING)
+            } else {
+                lin(palette::JOINT)
+            };
+            let limit = if i < 2 {
+                format!("limit ≤ {}°", design.limits.beta12_max_deg)
+            } else {
+                format!("limit ≥ {}°", design.limits.beta3_min_deg)
+            };
+            let beta_text = format!(
+                "β{chain} = {:.2}° ({limit}{})",
+                betas[i].to_degrees(),
+                if warn { ", VIOLATED" } else { "" }
+            );
+            parts.push(Part {
+                name: format!("link-side joint pair {chain}"),
+                role: Role::Joint(i),
+                shape: Shape::Cylinder {
+                    a: c - half,
+                    b: c + half,
+                    radius: 0.6 * sz.link,
+                },
+                color: joint_color,
+                info: format!("joint pair at C{chain}, spacing e = {e:.1} mm, {beta_text}"),
+            });
+            for (j, sign) in [1.0f32, -1.0].iter().enumerate() {
+                let cj = c + *sign * half;
+                let aj = a + *sign * half;
+                parts.push(Part {
+                    name: format!("strut {chain}.{}", j + 1),
+                    role: Role::Strut(i, j),
+                    shape: Shape::Cylinder {
+                        a: cj,
+                        b: aj,
+                        radius: sz.strut,
+                    },
+                    color: lin(palette::STRUT[i]),
+                    info: format!(
+                        "strut {chain}.{}: l2 = {:.1} mm, {beta_text}",
+                        j + 1,
+                        design.strut_length(i)
+                    ),
+                });
+                for (p, side) in [(cj, "C"), (aj, "A")] {
+                    parts.push(Part {
+                        name: format!("spherical joint {side}{chain}{}", j + 1),
+                        role: Role::Joint(i),
+                        shape: Shape::Sphere {
+                            center: p,
+                            radius: sz.joint,
+                        },
+                        color: joint_color,
+                        info: format!("spherical joint {side}{chain}{}, {beta_text}", j + 1),
+                    });
+                }
+            }
+        }
+
+        // The platform: 2·l0 long along t̂ through P, a bracket to chain 3's attachment,
+        // and a short spindle axis below P.
+        let p = v(&g.p);
+        let l0 = design.l0() as f32;
+        let rot = Quat::from_rotation_z(config.pose.theta0 as f32);
+        let thick = (0.6 * sz.link).max(4.0);
+        parts.push(Part {
+            name: "platform".into(),
+            role: Role::Platform,
+            shape: Shape::Cuboid {
+                center: p,
+                half: Vec3::new(1.6 * sz.link, l0 + sz.joint, thick),
+                rotation: rot,
+            },
+            color: lin(palette::PLATFORM),
+            info: format!(
+                "platform: 2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
+                2.0 * design.l0(),
+                config.pose.rho,
+                config.pose.z,
+                config.pose.theta0.to_degrees()
+            ),
+        });
+        let a3 = v(&g.a[2]);
+        parts.push(Part {
+            name: "platform bracket".into(),
+            role: Role::Platform,
+            shape: Shape::Cylinder {
+                a: p - 0.2 * sz.link * r_hat,
+                b: a3,
+                radius: 0.8 * sz.link,
+            },
+            color: lin(palette::PLATFORM),
+            info: format!(
+                "platform bracket to chain 3: s = {:.1} mm, b0 = {:.1} mm",
+                design.s(),
+                design.b0()
+            ),
+        });
+        let spindle_len = (1.5 * l0).clamp(20.0, 120.0);
+        parts.push(Part {
+            name: "spindle".into(),
+            role: Role::Spindle,
+            shape: Shape::Cylinder {
+                a: p,
+                b: p - spindle_len * z_hat,
+                radius: 0.45 * sz.link,
+            },
+            color: lin(palette::SPINDLE),
+            info: format!("spindle axis through P, {:.1} mm shown", spindle_len),
+        });
+        let _ = t_hat;
+
+        let task_arr = [
+            task.rho_min as f32,
+            task.rho_max as f32,
+            task.z_min as f32,
+            task.z_max as f32,
+        ];
+        let reach = (design.l1().max(design.l13() + design.s()) + design.l2().max(design.l23()))
+            as f32;
+        let radius = rho_max.max(reach * 0.9) * 1.05;
+        let zc = 0.5 * (task.z_min as f32 + task.z_max as f32);
+        Self {
+            parts,
+            ring,
+            theta0: config.pose.theta0 as f32,
+            task: task_arr,
+            center: Vec3::new(0.0, 0.0, zc),
+            radius,
+        }
+    }
+
+    /// Parts with a role.
+    pub fn parts_with(&self, role: Role) -> impl Iterator<Item = &Part> {
+        self.parts.iter().filter(move |p| p.role == role)
+    }
+}

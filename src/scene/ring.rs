@@ -1,0 +1,149 @@
+//! The field shown on the workspace ring: a function of (ρ, z) only, sampled on a grid of
+//! the task section (MODEL.md §6).
+
+use crate::analysis::sensitivity::{self, KindGrid, N_KINDS, PoseField};
+use crate::analysis::workspace::GridSize;
+use crate::design::Design;
+use crate::error_model::sources::{self, N_POSITION};
+
+/// Which field colours the ring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FieldKind {
+    /// `σ(δα)`, `σ(δφ)` or `σ(Δr)` for the current tolerances.
+    Pose(PoseField),
+    /// `μ` of one source (48-column index): the orientation sensitivity
+    /// `√(μ_α² + μ_φ²)` for an orientation source, `μ_r` for a position-only source.
+    Source(usize),
+}
+
+/// Why a `--map` value was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FieldError {
+    #[error("--map '{0}': expected alpha, phi, position or source:NAME")]
+    Unknown(String),
+    #[error("--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; see INTERFACE.md)")]
+    UnknownSource(String),
+}
+
+impl FieldKind {
+    /// Parses `alpha | phi | position | source:NAME`.
+    pub fn parse(text: &str) -> Result<Self, FieldError> {
+        match text {
+            "alpha" => Ok(Self::Pose(PoseField::Alpha)),
+            "phi" => Ok(Self::Pose(PoseField::Phi)),
+            "position" => Ok(Self::Pose(PoseField::Position)),
+            _ => match text.strip_prefix("source:") {
+                Some(name) => sources::source_index(name)
+                    .map(Self::Source)
+                    .ok_or_else(|| FieldError::UnknownSource(text.to_string())),
+                None => Err(FieldError::Unknown(text.to_string())),
+            },
+        }
+    }
+
+    /// Name shown in the legend.
+    pub fn label(&self) -> String {
+        match self {
+            Self::Pose(f) => f.label().to_string(),
+            Self::Source(k) if *k >= N_POSITION => {
+                format!("μ_θ({}) orientation sensitivity", sources::source_name(*k))
+            }
+            Self::Source(k) => format!("μ_r({}) position sensitivity", sources::source_name(*k)),
+        }
+    }
+
+    /// Unit shown in the legend.
+    pub fn unit(&self) -> String {
+        match self {
+            Self::Pose(f) => f.unit().to_string(),
+            Self::Source(k) => {
+                let out = if *k >= N_POSITION { "µrad" } else { "µm" };
+                format!("{out}/{}", sources::source_unit(*k))
+            }
+        }
+    }
+}
+
+/// A field sampled on the task-section grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RingField {
+    pub kind: FieldKind,
+    pub size: GridSize,
+    /// ρ-major values, `None` where unreachable.
+    pub values: Vec<Option<f32>>,
+    pub min: f32,
+    pub max: f32,
+}
+
+impl RingField {
+    /// From grid values.
+    pub fn from_values(kind: FieldKind, size: GridSize, values: Vec<Option<f64>>) -> Self {
+        let values: Vec<Option<f32>> = values
+            .into_iter()
+            .map(|v| v.filter(|x| x.is_finite()).map(|x| x as f32))
+            .collect();
+        let (min, max) = values
+            .iter()
+            .flatten()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        let (min, max) = if min.is_finite() { (min, max) } else { (0.0, 0.0) };
+        Self {
+            kind,
+            size,
+            values,
+            min,
+            max,
+        }
+    }
+
+    /// Samples a pose field for tolerances from precomputed squared sensitivities.
+    pub fn pose(kinds: &KindGrid, field: PoseField, sigma: &[f64; N_KINDS]) -> Self {
+        Self::from_values(
+            FieldKind::Pose(field),
+            kinds.grid.size,
+            kinds.field(field, sigma),
+        )
+    }
+
+    /// Samples a source's sensitivity.
+    pub fn source(design: &Design, size: GridSize, source: usize) -> Self {
+        let vals = sensitivity::source_field(design, size, source)
+            .into_iter()
+            .map(|m| {
+                m.map(|[a, p, r]| {
+                    if source >= N_POSITION {
+                        a.hypot(p)
+                    } else {
+                        r
+                    }
+                })
+            })
+            .collect();
+        Self::from_values(FieldKind::Source(source), size, vals)
+    }
+
+    /// Computes any field kind.
+    pub fn compute(design: &Design, kinds: &KindGrid, kind: FieldKind, sigma: &[f64; N_KINDS]) -> Self {
+        match kind {
+            FieldKind::Pose(f) => Self::pose(kinds, f, sigma),
+            FieldKind::Source(k) => Self::source(design, kinds.grid.size, k),
+        }
+    }
+
+    /// Value normalised to [0, 1] over [min, max] (`None` where unreachable), bilinear in
+    /// grid coordinates `u ∈ [0, 1]` along ρ and `w ∈ [0, 1]` along z.
+    pub fn normalised(&self, u: f32, w: f32) -> Option<f32> {
+        let (nr, nz) = (self.size.nr, self.size.nz);
+        let x = u.clamp(0.0, 1.0) * (nr - 1) as f32;
+        let y = w.clamp(0.0, 1.0) * (nz - 1) as f32;
+        let (i, j) = ((x as usize).min(nr - 2), (y as usize).min(nz - 2));
+        let (fx, fy) = (x - i as f32, y - j as f32);
+        let at = |i: usize, j: usize| self.values[i * nz + j];
+        let (a, b, c, d) = (at(i, j)?, at(i + 1, j)?, at(i, j + 1)?, at(i + 1, j + 1)?);
+        let v = a * (1.0 - fx) * (1.0 - fy) + b * fx * (1.0 - fy) + c * (1.0 - fx) * fy + d * fx * fy;
+        let span = self.max - self.min;
+        Some(if span > 0.0 { (v - self.min) / span } else { 0.5 })
+    }
+}

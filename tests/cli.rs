@@ -1,0 +1,172 @@
+//! The command-line contract of INTERFACE.md: JSON shapes and bad input.
+
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+}
+
+pub fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("binary runs")
+}
+
+/// Runs, expects success, parses stdout as one JSON object.
+pub fn json(args: &[&str]) -> Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!("{args:?}: stdout is not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout))
+    })
+}
+
+/// Runs, expects failure with exactly one line on stderr containing `needle`, and nothing
+/// on stdout.
+pub fn fails(args: &[&str], needle: &str) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty(), "{args:?} printed on stdout: {}", String::from_utf8_lossy(&out.stdout));
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+    assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+fn temp_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    (dir, p)
+}
+
+fn arr(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+#[test]
+fn ik_json_shape_and_values() {
+    let v = json(&["ik", "--pose", "433.0127018922193,250,100", "--json"]);
+    assert!((v["theta0_deg"].as_f64().unwrap() - 30.0).abs() < 1e-9);
+    assert!((v["rho_mm"].as_f64().unwrap() - 500.0).abs() < 1e-9);
+    assert_eq!(v["z_mm"].as_f64().unwrap(), 100.0);
+    let phi = arr(&v["phi_deg"]);
+    assert!((phi[0] - 91.660879).abs() < 1e-5, "{phi:?}");
+    assert_eq!(arr(&v["theta_deg"]).len(), 3);
+    assert_eq!(arr(&v["beta_deg"]).len(), 3);
+}
+
+#[test]
+fn fk_inverts_ik_through_the_cli() {
+    let v = json(&["ik", "--pose", "-200,350,150", "--json"]);
+    let phi = arr(&v["phi_deg"]);
+    // Input angles may be any real number: add turns.
+    let angles = format!("{},{},{}", phi[0] - 360.0, phi[1] + 720.0, phi[2]);
+    let f = json(&["fk", "--angles", &angles, "--json"]);
+    assert!((f["x_mm"].as_f64().unwrap() + 200.0).abs() < 1e-9);
+    assert!((f["y_mm"].as_f64().unwrap() - 350.0).abs() < 1e-9);
+    assert!((f["z_mm"].as_f64().unwrap() - 150.0).abs() < 1e-9);
+    for k in ["theta0_deg", "rho_mm"] {
+        assert!(f[k].is_number());
+    }
+}
+
+#[test]
+fn errmap_json_shape() {
+    let v = json(&["errmap", "--pose", "500,0,100", "--json"]);
+    let o = &v["orientation"];
+    assert_eq!(o["rows"], serde_json::json!(["theta_r", "theta_t", "theta_z"]));
+    assert_eq!(o["sources"].as_array().unwrap().len(), 15);
+    assert_eq!(o["sources"][0], "dld1");
+    assert_eq!(o["J"].as_array().unwrap().len(), 3);
+    assert_eq!(o["J"][0].as_array().unwrap().len(), 15);
+    let p = &v["position"];
+    assert_eq!(p["rows"], serde_json::json!(["dr_r", "dr_t", "dr_z"]));
+    assert_eq!(p["sources"].as_array().unwrap().len(), 48);
+    assert_eq!(p["sources"][0], "dla1");
+    assert_eq!(p["sources"][33], "dld1");
+    assert_eq!(p["J"][2].as_array().unwrap().len(), 48);
+    // c3_t is inert.
+    assert_eq!(o["J"][2][13].as_f64().unwrap(), 0.0);
+}
+
+#[test]
+fn exact_json_toml_and_json_errors() {
+    let (_d, toml) = temp_file(
+        "e.toml",
+        "[chain1]\ndl2_1 = 1.0\nuC_r = 10.0\n[chain3]\ndb_r = -2.0\n",
+    );
+    let v = json(&["exact", "--pose", "500,0,100", "--errors", toml.to_str().unwrap(), "--json"]);
+    let dr = arr(&v["dr_um"]);
+    let fo = arr(&v["first_order"]["dr_um"]);
+    for i in 0..3 {
+        assert!((dr[i] - fo[i]).abs() < 1e-3 * dr.iter().map(|x| x.abs()).fold(0.0, f64::max));
+    }
+    assert_eq!(arr(&v["theta_urad"]).len(), 3);
+    assert!(v["iterations"].as_u64().unwrap() >= 1);
+    let (_d2, js) = temp_file("e.json", r#"{"chain1": {"dl2_1": 1.0, "uC_r": 10.0}, "chain3": {"db_r": -2.0}}"#);
+    let w = json(&["exact", "--pose", "500,0,100", "--errors", js.to_str().unwrap(), "--json"]);
+    assert_eq!(v["dr_um"], w["dr_um"]);
+    let (_d3, bad) = temp_file("bad.toml", "[chain1]\ndl3 = 1.0\n");
+    fails(&["exact", "--pose", "500,0,100", "--errors", bad.to_str().unwrap()], "dl3");
+}
+
+#[test]
+fn check_design_reports_reachable_share() {
+    let v = json(&["check-design", "assets/default-design.toml", "--json"]);
+    assert_eq!(v["reachable"], v["nodes"]);
+    assert_eq!(v["reachable_share"].as_f64().unwrap(), 1.0);
+    let (_d, part) = temp_file("p.toml", "[task]\nrho_max = 800.0\n");
+    let v = json(&["check-design", part.to_str().unwrap(), "--json"]);
+    let share = v["reachable_share"].as_f64().unwrap();
+    assert!(share > 0.0 && share < 1.0, "{share}");
+    assert!(!v["warnings"].as_array().unwrap().is_empty());
+    let (_d, none) = temp_file("n.toml", "[task]\nrho_min = 1000.0\nrho_max = 1100.0\n");
+    fails(&["check-design", none.to_str().unwrap()], "no node");
+}
+
+#[test]
+fn human_output_is_a_table_with_units() {
+    let out = run(&["ik", "--pose", "500,0,100"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("mm") && text.contains("β"), "{text}");
+    let out = run(&["errmap", "--pose", "500,0,100"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("µrad") && text.contains("inert"), "{text}");
+}
+
+#[test]
+fn bad_input_gives_one_line_and_nonzero_exit() {
+    let (_d, malformed) = temp_file("m.toml", "[chain12\nactive_length = 1\n");
+    fails(&["ik", "--pose", "500,0,100", "--design", malformed.to_str().unwrap()], "line");
+    let (_d, neg) = temp_file("neg.toml", "[chain12]\nactive_length = -325.0\n");
+    fails(&["ik", "--pose", "500,0,100", "--design", neg.to_str().unwrap()], "chain12.active_length");
+    let (_d, zero) = temp_file("zero.toml", "[platform]\njoint_spacing = 0\n");
+    fails(&["fk", "--angles", "90,270,60", "--design", zero.to_str().unwrap()], "platform.joint_spacing");
+    let (_d, unknown) = temp_file("u.toml", "[platform]\nwidth = 3.0\n");
+    fails(&["check-design", unknown.to_str().unwrap()], "width");
+    fails(&["ik", "--pose", "500,0,100", "--design", "/nonexistent/d.toml"], "/nonexistent/d.toml");
+    fails(&["check-design", "/nonexistent/d.toml"], "/nonexistent/d.toml");
+    fails(&["ik", "--pose", "nan,0,100"], "--pose");
+    fails(&["ik", "--pose", "500,0"], "3 comma-separated");
+    fails(&["ik", "--pose", "500,0,abc"], "abc");
+    fails(&["ik", "--pose", "inf,0,1"], "finite");
+    fails(&["ik", "--pose", "2000,0,100"], "unreachable");
+    fails(&["errmap", "--pose", "0,0,100"], "axis");
+    fails(&["fk", "--angles", "90,90,60"], "theta1");
+    fails(&["fk", "--angles", "90,270,200"], "theta3");
+    fails(&["fk", "--angles", "90,270"], "--angles");
+    fails(&["fk", "--angles", "1e300,270,60"], "--angles");
+    fails(&["check-design", "assets/default-design.toml", "--grid", "1x5"], "at least 2");
+    fails(&["check-design", "assets/default-design.toml", "--grid", "100000x100000"], "nodes");
+    fails(&["check-design", "assets/default-design.toml", "--grid", "99999999999999999999x3"], "--grid");
+    fails(&["check-design", "assets/default-design.toml", "--grid", "7y3"], "--grid");
+    fails(&["exact", "--pose", "500,0,100", "--errors", "/nonexistent/e.toml"], "/nonexistent/e.toml");
+    fails(&["nosuchcommand"], "nosuchcommand");
+    fails(&["ik"], "--pose");
+}

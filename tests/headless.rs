@@ -1,0 +1,308 @@
+//! The renderer on real pixels: golden images of the headless snapshot, and structural
+//! checks (platform colour at its projected centre, map vs mechanism pixels, a motor
+//! moving its link, the legend), plus bad input writing no file.
+//!
+//! Golden threshold: a pixel differs when any channel differs by more than 32 (of 255);
+//! an image matches when at most 1.5 % of its pixels differ and the mean absolute channel
+//! difference is below 2.5. That absorbs the edge and MSAA differences between Mesa's
+//! llvmpipe (GL) and lavapipe (Vulkan), measured at up to about 0.6 % of pixels here,
+//! while a moved link, another map or a missing legend changes far more.
+//! On a mismatch `NAME.new.png` and `NAME.diff.png` are written next to the reference;
+//! `UPDATE_SNAPSHOTS=1` rewrites the references.
+
+use fullcircle::analysis::sensitivity::{KindGrid, PoseField};
+use fullcircle::design::Design;
+use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
+use fullcircle::render::camera::{OrbitCamera, ViewPreset};
+use fullcircle::render::mesh::id_color_srgb8;
+use fullcircle::render::overlay::legend_rect;
+use fullcircle::render::{self, Gpu, RenderOptions, Renderer};
+use fullcircle::scene::{FieldKind, RingField, Role, Scene};
+use image::{Rgba, RgbaImage};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::{Mutex, OnceLock};
+
+const SIZE: (u32, u32) = (640, 400);
+
+fn gpu() -> &'static Mutex<(Gpu, Renderer)> {
+    static GPU: OnceLock<Mutex<(Gpu, Renderer)>> = OnceLock::new();
+    GPU.get_or_init(|| {
+        let gpu = Gpu::headless().expect("a GPU adapter (Mesa lavapipe or llvmpipe) is needed for the renderer tests");
+        eprintln!("renderer tests on {}", gpu.describe());
+        let r = Renderer::new(&gpu.device, gpu.samples);
+        Mutex::new((gpu, r))
+    })
+}
+
+fn config(phi_deg: [f64; 3]) -> Configuration {
+    kinematics::forward(&Design::default(), MotorAngles(phi_deg.map(f64::to_radians))).unwrap()
+}
+
+fn mid_config() -> Configuration {
+    kinematics::inverse(&Design::default(), Pose { theta0: 30f64.to_radians(), rho: 475.0, z: 100.0 }).unwrap()
+}
+
+fn scene(config: &Configuration, field: FieldKind) -> Scene {
+    let d = Design::default();
+    let kinds = KindGrid::compute(&d, fullcircle::analysis::workspace::GridSize::new(24, 14).unwrap());
+    let ring = RingField::compute(&d, &kinds, field, &[2.0, 4.0, 5.0, 5.0, 1.5, 6.0, 4.0, 6.0, 4.0]);
+    Scene::new(&d, config, Some(ring))
+}
+
+fn render(scene: &Scene, camera: &OrbitCamera, options: RenderOptions) -> RgbaImage {
+    let mut g = gpu().lock().unwrap_or_else(|e| e.into_inner());
+    let (gpu, renderer) = &mut *g;
+    render::snapshot(gpu, renderer, scene, camera, SIZE, &options, vec!["test".into()]).unwrap()
+}
+
+fn camera(scene: &Scene) -> OrbitCamera {
+    OrbitCamera::preset(ViewPreset::Iso, scene.center, scene.radius, SIZE.0 as f32 / SIZE.1 as f32)
+}
+
+fn flat() -> RenderOptions {
+    RenderOptions { flat_ids: true, ..Default::default() }
+}
+
+/// Pixels exactly of part `i`'s flat id colour.
+fn pixels_of(img: &RgbaImage, i: usize) -> Vec<(u32, u32)> {
+    let c = id_color_srgb8(i);
+    img.enumerate_pixels()
+        .filter(|(_, _, p)| p.0[..3] == c)
+        .map(|(x, y, _)| (x, y))
+        .collect()
+}
+
+#[test]
+fn platform_centre_has_the_platform_colour() {
+    let c = mid_config();
+    let s = scene(&c, FieldKind::Pose(PoseField::Alpha));
+    let cam = camera(&s);
+    let p = c.world().p;
+    let (x, y) = cam.project(glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32), SIZE.0, SIZE.1).unwrap();
+    let platform = s.parts.iter().position(|p| p.role == Role::Platform).unwrap();
+    let ids = render(&s, &cam, flat());
+    assert_eq!(ids.get_pixel(x as u32, y as u32).0[..3], id_color_srgb8(platform), "at ({x}, {y})");
+    // In the shaded render the same pixel is the platform's yellow: red and green well
+    // above blue.
+    let shaded = render(&s, &cam, RenderOptions::default());
+    let px = shaded.get_pixel(x as u32, y as u32).0;
+    assert!(px[0] > 120 && px[1] > 100 && (px[2] as i32) < px[1] as i32 - 50, "{px:?}");
+}
+
+#[test]
+fn map_changes_ring_pixels_but_not_the_mechanism() {
+    let c = mid_config();
+    let a = scene(&c, FieldKind::Pose(PoseField::Alpha));
+    let b = scene(&c, FieldKind::parse("source:dld3").unwrap());
+    let cam = camera(&a);
+    let img_a = render(&a, &cam, RenderOptions::default());
+    let img_b = render(&b, &cam, RenderOptions::default());
+    // Mechanism pixels: where the mechanism-only render differs from the empty one.
+    let no_ring = RenderOptions { ring: false, overlay: false, ..Default::default() };
+    let with_mech = render(&a, &cam, no_ring);
+    let empty = render(&a, &cam, RenderOptions { mechanism: false, ..no_ring });
+    let legend = legend_rect(egui::vec2(SIZE.0 as f32, SIZE.1 as f32));
+    let mut ring_changed = 0;
+    let mut mech = 0;
+    for (x, y, pa) in img_a.enumerate_pixels() {
+        let in_legend = legend.expand(2.0).contains(egui::pos2(x as f32, y as f32));
+        let is_mech = with_mech.get_pixel(x, y) != empty.get_pixel(x, y);
+        let changed = pa != img_b.get_pixel(x, y);
+        if is_mech && !in_legend {
+            mech += 1;
+            // The mechanism may sit behind the translucent ring but is drawn over it, so
+            // its pixels are the same whatever the map (edge pixels blend, allow 2).
+            let d = pa.0.iter().zip(img_b.get_pixel(x, y).0).map(|(p, q)| (*p as i32 - q as i32).abs()).max().unwrap();
+            assert!(d <= 2 || is_edge(&with_mech, &empty, x, y), "mechanism pixel ({x}, {y}) changed by {d}");
+        } else if changed && !in_legend {
+            ring_changed += 1;
+        }
+    }
+    assert!(mech > 2000, "mechanism pixels {mech}");
+    assert!(ring_changed > 5000, "ring pixels changed {ring_changed}");
+}
+
+fn is_edge(a: &RgbaImage, b: &RgbaImage, x: u32, y: u32) -> bool {
+    let (w, h) = a.dimensions();
+    for dy in -1i32..=1 {
+        for dx in -1i32..=1 {
+            let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+            if nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 {
+                return true;
+            }
+            if a.get_pixel(nx as u32, ny as u32) == b.get_pixel(nx as u32, ny as u32) {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+#[test]
+fn moving_a_motor_moves_its_link() {
+    let c0 = mid_config();
+    let phi = c0.motors().0.map(f64::to_degrees);
+    let s0 = scene(&c0, FieldKind::Pose(PoseField::Alpha));
+    let cam = camera(&s0);
+    for (motor, role) in [(0usize, Role::ActiveLink(0)), (2, Role::ActiveLink(2))] {
+        let mut moved = phi;
+        moved[motor] += if motor == 2 { -8.0 } else { 10.0 };
+        let c1 = config(moved);
+        let s1 = scene(&c1, FieldKind::Pose(PoseField::Alpha));
+        let link = s0.parts.iter().position(|p| p.role == role).unwrap();
+        let a = pixels_of(&render(&s0, &cam, flat()), link);
+        let b = pixels_of(&render(&s1, &cam, flat()), link);
+        assert!(a.len() > 200 && b.len() > 200, "link {motor}: {} / {} pixels", a.len(), b.len());
+        let centroid = |v: &[(u32, u32)]| {
+            let n = v.len() as f64;
+            (v.iter().map(|p| p.0 as f64).sum::<f64>() / n, v.iter().map(|p| p.1 as f64).sum::<f64>() / n)
+        };
+        let (ca, cb) = (centroid(&a), centroid(&b));
+        let shift = ((ca.0 - cb.0).powi(2) + (ca.1 - cb.1).powi(2)).sqrt();
+        assert!(shift > 5.0, "link of motor {} moved only {shift} px", motor + 1);
+    }
+}
+
+#[test]
+fn legend_is_present() {
+    let c = mid_config();
+    let s = scene(&c, FieldKind::Pose(PoseField::Phi));
+    let cam = camera(&s);
+    let with = render(&s, &cam, RenderOptions::default());
+    let without = render(&s, &cam, RenderOptions { overlay: false, ..Default::default() });
+    let r = legend_rect(egui::vec2(SIZE.0 as f32, SIZE.1 as f32));
+    // The colour bar: along its middle row, the pixels run through viridis from dark
+    // purple to yellow.
+    let y = (r.min.y + 32.0) as u32;
+    let left = with.get_pixel((r.min.x + 14.0) as u32, y).0;
+    let right = with.get_pixel((r.max.x - 14.0) as u32, y).0;
+    assert!(left[2] > left[1] && left[0] < 110, "left end {left:?}");
+    assert!(right[0] > 180 && right[1] > 180 && right[2] < 90, "right end {right:?}");
+    // Text: dark pixels in the title line that are not there without the overlay.
+    let mut dark = 0;
+    for yy in (r.min.y as u32 + 4)..(r.min.y as u32 + 20) {
+        for xx in (r.min.x as u32 + 8)..(r.min.x as u32 + 150) {
+            let p = with.get_pixel(xx, yy).0;
+            if p[0] < 90 && p[1] < 90 && p[2] < 90 && without.get_pixel(xx, yy) != with.get_pixel(xx, yy) {
+                dark += 1;
+            }
+        }
+    }
+    assert!(dark > 40, "legend title pixels {dark}");
+}
+
+#[test]
+fn beta_beyond_its_limit_is_drawn_in_the_warning_colour() {
+    let d = Design { limits: fullcircle::design::Limits { beta12_max_deg: 60.0, beta3_min_deg: 40.0 }, ..Design::default() };
+    let c = kinematics::inverse(&d, Pose { theta0: 0.5, rho: 475.0, z: 100.0 }).unwrap();
+    assert_eq!(c.beta_ok(&d), [false, false, true]);
+    let s = Scene::new(&d, &c, None);
+    let warn = s.parts.iter().filter(|p| matches!(p.role, Role::Joint(0 | 1)) && p.color[0] > 0.7 && p.color[1] < 0.05).count();
+    assert!(warn >= 10, "{warn}");
+    assert!(s.parts.iter().filter(|p| p.role == Role::Joint(2)).all(|p| p.color[0] < 0.5));
+}
+
+// --- golden images through the binary ---------------------------------------------------
+
+fn golden_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn compare_golden(name: &str, img: &RgbaImage) {
+    let reference = golden_dir().join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        img.save(&reference).unwrap();
+        return;
+    }
+    let want = image::open(&reference)
+        .unwrap_or_else(|e| panic!("reference {} missing ({e}); run with UPDATE_SNAPSHOTS=1", reference.display()))
+        .to_rgba8();
+    assert_eq!(want.dimensions(), img.dimensions(), "{name}: size");
+    let mut differing = 0usize;
+    let mut total = 0u64;
+    let mut diff = RgbaImage::new(img.width(), img.height());
+    for (x, y, p) in img.enumerate_pixels() {
+        let q = want.get_pixel(x, y);
+        let d = p.0.iter().zip(q.0).map(|(a, b)| (*a as i32 - b as i32).unsigned_abs()).max().unwrap();
+        total += p.0.iter().zip(q.0).map(|(a, b)| (*a as i32 - b as i32).unsigned_abs() as u64).sum::<u64>();
+        if d > 32 {
+            differing += 1;
+            diff.put_pixel(x, y, Rgba([255, 0, 0, 255]));
+        } else {
+            let g = (p.0[0] as u32 + p.0[1] as u32 + p.0[2] as u32) / 12 + 170;
+            diff.put_pixel(x, y, Rgba([g as u8, g as u8, g as u8, 255]));
+        }
+    }
+    let n = (img.width() * img.height()) as f64;
+    let share = differing as f64 / n;
+    let mean = total as f64 / (4.0 * n);
+    if share > 0.015 || mean > 2.5 {
+        img.save(golden_dir().join(format!("{name}.new.png"))).unwrap();
+        diff.save(golden_dir().join(format!("{name}.diff.png"))).unwrap();
+        panic!("{name}: {:.2} % of pixels differ (mean {mean:.2}); see {name}.new.png and {name}.diff.png", 100.0 * share);
+    }
+}
+
+fn snapshot_cli(name: &str, args: &[&str]) -> RgbaImage {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join(format!("{name}.png"));
+    let status = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+        .args(["--headless", "--snapshot", out.to_str().unwrap(), "--size", "640x400"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(status.status.success(), "{name}: {}", String::from_utf8_lossy(&status.stderr));
+    image::open(&out).unwrap().to_rgba8()
+}
+
+#[test]
+fn golden_default_iso_alpha() {
+    compare_golden("iso-alpha", &snapshot_cli("iso-alpha", &[]));
+}
+
+#[test]
+fn golden_angles_top_phi() {
+    compare_golden("top-phi", &snapshot_cli("top-phi", &["--angles", "100,310,70", "--map", "phi", "--view", "top"]));
+}
+
+#[test]
+fn golden_pose_front_source() {
+    compare_golden("front-dld3", &snapshot_cli("front-dld3", &["--pose", "300,400,150", "--map", "source:dld3", "--view", "front"]));
+}
+
+#[test]
+fn golden_side_position_table4() {
+    compare_golden(
+        "side-position",
+        &snapshot_cli("side-position", &["--map", "position", "--view", "side", "--tolerances", "assets/article-table4.toml"]),
+    );
+}
+
+#[test]
+fn bad_snapshot_input_writes_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    for args in [
+        vec!["--pose", "2000,0,0"],
+        vec!["--angles", "90,90,60"],
+        vec!["--angles", "90,270,200"],
+        vec!["--map", "source:nope"],
+        vec!["--map", "beta"],
+        vec!["--view", "under"],
+        vec!["--size", "0x10"],
+        vec!["--size", "big"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+            .args(["--headless", "--snapshot", out.to_str().unwrap()])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote a file");
+        assert!(!dir.path().join("x.png.partial").exists());
+    }
+}
