@@ -97,8 +97,8 @@ proptest! {
 /// θ3 = atan2(90, 420) + acos(0.6552634) = 0.2110933 + 0.8562982 = 61.155130°.
 ///
 /// β by the law of cosines: cos β1 = (325² + 425² − |A1|²)/(2·325·425) with |A1|² =
-/// 500² + 60² + 100² = 263600, so cos β1 = 22650/276250 = 0.0819910, β1 = 85.29677°;
-/// cos β3 = (300² + 325² − D3²)/(2·300·325) = 11125/195000 = 0.0570513, β3 = 86.72947°.
+/// 500² + 60² + 100² = 263600, so cos β1 = 22650/276250 = 0.0819910, β1 = 85.29699°;
+/// cos β3 = (300² + 325² − D3²)/(2·300·325) = 11125/195000 = 0.0570513, β3 = 86.72943°.
 #[test]
 fn hand_worked_configuration() {
     let d = Design::default();
@@ -108,9 +108,9 @@ fn hand_worked_configuration() {
     assert!((deg[1] - 298.339121).abs() < 1e-5);
     assert!((deg[2] - 61.155130).abs() < 1e-5);
     let beta = c.betas().map(f64::to_degrees);
-    assert!((beta[0] - 85.29677).abs() < 1e-4, "{beta:?}");
-    assert!((beta[1] - 85.29677).abs() < 1e-4);
-    assert!((beta[2] - 86.72947).abs() < 1e-4);
+    assert!((beta[0] - 85.29699).abs() < 1e-4, "{beta:?}");
+    assert!((beta[1] - 85.29699).abs() < 1e-4);
+    assert!((beta[2] - 86.72943).abs() < 1e-4);
     // Motor angles at θ0 = 30°: φ1 = 91.660879°, φ2 = 328.339121°, φ3 = θ3.
     let c30 = kinematics::inverse(&d, Pose { theta0: 30f64.to_radians(), rho: 500.0, z: 100.0 }).unwrap();
     let phi = c30.motors().0.map(f64::to_degrees);

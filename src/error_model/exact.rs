@@ -251,6 +251,26 @@ fn perturbed(design: &Design, config: &Configuration, errors: &PrimitiveErrors) 
     out
 }
 
+/// The rotation vector of a rotation matrix, accurate for small angles (nalgebra's
+/// `scaled_axis` goes through `acos` of the trace, which loses half the digits near 0):
+/// `v = vee(R − Rᵀ)/2 = sin θ · axis`, `θ = atan2(|v|, (tr R − 1)/2)`.
+pub fn rotation_vector(rot: &Rotation3<f64>) -> Vec3 {
+    let m = rot.matrix();
+    let v = 0.5 * Vec3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+    let s = v.norm();
+    let c = 0.5 * (m.trace() - 1.0);
+    let angle = s.atan2(c);
+    if s < 1e-300 {
+        return Vec3::zeros();
+    }
+    if angle < 1e-4 {
+        // θ/sin θ = 1 + θ²/6 + …
+        v * (1.0 + angle * angle / 6.0)
+    } else {
+        v * (angle / s)
+    }
+}
+
 /// Solves the six closure equations `|A_ij − C_ij| = l2_i + Δl2_ij` (MODEL.md §4) by
 /// Newton's method from `(Δr, θ) = (0, 0)`, with the analytic Jacobian of a left-multiplied
 /// rotation update.
@@ -288,7 +308,7 @@ pub fn solve(
             let frame = &config.frame;
             return Ok(ExactSolution {
                 dr_um: frame.to_local(&dr) * 1e3,
-                theta_urad: frame.to_local(&rot.scaled_axis()) * 1e6,
+                theta_urad: frame.to_local(&rotation_vector(&rot)) * 1e6,
                 iterations: iteration,
             });
         }

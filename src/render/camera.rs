@@ -94,7 +94,8 @@ impl OrbitCamera {
         };
         let near = (self.distance * 0.02).max(1.0);
         let far = self.distance * 4.0 + 1000.0;
-        Mat4::perspective_rh(self.fov_y, aspect.max(1e-3), near, far) * Mat4::look_at_rh(eye, self.target, up)
+        glam::camera::rh::proj::directx::perspective(self.fov_y, aspect.max(1e-3), near, far)
+            * glam::camera::rh::view::look_at_mat4(eye, self.target, up)
     }
 
     /// Orbits by screen-space deltas (rad).

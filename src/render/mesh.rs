@@ -7,7 +7,7 @@ use glam::{Mat3, Mat4, Quat, Vec3};
 
 /// A vertex of a unit solid.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
 pub struct Vertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
@@ -24,7 +24,7 @@ pub struct Instance {
 
 /// A vertex of a coloured mesh (ring, section, grid); a zero normal means unlit.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
 pub struct MeshVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
@@ -200,7 +200,7 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
     let nw = (field.size.nz as u32 * 2).clamp(4, 64);
     let alpha = 0.42;
     // A wall: for fixed (u or w), sweep θ and the other parameter.
-    let mut wall = |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
+    let wall = |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
         let base = m.vertices.len() as u32;
         let cols = steps + 1;
         for s in 0..=RING_SEGMENTS {

@@ -76,6 +76,7 @@ impl Gpu {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
             compatible_surface: None,
+            ..Default::default()
         }))
         .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
         let info = adapter.get_info();
@@ -361,7 +362,7 @@ impl Renderer {
                     module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
-                    buffers,
+                    buffers: &buffers.iter().cloned().map(Some).collect::<Vec<_>>(),
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
@@ -652,10 +653,12 @@ impl Renderer {
                 let painter = ctx.layer_painter(egui::LayerId::background());
                 overlay::paint(&painter, ctx.content_rect(), ov);
             });
-            for (id, delta) in &out.textures_delta.set {
-                self.egui_renderer.update_texture(device, queue, *id, delta);
+            for (id, deltas) in &out.textures_delta.set {
+                for delta in deltas {
+                    self.egui_renderer.update_texture(device, queue, *id, delta);
+                }
             }
-            textures_to_free = out.textures_delta.free.clone();
+            textures_to_free = out.textures_delta.free.iter().copied().collect();
             jobs = self.egui_ctx.tessellate(out.shapes, 1.0);
             extra = self.egui_renderer.update_buffers(device, queue, &mut encoder, &jobs, &screen);
         }
@@ -722,7 +725,7 @@ impl Renderer {
         rx.recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let data = slice.get_mapped_range();
+        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
         let mut pixels = Vec::with_capacity((unpadded * h) as usize);
         for row in data.chunks(padded as usize) {
             pixels.extend_from_slice(&row[..unpadded as usize]);
@@ -744,9 +747,9 @@ pub fn snapshot(
     caption: Vec<String>,
 ) -> Result<image::RgbaImage, RenderError> {
     let overlay = Renderer::overlay_for(scene, camera, size.0, size.1, caption);
-    gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
     renderer.render(&gpu.device, &gpu.queue, scene, camera, size, options, Some(&overlay));
-    if let Some(e) = pollster::block_on(gpu.device.pop_error_scope()) {
+    if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(RenderError::Gpu(e.to_string()));
     }
     renderer.read_back(&gpu.device, &gpu.queue)

@@ -3,6 +3,7 @@
 //! renderer draws it and the app hit-tests it.
 
 pub mod colormap;
+pub mod interference;
 pub mod ring;
 
 use crate::design::Design;
