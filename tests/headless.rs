@@ -80,9 +80,14 @@ fn platform_centre_has_the_platform_colour() {
     let cam = camera(&s);
     let p = c.world().p;
     let (x, y) = cam.project(glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32), SIZE.0, SIZE.1).unwrap();
-    let platform = s.parts.iter().position(|p| p.role == Role::Platform).unwrap();
     let ids = render(&s, &cam, flat());
-    assert_eq!(ids.get_pixel(x as u32, y as u32).0[..3], id_color_srgb8(platform), "at ({x}, {y})");
+    let here = &ids.get_pixel(x as u32, y as u32).0[..3];
+    let part = (0..s.parts.len()).find(|&i| id_color_srgb8(i) == here);
+    assert!(
+        part.is_some_and(|i| s.parts[i].role == Role::Platform),
+        "at ({x}, {y}): {:?}",
+        part.map(|i| &s.parts[i].name)
+    );
     // In the shaded render the same pixel is the platform's yellow: red and green well
     // above blue.
     let shaded = render(&s, &cam, RenderOptions::default());
@@ -105,38 +110,45 @@ fn map_changes_ring_pixels_but_not_the_mechanism() {
     let legend = legend_rect(egui::vec2(SIZE.0 as f32, SIZE.1 as f32));
     let mut ring_changed = 0;
     let mut mech = 0;
+    let mut mech_changed = Vec::new();
     for (x, y, pa) in img_a.enumerate_pixels() {
         let in_legend = legend.expand(2.0).contains(egui::pos2(x as f32, y as f32));
-        let is_mech = with_mech.get_pixel(x, y) != empty.get_pixel(x, y);
+        let is_mech = interior(&with_mech, &empty, x, y);
         let changed = pa != img_b.get_pixel(x, y);
         if is_mech && !in_legend {
             mech += 1;
             // The mechanism may sit behind the translucent ring but is drawn over it, so
-            // its pixels are the same whatever the map (edge pixels blend, allow 2).
+            // its pixels are the same whatever the map (only anti-aliased edges blend).
+            // Seams between two parts can leave one MSAA sample uncovered, so allow a
+            // handful of pixels (≤ 1 %) to blend.
             let d = pa.0.iter().zip(img_b.get_pixel(x, y).0).map(|(p, q)| (*p as i32 - q as i32).abs()).max().unwrap();
-            assert!(d <= 2 || is_edge(&with_mech, &empty, x, y), "mechanism pixel ({x}, {y}) changed by {d}");
+            if d > 2 {
+                mech_changed.push((x, y, d));
+            }
         } else if changed && !in_legend {
             ring_changed += 1;
         }
     }
-    assert!(mech > 2000, "mechanism pixels {mech}");
+    assert!(mech > 500, "mechanism pixels {mech}");
+    assert!(mech_changed.len() * 100 <= mech, "{} of {mech} mechanism pixels changed: {:?}", mech_changed.len(), &mech_changed[..mech_changed.len().min(10)]);
     assert!(ring_changed > 5000, "ring pixels changed {ring_changed}");
 }
 
-fn is_edge(a: &RgbaImage, b: &RgbaImage, x: u32, y: u32) -> bool {
+/// A pixel inside the mechanism: it and its 5×5 neighbourhood differ from the empty scene.
+fn interior(a: &RgbaImage, b: &RgbaImage, x: u32, y: u32) -> bool {
     let (w, h) = a.dimensions();
-    for dy in -1i32..=1 {
-        for dx in -1i32..=1 {
+    for dy in -2i32..=2 {
+        for dx in -2i32..=2 {
             let (nx, ny) = (x as i32 + dx, y as i32 + dy);
             if nx < 0 || ny < 0 || nx >= w as i32 || ny >= h as i32 {
-                return true;
+                return false;
             }
             if a.get_pixel(nx as u32, ny as u32) == b.get_pixel(nx as u32, ny as u32) {
-                return true;
+                return false;
             }
         }
     }
-    false
+    true
 }
 
 #[test]
@@ -147,20 +159,23 @@ fn moving_a_motor_moves_its_link() {
     let cam = camera(&s0);
     for (motor, role) in [(0usize, Role::ActiveLink(0)), (2, Role::ActiveLink(2))] {
         let mut moved = phi;
-        moved[motor] += if motor == 2 { -8.0 } else { 10.0 };
+        moved[motor] += if motor == 2 { -8.0 } else { 16.0 };
         let c1 = config(moved);
         let s1 = scene(&c1, FieldKind::Pose(PoseField::Alpha));
         let link = s0.parts.iter().position(|p| p.role == role).unwrap();
         let a = pixels_of(&render(&s0, &cam, flat()), link);
         let b = pixels_of(&render(&s1, &cam, flat()), link);
-        assert!(a.len() > 200 && b.len() > 200, "link {motor}: {} / {} pixels", a.len(), b.len());
+        assert!(a.len() > 60 && b.len() > 60, "link {motor}: {} / {} pixels", a.len(), b.len());
         let centroid = |v: &[(u32, u32)]| {
             let n = v.len() as f64;
             (v.iter().map(|p| p.0 as f64).sum::<f64>() / n, v.iter().map(|p| p.1 as f64).sum::<f64>() / n)
         };
         let (ca, cb) = (centroid(&a), centroid(&b));
         let shift = ((ca.0 - cb.0).powi(2) + (ca.1 - cb.1).powi(2)).sqrt();
-        assert!(shift > 5.0, "link of motor {} moved only {shift} px", motor + 1);
+        let sa: std::collections::HashSet<_> = a.iter().collect();
+        let common = b.iter().filter(|p| sa.contains(p)).count();
+        let overlap = common as f64 / a.len().max(b.len()) as f64;
+        assert!(shift > 3.0 && overlap < 0.6, "link of motor {} moved {shift} px, overlap {overlap}", motor + 1);
     }
 }
 

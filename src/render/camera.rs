@@ -52,7 +52,7 @@ impl OrbitCamera {
     /// A preset framing a sphere of `radius` around `center`, for an aspect ratio.
     pub fn preset(preset: ViewPreset, center: Vec3, radius: f32, aspect: f32) -> Self {
         let (yaw, pitch) = match preset {
-            ViewPreset::Iso => ((-60f32).to_radians(), 28f32.to_radians()),
+            ViewPreset::Iso => ((-15f32).to_radians(), 30f32.to_radians()),
             ViewPreset::Top => ((-90f32).to_radians(), 89.5f32.to_radians()),
             ViewPreset::Front => ((-90f32).to_radians(), 0.0),
             ViewPreset::Side => (0.0, 0.0),

@@ -649,16 +649,16 @@ impl Renderer {
                 screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32))),
                 ..Default::default()
             };
-            let out = self.egui_ctx.run_pass(input, |ctx| {
+            let mut out = self.egui_ctx.run_pass(input, |ctx| {
                 let painter = ctx.layer_painter(egui::LayerId::background());
                 overlay::paint(&painter, ctx.content_rect(), ov);
             });
-            for (id, deltas) in &out.textures_delta.set {
-                for delta in deltas {
-                    self.egui_renderer.update_texture(device, queue, *id, delta);
+            for (id, deltas) in out.textures_delta.set.drain() {
+                for delta in &deltas {
+                    self.egui_renderer.update_texture(device, queue, id, delta);
                 }
             }
-            textures_to_free = out.textures_delta.free.iter().copied().collect();
+            textures_to_free = out.textures_delta.free.drain().collect();
             jobs = self.egui_ctx.tessellate(out.shapes, 1.0);
             extra = self.egui_renderer.update_buffers(device, queue, &mut encoder, &jobs, &screen);
         }

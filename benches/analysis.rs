@@ -1,0 +1,44 @@
+//! Analysis hot paths (targets from the issue): indices on 71×41 ≤ 10 ms; 351×201 maps
+//! ≤ 50 ms; map update for new tolerances ≤ 2 ms at 351×201; GA (50×400) ≤ 200 ms;
+//! certified optimum ≤ 20 ms; Monte Carlo 2000 samples on 15×9 ≤ 2 s on 2 cores.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use fullcircle::analysis::allocation::{Problem, ga, optimum};
+use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
+use fullcircle::analysis::sensitivity::{GlobalIndices, KindGrid, PoseField};
+use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};
+use fullcircle::design::Design;
+use std::hint::black_box;
+use std::sync::atomic::AtomicBool;
+use std::time::Duration;
+
+fn analysis(c: &mut Criterion) {
+    let d = Design::default();
+    let big = GridSize::new(351, 201).unwrap();
+    c.bench_function("global_indices_71x41", |b| b.iter(|| GlobalIndices::compute(&d, black_box(DEFAULT_GRID))));
+    let mut g = c.benchmark_group("slow");
+    g.sample_size(10).measurement_time(Duration::from_secs(4));
+    g.bench_function("kind_maps_351x201", |b| b.iter(|| KindGrid::compute(&d, black_box(big))));
+    let kinds = KindGrid::compute(&d, big);
+    let mut out = Vec::new();
+    let mut sigma = [1.0, 2.0, 3.0, 4.0, 0.5, 1.5, 2.5, 3.5, 4.5];
+    g.bench_function("map_update_351x201", |b| {
+        b.iter(|| {
+            sigma[0] += 1e-3;
+            kinds.field_into(PoseField::Alpha, black_box(&sigma), &mut out);
+        })
+    });
+    let problem = Problem::new(&d, &KindGrid::compute(&d, DEFAULT_GRID));
+    g.bench_function("certified_optimum", |b| b.iter(|| optimum::solve(black_box(&problem)).unwrap()));
+    g.bench_function("ga_50x400", |b| {
+        b.iter(|| ga::run(black_box(&problem), &ga::GaSettings::default(), &mut |_| {}, &AtomicBool::new(false)).unwrap())
+    });
+    let opt = optimum::solve(&problem).unwrap().evaluation.sigma;
+    g.bench_function("montecarlo_2000_15x9", |b| {
+        b.iter(|| montecarlo::run(&d, black_box(&opt), &MonteCarloSettings::default(), &|_| {}, &AtomicBool::new(false)).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(benches, analysis);
+criterion_main!(benches);
