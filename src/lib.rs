@@ -8,3 +8,4 @@ pub mod kinematics;
 pub mod analysis;
 pub mod scene;
 pub mod render;
+pub mod app;

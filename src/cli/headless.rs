@@ -78,7 +78,7 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
         eprintln!("adapter: {}, MSAA ×{}", gpu.describe(), gpu.samples);
     }
     let mut renderer = Renderer::new(&gpu.device, gpu.samples);
-    let caption = caption(design, &config);
+    let caption = fullcircle::render::overlay::caption_lines(design, &config);
     let image = render::snapshot(&gpu, &mut renderer, &scene, &camera, size, &RenderOptions::default(), caption)?;
     let t_render = t0.elapsed();
     // Write next to the target and rename, so a failure never leaves a partial file.
@@ -99,23 +99,3 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     Ok(())
 }
 
-/// The caption lines of a view.
-pub fn caption(design: &Design, config: &Configuration) -> Vec<String> {
-    let phi = config.motors().0.map(f64::to_degrees);
-    let beta = config.betas().map(f64::to_degrees);
-    let p = config.pose.xyz();
-    vec![
-        format!("fullcircle — design '{}'", design.name),
-        format!(
-            "φ = ({:.2}°, {:.2}°, {:.2}°)   P = ({:.1}, {:.1}, {:.1}) mm   θ0 = {:.2}°",
-            phi[0],
-            phi[1],
-            phi[2],
-            p.x,
-            p.y,
-            p.z,
-            config.pose.theta0.to_degrees()
-        ),
-        format!("β = ({:.1}°, {:.1}°, {:.1}°)", beta[0], beta[1], beta[2]),
-    ]
-}

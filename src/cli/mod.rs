@@ -47,7 +47,7 @@ pub fn run(cli: Cli) -> Result<()> {
         );
     }
     let Some(command) = cli.command else {
-        bail!("the desktop app is not built yet; use a subcommand (see --help)");
+        return fullcircle::app::run(design);
     };
     let report = match command {
         Command::Ik { pose } => ik(&design, &pose)?,

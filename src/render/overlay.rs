@@ -95,3 +95,24 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     painter.text(pos2(bar.min.x, bar.max.y + 3.0), Align2::LEFT_TOP, format!("min {}", format_value(legend.min)), font.clone(), text);
     painter.text(pos2(bar.max.x, bar.max.y + 3.0), Align2::RIGHT_TOP, format!("max {}", format_value(legend.max)), font, text);
 }
+
+/// The caption lines of a view.
+pub fn caption_lines(design: &crate::design::Design, config: &crate::kinematics::Configuration) -> Vec<String> {
+    let phi = config.motors().0.map(f64::to_degrees);
+    let beta = config.betas().map(f64::to_degrees);
+    let p = config.pose.xyz();
+    vec![
+        format!("fullcircle — design '{}'", design.name),
+        format!(
+            "φ = ({:.2}°, {:.2}°, {:.2}°)   P = ({:.1}, {:.1}, {:.1}) mm   θ0 = {:.2}°",
+            phi[0],
+            phi[1],
+            phi[2],
+            p.x,
+            p.y,
+            p.z,
+            config.pose.theta0.to_degrees()
+        ),
+        format!("β = ({:.1}°, {:.1}°, {:.1}°)", beta[0], beta[1], beta[2]),
+    ]
+}

@@ -13,6 +13,7 @@ use crate::analysis::sensitivity::N_KINDS;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// GA settings; the defaults are the article's Table 3.
@@ -89,6 +90,7 @@ fn better(a: &Individual, b: &Individual) -> bool {
     }
 }
 
+#[derive(Clone, Copy)]
 struct Ga<'a> {
     problem: &'a Problem,
     lo: f64,
@@ -181,7 +183,11 @@ pub fn run(
             let b = &pop[rng.random_range(0..pop.len())];
             if better(b, a) { *b } else { *a }
         };
-        while next.len() < settings.population {
+        // Children's genes come from the one seeded stream, in order; their repair and
+        // evaluation (pure functions) then run in parallel, so the result does not depend
+        // on the thread count.
+        let mut children: Vec<[f64; N_KINDS]> = Vec::with_capacity(settings.population);
+        while elite + children.len() < settings.population {
             let pa = tournament(&mut rng, &pop);
             let pb = tournament(&mut rng, &pop);
             let (mut ca, mut cb) = (pa.genes, pb.genes);
@@ -202,11 +208,12 @@ pub fn run(
                     }
                 }
             }
-            next.push(ga.repair(ca));
-            if next.len() < settings.population {
-                next.push(ga.repair(cb));
+            children.push(ca);
+            if elite + children.len() < settings.population {
+                children.push(cb);
             }
         }
+        next.par_extend(children.into_par_iter().map(|g| ga.repair(g)));
         pop = next;
         for ind in &pop {
             if best_so_far.is_none_or(|b| better(ind, &b)) {

@@ -1,0 +1,202 @@
+//! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
+//! panels on the left, a status bar below.
+
+pub mod panels;
+pub mod state;
+pub mod viewport;
+pub mod worker;
+
+use crate::design::Design;
+use crate::render::camera::ViewPreset;
+use state::AppState;
+use viewport::Viewport;
+
+/// Which panel the side bar shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tab {
+    Configuration,
+    Tolerances,
+    Allocation,
+    Sensitivity,
+    Interference,
+    Design,
+    Export,
+}
+
+impl Tab {
+    const ALL: [Tab; 7] = [
+        Tab::Configuration,
+        Tab::Tolerances,
+        Tab::Allocation,
+        Tab::Sensitivity,
+        Tab::Interference,
+        Tab::Design,
+        Tab::Export,
+    ];
+    fn name(&self) -> &'static str {
+        match self {
+            Tab::Configuration => "Configuration",
+            Tab::Tolerances => "Tolerances",
+            Tab::Allocation => "Allocation",
+            Tab::Sensitivity => "Sensitivity",
+            Tab::Interference => "Interference",
+            Tab::Design => "Design",
+            Tab::Export => "Export",
+        }
+    }
+}
+
+/// The eframe app.
+pub struct FullCircleApp {
+    pub state: AppState,
+    pub tab: Tab,
+    viewport: Option<Viewport>,
+    adapter: String,
+    frame_ms: f32,
+    export_message: Option<String>,
+}
+
+impl FullCircleApp {
+    /// The app for a design; `render_state` is eframe's wgpu state (None in UI tests).
+    pub fn new(design: Design, render_state: Option<&egui_wgpu::RenderState>) -> Self {
+        let adapter = render_state
+            .map(|s| crate::render::describe_adapter(&s.adapter.get_info()))
+            .unwrap_or_else(|| "no GPU".into());
+        Self {
+            state: AppState::new(design),
+            tab: Tab::Configuration,
+            viewport: render_state.map(Viewport::new),
+            adapter,
+            frame_ms: 0.0,
+            export_message: None,
+        }
+    }
+
+    /// The side panel's contents (everything but the viewport).
+    pub fn side(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal_wrapped(|ui| {
+            for t in Tab::ALL {
+                ui.selectable_value(&mut self.tab, t, t.name());
+            }
+        });
+        ui.separator();
+        egui::ScrollArea::vertical().show(ui, |ui| match self.tab {
+            Tab::Configuration => panels::configuration(ui, &mut self.state),
+            Tab::Tolerances => panels::tolerances(ui, &mut self.state),
+            Tab::Allocation => panels::allocation(ui, &mut self.state),
+            Tab::Sensitivity => panels::sensitivity(ui, &self.state),
+            Tab::Interference => panels::interference(ui, &mut self.state),
+            Tab::Design => panels::design(ui, &mut self.state),
+            Tab::Export => self.export(ui),
+        });
+    }
+
+    fn export(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.label("file stem");
+            ui.text_edit_singleline(&mut self.state.export_path);
+        });
+        let stem = self.state.export_path.clone();
+        if ui.button("save viewport PNG").clicked() {
+            self.export_message = Some(match &mut self.viewport {
+                None => "no viewport to save".into(),
+                Some(_) => {
+                    // Saved at the end of the frame, after the viewport rendered.
+                    self.state.pending_png = Some(format!("{stem}.png"));
+                    format!("saving {stem}.png …")
+                }
+            });
+        }
+        if ui.button("save indices CSV").clicked() {
+            let p = format!("{stem}-indices.csv");
+            self.export_message = Some(match std::fs::write(&p, self.state.indices_csv()) {
+                Ok(()) => format!("saved {p}"),
+                Err(e) => format!("could not save {p}: {e}"),
+            });
+        }
+        if ui.button("save tolerances CSV").clicked() {
+            let p = format!("{stem}-tolerances.csv");
+            self.export_message = Some(match std::fs::write(&p, self.state.tolerances_csv()) {
+                Ok(()) => format!("saved {p}"),
+                Err(e) => format!("could not save {p}: {e}"),
+            });
+        }
+        if let Some(m) = &self.export_message {
+            ui.small(m);
+        }
+    }
+}
+
+impl eframe::App for FullCircleApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let t0 = std::time::Instant::now();
+        let dt = ui.input(|i| i.stable_dt) as f64;
+        self.state.tick(dt);
+        if self.state.config.playing || self.state.worker.running() {
+            ui.ctx().request_repaint();
+        }
+        egui::Panel::bottom("status").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.label(format!("adapter: {}", self.adapter));
+                ui.separator();
+                let fps = if self.frame_ms > 0.0 { 1000.0 / self.frame_ms } else { 0.0 };
+                ui.label(format!("frame {:.1} ms ({fps:.0} fps)", self.frame_ms));
+                if let Some(v) = &self.viewport {
+                    ui.separator();
+                    ui.label(format!("3D {:.1} ms", v.render_ms));
+                }
+                ui.separator();
+                ui.label(format!("design '{}'", self.state.design.name));
+            });
+        });
+        egui::Panel::left("side").default_size(440.0).min_size(380.0).resizable(true).show(ui, |ui| self.side(ui));
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            let Some(render_state) = frame.wgpu_render_state().cloned() else {
+                ui.label("no wgpu renderer");
+                return;
+            };
+            let scene = self.state.scene();
+            let caption = crate::render::overlay::caption_lines(&self.state.design, &self.state.config.config);
+            let highlight: Vec<usize> = self.state.collisions.iter().flat_map(|c| [c.a, c.b]).collect();
+            if let Some(vp) = &mut self.viewport {
+                ui.horizontal(|ui| {
+                    for p in ViewPreset::ALL {
+                        if ui.selectable_label(vp.preset == p, p.name()).clicked() {
+                            let r = ui.ctx().content_rect();
+                            vp.set_preset(p, &scene, r.width() / r.height().max(1.0));
+                        }
+                    }
+                    ui.label("drag: orbit · right-drag: pan · wheel: zoom · double-click: frame");
+                });
+                vp.show(ui, &render_state, &scene, caption, &highlight);
+                if let Some(path) = self.state.pending_png.take() {
+                    self.export_message = Some(match vp.read_back(&render_state) {
+                        Ok(img) => match img.save(&path) {
+                            Ok(()) => format!("saved {path}"),
+                            Err(e) => format!("could not save {path}: {e}"),
+                        },
+                        Err(e) => format!("could not read the viewport back: {e}"),
+                    });
+                }
+            }
+        });
+        self.frame_ms = 0.9 * self.frame_ms + 0.1 * t0.elapsed().as_secs_f32() * 1e3;
+    }
+}
+
+/// Opens the window on a design.
+pub fn run(design: Design) -> anyhow::Result<()> {
+    let options = eframe::NativeOptions {
+        renderer: eframe::Renderer::Wgpu,
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1400.0, 860.0])
+            .with_title("fullcircle — accuracy design of a full-circle parallel manipulator"),
+        ..Default::default()
+    };
+    eframe::run_native(
+        "fullcircle",
+        options,
+        Box::new(move |cc| Ok(Box::new(FullCircleApp::new(design, cc.wgpu_render_state.as_ref())))),
+    )
+    .map_err(|e| anyhow::anyhow!("could not open the window: {e}"))
+}

@@ -1,0 +1,395 @@
+//! The app's state and its logic, independent of any UI: the configuration driven by motor
+//! angles (FK) or by pose (IK) with the last valid pose kept, the nine tolerances and the
+//! derived maps and readouts, the design and everything downstream of it.
+
+use super::worker::GaWorker;
+use crate::analysis::allocation::{Problem, optimum};
+use crate::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
+use crate::analysis::workspace::{DEFAULT_GRID, GridSize};
+use crate::design::Design;
+use crate::kinematics::{self, Configuration, MotorAngles, Pose};
+use crate::scene::interference::{self, Collision, SweepHit};
+use crate::scene::{FieldKind, RingField, Scene};
+
+/// Grid of the ring's colour map.
+pub const RING_GRID: GridSize = GridSize { nr: 36, nz: 21 };
+
+/// How the configuration is driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DriveMode {
+    /// φ1, φ2, φ3 sliders, forward kinematics.
+    Motors,
+    /// θ0, ρ, z sliders, inverse kinematics.
+    Pose,
+}
+
+/// The state of the current configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ConfigStatus {
+    Ok,
+    /// Reachable, with a β beyond its limit (per chain).
+    BetaWarning([bool; 3]),
+    /// The inputs have no configuration; the last valid one stays drawn.
+    Unreachable(String),
+}
+
+/// The configuration panel's state.
+#[derive(Debug, Clone)]
+pub struct ConfigState {
+    pub mode: DriveMode,
+    /// Motor angles, degrees.
+    pub motors_deg: [f64; 3],
+    /// θ0 (deg), ρ (mm), z (mm).
+    pub pose: [f64; 3],
+    /// The last valid configuration (what is drawn).
+    pub config: Configuration,
+    pub status: ConfigStatus,
+    /// Path parameter in [0, 1] and whether it plays.
+    pub path_t: f64,
+    pub playing: bool,
+}
+
+impl ConfigState {
+    /// Mid task section at θ0 = 30°.
+    pub fn new(design: &Design) -> Self {
+        let t = &design.task;
+        let pose = [30.0, 0.5 * (t.rho_min + t.rho_max), 0.5 * (t.z_min + t.z_max)];
+        let mut s = Self {
+            mode: DriveMode::Motors,
+            motors_deg: [0.0; 3],
+            pose,
+            config: kinematics::inverse(
+                design,
+                Pose { theta0: pose[0].to_radians(), rho: pose[1], z: pose[2] },
+            )
+            .unwrap_or_else(|_| fallback_config(design)),
+            status: ConfigStatus::Ok,
+            path_t: 0.0,
+            playing: false,
+        };
+        s.sync_inputs_from_config();
+        s.update_status(design);
+        s
+    }
+
+    fn sync_inputs_from_config(&mut self) {
+        self.motors_deg = self.config.motors().0.map(f64::to_degrees);
+        self.pose = [self.config.pose.theta0.to_degrees(), self.config.pose.rho, self.config.pose.z];
+    }
+
+    fn update_status(&mut self, design: &Design) {
+        let ok = self.config.beta_ok(design);
+        self.status = if ok.contains(&false) { ConfigStatus::BetaWarning(ok) } else { ConfigStatus::Ok };
+    }
+
+    fn accept(&mut self, design: &Design, result: Result<Configuration, kinematics::KinematicsError>) -> bool {
+        match result {
+            Ok(c) => {
+                self.config = c;
+                self.update_status(design);
+                true
+            }
+            Err(e) => {
+                self.status = ConfigStatus::Unreachable(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Sets the motor angles (degrees) and solves FK; on failure the last valid
+    /// configuration stays and the status says why. The pose inputs follow a success.
+    pub fn set_motors(&mut self, design: &Design, deg: [f64; 3]) -> bool {
+        self.motors_deg = deg;
+        let ok = self.accept(design, kinematics::forward(design, MotorAngles(deg.map(f64::to_radians))));
+        if ok {
+            self.pose = [self.config.pose.theta0.to_degrees(), self.config.pose.rho, self.config.pose.z];
+        }
+        ok
+    }
+
+    /// Sets θ0 (deg), ρ, z and solves IK; the motor inputs follow a success.
+    pub fn set_pose(&mut self, design: &Design, pose: [f64; 3]) -> bool {
+        self.pose = pose;
+        let p = Pose { theta0: kinematics::wrap_2pi(pose[0].to_radians()), rho: pose[1], z: pose[2] };
+        let ok = self.accept(design, kinematics::inverse(design, p));
+        if ok {
+            self.motors_deg = self.config.motors().0.map(f64::to_degrees);
+        }
+        ok
+    }
+
+    /// The point of the play path at `t ∈ [0, 1]`: a full turn in θ0 while (ρ, z) trace a
+    /// Lissajous loop across the task section (inset 5 %).
+    pub fn path_point(design: &Design, t: f64) -> [f64; 3] {
+        let task = &design.task;
+        let (rm, rs) = (0.5 * (task.rho_min + task.rho_max), 0.45 * (task.rho_max - task.rho_min));
+        let (zm, zs) = (0.5 * (task.z_min + task.z_max), 0.45 * (task.z_max - task.z_min));
+        let a = std::f64::consts::TAU * t;
+        [360.0 * t, rm + rs * (2.0 * a).cos(), zm + zs * (3.0 * a).sin()]
+    }
+
+    /// Moves to path parameter `t`.
+    pub fn set_path(&mut self, design: &Design, t: f64) {
+        self.path_t = t.rem_euclid(1.0);
+        self.set_pose(design, Self::path_point(design, self.path_t));
+    }
+
+    /// Re-solves the current inputs for a new design (keeps the pose where possible).
+    pub fn redesign(&mut self, design: &Design) {
+        if !self.set_pose(design, self.pose) {
+            self.config = fallback_config(design);
+            self.sync_inputs_from_config();
+        }
+    }
+}
+
+/// A configuration for a design whose default pose fails: the first reachable grid node.
+fn fallback_config(design: &Design) -> Configuration {
+    let g = crate::analysis::workspace::TaskGrid::new(design, GridSize { nr: 11, nz: 7 });
+    (0..g.size.nodes())
+        .find_map(|k| {
+            let (rho, z) = g.point(k);
+            kinematics::inverse(design, Pose { theta0: 0.0, rho, z }).ok()
+        })
+        // A validated design with no reachable node is refused when loaded (check-design
+        // rule); the default design is always reachable.
+        .unwrap_or_else(|| {
+            let d = Design::default();
+            kinematics::inverse(&d, Pose { theta0: 0.0, rho: 475.0, z: 100.0 }).expect("default design reaches mid task section")
+        })
+}
+
+/// Everything computed from the design alone.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    /// Squared sensitivities on the ring's grid (for the map).
+    pub ring_kinds: KindGrid,
+    /// The allocation problem on the default 71×41 grid (readouts, GA, optimum).
+    pub problem: Problem,
+    pub optimum: Option<optimum::Optimum>,
+    pub indices: GlobalIndices,
+}
+
+impl Analysis {
+    /// Computes the design's grids, problem, certified optimum and indices.
+    pub fn new(design: &Design) -> Self {
+        let kinds = KindGrid::compute(design, DEFAULT_GRID);
+        let problem = Problem::new(design, &kinds);
+        Self {
+            ring_kinds: KindGrid::compute(design, RING_GRID),
+            optimum: optimum::solve(&problem).ok(),
+            indices: GlobalIndices::compute(design, DEFAULT_GRID),
+            problem,
+        }
+    }
+}
+
+/// The design editor: a working copy with per-field validation messages.
+#[derive(Debug, Clone)]
+pub struct DesignEditor {
+    pub draft: Design,
+    /// The validation message and the field it names.
+    pub error: Option<(String, String)>,
+    pub path: String,
+    pub message: Option<String>,
+}
+
+/// The app's whole state.
+pub struct AppState {
+    pub design: Design,
+    /// Incremented on every design change (results of older designs are discarded).
+    pub design_rev: u64,
+    pub config: ConfigState,
+    /// σ per kind, µm / µrad.
+    pub sigma: [f64; N_KINDS],
+    pub field: FieldKind,
+    pub analysis: Analysis,
+    pub ring: RingField,
+    pub worker: GaWorker,
+    pub collisions: Vec<Collision>,
+    pub sweep: Option<Vec<SweepHit>>,
+    pub editor: DesignEditor,
+    pub export_path: String,
+    /// A viewport PNG to save after the next render.
+    pub pending_png: Option<String>,
+    pub ga_seed: u64,
+}
+
+impl AppState {
+    /// The state for a design, tolerances at the certified optimum.
+    pub fn new(design: Design) -> Self {
+        let analysis = Analysis::new(&design);
+        let sigma = analysis
+            .optimum
+            .as_ref()
+            .map(|o| o.evaluation.sigma)
+            .unwrap_or([design.allocation.sigma_upper; N_KINDS]);
+        let field = FieldKind::Pose(PoseField::Alpha);
+        let ring = RingField::compute(&design, &analysis.ring_kinds, field, &sigma);
+        let config = ConfigState::new(&design);
+        let mut s = Self {
+            editor: DesignEditor { draft: design.clone(), error: None, path: "design.toml".into(), message: None },
+            design,
+            design_rev: 0,
+            config,
+            sigma,
+            field,
+            analysis,
+            ring,
+            worker: GaWorker::default(),
+            collisions: Vec::new(),
+            sweep: None,
+            export_path: "fullcircle".into(),
+            pending_png: None,
+            ga_seed: 0,
+        };
+        s.refresh_collisions();
+        s
+    }
+
+    /// Sets the tolerances and recomputes the map.
+    pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
+        let upper = self.design.allocation.sigma_upper;
+        self.sigma = sigma.map(|s| if s.is_finite() { s.clamp(1e-4, upper) } else { upper });
+        self.refresh_ring();
+    }
+
+    /// Sets the field shown on the ring.
+    pub fn set_field(&mut self, field: FieldKind) {
+        self.field = field;
+        self.refresh_ring();
+    }
+
+    fn refresh_ring(&mut self) {
+        self.ring = RingField::compute(&self.design, &self.analysis.ring_kinds, self.field, &self.sigma);
+    }
+
+    /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
+    pub fn max_sigmas(&self) -> (f64, f64) {
+        self.analysis.problem.max_sigmas(&self.sigma)
+    }
+
+    /// Recomputes the colliding pairs of the current configuration.
+    pub fn refresh_collisions(&mut self) {
+        let scene = Scene::new(&self.design, &self.config.config, None);
+        self.collisions = interference::collisions(&scene, 0.0);
+    }
+
+    /// Sweeps the task section for collisions.
+    pub fn sweep_collisions(&mut self) {
+        self.sweep = Some(interference::sweep(&self.design, RING_GRID, 0.0));
+    }
+
+    /// The scene to draw.
+    pub fn scene(&self) -> Scene {
+        Scene::new(&self.design, &self.config.config, Some(self.ring.clone()))
+    }
+
+    /// Replaces the design (validated by the caller); everything downstream recomputes,
+    /// and a GA run for the old design is cancelled and its result will be discarded.
+    pub fn set_design(&mut self, design: Design) {
+        self.design = design;
+        self.design_rev += 1;
+        self.worker.cancel();
+        self.analysis = Analysis::new(&self.design);
+        let upper = self.design.allocation.sigma_upper;
+        self.sigma = self.sigma.map(|s| s.min(upper));
+        self.config.redesign(&self.design);
+        self.editor.draft = self.design.clone();
+        self.editor.error = None;
+        self.refresh_ring();
+        self.refresh_collisions();
+        self.sweep = None;
+    }
+
+    /// Validates the editor's draft and, when valid and reachable, applies it.
+    pub fn apply_draft(&mut self) -> bool {
+        match self.editor.draft.validate() {
+            Err(e) => {
+                let msg = e.to_string();
+                let field = self
+                    .editor
+                    .draft
+                    .fields()
+                    .iter()
+                    .map(|(f, _)| *f)
+                    .find(|f| msg.contains(f))
+                    .unwrap_or("")
+                    .to_string();
+                self.editor.error = Some((field, msg));
+                false
+            }
+            Ok(()) => {
+                let grid = crate::analysis::workspace::TaskGrid::new(&self.editor.draft, GridSize { nr: 11, nz: 7 });
+                let reachable = grid.nodes(&self.editor.draft).iter().any(|n| n.result.is_ok());
+                if !reachable {
+                    self.editor.error = Some(("task.rho_min".into(), "no node of the task section is reachable".into()));
+                    return false;
+                }
+                self.set_design(self.editor.draft.clone());
+                true
+            }
+        }
+    }
+
+    /// Starts the GA on the worker (cancelling any run in progress).
+    pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + 'static) {
+        self.worker.start(self.analysis.problem.clone(), seed, self.design_rev, repaint);
+    }
+
+    /// Applies the GA's result to the tolerances, if it belongs to the current design.
+    pub fn apply_ga_result(&mut self) -> bool {
+        match self.worker.result_for(self.design_rev) {
+            Some(sigma) => {
+                self.set_sigma(sigma);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Per-frame bookkeeping: worker messages, the play path.
+    pub fn tick(&mut self, dt: f64) {
+        self.worker.poll(self.design_rev);
+        if self.config.playing {
+            let t = self.config.path_t + dt / 20.0;
+            self.config.set_path(&self.design, t);
+            self.refresh_collisions();
+        }
+    }
+}
+
+impl AppState {
+    /// The global indices as CSV (name, unit, μ_α, μ_φ, μ_r, inert).
+    pub fn indices_csv(&self) -> String {
+        let g = &self.analysis.indices;
+        let mut out = String::from("name,unit,mu_alpha,mu_phi,mu_r,inert\n");
+        for k in 0..48 {
+            out.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                crate::error_model::sources::source_name(k),
+                crate::error_model::sources::source_unit(k),
+                g.mu_alpha[k],
+                g.mu_phi[k],
+                g.mu_r[k],
+                g.inert[k]
+            ));
+        }
+        out
+    }
+
+    /// The current tolerances as CSV (kind, unit, σ, ±3σ).
+    pub fn tolerances_csv(&self) -> String {
+        let mut out = String::from("kind,unit,sigma,tolerance\n");
+        for k in 0..N_KINDS {
+            out.push_str(&format!(
+                "{},{},{},{}\n",
+                crate::error_model::sources::KINDS[k],
+                crate::error_model::sources::kind_unit(k),
+                self.sigma[k],
+                3.0 * self.sigma[k]
+            ));
+        }
+        out
+    }
+}
