@@ -51,6 +51,22 @@ pub enum DesignError {
     BetaLimits { beta3_min: f64, beta12_max: f64 },
 }
 
+impl DesignError {
+    /// The dotted name of the field the error is about (the first one it names).
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            DesignError::NotFinite { field, .. }
+            | DesignError::NotPositive { field, .. }
+            | DesignError::Negative { field, .. } => Some(field),
+            DesignError::SpacingTooLarge { .. } => Some("platform.joint_spacing"),
+            DesignError::TaskRho { .. } => Some("task.rho_min"),
+            DesignError::TaskZ { .. } => Some("task.z_min"),
+            DesignError::BetaLimits { .. } => Some("limits.beta3_min_deg"),
+            DesignError::Io { .. } | DesignError::Parse { .. } => None,
+        }
+    }
+}
+
 /// Chains 1 and 2 (identical by design).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

@@ -93,8 +93,8 @@ impl FullCircleApp {
 
     fn export(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.label("file stem");
-            ui.text_edit_singleline(&mut self.state.export_path);
+            let label = ui.label("file stem");
+            ui.text_edit_singleline(&mut self.state.export_path).labelled_by(label.id);
         });
         let stem = self.state.export_path.clone();
         if ui.button("save viewport PNG").clicked() {

@@ -158,7 +158,7 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     let (ba, bp) = (s.design.allocation.sigma_alpha_max_urad, s.design.allocation.sigma_phi_max_urad);
     let line = |ui: &mut egui::Ui, name: &str, v: f64, bound: f64| {
         let color = if v <= bound * (1.0 + 1e-9) { GREEN } else { RED };
-        ui.colored_label(color, format!("max {name} = {v:.3} µrad (bound {bound:.3}) {}", if v <= bound * (1.0 + 1e-9) { "✔" } else { "✘ exceeds" }));
+        ui.colored_label(color, format!("max {name} = {v:.3} µrad (bound {bound:.3}) {}", if v <= bound * (1.0 + 1e-9) { "ok" } else { "EXCEEDS" }));
     };
     line(ui, "σ(δα)", a, ba);
     line(ui, "σ(δφ)", p, bp);
@@ -192,8 +192,8 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
 /// The GA on the worker: run / cancel, progress, convergence, result table, apply.
 pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
-        ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.ga_seed));
+        let label = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut s.ga_seed)).labelled_by(label.id);
         if ui.button("run GA").clicked() {
             let ctx = ui.ctx().clone();
             s.start_ga(s.ga_seed, move || ctx.request_repaint());
@@ -307,7 +307,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         ui.colored_label(GREEN, "no interference between links and struts here");
     } else {
         for c in &s.collisions {
-            ui.colored_label(RED, format!("{} ⟷ {}", c.names.0, c.names.1));
+            ui.colored_label(RED, format!("{} <-> {}", c.names.0, c.names.1));
         }
     }
     if ui.button("sweep the task section").clicked() {
@@ -320,7 +320,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
             ui.colored_label(RED, format!("sweep: {} colliding nodes", hits.len()));
             egui::ScrollArea::vertical().max_height(120.0).show(ui, |ui| {
                 for h in hits.iter().take(200) {
-                    ui.small(format!("ρ {:.1}, z {:.1}: {}", h.rho, h.z, h.pairs.iter().map(|(a, b)| format!("{a} ⟷ {b}")).collect::<Vec<_>>().join("; ")));
+                    ui.small(format!("ρ {:.1}, z {:.1}: {}", h.rho, h.z, h.pairs.iter().map(|(a, b)| format!("{a} <-> {b}")).collect::<Vec<_>>().join("; ")));
                 }
             });
         }
@@ -335,10 +335,10 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     egui::Grid::new("design").num_columns(2).striped(true).show(ui, |ui| {
         let names = draft.fields();
         for (i, (name, _)) in names.iter().enumerate() {
-            ui.label(*name);
+            let label = ui.label(*name);
             let slot = field_mut(&mut draft, i);
             let mut v = *slot;
-            if ui.add(egui::DragValue::new(&mut v).speed(0.5).max_decimals(4)).changed() {
+            if ui.add(egui::DragValue::new(&mut v).speed(0.5).max_decimals(4)).labelled_by(label.id).changed() {
                 *slot = v;
                 edited = true;
             }
@@ -362,8 +362,8 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     ui.horizontal(|ui| {
-        ui.label("file");
-        ui.text_edit_singleline(&mut s.editor.path);
+        let label = ui.label("file");
+        ui.text_edit_singleline(&mut s.editor.path).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {

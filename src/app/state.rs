@@ -306,17 +306,7 @@ impl AppState {
     pub fn apply_draft(&mut self) -> bool {
         match self.editor.draft.validate() {
             Err(e) => {
-                let msg = e.to_string();
-                let field = self
-                    .editor
-                    .draft
-                    .fields()
-                    .iter()
-                    .map(|(f, _)| *f)
-                    .find(|f| msg.contains(f))
-                    .unwrap_or("")
-                    .to_string();
-                self.editor.error = Some((field, msg));
+                self.editor.error = Some((e.field().unwrap_or("").to_string(), e.to_string()));
                 false
             }
             Ok(()) => {

@@ -1,0 +1,171 @@
+//! The app's state logic without any UI: configuration, tolerances, the GA worker and its
+//! messages, design changes.
+
+use fullcircle::analysis::sensitivity::PoseField;
+use fullcircle::app::state::{AppState, ConfigStatus, DriveMode};
+use fullcircle::app::worker::WorkerStatus;
+use fullcircle::design::Design;
+use fullcircle::kinematics;
+use fullcircle::scene::FieldKind;
+use std::time::{Duration, Instant};
+
+fn wait_until(state: &mut AppState, what: impl Fn(&AppState) -> bool) {
+    let t0 = Instant::now();
+    while !what(state) {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out; status {:?}", state.worker.status);
+        std::thread::sleep(Duration::from_millis(5));
+        state.tick(0.0);
+    }
+}
+
+#[test]
+fn motors_drive_fk_and_pose_drives_ik() {
+    let d = Design::default();
+    let mut s = AppState::new(d.clone());
+    let before = s.config.config.pose;
+    let mut m = s.config.motors_deg;
+    m[2] += 5.0;
+    assert!(s.config.set_motors(&d, m));
+    assert_ne!(s.config.config.pose, before);
+    // The new pose is the FK of the motor angles; IK of it gives them back.
+    let back = kinematics::inverse(&d, s.config.config.pose).unwrap().motors().0.map(f64::to_degrees);
+    for i in 0..3 {
+        assert!((back[i] - m[i]).abs() < 1e-7);
+    }
+    // The pose inputs follow.
+    assert!((s.config.pose[1] - s.config.config.pose.rho).abs() < 1e-12);
+    s.config.mode = DriveMode::Pose;
+    assert!(s.config.set_pose(&d, [45.0, 500.0, 120.0]));
+    assert!((s.config.config.pose.theta0.to_degrees() - 45.0).abs() < 1e-9);
+    assert!((s.config.motors_deg[0] - s.config.config.motors().0[0].to_degrees()).abs() < 1e-12);
+}
+
+#[test]
+fn unreachable_inputs_keep_the_last_valid_pose() {
+    let d = Design::default();
+    let mut s = AppState::new(d.clone());
+    let valid = s.config.config;
+    assert!(!s.config.set_pose(&d, [10.0, 2000.0, 0.0]));
+    assert!(matches!(s.config.status, ConfigStatus::Unreachable(_)));
+    assert_eq!(s.config.config, valid);
+    assert!(!s.config.set_motors(&d, [90.0, 90.0, 60.0]));
+    assert_eq!(s.config.config, valid);
+    // Back to a valid input clears the status.
+    assert!(s.config.set_pose(&d, [10.0, 475.0, 100.0]));
+    assert_eq!(s.config.status, ConfigStatus::Ok);
+    // Every point of the play path is reachable and finite.
+    for k in 0..=100 {
+        s.config.set_path(&d, k as f64 / 100.0);
+        assert!(!matches!(s.config.status, ConfigStatus::Unreachable(_)), "t = {}", k as f64 / 100.0);
+        assert!(s.config.config.pose.rho.is_finite());
+    }
+}
+
+#[test]
+fn beta_warning_is_reported() {
+    let mut d = Design::default();
+    d.limits.beta12_max_deg = 60.0;
+    let s = AppState::new(d);
+    assert!(matches!(s.config.status, ConfigStatus::BetaWarning([false, false, true])), "{:?}", s.config.status);
+}
+
+#[test]
+fn tolerances_update_the_map_and_the_readouts() {
+    let mut s = AppState::new(Design::default());
+    let (a0, p0) = s.max_sigmas();
+    // At the certified optimum both bounds are met.
+    assert!(a0 <= s.design.allocation.sigma_alpha_max_urad * (1.0 + 1e-6));
+    assert!(p0 <= s.design.allocation.sigma_phi_max_urad * (1.0 + 1e-6));
+    let ring0 = s.ring.clone();
+    let mut sigma = s.sigma;
+    sigma[0] *= 2.0; // dld12
+    s.set_sigma(sigma);
+    let (a1, _) = s.max_sigmas();
+    assert!(a1 > a0);
+    assert_ne!(s.ring.values, ring0.values);
+    assert!(s.ring.max > ring0.max);
+    s.set_field(FieldKind::Pose(PoseField::Phi));
+    assert_eq!(s.ring.kind, FieldKind::Pose(PoseField::Phi));
+    // NaN or out-of-range input is clamped, never stored.
+    s.set_sigma([f64::NAN; 9]);
+    assert!(s.sigma.iter().all(|v| v.is_finite() && *v <= s.design.allocation.sigma_upper));
+}
+
+#[test]
+fn ga_worker_completes_and_applies() {
+    let mut s = AppState::new(Design::default());
+    s.set_sigma([1.0; 9]);
+    s.start_ga(3, || {});
+    assert!(s.worker.running());
+    wait_until(&mut s, |s| s.worker.status == WorkerStatus::Done);
+    assert_eq!(s.worker.convergence.len(), 400);
+    let before = s.sigma;
+    assert!(s.apply_ga_result());
+    assert_ne!(s.sigma, before);
+    let e = s.analysis.problem.evaluate(s.sigma);
+    assert!(e.feasible);
+    let opt = s.analysis.optimum.as_ref().unwrap().evaluation.cost;
+    assert!(e.cost <= 1.05 * opt);
+}
+
+#[test]
+fn ga_worker_cancels_and_new_run_replaces_old() {
+    let mut s = AppState::new(Design::default());
+    s.start_ga(1, || {});
+    s.start_ga(2, || {}); // cancels run 1
+    s.worker.cancel();
+    wait_until(&mut s, |s| matches!(s.worker.status, WorkerStatus::Cancelled { .. }));
+    // Nothing to apply after a cancel.
+    assert!(!s.apply_ga_result());
+}
+
+#[test]
+fn result_for_a_changed_design_is_discarded() {
+    let mut s = AppState::new(Design::default());
+    s.start_ga(5, || {});
+    // Change the design while it runs: the run is cancelled, nothing applies.
+    let mut d = Design::default();
+    d.chain12.active_length = 330.0;
+    s.editor.draft = d;
+    assert!(s.apply_draft());
+    assert_eq!(s.design_rev, 1);
+    wait_until(&mut s, |s| !s.worker.running());
+    std::thread::sleep(Duration::from_millis(50));
+    s.tick(0.0);
+    assert!(s.worker.result_for(s.design_rev).is_none());
+    assert!(!s.apply_ga_result());
+}
+
+#[test]
+fn invalid_design_edit_names_the_field_and_keeps_the_design() {
+    let mut s = AppState::new(Design::default());
+    let mut d = Design::default();
+    d.platform.joint_spacing = 900.0;
+    s.editor.draft = d;
+    assert!(!s.apply_draft());
+    let (field, msg) = s.editor.error.clone().unwrap();
+    assert_eq!(field, "platform.joint_spacing");
+    assert!(msg.contains("900"));
+    assert_eq!(s.design, Design::default());
+    assert_eq!(s.design_rev, 0);
+}
+
+#[test]
+fn exports_are_csv() {
+    let s = AppState::new(Design::default());
+    let csv = s.indices_csv();
+    assert_eq!(csv.lines().count(), 49);
+    assert!(csv.starts_with("name,unit,mu_alpha,mu_phi,mu_r,inert"));
+    let t = s.tolerances_csv();
+    assert_eq!(t.lines().count(), 10);
+    assert!(t.contains("dld12,µm,"));
+}
+
+#[test]
+fn interference_sweep_runs() {
+    let mut s = AppState::new(Design::default());
+    s.sweep_collisions();
+    let hits = s.sweep.as_ref().unwrap();
+    // Every reported pair names two parts.
+    assert!(hits.iter().all(|h| h.pairs.iter().all(|(a, b)| !a.is_empty() && !b.is_empty())));
+}

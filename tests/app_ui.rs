@@ -1,0 +1,112 @@
+//! egui_kittest tests of the app's panels (no window): sliders drive the readout, an
+//! unreachable setting is shown, the GA runs on the worker and its result applies, cancel
+//! stops it; UI snapshots with thresholds.
+
+use egui::accesskit::Role;
+use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
+use fullcircle::app::state::ConfigStatus;
+use fullcircle::app::worker::WorkerStatus;
+use fullcircle::app::{FullCircleApp, Tab};
+use fullcircle::design::Design;
+use std::time::{Duration, Instant};
+
+fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = tab;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(460.0, 760.0))
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
+    h.run();
+    h
+}
+
+fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
+    let t0 = Instant::now();
+    while !what(h.state()) {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out: {:?}", h.state().state.worker.status);
+        std::thread::sleep(Duration::from_millis(5));
+        h.state_mut().state.tick(0.0);
+        h.step();
+    }
+    h.run();
+}
+
+#[test]
+fn moving_a_motor_slider_changes_the_pose_readout() {
+    let mut h = harness(Tab::Configuration);
+    let z0 = h.state().state.config.config.pose.z;
+    let shown0 = format!("{:9.3} mm", z0);
+    assert!(h.query_by_label(&shown0).is_some(), "readout shows z = {shown0}");
+    h.get_by_role_and_label(Role::Slider, "φ3 (°)").set_value_accesskit(70.0);
+    h.run();
+    let s = &h.state().state;
+    assert!((s.config.motors_deg[2] - 70.0).abs() < 1e-9, "{:?}", s.config.motors_deg);
+    let z1 = s.config.config.pose.z;
+    assert!((z1 - z0).abs() > 1.0, "z {z0} -> {z1}");
+    let shown1 = format!("{:9.3} mm", z1);
+    assert!(h.query_by_label(&shown1).is_some(), "readout shows the new z {shown1}");
+    assert!(h.query_by_label(&shown0).is_none());
+}
+
+#[test]
+fn an_unreachable_setting_shows_the_warning() {
+    let mut h = harness(Tab::Configuration);
+    let phi1 = h.state().state.config.motors_deg[0];
+    let before = h.state().state.config.config;
+    // φ2 = φ1 puts θ1 at 0: no configuration.
+    h.get_by_role_and_label(Role::Slider, "φ2 (°)").set_value_accesskit(phi1);
+    h.run();
+    assert!(matches!(h.state().state.config.status, ConfigStatus::Unreachable(_)));
+    assert_eq!(h.state().state.config.config, before, "the last valid pose stays drawn");
+    assert!(h.query_by_label_contains("UNREACHABLE").is_some());
+}
+
+#[test]
+fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
+    let mut h = harness(Tab::Allocation);
+    h.state_mut().state.set_sigma([1.0; 9]);
+    h.get_by_label("run GA").click();
+    h.run();
+    assert!(h.state().state.worker.running() || h.state().state.worker.status == WorkerStatus::Done);
+    step_until(&mut h, |a| a.state.worker.status == WorkerStatus::Done);
+    assert!(!h.query_all_by_label_contains("certified optimum").collect::<Vec<_>>().is_empty());
+    let before = h.state().state.sigma;
+    h.get_by_label("apply to the tolerance sliders").click();
+    h.run();
+    let after = h.state().state.sigma;
+    assert_ne!(before, after);
+    assert_eq!(Some(after), h.state().state.worker.result_for(0));
+    // The tolerance panel's slider shows the applied σ.
+    h.state_mut().tab = Tab::Tolerances;
+    h.run();
+    let shown = format!("±{:.3} µm", 3.0 * after[0]);
+    assert!(h.query_by_label(&shown).is_some(), "tolerance panel shows {shown}");
+}
+
+#[test]
+fn cancel_stops_the_ga() {
+    let mut h = harness(Tab::Allocation);
+    h.get_by_label("run GA").click();
+    h.run();
+    h.get_by_label("cancel").click();
+    h.run();
+    step_until(&mut h, |a| matches!(a.state.worker.status, WorkerStatus::Cancelled { .. }));
+    assert!(h.query_by_label_contains("cancelled after").is_some());
+    assert!(h.state().state.worker.result_for(0).is_none());
+}
+
+#[test]
+fn ui_snapshots() {
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    let mut results = egui_kittest::SnapshotResults::new();
+    for (tab, name) in [
+        (Tab::Configuration, "panel-configuration"),
+        (Tab::Tolerances, "panel-tolerances"),
+        (Tab::Sensitivity, "panel-sensitivity"),
+    ] {
+        let mut h = harness(tab);
+        results.add(h.try_snapshot_options(name, &options));
+        results.extend_harness(&mut h);
+    }
+    results.unwrap();
+}
