@@ -15,10 +15,14 @@ use std::time::Duration;
 fn analysis(c: &mut Criterion) {
     let d = Design::default();
     let big = GridSize::new(351, 201).unwrap();
-    c.bench_function("global_indices_71x41", |b| b.iter(|| GlobalIndices::compute(&d, black_box(DEFAULT_GRID))));
+    c.bench_function("global_indices_71x41", |b| {
+        b.iter(|| GlobalIndices::compute(&d, black_box(DEFAULT_GRID)))
+    });
     let mut g = c.benchmark_group("slow");
     g.sample_size(10).measurement_time(Duration::from_secs(4));
-    g.bench_function("kind_maps_351x201", |b| b.iter(|| KindGrid::compute(&d, black_box(big))));
+    g.bench_function("kind_maps_351x201", |b| {
+        b.iter(|| KindGrid::compute(&d, black_box(big)))
+    });
     let kinds = KindGrid::compute(&d, big);
     let mut out = Vec::new();
     let mut sigma = [1.0, 2.0, 3.0, 4.0, 0.5, 1.5, 2.5, 3.5, 4.5];
@@ -29,13 +33,32 @@ fn analysis(c: &mut Criterion) {
         })
     });
     let problem = Problem::new(&d, &KindGrid::compute(&d, DEFAULT_GRID));
-    g.bench_function("certified_optimum", |b| b.iter(|| optimum::solve(black_box(&problem)).unwrap()));
+    g.bench_function("certified_optimum", |b| {
+        b.iter(|| optimum::solve(black_box(&problem)).unwrap())
+    });
     g.bench_function("ga_50x400", |b| {
-        b.iter(|| ga::run(black_box(&problem), &ga::GaSettings::default(), &mut |_| {}, &AtomicBool::new(false)).unwrap())
+        b.iter(|| {
+            ga::run(
+                black_box(&problem),
+                &ga::GaSettings::default(),
+                &mut |_| {},
+                &AtomicBool::new(false),
+            )
+            .unwrap()
+        })
     });
     let opt = optimum::solve(&problem).unwrap().evaluation.sigma;
     g.bench_function("montecarlo_2000_15x9", |b| {
-        b.iter(|| montecarlo::run(&d, black_box(&opt), &MonteCarloSettings::default(), &|_| {}, &AtomicBool::new(false)).unwrap())
+        b.iter(|| {
+            montecarlo::run(
+                &d,
+                black_box(&opt),
+                &MonteCarloSettings::default(),
+                &|_| {},
+                &AtomicBool::new(false),
+            )
+            .unwrap()
+        })
     });
     g.finish();
 }

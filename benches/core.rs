@@ -9,7 +9,11 @@ use std::hint::black_box;
 
 fn core(c: &mut Criterion) {
     let d = Design::default();
-    let pose = Pose { theta0: 0.7, rho: 480.0, z: 120.0 };
+    let pose = Pose {
+        theta0: 0.7,
+        rho: 480.0,
+        z: 120.0,
+    };
     c.bench_function("ik_plus_error_maps", |b| {
         b.iter(|| {
             let config = kinematics::inverse(&d, black_box(pose)).unwrap();

@@ -252,8 +252,7 @@ impl Design {
 
     /// Parses and validates a design from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, DesignError> {
-        let design: Design =
-            toml::from_str(text).map_err(|e| one_line_toml_error(text, &e))?;
+        let design: Design = toml::from_str(text).map_err(|e| one_line_toml_error(text, &e))?;
         design.validate()?;
         Ok(design)
     }
@@ -379,7 +378,9 @@ impl Design {
             });
         }
         let l = &self.limits;
-        if !(0.0 < l.beta3_min_deg && l.beta3_min_deg < l.beta12_max_deg && l.beta12_max_deg < 180.0)
+        if !(0.0 < l.beta3_min_deg
+            && l.beta3_min_deg < l.beta12_max_deg
+            && l.beta12_max_deg < 180.0)
         {
             return Err(DesignError::BetaLimits {
                 beta3_min: l.beta3_min_deg,
@@ -466,8 +467,14 @@ mod tests {
         let cases: &[(&str, &str)] = &[
             ("[chain12]\nactive_length = -1.0", "chain12.active_length"),
             ("[chain3]\nstrut_length = 0.0", "chain3.strut_length"),
-            ("[platform]\nattach_setback = -5.0", "platform.attach_setback"),
-            ("[platform]\njoint_spacing = 500.0", "platform.joint_spacing"),
+            (
+                "[platform]\nattach_setback = -5.0",
+                "platform.attach_setback",
+            ),
+            (
+                "[platform]\njoint_spacing = 500.0",
+                "platform.joint_spacing",
+            ),
             ("[task]\nrho_min = 700.0", "task.rho_min"),
             ("[task]\nz_min = 300.0", "task.z_min"),
             ("[limits]\nbeta3_min_deg = 150.0", "limits.beta3_min_deg"),

@@ -39,7 +39,11 @@ pub enum KinematicsError {
     OnAxis { rho_mm: f64 },
     /// The chain cannot reach the point (the `acos` argument is outside [−1, 1]).
     #[error("unreachable: {chain} cannot reach (rho = {rho_mm:.3} mm, z = {z_mm:.3} mm)")]
-    OutOfReach { chain: Chain, rho_mm: f64, z_mm: f64 },
+    OutOfReach {
+        chain: Chain,
+        rho_mm: f64,
+        z_mm: f64,
+    },
     /// The chain reaches the point only with a joint angle outside its range.
     #[error("unreachable: {chain} needs {angle} = {value_deg:.3}°, outside {range}")]
     AngleOutOfRange {
@@ -251,7 +255,11 @@ pub fn local_geometry(design: &Design, rho: f64, z: f64, t1: f64, t3: f64) -> Ch
         Vec3::new(t2.cos(), t2.sin(), 0.0),
         Vec3::new(t3.cos(), 0.0, t3.sin()),
     ];
-    let b = [Vec3::zeros(), Vec3::zeros(), Vec3::new(0.0, 0.0, design.h())];
+    let b = [
+        Vec3::zeros(),
+        Vec3::zeros(),
+        Vec3::new(0.0, 0.0, design.h()),
+    ];
     let c = [b[0] + l1 * u[0], b[1] + l1 * u[1], b[2] + l13 * u[2]];
     let a = [
         p + Vec3::new(0.0, l0, 0.0),
@@ -259,12 +267,16 @@ pub fn local_geometry(design: &Design, rho: f64, z: f64, t1: f64, t3: f64) -> Ch
         p + Vec3::new(-design.s(), 0.0, design.b0()),
     ];
     let n = [Vec3::z(), Vec3::z(), Vec3::y()];
-    let w = [
-        (a[0] - c[0]) / l2,
-        (a[1] - c[1]) / l2,
-        (a[2] - c[2]) / l23,
-    ];
-    ChainGeometry { p, b, c, a, u, n, w }
+    let w = [(a[0] - c[0]) / l2, (a[1] - c[1]) / l2, (a[2] - c[2]) / l23];
+    ChainGeometry {
+        p,
+        b,
+        c,
+        a,
+        u,
+        n,
+        w,
+    }
 }
 
 /// Inverse kinematics (MODEL.md §2): the configuration of a pose, or a typed error naming

@@ -2,10 +2,10 @@
 //!
 //! Data flows one way: design → kinematics → error model → analysis → scene → render → app.
 
+pub mod analysis;
+pub mod app;
 pub mod design;
 pub mod error_model;
 pub mod kinematics;
-pub mod analysis;
-pub mod scene;
 pub mod render;
-pub mod app;
+pub mod scene;

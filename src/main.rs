@@ -31,7 +31,12 @@ pub struct Cli {
     #[arg(long, value_name = "WxH", default_value = "1280x800")]
     pub size: String,
     /// Motor angles φ1,φ2,φ3 in degrees.
-    #[arg(long, value_name = "φ1,φ2,φ3", allow_hyphen_values = true, conflicts_with = "pose")]
+    #[arg(
+        long,
+        value_name = "φ1,φ2,φ3",
+        allow_hyphen_values = true,
+        conflicts_with = "pose"
+    )]
     pub angles: Option<String>,
     /// Platform position x,y,z in mm.
     #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]

@@ -12,7 +12,11 @@ use std::time::{Duration, Instant};
 fn wait_until(state: &mut AppState, what: impl Fn(&AppState) -> bool) {
     let t0 = Instant::now();
     while !what(state) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out; status {:?}", state.worker.status);
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "timed out; status {:?}",
+            state.worker.status
+        );
         std::thread::sleep(Duration::from_millis(5));
         state.tick(0.0);
     }
@@ -28,7 +32,11 @@ fn motors_drive_fk_and_pose_drives_ik() {
     assert!(s.config.set_motors(&d, m));
     assert_ne!(s.config.config.pose, before);
     // The new pose is the FK of the motor angles; IK of it gives them back.
-    let back = kinematics::inverse(&d, s.config.config.pose).unwrap().motors().0.map(f64::to_degrees);
+    let back = kinematics::inverse(&d, s.config.config.pose)
+        .unwrap()
+        .motors()
+        .0
+        .map(f64::to_degrees);
     for i in 0..3 {
         assert!((back[i] - m[i]).abs() < 1e-7);
     }
@@ -56,7 +64,11 @@ fn unreachable_inputs_keep_the_last_valid_pose() {
     // Every point of the play path is reachable and finite.
     for k in 0..=100 {
         s.config.set_path(&d, k as f64 / 100.0);
-        assert!(!matches!(s.config.status, ConfigStatus::Unreachable(_)), "t = {}", k as f64 / 100.0);
+        assert!(
+            !matches!(s.config.status, ConfigStatus::Unreachable(_)),
+            "t = {}",
+            k as f64 / 100.0
+        );
         assert!(s.config.config.pose.rho.is_finite());
     }
 }
@@ -66,7 +78,14 @@ fn beta_warning_is_reported() {
     let mut d = Design::default();
     d.limits.beta12_max_deg = 60.0;
     let s = AppState::new(d);
-    assert!(matches!(s.config.status, ConfigStatus::BetaWarning([false, false, true])), "{:?}", s.config.status);
+    assert!(
+        matches!(
+            s.config.status,
+            ConfigStatus::BetaWarning([false, false, true])
+        ),
+        "{:?}",
+        s.config.status
+    );
 }
 
 #[test]
@@ -88,7 +107,11 @@ fn tolerances_update_the_map_and_the_readouts() {
     assert_eq!(s.ring.kind, FieldKind::Pose(PoseField::Phi));
     // NaN or out-of-range input is clamped, never stored.
     s.set_sigma([f64::NAN; 9]);
-    assert!(s.sigma.iter().all(|v| v.is_finite() && *v <= s.design.allocation.sigma_upper));
+    assert!(
+        s.sigma
+            .iter()
+            .all(|v| v.is_finite() && *v <= s.design.allocation.sigma_upper)
+    );
 }
 
 #[test]
@@ -114,7 +137,9 @@ fn ga_worker_cancels_and_new_run_replaces_old() {
     s.start_ga(1, || {});
     s.start_ga(2, || {}); // cancels run 1
     s.worker.cancel();
-    wait_until(&mut s, |s| matches!(s.worker.status, WorkerStatus::Cancelled { .. }));
+    wait_until(&mut s, |s| {
+        matches!(s.worker.status, WorkerStatus::Cancelled { .. })
+    });
     // Nothing to apply after a cancel.
     assert!(!s.apply_ga_result());
 }
@@ -167,5 +192,8 @@ fn interference_sweep_runs() {
     s.sweep_collisions();
     let hits = s.sweep.as_ref().unwrap();
     // Every reported pair names two parts.
-    assert!(hits.iter().all(|h| h.pairs.iter().all(|(a, b)| !a.is_empty() && !b.is_empty())));
+    assert!(
+        hits.iter()
+            .all(|h| h.pairs.iter().all(|(a, b)| !a.is_empty() && !b.is_empty()))
+    );
 }

@@ -23,7 +23,11 @@ fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
     let t0 = Instant::now();
     while !what(h.state()) {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out: {:?}", h.state().state.worker.status);
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "timed out: {:?}",
+            h.state().state.worker.status
+        );
         std::thread::sleep(Duration::from_millis(5));
         h.state_mut().state.tick(0.0);
         h.step();
@@ -36,15 +40,26 @@ fn moving_a_motor_slider_changes_the_pose_readout() {
     let mut h = harness(Tab::Configuration);
     let z0 = h.state().state.config.config.pose.z;
     let shown0 = format!("{:9.3} mm", z0);
-    assert!(h.query_by_label(&shown0).is_some(), "readout shows z = {shown0}");
-    h.get_by_role_and_label(Role::Slider, "φ3 (°)").set_value_accesskit(70.0);
+    assert!(
+        h.query_by_label(&shown0).is_some(),
+        "readout shows z = {shown0}"
+    );
+    h.get_by_role_and_label(Role::Slider, "φ3 (°)")
+        .set_value_accesskit(70.0);
     h.run();
     let s = &h.state().state;
-    assert!((s.config.motors_deg[2] - 70.0).abs() < 1e-9, "{:?}", s.config.motors_deg);
+    assert!(
+        (s.config.motors_deg[2] - 70.0).abs() < 1e-9,
+        "{:?}",
+        s.config.motors_deg
+    );
     let z1 = s.config.config.pose.z;
     assert!((z1 - z0).abs() > 1.0, "z {z0} -> {z1}");
     let shown1 = format!("{:9.3} mm", z1);
-    assert!(h.query_by_label(&shown1).is_some(), "readout shows the new z {shown1}");
+    assert!(
+        h.query_by_label(&shown1).is_some(),
+        "readout shows the new z {shown1}"
+    );
     assert!(h.query_by_label(&shown0).is_none());
 }
 
@@ -54,10 +69,18 @@ fn an_unreachable_setting_shows_the_warning() {
     let phi1 = h.state().state.config.motors_deg[0];
     let before = h.state().state.config.config;
     // φ2 = φ1 puts θ1 at 0: no configuration.
-    h.get_by_role_and_label(Role::Slider, "φ2 (°)").set_value_accesskit(phi1);
+    h.get_by_role_and_label(Role::Slider, "φ2 (°)")
+        .set_value_accesskit(phi1);
     h.run();
-    assert!(matches!(h.state().state.config.status, ConfigStatus::Unreachable(_)));
-    assert_eq!(h.state().state.config.config, before, "the last valid pose stays drawn");
+    assert!(matches!(
+        h.state().state.config.status,
+        ConfigStatus::Unreachable(_)
+    ));
+    assert_eq!(
+        h.state().state.config.config,
+        before,
+        "the last valid pose stays drawn"
+    );
     assert!(h.query_by_label_contains("UNREACHABLE").is_some());
 }
 
@@ -67,9 +90,15 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.state_mut().state.set_sigma([1.0; 9]);
     h.get_by_label("run GA").click();
     h.run();
-    assert!(h.state().state.worker.running() || h.state().state.worker.status == WorkerStatus::Done);
+    assert!(
+        h.state().state.worker.running() || h.state().state.worker.status == WorkerStatus::Done
+    );
     step_until(&mut h, |a| a.state.worker.status == WorkerStatus::Done);
-    assert!(!h.query_all_by_label_contains("certified optimum").collect::<Vec<_>>().is_empty());
+    assert!(
+        !h.query_all_by_label_contains("certified optimum")
+            .collect::<Vec<_>>()
+            .is_empty()
+    );
     let before = h.state().state.sigma;
     h.get_by_label("apply to the tolerance sliders").click();
     h.run();
@@ -80,7 +109,10 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.state_mut().tab = Tab::Tolerances;
     h.run();
     let shown = format!("±{:.3} µm", 3.0 * after[0]);
-    assert!(h.query_by_label(&shown).is_some(), "tolerance panel shows {shown}");
+    assert!(
+        h.query_by_label(&shown).is_some(),
+        "tolerance panel shows {shown}"
+    );
 }
 
 #[test]
@@ -90,7 +122,9 @@ fn cancel_stops_the_ga() {
     h.run();
     h.get_by_label("cancel").click();
     h.run();
-    step_until(&mut h, |a| matches!(a.state.worker.status, WorkerStatus::Cancelled { .. }));
+    step_until(&mut h, |a| {
+        matches!(a.state.worker.status, WorkerStatus::Cancelled { .. })
+    });
     assert!(h.query_by_label_contains("cancelled after").is_some());
     assert!(h.state().state.worker.result_for(0).is_none());
 }

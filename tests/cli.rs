@@ -21,7 +21,10 @@ pub fn json(args: &[&str]) -> Value {
         String::from_utf8_lossy(&out.stderr)
     );
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!("{args:?}: stdout is not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout))
+        panic!(
+            "{args:?}: stdout is not JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
     })
 }
 
@@ -31,8 +34,16 @@ pub fn fails(args: &[&str], needle: &str) {
     let out = run(args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{args:?} should fail");
-    assert!(out.stdout.is_empty(), "{args:?} printed on stdout: {}", String::from_utf8_lossy(&out.stdout));
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+    assert!(
+        out.stdout.is_empty(),
+        "{args:?} printed on stdout: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: not one line: {err}"
+    );
     assert!(err.contains(needle), "{args:?}: '{needle}' not in: {err}");
     assert!(!err.contains("panicked"), "{err}");
 }
@@ -45,7 +56,11 @@ fn temp_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
 }
 
 fn arr(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -79,7 +94,10 @@ fn fk_inverts_ik_through_the_cli() {
 fn errmap_json_shape() {
     let v = json(&["errmap", "--pose", "500,0,100", "--json"]);
     let o = &v["orientation"];
-    assert_eq!(o["rows"], serde_json::json!(["theta_r", "theta_t", "theta_z"]));
+    assert_eq!(
+        o["rows"],
+        serde_json::json!(["theta_r", "theta_t", "theta_z"])
+    );
     assert_eq!(o["sources"].as_array().unwrap().len(), 15);
     assert_eq!(o["sources"][0], "dld1");
     assert_eq!(o["J"].as_array().unwrap().len(), 3);
@@ -100,7 +118,14 @@ fn exact_json_toml_and_json_errors() {
         "e.toml",
         "[chain1]\ndl2_1 = 1.0\nuC_r = 10.0\n[chain3]\ndb_r = -2.0\n",
     );
-    let v = json(&["exact", "--pose", "500,0,100", "--errors", toml.to_str().unwrap(), "--json"]);
+    let v = json(&[
+        "exact",
+        "--pose",
+        "500,0,100",
+        "--errors",
+        toml.to_str().unwrap(),
+        "--json",
+    ]);
     let dr = arr(&v["dr_um"]);
     let fo = arr(&v["first_order"]["dr_um"]);
     for i in 0..3 {
@@ -108,11 +133,30 @@ fn exact_json_toml_and_json_errors() {
     }
     assert_eq!(arr(&v["theta_urad"]).len(), 3);
     assert!(v["iterations"].as_u64().unwrap() >= 1);
-    let (_d2, js) = temp_file("e.json", r#"{"chain1": {"dl2_1": 1.0, "uC_r": 10.0}, "chain3": {"db_r": -2.0}}"#);
-    let w = json(&["exact", "--pose", "500,0,100", "--errors", js.to_str().unwrap(), "--json"]);
+    let (_d2, js) = temp_file(
+        "e.json",
+        r#"{"chain1": {"dl2_1": 1.0, "uC_r": 10.0}, "chain3": {"db_r": -2.0}}"#,
+    );
+    let w = json(&[
+        "exact",
+        "--pose",
+        "500,0,100",
+        "--errors",
+        js.to_str().unwrap(),
+        "--json",
+    ]);
     assert_eq!(v["dr_um"], w["dr_um"]);
     let (_d3, bad) = temp_file("bad.toml", "[chain1]\ndl3 = 1.0\n");
-    fails(&["exact", "--pose", "500,0,100", "--errors", bad.to_str().unwrap()], "dl3");
+    fails(
+        &[
+            "exact",
+            "--pose",
+            "500,0,100",
+            "--errors",
+            bad.to_str().unwrap(),
+        ],
+        "dl3",
+    );
 }
 
 #[test]
@@ -143,15 +187,54 @@ fn human_output_is_a_table_with_units() {
 #[test]
 fn bad_input_gives_one_line_and_nonzero_exit() {
     let (_d, malformed) = temp_file("m.toml", "[chain12\nactive_length = 1\n");
-    fails(&["ik", "--pose", "500,0,100", "--design", malformed.to_str().unwrap()], "line");
+    fails(
+        &[
+            "ik",
+            "--pose",
+            "500,0,100",
+            "--design",
+            malformed.to_str().unwrap(),
+        ],
+        "line",
+    );
     let (_d, neg) = temp_file("neg.toml", "[chain12]\nactive_length = -325.0\n");
-    fails(&["ik", "--pose", "500,0,100", "--design", neg.to_str().unwrap()], "chain12.active_length");
+    fails(
+        &[
+            "ik",
+            "--pose",
+            "500,0,100",
+            "--design",
+            neg.to_str().unwrap(),
+        ],
+        "chain12.active_length",
+    );
     let (_d, zero) = temp_file("zero.toml", "[platform]\njoint_spacing = 0\n");
-    fails(&["fk", "--angles", "90,270,60", "--design", zero.to_str().unwrap()], "platform.joint_spacing");
+    fails(
+        &[
+            "fk",
+            "--angles",
+            "90,270,60",
+            "--design",
+            zero.to_str().unwrap(),
+        ],
+        "platform.joint_spacing",
+    );
     let (_d, unknown) = temp_file("u.toml", "[platform]\nwidth = 3.0\n");
     fails(&["check-design", unknown.to_str().unwrap()], "width");
-    fails(&["ik", "--pose", "500,0,100", "--design", "/nonexistent/d.toml"], "/nonexistent/d.toml");
-    fails(&["check-design", "/nonexistent/d.toml"], "/nonexistent/d.toml");
+    fails(
+        &[
+            "ik",
+            "--pose",
+            "500,0,100",
+            "--design",
+            "/nonexistent/d.toml",
+        ],
+        "/nonexistent/d.toml",
+    );
+    fails(
+        &["check-design", "/nonexistent/d.toml"],
+        "/nonexistent/d.toml",
+    );
     fails(&["ik", "--pose", "nan,0,100"], "--pose");
     fails(&["ik", "--pose", "500,0"], "3 comma-separated");
     fails(&["ik", "--pose", "500,0,abc"], "abc");
@@ -162,11 +245,52 @@ fn bad_input_gives_one_line_and_nonzero_exit() {
     fails(&["fk", "--angles", "90,270,200"], "theta3");
     fails(&["fk", "--angles", "90,270"], "--angles");
     fails(&["fk", "--angles", "1e300,270,60"], "--angles");
-    fails(&["check-design", "assets/default-design.toml", "--grid", "1x5"], "at least 2");
-    fails(&["check-design", "assets/default-design.toml", "--grid", "100000x100000"], "nodes");
-    fails(&["check-design", "assets/default-design.toml", "--grid", "99999999999999999999x3"], "--grid");
-    fails(&["check-design", "assets/default-design.toml", "--grid", "7y3"], "--grid");
-    fails(&["exact", "--pose", "500,0,100", "--errors", "/nonexistent/e.toml"], "/nonexistent/e.toml");
+    fails(
+        &[
+            "check-design",
+            "assets/default-design.toml",
+            "--grid",
+            "1x5",
+        ],
+        "at least 2",
+    );
+    fails(
+        &[
+            "check-design",
+            "assets/default-design.toml",
+            "--grid",
+            "100000x100000",
+        ],
+        "nodes",
+    );
+    fails(
+        &[
+            "check-design",
+            "assets/default-design.toml",
+            "--grid",
+            "99999999999999999999x3",
+        ],
+        "--grid",
+    );
+    fails(
+        &[
+            "check-design",
+            "assets/default-design.toml",
+            "--grid",
+            "7y3",
+        ],
+        "--grid",
+    );
+    fails(
+        &[
+            "exact",
+            "--pose",
+            "500,0,100",
+            "--errors",
+            "/nonexistent/e.toml",
+        ],
+        "/nonexistent/e.toml",
+    );
     fails(&["nosuchcommand"], "nosuchcommand");
     fails(&["ik"], "--pose");
 }

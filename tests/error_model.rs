@@ -52,10 +52,26 @@ fn scaled(e: &PrimitiveErrors, f: f64) -> PrimitiveErrors {
     for i in 0..3 {
         let c = out.chain_mut(i);
         for v in [
-            &mut c.db_r, &mut c.db_t, &mut c.db_z, &mut c.ub_r, &mut c.ub_t, &mut c.ub_z,
-            &mut c.dl1, &mut c.uc_r, &mut c.uc_t, &mut c.uc_z, &mut c.de_c, &mut c.da_r,
-            &mut c.da_t, &mut c.da_z, &mut c.ua_r, &mut c.ua_t, &mut c.ua_z, &mut c.de_a,
-            &mut c.dl2_1, &mut c.dl2_2,
+            &mut c.db_r,
+            &mut c.db_t,
+            &mut c.db_z,
+            &mut c.ub_r,
+            &mut c.ub_t,
+            &mut c.ub_z,
+            &mut c.dl1,
+            &mut c.uc_r,
+            &mut c.uc_t,
+            &mut c.uc_z,
+            &mut c.de_c,
+            &mut c.da_r,
+            &mut c.da_t,
+            &mut c.da_z,
+            &mut c.ua_r,
+            &mut c.ua_t,
+            &mut c.ua_z,
+            &mut c.de_a,
+            &mut c.dl2_1,
+            &mut c.dl2_2,
         ] {
             *v *= f;
         }
@@ -85,7 +101,10 @@ fn first_order_agrees_with_exact_to_second_order() {
         let c = config(rho, z, theta0);
         let e = random_primitives(&mut rng, 1.0, 10.0);
         let (mr, mt) = mismatch(&d, &c, &e);
-        assert!(mr < 1e-3 && mt < 1e-3, "trial {trial}: mismatch {mr:e}, {mt:e}");
+        assert!(
+            mr < 1e-3 && mt < 1e-3,
+            "trial {trial}: mismatch {mr:e}, {mt:e}"
+        );
         let (hr, ht) = mismatch(&d, &c, &scaled(&e, 0.5));
         // The absolute mismatch is second order: halving the errors quarters it, so the
         // relative mismatch halves. Compare absolute mismatches directly:
@@ -98,8 +117,14 @@ fn first_order_agrees_with_exact_to_second_order() {
         let (a1, b1) = abs(&e);
         let (a2, b2) = abs(&scaled(&e, 0.5));
         let (ra, rb) = (a2 / a1, b2 / b1);
-        assert!((0.2..0.3).contains(&ra), "trial {trial}: position ratio {ra} ({a1:e} -> {a2:e})");
-        assert!((0.2..0.3).contains(&rb), "trial {trial}: orientation ratio {rb} ({b1:e} -> {b2:e})");
+        assert!(
+            (0.2..0.3).contains(&ra),
+            "trial {trial}: position ratio {ra} ({a1:e} -> {a2:e})"
+        );
+        assert!(
+            (0.2..0.3).contains(&rb),
+            "trial {trial}: orientation ratio {rb} ({b1:e} -> {b2:e})"
+        );
         assert!(hr < mr && ht < mt);
     }
 }
@@ -152,7 +177,12 @@ fn realise(k: usize, h: f64) -> PrimitiveErrors {
 #[test]
 fn every_column_matches_central_differences_of_exact() {
     let d = Design::default();
-    for &(rho, z, th0) in &[(300.0, 0.0, 0.3), (475.0, 100.0, 2.0), (650.0, 200.0, 5.0), (400.0, 170.0, 4.1)] {
+    for &(rho, z, th0) in &[
+        (300.0, 0.0, 0.3),
+        (475.0, 100.0, 2.0),
+        (650.0, 200.0, 5.0),
+        (400.0, 170.0, 4.1),
+    ] {
         let c = config(rho, z, th0);
         let maps = ErrorMaps::new(&d, &c).unwrap();
         let scale_r = maps.position.amax();
@@ -164,13 +194,21 @@ fn every_column_matches_central_differences_of_exact() {
             let col_r: Vec3 = (p.dr_um - m.dr_um) / (2.0 * h);
             let col_t: Vec3 = (p.theta_urad - m.theta_urad) / (2.0 * h);
             let jr: Vec3 = maps.position.column(k).into_owned();
-            assert!((col_r - jr).amax() < 1e-6 * scale_r, "{} at ({rho},{z}): J_r {jr} vs {col_r}", sources::source_name(k));
+            assert!(
+                (col_r - jr).amax() < 1e-6 * scale_r,
+                "{} at ({rho},{z}): J_r {jr} vs {col_r}",
+                sources::source_name(k)
+            );
             let jt: Vec3 = if k >= N_POSITION {
                 maps.orientation.column(k - N_POSITION).into_owned()
             } else {
                 Vec3::zeros()
             };
-            assert!((col_t - jt).amax() < 1e-6 * scale_t, "{} at ({rho},{z}): J_θ {jt} vs {col_t}", sources::source_name(k));
+            assert!(
+                (col_t - jt).amax() < 1e-6 * scale_t,
+                "{} at ({rho},{z}): J_θ {jt} vs {col_t}",
+                sources::source_name(k)
+            );
         }
     }
 }
@@ -212,8 +250,13 @@ fn inert_columns_are_exactly_zero() {
             let dg1 = sources::source_index("dg1").unwrap();
             assert_eq!(zero[dg1], z == 0.0, "dg1 at z = {z}");
             // Sources that are not inert somewhere have a real effect here.
-            for name in ["dld1", "dld3", "c3_r", "c3_z", "c1_r", "dla3", "db3_r", "uB3_t"] {
-                assert!(!zero[sources::source_index(name).unwrap()], "{name} at ({rho}, {z})");
+            for name in [
+                "dld1", "dld3", "c3_r", "c3_z", "c1_r", "dla3", "db3_r", "uB3_t",
+            ] {
+                assert!(
+                    !zero[sources::source_index(name).unwrap()],
+                    "{name} at ({rho}, {z})"
+                );
             }
         }
     }

@@ -28,7 +28,8 @@ const SIZE: (u32, u32) = (640, 400);
 fn gpu() -> &'static Mutex<(Gpu, Renderer)> {
     static GPU: OnceLock<Mutex<(Gpu, Renderer)>> = OnceLock::new();
     GPU.get_or_init(|| {
-        let gpu = Gpu::headless().expect("a GPU adapter (Mesa lavapipe or llvmpipe) is needed for the renderer tests");
+        let gpu = Gpu::headless()
+            .expect("a GPU adapter (Mesa lavapipe or llvmpipe) is needed for the renderer tests");
         eprintln!("renderer tests on {}", gpu.describe());
         let r = Renderer::new(&gpu.device, gpu.samples);
         Mutex::new((gpu, r))
@@ -36,32 +37,69 @@ fn gpu() -> &'static Mutex<(Gpu, Renderer)> {
 }
 
 fn config(phi_deg: [f64; 3]) -> Configuration {
-    kinematics::forward(&Design::default(), MotorAngles(phi_deg.map(f64::to_radians))).unwrap()
+    kinematics::forward(
+        &Design::default(),
+        MotorAngles(phi_deg.map(f64::to_radians)),
+    )
+    .unwrap()
 }
 
 fn mid_config() -> Configuration {
-    kinematics::inverse(&Design::default(), Pose { theta0: 30f64.to_radians(), rho: 475.0, z: 100.0 }).unwrap()
+    kinematics::inverse(
+        &Design::default(),
+        Pose {
+            theta0: 30f64.to_radians(),
+            rho: 475.0,
+            z: 100.0,
+        },
+    )
+    .unwrap()
 }
 
 fn scene(config: &Configuration, field: FieldKind) -> Scene {
     let d = Design::default();
-    let kinds = KindGrid::compute(&d, fullcircle::analysis::workspace::GridSize::new(24, 14).unwrap());
-    let ring = RingField::compute(&d, &kinds, field, &[2.0, 4.0, 5.0, 5.0, 1.5, 6.0, 4.0, 6.0, 4.0]);
+    let kinds = KindGrid::compute(
+        &d,
+        fullcircle::analysis::workspace::GridSize::new(24, 14).unwrap(),
+    );
+    let ring = RingField::compute(
+        &d,
+        &kinds,
+        field,
+        &[2.0, 4.0, 5.0, 5.0, 1.5, 6.0, 4.0, 6.0, 4.0],
+    );
     Scene::new(&d, config, Some(ring))
 }
 
 fn render(scene: &Scene, camera: &OrbitCamera, options: RenderOptions) -> RgbaImage {
     let mut g = gpu().lock().unwrap_or_else(|e| e.into_inner());
     let (gpu, renderer) = &mut *g;
-    render::snapshot(gpu, renderer, scene, camera, SIZE, &options, vec!["test".into()]).unwrap()
+    render::snapshot(
+        gpu,
+        renderer,
+        scene,
+        camera,
+        SIZE,
+        &options,
+        vec!["test".into()],
+    )
+    .unwrap()
 }
 
 fn camera(scene: &Scene) -> OrbitCamera {
-    OrbitCamera::preset(ViewPreset::Iso, scene.center, scene.radius, SIZE.0 as f32 / SIZE.1 as f32)
+    OrbitCamera::preset(
+        ViewPreset::Iso,
+        scene.center,
+        scene.radius,
+        SIZE.0 as f32 / SIZE.1 as f32,
+    )
 }
 
 fn flat() -> RenderOptions {
-    RenderOptions { flat_ids: true, ..Default::default() }
+    RenderOptions {
+        flat_ids: true,
+        ..Default::default()
+    }
 }
 
 /// Pixels exactly of part `i`'s flat id colour.
@@ -79,7 +117,13 @@ fn platform_centre_has_the_platform_colour() {
     let s = scene(&c, FieldKind::Pose(PoseField::Alpha));
     let cam = camera(&s);
     let p = c.world().p;
-    let (x, y) = cam.project(glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32), SIZE.0, SIZE.1).unwrap();
+    let (x, y) = cam
+        .project(
+            glam::Vec3::new(p.x as f32, p.y as f32, p.z as f32),
+            SIZE.0,
+            SIZE.1,
+        )
+        .unwrap();
     let ids = render(&s, &cam, flat());
     let here = &ids.get_pixel(x as u32, y as u32).0[..3];
     let part = (0..s.parts.len()).find(|&i| id_color_srgb8(i) == here);
@@ -92,7 +136,10 @@ fn platform_centre_has_the_platform_colour() {
     // above blue.
     let shaded = render(&s, &cam, RenderOptions::default());
     let px = shaded.get_pixel(x as u32, y as u32).0;
-    assert!(px[0] > 120 && px[1] > 100 && (px[2] as i32) < px[1] as i32 - 50, "{px:?}");
+    assert!(
+        px[0] > 120 && px[1] > 100 && (px[2] as i32) < px[1] as i32 - 50,
+        "{px:?}"
+    );
 }
 
 #[test]
@@ -104,9 +151,20 @@ fn map_changes_ring_pixels_but_not_the_mechanism() {
     let img_a = render(&a, &cam, RenderOptions::default());
     let img_b = render(&b, &cam, RenderOptions::default());
     // Mechanism pixels: where the mechanism-only render differs from the empty one.
-    let no_ring = RenderOptions { ring: false, overlay: false, ..Default::default() };
+    let no_ring = RenderOptions {
+        ring: false,
+        overlay: false,
+        ..Default::default()
+    };
     let with_mech = render(&a, &cam, no_ring);
-    let empty = render(&a, &cam, RenderOptions { mechanism: false, ..no_ring });
+    let empty = render(
+        &a,
+        &cam,
+        RenderOptions {
+            mechanism: false,
+            ..no_ring
+        },
+    );
     let legend = legend_rect(egui::vec2(SIZE.0 as f32, SIZE.1 as f32));
     let mut ring_changed = 0;
     let mut mech = 0;
@@ -121,7 +179,12 @@ fn map_changes_ring_pixels_but_not_the_mechanism() {
             // its pixels are the same whatever the map (only anti-aliased edges blend).
             // Seams between two parts can leave one MSAA sample uncovered, so allow a
             // handful of pixels (≤ 1 %) to blend.
-            let d = pa.0.iter().zip(img_b.get_pixel(x, y).0).map(|(p, q)| (*p as i32 - q as i32).abs()).max().unwrap();
+            let d =
+                pa.0.iter()
+                    .zip(img_b.get_pixel(x, y).0)
+                    .map(|(p, q)| (*p as i32 - q as i32).abs())
+                    .max()
+                    .unwrap();
             if d > 2 {
                 mech_changed.push((x, y, d));
             }
@@ -130,7 +193,12 @@ fn map_changes_ring_pixels_but_not_the_mechanism() {
         }
     }
     assert!(mech > 500, "mechanism pixels {mech}");
-    assert!(mech_changed.len() * 100 <= mech, "{} of {mech} mechanism pixels changed: {:?}", mech_changed.len(), &mech_changed[..mech_changed.len().min(10)]);
+    assert!(
+        mech_changed.len() * 100 <= mech,
+        "{} of {mech} mechanism pixels changed: {:?}",
+        mech_changed.len(),
+        &mech_changed[..mech_changed.len().min(10)]
+    );
     assert!(ring_changed > 5000, "ring pixels changed {ring_changed}");
 }
 
@@ -165,17 +233,29 @@ fn moving_a_motor_moves_its_link() {
         let link = s0.parts.iter().position(|p| p.role == role).unwrap();
         let a = pixels_of(&render(&s0, &cam, flat()), link);
         let b = pixels_of(&render(&s1, &cam, flat()), link);
-        assert!(a.len() > 60 && b.len() > 60, "link {motor}: {} / {} pixels", a.len(), b.len());
+        assert!(
+            a.len() > 60 && b.len() > 60,
+            "link {motor}: {} / {} pixels",
+            a.len(),
+            b.len()
+        );
         let centroid = |v: &[(u32, u32)]| {
             let n = v.len() as f64;
-            (v.iter().map(|p| p.0 as f64).sum::<f64>() / n, v.iter().map(|p| p.1 as f64).sum::<f64>() / n)
+            (
+                v.iter().map(|p| p.0 as f64).sum::<f64>() / n,
+                v.iter().map(|p| p.1 as f64).sum::<f64>() / n,
+            )
         };
         let (ca, cb) = (centroid(&a), centroid(&b));
         let shift = ((ca.0 - cb.0).powi(2) + (ca.1 - cb.1).powi(2)).sqrt();
         let sa: std::collections::HashSet<_> = a.iter().collect();
         let common = b.iter().filter(|p| sa.contains(p)).count();
         let overlap = common as f64 / a.len().max(b.len()) as f64;
-        assert!(shift > 3.0 && overlap < 0.6, "link of motor {} moved {shift} px, overlap {overlap}", motor + 1);
+        assert!(
+            shift > 3.0 && overlap < 0.6,
+            "link of motor {} moved {shift} px, overlap {overlap}",
+            motor + 1
+        );
     }
 }
 
@@ -185,7 +265,14 @@ fn legend_is_present() {
     let s = scene(&c, FieldKind::Pose(PoseField::Phi));
     let cam = camera(&s);
     let with = render(&s, &cam, RenderOptions::default());
-    let without = render(&s, &cam, RenderOptions { overlay: false, ..Default::default() });
+    let without = render(
+        &s,
+        &cam,
+        RenderOptions {
+            overlay: false,
+            ..Default::default()
+        },
+    );
     let r = legend_rect(egui::vec2(SIZE.0 as f32, SIZE.1 as f32));
     // The colour bar: along its middle row, the pixels run through viridis from dark
     // purple to yellow.
@@ -193,13 +280,20 @@ fn legend_is_present() {
     let left = with.get_pixel((r.min.x + 14.0) as u32, y).0;
     let right = with.get_pixel((r.max.x - 14.0) as u32, y).0;
     assert!(left[2] > left[1] && left[0] < 110, "left end {left:?}");
-    assert!(right[0] > 180 && right[1] > 180 && right[2] < 90, "right end {right:?}");
+    assert!(
+        right[0] > 180 && right[1] > 180 && right[2] < 90,
+        "right end {right:?}"
+    );
     // Text: dark pixels in the title line that are not there without the overlay.
     let mut dark = 0;
     for yy in (r.min.y as u32 + 4)..(r.min.y as u32 + 20) {
         for xx in (r.min.x as u32 + 8)..(r.min.x as u32 + 150) {
             let p = with.get_pixel(xx, yy).0;
-            if p[0] < 90 && p[1] < 90 && p[2] < 90 && without.get_pixel(xx, yy) != with.get_pixel(xx, yy) {
+            if p[0] < 90
+                && p[1] < 90
+                && p[2] < 90
+                && without.get_pixel(xx, yy) != with.get_pixel(xx, yy)
+            {
                 dark += 1;
             }
         }
@@ -209,13 +303,36 @@ fn legend_is_present() {
 
 #[test]
 fn beta_beyond_its_limit_is_drawn_in_the_warning_colour() {
-    let d = Design { limits: fullcircle::design::Limits { beta12_max_deg: 60.0, beta3_min_deg: 40.0 }, ..Design::default() };
-    let c = kinematics::inverse(&d, Pose { theta0: 0.5, rho: 475.0, z: 100.0 }).unwrap();
+    let d = Design {
+        limits: fullcircle::design::Limits {
+            beta12_max_deg: 60.0,
+            beta3_min_deg: 40.0,
+        },
+        ..Design::default()
+    };
+    let c = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.5,
+            rho: 475.0,
+            z: 100.0,
+        },
+    )
+    .unwrap();
     assert_eq!(c.beta_ok(&d), [false, false, true]);
     let s = Scene::new(&d, &c, None);
-    let warn = s.parts.iter().filter(|p| matches!(p.role, Role::Joint(0 | 1)) && p.color[0] > 0.7 && p.color[1] < 0.05).count();
+    let warn = s
+        .parts
+        .iter()
+        .filter(|p| matches!(p.role, Role::Joint(0 | 1)) && p.color[0] > 0.7 && p.color[1] < 0.05)
+        .count();
     assert!(warn >= 10, "{warn}");
-    assert!(s.parts.iter().filter(|p| p.role == Role::Joint(2)).all(|p| p.color[0] < 0.5));
+    assert!(
+        s.parts
+            .iter()
+            .filter(|p| p.role == Role::Joint(2))
+            .all(|p| p.color[0] < 0.5)
+    );
 }
 
 // --- golden images through the binary ---------------------------------------------------
@@ -232,7 +349,12 @@ fn compare_golden(name: &str, img: &RgbaImage) {
         return;
     }
     let want = image::open(&reference)
-        .unwrap_or_else(|e| panic!("reference {} missing ({e}); run with UPDATE_SNAPSHOTS=1", reference.display()))
+        .unwrap_or_else(|e| {
+            panic!(
+                "reference {} missing ({e}); run with UPDATE_SNAPSHOTS=1",
+                reference.display()
+            )
+        })
         .to_rgba8();
     assert_eq!(want.dimensions(), img.dimensions(), "{name}: size");
     let mut differing = 0usize;
@@ -240,8 +362,17 @@ fn compare_golden(name: &str, img: &RgbaImage) {
     let mut diff = RgbaImage::new(img.width(), img.height());
     for (x, y, p) in img.enumerate_pixels() {
         let q = want.get_pixel(x, y);
-        let d = p.0.iter().zip(q.0).map(|(a, b)| (*a as i32 - b as i32).unsigned_abs()).max().unwrap();
-        total += p.0.iter().zip(q.0).map(|(a, b)| (*a as i32 - b as i32).unsigned_abs() as u64).sum::<u64>();
+        let d =
+            p.0.iter()
+                .zip(q.0)
+                .map(|(a, b)| (*a as i32 - b as i32).unsigned_abs())
+                .max()
+                .unwrap();
+        total +=
+            p.0.iter()
+                .zip(q.0)
+                .map(|(a, b)| (*a as i32 - b as i32).unsigned_abs() as u64)
+                .sum::<u64>();
         if d > 32 {
             differing += 1;
             diff.put_pixel(x, y, Rgba([255, 0, 0, 255]));
@@ -254,9 +385,14 @@ fn compare_golden(name: &str, img: &RgbaImage) {
     let share = differing as f64 / n;
     let mean = total as f64 / (4.0 * n);
     if share > 0.015 || mean > 2.5 {
-        img.save(golden_dir().join(format!("{name}.new.png"))).unwrap();
-        diff.save(golden_dir().join(format!("{name}.diff.png"))).unwrap();
-        panic!("{name}: {:.2} % of pixels differ (mean {mean:.2}); see {name}.new.png and {name}.diff.png", 100.0 * share);
+        img.save(golden_dir().join(format!("{name}.new.png")))
+            .unwrap();
+        diff.save(golden_dir().join(format!("{name}.diff.png")))
+            .unwrap();
+        panic!(
+            "{name}: {:.2} % of pixels differ (mean {mean:.2}); see {name}.new.png and {name}.diff.png",
+            100.0 * share
+        );
     }
 }
 
@@ -264,11 +400,21 @@ fn snapshot_cli(name: &str, args: &[&str]) -> RgbaImage {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join(format!("{name}.png"));
     let status = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
-        .args(["--headless", "--snapshot", out.to_str().unwrap(), "--size", "640x400"])
+        .args([
+            "--headless",
+            "--snapshot",
+            out.to_str().unwrap(),
+            "--size",
+            "640x400",
+        ])
         .args(args)
         .output()
         .unwrap();
-    assert!(status.status.success(), "{name}: {}", String::from_utf8_lossy(&status.stderr));
+    assert!(
+        status.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
     image::open(&out).unwrap().to_rgba8()
 }
 
@@ -279,19 +425,48 @@ fn golden_default_iso_alpha() {
 
 #[test]
 fn golden_angles_top_phi() {
-    compare_golden("top-phi", &snapshot_cli("top-phi", &["--angles", "100,310,70", "--map", "phi", "--view", "top"]));
+    compare_golden(
+        "top-phi",
+        &snapshot_cli(
+            "top-phi",
+            &["--angles", "100,310,70", "--map", "phi", "--view", "top"],
+        ),
+    );
 }
 
 #[test]
 fn golden_pose_front_source() {
-    compare_golden("front-dld3", &snapshot_cli("front-dld3", &["--pose", "300,400,150", "--map", "source:dld3", "--view", "front"]));
+    compare_golden(
+        "front-dld3",
+        &snapshot_cli(
+            "front-dld3",
+            &[
+                "--pose",
+                "300,400,150",
+                "--map",
+                "source:dld3",
+                "--view",
+                "front",
+            ],
+        ),
+    );
 }
 
 #[test]
 fn golden_side_position_table4() {
     compare_golden(
         "side-position",
-        &snapshot_cli("side-position", &["--map", "position", "--view", "side", "--tolerances", "assets/article-table4.toml"]),
+        &snapshot_cli(
+            "side-position",
+            &[
+                "--map",
+                "position",
+                "--view",
+                "side",
+                "--tolerances",
+                "assets/article-table4.toml",
+            ],
+        ),
     );
 }
 

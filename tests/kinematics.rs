@@ -14,7 +14,11 @@ fn angle_close(a: f64, b: f64, tol: f64) -> bool {
 
 fn default_pose() -> impl Strategy<Value = Pose> {
     let d = Design::default();
-    (0.0..TAU, d.task.rho_min..=d.task.rho_max, d.task.z_min..=d.task.z_max)
+    (
+        0.0..TAU,
+        d.task.rho_min..=d.task.rho_max,
+        d.task.z_min..=d.task.z_max,
+    )
         .prop_map(|(theta0, rho, z)| Pose { theta0, rho, z })
 }
 
@@ -102,7 +106,15 @@ proptest! {
 #[test]
 fn hand_worked_configuration() {
     let d = Design::default();
-    let c = kinematics::inverse(&d, Pose { theta0: 0.0, rho: 500.0, z: 100.0 }).unwrap();
+    let c = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.0,
+            rho: 500.0,
+            z: 100.0,
+        },
+    )
+    .unwrap();
     let deg = c.theta.map(f64::to_degrees);
     assert!((deg[0] - 61.660879).abs() < 1e-5, "{deg:?}");
     assert!((deg[1] - 298.339121).abs() < 1e-5);
@@ -112,7 +124,15 @@ fn hand_worked_configuration() {
     assert!((beta[1] - 85.29699).abs() < 1e-4);
     assert!((beta[2] - 86.72943).abs() < 1e-4);
     // Motor angles at θ0 = 30°: φ1 = 91.660879°, φ2 = 328.339121°, φ3 = θ3.
-    let c30 = kinematics::inverse(&d, Pose { theta0: 30f64.to_radians(), rho: 500.0, z: 100.0 }).unwrap();
+    let c30 = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 30f64.to_radians(),
+            rho: 500.0,
+            z: 100.0,
+        },
+    )
+    .unwrap();
     let phi = c30.motors().0.map(f64::to_degrees);
     assert!((phi[0] - 91.660879).abs() < 1e-5, "{phi:?}");
     assert!((phi[1] - 328.339121).abs() < 1e-5);
@@ -131,17 +151,55 @@ fn hand_worked_configuration() {
 fn unreachable_names_the_chain() {
     let d = Design::default();
     // Too far out for chains 1/2 (l1 + l2 = 750 mm).
-    let e = kinematics::inverse(&d, Pose { theta0: 0.0, rho: 900.0, z: 0.0 }).unwrap_err();
-    assert!(matches!(e, KinematicsError::OutOfReach { chain: Chain::Chains12, .. }), "{e:?}");
+    let e = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.0,
+            rho: 900.0,
+            z: 0.0,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            KinematicsError::OutOfReach {
+                chain: Chain::Chains12,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("chains 1 and 2"));
     // High above chain 3's reach while chains 1/2 still reach.
-    let e = kinematics::inverse(&d, Pose { theta0: 0.0, rho: 420.0, z: 500.0 }).unwrap_err();
+    let e = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.0,
+            rho: 420.0,
+            z: 500.0,
+        },
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("chain"), "{e}");
     // On the axis.
-    assert!(matches!(Pose::from_xyz(0.0, 0.0, 10.0), Err(KinematicsError::OnAxis { .. })));
+    assert!(matches!(
+        Pose::from_xyz(0.0, 0.0, 10.0),
+        Err(KinematicsError::OnAxis { .. })
+    ));
     // NaN never passes.
     assert!(Pose::from_xyz(f64::NAN, 1.0, 1.0).is_err());
-    assert!(kinematics::inverse(&d, Pose { theta0: 0.0, rho: f64::NAN, z: 0.0 }).is_err());
+    assert!(
+        kinematics::inverse(
+            &d,
+            Pose {
+                theta0: 0.0,
+                rho: f64::NAN,
+                z: 0.0
+            }
+        )
+        .is_err()
+    );
 }
 
 #[test]
@@ -163,8 +221,16 @@ fn default_task_section_matches_model_beta_ranges() {
     let d = Design::default();
     let r = Reachability::of(&d, &TaskGrid::new(&d, GridSize::new(71, 41).unwrap()));
     assert_eq!(r.reachable, r.nodes);
-    assert!((r.beta12_range_deg.0 - 45.8).abs() < 0.05, "{:?}", r.beta12_range_deg);
+    assert!(
+        (r.beta12_range_deg.0 - 45.8).abs() < 0.05,
+        "{:?}",
+        r.beta12_range_deg
+    );
     assert!((r.beta12_range_deg.1 - 130.6).abs() < 0.05);
-    assert!((r.beta3_range_deg.0 - 41.0).abs() < 0.05, "{:?}", r.beta3_range_deg);
+    assert!(
+        (r.beta3_range_deg.0 - 41.0).abs() < 0.05,
+        "{:?}",
+        r.beta3_range_deg
+    );
     assert!((r.beta3_range_deg.1 - 148.0).abs() < 0.05);
 }

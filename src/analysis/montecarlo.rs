@@ -167,8 +167,8 @@ pub fn run(
                         source,
                     }
                 })?;
-                let lin = maps.orientation
-                    * nalgebra::SVector::<f64, 15>::from_column_slice(&orient);
+                let lin =
+                    maps.orientation * nalgebra::SVector::<f64, 15>::from_column_slice(&orient);
                 let t = sol.theta_urad;
                 out.push([
                     t.x * t.x + t.y * t.y,

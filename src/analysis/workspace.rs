@@ -24,7 +24,12 @@ pub enum GridError {
     TooSmall { nr: u64, nz: u64 },
     /// Too many nodes for memory.
     #[error("--grid {nr}x{nz}: {nodes} nodes is more than the {max} this tool accepts (memory)")]
-    TooLarge { nr: u64, nz: u64, nodes: u128, max: u64 },
+    TooLarge {
+        nr: u64,
+        nz: u64,
+        nodes: u128,
+        max: u64,
+    },
 }
 
 /// Number of nodes along ρ and z.
@@ -60,10 +65,7 @@ impl GridSize {
         let malformed = || GridError::Malformed {
             text: text.to_string(),
         };
-        let (a, b) = text
-            .trim()
-            .split_once(['x', 'X'])
-            .ok_or_else(malformed)?;
+        let (a, b) = text.trim().split_once(['x', 'X']).ok_or_else(malformed)?;
         let nr: u64 = a.trim().parse().map_err(|_| malformed())?;
         let nz: u64 = b.trim().parse().map_err(|_| malformed())?;
         Self::new(nr, nz)
@@ -137,8 +139,19 @@ impl TaskGrid {
     }
 
     /// The configuration and maps at one `(ρ, z)` (θ0 = 0).
-    pub fn evaluate(design: &Design, rho: f64, z: f64) -> Result<(Configuration, ErrorMaps), NodeError> {
-        let config = kinematics::inverse(design, Pose { theta0: 0.0, rho, z })?;
+    pub fn evaluate(
+        design: &Design,
+        rho: f64,
+        z: f64,
+    ) -> Result<(Configuration, ErrorMaps), NodeError> {
+        let config = kinematics::inverse(
+            design,
+            Pose {
+                theta0: 0.0,
+                rho,
+                z,
+            },
+        )?;
         let maps = ErrorMaps::new(design, &config)?;
         Ok((config, maps))
     }

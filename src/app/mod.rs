@@ -94,7 +94,8 @@ impl FullCircleApp {
     fn export(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             let label = ui.label("file stem");
-            ui.text_edit_singleline(&mut self.state.export_path).labelled_by(label.id);
+            ui.text_edit_singleline(&mut self.state.export_path)
+                .labelled_by(label.id);
         });
         let stem = self.state.export_path.clone();
         if ui.button("save viewport PNG").clicked() {
@@ -139,7 +140,11 @@ impl eframe::App for FullCircleApp {
             ui.horizontal(|ui| {
                 ui.label(format!("adapter: {}", self.adapter));
                 ui.separator();
-                let fps = if self.frame_ms > 0.0 { 1000.0 / self.frame_ms } else { 0.0 };
+                let fps = if self.frame_ms > 0.0 {
+                    1000.0 / self.frame_ms
+                } else {
+                    0.0
+                };
                 ui.label(format!("frame {:.1} ms ({fps:.0} fps)", self.frame_ms));
                 if let Some(v) = &self.viewport {
                     ui.separator();
@@ -149,37 +154,53 @@ impl eframe::App for FullCircleApp {
                 ui.label(format!("design '{}'", self.state.design.name));
             });
         });
-        egui::Panel::left("side").default_size(440.0).min_size(380.0).resizable(true).show(ui, |ui| self.side(ui));
-        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
-            let Some(render_state) = frame.wgpu_render_state().cloned() else {
-                ui.label("no wgpu renderer");
-                return;
-            };
-            let scene = self.state.scene();
-            let caption = crate::render::overlay::caption_lines(&self.state.design, &self.state.config.config);
-            let highlight: Vec<usize> = self.state.collisions.iter().flat_map(|c| [c.a, c.b]).collect();
-            if let Some(vp) = &mut self.viewport {
-                ui.horizontal(|ui| {
-                    for p in ViewPreset::ALL {
-                        if ui.selectable_label(vp.preset == p, p.name()).clicked() {
-                            let r = ui.ctx().content_rect();
-                            vp.set_preset(p, &scene, r.width() / r.height().max(1.0));
+        egui::Panel::left("side")
+            .default_size(440.0)
+            .min_size(380.0)
+            .resizable(true)
+            .show(ui, |ui| self.side(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let Some(render_state) = frame.wgpu_render_state().cloned() else {
+                    ui.label("no wgpu renderer");
+                    return;
+                };
+                let scene = self.state.scene();
+                let caption = crate::render::overlay::caption_lines(
+                    &self.state.design,
+                    &self.state.config.config,
+                );
+                let highlight: Vec<usize> = self
+                    .state
+                    .collisions
+                    .iter()
+                    .flat_map(|c| [c.a, c.b])
+                    .collect();
+                if let Some(vp) = &mut self.viewport {
+                    ui.horizontal(|ui| {
+                        for p in ViewPreset::ALL {
+                            if ui.selectable_label(vp.preset == p, p.name()).clicked() {
+                                let r = ui.ctx().content_rect();
+                                vp.set_preset(p, &scene, r.width() / r.height().max(1.0));
+                            }
                         }
-                    }
-                    ui.label("drag: orbit · right-drag: pan · wheel: zoom · double-click: frame");
-                });
-                vp.show(ui, &render_state, &scene, caption, &highlight);
-                if let Some(path) = self.state.pending_png.take() {
-                    self.export_message = Some(match vp.read_back(&render_state) {
-                        Ok(img) => match img.save(&path) {
-                            Ok(()) => format!("saved {path}"),
-                            Err(e) => format!("could not save {path}: {e}"),
-                        },
-                        Err(e) => format!("could not read the viewport back: {e}"),
+                        ui.label(
+                            "drag: orbit · right-drag: pan · wheel: zoom · double-click: frame",
+                        );
                     });
+                    vp.show(ui, &render_state, &scene, caption, &highlight);
+                    if let Some(path) = self.state.pending_png.take() {
+                        self.export_message = Some(match vp.read_back(&render_state) {
+                            Ok(img) => match img.save(&path) {
+                                Ok(()) => format!("saved {path}"),
+                                Err(e) => format!("could not save {path}: {e}"),
+                            },
+                            Err(e) => format!("could not read the viewport back: {e}"),
+                        });
+                    }
                 }
-            }
-        });
+            });
         self.frame_ms = 0.9 * self.frame_ms + 0.1 * t0.elapsed().as_secs_f32() * 1e3;
     }
 }
@@ -196,7 +217,12 @@ pub fn run(design: Design) -> anyhow::Result<()> {
     eframe::run_native(
         "fullcircle",
         options,
-        Box::new(move |cc| Ok(Box::new(FullCircleApp::new(design, cc.wgpu_render_state.as_ref())))),
+        Box::new(move |cc| {
+            Ok(Box::new(FullCircleApp::new(
+                design,
+                cc.wgpu_render_state.as_ref(),
+            )))
+        }),
     )
     .map_err(|e| anyhow::anyhow!("could not open the window: {e}"))
 }

@@ -28,7 +28,11 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
             let mut deg = s.config.motors_deg;
             for (i, d) in deg.iter_mut().enumerate() {
                 changed |= ui
-                    .add(egui::Slider::new(d, 0.0..=360.0).text(format!("φ{} (°)", i + 1)).fixed_decimals(2))
+                    .add(
+                        egui::Slider::new(d, 0.0..=360.0)
+                            .text(format!("φ{} (°)", i + 1))
+                            .fixed_decimals(2),
+                    )
                     .changed();
             }
             if changed {
@@ -38,14 +42,28 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
         DriveMode::Pose => {
             let t = s.design.task;
             let mut p = s.config.pose;
-            changed |= ui.add(egui::Slider::new(&mut p[0], 0.0..=360.0).text("θ0 (°)").fixed_decimals(2)).changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut p[0], 0.0..=360.0)
+                        .text("θ0 (°)")
+                        .fixed_decimals(2),
+                )
+                .changed();
             let pad_r = 0.15 * (t.rho_max - t.rho_min);
             let pad_z = 0.25 * (t.z_max - t.z_min);
             changed |= ui
-                .add(egui::Slider::new(&mut p[1], (t.rho_min - pad_r).max(1.0)..=t.rho_max + pad_r).text("ρ (mm)").fixed_decimals(2))
+                .add(
+                    egui::Slider::new(&mut p[1], (t.rho_min - pad_r).max(1.0)..=t.rho_max + pad_r)
+                        .text("ρ (mm)")
+                        .fixed_decimals(2),
+                )
                 .changed();
             changed |= ui
-                .add(egui::Slider::new(&mut p[2], t.z_min - pad_z..=t.z_max + pad_z).text("z (mm)").fixed_decimals(2))
+                .add(
+                    egui::Slider::new(&mut p[2], t.z_min - pad_z..=t.z_max + pad_z)
+                        .text("z (mm)")
+                        .fixed_decimals(2),
+                )
                 .changed();
             if changed {
                 s.config.set_pose(&s.design, p);
@@ -53,12 +71,23 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     ui.horizontal(|ui| {
-        let label = if s.config.playing { "pause" } else { "play path" };
+        let label = if s.config.playing {
+            "pause"
+        } else {
+            "play path"
+        };
         if ui.button(label).clicked() {
             s.config.playing = !s.config.playing;
         }
         let mut t = s.config.path_t;
-        if ui.add(egui::Slider::new(&mut t, 0.0..=1.0).text("path").fixed_decimals(3)).changed() {
+        if ui
+            .add(
+                egui::Slider::new(&mut t, 0.0..=1.0)
+                    .text("path")
+                    .fixed_decimals(3),
+            )
+            .changed()
+        {
             s.config.set_path(&s.design, t);
             changed = true;
         }
@@ -69,11 +98,20 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
     match &s.config.status {
         ConfigStatus::Ok => {}
         ConfigStatus::BetaWarning(ok) => {
-            let bad: Vec<String> = (0..3).filter(|i| !ok[*i]).map(|i| format!("β{}", i + 1)).collect();
-            ui.colored_label(AMBER, format!("WARNING: joint angle beyond its limit: {}", bad.join(", ")));
+            let bad: Vec<String> = (0..3)
+                .filter(|i| !ok[*i])
+                .map(|i| format!("β{}", i + 1))
+                .collect();
+            ui.colored_label(
+                AMBER,
+                format!("WARNING: joint angle beyond its limit: {}", bad.join(", ")),
+            );
         }
         ConfigStatus::Unreachable(why) => {
-            ui.colored_label(RED, format!("UNREACHABLE — showing the last valid pose ({why})"));
+            ui.colored_label(
+                RED,
+                format!("UNREACHABLE — showing the last valid pose ({why})"),
+            );
         }
     }
     readout(ui, s);
@@ -84,31 +122,38 @@ fn readout(ui: &mut egui::Ui, s: &AppState) {
     let p = c.pose.xyz();
     let beta = c.betas().map(f64::to_degrees);
     let ok = c.beta_ok(&s.design);
-    egui::Grid::new("readout").num_columns(4).striped(true).show(ui, |ui| {
-        ui.label("x");
-        ui.monospace(format!("{:9.3} mm", p.x));
-        ui.label("θ0");
-        ui.monospace(format!("{:8.3}°", c.pose.theta0.to_degrees()));
-        ui.end_row();
-        ui.label("y");
-        ui.monospace(format!("{:9.3} mm", p.y));
-        ui.label("ρ");
-        ui.monospace(format!("{:8.3} mm", c.pose.rho));
-        ui.end_row();
-        ui.label("z");
-        ui.monospace(format!("{:9.3} mm", p.z));
-        ui.label("");
-        ui.label("");
-        ui.end_row();
-        for i in 0..3 {
-            ui.label(format!("θ{}", i + 1));
-            ui.monospace(format!("{:8.3}°", c.theta[i].to_degrees()));
-            ui.label(format!("β{}", i + 1));
-            let text = RichText::new(format!("{:7.2}°", beta[i])).monospace();
-            ui.label(if ok[i] { text.color(GREEN) } else { text.color(RED).strong() });
+    egui::Grid::new("readout")
+        .num_columns(4)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("x");
+            ui.monospace(format!("{:9.3} mm", p.x));
+            ui.label("θ0");
+            ui.monospace(format!("{:8.3}°", c.pose.theta0.to_degrees()));
             ui.end_row();
-        }
-    });
+            ui.label("y");
+            ui.monospace(format!("{:9.3} mm", p.y));
+            ui.label("ρ");
+            ui.monospace(format!("{:8.3} mm", c.pose.rho));
+            ui.end_row();
+            ui.label("z");
+            ui.monospace(format!("{:9.3} mm", p.z));
+            ui.label("");
+            ui.label("");
+            ui.end_row();
+            for i in 0..3 {
+                ui.label(format!("θ{}", i + 1));
+                ui.monospace(format!("{:8.3}°", c.theta[i].to_degrees()));
+                ui.label(format!("β{}", i + 1));
+                let text = RichText::new(format!("{:7.2}°", beta[i])).monospace();
+                ui.label(if ok[i] {
+                    text.color(GREEN)
+                } else {
+                    text.color(RED).strong()
+                });
+                ui.end_row();
+            }
+        });
     ui.small(format!(
         "limits: β1, β2 ≤ {}°, β3 ≥ {}°",
         s.design.limits.beta12_max_deg, s.design.limits.beta3_min_deg
@@ -120,10 +165,16 @@ pub fn field_choices() -> Vec<(FieldKind, String)> {
     let mut v = vec![
         (FieldKind::Pose(PoseField::Alpha), "σ(δα) tilt".to_string()),
         (FieldKind::Pose(PoseField::Phi), "σ(δφ) spin".to_string()),
-        (FieldKind::Pose(PoseField::Position), "σ(Δr) position".to_string()),
+        (
+            FieldKind::Pose(PoseField::Position),
+            "σ(Δr) position".to_string(),
+        ),
     ];
     for k in 0..48 {
-        v.push((FieldKind::Source(k), format!("μ of {}", sources::source_name(k))));
+        v.push((
+            FieldKind::Source(k),
+            format!("μ of {}", sources::source_name(k)),
+        ));
     }
     v
 }
@@ -137,8 +188,16 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     egui::Grid::new("tolerances").num_columns(3).show(ui, |ui| {
         for k in 0..N_KINDS {
             let inert = s.analysis.problem.inert[k];
-            let name = if inert { format!("{} (inert)", KINDS[k]) } else { KINDS[k].to_string() };
-            ui.label(RichText::new(name).color(if inert { Color32::GRAY } else { ui.visuals().text_color() }));
+            let name = if inert {
+                format!("{} (inert)", KINDS[k])
+            } else {
+                KINDS[k].to_string()
+            };
+            ui.label(RichText::new(name).color(if inert {
+                Color32::GRAY
+            } else {
+                ui.visuals().text_color()
+            }));
             changed |= ui
                 .add(
                     egui::Slider::new(&mut sigma[k], 0.01..=upper)
@@ -155,10 +214,27 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
         s.set_sigma(sigma);
     }
     let (a, p) = s.max_sigmas();
-    let (ba, bp) = (s.design.allocation.sigma_alpha_max_urad, s.design.allocation.sigma_phi_max_urad);
+    let (ba, bp) = (
+        s.design.allocation.sigma_alpha_max_urad,
+        s.design.allocation.sigma_phi_max_urad,
+    );
     let line = |ui: &mut egui::Ui, name: &str, v: f64, bound: f64| {
-        let color = if v <= bound * (1.0 + 1e-9) { GREEN } else { RED };
-        ui.colored_label(color, format!("max {name} = {v:.3} µrad (bound {bound:.3}) {}", if v <= bound * (1.0 + 1e-9) { "ok" } else { "EXCEEDS" }));
+        let color = if v <= bound * (1.0 + 1e-9) {
+            GREEN
+        } else {
+            RED
+        };
+        ui.colored_label(
+            color,
+            format!(
+                "max {name} = {v:.3} µrad (bound {bound:.3}) {}",
+                if v <= bound * (1.0 + 1e-9) {
+                    "ok"
+                } else {
+                    "EXCEEDS"
+                }
+            ),
+        );
     };
     line(ui, "σ(δα)", a, ba);
     line(ui, "σ(δφ)", p, bp);
@@ -182,7 +258,10 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
             }
         }
         if ui.button("set to the article's Table 4").clicked() {
-            if let Ok(t) = crate::analysis::allocation::parse_tolerances(crate::analysis::allocation::ARTICLE_TABLE4_TOML, "table 4") {
+            if let Ok(t) = crate::analysis::allocation::parse_tolerances(
+                crate::analysis::allocation::ARTICLE_TABLE4_TOML,
+                "table 4",
+            ) {
                 s.set_sigma(t);
             }
         }
@@ -193,12 +272,16 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
 pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.ga_seed)).labelled_by(label.id);
+        ui.add(egui::DragValue::new(&mut s.ga_seed))
+            .labelled_by(label.id);
         if ui.button("run GA").clicked() {
             let ctx = ui.ctx().clone();
             s.start_ga(s.ga_seed, move || ctx.request_repaint());
         }
-        if ui.add_enabled(s.worker.running(), egui::Button::new("cancel")).clicked() {
+        if ui
+            .add_enabled(s.worker.running(), egui::Button::new("cancel"))
+            .clicked()
+        {
             s.worker.cancel();
         }
     });
@@ -206,8 +289,14 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
         WorkerStatus::Idle => {
             ui.label("population 50, 400 generations, crossover 0.4, mutation 0.04 (the article's Table 3)");
         }
-        WorkerStatus::Running { generation, generations } => {
-            ui.add(egui::ProgressBar::new(*generation as f32 / *generations as f32).text(format!("generation {generation} / {generations}")));
+        WorkerStatus::Running {
+            generation,
+            generations,
+        } => {
+            ui.add(
+                egui::ProgressBar::new(*generation as f32 / *generations as f32)
+                    .text(format!("generation {generation} / {generations}")),
+            );
         }
         WorkerStatus::Cancelled { generation } => {
             ui.colored_label(AMBER, format!("cancelled after {generation} generations"));
@@ -229,34 +318,51 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
             .show(ui, |p| {
                 p.line(Line::new("GA best feasible cost", pts));
                 if let Some(o) = &s.analysis.optimum {
-                    p.hline(egui_plot::HLine::new("certified optimum", o.evaluation.cost));
+                    p.hline(egui_plot::HLine::new(
+                        "certified optimum",
+                        o.evaluation.cost,
+                    ));
                 }
             });
     }
     let opt_cost = s.analysis.optimum.as_ref().map(|o| o.evaluation.cost);
     if let Some(sigma) = s.worker.result_for(s.design_rev) {
         let e = s.analysis.problem.evaluate(sigma);
-        egui::Grid::new("ga result").striped(true).num_columns(4).show(ui, |ui| {
-            ui.strong("kind");
-            ui.strong("σ GA");
-            ui.strong("±3σ");
-            ui.strong("σ optimum");
-            ui.end_row();
-            for k in 0..N_KINDS {
-                ui.label(KINDS[k]);
-                ui.monospace(format!("{:.4}", sigma[k]));
-                ui.monospace(format!("±{:.3} {}", 3.0 * sigma[k], kind_unit(k)));
-                ui.monospace(s.analysis.optimum.as_ref().map(|o| format!("{:.4}", o.evaluation.sigma[k])).unwrap_or_default());
+        egui::Grid::new("ga result")
+            .striped(true)
+            .num_columns(4)
+            .show(ui, |ui| {
+                ui.strong("kind");
+                ui.strong("σ GA");
+                ui.strong("±3σ");
+                ui.strong("σ optimum");
                 ui.end_row();
-            }
-        });
+                for k in 0..N_KINDS {
+                    ui.label(KINDS[k]);
+                    ui.monospace(format!("{:.4}", sigma[k]));
+                    ui.monospace(format!("±{:.3} {}", 3.0 * sigma[k], kind_unit(k)));
+                    ui.monospace(
+                        s.analysis
+                            .optimum
+                            .as_ref()
+                            .map(|o| format!("{:.4}", o.evaluation.sigma[k]))
+                            .unwrap_or_default(),
+                    );
+                    ui.end_row();
+                }
+            });
         ui.label(format!(
             "cost {:.4}, certified optimum {}, ratio {}",
             e.cost,
             opt_cost.map(|c| format!("{c:.4}")).unwrap_or("—".into()),
-            opt_cost.map(|c| format!("{:.4}", e.cost / c)).unwrap_or("—".into())
+            opt_cost
+                .map(|c| format!("{:.4}", e.cost / c))
+                .unwrap_or("—".into())
         ));
-        ui.label(format!("max σ(δα) {:.3}, max σ(δφ) {:.3} µrad", e.max_sigma_alpha, e.max_sigma_phi));
+        ui.label(format!(
+            "max σ(δα) {:.3}, max σ(δφ) {:.3} µrad",
+            e.max_sigma_alpha, e.max_sigma_phi
+        ));
         if ui.button("apply to the tolerance sliders").clicked() {
             s.apply_ga_result();
         }
@@ -268,8 +374,15 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
 /// Bar charts of the global indices (the article's figures 5–8), inert sources marked.
 pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
     let g = &s.analysis.indices;
-    ui.label(format!("global indices over the task section, grid {} ({} unreachable)", g.size, g.unreachable));
-    let chart = |ui: &mut egui::Ui, id: &str, title: &str, range: std::ops::Range<usize>, values: &[f64; 48]| {
+    ui.label(format!(
+        "global indices over the task section, grid {} ({} unreachable)",
+        g.size, g.unreachable
+    ));
+    let chart = |ui: &mut egui::Ui,
+                 id: &str,
+                 title: &str,
+                 range: std::ops::Range<usize>,
+                 values: &[f64; 48]| {
         ui.label(RichText::new(title).strong());
         let bars: Vec<Bar> = range
             .clone()
@@ -277,8 +390,16 @@ pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
             .map(|(x, k)| {
                 let inert = g.inert[k];
                 Bar::new(x as f64, values[k])
-                    .name(if inert { format!("{} (inert)", sources::source_name(k)) } else { sources::source_name(k).to_string() })
-                    .fill(if inert { Color32::from_gray(170) } else { Color32::from_rgb(60, 110, 200) })
+                    .name(if inert {
+                        format!("{} (inert)", sources::source_name(k))
+                    } else {
+                        sources::source_name(k).to_string()
+                    })
+                    .fill(if inert {
+                        Color32::from_gray(170)
+                    } else {
+                        Color32::from_rgb(60, 110, 200)
+                    })
                     .width(0.7)
             })
             .collect();
@@ -289,16 +410,50 @@ pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
             .allow_drag(false)
             .x_axis_formatter(move |m, _| {
                 let i = m.value.round();
-                if (m.value - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() { names[i as usize].to_string() } else { String::new() }
+                if (m.value - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < names.len() {
+                    names[i as usize].to_string()
+                } else {
+                    String::new()
+                }
             })
             .show(ui, |p| p.bar_chart(BarChart::new(title, bars)));
     };
-    chart(ui, "mu_alpha", "μ_α tilt (µrad per µm or µrad)", N_POSITION..48, &g.mu_alpha);
-    chart(ui, "mu_phi", "μ_φ spin (µrad per µm or µrad)", N_POSITION..48, &g.mu_phi);
-    chart(ui, "mu_r_orient", "μ_r of the orientation sources (µm per unit)", N_POSITION..48, &g.mu_r);
-    chart(ui, "mu_r_pos", "μ_r of the position sources (µm per unit)", 0..N_POSITION, &g.mu_r);
-    let inert: Vec<&str> = (0..48).filter(|k| g.inert[*k]).map(sources::source_name).collect();
-    ui.small(format!("inert (no first-order effect anywhere): {}", inert.join(", ")));
+    chart(
+        ui,
+        "mu_alpha",
+        "μ_α tilt (µrad per µm or µrad)",
+        N_POSITION..48,
+        &g.mu_alpha,
+    );
+    chart(
+        ui,
+        "mu_phi",
+        "μ_φ spin (µrad per µm or µrad)",
+        N_POSITION..48,
+        &g.mu_phi,
+    );
+    chart(
+        ui,
+        "mu_r_orient",
+        "μ_r of the orientation sources (µm per unit)",
+        N_POSITION..48,
+        &g.mu_r,
+    );
+    chart(
+        ui,
+        "mu_r_pos",
+        "μ_r of the position sources (µm per unit)",
+        0..N_POSITION,
+        &g.mu_r,
+    );
+    let inert: Vec<&str> = (0..48)
+        .filter(|k| g.inert[*k])
+        .map(sources::source_name)
+        .collect();
+    ui.small(format!(
+        "inert (no first-order effect anywhere): {}",
+        inert.join(", ")
+    ));
 }
 
 /// Colliding pairs now, and over a sweep of the task section.
@@ -318,11 +473,22 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
             ui.colored_label(GREEN, "sweep: no interference anywhere on the task section");
         } else {
             ui.colored_label(RED, format!("sweep: {} colliding nodes", hits.len()));
-            egui::ScrollArea::vertical().max_height(120.0).show(ui, |ui| {
-                for h in hits.iter().take(200) {
-                    ui.small(format!("ρ {:.1}, z {:.1}: {}", h.rho, h.z, h.pairs.iter().map(|(a, b)| format!("{a} <-> {b}")).collect::<Vec<_>>().join("; ")));
-                }
-            });
+            egui::ScrollArea::vertical()
+                .max_height(120.0)
+                .show(ui, |ui| {
+                    for h in hits.iter().take(200) {
+                        ui.small(format!(
+                            "ρ {:.1}, z {:.1}: {}",
+                            h.rho,
+                            h.z,
+                            h.pairs
+                                .iter()
+                                .map(|(a, b)| format!("{a} <-> {b}"))
+                                .collect::<Vec<_>>()
+                                .join("; ")
+                        ));
+                    }
+                });
         }
     }
 }
@@ -330,28 +496,40 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
 /// The design's dimensions with validation next to the field; load, save, reset.
 pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     let mut draft = s.editor.draft.clone();
-    let err_field = s.editor.error.as_ref().map(|(f, _)| f.clone()).unwrap_or_default();
+    let err_field = s
+        .editor
+        .error
+        .as_ref()
+        .map(|(f, _)| f.clone())
+        .unwrap_or_default();
     let mut edited = false;
-    egui::Grid::new("design").num_columns(2).striped(true).show(ui, |ui| {
-        let names = draft.fields();
-        for (i, (name, _)) in names.iter().enumerate() {
-            let label = ui.label(*name);
-            let slot = field_mut(&mut draft, i);
-            let mut v = *slot;
-            if ui.add(egui::DragValue::new(&mut v).speed(0.5).max_decimals(4)).labelled_by(label.id).changed() {
-                *slot = v;
-                edited = true;
-            }
-            ui.end_row();
-            if err_field == *name {
-                if let Some((_, msg)) = &s.editor.error {
-                    ui.label("");
-                    ui.colored_label(RED, msg);
-                    ui.end_row();
+    egui::Grid::new("design")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let names = draft.fields();
+            for (i, (name, _)) in names.iter().enumerate() {
+                let label = ui.label(*name);
+                let slot = field_mut(&mut draft, i);
+                let mut v = *slot;
+                if ui
+                    .add(egui::DragValue::new(&mut v).speed(0.5).max_decimals(4))
+                    .labelled_by(label.id)
+                    .changed()
+                {
+                    *slot = v;
+                    edited = true;
+                }
+                ui.end_row();
+                if err_field == *name {
+                    if let Some((_, msg)) = &s.editor.error {
+                        ui.label("");
+                        ui.colored_label(RED, msg);
+                        ui.end_row();
+                    }
                 }
             }
-        }
-    });
+        });
     if edited {
         s.editor.draft = draft;
         s.apply_draft();
@@ -363,7 +541,8 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     }
     ui.horizontal(|ui| {
         let label = ui.label("file");
-        ui.text_edit_singleline(&mut s.editor.path).labelled_by(label.id);
+        ui.text_edit_singleline(&mut s.editor.path)
+            .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
@@ -378,10 +557,12 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
             }
         }
         if ui.button("save").clicked() {
-            s.editor.message = Some(match std::fs::write(&s.editor.path, s.design.to_toml_string()) {
-                Ok(()) => format!("saved {}", s.editor.path),
-                Err(e) => format!("could not save '{}': {e}", s.editor.path),
-            });
+            s.editor.message = Some(
+                match std::fs::write(&s.editor.path, s.design.to_toml_string()) {
+                    Ok(()) => format!("saved {}", s.editor.path),
+                    Err(e) => format!("could not save '{}': {e}", s.editor.path),
+                },
+            );
         }
         if ui.button("reset to default").clicked() {
             s.editor.draft = crate::design::Design::default();

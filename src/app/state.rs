@@ -53,14 +53,22 @@ impl ConfigState {
     /// Mid task section at θ0 = 30°.
     pub fn new(design: &Design) -> Self {
         let t = &design.task;
-        let pose = [30.0, 0.5 * (t.rho_min + t.rho_max), 0.5 * (t.z_min + t.z_max)];
+        let pose = [
+            30.0,
+            0.5 * (t.rho_min + t.rho_max),
+            0.5 * (t.z_min + t.z_max),
+        ];
         let mut s = Self {
             mode: DriveMode::Motors,
             motors_deg: [0.0; 3],
             pose,
             config: kinematics::inverse(
                 design,
-                Pose { theta0: pose[0].to_radians(), rho: pose[1], z: pose[2] },
+                Pose {
+                    theta0: pose[0].to_radians(),
+                    rho: pose[1],
+                    z: pose[2],
+                },
             )
             .unwrap_or_else(|_| fallback_config(design)),
             status: ConfigStatus::Ok,
@@ -74,15 +82,27 @@ impl ConfigState {
 
     fn sync_inputs_from_config(&mut self) {
         self.motors_deg = self.config.motors().0.map(f64::to_degrees);
-        self.pose = [self.config.pose.theta0.to_degrees(), self.config.pose.rho, self.config.pose.z];
+        self.pose = [
+            self.config.pose.theta0.to_degrees(),
+            self.config.pose.rho,
+            self.config.pose.z,
+        ];
     }
 
     fn update_status(&mut self, design: &Design) {
         let ok = self.config.beta_ok(design);
-        self.status = if ok.contains(&false) { ConfigStatus::BetaWarning(ok) } else { ConfigStatus::Ok };
+        self.status = if ok.contains(&false) {
+            ConfigStatus::BetaWarning(ok)
+        } else {
+            ConfigStatus::Ok
+        };
     }
 
-    fn accept(&mut self, design: &Design, result: Result<Configuration, kinematics::KinematicsError>) -> bool {
+    fn accept(
+        &mut self,
+        design: &Design,
+        result: Result<Configuration, kinematics::KinematicsError>,
+    ) -> bool {
         match result {
             Ok(c) => {
                 self.config = c;
@@ -100,9 +120,16 @@ impl ConfigState {
     /// configuration stays and the status says why. The pose inputs follow a success.
     pub fn set_motors(&mut self, design: &Design, deg: [f64; 3]) -> bool {
         self.motors_deg = deg;
-        let ok = self.accept(design, kinematics::forward(design, MotorAngles(deg.map(f64::to_radians))));
+        let ok = self.accept(
+            design,
+            kinematics::forward(design, MotorAngles(deg.map(f64::to_radians))),
+        );
         if ok {
-            self.pose = [self.config.pose.theta0.to_degrees(), self.config.pose.rho, self.config.pose.z];
+            self.pose = [
+                self.config.pose.theta0.to_degrees(),
+                self.config.pose.rho,
+                self.config.pose.z,
+            ];
         }
         ok
     }
@@ -110,7 +137,11 @@ impl ConfigState {
     /// Sets θ0 (deg), ρ, z and solves IK; the motor inputs follow a success.
     pub fn set_pose(&mut self, design: &Design, pose: [f64; 3]) -> bool {
         self.pose = pose;
-        let p = Pose { theta0: kinematics::wrap_2pi(pose[0].to_radians()), rho: pose[1], z: pose[2] };
+        let p = Pose {
+            theta0: kinematics::wrap_2pi(pose[0].to_radians()),
+            rho: pose[1],
+            z: pose[2],
+        };
         let ok = self.accept(design, kinematics::inverse(design, p));
         if ok {
             self.motors_deg = self.config.motors().0.map(f64::to_degrees);
@@ -122,10 +153,20 @@ impl ConfigState {
     /// Lissajous loop across the task section (inset 5 %).
     pub fn path_point(design: &Design, t: f64) -> [f64; 3] {
         let task = &design.task;
-        let (rm, rs) = (0.5 * (task.rho_min + task.rho_max), 0.45 * (task.rho_max - task.rho_min));
-        let (zm, zs) = (0.5 * (task.z_min + task.z_max), 0.45 * (task.z_max - task.z_min));
+        let (rm, rs) = (
+            0.5 * (task.rho_min + task.rho_max),
+            0.45 * (task.rho_max - task.rho_min),
+        );
+        let (zm, zs) = (
+            0.5 * (task.z_min + task.z_max),
+            0.45 * (task.z_max - task.z_min),
+        );
         let a = std::f64::consts::TAU * t;
-        [360.0 * t, rm + rs * (2.0 * a).cos(), zm + zs * (3.0 * a).sin()]
+        [
+            360.0 * t,
+            rm + rs * (2.0 * a).cos(),
+            zm + zs * (3.0 * a).sin(),
+        ]
     }
 
     /// Moves to path parameter `t`.
@@ -149,13 +190,29 @@ fn fallback_config(design: &Design) -> Configuration {
     (0..g.size.nodes())
         .find_map(|k| {
             let (rho, z) = g.point(k);
-            kinematics::inverse(design, Pose { theta0: 0.0, rho, z }).ok()
+            kinematics::inverse(
+                design,
+                Pose {
+                    theta0: 0.0,
+                    rho,
+                    z,
+                },
+            )
+            .ok()
         })
         // A validated design with no reachable node is refused when loaded (check-design
         // rule); the default design is always reachable.
         .unwrap_or_else(|| {
             let d = Design::default();
-            kinematics::inverse(&d, Pose { theta0: 0.0, rho: 475.0, z: 100.0 }).expect("default design reaches mid task section")
+            kinematics::inverse(
+                &d,
+                Pose {
+                    theta0: 0.0,
+                    rho: 475.0,
+                    z: 100.0,
+                },
+            )
+            .expect("default design reaches mid task section")
         })
 }
 
@@ -228,7 +285,12 @@ impl AppState {
         let ring = RingField::compute(&design, &analysis.ring_kinds, field, &sigma);
         let config = ConfigState::new(&design);
         let mut s = Self {
-            editor: DesignEditor { draft: design.clone(), error: None, path: "design.toml".into(), message: None },
+            editor: DesignEditor {
+                draft: design.clone(),
+                error: None,
+                path: "design.toml".into(),
+                message: None,
+            },
             design,
             design_rev: 0,
             config,
@@ -250,7 +312,13 @@ impl AppState {
     /// Sets the tolerances and recomputes the map.
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
         let upper = self.design.allocation.sigma_upper;
-        self.sigma = sigma.map(|s| if s.is_finite() { s.clamp(1e-4, upper) } else { upper });
+        self.sigma = sigma.map(|s| {
+            if s.is_finite() {
+                s.clamp(1e-4, upper)
+            } else {
+                upper
+            }
+        });
         self.refresh_ring();
     }
 
@@ -261,7 +329,12 @@ impl AppState {
     }
 
     fn refresh_ring(&mut self) {
-        self.ring = RingField::compute(&self.design, &self.analysis.ring_kinds, self.field, &self.sigma);
+        self.ring = RingField::compute(
+            &self.design,
+            &self.analysis.ring_kinds,
+            self.field,
+            &self.sigma,
+        );
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
@@ -310,10 +383,19 @@ impl AppState {
                 false
             }
             Ok(()) => {
-                let grid = crate::analysis::workspace::TaskGrid::new(&self.editor.draft, GridSize { nr: 11, nz: 7 });
-                let reachable = grid.nodes(&self.editor.draft).iter().any(|n| n.result.is_ok());
+                let grid = crate::analysis::workspace::TaskGrid::new(
+                    &self.editor.draft,
+                    GridSize { nr: 11, nz: 7 },
+                );
+                let reachable = grid
+                    .nodes(&self.editor.draft)
+                    .iter()
+                    .any(|n| n.result.is_ok());
                 if !reachable {
-                    self.editor.error = Some(("task.rho_min".into(), "no node of the task section is reachable".into()));
+                    self.editor.error = Some((
+                        "task.rho_min".into(),
+                        "no node of the task section is reachable".into(),
+                    ));
                     return false;
                 }
                 self.set_design(self.editor.draft.clone());
@@ -324,7 +406,12 @@ impl AppState {
 
     /// Starts the GA on the worker (cancelling any run in progress).
     pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + 'static) {
-        self.worker.start(self.analysis.problem.clone(), seed, self.design_rev, repaint);
+        self.worker.start(
+            self.analysis.problem.clone(),
+            seed,
+            self.design_rev,
+            repaint,
+        );
     }
 
     /// Applies the GA's result to the tolerances, if it belongs to the current design.

@@ -48,10 +48,20 @@ impl Viewport {
 
     /// Draws the viewport into `ui` (all the space it has). `highlight` lists parts drawn
     /// highlighted (collisions).
-    pub fn show(&mut self, ui: &mut egui::Ui, state: &egui_wgpu::RenderState, scene: &Scene, caption: Vec<String>, highlight: &[usize]) {
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        state: &egui_wgpu::RenderState,
+        scene: &Scene,
+        caption: Vec<String>,
+        highlight: &[usize],
+    ) {
         let rect = ui.available_rect_before_wrap();
         let ppp = ui.ctx().pixels_per_point();
-        let size = [((rect.width() * ppp) as u32).max(16), ((rect.height() * ppp) as u32).max(16)];
+        let size = [
+            ((rect.width() * ppp) as u32).max(16),
+            ((rect.height() * ppp) as u32).max(16),
+        ];
         let aspect = size[0] as f32 / size[1] as f32;
         if !self.framed {
             self.set_preset(self.preset, scene, aspect);
@@ -63,7 +73,9 @@ impl Viewport {
             let d = response.drag_delta();
             self.camera.orbit(-d.x * 0.008, d.y * 0.008);
         }
-        if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+        {
             let d = response.drag_delta();
             self.camera.pan(d.x / rect.height(), d.y / rect.height());
         }
@@ -84,8 +96,19 @@ impl Viewport {
         });
 
         let t0 = std::time::Instant::now();
-        let options = RenderOptions { highlight: self.hovered.or(highlight.first().copied()), ..Default::default() };
-        let target = self.renderer.render(&state.device, &state.queue, scene, &self.camera, (size[0], size[1]), &options, None);
+        let options = RenderOptions {
+            highlight: self.hovered.or(highlight.first().copied()),
+            ..Default::default()
+        };
+        let target = self.renderer.render(
+            &state.device,
+            &state.queue,
+            scene,
+            &self.camera,
+            (size[0], size[1]),
+            &options,
+            None,
+        );
         self.render_ms = t0.elapsed().as_secs_f32() * 1e3;
         let view = &target.color_view;
         let id = match self.texture {
@@ -97,22 +120,40 @@ impl Viewport {
                 state
                     .renderer
                     .write()
-                    .update_egui_texture_from_wgpu_texture(&state.device, view, wgpu::FilterMode::Linear, id);
+                    .update_egui_texture_from_wgpu_texture(
+                        &state.device,
+                        view,
+                        wgpu::FilterMode::Linear,
+                        id,
+                    );
                 self.texture = Some((id, size));
                 id
             }
             None => {
-                let id = state.renderer.write().register_native_texture(&state.device, view, wgpu::FilterMode::Linear);
+                let id = state.renderer.write().register_native_texture(
+                    &state.device,
+                    view,
+                    wgpu::FilterMode::Linear,
+                );
                 self.texture = Some((id, size));
                 id
             }
         };
         let painter = ui.painter_at(rect);
-        painter.image(id, rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+        painter.image(
+            id,
+            rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            egui::Color32::WHITE,
+        );
         let ov = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
         // The overlay is laid out in texture pixels; scale to points.
         let scaled = overlay::Overlay {
-            labels: ov.labels.iter().map(|(p, t, c)| (egui::pos2(p.x / ppp, p.y / ppp), t.clone(), *c)).collect(),
+            labels: ov
+                .labels
+                .iter()
+                .map(|(p, t, c)| (egui::pos2(p.x / ppp, p.y / ppp), t.clone(), *c))
+                .collect(),
             ..ov
         };
         overlay::paint(&painter, rect, &scaled);
@@ -123,7 +164,10 @@ impl Viewport {
     }
 
     /// Reads the last rendered frame back as an image (for "save PNG").
-    pub fn read_back(&mut self, state: &egui_wgpu::RenderState) -> Result<image::RgbaImage, render::RenderError> {
+    pub fn read_back(
+        &mut self,
+        state: &egui_wgpu::RenderState,
+    ) -> Result<image::RgbaImage, render::RenderError> {
         self.renderer.read_back(&state.device, &state.queue)
     }
 }
@@ -134,13 +178,22 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
     let mut best: Option<(usize, f32)> = None;
     for (i, part) in scene.parts.iter().enumerate() {
         let t = match part.shape {
-            Shape::Cylinder { a, b, radius } => Capsule::new(a, b, radius).cast_ray(&PPose::IDENTITY, &ray, f32::MAX, true),
+            Shape::Cylinder { a, b, radius } => {
+                Capsule::new(a, b, radius).cast_ray(&PPose::IDENTITY, &ray, f32::MAX, true)
+            }
             Shape::Sphere { center, radius } => {
                 Ball::new(radius).cast_ray(&PPose::from_translation(center), &ray, f32::MAX, true)
             }
-            Shape::Cuboid { center, half, rotation } => {
-                Cuboid::new(half).cast_ray(&PPose::from_parts(center, rotation), &ray, f32::MAX, true)
-            }
+            Shape::Cuboid {
+                center,
+                half,
+                rotation,
+            } => Cuboid::new(half).cast_ray(
+                &PPose::from_parts(center, rotation),
+                &ray,
+                f32::MAX,
+                true,
+            ),
         };
         if let Some(t) = t {
             if best.is_none_or(|(_, b)| t < b) {

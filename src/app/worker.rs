@@ -12,18 +12,38 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 /// What the worker sends.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WorkerMsg {
-    Progress { run: u64, generation: usize, generations: usize, best: Option<f64> },
-    Done { run: u64, design_rev: u64, result: GaResult },
-    Cancelled { run: u64, generation: usize },
-    Failed { run: u64, error: String },
+    Progress {
+        run: u64,
+        generation: usize,
+        generations: usize,
+        best: Option<f64>,
+    },
+    Done {
+        run: u64,
+        design_rev: u64,
+        result: GaResult,
+    },
+    Cancelled {
+        run: u64,
+        generation: usize,
+    },
+    Failed {
+        run: u64,
+        error: String,
+    },
 }
 
 /// Where the worker is.
 #[derive(Debug, Clone, PartialEq)]
 pub enum WorkerStatus {
     Idle,
-    Running { generation: usize, generations: usize },
-    Cancelled { generation: usize },
+    Running {
+        generation: usize,
+        generations: usize,
+    },
+    Cancelled {
+        generation: usize,
+    },
     Done,
     Failed(String),
 }
@@ -62,15 +82,27 @@ impl Default for GaWorker {
 impl GaWorker {
     /// Starts a run (the article's settings, `seed`) on a new thread, cancelling any run in
     /// progress. `repaint` is called from the worker whenever it has news.
-    pub fn start(&mut self, problem: Problem, seed: u64, design_rev: u64, repaint: impl Fn() + Send + 'static) {
+    pub fn start(
+        &mut self,
+        problem: Problem,
+        seed: u64,
+        design_rev: u64,
+        repaint: impl Fn() + Send + 'static,
+    ) {
         self.cancel();
         self.run += 1;
         let run = self.run;
         let cancel = Arc::new(AtomicBool::new(false));
         self.cancel = Some(cancel.clone());
         self.convergence.clear();
-        let settings = GaSettings { seed, ..GaSettings::default() };
-        self.status = WorkerStatus::Running { generation: 0, generations: settings.generations };
+        let settings = GaSettings {
+            seed,
+            ..GaSettings::default()
+        };
+        self.status = WorkerStatus::Running {
+            generation: 0,
+            generations: settings.generations,
+        };
         let tx = self.tx.clone();
         std::thread::Builder::new()
             .name("fullcircle-ga".into())
@@ -85,15 +117,26 @@ impl GaWorker {
                     repaint();
                 };
                 let msg = match ga::run(&problem, &settings, &mut progress, &cancel) {
-                    Ok(result) => WorkerMsg::Done { run, design_rev, result },
-                    Err(GaError::Cancelled { generation }) => WorkerMsg::Cancelled { run, generation },
-                    Err(e) => WorkerMsg::Failed { run, error: e.to_string() },
+                    Ok(result) => WorkerMsg::Done {
+                        run,
+                        design_rev,
+                        result,
+                    },
+                    Err(GaError::Cancelled { generation }) => {
+                        WorkerMsg::Cancelled { run, generation }
+                    }
+                    Err(e) => WorkerMsg::Failed {
+                        run,
+                        error: e.to_string(),
+                    },
                 };
                 let _ = tx.send(msg);
                 repaint();
             })
             .map(|_| ())
-            .unwrap_or_else(|e| self.status = WorkerStatus::Failed(format!("could not start the worker: {e}")));
+            .unwrap_or_else(|e| {
+                self.status = WorkerStatus::Failed(format!("could not start the worker: {e}"))
+            });
     }
 
     /// Asks the running GA to stop (it stops within one generation).
@@ -115,22 +158,36 @@ impl GaWorker {
     pub fn poll(&mut self, design_rev: u64) {
         while let Ok(msg) = self.rx.try_recv() {
             match msg {
-                WorkerMsg::Progress { run, generation, generations, best } if run == self.run => {
+                WorkerMsg::Progress {
+                    run,
+                    generation,
+                    generations,
+                    best,
+                } if run == self.run => {
                     if self.running() {
-                        self.status = WorkerStatus::Running { generation, generations };
+                        self.status = WorkerStatus::Running {
+                            generation,
+                            generations,
+                        };
                     }
                     if let Some(b) = best {
                         self.convergence.push([generation as f64, b]);
                     }
                 }
-                WorkerMsg::Done { run, design_rev: rev, result } if run == self.run => {
+                WorkerMsg::Done {
+                    run,
+                    design_rev: rev,
+                    result,
+                } if run == self.run => {
                     self.cancel = None;
                     if rev == design_rev {
                         self.result = Some((rev, result));
                         self.status = WorkerStatus::Done;
                     } else {
                         self.discarded += 1;
-                        self.status = WorkerStatus::Failed("the design changed during the run; result discarded".into());
+                        self.status = WorkerStatus::Failed(
+                            "the design changed during the run; result discarded".into(),
+                        );
                     }
                 }
                 WorkerMsg::Cancelled { run, generation } if run == self.run => {

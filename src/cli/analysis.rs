@@ -75,7 +75,14 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
         }
         s
     } else {
-        let mut t = Table::new(&["source", "unit", "μ_α (µrad/u)", "μ_φ (µrad/u)", "μ_r (µm/u)", ""]);
+        let mut t = Table::new(&[
+            "source",
+            "unit",
+            "μ_α (µrad/u)",
+            "μ_φ (µrad/u)",
+            "μ_r (µm/u)",
+            "",
+        ]);
         for k in 0..48 {
             t.row(vec![
                 sources::source_name(k).into(),
@@ -83,7 +90,11 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
                 format!("{:.4}", g.mu_alpha[k]),
                 format!("{:.4}", g.mu_phi[k]),
                 format!("{:.4}", g.mu_r[k]),
-                if g.inert[k] { "inert".into() } else { String::new() },
+                if g.inert[k] {
+                    "inert".into()
+                } else {
+                    String::new()
+                },
             ]);
         }
         format!(
@@ -118,7 +129,14 @@ fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS]) -> Vec<Value> {
         .collect()
 }
 
-fn evaluation_json(method: &str, problem: &Problem, e: &Evaluation, opt_cost: f64, seconds: f64, convergence: &[Option<f64>]) -> Value {
+fn evaluation_json(
+    method: &str,
+    problem: &Problem,
+    e: &Evaluation,
+    opt_cost: f64,
+    seconds: f64,
+    convergence: &[Option<f64>],
+) -> Value {
     json!({
         "method": method,
         "kinds": kinds_json(problem, &e.sigma),
@@ -144,7 +162,14 @@ fn constraint_name(c: &Constraint) -> String {
 }
 
 fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
-    let mut v = evaluation_json("optimum", problem, &o.evaluation, o.evaluation.cost, seconds, &[]);
+    let mut v = evaluation_json(
+        "optimum",
+        problem,
+        &o.evaluation,
+        o.evaluation.cost,
+        seconds,
+        &[],
+    );
     v["duality_gap"] = json!(o.duality_gap);
     v["active_constraints"] = json!(o.active().iter().map(constraint_name).collect::<Vec<_>>());
     v["rows_kept"] = json!(problem.alpha_rows.len() + problem.phi_rows.len());
@@ -160,7 +185,11 @@ fn allocation_table(title: &str, problem: &Problem, e: &Evaluation, opt_cost: f6
             kind_unit(k).into(),
             format!("{:.4}", e.sigma[k]),
             format!("±{:.3}", 3.0 * e.sigma[k]),
-            if problem.inert[k] { "inert".into() } else { String::new() },
+            if problem.inert[k] {
+                "inert".into()
+            } else {
+                String::new()
+            },
         ]);
     }
     format!(
@@ -201,19 +230,32 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
         let e = problem.evaluate(sigma);
         let mut json = evaluation_json("given", &problem, &e, opt_cost, 0.0, &[]);
         json["optimum"] = opt_json;
-        text.push_str(&allocation_table(&format!("given tolerances ({})", path.display()), &problem, &e, opt_cost));
+        text.push_str(&allocation_table(
+            &format!("given tolerances ({})", path.display()),
+            &problem,
+            &e,
+            opt_cost,
+        ));
         return Ok(Report { json, text });
     }
     let opt_text = format!(
         "{}duality gap {:.3e}, {} interior-point iterations, {} of {} grid rows kept after pruning dominated ones\n",
-        allocation_table("certified optimum (convex SOCP, Clarabel)", &problem, &opt.evaluation, opt_cost),
+        allocation_table(
+            "certified optimum (convex SOCP, Clarabel)",
+            &problem,
+            &opt.evaluation,
+            opt_cost
+        ),
         opt.duality_gap,
         opt.iterations,
         problem.alpha_rows.len() + problem.phi_rows.len(),
         problem.rows_before_pruning
     );
     if args.method == Method::Optimum {
-        return Ok(Report { json: opt_json, text: opt_text });
+        return Ok(Report {
+            json: opt_json,
+            text: opt_text,
+        });
     }
     let settings = GaSettings {
         seed: args.seed,
@@ -237,10 +279,20 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
     .map_err(|e| anyhow!("GA: {e}"))?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
-    let mut json = evaluation_json("ga", &problem, &result.best, opt_cost, seconds, &result.convergence);
+    let mut json = evaluation_json(
+        "ga",
+        &problem,
+        &result.best,
+        opt_cost,
+        seconds,
+        &result.convergence,
+    );
     json["seed"] = json!(args.seed);
     text.push_str(&allocation_table(
-        &format!("genetic algorithm (population {}, {} generations, seed {}, {:.3} s)", settings.population, settings.generations, args.seed, seconds),
+        &format!(
+            "genetic algorithm (population {}, {} generations, seed {}, {:.3} s)",
+            settings.population, settings.generations, args.seed, seconds
+        ),
         &problem,
         &result.best,
         opt_cost,
@@ -281,7 +333,13 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
     };
     let bar = progress_bar(args.samples as u64, "Monte Carlo", args.quiet);
     let t0 = Instant::now();
-    let r = montecarlo::run(design, &sigma, &settings, &|d| bar.set_position(d as u64), &AtomicBool::new(false))?;
+    let r = montecarlo::run(
+        design,
+        &sigma,
+        &settings,
+        &|d| bar.set_position(d as u64),
+        &AtomicBool::new(false),
+    )?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let json = json!({
@@ -304,10 +362,30 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         "seconds": seconds,
     });
     let mut t = Table::new(&["quantity (µrad)", "first order", "Monte Carlo", "bound"]);
-    t.row(vec!["max σ(δα)".into(), format!("{:.4}", r.predicted_max_sigma_alpha), format!("{:.4}", r.empirical_max_sigma_alpha), format!("{:.4}", r.bound_alpha)]);
-    t.row(vec!["max σ(δφ)".into(), format!("{:.4}", r.predicted_max_sigma_phi), format!("{:.4}", r.empirical_max_sigma_phi), format!("{:.4}", r.bound_phi)]);
-    t.row(vec!["max q99.73 |δα|".into(), String::new(), format!("{:.4}", r.q9973_alpha), String::new()]);
-    t.row(vec!["max q99.73 |δφ|".into(), String::new(), format!("{:.4}", r.q9973_phi), String::new()]);
+    t.row(vec![
+        "max σ(δα)".into(),
+        format!("{:.4}", r.predicted_max_sigma_alpha),
+        format!("{:.4}", r.empirical_max_sigma_alpha),
+        format!("{:.4}", r.bound_alpha),
+    ]);
+    t.row(vec![
+        "max σ(δφ)".into(),
+        format!("{:.4}", r.predicted_max_sigma_phi),
+        format!("{:.4}", r.empirical_max_sigma_phi),
+        format!("{:.4}", r.bound_phi),
+    ]);
+    t.row(vec![
+        "max q99.73 |δα|".into(),
+        String::new(),
+        format!("{:.4}", r.q9973_alpha),
+        String::new(),
+    ]);
+    t.row(vec![
+        "max q99.73 |δφ|".into(),
+        String::new(),
+        format!("{:.4}", r.q9973_phi),
+        String::new(),
+    ]);
     let text = format!(
         "Monte Carlo check of {source}: {} samples (seed {}) on grid {size} ({} nodes) through the exact solver, {:.2} s\n\n{}nonlinearity (RMS exact − first order, relative) {:.2e}\nallocation {}\n",
         r.samples,
@@ -316,7 +394,11 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         seconds,
         t.render(),
         r.nonlinearity,
-        if r.ok { "confirmed (ok)" } else { "NOT confirmed: an empirical σ exceeds its bound beyond sampling error" },
+        if r.ok {
+            "confirmed (ok)"
+        } else {
+            "NOT confirmed: an empirical σ exceeds its bound beyond sampling error"
+        },
     );
     Ok(Report { json, text })
 }

@@ -29,7 +29,8 @@ pub fn default_config(design: &Design) -> Result<Configuration> {
 /// The certified optimum's σ on the default grid (the default tolerances of a map).
 pub fn optimum_sigma(design: &Design) -> Result<[f64; N_KINDS]> {
     let kinds = KindGrid::compute(design, DEFAULT_GRID);
-    let o = optimum::solve(&Problem::new(design, &kinds)).map_err(|e| anyhow!("certified optimum: {e}"))?;
+    let o = optimum::solve(&Problem::new(design, &kinds))
+        .map_err(|e| anyhow!("certified optimum: {e}"))?;
     Ok(o.evaluation.sigma)
 }
 
@@ -64,13 +65,22 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     };
     if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
         if !parent.is_dir() {
-            bail!("--snapshot '{}': folder '{}' does not exist", args.out.display(), parent.display());
+            bail!(
+                "--snapshot '{}': folder '{}' does not exist",
+                args.out.display(),
+                parent.display()
+            );
         }
     }
     let kinds = KindGrid::compute(design, RING_GRID);
     let field = RingField::compute(design, &kinds, kind, &sigma);
     let scene = Scene::new(design, &config, Some(field));
-    let camera = OrbitCamera::preset(view, scene.center, scene.radius, size.0 as f32 / size.1 as f32);
+    let camera = OrbitCamera::preset(
+        view,
+        scene.center,
+        scene.radius,
+        size.0 as f32 / size.1 as f32,
+    );
     let t_scene = t0.elapsed();
 
     let gpu = Gpu::headless()?;
@@ -79,14 +89,23 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     }
     let mut renderer = Renderer::new(&gpu.device, gpu.samples);
     let caption = fullcircle::render::overlay::caption_lines(design, &config);
-    let image = render::snapshot(&gpu, &mut renderer, &scene, &camera, size, &RenderOptions::default(), caption)?;
+    let image = render::snapshot(
+        &gpu,
+        &mut renderer,
+        &scene,
+        &camera,
+        size,
+        &RenderOptions::default(),
+        caption,
+    )?;
     let t_render = t0.elapsed();
     // Write next to the target and rename, so a failure never leaves a partial file.
     let tmp = args.out.with_extension("png.partial");
     image
         .save_with_format(&tmp, image::ImageFormat::Png)
         .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
-    std::fs::rename(&tmp, args.out).with_context(|| format!("--snapshot '{}'", args.out.display()))?;
+    std::fs::rename(&tmp, args.out)
+        .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
     if args.verbose {
         eprintln!(
             "scene {:.0} ms, GPU + render {:.0} ms, total {:.0} ms; wrote {}",
@@ -98,4 +117,3 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     }
     Ok(())
 }
-

@@ -214,7 +214,11 @@ fn config_report(design: &Design, config: &Configuration) -> Report {
         } else {
             format!("≥ {}", design.limits.beta3_min_deg)
         };
-        let limit = if ok[i] { limit } else { format!("{limit}  VIOLATED") };
+        let limit = if ok[i] {
+            limit
+        } else {
+            format!("{limit}  VIOLATED")
+        };
         t.row(vec![
             format!("{}", i + 1),
             format!("{:.6}", theta[i]),
@@ -253,7 +257,9 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
     let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
     let zero = maps.zero_columns();
     let rows3 = |m: &dyn Fn(usize, usize) -> f64, ncols: usize| -> Vec<Vec<f64>> {
-        (0..3).map(|r| (0..ncols).map(|c| m(r, c)).collect()).collect()
+        (0..3)
+            .map(|r| (0..ncols).map(|c| m(r, c)).collect())
+            .collect()
     };
     let inert: Vec<&str> = (0..48)
         .filter(|&k| zero[k])
@@ -289,7 +295,11 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
             format!("{:.6}", maps.orientation[(0, k)]),
             format!("{:.6}", maps.orientation[(1, k)]),
             format!("{:.6}", maps.orientation[(2, k)]),
-            if zero[s] { "inert".into() } else { String::new() },
+            if zero[s] {
+                "inert".into()
+            } else {
+                String::new()
+            },
         ]);
     }
     text.push_str(&t.render());
@@ -302,7 +312,11 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
             format!("{:.6}", maps.position[(0, k)]),
             format!("{:.6}", maps.position[(1, k)]),
             format!("{:.6}", maps.position[(2, k)]),
-            if zero[k] { "inert".into() } else { String::new() },
+            if zero[k] {
+                "inert".into()
+            } else {
+                String::new()
+            },
         ]);
     }
     text.push_str(&t.render());
@@ -310,13 +324,14 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
 }
 
 fn read_errors(path: &Path) -> Result<PrimitiveErrors> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("--errors '{}'", path.display()))?;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("--errors '{}'", path.display()))?;
     let is_json = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
         || text.trim_start().starts_with('{');
-    PrimitiveErrors::parse(&text, is_json).map_err(|e| anyhow!("--errors '{}': {e}", path.display()))
+    PrimitiveErrors::parse(&text, is_json)
+        .map_err(|e| anyhow!("--errors '{}': {e}", path.display()))
 }
 
 fn exact_cmd(design: &Design, pose: &str, errors: &Path) -> Result<Report> {
@@ -333,7 +348,14 @@ fn exact_cmd(design: &Design, pose: &str, errors: &Path) -> Result<Report> {
         "iterations": sol.iterations,
     });
     let mut t = Table::new(&["component", "exact", "first order", "difference"]);
-    let names = ["Δr_r (µm)", "Δr_t (µm)", "Δr_z (µm)", "θ_r (µrad)", "θ_t (µrad)", "θ_z (µrad)"];
+    let names = [
+        "Δr_r (µm)",
+        "Δr_t (µm)",
+        "Δr_z (µm)",
+        "θ_r (µrad)",
+        "θ_t (µrad)",
+        "θ_z (µrad)",
+    ];
     let ex = [sol.dr_um, sol.theta_urad];
     let fo = [dr1, th1];
     for (n, name) in names.iter().enumerate() {

@@ -66,7 +66,9 @@ pub struct PrimitiveErrors {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExactError {
     /// Newton's method did not reach the residual tolerance.
-    #[error("exact solver did not converge in {iterations} iterations (residual {residual_mm:.3e} mm)")]
+    #[error(
+        "exact solver did not converge in {iterations} iterations (residual {residual_mm:.3e} mm)"
+    )]
     NotConverged { iterations: usize, residual_mm: f64 },
     /// A primitive error is NaN or infinite.
     #[error("primitive error '{field}' = {value} is not a finite number")]
@@ -158,7 +160,12 @@ impl PrimitiveErrors {
             toml::from_str(text).map_err(|e| ExactError::Parse {
                 where_: e
                     .span()
-                    .map(|s| format!(", line {}", text[..s.start.min(text.len())].matches('\n').count() + 1))
+                    .map(|s| {
+                        format!(
+                            ", line {}",
+                            text[..s.start.min(text.len())].matches('\n').count() + 1
+                        )
+                    })
                     .unwrap_or_default(),
                 message: e.message().lines().collect::<Vec<_>>().join(" "),
             })?
@@ -242,8 +249,7 @@ fn perturbed(design: &Design, config: &Configuration, errors: &PrimitiveErrors) 
         let dl2 = [p.dl2_1, p.dl2_2];
         for j in 0..2 {
             let sj = SIGMA[j];
-            out.c[i][j] =
-                g.b[i] + db + rot_b * (l1 * g.u[i] + sj * 0.5 * (e + p.de_c * UM) * n_c);
+            out.c[i][j] = g.b[i] + db + rot_b * (l1 * g.u[i] + sj * 0.5 * (e + p.de_c * UM) * n_c);
             out.q[i][j] = (g.a[i] - g.p) + da + sj * 0.5 * (e + p.de_a * UM) * n_a;
             out.len[i][j] = design.strut_length(i) + dl2[j] * UM;
         }
@@ -256,7 +262,12 @@ fn perturbed(design: &Design, config: &Configuration, errors: &PrimitiveErrors) 
 /// `v = vee(R − Rᵀ)/2 = sin θ · axis`, `θ = atan2(|v|, (tr R − 1)/2)`.
 pub fn rotation_vector(rot: &Rotation3<f64>) -> Vec3 {
     let m = rot.matrix();
-    let v = 0.5 * Vec3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+    let v = 0.5
+        * Vec3::new(
+            m[(2, 1)] - m[(1, 2)],
+            m[(0, 2)] - m[(2, 0)],
+            m[(1, 0)] - m[(0, 1)],
+        );
     let s = v.norm();
     let c = 0.5 * (m.trace() - 1.0);
     let angle = s.atan2(c);
@@ -296,8 +307,10 @@ pub fn solve(
                 f[row] = norm - ch.len[i][j];
                 let dh = d / norm;
                 let vxd = v.cross(&dh);
-                jac.fixed_view_mut::<1, 3>(row, 0).copy_from(&dh.transpose());
-                jac.fixed_view_mut::<1, 3>(row, 3).copy_from(&vxd.transpose());
+                jac.fixed_view_mut::<1, 3>(row, 0)
+                    .copy_from(&dh.transpose());
+                jac.fixed_view_mut::<1, 3>(row, 3)
+                    .copy_from(&vxd.transpose());
             }
         }
         residual = f.amax();

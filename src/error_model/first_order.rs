@@ -24,7 +24,9 @@ pub const SINGULAR_CONDITION: f64 = 1e8;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FirstOrderError {
     /// `A_θ` or `W` is (nearly) singular.
-    #[error("singular configuration: the {matrix} matrix has condition number {condition:.3e} (> 1e8)")]
+    #[error(
+        "singular configuration: the {matrix} matrix has condition number {condition:.3e} (> 1e8)"
+    )]
     Singular {
         matrix: &'static str,
         condition: f64,
@@ -52,7 +54,10 @@ fn inverse_and_condition(m: &Matrix3<f64>) -> Option<(Matrix3<f64>, f64)> {
     cond.is_finite().then_some((inv, cond))
 }
 
-fn checked_inverse(m: &Matrix3<f64>, matrix: &'static str) -> Result<Matrix3<f64>, FirstOrderError> {
+fn checked_inverse(
+    m: &Matrix3<f64>,
+    matrix: &'static str,
+) -> Result<Matrix3<f64>, FirstOrderError> {
     match inverse_and_condition(m) {
         Some((inv, cond)) if cond <= SINGULAR_CONDITION => Ok(inv),
         Some((_, condition)) => Err(FirstOrderError::Singular { matrix, condition }),
@@ -110,17 +115,17 @@ impl ErrorMaps {
             let wi = g.w[i];
             let arm = (g.c[i] - g.b[i]).cross(&wi);
             let entries = [
-                POS_PER_LENGTH,                    // Δla
-                POS_PER_LENGTH * wi.x,             // Δb_r
-                POS_PER_LENGTH * wi.y,             // Δb_t
-                POS_PER_LENGTH * wi.z,             // Δb_z
-                -POS_PER_LENGTH * wi.x,            // Δa_r
-                -POS_PER_LENGTH * wi.y,            // Δa_t
-                -POS_PER_LENGTH * wi.z,            // Δa_z
+                POS_PER_LENGTH,                   // Δla
+                POS_PER_LENGTH * wi.x,            // Δb_r
+                POS_PER_LENGTH * wi.y,            // Δb_t
+                POS_PER_LENGTH * wi.z,            // Δb_z
+                -POS_PER_LENGTH * wi.x,           // Δa_r
+                -POS_PER_LENGTH * wi.y,           // Δa_t
+                -POS_PER_LENGTH * wi.z,           // Δa_z
                 POS_PER_LENGTH * wi.dot(&g.u[i]), // Δl1
-                POS_PER_ANGLE * arm.x,             // u_B,r
-                POS_PER_ANGLE * arm.y,             // u_B,t
-                POS_PER_ANGLE * arm.z,             // u_B,z
+                POS_PER_ANGLE * arm.x,            // u_B,r
+                POS_PER_ANGLE * arm.y,            // u_B,t
+                POS_PER_ANGLE * arm.z,            // u_B,z
             ];
             for (m, v) in entries.iter().enumerate() {
                 position_only.set_column(11 * i + m, &(col * *v));

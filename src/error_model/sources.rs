@@ -36,7 +36,10 @@ pub fn source_name(k: usize) -> &'static str {
 
 /// All 48 names in the position map's order.
 pub fn all_sources() -> impl Iterator<Item = &'static str> {
-    POSITION_SOURCES.iter().chain(ORIENTATION_SOURCES.iter()).copied()
+    POSITION_SOURCES
+        .iter()
+        .chain(ORIENTATION_SOURCES.iter())
+        .copied()
 }
 
 /// Index in the 48-column order of a source name, if it exists.
@@ -62,15 +65,15 @@ pub const KINDS: [&str; 9] = [
 
 /// The orientation sources (indices into `J_θ`'s 15 columns) of each kind.
 pub const KIND_MEMBERS: [&[usize]; 9] = [
-    &[0, 5],  // dld12 = dld1, dld2
-    &[1, 6],  // dg12
-    &[2, 7],  // c12_r
-    &[3, 8],  // c12_t
-    &[10],    // dld3
-    &[11],    // dg3
-    &[12],    // c3_r
-    &[13],    // c3_t
-    &[14],    // c3_z
+    &[0, 5], // dld12 = dld1, dld2
+    &[1, 6], // dg12
+    &[2, 7], // c12_r
+    &[3, 8], // c12_t
+    &[10],   // dld3
+    &[11],   // dg3
+    &[12],   // c3_r
+    &[13],   // c3_t
+    &[14],   // c3_z
 ];
 
 /// Whether kind `k` is an angle kind (cost `angle_cost`, unit µrad).
@@ -109,7 +112,10 @@ mod tests {
 
     #[test]
     fn kinds_cover_all_but_c12_z() {
-        let mut covered: Vec<usize> = KIND_MEMBERS.iter().flat_map(|m| m.iter().copied()).collect();
+        let mut covered: Vec<usize> = KIND_MEMBERS
+            .iter()
+            .flat_map(|m| m.iter().copied())
+            .collect();
         covered.sort();
         let missing: Vec<_> = (0..15)
             .filter(|k| !covered.contains(k))
@@ -120,7 +126,11 @@ mod tests {
             for &m in *members {
                 let src = ORIENTATION_SOURCES[m];
                 let kind = KINDS[k];
-                let stem = |s: &str| s.chars().filter(|c| !c.is_ascii_digit()).collect::<String>();
+                let stem = |s: &str| {
+                    s.chars()
+                        .filter(|c| !c.is_ascii_digit())
+                        .collect::<String>()
+                };
                 assert_eq!(stem(src), stem(kind), "{src} in {kind}");
             }
         }

@@ -52,8 +52,14 @@ pub fn unit_cylinder(segments: u32) -> Mesh<Vertex> {
     for i in 0..=segments {
         let a = i as f32 / segments as f32 * std::f32::consts::TAU;
         let (s, c) = a.sin_cos();
-        m.vertices.push(Vertex { position: [c, s, 0.0], normal: [c, s, 0.0] });
-        m.vertices.push(Vertex { position: [c, s, 1.0], normal: [c, s, 0.0] });
+        m.vertices.push(Vertex {
+            position: [c, s, 0.0],
+            normal: [c, s, 0.0],
+        });
+        m.vertices.push(Vertex {
+            position: [c, s, 1.0],
+            normal: [c, s, 0.0],
+        });
     }
     for i in 0..segments {
         let k = 2 * i;
@@ -61,11 +67,17 @@ pub fn unit_cylinder(segments: u32) -> Mesh<Vertex> {
     }
     for (z, nz) in [(0.0f32, -1.0f32), (1.0, 1.0)] {
         let center = m.vertices.len() as u32;
-        m.vertices.push(Vertex { position: [0.0, 0.0, z], normal: [0.0, 0.0, nz] });
+        m.vertices.push(Vertex {
+            position: [0.0, 0.0, z],
+            normal: [0.0, 0.0, nz],
+        });
         for i in 0..=segments {
             let a = i as f32 / segments as f32 * std::f32::consts::TAU;
             let (s, c) = a.sin_cos();
-            m.vertices.push(Vertex { position: [c, s, z], normal: [0.0, 0.0, nz] });
+            m.vertices.push(Vertex {
+                position: [c, s, z],
+                normal: [0.0, 0.0, nz],
+            });
         }
         for i in 0..segments {
             let (a, b) = (center + 1 + i, center + 2 + i);
@@ -89,7 +101,10 @@ pub fn unit_sphere(segments: u32, rings: u32) -> Mesh<Vertex> {
             let th = s as f32 / segments as f32 * std::f32::consts::TAU;
             let (st, ct) = th.sin_cos();
             let p = [sp * ct, sp * st, cp];
-            m.vertices.push(Vertex { position: p, normal: p });
+            m.vertices.push(Vertex {
+                position: p,
+                normal: p,
+            });
         }
     }
     let w = segments + 1;
@@ -119,9 +134,13 @@ pub fn unit_cube() -> Mesh<Vertex> {
         let base = m.vertices.len() as u32;
         for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
             let p = n + a * u + b * v;
-            m.vertices.push(Vertex { position: p.into(), normal: n.into() });
+            m.vertices.push(Vertex {
+                position: p.into(),
+                normal: n.into(),
+            });
         }
-        m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        m.indices
+            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     }
     m
 }
@@ -135,8 +154,14 @@ pub fn instance(shape: &Shape, color: [f32; 4]) -> (Solid, Instance) {
             let rot = Quat::from_rotation_arc(Vec3::Z, d / len);
             (Solid::Cylinder, rot, Vec3::new(radius, radius, len), a)
         }
-        Shape::Sphere { center, radius } => (Solid::Sphere, Quat::IDENTITY, Vec3::splat(radius), center),
-        Shape::Cuboid { center, half, rotation } => (Solid::Cube, rotation, half, center),
+        Shape::Sphere { center, radius } => {
+            (Solid::Sphere, Quat::IDENTITY, Vec3::splat(radius), center)
+        }
+        Shape::Cuboid {
+            center,
+            half,
+            rotation,
+        } => (Solid::Cube, rotation, half, center),
     };
     let model = Mat4::from_scale_rotation_translation(scale, rot, translate);
     let nm = Mat3::from_quat(rot) * Mat3::from_diagonal(Vec3::ONE / scale.max(Vec3::splat(1e-6)));
@@ -153,7 +178,10 @@ pub fn instance(shape: &Shape, color: [f32; 4]) -> (Solid, Instance) {
 
 /// Instances of the scene's parts grouped by solid (cylinders, spheres, cubes), each part
 /// coloured by `color_of`.
-pub fn part_instances(parts: &[Part], color_of: impl Fn(usize, &Part) -> [f32; 4]) -> [Vec<Instance>; 3] {
+pub fn part_instances(
+    parts: &[Part],
+    color_of: impl Fn(usize, &Part) -> [f32; 4],
+) -> [Vec<Instance>; 3] {
     let mut out: [Vec<Instance>; 3] = Default::default();
     for (i, p) in parts.iter().enumerate() {
         let (solid, inst) = instance(&p.shape, color_of(i, p));
@@ -175,14 +203,23 @@ pub fn id_color(i: usize) -> [f32; 4] {
 /// The 8-bit sRGB colour [`id_color`] renders as.
 pub fn id_color_srgb8(i: usize) -> [u8; 3] {
     let k = i as u32 + 1;
-    [((k * 67) % 200 + 40) as u8, ((k * 131) % 200 + 40) as u8, ((k * 29) % 200 + 40) as u8]
+    [
+        ((k * 67) % 200 + 40) as u8,
+        ((k * 131) % 200 + 40) as u8,
+        ((k * 29) % 200 + 40) as u8,
+    ]
 }
 
 fn field_color(field: &RingField, u: f32, w: f32, alpha: f32) -> [f32; 4] {
     match field.normalised(u, w) {
         Some(t) => {
             let c = colormap::viridis(t);
-            [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), alpha]
+            [
+                srgb_to_linear(c[0]),
+                srgb_to_linear(c[1]),
+                srgb_to_linear(c[2]),
+                alpha,
+            ]
         }
         None => [0.55, 0.55, 0.55, 0.6 * alpha],
     }
@@ -200,44 +237,45 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
     let nw = (field.size.nz as u32 * 2).clamp(4, 64);
     let alpha = 0.42;
     // A wall: for fixed (u or w), sweep θ and the other parameter.
-    let wall = |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
-        let base = m.vertices.len() as u32;
-        let cols = steps + 1;
-        for s in 0..=RING_SEGMENTS {
-            let th = s as f32 / RING_SEGMENTS as f32 * std::f32::consts::TAU;
-            let (st, ct) = th.sin_cos();
-            for k in 0..=steps {
-                let t = k as f32 / steps as f32;
-                let (u, w) = match (fixed_u, fixed_w) {
-                    (Some(u), _) => (u, t),
-                    (_, Some(w)) => (t, w),
-                    _ => (t, t),
-                };
-                let rho = r0 + (r1 - r0) * u;
-                let z = z0 + (z1 - z0) * w;
-                let normal = match (fixed_u, fixed_w) {
-                    (Some(u), _) => {
-                        let s = if u > 0.5 { 1.0 } else { -1.0 };
-                        [s * ct, s * st, 0.0]
-                    }
-                    (_, Some(w)) => [0.0, 0.0, if w > 0.5 { 1.0 } else { -1.0 }],
-                    _ => [0.0; 3],
-                };
-                m.vertices.push(MeshVertex {
-                    position: [rho * ct, rho * st, z],
-                    normal,
-                    color: field_color(field, u, w, alpha),
-                });
+    let wall =
+        |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
+            let base = m.vertices.len() as u32;
+            let cols = steps + 1;
+            for s in 0..=RING_SEGMENTS {
+                let th = s as f32 / RING_SEGMENTS as f32 * std::f32::consts::TAU;
+                let (st, ct) = th.sin_cos();
+                for k in 0..=steps {
+                    let t = k as f32 / steps as f32;
+                    let (u, w) = match (fixed_u, fixed_w) {
+                        (Some(u), _) => (u, t),
+                        (_, Some(w)) => (t, w),
+                        _ => (t, t),
+                    };
+                    let rho = r0 + (r1 - r0) * u;
+                    let z = z0 + (z1 - z0) * w;
+                    let normal = match (fixed_u, fixed_w) {
+                        (Some(u), _) => {
+                            let s = if u > 0.5 { 1.0 } else { -1.0 };
+                            [s * ct, s * st, 0.0]
+                        }
+                        (_, Some(w)) => [0.0, 0.0, if w > 0.5 { 1.0 } else { -1.0 }],
+                        _ => [0.0; 3],
+                    };
+                    m.vertices.push(MeshVertex {
+                        position: [rho * ct, rho * st, z],
+                        normal,
+                        color: field_color(field, u, w, alpha),
+                    });
+                }
             }
-        }
-        for s in 0..RING_SEGMENTS {
-            for k in 0..steps {
-                let a = base + s * cols + k;
-                let b = a + cols;
-                m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+            for s in 0..RING_SEGMENTS {
+                for k in 0..steps {
+                    let a = base + s * cols + k;
+                    let b = a + cols;
+                    m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+                }
             }
-        }
-    };
+        };
     wall(Some(1.0), None, nw, &mut m);
     wall(Some(0.0), None, nw, &mut m);
     wall(None, Some(1.0), nu, &mut m);
@@ -279,16 +317,35 @@ pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<MeshVertex> {
     let mut quad = |a: Vec3, b: Vec3, half_w: Vec3, color: [f32; 4]| {
         let base = m.vertices.len() as u32;
         for p in [a - half_w, b - half_w, b + half_w, a + half_w] {
-            m.vertices.push(MeshVertex { position: p.into(), normal: [0.0; 3], color });
+            m.vertices.push(MeshVertex {
+                position: p.into(),
+                normal: [0.0; 3],
+                color,
+            });
         }
-        m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        m.indices
+            .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     };
     for i in -n..=n {
         let t = i as f32 * step;
-        let (c, width) = if i % 5 == 0 { (major, 1.6 * w) } else { (minor, w) };
+        let (c, width) = if i % 5 == 0 {
+            (major, 1.6 * w)
+        } else {
+            (minor, w)
+        };
         let c = [c[0], c[1], c[2], 1.0];
-        quad(Vec3::new(t, -e, z), Vec3::new(t, e, z), Vec3::new(width, 0.0, 0.0), c);
-        quad(Vec3::new(-e, t, z), Vec3::new(e, t, z), Vec3::new(0.0, width, 0.0), c);
+        quad(
+            Vec3::new(t, -e, z),
+            Vec3::new(t, e, z),
+            Vec3::new(width, 0.0, 0.0),
+            c,
+        );
+        quad(
+            Vec3::new(-e, t, z),
+            Vec3::new(e, t, z),
+            Vec3::new(0.0, width, 0.0),
+            c,
+        );
     }
     m
 }

@@ -27,7 +27,9 @@ pub const BACKGROUND: [f32; 3] = [0.945, 0.950, 0.960];
 /// Why rendering is not possible.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
-    #[error("no GPU adapter found (need Vulkan, e.g. Mesa lavapipe, or OpenGL/EGL, e.g. llvmpipe): {0}")]
+    #[error(
+        "no GPU adapter found (need Vulkan, e.g. Mesa lavapipe, or OpenGL/EGL, e.g. llvmpipe): {0}"
+    )]
     NoAdapter(String),
     #[error("could not open the GPU device: {0}")]
     Device(String),
@@ -71,7 +73,8 @@ impl Gpu {
     /// Opens whichever adapter exists (`WGPU_BACKEND=gl|vulkan` picks one), software
     /// rasterisers included.
     pub fn headless() -> Result<Self, RenderError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
@@ -83,11 +86,17 @@ impl Gpu {
         let samples = sample_count(&adapter);
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("fullcircle headless"),
-            required_limits: wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
+            required_limits:
+                wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        Ok(Self { device, queue, info, samples })
+        Ok(Self {
+            device,
+            queue,
+            info,
+            samples,
+        })
     }
 
     /// "name (backend, type)".
@@ -103,7 +112,11 @@ pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
         info.name,
         info.backend,
         info.device_type,
-        if is_software(info) { ", software rasteriser" } else { "" }
+        if is_software(info) {
+            ", software rasteriser"
+        } else {
+            ""
+        }
     )
 }
 
@@ -163,10 +176,20 @@ struct GrowBuffer {
 }
 
 impl GrowBuffer {
-    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, capacity: u64) -> Self {
+    fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        capacity: u64,
+    ) -> Self {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
         Self {
-            buffer: device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: capacity, usage, mapped_at_creation: false }),
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: capacity,
+                usage,
+                mapped_at_creation: false,
+            }),
             capacity,
             usage,
             label,
@@ -230,7 +253,11 @@ pub struct Target {
 
 impl Target {
     fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Self {
-        let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
         let color = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("fullcircle colour"),
             size,
@@ -238,7 +265,9 @@ impl Target {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats: &[],
         });
         let msaa_view = (samples > 1).then(|| {
@@ -268,7 +297,14 @@ impl Target {
             })
             .create_view(&Default::default());
         let color_view = color.create_view(&Default::default());
-        Self { width, height, color, color_view, msaa_view, depth_view }
+        Self {
+            width,
+            height,
+            color,
+            color_view,
+            msaa_view,
+            depth_view,
+        }
     }
 }
 
@@ -298,8 +334,16 @@ pub struct Renderer {
     readback: Option<(wgpu::Buffer, u64)>,
 }
 
-fn vertex_layout<'a>(stride: usize, step: wgpu::VertexStepMode, attrs: &'a [wgpu::VertexAttribute]) -> wgpu::VertexBufferLayout<'a> {
-    wgpu::VertexBufferLayout { array_stride: stride as u64, step_mode: step, attributes: attrs }
+fn vertex_layout<'a>(
+    stride: usize,
+    step: wgpu::VertexStepMode,
+    attrs: &'a [wgpu::VertexAttribute],
+) -> wgpu::VertexBufferLayout<'a> {
+    wgpu::VertexBufferLayout {
+        array_stride: stride as u64,
+        step_mode: step,
+        attributes: attrs,
+    }
 }
 
 impl Renderer {
@@ -335,7 +379,10 @@ impl Renderer {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout: &bgl,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("fullcircle"),
@@ -377,7 +424,10 @@ impl Renderer {
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    ..Default::default()
+                },
                 fragment: Some(wgpu::FragmentState {
                     module,
                     entry_point: Some("fs_main"),
@@ -396,22 +446,48 @@ impl Renderer {
             "solids",
             &solid_shader,
             &[
-                vertex_layout(std::mem::size_of::<Vertex>(), wgpu::VertexStepMode::Vertex, &vertex_attrs),
-                vertex_layout(std::mem::size_of::<Instance>(), wgpu::VertexStepMode::Instance, &instance_attrs),
+                vertex_layout(
+                    std::mem::size_of::<Vertex>(),
+                    wgpu::VertexStepMode::Vertex,
+                    &vertex_attrs,
+                ),
+                vertex_layout(
+                    std::mem::size_of::<Instance>(),
+                    wgpu::VertexStepMode::Instance,
+                    &instance_attrs,
+                ),
             ],
             true,
             None,
             None,
         );
-        let mesh_buffers = [vertex_layout(std::mem::size_of::<MeshVertex>(), wgpu::VertexStepMode::Vertex, &mesh_attrs)];
+        let mesh_buffers = [vertex_layout(
+            std::mem::size_of::<MeshVertex>(),
+            wgpu::VertexStepMode::Vertex,
+            &mesh_attrs,
+        )];
         let mesh_opaque = make("grid", &mesh_shader, &mesh_buffers, true, None, None);
-        let mesh_transparent = make("ring", &mesh_shader, &mesh_buffers, false, Some(blend), None);
+        let mesh_transparent = make(
+            "ring",
+            &mesh_shader,
+            &mesh_buffers,
+            false,
+            Some(blend),
+            None,
+        );
         let units = [
             upload_unit(device, &mesh::unit_cylinder(40), "cylinder"),
             upload_unit(device, &mesh::unit_sphere(32, 20), "sphere"),
             upload_unit(device, &mesh::unit_cube(), "cube"),
         ];
-        let inst = |label| GrowBuffer::new(device, label, wgpu::BufferUsages::VERTEX, 64 * std::mem::size_of::<Instance>() as u64);
+        let inst = |label| {
+            GrowBuffer::new(
+                device,
+                label,
+                wgpu::BufferUsages::VERTEX,
+                64 * std::mem::size_of::<Instance>() as u64,
+            )
+        };
         Self {
             samples,
             solid_pipeline,
@@ -422,15 +498,29 @@ impl Renderer {
             units,
             instances: [inst("cylinders"), inst("spheres"), inst("cubes")],
             instance_counts: [0; 3],
-            mesh_vertices: GrowBuffer::new(device, "mesh vertices", wgpu::BufferUsages::VERTEX, 1 << 20),
-            mesh_indices: GrowBuffer::new(device, "mesh indices", wgpu::BufferUsages::INDEX, 1 << 20),
+            mesh_vertices: GrowBuffer::new(
+                device,
+                "mesh vertices",
+                wgpu::BufferUsages::VERTEX,
+                1 << 20,
+            ),
+            mesh_indices: GrowBuffer::new(
+                device,
+                "mesh indices",
+                wgpu::BufferUsages::INDEX,
+                1 << 20,
+            ),
             grid_range: 0..0,
             ring_range: 0..0,
             grid_key: None,
             ring_key: None,
             grid_mesh: Mesh::default(),
             ring_mesh: Mesh::default(),
-            egui_renderer: egui_wgpu::Renderer::new(device, COLOR_FORMAT, egui_wgpu::RendererOptions::default()),
+            egui_renderer: egui_wgpu::Renderer::new(
+                device,
+                COLOR_FORMAT,
+                egui_wgpu::RendererOptions::default(),
+            ),
             egui_ctx: egui::Context::default(),
             target: None,
             readback: None,
@@ -460,7 +550,13 @@ impl Renderer {
     }
 
     /// The overlay for a scene: legend of its field, axis labels at the triad's tips.
-    pub fn overlay_for(scene: &Scene, camera: &OrbitCamera, width: u32, height: u32, caption: Vec<String>) -> Overlay {
+    pub fn overlay_for(
+        scene: &Scene,
+        camera: &OrbitCamera,
+        width: u32,
+        height: u32,
+        caption: Vec<String>,
+    ) -> Overlay {
         let legend = scene.ring.as_ref().map(|f| overlay::Legend {
             label: f.kind.label(),
             unit: f.kind.unit(),
@@ -478,17 +574,28 @@ impl Renderer {
                 labels.push((egui::pos2(x, y), name.to_string(), color));
             }
         }
-        Overlay { legend, caption, labels }
+        Overlay {
+            legend,
+            caption,
+            labels,
+        }
     }
 
     /// Where the axis triad stands and how long its arms are.
     fn triad(scene: &Scene) -> (Vec3, f32) {
         let r = scene.task[1];
-        (Vec3::new(-0.9 * r, -0.9 * r, Self::ground_z(scene)), 0.12 * r)
+        (
+            Vec3::new(-0.9 * r, -0.9 * r, Self::ground_z(scene)),
+            0.12 * r,
+        )
     }
 
     fn ensure_target(&mut self, device: &wgpu::Device, width: u32, height: u32) {
-        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height) {
+        if self
+            .target
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
             self.target = Some(Target::new(device, width, height, self.samples));
         }
     }
@@ -533,9 +640,22 @@ impl Renderer {
         }
         if options.grid && !options.flat_ids {
             let (o, len) = Self::triad(scene);
-            for (axis, c) in [(Vec3::X, [0.8, 0.1, 0.1]), (Vec3::Y, [0.1, 0.6, 0.15]), (Vec3::Z, [0.15, 0.25, 0.85])] {
-                let shape = crate::scene::Shape::Cylinder { a: o, b: o + axis * len, radius: 0.04 * len };
-                let color = [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), 1.0];
+            for (axis, c) in [
+                (Vec3::X, [0.8, 0.1, 0.1]),
+                (Vec3::Y, [0.1, 0.6, 0.15]),
+                (Vec3::Z, [0.15, 0.25, 0.85]),
+            ] {
+                let shape = crate::scene::Shape::Cylinder {
+                    a: o,
+                    b: o + axis * len,
+                    radius: 0.04 * len,
+                };
+                let color = [
+                    srgb_to_linear(c[0]),
+                    srgb_to_linear(c[1]),
+                    srgb_to_linear(c[2]),
+                    1.0,
+                ];
                 groups[Solid::Cylinder as usize].push(mesh::instance(&shape, color).1);
             }
         }
@@ -580,16 +700,25 @@ impl Renderer {
             indices.extend(self.ring_mesh.indices.iter().map(|i| i + offset));
             self.grid_range = 0..self.grid_mesh.indices.len() as u32;
             self.ring_range = self.grid_range.end..indices.len() as u32;
-            self.mesh_vertices.write(device, queue, bytemuck::cast_slice(&vertices));
-            self.mesh_indices.write(device, queue, bytemuck::cast_slice(&indices));
+            self.mesh_vertices
+                .write(device, queue, bytemuck::cast_slice(&vertices));
+            self.mesh_indices
+                .write(device, queue, bytemuck::cast_slice(&indices));
         }
 
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("fullcircle frame") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("fullcircle frame"),
+        });
         let target = self.target.as_ref().expect("target ensured above");
         {
             let bg = BACKGROUND.map(|c| srgb_to_linear(c) as f64);
             let _ = bg;
-            let clear = wgpu::Color { r: BACKGROUND[0] as f64, g: BACKGROUND[1] as f64, b: BACKGROUND[2] as f64, a: 1.0 };
+            let clear = wgpu::Color {
+                r: BACKGROUND[0] as f64,
+                g: BACKGROUND[1] as f64,
+                b: BACKGROUND[2] as f64,
+                a: 1.0,
+            };
             let (view, resolve) = match &target.msaa_view {
                 Some(msaa) => (msaa, Some(&target.color_view)),
                 None => (&target.color_view, None),
@@ -600,11 +729,17 @@ impl Renderer {
                     view,
                     depth_slice: None,
                     resolve_target: resolve,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(clear), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(clear),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &target.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -614,7 +749,10 @@ impl Renderer {
             pass.set_bind_group(0, &self.bind_group, &[]);
             // 1. Ground grid (opaque).
             pass.set_vertex_buffer(0, self.mesh_vertices.buffer.slice(..));
-            pass.set_index_buffer(self.mesh_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+            pass.set_index_buffer(
+                self.mesh_indices.buffer.slice(..),
+                wgpu::IndexFormat::Uint32,
+            );
             if options.grid && !options.flat_ids && !self.grid_range.is_empty() {
                 pass.set_pipeline(&self.mesh_opaque);
                 pass.draw_indexed(self.grid_range.clone(), 0, 0..1);
@@ -643,10 +781,16 @@ impl Renderer {
         let mut extra = Vec::new();
         let mut textures_to_free = Vec::new();
         let mut jobs = Vec::new();
-        let screen = egui_wgpu::ScreenDescriptor { size_in_pixels: [width, height], pixels_per_point: 1.0 };
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [width, height],
+            pixels_per_point: 1.0,
+        };
         if let Some(ov) = overlay.filter(|_| options.overlay && !options.flat_ids) {
             let input = egui::RawInput {
-                screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(width as f32, height as f32))),
+                screen_rect: Some(egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(width as f32, height as f32),
+                )),
                 ..Default::default()
             };
             let mut out = self.egui_ctx.run_pass(input, |ctx| {
@@ -660,7 +804,9 @@ impl Renderer {
             }
             textures_to_free = out.textures_delta.free.drain().collect();
             jobs = self.egui_ctx.tessellate(out.shapes, 1.0);
-            extra = self.egui_renderer.update_buffers(device, queue, &mut encoder, &jobs, &screen);
+            extra = self
+                .egui_renderer
+                .update_buffers(device, queue, &mut encoder, &jobs, &screen);
         }
         if !jobs.is_empty() {
             let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -669,7 +815,10 @@ impl Renderer {
                     view: &target.color_view,
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
@@ -688,8 +837,15 @@ impl Renderer {
     }
 
     /// Copies the current target to CPU memory as tightly packed RGBA8 rows.
-    pub fn read_back(&mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<image::RgbaImage, RenderError> {
-        let target = self.target.as_ref().ok_or_else(|| RenderError::Readback("nothing rendered".into()))?;
+    pub fn read_back(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let target = self
+            .target
+            .as_ref()
+            .ok_or_else(|| RenderError::Readback("nothing rendered".into()))?;
         let (w, h) = (target.width, target.height);
         let unpadded = 4 * w;
         let padded = unpadded.next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
@@ -704,14 +860,29 @@ impl Renderer {
             self.readback = Some((buffer, size));
         }
         let (buffer, _) = self.readback.as_ref().expect("created above");
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("readback"),
+        });
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture: &target.color, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyTextureInfo {
+                texture: &target.color,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
             wgpu::TexelCopyBufferInfo {
                 buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(padded), rows_per_image: Some(h) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded),
+                    rows_per_image: Some(h),
+                },
             },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
@@ -725,14 +896,17 @@ impl Renderer {
         rx.recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
         let mut pixels = Vec::with_capacity((unpadded * h) as usize);
         for row in data.chunks(padded as usize) {
             pixels.extend_from_slice(&row[..unpadded as usize]);
         }
         drop(data);
         buffer.unmap();
-        image::RgbaImage::from_raw(w, h, pixels).ok_or_else(|| RenderError::Readback("short buffer".into()))
+        image::RgbaImage::from_raw(w, h, pixels)
+            .ok_or_else(|| RenderError::Readback("short buffer".into()))
     }
 }
 
@@ -748,7 +922,15 @@ pub fn snapshot(
 ) -> Result<image::RgbaImage, RenderError> {
     let overlay = Renderer::overlay_for(scene, camera, size.0, size.1, caption);
     let scope = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
-    renderer.render(&gpu.device, &gpu.queue, scene, camera, size, options, Some(&overlay));
+    renderer.render(
+        &gpu.device,
+        &gpu.queue,
+        scene,
+        camera,
+        size,
+        options,
+        Some(&overlay),
+    );
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(RenderError::Gpu(e.to_string()));
     }

@@ -57,14 +57,25 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
         );
     }
     for (p, label, color) in &overlay.labels {
-        painter.text(*p + origin, Align2::CENTER_CENTER, label, FontId::proportional(14.0), *color);
+        painter.text(
+            *p + origin,
+            Align2::CENTER_CENTER,
+            label,
+            FontId::proportional(14.0),
+            *color,
+        );
     }
     let Some(legend) = &overlay.legend else {
         return;
     };
     let r = legend_rect(rect.size()).translate(origin);
     painter.rect_filled(r, 6.0, Color32::from_rgba_unmultiplied(255, 255, 255, 235));
-    painter.rect_stroke(r, 6.0, Stroke::new(1.0, Color32::from_gray(150)), StrokeKind::Inside);
+    painter.rect_stroke(
+        r,
+        6.0,
+        Stroke::new(1.0, Color32::from_gray(150)),
+        StrokeKind::Inside,
+    );
     painter.text(
         r.min + vec2(10.0, 6.0),
         Align2::LEFT_TOP,
@@ -72,14 +83,21 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
         FontId::proportional(13.0),
         text,
     );
-    let bar = Rect::from_min_max(r.min + vec2(10.0, 24.0), pos2(r.max.x - 10.0, r.min.y + 40.0));
+    let bar = Rect::from_min_max(
+        r.min + vec2(10.0, 24.0),
+        pos2(r.max.x - 10.0, r.min.y + 40.0),
+    );
     // The colour bar as a mesh of vertical strips.
     let mut mesh = egui::Mesh::default();
     let n = 64;
     for i in 0..=n {
         let t = i as f32 / n as f32;
         let c = colormap::viridis(t);
-        let col = Color32::from_rgb((c[0] * 255.0).round() as u8, (c[1] * 255.0).round() as u8, (c[2] * 255.0).round() as u8);
+        let col = Color32::from_rgb(
+            (c[0] * 255.0).round() as u8,
+            (c[1] * 255.0).round() as u8,
+            (c[2] * 255.0).round() as u8,
+        );
         let x = bar.min.x + t * bar.width();
         mesh.colored_vertex(pos2(x, bar.min.y), col);
         mesh.colored_vertex(pos2(x, bar.max.y), col);
@@ -90,14 +108,34 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
         }
     }
     painter.add(egui::Shape::mesh(mesh));
-    painter.rect_stroke(bar, 0.0, Stroke::new(1.0, Color32::from_gray(90)), StrokeKind::Outside);
+    painter.rect_stroke(
+        bar,
+        0.0,
+        Stroke::new(1.0, Color32::from_gray(90)),
+        StrokeKind::Outside,
+    );
     let font = FontId::proportional(12.0);
-    painter.text(pos2(bar.min.x, bar.max.y + 3.0), Align2::LEFT_TOP, format!("min {}", format_value(legend.min)), font.clone(), text);
-    painter.text(pos2(bar.max.x, bar.max.y + 3.0), Align2::RIGHT_TOP, format!("max {}", format_value(legend.max)), font, text);
+    painter.text(
+        pos2(bar.min.x, bar.max.y + 3.0),
+        Align2::LEFT_TOP,
+        format!("min {}", format_value(legend.min)),
+        font.clone(),
+        text,
+    );
+    painter.text(
+        pos2(bar.max.x, bar.max.y + 3.0),
+        Align2::RIGHT_TOP,
+        format!("max {}", format_value(legend.max)),
+        font,
+        text,
+    );
 }
 
 /// The caption lines of a view.
-pub fn caption_lines(design: &crate::design::Design, config: &crate::kinematics::Configuration) -> Vec<String> {
+pub fn caption_lines(
+    design: &crate::design::Design,
+    config: &crate::kinematics::Configuration,
+) -> Vec<String> {
     let phi = config.motors().0.map(f64::to_degrees);
     let beta = config.betas().map(f64::to_degrees);
     let p = config.pose.xyz();

@@ -25,7 +25,11 @@ pub fn viridis_table() -> &'static [[f32; 3]] {
 /// sRGB colour of `t ∈ [0, 1]` (clamped), interpolated between table entries.
 pub fn viridis(t: f32) -> [f32; 3] {
     let table = viridis_table();
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (table.len() - 1) as f32;
     let i = (x.floor() as usize).min(table.len() - 2);
     let f = x - i as f32;

@@ -38,8 +38,12 @@ fn capsule(part: &Part) -> Option<Capsule> {
 /// Whether two parts are checked against each other.
 fn paired(a: Role, b: Role) -> bool {
     match (a, b) {
-        (Role::ActiveLink(0), Role::ActiveLink(1)) | (Role::ActiveLink(1), Role::ActiveLink(0)) => false,
-        (Role::Axis, other) | (other, Role::Axis) => matches!(other, Role::Strut(..) | Role::ActiveLink(2)),
+        (Role::ActiveLink(0), Role::ActiveLink(1)) | (Role::ActiveLink(1), Role::ActiveLink(0)) => {
+            false
+        }
+        (Role::Axis, other) | (other, Role::Axis) => {
+            matches!(other, Role::Strut(..) | Role::ActiveLink(2))
+        }
         _ => match (chain_of(a), chain_of(b)) {
             (Some(i), Some(j)) => i != j,
             _ => false,
@@ -95,7 +99,15 @@ pub fn sweep(design: &Design, size: GridSize, clearance_mm: f32) -> Vec<SweepHit
         .into_par_iter()
         .filter_map(|k| {
             let (rho, z) = grid.point(k);
-            let config = kinematics::inverse(design, Pose { theta0: 0.0, rho, z }).ok()?;
+            let config = kinematics::inverse(
+                design,
+                Pose {
+                    theta0: 0.0,
+                    rho,
+                    z,
+                },
+            )
+            .ok()?;
             let scene = Scene::new(design, &config, None);
             let c = collisions(&scene, clearance_mm);
             (!c.is_empty()).then(|| SweepHit {

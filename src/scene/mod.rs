@@ -80,7 +80,12 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 }
 
 fn lin(c: [f32; 3]) -> [f32; 4] {
-    [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), 1.0]
+    [
+        srgb_to_linear(c[0]),
+        srgb_to_linear(c[1]),
+        srgb_to_linear(c[2]),
+        1.0,
+    ]
 }
 
 fn v(p: &DVec3) -> Vec3 {
@@ -324,8 +329,8 @@ impl Scene {
             task.z_min as f32,
             task.z_max as f32,
         ];
-        let reach = (design.l1().max(design.l13() + design.s()) + design.l2().max(design.l23()))
-            as f32;
+        let reach =
+            (design.l1().max(design.l13() + design.s()) + design.l2().max(design.l23())) as f32;
         let radius = rho_max.max(reach * 0.9) * 1.05;
         let zc = 0.5 * (task.z_min as f32 + task.z_max as f32);
         Self {

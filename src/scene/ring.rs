@@ -21,7 +21,9 @@ pub enum FieldKind {
 pub enum FieldError {
     #[error("--map '{0}': expected alpha, phi, position or source:NAME")]
     Unknown(String),
-    #[error("--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; see INTERFACE.md)")]
+    #[error(
+        "--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; see INTERFACE.md)"
+    )]
     UnknownSource(String),
 }
 
@@ -88,7 +90,11 @@ impl RingField {
             .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), v| {
                 (lo.min(*v), hi.max(*v))
             });
-        let (min, max) = if min.is_finite() { (min, max) } else { (0.0, 0.0) };
+        let (min, max) = if min.is_finite() {
+            (min, max)
+        } else {
+            (0.0, 0.0)
+        };
         Self {
             kind,
             size,
@@ -112,20 +118,23 @@ impl RingField {
         let vals = sensitivity::source_field(design, size, source)
             .into_iter()
             .map(|m| {
-                m.map(|[a, p, r]| {
-                    if source >= N_POSITION {
-                        a.hypot(p)
-                    } else {
-                        r
-                    }
-                })
+                m.map(
+                    |[a, p, r]| {
+                        if source >= N_POSITION { a.hypot(p) } else { r }
+                    },
+                )
             })
             .collect();
         Self::from_values(FieldKind::Source(source), size, vals)
     }
 
     /// Computes any field kind.
-    pub fn compute(design: &Design, kinds: &KindGrid, kind: FieldKind, sigma: &[f64; N_KINDS]) -> Self {
+    pub fn compute(
+        design: &Design,
+        kinds: &KindGrid,
+        kind: FieldKind,
+        sigma: &[f64; N_KINDS],
+    ) -> Self {
         match kind {
             FieldKind::Pose(f) => Self::pose(kinds, f, sigma),
             FieldKind::Source(k) => Self::source(design, kinds.grid.size, k),
@@ -142,8 +151,13 @@ impl RingField {
         let (fx, fy) = (x - i as f32, y - j as f32);
         let at = |i: usize, j: usize| self.values[i * nz + j];
         let (a, b, c, d) = (at(i, j)?, at(i + 1, j)?, at(i, j + 1)?, at(i + 1, j + 1)?);
-        let v = a * (1.0 - fx) * (1.0 - fy) + b * fx * (1.0 - fy) + c * (1.0 - fx) * fy + d * fx * fy;
+        let v =
+            a * (1.0 - fx) * (1.0 - fy) + b * fx * (1.0 - fy) + c * (1.0 - fx) * fy + d * fx * fy;
         let span = self.max - self.min;
-        Some(if span > 0.0 { (v - self.min) / span } else { 0.5 })
+        Some(if span > 0.0 {
+            (v - self.min) / span
+        } else {
+            0.5
+        })
     }
 }

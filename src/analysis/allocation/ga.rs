@@ -109,8 +109,16 @@ impl Ga<'_> {
             }
         }
         let (a, f) = p.max_sigmas(&sigma);
-        let la = if a > 0.0 { p.sigma_alpha_max / a } else { f64::INFINITY };
-        let lf = if f > 0.0 { p.sigma_phi_max / f } else { f64::INFINITY };
+        let la = if a > 0.0 {
+            p.sigma_alpha_max / a
+        } else {
+            f64::INFINITY
+        };
+        let lf = if f > 0.0 {
+            p.sigma_phi_max / f
+        } else {
+            f64::INFINITY
+        };
         let lambda = la.min(lf);
         if lambda.is_finite() {
             // A hair inside the bound so rounding never makes it infeasible.

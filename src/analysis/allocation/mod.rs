@@ -49,9 +49,7 @@ pub fn prune_dominated(rows: &[[f64; N_KINDS]]) -> Vec<[f64; N_KINDS]> {
     let mut kept: Vec<[f64; N_KINDS]> = Vec::new();
     for &i in &order {
         let r = &rows[i];
-        let dominated = kept
-            .iter()
-            .any(|k| k.iter().zip(r).all(|(a, b)| a >= b));
+        let dominated = kept.iter().any(|k| k.iter().zip(r).all(|(a, b)| a >= b));
         if !dominated {
             kept.push(*r);
         }
@@ -116,7 +114,8 @@ impl Problem {
     /// Total constraint violation (0 when feasible), in relative terms.
     pub fn violation(&self, sigma: &[f64; N_KINDS]) -> f64 {
         let (a, p) = self.max_sigmas(sigma);
-        let mut v = (a / self.sigma_alpha_max - 1.0).max(0.0) + (p / self.sigma_phi_max - 1.0).max(0.0);
+        let mut v =
+            (a / self.sigma_alpha_max - 1.0).max(0.0) + (p / self.sigma_phi_max - 1.0).max(0.0);
         for s in sigma {
             v += (s / self.sigma_upper - 1.0).max(0.0);
             if *s <= 0.0 {
@@ -180,7 +179,10 @@ pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], Tole
     };
     for key in table.keys() {
         if kind_index(key).is_none() {
-            return Err(err(format!("unknown kind '{key}' (kinds: {})", KINDS.join(", "))));
+            return Err(err(format!(
+                "unknown kind '{key}' (kinds: {})",
+                KINDS.join(", ")
+            )));
         }
     }
     let mut sigma = [0.0; N_KINDS];
@@ -189,7 +191,9 @@ pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], Tole
             .get(*name)
             .ok_or_else(|| err(format!("kind '{name}' is missing")))?;
         if !v.is_finite() || v <= 0.0 {
-            return Err(err(format!("kind '{name}' = {v} must be a finite number > 0")));
+            return Err(err(format!(
+                "kind '{name}' = {v} must be a finite number > 0"
+            )));
         }
         sigma[k] = v * factor;
     }
@@ -234,9 +238,13 @@ mod tests {
 
     #[test]
     fn tolerances_file_errors_name_the_kind() {
-        let e = parse_tolerances("[sigma]\ndld12 = 1\n", "f").unwrap_err().to_string();
+        let e = parse_tolerances("[sigma]\ndld12 = 1\n", "f")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("dg12"), "{e}");
-        let e = parse_tolerances("[sigma]\nfoo = 1\n", "f").unwrap_err().to_string();
+        let e = parse_tolerances("[sigma]\nfoo = 1\n", "f")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("foo"), "{e}");
     }
 }

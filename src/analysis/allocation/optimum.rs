@@ -9,9 +9,7 @@
 use super::{Evaluation, Problem};
 use crate::analysis::sensitivity::N_KINDS;
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
 /// Why the optimum could not be certified.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -95,7 +93,11 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
     let p = CscMatrix::zeros((nvar, nvar));
 
     let mut t = Triplets::default();
-    t.linear(&problem.alpha_rows, problem.sigma_alpha_max, Constraint::Alpha);
+    t.linear(
+        &problem.alpha_rows,
+        problem.sigma_alpha_max,
+        Constraint::Alpha,
+    );
     t.linear(&problem.phi_rows, problem.sigma_phi_max, Constraint::Phi);
     for k in 0..n {
         let mut unit = [0.0; N_KINDS];
@@ -112,7 +114,14 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
         t.b.extend([0.0, 0.0, 2.0]);
         t.row += 3;
     }
-    let Triplets { ri, ci, vals, b, labels, row } = t;
+    let Triplets {
+        ri,
+        ci,
+        vals,
+        b,
+        labels,
+        row,
+    } = t;
     let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
     let mut cones = vec![SupportedConeT::NonnegativeConeT(n_linear)];
     cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
@@ -128,11 +137,17 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
         .map_err(|e| OptimumError::Setup(e.to_string()))?;
     solver.solve();
     let sol = &solver.solution;
-    if !matches!(sol.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+    if !matches!(
+        sol.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
         return Err(OptimumError::Status(format!("{:?}", sol.status)));
     }
-    let sigma: [f64; N_KINDS] =
-        std::array::from_fn(|k| sol.x[k].clamp(f64::MIN_POSITIVE, problem.sigma_upper.powi(2)).sqrt());
+    let sigma: [f64; N_KINDS] = std::array::from_fn(|k| {
+        sol.x[k]
+            .clamp(f64::MIN_POSITIVE, problem.sigma_upper.powi(2))
+            .sqrt()
+    });
     let evaluation = problem.evaluate(sigma);
     let multipliers = labels
         .iter()
