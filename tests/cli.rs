@@ -294,3 +294,68 @@ fn bad_input_gives_one_line_and_nonzero_exit() {
     fails(&["nosuchcommand"], "nosuchcommand");
     fails(&["ik"], "--pose");
 }
+
+#[test]
+fn sensitivity_json_shape_and_csv() {
+    let v = json(&["sensitivity", "--grid", "15x9", "--json"]);
+    assert_eq!(v["grid"], serde_json::json!([15, 9]));
+    assert_eq!(v["unreachable"], 0);
+    let s = v["sources"].as_array().unwrap();
+    assert_eq!(s.len(), 48);
+    assert_eq!(s[0]["name"], "dla1");
+    assert_eq!(s[33]["name"], "dld1");
+    for k in ["name", "mu_alpha", "mu_phi", "mu_r", "inert"] {
+        assert!(!s[40][k].is_null(), "{k}");
+    }
+    assert_eq!(s[0]["mu_alpha"].as_f64().unwrap(), 0.0);
+    let inert: Vec<&str> = s.iter().filter(|x| x["inert"] == true).map(|x| x["name"].as_str().unwrap()).collect();
+    assert_eq!(inert.len(), 8, "{inert:?}");
+    let out = run(&["sensitivity", "--grid", "15x9", "--csv"]);
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(csv.lines().count(), 49);
+    assert!(csv.starts_with("name,unit,mu_alpha,mu_phi,mu_r,inert"));
+}
+
+#[test]
+fn allocate_json_shapes() {
+    let o = json(&["allocate", "--method", "optimum", "--grid", "21x11", "--json"]);
+    assert_eq!(o["method"], "optimum");
+    assert_eq!(o["kinds"].as_array().unwrap().len(), 9);
+    assert_eq!(o["cost_ratio"].as_f64().unwrap(), 1.0);
+    assert_eq!(o["convergence"].as_array().unwrap().len(), 0);
+    let k = &o["kinds"][0];
+    assert_eq!(k["name"], "dld12");
+    assert!((k["tolerance"].as_f64().unwrap() - 3.0 * k["sigma"].as_f64().unwrap()).abs() < 1e-12);
+    let b = json(&["allocate", "--method", "both", "--grid", "21x11", "--generations", "40", "--json"]);
+    assert_eq!(b["method"], "ga");
+    assert_eq!(b["optimum"]["method"], "optimum");
+    assert_eq!(b["convergence"].as_array().unwrap().len(), 40);
+    for key in ["cost", "max_sigma_alpha", "max_sigma_phi", "optimum_cost", "cost_ratio", "seconds"] {
+        assert!(b[key].is_number(), "{key}");
+    }
+    assert!(b["cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
+    let g = json(&["allocate", "--tolerances", "assets/article-table4.toml", "--grid", "21x11", "--json"]);
+    assert_eq!(g["method"], "given");
+    assert!((g["kinds"][0]["tolerance"].as_f64().unwrap() - 4.0).abs() < 1e-12);
+    fails(&["allocate", "--method", "magic"], "magic");
+    fails(&["allocate", "--grid", "0x3"], "--grid");
+    let (_d, bad) = temp_file("t.toml", "[sigma]\ndld12 = 1\n");
+    fails(&["allocate", "--tolerances", bad.to_str().unwrap()], "dg12");
+}
+
+#[test]
+fn montecarlo_json_shape() {
+    let v = json(&["montecarlo", "--samples", "200", "--grid", "5x3", "--json"]);
+    assert_eq!(v["samples"], 200);
+    assert_eq!(v["grid"], serde_json::json!([5, 3]));
+    for k in ["max_sigma_alpha", "max_sigma_phi"] {
+        assert!(v["predicted"][k].is_number());
+        assert!(v["empirical"][k].is_number());
+    }
+    assert!(v["empirical"]["q9973_alpha"].is_number());
+    assert!(v["empirical"]["q9973_phi"].is_number());
+    assert!(v["bounds"]["sigma_alpha"].is_number());
+    assert!(v["ok"].is_boolean());
+    fails(&["montecarlo", "--samples", "1"], "--samples");
+    fails(&["montecarlo", "--samples", "-5"], "--samples");
+}

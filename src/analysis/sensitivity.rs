@@ -8,6 +8,7 @@
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
 use crate::error_model::ErrorMaps;
+use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::sources::{KIND_MEMBERS, N_ORIENTATION, N_POSITION, N_SOURCES};
 use rayon::prelude::*;
 
@@ -52,15 +53,15 @@ pub struct KindRows {
 }
 
 impl KindRows {
-    /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (MODEL.md §7) from the node's maps.
-    pub fn of(maps: &ErrorMaps) -> Self {
+    /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (MODEL.md §7) from the node's orientation maps.
+    pub fn of(maps: &OrientationMaps) -> Self {
         let mut out = Self::default();
         for (k, members) in KIND_MEMBERS.iter().enumerate() {
             for &m in *members {
                 let c = maps.orientation.column(m);
                 out.alpha[k] += c[0] * c[0] + c[1] * c[1];
                 out.phi[k] += c[2] * c[2];
-                out.r[k] += maps.position.column(N_POSITION + m).norm_squared();
+                out.r[k] += maps.position.column(m).norm_squared();
             }
         }
         out
@@ -209,9 +210,11 @@ impl KindGrid {
             .into_par_iter()
             .map(|k| {
                 let (rho, z) = grid.point(k);
-                TaskGrid::evaluate(design, rho, z)
+                let pose = crate::kinematics::Pose { theta0: 0.0, rho, z };
+                let config = crate::kinematics::inverse(design, pose).ok()?;
+                OrientationMaps::new(design, &config)
                     .ok()
-                    .map(|(_, maps)| KindRows::of(&maps))
+                    .map(|maps| KindRows::of(&maps))
             })
             .collect();
         Self { grid, rows }

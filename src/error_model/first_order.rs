@@ -75,40 +75,90 @@ const ORIENT_PER_ANGLE: f64 = 1.0; // rad/rad -> µrad/µrad
 const POS_PER_LENGTH: f64 = 1.0; // mm/mm -> µm/µm
 const POS_PER_ANGLE: f64 = 1e-3; // mm/rad -> µm/µrad
 
+/// The orientation part of the maps: `J_θ` and the position effect of the orientation
+/// sources `J_rθ J_θ` (what the tolerance maps and the allocation need).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrientationMaps {
+    /// `J_θ` (3 × 15), µrad.
+    pub orientation: OrientationMap,
+    /// `J_rθ J_θ` (3 × 15), µm.
+    pub position: OrientationMap,
+}
+
+/// `W⁻¹` and `J_rθ` (µm per µrad), shared by both map computations.
+struct PositionSolve {
+    w_inv: Matrix3<f64>,
+    position_from_orientation: Matrix3<f64>,
+}
+
+fn orientation_map(design: &Design, config: &Configuration) -> Result<OrientationMap, FirstOrderError> {
+    let g = &config.local;
+    let e = design.e();
+    let nxw: [Vec3; 3] = std::array::from_fn(|i| g.n[i].cross(&g.w[i]));
+    // Orientation: A_θ θ = B_θ e_θ, A_θ = e [n_i × w_i]ᵀ.
+    let a_theta = Matrix3::from_rows(&[
+        (e * nxw[0]).transpose(),
+        (e * nxw[1]).transpose(),
+        (e * nxw[2]).transpose(),
+    ]);
+    let a_inv = checked_inverse(&a_theta, "orientation (A_theta)")?;
+    let mut orientation = OrientationMap::zeros();
+    for i in 0..3 {
+        // Column of B_θ for chain i's sources has its only entry in row i, so
+        // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].
+        let col = a_inv.column(i);
+        let b_row = [
+            ORIENT_PER_LENGTH,                       // Δld
+            ORIENT_PER_LENGTH * g.w[i].dot(&g.n[i]), // Δg (w·n)
+            ORIENT_PER_ANGLE * e * nxw[i].x,         // c_r
+            ORIENT_PER_ANGLE * e * nxw[i].y,         // c_t
+            ORIENT_PER_ANGLE * e * nxw[i].z,         // c_z
+        ];
+        for (m, b) in b_row.iter().enumerate() {
+            orientation.set_column(5 * i + m, &(col * *b));
+        }
+    }
+    Ok(orientation)
+}
+
+fn position_solve(config: &Configuration) -> Result<PositionSolve, FirstOrderError> {
+    let g = &config.local;
+    // Position: W Δr = J'_rr e_r − K θ.
+    let w = Matrix3::from_rows(&[g.w[0].transpose(), g.w[1].transpose(), g.w[2].transpose()]);
+    let w_inv = checked_inverse(&w, "position (W)")?;
+    let k = Matrix3::from_rows(&[
+        (g.a[0] - g.p).cross(&g.w[0]).transpose(),
+        (g.a[1] - g.p).cross(&g.w[1]).transpose(),
+        (g.a[2] - g.p).cross(&g.w[2]).transpose(),
+    ]);
+    Ok(PositionSolve {
+        w_inv,
+        position_from_orientation: -(w_inv * k) * POS_PER_ANGLE,
+    })
+}
+
+impl OrientationMaps {
+    /// `J_θ` and `J_rθ J_θ` at a configuration (MODEL.md §5), without the 33
+    /// position-only columns.
+    pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
+        let orientation = orientation_map(design, config)?;
+        let ps = position_solve(config)?;
+        Ok(Self {
+            position: ps.position_from_orientation * orientation,
+            orientation,
+        })
+    }
+}
+
 impl ErrorMaps {
     /// Computes `J_θ`, `J_rr`, `J_rθ` and `J_r` at a configuration (MODEL.md §5).
     pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
         let g = &config.local;
-        let e = design.e();
-        let nxw: [Vec3; 3] = std::array::from_fn(|i| g.n[i].cross(&g.w[i]));
-
-        // Orientation: A_θ θ = B_θ e_θ, A_θ = e [n_i × w_i]ᵀ.
-        let a_theta = Matrix3::from_rows(&[
-            (e * nxw[0]).transpose(),
-            (e * nxw[1]).transpose(),
-            (e * nxw[2]).transpose(),
-        ]);
-        let a_inv = checked_inverse(&a_theta, "orientation (A_theta)")?;
-        let mut orientation = OrientationMap::zeros();
-        for i in 0..3 {
-            // Column of B_θ for chain i's sources has its only entry in row i, so
-            // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].
-            let col = a_inv.column(i);
-            let b_row = [
-                ORIENT_PER_LENGTH,                       // Δld
-                ORIENT_PER_LENGTH * g.w[i].dot(&g.n[i]), // Δg (w·n)
-                ORIENT_PER_ANGLE * e * nxw[i].x,         // c_r
-                ORIENT_PER_ANGLE * e * nxw[i].y,         // c_t
-                ORIENT_PER_ANGLE * e * nxw[i].z,         // c_z
-            ];
-            for (m, b) in b_row.iter().enumerate() {
-                orientation.set_column(5 * i + m, &(col * *b));
-            }
-        }
-
-        // Position: W Δr = J'_rr e_r − K θ.
-        let w = Matrix3::from_rows(&[g.w[0].transpose(), g.w[1].transpose(), g.w[2].transpose()]);
-        let w_inv = checked_inverse(&w, "position (W)")?;
+        let orientation = orientation_map(design, config)?;
+        let PositionSolve {
+            w_inv,
+            position_from_orientation,
+        } = position_solve(config)?;
         let mut position_only = PositionOnlyMap::zeros();
         for i in 0..3 {
             let col = w_inv.column(i);
@@ -131,12 +181,6 @@ impl ErrorMaps {
                 position_only.set_column(11 * i + m, &(col * *v));
             }
         }
-        let k = Matrix3::from_rows(&[
-            (g.a[0] - g.p).cross(&g.w[0]).transpose(),
-            (g.a[1] - g.p).cross(&g.w[1]).transpose(),
-            (g.a[2] - g.p).cross(&g.w[2]).transpose(),
-        ]);
-        let position_from_orientation = -(w_inv * k) * POS_PER_ANGLE;
         let mut position = PositionMap::zeros();
         position
             .fixed_view_mut::<3, N_POSITION>(0, 0)

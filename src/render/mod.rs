@@ -141,8 +141,10 @@ pub struct RenderOptions {
     pub overlay: bool,
     /// Unlit, one flat identification colour per part ([`mesh::id_color`]): for tests.
     pub flat_ids: bool,
-    /// Parts (by index) drawn highlighted (hover, collisions).
+    /// A part (by index) drawn highlighted (hover).
     pub highlight: Option<usize>,
+    /// Parts drawn in the warning colour (bit `i` for part `i`: colliding pairs).
+    pub warn_mask: u64,
 }
 
 impl Default for RenderOptions {
@@ -154,6 +156,7 @@ impl Default for RenderOptions {
             overlay: true,
             flat_ids: false,
             highlight: None,
+            warn_mask: 0,
         }
     }
 }
@@ -630,6 +633,8 @@ impl Renderer {
             groups = mesh::part_instances(&scene.parts, |i, p| {
                 if options.flat_ids {
                     mesh::id_color(i)
+                } else if i < 64 && options.warn_mask & (1 << i) != 0 {
+                    [srgb_to_linear(0.92), srgb_to_linear(0.08), srgb_to_linear(0.08), 1.0]
                 } else if options.highlight == Some(i) {
                     let c = p.color;
                     [c[0] * 0.5 + 0.5, c[1] * 0.5 + 0.5, c[2] * 0.5 + 0.45, 1.0]

@@ -26,7 +26,7 @@ pub struct Overlay {
 
 /// The legend's rectangle in a viewport of `size` points (bottom right).
 pub fn legend_rect(size: Vec2) -> Rect {
-    let w = (0.30 * size.x).clamp(200.0, 380.0);
+    let w = (0.30 * size.x).clamp(200.0, 380.0).max(280.0f32.min(0.6 * size.x));
     let h = 64.0;
     Rect::from_min_size(pos2(size.x - w - 16.0, size.y - h - 16.0), vec2(w, h))
 }
@@ -79,7 +79,7 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     painter.text(
         r.min + vec2(10.0, 6.0),
         Align2::LEFT_TOP,
-        format!("{}  [{}]", legend.label, legend.unit),
+        &legend.label,
         FontId::proportional(13.0),
         text,
     );
@@ -118,14 +118,14 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     painter.text(
         pos2(bar.min.x, bar.max.y + 3.0),
         Align2::LEFT_TOP,
-        format!("min {}", format_value(legend.min)),
+        format!("min {} {}", format_value(legend.min), legend.unit),
         font.clone(),
         text,
     );
     painter.text(
         pos2(bar.max.x, bar.max.y + 3.0),
         Align2::RIGHT_TOP,
-        format!("max {}", format_value(legend.max)),
+        format!("max {} {}", format_value(legend.max), legend.unit),
         font,
         text,
     );

@@ -109,33 +109,36 @@ impl Ga<'_> {
             }
         }
         let (a, f) = p.max_sigmas(&sigma);
-        let la = if a > 0.0 {
-            p.sigma_alpha_max / a
-        } else {
-            f64::INFINITY
-        };
-        let lf = if f > 0.0 {
-            p.sigma_phi_max / f
-        } else {
-            f64::INFINITY
-        };
+        let la = if a > 0.0 { p.sigma_alpha_max / a } else { f64::INFINITY };
+        let lf = if f > 0.0 { p.sigma_phi_max / f } else { f64::INFINITY };
         let lambda = la.min(lf);
+        let (mut a2, mut f2) = (a, f);
+        let mut exact = true;
         if lambda.is_finite() {
             // A hair inside the bound so rounding never makes it infeasible.
             let lambda = lambda * (1.0 - 1e-12);
             for s in sigma.iter_mut() {
-                *s = (*s * lambda).min(p.sigma_upper);
+                let scaled = *s * lambda;
+                exact &= scaled <= p.sigma_upper;
+                *s = scaled.min(p.sigma_upper);
             }
+            // Both maxima are homogeneous of degree 1 in σ.
+            a2 *= lambda;
+            f2 *= lambda;
         } else {
             sigma = [p.sigma_upper; N_KINDS];
+            exact = false;
         }
         let genes = sigma.map(|s| s.ln().clamp(self.lo, self.hi));
         let sigma = genes.map(f64::exp);
-        let eval = p.evaluate(sigma);
+        // exp(ln σ) may differ from σ in the last bit, and clipping changes the maxima:
+        // scan again only when clipping happened.
+        let (a2, f2) = if exact { (a2, f2) } else { p.max_sigmas(&sigma) };
+        let eval = p.evaluation_of(sigma, a2, f2);
         Individual {
             genes,
             eval,
-            violation: p.violation(&sigma),
+            violation: p.violation_of(&sigma, a2, f2),
         }
     }
 }

@@ -34,6 +34,48 @@ pub struct Problem {
     pub inert: [bool; N_KINDS],
     /// Rows before pruning (both families).
     pub rows_before_pruning: usize,
+    alpha_cols: Columns,
+    phi_cols: Columns,
+}
+
+/// Constraint rows stored by column (only the non-zero columns), so that
+/// `max_p M_p · x` runs as vectorised multiply-adds over blocks of rows.
+#[derive(Debug, Clone, PartialEq)]
+struct Columns {
+    cols: Vec<(usize, Vec<f64>)>,
+    n: usize,
+}
+
+impl Columns {
+    fn new(rows: &[[f64; N_KINDS]]) -> Self {
+        let cols = (0..N_KINDS)
+            .filter(|k| rows.iter().any(|r| r[*k] != 0.0))
+            .map(|k| (k, rows.iter().map(|r| r[k]).collect()))
+            .collect();
+        Self { cols, n: rows.len() }
+    }
+
+    /// `max_p Σ_k M_pk x_k` (0 for no rows).
+    fn max_dot(&self, x: &[f64; N_KINDS]) -> f64 {
+        const BLOCK: usize = 64;
+        let mut best = 0.0f64;
+        let mut acc = [0.0f64; BLOCK];
+        let mut start = 0;
+        while start < self.n {
+            let len = (self.n - start).min(BLOCK);
+            let acc = &mut acc[..len];
+            acc.fill(0.0);
+            for (k, col) in &self.cols {
+                let xk = x[*k];
+                for (a, c) in acc.iter_mut().zip(&col[start..start + len]) {
+                    *a += c * xk;
+                }
+            }
+            best = acc.iter().fold(best, |m, a| m.max(*a));
+            start += len;
+        }
+        best
+    }
 }
 
 /// Drops rows dominated by another row (every entry ≤ the other's): for `x ≥ 0` such a row
@@ -72,10 +114,14 @@ impl Problem {
             rows.iter()
                 .all(|r| r.alpha[k] <= 1e-24 * max_entry && r.phi[k] <= 1e-24 * max_entry)
         });
+        let alpha_rows = prune_dominated(&alpha);
+        let phi_rows = prune_dominated(&phi);
         Self {
             rows_before_pruning: alpha.len() + phi.len(),
-            alpha_rows: prune_dominated(&alpha),
-            phi_rows: prune_dominated(&phi),
+            alpha_cols: Columns::new(&alpha_rows),
+            phi_cols: Columns::new(&phi_rows),
+            alpha_rows,
+            phi_rows,
             sigma_alpha_max: a.sigma_alpha_max_urad,
             sigma_phi_max: a.sigma_phi_max_urad,
             sigma_upper: a.sigma_upper,
@@ -102,18 +148,20 @@ impl Problem {
     /// `max_p σ(δα)(p)` and `max_p σ(δφ)(p)` for kind σ.
     pub fn max_sigmas(&self, sigma: &[f64; N_KINDS]) -> (f64, f64) {
         let x = sigma.map(|s| s * s);
-        let worst = |rows: &[[f64; N_KINDS]]| {
-            rows.iter()
-                .map(|r| r.iter().zip(&x).map(|(a, b)| a * b).sum::<f64>())
-                .fold(0.0f64, f64::max)
-                .sqrt()
-        };
-        (worst(&self.alpha_rows), worst(&self.phi_rows))
+        (
+            self.alpha_cols.max_dot(&x).sqrt(),
+            self.phi_cols.max_dot(&x).sqrt(),
+        )
     }
 
     /// Total constraint violation (0 when feasible), in relative terms.
     pub fn violation(&self, sigma: &[f64; N_KINDS]) -> f64 {
         let (a, p) = self.max_sigmas(sigma);
+        self.violation_of(sigma, a, p)
+    }
+
+    /// The violation of σ whose maxima `a`, `p` are already known.
+    pub fn violation_of(&self, sigma: &[f64; N_KINDS], a: f64, p: f64) -> f64 {
         let mut v =
             (a / self.sigma_alpha_max - 1.0).max(0.0) + (p / self.sigma_phi_max - 1.0).max(0.0);
         for s in sigma {
@@ -128,12 +176,17 @@ impl Problem {
     /// Evaluates a tolerance set.
     pub fn evaluate(&self, sigma: [f64; N_KINDS]) -> Evaluation {
         let (a, p) = self.max_sigmas(&sigma);
+        self.evaluation_of(sigma, a, p)
+    }
+
+    /// The evaluation of σ whose maxima `a`, `p` are already known.
+    pub fn evaluation_of(&self, sigma: [f64; N_KINDS], a: f64, p: f64) -> Evaluation {
         Evaluation {
             sigma,
             cost: self.cost(&sigma),
             max_sigma_alpha: a,
             max_sigma_phi: p,
-            feasible: self.violation(&sigma) <= 1e-9,
+            feasible: self.violation_of(&sigma, a, p) <= 1e-9,
         }
     }
 }

@@ -83,8 +83,74 @@ impl Triplets {
     }
 }
 
-/// Solves the convex form to high accuracy.
+/// The rows of a family that are largest for a few directions `x` (unit vectors, all
+/// ones): the starting working set.
+fn seed_rows(rows: &[[f64; N_KINDS]]) -> Vec<usize> {
+    let mut dirs: Vec<[f64; N_KINDS]> = (0..N_KINDS)
+        .map(|k| std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 }))
+        .collect();
+    dirs.push([1.0; N_KINDS]);
+    let mut out: Vec<usize> = dirs
+        .iter()
+        .filter_map(|x| argmax(rows, x).map(|(i, _)| i))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+fn dot(r: &[f64; N_KINDS], x: &[f64; N_KINDS]) -> f64 {
+    r.iter().zip(x).map(|(a, b)| a * b).sum()
+}
+
+fn argmax(rows: &[[f64; N_KINDS]], x: &[f64; N_KINDS]) -> Option<(usize, f64)> {
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| (i, dot(r, x)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+}
+
+/// Rows violated at `x` by more than a relative 1e-9, most violated first (at most `n`).
+fn violated(rows: &[[f64; N_KINDS]], x: &[f64; N_KINDS], bound: f64, work: &[usize], n: usize) -> Vec<usize> {
+    let b = bound * bound;
+    let mut v: Vec<(usize, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !work.contains(i))
+        .map(|(i, r)| (i, dot(r, x) / b - 1.0))
+        .filter(|(_, e)| *e > 1e-9)
+        .collect();
+    v.sort_by(|a, b| b.1.total_cmp(&a.1));
+    v.into_iter().take(n).map(|(i, _)| i).collect()
+}
+
+/// Solves the convex form to high accuracy by constraint generation: the SOCP is solved
+/// on a working set of grid rows, every row is checked at its solution, and the most
+/// violated rows join the set until none is violated. The last solution is feasible for
+/// every row and optimal for a relaxation, hence optimal for the whole problem; its dual
+/// (zero on the rows left out) certifies the gap.
 pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
+    let mut work_a = seed_rows(&problem.alpha_rows);
+    let mut work_p = seed_rows(&problem.phi_rows);
+    let mut iterations = 0;
+    for _ in 0..100 {
+        let mut o = solve_subset(problem, &work_a, &work_p)?;
+        iterations += o.iterations;
+        let x = o.evaluation.sigma.map(|s| s * s);
+        let va = violated(&problem.alpha_rows, &x, problem.sigma_alpha_max, &work_a, 16);
+        let vp = violated(&problem.phi_rows, &x, problem.sigma_phi_max, &work_p, 16);
+        if va.is_empty() && vp.is_empty() {
+            o.iterations = iterations;
+            return Ok(o);
+        }
+        work_a.extend(va);
+        work_p.extend(vp);
+    }
+    Err(OptimumError::Status("constraint generation did not settle in 100 rounds".into()))
+}
+
+/// The SOCP on the rows `rows_a` of `M^α` and `rows_p` of `M^φ`.
+fn solve_subset(problem: &Problem, rows_a: &[usize], rows_p: &[usize]) -> Result<Optimum, OptimumError> {
     let n = N_KINDS;
     // Variables z = [x_0..x_8, t_0..t_8].
     let nvar = 2 * n;
@@ -93,12 +159,9 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
     let p = CscMatrix::zeros((nvar, nvar));
 
     let mut t = Triplets::default();
-    t.linear(
-        &problem.alpha_rows,
-        problem.sigma_alpha_max,
-        Constraint::Alpha,
-    );
-    t.linear(&problem.phi_rows, problem.sigma_phi_max, Constraint::Phi);
+    let pick = |rows: &[[f64; N_KINDS]], idx: &[usize]| idx.iter().map(|i| rows[*i]).collect::<Vec<_>>();
+    t.linear(&pick(&problem.alpha_rows, rows_a), problem.sigma_alpha_max, |j| Constraint::Alpha(rows_a[j]));
+    t.linear(&pick(&problem.phi_rows, rows_p), problem.sigma_phi_max, |j| Constraint::Phi(rows_p[j]));
     for k in 0..n {
         let mut unit = [0.0; N_KINDS];
         unit[k] = 1.0;
