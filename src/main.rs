@@ -99,7 +99,7 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "both")]
         method: cli::analysis::Method,
         /// GA seed.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
         seed: u64,
         /// Grid NRxNZ over the task section.
         #[arg(long, default_value = "71x41")]
@@ -108,19 +108,19 @@ pub enum Command {
         #[arg(long, value_name = "FILE")]
         tolerances: Option<PathBuf>,
         /// GA population size.
-        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+        #[arg(long, default_value_t = 50, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(2..=100_000))]
         population: u64,
         /// GA generations.
-        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+        #[arg(long, default_value_t = 400, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
         generations: u64,
     },
     /// Monte Carlo check of an allocation through the exact solver.
     Montecarlo {
         /// Number of samples.
-        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
+        #[arg(long, default_value_t = 2000, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
         samples: u64,
         /// Seed of the random streams.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
         seed: u64,
         /// Grid NRxNZ of nodes.
         #[arg(long, default_value = "15x9")]

@@ -308,7 +308,11 @@ fn sensitivity_json_shape_and_csv() {
         assert!(!s[40][k].is_null(), "{k}");
     }
     assert_eq!(s[0]["mu_alpha"].as_f64().unwrap(), 0.0);
-    let inert: Vec<&str> = s.iter().filter(|x| x["inert"] == true).map(|x| x["name"].as_str().unwrap()).collect();
+    let inert: Vec<&str> = s
+        .iter()
+        .filter(|x| x["inert"] == true)
+        .map(|x| x["name"].as_str().unwrap())
+        .collect();
     assert_eq!(inert.len(), 8, "{inert:?}");
     let out = run(&["sensitivity", "--grid", "15x9", "--csv"]);
     let csv = String::from_utf8(out.stdout).unwrap();
@@ -318,7 +322,9 @@ fn sensitivity_json_shape_and_csv() {
 
 #[test]
 fn allocate_json_shapes() {
-    let o = json(&["allocate", "--method", "optimum", "--grid", "21x11", "--json"]);
+    let o = json(&[
+        "allocate", "--method", "optimum", "--grid", "21x11", "--json",
+    ]);
     assert_eq!(o["method"], "optimum");
     assert_eq!(o["kinds"].as_array().unwrap().len(), 9);
     assert_eq!(o["cost_ratio"].as_f64().unwrap(), 1.0);
@@ -326,15 +332,38 @@ fn allocate_json_shapes() {
     let k = &o["kinds"][0];
     assert_eq!(k["name"], "dld12");
     assert!((k["tolerance"].as_f64().unwrap() - 3.0 * k["sigma"].as_f64().unwrap()).abs() < 1e-12);
-    let b = json(&["allocate", "--method", "both", "--grid", "21x11", "--generations", "40", "--json"]);
+    let b = json(&[
+        "allocate",
+        "--method",
+        "both",
+        "--grid",
+        "21x11",
+        "--generations",
+        "40",
+        "--json",
+    ]);
     assert_eq!(b["method"], "ga");
     assert_eq!(b["optimum"]["method"], "optimum");
     assert_eq!(b["convergence"].as_array().unwrap().len(), 40);
-    for key in ["cost", "max_sigma_alpha", "max_sigma_phi", "optimum_cost", "cost_ratio", "seconds"] {
+    for key in [
+        "cost",
+        "max_sigma_alpha",
+        "max_sigma_phi",
+        "optimum_cost",
+        "cost_ratio",
+        "seconds",
+    ] {
         assert!(b[key].is_number(), "{key}");
     }
     assert!(b["cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
-    let g = json(&["allocate", "--tolerances", "assets/article-table4.toml", "--grid", "21x11", "--json"]);
+    let g = json(&[
+        "allocate",
+        "--tolerances",
+        "assets/article-table4.toml",
+        "--grid",
+        "21x11",
+        "--json",
+    ]);
     assert_eq!(g["method"], "given");
     assert!((g["kinds"][0]["tolerance"].as_f64().unwrap() - 4.0).abs() < 1e-12);
     fails(&["allocate", "--method", "magic"], "magic");

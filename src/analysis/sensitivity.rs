@@ -210,7 +210,11 @@ impl KindGrid {
             .into_par_iter()
             .map(|k| {
                 let (rho, z) = grid.point(k);
-                let pose = crate::kinematics::Pose { theta0: 0.0, rho, z };
+                let pose = crate::kinematics::Pose {
+                    theta0: 0.0,
+                    rho,
+                    z,
+                };
                 let config = crate::kinematics::inverse(design, pose).ok()?;
                 OrientationMaps::new(design, &config)
                     .ok()

@@ -96,7 +96,10 @@ impl Viewport {
         });
 
         let t0 = std::time::Instant::now();
-        let warn_mask = highlight.iter().filter(|i| **i < 64).fold(0u64, |m, i| m | (1 << i));
+        let warn_mask = highlight
+            .iter()
+            .filter(|i| **i < 64)
+            .fold(0u64, |m, i| m | (1 << i));
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,

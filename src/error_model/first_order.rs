@@ -91,7 +91,10 @@ struct PositionSolve {
     position_from_orientation: Matrix3<f64>,
 }
 
-fn orientation_map(design: &Design, config: &Configuration) -> Result<OrientationMap, FirstOrderError> {
+fn orientation_map(
+    design: &Design,
+    config: &Configuration,
+) -> Result<OrientationMap, FirstOrderError> {
     let g = &config.local;
     let e = design.e();
     let nxw: [Vec3; 3] = std::array::from_fn(|i| g.n[i].cross(&g.w[i]));

@@ -634,7 +634,12 @@ impl Renderer {
                 if options.flat_ids {
                     mesh::id_color(i)
                 } else if i < 64 && options.warn_mask & (1 << i) != 0 {
-                    [srgb_to_linear(0.92), srgb_to_linear(0.08), srgb_to_linear(0.08), 1.0]
+                    [
+                        srgb_to_linear(0.92),
+                        srgb_to_linear(0.08),
+                        srgb_to_linear(0.08),
+                        1.0,
+                    ]
                 } else if options.highlight == Some(i) {
                     let c = p.color;
                     [c[0] * 0.5 + 0.5, c[1] * 0.5 + 0.5, c[2] * 0.5 + 0.45, 1.0]

@@ -26,7 +26,9 @@ pub struct Overlay {
 
 /// The legend's rectangle in a viewport of `size` points (bottom right).
 pub fn legend_rect(size: Vec2) -> Rect {
-    let w = (0.30 * size.x).clamp(200.0, 380.0).max(280.0f32.min(0.6 * size.x));
+    let w = (0.30 * size.x)
+        .clamp(200.0, 380.0)
+        .max(280.0f32.min(0.6 * size.x));
     let h = 64.0;
     Rect::from_min_size(pos2(size.x - w - 16.0, size.y - h - 16.0), vec2(w, h))
 }

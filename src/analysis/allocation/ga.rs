@@ -109,8 +109,16 @@ impl Ga<'_> {
             }
         }
         let (a, f) = p.max_sigmas(&sigma);
-        let la = if a > 0.0 { p.sigma_alpha_max / a } else { f64::INFINITY };
-        let lf = if f > 0.0 { p.sigma_phi_max / f } else { f64::INFINITY };
+        let la = if a > 0.0 {
+            p.sigma_alpha_max / a
+        } else {
+            f64::INFINITY
+        };
+        let lf = if f > 0.0 {
+            p.sigma_phi_max / f
+        } else {
+            f64::INFINITY
+        };
         let lambda = la.min(lf);
         let (mut a2, mut f2) = (a, f);
         let mut exact = true;
@@ -133,7 +141,11 @@ impl Ga<'_> {
         let sigma = genes.map(f64::exp);
         // exp(ln σ) may differ from σ in the last bit, and clipping changes the maxima:
         // scan again only when clipping happened.
-        let (a2, f2) = if exact { (a2, f2) } else { p.max_sigmas(&sigma) };
+        let (a2, f2) = if exact {
+            (a2, f2)
+        } else {
+            p.max_sigmas(&sigma)
+        };
         let eval = p.evaluation_of(sigma, a2, f2);
         Individual {
             genes,

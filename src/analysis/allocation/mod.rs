@@ -38,41 +38,57 @@ pub struct Problem {
     phi_cols: Columns,
 }
 
-/// Constraint rows stored by column (only the non-zero columns), so that
-/// `max_p M_p · x` runs as vectorised multiply-adds over blocks of rows.
+/// Constraint rows grouped in runs of neighbouring grid nodes, each group with its
+/// componentwise maximum (envelope). `max_p M_p · x` is exact branch and bound: a group is
+/// scanned only when its envelope's value exceeds the best row found so far, and since
+/// neighbouring nodes have similar rows, few groups are.
 #[derive(Debug, Clone, PartialEq)]
 struct Columns {
-    cols: Vec<(usize, Vec<f64>)>,
-    n: usize,
+    rows: Vec<[f64; N_KINDS]>,
+    envelopes: Vec<[f64; N_KINDS]>,
 }
+
+const GROUP: usize = 16;
 
 impl Columns {
     fn new(rows: &[[f64; N_KINDS]]) -> Self {
-        let cols = (0..N_KINDS)
-            .filter(|k| rows.iter().any(|r| r[*k] != 0.0))
-            .map(|k| (k, rows.iter().map(|r| r[k]).collect()))
+        let envelopes = rows
+            .chunks(GROUP)
+            .map(|g| {
+                let mut e = [0.0f64; N_KINDS];
+                for r in g {
+                    for k in 0..N_KINDS {
+                        e[k] = e[k].max(r[k]);
+                    }
+                }
+                e
+            })
             .collect();
-        Self { cols, n: rows.len() }
+        Self {
+            rows: rows.to_vec(),
+            envelopes,
+        }
     }
 
-    /// `max_p Σ_k M_pk x_k` (0 for no rows).
+    /// `max_p Σ_k M_pk x_k` (0 for no rows), exactly.
     fn max_dot(&self, x: &[f64; N_KINDS]) -> f64 {
-        const BLOCK: usize = 64;
-        let mut best = 0.0f64;
-        let mut acc = [0.0f64; BLOCK];
-        let mut start = 0;
-        while start < self.n {
-            let len = (self.n - start).min(BLOCK);
-            let acc = &mut acc[..len];
-            acc.fill(0.0);
-            for (k, col) in &self.cols {
-                let xk = x[*k];
-                for (a, c) in acc.iter_mut().zip(&col[start..start + len]) {
-                    *a += c * xk;
-                }
+        let dot = |r: &[f64; N_KINDS]| -> f64 { r.iter().zip(x).map(|(a, b)| a * b).sum() };
+        let bounds: Vec<f64> = self.envelopes.iter().map(dot).collect();
+        let Some(first) = (0..bounds.len()).max_by(|a, b| bounds[*a].total_cmp(&bounds[*b])) else {
+            return 0.0;
+        };
+        let scan = |g: usize, best: f64| -> f64 {
+            let end = (g * GROUP + GROUP).min(self.rows.len());
+            self.rows[g * GROUP..end]
+                .iter()
+                .map(dot)
+                .fold(best, f64::max)
+        };
+        let mut best = scan(first, 0.0);
+        for (g, ub) in bounds.iter().enumerate() {
+            if *ub > best && g != first {
+                best = scan(g, best);
             }
-            best = acc.iter().fold(best, |m, a| m.max(*a));
-            start += len;
         }
         best
     }
@@ -88,15 +104,19 @@ pub fn prune_dominated(rows: &[[f64; N_KINDS]]) -> Vec<[f64; N_KINDS]> {
         let sb: f64 = rows[b].iter().sum();
         sb.total_cmp(&sa).then(a.cmp(&b))
     });
-    let mut kept: Vec<[f64; N_KINDS]> = Vec::new();
+    let mut kept: Vec<usize> = Vec::new();
     for &i in &order {
         let r = &rows[i];
-        let dominated = kept.iter().any(|k| k.iter().zip(r).all(|(a, b)| a >= b));
+        let dominated = kept
+            .iter()
+            .any(|&k| rows[k].iter().zip(r).all(|(a, b)| a >= b));
         if !dominated {
-            kept.push(*r);
+            kept.push(i);
         }
     }
-    kept
+    // Back in grid order, so neighbouring nodes stay neighbours.
+    kept.sort_unstable();
+    kept.into_iter().map(|i| rows[i]).collect()
 }
 
 impl Problem {

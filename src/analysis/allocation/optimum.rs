@@ -111,7 +111,13 @@ fn argmax(rows: &[[f64; N_KINDS]], x: &[f64; N_KINDS]) -> Option<(usize, f64)> {
 }
 
 /// Rows violated at `x` by more than a relative 1e-9, most violated first (at most `n`).
-fn violated(rows: &[[f64; N_KINDS]], x: &[f64; N_KINDS], bound: f64, work: &[usize], n: usize) -> Vec<usize> {
+fn violated(
+    rows: &[[f64; N_KINDS]],
+    x: &[f64; N_KINDS],
+    bound: f64,
+    work: &[usize],
+    n: usize,
+) -> Vec<usize> {
     let b = bound * bound;
     let mut v: Vec<(usize, f64)> = rows
         .iter()
@@ -137,7 +143,13 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
         let mut o = solve_subset(problem, &work_a, &work_p)?;
         iterations += o.iterations;
         let x = o.evaluation.sigma.map(|s| s * s);
-        let va = violated(&problem.alpha_rows, &x, problem.sigma_alpha_max, &work_a, 16);
+        let va = violated(
+            &problem.alpha_rows,
+            &x,
+            problem.sigma_alpha_max,
+            &work_a,
+            16,
+        );
         let vp = violated(&problem.phi_rows, &x, problem.sigma_phi_max, &work_p, 16);
         if va.is_empty() && vp.is_empty() {
             o.iterations = iterations;
@@ -146,11 +158,17 @@ pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
         work_a.extend(va);
         work_p.extend(vp);
     }
-    Err(OptimumError::Status("constraint generation did not settle in 100 rounds".into()))
+    Err(OptimumError::Status(
+        "constraint generation did not settle in 100 rounds".into(),
+    ))
 }
 
 /// The SOCP on the rows `rows_a` of `M^α` and `rows_p` of `M^φ`.
-fn solve_subset(problem: &Problem, rows_a: &[usize], rows_p: &[usize]) -> Result<Optimum, OptimumError> {
+fn solve_subset(
+    problem: &Problem,
+    rows_a: &[usize],
+    rows_p: &[usize],
+) -> Result<Optimum, OptimumError> {
     let n = N_KINDS;
     // Variables z = [x_0..x_8, t_0..t_8].
     let nvar = 2 * n;
@@ -159,9 +177,18 @@ fn solve_subset(problem: &Problem, rows_a: &[usize], rows_p: &[usize]) -> Result
     let p = CscMatrix::zeros((nvar, nvar));
 
     let mut t = Triplets::default();
-    let pick = |rows: &[[f64; N_KINDS]], idx: &[usize]| idx.iter().map(|i| rows[*i]).collect::<Vec<_>>();
-    t.linear(&pick(&problem.alpha_rows, rows_a), problem.sigma_alpha_max, |j| Constraint::Alpha(rows_a[j]));
-    t.linear(&pick(&problem.phi_rows, rows_p), problem.sigma_phi_max, |j| Constraint::Phi(rows_p[j]));
+    let pick =
+        |rows: &[[f64; N_KINDS]], idx: &[usize]| idx.iter().map(|i| rows[*i]).collect::<Vec<_>>();
+    t.linear(
+        &pick(&problem.alpha_rows, rows_a),
+        problem.sigma_alpha_max,
+        |j| Constraint::Alpha(rows_a[j]),
+    );
+    t.linear(
+        &pick(&problem.phi_rows, rows_p),
+        problem.sigma_phi_max,
+        |j| Constraint::Phi(rows_p[j]),
+    );
     for k in 0..n {
         let mut unit = [0.0; N_KINDS];
         unit[k] = 1.0;
