@@ -54,6 +54,9 @@ pub struct FullCircleApp {
     adapter: String,
     frame_ms: f32,
     export_message: Option<String>,
+    /// With `--verbose`: repaint continuously and log frame rates on stderr.
+    pub verbose: bool,
+    stats: (std::time::Instant, u32, f32),
 }
 
 impl FullCircleApp {
@@ -69,6 +72,8 @@ impl FullCircleApp {
             adapter,
             frame_ms: 0.0,
             export_message: None,
+            verbose: false,
+            stats: (std::time::Instant::now(), 0, 0.0),
         }
     }
 
@@ -129,6 +134,10 @@ impl FullCircleApp {
 }
 
 impl eframe::App for FullCircleApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let t0 = std::time::Instant::now();
         let dt = ui.input(|i| i.stable_dt) as f64;
@@ -136,7 +145,10 @@ impl eframe::App for FullCircleApp {
         if self.state.config.playing || self.state.worker.running() {
             ui.ctx().request_repaint();
         }
-        egui::Panel::bottom("status").show(ui, |ui| {
+        // Panels paint no background rectangle: the frame is cleared to the panel colour
+        // instead (see `clear_color`), which saves a software rasteriser ~40 % of a frame.
+        let bare = egui::Frame::NONE.inner_margin(egui::Margin::same(8));
+        egui::Panel::bottom("status").frame(bare).show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.label(format!("adapter: {}", self.adapter));
                 ui.separator();
@@ -155,6 +167,7 @@ impl eframe::App for FullCircleApp {
             });
         });
         egui::Panel::left("side")
+            .frame(bare)
             .default_size(440.0)
             .min_size(380.0)
             .resizable(true)
@@ -162,7 +175,10 @@ impl eframe::App for FullCircleApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                let Some(render_state) = frame.wgpu_render_state().cloned() else {
+                if std::env::var_os("FULLCIRCLE_NO3D").is_some() {
+                return;
+            }
+            let Some(render_state) = frame.wgpu_render_state().cloned() else {
                     ui.label("no wgpu renderer");
                     return;
                 };
@@ -201,16 +217,51 @@ impl eframe::App for FullCircleApp {
                     }
                 }
             });
-        self.frame_ms = 0.9 * self.frame_ms + 0.1 * t0.elapsed().as_secs_f32() * 1e3;
+        let ms = t0.elapsed().as_secs_f32() * 1e3;
+        self.frame_ms = 0.9 * self.frame_ms + 0.1 * ms;
+        if self.verbose {
+            ui.ctx().request_repaint();
+            self.stats.1 += 1;
+            self.stats.2 = self.stats.2.max(ms);
+            let dt = self.stats.0.elapsed().as_secs_f32();
+            if dt >= 2.0 {
+                eprintln!(
+                    "frames: {} in {dt:.2} s = {:.1} fps; slowest ui() {:.1} ms; 3D renders so far {}; σ dld12 = {:.4}",
+                    self.stats.1,
+                    self.stats.1 as f32 / dt,
+                    self.stats.2,
+                    self.viewport.as_ref().map(|v| v.renders).unwrap_or(0),
+                    self.state.sigma[0]
+                );
+                self.stats = (std::time::Instant::now(), 0, 0.0);
+            }
+        }
     }
 }
 
 /// Opens the window on a design.
-pub fn run(design: Design) -> anyhow::Result<()> {
+pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
+        // Dithering costs a pow() per pixel, which a software rasteriser feels.
+        dithering: false,
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            surface: egui_wgpu::SurfaceConfig {
+                present_mode: std::env::var("FULLCIRCLE_PRESENT")
+                    .ok()
+                    .map(|v| match v.as_str() {
+                        "fifo" => egui_wgpu::wgpu::PresentMode::Fifo,
+                        "mailbox" => egui_wgpu::wgpu::PresentMode::Mailbox,
+                        "immediate" => egui_wgpu::wgpu::PresentMode::Immediate,
+                        _ => egui_wgpu::wgpu::PresentMode::AutoNoVsync,
+                    })
+                    .unwrap_or(egui_wgpu::wgpu::PresentMode::AutoVsync),
+                desired_maximum_frame_latency: std::env::var("FULLCIRCLE_LATENCY").ok().and_then(|v| v.parse().ok()).or(Some(1)),
+            },
+            ..Default::default()
+        },
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1400.0, 860.0])
+            .with_inner_size([1280.0, 800.0])
             .with_title("fullcircle — accuracy design of a full-circle parallel manipulator"),
         ..Default::default()
     };
@@ -218,10 +269,12 @@ pub fn run(design: Design) -> anyhow::Result<()> {
         "fullcircle",
         options,
         Box::new(move |cc| {
-            Ok(Box::new(FullCircleApp::new(
-                design,
-                cc.wgpu_render_state.as_ref(),
-            )))
+            let mut app = FullCircleApp::new(design, cc.wgpu_render_state.as_ref());
+            app.verbose = verbose;
+            if verbose {
+                eprintln!("adapter: {}", app.adapter);
+            }
+            Ok(Box::new(app))
         }),
     )
     .map_err(|e| anyhow::anyhow!("could not open the window: {e}"))

@@ -15,7 +15,12 @@ use parry3d::shape::{Ball, Capsule, Cuboid};
 /// The viewport's GPU side and camera.
 pub struct Viewport {
     renderer: Renderer,
-    texture: Option<(egui::TextureId, [u32; 2])>,
+    /// egui textures registered for render targets, by target id.
+    textures: Vec<(u64, egui::TextureId)>,
+    /// What the last render was of (skip re-rendering an unchanged view).
+    last_key: Option<u64>,
+    /// A software rasteriser: render at reduced resolution while the user interacts.
+    software: bool,
     pub camera: OrbitCamera,
     pub preset: ViewPreset,
     framed: bool,
@@ -23,20 +28,32 @@ pub struct Viewport {
     pub hovered: Option<usize>,
     /// Time of the last 3D render, ms.
     pub render_ms: f32,
+    /// 3D renders so far (views are re-rendered only when something changed).
+    pub renders: u64,
 }
 
 impl Viewport {
     /// Creates the renderer on eframe's device.
     pub fn new(state: &egui_wgpu::RenderState) -> Self {
-        let samples = render::sample_count(&state.adapter);
+        // Software rasterisers (lavapipe, llvmpipe) cannot afford 4× MSAA at interactive
+        // rates; the headless snapshot keeps it.
+        let samples = if render::is_software(&state.adapter.get_info()) {
+            1
+        } else {
+            render::sample_count(&state.adapter)
+        };
+        let software = render::is_software(&state.adapter.get_info());
         Self {
             renderer: Renderer::new(&state.device, samples),
-            texture: None,
+            textures: Vec::new(),
+            last_key: None,
+            software,
             camera: OrbitCamera::preset(ViewPreset::Iso, Vec3::ZERO, 800.0, 1.6),
             preset: ViewPreset::Iso,
             framed: false,
             hovered: None,
             render_ms: 0.0,
+            renders: 0,
         }
     }
 
@@ -95,62 +112,57 @@ impl Viewport {
             pick(scene, o, dir)
         });
 
-        let t0 = std::time::Instant::now();
-        let warn_mask = highlight
-            .iter()
-            .filter(|i| **i < 64)
-            .fold(0u64, |m, i| m | (1 << i));
+        // While the user drags or scrolls on a software rasteriser, draw the 3D view at
+        // half resolution (a quarter of the pixels) and restore full resolution at rest.
+        let interacting = ui.input(|i| i.pointer.any_down() || i.smooth_scroll_delta != egui::Vec2::ZERO);
+        let scale = if self.software && interacting { 0.5 } else { 1.0 };
+        let rsize = [((size[0] as f32 * scale) as u32).max(16), ((size[1] as f32 * scale) as u32).max(16)];
+        let warn_mask = highlight.iter().filter(|i| **i < 64).fold(0u64, |m, i| m | (1 << i));
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,
             ..Default::default()
         };
-        let target = self.renderer.render(
-            &state.device,
-            &state.queue,
-            scene,
-            &self.camera,
-            (size[0], size[1]),
-            &options,
-            None,
-        );
-        self.render_ms = t0.elapsed().as_secs_f32() * 1e3;
-        let view = &target.color_view;
-        let id = match self.texture {
-            Some((id, s)) if s == size => {
-                // Same texture object unless the target was recreated at this size.
-                id
-            }
-            Some((id, _)) => {
-                state
-                    .renderer
-                    .write()
-                    .update_egui_texture_from_wgpu_texture(
-                        &state.device,
-                        view,
-                        wgpu::FilterMode::Linear,
-                        id,
-                    );
-                self.texture = Some((id, size));
-                id
-            }
+        let key = view_key(scene, &self.camera, rsize, &options);
+        let need = self.last_key != Some(key) || self.renderer.target().is_none();
+        if need {
+            let t0 = std::time::Instant::now();
+            self.renderer.render(
+                &state.device,
+                &state.queue,
+                scene,
+                &self.camera,
+                (rsize[0], rsize[1]),
+                &options,
+                None,
+            );
+            self.render_ms = t0.elapsed().as_secs_f32() * 1e3;
+            self.last_key = Some(key);
+            self.renders += 1;
+        }
+        let Some(target) = self.renderer.target() else {
+            return;
+        };
+        let id = match self.textures.iter().find(|(t, _)| *t == target.id) {
+            Some((_, id)) => *id,
             None => {
-                let id = state.renderer.write().register_native_texture(
-                    &state.device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                );
-                self.texture = Some((id, size));
+                let mut r = state.renderer.write();
+                let id = r.register_native_texture(&state.device, &target.color_view, wgpu::FilterMode::Nearest);
+                self.textures.insert(0, (target.id, id));
+                // The renderer keeps two targets; free textures of evicted ones.
+                for (_, old) in self.textures.drain(2.min(self.textures.len())..).collect::<Vec<_>>() {
+                    r.free_texture(&old);
+                }
                 id
             }
         };
         let painter = ui.painter_at(rect);
-        painter.image(
+        if std::env::var_os("FULLCIRCLE_NOIMG").is_none() { painter.image(
             id,
             rect,
             egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
             egui::Color32::WHITE,
-        );
+        ); }
         let ov = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
         // The overlay is laid out in texture pixels; scale to points.
         let scaled = overlay::Overlay {
@@ -161,7 +173,7 @@ impl Viewport {
                 .collect(),
             ..ov
         };
-        overlay::paint(&painter, rect, &scaled);
+        if std::env::var_os("FULLCIRCLE_NOOV").is_none() { overlay::paint(&painter, rect, &scaled); }
         if let Some(i) = self.hovered {
             let part = &scene.parts[i];
             response.on_hover_text(format!("{}\n{}", part.name, part.info));
@@ -207,4 +219,27 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
         }
     }
     best.map(|(i, _)| i)
+}
+
+/// A hash of everything a rendered frame depends on.
+fn view_key(scene: &Scene, camera: &OrbitCamera, size: [u32; 2], options: &RenderOptions) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    size.hash(&mut h);
+    for v in [camera.target.x, camera.target.y, camera.target.z, camera.distance, camera.yaw, camera.pitch, camera.fov_y] {
+        v.to_bits().hash(&mut h);
+    }
+    options.highlight.hash(&mut h);
+    options.warn_mask.hash(&mut h);
+    for p in &scene.parts {
+        format!("{:?}{:?}", p.shape, p.color).hash(&mut h);
+    }
+    if let Some(r) = &scene.ring {
+        r.kind.hash(&mut h);
+        for v in &r.values {
+            v.map(f32::to_bits).hash(&mut h);
+        }
+    }
+    scene.theta0.to_bits().hash(&mut h);
+    h.finish()
 }

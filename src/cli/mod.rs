@@ -47,7 +47,7 @@ pub fn run(cli: Cli) -> Result<()> {
         );
     }
     let Some(command) = cli.command else {
-        return fullcircle::app::run(design);
+        return fullcircle::app::run(design, cli.verbose);
     };
     let report = match command {
         Command::Ik { pose } => ik(&design, &pose)?,

@@ -226,15 +226,18 @@ fn field_color(field: &RingField, u: f32, w: f32, alpha: f32) -> [f32; 4] {
 }
 
 /// Angular segments of the ring.
-pub const RING_SEGMENTS: u32 = 160;
+pub const RING_SEGMENTS: u32 = 96;
 
 /// The ring's four walls (outer, inner, top, bottom), colour-mapped by the field, and
-/// the radial section plane at the platform's azimuth.
-pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
+/// the radial section plane at the platform's azimuth; the section's indices start at the
+/// returned count (walls are drawn with back faces culled, the section two-sided).
+pub fn ring_mesh(scene: &Scene, field: &RingField) -> (Mesh<MeshVertex>, usize) {
     let [r0, r1, z0, z1] = scene.task;
     let mut m = Mesh::default();
-    let nu = (field.size.nr as u32 * 2).clamp(8, 96);
-    let nw = (field.size.nz as u32 * 2).clamp(4, 64);
+    // The field is bilinear between grid nodes, so one mesh step per grid interval
+    // reproduces it; the angular steps only follow the curvature.
+    let nu = (field.size.nr as u32 - 1).clamp(4, 96);
+    let nw = (field.size.nz as u32 - 1).clamp(2, 64);
     let alpha = 0.42;
     // A wall: for fixed (u or w), sweep θ and the other parameter.
     let wall =
@@ -280,6 +283,17 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
     wall(Some(0.0), None, nw, &mut m);
     wall(None, Some(1.0), nu, &mut m);
     wall(None, Some(0.0), nu, &mut m);
+    // Wind every wall triangle counter-clockwise seen from outside the ring (its vertex
+    // normal), so back faces can be culled: fewer translucent layers to blend.
+    for tri in m.indices.chunks_exact_mut(3) {
+        let p = |i: u32| Vec3::from(m.vertices[i as usize].position);
+        let n = Vec3::from(m.vertices[tri[0] as usize].normal);
+        let g = (p(tri[1]) - p(tri[0])).cross(p(tri[2]) - p(tri[0]));
+        if g.dot(n) < 0.0 {
+            tri.swap(1, 2);
+        }
+    }
+    let walls = m.indices.len();
     // The section plane at θ0.
     let (st, ct) = scene.theta0.sin_cos();
     let base = m.vertices.len() as u32;
@@ -303,7 +317,7 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> Mesh<MeshVertex> {
             m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
         }
     }
-    m
+    (m, walls)
 }
 
 /// The ground grid (thin unlit quads every `step` mm) at height `z`.

@@ -245,6 +245,8 @@ fn upload_unit(device: &wgpu::Device, mesh: &Mesh<Vertex>, label: &str) -> UnitM
 
 /// The textures one frame is drawn into.
 pub struct Target {
+    /// Unique per created target (to know when a registered texture is stale).
+    pub id: u64,
     pub width: u32,
     pub height: u32,
     /// The resolved colour texture (what is shown / read back).
@@ -300,7 +302,9 @@ impl Target {
             })
             .create_view(&Default::default());
         let color_view = color.create_view(&Default::default());
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Self {
+            id: NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             width,
             height,
             color,
@@ -317,6 +321,7 @@ pub struct Renderer {
     solid_pipeline: wgpu::RenderPipeline,
     mesh_opaque: wgpu::RenderPipeline,
     mesh_transparent: wgpu::RenderPipeline,
+    mesh_transparent_culled: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     units: [UnitMesh; 3],
@@ -327,13 +332,18 @@ pub struct Renderer {
     /// Index ranges in the mesh buffers: grid (opaque), ring (transparent).
     grid_range: std::ops::Range<u32>,
     ring_range: std::ops::Range<u32>,
+    /// Where the section plane's indices start inside `ring_range`.
+    section_start: u32,
     grid_key: Option<[u32; 2]>,
     ring_key: Option<u64>,
     grid_mesh: Mesh<MeshVertex>,
     ring_mesh: Mesh<MeshVertex>,
+    ring_walls: u32,
     egui_renderer: egui_wgpu::Renderer,
     egui_ctx: egui::Context,
-    target: Option<Target>,
+    /// The last two render targets (most recent first): the app switches between a full
+    /// and a reduced resolution without reallocating.
+    targets: Vec<Target>,
     readback: Option<(wgpu::Buffer, u64)>,
 }
 
@@ -478,9 +488,17 @@ impl Renderer {
             Some(blend),
             None,
         );
+        let mesh_transparent_culled = make(
+            "ring walls",
+            &mesh_shader,
+            &mesh_buffers,
+            false,
+            Some(blend),
+            Some(wgpu::Face::Back),
+        );
         let units = [
-            upload_unit(device, &mesh::unit_cylinder(40), "cylinder"),
-            upload_unit(device, &mesh::unit_sphere(32, 20), "sphere"),
+            upload_unit(device, &mesh::unit_cylinder(28), "cylinder"),
+            upload_unit(device, &mesh::unit_sphere(24, 14), "sphere"),
             upload_unit(device, &mesh::unit_cube(), "cube"),
         ];
         let inst = |label| {
@@ -496,6 +514,7 @@ impl Renderer {
             solid_pipeline,
             mesh_opaque,
             mesh_transparent,
+            mesh_transparent_culled,
             globals,
             bind_group,
             units,
@@ -515,24 +534,26 @@ impl Renderer {
             ),
             grid_range: 0..0,
             ring_range: 0..0,
+            section_start: 0,
             grid_key: None,
             ring_key: None,
             grid_mesh: Mesh::default(),
             ring_mesh: Mesh::default(),
+            ring_walls: 0,
             egui_renderer: egui_wgpu::Renderer::new(
                 device,
                 COLOR_FORMAT,
                 egui_wgpu::RendererOptions::default(),
             ),
             egui_ctx: egui::Context::default(),
-            target: None,
+            targets: Vec::new(),
             readback: None,
         }
     }
 
     /// The current target (after a render).
     pub fn target(&self) -> Option<&Target> {
-        self.target.as_ref()
+        self.targets.first()
     }
 
     /// The MSAA sample count.
@@ -594,12 +615,16 @@ impl Renderer {
     }
 
     fn ensure_target(&mut self, device: &wgpu::Device, width: u32, height: u32) {
-        if self
-            .target
-            .as_ref()
-            .is_none_or(|t| t.width != width || t.height != height)
-        {
-            self.target = Some(Target::new(device, width, height, self.samples));
+        match self.targets.iter().position(|t| t.width == width && t.height == height) {
+            Some(0) => {}
+            Some(i) => {
+                let t = self.targets.remove(i);
+                self.targets.insert(0, t);
+            }
+            None => {
+                self.targets.insert(0, Target::new(device, width, height, self.samples));
+                self.targets.truncate(2);
+            }
         }
     }
 
@@ -697,10 +722,12 @@ impl Renderer {
                 self.grid_key = Some(grid_key);
             }
             if self.ring_key != ring_key {
-                self.ring_mesh = match (&scene.ring, ring_key) {
+                let (ring, walls) = match (&scene.ring, ring_key) {
                     (Some(field), Some(_)) => mesh::ring_mesh(scene, field),
-                    _ => Mesh::default(),
+                    _ => (Mesh::default(), 0),
                 };
+                self.ring_mesh = ring;
+                self.ring_walls = walls as u32;
                 self.ring_key = ring_key;
             }
             let mut vertices = self.grid_mesh.vertices.clone();
@@ -710,6 +737,7 @@ impl Renderer {
             indices.extend(self.ring_mesh.indices.iter().map(|i| i + offset));
             self.grid_range = 0..self.grid_mesh.indices.len() as u32;
             self.ring_range = self.grid_range.end..indices.len() as u32;
+            self.section_start = self.grid_range.end + self.ring_walls;
             self.mesh_vertices
                 .write(device, queue, bytemuck::cast_slice(&vertices));
             self.mesh_indices
@@ -719,7 +747,7 @@ impl Renderer {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("fullcircle frame"),
         });
-        let target = self.target.as_ref().expect("target ensured above");
+        let target = self.targets.first().expect("target ensured above");
         {
             let bg = BACKGROUND.map(|c| srgb_to_linear(c) as f64);
             let _ = bg;
@@ -771,8 +799,10 @@ impl Renderer {
             //    mechanism so the mechanism is never veiled by the map (its pixels do not
             //    depend on the field shown).
             if options.ring && !options.flat_ids && !self.ring_range.is_empty() {
+                pass.set_pipeline(&self.mesh_transparent_culled);
+                pass.draw_indexed(self.ring_range.start..self.section_start, 0, 0..1);
                 pass.set_pipeline(&self.mesh_transparent);
-                pass.draw_indexed(self.ring_range.clone(), 0, 0..1);
+                pass.draw_indexed(self.section_start..self.ring_range.end, 0, 0..1);
             }
             // 3. The mechanism and the triad.
             pass.set_pipeline(&self.solid_pipeline);
@@ -843,7 +873,7 @@ impl Renderer {
         for id in textures_to_free {
             self.egui_renderer.free_texture(&id);
         }
-        self.target.as_ref().expect("target ensured above")
+        self.targets.first().expect("target ensured above")
     }
 
     /// Copies the current target to CPU memory as tightly packed RGBA8 rows.
@@ -853,8 +883,8 @@ impl Renderer {
         queue: &wgpu::Queue,
     ) -> Result<image::RgbaImage, RenderError> {
         let target = self
-            .target
-            .as_ref()
+            .targets
+            .first()
             .ok_or_else(|| RenderError::Readback("nothing rendered".into()))?;
         let (w, h) = (target.width, target.height);
         let unpadded = 4 * w;
@@ -945,4 +975,9 @@ pub fn snapshot(
         return Err(RenderError::Gpu(e.to_string()));
     }
     renderer.read_back(&gpu.device, &gpu.queue)
+}
+
+/// A blocking poll (for timing and tests).
+pub fn wgpu_wait() -> wgpu::PollType {
+    wgpu::PollType::wait_indefinitely()
 }
