@@ -6,6 +6,7 @@ struct Globals {
     eye: vec4<f32>,
     light_dir: vec4<f32>,
     params: vec4<f32>,
+    background: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
@@ -33,7 +34,11 @@ fn vs_main(v: VertexIn) -> VertexOut {
     return out;
 }
 
+// params.z = 1: the target is an sRGB format and encodes by itself.
 fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    if (globals.params.z > 0.5) {
+        return c;
+    }
     let lo = c * 12.92;
     let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(hi, lo, c <= vec3<f32>(0.0031308));

@@ -7,6 +7,7 @@ struct Globals {
     light_dir: vec4<f32>,   // towards the light, world
     // x: flat (1 = unlit id colours), y: ambient, z: alpha override (0 = none)
     params: vec4<f32>,
+    background: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
@@ -47,7 +48,11 @@ fn vs_main(v: VertexIn, i: InstanceIn) -> VertexOut {
     return out;
 }
 
+// params.z = 1: the target is an sRGB format and encodes by itself.
 fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    if (globals.params.z > 0.5) {
+        return c;
+    }
     let lo = c * 12.92;
     let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
     return select(hi, lo, c <= vec3<f32>(0.0031308));

@@ -53,6 +53,8 @@ pub struct FullCircleApp {
     viewport: Option<Viewport>,
     adapter: String,
     frame_ms: f32,
+    /// Smoothed time between frames, ms.
+    interval_ms: f32,
     export_message: Option<String>,
     /// With `--verbose`: repaint continuously and log frame rates on stderr.
     pub verbose: bool,
@@ -71,6 +73,7 @@ impl FullCircleApp {
             viewport: render_state.map(Viewport::new),
             adapter,
             frame_ms: 0.0,
+            interval_ms: 0.0,
             export_message: None,
             verbose: false,
             stats: (std::time::Instant::now(), 0, 0.0),
@@ -141,6 +144,10 @@ impl eframe::App for FullCircleApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let t0 = std::time::Instant::now();
         let dt = ui.input(|i| i.stable_dt) as f64;
+        let interval = ui.input(|i| i.unstable_dt) * 1e3;
+        if interval.is_finite() && interval > 0.0 && interval < 1000.0 {
+            self.interval_ms = 0.9 * self.interval_ms + 0.1 * interval;
+        }
         self.state.tick(dt);
         if self.state.config.playing || self.state.worker.running() {
             ui.ctx().request_repaint();
@@ -152,16 +159,15 @@ impl eframe::App for FullCircleApp {
             ui.horizontal(|ui| {
                 ui.label(format!("adapter: {}", self.adapter));
                 ui.separator();
-                let fps = if self.frame_ms > 0.0 {
-                    1000.0 / self.frame_ms
+                let fps = if self.interval_ms > 0.0 {
+                    1000.0 / self.interval_ms
                 } else {
                     0.0
                 };
-                ui.label(format!("frame {:.1} ms ({fps:.0} fps)", self.frame_ms));
-                if let Some(v) = &self.viewport {
-                    ui.separator();
-                    ui.label(format!("3D {:.1} ms", v.render_ms));
-                }
+                ui.label(format!(
+                    "frame interval {:.1} ms ({fps:.0} fps while repainting), UI {:.1} ms",
+                    self.interval_ms, self.frame_ms
+                ));
                 ui.separator();
                 ui.label(format!("design '{}'", self.state.design.name));
             });
@@ -175,10 +181,7 @@ impl eframe::App for FullCircleApp {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                if std::env::var_os("FULLCIRCLE_NO3D").is_some() {
-                return;
-            }
-            let Some(render_state) = frame.wgpu_render_state().cloned() else {
+                let Some(render_state) = frame.wgpu_render_state().cloned() else {
                     ui.label("no wgpu renderer");
                     return;
                 };
@@ -205,9 +208,10 @@ impl eframe::App for FullCircleApp {
                             "drag: orbit · right-drag: pan · wheel: zoom · double-click: frame",
                         );
                     });
-                    vp.show(ui, &render_state, &scene, caption, &highlight);
+                    vp.show(ui, &scene, caption, &highlight);
                     if let Some(path) = self.state.pending_png.take() {
-                        self.export_message = Some(match vp.read_back(&render_state) {
+                        let caption = crate::render::overlay::caption_lines(&self.state.design, &self.state.config.config);
+                    self.export_message = Some(match vp.read_back(&render_state, caption) {
                             Ok(img) => match img.save(&path) {
                                 Ok(()) => format!("saved {path}"),
                                 Err(e) => format!("could not save {path}: {e}"),
@@ -243,6 +247,8 @@ impl eframe::App for FullCircleApp {
 pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
+        // The 3D view draws inside egui's pass and needs a depth buffer there.
+        depth_buffer: 32,
         // Dithering costs a pow() per pixel, which a software rasteriser feels.
         dithering: false,
         wgpu_options: egui_wgpu::WgpuConfiguration {

@@ -1,7 +1,10 @@
-//! The 3D viewport inside the app: the renderer draws into its own texture on eframe's
-//! wgpu device (the same path as `--headless`), which egui shows as an image; the overlay
-//! (legend) is painted on top with the same [`overlay::paint`]. Orbit, pan, zoom,
-//! double-click to frame, presets, and hover picking by ray cast (parry3d).
+//! The 3D viewport inside the app. The scene is drawn by the same [`Renderer`] as
+//! `--headless` (same meshes, shaders and draw order), recorded into egui's own render pass
+//! through a paint callback (a full-window texture blit costs a software rasteriser more
+//! than the whole scene); the overlay (legend) is painted on top with the same
+//! [`overlay::paint`]. "Save PNG" renders the view through the off-screen path, exactly as
+//! the headless snapshot. Orbit, pan, zoom, double-click to frame, presets, and hover
+//! picking by ray cast (parry3d).
 
 use crate::render::camera::{OrbitCamera, ViewPreset};
 use crate::render::{self, RenderOptions, Renderer, overlay};
@@ -14,46 +17,75 @@ use parry3d::shape::{Ball, Capsule, Cuboid};
 
 /// The viewport's GPU side and camera.
 pub struct Viewport {
-    renderer: Renderer,
-    /// egui textures registered for render targets, by target id.
-    textures: Vec<(u64, egui::TextureId)>,
-    /// What the last render was of (skip re-rendering an unchanged view).
-    last_key: Option<u64>,
-    /// A software rasteriser: render at reduced resolution while the user interacts.
-    software: bool,
+    /// MSAA count of egui's pass (the app draws into it).
+    samples: u32,
+    /// The off-screen renderer for "save PNG", made on first use.
+    export: Option<Renderer>,
     pub camera: OrbitCamera,
     pub preset: ViewPreset,
     framed: bool,
     /// Index of the hovered part.
     pub hovered: Option<usize>,
-    /// Time of the last 3D render, ms.
+    /// Time to prepare the last frame's 3D data on the CPU, ms.
     pub render_ms: f32,
-    /// 3D renders so far (views are re-rendered only when something changed).
+    /// 3D frames prepared so far.
     pub renders: u64,
+    /// The last frame's view (for export).
+    last: Option<(Scene, [u32; 2], RenderOptions)>,
+}
+
+/// The paint callback: uploads in `prepare`, records the draws in `paint`.
+struct SceneCallback {
+    scene: Scene,
+    camera: OrbitCamera,
+    size: [u32; 2],
+    options: RenderOptions,
+}
+
+impl egui_wgpu::CallbackTrait for SceneCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &egui_wgpu::ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        if let Some(r) = resources.get_mut::<Renderer>() {
+            r.prepare(device, queue, &self.scene, &self.camera, (self.size[0], self.size[1]), &self.options);
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &egui_wgpu::CallbackResources,
+    ) {
+        if let Some(r) = resources.get::<Renderer>() {
+            r.draw(pass);
+        }
+    }
 }
 
 impl Viewport {
-    /// Creates the renderer on eframe's device.
+    /// Creates the scene renderer for eframe's swapchain format and puts it where egui's
+    /// paint callbacks find it.
     pub fn new(state: &egui_wgpu::RenderState) -> Self {
-        // Software rasterisers (lavapipe, llvmpipe) cannot afford 4× MSAA at interactive
-        // rates; the headless snapshot keeps it.
-        let samples = if render::is_software(&state.adapter.get_info()) {
-            1
-        } else {
-            render::sample_count(&state.adapter)
-        };
-        let software = render::is_software(&state.adapter.get_info());
+        let samples = 1; // egui's pass is not multisampled (NativeOptions::multisampling = 0)
+        let renderer = Renderer::with_format(&state.device, state.target_format, samples);
+        state.renderer.write().callback_resources.insert(renderer);
         Self {
-            renderer: Renderer::new(&state.device, samples),
-            textures: Vec::new(),
-            last_key: None,
-            software,
+            samples,
+            export: None,
             camera: OrbitCamera::preset(ViewPreset::Iso, Vec3::ZERO, 800.0, 1.6),
             preset: ViewPreset::Iso,
             framed: false,
             hovered: None,
             render_ms: 0.0,
             renders: 0,
+            last: None,
         }
     }
 
@@ -68,7 +100,6 @@ impl Viewport {
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
-        state: &egui_wgpu::RenderState,
         scene: &Scene,
         caption: Vec<String>,
         highlight: &[usize],
@@ -112,57 +143,30 @@ impl Viewport {
             pick(scene, o, dir)
         });
 
-        // While the user drags or scrolls on a software rasteriser, draw the 3D view at
-        // half resolution (a quarter of the pixels) and restore full resolution at rest.
-        let interacting = ui.input(|i| i.pointer.any_down() || i.smooth_scroll_delta != egui::Vec2::ZERO);
-        let scale = if self.software && interacting { 0.5 } else { 1.0 };
-        let rsize = [((size[0] as f32 * scale) as u32).max(16), ((size[1] as f32 * scale) as u32).max(16)];
-        let warn_mask = highlight.iter().filter(|i| **i < 64).fold(0u64, |m, i| m | (1 << i));
+        let warn_mask = highlight
+            .iter()
+            .filter(|i| **i < 64)
+            .fold(0u64, |m, i| m | (1 << i));
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,
+            background: true,
             ..Default::default()
         };
-        let key = view_key(scene, &self.camera, rsize, &options);
-        let need = self.last_key != Some(key) || self.renderer.target().is_none();
-        if need {
-            let t0 = std::time::Instant::now();
-            self.renderer.render(
-                &state.device,
-                &state.queue,
-                scene,
-                &self.camera,
-                (rsize[0], rsize[1]),
-                &options,
-                None,
-            );
-            self.render_ms = t0.elapsed().as_secs_f32() * 1e3;
-            self.last_key = Some(key);
-            self.renders += 1;
-        }
-        let Some(target) = self.renderer.target() else {
-            return;
-        };
-        let id = match self.textures.iter().find(|(t, _)| *t == target.id) {
-            Some((_, id)) => *id,
-            None => {
-                let mut r = state.renderer.write();
-                let id = r.register_native_texture(&state.device, &target.color_view, wgpu::FilterMode::Nearest);
-                self.textures.insert(0, (target.id, id));
-                // The renderer keeps two targets; free textures of evicted ones.
-                for (_, old) in self.textures.drain(2.min(self.textures.len())..).collect::<Vec<_>>() {
-                    r.free_texture(&old);
-                }
-                id
-            }
-        };
-        let painter = ui.painter_at(rect);
-        if std::env::var_os("FULLCIRCLE_NOIMG").is_none() { painter.image(
-            id,
+        let t0 = std::time::Instant::now();
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
             rect,
-            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-            egui::Color32::WHITE,
-        ); }
+            SceneCallback {
+                scene: scene.clone(),
+                camera: self.camera,
+                size,
+                options,
+            },
+        ));
+        self.render_ms = t0.elapsed().as_secs_f32() * 1e3;
+        self.renders += 1;
+        self.last = Some((scene.clone(), size, options));
+        let painter = ui.painter_at(rect);
         let ov = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
         // The overlay is laid out in texture pixels; scale to points.
         let scaled = overlay::Overlay {
@@ -173,19 +177,24 @@ impl Viewport {
                 .collect(),
             ..ov
         };
-        if std::env::var_os("FULLCIRCLE_NOOV").is_none() { overlay::paint(&painter, rect, &scaled); }
+        overlay::paint(&painter, rect, &scaled);
         if let Some(i) = self.hovered {
             let part = &scene.parts[i];
             response.on_hover_text(format!("{}\n{}", part.name, part.info));
         }
     }
 
-    /// Reads the last rendered frame back as an image (for "save PNG").
-    pub fn read_back(
-        &mut self,
-        state: &egui_wgpu::RenderState,
-    ) -> Result<image::RgbaImage, render::RenderError> {
-        self.renderer.read_back(&state.device, &state.queue)
+    /// Renders the last frame's view off-screen (the headless path, with the overlay) and
+    /// returns the image, for "save PNG".
+    pub fn read_back(&mut self, state: &egui_wgpu::RenderState, caption: Vec<String>) -> Result<image::RgbaImage, render::RenderError> {
+        let Some((scene, size, options)) = &self.last else {
+            return Err(render::RenderError::Readback("nothing drawn yet".into()));
+        };
+        let samples = if render::is_software(&state.adapter.get_info()) { self.samples } else { render::sample_count(&state.adapter) };
+        let r = self.export.get_or_insert_with(|| Renderer::new(&state.device, samples));
+        let overlay = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
+        r.render(&state.device, &state.queue, scene, &self.camera, (size[0], size[1]), options, Some(&overlay));
+        r.read_back(&state.device, &state.queue)
     }
 }
 
@@ -221,25 +230,3 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
     best.map(|(i, _)| i)
 }
 
-/// A hash of everything a rendered frame depends on.
-fn view_key(scene: &Scene, camera: &OrbitCamera, size: [u32; 2], options: &RenderOptions) -> u64 {
-    use std::hash::{Hash, Hasher};
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    size.hash(&mut h);
-    for v in [camera.target.x, camera.target.y, camera.target.z, camera.distance, camera.yaw, camera.pitch, camera.fov_y] {
-        v.to_bits().hash(&mut h);
-    }
-    options.highlight.hash(&mut h);
-    options.warn_mask.hash(&mut h);
-    for p in &scene.parts {
-        format!("{:?}{:?}", p.shape, p.color).hash(&mut h);
-    }
-    if let Some(r) = &scene.ring {
-        r.kind.hash(&mut h);
-        for v in &r.values {
-            v.map(f32::to_bits).hash(&mut h);
-        }
-    }
-    scene.theta0.to_bits().hash(&mut h);
-    h.finish()
-}

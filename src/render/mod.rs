@@ -141,6 +141,9 @@ pub struct RenderOptions {
     pub overlay: bool,
     /// Unlit, one flat identification colour per part ([`mesh::id_color`]): for tests.
     pub flat_ids: bool,
+    /// Fill the viewport with the background first (when drawing into a pass that was
+    /// not cleared to it, as in the app).
+    pub background: bool,
     /// A part (by index) drawn highlighted (hover).
     pub highlight: Option<usize>,
     /// Parts drawn in the warning colour (bit `i` for part `i`: colliding pairs).
@@ -155,6 +158,7 @@ impl Default for RenderOptions {
             grid: true,
             overlay: true,
             flat_ids: false,
+            background: false,
             highlight: None,
             warn_mask: 0,
         }
@@ -168,6 +172,8 @@ struct Globals {
     eye: [f32; 4],
     light_dir: [f32; 4],
     params: [f32; 4],
+    /// Background colour as the target stores it (sRGB-encoded unless the target encodes).
+    background: [f32; 4],
 }
 
 /// A vertex/index buffer that grows (doubling) only when its contents outgrow it.
@@ -322,6 +328,7 @@ pub struct Renderer {
     mesh_opaque: wgpu::RenderPipeline,
     mesh_transparent: wgpu::RenderPipeline,
     mesh_transparent_culled: wgpu::RenderPipeline,
+    background: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     units: [UnitMesh; 3],
@@ -341,6 +348,10 @@ pub struct Renderer {
     ring_walls: u32,
     egui_renderer: egui_wgpu::Renderer,
     egui_ctx: egui::Context,
+    /// The options of the last [`Self::prepare`].
+    prepared: RenderOptions,
+    /// The target is an sRGB format: shaders output linear colour and the GPU encodes.
+    srgb_target: bool,
     /// The last two render targets (most recent first): the app switches between a full
     /// and a reduced resolution without reallocating.
     targets: Vec<Target>,
@@ -360,8 +371,15 @@ fn vertex_layout<'a>(
 }
 
 impl Renderer {
-    /// Builds pipelines and the unit meshes for a device; `samples` is the MSAA count.
+    /// Builds pipelines and the unit meshes for a device, for the off-screen target
+    /// ([`COLOR_FORMAT`]); `samples` is the MSAA count.
     pub fn new(device: &wgpu::Device, samples: u32) -> Self {
+        Self::with_format(device, COLOR_FORMAT, samples)
+    }
+
+    /// The same renderer for another colour format (the app's swapchain, drawn inside
+    /// egui's render pass, which has a `Depth32Float` depth buffer).
+    pub fn with_format(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
         let solid_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("solid.wgsl"),
             source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/solid.wgsl").into()),
@@ -446,7 +464,7 @@ impl Renderer {
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
+                        format,
                         blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
@@ -455,6 +473,11 @@ impl Renderer {
                 cache: None,
             })
         };
+        let bg_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("background.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/background.wgsl").into()),
+        });
+        let background = make("background", &bg_shader, &[], false, None, None);
         let solid_pipeline = make(
             "solids",
             &solid_shader,
@@ -515,6 +538,7 @@ impl Renderer {
             mesh_opaque,
             mesh_transparent,
             mesh_transparent_culled,
+            background,
             globals,
             bind_group,
             units,
@@ -548,6 +572,8 @@ impl Renderer {
             egui_ctx: egui::Context::default(),
             targets: Vec::new(),
             readback: None,
+            prepared: RenderOptions::default(),
+            srgb_target: format.is_srgb(),
         }
     }
 
@@ -628,9 +654,10 @@ impl Renderer {
         }
     }
 
-    /// Renders the scene into the renderer's own target of `width × height` and returns
-    /// it. Buffers are reused across frames; only meshes whose inputs changed are rebuilt.
-    pub fn render(
+    /// Uploads what a frame of `scene` needs (globals, instances, changed meshes) for a
+    /// view of `width × height` pixels; [`Self::draw`] then records the draws into any
+    /// render pass of this renderer's format (its own target, or the app's egui pass).
+    pub fn prepare(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -638,9 +665,7 @@ impl Renderer {
         camera: &OrbitCamera,
         (width, height): (u32, u32),
         options: &RenderOptions,
-        overlay: Option<&Overlay>,
-    ) -> &Target {
-        self.ensure_target(device, width, height);
+    ) {
         let aspect = width as f32 / height as f32;
         let eye = camera.eye();
         let light = (eye - camera.target).normalize() + Vec3::new(0.3, -0.2, 1.2);
@@ -648,7 +673,17 @@ impl Renderer {
             view_proj: camera.view_proj(aspect).to_cols_array_2d(),
             eye: eye.extend(1.0).into(),
             light_dir: light.normalize().extend(0.0).into(),
-            params: [if options.flat_ids { 1.0 } else { 0.0 }, 0.32, 0.0, 0.0],
+            params: [
+                if options.flat_ids { 1.0 } else { 0.0 },
+                0.32,
+                if self.srgb_target { 1.0 } else { 0.0 },
+                0.0,
+            ],
+            background: if self.srgb_target {
+                [srgb_to_linear(BACKGROUND[0]), srgb_to_linear(BACKGROUND[1]), srgb_to_linear(BACKGROUND[2]), 1.0]
+            } else {
+                [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 1.0]
+            },
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
 
@@ -744,6 +779,66 @@ impl Renderer {
                 .write(device, queue, bytemuck::cast_slice(&indices));
         }
 
+        self.prepared = *options;
+    }
+
+    /// Records the prepared frame's draws: ground grid, ring and section (translucent),
+    /// then the mechanism and the triad.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let options = &self.prepared;
+        if options.background {
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_pipeline(&self.background);
+            pass.draw(0..3, 0..1);
+        }
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        // 1. Ground grid (opaque).
+        pass.set_vertex_buffer(0, self.mesh_vertices.buffer.slice(..));
+        pass.set_index_buffer(
+            self.mesh_indices.buffer.slice(..),
+            wgpu::IndexFormat::Uint32,
+        );
+        if options.grid && !options.flat_ids && !self.grid_range.is_empty() {
+            pass.set_pipeline(&self.mesh_opaque);
+            pass.draw_indexed(self.grid_range.clone(), 0, 0..1);
+        }
+        // 2. The ring and section plane: translucent, not writing depth, drawn before the
+        //    mechanism so the mechanism is never veiled by the map (its pixels do not
+        //    depend on the field shown).
+        if options.ring && !options.flat_ids && !self.ring_range.is_empty() {
+            pass.set_pipeline(&self.mesh_transparent_culled);
+            pass.draw_indexed(self.ring_range.start..self.section_start, 0, 0..1);
+            pass.set_pipeline(&self.mesh_transparent);
+            pass.draw_indexed(self.section_start..self.ring_range.end, 0, 0..1);
+        }
+        // 3. The mechanism and the triad.
+        pass.set_pipeline(&self.solid_pipeline);
+        for k in 0..3 {
+            if self.instance_counts[k] == 0 {
+                continue;
+            }
+            let unit = &self.units[k];
+            pass.set_vertex_buffer(0, unit.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.instances[k].buffer.slice(..));
+            pass.set_index_buffer(unit.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..unit.count, 0, 0..self.instance_counts[k]);
+        }
+    }
+
+    /// Renders the scene into the renderer's own target of `width × height` and returns
+    /// it. Buffers are reused across frames; only meshes whose inputs changed are rebuilt.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
+        options: &RenderOptions,
+        overlay: Option<&Overlay>,
+    ) -> &Target {
+        self.ensure_target(device, width, height);
+        self.prepare(device, queue, scene, camera, (width, height), options);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("fullcircle frame"),
         });
@@ -784,38 +879,7 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_bind_group(0, &self.bind_group, &[]);
-            // 1. Ground grid (opaque).
-            pass.set_vertex_buffer(0, self.mesh_vertices.buffer.slice(..));
-            pass.set_index_buffer(
-                self.mesh_indices.buffer.slice(..),
-                wgpu::IndexFormat::Uint32,
-            );
-            if options.grid && !options.flat_ids && !self.grid_range.is_empty() {
-                pass.set_pipeline(&self.mesh_opaque);
-                pass.draw_indexed(self.grid_range.clone(), 0, 0..1);
-            }
-            // 2. The ring and section plane: translucent, not writing depth, drawn before the
-            //    mechanism so the mechanism is never veiled by the map (its pixels do not
-            //    depend on the field shown).
-            if options.ring && !options.flat_ids && !self.ring_range.is_empty() {
-                pass.set_pipeline(&self.mesh_transparent_culled);
-                pass.draw_indexed(self.ring_range.start..self.section_start, 0, 0..1);
-                pass.set_pipeline(&self.mesh_transparent);
-                pass.draw_indexed(self.section_start..self.ring_range.end, 0, 0..1);
-            }
-            // 3. The mechanism and the triad.
-            pass.set_pipeline(&self.solid_pipeline);
-            for k in 0..3 {
-                if self.instance_counts[k] == 0 {
-                    continue;
-                }
-                let unit = &self.units[k];
-                pass.set_vertex_buffer(0, unit.vertices.slice(..));
-                pass.set_vertex_buffer(1, self.instances[k].buffer.slice(..));
-                pass.set_index_buffer(unit.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..unit.count, 0, 0..self.instance_counts[k]);
-            }
+            self.draw(&mut pass);
         }
         // 4. The overlay (legend), painted by egui into the resolved texture.
         let mut extra = Vec::new();
