@@ -210,8 +210,11 @@ impl eframe::App for FullCircleApp {
                     });
                     vp.show(ui, &scene, caption, &highlight);
                     if let Some(path) = self.state.pending_png.take() {
-                        let caption = crate::render::overlay::caption_lines(&self.state.design, &self.state.config.config);
-                    self.export_message = Some(match vp.read_back(&render_state, caption) {
+                        let caption = crate::render::overlay::caption_lines(
+                            &self.state.design,
+                            &self.state.config.config,
+                        );
+                        self.export_message = Some(match vp.read_back(&render_state, caption) {
                             Ok(img) => match img.save(&path) {
                                 Ok(()) => format!("saved {path}"),
                                 Err(e) => format!("could not save {path}: {e}"),
@@ -262,7 +265,10 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
                         _ => egui_wgpu::wgpu::PresentMode::AutoNoVsync,
                     })
                     .unwrap_or(egui_wgpu::wgpu::PresentMode::AutoVsync),
-                desired_maximum_frame_latency: std::env::var("FULLCIRCLE_LATENCY").ok().and_then(|v| v.parse().ok()).or(Some(1)),
+                desired_maximum_frame_latency: std::env::var("FULLCIRCLE_LATENCY")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .or(Some(1)),
             },
             ..Default::default()
         },

@@ -52,7 +52,14 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
         if let Some(r) = resources.get_mut::<Renderer>() {
-            r.prepare(device, queue, &self.scene, &self.camera, (self.size[0], self.size[1]), &self.options);
+            r.prepare(
+                device,
+                queue,
+                &self.scene,
+                &self.camera,
+                (self.size[0], self.size[1]),
+                &self.options,
+            );
         }
         Vec::new()
     }
@@ -186,14 +193,32 @@ impl Viewport {
 
     /// Renders the last frame's view off-screen (the headless path, with the overlay) and
     /// returns the image, for "save PNG".
-    pub fn read_back(&mut self, state: &egui_wgpu::RenderState, caption: Vec<String>) -> Result<image::RgbaImage, render::RenderError> {
+    pub fn read_back(
+        &mut self,
+        state: &egui_wgpu::RenderState,
+        caption: Vec<String>,
+    ) -> Result<image::RgbaImage, render::RenderError> {
         let Some((scene, size, options)) = &self.last else {
             return Err(render::RenderError::Readback("nothing drawn yet".into()));
         };
-        let samples = if render::is_software(&state.adapter.get_info()) { self.samples } else { render::sample_count(&state.adapter) };
-        let r = self.export.get_or_insert_with(|| Renderer::new(&state.device, samples));
+        let samples = if render::is_software(&state.adapter.get_info()) {
+            self.samples
+        } else {
+            render::sample_count(&state.adapter)
+        };
+        let r = self
+            .export
+            .get_or_insert_with(|| Renderer::new(&state.device, samples));
         let overlay = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
-        r.render(&state.device, &state.queue, scene, &self.camera, (size[0], size[1]), options, Some(&overlay));
+        r.render(
+            &state.device,
+            &state.queue,
+            scene,
+            &self.camera,
+            (size[0], size[1]),
+            options,
+            Some(&overlay),
+        );
         r.read_back(&state.device, &state.queue)
     }
 }
@@ -229,4 +254,3 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
     }
     best.map(|(i, _)| i)
 }
-

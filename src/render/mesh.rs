@@ -238,7 +238,7 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> (Mesh<MeshVertex>, usize) 
     // reproduces it; the angular steps only follow the curvature.
     let nu = (field.size.nr as u32 - 1).clamp(4, 96);
     let nw = (field.size.nz as u32 - 1).clamp(2, 64);
-    let alpha = 0.42;
+    let alpha = 0.55;
     // A wall: for fixed (u or w), sweep θ and the other parameter.
     let wall =
         |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {

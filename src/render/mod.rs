@@ -641,14 +641,19 @@ impl Renderer {
     }
 
     fn ensure_target(&mut self, device: &wgpu::Device, width: u32, height: u32) {
-        match self.targets.iter().position(|t| t.width == width && t.height == height) {
+        match self
+            .targets
+            .iter()
+            .position(|t| t.width == width && t.height == height)
+        {
             Some(0) => {}
             Some(i) => {
                 let t = self.targets.remove(i);
                 self.targets.insert(0, t);
             }
             None => {
-                self.targets.insert(0, Target::new(device, width, height, self.samples));
+                self.targets
+                    .insert(0, Target::new(device, width, height, self.samples));
                 self.targets.truncate(2);
             }
         }
@@ -680,7 +685,12 @@ impl Renderer {
                 0.0,
             ],
             background: if self.srgb_target {
-                [srgb_to_linear(BACKGROUND[0]), srgb_to_linear(BACKGROUND[1]), srgb_to_linear(BACKGROUND[2]), 1.0]
+                [
+                    srgb_to_linear(BACKGROUND[0]),
+                    srgb_to_linear(BACKGROUND[1]),
+                    srgb_to_linear(BACKGROUND[2]),
+                    1.0,
+                ]
             } else {
                 [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 1.0]
             },
