@@ -1,6 +1,9 @@
 //! The `fullcircle` binary: command-line parsing (clap derive) and dispatch. No maths and
 //! no GPU code live here; see the library.
 
+// Tables index several parallel arrays by kind / source number; a range loop reads best.
+#![allow(clippy::needless_range_loop)]
+
 mod cli;
 
 use clap::{Parser, Subcommand};

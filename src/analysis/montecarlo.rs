@@ -178,7 +178,7 @@ pub fn run(
                 ]);
             }
             let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if d % 64 == 0 || d == n {
+            if d.is_multiple_of(64) || d == n {
                 progress(d);
             }
             Ok(out)

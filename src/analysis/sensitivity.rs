@@ -129,6 +129,7 @@ impl GlobalIndices {
                     let s = NodeSensitivity::of(&maps);
                     let zero = maps.zero_columns();
                     p.count += 1;
+                    #[allow(clippy::needless_range_loop)] // four arrays in step
                     for k in 0..N_SOURCES {
                         p.alpha[k] += s.mu_alpha[k];
                         p.phi[k] += s.mu_phi[k];

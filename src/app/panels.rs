@@ -252,18 +252,18 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
         s.set_field(field);
     }
     ui.horizontal(|ui| {
-        if let Some(o) = &s.analysis.optimum {
-            if ui.button("set to the certified optimum").clicked() {
-                s.set_sigma(o.evaluation.sigma);
-            }
+        if let Some(o) = &s.analysis.optimum
+            && ui.button("set to the certified optimum").clicked()
+        {
+            s.set_sigma(o.evaluation.sigma);
         }
-        if ui.button("set to the article's Table 4").clicked() {
-            if let Ok(t) = crate::analysis::allocation::parse_tolerances(
+        if ui.button("set to the article's Table 4").clicked()
+            && let Ok(t) = crate::analysis::allocation::parse_tolerances(
                 crate::analysis::allocation::ARTICLE_TABLE4_TOML,
                 "table 4",
-            ) {
-                s.set_sigma(t);
-            }
+            )
+        {
+            s.set_sigma(t);
         }
     });
 }
@@ -521,12 +521,12 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
                     edited = true;
                 }
                 ui.end_row();
-                if err_field == *name {
-                    if let Some((_, msg)) = &s.editor.error {
-                        ui.label("");
-                        ui.colored_label(RED, msg);
-                        ui.end_row();
-                    }
+                if err_field == *name
+                    && let Some((_, msg)) = &s.editor.error
+                {
+                    ui.label("");
+                    ui.colored_label(RED, msg);
+                    ui.end_row();
                 }
             }
         });
@@ -534,10 +534,10 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
         s.editor.draft = draft;
         s.apply_draft();
     }
-    if let Some((f, msg)) = &s.editor.error {
-        if f.is_empty() {
-            ui.colored_label(RED, msg);
-        }
+    if let Some((f, msg)) = &s.editor.error
+        && f.is_empty()
+    {
+        ui.colored_label(RED, msg);
     }
     ui.horizontal(|ui| {
         let label = ui.label("file");

@@ -246,10 +246,10 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
                 true,
             ),
         };
-        if let Some(t) = t {
-            if best.is_none_or(|(_, b)| t < b) {
-                best = Some((i, t));
-            }
+        if let Some(t) = t
+            && best.is_none_or(|(_, b)| t < b)
+        {
+            best = Some((i, t));
         }
     }
     best.map(|(i, _)| i)

@@ -63,14 +63,14 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
         Some(p) => allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
         None => optimum_sigma(design)?,
     };
-    if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        if !parent.is_dir() {
-            bail!(
-                "--snapshot '{}': folder '{}' does not exist",
-                args.out.display(),
-                parent.display()
-            );
-        }
+    if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "--snapshot '{}': folder '{}' does not exist",
+            args.out.display(),
+            parent.display()
+        );
     }
     let kinds = KindGrid::compute(design, RING_GRID);
     let field = RingField::compute(design, &kinds, kind, &sigma);

@@ -106,6 +106,7 @@ fn orientation_map(
     ]);
     let a_inv = checked_inverse(&a_theta, "orientation (A_theta)")?;
     let mut orientation = OrientationMap::zeros();
+    #[allow(clippy::needless_range_loop)] // chain i indexes several arrays and columns
     for i in 0..3 {
         // Column of B_θ for chain i's sources has its only entry in row i, so
         // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].

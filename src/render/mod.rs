@@ -837,6 +837,7 @@ impl Renderer {
 
     /// Renders the scene into the renderer's own target of `width × height` and returns
     /// it. Buffers are reused across frames; only meshes whose inputs changed are rebuilt.
+    #[allow(clippy::too_many_arguments)] // device, queue, scene, camera, size, options, overlay
     pub fn render(
         &mut self,
         device: &wgpu::Device,

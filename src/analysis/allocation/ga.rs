@@ -103,9 +103,9 @@ impl Ga<'_> {
     fn repair(&self, genes: [f64; N_KINDS]) -> Individual {
         let p = self.problem;
         let mut sigma = genes.map(|g| g.clamp(self.lo, self.hi).exp());
-        for k in 0..N_KINDS {
-            if p.inert[k] {
-                sigma[k] = p.sigma_upper;
+        for (s, inert) in sigma.iter_mut().zip(&p.inert) {
+            if *inert {
+                *s = p.sigma_upper;
             }
         }
         let (a, f) = p.max_sigmas(&sigma);
