@@ -1052,7 +1052,3 @@ pub fn snapshot(
     renderer.read_back(&gpu.device, &gpu.queue)
 }
 
-/// A blocking poll (for timing and tests).
-pub fn wgpu_wait() -> wgpu::PollType {
-    wgpu::PollType::wait_indefinitely()
-}
