@@ -285,6 +285,9 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
             app.verbose = verbose;
             if verbose {
                 eprintln!("adapter: {}", app.adapter);
+                if let Some(rs) = cc.wgpu_render_state.as_ref() {
+                    eprintln!("surface format: {:?}", rs.target_format);
+                }
             }
             Ok(Box::new(app))
         }),

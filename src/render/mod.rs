@@ -1051,4 +1051,3 @@ pub fn snapshot(
     }
     renderer.read_back(&gpu.device, &gpu.queue)
 }
-
