@@ -1,15 +1,7 @@
 // Per-vertex coloured meshes: the workspace ring (semi-transparent), the section plane and
 // the ground grid. A vertex with a zero normal is unlit.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_dir: vec4<f32>,
-    params: vec4<f32>,
-    background: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
+// `Globals` and `globals` come from globals.wgsl.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -1,16 +1,7 @@
 // Instanced solids (cylinders, spheres, boxes) with directional + ambient lighting.
-// Colours arrive linear; the target is Rgba8Unorm, so the output is encoded to sRGB here.
+// Colours arrive linear and are encoded to sRGB here, unless the target encodes itself.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    eye: vec4<f32>,
-    light_dir: vec4<f32>,   // towards the light, world
-    // x: flat (1 = unlit id colours), y: ambient, z: alpha override (0 = none)
-    params: vec4<f32>,
-    background: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
+// `Globals` and `globals` come from globals.wgsl.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

@@ -382,11 +382,23 @@ impl Renderer {
     pub fn with_format(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
         let solid_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("solid.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/solid.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/solid.wgsl")
+                )
+                .into(),
+            ),
         });
         let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/mesh.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/mesh.wgsl")
+                )
+                .into(),
+            ),
         });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -475,7 +487,13 @@ impl Renderer {
         };
         let bg_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("background.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/background.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("../../shaders/globals.wgsl"),
+                    include_str!("../../shaders/background.wgsl")
+                )
+                .into(),
+            ),
         });
         let background = make("background", &bg_shader, &[], false, None, None);
         let solid_pipeline = make(
