@@ -11,8 +11,7 @@ use crate::kinematics::{self, Configuration, MotorAngles, Pose};
 use crate::scene::interference::{self, Collision, SweepHit};
 use crate::scene::{FieldKind, RingField, Scene};
 
-/// Grid of the ring's colour map.
-pub const RING_GRID: GridSize = GridSize { nr: 36, nz: 21 };
+pub use crate::scene::ring::RING_GRID;
 
 /// How the configuration is driven.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -3,7 +3,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation::{self, Problem, optimum};
 use fullcircle::analysis::sensitivity::{KindGrid, N_KINDS};
-use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};
+use fullcircle::analysis::workspace::DEFAULT_GRID;
 use fullcircle::design::Design;
 use fullcircle::kinematics::{self, Configuration, Pose};
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
@@ -12,8 +12,7 @@ use fullcircle::scene::{FieldKind, RingField, Scene};
 use std::path::Path;
 use std::time::Instant;
 
-/// Grid the ring's field is sampled on.
-pub const RING_GRID: GridSize = GridSize { nr: 36, nz: 21 };
+use fullcircle::scene::ring::RING_GRID;
 
 /// The default configuration: mid task section at θ0 = 30°.
 pub fn default_config(design: &Design) -> Result<Configuration> {

@@ -6,6 +6,9 @@ use crate::analysis::workspace::GridSize;
 use crate::design::Design;
 use crate::error_model::sources::{self, N_POSITION};
 
+/// The grid the ring's field is sampled on (the window and the headless snapshot alike).
+pub const RING_GRID: GridSize = GridSize { nr: 36, nz: 21 };
+
 /// Which field colours the ring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FieldKind {
