@@ -873,8 +873,6 @@ impl Renderer {
         });
         let target = self.targets.first().expect("target ensured above");
         {
-            let bg = BACKGROUND.map(|c| srgb_to_linear(c) as f64);
-            let _ = bg;
             let clear = wgpu::Color {
                 r: BACKGROUND[0] as f64,
                 g: BACKGROUND[1] as f64,

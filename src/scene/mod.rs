@@ -125,7 +125,7 @@ impl Scene {
             joint: (0.11 * e).clamp(2.0, 11.0),
         };
         let frame = &config.frame;
-        let (r_hat, t_hat, z_hat) = (v(&frame.r), v(&frame.t), Vec3::Z);
+        let (r_hat, z_hat) = (v(&frame.r), Vec3::Z);
         let betas = config.betas();
         let beta_ok = config.beta_ok(design);
         let mut parts = Vec::new();
@@ -321,7 +321,6 @@ impl Scene {
             color: lin(palette::SPINDLE),
             info: format!("spindle axis through P, {:.1} mm shown", spindle_len),
         });
-        let _ = t_hat;
 
         let task_arr = [
             task.rho_min as f32,
