@@ -1,7 +1,7 @@
 // A full-viewport background at the far plane, for drawing inside a pass that was not
 // cleared to the scene's background (the app's egui pass).
 
-// `Globals` and `globals` come from globals.wgsl.
+// `Globals`, `globals` and the colour helpers come from globals.wgsl.
 
 @vertex
 fn vs_main(@builtin(vertex_index) i: u32) -> @builtin(position) vec4<f32> {

@@ -1,7 +1,7 @@
 // Instanced solids (cylinders, spheres, boxes) with directional + ambient lighting.
-// Colours arrive linear and are encoded to sRGB here, unless the target encodes itself.
+// Colours arrive linear and are encoded for the target here (globals.wgsl).
 
-// `Globals` and `globals` come from globals.wgsl.
+// `Globals`, `globals` and the colour helpers come from globals.wgsl.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -39,35 +39,33 @@ fn vs_main(v: VertexIn, i: InstanceIn) -> VertexOut {
     return out;
 }
 
-// params.z = 1: the target is an sRGB format and encodes by itself.
-fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
-    if (globals.params.z > 0.5) {
-        return c;
-    }
-    let lo = c * 12.92;
-    let hi = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(hi, lo, c <= vec3<f32>(0.0031308));
-}
-
 fn shade(world: vec3<f32>, normal: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
     let n = normalize(normal);
     let l = normalize(globals.light_dir.xyz);
     let v = normalize(globals.eye.xyz - world);
     let h = normalize(l + v);
-    // Two-sided: light the face towards the viewer.
-    let nv = select(-n, n, dot(n, v) >= 0.0);
-    let diffuse = max(dot(nv, l), 0.0);
-    let fill = 0.25 * max(dot(nv, -l), 0.0);
-    let spec = pow(max(dot(nv, h), 0.0), 48.0) * 0.25;
+    // Back faces are culled: the normal faces the viewer.
+    let diffuse = max(dot(n, l), 0.0);
+    let fill = 0.25 * max(-dot(n, l), 0.0);
+    // x^48 by squaring (a pow is costly on a software rasteriser).
+    let s1 = max(dot(n, h), 0.0);
+    let s2 = s1 * s1;
+    let s4 = s2 * s2;
+    let s8 = s4 * s4;
+    let s16 = s8 * s8;
+    let spec = s16 * s16 * s16 * 0.25;
     let ambient = globals.params.y;
     return base * (ambient + (1.0 - ambient) * (diffuse + fill)) + vec3<f32>(spec);
 }
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    if (globals.params.x > 0.5) {
-        return vec4<f32>(linear_to_srgb(in.color.rgb), 1.0);
-    }
     let c = shade(in.world, in.normal, in.color.rgb);
-    return vec4<f32>(linear_to_srgb(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+    return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
+// Unlit identification colours (sRGB-encoded already), for tests that segment a render.
+@fragment
+fn fs_flat(in: VertexOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(srgb_to_target(in.color.rgb), 1.0);
 }

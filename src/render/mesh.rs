@@ -1,7 +1,8 @@
 //! CPU-side geometry: the unit solids drawn instanced, their instance transforms, and the
-//! per-vertex-coloured meshes of the ring, the section plane and the ground grid.
+//! meshes of the ring and the section plane (with the field as a texture) and the
+//! ground grid.
 
-use crate::scene::{Part, RingField, Scene, Shape, colormap, srgb_to_linear};
+use crate::scene::{Part, RingField, Scene, Shape, colormap};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Quat, Vec3};
 
@@ -19,15 +20,6 @@ pub struct Vertex {
 pub struct Instance {
     pub model: [[f32; 4]; 4],
     pub normal: [[f32; 4]; 3],
-    pub color: [f32; 4],
-}
-
-/// A vertex of a coloured mesh (ring, section, grid); a zero normal means unlit.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
-pub struct MeshVertex {
-    pub position: [f32; 3],
-    pub normal: [f32; 3],
     pub color: [f32; 4],
 }
 
@@ -190,14 +182,12 @@ pub fn part_instances(
     out
 }
 
-/// A flat identification colour for part `i` (distinct, exact in 8 bits after sRGB
-/// encoding of the linear value): used by tests to segment a render.
+/// A flat identification colour for part `i`, sRGB-encoded (the flat pipeline writes it
+/// unchanged, so it lands exactly as [`id_color_srgb8`]): used by tests to segment a
+/// render.
 pub fn id_color(i: usize) -> [f32; 4] {
-    let k = i as u32 + 1;
-    let r = ((k * 67) % 200 + 40) as f32 / 255.0;
-    let g = ((k * 131) % 200 + 40) as f32 / 255.0;
-    let b = ((k * 29) % 200 + 40) as f32 / 255.0;
-    [srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b), 1.0]
+    let [r, g, b] = id_color_srgb8(i).map(|c| c as f32 / 255.0);
+    [r, g, b, 1.0]
 }
 
 /// The 8-bit sRGB colour [`id_color`] renders as.
@@ -210,79 +200,99 @@ pub fn id_color_srgb8(i: usize) -> [u8; 3] {
     ]
 }
 
-fn field_color(field: &RingField, u: f32, w: f32, alpha: f32) -> [f32; 4] {
-    match field.normalised(u, w) {
-        Some(t) => {
-            let c = colormap::viridis(t);
-            [
-                srgb_to_linear(c[0]),
-                srgb_to_linear(c[1]),
-                srgb_to_linear(c[2]),
-                alpha,
-            ]
+/// Texels of the field texture per grid interval (the texture holds the colour-mapped
+/// field at this density; the GPU interpolates between texels).
+pub const FIELD_TEXELS_PER_CELL: usize = 4;
+
+/// The colour-mapped field as an RGBA8 texture (sRGB-encoded colour; alpha 255 where the
+/// field is defined, 60 % where the node is unreachable, drawn grey): `(width, height,
+/// bytes)`, x along ρ, y along z, texel `(i, j)` at grid coordinates
+/// `u = i / (width − 1)`, `w = j / (height − 1)`. The value is interpolated bilinearly
+/// between grid nodes and only then mapped to colour, so the colours between nodes are
+/// those of the interpolated field, not a blend of the nodes' colours.
+pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
+    let w = (field.size.nr - 1) * FIELD_TEXELS_PER_CELL + 1;
+    let h = (field.size.nz - 1) * FIELD_TEXELS_PER_CELL + 1;
+    let grey = (crate::scene::linear_to_srgb(0.55) * 255.0).round() as u8;
+    let mut bytes = Vec::with_capacity(w * h * 4);
+    for j in 0..h {
+        let wv = j as f32 / (h - 1) as f32;
+        for i in 0..w {
+            let u = i as f32 / (w - 1) as f32;
+            match field.normalised(u, wv) {
+                Some(t) => {
+                    let c = colormap::viridis(t);
+                    bytes.extend(c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8));
+                    bytes.push(255);
+                }
+                None => bytes.extend([grey, grey, grey, 153]),
+            }
         }
-        None => [0.55, 0.55, 0.55, 0.6 * alpha],
     }
+    (w as u32, h as u32, bytes)
+}
+
+/// A vertex of the ring: position, normal, grid coordinates `(u, w)` across the task
+/// section (for the field texture) and opacity.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
+pub struct RingVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv: [f32; 2],
+    pub alpha: f32,
+}
+
+/// A vertex of the ground grid: position and sRGB-encoded colour.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Pod, Zeroable)]
+pub struct LineVertex {
+    pub position: [f32; 3],
+    pub color: [f32; 4],
 }
 
 /// Angular segments of the ring.
 pub const RING_SEGMENTS: u32 = 96;
 
-/// The ring's four walls (outer, inner, top, bottom), colour-mapped by the field, and
-/// the radial section plane at the platform's azimuth; the section's indices start at the
-/// returned count (walls are drawn with back faces culled, the section two-sided).
-pub fn ring_mesh(scene: &Scene, field: &RingField) -> (Mesh<MeshVertex>, usize) {
+/// Opacity of the ring's walls and of the section plane.
+const WALL_ALPHA: f32 = 0.55;
+const SECTION_ALPHA: f32 = 0.85;
+
+/// The ring's four walls (outer, inner, top, bottom) and the radial section plane at the
+/// platform's azimuth. The field is a texture over `(u, w)` and does not vary with the
+/// azimuth, so each wall is one quad per angular segment and the section one quad; the
+/// section's indices start at the returned count (walls are drawn with back faces culled,
+/// the section two-sided).
+pub fn ring_mesh(scene: &Scene) -> (Mesh<RingVertex>, usize) {
     let [r0, r1, z0, z1] = scene.task;
     let mut m = Mesh::default();
-    // The field is bilinear between grid nodes, so one mesh step per grid interval
-    // reproduces it; the angular steps only follow the curvature.
-    let nu = (field.size.nr as u32 - 1).clamp(4, 96);
-    let nw = (field.size.nz as u32 - 1).clamp(2, 64);
-    let alpha = 0.55;
-    // A wall: for fixed (u or w), sweep θ and the other parameter.
-    let wall =
-        |fixed_u: Option<f32>, fixed_w: Option<f32>, steps: u32, m: &mut Mesh<MeshVertex>| {
-            let base = m.vertices.len() as u32;
-            let cols = steps + 1;
-            for s in 0..=RING_SEGMENTS {
-                let th = s as f32 / RING_SEGMENTS as f32 * std::f32::consts::TAU;
-                let (st, ct) = th.sin_cos();
-                for k in 0..=steps {
-                    let t = k as f32 / steps as f32;
-                    let (u, w) = match (fixed_u, fixed_w) {
-                        (Some(u), _) => (u, t),
-                        (_, Some(w)) => (t, w),
-                        _ => (t, t),
-                    };
-                    let rho = r0 + (r1 - r0) * u;
-                    let z = z0 + (z1 - z0) * w;
-                    let normal = match (fixed_u, fixed_w) {
-                        (Some(u), _) => {
-                            let s = if u > 0.5 { 1.0 } else { -1.0 };
-                            [s * ct, s * st, 0.0]
-                        }
-                        (_, Some(w)) => [0.0, 0.0, if w > 0.5 { 1.0 } else { -1.0 }],
-                        _ => [0.0; 3],
-                    };
-                    m.vertices.push(MeshVertex {
-                        position: [rho * ct, rho * st, z],
-                        normal,
-                        color: field_color(field, u, w, alpha),
-                    });
-                }
+    // A wall: the quad strip swept by the segment from (u_a, w_a) to (u_b, w_b) of the
+    // section, normal `n(cos θ, sin θ)`.
+    let mut wall = |a: [f32; 2], b: [f32; 2], normal: &dyn Fn(f32, f32) -> [f32; 3]| {
+        let base = m.vertices.len() as u32;
+        for s in 0..=RING_SEGMENTS {
+            let th = s as f32 / RING_SEGMENTS as f32 * std::f32::consts::TAU;
+            let (st, ct) = th.sin_cos();
+            for uv in [a, b] {
+                let rho = r0 + (r1 - r0) * uv[0];
+                let z = z0 + (z1 - z0) * uv[1];
+                m.vertices.push(RingVertex {
+                    position: [rho * ct, rho * st, z],
+                    normal: normal(ct, st),
+                    uv,
+                    alpha: WALL_ALPHA,
+                });
             }
-            for s in 0..RING_SEGMENTS {
-                for k in 0..steps {
-                    let a = base + s * cols + k;
-                    let b = a + cols;
-                    m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
-                }
-            }
-        };
-    wall(Some(1.0), None, nw, &mut m);
-    wall(Some(0.0), None, nw, &mut m);
-    wall(None, Some(1.0), nu, &mut m);
-    wall(None, Some(0.0), nu, &mut m);
+        }
+        for s in 0..RING_SEGMENTS {
+            let a = base + 2 * s;
+            m.indices.extend([a, a + 2, a + 1, a + 1, a + 2, a + 3]);
+        }
+    };
+    wall([1.0, 0.0], [1.0, 1.0], &|c, s| [c, s, 0.0]);
+    wall([0.0, 0.0], [0.0, 1.0], &|c, s| [-c, -s, 0.0]);
+    wall([0.0, 1.0], [1.0, 1.0], &|_, _| [0.0, 0.0, 1.0]);
+    wall([0.0, 0.0], [1.0, 0.0], &|_, _| [0.0, 0.0, -1.0]);
     // Wind every wall triangle counter-clockwise seen from outside the ring (its vertex
     // normal), so back faces can be culled: fewer translucent layers to blend.
     for tri in m.indices.chunks_exact_mut(3) {
@@ -297,43 +307,34 @@ pub fn ring_mesh(scene: &Scene, field: &RingField) -> (Mesh<MeshVertex>, usize) 
     // The section plane at θ0.
     let (st, ct) = scene.theta0.sin_cos();
     let base = m.vertices.len() as u32;
-    for i in 0..=nu {
-        let u = i as f32 / nu as f32;
-        for j in 0..=nw {
-            let w = j as f32 / nw as f32;
-            let rho = r0 + (r1 - r0) * u;
-            let z = z0 + (z1 - z0) * w;
-            m.vertices.push(MeshVertex {
-                position: [rho * ct, rho * st, z],
-                normal: [-st, ct, 0.0],
-                color: field_color(field, u, w, 0.85),
-            });
-        }
+    for (u, w) in [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)] {
+        let rho = r0 + (r1 - r0) * u;
+        let z = z0 + (z1 - z0) * w;
+        m.vertices.push(RingVertex {
+            position: [rho * ct, rho * st, z],
+            normal: [-st, ct, 0.0],
+            uv: [u, w],
+            alpha: SECTION_ALPHA,
+        });
     }
-    for i in 0..nu {
-        for j in 0..nw {
-            let a = base + i * (nw + 1) + j;
-            let b = a + nw + 1;
-            m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
-        }
-    }
+    m.indices
+        .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
     (m, walls)
 }
 
 /// The ground grid (thin unlit quads every `step` mm) at height `z`.
-pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<MeshVertex> {
+pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<LineVertex> {
     let mut m = Mesh::default();
     let n = (extent / step).ceil() as i32;
     let e = n as f32 * step;
-    let minor = [0.70, 0.72, 0.76, 1.0].map(srgb_to_linear);
-    let major = [0.55, 0.57, 0.62, 1.0].map(srgb_to_linear);
+    let minor = [0.70, 0.72, 0.76, 1.0];
+    let major = [0.55, 0.57, 0.62, 1.0];
     let w = (extent / 700.0).max(0.6);
     let mut quad = |a: Vec3, b: Vec3, half_w: Vec3, color: [f32; 4]| {
         let base = m.vertices.len() as u32;
         for p in [a - half_w, b - half_w, b + half_w, a + half_w] {
-            m.vertices.push(MeshVertex {
+            m.vertices.push(LineVertex {
                 position: p.into(),
-                normal: [0.0; 3],
                 color,
             });
         }
@@ -347,7 +348,6 @@ pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<MeshVertex> {
         } else {
             (minor, w)
         };
-        let c = [c[0], c[1], c[2], 1.0];
         quad(
             Vec3::new(t, -e, z),
             Vec3::new(t, e, z),

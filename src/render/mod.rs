@@ -14,9 +14,13 @@ use bytemuck::{Pod, Zeroable};
 use camera::OrbitCamera;
 use egui_wgpu::wgpu;
 use glam::Vec3;
-use mesh::{Instance, Mesh, MeshVertex, Solid, Vertex};
+use mesh::{Instance, LineVertex, Mesh, RingVertex, Solid, Vertex};
 use overlay::Overlay;
 use wgpu::util::DeviceExt;
+
+/// Angular segments of the unit cylinder, and segments × rings of the unit sphere.
+const CYLINDER_SEGMENTS: u32 = 20;
+const SPHERE_SEGMENTS: (u32, u32) = (18, 10);
 
 /// The colour format of every target.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -325,27 +329,34 @@ impl Target {
 pub struct Renderer {
     samples: u32,
     solid_pipeline: wgpu::RenderPipeline,
-    mesh_opaque: wgpu::RenderPipeline,
-    mesh_transparent: wgpu::RenderPipeline,
-    mesh_transparent_culled: wgpu::RenderPipeline,
+    /// Solids in flat identification colours (tests).
+    solid_flat: wgpu::RenderPipeline,
+    grid_pipeline: wgpu::RenderPipeline,
+    /// The ring's walls (back faces culled) and the section plane (two-sided).
+    ring_walls_pipeline: wgpu::RenderPipeline,
+    ring_section_pipeline: wgpu::RenderPipeline,
     background: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     units: [UnitMesh; 3],
     instances: [GrowBuffer; 3],
     instance_counts: [u32; 3],
-    mesh_vertices: GrowBuffer,
-    mesh_indices: GrowBuffer,
-    /// Index ranges in the mesh buffers: grid (opaque), ring (transparent).
-    grid_range: std::ops::Range<u32>,
-    ring_range: std::ops::Range<u32>,
-    /// Where the section plane's indices start inside `ring_range`.
-    section_start: u32,
+    grid_vertices: GrowBuffer,
+    grid_indices: GrowBuffer,
+    grid_count: u32,
     grid_key: Option<[u32; 2]>,
-    ring_key: Option<u64>,
-    grid_mesh: Mesh<MeshVertex>,
-    ring_mesh: Mesh<MeshVertex>,
+    ring_vertices: GrowBuffer,
+    ring_indices: GrowBuffer,
+    /// Index counts: the walls, then walls and section.
     ring_walls: u32,
+    ring_count: u32,
+    /// What the ring's geometry was built for (task section and θ0, as bits).
+    ring_key: Option<[u32; 5]>,
+    /// The field texture (its bind group and size) and what it was filled from.
+    field_layout: wgpu::BindGroupLayout,
+    field_sampler: wgpu::Sampler,
+    field: Option<(wgpu::Texture, wgpu::BindGroup)>,
+    field_key: Option<u64>,
     egui_renderer: egui_wgpu::Renderer,
     egui_ctx: egui::Context,
     /// The options of the last [`Self::prepare`].
@@ -380,26 +391,24 @@ impl Renderer {
     /// The same renderer for another colour format (the app's swapchain, drawn inside
     /// egui's render pass, which has a `Depth32Float` depth buffer).
     pub fn with_format(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
-        let solid_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("solid.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
+        let shader = |label: &str, source: &'static str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        macro_rules! wgsl {
+            ($file:literal) => {
                 concat!(
                     include_str!("../../shaders/globals.wgsl"),
-                    include_str!("../../shaders/solid.wgsl")
+                    include_str!(concat!("../../shaders/", $file))
                 )
-                .into(),
-            ),
-        });
-        let mesh_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("mesh.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                concat!(
-                    include_str!("../../shaders/globals.wgsl"),
-                    include_str!("../../shaders/mesh.wgsl")
-                )
-                .into(),
-            ),
-        });
+            };
+        }
+        let solid_shader = shader("solid.wgsl", wgsl!("solid.wgsl"));
+        let mesh_shader = shader("mesh.wgsl", wgsl!("mesh.wgsl"));
+        let ring_shader = shader("ring.wgsl", wgsl!("ring.wgsl"));
+        let bg_shader = shader("background.wgsl", wgsl!("background.wgsl"));
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -427,9 +436,43 @@ impl Renderer {
                 resource: globals.as_entire_binding(),
             }],
         });
+        let field_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("field"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let field_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("field"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("fullcircle"),
             bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let ring_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("fullcircle ring"),
+            bind_group_layouts: &[Some(&bgl), Some(&field_layout)],
             immediate_size: 0,
         });
         let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
@@ -437,32 +480,45 @@ impl Renderer {
             2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
             6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4
         ];
-        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let blend = wgpu::BlendState::ALPHA_BLENDING;
-        let make = |label: &str,
-                    module: &wgpu::ShaderModule,
-                    buffers: &[wgpu::VertexBufferLayout],
-                    depth_write: bool,
-                    blend: Option<wgpu::BlendState>,
-                    cull: Option<wgpu::Face>| {
+        let line_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+        let ring_attrs =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32];
+        let srgb_target = format.is_srgb();
+        let constants = [("SRGB_TARGET", if srgb_target { 1.0 } else { 0.0 })];
+        let options = wgpu::PipelineCompilationOptions {
+            constants: &constants,
+            ..Default::default()
+        };
+        /// What differs between the pipelines.
+        struct Spec<'a> {
+            label: &'a str,
+            layout: &'a wgpu::PipelineLayout,
+            module: &'a wgpu::ShaderModule,
+            fragment: &'a str,
+            buffers: &'a [wgpu::VertexBufferLayout<'a>],
+            depth_write: bool,
+            blend: Option<wgpu::BlendState>,
+            cull: Option<wgpu::Face>,
+        }
+        let make = |spec: Spec| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
+                label: Some(spec.label),
+                layout: Some(spec.layout),
                 vertex: wgpu::VertexState {
-                    module,
+                    module: spec.module,
                     entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &buffers.iter().cloned().map(Some).collect::<Vec<_>>(),
+                    compilation_options: options.clone(),
+                    buffers: &spec.buffers.iter().cloned().map(Some).collect::<Vec<_>>(),
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
-                    cull_mode: cull,
+                    cull_mode: spec.cull,
                     front_face: wgpu::FrontFace::Ccw,
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(depth_write),
+                    depth_write_enabled: Some(spec.depth_write),
                     depth_compare: Some(wgpu::CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias: Default::default(),
@@ -472,12 +528,12 @@ impl Renderer {
                     ..Default::default()
                 },
                 fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
+                    module: spec.module,
+                    entry_point: Some(spec.fragment),
+                    compilation_options: options.clone(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
-                        blend,
+                        blend: spec.blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
@@ -485,66 +541,86 @@ impl Renderer {
                 cache: None,
             })
         };
-        let bg_shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("background.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(
-                concat!(
-                    include_str!("../../shaders/globals.wgsl"),
-                    include_str!("../../shaders/background.wgsl")
-                )
-                .into(),
-            ),
+        let blend = Some(wgpu::BlendState::ALPHA_BLENDING);
+        let background = make(Spec {
+            label: "background",
+            layout: &layout,
+            module: &bg_shader,
+            fragment: "fs_main",
+            buffers: &[],
+            depth_write: false,
+            blend: None,
+            cull: None,
         });
-        let background = make("background", &bg_shader, &[], false, None, None);
-        let solid_pipeline = make(
-            "solids",
-            &solid_shader,
-            &[
-                vertex_layout(
-                    std::mem::size_of::<Vertex>(),
-                    wgpu::VertexStepMode::Vertex,
-                    &vertex_attrs,
-                ),
-                vertex_layout(
-                    std::mem::size_of::<Instance>(),
-                    wgpu::VertexStepMode::Instance,
-                    &instance_attrs,
-                ),
-            ],
-            true,
-            None,
-            None,
-        );
-        let mesh_buffers = [vertex_layout(
-            std::mem::size_of::<MeshVertex>(),
+        let solid_buffers = [
+            vertex_layout(
+                std::mem::size_of::<Vertex>(),
+                wgpu::VertexStepMode::Vertex,
+                &vertex_attrs,
+            ),
+            vertex_layout(
+                std::mem::size_of::<Instance>(),
+                wgpu::VertexStepMode::Instance,
+                &instance_attrs,
+            ),
+        ];
+        // The unit solids are closed and wound counter-clockwise from outside, and
+        // instance transforms keep orientation, so back faces can be culled.
+        let solid = |label, fragment| Spec {
+            label,
+            layout: &layout,
+            module: &solid_shader,
+            fragment,
+            buffers: &solid_buffers,
+            depth_write: true,
+            blend: None,
+            cull: Some(wgpu::Face::Back),
+        };
+        let solid_pipeline = make(solid("solids", "fs_main"));
+        let solid_flat = make(solid("solids (flat ids)", "fs_flat"));
+        let grid_pipeline = make(Spec {
+            label: "grid",
+            layout: &layout,
+            module: &mesh_shader,
+            fragment: "fs_main",
+            buffers: &[vertex_layout(
+                std::mem::size_of::<LineVertex>(),
+                wgpu::VertexStepMode::Vertex,
+                &line_attrs,
+            )],
+            depth_write: true,
+            blend: None,
+            cull: None,
+        });
+        let ring_buffers = [vertex_layout(
+            std::mem::size_of::<RingVertex>(),
             wgpu::VertexStepMode::Vertex,
-            &mesh_attrs,
+            &ring_attrs,
         )];
-        let mesh_opaque = make("grid", &mesh_shader, &mesh_buffers, true, None, None);
-        let mesh_transparent = make(
-            "ring",
-            &mesh_shader,
-            &mesh_buffers,
-            false,
-            Some(blend),
-            None,
-        );
-        let mesh_transparent_culled = make(
-            "ring walls",
-            &mesh_shader,
-            &mesh_buffers,
-            false,
-            Some(blend),
-            Some(wgpu::Face::Back),
-        );
+        let ring = |label, cull| Spec {
+            label,
+            layout: &ring_layout,
+            module: &ring_shader,
+            fragment: "fs_main",
+            buffers: &ring_buffers,
+            depth_write: false,
+            blend,
+            cull,
+        };
+        let ring_walls_pipeline = make(ring("ring walls", Some(wgpu::Face::Back)));
+        let ring_section_pipeline = make(ring("section plane", None));
         let units = [
-            upload_unit(device, &mesh::unit_cylinder(28), "cylinder"),
-            upload_unit(device, &mesh::unit_sphere(24, 14), "sphere"),
+            upload_unit(device, &mesh::unit_cylinder(CYLINDER_SEGMENTS), "cylinder"),
+            upload_unit(
+                device,
+                &mesh::unit_sphere(SPHERE_SEGMENTS.0, SPHERE_SEGMENTS.1),
+                "sphere",
+            ),
             upload_unit(device, &mesh::unit_cube(), "cube"),
         ];
+        let buffer = |label, usage, size| GrowBuffer::new(device, label, usage, size);
         let inst = |label| {
-            GrowBuffer::new(
-                device,
+            buffer(
                 label,
                 wgpu::BufferUsages::VERTEX,
                 64 * std::mem::size_of::<Instance>() as u64,
@@ -553,35 +629,29 @@ impl Renderer {
         Self {
             samples,
             solid_pipeline,
-            mesh_opaque,
-            mesh_transparent,
-            mesh_transparent_culled,
+            solid_flat,
+            grid_pipeline,
+            ring_walls_pipeline,
+            ring_section_pipeline,
             background,
             globals,
             bind_group,
             units,
             instances: [inst("cylinders"), inst("spheres"), inst("cubes")],
             instance_counts: [0; 3],
-            mesh_vertices: GrowBuffer::new(
-                device,
-                "mesh vertices",
-                wgpu::BufferUsages::VERTEX,
-                1 << 20,
-            ),
-            mesh_indices: GrowBuffer::new(
-                device,
-                "mesh indices",
-                wgpu::BufferUsages::INDEX,
-                1 << 20,
-            ),
-            grid_range: 0..0,
-            ring_range: 0..0,
-            section_start: 0,
+            grid_vertices: buffer("grid vertices", wgpu::BufferUsages::VERTEX, 1 << 16),
+            grid_indices: buffer("grid indices", wgpu::BufferUsages::INDEX, 1 << 14),
+            grid_count: 0,
             grid_key: None,
-            ring_key: None,
-            grid_mesh: Mesh::default(),
-            ring_mesh: Mesh::default(),
+            ring_vertices: buffer("ring vertices", wgpu::BufferUsages::VERTEX, 1 << 16),
+            ring_indices: buffer("ring indices", wgpu::BufferUsages::INDEX, 1 << 14),
             ring_walls: 0,
+            ring_count: 0,
+            ring_key: None,
+            field_layout,
+            field_sampler,
+            field: None,
+            field_key: None,
             egui_renderer: egui_wgpu::Renderer::new(
                 device,
                 COLOR_FORMAT,
@@ -591,7 +661,7 @@ impl Renderer {
             targets: Vec::new(),
             readback: None,
             prepared: RenderOptions::default(),
-            srgb_target: format.is_srgb(),
+            srgb_target,
         }
     }
 
@@ -696,12 +766,7 @@ impl Renderer {
             view_proj: camera.view_proj(aspect).to_cols_array_2d(),
             eye: eye.extend(1.0).into(),
             light_dir: light.normalize().extend(0.0).into(),
-            params: [
-                if options.flat_ids { 1.0 } else { 0.0 },
-                0.32,
-                if self.srgb_target { 1.0 } else { 0.0 },
-                0.0,
-            ],
+            params: [0.0, 0.32, 0.0, 0.0],
             background: if self.srgb_target {
                 [
                     srgb_to_linear(BACKGROUND[0]),
@@ -762,85 +827,164 @@ impl Renderer {
             self.instance_counts[k] = group.len() as u32;
         }
 
-        // Grid and ring meshes, rebuilt only when their inputs change.
+        // The grid and the ring's geometry are rebuilt only when their inputs change; the
+        // field (what a tolerance slider changes) is only a texture upload.
         let ground = Self::ground_z(scene);
         let grid_key = [scene.task[1].to_bits(), ground.to_bits()];
-        let ring_key = scene.ring.as_ref().filter(|_| options.ring).map(|f| {
-            use std::hash::{Hash, Hasher};
-            let mut h = std::collections::hash_map::DefaultHasher::new();
-            f.kind.hash(&mut h);
-            for v in &f.values {
-                v.map(f32::to_bits).hash(&mut h);
+        if self.grid_key != Some(grid_key) {
+            let extent = (scene.task[1] * 1.15 / 100.0).ceil() * 100.0;
+            let grid = mesh::ground_grid(extent, 50.0, ground);
+            self.grid_vertices
+                .write(device, queue, bytemuck::cast_slice(&grid.vertices));
+            self.grid_indices
+                .write(device, queue, bytemuck::cast_slice(&grid.indices));
+            self.grid_count = grid.indices.len() as u32;
+            self.grid_key = Some(grid_key);
+        }
+        let ring_key = [
+            scene.task[0].to_bits(),
+            scene.task[1].to_bits(),
+            scene.task[2].to_bits(),
+            scene.task[3].to_bits(),
+            scene.theta0.to_bits(),
+        ];
+        if self.ring_key != Some(ring_key) {
+            let (ring, walls) = mesh::ring_mesh(scene);
+            self.ring_vertices
+                .write(device, queue, bytemuck::cast_slice(&ring.vertices));
+            self.ring_indices
+                .write(device, queue, bytemuck::cast_slice(&ring.indices));
+            self.ring_walls = walls as u32;
+            self.ring_count = ring.indices.len() as u32;
+            self.ring_key = Some(ring_key);
+        }
+        match scene.ring.as_ref().filter(|_| options.ring) {
+            Some(field) => self.upload_field(device, queue, field),
+            None => {
+                self.field = None;
+                self.field_key = None;
             }
-            for t in scene.task {
-                t.to_bits().hash(&mut h);
-            }
-            scene.theta0.to_bits().hash(&mut h);
-            h.finish()
-        });
-        if self.grid_key != Some(grid_key) || self.ring_key != ring_key {
-            if self.grid_key != Some(grid_key) {
-                let extent = (scene.task[1] * 1.15 / 100.0).ceil() * 100.0;
-                self.grid_mesh = mesh::ground_grid(extent, 50.0, ground);
-                self.grid_key = Some(grid_key);
-            }
-            if self.ring_key != ring_key {
-                let (ring, walls) = match (&scene.ring, ring_key) {
-                    (Some(field), Some(_)) => mesh::ring_mesh(scene, field),
-                    _ => (Mesh::default(), 0),
-                };
-                self.ring_mesh = ring;
-                self.ring_walls = walls as u32;
-                self.ring_key = ring_key;
-            }
-            let mut vertices = self.grid_mesh.vertices.clone();
-            let mut indices = self.grid_mesh.indices.clone();
-            let offset = vertices.len() as u32;
-            vertices.extend_from_slice(&self.ring_mesh.vertices);
-            indices.extend(self.ring_mesh.indices.iter().map(|i| i + offset));
-            self.grid_range = 0..self.grid_mesh.indices.len() as u32;
-            self.ring_range = self.grid_range.end..indices.len() as u32;
-            self.section_start = self.grid_range.end + self.ring_walls;
-            self.mesh_vertices
-                .write(device, queue, bytemuck::cast_slice(&vertices));
-            self.mesh_indices
-                .write(device, queue, bytemuck::cast_slice(&indices));
         }
 
         self.prepared = *options;
+    }
+
+    /// Fills the field texture from a field, unless it already holds it.
+    fn upload_field(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        field: &crate::scene::RingField,
+    ) {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (field.size.nr, field.size.nz).hash(&mut h);
+        for v in &field.values {
+            v.map(f32::to_bits).hash(&mut h);
+        }
+        field.min.to_bits().hash(&mut h);
+        field.max.to_bits().hash(&mut h);
+        let key = h.finish();
+        if self.field.is_some() && self.field_key == Some(key) {
+            return;
+        }
+        let (width, height, bytes) = mesh::field_texture(field);
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        if self
+            .field
+            .as_ref()
+            .is_none_or(|(t, _)| t.width() != width || t.height() != height)
+        {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("field"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&Default::default());
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("field"),
+                layout: &self.field_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.field_sampler),
+                    },
+                ],
+            });
+            self.field = Some((texture, bind_group));
+        }
+        let (texture, _) = self.field.as_ref().expect("created above");
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            &bytes,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * width),
+                rows_per_image: Some(height),
+            },
+            size,
+        );
+        self.field_key = Some(key);
     }
 
     /// Records the prepared frame's draws: ground grid, ring and section (translucent),
     /// then the mechanism and the triad.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         let options = &self.prepared;
+        pass.set_bind_group(0, &self.bind_group, &[]);
         if options.background {
-            pass.set_bind_group(0, &self.bind_group, &[]);
             pass.set_pipeline(&self.background);
             pass.draw(0..3, 0..1);
         }
-        pass.set_bind_group(0, &self.bind_group, &[]);
         // 1. Ground grid (opaque).
-        pass.set_vertex_buffer(0, self.mesh_vertices.buffer.slice(..));
-        pass.set_index_buffer(
-            self.mesh_indices.buffer.slice(..),
-            wgpu::IndexFormat::Uint32,
-        );
-        if options.grid && !options.flat_ids && !self.grid_range.is_empty() {
-            pass.set_pipeline(&self.mesh_opaque);
-            pass.draw_indexed(self.grid_range.clone(), 0, 0..1);
+        if options.grid && !options.flat_ids && self.grid_count > 0 {
+            pass.set_pipeline(&self.grid_pipeline);
+            pass.set_vertex_buffer(0, self.grid_vertices.buffer.slice(..));
+            pass.set_index_buffer(
+                self.grid_indices.buffer.slice(..),
+                wgpu::IndexFormat::Uint32,
+            );
+            pass.draw_indexed(0..self.grid_count, 0, 0..1);
         }
         // 2. The ring and section plane: translucent, not writing depth, drawn before the
         //    mechanism so the mechanism is never veiled by the map (its pixels do not
         //    depend on the field shown).
-        if options.ring && !options.flat_ids && !self.ring_range.is_empty() {
-            pass.set_pipeline(&self.mesh_transparent_culled);
-            pass.draw_indexed(self.ring_range.start..self.section_start, 0, 0..1);
-            pass.set_pipeline(&self.mesh_transparent);
-            pass.draw_indexed(self.section_start..self.ring_range.end, 0, 0..1);
+        if let Some((_, field)) = self.field.as_ref().filter(|_| !options.flat_ids) {
+            pass.set_bind_group(1, field, &[]);
+            pass.set_vertex_buffer(0, self.ring_vertices.buffer.slice(..));
+            pass.set_index_buffer(
+                self.ring_indices.buffer.slice(..),
+                wgpu::IndexFormat::Uint32,
+            );
+            pass.set_pipeline(&self.ring_walls_pipeline);
+            pass.draw_indexed(0..self.ring_walls, 0, 0..1);
+            pass.set_pipeline(&self.ring_section_pipeline);
+            pass.draw_indexed(self.ring_walls..self.ring_count, 0, 0..1);
         }
         // 3. The mechanism and the triad.
-        pass.set_pipeline(&self.solid_pipeline);
+        pass.set_pipeline(if options.flat_ids {
+            &self.solid_flat
+        } else {
+            &self.solid_pipeline
+        });
         for k in 0..3 {
             if self.instance_counts[k] == 0 {
                 continue;

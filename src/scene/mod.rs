@@ -79,6 +79,15 @@ pub fn srgb_to_linear(c: f32) -> f32 {
     }
 }
 
+/// Linear → sRGB-encoded, one channel in [0, 1].
+pub fn linear_to_srgb(c: f32) -> f32 {
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 fn lin(c: [f32; 3]) -> [f32; 4] {
     [
         srgb_to_linear(c[0]),
