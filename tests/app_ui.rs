@@ -16,6 +16,7 @@ fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
     let mut h = Harness::builder()
         .with_size(egui::vec2(460.0, 760.0))
         .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
+    fullcircle::app::style(&h.ctx);
     h.run();
     h
 }

@@ -136,9 +136,22 @@ impl FullCircleApp {
     }
 }
 
+/// The app's look: egui's light theme, on the 3D view's background colour. The whole
+/// window is cleared to that colour and neither the panels nor the viewport paint a
+/// background of their own (on a software rasteriser every full-window fill costs a large
+/// share of a frame).
+pub fn style(ctx: &egui::Context) {
+    ctx.set_theme(egui::Theme::Light);
+    let [r, g, b] = crate::render::BACKGROUND.map(|c| (c * 255.0).round() as u8);
+    ctx.all_styles_mut(|style| {
+        style.visuals.panel_fill = egui::Color32::from_rgb(r, g, b);
+    });
+}
+
 impl eframe::App for FullCircleApp {
-    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
-        visuals.panel_fill.to_normalized_gamma_f32()
+    fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
+        let [r, g, b] = crate::render::BACKGROUND;
+        [r, g, b, 1.0]
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
@@ -153,7 +166,7 @@ impl eframe::App for FullCircleApp {
             ui.ctx().request_repaint();
         }
         // Panels paint no background rectangle: the frame is cleared to the panel colour
-        // instead (see `clear_color`), which saves a software rasteriser ~40 % of a frame.
+        // instead (see `style` and `clear_color`).
         let bare = egui::Frame::NONE.inner_margin(egui::Margin::same(8));
         egui::Panel::bottom("status").frame(bare).show(ui, |ui| {
             ui.horizontal(|ui| {
@@ -281,6 +294,7 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
         "fullcircle",
         options,
         Box::new(move |cc| {
+            style(&cc.egui_ctx);
             let mut app = FullCircleApp::new(design, cc.wgpu_render_state.as_ref());
             app.verbose = verbose;
             if verbose {

@@ -157,7 +157,8 @@ impl Viewport {
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,
-            background: true,
+            // The window is cleared to the scene's background colour (`app::style`).
+            background: false,
             ..Default::default()
         };
         let t0 = std::time::Instant::now();

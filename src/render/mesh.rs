@@ -2,7 +2,7 @@
 //! meshes of the ring and the section plane (with the field as a texture) and the
 //! ground grid.
 
-use crate::scene::{Part, RingField, Scene, Shape, colormap};
+use crate::scene::{RingField, Scene, Shape, colormap};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Quat, Vec3};
 
@@ -166,20 +166,6 @@ pub fn instance(shape: &Shape, color: [f32; 4]) -> (Solid, Instance) {
             color,
         },
     )
-}
-
-/// Instances of the scene's parts grouped by solid (cylinders, spheres, cubes), each part
-/// coloured by `color_of`.
-pub fn part_instances(
-    parts: &[Part],
-    color_of: impl Fn(usize, &Part) -> [f32; 4],
-) -> [Vec<Instance>; 3] {
-    let mut out: [Vec<Instance>; 3] = Default::default();
-    for (i, p) in parts.iter().enumerate() {
-        let (solid, inst) = instance(&p.shape, color_of(i, p));
-        out[solid as usize].push(inst);
-    }
-    out
 }
 
 /// A flat identification colour for part `i`, sRGB-encoded (the flat pipeline writes it

@@ -18,9 +18,38 @@ use mesh::{Instance, LineVertex, Mesh, RingVertex, Solid, Vertex};
 use overlay::Overlay;
 use wgpu::util::DeviceExt;
 
-/// Angular segments of the unit cylinder, and segments × rings of the unit sphere.
-const CYLINDER_SEGMENTS: u32 = 20;
-const SPHERE_SEGMENTS: (u32, u32) = (18, 10);
+/// Unit meshes: coarse and fine cylinders and spheres, and the cube.
+const UNITS: usize = 5;
+
+/// Which unit mesh draws a shape: the coarse cylinder (10 segments) or sphere (12 × 6)
+/// when it is small on screen, where the fine one's extra triangles would be a fraction of
+/// a pixel each (a software rasteriser pays per triangle); the silhouette of either stays
+/// within about 0.3 px of the true circle. `pixels_per_mm` is the scale at unit distance.
+fn unit_for(solid: Solid, shape: &crate::scene::Shape, eye: Vec3, pixels_per_mm: f32) -> usize {
+    use crate::scene::Shape;
+    let on_screen = |radius: f32, nearest: f32| radius * pixels_per_mm / nearest.max(1e-3);
+    match (solid, shape) {
+        (Solid::Cylinder, Shape::Cylinder { a, b, radius }) => {
+            let nearest = a
+                .distance(eye)
+                .min(b.distance(eye))
+                .min((0.5 * (*a + *b)).distance(eye));
+            if on_screen(*radius, nearest) < 6.0 {
+                0
+            } else {
+                1
+            }
+        }
+        (Solid::Sphere, Shape::Sphere { center, radius }) => {
+            if on_screen(*radius, center.distance(eye)) < 8.0 {
+                2
+            } else {
+                3
+            }
+        }
+        _ => 4,
+    }
+}
 
 /// The colour format of every target.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -338,9 +367,10 @@ pub struct Renderer {
     background: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
-    units: [UnitMesh; 3],
-    instances: [GrowBuffer; 3],
-    instance_counts: [u32; 3],
+    /// The unit meshes, indexed as [`unit_for`] picks them.
+    units: [UnitMesh; UNITS],
+    instances: [GrowBuffer; UNITS],
+    instance_counts: [u32; UNITS],
     grid_vertices: GrowBuffer,
     grid_indices: GrowBuffer,
     grid_count: u32,
@@ -610,12 +640,10 @@ impl Renderer {
         let ring_walls_pipeline = make(ring("ring walls", Some(wgpu::Face::Back)));
         let ring_section_pipeline = make(ring("section plane", None));
         let units = [
-            upload_unit(device, &mesh::unit_cylinder(CYLINDER_SEGMENTS), "cylinder"),
-            upload_unit(
-                device,
-                &mesh::unit_sphere(SPHERE_SEGMENTS.0, SPHERE_SEGMENTS.1),
-                "sphere",
-            ),
+            upload_unit(device, &mesh::unit_cylinder(10), "cylinder (coarse)"),
+            upload_unit(device, &mesh::unit_cylinder(32), "cylinder (fine)"),
+            upload_unit(device, &mesh::unit_sphere(12, 6), "sphere (coarse)"),
+            upload_unit(device, &mesh::unit_sphere(32, 16), "sphere (fine)"),
             upload_unit(device, &mesh::unit_cube(), "cube"),
         ];
         let buffer = |label, usage, size| GrowBuffer::new(device, label, usage, size);
@@ -637,8 +665,14 @@ impl Renderer {
             globals,
             bind_group,
             units,
-            instances: [inst("cylinders"), inst("spheres"), inst("cubes")],
-            instance_counts: [0; 3],
+            instances: [
+                inst("cylinders (coarse)"),
+                inst("cylinders (fine)"),
+                inst("spheres (coarse)"),
+                inst("spheres (fine)"),
+                inst("cubes"),
+            ],
+            instance_counts: [0; UNITS],
             grid_vertices: buffer("grid vertices", wgpu::BufferUsages::VERTEX, 1 << 16),
             grid_indices: buffer("grid indices", wgpu::BufferUsages::INDEX, 1 << 14),
             grid_count: 0,
@@ -780,11 +814,17 @@ impl Renderer {
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
 
-        // Instances.
-        let mut groups: [Vec<Instance>; 3] = Default::default();
+        // Instances, each drawn with the coarse or the fine unit mesh by its size on screen.
+        let pixels_per_mm_at_unit_distance = 0.5 * height as f32 / (0.5 * camera.fov_y).tan();
+        let mut groups: [Vec<Instance>; UNITS] = Default::default();
+        let mut push = |shape: &crate::scene::Shape, color: [f32; 4]| {
+            let (solid, instance) = mesh::instance(shape, color);
+            let unit = unit_for(solid, shape, eye, pixels_per_mm_at_unit_distance);
+            groups[unit].push(instance);
+        };
         if options.mechanism {
-            groups = mesh::part_instances(&scene.parts, |i, p| {
-                if options.flat_ids {
+            for (i, p) in scene.parts.iter().enumerate() {
+                let color = if options.flat_ids {
                     mesh::id_color(i)
                 } else if i < 64 && options.warn_mask & (1 << i) != 0 {
                     [
@@ -798,8 +838,9 @@ impl Renderer {
                     [c[0] * 0.5 + 0.5, c[1] * 0.5 + 0.5, c[2] * 0.5 + 0.45, 1.0]
                 } else {
                     p.color
-                }
-            });
+                };
+                push(&p.shape, color);
+            }
         }
         if options.grid && !options.flat_ids {
             let (o, len) = Self::triad(scene);
@@ -819,7 +860,7 @@ impl Renderer {
                     srgb_to_linear(c[2]),
                     1.0,
                 ];
-                groups[Solid::Cylinder as usize].push(mesh::instance(&shape, color).1);
+                push(&shape, color);
             }
         }
         for (k, group) in groups.iter().enumerate() {
@@ -985,7 +1026,7 @@ impl Renderer {
         } else {
             &self.solid_pipeline
         });
-        for k in 0..3 {
+        for k in 0..UNITS {
             if self.instance_counts[k] == 0 {
                 continue;
             }
