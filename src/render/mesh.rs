@@ -308,7 +308,8 @@ pub fn ring_mesh(scene: &Scene) -> (Mesh<RingVertex>, usize) {
     (m, walls)
 }
 
-/// The ground grid (thin unlit quads every `step` mm) at height `z`.
+/// The ground grid at height `z`: thin unlit quads every `step` mm, every fifth darker
+/// and wider.
 pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<LineVertex> {
     let mut m = Mesh::default();
     let n = (extent / step).ceil() as i32;

@@ -874,7 +874,9 @@ impl Renderer {
         let grid_key = [scene.task[1].to_bits(), ground.to_bits()];
         if self.grid_key != Some(grid_key) {
             let extent = (scene.task[1] * 1.15 / 100.0).ceil() * 100.0;
-            let grid = mesh::ground_grid(extent, 50.0, ground);
+            // Lines every 100 mm, every fifth (500 mm) darker: each line spans the view, and
+            // a software rasteriser pays for every one.
+            let grid = mesh::ground_grid(extent, 100.0, ground);
             self.grid_vertices
                 .write(device, queue, bytemuck::cast_slice(&grid.vertices));
             self.grid_indices
