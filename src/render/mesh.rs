@@ -197,25 +197,69 @@ pub const FIELD_TEXELS_PER_CELL: usize = 4;
 /// between grid nodes and only then mapped to colour, so the colours between nodes are
 /// those of the interpolated field, not a blend of the nodes' colours.
 pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
-    let w = (field.size.nr - 1) * FIELD_TEXELS_PER_CELL + 1;
-    let h = (field.size.nz - 1) * FIELD_TEXELS_PER_CELL + 1;
+    let k = FIELD_TEXELS_PER_CELL;
+    let (nr, nz) = (field.size.nr, field.size.nz);
+    let (w, h) = ((nr - 1) * k + 1, (nz - 1) * k + 1);
     let grey = (crate::scene::linear_to_srgb(0.55) * 255.0).round() as u8;
+    let lut = viridis_lut();
+    let span = field.max - field.min;
+    // Texel `i` along one axis: the cell it lies in and its fraction across it.
+    let cell = |i: usize, n: usize| {
+        let c = (i / k).min(n - 2);
+        (c, (i - c * k) as f32 / k as f32)
+    };
     let mut bytes = Vec::with_capacity(w * h * 4);
     for j in 0..h {
-        let wv = j as f32 / (h - 1) as f32;
+        let (cj, fy) = cell(j, nz);
         for i in 0..w {
-            let u = i as f32 / (w - 1) as f32;
-            match field.normalised(u, wv) {
-                Some(t) => {
-                    let c = colormap::viridis(t);
-                    bytes.extend(c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8));
+            let (ci, fx) = cell(i, nr);
+            let at = |a: usize, b: usize| field.values[a * nz + b];
+            let corners = (
+                at(ci, cj),
+                at(ci + 1, cj),
+                at(ci, cj + 1),
+                at(ci + 1, cj + 1),
+            );
+            match corners {
+                (Some(a), Some(b), Some(c), Some(d)) => {
+                    let v = a * (1.0 - fx) * (1.0 - fy)
+                        + b * fx * (1.0 - fy)
+                        + c * (1.0 - fx) * fy
+                        + d * fx * fy;
+                    let t = if span > 0.0 {
+                        (v - field.min) / span
+                    } else {
+                        0.5
+                    };
+                    let t = if t.is_finite() {
+                        t.clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    bytes.extend(lut[(t * (LUT_SIZE - 1) as f32 + 0.5) as usize]);
                     bytes.push(255);
                 }
-                None => bytes.extend([grey, grey, grey, 153]),
+                _ => bytes.extend([grey, grey, grey, 153]),
             }
         }
     }
     (w as u32, h as u32, bytes)
+}
+
+/// Entries of the 8-bit viridis table [`field_texture`] looks colours up in: fine enough
+/// that the lookup is within 0.2/255 of [`colormap::viridis`].
+const LUT_SIZE: usize = 4096;
+
+fn viridis_lut() -> &'static [[u8; 3]] {
+    static LUT: std::sync::OnceLock<Vec<[u8; 3]>> = std::sync::OnceLock::new();
+    LUT.get_or_init(|| {
+        (0..LUT_SIZE)
+            .map(|i| {
+                colormap::viridis(i as f32 / (LUT_SIZE - 1) as f32)
+                    .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+            })
+            .collect()
+    })
 }
 
 /// A vertex of the ring: position, normal, grid coordinates `(u, w)` across the task
@@ -349,4 +393,62 @@ pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<LineVertex> {
         );
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::workspace::GridSize;
+    use crate::scene::FieldKind;
+
+    /// The texture is the field sampled at the texel positions (bilinear in value, then
+    /// colour-mapped), grey where a corner node is unreachable.
+    #[test]
+    fn field_texture_matches_the_field() {
+        let (nr, nz) = (7, 5);
+        let values: Vec<Option<f64>> = (0..nr * nz)
+            .map(|n| {
+                let (i, j) = (n / nz, n % nz);
+                (n != 3 * nz + 2).then(|| ((i * i) as f64 * 0.7 + j as f64).sin() * 4.0 + 5.0)
+            })
+            .collect();
+        let field = RingField::from_values(FieldKind::Source(0), GridSize { nr, nz }, values);
+        let (w, h, bytes) = field_texture(&field);
+        assert_eq!(
+            (w as usize, h as usize),
+            (
+                (nr - 1) * FIELD_TEXELS_PER_CELL + 1,
+                (nz - 1) * FIELD_TEXELS_PER_CELL + 1
+            )
+        );
+        assert_eq!(bytes.len(), (w * h * 4) as usize);
+        let mut grey = 0;
+        for j in 0..h {
+            for i in 0..w {
+                let (u, v) = (i as f32 / (w - 1) as f32, j as f32 / (h - 1) as f32);
+                let px = &bytes[((j * w + i) * 4) as usize..][..4];
+                match field.normalised(u, v) {
+                    Some(t) => {
+                        let c = colormap::viridis(t).map(|x| x * 255.0);
+                        for ch in 0..3 {
+                            assert!(
+                                (px[ch] as f32 - c[ch]).abs() <= 0.75,
+                                "texel ({i}, {j}) channel {ch}: {} vs {}",
+                                px[ch],
+                                c[ch]
+                            );
+                        }
+                        assert_eq!(px[3], 255);
+                    }
+                    None => {
+                        assert_eq!(px[3], 153, "texel ({i}, {j}) is unreachable");
+                        grey += 1;
+                    }
+                }
+            }
+        }
+        // The unreachable node (3, 2) greys the four cells around it (a texel on a cell's
+        // lower edge belongs to that cell).
+        assert_eq!(grey, (2 * FIELD_TEXELS_PER_CELL).pow(2));
+    }
 }
