@@ -52,8 +52,9 @@ pub struct FullCircleApp {
     pub tab: Tab,
     viewport: Option<Viewport>,
     adapter: String,
+    /// Smoothed CPU time of a whole frame (UI, tessellation, paint, present), ms.
     frame_ms: f32,
-    /// Smoothed time between frames, ms.
+    /// Smoothed time between consecutive frames, ms.
     interval_ms: f32,
     export_message: Option<String>,
     /// With `--verbose`: repaint continuously and log frame rates on stderr.
@@ -158,13 +159,19 @@ impl eframe::App for FullCircleApp {
         let t0 = std::time::Instant::now();
         let dt = ui.input(|i| i.stable_dt) as f64;
         let interval = ui.input(|i| i.unstable_dt) * 1e3;
-        if interval.is_finite() && interval > 0.0 && interval < 1000.0 {
+        // Only back-to-back frames count towards the frame rate (not idle gaps).
+        if interval.is_finite() && interval > 0.0 && interval < 100.0 {
             self.interval_ms = 0.9 * self.interval_ms + 0.1 * interval;
         }
+        if let Some(cpu) = frame.info().cpu_usage.filter(|c| c.is_finite()) {
+            self.frame_ms = 0.9 * self.frame_ms + 0.1 * cpu * 1e3;
+        }
         self.state.tick(dt);
-        if self.state.config.playing || self.state.worker.running() {
+        let animating = self.state.config.playing || self.state.worker.running();
+        if animating {
             ui.ctx().request_repaint();
         }
+        let continuous = animating || self.verbose || ui.input(|i| i.pointer.any_down());
         // Panels paint no background rectangle: the frame is cleared to the panel colour
         // instead (see `style` and `clear_color`).
         let bare = egui::Frame::NONE.inner_margin(egui::Margin::same(8));
@@ -172,15 +179,11 @@ impl eframe::App for FullCircleApp {
             ui.horizontal(|ui| {
                 ui.label(format!("adapter: {}", self.adapter));
                 ui.separator();
-                let fps = if self.interval_ms > 0.0 {
-                    1000.0 / self.interval_ms
-                } else {
-                    0.0
-                };
-                ui.label(format!(
-                    "frame interval {:.1} ms ({fps:.0} fps while repainting), UI {:.1} ms",
-                    self.interval_ms, self.frame_ms
-                ));
+                let mut text = format!("frame CPU {:.1} ms", self.frame_ms);
+                if continuous && self.interval_ms > 0.0 {
+                    text += &format!(" · {:.0} fps", 1000.0 / self.interval_ms);
+                }
+                ui.label(text);
                 ui.separator();
                 ui.label(format!("design '{}'", self.state.design.name));
             });
@@ -238,7 +241,6 @@ impl eframe::App for FullCircleApp {
                 }
             });
         let ms = t0.elapsed().as_secs_f32() * 1e3;
-        self.frame_ms = 0.9 * self.frame_ms + 0.1 * ms;
         if self.verbose {
             ui.ctx().request_repaint();
             self.stats.1 += 1;

@@ -309,21 +309,49 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     if !s.worker.convergence.is_empty() {
-        let pts: PlotPoints = s.worker.convergence.iter().copied().collect();
-        Plot::new("convergence")
-            .height(130.0)
-            .x_axis_label("generation")
-            .y_axis_label("best cost")
-            .allow_scroll(false)
-            .show(ui, |p| {
-                p.line(Line::new("GA best feasible cost", pts));
-                if let Some(o) = &s.analysis.optimum {
-                    p.hline(egui_plot::HLine::new(
-                        "certified optimum",
-                        o.evaluation.cost,
-                    ));
-                }
-            });
+        match s.analysis.optimum.as_ref().map(|o| o.evaluation.cost) {
+            // The gap to the certified optimum on a log axis: the early generations'
+            // costs are orders of magnitude above the end, where the interest lies.
+            Some(opt) if opt > 0.0 => {
+                let pts: PlotPoints = s
+                    .worker
+                    .convergence
+                    .iter()
+                    .map(|&[g, c]| [g, (100.0 * (c - opt) / opt).max(1e-4).log10()])
+                    .collect();
+                Plot::new("convergence")
+                    .height(150.0)
+                    .x_axis_label("generation")
+                    .y_axis_label("gap to optimum")
+                    .allow_scroll(false)
+                    // Decades; every second one labelled when they are close.
+                    .y_grid_spacer(egui_plot::uniform_grid_spacer(|_| [1.0, 2.0, 4.0]))
+                    .y_axis_formatter(|m, _| percent(10f64.powf(m.value)))
+                    .label_formatter(|pos| {
+                        let v = match pos {
+                            egui_plot::HoverPosition::NearDataPoint { position, .. }
+                            | egui_plot::HoverPosition::Elsewhere { position } => position,
+                        };
+                        Some(format!(
+                            "generation {:.0}\ngap {}",
+                            v.x,
+                            percent(10f64.powf(v.y))
+                        ))
+                    })
+                    .show(ui, |p| {
+                        p.line(Line::new("GA best feasible cost, above the optimum", pts));
+                    });
+            }
+            _ => {
+                let pts: PlotPoints = s.worker.convergence.iter().copied().collect();
+                Plot::new("convergence")
+                    .height(130.0)
+                    .x_axis_label("generation")
+                    .y_axis_label("best cost")
+                    .allow_scroll(false)
+                    .show(ui, |p| p.line(Line::new("GA best feasible cost", pts)));
+            }
+        }
     }
     let opt_cost = s.analysis.optimum.as_ref().map(|o| o.evaluation.cost);
     if let Some(sigma) = s.worker.result_for(s.design_rev) {
@@ -597,5 +625,30 @@ fn field_mut(d: &mut crate::design::Design, i: usize) -> &mut f64 {
         17 => &mut d.allocation.sigma_upper,
         18 => &mut d.allocation.length_cost,
         _ => &mut d.allocation.angle_cost,
+    }
+}
+
+/// A percentage with as many digits as its size needs (0.001 % … 1000 %).
+fn percent(p: f64) -> String {
+    if p >= 10.0 {
+        format!("{p:.0} %")
+    } else {
+        let digits = (1.0 - p.log10().floor()).clamp(0.0, 6.0) as usize;
+        format!("{p:.digits$} %")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::percent;
+
+    #[test]
+    fn percentages_keep_two_significant_digits_below_ten() {
+        assert_eq!(percent(1234.0), "1234 %");
+        assert_eq!(percent(10.0), "10 %");
+        assert_eq!(percent(9.6), "9.6 %");
+        assert_eq!(percent(1.0), "1.0 %");
+        assert_eq!(percent(0.1), "0.10 %");
+        assert_eq!(percent(0.012), "0.012 %");
     }
 }

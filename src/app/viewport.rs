@@ -188,7 +188,10 @@ impl Viewport {
         overlay::paint(&painter, rect, &scaled);
         if let Some(i) = self.hovered {
             let part = &scene.parts[i];
-            response.on_hover_text(format!("{}\n{}", part.name, part.info));
+            response.on_hover_ui_at_pointer(|ui| {
+                ui.strong(&part.name);
+                ui.label(&part.info);
+            });
         }
     }
 

@@ -211,7 +211,7 @@ impl Scene {
                 },
                 color: lin(palette::CHAIN[i]),
                 info: format!(
-                    "active link {chain}: l = {:.1} mm, θ{chain} = {:.3}°",
+                    "l = {:.1} mm, θ{chain} = {:.3}°",
                     design.active_length(i),
                     config.theta[i].to_degrees()
                 ),
@@ -258,11 +258,7 @@ impl Scene {
                         radius: sz.strut,
                     },
                     color: lin(palette::STRUT[i]),
-                    info: format!(
-                        "strut {chain}.{}: l2 = {:.1} mm, {beta_text}",
-                        j + 1,
-                        design.strut_length(i)
-                    ),
+                    info: format!("l2 = {:.1} mm, {beta_text}", design.strut_length(i)),
                 });
                 for (p, side) in [(cj, "C"), (aj, "A")] {
                     parts.push(Part {
@@ -273,7 +269,7 @@ impl Scene {
                             radius: sz.joint,
                         },
                         color: joint_color,
-                        info: format!("spherical joint {side}{chain}{}, {beta_text}", j + 1),
+                        info: beta_text.clone(),
                     });
                 }
             }
@@ -295,7 +291,7 @@ impl Scene {
             },
             color: lin(palette::PLATFORM),
             info: format!(
-                "platform: 2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
+                "2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
                 2.0 * design.l0(),
                 config.pose.rho,
                 config.pose.z,
@@ -313,7 +309,7 @@ impl Scene {
             },
             color: lin(palette::PLATFORM),
             info: format!(
-                "platform bracket to chain 3: s = {:.1} mm, b0 = {:.1} mm",
+                "to chain 3: s = {:.1} mm, b0 = {:.1} mm",
                 design.s(),
                 design.b0()
             ),
