@@ -522,6 +522,21 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
 }
 
 /// The design's dimensions with validation next to the field; load, save, reset.
+/// The unit shown after a design field's value.
+fn field_unit(name: &str) -> &'static str {
+    if name.ends_with("_deg") {
+        "°"
+    } else if name.ends_with("_urad") {
+        " µrad"
+    } else if name.ends_with("sigma_upper") {
+        " µm|µrad"
+    } else if name.ends_with("_cost") {
+        " (weight)"
+    } else {
+        " mm"
+    }
+}
+
 pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     let mut draft = s.editor.draft.clone();
     let err_field = s
@@ -541,7 +556,12 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
                 let slot = field_mut(&mut draft, i);
                 let mut v = *slot;
                 if ui
-                    .add(egui::DragValue::new(&mut v).speed(0.5).max_decimals(4))
+                    .add(
+                        egui::DragValue::new(&mut v)
+                            .speed(0.5)
+                            .max_decimals(4)
+                            .suffix(field_unit(name)),
+                    )
                     .labelled_by(label.id)
                     .changed()
                 {
