@@ -187,13 +187,29 @@ fn exports_are_csv() {
 }
 
 #[test]
-fn interference_sweep_runs() {
+fn interference_follows_the_clearance() {
     let mut s = AppState::new(Design::default());
+    // The default design is free of interference at its mid pose and over the section.
+    assert!(s.collisions.is_empty(), "{:?}", s.collisions);
+    s.sweep_collisions();
+    assert_eq!(s.sweep.as_deref(), Some(&[][..]));
+    // 40 mm of clearance catches links 1 and 2 passing under link 3's pivot (50 mm up).
+    s.set_clearance(40.0);
+    assert!(s.sweep.is_none(), "a sweep at another clearance is dropped");
+    let names: Vec<_> = s.collisions.iter().map(|c| c.names.clone()).collect();
+    assert!(
+        names.contains(&("active link 1".into(), "active link 3".into())),
+        "{names:?}"
+    );
+    assert!(s.collisions.iter().all(|c| c.distance_mm <= 40.0));
     s.sweep_collisions();
     let hits = s.sweep.as_ref().unwrap();
-    // Every reported pair names two parts.
-    assert!(
-        hits.iter()
-            .all(|h| h.pairs.iter().all(|(a, b)| !a.is_empty() && !b.is_empty()))
+    assert_eq!(
+        hits.len(),
+        fullcircle::app::state::RING_GRID.nodes(),
+        "every node"
     );
+    s.set_clearance(f32::NAN);
+    assert_eq!(s.clearance_mm, 0.0);
+    assert!(s.collisions.is_empty());
 }

@@ -264,6 +264,8 @@ pub struct AppState {
     pub worker: GaWorker,
     pub collisions: Vec<Collision>,
     pub sweep: Option<Vec<SweepHit>>,
+    /// Pairs closer than this (mm, ≥ 0) count as interfering.
+    pub clearance_mm: f32,
     pub editor: DesignEditor,
     pub export_path: String,
     /// A viewport PNG to save after the next render.
@@ -300,6 +302,7 @@ impl AppState {
             worker: GaWorker::default(),
             collisions: Vec::new(),
             sweep: None,
+            clearance_mm: 0.0,
             export_path: "fullcircle".into(),
             pending_png: None,
             ga_seed: 0,
@@ -344,12 +347,24 @@ impl AppState {
     /// Recomputes the colliding pairs of the current configuration.
     pub fn refresh_collisions(&mut self) {
         let scene = Scene::new(&self.design, &self.config.config, None);
-        self.collisions = interference::collisions(&scene, 0.0);
+        self.collisions = interference::collisions(&scene, self.clearance_mm);
+    }
+
+    /// Sets the interference clearance (mm; negative or non-finite reads as 0) and
+    /// rechecks; an earlier sweep no longer applies.
+    pub fn set_clearance(&mut self, mm: f32) {
+        self.clearance_mm = if mm.is_finite() { mm.max(0.0) } else { 0.0 };
+        self.refresh_collisions();
+        self.sweep = None;
     }
 
     /// Sweeps the task section for collisions.
     pub fn sweep_collisions(&mut self) {
-        self.sweep = Some(interference::sweep(&self.design, RING_GRID, 0.0));
+        self.sweep = Some(interference::sweep(
+            &self.design,
+            RING_GRID,
+            self.clearance_mm,
+        ));
     }
 
     /// The scene to draw.

@@ -1,13 +1,14 @@
 //! Interference checks with parry3d: links and struts as capsules; pairs of different
-//! chains (and the Z axis column) that come closer than a clearance collide. Parts joined
-//! by design (links 1 and 2 share the pivot on Z; every strut meets the platform) are not
-//! paired.
+//! chains, and struts against the Z axis column, that come within a clearance collide.
+//! Parts joined by design are not paired: links 1 and 2 share the pivot on Z, link 3 is
+//! pinned on Z (B3 = h ẑ), and every strut meets its own chain's link and the platform.
 
 use super::{Part, Role, Scene, Shape};
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
 use crate::kinematics::{self, Pose};
 use parry3d::math::Pose as PPose;
+use parry3d::query::details::distance_segment_segment;
 use parry3d::shape::Capsule;
 use rayon::prelude::*;
 
@@ -41,9 +42,8 @@ fn paired(a: Role, b: Role) -> bool {
         (Role::ActiveLink(0), Role::ActiveLink(1)) | (Role::ActiveLink(1), Role::ActiveLink(0)) => {
             false
         }
-        (Role::Axis, other) | (other, Role::Axis) => {
-            matches!(other, Role::Strut(..) | Role::ActiveLink(2))
-        }
+        // Link 3 is pinned on the axis (B3 = h ẑ); links 1 and 2 turn about it.
+        (Role::Axis, other) | (other, Role::Axis) => matches!(other, Role::Strut(..)),
         _ => match (chain_of(a), chain_of(b)) {
             (Some(i), Some(j)) => i != j,
             _ => false,
@@ -51,7 +51,8 @@ fn paired(a: Role, b: Role) -> bool {
     }
 }
 
-/// Colliding pairs in a scene, with a clearance (mm) below which a pair counts.
+/// Colliding pairs in a scene: paired capsules whose surfaces are at most `clearance_mm`
+/// apart (0: touching or overlapping).
 pub fn collisions(scene: &Scene, clearance_mm: f32) -> Vec<Collision> {
     let caps: Vec<(usize, Role, Capsule)> = scene
         .parts
@@ -67,10 +68,13 @@ pub fn collisions(scene: &Scene, clearance_mm: f32) -> Vec<Collision> {
             if !paired(*ri, *rj) {
                 continue;
             }
-            let Ok(d) = parry3d::query::distance(&id, ci, &id, cj).map(|d| d.distance) else {
-                continue;
-            };
-            if d < clearance_mm {
+            // Exact: the axes' closest distance less both radii (parry's general
+            // `distance` runs GJK here and is ~0.1 % off on near-parallel axes).
+            let axes = distance_segment_segment(&id, &ci.segment, &cj.segment);
+            let d = (axes - ci.radius - cj.radius).max(0.0);
+            // Overlapping capsules are at 0, so a clearance of 0 means "touching or
+            // overlapping".
+            if d <= clearance_mm {
                 out.push(Collision {
                     a: *i,
                     b: *j,
