@@ -1,6 +1,7 @@
 //! The renderer on real pixels: golden images of the headless snapshot, and structural
 //! checks (platform colour at its projected centre, map vs mechanism pixels, a motor
-//! moving its link, the legend), plus bad input writing no file.
+//! moving its link, the legend, the hover pick against the drawn parts), plus bad input
+//! writing no file.
 //!
 //! Golden threshold: a pixel differs when any channel differs by more than 32 (of 255);
 //! an image matches when at most 1.5 % of its pixels differ and the mean absolute channel
@@ -495,4 +496,69 @@ fn bad_snapshot_input_writes_no_file() {
         assert!(!out.exists(), "{args:?} wrote a file");
         assert!(!dir.path().join("x.png.partial").exists());
     }
+}
+
+/// The viewport's hover pick (a parry3d ray cast through the pixel) names the part the
+/// renderer drew there: checked on the flat-id render at every pixel inside a part (its
+/// 3×3 neighbourhood one id) and on the background.
+#[test]
+fn hover_pick_agrees_with_the_rendered_parts() {
+    let c = mid_config();
+    let s = scene(&c, FieldKind::Pose(PoseField::Alpha));
+    for (preset, zoom) in [(ViewPreset::Iso, 0.45), (ViewPreset::Front, 0.6)] {
+        let mut cam =
+            OrbitCamera::preset(preset, s.center, s.radius, SIZE.0 as f32 / SIZE.1 as f32);
+        cam.zoom(zoom);
+        check_pick(&s, &cam);
+    }
+}
+
+fn check_pick(s: &Scene, cam: &OrbitCamera) {
+    let ids = render(s, cam, flat());
+    let id_at = |x: u32, y: u32| {
+        let p = &ids.get_pixel(x, y).0[..3];
+        (0..s.parts.len()).find(|&i| id_color_srgb8(i) == p)
+    };
+    let bg = ids.get_pixel(0, 0).0;
+    let (mut part_px, mut part_ok, mut bg_px, mut bg_ok) = (0u32, 0u32, 0u32, 0u32);
+    let mut misses: std::collections::BTreeMap<String, u32> = Default::default();
+    for y in 1..SIZE.1 - 1 {
+        for x in 1..SIZE.0 - 1 {
+            let here = ids.get_pixel(x, y).0;
+            let uniform = (-1i32..=1).all(|dy| {
+                (-1i32..=1).all(|dx| {
+                    ids.get_pixel((x as i32 + dx) as u32, (y as i32 + dy) as u32)
+                        .0
+                        == here
+                })
+            });
+            if !uniform {
+                continue;
+            }
+            let (o, dir) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, SIZE.0, SIZE.1);
+            let picked = fullcircle::app::viewport::pick(s, o, dir);
+            if here == bg {
+                bg_px += 1;
+                bg_ok += picked.is_none() as u32;
+            } else if let Some(i) = id_at(x, y) {
+                part_px += 1;
+                if picked == Some(i) {
+                    part_ok += 1;
+                } else {
+                    *misses
+                        .entry(format!(
+                            "{} picked as {:?}",
+                            s.parts[i].name,
+                            picked.map(|k| &s.parts[k].name)
+                        ))
+                        .or_default() += 1;
+                }
+            }
+        }
+    }
+    eprintln!("parts {part_ok}/{part_px}, background {bg_ok}/{bg_px}; misses {misses:?}");
+    // Curved surfaces are drawn as polygons, so a few interior pixels may differ.
+    assert!(part_px > 1500, "only {part_px} part pixels");
+    assert!(part_ok as f64 >= 0.99 * part_px as f64, "{misses:?}");
+    assert!(bg_ok as f64 >= 0.999 * bg_px as f64, "{bg_ok}/{bg_px}");
 }

@@ -13,7 +13,7 @@ use egui_wgpu::wgpu;
 use glam::Vec3;
 use parry3d::math::Pose as PPose;
 use parry3d::query::{Ray, RayCast};
-use parry3d::shape::{Ball, Capsule, Cuboid};
+use parry3d::shape::{Ball, Cuboid, Cylinder};
 
 /// The viewport's GPU side and camera.
 pub struct Viewport {
@@ -233,8 +233,22 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
     let mut best: Option<(usize, f32)> = None;
     for (i, part) in scene.parts.iter().enumerate() {
         let t = match part.shape {
+            // A flat-ended cylinder, as drawn (a capsule's caps would reach a whole
+            // radius past the ends: over the links for the wide base disc).
             Shape::Cylinder { a, b, radius } => {
-                Capsule::new(a, b, radius).cast_ray(&PPose::IDENTITY, &ray, f32::MAX, true)
+                let axis = b - a;
+                let len = axis.length();
+                if len > 1e-6 {
+                    let rot = glam::Quat::from_rotation_arc(Vec3::Y, axis / len);
+                    Cylinder::new(0.5 * len, radius).cast_ray(
+                        &PPose::from_parts(0.5 * (a + b), rot),
+                        &ray,
+                        f32::MAX,
+                        true,
+                    )
+                } else {
+                    Ball::new(radius).cast_ray(&PPose::from_translation(a), &ray, f32::MAX, true)
+                }
             }
             Shape::Sphere { center, radius } => {
                 Ball::new(radius).cast_ray(&PPose::from_translation(center), &ray, f32::MAX, true)
