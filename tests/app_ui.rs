@@ -1,6 +1,7 @@
 //! egui_kittest tests of the app's panels (no window): sliders drive the readout, an
 //! unreachable setting is shown, the GA runs on the worker and its result applies, cancel
-//! stops it; UI snapshots with thresholds.
+//! stops it, a bad design value is named and not applied, the interference panel follows
+//! its clearance; UI snapshots with thresholds.
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
@@ -144,4 +145,50 @@ fn ui_snapshots() {
         results.extend_harness(&mut h);
     }
     results.unwrap();
+}
+
+#[test]
+fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
+    let mut h = harness(Tab::Design);
+    let before = h.state().state.design.clone();
+    h.get_by_label("chain12.active_length")
+        .set_value_accesskit(-5.0);
+    h.run();
+    let s = &h.state().state;
+    assert_eq!(s.design, before, "the design in use is unchanged");
+    assert_eq!(
+        s.editor.draft.chain12.active_length, -5.0,
+        "the draft keeps the edit"
+    );
+    assert!(
+        h.query_by_label("design field 'chain12.active_length' = -5 must be > 0")
+            .is_some(),
+        "the message names the field"
+    );
+    // A valid value applies and the message goes.
+    h.get_by_label("chain12.active_length")
+        .set_value_accesskit(330.0);
+    h.run();
+    assert_eq!(h.state().state.design.chain12.active_length, 330.0);
+    assert!(h.state().state.editor.error.is_none());
+    assert_eq!(h.state().state.design_rev, 1);
+}
+
+#[test]
+fn the_interference_panel_lists_pairs_within_the_clearance() {
+    let mut h = harness(Tab::Interference);
+    assert!(
+        h.query_by_label_contains("no interference between links and struts here")
+            .is_some()
+    );
+    h.get_by_label("clearance").set_value_accesskit(40.0);
+    h.run();
+    assert_eq!(h.state().state.clearance_mm, 40.0);
+    assert!(
+        h.query_by_label_contains("active link 1 <-> active link 3")
+            .is_some()
+    );
+    h.get_by_label("sweep the task section").click();
+    h.run();
+    assert!(h.query_by_label_contains("colliding nodes").is_some());
 }
