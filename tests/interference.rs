@@ -116,8 +116,9 @@ fn check(scene: &Scene, clearance: f64) -> usize {
         assert_eq!(c.names.0, scene.parts[c.a].name);
         assert_eq!(c.names.1, scene.parts[c.b].name);
     }
+    let pairs = truth(scene);
     let mut n = 0;
-    for (i, j, d) in truth(scene) {
+    for &(i, j, d) in &pairs {
         if (d - clearance).abs() < 0.01 {
             continue;
         }
@@ -142,8 +143,7 @@ fn check(scene: &Scene, clearance: f64) -> usize {
         }
     }
     // Nothing reported that the truth does not list as paired.
-    let paired_set: BTreeSet<(usize, usize)> =
-        truth(scene).iter().map(|&(i, j, _)| (i, j)).collect();
+    let paired_set: BTreeSet<(usize, usize)> = pairs.iter().map(|&(i, j, _)| (i, j)).collect();
     assert!(
         got_set.is_subset(&paired_set),
         "an unpaired part was checked"

@@ -309,6 +309,10 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     if !s.worker.convergence.is_empty() {
+        let plot = Plot::new("convergence")
+            .height(150.0)
+            .x_axis_label("generation")
+            .allow_scroll(false);
         match s.analysis.optimum.as_ref().map(|o| o.evaluation.cost) {
             // The gap to the certified optimum on a log axis: the early generations'
             // costs are orders of magnitude above the end, where the interest lies.
@@ -319,11 +323,7 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
                     .iter()
                     .map(|&[g, c]| [g, (100.0 * (c - opt) / opt).max(1e-4).log10()])
                     .collect();
-                Plot::new("convergence")
-                    .height(150.0)
-                    .x_axis_label("generation")
-                    .y_axis_label("gap to optimum")
-                    .allow_scroll(false)
+                plot.y_axis_label("gap to optimum")
                     // Decades; every second one labelled when they are close.
                     .y_grid_spacer(egui_plot::uniform_grid_spacer(|_| [1.0, 2.0, 4.0]))
                     .y_axis_formatter(|m, _| percent(10f64.powf(m.value)))
@@ -344,11 +344,7 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
             }
             _ => {
                 let pts: PlotPoints = s.worker.convergence.iter().copied().collect();
-                Plot::new("convergence")
-                    .height(130.0)
-                    .x_axis_label("generation")
-                    .y_axis_label("best cost")
-                    .allow_scroll(false)
+                plot.y_axis_label("best cost")
                     .show(ui, |p| p.line(Line::new("GA best feasible cost", pts)));
             }
         }
@@ -541,7 +537,6 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
     }
 }
 
-/// The design's dimensions with validation next to the field; load, save, reset.
 /// The unit shown after a design field's value.
 fn field_unit(name: &str) -> &'static str {
     if name.ends_with("_deg") {
@@ -557,6 +552,7 @@ fn field_unit(name: &str) -> &'static str {
     }
 }
 
+/// The design's dimensions with validation next to the field; load, save, reset.
 pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     let mut draft = s.editor.draft.clone();
     let err_field = s
