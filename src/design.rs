@@ -1,4 +1,4 @@
-//! The design of the manipulator: the parameters of MODEL.md §1, read from TOML.
+//! The design of the manipulator: the parameters of docs/model.md §1, read from TOML.
 //!
 //! Lengths are in mm, angles in degrees (converted to radians by the accessors),
 //! allocation bounds in µm / µrad. Every key of a design file is optional: a missing key
@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-/// The default design, embedded in the binary (MODEL.md §1, "Default design").
+/// The default design, embedded in the binary (docs/model.md §1, "Default design").
 pub const DEFAULT_DESIGN_TOML: &str = include_str!("../assets/default-design.toml");
 
 /// Why a design could not be read or is not valid. Every variant names the field.
@@ -113,7 +113,7 @@ pub struct TaskSection {
     pub z_max: f64,
 }
 
-/// Joint-angle limits (MODEL.md §1): `β1, β2 ≤ beta12_max`, `β3 ≥ beta3_min`.
+/// Joint-angle limits (docs/model.md §1): `β1, β2 ≤ beta12_max`, `β3 ≥ beta3_min`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Limits {
@@ -121,7 +121,7 @@ pub struct Limits {
     pub beta3_min_deg: f64,
 }
 
-/// Tolerance-allocation settings (MODEL.md §7).
+/// Tolerance-allocation settings (docs/model.md §7).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct AllocationSettings {
@@ -137,7 +137,7 @@ pub struct AllocationSettings {
     pub angle_cost: f64,
 }
 
-/// A complete design (MODEL.md §1).
+/// A complete design (docs/model.md §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Design {
@@ -208,7 +208,7 @@ impl Default for AllocationSettings {
 }
 
 impl Default for Design {
-    /// The default design of MODEL.md §1 (identical to `assets/default-design.toml`, which a
+    /// The default design of docs/model.md §1 (identical to `assets/default-design.toml`, which a
     /// test checks).
     fn default() -> Self {
         Self {
@@ -310,7 +310,7 @@ impl Design {
         ]
     }
 
-    /// Checks the rules of MODEL.md §1 ("Design validation"), the first broken rule
+    /// Checks the rules of docs/model.md §1 ("Design validation"), the first broken rule
     /// returned as a typed error naming the field and value.
     pub fn validate(&self) -> Result<(), DesignError> {
         for (field, value) in self.fields() {

@@ -1,4 +1,4 @@
-//! Inverse and forward kinematics (MODEL.md §2, §3), the joint points of §1 and the β
+//! Inverse and forward kinematics (docs/model.md §2, §3), the joint points of §1 and the β
 //! joint angles.
 //!
 //! Lengths in mm, angles in radians. Vectors are world-frame unless a name says `local`
@@ -57,7 +57,7 @@ pub enum KinematicsError {
     NoAssembly { chain: Chain },
 }
 
-/// The local radial frame of azimuth θ0 (MODEL.md §1), as world vectors.
+/// The local radial frame of azimuth θ0 (docs/model.md §1), as world vectors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalFrame {
     pub r: Vec3,
@@ -125,11 +125,12 @@ impl Pose {
 /// Wraps an angle to [0, 2π).
 pub fn wrap_2pi(a: f64) -> f64 {
     let w = a.rem_euclid(TAU);
-    // rem_euclid can return TAU itself for tiny negative inputs.
-    if w >= TAU { 0.0 } else { w }
+    // rem_euclid can return TAU itself for tiny negative inputs, and keeps the sign of
+    // −0.0; adding +0.0 turns −0.0 into +0.0 (and changes nothing else).
+    if w >= TAU { 0.0 } else { w + 0.0 }
 }
 
-/// Motor angles `φ1 = θ0 + θ1`, `φ2 = θ0 + θ2`, `φ3 = θ3` (MODEL.md §1), rad, in [0, 2π).
+/// Motor angles `φ1 = θ0 + θ1`, `φ2 = θ0 + θ2`, `φ3 = θ3` (docs/model.md §1), rad, in [0, 2π).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MotorAngles(pub [f64; 3]);
 
@@ -145,7 +146,7 @@ pub struct Configuration {
     pub local: ChainGeometry,
 }
 
-/// The joint points and directions of the three chains, in one frame (MODEL.md §1).
+/// The joint points and directions of the three chains, in one frame (docs/model.md §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ChainGeometry {
     /// Platform reference point `P`.
@@ -192,7 +193,7 @@ impl ChainGeometry {
     }
 }
 
-/// Chain angle θ1 of chains 1/2 (elbow-out, MODEL.md §2).
+/// Chain angle θ1 of chains 1/2 (elbow-out, docs/model.md §2).
 fn theta1(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
     let (l0, l1, l2) = (design.l0(), design.l1(), design.l2());
     let d = rho.hypot(l0);
@@ -217,7 +218,7 @@ fn theta1(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
     Ok(t1)
 }
 
-/// Chain angle θ3 (elbow-up, MODEL.md §2).
+/// Chain angle θ3 (elbow-up, docs/model.md §2).
 fn theta3(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
     let (l13, l23) = (design.l13(), design.l23());
     let x = rho - design.s();
@@ -279,7 +280,7 @@ pub fn local_geometry(design: &Design, rho: f64, z: f64, t1: f64, t3: f64) -> Ch
     }
 }
 
-/// Inverse kinematics (MODEL.md §2): the configuration of a pose, or a typed error naming
+/// Inverse kinematics (docs/model.md §2): the configuration of a pose, or a typed error naming
 /// the chain that cannot reach it.
 pub fn inverse(design: &Design, pose: Pose) -> Result<Configuration, KinematicsError> {
     for (field, value) in [("theta0", pose.theta0), ("rho", pose.rho), ("z", pose.z)] {
@@ -328,7 +329,7 @@ fn angle_diff(a: f64, b: f64) -> f64 {
     if d > PI { d - TAU } else { d }
 }
 
-/// Chain angles from motor angles (MODEL.md §1): `(θ0, θ1, θ3)`, rad.
+/// Chain angles from motor angles (docs/model.md §1): `(θ0, θ1, θ3)`, rad.
 pub fn chain_angles(motors: MotorAngles) -> Result<(f64, f64, f64), KinematicsError> {
     let [p1, p2, p3] = motors.0;
     for (field, value) in [("phi1", p1), ("phi2", p2), ("phi3", p3)] {
@@ -359,7 +360,7 @@ pub fn chain_angles(motors: MotorAngles) -> Result<(f64, f64, f64), KinematicsEr
     Ok((theta0, t1, t3))
 }
 
-/// Forward kinematics (MODEL.md §3, closed form).
+/// Forward kinematics (docs/model.md §3, closed form).
 pub fn forward(design: &Design, motors: MotorAngles) -> Result<Configuration, KinematicsError> {
     let (theta0, t1, t3) = chain_angles(motors)?;
     let (l0, l1, l2) = (design.l0(), design.l1(), design.l2());
@@ -412,7 +413,7 @@ impl Configuration {
         ])
     }
 
-    /// β1, β2, β3, rad (MODEL.md §1).
+    /// β1, β2, β3, rad (docs/model.md §1).
     pub fn betas(&self) -> [f64; 3] {
         [self.local.beta(0), self.local.beta(1), self.local.beta(2)]
     }

@@ -58,7 +58,7 @@ pub struct Cli {
     pub verbose: bool,
 }
 
-/// The subcommands of INTERFACE.md.
+/// The subcommands of docs/cli.md.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Inverse kinematics of a pose.

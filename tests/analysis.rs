@@ -128,8 +128,8 @@ fn certified_optimum_satisfies_kkt() {
             "{c:?}: λ {lambda}, slack {slack}"
         );
         let row = match c {
-            optimum::Constraint::Alpha(i) => p.alpha_rows[*i],
-            optimum::Constraint::Phi(i) => p.phi_rows[*i],
+            optimum::Constraint::Alpha(i) => p.alpha_rows()[*i],
+            optimum::Constraint::Phi(i) => p.phi_rows()[*i],
             optimum::Constraint::Upper(k) => {
                 let mut r = [0.0; N_KINDS];
                 r[*k] = 1.0;
@@ -253,7 +253,7 @@ fn article_table4_is_evaluated_and_exceeds_sigma_phi() {
     let p = default_problem();
     let sigma = allocation::parse_tolerances(allocation::ARTICLE_TABLE4_TOML, "table4").unwrap();
     let e = p.evaluate(sigma);
-    // MODEL.md §9: the article's allocation exceeds its [σ_φ].
+    // docs/model.md §9: the article's allocation exceeds its [σ_φ].
     assert!(e.max_sigma_phi > p.sigma_phi_max, "{e:?}");
     assert!(!e.feasible);
 }

@@ -1,4 +1,4 @@
-//! The command-line contract of INTERFACE.md: JSON shapes and bad input.
+//! The command-line contract of docs/cli.md: JSON shapes and bad input.
 
 use serde_json::Value;
 use std::path::PathBuf;
@@ -327,8 +327,25 @@ fn allocate_json_shapes() {
     ]);
     assert_eq!(o["method"], "optimum");
     assert_eq!(o["kinds"].as_array().unwrap().len(), 9);
-    assert_eq!(o["cost_ratio"].as_f64().unwrap(), 1.0);
     assert_eq!(o["convergence"].as_array().unwrap().len(), 0);
+    // The costs and the ratio from the printed σ, independently of the program's own
+    // arithmetic: f = Σ s_k / σ_k² with s = 1 for the four length kinds, 1.5 for angles.
+    let cost_of = |v: &Value| -> f64 {
+        v["kinds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|k| {
+                let s = k["sigma"].as_f64().unwrap();
+                let w = if k["unit"] == "µm" { 1.0 } else { 1.5 };
+                w / (s * s)
+            })
+            .sum()
+    };
+    let opt_cost = cost_of(&o);
+    assert!((o["cost"].as_f64().unwrap() / opt_cost - 1.0).abs() < 1e-12);
+    assert!((o["optimum_cost"].as_f64().unwrap() / opt_cost - 1.0).abs() < 1e-12);
+    assert!((o["cost_ratio"].as_f64().unwrap() - 1.0).abs() < 1e-12);
     let k = &o["kinds"][0];
     assert_eq!(k["name"], "dld12");
     assert!((k["tolerance"].as_f64().unwrap() - 3.0 * k["sigma"].as_f64().unwrap()).abs() < 1e-12);
@@ -356,6 +373,35 @@ fn allocate_json_shapes() {
         assert!(b[key].is_number(), "{key}");
     }
     assert!(b["cost_ratio"].as_f64().unwrap() >= 1.0 - 1e-9);
+    // The GA's ratio is its own cost over the optimum's, both recomputed from σ; the
+    // optimum in "both" is the same as with --method optimum.
+    let ratio = cost_of(&b) / cost_of(&b["optimum"]);
+    assert!((b["cost_ratio"].as_f64().unwrap() / ratio - 1.0).abs() < 1e-9);
+    assert!((cost_of(&b["optimum"]) / opt_cost - 1.0).abs() < 1e-9);
+    // The optimum is tight: 1 % looser everywhere is infeasible.
+    let looser: String = o["kinds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| {
+            format!(
+                "{} = {}\n",
+                k["name"].as_str().unwrap(),
+                1.01 * k["sigma"].as_f64().unwrap()
+            )
+        })
+        .collect();
+    let (_l, looser) = temp_file("looser.toml", &format!("[sigma]\n{looser}"));
+    let l = json(&[
+        "allocate",
+        "--tolerances",
+        looser.to_str().unwrap(),
+        "--grid",
+        "21x11",
+        "--json",
+    ]);
+    assert_eq!(l["feasible"], false);
+    assert!(cost_of(&l) < opt_cost);
     let g = json(&[
         "allocate",
         "--tolerances",
@@ -387,4 +433,35 @@ fn montecarlo_json_shape() {
     assert!(v["ok"].is_boolean());
     fails(&["montecarlo", "--samples", "1"], "--samples");
     fails(&["montecarlo", "--samples", "-5"], "--samples");
+}
+
+#[test]
+fn a_closed_stdout_is_a_quiet_exit_not_a_panic() {
+    use std::process::Stdio;
+    let cases: [&[&str]; 5] = [
+        &["ik", "--pose", "500,0,100"],
+        &["ik", "--pose", "500,0,100", "--json"],
+        &["errmap", "--pose", "500,0,100"],
+        &["sensitivity", "--grid", "15x9", "--csv"],
+        &["check-design", "assets/default-design.toml", "--json"],
+    ];
+    for args in cases {
+        let mut child = bin()
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The reader goes away before the command has printed anything (it computes
+        // first), as `| head -c 0` or a closed pager would.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
 }

@@ -1,8 +1,8 @@
-//! The first-order maps (MODEL.md §5) against the exact perturbed solver (§4), which is the
+//! The first-order maps (docs/model.md §5) against the exact perturbed solver (§4), which is the
 //! independent truth; inert columns; singular and non-convergent cases.
 
 use fullcircle::design::Design;
-use fullcircle::error_model::exact::{self, ChainPrimitives};
+use fullcircle::error_model::exact::{self, ChainPrimitives, ExactError};
 use fullcircle::error_model::sources::{self, N_POSITION};
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors};
 use fullcircle::kinematics::{self, Configuration, Pose, Vec3};
@@ -129,7 +129,7 @@ fn first_order_agrees_with_exact_to_second_order() {
     }
 }
 
-/// Realises a unit value of source `k` on primitives (MODEL.md §5): `Δld` as strut lengths
+/// Realises a unit value of source `k` on primitives (docs/model.md §5): `Δld` as strut lengths
 /// `±h/2`, `Δla` as both struts `+h`, `Δg` as `δe_C`, `c` as `u_C`, and `u_B` at fixed `c`
 /// (u_B = h, u_C = −h).
 fn realise(k: usize, h: f64) -> PrimitiveErrors {
@@ -263,14 +263,60 @@ fn inert_columns_are_exactly_zero() {
 }
 
 #[test]
-fn exact_solver_reports_non_convergence_instead_of_nan() {
+fn exact_solver_names_the_reason_it_stopped() {
     let d = Design::default();
     let c = config(500.0, 100.0, 0.0);
-    // A strut 300 mm longer than the platform can reach at these motor angles.
+    // The iteration limit: errors that Newton needs more than one step for, allowed one.
+    let mut e = PrimitiveErrors::default();
+    e.chain1.dl2_1 = 50.0;
+    e.chain3.uc_r = 200.0;
+    e.chain2.db_z = -80.0;
+    let full = exact::solve(&d, &c, &e).unwrap();
+    assert!(full.iterations >= 2, "{}", full.iterations);
+    let err = exact::solve_limited(&d, &c, &e, 1).unwrap_err();
+    assert!(
+        matches!(err, ExactError::NotConverged { iterations: 1, residual_mm }
+            if residual_mm.is_finite() && residual_mm > exact::RESIDUAL_TOL_MM),
+        "{err:?}"
+    );
+    assert!(
+        err.to_string().contains("did not converge in 1 iterations"),
+        "{err}"
+    );
+    // A non-finite residual: an error so large that the geometry overflows f64.
+    let mut e = PrimitiveErrors::default();
+    e.chain1.db_r = 1e306;
+    let err = exact::solve(&d, &c, &e).unwrap_err();
+    assert!(
+        matches!(err, ExactError::NonFiniteResidual { iteration: 0 }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("not a finite number"), "{err}");
+    // A singular Jacobian: with no joint spacing the two struts of every parallelogram
+    // coincide, so their rows of the Jacobian are equal.
+    let mut flat = d.clone();
+    flat.platform.joint_spacing = 0.0;
+    let cf = kinematics::inverse(
+        &flat,
+        Pose {
+            theta0: 0.0,
+            rho: 500.0,
+            z: 100.0,
+        },
+    )
+    .unwrap();
+    let mut e = PrimitiveErrors::default();
+    e.chain1.dl2_1 = 1.0;
+    let err = exact::solve(&flat, &cf, &e).unwrap_err();
+    assert!(
+        matches!(err, ExactError::SingularJacobian { iteration: 0, .. }),
+        "{err:?}"
+    );
+    assert!(err.to_string().contains("Jacobian is singular"), "{err}");
+    // A strut 300 m longer than anything can reach: the solver stops with a reason, no NaN.
     let mut e = PrimitiveErrors::default();
     e.chain3.dl2_1 = 3e8;
-    let err = exact::solve(&d, &c, &e).unwrap_err();
-    assert!(err.to_string().contains("did not converge"), "{err}");
+    assert!(exact::solve(&d, &c, &e).is_err());
     let mut e = PrimitiveErrors::default();
     e.chain2.da_z = f64::NAN;
     let err = exact::solve(&d, &c, &e).unwrap_err();

@@ -89,7 +89,7 @@ proptest! {
     }
 }
 
-/// ρ = 500 mm, z = 100 mm, default design, worked by hand from MODEL.md §2:
+/// ρ = 500 mm, z = 100 mm, default design, worked by hand from docs/model.md §2:
 ///
 /// chains 1/2: d = √(500² + 60²) = √253600 = 503.587132 mm, α = atan2(60, 500) =
 /// 0.1194289 rad; acos argument (500² + 60² + 100² + 325² − 425²)/(2·325·d) =
@@ -211,12 +211,20 @@ fn motor_angles_out_of_range_are_refused() {
     assert!(kinematics::forward(&d, MotorAngles([2.0, 4.0, -0.5])).is_err());
     assert!(kinematics::forward(&d, MotorAngles([2.0, 4.0, PI + 0.1])).is_err());
     assert!(kinematics::forward(&d, MotorAngles([f64::INFINITY, 4.0, 1.0])).is_err());
-    assert!(wrap_2pi(-0.0) == 0.0);
+    // −0.0 == 0.0 holds, so compare the sign and the printed text: "-0.0000°" must not be.
+    for a in [-0.0, 0.0, -TAU, TAU, -1e-300] {
+        let w = wrap_2pi(a);
+        assert!(
+            w.is_sign_positive() && (0.0..TAU).contains(&w),
+            "wrap_2pi({a}) = {w}"
+        );
+    }
+    assert_eq!(format!("{:.4}", wrap_2pi(-0.0).to_degrees()), "0.0000");
 }
 
 #[test]
 fn default_task_section_matches_model_beta_ranges() {
-    // MODEL.md §1: over the task section β1 ∈ [45.8°, 130.6°], β3 ∈ [41.0°, 148.0°].
+    // docs/model.md §1: over the task section β1 ∈ [45.8°, 130.6°], β3 ∈ [41.0°, 148.0°].
     use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
     let d = Design::default();
     let r = Reachability::of(&d, &TaskGrid::new(&d, GridSize::new(71, 41).unwrap()));

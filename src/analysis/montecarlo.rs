@@ -1,4 +1,4 @@
-//! Monte Carlo check of an allocation (MODEL.md §8) through the exact solver.
+//! Monte Carlo check of an allocation (docs/model.md §8) through the exact solver.
 //!
 //! Each sample draws every allocated source from `N(0, σ_kind²)` (the two chains of a
 //! shared kind independently), realises it on primitives (`Δld` as strut lengths `±Δld/2`,
@@ -16,7 +16,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// Default grid for the Monte Carlo check (INTERFACE.md).
+/// Default grid for the Monte Carlo check (docs/cli.md).
 pub const DEFAULT_GRID: GridSize = GridSize { nr: 15, nz: 9 };
 /// Default sample count.
 pub const DEFAULT_SAMPLES: usize = 2000;
@@ -59,7 +59,7 @@ pub enum MonteCarloError {
     Cancelled,
 }
 
-/// The statistics of MODEL.md §8.
+/// The statistics of docs/model.md §8.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MonteCarloResult {
     pub samples: usize,

@@ -1,4 +1,4 @@
-//! Sensitivity (MODEL.md §6): per-node coefficients `μ_α, μ_φ, μ_r` of every source,
+//! Sensitivity (docs/model.md §6): per-node coefficients `μ_α, μ_φ, μ_r` of every source,
 //! their global indices (means over the reachable grid nodes), and per-node maps of
 //! `σ(δα)`, `σ(δφ)`, `σ(Δr)` for a set of nine kind tolerances.
 //!
@@ -25,7 +25,7 @@ pub struct NodeSensitivity {
 
 impl NodeSensitivity {
     /// `μ_α,k = √(J_θ[r,k]² + J_θ[t,k]²)`, `μ_φ,k = |J_θ[z,k]|`, `μ_r,k = ‖J_r[:,k]‖`
-    /// (MODEL.md §6); `μ_α = μ_φ = 0` for the position-only sources.
+    /// (docs/model.md §6); `μ_α = μ_φ = 0` for the position-only sources.
     pub fn of(maps: &ErrorMaps) -> Self {
         let mut out = Self {
             mu_alpha: [0.0; N_SOURCES],
@@ -53,7 +53,7 @@ pub struct KindRows {
 }
 
 impl KindRows {
-    /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (MODEL.md §7) from the node's orientation maps.
+    /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (docs/model.md §7) from the node's orientation maps.
     pub fn of(maps: &OrientationMaps) -> Self {
         let mut out = Self::default();
         for (k, members) in KIND_MEMBERS.iter().enumerate() {
@@ -68,7 +68,7 @@ impl KindRows {
     }
 }
 
-/// The global sensitivity indices over a grid (MODEL.md §6).
+/// The global sensitivity indices over a grid (docs/model.md §6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GlobalIndices {
     pub size: GridSize,
@@ -77,7 +77,7 @@ pub struct GlobalIndices {
     pub mu_alpha: [f64; N_SOURCES],
     pub mu_phi: [f64; N_SOURCES],
     pub mu_r: [f64; N_SOURCES],
-    /// Sources whose columns are zero at every reachable node (MODEL.md §5).
+    /// Sources whose columns are zero at every reachable node (docs/model.md §5).
     pub inert: [bool; N_SOURCES],
 }
 

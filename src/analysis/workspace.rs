@@ -1,4 +1,4 @@
-//! The task-section grid (MODEL.md §6): a uniform ρ × z grid over the design's task
+//! The task-section grid (docs/model.md §6): a uniform ρ × z grid over the design's task
 //! section, both ends included. Every local-frame quantity is independent of θ0, so the
 //! grid is evaluated at θ0 = 0 and stands for the whole ring.
 
@@ -7,7 +7,7 @@ use crate::error_model::{ErrorMaps, FirstOrderError};
 use crate::kinematics::{self, Configuration, KinematicsError, Pose};
 use rayon::prelude::*;
 
-/// Default grid size for indices (MODEL.md §6).
+/// Default grid size for indices (docs/model.md §6).
 pub const DEFAULT_GRID: GridSize = GridSize { nr: 71, nz: 41 };
 /// Most nodes a grid may have (a node's maps take about 1 KiB across the analyses, so this
 /// is a few GiB at most).

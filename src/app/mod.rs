@@ -263,6 +263,9 @@ impl eframe::App for FullCircleApp {
 
 /// Opens the window on a design.
 pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
+    if let Some(why) = no_display() {
+        anyhow::bail!("{why}; {HEADLESS_HINT}");
+    }
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
         // The 3D view draws inside egui's pass and needs a depth buffer there.
@@ -308,5 +311,40 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
             Ok(Box::new(app))
         }),
     )
-    .map_err(|e| anyhow::anyhow!("could not open the window: {e}"))
+    .map_err(|e| window_error(&e))
+}
+
+/// What to say when the app cannot run here.
+const HEADLESS_HINT: &str =
+    "to render without a window use `fullcircle --headless --snapshot out.png`";
+
+/// Why no window can open (on Linux and the BSDs, no X11 or Wayland display is named in the
+/// environment), or `None` where a display may be there.
+fn no_display() -> Option<&'static str> {
+    if cfg!(all(unix, not(target_os = "macos"))) {
+        let set = |v: &str| std::env::var_os(v).is_some_and(|s| !s.is_empty());
+        if !set("DISPLAY") && !set("WAYLAND_DISPLAY") {
+            return Some(
+                "no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is set)",
+            );
+        }
+    }
+    None
+}
+
+/// One line for a failure to start the window: eframe's and winit's messages can carry
+/// source paths of the machine that built the binary and several lines; keep the gist.
+fn window_error(e: &eframe::Error) -> anyhow::Error {
+    let text = e.to_string();
+    // winit's OS errors read "os error at <path>:<line>: <message>"; keep the message.
+    let gist = match text.find("os error at ") {
+        Some(i) => {
+            let rest = &text[i + "os error at ".len()..];
+            let msg = rest.split_once(": ").map_or(rest, |(_, m)| m);
+            format!("{}{}", &text[..i], msg)
+        }
+        None => text,
+    };
+    let gist = gist.lines().next().unwrap_or("").trim().to_string();
+    anyhow::anyhow!("could not open the window ({gist}); {HEADLESS_HINT}")
 }

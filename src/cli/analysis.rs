@@ -9,7 +9,7 @@ use fullcircle::analysis::allocation::{
     optimum::{self, Constraint, Optimum},
 };
 use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
-use fullcircle::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS};
+use fullcircle::analysis::sensitivity::{GlobalIndices, N_KINDS};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::design::Design;
 use fullcircle::error_model::sources::{self, KINDS, kind_unit};
@@ -108,11 +108,18 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
 
 /// Builds the allocation problem over a grid.
 fn problem(design: &Design, size: GridSize) -> Result<Problem> {
-    let kinds = KindGrid::compute(design, size);
-    if kinds.unreachable() == size.nodes() {
+    if size.nodes() > allocation::MAX_ALLOCATION_NODES {
+        bail!(
+            "--grid {size}: {} nodes is more than the {} an allocation accepts (memory)",
+            size.nodes(),
+            allocation::MAX_ALLOCATION_NODES
+        );
+    }
+    let problem = Problem::compute(design, size);
+    if problem.alpha.is_empty() {
         bail!("--grid {size}: no node of the task section is reachable");
     }
-    Ok(Problem::new(design, &kinds))
+    Ok(problem)
 }
 
 fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS]) -> Vec<Value> {
@@ -153,12 +160,21 @@ fn evaluation_json(
     })
 }
 
-fn constraint_name(c: &Constraint) -> String {
-    match c {
-        Constraint::Alpha(p) => format!("sigma_alpha row {p}"),
-        Constraint::Phi(p) => format!("sigma_phi row {p}"),
-        Constraint::Upper(k) => format!("{} <= sup", KINDS[*k]),
-    }
+fn active_json(problem: &Problem, o: &Optimum) -> Vec<Value> {
+    o.active()
+        .iter()
+        .map(|c| match c {
+            Constraint::Alpha(r) | Constraint::Phi(r) => {
+                let (rho, z) = problem.row_point(*r);
+                json!({
+                    "bound": if matches!(c, Constraint::Alpha(_)) { "sigma_alpha" } else { "sigma_phi" },
+                    "rho_mm": rho,
+                    "z_mm": z,
+                })
+            }
+            Constraint::Upper(k) => json!({"bound": "sigma_upper", "kind": KINDS[*k]}),
+        })
+        .collect()
 }
 
 fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
@@ -171,8 +187,17 @@ fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
         &[],
     );
     v["duality_gap"] = json!(o.duality_gap);
-    v["active_constraints"] = json!(o.active().iter().map(constraint_name).collect::<Vec<_>>());
-    v["rows_kept"] = json!(problem.alpha_rows.len() + problem.phi_rows.len());
+    v["active_constraints"] = json!(
+        o.active()
+            .iter()
+            .map(optimum::constraint_name)
+            .collect::<Vec<_>>()
+    );
+    v["active"] = json!(active_json(problem, o));
+    v["max_violation"] = json!(o.max_violation);
+    v["rounds"] = json!(o.rounds);
+    v["working_rows"] = json!(o.working_rows);
+    v["rows_kept"] = json!(problem.rows_before_pruning);
     v["rows_before_pruning"] = json!(problem.rows_before_pruning);
     v
 }
@@ -238,8 +263,8 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
         ));
         return Ok(Report { json, text });
     }
-    let opt_text = format!(
-        "{}duality gap {:.3e}, {} interior-point iterations, {} of {} grid rows kept after pruning dominated ones\n",
+    let mut opt_text = format!(
+        "{}duality gap {:.3e}, {} interior-point iterations in {} cutting-plane rounds on {} of {} grid rows; largest violation over every row {:.1e}\nactive:",
         allocation_table(
             "certified optimum (convex SOCP, Clarabel)",
             &problem,
@@ -248,9 +273,26 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
         ),
         opt.duality_gap,
         opt.iterations,
-        problem.alpha_rows.len() + problem.phi_rows.len(),
-        problem.rows_before_pruning
+        opt.rounds,
+        opt.working_rows,
+        problem.rows_before_pruning,
+        opt.max_violation.max(0.0),
     );
+    for c in opt.active() {
+        opt_text.push_str(&match c {
+            Constraint::Alpha(r) | Constraint::Phi(r) => {
+                let (rho, z) = problem.row_point(r);
+                let which = if matches!(c, Constraint::Alpha(_)) {
+                    "σ(δα)"
+                } else {
+                    "σ(δφ)"
+                };
+                format!("  {which} at ρ = {rho:.2} mm, z = {z:.2} mm;")
+            }
+            Constraint::Upper(k) => format!("  {} = sup;", KINDS[k]),
+        });
+    }
+    opt_text.push('\n');
     if args.method == Method::Optimum {
         return Ok(Report {
             json: opt_json,

@@ -58,8 +58,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Sensitivity { grid, csv } => {
             let r = analysis::sensitivity(&design, &grid, csv)?;
             if csv && !cli.json {
-                print!("{}", r.text);
-                return Ok(());
+                return emit(&r.text);
             }
             r
         }
@@ -100,11 +99,22 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     if cli.json {
         check_finite(&report.json)?;
-        println!("{}", serde_json::to_string_pretty(&report.json)?);
+        emit(&(serde_json::to_string_pretty(&report.json)? + "\n"))
     } else {
-        print!("{}", report.text);
+        emit(&report.text)
     }
-    Ok(())
+}
+
+/// Writes a finished report to stdout. A reader that went away (`| head`, a closed pipe)
+/// is not an error: the output is simply not wanted any more, so this returns quietly.
+pub fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(anyhow!("writing to stdout: {e}")),
+    }
 }
 
 /// The design of `--design`, or the embedded default.

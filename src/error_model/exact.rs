@@ -1,4 +1,4 @@
-//! The exact perturbed model (MODEL.md §4): the six strut-closure equations solved by
+//! The exact perturbed model (docs/model.md §4): the six strut-closure equations solved by
 //! Newton's method for the platform's displacement `Δr` and rotation `θ` at fixed motor
 //! angles. This is the ground truth the first-order maps are tested against.
 //!
@@ -11,12 +11,12 @@ use crate::kinematics::{Configuration, SIGMA, Vec3};
 use nalgebra::{Rotation3, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
-/// Residual below which the closure counts as solved, mm (MODEL.md §4).
+/// Residual below which the closure counts as solved, mm (docs/model.md §4).
 pub const RESIDUAL_TOL_MM: f64 = 1e-12;
-/// Newton iterations before giving up (MODEL.md §4).
+/// Newton iterations before giving up (docs/model.md §4).
 pub const MAX_ITERATIONS: usize = 50;
 
-/// The 20 primitive errors of one chain (MODEL.md §4), in µm / µrad, local frame.
+/// The 20 primitive errors of one chain (docs/model.md §4), in µm / µrad, local frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ChainPrimitives {
@@ -65,11 +65,22 @@ pub struct PrimitiveErrors {
 /// Why the exact model could not be solved, or its input is bad.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ExactError {
-    /// Newton's method did not reach the residual tolerance.
+    /// Newton's method used every iteration without reaching the residual tolerance.
     #[error(
         "exact solver did not converge in {iterations} iterations (residual {residual_mm:.3e} mm)"
     )]
     NotConverged { iterations: usize, residual_mm: f64 },
+    /// A residual became NaN or infinite (errors so large that the geometry overflows).
+    #[error(
+        "exact solver stopped at iteration {iteration}: the closure residual is not a finite number (are the errors physically sized?)"
+    )]
+    NonFiniteResidual { iteration: usize },
+    /// The closure equations' Jacobian is singular at the current iterate, so no Newton
+    /// step exists (e.g. the two struts of a parallelogram coincide).
+    #[error(
+        "exact solver stopped at iteration {iteration}: the closure Jacobian is singular (residual {residual_mm:.3e} mm)"
+    )]
+    SingularJacobian { iteration: usize, residual_mm: f64 },
     /// A primitive error is NaN or infinite.
     #[error("primitive error '{field}' = {value} is not a finite number")]
     NotFinite { field: String, value: f64 },
@@ -174,7 +185,7 @@ impl PrimitiveErrors {
         Ok(parsed)
     }
 
-    /// The 48 lumped source values (MODEL.md §5) of these primitives, user units, in the
+    /// The 48 lumped source values (docs/model.md §5) of these primitives, user units, in the
     /// position map's order: `Δla = (Δl2_1 + Δl2_2)/2`, `Δb`, `Δa`, `Δl1`, `u_B`, then
     /// `Δld = Δl2_1 − Δl2_2`, `Δg = δe_C − δe_A`, `c = u_B + u_C − u_A`.
     pub fn sources(&self) -> [f64; N_SOURCES] {
@@ -282,7 +293,7 @@ pub fn rotation_vector(rot: &Rotation3<f64>) -> Vec3 {
     }
 }
 
-/// Solves the six closure equations `|A_ij − C_ij| = l2_i + Δl2_ij` (MODEL.md §4) by
+/// Solves the six closure equations `|A_ij − C_ij| = l2_i + Δl2_ij` (docs/model.md §4) by
 /// Newton's method from `(Δr, θ) = (0, 0)`, with the analytic Jacobian of a left-multiplied
 /// rotation update.
 pub fn solve(
@@ -290,12 +301,24 @@ pub fn solve(
     config: &Configuration,
     errors: &PrimitiveErrors,
 ) -> Result<ExactSolution, ExactError> {
+    solve_limited(design, config, errors, MAX_ITERATIONS)
+}
+
+/// [`solve`] with at most `max_iterations` Newton steps. It stops with the reason: the
+/// residual tolerance reached (`Ok`), a non-finite residual, a singular Jacobian, or the
+/// iteration limit.
+pub fn solve_limited(
+    design: &Design,
+    config: &Configuration,
+    errors: &PrimitiveErrors,
+    max_iterations: usize,
+) -> Result<ExactSolution, ExactError> {
     errors.validate()?;
     let ch = perturbed(design, config, errors);
     let mut dr = Vec3::zeros();
     let mut rot = Rotation3::identity();
     let mut residual = f64::INFINITY;
-    for iteration in 0..=MAX_ITERATIONS {
+    for iteration in 0..=max_iterations {
         let mut f = SVector::<f64, 6>::zeros();
         let mut jac = SMatrix::<f64, 6, 6>::zeros();
         for i in 0..3 {
@@ -315,7 +338,7 @@ pub fn solve(
         }
         residual = f.amax();
         if !residual.is_finite() {
-            break;
+            return Err(ExactError::NonFiniteResidual { iteration });
         }
         if residual <= RESIDUAL_TOL_MM {
             let frame = &config.frame;
@@ -325,17 +348,31 @@ pub fn solve(
                 iterations: iteration,
             });
         }
-        if iteration == MAX_ITERATIONS {
+        if iteration == max_iterations {
             break;
         }
-        let Some(step) = jac.lu().solve(&(-f)) else {
-            break;
+        let singular = ExactError::SingularJacobian {
+            iteration,
+            residual_mm: residual,
+        };
+        let lu = jac.lu();
+        // A pivot at rounding level of the largest one: the step would be noise.
+        let pivots = lu.u().diagonal().map(f64::abs);
+        if !(pivots.min() > SINGULAR_PIVOT * pivots.max()) {
+            return Err(singular);
+        }
+        let Some(step) = lu.solve(&(-f)).filter(|s| s.iter().all(|v| v.is_finite())) else {
+            return Err(singular);
         };
         dr += step.fixed_rows::<3>(0);
         rot = Rotation3::new(step.fixed_rows::<3>(3).into_owned()) * rot;
     }
     Err(ExactError::NotConverged {
-        iterations: MAX_ITERATIONS,
+        iterations: max_iterations,
         residual_mm: residual,
     })
 }
+
+/// Smallest pivot of the closure Jacobian's LU, relative to the largest, that still counts
+/// as regular.
+const SINGULAR_PIVOT: f64 = 1e-13;

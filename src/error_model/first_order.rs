@@ -1,4 +1,4 @@
-//! First-order error maps (MODEL.md §5, the article's vector-chain method).
+//! First-order error maps (docs/model.md §5, the article's vector-chain method).
 //!
 //! Everything is computed on the configuration's local components `(r̂, t̂, ẑ)`, which do
 //! not depend on θ0, and returned in user units: rows are µrad (orientation) or µm
@@ -17,7 +17,7 @@ pub type PositionOnlyMap = SMatrix<f64, 3, N_POSITION>;
 /// `J_r`: 3 × 48, position error per source (position sources then orientation sources).
 pub type PositionMap = SMatrix<f64, 3, N_SOURCES>;
 
-/// Condition number above which `A_θ` or `W` is singular (MODEL.md §5).
+/// Condition number above which `A_θ` or `W` is singular (docs/model.md §5).
 pub const SINGULAR_CONDITION: f64 = 1e8;
 
 /// Why the maps do not exist.
@@ -142,7 +142,7 @@ fn position_solve(config: &Configuration) -> Result<PositionSolve, FirstOrderErr
 }
 
 impl OrientationMaps {
-    /// `J_θ` and `J_rθ J_θ` at a configuration (MODEL.md §5), without the 33
+    /// `J_θ` and `J_rθ J_θ` at a configuration (docs/model.md §5), without the 33
     /// position-only columns.
     pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
         let orientation = orientation_map(design, config)?;
@@ -155,7 +155,7 @@ impl OrientationMaps {
 }
 
 impl ErrorMaps {
-    /// Computes `J_θ`, `J_rr`, `J_rθ` and `J_r` at a configuration (MODEL.md §5).
+    /// Computes `J_θ`, `J_rr`, `J_rθ` and `J_r` at a configuration (docs/model.md §5).
     pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
         let g = &config.local;
         let orientation = orientation_map(design, config)?;
@@ -209,7 +209,7 @@ impl ErrorMaps {
     }
 
     /// Indices (into the 48-column order) of sources whose column is zero at this
-    /// configuration: every entry `≤ 1e-12 ×` the map's largest entry (MODEL.md §5). A
+    /// configuration: every entry `≤ 1e-12 ×` the map's largest entry (docs/model.md §5). A
     /// position source is judged on `J_r`, an orientation source on both `J_θ` and `J_r`.
     pub fn zero_columns(&self) -> [bool; N_SOURCES] {
         let tol_r = 1e-12 * self.position.amax();

@@ -1,4 +1,4 @@
-//! The error model: source names and order, the first-order maps of MODEL.md §5 and the
+//! The error model: source names and order, the first-order maps of docs/model.md §5 and the
 //! exact perturbed closure of §4.
 
 pub mod exact;

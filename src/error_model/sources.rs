@@ -1,4 +1,4 @@
-//! Error-source names and their order (INTERFACE.md "Source names", MODEL.md §5, §7).
+//! Error-source names and their order (docs/cli.md "Source names", docs/model.md §5, §7).
 
 /// Number of orientation sources (5 per chain).
 pub const N_ORIENTATION: usize = 15;
@@ -58,7 +58,7 @@ pub fn source_unit(k: usize) -> &'static str {
     if is_angle_source(k) { "µrad" } else { "µm" }
 }
 
-/// The nine allocation kinds (MODEL.md §7), in INTERFACE.md's order.
+/// The nine allocation kinds (docs/model.md §7), in docs/cli.md's order.
 pub const KINDS: [&str; 9] = [
     "dld12", "dg12", "c12_r", "c12_t", "dld3", "dg3", "c3_r", "c3_t", "c3_z",
 ];

@@ -2,7 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-/// Camera presets (INTERFACE.md `--view`).
+/// Camera presets (docs/cli.md `--view`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ViewPreset {
     Iso,

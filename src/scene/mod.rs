@@ -123,7 +123,7 @@ struct Sizes {
 }
 
 impl Scene {
-    /// Builds the mechanism's parts at a configuration (MODEL.md §1 joint points); joints
+    /// Builds the mechanism's parts at a configuration (docs/model.md §1 joint points); joints
     /// whose β is beyond its limit are drawn in the warning colour.
     pub fn new(design: &Design, config: &Configuration, ring: Option<RingField>) -> Self {
         let g = config.world();

@@ -1,5 +1,5 @@
 //! The field shown on the workspace ring: a function of (ρ, z) only, sampled on a grid of
-//! the task section (MODEL.md §6).
+//! the task section (docs/model.md §6).
 
 use crate::analysis::sensitivity::{self, KindGrid, N_KINDS, PoseField};
 use crate::analysis::workspace::GridSize;
@@ -25,7 +25,7 @@ pub enum FieldError {
     #[error("--map '{0}': expected alpha, phi, position or source:NAME")]
     Unknown(String),
     #[error(
-        "--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; see INTERFACE.md)"
+        "--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; `fullcircle sensitivity` lists all 48)"
     )]
     UnknownSource(String),
 }

@@ -1,4 +1,4 @@
-//! The article's genetic algorithm for the allocation (MODEL.md §7, Table 3 settings).
+//! The article's genetic algorithm for the allocation (docs/model.md §7, Table 3 settings).
 //!
 //! Real-coded on `log σ` (the feasible region is a tiny corner of the σ box), binary
 //! tournaments under the feasibility rules (feasible beats infeasible; among feasible the
@@ -127,7 +127,8 @@ impl Ga<'_> {
             let lambda = lambda * (1.0 - 1e-12);
             for s in sigma.iter_mut() {
                 let scaled = *s * lambda;
-                exact &= scaled <= p.sigma_upper;
+                // Clipping at either end of the box changes the maxima.
+                exact &= scaled <= p.sigma_upper && scaled.ln() >= self.lo;
                 *s = scaled.min(p.sigma_upper);
             }
             // Both maxima are homogeneous of degree 1 in σ.

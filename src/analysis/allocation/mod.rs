@@ -1,16 +1,23 @@
-//! Tolerance allocation (MODEL.md §7): minimise `f = Σ_k s_k / σ_k²` subject to
+//! Tolerance allocation (docs/model.md §7): minimise `f = Σ_k s_k / σ_k²` subject to
 //! `max_p σ(δα)(p) ≤ [σ_α]`, `max_p σ(δφ)(p) ≤ [σ_φ]`, `0 < σ_k ≤ sup`.
 //!
-//! [`Problem`] holds the constraint rows (squared sensitivities per kind, dominated rows
-//! pruned); [`ga`] is the article's genetic algorithm and [`optimum`] the certified global
-//! optimum of the convex form in `x_k = σ_k²`.
+//! [`Problem`] holds the constraint rows (squared sensitivities per kind, one row per
+//! reachable node) under envelope trees ([`rows::RowSet`]) that give the exact maximum over
+//! every row in sub-linear time; [`ga`] is the article's genetic algorithm and [`optimum`]
+//! the certified global optimum of the convex form in `x_k = σ_k²`.
 
 pub mod ga;
 pub mod optimum;
+pub mod rows;
 
 use super::sensitivity::{KindGrid, N_KINDS};
+use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
+use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::sources::{KINDS, kind_index, kind_is_angle};
+use crate::kinematics::{self, Pose};
+use rayon::prelude::*;
+use rows::{Row, RowSet};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -18,10 +25,10 @@ use std::path::Path;
 /// The allocation problem over a grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Problem {
-    /// Orientation-tilt rows `M^α_p` (non-dominated only), µrad² per µm² or µrad².
-    pub alpha_rows: Vec<[f64; N_KINDS]>,
-    /// Spin rows `M^φ_p` (non-dominated only).
-    pub phi_rows: Vec<[f64; N_KINDS]>,
+    /// Orientation-tilt rows `M^α_p` of the reachable nodes, µrad² per µm² or µrad².
+    pub alpha: RowSet,
+    /// Spin rows `M^φ_p`.
+    pub phi: RowSet,
     /// `[σ_α]`, µrad.
     pub sigma_alpha_max: f64,
     /// `[σ_φ]`, µrad.
@@ -32,116 +39,80 @@ pub struct Problem {
     pub cost_weights: [f64; N_KINDS],
     /// Kinds whose rows are all zero (no first-order effect on δα or δφ).
     pub inert: [bool; N_KINDS],
-    /// Rows before pruning (both families).
+    /// Rows of both families (two per reachable node).
     pub rows_before_pruning: usize,
-    alpha_cols: Columns,
-    phi_cols: Columns,
+    /// The grid the rows come from.
+    pub grid: TaskGrid,
+    /// The grid node (ρ-major index) of each row; the same for both families.
+    pub node_of_row: Vec<u32>,
 }
 
-/// Constraint rows grouped in runs of neighbouring grid nodes, each group with its
-/// componentwise maximum (envelope). `max_p M_p · x` is exact branch and bound: a group is
-/// scanned only when its envelope's value exceeds the best row found so far, and since
-/// neighbouring nodes have similar rows, few groups are.
-#[derive(Debug, Clone, PartialEq)]
-struct Columns {
-    rows: Vec<[f64; N_KINDS]>,
-    envelopes: Vec<[f64; N_KINDS]>,
-}
-
-const GROUP: usize = 16;
-
-impl Columns {
-    fn new(rows: &[[f64; N_KINDS]]) -> Self {
-        let envelopes = rows
-            .chunks(GROUP)
-            .map(|g| {
-                let mut e = [0.0f64; N_KINDS];
-                for r in g {
-                    for k in 0..N_KINDS {
-                        e[k] = e[k].max(r[k]);
-                    }
-                }
-                e
-            })
-            .collect();
-        Self {
-            rows: rows.to_vec(),
-            envelopes,
-        }
-    }
-
-    /// `max_p Σ_k M_pk x_k` (0 for no rows), exactly.
-    fn max_dot(&self, x: &[f64; N_KINDS]) -> f64 {
-        let dot = |r: &[f64; N_KINDS]| -> f64 { r.iter().zip(x).map(|(a, b)| a * b).sum() };
-        let bounds: Vec<f64> = self.envelopes.iter().map(dot).collect();
-        let Some(first) = (0..bounds.len()).max_by(|a, b| bounds[*a].total_cmp(&bounds[*b])) else {
-            return 0.0;
-        };
-        let scan = |g: usize, best: f64| -> f64 {
-            let end = (g * GROUP + GROUP).min(self.rows.len());
-            self.rows[g * GROUP..end]
-                .iter()
-                .map(dot)
-                .fold(best, f64::max)
-        };
-        let mut best = scan(first, 0.0);
-        for (g, ub) in bounds.iter().enumerate() {
-            if *ub > best && g != first {
-                best = scan(g, best);
-            }
-        }
-        best
-    }
-}
-
-/// Drops rows dominated by another row (every entry ≤ the other's): for `x ≥ 0` such a row
-/// can never be the binding one, so the maximum over the kept rows is the maximum over all.
-pub fn prune_dominated(rows: &[[f64; N_KINDS]]) -> Vec<[f64; N_KINDS]> {
-    let mut order: Vec<usize> = (0..rows.len()).collect();
-    // Larger sums first: a dominating row has a sum at least as large.
-    order.sort_by(|&a, &b| {
-        let sa: f64 = rows[a].iter().sum();
-        let sb: f64 = rows[b].iter().sum();
-        sb.total_cmp(&sa).then(a.cmp(&b))
-    });
-    let mut kept: Vec<usize> = Vec::new();
-    for &i in &order {
-        let r = &rows[i];
-        let dominated = kept
-            .iter()
-            .any(|&k| rows[k].iter().zip(r).all(|(a, b)| a >= b));
-        if !dominated {
-            kept.push(i);
-        }
-    }
-    // Back in grid order, so neighbouring nodes stay neighbours.
-    kept.sort_unstable();
-    kept.into_iter().map(|i| rows[i]).collect()
-}
+/// Most grid nodes an allocation accepts: its rows take 144 bytes a node, twice over while
+/// they are gathered, which keeps the peak well under 1 GiB.
+pub const MAX_ALLOCATION_NODES: usize = 2_000_000;
 
 impl Problem {
     /// The problem of a design's allocation settings over the rows of a kind grid.
     pub fn new(design: &Design, kinds: &KindGrid) -> Self {
-        let rows: Vec<_> = kinds.rows.iter().flatten().collect();
-        let alpha: Vec<_> = rows.iter().map(|r| r.alpha).collect();
-        let phi: Vec<_> = rows.iter().map(|r| r.phi).collect();
+        let mut nodes = Vec::new();
+        let mut alpha = Vec::new();
+        let mut phi = Vec::new();
+        for (k, r) in kinds.rows.iter().enumerate() {
+            if let Some(r) = r {
+                nodes.push(k as u32);
+                alpha.push(r.alpha);
+                phi.push(r.phi);
+            }
+        }
+        Self::from_rows(design, kinds.grid, nodes, alpha, phi)
+    }
+
+    /// The problem over a grid, computed node by node without keeping anything but the two
+    /// rows of each reachable node (what `allocate` uses on large grids).
+    pub fn compute(design: &Design, size: GridSize) -> Self {
+        let grid = TaskGrid::new(design, size);
+        let (nodes, (alpha, phi)): (Vec<u32>, (Vec<Row>, Vec<Row>)) = (0..size.nodes())
+            .into_par_iter()
+            .with_min_len(256)
+            .filter_map(|k| {
+                let (rho, z) = grid.point(k);
+                let config = kinematics::inverse(
+                    design,
+                    Pose {
+                        theta0: 0.0,
+                        rho,
+                        z,
+                    },
+                )
+                .ok()?;
+                let maps = OrientationMaps::new(design, &config).ok()?;
+                let r = super::sensitivity::KindRows::of(&maps);
+                Some((k as u32, (r.alpha, r.phi)))
+            })
+            .unzip();
+        Self::from_rows(design, grid, nodes, alpha, phi)
+    }
+
+    fn from_rows(
+        design: &Design,
+        grid: TaskGrid,
+        node_of_row: Vec<u32>,
+        alpha: Vec<Row>,
+        phi: Vec<Row>,
+    ) -> Self {
         let a = &design.allocation;
-        let max_entry = rows
-            .iter()
-            .flat_map(|r| r.alpha.iter().chain(r.phi.iter()))
-            .fold(0.0f64, |m, v| m.max(*v));
-        let inert = std::array::from_fn(|k| {
-            rows.iter()
-                .all(|r| r.alpha[k] <= 1e-24 * max_entry && r.phi[k] <= 1e-24 * max_entry)
-        });
-        let alpha_rows = prune_dominated(&alpha);
-        let phi_rows = prune_dominated(&phi);
+        let alpha = RowSet::new(alpha);
+        let phi = RowSet::new(phi);
+        let (ea, ep) = (alpha.envelope(), phi.envelope());
+        let max_entry = ea.iter().chain(&ep).fold(0.0f64, |m, v| m.max(*v));
+        let inert =
+            std::array::from_fn(|k| ea[k] <= 1e-24 * max_entry && ep[k] <= 1e-24 * max_entry);
         Self {
             rows_before_pruning: alpha.len() + phi.len(),
-            alpha_cols: Columns::new(&alpha_rows),
-            phi_cols: Columns::new(&phi_rows),
-            alpha_rows,
-            phi_rows,
+            grid,
+            node_of_row,
+            alpha,
+            phi,
             sigma_alpha_max: a.sigma_alpha_max_urad,
             sigma_phi_max: a.sigma_phi_max_urad,
             sigma_upper: a.sigma_upper,
@@ -156,6 +127,21 @@ impl Problem {
         }
     }
 
+    /// The tilt rows `M^α_p`, in grid order (reachable nodes only).
+    pub fn alpha_rows(&self) -> &[Row] {
+        self.alpha.rows()
+    }
+
+    /// The spin rows `M^φ_p`.
+    pub fn phi_rows(&self) -> &[Row] {
+        self.phi.rows()
+    }
+
+    /// `(ρ, z)` in mm of the node behind row `row` (of either family).
+    pub fn row_point(&self, row: usize) -> (f64, f64) {
+        self.grid.point(self.node_of_row[row] as usize)
+    }
+
     /// `f = Σ s_k / σ_k²`.
     pub fn cost(&self, sigma: &[f64; N_KINDS]) -> f64 {
         sigma
@@ -168,10 +154,7 @@ impl Problem {
     /// `max_p σ(δα)(p)` and `max_p σ(δφ)(p)` for kind σ.
     pub fn max_sigmas(&self, sigma: &[f64; N_KINDS]) -> (f64, f64) {
         let x = sigma.map(|s| s * s);
-        (
-            self.alpha_cols.max_dot(&x).sqrt(),
-            self.phi_cols.max_dot(&x).sqrt(),
-        )
+        (self.alpha.max_dot(&x).sqrt(), self.phi.max_dot(&x).sqrt())
     }
 
     /// Total constraint violation (0 when feasible), in relative terms.
@@ -235,7 +218,7 @@ struct TolerancesFile {
     sigma: Option<BTreeMap<String, f64>>,
 }
 
-/// Parses a tolerances file (INTERFACE.md "Tolerances"): exactly one of `[tolerance]`
+/// Parses a tolerances file (docs/cli.md "Tolerances"): exactly one of `[tolerance]`
 /// (`±T = 3σ`) or `[sigma]`, keyed by the nine kinds. Returns σ per kind.
 pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], TolerancesError> {
     let err = |message: String| TolerancesError::File {
@@ -289,18 +272,6 @@ pub const ARTICLE_TABLE4_TOML: &str = include_str!("../../../assets/article-tabl
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn pruning_keeps_the_maximum() {
-        let rows = vec![
-            [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [2.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.5, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [2.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        ];
-        let kept = prune_dominated(&rows);
-        assert_eq!(kept.len(), 2);
-    }
 
     #[test]
     fn article_table4_parses() {

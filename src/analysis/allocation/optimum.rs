@@ -1,13 +1,26 @@
-//! The certified optimum of the allocation (MODEL.md §7, beyond the article).
+//! The certified optimum of the allocation (docs/model.md §7, beyond the article).
 //!
 //! With `x_k = σ_k²` the problem is `min Σ s_k / x_k` s.t. `M^α x ≤ [σ_α]²`,
 //! `M^φ x ≤ [σ_φ]²`, `x ≤ sup²`: a convex objective over a polyhedron. As a second-order
 //! cone programme in `(x, t)`: `min Σ s_k t_k` with `t_k x_k ≥ 1`, each written as
 //! `(t_k + x_k, t_k − x_k, 2) ∈ SOC₃`. Solved with Clarabel (interior point), which returns
 //! primal and dual solutions, so the result carries its duality gap.
+//!
+//! Only a few nodes near the task section's boundary are ever active, so the programme is
+//! solved by cutting planes: on a small working set of rows, then every row is scanned once
+//! (through the envelope trees, [`super::rows`]) for the ones the solution violates, the
+//! most violated join the set, and it is solved again; a few rounds settle it. The last
+//! solution satisfies every row and is optimal for a relaxation, hence optimal for the whole
+//! problem, and its dual (zero on the rows left out) is feasible for the whole dual, so the
+//! duality gap and the KKT conditions certify it over every row.
+//!
+//! Each kind's variable is scaled by the largest `x_k` the bounds allow it alone, so the
+//! solver sees numbers near 1 whatever the size of the bounds.
 
+use super::rows::{Row, RowSet};
 use super::{Evaluation, Problem};
 use crate::analysis::sensitivity::N_KINDS;
+use crate::error_model::sources::KINDS;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
@@ -16,16 +29,32 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 pub enum OptimumError {
     #[error("the convex solver could not be set up: {0}")]
     Setup(String),
-    #[error("the convex solver stopped with status {0}")]
-    Status(String),
+    /// The interior-point method stopped without a solution to its tolerances.
+    #[error(
+        "the convex solver stopped with status {status} after {iterations} iterations: the bounds [σ_α] = {sigma_alpha} µrad and [σ_φ] = {sigma_phi} µrad need σ between {sigma_low:.3e} and sigma_upper = {sigma_upper} (a spread of {spread:.1e}), too wide for the solver's precision; loosen the bounds or lower allocation.sigma_upper, or change length_cost / angle_cost to nearer 1"
+    )]
+    Numerical {
+        status: String,
+        iterations: u32,
+        sigma_alpha: f64,
+        sigma_phi: f64,
+        sigma_low: f64,
+        sigma_upper: f64,
+        spread: f64,
+    },
+    /// No row is reachable.
+    #[error("the allocation has no constraint row (no reachable node)")]
+    Empty,
+    #[error("constraint generation did not settle in {0} rounds")]
+    Rounds(usize),
 }
 
 /// Which constraint a dual multiplier belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Constraint {
-    /// `σ(δα)(p) ≤ [σ_α]` for kept row `p`.
+    /// `σ(δα)(p) ≤ [σ_α]` for row `p` of [`Problem::alpha_rows`].
     Alpha(usize),
-    /// `σ(δφ)(p) ≤ [σ_φ]` for kept row `p`.
+    /// `σ(δφ)(p) ≤ [σ_φ]` for row `p` of [`Problem::phi_rows`].
     Phi(usize),
     /// `σ_k ≤ sup`.
     Upper(usize),
@@ -35,12 +64,20 @@ pub enum Constraint {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Optimum {
     pub evaluation: Evaluation,
-    /// Every linear constraint with its multiplier (`λ ≥ 0`) and relative slack.
+    /// The linear constraints of the last working set with their multipliers (`λ ≥ 0`, for
+    /// the constraints written as `M_p · x ≤ b²` and `x_k ≤ sup²`) and relative slacks; every
+    /// other row has multiplier 0.
     pub multipliers: Vec<(Constraint, f64, f64)>,
-    /// Primal − dual objective.
+    /// Primal − dual objective, in cost units.
     pub duality_gap: f64,
-    /// Interior-point iterations.
+    /// Interior-point iterations, all rounds together.
     pub iterations: u32,
+    /// Cutting-plane rounds (solves).
+    pub rounds: usize,
+    /// Rows in the last working set (both families).
+    pub working_rows: usize,
+    /// The largest relative violation `M_p · x / b² − 1` over every row (≤ 1e-9).
+    pub max_violation: f64,
 }
 
 impl Optimum {
@@ -54,6 +91,139 @@ impl Optimum {
     }
 }
 
+/// Relative violation above which a row joins the working set.
+const VIOLATION_TOL: f64 = 1e-9;
+/// Rows added per family per round (the most violated).
+const ADD_PER_ROUND: usize = 16;
+/// Rounds before giving up.
+const MAX_ROUNDS: usize = 100;
+
+/// The rows that are largest for a few directions `x` (unit vectors, all ones): the
+/// starting working set.
+pub fn seed_rows(rows: &RowSet) -> Vec<usize> {
+    let mut dirs: Vec<Row> = (0..N_KINDS)
+        .map(|k| std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 }))
+        .collect();
+    dirs.push([1.0; N_KINDS]);
+    let mut out: Vec<usize> = dirs
+        .iter()
+        .filter_map(|x| rows.argmax(x).map(|(i, _)| i))
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// Rows violated at `x` by more than [`VIOLATION_TOL`] and not in the working set, most
+/// violated first (at most `n`), and the largest relative violation over every row.
+fn violated(rows: &RowSet, x: &Row, bound: f64, work: &[bool], n: usize) -> (Vec<usize>, f64) {
+    let b = bound * bound;
+    let worst = rows.max_dot(x) / b - 1.0;
+    let mut v: Vec<(usize, f64)> = rows
+        .above(x, b * (1.0 + VIOLATION_TOL))
+        .into_iter()
+        .filter(|(i, _)| !work[*i])
+        .collect();
+    v.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+    (v.into_iter().take(n).map(|(i, _)| i).collect(), worst)
+}
+
+/// The certified optimum, starting from [`seed_rows`].
+pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
+    solve_from(
+        problem,
+        &seed_rows(&problem.alpha),
+        &seed_rows(&problem.phi),
+    )
+}
+
+/// The certified optimum by constraint generation from the working sets `start_alpha` and
+/// `start_phi` (row indices; out-of-range ones are ignored). The result does not depend on
+/// them beyond the solver's tolerances; with every row given it is one full solve.
+pub fn solve_from(
+    problem: &Problem,
+    start_alpha: &[usize],
+    start_phi: &[usize],
+) -> Result<Optimum, OptimumError> {
+    if problem.alpha.is_empty() && problem.phi.is_empty() {
+        return Err(OptimumError::Empty);
+    }
+    let mut in_a = vec![false; problem.alpha.len()];
+    let mut in_p = vec![false; problem.phi.len()];
+    let mut work_a = Vec::new();
+    let mut work_p = Vec::new();
+    let add = |work: &mut Vec<usize>, flags: &mut [bool], idx: &[usize]| {
+        for &i in idx {
+            if i < flags.len() && !flags[i] {
+                flags[i] = true;
+                work.push(i);
+            }
+        }
+    };
+    add(&mut work_a, &mut in_a, start_alpha);
+    add(&mut work_p, &mut in_p, start_phi);
+    let scale = Scale::of(problem);
+    let mut iterations = 0;
+    for round in 1..=MAX_ROUNDS {
+        let mut o = solve_subset(problem, &scale, &work_a, &work_p)?;
+        iterations += o.iterations;
+        let x = o.evaluation.sigma.map(|s| s * s);
+        let (va, wa) = violated(
+            &problem.alpha,
+            &x,
+            problem.sigma_alpha_max,
+            &in_a,
+            ADD_PER_ROUND,
+        );
+        let (vp, wp) = violated(
+            &problem.phi,
+            &x,
+            problem.sigma_phi_max,
+            &in_p,
+            ADD_PER_ROUND,
+        );
+        if va.is_empty() && vp.is_empty() {
+            o.iterations = iterations;
+            o.rounds = round;
+            o.working_rows = work_a.len() + work_p.len();
+            o.max_violation = wa.max(wp);
+            return Ok(o);
+        }
+        add(&mut work_a, &mut in_a, &va);
+        add(&mut work_p, &mut in_p, &vp);
+    }
+    Err(OptimumError::Rounds(MAX_ROUNDS))
+}
+
+/// Per-kind variable scales `γ_k`: the largest `x_k` that the bounds allow kind `k` alone,
+/// `min(sup², [σ_α]²/max_p M^α_pk, [σ_φ]²/max_p M^φ_pk)`; the solver works on `y = x/γ`,
+/// whose entries lie in (0, 1], and on the cost divided by `W = Σ s_k/γ_k`.
+struct Scale {
+    gamma: Row,
+    w: f64,
+}
+
+impl Scale {
+    fn of(problem: &Problem) -> Self {
+        let (ea, ep) = (problem.alpha.envelope(), problem.phi.envelope());
+        let sup2 = problem.sigma_upper * problem.sigma_upper;
+        let gamma: Row = std::array::from_fn(|k| {
+            let mut g = sup2;
+            if ea[k] > 0.0 {
+                g = g.min(problem.sigma_alpha_max.powi(2) / ea[k]);
+            }
+            if ep[k] > 0.0 {
+                g = g.min(problem.sigma_phi_max.powi(2) / ep[k]);
+            }
+            g
+        });
+        let w = (0..N_KINDS)
+            .map(|k| problem.cost_weights[k] / gamma[k])
+            .sum();
+        Self { gamma, w }
+    }
+}
+
 /// The constraint matrix in triplet form, with a label per linear row.
 #[derive(Default)]
 struct Triplets {
@@ -62,140 +232,73 @@ struct Triplets {
     vals: Vec<f64>,
     b: Vec<f64>,
     labels: Vec<Constraint>,
+    /// Factor from the scaled row's multiplier to the original constraint's.
+    to_original: Vec<f64>,
     row: usize,
 }
 
 impl Triplets {
-    /// Rows `r · x ≤ bound²`, labelled by `label(index)`.
-    fn linear(&mut self, rows: &[[f64; N_KINDS]], bound: f64, label: impl Fn(usize) -> Constraint) {
-        for (p, r) in rows.iter().enumerate() {
-            for (k, v) in r.iter().enumerate() {
-                if *v != 0.0 {
-                    self.ri.push(self.row);
-                    self.ci.push(k);
-                    self.vals.push(*v);
-                }
+    /// The row `a · y ≤ rhs` (nonzero entries only).
+    fn linear(&mut self, a: &Row, rhs: f64, label: Constraint, to_original: f64) {
+        for (k, v) in a.iter().enumerate() {
+            if *v != 0.0 {
+                self.ri.push(self.row);
+                self.ci.push(k);
+                self.vals.push(*v);
             }
-            self.b.push(bound * bound);
-            self.labels.push(label(p));
-            self.row += 1;
         }
+        self.b.push(rhs);
+        self.labels.push(label);
+        self.to_original.push(to_original);
+        self.row += 1;
     }
 }
 
-/// The rows of a family that are largest for a few directions `x` (unit vectors, all
-/// ones): the starting working set.
-fn seed_rows(rows: &[[f64; N_KINDS]]) -> Vec<usize> {
-    let mut dirs: Vec<[f64; N_KINDS]> = (0..N_KINDS)
-        .map(|k| std::array::from_fn(|j| if j == k { 1.0 } else { 0.0 }))
-        .collect();
-    dirs.push([1.0; N_KINDS]);
-    let mut out: Vec<usize> = dirs
-        .iter()
-        .filter_map(|x| argmax(rows, x).map(|(i, _)| i))
-        .collect();
-    out.sort_unstable();
-    out.dedup();
-    out
-}
-
-fn dot(r: &[f64; N_KINDS], x: &[f64; N_KINDS]) -> f64 {
-    r.iter().zip(x).map(|(a, b)| a * b).sum()
-}
-
-fn argmax(rows: &[[f64; N_KINDS]], x: &[f64; N_KINDS]) -> Option<(usize, f64)> {
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| (i, dot(r, x)))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// Rows violated at `x` by more than a relative 1e-9, most violated first (at most `n`).
-fn violated(
-    rows: &[[f64; N_KINDS]],
-    x: &[f64; N_KINDS],
-    bound: f64,
-    work: &[usize],
-    n: usize,
-) -> Vec<usize> {
-    let b = bound * bound;
-    let mut v: Vec<(usize, f64)> = rows
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| !work.contains(i))
-        .map(|(i, r)| (i, dot(r, x) / b - 1.0))
-        .filter(|(_, e)| *e > 1e-9)
-        .collect();
-    v.sort_by(|a, b| b.1.total_cmp(&a.1));
-    v.into_iter().take(n).map(|(i, _)| i).collect()
-}
-
-/// Solves the convex form to high accuracy by constraint generation: the SOCP is solved
-/// on a working set of grid rows, every row is checked at its solution, and the most
-/// violated rows join the set until none is violated. The last solution is feasible for
-/// every row and optimal for a relaxation, hence optimal for the whole problem; its dual
-/// (zero on the rows left out) certifies the gap.
-pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
-    let mut work_a = seed_rows(&problem.alpha_rows);
-    let mut work_p = seed_rows(&problem.phi_rows);
-    let mut iterations = 0;
-    for _ in 0..100 {
-        let mut o = solve_subset(problem, &work_a, &work_p)?;
-        iterations += o.iterations;
-        let x = o.evaluation.sigma.map(|s| s * s);
-        let va = violated(
-            &problem.alpha_rows,
-            &x,
-            problem.sigma_alpha_max,
-            &work_a,
-            16,
-        );
-        let vp = violated(&problem.phi_rows, &x, problem.sigma_phi_max, &work_p, 16);
-        if va.is_empty() && vp.is_empty() {
-            o.iterations = iterations;
-            return Ok(o);
-        }
-        work_a.extend(va);
-        work_p.extend(vp);
-    }
-    Err(OptimumError::Status(
-        "constraint generation did not settle in 100 rounds".into(),
-    ))
-}
-
-/// The SOCP on the rows `rows_a` of `M^α` and `rows_p` of `M^φ`.
+/// The SOCP on the rows `rows_a` of `M^α` and `rows_p` of `M^φ`, in scaled variables.
 fn solve_subset(
     problem: &Problem,
+    scale: &Scale,
     rows_a: &[usize],
     rows_p: &[usize],
 ) -> Result<Optimum, OptimumError> {
     let n = N_KINDS;
-    // Variables z = [x_0..x_8, t_0..t_8].
+    let g = &scale.gamma;
+    // Variables z = [y_0..y_8, t_0..t_8]; cost Σ (s_k/γ_k)/W · t_k with t_k y_k ≥ 1.
     let nvar = 2 * n;
     let mut q = vec![0.0; nvar];
-    q[n..].copy_from_slice(&problem.cost_weights);
+    for k in 0..n {
+        q[n + k] = problem.cost_weights[k] / g[k] / scale.w;
+    }
     let p = CscMatrix::zeros((nvar, nvar));
 
+    // A row M_p · x ≤ b² reads (M_pk γ_k / b²) · y ≤ 1; its multiplier z maps back to
+    // λ = z W / b² for the original constraint (the cost was divided by W).
     let mut t = Triplets::default();
-    let pick =
-        |rows: &[[f64; N_KINDS]], idx: &[usize]| idx.iter().map(|i| rows[*i]).collect::<Vec<_>>();
-    t.linear(
-        &pick(&problem.alpha_rows, rows_a),
-        problem.sigma_alpha_max,
-        |j| Constraint::Alpha(rows_a[j]),
-    );
-    t.linear(
-        &pick(&problem.phi_rows, rows_p),
-        problem.sigma_phi_max,
-        |j| Constraint::Phi(rows_p[j]),
-    );
+    let families = [
+        (problem.alpha.rows(), rows_a, problem.sigma_alpha_max, true),
+        (problem.phi.rows(), rows_p, problem.sigma_phi_max, false),
+    ];
+    for (rows, idx, bound, is_alpha) in families {
+        let b2 = bound * bound;
+        for &i in idx {
+            let a: Row = std::array::from_fn(|k| rows[i][k] * g[k] / b2);
+            let label = if is_alpha {
+                Constraint::Alpha(i)
+            } else {
+                Constraint::Phi(i)
+            };
+            t.linear(&a, 1.0, label, scale.w / b2);
+        }
+    }
+    let sup2 = problem.sigma_upper * problem.sigma_upper;
     for k in 0..n {
         let mut unit = [0.0; N_KINDS];
         unit[k] = 1.0;
-        t.linear(&[unit], problem.sigma_upper, |_| Constraint::Upper(k));
+        // x_k ≤ sup² reads y_k ≤ sup²/γ_k; λ = ν W / γ_k.
+        t.linear(&unit, sup2 / g[k], Constraint::Upper(k), scale.w / g[k]);
     }
     let n_linear = t.row;
-    // SOC blocks: s = b − A z = (x_k + t_k, t_k − x_k, 2).
+    // SOC blocks: s = b − A z = (y_k + t_k, t_k − y_k, 2).
     for k in 0..n {
         let r = t.row;
         t.ri.extend([r, r, r + 1, r + 1]);
@@ -210,6 +313,7 @@ fn solve_subset(
         vals,
         b,
         labels,
+        to_original,
         row,
     } = t;
     let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
@@ -231,26 +335,44 @@ fn solve_subset(
         sol.status,
         SolverStatus::Solved | SolverStatus::AlmostSolved
     ) {
-        return Err(OptimumError::Status(format!("{:?}", sol.status)));
+        let sigma_low = g.iter().fold(f64::INFINITY, |m, v| m.min(*v)).sqrt();
+        return Err(OptimumError::Numerical {
+            status: format!("{:?}", sol.status),
+            iterations: sol.iterations,
+            sigma_alpha: problem.sigma_alpha_max,
+            sigma_phi: problem.sigma_phi_max,
+            sigma_low,
+            sigma_upper: problem.sigma_upper,
+            spread: problem.sigma_upper / sigma_low,
+        });
     }
-    let sigma: [f64; N_KINDS] = std::array::from_fn(|k| {
-        sol.x[k]
-            .clamp(f64::MIN_POSITIVE, problem.sigma_upper.powi(2))
-            .sqrt()
-    });
+    let sigma: [f64; N_KINDS] =
+        std::array::from_fn(|k| (sol.x[k] * g[k]).clamp(f64::MIN_POSITIVE, sup2).sqrt());
     let evaluation = problem.evaluate(sigma);
     let multipliers = labels
         .iter()
         .enumerate()
         .map(|(i, c)| {
             let slack = sol.s[i] / b[i];
-            (*c, sol.z[i].max(0.0), slack.max(0.0))
+            (*c, sol.z[i].max(0.0) * to_original[i], slack.max(0.0))
         })
         .collect();
     Ok(Optimum {
         evaluation,
         multipliers,
-        duality_gap: (sol.obj_val - sol.obj_val_dual).abs(),
+        duality_gap: scale.w * (sol.obj_val - sol.obj_val_dual).abs(),
         iterations: sol.iterations,
+        rounds: 1,
+        working_rows: rows_a.len() + rows_p.len(),
+        max_violation: 0.0,
     })
+}
+
+/// The name of a constraint for people: `sigma_alpha row 17`, `dld12 <= sup`.
+pub fn constraint_name(c: &Constraint) -> String {
+    match c {
+        Constraint::Alpha(p) => format!("sigma_alpha row {p}"),
+        Constraint::Phi(p) => format!("sigma_phi row {p}"),
+        Constraint::Upper(k) => format!("{} <= sup", KINDS[*k]),
+    }
 }

@@ -1,0 +1,137 @@
+//! The repository explains itself: every `docs/model.md §n` cited in the code exists as a
+//! numbered section of `docs/model.md`, and nothing points outside the repository.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs" || e == "wgsl") {
+            out.push(p);
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Section numbers of `## N. Title` headings.
+fn model_sections() -> BTreeSet<u32> {
+    let text = std::fs::read_to_string(root().join("docs/model.md")).unwrap();
+    text.lines()
+        .filter_map(|l| l.strip_prefix("## "))
+        .filter_map(|l| l.split_once(". "))
+        .filter_map(|(n, _)| n.parse().ok())
+        .collect()
+}
+
+/// Every `§n` (and `§n, §m`, `§n–§m` lists) after a `docs/model.md` citation on a line.
+fn cited(line: &str) -> Vec<u32> {
+    let mut out = Vec::new();
+    let mut rest = line;
+    while let Some(i) = rest.find("docs/model.md") {
+        rest = &rest[i + "docs/model.md".len()..];
+        // The citation runs over "§1", "§1, §2", "§2 and §3" …
+        let mut tail = rest;
+        loop {
+            let t = tail.trim_start_matches([' ', ',', '(']);
+            let t = t.strip_prefix("and ").unwrap_or(t);
+            let Some(t) = t.strip_prefix('§') else { break };
+            let digits: String = t.chars().take_while(char::is_ascii_digit).collect();
+            if digits.is_empty() {
+                break;
+            }
+            out.push(digits.parse().unwrap());
+            tail = &t[digits.len()..];
+            // A sub-section such as §7.2 cites section 7.
+            tail = tail.trim_start_matches(|c: char| c == '.' || c.is_ascii_digit());
+        }
+    }
+    out
+}
+
+#[test]
+fn every_cited_section_of_the_model_exists() {
+    let sections = model_sections();
+    for n in 1..=9 {
+        assert!(
+            sections.contains(&n),
+            "docs/model.md has no '## {n}.' section"
+        );
+    }
+    let mut files = Vec::new();
+    for dir in ["src", "tests", "benches", "shaders"] {
+        rust_files(&root().join(dir), &mut files);
+    }
+    let mut citations = 0;
+    // This file names the patterns it looks for.
+    files.retain(|f| !f.ends_with("tests/docs.rs"));
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        for (no, line) in text.lines().enumerate() {
+            for n in cited(line) {
+                citations += 1;
+                assert!(
+                    sections.contains(&n),
+                    "{}:{}: cites docs/model.md §{n}, which does not exist",
+                    f.display(),
+                    no + 1
+                );
+            }
+            // A bare "MODEL.md §n" would cite a file that is not in the repository.
+            let bare = line.replace("docs/model.md", "");
+            assert!(
+                !bare.contains("MODEL.md") && !bare.contains("INTERFACE.md"),
+                "{}:{}: cites a file outside the repository: {line}",
+                f.display(),
+                no + 1
+            );
+        }
+    }
+    assert!(citations > 30, "only {citations} citations found");
+}
+
+#[test]
+fn the_citation_scanner_reads_lists() {
+    assert_eq!(cited("see docs/model.md §1, §2 and §10."), vec![1, 2, 10]);
+    assert_eq!(cited("(docs/model.md §7.2)"), vec![7]);
+    assert_eq!(cited("no citation §3"), Vec::<u32>::new());
+}
+
+#[test]
+fn nothing_points_outside_the_repository() {
+    let mut files = Vec::new();
+    for dir in [
+        "src", "tests", "benches", "shaders", "assets", "docs", ".ci",
+    ] {
+        let d = root().join(dir);
+        if d.is_dir() {
+            rust_files(&d, &mut files);
+            for e in std::fs::read_dir(&d).unwrap() {
+                let p = e.unwrap().path();
+                if p.extension()
+                    .is_some_and(|x| x == "md" || x == "toml" || x == "csv")
+                    || p.file_name().is_some_and(|n| n == "run")
+                {
+                    files.push(p);
+                }
+            }
+        }
+    }
+    files.push(root().join("README.md"));
+    files.push(root().join("Cargo.toml"));
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        for needle in ["../shared", "shared/MODEL", "shared/INTERFACE"] {
+            assert!(
+                !text.contains(needle),
+                "{} refers to '{needle}' outside the repository",
+                f.display()
+            );
+        }
+    }
+}
