@@ -6,6 +6,7 @@ pub mod analysis;
 pub mod app;
 pub mod design;
 pub mod error_model;
+pub mod files;
 pub mod kinematics;
 pub mod render;
 pub mod scene;

@@ -132,33 +132,39 @@ fn ga_worker_completes_and_applies() {
 }
 
 #[test]
-fn ga_worker_cancels_and_new_run_replaces_old() {
+fn ga_worker_cancel_stops_the_run() {
     let mut s = AppState::new(Design::default());
     s.start_ga(1, || {});
-    s.start_ga(2, || {}); // cancels run 1
     s.worker.cancel();
+    // The thread answers the cancel within a generation: no result ever arrives.
     wait_until(&mut s, |s| {
         matches!(s.worker.status, WorkerStatus::Cancelled { .. })
     });
-    // Nothing to apply after a cancel.
+    std::thread::sleep(Duration::from_millis(300));
+    s.tick(0.0);
+    assert!(matches!(s.worker.status, WorkerStatus::Cancelled { .. }));
+    assert!(s.worker.result.is_none());
     assert!(!s.apply_ga_result());
 }
 
 #[test]
-fn result_for_a_changed_design_is_discarded() {
+fn a_design_change_cancels_the_run_and_nothing_applies() {
     let mut s = AppState::new(Design::default());
     s.start_ga(5, || {});
-    // Change the design while it runs: the run is cancelled, nothing applies.
     let mut d = Design::default();
     d.chain12.active_length = 330.0;
     s.editor.draft = d;
     assert!(s.apply_draft());
     assert_eq!(s.design_rev, 1);
-    wait_until(&mut s, |s| !s.worker.running());
-    std::thread::sleep(Duration::from_millis(50));
+    std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
-    assert!(s.worker.result_for(s.design_rev).is_none());
+    assert!(s.worker.result.is_none());
     assert!(!s.apply_ga_result());
+    // A run started for the new design applies to it.
+    s.start_ga(5, || {});
+    wait_until(&mut s, |s| s.worker.status == WorkerStatus::Done);
+    assert!(s.worker.result_for(1).is_some());
+    assert!(s.apply_ga_result());
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! shared kind independently), realises it on primitives (`Δld` as strut lengths `±Δld/2`,
 //! `Δg` as `δe_C`, `c` as `u_C`) and solves the exact model at every node. The random stream
 //! of sample `n` is ChaCha8 seeded with `seed` on stream `n`, so the result does not depend
-//! on the thread count.
+//! on the thread count. Statistics are streamed: memory is bounded by the node count and the
+//! quantile's tail, never by every sample of every node.
 
 use super::sensitivity::{KindGrid, N_KINDS, PoseField};
 use super::workspace::{GridSize, TaskGrid};
@@ -57,6 +58,15 @@ pub enum MonteCarloError {
     },
     #[error("the Monte Carlo run was cancelled")]
     Cancelled,
+    #[error(
+        "--samples {samples} on --grid {grid}: the run would hold about {mib} MiB, more than the {limit} MiB limit; use fewer samples or a smaller grid",
+        limit = MEMORY_LIMIT_BYTES >> 20
+    )]
+    Memory {
+        samples: usize,
+        grid: GridSize,
+        mib: usize,
+    },
 }
 
 /// The statistics of docs/model.md §8.
@@ -82,6 +92,8 @@ pub struct MonteCarloResult {
     pub bound_phi: f64,
     /// Both empirical maxima within `bound × (1 + 3/√(2N))`.
     pub ok: bool,
+    /// The run's own estimate of its peak memory, bytes ([`memory_estimate`]).
+    pub memory_bytes: usize,
 }
 
 /// Realises sample `n`'s draw on primitives.
@@ -119,14 +131,105 @@ pub fn sample_errors(sigma: &[f64; N_KINDS], seed: u64, n: usize) -> PrimitiveEr
     e
 }
 
-/// Nearest-rank quantile of a sorted slice.
-fn quantile(sorted: &[f64], q: f64) -> f64 {
+/// The largest values seen, at most `k` of them (a min-heap): enough for a nearest-rank
+/// upper quantile of a stream whose length is known, in `k` values of memory.
+#[derive(Debug, Clone)]
+struct TopK {
+    k: usize,
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<Ordered>>,
+}
+
+/// An `f64` ordered by `total_cmp` (the values here are finite and ≥ 0).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ordered(f64);
+impl Eq for Ordered {}
+impl PartialOrd for Ordered {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Ordered {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+impl TopK {
+    fn new(k: usize) -> Self {
+        Self {
+            k,
+            heap: std::collections::BinaryHeap::with_capacity(k),
+        }
+    }
+    fn push(&mut self, v: f64) {
+        if self.heap.len() < self.k {
+            self.heap.push(std::cmp::Reverse(Ordered(v)));
+        } else if let Some(mut min) = self.heap.peek_mut()
+            && v > min.0.0
+        {
+            *min = std::cmp::Reverse(Ordered(v));
+        }
+    }
+    /// The smallest kept value: the `k`-th largest of the stream.
+    fn kth_largest(&self) -> f64 {
+        self.heap.peek().map_or(0.0, |m| m.0.0)
+    }
+}
+
+/// The 99.73 % level of the quantiles.
+pub const QUANTILE: f64 = 0.9973;
+
+/// How many of the largest values of `n` give the nearest-rank `q` quantile exactly: the
+/// quantile is the value of rank `⌈q n⌉`, the `(n − ⌈q n⌉ + 1)`-th largest.
+pub fn top_count(n: usize, q: f64) -> usize {
+    let rank = ((q * n as f64).ceil() as usize).clamp(1, n);
+    n - rank + 1
+}
+
+/// Nearest-rank quantile of a sorted slice (the reference the streaming store is tested
+/// against).
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
     let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
     sorted[rank - 1]
 }
 
+/// Most memory a run may take for its per-node statistics and sample blocks.
+pub const MEMORY_LIMIT_BYTES: usize = 256 << 20;
+
+/// Samples drawn, realised and solved together (one block at every node).
+const BLOCK: usize = 4096;
+
+/// Bytes a run of `samples` on `nodes` nodes holds at its peak: per node four sums, the two
+/// top-`k` stores of the quantiles, the node's configuration and maps; and the block of
+/// realised errors.
+pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
+    let k = top_count(samples.max(1), QUANTILE);
+    let per_node = 2 * k * std::mem::size_of::<Ordered>()
+        + std::mem::size_of::<NodeStats>()
+        + std::mem::size_of::<(f64, f64, crate::kinematics::Configuration)>()
+        + std::mem::size_of::<crate::error_model::ErrorMaps>();
+    let block = samples.min(BLOCK) * (std::mem::size_of::<PrimitiveErrors>() + 15 * 8);
+    nodes * per_node + block
+}
+
+/// Per-node running statistics.
+struct NodeStats {
+    /// Σ |δα|², Σ θ_z², Σ |θ − θ_lin|², Σ |θ_lin|², in sample order.
+    sums: [f64; 4],
+    alpha: TopK,
+    phi: TopK,
+    /// The first sample whose exact solve failed here.
+    failed: Option<(usize, ExactError)>,
+}
+
 /// Runs the check for kind standard deviations `sigma`. `progress` receives the number of
 /// samples done; `cancel` stops the run.
+///
+/// Memory is bounded: samples are drawn in blocks of 4096, every node keeps running sums
+/// (accumulated in sample order, so the result does not depend on the thread count) and the
+/// largest `N − ⌈0.9973 N⌉ + 1` values of `|δα|` and `|θ_z|`, from which the nearest-rank
+/// quantile is exact. A run whose estimate ([`memory_estimate`]) passes
+/// [`MEMORY_LIMIT_BYTES`] is refused before it starts.
 pub fn run(
     design: &Design,
     sigma: &[f64; N_KINDS],
@@ -138,52 +241,99 @@ pub fn run(
     if !(2..=MAX_SAMPLES).contains(&n) {
         return Err(MonteCarloError::Samples(n));
     }
+    let bytes = memory_estimate(n, settings.grid.nodes());
+    if bytes > MEMORY_LIMIT_BYTES {
+        return Err(MonteCarloError::Memory {
+            samples: n,
+            grid: settings.grid,
+            mib: bytes.div_ceil(1 << 20),
+        });
+    }
     let grid = TaskGrid::new(design, settings.grid);
-    let nodes: Vec<_> = grid
-        .nodes(design)
-        .into_iter()
-        .filter_map(|node| node.result.ok().map(|r| (node.rho, node.z, r)))
+    let nodes: Vec<_> = (0..settings.grid.nodes())
+        .into_par_iter()
+        .filter_map(|k| {
+            let (rho, z) = grid.point(k);
+            TaskGrid::evaluate(design, rho, z).ok().map(|r| (rho, z, r))
+        })
         .collect();
     if nodes.is_empty() {
         return Err(MonteCarloError::NoReachableNode);
     }
-    let done = AtomicUsize::new(0);
-    // Per sample, per node: (|δα|², θ_z², |θ − θ_lin|², |θ_lin|²).
-    let per_sample: Vec<Vec<[f64; 4]>> = (0..n)
-        .into_par_iter()
-        .map(|s| {
-            if cancel.load(Ordering::Relaxed) {
-                return Err(MonteCarloError::Cancelled);
-            }
-            let errors = sample_errors(sigma, settings.seed, s);
-            let orient = errors.orientation_sources();
-            let mut out = Vec::with_capacity(nodes.len());
-            for (rho, z, (config, maps)) in &nodes {
-                let sol = exact::solve(design, config, &errors).map_err(|source| {
-                    MonteCarloError::Solve {
-                        sample: s,
-                        rho: *rho,
-                        z: *z,
-                        source,
-                    }
-                })?;
-                let lin =
-                    maps.orientation * nalgebra::SVector::<f64, 15>::from_column_slice(&orient);
-                let t = sol.theta_urad;
-                out.push([
-                    t.x * t.x + t.y * t.y,
-                    t.z * t.z,
-                    (t - lin).norm_squared(),
-                    lin.norm_squared(),
-                ]);
-            }
-            let d = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if d.is_multiple_of(64) || d == n {
-                progress(d);
-            }
-            Ok(out)
+    let k = top_count(n, QUANTILE);
+    let mut stats: Vec<NodeStats> = (0..nodes.len())
+        .map(|_| NodeStats {
+            sums: [0.0; 4],
+            alpha: TopK::new(k),
+            phi: TopK::new(k),
+            failed: None,
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
+    let mut done = 0;
+    while done < n {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(MonteCarloError::Cancelled);
+        }
+        let end = (done + BLOCK).min(n);
+        let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, 15>)> = (done..end)
+            .into_par_iter()
+            .map(|s| {
+                let e = sample_errors(sigma, settings.seed, s);
+                let o = nalgebra::SVector::<f64, 15>::from_column_slice(&e.orientation_sources());
+                (e, o)
+            })
+            .collect();
+        stats
+            .par_iter_mut()
+            .zip(&nodes)
+            .for_each(|(st, (_, _, (config, maps)))| {
+                if st.failed.is_some() {
+                    return;
+                }
+                for (b, (errors, orient)) in block.iter().enumerate() {
+                    if cancel.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let sol = match exact::solve(design, config, errors) {
+                        Ok(sol) => sol,
+                        Err(e) => {
+                            st.failed = Some((done + b, e));
+                            return;
+                        }
+                    };
+                    let lin = maps.orientation * orient;
+                    let t = sol.theta_urad;
+                    let a2 = t.x * t.x + t.y * t.y;
+                    let p2 = t.z * t.z;
+                    st.sums[0] += a2;
+                    st.sums[1] += p2;
+                    st.sums[2] += (t - lin).norm_squared();
+                    st.sums[3] += lin.norm_squared();
+                    st.alpha.push(a2.sqrt());
+                    st.phi.push(p2.sqrt());
+                }
+            });
+        if cancel.load(Ordering::Relaxed) {
+            return Err(MonteCarloError::Cancelled);
+        }
+        // The first failure in (sample, node) order, whatever the threads did.
+        if let Some((p, (sample, e))) = stats
+            .iter()
+            .enumerate()
+            .filter_map(|(p, st)| st.failed.as_ref().map(|f| (p, f)))
+            .min_by_key(|(p, (sample, _))| (*sample, *p))
+        {
+            let (rho, z, _) = &nodes[p];
+            return Err(MonteCarloError::Solve {
+                sample: *sample,
+                rho: *rho,
+                z: *z,
+                source: e.clone(),
+            });
+        }
+        done = end;
+        progress(done);
+    }
 
     let mut result = MonteCarloResult {
         samples: n,
@@ -199,27 +349,15 @@ pub fn run(
         bound_alpha: design.allocation.sigma_alpha_max_urad,
         bound_phi: design.allocation.sigma_phi_max_urad,
         ok: false,
+        memory_bytes: bytes,
     };
-    let mut alpha = vec![0.0; n];
-    let mut phi = vec![0.0; n];
-    for p in 0..nodes.len() {
-        let (mut sa, mut sp, mut dev, mut lin) = (0.0, 0.0, 0.0, 0.0);
-        for (s, row) in per_sample.iter().enumerate() {
-            let v = row[p];
-            sa += v[0];
-            sp += v[1];
-            dev += v[2];
-            lin += v[3];
-            alpha[s] = v[0].sqrt();
-            phi[s] = v[1].sqrt();
-        }
-        alpha.sort_by(f64::total_cmp);
-        phi.sort_by(f64::total_cmp);
+    for st in &stats {
+        let [sa, sp, dev, lin] = st.sums;
         let r = &mut result;
         r.empirical_max_sigma_alpha = r.empirical_max_sigma_alpha.max((sa / n as f64).sqrt());
         r.empirical_max_sigma_phi = r.empirical_max_sigma_phi.max((sp / n as f64).sqrt());
-        r.q9973_alpha = r.q9973_alpha.max(quantile(&alpha, 0.9973));
-        r.q9973_phi = r.q9973_phi.max(quantile(&phi, 0.9973));
+        r.q9973_alpha = r.q9973_alpha.max(st.alpha.kth_largest());
+        r.q9973_phi = r.q9973_phi.max(st.phi.kth_largest());
         if lin > 0.0 {
             r.nonlinearity = r.nonlinearity.max((dev / lin).sqrt());
         }

@@ -119,17 +119,27 @@ impl FullCircleApp {
         }
         if ui.button("save indices CSV").clicked() {
             let p = format!("{stem}-indices.csv");
-            self.export_message = Some(match std::fs::write(&p, self.state.indices_csv()) {
-                Ok(()) => format!("saved {p}"),
-                Err(e) => format!("could not save {p}: {e}"),
-            });
+            self.export_message = Some(
+                match crate::files::write_atomic(
+                    std::path::Path::new(&p),
+                    self.state.indices_csv().as_bytes(),
+                ) {
+                    Ok(()) => format!("saved {p}"),
+                    Err(e) => format!("could not save {p}: {e}"),
+                },
+            );
         }
         if ui.button("save tolerances CSV").clicked() {
             let p = format!("{stem}-tolerances.csv");
-            self.export_message = Some(match std::fs::write(&p, self.state.tolerances_csv()) {
-                Ok(()) => format!("saved {p}"),
-                Err(e) => format!("could not save {p}: {e}"),
-            });
+            self.export_message = Some(
+                match crate::files::write_atomic(
+                    std::path::Path::new(&p),
+                    self.state.tolerances_csv().as_bytes(),
+                ) {
+                    Ok(()) => format!("saved {p}"),
+                    Err(e) => format!("could not save {p}: {e}"),
+                },
+            );
         }
         if let Some(m) = &self.export_message {
             ui.small(m);
@@ -231,10 +241,12 @@ impl eframe::App for FullCircleApp {
                             &self.state.config.config,
                         );
                         self.export_message = Some(match vp.read_back(&render_state, caption) {
-                            Ok(img) => match img.save(&path) {
-                                Ok(()) => format!("saved {path}"),
-                                Err(e) => format!("could not save {path}: {e}"),
-                            },
+                            Ok(img) => {
+                                match crate::files::write_png(std::path::Path::new(&path), &img) {
+                                    Ok(()) => format!("saved {path}"),
+                                    Err(e) => format!("could not save {path}: {e}"),
+                                }
+                            }
                             Err(e) => format!("could not read the viewport back: {e}"),
                         });
                     }

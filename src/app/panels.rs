@@ -622,7 +622,10 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
         }
         if ui.button("save").clicked() {
             s.editor.message = Some(
-                match std::fs::write(&s.editor.path, s.design.to_toml_string()) {
+                match crate::files::write_atomic(
+                    std::path::Path::new(&s.editor.path),
+                    s.design.to_toml_string().as_bytes(),
+                ) {
                     Ok(()) => format!("saved {}", s.editor.path),
                     Err(e) => format!("could not save '{}': {e}", s.editor.path),
                 },

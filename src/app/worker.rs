@@ -211,3 +211,118 @@ impl GaWorker {
             .map(|(_, r)| r.best.sigma)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::allocation::Evaluation;
+    use crate::analysis::sensitivity::KindGrid;
+    use crate::analysis::workspace::GridSize;
+    use crate::design::Design;
+    use std::time::{Duration, Instant};
+
+    fn problem() -> Problem {
+        let d = Design::default();
+        Problem::new(&d, &KindGrid::compute(&d, GridSize { nr: 15, nz: 9 }))
+    }
+
+    /// A result no GA run produces (σ = 0.123 everywhere).
+    fn fake() -> GaResult {
+        GaResult {
+            best: Evaluation {
+                sigma: [0.123; N_KINDS],
+                cost: 1.0,
+                max_sigma_alpha: 0.0,
+                max_sigma_phi: 0.0,
+                feasible: true,
+            },
+            convergence: vec![Some(1.0)],
+        }
+    }
+
+    fn wait_done(w: &mut GaWorker, rev: u64) {
+        let t0 = Instant::now();
+        while w.running() {
+            assert!(t0.elapsed() < Duration::from_secs(120), "{:?}", w.status);
+            std::thread::sleep(Duration::from_millis(2));
+            w.poll(rev);
+        }
+    }
+
+    #[test]
+    fn a_new_run_replaces_the_old() {
+        let p = problem();
+        let mut w = GaWorker::default();
+        w.start(p.clone(), 1, 0, || {});
+        let old = w.run;
+        w.start(p.clone(), 2, 0, || {});
+        assert_ne!(w.run, old);
+        // Messages of the old run that arrive late (as a thread finishing its last
+        // generation would send them) must change nothing.
+        for msg in [
+            WorkerMsg::Progress {
+                run: old,
+                generation: 7,
+                generations: 400,
+                best: Some(99.0),
+            },
+            WorkerMsg::Done {
+                run: old,
+                design_rev: 0,
+                result: fake(),
+            },
+            WorkerMsg::Failed {
+                run: old,
+                error: "old".into(),
+            },
+        ] {
+            w.tx.send(msg).unwrap();
+        }
+        wait_done(&mut w, 0);
+        assert_eq!(w.status, WorkerStatus::Done);
+        // The result is run 2's: seed 2's GA, computed here independently.
+        let settings = GaSettings {
+            seed: 2,
+            ..GaSettings::default()
+        };
+        let direct = ga::run(&p, &settings, &mut |_| {}, &AtomicBool::new(false)).unwrap();
+        assert_eq!(w.result_for(0), Some(direct.best.sigma));
+        assert!(!w.convergence.iter().any(|c| c[1] == 99.0));
+        assert_eq!(w.convergence.len(), settings.generations);
+    }
+
+    #[test]
+    fn a_result_for_a_changed_design_is_discarded() {
+        let mut w = GaWorker::default();
+        w.start(problem(), 3, 4, || {});
+        let run = w.run;
+        // The run finished for design revision 4, but the design is now at revision 5.
+        w.cancel();
+        w.tx.send(WorkerMsg::Done {
+            run,
+            design_rev: 4,
+            result: fake(),
+        })
+        .unwrap();
+        w.poll(5);
+        assert_eq!(w.discarded, 1);
+        assert!(w.result.is_none());
+        assert!(w.result_for(4).is_none() && w.result_for(5).is_none());
+        assert!(matches!(&w.status, WorkerStatus::Failed(m) if m.contains("design changed")));
+        // The same message for the current design is applied: the discard above is the
+        // revision check at work, not a dropped message.
+        let mut w = GaWorker::default();
+        w.start(problem(), 3, 4, || {});
+        let run = w.run;
+        w.cancel();
+        w.tx.send(WorkerMsg::Done {
+            run,
+            design_rev: 4,
+            result: fake(),
+        })
+        .unwrap();
+        w.poll(4);
+        assert_eq!(w.discarded, 0);
+        assert_eq!(w.result_for(4), Some([0.123; N_KINDS]));
+    }
+}

@@ -401,6 +401,7 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         "bounds": {"sigma_alpha": r.bound_alpha, "sigma_phi": r.bound_phi},
         "nonlinearity": r.nonlinearity,
         "ok": r.ok,
+        "memory_bytes": r.memory_bytes,
         "seconds": seconds,
     });
     let mut t = Table::new(&["quantity (µrad)", "first order", "Monte Carlo", "bound"]);

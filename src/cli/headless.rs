@@ -98,12 +98,8 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
         caption,
     )?;
     let t_render = t0.elapsed();
-    // Write next to the target and rename, so a failure never leaves a partial file.
-    let tmp = args.out.with_extension("png.partial");
-    image
-        .save_with_format(&tmp, image::ImageFormat::Png)
-        .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
-    std::fs::rename(&tmp, args.out)
+    // Written atomically: a failure never leaves a partial file.
+    fullcircle::files::write_png(args.out, &image)
         .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
     if args.verbose {
         eprintln!(

@@ -1,0 +1,94 @@
+//! Atomic file writes: the new content goes to a temporary file in the target's folder,
+//! is flushed to disk, and is renamed over the target only once complete. A failure at any
+//! step leaves the old file byte for byte and no temporary file behind (the temporary is
+//! removed when it is dropped unwritten).
+
+use std::fs::File;
+use std::io::{self, Write};
+use std::path::Path;
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    write_atomic_with(path, |f| f.write_all(bytes))
+}
+
+/// Writes to `path` atomically what `fill` writes into the temporary file; an error from
+/// `fill` aborts the write and leaves `path` as it was.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut File) -> io::Result<()>,
+) -> io::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    fill(tmp.as_file_mut())?;
+    tmp.as_file_mut().flush()?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}
+
+/// Encodes `image` as PNG in memory and writes it atomically.
+pub fn write_png(path: &Path, image: &image::RgbaImage) -> io::Result<()> {
+    let mut png = Vec::new();
+    image
+        .write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(io::Error::other)?;
+    write_atomic(path, &png)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn listing(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_byte_for_byte() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("design.toml");
+        let old: Vec<u8> = (0..=255u8).cycle().take(100_000).collect();
+        std::fs::write(&p, &old).unwrap();
+        // The writer fails half way through the new content.
+        let err = write_atomic_with(&p, |f| {
+            f.write_all(&[b'x'; 50_000])?;
+            Err(io::Error::other("injected failure"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("injected"));
+        assert_eq!(std::fs::read(&p).unwrap(), old);
+        assert_eq!(listing(dir.path()), vec!["design.toml".to_string()]);
+        // A target that cannot be replaced (a folder): the error comes back, nothing is left.
+        let sub = dir.path().join("folder");
+        std::fs::create_dir(&sub).unwrap();
+        std::fs::write(sub.join("inside"), b"keep").unwrap();
+        assert!(write_atomic(&sub, b"new").is_err());
+        assert_eq!(std::fs::read(sub.join("inside")).unwrap(), b"keep");
+        assert_eq!(
+            listing(dir.path()),
+            vec!["design.toml".to_string(), "folder".to_string()]
+        );
+        // A folder that does not exist: an error, no file.
+        assert!(write_atomic(&dir.path().join("missing/x.png"), b"new").is_err());
+        // And a write that succeeds replaces the content whole.
+        write_atomic(&p, b"new content").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new content");
+        assert_eq!(listing(dir.path()).len(), 2);
+    }
+}
