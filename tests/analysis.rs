@@ -343,3 +343,207 @@ fn monte_carlo_cancel_and_bad_samples() {
     };
     assert!(montecarlo::run(&d, &[1.0; N_KINDS], &s, &|_| {}, &AtomicBool::new(false)).is_err());
 }
+
+/// The certified optimum by cutting planes against one solve on every row (the full-row
+/// solve is the truth: the same convex programme with nothing left out).
+#[test]
+fn cutting_planes_agree_with_a_full_row_solve() {
+    let d = Design::default();
+    for size in [GridSize { nr: 71, nz: 41 }, GridSize { nr: 141, nz: 81 }] {
+        let p = Problem::compute(&d, size);
+        let all_a: Vec<usize> = (0..p.alpha_rows().len()).collect();
+        let all_p: Vec<usize> = (0..p.phi_rows().len()).collect();
+        let full = optimum::solve_from(&p, &all_a, &all_p).unwrap();
+        assert_eq!(full.rounds, 1);
+        let cut = optimum::solve(&p).unwrap();
+        assert!(cut.working_rows < 100, "{size}: {} rows", cut.working_rows);
+        let rel = (cut.evaluation.cost / full.evaluation.cost - 1.0).abs();
+        assert!(
+            rel <= 1e-9,
+            "{size}: cost {} vs {}",
+            cut.evaluation.cost,
+            full.evaluation.cost
+        );
+        assert!(cut.evaluation.feasible && cut.max_violation <= 1e-9);
+        assert!(cut.duality_gap <= 1e-8 * cut.evaluation.cost);
+        // The same active constraints (nodes and bounds).
+        let mut a = cut.active();
+        let mut b = full.active();
+        let key = |c: &optimum::Constraint| format!("{c:?}");
+        a.sort_by_key(key);
+        b.sort_by_key(key);
+        assert_eq!(a, b, "{size}");
+        // Whatever rows it starts from: none, the last rows, every tenth row.
+        let last_a = [p.alpha_rows().len() - 1];
+        let tenth: Vec<usize> = (0..p.alpha_rows().len()).step_by(10).collect();
+        for (sa, sp) in [
+            (&[][..], &[][..]),
+            (&last_a[..], &[0][..]),
+            (&tenth[..], &tenth[..]),
+        ] {
+            let o = optimum::solve_from(&p, sa, sp).unwrap();
+            let rel = (o.evaluation.cost / full.evaluation.cost - 1.0).abs();
+            assert!(rel <= 1e-9, "{size}, start {}: {rel:e}", sa.len());
+            let mut c = o.active();
+            c.sort_by_key(key);
+            assert_eq!(c, b);
+        }
+    }
+}
+
+/// The KKT conditions of the cutting-plane optimum over every row of the problem, not only
+/// the working set: primal feasibility everywhere, and stationarity with the returned
+/// multipliers (zero on the rows left out).
+#[test]
+fn cutting_plane_optimum_is_kkt_over_every_row() {
+    let d = Design::default();
+    let p = Problem::compute(&d, GridSize { nr: 351, nz: 201 });
+    let o = optimum::solve(&p).unwrap();
+    let x = o.evaluation.sigma.map(|s| s * s);
+    let b_a = p.sigma_alpha_max.powi(2);
+    let b_p = p.sigma_phi_max.powi(2);
+    let dot = |r: &[f64; N_KINDS]| r.iter().zip(&x).map(|(a, b)| a * b).sum::<f64>();
+    let worst_a = p.alpha_rows().iter().map(dot).fold(0.0, f64::max) / b_a;
+    let worst_p = p.phi_rows().iter().map(dot).fold(0.0, f64::max) / b_p;
+    assert!(
+        worst_a <= 1.0 + 1e-9 && worst_p <= 1.0 + 1e-9,
+        "{worst_a} {worst_p}"
+    );
+    // Both bounds are reached.
+    assert!(worst_a >= 1.0 - 1e-6 && worst_p >= 1.0 - 1e-6);
+    let mut grad: [f64; N_KINDS] = std::array::from_fn(|k| -p.cost_weights[k] / (x[k] * x[k]));
+    let scale = grad.map(f64::abs).iter().fold(0.0f64, |m, v| m.max(*v));
+    for (c, lambda, _) in &o.multipliers {
+        let row = match c {
+            optimum::Constraint::Alpha(i) => p.alpha_rows()[*i],
+            optimum::Constraint::Phi(i) => p.phi_rows()[*i],
+            optimum::Constraint::Upper(k) => {
+                std::array::from_fn(|j| if j == *k { 1.0 } else { 0.0 })
+            }
+        };
+        for k in 0..N_KINDS {
+            grad[k] += lambda * row[k];
+        }
+    }
+    for k in 0..N_KINDS {
+        assert!(grad[k].abs() <= 1e-5 * scale, "{}: {}", KINDS[k], grad[k]);
+    }
+    // The same cost on every grid: only boundary nodes are active.
+    let small = optimum::solve(&Problem::compute(&d, DEFAULT_GRID)).unwrap();
+    assert!((small.evaluation.cost / o.evaluation.cost - 1.0).abs() < 1e-9);
+}
+
+/// Bounds a billion times tighter: the constraints are homogeneous in σ, so the optimal σ of
+/// the kinds that are not at `sup` scale by exactly that factor and the cost by its inverse
+/// square (the solver works on scaled variables, so it does not break down).
+#[test]
+fn optimum_scales_with_tiny_bounds() {
+    let mut d = Design::default();
+    let base = optimum::solve(&Problem::compute(&d, DEFAULT_GRID)).unwrap();
+    let f = 1e-9;
+    d.allocation.sigma_alpha_max_urad *= f;
+    d.allocation.sigma_phi_max_urad *= f;
+    let p = Problem::compute(&d, DEFAULT_GRID);
+    let tight = optimum::solve(&p).unwrap();
+    assert!(tight.evaluation.feasible);
+    let mut free_cost = (0.0, 0.0);
+    for k in 0..N_KINDS {
+        if p.inert[k] {
+            assert!((tight.evaluation.sigma[k] - p.sigma_upper).abs() < 1e-9);
+            continue;
+        }
+        let ratio = tight.evaluation.sigma[k] / (f * base.evaluation.sigma[k]);
+        // σ is determined to about the square root of the cost's accuracy.
+        assert!((ratio - 1.0).abs() < 1e-4, "{}: {ratio}", KINDS[k]);
+        free_cost.0 += p.cost_weights[k] / base.evaluation.sigma[k].powi(2);
+        free_cost.1 += p.cost_weights[k] / tight.evaluation.sigma[k].powi(2);
+    }
+    let rel = (free_cost.1 * f * f / free_cost.0 - 1.0).abs();
+    assert!(rel < 1e-8, "{rel:e}");
+}
+
+/// Monte Carlo's streamed statistics against the same samples stored whole: every sample
+/// solved at every node here, σ from the stored values, the quantile by sorting.
+#[test]
+fn streamed_monte_carlo_equals_stored_samples() {
+    use fullcircle::analysis::workspace::TaskGrid;
+    use fullcircle::error_model::exact;
+    let d = Design::default();
+    let sigma = optimum::solve(&default_problem()).unwrap().evaluation.sigma;
+    // More samples than one block, so block boundaries are crossed.
+    let settings = MonteCarloSettings {
+        samples: 5000,
+        seed: 3,
+        grid: GridSize { nr: 4, nz: 3 },
+    };
+    let r = montecarlo::run(&d, &sigma, &settings, &|_| {}, &AtomicBool::new(false)).unwrap();
+    let grid = TaskGrid::new(&d, settings.grid);
+    let errors: Vec<_> = (0..settings.samples)
+        .map(|s| montecarlo::sample_errors(&sigma, settings.seed, s))
+        .collect();
+    let (mut sa, mut sp, mut qa, mut qp) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for k in 0..settings.grid.nodes() {
+        let (rho, z) = grid.point(k);
+        let config = kinematics::inverse(
+            &d,
+            Pose {
+                theta0: 0.0,
+                rho,
+                z,
+            },
+        )
+        .unwrap();
+        let mut alpha = Vec::new();
+        let mut phi = Vec::new();
+        for e in &errors {
+            let t = exact::solve(&d, &config, e).unwrap().theta_urad;
+            alpha.push((t.x * t.x + t.y * t.y).sqrt());
+            phi.push(t.z.abs());
+        }
+        let n = alpha.len() as f64;
+        sa = sa.max((alpha.iter().map(|v| v * v).sum::<f64>() / n).sqrt());
+        sp = sp.max((phi.iter().map(|v| v * v).sum::<f64>() / n).sqrt());
+        alpha.sort_by(f64::total_cmp);
+        phi.sort_by(f64::total_cmp);
+        qa = qa.max(montecarlo::quantile(&alpha, montecarlo::QUANTILE));
+        qp = qp.max(montecarlo::quantile(&phi, montecarlo::QUANTILE));
+    }
+    assert!(
+        (r.empirical_max_sigma_alpha / sa - 1.0).abs() <= 1e-12,
+        "{} {sa}",
+        r.empirical_max_sigma_alpha
+    );
+    assert!((r.empirical_max_sigma_phi / sp - 1.0).abs() <= 1e-12);
+    // The top-k store holds exactly the values the nearest-rank quantile needs: no error.
+    assert_eq!(r.q9973_alpha, qa);
+    assert_eq!(r.q9973_phi, qp);
+    assert_eq!(montecarlo::top_count(5000, 0.9973), 14);
+    assert!(
+        r.memory_bytes > 0 && r.memory_bytes < 8 << 20,
+        "{}",
+        r.memory_bytes
+    );
+}
+
+#[test]
+fn monte_carlo_memory_limit_is_refused_up_front() {
+    let d = Design::default();
+    let s = MonteCarloSettings {
+        samples: 10_000_000,
+        seed: 0,
+        grid: GridSize { nr: 71, nz: 41 },
+    };
+    let t0 = std::time::Instant::now();
+    let e = montecarlo::run(&d, &[1.0; N_KINDS], &s, &|_| {}, &AtomicBool::new(false)).unwrap_err();
+    assert!(
+        matches!(e, montecarlo::MonteCarloError::Memory { .. }),
+        "{e}"
+    );
+    let text = e.to_string();
+    assert!(
+        text.contains("--samples 10000000") && text.contains("256 MiB"),
+        "{text}"
+    );
+    assert!(t0.elapsed().as_secs_f64() < 1.0);
+    assert!(montecarlo::memory_estimate(10_000_000, 15 * 9) < montecarlo::MEMORY_LIMIT_BYTES);
+}

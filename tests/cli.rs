@@ -465,3 +465,19 @@ fn a_closed_stdout_is_a_quiet_exit_not_a_panic() {
         assert!(err.is_empty(), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn memory_limits_are_refused_up_front_naming_the_flag() {
+    let t0 = std::time::Instant::now();
+    fails(&["allocate", "--grid", "2000x1001"], "--grid 2000x1001");
+    fails(&["sensitivity", "--grid", "2001x2000"], "--grid 2001x2000");
+    fails(
+        &["montecarlo", "--samples", "10000000", "--grid", "71x41"],
+        "--samples 10000000",
+    );
+    fails(
+        &["montecarlo", "--samples", "2", "--grid", "2000x2000"],
+        "MiB",
+    );
+    assert!(t0.elapsed().as_secs_f64() < 5.0);
+}

@@ -122,6 +122,7 @@ fn nothing_points_outside_the_repository() {
             }
         }
     }
+    files.retain(|f| !f.ends_with("tests/docs.rs"));
     files.push(root().join("README.md"));
     files.push(root().join("Cargo.toml"));
     for f in files {

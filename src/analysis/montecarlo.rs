@@ -15,7 +15,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Default grid for the Monte Carlo check (docs/cli.md).
 pub const DEFAULT_GRID: GridSize = GridSize { nr: 15, nz: 9 };
@@ -207,7 +207,8 @@ pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
     let per_node = 2 * k * std::mem::size_of::<Ordered>()
         + std::mem::size_of::<NodeStats>()
         + std::mem::size_of::<(f64, f64, crate::kinematics::Configuration)>()
-        + std::mem::size_of::<crate::error_model::ErrorMaps>();
+        + std::mem::size_of::<crate::error_model::ErrorMaps>()
+        + std::mem::size_of::<Option<super::sensitivity::KindRows>>();
     let block = samples.min(BLOCK) * (std::mem::size_of::<PrimitiveErrors>() + 15 * 8);
     nodes * per_node + block
 }

@@ -37,7 +37,7 @@ impl NodeSensitivity {
         }
         for k in 0..N_ORIENTATION {
             let c = maps.orientation.column(k);
-            out.mu_alpha[N_POSITION + k] = c[0].hypot(c[1]);
+            out.mu_alpha[N_POSITION + k] = (c[0] * c[0] + c[1] * c[1]).sqrt();
             out.mu_phi[N_POSITION + k] = c[2].abs();
         }
         out
@@ -101,6 +101,40 @@ impl Partial {
             zero: [true; N_SOURCES],
         }
     }
+    /// Adds one node's `μ_α, μ_φ, μ_r` (the same as [`NodeSensitivity::of`]) and its zero
+    /// columns (the same as [`ErrorMaps::zero_columns`]), straight from the maps' storage
+    /// (column-major, three rows).
+    fn add_node(&mut self, maps: &ErrorMaps) {
+        let pos = maps.position.as_slice();
+        let ori = maps.orientation.as_slice();
+        let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        self.count += 1;
+        for k in 0..N_SOURCES {
+            let c = &pos[3 * k..3 * k + 3];
+            self.r[k] += (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        }
+        for k in 0..N_ORIENTATION {
+            let o = &ori[3 * k..3 * k + 3];
+            self.alpha[N_POSITION + k] += (o[0] * o[0] + o[1] * o[1]).sqrt();
+            self.phi[N_POSITION + k] += o[2].abs();
+        }
+        // A column already seen non-zero at some node is not inert: test only the others.
+        if self.zero.contains(&true) {
+            let tol_r = 1e-12 * amax(pos);
+            let tol_t = 1e-12 * amax(ori);
+            for k in 0..N_SOURCES {
+                if self.zero[k] {
+                    let mut zero = amax(&pos[3 * k..3 * k + 3]) <= tol_r;
+                    if k >= N_POSITION {
+                        let o = 3 * (k - N_POSITION);
+                        zero &= amax(&ori[o..o + 3]) <= tol_t;
+                    }
+                    self.zero[k] = zero;
+                }
+            }
+        }
+    }
+
     fn add(&mut self, other: &Partial) {
         self.count += other.count;
         for k in 0..N_SOURCES {
@@ -123,19 +157,18 @@ impl GlobalIndices {
                 let mut p = Partial::empty();
                 let rho = grid.rho(i);
                 for j in 0..size.nz {
-                    let Ok((_, maps)) = TaskGrid::evaluate(design, rho, grid.z(j)) else {
+                    let pose = crate::kinematics::Pose {
+                        theta0: 0.0,
+                        rho,
+                        z: grid.z(j),
+                    };
+                    let Ok(config) = crate::kinematics::inverse(design, pose) else {
                         continue;
                     };
-                    let s = NodeSensitivity::of(&maps);
-                    let zero = maps.zero_columns();
-                    p.count += 1;
-                    #[allow(clippy::needless_range_loop)] // four arrays in step
-                    for k in 0..N_SOURCES {
-                        p.alpha[k] += s.mu_alpha[k];
-                        p.phi[k] += s.mu_phi[k];
-                        p.r[k] += s.mu_r[k];
-                        p.zero[k] &= zero[k];
-                    }
+                    let Ok(maps) = ErrorMaps::new(design, &config) else {
+                        continue;
+                    };
+                    p.add_node(&maps);
                 }
                 p
             })

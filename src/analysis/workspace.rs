@@ -193,32 +193,54 @@ pub struct Reachability {
 }
 
 impl Reachability {
-    /// Counts reachable nodes and β ranges over the grid.
+    /// Counts reachable nodes and β ranges over the grid, node by node in parallel, keeping
+    /// nothing per node (memory does not grow with the grid).
     pub fn of(design: &Design, grid: &TaskGrid) -> Self {
-        let nodes = grid.nodes(design);
-        let mut out = Self {
-            nodes: nodes.len(),
+        let empty = || Self {
+            nodes: 0,
             reachable: 0,
             beta_warnings: 0,
             beta12_range_deg: (f64::INFINITY, f64::NEG_INFINITY),
             beta3_range_deg: (f64::INFINITY, f64::NEG_INFINITY),
         };
-        for node in &nodes {
-            if let Ok((config, _)) = &node.result {
-                out.reachable += 1;
-                let b = config.betas();
-                let widen = |r: &mut (f64, f64), v: f64| {
-                    r.0 = r.0.min(v.to_degrees());
-                    r.1 = r.1.max(v.to_degrees());
-                };
-                widen(&mut out.beta12_range_deg, b[0]);
-                widen(&mut out.beta3_range_deg, b[2]);
-                if config.beta_ok(design).contains(&false) {
-                    out.beta_warnings += 1;
+        let widen = |r: &mut (f64, f64), lo: f64, hi: f64| {
+            r.0 = r.0.min(lo);
+            r.1 = r.1.max(hi);
+        };
+        let merge = |mut a: Self, b: Self| {
+            a.nodes += b.nodes;
+            a.reachable += b.reachable;
+            a.beta_warnings += b.beta_warnings;
+            widen(
+                &mut a.beta12_range_deg,
+                b.beta12_range_deg.0,
+                b.beta12_range_deg.1,
+            );
+            widen(
+                &mut a.beta3_range_deg,
+                b.beta3_range_deg.0,
+                b.beta3_range_deg.1,
+            );
+            a
+        };
+        (0..grid.size.nodes())
+            .into_par_iter()
+            .with_min_len(1024)
+            .fold(empty, |mut out, k| {
+                out.nodes += 1;
+                let (rho, z) = grid.point(k);
+                if let Ok((config, _)) = TaskGrid::evaluate(design, rho, z) {
+                    out.reachable += 1;
+                    let b = config.betas().map(f64::to_degrees);
+                    widen(&mut out.beta12_range_deg, b[0], b[0]);
+                    widen(&mut out.beta3_range_deg, b[2], b[2]);
+                    if config.beta_ok(design).contains(&false) {
+                        out.beta_warnings += 1;
+                    }
                 }
-            }
-        }
-        out
+                out
+            })
+            .reduce(empty, merge)
     }
 
     /// Share of reachable nodes, 0–1.

@@ -16,7 +16,6 @@ use fullcircle::error_model::sources::{self, KINDS, kind_unit};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 /// Allocation method.
@@ -316,9 +315,12 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
                 bar.set_message(format!("best cost {c:.4}"));
             }
         },
-        &AtomicBool::new(false),
+        &super::INTERRUPTED,
     )
-    .map_err(|e| anyhow!("GA: {e}"))?;
+    .map_err(|e| match e {
+        ga::GaError::Cancelled { .. } => super::Interrupted.into(),
+        e => anyhow!("GA: {e}"),
+    })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let mut json = evaluation_json(
@@ -380,8 +382,12 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         &sigma,
         &settings,
         &|d| bar.set_position(d as u64),
-        &AtomicBool::new(false),
-    )?;
+        &super::INTERRUPTED,
+    )
+    .map_err(|e| match e {
+        montecarlo::MonteCarloError::Cancelled => super::Interrupted.into(),
+        e => anyhow::Error::from(e),
+    })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let json = json!({

@@ -99,6 +99,7 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     )?;
     let t_render = t0.elapsed();
     // Written atomically: a failure never leaves a partial file.
+    super::check_interrupted()?;
     fullcircle::files::write_png(args.out, &image)
         .with_context(|| format!("--snapshot '{}'", args.out.display()))?;
     if args.verbose {

@@ -14,7 +14,37 @@ use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
 use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose, wrap_2pi};
 use serde_json::{Value, json};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use table::Table;
+
+/// Set by the first Ctrl+C (SIGINT): long runs (the GA, Monte Carlo) stop at their next
+/// check, and nothing is printed or written after it; a second Ctrl+C exits at once.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// The exit status of a run stopped by Ctrl+C (128 + SIGINT, as shells report it).
+pub const INTERRUPTED_STATUS: u8 = 130;
+
+/// Installs the Ctrl+C handler (once, for the subcommands and the headless mode).
+pub fn handle_interrupts() {
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTED.swap(true, Ordering::SeqCst) {
+            std::process::exit(INTERRUPTED_STATUS.into());
+        }
+    });
+}
+
+/// Why a run ended early on the user's request (not an error in the input).
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted")]
+pub struct Interrupted;
+
+/// Fails with [`Interrupted`] once Ctrl+C was pressed.
+pub fn check_interrupted() -> Result<()> {
+    if INTERRUPTED.load(Ordering::SeqCst) {
+        return Err(Interrupted.into());
+    }
+    Ok(())
+}
 
 /// What a subcommand prints: JSON with `--json`, text without.
 pub struct Report {
@@ -26,6 +56,7 @@ pub struct Report {
 pub fn run(cli: Cli) -> Result<()> {
     let design = load_design(cli.design.as_deref())?;
     if cli.headless || cli.snapshot.is_some() {
+        handle_interrupts();
         if cli.command.is_some() {
             bail!("--headless renders a snapshot and takes no subcommand");
         }
@@ -49,6 +80,7 @@ pub fn run(cli: Cli) -> Result<()> {
     let Some(command) = cli.command else {
         return fullcircle::app::run(design, cli.verbose);
     };
+    handle_interrupts();
     let report = match command {
         Command::Ik { pose } => ik(&design, &pose)?,
         Command::Fk { angles } => fk(&design, &angles)?,
@@ -97,6 +129,7 @@ pub fn run(cli: Cli) -> Result<()> {
             },
         )?,
     };
+    check_interrupted()?;
     if cli.json {
         check_finite(&report.json)?;
         emit(&(serde_json::to_string_pretty(&report.json)? + "\n"))

@@ -56,7 +56,8 @@ pub enum Constraint {
     Alpha(usize),
     /// `σ(δφ)(p) ≤ [σ_φ]` for row `p` of [`Problem::phi_rows`].
     Phi(usize),
-    /// `σ_k ≤ sup`.
+    /// `σ_k² ≤ γ_k`: the bound `σ_k ≤ sup`, or, where the rows allow kind `k` less than
+    /// `sup` even alone, that smaller implied bound (which is then never active).
     Upper(usize),
 }
 
@@ -201,6 +202,10 @@ pub fn solve_from(
 struct Scale {
     gamma: Row,
     w: f64,
+    /// Kinds in no row at all (inert): decoupled from everything, optimal at `sup`
+    /// whatever their weight, so the solver gets weight 1 for them rather than a weight that
+    /// may be negligible beside the others'.
+    decoupled: [bool; N_KINDS],
 }
 
 impl Scale {
@@ -217,10 +222,25 @@ impl Scale {
             }
             g
         });
-        let w = (0..N_KINDS)
+        let decoupled: [bool; N_KINDS] = std::array::from_fn(|k| ea[k] == 0.0 && ep[k] == 0.0);
+        let w: f64 = (0..N_KINDS)
+            .filter(|k| !decoupled[*k])
             .map(|k| problem.cost_weights[k] / gamma[k])
             .sum();
-        Self { gamma, w }
+        Self {
+            gamma,
+            w: if w > 0.0 { w } else { 1.0 },
+            decoupled,
+        }
+    }
+
+    /// The solver's cost weight of kind `k`.
+    fn weight(&self, k: usize, s_k: f64) -> f64 {
+        if self.decoupled[k] {
+            1.0
+        } else {
+            s_k / self.gamma[k] / self.w
+        }
     }
 }
 
@@ -267,7 +287,7 @@ fn solve_subset(
     let nvar = 2 * n;
     let mut q = vec![0.0; nvar];
     for k in 0..n {
-        q[n + k] = problem.cost_weights[k] / g[k] / scale.w;
+        q[n + k] = scale.weight(k, problem.cost_weights[k]);
     }
     let p = CscMatrix::zeros((nvar, nvar));
 
@@ -294,8 +314,13 @@ fn solve_subset(
     for k in 0..n {
         let mut unit = [0.0; N_KINDS];
         unit[k] = 1.0;
-        // x_k ≤ sup² reads y_k ≤ sup²/γ_k; λ = ν W / γ_k.
-        t.linear(&unit, sup2 / g[k], Constraint::Upper(k), scale.w / g[k]);
+        // x_k ≤ γ_k, i.e. y_k ≤ 1: where γ_k = sup² this is the bound σ_k ≤ sup; elsewhere
+        // it is implied by the full problem's rows (the row with the largest M_pk alone
+        // allows no more) and keeps every working set bounded. From the stationarity of the
+        // kind's cost term, λ = ν (s_k/γ_k²)/q_k (= ν W/γ_k for a coupled kind).
+        let s_k = problem.cost_weights[k];
+        let to_original = s_k / (g[k] * g[k]) / scale.weight(k, s_k);
+        t.linear(&unit, 1.0, Constraint::Upper(k), to_original);
     }
     let n_linear = t.row;
     // SOC blocks: s = b − A z = (y_k + t_k, t_k − y_k, 2).
