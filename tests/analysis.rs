@@ -1,6 +1,9 @@
 //! Sensitivity indices, the allocation (GA against the certified optimum, KKT), and the
 //! Monte Carlo check.
 
+// Kinds index several parallel arrays (σ, weights, names); a range loop reads best.
+#![allow(clippy::needless_range_loop)]
+
 use fullcircle::analysis::allocation::{self, Problem, ga, optimum};
 use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
 use fullcircle::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};

@@ -358,7 +358,9 @@ pub fn solve_limited(
         let lu = jac.lu();
         // A pivot at rounding level of the largest one: the step would be noise.
         let pivots = lu.u().diagonal().map(f64::abs);
-        if !(pivots.min() > SINGULAR_PIVOT * pivots.max()) {
+        // (Written so that a NaN pivot counts as singular too.)
+        let regular = pivots.min() > SINGULAR_PIVOT * pivots.max();
+        if !regular {
             return Err(singular);
         }
         let Some(step) = lu.solve(&(-f)).filter(|s| s.iter().all(|v| v.is_finite())) else {
