@@ -121,9 +121,12 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
 fn cancel_stops_the_ga() {
     let mut h = harness(Tab::Allocation);
     h.get_by_label("run GA").click();
-    h.run();
+    // One frame only: the worker repaints the UI on every generation, so `run` (which waits
+    // for the UI to settle) would wait for the whole GA.
+    h.step();
+    assert!(h.state().state.worker.running());
     h.get_by_label("cancel").click();
-    h.run();
+    h.step();
     step_until(&mut h, |a| {
         matches!(a.state.worker.status, WorkerStatus::Cancelled { .. })
     });
