@@ -1,6 +1,8 @@
-//! Analysis hot paths (targets from the issue): indices on 71×41 ≤ 10 ms; 351×201 maps
-//! ≤ 50 ms; map update for new tolerances ≤ 2 ms at 351×201; GA (50×400) ≤ 200 ms;
-//! certified optimum ≤ 20 ms; Monte Carlo 2000 samples on 15×9 ≤ 2 s on 2 cores.
+//! Analysis hot paths (targets from the issues): indices on 71×41 ≤ 10 ms and on 351×201
+//! (all 48 sources) ≤ 30 ms; 351×201 maps ≤ 50 ms; map update for new tolerances ≤ 2 ms at
+//! 351×201; GA (50×400) ≤ 200 ms, ≤ 1 s on 351×201; certified optimum (rows and solve)
+//! on 351×201 ≤ 0.1 s and on 1001×601 ≤ 1 s; Monte Carlo 2000 samples on 15×9 ≤ 2 s on
+//! 2 cores.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fullcircle::analysis::allocation::{Problem, ga, optimum};
@@ -32,9 +34,34 @@ fn analysis(c: &mut Criterion) {
             kinds.field_into(PoseField::Alpha, black_box(&sigma), &mut out);
         })
     });
+    g.bench_function("global_indices_351x201", |b| {
+        b.iter(|| GlobalIndices::compute(&d, black_box(big)))
+    });
     let problem = Problem::new(&d, &KindGrid::compute(&d, DEFAULT_GRID));
     g.bench_function("certified_optimum", |b| {
         b.iter(|| optimum::solve(black_box(&problem)).unwrap())
+    });
+    for (nr, nz) in [(71, 41), (351, 201), (1001, 601)] {
+        let size = GridSize::new(nr, nz).unwrap();
+        // What `allocate --method optimum` does: the rows of every node, then the solve.
+        g.bench_function(format!("optimum_with_rows_{nr}x{nz}"), |b| {
+            b.iter(|| optimum::solve(&Problem::compute(&d, black_box(size))).unwrap())
+        });
+    }
+    let big_problem = Problem::compute(&d, big);
+    g.bench_function("certified_optimum_solve_351x201", |b| {
+        b.iter(|| optimum::solve(black_box(&big_problem)).unwrap())
+    });
+    g.bench_function("ga_50x400_351x201", |b| {
+        b.iter(|| {
+            ga::run(
+                black_box(&big_problem),
+                &ga::GaSettings::default(),
+                &mut |_| {},
+                &AtomicBool::new(false),
+            )
+            .unwrap()
+        })
     });
     g.bench_function("ga_50x400", |b| {
         b.iter(|| {

@@ -481,3 +481,20 @@ fn memory_limits_are_refused_up_front_naming_the_flag() {
     );
     assert!(t0.elapsed().as_secs_f64() < 5.0);
 }
+
+#[test]
+fn without_a_display_the_app_names_the_headless_mode() {
+    let out = bin()
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("no display") && err.contains("--headless --snapshot"),
+        "{err}"
+    );
+    assert!(!err.contains(".cargo/registry"), "{err}");
+}
