@@ -522,7 +522,7 @@ fn streamed_monte_carlo_equals_stored_samples() {
     assert_eq!(r.q9973_phi, qp);
     assert_eq!(montecarlo::top_count(5000, 0.9973), 14);
     assert!(
-        r.memory_bytes > 0 && r.memory_bytes < 8 << 20,
+        r.memory_bytes > 12 << 20 && r.memory_bytes < 20 << 20,
         "{}",
         r.memory_bytes
     );

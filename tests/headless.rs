@@ -484,6 +484,7 @@ fn bad_snapshot_input_writes_no_file() {
         vec!["--view", "under"],
         vec!["--size", "0x10"],
         vec!["--size", "big"],
+        vec!["--size", "8192x8192"],
     ] {
         let o = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
             .args(["--headless", "--snapshot", out.to_str().unwrap()])
@@ -494,7 +495,12 @@ fn bad_snapshot_input_writes_no_file() {
         assert!(!o.status.success(), "{args:?}");
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
         assert!(!out.exists(), "{args:?} wrote a file");
-        assert!(!dir.path().join("x.png.partial").exists());
+        // No temporary file either.
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            0,
+            "{args:?}"
+        );
     }
 }
 

@@ -196,12 +196,16 @@ pub fn quantile(sorted: &[f64], q: f64) -> f64 {
 /// Most memory a run may take for its per-node statistics and sample blocks.
 pub const MEMORY_LIMIT_BYTES: usize = 256 << 20;
 
+/// What the process holds besides the run (code, allocator, thread stacks), measured as
+/// the peak resident size of a small run.
+const PROCESS_BASELINE_BYTES: usize = 12 << 20;
+
 /// Samples drawn, realised and solved together (one block at every node).
 const BLOCK: usize = 4096;
 
 /// Bytes a run of `samples` on `nodes` nodes holds at its peak: per node four sums, the two
-/// top-`k` stores of the quantiles, the node's configuration and maps; and the block of
-/// realised errors.
+/// top-`k` stores of the quantiles, the node's configuration and maps; the block of
+/// realised errors; and the process itself.
 pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
     let k = top_count(samples.max(1), QUANTILE);
     let per_node = 2 * k * std::mem::size_of::<Ordered>()
@@ -210,7 +214,7 @@ pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
         + std::mem::size_of::<crate::error_model::ErrorMaps>()
         + std::mem::size_of::<Option<super::sensitivity::KindRows>>();
     let block = samples.min(BLOCK) * (std::mem::size_of::<PrimitiveErrors>() + 15 * 8);
-    nodes * per_node + block
+    nodes * per_node + block + PROCESS_BASELINE_BYTES
 }
 
 /// Per-node running statistics.

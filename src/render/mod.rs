@@ -68,6 +68,10 @@ pub enum RenderError {
     Device(String),
     #[error("--size '{0}': expected WIDTHxHEIGHT, each 16 to 8192 pixels")]
     Size(String),
+    #[error(
+        "--size {0}: {1} pixels is more than the {MAX_PIXELS} (4096x4096) a snapshot accepts (memory: multisampled targets take about 50 bytes a pixel)"
+    )]
+    TooManyPixels(String, u64),
     #[error("reading back the image failed: {0}")]
     Readback(String),
     #[error("the GPU reported an error: {0}")]
@@ -162,8 +166,16 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), RenderError> {
     if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
         return Err(bad());
     }
+    let pixels = u64::from(w) * u64::from(h);
+    if pixels > MAX_PIXELS {
+        return Err(RenderError::TooManyPixels(text.to_string(), pixels));
+    }
     Ok((w, h))
 }
+
+/// Most pixels an off-screen render accepts: at 4096×4096 the multisampled colour and depth
+/// targets, the resolve target, the read-back buffer and the image peak at about 850 MB.
+pub const MAX_PIXELS: u64 = 4096 * 4096;
 
 /// What to draw.
 #[derive(Debug, Clone, Copy, PartialEq)]
