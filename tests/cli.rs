@@ -498,3 +498,31 @@ fn without_a_display_the_app_names_the_headless_mode() {
     );
     assert!(!err.contains(".cargo/registry"), "{err}");
 }
+
+/// Ctrl+C (SIGINT) during a long run: it stops within a block, prints nothing on stdout,
+/// says so on stderr in one line and exits 130.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_a_long_run_cleanly() {
+    use std::process::Stdio;
+    let child = bin()
+        .args(["montecarlo", "--samples", "10000000", "--json"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let t0 = std::time::Instant::now();
+    let out = child.wait_with_output().unwrap();
+    assert!(t0.elapsed().as_secs_f64() < 30.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{err}");
+    assert!(out.stdout.is_empty());
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("interrupted"), "{err}");
+}
