@@ -8,7 +8,7 @@ use egui_wgpu::wgpu;
 use fullcircle::app::state::AppState;
 use fullcircle::design::Design;
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
-use fullcircle::render::{self, Gpu, RenderOptions, Renderer};
+use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 
 fn render(c: &mut Criterion) {
     let gpu = match Gpu::headless() {
@@ -31,7 +31,7 @@ fn render(c: &mut Criterion) {
     );
     let mut g = c.benchmark_group("render");
     g.sample_size(20);
-    let mut viewport = Renderer::new(&gpu.device, 1);
+    let mut viewport = Offscreen::new(&gpu.device, 1);
     let mut step = 0u32;
     g.bench_function("slider_step_840x740", |b| {
         b.iter(|| {
@@ -54,7 +54,7 @@ fn render(c: &mut Criterion) {
                 .expect("the frame completes");
         })
     });
-    let mut headless = Renderer::new(&gpu.device, gpu.samples);
+    let mut headless = Offscreen::new(&gpu.device, gpu.samples);
     let full = OrbitCamera::preset(ViewPreset::Iso, scene.center, scene.radius, 1.6);
     g.bench_function("snapshot_1280x800", |b| {
         b.iter(|| {

@@ -17,7 +17,7 @@ use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
 use fullcircle::render::mesh::id_color_srgb8;
 use fullcircle::render::overlay::legend_rect;
-use fullcircle::render::{self, Gpu, RenderOptions, Renderer};
+use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 use fullcircle::scene::{FieldKind, RingField, Role, Scene};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
@@ -26,13 +26,13 @@ use std::sync::{Mutex, OnceLock};
 
 const SIZE: (u32, u32) = (640, 400);
 
-fn gpu() -> &'static Mutex<(Gpu, Renderer)> {
-    static GPU: OnceLock<Mutex<(Gpu, Renderer)>> = OnceLock::new();
+fn gpu() -> &'static Mutex<(Gpu, Offscreen)> {
+    static GPU: OnceLock<Mutex<(Gpu, Offscreen)>> = OnceLock::new();
     GPU.get_or_init(|| {
         let gpu = Gpu::headless()
             .expect("a GPU adapter (Mesa lavapipe or llvmpipe) is needed for the renderer tests");
         eprintln!("renderer tests on {}", gpu.describe());
-        let r = Renderer::new(&gpu.device, gpu.samples);
+        let r = Offscreen::new(&gpu.device, gpu.samples);
         Mutex::new((gpu, r))
     })
 }

@@ -7,7 +7,7 @@
 //! picking by ray cast (parry3d).
 
 use crate::render::camera::{OrbitCamera, ViewPreset};
-use crate::render::{self, RenderOptions, Renderer, overlay};
+use crate::render::{self, Offscreen, RenderOptions, Renderer, overlay};
 use crate::scene::{Scene, Shape};
 use egui_wgpu::wgpu;
 use glam::Vec3;
@@ -20,7 +20,7 @@ pub struct Viewport {
     /// MSAA count of egui's pass (the app draws into it).
     samples: u32,
     /// The off-screen renderer for "save PNG", made on first use.
-    export: Option<Renderer>,
+    export: Option<Offscreen>,
     pub camera: OrbitCamera,
     pub preset: ViewPreset,
     framed: bool,
@@ -81,7 +81,7 @@ impl Viewport {
     /// paint callbacks find it.
     pub fn new(state: &egui_wgpu::RenderState) -> Self {
         let samples = 1; // egui's pass is not multisampled (NativeOptions::multisampling = 0)
-        let renderer = Renderer::with_format(&state.device, state.target_format, samples);
+        let renderer = Renderer::new(&state.device, state.target_format, samples);
         state.renderer.write().callback_resources.insert(renderer);
         Self {
             samples,
@@ -212,7 +212,7 @@ impl Viewport {
         };
         let r = self
             .export
-            .get_or_insert_with(|| Renderer::new(&state.device, samples));
+            .get_or_insert_with(|| Offscreen::new(&state.device, samples));
         let overlay = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
         r.render(
             &state.device,

@@ -7,7 +7,7 @@ use fullcircle::analysis::workspace::DEFAULT_GRID;
 use fullcircle::design::Design;
 use fullcircle::kinematics::{self, Configuration, Pose};
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
-use fullcircle::render::{self, Gpu, RenderOptions, Renderer};
+use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 use fullcircle::scene::{FieldKind, RingField, Scene};
 use std::path::Path;
 use std::time::Instant;
@@ -86,7 +86,7 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     if args.verbose {
         eprintln!("adapter: {}, MSAA ×{}", gpu.describe(), gpu.samples);
     }
-    let mut renderer = Renderer::new(&gpu.device, gpu.samples);
+    let mut renderer = Offscreen::new(&gpu.device, gpu.samples);
     let caption = fullcircle::render::overlay::caption_lines(design, &config);
     let image = render::snapshot(
         &gpu,

@@ -88,7 +88,8 @@ pub fn linear_to_srgb(c: f32) -> f32 {
     }
 }
 
-fn lin(c: [f32; 3]) -> [f32; 4] {
+/// An sRGB colour as linear RGBA (opaque).
+pub fn linear_rgba(c: [f32; 3]) -> [f32; 4] {
     [
         srgb_to_linear(c[0]),
         srgb_to_linear(c[1]),
@@ -152,7 +153,7 @@ impl Scene {
                 b: Vec3::new(0.0, 0.0, -0.1 * base_r),
                 radius: base_r,
             },
-            color: lin(palette::BASE),
+            color: linear_rgba(palette::BASE),
             info: "fixed base".into(),
         });
         let top = (task.z_max as f32).max(h) + 0.4 * base_r;
@@ -164,7 +165,7 @@ impl Scene {
                 b: Vec3::new(0.0, 0.0, top),
                 radius: 0.25 * sz.link.max(4.0),
             },
-            color: lin(palette::AXIS),
+            color: linear_rgba(palette::AXIS),
             info: "common axis Z of chains 1, 2 and the carrier".into(),
         });
         // Chain 3's carrier: an arm from the axis out to the pivot B3, turning with θ0.
@@ -177,7 +178,7 @@ impl Scene {
                 half: Vec3::new(1.2 * sz.link, 1.2 * sz.link, 0.5 * sz.link),
                 rotation: Quat::from_rotation_z(config.pose.theta0 as f32),
             },
-            color: lin(palette::CARRIER),
+            color: linear_rgba(palette::CARRIER),
             info: format!(
                 "chain-3 carrier at θ0 = {:.2}°, pivot height h = {:.1} mm",
                 config.pose.theta0.to_degrees(),
@@ -195,7 +196,7 @@ impl Scene {
                     center: b,
                     radius: 1.2 * sz.joint,
                 },
-                color: lin(palette::JOINT),
+                color: linear_rgba(palette::JOINT),
                 info: format!(
                     "active joint of chain {chain}, θ{chain} = {:.3}°",
                     config.theta[i].to_degrees()
@@ -209,7 +210,7 @@ impl Scene {
                     b: c,
                     radius: sz.link,
                 },
-                color: lin(palette::CHAIN[i]),
+                color: linear_rgba(palette::CHAIN[i]),
                 info: format!(
                     "l = {:.1} mm, θ{chain} = {:.3}°",
                     design.active_length(i),
@@ -221,9 +222,9 @@ impl Scene {
             let half = 0.5 * e * n;
             let warn = !beta_ok[i];
             let joint_color = if warn {
-                lin(palette::WARNING)
+                linear_rgba(palette::WARNING)
             } else {
-                lin(palette::JOINT)
+                linear_rgba(palette::JOINT)
             };
             let limit = if i < 2 {
                 format!("limit ≤ {}°", design.limits.beta12_max_deg)
@@ -257,7 +258,7 @@ impl Scene {
                         b: aj,
                         radius: sz.strut,
                     },
-                    color: lin(palette::STRUT[i]),
+                    color: linear_rgba(palette::STRUT[i]),
                     info: format!("l2 = {:.1} mm, {beta_text}", design.strut_length(i)),
                 });
                 for (p, side) in [(cj, "C"), (aj, "A")] {
@@ -289,7 +290,7 @@ impl Scene {
                 half: Vec3::new(1.6 * sz.link, l0 + sz.joint, thick),
                 rotation: rot,
             },
-            color: lin(palette::PLATFORM),
+            color: linear_rgba(palette::PLATFORM),
             info: format!(
                 "2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
                 2.0 * design.l0(),
@@ -307,7 +308,7 @@ impl Scene {
                 b: a3,
                 radius: 0.8 * sz.link,
             },
-            color: lin(palette::PLATFORM),
+            color: linear_rgba(palette::PLATFORM),
             info: format!(
                 "to chain 3: s = {:.1} mm, b0 = {:.1} mm",
                 design.s(),
@@ -323,7 +324,7 @@ impl Scene {
                 b: p - spindle_len * z_hat,
                 radius: 0.45 * sz.link,
             },
-            color: lin(palette::SPINDLE),
+            color: linear_rgba(palette::SPINDLE),
             info: format!("spindle axis through P, {:.1} mm shown", spindle_len),
         });
 

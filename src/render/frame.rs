@@ -1,0 +1,239 @@
+//! One frame of the scene: [`Renderer::prepare`] uploads what the frame needs (globals,
+//! instances, changed meshes, the field texture) and [`Renderer::draw`] records the draws
+//! into any render pass of the renderer's format; the overlay's content for a view.
+
+use super::camera::OrbitCamera;
+use super::mesh::{self, Instance};
+use super::overlay::{self, Overlay};
+use super::pipelines::Globals;
+use super::resources::{PerUnit, Unit};
+use super::{BACKGROUND, RenderOptions, Renderer};
+use crate::scene::{Scene, Shape, linear_rgba, palette};
+use egui_wgpu::wgpu;
+use glam::Vec3;
+
+impl Renderer {
+    /// Height of the ground plane for a scene (just under the base).
+    pub fn ground_z(scene: &Scene) -> f32 {
+        scene
+            .parts
+            .first()
+            .map(|p| match p.shape {
+                Shape::Cylinder { a, b, .. } => a.z.min(b.z),
+                _ => 0.0,
+            })
+            .unwrap_or(0.0)
+    }
+
+    /// The overlay for a scene: legend of its field, axis labels at the triad's tips.
+    pub fn overlay_for(
+        scene: &Scene,
+        camera: &OrbitCamera,
+        width: u32,
+        height: u32,
+        caption: Vec<String>,
+    ) -> Overlay {
+        let legend = scene.ring.as_ref().map(|f| overlay::Legend {
+            label: f.kind.label(),
+            unit: f.kind.unit(),
+            min: f.min,
+            max: f.max,
+        });
+        let (origin, len) = Self::triad(scene);
+        let mut labels = Vec::new();
+        for (axis, name, color) in [
+            (Vec3::X, "X", egui::Color32::from_rgb(200, 40, 40)),
+            (Vec3::Y, "Y", egui::Color32::from_rgb(30, 150, 40)),
+            (Vec3::Z, "Z", egui::Color32::from_rgb(40, 70, 210)),
+        ] {
+            if let Some((x, y)) = camera.project(origin + axis * len * 1.25, width, height) {
+                labels.push((egui::pos2(x, y), name.to_string(), color));
+            }
+        }
+        Overlay {
+            legend,
+            caption,
+            labels,
+        }
+    }
+
+    /// Where the axis triad stands and how long its arms are.
+    fn triad(scene: &Scene) -> (Vec3, f32) {
+        let r = scene.task[1];
+        (
+            Vec3::new(-0.9 * r, -0.9 * r, Self::ground_z(scene)),
+            0.12 * r,
+        )
+    }
+
+    /// Uploads what a frame of `scene` needs (globals, instances, changed meshes) for a
+    /// view of `width × height` pixels; [`Self::draw`] then records the draws into any
+    /// render pass of this renderer's format (its own target, or the app's egui pass).
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        (width, height): (u32, u32),
+        options: &RenderOptions,
+    ) {
+        let aspect = width as f32 / height as f32;
+        let eye = camera.eye();
+        let light = (eye - camera.target).normalize() + Vec3::new(0.3, -0.2, 1.2);
+        let g = Globals {
+            view_proj: camera.view_proj(aspect).to_cols_array_2d(),
+            eye: eye.extend(1.0).into(),
+            light_dir: light.normalize().extend(0.0).into(),
+            params: [0.0, 0.32, 0.0, 0.0],
+            background: if self.srgb_target {
+                linear_rgba(BACKGROUND)
+            } else {
+                [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 1.0]
+            },
+        };
+        queue.write_buffer(&self.pipelines.globals, 0, bytemuck::bytes_of(&g));
+
+        // Instances, each drawn with the coarse or the fine unit mesh by its size on screen.
+        let pixels_per_mm_at_unit_distance = 0.5 * height as f32 / (0.5 * camera.fov_y).tan();
+        let mut groups: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
+        let mut push = |shape: &Shape, color: [f32; 4]| {
+            let (solid, instance) = mesh::instance(shape, color);
+            groups[Unit::for_shape(solid, shape, eye, pixels_per_mm_at_unit_distance)]
+                .push(instance);
+        };
+        if options.mechanism {
+            for (i, p) in scene.parts.iter().enumerate() {
+                let color = if options.flat_ids {
+                    mesh::id_color(i)
+                } else if i < 64 && options.warn_mask & (1 << i) != 0 {
+                    linear_rgba(palette::WARNING)
+                } else if options.highlight == Some(i) {
+                    let c = p.color;
+                    [c[0] * 0.5 + 0.5, c[1] * 0.5 + 0.5, c[2] * 0.5 + 0.45, 1.0]
+                } else {
+                    p.color
+                };
+                push(&p.shape, color);
+            }
+        }
+        if options.grid && !options.flat_ids {
+            let (o, len) = Self::triad(scene);
+            for (axis, c) in [
+                (Vec3::X, [0.8, 0.1, 0.1]),
+                (Vec3::Y, [0.1, 0.6, 0.15]),
+                (Vec3::Z, [0.15, 0.25, 0.85]),
+            ] {
+                let shape = Shape::Cylinder {
+                    a: o,
+                    b: o + axis * len,
+                    radius: 0.04 * len,
+                };
+                push(&shape, linear_rgba(c));
+            }
+        }
+        for unit in Unit::ALL {
+            let group = &groups[unit];
+            self.instances[unit].write(device, queue, bytemuck::cast_slice(group));
+            self.instance_counts[unit] = group.len() as u32;
+        }
+
+        // The grid and the ring's geometry are rebuilt only when their inputs change; the
+        // field (what a tolerance slider changes) is only a texture upload.
+        let ground = Self::ground_z(scene);
+        let grid_key = [scene.task[1].to_bits(), ground.to_bits()];
+        if self.grid.key != Some(grid_key) {
+            let extent = (scene.task[1] * 1.15 / 100.0).ceil() * 100.0;
+            // Lines every 100 mm, every fifth (500 mm) darker: each line spans the view, and
+            // a software rasteriser pays for every one.
+            let grid = mesh::ground_grid(extent, 100.0, ground);
+            self.grid
+                .vertices
+                .write(device, queue, bytemuck::cast_slice(&grid.vertices));
+            self.grid
+                .indices
+                .write(device, queue, bytemuck::cast_slice(&grid.indices));
+            self.grid.count = grid.indices.len() as u32;
+            self.grid.key = Some(grid_key);
+        }
+        let ring_key = [
+            scene.task[0].to_bits(),
+            scene.task[1].to_bits(),
+            scene.task[2].to_bits(),
+            scene.task[3].to_bits(),
+            scene.theta0.to_bits(),
+        ];
+        if self.ring.key != Some(ring_key) {
+            let (ring, walls) = mesh::ring_mesh(scene);
+            self.ring
+                .vertices
+                .write(device, queue, bytemuck::cast_slice(&ring.vertices));
+            self.ring
+                .indices
+                .write(device, queue, bytemuck::cast_slice(&ring.indices));
+            self.ring_walls = walls as u32;
+            self.ring.count = ring.indices.len() as u32;
+            self.ring.key = Some(ring_key);
+        }
+        match scene.ring.as_ref().filter(|_| options.ring) {
+            Some(field) => self.field.upload(device, queue, field),
+            None => self.field.clear(),
+        }
+
+        self.prepared = *options;
+    }
+
+    /// Records the prepared frame's draws: ground grid, ring and section (translucent),
+    /// then the mechanism and the triad.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let options = &self.prepared;
+        let p = &self.pipelines;
+        pass.set_bind_group(0, &p.bind_group, &[]);
+        if options.background {
+            pass.set_pipeline(&p.background);
+            pass.draw(0..3, 0..1);
+        }
+        // 1. Ground grid (opaque).
+        if options.grid && !options.flat_ids && self.grid.count > 0 {
+            pass.set_pipeline(&p.grid);
+            pass.set_vertex_buffer(0, self.grid.vertices.buffer.slice(..));
+            pass.set_index_buffer(
+                self.grid.indices.buffer.slice(..),
+                wgpu::IndexFormat::Uint32,
+            );
+            pass.draw_indexed(0..self.grid.count, 0, 0..1);
+        }
+        // 2. The ring and section plane: translucent, not writing depth, drawn before the
+        //    mechanism so the mechanism is never veiled by the map (its pixels do not
+        //    depend on the field shown).
+        if let Some(field) = self.field.bind_group().filter(|_| !options.flat_ids) {
+            pass.set_bind_group(1, field, &[]);
+            pass.set_vertex_buffer(0, self.ring.vertices.buffer.slice(..));
+            pass.set_index_buffer(
+                self.ring.indices.buffer.slice(..),
+                wgpu::IndexFormat::Uint32,
+            );
+            pass.set_pipeline(&p.ring_walls);
+            pass.draw_indexed(0..self.ring_walls, 0, 0..1);
+            pass.set_pipeline(&p.ring_section);
+            pass.draw_indexed(self.ring_walls..self.ring.count, 0, 0..1);
+        }
+        // 3. The mechanism and the triad.
+        pass.set_pipeline(if options.flat_ids {
+            &p.solid_flat
+        } else {
+            &p.solid
+        });
+        for unit in Unit::ALL {
+            let count = self.instance_counts[unit];
+            if count == 0 {
+                continue;
+            }
+            let mesh = &self.units[unit];
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.instances[unit].buffer.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..count);
+        }
+    }
+}

@@ -1,0 +1,322 @@
+//! Long-lived GPU resources: the unit meshes every solid is an instance of, buffers that
+//! grow only when their contents outgrow them, and the ring's field texture.
+
+use super::mesh::{self, Mesh, Solid, Vertex};
+use crate::scene::{RingField, Shape};
+use egui_wgpu::wgpu;
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+/// The unit meshes: coarse and fine cylinders and spheres, and the cube.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// 10 segments.
+    CylinderCoarse,
+    /// 32 segments.
+    CylinderFine,
+    /// 12 × 6.
+    SphereCoarse,
+    /// 32 × 16.
+    SphereFine,
+    Cube,
+}
+
+impl Unit {
+    /// Every unit, in draw order.
+    pub const ALL: [Unit; 5] = [
+        Unit::CylinderCoarse,
+        Unit::CylinderFine,
+        Unit::SphereCoarse,
+        Unit::SphereFine,
+        Unit::Cube,
+    ];
+
+    fn label(self) -> &'static str {
+        match self {
+            Unit::CylinderCoarse => "cylinder (coarse)",
+            Unit::CylinderFine => "cylinder (fine)",
+            Unit::SphereCoarse => "sphere (coarse)",
+            Unit::SphereFine => "sphere (fine)",
+            Unit::Cube => "cube",
+        }
+    }
+
+    fn mesh(self) -> Mesh<Vertex> {
+        match self {
+            Unit::CylinderCoarse => mesh::unit_cylinder(10),
+            Unit::CylinderFine => mesh::unit_cylinder(32),
+            Unit::SphereCoarse => mesh::unit_sphere(12, 6),
+            Unit::SphereFine => mesh::unit_sphere(32, 16),
+            Unit::Cube => mesh::unit_cube(),
+        }
+    }
+
+    /// Which unit draws a shape: the coarse cylinder or sphere when it is small on screen,
+    /// where the fine one's extra triangles would be a fraction of a pixel each (a software
+    /// rasteriser pays per triangle); the silhouette of either stays within about 0.3 px of
+    /// the true circle. `pixels_per_mm` is the scale at unit distance.
+    pub fn for_shape(solid: Solid, shape: &Shape, eye: Vec3, pixels_per_mm: f32) -> Unit {
+        let on_screen = |radius: f32, nearest: f32| radius * pixels_per_mm / nearest.max(1e-3);
+        match (solid, shape) {
+            (Solid::Cylinder, Shape::Cylinder { a, b, radius }) => {
+                let nearest = a
+                    .distance(eye)
+                    .min(b.distance(eye))
+                    .min((0.5 * (*a + *b)).distance(eye));
+                if on_screen(*radius, nearest) < 6.0 {
+                    Unit::CylinderCoarse
+                } else {
+                    Unit::CylinderFine
+                }
+            }
+            (Solid::Sphere, Shape::Sphere { center, radius }) => {
+                if on_screen(*radius, center.distance(eye)) < 8.0 {
+                    Unit::SphereCoarse
+                } else {
+                    Unit::SphereFine
+                }
+            }
+            _ => Unit::Cube,
+        }
+    }
+}
+
+/// One value per unit mesh.
+pub struct PerUnit<T>(pub [T; 5]);
+
+impl<T> PerUnit<T> {
+    /// Builds each unit's value.
+    pub fn new(f: impl FnMut(Unit) -> T) -> Self {
+        Self(Unit::ALL.map(f))
+    }
+}
+
+impl<T> std::ops::Index<Unit> for PerUnit<T> {
+    type Output = T;
+    fn index(&self, u: Unit) -> &T {
+        &self.0[u as usize]
+    }
+}
+
+impl<T> std::ops::IndexMut<Unit> for PerUnit<T> {
+    fn index_mut(&mut self, u: Unit) -> &mut T {
+        &mut self.0[u as usize]
+    }
+}
+
+/// A unit mesh on the GPU.
+pub struct UnitMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub count: u32,
+}
+
+impl UnitMesh {
+    /// Uploads a unit's mesh.
+    pub fn upload(device: &wgpu::Device, unit: Unit) -> Self {
+        let mesh = unit.mesh();
+        let label = unit.label();
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            count: mesh.indices.len() as u32,
+        }
+    }
+}
+
+/// A vertex/index buffer that grows (doubling) only when its contents outgrow it.
+pub struct GrowBuffer {
+    pub buffer: wgpu::Buffer,
+    capacity: u64,
+    usage: wgpu::BufferUsages,
+    label: &'static str,
+}
+
+impl GrowBuffer {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        capacity: u64,
+    ) -> Self {
+        let usage = usage | wgpu::BufferUsages::COPY_DST;
+        Self {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: capacity,
+                usage,
+                mapped_at_creation: false,
+            }),
+            capacity,
+            usage,
+            label,
+        }
+    }
+
+    /// Replaces the contents (writes are whole 4-byte words; a ragged tail is padded).
+    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) {
+        let need = (data.len() as u64).max(4).next_multiple_of(4);
+        if need > self.capacity {
+            self.capacity = need.next_power_of_two();
+            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size: self.capacity,
+                usage: self.usage,
+                mapped_at_creation: false,
+            });
+        }
+        if !data.is_empty() {
+            let len = data.len() & !3;
+            queue.write_buffer(&self.buffer, 0, &data[..len]);
+            if len < data.len() {
+                let mut tail = [0u8; 4];
+                tail[..data.len() - len].copy_from_slice(&data[len..]);
+                queue.write_buffer(&self.buffer, len as u64, &tail);
+            }
+        }
+    }
+}
+
+/// The ring's field as an RGBA8 texture (four texels a grid cell, [`mesh::field_texture`])
+/// with its bind group; filled again only when the field changes.
+pub struct FieldTexture {
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    texture: Option<(wgpu::Texture, wgpu::BindGroup)>,
+    key: Option<u64>,
+}
+
+impl FieldTexture {
+    /// The bind group layout (texture, filtering sampler) the ring pipelines take.
+    pub fn layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+        device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("field"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        })
+    }
+
+    /// An empty field texture for bind groups of `layout`.
+    pub fn new(device: &wgpu::Device, layout: wgpu::BindGroupLayout) -> Self {
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("field"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        Self {
+            layout,
+            sampler,
+            texture: None,
+            key: None,
+        }
+    }
+
+    /// The bind group, when a field is loaded.
+    pub fn bind_group(&self) -> Option<&wgpu::BindGroup> {
+        self.texture.as_ref().map(|(_, b)| b)
+    }
+
+    /// Drops the field (nothing to draw).
+    pub fn clear(&mut self) {
+        self.texture = None;
+        self.key = None;
+    }
+
+    /// Fills the texture from a field, unless it already holds it.
+    pub fn upload(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, field: &RingField) {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (field.size.nr, field.size.nz).hash(&mut h);
+        for v in &field.values {
+            v.map(f32::to_bits).hash(&mut h);
+        }
+        field.min.to_bits().hash(&mut h);
+        field.max.to_bits().hash(&mut h);
+        let key = h.finish();
+        if self.texture.is_some() && self.key == Some(key) {
+            return;
+        }
+        let (width, height, bytes) = mesh::field_texture(field);
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        if self
+            .texture
+            .as_ref()
+            .is_none_or(|(t, _)| t.width() != width || t.height() != height)
+        {
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("field"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&Default::default());
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("field"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                ],
+            });
+            self.texture = Some((texture, bind_group));
+        }
+        let (texture, _) = self.texture.as_ref().expect("created above");
+        queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            &bytes,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * width),
+                rows_per_image: Some(height),
+            },
+            size,
+        );
+        self.key = Some(key);
+    }
+}
