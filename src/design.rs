@@ -223,8 +223,10 @@ impl Default for Design {
     }
 }
 
-/// Turns a TOML error into one line that names the place and the problem.
-fn one_line_toml_error(text: &str, err: &toml::de::Error) -> DesignError {
+/// A TOML error of `text` as one line in two parts: where (`", line N"`, empty when the
+/// parser gives no place) and what (the parser's message on one line). Every TOML file the
+/// program reads (designs, tolerance sets, primitive errors) reports its errors this way.
+pub fn toml_error_parts(text: &str, err: &toml::de::Error) -> (String, String) {
     let where_ = match err.span() {
         Some(span) => {
             let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
@@ -239,7 +241,79 @@ fn one_line_toml_error(text: &str, err: &toml::de::Error) -> DesignError {
         .filter(|l| !l.is_empty())
         .collect::<Vec<_>>()
         .join(" ");
+    (where_, message)
+}
+
+fn one_line_toml_error(text: &str, err: &toml::de::Error) -> DesignError {
+    let (where_, message) = toml_error_parts(text, err);
     DesignError::Parse { where_, message }
+}
+
+/// What a numeric design field must satisfy on its own (docs/model.md §1, "Design
+/// validation"); the rules between fields are in [`Design::validate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldRule {
+    /// `> 0`.
+    Positive,
+    /// `≥ 0`.
+    NonNegative,
+    /// Any finite value (bounded by a rule between fields).
+    Finite,
+}
+
+/// One numeric field of a design: its dotted name (as in the file and in messages), its
+/// unit, its own rule, and how to read and write it.
+pub struct FieldSpec {
+    pub name: &'static str,
+    /// `"mm"`, `"deg"`, `"urad"`, `"um|urad"` or `""` (a weight).
+    pub unit: &'static str,
+    pub rule: FieldRule,
+    pub get: fn(&Design) -> f64,
+    pub get_mut: fn(&mut Design) -> &mut f64,
+}
+
+/// The table of every numeric design field, in file order: the one place the names, units
+/// and rules are spelled ([`Design::fields`], [`Design::validate`] and the app's editor read
+/// it).
+macro_rules! field_table {
+    ($($table:ident . $key:ident : $unit:literal, $rule:ident;)*) => {
+        /// Every numeric field of a design.
+        pub const FIELDS: [FieldSpec; N_FIELDS] = [$(
+            FieldSpec {
+                name: concat!(stringify!($table), ".", stringify!($key)),
+                unit: $unit,
+                rule: FieldRule::$rule,
+                get: |d| d.$table.$key,
+                get_mut: |d| &mut d.$table.$key,
+            },
+        )*];
+    };
+}
+
+/// Number of numeric fields of a design.
+pub const N_FIELDS: usize = 20;
+
+field_table! {
+    chain12.active_length: "mm", Positive;
+    chain12.strut_length: "mm", Positive;
+    chain3.active_length: "mm", Positive;
+    chain3.strut_length: "mm", Positive;
+    chain3.pivot_height: "mm", NonNegative;
+    platform.half_length: "mm", Positive;
+    platform.attach_height: "mm", NonNegative;
+    platform.attach_setback: "mm", NonNegative;
+    platform.joint_spacing: "mm", Positive;
+    task.rho_min: "mm", Finite;
+    task.rho_max: "mm", Finite;
+    task.z_min: "mm", Finite;
+    task.z_max: "mm", Finite;
+    limits.beta12_max_deg: "deg", Finite;
+    limits.beta3_min_deg: "deg", Finite;
+    allocation.sigma_alpha_max_urad: "urad", Positive;
+    allocation.sigma_phi_max_urad: "urad", Positive;
+    allocation.sigma_upper: "um|urad", Positive;
+    allocation.length_cost: "", Positive;
+    allocation.angle_cost: "", Positive;
 }
 
 impl Design {
@@ -278,36 +352,14 @@ impl Design {
         toml::to_string_pretty(self).unwrap_or_default()
     }
 
-    /// Every numeric field with its dotted name, in file order.
-    pub fn fields(&self) -> [(&'static str, f64); 20] {
-        [
-            ("chain12.active_length", self.chain12.active_length),
-            ("chain12.strut_length", self.chain12.strut_length),
-            ("chain3.active_length", self.chain3.active_length),
-            ("chain3.strut_length", self.chain3.strut_length),
-            ("chain3.pivot_height", self.chain3.pivot_height),
-            ("platform.half_length", self.platform.half_length),
-            ("platform.attach_height", self.platform.attach_height),
-            ("platform.attach_setback", self.platform.attach_setback),
-            ("platform.joint_spacing", self.platform.joint_spacing),
-            ("task.rho_min", self.task.rho_min),
-            ("task.rho_max", self.task.rho_max),
-            ("task.z_min", self.task.z_min),
-            ("task.z_max", self.task.z_max),
-            ("limits.beta12_max_deg", self.limits.beta12_max_deg),
-            ("limits.beta3_min_deg", self.limits.beta3_min_deg),
-            (
-                "allocation.sigma_alpha_max_urad",
-                self.allocation.sigma_alpha_max_urad,
-            ),
-            (
-                "allocation.sigma_phi_max_urad",
-                self.allocation.sigma_phi_max_urad,
-            ),
-            ("allocation.sigma_upper", self.allocation.sigma_upper),
-            ("allocation.length_cost", self.allocation.length_cost),
-            ("allocation.angle_cost", self.allocation.angle_cost),
-        ]
+    /// Every numeric field with its dotted name, in file order ([`FIELDS`]).
+    pub fn fields(&self) -> [(&'static str, f64); N_FIELDS] {
+        std::array::from_fn(|i| (FIELDS[i].name, (FIELDS[i].get)(self)))
+    }
+
+    /// Mutable access to the `i`-th field of [`FIELDS`] (what the app's editor changes).
+    pub fn field_mut(&mut self, i: usize) -> Option<&mut f64> {
+        FIELDS.get(i).map(|f| (f.get_mut)(self))
     }
 
     /// Checks the rules of docs/model.md §1 ("Design validation"), the first broken rule
@@ -318,37 +370,15 @@ impl Design {
                 return Err(DesignError::NotFinite { field, value });
             }
         }
-        let positive = [
-            ("chain12.active_length", self.chain12.active_length),
-            ("chain12.strut_length", self.chain12.strut_length),
-            ("chain3.active_length", self.chain3.active_length),
-            ("chain3.strut_length", self.chain3.strut_length),
-            ("platform.half_length", self.platform.half_length),
-            ("platform.joint_spacing", self.platform.joint_spacing),
-            (
-                "allocation.sigma_alpha_max_urad",
-                self.allocation.sigma_alpha_max_urad,
-            ),
-            (
-                "allocation.sigma_phi_max_urad",
-                self.allocation.sigma_phi_max_urad,
-            ),
-            ("allocation.sigma_upper", self.allocation.sigma_upper),
-            ("allocation.length_cost", self.allocation.length_cost),
-            ("allocation.angle_cost", self.allocation.angle_cost),
-        ];
-        for (field, value) in positive {
-            if value <= 0.0 {
-                return Err(DesignError::NotPositive { field, value });
-            }
-        }
-        for (field, value) in [
-            ("platform.attach_setback", self.platform.attach_setback),
-            ("platform.attach_height", self.platform.attach_height),
-            ("chain3.pivot_height", self.chain3.pivot_height),
-        ] {
-            if value < 0.0 {
-                return Err(DesignError::Negative { field, value });
+        for (spec, (field, value)) in FIELDS.iter().zip(self.fields()) {
+            match spec.rule {
+                FieldRule::Positive if value <= 0.0 => {
+                    return Err(DesignError::NotPositive { field, value });
+                }
+                FieldRule::NonNegative if value < 0.0 => {
+                    return Err(DesignError::Negative { field, value });
+                }
+                _ => {}
             }
         }
         let e = self.platform.joint_spacing;

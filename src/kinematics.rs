@@ -95,6 +95,17 @@ pub struct Pose {
 }
 
 impl Pose {
+    /// The pose a view starts at: the middle of the design's task section at θ0 = 30°
+    /// (the app's first configuration and the headless snapshot's default).
+    pub fn default_for(design: &Design) -> Self {
+        let t = &design.task;
+        Self {
+            theta0: 30f64.to_radians(),
+            rho: 0.5 * (t.rho_min + t.rho_max),
+            z: 0.5 * (t.z_min + t.z_max),
+        }
+    }
+
     /// From Cartesian `x, y, z` (mm): `θ0 = atan2(y, x)` wrapped to [0, 2π), `ρ = hypot(x, y)`.
     pub fn from_xyz(x: f64, y: f64, z: f64) -> Result<Self, KinematicsError> {
         for (field, value) in [("x", x), ("y", y), ("z", z)] {

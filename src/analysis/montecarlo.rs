@@ -10,6 +10,7 @@
 use super::sensitivity::{KindGrid, N_KINDS, PoseField};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
+use crate::error_model::sources::N_ORIENTATION;
 use crate::error_model::{ExactError, PrimitiveErrors, exact};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -213,7 +214,7 @@ pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
         + std::mem::size_of::<(f64, f64, crate::kinematics::Configuration)>()
         + std::mem::size_of::<crate::error_model::ErrorMaps>()
         + std::mem::size_of::<Option<super::sensitivity::KindRows>>();
-    let block = samples.min(BLOCK) * (std::mem::size_of::<PrimitiveErrors>() + 15 * 8);
+    let block = samples.min(BLOCK) * (std::mem::size_of::<PrimitiveErrors>() + N_ORIENTATION * 8);
     nodes * per_node + block + PROCESS_BASELINE_BYTES
 }
 
@@ -280,11 +281,13 @@ pub fn run(
             return Err(MonteCarloError::Cancelled);
         }
         let end = (done + BLOCK).min(n);
-        let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, 15>)> = (done..end)
+        let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, N_ORIENTATION>)> = (done..end)
             .into_par_iter()
             .map(|s| {
                 let e = sample_errors(sigma, settings.seed, s);
-                let o = nalgebra::SVector::<f64, 15>::from_column_slice(&e.orientation_sources());
+                let o = nalgebra::SVector::<f64, N_ORIENTATION>::from_column_slice(
+                    &e.orientation_sources(),
+                );
                 (e, o)
             })
             .collect();

@@ -12,8 +12,8 @@ use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::sources::{KIND_MEMBERS, N_ORIENTATION, N_POSITION, N_SOURCES};
 use rayon::prelude::*;
 
-/// Number of allocation kinds.
-pub const N_KINDS: usize = 9;
+/// Number of allocation kinds (spelled once, with the kinds' names).
+pub use crate::error_model::sources::N_KINDS;
 
 /// `μ_α, μ_φ, μ_r` of all 48 sources at one node (position map order).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -195,6 +195,25 @@ impl GlobalIndices {
     /// Number of reachable nodes the means are over.
     pub fn reachable(&self) -> usize {
         self.size.nodes() - self.unreachable
+    }
+
+    /// The indices as CSV, one row per source in the position map's order:
+    /// `name,unit,mu_alpha,mu_phi,mu_r,inert` (what `sensitivity --csv` prints and the app
+    /// exports).
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("name,unit,mu_alpha,mu_phi,mu_r,inert\n");
+        for k in 0..N_SOURCES {
+            s.push_str(&format!(
+                "{},{},{},{},{},{}\n",
+                crate::error_model::sources::source_name(k),
+                crate::error_model::sources::source_unit(k),
+                self.mu_alpha[k],
+                self.mu_phi[k],
+                self.mu_r[k],
+                self.inert[k]
+            ));
+        }
+        s
     }
 }
 

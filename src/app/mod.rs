@@ -56,7 +56,6 @@ pub struct FullCircleApp {
     frame_ms: f32,
     /// Smoothed time between consecutive frames, ms.
     interval_ms: f32,
-    export_message: Option<String>,
     /// With `--verbose`: repaint continuously and log frame rates on stderr.
     pub verbose: bool,
     stats: (std::time::Instant, u32, f32),
@@ -75,7 +74,6 @@ impl FullCircleApp {
             adapter,
             frame_ms: 0.0,
             interval_ms: 0.0,
-            export_message: None,
             verbose: false,
             stats: (std::time::Instant::now(), 0, 0.0),
         }
@@ -96,54 +94,8 @@ impl FullCircleApp {
             Tab::Sensitivity => panels::sensitivity(ui, &self.state),
             Tab::Interference => panels::interference(ui, &mut self.state),
             Tab::Design => panels::design(ui, &mut self.state),
-            Tab::Export => self.export(ui),
+            Tab::Export => panels::export(ui, &mut self.state, self.viewport.is_some()),
         });
-    }
-
-    fn export(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
-            let label = ui.label("file stem");
-            ui.text_edit_singleline(&mut self.state.export_path)
-                .labelled_by(label.id);
-        });
-        let stem = self.state.export_path.clone();
-        if ui.button("save viewport PNG").clicked() {
-            self.export_message = Some(match &mut self.viewport {
-                None => "no viewport to save".into(),
-                Some(_) => {
-                    // Saved at the end of the frame, after the viewport rendered.
-                    self.state.pending_png = Some(format!("{stem}.png"));
-                    format!("saving {stem}.png …")
-                }
-            });
-        }
-        if ui.button("save indices CSV").clicked() {
-            let p = format!("{stem}-indices.csv");
-            self.export_message = Some(
-                match crate::files::write_atomic(
-                    std::path::Path::new(&p),
-                    self.state.indices_csv().as_bytes(),
-                ) {
-                    Ok(()) => format!("saved {p}"),
-                    Err(e) => format!("could not save {p}: {e}"),
-                },
-            );
-        }
-        if ui.button("save tolerances CSV").clicked() {
-            let p = format!("{stem}-tolerances.csv");
-            self.export_message = Some(
-                match crate::files::write_atomic(
-                    std::path::Path::new(&p),
-                    self.state.tolerances_csv().as_bytes(),
-                ) {
-                    Ok(()) => format!("saved {p}"),
-                    Err(e) => format!("could not save {p}: {e}"),
-                },
-            );
-        }
-        if let Some(m) = &self.export_message {
-            ui.small(m);
-        }
     }
 }
 
@@ -240,15 +192,17 @@ impl eframe::App for FullCircleApp {
                             &self.state.design,
                             &self.state.config.config,
                         );
-                        self.export_message = Some(match vp.read_back(&render_state, caption) {
-                            Ok(img) => {
-                                match crate::files::write_png(std::path::Path::new(&path), &img) {
-                                    Ok(()) => format!("saved {path}"),
-                                    Err(e) => format!("could not save {path}: {e}"),
+                        self.state.export_message =
+                            Some(match vp.read_back(&render_state, caption) {
+                                Ok(img) => {
+                                    match crate::files::write_png(std::path::Path::new(&path), &img)
+                                    {
+                                        Ok(()) => format!("saved {path}"),
+                                        Err(e) => format!("could not save {path}: {e}"),
+                                    }
                                 }
-                            }
-                            Err(e) => format!("could not read the viewport back: {e}"),
-                        });
+                                Err(e) => format!("could not read the viewport back: {e}"),
+                            });
                     }
                 }
             });

@@ -49,14 +49,10 @@ pub struct ConfigState {
 }
 
 impl ConfigState {
-    /// Mid task section at θ0 = 30°.
+    /// At the design's default pose ([`Pose::default_for`]).
     pub fn new(design: &Design) -> Self {
-        let t = &design.task;
-        let pose = [
-            30.0,
-            0.5 * (t.rho_min + t.rho_max),
-            0.5 * (t.z_min + t.z_max),
-        ];
+        let p = Pose::default_for(design);
+        let pose = [p.theta0.to_degrees(), p.rho, p.z];
         let mut s = Self {
             mode: DriveMode::Motors,
             motors_deg: [0.0; 3],
@@ -229,8 +225,7 @@ pub struct Analysis {
 impl Analysis {
     /// Computes the design's grids, problem, certified optimum and indices.
     pub fn new(design: &Design) -> Self {
-        let kinds = KindGrid::compute(design, DEFAULT_GRID);
-        let problem = Problem::new(design, &kinds);
+        let problem = Problem::default_for(design);
         Self {
             ring_kinds: KindGrid::compute(design, RING_GRID),
             optimum: optimum::solve(&problem).ok(),
@@ -270,6 +265,8 @@ pub struct AppState {
     pub export_path: String,
     /// A viewport PNG to save after the next render.
     pub pending_png: Option<String>,
+    /// What the last export did (shown in the Export panel).
+    pub export_message: Option<String>,
     pub ga_seed: u64,
 }
 
@@ -305,6 +302,7 @@ impl AppState {
             clearance_mm: 0.0,
             export_path: "fullcircle".into(),
             pending_png: None,
+            export_message: None,
             ga_seed: 0,
         };
         s.refresh_collisions();
@@ -451,22 +449,60 @@ impl AppState {
 }
 
 impl AppState {
-    /// The global indices as CSV (name, unit, μ_α, μ_φ, μ_r, inert).
+    /// The global indices as CSV ([`GlobalIndices::to_csv`], as `sensitivity --csv`).
     pub fn indices_csv(&self) -> String {
-        let g = &self.analysis.indices;
-        let mut out = String::from("name,unit,mu_alpha,mu_phi,mu_r,inert\n");
-        for k in 0..48 {
-            out.push_str(&format!(
-                "{},{},{},{},{},{}\n",
-                crate::error_model::sources::source_name(k),
-                crate::error_model::sources::source_unit(k),
-                g.mu_alpha[k],
-                g.mu_phi[k],
-                g.mu_r[k],
-                g.inert[k]
-            ));
+        self.analysis.indices.to_csv()
+    }
+
+    /// Loads the design file at the editor's path into the editor and applies it when
+    /// valid; the outcome goes to the editor's message.
+    pub fn load_design_file(&mut self) {
+        let path = self.editor.path.clone();
+        match Design::from_file(std::path::Path::new(&path)) {
+            Ok(d) => {
+                self.editor.draft = d;
+                if self.apply_draft() {
+                    self.editor.message = Some(format!("loaded {path}"));
+                }
+            }
+            Err(e) => self.editor.message = Some(e.to_string()),
         }
-        out
+    }
+
+    /// Saves the current design at the editor's path, atomically.
+    pub fn save_design_file(&mut self) {
+        let path = &self.editor.path;
+        self.editor.message = Some(
+            match crate::files::write_atomic(
+                std::path::Path::new(path),
+                self.design.to_toml_string().as_bytes(),
+            ) {
+                Ok(()) => format!("saved {path}"),
+                Err(e) => format!("could not save '{path}': {e}"),
+            },
+        );
+    }
+
+    /// Writes `text` to `path` atomically and says how it went in the export message.
+    fn export_text(&mut self, path: String, text: &str) {
+        self.export_message = Some(
+            match crate::files::write_atomic(std::path::Path::new(&path), text.as_bytes()) {
+                Ok(()) => format!("saved {path}"),
+                Err(e) => format!("could not save {path}: {e}"),
+            },
+        );
+    }
+
+    /// Exports the global indices as `<stem>-indices.csv`.
+    pub fn export_indices_csv(&mut self) {
+        let path = format!("{}-indices.csv", self.export_path);
+        self.export_text(path, &self.indices_csv());
+    }
+
+    /// Exports the tolerances as `<stem>-tolerances.csv`.
+    pub fn export_tolerances_csv(&mut self) {
+        let path = format!("{}-tolerances.csv", self.export_path);
+        self.export_text(path, &self.tolerances_csv());
     }
 
     /// The current tolerances as CSV (kind, unit, σ, ±3σ).

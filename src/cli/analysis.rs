@@ -12,7 +12,7 @@ use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
 use fullcircle::analysis::sensitivity::{GlobalIndices, N_KINDS};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::design::Design;
-use fullcircle::error_model::sources::{self, KINDS, kind_unit};
+use fullcircle::error_model::sources::{self, KINDS, N_SOURCES, kind_unit};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -46,7 +46,7 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
     if g.reachable() == 0 {
         bail!("--grid {size}: no node of the task section is reachable");
     }
-    let list: Vec<Value> = (0..48)
+    let list: Vec<Value> = (0..N_SOURCES)
         .map(|k| {
             json!({
                 "name": sources::source_name(k),
@@ -60,19 +60,7 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
         .collect();
     let json = json!({"grid": [size.nr, size.nz], "unreachable": g.unreachable, "sources": list});
     let text = if csv {
-        let mut s = String::from("name,unit,mu_alpha,mu_phi,mu_r,inert\n");
-        for k in 0..48 {
-            s.push_str(&format!(
-                "{},{},{},{},{},{}\n",
-                sources::source_name(k),
-                sources::source_unit(k),
-                g.mu_alpha[k],
-                g.mu_phi[k],
-                g.mu_r[k],
-                g.inert[k]
-            ));
-        }
-        s
+        g.to_csv()
     } else {
         let mut t = Table::new(&[
             "source",
@@ -82,7 +70,7 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
             "μ_r (µm/u)",
             "",
         ]);
-        for k in 0..48 {
+        for k in 0..N_SOURCES {
             t.row(vec![
                 sources::source_name(k).into(),
                 sources::source_unit(k).into(),
@@ -364,11 +352,10 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
             allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
             p.display().to_string(),
         ),
-        None => {
-            let problem = problem(design, fullcircle::analysis::workspace::DEFAULT_GRID)?;
-            let o = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
-            (o.evaluation.sigma, "the certified optimum".to_string())
-        }
+        None => (
+            optimum::default_sigma(design).map_err(|e| anyhow!("certified optimum: {e}"))?,
+            "the certified optimum".to_string(),
+        ),
     };
     let settings = MonteCarloSettings {
         samples: args.samples,

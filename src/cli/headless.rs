@@ -1,11 +1,10 @@
 //! `fullcircle --headless --snapshot out.png …`: the app's scene rendered off-screen.
 
 use anyhow::{Context, Result, anyhow, bail};
-use fullcircle::analysis::allocation::{self, Problem, optimum};
-use fullcircle::analysis::sensitivity::{KindGrid, N_KINDS};
-use fullcircle::analysis::workspace::DEFAULT_GRID;
+use fullcircle::analysis::allocation::{self, optimum};
+use fullcircle::analysis::sensitivity::KindGrid;
 use fullcircle::design::Design;
-use fullcircle::kinematics::{self, Configuration, Pose};
+use fullcircle::kinematics::{self, Pose};
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
 use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 use fullcircle::scene::{FieldKind, RingField, Scene};
@@ -13,25 +12,6 @@ use std::path::Path;
 use std::time::Instant;
 
 use fullcircle::scene::ring::RING_GRID;
-
-/// The default configuration: mid task section at θ0 = 30°.
-pub fn default_config(design: &Design) -> Result<Configuration> {
-    let t = &design.task;
-    let pose = Pose {
-        theta0: 30f64.to_radians(),
-        rho: 0.5 * (t.rho_min + t.rho_max),
-        z: 0.5 * (t.z_min + t.z_max),
-    };
-    kinematics::inverse(design, pose).map_err(|e| anyhow!("default pose of the design: {e}"))
-}
-
-/// The certified optimum's σ on the default grid (the default tolerances of a map).
-pub fn optimum_sigma(design: &Design) -> Result<[f64; N_KINDS]> {
-    let kinds = KindGrid::compute(design, DEFAULT_GRID);
-    let o = optimum::solve(&Problem::new(design, &kinds))
-        .map_err(|e| anyhow!("certified optimum: {e}"))?;
-    Ok(o.evaluation.sigma)
-}
 
 /// Arguments of a snapshot.
 pub struct SnapshotArgs<'a> {
@@ -53,14 +33,15 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
     let config = match (args.angles, args.pose) {
         (Some(a), _) => super::angles_config(design, a)?,
         (None, Some(p)) => super::pose_config(design, p)?,
-        (None, None) => default_config(design)?,
+        (None, None) => kinematics::inverse(design, Pose::default_for(design))
+            .map_err(|e| anyhow!("default pose of the design: {e}"))?,
     };
     let kind = FieldKind::parse(args.map)?;
     let view = ViewPreset::parse(args.view)
         .ok_or_else(|| anyhow!("--view '{}': expected iso, top, front or side", args.view))?;
     let sigma = match args.tolerances {
         Some(p) => allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
-        None => optimum_sigma(design)?,
+        None => optimum::default_sigma(design).map_err(|e| anyhow!("certified optimum: {e}"))?,
     };
     if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty())
         && !parent.is_dir()

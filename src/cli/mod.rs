@@ -9,7 +9,7 @@ use crate::{Cli, Command};
 use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
 use fullcircle::design::Design;
-use fullcircle::error_model::sources::{self, N_POSITION};
+use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCES};
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
 use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose, wrap_2pi};
 use serde_json::{Value, json};
@@ -304,7 +304,7 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
             .map(|r| (0..ncols).map(|c| m(r, c)).collect())
             .collect()
     };
-    let inert: Vec<&str> = (0..48)
+    let inert: Vec<&str> = (0..N_SOURCES)
         .filter(|&k| zero[k])
         .map(sources::source_name)
         .collect();
@@ -313,12 +313,12 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
         "orientation": {
             "rows": ["theta_r", "theta_t", "theta_z"],
             "sources": sources::ORIENTATION_SOURCES,
-            "J": rows3(&|r, c| maps.orientation[(r, c)], 15),
+            "J": rows3(&|r, c| maps.orientation[(r, c)], N_ORIENTATION),
         },
         "position": {
             "rows": ["dr_r", "dr_t", "dr_z"],
             "sources": sources::all_sources().collect::<Vec<_>>(),
-            "J": rows3(&|r, c| maps.position[(r, c)], 48),
+            "J": rows3(&|r, c| maps.position[(r, c)], N_SOURCES),
         },
         "inert_here": inert,
     });
@@ -330,7 +330,7 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
     );
     text.push_str("orientation J_θ (µrad per source unit)\n");
     let mut t = Table::new(&["source", "unit", "θ_r", "θ_t", "θ_z", ""]);
-    for k in 0..15 {
+    for k in 0..N_ORIENTATION {
         let s = N_POSITION + k;
         t.row(vec![
             sources::ORIENTATION_SOURCES[k].to_string(),
@@ -348,7 +348,7 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
     text.push_str(&t.render());
     text.push_str("\nposition J_r (µm per source unit)\n");
     let mut t = Table::new(&["source", "unit", "Δr_r", "Δr_t", "Δr_z", ""]);
-    for k in 0..48 {
+    for k in 0..N_SOURCES {
         t.row(vec![
             sources::source_name(k).to_string(),
             sources::source_unit(k).to_string(),

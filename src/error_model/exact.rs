@@ -168,17 +168,9 @@ impl PrimitiveErrors {
                 message: e.to_string(),
             })?
         } else {
-            toml::from_str(text).map_err(|e| ExactError::Parse {
-                where_: e
-                    .span()
-                    .map(|s| {
-                        format!(
-                            ", line {}",
-                            text[..s.start.min(text.len())].matches('\n').count() + 1
-                        )
-                    })
-                    .unwrap_or_default(),
-                message: e.message().lines().collect::<Vec<_>>().join(" "),
+            toml::from_str(text).map_err(|e| {
+                let (where_, message) = crate::design::toml_error_parts(text, &e);
+                ExactError::Parse { where_, message }
             })?
         };
         parsed.validate()?;

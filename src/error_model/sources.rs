@@ -6,6 +6,8 @@ pub const N_ORIENTATION: usize = 15;
 pub const N_POSITION: usize = 33;
 /// All sources of the position map: the 33 position sources, then the 15 orientation ones.
 pub const N_SOURCES: usize = N_POSITION + N_ORIENTATION;
+/// Number of allocation kinds ([`KINDS`]).
+pub const N_KINDS: usize = 9;
 
 /// Orientation sources in the order of `J_θ`'s columns: per chain `[Δld, Δg, c_r, c_t, c_z]`.
 pub const ORIENTATION_SOURCES: [&str; N_ORIENTATION] = [
@@ -59,7 +61,7 @@ pub fn source_unit(k: usize) -> &'static str {
 }
 
 /// The nine allocation kinds (docs/model.md §7), in docs/cli.md's order.
-pub const KINDS: [&str; 9] = [
+pub const KINDS: [&str; N_KINDS] = [
     "dld12", "dg12", "c12_r", "c12_t", "dld3", "dg3", "c3_r", "c3_t", "c3_z",
 ];
 

@@ -213,19 +213,8 @@ pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
         let (cj, fy) = cell(j, nz);
         for i in 0..w {
             let (ci, fx) = cell(i, nr);
-            let at = |a: usize, b: usize| field.values[a * nz + b];
-            let corners = (
-                at(ci, cj),
-                at(ci + 1, cj),
-                at(ci, cj + 1),
-                at(ci + 1, cj + 1),
-            );
-            match corners {
-                (Some(a), Some(b), Some(c), Some(d)) => {
-                    let v = a * (1.0 - fx) * (1.0 - fy)
-                        + b * fx * (1.0 - fy)
-                        + c * (1.0 - fx) * fy
-                        + d * fx * fy;
+            match field.bilinear(ci, cj, fx, fy) {
+                Some(v) => {
                     let t = if span > 0.0 {
                         (v - field.min) / span
                     } else {
@@ -239,7 +228,7 @@ pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
                     bytes.extend(lut[(t * (LUT_SIZE - 1) as f32 + 0.5) as usize]);
                     bytes.push(255);
                 }
-                _ => bytes.extend([grey, grey, grey, 153]),
+                None => bytes.extend([grey, grey, grey, 153]),
             }
         }
     }

@@ -144,6 +144,16 @@ impl RingField {
         }
     }
 
+    /// The field bilinear in grid cell `(i, j)` (nodes `i, i + 1` along ρ and `j, j + 1`
+    /// along z) at fractions `fx, fy ∈ [0, 1]` across it; `None` where a corner node is
+    /// unreachable. The one interpolation the ring's texture and its tests share.
+    pub fn bilinear(&self, i: usize, j: usize, fx: f32, fy: f32) -> Option<f32> {
+        let nz = self.size.nz;
+        let at = |i: usize, j: usize| self.values[i * nz + j];
+        let (a, b, c, d) = (at(i, j)?, at(i + 1, j)?, at(i, j + 1)?, at(i + 1, j + 1)?);
+        Some(a * (1.0 - fx) * (1.0 - fy) + b * fx * (1.0 - fy) + c * (1.0 - fx) * fy + d * fx * fy)
+    }
+
     /// Value normalised to [0, 1] over [min, max] (`None` where unreachable), bilinear in
     /// grid coordinates `u ∈ [0, 1]` along ρ and `w ∈ [0, 1]` along z.
     pub fn normalised(&self, u: f32, w: f32) -> Option<f32> {
@@ -151,11 +161,7 @@ impl RingField {
         let x = u.clamp(0.0, 1.0) * (nr - 1) as f32;
         let y = w.clamp(0.0, 1.0) * (nz - 1) as f32;
         let (i, j) = ((x as usize).min(nr - 2), (y as usize).min(nz - 2));
-        let (fx, fy) = (x - i as f32, y - j as f32);
-        let at = |i: usize, j: usize| self.values[i * nz + j];
-        let (a, b, c, d) = (at(i, j)?, at(i + 1, j)?, at(i, j + 1)?, at(i + 1, j + 1)?);
-        let v =
-            a * (1.0 - fx) * (1.0 - fy) + b * fx * (1.0 - fy) + c * (1.0 - fx) * fy + d * fx * fy;
+        let v = self.bilinear(i, j, x - i as f32, y - j as f32)?;
         let span = self.max - self.min;
         Some(if span > 0.0 {
             (v - self.min) / span

@@ -67,6 +67,12 @@ impl Problem {
         Self::from_rows(design, kinds.grid, nodes, alpha, phi)
     }
 
+    /// The problem on the default 71×41 grid (the app's readouts and GA, the default
+    /// tolerance set).
+    pub fn default_for(design: &Design) -> Self {
+        Self::compute(design, super::workspace::DEFAULT_GRID)
+    }
+
     /// The problem over a grid, computed node by node without keeping anything but the two
     /// rows of each reachable node (what `allocate` uses on large grids).
     pub fn compute(design: &Design, size: GridSize) -> Self {
@@ -225,8 +231,13 @@ pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], Tole
         path: origin.to_string(),
         message,
     };
-    let file: TolerancesFile =
-        toml::from_str(text).map_err(|e| err(e.message().lines().collect::<Vec<_>>().join(" ")))?;
+    let file: TolerancesFile = toml::from_str(text).map_err(|e| {
+        let (where_, message) = crate::design::toml_error_parts(text, &e);
+        match where_.strip_prefix(", ") {
+            Some(line) => err(format!("{line}: {message}")),
+            None => err(message),
+        }
+    })?;
     let (table, factor) = match (file.tolerance, file.sigma) {
         (Some(t), None) => (t, 1.0 / 3.0),
         (None, Some(s)) => (s, 1.0),

@@ -129,6 +129,12 @@ fn violated(rows: &RowSet, x: &Row, bound: f64, work: &[bool], n: usize) -> (Vec
     (v.into_iter().take(n).map(|(i, _)| i).collect(), worst)
 }
 
+/// The default tolerance set of a design (what maps, Monte Carlo and the app start from
+/// when none is given): the certified optimum on the default 71×41 grid.
+pub fn default_sigma(design: &crate::design::Design) -> Result<[f64; N_KINDS], OptimumError> {
+    Ok(solve(&Problem::default_for(design))?.evaluation.sigma)
+}
+
 /// The certified optimum, starting from [`seed_rows`].
 pub fn solve(problem: &Problem) -> Result<Optimum, OptimumError> {
     solve_from(

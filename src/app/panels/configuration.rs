@@ -1,0 +1,152 @@
+//! The Configuration panel: motor-angle or pose sliders, the live readout with the β
+//! limits coloured, the play path across the task section.
+
+use super::super::state::{AppState, ConfigStatus, DriveMode};
+use super::{AMBER, GREEN, RED};
+use egui::RichText;
+
+/// Motor angles / pose sliders, the readout, the play path.
+pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.spacing_mut().slider_width = 230.0;
+    ui.horizontal(|ui| {
+        ui.label("drive by");
+        ui.selectable_value(&mut s.config.mode, DriveMode::Motors, "motor angles (FK)");
+        ui.selectable_value(&mut s.config.mode, DriveMode::Pose, "pose (IK)");
+    });
+    let mut changed = false;
+    match s.config.mode {
+        DriveMode::Motors => {
+            let mut deg = s.config.motors_deg;
+            for (i, d) in deg.iter_mut().enumerate() {
+                changed |= ui
+                    .add(
+                        egui::Slider::new(d, 0.0..=360.0)
+                            .text(format!("φ{} (°)", i + 1))
+                            .fixed_decimals(2),
+                    )
+                    .changed();
+            }
+            if changed {
+                s.config.set_motors(&s.design, deg);
+            }
+        }
+        DriveMode::Pose => {
+            let t = s.design.task;
+            let mut p = s.config.pose;
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut p[0], 0.0..=360.0)
+                        .text("θ0 (°)")
+                        .fixed_decimals(2),
+                )
+                .changed();
+            let pad_r = 0.15 * (t.rho_max - t.rho_min);
+            let pad_z = 0.25 * (t.z_max - t.z_min);
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut p[1], (t.rho_min - pad_r).max(1.0)..=t.rho_max + pad_r)
+                        .text("ρ (mm)")
+                        .fixed_decimals(2),
+                )
+                .changed();
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut p[2], t.z_min - pad_z..=t.z_max + pad_z)
+                        .text("z (mm)")
+                        .fixed_decimals(2),
+                )
+                .changed();
+            if changed {
+                s.config.set_pose(&s.design, p);
+            }
+        }
+    }
+    ui.horizontal(|ui| {
+        let label = if s.config.playing {
+            "pause"
+        } else {
+            "play path"
+        };
+        if ui.button(label).clicked() {
+            s.config.playing = !s.config.playing;
+        }
+        let mut t = s.config.path_t;
+        if ui
+            .add(
+                egui::Slider::new(&mut t, 0.0..=1.0)
+                    .text("path")
+                    .fixed_decimals(3),
+            )
+            .changed()
+        {
+            s.config.set_path(&s.design, t);
+            changed = true;
+        }
+    });
+    if changed {
+        s.refresh_collisions();
+    }
+    match &s.config.status {
+        ConfigStatus::Ok => {}
+        ConfigStatus::BetaWarning(ok) => {
+            let bad: Vec<String> = (0..3)
+                .filter(|i| !ok[*i])
+                .map(|i| format!("β{}", i + 1))
+                .collect();
+            ui.colored_label(
+                AMBER,
+                format!("WARNING: joint angle beyond its limit: {}", bad.join(", ")),
+            );
+        }
+        ConfigStatus::Unreachable(why) => {
+            ui.colored_label(
+                RED,
+                format!("UNREACHABLE — showing the last valid pose ({why})"),
+            );
+        }
+    }
+    readout(ui, s);
+}
+
+fn readout(ui: &mut egui::Ui, s: &AppState) {
+    let c = &s.config.config;
+    let p = c.pose.xyz();
+    let beta = c.betas().map(f64::to_degrees);
+    let ok = c.beta_ok(&s.design);
+    egui::Grid::new("readout")
+        .num_columns(4)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.label("x");
+            ui.monospace(format!("{:9.3} mm", p.x));
+            ui.label("θ0");
+            ui.monospace(format!("{:8.3}°", c.pose.theta0.to_degrees()));
+            ui.end_row();
+            ui.label("y");
+            ui.monospace(format!("{:9.3} mm", p.y));
+            ui.label("ρ");
+            ui.monospace(format!("{:8.3} mm", c.pose.rho));
+            ui.end_row();
+            ui.label("z");
+            ui.monospace(format!("{:9.3} mm", p.z));
+            ui.label("");
+            ui.label("");
+            ui.end_row();
+            for i in 0..3 {
+                ui.label(format!("θ{}", i + 1));
+                ui.monospace(format!("{:8.3}°", c.theta[i].to_degrees()));
+                ui.label(format!("β{}", i + 1));
+                let text = RichText::new(format!("{:7.2}°", beta[i])).monospace();
+                ui.label(if ok[i] {
+                    text.color(GREEN)
+                } else {
+                    text.color(RED).strong()
+                });
+                ui.end_row();
+            }
+        });
+    ui.small(format!(
+        "limits: β1, β2 ≤ {}°, β3 ≥ {}°",
+        s.design.limits.beta12_max_deg, s.design.limits.beta3_min_deg
+    ));
+}

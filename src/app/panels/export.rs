@@ -1,0 +1,32 @@
+//! The Export panel: the viewport as PNG, the indices and the tolerances as CSV (written
+//! by the state, atomically).
+
+use super::super::state::AppState;
+
+/// The export buttons; `has_viewport` says whether there is a 3D view to save.
+pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
+    ui.horizontal(|ui| {
+        let label = ui.label("file stem");
+        ui.text_edit_singleline(&mut s.export_path)
+            .labelled_by(label.id);
+    });
+    if ui.button("save viewport PNG").clicked() {
+        s.export_message = Some(if has_viewport {
+            // Saved at the end of the frame, after the viewport rendered.
+            let path = format!("{}.png", s.export_path);
+            s.pending_png = Some(path.clone());
+            format!("saving {path} …")
+        } else {
+            "no viewport to save".into()
+        });
+    }
+    if ui.button("save indices CSV").clicked() {
+        s.export_indices_csv();
+    }
+    if ui.button("save tolerances CSV").clicked() {
+        s.export_tolerances_csv();
+    }
+    if let Some(m) = &s.export_message {
+        ui.small(m);
+    }
+}

@@ -1,0 +1,61 @@
+//! The Interference panel: colliding pairs now and over a sweep of the task section.
+
+use super::super::state::AppState;
+use super::{GREEN, RED};
+
+/// Colliding pairs now, and over a sweep of the task section.
+pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.horizontal(|ui| {
+        let label = ui.label("clearance");
+        let mut c = s.clearance_mm;
+        if ui
+            .add(
+                egui::DragValue::new(&mut c)
+                    .range(0.0..=200.0)
+                    .speed(0.5)
+                    .suffix(" mm"),
+            )
+            .labelled_by(label.id)
+            .changed()
+        {
+            s.set_clearance(c);
+        }
+        ui.small("links and struts (capsules) closer than this interfere");
+    });
+    if s.collisions.is_empty() {
+        ui.colored_label(GREEN, "no interference between links and struts here");
+    } else {
+        for c in &s.collisions {
+            ui.colored_label(
+                RED,
+                format!("{} <-> {}: {:.1} mm", c.names.0, c.names.1, c.distance_mm),
+            );
+        }
+    }
+    if ui.button("sweep the task section").clicked() {
+        s.sweep_collisions();
+    }
+    if let Some(hits) = &s.sweep {
+        if hits.is_empty() {
+            ui.colored_label(GREEN, "sweep: no interference anywhere on the task section");
+        } else {
+            ui.colored_label(RED, format!("sweep: {} colliding nodes", hits.len()));
+            egui::ScrollArea::vertical()
+                .max_height(120.0)
+                .show(ui, |ui| {
+                    for h in hits.iter().take(200) {
+                        ui.small(format!(
+                            "ρ {:.1}, z {:.1}: {}",
+                            h.rho,
+                            h.z,
+                            h.pairs
+                                .iter()
+                                .map(|(a, b)| format!("{a} <-> {b}"))
+                                .collect::<Vec<_>>()
+                                .join("; ")
+                        ));
+                    }
+                });
+        }
+    }
+}

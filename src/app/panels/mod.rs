@@ -1,0 +1,73 @@
+//! The side panels, one file each, each a function drawing [`AppState`] with egui
+//! (immediate mode), so they can be tested with egui_kittest without a window. The state
+//! is the app state's; a panel keeps none of its own and does no file I/O.
+
+mod allocation;
+mod configuration;
+mod design;
+mod export;
+mod interference;
+mod sensitivity;
+mod tolerances;
+
+pub use allocation::allocation;
+pub use configuration::configuration;
+pub use design::design;
+pub use export::export;
+pub use interference::interference;
+pub use sensitivity::sensitivity;
+pub use tolerances::tolerances;
+
+use crate::analysis::sensitivity::PoseField;
+use crate::error_model::sources::{self, N_SOURCES};
+use crate::scene::FieldKind;
+use egui::Color32;
+
+/// Warning colours.
+pub const RED: Color32 = Color32::from_rgb(210, 40, 40);
+pub const AMBER: Color32 = Color32::from_rgb(200, 120, 0);
+pub const GREEN: Color32 = Color32::from_rgb(30, 140, 60);
+
+/// The field selector's entries.
+pub fn field_choices() -> Vec<(FieldKind, String)> {
+    let mut v = vec![
+        (FieldKind::Pose(PoseField::Alpha), "σ(δα) tilt".to_string()),
+        (FieldKind::Pose(PoseField::Phi), "σ(δφ) spin".to_string()),
+        (
+            FieldKind::Pose(PoseField::Position),
+            "σ(Δr) position".to_string(),
+        ),
+    ];
+    for k in 0..N_SOURCES {
+        v.push((
+            FieldKind::Source(k),
+            format!("μ of {}", sources::source_name(k)),
+        ));
+    }
+    v
+}
+
+/// A percentage with as many digits as its size needs (0.001 % … 1000 %).
+fn percent(p: f64) -> String {
+    if p >= 10.0 {
+        format!("{p:.0} %")
+    } else {
+        let digits = (1.0 - p.log10().floor()).clamp(0.0, 6.0) as usize;
+        format!("{p:.digits$} %")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::percent;
+
+    #[test]
+    fn percentages_keep_two_significant_digits_below_ten() {
+        assert_eq!(percent(1234.0), "1234 %");
+        assert_eq!(percent(10.0), "10 %");
+        assert_eq!(percent(9.6), "9.6 %");
+        assert_eq!(percent(1.0), "1.0 %");
+        assert_eq!(percent(0.1), "0.10 %");
+        assert_eq!(percent(0.012), "0.012 %");
+    }
+}

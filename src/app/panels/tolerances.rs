@@ -1,0 +1,97 @@
+//! The Tolerances panel: nine log-scale σ sliders, the map's field, max σ against the
+//! bounds.
+
+use super::super::state::AppState;
+use super::{GREEN, RED, field_choices};
+use crate::analysis::sensitivity::N_KINDS;
+use crate::error_model::sources::{KINDS, kind_unit};
+use egui::{Color32, RichText};
+
+/// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.
+pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.spacing_mut().slider_width = 170.0;
+    let upper = s.design.allocation.sigma_upper;
+    let mut sigma = s.sigma;
+    let mut changed = false;
+    egui::Grid::new("tolerances").num_columns(3).show(ui, |ui| {
+        for k in 0..N_KINDS {
+            let inert = s.analysis.problem.inert[k];
+            let name = if inert {
+                format!("{} (inert)", KINDS[k])
+            } else {
+                KINDS[k].to_string()
+            };
+            ui.label(RichText::new(name).color(if inert {
+                Color32::GRAY
+            } else {
+                ui.visuals().text_color()
+            }));
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut sigma[k], 0.01..=upper)
+                        .logarithmic(true)
+                        .text(format!("σ {} ({})", KINDS[k], kind_unit(k)))
+                        .max_decimals(4),
+                )
+                .changed();
+            ui.monospace(format!("±{:.3} {}", 3.0 * sigma[k], kind_unit(k)));
+            ui.end_row();
+        }
+    });
+    if changed {
+        s.set_sigma(sigma);
+    }
+    let (a, p) = s.max_sigmas();
+    let (ba, bp) = (
+        s.design.allocation.sigma_alpha_max_urad,
+        s.design.allocation.sigma_phi_max_urad,
+    );
+    let line = |ui: &mut egui::Ui, name: &str, v: f64, bound: f64| {
+        let color = if v <= bound * (1.0 + 1e-9) {
+            GREEN
+        } else {
+            RED
+        };
+        ui.colored_label(
+            color,
+            format!(
+                "max {name} = {v:.3} µrad (bound {bound:.3}) {}",
+                if v <= bound * (1.0 + 1e-9) {
+                    "ok"
+                } else {
+                    "EXCEEDS"
+                }
+            ),
+        );
+    };
+    line(ui, "σ(δα)", a, ba);
+    line(ui, "σ(δφ)", p, bp);
+    ui.label(format!("cost f = {:.4}", s.analysis.problem.cost(&s.sigma)));
+    let mut field = s.field;
+    egui::ComboBox::from_label("map on the ring")
+        .selected_text(s.field.label())
+        .height(300.0)
+        .show_ui(ui, |ui| {
+            for (k, label) in field_choices() {
+                ui.selectable_value(&mut field, k, label);
+            }
+        });
+    if field != s.field {
+        s.set_field(field);
+    }
+    ui.horizontal(|ui| {
+        if let Some(o) = &s.analysis.optimum
+            && ui.button("set to the certified optimum").clicked()
+        {
+            s.set_sigma(o.evaluation.sigma);
+        }
+        if ui.button("set to the article's Table 4").clicked()
+            && let Ok(t) = crate::analysis::allocation::parse_tolerances(
+                crate::analysis::allocation::ARTICLE_TABLE4_TOML,
+                "table 4",
+            )
+        {
+            s.set_sigma(t);
+        }
+    });
+}
