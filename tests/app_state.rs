@@ -160,7 +160,8 @@ fn a_design_change_cancels_the_run_and_nothing_applies() {
     s.tick(0.0);
     assert!(s.worker.result.is_none());
     assert!(!s.apply_ga_result());
-    // A run started for the new design applies to it.
+    // A run started for the new design (once its analysis is in) applies to it.
+    wait_until(&mut s, |s| !s.recomputing());
     s.start_ga(5, || {});
     wait_until(&mut s, |s| s.worker.status == WorkerStatus::Done);
     assert!(s.worker.result_for(1).is_some());
@@ -218,4 +219,37 @@ fn interference_follows_the_clearance() {
     s.set_clearance(f32::NAN);
     assert_eq!(s.clearance_mm, 0.0);
     assert!(s.collisions.is_empty());
+}
+
+#[test]
+fn design_edits_are_recomputed_off_the_ui_thread() {
+    let mut s = AppState::new(Design::default());
+    let cost = |s: &AppState| s.analysis.optimum.as_ref().unwrap().evaluation.cost;
+    let before = cost(&s);
+    // Three edits in a row, as a drag would make them: each returns at once.
+    for l1 in [326.0, 327.0, 328.0] {
+        let mut d = s.design.clone();
+        d.chain12.active_length = l1;
+        s.editor.draft = d;
+        assert!(s.apply_draft());
+    }
+    // The design is in use at once; its analysis is still the old one, marked so.
+    assert_eq!(s.design.chain12.active_length, 328.0);
+    assert_eq!(s.design_rev, 3);
+    assert!(s.recomputing());
+    assert_eq!(cost(&s), before);
+    // No GA on the old analysis.
+    s.start_ga(0, || {});
+    assert!(!s.worker.running());
+    wait_until(&mut s, |s| !s.recomputing());
+    assert_eq!(s.analysis_rev, 3);
+    // What arrived is the latest design's analysis, computed here independently, and the
+    // ring's field follows it.
+    let truth = fullcircle::app::state::Analysis::new(&s.design);
+    assert_eq!(s.analysis.indices, truth.indices);
+    assert_eq!(s.analysis.problem, truth.problem);
+    assert_ne!(cost(&s), before);
+    let ring =
+        fullcircle::scene::RingField::compute(&s.design, &truth.ring_kinds, s.field, &s.sigma);
+    assert_eq!(s.ring, ring);
 }

@@ -2,6 +2,7 @@
 //! panels on the left, a status bar below.
 
 pub mod panels;
+pub mod recompute;
 pub mod state;
 pub mod viewport;
 pub mod worker;
@@ -267,6 +268,10 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
         Box::new(move |cc| {
             style(&cc.egui_ctx);
             let mut app = FullCircleApp::new(design, cc.wgpu_render_state.as_ref());
+            let ctx = cc.egui_ctx.clone();
+            app.state
+                .recompute
+                .set_notify(std::sync::Arc::new(move || ctx.request_repaint()));
             app.verbose = verbose;
             if verbose {
                 eprintln!("adapter: {}", app.adapter);

@@ -250,6 +250,11 @@ pub struct AppState {
     pub design: Design,
     /// Incremented on every design change (results of older designs are discarded).
     pub design_rev: u64,
+    /// The design revision [`Self::analysis`] (and the ring's field) belongs to: behind
+    /// [`Self::design_rev`] while a design edit is recomputed off the UI thread.
+    pub analysis_rev: u64,
+    /// The worker recomputing the analysis after design edits.
+    pub recompute: super::recompute::Recompute,
     pub config: ConfigState,
     /// σ per kind, µm / µrad.
     pub sigma: [f64; N_KINDS],
@@ -291,6 +296,8 @@ impl AppState {
             },
             design,
             design_rev: 0,
+            analysis_rev: 0,
+            recompute: Default::default(),
             config,
             sigma,
             field,
@@ -370,21 +377,37 @@ impl AppState {
         Scene::new(&self.design, &self.config.config, Some(self.ring.clone()))
     }
 
-    /// Replaces the design (validated by the caller); everything downstream recomputes,
-    /// and a GA run for the old design is cancelled and its result will be discarded.
+    /// Replaces the design (validated by the caller). The cheap parts (configuration,
+    /// collisions) follow at once; the analysis (grids, problem, certified optimum,
+    /// indices) is recomputed off the UI thread and applied by [`Self::tick`] when it
+    /// arrives for the design still current ([`Self::recomputing`] until then). A GA run
+    /// for the old design is cancelled and its result will be discarded.
     pub fn set_design(&mut self, design: Design) {
         self.design = design;
         self.design_rev += 1;
         self.worker.cancel();
-        self.analysis = Analysis::new(&self.design);
+        self.recompute.request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));
         self.config.redesign(&self.design);
         self.editor.draft = self.design.clone();
         self.editor.error = None;
-        self.refresh_ring();
         self.refresh_collisions();
         self.sweep = None;
+    }
+
+    /// Whether the analysis shown belongs to an earlier design (being recomputed).
+    pub fn recomputing(&self) -> bool {
+        self.analysis_rev != self.design_rev
+    }
+
+    /// Applies a recomputed analysis if one arrived for the current design.
+    fn poll_recompute(&mut self) {
+        if let Some(analysis) = self.recompute.poll(self.design_rev) {
+            self.analysis = *analysis;
+            self.analysis_rev = self.design_rev;
+            self.refresh_ring();
+        }
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.
@@ -416,8 +439,12 @@ impl AppState {
         }
     }
 
-    /// Starts the GA on the worker (cancelling any run in progress).
+    /// Starts the GA on the worker (cancelling any run in progress); not while the
+    /// design's analysis is being recomputed (its problem would be the old design's).
     pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + 'static) {
+        if self.recomputing() {
+            return;
+        }
         self.worker.start(
             self.analysis.problem.clone(),
             seed,
@@ -439,6 +466,7 @@ impl AppState {
 
     /// Per-frame bookkeeping: worker messages, the play path.
     pub fn tick(&mut self, dt: f64) {
+        self.poll_recompute();
         self.worker.poll(self.design_rev);
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;

@@ -10,11 +10,15 @@ use egui_plot::{Line, Plot, PlotPoints};
 
 /// The GA on the worker: run / cancel, progress, convergence, result table, apply.
 pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
+    super::recomputing_note(ui, s);
     ui.horizontal(|ui| {
         let label = ui.label("seed");
         ui.add(egui::DragValue::new(&mut s.ga_seed))
             .labelled_by(label.id);
-        if ui.button("run GA").clicked() {
+        if ui
+            .add_enabled(!s.recomputing(), egui::Button::new("run GA"))
+            .clicked()
+        {
             let ctx = ui.ctx().clone();
             s.start_ga(s.ga_seed, move || ctx.request_repaint());
         }

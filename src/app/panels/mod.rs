@@ -23,6 +23,14 @@ use crate::error_model::sources::{self, N_SOURCES};
 use crate::scene::FieldKind;
 use egui::Color32;
 
+/// Says, while a design edit is being recomputed, that the figures below are the previous
+/// design's.
+fn recomputing_note(ui: &mut egui::Ui, s: &super::state::AppState) {
+    if s.recomputing() {
+        ui.colored_label(AMBER, "recomputing for the edited design…");
+    }
+}
+
 /// Warning colours.
 pub const RED: Color32 = Color32::from_rgb(210, 40, 40);
 pub const AMBER: Color32 = Color32::from_rgb(200, 120, 0);

@@ -7,6 +7,7 @@ use egui_plot::{Bar, BarChart, Plot};
 
 /// Bar charts of the global indices (the article's figures 5–8), inert sources marked.
 pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
+    super::recomputing_note(ui, s);
     let g = &s.analysis.indices;
     ui.label(format!(
         "global indices over the task section, grid {} ({} unreachable)",

@@ -9,6 +9,7 @@ use egui::{Color32, RichText};
 
 /// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.
 pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
+    super::recomputing_note(ui, s);
     ui.spacing_mut().slider_width = 170.0;
     let upper = s.design.allocation.sigma_upper;
     let mut sigma = s.sigma;
