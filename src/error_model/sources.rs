@@ -66,7 +66,7 @@ pub const KINDS: [&str; N_KINDS] = [
 ];
 
 /// The orientation sources (indices into `J_θ`'s 15 columns) of each kind.
-pub const KIND_MEMBERS: [&[usize]; 9] = [
+pub const KIND_MEMBERS: [&[usize]; N_KINDS] = [
     &[0, 5], // dld12 = dld1, dld2
     &[1, 6], // dg12
     &[2, 7], // c12_r
@@ -119,7 +119,7 @@ mod tests {
             .flat_map(|m| m.iter().copied())
             .collect();
         covered.sort();
-        let missing: Vec<_> = (0..15)
+        let missing: Vec<_> = (0..N_ORIENTATION)
             .filter(|k| !covered.contains(k))
             .map(|k| ORIENTATION_SOURCES[k])
             .collect();
