@@ -9,4 +9,5 @@ pub mod error_model;
 pub mod files;
 pub mod kinematics;
 pub mod render;
+pub mod review;
 pub mod scene;

@@ -18,9 +18,13 @@ use std::process::ExitCode;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
-    /// A TOML design file (default: the embedded default design).
+    /// A TOML design file (default: the review's design, else the embedded default).
     #[arg(long, global = true, value_name = "FILE")]
     pub design: Option<PathBuf>,
+    /// A review file: its design, tolerance set, configuration, map and view are the
+    /// defaults of every command; flags given explicitly win.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub review: Option<PathBuf>,
     /// Print one JSON object on stdout instead of tables.
     #[arg(long, global = true)]
     pub json: bool,
@@ -30,9 +34,9 @@ pub struct Cli {
     /// PNG file the headless mode writes.
     #[arg(long, value_name = "FILE")]
     pub snapshot: Option<PathBuf>,
-    /// Image size WIDTHxHEIGHT for --snapshot.
-    #[arg(long, value_name = "WxH", default_value = "1280x800")]
-    pub size: String,
+    /// Image size WIDTHxHEIGHT for --snapshot [default: 1280x800].
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
     /// Motor angles φ1,φ2,φ3 in degrees.
     #[arg(
         long,
@@ -44,13 +48,14 @@ pub struct Cli {
     /// Platform position x,y,z in mm.
     #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
     pub pose: Option<String>,
-    /// Field on the workspace ring: alpha, phi, position or source:NAME.
-    #[arg(long, value_name = "FIELD", default_value = "alpha")]
-    pub map: String,
-    /// Camera preset: iso, top, front or side.
-    #[arg(long, value_name = "VIEW", default_value = "iso")]
-    pub view: String,
-    /// Tolerances file for the map (default: the certified optimum).
+    /// Field on the workspace ring: alpha, phi, position or source:NAME [default: the
+    /// review's, else alpha].
+    #[arg(long, value_name = "FIELD")]
+    pub map: Option<String>,
+    /// Camera preset: iso, top, front or side [default: the review's, else iso].
+    #[arg(long, value_name = "VIEW")]
+    pub view: Option<String>,
+    /// Tolerances file for the map (default: the review's set, else the certified optimum).
     #[arg(long, value_name = "FILE")]
     pub tolerances: Option<PathBuf>,
     /// Print more (the GPU adapter, timings) on stderr.
@@ -128,7 +133,7 @@ pub enum Command {
         /// Grid NRxNZ of nodes.
         #[arg(long, default_value = "15x9")]
         grid: String,
-        /// Tolerances to check (default: the certified optimum).
+        /// Tolerances to check (default: the review's set, else the certified optimum).
         #[arg(long, value_name = "FILE")]
         tolerances: Option<PathBuf>,
     },

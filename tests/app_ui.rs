@@ -91,7 +91,8 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     let mut h = harness(Tab::Allocation);
     h.state_mut().state.set_sigma([1.0; 9]);
     h.get_by_label("run GA").click();
-    h.run();
+    // One frame: the worker repaints on every generation, so `run` would wait for it.
+    h.step();
     assert!(
         h.state().state.worker.running() || h.state().state.worker.status == WorkerStatus::Done
     );
@@ -194,4 +195,113 @@ fn the_interference_panel_lists_pairs_within_the_clearance() {
     h.get_by_label("sweep the task section").click();
     h.run();
     assert!(h.query_by_label_contains("colliding nodes").is_some());
+}
+
+#[test]
+fn named_configurations_are_added_renamed_and_gone_to() {
+    let mut h = harness(Tab::Configuration);
+    // Bookmark the configuration shown as "home".
+    h.get_by_label("name").focus();
+    h.get_by_label("name").type_text("home");
+    h.run();
+    h.get_by_label("add current").click();
+    h.run();
+    let home = h.state().state.config.motors_deg;
+    {
+        let r = &h.state().state.review;
+        assert_eq!(r.configurations.len(), 1);
+        assert_eq!(r.configurations[0].name, "home");
+        assert_eq!(r.current.as_deref(), Some("home"));
+    }
+    // Move to another configuration and bookmark it under the default name.
+    h.get_by_role_and_label(Role::Slider, "φ1 (°)")
+        .set_value_accesskit(100.0);
+    h.run();
+    assert_ne!(h.state().state.config.motors_deg, home);
+    h.get_by_label("add current").click();
+    h.run();
+    assert_eq!(
+        h.state().state.review.configurations[1].name,
+        "configuration 2"
+    );
+    // Rename the second one: type in its field, then leave it.
+    h.get_by_label("#2").focus();
+    h.run();
+    h.get_by_label("#2").set_text_value_accesskit("far corner");
+    h.run();
+    h.get_by_label("name").focus();
+    h.run();
+    assert_eq!(h.state().state.review.configurations[1].name, "far corner");
+    assert_eq!(
+        h.state().state.review.current.as_deref(),
+        Some("far corner")
+    );
+    // Go back to "home": the configuration shown is the bookmarked one.
+    h.get_all_by_label("go to").next().unwrap().click();
+    h.run();
+    let s = &h.state().state;
+    assert_eq!(s.review.current.as_deref(), Some("home"));
+    for k in 0..3 {
+        let d = (s.config.motors_deg[k] - home[k]).rem_euclid(360.0);
+        assert!(
+            d.min(360.0 - d) < 1e-9,
+            "{:?} vs {home:?}",
+            s.config.motors_deg
+        );
+    }
+    // What Save writes holds both, in order, and reads back.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.toml");
+    s.to_review().write(&path).unwrap();
+    let back = fullcircle::review::Review::read(&path).unwrap();
+    let names: Vec<&str> = back
+        .configurations
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(names, ["home", "far corner"]);
+    assert_eq!(back.current.as_deref(), Some("home"));
+    assert_eq!(back.sigma, Some(s.sigma));
+}
+
+#[test]
+fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
+    let mut h = harness(Tab::Tolerances);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("set.toml");
+    let mut sigma = h.state().state.sigma;
+    sigma[0] = 0.3125;
+    sigma[8] = 2.0 / 3.0;
+    h.state_mut().state.set_sigma(sigma);
+    h.get_by_label("tolerance set file")
+        .set_text_value_accesskit(path.to_str().unwrap());
+    h.run();
+    h.get_by_label("save tolerance set").click();
+    h.run();
+    let read = fullcircle::analysis::allocation::read_tolerances(&path).unwrap();
+    assert_eq!(read, h.state().state.sigma);
+    // And the CLI takes it as --tolerances.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+        .args([
+            "allocate",
+            "--grid",
+            "11x7",
+            "--json",
+            "--tolerances",
+            path.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["kinds"][0]["sigma"].as_f64().unwrap(), 0.3125);
+    // Loading it back in the app restores it after a change.
+    h.state_mut().state.set_sigma([1.0; 9]);
+    h.get_by_label("load tolerance set").click();
+    h.run();
+    assert_eq!(h.state().state.sigma, read);
 }

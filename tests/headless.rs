@@ -568,3 +568,66 @@ fn check_pick(s: &Scene, cam: &OrbitCamera) {
     assert!(part_ok as f64 >= 0.99 * part_px as f64, "{misses:?}");
     assert!(bg_ok as f64 >= 0.999 * bg_px as f64, "{bg_ok}/{bg_px}");
 }
+
+/// `--review r.toml --headless --snapshot` renders the same pixels as the equivalent
+/// flags, and explicit flags win over the review.
+#[test]
+fn a_review_snapshot_equals_the_equivalent_flags() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut d = Design::default();
+    d.chain12.active_length = 332.0;
+    std::fs::write(dir.path().join("v2.toml"), d.to_toml_string()).unwrap();
+    std::fs::write(
+        dir.path().join("r.toml"),
+        format!(
+            "[review]\nname = \"pixels\"\ndesign = \"v2.toml\"\nmap = \"phi\"\nview = \"top\"\ncurrent = \"corner\"\n\n{}\n[[configuration]]\nname = \"corner\"\nangles_deg = [95.0, 325.0, 65.0]\n",
+            fullcircle::analysis::allocation::ARTICLE_TABLE4_TOML
+        ),
+    )
+    .unwrap();
+    let snap = |name: &str, args: &[&str]| -> Vec<u8> {
+        let out = dir.path().join(name);
+        let o = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+            .args([
+                "--headless",
+                "--snapshot",
+                out.to_str().unwrap(),
+                "--size",
+                "320x200",
+            ])
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        std::fs::read(out).unwrap()
+    };
+    let review = dir.path().join("r.toml");
+    let by_review = snap("a.png", &["--review", review.to_str().unwrap()]);
+    let design = dir.path().join("v2.toml");
+    let by_flags = snap(
+        "b.png",
+        &[
+            "--design",
+            design.to_str().unwrap(),
+            "--angles",
+            "95,325,65",
+            "--map",
+            "phi",
+            "--view",
+            "top",
+            "--tolerances",
+            "assets/article-table4.toml",
+        ],
+    );
+    assert_eq!(by_review, by_flags, "the same pixels");
+    // A flag given explicitly wins: another view is another picture, equal to its flags.
+    let iso = snap(
+        "c.png",
+        &["--review", review.to_str().unwrap(), "--view", "iso"],
+    );
+    assert_ne!(iso, by_review);
+}

@@ -1,6 +1,7 @@
 //! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
 //! panels on the left, a status bar below.
 
+pub mod document;
 pub mod panels;
 pub mod recompute;
 pub mod state;
@@ -65,11 +66,16 @@ pub struct FullCircleApp {
 impl FullCircleApp {
     /// The app for a design; `render_state` is eframe's wgpu state (None in UI tests).
     pub fn new(design: Design, render_state: Option<&egui_wgpu::RenderState>) -> Self {
+        Self::with_state(AppState::new(design), render_state)
+    }
+
+    /// The app on a prepared state (e.g. [`AppState::from_review`]).
+    pub fn with_state(state: AppState, render_state: Option<&egui_wgpu::RenderState>) -> Self {
         let adapter = render_state
             .map(|s| crate::render::describe_adapter(&s.adapter.get_info()))
             .unwrap_or_else(|| "no GPU".into());
         Self {
-            state: AppState::new(design),
+            state,
             tab: Tab::Configuration,
             viewport: render_state.map(Viewport::new),
             adapter,
@@ -176,6 +182,9 @@ impl eframe::App for FullCircleApp {
                     .flat_map(|c| [c.a, c.b])
                     .collect();
                 if let Some(vp) = &mut self.viewport {
+                    if let Some(view) = self.state.review.view_request.take() {
+                        vp.take_view(view);
+                    }
                     ui.horizontal(|ui| {
                         for p in ViewPreset::ALL {
                             if ui.selectable_label(vp.preset == p, p.name()).clicked() {
@@ -188,6 +197,8 @@ impl eframe::App for FullCircleApp {
                         );
                     });
                     vp.show(ui, &scene, caption, &highlight);
+                    // The view the user has is the review's (what Save writes).
+                    self.state.review.view = vp.view();
                     if let Some(path) = self.state.pending_png.take() {
                         let caption = crate::render::overlay::caption_lines(
                             &self.state.design,
@@ -229,7 +240,11 @@ impl eframe::App for FullCircleApp {
 }
 
 /// Opens the window on a design.
-pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
+pub fn run(
+    design: Design,
+    review: Option<(crate::review::Review, std::path::PathBuf)>,
+    verbose: bool,
+) -> anyhow::Result<()> {
     if let Some(why) = no_display() {
         anyhow::bail!("{why}; {HEADLESS_HINT}");
     }
@@ -267,7 +282,11 @@ pub fn run(design: Design, verbose: bool) -> anyhow::Result<()> {
         options,
         Box::new(move |cc| {
             style(&cc.egui_ctx);
-            let mut app = FullCircleApp::new(design, cc.wgpu_render_state.as_ref());
+            let state = match &review {
+                Some((r, path)) => AppState::from_review(r, path),
+                None => AppState::new(design),
+            };
+            let mut app = FullCircleApp::with_state(state, cc.wgpu_render_state.as_ref());
             let ctx = cc.egui_ctx.clone();
             app.state
                 .recompute

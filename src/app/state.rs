@@ -255,6 +255,8 @@ pub struct AppState {
     pub analysis_rev: u64,
     /// The worker recomputing the analysis after design edits.
     pub recompute: super::recompute::Recompute,
+    /// The review being edited (name, file, configurations, view).
+    pub review: super::document::ReviewState,
     pub config: ConfigState,
     /// σ per kind, µm / µrad.
     pub sigma: [f64; N_KINDS],
@@ -298,6 +300,7 @@ impl AppState {
             design_rev: 0,
             analysis_rev: 0,
             recompute: Default::default(),
+            review: Default::default(),
             config,
             sigma,
             field,
@@ -467,6 +470,7 @@ impl AppState {
     /// Per-frame bookkeeping: worker messages, the play path.
     pub fn tick(&mut self, dt: f64) {
         self.poll_recompute();
+        self.follow_configuration();
         self.worker.poll(self.design_rev);
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;

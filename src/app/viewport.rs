@@ -8,6 +8,7 @@
 
 use crate::render::camera::{OrbitCamera, ViewPreset};
 use crate::render::{self, Offscreen, RenderOptions, Renderer, overlay};
+use crate::review::{CameraSpec, View};
 use crate::scene::{Scene, Shape};
 use egui_wgpu::wgpu;
 use glam::Vec3;
@@ -24,6 +25,8 @@ pub struct Viewport {
     pub camera: OrbitCamera,
     pub preset: ViewPreset,
     framed: bool,
+    /// The camera was moved away from its preset by the user.
+    custom: bool,
     /// Index of the hovered part.
     pub hovered: Option<usize>,
     /// Time to prepare the last frame's 3D data on the CPU, ms.
@@ -89,6 +92,7 @@ impl Viewport {
             camera: OrbitCamera::preset(ViewPreset::Iso, Vec3::ZERO, 800.0, 1.6),
             preset: ViewPreset::Iso,
             framed: false,
+            custom: false,
             hovered: None,
             render_ms: 0.0,
             renders: 0,
@@ -99,7 +103,34 @@ impl Viewport {
     /// Sets a preset framing the scene.
     pub fn set_preset(&mut self, preset: ViewPreset, scene: &Scene, aspect: f32) {
         self.preset = preset;
+        self.custom = false;
         self.camera = OrbitCamera::preset(preset, scene.center, scene.radius, aspect);
+    }
+
+    /// Takes a review's view: a preset is framed at the next frame, a camera is used as is.
+    pub fn take_view(&mut self, view: View) {
+        match view {
+            View::Preset(p) => {
+                self.preset = p;
+                self.custom = false;
+                self.framed = false;
+            }
+            View::Camera(c) => {
+                self.camera = c.camera();
+                self.custom = true;
+                self.framed = true;
+            }
+        }
+    }
+
+    /// The view as a review stores it: the preset until the user moves the camera, then
+    /// the camera itself.
+    pub fn view(&self) -> View {
+        if self.custom {
+            View::Camera(CameraSpec::of(&self.camera))
+        } else {
+            View::Preset(self.preset)
+        }
     }
 
     /// Draws the viewport into `ui` (all the space it has). `highlight` lists parts drawn
@@ -127,21 +158,25 @@ impl Viewport {
         if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             self.camera.orbit(-d.x * 0.008, d.y * 0.008);
+            self.custom = true;
         }
         if response.dragged_by(egui::PointerButton::Secondary)
             || response.dragged_by(egui::PointerButton::Middle)
         {
             let d = response.drag_delta();
             self.camera.pan(d.x / rect.height(), d.y / rect.height());
+            self.custom = true;
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
                 self.camera.zoom((-scroll * 0.002).exp());
+                self.custom = true;
             }
         }
         if response.double_clicked() {
             self.camera.frame(scene.center, scene.radius, aspect);
+            self.custom = true;
         }
         // Hover picking.
         self.hovered = response.hover_pos().and_then(|p| {

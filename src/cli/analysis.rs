@@ -342,17 +342,20 @@ pub struct MonteCarloArgs<'a> {
     pub seed: u64,
     pub grid: &'a str,
     pub tolerances: Option<&'a Path>,
+    /// The review's tolerance set (used when `--tolerances` is not given).
+    pub review_sigma: Option<[f64; N_KINDS]>,
     pub quiet: bool,
 }
 
 pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
     let size = GridSize::parse(args.grid)?;
-    let (sigma, source) = match args.tolerances {
-        Some(p) => (
+    let (sigma, source) = match (args.tolerances, args.review_sigma) {
+        (Some(p), _) => (
             allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
             p.display().to_string(),
         ),
-        None => (
+        (None, Some(s)) => (s, "the review's tolerance set".to_string()),
+        (None, None) => (
             optimum::default_sigma(design).map_err(|e| anyhow!("certified optimum: {e}"))?,
             "the certified optimum".to_string(),
         ),

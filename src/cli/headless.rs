@@ -1,48 +1,31 @@
 //! `fullcircle --headless --snapshot out.png …`: the app's scene rendered off-screen.
 
-use anyhow::{Context, Result, anyhow, bail};
-use fullcircle::analysis::allocation::{self, optimum};
+use anyhow::{Context, Result, bail};
 use fullcircle::analysis::sensitivity::KindGrid;
-use fullcircle::design::Design;
-use fullcircle::kinematics::{self, Pose};
-use fullcircle::render::camera::{OrbitCamera, ViewPreset};
 use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
-use fullcircle::scene::{FieldKind, RingField, Scene};
+use fullcircle::review::Resolved;
+use fullcircle::scene::{RingField, Scene};
 use std::path::Path;
 use std::time::Instant;
 
 use fullcircle::scene::ring::RING_GRID;
 
-/// Arguments of a snapshot.
+/// Arguments of a snapshot beside the resolved review.
 pub struct SnapshotArgs<'a> {
     pub out: &'a Path,
     pub size: &'a str,
-    pub angles: Option<&'a str>,
-    pub pose: Option<&'a str>,
-    pub map: &'a str,
-    pub view: &'a str,
-    pub tolerances: Option<&'a Path>,
     pub verbose: bool,
 }
 
-pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
+/// Renders the resolved review's scene (its design, configuration, field, tolerance set
+/// and view) off-screen to a PNG.
+pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
     let t0 = Instant::now();
     // Everything that can be wrong with the input is checked before the GPU is touched
     // and before any file is written.
     let size = render::parse_size(args.size)?;
-    let config = match (args.angles, args.pose) {
-        (Some(a), _) => super::angles_config(design, a)?,
-        (None, Some(p)) => super::pose_config(design, p)?,
-        (None, None) => kinematics::inverse(design, Pose::default_for(design))
-            .map_err(|e| anyhow!("default pose of the design: {e}"))?,
-    };
-    let kind = FieldKind::parse(args.map)?;
-    let view = ViewPreset::parse(args.view)
-        .ok_or_else(|| anyhow!("--view '{}': expected iso, top, front or side", args.view))?;
-    let sigma = match args.tolerances {
-        Some(p) => allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
-        None => optimum::default_sigma(design).map_err(|e| anyhow!("certified optimum: {e}"))?,
-    };
+    let design = &view.design;
+    let config = view.config;
     if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty())
         && !parent.is_dir()
     {
@@ -53,14 +36,11 @@ pub fn snapshot(design: &Design, args: SnapshotArgs) -> Result<()> {
         );
     }
     let kinds = KindGrid::compute(design, RING_GRID);
-    let field = RingField::compute(design, &kinds, kind, &sigma);
+    let field = RingField::compute(design, &kinds, view.field, &view.sigma);
     let scene = Scene::new(design, &config, Some(field));
-    let camera = OrbitCamera::preset(
-        view,
-        scene.center,
-        scene.radius,
-        size.0 as f32 / size.1 as f32,
-    );
+    let camera = view
+        .view
+        .camera(scene.center, scene.radius, size.0 as f32 / size.1 as f32);
     let t_scene = t0.elapsed();
 
     let gpu = Gpu::headless()?;

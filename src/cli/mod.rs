@@ -7,11 +7,15 @@ mod table;
 
 use crate::{Cli, Command};
 use anyhow::{Context, Result, anyhow, bail};
+use fullcircle::analysis::allocation;
 use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
 use fullcircle::design::Design;
 use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCES};
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
 use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose, wrap_2pi};
+use fullcircle::render::camera::ViewPreset;
+use fullcircle::review::{DesignSource, Resolved, Review, View};
+use fullcircle::scene::FieldKind;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -54,7 +58,19 @@ pub struct Report {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
-    let design = load_design(cli.design.as_deref())?;
+    let review = match cli.review.as_deref() {
+        Some(p) => Some(Review::read(p).map_err(|e| anyhow!("--review: {e}"))?),
+        None => None,
+    };
+    // An explicit --design wins over the review's.
+    let design = match (cli.design.as_deref(), &review) {
+        (Some(p), _) => load_design(Some(p))?,
+        (None, Some(r)) => r.design.design(),
+        (None, None) => Design::embedded(),
+    };
+    // The tolerance set a map or a Monte Carlo run uses by default: --tolerances, else the
+    // review's, else (None) the certified optimum.
+    let review_sigma = review.as_ref().and_then(|r| r.sigma);
     if cli.headless || cli.snapshot.is_some() {
         handle_interrupts();
         if cli.command.is_some() {
@@ -63,22 +79,22 @@ pub fn run(cli: Cli) -> Result<()> {
         let Some(out) = cli.snapshot.as_deref() else {
             bail!("--headless needs --snapshot FILE.png");
         };
+        let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
         return headless::snapshot(
-            &design,
+            &view,
             headless::SnapshotArgs {
                 out,
-                size: &cli.size,
-                angles: cli.angles.as_deref(),
-                pose: cli.pose.as_deref(),
-                map: &cli.map,
-                view: &cli.view,
-                tolerances: cli.tolerances.as_deref(),
+                size: cli.size.as_deref().unwrap_or("1280x800"),
                 verbose: cli.verbose,
             },
         );
     }
     let Some(command) = cli.command else {
-        return fullcircle::app::run(design, cli.verbose);
+        let review = match (review, cli.review.as_deref()) {
+            (Some(r), Some(p)) => Some((r, p.to_path_buf())),
+            _ => None,
+        };
+        return fullcircle::app::run(design, review, cli.verbose);
     };
     handle_interrupts();
     let report = match command {
@@ -125,6 +141,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 seed,
                 grid: &grid,
                 tolerances: tolerances.as_deref(),
+                review_sigma,
                 quiet: cli.json,
             },
         )?,
@@ -148,6 +165,45 @@ pub fn emit(text: &str) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(anyhow!("writing to stdout: {e}")),
     }
+}
+
+/// The review a snapshot renders: the review file's (or the defaults), with every flag
+/// given explicitly in its place — `--design`, `--angles`/`--pose`, `--map`, `--view`,
+/// `--tolerances` — then resolved once into what the scene needs.
+fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Resolved> {
+    if let Some(p) = cli.design.as_deref() {
+        review.design = DesignSource::File {
+            path: p.display().to_string(),
+            design: design.clone(),
+        };
+    }
+    if let Some(m) = &cli.map {
+        FieldKind::parse(m)?;
+        review.map = Some(m.clone());
+    }
+    if let Some(v) = &cli.view {
+        let preset = ViewPreset::parse(v)
+            .ok_or_else(|| anyhow!("--view '{v}': expected iso, top, front or side"))?;
+        review.view = Some(View::Preset(preset));
+    }
+    if let Some(p) = cli.tolerances.as_deref() {
+        review.sigma =
+            Some(allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?);
+    }
+    // Explicit motor angles or pose replace the review's current configuration.
+    let config = match (cli.angles.as_deref(), cli.pose.as_deref()) {
+        (Some(a), _) => Some(angles_config(&design, a)?),
+        (None, Some(p)) => Some(pose_config(&design, p)?),
+        (None, None) => None,
+    };
+    if config.is_some() {
+        review.current = None;
+    }
+    let mut resolved = review.resolve().map_err(|e| anyhow!("{e}"))?;
+    if let Some(c) = config {
+        resolved.config = c;
+    }
+    Ok(resolved)
 }
 
 /// The design of `--design`, or the embedded default.

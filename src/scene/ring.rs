@@ -46,6 +46,16 @@ impl FieldKind {
         }
     }
 
+    /// The text [`Self::parse`] reads back: `alpha | phi | position | source:NAME`.
+    pub fn arg(&self) -> String {
+        match self {
+            Self::Pose(PoseField::Alpha) => "alpha".into(),
+            Self::Pose(PoseField::Phi) => "phi".into(),
+            Self::Pose(PoseField::Position) => "position".into(),
+            Self::Source(k) => format!("source:{}", sources::source_name(*k)),
+        }
+    }
+
     /// Name shown in the legend.
     pub fn label(&self) -> String {
         match self {

@@ -217,11 +217,65 @@ pub enum TolerancesError {
     File { path: String, message: String },
 }
 
-#[derive(Deserialize)]
+/// The tables of a tolerance set as a file (or a review) holds them: `[tolerance]`
+/// (`±T = 3σ`) or `[sigma]`, each keyed by the nine kind names.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct TolerancesFile {
-    tolerance: Option<BTreeMap<String, f64>>,
-    sigma: Option<BTreeMap<String, f64>>,
+pub struct ToleranceTables {
+    pub tolerance: Option<BTreeMap<String, f64>>,
+    pub sigma: Option<BTreeMap<String, f64>>,
+}
+
+impl ToleranceTables {
+    /// Whether neither table is given.
+    pub fn is_empty(&self) -> bool {
+        self.tolerance.is_none() && self.sigma.is_none()
+    }
+
+    /// σ per kind: exactly one of the two tables, every kind present, each value finite
+    /// and > 0; the message names the table or the kind.
+    pub fn sigma(&self) -> Result<[f64; N_KINDS], String> {
+        let (table, factor, which) = match (&self.tolerance, &self.sigma) {
+            (Some(t), None) => (t, 1.0 / 3.0, "tolerance"),
+            (None, Some(s)) => (s, 1.0, "sigma"),
+            (Some(_), Some(_)) => return Err("give [tolerance] or [sigma], not both".into()),
+            (None, None) => return Err("needs a [tolerance] or a [sigma] table".into()),
+        };
+        for key in table.keys() {
+            if kind_index(key).is_none() {
+                return Err(format!(
+                    "[{which}]: unknown kind '{key}' (kinds: {})",
+                    KINDS.join(", ")
+                ));
+            }
+        }
+        let mut sigma = [0.0; N_KINDS];
+        for (k, name) in KINDS.iter().enumerate() {
+            let v = *table
+                .get(*name)
+                .ok_or_else(|| format!("[{which}]: kind '{name}' is missing"))?;
+            if !v.is_finite() || v <= 0.0 {
+                return Err(format!(
+                    "[{which}]: kind '{name}' = {v} must be a finite number > 0"
+                ));
+            }
+            sigma[k] = v * factor;
+        }
+        Ok(sigma)
+    }
+}
+
+/// A tolerance set as a tolerances file (`[sigma]`, the nine kinds in order): what the app
+/// saves and [`parse_tolerances`] reads back.
+pub fn tolerances_toml(sigma: &[f64; N_KINDS]) -> String {
+    let mut s = String::from(
+        "# Standard deviations per allocation kind (µm for lengths, µrad for angles); T = ±3σ.\n[sigma]\n",
+    );
+    for (k, name) in KINDS.iter().enumerate() {
+        // `{:?}` writes the shortest text that reads back as the same f64.
+        s.push_str(&format!("{name} = {:?}\n", sigma[k]));
+    }
+    s
 }
 
 /// Parses a tolerances file (docs/cli.md "Tolerances"): exactly one of `[tolerance]`
@@ -231,40 +285,14 @@ pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], Tole
         path: origin.to_string(),
         message,
     };
-    let file: TolerancesFile = toml::from_str(text).map_err(|e| {
+    let tables: ToleranceTables = toml::from_str(text).map_err(|e| {
         let (where_, message) = crate::design::toml_error_parts(text, &e);
         match where_.strip_prefix(", ") {
             Some(line) => err(format!("{line}: {message}")),
             None => err(message),
         }
     })?;
-    let (table, factor) = match (file.tolerance, file.sigma) {
-        (Some(t), None) => (t, 1.0 / 3.0),
-        (None, Some(s)) => (s, 1.0),
-        (Some(_), Some(_)) => return Err(err("give [tolerance] or [sigma], not both".into())),
-        (None, None) => return Err(err("needs a [tolerance] or a [sigma] table".into())),
-    };
-    for key in table.keys() {
-        if kind_index(key).is_none() {
-            return Err(err(format!(
-                "unknown kind '{key}' (kinds: {})",
-                KINDS.join(", ")
-            )));
-        }
-    }
-    let mut sigma = [0.0; N_KINDS];
-    for (k, name) in KINDS.iter().enumerate() {
-        let v = *table
-            .get(*name)
-            .ok_or_else(|| err(format!("kind '{name}' is missing")))?;
-        if !v.is_finite() || v <= 0.0 {
-            return Err(err(format!(
-                "kind '{name}' = {v} must be a finite number > 0"
-            )));
-        }
-        sigma[k] = v * factor;
-    }
-    Ok(sigma)
+    tables.sigma().map_err(err)
 }
 
 /// Reads a tolerances file.

@@ -106,6 +106,87 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     readout(ui, s);
+    bookmarks(ui, s);
+}
+
+/// The review's named configurations: go to, rename, reorder, delete; add the one shown.
+fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.separator();
+    ui.strong("named configurations");
+    let mut action: Option<(usize, &str)> = None;
+    let mut rename: Option<(usize, String)> = None;
+    let n = s.review.configurations.len();
+    for i in 0..n {
+        let name = s.review.configurations[i].name.clone();
+        let shown = s.review.current.as_deref() == Some(name.as_str());
+        // While a name is being typed it lives in the review state's edit buffer; it
+        // becomes the new name when the field loses focus.
+        let editing = s.review.renaming.as_ref().filter(|(j, _)| *j == i);
+        let mut text = editing.map_or_else(|| name.clone(), |(_, t)| t.clone());
+        ui.horizontal(|ui| {
+            let label = ui.label(format!("#{}", i + 1));
+            let edit = ui
+                .add(
+                    egui::TextEdit::singleline(&mut text)
+                        .desired_width(130.0)
+                        .id_salt(("configuration name", i)),
+                )
+                .labelled_by(label.id);
+            if edit.lost_focus() {
+                s.review.renaming = None;
+                if text != name {
+                    rename = Some((i, text.clone()));
+                }
+            } else if edit.has_focus() {
+                s.review.renaming = Some((i, text.clone()));
+            }
+            if ui
+                .selectable_label(shown, "go to")
+                .on_hover_text(format!("go to {name}"))
+                .clicked()
+            {
+                action = Some((i, "go"));
+            }
+            if ui.add_enabled(i > 0, egui::Button::new("up")).clicked() {
+                action = Some((i, "up"));
+            }
+            if ui
+                .add_enabled(i + 1 < n, egui::Button::new("down"))
+                .clicked()
+            {
+                action = Some((i, "down"));
+            }
+            if ui.button("delete").clicked() {
+                action = Some((i, "delete"));
+            }
+        });
+    }
+    if let Some((i, name)) = rename {
+        s.rename_configuration(i, &name);
+    }
+    match action {
+        Some((i, "go")) => {
+            s.goto_configuration(i);
+        }
+        Some((i, "up")) => s.move_configuration(i, true),
+        Some((i, "down")) => s.move_configuration(i, false),
+        Some((i, "delete")) => s.delete_configuration(i),
+        _ => {}
+    }
+    ui.horizontal(|ui| {
+        let label = ui.label("name");
+        ui.add(egui::TextEdit::singleline(&mut s.review.new_name).desired_width(130.0))
+            .labelled_by(label.id);
+        if ui.button("add current").clicked() {
+            let name = std::mem::take(&mut s.review.new_name);
+            let name = if name.trim().is_empty() {
+                format!("configuration {}", s.review.configurations.len() + 1)
+            } else {
+                name
+            };
+            s.add_configuration(&name);
+        }
+    });
 }
 
 fn readout(ui: &mut egui::Ui, s: &AppState) {

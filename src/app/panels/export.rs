@@ -5,6 +5,30 @@ use super::super::state::AppState;
 
 /// The export buttons; `has_viewport` says whether there is a 3D view to save.
 pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
+    ui.strong("review");
+    ui.horizontal(|ui| {
+        let label = ui.label("review name");
+        ui.text_edit_singleline(&mut s.review.name)
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("review file");
+        ui.text_edit_singleline(&mut s.review.path)
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        if ui.button("open review").clicked() {
+            s.open_review();
+        }
+        if ui.button("save review").clicked() {
+            s.save_review();
+        }
+    });
+    if let Some(m) = &s.review.message {
+        ui.small(m);
+    }
+    ui.separator();
+    ui.strong("exports");
     ui.horizontal(|ui| {
         let label = ui.label("file stem");
         ui.text_edit_singleline(&mut s.export_path)

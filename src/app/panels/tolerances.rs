@@ -95,4 +95,21 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
             s.set_sigma(t);
         }
     });
+    // The tolerance set as a file of the `--tolerances` schema (the CSV is an export).
+    ui.horizontal(|ui| {
+        let label = ui.label("tolerance set file");
+        ui.text_edit_singleline(&mut s.review.tolerance_path)
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        if ui.button("save tolerance set").clicked() {
+            s.save_tolerances();
+        }
+        if ui.button("load tolerance set").clicked() {
+            s.load_tolerances();
+        }
+    });
+    if let Some(m) = &s.review.message {
+        ui.small(m);
+    }
 }

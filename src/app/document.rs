@@ -1,0 +1,298 @@
+//! The review the app edits (docs/cli.md "Review files"): its name and file, the named
+//! configurations, the view, and the tolerance-set file. What the user has on screen — the
+//! design, σ, the configurations, the configuration shown, the map and the view — is exactly
+//! what [`AppState::to_review`] gives and Save writes; opening a review restores all of it.
+
+use super::state::AppState;
+use crate::analysis::allocation::{self, read_tolerances};
+use crate::design::Design;
+use crate::render::camera::ViewPreset;
+use crate::review::{DesignSource, NamedConfiguration, Place, Review, View};
+use std::path::Path;
+
+/// The name Save gives the configuration shown when it is not one of the bookmarks (so a
+/// reopened review shows it again).
+pub const SHOWN: &str = "shown";
+
+/// The review's own state in the app.
+#[derive(Debug, Clone)]
+pub struct ReviewState {
+    pub name: String,
+    /// The review file's path (the text box of the Export panel).
+    pub path: String,
+    /// The design file the review refers to and the design read from it: written back as
+    /// the path while the design is unchanged, inline once edited.
+    pub design_file: Option<(String, Design)>,
+    pub configurations: Vec<NamedConfiguration>,
+    /// The bookmark shown (cleared when the configuration is moved away from it).
+    pub current: Option<String>,
+    /// The view the user has (the viewport keeps it up to date).
+    pub view: View,
+    /// A view for the viewport to take at its next frame (after a review is opened).
+    pub view_request: Option<View>,
+    /// The tolerance-set file (the Tolerances panel's text box).
+    pub tolerance_path: String,
+    /// The name box of "add current".
+    pub new_name: String,
+    /// A configuration's name being typed: its index and the text so far.
+    pub renaming: Option<(usize, String)>,
+    /// What the last review or tolerance-set action did.
+    pub message: Option<String>,
+}
+
+impl Default for ReviewState {
+    fn default() -> Self {
+        Self {
+            name: "review".into(),
+            path: "review.toml".into(),
+            design_file: None,
+            configurations: Vec::new(),
+            current: None,
+            view: View::Preset(ViewPreset::Iso),
+            view_request: None,
+            tolerance_path: "tolerances.toml".into(),
+            new_name: String::new(),
+            renaming: None,
+            message: None,
+        }
+    }
+}
+
+impl AppState {
+    /// The state of a review opened from `path`.
+    pub fn from_review(review: &Review, path: &Path) -> Self {
+        let mut s = AppState::new(review.design.design());
+        s.apply_review(review, path);
+        s
+    }
+
+    /// Takes a review's design, tolerance set, configurations, configuration shown, map and
+    /// view.
+    fn apply_review(&mut self, review: &Review, path: &Path) {
+        let design = review.design.design();
+        if design != self.design {
+            self.set_design(design);
+        }
+        self.review = ReviewState {
+            name: review.name.clone(),
+            path: path.display().to_string(),
+            design_file: match &review.design {
+                DesignSource::File { path, design } => Some((path.clone(), design.clone())),
+                _ => None,
+            },
+            configurations: review.configurations.clone(),
+            current: review.current.clone(),
+            view: review.view.unwrap_or(View::Preset(ViewPreset::Iso)),
+            view_request: Some(review.view.unwrap_or(View::Preset(ViewPreset::Iso))),
+            tolerance_path: self.review.tolerance_path.clone(),
+            new_name: String::new(),
+            renaming: None,
+            message: Some(format!("opened {}", path.display())),
+        };
+        if let Some(sigma) = review.sigma {
+            self.set_sigma(sigma);
+        }
+        if let Some(field) = review
+            .map
+            .as_deref()
+            .and_then(|m| crate::scene::FieldKind::parse(m).ok())
+        {
+            self.set_field(field);
+        }
+        if let Some(i) = review
+            .current
+            .as_ref()
+            .and_then(|c| self.review.configurations.iter().position(|n| &n.name == c))
+        {
+            self.goto_configuration(i);
+        }
+    }
+
+    /// The configuration shown, as a place (the motor angles).
+    fn shown_place(&self) -> Place {
+        Place::Angles(self.config.config.motors().0.map(f64::to_degrees))
+    }
+
+    /// Whether a bookmark stands for the configuration shown (its motor angles, mod 360°).
+    fn is_shown(&self, c: &NamedConfiguration) -> bool {
+        let Ok(config) = c.solve(&self.design) else {
+            return false;
+        };
+        let (a, b) = (config.motors().0, self.config.config.motors().0);
+        a.iter().zip(&b).all(|(x, y)| {
+            let d = (x - y).rem_euclid(std::f64::consts::TAU);
+            d.min(std::f64::consts::TAU - d) < 1e-9
+        })
+    }
+
+    /// The review of what the user has: the design (as the file while unchanged), σ, the
+    /// configurations with the one shown (added as [`SHOWN`] when it is no bookmark), the
+    /// map and the view.
+    pub fn to_review(&self) -> Review {
+        let design = match &self.review.design_file {
+            Some((path, d)) if *d == self.design => DesignSource::File {
+                path: path.clone(),
+                design: d.clone(),
+            },
+            _ if self.design == Design::embedded() => DesignSource::Default,
+            _ => DesignSource::Inline(self.design.clone()),
+        };
+        let mut configurations = self.review.configurations.clone();
+        let named = |name: &str| configurations.iter().find(|n| n.name == name);
+        let current = match self.review.current.as_deref().and_then(named) {
+            Some(c) if self.is_shown(c) => c.name.clone(),
+            _ => match configurations.iter().find(|n| self.is_shown(n)) {
+                Some(c) => c.name.clone(),
+                None => {
+                    configurations.retain(|n| n.name != SHOWN);
+                    configurations.push(NamedConfiguration {
+                        name: SHOWN.into(),
+                        place: self.shown_place(),
+                    });
+                    SHOWN.into()
+                }
+            },
+        };
+        Review {
+            name: self.review.name.clone(),
+            design,
+            sigma: Some(self.sigma),
+            map: Some(self.field.arg()),
+            view: Some(self.review.view),
+            configurations,
+            current: Some(current),
+        }
+    }
+
+    /// Saves the review at its path, atomically.
+    pub fn save_review(&mut self) {
+        let path = self.review.path.clone();
+        self.review.message = Some(match self.to_review().write(Path::new(&path)) {
+            Ok(()) => format!("saved {path}"),
+            Err(e) => e.to_string(),
+        });
+    }
+
+    /// Opens the review at its path (nothing changes if it is refused).
+    pub fn open_review(&mut self) {
+        let path = self.review.path.clone();
+        match Review::read(Path::new(&path)) {
+            Ok(r) => self.apply_review(&r, Path::new(&path)),
+            Err(e) => self.review.message = Some(e.to_string()),
+        }
+    }
+
+    /// Bookmarks the configuration shown under `name` (trimmed; a name in use is refused).
+    pub fn add_configuration(&mut self, name: &str) -> bool {
+        let name = name.trim();
+        if name.is_empty() || self.review.configurations.iter().any(|c| c.name == name) {
+            self.review.message = Some(format!("'{name}': give a name not in use"));
+            return false;
+        }
+        self.review.configurations.push(NamedConfiguration {
+            name: name.to_string(),
+            place: self.shown_place(),
+        });
+        self.review.current = Some(name.to_string());
+        true
+    }
+
+    /// Renames configuration `i` (a name in use, or empty, is refused).
+    pub fn rename_configuration(&mut self, i: usize, name: &str) -> bool {
+        let name = name.trim();
+        let taken = self
+            .review
+            .configurations
+            .iter()
+            .enumerate()
+            .any(|(j, c)| j != i && c.name == name);
+        if name.is_empty() || taken || i >= self.review.configurations.len() {
+            self.review.message = Some(format!("'{name}': give a name not in use"));
+            return false;
+        }
+        let old = std::mem::replace(&mut self.review.configurations[i].name, name.to_string());
+        if self.review.current.as_deref() == Some(old.as_str()) {
+            self.review.current = Some(name.to_string());
+        }
+        true
+    }
+
+    /// Deletes configuration `i`.
+    pub fn delete_configuration(&mut self, i: usize) {
+        if i < self.review.configurations.len() {
+            let c = self.review.configurations.remove(i);
+            if self.review.current.as_deref() == Some(c.name.as_str()) {
+                self.review.current = None;
+            }
+        }
+    }
+
+    /// Moves configuration `i` one place up (`up`) or down.
+    pub fn move_configuration(&mut self, i: usize, up: bool) {
+        let n = self.review.configurations.len();
+        let j = if up { i.checked_sub(1) } else { Some(i + 1) };
+        if let Some(j) = j.filter(|j| *j < n && i < n) {
+            self.review.configurations.swap(i, j);
+        }
+    }
+
+    /// Shows configuration `i` (false, with the reason in the status, if it is unreachable
+    /// for the current design).
+    pub fn goto_configuration(&mut self, i: usize) -> bool {
+        let Some(c) = self.review.configurations.get(i).cloned() else {
+            return false;
+        };
+        let ok = match c.place {
+            Place::Angles(a) => self.config.set_motors(&self.design, a),
+            Place::Pose([x, y, z]) => {
+                let rho = x.hypot(y);
+                let theta0 = y.atan2(x).to_degrees();
+                self.config.set_pose(&self.design, [theta0, rho, z])
+            }
+        };
+        if ok {
+            self.review.current = Some(c.name.clone());
+            self.refresh_collisions();
+        }
+        ok
+    }
+
+    /// Clears the bookmark shown when the configuration has moved away from it.
+    pub fn follow_configuration(&mut self) {
+        if let Some(cur) = &self.review.current
+            && !self
+                .review
+                .configurations
+                .iter()
+                .any(|c| &c.name == cur && self.is_shown(c))
+        {
+            self.review.current = None;
+        }
+    }
+
+    /// Saves σ as a tolerances file (the `--tolerances` schema), atomically.
+    pub fn save_tolerances(&mut self) {
+        let path = self.review.tolerance_path.clone();
+        self.review.message = Some(
+            match crate::files::write_atomic(
+                Path::new(&path),
+                allocation::tolerances_toml(&self.sigma).as_bytes(),
+            ) {
+                Ok(()) => format!("saved {path}"),
+                Err(e) => format!("could not save {path}: {e}"),
+            },
+        );
+    }
+
+    /// Loads σ from a tolerances file.
+    pub fn load_tolerances(&mut self) {
+        let path = self.review.tolerance_path.clone();
+        match read_tolerances(Path::new(&path)) {
+            Ok(sigma) => {
+                self.set_sigma(sigma);
+                self.review.message = Some(format!("loaded {path}"));
+            }
+            Err(e) => self.review.message = Some(e.to_string()),
+        }
+    }
+}

@@ -1,0 +1,470 @@
+//! The review document (docs/cli.md "Review files"): one TOML file that holds what a design
+//! review looks at — the design (a file beside the review, or inline), a tolerance set, named
+//! configurations (bookmarks) and the one shown, the map and the view. The command line and
+//! the app read it alike; [`Review::resolve`] turns it into what the scene needs.
+//!
+//! Every table is optional. A relative path inside a review is resolved against the review
+//! file's folder, not the working directory. Anything malformed is refused with one line
+//! naming the key.
+
+use crate::analysis::allocation::{ToleranceTables, optimum};
+use crate::analysis::sensitivity::N_KINDS;
+use crate::design::{Design, DesignError};
+use crate::error_model::sources::KINDS;
+use crate::kinematics::{self, Configuration, MotorAngles, Pose};
+use crate::render::camera::{OrbitCamera, ViewPreset};
+use crate::scene::FieldKind;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Why a review was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReviewError {
+    /// The file could not be read or written.
+    #[error("review file '{path}': {message}")]
+    Io { path: String, message: String },
+    /// Malformed TOML or a key that does not belong (the message names it).
+    #[error("review file '{path}'{where_}: {message}")]
+    Parse {
+        path: String,
+        where_: String,
+        message: String,
+    },
+    /// A value that is not valid (the key is named first).
+    #[error("review file '{path}': {key}: {message}")]
+    Invalid {
+        path: String,
+        key: String,
+        message: String,
+    },
+}
+
+/// Where a configuration is: motor angles or a platform position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Place {
+    /// `φ1, φ2, φ3`, degrees.
+    Angles([f64; 3]),
+    /// `x, y, z` of P, mm.
+    Pose([f64; 3]),
+}
+
+/// A named configuration (a bookmark).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedConfiguration {
+    pub name: String,
+    pub place: Place,
+}
+
+impl NamedConfiguration {
+    /// The configuration it stands for on `design`.
+    pub fn solve(&self, design: &Design) -> Result<Configuration, kinematics::KinematicsError> {
+        match self.place {
+            Place::Angles(deg) => {
+                kinematics::forward(design, MotorAngles(deg.map(f64::to_radians)))
+            }
+            Place::Pose([x, y, z]) => kinematics::inverse(design, Pose::from_xyz(x, y, z)?),
+        }
+    }
+}
+
+/// An explicit camera: orbit angles and distance about a target point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraSpec {
+    pub yaw_deg: f64,
+    pub pitch_deg: f64,
+    pub distance_mm: f64,
+    pub target_mm: [f64; 3],
+}
+
+impl CameraSpec {
+    /// The spec of a camera (what the app saves).
+    pub fn of(camera: &OrbitCamera) -> Self {
+        Self {
+            yaw_deg: f64::from(camera.yaw).to_degrees(),
+            pitch_deg: f64::from(camera.pitch).to_degrees(),
+            distance_mm: f64::from(camera.distance),
+            target_mm: camera.target.to_array().map(f64::from),
+        }
+    }
+
+    /// The camera of this spec (the renderer's field of view).
+    pub fn camera(&self) -> OrbitCamera {
+        let mut cam = OrbitCamera::preset(ViewPreset::Iso, glam::Vec3::ZERO, 1.0, 1.0);
+        cam.yaw = self.yaw_deg.to_radians() as f32;
+        cam.pitch = self.pitch_deg.to_radians() as f32;
+        cam.distance = self.distance_mm as f32;
+        cam.target = glam::Vec3::from_array(self.target_mm.map(|v| v as f32));
+        cam
+    }
+}
+
+/// How the scene is looked at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum View {
+    Preset(ViewPreset),
+    Camera(CameraSpec),
+}
+
+impl View {
+    /// The camera for a scene framed by a sphere (`center`, `radius`) at `aspect`.
+    pub fn camera(&self, center: glam::Vec3, radius: f32, aspect: f32) -> OrbitCamera {
+        match self {
+            View::Preset(p) => OrbitCamera::preset(*p, center, radius, aspect),
+            View::Camera(c) => c.camera(),
+        }
+    }
+}
+
+/// Where the review's design comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DesignSource {
+    /// None given: the embedded default design.
+    Default,
+    /// A design file: the path as written in the review, and the design read from it.
+    File { path: String, design: Design },
+    /// A `[design]` table in the review.
+    Inline(Design),
+}
+
+impl DesignSource {
+    /// The design.
+    pub fn design(&self) -> Design {
+        match self {
+            DesignSource::Default => Design::embedded(),
+            DesignSource::File { design, .. } | DesignSource::Inline(design) => design.clone(),
+        }
+    }
+}
+
+/// A review document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Review {
+    pub name: String,
+    pub design: DesignSource,
+    /// σ per kind of the review's tolerance set (`None`: the certified optimum).
+    pub sigma: Option<[f64; N_KINDS]>,
+    /// `alpha | phi | position | source:NAME` (`None`: alpha).
+    pub map: Option<String>,
+    /// `None`: the iso preset.
+    pub view: Option<View>,
+    pub configurations: Vec<NamedConfiguration>,
+    /// The configuration shown (a name in [`Self::configurations`]).
+    pub current: Option<String>,
+}
+
+impl Default for Review {
+    fn default() -> Self {
+        Self {
+            name: "review".into(),
+            design: DesignSource::Default,
+            sigma: None,
+            map: None,
+            view: None,
+            configurations: Vec::new(),
+            current: None,
+        }
+    }
+}
+
+/// The file as TOML sees it.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReview {
+    review: Option<RawHeader>,
+    design: Option<Design>,
+    sigma: Option<BTreeMap<String, f64>>,
+    tolerance: Option<BTreeMap<String, f64>>,
+    camera: Option<CameraSpec>,
+    configuration: Option<Vec<RawConfiguration>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHeader {
+    name: Option<String>,
+    design: Option<String>,
+    map: Option<String>,
+    view: Option<String>,
+    current: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConfiguration {
+    name: String,
+    angles_deg: Option<[f64; 3]>,
+    pose_mm: Option<[f64; 3]>,
+}
+
+/// What a review gives the scene: everything resolved, nothing left to look up.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    pub design: Design,
+    pub sigma: [f64; N_KINDS],
+    /// Where σ came from, for people ("the review's tolerance set", "the certified optimum").
+    pub sigma_source: String,
+    /// The configuration shown: the review's current one, else the design's default pose.
+    pub config: Configuration,
+    pub field: FieldKind,
+    pub view: View,
+}
+
+fn relative_to(base: &Path, path: &str) -> PathBuf {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        base.join(p)
+    }
+}
+
+impl Review {
+    /// Reads and checks a review file; relative paths in it are taken from its folder.
+    pub fn read(path: &Path) -> Result<Self, ReviewError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ReviewError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::parse(&text, &path.display().to_string(), base)
+    }
+
+    /// Parses and checks review text; `origin` names it in messages and `base` is the
+    /// folder relative paths are resolved against.
+    pub fn parse(text: &str, origin: &str, base: &Path) -> Result<Self, ReviewError> {
+        let invalid = |key: &str, message: String| ReviewError::Invalid {
+            path: origin.to_string(),
+            key: key.to_string(),
+            message,
+        };
+        let raw: RawReview = toml::from_str(text).map_err(|e| {
+            let (where_, message) = crate::design::toml_error_parts(text, &e);
+            ReviewError::Parse {
+                path: origin.to_string(),
+                where_,
+                message,
+            }
+        })?;
+        let header = raw.review.unwrap_or_default();
+        let design = match (header.design, raw.design) {
+            (Some(_), Some(_)) => {
+                return Err(invalid(
+                    "review.design",
+                    "give a design file or an inline [design] table, not both".into(),
+                ));
+            }
+            (Some(p), None) => {
+                let file = relative_to(base, &p);
+                let design = Design::from_file(&file)
+                    .map_err(|e| invalid("review.design", e.to_string()))?;
+                DesignSource::File { path: p, design }
+            }
+            (None, Some(d)) => {
+                d.validate()
+                    .map_err(|e: DesignError| invalid("design", e.to_string()))?;
+                DesignSource::Inline(d)
+            }
+            (None, None) => DesignSource::Default,
+        };
+        let tables = ToleranceTables {
+            tolerance: raw.tolerance,
+            sigma: raw.sigma,
+        };
+        let sigma = if tables.is_empty() {
+            None
+        } else {
+            Some(tables.sigma().map_err(|m| invalid("tolerance set", m))?)
+        };
+        if let Some(m) = &header.map {
+            FieldKind::parse(m).map_err(|e| invalid("review.map", e.to_string()))?;
+        }
+        let view = match (header.view, raw.camera) {
+            (Some(_), Some(_)) => {
+                return Err(invalid(
+                    "review.view",
+                    "give a view preset or a [camera] table, not both".into(),
+                ));
+            }
+            (Some(v), None) => Some(View::Preset(ViewPreset::parse(&v).ok_or_else(|| {
+                invalid(
+                    "review.view",
+                    format!("'{v}': expected iso, top, front or side"),
+                )
+            })?)),
+            (None, Some(c)) => {
+                let ok = [c.yaw_deg, c.pitch_deg, c.distance_mm]
+                    .iter()
+                    .chain(&c.target_mm)
+                    .all(|v| v.is_finite())
+                    && c.distance_mm > 0.0
+                    && c.pitch_deg.abs() <= 90.0;
+                if !ok {
+                    return Err(invalid(
+                        "camera",
+                        "yaw_deg, pitch_deg (±90), distance_mm (> 0) and target_mm must be finite"
+                            .into(),
+                    ));
+                }
+                Some(View::Camera(c))
+            }
+            (None, None) => None,
+        };
+        let d = design.design();
+        let mut configurations: Vec<NamedConfiguration> = Vec::new();
+        for (i, c) in raw
+            .configuration
+            .unwrap_or_default()
+            .into_iter()
+            .enumerate()
+        {
+            let key = format!("configuration[{}] '{}'", i + 1, c.name);
+            let place = match (c.angles_deg, c.pose_mm) {
+                (Some(a), None) => Place::Angles(a),
+                (None, Some(p)) => Place::Pose(p),
+                (Some(_), Some(_)) => {
+                    return Err(invalid(&key, "give angles_deg or pose_mm, not both".into()));
+                }
+                (None, None) => {
+                    return Err(invalid(&key, "needs angles_deg or pose_mm".into()));
+                }
+            };
+            if c.name.trim().is_empty() {
+                return Err(invalid(&key, "the name is empty".into()));
+            }
+            if configurations.iter().any(|o| o.name == c.name) {
+                return Err(invalid(
+                    &key,
+                    "a configuration of that name comes earlier".into(),
+                ));
+            }
+            let named = NamedConfiguration {
+                name: c.name,
+                place,
+            };
+            named
+                .solve(&d)
+                .map_err(|e| invalid(&key, format!("unreachable: {e}")))?;
+            configurations.push(named);
+        }
+        if let Some(cur) = &header.current
+            && !configurations.iter().any(|c| &c.name == cur)
+        {
+            return Err(invalid(
+                "review.current",
+                format!("'{cur}' names no [[configuration]]"),
+            ));
+        }
+        Ok(Self {
+            name: header.name.unwrap_or_else(|| "review".into()),
+            design,
+            sigma,
+            map: header.map,
+            view,
+            configurations,
+            current: header.current,
+        })
+    }
+
+    /// The review as TOML text (what [`Self::write`] writes; [`Self::parse`] reads it back
+    /// equal).
+    pub fn to_toml_string(&self) -> String {
+        let q = |s: &str| toml::Value::String(s.to_string()).to_string();
+        let mut out = String::from("[review]\n");
+        out.push_str(&format!("name = {}\n", q(&self.name)));
+        if let DesignSource::File { path, .. } = &self.design {
+            out.push_str(&format!("design = {}\n", q(path)));
+        }
+        if let Some(m) = &self.map {
+            out.push_str(&format!("map = {}\n", q(m)));
+        }
+        if let Some(View::Preset(p)) = &self.view {
+            out.push_str(&format!("view = {}\n", q(p.name())));
+        }
+        if let Some(c) = &self.current {
+            out.push_str(&format!("current = {}\n", q(c)));
+        }
+        if let DesignSource::Inline(d) = &self.design {
+            // The design-file schema, nested under [design].
+            let text = d.to_toml_string();
+            let table: toml::Table = toml::from_str(&text).unwrap_or_default();
+            let mut wrapped = toml::Table::new();
+            wrapped.insert("design".into(), toml::Value::Table(table));
+            out.push('\n');
+            out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
+        }
+        if let Some(sigma) = &self.sigma {
+            out.push_str("\n[sigma]\n");
+            for (k, name) in KINDS.iter().enumerate() {
+                out.push_str(&format!("{name} = {:?}\n", sigma[k]));
+            }
+        }
+        if let Some(View::Camera(c)) = &self.view {
+            out.push_str(&format!(
+                "\n[camera]\nyaw_deg = {:?}\npitch_deg = {:?}\ndistance_mm = {:?}\ntarget_mm = [{:?}, {:?}, {:?}]\n",
+                c.yaw_deg, c.pitch_deg, c.distance_mm, c.target_mm[0], c.target_mm[1], c.target_mm[2]
+            ));
+        }
+        for c in &self.configurations {
+            out.push_str(&format!("\n[[configuration]]\nname = {}\n", q(&c.name)));
+            match c.place {
+                Place::Angles(a) => out.push_str(&format!(
+                    "angles_deg = [{:?}, {:?}, {:?}]\n",
+                    a[0], a[1], a[2]
+                )),
+                Place::Pose(p) => {
+                    out.push_str(&format!("pose_mm = [{:?}, {:?}, {:?}]\n", p[0], p[1], p[2]))
+                }
+            }
+        }
+        out
+    }
+
+    /// Writes the review atomically (a failed write leaves the old file as it was).
+    pub fn write(&self, path: &Path) -> Result<(), ReviewError> {
+        crate::files::write_atomic(path, self.to_toml_string().as_bytes()).map_err(|e| {
+            ReviewError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            }
+        })
+    }
+
+    /// The configuration named `current`, if any.
+    pub fn current_configuration(&self) -> Option<&NamedConfiguration> {
+        let cur = self.current.as_ref()?;
+        self.configurations.iter().find(|c| &c.name == cur)
+    }
+
+    /// Resolves the review into what the scene needs: the design, σ (the review's set, or
+    /// the certified optimum), the configuration shown (the current one, else the design's
+    /// default pose), the field and the view.
+    pub fn resolve(&self) -> Result<Resolved, String> {
+        let design = self.design.design();
+        let (sigma, sigma_source) = match self.sigma {
+            Some(s) => (s, "the review's tolerance set".to_string()),
+            None => (
+                optimum::default_sigma(&design).map_err(|e| format!("certified optimum: {e}"))?,
+                "the certified optimum".to_string(),
+            ),
+        };
+        let config = match self.current_configuration() {
+            Some(c) => c
+                .solve(&design)
+                .map_err(|e| format!("review.current '{}': {e}", c.name))?,
+            None => kinematics::inverse(&design, Pose::default_for(&design))
+                .map_err(|e| format!("default pose of the design: {e}"))?,
+        };
+        let field =
+            FieldKind::parse(self.map.as_deref().unwrap_or("alpha")).map_err(|e| e.to_string())?;
+        Ok(Resolved {
+            design,
+            sigma,
+            sigma_source,
+            config,
+            field,
+            view: self.view.unwrap_or(View::Preset(ViewPreset::Iso)),
+        })
+    }
+}
