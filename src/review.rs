@@ -345,7 +345,7 @@ impl Review {
             };
             named
                 .solve(&d)
-                .map_err(|e| invalid(&key, format!("unreachable: {e}")))?;
+                .map_err(|e| invalid(&key, e.to_string()))?;
             configurations.push(named);
         }
         if let Some(cur) = &header.current
