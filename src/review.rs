@@ -343,9 +343,7 @@ impl Review {
                 name: c.name,
                 place,
             };
-            named
-                .solve(&d)
-                .map_err(|e| invalid(&key, e.to_string()))?;
+            named.solve(&d).map_err(|e| invalid(&key, e.to_string()))?;
             configurations.push(named);
         }
         if let Some(cur) = &header.current
@@ -466,5 +464,58 @@ impl Review {
             field,
             view: self.view.unwrap_or(View::Preset(ViewPreset::Iso)),
         })
+    }
+}
+
+/// What a TOML file holds, told from its tables (for opening and dropping files).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    Review,
+    Design,
+    Tolerances,
+}
+
+impl FileKind {
+    /// Its name for people.
+    pub fn name(&self) -> &'static str {
+        match self {
+            FileKind::Review => "review",
+            FileKind::Design => "design",
+            FileKind::Tolerances => "tolerance set",
+        }
+    }
+}
+
+/// Tells a review, a design and a tolerance set apart by their keys: a review has
+/// `[review]`, `[design]`, `[camera]` or `[[configuration]]`; a design has the design's
+/// tables (or only `name`); a tolerance set has only `[sigma]` or `[tolerance]`. The error
+/// names the file's line when it is not TOML.
+pub fn classify(text: &str) -> Result<FileKind, String> {
+    let table: toml::Table = toml::from_str(text).map_err(|e| {
+        let (where_, message) = crate::design::toml_error_parts(text, &e);
+        match where_.strip_prefix(", ") {
+            Some(line) => format!("{line}: {message}"),
+            None => message,
+        }
+    })?;
+    let has = |k: &str| table.contains_key(k);
+    let review = ["review", "design", "camera", "configuration"];
+    let design = [
+        "name",
+        "chain12",
+        "chain3",
+        "platform",
+        "task",
+        "limits",
+        "allocation",
+    ];
+    if review.iter().any(|k| has(k)) {
+        Ok(FileKind::Review)
+    } else if design.iter().any(|k| has(k)) {
+        Ok(FileKind::Design)
+    } else if has("sigma") || has("tolerance") {
+        Ok(FileKind::Tolerances)
+    } else {
+        Err("neither a review, a design nor a tolerance set (no table of any of them)".into())
     }
 }

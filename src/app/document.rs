@@ -68,7 +68,7 @@ impl AppState {
 
     /// Takes a review's design, tolerance set, configurations, configuration shown, map and
     /// view.
-    fn apply_review(&mut self, review: &Review, path: &Path) {
+    pub fn apply_review(&mut self, review: &Review, path: &Path) {
         let design = review.design.design();
         if design != self.design {
             self.set_design(design);

@@ -1,7 +1,9 @@
 //! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
 //! panels on the left, a status bar below.
 
+pub mod chrome;
 pub mod document;
+pub mod history;
 pub mod panels;
 pub mod recompute;
 pub mod state;
@@ -50,6 +52,8 @@ impl Tab {
 
 /// The eframe app.
 pub struct FullCircleApp {
+    /// The document editor around the state: undo, files, prompts.
+    pub chrome: chrome::Chrome,
     pub state: AppState,
     pub tab: Tab,
     viewport: Option<Viewport>,
@@ -75,6 +79,7 @@ impl FullCircleApp {
             .map(|s| crate::render::describe_adapter(&s.adapter.get_info()))
             .unwrap_or_else(|| "no GPU".into());
         Self {
+            chrome: chrome::Chrome::new(&state, false),
             state,
             tab: Tab::Configuration,
             viewport: render_state.map(Viewport::new),
@@ -119,6 +124,10 @@ pub fn style(ctx: &egui::Context) {
 }
 
 impl eframe::App for FullCircleApp {
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        self.save_to(storage);
+    }
+
     fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {
         let [r, g, b] = crate::render::BACKGROUND;
         [r, g, b, 1.0]
@@ -157,12 +166,7 @@ impl eframe::App for FullCircleApp {
                 ui.label(format!("design '{}'", self.state.design.name));
             });
         });
-        egui::Panel::left("side")
-            .frame(bare)
-            .default_size(440.0)
-            .min_size(380.0)
-            .resizable(true)
-            .show(ui, |ui| self.side(ui));
+        self.frame_ui(ui);
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
@@ -184,6 +188,9 @@ impl eframe::App for FullCircleApp {
                 if let Some(vp) = &mut self.viewport {
                     if let Some(view) = self.state.review.view_request.take() {
                         vp.take_view(view);
+                    }
+                    if std::mem::take(&mut self.chrome.frame_request) {
+                        vp.request_frame();
                     }
                     ui.horizontal(|ui| {
                         for p in ViewPreset::ALL {
@@ -287,6 +294,21 @@ pub fn run(
                 None => AppState::new(design),
             };
             let mut app = FullCircleApp::with_state(state, cc.wgpu_render_state.as_ref());
+            match (&review, cc.storage) {
+                // --review overrides what the last session left.
+                (Some((_, path)), storage) => {
+                    if let Some(s) = storage {
+                        app.restore_recent(s);
+                    }
+                    app.chrome.has_file = true;
+                    app.chrome
+                        .recent
+                        .retain(|p| p != &path.display().to_string());
+                    app.chrome.recent.insert(0, path.display().to_string());
+                }
+                (None, Some(s)) => app.restore_from(s),
+                (None, None) => {}
+            }
             let ctx = cc.egui_ctx.clone();
             app.state
                 .recompute

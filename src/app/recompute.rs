@@ -62,6 +62,12 @@ impl Recompute {
         }
     }
 
+    /// What the worker calls after each result, if set.
+    pub fn notify(&self) -> Option<Arc<dyn Fn() + Send + Sync>> {
+        let (lock, _) = &*self.shared;
+        lock.lock().ok().and_then(|s| s.notify.clone())
+    }
+
     /// Asks for the analysis of `design` at revision `rev`, replacing any request not yet
     /// taken. Returns at once.
     pub fn request(&mut self, rev: u64, design: Design) {

@@ -399,6 +399,11 @@ impl AppState {
         self.sweep = None;
     }
 
+    /// The repaint callback of the design recomputation (kept across File ▸ New).
+    pub fn recompute_notify(&self) -> Option<std::sync::Arc<dyn Fn() + Send + Sync>> {
+        self.recompute.notify()
+    }
+
     /// Whether the analysis shown belongs to an earlier design (being recomputed).
     pub fn recomputing(&self) -> bool {
         self.analysis_rev != self.design_rev

@@ -27,6 +27,8 @@ pub struct Viewport {
     framed: bool,
     /// The camera was moved away from its preset by the user.
     custom: bool,
+    /// Frame the scene at the next frame.
+    frame_pending: bool,
     /// Index of the hovered part.
     pub hovered: Option<usize>,
     /// Time to prepare the last frame's 3D data on the CPU, ms.
@@ -93,6 +95,7 @@ impl Viewport {
             preset: ViewPreset::Iso,
             framed: false,
             custom: false,
+            frame_pending: false,
             hovered: None,
             render_ms: 0.0,
             renders: 0,
@@ -105,6 +108,11 @@ impl Viewport {
         self.preset = preset;
         self.custom = false;
         self.camera = OrbitCamera::preset(preset, scene.center, scene.radius, aspect);
+    }
+
+    /// Frames the mechanism at the next frame (shortcut F).
+    pub fn request_frame(&mut self) {
+        self.frame_pending = true;
     }
 
     /// Takes a review's view: a preset is framed at the next frame, a camera is used as is.
@@ -174,7 +182,7 @@ impl Viewport {
                 self.custom = true;
             }
         }
-        if response.double_clicked() {
+        if response.double_clicked() || std::mem::take(&mut self.frame_pending) {
             self.camera.frame(scene.center, scene.radius, aspect);
             self.custom = true;
         }

@@ -22,7 +22,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
                     .add(
                         egui::Slider::new(d, 0.0..=360.0)
                             .text(format!("φ{} (°)", i + 1))
-                            .fixed_decimals(2),
+                            .custom_formatter(|v, _| format!("{v:.2}")),
                     )
                     .changed();
             }
@@ -37,7 +37,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
                 .add(
                     egui::Slider::new(&mut p[0], 0.0..=360.0)
                         .text("θ0 (°)")
-                        .fixed_decimals(2),
+                        .custom_formatter(|v, _| format!("{v:.2}")),
                 )
                 .changed();
             let pad_r = 0.15 * (t.rho_max - t.rho_min);
@@ -46,14 +46,14 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
                 .add(
                     egui::Slider::new(&mut p[1], (t.rho_min - pad_r).max(1.0)..=t.rho_max + pad_r)
                         .text("ρ (mm)")
-                        .fixed_decimals(2),
+                        .custom_formatter(|v, _| format!("{v:.2}")),
                 )
                 .changed();
             changed |= ui
                 .add(
                     egui::Slider::new(&mut p[2], t.z_min - pad_z..=t.z_max + pad_z)
                         .text("z (mm)")
-                        .fixed_decimals(2),
+                        .custom_formatter(|v, _| format!("{v:.2}")),
                 )
                 .changed();
             if changed {
@@ -75,7 +75,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
             .add(
                 egui::Slider::new(&mut t, 0.0..=1.0)
                     .text("path")
-                    .fixed_decimals(3),
+                    .custom_formatter(|v, _| format!("{v:.3}")),
             )
             .changed()
         {

@@ -32,7 +32,11 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
                     egui::Slider::new(&mut sigma[k], 0.01..=upper)
                         .logarithmic(true)
                         .text(format!("σ {} ({})", KINDS[k], kind_unit(k)))
-                        .max_decimals(4),
+                        // Shown to 4 decimals; the value itself is never rounded (a
+                        // rounding slider would move the certified optimum's σ).
+                        .custom_formatter(|v, _| {
+                            egui::emath::format_with_decimals_in_range(v, 1..=4)
+                        }),
                 )
                 .changed();
             ui.monospace(format!("±{:.3} {}", 3.0 * sigma[k], kind_unit(k)));

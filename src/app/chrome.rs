@@ -1,0 +1,671 @@
+//! The app as a document editor: the menu bar (File, Edit, View, Help), the file dialog
+//! (egui_file: drawn by egui itself, so it needs no desktop portal and runs inside
+//! egui_kittest), opening files by content, drag-and-drop, the window title with the
+//! unsaved mark, the unsaved-changes prompt, undo and redo, keyboard shortcuts, and
+//! persistence through eframe's storage.
+
+use super::history::History;
+use super::state::AppState;
+use super::{FullCircleApp, Tab};
+use crate::design::Design;
+use crate::render::camera::ViewPreset;
+use crate::review::{self, FileKind, Review, View};
+use egui::{Key, KeyboardShortcut, Modifiers};
+use std::path::{Path, PathBuf};
+
+/// Files kept in File ▸ Open Recent.
+const RECENT: usize = 8;
+
+/// What a file dialog is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DialogPurpose {
+    Open,
+    SaveAs,
+    ExportPng,
+    ExportIndices,
+    ExportTolerancesCsv,
+    ExportToleranceSet,
+}
+
+/// What waits for the answer to "save the unsaved changes?".
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    New,
+    Open(PathBuf),
+    Close,
+}
+
+/// The editor's own state beside the app state.
+pub struct Chrome {
+    pub history: History,
+    pub dialog: Option<(DialogPurpose, egui_file::FileDialog)>,
+    pub recent: Vec<String>,
+    /// An action held back by the unsaved-changes prompt.
+    pub pending: Option<Pending>,
+    /// The window may close now (the prompt said save or discard).
+    pub allow_close: bool,
+    pub show_shortcuts: bool,
+    /// The review file is known (opened or saved): Save writes there without asking.
+    pub has_file: bool,
+    title: String,
+    /// The camera should frame the scene at the next frame (shortcut F).
+    pub frame_request: bool,
+}
+
+impl Chrome {
+    /// The editor for a state that counts as saved.
+    pub fn new(state: &AppState, has_file: bool) -> Self {
+        Self {
+            history: History::new(state.document()),
+            dialog: None,
+            recent: Vec::new(),
+            pending: None,
+            allow_close: false,
+            show_shortcuts: false,
+            has_file,
+            title: String::new(),
+            frame_request: false,
+        }
+    }
+}
+
+/// The shortcuts, as Help ▸ Shortcuts lists them.
+pub const SHORTCUTS: [(&str, &str); 10] = [
+    ("Ctrl+O", "open a review, design or tolerance set"),
+    ("Ctrl+S", "save the review"),
+    ("Ctrl+Shift+S", "save the review as…"),
+    ("Ctrl+Z", "undo"),
+    ("Ctrl+Shift+Z, Ctrl+Y", "redo"),
+    ("F", "frame the mechanism"),
+    ("1 2 3 4", "view presets iso, top, front, side"),
+    ("Space", "play or pause the path"),
+    (
+        "drag a .toml file",
+        "open it (its kind is told from its content)",
+    ),
+    (
+        "close with unsaved edits",
+        "asks to save, discard or cancel",
+    ),
+];
+
+impl FullCircleApp {
+    /// Everything but the 3D view and the status bar: menu bar, side panel, dialogs,
+    /// prompts, drops, shortcuts, title, undo bookkeeping (what the UI tests drive).
+    pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        self.shortcuts(ui.ctx());
+        egui::Panel::top("menu")
+            .frame(egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 4)))
+            .show(ui, |ui| self.menu_bar(ui));
+        egui::Panel::left("side")
+            .frame(egui::Frame::NONE.inner_margin(egui::Margin::same(8)))
+            .default_size(440.0)
+            .min_size(380.0)
+            .resizable(true)
+            .show(ui, |ui| self.side(ui));
+        let ctx = ui.ctx().clone();
+        self.dialogs(&ctx);
+        self.drops(&ctx);
+        self.close_request(&ctx);
+        self.prompt(&ctx);
+        self.shortcut_window(&ctx);
+        self.observe(&ctx);
+        self.title(&ctx);
+    }
+
+    /// Whether the document differs from what was last opened or saved.
+    pub fn unsaved(&self) -> bool {
+        self.chrome.history.unsaved(&self.state.document())
+    }
+
+    /// The window title: the review's name and file, and a leading * while unsaved.
+    pub fn window_title(&self) -> String {
+        let file = if self.chrome.has_file {
+            self.state.review.path.clone()
+        } else {
+            "not saved yet".into()
+        };
+        format!(
+            "{}{} ({file}) — fullcircle",
+            if self.unsaved() { "* " } else { "" },
+            self.state.review.name
+        )
+    }
+
+    fn title(&mut self, ctx: &egui::Context) {
+        let t = self.window_title();
+        if t != self.chrome.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(t.clone()));
+            self.chrome.title = t;
+        }
+    }
+
+    /// Records a step when the user is not mid-gesture.
+    fn observe(&mut self, ctx: &egui::Context) {
+        let settled = !ctx.input(|i| i.pointer.any_down()) && !ctx.egui_wants_keyboard_input();
+        self.chrome.history.observe(&self.state.document(), settled);
+    }
+
+    /// Undoes the last step.
+    pub fn undo(&mut self) {
+        if let Some(doc) = self.chrome.history.undo(&self.state.document()) {
+            self.state.restore(&doc);
+        }
+    }
+
+    /// Redoes the last undone step.
+    pub fn redo(&mut self) {
+        if let Some(doc) = self.chrome.history.redo(&self.state.document()) {
+            self.state.restore(&doc);
+        }
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let cmd = |k| KeyboardShortcut::new(Modifiers::COMMAND, k);
+        let cmd_shift = |k| KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, k);
+        let take = |s: KeyboardShortcut| ctx.input_mut(|i| i.consume_shortcut(&s));
+        // Longest combinations first: Ctrl+Shift+Z must not read as Ctrl+Z.
+        if take(cmd_shift(Key::S)) {
+            self.open_dialog(DialogPurpose::SaveAs);
+        }
+        if take(cmd_shift(Key::Z)) || take(cmd(Key::Y)) {
+            self.redo();
+        }
+        if take(cmd(Key::Z)) {
+            self.undo();
+        }
+        if take(cmd(Key::O)) {
+            self.open_dialog(DialogPurpose::Open);
+        }
+        if take(cmd(Key::S)) {
+            self.save();
+        }
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let plain = |k| KeyboardShortcut::new(Modifiers::NONE, k);
+        if take(plain(Key::F)) {
+            self.chrome.frame_request = true;
+        }
+        for (k, p) in [Key::Num1, Key::Num2, Key::Num3, Key::Num4]
+            .into_iter()
+            .zip(ViewPreset::ALL)
+        {
+            if take(plain(k)) {
+                self.state.review.view_request = Some(View::Preset(p));
+            }
+        }
+        if take(plain(Key::Space)) {
+            self.state.config.playing = !self.state.config.playing;
+        }
+    }
+
+    fn menu_bar(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    self.request(Pending::New);
+                }
+                if ui.button("Open…").clicked() {
+                    self.open_dialog(DialogPurpose::Open);
+                }
+                if ui.button("Save").clicked() {
+                    self.save();
+                }
+                if ui.button("Save As…").clicked() {
+                    self.open_dialog(DialogPurpose::SaveAs);
+                }
+                ui.menu_button("Open Recent", |ui| {
+                    if self.chrome.recent.is_empty() {
+                        ui.label("(none yet)");
+                    }
+                    for p in self.chrome.recent.clone() {
+                        if ui.button(&p).clicked() {
+                            self.request(Pending::Open(PathBuf::from(p)));
+                        }
+                    }
+                });
+                ui.menu_button("Export", |ui| {
+                    for (label, purpose) in [
+                        ("viewport PNG…", DialogPurpose::ExportPng),
+                        ("indices CSV…", DialogPurpose::ExportIndices),
+                        ("tolerances CSV…", DialogPurpose::ExportTolerancesCsv),
+                        ("tolerance set (TOML)…", DialogPurpose::ExportToleranceSet),
+                    ] {
+                        if ui.button(label).clicked() {
+                            self.open_dialog(purpose);
+                        }
+                    }
+                });
+            });
+            ui.menu_button("Edit", |ui| {
+                let undo = match self.chrome.history.undo_label() {
+                    Some(l) => format!("Undo {l}"),
+                    None => "Undo".into(),
+                };
+                if ui
+                    .add_enabled(
+                        self.chrome.history.undo_label().is_some(),
+                        egui::Button::new(undo),
+                    )
+                    .clicked()
+                {
+                    self.undo();
+                }
+                let redo = match self.chrome.history.redo_label() {
+                    Some(l) => format!("Redo {l}"),
+                    None => "Redo".into(),
+                };
+                if ui
+                    .add_enabled(
+                        self.chrome.history.redo_label().is_some(),
+                        egui::Button::new(redo),
+                    )
+                    .clicked()
+                {
+                    self.redo();
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for p in ViewPreset::ALL {
+                    if ui.button(p.name()).clicked() {
+                        self.state.review.view_request = Some(View::Preset(p));
+                    }
+                }
+                if ui.button("frame the mechanism").clicked() {
+                    self.chrome.frame_request = true;
+                }
+            });
+            ui.menu_button("Help", |ui| {
+                if ui.button("Shortcuts").clicked() {
+                    self.chrome.show_shortcuts = true;
+                }
+            });
+            if self.unsaved() {
+                ui.label("* unsaved changes");
+            }
+        });
+    }
+
+    /// Opens a file dialog for `purpose`, in the review's folder.
+    pub fn open_dialog(&mut self, purpose: DialogPurpose) {
+        let folder = Path::new(&self.state.review.path)
+            .parent()
+            .filter(|p| p.is_dir())
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        let mut d = match purpose {
+            DialogPurpose::Open => egui_file::FileDialog::open_file().initial_path(folder),
+            _ => {
+                let name = match purpose {
+                    DialogPurpose::SaveAs => "review.toml",
+                    DialogPurpose::ExportPng => "fullcircle.png",
+                    DialogPurpose::ExportIndices => "fullcircle-indices.csv",
+                    DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
+                    _ => "tolerances.toml",
+                };
+                egui_file::FileDialog::save_file()
+                    .initial_path(folder)
+                    .default_filename(name)
+            }
+        }
+        .title(match purpose {
+            DialogPurpose::Open => "Open a review, design or tolerance set",
+            DialogPurpose::SaveAs => "Save the review as",
+            _ => "Export to",
+        });
+        d.open();
+        self.chrome.dialog = Some((purpose, d));
+    }
+
+    fn dialogs(&mut self, ctx: &egui::Context) {
+        let Some((purpose, dialog)) = &mut self.chrome.dialog else {
+            return;
+        };
+        let purpose = *purpose;
+        dialog.show(ctx);
+        match dialog.state() {
+            egui_file::State::Selected => {
+                let path = dialog.path().map(Path::to_path_buf);
+                self.chrome.dialog = None;
+                if let Some(p) = path {
+                    self.dialog_chose(purpose, p);
+                }
+            }
+            egui_file::State::Cancelled | egui_file::State::Closed => self.chrome.dialog = None,
+            egui_file::State::Open => {}
+        }
+    }
+
+    fn dialog_chose(&mut self, purpose: DialogPurpose, path: PathBuf) {
+        let shown = path.display().to_string();
+        match purpose {
+            DialogPurpose::Open => self.request(Pending::Open(path)),
+            DialogPurpose::SaveAs => {
+                self.state.review.path = shown;
+                self.chrome.has_file = true;
+                self.save();
+            }
+            DialogPurpose::ExportPng => {
+                self.state.pending_png = Some(shown);
+            }
+            DialogPurpose::ExportIndices => {
+                let text = self.state.indices_csv();
+                self.export(&path, &text);
+            }
+            DialogPurpose::ExportTolerancesCsv => {
+                let text = self.state.tolerances_csv();
+                self.export(&path, &text);
+            }
+            DialogPurpose::ExportToleranceSet => {
+                let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma);
+                self.export(&path, &text);
+            }
+        }
+    }
+
+    fn export(&mut self, path: &Path, text: &str) {
+        self.state.export_message = Some(match crate::files::write_atomic(path, text.as_bytes()) {
+            Ok(()) => format!("saved {}", path.display()),
+            Err(e) => format!("could not save {}: {e}", path.display()),
+        });
+    }
+
+    /// Saves the review at its file (asks for one first when there is none).
+    pub fn save(&mut self) {
+        if !self.chrome.has_file {
+            self.open_dialog(DialogPurpose::SaveAs);
+            return;
+        }
+        let path = self.state.review.path.clone();
+        match self.state.to_review().write(Path::new(&path)) {
+            Ok(()) => {
+                self.state.review.message = Some(format!("saved {path}"));
+                self.chrome.history.mark_saved(&self.state.document());
+                self.remember(&path);
+            }
+            Err(e) => self.state.review.message = Some(e.to_string()),
+        }
+    }
+
+    fn remember(&mut self, path: &str) {
+        self.chrome.recent.retain(|p| p != path);
+        self.chrome.recent.insert(0, path.to_string());
+        self.chrome.recent.truncate(RECENT);
+    }
+
+    /// New, Open and Close go through here: with unsaved changes they wait for the prompt.
+    pub fn request(&mut self, action: Pending) {
+        let needs_prompt = !matches!(&action, Pending::Open(p) if !opens_review(p));
+        if self.unsaved() && needs_prompt {
+            self.chrome.pending = Some(action);
+        } else {
+            self.perform(action);
+        }
+    }
+
+    fn perform(&mut self, action: Pending) {
+        match action {
+            Pending::New => {
+                let notify = self.state.recompute_notify();
+                self.state = AppState::new(Design::embedded());
+                if let Some(n) = notify {
+                    self.state.recompute.set_notify(n);
+                }
+                self.state.review.view_request = Some(View::Preset(ViewPreset::Iso));
+                self.chrome.history = History::new(self.state.document());
+                self.chrome.has_file = false;
+            }
+            Pending::Open(path) => self.open_path(&path),
+            Pending::Close => {
+                self.chrome.allow_close = true;
+            }
+        }
+    }
+
+    /// Opens a file by what it holds: a review replaces the document; a design or a
+    /// tolerance set goes into it (an undoable edit). A file that is refused changes
+    /// nothing and the message names the file, line and field.
+    pub fn open_path(&mut self, path: &Path) {
+        let shown = path.display().to_string();
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                self.state.review.message = Some(format!("'{shown}': {e}"));
+                return;
+            }
+        };
+        let kind = match review::classify(&text) {
+            Ok(k) => k,
+            Err(e) => {
+                self.state.review.message = Some(format!("'{shown}': {e}"));
+                return;
+            }
+        };
+        match kind {
+            FileKind::Review => match Review::read(path) {
+                Ok(r) => {
+                    self.state.apply_review(&r, path);
+                    self.chrome.history = History::new(self.state.document());
+                    self.chrome.has_file = true;
+                    self.remember(&shown);
+                }
+                Err(e) => self.state.review.message = Some(e.to_string()),
+            },
+            FileKind::Design => match Design::from_toml_str(&text) {
+                Ok(d) => {
+                    self.state.set_design(d.clone());
+                    self.state.review.design_file = Some((shown.clone(), d));
+                    self.state.review.message = Some(format!("opened design {shown}"));
+                }
+                Err(e) => self.state.review.message = Some(format!("design file '{shown}': {e}")),
+            },
+            FileKind::Tolerances => {
+                match crate::analysis::allocation::parse_tolerances(&text, &shown) {
+                    Ok(sigma) => {
+                        self.state.set_sigma(sigma);
+                        self.state.review.message = Some(format!("opened tolerance set {shown}"));
+                    }
+                    Err(e) => self.state.review.message = Some(e.to_string()),
+                }
+            }
+        }
+    }
+
+    fn drops(&mut self, ctx: &egui::Context) {
+        let hovered: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .hovered_files
+                .iter()
+                .filter_map(|f| f.path.clone())
+                .collect()
+        });
+        if let Some(p) = hovered.first() {
+            let what = drop_label(p);
+            egui::Area::new(egui::Id::unique("drop label"))
+                .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
+                .order(egui::Order::Foreground)
+                .show(ctx, |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| {
+                        ui.heading(what);
+                    });
+                });
+        }
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        for p in dropped {
+            self.request(Pending::Open(p));
+        }
+    }
+
+    fn close_request(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested())
+            && self.unsaved()
+            && !self.chrome.allow_close
+        {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.chrome.pending = Some(Pending::Close);
+        }
+        if self.chrome.allow_close && self.chrome.pending.is_none() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+    }
+
+    fn prompt(&mut self, ctx: &egui::Context) {
+        let Some(action) = self.chrome.pending.clone() else {
+            return;
+        };
+        let mut answer = None;
+        egui::Modal::new(egui::Id::unique("unsaved prompt")).show(ctx, |ui| {
+            ui.heading("Save the changes to the review?");
+            ui.label(format!(
+                "'{}' has unsaved changes ({}).",
+                self.state.review.name,
+                self.chrome.history.undo_label().unwrap_or("edits")
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("save").clicked() {
+                    answer = Some("save");
+                }
+                if ui.button("discard").clicked() {
+                    answer = Some("discard");
+                }
+                if ui.button("cancel").clicked() {
+                    answer = Some("cancel");
+                }
+            });
+        });
+        match answer {
+            Some("save") => {
+                self.save();
+                self.chrome.pending = None;
+                if !self.unsaved() {
+                    self.perform(action);
+                }
+            }
+            Some("discard") => {
+                self.chrome.pending = None;
+                self.perform(action);
+            }
+            Some(_) => self.chrome.pending = None,
+            None => {}
+        }
+    }
+
+    fn shortcut_window(&mut self, ctx: &egui::Context) {
+        let mut open = self.chrome.show_shortcuts;
+        egui::Window::new("Shortcuts")
+            .open(&mut open)
+            .resizable(false)
+            .show(ctx, |ui| {
+                egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
+                    for (k, what) in SHORTCUTS {
+                        ui.strong(k);
+                        ui.label(what);
+                        ui.end_row();
+                    }
+                });
+            });
+        self.chrome.show_shortcuts = open;
+    }
+
+    /// Saves the review being edited (as review TOML, with its file and whether it was
+    /// saved), the recent files and the tab through eframe's storage.
+    pub fn save_to(&self, storage: &mut dyn eframe::Storage) {
+        storage.set_string(KEY_REVIEW, self.state.to_review().to_toml_string());
+        storage.set_string(KEY_PATH, self.state.review.path.clone());
+        storage.set_string(KEY_HAS_FILE, self.chrome.has_file.to_string());
+        storage.set_string(KEY_UNSAVED, self.unsaved().to_string());
+        storage.set_string(KEY_RECENT, self.chrome.recent.join("\n"));
+        storage.set_string(KEY_TAB, format!("{:?}", self.tab));
+    }
+
+    /// Takes only the recent files from the storage (when `--review` says what to open).
+    pub fn restore_recent(&mut self, storage: &dyn eframe::Storage) {
+        if let Some(recent) = storage.get_string(KEY_RECENT) {
+            self.chrome.recent = recent.lines().map(str::to_string).collect();
+        }
+    }
+
+    /// Reopens what [`Self::save_to`] kept: the review with its unsaved edits (still
+    /// marked unsaved), the recent files and the tab. Nothing is changed when the storage
+    /// holds nothing or something that no longer reads.
+    pub fn restore_from(&mut self, storage: &dyn eframe::Storage) {
+        if let Some(recent) = storage.get_string(KEY_RECENT) {
+            self.chrome.recent = recent.lines().map(str::to_string).collect();
+        }
+        if let Some(tab) = storage.get_string(KEY_TAB)
+            && let Some(t) = Tab::ALL.iter().find(|t| format!("{t:?}") == tab)
+        {
+            self.tab = *t;
+        }
+        let (Some(text), Some(path)) =
+            (storage.get_string(KEY_REVIEW), storage.get_string(KEY_PATH))
+        else {
+            return;
+        };
+        let path = PathBuf::from(path);
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let Ok(review) = Review::parse(&text, "the last session's review", &base) else {
+            return;
+        };
+        let has_file = storage.get_string(KEY_HAS_FILE).as_deref() == Some("true");
+        let unsaved = storage.get_string(KEY_UNSAVED).as_deref() == Some("true");
+        self.state.apply_review(&review, &path);
+        self.state.review.message = Some("reopened the last session's review".into());
+        self.chrome.has_file = has_file;
+        // Unsaved edits stay unsaved: what counts as saved is the file as it is on disk.
+        let saved = if unsaved {
+            match Review::read(&path) {
+                Ok(on_disk) => {
+                    let mut s = AppState::new(on_disk.design.design());
+                    s.apply_review(&on_disk, &path);
+                    s.document()
+                }
+                Err(_) => AppState::new(Design::embedded()).document(),
+            }
+        } else {
+            self.state.document()
+        };
+        self.chrome.history = History::new(saved);
+        // The restored state is one step ahead of what is saved.
+        self.chrome.history.observe(&self.state.document(), true);
+    }
+}
+
+const KEY_REVIEW: &str = "fullcircle.review";
+const KEY_PATH: &str = "fullcircle.review_path";
+const KEY_HAS_FILE: &str = "fullcircle.review_has_file";
+const KEY_UNSAVED: &str = "fullcircle.unsaved";
+const KEY_RECENT: &str = "fullcircle.recent";
+const KEY_TAB: &str = "fullcircle.tab";
+
+/// Whether opening `path` replaces the document (a review) rather than editing it.
+fn opens_review(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| review::classify(&t).ok())
+        == Some(FileKind::Review)
+}
+
+/// What dropping a file will do.
+pub fn drop_label(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    match std::fs::read_to_string(path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| review::classify(&t))
+    {
+        Ok(FileKind::Review) => format!("drop to open the review '{name}'"),
+        Ok(FileKind::Design) => format!("drop to use the design '{name}'"),
+        Ok(FileKind::Tolerances) => format!("drop to use the tolerance set '{name}'"),
+        Err(e) => format!("'{name}' cannot be opened: {e}"),
+    }
+}

@@ -1,0 +1,209 @@
+//! Undo and redo over what a review is made of: the design, the tolerance set, the map, the
+//! configuration shown, the named configurations and the review's name.
+//!
+//! The app shows its state as a [`Document`] once per frame; when the user is not in the
+//! middle of a gesture (no pointer button held, no text field being typed in) and the
+//! document differs from the last one committed, the last one goes on the undo stack. A
+//! slider drag is therefore one step however many frames it lasts. The same comparison
+//! against the document last saved gives the unsaved-changes mark.
+
+use super::state::AppState;
+use crate::design::Design;
+use crate::review::NamedConfiguration;
+use crate::scene::FieldKind;
+
+/// Steps kept (the oldest are forgotten first).
+pub const LIMIT: usize = 200;
+
+/// The undoable content of the app.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Document {
+    pub design: Design,
+    pub sigma: [f64; crate::analysis::sensitivity::N_KINDS],
+    pub field: FieldKind,
+    /// The configuration shown, by its motor angles (degrees).
+    pub motors_deg: [f64; 3],
+    pub configurations: Vec<NamedConfiguration>,
+    pub current: Option<String>,
+    pub name: String,
+}
+
+impl Document {
+    /// What kind of edit turns `self` into `next`, for the Edit menu.
+    fn describe(&self, next: &Document) -> &'static str {
+        if self.design != next.design {
+            "design edit"
+        } else if self.sigma != next.sigma {
+            "tolerance change"
+        } else if self.configurations != next.configurations {
+            "named configurations"
+        } else if self.motors_deg != next.motors_deg {
+            "configuration move"
+        } else if self.field != next.field {
+            "map change"
+        } else if self.name != next.name {
+            "review name"
+        } else {
+            "bookmark shown"
+        }
+    }
+}
+
+impl AppState {
+    /// The document on screen.
+    pub fn document(&self) -> Document {
+        Document {
+            design: self.design.clone(),
+            sigma: self.sigma,
+            field: self.field,
+            motors_deg: self.config.motors_deg,
+            configurations: self.review.configurations.clone(),
+            current: self.review.current.clone(),
+            name: self.review.name.clone(),
+        }
+    }
+
+    /// Puts a document on screen (undo, redo).
+    pub fn restore(&mut self, doc: &Document) {
+        if doc.design != self.design {
+            self.set_design(doc.design.clone());
+        }
+        self.set_sigma(doc.sigma);
+        if doc.field != self.field {
+            self.set_field(doc.field);
+        }
+        if doc.motors_deg != self.config.motors_deg {
+            self.config.set_motors(&self.design, doc.motors_deg);
+            self.refresh_collisions();
+        }
+        self.review.configurations = doc.configurations.clone();
+        self.review.current = doc.current.clone();
+        self.review.name = doc.name.clone();
+    }
+}
+
+/// The undo and redo stacks.
+#[derive(Debug, Clone)]
+pub struct History {
+    undo: Vec<(&'static str, Document)>,
+    redo: Vec<(&'static str, Document)>,
+    committed: Document,
+    saved: Document,
+}
+
+impl History {
+    /// A history starting at `doc`, which counts as saved.
+    pub fn new(doc: Document) -> Self {
+        Self {
+            undo: Vec::new(),
+            redo: Vec::new(),
+            committed: doc.clone(),
+            saved: doc,
+        }
+    }
+
+    /// Records `now` as a step when the user is not mid-gesture (`settled`) and it differs
+    /// from the last step; returns whether it did.
+    pub fn observe(&mut self, now: &Document, settled: bool) -> bool {
+        if !settled || *now == self.committed {
+            return false;
+        }
+        let label = self.committed.describe(now);
+        let prev = std::mem::replace(&mut self.committed, now.clone());
+        self.undo.push((label, prev));
+        if self.undo.len() > LIMIT {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+        true
+    }
+
+    /// The document before the last step (and `now` kept for redo).
+    pub fn undo(&mut self, now: &Document) -> Option<Document> {
+        let (label, prev) = self.undo.pop()?;
+        self.redo.push((label, now.clone()));
+        self.committed = prev.clone();
+        Some(prev)
+    }
+
+    /// The document the last undo left.
+    pub fn redo(&mut self, now: &Document) -> Option<Document> {
+        let (label, next) = self.redo.pop()?;
+        self.undo.push((label, now.clone()));
+        self.committed = next.clone();
+        Some(next)
+    }
+
+    /// What undo would undo.
+    pub fn undo_label(&self) -> Option<&'static str> {
+        self.undo.last().map(|(l, _)| *l)
+    }
+
+    /// What redo would redo.
+    pub fn redo_label(&self) -> Option<&'static str> {
+        self.redo.last().map(|(l, _)| *l)
+    }
+
+    /// Steps that can be undone.
+    pub fn undo_len(&self) -> usize {
+        self.undo.len()
+    }
+
+    /// Whether `now` differs from what was last saved or opened.
+    pub fn unsaved(&self, now: &Document) -> bool {
+        *now != self.saved
+    }
+
+    /// Marks `now` as saved.
+    pub fn mark_saved(&mut self, now: &Document) {
+        self.saved = now.clone();
+        self.committed = now.clone();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn doc(s: f64) -> Document {
+        let mut sigma = [1.0; 9];
+        sigma[0] = s;
+        Document {
+            design: Design::default(),
+            sigma,
+            field: FieldKind::Pose(crate::analysis::sensitivity::PoseField::Alpha),
+            motors_deg: [95.0, 325.0, 65.0],
+            configurations: Vec::new(),
+            current: None,
+            name: "r".into(),
+        }
+    }
+
+    #[test]
+    fn a_gesture_is_one_step_and_undo_redo_walk_the_steps() {
+        let mut h = History::new(doc(1.0));
+        // A drag: many frames mid-gesture, then released.
+        for s in [1.1, 1.2, 1.3, 1.4] {
+            assert!(!h.observe(&doc(s), false));
+        }
+        assert!(h.observe(&doc(1.4), true));
+        assert_eq!(h.undo_len(), 1);
+        assert_eq!(h.undo_label(), Some("tolerance change"));
+        assert!(h.unsaved(&doc(1.4)));
+        let back = h.undo(&doc(1.4)).unwrap();
+        assert_eq!(back, doc(1.0));
+        assert!(!h.unsaved(&back));
+        assert_eq!(h.redo(&back).unwrap(), doc(1.4));
+        // A new step after an undo clears the redo stack.
+        let back = h.undo(&doc(1.4)).unwrap();
+        assert!(h.observe(&doc(2.0), true));
+        assert!(h.redo(&doc(2.0)).is_none());
+        assert_eq!(back, doc(1.0));
+        // At least LIMIT steps are kept.
+        let mut h = History::new(doc(0.0));
+        for i in 1..=LIMIT + 10 {
+            h.observe(&doc(i as f64), true);
+        }
+        assert_eq!(h.undo_len(), LIMIT);
+    }
+}

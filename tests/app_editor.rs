@@ -1,0 +1,319 @@
+//! The app as a document editor, driven through egui_kittest: the File menu and its dialog,
+//! drag-and-drop of each kind of file, undo and redo of a slider drag as one step, the
+//! unsaved mark and the prompt on New, malformed files changing nothing, and persistence
+//! through eframe's storage.
+
+use egui::accesskit::Role;
+use egui_kittest::{Harness, kittest::Queryable};
+use fullcircle::app::FullCircleApp;
+use fullcircle::design::Design;
+use fullcircle::review::Review;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+fn harness(app: FullCircleApp) -> Harness<'static, FullCircleApp> {
+    // The app opens with nothing to undo and nothing unsaved.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 800.0))
+        // egui_file's icons are emoji, which the default fonts lack (tofu boxes).
+        .allow_missing_glyphs()
+        // egui_file's own text fields carry no accessible name.
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    assert_eq!(
+        h.state().chrome.history.undo_len(),
+        0,
+        "{:?}",
+        h.state().chrome.history.undo_label()
+    );
+    h
+}
+
+fn app() -> FullCircleApp {
+    FullCircleApp::new(Design::default(), None)
+}
+
+/// Files for the tests: a review, a design, a tolerance set, and a malformed review.
+fn files(dir: &Path) -> (PathBuf, PathBuf, PathBuf, PathBuf) {
+    let mut d = Design {
+        name: "wider platform".into(),
+        ..Design::default()
+    };
+    d.platform.half_length = 64.0;
+    let design = dir.join("wide.toml");
+    std::fs::write(&design, d.to_toml_string()).unwrap();
+    let review = dir.join("r.toml");
+    std::fs::write(
+        &review,
+        "[review]\nname = \"bracket review\"\ndesign = \"wide.toml\"\ncurrent = \"corner\"\n\n[[configuration]]\nname = \"corner\"\nangles_deg = [95.0, 325.0, 65.0]\n",
+    )
+    .unwrap();
+    let set = dir.join("set.toml");
+    std::fs::write(&set, fullcircle::analysis::allocation::ARTICLE_TABLE4_TOML).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[review]\nname = \"x\"\n[[configuration]]\nname = \"far\"\npose_mm = [2000.0, 0.0, 1.0]\n",
+    )
+    .unwrap();
+    (review, design, set, bad)
+}
+
+#[test]
+fn a_review_opens_through_the_file_dialog() {
+    let dir = tempfile::tempdir().unwrap();
+    let (review, ..) = files(dir.path());
+    let mut a = app();
+    a.state.review.path = dir.path().join("current.toml").display().to_string();
+    let mut h = harness(a);
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Open…").click();
+    h.run();
+    // The dialog lists the folder; pick the review and open it.
+    h.get_by_label_contains("r.toml").click();
+    h.run();
+    h.get_by_role_and_label(Role::Button, "Open").click();
+    h.run();
+    let s = &h.state().state;
+    assert_eq!(s.review.name, "bracket review");
+    assert_eq!(s.design.platform.half_length, 64.0);
+    assert_eq!(s.review.current.as_deref(), Some("corner"));
+    assert_eq!(s.review.path, review.display().to_string());
+    assert!(!h.state().unsaved());
+    assert!(h.state().window_title().contains("bracket review"));
+}
+
+#[derive(Debug)]
+struct Dropped(PathBuf);
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn drop_file(h: &mut Harness<'_, FullCircleApp>, p: &Path) {
+    // Hovering first: the label says what the drop will do.
+    h.input_mut().hovered_files.push(egui::HoveredFile {
+        path: Some(p.to_path_buf()),
+        ..Default::default()
+    });
+    h.step();
+    h.input_mut().hovered_files.clear();
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(p.to_path_buf())));
+    h.run();
+}
+
+#[test]
+fn each_kind_of_file_can_be_dropped() {
+    let dir = tempfile::tempdir().unwrap();
+    let (review, design, set, _) = files(dir.path());
+    let mut h = harness(app());
+    // The hover label names what the drop does (the window keeps reporting the hovered
+    // file every frame; a new area shows from its second frame).
+    for _ in 0..2 {
+        h.input_mut().hovered_files.push(egui::HoveredFile {
+            path: Some(set.clone()),
+            ..Default::default()
+        });
+        h.step();
+    }
+    assert!(
+        h.query_by_label("drop to use the tolerance set 'set.toml'")
+            .is_some()
+    );
+    h.input_mut().hovered_files.clear();
+    h.run();
+    // A tolerance set goes into the document.
+    drop_file(&mut h, &set);
+    let t4 = fullcircle::analysis::allocation::read_tolerances(&set).unwrap();
+    assert_eq!(h.state().state.sigma, t4);
+    // A design too.
+    drop_file(&mut h, &design);
+    assert_eq!(h.state().state.design.platform.half_length, 64.0);
+    assert!(h.state().unsaved());
+    // A review replaces the document, after the prompt (there are unsaved edits).
+    drop_file(&mut h, &review);
+    assert!(
+        h.query_by_label("Save the changes to the review?")
+            .is_some()
+    );
+    h.get_by_label("discard").click();
+    h.run();
+    assert_eq!(h.state().state.review.name, "bracket review");
+    assert!(!h.state().unsaved());
+}
+
+#[test]
+fn a_slider_drag_is_one_undo_step() {
+    let mut h = harness(app());
+    h.state_mut().tab = fullcircle::app::Tab::Tolerances;
+    h.run();
+    let before = h.state().state.sigma;
+    let slider = h.get_by_role_and_label(Role::Slider, "σ dld12 (µm)").rect();
+    let y = slider.center().y;
+    // Press, move over several frames, release: one gesture.
+    h.drag_at(egui::pos2(slider.center().x, y));
+    h.step();
+    for dx in [10.0, 20.0, 35.0, 50.0] {
+        h.hover_at(egui::pos2(slider.center().x + dx, y));
+        h.step();
+    }
+    h.drop_at(egui::pos2(slider.center().x + 50.0, y));
+    h.run();
+    let after = h.state().state.sigma;
+    assert_ne!(after, before, "the drag moved the slider");
+    assert_eq!(
+        h.state().chrome.history.undo_len(),
+        1,
+        "one step for the whole drag"
+    );
+    assert_eq!(
+        h.state().chrome.history.undo_label(),
+        Some("tolerance change")
+    );
+    // The Edit menu says what will be undone.
+    h.get_by_label("Edit").click();
+    h.run();
+    assert!(h.query_by_label("Undo tolerance change").is_some());
+    h.key_press(egui::Key::Escape);
+    h.run();
+    // Ctrl+Z undoes it, Ctrl+Shift+Z and Ctrl+Y redo it.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().state.sigma, before);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    h.run();
+    assert_eq!(h.state().state.sigma, after);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
+    h.run();
+    assert_eq!(h.state().state.sigma, after);
+    assert!(h.state().unsaved());
+}
+
+#[test]
+fn new_with_unsaved_changes_asks_first() {
+    let mut h = harness(app());
+    assert!(h.query_by_label("* unsaved changes").is_none());
+    let mut sigma = h.state().state.sigma;
+    sigma[0] = 0.5;
+    h.state_mut().state.set_sigma(sigma);
+    h.run();
+    assert!(h.query_by_label("* unsaved changes").is_some());
+    assert!(h.state().window_title().starts_with("* "));
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("New").click();
+    h.run();
+    assert!(
+        h.query_by_label("Save the changes to the review?")
+            .is_some()
+    );
+    // Cancel keeps everything.
+    h.get_by_label("cancel").click();
+    h.run();
+    assert_eq!(h.state().state.sigma, sigma);
+    assert!(h.state().unsaved());
+    // Discard starts afresh.
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("New").click();
+    h.run();
+    h.get_by_label("discard").click();
+    h.run();
+    assert_ne!(h.state().state.sigma, sigma);
+    assert!(!h.state().unsaved());
+    assert!(h.query_by_label("* unsaved changes").is_none());
+}
+
+#[test]
+fn a_malformed_file_changes_nothing_and_names_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, _, _, bad) = files(dir.path());
+    let broken = dir.path().join("broken.toml");
+    std::fs::write(&broken, "[sigma]\ndld12 = \"x\"\n").unwrap();
+    let moved = dir.path().join("moved.toml");
+    std::fs::write(&moved, "[review]\ndesign = \"gone/v1.toml\"\n").unwrap();
+    let mut h = harness(app());
+    let before = h.state().state.document();
+    for (file, needles) in [
+        (&bad, vec!["bad.toml", "configuration[1] 'far'"]),
+        (&broken, vec!["broken.toml", "line 2"]),
+        (&moved, vec!["moved.toml", "review.design", "gone/v1.toml"]),
+    ] {
+        h.state_mut().open_path(file);
+        h.run();
+        assert_eq!(
+            h.state().state.document(),
+            before,
+            "{file:?} changed the document"
+        );
+        let msg = h.state().state.review.message.clone().unwrap();
+        for n in needles {
+            assert!(msg.contains(n), "'{n}' not in: {msg}");
+        }
+    }
+}
+
+/// A storage in memory with eframe's interface.
+#[derive(Default)]
+struct Memory(HashMap<String, String>);
+impl eframe::Storage for Memory {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_string(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn the_last_review_comes_back_with_its_unsaved_edits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (review, ..) = files(dir.path());
+    let mut a = app();
+    a.open_path(&review);
+    assert!(!a.unsaved());
+    // Unsaved edits: a tolerance and a new bookmark.
+    let mut sigma = a.state.sigma;
+    sigma[2] = 0.75;
+    a.state.set_sigma(sigma);
+    a.state.add_configuration("second look");
+    a.tab = fullcircle::app::Tab::Tolerances;
+    assert!(a.unsaved());
+    let mut storage = Memory::default();
+    eframe::App::save(&mut a, &mut storage);
+    // A new session restores them, still marked unsaved, with the file and the tab.
+    let mut b = app();
+    b.restore_from(&storage);
+    assert_eq!(b.state.document(), a.state.document());
+    assert_eq!(b.state.review.path, review.display().to_string());
+    assert!(b.unsaved());
+    assert_eq!(b.tab, fullcircle::app::Tab::Tolerances);
+    assert_eq!(b.chrome.recent.first(), Some(&review.display().to_string()));
+    // Saved, it comes back as saved.
+    b.save();
+    let mut storage = Memory::default();
+    eframe::App::save(&mut b, &mut storage);
+    let mut c = app();
+    c.restore_from(&storage);
+    assert!(!c.unsaved());
+    assert_eq!(Review::read(&review).unwrap().configurations.len(), 2);
+}
