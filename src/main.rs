@@ -61,6 +61,10 @@ pub struct Cli {
     /// Print more (the GPU adapter, timings) on stderr.
     #[arg(long, global = true)]
     pub verbose: bool,
+    /// Process capability Cp: drawing tolerances are ±3·Cp·σ wherever tolerances are read
+    /// or printed [default: the tolerance file's cp, else 1].
+    #[arg(long, global = true, value_name = "CP", allow_hyphen_values = true)]
+    pub cp: Option<f64>,
 }
 
 /// The subcommands of docs/cli.md.
@@ -83,6 +87,27 @@ pub enum Command {
         /// x,y,z of the platform point P, mm.
         #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
         pose: String,
+        /// A tolerance set: adds the position error's covariance and its 3σ ellipsoid.
+        #[arg(long, value_name = "FILE")]
+        tolerances: Option<PathBuf>,
+        /// σ of the 33 position-only sources for the covariance, µm or µrad.
+        #[arg(
+            long,
+            value_name = "UM",
+            default_value_t = 10.0,
+            allow_hyphen_values = true
+        )]
+        position_sigma: f64,
+    },
+    /// The kinds' shares of the variance at the worst node and over the ring; the
+    /// worst-case stack beside 3σ RSS.
+    Contributions {
+        /// Tolerances (default: the review's set, else the certified optimum).
+        #[arg(long, value_name = "FILE")]
+        tolerances: Option<PathBuf>,
+        /// Grid NRxNZ over the task section.
+        #[arg(long, default_value = "71x41")]
+        grid: String,
     },
     /// Exact perturbed pose for given primitive errors.
     Exact {
@@ -136,6 +161,10 @@ pub enum Command {
         /// Tolerances to check (default: the review's set, else the certified optimum).
         #[arg(long, value_name = "FILE")]
         tolerances: Option<PathBuf>,
+        /// Distribution of every kind: normal, uniform, triangular or truncnormal (a
+        /// tolerance file's [distribution] table wins).
+        #[arg(long, value_name = "NAME", default_value = "normal")]
+        distribution: String,
     },
     /// Validates a design file and reports the reachable share of its task section.
     CheckDesign {

@@ -8,6 +8,7 @@
 //! naming the key.
 
 use crate::analysis::allocation::{ToleranceTables, optimum};
+use crate::analysis::distributions::Distribution;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::design::{Design, DesignError};
 use crate::error_model::sources::KINDS;
@@ -145,6 +146,11 @@ pub struct Review {
     pub design: DesignSource,
     /// σ per kind of the review's tolerance set (`None`: the certified optimum).
     pub sigma: Option<[f64; N_KINDS]>,
+    /// The tolerance set's process capability (`[review] cp`), per-kind distributions
+    /// (`[distribution]`) and mean shifts (`[shift]`).
+    pub cp: Option<f64>,
+    pub distribution: [Option<Distribution>; N_KINDS],
+    pub shift: [f64; N_KINDS],
     /// `alpha | phi | position | source:NAME` (`None`: alpha).
     pub map: Option<String>,
     /// `None`: the iso preset.
@@ -160,6 +166,9 @@ impl Default for Review {
             name: "review".into(),
             design: DesignSource::Default,
             sigma: None,
+            cp: None,
+            distribution: [None; N_KINDS],
+            shift: [0.0; N_KINDS],
             map: None,
             view: None,
             configurations: Vec::new(),
@@ -176,6 +185,8 @@ struct RawReview {
     design: Option<Design>,
     sigma: Option<BTreeMap<String, f64>>,
     tolerance: Option<BTreeMap<String, f64>>,
+    distribution: Option<BTreeMap<String, String>>,
+    shift: Option<BTreeMap<String, f64>>,
     camera: Option<CameraSpec>,
     configuration: Option<Vec<RawConfiguration>>,
 }
@@ -188,6 +199,7 @@ struct RawHeader {
     map: Option<String>,
     view: Option<String>,
     current: Option<String>,
+    cp: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -268,14 +280,27 @@ impl Review {
             }
             (None, None) => DesignSource::Default,
         };
+        if let Some(cp) = header.cp {
+            crate::analysis::allocation::check_cp(cp).map_err(|m| invalid("review.cp", m))?;
+        }
+        let extras = raw.distribution.is_some() || raw.shift.is_some();
         let tables = ToleranceTables {
+            cp: header.cp,
             tolerance: raw.tolerance,
             sigma: raw.sigma,
+            distribution: raw.distribution,
+            shift: raw.shift,
         };
-        let sigma = if tables.is_empty() {
+        let set = if tables.is_empty() {
+            if extras {
+                return Err(invalid(
+                    "tolerance set",
+                    "[distribution] and [shift] need a [sigma] or [tolerance] table".into(),
+                ));
+            }
             None
         } else {
-            Some(tables.sigma().map_err(|m| invalid("tolerance set", m))?)
+            Some(tables.set(None).map_err(|m| invalid("tolerance set", m))?)
         };
         if let Some(m) = &header.map {
             FieldKind::parse(m).map_err(|e| invalid("review.map", e.to_string()))?;
@@ -357,7 +382,10 @@ impl Review {
         Ok(Self {
             name: header.name.unwrap_or_else(|| "review".into()),
             design,
-            sigma,
+            sigma: set.map(|s| s.sigma),
+            cp: header.cp,
+            distribution: set.map_or([None; N_KINDS], |s| s.distribution),
+            shift: set.map_or([0.0; N_KINDS], |s| s.shift),
             map: header.map,
             view,
             configurations,
@@ -383,6 +411,9 @@ impl Review {
         if let Some(c) = &self.current {
             out.push_str(&format!("current = {}\n", q(c)));
         }
+        if let Some(cp) = self.cp {
+            out.push_str(&format!("cp = {cp:?}\n"));
+        }
         if let DesignSource::Inline(d) = &self.design {
             // The design-file schema, nested under [design].
             let text = d.to_toml_string();
@@ -396,6 +427,22 @@ impl Review {
             out.push_str("\n[sigma]\n");
             for (k, name) in KINDS.iter().enumerate() {
                 out.push_str(&format!("{name} = {:?}\n", sigma[k]));
+            }
+            if self.distribution.iter().any(Option::is_some) {
+                out.push_str("\n[distribution]\n");
+                for (k, d) in self.distribution.iter().enumerate() {
+                    if let Some(d) = d {
+                        out.push_str(&format!("{} = {}\n", KINDS[k], q(d.name())));
+                    }
+                }
+            }
+            if self.shift.iter().any(|s| *s != 0.0) {
+                out.push_str("\n[shift]\n");
+                for (k, v) in self.shift.iter().enumerate() {
+                    if *v != 0.0 {
+                        out.push_str(&format!("{} = {v:?}\n", KINDS[k]));
+                    }
+                }
             }
         }
         if let Some(View::Camera(c)) = &self.view {

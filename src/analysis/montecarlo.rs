@@ -7,6 +7,7 @@
 //! on the thread count. Statistics are streamed: memory is bounded by the node count and the
 //! quantile's tail, never by every sample of every node.
 
+use super::distributions::Distribution;
 use super::sensitivity::{KindGrid, N_KINDS, PoseField};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
@@ -14,7 +15,6 @@ use crate::error_model::sources::N_ORIENTATION;
 use crate::error_model::{ExactError, PrimitiveErrors, exact};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -31,6 +31,10 @@ pub struct MonteCarloSettings {
     pub samples: usize,
     pub seed: u64,
     pub grid: GridSize,
+    /// The distribution each kind is drawn from (docs/model.md §8).
+    pub distribution: [Distribution; N_KINDS],
+    /// The mean shift of each kind, µm / µrad.
+    pub shift: [f64; N_KINDS],
 }
 
 impl Default for MonteCarloSettings {
@@ -39,6 +43,8 @@ impl Default for MonteCarloSettings {
             samples: DEFAULT_SAMPLES,
             seed: 0,
             grid: DEFAULT_GRID,
+            distribution: [Distribution::Normal; N_KINDS],
+            shift: [0.0; N_KINDS],
         }
     }
 }
@@ -95,23 +101,45 @@ pub struct MonteCarloResult {
     pub ok: bool,
     /// The run's own estimate of its peak memory, bytes ([`memory_estimate`]).
     pub memory_bytes: usize,
+    /// Per node, the share of samples with `|δα| ≤ 3[σ_α]` and `|θ_z| ≤ 3[σ_φ]`: the
+    /// smallest over the nodes and the mean.
+    pub yield_worst: f64,
+    pub yield_mean: f64,
+    /// `10⁶ × (1 − yield_mean)`.
+    pub ppm_out: f64,
 }
 
-/// Realises sample `n`'s draw on primitives.
+/// Realises sample `n`'s draw on primitives (every kind normal, no shift).
 pub fn sample_errors(sigma: &[f64; N_KINDS], seed: u64, n: usize) -> PrimitiveErrors {
+    sample_errors_with(
+        sigma,
+        &[Distribution::Normal; N_KINDS],
+        &[0.0; N_KINDS],
+        seed,
+        n,
+    )
+}
+
+/// Realises sample `n`'s draw on primitives: kind `k`'s sources drawn from
+/// `distribution[k]` with standard deviation `sigma[k]`, plus `shift[k]`.
+pub fn sample_errors_with(
+    sigma: &[f64; N_KINDS],
+    distribution: &[Distribution; N_KINDS],
+    shift: &[f64; N_KINDS],
+    seed: u64,
+    n: usize,
+) -> PrimitiveErrors {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(n as u64);
-    let mut draw = |s: f64| -> f64 {
-        let z: f64 = StandardNormal.sample(&mut rng);
-        z * s
-    };
+    // Each call draws the next source of the kind given by its position in `KINDS`.
+    let mut kind_draw = |k: usize| -> f64 { shift[k] + distribution[k].sample(&mut rng, sigma[k]) };
     let mut e = PrimitiveErrors::default();
     // Kinds: dld12, dg12, c12_r, c12_t, dld3, dg3, c3_r, c3_t, c3_z.
     for i in 0..2 {
-        let dld = draw(sigma[0]);
-        let dg = draw(sigma[1]);
-        let cr = draw(sigma[2]);
-        let ct = draw(sigma[3]);
+        let dld = kind_draw(0);
+        let dg = kind_draw(1);
+        let cr = kind_draw(2);
+        let ct = kind_draw(3);
         let c = e.chain_mut(i);
         c.dl2_1 = dld / 2.0;
         c.dl2_2 = -dld / 2.0;
@@ -119,9 +147,9 @@ pub fn sample_errors(sigma: &[f64; N_KINDS], seed: u64, n: usize) -> PrimitiveEr
         c.uc_r = cr;
         c.uc_t = ct;
     }
-    let dld = draw(sigma[4]);
-    let dg = draw(sigma[5]);
-    let (cr, ct, cz) = (draw(sigma[6]), draw(sigma[7]), draw(sigma[8]));
+    let dld = kind_draw(4);
+    let dg = kind_draw(5);
+    let (cr, ct, cz) = (kind_draw(6), kind_draw(7), kind_draw(8));
     let c = e.chain_mut(2);
     c.dl2_1 = dld / 2.0;
     c.dl2_2 = -dld / 2.0;
@@ -222,6 +250,8 @@ pub fn memory_estimate(samples: usize, nodes: usize) -> usize {
 struct NodeStats {
     /// Σ |δα|², Σ θ_z², Σ |θ − θ_lin|², Σ |θ_lin|², in sample order.
     sums: [f64; 4],
+    /// Samples within both yield limits.
+    good: usize,
     alpha: TopK,
     phi: TopK,
     /// The first sample whose exact solve failed here.
@@ -270,11 +300,14 @@ pub fn run(
     let mut stats: Vec<NodeStats> = (0..nodes.len())
         .map(|_| NodeStats {
             sums: [0.0; 4],
+            good: 0,
             alpha: TopK::new(k),
             phi: TopK::new(k),
             failed: None,
         })
         .collect();
+    let limit_alpha = 3.0 * design.allocation.sigma_alpha_max_urad;
+    let limit_phi = 3.0 * design.allocation.sigma_phi_max_urad;
     let mut done = 0;
     while done < n {
         if cancel.load(Ordering::Relaxed) {
@@ -284,7 +317,13 @@ pub fn run(
         let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, N_ORIENTATION>)> = (done..end)
             .into_par_iter()
             .map(|s| {
-                let e = sample_errors(sigma, settings.seed, s);
+                let e = sample_errors_with(
+                    sigma,
+                    &settings.distribution,
+                    &settings.shift,
+                    settings.seed,
+                    s,
+                );
                 let o = nalgebra::SVector::<f64, N_ORIENTATION>::from_column_slice(
                     &e.orientation_sources(),
                 );
@@ -319,6 +358,9 @@ pub fn run(
                     st.sums[3] += lin.norm_squared();
                     st.alpha.push(a2.sqrt());
                     st.phi.push(p2.sqrt());
+                    if a2.sqrt() <= limit_alpha && p2.sqrt() <= limit_phi {
+                        st.good += 1;
+                    }
                 }
             });
         if cancel.load(Ordering::Relaxed) {
@@ -358,10 +400,15 @@ pub fn run(
         bound_phi: design.allocation.sigma_phi_max_urad,
         ok: false,
         memory_bytes: bytes,
+        yield_worst: 1.0,
+        yield_mean: 0.0,
+        ppm_out: 0.0,
     };
     for st in &stats {
         let [sa, sp, dev, lin] = st.sums;
         let r = &mut result;
+        let y = st.good as f64 / n as f64;
+        r.yield_worst = r.yield_worst.min(y);
         r.empirical_max_sigma_alpha = r.empirical_max_sigma_alpha.max((sa / n as f64).sqrt());
         r.empirical_max_sigma_phi = r.empirical_max_sigma_phi.max((sp / n as f64).sqrt());
         r.q9973_alpha = r.q9973_alpha.max(st.alpha.kth_largest());
@@ -373,6 +420,9 @@ pub fn run(
     let kinds = KindGrid::compute(design, settings.grid);
     result.predicted_max_sigma_alpha = kinds.max(PoseField::Alpha, sigma);
     result.predicted_max_sigma_phi = kinds.max(PoseField::Phi, sigma);
+    let good: usize = stats.iter().map(|st| st.good).sum();
+    result.yield_mean = good as f64 / (n * stats.len()) as f64;
+    result.ppm_out = 1e6 * (1.0 - result.yield_mean);
     let slack = 1.0 + 3.0 / (2.0 * n as f64).sqrt();
     result.ok = result.empirical_max_sigma_alpha <= result.bound_alpha * slack
         && result.empirical_max_sigma_phi <= result.bound_phi * slack;

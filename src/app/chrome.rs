@@ -50,7 +50,13 @@ pub struct Chrome {
     title: String,
     /// The camera should frame the scene at the next frame (shortcut F).
     pub frame_request: bool,
+    /// The document as eframe's storage last received it.
+    pub stored: Option<super::history::Document>,
 }
+
+/// How often eframe saves the session (it saves after a frame once this has passed; the
+/// app asks for such a frame while the stored session is behind).
+pub const AUTOSAVE: std::time::Duration = std::time::Duration::from_secs(10);
 
 impl Chrome {
     /// The editor for a state that counts as saved.
@@ -65,6 +71,7 @@ impl Chrome {
             has_file,
             title: String::new(),
             frame_request: false,
+            stored: None,
         }
     }
 }
@@ -111,6 +118,11 @@ impl FullCircleApp {
         self.shortcut_window(&ctx);
         self.observe(&ctx);
         self.title(&ctx);
+        // An idle app draws no frames, and eframe saves the session only after one: while
+        // the stored session is behind, ask for a frame after the autosave interval.
+        if self.chrome.stored.as_ref() != Some(&self.state.document()) {
+            ctx.request_repaint_after(AUTOSAVE + std::time::Duration::from_millis(500));
+        }
     }
 
     /// Whether the document differs from what was last opened or saved.

@@ -38,6 +38,11 @@ pub struct ReviewState {
     pub renaming: Option<(usize, String)>,
     /// What the last review or tolerance-set action did.
     pub message: Option<String>,
+    /// The review's Cp, distributions and shifts (kept as opened: the app does not edit
+    /// them yet).
+    pub cp: Option<f64>,
+    pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
+    pub shift: [f64; 9],
 }
 
 impl Default for ReviewState {
@@ -54,6 +59,9 @@ impl Default for ReviewState {
             new_name: String::new(),
             renaming: None,
             message: None,
+            cp: None,
+            distribution: [None; 9],
+            shift: [0.0; 9],
         }
     }
 }
@@ -88,6 +96,9 @@ impl AppState {
             new_name: String::new(),
             renaming: None,
             message: Some(format!("opened {}", path.display())),
+            cp: review.cp,
+            distribution: review.distribution,
+            shift: review.shift,
         };
         if let Some(sigma) = review.sigma {
             self.set_sigma(sigma);
@@ -157,6 +168,9 @@ impl AppState {
             name: self.review.name.clone(),
             design,
             sigma: Some(self.sigma),
+            cp: self.review.cp,
+            distribution: self.review.distribution,
+            shift: self.review.shift,
             map: Some(self.field.arg()),
             view: Some(self.review.view),
             configurations,

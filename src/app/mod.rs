@@ -126,6 +126,11 @@ pub fn style(ctx: &egui::Context) {
 impl eframe::App for FullCircleApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.save_to(storage);
+        self.chrome.stored = Some(self.state.document());
+    }
+
+    fn auto_save_interval(&self) -> std::time::Duration {
+        chrome::AUTOSAVE
     }
 
     fn clear_color(&self, _visuals: &egui::Visuals) -> [f32; 4] {

@@ -8,6 +8,8 @@ use fullcircle::analysis::allocation::{
     ga::{self, GaSettings},
     optimum::{self, Constraint, Optimum},
 };
+use fullcircle::analysis::contributions::Contributions;
+use fullcircle::analysis::distributions::Distribution;
 use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
 use fullcircle::analysis::sensitivity::{GlobalIndices, N_KINDS};
 use fullcircle::analysis::workspace::GridSize;
@@ -109,14 +111,14 @@ fn problem(design: &Design, size: GridSize) -> Result<Problem> {
     Ok(problem)
 }
 
-fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS]) -> Vec<Value> {
+fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS], cp: f64) -> Vec<Value> {
     (0..N_KINDS)
         .map(|k| {
             json!({
                 "name": KINDS[k],
                 "unit": kind_unit(k),
                 "sigma": sigma[k],
-                "tolerance": 3.0 * sigma[k],
+                "tolerance": 3.0 * cp * sigma[k],
                 "inert": problem.inert[k],
             })
         })
@@ -124,6 +126,7 @@ fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS]) -> Vec<Value> {
 }
 
 fn evaluation_json(
+    cp: f64,
     method: &str,
     problem: &Problem,
     e: &Evaluation,
@@ -133,7 +136,8 @@ fn evaluation_json(
 ) -> Value {
     json!({
         "method": method,
-        "kinds": kinds_json(problem, &e.sigma),
+        "kinds": kinds_json(problem, &e.sigma, cp),
+        "cp": cp,
         "cost": e.cost,
         "max_sigma_alpha": e.max_sigma_alpha,
         "max_sigma_phi": e.max_sigma_phi,
@@ -164,8 +168,9 @@ fn active_json(problem: &Problem, o: &Optimum) -> Vec<Value> {
         .collect()
 }
 
-fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
+fn optimum_json(cp: f64, problem: &Problem, o: &Optimum, seconds: f64) -> Value {
     let mut v = evaluation_json(
+        cp,
         "optimum",
         problem,
         &o.evaluation,
@@ -189,14 +194,25 @@ fn optimum_json(problem: &Problem, o: &Optimum, seconds: f64) -> Value {
     v
 }
 
-fn allocation_table(title: &str, problem: &Problem, e: &Evaluation, opt_cost: f64) -> String {
-    let mut t = Table::new(&["kind", "unit", "σ", "T = ±3σ", ""]);
+fn allocation_table(
+    cp: f64,
+    title: &str,
+    problem: &Problem,
+    e: &Evaluation,
+    opt_cost: f64,
+) -> String {
+    let head = if cp == 1.0 {
+        "T = ±3σ".to_string()
+    } else {
+        format!("T = ±3·{cp}·σ")
+    };
+    let mut t = Table::new(&["kind", "unit", "σ", &head, ""]);
     for k in 0..N_KINDS {
         t.row(vec![
             KINDS[k].into(),
             kind_unit(k).into(),
             format!("{:.4}", e.sigma[k]),
-            format!("±{:.3}", 3.0 * e.sigma[k]),
+            format!("±{:.3}", 3.0 * cp * e.sigma[k]),
             if problem.inert[k] {
                 "inert".into()
             } else {
@@ -219,6 +235,8 @@ fn allocation_table(title: &str, problem: &Problem, e: &Evaluation, opt_cost: f6
 }
 
 pub struct AllocateArgs<'a> {
+    /// `--cp` (the tolerance file's own cp otherwise, else 1).
+    pub cp: Option<f64>,
     pub method: Method,
     pub seed: u64,
     pub grid: &'a str,
@@ -235,14 +253,23 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
     let opt = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
     let opt_seconds = t0.elapsed().as_secs_f64();
     let opt_cost = opt.evaluation.cost;
-    let opt_json = optimum_json(&problem, &opt, opt_seconds);
+    let given = match args.tolerances {
+        Some(p) => Some((
+            p,
+            allocation::read_tolerance_set(p, args.cp).map_err(|e| anyhow!("--tolerances: {e}"))?,
+        )),
+        None => None,
+    };
+    let cp = given.as_ref().map(|(_, s)| s.cp).or(args.cp).unwrap_or(1.0);
+    let opt_json = optimum_json(cp, &problem, &opt, opt_seconds);
     let mut text = String::new();
     if let Some(path) = args.tolerances {
-        let sigma = allocation::read_tolerances(path).map_err(|e| anyhow!("--tolerances: {e}"))?;
+        let sigma = given.as_ref().map(|(_, s)| s.sigma).unwrap_or_default();
         let e = problem.evaluate(sigma);
-        let mut json = evaluation_json("given", &problem, &e, opt_cost, 0.0, &[]);
+        let mut json = evaluation_json(cp, "given", &problem, &e, opt_cost, 0.0, &[]);
         json["optimum"] = opt_json;
         text.push_str(&allocation_table(
+            cp,
             &format!("given tolerances ({})", path.display()),
             &problem,
             &e,
@@ -253,6 +280,7 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
     let mut opt_text = format!(
         "{}duality gap {:.3e}, {} interior-point iterations in {} cutting-plane rounds on {} of {} grid rows; largest violation over every row {:.1e}\nactive:",
         allocation_table(
+            cp,
             "certified optimum (convex SOCP, Clarabel)",
             &problem,
             &opt.evaluation,
@@ -312,6 +340,7 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
     let mut json = evaluation_json(
+        cp,
         "ga",
         &problem,
         &result.best,
@@ -321,6 +350,7 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
     );
     json["seed"] = json!(args.seed);
     text.push_str(&allocation_table(
+        cp,
         &format!(
             "genetic algorithm (population {}, {} generations, seed {}, {:.3} s)",
             settings.population, settings.generations, args.seed, seconds
@@ -341,29 +371,37 @@ pub struct MonteCarloArgs<'a> {
     pub samples: usize,
     pub seed: u64,
     pub grid: &'a str,
-    pub tolerances: Option<&'a Path>,
-    /// The review's tolerance set (used when `--tolerances` is not given).
-    pub review_sigma: Option<[f64; N_KINDS]>,
+    /// The tolerance set (σ, and per kind a distribution and a shift) and where it came from.
+    pub set: allocation::ToleranceSet,
+    pub source: String,
+    /// `--distribution`: every kind's, unless the set names one.
+    pub distribution: &'a str,
     pub quiet: bool,
 }
 
 pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
     let size = GridSize::parse(args.grid)?;
-    let (sigma, source) = match (args.tolerances, args.review_sigma) {
-        (Some(p), _) => (
-            allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?,
-            p.display().to_string(),
-        ),
-        (None, Some(s)) => (s, "the review's tolerance set".to_string()),
-        (None, None) => (
-            optimum::default_sigma(design).map_err(|e| anyhow!("certified optimum: {e}"))?,
-            "the certified optimum".to_string(),
-        ),
+    let flag = Distribution::parse(args.distribution).ok_or_else(|| {
+        anyhow!(
+            "--distribution '{}': expected normal, uniform, triangular or truncnormal",
+            args.distribution
+        )
+    })?;
+    let sigma = args.set.sigma;
+    let source = args.source.clone();
+    let distribution: [Distribution; N_KINDS] =
+        std::array::from_fn(|k| args.set.distribution[k].unwrap_or(flag));
+    let distribution_name = if distribution.iter().all(|d| *d == flag) {
+        flag.name()
+    } else {
+        "mixed"
     };
     let settings = MonteCarloSettings {
         samples: args.samples,
         seed: args.seed,
         grid: size,
+        distribution,
+        shift: args.set.shift,
     };
     let bar = progress_bar(args.samples as u64, "Monte Carlo", args.quiet);
     let t0 = Instant::now();
@@ -397,6 +435,10 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         "bounds": {"sigma_alpha": r.bound_alpha, "sigma_phi": r.bound_phi},
         "nonlinearity": r.nonlinearity,
         "ok": r.ok,
+        "distribution": distribution_name,
+        "distributions": KINDS.iter().zip(distribution).map(|(k, d)| (k.to_string(), json!(d.name()))).collect::<serde_json::Map<_, _>>(),
+        "shift": KINDS.iter().zip(args.set.shift).map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+        "yield": {"worst": r.yield_worst, "mean": r.yield_mean, "ppm_out": r.ppm_out},
         "memory_bytes": r.memory_bytes,
         "seconds": seconds,
     });
@@ -425,8 +467,12 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         format!("{:.4}", r.q9973_phi),
         String::new(),
     ]);
+    let yield_line = format!(
+        "yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node {:.5}, mean {:.5}, {:.0} ppm out; distribution {distribution_name}\n",
+        r.yield_worst, r.yield_mean, r.ppm_out
+    );
     let text = format!(
-        "Monte Carlo check of {source}: {} samples (seed {}) on grid {size} ({} nodes) through the exact solver, {:.2} s\n\n{}nonlinearity (RMS exact − first order, relative) {:.2e}\nallocation {}\n",
+        "Monte Carlo check of {source}: {} samples (seed {}) on grid {size} ({} nodes) through the exact solver, {:.2} s\n\n{}{yield_line}nonlinearity (RMS exact − first order, relative) {:.2e}\nallocation {}\n",
         r.samples,
         args.seed,
         r.nodes,
@@ -439,5 +485,77 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
             "NOT confirmed: an empirical σ exceeds its bound beyond sampling error"
         },
     );
+    Ok(Report { json, text })
+}
+
+/// `contributions`: the kinds' shares at the worst node and over the ring, for δα and δφ; the
+/// worst-case stack of the drawing tolerances beside 3σ RSS.
+pub fn contributions(
+    design: &Design,
+    grid: &str,
+    set: &allocation::ToleranceSet,
+    source: &str,
+) -> Result<Report> {
+    let size = GridSize::parse(grid)?;
+    if size.nodes() > allocation::MAX_ALLOCATION_NODES {
+        bail!(
+            "--grid {size}: {} nodes is more than the {} contributions accept (memory)",
+            size.nodes(),
+            allocation::MAX_ALLOCATION_NODES
+        );
+    }
+    let c = Contributions::compute(design, size, &set.sigma, set.cp)
+        .ok_or_else(|| anyhow!("--grid {size}: no node of the task section is reachable"))?;
+    let sorted = |s: &[f64; N_KINDS]| -> Vec<(usize, f64)> {
+        let mut v: Vec<(usize, f64)> = s.iter().copied().enumerate().collect();
+        v.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        v
+    };
+    let list = |v: Vec<(usize, f64)>| -> Vec<Value> {
+        v.into_iter()
+            .map(|(k, s)| json!({"name": KINDS[k], "share": s}))
+            .collect()
+    };
+    let family = |s: &fullcircle::analysis::contributions::Shares| {
+        json!({
+            "worst": {"rho_mm": s.worst_rho_mm, "z_mm": s.worst_z_mm, "sigma": s.worst_sigma},
+            "shares": list(sorted(&s.at_worst)),
+            "mean_shares": list((0..N_KINDS).map(|k| (k, s.mean[k])).collect()),
+        })
+    };
+    let json = json!({
+        "grid": [size.nr, size.nz],
+        "tolerances": source,
+        "cp": set.cp,
+        "alpha": family(&c.alpha),
+        "phi": family(&c.phi),
+        "worst_case": {"alpha": c.worst_case_alpha, "phi": c.worst_case_phi},
+        "rss3": {"alpha": c.rss3_alpha, "phi": c.rss3_phi},
+    });
+    let mut text = format!(
+        "contributions of {source} (drawing tolerances ±3·Cp·σ, Cp = {}) on grid {size}\n",
+        set.cp
+    );
+    for (name, s) in [("tilt δα", &c.alpha), ("spin δφ", &c.phi)] {
+        text.push_str(&format!(
+            "\n{name}: worst node ρ = {:.2} mm, z = {:.2} mm, σ = {:.4} µrad\n",
+            s.worst_rho_mm, s.worst_z_mm, s.worst_sigma
+        ));
+        let mut t = Table::new(&["kind", "share at worst", "mean share", ""]);
+        for (k, share) in sorted(&s.at_worst) {
+            let bar = "#".repeat((share * 40.0).round() as usize);
+            t.row(vec![
+                KINDS[k].into(),
+                format!("{:.2} %", 100.0 * share),
+                format!("{:.2} %", 100.0 * s.mean[k]),
+                bar,
+            ]);
+        }
+        text.push_str(&t.render());
+    }
+    text.push_str(&format!(
+        "\nworst-case stack (every source at ±T): δα {:.4} µrad, δφ {:.4} µrad\n3σ RSS (the largest over the nodes): δα {:.4} µrad, δφ {:.4} µrad\n",
+        c.worst_case_alpha, c.worst_case_phi, c.rss3_alpha, c.rss3_phi
+    ));
     Ok(Report { json, text })
 }

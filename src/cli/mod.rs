@@ -68,9 +68,6 @@ pub fn run(cli: Cli) -> Result<()> {
         (None, Some(r)) => r.design.design(),
         (None, None) => Design::embedded(),
     };
-    // The tolerance set a map or a Monte Carlo run uses by default: --tolerances, else the
-    // review's, else (None) the certified optimum.
-    let review_sigma = review.as_ref().and_then(|r| r.sigma);
     if cli.headless || cli.snapshot.is_some() {
         handle_interrupts();
         if cli.command.is_some() {
@@ -100,7 +97,25 @@ pub fn run(cli: Cli) -> Result<()> {
     let report = match command {
         Command::Ik { pose } => ik(&design, &pose)?,
         Command::Fk { angles } => fk(&design, &angles)?,
-        Command::Errmap { pose } => errmap(&design, &pose)?,
+        Command::Errmap {
+            pose,
+            tolerances,
+            position_sigma,
+        } => {
+            let set = match tolerances.as_deref() {
+                Some(p) => tolerance_set(Some(p), None, cli.cp)?.0,
+                None => None,
+            };
+            errmap(&design, &pose, set.as_ref(), position_sigma)?
+        }
+        Command::Contributions { tolerances, grid } => {
+            let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
+            let set = match set {
+                Some(s) => s,
+                None => default_set(&design, cli.cp)?,
+            };
+            analysis::contributions(&design, &grid, &set, &source)?
+        }
         Command::Exact { pose, errors } => exact_cmd(&design, &pose, &errors)?,
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
         Command::Sensitivity { grid, csv } => {
@@ -120,6 +135,10 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::allocate(
             &design,
             analysis::AllocateArgs {
+                cp: match cli.cp {
+                    Some(c) => Some(allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?),
+                    None => None,
+                },
                 method,
                 seed,
                 grid: &grid,
@@ -134,17 +153,26 @@ pub fn run(cli: Cli) -> Result<()> {
             seed,
             grid,
             tolerances,
-        } => analysis::montecarlo(
-            &design,
-            analysis::MonteCarloArgs {
-                samples: samples as usize,
-                seed,
-                grid: &grid,
-                tolerances: tolerances.as_deref(),
-                review_sigma,
-                quiet: cli.json,
-            },
-        )?,
+            distribution,
+        } => {
+            let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
+            let set = match set {
+                Some(s) => s,
+                None => default_set(&design, cli.cp)?,
+            };
+            analysis::montecarlo(
+                &design,
+                analysis::MonteCarloArgs {
+                    samples: samples as usize,
+                    seed,
+                    grid: &grid,
+                    set,
+                    source,
+                    distribution: &distribution,
+                    quiet: cli.json,
+                },
+            )?
+        }
     };
     check_interrupted()?;
     if cli.json {
@@ -204,6 +232,45 @@ fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Res
         resolved.config = c;
     }
     Ok(resolved)
+}
+
+/// The tolerance set of `--tolerances` (read at `--cp` when given, else at its own cp), else
+/// the review's, else `None` (the caller's default), with where it came from.
+fn tolerance_set(
+    file: Option<&Path>,
+    review: Option<&Review>,
+    cp: Option<f64>,
+) -> Result<(Option<allocation::ToleranceSet>, String)> {
+    if let Some(c) = cp {
+        allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?;
+    }
+    if let Some(p) = file {
+        let set =
+            allocation::read_tolerance_set(p, cp).map_err(|e| anyhow!("--tolerances: {e}"))?;
+        return Ok((Some(set), p.display().to_string()));
+    }
+    if let Some(r) = review
+        && let Some(sigma) = r.sigma
+    {
+        let set = allocation::ToleranceSet {
+            sigma,
+            cp: cp.or(r.cp).unwrap_or(1.0),
+            distribution: r.distribution,
+            shift: r.shift,
+        };
+        return Ok((Some(set), "the review's tolerance set".into()));
+    }
+    Ok((None, "the certified optimum".into()))
+}
+
+/// The certified optimum as a tolerance set, at `--cp` (default 1).
+fn default_set(design: &Design, cp: Option<f64>) -> Result<allocation::ToleranceSet> {
+    let sigma = fullcircle::analysis::allocation::optimum::default_sigma(design)
+        .map_err(|e| anyhow!("certified optimum: {e}"))?;
+    Ok(allocation::ToleranceSet {
+        cp: cp.unwrap_or(1.0),
+        ..allocation::ToleranceSet::of_sigma(sigma)
+    })
 }
 
 /// The design of `--design`, or the embedded default.
@@ -351,7 +418,15 @@ fn maps_at(design: &Design, config: &Configuration, what: &str) -> Result<ErrorM
     ErrorMaps::new(design, config).map_err(|e| anyhow!("{what}: {e}"))
 }
 
-fn errmap(design: &Design, pose: &str) -> Result<Report> {
+fn errmap(
+    design: &Design,
+    pose: &str,
+    set: Option<&allocation::ToleranceSet>,
+    position_sigma: f64,
+) -> Result<Report> {
+    if !(position_sigma.is_finite() && position_sigma >= 0.0) {
+        bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
+    }
     let config = pose_config(design, pose)?;
     let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
     let zero = maps.zero_columns();
@@ -378,6 +453,29 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
         },
         "inert_here": inert,
     });
+    let ellipsoid = set.map(|s| {
+        fullcircle::analysis::contributions::PositionEllipsoid::of(
+            &maps,
+            &config.frame,
+            &s.sigma,
+            position_sigma,
+        )
+    });
+    let mut json = json;
+    if let Some(e) = &ellipsoid {
+        let m = |c: &nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> {
+            (0..3)
+                .map(|r| (0..3).map(|k| c[(r, k)]).collect())
+                .collect()
+        };
+        json["covariance_um2"] = json!(m(&e.covariance_um2));
+        json["covariance_local_um2"] = json!(m(&e.covariance_local_um2));
+        json["position_sigma"] = json!(position_sigma);
+        json["ellipsoid"] = json!({
+            "axes_um": e.axes_um,
+            "directions": e.directions.iter().map(|d| [d.x, d.y, d.z]).collect::<Vec<_>>(),
+        });
+    }
     let mut text = format!(
         "first-order error maps at θ0 = {:.4}°, ρ = {:.4} mm, z = {:.4} mm (local frame r, t, z)\n\n",
         wrapped_deg(config.pose.theta0),
@@ -419,6 +517,17 @@ fn errmap(design: &Design, pose: &str) -> Result<Report> {
         ]);
     }
     text.push_str(&t.render());
+    if let Some(e) = &ellipsoid {
+        text.push_str(&format!(
+            "\nposition error, 3σ ellipsoid (world frame; position-only sources at σ = {position_sigma}):\n"
+        ));
+        for (a, d) in e.axes_um.iter().zip(&e.directions) {
+            text.push_str(&format!(
+                "  semi-axis {a:.4} µm along ({:.4}, {:.4}, {:.4})\n",
+                d.x, d.y, d.z
+            ));
+        }
+    }
     Ok(Report { json, text })
 }
 

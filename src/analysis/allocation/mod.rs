@@ -10,6 +10,7 @@ pub mod ga;
 pub mod optimum;
 pub mod rows;
 
+use super::distributions::Distribution;
 use super::sensitivity::{KindGrid, N_KINDS};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
@@ -218,36 +219,87 @@ pub enum TolerancesError {
 }
 
 /// The tables of a tolerance set as a file (or a review) holds them: `[tolerance]`
-/// (`±T = 3σ`) or `[sigma]`, each keyed by the nine kind names.
+/// (`±T = 3·Cp·σ`) or `[sigma]`, each keyed by the nine kind names; the optional process
+/// capability `cp` (default 1), and `[distribution]` (kind → distribution name) and `[shift]`
+/// (kind → mean shift, µm or µrad) for Monte Carlo.
 #[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ToleranceTables {
+    pub cp: Option<f64>,
     pub tolerance: Option<BTreeMap<String, f64>>,
     pub sigma: Option<BTreeMap<String, f64>>,
+    pub distribution: Option<BTreeMap<String, String>>,
+    pub shift: Option<BTreeMap<String, f64>>,
+}
+
+/// A tolerance set: σ per kind, the process capability its drawing tolerances are read and
+/// printed with (`±T = 3·Cp·σ`), and per kind an optional distribution and a mean shift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToleranceSet {
+    pub sigma: [f64; N_KINDS],
+    pub cp: f64,
+    pub distribution: [Option<Distribution>; N_KINDS],
+    pub shift: [f64; N_KINDS],
+}
+
+impl ToleranceSet {
+    /// σ alone (Cp 1, no distribution given, no shift).
+    pub fn of_sigma(sigma: [f64; N_KINDS]) -> Self {
+        Self {
+            sigma,
+            cp: 1.0,
+            distribution: [None; N_KINDS],
+            shift: [0.0; N_KINDS],
+        }
+    }
+}
+
+/// Checks a process capability (`cp` in a file, `--cp`): finite and > 0.
+pub fn check_cp(cp: f64) -> Result<f64, String> {
+    if cp.is_finite() && cp > 0.0 {
+        Ok(cp)
+    } else {
+        Err(format!("cp = {cp} must be a finite number > 0"))
+    }
+}
+
+fn kind_key(which: &str, key: &str) -> Result<usize, String> {
+    kind_index(key).ok_or_else(|| {
+        format!(
+            "[{which}]: unknown kind '{key}' (kinds: {})",
+            KINDS.join(", ")
+        )
+    })
 }
 
 impl ToleranceTables {
-    /// Whether neither table is given.
+    /// Whether neither σ table is given.
     pub fn is_empty(&self) -> bool {
         self.tolerance.is_none() && self.sigma.is_none()
     }
 
-    /// σ per kind: exactly one of the two tables, every kind present, each value finite
-    /// and > 0; the message names the table or the kind.
+    /// σ per kind at the file's own Cp.
     pub fn sigma(&self) -> Result<[f64; N_KINDS], String> {
+        Ok(self.set(None)?.sigma)
+    }
+
+    /// The set: exactly one of the two σ tables, every kind present, each value finite and
+    /// > 0; `cp` (the file's, unless `cp_override` is given) scales a `[tolerance]` table
+    /// (`σ = T/(3·Cp)`); distributions by name and finite shifts. The message names the
+    /// table or the kind.
+    pub fn set(&self, cp_override: Option<f64>) -> Result<ToleranceSet, String> {
+        let cp = match cp_override.or(self.cp) {
+            Some(c) => check_cp(c)?,
+            None => 1.0,
+        };
         let (table, factor, which) = match (&self.tolerance, &self.sigma) {
-            (Some(t), None) => (t, 1.0 / 3.0, "tolerance"),
+            (Some(t), None) => (t, 1.0 / (3.0 * cp), "tolerance"),
             (None, Some(s)) => (s, 1.0, "sigma"),
             (Some(_), Some(_)) => return Err("give [tolerance] or [sigma], not both".into()),
             (None, None) => return Err("needs a [tolerance] or a [sigma] table".into()),
         };
         for key in table.keys() {
-            if kind_index(key).is_none() {
-                return Err(format!(
-                    "[{which}]: unknown kind '{key}' (kinds: {})",
-                    KINDS.join(", ")
-                ));
-            }
+            kind_key(which, key)?;
         }
         let mut sigma = [0.0; N_KINDS];
         for (k, name) in KINDS.iter().enumerate() {
@@ -261,7 +313,29 @@ impl ToleranceTables {
             }
             sigma[k] = v * factor;
         }
-        Ok(sigma)
+        let mut distribution = [None; N_KINDS];
+        for (key, name) in self.distribution.iter().flatten() {
+            let k = kind_key("distribution", key)?;
+            distribution[k] = Some(Distribution::parse(name).ok_or_else(|| {
+                format!(
+                    "[distribution]: {key} = '{name}': expected normal, uniform, triangular or truncnormal"
+                )
+            })?);
+        }
+        let mut shift = [0.0; N_KINDS];
+        for (key, v) in self.shift.iter().flatten() {
+            let k = kind_key("shift", key)?;
+            if !v.is_finite() {
+                return Err(format!("[shift]: {key} = {v} must be a finite number"));
+            }
+            shift[k] = *v;
+        }
+        Ok(ToleranceSet {
+            sigma,
+            cp,
+            distribution,
+            shift,
+        })
     }
 }
 
@@ -279,8 +353,17 @@ pub fn tolerances_toml(sigma: &[f64; N_KINDS]) -> String {
 }
 
 /// Parses a tolerances file (docs/cli.md "Tolerances"): exactly one of `[tolerance]`
-/// (`±T = 3σ`) or `[sigma]`, keyed by the nine kinds. Returns σ per kind.
+/// (`±T = 3σ` at Cp 1) or `[sigma]`, keyed by the nine kinds. Returns σ per kind.
 pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], TolerancesError> {
+    Ok(parse_tolerance_set(text, origin, None)?.sigma)
+}
+
+/// Parses a whole tolerance set; `cp` (from `--cp`) wins over the file's own.
+pub fn parse_tolerance_set(
+    text: &str,
+    origin: &str,
+    cp: Option<f64>,
+) -> Result<ToleranceSet, TolerancesError> {
     let err = |message: String| TolerancesError::File {
         path: origin.to_string(),
         message,
@@ -292,17 +375,22 @@ pub fn parse_tolerances(text: &str, origin: &str) -> Result<[f64; N_KINDS], Tole
             None => err(message),
         }
     })?;
-    tables.sigma().map_err(err)
+    tables.set(cp).map_err(err)
 }
 
-/// Reads a tolerances file.
+/// Reads a tolerances file's σ.
 pub fn read_tolerances(path: &Path) -> Result<[f64; N_KINDS], TolerancesError> {
+    Ok(read_tolerance_set(path, None)?.sigma)
+}
+
+/// Reads a whole tolerance set; `cp` (from `--cp`) wins over the file's own.
+pub fn read_tolerance_set(path: &Path, cp: Option<f64>) -> Result<ToleranceSet, TolerancesError> {
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| TolerancesError::File {
         path: origin.clone(),
         message: e.to_string(),
     })?;
-    parse_tolerances(&text, &origin)
+    parse_tolerance_set(&text, &origin, cp)
 }
 
 /// The article's Table 4 allocation, shipped as `assets/article-table4.toml`.
