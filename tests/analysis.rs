@@ -478,6 +478,7 @@ fn streamed_monte_carlo_equals_stored_samples() {
         samples: 5000,
         seed: 3,
         grid: GridSize { nr: 4, nz: 3 },
+        ..Default::default()
     };
     let r = montecarlo::run(&d, &sigma, &settings, &|_| {}, &AtomicBool::new(false)).unwrap();
     let grid = TaskGrid::new(&d, settings.grid);
@@ -535,6 +536,7 @@ fn monte_carlo_memory_limit_is_refused_up_front() {
         samples: 10_000_000,
         seed: 0,
         grid: GridSize { nr: 71, nz: 41 },
+        ..Default::default()
     };
     let t0 = std::time::Instant::now();
     let e = montecarlo::run(&d, &[1.0; N_KINDS], &s, &|_| {}, &AtomicBool::new(false)).unwrap_err();

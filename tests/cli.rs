@@ -526,3 +526,110 @@ fn ctrl_c_stops_a_long_run_cleanly() {
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("interrupted"), "{err}");
 }
+
+#[test]
+fn contributions_and_tolerance_analysis_json_shapes() {
+    let c = json(&["contributions", "--grid", "21x11", "--json"]);
+    for fam in ["alpha", "phi"] {
+        let f = &c[fam];
+        for k in ["rho_mm", "z_mm", "sigma"] {
+            assert!(f["worst"][k].is_number(), "{fam}.worst.{k}");
+        }
+        let shares = f["shares"].as_array().unwrap();
+        assert_eq!(shares.len(), 9);
+        let sum: f64 = shares.iter().map(|s| s["share"].as_f64().unwrap()).sum();
+        assert!((sum - 1.0).abs() < 1e-9);
+        // Largest first.
+        let v: Vec<f64> = shares
+            .iter()
+            .map(|s| s["share"].as_f64().unwrap())
+            .collect();
+        assert!(v.windows(2).all(|w| w[0] >= w[1]));
+        assert_eq!(f["mean_shares"].as_array().unwrap().len(), 9);
+    }
+    for k in ["alpha", "phi"] {
+        assert!(c["worst_case"][k].as_f64().unwrap() >= c["rss3"][k].as_f64().unwrap());
+    }
+    // Cp: a [tolerance] file read at --cp 1.33, and every printed tolerance is ±3·Cp·σ.
+    let a = json(&[
+        "allocate",
+        "--tolerances",
+        "assets/article-table4.toml",
+        "--cp",
+        "1.33",
+        "--grid",
+        "11x7",
+        "--json",
+    ]);
+    let k0 = &a["kinds"][0];
+    assert!((k0["sigma"].as_f64().unwrap() - 4.0 / (3.0 * 1.33)).abs() < 1e-12);
+    assert!((k0["tolerance"].as_f64().unwrap() - 4.0).abs() < 1e-12);
+    assert_eq!(a["cp"], 1.33);
+    fails(&["allocate", "--cp", "0", "--grid", "11x7"], "--cp");
+    fails(&["contributions", "--cp", "-1"], "--cp");
+    // Monte Carlo with a distribution: its name, the yield block, memory.
+    let m = json(&[
+        "montecarlo",
+        "--samples",
+        "100",
+        "--grid",
+        "5x3",
+        "--distribution",
+        "triangular",
+        "--json",
+    ]);
+    assert_eq!(m["distribution"], "triangular");
+    for k in ["worst", "mean", "ppm_out"] {
+        assert!(m["yield"][k].is_number(), "yield.{k}");
+    }
+    assert!(m["memory_bytes"].as_u64().unwrap() > 0);
+    fails(
+        &["montecarlo", "--distribution", "cauchy"],
+        "--distribution",
+    );
+    // A [distribution] table that differs from the flag makes it "mixed".
+    let (_d, mixed) = temp_file(
+        "m.toml",
+        "[sigma]\ndld12 = 0.2\ndg12 = 0.5\nc12_r = 1.0\nc12_t = 0.9\ndld3 = 0.2\ndg3 = 6.0\nc3_r = 0.9\nc3_t = 6.0\nc3_z = 1.3\n[distribution]\ndld12 = \"uniform\"\n[shift]\ndld3 = 0.1\n",
+    );
+    let m = json(&[
+        "montecarlo",
+        "--samples",
+        "50",
+        "--grid",
+        "5x3",
+        "--tolerances",
+        mixed.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(m["distribution"], "mixed");
+    assert_eq!(m["shift"]["dld3"], 0.1);
+    // errmap with a tolerance set: the covariance and the ellipsoid.
+    let e = json(&[
+        "errmap",
+        "--pose",
+        "500,0,100",
+        "--tolerances",
+        "assets/article-table4.toml",
+        "--position-sigma",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(e["covariance_um2"].as_array().unwrap().len(), 3);
+    let axes = arr(&e["ellipsoid"]["axes_um"]);
+    assert_eq!(axes.len(), 3);
+    assert!(axes[0] >= axes[1] && axes[1] >= axes[2] && axes[2] > 0.0);
+    assert_eq!(e["ellipsoid"]["directions"].as_array().unwrap().len(), 3);
+    fails(
+        &[
+            "errmap",
+            "--pose",
+            "500,0,100",
+            "--tolerances",
+            "assets/article-table4.toml",
+            "--position-sigma",
+            "-1",
+        ],
+        "--position-sigma",
+    );
+}

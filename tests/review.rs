@@ -66,6 +66,17 @@ fn a_review_round_trips_through_its_file() {
                 },
             ],
             current: Some("far corner".into()),
+            cp: Some(1.33),
+            distribution: {
+                let mut d = [None; 9];
+                d[0] = Some(fullcircle::analysis::distributions::Distribution::Uniform);
+                d
+            },
+            shift: {
+                let mut s = [0.0; 9];
+                s[4] = 0.25;
+                s
+            },
         },
         Review {
             name: "inline".into(),
@@ -80,6 +91,7 @@ fn a_review_round_trips_through_its_file() {
             })),
             configurations: Vec::new(),
             current: None,
+            ..Review::default()
         },
         Review::default(),
     ];

@@ -284,7 +284,7 @@ impl ToleranceTables {
     }
 
     /// The set: exactly one of the two σ tables, every kind present, each value finite and
-    /// > 0; `cp` (the file's, unless `cp_override` is given) scales a `[tolerance]` table
+    /// above 0; `cp` (the file's, unless `cp_override` is given) scales a `[tolerance]` table
     /// (`σ = T/(3·Cp)`); distributions by name and finite shifts. The message names the
     /// table or the kind.
     pub fn set(&self, cp_override: Option<f64>) -> Result<ToleranceSet, String> {
