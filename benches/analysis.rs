@@ -2,7 +2,8 @@
 //! (all 48 sources) ≤ 30 ms; 351×201 maps ≤ 50 ms; map update for new tolerances ≤ 2 ms at
 //! 351×201; GA (50×400) ≤ 200 ms, ≤ 1 s on 351×201; certified optimum (rows and solve)
 //! on 351×201 ≤ 0.1 s and on 1001×601 ≤ 1 s; Monte Carlo 2000 samples on 15×9 ≤ 2 s on
-//! 2 cores.
+//! 2 cores; contributions on 71×41 ≤ 10 ms; Monte Carlo 20 000 samples on 15×9 ≤ 3 s for
+//! every distribution.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fullcircle::analysis::allocation::{Problem, ga, optimum};
@@ -75,6 +76,35 @@ fn analysis(c: &mut Criterion) {
         })
     });
     let opt = optimum::solve(&problem).unwrap().evaluation.sigma;
+    g.bench_function("contributions_71x41", |b| {
+        b.iter(|| {
+            fullcircle::analysis::contributions::Contributions::compute(
+                &d,
+                black_box(DEFAULT_GRID),
+                &opt,
+                1.0,
+            )
+        })
+    });
+    for dist in fullcircle::analysis::distributions::Distribution::ALL {
+        let settings = MonteCarloSettings {
+            samples: 20_000,
+            distribution: [dist; 9],
+            ..MonteCarloSettings::default()
+        };
+        g.bench_function(format!("montecarlo_20000_15x9_{}", dist.name()), |b| {
+            b.iter(|| {
+                montecarlo::run(
+                    &d,
+                    black_box(&opt),
+                    &settings,
+                    &|_| {},
+                    &AtomicBool::new(false),
+                )
+                .unwrap()
+            })
+        });
+    }
     g.bench_function("montecarlo_2000_15x9", |b| {
         b.iter(|| {
             montecarlo::run(
