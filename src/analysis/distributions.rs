@@ -63,7 +63,7 @@ impl Distribution {
             Distribution::TruncNormal => {
                 let a = truncnormal_a();
                 let s = 3.0 * sigma / a;
-                // Rejection: P(|Z| ≤ a) ≈ 0.998, so this loops about once.
+                // Rejection: P(|Z| ≤ a) ≈ 0.997, so this loops about once.
                 loop {
                     let z: f64 = StandardNormal.sample(rng);
                     if z.abs() <= a {
@@ -108,7 +108,7 @@ pub fn truncated_variance(a: f64) -> f64 {
 }
 
 /// The truncation point `a` (in units of `s`) of [`Distribution::TruncNormal`]: the root of
-/// `a² = 9 v(a)` (bisection to machine precision; about 2.9957).
+/// `a² = 9 v(a)` (bisection to machine precision; about 2.9545).
 pub fn truncnormal_a() -> f64 {
     static A: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
     *A.get_or_init(|| {
@@ -138,7 +138,7 @@ mod tests {
         // Analytic: truncnormal's s √v(a) = σ exactly at the root.
         let a = truncnormal_a();
         assert!((a * a - 9.0 * truncated_variance(a)).abs() < 1e-12);
-        assert!((2.99..3.0).contains(&a), "{a}");
+        assert!((2.954..2.955).contains(&a), "{a}");
         let s = 3.0 * 2.5 / a;
         assert!((s * truncated_variance(a).sqrt() - 2.5).abs() < 1e-12);
         // Sampled: 200 000 draws each, within 4 standard errors of σ and of mean 0.
