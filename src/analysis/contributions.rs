@@ -9,9 +9,7 @@
 use super::sensitivity::N_KINDS;
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
-use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::sources::{KIND_MEMBERS, N_ORIENTATION};
-use crate::kinematics::{self, Pose};
 use rayon::prelude::*;
 
 /// The kinds' shares for one error (tilt or spin).
@@ -71,16 +69,7 @@ fn node(
     s2: &[f64; N_KINDS],
     t: &[f64; N_KINDS],
 ) -> Option<Node> {
-    let config = kinematics::inverse(
-        design,
-        Pose {
-            theta0: 0.0,
-            rho,
-            z,
-        },
-    )
-    .ok()?;
-    let maps = OrientationMaps::new(design, &config).ok()?;
+    let maps = TaskGrid::orientation_maps(design, rho, z)?;
     let kinds = kind_of_source();
     let mut n = Node {
         rho,

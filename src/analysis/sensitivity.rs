@@ -157,12 +157,7 @@ impl GlobalIndices {
                 let mut p = Partial::empty();
                 let rho = grid.rho(i);
                 for j in 0..size.nz {
-                    let pose = crate::kinematics::Pose {
-                        theta0: 0.0,
-                        rho,
-                        z: grid.z(j),
-                    };
-                    let Ok(config) = crate::kinematics::inverse(design, pose) else {
+                    let Ok(config) = TaskGrid::configuration(design, rho, grid.z(j)) else {
                         continue;
                     };
                     let Ok(maps) = ErrorMaps::new(design, &config) else {
@@ -263,15 +258,7 @@ impl KindGrid {
             .into_par_iter()
             .map(|k| {
                 let (rho, z) = grid.point(k);
-                let pose = crate::kinematics::Pose {
-                    theta0: 0.0,
-                    rho,
-                    z,
-                };
-                let config = crate::kinematics::inverse(design, pose).ok()?;
-                OrientationMaps::new(design, &config)
-                    .ok()
-                    .map(|maps| KindRows::of(&maps))
+                TaskGrid::orientation_maps(design, rho, z).map(|maps| KindRows::of(&maps))
             })
             .collect();
         Self { grid, rows }

@@ -3,6 +3,7 @@
 //! grid is evaluated at θ0 = 0 and stands for the whole ring.
 
 use crate::design::Design;
+use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::{ErrorMaps, FirstOrderError};
 use crate::kinematics::{self, Configuration, KinematicsError, Pose};
 use rayon::prelude::*;
@@ -138,20 +139,37 @@ impl TaskGrid {
         (self.rho(k / self.size.nz), self.z(k % self.size.nz))
     }
 
-    /// The configuration and maps at one `(ρ, z)` (θ0 = 0).
-    pub fn evaluate(
+    /// The configuration at one `(ρ, z)` (θ0 = 0: every local-frame quantity is the same at
+    /// any θ0).
+    pub fn configuration(
         design: &Design,
         rho: f64,
         z: f64,
-    ) -> Result<(Configuration, ErrorMaps), NodeError> {
-        let config = kinematics::inverse(
+    ) -> Result<Configuration, KinematicsError> {
+        kinematics::inverse(
             design,
             Pose {
                 theta0: 0.0,
                 rho,
                 z,
             },
-        )?;
+        )
+    }
+
+    /// The orientation maps at one `(ρ, z)` (θ0 = 0), `None` where unreachable or
+    /// singular: what the allocation rows and the contributions are made of.
+    pub fn orientation_maps(design: &Design, rho: f64, z: f64) -> Option<OrientationMaps> {
+        let config = Self::configuration(design, rho, z).ok()?;
+        OrientationMaps::new(design, &config).ok()
+    }
+
+    /// The configuration and maps at one `(ρ, z)` (θ0 = 0).
+    pub fn evaluate(
+        design: &Design,
+        rho: f64,
+        z: f64,
+    ) -> Result<(Configuration, ErrorMaps), NodeError> {
+        let config = Self::configuration(design, rho, z)?;
         let maps = ErrorMaps::new(design, &config)?;
         Ok((config, maps))
     }

@@ -111,6 +111,16 @@ impl FullCircleApp {
             .resizable(true)
             .show(ui, |ui| self.side(ui));
         let ctx = ui.ctx().clone();
+        match self.state.review.request.take() {
+            Some(super::document::ReviewRequest::Save) => {
+                self.chrome.has_file = true;
+                self.save();
+            }
+            Some(super::document::ReviewRequest::Open) => {
+                self.request(Pending::Open(PathBuf::from(&self.state.review.path)));
+            }
+            None => {}
+        }
         self.dialogs(&ctx);
         self.drops(&ctx);
         self.close_request(&ctx);

@@ -14,6 +14,13 @@ use std::path::Path;
 /// reopened review shows it again).
 pub const SHOWN: &str = "shown";
 
+/// What a panel asks the editor to do with the review file at [`ReviewState::path`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReviewRequest {
+    Open,
+    Save,
+}
+
 /// The review's own state in the app.
 #[derive(Debug, Clone)]
 pub struct ReviewState {
@@ -38,6 +45,9 @@ pub struct ReviewState {
     pub renaming: Option<(usize, String)>,
     /// What the last review or tolerance-set action did.
     pub message: Option<String>,
+    /// Open or Save asked for by a panel button; the editor carries it out (with the
+    /// unsaved-changes prompt and the saved mark) at the end of the frame.
+    pub request: Option<ReviewRequest>,
     /// The review's Cp, distributions and shifts (kept as opened: the app does not edit
     /// them yet).
     pub cp: Option<f64>,
@@ -59,6 +69,7 @@ impl Default for ReviewState {
             new_name: String::new(),
             renaming: None,
             message: None,
+            request: None,
             cp: None,
             distribution: [None; 9],
             shift: [0.0; 9],
@@ -96,6 +107,7 @@ impl AppState {
             new_name: String::new(),
             renaming: None,
             message: Some(format!("opened {}", path.display())),
+            request: None,
             cp: review.cp,
             distribution: review.distribution,
             shift: review.shift,
@@ -175,24 +187,6 @@ impl AppState {
             view: Some(self.review.view),
             configurations,
             current: Some(current),
-        }
-    }
-
-    /// Saves the review at its path, atomically.
-    pub fn save_review(&mut self) {
-        let path = self.review.path.clone();
-        self.review.message = Some(match self.to_review().write(Path::new(&path)) {
-            Ok(()) => format!("saved {path}"),
-            Err(e) => e.to_string(),
-        });
-    }
-
-    /// Opens the review at its path (nothing changes if it is refused).
-    pub fn open_review(&mut self) {
-        let path = self.review.path.clone();
-        match Review::read(Path::new(&path)) {
-            Ok(r) => self.apply_review(&r, Path::new(&path)),
-            Err(e) => self.review.message = Some(e.to_string()),
         }
     }
 

@@ -6,7 +6,6 @@
 use super::{Part, Role, Scene, Shape};
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
-use crate::kinematics::{self, Pose};
 use parry3d::math::Pose as PPose;
 use parry3d::query::details::distance_segment_segment;
 use parry3d::shape::Capsule;
@@ -103,15 +102,7 @@ pub fn sweep(design: &Design, size: GridSize, clearance_mm: f32) -> Vec<SweepHit
         .into_par_iter()
         .filter_map(|k| {
             let (rho, z) = grid.point(k);
-            let config = kinematics::inverse(
-                design,
-                Pose {
-                    theta0: 0.0,
-                    rho,
-                    z,
-                },
-            )
-            .ok()?;
+            let config = TaskGrid::configuration(design, rho, z).ok()?;
             let scene = Scene::new(design, &config, None);
             let c = collisions(&scene, clearance_mm);
             (!c.is_empty()).then(|| SweepHit {

@@ -14,9 +14,7 @@ use super::distributions::Distribution;
 use super::sensitivity::{KindGrid, N_KINDS};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
-use crate::error_model::first_order::OrientationMaps;
 use crate::error_model::sources::{KINDS, kind_index, kind_is_angle};
-use crate::kinematics::{self, Pose};
 use rayon::prelude::*;
 use rows::{Row, RowSet};
 use serde::Deserialize;
@@ -83,16 +81,7 @@ impl Problem {
             .with_min_len(256)
             .filter_map(|k| {
                 let (rho, z) = grid.point(k);
-                let config = kinematics::inverse(
-                    design,
-                    Pose {
-                        theta0: 0.0,
-                        rho,
-                        z,
-                    },
-                )
-                .ok()?;
-                let maps = OrientationMaps::new(design, &config).ok()?;
+                let maps = TaskGrid::orientation_maps(design, rho, z)?;
                 let r = super::sensitivity::KindRows::of(&maps);
                 Some((k as u32, (r.alpha, r.phi)))
             })

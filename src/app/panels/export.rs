@@ -1,6 +1,7 @@
 //! The Export panel: the viewport as PNG, the indices and the tolerances as CSV (written
 //! by the state, atomically).
 
+use super::super::document::ReviewRequest;
 use super::super::state::AppState;
 
 /// The export buttons; `has_viewport` says whether there is a 3D view to save.
@@ -18,10 +19,10 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
     });
     ui.horizontal(|ui| {
         if ui.button("open review").clicked() {
-            s.open_review();
+            s.review.request = Some(ReviewRequest::Open);
         }
         if ui.button("save review").clicked() {
-            s.save_review();
+            s.review.request = Some(ReviewRequest::Save);
         }
     });
     if let Some(m) = &s.review.message {
