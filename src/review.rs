@@ -151,6 +151,8 @@ pub struct Review {
     pub cp: Option<f64>,
     pub distribution: [Option<Distribution>; N_KINDS],
     pub shift: [f64; N_KINDS],
+    /// The set came from a `[tolerance]` table (σ = T/(3·cp)), so another Cp reads it anew.
+    pub from_tolerance_table: bool,
     /// `alpha | phi | position | source:NAME` (`None`: alpha).
     pub map: Option<String>,
     /// `None`: the iso preset.
@@ -169,6 +171,7 @@ impl Default for Review {
             cp: None,
             distribution: [None; N_KINDS],
             shift: [0.0; N_KINDS],
+            from_tolerance_table: false,
             map: None,
             view: None,
             configurations: Vec::new(),
@@ -284,6 +287,7 @@ impl Review {
             crate::analysis::allocation::check_cp(cp).map_err(|m| invalid("review.cp", m))?;
         }
         let extras = raw.distribution.is_some() || raw.shift.is_some();
+        let from_tolerance_table = raw.tolerance.is_some();
         let tables = ToleranceTables {
             cp: header.cp,
             tolerance: raw.tolerance,
@@ -386,6 +390,7 @@ impl Review {
             cp: header.cp,
             distribution: set.map_or([None; N_KINDS], |s| s.distribution),
             shift: set.map_or([0.0; N_KINDS], |s| s.shift),
+            from_tolerance_table,
             map: header.map,
             view,
             configurations,

@@ -150,6 +150,33 @@ fn each_kind_of_file_can_be_dropped() {
     h.run();
     assert_eq!(h.state().state.review.name, "bracket review");
     assert!(!h.state().unsaved());
+    // The review has no tolerance set: σ is its design's certified optimum again, not
+    // the set dropped before.
+    let d = &h.state().state.design;
+    let optimum = fullcircle::analysis::allocation::optimum::default_sigma(d).unwrap();
+    assert_eq!(h.state().state.sigma, optimum);
+}
+
+#[test]
+fn save_as_elsewhere_keeps_the_design_file_reachable() {
+    let dir = tempfile::tempdir().unwrap();
+    let (review, ..) = files(dir.path());
+    let mut a = app();
+    a.open_path(&review);
+    let other = dir.path().join("minutes/2026");
+    std::fs::create_dir_all(&other).unwrap();
+    let target = other.join("copy.toml");
+    a.state.review.path = target.display().to_string();
+    a.save();
+    let back = Review::read(&target).unwrap();
+    assert_eq!(back.design.design(), a.state.design);
+    assert_eq!(back.design.design().platform.half_length, 64.0);
+    // And below the review's folder the path stays relative.
+    let target = dir.path().join("again.toml");
+    a.state.review.path = target.display().to_string();
+    a.save();
+    let text = std::fs::read_to_string(&target).unwrap();
+    assert!(text.contains("design = \"wide.toml\""), "{text}");
 }
 
 #[test]
@@ -304,6 +331,14 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     let mut b = app();
     b.restore_from(&storage);
     assert_eq!(b.state.document(), a.state.document());
+    // The configuration shown came back as it was, not as an extra bookmark.
+    assert!(
+        !b.state
+            .review
+            .configurations
+            .iter()
+            .any(|c| c.name == "shown")
+    );
     assert_eq!(b.state.review.path, review.display().to_string());
     assert!(b.unsaved());
     assert_eq!(b.tab, fullcircle::app::Tab::Tolerances);

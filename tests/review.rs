@@ -77,6 +77,7 @@ fn a_review_round_trips_through_its_file() {
                 s[4] = 0.25;
                 s
             },
+            from_tolerance_table: false,
         },
         Review {
             name: "inline".into(),

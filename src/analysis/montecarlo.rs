@@ -1,7 +1,9 @@
 //! Monte Carlo check of an allocation (docs/model.md §8) through the exact solver.
 //!
-//! Each sample draws every allocated source from `N(0, σ_kind²)` (the two chains of a
-//! shared kind independently), realises it on primitives (`Δld` as strut lengths `±Δld/2`,
+//! Each sample draws every allocated source from its kind's distribution (normal by
+//! default; uniform, triangular or truncated normal, all of standard deviation σ, plus an
+//! optional mean shift: [`super::distributions`]), the two chains of a shared kind
+//! independently, realises it on primitives (`Δld` as strut lengths `±Δld/2`,
 //! `Δg` as `δe_C`, `c` as `u_C`) and solves the exact model at every node. The random stream
 //! of sample `n` is ChaCha8 seeded with `seed` on stream `n`, so the result does not depend
 //! on the thread count. Statistics are streamed: memory is bounded by the node count and the

@@ -52,6 +52,8 @@ pub struct Chrome {
     pub frame_request: bool,
     /// The document as eframe's storage last received it.
     pub stored: Option<super::history::Document>,
+    /// An action that waits for a Save As the prompt started.
+    pub after_save: Option<Pending>,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the
@@ -72,6 +74,7 @@ impl Chrome {
             title: String::new(),
             frame_request: false,
             stored: None,
+            after_save: None,
         }
     }
 }
@@ -117,7 +120,15 @@ impl FullCircleApp {
                 self.save();
             }
             Some(super::document::ReviewRequest::Open) => {
-                self.request(Pending::Open(PathBuf::from(&self.state.review.path)));
+                let path = PathBuf::from(&self.state.review.path);
+                if opens_review(&path) {
+                    self.request(Pending::Open(path));
+                } else {
+                    self.state.review.message = Some(format!(
+                        "'{}' is not a review file (File ▸ Open takes designs and tolerance sets)",
+                        path.display()
+                    ));
+                }
             }
             None => {}
         }
@@ -164,7 +175,11 @@ impl FullCircleApp {
 
     /// Records a step when the user is not mid-gesture.
     fn observe(&mut self, ctx: &egui::Context) {
-        let settled = !ctx.input(|i| i.pointer.any_down()) && !ctx.egui_wants_keyboard_input();
+        // Mid-gesture: a button held, a field being typed, or the path playing (one step
+        // when it stops).
+        let settled = !ctx.input(|i| i.pointer.any_down())
+            && !ctx.egui_wants_keyboard_input()
+            && !self.state.config.playing;
         self.chrome.history.observe(&self.state.document(), settled);
     }
 
@@ -354,7 +369,11 @@ impl FullCircleApp {
                     self.dialog_chose(purpose, p);
                 }
             }
-            egui_file::State::Cancelled | egui_file::State::Closed => self.chrome.dialog = None,
+            egui_file::State::Cancelled | egui_file::State::Closed => {
+                self.chrome.dialog = None;
+                // Cancelling the Save As of the prompt cancels what waited for it.
+                self.chrome.after_save = None;
+            }
             egui_file::State::Open => {}
         }
     }
@@ -367,6 +386,11 @@ impl FullCircleApp {
                 self.state.review.path = shown;
                 self.chrome.has_file = true;
                 self.save();
+                if !self.unsaved()
+                    && let Some(action) = self.chrome.after_save.take()
+                {
+                    self.perform(action);
+                }
             }
             DialogPurpose::ExportPng => {
                 self.state.pending_png = Some(shown);
@@ -400,7 +424,11 @@ impl FullCircleApp {
             return;
         }
         let path = self.state.review.path.clone();
-        match self.state.to_review().write(Path::new(&path)) {
+        match self
+            .state
+            .to_review_at(Path::new(&path), true)
+            .write(Path::new(&path))
+        {
             Ok(()) => {
                 self.state.review.message = Some(format!("saved {path}"));
                 self.chrome.history.mark_saved(&self.state.document());
@@ -475,9 +503,14 @@ impl FullCircleApp {
                 Err(e) => self.state.review.message = Some(e.to_string()),
             },
             FileKind::Design => match Design::from_toml_str(&text) {
+                Ok(d) if no_reachable_node(&d) => {
+                    self.state.review.message = Some(format!(
+                        "design file '{shown}': no node of its task section is reachable"
+                    ));
+                }
                 Ok(d) => {
                     self.state.set_design(d.clone());
-                    self.state.review.design_file = Some((shown.clone(), d));
+                    self.state.review.design_file = Some((super::document::absolute(path), d));
                     self.state.review.message = Some(format!("opened design {shown}"));
                 }
                 Err(e) => self.state.review.message = Some(format!("design file '{shown}': {e}")),
@@ -564,10 +597,16 @@ impl FullCircleApp {
         });
         match answer {
             Some("save") => {
-                self.save();
                 self.chrome.pending = None;
-                if !self.unsaved() {
-                    self.perform(action);
+                if self.chrome.has_file {
+                    self.save();
+                    if !self.unsaved() {
+                        self.perform(action);
+                    }
+                } else {
+                    // No file yet: Save As first, then the action.
+                    self.chrome.after_save = Some(action);
+                    self.save();
                 }
             }
             Some("discard") => {
@@ -599,7 +638,13 @@ impl FullCircleApp {
     /// Saves the review being edited (as review TOML, with its file and whether it was
     /// saved), the recent files and the tab through eframe's storage.
     pub fn save_to(&self, storage: &mut dyn eframe::Storage) {
-        storage.set_string(KEY_REVIEW, self.state.to_review().to_toml_string());
+        // The configuration shown is stored apart, not as a bookmark.
+        let review = self
+            .state
+            .to_review_at(Path::new(&self.state.review.path), false);
+        storage.set_string(KEY_REVIEW, review.to_toml_string());
+        let m = self.state.config.motors_deg;
+        storage.set_string(KEY_MOTORS, format!("{:?},{:?},{:?}", m[0], m[1], m[2]));
         storage.set_string(KEY_PATH, self.state.review.path.clone());
         storage.set_string(KEY_HAS_FILE, self.chrome.has_file.to_string());
         storage.set_string(KEY_UNSAVED, self.unsaved().to_string());
@@ -639,10 +684,20 @@ impl FullCircleApp {
         let has_file = storage.get_string(KEY_HAS_FILE).as_deref() == Some("true");
         let unsaved = storage.get_string(KEY_UNSAVED).as_deref() == Some("true");
         self.state.apply_review(&review, &path);
+        if let Some(m) = storage.get_string(KEY_MOTORS) {
+            let v: Vec<f64> = m.split(',').filter_map(|x| x.trim().parse().ok()).collect();
+            if let [a, b, c] = v[..] {
+                self.state.config.set_motors(&self.state.design, [a, b, c]);
+                self.state.refresh_collisions();
+            }
+        }
         self.state.review.message = Some("reopened the last session's review".into());
         self.chrome.has_file = has_file;
-        // Unsaved edits stay unsaved: what counts as saved is the file as it is on disk.
-        let saved = if unsaved {
+        // Unsaved edits stay unsaved: what counts as saved is the file as it is on disk (or
+        // nothing, for a review never saved).
+        let saved = if unsaved && !has_file {
+            AppState::new(Design::embedded()).document()
+        } else if unsaved {
             match Review::read(&path) {
                 Ok(on_disk) => {
                     let mut s = AppState::new(on_disk.design.design());
@@ -666,6 +721,14 @@ const KEY_HAS_FILE: &str = "fullcircle.review_has_file";
 const KEY_UNSAVED: &str = "fullcircle.unsaved";
 const KEY_RECENT: &str = "fullcircle.recent";
 const KEY_TAB: &str = "fullcircle.tab";
+const KEY_MOTORS: &str = "fullcircle.motors";
+
+/// Whether a design reaches no node of an 11×7 grid of its task section (such a design is
+/// refused, as the Design panel refuses it).
+fn no_reachable_node(d: &Design) -> bool {
+    use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
+    Reachability::of(d, &TaskGrid::new(d, GridSize { nr: 11, nz: 7 })).reachable == 0
+}
 
 /// Whether opening `path` replaces the document (a review) rather than editing it.
 fn opens_review(path: &Path) -> bool {

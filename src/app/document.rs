@@ -4,7 +4,7 @@
 //! what [`AppState::to_review`] gives and Save writes; opening a review restores all of it.
 
 use super::state::AppState;
-use crate::analysis::allocation::{self, read_tolerances};
+use crate::analysis::allocation::{self, optimum, read_tolerances};
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
 use crate::review::{DesignSource, NamedConfiguration, Place, Review, View};
@@ -19,6 +19,29 @@ pub const SHOWN: &str = "shown";
 pub enum ReviewRequest {
     Open,
     Save,
+}
+
+/// `path` made absolute against the working directory (as text).
+pub fn absolute(path: &Path) -> String {
+    let p = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map(|d| d.join(path))
+            .unwrap_or_else(|_| path.to_path_buf())
+    };
+    p.display().to_string()
+}
+
+/// `path` as a review written at `target` should refer to it: relative to `target`'s folder
+/// when it lies below it, absolute otherwise.
+fn relative_to_folder(path: &Path, target: &Path) -> String {
+    let folder = Path::new(&absolute(target.parent().unwrap_or(Path::new(".")))).to_path_buf();
+    let abs = Path::new(&absolute(path)).to_path_buf();
+    match abs.strip_prefix(&folder) {
+        Ok(rel) => rel.display().to_string(),
+        Err(_) => abs.display().to_string(),
+    }
 }
 
 /// The review's own state in the app.
@@ -95,8 +118,12 @@ impl AppState {
         self.review = ReviewState {
             name: review.name.clone(),
             path: path.display().to_string(),
+            // Kept absolute: a Save As elsewhere writes it relative to the new folder.
             design_file: match &review.design {
-                DesignSource::File { path, design } => Some((path.clone(), design.clone())),
+                DesignSource::File { path: p, design } => {
+                    let base = path.parent().unwrap_or(Path::new("."));
+                    Some((absolute(&base.join(p)), design.clone()))
+                }
                 _ => None,
             },
             configurations: review.configurations.clone(),
@@ -112,22 +139,36 @@ impl AppState {
             distribution: review.distribution,
             shift: review.shift,
         };
-        if let Some(sigma) = review.sigma {
+        // What the review leaves out takes the defaults, as on the command line: the certified
+        // optimum, the alpha map, the design's default pose.
+        let sigma = review
+            .sigma
+            .or_else(|| optimum::default_sigma(&self.design).ok());
+        if let Some(sigma) = sigma {
             self.set_sigma(sigma);
         }
-        if let Some(field) = review
+        let field = review
             .map
             .as_deref()
             .and_then(|m| crate::scene::FieldKind::parse(m).ok())
-        {
-            self.set_field(field);
-        }
-        if let Some(i) = review
+            .unwrap_or(crate::scene::FieldKind::Pose(
+                crate::analysis::sensitivity::PoseField::Alpha,
+            ));
+        self.set_field(field);
+        match review
             .current
             .as_ref()
             .and_then(|c| self.review.configurations.iter().position(|n| &n.name == c))
         {
-            self.goto_configuration(i);
+            Some(i) => {
+                self.goto_configuration(i);
+            }
+            None => {
+                let p = crate::kinematics::Pose::default_for(&self.design);
+                self.config
+                    .set_pose(&self.design, [p.theta0.to_degrees(), p.rho, p.z]);
+                self.refresh_collisions();
+            }
         }
     }
 
@@ -152,9 +193,16 @@ impl AppState {
     /// configurations with the one shown (added as [`SHOWN`] when it is no bookmark), the
     /// map and the view.
     pub fn to_review(&self) -> Review {
+        self.to_review_at(Path::new(&self.review.path), true)
+    }
+
+    /// [`Self::to_review`] for a file written at `target`: the design file's path relative
+    /// to `target`'s folder when it lies below it (absolute otherwise). Without `add_shown`
+    /// the configuration shown is not added as a bookmark (the session store keeps it apart).
+    pub fn to_review_at(&self, target: &Path, add_shown: bool) -> Review {
         let design = match &self.review.design_file {
             Some((path, d)) if *d == self.design => DesignSource::File {
-                path: path.clone(),
+                path: relative_to_folder(Path::new(path), target),
                 design: d.clone(),
             },
             _ if self.design == Design::embedded() => DesignSource::Default,
@@ -163,16 +211,17 @@ impl AppState {
         let mut configurations = self.review.configurations.clone();
         let named = |name: &str| configurations.iter().find(|n| n.name == name);
         let current = match self.review.current.as_deref().and_then(named) {
-            Some(c) if self.is_shown(c) => c.name.clone(),
+            Some(c) if self.is_shown(c) => Some(c.name.clone()),
             _ => match configurations.iter().find(|n| self.is_shown(n)) {
-                Some(c) => c.name.clone(),
+                Some(c) => Some(c.name.clone()),
+                None if !add_shown => None,
                 None => {
                     configurations.retain(|n| n.name != SHOWN);
                     configurations.push(NamedConfiguration {
                         name: SHOWN.into(),
                         place: self.shown_place(),
                     });
-                    SHOWN.into()
+                    Some(SHOWN.into())
                 }
             },
         };
@@ -183,10 +232,12 @@ impl AppState {
             cp: self.review.cp,
             distribution: self.review.distribution,
             shift: self.review.shift,
+            // Written as [sigma]: σ itself.
+            from_tolerance_table: false,
             map: Some(self.field.arg()),
             view: Some(self.review.view),
             configurations,
-            current: Some(current),
+            current,
         }
     }
 

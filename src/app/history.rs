@@ -79,6 +79,7 @@ impl AppState {
         self.review.configurations = doc.configurations.clone();
         self.review.current = doc.current.clone();
         self.review.name = doc.name.clone();
+        self.review.renaming = None;
     }
 }
 
@@ -120,6 +121,8 @@ impl History {
 
     /// The document before the last step (and `now` kept for redo).
     pub fn undo(&mut self, now: &Document) -> Option<Document> {
+        // An edit not yet recorded (mid-gesture, a field being typed) is a step of its own.
+        self.observe(now, true);
         let (label, prev) = self.undo.pop()?;
         self.redo.push((label, now.clone()));
         self.committed = prev.clone();
@@ -128,6 +131,11 @@ impl History {
 
     /// The document the last undo left.
     pub fn redo(&mut self, now: &Document) -> Option<Document> {
+        if *now != self.committed {
+            // Something changed since the undo: that is a new step, and nothing to redo.
+            self.observe(now, true);
+            return None;
+        }
         let (label, next) = self.redo.pop()?;
         self.undo.push((label, now.clone()));
         self.committed = next.clone();
@@ -156,8 +164,8 @@ impl History {
 
     /// Marks `now` as saved.
     pub fn mark_saved(&mut self, now: &Document) {
+        self.observe(now, true);
         self.saved = now.clone();
-        self.committed = now.clone();
     }
 }
 
@@ -199,6 +207,17 @@ mod tests {
         assert!(h.observe(&doc(2.0), true));
         assert!(h.redo(&doc(2.0)).is_none());
         assert_eq!(back, doc(1.0));
+        // Undo with an edit not yet recorded (mid-gesture) undoes that edit first.
+        let mut h = History::new(doc(1.0));
+        h.observe(&doc(2.0), true);
+        assert!(!h.observe(&doc(3.0), false));
+        assert_eq!(h.undo(&doc(3.0)).unwrap(), doc(2.0));
+        assert_eq!(h.undo(&doc(2.0)).unwrap(), doc(1.0));
+        // Saving mid-gesture records the edit, so it can still be undone.
+        let mut h = History::new(doc(1.0));
+        h.mark_saved(&doc(5.0));
+        assert!(!h.unsaved(&doc(5.0)));
+        assert_eq!(h.undo(&doc(5.0)).unwrap(), doc(1.0));
         // At least LIMIT steps are kept.
         let mut h = History::new(doc(0.0));
         for i in 1..=LIMIT + 10 {

@@ -255,6 +255,7 @@ impl eframe::App for FullCircleApp {
 pub fn run(
     design: Design,
     review: Option<(crate::review::Review, std::path::PathBuf)>,
+    restore: bool,
     verbose: bool,
 ) -> anyhow::Result<()> {
     if let Some(why) = no_display() {
@@ -311,7 +312,8 @@ pub fn run(
                         .retain(|p| p != &path.display().to_string());
                     app.chrome.recent.insert(0, path.display().to_string());
                 }
-                (None, Some(s)) => app.restore_from(s),
+                (None, Some(s)) if restore => app.restore_from(s),
+                (None, Some(s)) => app.restore_recent(s),
                 (None, None) => {}
             }
             let ctx = cc.egui_ctx.clone();

@@ -88,10 +88,24 @@ pub fn run(cli: Cli) -> Result<()> {
     }
     let Some(command) = cli.command else {
         let review = match (review, cli.review.as_deref()) {
-            (Some(r), Some(p)) => Some((r, p.to_path_buf())),
+            (Some(mut r), Some(p)) => {
+                // An explicit --design wins over the review's.
+                if let Some(d) = cli.design.as_deref() {
+                    r.design = DesignSource::File {
+                        path: std::path::absolute(d)
+                            .unwrap_or_else(|_| d.to_path_buf())
+                            .display()
+                            .to_string(),
+                        design: design.clone(),
+                    };
+                }
+                Some((r, p.to_path_buf()))
+            }
             _ => None,
         };
-        return fullcircle::app::run(design, review, cli.verbose);
+        // The last session's review is reopened unless a review or a design is given.
+        let restore = cli.design.is_none();
+        return fullcircle::app::run(design, review, restore, cli.verbose);
     };
     handle_interrupts();
     let report = match command {
@@ -215,8 +229,11 @@ fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Res
         review.view = Some(View::Preset(preset));
     }
     if let Some(p) = cli.tolerances.as_deref() {
-        review.sigma =
-            Some(allocation::read_tolerances(p).map_err(|e| anyhow!("--tolerances: {e}"))?);
+        review.sigma = Some(
+            allocation::read_tolerance_set(p, cli.cp)
+                .map_err(|e| anyhow!("--tolerances: {e}"))?
+                .sigma,
+        );
     }
     // Explicit motor angles or pose replace the review's current configuration.
     let config = match (cli.angles.as_deref(), cli.pose.as_deref()) {
@@ -252,9 +269,15 @@ fn tolerance_set(
     if let Some(r) = review
         && let Some(sigma) = r.sigma
     {
+        // A [tolerance] table was read at the review's cp; --cp reads it at its own.
+        let own = r.cp.unwrap_or(1.0);
+        let sigma = match cp {
+            Some(c) if r.from_tolerance_table => sigma.map(|s| s * own / c),
+            _ => sigma,
+        };
         let set = allocation::ToleranceSet {
             sigma,
-            cp: cp.or(r.cp).unwrap_or(1.0),
+            cp: cp.unwrap_or(own),
             distribution: r.distribution,
             shift: r.shift,
         };

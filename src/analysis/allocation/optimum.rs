@@ -66,10 +66,11 @@ pub enum Constraint {
 pub struct Optimum {
     pub evaluation: Evaluation,
     /// The linear constraints of the last working set with their multipliers (`λ ≥ 0`, for
-    /// the constraints written as `M_p · x ≤ b²` and `x_k ≤ sup²`) and relative slacks; every
-    /// other row has multiplier 0.
+    /// the constraints written as `M_p · x ≤ b²` and `x_k ≤ γ_k`, see [`Constraint::Upper`])
+    /// and relative slacks; every other row has multiplier 0.
     pub multipliers: Vec<(Constraint, f64, f64)>,
-    /// Primal − dual objective, in cost units.
+    /// Primal − dual objective, in cost units (the solver's gap times `W`; decoupled kinds,
+    /// whose solver weight is 1, add a negligible part).
     pub duality_gap: f64,
     /// Interior-point iterations, all rounds together.
     pub iterations: u32,
