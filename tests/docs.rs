@@ -127,9 +127,16 @@ fn nothing_points_outside_the_repository() {
     files.push(root().join("Cargo.toml"));
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
-        for needle in ["../shared", "shared/MODEL", "shared/INTERFACE"] {
+        // Spelled in pieces so that this file does not contain what it looks for.
+        let shared = ["..", "shared"].join("/");
+        let needles = [
+            shared,
+            format!("{}/{}", "shared", "MODEL"),
+            format!("{}/{}", "shared", "INTERFACE"),
+        ];
+        for needle in &needles {
             assert!(
-                !text.contains(needle),
+                !text.contains(needle.as_str()),
                 "{} refers to '{needle}' outside the repository",
                 f.display()
             );
