@@ -276,30 +276,10 @@ impl FullCircleApp {
                 });
             });
             ui.menu_button("Edit", |ui| {
-                let undo = match self.chrome.history.undo_label() {
-                    Some(l) => format!("Undo {l}"),
-                    None => "Undo".into(),
-                };
-                if ui
-                    .add_enabled(
-                        self.chrome.history.undo_label().is_some(),
-                        egui::Button::new(undo),
-                    )
-                    .clicked()
-                {
+                if history_item(ui, "Undo", self.chrome.history.undo_label()) {
                     self.undo();
                 }
-                let redo = match self.chrome.history.redo_label() {
-                    Some(l) => format!("Redo {l}"),
-                    None => "Redo".into(),
-                };
-                if ui
-                    .add_enabled(
-                        self.chrome.history.redo_label().is_some(),
-                        egui::Button::new(redo),
-                    )
-                    .clicked()
-                {
+                if history_item(ui, "Redo", self.chrome.history.redo_label()) {
                     self.redo();
                 }
             });
@@ -397,24 +377,17 @@ impl FullCircleApp {
             }
             DialogPurpose::ExportIndices => {
                 let text = self.state.indices_csv();
-                self.export(&path, &text);
+                self.state.export_text(shown, &text);
             }
             DialogPurpose::ExportTolerancesCsv => {
                 let text = self.state.tolerances_csv();
-                self.export(&path, &text);
+                self.state.export_text(shown, &text);
             }
             DialogPurpose::ExportToleranceSet => {
                 let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma);
-                self.export(&path, &text);
+                self.state.export_text(shown, &text);
             }
         }
-    }
-
-    fn export(&mut self, path: &Path, text: &str) {
-        self.state.export_message = Some(match crate::files::write_atomic(path, text.as_bytes()) {
-            Ok(()) => format!("saved {}", path.display()),
-            Err(e) => format!("could not save {}: {e}", path.display()),
-        });
     }
 
     /// Saves the review at its file (asks for one first when there is none).
@@ -728,6 +701,16 @@ const KEY_MOTORS: &str = "fullcircle.motors";
 fn no_reachable_node(d: &Design) -> bool {
     use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
     Reachability::of(d, &TaskGrid::new(d, GridSize { nr: 11, nz: 7 })).reachable == 0
+}
+
+/// An Edit menu item: `verb` and what it would act on, disabled when there is nothing.
+fn history_item(ui: &mut egui::Ui, verb: &str, what: Option<&str>) -> bool {
+    let text = match what {
+        Some(l) => format!("{verb} {l}"),
+        None => verb.to_string(),
+    };
+    ui.add_enabled(what.is_some(), egui::Button::new(text))
+        .clicked()
 }
 
 /// Whether opening `path` replaces the document (a review) rather than editing it.

@@ -521,7 +521,7 @@ impl AppState {
     }
 
     /// Writes `text` to `path` atomically and says how it went in the export message.
-    fn export_text(&mut self, path: String, text: &str) {
+    pub fn export_text(&mut self, path: String, text: &str) {
         self.export_message = Some(
             match crate::files::write_atomic(std::path::Path::new(&path), text.as_bytes()) {
                 Ok(()) => format!("saved {path}"),
