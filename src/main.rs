@@ -55,6 +55,10 @@ pub struct Cli {
     /// Camera preset: iso, top, front or side [default: the review's, else iso].
     #[arg(long, value_name = "VIEW")]
     pub view: Option<String>,
+    /// A second design B to compare with (a design file, or a review whose design is B):
+    /// the snapshot draws B as a ghost at the same pose and the ring as σ_B/σ_A.
+    #[arg(long, value_name = "FILE")]
+    pub compare: Option<PathBuf>,
     /// Tolerances file for the map (default: the review's set, else the certified optimum).
     #[arg(long, value_name = "FILE")]
     pub tolerances: Option<PathBuf>,

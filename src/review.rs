@@ -139,6 +139,29 @@ impl DesignSource {
     }
 }
 
+/// The `[compare]` table: a second design B beside the review's design A (docs/cli.md
+/// "Comparing two designs").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compare {
+    /// A design file (relative to the review) or an inline `[compare.design]` table.
+    pub design: DesignSource,
+    /// Draw B as a translucent ghost at A's pose (default true).
+    pub ghost: bool,
+    /// The ring shows σ_B/σ_A of the map's pose field (default true; else A's map).
+    pub ratio: bool,
+}
+
+impl Compare {
+    /// A comparison with `design` in the default view (ghost and ratio map).
+    pub fn of(design: DesignSource) -> Self {
+        Self {
+            design,
+            ghost: true,
+            ratio: true,
+        }
+    }
+}
+
 /// A review document.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Review {
@@ -160,6 +183,8 @@ pub struct Review {
     pub configurations: Vec<NamedConfiguration>,
     /// The configuration shown (a name in [`Self::configurations`]).
     pub current: Option<String>,
+    /// A second design to compare with (`[compare]`).
+    pub compare: Option<Compare>,
 }
 
 impl Default for Review {
@@ -176,6 +201,7 @@ impl Default for Review {
             view: None,
             configurations: Vec::new(),
             current: None,
+            compare: None,
         }
     }
 }
@@ -192,6 +218,16 @@ struct RawReview {
     shift: Option<BTreeMap<String, f64>>,
     camera: Option<CameraSpec>,
     configuration: Option<Vec<RawConfiguration>>,
+    compare: Option<RawCompare>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCompare {
+    /// A path (string) or an inline design (table).
+    design: Option<toml::Value>,
+    ghost: Option<bool>,
+    ratio: Option<bool>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -224,6 +260,8 @@ pub struct Resolved {
     pub config: Configuration,
     pub field: FieldKind,
     pub view: View,
+    /// The compared design B with what is shown of it (ghost, ratio).
+    pub compare: Option<Compare>,
 }
 
 fn relative_to(base: &Path, path: &str) -> PathBuf {
@@ -375,6 +413,56 @@ impl Review {
             named.solve(&d).map_err(|e| invalid(&key, e.to_string()))?;
             configurations.push(named);
         }
+        let compare = match raw.compare {
+            None => None,
+            Some(c) => {
+                let design = match c.design {
+                    None => {
+                        return Err(invalid(
+                            "compare.design",
+                            "give design B as a file (design = \"b.toml\") or an inline [compare.design] table".into(),
+                        ));
+                    }
+                    Some(toml::Value::String(p)) => {
+                        let file = relative_to(base, &p);
+                        let design = Design::from_file(&file)
+                            .map_err(|e| invalid("compare.design", e.to_string()))?;
+                        DesignSource::File { path: p, design }
+                    }
+                    Some(toml::Value::Table(t)) => {
+                        let d: Design =
+                            toml::Value::Table(t)
+                                .try_into()
+                                .map_err(|e: toml::de::Error| {
+                                    invalid("compare.design", e.message().trim().to_string())
+                                })?;
+                        d.validate()
+                            .map_err(|e| invalid("compare.design", e.to_string()))?;
+                        DesignSource::Inline(d)
+                    }
+                    Some(other) => {
+                        return Err(invalid(
+                            "compare.design",
+                            format!(
+                                "expected a file name or a table, found a {}",
+                                other.type_str()
+                            ),
+                        ));
+                    }
+                };
+                if !reaches_task_section(&design.design()) {
+                    return Err(invalid(
+                        "compare.design",
+                        "no node of design B's task section is reachable".into(),
+                    ));
+                }
+                Some(Compare {
+                    design,
+                    ghost: c.ghost.unwrap_or(true),
+                    ratio: c.ratio.unwrap_or(true),
+                })
+            }
+        };
         if let Some(cur) = &header.current
             && !configurations.iter().any(|c| &c.name == cur)
         {
@@ -395,6 +483,7 @@ impl Review {
             view,
             configurations,
             current: header.current,
+            compare,
         })
     }
 
@@ -456,6 +545,28 @@ impl Review {
                 c.yaw_deg, c.pitch_deg, c.distance_mm, c.target_mm[0], c.target_mm[1], c.target_mm[2]
             ));
         }
+        if let Some(c) = &self.compare {
+            out.push_str("\n[compare]\n");
+            if let DesignSource::File { path, .. } = &c.design {
+                out.push_str(&format!("design = {}\n", q(path)));
+            }
+            out.push_str(&format!("ghost = {}\nratio = {}\n", c.ghost, c.ratio));
+            let inline = match &c.design {
+                DesignSource::Inline(d) => Some(d.clone()),
+                // B is the embedded default: written inline, so the file says which.
+                DesignSource::Default => Some(Design::embedded()),
+                DesignSource::File { .. } => None,
+            };
+            if let Some(d) = inline {
+                let table: toml::Table = toml::from_str(&d.to_toml_string()).unwrap_or_default();
+                let mut design = toml::Table::new();
+                design.insert("design".into(), toml::Value::Table(table));
+                let mut wrapped = toml::Table::new();
+                wrapped.insert("compare".into(), toml::Value::Table(design));
+                out.push('\n');
+                out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
+            }
+        }
         for c in &self.configurations {
             out.push_str(&format!("\n[[configuration]]\nname = {}\n", q(&c.name)));
             match c.place {
@@ -515,8 +626,16 @@ impl Review {
             config,
             field,
             view: self.view.unwrap_or(View::Preset(ViewPreset::Iso)),
+            compare: self.compare.clone(),
         })
     }
+}
+
+/// Whether a design reaches some node of an 11×7 grid of its task section (a design that
+/// reaches none is refused where one is opened).
+pub fn reaches_task_section(d: &Design) -> bool {
+    use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
+    Reachability::of(d, &TaskGrid::new(d, GridSize { nr: 11, nz: 7 })).reachable > 0
 }
 
 /// What a TOML file holds, told from its tables (for opening and dropping files).
@@ -539,7 +658,7 @@ impl FileKind {
 }
 
 /// Tells a review, a design and a tolerance set apart by their keys: a review has
-/// `[review]`, `[design]`, `[camera]` or `[[configuration]]`; a design has the design's
+/// `[review]`, `[design]`, `[camera]`, `[[configuration]]` or `[compare]`; a design has the design's
 /// tables (or only `name`); a tolerance set has only `[sigma]` or `[tolerance]`. The error
 /// names the file's line when it is not TOML.
 pub fn classify(text: &str) -> Result<FileKind, String> {
@@ -551,7 +670,7 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         }
     })?;
     let has = |k: &str| table.contains_key(k);
-    let review = ["review", "design", "camera", "configuration"];
+    let review = ["review", "design", "camera", "configuration", "compare"];
     let design = [
         "name",
         "chain12",

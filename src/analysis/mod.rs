@@ -3,6 +3,7 @@
 //! Carlo check with its distributions and yield (§8).
 
 pub mod allocation;
+pub mod compare;
 pub mod contributions;
 pub mod distributions;
 pub mod montecarlo;

@@ -253,7 +253,13 @@ pub struct KindGrid {
 impl KindGrid {
     /// Evaluates the maps at every node, in parallel.
     pub fn compute(design: &Design, size: GridSize) -> Self {
-        let grid = TaskGrid::new(design, size);
+        Self::compute_on(design, TaskGrid::new(design, size))
+    }
+
+    /// Evaluates `design`'s maps at the nodes of `grid`, which may be another design's
+    /// task section (a comparison evaluates design B on design A's nodes).
+    pub fn compute_on(design: &Design, grid: TaskGrid) -> Self {
+        let size = grid.size;
         let rows = (0..size.nodes())
             .into_par_iter()
             .map(|k| {

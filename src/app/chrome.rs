@@ -25,6 +25,8 @@ pub enum DialogPurpose {
     ExportIndices,
     ExportTolerancesCsv,
     ExportToleranceSet,
+    /// Design B of a comparison.
+    Compare,
 }
 
 /// What waits for the answer to "save the unsaved changes?".
@@ -129,6 +131,13 @@ impl FullCircleApp {
                         path.display()
                     ));
                 }
+            }
+            Some(super::document::ReviewRequest::CompareFile) => {
+                let path = PathBuf::from(&self.state.review.compare_path);
+                self.compare_with(&path);
+            }
+            Some(super::document::ReviewRequest::CompareDialog) => {
+                self.open_dialog(DialogPurpose::Compare);
             }
             None => {}
         }
@@ -252,6 +261,17 @@ impl FullCircleApp {
                 if ui.button("Save As…").clicked() {
                     self.open_dialog(DialogPurpose::SaveAs);
                 }
+                if ui.button("Compare with…").clicked() {
+                    self.open_dialog(DialogPurpose::Compare);
+                }
+                if self.state.compare.is_some() {
+                    if ui.button("Swap A and B").clicked() {
+                        self.state.swap_compare();
+                    }
+                    if ui.button("Close comparison").clicked() {
+                        self.state.set_compare(None);
+                    }
+                }
                 ui.menu_button("Open Recent", |ui| {
                     if self.chrome.recent.is_empty() {
                         ui.label("(none yet)");
@@ -312,7 +332,9 @@ impl FullCircleApp {
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
         let mut d = match purpose {
-            DialogPurpose::Open => egui_file::FileDialog::open_file().initial_path(folder),
+            DialogPurpose::Open | DialogPurpose::Compare => {
+                egui_file::FileDialog::open_file().initial_path(folder)
+            }
             _ => {
                 let name = match purpose {
                     DialogPurpose::SaveAs => "review.toml",
@@ -329,6 +351,7 @@ impl FullCircleApp {
         .title(match purpose {
             DialogPurpose::Open => "Open a review, design or tolerance set",
             DialogPurpose::SaveAs => "Save the review as",
+            DialogPurpose::Compare => "Compare with design B (a design or a review)",
             _ => "Export to",
         });
         d.open();
@@ -362,6 +385,7 @@ impl FullCircleApp {
         let shown = path.display().to_string();
         match purpose {
             DialogPurpose::Open => self.request(Pending::Open(path)),
+            DialogPurpose::Compare => self.compare_with(&path),
             DialogPurpose::SaveAs => {
                 self.state.review.path = shown;
                 self.chrome.has_file = true;
@@ -500,6 +524,45 @@ impl FullCircleApp {
         }
     }
 
+    /// Opens `path` as design B of a comparison (an undoable edit): a design file, or a
+    /// review's design. A file that is refused changes nothing; the Compare panel says why.
+    pub fn compare_with(&mut self, path: &Path) {
+        let shown = path.display().to_string();
+        let result = std::fs::read_to_string(path)
+            .map_err(|e| format!("'{shown}': {e}"))
+            .and_then(|text| {
+                match review::classify(&text).map_err(|e| format!("'{shown}': {e}"))? {
+                    FileKind::Design => Design::from_toml_str(&text)
+                        .map_err(|e| format!("design file '{shown}': {e}")),
+                    FileKind::Review => Review::read(path)
+                        .map(|r| r.design.design())
+                        .map_err(|e| e.to_string()),
+                    FileKind::Tolerances => Err(format!(
+                        "'{shown}' is a tolerance set; compare with a design or a review"
+                    )),
+                }
+            })
+            .and_then(|d| {
+                if review::reaches_task_section(&d) {
+                    Ok(d)
+                } else {
+                    Err(format!(
+                        "design file '{shown}': no node of its task section is reachable"
+                    ))
+                }
+            });
+        match result {
+            Ok(d) => {
+                self.state.review.compare_message = Some(format!("comparing with {shown}"));
+                let abs = super::document::absolute(path);
+                self.state
+                    .set_compare(Some(super::compare::CompareSpec::new(d, Some(abs))));
+                self.tab = Tab::Compare;
+            }
+            Err(e) => self.state.review.compare_message = Some(e),
+        }
+    }
+
     fn drops(&mut self, ctx: &egui::Context) {
         let hovered: Vec<PathBuf> = ctx.input(|i| {
             i.raw
@@ -508,8 +571,13 @@ impl FullCircleApp {
                 .filter_map(|f| f.path.clone())
                 .collect()
         });
+        let to_compare = self.tab == Tab::Compare;
         if let Some(p) = hovered.first() {
-            let what = drop_label(p);
+            let what = if to_compare {
+                compare_drop_label(p)
+            } else {
+                drop_label(p)
+            };
             egui::Area::new(egui::Id::unique("drop label"))
                 .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
                 .order(egui::Order::Foreground)
@@ -527,7 +595,12 @@ impl FullCircleApp {
                 .collect()
         });
         for p in dropped {
-            self.request(Pending::Open(p));
+            if to_compare {
+                // Dropped on the Compare panel: the file is design B.
+                self.compare_with(&p);
+            } else {
+                self.request(Pending::Open(p));
+            }
         }
     }
 
@@ -699,8 +772,7 @@ const KEY_MOTORS: &str = "fullcircle.motors";
 /// Whether a design reaches no node of an 11×7 grid of its task section (such a design is
 /// refused, as the Design panel refuses it).
 fn no_reachable_node(d: &Design) -> bool {
-    use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
-    Reachability::of(d, &TaskGrid::new(d, GridSize { nr: 11, nz: 7 })).reachable == 0
+    !review::reaches_task_section(d)
 }
 
 /// An Edit menu item: `verb` and what it would act on, disabled when there is nothing.
@@ -734,6 +806,23 @@ pub fn drop_label(path: &Path) -> String {
         Ok(FileKind::Review) => format!("drop to open the review '{name}'"),
         Ok(FileKind::Design) => format!("drop to use the design '{name}'"),
         Ok(FileKind::Tolerances) => format!("drop to use the tolerance set '{name}'"),
+        Err(e) => format!("'{name}' cannot be opened: {e}"),
+    }
+}
+
+/// What dropping a file on the Compare panel will do.
+pub fn compare_drop_label(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    match std::fs::read_to_string(path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| review::classify(&t))
+    {
+        Ok(FileKind::Design) => format!("drop to compare with the design '{name}'"),
+        Ok(FileKind::Review) => format!("drop to compare with the design of the review '{name}'"),
+        Ok(FileKind::Tolerances) => format!("'{name}' is a tolerance set, not a design"),
         Err(e) => format!("'{name}' cannot be opened: {e}"),
     }
 }

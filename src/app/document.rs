@@ -19,6 +19,10 @@ pub const SHOWN: &str = "shown";
 pub enum ReviewRequest {
     Open,
     Save,
+    /// Compare with the design in [`ReviewState::compare_path`].
+    CompareFile,
+    /// Choose design B in the file dialog.
+    CompareDialog,
 }
 
 /// `path` made absolute against the working directory (as text).
@@ -35,7 +39,7 @@ pub fn absolute(path: &Path) -> String {
 
 /// `path` as a review written at `target` should refer to it: relative to `target`'s folder
 /// when it lies below it, absolute otherwise.
-fn relative_to_folder(path: &Path, target: &Path) -> String {
+pub(super) fn relative_to_folder(path: &Path, target: &Path) -> String {
     let folder = Path::new(&absolute(target.parent().unwrap_or(Path::new(".")))).to_path_buf();
     let abs = Path::new(&absolute(path)).to_path_buf();
     match abs.strip_prefix(&folder) {
@@ -76,6 +80,9 @@ pub struct ReviewState {
     pub cp: Option<f64>,
     pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
     pub shift: [f64; 9],
+    /// The Compare panel's file box (design B) and what its last action did.
+    pub compare_path: String,
+    pub compare_message: Option<String>,
 }
 
 impl Default for ReviewState {
@@ -96,6 +103,8 @@ impl Default for ReviewState {
             cp: None,
             distribution: [None; 9],
             shift: [0.0; 9],
+            compare_path: "design-b.toml".into(),
+            compare_message: None,
         }
     }
 }
@@ -138,6 +147,8 @@ impl AppState {
             cp: review.cp,
             distribution: review.distribution,
             shift: review.shift,
+            compare_path: self.review.compare_path.clone(),
+            compare_message: None,
         };
         // What the review leaves out takes the defaults, as on the command line: the certified
         // optimum, the alpha map, the design's default pose.
@@ -155,6 +166,12 @@ impl AppState {
                 crate::analysis::sensitivity::PoseField::Alpha,
             ));
         self.set_field(field);
+        self.set_compare(
+            review
+                .compare
+                .as_ref()
+                .map(|c| super::compare::CompareSpec::of_review(c, path)),
+        );
         match review
             .current
             .as_ref()
@@ -238,6 +255,7 @@ impl AppState {
             view: Some(self.review.view),
             configurations,
             current,
+            compare: self.compare.as_ref().map(|c| c.to_review_at(target)),
         }
     }
 

@@ -26,13 +26,25 @@ pub struct Document {
     pub configurations: Vec<NamedConfiguration>,
     pub current: Option<String>,
     pub name: String,
+    /// The compared design B and what is shown of it.
+    pub compare: Option<super::compare::CompareSpec>,
 }
 
 impl Document {
     /// What kind of edit turns `self` into `next`, for the Edit menu.
     fn describe(&self, next: &Document) -> &'static str {
-        if self.design != next.design {
+        if self.design != next.design && self.compare != next.compare {
+            "swap of A and B"
+        } else if self.design != next.design {
             "design edit"
+        } else if self.compare.is_some() != next.compare.is_some() {
+            if next.compare.is_some() {
+                "comparison opened"
+            } else {
+                "comparison closed"
+            }
+        } else if self.compare != next.compare {
+            "comparison change"
         } else if self.sigma != next.sigma {
             "tolerance change"
         } else if self.configurations != next.configurations {
@@ -60,6 +72,7 @@ impl AppState {
             configurations: self.review.configurations.clone(),
             current: self.review.current.clone(),
             name: self.review.name.clone(),
+            compare: self.compare.clone(),
         }
     }
 
@@ -80,6 +93,9 @@ impl AppState {
         self.review.current = doc.current.clone();
         self.review.name = doc.name.clone();
         self.review.renaming = None;
+        if doc.compare != self.compare {
+            self.set_compare(doc.compare.clone());
+        }
     }
 }
 
@@ -184,6 +200,7 @@ mod tests {
             configurations: Vec::new(),
             current: None,
             name: "r".into(),
+            compare: None,
         }
     }
 

@@ -2,6 +2,7 @@
 //! panels on the left, a status bar below.
 
 pub mod chrome;
+pub mod compare;
 pub mod document;
 pub mod history;
 pub mod panels;
@@ -22,17 +23,19 @@ pub enum Tab {
     Tolerances,
     Allocation,
     Sensitivity,
+    Compare,
     Interference,
     Design,
     Export,
 }
 
 impl Tab {
-    const ALL: [Tab; 7] = [
+    const ALL: [Tab; 8] = [
         Tab::Configuration,
         Tab::Tolerances,
         Tab::Allocation,
         Tab::Sensitivity,
+        Tab::Compare,
         Tab::Interference,
         Tab::Design,
         Tab::Export,
@@ -43,6 +46,7 @@ impl Tab {
             Tab::Tolerances => "Tolerances",
             Tab::Allocation => "Allocation",
             Tab::Sensitivity => "Sensitivity",
+            Tab::Compare => "Compare",
             Tab::Interference => "Interference",
             Tab::Design => "Design",
             Tab::Export => "Export",
@@ -104,6 +108,7 @@ impl FullCircleApp {
             Tab::Tolerances => panels::tolerances(ui, &mut self.state),
             Tab::Allocation => panels::allocation(ui, &mut self.state),
             Tab::Sensitivity => panels::sensitivity(ui, &self.state),
+            Tab::Compare => panels::compare(ui, &mut self.state),
             Tab::Interference => panels::interference(ui, &mut self.state),
             Tab::Design => panels::design(ui, &mut self.state),
             Tab::Export => panels::export(ui, &mut self.state, self.viewport.is_some()),

@@ -275,6 +275,14 @@ pub struct AppState {
     /// What the last export did (shown in the Export panel).
     pub export_message: Option<String>,
     pub ga_seed: u64,
+    /// A second design B beside A (`None`: no comparison).
+    pub compare: Option<super::compare::CompareSpec>,
+    /// Incremented whenever B (or the grid it is evaluated on) changes.
+    pub compare_rev: u64,
+    /// B's analyses for [`Self::compare_rev`], once they arrived.
+    pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
+    /// The worker computing B's analyses.
+    pub compare_worker: super::recompute::CompareWorker,
 }
 
 impl AppState {
@@ -314,6 +322,10 @@ impl AppState {
             pending_png: None,
             export_message: None,
             ga_seed: 0,
+            compare: None,
+            compare_rev: 0,
+            compare_result: None,
+            compare_worker: Default::default(),
         };
         s.refresh_collisions();
         s
@@ -338,13 +350,28 @@ impl AppState {
         self.refresh_ring();
     }
 
-    fn refresh_ring(&mut self) {
-        self.ring = RingField::compute(
-            &self.design,
-            &self.analysis.ring_kinds,
-            self.field,
-            &self.sigma,
-        );
+    pub(super) fn refresh_ring(&mut self) {
+        self.ring = match self.ratio_of() {
+            Some((b, f)) => RingField::ratio(&self.analysis.ring_kinds, &b.ring, f, &self.sigma),
+            None => RingField::compute(
+                &self.design,
+                &self.analysis.ring_kinds,
+                self.field,
+                &self.sigma,
+            ),
+        };
+    }
+
+    /// B's sensitivities and the pose field whose ratio the ring shows, when it shows one:
+    /// a comparison with the ratio on, B's analysis in for A's current ring grid, and a
+    /// pose-field map (a source map shows A's own).
+    fn ratio_of(&self) -> Option<(&crate::analysis::compare::Comparison, PoseField)> {
+        self.compare.as_ref().filter(|s| s.ratio)?;
+        let b = self.compare_result.as_deref()?;
+        let FieldKind::Ratio(f) = self.field.ratio()? else {
+            return None;
+        };
+        (b.ring.grid == self.analysis.ring_kinds.grid).then_some((b, f))
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
@@ -375,9 +402,14 @@ impl AppState {
         ));
     }
 
-    /// The scene to draw.
+    /// The scene to draw: with a comparison, design B as a ghost at A's pose where B
+    /// reaches it.
     pub fn scene(&self) -> Scene {
-        Scene::new(&self.design, &self.config.config, Some(self.ring.clone()))
+        let scene = Scene::new(&self.design, &self.config.config, Some(self.ring.clone()));
+        match (&self.compare, self.compare_config()) {
+            (Some(spec), Some(Ok(b))) if spec.ghost => scene.with_ghost(&spec.design, &b),
+            _ => scene,
+        }
     }
 
     /// Replaces the design (validated by the caller). The cheap parts (configuration,
@@ -397,6 +429,7 @@ impl AppState {
         self.editor.error = None;
         self.refresh_collisions();
         self.sweep = None;
+        self.recompare();
     }
 
     /// The repaint callback of the design recomputation (kept across File ▸ New).
@@ -416,6 +449,7 @@ impl AppState {
             self.analysis_rev = self.design_rev;
             self.refresh_ring();
         }
+        self.poll_compare();
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.

@@ -1,10 +1,11 @@
 //! `fullcircle --headless --snapshot out.png …`: the app's scene rendered off-screen.
 
 use anyhow::{Context, Result, bail};
+use fullcircle::analysis::compare;
 use fullcircle::analysis::sensitivity::KindGrid;
 use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 use fullcircle::review::Resolved;
-use fullcircle::scene::{RingField, Scene};
+use fullcircle::scene::{FieldKind, RingField, Scene};
 use std::path::Path;
 use std::time::Instant;
 
@@ -36,8 +37,40 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         );
     }
     let kinds = KindGrid::compute(design, RING_GRID);
-    let field = RingField::compute(design, &kinds, view.field, &view.sigma);
-    let scene = Scene::new(design, &config, Some(field));
+    let mut caption = fullcircle::render::overlay::caption_lines(design, &config);
+    let scene = match &view.compare {
+        None => Scene::new(
+            design,
+            &config,
+            Some(RingField::compute(design, &kinds, view.field, &view.sigma)),
+        ),
+        Some(c) => {
+            // Design B on A's ring nodes; the ring shows σ_B/σ_A of the map's pose field.
+            let b = c.design.design();
+            let field = match view.field.ratio().filter(|_| c.ratio) {
+                Some(FieldKind::Ratio(f)) => {
+                    let kinds_b = KindGrid::compute_on(&b, kinds.grid);
+                    RingField::ratio(&kinds, &kinds_b, f, &view.sigma)
+                }
+                _ => RingField::compute(design, &kinds, view.field, &view.sigma),
+            };
+            let scene = Scene::new(design, &config, Some(field));
+            match compare::same_pose(&b, &config) {
+                Ok(cb) => {
+                    caption.push(format!("compared with design B '{}'", b.name));
+                    if c.ghost {
+                        scene.with_ghost(&b, &cb)
+                    } else {
+                        scene
+                    }
+                }
+                Err(e) => {
+                    caption.push(format!("design B '{}' cannot reach this pose: {e}", b.name));
+                    scene
+                }
+            }
+        }
+    };
     let camera = view
         .view
         .camera(scene.center, scene.radius, size.0 as f32 / size.1 as f32);
@@ -48,7 +81,6 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         eprintln!("adapter: {}, MSAA ×{}", gpu.describe(), gpu.samples);
     }
     let mut renderer = Offscreen::new(&gpu.device, gpu.samples);
-    let caption = fullcircle::render::overlay::caption_lines(design, &config);
     let image = render::snapshot(
         &gpu,
         &mut renderer,

@@ -228,6 +228,12 @@ fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Res
             .ok_or_else(|| anyhow!("--view '{v}': expected iso, top, front or side"))?;
         review.view = Some(View::Preset(preset));
     }
+    if let Some(p) = cli.compare.as_deref() {
+        review.compare = Some(fullcircle::review::Compare::of(DesignSource::File {
+            path: p.display().to_string(),
+            design: compare_design(p)?,
+        }));
+    }
     if let Some(p) = cli.tolerances.as_deref() {
         review.sigma = Some(
             allocation::read_tolerance_set(p, cli.cp)
@@ -249,6 +255,35 @@ fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Res
         resolved.config = c;
     }
     Ok(resolved)
+}
+
+/// Design B of `--compare`: a design file, or a review file's design; it must reach its
+/// task section.
+fn compare_design(path: &Path) -> Result<Design> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?;
+    let design = match fullcircle::review::classify(&text)
+        .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?
+    {
+        fullcircle::review::FileKind::Review => Review::read(path)
+            .map_err(|e| anyhow!("--compare: {e}"))?
+            .design
+            .design(),
+        fullcircle::review::FileKind::Design => {
+            Design::from_file(path).map_err(|e| anyhow!("--compare: {e}"))?
+        }
+        fullcircle::review::FileKind::Tolerances => bail!(
+            "--compare '{}': a tolerance set, not a design",
+            path.display()
+        ),
+    };
+    if !fullcircle::review::reaches_task_section(&design) {
+        bail!(
+            "--compare '{}': no node of design B's task section is reachable",
+            path.display()
+        );
+    }
+    Ok(design)
 }
 
 /// The tolerance set of `--tolerances` (read at `--cp` when given, else at its own cp), else

@@ -8,7 +8,8 @@ use super::overlay::{self, Overlay};
 use super::pipelines::Globals;
 use super::resources::{PerUnit, Unit};
 use super::{BACKGROUND, RenderOptions, Renderer};
-use crate::scene::{Scene, Shape, linear_rgba, palette};
+use crate::scene::ring::Reach;
+use crate::scene::{FieldKind, Scene, Shape, colormap, linear_rgba, palette};
 use egui_wgpu::wgpu;
 use glam::Vec3;
 
@@ -33,11 +34,31 @@ impl Renderer {
         height: u32,
         caption: Vec<String>,
     ) -> Overlay {
-        let legend = scene.ring.as_ref().map(|f| overlay::Legend {
-            label: f.kind.label(),
-            unit: f.kind.unit(),
-            min: f.min,
-            max: f.max,
+        let legend = scene.ring.as_ref().map(|f| {
+            let srgb = |c: [f32; 3]| {
+                let [r, g, b] = c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8);
+                egui::Color32::from_rgb(r, g, b)
+            };
+            let mut notes = Vec::new();
+            if f.reach.contains(&Reach::OnlyA) {
+                notes.push((srgb(colormap::ONLY_A), "only A reaches".to_string()));
+            }
+            if f.reach.contains(&Reach::OnlyB) {
+                notes.push((srgb(colormap::ONLY_B), "only B reaches".to_string()));
+            }
+            if let Some(name) = &scene.ghost_name {
+                let c = srgb(palette::GHOST);
+                let ghost = egui::Color32::from_rgba_unmultiplied(c.r(), c.g(), c.b(), 150);
+                notes.push((ghost, format!("ghost: design B '{name}'")));
+            }
+            overlay::Legend {
+                label: f.kind.label(),
+                unit: f.kind.unit(),
+                min: f.min,
+                max: f.max,
+                ratio_span: matches!(f.kind, FieldKind::Ratio(_)).then(|| f.ratio_span()),
+                notes,
+            }
         });
         let (origin, len) = Self::triad(scene);
         let mut labels = Vec::new();
@@ -137,6 +158,20 @@ impl Renderer {
             self.instances[unit].write(device, queue, bytemuck::cast_slice(group));
             self.instance_counts[unit] = group.len() as u32;
         }
+        // A compared design's ghost (never in the identification colours).
+        let mut ghost: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
+        if options.mechanism && !options.flat_ids {
+            for p in &scene.ghost {
+                let (solid, instance) = mesh::instance(&p.shape, p.color);
+                ghost[Unit::for_shape(solid, &p.shape, eye, pixels_per_mm_at_unit_distance)]
+                    .push(instance);
+            }
+        }
+        for unit in Unit::ALL {
+            let group = &ghost[unit];
+            self.ghost_instances[unit].write(device, queue, bytemuck::cast_slice(group));
+            self.ghost_counts[unit] = group.len() as u32;
+        }
 
         // The grid and the ring's geometry are rebuilt only when their inputs change; the
         // field (what a tolerance slider changes) is only a texture upload.
@@ -184,7 +219,7 @@ impl Renderer {
     }
 
     /// Records the prepared frame's draws: ground grid, ring and section (translucent),
-    /// then the mechanism and the triad.
+    /// then the mechanism and the triad, then a compared design's ghost (translucent).
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
         let options = &self.prepared;
         let p = &self.pipelines;
@@ -234,6 +269,22 @@ impl Renderer {
             pass.set_vertex_buffer(1, self.instances[unit].buffer.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, 0..count);
+        }
+        // 4. The ghost: after every opaque solid, tested against their depth, not
+        //    writing its own (so it veils what lies behind it and hides behind A's parts).
+        if Unit::ALL.iter().any(|u| self.ghost_counts[*u] > 0) {
+            pass.set_pipeline(&p.solid_ghost);
+            for unit in Unit::ALL {
+                let count = self.ghost_counts[unit];
+                if count == 0 {
+                    continue;
+                }
+                let mesh = &self.units[unit];
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_vertex_buffer(1, self.ghost_instances[unit].buffer.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.count, 0, 0..count);
+            }
         }
     }
 }

@@ -2,6 +2,7 @@
 //! meshes of the ring and the section plane (with the field as a texture) and the
 //! ground grid.
 
+use crate::scene::ring::Reach;
 use crate::scene::{RingField, Scene, Shape, colormap};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Quat, Vec3};
@@ -195,14 +196,23 @@ pub const FIELD_TEXELS_PER_CELL: usize = 4;
 /// bytes)`, x along ρ, y along z, texel `(i, j)` at grid coordinates
 /// `u = i / (width − 1)`, `w = j / (height − 1)`. The value is interpolated bilinearly
 /// between grid nodes and only then mapped to colour, so the colours between nodes are
-/// those of the interpolated field, not a blend of the nodes' colours.
+/// those of the interpolated field, not a blend of the nodes' colours. A ratio field is
+/// mapped on the diverging scale ([`RingField::scale`]), and where a cell has no value its
+/// texels take the colour of the nearest node's [`Reach`]: opaque [`colormap::ONLY_A`] or
+/// [`colormap::ONLY_B`] where one design alone reaches it, else the unreachable grey.
 pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
     let k = FIELD_TEXELS_PER_CELL;
     let (nr, nz) = (field.size.nr, field.size.nz);
     let (w, h) = ((nr - 1) * k + 1, (nz - 1) * k + 1);
-    let grey = (crate::scene::linear_to_srgb(0.55) * 255.0).round() as u8;
-    let lut = viridis_lut();
-    let span = field.max - field.min;
+    let byte = |c: f32| (c.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let grey = byte(crate::scene::linear_to_srgb(0.55));
+    let ratio = matches!(field.kind, crate::scene::FieldKind::Ratio(_));
+    let lut = if ratio {
+        diverging_lut()
+    } else {
+        viridis_lut()
+    };
+    let [only_a, only_b] = [colormap::ONLY_A, colormap::ONLY_B].map(|c| c.map(byte));
     // Texel `i` along one axis: the cell it lies in and its fraction across it.
     let cell = |i: usize, n: usize| {
         let c = (i / k).min(n - 2);
@@ -215,20 +225,20 @@ pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
             let (ci, fx) = cell(i, nr);
             match field.bilinear(ci, cj, fx, fy) {
                 Some(v) => {
-                    let t = if span > 0.0 {
-                        (v - field.min) / span
-                    } else {
-                        0.5
-                    };
-                    let t = if t.is_finite() {
-                        t.clamp(0.0, 1.0)
-                    } else {
-                        0.0
-                    };
+                    let t = field.scale(v);
                     bytes.extend(lut[(t * (LUT_SIZE - 1) as f32 + 0.5) as usize]);
                     bytes.push(255);
                 }
-                None => bytes.extend([grey, grey, grey, 153]),
+                None => {
+                    // A ratio marks the nodes one design alone reaches (nearest node).
+                    let u = i as f32 / (w - 1) as f32;
+                    let v = j as f32 / (h - 1) as f32;
+                    match field.reach_near(u, v) {
+                        Some(Reach::OnlyA) => bytes.extend([only_a[0], only_a[1], only_a[2], 255]),
+                        Some(Reach::OnlyB) => bytes.extend([only_b[0], only_b[1], only_b[2], 255]),
+                        _ => bytes.extend([grey, grey, grey, 153]),
+                    }
+                }
             }
         }
     }
@@ -238,6 +248,18 @@ pub fn field_texture(field: &RingField) -> (u32, u32, Vec<u8>) {
 /// Entries of the 8-bit viridis table [`field_texture`] looks colours up in: fine enough
 /// that the lookup is within 0.2/255 of [`colormap::viridis`].
 const LUT_SIZE: usize = 4096;
+
+fn diverging_lut() -> &'static [[u8; 3]] {
+    static LUT: std::sync::OnceLock<Vec<[u8; 3]>> = std::sync::OnceLock::new();
+    LUT.get_or_init(|| {
+        (0..LUT_SIZE)
+            .map(|i| {
+                colormap::diverging(i as f32 / (LUT_SIZE - 1) as f32)
+                    .map(|x| (x.clamp(0.0, 1.0) * 255.0).round() as u8)
+            })
+            .collect()
+    })
+}
 
 fn viridis_lut() -> &'static [[u8; 3]] {
     static LUT: std::sync::OnceLock<Vec<[u8; 3]>> = std::sync::OnceLock::new();

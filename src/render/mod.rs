@@ -142,6 +142,9 @@ pub struct Renderer {
     units: PerUnit<UnitMesh>,
     instances: PerUnit<GrowBuffer>,
     instance_counts: PerUnit<u32>,
+    /// The ghost's instances (a compared design), drawn translucent after the solids.
+    ghost_instances: PerUnit<GrowBuffer>,
+    ghost_counts: PerUnit<u32>,
     grid: Geometry<[u32; 2]>,
     /// The ring's walls and section plane; `ring_walls` indices are the walls.
     ring: Geometry<[u32; 5]>,
@@ -173,6 +176,15 @@ impl Renderer {
                 )
             }),
             instance_counts: PerUnit::new(|_| 0),
+            ghost_instances: PerUnit::new(|_| {
+                GrowBuffer::new(
+                    device,
+                    "ghost instances",
+                    wgpu::BufferUsages::VERTEX,
+                    instance_bytes,
+                )
+            }),
+            ghost_counts: PerUnit::new(|_| 0),
             grid: Geometry::new(device, "grid"),
             ring: Geometry::new(device, "ring"),
             ring_walls: 0,

@@ -12,6 +12,11 @@ pub struct Legend {
     pub unit: String,
     pub min: f32,
     pub max: f32,
+    /// A ratio on the diverging scale: the bar runs from `1/span` to `span` with 1 in the
+    /// middle (`min`/`max` are the data's extremes, printed beside the label).
+    pub ratio_span: Option<f32>,
+    /// Swatches under the bar: a colour and what it marks.
+    pub notes: Vec<(Color32, String)>,
 }
 
 /// Everything the overlay paints.
@@ -30,6 +35,17 @@ pub fn legend_rect(size: Vec2) -> Rect {
         .clamp(200.0, 380.0)
         .max(280.0f32.min(0.6 * size.x));
     let h = 64.0;
+    legend_rect_with(size, w, h)
+}
+
+/// The legend's rectangle for `notes` swatch lines below the bar.
+fn legend_rect_notes(size: Vec2, notes: usize) -> Rect {
+    let r = legend_rect(size);
+    let h = r.height() + 18.0 * notes as f32;
+    legend_rect_with(size, r.width(), h)
+}
+
+fn legend_rect_with(size: Vec2, w: f32, h: f32) -> Rect {
     Rect::from_min_size(pos2(size.x - w - 16.0, size.y - h - 16.0), vec2(w, h))
 }
 
@@ -70,7 +86,7 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     let Some(legend) = &overlay.legend else {
         return;
     };
-    let r = legend_rect(rect.size()).translate(origin);
+    let r = legend_rect_notes(rect.size(), legend.notes.len()).translate(origin);
     painter.rect_filled(r, 6.0, Color32::from_rgba_unmultiplied(255, 255, 255, 235));
     painter.rect_stroke(
         r,
@@ -94,7 +110,11 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     let n = 64;
     for i in 0..=n {
         let t = i as f32 / n as f32;
-        let c = colormap::viridis(t);
+        let c = if legend.ratio_span.is_some() {
+            colormap::diverging(t)
+        } else {
+            colormap::viridis(t)
+        };
         let col = Color32::from_rgb(
             (c[0] * 255.0).round() as u8,
             (c[1] * 255.0).round() as u8,
@@ -117,20 +137,78 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
         StrokeKind::Outside,
     );
     let font = FontId::proportional(12.0);
+    let (left, right) = match legend.ratio_span {
+        Some(m) => {
+            painter.text(
+                pos2(bar.center().x, bar.max.y + 3.0),
+                Align2::CENTER_TOP,
+                "1 (equal)",
+                font.clone(),
+                text,
+            );
+            painter.text(
+                r.right_top() + vec2(-10.0, 6.0),
+                Align2::RIGHT_TOP,
+                format!(
+                    "{} … {}",
+                    format_value(legend.min),
+                    format_value(legend.max)
+                ),
+                font.clone(),
+                text,
+            );
+            // Beyond the scale's ends the colour saturates.
+            let beyond = |v: bool| if v { "≤ " } else { "" };
+            (
+                format!(
+                    "{}{} (B better)",
+                    beyond(legend.min < 1.0 / m),
+                    format_value(1.0 / m)
+                ),
+                format!(
+                    "{}{} (B worse)",
+                    if legend.max > m { "≥ " } else { "" },
+                    format_value(m)
+                ),
+            )
+        }
+        None => (
+            format!("min {} {}", format_value(legend.min), legend.unit),
+            format!("max {} {}", format_value(legend.max), legend.unit),
+        ),
+    };
     painter.text(
         pos2(bar.min.x, bar.max.y + 3.0),
         Align2::LEFT_TOP,
-        format!("min {} {}", format_value(legend.min), legend.unit),
+        left,
         font.clone(),
         text,
     );
     painter.text(
         pos2(bar.max.x, bar.max.y + 3.0),
         Align2::RIGHT_TOP,
-        format!("max {} {}", format_value(legend.max), legend.unit),
-        font,
+        right,
+        font.clone(),
         text,
     );
+    for (i, (color, note)) in legend.notes.iter().enumerate() {
+        let y = bar.max.y + 22.0 + 18.0 * i as f32;
+        let swatch = Rect::from_min_size(pos2(bar.min.x, y), vec2(14.0, 12.0));
+        painter.rect_filled(swatch, 2.0, *color);
+        painter.rect_stroke(
+            swatch,
+            2.0,
+            Stroke::new(1.0, Color32::from_gray(90)),
+            StrokeKind::Outside,
+        );
+        painter.text(
+            pos2(swatch.max.x + 6.0, y - 1.0),
+            Align2::LEFT_TOP,
+            note,
+            font.clone(),
+            text,
+        );
+    }
 }
 
 /// The caption lines of a view.

@@ -23,6 +23,8 @@ pub struct Globals {
 /// Every pipeline of the scene, with the globals' buffer and bind group.
 pub struct Pipelines {
     pub solid: wgpu::RenderPipeline,
+    /// Translucent solids (a compared design's ghost): blended, not writing depth.
+    pub solid_ghost: wgpu::RenderPipeline,
     /// Solids in flat identification colours (tests).
     pub solid_flat: wgpu::RenderPipeline,
     pub grid: wgpu::RenderPipeline,
@@ -213,6 +215,11 @@ impl Pipelines {
         };
         let solid_pipeline = make(solid("solids", "fs_main"));
         let solid_flat = make(solid("solids (flat ids)", "fs_flat"));
+        let solid_ghost = make(Spec {
+            depth_write: false,
+            blend,
+            ..solid("ghost solids", "fs_main")
+        });
         let grid_pipeline = make(Spec {
             label: "grid",
             layout: &layout,
@@ -246,6 +253,7 @@ impl Pipelines {
         let ring_section_pipeline = make(ring("section plane", None));
         Self {
             solid: solid_pipeline,
+            solid_ghost,
             solid_flat,
             grid: grid_pipeline,
             ring_walls: ring_walls_pipeline,

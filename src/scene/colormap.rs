@@ -1,4 +1,6 @@
-//! The perceptually uniform colour map (viridis, `assets/viridis.csv`).
+//! The perceptually uniform colour map (viridis, `assets/viridis.csv`) for magnitudes, and
+//! a diverging map (ColorBrewer's RdBu, blue below the middle, red above) for ratios
+//! centred on 1; the colours that mark nodes one compared design alone reaches.
 
 use std::sync::OnceLock;
 
@@ -41,6 +43,41 @@ pub fn viridis(t: f32) -> [f32; 3] {
     ]
 }
 
+/// ColorBrewer RdBu (11 classes), from blue (0) through near-white (0.5) to red (1), sRGB.
+const DIVERGING: [[u8; 3]; 11] = [
+    [0x05, 0x30, 0x61],
+    [0x21, 0x66, 0xac],
+    [0x43, 0x93, 0xc3],
+    [0x92, 0xc5, 0xde],
+    [0xd1, 0xe5, 0xf0],
+    [0xf7, 0xf7, 0xf7],
+    [0xfd, 0xdb, 0xc7],
+    [0xf4, 0xa5, 0x82],
+    [0xd6, 0x60, 0x4d],
+    [0xb2, 0x18, 0x2b],
+    [0x67, 0x00, 0x1f],
+];
+
+/// sRGB colour of `t ∈ [0, 1]` (clamped) on the diverging map: blue for a ratio below 1
+/// (design B better), near-white at 0.5 (equal), red above (B worse).
+pub fn diverging(t: f32) -> [f32; 3] {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
+    let x = t * (DIVERGING.len() - 1) as f32;
+    let i = (x.floor() as usize).min(DIVERGING.len() - 2);
+    let f = x - i as f32;
+    let (a, b) = (DIVERGING[i], DIVERGING[i + 1]);
+    [0, 1, 2].map(|c| (a[c] as f32 + (b[c] as f32 - a[c] as f32) * f) / 255.0)
+}
+
+/// sRGB colour of a node that only design A reaches (B cannot): near-black.
+pub const ONLY_A: [f32; 3] = [0.10, 0.10, 0.12];
+/// sRGB colour of a node that only design B reaches: gold.
+pub const ONLY_B: [f32; 3] = [0.96, 0.78, 0.10];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -54,5 +91,21 @@ mod tests {
         assert_eq!(viridis(0.0), t[0]);
         assert_eq!(viridis(1.0), t[255]);
         assert_eq!(viridis(f32::NAN), t[0]);
+    }
+
+    #[test]
+    fn the_diverging_map_is_light_in_the_middle_and_dark_at_both_ends() {
+        let lum = |c: [f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        let mid = diverging(0.5);
+        assert!(mid.iter().all(|c| *c > 0.96));
+        // Lightness falls monotonically away from the middle on both sides.
+        for i in 0..50 {
+            let (t0, t1) = (0.5 - i as f32 / 100.0, 0.5 - (i + 1) as f32 / 100.0);
+            assert!(lum(diverging(t1)) <= lum(diverging(t0)) + 1e-6);
+            assert!(lum(diverging(1.0 - t1)) <= lum(diverging(1.0 - t0)) + 1e-6);
+        }
+        // Blue below, red above.
+        let (lo, hi) = (diverging(0.1), diverging(0.9));
+        assert!(lo[2] > lo[0] && hi[0] > hi[2]);
     }
 }

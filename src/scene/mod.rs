@@ -68,7 +68,12 @@ pub mod palette {
     pub const PLATFORM: [f32; 3] = [0.86, 0.78, 0.20];
     pub const SPINDLE: [f32; 3] = [0.60, 0.10, 0.60];
     pub const CARRIER: [f32; 3] = [0.55, 0.58, 0.62];
+    /// Design B's ghost in a comparison.
+    pub const GHOST: [f32; 3] = [0.78, 0.16, 0.70];
 }
+
+/// The opacity of design B's ghost.
+pub const GHOST_ALPHA: f32 = 0.42;
 
 /// sRGB component to linear.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -106,6 +111,11 @@ fn v(p: &DVec3) -> Vec3 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
     pub parts: Vec<Part>,
+    /// A compared design B at the same pose, drawn as a translucent ghost over the parts
+    /// (only its parts that differ from A's); empty without a comparison.
+    pub ghost: Vec<Part>,
+    /// Design B's name while a ghost is drawn (for the legend).
+    pub ghost_name: Option<String>,
     pub ring: Option<RingField>,
     /// Platform azimuth θ0 (rad): the section plane is drawn there.
     pub theta0: f32,
@@ -340,12 +350,71 @@ impl Scene {
         let zc = 0.5 * (task.z_min as f32 + task.z_max as f32);
         Self {
             parts,
+            ghost: Vec::new(),
+            ghost_name: None,
             ring,
             theta0: config.pose.theta0 as f32,
             task: task_arr,
             center: Vec3::new(0.0, 0.0, zc),
             radius,
         }
+    }
+
+    /// Adds design B at `config_b` (the same pose as A's) as the ghost: B's parts in
+    /// [`palette::GHOST`] at [`GHOST_ALPHA`] opacity, leaving out those that coincide with
+    /// A's (within 1 µm), so what the ghost shows is what differs.
+    pub fn with_ghost(mut self, design_b: &Design, config_b: &Configuration) -> Self {
+        let b = Scene::new(design_b, config_b, None);
+        let same = |x: &Shape, y: &Shape| {
+            let close = |p: Vec3, q: Vec3| p.distance(q) < 1e-3;
+            match (x, y) {
+                (
+                    Shape::Cylinder { a, b, radius },
+                    Shape::Cylinder {
+                        a: a2,
+                        b: b2,
+                        radius: r2,
+                    },
+                ) => close(*a, *a2) && close(*b, *b2) && (radius - r2).abs() < 1e-3,
+                (
+                    Shape::Sphere { center, radius },
+                    Shape::Sphere {
+                        center: c2,
+                        radius: r2,
+                    },
+                ) => close(*center, *c2) && (radius - r2).abs() < 1e-3,
+                (
+                    Shape::Cuboid {
+                        center,
+                        half,
+                        rotation,
+                    },
+                    Shape::Cuboid {
+                        center: c2,
+                        half: h2,
+                        rotation: q2,
+                    },
+                ) => {
+                    close(*center, *c2) && close(*half, *h2) && rotation.dot(*q2).abs() > 1.0 - 1e-9
+                }
+                _ => false,
+            }
+        };
+        let mut color = linear_rgba(palette::GHOST);
+        color[3] = GHOST_ALPHA;
+        self.ghost_name = Some(design_b.name.clone());
+        self.ghost = b
+            .parts
+            .into_iter()
+            .enumerate()
+            .filter(|(i, p)| self.parts.get(*i).is_none_or(|a| !same(&a.shape, &p.shape)))
+            .map(|(_, mut p)| {
+                p.name = format!("B: {}", p.name);
+                p.color = color;
+                p
+            })
+            .collect();
+        self
     }
 
     /// Parts with a role.

@@ -17,6 +17,9 @@ pub enum FieldKind {
     /// `μ` of one source (48-column index): the orientation sensitivity
     /// `√(μ_α² + μ_φ²)` for an orientation source, `μ_r` for a position-only source.
     Source(usize),
+    /// The comparison's ratio `σ_B / σ_A` of a pose field under one tolerance set, node by
+    /// node over design A's task section (docs/cli.md "Comparing two designs").
+    Ratio(PoseField),
 }
 
 /// Why a `--map` value was refused.
@@ -53,6 +56,25 @@ impl FieldKind {
             Self::Pose(PoseField::Phi) => "phi".into(),
             Self::Pose(PoseField::Position) => "position".into(),
             Self::Source(k) => format!("source:{}", sources::source_name(*k)),
+            // A ratio is the pose field's map in compare mode.
+            Self::Ratio(f) => Self::Pose(*f).arg(),
+        }
+    }
+
+    /// The pose field whose ratio a compare view shows for this map (`None` for a source
+    /// map, which a compare view shows for design A alone).
+    pub fn ratio(&self) -> Option<Self> {
+        match self {
+            Self::Pose(f) | Self::Ratio(f) => Some(Self::Ratio(*f)),
+            Self::Source(_) => None,
+        }
+    }
+
+    /// The map itself, a ratio read as its pose field.
+    pub fn plain(&self) -> Self {
+        match self {
+            Self::Ratio(f) => Self::Pose(*f),
+            other => *other,
         }
     }
 
@@ -64,6 +86,14 @@ impl FieldKind {
                 format!("μ_θ({}) orientation sensitivity", sources::source_name(*k))
             }
             Self::Source(k) => format!("μ_r({}) position sensitivity", sources::source_name(*k)),
+            Self::Ratio(f) => format!(
+                "{} ratio B/A",
+                match f {
+                    PoseField::Alpha => "σ(δα) tilt",
+                    PoseField::Phi => "σ(δφ) spin",
+                    PoseField::Position => "σ(Δr) position",
+                }
+            ),
         }
     }
 
@@ -75,8 +105,18 @@ impl FieldKind {
                 let out = if *k >= N_POSITION { "µrad" } else { "µm" };
                 format!("{out}/{}", sources::source_unit(*k))
             }
+            Self::Ratio(_) => "×".into(),
         }
     }
+}
+
+/// Which of two compared designs reach a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reach {
+    Both,
+    OnlyA,
+    OnlyB,
+    Neither,
 }
 
 /// A field sampled on the task-section grid.
@@ -88,6 +128,10 @@ pub struct RingField {
     pub values: Vec<Option<f32>>,
     pub min: f32,
     pub max: f32,
+    /// For a ratio field, which design reaches each node (empty otherwise).
+    pub reach: Vec<Reach>,
+    /// For a ratio field, the half-width `m` of its colour scale ([`Self::ratio_span`]).
+    span: f32,
 }
 
 impl RingField {
@@ -114,6 +158,86 @@ impl RingField {
             values,
             min,
             max,
+            reach: Vec::new(),
+            span: 1.0,
+        }
+    }
+
+    /// The ratio `σ_B / σ_A` of pose field `field` under one tolerance set `sigma`, node
+    /// by node: `a` is design A's grid and `b` design B's sensitivities on the same nodes
+    /// ([`KindGrid::compute_on`] with A's grid). A node reached by one design only has no
+    /// value and is marked in [`Self::reach`].
+    pub fn ratio(a: &KindGrid, b: &KindGrid, field: PoseField, sigma: &[f64; N_KINDS]) -> Self {
+        let (fa, fb) = (a.field(field, sigma), b.field(field, sigma));
+        let reach: Vec<Reach> = fa
+            .iter()
+            .zip(&fb)
+            .map(|(x, y)| match (x, y) {
+                (Some(_), Some(_)) => Reach::Both,
+                (Some(_), None) => Reach::OnlyA,
+                (None, Some(_)) => Reach::OnlyB,
+                (None, None) => Reach::Neither,
+            })
+            .collect();
+        let values = fa
+            .iter()
+            .zip(&fb)
+            .map(|(x, y)| match (x, y) {
+                // σ = 0 on both (every kind's σ zero): the designs agree.
+                (Some(x), Some(y)) if *x == 0.0 && *y == 0.0 => Some(1.0),
+                (Some(x), Some(y)) => Some(y / x),
+                _ => None,
+            })
+            .collect();
+        let mut f = Self::from_values(FieldKind::Ratio(field), a.grid.size, values);
+        f.reach = reach;
+        // The scale covers 95 % of the nodes' |ln r|: a few nodes near a singularity, where
+        // one σ grows without bound, saturate instead of washing out the rest.
+        let mut logs: Vec<f32> = f
+            .values
+            .iter()
+            .flatten()
+            .map(|r| r.max(1e-30).ln().abs())
+            .collect();
+        let k = (0.95 * logs.len() as f32).ceil() as usize;
+        let q = if logs.is_empty() {
+            0.0
+        } else {
+            let k = k.clamp(1, logs.len()) - 1;
+            *logs.select_nth_unstable_by(k, f32::total_cmp).1
+        };
+        f.span = q.exp().max(1.001);
+        f
+    }
+
+    /// The half-width `m` of a ratio field's colour scale: it runs from `1/m` to `m` with 1
+    /// in the middle; `m` covers 95 % of the nodes (at least 1.001), ratios beyond it
+    /// saturate. 1 for another field.
+    pub fn ratio_span(&self) -> f32 {
+        self.span
+    }
+
+    /// A value's place on the colour scale, in [0, 1]: linear over [min, max] (0.5 when
+    /// they are equal); for a ratio, logarithmic and centred on 1.
+    pub fn scale(&self, v: f32) -> f32 {
+        let t = match self.kind {
+            FieldKind::Ratio(_) => {
+                let m = self.ratio_span().ln();
+                0.5 + 0.5 * v.max(1e-30).ln() / m
+            }
+            _ => {
+                let span = self.max - self.min;
+                if span > 0.0 {
+                    (v - self.min) / span
+                } else {
+                    0.5
+                }
+            }
+        };
+        if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.0
         }
     }
 
@@ -151,6 +275,8 @@ impl RingField {
         match kind {
             FieldKind::Pose(f) => Self::pose(kinds, f, sigma),
             FieldKind::Source(k) => Self::source(design, kinds.grid.size, k),
+            // Without design B a ratio is 1 everywhere A reaches.
+            FieldKind::Ratio(f) => Self::ratio(kinds, kinds, f, sigma),
         }
     }
 
@@ -172,11 +298,18 @@ impl RingField {
         let y = w.clamp(0.0, 1.0) * (nz - 1) as f32;
         let (i, j) = ((x as usize).min(nr - 2), (y as usize).min(nz - 2));
         let v = self.bilinear(i, j, x - i as f32, y - j as f32)?;
-        let span = self.max - self.min;
-        Some(if span > 0.0 {
-            (v - self.min) / span
-        } else {
-            0.5
-        })
+        Some(self.scale(v))
+    }
+
+    /// Which design reaches the grid node nearest `(u, w)` (a ratio field; `None` for
+    /// another field).
+    pub fn reach_near(&self, u: f32, w: f32) -> Option<Reach> {
+        if self.reach.is_empty() {
+            return None;
+        }
+        let (nr, nz) = (self.size.nr, self.size.nz);
+        let i = (u.clamp(0.0, 1.0) * (nr - 1) as f32).round() as usize;
+        let j = (w.clamp(0.0, 1.0) * (nz - 1) as f32).round() as usize;
+        self.reach.get(i.min(nr - 1) * nz + j.min(nz - 1)).copied()
     }
 }

@@ -3,6 +3,7 @@
 //! is the app state's; a panel keeps none of its own and does no file I/O.
 
 mod allocation;
+pub mod compare;
 mod configuration;
 mod design;
 mod export;
@@ -11,6 +12,7 @@ mod sensitivity;
 mod tolerances;
 
 pub use allocation::allocation;
+pub use compare::compare;
 pub use configuration::configuration;
 pub use design::design;
 pub use export::export;

@@ -1,0 +1,169 @@
+//! Comparing the review's design A with a second design B (docs/cli.md "Comparing two
+//! designs"): B's analyses on a worker of their own (latest wins, stale results dropped),
+//! B drawn as a ghost at A's pose, the ring's ratio map, swap and close. What the user
+//! chose ([`CompareSpec`]) is part of the undoable document and of the saved review.
+
+use super::state::AppState;
+use crate::analysis::compare::{self, Comparison};
+use crate::analysis::workspace::TaskGrid;
+use crate::design::Design;
+use crate::kinematics::{Configuration, KinematicsError};
+use crate::review::{Compare, DesignSource};
+use crate::scene::ring::RING_GRID;
+use std::path::Path;
+
+/// The comparison the user has: design B, the file it came from, and what is shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareSpec {
+    pub design: Design,
+    /// B's design file (absolute), written to the review as a path.
+    pub file: Option<String>,
+    /// B drawn as a ghost at A's pose.
+    pub ghost: bool,
+    /// The ring shows σ_B/σ_A (else A's own map).
+    pub ratio: bool,
+}
+
+impl CompareSpec {
+    /// A comparison with `design` (from `file`, if any), ghost and ratio shown.
+    pub fn new(design: Design, file: Option<String>) -> Self {
+        Self {
+            design,
+            file,
+            ghost: true,
+            ratio: true,
+        }
+    }
+
+    /// The spec of a review's `[compare]` table (`review_path` is the review's file).
+    pub fn of_review(c: &Compare, review_path: &Path) -> Self {
+        let file = match &c.design {
+            DesignSource::File { path, .. } => {
+                let base = review_path.parent().unwrap_or(Path::new("."));
+                Some(super::document::absolute(&base.join(path)))
+            }
+            _ => None,
+        };
+        Self {
+            design: c.design.design(),
+            file,
+            ghost: c.ghost,
+            ratio: c.ratio,
+        }
+    }
+
+    /// The `[compare]` table of a review written at `target`: B's file (relative to the
+    /// review's folder when below it), else B inline.
+    pub fn to_review_at(&self, target: &Path) -> Compare {
+        let design = match &self.file {
+            Some(f) => DesignSource::File {
+                path: super::document::relative_to_folder(Path::new(f), target),
+                design: self.design.clone(),
+            },
+            None => DesignSource::Inline(self.design.clone()),
+        };
+        Compare {
+            design,
+            ghost: self.ghost,
+            ratio: self.ratio,
+        }
+    }
+}
+
+impl AppState {
+    /// Design A's ring grid (the nodes B is evaluated on for the ratio map).
+    fn ring_grid(&self) -> TaskGrid {
+        TaskGrid::new(&self.design, RING_GRID)
+    }
+
+    /// Sets the comparison (`None` closes it). A new design B (or a moved task section of
+    /// A) is analysed on the compare worker; until its result arrives the ring shows A's
+    /// own map and [`Self::comparing`] says so.
+    pub fn set_compare(&mut self, spec: Option<CompareSpec>) {
+        let new_design =
+            spec.as_ref().map(|s| &s.design) != self.compare.as_ref().map(|s| &s.design);
+        self.compare = spec;
+        if new_design {
+            self.compare_rev += 1;
+            self.compare_result = None;
+            if let Some(s) = &self.compare {
+                let job = (s.design.clone(), self.ring_grid());
+                self.compare_worker.request(self.compare_rev, job);
+            }
+        }
+        self.refresh_ring();
+    }
+
+    /// Asks for B's analysis anew for the current design A (A's task section may have
+    /// moved under the ratio map's nodes).
+    pub(super) fn recompare(&mut self) {
+        if let Some(s) = &self.compare {
+            let job = (s.design.clone(), self.ring_grid());
+            if self
+                .compare_result
+                .as_ref()
+                .is_none_or(|c| c.ring.grid != job.1)
+            {
+                self.compare_rev += 1;
+                self.compare_result = None;
+                self.compare_worker.request(self.compare_rev, job);
+            }
+        }
+    }
+
+    /// Applies B's analysis when it arrives for the comparison still current.
+    pub(super) fn poll_compare(&mut self) {
+        if let Some(c) = self.compare_worker.poll(self.compare_rev) {
+            self.compare_result = Some(c);
+            self.refresh_ring();
+        }
+    }
+
+    /// B's analyses, once computed for the current comparison.
+    pub fn comparison(&self) -> Option<&Comparison> {
+        self.compare.as_ref()?;
+        self.compare_result.as_deref()
+    }
+
+    /// Whether B's analysis is still being computed.
+    pub fn comparing(&self) -> bool {
+        self.compare.is_some() && self.compare_result.is_none()
+    }
+
+    /// Design B at A's pose (θ0, ρ, z), or why B cannot reach it.
+    pub fn compare_config(&self) -> Option<Result<Configuration, KinematicsError>> {
+        let s = self.compare.as_ref()?;
+        Some(compare::same_pose(&s.design, &self.config.config))
+    }
+
+    /// Swaps A and B: B becomes the review's design (with its file), A the compared one;
+    /// the tolerance set and the pose stay.
+    pub fn swap_compare(&mut self) {
+        let Some(spec) = self.compare.clone() else {
+            return;
+        };
+        let old_a = self.design.clone();
+        let old_file = self
+            .review
+            .design_file
+            .as_ref()
+            .filter(|(_, d)| *d == old_a)
+            .map(|(p, _)| p.clone());
+        self.set_design(spec.design.clone());
+        self.review.design_file = spec.file.clone().map(|f| (f, spec.design.clone()));
+        self.set_compare(Some(CompareSpec {
+            design: old_a,
+            file: old_file,
+            ..spec
+        }));
+    }
+
+    /// Shows or hides B's ghost and the ratio map.
+    pub fn set_compare_view(&mut self, ghost: bool, ratio: bool) {
+        if let Some(s) = &mut self.compare {
+            s.ghost = ghost;
+            s.ratio = ratio;
+        }
+        self.refresh_ring();
+    }
+}
