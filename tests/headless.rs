@@ -631,3 +631,110 @@ fn a_review_snapshot_equals_the_equivalent_flags() {
     );
     assert_ne!(iso, by_review);
 }
+
+fn variant_b() -> Design {
+    Design::from_file(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/variant-b.toml"))
+        .unwrap()
+}
+
+#[test]
+fn golden_compare_ghost_and_ratio_map() {
+    let b = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/variant-b.toml");
+    compare_golden(
+        "compare-iso-alpha",
+        &snapshot_cli("compare-iso-alpha", &["--compare", b.to_str().unwrap()]),
+    );
+}
+
+#[test]
+fn the_ghost_is_drawn_where_design_b_differs() {
+    let a = mid_config();
+    let plain = scene(&a, FieldKind::Pose(PoseField::Alpha));
+    let b = variant_b();
+    let config_b = fullcircle::analysis::compare::same_pose(&b, &a).unwrap();
+    let ghosted = plain.clone().with_ghost(&b, &config_b);
+    // B's parts that coincide with A's (the fixed base) are left out.
+    assert!(!ghosted.ghost.is_empty() && ghosted.ghost.len() < plain.parts.len());
+    assert!(!ghosted.ghost.iter().any(|p| p.role == Role::Base));
+    let cam = camera(&plain);
+    let with = render(&ghosted, &cam, RenderOptions::default());
+    let without = render(&plain, &cam, RenderOptions::default());
+    // Where a part of B lies clear of A's parts (A's flat-id render shows no part there),
+    // the pixel turns towards the ghost colour (magenta: red and blue up against green).
+    let ids = render(&plain, &cam, flat());
+    let is_part = |x: u32, y: u32| {
+        let p = ids.get_pixel(x, y).0;
+        (0..plain.parts.len()).any(|i| p[..3] == id_color_srgb8(i))
+    };
+    let tint = |p: &Rgba<u8>| (p.0[0] as i32 + p.0[2] as i32) / 2 - p.0[1] as i32;
+    let mut checked = 0;
+    for part in &ghosted.ghost {
+        let centre = match part.shape {
+            fullcircle::scene::Shape::Cylinder { a, b, .. } => 0.5 * (a + b),
+            fullcircle::scene::Shape::Sphere { center, .. } => center,
+            fullcircle::scene::Shape::Cuboid { center, .. } => center,
+        };
+        let Some((x, y)) = cam.project(centre, SIZE.0, SIZE.1) else {
+            continue;
+        };
+        let (x, y) = (x.round() as u32, y.round() as u32);
+        if x >= SIZE.0
+            || y >= SIZE.1
+            || (x.saturating_sub(1)..=x + 1).any(|x| {
+                (y.saturating_sub(1)..=y + 1).any(|y| x >= SIZE.0 || y >= SIZE.1 || is_part(x, y))
+            })
+        {
+            continue;
+        }
+        checked += 1;
+        assert!(
+            tint(with.get_pixel(x, y)) > tint(without.get_pixel(x, y)) + 12,
+            "{} at ({x}, {y}): {:?} vs {:?}",
+            part.name,
+            with.get_pixel(x, y),
+            without.get_pixel(x, y)
+        );
+    }
+    assert!(checked >= 3, "only {checked} ghost parts clear of A's");
+    // The fixed base, identical in both designs, is not ghosted: most of its pixels (all
+    // but where a part of B passes in front) are exactly as without the ghost.
+    let base = plain
+        .parts
+        .iter()
+        .position(|p| p.role == Role::Base)
+        .unwrap();
+    let base_px = pixels_of(&ids, base);
+    let same = base_px
+        .iter()
+        .filter(|(x, y)| with.get_pixel(*x, *y) == without.get_pixel(*x, *y))
+        .count();
+    assert!(same as f64 > 0.5 * base_px.len() as f64);
+}
+
+#[test]
+fn a_compare_snapshot_of_an_unusable_file_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c.png");
+    let tol = dir.path().join("t.toml");
+    std::fs::write(&tol, "[sigma]\ndld12 = 1\n").unwrap();
+    for (file, says) in [
+        (dir.path().join("missing.toml"), "--compare"),
+        (tol, "a tolerance set, not a design"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+            .args([
+                "--headless",
+                "--snapshot",
+                out.to_str().unwrap(),
+                "--compare",
+            ])
+            .arg(&file)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success());
+        assert!(err.contains(says), "{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(!out.exists());
+    }
+}

@@ -457,7 +457,8 @@ impl FullCircleApp {
                 let notify = self.state.recompute_notify();
                 self.state = AppState::new(Design::embedded());
                 if let Some(n) = notify {
-                    self.state.recompute.set_notify(n);
+                    self.state.recompute.set_notify(n.clone());
+                    self.state.compare_worker.set_notify(n);
                 }
                 self.state.review.view_request = Some(View::Preset(ViewPreset::Iso));
                 self.chrome.history = History::new(self.state.document());
@@ -554,6 +555,7 @@ impl FullCircleApp {
         match result {
             Ok(d) => {
                 self.state.review.compare_message = Some(format!("comparing with {shown}"));
+                self.state.review.compare_path = shown;
                 let abs = super::document::absolute(path);
                 self.state
                     .set_compare(Some(super::compare::CompareSpec::new(d, Some(abs))));

@@ -185,10 +185,18 @@ impl eframe::App for FullCircleApp {
                     return;
                 };
                 let scene = self.state.scene();
-                let caption = crate::render::overlay::caption_lines(
+                let mut caption = crate::render::overlay::caption_lines(
                     &self.state.design,
                     &self.state.config.config,
                 );
+                if let (Some(spec), Some(at_pose)) =
+                    (&self.state.compare, self.state.compare_config())
+                {
+                    caption.push(crate::render::overlay::compare_caption(
+                        &spec.design,
+                        &at_pose,
+                    ));
+                }
                 let highlight: Vec<usize> = self
                     .state
                     .collisions
@@ -262,6 +270,7 @@ pub fn run(
     review: Option<(crate::review::Review, std::path::PathBuf)>,
     restore: bool,
     verbose: bool,
+    compare: Option<std::path::PathBuf>,
 ) -> anyhow::Result<()> {
     if let Some(why) = no_display() {
         anyhow::bail!("{why}; {HEADLESS_HINT}");
@@ -322,9 +331,14 @@ pub fn run(
                 (None, None) => {}
             }
             let ctx = cc.egui_ctx.clone();
-            app.state
-                .recompute
-                .set_notify(std::sync::Arc::new(move || ctx.request_repaint()));
+            let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
+                std::sync::Arc::new(move || ctx.request_repaint());
+            app.state.recompute.set_notify(notify.clone());
+            app.state.compare_worker.set_notify(notify);
+            // --compare opens design B beside the review's design (an unsaved edit).
+            if let Some(p) = &compare {
+                app.compare_with(p);
+            }
             app.verbose = verbose;
             if verbose {
                 eprintln!("adapter: {}", app.adapter);

@@ -55,19 +55,11 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
                 _ => RingField::compute(design, &kinds, view.field, &view.sigma),
             };
             let scene = Scene::new(design, &config, Some(field));
-            match compare::same_pose(&b, &config) {
-                Ok(cb) => {
-                    caption.push(format!("compared with design B '{}'", b.name));
-                    if c.ghost {
-                        scene.with_ghost(&b, &cb)
-                    } else {
-                        scene
-                    }
-                }
-                Err(e) => {
-                    caption.push(format!("design B '{}' cannot reach this pose: {e}", b.name));
-                    scene
-                }
+            let at_pose = compare::same_pose(&b, &config);
+            caption.push(fullcircle::render::overlay::compare_caption(&b, &at_pose));
+            match at_pose {
+                Ok(cb) if c.ghost => scene.with_ghost(&b, &cb),
+                _ => scene,
             }
         }
     };

@@ -105,7 +105,7 @@ pub fn run(cli: Cli) -> Result<()> {
         };
         // The last session's review is reopened unless a review or a design is given.
         let restore = cli.design.is_none();
-        return fullcircle::app::run(design, review, restore, cli.verbose);
+        return fullcircle::app::run(design, review, restore, cli.verbose, cli.compare.clone());
     };
     handle_interrupts();
     let report = match command {

@@ -234,3 +234,15 @@ pub fn caption_lines(
         format!("β = ({:.1}°, {:.1}°, {:.1}°)", beta[0], beta[1], beta[2]),
     ]
 }
+
+/// The caption line of a comparison: design B's name and whether it reaches the pose shown
+/// (`b_at_pose`: B's configuration there, or why there is none).
+pub fn compare_caption<E: std::fmt::Display>(
+    design_b: &crate::design::Design,
+    b_at_pose: &Result<crate::kinematics::Configuration, E>,
+) -> String {
+    match b_at_pose {
+        Ok(_) => format!("compared with design B '{}'", design_b.name),
+        Err(e) => format!("design B '{}' cannot reach this pose: {e}", design_b.name),
+    }
+}

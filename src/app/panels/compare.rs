@@ -41,7 +41,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
     }
     let Some(spec) = s.compare.clone() else {
         ui.label(
-            "No comparison. Open design B with File ▸ Compare with…, the buttons above, or drop \
+            "No comparison. Open design B with Compare with… in the File menu, the buttons above, or drop \
              a design file on this panel.",
         );
         return;
