@@ -250,7 +250,7 @@ fn the_compare_panel_shows_what_the_command_line_prints_for_b() {
     h.state_mut().tab = Tab::Sensitivity;
     h.run();
     assert!(h.query_by_label("largest differences B − A").is_some());
-    assert!(h.query_by_label_contains("■ B 'variant B'").is_some());
+    assert!(h.query_by_label("B 'variant B'").is_some());
 }
 
 #[derive(Debug)]
@@ -408,7 +408,7 @@ fn compare_panel_snapshot() {
     let mut app = FullCircleApp::new(Design::default(), None);
     app.tab = Tab::Compare;
     let mut h = Harness::builder()
-        .with_size(egui::vec2(460.0, 860.0))
+        .with_size(egui::vec2(460.0, 1000.0))
         .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
     fullcircle::app::style(&h.ctx);
     // A fixed path, so the snapshot does not depend on where the repository lies.
@@ -424,5 +424,12 @@ fn compare_panel_snapshot() {
     }
     h.run();
     let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
-    h.snapshot_options("panel-compare", &options);
+    let mut results = egui_kittest::SnapshotResults::new();
+    results.add(h.try_snapshot_options("panel-compare", &options));
+    // The Sensitivity panel with A's and B's bars in pairs.
+    h.state_mut().tab = Tab::Sensitivity;
+    h.run();
+    results.add(h.try_snapshot_options("panel-sensitivity-compare", &options));
+    results.extend_harness(&mut h);
+    results.unwrap();
 }

@@ -78,6 +78,14 @@ fn a_review_round_trips_through_its_file() {
                 s
             },
             from_tolerance_table: false,
+            compare: Some(fullcircle::review::Compare {
+                design: DesignSource::File {
+                    path: "designs/v3.toml".into(),
+                    design: other_design(),
+                },
+                ghost: false,
+                ratio: false,
+            }),
         },
         Review {
             name: "inline".into(),

@@ -16,6 +16,15 @@ use egui::RichText;
 pub const COLOR_A: egui::Color32 = egui::Color32::from_rgb(60, 110, 200);
 pub const COLOR_B: egui::Color32 = egui::Color32::from_rgb(199, 41, 179);
 
+/// A filled square of `color` followed by `text` (the fonts have no ■).
+pub fn swatch(ui: &mut egui::Ui, color: egui::Color32, text: &str) {
+    ui.horizontal(|ui| {
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+        ui.painter().rect_filled(rect, 2.0, color);
+        ui.label(text);
+    });
+}
+
 /// A ratio for the tables (— where undefined).
 pub fn ratio_text(r: Option<f64>) -> String {
     r.map(|r| format!("{r:.3}")).unwrap_or_else(|| "—".into())

@@ -2,7 +2,7 @@
 //! comparison, design A's and B's bars in pairs and the largest differences listed.
 
 use super::super::state::AppState;
-use super::compare::{COLOR_A, COLOR_B, ratio_text};
+use super::compare::{COLOR_A, COLOR_B, ratio_text, swatch};
 use crate::analysis::compare::ratio;
 use crate::error_model::sources::{self, N_POSITION, N_SOURCES};
 use egui::{Color32, RichText};
@@ -19,8 +19,8 @@ pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
     let other = s.comparison().map(|c| &c.indices);
     if let (Some(b), Some(spec)) = (other, s.compare.as_ref()) {
         ui.horizontal(|ui| {
-            ui.colored_label(COLOR_A, format!("■ A '{}'", s.design.name));
-            ui.colored_label(COLOR_B, format!("■ B '{}'", spec.design.name));
+            swatch(ui, COLOR_A, &format!("A '{}'", s.design.name));
+            swatch(ui, COLOR_B, &format!("B '{}'", spec.design.name));
         });
         if b.size != g.size || b.unreachable != g.unreachable {
             ui.small(format!(
