@@ -7,7 +7,6 @@ use super::super::document::ReviewRequest;
 use super::super::state::AppState;
 use super::{AMBER, GREEN, RED};
 use crate::analysis::compare::{self, ratio};
-use crate::analysis::sensitivity::N_KINDS;
 use crate::error_model::sources::{KINDS, kind_unit};
 use crate::scene::ring::Reach;
 use egui::RichText;
@@ -140,16 +139,16 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
             ui.strong("B/A");
             ui.strong("unit");
             ui.end_row();
-            for k in 0..N_KINDS {
+            for (k, kind) in KINDS.iter().enumerate() {
                 let (sa, sb) = (
                     opt_a.map(|o| o.evaluation.sigma[k]),
                     opt_b.map(|o| o.evaluation.sigma[k]),
                 );
                 let inert = s.analysis.problem.inert[k] || cmp.problem.inert[k];
                 ui.label(if inert {
-                    format!("{} (inert)", KINDS[k])
+                    format!("{kind} (inert)")
                 } else {
-                    KINDS[k].to_string()
+                    kind.to_string()
                 });
                 for v in [sa, sb] {
                     ui.monospace(v.map(|v| format!("{v:.4}")).unwrap_or_else(|| "—".into()));
