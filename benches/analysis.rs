@@ -3,7 +3,8 @@
 //! 351×201; GA (50×400) ≤ 200 ms, ≤ 1 s on 351×201; certified optimum (rows and solve)
 //! on 351×201 ≤ 0.1 s and on 1001×601 ≤ 1 s; Monte Carlo 2000 samples on 15×9 ≤ 2 s on
 //! 2 cores; contributions on 71×41 ≤ 10 ms; Monte Carlo 20 000 samples on 15×9 ≤ 3 s for
-//! every distribution.
+//! every distribution. Comparing two designs: the ratio map for a tolerance change on the
+//! 36×21 ring (live with the sliders) and design B's analyses (the compare worker).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fullcircle::analysis::allocation::{Problem, ga, optimum};
@@ -116,6 +117,21 @@ fn analysis(c: &mut Criterion) {
             )
             .unwrap()
         })
+    });
+    let b_design = {
+        let mut b = d.clone();
+        b.chain12.strut_length = 445.0;
+        b.platform.joint_spacing = 92.0;
+        b
+    };
+    let ring = fullcircle::scene::ring::RING_GRID;
+    let ka = KindGrid::compute(&d, ring);
+    let kb = KindGrid::compute_on(&b_design, ka.grid);
+    g.bench_function("compare_ratio_map_36x21", |b| {
+        b.iter(|| fullcircle::scene::RingField::ratio(&ka, &kb, PoseField::Alpha, black_box(&opt)))
+    });
+    g.bench_function("compare_design_b_analyses", |b| {
+        b.iter(|| fullcircle::analysis::compare::Comparison::new(black_box(&b_design), ka.grid))
     });
     g.finish();
 }
