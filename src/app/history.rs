@@ -28,6 +28,8 @@ pub struct Document {
     pub name: String,
     /// The compared design B and what is shown of it.
     pub compare: Option<super::compare::CompareSpec>,
+    /// The design file A came from (a swap exchanges it with B's).
+    pub design_file: Option<(String, Design)>,
 }
 
 impl Document {
@@ -73,6 +75,7 @@ impl AppState {
             current: self.review.current.clone(),
             name: self.review.name.clone(),
             compare: self.compare.clone(),
+            design_file: self.review.design_file.clone(),
         }
     }
 
@@ -96,6 +99,7 @@ impl AppState {
         if doc.compare != self.compare {
             self.set_compare(doc.compare.clone());
         }
+        self.review.design_file = doc.design_file.clone();
     }
 }
 
@@ -201,6 +205,7 @@ mod tests {
             current: None,
             name: "r".into(),
             compare: None,
+            design_file: None,
         }
     }
 
