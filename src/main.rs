@@ -59,6 +59,26 @@ pub struct Cli {
     /// the snapshot draws B as a ghost at the same pose and the ring as σ_B/σ_A.
     #[arg(long, value_name = "FILE")]
     pub compare: Option<PathBuf>,
+    /// Draw the 3σ position-error ellipsoid at P and the 3σ(δα) tilt cone about the spindle
+    /// (the snapshot), magnified --magnification times.
+    #[arg(long)]
+    pub ellipsoid: bool,
+    /// Magnification of the ellipsoid and the cone (µm drawn as µm × this).
+    #[arg(
+        long,
+        value_name = "X",
+        default_value_t = 1000.0,
+        allow_hyphen_values = true
+    )]
+    pub magnification: f64,
+    /// σ of the 33 position-only sources for the ellipsoid, µm or µrad.
+    #[arg(
+        long,
+        value_name = "UM",
+        default_value_t = 10.0,
+        allow_hyphen_values = true
+    )]
+    pub position_sigma: f64,
     /// Tolerances file for the map (default: the review's set, else the certified optimum).
     #[arg(long, value_name = "FILE")]
     pub tolerances: Option<PathBuf>,

@@ -218,6 +218,8 @@ fn the_compare_panel_shows_what_the_command_line_prints_for_b() {
     let cmp = s.comparison().unwrap();
     let opt = cmp.optimum.as_ref().unwrap();
     // The same numbers, to the last digit.
+    assert_eq!(alloc["kinds"].as_array().unwrap().len(), 9);
+    assert_eq!(sens["sources"].as_array().unwrap().len(), 48);
     assert_eq!(opt.evaluation.cost, alloc["cost"].as_f64().unwrap());
     for (k, kind) in alloc["kinds"].as_array().unwrap().iter().enumerate() {
         assert_eq!(opt.evaluation.sigma[k], kind["sigma"].as_f64().unwrap());
@@ -359,6 +361,71 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     assert_eq!(spec.design, variant());
     assert!(!spec.ghost && spec.ratio);
     assert_eq!(spec.file.as_deref(), Some(b_file.to_str().unwrap()));
+}
+
+#[test]
+fn a_review_as_design_b_is_saved_inline_and_reopens_after_a_swap() {
+    let dir = tempfile::tempdir().unwrap();
+    let other = dir.path().join("other-review.toml");
+    Review {
+        name: "other".into(),
+        design: DesignSource::Inline(variant()),
+        ..Review::default()
+    }
+    .write(&other)
+    .unwrap();
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.state.review.path = dir.path().join("review.toml").display().to_string();
+    let mut h = harness(app);
+    h.state_mut().compare_with(&other);
+    wait_for_b(&mut h);
+    let spec = h.state().state.compare.clone().unwrap();
+    assert_eq!(spec.design, variant());
+    // The review file is no design file: B goes in inline.
+    assert!(spec.file.is_none());
+    for swap in [false, true] {
+        if swap {
+            h.state_mut().state.swap_compare();
+            wait_for_b(&mut h);
+        }
+        h.state_mut().chrome.has_file = true;
+        h.state_mut().save();
+        let path = dir.path().join("review.toml");
+        let reopened = Review::read(&path).unwrap();
+        let (a, b) = if swap {
+            (variant(), Design::default())
+        } else {
+            (Design::default(), variant())
+        };
+        assert_eq!(reopened.design.design(), a);
+        assert_eq!(reopened.compare.unwrap().design.design(), b);
+    }
+}
+
+#[test]
+fn where_b_cannot_reach_the_pose_the_panel_and_caption_say_so_and_no_ghost_is_drawn() {
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = Tab::Compare;
+    let mut h = harness(app);
+    // A far pose of A that the short design cannot reach.
+    h.state_mut()
+        .state
+        .config
+        .set_pose(&Design::default(), [30.0, 645.0, 195.0]);
+    h.state_mut()
+        .state
+        .set_compare(Some(CompareSpec::new(short_reach(), None)));
+    wait_for_b(&mut h);
+    let s = &h.state().state;
+    assert!(matches!(s.compare_config(), Some(Err(_))));
+    assert!(s.scene().ghost.is_empty());
+    assert!(
+        h.query_by_label_contains("B cannot reach this pose")
+            .is_some()
+    );
+    let at = s.compare_config().unwrap();
+    let line = fullcircle::render::overlay::compare_caption(&short_reach(), &at);
+    assert!(line.contains("cannot reach this pose"), "{line}");
 }
 
 #[test]

@@ -40,11 +40,10 @@ pub struct Contributions {
     pub reachable: usize,
 }
 
-/// What one node gives.
+/// What one node gives for kind σ: `M^α_pk σ_k²`, `M^φ_pk σ_k²` and the two stacks.
 struct Node {
     rho: f64,
     z: f64,
-    /// `M^α_pk σ_k²`, `M^φ_pk σ_k²`.
     alpha: [f64; N_KINDS],
     phi: [f64; N_KINDS],
     stack_alpha: f64,
@@ -52,7 +51,7 @@ struct Node {
 }
 
 /// The kind of each orientation source (`None` for `c1_z`, `c2_z`).
-fn kind_of_source() -> [Option<usize>; N_ORIENTATION] {
+pub(crate) fn kind_of_source() -> [Option<usize>; N_ORIENTATION] {
     let mut out = [None; N_ORIENTATION];
     for (k, members) in KIND_MEMBERS.iter().enumerate() {
         for &m in *members {
@@ -62,33 +61,101 @@ fn kind_of_source() -> [Option<usize>; N_ORIENTATION] {
     out
 }
 
-fn node(
-    design: &Design,
-    rho: f64,
-    z: f64,
-    s2: &[f64; N_KINDS],
-    t: &[f64; N_KINDS],
-) -> Option<Node> {
-    let maps = TaskGrid::orientation_maps(design, rho, z)?;
-    let kinds = kind_of_source();
-    let mut n = Node {
-        rho,
-        z,
-        alpha: [0.0; N_KINDS],
-        phi: [0.0; N_KINDS],
-        stack_alpha: 0.0,
-        stack_phi: 0.0,
-    };
-    for (s, kind) in kinds.iter().enumerate() {
-        let Some(k) = *kind else { continue };
-        let c = maps.orientation.column(s);
-        let a2 = c[0] * c[0] + c[1] * c[1];
-        n.alpha[k] += a2 * s2[k];
-        n.phi[k] += c[2] * c[2] * s2[k];
-        n.stack_alpha += a2.sqrt() * t[k];
-        n.stack_phi += c[2].abs() * t[k];
+/// One node's per-kind sums, independent of σ: `M^α_pk = Σ_{s∈k} (J_r,s² + J_t,s²)`,
+/// `M^φ_pk = Σ_{s∈k} J_z,s²` and the stacks' coefficients `L^α_pk = Σ_{s∈k} μ_α,s`,
+/// `L^φ_pk = Σ_{s∈k} |J_z,s|`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeSums {
+    pub rho: f64,
+    pub z: f64,
+    pub m_alpha: [f64; N_KINDS],
+    pub m_phi: [f64; N_KINDS],
+    pub l_alpha: [f64; N_KINDS],
+    pub l_phi: [f64; N_KINDS],
+}
+
+impl NodeSums {
+    /// The sums at one `(ρ, z)`; `None` where unreachable or singular.
+    pub fn at(design: &Design, rho: f64, z: f64) -> Option<Self> {
+        let maps = TaskGrid::orientation_maps(design, rho, z)?;
+        let mut n = Self {
+            rho,
+            z,
+            m_alpha: [0.0; N_KINDS],
+            m_phi: [0.0; N_KINDS],
+            l_alpha: [0.0; N_KINDS],
+            l_phi: [0.0; N_KINDS],
+        };
+        for (s, kind) in kind_of_source().iter().enumerate() {
+            let Some(k) = *kind else { continue };
+            let c = maps.orientation.column(s);
+            let a2 = c[0] * c[0] + c[1] * c[1];
+            n.m_alpha[k] += a2;
+            n.m_phi[k] += c[2] * c[2];
+            n.l_alpha[k] += a2.sqrt();
+            n.l_phi[k] += c[2].abs();
+        }
+        Some(n)
     }
-    Some(n)
+
+    fn node(&self, s2: &[f64; N_KINDS], t: &[f64; N_KINDS]) -> Node {
+        let dot =
+            |a: &[f64; N_KINDS], b: &[f64; N_KINDS]| a.iter().zip(b).map(|(x, y)| x * y).sum();
+        Node {
+            rho: self.rho,
+            z: self.z,
+            alpha: std::array::from_fn(|k| self.m_alpha[k] * s2[k]),
+            phi: std::array::from_fn(|k| self.m_phi[k] * s2[k]),
+            stack_alpha: dot(&self.l_alpha, t),
+            stack_phi: dot(&self.l_phi, t),
+        }
+    }
+}
+
+/// The per-kind sums at every reachable node of a grid, computed once per design, so the
+/// contributions for any σ are a few multiply-adds per node (live with the sliders).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContributionGrid {
+    pub size: GridSize,
+    pub nodes: Vec<NodeSums>,
+}
+
+impl ContributionGrid {
+    /// The sums over `design`'s task section on a grid of `size`, in parallel.
+    pub fn compute(design: &Design, size: GridSize) -> Self {
+        let grid = TaskGrid::new(design, size);
+        let nodes = (0..size.nodes())
+            .into_par_iter()
+            .with_min_len(64)
+            .filter_map(|k| {
+                let (rho, z) = grid.point(k);
+                NodeSums::at(design, rho, z)
+            })
+            .collect();
+        Self { size, nodes }
+    }
+
+    /// The contributions for kind σ (µm/µrad) with drawing tolerances `T = 3·cp·σ`; `None`
+    /// when no node is reachable.
+    pub fn evaluate(&self, sigma: &[f64; N_KINDS], cp: f64) -> Option<Contributions> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let s2 = sigma.map(|s| s * s);
+        let t = sigma.map(|s| 3.0 * cp * s);
+        let nodes: Vec<Node> = self.nodes.iter().map(|n| n.node(&s2, &t)).collect();
+        let max = |f: &dyn Fn(&Node) -> f64| nodes.iter().map(f).fold(0.0, f64::max);
+        Some(Contributions {
+            size: self.size,
+            alpha: shares(&nodes, |n| &n.alpha),
+            phi: shares(&nodes, |n| &n.phi),
+            worst_case_alpha: max(&|n| n.stack_alpha),
+            worst_case_phi: max(&|n| n.stack_phi),
+            rss3_alpha: max(&|n| 3.0 * n.alpha.iter().sum::<f64>().sqrt()),
+            rss3_phi: max(&|n| 3.0 * n.phi.iter().sum::<f64>().sqrt()),
+            reachable: nodes.len(),
+        })
+    }
 }
 
 fn shares(nodes: &[Node], pick: impl Fn(&Node) -> &[f64; N_KINDS]) -> Shares {
@@ -118,38 +185,15 @@ fn shares(nodes: &[Node], pick: impl Fn(&Node) -> &[f64; N_KINDS]) -> Shares {
 
 impl Contributions {
     /// The contributions of kind σ (µm/µrad) with drawing tolerances `T = 3·cp·σ` over a
-    /// grid; `None` when no node is reachable.
+    /// grid; `None` when no node is reachable. ([`ContributionGrid`] keeps the per-design
+    /// part for repeated σ.)
     pub fn compute(
         design: &Design,
         size: GridSize,
         sigma: &[f64; N_KINDS],
         cp: f64,
     ) -> Option<Self> {
-        let grid = TaskGrid::new(design, size);
-        let s2 = sigma.map(|s| s * s);
-        let t = sigma.map(|s| 3.0 * cp * s);
-        let nodes: Vec<Node> = (0..size.nodes())
-            .into_par_iter()
-            .with_min_len(64)
-            .filter_map(|k| {
-                let (rho, z) = grid.point(k);
-                node(design, rho, z, &s2, &t)
-            })
-            .collect();
-        if nodes.is_empty() {
-            return None;
-        }
-        let max = |f: &dyn Fn(&Node) -> f64| nodes.iter().map(f).fold(0.0, f64::max);
-        Some(Self {
-            size,
-            alpha: shares(&nodes, |n| &n.alpha),
-            phi: shares(&nodes, |n| &n.phi),
-            worst_case_alpha: max(&|n| n.stack_alpha),
-            worst_case_phi: max(&|n| n.stack_phi),
-            rss3_alpha: max(&|n| 3.0 * n.alpha.iter().sum::<f64>().sqrt()),
-            rss3_phi: max(&|n| 3.0 * n.phi.iter().sum::<f64>().sqrt()),
-            reachable: nodes.len(),
-        })
+        ContributionGrid::compute(design, size).evaluate(sigma, cp)
     }
 }
 
@@ -208,6 +252,52 @@ impl PositionEllipsoid {
             covariance_local_um2: local,
             axes_um: order.map(|i| 3.0 * eig.eigenvalues[i].max(0.0).sqrt()),
             directions: order.map(|i| eig.eigenvectors.column(i).into_owned()),
+        }
+    }
+}
+
+/// The pose error at one configuration for a tolerance set (docs/model.md §7): the 3σ
+/// position ellipsoid and the first-order σ of the tilt and the spin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ErrorAt {
+    pub ellipsoid: PositionEllipsoid,
+    /// `σ(δα) = √Σ_s (J_r,s² + J_t,s²) σ_k(s)²`, µrad (orientation sources of a kind).
+    pub tilt_sigma_urad: f64,
+    /// `σ(δφ) = √Σ_s J_z,s² σ_k(s)²`, µrad.
+    pub spin_sigma_urad: f64,
+}
+
+impl ErrorAt {
+    /// At `config` for kind σ and the position-only σ (µm or µrad).
+    pub fn of(
+        design: &Design,
+        config: &crate::kinematics::Configuration,
+        sigma: &[f64; N_KINDS],
+        position_sigma: f64,
+    ) -> Result<Self, crate::error_model::FirstOrderError> {
+        let maps = crate::error_model::ErrorMaps::new(design, config)?;
+        Ok(Self::of_maps(&maps, &config.frame, sigma, position_sigma))
+    }
+
+    /// The same from maps already computed at a configuration with local frame `frame`.
+    pub fn of_maps(
+        maps: &crate::error_model::ErrorMaps,
+        frame: &crate::kinematics::LocalFrame,
+        sigma: &[f64; N_KINDS],
+        position_sigma: f64,
+    ) -> Self {
+        let (mut a2, mut p2) = (0.0, 0.0);
+        for (s, kind) in kind_of_source().iter().enumerate() {
+            let Some(k) = *kind else { continue };
+            let c = maps.orientation.column(s);
+            let s2 = sigma[k] * sigma[k];
+            a2 += (c[0] * c[0] + c[1] * c[1]) * s2;
+            p2 += c[2] * c[2] * s2;
+        }
+        Self {
+            ellipsoid: PositionEllipsoid::of(maps, frame, sigma, position_sigma),
+            tilt_sigma_urad: a2.sqrt(),
+            spin_sigma_urad: p2.sqrt(),
         }
     }
 }

@@ -109,6 +109,107 @@ pub struct MonteCarloResult {
     pub yield_mean: f64,
     /// `10⁶ × (1 − yield_mean)`.
     pub ppm_out: f64,
+    /// The yield of every node of the grid (ρ-major; `None` where unreachable).
+    pub yield_nodes: Vec<Option<f64>>,
+    /// `|δα|` at the node of largest first-order σ(δα), and `θ_z` at the node of largest
+    /// σ(δφ), binned, with the first-order density.
+    pub histogram_alpha: Histogram,
+    pub histogram_phi: Histogram,
+}
+
+/// Bins of a histogram.
+pub const HISTOGRAM_BINS: usize = 60;
+
+/// One node's samples of `|δα|` (over `[0, 5σ]`) or `θ_z` (over `[−5σ, 5σ]`), σ the
+/// first-order standard deviation there, with the first-order (normal) density.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Histogram {
+    pub rho_mm: f64,
+    pub z_mm: f64,
+    /// First-order σ(δα) or σ(δφ) at the node, µrad.
+    pub sigma: f64,
+    /// The bins span `[lo, hi]`, µrad.
+    pub lo: f64,
+    pub hi: f64,
+    pub counts: Vec<u64>,
+    /// Samples below `lo` and above `hi`.
+    pub below: u64,
+    pub above: u64,
+    /// The first-order density (per µrad) at each bin's centre: for `|δα|` that of the
+    /// norm of the bivariate normal `(θ_r, θ_t)` (docs/model.md §8), for `θ_z` the normal.
+    pub density: Vec<f64>,
+}
+
+impl Histogram {
+    fn new(rho_mm: f64, z_mm: f64, sigma: f64, signed: bool) -> Self {
+        let (lo, hi) = if signed {
+            (-5.0 * sigma, 5.0 * sigma)
+        } else {
+            (0.0, 5.0 * sigma)
+        };
+        Self {
+            rho_mm,
+            z_mm,
+            sigma,
+            lo,
+            hi,
+            counts: vec![0; HISTOGRAM_BINS],
+            below: 0,
+            above: 0,
+            density: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, v: f64) {
+        let w = (self.hi - self.lo) / HISTOGRAM_BINS as f64;
+        if !(w > 0.0) || v < self.lo {
+            self.below += 1;
+        } else if v > self.hi {
+            self.above += 1;
+        } else {
+            let i = (((v - self.lo) / w) as usize).min(HISTOGRAM_BINS - 1);
+            self.counts[i] += 1;
+        }
+    }
+
+    /// The centre of bin `i`, µrad.
+    pub fn centre(&self, i: usize) -> f64 {
+        let w = (self.hi - self.lo) / HISTOGRAM_BINS as f64;
+        self.lo + (i as f64 + 0.5) * w
+    }
+
+    /// The bin width, µrad.
+    pub fn width(&self) -> f64 {
+        (self.hi - self.lo) / HISTOGRAM_BINS as f64
+    }
+}
+
+/// The density of `|x|` for `x ~ N(0, C)` in the plane: `f(r) = r/(2π√det C) ∫₀^{2π}
+/// exp(−r² uᵀC⁻¹u / 2) dφ`, `u = (cos φ, sin φ)` (the trapezoid rule over a period,
+/// exponentially accurate). `c = [c_rr, c_rt, c_tt]`.
+pub fn norm_density_2d(c: [f64; 3], r: f64) -> f64 {
+    let det = c[0] * c[2] - c[1] * c[1];
+    if !(det > 0.0) || r < 0.0 {
+        return 0.0;
+    }
+    let (i00, i01, i11) = (c[2] / det, -c[1] / det, c[0] / det);
+    let steps = 256;
+    let mut sum = 0.0;
+    for j in 0..steps {
+        let phi = std::f64::consts::TAU * j as f64 / steps as f64;
+        let (u, v) = (phi.cos(), phi.sin());
+        let q = i00 * u * u + 2.0 * i01 * u * v + i11 * v * v;
+        sum += (-0.5 * r * r * q).exp();
+    }
+    r / (std::f64::consts::TAU * det.sqrt()) * sum * std::f64::consts::TAU / steps as f64
+}
+
+/// The normal density of standard deviation `s` at `x`.
+pub fn normal_density(s: f64, x: f64) -> f64 {
+    if !(s > 0.0) {
+        return 0.0;
+    }
+    (-0.5 * (x / s).powi(2)).exp() / (s * (std::f64::consts::TAU).sqrt())
 }
 
 /// Realises sample `n`'s draw on primitives (every kind normal, no shift).
@@ -258,6 +359,9 @@ struct NodeStats {
     phi: TopK,
     /// The first sample whose exact solve failed here.
     failed: Option<(usize, ExactError)>,
+    /// The histograms kept at this node (the worst nodes only).
+    hist_alpha: Option<Histogram>,
+    hist_phi: Option<Histogram>,
 }
 
 /// Runs the check for kind standard deviations `sigma`. `progress` receives the number of
@@ -288,24 +392,58 @@ pub fn run(
         });
     }
     let grid = TaskGrid::new(design, settings.grid);
-    let nodes: Vec<_> = (0..settings.grid.nodes())
+    let indexed: Vec<_> = (0..settings.grid.nodes())
         .into_par_iter()
         .filter_map(|k| {
             let (rho, z) = grid.point(k);
-            TaskGrid::evaluate(design, rho, z).ok().map(|r| (rho, z, r))
+            TaskGrid::evaluate(design, rho, z)
+                .ok()
+                .map(|r| (k, (rho, z, r)))
         })
         .collect();
-    if nodes.is_empty() {
+    if indexed.is_empty() {
         return Err(MonteCarloError::NoReachableNode);
     }
+    let (grid_index, nodes): (Vec<usize>, Vec<_>) = indexed.into_iter().unzip();
+    // First-order (θ_r, θ_t) covariance and σ(δφ)² per node, for the worst nodes and the
+    // histograms' densities.
+    let kinds_of = super::contributions::kind_of_source();
+    let first_order = |maps: &crate::error_model::ErrorMaps| {
+        let mut c = [0.0; 4];
+        for (src, kind) in kinds_of.iter().enumerate() {
+            let Some(kind) = *kind else { continue };
+            let s2 = sigma[kind] * sigma[kind];
+            let j = maps.orientation.column(src);
+            c[0] += j[0] * j[0] * s2;
+            c[1] += j[0] * j[1] * s2;
+            c[2] += j[1] * j[1] * s2;
+            c[3] += j[2] * j[2] * s2;
+        }
+        c
+    };
+    let moments: Vec<[f64; 4]> = nodes.iter().map(|(_, _, (_, m))| first_order(m)).collect();
+    let argmax = |f: &dyn Fn(&[f64; 4]) -> f64| {
+        (0..moments.len())
+            .max_by(|a, b| f(&moments[*a]).total_cmp(&f(&moments[*b])))
+            .unwrap_or(0)
+    };
+    let worst_alpha = argmax(&|c| c[0] + c[2]);
+    let worst_phi = argmax(&|c| c[3]);
     let k = top_count(n, QUANTILE);
     let mut stats: Vec<NodeStats> = (0..nodes.len())
-        .map(|_| NodeStats {
-            sums: [0.0; 4],
-            good: 0,
-            alpha: TopK::new(k),
-            phi: TopK::new(k),
-            failed: None,
+        .map(|p| {
+            let (rho, z, _) = &nodes[p];
+            let c = &moments[p];
+            NodeStats {
+                sums: [0.0; 4],
+                good: 0,
+                alpha: TopK::new(k),
+                phi: TopK::new(k),
+                failed: None,
+                hist_alpha: (p == worst_alpha)
+                    .then(|| Histogram::new(*rho, *z, (c[0] + c[2]).sqrt(), false)),
+                hist_phi: (p == worst_phi).then(|| Histogram::new(*rho, *z, c[3].sqrt(), true)),
+            }
         })
         .collect();
     let limit_alpha = 3.0 * design.allocation.sigma_alpha_max_urad;
@@ -360,6 +498,12 @@ pub fn run(
                     st.sums[3] += lin.norm_squared();
                     st.alpha.push(a2.sqrt());
                     st.phi.push(p2.sqrt());
+                    if let Some(h) = &mut st.hist_alpha {
+                        h.push(a2.sqrt());
+                    }
+                    if let Some(h) = &mut st.hist_phi {
+                        h.push(t.z);
+                    }
                     if a2.sqrt() <= limit_alpha && p2.sqrt() <= limit_phi {
                         st.good += 1;
                     }
@@ -405,7 +549,26 @@ pub fn run(
         yield_worst: 1.0,
         yield_mean: 0.0,
         ppm_out: 0.0,
+        yield_nodes: vec![None; settings.grid.nodes()],
+        histogram_alpha: Histogram::new(0.0, 0.0, 0.0, false),
+        histogram_phi: Histogram::new(0.0, 0.0, 0.0, true),
     };
+    for (p, st) in stats.iter_mut().enumerate() {
+        result.yield_nodes[grid_index[p]] = Some(st.good as f64 / n as f64);
+        let c = moments[p];
+        if let Some(mut h) = st.hist_alpha.take() {
+            h.density = (0..HISTOGRAM_BINS)
+                .map(|i| norm_density_2d([c[0], c[1], c[2]], h.centre(i)))
+                .collect();
+            result.histogram_alpha = h;
+        }
+        if let Some(mut h) = st.hist_phi.take() {
+            h.density = (0..HISTOGRAM_BINS)
+                .map(|i| normal_density(h.sigma, h.centre(i)))
+                .collect();
+            result.histogram_phi = h;
+        }
+    }
     for st in &stats {
         let [sa, sp, dev, lin] = st.sums;
         let r = &mut result;

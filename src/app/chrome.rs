@@ -56,6 +56,8 @@ pub struct Chrome {
     pub stored: Option<super::history::Document>,
     /// An action that waits for a Save As the prompt started.
     pub after_save: Option<Pending>,
+    /// Where the side panel was last drawn (drops onto it).
+    pub side_rect: Option<egui::Rect>,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the
@@ -77,6 +79,7 @@ impl Chrome {
             frame_request: false,
             stored: None,
             after_save: None,
+            side_rect: None,
         }
     }
 }
@@ -109,12 +112,13 @@ impl FullCircleApp {
         egui::Panel::top("menu")
             .frame(egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 4)))
             .show(ui, |ui| self.menu_bar(ui));
-        egui::Panel::left("side")
+        let side = egui::Panel::left("side")
             .frame(egui::Frame::NONE.inner_margin(egui::Margin::same(8)))
             .default_size(440.0)
             .min_size(380.0)
             .resizable(true)
             .show(ui, |ui| self.side(ui));
+        self.chrome.side_rect = Some(side.response.rect);
         let ctx = ui.ctx().clone();
         match self.state.review.request.take() {
             Some(super::document::ReviewRequest::Save) => {
@@ -532,20 +536,23 @@ impl FullCircleApp {
         let result = std::fs::read_to_string(path)
             .map_err(|e| format!("'{shown}': {e}"))
             .and_then(|text| {
+                // A design file is kept as B's file; a review's design goes in inline (the
+                // review file is no design file to refer to).
                 match review::classify(&text).map_err(|e| format!("'{shown}': {e}"))? {
                     FileKind::Design => Design::from_toml_str(&text)
+                        .map(|d| (d, true))
                         .map_err(|e| format!("design file '{shown}': {e}")),
                     FileKind::Review => Review::read(path)
-                        .map(|r| r.design.design())
+                        .map(|r| (r.design.design(), false))
                         .map_err(|e| e.to_string()),
                     FileKind::Tolerances => Err(format!(
                         "'{shown}' is a tolerance set; compare with a design or a review"
                     )),
                 }
             })
-            .and_then(|d| {
+            .and_then(|(d, is_file)| {
                 if review::reaches_task_section(&d) {
-                    Ok(d)
+                    Ok((d, is_file))
                 } else {
                     Err(format!(
                         "design file '{shown}': no node of its task section is reachable"
@@ -553,12 +560,12 @@ impl FullCircleApp {
                 }
             });
         match result {
-            Ok(d) => {
+            Ok((d, is_file)) => {
                 self.state.review.compare_message = Some(format!("comparing with {shown}"));
                 self.state.review.compare_path = shown;
-                let abs = super::document::absolute(path);
+                let file = is_file.then(|| super::document::absolute(path));
                 self.state
-                    .set_compare(Some(super::compare::CompareSpec::new(d, Some(abs))));
+                    .set_compare(Some(super::compare::CompareSpec::new(d, file)));
                 self.tab = Tab::Compare;
             }
             Err(e) => self.state.review.compare_message = Some(e),
@@ -573,7 +580,11 @@ impl FullCircleApp {
                 .filter_map(|f| f.path.clone())
                 .collect()
         });
-        let to_compare = self.tab == Tab::Compare;
+        // Onto the Compare panel: the Compare tab shown and the pointer over the side panel
+        // (where the window reports it during the drag).
+        let pointer = ctx.input(|i| i.pointer.hover_pos());
+        let to_compare = self.tab == Tab::Compare
+            && pointer.is_none_or(|p| self.chrome.side_rect.is_none_or(|r| r.contains(p)));
         if let Some(p) = hovered.first() {
             let what = if to_compare {
                 compare_drop_label(p)

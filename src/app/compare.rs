@@ -86,8 +86,10 @@ impl AppState {
         if new_design {
             self.compare_rev += 1;
             self.compare_result = None;
+            self.compare_grid = None;
             if let Some(s) = &self.compare {
                 let job = (s.design.clone(), self.ring_grid());
+                self.compare_grid = Some(job.1);
                 self.compare_worker.request(self.compare_rev, job);
             }
         }
@@ -97,15 +99,14 @@ impl AppState {
     /// Asks for B's analysis anew for the current design A (A's task section may have
     /// moved under the ratio map's nodes).
     pub(super) fn recompare(&mut self) {
+        // Asked again only when A's ring grid moved from the one last asked for (a request
+        // for the same grid still computing is left to finish).
         if let Some(s) = &self.compare {
             let job = (s.design.clone(), self.ring_grid());
-            if self
-                .compare_result
-                .as_ref()
-                .is_none_or(|c| c.ring.grid != job.1)
-            {
+            if self.compare_grid != Some(job.1) {
                 self.compare_rev += 1;
                 self.compare_result = None;
+                self.compare_grid = Some(job.1);
                 self.compare_worker.request(self.compare_rev, job);
             }
         }

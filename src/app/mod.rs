@@ -221,14 +221,10 @@ impl eframe::App for FullCircleApp {
                             "drag: orbit · right-drag: pan · wheel: zoom · double-click: frame",
                         );
                     });
-                    vp.show(ui, &scene, caption, &highlight);
+                    vp.show(ui, &scene, caption.clone(), &highlight);
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.pending_png.take() {
-                        let caption = crate::render::overlay::caption_lines(
-                            &self.state.design,
-                            &self.state.config.config,
-                        );
                         self.state.export_message =
                             Some(match vp.read_back(&render_state, caption) {
                                 Ok(img) => {
@@ -314,6 +310,12 @@ pub fn run(
                 None => AppState::new(design),
             };
             let mut app = FullCircleApp::with_state(state, cc.wgpu_render_state.as_ref());
+            // The workers' repaint callback, before anything restored asks them for work.
+            let ctx = cc.egui_ctx.clone();
+            let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
+                std::sync::Arc::new(move || ctx.request_repaint());
+            app.state.recompute.set_notify(notify.clone());
+            app.state.compare_worker.set_notify(notify);
             match (&review, cc.storage) {
                 // --review overrides what the last session left.
                 (Some((_, path)), storage) => {
@@ -330,11 +332,6 @@ pub fn run(
                 (None, Some(s)) => app.restore_recent(s),
                 (None, None) => {}
             }
-            let ctx = cc.egui_ctx.clone();
-            let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
-                std::sync::Arc::new(move || ctx.request_repaint());
-            app.state.recompute.set_notify(notify.clone());
-            app.state.compare_worker.set_notify(notify);
             // --compare opens design B beside the review's design (an unsaved edit).
             if let Some(p) = &compare {
                 app.compare_with(p);

@@ -283,6 +283,8 @@ pub struct AppState {
     pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
     /// The worker computing B's analyses.
     pub compare_worker: super::recompute::CompareWorker,
+    /// A's ring grid B's analyses were last asked for.
+    pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
 }
 
 impl AppState {
@@ -326,6 +328,7 @@ impl AppState {
             compare_rev: 0,
             compare_result: None,
             compare_worker: Default::default(),
+            compare_grid: None,
         };
         s.refresh_collisions();
         s
@@ -350,28 +353,22 @@ impl AppState {
         self.refresh_ring();
     }
 
+    /// The ring's field: with a comparison whose ratio is shown and B's analysis in for
+    /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
     pub(super) fn refresh_ring(&mut self) {
-        self.ring = match self.ratio_of() {
-            Some((b, f)) => RingField::ratio(&self.analysis.ring_kinds, &b.ring, f, &self.sigma),
-            None => RingField::compute(
-                &self.design,
-                &self.analysis.ring_kinds,
-                self.field,
-                &self.sigma,
-            ),
-        };
-    }
-
-    /// B's sensitivities and the pose field whose ratio the ring shows, when it shows one:
-    /// a comparison with the ratio on, B's analysis in for A's current ring grid, and a
-    /// pose-field map (a source map shows A's own).
-    fn ratio_of(&self) -> Option<(&crate::analysis::compare::Comparison, PoseField)> {
-        self.compare.as_ref().filter(|s| s.ratio)?;
-        let b = self.compare_result.as_deref()?;
-        let FieldKind::Ratio(f) = self.field.ratio()? else {
-            return None;
-        };
-        (b.ring.grid == self.analysis.ring_kinds.grid).then_some((b, f))
+        let b = self
+            .compare
+            .as_ref()
+            .filter(|s| s.ratio)
+            .and(self.compare_result.as_deref())
+            .map(|c| &c.ring);
+        self.ring = RingField::for_view(
+            &self.design,
+            &self.analysis.ring_kinds,
+            b,
+            self.field,
+            &self.sigma,
+        );
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.

@@ -5,7 +5,7 @@ use fullcircle::analysis::compare;
 use fullcircle::analysis::sensitivity::KindGrid;
 use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
 use fullcircle::review::Resolved;
-use fullcircle::scene::{FieldKind, RingField, Scene};
+use fullcircle::scene::{RingField, Scene};
 use std::path::Path;
 use std::time::Instant;
 
@@ -16,6 +16,8 @@ pub struct SnapshotArgs<'a> {
     pub out: &'a Path,
     pub size: &'a str,
     pub verbose: bool,
+    /// Draw the error ellipsoid and tilt cone: the position-only σ and the magnification.
+    pub ellipsoid: Option<(f64, f64)>,
 }
 
 /// Renders the resolved review's scene (its design, configuration, field, tolerance set
@@ -47,13 +49,9 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         Some(c) => {
             // Design B on A's ring nodes; the ring shows σ_B/σ_A of the map's pose field.
             let b = c.design.design();
-            let field = match view.field.ratio().filter(|_| c.ratio) {
-                Some(FieldKind::Ratio(f)) => {
-                    let kinds_b = KindGrid::compute_on(&b, kinds.grid);
-                    RingField::ratio(&kinds, &kinds_b, f, &view.sigma)
-                }
-                _ => RingField::compute(design, &kinds, view.field, &view.sigma),
-            };
+            let kinds_b = c.ratio.then(|| KindGrid::compute_on(&b, kinds.grid));
+            let field =
+                RingField::for_view(design, &kinds, kinds_b.as_ref(), view.field, &view.sigma);
             let scene = Scene::new(design, &config, Some(field));
             let at_pose = compare::same_pose(&b, &config);
             caption.push(fullcircle::render::overlay::compare_caption(&b, &at_pose));
@@ -62,6 +60,19 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
                 _ => scene,
             }
         }
+    };
+    let scene = match args.ellipsoid {
+        Some((position_sigma, magnification)) => {
+            let error = fullcircle::analysis::contributions::ErrorAt::of(
+                design,
+                &config,
+                &view.sigma,
+                position_sigma,
+            )
+            .map_err(|e| anyhow::anyhow!("--ellipsoid: the error maps at this pose: {e}"))?;
+            scene.with_error_glyphs(&error, magnification)
+        }
+        None => scene,
     };
     let camera = view
         .view

@@ -77,12 +77,30 @@ pub fn run(cli: Cli) -> Result<()> {
             bail!("--headless needs --snapshot FILE.png");
         };
         let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
+        let ellipsoid = if cli.ellipsoid {
+            if !(cli.magnification.is_finite() && cli.magnification > 0.0) {
+                bail!(
+                    "--magnification {}: must be a positive number",
+                    cli.magnification
+                );
+            }
+            if !(cli.position_sigma.is_finite() && cli.position_sigma >= 0.0) {
+                bail!(
+                    "--position-sigma {}: must be a number ≥ 0",
+                    cli.position_sigma
+                );
+            }
+            Some((cli.position_sigma, cli.magnification))
+        } else {
+            None
+        };
         return headless::snapshot(
             &view,
             headless::SnapshotArgs {
                 out,
                 size: cli.size.as_deref().unwrap_or("1280x800"),
                 verbose: cli.verbose,
+                ellipsoid,
             },
         );
     }
@@ -105,6 +123,10 @@ pub fn run(cli: Cli) -> Result<()> {
         };
         // The last session's review is reopened unless a review or a design is given.
         let restore = cli.design.is_none();
+        // A --compare file that cannot be design B is refused before the window opens.
+        if let Some(p) = cli.compare.as_deref() {
+            compare_design(p)?;
+        }
         return fullcircle::app::run(design, review, restore, cli.verbose, cli.compare.clone());
     };
     handle_interrupts();

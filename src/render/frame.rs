@@ -9,7 +9,7 @@ use super::pipelines::Globals;
 use super::resources::{PerUnit, Unit};
 use super::{BACKGROUND, RenderOptions, Renderer};
 use crate::scene::ring::Reach;
-use crate::scene::{FieldKind, Scene, Shape, colormap, linear_rgba, palette};
+use crate::scene::{FieldKind, GlyphShape, Scene, Shape, colormap, linear_rgba, palette};
 use egui_wgpu::wgpu;
 use glam::Vec3;
 
@@ -45,6 +45,12 @@ impl Renderer {
             }
             if f.reach.contains(&Reach::OnlyB) {
                 notes.push((srgb(colormap::ONLY_B), "only B reaches".to_string()));
+            }
+            for (c, text) in &scene.glyph_notes {
+                let [r, g, b] = [c[0], c[1], c[2]].map(|x| {
+                    (crate::scene::linear_to_srgb(x).clamp(0.0, 1.0) * 255.0).round() as u8
+                });
+                notes.push((egui::Color32::from_rgb(r, g, b), text.clone()));
             }
             if let Some(name) = &scene.ghost_name {
                 let c = srgb(palette::GHOST);
@@ -158,13 +164,30 @@ impl Renderer {
             self.instances[unit].write(device, queue, bytemuck::cast_slice(group));
             self.instance_counts[unit] = group.len() as u32;
         }
-        // A compared design's ghost (never in the identification colours).
+        // A compared design's ghost and the glyphs (never in the identification colours).
         let mut ghost: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
         if options.mechanism && !options.flat_ids {
             for p in &scene.ghost {
                 let (solid, instance) = mesh::instance(&p.shape, p.color);
                 ghost[Unit::for_shape(solid, &p.shape, eye, pixels_per_mm_at_unit_distance)]
                     .push(instance);
+            }
+        }
+        if !options.flat_ids {
+            for g in &scene.glyphs {
+                match g.shape {
+                    GlyphShape::Ellipsoid { center, axes } => {
+                        ghost[Unit::SphereFine].push(mesh::linear_instance(axes, center, g.color))
+                    }
+                    GlyphShape::Cone { apex, axis, radius } => {
+                        let len = axis.length().max(1e-6);
+                        let z = axis / len;
+                        let x = z.any_orthonormal_vector();
+                        let y = z.cross(x);
+                        let m = glam::Mat3::from_cols(x * radius, y * radius, axis);
+                        ghost[Unit::Cone].push(mesh::linear_instance(m, apex, g.color));
+                    }
+                }
             }
         }
         for unit in Unit::ALL {
@@ -272,6 +295,7 @@ impl Renderer {
         }
         // 4. The ghost: after every opaque solid, tested against their depth, not
         //    writing its own (so it veils what lies behind it and hides behind A's parts).
+        //    The error glyphs go the same way.
         if Unit::ALL.iter().any(|u| self.ghost_counts[*u] > 0) {
             pass.set_pipeline(&p.solid_ghost);
             for unit in Unit::ALL {

@@ -39,6 +39,71 @@ pub enum Solid {
     Cube,
 }
 
+/// Unit cone: apex at the origin, opening along +Z to a base of radius 1 at z = 1 (capped).
+pub fn unit_cone(segments: u32) -> Mesh<Vertex> {
+    let mut m = Mesh::default();
+    let k = std::f32::consts::FRAC_1_SQRT_2;
+    for i in 0..=segments {
+        let a = i as f32 / segments as f32 * std::f32::consts::TAU;
+        let (s, c) = a.sin_cos();
+        // The side's outward normal (45°: radius 1 over height 1).
+        let normal = [c * k, s * k, -k];
+        m.vertices.push(Vertex {
+            position: [0.0, 0.0, 0.0],
+            normal,
+        });
+        m.vertices.push(Vertex {
+            position: [c, s, 1.0],
+            normal,
+        });
+    }
+    for i in 0..segments {
+        let j = 2 * i;
+        m.indices.extend([j + 1, j + 2, j + 3]);
+    }
+    let center = m.vertices.len() as u32;
+    m.vertices.push(Vertex {
+        position: [0.0, 0.0, 1.0],
+        normal: [0.0, 0.0, 1.0],
+    });
+    for i in 0..=segments {
+        let a = i as f32 / segments as f32 * std::f32::consts::TAU;
+        let (s, c) = a.sin_cos();
+        m.vertices.push(Vertex {
+            position: [c, s, 1.0],
+            normal: [0.0, 0.0, 1.0],
+        });
+    }
+    for i in 0..segments {
+        m.indices.extend([center, center + 1 + i, center + 2 + i]);
+    }
+    m
+}
+
+/// The instance of a linear map `axes` (the unit solid's x, y, z go to its columns) at
+/// `origin`: an ellipsoid from the unit sphere, a cone from the unit cone.
+pub fn linear_instance(axes: Mat3, origin: Vec3, color: [f32; 4]) -> Instance {
+    let model = Mat4::from_cols(
+        axes.x_axis.extend(0.0),
+        axes.y_axis.extend(0.0),
+        axes.z_axis.extend(0.0),
+        origin.extend(1.0),
+    );
+    // Normals go by the inverse transpose (a degenerate axis is kept from dividing by 0).
+    let safe = if axes.determinant().abs() > 1e-18 {
+        axes
+    } else {
+        axes + Mat3::from_diagonal(Vec3::splat(1e-6))
+    };
+    let nm = safe.inverse().transpose();
+    let col = |c: Vec3| [c.x, c.y, c.z, 0.0];
+    Instance {
+        model: model.to_cols_array_2d(),
+        normal: [col(nm.x_axis), col(nm.y_axis), col(nm.z_axis)],
+        color,
+    }
+}
+
 /// Unit cylinder along +Z from z = 0 to 1, radius 1, with caps.
 pub fn unit_cylinder(segments: u32) -> Mesh<Vertex> {
     let mut m = Mesh::default();

@@ -19,16 +19,19 @@ pub enum Unit {
     /// 32 × 16.
     SphereFine,
     Cube,
+    /// 32 segments (the tilt cone).
+    Cone,
 }
 
 impl Unit {
     /// Every unit, in draw order.
-    pub const ALL: [Unit; 5] = [
+    pub const ALL: [Unit; 6] = [
         Unit::CylinderCoarse,
         Unit::CylinderFine,
         Unit::SphereCoarse,
         Unit::SphereFine,
         Unit::Cube,
+        Unit::Cone,
     ];
 
     fn label(self) -> &'static str {
@@ -38,6 +41,7 @@ impl Unit {
             Unit::SphereCoarse => "sphere (coarse)",
             Unit::SphereFine => "sphere (fine)",
             Unit::Cube => "cube",
+            Unit::Cone => "cone",
         }
     }
 
@@ -48,6 +52,7 @@ impl Unit {
             Unit::SphereCoarse => mesh::unit_sphere(12, 6),
             Unit::SphereFine => mesh::unit_sphere(32, 16),
             Unit::Cube => mesh::unit_cube(),
+            Unit::Cone => mesh::unit_cone(32),
         }
     }
 
@@ -82,7 +87,7 @@ impl Unit {
 }
 
 /// One value per unit mesh.
-pub struct PerUnit<T>(pub [T; 5]);
+pub struct PerUnit<T>(pub [T; 6]);
 
 impl<T> PerUnit<T> {
     /// Builds each unit's value.

@@ -75,6 +75,47 @@ pub mod palette {
 /// The opacity of design B's ghost.
 pub const GHOST_ALPHA: f32 = 0.42;
 
+/// A translucent glyph (world coordinates, mm), drawn after the solids.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GlyphShape {
+    /// The unit sphere mapped by `axes` (its columns are the semi-axes) about `center`.
+    Ellipsoid { center: Vec3, axes: glam::Mat3 },
+    /// A cone from `apex` along `axis` (its length is the height) to a base of `radius`.
+    Cone { apex: Vec3, axis: Vec3, radius: f32 },
+}
+
+/// A glyph with its linear RGBA colour.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Glyph {
+    pub shape: GlyphShape,
+    pub color: [f32; 4],
+}
+
+/// The default magnification of the error ellipsoid (µm drawn as mm).
+pub const DEFAULT_MAGNIFICATION: f64 = 1000.0;
+
+/// The tilt cone's magnification over the ellipsoid's.
+pub const CONE_FACTOR: f64 = 10.0;
+
+/// Colours of the error glyphs (linear RGBA).
+pub fn ellipsoid_color() -> [f32; 4] {
+    let mut c = linear_rgba([0.98, 0.50, 0.05]);
+    c[3] = 0.55;
+    c
+}
+
+/// The tilt cone's colour (linear RGBA).
+pub fn cone_color() -> [f32; 4] {
+    let mut c = linear_rgba([0.05, 0.70, 0.85]);
+    c[3] = 0.40;
+    c
+}
+
+/// The worst node's marker colour (linear RGBA).
+pub fn marker_color() -> [f32; 4] {
+    linear_rgba([0.95, 0.05, 0.45])
+}
+
 /// sRGB component to linear.
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
@@ -116,6 +157,11 @@ pub struct Scene {
     pub ghost: Vec<Part>,
     /// Design B's name while a ghost is drawn (for the legend).
     pub ghost_name: Option<String>,
+    /// Translucent glyphs over the mechanism: the error ellipsoid, the tilt cone, the
+    /// worst-node marker.
+    pub glyphs: Vec<Glyph>,
+    /// Legend lines for the glyphs: a linear colour and its text.
+    pub glyph_notes: Vec<([f32; 4], String)>,
     pub ring: Option<RingField>,
     /// Platform azimuth θ0 (rad): the section plane is drawn there.
     pub theta0: f32,
@@ -352,6 +398,8 @@ impl Scene {
             parts,
             ghost: Vec::new(),
             ghost_name: None,
+            glyphs: Vec::new(),
+            glyph_notes: Vec::new(),
             ring,
             theta0: config.pose.theta0 as f32,
             task: task_arr,
@@ -414,6 +462,92 @@ impl Scene {
                 p
             })
             .collect();
+        self
+    }
+
+    /// Adds the pose error at the configuration drawn, magnified `magnification` times: the
+    /// 3σ position ellipsoid at P (its semi-axes `3√λ` of the covariance along the
+    /// eigenvectors) and the cone of the 3σ tilt about the spindle axis (apex at P, along
+    /// the drawn spindle, half-angle `magnification × 3σ(δα)`), with their legend lines.
+    pub fn with_error_glyphs(
+        mut self,
+        error: &crate::analysis::contributions::ErrorAt,
+        magnification: f64,
+    ) -> Self {
+        let Some(spindle) = self.parts_with(Role::Spindle).next() else {
+            return self;
+        };
+        let Shape::Cylinder { a: p, b: end, .. } = spindle.shape else {
+            return self;
+        };
+        let e = &error.ellipsoid;
+        // µm × magnification, drawn in mm.
+        let scale = 1e-3 * magnification;
+        let axis = |i: usize| {
+            let d = e.directions[i];
+            Vec3::new(d.x as f32, d.y as f32, d.z as f32) * (e.axes_um[i] * scale) as f32
+        };
+        self.glyphs.push(Glyph {
+            shape: GlyphShape::Ellipsoid {
+                center: p,
+                axes: glam::Mat3::from_cols(axis(0), axis(1), axis(2)),
+            },
+            color: ellipsoid_color(),
+        });
+        // The cone is magnified ten times more than the ellipsoid: a tilt of micro-radians
+        // at the ellipsoid's scale would open by a fraction of a degree.
+        let cone_mag = CONE_FACTOR * magnification;
+        let tilt = 3.0 * error.tilt_sigma_urad * 1e-6 * cone_mag;
+        let height = end - p;
+        self.glyphs.push(Glyph {
+            shape: GlyphShape::Cone {
+                apex: p,
+                axis: height,
+                radius: height.length() * tilt.min(1.5).tan() as f32,
+            },
+            color: cone_color(),
+        });
+        let mag = |m: f64| {
+            if m.fract() == 0.0 && m.abs() < 1e12 {
+                format!("{}", m as i64)
+            } else {
+                format!("{m:.4}")
+            }
+        };
+        self.glyph_notes.push((
+            ellipsoid_color(),
+            format!(
+                "3σ position ×{}: {:.1} × {:.1} × {:.1} µm",
+                mag(magnification),
+                e.axes_um[0],
+                e.axes_um[1],
+                e.axes_um[2]
+            ),
+        ));
+        self.glyph_notes.push((
+            cone_color(),
+            format!(
+                "3σ(δα) tilt cone ×{}: {:.2} µrad",
+                mag(cone_mag),
+                3.0 * error.tilt_sigma_urad
+            ),
+        ));
+        self
+    }
+
+    /// Marks the grid node `(ρ, z)` on the section plane (the worst node of a map).
+    pub fn with_marker(mut self, rho: f64, z: f64, label: String) -> Self {
+        let (s, c) = self.theta0.sin_cos();
+        let center = Vec3::new(rho as f32 * c, rho as f32 * s, z as f32);
+        let r = (0.02 * (self.task[1] - self.task[0])).clamp(3.0, 12.0);
+        self.glyphs.push(Glyph {
+            shape: GlyphShape::Ellipsoid {
+                center,
+                axes: glam::Mat3::from_diagonal(Vec3::splat(r)),
+            },
+            color: marker_color(),
+        });
+        self.glyph_notes.push((marker_color(), label));
         self
     }
 

@@ -179,13 +179,13 @@ impl RingField {
                 (None, None) => Reach::Neither,
             })
             .collect();
+        debug_assert_eq!(a.grid, b.grid, "a ratio of maps on one grid");
         let values = fa
             .iter()
             .zip(&fb)
             .map(|(x, y)| match (x, y) {
-                // σ = 0 on both (every kind's σ zero): the designs agree.
-                (Some(x), Some(y)) if *x == 0.0 && *y == 0.0 => Some(1.0),
-                (Some(x), Some(y)) => Some(y / x),
+                // Undefined (σ_A = 0 alone) is left uncoloured.
+                (Some(x), Some(y)) => crate::analysis::compare::ratio(*x, *y),
                 _ => None,
             })
             .collect();
@@ -208,6 +208,22 @@ impl RingField {
         };
         f.span = q.exp().max(1.001);
         f
+    }
+
+    /// The ring's field of a view: with design B's sensitivities on A's nodes (`b`) and the
+    /// ratio shown, σ_B/σ_A of the map's pose field; else the map itself (a source map has
+    /// no ratio). The app and the headless snapshot both draw this.
+    pub fn for_view(
+        design: &Design,
+        a: &KindGrid,
+        b: Option<&KindGrid>,
+        kind: FieldKind,
+        sigma: &[f64; N_KINDS],
+    ) -> Self {
+        match (b.filter(|b| b.grid == a.grid), kind.ratio()) {
+            (Some(b), Some(FieldKind::Ratio(f))) => Self::ratio(a, b, f, sigma),
+            _ => Self::compute(design, a, kind.plain(), sigma),
+        }
     }
 
     /// The half-width `m` of a ratio field's colour scale: it runs from `1/m` to `m` with 1
