@@ -30,6 +30,9 @@ pub struct Document {
     pub compare: Option<super::compare::CompareSpec>,
     /// The design file A came from (a swap exchanges it with B's).
     pub design_file: Option<(String, Design)>,
+    /// The tolerance set's Cp and per-kind distributions.
+    pub cp: Option<f64>,
+    pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
 }
 
 impl Document {
@@ -53,6 +56,10 @@ impl Document {
             "named configurations"
         } else if self.motors_deg != next.motors_deg {
             "configuration move"
+        } else if self.cp != next.cp {
+            "Cp change"
+        } else if self.distribution != next.distribution {
+            "distribution change"
         } else if self.field != next.field {
             "map change"
         } else if self.name != next.name {
@@ -76,6 +83,8 @@ impl AppState {
             name: self.review.name.clone(),
             compare: self.compare.clone(),
             design_file: self.review.design_file.clone(),
+            cp: self.review.cp,
+            distribution: self.review.distribution,
         }
     }
 
@@ -100,6 +109,10 @@ impl AppState {
             self.set_compare(doc.compare.clone());
         }
         self.review.design_file = doc.design_file.clone();
+        self.review.distribution = doc.distribution;
+        if doc.cp != self.review.cp {
+            self.set_cp(doc.cp);
+        }
     }
 }
 
@@ -206,6 +219,8 @@ mod tests {
             name: "r".into(),
             compare: None,
             design_file: None,
+            cp: None,
+            distribution: [None; 9],
         }
     }
 

@@ -5,6 +5,7 @@ pub mod chrome;
 pub mod compare;
 pub mod document;
 pub mod history;
+pub mod montecarlo;
 pub mod panels;
 pub mod recompute;
 pub mod state;
@@ -155,7 +156,8 @@ impl eframe::App for FullCircleApp {
             self.frame_ms = 0.9 * self.frame_ms + 0.1 * cpu * 1e3;
         }
         self.state.tick(dt);
-        let animating = self.state.config.playing || self.state.worker.running();
+        let animating =
+            self.state.config.playing || self.state.worker.running() || self.state.mc.running();
         if animating {
             ui.ctx().request_repaint();
         }

@@ -216,6 +216,8 @@ fn fallback_config(design: &Design) -> Configuration {
 pub struct Analysis {
     /// Squared sensitivities on the ring's grid (for the map).
     pub ring_kinds: KindGrid,
+    /// The per-kind sums of the contributions on the default 71×41 grid (docs/model.md §7).
+    pub contrib: crate::analysis::contributions::ContributionGrid,
     /// The allocation problem on the default 71×41 grid (readouts, GA, optimum).
     pub problem: Problem,
     pub optimum: Option<optimum::Optimum>,
@@ -228,6 +230,10 @@ impl Analysis {
         let problem = Problem::default_for(design);
         Self {
             ring_kinds: KindGrid::compute(design, RING_GRID),
+            contrib: crate::analysis::contributions::ContributionGrid::compute(
+                design,
+                DEFAULT_GRID,
+            ),
             optimum: optimum::solve(&problem).ok(),
             indices: GlobalIndices::compute(design, DEFAULT_GRID),
             problem,
@@ -285,6 +291,36 @@ pub struct AppState {
     pub compare_worker: super::recompute::CompareWorker,
     /// A's ring grid B's analyses were last asked for.
     pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
+    /// The contributions on 71×41 for the current σ and Cp (live with the sliders).
+    pub contributions: Option<crate::analysis::contributions::Contributions>,
+    /// Monte Carlo on its worker, and the run's sample count and seed.
+    pub mc: super::montecarlo::McWorker,
+    pub mc_samples: usize,
+    pub mc_seed: u64,
+    /// The error ellipsoid and tilt cone at the configuration drawn.
+    pub glyphs: GlyphSettings,
+    /// Mark the worst node of σ(δα) on the section plane.
+    pub mark_worst: bool,
+}
+
+/// What the error glyphs show.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlyphSettings {
+    pub show: bool,
+    /// µm drawn as µm × this (the tilt cone ten times more).
+    pub magnification: f64,
+    /// σ of the 33 position-only sources, µm or µrad.
+    pub position_sigma: f64,
+}
+
+impl Default for GlyphSettings {
+    fn default() -> Self {
+        Self {
+            show: false,
+            magnification: crate::scene::DEFAULT_MAGNIFICATION,
+            position_sigma: 10.0,
+        }
+    }
 }
 
 impl AppState {
@@ -329,7 +365,14 @@ impl AppState {
             compare_result: None,
             compare_worker: Default::default(),
             compare_grid: None,
+            contributions: None,
+            mc: Default::default(),
+            mc_samples: crate::analysis::montecarlo::DEFAULT_SAMPLES,
+            mc_seed: 0,
+            glyphs: GlyphSettings::default(),
+            mark_worst: true,
         };
+        s.refresh_contributions();
         s.refresh_collisions();
         s
     }
@@ -345,6 +388,7 @@ impl AppState {
             }
         });
         self.refresh_ring();
+        self.refresh_contributions();
     }
 
     /// Sets the field shown on the ring.
@@ -356,6 +400,19 @@ impl AppState {
     /// The ring's field: with a comparison whose ratio is shown and B's analysis in for
     /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
     pub(super) fn refresh_ring(&mut self) {
+        if self.field == FieldKind::Yield {
+            let key = self.mc_key();
+            self.ring = match self.mc.result_for(&key) {
+                Some(r) => RingField::yield_of(r),
+                None => RingField::compute(
+                    &self.design,
+                    &self.analysis.ring_kinds,
+                    FieldKind::Yield,
+                    &self.sigma,
+                ),
+            };
+            return;
+        }
         let b = self
             .compare
             .as_ref()
@@ -369,6 +426,50 @@ impl AppState {
             self.field,
             &self.sigma,
         );
+    }
+
+    /// Recomputes the contributions for the current σ and Cp (a few µs a node).
+    pub fn refresh_contributions(&mut self) {
+        self.contributions = self
+            .analysis
+            .contrib
+            .evaluate(&self.sigma, self.review.cp.unwrap_or(1.0));
+    }
+
+    /// Sets the process capability (drawing tolerances ±3·Cp·σ); `None` is 1.
+    pub fn set_cp(&mut self, cp: Option<f64>) {
+        self.review.cp = cp.filter(|c| c.is_finite() && *c > 0.0);
+        self.refresh_contributions();
+    }
+
+    /// What a Monte Carlo run for the current state is keyed by.
+    pub fn mc_key(&self) -> super::montecarlo::McKey {
+        use crate::analysis::distributions::Distribution;
+        super::montecarlo::McKey {
+            design_rev: self.design_rev,
+            sigma: self.sigma,
+            settings: crate::analysis::montecarlo::MonteCarloSettings {
+                samples: self.mc_samples,
+                seed: self.mc_seed,
+                distribution: self.review.distribution.map(|d| d.unwrap_or(Distribution::Normal)),
+                shift: self.review.shift,
+                ..Default::default()
+            },
+        }
+    }
+
+    /// Starts Monte Carlo for the current design, σ and settings on its worker.
+    pub fn start_montecarlo(&mut self, repaint: impl Fn() + Send + Sync + 'static) {
+        if self.recomputing() {
+            return;
+        }
+        let key = self.mc_key();
+        self.mc.start(self.design.clone(), key, repaint);
+    }
+
+    /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
+    pub fn montecarlo(&self) -> Option<&crate::analysis::montecarlo::MonteCarloResult> {
+        self.mc.result_for(&self.mc_key())
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
@@ -402,11 +503,42 @@ impl AppState {
     /// The scene to draw: with a comparison, design B as a ghost at A's pose where B
     /// reaches it.
     pub fn scene(&self) -> Scene {
-        let scene = Scene::new(&self.design, &self.config.config, Some(self.ring.clone()));
-        match (&self.compare, self.compare_config()) {
+        let mut scene = Scene::new(&self.design, &self.config.config, Some(self.ring.clone()));
+        scene = match (&self.compare, self.compare_config()) {
             (Some(spec), Some(Ok(b))) if spec.ghost => scene.with_ghost(&spec.design, &b),
             _ => scene,
+        };
+        if self.glyphs.show
+            && let Some(e) = self.error_at()
+        {
+            scene = scene.with_error_glyphs(&e, self.glyphs.magnification);
         }
+        if self.mark_worst
+            && let Some(c) = &self.contributions
+        {
+            let w = &c.alpha;
+            scene = scene.with_marker(
+                w.worst_rho_mm,
+                w.worst_z_mm,
+                format!(
+                    "worst σ(δα) node: ρ {:.0}, z {:.0} mm",
+                    w.worst_rho_mm, w.worst_z_mm
+                ),
+            );
+        }
+        scene
+    }
+
+    /// The pose error at the configuration drawn (ellipsoid, tilt and spin σ), for σ and
+    /// the position-only σ of [`Self::glyphs`].
+    pub fn error_at(&self) -> Option<crate::analysis::contributions::ErrorAt> {
+        crate::analysis::contributions::ErrorAt::of(
+            &self.design,
+            &self.config.config,
+            &self.sigma,
+            self.glyphs.position_sigma,
+        )
+        .ok()
     }
 
     /// Replaces the design (validated by the caller). The cheap parts (configuration,
@@ -418,6 +550,7 @@ impl AppState {
         self.design = design;
         self.design_rev += 1;
         self.worker.cancel();
+        self.mc.cancel();
         self.recompute.request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));
@@ -445,8 +578,13 @@ impl AppState {
             self.analysis = *analysis;
             self.analysis_rev = self.design_rev;
             self.refresh_ring();
+            self.refresh_contributions();
         }
         self.poll_compare();
+        let key = self.mc_key();
+        if self.mc.poll(&key) && self.field == FieldKind::Yield {
+            self.refresh_ring();
+        }
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.

@@ -39,10 +39,13 @@ pub fn legend_rect(size: Vec2) -> Rect {
 }
 
 /// The legend's rectangle for `notes` swatch lines below the bar.
-fn legend_rect_notes(size: Vec2, notes: usize) -> Rect {
+/// The legend's rectangle with `notes` swatch lines below the bar, wide enough for the
+/// widest of them (`widest`, points) within the viewport.
+fn legend_rect_notes(size: Vec2, notes: usize, widest: f32) -> Rect {
     let r = legend_rect(size);
     let h = r.height() + 18.0 * notes as f32;
-    legend_rect_with(size, r.width(), h)
+    let w = r.width().max(widest + 50.0).min(size.x - 32.0);
+    legend_rect_with(size, w, h)
 }
 
 fn legend_rect_with(size: Vec2, w: f32, h: f32) -> Rect {
@@ -86,7 +89,18 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
     let Some(legend) = &overlay.legend else {
         return;
     };
-    let r = legend_rect_notes(rect.size(), legend.notes.len()).translate(origin);
+    let note_font = FontId::proportional(12.0);
+    let widest = legend
+        .notes
+        .iter()
+        .map(|(_, t)| {
+            painter
+                .layout_no_wrap(t.clone(), note_font.clone(), text)
+                .size()
+                .x
+        })
+        .fold(0.0, f32::max);
+    let r = legend_rect_notes(rect.size(), legend.notes.len(), widest).translate(origin);
     painter.rect_filled(r, 6.0, Color32::from_rgba_unmultiplied(255, 255, 255, 235));
     painter.rect_stroke(
         r,

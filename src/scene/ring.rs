@@ -20,12 +20,17 @@ pub enum FieldKind {
     /// The comparison's ratio `σ_B / σ_A` of a pose field under one tolerance set, node by
     /// node over design A's task section (docs/cli.md "Comparing two designs").
     Ratio(PoseField),
+    /// The share of kind `k` in the variance of a pose field at every node,
+    /// `M_pk σ_k² / σ²(p)`, in % (docs/model.md §7).
+    Share(PoseField, usize),
+    /// The Monte Carlo yield per node (the app's last run), in %.
+    Yield,
 }
 
 /// Why a `--map` value was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FieldError {
-    #[error("--map '{0}': expected alpha, phi, position or source:NAME")]
+    #[error("--map '{0}': expected alpha, phi, position, source:NAME or share:alpha|phi:KIND")]
     Unknown(String),
     #[error(
         "--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; `fullcircle sensitivity` lists all 48)"
@@ -40,12 +45,24 @@ impl FieldKind {
             "alpha" => Ok(Self::Pose(PoseField::Alpha)),
             "phi" => Ok(Self::Pose(PoseField::Phi)),
             "position" => Ok(Self::Pose(PoseField::Position)),
-            _ => match text.strip_prefix("source:") {
-                Some(name) => sources::source_index(name)
-                    .map(Self::Source)
-                    .ok_or_else(|| FieldError::UnknownSource(text.to_string())),
-                None => Err(FieldError::Unknown(text.to_string())),
-            },
+            _ => {
+                if let Some(name) = text.strip_prefix("source:") {
+                    return sources::source_index(name)
+                        .map(Self::Source)
+                        .ok_or_else(|| FieldError::UnknownSource(text.to_string()));
+                }
+                let share = text.strip_prefix("share:").and_then(|rest| {
+                    let (field, kind) = rest.split_once(':')?;
+                    let field = match field {
+                        "alpha" => PoseField::Alpha,
+                        "phi" => PoseField::Phi,
+                        _ => return None,
+                    };
+                    let k = sources::KINDS.iter().position(|n| *n == kind)?;
+                    Some(Self::Share(field, k))
+                });
+                share.ok_or_else(|| FieldError::Unknown(text.to_string()))
+            }
         }
     }
 
@@ -58,6 +75,13 @@ impl FieldKind {
             Self::Source(k) => format!("source:{}", sources::source_name(*k)),
             // A ratio is the pose field's map in compare mode.
             Self::Ratio(f) => Self::Pose(*f).arg(),
+            Self::Share(f, k) => format!(
+                "share:{}:{}",
+                if *f == PoseField::Phi { "phi" } else { "alpha" },
+                sources::KINDS[*k]
+            ),
+            // The yield belongs to a run, not to the review: saved as the tilt map.
+            Self::Yield => "alpha".into(),
         }
     }
 
@@ -66,7 +90,7 @@ impl FieldKind {
     pub fn ratio(&self) -> Option<Self> {
         match self {
             Self::Pose(f) | Self::Ratio(f) => Some(Self::Ratio(*f)),
-            Self::Source(_) => None,
+            Self::Source(_) | Self::Share(..) | Self::Yield => None,
         }
     }
 
@@ -94,6 +118,12 @@ impl FieldKind {
                     PoseField::Position => "σ(Δr) position",
                 }
             ),
+            Self::Share(f, k) => format!(
+                "share of {} in {}²",
+                sources::KINDS[*k],
+                if *f == PoseField::Phi { "σ(δφ)" } else { "σ(δα)" }
+            ),
+            Self::Yield => "Monte Carlo yield (|δα| ≤ 3[σ_α], |θ_z| ≤ 3[σ_φ])".into(),
         }
     }
 
@@ -106,6 +136,7 @@ impl FieldKind {
                 format!("{out}/{}", sources::source_unit(*k))
             }
             Self::Ratio(_) => "×".into(),
+            Self::Share(..) | Self::Yield => "%".into(),
         }
     }
 }
@@ -210,6 +241,36 @@ impl RingField {
         f
     }
 
+    /// The share (%) of kind `k` in the variance of `field` at every node.
+    pub fn share(kinds: &KindGrid, field: PoseField, k: usize, sigma: &[f64; N_KINDS]) -> Self {
+        let s2 = sigma.map(|s| s * s);
+        let values = kinds
+            .rows
+            .iter()
+            .map(|r| {
+                let r = r.as_ref()?;
+                let m = if field == PoseField::Phi { &r.phi } else { &r.alpha };
+                let total: f64 = m.iter().zip(&s2).map(|(a, b)| a * b).sum();
+                Some(if total > 0.0 {
+                    100.0 * m[k] * s2[k] / total
+                } else {
+                    0.0
+                })
+            })
+            .collect();
+        Self::from_values(FieldKind::Share(field, k), kinds.grid.size, values)
+    }
+
+    /// The Monte Carlo yield (%) per node of a run's grid.
+    pub fn yield_of(result: &crate::analysis::montecarlo::MonteCarloResult) -> Self {
+        let values = result
+            .yield_nodes
+            .iter()
+            .map(|y| y.map(|y| 100.0 * y))
+            .collect();
+        Self::from_values(FieldKind::Yield, result.grid, values)
+    }
+
     /// The ring's field of a view: with design B's sensitivities on A's nodes (`b`) and the
     /// ratio shown, σ_B/σ_A of the map's pose field; else the map itself (a source map has
     /// no ratio). The app and the headless snapshot both draw this.
@@ -293,6 +354,11 @@ impl RingField {
             FieldKind::Source(k) => Self::source(design, kinds.grid.size, k),
             // Without design B a ratio is 1 everywhere A reaches.
             FieldKind::Ratio(f) => Self::ratio(kinds, kinds, f, sigma),
+            FieldKind::Share(f, k) => Self::share(kinds, f, k, sigma),
+            // Without a run there is no yield: every node uncoloured.
+            FieldKind::Yield => {
+                Self::from_values(FieldKind::Yield, kinds.grid.size, vec![None; kinds.rows.len()])
+            }
         }
     }
 

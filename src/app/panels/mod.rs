@@ -9,6 +9,7 @@ mod design;
 mod export;
 mod interference;
 mod sensitivity;
+mod tolerance_analysis;
 mod tolerances;
 
 pub use allocation::allocation;
@@ -48,6 +49,7 @@ pub fn field_choices() -> Vec<(FieldKind, String)> {
             "σ(Δr) position".to_string(),
         ),
     ];
+    v.push((FieldKind::Yield, "Monte Carlo yield".to_string()));
     for k in 0..N_SOURCES {
         v.push((
             FieldKind::Source(k),

@@ -3,7 +3,8 @@
 
 use super::super::state::AppState;
 use super::{GREEN, RED, field_choices};
-use crate::analysis::sensitivity::N_KINDS;
+use crate::analysis::sensitivity::{N_KINDS, PoseField};
+use crate::scene::FieldKind;
 use crate::error_model::sources::{KINDS, kind_unit};
 use egui::{Color32, RichText};
 
@@ -73,14 +74,47 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     line(ui, "σ(δφ)", p, bp);
     ui.label(format!("cost f = {:.4}", s.analysis.problem.cost(&s.sigma)));
     let mut field = s.field;
-    egui::ComboBox::from_label("map on the ring")
-        .selected_text(s.field.label())
-        .height(300.0)
-        .show_ui(ui, |ui| {
-            for (k, label) in field_choices() {
-                ui.selectable_value(&mut field, k, label);
-            }
-        });
+    ui.horizontal(|ui| {
+        let choices = field_choices();
+        let shown = choices
+            .iter()
+            .find(|(k, _)| *k == s.field)
+            .map(|(_, l)| l.clone())
+            .unwrap_or_else(|| s.field.label());
+        egui::ComboBox::from_label("map on the ring")
+            .selected_text(shown)
+            .width(150.0)
+            .truncate()
+            .height(300.0)
+            .show_ui(ui, |ui| {
+                for (k, label) in choices {
+                    ui.selectable_value(&mut field, k, label);
+                }
+            });
+        // Beside it: the share of one kind in the variance of the tilt or the spin.
+        let share_of = match s.field {
+            FieldKind::Share(_, k) => Some(k),
+            _ => None,
+        };
+        egui::ComboBox::from_label("share of kind")
+            .selected_text(share_of.map_or("—", |k| KINDS[k]))
+            .show_ui(ui, |ui| {
+                let pose = match s.field {
+                    FieldKind::Pose(PoseField::Phi) | FieldKind::Share(PoseField::Phi, _) => {
+                        PoseField::Phi
+                    }
+                    _ => PoseField::Alpha,
+                };
+                for k in 0..N_KINDS {
+                    let name = if s.analysis.problem.inert[k] {
+                        format!("{} (inert)", KINDS[k])
+                    } else {
+                        KINDS[k].to_string()
+                    };
+                    ui.selectable_value(&mut field, FieldKind::Share(pose, k), name);
+                }
+            });
+    });
     if field != s.field {
         s.set_field(field);
     }
@@ -116,4 +150,14 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     if let Some(m) = &s.review.message {
         ui.small(m);
     }
+    ui.separator();
+    egui::CollapsingHeader::new("contributions at the worst node")
+        .default_open(true)
+        .show(ui, |ui| super::tolerance_analysis::contributions(ui, s));
+    egui::CollapsingHeader::new("error ellipsoid and tilt cone")
+        .default_open(true)
+        .show(ui, |ui| super::tolerance_analysis::glyphs(ui, s));
+    egui::CollapsingHeader::new("Monte Carlo")
+        .default_open(true)
+        .show(ui, |ui| super::tolerance_analysis::montecarlo(ui, s));
 }

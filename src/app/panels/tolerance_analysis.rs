@@ -1,0 +1,350 @@
+//! The Tolerances panel's analyses (docs/model.md §7–§8): the contributor chart at the
+//! worst node (live with the sliders), the worst-case stack beside ±3σ RSS at the review's
+//! Cp, the error ellipsoid and tilt cone, and Monte Carlo on its worker with histograms and
+//! the yield per node. Inert kinds are marked wherever a kind is listed.
+
+use super::super::montecarlo::McStatus;
+use super::super::state::AppState;
+use super::{AMBER, GREEN, RED};
+use crate::analysis::contributions::Shares;
+use crate::analysis::distributions::Distribution;
+use crate::analysis::montecarlo::{Histogram, MAX_SAMPLES};
+use crate::analysis::sensitivity::N_KINDS;
+use crate::error_model::sources::KINDS;
+use crate::scene::FieldKind;
+use egui::{Color32, RichText};
+use egui_plot::{Bar, BarChart, Line, Plot, PlotPoints, VLine};
+
+/// A kind's name, marked when it is inert for the design.
+fn kind_name(s: &AppState, k: usize) -> String {
+    if s.analysis.problem.inert[k] {
+        format!("{} (inert)", KINDS[k])
+    } else {
+        KINDS[k].to_string()
+    }
+}
+
+/// The kinds by share, largest first.
+fn sorted(shares: &Shares) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..N_KINDS).collect();
+    order.sort_by(|a, b| shares.at_worst[*b].total_cmp(&shares.at_worst[*a]));
+    order
+}
+
+/// The shares at the worst node as text, largest first (what the chart shows).
+pub fn shares_line(s: &AppState, shares: &Shares) -> String {
+    sorted(shares)
+        .iter()
+        .take(4)
+        .map(|k| format!("{} {:.1} %", KINDS[*k], 100.0 * shares.at_worst[*k]))
+        .collect::<Vec<_>>()
+        .join(" · ")
+        + if s.analysis.problem.inert.iter().any(|i| *i) {
+            " (inert kinds: 0 %)"
+        } else {
+            ""
+        }
+}
+
+fn share_chart(ui: &mut egui::Ui, s: &AppState, id: &str, what: &str, shares: &Shares) {
+    ui.label(format!(
+        "{what}: worst node ρ = {:.1} mm, z = {:.1} mm, σ = {:.3} µrad",
+        shares.worst_rho_mm, shares.worst_z_mm, shares.worst_sigma
+    ));
+    let order = sorted(shares);
+    let names: Vec<String> = order.iter().map(|k| kind_name(s, *k)).collect();
+    let bars: Vec<Bar> = order
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let inert = s.analysis.problem.inert[*k];
+            Bar::new((N_KINDS - 1 - i) as f64, 100.0 * shares.at_worst[*k])
+                .name(&names[i])
+                .fill(if inert {
+                    Color32::from_gray(170)
+                } else {
+                    Color32::from_rgb(60, 110, 200)
+                })
+                .width(0.7)
+        })
+        .collect();
+    // Each bar labelled at its end with the kind and its share (the plot's own axis labels
+    // are dropped when rows are this close).
+    let labels: Vec<(f64, f64, String)> = order
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let v = 100.0 * shares.at_worst[*k];
+            ((N_KINDS - 1 - i) as f64, v, format!("{} {v:.1} %", names[i]))
+        })
+        .collect();
+    Plot::new(id)
+        .height(170.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .include_x(0.0)
+        .include_x(125.0)
+        .show_axes([true, false])
+        .x_axis_label("share of the variance at the worst node (%)")
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new(what, bars).horizontal());
+            for (y, v, text) in labels {
+                p.text(
+                    egui_plot::Text::new(
+                        text.clone(),
+                        egui_plot::PlotPoint::new(v + 1.5, y),
+                        RichText::new(text).size(11.0),
+                    )
+                    .anchor(egui::Align2::LEFT_CENTER)
+                    .color(ui_text_color()),
+                );
+            }
+        });
+    ui.small(shares_line(s, shares));
+}
+
+fn ui_text_color() -> Color32 {
+    Color32::from_gray(40)
+}
+
+/// The contributor chart, the stacks and the Cp setting.
+pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.horizontal(|ui| {
+        let label = ui.label("process capability Cp");
+        let mut cp = s.review.cp.unwrap_or(1.0);
+        if ui
+            .add(
+                egui::DragValue::new(&mut cp)
+                    .range(0.1..=10.0)
+                    .speed(0.01)
+                    .fixed_decimals(2),
+            )
+            .labelled_by(label.id)
+            .changed()
+        {
+            s.set_cp(Some(cp));
+        }
+        ui.small("(drawing tolerance ±3·Cp·σ)");
+    });
+    ui.checkbox(&mut s.mark_worst, "mark the worst node of σ(δα) on the section plane");
+    let Some(c) = s.contributions.clone() else {
+        ui.colored_label(RED, "no node of the task section is reachable");
+        return;
+    };
+    share_chart(ui, s, "shares alpha", "σ(δα) tilt", &c.alpha);
+    share_chart(ui, s, "shares phi", "σ(δφ) spin", &c.phi);
+    let cp = s.review.cp.unwrap_or(1.0);
+    egui::Grid::new("stacks").num_columns(3).striped(true).show(ui, |ui| {
+        ui.strong("max over the grid");
+        ui.strong("worst case Σ μ T");
+        ui.strong("±3σ RSS");
+        ui.end_row();
+        for (what, wc, rss) in [
+            ("δα tilt", c.worst_case_alpha, c.rss3_alpha),
+            ("δφ spin", c.worst_case_phi, c.rss3_phi),
+        ] {
+            ui.label(what);
+            ui.monospace(format!("{wc:.2} µrad"));
+            ui.monospace(format!("{rss:.2} µrad"));
+            ui.end_row();
+        }
+    });
+    ui.small(format!(
+        "T = ±3·Cp·σ at Cp = {cp:.2}; the stack puts every source at its limit in the worst \
+         direction, the RSS adds them in quadrature (grid {})",
+        c.size
+    ));
+}
+
+/// The error ellipsoid and tilt cone at the configuration drawn.
+pub fn glyphs(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.checkbox(&mut s.glyphs.show, "show the 3σ position ellipsoid and tilt cone at P");
+    ui.horizontal(|ui| {
+        let label = ui.label("magnification ×");
+        ui.add(
+            egui::DragValue::new(&mut s.glyphs.magnification)
+                .range(1.0..=1e6)
+                .speed(10.0),
+        )
+        .labelled_by(label.id);
+        ui.small(format!(
+            "(cone ×{:.0})",
+            crate::scene::CONE_FACTOR * s.glyphs.magnification
+        ));
+    });
+    ui.horizontal(|ui| {
+        let label = ui.label("σ of the position-only sources");
+        ui.add(
+            egui::Slider::new(&mut s.glyphs.position_sigma, 0.0..=50.0)
+                .suffix(" µm / µrad")
+                .fixed_decimals(1),
+        )
+        .labelled_by(label.id);
+    });
+    match s.error_at() {
+        Some(e) => {
+            let a = e.ellipsoid.axes_um;
+            ui.label(format!(
+                "3σ position ellipsoid: {:.2} × {:.2} × {:.2} µm",
+                a[0], a[1], a[2]
+            ));
+            ui.label(format!(
+                "3σ(δα) tilt {:.2} µrad, 3σ(δφ) spin {:.2} µrad at this configuration",
+                3.0 * e.tilt_sigma_urad,
+                3.0 * e.spin_sigma_urad
+            ));
+        }
+        None => {
+            ui.colored_label(AMBER, "no error maps at this configuration (singular)");
+        }
+    }
+}
+
+fn histogram(ui: &mut egui::Ui, id: &str, title: &str, h: &Histogram, samples: usize, bounds: &[f64]) {
+    ui.label(format!(
+        "{title} at ρ = {:.1} mm, z = {:.1} mm (first-order σ {:.3} µrad; {} samples outside the bins)",
+        h.rho_mm,
+        h.z_mm,
+        h.sigma,
+        h.below + h.above
+    ));
+    let w = h.width();
+    let n = samples.max(1) as f64;
+    let bars: Vec<Bar> = (0..h.counts.len())
+        .map(|i| {
+            Bar::new(h.centre(i), h.counts[i] as f64 / (n * w))
+                .width(w)
+                .fill(Color32::from_rgb(120, 150, 210))
+        })
+        .collect();
+    let density: PlotPoints = (0..h.density.len())
+        .map(|i| [h.centre(i), h.density[i]])
+        .collect();
+    Plot::new(id)
+        .height(140.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .x_axis_label("µrad")
+        .y_axis_label("density (1/µrad)")
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new(format!("{title} samples"), bars));
+            p.line(
+                Line::new("first-order normal density", density)
+                    .color(Color32::from_rgb(200, 60, 40))
+                    .width(2.0),
+            );
+            for b in bounds {
+                p.vline(
+                    VLine::new("bound 3[σ]", *b)
+                        .color(Color32::from_rgb(30, 140, 60))
+                        .width(1.5),
+                );
+            }
+        });
+}
+
+/// Monte Carlo: settings, run and cancel on the worker, results.
+pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.horizontal(|ui| {
+        let label = ui.label("samples");
+        ui.add(
+            egui::DragValue::new(&mut s.mc_samples)
+                .range(2..=MAX_SAMPLES.min(200_000))
+                .speed(50),
+        )
+        .labelled_by(label.id);
+        let label = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut s.mc_seed))
+            .labelled_by(label.id);
+    });
+    egui::CollapsingHeader::new("distribution per kind")
+        .default_open(false)
+        .show(ui, |ui| {
+            egui::Grid::new("distributions").num_columns(2).show(ui, |ui| {
+                for k in 0..N_KINDS {
+                    ui.label(kind_name(s, k));
+                    let current = s.review.distribution[k].unwrap_or(Distribution::Normal);
+                    let mut chosen = current;
+                    egui::ComboBox::from_id_salt(("distribution", k))
+                        .selected_text(current.name())
+                        .show_ui(ui, |ui| {
+                            for d in Distribution::ALL {
+                                ui.selectable_value(&mut chosen, d, d.name());
+                            }
+                        });
+                    if chosen != current {
+                        s.review.distribution[k] =
+                            (chosen != Distribution::Normal).then_some(chosen);
+                    }
+                    ui.end_row();
+                }
+            });
+        });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(!s.recomputing(), egui::Button::new("run Monte Carlo"))
+            .clicked()
+        {
+            let ctx = ui.ctx().clone();
+            s.start_montecarlo(move || ctx.request_repaint());
+        }
+        if ui
+            .add_enabled(s.mc.running(), egui::Button::new("cancel Monte Carlo"))
+            .clicked()
+        {
+            s.mc.cancel();
+        }
+    });
+    match &s.mc.status {
+        McStatus::Running { done, samples } => {
+            ui.add(
+                egui::ProgressBar::new(*done as f32 / (*samples).max(1) as f32)
+                    .text(format!("{done} / {samples} samples")),
+            );
+        }
+        McStatus::Cancelled => {
+            ui.colored_label(AMBER, "Monte Carlo cancelled");
+        }
+        McStatus::Failed(e) => {
+            ui.colored_label(RED, e.clone());
+        }
+        McStatus::Idle | McStatus::Done => {}
+    }
+    let Some(r) = s.montecarlo().cloned() else {
+        if s.mc.result.is_some() {
+            ui.small("the last result was for another design, tolerance set or settings");
+        }
+        return;
+    };
+    ui.colored_label(
+        if r.ok { GREEN } else { RED },
+        format!(
+            "max σ(δα) {:.3} (first order {:.3}), max σ(δφ) {:.3} (first order {:.3}) µrad: {}",
+            r.empirical_max_sigma_alpha,
+            r.predicted_max_sigma_alpha,
+            r.empirical_max_sigma_phi,
+            r.predicted_max_sigma_phi,
+            if r.ok { "within the bounds" } else { "BEYOND the bounds" }
+        ),
+    );
+    ui.label(
+        RichText::new(format!(
+            "yield: worst node {:.3} %, mean {:.3} %, {:.0} PPM out",
+            100.0 * r.yield_worst,
+            100.0 * r.yield_mean,
+            r.ppm_out
+        ))
+        .strong(),
+    );
+    if ui
+        .add_enabled(s.field != FieldKind::Yield, egui::Button::new("show the yield on the ring"))
+        .clicked()
+    {
+        s.set_field(FieldKind::Yield);
+    }
+    let ba = 3.0 * r.bound_alpha;
+    let bp = 3.0 * r.bound_phi;
+    histogram(ui, "hist alpha", "|δα|", &r.histogram_alpha, r.samples, &[ba]);
+    histogram(ui, "hist phi", "θ_z", &r.histogram_phi, r.samples, &[-bp, bp]);
+}
