@@ -738,3 +738,89 @@ fn a_compare_snapshot_of_an_unusable_file_writes_nothing() {
         assert!(!out.exists());
     }
 }
+
+/// The error ellipsoid at the middle configuration for the test σ (position-only σ 10 µm).
+fn error_at_mid() -> fullcircle::analysis::contributions::ErrorAt {
+    fullcircle::analysis::contributions::ErrorAt::of(
+        &Design::default(),
+        &mid_config(),
+        &[2.0, 4.0, 5.0, 5.0, 1.5, 6.0, 4.0, 6.0, 4.0],
+        10.0,
+    )
+    .unwrap()
+}
+
+#[test]
+fn the_drawn_ellipsoid_has_the_covariance_axes() {
+    let e = error_at_mid();
+    let mag = 1000.0;
+    let mut s = scene(&mid_config(), FieldKind::Pose(PoseField::Alpha)).with_error_glyphs(&e, mag);
+    // The ellipsoid alone (no cone, mechanism, ring or grid), nearly orthographic: a far
+    // camera with a narrow field of view, looking at it from the iso direction.
+    s.glyphs
+        .retain(|g| matches!(g.shape, fullcircle::scene::GlyphShape::Ellipsoid { .. }));
+    s.glyphs[0].color = [0.0, 0.0, 0.0, 1.0];
+    let fullcircle::scene::GlyphShape::Ellipsoid { center, .. } = s.glyphs[0].shape else {
+        unreachable!()
+    };
+    let largest = (e.ellipsoid.axes_um[0] * 1e-3 * mag) as f32;
+    let mut cam = OrbitCamera::preset(ViewPreset::Iso, center, largest, 1.6);
+    cam.fov_y = 10f32.to_radians();
+    cam.frame(center, 1.15 * largest, SIZE.0 as f32 / SIZE.1 as f32);
+    let options = RenderOptions {
+        mechanism: false,
+        ring: false,
+        grid: false,
+        overlay: false,
+        ..Default::default()
+    };
+    let img = render(&s, &cam, options);
+    let dark = |x: i32, y: i32| {
+        x >= 0
+            && y >= 0
+            && (x as u32) < SIZE.0
+            && (y as u32) < SIZE.1
+            && img.get_pixel(x as u32, y as u32).0[..3]
+                .iter()
+                .all(|c| *c < 60)
+    };
+    // The covariance (independent of the eigen-solve's axes): the shape matrix
+    // S = (3 · 1e-3 · mag)² C, and the silhouette's extreme point in a direction u ⟂ the
+    // view is c + S u / √(uᵀ S u).
+    let k = 3.0 * 1e-3 * mag;
+    let c = e.ellipsoid.covariance_um2 * (k * k);
+    let view = (cam.eye() - center).normalize();
+    let v = nalgebra::Vector3::new(view.x as f64, view.y as f64, view.z as f64);
+    let a = v.cross(&nalgebra::Vector3::z()).normalize();
+    let b = v.cross(&a);
+    let (cx, cy) = cam.project(center, SIZE.0, SIZE.1).unwrap();
+    for i in 0..24 {
+        let t = std::f64::consts::TAU * i as f64 / 24.0;
+        let u = a * t.cos() + b * t.sin();
+        let q = c * u / (u.dot(&(c * u))).sqrt();
+        let p = center + glam::Vec3::new(q.x as f32, q.y as f32, q.z as f32);
+        let (px, py) = cam.project(p, SIZE.0, SIZE.1).unwrap();
+        // Just inside the projected extreme point: the ellipsoid; just outside: not.
+        let (dx, dy) = (px - cx, py - cy);
+        let len = dx.hypot(dy);
+        let at = |f: f32| {
+            let s = (len + f) / len;
+            ((cx + dx * s).round() as i32, (cy + dy * s).round() as i32)
+        };
+        let (ix, iy) = at(-3.0);
+        let (ox, oy) = at(3.0);
+        assert!(dark(ix, iy), "direction {i}: ({ix}, {iy}) should be inside");
+        assert!(
+            !dark(ox, oy),
+            "direction {i}: ({ox}, {oy}) should be outside"
+        );
+    }
+}
+
+#[test]
+fn golden_ellipsoid_view() {
+    compare_golden(
+        "ellipsoid-iso",
+        &snapshot_cli("ellipsoid-iso", &["--ellipsoid", "--pose", "450,250,120"]),
+    );
+}

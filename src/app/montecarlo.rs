@@ -20,9 +20,19 @@ pub struct McKey {
 /// What the worker sends.
 #[derive(Debug, Clone)]
 pub enum McMsg {
-    Progress { run: u64, done: usize },
-    Done { run: u64, key: McKey, result: Box<MonteCarloResult> },
-    Failed { run: u64, error: String },
+    Progress {
+        run: u64,
+        done: usize,
+    },
+    Done {
+        run: u64,
+        key: McKey,
+        result: Box<MonteCarloResult>,
+    },
+    Failed {
+        run: u64,
+        error: String,
+    },
 }
 
 /// Where a run is.
@@ -66,7 +76,12 @@ impl Default for McWorker {
 impl McWorker {
     /// Starts a run for `key` on `design` (cancelling any run in progress); `repaint` is
     /// called from the worker when it has news.
-    pub fn start(&mut self, design: Design, key: McKey, repaint: impl Fn() + Send + Sync + 'static) {
+    pub fn start(
+        &mut self,
+        design: Design,
+        key: McKey,
+        repaint: impl Fn() + Send + Sync + 'static,
+    ) {
         self.cancel();
         self.run += 1;
         let run = self.run;

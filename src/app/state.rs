@@ -451,7 +451,10 @@ impl AppState {
             settings: crate::analysis::montecarlo::MonteCarloSettings {
                 samples: self.mc_samples,
                 seed: self.mc_seed,
-                distribution: self.review.distribution.map(|d| d.unwrap_or(Distribution::Normal)),
+                distribution: self
+                    .review
+                    .distribution
+                    .map(|d| d.unwrap_or(Distribution::Normal)),
                 shift: self.review.shift,
                 ..Default::default()
             },

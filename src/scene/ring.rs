@@ -121,7 +121,11 @@ impl FieldKind {
             Self::Share(f, k) => format!(
                 "share of {} in {}²",
                 sources::KINDS[*k],
-                if *f == PoseField::Phi { "σ(δφ)" } else { "σ(δα)" }
+                if *f == PoseField::Phi {
+                    "σ(δφ)"
+                } else {
+                    "σ(δα)"
+                }
             ),
             Self::Yield => "Monte Carlo yield (|δα| ≤ 3[σ_α], |θ_z| ≤ 3[σ_φ])".into(),
         }
@@ -249,7 +253,11 @@ impl RingField {
             .iter()
             .map(|r| {
                 let r = r.as_ref()?;
-                let m = if field == PoseField::Phi { &r.phi } else { &r.alpha };
+                let m = if field == PoseField::Phi {
+                    &r.phi
+                } else {
+                    &r.alpha
+                };
                 let total: f64 = m.iter().zip(&s2).map(|(a, b)| a * b).sum();
                 Some(if total > 0.0 {
                     100.0 * m[k] * s2[k] / total
@@ -356,9 +364,11 @@ impl RingField {
             FieldKind::Ratio(f) => Self::ratio(kinds, kinds, f, sigma),
             FieldKind::Share(f, k) => Self::share(kinds, f, k, sigma),
             // Without a run there is no yield: every node uncoloured.
-            FieldKind::Yield => {
-                Self::from_values(FieldKind::Yield, kinds.grid.size, vec![None; kinds.rows.len()])
-            }
+            FieldKind::Yield => Self::from_values(
+                FieldKind::Yield,
+                kinds.grid.size,
+                vec![None; kinds.rows.len()],
+            ),
         }
     }
 

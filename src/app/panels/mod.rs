@@ -19,6 +19,7 @@ pub use design::design;
 pub use export::export;
 pub use interference::interference;
 pub use sensitivity::sensitivity;
+pub use tolerance_analysis::shares_line;
 pub use tolerances::tolerances;
 
 use crate::analysis::sensitivity::PoseField;

@@ -75,7 +75,11 @@ fn share_chart(ui: &mut egui::Ui, s: &AppState, id: &str, what: &str, shares: &S
         .enumerate()
         .map(|(i, k)| {
             let v = 100.0 * shares.at_worst[*k];
-            ((N_KINDS - 1 - i) as f64, v, format!("{} {v:.1} %", names[i]))
+            (
+                (N_KINDS - 1 - i) as f64,
+                v,
+                format!("{} {v:.1} %", names[i]),
+            )
         })
         .collect();
     Plot::new(id)
@@ -127,7 +131,10 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
         }
         ui.small("(drawing tolerance ±3·Cp·σ)");
     });
-    ui.checkbox(&mut s.mark_worst, "mark the worst node of σ(δα) on the section plane");
+    ui.checkbox(
+        &mut s.mark_worst,
+        "mark the worst node of σ(δα) on the section plane",
+    );
     let Some(c) = s.contributions.clone() else {
         ui.colored_label(RED, "no node of the task section is reachable");
         return;
@@ -135,21 +142,24 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
     share_chart(ui, s, "shares alpha", "σ(δα) tilt", &c.alpha);
     share_chart(ui, s, "shares phi", "σ(δφ) spin", &c.phi);
     let cp = s.review.cp.unwrap_or(1.0);
-    egui::Grid::new("stacks").num_columns(3).striped(true).show(ui, |ui| {
-        ui.strong("max over the grid");
-        ui.strong("worst case Σ μ T");
-        ui.strong("±3σ RSS");
-        ui.end_row();
-        for (what, wc, rss) in [
-            ("δα tilt", c.worst_case_alpha, c.rss3_alpha),
-            ("δφ spin", c.worst_case_phi, c.rss3_phi),
-        ] {
-            ui.label(what);
-            ui.monospace(format!("{wc:.2} µrad"));
-            ui.monospace(format!("{rss:.2} µrad"));
+    egui::Grid::new("stacks")
+        .num_columns(3)
+        .striped(true)
+        .show(ui, |ui| {
+            ui.strong("max over the grid");
+            ui.strong("worst case Σ μ T");
+            ui.strong("±3σ RSS");
             ui.end_row();
-        }
-    });
+            for (what, wc, rss) in [
+                ("δα tilt", c.worst_case_alpha, c.rss3_alpha),
+                ("δφ spin", c.worst_case_phi, c.rss3_phi),
+            ] {
+                ui.label(what);
+                ui.monospace(format!("{wc:.2} µrad"));
+                ui.monospace(format!("{rss:.2} µrad"));
+                ui.end_row();
+            }
+        });
     ui.small(format!(
         "T = ±3·Cp·σ at Cp = {cp:.2}; the stack puts every source at its limit in the worst \
          direction, the RSS adds them in quadrature (grid {})",
@@ -159,7 +169,10 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
 
 /// The error ellipsoid and tilt cone at the configuration drawn.
 pub fn glyphs(ui: &mut egui::Ui, s: &mut AppState) {
-    ui.checkbox(&mut s.glyphs.show, "show the 3σ position ellipsoid and tilt cone at P");
+    ui.checkbox(
+        &mut s.glyphs.show,
+        "show the 3σ position ellipsoid and tilt cone at P",
+    );
     ui.horizontal(|ui| {
         let label = ui.label("magnification ×");
         ui.add(
@@ -201,7 +214,14 @@ pub fn glyphs(ui: &mut egui::Ui, s: &mut AppState) {
     }
 }
 
-fn histogram(ui: &mut egui::Ui, id: &str, title: &str, h: &Histogram, samples: usize, bounds: &[f64]) {
+fn histogram(
+    ui: &mut egui::Ui,
+    id: &str,
+    title: &str,
+    h: &Histogram,
+    samples: usize,
+    bounds: &[f64],
+) {
     ui.label(format!(
         "{title} at ρ = {:.1} mm, z = {:.1} mm (first-order σ {:.3} µrad; {} samples outside the bins)",
         h.rho_mm,
@@ -261,25 +281,27 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
     egui::CollapsingHeader::new("distribution per kind")
         .default_open(false)
         .show(ui, |ui| {
-            egui::Grid::new("distributions").num_columns(2).show(ui, |ui| {
-                for k in 0..N_KINDS {
-                    ui.label(kind_name(s, k));
-                    let current = s.review.distribution[k].unwrap_or(Distribution::Normal);
-                    let mut chosen = current;
-                    egui::ComboBox::from_id_salt(("distribution", k))
-                        .selected_text(current.name())
-                        .show_ui(ui, |ui| {
-                            for d in Distribution::ALL {
-                                ui.selectable_value(&mut chosen, d, d.name());
-                            }
-                        });
-                    if chosen != current {
-                        s.review.distribution[k] =
-                            (chosen != Distribution::Normal).then_some(chosen);
+            egui::Grid::new("distributions")
+                .num_columns(2)
+                .show(ui, |ui| {
+                    for k in 0..N_KINDS {
+                        ui.label(kind_name(s, k));
+                        let current = s.review.distribution[k].unwrap_or(Distribution::Normal);
+                        let mut chosen = current;
+                        egui::ComboBox::from_id_salt(("distribution", k))
+                            .selected_text(current.name())
+                            .show_ui(ui, |ui| {
+                                for d in Distribution::ALL {
+                                    ui.selectable_value(&mut chosen, d, d.name());
+                                }
+                            });
+                        if chosen != current {
+                            s.review.distribution[k] =
+                                (chosen != Distribution::Normal).then_some(chosen);
+                        }
+                        ui.end_row();
                     }
-                    ui.end_row();
-                }
-            });
+                });
         });
     ui.horizontal(|ui| {
         if ui
@@ -325,7 +347,11 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
             r.predicted_max_sigma_alpha,
             r.empirical_max_sigma_phi,
             r.predicted_max_sigma_phi,
-            if r.ok { "within the bounds" } else { "BEYOND the bounds" }
+            if r.ok {
+                "within the bounds"
+            } else {
+                "BEYOND the bounds"
+            }
         ),
     );
     ui.label(
@@ -338,13 +364,30 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
         .strong(),
     );
     if ui
-        .add_enabled(s.field != FieldKind::Yield, egui::Button::new("show the yield on the ring"))
+        .add_enabled(
+            s.field != FieldKind::Yield,
+            egui::Button::new("show the yield on the ring"),
+        )
         .clicked()
     {
         s.set_field(FieldKind::Yield);
     }
     let ba = 3.0 * r.bound_alpha;
     let bp = 3.0 * r.bound_phi;
-    histogram(ui, "hist alpha", "|δα|", &r.histogram_alpha, r.samples, &[ba]);
-    histogram(ui, "hist phi", "θ_z", &r.histogram_phi, r.samples, &[-bp, bp]);
+    histogram(
+        ui,
+        "hist alpha",
+        "|δα|",
+        &r.histogram_alpha,
+        r.samples,
+        &[ba],
+    );
+    histogram(
+        ui,
+        "hist phi",
+        "θ_z",
+        &r.histogram_phi,
+        r.samples,
+        &[-bp, bp],
+    );
 }

@@ -4,8 +4,8 @@
 use super::super::state::AppState;
 use super::{GREEN, RED, field_choices};
 use crate::analysis::sensitivity::{N_KINDS, PoseField};
-use crate::scene::FieldKind;
 use crate::error_model::sources::{KINDS, kind_unit};
+use crate::scene::FieldKind;
 use egui::{Color32, RichText};
 
 /// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.

@@ -1,0 +1,222 @@
+//! Tolerance analysis in the app, driven through egui_kittest: the contributor chart follows
+//! a slider (and equals the `contributions` subcommand), Monte Carlo runs on its worker with
+//! progress, cancels, shows its histograms and its yield on the ring, and drops a result for
+//! a changed tolerance set; the error ellipsoid follows the sliders.
+
+use egui::accesskit::Role;
+use egui_kittest::{Harness, kittest::Queryable};
+use fullcircle::analysis::contributions::Contributions;
+use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
+use fullcircle::analysis::workspace::DEFAULT_GRID;
+use fullcircle::app::montecarlo::McStatus;
+use fullcircle::app::{FullCircleApp, Tab};
+use fullcircle::design::Design;
+use fullcircle::scene::FieldKind;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+fn harness() -> Harness<'static, FullCircleApp> {
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = Tab::Tolerances;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(520.0, 2600.0))
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    h
+}
+
+fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
+    let t0 = Instant::now();
+    while !what(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "timed out: {:?}",
+            h.state().state.mc.status
+        );
+        std::thread::sleep(Duration::from_millis(5));
+        h.state_mut().state.tick(0.0);
+        h.step();
+    }
+}
+
+#[test]
+fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
+    let mut h = harness();
+    let before = h.state().state.contributions.clone().unwrap();
+    let line = |h: &Harness<'_, FullCircleApp>, c: &Contributions| {
+        fullcircle::app::panels::shares_line(&h.state().state, &c.alpha)
+    };
+    let shown = line(&h, &before);
+    assert!(
+        h.query_by_label(&shown).is_some(),
+        "the panel shows {shown}"
+    );
+    // The chart at the optimum equals `contributions --json` (same grid, σ, Cp).
+    let out = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+        .args(["contributions", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let shares = v["alpha"]["shares"].as_array().unwrap();
+    assert_eq!(shares.len(), 9);
+    for s in shares {
+        let k = fullcircle::error_model::sources::KINDS
+            .iter()
+            .position(|n| *n == s["name"].as_str().unwrap())
+            .unwrap();
+        assert_eq!(before.alpha.at_worst[k], s["share"].as_f64().unwrap());
+    }
+    assert_eq!(
+        before.worst_case_alpha,
+        v["worst_case"]["alpha"].as_f64().unwrap()
+    );
+    // Drag dld12's slider up: its share at the worst node grows, and the panel says so.
+    h.get_by_role_and_label(Role::Slider, "σ dld12 (µm)")
+        .set_value_accesskit(1.5);
+    h.run();
+    let after = h.state().state.contributions.clone().unwrap();
+    assert!(after.alpha.at_worst[0] > before.alpha.at_worst[0] + 0.05);
+    let shown_after = line(&h, &after);
+    assert_ne!(shown, shown_after);
+    assert!(h.query_by_label(&shown_after).is_some());
+    assert!(h.query_by_label(&shown).is_none());
+    // The live update is the subcommand's computation for the new σ.
+    let s = &h.state().state;
+    let direct = Contributions::compute(&s.design, DEFAULT_GRID, &s.sigma, 1.0).unwrap();
+    assert_eq!(after, direct);
+    // Inert kinds are named as such in the chart.
+    assert!(h.query_by_label_contains("dg3 (inert)").is_some());
+}
+
+#[test]
+fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
+    let mut h = harness();
+    h.state_mut().state.mc_samples = 200_000;
+    h.run();
+    h.get_by_label("run Monte Carlo").click();
+    h.step();
+    assert!(h.state().state.mc.running());
+    // Progress arrives while the UI keeps drawing frames.
+    step_until(
+        &mut h,
+        |a| matches!(a.state.mc.status, McStatus::Running { done, .. } if done > 0),
+    );
+    h.get_by_label("cancel Monte Carlo").click();
+    h.step();
+    assert_eq!(h.state().state.mc.status, McStatus::Cancelled);
+    assert!(h.state().state.montecarlo().is_none());
+    // A short run completes; its histograms and yield appear.
+    h.state_mut().state.mc_samples = 400;
+    h.step();
+    h.get_by_label("run Monte Carlo").click();
+    step_until(&mut h, |a| a.state.montecarlo().is_some());
+    h.step();
+    h.step();
+    assert!(h.query_by_label_contains("|δα| at ρ =").is_some());
+    assert!(h.query_by_label_contains("θ_z at ρ =").is_some());
+    assert!(h.query_by_label_contains("PPM out").is_some());
+    // The result is the library's run for the same inputs.
+    let s = &h.state().state;
+    let settings = MonteCarloSettings {
+        samples: 400,
+        ..Default::default()
+    };
+    let direct = montecarlo::run(
+        &s.design,
+        &s.sigma,
+        &settings,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
+    assert_eq!(s.montecarlo().unwrap(), &direct);
+    let h_alpha = &direct.histogram_alpha;
+    assert_eq!(
+        h_alpha.counts.iter().sum::<u64>() + h_alpha.below + h_alpha.above,
+        400
+    );
+    // The yield on the ring.
+    h.get_by_label("show the yield on the ring").click();
+    h.step();
+    h.step();
+    let s = &h.state().state;
+    assert_eq!(s.field, FieldKind::Yield);
+    assert_eq!(s.ring.kind, FieldKind::Yield);
+    let worst = s
+        .ring
+        .values
+        .iter()
+        .flatten()
+        .fold(f32::INFINITY, |a, b| a.min(*b));
+    assert!((worst as f64 - 100.0 * direct.yield_worst).abs() < 1e-4);
+}
+
+#[test]
+fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
+    let mut s = fullcircle::app::state::AppState::new(Design::default());
+    s.mc_samples = 50;
+    let old_key = s.mc_key();
+    // σ moves on before the run's result arrives.
+    let mut sigma = s.sigma;
+    sigma[0] *= 1.5;
+    s.set_sigma(sigma);
+    let stale = montecarlo::run(
+        &s.design,
+        &old_key.sigma,
+        &old_key.settings,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
+    s.mc.inject(old_key, stale);
+    s.tick(0.0);
+    assert_eq!(s.mc.dropped, 1);
+    assert!(s.montecarlo().is_none());
+    // A result for the current key is taken.
+    let key = s.mc_key();
+    let fresh = montecarlo::run(
+        &s.design,
+        &key.sigma,
+        &key.settings,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
+    s.mc.inject(key, fresh.clone());
+    s.tick(0.0);
+    assert_eq!(s.montecarlo(), Some(&fresh));
+}
+
+#[test]
+fn the_ellipsoid_follows_the_sliders_and_the_configuration() {
+    let mut h = harness();
+    h.state_mut().state.glyphs.show = true;
+    h.run();
+    let e0 = h.state().state.error_at().unwrap();
+    assert_eq!(
+        h.state().state.scene().glyphs.len(),
+        3,
+        "ellipsoid, cone, worst node"
+    );
+    let shown = format!(
+        "3σ position ellipsoid: {:.2} × {:.2} × {:.2} µm",
+        e0.ellipsoid.axes_um[0], e0.ellipsoid.axes_um[1], e0.ellipsoid.axes_um[2]
+    );
+    assert!(h.query_by_label(&shown).is_some(), "{shown}");
+    h.get_by_role_and_label(Role::Slider, "σ c12_r (µrad)")
+        .set_value_accesskit(4.0);
+    h.run();
+    let e1 = h.state().state.error_at().unwrap();
+    assert!(e1.tilt_sigma_urad > e0.tilt_sigma_urad);
+    assert!(h.query_by_label(&shown).is_none());
+    // Another configuration, another ellipsoid.
+    let d = Design::default();
+    h.state_mut()
+        .state
+        .config
+        .set_pose(&d, [10.0, 620.0, 180.0]);
+    let e2 = h.state().state.error_at().unwrap();
+    assert_ne!(e1.ellipsoid.axes_um, e2.ellipsoid.axes_um);
+}
