@@ -118,6 +118,21 @@ fn analysis(c: &mut Criterion) {
             .unwrap()
         })
     });
+    // Live in the app with a tolerance slider: the contributions on 71×41 from the
+    // per-design sums (target ≤ 2 ms) and the error ellipsoid at one configuration
+    // (target ≤ 0.1 ms).
+    let contrib = fullcircle::analysis::contributions::ContributionGrid::compute(&d, DEFAULT_GRID);
+    g.bench_function("contributions_live_71x41", |b| {
+        b.iter(|| contrib.evaluate(black_box(&opt), 1.0))
+    });
+    let config =
+        fullcircle::kinematics::inverse(&d, fullcircle::kinematics::Pose::default_for(&d)).unwrap();
+    g.bench_function("error_ellipsoid_update", |b| {
+        b.iter(|| {
+            fullcircle::analysis::contributions::ErrorAt::of(&d, black_box(&config), &opt, 10.0)
+                .unwrap()
+        })
+    });
     let b_design = {
         let mut b = d.clone();
         b.chain12.strut_length = 445.0;
