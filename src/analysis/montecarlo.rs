@@ -162,7 +162,7 @@ impl Histogram {
 
     fn push(&mut self, v: f64) {
         let w = (self.hi - self.lo) / HISTOGRAM_BINS as f64;
-        if !(w > 0.0) || v < self.lo {
+        if w.is_nan() || w <= 0.0 || v < self.lo {
             self.below += 1;
         } else if v > self.hi {
             self.above += 1;
@@ -189,7 +189,7 @@ impl Histogram {
 /// exponentially accurate). `c = [c_rr, c_rt, c_tt]`.
 pub fn norm_density_2d(c: [f64; 3], r: f64) -> f64 {
     let det = c[0] * c[2] - c[1] * c[1];
-    if !(det > 0.0) || r < 0.0 {
+    if det.is_nan() || det <= 0.0 || r < 0.0 {
         return 0.0;
     }
     let (i00, i01, i11) = (c[2] / det, -c[1] / det, c[0] / det);
@@ -206,7 +206,7 @@ pub fn norm_density_2d(c: [f64; 3], r: f64) -> f64 {
 
 /// The normal density of standard deviation `s` at `x`.
 pub fn normal_density(s: f64, x: f64) -> f64 {
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return 0.0;
     }
     (-0.5 * (x / s).powi(2)).exp() / (s * (std::f64::consts::TAU).sqrt())

@@ -105,11 +105,11 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
                     }
                     _ => PoseField::Alpha,
                 };
-                for k in 0..N_KINDS {
+                for (k, kind) in KINDS.iter().enumerate() {
                     let name = if s.analysis.problem.inert[k] {
-                        format!("{} (inert)", KINDS[k])
+                        format!("{kind} (inert)")
                     } else {
-                        KINDS[k].to_string()
+                        kind.to_string()
                     };
                     ui.selectable_value(&mut field, FieldKind::Share(pose, k), name);
                 }
