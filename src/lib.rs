@@ -9,5 +9,6 @@ pub mod error_model;
 pub mod files;
 pub mod kinematics;
 pub mod render;
+pub mod report;
 pub mod review;
 pub mod scene;

@@ -31,6 +31,12 @@ pub struct Cli {
     /// Render off-screen instead of opening a window (with --snapshot).
     #[arg(long)]
     pub headless: bool,
+    /// Render the play path across the task section as an animated GIF (headless).
+    #[arg(long, value_name = "FILE")]
+    pub animate: Option<PathBuf>,
+    /// Frames of the animation.
+    #[arg(long, value_name = "N", default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..=600))]
+    pub frames: u64,
     /// PNG file the headless mode writes.
     #[arg(long, value_name = "FILE")]
     pub snapshot: Option<PathBuf>,
@@ -197,6 +203,24 @@ pub enum Command {
         /// Grid NRxNZ for the reachability check.
         #[arg(long, default_value = "71x41")]
         grid: String,
+    },
+    /// Writes the review report: one self-contained HTML file.
+    Report {
+        /// The HTML file to write (its folder must exist).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+        /// Grid NRxNZ of the analyses.
+        #[arg(long, default_value = "71x41")]
+        grid: String,
+        /// Monte Carlo samples.
+        #[arg(long, default_value_t = 2000, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(2..=10_000_000))]
+        samples: u64,
+        /// Seed of the GA and the Monte Carlo run.
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
+        seed: u64,
+        /// Frames of the play path's animation.
+        #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..=600))]
+        frames: u64,
     },
 }
 

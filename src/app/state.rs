@@ -144,24 +144,9 @@ impl ConfigState {
         ok
     }
 
-    /// The point of the play path at `t ∈ [0, 1]`: a full turn in θ0 while (ρ, z) trace a
-    /// Lissajous loop across the task section (inset 5 %).
+    /// The point of the play path at `t ∈ [0, 1]` ([`crate::analysis::workspace::play_path`]).
     pub fn path_point(design: &Design, t: f64) -> [f64; 3] {
-        let task = &design.task;
-        let (rm, rs) = (
-            0.5 * (task.rho_min + task.rho_max),
-            0.45 * (task.rho_max - task.rho_min),
-        );
-        let (zm, zs) = (
-            0.5 * (task.z_min + task.z_max),
-            0.45 * (task.z_max - task.z_min),
-        );
-        let a = std::f64::consts::TAU * t;
-        [
-            360.0 * t,
-            rm + rs * (2.0 * a).cos(),
-            zm + zs * (3.0 * a).sin(),
-        ]
+        crate::analysis::workspace::play_path(design, t)
     }
 
     /// Moves to path parameter `t`.

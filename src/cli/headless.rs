@@ -109,3 +109,213 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
     }
     Ok(())
 }
+
+/// Checks that the folder of an output file exists (before anything is computed).
+fn check_folder(flag: &str, out: &Path) -> Result<()> {
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "{flag} '{}': folder '{}' does not exist",
+            out.display(),
+            parent.display()
+        );
+    }
+    Ok(())
+}
+
+/// `--headless --animate out.gif`: the play path across the task section, rendered frame by
+/// frame with the review's (or the flags') map, view and tolerance set.
+pub fn animate(
+    view: &Resolved,
+    out: &Path,
+    size: &str,
+    frames: usize,
+    verbose: bool,
+) -> Result<()> {
+    let t0 = Instant::now();
+    let size = render::parse_size(size)?;
+    check_folder("--animate", out)?;
+    let mut renderer = fullcircle::report::media::Renderer::headless()?;
+    if verbose {
+        eprintln!(
+            "adapter: {}, MSAA ×{}",
+            renderer.gpu.describe(),
+            renderer.gpu.samples
+        );
+    }
+    let gif = fullcircle::report::media::animate(
+        &mut renderer,
+        &fullcircle::report::media::Animation {
+            design: &view.design,
+            field: view.field,
+            sigma: view.sigma,
+            view: view.view,
+            frames,
+            size,
+        },
+        &|_| {},
+        &super::INTERRUPTED,
+    )
+    .map_err(|e| anyhow::anyhow!("--animate: {e}"))?;
+    super::check_interrupted()?;
+    fullcircle::files::write_atomic(out, &gif)
+        .with_context(|| format!("--animate '{}'", out.display()))?;
+    if verbose {
+        eprintln!(
+            "{frames} frames in {:.0} ms; wrote {}",
+            t0.elapsed().as_secs_f64() * 1e3,
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Arguments of `report`.
+pub struct ReportArgs<'a> {
+    pub out: &'a Path,
+    pub grid: &'a str,
+    pub samples: usize,
+    pub seed: u64,
+    pub frames: usize,
+    pub design: Option<&'a Path>,
+    pub review: Option<&'a Path>,
+    pub cp: Option<f64>,
+    /// `--json`: no progress bar on stderr.
+    pub quiet: bool,
+}
+
+/// `fullcircle report --out FILE`: the review report (docs/cli.md "report").
+pub fn report(
+    review: Option<fullcircle::review::Review>,
+    args: ReportArgs,
+) -> Result<super::Report> {
+    use fullcircle::review::DesignSource;
+    let t0 = Instant::now();
+    check_folder("--out", args.out)?;
+    let grid = fullcircle::analysis::workspace::GridSize::parse(args.grid)?;
+    if grid.nodes() > fullcircle::analysis::allocation::MAX_ALLOCATION_NODES {
+        bail!(
+            "--grid {grid}: {} nodes is more than the {} an allocation accepts (memory)",
+            grid.nodes(),
+            fullcircle::analysis::allocation::MAX_ALLOCATION_NODES
+        );
+    }
+    let mut review = review.unwrap_or_default();
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut read = |p: &Path| -> Result<()> {
+        let bytes = std::fs::read(p).with_context(|| format!("'{}'", p.display()))?;
+        files.push((p.display().to_string(), bytes));
+        Ok(())
+    };
+    if let Some(p) = args.review {
+        read(p)?;
+    }
+    let base = args
+        .review
+        .and_then(Path::parent)
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    match args.design {
+        Some(p) => {
+            let d = super::load_design(Some(p))?;
+            read(p)?;
+            review.design = DesignSource::File {
+                path: p.display().to_string(),
+                design: d,
+            };
+        }
+        None => {
+            if let DesignSource::File { path, .. } = &review.design {
+                read(&base.join(path))?;
+            }
+        }
+    }
+    if let Some(c) = &review.compare
+        && let DesignSource::File { path, .. } = &c.design
+    {
+        read(&base.join(path))?;
+    }
+    if let Some(cp) = args.cp {
+        fullcircle::analysis::allocation::check_cp(cp).map_err(|m| anyhow::anyhow!("--cp: {m}"))?;
+        if let Some(s) = review.sigma.as_mut()
+            && review.from_tolerance_table
+        {
+            let own = review.cp.unwrap_or(1.0);
+            *s = s.map(|v| v * own / cp);
+        }
+        review.cp = Some(cp);
+    }
+    let command = std::env::args()
+        .map(|a| {
+            if a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=:,".contains(c))
+            {
+                a
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let settings = fullcircle::report::Settings {
+        grid,
+        samples: args.samples,
+        seed: args.seed,
+        frames: args.frames,
+        ..Default::default()
+    };
+    let mut renderer = fullcircle::report::media::Renderer::headless()?;
+    let bar = (!args.quiet).then(|| {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3} % {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let progress = |f: f32, what: &str| {
+        if let Some(b) = &bar {
+            b.set_position((1000.0 * f) as u64);
+            b.set_message(what.to_string());
+        }
+    };
+    let report = fullcircle::report::build(
+        &fullcircle::report::Inputs {
+            review,
+            files,
+            command,
+        },
+        &settings,
+        &mut renderer,
+        &progress,
+        &super::INTERRUPTED,
+    )
+    .map_err(|e| match e {
+        fullcircle::report::ReportError::Cancelled => anyhow::Error::from(super::Interrupted),
+        e => anyhow::anyhow!("report: {e}"),
+    })?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    super::check_interrupted()?;
+    fullcircle::files::write_atomic(args.out, report.html.as_bytes())
+        .with_context(|| format!("--out '{}'", args.out.display()))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let bytes = report.html.len();
+    Ok(super::Report {
+        json: serde_json::json!({
+            "out": args.out.display().to_string(),
+            "bytes": bytes,
+            "seconds": seconds,
+            "sections": report.sections,
+        }),
+        text: format!(
+            "wrote {} ({} bytes, {} sections) in {:.1} s\n",
+            args.out.display(),
+            bytes,
+            report.sections.len(),
+            seconds
+        ),
+    })
+}

@@ -68,13 +68,27 @@ pub fn run(cli: Cli) -> Result<()> {
         (None, Some(r)) => r.design.design(),
         (None, None) => Design::embedded(),
     };
+    if let Some(out) = cli.animate.as_deref() {
+        handle_interrupts();
+        if cli.command.is_some() || cli.snapshot.is_some() {
+            bail!("--animate renders an animation and takes no subcommand or --snapshot");
+        }
+        let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
+        return headless::animate(
+            &view,
+            out,
+            cli.size.as_deref().unwrap_or("640x400"),
+            cli.frames as usize,
+            cli.verbose,
+        );
+    }
     if cli.headless || cli.snapshot.is_some() {
         handle_interrupts();
         if cli.command.is_some() {
             bail!("--headless renders a snapshot and takes no subcommand");
         }
         let Some(out) = cli.snapshot.as_deref() else {
-            bail!("--headless needs --snapshot FILE.png");
+            bail!("--headless needs --snapshot FILE.png (or --animate FILE.gif)");
         };
         let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
         let ellipsoid = if cli.ellipsoid {
@@ -154,6 +168,26 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Exact { pose, errors } => exact_cmd(&design, &pose, &errors)?,
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
+        Command::Report {
+            out,
+            grid,
+            samples,
+            seed,
+            frames,
+        } => headless::report(
+            review,
+            headless::ReportArgs {
+                out: &out,
+                grid: &grid,
+                samples: samples as usize,
+                seed,
+                frames: frames as usize,
+                design: cli.design.as_deref(),
+                review: cli.review.as_deref(),
+                cp: cli.cp,
+                quiet: cli.json,
+            },
+        )?,
         Command::Sensitivity { grid, csv } => {
             let r = analysis::sensitivity(&design, &grid, csv)?;
             if csv && !cli.json {

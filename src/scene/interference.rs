@@ -115,3 +115,40 @@ pub fn sweep(design: &Design, size: GridSize, clearance_mm: f32) -> Vec<SweepHit
     hits.sort_by(|a, b| a.rho.total_cmp(&b.rho).then(a.z.total_cmp(&b.z)));
     hits
 }
+
+/// The closest pair over a sweep of the task section: where, which parts, how far (mm).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Closest {
+    pub rho: f64,
+    pub z: f64,
+    pub names: (String, String),
+    pub distance_mm: f32,
+}
+
+/// The smallest distance between any checked pair of parts over every reachable node of a
+/// grid (the same pairs and distances as [`collisions`]); `None` when no node is reachable.
+pub fn closest(design: &Design, size: GridSize) -> Option<Closest> {
+    let grid = TaskGrid::new(design, size);
+    (0..size.nodes())
+        .into_par_iter()
+        .filter_map(|k| {
+            let (rho, z) = grid.point(k);
+            let config = TaskGrid::configuration(design, rho, z).ok()?;
+            let scene = Scene::new(design, &config, None);
+            collisions(&scene, f32::INFINITY)
+                .into_iter()
+                .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
+                .map(|c| Closest {
+                    rho,
+                    z,
+                    names: c.names,
+                    distance_mm: c.distance_mm,
+                })
+        })
+        .min_by(|a, b| {
+            a.distance_mm
+                .total_cmp(&b.distance_mm)
+                .then(a.rho.total_cmp(&b.rho))
+                .then(a.z.total_cmp(&b.z))
+        })
+}

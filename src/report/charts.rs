@@ -1,0 +1,332 @@
+//! The report's charts as inline SVG, drawn with plotters' SVG backend (its text is left
+//! to the browser's fonts): bar charts with named categories, a line chart (GA
+//! convergence), and histograms with a density curve and bound lines. Every axis is labelled
+//! with its unit.
+
+use plotters::prelude::*;
+
+/// Width and height of a chart, px.
+pub const WIDTH: u32 = 760;
+
+/// One bar: its label, value, and whether it is drawn as inert (grey).
+pub struct BarItem {
+    pub label: String,
+    pub value: f64,
+    pub muted: bool,
+}
+
+const BLUE: RGBColor = RGBColor(60, 110, 200);
+const GREY: RGBColor = RGBColor(170, 170, 170);
+const RED: RGBColor = RGBColor(200, 60, 40);
+const GREEN: RGBColor = RGBColor(30, 140, 60);
+
+fn font(size: u32) -> TextStyle<'static> {
+    ("sans-serif", size).into_font().color(&BLACK)
+}
+
+/// A vertical bar chart of named categories (`y_label` with its unit).
+pub fn bars(title: &str, y_label: &str, items: &[BarItem], height: u32) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
+        let _ = draw_bars(&root, title, y_label, items);
+        let _ = root.present();
+    }
+    out
+}
+
+fn draw_bars(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    y_label: &str,
+    items: &[BarItem],
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let max = items.iter().map(|i| i.value).fold(0.0, f64::max);
+    let top = if max > 0.0 { max * 1.1 } else { 1.0 };
+    let n = items.len().max(1);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(16))
+        .margin(8)
+        .x_label_area_size(70)
+        .y_label_area_size(64)
+        .build_cartesian_2d((0..n).into_segmented(), 0f64..top)?;
+    let labels: Vec<String> = items.iter().map(|i| i.label.clone()).collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(n)
+        .x_label_formatter(&|x| match x {
+            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
+            _ => String::new(),
+        })
+        .x_label_style(font(10).transform(FontTransform::Rotate90))
+        .y_desc(y_label)
+        .label_style(font(11))
+        .axis_desc_style(font(12))
+        .draw()?;
+    chart.draw_series(items.iter().enumerate().map(|(i, item)| {
+        let color = if item.muted { GREY } else { BLUE };
+        let mut bar = Rectangle::new(
+            [
+                (SegmentValue::Exact(i), 0.0),
+                (SegmentValue::Exact(i + 1), item.value),
+            ],
+            color.filled(),
+        );
+        bar.set_margin(0, 0, 3, 3);
+        bar
+    }))?;
+    Ok(())
+}
+
+/// A horizontal bar chart of shares (%), largest first, each bar labelled at its end.
+pub fn shares(title: &str, items: &[BarItem]) -> String {
+    hbars(
+        title,
+        "share of the variance at the worst node (%)",
+        items,
+        Some(100.0),
+        |v| format!("{v:.1} %"),
+    )
+}
+
+/// A horizontal bar chart, the items top down, each bar labelled at its end with its name
+/// and `value` (the x axis at least up to `x_max`).
+pub fn hbars(
+    title: &str,
+    x_label: &str,
+    items: &[BarItem],
+    x_max: Option<f64>,
+    value: fn(f64) -> String,
+) -> String {
+    let mut out = String::new();
+    {
+        let height = 60 + 22 * items.len() as u32;
+        let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
+        let _ = draw_hbars(&root, title, x_label, items, x_max, value);
+        let _ = root.present();
+    }
+    out
+}
+
+fn draw_hbars(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    items: &[BarItem],
+    x_max: Option<f64>,
+    value: fn(f64) -> String,
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let n = items.len().max(1);
+    let max = items
+        .iter()
+        .map(|i| i.value)
+        .fold(x_max.unwrap_or(0.0), f64::max)
+        .max(1e-12);
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(15))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(16)
+        // Room at the right for the labels.
+        .build_cartesian_2d(0f64..1.3 * max, 0f64..n as f64)?;
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .y_labels(0)
+        .x_desc(x_label)
+        .label_style(font(11))
+        .axis_desc_style(font(12))
+        .draw()?;
+    for (i, item) in items.iter().enumerate() {
+        let y = (n - 1 - i) as f64;
+        let color = if item.muted { GREY } else { BLUE };
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, y + 0.15), (item.value, y + 0.85)],
+            color.filled(),
+        )))?;
+        chart.draw_series(std::iter::once(Text::new(
+            format!("{} {}", item.label, value(item.value)),
+            (item.value + 0.01 * max, y + 0.75),
+            font(12),
+        )))?;
+    }
+    Ok(())
+}
+
+/// A line chart of `(x, y)` points with a horizontal reference line at `reference`.
+pub fn line(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[(f64, f64)],
+    reference: Option<(f64, &str)>,
+) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, 320)).into_drawing_area();
+        let _ = draw_line(&root, title, x_label, y_label, points, reference);
+        let _ = root.present();
+    }
+    out
+}
+
+fn draw_line(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    points: &[(f64, f64)],
+    reference: Option<(f64, &str)>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let x_max = points.iter().map(|p| p.0).fold(1.0, f64::max);
+    let ys = points.iter().map(|p| p.1).chain(reference.map(|r| r.0));
+    let (y_min, y_max) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    let (y_min, y_max) = if y_min.is_finite() && y_max > y_min {
+        (y_min * 0.9, y_max * 1.1)
+    } else {
+        (1.0, 10.0)
+    };
+    // A log axis: the first generations' costs are orders of magnitude above the end.
+    let (y_min, y_max) = if y_min > 0.0 {
+        (y_min.max(1e-12), y_max)
+    } else {
+        (1e-3, y_max.max(1.0))
+    };
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(16))
+        .margin(8)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0f64..x_max, (y_min..y_max).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .label_style(font(11))
+        .axis_desc_style(font(12))
+        .draw()?;
+    chart
+        .draw_series(LineSeries::new(
+            points.iter().copied(),
+            BLUE.stroke_width(2),
+        ))?
+        .label(y_label)
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLUE.stroke_width(2)));
+    if let Some((r, name)) = reference {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, r), (x_max, r)],
+                GREEN.stroke_width(2),
+            ))?
+            .label(name)
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], GREEN.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(font(11))
+        .draw()?;
+    Ok(())
+}
+
+/// A histogram as densities (bars of `(centre, width, density)`), a density curve and
+/// vertical bound lines.
+pub fn histogram(
+    title: &str,
+    x_label: &str,
+    bins: &[(f64, f64, f64)],
+    curve: &[(f64, f64)],
+    bounds: &[f64],
+) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
+        let _ = draw_histogram(&root, title, x_label, bins, curve, bounds);
+        let _ = root.present();
+    }
+    out
+}
+
+fn draw_histogram(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    bins: &[(f64, f64, f64)],
+    curve: &[(f64, f64)],
+    bounds: &[f64],
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let lo = bins
+        .iter()
+        .map(|b| b.0 - 0.5 * b.1)
+        .chain(bounds.iter().copied())
+        .fold(f64::INFINITY, f64::min);
+    let hi = bins
+        .iter()
+        .map(|b| b.0 + 0.5 * b.1)
+        .chain(bounds.iter().copied())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = if lo.is_finite() && hi > lo {
+        (lo, hi)
+    } else {
+        (0.0, 1.0)
+    };
+    let top = bins
+        .iter()
+        .map(|b| b.2)
+        .chain(curve.iter().map(|c| c.1))
+        .fold(0.0, f64::max)
+        .max(1e-12)
+        * 1.1;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(15))
+        .margin(8)
+        .x_label_area_size(44)
+        .y_label_area_size(72)
+        .build_cartesian_2d(lo..hi, 0f64..top)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc("density (1/µrad)")
+        .label_style(font(11))
+        .axis_desc_style(font(12))
+        .draw()?;
+    chart
+        .draw_series(bins.iter().map(|(c, w, d)| {
+            Rectangle::new(
+                [(c - 0.5 * w, 0.0), (c + 0.5 * w, *d)],
+                RGBColor(120, 150, 210).filled(),
+            )
+        }))?
+        .label("Monte Carlo samples")
+        .legend(|(x, y)| {
+            Rectangle::new(
+                [(x, y - 5), (x + 14, y + 5)],
+                RGBColor(120, 150, 210).filled(),
+            )
+        });
+    chart
+        .draw_series(LineSeries::new(curve.iter().copied(), RED.stroke_width(2)))?
+        .label("first-order density")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED.stroke_width(2)));
+    for b in bounds {
+        chart.draw_series(LineSeries::new(
+            [(*b, 0.0), (*b, top)],
+            GREEN.stroke_width(2),
+        ))?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(font(11))
+        .draw()?;
+    Ok(())
+}

@@ -1,0 +1,894 @@
+//! The review report (docs/cli.md "report"): one self-contained HTML file for a review's
+//! minutes — the inputs with their hashes, the design, renders of the views and the play
+//! path, the sensitivity indices, the allocation (GA and certified optimum), the tolerance
+//! set under review with its contributions and Monte Carlo check, and a drawing-ready
+//! tolerance table. Charts are inline SVG (plotters), images `data:` URIs; nothing external
+//! is referred to. Every figure comes from the same library calls the subcommands make for
+//! the same inputs.
+//!
+//! It sits above the analyses and the renderer and below the command line and the app.
+
+pub mod charts;
+pub mod media;
+
+use crate::analysis::allocation::{self, Problem, ga, optimum};
+use crate::analysis::compare;
+use crate::analysis::contributions::ContributionGrid;
+use crate::analysis::distributions::Distribution;
+use crate::analysis::montecarlo::{self, MonteCarloSettings};
+use crate::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
+use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
+use crate::design::FIELDS;
+use crate::error_model::sources::{self, KINDS, N_POSITION, N_SOURCES, kind_unit};
+use crate::kinematics::{self, Configuration, Pose};
+use crate::render::camera::{OrbitCamera, ViewPreset};
+use crate::review::{Resolved, Review, View};
+use crate::scene::ring::RING_GRID;
+use crate::scene::{FieldKind, RingField, Scene};
+use charts::BarItem;
+use media::Renderer;
+use sha2::Digest;
+use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// The report's settings (docs/cli.md "report").
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// The grid of the analyses (sensitivity, allocation, contributions).
+    pub grid: GridSize,
+    /// Monte Carlo samples and seed (the GA's seed too).
+    pub samples: usize,
+    pub seed: u64,
+    /// Frames of the animation.
+    pub frames: usize,
+    /// Size of the views and of the animation, px.
+    pub view_size: (u32, u32),
+    pub animation_size: (u32, u32),
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            grid: crate::analysis::workspace::DEFAULT_GRID,
+            samples: montecarlo::DEFAULT_SAMPLES,
+            seed: 0,
+            frames: 60,
+            view_size: (960, 600),
+            animation_size: (640, 400),
+        }
+    }
+}
+
+/// What the report is of.
+pub struct Inputs {
+    pub review: Review,
+    /// The input files, as named on the command line, with their contents (hashed).
+    pub files: Vec<(String, Vec<u8>)>,
+    /// The command that regenerates the report.
+    pub command: String,
+}
+
+/// A finished report.
+#[derive(Debug, Clone)]
+pub struct Report {
+    pub html: String,
+    /// Section ids, in order.
+    pub sections: Vec<&'static str>,
+}
+
+/// Why a report failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReportError {
+    #[error("{0}")]
+    Input(String),
+    #[error("rendering: {0}")]
+    Render(String),
+    #[error("the report was cancelled")]
+    Cancelled,
+}
+
+/// Progress: a fraction in [0, 1] and what is being done.
+pub type Progress<'a> = &'a (dyn Fn(f32, &str) + Sync);
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A table cell of a number: shown to `digits` decimals, the exact value in `data-value`.
+fn num(v: f64, digits: usize) -> String {
+    format!("<td class=\"n\" data-value=\"{v:?}\">{v:.digits$}</td>")
+}
+
+/// Today's date (UTC) as YYYY-MM-DD (civil from days, Howard Hinnant's algorithm).
+fn today() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let z = (secs / 86_400) as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// What a kind is on the drawing (docs/model.md §7.1, §8's realisation on primitives).
+pub fn kind_part(k: usize) -> &'static str {
+    [
+        "struts of chains 1 and 2: length difference within each strut pair",
+        "link-side joint pair of chains 1 and 2: joint spacing e",
+        "link-side joint-pair axis of chains 1 and 2: radial direction",
+        "link-side joint-pair axis of chains 1 and 2: tangential direction",
+        "struts of chain 3: length difference within the strut pair",
+        "link-side joint pair of chain 3: joint spacing e",
+        "link-side joint-pair axis of chain 3: radial direction",
+        "link-side joint-pair axis of chain 3: tangential direction",
+        "link-side joint-pair axis of chain 3: axial direction",
+    ][k]
+}
+
+const STYLE: &str = r#"
+body { font-family: "DejaVu Sans", "Helvetica", "Arial", sans-serif; color: #1e2026;
+       max-width: 1000px; margin: 2em auto; padding: 0 1em; line-height: 1.4; }
+h1 { font-size: 1.7em; margin-bottom: 0.2em; }
+h2 { border-bottom: 2px solid #3c6ec8; padding-bottom: 0.2em; margin-top: 1.8em; }
+h3 { margin-bottom: 0.3em; }
+p.how { color: #445; font-style: italic; }
+table { border-collapse: collapse; margin: 0.6em 0; }
+th, td { border: 1px solid #bbc; padding: 0.2em 0.6em; text-align: left; }
+td.n { text-align: right; font-family: "DejaVu Sans Mono", monospace; }
+tr.inert td { color: #888; }
+figure { margin: 1em 0; }
+figure img, figure svg { max-width: 100%; height: auto; border: 1px solid #ccd; }
+figcaption { font-size: 0.9em; color: #445; }
+.ok { color: #1e8c3c; } .bad { color: #c82828; }
+code { background: #eef; padding: 0 0.2em; }
+@media print {
+  @page { size: A4; margin: 15mm; }
+  body { max-width: none; margin: 0; font-size: 10pt; }
+  section, figure, table { break-inside: avoid; page-break-inside: avoid; }
+  h2 { break-after: avoid; page-break-after: avoid; }
+}
+"#;
+
+/// Builds the report. `renderer` draws the views (the caller owns the GPU); `progress`
+/// hears how far it is; `cancel` stops it between steps.
+pub fn build(
+    inputs: &Inputs,
+    settings: &Settings,
+    renderer: &mut Renderer,
+    progress: Progress,
+    cancel: &AtomicBool,
+) -> Result<Report, ReportError> {
+    let check = || {
+        if cancel.load(Ordering::Relaxed) {
+            Err(ReportError::Cancelled)
+        } else {
+            Ok(())
+        }
+    };
+    let review = &inputs.review;
+    let resolved: Resolved = review.resolve().map_err(ReportError::Input)?;
+    let design = &resolved.design;
+    let grid = settings.grid;
+    let mut html = String::new();
+    let mut sections = Vec::new();
+    let title = format!("Review '{}' of design '{}'", review.name, design.name);
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head><body>\n",
+        esc(&title)
+    );
+
+    // 1. Header.
+    progress(0.02, "header");
+    sections.push("header");
+    let _ = write!(
+        html,
+        "<section id=\"header\"><h1>{}</h1><p class=\"how\">The minutes of a design review: what was \
+         looked at, from which files, and how to make this page again.</p><table>\
+         <tr><th>review</th><td>{}</td></tr><tr><th>design</th><td>{}</td></tr>\
+         <tr><th>date</th><td>{}</td></tr><tr><th>fullcircle</th><td>{}</td></tr>\
+         <tr><th>grid</th><td>{} (Monte Carlo {} samples, seed {})</td></tr>\
+         <tr><th>regenerate with</th><td><code>{}</code></td></tr></table>",
+        esc(&title),
+        esc(&review.name),
+        esc(&design.name),
+        today(),
+        env!("CARGO_PKG_VERSION"),
+        grid,
+        settings.samples,
+        settings.seed,
+        esc(&inputs.command)
+    );
+    html.push_str("<h2>1. Inputs</h2>");
+    if inputs.files.is_empty() {
+        html.push_str("<p>none: the embedded default design and the certified optimum</p>");
+    } else {
+        html.push_str("<table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>");
+        for (name, bytes) in &inputs.files {
+            let hash = sha2::Sha256::digest(bytes);
+            let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
+            let _ = write!(
+                html,
+                "<tr><td>{}</td><td class=\"n\">{}</td><td><code>{hex}</code></td></tr>",
+                esc(name),
+                bytes.len()
+            );
+        }
+        html.push_str("</table>");
+    }
+    html.push_str("</section>\n");
+
+    // 2. The design.
+    check()?;
+    progress(0.05, "design");
+    sections.push("design");
+    let reach = Reachability::of(design, &TaskGrid::new(design, grid));
+    html.push_str(
+        "<section id=\"design\"><h2>2. The design</h2><p class=\"how\">Every dimension of the \
+         design with its unit; how much of the task section it reaches, its joint angles β \
+         against their limits, and the closest approach of any two parts over the section.</p>\
+         <table><tr><th>dimension</th><th>value</th><th>unit</th></tr>",
+    );
+    for f in FIELDS.iter() {
+        let unit = f
+            .unit
+            .replace("urad", "µrad")
+            .replace("um", "µm")
+            .replace('|', " or ");
+        let _ = write!(
+            html,
+            "<tr><td><code>{}</code></td>{}<td>{unit}</td></tr>",
+            f.name,
+            num((f.get)(design), 4),
+        );
+    }
+    html.push_str("</table>");
+    let _ = write!(
+        html,
+        "<p>Reachable: {} of {} nodes of the task section ({:.1} %) on {grid}. \
+         β1, β2 ∈ [{:.2}°, {:.2}°] against the limit ≤ {}°; β3 ∈ [{:.2}°, {:.2}°] against ≥ {}°{}.</p>",
+        reach.reachable,
+        reach.nodes,
+        100.0 * reach.share(),
+        reach.beta12_range_deg.0,
+        reach.beta12_range_deg.1,
+        design.limits.beta12_max_deg,
+        reach.beta3_range_deg.0,
+        reach.beta3_range_deg.1,
+        design.limits.beta3_min_deg,
+        if reach.beta_warnings > 0 {
+            format!(
+                " — <span class=\"bad\">{} nodes beyond a limit</span>",
+                reach.beta_warnings
+            )
+        } else {
+            String::new()
+        }
+    );
+    match crate::scene::interference::closest(design, RING_GRID) {
+        Some(c) => {
+            let _ = write!(
+                html,
+                "<p>Interference sweep ({} over the section): the smallest clearance is \
+                 <b>{:.2} mm</b>, between {} and {}, at ρ = {:.1} mm, z = {:.1} mm{}.</p>",
+                RING_GRID,
+                c.distance_mm,
+                esc(&c.names.0),
+                esc(&c.names.1),
+                c.rho,
+                c.z,
+                if c.distance_mm <= 0.0 {
+                    " — <span class=\"bad\">the parts touch or overlap</span>"
+                } else {
+                    ""
+                }
+            );
+        }
+        None => html.push_str("<p>Interference sweep: no node is reachable.</p>"),
+    }
+    html.push_str("</section>\n");
+
+    // The analyses the later sections show.
+    check()?;
+    progress(0.1, "sensitivity");
+    let indices = GlobalIndices::compute(design, grid);
+    let problem = Problem::compute(design, grid);
+    if problem.alpha.is_empty() {
+        return Err(ReportError::Input(format!(
+            "--grid {grid}: no node of the task section is reachable"
+        )));
+    }
+    let opt = optimum::solve(&problem).map_err(|e| ReportError::Input(e.to_string()))?;
+    progress(0.15, "genetic algorithm");
+    let ga_settings = ga::GaSettings {
+        seed: settings.seed,
+        ..ga::GaSettings::default()
+    };
+    let ga = ga::run(&problem, &ga_settings, &mut |_| {}, cancel).map_err(|e| match e {
+        ga::GaError::Cancelled { .. } => ReportError::Cancelled,
+        e => ReportError::Input(e.to_string()),
+    })?;
+    let review_sigma = review.sigma;
+    let sigma = review_sigma.unwrap_or(opt.evaluation.sigma);
+    let cp = review.cp.unwrap_or(1.0);
+
+    // 3. Views.
+    check()?;
+    progress(0.2, "views");
+    sections.push("views");
+    html.push_str(
+        "<section id=\"views\"><h2>3. Views</h2><p class=\"how\">The mechanism at the review's \
+         configurations with the task ring coloured by a field (legend bottom right): dark is \
+         small, yellow large; grey nodes are unreachable. The section plane stands at the \
+         platform's azimuth.</p>",
+    );
+    let kinds = KindGrid::compute(design, RING_GRID);
+    let contrib = ContributionGrid::compute(design, grid)
+        .evaluate(&sigma, cp)
+        .ok_or_else(|| ReportError::Input("no node of the task section is reachable".into()))?;
+    let config = resolved.config;
+    let view_of = |preset: ViewPreset, scene: &Scene| {
+        OrbitCamera::preset(
+            preset,
+            scene.center,
+            scene.radius,
+            settings.view_size.0 as f32 / settings.view_size.1 as f32,
+        )
+    };
+    let figure = |html: &mut String,
+                  renderer: &mut Renderer,
+                  scene: &Scene,
+                  camera: &OrbitCamera,
+                  caption_lines: Vec<String>,
+                  text: &str|
+     -> Result<(), ReportError> {
+        let img = renderer
+            .render(scene, camera, settings.view_size, caption_lines)
+            .map_err(|e| ReportError::Render(e.to_string()))?;
+        let _ = write!(
+            html,
+            "<figure><img alt=\"{}\" src=\"{}\"><figcaption>{}</figcaption></figure>",
+            esc(text),
+            media::data_uri("image/png", &media::png(&img)),
+            esc(text)
+        );
+        Ok(())
+    };
+    let ring_of = |field: FieldKind| RingField::compute(design, &kinds, field, &sigma);
+    let caption = |c: &Configuration| crate::render::overlay::caption_lines(design, c);
+    // Iso with σ(δα), top with σ(δφ).
+    let scene = Scene::new(
+        design,
+        &config,
+        Some(ring_of(FieldKind::Pose(PoseField::Alpha))),
+    );
+    figure(
+        &mut html,
+        renderer,
+        &scene,
+        &view_of(ViewPreset::Iso, &scene),
+        caption(&config),
+        "Iso view, the ring coloured by σ(δα) (tilt) under the tolerance set under review",
+    )?;
+    check()?;
+    let scene = Scene::new(
+        design,
+        &config,
+        Some(ring_of(FieldKind::Pose(PoseField::Phi))),
+    );
+    figure(
+        &mut html,
+        renderer,
+        &scene,
+        &view_of(ViewPreset::Top, &scene),
+        caption(&config),
+        "Top view, the ring coloured by σ(δφ) (spin)",
+    )?;
+    // The section at the worst node of σ(δα), seen face-on, the node marked.
+    check()?;
+    let w = &contrib.alpha;
+    let worst = kinematics::inverse(
+        design,
+        Pose {
+            theta0: config.pose.theta0,
+            rho: w.worst_rho_mm,
+            z: w.worst_z_mm,
+        },
+    )
+    .unwrap_or(config);
+    let scene = Scene::new(
+        design,
+        &worst,
+        Some(ring_of(FieldKind::Pose(PoseField::Alpha))),
+    )
+    .with_marker(
+        w.worst_rho_mm,
+        w.worst_z_mm,
+        format!(
+            "worst σ(δα) node: ρ {:.0}, z {:.0} mm",
+            w.worst_rho_mm, w.worst_z_mm
+        ),
+    );
+    let mut cam = view_of(ViewPreset::Front, &scene);
+    cam.yaw = worst.pose.theta0 as f32 - std::f32::consts::FRAC_PI_2;
+    cam.pitch = 8f32.to_radians();
+    figure(
+        &mut html,
+        renderer,
+        &scene,
+        &cam,
+        caption(&worst),
+        &format!(
+            "The section plane face-on with the platform at the worst node of σ(δα) (ρ = {:.1} mm, z = {:.1} mm, σ = {:.3} µrad)",
+            w.worst_rho_mm, w.worst_z_mm, w.worst_sigma
+        ),
+    )?;
+    // One per named configuration.
+    let field = resolved.field;
+    let view = resolved.view;
+    for named in &review.configurations {
+        check()?;
+        let Ok(c) = named.solve(design) else { continue };
+        let scene = Scene::new(design, &c, Some(ring_of(field.plain())));
+        let cam = view.camera(
+            scene.center,
+            scene.radius,
+            settings.view_size.0 as f32 / settings.view_size.1 as f32,
+        );
+        figure(
+            &mut html,
+            renderer,
+            &scene,
+            &cam,
+            caption(&c),
+            &format!("Configuration '{}', the review's map and view", named.name),
+        )?;
+    }
+    // The compare view.
+    if let Some(cmp) = &review.compare {
+        check()?;
+        let b = cmp.design.design();
+        let kinds_b = cmp.ratio.then(|| KindGrid::compute_on(&b, kinds.grid));
+        let ring = RingField::for_view(design, &kinds, kinds_b.as_ref(), field, &sigma);
+        let mut scene = Scene::new(design, &config, Some(ring));
+        let at = compare::same_pose(&b, &config);
+        let mut lines = caption(&config);
+        lines.push(crate::render::overlay::compare_caption(&b, &at));
+        if let (Ok(cb), true) = (&at, cmp.ghost) {
+            scene = scene.with_ghost(&b, cb);
+        }
+        let cam = view.camera(
+            scene.center,
+            scene.radius,
+            settings.view_size.0 as f32 / settings.view_size.1 as f32,
+        );
+        figure(
+            &mut html,
+            renderer,
+            &scene,
+            &cam,
+            lines,
+            &format!(
+                "Comparison with design B '{}': B as the magenta ghost at the same pose, the ring as σ_B/σ_A (blue: B better, red: B worse)",
+                b.name
+            ),
+        )?;
+    }
+    // The animation of the play path.
+    check()?;
+    progress(0.3, "animation");
+    let gif = media::animate(
+        renderer,
+        &media::Animation {
+            design,
+            field: FieldKind::Pose(PoseField::Alpha),
+            sigma,
+            view: View::Preset(ViewPreset::Iso),
+            frames: settings.frames,
+            size: settings.animation_size,
+        },
+        &|i| {
+            progress(
+                0.3 + 0.3 * i as f32 / settings.frames.max(1) as f32,
+                "animation",
+            )
+        },
+        cancel,
+    )
+    .map_err(|e| {
+        if e == "cancelled" {
+            ReportError::Cancelled
+        } else {
+            ReportError::Render(e)
+        }
+    })?;
+    let _ = write!(
+        html,
+        "<figure><img alt=\"the play path\" src=\"{}\"><figcaption>The play path: a full turn in \
+         θ0 while ρ and z trace a loop across the task section ({} frames; a printed page shows \
+         the first).</figcaption></figure></section>\n",
+        media::data_uri("image/gif", &gif),
+        settings.frames
+    );
+
+    // 4. Sensitivity.
+    check()?;
+    progress(0.62, "sensitivity charts");
+    sections.push("sensitivity");
+    html.push_str(
+        "<section id=\"sensitivity\"><h2>4. Sensitivity</h2><p class=\"how\">The global index of \
+         each error source over the task section (the mean of its sensitivity coefficient, \
+         docs/model.md §6): a tall bar is a part whose error moves the platform most. Grey bars \
+         are inert sources (no first-order effect anywhere).</p>",
+    );
+    let items = |range: std::ops::Range<usize>, values: &[f64; N_SOURCES]| -> Vec<BarItem> {
+        range
+            .map(|k| BarItem {
+                label: if indices.inert[k] {
+                    format!("{} (inert)", sources::source_name(k))
+                } else {
+                    sources::source_name(k).to_string()
+                },
+                value: values[k],
+                muted: indices.inert[k],
+            })
+            .collect()
+    };
+    for (title, unit, range, values) in [
+        (
+            "μ_α tilt of the orientation sources",
+            "µrad per µm or µrad",
+            N_POSITION..N_SOURCES,
+            &indices.mu_alpha,
+        ),
+        (
+            "μ_φ spin of the orientation sources",
+            "µrad per µm or µrad",
+            N_POSITION..N_SOURCES,
+            &indices.mu_phi,
+        ),
+        (
+            "μ_r position error of the orientation sources",
+            "µm per µm or µrad",
+            N_POSITION..N_SOURCES,
+            &indices.mu_r,
+        ),
+        (
+            "μ_r position error of the position-only sources",
+            "µm per µm or µrad",
+            0..N_POSITION,
+            &indices.mu_r,
+        ),
+    ] {
+        // Many sources read best as rows, labelled at their ends.
+        let chart = if range.len() > 20 {
+            charts::hbars(title, unit, &items(range, values), None, |v| {
+                format!("{v:.3}")
+            })
+        } else {
+            charts::bars(title, unit, &items(range, values), 300)
+        };
+        let _ = write!(
+            html,
+            "<figure>{chart}<figcaption>{title} ({unit}), grid {grid}</figcaption></figure>"
+        );
+    }
+    html.push_str("</section>\n");
+
+    // 5. Allocation.
+    check()?;
+    progress(0.66, "allocation");
+    sections.push("allocation");
+    html.push_str(
+        "<section id=\"allocation\"><h2>5. Allocation</h2><p class=\"how\">The cheapest standard \
+         deviations σ that keep σ(δα) and σ(δφ) within their bounds everywhere: the article's \
+         genetic algorithm beside the certified optimum of the convex problem (docs/model.md §7). \
+         ±T is the drawing tolerance 3·Cp·σ; the cost is Σ s_k/σ_k. A ratio near 1 says the GA \
+         found the optimum.</p>",
+    );
+    let _ = write!(
+        html,
+        "<table id=\"allocation-table\"><tr><th>kind</th><th>unit</th><th>σ GA</th><th>±T GA</th>\
+         <th>σ optimum</th><th>±T optimum</th><th>GA / optimum</th></tr>"
+    );
+    let (sg, so) = (ga.best.sigma, opt.evaluation.sigma);
+    for k in 0..N_KINDS {
+        let _ = write!(
+            html,
+            "<tr{}><td><code>{}</code>{}</td><td>{}</td>{}{}{}{}{}</tr>",
+            if problem.inert[k] {
+                " class=\"inert\""
+            } else {
+                ""
+            },
+            KINDS[k],
+            if problem.inert[k] { " (inert)" } else { "" },
+            kind_unit(k),
+            num(sg[k], 4),
+            num(3.0 * cp * sg[k], 3),
+            num(so[k], 4),
+            num(3.0 * cp * so[k], 3),
+            num(sg[k] / so[k], 4)
+        );
+    }
+    let _ = write!(
+        html,
+        "<tr><td><b>cost</b></td><td></td>{}<td></td>{}<td></td>{}</tr></table>",
+        num(ga.best.cost, 6),
+        num(opt.evaluation.cost, 6),
+        num(ga.best.cost / opt.evaluation.cost, 6)
+    );
+    let _ = write!(
+        html,
+        "<p>Max σ(δα): GA {:.4}, optimum {:.4} µrad (bound {:.4}); max σ(δφ): GA {:.4}, optimum \
+         {:.4} µrad (bound {:.4}). The optimum's duality gap is {:.2e}.</p><p>Active constraints \
+         of the optimum: {}.</p>",
+        ga.best.max_sigma_alpha,
+        opt.evaluation.max_sigma_alpha,
+        problem.sigma_alpha_max,
+        ga.best.max_sigma_phi,
+        opt.evaluation.max_sigma_phi,
+        problem.sigma_phi_max,
+        opt.duality_gap,
+        esc(&compare::active_bounds(&problem, &opt).join("; "))
+    );
+    let conv: Vec<(f64, f64)> = ga
+        .convergence
+        .iter()
+        .enumerate()
+        .filter_map(|(g, c)| c.map(|c| ((g + 1) as f64, c)))
+        .collect();
+    let _ = write!(
+        html,
+        "<figure>{}<figcaption>The GA's best feasible cost per generation (population {}, {} \
+         generations, seed {}), with the certified optimum.</figcaption></figure>",
+        charts::line(
+            "GA convergence",
+            "generation",
+            "best feasible cost (log)",
+            &conv,
+            Some((opt.evaluation.cost, "certified optimum")),
+        ),
+        ga_settings.population,
+        ga_settings.generations,
+        settings.seed
+    );
+    // The article's Table 4 under this model.
+    if let Ok(t4) = allocation::parse_tolerances(allocation::ARTICLE_TABLE4_TOML, "table 4") {
+        let e = problem.evaluate(t4);
+        html.push_str(
+            "<h3>The article's Table 4 under this model</h3><table><tr><th>kind</th><th>σ</th>\
+             <th>±3σ</th><th>σ / optimum</th></tr>",
+        );
+        for k in 0..N_KINDS {
+            let _ = write!(
+                html,
+                "<tr><td><code>{}</code></td>{}{}{}</tr>",
+                KINDS[k],
+                num(t4[k], 4),
+                num(3.0 * t4[k], 3),
+                num(t4[k] / so[k], 3)
+            );
+        }
+        let _ = write!(
+            html,
+            "</table><p>Cost {:.4} ({:.3} × the optimum); max σ(δα) {:.3}, max σ(δφ) {:.3} µrad: {}.</p>",
+            e.cost,
+            e.cost / opt.evaluation.cost,
+            e.max_sigma_alpha,
+            e.max_sigma_phi,
+            if e.feasible {
+                "<span class=\"ok\">within the bounds</span>"
+            } else {
+                "<span class=\"bad\">beyond the bounds</span>"
+            }
+        );
+    }
+    html.push_str("</section>\n");
+
+    // 6. The tolerance set under review.
+    check()?;
+    progress(0.7, "Monte Carlo");
+    sections.push("tolerance-set");
+    let source = if review_sigma.is_some() {
+        "the review's tolerance set"
+    } else {
+        "the certified optimum (the review gives no tolerance set)"
+    };
+    let (ma, mp) = problem.max_sigmas(&sigma);
+    let _ = write!(
+        html,
+        "<section id=\"tolerance-set\"><h2>6. The tolerance set under review</h2><p class=\"how\">\
+         How {source} performs: its largest σ against the bounds, which kinds eat the error \
+         budget at the worst node, the worst-case stack beside the statistical ±3σ, and a Monte \
+         Carlo run through the exact model with its yield.</p><p>Max σ(δα) = {ma:.4} µrad \
+         (bound {:.4}) <span class=\"{}\">{}</span>; max σ(δφ) = {mp:.4} µrad (bound {:.4}) \
+         <span class=\"{}\">{}</span>; cost {:.4}.</p>",
+        problem.sigma_alpha_max,
+        if ma <= problem.sigma_alpha_max * (1.0 + 1e-9) {
+            "ok"
+        } else {
+            "bad"
+        },
+        if ma <= problem.sigma_alpha_max * (1.0 + 1e-9) {
+            "met"
+        } else {
+            "exceeded"
+        },
+        problem.sigma_phi_max,
+        if mp <= problem.sigma_phi_max * (1.0 + 1e-9) {
+            "ok"
+        } else {
+            "bad"
+        },
+        if mp <= problem.sigma_phi_max * (1.0 + 1e-9) {
+            "met"
+        } else {
+            "exceeded"
+        },
+        problem.cost(&sigma)
+    );
+    for (what, s) in [("σ(δα) tilt", &contrib.alpha), ("σ(δφ) spin", &contrib.phi)] {
+        let mut order: Vec<usize> = (0..N_KINDS).collect();
+        order.sort_by(|a, b| s.at_worst[*b].total_cmp(&s.at_worst[*a]));
+        let items: Vec<BarItem> = order
+            .iter()
+            .map(|k| BarItem {
+                label: if problem.inert[*k] {
+                    format!("{} (inert)", KINDS[*k])
+                } else {
+                    KINDS[*k].to_string()
+                },
+                value: 100.0 * s.at_worst[*k],
+                muted: problem.inert[*k],
+            })
+            .collect();
+        let _ = write!(
+            html,
+            "<figure>{}<figcaption>Shares of the variance of {what} at its worst node (ρ = {:.1} mm, \
+             z = {:.1} mm, σ = {:.3} µrad).</figcaption></figure>",
+            charts::shares(&format!("contributions to {what}"), &items),
+            s.worst_rho_mm,
+            s.worst_z_mm,
+            s.worst_sigma
+        );
+    }
+    let _ = write!(
+        html,
+        "<table><tr><th>max over the grid</th><th>worst case Σ μ T (µrad)</th><th>±3σ RSS (µrad)</th></tr>\
+         <tr><td>δα tilt</td>{}{}</tr><tr><td>δφ spin</td>{}{}</tr></table><p>At Cp = {cp:.2}: the \
+         stack puts every source at its limit in the worst direction; the RSS adds them in quadrature.</p>",
+        num(contrib.worst_case_alpha, 3),
+        num(contrib.rss3_alpha, 3),
+        num(contrib.worst_case_phi, 3),
+        num(contrib.rss3_phi, 3)
+    );
+    let mc_settings = MonteCarloSettings {
+        samples: settings.samples,
+        seed: settings.seed,
+        distribution: review
+            .distribution
+            .map(|d| d.unwrap_or(Distribution::Normal)),
+        shift: review.shift,
+        ..MonteCarloSettings::default()
+    };
+    let samples = settings.samples;
+    let mc = montecarlo::run(
+        design,
+        &sigma,
+        &mc_settings,
+        &|done| {
+            progress(
+                0.7 + 0.28 * done as f32 / samples.max(1) as f32,
+                "Monte Carlo",
+            )
+        },
+        cancel,
+    )
+    .map_err(|e| match e {
+        montecarlo::MonteCarloError::Cancelled => ReportError::Cancelled,
+        e => ReportError::Input(e.to_string()),
+    })?;
+    let _ = write!(
+        html,
+        "<h3>Monte Carlo</h3><p>{} samples on {} ({} nodes) through the exact model: max σ(δα) \
+         {:.4} (first order {:.4}), max σ(δφ) {:.4} (first order {:.4}) µrad — <span class=\"{}\">{}</span>. \
+         Yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node <b>{:.3} %</b>, mean <b>{:.3} %</b>, \
+         <b>{:.0} PPM</b> out.</p>",
+        mc.samples,
+        mc.grid,
+        mc.nodes,
+        mc.empirical_max_sigma_alpha,
+        mc.predicted_max_sigma_alpha,
+        mc.empirical_max_sigma_phi,
+        mc.predicted_max_sigma_phi,
+        if mc.ok { "ok" } else { "bad" },
+        if mc.ok {
+            "within the bounds"
+        } else {
+            "beyond the bounds"
+        },
+        100.0 * mc.yield_worst,
+        100.0 * mc.yield_mean,
+        mc.ppm_out
+    );
+    for (h, what, bounds) in [
+        (
+            &mc.histogram_alpha,
+            "|δα| (µrad)",
+            vec![3.0 * mc.bound_alpha],
+        ),
+        (
+            &mc.histogram_phi,
+            "θ_z (µrad)",
+            vec![-3.0 * mc.bound_phi, 3.0 * mc.bound_phi],
+        ),
+    ] {
+        let n = mc.samples.max(1) as f64;
+        let w = h.width();
+        let bins: Vec<(f64, f64, f64)> = (0..h.counts.len())
+            .map(|i| (h.centre(i), w, h.counts[i] as f64 / (n * w)))
+            .collect();
+        let curve: Vec<(f64, f64)> = (0..h.density.len())
+            .map(|i| (h.centre(i), h.density[i]))
+            .collect();
+        let _ = write!(
+            html,
+            "<figure>{}<figcaption>{what} at ρ = {:.1} mm, z = {:.1} mm: the samples' density, the \
+             first-order density and the bound 3[σ] (green).</figcaption></figure>",
+            charts::histogram(
+                &format!("{what} at the worst node"),
+                what,
+                &bins,
+                &curve,
+                &bounds
+            ),
+            h.rho_mm,
+            h.z_mm
+        );
+    }
+    html.push_str("</section>\n");
+
+    // 7. The drawing-ready tolerance table.
+    sections.push("tolerance-table");
+    let _ = write!(
+        html,
+        "<section id=\"tolerance-table\"><h2>7. Tolerances for the drawings</h2><p class=\"how\">\
+         What to write on each part's drawing: ±T = 3·Cp·σ of {source} at Cp = {cp:.2}, by kind \
+         (the contract's names).</p><table id=\"drawing-table\"><tr><th>part</th><th>kind</th>\
+         <th>±T</th><th>unit</th></tr>"
+    );
+    for k in 0..N_KINDS {
+        let _ = write!(
+            html,
+            "<tr{}><td>{}{}</td><td><code>{}</code></td>{}<td>{}</td></tr>",
+            if problem.inert[k] {
+                " class=\"inert\""
+            } else {
+                ""
+            },
+            kind_part(k),
+            if problem.inert[k] {
+                " (inert: no first-order effect; the upper limit)"
+            } else {
+                ""
+            },
+            KINDS[k],
+            num(3.0 * cp * sigma[k], 3),
+            kind_unit(k)
+        );
+    }
+    html.push_str("</table></section>\n</body></html>\n");
+    progress(1.0, "done");
+    Ok(Report { html, sections })
+}

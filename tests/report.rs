@@ -1,0 +1,347 @@
+//! The review report: it parses as HTML (scraper, an HTML5 parser), refers to nothing
+//! outside itself, every embedded image decodes, its allocation table equals `allocate
+//! --json` number for number, it renders in a real browser (Debian's
+//! chromium-headless-shell) to a page taller than one screen; the animation has the frames
+//! asked for, each a real render; bad output paths leave nothing behind.
+
+use base64::Engine;
+use scraper::{Html, Selector};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+}
+
+const GRID: &str = "24x14";
+
+/// The report of the default design on a small grid, made once for the tests.
+fn report() -> &'static (tempfile::TempDir, PathBuf, Value) {
+    static R: OnceLock<(tempfile::TempDir, PathBuf, Value)> = OnceLock::new();
+    R.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("review.html");
+        let o = bin()
+            .args(["report", "--out"])
+            .arg(&out)
+            .args([
+                "--grid",
+                GRID,
+                "--samples",
+                "300",
+                "--frames",
+                "6",
+                "--json",
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "report: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let json: Value = serde_json::from_slice(&o.stdout).unwrap();
+        (dir, out, json)
+    })
+}
+
+fn sel(s: &str) -> Selector {
+    Selector::parse(s).unwrap()
+}
+
+#[test]
+fn the_report_is_self_contained_html_with_decodable_images() {
+    let (_, out, json) = report();
+    let text = std::fs::read_to_string(out).unwrap();
+    assert_eq!(json["bytes"].as_u64().unwrap() as usize, text.len());
+    assert_eq!(
+        json["sections"],
+        serde_json::json!([
+            "header",
+            "design",
+            "views",
+            "sensitivity",
+            "allocation",
+            "tolerance-set",
+            "tolerance-table"
+        ])
+    );
+    let doc = Html::parse_document(&text);
+    assert!(doc.errors.len() < 5, "parse errors: {:?}", doc.errors);
+    // The sections, in order, each with a sentence on how to read it.
+    let ids: Vec<String> = doc
+        .select(&sel("section"))
+        .map(|s| s.value().attr("id").unwrap_or("").to_string())
+        .collect();
+    assert_eq!(ids.len(), 7);
+    for s in doc.select(&sel("section")) {
+        assert!(
+            s.select(&sel("p.how")).next().is_some(),
+            "{:?}",
+            s.value().attr("id")
+        );
+    }
+    // Nothing external: no scripts, stylesheets or frames, every src a data: URI.
+    assert!(
+        doc.select(&sel("script, link, iframe, object, embed"))
+            .next()
+            .is_none()
+    );
+    for el in doc.select(&sel("[src]")) {
+        let src = el.value().attr("src").unwrap();
+        assert!(src.starts_with("data:"), "external src {src:.60}");
+    }
+    for el in doc.select(&sel("[href]")) {
+        panic!("a link: {:?}", el.value().attr("href"));
+    }
+    assert!(!text.contains("url(http") && !text.contains("@import"));
+    // Every embedded image decodes: at least the three views, and the animation's frames.
+    let mut pngs = 0;
+    let mut gifs = 0;
+    for img in doc.select(&sel("img")) {
+        let src = img.value().attr("src").unwrap();
+        let (mime, data) = src
+            .strip_prefix("data:")
+            .and_then(|s| s.split_once(";base64,"))
+            .unwrap();
+        let bytes = base64::engine::general_purpose::STANDARD
+            .decode(data)
+            .unwrap();
+        match mime {
+            "image/png" => {
+                let i = image::load_from_memory(&bytes).unwrap();
+                assert_eq!((i.width(), i.height()), (960, 600));
+                pngs += 1;
+            }
+            "image/gif" => {
+                use image::AnimationDecoder;
+                let frames = image::codecs::gif::GifDecoder::new(std::io::Cursor::new(bytes))
+                    .unwrap()
+                    .into_frames()
+                    .collect_frames()
+                    .unwrap();
+                assert_eq!(frames.len(), 6);
+                gifs += 1;
+            }
+            other => panic!("an image of type {other}"),
+        }
+    }
+    assert!(pngs >= 3, "{pngs} views");
+    assert_eq!(gifs, 1);
+    // Charts are inline SVG with labelled axes.
+    let svgs = doc.select(&sel("svg")).count();
+    assert!(svgs >= 8, "{svgs} charts");
+    assert!(text.contains("µrad per µm or µrad") && text.contains("generation"));
+}
+
+/// The `data-value`s of column `col` of a table's rows (skipping the header).
+fn column(doc: &Html, table: &str, col: usize) -> Vec<f64> {
+    let rows = sel(&format!("#{table} tr"));
+    doc.select(&rows)
+        .skip(1)
+        .filter_map(|tr| {
+            let td = tr.select(&sel("td")).nth(col)?;
+            td.value().attr("data-value")?.parse().ok()
+        })
+        .collect()
+}
+
+#[test]
+fn the_allocation_table_equals_allocate_json() {
+    let (_, out, _) = report();
+    let doc = Html::parse_document(&std::fs::read_to_string(out).unwrap());
+    let o = bin()
+        .args(["allocate", "--grid", GRID, "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let a: Value = serde_json::from_slice(&o.stdout).unwrap();
+    let sigmas = |v: &Value| -> Vec<f64> {
+        v["kinds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|k| k["sigma"].as_f64().unwrap())
+            .collect()
+    };
+    let (ga, opt) = (sigmas(&a), sigmas(&a["optimum"]));
+    assert_eq!(ga.len(), 9);
+    // Columns: kind, unit, σ GA, ±T GA, σ optimum, ±T optimum, ratio; the cost row last.
+    let ga_col = column(&doc, "allocation-table", 2);
+    let opt_col = column(&doc, "allocation-table", 4);
+    assert_eq!(ga_col[..9], ga[..]);
+    assert_eq!(opt_col[..9], opt[..]);
+    let tol_ga = column(&doc, "allocation-table", 3);
+    for k in 0..9 {
+        assert_eq!(tol_ga[k], a["kinds"][k]["tolerance"].as_f64().unwrap());
+    }
+    // The cost row: GA cost, optimum cost, their ratio.
+    let cost_row: Vec<f64> = doc
+        .select(&sel("#allocation-table tr"))
+        .last()
+        .unwrap()
+        .select(&sel("td[data-value]"))
+        .map(|td| td.value().attr("data-value").unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(cost_row[0], a["cost"].as_f64().unwrap());
+    assert_eq!(cost_row[1], a["optimum"]["cost"].as_f64().unwrap());
+    assert_eq!(cost_row[2], a["cost_ratio"].as_f64().unwrap());
+    // The drawing table: ±T of the optimum (the review has no set) at Cp 1.
+    let drawing = column(&doc, "drawing-table", 2);
+    for k in 0..9 {
+        assert_eq!(
+            drawing[k],
+            a["optimum"]["kinds"][k]["tolerance"].as_f64().unwrap()
+        );
+    }
+}
+
+#[test]
+fn the_report_renders_in_a_real_browser_taller_than_one_screen() {
+    let browser = ["chromium-headless-shell", "chromium"]
+        .iter()
+        .find_map(|b| {
+            Command::new("which")
+                .arg(b)
+                .output()
+                .ok()
+                .filter(|o| o.status.success())
+                .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        })
+        .unwrap_or_else(|| {
+            panic!(
+                "no browser: install Debian's chromium-headless-shell (.ci/run does) to check the report"
+            )
+        });
+    let (dir, out, _) = report();
+    let shot = dir.path().join("shot.png");
+    let profile = tempfile::tempdir().unwrap();
+    let o = Command::new(&browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--hide-scrollbars",
+            "--window-size=1280,9000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", out.display()))
+        .output()
+        .unwrap();
+    assert!(
+        shot.exists(),
+        "{browser} wrote no screenshot: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let img = image::open(&shot).unwrap().to_rgba8();
+    // Keep a copy for people to look at.
+    let _ = std::fs::copy(
+        &shot,
+        std::env::temp_dir().join("fullcircle-report-shot.png"),
+    );
+    let ink = |y0: u32, y1: u32| {
+        (y0..y1.min(img.height()))
+            .step_by(2)
+            .flat_map(|y| (0..img.width()).step_by(4).map(move |x| (x, y)))
+            .filter(|(x, y)| img.get_pixel(*x, *y).0[..3].iter().any(|c| *c < 200))
+            .count()
+    };
+    assert!(ink(0, 800) > 500, "the first screen is blank");
+    // Content goes on well past one screen (800 px).
+    assert!(
+        ink(2400, 9000) > 2000,
+        "the page is no taller than a screen"
+    );
+}
+
+#[test]
+fn the_animation_has_the_frames_asked_for_each_a_real_render() {
+    use image::AnimationDecoder;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("path.gif");
+    let o = bin()
+        .args(["--headless", "--animate"])
+        .arg(&out)
+        .args(["--frames", "8", "--size", "320x200", "--map", "phi"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let frames = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&out).unwrap(),
+    ))
+    .unwrap()
+    .into_frames()
+    .collect_frames()
+    .unwrap();
+    assert_eq!(frames.len(), 8);
+    let mut prev: Option<image::RgbaImage> = None;
+    for (i, f) in frames.iter().enumerate() {
+        let img = f.buffer();
+        assert_eq!(img.dimensions(), (320, 200));
+        // A real render: many colours (the ring, the mechanism, the legend), not a fill.
+        let distinct: std::collections::HashSet<[u8; 3]> =
+            img.pixels().map(|p| [p.0[0], p.0[1], p.0[2]]).collect();
+        assert!(distinct.len() > 50, "frame {i}: {} colours", distinct.len());
+        // The mechanism moves along the path: each frame differs from the one before.
+        if let Some(p) = &prev {
+            let changed = img.pixels().zip(p.pixels()).filter(|(a, b)| a != b).count();
+            assert!(changed > 200, "frame {i} repeats the previous one");
+        }
+        prev = Some(img.clone());
+    }
+}
+
+fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+#[test]
+fn bad_output_paths_give_one_line_and_leave_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no-such-folder/review.html");
+    let a_folder = dir.path().join("folder");
+    std::fs::create_dir(&a_folder).unwrap();
+    for args in [
+        vec![
+            "report".to_string(),
+            "--out".into(),
+            missing.display().to_string(),
+        ],
+        vec![
+            "report".into(),
+            "--out".into(),
+            a_folder.display().to_string(),
+            "--grid".into(),
+            "6x4".into(),
+            "--samples".into(),
+            "20".into(),
+            "--frames".into(),
+            "2".into(),
+        ],
+        vec![
+            "--headless".into(),
+            "--animate".into(),
+            dir.path().join("nope/a.gif").display().to_string(),
+        ],
+    ] {
+        let o = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains("--out") || err.contains("--animate"), "{err}");
+    }
+    let mut left = leftovers(dir.path());
+    left.sort();
+    assert_eq!(left, ["folder"]);
+    assert!(leftovers(&a_folder).is_empty());
+}
