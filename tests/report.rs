@@ -345,3 +345,59 @@ fn bad_output_paths_give_one_line_and_leave_nothing() {
     assert_eq!(left, ["folder"]);
     assert!(leftovers(&a_folder).is_empty());
 }
+
+#[test]
+fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
+    use egui_kittest::{Harness, kittest::Queryable};
+    use fullcircle::app::FullCircleApp;
+    use fullcircle::app::report::ReportStatus;
+    let dir = tempfile::tempdir().unwrap();
+    let mut app = FullCircleApp::new(fullcircle::design::Design::default(), None);
+    app.state.review.path = dir.path().join("review.toml").display().to_string();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 800.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    // The File menu's Export submenu (the side panel has an Export tab too).
+    h.get_all_by_label("Export").next().unwrap().hover();
+    h.run();
+    h.get_by_label("Review report…").click();
+    h.run();
+    // The save dialog offers review.html in the review's folder.
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
+        .click();
+    h.step();
+    assert!(
+        matches!(h.state().state.report.status, ReportStatus::Running { .. }),
+        "{:?}",
+        h.state().state.report.status
+    );
+    // Frames go on while it builds (a slider can move meanwhile).
+    let t0 = std::time::Instant::now();
+    let mut frames = 0;
+    while h.state().state.report.running() {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(300),
+            "the report never finished"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.state_mut().state.tick(0.0);
+        h.step();
+        frames += 1;
+    }
+    assert!(frames > 3, "the UI drew {frames} frames meanwhile");
+    let out = dir.path().join("review.html");
+    assert_eq!(
+        h.state().state.report.status,
+        ReportStatus::Done {
+            path: out.display().to_string(),
+            bytes: std::fs::metadata(&out).unwrap().len() as usize
+        }
+    );
+    let doc = Html::parse_document(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(doc.select(&sel("section")).count(), 7);
+}

@@ -27,6 +27,8 @@ pub enum DialogPurpose {
     ExportToleranceSet,
     /// Design B of a comparison.
     Compare,
+    /// The review report (HTML).
+    ExportReport,
 }
 
 /// What waits for the answer to "save the unsaved changes?".
@@ -142,6 +144,9 @@ impl FullCircleApp {
             }
             Some(super::document::ReviewRequest::CompareDialog) => {
                 self.open_dialog(DialogPurpose::Compare);
+            }
+            Some(super::document::ReviewRequest::ReportDialog) => {
+                self.open_dialog(DialogPurpose::ExportReport);
             }
             None => {}
         }
@@ -292,6 +297,7 @@ impl FullCircleApp {
                         ("indices CSV…", DialogPurpose::ExportIndices),
                         ("tolerances CSV…", DialogPurpose::ExportTolerancesCsv),
                         ("tolerance set (TOML)…", DialogPurpose::ExportToleranceSet),
+                        ("Review report…", DialogPurpose::ExportReport),
                     ] {
                         if ui.button(label).clicked() {
                             self.open_dialog(purpose);
@@ -345,6 +351,7 @@ impl FullCircleApp {
                     DialogPurpose::ExportPng => "fullcircle.png",
                     DialogPurpose::ExportIndices => "fullcircle-indices.csv",
                     DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
+                    DialogPurpose::ExportReport => "review.html",
                     _ => "tolerances.toml",
                 };
                 egui_file::FileDialog::save_file()
@@ -414,6 +421,10 @@ impl FullCircleApp {
             DialogPurpose::ExportToleranceSet => {
                 let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma);
                 self.state.export_text(shown, &text);
+            }
+            DialogPurpose::ExportReport => {
+                self.state.start_report(&path);
+                self.tab = Tab::Export;
             }
         }
     }

@@ -23,6 +23,8 @@ pub enum ReviewRequest {
     CompareFile,
     /// Choose design B in the file dialog.
     CompareDialog,
+    /// Choose where the review report goes.
+    ReportDialog,
 }
 
 /// `path` made absolute against the working directory (as text).

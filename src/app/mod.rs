@@ -8,6 +8,7 @@ pub mod history;
 pub mod montecarlo;
 pub mod panels;
 pub mod recompute;
+pub mod report;
 pub mod state;
 pub mod viewport;
 pub mod worker;
@@ -156,8 +157,10 @@ impl eframe::App for FullCircleApp {
             self.frame_ms = 0.9 * self.frame_ms + 0.1 * cpu * 1e3;
         }
         self.state.tick(dt);
-        let animating =
-            self.state.config.playing || self.state.worker.running() || self.state.mc.running();
+        let animating = self.state.config.playing
+            || self.state.worker.running()
+            || self.state.mc.running()
+            || self.state.report.running();
         if animating {
             ui.ctx().request_repaint();
         }

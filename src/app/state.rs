@@ -286,6 +286,8 @@ pub struct AppState {
     pub glyphs: GlyphSettings,
     /// Mark the worst node of σ(δα) on the section plane.
     pub mark_worst: bool,
+    /// Export ▸ Review report… on its worker.
+    pub report: super::report::ReportWorker,
 }
 
 /// What the error glyphs show.
@@ -356,6 +358,7 @@ impl AppState {
             mc_seed: 0,
             glyphs: GlyphSettings::default(),
             mark_worst: true,
+            report: Default::default(),
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -453,6 +456,50 @@ impl AppState {
         }
         let key = self.mc_key();
         self.mc.start(self.design.clone(), key, repaint);
+    }
+
+    /// Starts the review report of what is on screen, written to `path` (docs/cli.md
+    /// "report"), on its worker.
+    pub fn start_report(&mut self, path: &std::path::Path) {
+        let review = self.to_review();
+        let mut files = Vec::new();
+        let review_file = std::path::Path::new(&self.review.path);
+        if review_file.is_file()
+            && let Ok(bytes) = std::fs::read(review_file)
+        {
+            files.push((self.review.path.clone(), bytes));
+        }
+        for p in self
+            .review
+            .design_file
+            .iter()
+            .map(|(p, _)| p.clone())
+            .chain(self.compare.iter().filter_map(|c| c.file.clone()))
+        {
+            if let Ok(bytes) = std::fs::read(&p) {
+                files.push((p, bytes));
+            }
+        }
+        let inputs = crate::report::Inputs {
+            review,
+            files,
+            command: format!(
+                "fullcircle report --review {} --out {}",
+                self.review.path,
+                path.display()
+            ),
+        };
+        let notify = self.recompute_notify();
+        self.report.start(
+            inputs,
+            crate::report::Settings::default(),
+            path.to_path_buf(),
+            move || {
+                if let Some(n) = &notify {
+                    n();
+                }
+            },
+        );
     }
 
     /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
@@ -573,6 +620,7 @@ impl AppState {
         if self.mc.poll(&key) && self.field == FieldKind::Yield {
             self.refresh_ring();
         }
+        self.report.poll();
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.

@@ -54,4 +54,40 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
     if let Some(m) = &s.export_message {
         ui.small(m);
     }
+    ui.separator();
+    ui.strong("review report");
+    ui.label("one self-contained HTML file: the views, the analyses, the drawing table");
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(
+                !s.report.running(),
+                egui::Button::new("save review report…"),
+            )
+            .clicked()
+        {
+            s.review.request = Some(ReviewRequest::ReportDialog);
+        }
+        if ui
+            .add_enabled(s.report.running(), egui::Button::new("cancel report"))
+            .clicked()
+        {
+            s.report.cancel();
+        }
+    });
+    use super::super::report::ReportStatus;
+    match &s.report.status {
+        ReportStatus::Idle => {}
+        ReportStatus::Running { fraction, what } => {
+            ui.add(egui::ProgressBar::new(*fraction).text(format!("{what}…")));
+        }
+        ReportStatus::Done { path, bytes } => {
+            ui.colored_label(super::GREEN, format!("saved {path} ({bytes} bytes)"));
+        }
+        ReportStatus::Cancelled => {
+            ui.colored_label(super::AMBER, "report cancelled; nothing written");
+        }
+        ReportStatus::Failed(e) => {
+            ui.colored_label(super::RED, e.clone());
+        }
+    }
 }
