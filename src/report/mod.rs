@@ -419,9 +419,22 @@ pub fn build(
             w.worst_rho_mm, w.worst_z_mm
         ),
     );
+    // Looking along the section plane's normal t̂ at the middle of the task section.
+    let task = &design.task;
+    let (rho_mid, z_mid) = (
+        0.5 * (task.rho_min + task.rho_max) as f32,
+        0.5 * (task.z_min + task.z_max) as f32,
+    );
+    let th = worst.pose.theta0 as f32;
     let mut cam = view_of(ViewPreset::Front, &scene);
-    cam.yaw = worst.pose.theta0 as f32 - std::f32::consts::FRAC_PI_2;
-    cam.pitch = 8f32.to_radians();
+    cam.yaw = th - std::f32::consts::FRAC_PI_2;
+    cam.pitch = 6f32.to_radians();
+    let half = 0.5 * ((task.rho_max - task.rho_min).hypot(task.z_max - task.z_min)) as f32;
+    cam.frame(
+        glam::Vec3::new(rho_mid * th.cos(), rho_mid * th.sin(), z_mid),
+        1.25 * half,
+        settings.view_size.0 as f32 / settings.view_size.1 as f32,
+    );
     figure(
         &mut html,
         renderer,
