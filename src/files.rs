@@ -130,6 +130,7 @@ mod tests {
         assert_eq!(mode, want);
     }
 
+    #[cfg(unix)]
     #[test]
     fn permissions_and_links_survive_a_write() {
         use std::os::unix::fs::PermissionsExt;

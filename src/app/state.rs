@@ -288,6 +288,8 @@ pub struct AppState {
     pub mark_worst: bool,
     /// Export ▸ Review report… on its worker.
     pub report: super::report::ReportWorker,
+    /// The Monte Carlo key the yield map was drawn for.
+    pub ring_key: Option<super::montecarlo::McKey>,
 }
 
 /// What the error glyphs show.
@@ -359,6 +361,7 @@ impl AppState {
             glyphs: GlyphSettings::default(),
             mark_worst: true,
             report: Default::default(),
+            ring_key: None,
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -469,10 +472,13 @@ impl AppState {
         {
             files.push((self.review.path.clone(), bytes));
         }
+        // Only the files that hold what is on screen: the design file while the design is
+        // unchanged, B's file.
         for p in self
             .review
             .design_file
             .iter()
+            .filter(|(_, d)| *d == self.design)
             .map(|(p, _)| p.clone())
             .chain(self.compare.iter().filter_map(|c| c.file.clone()))
         {
@@ -484,7 +490,8 @@ impl AppState {
             review,
             files,
             command: format!(
-                "fullcircle report --review {} --out {}",
+                "fullcircle report --review '{}' --out '{}' (the review as saved; this report \
+                 is of the app's review on screen)",
                 self.review.path,
                 path.display()
             ),
@@ -617,7 +624,10 @@ impl AppState {
         }
         self.poll_compare();
         let key = self.mc_key();
-        if self.mc.poll(&key) && self.field == FieldKind::Yield {
+        let arrived = self.mc.poll(&key);
+        // The yield map follows its result, and clears when the settings it was for change.
+        if self.field == FieldKind::Yield && (arrived || self.ring_key.as_ref() != Some(&key)) {
+            self.ring_key = Some(key);
             self.refresh_ring();
         }
         self.report.poll();

@@ -22,7 +22,7 @@ use crate::design::FIELDS;
 use crate::error_model::sources::{self, KINDS, N_POSITION, N_SOURCES, kind_unit};
 use crate::kinematics::{self, Configuration, Pose};
 use crate::render::camera::{OrbitCamera, ViewPreset};
-use crate::review::{Resolved, Review, View};
+use crate::review::{Resolved, Review};
 use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
@@ -319,7 +319,9 @@ pub fn build(
         e => ReportError::Input(e.to_string()),
     })?;
     let review_sigma = review.sigma;
-    let sigma = review_sigma.unwrap_or(opt.evaluation.sigma);
+    // The set under review as every subcommand takes it: the review's, else the certified
+    // optimum on the default 71×41 grid (whatever --grid the report's analyses use).
+    let sigma = resolved.sigma;
     let cp = review.cp.unwrap_or(1.0);
 
     // 3. Views.
@@ -451,7 +453,14 @@ pub fn build(
     let view = resolved.view;
     for named in &review.configurations {
         check()?;
-        let Ok(c) = named.solve(design) else { continue };
+        let Ok(c) = named.solve(design) else {
+            let _ = write!(
+                html,
+                "<p class=\"bad\">Configuration '{}' is unreachable for this design.</p>",
+                esc(&named.name)
+            );
+            continue;
+        };
         let scene = Scene::new(design, &c, Some(ring_of(field.plain())));
         let cam = view.camera(
             scene.center,
@@ -492,8 +501,14 @@ pub fn build(
             &cam,
             lines,
             &format!(
-                "Comparison with design B '{}': B as the magenta ghost at the same pose, the ring as σ_B/σ_A (blue: B better, red: B worse)",
-                b.name
+                "Comparison with design B '{}'{}{}",
+                b.name,
+                if cmp.ghost { ": B as the magenta ghost at the same pose" } else { "" },
+                if cmp.ratio && field.ratio().is_some() {
+                    "; the ring as σ_B/σ_A (blue: B better, red: B worse)"
+                } else {
+                    "; the ring as design A's map"
+                }
             ),
         )?;
     }
@@ -504,9 +519,9 @@ pub fn build(
         renderer,
         &media::Animation {
             design,
-            field: FieldKind::Pose(PoseField::Alpha),
+            field: resolved.field.plain(),
             sigma,
-            view: View::Preset(ViewPreset::Iso),
+            view: resolved.view,
             frames: settings.frames,
             size: settings.animation_size,
         },
