@@ -188,13 +188,16 @@ fn the_allocation_table_equals_allocate_json() {
     assert_eq!(cost_row[0], a["cost"].as_f64().unwrap());
     assert_eq!(cost_row[1], a["optimum"]["cost"].as_f64().unwrap());
     assert_eq!(cost_row[2], a["cost_ratio"].as_f64().unwrap());
-    // The drawing table: ±T of the optimum (the review has no set) at Cp 1.
+    // The drawing table: ±T of the set under review — without one in the review, the
+    // certified optimum on 71×41, as `contributions` and `montecarlo` take it — at Cp 1.
+    let o = bin()
+        .args(["allocate", "--method", "optimum", "--json"])
+        .output()
+        .unwrap();
+    let full: Value = serde_json::from_slice(&o.stdout).unwrap();
     let drawing = column(&doc, "drawing-table", 2);
     for k in 0..9 {
-        assert_eq!(
-            drawing[k],
-            a["optimum"]["kinds"][k]["tolerance"].as_f64().unwrap()
-        );
+        assert_eq!(drawing[k], full["kinds"][k]["tolerance"].as_f64().unwrap());
     }
 }
 
