@@ -204,6 +204,39 @@ pub enum Command {
         #[arg(long, default_value = "71x41")]
         grid: String,
     },
+    /// Searches the nominal dimensions for the smallest certified optimal tolerance cost.
+    OptimizeDesign {
+        /// Comma-separated dimensions to vary [default: all nine].
+        #[arg(long, value_name = "NAMES")]
+        vary: Option<String>,
+        /// ± this percentage of the start value.
+        #[arg(
+            long,
+            value_name = "PCT",
+            default_value_t = 15.0,
+            allow_hyphen_values = true
+        )]
+        range: f64,
+        /// Grid NRxNZ of the search (the best design is checked on 71x41).
+        #[arg(long, default_value = "36x21")]
+        grid: String,
+        /// Parts closer than this (mm) interfere.
+        #[arg(
+            long,
+            value_name = "MM",
+            default_value_t = 0.0,
+            allow_hyphen_values = true
+        )]
+        clearance: f64,
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
+        seed: u64,
+        /// Evaluations of the search.
+        #[arg(long, default_value_t = 1200, value_parser = clap::value_parser!(u64).range(10..=1_000_000))]
+        evaluations: u64,
+        /// Write the best design as a design file.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
     /// Writes the review report: one self-contained HTML file.
     Report {
         /// The HTML file to write (its folder must exist).

@@ -12,8 +12,8 @@
 //! `∂f*/∂d_j = Σ_p λ_p (∂M_p/∂d_j) · x*` — the rows' derivatives at their (fixed) task
 //! nodes by central differences of the kind matrices, nothing re-solved.
 
-use super::allocation::optimum::{self, Constraint, Optimum};
 use super::allocation::Problem;
+use super::allocation::optimum::{self, Constraint, Optimum};
 use super::sensitivity::{KindGrid, KindRows, N_KINDS};
 use super::workspace::{DEFAULT_GRID, GridSize, TaskGrid};
 use crate::design::{Design, FIELDS};
@@ -38,7 +38,10 @@ pub const DIMENSIONS: [&str; 9] = [
 
 /// The value of a dimension by its dotted name.
 pub fn get(design: &Design, name: &str) -> Option<f64> {
-    FIELDS.iter().find(|f| f.name == name).map(|f| (f.get)(design))
+    FIELDS
+        .iter()
+        .find(|f| f.name == name)
+        .map(|f| (f.get)(design))
 }
 
 /// Sets a dimension by its dotted name (false for an unknown name).
@@ -117,7 +120,7 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f32) -> DesignEva
                 return (None, false, false, false);
             };
             let beta = config.beta_ok(design).contains(&false);
-            let scene = Scene::new(design, &config, None);
+            let scene = Scene::geometry(design, &config);
             let hit = !crate::scene::interference::collisions(&scene, clearance_mm).is_empty();
             let rows = crate::error_model::first_order::OrientationMaps::new(design, &config)
                 .ok()
@@ -249,7 +252,11 @@ pub fn design_at(start: &Design, s: &Settings, u: &[f64]) -> Design {
     let mut d = start.clone();
     for (i, j) in s.vary.iter().enumerate() {
         let v0 = get(start, DIMENSIONS[*j]).unwrap_or(0.0);
-        set(&mut d, DIMENSIONS[*j], v0 * (1.0 + s.range * u[i].clamp(-1.0, 1.0)));
+        set(
+            &mut d,
+            DIMENSIONS[*j],
+            v0 * (1.0 + s.range * u[i].clamp(-1.0, 1.0)),
+        );
     }
     d
 }
@@ -328,7 +335,9 @@ pub fn optimise(
             }
             let d = design_at(start, s, &best_u);
             let problem = Problem::compute(&d, s.grid);
-            let Ok(opt) = optimum::solve(&problem) else { break };
+            let Ok(opt) = optimum::solve(&problem) else {
+                break;
+            };
             let g = design_gradient(&d, &problem, &opt);
             // In search units: ∂f/∂u_i = ∂f/∂d_j · start_j · range.
             let gu: Vec<f64> = s
@@ -375,9 +384,13 @@ pub fn optimise(
         let d = design_at(start, s, u);
         let full = evaluate(&d, DEFAULT_GRID, s.clearance_mm);
         if let (true, Some(c)) = (full.valid(), full.cost) {
+            let mut best = d;
+            if best != *start {
+                best.name = format!("{} (optimised)", start.name);
+            }
             return Ok(Outcome {
                 start_cost,
-                best: d,
+                best,
                 best_cost: c,
                 evaluations,
                 convergence,
@@ -397,6 +410,7 @@ mod tests {
         let t0 = std::time::Instant::now();
         let e = evaluate(&d, GridSize { nr: 36, nz: 21 }, 0.0);
         eprintln!("evaluation {:?}", t0.elapsed());
+
         assert!(e.valid(), "{e:?}");
     }
 }

@@ -2,7 +2,7 @@
 
 use super::Report;
 use super::table::Table;
-use anyhow::{Result, anyhow, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation::{
     self, Evaluation, Problem,
     ga::{self, GaSettings},
@@ -168,7 +168,7 @@ fn active_json(problem: &Problem, o: &Optimum) -> Vec<Value> {
         .collect()
 }
 
-fn optimum_json(cp: f64, problem: &Problem, o: &Optimum, seconds: f64) -> Value {
+fn optimum_json(cp: f64, design: &Design, problem: &Problem, o: &Optimum, seconds: f64) -> Value {
     let mut v = evaluation_json(
         cp,
         "optimum",
@@ -187,6 +187,14 @@ fn optimum_json(cp: f64, problem: &Problem, o: &Optimum, seconds: f64) -> Value 
     );
     v["active"] = json!(active_json(problem, o));
     v["max_violation"] = json!(o.max_violation);
+    // ∂f*/∂dimension by the envelope theorem (docs/model.md §11).
+    v["design_gradient"] = json!(
+        fullcircle::analysis::design_opt::design_gradient(design, problem, o)
+            .iter()
+            .zip(fullcircle::analysis::design_opt::DIMENSIONS)
+            .map(|(g, name)| json!({"name": name, "d_cost_per_mm": g}))
+            .collect::<Vec<_>>()
+    );
     v["rounds"] = json!(o.rounds);
     v["working_rows"] = json!(o.working_rows);
     v["rows_kept"] = json!(problem.rows_before_pruning);
@@ -261,7 +269,7 @@ pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
         None => None,
     };
     let cp = given.as_ref().map(|(_, s)| s.cp).or(args.cp).unwrap_or(1.0);
-    let opt_json = optimum_json(cp, &problem, &opt, opt_seconds);
+    let opt_json = optimum_json(cp, design, &problem, &opt, opt_seconds);
     let mut text = String::new();
     if let Some(path) = args.tolerances {
         let sigma = given.as_ref().map(|(_, s)| s.sigma).unwrap_or_default();
@@ -557,5 +565,134 @@ pub fn contributions(
         "\nworst-case stack (every source at ±T): δα {:.4} µrad, δφ {:.4} µrad\n3σ RSS (the largest over the nodes): δα {:.4} µrad, δφ {:.4} µrad\n",
         c.worst_case_alpha, c.worst_case_phi, c.rss3_alpha, c.rss3_phi
     ));
+    Ok(Report { json, text })
+}
+
+/// Arguments of `optimize-design`.
+pub struct OptimizeArgs<'a> {
+    pub vary: Option<&'a str>,
+    pub range: f64,
+    pub grid: &'a str,
+    pub clearance: f64,
+    pub seed: u64,
+    pub evaluations: usize,
+    pub out: Option<&'a Path>,
+    pub quiet: bool,
+}
+
+/// The design's sections and keys as JSON (`{section: {key: value}}`).
+fn design_json(d: &Design) -> Value {
+    let text = d.to_toml_string();
+    let table: toml::Table = toml::from_str(&text).unwrap_or_default();
+    serde_json::to_value(&table).unwrap_or(Value::Null)
+}
+
+/// `optimize-design` (docs/cli.md).
+pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
+    use fullcircle::analysis::design_opt::{self, DIMENSIONS, Settings};
+    let t0 = Instant::now();
+    let vary: Vec<usize> = match args.vary {
+        None => (0..DIMENSIONS.len()).collect(),
+        Some(list) => {
+            let mut v = Vec::new();
+            for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+                let i = DIMENSIONS.iter().position(|d| *d == name).ok_or_else(|| {
+                    anyhow!(
+                        "--vary '{name}': not a dimension (one of {})",
+                        DIMENSIONS.join(", ")
+                    )
+                })?;
+                if !v.contains(&i) {
+                    v.push(i);
+                }
+            }
+            if v.is_empty() {
+                bail!("--vary: give at least one dimension");
+            }
+            v
+        }
+    };
+    if !(args.range.is_finite() && args.range > 0.0 && args.range < 100.0) {
+        bail!("--range {}: must be above 0 and below 100 (%)", args.range);
+    }
+    if !(args.clearance.is_finite() && args.clearance >= 0.0) {
+        bail!("--clearance {}: must be a number ≥ 0 (mm)", args.clearance);
+    }
+    if let Some(out) = args.out
+        && let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "--out '{}': folder '{}' does not exist",
+            out.display(),
+            parent.display()
+        );
+    }
+    let grid = GridSize::parse(args.grid)?;
+    let settings = Settings {
+        vary,
+        range: args.range / 100.0,
+        grid,
+        clearance_mm: args.clearance as f32,
+        seed: args.seed,
+        evaluations: args.evaluations,
+    };
+    let bar = (!args.quiet).then(|| {
+        let b = indicatif::ProgressBar::new_spinner();
+        b.set_message("searching");
+        b
+    });
+    let progress = |it: usize, best: f64| {
+        if let Some(b) = &bar {
+            b.set_message(format!("iteration {it}: best cost {best:.4}"));
+            b.tick();
+        }
+    };
+    let outcome = design_opt::optimise(design, &settings, &progress, &super::INTERRUPTED).map_err(
+        |e| match e {
+            design_opt::OptimiseError::Cancelled => anyhow::Error::from(super::Interrupted),
+            e => anyhow!("optimize-design: {e}"),
+        },
+    )?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    super::check_interrupted()?;
+    if let Some(out) = args.out {
+        fullcircle::files::write_atomic(out, outcome.best.to_toml_string().as_bytes())
+            .with_context(|| format!("--out '{}'", out.display()))?;
+    }
+    let seconds = t0.elapsed().as_secs_f64();
+    let ratio = outcome.best_cost / outcome.start_cost;
+    let json = json!({
+        "start": {"cost": outcome.start_cost},
+        "best": {"cost": outcome.best_cost, "design": design_json(&outcome.best)},
+        "ratio": ratio,
+        "evaluations": outcome.evaluations,
+        "seconds": seconds,
+        "seed": args.seed,
+        "convergence": outcome.convergence,
+    });
+    let mut text = format!(
+        "design '{}': certified optimal cost {:.4} → {:.4} (× {:.3}) in {} evaluations, {:.1} s\n",
+        design.name, outcome.start_cost, outcome.best_cost, ratio, outcome.evaluations, seconds
+    );
+    let mut t = Table::new(&["dimension", "start", "best", "change"]);
+    for name in DIMENSIONS {
+        let (a, b) = (
+            design_opt::get(design, name).unwrap_or(0.0),
+            design_opt::get(&outcome.best, name).unwrap_or(0.0),
+        );
+        t.row(vec![
+            name.to_string(),
+            format!("{a:.3}"),
+            format!("{b:.3}"),
+            format!("{:+.2} %", 100.0 * (b / a - 1.0)),
+        ]);
+    }
+    text.push_str(&t.render());
+    if let Some(out) = args.out {
+        text.push_str(&format!("wrote {}\n", out.display()));
+    }
     Ok(Report { json, text })
 }

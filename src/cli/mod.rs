@@ -168,6 +168,27 @@ pub fn run(cli: Cli) -> Result<()> {
         }
         Command::Exact { pose, errors } => exact_cmd(&design, &pose, &errors)?,
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
+        Command::OptimizeDesign {
+            vary,
+            range,
+            grid,
+            clearance,
+            seed,
+            evaluations,
+            out,
+        } => analysis::optimize_design(
+            &design,
+            analysis::OptimizeArgs {
+                vary: vary.as_deref(),
+                range,
+                grid: &grid,
+                clearance,
+                seed,
+                evaluations: evaluations as usize,
+                out: out.as_deref(),
+                quiet: cli.json,
+            },
+        )?,
         Command::Report {
             out,
             grid,

@@ -503,7 +503,11 @@ pub fn build(
             &format!(
                 "Comparison with design B '{}'{}{}",
                 b.name,
-                if cmp.ghost { ": B as the magenta ghost at the same pose" } else { "" },
+                if cmp.ghost {
+                    ": B as the magenta ghost at the same pose"
+                } else {
+                    ""
+                },
                 if cmp.ratio && field.ratio().is_some() {
                     "; the ring as σ_B/σ_A (blue: B better, red: B worse)"
                 } else {

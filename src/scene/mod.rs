@@ -183,6 +183,23 @@ impl Scene {
     /// Builds the mechanism's parts at a configuration (docs/model.md §1 joint points); joints
     /// whose β is beyond its limit are drawn in the warning colour.
     pub fn new(design: &Design, config: &Configuration, ring: Option<RingField>) -> Self {
+        Self::build(design, config, ring, true)
+    }
+
+    /// The same parts without their names and hover texts (empty strings): for checks
+    /// that need only the geometry, many times over (a design search's interference).
+    pub fn geometry(design: &Design, config: &Configuration) -> Self {
+        Self::build(design, config, None, false)
+    }
+
+    fn build(
+        design: &Design,
+        config: &Configuration,
+        ring: Option<RingField>,
+        labels: bool,
+    ) -> Self {
+        // Texts are formatted only when wanted.
+        let text = |f: &dyn Fn() -> String| if labels { f() } else { String::new() };
         let g = config.world();
         let e = design.e() as f32;
         let sz = Sizes {
@@ -202,7 +219,7 @@ impl Scene {
         // Fixed base: a squat drum under the common Z axis, and the axis itself.
         let base_r = (0.12 * rho_max).clamp(20.0, 80.0);
         parts.push(Part {
-            name: "base".into(),
+            name: text(&|| "base".into()),
             role: Role::Base,
             shape: Shape::Cylinder {
                 a: Vec3::new(0.0, 0.0, -0.5 * base_r),
@@ -210,11 +227,11 @@ impl Scene {
                 radius: base_r,
             },
             color: linear_rgba(palette::BASE),
-            info: "fixed base".into(),
+            info: text(&|| "fixed base".into()),
         });
         let top = (task.z_max as f32).max(h) + 0.4 * base_r;
         parts.push(Part {
-            name: "Z axis".into(),
+            name: text(&|| "Z axis".into()),
             role: Role::Axis,
             shape: Shape::Cylinder {
                 a: Vec3::new(0.0, 0.0, -0.1 * base_r),
@@ -222,12 +239,12 @@ impl Scene {
                 radius: 0.25 * sz.link.max(4.0),
             },
             color: linear_rgba(palette::AXIS),
-            info: "common axis Z of chains 1, 2 and the carrier".into(),
+            info: text(&|| "common axis Z of chains 1, 2 and the carrier".into()),
         });
         // Chain 3's carrier: an arm from the axis out to the pivot B3, turning with θ0.
         let b3 = v(&g.b[2]);
         parts.push(Part {
-            name: "carrier".into(),
+            name: text(&|| "carrier".into()),
             role: Role::Carrier,
             shape: Shape::Cuboid {
                 center: b3 - 0.5 * sz.link * z_hat,
@@ -235,31 +252,35 @@ impl Scene {
                 rotation: Quat::from_rotation_z(config.pose.theta0 as f32),
             },
             color: linear_rgba(palette::CARRIER),
-            info: format!(
-                "chain-3 carrier at θ0 = {:.2}°, pivot height h = {:.1} mm",
-                config.pose.theta0.to_degrees(),
-                design.h()
-            ),
+            info: text(&|| {
+                format!(
+                    "chain-3 carrier at θ0 = {:.2}°, pivot height h = {:.1} mm",
+                    config.pose.theta0.to_degrees(),
+                    design.h()
+                )
+            }),
         });
 
         for i in 0..3 {
             let (b, c, a) = (v(&g.b[i]), v(&g.c[i]), v(&g.a[i]));
             let chain = i + 1;
             parts.push(Part {
-                name: format!("pivot {chain}"),
+                name: text(&|| format!("pivot {chain}")),
                 role: Role::Pivot(i),
                 shape: Shape::Sphere {
                     center: b,
                     radius: 1.2 * sz.joint,
                 },
                 color: linear_rgba(palette::JOINT),
-                info: format!(
-                    "active joint of chain {chain}, θ{chain} = {:.3}°",
-                    config.theta[i].to_degrees()
-                ),
+                info: text(&|| {
+                    format!(
+                        "active joint of chain {chain}, θ{chain} = {:.3}°",
+                        config.theta[i].to_degrees()
+                    )
+                }),
             });
             parts.push(Part {
-                name: format!("active link {chain}"),
+                name: text(&|| format!("active link {chain}")),
                 role: Role::ActiveLink(i),
                 shape: Shape::Cylinder {
                     a: b,
@@ -267,11 +288,13 @@ impl Scene {
                     radius: sz.link,
                 },
                 color: linear_rgba(palette::CHAIN[i]),
-                info: format!(
-                    "l = {:.1} mm, θ{chain} = {:.3}°",
-                    design.active_length(i),
-                    config.theta[i].to_degrees()
-                ),
+                info: text(&|| {
+                    format!(
+                        "l = {:.1} mm, θ{chain} = {:.3}°",
+                        design.active_length(i),
+                        config.theta[i].to_degrees()
+                    )
+                }),
             });
             // Joint-pair cross bar at C_i and A_i.
             let n = v(&g.n[i]);
@@ -282,18 +305,20 @@ impl Scene {
             } else {
                 linear_rgba(palette::JOINT)
             };
-            let limit = if i < 2 {
-                format!("limit ≤ {}°", design.limits.beta12_max_deg)
-            } else {
-                format!("limit ≥ {}°", design.limits.beta3_min_deg)
-            };
-            let beta_text = format!(
-                "β{chain} = {:.2}° ({limit}{})",
-                betas[i].to_degrees(),
-                if warn { ", VIOLATED" } else { "" }
-            );
+            let beta_text = text(&|| {
+                let limit = if i < 2 {
+                    format!("limit ≤ {}°", design.limits.beta12_max_deg)
+                } else {
+                    format!("limit ≥ {}°", design.limits.beta3_min_deg)
+                };
+                format!(
+                    "β{chain} = {:.2}° ({limit}{})",
+                    betas[i].to_degrees(),
+                    if warn { ", VIOLATED" } else { "" }
+                )
+            });
             parts.push(Part {
-                name: format!("link-side joint pair {chain}"),
+                name: text(&|| format!("link-side joint pair {chain}")),
                 role: Role::Joint(i),
                 shape: Shape::Cylinder {
                     a: c - half,
@@ -301,13 +326,15 @@ impl Scene {
                     radius: 0.6 * sz.link,
                 },
                 color: joint_color,
-                info: format!("joint pair at C{chain}, spacing e = {e:.1} mm, {beta_text}"),
+                info: text(&|| {
+                    format!("joint pair at C{chain}, spacing e = {e:.1} mm, {beta_text}")
+                }),
             });
             for (j, sign) in [1.0f32, -1.0].iter().enumerate() {
                 let cj = c + *sign * half;
                 let aj = a + *sign * half;
                 parts.push(Part {
-                    name: format!("strut {chain}.{}", j + 1),
+                    name: text(&|| format!("strut {chain}.{}", j + 1)),
                     role: Role::Strut(i, j),
                     shape: Shape::Cylinder {
                         a: cj,
@@ -315,11 +342,11 @@ impl Scene {
                         radius: sz.strut,
                     },
                     color: linear_rgba(palette::STRUT[i]),
-                    info: format!("l2 = {:.1} mm, {beta_text}", design.strut_length(i)),
+                    info: text(&|| format!("l2 = {:.1} mm, {beta_text}", design.strut_length(i))),
                 });
                 for (p, side) in [(cj, "C"), (aj, "A")] {
                     parts.push(Part {
-                        name: format!("spherical joint {side}{chain}{}", j + 1),
+                        name: text(&|| format!("spherical joint {side}{chain}{}", j + 1)),
                         role: Role::Joint(i),
                         shape: Shape::Sphere {
                             center: p,
@@ -339,7 +366,7 @@ impl Scene {
         let rot = Quat::from_rotation_z(config.pose.theta0 as f32);
         let thick = (0.6 * sz.link).max(4.0);
         parts.push(Part {
-            name: "platform".into(),
+            name: text(&|| "platform".into()),
             role: Role::Platform,
             shape: Shape::Cuboid {
                 center: p,
@@ -347,17 +374,19 @@ impl Scene {
                 rotation: rot,
             },
             color: linear_rgba(palette::PLATFORM),
-            info: format!(
-                "2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
-                2.0 * design.l0(),
-                config.pose.rho,
-                config.pose.z,
-                config.pose.theta0.to_degrees()
-            ),
+            info: text(&|| {
+                format!(
+                    "2·l0 = {:.1} mm at ρ = {:.2} mm, z = {:.2} mm, θ0 = {:.2}°",
+                    2.0 * design.l0(),
+                    config.pose.rho,
+                    config.pose.z,
+                    config.pose.theta0.to_degrees()
+                )
+            }),
         });
         let a3 = v(&g.a[2]);
         parts.push(Part {
-            name: "platform bracket".into(),
+            name: text(&|| "platform bracket".into()),
             role: Role::Platform,
             shape: Shape::Cylinder {
                 a: p - 0.2 * sz.link * r_hat,
@@ -365,15 +394,17 @@ impl Scene {
                 radius: 0.8 * sz.link,
             },
             color: linear_rgba(palette::PLATFORM),
-            info: format!(
-                "to chain 3: s = {:.1} mm, b0 = {:.1} mm",
-                design.s(),
-                design.b0()
-            ),
+            info: text(&|| {
+                format!(
+                    "to chain 3: s = {:.1} mm, b0 = {:.1} mm",
+                    design.s(),
+                    design.b0()
+                )
+            }),
         });
         let spindle_len = (1.5 * l0).clamp(20.0, 120.0);
         parts.push(Part {
-            name: "spindle".into(),
+            name: text(&|| "spindle".into()),
             role: Role::Spindle,
             shape: Shape::Cylinder {
                 a: p,
@@ -381,7 +412,7 @@ impl Scene {
                 radius: 0.45 * sz.link,
             },
             color: linear_rgba(palette::SPINDLE),
-            info: format!("spindle axis through P, {:.1} mm shown", spindle_len),
+            info: text(&|| format!("spindle axis through P, {:.1} mm shown", spindle_len)),
         });
 
         let task_arr = [

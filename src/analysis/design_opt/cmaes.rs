@@ -53,7 +53,8 @@ impl Cmaes {
         let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
         let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
         let c_1 = 2.0 / ((nf + 1.3).powi(2) + mu_eff);
-        let c_mu = (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
+        let c_mu =
+            (1.0 - c_1).min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0).powi(2) + mu_eff));
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
         Self {
             n,
@@ -123,13 +124,14 @@ impl Cmaes {
         }
         let y_w = (&mean - &old_mean) / self.sigma;
         // C^(-1/2) y_w = B D⁻¹ Bᵀ y_w.
-        let inv_sqrt = &self.b * DMatrix::from_diagonal(&self.d.map(|v| 1.0 / v)) * self.b.transpose();
+        let inv_sqrt =
+            &self.b * DMatrix::from_diagonal(&self.d.map(|v| 1.0 / v)) * self.b.transpose();
         let cs = self.c_sigma;
-        self.p_sigma = &self.p_sigma * (1.0 - cs) + inv_sqrt * &y_w * (cs * (2.0 - cs) * self.mu_eff).sqrt();
+        self.p_sigma =
+            &self.p_sigma * (1.0 - cs) + inv_sqrt * &y_w * (cs * (2.0 - cs) * self.mu_eff).sqrt();
         self.generation += 1;
         let norm_ps = self.p_sigma.norm();
-        let h_sigma = norm_ps
-            / (1.0 - (1.0 - cs).powi(2 * self.generation as i32)).sqrt()
+        let h_sigma = norm_ps / (1.0 - (1.0 - cs).powi(2 * self.generation as i32)).sqrt()
             < (1.4 + 2.0 / (n as f64 + 1.0)) * self.chi_n;
         let h = if h_sigma { 1.0 } else { 0.0 };
         let cc = self.c_c;
@@ -218,7 +220,10 @@ mod tests {
         assert_eq!(a, b, "the same seed, the same result");
         let (x, v) = a;
         assert!((v - 0.18).abs() < 1e-4, "{v}");
-        assert!((x[0] - 0.5).abs() < 0.01 && (x[1] - 0.5).abs() < 0.01, "{x:?}");
+        assert!(
+            (x[0] - 0.5).abs() < 0.01 && (x[1] - 0.5).abs() < 0.01,
+            "{x:?}"
+        );
         assert!(x[0] + x[1] <= 1.0);
     }
 }
