@@ -162,6 +162,24 @@ impl Compare {
     }
 }
 
+/// The `[optimisation]` table: the design search whose result is design B of the
+/// `[compare]` table (docs/cli.md "optimize-design").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Optimisation {
+    /// The dimensions varied (dotted names).
+    pub vary: Vec<String>,
+    /// ± this percentage of the start.
+    pub range_pct: f64,
+    pub grid: String,
+    pub clearance_mm: f64,
+    pub seed: u64,
+    pub evaluations: usize,
+    /// The certified optimal cost of the start and of the best design, on 71×41.
+    pub start_cost: f64,
+    pub best_cost: f64,
+}
+
 /// A review document.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Review {
@@ -185,6 +203,8 @@ pub struct Review {
     pub current: Option<String>,
     /// A second design to compare with (`[compare]`).
     pub compare: Option<Compare>,
+    /// The design search that found design B (`[optimisation]`).
+    pub optimisation: Option<Optimisation>,
 }
 
 impl Default for Review {
@@ -202,6 +222,7 @@ impl Default for Review {
             configurations: Vec::new(),
             current: None,
             compare: None,
+            optimisation: None,
         }
     }
 }
@@ -219,6 +240,7 @@ struct RawReview {
     camera: Option<CameraSpec>,
     configuration: Option<Vec<RawConfiguration>>,
     compare: Option<RawCompare>,
+    optimisation: Option<Optimisation>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -463,6 +485,35 @@ impl Review {
                 })
             }
         };
+        if let Some(o) = &raw.optimisation {
+            if compare.is_none() {
+                return Err(invalid(
+                    "optimisation",
+                    "needs the [compare] table that holds its result".into(),
+                ));
+            }
+            if o.vary
+                .iter()
+                .any(|v| !crate::analysis::design_opt::DIMENSIONS.contains(&v.as_str()))
+            {
+                return Err(invalid(
+                    "optimisation.vary",
+                    format!(
+                        "every name must be one of {}",
+                        crate::analysis::design_opt::DIMENSIONS.join(", ")
+                    ),
+                ));
+            }
+            let finite = [o.range_pct, o.clearance_mm, o.start_cost, o.best_cost]
+                .iter()
+                .all(|v| v.is_finite());
+            if !finite || !(o.range_pct > 0.0 && o.range_pct < 100.0) {
+                return Err(invalid(
+                    "optimisation",
+                    "range_pct must be in (0, 100) and every number finite".into(),
+                ));
+            }
+        }
         if let Some(cur) = &header.current
             && !configurations.iter().any(|c| &c.name == cur)
         {
@@ -484,6 +535,7 @@ impl Review {
             configurations,
             current: header.current,
             compare,
+            optimisation: raw.optimisation,
         })
     }
 
@@ -566,6 +618,14 @@ impl Review {
                 out.push('\n');
                 out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
             }
+        }
+        if let Some(o) = &self.optimisation {
+            let mut wrapped = toml::Table::new();
+            if let Ok(toml::Value::Table(t)) = toml::Value::try_from(o) {
+                wrapped.insert("optimisation".into(), toml::Value::Table(t));
+            }
+            out.push('\n');
+            out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
         }
         for c in &self.configurations {
             out.push_str(&format!("\n[[configuration]]\nname = {}\n", q(&c.name)));
@@ -670,7 +730,14 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         }
     })?;
     let has = |k: &str| table.contains_key(k);
-    let review = ["review", "design", "camera", "configuration", "compare"];
+    let review = [
+        "review",
+        "design",
+        "camera",
+        "configuration",
+        "compare",
+        "optimisation",
+    ];
     let design = [
         "name",
         "chain12",

@@ -218,3 +218,85 @@ fn bad_input_is_refused_with_one_line_and_nothing_written() {
         assert!(!out.exists());
     }
 }
+
+mod app {
+    use egui_kittest::{Harness, kittest::Queryable};
+    use fullcircle::app::optimise::OptStatus;
+    use fullcircle::app::{FullCircleApp, Tab};
+    use fullcircle::design::Design;
+    use fullcircle::review::Review;
+    use std::time::{Duration, Instant};
+
+    fn harness(dir: &std::path::Path) -> Harness<'static, FullCircleApp> {
+        let mut app = FullCircleApp::new(Design::default(), None);
+        app.tab = Tab::Design;
+        app.state.review.path = dir.join("review.toml").display().to_string();
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1100.0, 1400.0))
+            .allow_missing_glyphs()
+            .with_accessibility_check(false)
+            .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+        h.run();
+        h
+    }
+
+    fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
+        let t0 = Instant::now();
+        while !what(h.state()) {
+            assert!(
+                t0.elapsed() < Duration::from_secs(300),
+                "{:?}",
+                h.state().state.opt.status
+            );
+            std::thread::sleep(Duration::from_millis(10));
+            h.state_mut().state.tick(0.0);
+            h.step();
+        }
+    }
+
+    #[test]
+    fn the_search_runs_on_the_worker_opens_as_b_applies_undoably_and_is_saved() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut h = harness(dir.path());
+        // The gradient beside each dimension.
+        assert!(h.query_all_by_label_contains("+1 mm: cost").count() >= 9);
+        // Cancel a long search.
+        h.state_mut().state.opt_settings.evaluations = 100_000;
+        h.get_by_label("optimise dimensions").click();
+        step_until(
+            &mut h,
+            |a| matches!(a.state.opt.status, OptStatus::Running { iteration, .. } if iteration > 0),
+        );
+        h.get_by_label("cancel the search").click();
+        h.step();
+        assert_eq!(h.state().state.opt.status, OptStatus::Cancelled);
+        // A short one: its result opens as design B in Compare.
+        h.state_mut().state.opt_settings.evaluations = 60;
+        h.step();
+        h.get_by_label("optimise dimensions").click();
+        step_until(&mut h, |a| a.state.opt.status == OptStatus::Done);
+        step_until(&mut h, |a| a.state.comparison().is_some());
+        h.step();
+        let (_, outcome) = h.state().state.opt.result.clone().unwrap();
+        assert!(!h.state().state.opt.convergence.is_empty());
+        assert_eq!(
+            h.state().state.compare.as_ref().map(|c| c.design.clone()),
+            Some(outcome.best.clone())
+        );
+        // Saved in the review with its [optimisation] record, and read back.
+        h.state_mut().chrome.has_file = true;
+        h.state_mut().save();
+        let path = dir.path().join("review.toml");
+        let r = Review::read(&path).unwrap();
+        let rec = r.optimisation.clone().unwrap();
+        assert_eq!(rec.best_cost, outcome.best_cost);
+        assert_eq!(r.compare.unwrap().design.design(), outcome.best);
+        // Apply: the optimised design becomes the review's, undoably.
+        h.get_by_label("apply the optimised design").click();
+        h.step();
+        assert_eq!(h.state().state.design, outcome.best);
+        h.state_mut().undo();
+        h.step();
+        assert_eq!(h.state().state.design, Design::default());
+    }
+}

@@ -85,6 +85,9 @@ pub struct ReviewState {
     /// The Compare panel's file box (design B) and what its last action did.
     pub compare_path: String,
     pub compare_message: Option<String>,
+    /// The design search behind design B, with the design it found (saved as
+    /// `[optimisation]` while B is that design).
+    pub optimisation: Option<(crate::review::Optimisation, Design)>,
 }
 
 impl Default for ReviewState {
@@ -107,6 +110,7 @@ impl Default for ReviewState {
             shift: [0.0; 9],
             compare_path: "design-b.toml".into(),
             compare_message: None,
+            optimisation: None,
         }
     }
 }
@@ -151,6 +155,10 @@ impl AppState {
             shift: review.shift,
             compare_path: self.review.compare_path.clone(),
             compare_message: None,
+            optimisation: review
+                .optimisation
+                .clone()
+                .zip(review.compare.as_ref().map(|c| c.design.design())),
         };
         // What the review leaves out takes the defaults, as on the command line: the certified
         // optimum, the alpha map, the design's default pose.
@@ -258,6 +266,12 @@ impl AppState {
             configurations,
             current,
             compare: self.compare.as_ref().map(|c| c.to_review_at(target)),
+            optimisation: self
+                .review
+                .optimisation
+                .as_ref()
+                .filter(|(_, d)| self.compare.as_ref().is_some_and(|c| c.design == *d))
+                .map(|(o, _)| o.clone()),
         }
     }
 

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod document;
 pub mod history;
 pub mod montecarlo;
+pub mod optimise;
 pub mod panels;
 pub mod recompute;
 pub mod report;
@@ -160,7 +161,8 @@ impl eframe::App for FullCircleApp {
         let animating = self.state.config.playing
             || self.state.worker.running()
             || self.state.mc.running()
-            || self.state.report.running();
+            || self.state.report.running()
+            || self.state.opt.running();
         if animating {
             ui.ctx().request_repaint();
         }

@@ -199,6 +199,8 @@ fn fallback_config(design: &Design) -> Configuration {
 /// Everything computed from the design alone.
 #[derive(Debug, Clone)]
 pub struct Analysis {
+    /// `∂f*/∂dimension` of the certified optimal cost (per mm, docs/model.md §11).
+    pub gradient: Option<[f64; 9]>,
     /// Squared sensitivities on the ring's grid (for the map).
     pub ring_kinds: KindGrid,
     /// The per-kind sums of the contributions on the default 71×41 grid (docs/model.md §7).
@@ -213,13 +215,17 @@ impl Analysis {
     /// Computes the design's grids, problem, certified optimum and indices.
     pub fn new(design: &Design) -> Self {
         let problem = Problem::default_for(design);
+        let optimum = optimum::solve(&problem).ok();
         Self {
+            gradient: optimum
+                .as_ref()
+                .map(|o| crate::analysis::design_opt::design_gradient(design, &problem, o)),
             ring_kinds: KindGrid::compute(design, RING_GRID),
             contrib: crate::analysis::contributions::ContributionGrid::compute(
                 design,
                 DEFAULT_GRID,
             ),
-            optimum: optimum::solve(&problem).ok(),
+            optimum,
             indices: GlobalIndices::compute(design, DEFAULT_GRID),
             problem,
         }
@@ -290,6 +296,9 @@ pub struct AppState {
     pub report: super::report::ReportWorker,
     /// The Monte Carlo key the yield map was drawn for.
     pub ring_key: Option<super::montecarlo::McKey>,
+    /// "Optimise dimensions…": the search on its worker and its settings.
+    pub opt: super::optimise::OptWorker,
+    pub opt_settings: crate::analysis::design_opt::Settings,
 }
 
 /// What the error glyphs show.
@@ -362,6 +371,8 @@ impl AppState {
             mark_worst: true,
             report: Default::default(),
             ring_key: None,
+            opt: Default::default(),
+            opt_settings: Default::default(),
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -509,6 +520,34 @@ impl AppState {
         );
     }
 
+    /// Starts "Optimise dimensions…" from the current design on its worker.
+    pub fn start_optimise(&mut self) {
+        if self.recomputing() {
+            return;
+        }
+        let notify = self.recompute_notify();
+        self.opt.start(
+            self.design.clone(),
+            self.design_rev,
+            self.opt_settings.clone(),
+            move || {
+                if let Some(n) = &notify {
+                    n();
+                }
+            },
+        );
+    }
+
+    /// Makes the compared design B the review's design (an undoable edit; A's file is let
+    /// go, B keeps being compared until closed).
+    pub fn apply_compare(&mut self) {
+        if let Some(spec) = self.compare.clone() {
+            self.set_design(spec.design.clone());
+            self.review.design_file = spec.file.clone().map(|f| (f, spec.design.clone()));
+            self.set_compare(None);
+        }
+    }
+
     /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
     pub fn montecarlo(&self) -> Option<&crate::analysis::montecarlo::MonteCarloResult> {
         self.mc.result_for(&self.mc_key())
@@ -593,6 +632,7 @@ impl AppState {
         self.design_rev += 1;
         self.worker.cancel();
         self.mc.cancel();
+        self.opt.cancel();
         self.recompute.request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));
@@ -631,6 +671,26 @@ impl AppState {
             self.refresh_ring();
         }
         self.report.poll();
+        // A search's result opens as design B in Compare.
+        if let Some(o) = self.opt.poll(self.design_rev) {
+            let st = &self.opt_settings;
+            let record = crate::review::Optimisation {
+                vary: st
+                    .vary
+                    .iter()
+                    .map(|j| crate::analysis::design_opt::DIMENSIONS[*j].to_string())
+                    .collect(),
+                range_pct: 100.0 * st.range,
+                grid: st.grid.to_string(),
+                clearance_mm: f64::from(st.clearance_mm),
+                seed: st.seed,
+                evaluations: o.evaluations,
+                start_cost: o.start_cost,
+                best_cost: o.best_cost,
+            };
+            self.review.optimisation = Some((record, o.best.clone()));
+            self.set_compare(Some(super::compare::CompareSpec::new(o.best, None)));
+        }
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.
@@ -719,6 +779,20 @@ impl AppState {
             }
             Err(e) => self.editor.message = Some(e.to_string()),
         }
+    }
+
+    /// Saves the editor's draft (not the design in use) at the editor's path, atomically.
+    pub fn save_draft_file(&mut self) {
+        let path = &self.editor.path;
+        self.editor.message = Some(
+            match crate::files::write_atomic(
+                std::path::Path::new(path),
+                self.editor.draft.to_toml_string().as_bytes(),
+            ) {
+                Ok(()) => format!("saved {path}"),
+                Err(e) => format!("could not save '{path}': {e}"),
+            },
+        );
     }
 
     /// Saves the current design at the editor's path, atomically.

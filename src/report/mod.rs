@@ -920,7 +920,43 @@ pub fn build(
             kind_unit(k)
         );
     }
-    html.push_str("</table></section>\n</body></html>\n");
+    html.push_str("</table></section>\n");
+
+    // 8. The design optimisation behind design B, when the review holds one.
+    if let (Some(o), Some(cmp)) = (&review.optimisation, &review.compare) {
+        sections.push("optimisation");
+        let b = cmp.design.design();
+        let _ = write!(
+            html,
+            "<section id=\"optimisation\"><h2>8. Design optimisation</h2><p class=\"how\">The \
+             search for the nominal dimensions with the cheapest certified tolerance cost \
+             (docs/model.md §11), every node reachable, β within the limits and no interference \
+             at {} mm: its result is design B of the comparison above.</p><p>±{} % around the \
+             start, {} evaluations on {}, seed {}: cost {:.4} → <b>{:.4}</b> (× {:.3}), checked on 71×41.</p>\
+             <table><tr><th>dimension</th><th>start</th><th>B</th><th>change</th></tr>",
+            o.clearance_mm,
+            o.range_pct,
+            o.evaluations,
+            esc(&o.grid),
+            o.seed,
+            o.start_cost,
+            o.best_cost,
+            o.best_cost / o.start_cost
+        );
+        for name in crate::analysis::design_opt::DIMENSIONS {
+            let a = crate::analysis::design_opt::get(design, name).unwrap_or(0.0);
+            let v = crate::analysis::design_opt::get(&b, name).unwrap_or(0.0);
+            let _ = write!(
+                html,
+                "<tr><td><code>{name}</code></td>{}{}{}</tr>",
+                num(a, 3),
+                num(v, 3),
+                num(100.0 * (v / a - 1.0), 2)
+            );
+        }
+        html.push_str("</table></section>\n");
+    }
+    html.push_str("</body></html>\n");
     progress(1.0, "done");
     Ok(Report { html, sections })
 }

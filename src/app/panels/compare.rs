@@ -75,6 +75,9 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
         if ui.button("close the comparison").clicked() {
             s.set_compare(None);
         }
+        if ui.button("apply B as the design").clicked() {
+            s.apply_compare();
+        }
     });
     let (mut ghost, mut show_ratio) = (spec.ghost, spec.ratio);
     let a = ui.checkbox(&mut ghost, "B as a ghost at A's pose");

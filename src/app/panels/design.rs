@@ -1,8 +1,10 @@
 //! The Design panel: every dimension from the design's field table, validated as it is
 //! edited, with the message next to the field it names; load, save, reset.
 
+use super::super::optimise::OptStatus;
 use super::super::state::AppState;
 use super::RED;
+use crate::analysis::design_opt::DIMENSIONS;
 use crate::design::FIELDS;
 
 /// The suffix shown after a value of a field's unit.
@@ -26,13 +28,18 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
         .map(|(f, _)| f.clone())
         .unwrap_or_default();
     let mut edited = false;
+    let gradient = s.analysis.gradient;
     egui::Grid::new("design")
-        .num_columns(2)
+        .num_columns(3)
         .striped(true)
         .show(ui, |ui| {
             for (i, spec) in FIELDS.iter().enumerate() {
                 let name = spec.name;
                 let label = ui.label(name);
+                let slope = DIMENSIONS
+                    .iter()
+                    .position(|d| *d == name)
+                    .and_then(|j| gradient.map(|g| g[j]));
                 let Some(slot) = draft.field_mut(i) else {
                     continue;
                 };
@@ -49,6 +56,16 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
                 {
                     *slot = v;
                     edited = true;
+                }
+                // What one more millimetre here does to the certified optimal cost.
+                match slope {
+                    Some(g) => {
+                        ui.small(format!("+1 mm: cost {g:+.4}"))
+                            .on_hover_text("∂f*/∂dimension of the certified optimal tolerance cost (envelope theorem, 71×41)");
+                    }
+                    None => {
+                        ui.label("");
+                    }
                 }
                 ui.end_row();
                 if err_field == name
@@ -88,5 +105,121 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     });
     if let Some(m) = &s.editor.message {
         ui.small(m);
+    }
+    ui.separator();
+    egui::CollapsingHeader::new("Optimise dimensions…")
+        .default_open(true)
+        .show(ui, |ui| optimise(ui, s));
+}
+
+/// The design search: settings, run and cancel on the worker, the live convergence, the
+/// result (opened as design B in Compare), apply or save it.
+fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.label(
+        "Searches the nine dimensions within ±range for the smallest certified optimal \
+         tolerance cost, keeping every node reachable, β within its limits and no \
+         interference; the best design opens as B in Compare.",
+    );
+    ui.horizontal(|ui| {
+        let mut pct = 100.0 * s.opt_settings.range;
+        let label = ui.label("range ±");
+        if ui
+            .add(
+                egui::DragValue::new(&mut pct)
+                    .range(1.0..=50.0)
+                    .suffix(" %"),
+            )
+            .labelled_by(label.id)
+            .changed()
+        {
+            s.opt_settings.range = pct / 100.0;
+        }
+        let label = ui.label("evaluations");
+        ui.add(egui::DragValue::new(&mut s.opt_settings.evaluations).range(20..=100_000))
+            .labelled_by(label.id);
+        let label = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut s.opt_settings.seed))
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(
+                !s.opt.running() && !s.recomputing(),
+                egui::Button::new("optimise dimensions"),
+            )
+            .clicked()
+        {
+            s.start_optimise();
+        }
+        if ui
+            .add_enabled(s.opt.running(), egui::Button::new("cancel the search"))
+            .clicked()
+        {
+            s.opt.cancel();
+        }
+    });
+    match &s.opt.status {
+        OptStatus::Running { iteration, best } => {
+            let done =
+                (s.opt.convergence.len() * 10) as f32 / s.opt_settings.evaluations.max(1) as f32;
+            ui.add(
+                egui::ProgressBar::new(done.min(1.0))
+                    .text(format!("iteration {iteration}, best cost {best:.4}")),
+            );
+        }
+        OptStatus::Cancelled => {
+            ui.colored_label(super::AMBER, "search cancelled");
+        }
+        OptStatus::Failed(e) => {
+            ui.colored_label(RED, e.clone());
+        }
+        OptStatus::Idle | OptStatus::Done => {}
+    }
+    if !s.opt.convergence.is_empty() {
+        let pts: egui_plot::PlotPoints = s
+            .opt
+            .convergence
+            .iter()
+            .enumerate()
+            .map(|(i, c)| [(i + 1) as f64, *c])
+            .collect();
+        egui_plot::Plot::new("design search")
+            .height(120.0)
+            .allow_scroll(false)
+            .x_axis_label("iteration")
+            .y_axis_label("best cost")
+            .show(ui, |p| p.line(egui_plot::Line::new("best valid cost", pts)));
+    }
+    if let Some((rev, o)) = s.opt.result.clone()
+        && rev == s.design_rev
+    {
+        ui.label(format!(
+            "certified optimal cost {:.4} → {:.4} (× {:.3}) in {} evaluations, checked on 71×41",
+            o.start_cost,
+            o.best_cost,
+            o.best_cost / o.start_cost,
+            o.evaluations
+        ));
+        let shown = s.compare.as_ref().is_some_and(|c| c.design == o.best);
+        ui.horizontal(|ui| {
+            if !shown && ui.button("compare with it").clicked() {
+                s.set_compare(Some(super::super::compare::CompareSpec::new(
+                    o.best.clone(),
+                    None,
+                )));
+            }
+            if ui.button("apply the optimised design").clicked() {
+                s.set_compare(Some(super::super::compare::CompareSpec::new(
+                    o.best.clone(),
+                    None,
+                )));
+                s.apply_compare();
+            }
+            if ui.button("save it as the design file").clicked() {
+                s.editor.draft = o.best.clone();
+                s.save_draft_file();
+                s.editor.draft = s.design.clone();
+            }
+        });
     }
 }
