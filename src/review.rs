@@ -507,7 +507,7 @@ impl Review {
             let finite = [o.range_pct, o.clearance_mm, o.start_cost, o.best_cost]
                 .iter()
                 .all(|v| v.is_finite());
-            if !finite || !(o.range_pct > 0.0 && o.range_pct < 100.0) {
+            if !(finite && o.range_pct > 0.0 && o.range_pct < 100.0) {
                 return Err(invalid(
                     "optimisation",
                     "range_pct must be in (0, 100) and every number finite".into(),

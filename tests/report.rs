@@ -93,9 +93,11 @@ fn the_report_is_self_contained_html_with_decodable_images() {
         let src = el.value().attr("src").unwrap();
         assert!(src.starts_with("data:"), "external src {src:.60}");
     }
-    for el in doc.select(&sel("[href]")) {
-        panic!("a link: {:?}", el.value().attr("href"));
-    }
+    let links: Vec<_> = doc
+        .select(&sel("[href]"))
+        .filter_map(|e| e.value().attr("href"))
+        .collect();
+    assert!(links.is_empty(), "links: {links:?}");
     assert!(!text.contains("url(http") && !text.contains("@import"));
     // Every embedded image decodes: at least the three views, and the animation's frames.
     let mut pngs = 0;
@@ -180,7 +182,7 @@ fn the_allocation_table_equals_allocate_json() {
     // The cost row: GA cost, optimum cost, their ratio.
     let cost_row: Vec<f64> = doc
         .select(&sel("#allocation-table tr"))
-        .last()
+        .next_back()
         .unwrap()
         .select(&sel("td[data-value]"))
         .map(|td| td.value().attr("data-value").unwrap().parse().unwrap())

@@ -86,6 +86,19 @@ fn a_review_round_trips_through_its_file() {
                 ghost: false,
                 ratio: false,
             }),
+            optimisation: Some(fullcircle::review::Optimisation {
+                vary: vec![
+                    "chain12.active_length".into(),
+                    "platform.joint_spacing".into(),
+                ],
+                range_pct: 12.5,
+                grid: "36x21".into(),
+                clearance_mm: 1.5,
+                seed: 7,
+                evaluations: 640,
+                start_cost: 54.7,
+                best_cost: 20.25,
+            }),
         },
         Review {
             name: "inline".into(),

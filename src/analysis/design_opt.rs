@@ -346,7 +346,7 @@ pub fn optimise(
                 .map(|j| g[*j] * get(start, DIMENSIONS[*j]).unwrap_or(0.0) * s.range)
                 .collect();
             let norm = gu.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(norm > 0.0) {
+            if norm.is_nan() || norm <= 0.0 {
                 break;
             }
             let mut improved = false;

@@ -548,7 +548,7 @@ pub fn build(
         html,
         "<figure><img alt=\"the play path\" src=\"{}\"><figcaption>The play path: a full turn in \
          θ0 while ρ and z trace a loop across the task section ({} frames; a printed page shows \
-         the first).</figcaption></figure></section>\n",
+         the first).</figcaption></figure></section>",
         media::data_uri("image/gif", &gif),
         settings.frames
     );
