@@ -194,7 +194,7 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
         && rev == s.design_rev
     {
         ui.label(format!(
-            "certified optimal cost {:.4} → {:.4} (× {:.3}) in {} evaluations, checked on 71×41",
+            "certified optimal cost {:.4} down to {:.4} (× {:.3}) in {} evaluations, checked on 71×41",
             o.start_cost,
             o.best_cost,
             o.best_cost / o.start_cost,
