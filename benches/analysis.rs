@@ -133,6 +133,17 @@ fn analysis(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // One evaluation of the design search (36×21: IK, β, interference, kind rows, the
+    // certified optimum; target ≤ 5 ms).
+    g.bench_function("design_evaluation_36x21", |b| {
+        b.iter(|| {
+            fullcircle::analysis::design_opt::evaluate(
+                black_box(&d),
+                GridSize::new(36, 21).unwrap(),
+                0.0,
+            )
+        })
+    });
     let b_design = {
         let mut b = d.clone();
         b.chain12.strut_length = 445.0;

@@ -3,7 +3,9 @@
 //! optimal tolerance cost `f*(d)` of §7.5 as a function of the nine dimensions `d`, subject
 //! to every node of the task grid reachable, every β within its limits and no interference
 //! at a clearance over the sweep. The search is CMA-ES ([`cmaes`], a documented
-//! implementation: no kept crate fits nalgebra 0.34 here) in the box of ±range around the
+//! implementation after Hansen's tutorial: the crates `cmaes` 0.2, little used and pulling
+//! plotters with FreeType by default, and `haru_cmaes`, a one-person port, are not
+//! well-kept enough to build on) in the box of ±range around the
 //! start, then a local refinement along the design gradient, and the best design is checked
 //! again on the 71×41 grid before it is returned.
 //!

@@ -379,8 +379,12 @@ impl AppState {
         s
     }
 
-    /// Sets the tolerances and recomputes the map.
+    /// Sets the tolerances and recomputes the map (a Monte Carlo run for other tolerances
+    /// is cancelled: its result would be dropped).
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
+        if self.mc.running() && self.mc_key().sigma != sigma {
+            self.mc.cancel();
+        }
         let upper = self.design.allocation.sigma_upper;
         self.sigma = sigma.map(|s| {
             if s.is_finite() {

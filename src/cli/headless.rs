@@ -112,6 +112,9 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
 
 /// Checks that the folder of an output file exists (before anything is computed).
 fn check_folder(flag: &str, out: &Path) -> Result<()> {
+    if out.is_dir() {
+        bail!("{flag} '{}': is a folder; give a file name", out.display());
+    }
     if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
         && !parent.is_dir()
     {

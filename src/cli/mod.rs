@@ -226,9 +226,10 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::allocate(
             &design,
             analysis::AllocateArgs {
+                // --cp, else the review's (the report prints the allocation at it too).
                 cp: match cli.cp {
                     Some(c) => Some(allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?),
-                    None => None,
+                    None => review.as_ref().and_then(|r| r.cp),
                 },
                 method,
                 seed,

@@ -499,7 +499,8 @@ impl Scene {
     /// Adds the pose error at the configuration drawn, magnified `magnification` times: the
     /// 3σ position ellipsoid at P (its semi-axes `3√λ` of the covariance along the
     /// eigenvectors) and the cone of the 3σ tilt about the spindle axis (apex at P, along
-    /// the drawn spindle, half-angle `magnification × 3σ(δα)`), with their legend lines.
+    /// the drawn spindle, half-angle `10 × magnification × 3σ(δα)`, [`CONE_FACTOR`]), with
+    /// their legend lines.
     pub fn with_error_glyphs(
         mut self,
         error: &crate::analysis::contributions::ErrorAt,
