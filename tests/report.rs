@@ -406,3 +406,90 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     let doc = Html::parse_document(&std::fs::read_to_string(&out).unwrap());
     assert_eq!(doc.select(&sel("section")).count(), 7);
 }
+
+#[test]
+fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcommands_do() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/variant-b.toml"),
+        dir.path().join("b.toml"),
+    )
+    .unwrap();
+    let review = dir.path().join("r.toml");
+    std::fs::write(
+        &review,
+        "[review]\nname = \"minutes\"\ncp = 1.33\nmap = \"phi\"\n\n[tolerance]\n\
+         dld12 = 1.2\ndg12 = 2.4\nc12_r = 4.5\nc12_t = 4.5\ndld3 = 1.2\ndg3 = 9.0\n\
+         c3_r = 4.5\nc3_t = 9.0\nc3_z = 3.9\n\n[compare]\ndesign = \"b.toml\"\n\n\
+         [[configuration]]\nname = \"far\"\npose_mm = [560.0, 120.0, 150.0]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("r.html");
+    let r = review.to_str().unwrap();
+    let o = bin()
+        .args(["report", "--review", r, "--out"])
+        .arg(&out)
+        .args(["--grid", GRID, "--samples", "300", "--frames", "3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = Html::parse_document(&text);
+    // Three views, the named configuration, the comparison; the inputs hashed.
+    let pngs = doc
+        .select(&sel("img"))
+        .filter(|i| i.value().attr("src").unwrap().starts_with("data:image/png"))
+        .count();
+    assert_eq!(pngs, 5);
+    assert!(text.contains("Configuration 'far'") && text.contains("design B 'variant B'"));
+    assert!(text.contains("r.toml") && text.contains("b.toml"));
+    // Section 6 equals `contributions` and `montecarlo` for the same review.
+    let json = |args: &[&str]| -> Value {
+        let o = bin().args(args).output().unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let c = json(&["contributions", "--review", r, "--grid", GRID, "--json"]);
+    let stacks = column(&doc, "stacks-table", 1);
+    let rss = column(&doc, "stacks-table", 2);
+    assert_eq!(
+        stacks,
+        [
+            c["worst_case"]["alpha"].as_f64().unwrap(),
+            c["worst_case"]["phi"].as_f64().unwrap()
+        ]
+    );
+    assert_eq!(
+        rss,
+        [
+            c["rss3"]["alpha"].as_f64().unwrap(),
+            c["rss3"]["phi"].as_f64().unwrap()
+        ]
+    );
+    let m = json(&["montecarlo", "--review", r, "--samples", "300", "--json"]);
+    let mc = column(&doc, "montecarlo-table", 1);
+    assert_eq!(mc[2], m["yield"]["worst"].as_f64().unwrap());
+    assert_eq!(mc[3], m["yield"]["mean"].as_f64().unwrap());
+    assert_eq!(mc[4], m["yield"]["ppm_out"].as_f64().unwrap());
+    // The drawing table: the review's ±T at its Cp, as `allocate --tolerances` reads it.
+    let drawing = column(&doc, "drawing-table", 2);
+    let t = [1.2, 2.4, 4.5, 4.5, 1.2, 9.0, 4.5, 9.0, 3.9];
+    for k in 0..9 {
+        assert!(
+            (drawing[k] - t[k]).abs() < 1e-12,
+            "{k}: {} vs {}",
+            drawing[k],
+            t[k]
+        );
+    }
+    // The allocation table at the review's Cp, as `allocate --review` prints it.
+    let a = json(&["allocate", "--review", r, "--grid", GRID, "--json"]);
+    let tol_ga = column(&doc, "allocation-table", 3);
+    for k in 0..9 {
+        assert_eq!(tol_ga[k], a["kinds"][k]["tolerance"].as_f64().unwrap());
+    }
+}

@@ -453,7 +453,10 @@ pub fn run(
         if cancel.load(Ordering::Relaxed) {
             return Err(MonteCarloError::Cancelled);
         }
-        let end = (done + BLOCK).min(n);
+        // Blocks of at most 4096 samples, and at least 50 of them for a long run, so that
+        // progress comes in steps of about 2 % (the result does not depend on the blocks:
+        // each node takes its samples in order whatever their grouping).
+        let end = (done + BLOCK.min(n.div_ceil(50).max(64))).min(n);
         let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, N_ORIENTATION>)> = (done..end)
             .into_par_iter()
             .map(|s| {

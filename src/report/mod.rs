@@ -797,7 +797,7 @@ pub fn build(
     }
     let _ = write!(
         html,
-        "<table><tr><th>max over the grid</th><th>worst case Σ μ T (µrad)</th><th>±3σ RSS (µrad)</th></tr>\
+        "<table id=\"stacks-table\"><tr><th>max over the grid</th><th>worst case Σ μ T (µrad)</th><th>±3σ RSS (µrad)</th></tr>\
          <tr><td>δα tilt</td>{}{}</tr><tr><td>δφ spin</td>{}{}</tr></table><p>At Cp = {cp:.2}: the \
          stack puts every source at its limit in the worst direction; the RSS adds them in quadrature.</p>",
         num(contrib.worst_case_alpha, 3),
@@ -853,6 +853,18 @@ pub fn build(
         100.0 * mc.yield_worst,
         100.0 * mc.yield_mean,
         mc.ppm_out
+    );
+    let _ = write!(
+        html,
+        "<table id=\"montecarlo-table\"><tr><th>Monte Carlo</th><th>value</th></tr>\
+         <tr><td>max σ(δα), µrad</td>{}</tr><tr><td>max σ(δφ), µrad</td>{}</tr>\
+         <tr><td>yield at the worst node</td>{}</tr><tr><td>mean yield</td>{}</tr>\
+         <tr><td>PPM out</td>{}</tr></table>",
+        num(mc.empirical_max_sigma_alpha, 4),
+        num(mc.empirical_max_sigma_phi, 4),
+        num(mc.yield_worst, 6),
+        num(mc.yield_mean, 6),
+        num(mc.ppm_out, 1)
     );
     for (h, what, bounds) in [
         (
