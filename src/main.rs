@@ -34,9 +34,9 @@ pub struct Cli {
     /// Render the play path across the task section as an animated GIF (headless).
     #[arg(long, value_name = "FILE")]
     pub animate: Option<PathBuf>,
-    /// Frames of the animation.
-    #[arg(long, value_name = "N", default_value_t = 60, value_parser = clap::value_parser!(u64).range(1..=600))]
-    pub frames: u64,
+    /// Frames of the animation [default: 60].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=600))]
+    pub frames: Option<u64>,
     /// PNG file the headless mode writes.
     #[arg(long, value_name = "FILE")]
     pub snapshot: Option<PathBuf>,

@@ -652,6 +652,18 @@ impl Review {
         })
     }
 
+    /// The review's σ read at process capability `cp`: a `[tolerance]` table (±T) means
+    /// σ = T/(3·cp), so another Cp reads it anew; a `[sigma]` table is σ itself.
+    pub fn sigma_at_cp(&self, cp: f64) -> Option<[f64; N_KINDS]> {
+        let sigma = self.sigma?;
+        let own = self.cp.unwrap_or(1.0);
+        Some(if self.from_tolerance_table {
+            sigma.map(|s| s * own / cp)
+        } else {
+            sigma
+        })
+    }
+
     /// The configuration named `current`, if any.
     pub fn current_configuration(&self) -> Option<&NamedConfiguration> {
         let cur = self.current.as_ref()?;

@@ -241,12 +241,7 @@ pub fn report(
     }
     if let Some(cp) = args.cp {
         fullcircle::analysis::allocation::check_cp(cp).map_err(|m| anyhow::anyhow!("--cp: {m}"))?;
-        if let Some(s) = review.sigma.as_mut()
-            && review.from_tolerance_table
-        {
-            let own = review.cp.unwrap_or(1.0);
-            *s = s.map(|v| v * own / cp);
-        }
+        review.sigma = review.sigma_at_cp(cp);
         review.cp = Some(cp);
     }
     let command = std::env::args()

@@ -78,9 +78,12 @@ pub fn run(cli: Cli) -> Result<()> {
             &view,
             out,
             cli.size.as_deref().unwrap_or("640x400"),
-            cli.frames as usize,
+            cli.frames.unwrap_or(60) as usize,
             cli.verbose,
         );
+    }
+    if cli.frames.is_some() {
+        bail!("--frames goes with --animate (the report takes its own: report --frames N)");
     }
     if cli.headless || cli.snapshot.is_some() {
         handle_interrupts();
@@ -384,10 +387,7 @@ fn tolerance_set(
     {
         // A [tolerance] table was read at the review's cp; --cp reads it at its own.
         let own = r.cp.unwrap_or(1.0);
-        let sigma = match cp {
-            Some(c) if r.from_tolerance_table => sigma.map(|s| s * own / c),
-            _ => sigma,
-        };
+        let sigma = r.sigma_at_cp(cp.unwrap_or(own)).unwrap_or(sigma);
         let set = allocation::ToleranceSet {
             sigma,
             cp: cp.unwrap_or(own),

@@ -88,6 +88,16 @@ pub fn kind_unit(k: usize) -> &'static str {
     if kind_is_angle(k) { "µrad" } else { "µm" }
 }
 
+/// A name as listed for people: `name`, or `name (inert)` for a kind or source with no
+/// first-order effect anywhere (docs/model.md §5.6).
+pub fn listed(name: &str, inert: bool) -> String {
+    if inert {
+        format!("{name} (inert)")
+    } else {
+        name.to_string()
+    }
+}
+
 /// Index of a kind name.
 pub fn kind_index(name: &str) -> Option<usize> {
     KINDS.iter().position(|n| *n == name)

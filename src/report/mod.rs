@@ -566,11 +566,7 @@ pub fn build(
     let items = |range: std::ops::Range<usize>, values: &[f64; N_SOURCES]| -> Vec<BarItem> {
         range
             .map(|k| BarItem {
-                label: if indices.inert[k] {
-                    format!("{} (inert)", sources::source_name(k))
-                } else {
-                    sources::source_name(k).to_string()
-                },
+                label: sources::listed(sources::source_name(k), indices.inert[k]),
                 value: values[k],
                 muted: indices.inert[k],
             })
@@ -705,8 +701,14 @@ pub fn build(
         for k in 0..N_KINDS {
             let _ = write!(
                 html,
-                "<tr><td><code>{}</code></td>{}{}{}</tr>",
+                "<tr{}><td><code>{}</code>{}</td>{}{}{}</tr>",
+                if problem.inert[k] {
+                    " class=\"inert\""
+                } else {
+                    ""
+                },
                 KINDS[k],
+                if problem.inert[k] { " (inert)" } else { "" },
                 num(t4[k], 4),
                 num(3.0 * t4[k], 3),
                 num(t4[k] / so[k], 3)
@@ -776,11 +778,7 @@ pub fn build(
         let items: Vec<BarItem> = order
             .iter()
             .map(|k| BarItem {
-                label: if problem.inert[*k] {
-                    format!("{} (inert)", KINDS[*k])
-                } else {
-                    KINDS[*k].to_string()
-                },
+                label: sources::listed(KINDS[*k], problem.inert[*k]),
                 value: 100.0 * s.at_worst[*k],
                 muted: problem.inert[*k],
             })

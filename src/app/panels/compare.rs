@@ -148,11 +148,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
                     opt_b.map(|o| o.evaluation.sigma[k]),
                 );
                 let inert = s.analysis.problem.inert[k] || cmp.problem.inert[k];
-                ui.label(if inert {
-                    format!("{kind} (inert)")
-                } else {
-                    kind.to_string()
-                });
+                ui.label(crate::error_model::sources::listed(kind, inert));
                 for v in [sa, sb] {
                     ui.monospace(v.map(|v| format!("{v:.4}")).unwrap_or_else(|| "—".into()));
                 }

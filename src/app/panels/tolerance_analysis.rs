@@ -17,11 +17,7 @@ use egui_plot::{Bar, BarChart, Line, Plot, PlotPoints, VLine};
 
 /// A kind's name, marked when it is inert for the design.
 fn kind_name(s: &AppState, k: usize) -> String {
-    if s.analysis.problem.inert[k] {
-        format!("{} (inert)", KINDS[k])
-    } else {
-        KINDS[k].to_string()
-    }
+    crate::error_model::sources::listed(KINDS[k], s.analysis.problem.inert[k])
 }
 
 /// The kinds by share, largest first.

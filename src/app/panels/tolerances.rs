@@ -18,11 +18,7 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     egui::Grid::new("tolerances").num_columns(3).show(ui, |ui| {
         for k in 0..N_KINDS {
             let inert = s.analysis.problem.inert[k];
-            let name = if inert {
-                format!("{} (inert)", KINDS[k])
-            } else {
-                KINDS[k].to_string()
-            };
+            let name = crate::error_model::sources::listed(KINDS[k], inert);
             ui.label(RichText::new(name).color(if inert {
                 Color32::GRAY
             } else {
@@ -106,11 +102,8 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
                     _ => PoseField::Alpha,
                 };
                 for (k, kind) in KINDS.iter().enumerate() {
-                    let name = if s.analysis.problem.inert[k] {
-                        format!("{kind} (inert)")
-                    } else {
-                        kind.to_string()
-                    };
+                    let name =
+                        crate::error_model::sources::listed(kind, s.analysis.problem.inert[k]);
                     ui.selectable_value(&mut field, FieldKind::Share(pose, k), name);
                 }
             });
