@@ -4,6 +4,7 @@
 
 pub mod analysis;
 pub mod app;
+pub mod calibration;
 pub mod design;
 pub mod error_model;
 pub mod files;
