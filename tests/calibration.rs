@@ -105,3 +105,31 @@ fn noise_free_measurements_identify_a_known_machine() {
         "the nominal IK misses by {nominal_miss} µm"
     );
 }
+
+#[test]
+fn each_unidentifiable_parameter_is_its_stated_combination_of_base_ones() {
+    let d = Design::default();
+    let truth = calibration::random_body(11, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let cal = calibration::calibrate(&d, &m).unwrap();
+    assert_eq!(cal.identified.len() + cal.unidentifiable.len(), N_PARAMS);
+    let mut a = nalgebra::DMatrix::zeros(3 * poses.len(), N_PARAMS);
+    for (i, c) in poses.iter().enumerate() {
+        a.view_mut((3 * i, 0), (3, N_PARAMS))
+            .copy_from(&calibration::regressor(&d, c).unwrap());
+    }
+    for (k, combo) in &cal.unidentifiable {
+        let mut s = nalgebra::DVector::zeros(a.nrows());
+        for (b, c) in combo {
+            s += a.column(*b) * *c;
+        }
+        let err = (a.column(*k) - s).norm();
+        assert!(
+            err <= 1e-9 * a.column(*k).norm().max(1.0),
+            "{}: |a_k − Σ c a_b| = {err:e}",
+            calibration::param_names()[*k]
+        );
+        assert!(!cal.identified.iter().any(|(b, _, _)| b == k));
+    }
+}
