@@ -220,3 +220,28 @@ fn the_ellipsoid_follows_the_sliders_and_the_configuration() {
     let e2 = h.state().state.error_at().unwrap();
     assert_ne!(e1.ellipsoid.axes_um, e2.ellipsoid.axes_um);
 }
+
+#[test]
+fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
+    let mut h = harness();
+    h.state_mut().state.mc_samples = 40;
+    let old = h.state().state.mc_key();
+    let stale = montecarlo::run(
+        &h.state().state.design,
+        &old.sigma,
+        &old.settings,
+        &|_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
+    // The tolerance set moves (a slider, through the UI) before the old run's result lands.
+    h.get_by_role_and_label(Role::Slider, "σ dg12 (µm)")
+        .set_value_accesskit(0.9);
+    h.run();
+    h.state().state.mc.inject(old, stale);
+    h.state_mut().state.tick(0.0);
+    h.run();
+    assert_eq!(h.state().state.mc.dropped, 1);
+    assert!(h.state().state.montecarlo().is_none());
+    assert!(h.query_by_label_contains("PPM out").is_none());
+}
