@@ -10,6 +10,7 @@ pub mod optimise;
 pub mod panels;
 pub mod recompute;
 pub mod report;
+pub mod runs;
 pub mod state;
 pub mod viewport;
 pub mod worker;

@@ -2,12 +2,10 @@
 //! cancel, keyed by what it was computed for — the design revision, σ and the settings — so
 //! a result for a changed design or tolerance set is dropped, never shown.
 
+use super::runs::Runs;
 use crate::analysis::montecarlo::{self, MonteCarloResult, MonteCarloSettings};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// What a result was computed for.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,16 +19,13 @@ pub struct McKey {
 #[derive(Debug, Clone)]
 pub enum McMsg {
     Progress {
-        run: u64,
         done: usize,
     },
     Done {
-        run: u64,
         key: McKey,
         result: Box<MonteCarloResult>,
     },
     Failed {
-        run: u64,
         error: String,
     },
 }
@@ -47,10 +42,7 @@ pub enum McStatus {
 
 /// The UI side of the Monte Carlo worker.
 pub struct McWorker {
-    run: u64,
-    cancel: Option<Arc<AtomicBool>>,
-    tx: Sender<McMsg>,
-    rx: Receiver<McMsg>,
+    runs: Runs<McMsg>,
     pub status: McStatus,
     /// The last result, with what it was computed for.
     pub result: Option<(McKey, Box<MonteCarloResult>)>,
@@ -60,12 +52,8 @@ pub struct McWorker {
 
 impl Default for McWorker {
     fn default() -> Self {
-        let (tx, rx) = channel();
         Self {
-            run: 0,
-            cancel: None,
-            tx,
-            rx,
+            runs: Runs::default(),
             status: McStatus::Idle,
             result: None,
             dropped: 0,
@@ -82,37 +70,30 @@ impl McWorker {
         key: McKey,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        self.cancel();
-        self.run += 1;
-        let run = self.run;
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.cancel = Some(cancel.clone());
+        let (tx, cancel) = self.runs.begin();
         self.status = McStatus::Running {
             done: 0,
             samples: key.settings.samples,
         };
-        let tx = self.tx.clone();
         let spawned = std::thread::Builder::new()
             .name("fullcircle-montecarlo".into())
             .spawn(move || {
                 let progress = |done: usize| {
-                    let _ = tx.send(McMsg::Progress { run, done });
+                    tx.send(McMsg::Progress { done });
                     repaint();
                 };
                 let msg =
                     match montecarlo::run(&design, &key.sigma, &key.settings, &progress, &cancel) {
                         Ok(result) => McMsg::Done {
-                            run,
                             key,
                             result: Box::new(result),
                         },
                         Err(montecarlo::MonteCarloError::Cancelled) => return,
                         Err(e) => McMsg::Failed {
-                            run,
                             error: e.to_string(),
                         },
                     };
-                let _ = tx.send(msg);
+                tx.send(msg);
                 repaint();
             });
         if let Err(e) = spawned {
@@ -122,11 +103,8 @@ impl McWorker {
 
     /// Cancels the run in progress, if any.
     pub fn cancel(&mut self) {
-        if let Some(c) = self.cancel.take() {
-            c.store(true, Ordering::Relaxed);
-            if matches!(self.status, McStatus::Running { .. }) {
-                self.status = McStatus::Cancelled;
-            }
+        if self.runs.cancel() && self.running() {
+            self.status = McStatus::Cancelled;
         }
     }
 
@@ -139,15 +117,15 @@ impl McWorker {
     /// key is not `current` (the design or σ changed meanwhile) is dropped.
     pub fn poll(&mut self, current: &McKey) -> bool {
         let mut changed = false;
-        while let Ok(msg) = self.rx.try_recv() {
+        for msg in self.runs.drain() {
             match msg {
-                McMsg::Progress { run, done } if run == self.run && self.running() => {
+                McMsg::Progress { done } if self.running() => {
                     if let McStatus::Running { samples, .. } = self.status {
                         self.status = McStatus::Running { done, samples };
                     }
                 }
-                McMsg::Done { run, key, result } if run == self.run => {
-                    self.cancel = None;
+                McMsg::Done { key, result } => {
+                    self.runs.finished();
                     if key == *current {
                         self.result = Some((key, result));
                         self.status = McStatus::Done;
@@ -157,8 +135,8 @@ impl McWorker {
                         self.status = McStatus::Idle;
                     }
                 }
-                McMsg::Failed { run, error } if run == self.run => {
-                    self.cancel = None;
+                McMsg::Failed { error } => {
+                    self.runs.finished();
                     self.status = McStatus::Failed(error);
                 }
                 _ => {}
@@ -178,8 +156,7 @@ impl McWorker {
     /// A message as the worker would send it (tests of the stale-result rule).
     #[doc(hidden)]
     pub fn inject(&self, key: McKey, result: MonteCarloResult) {
-        let _ = self.tx.send(McMsg::Done {
-            run: self.run,
+        self.runs.inject(McMsg::Done {
             key,
             result: Box::new(result),
         });

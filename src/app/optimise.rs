@@ -3,11 +3,9 @@
 //! has since changed is dropped. The result opens as design B in Compare, from where it can
 //! be applied (an undoable design edit) or saved.
 
+use super::runs::Runs;
 use crate::analysis::design_opt::{self, Outcome, Settings};
 use crate::design::Design;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, channel};
 
 /// Where a search is.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,16 +18,14 @@ pub enum OptStatus {
 }
 
 enum Msg {
-    Progress(u64, usize, f64),
-    Done(u64, u64, Box<Result<Outcome, String>>),
+    Progress(usize, f64),
+    /// The design revision the search started from, and its outcome.
+    Done(u64, Box<Result<Outcome, String>>),
 }
 
 /// The UI side of the design search.
 pub struct OptWorker {
-    run: u64,
-    cancel: Option<Arc<AtomicBool>>,
-    tx: Sender<Msg>,
-    rx: Receiver<Msg>,
+    runs: Runs<Msg>,
     pub status: OptStatus,
     /// Best cost per iteration of the current run.
     pub convergence: Vec<f64>,
@@ -41,12 +37,8 @@ pub struct OptWorker {
 
 impl Default for OptWorker {
     fn default() -> Self {
-        let (tx, rx) = channel();
         Self {
-            run: 0,
-            cancel: None,
-            tx,
-            rx,
+            runs: Runs::default(),
             status: OptStatus::Idle,
             convergence: Vec::new(),
             result: None,
@@ -64,29 +56,24 @@ impl OptWorker {
         settings: Settings,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        self.cancel();
-        self.run += 1;
-        let run = self.run;
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.cancel = Some(cancel.clone());
+        let (tx, cancel) = self.runs.begin();
         self.convergence.clear();
         self.status = OptStatus::Running {
             iteration: 0,
             best: f64::NAN,
         };
-        let tx = self.tx.clone();
         let spawned = std::thread::Builder::new()
             .name("fullcircle-optimise".into())
             .spawn(move || {
                 let progress = |it: usize, best: f64| {
-                    let _ = tx.send(Msg::Progress(run, it, best));
+                    tx.send(Msg::Progress(it, best));
                     repaint();
                 };
                 let r = design_opt::optimise(&design, &settings, &progress, &cancel);
                 if matches!(r, Err(design_opt::OptimiseError::Cancelled)) {
                     return;
                 }
-                let _ = tx.send(Msg::Done(run, rev, Box::new(r.map_err(|e| e.to_string()))));
+                tx.send(Msg::Done(rev, Box::new(r.map_err(|e| e.to_string()))));
                 repaint();
             });
         if let Err(e) = spawned {
@@ -96,11 +83,8 @@ impl OptWorker {
 
     /// Cancels the search in progress.
     pub fn cancel(&mut self) {
-        if let Some(c) = self.cancel.take() {
-            c.store(true, Ordering::Relaxed);
-            if self.running() {
-                self.status = OptStatus::Cancelled;
-            }
+        if self.runs.cancel() && self.running() {
+            self.status = OptStatus::Cancelled;
         }
     }
 
@@ -113,14 +97,14 @@ impl OptWorker {
     /// `current`, if one did (an outcome for another revision is dropped).
     pub fn poll(&mut self, current: u64) -> Option<Outcome> {
         let mut out = None;
-        while let Ok(msg) = self.rx.try_recv() {
+        for msg in self.runs.drain() {
             match msg {
-                Msg::Progress(run, iteration, best) if run == self.run && self.running() => {
+                Msg::Progress(iteration, best) if self.running() => {
                     self.convergence.push(best);
                     self.status = OptStatus::Running { iteration, best };
                 }
-                Msg::Done(run, rev, r) if run == self.run => {
-                    self.cancel = None;
+                Msg::Done(rev, r) => {
+                    self.runs.finished();
                     match *r {
                         Ok(o) if rev == current => {
                             self.status = OptStatus::Done;

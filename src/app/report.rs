@@ -2,11 +2,10 @@
 //! thread (its own headless renderer) with progress and cancel, written atomically; the UI
 //! stays live. A later export cancels an earlier one, whose messages are ignored.
 
+use super::runs::Runs;
 use crate::report::{self, Inputs, Settings};
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::atomic::Ordering;
 
 /// Where an export is.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,27 +18,20 @@ pub enum ReportStatus {
 }
 
 enum Msg {
-    Progress(u64, f32, String),
-    Finished(u64, ReportStatus),
+    Progress(f32, String),
+    Finished(ReportStatus),
 }
 
 /// The UI side of the report worker.
 pub struct ReportWorker {
-    run: u64,
-    cancel: Option<Arc<AtomicBool>>,
-    tx: Sender<Msg>,
-    rx: Receiver<Msg>,
+    runs: Runs<Msg>,
     pub status: ReportStatus,
 }
 
 impl Default for ReportWorker {
     fn default() -> Self {
-        let (tx, rx) = channel();
         Self {
-            run: 0,
-            cancel: None,
-            tx,
-            rx,
+            runs: Runs::default(),
             status: ReportStatus::Idle,
         }
     }
@@ -55,16 +47,11 @@ impl ReportWorker {
         path: PathBuf,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        self.cancel();
-        self.run += 1;
-        let run = self.run;
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.cancel = Some(cancel.clone());
+        let (tx, cancel) = self.runs.begin();
         self.status = ReportStatus::Running {
             fraction: 0.0,
             what: "starting".into(),
         };
-        let tx = self.tx.clone();
         let spawned = std::thread::Builder::new()
             .name("fullcircle-report".into())
             .spawn(move || {
@@ -72,7 +59,7 @@ impl ReportWorker {
                     let mut renderer =
                         report::media::Renderer::headless().map_err(|e| e.to_string())?;
                     let progress = |f: f32, what: &str| {
-                        let _ = tx.send(Msg::Progress(run, f, what.to_string()));
+                        tx.send(Msg::Progress(f, what.to_string()));
                         repaint();
                     };
                     let r = match report::build(
@@ -97,7 +84,7 @@ impl ReportWorker {
                     })
                 })()
                 .unwrap_or_else(ReportStatus::Failed);
-                let _ = tx.send(Msg::Finished(run, status));
+                tx.send(Msg::Finished(status));
                 repaint();
             });
         if let Err(e) = spawned {
@@ -107,11 +94,8 @@ impl ReportWorker {
 
     /// Cancels the export in progress (nothing is written).
     pub fn cancel(&mut self) {
-        if let Some(c) = self.cancel.take() {
-            c.store(true, Ordering::Relaxed);
-            if self.running() {
-                self.status = ReportStatus::Cancelled;
-            }
+        if self.runs.cancel() && self.running() {
+            self.status = ReportStatus::Cancelled;
         }
     }
 
@@ -122,13 +106,13 @@ impl ReportWorker {
 
     /// Drains the worker's messages (an earlier run's are ignored).
     pub fn poll(&mut self) {
-        while let Ok(msg) = self.rx.try_recv() {
+        for msg in self.runs.drain() {
             match msg {
-                Msg::Progress(run, fraction, what) if run == self.run && self.running() => {
+                Msg::Progress(fraction, what) if self.running() => {
                     self.status = ReportStatus::Running { fraction, what };
                 }
-                Msg::Finished(run, status) if run == self.run => {
-                    self.cancel = None;
+                Msg::Finished(status) => {
+                    self.runs.finished();
                     if self.status != ReportStatus::Cancelled {
                         self.status = status;
                     }
