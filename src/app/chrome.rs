@@ -5,11 +5,13 @@
 //! persistence through eframe's storage.
 
 use super::history::History;
+use super::opening::opens_review;
+pub use super::opening::{compare_drop_label, drop_label};
 use super::state::AppState;
 use super::{FullCircleApp, Tab};
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
-use crate::review::{self, FileKind, Review, View};
+use crate::review::{Review, View};
 use egui::{Key, KeyboardShortcut, Modifiers};
 use std::path::{Path, PathBuf};
 
@@ -450,7 +452,7 @@ impl FullCircleApp {
         }
     }
 
-    fn remember(&mut self, path: &str) {
+    pub(super) fn remember(&mut self, path: &str) {
         self.chrome.recent.retain(|p| p != path);
         self.chrome.recent.insert(0, path.to_string());
         self.chrome.recent.truncate(RECENT);
@@ -483,103 +485,6 @@ impl FullCircleApp {
             Pending::Close => {
                 self.chrome.allow_close = true;
             }
-        }
-    }
-
-    /// Opens a file by what it holds: a review replaces the document; a design or a
-    /// tolerance set goes into it (an undoable edit). A file that is refused changes
-    /// nothing and the message names the file, line and field.
-    pub fn open_path(&mut self, path: &Path) {
-        let shown = path.display().to_string();
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) => {
-                self.state.review.message = Some(format!("'{shown}': {e}"));
-                return;
-            }
-        };
-        let kind = match review::classify(&text) {
-            Ok(k) => k,
-            Err(e) => {
-                self.state.review.message = Some(format!("'{shown}': {e}"));
-                return;
-            }
-        };
-        match kind {
-            FileKind::Review => match Review::read(path) {
-                Ok(r) => {
-                    self.state.apply_review(&r, path);
-                    self.chrome.history = History::new(self.state.document());
-                    self.chrome.has_file = true;
-                    self.remember(&shown);
-                }
-                Err(e) => self.state.review.message = Some(e.to_string()),
-            },
-            FileKind::Design => match Design::from_toml_str(&text) {
-                Ok(d) if no_reachable_node(&d) => {
-                    self.state.review.message = Some(format!(
-                        "design file '{shown}': no node of its task section is reachable"
-                    ));
-                }
-                Ok(d) => {
-                    self.state.set_design(d.clone());
-                    self.state.review.design_file = Some((super::document::absolute(path), d));
-                    self.state.review.message = Some(format!("opened design {shown}"));
-                }
-                Err(e) => self.state.review.message = Some(format!("design file '{shown}': {e}")),
-            },
-            FileKind::Tolerances => {
-                match crate::analysis::allocation::parse_tolerances(&text, &shown) {
-                    Ok(sigma) => {
-                        self.state.set_sigma(sigma);
-                        self.state.review.message = Some(format!("opened tolerance set {shown}"));
-                    }
-                    Err(e) => self.state.review.message = Some(e.to_string()),
-                }
-            }
-        }
-    }
-
-    /// Opens `path` as design B of a comparison (an undoable edit): a design file, or a
-    /// review's design. A file that is refused changes nothing; the Compare panel says why.
-    pub fn compare_with(&mut self, path: &Path) {
-        let shown = path.display().to_string();
-        let result = std::fs::read_to_string(path)
-            .map_err(|e| format!("'{shown}': {e}"))
-            .and_then(|text| {
-                // A design file is kept as B's file; a review's design goes in inline (the
-                // review file is no design file to refer to).
-                match review::classify(&text).map_err(|e| format!("'{shown}': {e}"))? {
-                    FileKind::Design => Design::from_toml_str(&text)
-                        .map(|d| (d, true))
-                        .map_err(|e| format!("design file '{shown}': {e}")),
-                    FileKind::Review => Review::read(path)
-                        .map(|r| (r.design.design(), false))
-                        .map_err(|e| e.to_string()),
-                    FileKind::Tolerances => Err(format!(
-                        "'{shown}' is a tolerance set; compare with a design or a review"
-                    )),
-                }
-            })
-            .and_then(|(d, is_file)| {
-                if review::reaches_task_section(&d) {
-                    Ok((d, is_file))
-                } else {
-                    Err(format!(
-                        "design file '{shown}': no node of its task section is reachable"
-                    ))
-                }
-            });
-        match result {
-            Ok((d, is_file)) => {
-                self.state.review.compare_message = Some(format!("comparing with {shown}"));
-                self.state.review.compare_path = shown;
-                let file = is_file.then(|| super::document::absolute(path));
-                self.state
-                    .set_compare(Some(super::compare::CompareSpec::new(d, file)));
-                self.tab = Tab::Compare;
-            }
-            Err(e) => self.state.review.compare_message = Some(e),
         }
     }
 
@@ -793,12 +698,6 @@ const KEY_RECENT: &str = "fullcircle.recent";
 const KEY_TAB: &str = "fullcircle.tab";
 const KEY_MOTORS: &str = "fullcircle.motors";
 
-/// Whether a design reaches no node of an 11×7 grid of its task section (such a design is
-/// refused, as the Design panel refuses it).
-fn no_reachable_node(d: &Design) -> bool {
-    !review::reaches_task_section(d)
-}
-
 /// An Edit menu item: `verb` and what it would act on, disabled when there is nothing.
 fn history_item(ui: &mut egui::Ui, verb: &str, what: Option<&str>) -> bool {
     let text = match what {
@@ -807,46 +706,4 @@ fn history_item(ui: &mut egui::Ui, verb: &str, what: Option<&str>) -> bool {
     };
     ui.add_enabled(what.is_some(), egui::Button::new(text))
         .clicked()
-}
-
-/// Whether opening `path` replaces the document (a review) rather than editing it.
-fn opens_review(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| review::classify(&t).ok())
-        == Some(FileKind::Review)
-}
-
-/// What dropping a file will do.
-pub fn drop_label(path: &Path) -> String {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    match std::fs::read_to_string(path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| review::classify(&t))
-    {
-        Ok(FileKind::Review) => format!("drop to open the review '{name}'"),
-        Ok(FileKind::Design) => format!("drop to use the design '{name}'"),
-        Ok(FileKind::Tolerances) => format!("drop to use the tolerance set '{name}'"),
-        Err(e) => format!("'{name}' cannot be opened: {e}"),
-    }
-}
-
-/// What dropping a file on the Compare panel will do.
-pub fn compare_drop_label(path: &Path) -> String {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    match std::fs::read_to_string(path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| review::classify(&t))
-    {
-        Ok(FileKind::Design) => format!("drop to compare with the design '{name}'"),
-        Ok(FileKind::Review) => format!("drop to compare with the design of the review '{name}'"),
-        Ok(FileKind::Tolerances) => format!("'{name}' is a tolerance set, not a design"),
-        Err(e) => format!("'{name}' cannot be opened: {e}"),
-    }
 }

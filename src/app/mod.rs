@@ -6,12 +6,14 @@ pub mod compare;
 pub mod document;
 pub mod history;
 pub mod montecarlo;
+pub mod opening;
 pub mod optimise;
 pub mod panels;
 pub mod recompute;
 pub mod report;
 pub mod runs;
 pub mod state;
+pub mod tasks;
 pub mod viewport;
 pub mod worker;
 

@@ -9,7 +9,9 @@
 //! It sits above the analyses and the renderer and below the command line and the app.
 
 pub mod charts;
+mod html;
 pub mod media;
+mod sections;
 
 use crate::analysis::allocation::{self, Problem, ga, optimum};
 use crate::analysis::compare;
@@ -17,8 +19,8 @@ use crate::analysis::contributions::ContributionGrid;
 use crate::analysis::distributions::Distribution;
 use crate::analysis::montecarlo::{self, MonteCarloSettings};
 use crate::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
-use crate::analysis::workspace::{GridSize, Reachability, TaskGrid};
-use crate::design::FIELDS;
+use crate::analysis::workspace::GridSize;
+
 use crate::error_model::sources::{self, KINDS, N_POSITION, N_SOURCES, kind_unit};
 use crate::kinematics::{self, Configuration, Pose};
 use crate::render::camera::{OrbitCamera, ViewPreset};
@@ -26,7 +28,10 @@ use crate::review::{Resolved, Review};
 use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
+pub use html::kind_part;
+use html::{STYLE, esc, num, today};
 use media::Renderer;
+use sections::{design_section, drawing_table, optimisation};
 use sha2::Digest;
 use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -89,75 +94,6 @@ pub enum ReportError {
 
 /// Progress: a fraction in [0, 1] and what is being done.
 pub type Progress<'a> = &'a (dyn Fn(f32, &str) + Sync);
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// A table cell of a number: shown to `digits` decimals, the exact value in `data-value`.
-fn num(v: f64, digits: usize) -> String {
-    format!("<td class=\"n\" data-value=\"{v:?}\">{v:.digits$}</td>")
-}
-
-/// Today's date (UTC) as YYYY-MM-DD (civil from days, Howard Hinnant's algorithm).
-fn today() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    let z = (secs / 86_400) as i64 + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!("{y:04}-{m:02}-{d:02}")
-}
-
-/// What a kind is on the drawing (docs/model.md §7.1, §8's realisation on primitives).
-pub fn kind_part(k: usize) -> &'static str {
-    [
-        "struts of chains 1 and 2: length difference within each strut pair",
-        "link-side joint pair of chains 1 and 2: joint spacing e",
-        "link-side joint-pair axis of chains 1 and 2: radial direction",
-        "link-side joint-pair axis of chains 1 and 2: tangential direction",
-        "struts of chain 3: length difference within the strut pair",
-        "link-side joint pair of chain 3: joint spacing e",
-        "link-side joint-pair axis of chain 3: radial direction",
-        "link-side joint-pair axis of chain 3: tangential direction",
-        "link-side joint-pair axis of chain 3: axial direction",
-    ][k]
-}
-
-const STYLE: &str = r#"
-body { font-family: "DejaVu Sans", "Helvetica", "Arial", sans-serif; color: #1e2026;
-       max-width: 1000px; margin: 2em auto; padding: 0 1em; line-height: 1.4; }
-h1 { font-size: 1.7em; margin-bottom: 0.2em; }
-h2 { border-bottom: 2px solid #3c6ec8; padding-bottom: 0.2em; margin-top: 1.8em; }
-h3 { margin-bottom: 0.3em; }
-p.how { color: #445; font-style: italic; }
-table { border-collapse: collapse; margin: 0.6em 0; }
-th, td { border: 1px solid #bbc; padding: 0.2em 0.6em; text-align: left; }
-td.n { text-align: right; font-family: "DejaVu Sans Mono", monospace; }
-tr.inert td { color: #888; }
-figure { margin: 1em 0; }
-figure img, figure svg { max-width: 100%; height: auto; border: 1px solid #ccd; }
-figcaption { font-size: 0.9em; color: #445; }
-.ok { color: #1e8c3c; } .bad { color: #c82828; }
-code { background: #eef; padding: 0 0.2em; }
-@media print {
-  @page { size: A4; margin: 15mm; }
-  body { max-width: none; margin: 0; font-size: 10pt; }
-  section, figure, table { break-inside: avoid; page-break-inside: avoid; }
-  h2 { break-after: avoid; page-break-after: avoid; }
-}
-"#;
 
 /// Builds the report. `renderer` draws the views (the caller owns the GPU); `progress`
 /// hears how far it is; `cancel` stops it between steps.
@@ -232,72 +168,7 @@ pub fn build(
     check()?;
     progress(0.05, "design");
     sections.push("design");
-    let reach = Reachability::of(design, &TaskGrid::new(design, grid));
-    html.push_str(
-        "<section id=\"design\"><h2>2. The design</h2><p class=\"how\">Every dimension of the \
-         design with its unit; how much of the task section it reaches, its joint angles β \
-         against their limits, and the closest approach of any two parts over the section.</p>\
-         <table><tr><th>dimension</th><th>value</th><th>unit</th></tr>",
-    );
-    for f in FIELDS.iter() {
-        let unit = f
-            .unit
-            .replace("urad", "µrad")
-            .replace("um", "µm")
-            .replace('|', " or ");
-        let _ = write!(
-            html,
-            "<tr><td><code>{}</code></td>{}<td>{unit}</td></tr>",
-            f.name,
-            num((f.get)(design), 4),
-        );
-    }
-    html.push_str("</table>");
-    let _ = write!(
-        html,
-        "<p>Reachable: {} of {} nodes of the task section ({:.1} %) on {grid}. \
-         β1, β2 ∈ [{:.2}°, {:.2}°] against the limit ≤ {}°; β3 ∈ [{:.2}°, {:.2}°] against ≥ {}°{}.</p>",
-        reach.reachable,
-        reach.nodes,
-        100.0 * reach.share(),
-        reach.beta12_range_deg.0,
-        reach.beta12_range_deg.1,
-        design.limits.beta12_max_deg,
-        reach.beta3_range_deg.0,
-        reach.beta3_range_deg.1,
-        design.limits.beta3_min_deg,
-        if reach.beta_warnings > 0 {
-            format!(
-                " — <span class=\"bad\">{} nodes beyond a limit</span>",
-                reach.beta_warnings
-            )
-        } else {
-            String::new()
-        }
-    );
-    match crate::scene::interference::closest(design, RING_GRID) {
-        Some(c) => {
-            let _ = write!(
-                html,
-                "<p>Interference sweep ({} over the section): the smallest clearance is \
-                 <b>{:.2} mm</b>, between {} and {}, at ρ = {:.1} mm, z = {:.1} mm{}.</p>",
-                RING_GRID,
-                c.distance_mm,
-                esc(&c.names.0),
-                esc(&c.names.1),
-                c.rho,
-                c.z,
-                if c.distance_mm <= 0.0 {
-                    " — <span class=\"bad\">the parts touch or overlap</span>"
-                } else {
-                    ""
-                }
-            );
-        }
-        None => html.push_str("<p>Interference sweep: no node is reachable.</p>"),
-    }
-    html.push_str("</section>\n");
-
+    design_section(&mut html, design, grid);
     // The analyses the later sections show.
     check()?;
     progress(0.1, "sensitivity");
@@ -903,68 +774,11 @@ pub fn build(
 
     // 7. The drawing-ready tolerance table.
     sections.push("tolerance-table");
-    let _ = write!(
-        html,
-        "<section id=\"tolerance-table\"><h2>7. Tolerances for the drawings</h2><p class=\"how\">\
-         What to write on each part's drawing: ±T = 3·Cp·σ of {source} at Cp = {cp:.2}, by kind \
-         (the contract's names).</p><table id=\"drawing-table\"><tr><th>part</th><th>kind</th>\
-         <th>±T</th><th>unit</th></tr>"
-    );
-    for k in 0..N_KINDS {
-        let _ = write!(
-            html,
-            "<tr{}><td>{}{}</td><td><code>{}</code></td>{}<td>{}</td></tr>",
-            if problem.inert[k] {
-                " class=\"inert\""
-            } else {
-                ""
-            },
-            kind_part(k),
-            if problem.inert[k] {
-                " (inert: no first-order effect; the upper limit)"
-            } else {
-                ""
-            },
-            KINDS[k],
-            num(3.0 * cp * sigma[k], 3),
-            kind_unit(k)
-        );
-    }
-    html.push_str("</table></section>\n");
+    drawing_table(&mut html, &problem, &sigma, cp, source);
 
     // 8. The design optimisation behind design B, when the review holds one.
-    if let (Some(o), Some(cmp)) = (&review.optimisation, &review.compare) {
+    if optimisation(&mut html, review, design) {
         sections.push("optimisation");
-        let b = cmp.design.design();
-        let _ = write!(
-            html,
-            "<section id=\"optimisation\"><h2>8. Design optimisation</h2><p class=\"how\">The \
-             search for the nominal dimensions with the cheapest certified tolerance cost \
-             (docs/model.md §11), every node reachable, β within the limits and no interference \
-             at {} mm: its result is design B of the comparison above.</p><p>±{} % around the \
-             start, {} evaluations on {}, seed {}: cost {:.4} → <b>{:.4}</b> (× {:.3}), checked on 71×41.</p>\
-             <table><tr><th>dimension</th><th>start</th><th>B</th><th>change</th></tr>",
-            o.clearance_mm,
-            o.range_pct,
-            o.evaluations,
-            esc(&o.grid),
-            o.seed,
-            o.start_cost,
-            o.best_cost,
-            o.best_cost / o.start_cost
-        );
-        for name in crate::analysis::design_opt::DIMENSIONS {
-            let a = crate::analysis::design_opt::get(design, name).unwrap_or(0.0);
-            let v = crate::analysis::design_opt::get(&b, name).unwrap_or(0.0);
-            let _ = write!(
-                html,
-                "<tr><td><code>{name}</code></td>{}{}{}</tr>",
-                num(a, 3),
-                num(v, 3),
-                num(100.0 * (v / a - 1.0), 2)
-            );
-        }
-        html.push_str("</table></section>\n");
     }
     html.push_str("</body></html>\n");
     progress(1.0, "done");

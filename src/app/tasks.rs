@@ -1,0 +1,130 @@
+//! The app state's analyses that run beside the editing: the live contributions and the
+//! process capability, Monte Carlo, the review report and the design search on their
+//! workers, and applying a compared design (docs/cli.md "The desktop app").
+
+use super::state::AppState;
+
+impl AppState {
+    /// Recomputes the contributions for the current σ and Cp (a few µs a node).
+    pub fn refresh_contributions(&mut self) {
+        self.contributions = self
+            .analysis
+            .contrib
+            .evaluate(&self.sigma, self.review.cp.unwrap_or(1.0));
+    }
+
+    /// Sets the process capability (drawing tolerances ±3·Cp·σ); `None` is 1.
+    pub fn set_cp(&mut self, cp: Option<f64>) {
+        self.review.cp = cp.filter(|c| c.is_finite() && *c > 0.0);
+        self.refresh_contributions();
+    }
+
+    /// What a Monte Carlo run for the current state is keyed by.
+    pub fn mc_key(&self) -> super::montecarlo::McKey {
+        use crate::analysis::distributions::Distribution;
+        super::montecarlo::McKey {
+            design_rev: self.design_rev,
+            sigma: self.sigma,
+            settings: crate::analysis::montecarlo::MonteCarloSettings {
+                samples: self.mc_samples,
+                seed: self.mc_seed,
+                distribution: self
+                    .review
+                    .distribution
+                    .map(|d| d.unwrap_or(Distribution::Normal)),
+                shift: self.review.shift,
+                ..Default::default()
+            },
+        }
+    }
+
+    /// Starts Monte Carlo for the current design, σ and settings on its worker.
+    pub fn start_montecarlo(&mut self, repaint: impl Fn() + Send + Sync + 'static) {
+        if self.recomputing() {
+            return;
+        }
+        let key = self.mc_key();
+        self.mc.start(self.design.clone(), key, repaint);
+    }
+
+    /// Starts the review report of what is on screen, written to `path` (docs/cli.md
+    /// "report"), on its worker.
+    pub fn start_report(&mut self, path: &std::path::Path) {
+        let review = self.to_review();
+        let mut files = Vec::new();
+        let review_file = std::path::Path::new(&self.review.path);
+        if review_file.is_file()
+            && let Ok(bytes) = std::fs::read(review_file)
+        {
+            files.push((self.review.path.clone(), bytes));
+        }
+        // Only the files that hold what is on screen: the design file while the design is
+        // unchanged, B's file.
+        for p in self
+            .review
+            .design_file
+            .iter()
+            .filter(|(_, d)| *d == self.design)
+            .map(|(p, _)| p.clone())
+            .chain(self.compare.iter().filter_map(|c| c.file.clone()))
+        {
+            if let Ok(bytes) = std::fs::read(&p) {
+                files.push((p, bytes));
+            }
+        }
+        let inputs = crate::report::Inputs {
+            review,
+            files,
+            command: format!(
+                "fullcircle report --review '{}' --out '{}' (the review as saved; this report \
+                 is of the app's review on screen)",
+                self.review.path,
+                path.display()
+            ),
+        };
+        let notify = self.recompute_notify();
+        self.report.start(
+            inputs,
+            crate::report::Settings::default(),
+            path.to_path_buf(),
+            move || {
+                if let Some(n) = &notify {
+                    n();
+                }
+            },
+        );
+    }
+
+    /// Starts "Optimise dimensions…" from the current design on its worker.
+    pub fn start_optimise(&mut self) {
+        if self.recomputing() {
+            return;
+        }
+        let notify = self.recompute_notify();
+        self.opt.start(
+            self.design.clone(),
+            self.design_rev,
+            self.opt_settings.clone(),
+            move || {
+                if let Some(n) = &notify {
+                    n();
+                }
+            },
+        );
+    }
+
+    /// Makes the compared design B the review's design (an undoable edit; A's file is let
+    /// go, B keeps being compared until closed).
+    pub fn apply_compare(&mut self) {
+        if let Some(spec) = self.compare.clone() {
+            self.set_design(spec.design.clone());
+            self.review.design_file = spec.file.clone().map(|f| (f, spec.design.clone()));
+            self.set_compare(None);
+        }
+    }
+
+    /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
+    pub fn montecarlo(&self) -> Option<&crate::analysis::montecarlo::MonteCarloResult> {
+        self.mc.result_for(&self.mc_key())
+    }
+}
