@@ -116,42 +116,39 @@ fn no_reachable_node(d: &Design) -> bool {
 
 /// Whether opening `path` replaces the document (a review) rather than editing it.
 pub(super) fn opens_review(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| review::classify(&t).ok())
-        == Some(FileKind::Review)
+    file_kind(path).1 == Ok(FileKind::Review)
 }
 
-/// What dropping a file will do.
-pub fn drop_label(path: &Path) -> String {
+/// A file's name and what it holds (or why it cannot be told).
+fn file_kind(path: &Path) -> (String, Result<FileKind, String>) {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    match std::fs::read_to_string(path)
+    let kind = std::fs::read_to_string(path)
         .map_err(|e| e.to_string())
-        .and_then(|t| review::classify(&t))
-    {
-        Ok(FileKind::Review) => format!("drop to open the review '{name}'"),
-        Ok(FileKind::Design) => format!("drop to use the design '{name}'"),
-        Ok(FileKind::Tolerances) => format!("drop to use the tolerance set '{name}'"),
-        Err(e) => format!("'{name}' cannot be opened: {e}"),
+        .and_then(|t| review::classify(&t));
+    (name, kind)
+}
+
+/// What dropping a file will do.
+pub fn drop_label(path: &Path) -> String {
+    match file_kind(path) {
+        (name, Ok(FileKind::Review)) => format!("drop to open the review '{name}'"),
+        (name, Ok(FileKind::Design)) => format!("drop to use the design '{name}'"),
+        (name, Ok(FileKind::Tolerances)) => format!("drop to use the tolerance set '{name}'"),
+        (name, Err(e)) => format!("'{name}' cannot be opened: {e}"),
     }
 }
 
 /// What dropping a file on the Compare panel will do.
 pub fn compare_drop_label(path: &Path) -> String {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    match std::fs::read_to_string(path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| review::classify(&t))
-    {
-        Ok(FileKind::Design) => format!("drop to compare with the design '{name}'"),
-        Ok(FileKind::Review) => format!("drop to compare with the design of the review '{name}'"),
-        Ok(FileKind::Tolerances) => format!("'{name}' is a tolerance set, not a design"),
-        Err(e) => format!("'{name}' cannot be opened: {e}"),
+    match file_kind(path) {
+        (name, Ok(FileKind::Design)) => format!("drop to compare with the design '{name}'"),
+        (name, Ok(FileKind::Review)) => {
+            format!("drop to compare with the design of the review '{name}'")
+        }
+        (name, Ok(FileKind::Tolerances)) => format!("'{name}' is a tolerance set, not a design"),
+        (name, Err(e)) => format!("'{name}' cannot be opened: {e}"),
     }
 }

@@ -123,12 +123,13 @@ impl Renderer {
 
         // Instances, each drawn with the coarse or the fine unit mesh by its size on screen.
         let pixels_per_mm_at_unit_distance = 0.5 * height as f32 / (0.5 * camera.fov_y).tan();
-        let mut groups: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
-        let mut push = |shape: &Shape, color: [f32; 4]| {
+        let bucket = |groups: &mut PerUnit<Vec<Instance>>, shape: &Shape, color: [f32; 4]| {
             let (solid, instance) = mesh::instance(shape, color);
             groups[Unit::for_shape(solid, shape, eye, pixels_per_mm_at_unit_distance)]
                 .push(instance);
         };
+        let mut groups: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
+        let mut push = |shape: &Shape, color: [f32; 4]| bucket(&mut groups, shape, color);
         if options.mechanism {
             for (i, p) in scene.parts.iter().enumerate() {
                 let color = if options.flat_ids {
@@ -159,18 +160,12 @@ impl Renderer {
                 push(&shape, linear_rgba(c));
             }
         }
-        for unit in Unit::ALL {
-            let group = &groups[unit];
-            self.instances[unit].write(device, queue, bytemuck::cast_slice(group));
-            self.instance_counts[unit] = group.len() as u32;
-        }
+        self.solids.upload(device, queue, &groups);
         // A compared design's ghost and the glyphs (never in the identification colours).
         let mut ghost: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
         if options.mechanism && !options.flat_ids {
             for p in &scene.ghost {
-                let (solid, instance) = mesh::instance(&p.shape, p.color);
-                ghost[Unit::for_shape(solid, &p.shape, eye, pixels_per_mm_at_unit_distance)]
-                    .push(instance);
+                bucket(&mut ghost, &p.shape, p.color);
             }
         }
         if !options.flat_ids {
@@ -190,11 +185,7 @@ impl Renderer {
                 }
             }
         }
-        for unit in Unit::ALL {
-            let group = &ghost[unit];
-            self.ghost_instances[unit].write(device, queue, bytemuck::cast_slice(group));
-            self.ghost_counts[unit] = group.len() as u32;
-        }
+        self.translucent.upload(device, queue, &ghost);
 
         // The grid and the ring's geometry are rebuilt only when their inputs change; the
         // field (what a tolerance slider changes) is only a texture upload.
@@ -282,33 +273,13 @@ impl Renderer {
         } else {
             &p.solid
         });
-        for unit in Unit::ALL {
-            let count = self.instance_counts[unit];
-            if count == 0 {
-                continue;
-            }
-            let mesh = &self.units[unit];
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            pass.set_vertex_buffer(1, self.instances[unit].buffer.slice(..));
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-            pass.draw_indexed(0..mesh.count, 0, 0..count);
-        }
+        self.solids.draw(pass, &self.units);
         // 4. The ghost: after every opaque solid, tested against their depth, not
         //    writing its own (so it veils what lies behind it and hides behind A's parts).
         //    The error glyphs go the same way.
-        if Unit::ALL.iter().any(|u| self.ghost_counts[*u] > 0) {
+        if !self.translucent.is_empty() {
             pass.set_pipeline(&p.solid_ghost);
-            for unit in Unit::ALL {
-                let count = self.ghost_counts[unit];
-                if count == 0 {
-                    continue;
-                }
-                let mesh = &self.units[unit];
-                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                pass.set_vertex_buffer(1, self.ghost_instances[unit].buffer.slice(..));
-                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..mesh.count, 0, 0..count);
-            }
+            self.translucent.draw(pass, &self.units);
         }
     }
 }

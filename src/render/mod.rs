@@ -29,7 +29,7 @@ pub use target::Target;
 
 use egui_wgpu::wgpu;
 use pipelines::Pipelines;
-use resources::{FieldTexture, GrowBuffer, PerUnit, UnitMesh};
+use resources::{FieldTexture, GrowBuffer, Instances, PerUnit, UnitMesh};
 
 /// The colour format of every off-screen target.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -140,11 +140,9 @@ pub struct Renderer {
     srgb_target: bool,
     pipelines: Pipelines,
     units: PerUnit<UnitMesh>,
-    instances: PerUnit<GrowBuffer>,
-    instance_counts: PerUnit<u32>,
-    /// The ghost's instances (a compared design), drawn translucent after the solids.
-    ghost_instances: PerUnit<GrowBuffer>,
-    ghost_counts: PerUnit<u32>,
+    solids: Instances,
+    /// The translucent instances (a compared design's ghost, the glyphs), drawn after.
+    translucent: Instances,
     grid: Geometry<[u32; 2]>,
     /// The ring's walls and section plane; `ring_walls` indices are the walls.
     ring: Geometry<[u32; 5]>,
@@ -161,30 +159,13 @@ impl Renderer {
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, samples: u32) -> Self {
         let field_layout = FieldTexture::layout(device);
         let pipelines = Pipelines::new(device, format, samples, &field_layout);
-        let instance_bytes = 64 * std::mem::size_of::<mesh::Instance>() as u64;
         Self {
             samples,
             srgb_target: format.is_srgb(),
             pipelines,
             units: PerUnit::new(|u| UnitMesh::upload(device, u)),
-            instances: PerUnit::new(|_| {
-                GrowBuffer::new(
-                    device,
-                    "instances",
-                    wgpu::BufferUsages::VERTEX,
-                    instance_bytes,
-                )
-            }),
-            instance_counts: PerUnit::new(|_| 0),
-            ghost_instances: PerUnit::new(|_| {
-                GrowBuffer::new(
-                    device,
-                    "ghost instances",
-                    wgpu::BufferUsages::VERTEX,
-                    instance_bytes,
-                )
-            }),
-            ghost_counts: PerUnit::new(|_| 0),
+            solids: Instances::new(device, "instances"),
+            translucent: Instances::new(device, "translucent instances"),
             grid: Geometry::new(device, "grid"),
             ring: Geometry::new(device, "ring"),
             ring_walls: 0,

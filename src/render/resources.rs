@@ -325,3 +325,56 @@ impl FieldTexture {
         self.key = Some(key);
     }
 }
+
+/// Instances of the unit meshes, one buffer per unit, filled anew each frame: the
+/// opaque solids and, apart, the translucent ones (a compared design's ghost, the glyphs).
+pub struct Instances {
+    buffers: PerUnit<GrowBuffer>,
+    counts: PerUnit<u32>,
+}
+
+impl Instances {
+    pub fn new(device: &wgpu::Device, label: &'static str) -> Self {
+        let bytes = 64 * std::mem::size_of::<mesh::Instance>() as u64;
+        Self {
+            buffers: PerUnit::new(|_| {
+                GrowBuffer::new(device, label, wgpu::BufferUsages::VERTEX, bytes)
+            }),
+            counts: PerUnit::new(|_| 0),
+        }
+    }
+
+    /// Replaces the instances with `groups` (one list per unit).
+    pub fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        groups: &PerUnit<Vec<mesh::Instance>>,
+    ) {
+        for unit in Unit::ALL {
+            let group = &groups[unit];
+            self.buffers[unit].write(device, queue, bytemuck::cast_slice(group));
+            self.counts[unit] = group.len() as u32;
+        }
+    }
+
+    /// Whether there is nothing to draw.
+    pub fn is_empty(&self) -> bool {
+        Unit::ALL.iter().all(|u| self.counts[*u] == 0)
+    }
+
+    /// Draws every unit's instances with the pipeline already set.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, units: &PerUnit<UnitMesh>) {
+        for unit in Unit::ALL {
+            let count = self.counts[unit];
+            if count == 0 {
+                continue;
+            }
+            let mesh = &units[unit];
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, self.buffers[unit].buffer.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..count);
+        }
+    }
+}

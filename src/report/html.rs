@@ -70,3 +70,13 @@ code { background: #eef; padding: 0 0.2em; }
   h2 { break-after: avoid; page-break-after: avoid; }
 }
 "#;
+
+/// A table row's opening and its kind cell: the kind's contract name, marked (and the row
+/// greyed) when it is inert.
+pub(super) fn kind_row(kind: &str, inert: bool) -> String {
+    format!(
+        "<tr{}><td><code>{kind}</code>{}</td>",
+        if inert { " class=\"inert\"" } else { "" },
+        if inert { " (inert)" } else { "" }
+    )
+}

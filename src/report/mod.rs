@@ -29,7 +29,7 @@ use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
 pub use html::kind_part;
-use html::{STYLE, esc, num, today};
+use html::{STYLE, esc, kind_row, num, today};
 use media::Renderer;
 use sections::{design_section, drawing_table, optimisation};
 use sha2::Digest;
@@ -504,14 +504,8 @@ pub fn build(
     for k in 0..N_KINDS {
         let _ = write!(
             html,
-            "<tr{}><td><code>{}</code>{}</td><td>{}</td>{}{}{}{}{}</tr>",
-            if problem.inert[k] {
-                " class=\"inert\""
-            } else {
-                ""
-            },
-            KINDS[k],
-            if problem.inert[k] { " (inert)" } else { "" },
+            "{}<td>{}</td>{}{}{}{}{}</tr>",
+            kind_row(KINDS[k], problem.inert[k]),
             kind_unit(k),
             num(sg[k], 4),
             num(3.0 * cp * sg[k], 3),
@@ -572,14 +566,8 @@ pub fn build(
         for k in 0..N_KINDS {
             let _ = write!(
                 html,
-                "<tr{}><td><code>{}</code>{}</td>{}{}{}</tr>",
-                if problem.inert[k] {
-                    " class=\"inert\""
-                } else {
-                    ""
-                },
-                KINDS[k],
-                if problem.inert[k] { " (inert)" } else { "" },
+                "{}{}{}{}</tr>",
+                kind_row(KINDS[k], problem.inert[k]),
                 num(t4[k], 4),
                 num(3.0 * t4[k], 3),
                 num(t4[k] / so[k], 3)
