@@ -105,6 +105,9 @@ pub enum Command {
         /// x,y,z of the platform point P, mm.
         #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
         pose: String,
+        /// A calibrated machine (calibrate --out): print the compensated motor angles.
+        #[arg(long, value_name = "FILE")]
+        calibration: Option<PathBuf>,
     },
     /// Forward kinematics of motor angles.
     Fk {
@@ -145,8 +148,12 @@ pub enum Command {
         #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
         pose: String,
         /// Primitive errors, TOML or JSON (µm, µrad, local frame).
-        #[arg(long, value_name = "FILE")]
-        errors: PathBuf,
+        #[arg(long, value_name = "FILE", required_unless_present = "calibration")]
+        errors: Option<PathBuf>,
+        /// A calibrated machine (calibrate --out) instead of --errors: its body-fixed
+        /// primitives at this pose.
+        #[arg(long, value_name = "FILE", conflicts_with = "errors")]
+        calibration: Option<PathBuf>,
     },
     /// Global sensitivity indices over the task section.
     Sensitivity {
@@ -234,6 +241,38 @@ pub enum Command {
         #[arg(long, default_value_t = 1200, value_parser = clap::value_parser!(u64).range(10..=1_000_000))]
         evaluations: u64,
         /// Write the best design as a design file.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+    /// Kinematic calibration: identify the body-fixed errors from measurements, simulate a
+    /// calibration of a known machine, or plan the poses to measure.
+    Calibrate {
+        /// Measurements CSV: phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm [default: the
+        /// review's [calibration] measurements].
+        #[arg(long, value_name = "FILE")]
+        measurements: Option<PathBuf>,
+        /// Identify the measuring frame's rigid transform too.
+        #[arg(long)]
+        register: bool,
+        /// Measure a random known machine (±20 µm / µrad) and calibrate it.
+        #[arg(long)]
+        simulate: bool,
+        /// Seed of the simulated machine, its noise and the plan's random comparison.
+        #[arg(long, default_value_t = 0, allow_hyphen_values = true)]
+        seed: u64,
+        /// Poses of the simulation [default: 60, a 10x6 grid].
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        poses: Option<u64>,
+        /// Gaussian noise of the simulated measurements, µm per coordinate [default: 0].
+        #[arg(long, value_name = "UM", allow_hyphen_values = true)]
+        noise: Option<f64>,
+        /// Plan N poses (D-optimal) and write them as a measurement template.
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        plan: Option<u64>,
+        /// Candidate grid NRxNZ of the plan [default: 36x21].
+        #[arg(long)]
+        grid: Option<String>,
+        /// Write the calibrated machine (TOML), or the plan's template (CSV).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },

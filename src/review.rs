@@ -180,6 +180,33 @@ pub struct Optimisation {
     pub best_cost: f64,
 }
 
+/// The `[calibration]` table: the measurements of the built machine (docs/cli.md
+/// "Calibration"), a CSV relative to the review file, and whether the measuring frame is
+/// registered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReviewCalibration {
+    /// The CSV, resolved against the review file's folder.
+    pub measurements: PathBuf,
+    /// `register = true`: identify the measuring frame too.
+    pub register: bool,
+    /// The rows, read when the review was read.
+    pub rows: Vec<crate::calibration::Measurement>,
+}
+
+impl ReviewCalibration {
+    /// Reads and checks a measurements file.
+    pub fn read(path: &Path, register: bool) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let rows = crate::calibration::io::parse_csv(&text)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Self {
+            measurements: path.to_path_buf(),
+            register,
+            rows,
+        })
+    }
+}
+
 /// A review document.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Review {
@@ -205,6 +232,8 @@ pub struct Review {
     pub compare: Option<Compare>,
     /// The design search that found design B (`[optimisation]`).
     pub optimisation: Option<Optimisation>,
+    /// The built machine's measurements (`[calibration]`).
+    pub calibration: Option<ReviewCalibration>,
 }
 
 impl Default for Review {
@@ -223,6 +252,7 @@ impl Default for Review {
             current: None,
             compare: None,
             optimisation: None,
+            calibration: None,
         }
     }
 }
@@ -241,6 +271,14 @@ struct RawReview {
     configuration: Option<Vec<RawConfiguration>>,
     compare: Option<RawCompare>,
     optimisation: Option<Optimisation>,
+    calibration: Option<RawCalibration>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCalibration {
+    measurements: String,
+    register: Option<bool>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -514,6 +552,16 @@ impl Review {
                 ));
             }
         }
+        let calibration = match &raw.calibration {
+            None => None,
+            Some(c) => Some(
+                ReviewCalibration::read(
+                    &relative_to(base, &c.measurements),
+                    c.register.unwrap_or(false),
+                )
+                .map_err(|m| invalid("calibration.measurements", m))?,
+            ),
+        };
         if let Some(cur) = &header.current
             && !configurations.iter().any(|c| &c.name == cur)
         {
@@ -536,6 +584,7 @@ impl Review {
             current: header.current,
             compare,
             optimisation: raw.optimisation,
+            calibration,
         })
     }
 
@@ -626,6 +675,13 @@ impl Review {
             }
             out.push('\n');
             out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
+        }
+        if let Some(c) = &self.calibration {
+            out.push_str(&format!(
+                "\n[calibration]\nmeasurements = {}\nregister = {}\n",
+                q(&c.measurements.display().to_string()),
+                c.register
+            ));
         }
         for c in &self.configurations {
             out.push_str(&format!("\n[[configuration]]\nname = {}\n", q(&c.name)));
@@ -749,6 +805,7 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         "configuration",
         "compare",
         "optimisation",
+        "calibration",
     ];
     let design = [
         "name",

@@ -1,11 +1,16 @@
-//! Calibration (started, issue 18 is open): the regressor against central differences of the
-//! exact model with body-fixed primitives; noise-free measurements of a known random machine
-//! fitted to below 0.01 µm, the compensated IK reaching held-out targets within 1 µm where
-//! the nominal IK misses by tens; the rank against an independent SVD.
+//! Calibration (docs/model.md §12) against independent truths: the regressor against central
+//! differences of the exact model with body-fixed primitives; noise-free measurements of a
+//! known random machine fitted to below 0.01 µm, the identified values against the truth's
+//! base combinations, the compensated IK reaching held-out targets within 1 µm where the
+//! nominal IK misses by tens; the rank against an independent SVD; o1–o4 of a hand-built
+//! regressor; the stated standard deviations over 20 noisy seeds; the plan against random
+//! poses; a known measuring frame recovered; bad measurement files.
 
-use fullcircle::calibration::{self, N_PARAMS};
+use fullcircle::analysis::workspace::GridSize;
+use fullcircle::calibration::{self, N_PARAMS, Options, identify, io, plan};
 use fullcircle::design::Design;
-use fullcircle::kinematics::{self, Pose};
+use fullcircle::kinematics::{self, Pose, Vec3};
+use nalgebra::{DMatrix, DVector};
 
 #[test]
 fn the_regressor_is_the_exact_models_derivative() {
@@ -60,8 +65,46 @@ fn noise_free_measurements_identify_a_known_machine() {
     let cal = calibration::calibrate(&d, &m).unwrap();
     assert!(cal.residual_rms < 0.01, "residual {} µm", cal.residual_rms);
     assert!(cal.rank < N_PARAMS && cal.rank > 20, "rank {}", cal.rank);
-    // Not yet: `identified` against `true_identified` within 1 % (issue 18). The
-    // ill-conditioned base directions (condition ≈ 3e4 here) move by more than that.
+    // `identified` against the truth's base values within 1 %: the base values that, with
+    // the parameters held at 0, best reproduce the true machine's exact P. Computed here
+    // independently of the fit: undamped Gauss–Newton with central differences of the exact
+    // model (the fit uses Levenberg–Marquardt with forward differences), started from the
+    // first-order combination of the truth (`true_identified`). That first-order value
+    // itself is off by the second-order effects of the 21 parameters held at 0 (≈ 0.7 nm in
+    // P, (20 µm)²/2·300 mm), which weak base directions amplify by the condition ≈ 3e4.
+    let linear = calibration::true_identified(&cal, &truth);
+    let projected = gauss_newton_projection(&d, &poses, &cal, &truth, &linear);
+    for (i, (k, v, _)) in cal.identified.iter().enumerate() {
+        let rel = (v - projected[i]).abs() / projected[i].abs();
+        assert!(
+            rel < 0.01,
+            "{}: identified {v} vs true {} ({:.2} %)",
+            calibration::param_names()[*k],
+            projected[i],
+            rel * 100.0
+        );
+    }
+    // The library's own projection (what --simulate prints as true_identified) agrees.
+    let lib = identify::true_identified_exact(&d, &cal, &m, &truth).unwrap();
+    for (a, b) in lib.iter().zip(&projected) {
+        assert!((a - b).abs() <= 1e-3 * b.abs().max(1.0), "{a} vs {b}");
+    }
+    // Where the held-at-0 parameters are 0, the projection is the truth itself.
+    let mut base_only = [0.0; N_PARAMS];
+    for (k, _, _) in &cal.identified {
+        base_only[*k] = truth[*k];
+    }
+    let m2 = calibration::measure(&d, &poses, &base_only, 0.0, 0).unwrap();
+    let cal2 = calibration::calibrate(&d, &m2).unwrap();
+    for (k, v, _) in &cal2.identified {
+        let rel = (v - base_only[*k]).abs() / base_only[*k].abs();
+        assert!(
+            rel < 1e-3,
+            "{}: {v} vs {}",
+            calibration::param_names()[*k],
+            base_only[*k]
+        );
+    }
     // The rank equals an independent SVD's of the same (scaled) regressor.
     let mut a = nalgebra::DMatrix::zeros(3 * poses.len(), N_PARAMS);
     for (i, c) in poses.iter().enumerate() {
@@ -132,4 +175,326 @@ fn each_unidentifiable_parameter_is_its_stated_combination_of_base_ones() {
         );
         assert!(!cal.identified.iter().any(|(b, _, _)| b == k));
     }
+}
+
+/// The stacked first-order regressor of a pose set.
+fn stacked(d: &Design, poses: &[kinematics::Configuration]) -> DMatrix<f64> {
+    let mut a = DMatrix::zeros(3 * poses.len(), N_PARAMS);
+    for (i, c) in poses.iter().enumerate() {
+        a.view_mut((3 * i, 0), (3, N_PARAMS))
+            .copy_from(&calibration::regressor(d, c).unwrap());
+    }
+    a
+}
+
+/// The base values that, with the other parameters at 0, reproduce the true machine's exact
+/// P best: undamped Gauss–Newton with a central-difference Jacobian of the exact model.
+fn gauss_newton_projection(
+    d: &Design,
+    poses: &[kinematics::Configuration],
+    cal: &calibration::Calibration,
+    truth: &[f64; N_PARAMS],
+    start: &[f64],
+) -> Vec<f64> {
+    let base: Vec<usize> = cal.identified.iter().map(|(k, _, _)| *k).collect();
+    let rows = 3 * poses.len();
+    let target: Vec<Vec3> = poses
+        .iter()
+        .map(|c| calibration::exact_dp_um(d, c, truth).unwrap())
+        .collect();
+    let body_of = |x: &DVector<f64>| {
+        let mut body = [0.0; N_PARAMS];
+        for (b, k) in base.iter().enumerate() {
+            body[*k] = x[b];
+        }
+        body
+    };
+    let model = |body: &[f64; N_PARAMS]| -> DVector<f64> {
+        let mut out = DVector::zeros(rows);
+        for (i, c) in poses.iter().enumerate() {
+            let dp = calibration::exact_dp_um(d, c, body).unwrap();
+            for k in 0..3 {
+                out[3 * i + k] = dp[k];
+            }
+        }
+        out
+    };
+    let t = DVector::from_iterator(rows, target.iter().flat_map(|v| [v.x, v.y, v.z]));
+    let mut x = DVector::from_column_slice(start);
+    for _ in 0..30 {
+        let body = body_of(&x);
+        let r = &t - model(&body);
+        let mut j = DMatrix::zeros(rows, base.len());
+        let h = 0.05;
+        for (b, k) in base.iter().enumerate() {
+            let (mut up, mut dn) = (body, body);
+            up[*k] += h;
+            dn[*k] -= h;
+            j.set_column(b, &((model(&up) - model(&dn)) / (2.0 * h)));
+        }
+        let step = j.svd(true, true).solve(&r, 1e-14).unwrap();
+        x += &step;
+        if step.norm() < 1e-10 * x.norm() {
+            break;
+        }
+    }
+    x.iter().copied().collect()
+}
+
+#[test]
+fn the_turned_regressor_is_the_regressor_at_that_azimuth() {
+    let d = Design::default();
+    let at = |theta0| {
+        kinematics::inverse(
+            &d,
+            Pose {
+                theta0,
+                rho: 450.0,
+                z: 80.0,
+            },
+        )
+        .unwrap()
+    };
+    let a0 = calibration::regressor(&d, &at(0.0)).unwrap();
+    for th in [0.7, 2.9, 5.5] {
+        let direct = calibration::regressor(&d, &at(th)).unwrap();
+        let turned = calibration::regressor_turned(&a0, th);
+        assert!((direct - turned).norm() < 1e-9 * a0.norm());
+    }
+}
+
+#[test]
+fn observability_indices_of_a_hand_built_regressor() {
+    // Q diag(s) with orthonormal Q (6 × 3 of two poses): the singular values are s.
+    let s = [5.0, 2.0, 0.5];
+    let q = DMatrix::from_fn(6, 6, |r, c| {
+        ((r * 7 + c * 3) as f64).sin() + if r == c { 3.0 } else { 0.0 }
+    })
+    .qr()
+    .q();
+    let mut a = DMatrix::zeros(6, 3);
+    for j in 0..3 {
+        a.set_column(j, &(q.column(j) * s[j]));
+    }
+    // Columns already scaled to their norm: scaling leaves them at unit norm, so scale the
+    // expectation the same way (s_j / s_j = 1 per column, i.e. Q itself has s = 1, 1, 1).
+    let id = identify::identifiability(&a, 2);
+    assert_eq!(id.rank, 3);
+    for (o, e) in id.o.iter().zip([1.0 / 2f64.sqrt(), 1.0, 1.0, 1.0]) {
+        assert!((o - e).abs() < 1e-12, "{o} vs {e}");
+    }
+    // Unequal norms survive the column scaling when the columns are not orthogonal: build
+    // the scaled matrix with known singular values directly, U diag(s) Vᵀ with unit columns.
+    let (o, cond) = identify::observability(&s, 3, 4);
+    let geo = (5.0f64 * 2.0 * 0.5).powf(1.0 / 3.0);
+    assert!((o[0] - geo / 2.0).abs() < 1e-12);
+    assert_eq!([o[1], o[2], o[3], cond], [0.1, 0.5, 0.05, 10.0]);
+    // Rank deficiency: a zero column and a repeated one.
+    let mut b = DMatrix::zeros(6, 4);
+    b.set_column(0, &q.column(0));
+    b.set_column(1, &(q.column(1) * 3.0));
+    b.set_column(3, &(q.column(0) * 2.0 - q.column(1) * 6.0));
+    let id = identify::identifiability(&b, 2);
+    assert_eq!(id.rank, 2);
+    assert_eq!(id.unidentifiable.len(), 2);
+    let (k, combo) = id.unidentifiable.iter().find(|u| !u.1.is_empty()).unwrap();
+    assert!(!id.base.contains(k));
+    // Its column is Σ c · base column.
+    let mut sum = DVector::zeros(6);
+    for (j, c) in combo {
+        sum += b.column(*j) * *c;
+    }
+    assert!((b.column(*k) - sum).norm() < 1e-12);
+    assert!(
+        id.unidentifiable
+            .iter()
+            .any(|(k, c)| *k == 2 && c.is_empty())
+    );
+}
+
+#[test]
+fn stated_standard_deviations_hold_over_20_noisy_seeds() {
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 10, 6);
+    let mut z = Vec::new();
+    for seed in 0..20u64 {
+        let truth = calibration::random_body(100 + seed, 20.0);
+        let m = calibration::measure(&d, &poses, &truth, 0.1, seed).unwrap();
+        let cal = calibration::calibrate(&d, &m).unwrap();
+        // The truth's base values through the exact model (checked against an independent
+        // projection in the noise-free test above).
+        let t = identify::true_identified_exact(&d, &cal, &m, &truth).unwrap();
+        for (i, (_, v, s)) in cal.identified.iter().enumerate() {
+            z.push((v - t[i]) / s);
+        }
+    }
+    let within = z.iter().filter(|v| v.abs() <= 3.0).count() as f64 / z.len() as f64;
+    let rms = (z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64).sqrt();
+    assert!(within >= 0.99, "{:.2} % within 3σ", within * 100.0);
+    assert!(
+        (0.8..=1.2).contains(&rms),
+        "rms of the standardised errors {rms}"
+    );
+}
+
+#[test]
+fn the_plan_beats_random_poses() {
+    let d = Design::default();
+    let p = plan::plan(&d, GridSize { nr: 12, nz: 7 }, 30, 3).unwrap();
+    assert_eq!(p.poses.len(), 30);
+    // o1 recomputed here from the chosen poses, and from independent random poses.
+    let o1 = |poses: &[kinematics::Configuration]| {
+        identify::identifiability(&stacked(&d, poses), poses.len()).o[0]
+    };
+    assert!((o1(&p.poses) - p.o1).abs() < 1e-12 * p.o1);
+    for seed in 0..5 {
+        let random = plan::random_poses(&d, GridSize { nr: 12, nz: 7 }, 30, seed);
+        assert!(
+            p.o1 > o1(&random),
+            "seed {seed}: plan {} random {}",
+            p.o1,
+            o1(&random)
+        );
+    }
+    assert!(p.o1 > p.o1_random);
+    // The template is a measurements file once x, y, z are filled in.
+    let t = io::write_template(&p.poses);
+    assert!(t.starts_with(io::HEADER));
+    assert_eq!(t.lines().count(), 31);
+    assert!(io::parse_csv(&t).unwrap_err().contains("x_mm is empty"));
+}
+
+#[test]
+fn register_recovers_a_known_measuring_frame() {
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 10, 6);
+    let frame = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 1.1);
+    let shift = Vec3::new(120.0, -45.0, 300.0);
+    let into_frame = |m: Vec<calibration::Measurement>| -> Vec<calibration::Measurement> {
+        m.into_iter()
+            .map(|r| {
+                let q = frame * Vec3::from(r.p_mm) + shift;
+                calibration::Measurement {
+                    motors: r.motors,
+                    p_mm: [q.x, q.y, q.z],
+                }
+            })
+            .collect()
+    };
+    // The nominal machine: the frame comes back exactly.
+    let m = into_frame(calibration::measure(&d, &poses, &[0.0; N_PARAMS], 0.0, 0).unwrap());
+    let cal = calibration::calibrate_with(&d, &m, Options { register: true }).unwrap();
+    let r = cal.register.unwrap();
+    assert!(
+        (r.translation_mm - shift).norm() < 1e-6,
+        "{:?}",
+        r.translation_mm
+    );
+    assert!(r.rotation.angle_to(&frame) < 1e-9);
+    assert!(cal.residual_rms < 1e-3);
+    // A machine with errors: its rigid-motion part cannot be told from the frame's, so the
+    // frame is right to the size of the errors, and P is fitted as without the frame.
+    let truth = calibration::random_body(11, 20.0);
+    let m = into_frame(calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap());
+    let cal = calibration::calibrate_with(&d, &m, Options { register: true }).unwrap();
+    let r = cal.register.unwrap();
+    assert!(
+        (r.translation_mm - shift).norm() < 0.2,
+        "{:?}",
+        r.translation_mm
+    );
+    assert!(r.rotation.angle_to(&frame) < 2e-4);
+    assert!(cal.residual_rms < 0.01, "residual {}", cal.residual_rms);
+    assert!(cal.rank < calibration::calibrate(&d, &m).unwrap().rank + 1);
+    // Without --register the same data cannot be fitted.
+    assert!(calibration::calibrate(&d, &m).unwrap().residual_rms > 1000.0);
+}
+
+#[test]
+fn bad_measurement_files_are_refused_with_the_row_named() {
+    let d = Design::default();
+    let h = io::HEADER;
+    let row = "90,270,45,500,0,100";
+    for (text, says) in [
+        (String::new(), "empty file"),
+        ("phi1,phi2,phi3,x,y,z\n1,2,3,4,5,6\n".to_string(), "header"),
+        (format!("{h}\n{row}\n"), "1 data rows"),
+        (format!("{h}\n{row}\n1,2,3\n"), "line 3 (row 2): 3 fields"),
+        (
+            format!("{h}\n{row}\n1,2,abc,4,5,6\n"),
+            "line 3 (row 2): phi3_deg 'abc'",
+        ),
+        (
+            format!("{h}\n{row}\n1,2,3,inf,5,6\n"),
+            "x_mm 'inf' is not a finite",
+        ),
+        (format!("{h}\n{row}\n1,2,3,NaN,5,6\n"), "not a finite"),
+    ] {
+        let e = io::parse_csv(&text).unwrap_err();
+        assert!(e.contains(says), "{text:?}: {e}");
+        assert!(!e.contains('\n'));
+    }
+    // Unreachable motor angles: the row is named by calibrate.
+    let poses = calibration::default_poses(&d, 3, 2);
+    let mut m = calibration::measure(&d, &poses, &[0.0; N_PARAMS], 0.0, 0).unwrap();
+    m[3].motors = [0.0, 0.0, 0.0];
+    let e = calibration::calibrate(&d, &m).unwrap_err().to_string();
+    assert!(e.starts_with("row 4:") && e.contains("unreachable"), "{e}");
+    // A rank-deficient pose set (2 poses) is no error: what can be identified is.
+    let cal = calibration::calibrate(&d, &m[..2]).unwrap();
+    assert!(cal.rank <= 6 && cal.rank > 0);
+    assert_eq!(cal.identified.len() + cal.unidentifiable.len(), N_PARAMS);
+    assert!(cal.residual_rms < 1e-6);
+}
+
+#[test]
+fn the_calibrated_machine_survives_its_toml() {
+    let d = Design::default();
+    let truth = calibration::random_body(4, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let cal = calibration::calibrate(&d, &m).unwrap();
+    let text = io::write_toml(&cal);
+    assert_eq!(io::read_toml(&text).unwrap(), cal.body);
+    assert!(
+        io::read_toml("[chain1]\nbogus = 1\n")
+            .unwrap_err()
+            .contains("chain1.bogus")
+    );
+    assert!(io::read_toml("[chain4]\n").unwrap_err().contains("chain4"));
+    // Measurements survive their CSV to the last digit.
+    assert_eq!(io::parse_csv(&io::write_csv(&m)).unwrap().len(), m.len());
+    let back = io::parse_csv(&io::write_csv(&m)).unwrap();
+    for (a, b) in back.iter().zip(&m) {
+        assert_eq!(a.p_mm, b.p_mm);
+        for k in 0..3 {
+            assert!((a.motors[k] - b.motors[k]).abs() < 1e-15);
+        }
+    }
+}
+
+#[test]
+fn before_and_after_over_the_task_section() {
+    let d = Design::default();
+    let truth = calibration::random_body(11, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let cal = calibration::calibrate(&d, &m).unwrap();
+    let grid = GridSize { nr: 9, nz: 5 };
+    let ba = calibration::before_after(&d, &truth, &cal.body, grid, 4);
+    assert_eq!(ba.poses, 9 * 5 * 4);
+    assert!(ba.before.rms_um > 10.0, "before {:?}", ba.before);
+    assert!(ba.after.max_um < 0.1, "after {:?}", ba.after);
+    // One node checked by hand: the nominal IK's error is the exact model's displacement.
+    let c = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.0,
+            rho: d.task.rho_min,
+            z: d.task.z_min,
+        },
+    )
+    .unwrap();
+    let e = calibration::exact_dp_um(&d, &c, &truth).unwrap().norm();
+    assert!(ba.nodes_before[0] >= e - 1e-9);
 }

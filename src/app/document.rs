@@ -88,6 +88,8 @@ pub struct ReviewState {
     /// The design search behind design B, with the design it found (saved as
     /// `[optimisation]` while B is that design).
     pub optimisation: Option<(crate::review::Optimisation, Design)>,
+    /// The built machine's measurements (`[calibration]`), loaded in the Calibration panel.
+    pub calibration: Option<crate::review::ReviewCalibration>,
 }
 
 impl Default for ReviewState {
@@ -111,6 +113,7 @@ impl Default for ReviewState {
             compare_path: "design-b.toml".into(),
             compare_message: None,
             optimisation: None,
+            calibration: None,
         }
     }
 }
@@ -159,6 +162,11 @@ impl AppState {
                 .optimisation
                 .clone()
                 .zip(review.compare.as_ref().map(|c| c.design.design())),
+            // Resolved against the review's folder when it was read; kept absolute.
+            calibration: review.calibration.clone().map(|mut c| {
+                c.measurements = absolute(&c.measurements).into();
+                c
+            }),
         };
         // What the review leaves out takes the defaults, as on the command line: the certified
         // optimum, the alpha map, the design's default pose.
@@ -272,6 +280,11 @@ impl AppState {
                 .as_ref()
                 .filter(|(_, d)| self.compare.as_ref().is_some_and(|c| c.design == *d))
                 .map(|(o, _)| o.clone()),
+            calibration: self.review.calibration.as_ref().map(|c| {
+                let mut c = c.clone();
+                c.measurements = relative_to_folder(&c.measurements, target).into();
+                c
+            }),
         }
     }
 

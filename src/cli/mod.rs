@@ -2,6 +2,7 @@
 //! anything is printed, so a failure prints nothing on stdout.
 
 pub mod analysis;
+pub mod calibration;
 pub mod headless;
 mod table;
 
@@ -148,7 +149,10 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     handle_interrupts();
     let report = match command {
-        Command::Ik { pose } => ik(&design, &pose)?,
+        Command::Ik { pose, calibration } => match calibration.as_deref() {
+            Some(file) => calibration::ik(&design, &pose, file)?,
+            None => ik(&design, &pose)?,
+        },
         Command::Fk { angles } => fk(&design, &angles)?,
         Command::Errmap {
             pose,
@@ -169,7 +173,47 @@ pub fn run(cli: Cli) -> Result<()> {
             };
             analysis::contributions(&design, &grid, &set, &source)?
         }
-        Command::Exact { pose, errors } => exact_cmd(&design, &pose, &errors)?,
+        Command::Exact {
+            pose,
+            errors,
+            calibration,
+        } => exact_cmd(&design, &pose, errors.as_deref(), calibration.as_deref())?,
+        Command::Calibrate {
+            measurements,
+            register,
+            simulate,
+            seed,
+            poses,
+            noise,
+            plan,
+            grid,
+            out,
+        } => {
+            // The review's measurements stand in for --measurements when no mode is given.
+            let from_review = review
+                .as_ref()
+                .and_then(|r| r.calibration.as_ref())
+                .map(|c| c.measurements.clone());
+            let measurements = match (measurements, simulate || plan.is_some()) {
+                (Some(m), _) => Some(m),
+                (None, false) => from_review,
+                (None, true) => None,
+            };
+            calibration::calibrate(
+                &design,
+                calibration::CalibrateArgs {
+                    measurements: measurements.as_deref(),
+                    register,
+                    simulate,
+                    seed,
+                    poses,
+                    noise,
+                    plan,
+                    grid: grid.as_deref(),
+                    out: out.as_deref(),
+                },
+            )?
+        }
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
         Command::OptimizeDesign {
             vary,
@@ -478,13 +522,13 @@ fn wrapped_deg(a: f64) -> f64 {
     if d >= 360.0 { 0.0 } else { d }
 }
 
-fn ik(design: &Design, pose: &str) -> Result<Report> {
+pub(crate) fn ik(design: &Design, pose: &str) -> Result<Report> {
     let config = pose_config(design, pose)?;
     Ok(config_report(design, &config))
 }
 
 /// The `ik` report of a configuration.
-fn config_report(design: &Design, config: &Configuration) -> Report {
+pub(crate) fn config_report(design: &Design, config: &Configuration) -> Report {
     let phi = config.motors().0.map(wrapped_deg);
     let theta = config.theta.map(wrapped_deg);
     let beta = deg3(config.betas());
@@ -678,9 +722,18 @@ fn read_errors(path: &Path) -> Result<PrimitiveErrors> {
         .map_err(|e| anyhow!("--errors '{}': {e}", path.display()))
 }
 
-fn exact_cmd(design: &Design, pose: &str, errors: &Path) -> Result<Report> {
+fn exact_cmd(
+    design: &Design,
+    pose: &str,
+    errors: Option<&Path>,
+    calibrated: Option<&Path>,
+) -> Result<Report> {
     let config = pose_config(design, pose)?;
-    let errors = read_errors(errors)?;
+    let errors = match (errors, calibrated) {
+        (Some(e), _) => read_errors(e)?,
+        (None, Some(c)) => calibration::local_errors(&config, c)?,
+        (None, None) => bail!("exact needs --errors FILE or --calibration FILE"),
+    };
     let sol = exact::solve(design, &config, &errors).map_err(|e| anyhow!("exact: {e}"))?;
     let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
     let (dr1, th1) = maps.apply(&errors.sources());

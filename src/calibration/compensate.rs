@@ -1,0 +1,165 @@
+//! Compensation (docs/model.md §12): the motor angles at which a machine with known body
+//! errors puts P at a target, and the position error over the task section when commanding
+//! the nominal IK against the compensated one.
+
+use super::{N_PARAMS, exact_dp_um};
+use crate::analysis::workspace::{GridSize, TaskGrid};
+use crate::design::Design;
+use crate::kinematics::{self, Configuration, MotorAngles, Pose, Vec3};
+use nalgebra::Matrix3;
+use rayon::prelude::*;
+
+/// Newton stops when P is this close to the target, µm.
+pub const TOLERANCE_UM: f64 = 1e-6;
+/// … or after this many steps.
+pub const MAX_STEPS: usize = 12;
+
+/// `∂P/∂φ` (mm per rad, world) of the nominal kinematics at a configuration, by central
+/// differences of the forward kinematics.
+fn motor_jacobian(design: &Design, phi: [f64; 3]) -> Result<Matrix3<f64>, String> {
+    let h = 1e-7;
+    let mut jac = Matrix3::zeros();
+    for k in 0..3 {
+        let (mut up, mut dn) = (phi, phi);
+        up[k] += h;
+        dn[k] -= h;
+        let cu = kinematics::forward(design, MotorAngles(up)).map_err(|e| e.to_string())?;
+        let cd = kinematics::forward(design, MotorAngles(dn)).map_err(|e| e.to_string())?;
+        let d = (cu.frame.to_world(&cu.local.p) - cd.frame.to_world(&cd.local.p)) / (2.0 * h);
+        jac.set_column(k, &d);
+    }
+    Ok(jac)
+}
+
+/// The motor angles (rad) at which the machine with body errors `body` puts P at `target`
+/// (mm, world) by the exact model: Newton from the nominal IK, with the nominal kinematics'
+/// Jacobian at the start (the errors change it by parts in 10⁴, so each step gains about
+/// four digits).
+pub fn compensated_ik(
+    design: &Design,
+    body: &[f64],
+    target: [f64; 3],
+) -> Result<MotorAngles, String> {
+    let pose = Pose::from_xyz(target[0], target[1], target[2]).map_err(|e| e.to_string())?;
+    let start = kinematics::inverse(design, pose).map_err(|e| e.to_string())?;
+    compensate_from(design, body, &start, Vec3::from(target)).map(|(m, _)| m)
+}
+
+/// Newton from a nominal configuration; the motor angles and the final miss (µm).
+fn compensate_from(
+    design: &Design,
+    body: &[f64],
+    start: &Configuration,
+    target: Vec3,
+) -> Result<(MotorAngles, f64), String> {
+    let mut phi = start.motors().0;
+    let lu = motor_jacobian(design, phi)?.lu();
+    let mut miss = f64::INFINITY;
+    for _ in 0..MAX_STEPS {
+        let c = kinematics::forward(design, MotorAngles(phi)).map_err(|e| e.to_string())?;
+        let dp = exact_dp_um(design, &c, body).map_err(|e| e.to_string())?;
+        // The miss in µm, kept apart from the ~500 mm of P.
+        let err = (target - c.frame.to_world(&c.local.p)) * 1e3 - dp;
+        miss = err.norm();
+        if miss < TOLERANCE_UM {
+            break;
+        }
+        let step = lu
+            .solve(&(err * 1e-3))
+            .ok_or("singular kinematics at the target")?;
+        for k in 0..3 {
+            phi[k] += step[k];
+        }
+    }
+    if !miss.is_finite() || miss > 1.0 {
+        return Err(format!("Newton did not converge (miss {miss:.3e} µm)"));
+    }
+    Ok((MotorAngles(phi), miss))
+}
+
+/// `{rms, max}` of a position error, µm.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ErrorSummary {
+    pub rms_um: f64,
+    pub max_um: f64,
+}
+
+impl ErrorSummary {
+    fn of(v: &[f64]) -> Self {
+        let n = v.len().max(1) as f64;
+        Self {
+            rms_um: (v.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),
+            max_um: v.iter().cloned().fold(0.0, f64::max),
+        }
+    }
+}
+
+/// The error of P over a task grid, each node at `azimuths` θ0 = k·360°/azimuths, when the
+/// machine `truth` is commanded by the nominal IK (`before`) and by the compensated IK of
+/// the calibrated machine `calibrated` (`after`), with the per-node worst over the azimuths
+/// (node order of [`TaskGrid`], NaN where unreachable) for a ring field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeforeAfter {
+    pub before: ErrorSummary,
+    pub after: ErrorSummary,
+    pub nodes_before: Vec<f64>,
+    pub nodes_after: Vec<f64>,
+    /// Poses evaluated (reachable nodes × azimuths).
+    pub poses: usize,
+}
+
+/// See [`BeforeAfter`].
+pub fn before_after(
+    design: &Design,
+    truth: &[f64; N_PARAMS],
+    calibrated: &[f64; N_PARAMS],
+    grid: GridSize,
+    azimuths: usize,
+) -> BeforeAfter {
+    let task = TaskGrid::new(design, grid);
+    let per_node: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..grid.nodes())
+        .into_par_iter()
+        .map(|k| {
+            let (rho, z) = task.point(k);
+            let mut before = Vec::with_capacity(azimuths);
+            let mut after = Vec::with_capacity(azimuths);
+            for a in 0..azimuths {
+                let theta0 = std::f64::consts::TAU * a as f64 / azimuths as f64;
+                let c = kinematics::inverse(design, Pose { theta0, rho, z }).ok()?;
+                let target = c.frame.to_world(&c.local.p);
+                before.push(exact_dp_um(design, &c, truth).ok()?.norm());
+                let (phi, _) = compensate_from(design, calibrated, &c, target).ok()?;
+                let cc = kinematics::forward(design, phi).ok()?;
+                let miss = (target - cc.frame.to_world(&cc.local.p)) * 1e3
+                    - exact_dp_um(design, &cc, truth).ok()?;
+                after.push(miss.norm());
+            }
+            Some((before, after))
+        })
+        .collect();
+    let mut all_before = Vec::new();
+    let mut all_after = Vec::new();
+    let mut nodes_before = Vec::with_capacity(per_node.len());
+    let mut nodes_after = Vec::with_capacity(per_node.len());
+    for n in &per_node {
+        match n {
+            Some((b, a)) => {
+                nodes_before.push(b.iter().cloned().fold(0.0, f64::max));
+                nodes_after.push(a.iter().cloned().fold(0.0, f64::max));
+                all_before.extend_from_slice(b);
+                all_after.extend_from_slice(a);
+            }
+            None => {
+                nodes_before.push(f64::NAN);
+                nodes_after.push(f64::NAN);
+            }
+        }
+    }
+    BeforeAfter {
+        before: ErrorSummary::of(&all_before),
+        after: ErrorSummary::of(&all_after),
+        nodes_before,
+        nodes_after,
+        poses: all_before.len(),
+    }
+}

@@ -1,0 +1,616 @@
+//! Identifiability and identification (docs/model.md §12): the stacked world-frame regressor
+//! of the measured poses, its zero columns, column scaling, QR with column pivoting (rank,
+//! base parameters, the combination each unidentifiable parameter is confounded with), the
+//! observability indices; then Levenberg–Marquardt on the exact model over the base
+//! parameters (and, with `--register`, the measuring frame's rigid transform).
+
+use super::{CalibrationError, Measurement, N_PARAMS, exact_dp_um, regressor};
+use crate::design::Design;
+use crate::kinematics::{self, Configuration, MotorAngles, Vec3};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::storage::Owned;
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, Rotation3};
+use rayon::prelude::*;
+
+/// A column whose norm is at most this share of the largest is zero (unidentifiable).
+pub const ZERO_COLUMN: f64 = 1e-12;
+/// `|R_ii| > RANK_TOL · |R_11|` counts towards the rank.
+pub const RANK_TOL: f64 = 1e-9;
+/// Levenberg–Marquardt stops when the cost changes by less than this share …
+pub const COST_TOL: f64 = 1e-15;
+/// … or after this many iterations (Jacobian evaluations).
+pub const MAX_ITERATIONS: usize = 100;
+
+/// What the measurements can tell: the rank of the scaled regressor, the base parameters,
+/// the others with the base combination each is confounded with, and the observability.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identifiability {
+    pub rank: usize,
+    /// The identified base parameters (indices into the 60), in pivot order.
+    pub base: Vec<usize>,
+    /// Each unidentifiable parameter with `(base index, coefficient)` pairs: its regressor
+    /// column is Σ coefficient × the base parameter's column (an empty list for a zero
+    /// column, or one confounded with the measuring frame only).
+    pub unidentifiable: Vec<(usize, Vec<(usize, f64)>)>,
+    /// o1–o4 of the scaled regressor's singular values (INTERFACE.md "Calibration").
+    pub o: [f64; 4],
+    pub condition: f64,
+}
+
+/// The observability indices of singular values `s` (any order) of rank `l` over `m` poses:
+/// `o1 = (s_1 ⋯ s_L)^(1/L) / √m`, `o2 = s_L / s_1`, `o3 = s_L`, `o4 = s_L² / s_1`; and
+/// the condition `s_1 / s_L`.
+///
+/// ```
+/// let (o, cond) = fullcircle::calibration::identify::observability(&[4.0, 1.0], 2, 4);
+/// assert_eq!(o, [1.0, 0.25, 1.0, 0.25]);
+/// assert_eq!(cond, 4.0);
+/// ```
+pub fn observability(s: &[f64], l: usize, m: usize) -> ([f64; 4], f64) {
+    let mut s: Vec<f64> = s.to_vec();
+    s.sort_by(|x, y| y.total_cmp(x));
+    let l = l.clamp(1, s.len().max(1));
+    if s.is_empty() || s[0] <= 0.0 {
+        return ([0.0; 4], f64::INFINITY);
+    }
+    let (s1, sl) = (s[0], s[l - 1]);
+    let geo = (s[..l].iter().map(|v| v.ln()).sum::<f64>() / l as f64).exp();
+    (
+        [geo / (m.max(1) as f64).sqrt(), sl / s1, sl, sl * sl / s1],
+        s1 / sl,
+    )
+}
+
+/// Identifiability of a stacked regressor `a` (rows × 60) over `poses` poses.
+pub fn identifiability(a: &DMatrix<f64>, poses: usize) -> Identifiability {
+    let n = a.ncols();
+    // Zero columns are unidentifiable; the others are scaled to unit norm.
+    let norms: Vec<f64> = (0..n).map(|k| a.column(k).norm()).collect();
+    let max = norms.iter().cloned().fold(0.0, f64::max);
+    let live: Vec<usize> = (0..n)
+        .filter(|k| max > 0.0 && norms[*k] > ZERO_COLUMN * max)
+        .collect();
+    let mut unidentifiable: Vec<(usize, Vec<(usize, f64)>)> = (0..n)
+        .filter(|k| !live.contains(k))
+        .map(|k| (k, Vec::new()))
+        .collect();
+    if live.is_empty() {
+        return Identifiability {
+            rank: 0,
+            base: Vec::new(),
+            unidentifiable,
+            o: [0.0; 4],
+            condition: f64::INFINITY,
+        };
+    }
+    let mut scaled = DMatrix::zeros(a.nrows(), live.len());
+    for (j, k) in live.iter().enumerate() {
+        scaled.set_column(j, &(a.column(*k) / norms[*k]));
+    }
+    let qr = scaled.clone().col_piv_qr();
+    let r = qr.r();
+    // The pivot order: column j of A·P is column perm[j] of A.
+    let perm: Vec<usize> = {
+        let mut idx = DMatrix::from_fn(1, live.len(), |_, j| j as f64);
+        qr.p().permute_columns(&mut idx);
+        idx.iter().map(|v| *v as usize).collect()
+    };
+    // R is min(rows, columns) × columns (fewer rows than parameters: few poses).
+    let diag: Vec<f64> = (0..r.nrows().min(r.ncols())).map(|i| r[(i, i)]).collect();
+    let r11 = diag[0].abs();
+    let rank = diag.iter().take_while(|d| d.abs() > RANK_TOL * r11).count();
+    let base: Vec<usize> = perm[..rank].iter().map(|j| live[*j]).collect();
+    // Confounding: a pivoted-out column's scaled vector is R11⁻¹ R12 of the base's.
+    let lu = r.view((0, 0), (rank, rank)).into_owned().lu();
+    for (jj, j) in perm[rank..].iter().enumerate() {
+        let col = r.view((0, rank + jj), (rank, 1)).into_owned();
+        let coef = lu.solve(&col).unwrap_or_else(|| DMatrix::zeros(rank, 1));
+        let k = live[*j];
+        let combo: Vec<(usize, f64)> = (0..rank)
+            .filter(|b| coef[(*b, 0)].abs() > 1e-9)
+            // Unscaled: a_k = Σ c_b (norm_k / norm_b) a_b.
+            .map(|b| (base[b], coef[(b, 0)] * norms[k] / norms[base[b]]))
+            .collect();
+        unidentifiable.push((k, combo));
+    }
+    unidentifiable.sort_by_key(|u| u.0);
+    let sv = scaled.svd(false, false).singular_values;
+    let s: Vec<f64> = sv.iter().copied().collect();
+    let (o, condition) = observability(&s, rank, poses);
+    Identifiability {
+        rank,
+        base,
+        unidentifiable,
+        o,
+        condition,
+    }
+}
+
+/// The measuring frame of `--register`: a measured point is `rotation · P + translation`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Register {
+    pub rotation: Rotation3<f64>,
+    pub translation_mm: Vec3,
+}
+
+impl Register {
+    /// The frame's rotation as a rotation vector, degrees.
+    pub fn rotation_deg(&self) -> Vec3 {
+        self.rotation.scaled_axis().map(f64::to_degrees)
+    }
+}
+
+/// How to calibrate.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Options {
+    /// Identify the measuring frame's rigid transform too.
+    pub register: bool,
+}
+
+/// What identifiability and identification found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Calibration {
+    pub poses: usize,
+    pub rank: usize,
+    /// The identified base parameters (indices into the 60), their values and standard
+    /// deviations (µm / µrad).
+    pub identified: Vec<(usize, f64, f64)>,
+    /// The parameters that cannot be identified, each with the base combination it is
+    /// confounded with (`(base index, coefficient)`).
+    pub unidentifiable: Vec<(usize, Vec<(usize, f64)>)>,
+    /// Observability indices o1–o4 of the scaled regressor and its condition.
+    pub o: [f64; 4],
+    pub condition: f64,
+    /// The residual after identification, µm: rms and largest of |measured − model| per pose.
+    pub residual_rms: f64,
+    pub residual_max: f64,
+    /// Each pose's residual |measured − model| (µm), in row order.
+    pub residuals: Vec<f64>,
+    /// The residuals before identification (the nominal machine, the measuring frame
+    /// registered as after).
+    pub residuals_before: Vec<f64>,
+    pub iterations: usize,
+    /// The calibrated machine: all 60 (the unidentifiable at 0).
+    pub body: [f64; N_PARAMS],
+    /// The measuring frame (with `--register`).
+    pub register: Option<Register>,
+}
+
+/// The configurations of the measured poses (nominal FK of the commanded angles).
+fn configurations(
+    design: &Design,
+    m: &[Measurement],
+) -> Result<Vec<Configuration>, CalibrationError> {
+    m.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            kinematics::forward(design, MotorAngles(r.motors)).map_err(|e| CalibrationError::Row {
+                row: i + 1,
+                message: format!("the motor angles are unreachable: {e}"),
+            })
+        })
+        .collect()
+}
+
+/// [`calibrate_with`] without `--register`.
+pub fn calibrate(design: &Design, m: &[Measurement]) -> Result<Calibration, CalibrationError> {
+    calibrate_with(design, m, Options::default())
+}
+
+/// The rigid transform that best maps `from` onto `to` (Kabsch): `to ≈ R from + t`.
+pub fn kabsch(from: &[Vec3], to: &[Vec3]) -> (Rotation3<f64>, Vec3) {
+    let n = from.len().max(1) as f64;
+    let cf = from.iter().sum::<Vec3>() / n;
+    let ct = to.iter().sum::<Vec3>() / n;
+    let mut h = Matrix3::zeros();
+    for (f, t) in from.iter().zip(to) {
+        h += (f - cf) * (t - ct).transpose();
+    }
+    let svd = h.svd(true, true);
+    let (u, vt) = (svd.u.unwrap_or_default(), svd.v_t.unwrap_or_default());
+    let mut d = Matrix3::identity();
+    if (vt.transpose() * u.transpose()).determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = Rotation3::from_matrix_unchecked(vt.transpose() * d * u.transpose());
+    (r, ct - r * cf)
+}
+
+/// Identifies the body errors from measurements (INTERFACE.md "Calibration"): the base
+/// parameters by Levenberg–Marquardt on the exact model, the others held at 0.
+pub fn calibrate_with(
+    design: &Design,
+    m: &[Measurement],
+    options: Options,
+) -> Result<Calibration, CalibrationError> {
+    if m.len() < 2 {
+        return Err(CalibrationError::Input(format!(
+            "{} rows: at least 2 are needed",
+            m.len()
+        )));
+    }
+    for (i, r) in m.iter().enumerate() {
+        if r.motors.iter().chain(&r.p_mm).any(|v| !v.is_finite()) {
+            return Err(CalibrationError::Row {
+                row: i + 1,
+                message: "a number is not finite".into(),
+            });
+        }
+    }
+    let configs = configurations(design, m)?;
+    let nominal: Vec<Vec3> = configs
+        .iter()
+        .map(|c| c.frame.to_world(&c.local.p))
+        .collect();
+    let measured: Vec<Vec3> = m
+        .iter()
+        .map(|r| Vec3::new(r.p_mm[0], r.p_mm[1], r.p_mm[2]))
+        .collect();
+    // With --register, a first estimate of the frame from the nominal machine (Kabsch); the
+    // fit then works in that frame, with a small correction.
+    let frame0 = options.register.then(|| kabsch(&nominal, &measured));
+    let target: Vec<Vec3> = match frame0 {
+        Some((r, t)) => measured.iter().map(|q| r.inverse() * (q - t)).collect(),
+        None => measured.clone(),
+    };
+    let rows = 3 * m.len();
+    let regressors: Vec<DMatrix<f64>> = configs
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            regressor(design, c).ok_or_else(|| CalibrationError::Row {
+                row: i + 1,
+                message: "singular configuration (no error maps)".into(),
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut a = DMatrix::zeros(rows, N_PARAMS);
+    for (i, r) in regressors.iter().enumerate() {
+        a.view_mut((3 * i, 0), (3, N_PARAMS)).copy_from(r);
+    }
+    // The measuring frame's columns (µm per µm of translation, per µrad of rotation); the
+    // machine's columns are analysed in their orthogonal complement, so a machine error that
+    // only moves the measured points rigidly is absorbed by the frame.
+    let frame_cols = options.register.then(|| {
+        let mut f = DMatrix::zeros(rows, 6);
+        for (i, p) in nominal.iter().enumerate() {
+            for d in 0..3 {
+                f[(3 * i + d, d)] = 1.0;
+            }
+            // ω × p, ω in µrad, p in mm: µm = 1e-3 · (ω × p).
+            let cross = Matrix3::new(0.0, p.z, -p.y, -p.z, 0.0, p.x, p.y, -p.x, 0.0) * 1e-3;
+            f.view_mut((3 * i, 3), (3, 3)).copy_from(&cross);
+        }
+        f
+    });
+    let analysed = match &frame_cols {
+        Some(f) => {
+            let q = f.clone().qr().q();
+            let proj = &q * (q.transpose() * &a);
+            &a - proj
+        }
+        None => a.clone(),
+    };
+    let id = identifiability(&analysed, m.len());
+    let base = id.base.clone();
+    let n_frame = if options.register { 6 } else { 0 };
+    let problem = Problem {
+        design,
+        configs: &configs,
+        nominal: &nominal,
+        target: &target,
+        base: &base,
+        x: DVector::zeros(base.len() + n_frame),
+        register: options.register,
+        jacobians: std::cell::Cell::new(0),
+    };
+    let residual_before = problem.pose_residuals(&DVector::zeros(base.len() + n_frame));
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_ftol(COST_TOL)
+        .with_xtol(0.0)
+        .with_gtol(0.0)
+        .with_patience(MAX_ITERATIONS.div_ceil(base.len() + n_frame + 1).max(4))
+        .minimize(problem);
+    let x = problem.x.clone();
+    let res = problem.residual_vector(&x).ok_or_else(|| {
+        CalibrationError::Input(format!(
+            "the exact model failed during the fit ({:?})",
+            report.termination
+        ))
+    })?;
+    if !res.iter().all(|v| v.is_finite()) {
+        return Err(CalibrationError::Input(
+            "the fit diverged (non-finite residuals)".into(),
+        ));
+    }
+    let iterations = problem.jacobians.get().min(MAX_ITERATIONS);
+    // Standard deviations: σ² = cost / (rows − unknowns), Cov = σ² (JᵀJ)⁻¹ at the solution.
+    let unknowns = base.len() + n_frame;
+    let dof = (rows as f64 - unknowns as f64).max(1.0);
+    let sigma2 = res.norm_squared() / dof;
+    let j = problem
+        .jacobian_at(&x)
+        .unwrap_or_else(|| DMatrix::zeros(rows, unknowns));
+    let cov = (j.transpose() * &j)
+        .pseudo_inverse(1e-300)
+        .unwrap_or_else(|_| DMatrix::zeros(unknowns, unknowns));
+    let mut body = [0.0; N_PARAMS];
+    for (b, k) in base.iter().enumerate() {
+        body[*k] = x[b];
+    }
+    let identified = base
+        .iter()
+        .enumerate()
+        .map(|(b, k)| (*k, x[b], (sigma2 * cov[(b, b)]).max(0.0).sqrt()))
+        .collect();
+    let per_pose = |r: &DVector<f64>| -> Vec<f64> {
+        (0..m.len())
+            .map(|i| r.fixed_rows::<3>(3 * i).norm())
+            .collect()
+    };
+    let residuals = per_pose(&res);
+    let residuals_before = match residual_before {
+        Some(before) if !options.register => per_pose(&before),
+        // Registered: the nominal machine in the fitted frame.
+        _ => {
+            let mut x0 = x.clone();
+            x0.rows_mut(0, base.len()).fill(0.0);
+            problem
+                .residual_vector(&x0)
+                .map(|r| per_pose(&r))
+                .unwrap_or_default()
+        }
+    };
+    let register = frame0.map(|(r0, t0)| {
+        let dt = Vec3::new(x[base.len()], x[base.len() + 1], x[base.len() + 2]) * 1e-3;
+        let w = Vec3::new(x[base.len() + 3], x[base.len() + 4], x[base.len() + 5]) * 1e-6;
+        // target = R0⁻¹(q − t0) ≈ exp(ω) P + δt, so q = R0 exp(ω) P + R0 δt + t0.
+        Register {
+            rotation: r0 * Rotation3::new(w),
+            translation_mm: r0 * dt + t0,
+        }
+    });
+    let rms = (residuals.iter().map(|v| v * v).sum::<f64>() / m.len() as f64).sqrt();
+    Ok(Calibration {
+        poses: m.len(),
+        rank: id.rank,
+        identified,
+        unidentifiable: id.unidentifiable,
+        o: id.o,
+        condition: id.condition,
+        residual_rms: rms,
+        residual_max: residuals.iter().cloned().fold(0.0, f64::max),
+        residuals,
+        residuals_before,
+        iterations,
+        body,
+        register,
+    })
+}
+
+/// The least-squares problem for `levenberg_marquardt` (a port of MINPACK's LMDER): the
+/// unknowns are the base parameters (µm, µrad) and, with `--register`, a translation (µm)
+/// and a rotation vector (µrad) of the measuring frame on top of the Kabsch estimate.
+struct Problem<'a> {
+    design: &'a Design,
+    configs: &'a [Configuration],
+    nominal: &'a [Vec3],
+    target: &'a [Vec3],
+    base: &'a [usize],
+    x: DVector<f64>,
+    register: bool,
+    /// Jacobian evaluations so far (one an iteration; `jacobian` takes `&self`).
+    jacobians: std::cell::Cell<usize>,
+}
+
+/// Forward-difference step of the exact model's Jacobian, µm or µrad.
+const FD_STEP: f64 = 1e-2;
+
+impl Problem<'_> {
+    fn body(&self, x: &DVector<f64>) -> [f64; N_PARAMS] {
+        let mut body = [0.0; N_PARAMS];
+        for (b, k) in self.base.iter().enumerate() {
+            body[*k] = x[b];
+        }
+        body
+    }
+
+    /// The frame correction `(ω, δt)` of `x`: rotation (rad) and translation (µm).
+    fn frame(&self, x: &DVector<f64>) -> (Rotation3<f64>, Vec3) {
+        if !self.register {
+            return (Rotation3::identity(), Vec3::zeros());
+        }
+        let n = self.base.len();
+        let w = Vec3::new(x[n + 3], x[n + 4], x[n + 5]) * 1e-6;
+        (Rotation3::new(w), Vec3::new(x[n], x[n + 1], x[n + 2]))
+    }
+
+    /// The displacement of P per pose (µm, world) by the exact model.
+    fn displacements(&self, body: &[f64]) -> Option<Vec<Vec3>> {
+        self.configs
+            .par_iter()
+            .map(|c| exact_dp_um(self.design, c, body).ok())
+            .collect()
+    }
+
+    /// measured − model (µm), 3 a pose.
+    fn residual_vector(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
+        let dp = self.displacements(&self.body(x))?;
+        let (rot, dt) = self.frame(x);
+        let mut out = DVector::zeros(3 * self.configs.len());
+        for (i, (p, d)) in self.nominal.iter().zip(&dp).enumerate() {
+            // model − nominal = (R − I) P + R d + δt, in µm, without cancelling ~500 mm.
+            let turned = (rot.matrix() - Matrix3::identity()) * p * 1e3 + rot * d + dt;
+            let r = (self.target[i] - p) * 1e3 - turned;
+            out.fixed_rows_mut::<3>(3 * i).copy_from(&r);
+        }
+        Some(out)
+    }
+
+    fn pose_residuals(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
+        self.residual_vector(x)
+    }
+
+    /// The residual's Jacobian: the exact model's by forward differences over the base
+    /// parameters (the first-order regressor is off by the errors' second-order effects,
+    /// which the fit must not stall on), the frame's analytically.
+    fn jacobian_at(&self, x: &DVector<f64>) -> Option<DMatrix<f64>> {
+        let body = self.body(x);
+        let (rot, _) = self.frame(x);
+        let d0 = self.displacements(&body)?;
+        let rows = 3 * self.configs.len();
+        let n = self.base.len();
+        let cols: Vec<Option<Vec<Vec3>>> = (0..n)
+            .into_par_iter()
+            .map(|b| {
+                let mut up = body;
+                up[self.base[b]] += FD_STEP;
+                self.configs
+                    .iter()
+                    .zip(&d0)
+                    .map(|(c, d)| {
+                        exact_dp_um(self.design, c, &up)
+                            .ok()
+                            .map(|u| rot * ((u - d) / FD_STEP))
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut j = DMatrix::zeros(rows, x.len());
+        for (b, col) in cols.into_iter().enumerate() {
+            for (i, v) in col?.into_iter().enumerate() {
+                for d in 0..3 {
+                    j[(3 * i + d, b)] = -v[d];
+                }
+            }
+        }
+        if self.register {
+            for (i, (p, d)) in self.nominal.iter().zip(&d0).enumerate() {
+                let q = rot * (p + d * 1e-3);
+                for k in 0..3 {
+                    j[(3 * i + k, n + k)] = -1.0;
+                }
+                // ∂(exp(ω) q)/∂ω = −[q]×, per µrad: µm = 1e-3 mm·µrad.
+                let cross = Matrix3::new(0.0, q.z, -q.y, -q.z, 0.0, q.x, q.y, -q.x, 0.0) * 1e-3;
+                j.view_mut((3 * i, n + 3), (3, 3)).copy_from(&(-cross));
+            }
+        }
+        Some(j)
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, x: &DVector<f64>) {
+        self.x.copy_from(x);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.x.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        // The crate minimises ½‖r‖²; its sign convention is r = model − data. Where the
+        // exact model has no solution (a trial step far too long), a huge residual makes the
+        // step rejected and the trust region shrink, instead of ending the fit.
+        Some(
+            self.residual_vector(&self.x)
+                .map(|r| -r)
+                .unwrap_or_else(|| DVector::from_element(3 * self.configs.len(), 1e12)),
+        )
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        // One Jacobian an iteration (MINPACK evaluates it at accepted points only): the
+        // iteration limit is counted here. Past it the Jacobian is refused, which ends the
+        // minimisation at the last accepted point.
+        self.jacobians.set(self.jacobians.get() + 1);
+        if self.jacobians.get() > MAX_ITERATIONS {
+            return None;
+        }
+        self.jacobian_at(&self.x).map(|j| -j)
+    }
+}
+
+/// The true values of the identified base combinations of a known machine: each base
+/// parameter plus the unidentifiable ones confounded with it (what identification can
+/// recover, to first order).
+pub fn true_identified(cal: &Calibration, truth: &[f64]) -> Vec<f64> {
+    cal.identified
+        .iter()
+        .map(|(k, _, _)| {
+            truth[*k]
+                + cal
+                    .unidentifiable
+                    .iter()
+                    .flat_map(|(u, combo)| combo.iter().map(move |(b, c)| (*u, *b, *c)))
+                    .filter(|(_, b, _)| b == k)
+                    .map(|(u, _, c)| c * truth[u])
+                    .sum::<f64>()
+        })
+        .collect()
+}
+
+/// The true values of the identified base parameters through the exact model: the base
+/// values that, with the unidentifiable parameters at 0, best reproduce the true machine's
+/// noise-free P at the measured poses (Gauss–Newton from [`true_identified`]). They differ
+/// from the first-order combination by the second-order effects of the parameters held at 0
+/// (about (20 µm)² / 2·300 mm ≈ 0.7 nm in P), which weak base directions amplify by the
+/// condition number; this is what a noise-free fit can recover, so it is what `identified`
+/// is compared with.
+pub fn true_identified_exact(
+    design: &Design,
+    cal: &Calibration,
+    m: &[Measurement],
+    truth: &[f64; N_PARAMS],
+) -> Result<Vec<f64>, CalibrationError> {
+    let configs = configurations(design, m)?;
+    let nominal: Vec<Vec3> = configs
+        .iter()
+        .map(|c| c.frame.to_world(&c.local.p))
+        .collect();
+    let target: Vec<Vec3> = configs
+        .iter()
+        .zip(&nominal)
+        .enumerate()
+        .map(|(i, (c, p))| {
+            exact_dp_um(design, c, truth)
+                .map(|d| p + d * 1e-3)
+                .map_err(|e| CalibrationError::Row {
+                    row: i + 1,
+                    message: format!("the exact model: {e}"),
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    let base: Vec<usize> = cal.identified.iter().map(|(k, _, _)| *k).collect();
+    let problem = Problem {
+        design,
+        configs: &configs,
+        nominal: &nominal,
+        target: &target,
+        base: &base,
+        x: DVector::zeros(base.len()),
+        register: false,
+        jacobians: std::cell::Cell::new(0),
+    };
+    let mut x = DVector::from_vec(true_identified(cal, truth));
+    let fail = || CalibrationError::Input("the exact model failed in the projection".into());
+    for _ in 0..20 {
+        let r = problem.residual_vector(&x).ok_or_else(fail)?;
+        let j = problem.jacobian_at(&x).ok_or_else(fail)?;
+        // r = data − model and J = ∂r/∂x: the step solves J δ ≈ −r.
+        let step = j
+            .clone()
+            .svd(true, true)
+            .solve(&r, 1e-14)
+            .map_err(|_| fail())?;
+        x -= &step;
+        if step.norm() <= 1e-12 * x.norm().max(1.0) {
+            break;
+        }
+    }
+    Ok(x.iter().copied().collect())
+}

@@ -1,0 +1,191 @@
+//! The calibration's files (docs/cli.md "Calibration"): the measurements CSV (and its
+//! empty template from `--plan`), and the calibrated machine's TOML.
+
+use super::identify::{Calibration, Register};
+use super::{Measurement, N_PARAMS, param_names};
+use crate::kinematics::Configuration;
+use std::fmt::Write as _;
+
+/// The measurements CSV's header.
+pub const HEADER: &str = "phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm";
+/// The most rows a measurements file may have (memory: the regressor is 1.4 KiB a row).
+pub const MAX_ROWS: usize = 10_000;
+
+/// Parses a measurements CSV: the header, then one row per pose (blank lines skipped).
+/// Errors name the line and the column.
+pub fn parse_csv(text: &str) -> Result<Vec<Measurement>, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err(format!("empty file: expected the header {HEADER}"));
+    };
+    let header = header.trim_start_matches('\u{feff}');
+    let names: Vec<&str> = HEADER.split(',').collect();
+    let got: Vec<&str> = header.split(',').map(str::trim).collect();
+    if got != names {
+        return Err(format!("header '{header}': expected {HEADER}"));
+    }
+    let mut out = Vec::new();
+    for (line, text) in lines {
+        let row = out.len() + 1;
+        if row > MAX_ROWS {
+            return Err(format!("more than {MAX_ROWS} rows (line {line})"));
+        }
+        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        if fields.len() != names.len() {
+            return Err(format!(
+                "line {line} (row {row}): {} fields, expected {}",
+                fields.len(),
+                names.len()
+            ));
+        }
+        let mut v = [0.0; 6];
+        for (k, f) in fields.iter().enumerate() {
+            let x: f64 = f.parse().map_err(|_| {
+                if f.is_empty() {
+                    format!("line {line} (row {row}): {} is empty", names[k])
+                } else {
+                    format!(
+                        "line {line} (row {row}): {} '{f}' is not a number",
+                        names[k]
+                    )
+                }
+            })?;
+            if !x.is_finite() {
+                return Err(format!(
+                    "line {line} (row {row}): {} '{f}' is not a finite number",
+                    names[k]
+                ));
+            }
+            v[k] = x;
+        }
+        out.push(Measurement {
+            motors: [v[0], v[1], v[2]].map(f64::to_radians),
+            p_mm: [v[3], v[4], v[5]],
+        });
+    }
+    if out.len() < 2 {
+        return Err(format!("{} data rows: at least 2 are needed", out.len()));
+    }
+    Ok(out)
+}
+
+/// Measurements as CSV (the motor angles in degrees), full precision.
+pub fn write_csv(m: &[Measurement]) -> String {
+    let mut s = format!("{HEADER}\n");
+    for r in m {
+        let d = r.motors.map(f64::to_degrees);
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            d[0], d[1], d[2], r.p_mm[0], r.p_mm[1], r.p_mm[2]
+        );
+    }
+    s
+}
+
+/// The template of a pose plan: the commanded angles, x, y, z left empty.
+pub fn write_template(poses: &[Configuration]) -> String {
+    let mut s = format!("{HEADER}\n");
+    for c in poses {
+        let d = c.motors().0.map(f64::to_degrees);
+        let _ = writeln!(s, "{:.6},{:.6},{:.6},,,", d[0], d[1], d[2]);
+    }
+    s
+}
+
+/// The calibrated machine as TOML: `[chain1]`…`[chain3]` with the 60 body-fixed primitives
+/// (µm, µrad) and a `[calibration]` table.
+pub fn write_toml(cal: &Calibration) -> String {
+    let names = param_names();
+    let mut s = String::from(
+        "# A calibrated machine (fullcircle calibrate): the 60 body-fixed primitives, µm and\n\
+         # µrad (docs/model.md §10); the unidentifiable ones are 0.\n",
+    );
+    for i in 0..3 {
+        let _ = writeln!(s, "\n[chain{}]", i + 1);
+        for k in 20 * i..20 * i + 20 {
+            let key = names[k].split_once('.').map(|x| x.1).unwrap_or(&names[k]);
+            let _ = writeln!(s, "{key} = {:?}", cal.body[k]);
+        }
+    }
+    let _ = writeln!(s, "\n[calibration]");
+    let _ = writeln!(s, "poses = {}", cal.poses);
+    let _ = writeln!(s, "rank = {}", cal.rank);
+    let _ = writeln!(s, "residual_rms_um = {:?}", cal.residual_rms);
+    let _ = writeln!(s, "residual_max_um = {:?}", cal.residual_max);
+    let _ = writeln!(s, "condition = {:?}", cal.condition);
+    let unid: Vec<String> = cal
+        .unidentifiable
+        .iter()
+        .map(|(k, _)| format!("{:?}", names[*k]))
+        .collect();
+    let _ = writeln!(s, "unidentifiable = [{}]", unid.join(", "));
+    if let Some(r) = &cal.register {
+        let t = r.translation_mm;
+        let w = r.rotation_deg();
+        let _ = writeln!(
+            s,
+            "register_translation_mm = [{:?}, {:?}, {:?}]",
+            t.x, t.y, t.z
+        );
+        let _ = writeln!(
+            s,
+            "register_rotation_deg = [{:?}, {:?}, {:?}]",
+            w.x, w.y, w.z
+        );
+    }
+    s
+}
+
+/// Reads a calibrated machine's TOML: the 60 primitives (a missing key is 0); an unknown
+/// table or key, or a value that is not a finite number, is an error naming it.
+pub fn read_toml(text: &str) -> Result<[f64; N_PARAMS], String> {
+    let value: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        e.message().lines().next().unwrap_or("not TOML").to_string()
+    })?;
+    let names = param_names();
+    let mut body = [0.0; N_PARAMS];
+    for (table, v) in &value {
+        if table == "calibration" {
+            continue;
+        }
+        let Some(i) = ["chain1", "chain2", "chain3"]
+            .iter()
+            .position(|c| c == table)
+        else {
+            return Err(format!(
+                "unknown table [{table}] (expected [chain1], [chain2], [chain3], [calibration])"
+            ));
+        };
+        let Some(t) = v.as_table() else {
+            return Err(format!("{table}: expected a table"));
+        };
+        for (key, x) in t {
+            let full = format!("{table}.{key}");
+            let Some(k) = names.iter().position(|n| *n == full) else {
+                return Err(format!("unknown key {full}"));
+            };
+            debug_assert!(k / 20 == i);
+            let x = x
+                .as_float()
+                .or_else(|| x.as_integer().map(|v| v as f64))
+                .ok_or_else(|| format!("{full}: expected a number"))?;
+            if !x.is_finite() {
+                return Err(format!("{full}: not a finite number"));
+            }
+            body[k] = x;
+        }
+    }
+    Ok(body)
+}
+
+/// The registered frame as JSON-friendly parts: translation (mm) and rotation vector (°).
+pub fn register_parts(r: &Register) -> ([f64; 3], [f64; 3]) {
+    let t = r.translation_mm;
+    let w = r.rotation_deg();
+    ([t.x, t.y, t.z], [w.x, w.y, w.z])
+}

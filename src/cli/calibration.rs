@@ -1,0 +1,368 @@
+//! `calibrate` (measurements, `--simulate`, `--plan`) and the compensated `ik` / `exact`
+//! (`--calibration FILE`): docs/cli.md "Calibration".
+
+use super::table::Table;
+use super::{Report, config_report, pose_config};
+use anyhow::{Result, anyhow, bail};
+use fullcircle::analysis::workspace::GridSize;
+use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
+use fullcircle::design::Design;
+use fullcircle::kinematics::{self, Configuration, Pose};
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// What `calibrate` was asked.
+pub struct CalibrateArgs<'a> {
+    pub measurements: Option<&'a Path>,
+    pub register: bool,
+    pub simulate: bool,
+    pub seed: u64,
+    pub poses: Option<u64>,
+    pub noise: Option<f64>,
+    pub plan: Option<u64>,
+    pub grid: Option<&'a str>,
+    pub out: Option<&'a Path>,
+}
+
+/// Grid of the before/after comparison and its azimuths (INTERFACE.md).
+const BEFORE_AFTER_GRID: GridSize = GridSize { nr: 71, nz: 41 };
+const BEFORE_AFTER_AZIMUTHS: usize = 8;
+/// Default grid of the plan's candidates.
+pub const PLAN_GRID: &str = "36x21";
+
+/// Reads a measurements CSV, errors naming the file and the row.
+pub fn read_measurements(path: &Path) -> Result<Vec<Measurement>> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
+    io::parse_csv(&text).map_err(|e| anyhow!("--measurements {}: {e}", path.display()))
+}
+
+/// Reads a calibrated machine (the TOML of `calibrate --out`).
+pub fn read_calibration(path: &Path) -> Result<[f64; N_PARAMS]> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("--calibration {}: {e}", path.display()))?;
+    io::read_toml(&text).map_err(|e| anyhow!("--calibration {}: {e}", path.display()))
+}
+
+/// `calibrate`.
+pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
+    let modes = [
+        args.measurements.is_some(),
+        args.simulate,
+        args.plan.is_some(),
+    ];
+    if modes.iter().filter(|m| **m).count() != 1 {
+        bail!("calibrate takes exactly one of --measurements FILE, --simulate, --plan N");
+    }
+    if !args.simulate && (args.poses.is_some() || args.noise.is_some()) {
+        bail!("--poses and --noise go with --simulate");
+    }
+    if args.plan.is_none() && args.grid.is_some() {
+        bail!("--grid goes with --plan");
+    }
+    if args.register && args.measurements.is_none() {
+        bail!("--register goes with --measurements (the measuring frame of real data)");
+    }
+    if let Some(n) = args.plan {
+        return plan_cmd(
+            design,
+            n,
+            args.grid.unwrap_or(PLAN_GRID),
+            args.seed,
+            args.out,
+        );
+    }
+    if args.simulate {
+        return simulate(design, &args);
+    }
+    let path = args.measurements.expect("one mode");
+    let m = read_measurements(path)?;
+    let cal = calibration::calibrate_with(
+        design,
+        &m,
+        Options {
+            register: args.register,
+        },
+    )
+    .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
+    write_out(args.out, &cal)?;
+    Ok(calibration_report(&cal, json!({})))
+}
+
+fn write_out(out: Option<&Path>, cal: &Calibration) -> Result<()> {
+    if let Some(out) = out {
+        fullcircle::files::write_atomic(out, io::write_toml(cal).as_bytes())
+            .map_err(|e| anyhow!("--out {}: {e}", out.display()))?;
+    }
+    Ok(())
+}
+
+/// `n` poses over the task section for `--simulate --poses n`: 10 × 6 for 60 (the
+/// contract's default), else an `nr × nz` grid with `nr·nz ≥ n` sampled evenly; pose `k` at
+/// θ0 = k·360°/n.
+fn simulated_poses(design: &Design, n: usize) -> Vec<Configuration> {
+    if n == 60 {
+        return calibration::default_poses(design, 10, 6);
+    }
+    let nz = ((n as f64 * 0.6).sqrt().round() as usize).max(2);
+    let nr = n.div_ceil(nz).max(2);
+    let t = &design.task;
+    (0..n)
+        .filter_map(|k| {
+            let node = k * (nr * nz) / n;
+            let (i, j) = (node / nz, node % nz);
+            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1) as f64;
+            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1) as f64;
+            kinematics::inverse(
+                design,
+                Pose {
+                    theta0: std::f64::consts::TAU * k as f64 / n as f64,
+                    rho,
+                    z,
+                },
+            )
+            .ok()
+        })
+        .collect()
+}
+
+fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
+    let n = args.poses.unwrap_or(60);
+    if !(2..=io::MAX_ROWS as u64).contains(&n) {
+        bail!("--poses {n}: between 2 and {}", io::MAX_ROWS);
+    }
+    let noise = args.noise.unwrap_or(0.0);
+    if !(noise.is_finite() && (0.0..=1e4).contains(&noise)) {
+        bail!("--noise {noise}: must be a number in [0, 10000] µm");
+    }
+    let truth = calibration::random_body(args.seed, 20.0);
+    let poses = simulated_poses(design, n as usize);
+    if poses.len() < 2 {
+        bail!("--poses {n}: fewer than 2 poses of the task section are reachable");
+    }
+    let m = calibration::measure(design, &poses, &truth, noise, args.seed)
+        .map_err(|e| anyhow!("--simulate: the exact model: {e}"))?;
+    let cal = calibration::calibrate(design, &m).map_err(|e| anyhow!("--simulate: {e}"))?;
+    let projected = calibration::identify::true_identified_exact(design, &cal, &m, &truth)
+        .map_err(|e| anyhow!("--simulate: {e}"))?;
+    let linear = calibration::true_identified(&cal, &truth);
+    let ba = calibration::before_after(
+        design,
+        &truth,
+        &cal.body,
+        BEFORE_AFTER_GRID,
+        BEFORE_AFTER_AZIMUTHS,
+    );
+    write_out(args.out, &cal)?;
+    let names = calibration::param_names();
+    let extra = json!({
+        "seed": args.seed,
+        "noise_um": noise,
+        "true": names.iter().zip(truth).map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(),
+        "true_identified": cal.identified.iter().zip(&projected).map(|((k, _, _), v)| json!({"name": names[*k], "value": v})).collect::<Vec<_>>(),
+        "true_identified_linear": cal.identified.iter().zip(&linear).map(|((k, _, _), v)| json!({"name": names[*k], "value": v})).collect::<Vec<_>>(),
+        "before": {"rms_um": ba.before.rms_um, "max_um": ba.before.max_um},
+        "after": {"rms_um": ba.after.rms_um, "max_um": ba.after.max_um},
+        "before_after_poses": ba.poses,
+    });
+    let mut r = calibration_report(&cal, extra);
+    r.text.push_str(&format!(
+        "\nsimulated machine (seed {}, noise {noise} µm), over 71x41 × 8 azimuths ({} poses):\n  \
+         nominal IK     rms {:.3} µm   max {:.3} µm\n  compensated IK rms {:.3} µm   max {:.3} µm\n",
+        args.seed, ba.poses, ba.before.rms_um, ba.before.max_um, ba.after.rms_um, ba.after.max_um
+    ));
+    Ok(r)
+}
+
+/// The calibrate JSON of INTERFACE.md and its table; `extra`'s keys are added.
+pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
+    let names = calibration::param_names();
+    let mut json = calibration_json(cal);
+    if let (Some(o), Value::Object(e)) = (json.as_object_mut(), extra) {
+        o.extend(e);
+    }
+    let mut text = format!(
+        "{} poses, {} parameters: rank {} (condition {:.3e}), {} Levenberg–Marquardt iterations\n\
+         o1 {:.4e}   o2 {:.4e}   o3 {:.4e}   o4 {:.4e}\n\
+         residual rms {:.4} µm   max {:.4} µm (before: rms {:.4} µm)\n\n",
+        cal.poses,
+        N_PARAMS,
+        cal.rank,
+        cal.condition,
+        cal.iterations,
+        cal.o[0],
+        cal.o[1],
+        cal.o[2],
+        cal.o[3],
+        cal.residual_rms,
+        cal.residual_max,
+        rms(&cal.residuals_before),
+    );
+    let mut t = Table::new(&["identified", "value", "std"]);
+    for (k, v, s) in &cal.identified {
+        t.row(vec![
+            names[*k].clone(),
+            format!("{v:.4}"),
+            format!("{s:.3e}"),
+        ]);
+    }
+    text.push_str(&t.render());
+    text.push_str("\nunidentifiable (confounded with):\n");
+    for (k, combo) in &cal.unidentifiable {
+        text.push_str(&format!("  {:16} {}\n", names[*k], combination(combo)));
+    }
+    if let Some(r) = &cal.register {
+        let (t, w) = io::register_parts(r);
+        text.push_str(&format!(
+            "\nmeasuring frame: translation [{:.6}, {:.6}, {:.6}] mm, rotation [{:.6}, {:.6}, {:.6}]°\n",
+            t[0], t[1], t[2], w[0], w[1], w[2]
+        ));
+    }
+    Report { json, text }
+}
+
+fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
+/// "0.5 chain1.db_x − 1.2 chain2.uB_z", or why there is no combination.
+pub fn combination(combo: &[(usize, f64)]) -> String {
+    let names = calibration::param_names();
+    if combo.is_empty() {
+        return "— (no first-order effect on P)".into();
+    }
+    combo
+        .iter()
+        .enumerate()
+        .map(|(i, (b, c))| {
+            let sign = if *c < 0.0 {
+                "− "
+            } else if i > 0 {
+                "+ "
+            } else {
+                ""
+            };
+            format!("{sign}{:.4} {}", c.abs(), names[*b])
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The contract's JSON of a calibration.
+pub fn calibration_json(cal: &Calibration) -> Value {
+    let names = calibration::param_names();
+    let mut j = json!({
+        "poses": cal.poses,
+        "parameters": N_PARAMS,
+        "rank": cal.rank,
+        "identified": cal.identified.iter().map(|(k, v, s)| json!({"name": names[*k], "value": v, "std": s})).collect::<Vec<_>>(),
+        "unidentifiable": cal.unidentifiable.iter().map(|(k, _)| names[*k].clone()).collect::<Vec<_>>(),
+        "confounded": cal.unidentifiable.iter().map(|(k, combo)| json!({
+            "name": names[*k],
+            "with": combo.iter().map(|(b, c)| json!({"name": names[*b], "coefficient": c})).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "observability": {"o1": cal.o[0], "o2": cal.o[1], "o3": cal.o[2], "o4": cal.o[3]},
+        "condition": cal.condition,
+        "residual_um": {"rms": cal.residual_rms, "max": cal.residual_max},
+        "residual_before_um": {"rms": rms(&cal.residuals_before), "max": cal.residuals_before.iter().cloned().fold(0.0, f64::max)},
+        "iterations": cal.iterations,
+    });
+    if let Some(r) = &cal.register {
+        let (t, w) = io::register_parts(r);
+        j["register"] = json!({"translation_mm": t, "rotation_deg": w});
+    }
+    j
+}
+
+fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) -> Result<Report> {
+    let size = GridSize::parse(grid)?;
+    if !(2..=io::MAX_ROWS as u64).contains(&n) {
+        bail!("--plan {n}: between 2 and {} poses", io::MAX_ROWS);
+    }
+    let p = plan::plan(design, size, n as usize, seed).map_err(|e| anyhow!("--plan: {e}"))?;
+    if let Some(out) = out {
+        fullcircle::files::write_atomic(out, io::write_template(&p.poses).as_bytes())
+            .map_err(|e| anyhow!("--out {}: {e}", out.display()))?;
+    }
+    let json = json!({
+        "poses": p.poses.len(),
+        "o1": p.o1,
+        "o1_random": p.o1_random,
+        "candidates": p.candidates,
+        "grid": grid,
+        "azimuths": plan::AZIMUTHS,
+        "angles_deg": p.poses.iter().map(|c| c.motors().0.map(f64::to_degrees)).collect::<Vec<_>>(),
+    });
+    let text = format!(
+        "{} poses chosen from {} candidates ({grid} × {} azimuths), greedy D-optimal:\n  \
+         o1 {:.4e}   ({} random poses: {:.4e}, ×{:.3})\n{}",
+        p.poses.len(),
+        p.candidates,
+        plan::AZIMUTHS,
+        p.o1,
+        p.poses.len(),
+        p.o1_random,
+        p.o1 / p.o1_random,
+        match out {
+            Some(o) => format!("template written to {}\n", o.display()),
+            None => String::new(),
+        }
+    );
+    Ok(Report { json, text })
+}
+
+/// `ik --pose … --calibration FILE`: the compensated motor angles.
+pub fn ik(design: &Design, pose: &str, file: &Path) -> Result<Report> {
+    let body = read_calibration(file)?;
+    let nominal = pose_config(design, pose)?;
+    let p = nominal.frame.to_world(&nominal.local.p);
+    let phi = calibration::compensated_ik(design, &body, [p.x, p.y, p.z])
+        .map_err(|e| anyhow!("--pose {pose}: compensation: {e}"))?;
+    let config = kinematics::forward(design, phi).map_err(|e| anyhow!("--pose {pose}: {e}"))?;
+    let mut r = config_report(design, &config);
+    let nominal_deg = nominal.motors().0.map(f64::to_degrees);
+    let comp_deg = phi.0.map(f64::to_degrees);
+    let delta: Vec<f64> = (0..3)
+        .map(|k| (comp_deg[k] - nominal_deg[k]) * 3600.0)
+        .collect();
+    // The calibrated machine's P at the compensated and at the nominal angles.
+    let at = |c: &Configuration| calibration::exact_p(design, c, &body).map(|v| [v.x, v.y, v.z]);
+    let p_comp = at(&config).map_err(|e| anyhow!("--calibration: the exact model: {e}"))?;
+    let p_nom = at(&nominal).map_err(|e| anyhow!("--calibration: the exact model: {e}"))?;
+    // The pose keys describe the target; the motor angles are the compensated ones.
+    r.json["x_mm"] = json!(p.x);
+    r.json["y_mm"] = json!(p.y);
+    r.json["z_mm"] = json!(p.z);
+    r.json["calibration"] = json!(file.display().to_string());
+    r.json["phi_deg"] = json!(comp_deg);
+    r.json["nominal_phi_deg"] = json!(nominal_deg);
+    r.json["correction_arcsec"] = json!(delta);
+    r.json["calibrated_p_mm"] = json!(p_comp);
+    r.json["nominal_command_p_mm"] = json!(p_nom);
+    r.text = format!(
+        "compensated through {} (the calibrated machine puts P at the target):\n{}\n\
+         correction Δφ = [{:.3}, {:.3}, {:.3}] arcsec; the nominal angles would put P at \
+         [{:.4}, {:.4}, {:.4}] mm\n",
+        file.display(),
+        r.text,
+        delta[0],
+        delta[1],
+        delta[2],
+        p_nom[0],
+        p_nom[1],
+        p_nom[2]
+    );
+    Ok(r)
+}
+
+/// `exact --pose … --calibration FILE`: the calibrated machine's errors at the pose (the
+/// body-fixed primitives turned into the pose's local frame).
+pub fn local_errors(
+    config: &Configuration,
+    file: &Path,
+) -> Result<fullcircle::error_model::PrimitiveErrors> {
+    Ok(calibration::local_primitives(
+        &read_calibration(file)?,
+        config,
+    ))
+}
