@@ -31,6 +31,12 @@ pub enum DialogPurpose {
     Compare,
     /// The review report (HTML).
     ExportReport,
+    /// The measurements CSV of a calibration.
+    Measurements,
+    /// Where the calibrated machine (TOML) goes.
+    SaveCalibration,
+    /// A calibrated machine (TOML) to command through.
+    LoadCalibration,
 }
 
 /// What waits for the answer to "save the unsaved changes?".
@@ -149,6 +155,23 @@ impl FullCircleApp {
             }
             Some(super::document::ReviewRequest::ReportDialog) => {
                 self.open_dialog(DialogPurpose::ExportReport);
+            }
+            Some(super::document::ReviewRequest::MeasurementsFile) => {
+                let path = PathBuf::from(&self.state.calib.path);
+                self.state.load_measurements(&path);
+            }
+            Some(super::document::ReviewRequest::MeasurementsDialog) => {
+                self.open_dialog(DialogPurpose::Measurements);
+            }
+            Some(super::document::ReviewRequest::CalibrationSave) => {
+                let path = PathBuf::from(&self.state.calib.save_path);
+                self.state.save_calibration(&path);
+            }
+            Some(super::document::ReviewRequest::CalibrationSaveDialog) => {
+                self.open_dialog(DialogPurpose::SaveCalibration);
+            }
+            Some(super::document::ReviewRequest::CalibrationLoadDialog) => {
+                self.open_dialog(DialogPurpose::LoadCalibration);
             }
             None => {}
         }
@@ -344,7 +367,10 @@ impl FullCircleApp {
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
         let mut d = match purpose {
-            DialogPurpose::Open | DialogPurpose::Compare => {
+            DialogPurpose::Open
+            | DialogPurpose::Compare
+            | DialogPurpose::Measurements
+            | DialogPurpose::LoadCalibration => {
                 egui_file::FileDialog::open_file().initial_path(folder)
             }
             _ => {
@@ -354,6 +380,7 @@ impl FullCircleApp {
                     DialogPurpose::ExportIndices => "fullcircle-indices.csv",
                     DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
                     DialogPurpose::ExportReport => "review.html",
+                    DialogPurpose::SaveCalibration => "calibration.toml",
                     _ => "tolerances.toml",
                 };
                 egui_file::FileDialog::save_file()
@@ -365,6 +392,9 @@ impl FullCircleApp {
             DialogPurpose::Open => "Open a review, design or tolerance set",
             DialogPurpose::SaveAs => "Save the review as",
             DialogPurpose::Compare => "Compare with design B (a design or a review)",
+            DialogPurpose::Measurements => "Measurements of the built machine (CSV)",
+            DialogPurpose::LoadCalibration => "A calibrated machine (calibrate --out TOML)",
+            DialogPurpose::SaveCalibration => "Save the calibrated machine as",
             _ => "Export to",
         });
         d.open();
@@ -427,6 +457,18 @@ impl FullCircleApp {
             DialogPurpose::ExportReport => {
                 self.state.start_report(&path);
                 self.tab = Tab::Export;
+            }
+            DialogPurpose::Measurements => {
+                self.state.load_measurements(&path);
+                self.tab = Tab::Calibration;
+            }
+            DialogPurpose::SaveCalibration => {
+                self.state.calib.save_path = shown;
+                self.state.save_calibration(&path);
+            }
+            DialogPurpose::LoadCalibration => {
+                self.state.load_calibration(&path);
+                self.tab = Tab::Calibration;
             }
         }
     }
@@ -502,7 +544,9 @@ impl FullCircleApp {
         let to_compare = self.tab == Tab::Compare
             && pointer.is_none_or(|p| self.chrome.side_rect.is_none_or(|r| r.contains(p)));
         if let Some(p) = hovered.first() {
-            let what = if to_compare {
+            let what = if super::opening::is_measurements(p) {
+                super::opening::measurements_drop_label(p)
+            } else if to_compare {
                 compare_drop_label(p)
             } else {
                 drop_label(p)
@@ -524,7 +568,11 @@ impl FullCircleApp {
                 .collect()
         });
         for p in dropped {
-            if to_compare {
+            if super::opening::is_measurements(&p) {
+                // A measurements CSV, wherever it is dropped, goes to the Calibration panel.
+                self.state.load_measurements(&p);
+                self.tab = Tab::Calibration;
+            } else if to_compare {
                 // Dropped on the Compare panel: the file is design B.
                 self.compare_with(&p);
             } else {

@@ -25,6 +25,16 @@ pub enum ReviewRequest {
     CompareDialog,
     /// Choose where the review report goes.
     ReportDialog,
+    /// Load the measurements CSV in the Calibration panel's box.
+    MeasurementsFile,
+    /// Choose the measurements CSV in the file dialog.
+    MeasurementsDialog,
+    /// Save the calibrated machine at the Calibration panel's box.
+    CalibrationSave,
+    /// Choose where the calibrated machine goes.
+    CalibrationSaveDialog,
+    /// Choose a calibrated machine (TOML) to load.
+    CalibrationLoadDialog,
 }
 
 /// `path` made absolute against the working directory (as text).

@@ -33,6 +33,8 @@ pub struct Document {
     /// The tolerance set's Cp and per-kind distributions.
     pub cp: Option<f64>,
     pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
+    /// The built machine's measurements (`[calibration]`).
+    pub calibration: Option<crate::review::ReviewCalibration>,
 }
 
 impl Document {
@@ -62,6 +64,8 @@ impl Document {
             "distribution change"
         } else if self.field != next.field {
             "map change"
+        } else if self.calibration != next.calibration {
+            "measurements"
         } else if self.name != next.name {
             "review name"
         } else {
@@ -85,6 +89,7 @@ impl AppState {
             design_file: self.review.design_file.clone(),
             cp: self.review.cp,
             distribution: self.review.distribution,
+            calibration: self.review.calibration.clone(),
         }
     }
 
@@ -110,6 +115,7 @@ impl AppState {
         }
         self.review.design_file = doc.design_file.clone();
         self.review.distribution = doc.distribution;
+        self.review.calibration = doc.calibration.clone();
         if doc.cp != self.review.cp {
             self.set_cp(doc.cp);
         }

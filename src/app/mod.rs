@@ -1,6 +1,7 @@
 //! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
 //! panels on the left, a status bar below.
 
+pub mod calibration;
 pub mod chrome;
 pub mod compare;
 pub mod document;
@@ -32,11 +33,12 @@ pub enum Tab {
     Compare,
     Interference,
     Design,
+    Calibration,
     Export,
 }
 
 impl Tab {
-    const ALL: [Tab; 8] = [
+    const ALL: [Tab; 9] = [
         Tab::Configuration,
         Tab::Tolerances,
         Tab::Allocation,
@@ -44,6 +46,7 @@ impl Tab {
         Tab::Compare,
         Tab::Interference,
         Tab::Design,
+        Tab::Calibration,
         Tab::Export,
     ];
     fn name(&self) -> &'static str {
@@ -55,6 +58,7 @@ impl Tab {
             Tab::Compare => "Compare",
             Tab::Interference => "Interference",
             Tab::Design => "Design",
+            Tab::Calibration => "Calibration",
             Tab::Export => "Export",
         }
     }
@@ -117,6 +121,7 @@ impl FullCircleApp {
             Tab::Compare => panels::compare(ui, &mut self.state),
             Tab::Interference => panels::interference(ui, &mut self.state),
             Tab::Design => panels::design(ui, &mut self.state),
+            Tab::Calibration => panels::calibration(ui, &mut self.state),
             Tab::Export => panels::export(ui, &mut self.state, self.viewport.is_some()),
         });
     }

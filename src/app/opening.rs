@@ -7,6 +7,7 @@ use super::Tab;
 use super::history::History;
 use crate::design::Design;
 use crate::review::{self, FileKind, Review};
+use std::io::Read as _;
 use std::path::Path;
 
 impl FullCircleApp {
@@ -151,4 +152,24 @@ pub fn compare_drop_label(path: &Path) -> String {
         (name, Ok(FileKind::Tolerances)) => format!("'{name}' is a tolerance set, not a design"),
         (name, Err(e)) => format!("'{name}' cannot be opened: {e}"),
     }
+}
+
+/// Whether a file is a measurements CSV (its first line is the calibration header).
+pub fn is_measurements(path: &Path) -> bool {
+    use std::io::BufRead;
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut first = String::new();
+    let _ = std::io::BufReader::new(f).take(4096).read_line(&mut first);
+    first.trim().trim_start_matches('\u{feff}') == crate::calibration::io::HEADER
+}
+
+/// What dropping a measurements CSV will do.
+pub fn measurements_drop_label(path: &Path) -> String {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    format!("drop to calibrate with the measurements '{name}'")
 }

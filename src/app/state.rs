@@ -299,6 +299,9 @@ pub struct AppState {
     /// "Optimise dimensions…": the search on its worker and its settings.
     pub opt: super::optimise::OptWorker,
     pub opt_settings: crate::analysis::design_opt::Settings,
+    /// The Calibration panel: measurements or a simulation, the run on its worker, the
+    /// calibrated machine to command through.
+    pub calib: super::calibration::CalibState,
 }
 
 /// What the error glyphs show.
@@ -373,6 +376,7 @@ impl AppState {
             ring_key: None,
             opt: Default::default(),
             opt_settings: Default::default(),
+            calib: Default::default(),
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -406,6 +410,10 @@ impl AppState {
     /// The ring's field: with a comparison whose ratio is shown and B's analysis in for
     /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
     pub(super) fn refresh_ring(&mut self) {
+        if let FieldKind::Calibration { after } = self.field {
+            self.ring = self.calibration_ring(after);
+            return;
+        }
         if self.field == FieldKind::Yield {
             let key = self.mc_key();
             self.ring = match self.mc.result_for(&key) {
@@ -552,6 +560,7 @@ impl AppState {
             self.refresh_ring();
         }
         self.report.poll();
+        self.poll_calibration();
         // A search's result opens as design B in Compare.
         if let Some(o) = self.opt.poll(self.design_rev) {
             let st = &self.opt_settings;

@@ -116,10 +116,36 @@ pub fn before_after(
     grid: GridSize,
     azimuths: usize,
 ) -> BeforeAfter {
+    before_after_observed(design, truth, calibrated, grid, azimuths, &|_| true)
+        .expect("not cancelled")
+}
+
+/// [`before_after`], telling `observe` the share of nodes done (about every 2 %); `None`
+/// when it returned false (cancelled).
+pub fn before_after_observed(
+    design: &Design,
+    truth: &[f64; N_PARAMS],
+    calibrated: &[f64; N_PARAMS],
+    grid: GridSize,
+    azimuths: usize,
+    observe: &(dyn Fn(f64) -> bool + Sync),
+) -> Option<BeforeAfter> {
     let task = TaskGrid::new(design, grid);
-    let per_node: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..grid.nodes())
+    let nodes = grid.nodes();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let step = (nodes / 50).max(1);
+    let per_node: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..nodes)
         .into_par_iter()
         .map(|k| {
+            use std::sync::atomic::Ordering::Relaxed;
+            if stop.load(Relaxed) {
+                return None;
+            }
+            let n = done.fetch_add(1, Relaxed) + 1;
+            if n % step == 0 && !observe(n as f64 / nodes as f64) {
+                stop.store(true, Relaxed);
+            }
             let (rho, z) = task.point(k);
             let mut before = Vec::with_capacity(azimuths);
             let mut after = Vec::with_capacity(azimuths);
@@ -137,6 +163,9 @@ pub fn before_after(
             Some((before, after))
         })
         .collect();
+    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        return None;
+    }
     let mut all_before = Vec::new();
     let mut all_after = Vec::new();
     let mut nodes_before = Vec::with_capacity(per_node.len());
@@ -155,11 +184,11 @@ pub fn before_after(
             }
         }
     }
-    BeforeAfter {
+    Some(BeforeAfter {
         before: ErrorSummary::of(&all_before),
         after: ErrorSummary::of(&all_after),
         nodes_before,
         nodes_after,
         poses: all_before.len(),
-    }
+    })
 }

@@ -174,6 +174,22 @@ pub struct Calibration {
     pub body: [f64; N_PARAMS],
     /// The measuring frame (with `--register`).
     pub register: Option<Register>,
+    /// The covariance of the identified values (µm², µrad²; in `identified`'s order), the
+    /// noise estimate times `(JᵀJ)⁻¹`: what the prediction of P after calibration is
+    /// uncertain by ([`Calibration::p_sigma`]).
+    pub covariance: DMatrix<f64>,
+}
+
+impl Calibration {
+    /// The standard deviation (µm, the root of the trace of the 3 × 3 covariance) of the
+    /// calibrated machine's P at a configuration, from the identified values' covariance:
+    /// how far the compensated machine may still be off where nothing was measured.
+    pub fn p_sigma(&self, a: &DMatrix<f64>) -> f64 {
+        let n = self.identified.len();
+        let ab = DMatrix::from_fn(3, n, |r, c| a[(r, self.identified[c].0)]);
+        let cov = &ab * self.covariance.view((0, 0), (n, n)) * ab.transpose();
+        cov.trace().max(0.0).sqrt()
+    }
 }
 
 /// The configurations of the measured poses (nominal FK of the commanded angles).
@@ -222,6 +238,17 @@ pub fn calibrate_with(
     design: &Design,
     m: &[Measurement],
     options: Options,
+) -> Result<Calibration, CalibrationError> {
+    calibrate_observed(design, m, options, &|_| true)
+}
+
+/// [`calibrate_with`], telling `observe` each iteration's number; when it returns false the
+/// fit stops and [`CalibrationError::Cancelled`] is returned.
+pub fn calibrate_observed(
+    design: &Design,
+    m: &[Measurement],
+    options: Options,
+    observe: &dyn Fn(usize) -> bool,
 ) -> Result<Calibration, CalibrationError> {
     if m.len() < 2 {
         return Err(CalibrationError::Input(format!(
@@ -303,6 +330,7 @@ pub fn calibrate_with(
         x: DVector::zeros(base.len() + n_frame),
         register: options.register,
         jacobians: std::cell::Cell::new(0),
+        observe,
     };
     let residual_before = problem.pose_residuals(&DVector::zeros(base.len() + n_frame));
     let (problem, report) = LevenbergMarquardt::new()
@@ -311,6 +339,9 @@ pub fn calibrate_with(
         .with_gtol(0.0)
         .with_patience(MAX_ITERATIONS.div_ceil(base.len() + n_frame + 1).max(4))
         .minimize(problem);
+    if !(problem.observe)(problem.jacobians.get()) {
+        return Err(CalibrationError::Cancelled);
+    }
     let x = problem.x.clone();
     let res = problem.residual_vector(&x).ok_or_else(|| {
         CalibrationError::Input(format!(
@@ -343,6 +374,7 @@ pub fn calibrate_with(
         .enumerate()
         .map(|(b, k)| (*k, x[b], (sigma2 * cov[(b, b)]).max(0.0).sqrt()))
         .collect();
+    let covariance = cov.view((0, 0), (base.len(), base.len())) * sigma2;
     let per_pose = |r: &DVector<f64>| -> Vec<f64> {
         (0..m.len())
             .map(|i| r.fixed_rows::<3>(3 * i).norm())
@@ -385,6 +417,7 @@ pub fn calibrate_with(
         iterations,
         body,
         register,
+        covariance,
     })
 }
 
@@ -401,6 +434,8 @@ struct Problem<'a> {
     register: bool,
     /// Jacobian evaluations so far (one an iteration; `jacobian` takes `&self`).
     jacobians: std::cell::Cell<usize>,
+    /// Told each iteration; false stops the fit (cancel).
+    observe: &'a dyn Fn(usize) -> bool,
 }
 
 /// Forward-difference step of the exact model's Jacobian, µm or µrad.
@@ -528,7 +563,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         // iteration limit is counted here. Past it the Jacobian is refused, which ends the
         // minimisation at the last accepted point.
         self.jacobians.set(self.jacobians.get() + 1);
-        if self.jacobians.get() > MAX_ITERATIONS {
+        if self.jacobians.get() > MAX_ITERATIONS || !(self.observe)(self.jacobians.get()) {
             return None;
         }
         self.jacobian_at(&self.x).map(|j| -j)
@@ -595,6 +630,7 @@ pub fn true_identified_exact(
         x: DVector::zeros(base.len()),
         register: false,
         jacobians: std::cell::Cell::new(0),
+        observe: &|_| true,
     };
     let mut x = DVector::from_vec(true_identified(cal, truth));
     let fail = || CalibrationError::Input("the exact model failed in the projection".into());

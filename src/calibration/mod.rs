@@ -16,7 +16,9 @@ pub mod io;
 pub mod plan;
 
 pub use compensate::{BeforeAfter, before_after, compensated_ik};
-pub use identify::{Calibration, Options, Register, calibrate, calibrate_with, true_identified};
+pub use identify::{
+    Calibration, Options, Register, calibrate, calibrate_observed, calibrate_with, true_identified,
+};
 
 use crate::design::Design;
 use crate::error_model::ErrorMaps;
@@ -194,6 +196,8 @@ pub enum CalibrationError {
     Input(String),
     #[error("row {row}: {message}")]
     Row { row: usize, message: String },
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Synthetic measurements of a machine with body errors `truth` at the poses of `configs`
@@ -249,6 +253,59 @@ pub fn default_poses(design: &Design, nr: usize, nz: usize) -> Vec<Configuration
             .ok()
         })
         .collect()
+}
+
+/// `n` poses over the task section for `--simulate --poses n`: 10 × 6 for 60 (the
+/// contract's default), else an `nr × nz` grid with `nr·nz ≥ n` sampled evenly; pose `k` at
+/// θ0 = k·360°/n.
+pub fn simulated_poses(design: &Design, n: usize) -> Vec<Configuration> {
+    if n == 60 {
+        return default_poses(design, 10, 6);
+    }
+    let nz = ((n as f64 * 0.6).sqrt().round() as usize).max(2);
+    let nr = n.div_ceil(nz).max(2);
+    let t = &design.task;
+    (0..n)
+        .filter_map(|k| {
+            let node = k * (nr * nz) / n;
+            let (i, j) = (node / nz, node % nz);
+            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1) as f64;
+            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1) as f64;
+            kinematics::inverse(
+                design,
+                Pose {
+                    theta0: std::f64::consts::TAU * k as f64 / n as f64,
+                    rho,
+                    z,
+                },
+            )
+            .ok()
+        })
+        .collect()
+}
+
+/// An unidentifiable parameter's combination as text: "0.5 chain1.db_x − 1.2 chain2.uB_z",
+/// or why there is none (a zero column, or one confounded with the measuring frame only).
+pub fn combination(combo: &[(usize, f64)]) -> String {
+    let names = param_names();
+    if combo.is_empty() {
+        return "— (no first-order effect on P)".into();
+    }
+    combo
+        .iter()
+        .enumerate()
+        .map(|(i, (b, c))| {
+            let sign = if *c < 0.0 {
+                "− "
+            } else if i > 0 {
+                "+ "
+            } else {
+                ""
+            };
+            format!("{sign}{:.4} {}", c.abs(), names[*b])
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// A random body-error set, each primitive uniform in ±`amplitude` (µm / µrad), seeded.

@@ -7,7 +7,7 @@ use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
 use fullcircle::design::Design;
-use fullcircle::kinematics::{self, Configuration, Pose};
+use fullcircle::kinematics::{self, Configuration};
 use serde_json::{Value, json};
 use std::path::Path;
 
@@ -90,40 +90,13 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
 }
 
 fn write_out(out: Option<&Path>, cal: &Calibration) -> Result<()> {
+    // Nothing is written after Ctrl+C.
+    super::check_interrupted()?;
     if let Some(out) = out {
         fullcircle::files::write_atomic(out, io::write_toml(cal).as_bytes())
             .map_err(|e| anyhow!("--out {}: {e}", out.display()))?;
     }
     Ok(())
-}
-
-/// `n` poses over the task section for `--simulate --poses n`: 10 × 6 for 60 (the
-/// contract's default), else an `nr × nz` grid with `nr·nz ≥ n` sampled evenly; pose `k` at
-/// θ0 = k·360°/n.
-fn simulated_poses(design: &Design, n: usize) -> Vec<Configuration> {
-    if n == 60 {
-        return calibration::default_poses(design, 10, 6);
-    }
-    let nz = ((n as f64 * 0.6).sqrt().round() as usize).max(2);
-    let nr = n.div_ceil(nz).max(2);
-    let t = &design.task;
-    (0..n)
-        .filter_map(|k| {
-            let node = k * (nr * nz) / n;
-            let (i, j) = (node / nz, node % nz);
-            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1) as f64;
-            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1) as f64;
-            kinematics::inverse(
-                design,
-                Pose {
-                    theta0: std::f64::consts::TAU * k as f64 / n as f64,
-                    rho,
-                    z,
-                },
-            )
-            .ok()
-        })
-        .collect()
 }
 
 fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
@@ -136,7 +109,7 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         bail!("--noise {noise}: must be a number in [0, 10000] µm");
     }
     let truth = calibration::random_body(args.seed, 20.0);
-    let poses = simulated_poses(design, n as usize);
+    let poses = calibration::simulated_poses(design, n as usize);
     if poses.len() < 2 {
         bail!("--poses {n}: fewer than 2 poses of the task section are reachable");
     }
@@ -209,7 +182,11 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
     text.push_str(&t.render());
     text.push_str("\nunidentifiable (confounded with):\n");
     for (k, combo) in &cal.unidentifiable {
-        text.push_str(&format!("  {:16} {}\n", names[*k], combination(combo)));
+        text.push_str(&format!(
+            "  {:16} {}\n",
+            names[*k],
+            calibration::combination(combo)
+        ));
     }
     if let Some(r) = &cal.register {
         let (t, w) = io::register_parts(r);
@@ -223,29 +200,6 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
 
 fn rms(v: &[f64]) -> f64 {
     (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
-}
-
-/// "0.5 chain1.db_x − 1.2 chain2.uB_z", or why there is no combination.
-pub fn combination(combo: &[(usize, f64)]) -> String {
-    let names = calibration::param_names();
-    if combo.is_empty() {
-        return "— (no first-order effect on P)".into();
-    }
-    combo
-        .iter()
-        .enumerate()
-        .map(|(i, (b, c))| {
-            let sign = if *c < 0.0 {
-                "− "
-            } else if i > 0 {
-                "+ "
-            } else {
-                ""
-            };
-            format!("{sign}{:.4} {}", c.abs(), names[*b])
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 /// The contract's JSON of a calibration.
@@ -280,6 +234,7 @@ fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) 
         bail!("--plan {n}: between 2 and {} poses", io::MAX_ROWS);
     }
     let p = plan::plan(design, size, n as usize, seed).map_err(|e| anyhow!("--plan: {e}"))?;
+    super::check_interrupted()?;
     if let Some(out) = out {
         fullcircle::files::write_atomic(out, io::write_template(&p.poses).as_bytes())
             .map_err(|e| anyhow!("--out {}: {e}", out.display()))?;

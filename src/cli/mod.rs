@@ -190,10 +190,11 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
         } => {
             // The review's measurements stand in for --measurements when no mode is given.
-            let from_review = review
-                .as_ref()
-                .and_then(|r| r.calibration.as_ref())
-                .map(|c| c.measurements.clone());
+            let review_cal = review.as_ref().and_then(|r| r.calibration.as_ref());
+            let from_review = review_cal.map(|c| c.measurements.clone());
+            // The review's `register = true` holds for its own measurements.
+            let register =
+                register || (measurements.is_none() && review_cal.is_some_and(|c| c.register));
             let measurements = match (measurements, simulate || plan.is_some()) {
                 (Some(m), _) => Some(m),
                 (None, false) => from_review,

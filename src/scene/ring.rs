@@ -25,6 +25,11 @@ pub enum FieldKind {
     Share(PoseField, usize),
     /// The Monte Carlo yield per node (the app's last run), in %.
     Yield,
+    /// The position error of P (µm, worst over eight azimuths) of the app's last
+    /// calibration (docs/model.md §12): before it (`after: false`, the machine commanded by
+    /// the nominal IK) or after it (the compensated IK: the true machine's error in a
+    /// simulation, else the calibrated prediction's standard deviation).
+    Calibration { after: bool },
 }
 
 /// Why a `--map` value was refused.
@@ -82,6 +87,8 @@ impl FieldKind {
             ),
             // The yield belongs to a run, not to the review: saved as the tilt map.
             Self::Yield => "alpha".into(),
+            // So does a calibration's error map: saved as the position map.
+            Self::Calibration { .. } => "position".into(),
         }
     }
 
@@ -90,7 +97,7 @@ impl FieldKind {
     pub fn ratio(&self) -> Option<Self> {
         match self {
             Self::Pose(f) | Self::Ratio(f) => Some(Self::Ratio(*f)),
-            Self::Source(_) | Self::Share(..) | Self::Yield => None,
+            Self::Source(_) | Self::Share(..) | Self::Yield | Self::Calibration { .. } => None,
         }
     }
 
@@ -128,6 +135,8 @@ impl FieldKind {
                 }
             ),
             Self::Yield => "Monte Carlo yield (|δα| ≤ 3[σ_α], |θ_z| ≤ 3[σ_φ])".into(),
+            Self::Calibration { after: false } => "|ΔP| before calibration (nominal IK)".into(),
+            Self::Calibration { after: true } => "|ΔP| after calibration (compensated IK)".into(),
         }
     }
 
@@ -141,6 +150,7 @@ impl FieldKind {
             }
             Self::Ratio(_) => "×".into(),
             Self::Share(..) | Self::Yield => "%".into(),
+            Self::Calibration { .. } => "µm".into(),
         }
     }
 }
@@ -363,12 +373,10 @@ impl RingField {
             // Without design B a ratio is 1 everywhere A reaches.
             FieldKind::Ratio(f) => Self::ratio(kinds, kinds, f, sigma),
             FieldKind::Share(f, k) => Self::share(kinds, f, k, sigma),
-            // Without a run there is no yield: every node uncoloured.
-            FieldKind::Yield => Self::from_values(
-                FieldKind::Yield,
-                kinds.grid.size,
-                vec![None; kinds.rows.len()],
-            ),
+            // Without a run there is no yield or calibration: every node uncoloured.
+            FieldKind::Yield | FieldKind::Calibration { .. } => {
+                Self::from_values(kind, kinds.grid.size, vec![None; kinds.rows.len()])
+            }
         }
     }
 

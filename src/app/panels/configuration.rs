@@ -106,7 +106,73 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     readout(ui, s);
+    calibrated(ui, s);
     bookmarks(ui, s);
+}
+
+/// With a calibrated machine (the Calibration panel's): the pose shown commanded through
+/// it — the compensated motor angles beside the nominal ones, and where the calibrated
+/// machine puts P with each.
+fn calibrated(ui: &mut egui::Ui, s: &mut AppState) {
+    if s.calib.body().is_none() {
+        return;
+    }
+    ui.separator();
+    ui.checkbox(
+        &mut s.calib.command_through,
+        "command through the calibrated machine",
+    );
+    if !s.calib.command_through {
+        return;
+    }
+    match s.compensation() {
+        Some(Ok(c)) => {
+            let miss = |p: [f64; 3]| {
+                ((p[0] - c.target[0]).powi(2)
+                    + (p[1] - c.target[1]).powi(2)
+                    + (p[2] - c.target[2]).powi(2))
+                .sqrt()
+                    * 1e3
+            };
+            egui::Grid::new("compensation")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.label("");
+                    ui.label(RichText::new("nominal").strong());
+                    ui.label(RichText::new("calibrated").strong());
+                    ui.end_row();
+                    for i in 0..3 {
+                        ui.label(format!("φ{} command", i + 1));
+                        ui.monospace(format!("{:10.5}°", c.nominal_deg[i]));
+                        ui.monospace(format!(
+                            "{:10.5}° ({:+.2} arcsec)",
+                            c.compensated_deg[i],
+                            (c.compensated_deg[i] - c.nominal_deg[i]) * 3600.0
+                        ));
+                        ui.end_row();
+                    }
+                    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                        ui.label(format!("P {axis} (mm)"));
+                        ui.monospace(format!("{:10.5}", c.p_nominal[k]));
+                        ui.monospace(format!("{:10.5}", c.p_compensated[k]));
+                        ui.end_row();
+                    }
+                    ui.label("|P − target|");
+                    ui.monospace(format!("{:.3} µm", miss(c.p_nominal)));
+                    ui.monospace(format!("{:.4} µm", miss(c.p_compensated)));
+                    ui.end_row();
+                });
+            ui.small(
+                "P of the calibrated machine (exact model) at the nominal IK's angles and at the \
+                 compensated ones; send the compensated angles to the motors.",
+            );
+        }
+        Some(Err(e)) => {
+            ui.colored_label(RED, format!("no compensation here: {e}"));
+        }
+        None => {}
+    }
 }
 
 /// The review's named configurations: go to, rename, reorder, delete; add the one shown.

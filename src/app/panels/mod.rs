@@ -3,6 +3,7 @@
 //! is the app state's; a panel keeps none of its own and does no file I/O.
 
 mod allocation;
+mod calibration;
 pub mod compare;
 mod configuration;
 mod design;
@@ -13,6 +14,7 @@ mod tolerance_analysis;
 mod tolerances;
 
 pub use allocation::allocation;
+pub use calibration::calibration;
 pub use compare::compare;
 pub use configuration::configuration;
 pub use design::design;

@@ -1,0 +1,433 @@
+//! The Calibration panel's state and worker (docs/model.md §12): the built machine's
+//! measurements (a CSV, kept in the review's `[calibration]` table) or a simulated
+//! calibration of a random known machine, run on its own thread with progress and cancel
+//! (the fit, then the position error before and after calibration over the ring's nodes
+//! × 8 azimuths); a result for a design that has since changed is dropped. A calibrated
+//! machine — the run's, or one loaded from a `calibrate --out` TOML — can command the
+//! Configuration panel's pose through the compensated IK.
+
+use super::runs::Runs;
+use super::state::AppState;
+use crate::analysis::workspace::{GridSize, TaskGrid};
+use crate::calibration::compensate::{ErrorSummary, before_after_observed};
+use crate::calibration::{self, Calibration, N_PARAMS, Options};
+use crate::design::Design;
+use crate::review::ReviewCalibration;
+use crate::scene::{FieldKind, RingField};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Azimuths of the before/after maps (as `calibrate --simulate`).
+pub const AZIMUTHS: usize = 8;
+
+/// What a run calibrates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CalInput {
+    /// The review's measurements.
+    Measured(ReviewCalibration),
+    /// A random machine (±20 µm / µrad from the seed) measured at `poses` poses with
+    /// Gaussian noise, as `calibrate --simulate`.
+    Simulated {
+        seed: u64,
+        noise_um: f64,
+        poses: usize,
+    },
+}
+
+/// A finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CalRun {
+    pub input: CalInput,
+    pub cal: Calibration,
+    /// The simulated true machine.
+    pub truth: Option<[f64; N_PARAMS]>,
+    /// Per ring node, worst over the azimuths (µm): before and after calibration.
+    pub grid: GridSize,
+    pub nodes_before: Vec<Option<f64>>,
+    pub nodes_after: Vec<Option<f64>>,
+    pub before: ErrorSummary,
+    pub after: ErrorSummary,
+}
+
+/// Where a run is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CalStatus {
+    Idle,
+    Running { stage: &'static str, fraction: f64 },
+    Cancelled,
+    Done,
+    Failed(String),
+}
+
+enum Msg {
+    Progress(&'static str, f64),
+    Done(u64, Box<Result<CalRun, String>>),
+}
+
+/// The panel's state.
+pub struct CalibState {
+    runs: Runs<Msg>,
+    pub status: CalStatus,
+    pub result: Option<CalRun>,
+    /// Results dropped because the design changed while they were computed.
+    pub dropped: usize,
+    /// The measurements file box and the register switch.
+    pub path: String,
+    pub register: bool,
+    /// The simulation's settings.
+    pub seed: u64,
+    pub noise_um: f64,
+    pub poses: usize,
+    /// A calibrated machine read from a TOML (its file), used when there is no run.
+    pub loaded: Option<(String, [f64; N_PARAMS])>,
+    /// The Configuration panel commands through the calibrated machine.
+    pub command_through: bool,
+    /// The save box of the calibrated machine.
+    pub save_path: String,
+    pub message: Option<String>,
+}
+
+impl Default for CalibState {
+    fn default() -> Self {
+        Self {
+            runs: Runs::default(),
+            status: CalStatus::Idle,
+            result: None,
+            dropped: 0,
+            path: "measurements.csv".into(),
+            register: false,
+            seed: 0,
+            noise_um: 0.0,
+            poses: 60,
+            loaded: None,
+            command_through: false,
+            save_path: "calibration.toml".into(),
+            message: None,
+        }
+    }
+}
+
+/// The whole run, on the worker thread.
+fn run(
+    design: &Design,
+    input: CalInput,
+    grid: GridSize,
+    progress: &(dyn Fn(&'static str, f64) -> bool + Sync),
+) -> Result<CalRun, String> {
+    let (m, truth, register) = match &input {
+        CalInput::Measured(c) => (c.rows.clone(), None, c.register),
+        CalInput::Simulated {
+            seed,
+            noise_um,
+            poses,
+        } => {
+            let truth = calibration::random_body(*seed, 20.0);
+            let configs = calibration::simulated_poses(design, *poses);
+            let m = calibration::measure(design, &configs, &truth, *noise_um, *seed)
+                .map_err(|e| format!("the exact model: {e}"))?;
+            (m, Some(truth), false)
+        }
+    };
+    let cal = calibration::calibrate_observed(design, &m, Options { register }, &|it| {
+        progress(
+            "fit",
+            0.3 * it as f64 / calibration::identify::MAX_ITERATIONS as f64,
+        )
+    })
+    .map_err(|e| e.to_string())?;
+    let observe = |f: f64| progress("before and after", 0.3 + 0.7 * f);
+    // Before: the machine (true, else calibrated) commanded by the nominal IK; after: the
+    // true machine by the compensated IK, or without a truth the calibrated prediction's σ.
+    let reference = truth.unwrap_or(cal.body);
+    let ba = before_after_observed(design, &reference, &cal.body, grid, AZIMUTHS, &observe)
+        .ok_or("cancelled")?;
+    let nodes_before: Vec<Option<f64>> = ba
+        .nodes_before
+        .iter()
+        .map(|v| v.is_finite().then_some(*v))
+        .collect();
+    let (nodes_after, after) = if truth.is_some() {
+        let v = ba
+            .nodes_after
+            .iter()
+            .map(|v| v.is_finite().then_some(*v))
+            .collect();
+        (v, ba.after)
+    } else {
+        let task = TaskGrid::new(design, grid);
+        let v: Vec<Option<f64>> = (0..grid.nodes())
+            .into_par_iter()
+            .map(|k| {
+                nodes_before[k]?;
+                let (rho, z) = task.point(k);
+                let c = TaskGrid::configuration(design, rho, z).ok()?;
+                let a0 = calibration::regressor(design, &c)?;
+                Some(
+                    (0..AZIMUTHS)
+                        .map(|a| {
+                            let th = std::f64::consts::TAU * a as f64 / AZIMUTHS as f64;
+                            cal.p_sigma(&calibration::regressor_turned(&a0, th))
+                        })
+                        .fold(0.0, f64::max),
+                )
+            })
+            .collect();
+        let vals: Vec<f64> = v.iter().flatten().copied().collect();
+        let n = vals.len().max(1) as f64;
+        let summary = ErrorSummary {
+            rms_um: (vals.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
+            max_um: vals.iter().cloned().fold(0.0, f64::max),
+        };
+        (v, summary)
+    };
+    Ok(CalRun {
+        input,
+        cal,
+        truth,
+        grid,
+        nodes_before,
+        nodes_after,
+        before: ba.before,
+        after,
+    })
+}
+
+impl CalibState {
+    /// Starts a run for `design` (revision `rev`), cancelling any in progress.
+    pub fn start(
+        &mut self,
+        design: Design,
+        rev: u64,
+        input: CalInput,
+        grid: GridSize,
+        repaint: impl Fn() + Send + Sync + 'static,
+    ) {
+        let (tx, cancel) = self.runs.begin();
+        self.status = CalStatus::Running {
+            stage: "fit",
+            fraction: 0.0,
+        };
+        let tx = std::sync::Mutex::new(tx);
+        let spawned = std::thread::Builder::new()
+            .name("fullcircle-calibrate".into())
+            .spawn(move || {
+                let progress = |stage: &'static str, f: f64| {
+                    if let Ok(tx) = tx.lock() {
+                        tx.send(Msg::Progress(stage, f));
+                    }
+                    repaint();
+                    !cancel.load(std::sync::atomic::Ordering::Relaxed)
+                };
+                let r = run(&design, input, grid, &progress);
+                if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+                    return;
+                }
+                if let Ok(tx) = tx.lock() {
+                    tx.send(Msg::Done(rev, Box::new(r)));
+                }
+                repaint();
+            });
+        if let Err(e) = spawned {
+            self.status = CalStatus::Failed(format!("could not start the worker: {e}"));
+        }
+    }
+
+    /// Cancels the run in progress.
+    pub fn cancel(&mut self) {
+        if self.runs.cancel() && self.running() {
+            self.status = CalStatus::Cancelled;
+        }
+    }
+
+    /// Whether a run is in progress.
+    pub fn running(&self) -> bool {
+        matches!(self.status, CalStatus::Running { .. })
+    }
+
+    /// Drains the messages; whether a result for revision `current` arrived (one for
+    /// another revision is dropped).
+    fn poll(&mut self, current: u64) -> bool {
+        let mut arrived = false;
+        for msg in self.runs.drain() {
+            match msg {
+                Msg::Progress(stage, fraction) if self.running() => {
+                    self.status = CalStatus::Running { stage, fraction };
+                }
+                Msg::Done(rev, r) => {
+                    self.runs.finished();
+                    match *r {
+                        Ok(run) if rev == current => {
+                            self.status = CalStatus::Done;
+                            self.result = Some(run);
+                            arrived = true;
+                        }
+                        Ok(_) => {
+                            self.dropped += 1;
+                            self.status = CalStatus::Idle;
+                        }
+                        Err(e) => self.status = CalStatus::Failed(e),
+                    }
+                }
+                _ => {}
+            }
+        }
+        arrived
+    }
+
+    /// The calibrated machine to command through: the run's, else the loaded one.
+    pub fn body(&self) -> Option<&[f64; N_PARAMS]> {
+        self.result
+            .as_ref()
+            .map(|r| &r.cal.body)
+            .or(self.loaded.as_ref().map(|l| &l.1))
+    }
+}
+
+impl AppState {
+    /// Reads a measurements CSV into the review (an undoable edit); a bad file changes
+    /// nothing and the panel names the line.
+    pub fn load_measurements(&mut self, path: &Path) -> bool {
+        match ReviewCalibration::read(path, self.calib.register) {
+            Ok(c) => {
+                self.calib.message = Some(format!(
+                    "{} measured poses from {}",
+                    c.rows.len(),
+                    path.display()
+                ));
+                self.calib.path = path.display().to_string();
+                self.review.calibration = Some(c);
+                true
+            }
+            Err(e) => {
+                self.calib.message = Some(e);
+                false
+            }
+        }
+    }
+
+    /// Starts calibrating the review's measurements, or a simulation.
+    pub fn start_calibration(&mut self, simulate: bool) {
+        let input = if simulate {
+            CalInput::Simulated {
+                seed: self.calib.seed,
+                noise_um: self.calib.noise_um.clamp(0.0, 1e4),
+                poses: self.calib.poses.clamp(2, calibration::io::MAX_ROWS),
+            }
+        } else {
+            match &self.review.calibration {
+                Some(c) => {
+                    let mut c = c.clone();
+                    c.register = self.calib.register;
+                    CalInput::Measured(c)
+                }
+                None => {
+                    self.calib.message = Some("load measurements first".into());
+                    return;
+                }
+            }
+        };
+        let notify = self.recompute_notify();
+        self.calib.start(
+            self.design.clone(),
+            self.design_rev,
+            input,
+            self.analysis.ring_kinds.grid.size,
+            move || {
+                if let Some(n) = &notify {
+                    n();
+                }
+            },
+        );
+    }
+
+    /// Applies a finished run: the before/after maps follow it.
+    pub(super) fn poll_calibration(&mut self) {
+        if self.calib.poll(self.design_rev) && matches!(self.field, FieldKind::Calibration { .. }) {
+            self.refresh_ring();
+        }
+    }
+
+    /// The ring's before/after field of the last run (uncoloured without one, or on
+    /// another grid).
+    pub(super) fn calibration_ring(&self, after: bool) -> RingField {
+        let kind = FieldKind::Calibration { after };
+        match &self.calib.result {
+            Some(r) if r.grid == self.analysis.ring_kinds.grid.size => RingField::from_values(
+                kind,
+                r.grid,
+                if after {
+                    r.nodes_after.clone()
+                } else {
+                    r.nodes_before.clone()
+                },
+            ),
+            _ => RingField::compute(&self.design, &self.analysis.ring_kinds, kind, &self.sigma),
+        }
+    }
+
+    /// Writes the run's calibrated machine as TOML (atomically).
+    pub fn save_calibration(&mut self, path: &Path) {
+        let Some(r) = &self.calib.result else {
+            self.calib.message = Some("nothing to save: run a calibration first".into());
+            return;
+        };
+        let text = calibration::io::write_toml(&r.cal);
+        self.calib.message = Some(match crate::files::write_atomic(path, text.as_bytes()) {
+            Ok(()) => format!("saved the calibrated machine to {}", path.display()),
+            Err(e) => format!("{}: {e}", path.display()),
+        });
+    }
+
+    /// Reads a calibrated machine (a `calibrate --out` TOML) to command through.
+    pub fn load_calibration(&mut self, path: &Path) {
+        let read = std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| calibration::io::read_toml(&t));
+        match read {
+            Ok(body) => {
+                self.calib.loaded = Some((path.display().to_string(), body));
+                // The loaded machine is the one to command through now.
+                self.calib.result = None;
+                self.calib.command_through = true;
+                self.calib.message =
+                    Some(format!("loaded the calibrated machine {}", path.display()));
+            }
+            Err(e) => self.calib.message = Some(format!("{}: {e}", path.display())),
+        }
+    }
+
+    /// For the Configuration panel: the compensated motor angles (degrees) for the pose
+    /// shown, and the calibrated machine's P (mm) at the nominal and at the compensated
+    /// angles; `None` without a calibrated machine.
+    pub fn compensation(&self) -> Option<Result<Compensation, String>> {
+        let body = self.calib.body()?;
+        let c = &self.config.config;
+        let target = c.frame.to_world(&c.local.p);
+        Some((|| {
+            let phi =
+                calibration::compensated_ik(&self.design, body, [target.x, target.y, target.z])?;
+            let cc = crate::kinematics::forward(&self.design, phi).map_err(|e| e.to_string())?;
+            let at = |c: &crate::kinematics::Configuration| {
+                calibration::exact_p(&self.design, c, body).map_err(|e| e.to_string())
+            };
+            Ok(Compensation {
+                target: [target.x, target.y, target.z],
+                nominal_deg: c.motors().0.map(f64::to_degrees),
+                compensated_deg: phi.0.map(f64::to_degrees),
+                p_nominal: at(c)?.into(),
+                p_compensated: at(&cc)?.into(),
+            })
+        })())
+    }
+}
+
+/// What commanding through a calibrated machine does at the pose shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compensation {
+    pub target: [f64; 3],
+    pub nominal_deg: [f64; 3],
+    pub compensated_deg: [f64; 3],
+    /// The calibrated machine's P at the nominal angles and at the compensated ones.
+    pub p_nominal: [f64; 3],
+    pub p_compensated: [f64; 3],
+}

@@ -1,0 +1,326 @@
+//! The Calibration panel (docs/model.md §12): the built machine's measurements (file box,
+//! browse, drop a CSV on the window) or a simulated calibration of a random known machine;
+//! the run on its worker with progress and cancel; rank, the unidentifiable parameters and
+//! what each is confounded with, o1–o4, the residuals before and after as histograms, the
+//! before/after maps on the ring; saving and loading the calibrated machine. Files are
+//! opened by the editor (a request), not here.
+
+use super::super::calibration::{CalInput, CalStatus};
+use super::super::document::ReviewRequest;
+use super::super::state::AppState;
+use super::{AMBER, GREEN, RED};
+use crate::calibration::{N_PARAMS, param_names};
+use crate::scene::FieldKind;
+use egui::RichText;
+use egui_plot::{Bar, BarChart, Plot};
+
+/// Bins of the residual histograms.
+const BINS: usize = 16;
+
+/// The Calibration panel.
+pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
+    ui.label(RichText::new("Measurements of the built machine").strong());
+    ui.horizontal(|ui| {
+        let label = ui.label("CSV");
+        ui.text_edit_singleline(&mut s.calib.path)
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        if ui.button("load").clicked() {
+            s.review.request = Some(ReviewRequest::MeasurementsFile);
+        }
+        if ui.button("browse…").clicked() {
+            s.review.request = Some(ReviewRequest::MeasurementsDialog);
+        }
+        ui.checkbox(&mut s.calib.register, "register the measuring frame");
+    });
+    match &s.review.calibration {
+        Some(c) => {
+            ui.small(format!(
+                "{} poses from {} (saved in the review's [calibration])",
+                c.rows.len(),
+                c.measurements.display()
+            ));
+        }
+        None => {
+            ui.small(
+                "No measurements: load a CSV (phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm), drop \
+                 one on the window, or simulate a calibration below.",
+            );
+        }
+    }
+    let idle = !s.calib.running();
+    ui.add_enabled_ui(idle && s.review.calibration.is_some(), |ui| {
+        if ui.button("calibrate the measurements").clicked() {
+            s.start_calibration(false);
+        }
+    });
+    ui.separator();
+    ui.label(RichText::new("Before building: a simulated calibration").strong());
+    ui.horizontal(|ui| {
+        let l = ui.label("poses");
+        ui.add(egui::DragValue::new(&mut s.calib.poses).range(2..=10_000))
+            .labelled_by(l.id);
+        let l = ui.label("noise (µm)");
+        ui.add(
+            egui::DragValue::new(&mut s.calib.noise_um)
+                .range(0.0..=100.0)
+                .speed(0.01),
+        )
+        .labelled_by(l.id);
+        let l = ui.label("seed");
+        ui.add(egui::DragValue::new(&mut s.calib.seed))
+            .labelled_by(l.id);
+    });
+    ui.add_enabled_ui(idle, |ui| {
+        if ui
+            .button("simulate a calibration")
+            .on_hover_text(
+                "a random machine (±20 µm / µrad) measured at a ρ × z grid of poses, calibrated, \
+                 and commanded through the calibration",
+            )
+            .clicked()
+        {
+            s.start_calibration(true);
+        }
+    });
+    status(ui, s);
+    if let Some(m) = &s.calib.message {
+        ui.small(m);
+    }
+    if s.calib.dropped > 0 {
+        ui.small(format!(
+            "{} result(s) dropped: the design changed while they were computed",
+            s.calib.dropped
+        ));
+    }
+    result(ui, s);
+    ui.separator();
+    ui.label(RichText::new("The calibrated machine").strong());
+    ui.horizontal(|ui| {
+        let label = ui.label("TOML");
+        ui.text_edit_singleline(&mut s.calib.save_path)
+            .labelled_by(label.id);
+    });
+    ui.horizontal(|ui| {
+        ui.add_enabled_ui(s.calib.result.is_some(), |ui| {
+            if ui.button("save").clicked() {
+                s.review.request = Some(ReviewRequest::CalibrationSave);
+            }
+            if ui.button("save as…").clicked() {
+                s.review.request = Some(ReviewRequest::CalibrationSaveDialog);
+            }
+        });
+        if ui.button("load…").clicked() {
+            s.review.request = Some(ReviewRequest::CalibrationLoadDialog);
+        }
+    });
+    if let Some((file, _)) = &s.calib.loaded
+        && s.calib.result.is_none()
+    {
+        ui.small(format!("loaded {file}"));
+    }
+    ui.add_enabled_ui(s.calib.body().is_some(), |ui| {
+        ui.checkbox(
+            &mut s.calib.command_through,
+            "command the Configuration panel's pose through it",
+        );
+    });
+}
+
+fn status(ui: &mut egui::Ui, s: &mut AppState) {
+    match s.calib.status.clone() {
+        CalStatus::Running { stage, fraction } => {
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::ProgressBar::new(fraction as f32)
+                        .desired_width(220.0)
+                        .text(format!("{stage} {:.0} %", 100.0 * fraction)),
+                );
+                if ui.button("cancel").clicked() {
+                    s.calib.cancel();
+                }
+            });
+        }
+        CalStatus::Cancelled => {
+            ui.colored_label(AMBER, "calibration cancelled");
+        }
+        CalStatus::Failed(e) => {
+            ui.colored_label(RED, format!("calibration failed: {e}"));
+        }
+        CalStatus::Idle | CalStatus::Done => {}
+    }
+}
+
+fn result(ui: &mut egui::Ui, s: &mut AppState) {
+    let Some(r) = s.calib.result.clone() else {
+        return;
+    };
+    let cal = &r.cal;
+    let names = param_names();
+    ui.separator();
+    ui.label(
+        RichText::new(match &r.input {
+            CalInput::Measured(c) => format!("Calibrated from {}", c.measurements.display()),
+            CalInput::Simulated {
+                seed,
+                noise_um,
+                poses,
+            } => format!("Simulated: seed {seed}, {poses} poses, noise {noise_um} µm"),
+        })
+        .strong(),
+    );
+    egui::Grid::new("calibration figures")
+        .num_columns(2)
+        .striped(true)
+        .show(ui, |ui| {
+            let row = |ui: &mut egui::Ui, a: &str, b: String| {
+                ui.label(a);
+                ui.label(b);
+                ui.end_row();
+            };
+            row(
+                ui,
+                "rank",
+                format!(
+                    "{} of {N_PARAMS} ({} unidentifiable)",
+                    cal.rank,
+                    cal.unidentifiable.len()
+                ),
+            );
+            row(ui, "condition", format!("{:.3e}", cal.condition));
+            row(
+                ui,
+                "o1 · o2",
+                format!("{:.4e} · {:.4e}", cal.o[0], cal.o[1]),
+            );
+            row(
+                ui,
+                "o3 · o4",
+                format!("{:.4e} · {:.4e}", cal.o[2], cal.o[3]),
+            );
+            row(
+                ui,
+                "residual (µm)",
+                format!(
+                    "rms {:.4}, max {:.4} (before: rms {:.3})",
+                    cal.residual_rms,
+                    cal.residual_max,
+                    rms(&cal.residuals_before)
+                ),
+            );
+            row(ui, "iterations", cal.iterations.to_string());
+            if let Some(reg) = &cal.register {
+                let t = reg.translation_mm;
+                let w = reg.rotation_deg();
+                row(
+                    ui,
+                    "measuring frame",
+                    format!(
+                        "[{:.4}, {:.4}, {:.4}] mm, [{:.5}, {:.5}, {:.5}]°",
+                        t.x, t.y, t.z, w.x, w.y, w.z
+                    ),
+                );
+            }
+            let what = if r.truth.is_some() {
+                "true machine"
+            } else {
+                "calibrated machine"
+            };
+            row(
+                ui,
+                "|ΔP| nominal IK (µm)",
+                format!(
+                    "rms {:.3}, max {:.3} ({what}, ring × {} azimuths)",
+                    r.before.rms_um,
+                    r.before.max_um,
+                    super::super::calibration::AZIMUTHS
+                ),
+            );
+            row(
+                ui,
+                if r.truth.is_some() {
+                    "|ΔP| compensated (µm)"
+                } else {
+                    "σ(P) compensated (µm)"
+                },
+                format!("rms {:.4}, max {:.4}", r.after.rms_um, r.after.max_um),
+            );
+        });
+    ui.horizontal(|ui| {
+        ui.label("ring:");
+        for (after, text) in [(false, "before"), (true, "after")] {
+            let on = s.field == FieldKind::Calibration { after };
+            if ui.selectable_label(on, text).clicked() {
+                s.set_field(FieldKind::Calibration { after });
+            }
+        }
+    });
+    ui.label("residual per pose (µm)");
+    histogram(
+        ui,
+        "before",
+        &cal.residuals_before,
+        egui::Color32::from_rgb(200, 90, 40),
+    );
+    histogram(ui, "after", &cal.residuals, GREEN);
+    egui::CollapsingHeader::new(format!("identified ({})", cal.identified.len()))
+        .id_salt("identified")
+        .show(ui, |ui| {
+            egui::Grid::new("identified table")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.label(RichText::new("parameter").strong());
+                    ui.label(RichText::new("value").strong());
+                    ui.label(RichText::new("std").strong());
+                    ui.end_row();
+                    for (k, v, sd) in &cal.identified {
+                        ui.label(&names[*k]);
+                        ui.label(format!("{v:.4}"));
+                        ui.label(format!("{sd:.3e}"));
+                        ui.end_row();
+                    }
+                });
+        });
+    egui::CollapsingHeader::new(format!("unidentifiable ({})", cal.unidentifiable.len()))
+        .id_salt("unidentifiable")
+        .default_open(true)
+        .show(ui, |ui| {
+            for (k, combo) in &cal.unidentifiable {
+                ui.label(format!(
+                    "{}  =  {}",
+                    names[*k],
+                    crate::calibration::combination(combo)
+                ));
+            }
+        });
+}
+
+fn rms(v: &[f64]) -> f64 {
+    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+}
+
+/// A histogram of per-pose residuals.
+fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
+    let max = v.iter().cloned().fold(0.0, f64::max).max(1e-12);
+    let width = max / BINS as f64;
+    let mut counts = [0usize; BINS];
+    for x in v {
+        counts[((x / width) as usize).min(BINS - 1)] += 1;
+    }
+    let bars: Vec<Bar> = counts
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Bar::new((i as f64 + 0.5) * width, *c as f64).width(width * 0.9))
+        .collect();
+    Plot::new(format!("residuals {name}"))
+        .height(90.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .x_axis_label(format!("{name} (µm)"))
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new(name.to_string(), bars).color(color));
+        });
+}

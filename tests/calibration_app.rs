@@ -1,0 +1,231 @@
+//! Calibration in the app, driven through egui_kittest: a simulated calibration runs on the
+//! worker with progress and equals the library's; its before/after maps go on the ring; the
+//! Configuration panel commands through the calibrated machine; a measurements CSV dropped
+//! on the window loads, is saved in the review's `[calibration]` and reopens; a run cancels;
+//! a result for a changed design is dropped; the panel's snapshot.
+
+use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
+use fullcircle::app::calibration::CalStatus;
+use fullcircle::app::{FullCircleApp, Tab};
+use fullcircle::calibration::{self, io};
+use fullcircle::design::Design;
+use fullcircle::kinematics;
+use fullcircle::review::Review;
+use fullcircle::scene::FieldKind;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+fn side(tab: Tab, height: f32) -> Harness<'static, FullCircleApp> {
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = tab;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(520.0, height))
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    h
+}
+
+/// Measurements equal to the CSV's precision (the motor angles go through degrees).
+fn same_rows(a: &[calibration::Measurement], b: &[calibration::Measurement]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.p_mm == y.p_mm && (0..3).all(|k| (x.motors[k] - y.motors[k]).abs() < 1e-13)
+        })
+}
+
+fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
+    let t0 = Instant::now();
+    while !what(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "timed out: {:?}",
+            h.state().state.calib.status
+        );
+        std::thread::sleep(Duration::from_millis(5));
+        h.state_mut().state.tick(0.0);
+        h.step();
+    }
+}
+
+#[test]
+fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
+    let mut h = side(Tab::Calibration, 1800.0);
+    h.get_by_label("simulate a calibration").click();
+    h.step();
+    assert!(h.state().state.calib.running());
+    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    h.run();
+    let run = h.state().state.calib.result.clone().unwrap();
+    // The same as the library's calibration of the same simulated machine.
+    let d = Design::default();
+    let truth = calibration::random_body(0, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let cal = calibration::calibrate(&d, &m).unwrap();
+    assert_eq!(run.cal.rank, cal.rank);
+    assert_eq!(run.cal.identified, cal.identified);
+    assert_eq!(run.truth, Some(truth));
+    assert!(h.query_by_label_contains("rank").is_some());
+    assert!(
+        h.query_by_label_contains(&format!("{} of 60", cal.rank))
+            .is_some()
+    );
+    // Before and after on the ring: the nodes are the run's.
+    h.get_by_label("after").click();
+    h.run();
+    let s = &h.state().state;
+    assert_eq!(s.field, FieldKind::Calibration { after: true });
+    let shown: Vec<Option<f64>> = s.ring.values.iter().map(|v| v.map(f64::from)).collect();
+    for (a, b) in shown.iter().zip(&run.nodes_after) {
+        match (a, b) {
+            (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-3)),
+            (None, None) => {}
+            _ => panic!("reach differs"),
+        }
+    }
+    assert!(run.before.rms_um > 10.0 && run.after.max_um < 0.1);
+    // The Configuration panel commands through the calibrated machine: the true machine
+    // at the compensated angles is at the target within 1 µm; at the nominal, far off.
+    h.state_mut().state.calib.command_through = true;
+    h.state_mut().tab = Tab::Configuration;
+    h.run();
+    assert!(
+        h.query_by_label("command through the calibrated machine")
+            .is_some()
+    );
+    let c = h.state().state.compensation().unwrap().unwrap();
+    let phi = kinematics::MotorAngles(c.compensated_deg.map(f64::to_radians));
+    let p = calibration::exact_p(&d, &kinematics::forward(&d, phi).unwrap(), &truth).unwrap();
+    let target = nalgebra::Vector3::from(c.target);
+    assert!((p - target).norm() * 1e3 < 1.0);
+    let phi0 = kinematics::MotorAngles(c.nominal_deg.map(f64::to_radians));
+    let p0 = calibration::exact_p(&d, &kinematics::forward(&d, phi0).unwrap(), &truth).unwrap();
+    assert!((p0 - target).norm() * 1e3 > 10.0);
+    assert!(h.query_by_label_contains("|P − target|").is_some());
+}
+
+#[test]
+fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
+    let mut h = side(Tab::Calibration, 1400.0);
+    h.state_mut().state.calib.poses = 400;
+    h.get_by_label("simulate a calibration").click();
+    h.step();
+    h.get_by_label("cancel").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().state.calib.status, CalStatus::Cancelled);
+    assert!(h.query_by_label("calibration cancelled").is_some());
+    // A run whose design changes under it is dropped.
+    h.state_mut().state.calib.poses = 60;
+    h.get_by_label("simulate a calibration").click();
+    h.step();
+    let mut d = h.state().state.design.clone();
+    d.platform.half_length += 1.0;
+    h.state_mut().state.set_design(d);
+    step_until(&mut h, |a| !a.state.calib.running());
+    assert!(h.state().state.calib.result.is_none());
+    assert_eq!(h.state().state.calib.dropped, 1);
+}
+
+#[derive(Debug)]
+struct Dropped(PathBuf);
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+#[test]
+fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let truth = calibration::random_body(3, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let csv = dir.path().join("measured.csv");
+    std::fs::write(&csv, io::write_csv(&m)).unwrap();
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.state.review.path = dir.path().join("r.toml").display().to_string();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 900.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    for _ in 0..2 {
+        h.input_mut().hovered_files.push(egui::HoveredFile {
+            path: Some(csv.clone()),
+            ..Default::default()
+        });
+        h.step();
+    }
+    assert!(
+        h.query_by_label("drop to calibrate with the measurements 'measured.csv'")
+            .is_some()
+    );
+    h.input_mut().hovered_files.clear();
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(csv.clone())));
+    h.run();
+    assert_eq!(h.state().tab, Tab::Calibration);
+    assert!(same_rows(
+        &h.state().state.review.calibration.as_ref().unwrap().rows,
+        &m
+    ));
+    assert!(h.state().unsaved(), "loading measurements is an edit");
+    h.get_by_label("calibrate the measurements").click();
+    h.step();
+    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    let run = h.state().state.calib.result.clone().unwrap();
+    assert!(run.cal.residual_rms < 0.01);
+    assert!(run.truth.is_none());
+    // Without a truth, "after" is the calibrated prediction's σ: tiny for noise-free data.
+    assert!(run.after.max_um < 0.01, "{:?}", run.after);
+    // Saved in the review as [calibration], relative to the review file; read back.
+    let review = h
+        .state()
+        .state
+        .to_review_at(&dir.path().join("r.toml"), true);
+    let text = review.to_toml_string();
+    assert!(
+        text.contains("[calibration]\nmeasurements = \"measured.csv\""),
+        "{text}"
+    );
+    std::fs::write(dir.path().join("r.toml"), &text).unwrap();
+    let back = Review::read(&dir.path().join("r.toml")).unwrap();
+    assert!(same_rows(&back.calibration.unwrap().rows, &m));
+    // A malformed CSV changes nothing and names the line.
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, format!("{}\n1,2,3,4,5\n", io::HEADER)).unwrap();
+    h.state_mut().state.calib.path = bad.display().to_string();
+    h.get_by_label("load").click();
+    h.run();
+    assert!(
+        h.query_by_label_contains("line 2 (row 1): 5 fields")
+            .is_some()
+    );
+    assert!(same_rows(
+        &h.state().state.review.calibration.as_ref().unwrap().rows,
+        &m
+    ));
+}
+
+#[test]
+fn calibration_panel_snapshot() {
+    let mut h = side(Tab::Calibration, 1500.0);
+    // With noise, so the residual histograms show a distribution, not round-off.
+    h.state_mut().state.calib.noise_um = 0.5;
+    h.get_by_label("simulate a calibration").click();
+    h.step();
+    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    h.run();
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    h.snapshot_options("panel-calibration", &options);
+}
