@@ -275,6 +275,9 @@ pub enum Command {
         /// Write the calibrated machine (TOML), or the plan's template (CSV).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// With --simulate: also write the simulated measurements as a measurements CSV.
+        #[arg(long, value_name = "FILE")]
+        save_measurements: Option<PathBuf>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

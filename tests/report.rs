@@ -421,7 +421,18 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
         "[review]\nname = \"minutes\"\ncp = 1.33\nmap = \"phi\"\n\n[tolerance]\n\
          dld12 = 1.2\ndg12 = 2.4\nc12_r = 4.5\nc12_t = 4.5\ndld3 = 1.2\ndg3 = 9.0\n\
          c3_r = 4.5\nc3_t = 9.0\nc3_z = 3.9\n\n[compare]\ndesign = \"b.toml\"\n\n\
+         [calibration]\nmeasurements = \"m.csv\"\n\n\
          [[configuration]]\nname = \"far\"\npose_mm = [560.0, 120.0, 150.0]\n",
+    )
+    .unwrap();
+    // The built machine's measurements (a simulated machine with 0.3 µm of noise).
+    let d = fullcircle::design::Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 10, 6);
+    let truth = fullcircle::calibration::random_body(5, 20.0);
+    let m = fullcircle::calibration::measure(&d, &poses, &truth, 0.3, 1).unwrap();
+    std::fs::write(
+        dir.path().join("m.csv"),
+        fullcircle::calibration::io::write_csv(&m),
     )
     .unwrap();
     let out = dir.path().join("r.html");
@@ -442,7 +453,7 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
         .count();
     assert_eq!(pngs, 5);
     assert!(text.contains("Configuration 'far'") && text.contains("design B 'variant B'"));
-    assert!(text.contains("r.toml") && text.contains("b.toml"));
+    assert!(text.contains("r.toml") && text.contains("b.toml") && text.contains("m.csv"));
     // Section 6 equals `contributions` and `montecarlo` for the same review.
     let json = |args: &[&str]| -> Value {
         let o = bin().args(args).output().unwrap();
@@ -486,6 +497,23 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
             t[k]
         );
     }
+    // Section 9 equals `calibrate --review` (the review's measurements).
+    let cal = json(&["calibrate", "--review", r, "--json"]);
+    let fig = column(&doc, "calibration-figures", 1);
+    assert_eq!(fig[0], 60.0);
+    assert_eq!(fig[1], cal["rank"].as_f64().unwrap());
+    assert_eq!(fig[2], cal["condition"].as_f64().unwrap());
+    assert_eq!(fig[3], cal["observability"]["o1"].as_f64().unwrap());
+    assert_eq!(fig[8], cal["residual_um"]["rms"].as_f64().unwrap());
+    let ids = column(&doc, "calibration-identified", 1);
+    let values: Vec<f64> = cal["identified"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["value"].as_f64().unwrap())
+        .collect();
+    assert_eq!(ids, values);
+    assert!(text.contains("<h2>9. Calibration of the built machine</h2>"));
     // The allocation table at the review's Cp, as `allocate --review` prints it.
     let a = json(&["allocate", "--review", r, "--grid", GRID, "--json"]);
     let tol_ga = column(&doc, "allocation-table", 3);

@@ -22,6 +22,7 @@ pub struct CalibrateArgs<'a> {
     pub plan: Option<u64>,
     pub grid: Option<&'a str>,
     pub out: Option<&'a Path>,
+    pub save_measurements: Option<&'a Path>,
 }
 
 /// Grid of the before/after comparison and its azimuths (INTERFACE.md).
@@ -59,6 +60,9 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     }
     if args.plan.is_none() && args.grid.is_some() {
         bail!("--grid goes with --plan");
+    }
+    if args.save_measurements.is_some() && !args.simulate {
+        bail!("--save-measurements goes with --simulate");
     }
     if args.register && args.measurements.is_none() {
         bail!("--register goes with --measurements (the measuring frame of real data)");
@@ -127,6 +131,10 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         BEFORE_AFTER_AZIMUTHS,
     );
     write_out(args.out, &cal)?;
+    if let Some(p) = args.save_measurements {
+        fullcircle::files::write_atomic(p, io::write_csv(&m).as_bytes())
+            .map_err(|e| anyhow!("--save-measurements {}: {e}", p.display()))?;
+    }
     let names = calibration::param_names();
     let extra = json!({
         "seed": args.seed,

@@ -239,6 +239,10 @@ pub fn report(
     {
         read(&base.join(path))?;
     }
+    if let Some(c) = &review.calibration {
+        // Resolved against the review's folder when it was read.
+        read(&c.measurements)?;
+    }
     if let Some(cp) = args.cp {
         fullcircle::analysis::allocation::check_cp(cp).map_err(|m| anyhow::anyhow!("--cp: {m}"))?;
         review.sigma = review.sigma_at_cp(cp);

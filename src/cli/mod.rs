@@ -188,6 +188,7 @@ pub fn run(cli: Cli) -> Result<()> {
             plan,
             grid,
             out,
+            save_measurements,
         } => {
             // The review's measurements stand in for --measurements when no mode is given.
             let review_cal = review.as_ref().and_then(|r| r.calibration.as_ref());
@@ -212,6 +213,7 @@ pub fn run(cli: Cli) -> Result<()> {
                     plan,
                     grid: grid.as_deref(),
                     out: out.as_deref(),
+                    save_measurements: save_measurements.as_deref(),
                 },
             )?
         }

@@ -245,10 +245,27 @@ pub fn histogram(
     curve: &[(f64, f64)],
     bounds: &[f64],
 ) -> String {
+    histogram_of(
+        title,
+        (x_label, "density (1/µrad)", "Monte Carlo samples"),
+        bins,
+        curve,
+        bounds,
+    )
+}
+
+/// [`histogram`] with its own labels: `(x axis, y axis, the bars' legend)`.
+pub fn histogram_of(
+    title: &str,
+    labels: (&str, &str, &str),
+    bins: &[(f64, f64, f64)],
+    curve: &[(f64, f64)],
+    bounds: &[f64],
+) -> String {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
-        let _ = draw_histogram(&root, title, x_label, bins, curve, bounds);
+        let _ = draw_histogram(&root, title, labels, bins, curve, bounds);
         let _ = root.present();
     }
     out
@@ -257,7 +274,7 @@ pub fn histogram(
 fn draw_histogram(
     root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
     title: &str,
-    x_label: &str,
+    (x_label, y_label, bars_label): (&str, &str, &str),
     bins: &[(f64, f64, f64)],
     curve: &[(f64, f64)],
     bounds: &[f64],
@@ -294,7 +311,7 @@ fn draw_histogram(
     chart
         .configure_mesh()
         .x_desc(x_label)
-        .y_desc("density (1/µrad)")
+        .y_desc(y_label)
         .label_style(font(11))
         .axis_desc_style(font(12))
         .draw()?;
@@ -305,17 +322,19 @@ fn draw_histogram(
                 RGBColor(120, 150, 210).filled(),
             )
         }))?
-        .label("Monte Carlo samples")
+        .label(bars_label)
         .legend(|(x, y)| {
             Rectangle::new(
                 [(x, y - 5), (x + 14, y + 5)],
                 RGBColor(120, 150, 210).filled(),
             )
         });
-    chart
-        .draw_series(LineSeries::new(curve.iter().copied(), RED.stroke_width(2)))?
-        .label("first-order density")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED.stroke_width(2)));
+    if !curve.is_empty() {
+        chart
+            .draw_series(LineSeries::new(curve.iter().copied(), RED.stroke_width(2)))?
+            .label("first-order density")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], RED.stroke_width(2)));
+    }
     for b in bounds {
         chart.draw_series(LineSeries::new(
             [(*b, 0.0), (*b, top)],

@@ -8,6 +8,7 @@
 //!
 //! It sits above the analyses and the renderer and below the command line and the app.
 
+mod calibration;
 pub mod charts;
 mod html;
 pub mod media;
@@ -767,6 +768,12 @@ pub fn build(
     // 8. The design optimisation behind design B, when the review holds one.
     if optimisation(&mut html, review, design) {
         sections.push("optimisation");
+    }
+    // 9. The calibration of the built machine, when the review holds measurements.
+    check()?;
+    progress(0.97, "calibration");
+    if calibration::section(&mut html, review, design)? {
+        sections.push("calibration");
     }
     html.push_str("</body></html>\n");
     progress(1.0, "done");
