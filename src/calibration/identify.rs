@@ -32,7 +32,7 @@ pub struct Identifiability {
     /// column is Σ coefficient × the base parameter's column (an empty list for a zero
     /// column, or one confounded with the measuring frame only).
     pub unidentifiable: Vec<(usize, Vec<(usize, f64)>)>,
-    /// o1–o4 of the scaled regressor's singular values (INTERFACE.md "Calibration").
+    /// o1–o4 of the scaled regressor's singular values (docs/model.md §12.3).
     pub o: [f64; 4],
     pub condition: f64,
 }
@@ -232,7 +232,7 @@ pub fn kabsch(from: &[Vec3], to: &[Vec3]) -> (Rotation3<f64>, Vec3) {
     (r, ct - r * cf)
 }
 
-/// Identifies the body errors from measurements (INTERFACE.md "Calibration"): the base
+/// Identifies the body errors from measurements (docs/model.md §12.3): the base
 /// parameters by Levenberg–Marquardt on the exact model, the others held at 0.
 pub fn calibrate_with(
     design: &Design,

@@ -1,4 +1,4 @@
-//! The calibration's files (docs/cli.md "Calibration"): the measurements CSV (and its
+//! The calibration's files (docs/cli.md "calibrate"): the measurements CSV (and its
 //! empty template from `--plan`), and the calibrated machine's TOML.
 
 use super::identify::{Calibration, Register};

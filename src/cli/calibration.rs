@@ -1,5 +1,5 @@
 //! `calibrate` (measurements, `--simulate`, `--plan`) and the compensated `ik` / `exact`
-//! (`--calibration FILE`): docs/cli.md "Calibration".
+//! (`--calibration FILE`): docs/cli.md "calibrate".
 
 use super::table::Table;
 use super::{Report, config_report, pose_config};
@@ -25,7 +25,7 @@ pub struct CalibrateArgs<'a> {
     pub save_measurements: Option<&'a Path>,
 }
 
-/// Grid of the before/after comparison and its azimuths (INTERFACE.md).
+/// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
 const BEFORE_AFTER_GRID: GridSize = GridSize { nr: 71, nz: 41 };
 const BEFORE_AFTER_AZIMUTHS: usize = 8;
 /// Default grid of the plan's candidates.
@@ -155,7 +155,7 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
     Ok(r)
 }
 
-/// The calibrate JSON of INTERFACE.md and its table; `extra`'s keys are added.
+/// The calibrate JSON of docs/cli.md "calibrate" and its table; `extra`'s keys are added.
 pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
     let names = calibration::param_names();
     let mut json = calibration_json(cal);
@@ -303,9 +303,13 @@ pub fn ik(design: &Design, pose: &str, file: &Path) -> Result<Report> {
     r.json["calibrated_p_mm"] = json!(p_comp);
     r.json["nominal_command_p_mm"] = json!(p_nom);
     r.text = format!(
-        "compensated through {} (the calibrated machine puts P at the target):\n{}\n\
-         correction Δφ = [{:.3}, {:.3}, {:.3}] arcsec; the nominal angles would put P at \
-         [{:.4}, {:.4}, {:.4}] mm\n",
+        "target P = [{:.4}, {:.4}, {:.4}] mm, compensated through {}: the motor angles below \
+         put the calibrated machine's P there (the pose line is the nominal kinematics' at \
+         these angles)\n{}\ncorrection Δφ = [{:.3}, {:.3}, {:.3}] arcsec; the nominal angles \
+         would put P at [{:.4}, {:.4}, {:.4}] mm\n",
+        p.x,
+        p.y,
+        p.z,
         file.display(),
         r.text,
         delta[0],
