@@ -265,26 +265,38 @@ fn the_turned_regressor_is_the_regressor_at_that_azimuth() {
 
 #[test]
 fn observability_indices_of_a_hand_built_regressor() {
-    // Q diag(s) with orthonormal Q (6 × 3 of two poses): the singular values are s.
-    let s = [5.0, 2.0, 0.5];
-    let q = DMatrix::from_fn(6, 6, |r, c| {
-        ((r * 7 + c * 3) as f64).sin() + if r == c { 3.0 } else { 0.0 }
+    // Three unit columns with pairwise cosine c: Gram G = (1 − c) I + c 11ᵀ, whose
+    // eigenvalues are 1 + 2c, 1 − c, 1 − c, so the singular values are their roots. A = Q Lᵀ
+    // (G = L Lᵀ, Q orthonormal 6 × 3: two poses) has exactly that Gram matrix; its columns
+    // then get arbitrary scales, which the column scaling must take out again.
+    let c = 0.3;
+    let g = DMatrix::from_fn(3, 3, |r, k| if r == k { 1.0 } else { c });
+    let l = g.cholesky().unwrap().l();
+    let q = DMatrix::from_fn(6, 6, |r, k| {
+        ((r * 7 + k * 3) as f64).sin() + if r == k { 3.0 } else { 0.0 }
     })
     .qr()
     .q();
-    let mut a = DMatrix::zeros(6, 3);
-    for j in 0..3 {
-        a.set_column(j, &(q.column(j) * s[j]));
+    let mut a = q.columns(0, 3) * l.transpose();
+    for (j, scale) in [7.0, 0.01, 300.0].iter().enumerate() {
+        let col = a.column(j) * *scale;
+        a.set_column(j, &col);
     }
-    // Columns already scaled to their norm: scaling leaves them at unit norm, so scale the
-    // expectation the same way (s_j / s_j = 1 per column, i.e. Q itself has s = 1, 1, 1).
+    let sv = [(1.0 + 2.0 * c).sqrt(), (1.0 - c).sqrt(), (1.0 - c).sqrt()];
     let id = identify::identifiability(&a, 2);
     assert_eq!(id.rank, 3);
-    for (o, e) in id.o.iter().zip([1.0 / 2f64.sqrt(), 1.0, 1.0, 1.0]) {
+    let expect = [
+        (sv[0] * sv[1] * sv[2]).powf(1.0 / 3.0) / 2f64.sqrt(),
+        sv[2] / sv[0],
+        sv[2],
+        sv[2] * sv[2] / sv[0],
+    ];
+    for (o, e) in id.o.iter().zip(expect) {
         assert!((o - e).abs() < 1e-12, "{o} vs {e}");
     }
-    // Unequal norms survive the column scaling when the columns are not orthogonal: build
-    // the scaled matrix with known singular values directly, U diag(s) Vᵀ with unit columns.
+    assert!((id.condition - sv[0] / sv[2]).abs() < 1e-12);
+    // The formulas themselves on given singular values.
+    let s = [5.0, 2.0, 0.5];
     let (o, cond) = identify::observability(&s, 3, 4);
     let geo = (5.0f64 * 2.0 * 0.5).powf(1.0 / 3.0);
     assert!((o[0] - geo / 2.0).abs() < 1e-12);

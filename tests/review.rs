@@ -45,6 +45,13 @@ fn a_review_round_trips_through_its_file() {
         other_design().to_toml_string(),
     )
     .unwrap();
+    // The built machine's measurements ([calibration]): a CSV beside the review.
+    let d = fullcircle::design::Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 3, 2);
+    let m = fullcircle::calibration::measure(&d, &poses, &[1.0; 60], 0.0, 0).unwrap();
+    let csv = dir.path().join("machine 7.csv");
+    std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
+    let calibration = fullcircle::review::ReviewCalibration::read(&csv, true).unwrap();
     let reviews = [
         Review {
             name: "bracket review".into(),
@@ -99,6 +106,7 @@ fn a_review_round_trips_through_its_file() {
                 start_cost: 54.7,
                 best_cost: 20.25,
             }),
+            calibration: Some(calibration),
         },
         Review {
             name: "inline".into(),

@@ -227,6 +227,7 @@ mod tests {
             design_file: None,
             cp: None,
             distribution: [None; 9],
+            calibration: None,
         }
     }
 

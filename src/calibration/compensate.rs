@@ -143,7 +143,7 @@ pub fn before_after_observed(
                 return None;
             }
             let n = done.fetch_add(1, Relaxed) + 1;
-            if n % step == 0 && !observe(n as f64 / nodes as f64) {
+            if n.is_multiple_of(step) && !observe(n as f64 / nodes as f64) {
                 stop.store(true, Relaxed);
             }
             let (rho, z) = task.point(k);

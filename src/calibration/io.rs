@@ -107,9 +107,9 @@ pub fn write_toml(cal: &Calibration) -> String {
     );
     for i in 0..3 {
         let _ = writeln!(s, "\n[chain{}]", i + 1);
-        for k in 20 * i..20 * i + 20 {
-            let key = names[k].split_once('.').map(|x| x.1).unwrap_or(&names[k]);
-            let _ = writeln!(s, "{key} = {:?}", cal.body[k]);
+        for (name, v) in names.iter().zip(&cal.body).skip(20 * i).take(20) {
+            let key = name.split_once('.').map(|x| x.1).unwrap_or(name);
+            let _ = writeln!(s, "{key} = {v:?}");
         }
     }
     let _ = writeln!(s, "\n[calibration]");

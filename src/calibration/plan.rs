@@ -36,7 +36,7 @@ struct Candidate {
 
 /// Plans `n` poses over `grid` × [`AZIMUTHS`] azimuths; `seed` draws the random set.
 pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan, String> {
-    if n < 2 || n > MAX_POSES {
+    if !(2..=MAX_POSES).contains(&n) {
         return Err(format!("--plan {n}: between 2 and {MAX_POSES} poses"));
     }
     let task = TaskGrid::new(design, grid);
