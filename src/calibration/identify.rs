@@ -192,6 +192,19 @@ impl Calibration {
     }
 }
 
+/// The configurations of the measured poses and their nominal P (world, mm).
+fn nominal_poses(
+    design: &Design,
+    m: &[Measurement],
+) -> Result<(Vec<Configuration>, Vec<Vec3>), CalibrationError> {
+    let configs = configurations(design, m)?;
+    let nominal = configs
+        .iter()
+        .map(|c| c.frame.to_world(&c.local.p))
+        .collect();
+    Ok((configs, nominal))
+}
+
 /// The configurations of the measured poses (nominal FK of the commanded angles).
 fn configurations(
     design: &Design,
@@ -264,11 +277,7 @@ pub fn calibrate_observed(
             });
         }
     }
-    let configs = configurations(design, m)?;
-    let nominal: Vec<Vec3> = configs
-        .iter()
-        .map(|c| c.frame.to_world(&c.local.p))
-        .collect();
+    let (configs, nominal) = nominal_poses(design, m)?;
     let measured: Vec<Vec3> = m
         .iter()
         .map(|r| Vec3::new(r.p_mm[0], r.p_mm[1], r.p_mm[2]))
@@ -602,11 +611,7 @@ pub fn true_identified_exact(
     m: &[Measurement],
     truth: &[f64; N_PARAMS],
 ) -> Result<Vec<f64>, CalibrationError> {
-    let configs = configurations(design, m)?;
-    let nominal: Vec<Vec3> = configs
-        .iter()
-        .map(|c| c.frame.to_world(&c.local.p))
-        .collect();
+    let (configs, nominal) = nominal_poses(design, m)?;
     let target: Vec<Vec3> = configs
         .iter()
         .zip(&nominal)

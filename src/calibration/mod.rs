@@ -235,24 +235,7 @@ pub fn measure(
 /// The default pose set of `calibrate --simulate`: an `nr × nz` grid of ρ × z over the
 /// task section, edges included, pose `k` at θ0 = k·360°/N.
 pub fn default_poses(design: &Design, nr: usize, nz: usize) -> Vec<Configuration> {
-    let t = &design.task;
-    let n = nr * nz;
-    (0..n)
-        .filter_map(|k| {
-            let (i, j) = (k / nz, k % nz);
-            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1).max(1) as f64;
-            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1).max(1) as f64;
-            kinematics::inverse(
-                design,
-                Pose {
-                    theta0: std::f64::consts::TAU * k as f64 / n as f64,
-                    rho,
-                    z,
-                },
-            )
-            .ok()
-        })
-        .collect()
+    grid_poses(design, nr, nz, nr * nz)
 }
 
 /// `n` poses over the task section for `--simulate --poses n`: 10 × 6 for 60 (the
@@ -264,13 +247,19 @@ pub fn simulated_poses(design: &Design, n: usize) -> Vec<Configuration> {
     }
     let nz = ((n as f64 * 0.6).sqrt().round() as usize).max(2);
     let nr = n.div_ceil(nz).max(2);
+    grid_poses(design, nr, nz, n)
+}
+
+/// `n` poses: pose `k` at node `⌊k·nr·nz/n⌋` of the `nr × nz` grid (ρ-major, both ends
+/// included) and θ0 = k·360°/n; unreachable ones left out.
+fn grid_poses(design: &Design, nr: usize, nz: usize, n: usize) -> Vec<Configuration> {
     let t = &design.task;
     (0..n)
         .filter_map(|k| {
             let node = k * (nr * nz) / n;
             let (i, j) = (node / nz, node % nz);
-            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1) as f64;
-            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1) as f64;
+            let rho = t.rho_min + (t.rho_max - t.rho_min) * i as f64 / (nr - 1).max(1) as f64;
+            let z = t.z_min + (t.z_max - t.z_min) * j as f64 / (nz - 1).max(1) as f64;
             kinematics::inverse(
                 design,
                 Pose {
