@@ -170,6 +170,11 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
         })
         .strong(),
     );
+    let what = if r.truth.is_some() {
+        "true machine"
+    } else {
+        "calibrated machine"
+    };
     egui::Grid::new("calibration figures")
         .num_columns(2)
         .striped(true)
@@ -222,20 +227,10 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
                     ),
                 );
             }
-            let what = if r.truth.is_some() {
-                "true machine"
-            } else {
-                "calibrated machine"
-            };
             row(
                 ui,
                 "|ΔP| nominal IK (µm)",
-                format!(
-                    "rms {:.3}, max {:.3} ({what}, ring × {} azimuths)",
-                    r.before.rms_um,
-                    r.before.max_um,
-                    super::super::calibration::AZIMUTHS
-                ),
+                format!("rms {:.3}, max {:.3}", r.before.rms_um, r.before.max_um),
             );
             row(
                 ui,
@@ -247,6 +242,10 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
                 format!("rms {:.4}, max {:.4}", r.after.rms_um, r.after.max_um),
             );
         });
+    ui.small(format!(
+        "|ΔP| of the {what} over the ring's nodes × {} azimuths",
+        super::super::calibration::AZIMUTHS
+    ));
     ui.horizontal(|ui| {
         ui.label("ring:");
         for (after, text) in [(false, "before"), (true, "after")] {
