@@ -196,7 +196,8 @@ pub struct ReviewCalibration {
 impl ReviewCalibration {
     /// Reads and checks a measurements file.
     pub fn read(path: &Path, register: bool) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = crate::calibration::io::read_file(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         let rows = crate::calibration::io::parse_csv(&text)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         Ok(Self {

@@ -420,6 +420,15 @@ fn register_recovers_a_known_measuring_frame() {
     assert!(cal.rank < calibration::calibrate(&d, &m).unwrap().rank + 1);
     // Without --register the same data cannot be fitted.
     assert!(calibration::calibrate(&d, &m).unwrap().residual_rms > 1000.0);
+    // Two poses leave a rotation about their line unobservable: the frame's five independent
+    // directions take all but one of the six rows, and no round-off column is "identified".
+    let two = calibration::calibrate_with(&d, &m[..2], Options { register: true }).unwrap();
+    assert!(two.rank <= 1, "rank {}", two.rank);
+    assert!(
+        two.identified
+            .iter()
+            .all(|(_, v, sd)| v.is_finite() && sd.is_nan())
+    );
 }
 
 #[test]
@@ -602,6 +611,8 @@ fn simulate_calibrates_and_compensates_through_the_cli() {
     let miss = (p - Vec3::new(400.0, 250.0, 110.0)).norm() * 1e3;
     assert!(miss < 1.0, "miss {miss} µm");
     assert_ne!(ik["phi_deg"], ik["nominal_phi_deg"]);
+    assert!(ik["miss_um"].as_f64().unwrap() < 1e-3);
+    assert_eq!(j["true"][0].as_f64().unwrap(), truth[0]);
     // exact with the calibrated machine: its error at the pose when commanded nominally.
     let ex = json(&[
         "exact",
@@ -709,6 +720,11 @@ fn bad_calibration_input_gives_one_line() {
     fails(&["calibrate", "--poses", "5", "--plan", "5"], "--poses");
     fails(&["calibrate", "--simulate", "--noise", "-1"], "--noise");
     fails(&["calibrate", "--plan", "1"], "--plan 1");
+    fails(&["calibrate", "--plan", "2001"], "between 2 and 2000");
+    fails(
+        &["calibrate", "--plan", "10", "--grid", "400x300"],
+        "is more than the 120000 a plan accepts",
+    );
     fails(&["calibrate", "--simulate", "--register"], "--register");
     let far = dir.path().join("far.csv");
     std::fs::write(

@@ -37,6 +37,8 @@ pub enum CalInput {
 /// A finished run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CalRun {
+    /// The design revision it was computed for (a later design edit makes it stale).
+    pub design_rev: u64,
     pub input: CalInput,
     pub cal: Calibration,
     /// The simulated true machine.
@@ -139,7 +141,8 @@ fn run(
     // Before: the machine (true, else calibrated) commanded by the nominal IK; after: the
     // true machine by the compensated IK, or without a truth the calibrated prediction's σ.
     let reference = truth.unwrap_or(cal.body);
-    let ba = before_after_observed(design, &reference, &cal.body, grid, AZIMUTHS, &observe)
+    let calibrated = truth.is_some().then_some(&cal.body);
+    let ba = before_after_observed(design, &reference, calibrated, grid, AZIMUTHS, &observe)
         .ok_or("cancelled")?;
     let nodes_before: Vec<Option<f64>> = ba
         .nodes_before
@@ -162,14 +165,14 @@ fn run(
                 let (rho, z) = task.point(k);
                 let c = TaskGrid::configuration(design, rho, z).ok()?;
                 let a0 = calibration::regressor(design, &c)?;
-                Some(
-                    (0..AZIMUTHS)
-                        .map(|a| {
-                            let th = std::f64::consts::TAU * a as f64 / AZIMUTHS as f64;
-                            cal.p_sigma(&calibration::regressor_turned(&a0, th))
-                        })
-                        .fold(0.0, f64::max),
-                )
+                // NaN (no noise estimate: no spare row) leaves the node uncoloured.
+                let worst = (0..AZIMUTHS)
+                    .map(|a| {
+                        let th = std::f64::consts::TAU * a as f64 / AZIMUTHS as f64;
+                        cal.p_sigma(&calibration::regressor_turned(&a0, th))
+                    })
+                    .try_fold(0.0, |m: f64, v| v.is_finite().then(|| m.max(v)))?;
+                Some(worst)
             })
             .collect();
         let vals: Vec<f64> = v.iter().flatten().copied().collect();
@@ -181,6 +184,7 @@ fn run(
         (v, summary)
     };
     Ok(CalRun {
+        design_rev: 0,
         input,
         cal,
         truth,
@@ -256,8 +260,9 @@ impl CalibState {
                 Msg::Done(rev, r) => {
                     self.runs.finished();
                     match *r {
-                        Ok(run) if rev == current => {
+                        Ok(mut run) if rev == current => {
                             self.status = CalStatus::Done;
+                            run.design_rev = rev;
                             self.result = Some(run);
                             arrived = true;
                         }
@@ -280,6 +285,21 @@ impl CalibState {
             .as_ref()
             .map(|r| &r.cal.body)
             .or(self.loaded.as_ref().map(|l| &l.1))
+    }
+
+    /// A design edit: a finished run belongs to the design before it and is let go (the
+    /// panel says so); a run in flight is dropped when it arrives.
+    pub fn design_changed(&mut self, rev: u64) {
+        if self.result.as_ref().is_some_and(|r| r.design_rev != rev) {
+            self.result = None;
+            self.message = Some(
+                "the design changed: calibrate again (the last result was for the design before)"
+                    .into(),
+            );
+            if matches!(self.status, CalStatus::Done) {
+                self.status = CalStatus::Idle;
+            }
+        }
     }
 }
 

@@ -174,6 +174,7 @@ impl AppState {
                 .zip(review.compare.as_ref().map(|c| c.design.design())),
             // Resolved against the review's folder when it was read; kept absolute.
             calibration: review.calibration.clone().map(|mut c| {
+                self.calib.register = c.register;
                 c.measurements = absolute(&c.measurements).into();
                 c
             }),

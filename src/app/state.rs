@@ -522,6 +522,7 @@ impl AppState {
         self.worker.cancel();
         self.mc.cancel();
         self.opt.cancel();
+        self.calib.design_changed(self.design_rev);
         self.recompute.request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));

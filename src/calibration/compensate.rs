@@ -13,6 +13,8 @@ use rayon::prelude::*;
 pub const TOLERANCE_UM: f64 = 1e-6;
 /// … or after this many steps.
 pub const MAX_STEPS: usize = 12;
+/// A compensation that ends further than this from the target (µm) is refused.
+pub const ACCEPT_UM: f64 = 1e-3;
 
 /// `∂P/∂φ` (mm per rad, world) of the nominal kinematics at a configuration, by central
 /// differences of the forward kinematics.
@@ -45,6 +47,17 @@ pub fn compensated_ik(
     compensate_from(design, body, &start, Vec3::from(target)).map(|(m, _)| m)
 }
 
+/// [`compensated_ik`] with the final miss (µm) of the calibrated model at the angles.
+pub fn compensated_ik_miss(
+    design: &Design,
+    body: &[f64],
+    target: [f64; 3],
+) -> Result<(MotorAngles, f64), String> {
+    let pose = Pose::from_xyz(target[0], target[1], target[2]).map_err(|e| e.to_string())?;
+    let start = kinematics::inverse(design, pose).map_err(|e| e.to_string())?;
+    compensate_from(design, body, &start, Vec3::from(target))
+}
+
 /// Newton from a nominal configuration; the motor angles and the final miss (µm).
 fn compensate_from(
     design: &Design,
@@ -71,7 +84,7 @@ fn compensate_from(
             phi[k] += step[k];
         }
     }
-    if !miss.is_finite() || miss > 1.0 {
+    if !miss.is_finite() || miss > ACCEPT_UM {
         return Err(format!("Newton did not converge (miss {miss:.3e} µm)"));
     }
     Ok((MotorAngles(phi), miss))
@@ -106,7 +119,13 @@ pub struct BeforeAfter {
     pub nodes_after: Vec<f64>,
     /// Poses evaluated (reachable nodes × azimuths).
     pub poses: usize,
+    /// Reachable nodes left out because the exact model or the compensation failed at one
+    /// of their azimuths.
+    pub failed_nodes: usize,
 }
+
+/// One node's errors at each azimuth: before and after (µm).
+type NodeErrors = (Vec<f64>, Vec<f64>);
 
 /// See [`BeforeAfter`].
 pub fn before_after(
@@ -116,16 +135,17 @@ pub fn before_after(
     grid: GridSize,
     azimuths: usize,
 ) -> BeforeAfter {
-    before_after_observed(design, truth, calibrated, grid, azimuths, &|_| true)
+    before_after_observed(design, truth, Some(calibrated), grid, azimuths, &|_| true)
         .expect("not cancelled")
 }
 
 /// [`before_after`], telling `observe` the share of nodes done (about every 2 %); `None`
-/// when it returned false (cancelled).
+/// when it returned false (cancelled). Without `calibrated`, only `before` is evaluated
+/// (`after` is then all zero and its nodes NaN).
 pub fn before_after_observed(
     design: &Design,
     truth: &[f64; N_PARAMS],
-    calibrated: &[f64; N_PARAMS],
+    calibrated: Option<&[f64; N_PARAMS]>,
     grid: GridSize,
     azimuths: usize,
     observe: &(dyn Fn(f64) -> bool + Sync),
@@ -135,7 +155,8 @@ pub fn before_after_observed(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let stop = std::sync::atomic::AtomicBool::new(false);
     let step = (nodes / 50).max(1);
-    let per_node: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..nodes)
+    // Per node: None where unreachable, Some(Err(())) where an azimuth failed.
+    let per_node: Vec<Option<Result<NodeErrors, ()>>> = (0..nodes)
         .into_par_iter()
         .map(|k| {
             use std::sync::atomic::Ordering::Relaxed;
@@ -153,14 +174,26 @@ pub fn before_after_observed(
                 let theta0 = std::f64::consts::TAU * a as f64 / azimuths as f64;
                 let c = kinematics::inverse(design, Pose { theta0, rho, z }).ok()?;
                 let target = c.frame.to_world(&c.local.p);
-                before.push(exact_dp_um(design, &c, truth).ok()?.norm());
-                let (phi, _) = compensate_from(design, calibrated, &c, target).ok()?;
-                let cc = kinematics::forward(design, phi).ok()?;
-                let miss = (target - cc.frame.to_world(&cc.local.p)) * 1e3
-                    - exact_dp_um(design, &cc, truth).ok()?;
-                after.push(miss.norm());
+                let Ok(dp) = exact_dp_um(design, &c, truth) else {
+                    return Some(Err(()));
+                };
+                before.push(dp.norm());
+                let Some(calibrated) = calibrated else {
+                    continue;
+                };
+                let miss = compensate_from(design, calibrated, &c, target)
+                    .ok()
+                    .and_then(|(phi, _)| {
+                        let cc = kinematics::forward(design, phi).ok()?;
+                        let d = exact_dp_um(design, &cc, truth).ok()?;
+                        Some(((target - cc.frame.to_world(&cc.local.p)) * 1e3 - d).norm())
+                    });
+                match miss {
+                    Some(m) => after.push(m),
+                    None => return Some(Err(())),
+                }
             }
-            Some((before, after))
+            Some(Ok((before, after)))
         })
         .collect();
     if stop.load(std::sync::atomic::Ordering::Relaxed) {
@@ -170,15 +203,21 @@ pub fn before_after_observed(
     let mut all_after = Vec::new();
     let mut nodes_before = Vec::with_capacity(per_node.len());
     let mut nodes_after = Vec::with_capacity(per_node.len());
+    let mut failed_nodes = 0;
     for n in &per_node {
         match n {
-            Some((b, a)) => {
+            Some(Ok((b, a))) => {
                 nodes_before.push(b.iter().cloned().fold(0.0, f64::max));
-                nodes_after.push(a.iter().cloned().fold(0.0, f64::max));
+                nodes_after.push(if a.is_empty() {
+                    f64::NAN
+                } else {
+                    a.iter().cloned().fold(0.0, f64::max)
+                });
                 all_before.extend_from_slice(b);
                 all_after.extend_from_slice(a);
             }
-            None => {
+            other => {
+                failed_nodes += usize::from(matches!(other, Some(Err(()))));
                 nodes_before.push(f64::NAN);
                 nodes_after.push(f64::NAN);
             }
@@ -190,5 +229,6 @@ pub fn before_after_observed(
         nodes_before,
         nodes_after,
         poses: all_before.len(),
+        failed_nodes,
     })
 }

@@ -63,10 +63,20 @@ pub fn observability(s: &[f64], l: usize, m: usize) -> ([f64; 4], f64) {
 
 /// Identifiability of a stacked regressor `a` (rows × 60) over `poses` poses.
 pub fn identifiability(a: &DMatrix<f64>, poses: usize) -> Identifiability {
+    identifiability_against(a, poses, None)
+}
+
+/// [`identifiability`] with the zero-column test against `reference` (the largest column
+/// norm of the regressor before a projection, `--register`), else against `a`'s own.
+pub fn identifiability_against(
+    a: &DMatrix<f64>,
+    poses: usize,
+    reference: Option<f64>,
+) -> Identifiability {
     let n = a.ncols();
     // Zero columns are unidentifiable; the others are scaled to unit norm.
     let norms: Vec<f64> = (0..n).map(|k| a.column(k).norm()).collect();
-    let max = norms.iter().cloned().fold(0.0, f64::max);
+    let max = reference.unwrap_or_else(|| norms.iter().cloned().fold(0.0, f64::max));
     let live: Vec<usize> = (0..n)
         .filter(|k| max > 0.0 && norms[*k] > ZERO_COLUMN * max)
         .collect();
@@ -321,13 +331,24 @@ pub fn calibrate_observed(
     });
     let analysed = match &frame_cols {
         Some(f) => {
-            let q = f.clone().qr().q();
+            // An orthonormal basis of the frame's columns as far as they are independent
+            // (two poses, or poses on one line, leave a rotation unobservable).
+            let svd = f.clone().svd(true, false);
+            let u = svd.u.expect("U was asked for");
+            let s1 = svd.singular_values.max();
+            let keep: Vec<usize> = (0..svd.singular_values.len())
+                .filter(|i| svd.singular_values[*i] > 1e-10 * s1)
+                .collect();
+            let q = DMatrix::from_fn(rows, keep.len(), |r, c| u[(r, keep[c])]);
             let proj = &q * (q.transpose() * &a);
             &a - proj
         }
         None => a.clone(),
     };
-    let id = identifiability(&analysed, m.len());
+    let reference = (0..N_PARAMS)
+        .map(|k| a.column(k).norm())
+        .fold(0.0, f64::max);
+    let id = identifiability_against(&analysed, m.len(), Some(reference));
     let base = id.base.clone();
     let n_frame = if options.register { 6 } else { 0 };
     let problem = Problem {
@@ -342,12 +363,18 @@ pub fn calibrate_observed(
         observe,
     };
     let residual_before = problem.pose_residuals(&DVector::zeros(base.len() + n_frame));
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_ftol(COST_TOL)
-        .with_xtol(0.0)
-        .with_gtol(0.0)
-        .with_patience(MAX_ITERATIONS.div_ceil(base.len() + n_frame + 1).max(4))
-        .minimize(problem);
+    let (problem, report) = if base.len() + n_frame == 0 {
+        // Nothing to fit (no column of the regressor is live).
+        (problem, None)
+    } else {
+        let (p, r) = LevenbergMarquardt::new()
+            .with_ftol(COST_TOL)
+            .with_xtol(0.0)
+            .with_gtol(0.0)
+            .with_patience(MAX_ITERATIONS.div_ceil(base.len() + n_frame + 1).max(4))
+            .minimize(problem);
+        (p, Some(r.termination))
+    };
     if !(problem.observe)(problem.jacobians.get()) {
         return Err(CalibrationError::Cancelled);
     }
@@ -355,7 +382,7 @@ pub fn calibrate_observed(
     let res = problem.residual_vector(&x).ok_or_else(|| {
         CalibrationError::Input(format!(
             "the exact model failed during the fit ({:?})",
-            report.termination
+            report
         ))
     })?;
     if !res.iter().all(|v| v.is_finite()) {
@@ -365,15 +392,22 @@ pub fn calibrate_observed(
     }
     let iterations = problem.jacobians.get().min(MAX_ITERATIONS);
     // Standard deviations: σ² = cost / (rows − unknowns), Cov = σ² (JᵀJ)⁻¹ at the solution.
+    // Without a spare row the noise cannot be estimated: the std is NaN (null in JSON).
     let unknowns = base.len() + n_frame;
-    let dof = (rows as f64 - unknowns as f64).max(1.0);
-    let sigma2 = res.norm_squared() / dof;
-    let j = problem
-        .jacobian_at(&x)
-        .unwrap_or_else(|| DMatrix::zeros(rows, unknowns));
-    let cov = (j.transpose() * &j)
-        .pseudo_inverse(1e-300)
-        .unwrap_or_else(|_| DMatrix::zeros(unknowns, unknowns));
+    let sigma2 = if rows > unknowns {
+        res.norm_squared() / (rows - unknowns) as f64
+    } else {
+        f64::NAN
+    };
+    let cov = match problem.jacobian_at(&x) {
+        Some(j) if unknowns > 0 => {
+            let jtj = j.transpose() * &j;
+            let top = jtj.diagonal().max().max(f64::MIN_POSITIVE);
+            jtj.pseudo_inverse(1e-14 * top)
+                .unwrap_or_else(|_| DMatrix::from_element(unknowns, unknowns, f64::NAN))
+        }
+        _ => DMatrix::from_element(unknowns, unknowns, f64::NAN),
+    };
     let mut body = [0.0; N_PARAMS];
     for (b, k) in base.iter().enumerate() {
         body[*k] = x[b];
@@ -381,7 +415,7 @@ pub fn calibrate_observed(
     let identified = base
         .iter()
         .enumerate()
-        .map(|(b, k)| (*k, x[b], (sigma2 * cov[(b, b)]).max(0.0).sqrt()))
+        .map(|(b, k)| (*k, x[b], (sigma2 * cov[(b, b)].max(0.0)).sqrt()))
         .collect();
     let covariance = cov.view((0, 0), (base.len(), base.len())) * sigma2;
     let per_pose = |r: &DVector<f64>| -> Vec<f64> {

@@ -11,6 +11,20 @@ pub const HEADER: &str = "phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm";
 /// The most rows a measurements file may have (memory: the regressor is 1.4 KiB a row).
 pub const MAX_ROWS: usize = 10_000;
 
+/// The largest measurements file read (bytes): 10,000 rows of full-precision numbers.
+pub const MAX_BYTES: u64 = 16 << 20;
+
+/// Reads a measurements file, refusing one larger than [`MAX_BYTES`] before reading it.
+pub fn read_file(path: &std::path::Path) -> Result<String, String> {
+    let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
+    if size > MAX_BYTES {
+        return Err(format!(
+            "{size} bytes is more than the {MAX_BYTES} a measurements file may have"
+        ));
+    }
+    std::fs::read_to_string(path).map_err(|e| e.to_string())
+}
+
 /// Parses a measurements CSV: the header, then one row per pose (blank lines skipped).
 /// Errors name the line and the column.
 pub fn parse_csv(text: &str) -> Result<Vec<Measurement>, String> {

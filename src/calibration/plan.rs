@@ -13,8 +13,10 @@ use rayon::prelude::*;
 
 /// Azimuths of the candidate set: θ0 = k·360°/AZIMUTHS.
 pub const AZIMUTHS: usize = 12;
-/// The most poses a plan may have (each is three rows of the regressor).
-pub const MAX_POSES: usize = 100_000;
+/// The most poses a plan may have (each greedy step scans every candidate).
+pub const MAX_POSES: usize = 2_000;
+/// The most candidates (grid nodes × azimuths): each keeps its 3 × L block (under 1 KiB).
+pub const MAX_CANDIDATES: usize = 120_000;
 
 /// A pose plan.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,8 +38,28 @@ struct Candidate {
 
 /// Plans `n` poses over `grid` × [`AZIMUTHS`] azimuths; `seed` draws the random set.
 pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan, String> {
+    plan_observed(design, grid, n, seed, &|| true)
+}
+
+/// [`plan`], asking `go_on` before each greedy step (false: stop, "cancelled").
+pub fn plan_observed(
+    design: &Design,
+    grid: GridSize,
+    n: usize,
+    seed: u64,
+    go_on: &(dyn Fn() -> bool + Sync),
+) -> Result<Plan, String> {
     if !(2..=MAX_POSES).contains(&n) {
         return Err(format!("--plan {n}: between 2 and {MAX_POSES} poses"));
+    }
+    if grid.nodes().saturating_mul(AZIMUTHS) > MAX_CANDIDATES {
+        return Err(format!(
+            "--grid {}x{}: {} candidates (nodes × {AZIMUTHS} azimuths) is more than the \
+             {MAX_CANDIDATES} a plan accepts",
+            grid.nr,
+            grid.nz,
+            grid.nodes() * AZIMUTHS
+        ));
     }
     let task = TaskGrid::new(design, grid);
     // Each reachable node's regressor at θ0 = 0; the azimuths turn it.
@@ -58,15 +80,18 @@ pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan
         .collect();
     let turned = |c: &Candidate| regressor_turned(&nodes[c.node].1, angle(c.azimuth));
     // The base parameters of the whole candidate set and its column scale (rms over poses).
+    // The stacked regressor is not kept: its information matrix AᵀA = V Λ Vᵀ gives a 60 × 60
+    // square root Λ^½ Vᵀ with the same column norms, rank and singular values.
     let mut info = DMatrix::<f64>::zeros(N_PARAMS, N_PARAMS);
-    let mut all = DMatrix::zeros(3 * candidates.len(), N_PARAMS);
-    for (i, c) in candidates.iter().enumerate() {
+    for c in &candidates {
         let a = turned(c);
         info += a.transpose() * &a;
-        all.view_mut((3 * i, 0), (3, N_PARAMS)).copy_from(&a);
     }
-    let id = identifiability(&all, candidates.len());
-    drop(all);
+    let eig = info.clone().symmetric_eigen();
+    let root = DMatrix::from_fn(N_PARAMS, N_PARAMS, |r, c| {
+        eig.eigenvalues[r].max(0.0).sqrt() * eig.eigenvectors[(c, r)]
+    });
+    let id = identifiability(&root, candidates.len());
     let base = id.base;
     let l = base.len();
     let scale: Vec<f64> = base
@@ -89,6 +114,9 @@ pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan
     let mut taken = vec![false; candidates.len()];
     let mut chosen = Vec::with_capacity(n.min(candidates.len()));
     for _ in 0..n.min(candidates.len()) {
+        if !go_on() {
+            return Err("cancelled".into());
+        }
         let chol = m
             .clone()
             .cholesky()

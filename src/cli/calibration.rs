@@ -33,8 +33,8 @@ pub const PLAN_GRID: &str = "36x21";
 
 /// Reads a measurements CSV, errors naming the file and the row.
 pub fn read_measurements(path: &Path) -> Result<Vec<Measurement>> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
+    let text =
+        io::read_file(path).map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
     io::parse_csv(&text).map_err(|e| anyhow!("--measurements {}: {e}", path.display()))
 }
 
@@ -139,12 +139,14 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
     let extra = json!({
         "seed": args.seed,
         "noise_um": noise,
-        "true": names.iter().zip(truth).map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(),
+        "true": truth.to_vec(),
+        "true_named": names.iter().zip(truth).map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(),
         "true_identified": cal.identified.iter().zip(&projected).map(|((k, _, _), v)| json!({"name": names[*k], "value": v})).collect::<Vec<_>>(),
         "true_identified_linear": cal.identified.iter().zip(&linear).map(|((k, _, _), v)| json!({"name": names[*k], "value": v})).collect::<Vec<_>>(),
         "before": {"rms_um": ba.before.rms_um, "max_um": ba.before.max_um},
         "after": {"rms_um": ba.after.rms_um, "max_um": ba.after.max_um},
         "before_after_poses": ba.poses,
+        "before_after_failed_nodes": ba.failed_nodes,
     });
     let mut r = calibration_report(&cal, extra);
     r.text.push_str(&format!(
@@ -217,7 +219,8 @@ pub fn calibration_json(cal: &Calibration) -> Value {
         "poses": cal.poses,
         "parameters": N_PARAMS,
         "rank": cal.rank,
-        "identified": cal.identified.iter().map(|(k, v, s)| json!({"name": names[*k], "value": v, "std": s})).collect::<Vec<_>>(),
+        // A std without a noise estimate (no spare row) is null.
+        "identified": cal.identified.iter().map(|(k, v, s)| json!({"name": names[*k], "value": v, "std": s.is_finite().then_some(*s)})).collect::<Vec<_>>(),
         "unidentifiable": cal.unidentifiable.iter().map(|(k, _)| names[*k].clone()).collect::<Vec<_>>(),
         "confounded": cal.unidentifiable.iter().map(|(k, combo)| json!({
             "name": names[*k],
@@ -241,7 +244,17 @@ fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) 
     if !(2..=io::MAX_ROWS as u64).contains(&n) {
         bail!("--plan {n}: between 2 and {} poses", io::MAX_ROWS);
     }
-    let p = plan::plan(design, size, n as usize, seed).map_err(|e| anyhow!("--plan: {e}"))?;
+    if n > plan::MAX_POSES as u64 {
+        bail!("--plan {n}: between 2 and {} poses", plan::MAX_POSES);
+    }
+    let p = plan::plan_observed(design, size, n as usize, seed, &|| {
+        !super::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+    })
+    .map_err(|e| match e.as_str() {
+        "cancelled" => anyhow::Error::from(super::Interrupted),
+        _ if e.starts_with("--") => anyhow!("{e}"),
+        _ => anyhow!("--plan: {e}"),
+    })?;
     super::check_interrupted()?;
     if let Some(out) = out {
         fullcircle::files::write_atomic(out, io::write_template(&p.poses).as_bytes())
@@ -279,7 +292,7 @@ pub fn ik(design: &Design, pose: &str, file: &Path) -> Result<Report> {
     let body = read_calibration(file)?;
     let nominal = pose_config(design, pose)?;
     let p = nominal.frame.to_world(&nominal.local.p);
-    let phi = calibration::compensated_ik(design, &body, [p.x, p.y, p.z])
+    let (phi, miss) = calibration::compensate::compensated_ik_miss(design, &body, [p.x, p.y, p.z])
         .map_err(|e| anyhow!("--pose {pose}: compensation: {e}"))?;
     let config = kinematics::forward(design, phi).map_err(|e| anyhow!("--pose {pose}: {e}"))?;
     let mut r = config_report(design, &config);
@@ -301,6 +314,7 @@ pub fn ik(design: &Design, pose: &str, file: &Path) -> Result<Report> {
     r.json["nominal_phi_deg"] = json!(nominal_deg);
     r.json["correction_arcsec"] = json!(delta);
     r.json["calibrated_p_mm"] = json!(p_comp);
+    r.json["miss_um"] = json!(miss);
     r.json["nominal_command_p_mm"] = json!(p_nom);
     r.text = format!(
         "target P = [{:.4}, {:.4}, {:.4}] mm, compensated through {}: the motor angles below \

@@ -111,12 +111,16 @@ pub(super) fn section(
          (µm, µrad)</th><th>std</th></tr>",
     );
     for (k, v, sd) in &cal.identified {
+        let sd = if sd.is_finite() {
+            format!("{sd:.3e}")
+        } else {
+            "— (no spare row)".into()
+        };
         let _ = write!(
             html,
-            "<tr><td><code>{}</code></td>{}<td>{:.3e}</td></tr>",
+            "<tr><td><code>{}</code></td>{}<td>{sd}</td></tr>",
             names[*k],
             num(*v, 4),
-            sd
         );
     }
     html.push_str(

@@ -32,7 +32,14 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
         if ui.button("browse…").clicked() {
             s.review.request = Some(ReviewRequest::MeasurementsDialog);
         }
-        ui.checkbox(&mut s.calib.register, "register the measuring frame");
+        if ui
+            .checkbox(&mut s.calib.register, "register the measuring frame")
+            .changed()
+            && let Some(c) = &mut s.review.calibration
+        {
+            // Saved with the measurements (`register = true`): an undoable edit.
+            c.register = s.calib.register;
+        }
     });
     match &s.review.calibration {
         Some(c) => {
@@ -153,9 +160,22 @@ fn status(ui: &mut egui::Ui, s: &mut AppState) {
 }
 
 fn result(ui: &mut egui::Ui, s: &mut AppState) {
-    let Some(r) = s.calib.result.clone() else {
-        return;
-    };
+    // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
+    let mut pick = None;
+    if let Some(r) = &s.calib.result {
+        draw_result(ui, r, s.field, &mut pick);
+    }
+    if let Some(after) = pick {
+        s.set_field(FieldKind::Calibration { after });
+    }
+}
+
+fn draw_result(
+    ui: &mut egui::Ui,
+    r: &super::super::calibration::CalRun,
+    field: FieldKind,
+    pick: &mut Option<bool>,
+) {
     let cal = &r.cal;
     let names = param_names();
     ui.separator();
@@ -249,9 +269,9 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         ui.label("ring:");
         for (after, text) in [(false, "before"), (true, "after")] {
-            let on = s.field == FieldKind::Calibration { after };
+            let on = field == FieldKind::Calibration { after };
             if ui.selectable_label(on, text).clicked() {
-                s.set_field(FieldKind::Calibration { after });
+                *pick = Some(after);
             }
         }
     });
@@ -277,7 +297,11 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
                     for (k, v, sd) in &cal.identified {
                         ui.label(&names[*k]);
                         ui.label(format!("{v:.4}"));
-                        ui.label(format!("{sd:.3e}"));
+                        ui.label(if sd.is_finite() {
+                            format!("{sd:.3e}")
+                        } else {
+                            "— (no spare row)".into()
+                        });
                         ui.end_row();
                     }
                 });
