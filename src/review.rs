@@ -180,33 +180,7 @@ pub struct Optimisation {
     pub best_cost: f64,
 }
 
-/// The `[calibration]` table: the measurements of the built machine (docs/cli.md
-/// "Calibration"), a CSV relative to the review file, and whether the measuring frame is
-/// registered.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReviewCalibration {
-    /// The CSV, resolved against the review file's folder.
-    pub measurements: PathBuf,
-    /// `register = true`: identify the measuring frame too.
-    pub register: bool,
-    /// The rows, read when the review was read.
-    pub rows: Vec<crate::calibration::Measurement>,
-}
-
-impl ReviewCalibration {
-    /// Reads and checks a measurements file.
-    pub fn read(path: &Path, register: bool) -> Result<Self, String> {
-        let text = crate::calibration::io::read_file(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        let rows = crate::calibration::io::parse_csv(&text)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-        Ok(Self {
-            measurements: path.to_path_buf(),
-            register,
-            rows,
-        })
-    }
-}
+pub use crate::calibration::io::ReviewCalibration;
 
 /// A review document.
 #[derive(Debug, Clone, PartialEq)]
@@ -553,16 +527,13 @@ impl Review {
                 ));
             }
         }
-        let calibration = match &raw.calibration {
-            None => None,
-            Some(c) => Some(
-                ReviewCalibration::read(
-                    &relative_to(base, &c.measurements),
-                    c.register.unwrap_or(false),
-                )
-                .map_err(|m| invalid("calibration.measurements", m))?,
-            ),
-        };
+        let calibration = (raw.calibration.as_ref())
+            .map(|c| {
+                let path = relative_to(base, &c.measurements);
+                ReviewCalibration::read(&path, c.register.unwrap_or(false))
+            })
+            .transpose()
+            .map_err(|m| invalid("calibration.measurements", m))?;
         if let Some(cur) = &header.current
             && !configurations.iter().any(|c| &c.name == cur)
         {

@@ -203,3 +203,29 @@ pub fn register_parts(r: &Register) -> ([f64; 3], [f64; 3]) {
     let w = r.rotation_deg();
     ([t.x, t.y, t.z], [w.x, w.y, w.z])
 }
+
+/// The `[calibration]` table: the measurements of the built machine (docs/cli.md
+/// "Calibration"), a CSV relative to the review file, and whether the measuring frame is
+/// registered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReviewCalibration {
+    /// The CSV, resolved against the review file's folder.
+    pub measurements: std::path::PathBuf,
+    /// `register = true`: identify the measuring frame too.
+    pub register: bool,
+    /// The rows, read when the review was read.
+    pub rows: Vec<Measurement>,
+}
+
+impl ReviewCalibration {
+    /// Reads and checks a measurements file.
+    pub fn read(path: &std::path::Path, register: bool) -> Result<Self, String> {
+        let text = read_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let rows = parse_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Self {
+            measurements: path.to_path_buf(),
+            register,
+            rows,
+        })
+    }
+}

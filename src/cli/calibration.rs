@@ -1,8 +1,9 @@
 //! `calibrate` (measurements, `--simulate`, `--plan`) and the compensated `ik` / `exact`
 //! (`--calibration FILE`): docs/cli.md "calibrate".
 
+use super::poses::config_report;
 use super::table::Table;
-use super::{Report, config_report, pose_config};
+use super::{Report, pose_config};
 use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
@@ -43,6 +44,52 @@ pub fn read_calibration(path: &Path) -> Result<[f64; N_PARAMS]> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| anyhow!("--calibration {}: {e}", path.display()))?;
     io::read_toml(&text).map_err(|e| anyhow!("--calibration {}: {e}", path.display()))
+}
+
+/// `calibrate` as parsed: the review's measurements stand in for `--measurements` when no
+/// mode is given, with its `register = true`.
+pub fn command(
+    design: &Design,
+    review: Option<&fullcircle::review::Review>,
+    command: crate::Command,
+) -> Result<Report> {
+    let crate::Command::Calibrate {
+        measurements,
+        register,
+        simulate,
+        seed,
+        poses,
+        noise,
+        plan,
+        grid,
+        out,
+        save_measurements,
+    } = command
+    else {
+        bail!("not a calibrate command");
+    };
+    let review_cal = review.and_then(|r| r.calibration.as_ref());
+    let register = register || (measurements.is_none() && review_cal.is_some_and(|c| c.register));
+    let measurements = match (measurements, simulate || plan.is_some()) {
+        (Some(m), _) => Some(m),
+        (None, false) => review_cal.map(|c| c.measurements.clone()),
+        (None, true) => None,
+    };
+    calibrate(
+        design,
+        CalibrateArgs {
+            measurements: measurements.as_deref(),
+            register,
+            simulate,
+            seed,
+            poses,
+            noise,
+            plan,
+            grid: grid.as_deref(),
+            out: out.as_deref(),
+            save_measurements: save_measurements.as_deref(),
+        },
+    )
 }
 
 /// `calibrate`.

@@ -4,6 +4,7 @@
 pub mod analysis;
 pub mod calibration;
 pub mod headless;
+mod poses;
 mod table;
 
 use crate::{Cli, Command};
@@ -13,10 +14,11 @@ use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
 use fullcircle::design::Design;
 use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCES};
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
-use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose, wrap_2pi};
+use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
 use fullcircle::render::camera::ViewPreset;
 use fullcircle::review::{DesignSource, Resolved, Review, View};
 use fullcircle::scene::FieldKind;
+use poses::wrapped_deg;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -151,9 +153,9 @@ pub fn run(cli: Cli) -> Result<()> {
     let report = match command {
         Command::Ik { pose, calibration } => match calibration.as_deref() {
             Some(file) => calibration::ik(&design, &pose, file)?,
-            None => ik(&design, &pose)?,
+            None => poses::ik(&design, &pose)?,
         },
-        Command::Fk { angles } => fk(&design, &angles)?,
+        Command::Fk { angles } => poses::fk(&design, &angles)?,
         Command::Errmap {
             pose,
             tolerances,
@@ -178,44 +180,8 @@ pub fn run(cli: Cli) -> Result<()> {
             errors,
             calibration,
         } => exact_cmd(&design, &pose, errors.as_deref(), calibration.as_deref())?,
-        Command::Calibrate {
-            measurements,
-            register,
-            simulate,
-            seed,
-            poses,
-            noise,
-            plan,
-            grid,
-            out,
-            save_measurements,
-        } => {
-            // The review's measurements stand in for --measurements when no mode is given.
-            let review_cal = review.as_ref().and_then(|r| r.calibration.as_ref());
-            let from_review = review_cal.map(|c| c.measurements.clone());
-            // The review's `register = true` holds for its own measurements.
-            let register =
-                register || (measurements.is_none() && review_cal.is_some_and(|c| c.register));
-            let measurements = match (measurements, simulate || plan.is_some()) {
-                (Some(m), _) => Some(m),
-                (None, false) => from_review,
-                (None, true) => None,
-            };
-            calibration::calibrate(
-                &design,
-                calibration::CalibrateArgs {
-                    measurements: measurements.as_deref(),
-                    register,
-                    simulate,
-                    seed,
-                    poses,
-                    noise,
-                    plan,
-                    grid: grid.as_deref(),
-                    out: out.as_deref(),
-                    save_measurements: save_measurements.as_deref(),
-                },
-            )?
+        command @ Command::Calibrate { .. } => {
+            calibration::command(&design, review.as_ref(), command)?
         }
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
         Command::OptimizeDesign {
@@ -514,87 +480,6 @@ pub fn angles_config(design: &Design, text: &str) -> Result<Configuration> {
     }
     let motors = MotorAngles(deg.map(f64::to_radians));
     kinematics::forward(design, motors).map_err(|e| anyhow!("--angles {text}: {e}"))
-}
-
-fn deg3(a: [f64; 3]) -> [f64; 3] {
-    a.map(f64::to_degrees)
-}
-
-fn wrapped_deg(a: f64) -> f64 {
-    let d = wrap_2pi(a).to_degrees();
-    if d >= 360.0 { 0.0 } else { d }
-}
-
-pub(crate) fn ik(design: &Design, pose: &str) -> Result<Report> {
-    let config = pose_config(design, pose)?;
-    Ok(config_report(design, &config))
-}
-
-/// The `ik` report of a configuration.
-pub(crate) fn config_report(design: &Design, config: &Configuration) -> Report {
-    let phi = config.motors().0.map(wrapped_deg);
-    let theta = config.theta.map(wrapped_deg);
-    let beta = deg3(config.betas());
-    let ok = config.beta_ok(design);
-    let p = config.pose.xyz();
-    let json = json!({
-        "theta0_deg": wrapped_deg(config.pose.theta0),
-        "rho_mm": config.pose.rho,
-        "z_mm": config.pose.z,
-        "x_mm": p.x,
-        "y_mm": p.y,
-        "phi_deg": phi,
-        "theta_deg": theta,
-        "beta_deg": beta,
-        "beta_ok": ok,
-    });
-    let mut text = format!(
-        "pose   x = {:.4} mm   y = {:.4} mm   z = {:.4} mm   θ0 = {:.4}°   ρ = {:.4} mm\n\n",
-        p.x,
-        p.y,
-        p.z,
-        wrapped_deg(config.pose.theta0),
-        config.pose.rho
-    );
-    let mut t = Table::new(&["chain", "θ (°)", "φ motor (°)", "β (°)", "β limit"]);
-    for i in 0..3 {
-        let limit = if i < 2 {
-            format!("≤ {}", design.limits.beta12_max_deg)
-        } else {
-            format!("≥ {}", design.limits.beta3_min_deg)
-        };
-        let limit = if ok[i] {
-            limit
-        } else {
-            format!("{limit}  VIOLATED")
-        };
-        t.row(vec![
-            format!("{}", i + 1),
-            format!("{:.6}", theta[i]),
-            format!("{:.6}", phi[i]),
-            format!("{:.4}", beta[i]),
-            limit,
-        ]);
-    }
-    text.push_str(&t.render());
-    Report { json, text }
-}
-
-fn fk(design: &Design, angles: &str) -> Result<Report> {
-    let config = angles_config(design, angles)?;
-    let p = config.pose.xyz();
-    let json = json!({
-        "x_mm": p.x,
-        "y_mm": p.y,
-        "z_mm": p.z,
-        "theta0_deg": wrapped_deg(config.pose.theta0),
-        "rho_mm": config.pose.rho,
-        "theta_deg": config.theta.map(wrapped_deg),
-        "beta_deg": deg3(config.betas()),
-        "beta_ok": config.beta_ok(design),
-    });
-    let text = config_report(design, &config).text;
-    Ok(Report { json, text })
 }
 
 fn maps_at(design: &Design, config: &Configuration, what: &str) -> Result<ErrorMaps> {
