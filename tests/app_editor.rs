@@ -3,6 +3,8 @@
 //! unsaved mark and the prompt on New, malformed files changing nothing, and persistence
 //! through eframe's storage.
 
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable};
 use fullcircle::app::FullCircleApp;
@@ -87,16 +89,7 @@ fn a_review_opens_through_the_file_dialog() {
     assert!(h.state().window_title().contains("bracket review"));
 }
 
-#[derive(Debug)]
-struct Dropped(PathBuf);
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
+use common::Dropped;
 
 fn drop_file(h: &mut Harness<'_, FullCircleApp>, p: &Path) {
     // Hovering first: the label says what the drop will do.

@@ -3,13 +3,14 @@
 //! stops it, a bad design value is named and not applied, the interference panel follows
 //! its clearance; UI snapshots with thresholds.
 
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::app::state::ConfigStatus;
 use fullcircle::app::worker::WorkerStatus;
 use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::design::Design;
-use std::time::{Duration, Instant};
 
 fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
     let mut app = FullCircleApp::new(Design::default(), None);
@@ -23,17 +24,7 @@ fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    let t0 = Instant::now();
-    while !what(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "timed out: {:?}",
-            h.state().state.worker.status
-        );
-        std::thread::sleep(Duration::from_millis(5));
-        h.state_mut().state.tick(0.0);
-        h.step();
-    }
+    common::step_until(h, 120, what, |a| format!("{:?}", a.state.worker.status));
     h.run();
 }
 

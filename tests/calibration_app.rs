@@ -4,6 +4,8 @@
 //! on the window loads, is saved in the review's `[calibration]` and reopens; a run cancels;
 //! a result for a changed design is dropped; the panel's snapshot.
 
+mod common;
+
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::app::calibration::CalStatus;
 use fullcircle::app::{FullCircleApp, Tab};
@@ -12,9 +14,7 @@ use fullcircle::design::Design;
 use fullcircle::kinematics;
 use fullcircle::review::Review;
 use fullcircle::scene::FieldKind;
-use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
 fn side(tab: Tab, height: f32) -> Harness<'static, FullCircleApp> {
     let mut app = FullCircleApp::new(Design::default(), None);
@@ -36,17 +36,7 @@ fn same_rows(a: &[calibration::Measurement], b: &[calibration::Measurement]) -> 
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    let t0 = Instant::now();
-    while !what(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(300),
-            "timed out: {:?}",
-            h.state().state.calib.status
-        );
-        std::thread::sleep(Duration::from_millis(5));
-        h.state_mut().state.tick(0.0);
-        h.step();
-    }
+    common::step_until(h, 300, what, |a| format!("{:?}", a.state.calib.status));
 }
 
 #[test]
@@ -136,16 +126,7 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     assert_eq!(h.state().state.calib.dropped, 1);
 }
 
-#[derive(Debug)]
-struct Dropped(PathBuf);
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
+use common::Dropped;
 
 #[test]
 fn dropped_measurements_calibrate_and_are_saved_in_the_review() {

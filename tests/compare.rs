@@ -5,6 +5,8 @@
 //! swap, close, undo and redo, saved in the review and reopened, a stale result dropped,
 //! and a kittest snapshot of the panel.
 
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::analysis::compare::Comparison;
@@ -255,16 +257,7 @@ fn the_compare_panel_shows_what_the_command_line_prints_for_b() {
     assert!(h.query_by_label("B 'variant B'").is_some());
 }
 
-#[derive(Debug)]
-struct Dropped(PathBuf);
-impl egui::DroppedFile for Dropped {
-    fn path(&self) -> &Path {
-        &self.0
-    }
-    fn bytes(&self) -> Result<Vec<u8>, String> {
-        std::fs::read(&self.0).map_err(|e| e.to_string())
-    }
-}
+use common::Dropped;
 
 #[test]
 fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {

@@ -4,6 +4,8 @@
 //! stops within one iteration, and the default design's cost at least halves within ±15 %;
 //! bad input is refused with one line and nothing written.
 
+mod common;
+
 use fullcircle::analysis::allocation::{Problem, optimum};
 use fullcircle::analysis::design_opt::{self, DIMENSIONS, OptimiseError, Settings};
 use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};
@@ -225,7 +227,6 @@ mod app {
     use fullcircle::app::{FullCircleApp, Tab};
     use fullcircle::design::Design;
     use fullcircle::review::Review;
-    use std::time::{Duration, Instant};
 
     fn harness(dir: &std::path::Path) -> Harness<'static, FullCircleApp> {
         let mut app = FullCircleApp::new(Design::default(), None);
@@ -241,17 +242,7 @@ mod app {
     }
 
     fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-        let t0 = Instant::now();
-        while !what(h.state()) {
-            assert!(
-                t0.elapsed() < Duration::from_secs(300),
-                "{:?}",
-                h.state().state.opt.status
-            );
-            std::thread::sleep(Duration::from_millis(10));
-            h.state_mut().state.tick(0.0);
-            h.step();
-        }
+        crate::common::step_until(h, 300, what, |a| format!("{:?}", a.state.opt.status));
     }
 
     #[test]

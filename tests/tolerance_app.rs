@@ -3,6 +3,8 @@
 //! progress, cancels, shows its histograms and its yield on the ring, and drops a result for
 //! a changed tolerance set; the error ellipsoid follows the sliders.
 
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable};
 use fullcircle::analysis::contributions::Contributions;
@@ -13,7 +15,6 @@ use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::design::Design;
 use fullcircle::scene::FieldKind;
 use std::process::Command;
-use std::time::{Duration, Instant};
 
 fn harness() -> Harness<'static, FullCircleApp> {
     let mut app = FullCircleApp::new(Design::default(), None);
@@ -27,17 +28,7 @@ fn harness() -> Harness<'static, FullCircleApp> {
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    let t0 = Instant::now();
-    while !what(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(300),
-            "timed out: {:?}",
-            h.state().state.mc.status
-        );
-        std::thread::sleep(Duration::from_millis(5));
-        h.state_mut().state.tick(0.0);
-        h.step();
-    }
+    common::step_until(h, 300, what, |a| format!("{:?}", a.state.mc.status));
 }
 
 #[test]
