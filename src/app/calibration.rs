@@ -176,11 +176,7 @@ fn run(
             })
             .collect();
         let vals: Vec<f64> = v.iter().flatten().copied().collect();
-        let n = vals.len().max(1) as f64;
-        let summary = ErrorSummary {
-            rms_um: (vals.iter().map(|x| x * x).sum::<f64>() / n).sqrt(),
-            max_um: vals.iter().cloned().fold(0.0, f64::max),
-        };
+        let summary = ErrorSummary::of(&vals);
         (v, summary)
     };
     Ok(CalRun {

@@ -98,7 +98,8 @@ pub struct ErrorSummary {
 }
 
 impl ErrorSummary {
-    fn of(v: &[f64]) -> Self {
+    /// The rms and the largest of `v` (0 for none).
+    pub fn of(v: &[f64]) -> Self {
         let n = v.len().max(1) as f64;
         Self {
             rms_um: (v.iter().map(|e| e * e).sum::<f64>() / n).sqrt(),

@@ -445,7 +445,7 @@ pub fn calibrate_observed(
             translation_mm: r0 * dt + t0,
         }
     });
-    let rms = (residuals.iter().map(|v| v * v).sum::<f64>() / m.len() as f64).sqrt();
+    let summary = super::ErrorSummary::of(&residuals);
     Ok(Calibration {
         poses: m.len(),
         rank: id.rank,
@@ -453,8 +453,8 @@ pub fn calibrate_observed(
         unidentifiable: id.unidentifiable,
         o: id.o,
         condition: id.condition,
-        residual_rms: rms,
-        residual_max: residuals.iter().cloned().fold(0.0, f64::max),
+        residual_rms: summary.rms_um,
+        residual_max: summary.max_um,
         residuals,
         residuals_before,
         iterations,

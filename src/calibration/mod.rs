@@ -15,7 +15,7 @@ pub mod identify;
 pub mod io;
 pub mod plan;
 
-pub use compensate::{BeforeAfter, before_after, compensated_ik};
+pub use compensate::{BeforeAfter, ErrorSummary, before_after, compensated_ik};
 pub use identify::{
     Calibration, Options, Register, calibrate, calibrate_observed, calibrate_with, true_identified,
 };
@@ -270,6 +270,22 @@ fn grid_poses(design: &Design, nr: usize, nz: usize, n: usize) -> Vec<Configurat
             )
             .ok()
         })
+        .collect()
+}
+
+/// A histogram of per-pose residuals (µm) over `[0, max]` in `bins` equal bins:
+/// `(centre, width, count)` each (the panel's and the report's charts).
+pub fn residual_bins(v: &[f64], bins: usize) -> Vec<(f64, f64, usize)> {
+    let bins = bins.max(1);
+    let width = v.iter().cloned().fold(0.0, f64::max).max(1e-12) / bins as f64;
+    let mut counts = vec![0usize; bins];
+    for x in v {
+        counts[((x / width) as usize).min(bins - 1)] += 1;
+    }
+    counts
+        .into_iter()
+        .enumerate()
+        .map(|(i, c)| ((i as f64 + 0.5) * width, width, c))
         .collect()
 }
 

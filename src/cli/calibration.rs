@@ -256,7 +256,7 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
 }
 
 fn rms(v: &[f64]) -> f64 {
-    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
+    calibration::ErrorSummary::of(v).rms_um
 }
 
 /// The contract's JSON of a calibration.

@@ -48,7 +48,7 @@ pub(super) fn section(
         esc(&file),
         if c.register { " --register" } else { "" }
     );
-    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    let rms = |v: &[f64]| calibration::ErrorSummary::of(v).rms_um;
     let figures: [(&str, f64, usize); 11] = [
         ("poses", cal.poses as f64, 0),
         ("rank (of 60)", cal.rank as f64, 0),
@@ -87,16 +87,9 @@ pub(super) fn section(
         ("Residual per pose after calibration", &cal.residuals),
     ] {
         // Each on its own scale: after is usually orders of magnitude below before.
-        let top = v.iter().cloned().fold(0.0, f64::max).max(1e-12);
-        let w = top / BINS as f64;
-        let mut counts = [0usize; BINS];
-        for x in v.iter() {
-            counts[((x / w) as usize).min(BINS - 1)] += 1;
-        }
-        let bins: Vec<(f64, f64, f64)> = counts
-            .iter()
-            .enumerate()
-            .map(|(i, c)| ((i as f64 + 0.5) * w, w, *c as f64))
+        let bins: Vec<(f64, f64, f64)> = calibration::residual_bins(v, BINS)
+            .into_iter()
+            .map(|(centre, w, c)| (centre, w, c as f64))
             .collect();
         html.push_str(&charts::histogram_of(
             title,

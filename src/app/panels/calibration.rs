@@ -231,7 +231,7 @@ fn draw_result(
                     "rms {:.4}, max {:.4} (before: rms {:.3})",
                     cal.residual_rms,
                     cal.residual_max,
-                    rms(&cal.residuals_before)
+                    crate::calibration::ErrorSummary::of(&cal.residuals_before).rms_um
                 ),
             );
             row(ui, "iterations", cal.iterations.to_string());
@@ -320,22 +320,11 @@ fn draw_result(
         });
 }
 
-fn rms(v: &[f64]) -> f64 {
-    (v.iter().map(|x| x * x).sum::<f64>() / v.len().max(1) as f64).sqrt()
-}
-
 /// A histogram of per-pose residuals.
 fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
-    let max = v.iter().cloned().fold(0.0, f64::max).max(1e-12);
-    let width = max / BINS as f64;
-    let mut counts = [0usize; BINS];
-    for x in v {
-        counts[((x / width) as usize).min(BINS - 1)] += 1;
-    }
-    let bars: Vec<Bar> = counts
-        .iter()
-        .enumerate()
-        .map(|(i, c)| Bar::new((i as f64 + 0.5) * width, *c as f64).width(width * 0.9))
+    let bars: Vec<Bar> = crate::calibration::residual_bins(v, BINS)
+        .into_iter()
+        .map(|(centre, width, c)| Bar::new(centre, c as f64).width(width * 0.9))
         .collect();
     Plot::new(format!("residuals {name}"))
         .height(90.0)
