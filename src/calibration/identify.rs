@@ -351,18 +351,14 @@ pub fn calibrate_observed(
     let id = identifiability_against(&analysed, m.len(), Some(reference));
     let base = id.base.clone();
     let n_frame = if options.register { 6 } else { 0 };
-    let problem = Problem {
+    let problem = Problem::new(
         design,
-        configs: &configs,
-        nominal: &nominal,
-        target: &target,
-        base: &base,
-        x: DVector::zeros(base.len() + n_frame),
-        register: options.register,
-        jacobians: std::cell::Cell::new(0),
+        (&configs, &nominal, &target),
+        &base,
+        options.register,
         observe,
-    };
-    let residual_before = problem.pose_residuals(&DVector::zeros(base.len() + n_frame));
+    );
+    let residual_before = problem.residual_vector(&DVector::zeros(base.len() + n_frame));
     let (problem, report) = if base.len() + n_frame == 0 {
         // Nothing to fit (no column of the regressor is live).
         (problem, None)
@@ -484,7 +480,29 @@ struct Problem<'a> {
 /// Forward-difference step of the exact model's Jacobian, µm or µrad.
 const FD_STEP: f64 = 1e-2;
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    /// The problem over `base` (and the frame's six with `register`) for the poses'
+    /// configurations, nominal P and targets, starting at 0.
+    fn new(
+        design: &'a Design,
+        (configs, nominal, target): (&'a [Configuration], &'a [Vec3], &'a [Vec3]),
+        base: &'a [usize],
+        register: bool,
+        observe: &'a dyn Fn(usize) -> bool,
+    ) -> Self {
+        Self {
+            design,
+            configs,
+            nominal,
+            target,
+            base,
+            x: DVector::zeros(base.len() + if register { 6 } else { 0 }),
+            register,
+            jacobians: std::cell::Cell::new(0),
+            observe,
+        }
+    }
+
     fn body(&self, x: &DVector<f64>) -> [f64; N_PARAMS] {
         let mut body = [0.0; N_PARAMS];
         for (b, k) in self.base.iter().enumerate() {
@@ -523,10 +541,6 @@ impl Problem<'_> {
             out.fixed_rows_mut::<3>(3 * i).copy_from(&r);
         }
         Some(out)
-    }
-
-    fn pose_residuals(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
-        self.residual_vector(x)
     }
 
     /// The residual's Jacobian: the exact model's by forward differences over the base
@@ -660,17 +674,9 @@ pub fn true_identified_exact(
         })
         .collect::<Result<_, _>>()?;
     let base: Vec<usize> = cal.identified.iter().map(|(k, _, _)| *k).collect();
-    let problem = Problem {
-        design,
-        configs: &configs,
-        nominal: &nominal,
-        target: &target,
-        base: &base,
-        x: DVector::zeros(base.len()),
-        register: false,
-        jacobians: std::cell::Cell::new(0),
-        observe: &|_| true,
-    };
+    let problem = Problem::new(design, (&configs, &nominal, &target), &base, false, &|_| {
+        true
+    });
     let mut x = DVector::from_vec(true_identified(cal, truth));
     let fail = || CalibrationError::Input("the exact model failed in the projection".into());
     for _ in 0..20 {

@@ -226,7 +226,7 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
         cal.o[3],
         cal.residual_rms,
         cal.residual_max,
-        rms(&cal.residuals_before),
+        calibration::ErrorSummary::of(&cal.residuals_before).rms_um,
     );
     let mut t = Table::new(&["identified", "value", "std"]);
     for (k, v, s) in &cal.identified {
@@ -255,13 +255,10 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
     Report { json, text }
 }
 
-fn rms(v: &[f64]) -> f64 {
-    calibration::ErrorSummary::of(v).rms_um
-}
-
 /// The contract's JSON of a calibration.
 pub fn calibration_json(cal: &Calibration) -> Value {
     let names = calibration::param_names();
+    let before = calibration::ErrorSummary::of(&cal.residuals_before);
     let mut j = json!({
         "poses": cal.poses,
         "parameters": N_PARAMS,
@@ -276,7 +273,7 @@ pub fn calibration_json(cal: &Calibration) -> Value {
         "observability": {"o1": cal.o[0], "o2": cal.o[1], "o3": cal.o[2], "o4": cal.o[3]},
         "condition": cal.condition,
         "residual_um": {"rms": cal.residual_rms, "max": cal.residual_max},
-        "residual_before_um": {"rms": rms(&cal.residuals_before), "max": cal.residuals_before.iter().cloned().fold(0.0, f64::max)},
+        "residual_before_um": {"rms": before.rms_um, "max": before.max_um},
         "iterations": cal.iterations,
     });
     if let Some(r) = &cal.register {
