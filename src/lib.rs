@@ -1,15 +1,16 @@
 //! fullcircle: accuracy design of a 3-DOF parallel manipulator with full-circle rotation.
 //!
-//! Data flows one way: design → kinematics → error model → analysis → scene → render → app.
+//! Data flows one way: the core crate `fullcircle-core` (design → kinematics → error model
+//! → analysis → calibration → clearance → review, no GPU and no UI) → scene → render →
+//! report → app and the command line. The core's modules are re-exported here under their
+//! own names, so `fullcircle::design` is `fullcircle_core::design`.
 
-pub mod analysis;
+pub use fullcircle_core::{
+    analysis, calibration, clearance, design, error_model, field, kinematics, review, view,
+};
+
 pub mod app;
-pub mod calibration;
-pub mod design;
-pub mod error_model;
 pub mod files;
-pub mod kinematics;
 pub mod render;
 pub mod report;
-pub mod review;
 pub mod scene;

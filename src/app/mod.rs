@@ -212,12 +212,8 @@ impl eframe::App for FullCircleApp {
                         &at_pose,
                     ));
                 }
-                let highlight: Vec<usize> = self
-                    .state
-                    .collisions
-                    .iter()
-                    .flat_map(|c| [c.a, c.b])
-                    .collect();
+                let highlight =
+                    crate::scene::interference::highlighted(&scene, &self.state.collisions);
                 if let Some(vp) = &mut self.viewport {
                     if let Some(view) = self.state.review.view_request.take() {
                         vp.take_view(view);

@@ -449,8 +449,8 @@ impl AppState {
 
     /// Recomputes the colliding pairs of the current configuration.
     pub fn refresh_collisions(&mut self) {
-        let scene = Scene::new(&self.design, &self.config.config, None);
-        self.collisions = interference::collisions(&scene, self.clearance_mm);
+        self.collisions = interference::Parts::new(&self.design, &self.config.config)
+            .collisions(f64::from(self.clearance_mm));
     }
 
     /// Sets the interference clearance (mm; negative or non-finite reads as 0) and
@@ -466,7 +466,7 @@ impl AppState {
         self.sweep = Some(interference::sweep(
             &self.design,
             RING_GRID,
-            self.clearance_mm,
+            f64::from(self.clearance_mm),
         ));
     }
 
@@ -573,7 +573,7 @@ impl AppState {
                     .collect(),
                 range_pct: 100.0 * st.range,
                 grid: st.grid.to_string(),
-                clearance_mm: f64::from(st.clearance_mm),
+                clearance_mm: st.clearance_mm,
                 seed: st.seed,
                 evaluations: o.evaluations,
                 start_cost: o.start_cost,

@@ -8,7 +8,7 @@
 
 use crate::render::camera::{OrbitCamera, ViewPreset};
 use crate::render::{self, Offscreen, RenderOptions, Renderer, overlay};
-use crate::review::{CameraSpec, View};
+use crate::review::View;
 use crate::scene::{Scene, Shape};
 use egui_wgpu::wgpu;
 use glam::Vec3;
@@ -124,7 +124,7 @@ impl Viewport {
                 self.framed = false;
             }
             View::Camera(c) => {
-                self.camera = c.camera();
+                self.camera = OrbitCamera::from_spec(&c);
                 self.custom = true;
                 self.framed = true;
             }
@@ -135,7 +135,7 @@ impl Viewport {
     /// the camera itself.
     pub fn view(&self) -> View {
         if self.custom {
-            View::Camera(CameraSpec::of(&self.camera))
+            View::Camera(self.camera.spec())
         } else {
             View::Preset(self.preset)
         }

@@ -633,7 +633,7 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
         vary,
         range: args.range / 100.0,
         grid,
-        clearance_mm: args.clearance as f32,
+        clearance_mm: args.clearance,
         seed: args.seed,
         evaluations: args.evaluations,
     };

@@ -74,9 +74,12 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         }
         None => scene,
     };
-    let camera = view
-        .view
-        .camera(scene.center, scene.radius, size.0 as f32 / size.1 as f32);
+    let camera = fullcircle::render::camera::OrbitCamera::of_view(
+        &view.view,
+        scene.center,
+        scene.radius,
+        size.0 as f32 / size.1 as f32,
+    );
     let t_scene = t0.elapsed();
 
     let gpu = Gpu::headless()?;

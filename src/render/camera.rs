@@ -2,38 +2,7 @@
 
 use glam::{Mat4, Vec3};
 
-/// Camera presets (docs/cli.md `--view`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ViewPreset {
-    Iso,
-    Top,
-    Front,
-    Side,
-}
-
-impl ViewPreset {
-    /// Parses `iso | top | front | side`.
-    pub fn parse(text: &str) -> Option<Self> {
-        match text {
-            "iso" => Some(Self::Iso),
-            "top" => Some(Self::Top),
-            "front" => Some(Self::Front),
-            "side" => Some(Self::Side),
-            _ => None,
-        }
-    }
-    /// Every preset, for menus.
-    pub const ALL: [ViewPreset; 4] = [Self::Iso, Self::Top, Self::Front, Self::Side];
-    /// Its name.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Self::Iso => "iso",
-            Self::Top => "top",
-            Self::Front => "front",
-            Self::Side => "side",
-        }
-    }
-}
+pub use fullcircle_core::view::{CameraSpec, View, ViewPreset};
 
 /// An orbit camera around a target: azimuth `yaw` about Z, elevation `pitch`, distance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -140,5 +109,35 @@ impl OrbitCamera {
         let near = inv.project_point3(Vec3::new(ndc_x, ndc_y, 0.0));
         let far = inv.project_point3(Vec3::new(ndc_x, ndc_y, 1.0));
         (near, (far - near).normalize())
+    }
+}
+
+impl OrbitCamera {
+    /// The camera of a plain-data spec (the renderer's field of view).
+    pub fn from_spec(spec: &CameraSpec) -> Self {
+        let mut cam = Self::preset(ViewPreset::Iso, Vec3::ZERO, 1.0, 1.0);
+        cam.yaw = spec.yaw_deg.to_radians() as f32;
+        cam.pitch = spec.pitch_deg.to_radians() as f32;
+        cam.distance = spec.distance_mm as f32;
+        cam.target = Vec3::from_array(spec.target_mm.map(|v| v as f32));
+        cam
+    }
+
+    /// The plain-data spec of this camera (what the app saves).
+    pub fn spec(&self) -> CameraSpec {
+        CameraSpec {
+            yaw_deg: f64::from(self.yaw).to_degrees(),
+            pitch_deg: f64::from(self.pitch).to_degrees(),
+            distance_mm: f64::from(self.distance),
+            target_mm: self.target.to_array().map(f64::from),
+        }
+    }
+
+    /// The camera for a view of a scene framed by a sphere (`center`, `radius`) at `aspect`.
+    pub fn of_view(view: &View, center: Vec3, radius: f32, aspect: f32) -> Self {
+        match view {
+            View::Preset(p) => Self::preset(*p, center, radius, aspect),
+            View::Camera(c) => Self::from_spec(c),
+        }
     }
 }

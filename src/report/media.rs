@@ -101,7 +101,8 @@ pub fn animate(
         .or_else(|| kinematics::inverse(a.design, Pose::default_for(a.design)).ok())
         .ok_or("the play path's start is unreachable")?;
     let first = Scene::new(a.design, &last, Some(ring.clone()));
-    let camera = a.view.camera(
+    let camera = OrbitCamera::of_view(
+        &a.view,
         first.center,
         first.radius,
         a.size.0 as f32 / a.size.1 as f32,

@@ -334,7 +334,8 @@ pub fn build(
             continue;
         };
         let scene = Scene::new(design, &c, Some(ring_of(field.plain())));
-        let cam = view.camera(
+        let cam = crate::render::camera::OrbitCamera::of_view(
+            &view,
             scene.center,
             scene.radius,
             settings.view_size.0 as f32 / settings.view_size.1 as f32,
@@ -361,7 +362,8 @@ pub fn build(
         if let (Ok(cb), true) = (&at, cmp.ghost) {
             scene = scene.with_ghost(&b, cb);
         }
-        let cam = view.camera(
+        let cam = crate::render::camera::OrbitCamera::of_view(
+            &view,
             scene.center,
             scene.radius,
             settings.view_size.0 as f32 / settings.view_size.1 as f32,

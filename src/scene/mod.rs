@@ -186,12 +186,6 @@ impl Scene {
         Self::build(design, config, ring, true)
     }
 
-    /// The same parts without their names and hover texts (empty strings): for checks
-    /// that need only the geometry, many times over (a design search's interference).
-    pub fn geometry(design: &Design, config: &Configuration) -> Self {
-        Self::build(design, config, None, false)
-    }
-
     fn build(
         design: &Design,
         config: &Configuration,
@@ -202,10 +196,12 @@ impl Scene {
         let text = |f: &dyn Fn() -> String| if labels { f() } else { String::new() };
         let g = config.world();
         let e = design.e() as f32;
+        // The parts' radii of the one physical model (docs/model.md §13).
+        let radii = interference::Radii::of(design);
         let sz = Sizes {
-            link: (0.12 * e).clamp(2.0, 14.0),
-            strut: (0.05 * e).clamp(1.0, 6.0),
-            joint: (0.11 * e).clamp(2.0, 11.0),
+            link: radii.link_radius_mm as f32,
+            strut: radii.strut_radius_mm as f32,
+            joint: radii.platform_radius_mm as f32,
         };
         let frame = &config.frame;
         let (r_hat, z_hat) = (v(&frame.r), Vec3::Z);
@@ -217,7 +213,7 @@ impl Scene {
         let h = design.h() as f32;
 
         // Fixed base: a squat drum under the common Z axis, and the axis itself.
-        let base_r = (0.12 * rho_max).clamp(20.0, 80.0);
+        let base_r = radii.column_radius_mm as f32;
         parts.push(Part {
             name: text(&|| "base".into()),
             role: Role::Base,
@@ -236,7 +232,7 @@ impl Scene {
             shape: Shape::Cylinder {
                 a: Vec3::new(0.0, 0.0, -0.1 * base_r),
                 b: Vec3::new(0.0, 0.0, top),
-                radius: 0.25 * sz.link.max(4.0),
+                radius: radii.axis_radius_mm() as f32,
             },
             color: linear_rgba(palette::AXIS),
             info: text(&|| "common axis Z of chains 1, 2 and the carrier".into()),

@@ -28,7 +28,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         for c in &s.collisions {
             ui.colored_label(
                 RED,
-                format!("{} <-> {}: {:.1} mm", c.names.0, c.names.1, c.distance_mm),
+                format!("{} <-> {}: {:.1} mm", c.a.name(), c.b.name(), c.distance_mm),
             );
         }
     }

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The default design, embedded in the binary (docs/model.md §1, "Default design").
-pub const DEFAULT_DESIGN_TOML: &str = include_str!("../assets/default-design.toml");
+pub const DEFAULT_DESIGN_TOML: &str = include_str!("../../../assets/default-design.toml");
 
 /// Why a design could not be read or is not valid. Every variant names the field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

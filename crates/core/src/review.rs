@@ -12,9 +12,9 @@ use crate::analysis::distributions::Distribution;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::design::{Design, DesignError};
 use crate::error_model::sources::KINDS;
+use crate::field::FieldKind;
 use crate::kinematics::{self, Configuration, MotorAngles, Pose};
-use crate::render::camera::{OrbitCamera, ViewPreset};
-use crate::scene::FieldKind;
+pub use crate::view::{CameraSpec, View, ViewPreset};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -65,55 +65,6 @@ impl NamedConfiguration {
                 kinematics::forward(design, MotorAngles(deg.map(f64::to_radians)))
             }
             Place::Pose([x, y, z]) => kinematics::inverse(design, Pose::from_xyz(x, y, z)?),
-        }
-    }
-}
-
-/// An explicit camera: orbit angles and distance about a target point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CameraSpec {
-    pub yaw_deg: f64,
-    pub pitch_deg: f64,
-    pub distance_mm: f64,
-    pub target_mm: [f64; 3],
-}
-
-impl CameraSpec {
-    /// The spec of a camera (what the app saves).
-    pub fn of(camera: &OrbitCamera) -> Self {
-        Self {
-            yaw_deg: f64::from(camera.yaw).to_degrees(),
-            pitch_deg: f64::from(camera.pitch).to_degrees(),
-            distance_mm: f64::from(camera.distance),
-            target_mm: camera.target.to_array().map(f64::from),
-        }
-    }
-
-    /// The camera of this spec (the renderer's field of view).
-    pub fn camera(&self) -> OrbitCamera {
-        let mut cam = OrbitCamera::preset(ViewPreset::Iso, glam::Vec3::ZERO, 1.0, 1.0);
-        cam.yaw = self.yaw_deg.to_radians() as f32;
-        cam.pitch = self.pitch_deg.to_radians() as f32;
-        cam.distance = self.distance_mm as f32;
-        cam.target = glam::Vec3::from_array(self.target_mm.map(|v| v as f32));
-        cam
-    }
-}
-
-/// How the scene is looked at.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum View {
-    Preset(ViewPreset),
-    Camera(CameraSpec),
-}
-
-impl View {
-    /// The camera for a scene framed by a sphere (`center`, `radius`) at `aspect`.
-    pub fn camera(&self, center: glam::Vec3, radius: f32, aspect: f32) -> OrbitCamera {
-        match self {
-            View::Preset(p) => OrbitCamera::preset(*p, center, radius, aspect),
-            View::Camera(c) => c.camera(),
         }
     }
 }
@@ -396,19 +347,7 @@ impl Review {
                 )
             })?)),
             (None, Some(c)) => {
-                let ok = [c.yaw_deg, c.pitch_deg, c.distance_mm]
-                    .iter()
-                    .chain(&c.target_mm)
-                    .all(|v| v.is_finite())
-                    && c.distance_mm > 0.0
-                    && c.pitch_deg.abs() <= 90.0;
-                if !ok {
-                    return Err(invalid(
-                        "camera",
-                        "yaw_deg, pitch_deg (±90), distance_mm (> 0) and target_mm must be finite"
-                            .into(),
-                    ));
-                }
+                c.check().map_err(|m| invalid("camera", m))?;
                 Some(View::Camera(c))
             }
             (None, None) => None,

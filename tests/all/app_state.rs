@@ -203,7 +203,7 @@ fn interference_follows_the_clearance() {
     // 40 mm of clearance catches links 1 and 2 passing under link 3's pivot (50 mm up).
     s.set_clearance(40.0);
     assert!(s.sweep.is_none(), "a sweep at another clearance is dropped");
-    let names: Vec<_> = s.collisions.iter().map(|c| c.names.clone()).collect();
+    let names: Vec<_> = s.collisions.iter().map(|c| c.names()).collect();
     assert!(
         names.contains(&("active link 1".into(), "active link 3".into())),
         "{names:?}"

@@ -1,6 +1,5 @@
 //! What the app's egui_kittest tests share: stepping the app until its workers are done,
-//! and a file dropped on the window. (Each test crate uses a part of it.)
-#![allow(dead_code)]
+//! and a file dropped on the window. (Each test module uses a part of it.)
 
 use egui_kittest::Harness;
 use fullcircle::app::FullCircleApp;

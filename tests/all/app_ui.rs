@@ -3,7 +3,7 @@
 //! stops it, a bad design value is named and not applied, the interference panel follows
 //! its clearance; UI snapshots with thresholds.
 
-mod common;
+use crate::common;
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};

@@ -1,11 +1,11 @@
 //! The first-order maps (docs/model.md §5) against the exact perturbed solver (§4), which is the
 //! independent truth; inert columns; singular and non-convergent cases.
 
-use fullcircle::design::Design;
-use fullcircle::error_model::exact::{self, ChainPrimitives, ExactError};
-use fullcircle::error_model::sources::{self, N_POSITION};
-use fullcircle::error_model::{ErrorMaps, PrimitiveErrors};
-use fullcircle::kinematics::{self, Configuration, Pose, Vec3};
+use fullcircle_core::design::Design;
+use fullcircle_core::error_model::exact::{self, ChainPrimitives, ExactError};
+use fullcircle_core::error_model::sources::{self, N_POSITION};
+use fullcircle_core::error_model::{ErrorMaps, PrimitiveErrors};
+use fullcircle_core::kinematics::{self, Configuration, Pose, Vec3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

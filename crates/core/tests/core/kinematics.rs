@@ -1,9 +1,9 @@
 //! Kinematics: round trips (proptest), a hand-worked configuration, θ0 independence of
 //! local-frame quantities, unreachable poses.
 
-use fullcircle::design::Design;
-use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
-use fullcircle::kinematics::{self, Chain, KinematicsError, MotorAngles, Pose, wrap_2pi};
+use fullcircle_core::design::Design;
+use fullcircle_core::error_model::{ErrorMaps, PrimitiveErrors, exact};
+use fullcircle_core::kinematics::{self, Chain, KinematicsError, MotorAngles, Pose, wrap_2pi};
 use proptest::prelude::*;
 use std::f64::consts::{PI, TAU};
 
@@ -225,7 +225,7 @@ fn motor_angles_out_of_range_are_refused() {
 #[test]
 fn default_task_section_matches_model_beta_ranges() {
     // docs/model.md §1: over the task section β1 ∈ [45.8°, 130.6°], β3 ∈ [41.0°, 148.0°].
-    use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
+    use fullcircle_core::analysis::workspace::{GridSize, Reachability, TaskGrid};
     let d = Design::default();
     let r = Reachability::of(&d, &TaskGrid::new(&d, GridSize::new(71, 41).unwrap()));
     assert_eq!(r.reachable, r.nodes);

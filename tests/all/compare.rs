@@ -5,7 +5,7 @@
 //! swap, close, undo and redo, saved in the review and reopened, a stale result dropped,
 //! and a kittest snapshot of the panel.
 
-mod common;
+use crate::common;
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};

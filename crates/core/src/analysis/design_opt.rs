@@ -18,8 +18,8 @@ use super::allocation::Problem;
 use super::allocation::optimum::{self, Constraint, Optimum};
 use super::sensitivity::{KindGrid, KindRows, N_KINDS};
 use super::workspace::{DEFAULT_GRID, GridSize, TaskGrid};
+use crate::clearance::Parts;
 use crate::design::{Design, FIELDS};
-use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -98,7 +98,7 @@ impl DesignEval {
 
 /// Evaluates a design on a grid: one configuration per node (IK), its β, its interference
 /// at `clearance_mm`, its kind rows, then the certified optimum over the rows.
-pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f32) -> DesignEval {
+pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEval {
     let nodes = size.nodes();
     let empty = Check {
         nodes,
@@ -122,8 +122,9 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f32) -> DesignEva
                 return (None, false, false, false);
             };
             let beta = config.beta_ok(design).contains(&false);
-            let scene = Scene::geometry(design, &config);
-            let hit = !crate::scene::interference::collisions(&scene, clearance_mm).is_empty();
+            let hit = !Parts::new(design, &config)
+                .collisions(clearance_mm)
+                .is_empty();
             let rows = crate::error_model::first_order::OrientationMaps::new(design, &config)
                 .ok()
                 .map(|m| KindRows::of(&m));
@@ -206,7 +207,7 @@ pub struct Settings {
     /// ± this fraction of the start value (0 < range < 1).
     pub range: f64,
     pub grid: GridSize,
-    pub clearance_mm: f32,
+    pub clearance_mm: f64,
     pub seed: u64,
     pub evaluations: usize,
 }

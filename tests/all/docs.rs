@@ -64,12 +64,12 @@ fn every_cited_section_of_the_model_exists() {
         );
     }
     let mut files = Vec::new();
-    for dir in ["src", "tests", "benches", "shaders"] {
+    for dir in ["src", "tests", "benches", "shaders", "crates"] {
         rust_files(&root().join(dir), &mut files);
     }
     let mut citations = 0;
     // This file names the patterns it looks for.
-    files.retain(|f| !f.ends_with("tests/docs.rs"));
+    files.retain(|f| !f.ends_with("tests/all/docs.rs"));
     for f in &files {
         let text = std::fs::read_to_string(f).unwrap();
         for (no, line) in text.lines().enumerate() {
@@ -122,7 +122,7 @@ fn nothing_points_outside_the_repository() {
             }
         }
     }
-    files.retain(|f| !f.ends_with("tests/docs.rs"));
+    files.retain(|f| !f.ends_with("tests/all/docs.rs"));
     files.push(root().join("README.md"));
     files.push(root().join("Cargo.toml"));
     for f in files {

@@ -4,7 +4,7 @@
 //! on the window loads, is saved in the review's `[calibration]` and reopens; a run cancels;
 //! a result for a changed design is dropped; the panel's snapshot.
 
-mod common;
+use crate::common;
 
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::app::calibration::CalStatus;

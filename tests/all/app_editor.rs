@@ -3,7 +3,7 @@
 //! unsaved mark and the prompt on New, malformed files changing nothing, and persistence
 //! through eframe's storage.
 
-mod common;
+use crate::common;
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable};

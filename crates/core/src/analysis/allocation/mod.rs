@@ -383,7 +383,7 @@ pub fn read_tolerance_set(path: &Path, cp: Option<f64>) -> Result<ToleranceSet, 
 }
 
 /// The article's Table 4 allocation, shipped as `assets/article-table4.toml`.
-pub const ARTICLE_TABLE4_TOML: &str = include_str!("../../../assets/article-table4.toml");
+pub const ARTICLE_TABLE4_TOML: &str = include_str!("../../../../../assets/article-table4.toml");
 
 #[cfg(test)]
 mod tests {

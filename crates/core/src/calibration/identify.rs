@@ -42,7 +42,7 @@ pub struct Identifiability {
 /// the condition `s_1 / s_L`.
 ///
 /// ```
-/// let (o, cond) = fullcircle::calibration::identify::observability(&[4.0, 1.0], 2, 4);
+/// let (o, cond) = fullcircle_core::calibration::identify::observability(&[4.0, 1.0], 2, 4);
 /// assert_eq!(o, [1.0, 0.25, 1.0, 0.25]);
 /// assert_eq!(cond, 4.0);
 /// ```

@@ -1,16 +1,16 @@
 //! Tolerance analysis (contributions, worst case, Cp, distributions, shifts, yield, the
 //! position ellipsoid) against direct recomputations and analytic values.
 
-use fullcircle::analysis::allocation::{self, optimum};
-use fullcircle::analysis::contributions::{Contributions, PositionEllipsoid};
-use fullcircle::analysis::distributions::Distribution;
-use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
-use fullcircle::analysis::sensitivity::N_KINDS;
-use fullcircle::analysis::workspace::{GridSize, TaskGrid};
-use fullcircle::design::Design;
-use fullcircle::error_model::sources::{KIND_MEMBERS, KINDS};
-use fullcircle::error_model::{ErrorMaps, exact};
-use fullcircle::kinematics::{self, Pose};
+use fullcircle_core::analysis::allocation::{self, optimum};
+use fullcircle_core::analysis::contributions::{Contributions, PositionEllipsoid};
+use fullcircle_core::analysis::distributions::Distribution;
+use fullcircle_core::analysis::montecarlo::{self, MonteCarloSettings};
+use fullcircle_core::analysis::sensitivity::N_KINDS;
+use fullcircle_core::analysis::workspace::{GridSize, TaskGrid};
+use fullcircle_core::design::Design;
+use fullcircle_core::error_model::sources::{KIND_MEMBERS, KINDS};
+use fullcircle_core::error_model::{ErrorMaps, exact};
+use fullcircle_core::kinematics::{self, Pose};
 use proptest::prelude::*;
 use std::sync::atomic::AtomicBool;
 

@@ -4,14 +4,14 @@
 // Kinds index several parallel arrays (σ, weights, names); a range loop reads best.
 #![allow(clippy::needless_range_loop)]
 
-use fullcircle::analysis::allocation::{self, Problem, ga, optimum};
-use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
-use fullcircle::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
-use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};
-use fullcircle::design::Design;
-use fullcircle::error_model::ErrorMaps;
-use fullcircle::error_model::sources::{self, KINDS, N_POSITION};
-use fullcircle::kinematics::{self, Pose};
+use fullcircle_core::analysis::allocation::{self, Problem, ga, optimum};
+use fullcircle_core::analysis::montecarlo::{self, MonteCarloSettings};
+use fullcircle_core::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
+use fullcircle_core::analysis::workspace::{DEFAULT_GRID, GridSize};
+use fullcircle_core::design::Design;
+use fullcircle_core::error_model::ErrorMaps;
+use fullcircle_core::error_model::sources::{self, KINDS, N_POSITION};
+use fullcircle_core::kinematics::{self, Pose};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 fn default_problem() -> Problem {
@@ -469,8 +469,8 @@ fn optimum_scales_with_tiny_bounds() {
 /// solved at every node here, σ from the stored values, the quantile by sorting.
 #[test]
 fn streamed_monte_carlo_equals_stored_samples() {
-    use fullcircle::analysis::workspace::TaskGrid;
-    use fullcircle::error_model::exact;
+    use fullcircle_core::analysis::workspace::TaskGrid;
+    use fullcircle_core::error_model::exact;
     let d = Design::default();
     let sigma = optimum::solve(&default_problem()).unwrap().evaluation.sigma;
     // More samples than one block, so block boundaries are crossed.

@@ -4,8 +4,6 @@
 //! stops within one iteration, and the default design's cost at least halves within ±15 %;
 //! bad input is refused with one line and nothing written.
 
-mod common;
-
 use fullcircle::analysis::allocation::{Problem, optimum};
 use fullcircle::analysis::design_opt::{self, DIMENSIONS, OptimiseError, Settings};
 use fullcircle::analysis::workspace::{DEFAULT_GRID, GridSize};

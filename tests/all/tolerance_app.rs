@@ -3,7 +3,7 @@
 //! progress, cancels, shows its histograms and its yield on the ring, and drops a result for
 //! a changed tolerance set; the error ellipsoid follows the sliders.
 
-mod common;
+use crate::common;
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable};

@@ -1,0 +1,9 @@
+//! The core's integration tests, one test binary with a module per capability; they build
+//! and run without the GPU and UI stack (`cargo test -p fullcircle-core`).
+
+mod analysis;
+mod calibration;
+mod clearance;
+mod error_model;
+mod kinematics;
+mod tolerance_analysis;

@@ -1,0 +1,234 @@
+//! The calibrate subcommand end to end (docs/cli.md "calibrate"): simulate, measure,
+//! register, plan, and bad input.
+
+use fullcircle::calibration::{self, io};
+use fullcircle::design::Design;
+use fullcircle::kinematics::{self, Vec3};
+
+// The command line (docs/cli.md "calibrate").
+
+fn run(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+        .args(args)
+        .output()
+        .expect("binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn fails(args: &[&str], needle: &str) {
+    let out = run(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} should fail");
+    assert!(out.stdout.is_empty());
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: '{needle}' not in {err}");
+}
+
+#[test]
+fn simulate_calibrates_and_compensates_through_the_cli() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cal.toml");
+    let j = json(&[
+        "calibrate",
+        "--simulate",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(j["poses"], 60);
+    assert_eq!(j["parameters"], 60);
+    let rank = j["rank"].as_u64().unwrap() as usize;
+    assert_eq!(j["identified"].as_array().unwrap().len(), rank);
+    assert_eq!(j["unidentifiable"].as_array().unwrap().len(), 60 - rank);
+    assert_eq!(j["true"].as_array().unwrap().len(), 60);
+    assert!(j["residual_um"]["rms"].as_f64().unwrap() < 0.01);
+    for k in ["o1", "o2", "o3", "o4"] {
+        assert!(j["observability"][k].as_f64().unwrap() > 0.0);
+    }
+    for (id, t) in j["identified"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(j["true_identified"].as_array().unwrap())
+    {
+        assert_eq!(id["name"], t["name"]);
+        let (a, b) = (id["value"].as_f64().unwrap(), t["value"].as_f64().unwrap());
+        assert!(
+            (a - b).abs() <= 0.01 * b.abs(),
+            "{}: {a} vs {b}",
+            id["name"]
+        );
+    }
+    let before = j["before"]["rms_um"].as_f64().unwrap();
+    let after = j["after"]["max_um"].as_f64().unwrap();
+    assert!(
+        before > 10.0 && after < 0.1,
+        "before {before} after {after}"
+    );
+    // The true machine is seed 0's: the compensated angles put its P at the target.
+    let truth = calibration::random_body(0, 20.0);
+    let d = Design::default();
+    let ik = json(&[
+        "ik",
+        "--pose",
+        "400,250,110",
+        "--calibration",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let phi: Vec<f64> = ik["phi_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap().to_radians())
+        .collect();
+    let c = kinematics::forward(&d, kinematics::MotorAngles([phi[0], phi[1], phi[2]])).unwrap();
+    let p = calibration::exact_p(&d, &c, &truth).unwrap();
+    let miss = (p - Vec3::new(400.0, 250.0, 110.0)).norm() * 1e3;
+    assert!(miss < 1.0, "miss {miss} µm");
+    assert_ne!(ik["phi_deg"], ik["nominal_phi_deg"]);
+    assert!(ik["miss_um"].as_f64().unwrap() < 1e-3);
+    assert_eq!(j["true"][0].as_f64().unwrap(), truth[0]);
+    // exact with the calibrated machine: its error at the pose when commanded nominally.
+    let ex = json(&[
+        "exact",
+        "--pose",
+        "400,250,110",
+        "--calibration",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    let dr: Vec<f64> = ex["dr_um"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let n = (dr[0] * dr[0] + dr[1] * dr[1] + dr[2] * dr[2]).sqrt();
+    assert!(n > 5.0, "the calibrated machine's error {n} µm");
+}
+
+#[test]
+fn measurements_register_and_plan_through_the_cli() {
+    let d = Design::default();
+    let dir = tempfile::tempdir().unwrap();
+    let truth = calibration::random_body(9, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let csv = dir.path().join("m.csv");
+    std::fs::write(&csv, io::write_csv(&m)).unwrap();
+    let j = json(&[
+        "calibrate",
+        "--measurements",
+        csv.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(j["residual_um"]["rms"].as_f64().unwrap() < 0.01);
+    assert!(j.get("register").is_none());
+    // The same points in a shifted, turned instrument frame.
+    let frame = nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 0.5);
+    let moved: Vec<calibration::Measurement> = m
+        .iter()
+        .map(|r| {
+            let q = frame * Vec3::from(r.p_mm) + Vec3::new(10.0, 20.0, -30.0);
+            calibration::Measurement {
+                motors: r.motors,
+                p_mm: [q.x, q.y, q.z],
+            }
+        })
+        .collect();
+    let csv2 = dir.path().join("moved.csv");
+    std::fs::write(&csv2, io::write_csv(&moved)).unwrap();
+    let j = json(&[
+        "calibrate",
+        "--measurements",
+        csv2.to_str().unwrap(),
+        "--register",
+        "--json",
+    ]);
+    let rot_z = j["register"]["rotation_deg"][2].as_f64().unwrap();
+    assert!((rot_z - 0.5f64.to_degrees()).abs() < 0.01, "{rot_z}");
+    assert!((j["register"]["translation_mm"][1].as_f64().unwrap() - 20.0).abs() < 0.2);
+    assert!(j["residual_um"]["rms"].as_f64().unwrap() < 0.01);
+    // A plan's template.
+    let t = dir.path().join("plan.csv");
+    let p = json(&[
+        "calibrate",
+        "--plan",
+        "12",
+        "--grid",
+        "8x5",
+        "--out",
+        t.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(p["poses"], 12);
+    assert!(p["o1"].as_f64().unwrap() > p["o1_random"].as_f64().unwrap());
+    let text = std::fs::read_to_string(&t).unwrap();
+    assert_eq!(text.lines().count(), 13);
+    assert!(text.lines().nth(1).unwrap().ends_with(",,,"));
+    // A review's [calibration] table feeds calibrate.
+    let review = dir.path().join("r.toml");
+    std::fs::write(&review, "[calibration]\nmeasurements = \"m.csv\"\n").unwrap();
+    let j = json(&["calibrate", "--review", review.to_str().unwrap(), "--json"]);
+    assert_eq!(j["poses"], 60);
+}
+
+#[test]
+fn bad_calibration_input_gives_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(
+        &bad,
+        format!("{}\n90,270,45,500,0,100\n10,20,x,1,2,3\n", io::HEADER),
+    )
+    .unwrap();
+    let b = bad.to_str().unwrap();
+    fails(&["calibrate"], "exactly one of");
+    fails(
+        &["calibrate", "--simulate", "--plan", "5"],
+        "exactly one of",
+    );
+    fails(
+        &["calibrate", "--measurements", b],
+        "line 3 (row 2): phi3_deg 'x'",
+    );
+    fails(&["calibrate", "--poses", "5", "--plan", "5"], "--poses");
+    fails(&["calibrate", "--simulate", "--noise", "-1"], "--noise");
+    fails(&["calibrate", "--plan", "1"], "--plan 1");
+    fails(&["calibrate", "--plan", "2001"], "between 2 and 2000");
+    fails(
+        &["calibrate", "--plan", "10", "--grid", "400x300"],
+        "is more than the 120000 a plan accepts",
+    );
+    fails(&["calibrate", "--simulate", "--register"], "--register");
+    let far = dir.path().join("far.csv");
+    std::fs::write(
+        &far,
+        format!("{}\n90,270,45,500,0,100\n0,0,0,1,2,3\n", io::HEADER),
+    )
+    .unwrap();
+    fails(
+        &["calibrate", "--measurements", far.to_str().unwrap()],
+        "row 2: the motor angles are unreachable",
+    );
+    fails(
+        &["ik", "--pose", "400,0,100", "--calibration", b],
+        "--calibration",
+    );
+    let review = dir.path().join("r.toml");
+    std::fs::write(&review, "[calibration]\nmeasurements = \"bad.csv\"\n").unwrap();
+    fails(
+        &["calibrate", "--review", review.to_str().unwrap()],
+        "calibration.measurements",
+    );
+}

@@ -1,0 +1,21 @@
+//! The `fullcircle` package's integration tests, one test binary with a module per
+//! capability (one link of the GPU and UI stack instead of one per file). The core's own
+//! tests live in `crates/core/tests` and build without the GPU stack.
+
+// Each module uses a part of what `common` offers.
+#[allow(dead_code)]
+mod common;
+
+mod app_editor;
+mod app_state;
+mod app_ui;
+mod calibration_app;
+mod calibration_cli;
+mod cli;
+mod compare;
+mod design_opt;
+mod docs;
+mod headless;
+mod report;
+mod review;
+mod tolerance_app;
