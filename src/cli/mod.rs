@@ -689,6 +689,24 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
             r.beta_warnings
         ));
     }
+    // Interference with the parts' solids (docs/model.md §13), over the same grid.
+    let radii = fullcircle::clearance::Radii::of(&design);
+    let hits = fullcircle::clearance::sweep(&design, size, 0.0);
+    let closest = fullcircle::clearance::closest(&design, size);
+    if !hits.is_empty() {
+        warnings.push(format!(
+            "{} reachable nodes have interfering parts (first at ρ = {} mm, z = {} mm: {})",
+            hits.len(),
+            hits[0].rho,
+            hits[0].z,
+            hits[0]
+                .pairs
+                .iter()
+                .map(|(a, b)| format!("{a} <-> {b}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     let json = json!({
         "name": design.name,
         "valid": true,
@@ -699,6 +717,16 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
         "beta12_range_deg": [r.beta12_range_deg.0, r.beta12_range_deg.1],
         "beta3_range_deg": [r.beta3_range_deg.0, r.beta3_range_deg.1],
         "beta_limit_violations": r.beta_warnings,
+        "clearance": radii,
+        "interference": {
+            "colliding_nodes": hits.len(),
+            "closest": closest.as_ref().map(|c| json!({
+                "distance_mm": c.distance_mm,
+                "rho_mm": c.rho,
+                "z_mm": c.z,
+                "parts": [c.names.0, c.names.1],
+            })),
+        },
         "warnings": warnings,
     });
     let mut text = format!(
@@ -720,6 +748,19 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
         r.beta3_range_deg.1,
         design.limits.beta3_min_deg,
     );
+    text.push_str(&format!(
+        "radii: link {} mm, strut {} mm, platform {} mm, column {} mm\n",
+        radii.link_radius_mm,
+        radii.strut_radius_mm,
+        radii.platform_radius_mm,
+        radii.column_radius_mm
+    ));
+    if let Some(c) = &closest {
+        text.push_str(&format!(
+            "closest approach: {:.3} mm between {} and {} at ρ = {:.1} mm, z = {:.1} mm\n",
+            c.distance_mm, c.names.0, c.names.1, c.rho, c.z
+        ));
+    }
     for w in &warnings {
         text.push_str(&format!("warning: {w}\n"));
     }

@@ -1,7 +1,7 @@
 //! The command-line contract of docs/cli.md: JSON shapes and bad input.
 
 use serde_json::Value;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 pub fn bin() -> Command {
@@ -632,4 +632,107 @@ fn contributions_and_tolerance_analysis_json_shapes() {
         ],
         "--position-sigma",
     );
+}
+
+/// A design whose task section is one pose (ρ = 50 mm, z = 192 mm) where link 3 passes
+/// close to a strut of chain 2, with a `[clearance]` table: link radius 6.5 mm and a strut
+/// radius `delta` mm past the contact of that couple (negative: short of it). The contact
+/// comes from the core's model at small radii (the core's own test checks the model
+/// against independently computed capsule distances).
+fn touching_design(delta: f64) -> String {
+    use fullcircle::clearance::{Parts, Solid};
+    let mut d = fullcircle::design::Design::default();
+    let (rho, z) = (50.0, 192.0);
+    d.task.rho_min = rho;
+    d.task.rho_max = rho + 1e-3;
+    d.task.z_min = z;
+    d.task.z_max = z + 1e-3;
+    d.clearance.link_radius_mm = Some(1.0);
+    d.clearance.strut_radius_mm = Some(1.0);
+    let cfg = fullcircle::kinematics::inverse(
+        &d,
+        fullcircle::kinematics::Pose {
+            theta0: 0.0,
+            rho,
+            z,
+        },
+    )
+    .unwrap();
+    let axes = Parts::new(&d, &cfg)
+        .distances()
+        .into_iter()
+        .filter(|c| {
+            matches!(
+                (c.a, c.b),
+                (Solid::ActiveLink(_), Solid::Strut(..)) | (Solid::Strut(..), Solid::ActiveLink(_))
+            )
+        })
+        .map(|c| c.distance_mm + 2.0)
+        .fold(f64::INFINITY, f64::min);
+    d.clearance.link_radius_mm = Some(6.5);
+    d.clearance.strut_radius_mm = Some(axes - 6.5 + delta);
+    d.to_toml_string()
+}
+
+#[test]
+fn check_design_and_the_optimiser_see_parts_that_touch_and_a_tenth_of_a_millimetre_flips_it() {
+    let (_a, over) = temp_file("over.toml", &touching_design(0.05));
+    let (_b, under) = temp_file("under.toml", &touching_design(-0.05));
+    let v = json(&[
+        "check-design",
+        over.to_str().unwrap(),
+        "--grid",
+        "2x2",
+        "--json",
+    ]);
+    assert_eq!(v["clearance"]["link_radius_mm"], 6.5);
+    assert_eq!(v["interference"]["colliding_nodes"], 4, "{v}");
+    assert_eq!(v["interference"]["closest"]["distance_mm"], 0.0, "{v}");
+    let parts = v["interference"]["closest"]["parts"].to_string();
+    // Link 3 touches a strut of chain 2 and, by the mirror symmetry, one of chain 1.
+    assert!(
+        parts.contains("active link 3") && parts.contains("strut "),
+        "{parts}"
+    );
+    let warnings = v["warnings"].to_string();
+    assert!(warnings.contains("interfering parts"), "{warnings}");
+    let v = json(&[
+        "check-design",
+        under.to_str().unwrap(),
+        "--grid",
+        "2x2",
+        "--json",
+    ]);
+    assert_eq!(v["interference"]["colliding_nodes"], 0, "{v}");
+    let gap = v["interference"]["closest"]["distance_mm"]
+        .as_f64()
+        .unwrap();
+    assert!((gap - 0.05).abs() < 1e-3, "{gap}");
+    // The design search counts the touching start's nodes as interfering, and none of the
+    // other's (both starts break the β limits at ρ = 50 mm, so both are refused).
+    let search = |file: &Path| {
+        run(&[
+            "optimize-design",
+            "--design",
+            file.to_str().unwrap(),
+            "--vary",
+            "platform.half_length",
+            "--grid",
+            "2x2",
+            "--evaluations",
+            "10",
+            "--json",
+        ])
+    };
+    let out = search(&over);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("4 with interference"), "{err}");
+    let out = search(&under);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(", 0 with interference"), "{err}");
+    // The default design's radii are echoed, and it is free of interference.
+    let v = json(&["check-design", "assets/default-design.toml", "--json"]);
+    assert_eq!(v["clearance"]["link_radius_mm"], 0.12 * 80.0);
+    assert_eq!(v["interference"]["colliding_nodes"], 0);
 }

@@ -4,7 +4,8 @@
 //!
 //! Every active link and every strut is a capsule of its radius about its axis (`B_i → C_i`
 //! for a link, `C_ij → A_ij` for strut `j` of chain `i`); the common Z axis is a capsule
-//! about Z. The radii follow the design's dimensions ([`Radii::of`]), in f64.
+//! about Z. The radii come from the design's `[clearance]` table, each one left out from its
+//! formula of the design ([`Radii::of`]), in f64.
 //!
 //! **The pairing rule.** Parts joined by design are not checked against each other: links 1
 //! and 2 share the pivot on Z, link 3 is pinned on Z (`B3 = h ẑ`), and every strut meets its
@@ -23,8 +24,8 @@ use parry3d_f64::shape::Segment;
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// The radii in force for a design (mm): the formulas of the design with `e` =
-/// `platform.joint_spacing` — link `clamp(0.12 e, 2, 14)`, strut
+/// The radii in force for a design (mm): the `[clearance]` table's, else the formulas of
+/// the design with `e` = `platform.joint_spacing` — link `clamp(0.12 e, 2, 14)`, strut
 /// `clamp(0.05 e, 1, 6)`, platform (its joints and width) `clamp(0.11 e, 2, 11)`, column
 /// (the base drum under the axis) `clamp(0.12 ρ_max, 20, 80)`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -39,11 +40,14 @@ impl Radii {
     /// The radii of `design` (docs/model.md §13).
     pub fn of(design: &Design) -> Self {
         let e = design.e();
+        let t = &design.clearance;
         Self {
-            link_radius_mm: (0.12 * e).clamp(2.0, 14.0),
-            strut_radius_mm: (0.05 * e).clamp(1.0, 6.0),
-            platform_radius_mm: (0.11 * e).clamp(2.0, 11.0),
-            column_radius_mm: (0.12 * design.task.rho_max).clamp(20.0, 80.0),
+            link_radius_mm: t.link_radius_mm.unwrap_or((0.12 * e).clamp(2.0, 14.0)),
+            strut_radius_mm: t.strut_radius_mm.unwrap_or((0.05 * e).clamp(1.0, 6.0)),
+            platform_radius_mm: t.platform_radius_mm.unwrap_or((0.11 * e).clamp(2.0, 11.0)),
+            column_radius_mm: t
+                .column_radius_mm
+                .unwrap_or((0.12 * design.task.rho_max).clamp(20.0, 80.0)),
         }
     }
 

@@ -148,6 +148,42 @@ pub struct Design {
     pub task: TaskSection,
     pub limits: Limits,
     pub allocation: AllocationSettings,
+    /// The parts' radii for interference (docs/model.md §13); a radius left out follows
+    /// the design's dimensions ([`crate::clearance::Radii::of`]).
+    #[serde(skip_serializing_if = "ClearanceTable::is_empty")]
+    pub clearance: ClearanceTable,
+}
+
+/// The optional `[clearance]` table: the radii of the solids the interference check uses
+/// (mm). Each one left out takes its formula of the design ([`crate::clearance::Radii`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClearanceTable {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub link_radius_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub strut_radius_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub platform_radius_mm: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub column_radius_mm: Option<f64>,
+}
+
+impl ClearanceTable {
+    /// No radius given (the table is not written).
+    pub fn is_empty(&self) -> bool {
+        self.fields().iter().all(|(_, v)| v.is_none())
+    }
+
+    /// Each radius with its dotted name.
+    pub fn fields(&self) -> [(&'static str, Option<f64>); 4] {
+        [
+            ("clearance.link_radius_mm", self.link_radius_mm),
+            ("clearance.strut_radius_mm", self.strut_radius_mm),
+            ("clearance.platform_radius_mm", self.platform_radius_mm),
+            ("clearance.column_radius_mm", self.column_radius_mm),
+        ]
+    }
 }
 
 impl Default for Chain12 {
@@ -219,6 +255,7 @@ impl Default for Design {
             task: TaskSection::default(),
             limits: Limits::default(),
             allocation: AllocationSettings::default(),
+            clearance: ClearanceTable::default(),
         }
     }
 }
@@ -377,6 +414,17 @@ impl Design {
                 }
                 FieldRule::NonNegative if value < 0.0 => {
                     return Err(DesignError::Negative { field, value });
+                }
+                _ => {}
+            }
+        }
+        for (field, value) in self.clearance.fields() {
+            match value {
+                Some(value) if !value.is_finite() => {
+                    return Err(DesignError::NotFinite { field, value });
+                }
+                Some(value) if value <= 0.0 => {
+                    return Err(DesignError::NotPositive { field, value });
                 }
                 _ => {}
             }

@@ -726,6 +726,7 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         "task",
         "limits",
         "allocation",
+        "clearance",
     ];
     if review.iter().any(|k| has(k)) {
         Ok(FileKind::Review)

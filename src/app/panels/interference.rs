@@ -22,6 +22,13 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         }
         ui.small("links and struts (capsules) closer than this interfere");
     });
+    let r = crate::clearance::Radii::of(&s.design);
+    ui.small(format!(
+        "radii: link {:.2} mm, strut {:.2} mm, Z axis {:.2} mm (the design's [clearance] table, else its formulas)",
+        r.link_radius_mm,
+        r.strut_radius_mm,
+        r.axis_radius_mm()
+    ));
     if s.collisions.is_empty() {
         ui.colored_label(GREEN, "no interference between links and struts here");
     } else {

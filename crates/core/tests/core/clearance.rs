@@ -4,9 +4,10 @@
 //! (computed here with the classic clamped segment–segment solution), and the pairing rule
 //! is restated from the module's documentation.
 
+use fullcircle_core::analysis::design_opt;
 use fullcircle_core::analysis::workspace::{GridSize, TaskGrid};
 use fullcircle_core::clearance::{self, Collision, Parts, Radii, Solid};
-use fullcircle_core::design::Design;
+use fullcircle_core::design::{ClearanceTable, Design};
 use fullcircle_core::kinematics::{self, Configuration, MotorAngles, Pose};
 use std::collections::BTreeSet;
 
@@ -195,6 +196,138 @@ fn collisions_match_the_capsule_distances_over_motor_space() {
         colliding[2] > 0 && colliding[3] > colliding[2],
         "{colliding:?}"
     );
+}
+
+#[test]
+fn the_default_radii_are_the_design_formulas_and_the_table_overrides_them() {
+    let mut d = Design::default();
+    let e = d.platform.joint_spacing;
+    let r = Radii::of(&d);
+    assert_eq!(r.link_radius_mm, (0.12 * e).clamp(2.0, 14.0));
+    assert_eq!(r.strut_radius_mm, (0.05 * e).clamp(1.0, 6.0));
+    assert_eq!(r.platform_radius_mm, (0.11 * e).clamp(2.0, 11.0));
+    assert_eq!(
+        r.column_radius_mm,
+        (0.12 * d.task.rho_max).clamp(20.0, 80.0)
+    );
+    // The formulas follow the dimensions (what a design search varies).
+    d.platform.joint_spacing = 40.0;
+    assert_eq!(Radii::of(&d).link_radius_mm, 0.12 * 40.0);
+    d.clearance.strut_radius_mm = Some(7.25);
+    assert_eq!(Radii::of(&d).strut_radius_mm, 7.25);
+    assert_eq!(Radii::of(&d).link_radius_mm, 0.12 * 40.0);
+    // The table is read and written with the design, and checked.
+    let text = d.to_toml_string();
+    assert!(
+        text.contains("[clearance]") && text.contains("strut_radius_mm = 7.25"),
+        "{text}"
+    );
+    assert_eq!(Design::from_toml_str(&text).unwrap(), d);
+    assert!(!Design::default().to_toml_string().contains("clearance"));
+    let bad = Design::from_toml_str("[clearance]\nlink_radius_mm = -1.0\n").unwrap_err();
+    assert!(
+        bad.to_string().contains("clearance.link_radius_mm"),
+        "{bad}"
+    );
+    let unknown = Design::from_toml_str("[clearance]\nlink_radius = 3.0\n").unwrap_err();
+    assert!(unknown.to_string().contains("link_radius"), "{unknown}");
+}
+
+/// The smallest axis distance between a link and a strut of another chain at `cfg`, with
+/// the couple, and the smallest surface distance of every other couple at radii `r`.
+fn link_strut_contact(d: &Design, cfg: &Configuration) -> (f64, Solid, Solid) {
+    let caps = solids(d, cfg);
+    let mut best = (f64::INFINITY, Solid::Axis, Solid::Axis);
+    for (n, &(si, pi, qi, _)) in caps.iter().enumerate() {
+        for &(sj, pj, qj, _) in &caps[n + 1..] {
+            let ls = matches!(
+                (si, sj),
+                (Solid::ActiveLink(_), Solid::Strut(..)) | (Solid::Strut(..), Solid::ActiveLink(_))
+            );
+            if ls && paired(si, sj) {
+                let axes = segment_distance(pi, qi, pj, qj);
+                if axes < best.0 {
+                    best = (axes, si, sj);
+                }
+            }
+        }
+    }
+    best
+}
+
+/// A design whose task section is one pose, ρ = 50 mm, z = 192 mm, where link 3 passes
+/// 7.6 mm from the axis of a strut of chain 2 (every node of its grid lands within 1 µm of
+/// it), with a link radius of 6.5 mm and a strut radius that makes that link–strut couple
+/// overlap by `delta` mm (negative: a gap). Every other couple stays more than 5 mm apart.
+pub fn touching(delta: f64) -> (Design, Solid, Solid) {
+    let mut d = Design::default();
+    let (rho, z) = (50.0, 192.0);
+    d.task.rho_min = rho;
+    d.task.rho_max = rho + 1e-3;
+    d.task.z_min = z;
+    d.task.z_max = z + 1e-3;
+    let cfg = kinematics::inverse(
+        &d,
+        Pose {
+            theta0: 0.0,
+            rho,
+            z,
+        },
+    )
+    .unwrap();
+    let (axes, a, b) = link_strut_contact(&d, &cfg);
+    d.clearance = ClearanceTable {
+        link_radius_mm: Some(6.5),
+        strut_radius_mm: Some(axes - 6.5 + delta),
+        ..ClearanceTable::default()
+    };
+    (d, a, b)
+}
+
+#[test]
+fn a_link_and_a_strut_that_touch_collide_and_a_tenth_of_a_millimetre_less_does_not() {
+    let grid = GridSize { nr: 2, nz: 2 };
+    let (over, a, b) = touching(0.05);
+    let (under, ..) = touching(-0.05);
+    let cfg = |d: &Design| {
+        kinematics::inverse(
+            d,
+            Pose {
+                theta0: 0.0,
+                rho: d.task.rho_min,
+                z: d.task.z_min,
+            },
+        )
+        .unwrap()
+    };
+    // At the pose: exactly the one couple collides when the radius is 0.05 mm past the
+    // contact, nothing 0.05 mm short of it.
+    let hits = Parts::new(&over, &cfg(&over)).collisions(0.0);
+    assert!(
+        hits.iter()
+            .any(|c| (c.a, c.b) == (a, b) || (c.b, c.a) == (a, b)),
+        "{hits:?}"
+    );
+    // Only link–strut couples touch (the couple, and its mirror image in chains 1 and 2).
+    assert!(hits.len() <= 2, "{hits:?}");
+    for c in &hits {
+        let link_strut = matches!(
+            (c.a, c.b),
+            (Solid::ActiveLink(_), Solid::Strut(..)) | (Solid::Strut(..), Solid::ActiveLink(_))
+        );
+        assert!(link_strut, "{hits:?}");
+    }
+    assert!(Parts::new(&under, &cfg(&under)).collisions(0.0).is_empty());
+    check(&over, &cfg(&over), 0.0);
+    check(&under, &cfg(&under), 0.0);
+    // The sweep and the closest approach over the (one-pose) task section see the same.
+    assert_eq!(clearance::sweep(&over, grid, 0.0).len(), 4);
+    assert!(clearance::sweep(&under, grid, 0.0).is_empty());
+    let closest = clearance::closest(&under, grid).unwrap();
+    assert!((closest.distance_mm - 0.05).abs() < 1e-3, "{closest:?}");
+    // The design search's check counts the colliding nodes with the same model.
+    assert_eq!(design_opt::evaluate(&over, grid, 0.0).check.collisions, 4);
+    assert_eq!(design_opt::evaluate(&under, grid, 0.0).check.collisions, 0);
 }
 
 #[test]
