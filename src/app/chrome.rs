@@ -480,11 +480,13 @@ impl FullCircleApp {
             return;
         }
         let path = self.state.review.path.clone();
-        match self
-            .state
-            .to_review_at(Path::new(&path), true)
-            .write(Path::new(&path))
-        {
+        let review = self.state.to_review_at(Path::new(&path), true);
+        // What is saved must reopen: the document's own check, the same one reading runs.
+        if let Err(e) = review.validate() {
+            self.state.review.message = Some(format!("not saved: {e}"));
+            return;
+        }
+        match review.write(Path::new(&path)) {
             Ok(()) => {
                 self.state.review.message = Some(format!("saved {path}"));
                 self.chrome.history.mark_saved(&self.state.document());
@@ -665,7 +667,9 @@ impl FullCircleApp {
         let review = self
             .state
             .to_review_at(Path::new(&self.state.review.path), false);
-        storage.set_string(KEY_REVIEW, review.to_toml_string());
+        if let Ok(text) = review.to_toml_string() {
+            storage.set_string(KEY_REVIEW, text);
+        }
         let m = self.state.config.motors_deg;
         storage.set_string(KEY_MOTORS, format!("{:?},{:?},{:?}", m[0], m[1], m[2]));
         storage.set_string(KEY_PATH, self.state.review.path.clone());

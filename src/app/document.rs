@@ -4,10 +4,10 @@
 //! what [`AppState::to_review`] gives and Save writes; opening a review restores all of it.
 
 use super::state::AppState;
-use crate::analysis::allocation::{self, optimum, read_tolerances};
+use crate::analysis::allocation::{self, read_tolerances};
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
-use crate::review::{DesignSource, NamedConfiguration, Place, Review, View};
+use crate::review::{DesignSource, NamedConfiguration, Overrides, Place, Review, View};
 use std::path::Path;
 
 /// The name Save gives the configuration shown when it is not one of the bookmarks (so a
@@ -179,42 +179,38 @@ impl AppState {
                 c
             }),
         };
-        // What the review leaves out takes the defaults, as on the command line: the certified
-        // optimum, the alpha map, the design's default pose.
-        let sigma = review
-            .sigma
-            .or_else(|| optimum::default_sigma(&self.design).ok());
-        if let Some(sigma) = sigma {
-            self.set_sigma(sigma);
+        // What the review leaves out takes the defaults of the one resolve the command line
+        // and the report use: the certified optimum, the alpha map, the design's default
+        // pose.
+        let resolved = review.resolve(&Overrides::default());
+        if let Ok(r) = &resolved {
+            self.set_sigma(r.sigma);
+            self.set_field(r.field);
         }
-        let field = review
-            .map
-            .as_deref()
-            .and_then(|m| crate::scene::FieldKind::parse(m).ok())
-            .unwrap_or(crate::scene::FieldKind::Pose(
-                crate::analysis::sensitivity::PoseField::Alpha,
-            ));
-        self.set_field(field);
         self.set_compare(
             review
                 .compare
                 .as_ref()
                 .map(|c| super::compare::CompareSpec::of_review(c, path)),
         );
-        match review
-            .current
-            .as_ref()
-            .and_then(|c| self.review.configurations.iter().position(|n| &n.name == c))
-        {
-            Some(i) => {
-                self.goto_configuration(i);
+        match (review.current_configuration(), resolved) {
+            (Some(c), _) => {
+                if let Some(i) = self
+                    .review
+                    .configurations
+                    .iter()
+                    .position(|n| n.name == c.name)
+                {
+                    self.goto_configuration(i);
+                }
             }
-            None => {
-                let p = crate::kinematics::Pose::default_for(&self.design);
+            (None, Ok(r)) => {
+                let p = r.config.pose;
                 self.config
                     .set_pose(&self.design, [p.theta0.to_degrees(), p.rho, p.z]);
                 self.refresh_collisions();
             }
+            (None, Err(_)) => {}
         }
     }
 
@@ -280,7 +276,7 @@ impl AppState {
             shift: self.review.shift,
             // Written as [sigma]: σ itself.
             from_tolerance_table: false,
-            map: Some(self.field.arg()),
+            map: Some(self.field.saved()),
             view: Some(self.review.view),
             configurations,
             current,

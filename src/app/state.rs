@@ -532,6 +532,19 @@ impl AppState {
         self.refresh_collisions();
         self.sweep = None;
         self.recompare();
+        // The one bookmark rule (docs/cli.md "Review files"): a bookmark this design cannot
+        // reach is removed, so what is saved can be reopened (undo brings it back).
+        let outcome = crate::review::apply_bookmark_rule(
+            &self.design,
+            &mut self.review.configurations,
+            &mut self.review.current,
+        );
+        if !outcome.is_empty() {
+            self.review.message = Some(format!(
+                "removed the bookmarks this design cannot reach: {}",
+                outcome.removed.join(", ")
+            ));
+        }
     }
 
     /// The repaint callback of the design recomputation (kept across File ▸ New).

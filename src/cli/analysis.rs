@@ -582,9 +582,7 @@ pub struct OptimizeArgs<'a> {
 
 /// The design's sections and keys as JSON (`{section: {key: value}}`).
 fn design_json(d: &Design) -> Value {
-    let text = d.to_toml_string();
-    let table: toml::Table = toml::from_str(&text).unwrap_or_default();
-    serde_json::to_value(&table).unwrap_or(Value::Null)
+    serde_json::to_value(d).unwrap_or(Value::Null)
 }
 
 /// `optimize-design` (docs/cli.md).

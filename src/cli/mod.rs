@@ -16,7 +16,7 @@ use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCE
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
 use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
 use fullcircle::render::camera::ViewPreset;
-use fullcircle::review::{DesignSource, Resolved, Review, View};
+use fullcircle::review::{DesignSource, Overrides, Resolved, Review, View};
 use fullcircle::scene::FieldKind;
 use poses::wrapped_deg;
 use serde_json::{Value, json};
@@ -306,49 +306,42 @@ pub fn emit(text: &str) -> Result<()> {
 /// The review a snapshot renders: the review file's (or the defaults), with every flag
 /// given explicitly in its place — `--design`, `--angles`/`--pose`, `--map`, `--view`,
 /// `--tolerances` — then resolved once into what the scene needs.
-fn review_for_flags(cli: &Cli, mut review: Review, design: Design) -> Result<Resolved> {
+fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolved> {
+    let mut o = Overrides::default();
     if let Some(p) = cli.design.as_deref() {
-        review.design = DesignSource::File {
+        o.design = Some(DesignSource::File {
             path: p.display().to_string(),
             design: design.clone(),
-        };
+        });
     }
     if let Some(m) = &cli.map {
-        FieldKind::parse(m)?;
-        review.map = Some(m.clone());
+        o.map = Some(FieldKind::parse(m)?);
     }
     if let Some(v) = &cli.view {
         let preset = ViewPreset::parse(v)
             .ok_or_else(|| anyhow!("--view '{v}': expected iso, top, front or side"))?;
-        review.view = Some(View::Preset(preset));
+        o.view = Some(View::Preset(preset));
     }
     if let Some(p) = cli.compare.as_deref() {
-        review.compare = Some(fullcircle::review::Compare::of(DesignSource::File {
+        o.compare = Some(fullcircle::review::Compare::of(DesignSource::File {
             path: p.display().to_string(),
             design: compare_design(p)?,
         }));
     }
     if let Some(p) = cli.tolerances.as_deref() {
-        review.sigma = Some(
+        o.sigma = Some(
             allocation::read_tolerance_set(p, cli.cp)
                 .map_err(|e| anyhow!("--tolerances: {e}"))?
                 .sigma,
         );
     }
     // Explicit motor angles or pose replace the review's current configuration.
-    let config = match (cli.angles.as_deref(), cli.pose.as_deref()) {
+    o.config = match (cli.angles.as_deref(), cli.pose.as_deref()) {
         (Some(a), _) => Some(angles_config(&design, a)?),
         (None, Some(p)) => Some(pose_config(&design, p)?),
         (None, None) => None,
     };
-    if config.is_some() {
-        review.current = None;
-    }
-    let mut resolved = review.resolve().map_err(|e| anyhow!("{e}"))?;
-    if let Some(c) = config {
-        resolved.config = c;
-    }
-    Ok(resolved)
+    review.resolve(&o).map_err(|e| anyhow!("{e}"))
 }
 
 /// Design B of `--compare`: a design file, or a review file's design; it must reach its

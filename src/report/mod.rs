@@ -25,7 +25,7 @@ use crate::analysis::workspace::GridSize;
 use crate::error_model::sources::{self, KINDS, N_POSITION, N_SOURCES, kind_unit};
 use crate::kinematics::{self, Configuration, Pose};
 use crate::render::camera::{OrbitCamera, ViewPreset};
-use crate::review::{Resolved, Review};
+use crate::review::{Overrides, Resolved, Review};
 use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
@@ -113,7 +113,9 @@ pub fn build(
         }
     };
     let review = &inputs.review;
-    let resolved: Resolved = review.resolve().map_err(ReportError::Input)?;
+    let resolved: Resolved = review
+        .resolve(&Overrides::default())
+        .map_err(|e| ReportError::Input(e.to_string()))?;
     let design = &resolved.design;
     let grid = settings.grid;
     let mut html = String::new();

@@ -174,6 +174,8 @@ fn save_as_elsewhere_keeps_the_design_file_reachable() {
 
 #[test]
 fn a_slider_drag_is_one_undo_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("review.toml");
     let mut h = harness(app());
     h.state_mut().tab = fullcircle::app::Tab::Tolerances;
     h.run();
@@ -210,17 +212,20 @@ fn a_slider_drag_is_one_undo_step() {
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
     assert_eq!(h.state().state.sigma, before);
+    common::reopens_equal(h.state(), &saved);
     h.key_press_modifiers(
         egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
         egui::Key::Z,
     );
     h.run();
     assert_eq!(h.state().state.sigma, after);
+    common::reopens_equal(h.state(), &saved);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
     h.run();
     assert_eq!(h.state().state.sigma, after);
+    common::reopens_equal(h.state(), &saved);
     assert!(h.state().unsaved());
 }
 
@@ -344,4 +349,55 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     c.restore_from(&storage);
     assert!(!c.unsaved());
     assert_eq!(Review::read(&review).unwrap().configurations.len(), 2);
+}
+
+#[test]
+fn a_design_edit_that_leaves_a_bookmark_unreachable_removes_it_by_the_one_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let saved = dir.path().join("review.toml");
+    let mut h = harness(app());
+    let d = Design::default();
+    // Two bookmarks: one in the middle of the task section, one at its outer top edge.
+    {
+        let s = &mut h.state_mut().state;
+        assert!(s.config.set_pose(&d, [20.0, 450.0, 100.0]));
+        assert!(s.add_configuration("near"));
+        assert!(s.config.set_pose(&d, [20.0, d.task.rho_max, d.task.z_max]));
+        assert!(s.add_configuration("far"));
+    }
+    h.run();
+    common::reopens_equal(h.state(), &saved);
+    // The bookmarks are motor angles: a shorter link 3 cannot close chain 3 at "far"'s
+    // angles (the design still reaches its task section).
+    let mut shorter = d.clone();
+    shorter.chain3.active_length = 200.0;
+    let rule =
+        fullcircle::review::unreachable_bookmarks(&shorter, &h.state().state.review.configurations);
+    assert_eq!(
+        rule.iter().map(|r| r.0).collect::<Vec<_>>(),
+        [1],
+        "{rule:?}"
+    );
+    h.state_mut().state.set_design(shorter.clone());
+    h.run();
+    let s = &h.state().state;
+    let names: Vec<&str> = (s.review.configurations.iter())
+        .map(|c| c.name.as_str())
+        .collect();
+    // The rule's outcome: "far" is removed (with the current mark it had), "near" stays.
+    assert_eq!(names, ["near"]);
+    assert_eq!(
+        s.review.message.as_deref(),
+        Some("removed the bookmarks this design cannot reach: far")
+    );
+    let back = common::reopens_equal(h.state(), &saved);
+    assert_eq!(back.design.design(), shorter);
+    // Undo brings the design and the bookmark back; that document reopens too.
+    h.state_mut().undo();
+    h.run();
+    let names: Vec<String> = (h.state().state.review.configurations.iter())
+        .map(|c| c.name.clone())
+        .collect();
+    assert_eq!(names, ["near", "far"]);
+    common::reopens_equal(h.state(), &saved);
 }

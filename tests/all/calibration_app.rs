@@ -181,7 +181,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
         .state()
         .state
         .to_review_at(&dir.path().join("r.toml"), true);
-    let text = review.to_toml_string();
+    let text = review.to_toml_string().unwrap();
     assert!(
         text.contains("[calibration]\nmeasurements = \"measured.csv\""),
         "{text}"

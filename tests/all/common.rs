@@ -39,3 +39,22 @@ impl egui::DroppedFile for Dropped {
         std::fs::read(&self.0).map_err(|e| e.to_string())
     }
 }
+
+/// Saves what the app has as a review at `path` (as File ▸ Save does), reopens it, and checks
+/// that the reopened document equals the saved one (the measurements' path read against the
+/// review's folder, as every relative path is). Returns the reopened review.
+pub fn reopens_equal(app: &FullCircleApp, path: &Path) -> fullcircle::review::Review {
+    let saved = app.state.to_review_at(path, true);
+    if let Err(e) = saved.validate() {
+        panic!("the app would save a review it cannot reopen: {e}");
+    }
+    saved.write(path).unwrap();
+    let text = std::fs::read_to_string(path).unwrap();
+    let back = fullcircle::review::Review::read(path).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let mut expect = saved;
+    if let Some(c) = &mut expect.calibration {
+        c.measurements = path.parent().unwrap().join(&c.measurements);
+    }
+    assert_eq!(back, expect, "{text}");
+    back
+}

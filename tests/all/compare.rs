@@ -136,7 +136,7 @@ fn the_compare_table_of_a_review_round_trips_and_bad_ones_are_named() {
         let path = dir.path().join("r.toml");
         review.write(&path).unwrap();
         assert_eq!(Review::read(&path).unwrap(), review);
-        let resolved = review.resolve().unwrap();
+        let resolved = review.resolve(&Default::default()).unwrap();
         assert_eq!(resolved.compare, review.compare);
     }
     let bad = |text: &str, says: &str| {
@@ -302,6 +302,7 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     wait_for_b(&mut h);
     assert_eq!(h.state().state.design, Design::default());
     assert_eq!(h.state().state.compare.as_ref().unwrap().design, variant());
+    common::reopens_equal(h.state(), &dir.path().join("undone.toml"));
     // Close, undo, redo.
     h.get_by_label("close the comparison").click();
     h.run();
@@ -312,6 +313,7 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     h.state_mut().redo();
     h.run();
     assert!(h.state().state.compare.is_none());
+    common::reopens_equal(h.state(), &dir.path().join("redone.toml"));
     // A design dropped on the Compare panel becomes B.
     let drop = |h: &mut Harness<'_, FullCircleApp>, p: &Path| {
         h.input_mut().hovered_files.push(egui::HoveredFile {

@@ -284,8 +284,10 @@ mod app {
         h.get_by_label("apply the optimised design").click();
         h.step();
         assert_eq!(h.state().state.design, outcome.best);
+        crate::common::reopens_equal(h.state(), &dir.path().join("applied.toml"));
         h.state_mut().undo();
         h.step();
         assert_eq!(h.state().state.design, Design::default());
+        crate::common::reopens_equal(h.state(), &dir.path().join("undone.toml"));
     }
 }

@@ -60,7 +60,7 @@ fn a_review_round_trips_through_its_file() {
                 design: other_design(),
             },
             sigma: Some(table4()),
-            map: Some("source:dld3".into()),
+            map: Some(fullcircle::field::FieldKind::parse("source:dld3").unwrap()),
             view: Some(View::Preset(ViewPreset::Top)),
             configurations: vec![
                 NamedConfiguration {

@@ -89,6 +89,17 @@ impl FieldKind {
         }
     }
 
+    /// The map a review saves for this one ([`Self::arg`] read back): a ratio as its pose
+    /// field, a run's map (yield, calibration) as the pose map it stands on.
+    pub fn saved(&self) -> Self {
+        match self {
+            Self::Ratio(f) => Self::Pose(*f),
+            Self::Yield => Self::Pose(PoseField::Alpha),
+            Self::Calibration { .. } => Self::Pose(PoseField::Position),
+            other => *other,
+        }
+    }
+
     /// The pose field whose ratio a compare view shows for this map (`None` for a source
     /// map, which a compare view shows for design A alone).
     pub fn ratio(&self) -> Option<Self> {
@@ -149,5 +160,25 @@ impl FieldKind {
             Self::Share(..) | Self::Yield => "%".into(),
             Self::Calibration { .. } => "µm".into(),
         }
+    }
+}
+
+impl Default for FieldKind {
+    /// The tilt map, σ(δα).
+    fn default() -> Self {
+        Self::Pose(PoseField::Alpha)
+    }
+}
+
+impl serde::Serialize for FieldKind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.arg())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for FieldKind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(d)?;
+        FieldKind::parse(&text).map_err(serde::de::Error::custom)
     }
 }

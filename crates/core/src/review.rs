@@ -3,6 +3,12 @@
 //! configurations (bookmarks) and the one shown, the map and the view. The command line and
 //! the app read it alike; [`Review::resolve`] turns it into what the scene needs.
 //!
+//! One pipeline: [`ReviewFile`] is the file as serde reads *and* writes it; loading
+//! ([`ReviewFile::load`], the only file I/O) is apart from building and checking the
+//! document ([`Review::from_file`], [`Review::validate`], both pure); [`Review::to_file`]
+//! gives back the file a document is saved as. One bookmark rule
+//! ([`unreachable_bookmarks`]) serves reading, editing and saving.
+//!
 //! Every table is optional. A relative path inside a review is resolved against the review
 //! file's folder, not the working directory. Anything malformed is refused with one line
 //! naming the key.
@@ -131,9 +137,40 @@ pub struct Optimisation {
     pub best_cost: f64,
 }
 
+impl Optimisation {
+    /// Checks the table on its own: every varied name a dimension, the range in (0, 100) %,
+    /// every number finite.
+    pub fn check(&self) -> Result<(), Invalid> {
+        use crate::analysis::design_opt::DIMENSIONS;
+        if self.vary.iter().any(|v| !DIMENSIONS.contains(&v.as_str())) {
+            return Err(Invalid::new(
+                "optimisation.vary",
+                format!("every name must be one of {}", DIMENSIONS.join(", ")),
+            ));
+        }
+        let finite = [
+            self.range_pct,
+            self.clearance_mm,
+            self.start_cost,
+            self.best_cost,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+        if !(finite && self.range_pct > 0.0 && self.range_pct < 100.0) {
+            return Err(Invalid::new(
+                "optimisation",
+                "range_pct must be in (0, 100) and every number finite",
+            ));
+        }
+        Ok(())
+    }
+}
+
 pub use crate::calibration::io::ReviewCalibration;
 
-/// A review document.
+/// A review document: what the command line, the app and the report look at, validated.
+/// [`Review::to_file`] gives the file it is saved as; reading that file back gives an equal
+/// document.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Review {
     pub name: String,
@@ -147,8 +184,8 @@ pub struct Review {
     pub shift: [f64; N_KINDS],
     /// The set came from a `[tolerance]` table (σ = T/(3·cp)), so another Cp reads it anew.
     pub from_tolerance_table: bool,
-    /// `alpha | phi | position | source:NAME` (`None`: alpha).
-    pub map: Option<String>,
+    /// The map (`None`: alpha).
+    pub map: Option<FieldKind>,
     /// `None`: the iso preset.
     pub view: Option<View>,
     pub configurations: Vec<NamedConfiguration>,
@@ -183,56 +220,232 @@ impl Default for Review {
     }
 }
 
-/// The file as TOML sees it.
-#[derive(Debug, Default, Deserialize)]
+/// The review file as TOML has it (docs/cli.md "Review files"): serde reads it and writes
+/// it, so what is written is what is read. Nothing here is checked beyond its types;
+/// [`Review::from_file`] does that.
+#[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawReview {
-    review: Option<RawHeader>,
-    design: Option<Design>,
-    sigma: Option<BTreeMap<String, f64>>,
-    tolerance: Option<BTreeMap<String, f64>>,
-    distribution: Option<BTreeMap<String, String>>,
-    shift: Option<BTreeMap<String, f64>>,
-    camera: Option<CameraSpec>,
-    configuration: Option<Vec<RawConfiguration>>,
-    compare: Option<RawCompare>,
-    optimisation: Option<Optimisation>,
-    calibration: Option<RawCalibration>,
+pub struct ReviewFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub review: Option<Header>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<Design>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<BTreeMap<String, f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<BTreeMap<String, f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution: Option<BTreeMap<String, String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shift: Option<BTreeMap<String, f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub camera: Option<CameraSpec>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareFile>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimisation: Option<Optimisation>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<CalibrationFile>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub configuration: Vec<ConfigurationFile>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+/// The `[review]` table.
+#[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawCalibration {
-    measurements: String,
-    register: Option<bool>,
+pub struct Header {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub view: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cp: Option<f64>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+/// The `[calibration]` table.
+#[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawCompare {
+pub struct CalibrationFile {
+    pub measurements: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub register: Option<bool>,
+}
+
+/// The `[compare]` table.
+#[derive(Debug, Default, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareFile {
     /// A path (string) or an inline design (table).
-    design: Option<toml::Value>,
-    ghost: Option<bool>,
-    ratio: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<toml::Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ghost: Option<bool>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<bool>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+/// One `[[configuration]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawHeader {
-    name: Option<String>,
-    design: Option<String>,
-    map: Option<String>,
-    view: Option<String>,
-    current: Option<String>,
-    cp: Option<f64>,
+pub struct ConfigurationFile {
+    pub name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angles_deg: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pose_mm: Option<[f64; 3]>,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawConfiguration {
-    name: String,
-    angles_deg: Option<[f64; 3]>,
-    pose_mm: Option<[f64; 3]>,
+impl ReviewFile {
+    /// Decodes review text (types and keys only); `origin` names it in messages.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ReviewError> {
+        toml::from_str(text).map_err(|e| {
+            let (where_, message) = crate::design::toml_error_parts(text, &e);
+            ReviewError::Parse {
+                path: origin.to_string(),
+                where_,
+                message,
+            }
+        })
+    }
+
+    /// The file's TOML text.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+
+    /// Reads the files the review refers to (I/O only): the design files of A and B and the
+    /// measurements, each against `base`, the review's folder.
+    pub fn load(&self, base: &Path) -> Result<Inputs, Invalid> {
+        let header = self.review.clone().unwrap_or_default();
+        let design = (header.design.as_deref())
+            .map(|p| {
+                Design::from_file(&relative_to(base, p))
+                    .map_err(|e| Invalid::new("review.design", e))
+            })
+            .transpose()?;
+        let compare = match self.compare.as_ref().and_then(|c| c.design.as_ref()) {
+            Some(toml::Value::String(p)) => Some(
+                Design::from_file(&relative_to(base, p))
+                    .map_err(|e| Invalid::new("compare.design", e))?,
+            ),
+            _ => None,
+        };
+        let calibration = (self.calibration.as_ref())
+            .map(|c| {
+                let path = relative_to(base, &c.measurements);
+                ReviewCalibration::read(&path, c.register.unwrap_or(false))
+            })
+            .transpose()
+            .map_err(|m| Invalid::new("calibration.measurements", m))?;
+        Ok(Inputs {
+            design,
+            compare,
+            calibration,
+        })
+    }
+}
+
+/// What a review file refers to, read from disk ([`ReviewFile::load`]).
+#[derive(Debug, Clone, Default)]
+pub struct Inputs {
+    /// Design A's file (`review.design`).
+    pub design: Option<Design>,
+    /// Design B's file (`compare.design = "…"`).
+    pub compare: Option<Design>,
+    /// The measurements (`[calibration]`).
+    pub calibration: Option<ReviewCalibration>,
+}
+
+/// A value that is not valid, with the key it belongs to (dotted, as in the file).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct Invalid {
+    pub key: String,
+    pub message: String,
+}
+
+impl Invalid {
+    fn new(key: &str, message: impl std::fmt::Display) -> Self {
+        Self {
+            key: key.to_string(),
+            message: message.to_string(),
+        }
+    }
+
+    fn in_file(self, origin: &str) -> ReviewError {
+        ReviewError::Invalid {
+            path: origin.to_string(),
+            key: self.key,
+            message: self.message,
+        }
+    }
+}
+
+/// The bookmark rule, one for every place a review is read, edited or saved: a bookmark
+/// stays only where the review's design reaches it. Returns the index and the reason of
+/// each bookmark the design cannot reach, in order.
+pub fn unreachable_bookmarks(
+    design: &Design,
+    configurations: &[NamedConfiguration],
+) -> Vec<(usize, String)> {
+    (configurations.iter().enumerate())
+        .filter_map(|(i, c)| c.solve(design).err().map(|e| (i, e.to_string())))
+        .collect()
+}
+
+/// The bookmark rule applied after a design change: removes the bookmarks `design` cannot
+/// reach ([`unreachable_bookmarks`]), and `current` when it named one of them; says which.
+pub fn apply_bookmark_rule(
+    design: &Design,
+    configurations: &mut Vec<NamedConfiguration>,
+    current: &mut Option<String>,
+) -> BookmarkOutcome {
+    let gone = unreachable_bookmarks(design, configurations);
+    let mut outcome = BookmarkOutcome::default();
+    for (i, _) in gone.iter().rev() {
+        let c = configurations.remove(*i);
+        if current.as_deref() == Some(c.name.as_str()) {
+            *current = None;
+            outcome.current_cleared = true;
+        }
+        outcome.removed.insert(0, c.name);
+    }
+    outcome
+}
+
+/// What the bookmark rule did to a document after its design changed.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct BookmarkOutcome {
+    /// The bookmarks the new design cannot reach, removed (names, in order).
+    pub removed: Vec<String>,
+    /// `current` named one of them and was cleared.
+    pub current_cleared: bool,
+}
+
+impl BookmarkOutcome {
+    /// Nothing was removed.
+    pub fn is_empty(&self) -> bool {
+        self.removed.is_empty()
+    }
+}
+
+/// What a caller puts in place of the review's own choices before resolving (the command
+/// line's explicit flags; the app passes none).
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    pub design: Option<DesignSource>,
+    /// The configuration shown, solved by the caller.
+    pub config: Option<Configuration>,
+    pub map: Option<FieldKind>,
+    pub view: Option<View>,
+    pub sigma: Option<[f64; N_KINDS]>,
+    pub compare: Option<Compare>,
 }
 
 /// What a review gives the scene: everything resolved, nothing left to look up.
@@ -248,6 +461,17 @@ pub struct Resolved {
     pub view: View,
     /// The compared design B with what is shown of it (ghost, ratio).
     pub compare: Option<Compare>,
+}
+
+/// Why a review could not be resolved.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ResolveError {
+    #[error("certified optimum: {0}")]
+    Optimum(String),
+    #[error("review.current '{name}': {message}")]
+    Current { name: String, message: String },
+    #[error("default pose of the design: {0}")]
+    DefaultPose(String),
 }
 
 fn relative_to(base: &Path, path: &str) -> PathBuf {
@@ -271,21 +495,21 @@ impl Review {
     }
 
     /// Parses and checks review text; `origin` names it in messages and `base` is the
-    /// folder relative paths are resolved against.
+    /// folder relative paths are resolved against: decode ([`ReviewFile::from_toml`]), load
+    /// what it refers to ([`ReviewFile::load`]), build ([`Self::from_file`]) and check
+    /// ([`Self::validate`]).
     pub fn parse(text: &str, origin: &str, base: &Path) -> Result<Self, ReviewError> {
-        let invalid = |key: &str, message: String| ReviewError::Invalid {
-            path: origin.to_string(),
-            key: key.to_string(),
-            message,
-        };
-        let raw: RawReview = toml::from_str(text).map_err(|e| {
-            let (where_, message) = crate::design::toml_error_parts(text, &e);
-            ReviewError::Parse {
-                path: origin.to_string(),
-                where_,
-                message,
-            }
-        })?;
+        let file = ReviewFile::from_toml(text, origin)?;
+        let inputs = file.load(base).map_err(|e| e.in_file(origin))?;
+        let review = Self::from_file(file, inputs).map_err(|e| e.in_file(origin))?;
+        review.validate().map_err(|e| e.in_file(origin))?;
+        Ok(review)
+    }
+
+    /// The document of a decoded file and what it refers to (pure): each value is checked
+    /// on its own; [`Self::validate`] checks the document as a whole.
+    pub fn from_file(raw: ReviewFile, inputs: Inputs) -> Result<Self, Invalid> {
+        let invalid = |key: &str, message: String| Invalid::new(key, message);
         let header = raw.review.unwrap_or_default();
         let design = match (header.design, raw.design) {
             (Some(_), Some(_)) => {
@@ -294,12 +518,10 @@ impl Review {
                     "give a design file or an inline [design] table, not both".into(),
                 ));
             }
-            (Some(p), None) => {
-                let file = relative_to(base, &p);
-                let design = Design::from_file(&file)
-                    .map_err(|e| invalid("review.design", e.to_string()))?;
-                DesignSource::File { path: p, design }
-            }
+            (Some(p), None) => match inputs.design {
+                Some(design) => DesignSource::File { path: p, design },
+                None => return Err(invalid("review.design", format!("'{p}' was not read"))),
+            },
             (None, Some(d)) => {
                 d.validate()
                     .map_err(|e: DesignError| invalid("design", e.to_string()))?;
@@ -330,9 +552,10 @@ impl Review {
         } else {
             Some(tables.set(None).map_err(|m| invalid("tolerance set", m))?)
         };
-        if let Some(m) = &header.map {
-            FieldKind::parse(m).map_err(|e| invalid("review.map", e.to_string()))?;
-        }
+        let map = (header.map.as_deref())
+            .map(FieldKind::parse)
+            .transpose()
+            .map_err(|e| invalid("review.map", e.to_string()))?;
         let view = match (header.view, raw.camera) {
             (Some(_), Some(_)) => {
                 return Err(invalid(
@@ -352,15 +575,9 @@ impl Review {
             }
             (None, None) => None,
         };
-        let d = design.design();
         let mut configurations: Vec<NamedConfiguration> = Vec::new();
-        for (i, c) in raw
-            .configuration
-            .unwrap_or_default()
-            .into_iter()
-            .enumerate()
-        {
-            let key = format!("configuration[{}] '{}'", i + 1, c.name);
+        for (i, c) in raw.configuration.into_iter().enumerate() {
+            let key = configuration_key(i, &c.name);
             let place = match (c.angles_deg, c.pose_mm) {
                 (Some(a), None) => Place::Angles(a),
                 (None, Some(p)) => Place::Pose(p),
@@ -380,12 +597,10 @@ impl Review {
                     "a configuration of that name comes earlier".into(),
                 ));
             }
-            let named = NamedConfiguration {
+            configurations.push(NamedConfiguration {
                 name: c.name,
                 place,
-            };
-            named.solve(&d).map_err(|e| invalid(&key, e.to_string()))?;
-            configurations.push(named);
+            });
         }
         let compare = match raw.compare {
             None => None,
@@ -397,12 +612,12 @@ impl Review {
                             "give design B as a file (design = \"b.toml\") or an inline [compare.design] table".into(),
                         ));
                     }
-                    Some(toml::Value::String(p)) => {
-                        let file = relative_to(base, &p);
-                        let design = Design::from_file(&file)
-                            .map_err(|e| invalid("compare.design", e.to_string()))?;
-                        DesignSource::File { path: p, design }
-                    }
+                    Some(toml::Value::String(p)) => match inputs.compare {
+                        Some(design) => DesignSource::File { path: p, design },
+                        None => {
+                            return Err(invalid("compare.design", format!("'{p}' was not read")));
+                        }
+                    },
                     Some(toml::Value::Table(t)) => {
                         let d: Design =
                             toml::Value::Table(t)
@@ -424,12 +639,6 @@ impl Review {
                         ));
                     }
                 };
-                if !reaches_task_section(&design.design()) {
-                    return Err(invalid(
-                        "compare.design",
-                        "no node of design B's task section is reachable".into(),
-                    ));
-                }
                 Some(Compare {
                     design,
                     ghost: c.ghost.unwrap_or(true),
@@ -438,48 +647,7 @@ impl Review {
             }
         };
         if let Some(o) = &raw.optimisation {
-            if compare.is_none() {
-                return Err(invalid(
-                    "optimisation",
-                    "needs the [compare] table that holds its result".into(),
-                ));
-            }
-            if o.vary
-                .iter()
-                .any(|v| !crate::analysis::design_opt::DIMENSIONS.contains(&v.as_str()))
-            {
-                return Err(invalid(
-                    "optimisation.vary",
-                    format!(
-                        "every name must be one of {}",
-                        crate::analysis::design_opt::DIMENSIONS.join(", ")
-                    ),
-                ));
-            }
-            let finite = [o.range_pct, o.clearance_mm, o.start_cost, o.best_cost]
-                .iter()
-                .all(|v| v.is_finite());
-            if !(finite && o.range_pct > 0.0 && o.range_pct < 100.0) {
-                return Err(invalid(
-                    "optimisation",
-                    "range_pct must be in (0, 100) and every number finite".into(),
-                ));
-            }
-        }
-        let calibration = (raw.calibration.as_ref())
-            .map(|c| {
-                let path = relative_to(base, &c.measurements);
-                ReviewCalibration::read(&path, c.register.unwrap_or(false))
-            })
-            .transpose()
-            .map_err(|m| invalid("calibration.measurements", m))?;
-        if let Some(cur) = &header.current
-            && !configurations.iter().any(|c| &c.name == cur)
-        {
-            return Err(invalid(
-                "review.current",
-                format!("'{cur}' names no [[configuration]]"),
-            ));
+            o.check()?;
         }
         Ok(Self {
             name: header.name.unwrap_or_else(|| "review".into()),
@@ -489,134 +657,165 @@ impl Review {
             distribution: set.map_or([None; N_KINDS], |s| s.distribution),
             shift: set.map_or([0.0; N_KINDS], |s| s.shift),
             from_tolerance_table,
-            map: header.map,
+            map,
             view,
             configurations,
             current: header.current,
             compare,
             optimisation: raw.optimisation,
-            calibration,
+            calibration: inputs.calibration,
         })
+    }
+
+    /// Checks the document as a whole (pure, no file read): design A and design B each
+    /// reach their task section, every bookmark is reachable on design A (the bookmark rule,
+    /// [`unreachable_bookmarks`]), `current` names a bookmark, and an `[optimisation]` has
+    /// the `[compare]` that holds its result. What the app saves passes it.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        let design = self.design.design();
+        if !reaches_task_section(&design) {
+            let key = match self.design {
+                DesignSource::File { .. } => "review.design",
+                _ => "design",
+            };
+            return Err(Invalid::new(
+                key,
+                "no node of the design's task section is reachable",
+            ));
+        }
+        if let Some(c) = &self.compare
+            && !reaches_task_section(&c.design.design())
+        {
+            return Err(Invalid::new(
+                "compare.design",
+                "no node of design B's task section is reachable",
+            ));
+        }
+        if let Some((i, message)) = unreachable_bookmarks(&design, &self.configurations)
+            .into_iter()
+            .next()
+        {
+            let key = configuration_key(i, &self.configurations[i].name);
+            return Err(Invalid::new(&key, message));
+        }
+        if self.optimisation.is_some() && self.compare.is_none() {
+            return Err(Invalid::new(
+                "optimisation",
+                "needs the [compare] table that holds its result",
+            ));
+        }
+        if let Some(cur) = &self.current
+            && !self.configurations.iter().any(|c| &c.name == cur)
+        {
+            return Err(Invalid::new(
+                "review.current",
+                format!("'{cur}' names no [[configuration]]"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Applies the bookmark rule after design A changed ([`apply_bookmark_rule`]).
+    pub fn apply_bookmark_rule(&mut self) -> BookmarkOutcome {
+        let design = self.design.design();
+        apply_bookmark_rule(&design, &mut self.configurations, &mut self.current)
+    }
+
+    /// The file this document is saved as ([`Self::from_file`] of it gives it back).
+    pub fn to_file(&self) -> ReviewFile {
+        let kind_map = |f: &dyn Fn(usize) -> Option<f64>| -> BTreeMap<String, f64> {
+            (0..N_KINDS)
+                .filter_map(|k| f(k).map(|v| (KINDS[k].to_string(), v)))
+                .collect()
+        };
+        let design_value = |d: &Design| toml::Value::try_from(d).ok();
+        let header = Header {
+            name: Some(self.name.clone()),
+            design: match &self.design {
+                DesignSource::File { path, .. } => Some(path.clone()),
+                _ => None,
+            },
+            map: self.map.map(|m| m.arg()),
+            view: match &self.view {
+                Some(View::Preset(p)) => Some(p.name().to_string()),
+                _ => None,
+            },
+            current: self.current.clone(),
+            cp: self.cp,
+        };
+        let sigma = self.sigma.map(|s| kind_map(&|k| Some(s[k])));
+        let distribution = (self.sigma.is_some() && self.distribution.iter().any(Option::is_some))
+            .then(|| {
+                (0..N_KINDS)
+                    .filter_map(|k| {
+                        self.distribution[k].map(|d| (KINDS[k].to_string(), d.name().to_string()))
+                    })
+                    .collect()
+            });
+        let shift = (self.sigma.is_some() && self.shift.iter().any(|s| *s != 0.0))
+            .then(|| kind_map(&|k| (self.shift[k] != 0.0).then_some(self.shift[k])));
+        ReviewFile {
+            review: Some(header),
+            design: match &self.design {
+                DesignSource::Inline(d) => Some(d.clone()),
+                _ => None,
+            },
+            sigma,
+            tolerance: None,
+            distribution,
+            shift,
+            camera: match &self.view {
+                Some(View::Camera(c)) => Some(*c),
+                _ => None,
+            },
+            compare: self.compare.as_ref().map(|c| CompareFile {
+                ghost: Some(c.ghost),
+                ratio: Some(c.ratio),
+                design: match &c.design {
+                    DesignSource::File { path, .. } => Some(toml::Value::String(path.clone())),
+                    DesignSource::Inline(d) => design_value(d),
+                    // B is the embedded default: written inline, so the file says which.
+                    DesignSource::Default => design_value(&Design::embedded()),
+                },
+            }),
+            optimisation: self.optimisation.clone(),
+            calibration: self.calibration.as_ref().map(|c| CalibrationFile {
+                measurements: c.measurements.display().to_string(),
+                register: Some(c.register),
+            }),
+            configuration: (self.configurations.iter())
+                .map(|c| ConfigurationFile {
+                    name: c.name.clone(),
+                    angles_deg: match c.place {
+                        Place::Angles(a) => Some(a),
+                        Place::Pose(_) => None,
+                    },
+                    pose_mm: match c.place {
+                        Place::Pose(p) => Some(p),
+                        Place::Angles(_) => None,
+                    },
+                })
+                .collect(),
+        }
     }
 
     /// The review as TOML text (what [`Self::write`] writes; [`Self::parse`] reads it back
     /// equal).
-    pub fn to_toml_string(&self) -> String {
-        let q = |s: &str| toml::Value::String(s.to_string()).to_string();
-        let mut out = String::from("[review]\n");
-        out.push_str(&format!("name = {}\n", q(&self.name)));
-        if let DesignSource::File { path, .. } = &self.design {
-            out.push_str(&format!("design = {}\n", q(path)));
-        }
-        if let Some(m) = &self.map {
-            out.push_str(&format!("map = {}\n", q(m)));
-        }
-        if let Some(View::Preset(p)) = &self.view {
-            out.push_str(&format!("view = {}\n", q(p.name())));
-        }
-        if let Some(c) = &self.current {
-            out.push_str(&format!("current = {}\n", q(c)));
-        }
-        if let Some(cp) = self.cp {
-            out.push_str(&format!("cp = {cp:?}\n"));
-        }
-        if let DesignSource::Inline(d) = &self.design {
-            // The design-file schema, nested under [design].
-            let text = d.to_toml_string();
-            let table: toml::Table = toml::from_str(&text).unwrap_or_default();
-            let mut wrapped = toml::Table::new();
-            wrapped.insert("design".into(), toml::Value::Table(table));
-            out.push('\n');
-            out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
-        }
-        if let Some(sigma) = &self.sigma {
-            out.push_str("\n[sigma]\n");
-            for (k, name) in KINDS.iter().enumerate() {
-                out.push_str(&format!("{name} = {:?}\n", sigma[k]));
-            }
-            if self.distribution.iter().any(Option::is_some) {
-                out.push_str("\n[distribution]\n");
-                for (k, d) in self.distribution.iter().enumerate() {
-                    if let Some(d) = d {
-                        out.push_str(&format!("{} = {}\n", KINDS[k], q(d.name())));
-                    }
-                }
-            }
-            if self.shift.iter().any(|s| *s != 0.0) {
-                out.push_str("\n[shift]\n");
-                for (k, v) in self.shift.iter().enumerate() {
-                    if *v != 0.0 {
-                        out.push_str(&format!("{} = {v:?}\n", KINDS[k]));
-                    }
-                }
-            }
-        }
-        if let Some(View::Camera(c)) = &self.view {
-            out.push_str(&format!(
-                "\n[camera]\nyaw_deg = {:?}\npitch_deg = {:?}\ndistance_mm = {:?}\ntarget_mm = [{:?}, {:?}, {:?}]\n",
-                c.yaw_deg, c.pitch_deg, c.distance_mm, c.target_mm[0], c.target_mm[1], c.target_mm[2]
-            ));
-        }
-        if let Some(c) = &self.compare {
-            out.push_str("\n[compare]\n");
-            if let DesignSource::File { path, .. } = &c.design {
-                out.push_str(&format!("design = {}\n", q(path)));
-            }
-            out.push_str(&format!("ghost = {}\nratio = {}\n", c.ghost, c.ratio));
-            let inline = match &c.design {
-                DesignSource::Inline(d) => Some(d.clone()),
-                // B is the embedded default: written inline, so the file says which.
-                DesignSource::Default => Some(Design::embedded()),
-                DesignSource::File { .. } => None,
-            };
-            if let Some(d) = inline {
-                let table: toml::Table = toml::from_str(&d.to_toml_string()).unwrap_or_default();
-                let mut design = toml::Table::new();
-                design.insert("design".into(), toml::Value::Table(table));
-                let mut wrapped = toml::Table::new();
-                wrapped.insert("compare".into(), toml::Value::Table(design));
-                out.push('\n');
-                out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
-            }
-        }
-        if let Some(o) = &self.optimisation {
-            let mut wrapped = toml::Table::new();
-            if let Ok(toml::Value::Table(t)) = toml::Value::try_from(o) {
-                wrapped.insert("optimisation".into(), toml::Value::Table(t));
-            }
-            out.push('\n');
-            out.push_str(&toml::to_string_pretty(&wrapped).unwrap_or_default());
-        }
-        if let Some(c) = &self.calibration {
-            out.push_str(&format!(
-                "\n[calibration]\nmeasurements = {}\nregister = {}\n",
-                q(&c.measurements.display().to_string()),
-                c.register
-            ));
-        }
-        for c in &self.configurations {
-            out.push_str(&format!("\n[[configuration]]\nname = {}\n", q(&c.name)));
-            match c.place {
-                Place::Angles(a) => out.push_str(&format!(
-                    "angles_deg = [{:?}, {:?}, {:?}]\n",
-                    a[0], a[1], a[2]
-                )),
-                Place::Pose(p) => {
-                    out.push_str(&format!("pose_mm = [{:?}, {:?}, {:?}]\n", p[0], p[1], p[2]))
-                }
-            }
-        }
-        out
+    pub fn to_toml_string(&self) -> Result<String, ReviewError> {
+        self.to_file().to_toml().map_err(|e| ReviewError::Io {
+            path: self.name.clone(),
+            message: format!("cannot be written as TOML: {e}"),
+        })
     }
 
     /// Writes the review atomically (a failed write leaves the old file as it was).
     pub fn write(&self, path: &Path) -> Result<(), ReviewError> {
-        crate::files::write_atomic(path, self.to_toml_string().as_bytes()).map_err(|e| {
-            ReviewError::Io {
-                path: path.display().to_string(),
-                message: e.to_string(),
-            }
-        })
+        let io = |message: String| ReviewError::Io {
+            path: path.display().to_string(),
+            message,
+        };
+        let text = self.to_file().to_toml().map_err(|e| io(e.to_string()))?;
+        crate::files::write_atomic(path, text.as_bytes()).map_err(|e| io(e.to_string()))
     }
 
     /// The review's σ read at process capability `cp`: a `[tolerance]` table (±T) means
@@ -637,37 +836,45 @@ impl Review {
         self.configurations.iter().find(|c| &c.name == cur)
     }
 
-    /// Resolves the review into what the scene needs: the design, σ (the review's set, or
-    /// the certified optimum), the configuration shown (the current one, else the design's
-    /// default pose), the field and the view.
-    pub fn resolve(&self) -> Result<Resolved, String> {
-        let design = self.design.design();
-        let (sigma, sigma_source) = match self.sigma {
+    /// Resolves the review, with `overrides` in place of its own choices, into what the
+    /// scene needs: the design, σ (the review's set, or the certified optimum), the
+    /// configuration shown (the current one, else the design's default pose), the field
+    /// (alpha unless given) and the view (iso unless given). The command line, the app and
+    /// the report all resolve here.
+    pub fn resolve(&self, overrides: &Overrides) -> Result<Resolved, ResolveError> {
+        let design = overrides.design.as_ref().unwrap_or(&self.design).design();
+        let (sigma, sigma_source) = match overrides.sigma.or(self.sigma) {
             Some(s) => (s, "the review's tolerance set".to_string()),
             None => (
-                optimum::default_sigma(&design).map_err(|e| format!("certified optimum: {e}"))?,
+                optimum::default_sigma(&design)
+                    .map_err(|e| ResolveError::Optimum(e.to_string()))?,
                 "the certified optimum".to_string(),
             ),
         };
-        let config = match self.current_configuration() {
-            Some(c) => c
-                .solve(&design)
-                .map_err(|e| format!("review.current '{}': {e}", c.name))?,
-            None => kinematics::inverse(&design, Pose::default_for(&design))
-                .map_err(|e| format!("default pose of the design: {e}"))?,
+        let config = match (&overrides.config, self.current_configuration()) {
+            (Some(c), _) => *c,
+            (None, Some(c)) => c.solve(&design).map_err(|e| ResolveError::Current {
+                name: c.name.clone(),
+                message: e.to_string(),
+            })?,
+            (None, None) => kinematics::inverse(&design, Pose::default_for(&design))
+                .map_err(|e| ResolveError::DefaultPose(e.to_string()))?,
         };
-        let field =
-            FieldKind::parse(self.map.as_deref().unwrap_or("alpha")).map_err(|e| e.to_string())?;
         Ok(Resolved {
             design,
             sigma,
             sigma_source,
             config,
-            field,
-            view: self.view.unwrap_or(View::Preset(ViewPreset::Iso)),
-            compare: self.compare.clone(),
+            field: overrides.map.or(self.map).unwrap_or_default(),
+            view: overrides.view.or(self.view).unwrap_or_default(),
+            compare: overrides.compare.clone().or_else(|| self.compare.clone()),
         })
     }
+}
+
+/// The key of the `i`-th `[[configuration]]` in messages.
+fn configuration_key(i: usize, name: &str) -> String {
+    format!("configuration[{}] '{}'", i + 1, name)
 }
 
 /// Whether a design reaches some node of an 11×7 grid of its task section (a design that

@@ -4,6 +4,7 @@
 use super::identify::{Calibration, Register};
 use super::{Measurement, N_PARAMS, param_names};
 use crate::kinematics::Configuration;
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// The measurements CSV's header.
@@ -111,79 +112,107 @@ pub fn write_template(poses: &[Configuration]) -> String {
     s
 }
 
+/// The calibrated machine's file as serde reads and writes it: `[chain1]`…`[chain3]` with
+/// the 60 body-fixed primitives (µm, µrad; keys as in [`param_names`] without the chain) and
+/// a `[calibration]` summary (written for people; not read back).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MachineFile {
+    #[serde(default)]
+    pub chain1: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    pub chain2: BTreeMap<String, toml::Value>,
+    #[serde(default)]
+    pub chain3: BTreeMap<String, toml::Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<MachineSummary>,
+}
+
+/// The `[calibration]` table of a calibrated machine's file.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MachineSummary {
+    pub poses: usize,
+    pub rank: usize,
+    pub residual_rms_um: f64,
+    pub residual_max_um: f64,
+    pub condition: f64,
+    pub unidentifiable: Vec<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub register_translation_mm: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub register_rotation_deg: Option<[f64; 3]>,
+}
+
 /// The calibrated machine as TOML: `[chain1]`…`[chain3]` with the 60 body-fixed primitives
-/// (µm, µrad) and a `[calibration]` table.
+/// (µm, µrad) and a `[calibration]` table ([`MachineFile`]).
 pub fn write_toml(cal: &Calibration) -> String {
     let names = param_names();
-    let mut s = String::from(
+    let mut file = MachineFile::default();
+    for (k, (name, v)) in names.iter().zip(&cal.body).enumerate() {
+        let key = name
+            .split_once('.')
+            .map(|x| x.1)
+            .unwrap_or(name)
+            .to_string();
+        let chain = match k / (N_PARAMS / 3) {
+            0 => &mut file.chain1,
+            1 => &mut file.chain2,
+            _ => &mut file.chain3,
+        };
+        chain.insert(key, toml::Value::Float(*v));
+    }
+    file.calibration = Some(MachineSummary {
+        poses: cal.poses,
+        rank: cal.rank,
+        residual_rms_um: cal.residual_rms,
+        residual_max_um: cal.residual_max,
+        condition: cal.condition,
+        unidentifiable: (cal.unidentifiable.iter())
+            .map(|(k, _)| names[*k].to_string())
+            .collect(),
+        register_translation_mm: cal.register.as_ref().map(|r| register_parts(r).0),
+        register_rotation_deg: cal.register.as_ref().map(|r| register_parts(r).1),
+    });
+    // Plain tables of numbers, strings and arrays: serialising cannot fail.
+    let body = toml::to_string(&file).unwrap_or_default();
+    format!(
         "# A calibrated machine (fullcircle calibrate): the 60 body-fixed primitives, µm and\n\
-         # µrad (docs/model.md §10); the unidentifiable ones are 0.\n",
-    );
-    for i in 0..3 {
-        let _ = writeln!(s, "\n[chain{}]", i + 1);
-        for (name, v) in names.iter().zip(&cal.body).skip(20 * i).take(20) {
-            let key = name.split_once('.').map(|x| x.1).unwrap_or(name);
-            let _ = writeln!(s, "{key} = {v:?}");
-        }
-    }
-    let _ = writeln!(s, "\n[calibration]");
-    let _ = writeln!(s, "poses = {}", cal.poses);
-    let _ = writeln!(s, "rank = {}", cal.rank);
-    let _ = writeln!(s, "residual_rms_um = {:?}", cal.residual_rms);
-    let _ = writeln!(s, "residual_max_um = {:?}", cal.residual_max);
-    let _ = writeln!(s, "condition = {:?}", cal.condition);
-    let unid: Vec<String> = cal
-        .unidentifiable
-        .iter()
-        .map(|(k, _)| format!("{:?}", names[*k]))
-        .collect();
-    let _ = writeln!(s, "unidentifiable = [{}]", unid.join(", "));
-    if let Some(r) = &cal.register {
-        let t = r.translation_mm;
-        let w = r.rotation_deg();
-        let _ = writeln!(
-            s,
-            "register_translation_mm = [{:?}, {:?}, {:?}]",
-            t.x, t.y, t.z
-        );
-        let _ = writeln!(
-            s,
-            "register_rotation_deg = [{:?}, {:?}, {:?}]",
-            w.x, w.y, w.z
-        );
-    }
-    s
+         # µrad (docs/model.md §10); the unidentifiable ones are 0.\n\n{body}"
+    )
 }
 
 /// Reads a calibrated machine's TOML: the 60 primitives (a missing key is 0); an unknown
 /// table or key, or a value that is not a finite number, is an error naming it.
 pub fn read_toml(text: &str) -> Result<[f64; N_PARAMS], String> {
-    let value: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+    // The summary is for people: only the chains are read (an unknown table is refused).
+    let mut value: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         e.message().lines().next().unwrap_or("not TOML").to_string()
     })?;
+    value.remove("calibration");
+    let file: MachineFile =
+        toml::Value::Table(value)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                let m = e
+                    .message()
+                    .lines()
+                    .next()
+                    .unwrap_or("not a calibrated machine")
+                    .to_string();
+                format!("{m} (expected [chain1], [chain2], [chain3], [calibration])")
+            })?;
     let names = param_names();
     let mut body = [0.0; N_PARAMS];
-    for (table, v) in &value {
-        if table == "calibration" {
-            continue;
-        }
-        let Some(i) = ["chain1", "chain2", "chain3"]
-            .iter()
-            .position(|c| c == table)
-        else {
-            return Err(format!(
-                "unknown table [{table}] (expected [chain1], [chain2], [chain3], [calibration])"
-            ));
-        };
-        let Some(t) = v.as_table() else {
-            return Err(format!("{table}: expected a table"));
-        };
+    for (table, t) in [
+        ("chain1", &file.chain1),
+        ("chain2", &file.chain2),
+        ("chain3", &file.chain3),
+    ] {
         for (key, x) in t {
             let full = format!("{table}.{key}");
             let Some(k) = names.iter().position(|n| *n == full) else {
                 return Err(format!("unknown key {full}"));
             };
-            debug_assert!(k / 20 == i);
             let x = x
                 .as_float()
                 .or_else(|| x.as_integer().map(|v| v as f64))

@@ -6,4 +6,5 @@ mod calibration;
 mod clearance;
 mod error_model;
 mod kinematics;
+mod review;
 mod tolerance_analysis;

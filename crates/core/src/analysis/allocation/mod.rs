@@ -17,7 +17,7 @@ use crate::design::Design;
 use crate::error_model::sources::{KINDS, kind_index, kind_is_angle};
 use rayon::prelude::*;
 use rows::{Row, RowSet};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -211,13 +211,18 @@ pub enum TolerancesError {
 /// (`±T = 3·Cp·σ`) or `[sigma]`, each keyed by the nine kind names; the optional process
 /// capability `cp` (default 1), and `[distribution]` (kind → distribution name) and `[shift]`
 /// (kind → mean shift, µm or µrad) for Monte Carlo.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ToleranceTables {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cp: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<BTreeMap<String, f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma: Option<BTreeMap<String, f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub distribution: Option<BTreeMap<String, String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift: Option<BTreeMap<String, f64>>,
 }
 
@@ -331,14 +336,20 @@ impl ToleranceTables {
 /// A tolerance set as a tolerances file (`[sigma]`, the nine kinds in order): what the app
 /// saves and [`parse_tolerances`] reads back.
 pub fn tolerances_toml(sigma: &[f64; N_KINDS]) -> String {
-    let mut s = String::from(
-        "# Standard deviations per allocation kind (µm for lengths, µrad for angles); T = ±3σ.\n[sigma]\n",
-    );
-    for (k, name) in KINDS.iter().enumerate() {
-        // `{:?}` writes the shortest text that reads back as the same f64.
-        s.push_str(&format!("{name} = {:?}\n", sigma[k]));
-    }
-    s
+    let tables = ToleranceTables {
+        sigma: Some(
+            (KINDS.iter().zip(sigma))
+                .map(|(name, s)| (name.to_string(), *s))
+                .collect(),
+        ),
+        ..ToleranceTables::default()
+    };
+    // A table of numbers: serialising cannot fail. TOML writes the shortest text that
+    // reads back as the same f64.
+    let body = toml::to_string(&tables).unwrap_or_default();
+    format!(
+        "# Standard deviations per allocation kind (µm for lengths, µrad for angles); T = ±3σ.\n{body}"
+    )
 }
 
 /// Parses a tolerances file (docs/cli.md "Tolerances"): exactly one of `[tolerance]`
