@@ -5,6 +5,7 @@
 
 use super::state::AppState;
 use crate::analysis::allocation::{self, read_tolerances};
+use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
 use crate::review::{DesignSource, NamedConfiguration, Overrides, Place, Review, View};
@@ -90,8 +91,8 @@ pub struct ReviewState {
     /// The review's Cp, distributions and shifts (kept as opened: the app does not edit
     /// them yet).
     pub cp: Option<f64>,
-    pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
-    pub shift: [f64; 9],
+    pub distribution: [Option<crate::analysis::distributions::Distribution>; N_KINDS],
+    pub shift: [f64; N_KINDS],
     /// The Compare panel's file box (design B) and what its last action did.
     pub compare_path: String,
     pub compare_message: Option<String>,
@@ -118,8 +119,8 @@ impl Default for ReviewState {
             message: None,
             request: None,
             cp: None,
-            distribution: [None; 9],
-            shift: [0.0; 9],
+            distribution: [None; N_KINDS],
+            shift: [0.0; N_KINDS],
             compare_path: "design-b.toml".into(),
             compare_message: None,
             optimisation: None,

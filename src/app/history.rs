@@ -8,6 +8,7 @@
 //! against the document last saved gives the unsaved-changes mark.
 
 use super::state::AppState;
+use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
 use crate::review::NamedConfiguration;
 use crate::scene::FieldKind;
@@ -19,7 +20,7 @@ pub const LIMIT: usize = 200;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Document {
     pub design: Design,
-    pub sigma: [f64; crate::analysis::sensitivity::N_KINDS],
+    pub sigma: [f64; N_KINDS],
     pub field: FieldKind,
     /// The configuration shown, by its motor angles (degrees).
     pub motors_deg: [f64; 3],
@@ -32,7 +33,7 @@ pub struct Document {
     pub design_file: Option<(String, Design)>,
     /// The tolerance set's Cp and per-kind distributions.
     pub cp: Option<f64>,
-    pub distribution: [Option<crate::analysis::distributions::Distribution>; 9],
+    pub distribution: [Option<crate::analysis::distributions::Distribution>; N_KINDS],
     /// The built machine's measurements (`[calibration]`).
     pub calibration: Option<crate::review::ReviewCalibration>,
 }
@@ -213,7 +214,7 @@ mod tests {
     use super::*;
 
     fn doc(s: f64) -> Document {
-        let mut sigma = [1.0; 9];
+        let mut sigma = [1.0; N_KINDS];
         sigma[0] = s;
         Document {
             design: Design::default(),
@@ -226,7 +227,7 @@ mod tests {
             compare: None,
             design_file: None,
             cp: None,
-            distribution: [None; 9],
+            distribution: [None; N_KINDS],
             calibration: None,
         }
     }

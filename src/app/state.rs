@@ -200,7 +200,7 @@ fn fallback_config(design: &Design) -> Configuration {
 #[derive(Debug, Clone)]
 pub struct Analysis {
     /// `∂f*/∂dimension` of the certified optimal cost (per mm, docs/model.md §11).
-    pub gradient: Option<[f64; 9]>,
+    pub gradient: Option<[f64; crate::analysis::design_opt::N_DIMENSIONS]>,
     /// Squared sensitivities on the ring's grid (for the map).
     pub ring_kinds: KindGrid,
     /// The per-kind sums of the contributions on the default 71×41 grid (docs/model.md §7).

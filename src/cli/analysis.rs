@@ -43,7 +43,7 @@ fn progress_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
 }
 
 pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
-    let size = GridSize::parse(grid)?;
+    let size = GridSize::parse(grid).map_err(|e| anyhow!("--grid {e}"))?;
     let g = GlobalIndices::compute(design, size);
     if g.reachable() == 0 {
         bail!("--grid {size}: no node of the task section is reachable");
@@ -255,7 +255,7 @@ pub struct AllocateArgs<'a> {
 }
 
 pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
-    let size = GridSize::parse(args.grid)?;
+    let size = GridSize::parse(args.grid).map_err(|e| anyhow!("--grid {e}"))?;
     let problem = problem(design, size)?;
     let t0 = Instant::now();
     let opt = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
@@ -388,7 +388,7 @@ pub struct MonteCarloArgs<'a> {
 }
 
 pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
-    let size = GridSize::parse(args.grid)?;
+    let size = GridSize::parse(args.grid).map_err(|e| anyhow!("--grid {e}"))?;
     let flag = Distribution::parse(args.distribution).ok_or_else(|| {
         anyhow!(
             "--distribution '{}': expected normal, uniform, triangular or truncnormal",
@@ -422,6 +422,10 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
     )
     .map_err(|e| match e {
         montecarlo::MonteCarloError::Cancelled => super::Interrupted.into(),
+        e @ montecarlo::MonteCarloError::Samples(_) => anyhow!("--samples: {e}"),
+        e @ montecarlo::MonteCarloError::Memory { samples, grid, .. } => {
+            anyhow!("--samples {samples} on --grid {grid}: {e}")
+        }
         e => anyhow::Error::from(e),
     })?;
     bar.finish_and_clear();
@@ -504,7 +508,7 @@ pub fn contributions(
     set: &allocation::ToleranceSet,
     source: &str,
 ) -> Result<Report> {
-    let size = GridSize::parse(grid)?;
+    let size = GridSize::parse(grid).map_err(|e| anyhow!("--grid {e}"))?;
     if size.nodes() > allocation::MAX_ALLOCATION_NODES {
         bail!(
             "--grid {size}: {} nodes is more than the {} contributions accept (memory)",
@@ -626,7 +630,7 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
             parent.display()
         );
     }
-    let grid = GridSize::parse(args.grid)?;
+    let grid = GridSize::parse(args.grid).map_err(|e| anyhow!("--grid {e}"))?;
     let settings = Settings {
         vary,
         range: args.range / 100.0,

@@ -284,7 +284,7 @@ pub fn calibration_json(cal: &Calibration) -> Value {
 }
 
 fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) -> Result<Report> {
-    let size = GridSize::parse(grid)?;
+    let size = GridSize::parse(grid).map_err(|e| anyhow!("--grid {e}"))?;
     if !(2..=io::MAX_ROWS as u64).contains(&n) {
         bail!("--plan {n}: between 2 and {} poses", io::MAX_ROWS);
     }
@@ -294,10 +294,11 @@ fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) 
     let p = plan::plan_observed(design, size, n as usize, seed, &|| {
         !super::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
     })
-    .map_err(|e| match e.as_str() {
-        "cancelled" => anyhow::Error::from(super::Interrupted),
-        _ if e.starts_with("--") => anyhow!("{e}"),
-        _ => anyhow!("--plan: {e}"),
+    .map_err(|e| match e {
+        plan::PlanError::Cancelled => anyhow::Error::from(super::Interrupted),
+        plan::PlanError::Poses(_) => anyhow!("--plan {e}"),
+        plan::PlanError::Candidates { .. } => anyhow!("--grid {e}"),
+        e => anyhow!("--plan: {e}"),
     })?;
     super::check_interrupted()?;
     if let Some(out) = out {

@@ -163,7 +163,10 @@ pub fn animate(
         &|_| {},
         &super::INTERRUPTED,
     )
-    .map_err(|e| anyhow::anyhow!("--animate: {e}"))?;
+    .map_err(|e| match e {
+        fullcircle::report::ReportError::Cancelled => anyhow::Error::from(super::Interrupted),
+        e => anyhow::anyhow!("--animate: {e}"),
+    })?;
     super::check_interrupted()?;
     fullcircle::files::write_atomic(out, &gif)
         .with_context(|| format!("--animate '{}'", out.display()))?;
@@ -199,7 +202,8 @@ pub fn report(
     use fullcircle::review::DesignSource;
     let t0 = Instant::now();
     check_folder("--out", args.out)?;
-    let grid = fullcircle::analysis::workspace::GridSize::parse(args.grid)?;
+    let grid = fullcircle::analysis::workspace::GridSize::parse(args.grid)
+        .map_err(|e| anyhow::anyhow!("--grid {e}"))?;
     if grid.nodes() > fullcircle::analysis::allocation::MAX_ALLOCATION_NODES {
         bail!(
             "--grid {grid}: {} nodes is more than the {} an allocation accepts (memory)",

@@ -315,7 +315,7 @@ fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolve
         });
     }
     if let Some(m) = &cli.map {
-        o.map = Some(FieldKind::parse(m)?);
+        o.map = Some(FieldKind::parse(m).map_err(|e| anyhow!("--map {e}"))?);
     }
     if let Some(v) = &cli.view {
         let preset = ViewPreset::parse(v)
@@ -655,7 +655,7 @@ fn exact_cmd(
 
 fn check_design(file: &Path, grid: &str) -> Result<Report> {
     let design = Design::from_file(file).map_err(|e| anyhow!("{e}"))?;
-    let size = GridSize::parse(grid)?;
+    let size = GridSize::parse(grid).map_err(|e| anyhow!("--grid {e}"))?;
     let r = Reachability::of(&design, &TaskGrid::new(&design, size));
     if r.reachable == 0 {
         bail!(

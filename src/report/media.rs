@@ -1,6 +1,7 @@
 //! Renders for the report and the animation: scenes through the headless renderer to PNG
 //! bytes, the play path to an animated GIF, and `data:` URIs.
 
+use super::ReportError;
 use crate::analysis::sensitivity::{KindGrid, N_KINDS};
 use crate::analysis::workspace::play_path;
 use crate::design::Design;
@@ -94,12 +95,13 @@ pub fn animate(
     a: &Animation,
     progress: &dyn Fn(usize),
     cancel: &AtomicBool,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, ReportError> {
+    let render = |e: String| ReportError::Render(e);
     let kinds = KindGrid::compute(a.design, crate::scene::ring::RING_GRID);
     let ring = RingField::compute(a.design, &kinds, a.field, &a.sigma);
     let mut last = path_configuration(a.design, 0.0)
         .or_else(|| kinematics::inverse(a.design, Pose::default_for(a.design)).ok())
-        .ok_or("the play path's start is unreachable")?;
+        .ok_or_else(|| render("the play path's start is unreachable".into()))?;
     let first = Scene::new(a.design, &last, Some(ring.clone()));
     let camera = OrbitCamera::of_view(
         &a.view,
@@ -112,10 +114,10 @@ pub fn animate(
         let mut encoder = image::codecs::gif::GifEncoder::new_with_speed(&mut bytes, 30);
         encoder
             .set_repeat(image::codecs::gif::Repeat::Infinite)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| render(e.to_string()))?;
         for i in 0..a.frames {
             if cancel.load(Ordering::Relaxed) {
-                return Err("cancelled".into());
+                return Err(ReportError::Cancelled);
             }
             let t = i as f64 / a.frames as f64;
             if let Some(c) = path_configuration(a.design, t) {
@@ -125,10 +127,12 @@ pub fn animate(
             let caption = crate::render::overlay::caption_lines(a.design, &last);
             let img = renderer
                 .render(&scene, &camera, a.size, caption)
-                .map_err(|e| e.to_string())?;
+                .map_err(|e| render(e.to_string()))?;
             let frame =
                 image::Frame::from_parts(img, 0, 0, image::Delay::from_numer_denom_ms(100, 1));
-            encoder.encode_frame(frame).map_err(|e| e.to_string())?;
+            encoder
+                .encode_frame(frame)
+                .map_err(|e| render(e.to_string()))?;
             progress(i + 1);
         }
     }

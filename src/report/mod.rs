@@ -412,14 +412,7 @@ pub fn build(
             )
         },
         cancel,
-    )
-    .map_err(|e| {
-        if e == "cancelled" {
-            ReportError::Cancelled
-        } else {
-            ReportError::Render(e)
-        }
-    })?;
+    )?;
     let _ = write!(
         html,
         "<figure><img alt=\"the play path\" src=\"{}\"><figcaption>The play path: a full turn in \

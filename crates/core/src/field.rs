@@ -29,13 +29,13 @@ pub enum FieldKind {
     Calibration { after: bool },
 }
 
-/// Why a `--map` value was refused.
+/// Why a map's text was refused (the caller names the field or flag).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FieldError {
-    #[error("--map '{0}': expected alpha, phi, position, source:NAME or share:alpha|phi:KIND")]
+    #[error("'{0}': expected alpha, phi, position, source:NAME or share:alpha|phi:KIND")]
     Unknown(String),
     #[error(
-        "--map '{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; `fullcircle sensitivity` lists all 48)"
+        "'{0}': unknown source (sources: dld1, dg1, c1_r, …, dla1, db1_r, …; `fullcircle sensitivity` lists all 48)"
     )]
     UnknownSource(String),
 }

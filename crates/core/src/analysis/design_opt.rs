@@ -25,8 +25,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 pub mod cmaes;
 
+/// How many dimensions a search may vary.
+pub const N_DIMENSIONS: usize = 9;
+
 /// The dimensions a search may vary (dotted design-file names), in file order.
-pub const DIMENSIONS: [&str; 9] = [
+pub const DIMENSIONS: [&str; N_DIMENSIONS] = [
     "chain12.active_length",
     "chain12.strut_length",
     "chain3.active_length",
@@ -151,7 +154,7 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEva
 
 /// `∂f*/∂d` of the certified optimal cost for each of [`DIMENSIONS`] (per mm), by the
 /// envelope theorem from the optimum's multipliers (module docs).
-pub fn design_gradient(design: &Design, problem: &Problem, opt: &Optimum) -> [f64; 9] {
+pub fn design_gradient(design: &Design, problem: &Problem, opt: &Optimum) -> [f64; N_DIMENSIONS] {
     let x = opt.evaluation.sigma.map(|s| s * s);
     let active: Vec<(Constraint, f64)> = opt
         .multipliers
@@ -193,7 +196,7 @@ pub fn design_gradient(design: &Design, problem: &Problem, opt: &Optimum) -> [f6
 }
 
 /// The design gradient on the default 71×41 grid (what `allocate --method optimum` adds).
-pub fn default_gradient(design: &Design) -> Option<[f64; 9]> {
+pub fn default_gradient(design: &Design) -> Option<[f64; N_DIMENSIONS]> {
     let problem = Problem::compute(design, DEFAULT_GRID);
     let opt = optimum::solve(&problem).ok()?;
     Some(design_gradient(design, &problem, &opt))
@@ -215,7 +218,7 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Self {
-            vary: (0..9).collect(),
+            vary: (0..N_DIMENSIONS).collect(),
             range: 0.15,
             grid: GridSize { nr: 36, nz: 21 },
             clearance_mm: 0.0,
@@ -231,7 +234,7 @@ pub enum OptimiseError {
     #[error("the start design: {0}")]
     Start(String),
     #[error(
-        "no valid design found: every design tried breaks reachability, the β limits or the clearance on the {0} check (try a smaller --range or --clearance)"
+        "no valid design found: every design tried breaks reachability, the β limits or the clearance on the {0} check (try a smaller range or clearance)"
     )]
     NoValid(GridSize),
     #[error("the search was cancelled")]

@@ -54,7 +54,7 @@ impl Default for MonteCarloSettings {
 /// Why a run failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MonteCarloError {
-    #[error("--samples {0}: must be between 2 and {MAX_SAMPLES}")]
+    #[error("{0} samples: must be between 2 and {MAX_SAMPLES}")]
     Samples(usize),
     #[error("no node of the Monte Carlo grid is reachable")]
     NoReachableNode,
@@ -68,7 +68,7 @@ pub enum MonteCarloError {
     #[error("the Monte Carlo run was cancelled")]
     Cancelled,
     #[error(
-        "--samples {samples} on --grid {grid}: the run would hold about {mib} MiB, more than the {limit} MiB limit; use fewer samples or a smaller grid",
+        "the run would hold about {mib} MiB, more than the {limit} MiB limit ({samples} samples on a {grid} grid); use fewer samples or a smaller grid",
         limit = MEMORY_LIMIT_BYTES >> 20
     )]
     Memory {

@@ -18,13 +18,13 @@ pub const MAX_NODES: u64 = 4_000_000;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GridError {
     /// Not of the form `NRxNZ` with whole numbers.
-    #[error("--grid '{text}': expected NRxNZ with whole numbers, e.g. 71x41")]
+    #[error("'{text}': expected NRxNZ with whole numbers, e.g. 71x41")]
     Malformed { text: String },
     /// A side below 2.
-    #[error("--grid {nr}x{nz}: NR and NZ must both be at least 2")]
+    #[error("{nr}x{nz}: NR and NZ must both be at least 2")]
     TooSmall { nr: u64, nz: u64 },
     /// Too many nodes for memory.
-    #[error("--grid {nr}x{nz}: {nodes} nodes is more than the {max} this tool accepts (memory)")]
+    #[error("{nr}x{nz}: {nodes} nodes is more than the {max} this tool accepts (memory)")]
     TooLarge {
         nr: u64,
         nz: u64,

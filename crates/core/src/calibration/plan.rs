@@ -18,6 +18,29 @@ pub const MAX_POSES: usize = 2_000;
 /// The most candidates (grid nodes × azimuths): each keeps its 3 × L block (under 1 KiB).
 pub const MAX_CANDIDATES: usize = 120_000;
 
+/// Why no plan was made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error("{0} poses: between 2 and {MAX_POSES} poses")]
+    Poses(usize),
+    #[error(
+        "{nr}x{nz}: {candidates} candidates (nodes × {AZIMUTHS} azimuths) is more than the {MAX_CANDIDATES} a plan accepts"
+    )]
+    Candidates {
+        nr: usize,
+        nz: usize,
+        candidates: usize,
+    },
+    #[error("no node of the task grid is reachable")]
+    NoReachableNode,
+    #[error("the information matrix lost definiteness")]
+    Indefinite,
+    #[error("a chosen pose: {0}")]
+    Kinematics(kinematics::KinematicsError),
+    #[error("the plan was cancelled")]
+    Cancelled,
+}
+
 /// A pose plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -37,29 +60,27 @@ struct Candidate {
 }
 
 /// Plans `n` poses over `grid` × [`AZIMUTHS`] azimuths; `seed` draws the random set.
-pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan, String> {
+pub fn plan(design: &Design, grid: GridSize, n: usize, seed: u64) -> Result<Plan, PlanError> {
     plan_observed(design, grid, n, seed, &|| true)
 }
 
-/// [`plan`], asking `go_on` before each greedy step (false: stop, "cancelled").
+/// [`plan`], asking `go_on` before each greedy step (false: stop, [`PlanError::Cancelled`]).
 pub fn plan_observed(
     design: &Design,
     grid: GridSize,
     n: usize,
     seed: u64,
     go_on: &(dyn Fn() -> bool + Sync),
-) -> Result<Plan, String> {
+) -> Result<Plan, PlanError> {
     if !(2..=MAX_POSES).contains(&n) {
-        return Err(format!("--plan {n}: between 2 and {MAX_POSES} poses"));
+        return Err(PlanError::Poses(n));
     }
     if grid.nodes().saturating_mul(AZIMUTHS) > MAX_CANDIDATES {
-        return Err(format!(
-            "--grid {}x{}: {} candidates (nodes × {AZIMUTHS} azimuths) is more than the \
-             {MAX_CANDIDATES} a plan accepts",
-            grid.nr,
-            grid.nz,
-            grid.nodes() * AZIMUTHS
-        ));
+        return Err(PlanError::Candidates {
+            nr: grid.nr,
+            nz: grid.nz,
+            candidates: grid.nodes().saturating_mul(AZIMUTHS),
+        });
     }
     let task = TaskGrid::new(design, grid);
     // Each reachable node's regressor at θ0 = 0; the azimuths turn it.
@@ -72,7 +93,7 @@ pub fn plan_observed(
         })
         .collect();
     if nodes.is_empty() {
-        return Err("no node of the task grid is reachable".into());
+        return Err(PlanError::NoReachableNode);
     }
     let angle = |a: usize| std::f64::consts::TAU * a as f64 / AZIMUTHS as f64;
     let candidates: Vec<Candidate> = (0..nodes.len())
@@ -115,12 +136,9 @@ pub fn plan_observed(
     let mut chosen = Vec::with_capacity(n.min(candidates.len()));
     for _ in 0..n.min(candidates.len()) {
         if !go_on() {
-            return Err("cancelled".into());
+            return Err(PlanError::Cancelled);
         }
-        let chol = m
-            .clone()
-            .cholesky()
-            .ok_or("the information matrix lost definiteness")?;
+        let chol = m.clone().cholesky().ok_or(PlanError::Indefinite)?;
         let best = blocks
             .par_iter()
             .enumerate()
@@ -159,7 +177,7 @@ pub fn plan_observed(
                 z,
             },
         )
-        .map_err(|e| e.to_string())
+        .map_err(PlanError::Kinematics)
     };
     let o1_of = |set: &[usize]| {
         let mut a = DMatrix::zeros(3 * set.len(), N_PARAMS);

@@ -546,7 +546,7 @@ fn monte_carlo_memory_limit_is_refused_up_front() {
     );
     let text = e.to_string();
     assert!(
-        text.contains("--samples 10000000") && text.contains("256 MiB"),
+        text.contains("10000000 samples") && text.contains("256 MiB") && !text.contains("--"),
         "{text}"
     );
     assert!(t0.elapsed().as_secs_f64() < 1.0);

@@ -6,5 +6,6 @@ mod calibration;
 mod clearance;
 mod error_model;
 mod kinematics;
+mod layering;
 mod review;
 mod tolerance_analysis;
