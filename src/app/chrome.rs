@@ -39,6 +39,27 @@ pub enum DialogPurpose {
     LoadCalibration,
 }
 
+impl DialogPurpose {
+    /// The file extension the dialog lists (its other files are shown by the dialog's
+    /// "show every file" switch): `.toml` for reviews, designs, tolerance sets and
+    /// calibrated machines, `.csv` for measurements and tables, and so on.
+    pub fn extension(&self) -> &'static str {
+        match self {
+            DialogPurpose::Open
+            | DialogPurpose::SaveAs
+            | DialogPurpose::Compare
+            | DialogPurpose::ExportToleranceSet
+            | DialogPurpose::SaveCalibration
+            | DialogPurpose::LoadCalibration => "toml",
+            DialogPurpose::ExportPng => "png",
+            DialogPurpose::ExportIndices
+            | DialogPurpose::ExportTolerancesCsv
+            | DialogPurpose::Measurements => "csv",
+            DialogPurpose::ExportReport => "html",
+        }
+    }
+}
+
 /// What waits for the answer to "save the unsaved changes?".
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pending {
@@ -51,6 +72,8 @@ pub enum Pending {
 pub struct Chrome {
     pub history: History,
     pub dialog: Option<(DialogPurpose, egui_file::FileDialog)>,
+    /// The file dialog lists every file, not only those of its purpose's extension.
+    pub show_all_files: bool,
     pub recent: Vec<String>,
     /// An action held back by the unsaved-changes prompt.
     pub pending: Option<Pending>,
@@ -80,6 +103,7 @@ impl Chrome {
         Self {
             history: History::new(state.document()),
             dialog: None,
+            show_all_files: false,
             recent: Vec::new(),
             pending: None,
             allow_close: false,
@@ -366,6 +390,12 @@ impl FullCircleApp {
             .filter(|p| p.is_dir())
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
+        self.open_dialog_in(purpose, folder);
+    }
+
+    /// Opens a file dialog for `purpose` in `folder`, listing the purpose's files (or every
+    /// file, with [`Chrome::show_all_files`]).
+    fn open_dialog_in(&mut self, purpose: DialogPurpose, folder: PathBuf) {
         let mut d = match purpose {
             DialogPurpose::Open
             | DialogPurpose::Compare
@@ -397,6 +427,12 @@ impl FullCircleApp {
             DialogPurpose::SaveCalibration => "Save the calibrated machine as",
             _ => "Export to",
         });
+        if !self.chrome.show_all_files {
+            let ext = purpose.extension();
+            d = d.show_files_filter(Box::new(move |p: &Path| {
+                p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
+            }));
+        }
         d.open();
         self.chrome.dialog = Some((purpose, d));
     }
@@ -407,6 +443,30 @@ impl FullCircleApp {
         };
         let purpose = *purpose;
         dialog.show(ctx);
+        // The filter switch, in a strip of its own under the dialog: toggling it lists the
+        // folder again with the other filter.
+        let folder = dialog.directory().to_path_buf();
+        let mut all = self.chrome.show_all_files;
+        let toggled = egui::Area::new(egui::Id::unique("file dialog filter"))
+            .anchor(egui::Align2::CENTER_BOTTOM, egui::vec2(0.0, -12.0))
+            .order(egui::Order::Foreground)
+            .show(ctx, |ui| {
+                egui::Frame::popup(ui.style())
+                    .show(ui, |ui| {
+                        ui.checkbox(
+                            &mut all,
+                            format!("show every file (not only .{})", purpose.extension()),
+                        )
+                        .changed()
+                    })
+                    .inner
+            })
+            .inner;
+        if toggled {
+            self.chrome.show_all_files = all;
+            self.open_dialog_in(purpose, folder);
+            return;
+        }
         match dialog.state() {
             egui_file::State::Selected => {
                 let path = dialog.path().map(Path::to_path_buf);

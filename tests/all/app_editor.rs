@@ -401,3 +401,58 @@ fn a_design_edit_that_leaves_a_bookmark_unreachable_removes_it_by_the_one_rule()
     assert_eq!(names, ["near", "far"]);
     common::reopens_equal(h.state(), &saved);
 }
+
+#[test]
+fn the_file_dialog_shows_its_icons_and_lists_the_files_it_is_opening() {
+    // A fixed folder, so the snapshot does not depend on where the test runs.
+    let dir = Path::new("/tmp/fullcircle-file-dialog");
+    let _ = std::fs::remove_dir_all(dir);
+    std::fs::create_dir_all(dir.join("designs")).unwrap();
+    for f in [
+        "review.toml",
+        "variant-b.toml",
+        "machine-7.csv",
+        "notes.txt",
+    ] {
+        std::fs::write(dir.join(f), "").unwrap();
+    }
+    let mut a = app();
+    a.state.review.path = dir.join("review.toml").display().to_string();
+    // No allow_missing_glyphs: a glyph the fonts lack (a tofu box) fails the test.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(900.0, 700.0))
+        // egui_file's own text fields carry no accessible name.
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), a);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("Open…").click();
+    h.run();
+    // Opening a review lists the folders and the .toml files only.
+    let listed =
+        |h: &Harness<'_, FullCircleApp>, name: &str| h.query_by_label_contains(name).is_some();
+    assert!(listed(&h, "designs"));
+    assert!(listed(&h, "variant-b.toml") && listed(&h, "review.toml"));
+    assert!(!listed(&h, "machine-7.csv") && !listed(&h, "notes.txt"));
+    let options = egui_kittest::SnapshotOptions::new()
+        .threshold(2.0)
+        .max_failed_pixels(400);
+    h.snapshot_options("dialog-open", &options);
+    // The switch shows every file.
+    h.get_by_label("show every file (not only .toml)").click();
+    h.run();
+    assert!(listed(&h, "machine-7.csv") && listed(&h, "notes.txt"));
+    assert!(h.state().chrome.show_all_files);
+    h.get_by_label("show every file (not only .toml)").click();
+    h.run();
+    assert!(!listed(&h, "notes.txt"));
+    // The measurements dialog lists .csv files.
+    h.state_mut().chrome.dialog = None;
+    h.state_mut()
+        .open_dialog(fullcircle::app::chrome::DialogPurpose::Measurements);
+    h.run();
+    assert!(listed(&h, "machine-7.csv"));
+    assert!(!listed(&h, "variant-b.toml"));
+}
