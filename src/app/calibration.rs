@@ -6,7 +6,7 @@
 //! machine — the run's, or one loaded from a `calibrate --out` TOML — can command the
 //! Configuration panel's pose through the compensated IK.
 
-use super::runs::Runs;
+use super::jobs::{Job, Outcome, Update};
 use super::state::AppState;
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::calibration::compensate::{ErrorSummary, before_after_observed};
@@ -61,19 +61,16 @@ pub enum CalStatus {
     Failed(String),
 }
 
-enum Msg {
-    Progress(&'static str, f64),
-    Done(u64, Box<Result<CalRun, String>>),
-}
-
 /// The panel's state.
 pub struct CalibState {
-    runs: Runs<Msg>,
+    /// The run: a [`Job`] stamped with the design revision it calibrates.
+    job: Job<u64, (&'static str, f64), Box<CalRun>>,
     pub status: CalStatus,
     pub result: Option<CalRun>,
     /// Results dropped because the design changed while they were computed.
     pub dropped: usize,
-    /// The measurements file box and the register switch.
+    /// The measurements file box, and the register switch's value while no measurements are
+    /// loaded (the next load takes it; once loaded, the review's `register` is the value).
     pub path: String,
     pub register: bool,
     /// The simulation's settings.
@@ -92,7 +89,7 @@ pub struct CalibState {
 impl Default for CalibState {
     fn default() -> Self {
         Self {
-            runs: Runs::default(),
+            job: Job::new("calibrate"),
             status: CalStatus::Idle,
             result: None,
             dropped: 0,
@@ -117,7 +114,7 @@ fn run(
     progress: &(dyn Fn(&'static str, f64) -> bool + Sync),
 ) -> Result<CalRun, String> {
     let (m, truth, register) = match &input {
-        CalInput::Measured(c) => (c.rows.clone(), None, c.register),
+        CalInput::Measured(c) => (c.rows.to_vec(), None, c.register),
         CalInput::Simulated {
             seed,
             noise_um,
@@ -202,39 +199,36 @@ impl CalibState {
         grid: GridSize,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        let (tx, cancel) = self.runs.begin();
+        self.job.set_notify(Some(std::sync::Arc::new(repaint)));
         self.status = CalStatus::Running {
             stage: "fit",
             fraction: 0.0,
         };
-        let tx = std::sync::Mutex::new(tx);
-        let spawned = std::thread::Builder::new()
-            .name("fullcircle-calibrate".into())
-            .spawn(move || {
-                let progress = |stage: &'static str, f: f64| {
-                    if let Ok(tx) = tx.lock() {
-                        tx.send(Msg::Progress(stage, f));
-                    }
-                    repaint();
-                    !cancel.load(std::sync::atomic::Ordering::Relaxed)
-                };
-                let r = run(&design, input, grid, &progress);
-                if cancel.load(std::sync::atomic::Ordering::Relaxed) {
-                    return;
+        let started = self.job.start(rev, move |ctx| {
+            let progress = |stage: &'static str, f: f64| {
+                ctx.progress((stage, f));
+                !ctx.cancelled()
+            };
+            let r = run(&design, input, grid, &progress);
+            if ctx.cancelled() {
+                return Outcome::Cancelled;
+            }
+            match r {
+                Ok(mut run) => {
+                    run.design_rev = rev;
+                    Outcome::Done(Box::new(run))
                 }
-                if let Ok(tx) = tx.lock() {
-                    tx.send(Msg::Done(rev, Box::new(r)));
-                }
-                repaint();
-            });
-        if let Err(e) = spawned {
-            self.status = CalStatus::Failed(format!("could not start the worker: {e}"));
+                Err(e) => Outcome::Failed(e),
+            }
+        });
+        if let Err(e) = started {
+            self.status = CalStatus::Failed(e);
         }
     }
 
     /// Cancels the run in progress.
     pub fn cancel(&mut self) {
-        if self.runs.cancel() && self.running() {
+        if self.job.cancel() && self.running() {
             self.status = CalStatus::Cancelled;
         }
     }
@@ -248,30 +242,23 @@ impl CalibState {
     /// another revision is dropped).
     fn poll(&mut self, current: u64) -> bool {
         let mut arrived = false;
-        for msg in self.runs.drain() {
-            match msg {
-                Msg::Progress(stage, fraction) if self.running() => {
+        for u in self.job.poll(&current) {
+            match u {
+                Update::Progress((stage, fraction)) if self.running() => {
                     self.status = CalStatus::Running { stage, fraction };
                 }
-                Msg::Done(rev, r) => {
-                    self.runs.finished();
-                    match *r {
-                        Ok(mut run) if rev == current => {
-                            self.status = CalStatus::Done;
-                            run.design_rev = rev;
-                            self.result = Some(run);
-                            arrived = true;
-                        }
-                        Ok(_) => {
-                            self.dropped += 1;
-                            self.status = CalStatus::Idle;
-                        }
-                        Err(e) => self.status = CalStatus::Failed(e),
-                    }
+                Update::Done(run) => {
+                    self.status = CalStatus::Done;
+                    self.result = Some(*run);
+                    arrived = true;
                 }
-                _ => {}
+                Update::Dropped => self.status = CalStatus::Idle,
+                Update::Cancelled => self.status = CalStatus::Cancelled,
+                Update::Failed(e) => self.status = CalStatus::Failed(e),
+                Update::Progress(_) => {}
             }
         }
+        self.dropped = self.job.dropped;
         arrived
     }
 
@@ -282,10 +269,12 @@ impl CalibState {
             .map(|r| &r.cal.body)
             .or(self.loaded.as_ref().map(|l| &l.1))
     }
+}
 
+impl super::jobs::DesignBound for CalibState {
     /// A design edit: a finished run belongs to the design before it and is let go (the
     /// panel says so); a run in flight is dropped when it arrives.
-    pub fn design_changed(&mut self, rev: u64) {
+    fn design_changed(&mut self, rev: u64) {
         if self.result.as_ref().is_some_and(|r| r.design_rev != rev) {
             self.result = None;
             self.message = Some(
@@ -300,6 +289,12 @@ impl CalibState {
 }
 
 impl AppState {
+    /// The register switch: the review's measurements' when loaded, else the default the
+    /// next load takes.
+    pub fn register(&self) -> bool {
+        (self.review.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
+    }
+
     /// Reads a measurements CSV into the review (an undoable edit); a bad file changes
     /// nothing and the panel names the line.
     pub fn load_measurements(&mut self, path: &Path) -> bool {
@@ -331,11 +326,9 @@ impl AppState {
             }
         } else {
             match &self.review.calibration {
-                Some(c) => {
-                    let mut c = c.clone();
-                    c.register = self.calib.register;
-                    CalInput::Measured(c)
-                }
+                // The review's register switch (the one value the panel shows and undo
+                // restores).
+                Some(c) => CalInput::Measured(c.clone()),
                 None => {
                     self.calib.message = Some("load measurements first".into());
                     return;

@@ -2,10 +2,11 @@
 //! cancel, keyed by what it was computed for — the design revision, σ and the settings — so
 //! a result for a changed design or tolerance set is dropped, never shown.
 
-use super::runs::Runs;
+use super::jobs::{Job, Outcome, Update};
 use crate::analysis::montecarlo::{self, MonteCarloResult, MonteCarloSettings};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
+use std::sync::Arc;
 
 /// What a result was computed for.
 #[derive(Debug, Clone, PartialEq)]
@@ -13,21 +14,6 @@ pub struct McKey {
     pub design_rev: u64,
     pub sigma: [f64; N_KINDS],
     pub settings: MonteCarloSettings,
-}
-
-/// What the worker sends.
-#[derive(Debug, Clone)]
-pub enum McMsg {
-    Progress {
-        done: usize,
-    },
-    Done {
-        key: McKey,
-        result: Box<MonteCarloResult>,
-    },
-    Failed {
-        error: String,
-    },
 }
 
 /// Where a run is.
@@ -40,9 +26,9 @@ pub enum McStatus {
     Failed(String),
 }
 
-/// The UI side of the Monte Carlo worker.
+/// The UI side of the Monte Carlo runs (a [`Job`] stamped with the run's key).
 pub struct McWorker {
-    runs: Runs<McMsg>,
+    job: Job<McKey, usize, Box<MonteCarloResult>>,
     pub status: McStatus,
     /// The last result, with what it was computed for.
     pub result: Option<(McKey, Box<MonteCarloResult>)>,
@@ -53,7 +39,7 @@ pub struct McWorker {
 impl Default for McWorker {
     fn default() -> Self {
         Self {
-            runs: Runs::default(),
+            job: Job::new("montecarlo"),
             status: McStatus::Idle,
             result: None,
             dropped: 0,
@@ -70,40 +56,28 @@ impl McWorker {
         key: McKey,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        let (tx, cancel) = self.runs.begin();
+        self.job.set_notify(Some(Arc::new(repaint)));
         self.status = McStatus::Running {
             done: 0,
             samples: key.settings.samples,
         };
-        let spawned = std::thread::Builder::new()
-            .name("fullcircle-montecarlo".into())
-            .spawn(move || {
-                let progress = |done: usize| {
-                    tx.send(McMsg::Progress { done });
-                    repaint();
-                };
-                let msg =
-                    match montecarlo::run(&design, &key.sigma, &key.settings, &progress, &cancel) {
-                        Ok(result) => McMsg::Done {
-                            key,
-                            result: Box::new(result),
-                        },
-                        Err(montecarlo::MonteCarloError::Cancelled) => return,
-                        Err(e) => McMsg::Failed {
-                            error: e.to_string(),
-                        },
-                    };
-                tx.send(msg);
-                repaint();
-            });
-        if let Err(e) = spawned {
-            self.status = McStatus::Failed(format!("could not start the worker: {e}"));
+        let k = key.clone();
+        let started = self.job.start(key, move |ctx| {
+            let progress = |done: usize| ctx.progress(done);
+            match montecarlo::run(&design, &k.sigma, &k.settings, &progress, ctx.cancel_flag()) {
+                Ok(result) => Outcome::Done(Box::new(result)),
+                Err(montecarlo::MonteCarloError::Cancelled) => Outcome::Cancelled,
+                Err(e) => Outcome::Failed(e.to_string()),
+            }
+        });
+        if let Err(e) = started {
+            self.status = McStatus::Failed(e);
         }
     }
 
     /// Cancels the run in progress, if any.
     pub fn cancel(&mut self) {
-        if self.runs.cancel() && self.running() {
+        if self.job.cancel() && self.running() {
             self.status = McStatus::Cancelled;
         }
     }
@@ -114,34 +88,29 @@ impl McWorker {
     }
 
     /// Drains the worker's messages: messages of older runs are ignored, and a result whose
-    /// key is not `current` (the design or σ changed meanwhile) is dropped.
+    /// key is not `current` (the design or σ changed meanwhile) is dropped. Whether a result
+    /// arrived.
     pub fn poll(&mut self, current: &McKey) -> bool {
         let mut changed = false;
-        for msg in self.runs.drain() {
-            match msg {
-                McMsg::Progress { done } if self.running() => {
+        for u in self.job.poll(current) {
+            match u {
+                Update::Progress(done) if self.running() => {
                     if let McStatus::Running { samples, .. } = self.status {
                         self.status = McStatus::Running { done, samples };
                     }
                 }
-                McMsg::Done { key, result } => {
-                    self.runs.finished();
-                    if key == *current {
-                        self.result = Some((key, result));
-                        self.status = McStatus::Done;
-                        changed = true;
-                    } else {
-                        self.dropped += 1;
-                        self.status = McStatus::Idle;
-                    }
+                Update::Done(result) => {
+                    self.result = Some((current.clone(), result));
+                    self.status = McStatus::Done;
+                    changed = true;
                 }
-                McMsg::Failed { error } => {
-                    self.runs.finished();
-                    self.status = McStatus::Failed(error);
-                }
-                _ => {}
+                Update::Dropped => self.status = McStatus::Idle,
+                Update::Cancelled => self.status = McStatus::Cancelled,
+                Update::Failed(e) => self.status = McStatus::Failed(e),
+                Update::Progress(_) => {}
             }
         }
+        self.dropped = self.job.dropped;
         changed
     }
 
@@ -153,12 +122,16 @@ impl McWorker {
             .map(|(_, r)| r.as_ref())
     }
 
-    /// A message as the worker would send it (tests of the stale-result rule).
+    /// A result as the worker would send it (tests of the stale-result rule).
     #[doc(hidden)]
     pub fn inject(&self, key: McKey, result: MonteCarloResult) {
-        self.runs.inject(McMsg::Done {
-            key,
-            result: Box::new(result),
-        });
+        self.job.inject(key, Box::new(result));
+    }
+}
+
+impl super::jobs::DesignBound for McWorker {
+    /// A run for the design before is cancelled (its result would be dropped).
+    fn design_changed(&mut self, _rev: u64) {
+        self.cancel();
     }
 }

@@ -3,9 +3,12 @@
 //! has since changed is dropped. The result opens as design B in Compare, from where it can
 //! be applied (an undoable design edit) or saved.
 
-use super::runs::Runs;
+use super::jobs::Job;
+use super::jobs::Outcome::{Cancelled, Done, Failed};
+use super::jobs::Update;
 use crate::analysis::design_opt::{self, Outcome, Settings};
 use crate::design::Design;
+use std::sync::Arc;
 
 /// Where a search is.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,15 +20,10 @@ pub enum OptStatus {
     Failed(String),
 }
 
-enum Msg {
-    Progress(usize, f64),
-    /// The design revision the search started from, and its outcome.
-    Done(u64, Box<Result<Outcome, String>>),
-}
-
-/// The UI side of the design search.
+/// The UI side of the design search (a [`Job`] stamped with the design revision it
+/// started from).
 pub struct OptWorker {
-    runs: Runs<Msg>,
+    job: Job<u64, (usize, f64), Box<Outcome>>,
     pub status: OptStatus,
     /// Best cost per iteration of the current run.
     pub convergence: Vec<f64>,
@@ -38,7 +36,7 @@ pub struct OptWorker {
 impl Default for OptWorker {
     fn default() -> Self {
         Self {
-            runs: Runs::default(),
+            job: Job::new("optimise"),
             status: OptStatus::Idle,
             convergence: Vec::new(),
             result: None,
@@ -56,34 +54,28 @@ impl OptWorker {
         settings: Settings,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        let (tx, cancel) = self.runs.begin();
+        self.job.set_notify(Some(Arc::new(repaint)));
         self.convergence.clear();
         self.status = OptStatus::Running {
             iteration: 0,
             best: f64::NAN,
         };
-        let spawned = std::thread::Builder::new()
-            .name("fullcircle-optimise".into())
-            .spawn(move || {
-                let progress = |it: usize, best: f64| {
-                    tx.send(Msg::Progress(it, best));
-                    repaint();
-                };
-                let r = design_opt::optimise(&design, &settings, &progress, &cancel);
-                if matches!(r, Err(design_opt::OptimiseError::Cancelled)) {
-                    return;
-                }
-                tx.send(Msg::Done(rev, Box::new(r.map_err(|e| e.to_string()))));
-                repaint();
-            });
-        if let Err(e) = spawned {
-            self.status = OptStatus::Failed(format!("could not start the worker: {e}"));
+        let started = self.job.start(rev, move |ctx| {
+            let progress = |it: usize, best: f64| ctx.progress((it, best));
+            match design_opt::optimise(&design, &settings, &progress, ctx.cancel_flag()) {
+                Ok(o) => Done(Box::new(o)),
+                Err(design_opt::OptimiseError::Cancelled) => Cancelled,
+                Err(e) => Failed(e.to_string()),
+            }
+        });
+        if let Err(e) = started {
+            self.status = OptStatus::Failed(e);
         }
     }
 
     /// Cancels the search in progress.
     pub fn cancel(&mut self) {
-        if self.runs.cancel() && self.running() {
+        if self.job.cancel() && self.running() {
             self.status = OptStatus::Cancelled;
         }
     }
@@ -97,30 +89,31 @@ impl OptWorker {
     /// `current`, if one did (an outcome for another revision is dropped).
     pub fn poll(&mut self, current: u64) -> Option<Outcome> {
         let mut out = None;
-        for msg in self.runs.drain() {
-            match msg {
-                Msg::Progress(iteration, best) if self.running() => {
+        for u in self.job.poll(&current) {
+            match u {
+                Update::Progress((iteration, best)) if self.running() => {
                     self.convergence.push(best);
                     self.status = OptStatus::Running { iteration, best };
                 }
-                Msg::Done(rev, r) => {
-                    self.runs.finished();
-                    match *r {
-                        Ok(o) if rev == current => {
-                            self.status = OptStatus::Done;
-                            self.result = Some((rev, o.clone()));
-                            out = Some(o);
-                        }
-                        Ok(_) => {
-                            self.dropped += 1;
-                            self.status = OptStatus::Idle;
-                        }
-                        Err(e) => self.status = OptStatus::Failed(e),
-                    }
+                Update::Done(o) => {
+                    self.status = OptStatus::Done;
+                    self.result = Some((current, (*o).clone()));
+                    out = Some(*o);
                 }
-                _ => {}
+                Update::Dropped => self.status = OptStatus::Idle,
+                Update::Cancelled => self.status = OptStatus::Cancelled,
+                Update::Failed(e) => self.status = OptStatus::Failed(e),
+                Update::Progress(_) => {}
             }
         }
+        self.dropped = self.job.dropped;
         out
+    }
+}
+
+impl super::jobs::DesignBound for OptWorker {
+    /// A run for the design before is cancelled (its result would be dropped).
+    fn design_changed(&mut self, _rev: u64) {
+        self.cancel();
     }
 }

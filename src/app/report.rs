@@ -2,10 +2,10 @@
 //! thread (its own headless renderer) with progress and cancel, written atomically; the UI
 //! stays live. A later export cancels an earlier one, whose messages are ignored.
 
-use super::runs::Runs;
+use super::jobs::{Job, Outcome, Update};
 use crate::report::{self, Inputs, Settings};
 use std::path::PathBuf;
-use std::sync::atomic::Ordering;
+use std::sync::Arc;
 
 /// Where an export is.
 #[derive(Debug, Clone, PartialEq)]
@@ -17,21 +17,16 @@ pub enum ReportStatus {
     Failed(String),
 }
 
-enum Msg {
-    Progress(f32, String),
-    Finished(ReportStatus),
-}
-
-/// The UI side of the report worker.
+/// The UI side of the report's export (a [`Job`]; a later export cancels an earlier one).
 pub struct ReportWorker {
-    runs: Runs<Msg>,
+    job: Job<(), (f32, String), ReportStatus>,
     pub status: ReportStatus,
 }
 
 impl Default for ReportWorker {
     fn default() -> Self {
         Self {
-            runs: Runs::default(),
+            job: Job::new("report"),
             status: ReportStatus::Idle,
         }
     }
@@ -47,54 +42,51 @@ impl ReportWorker {
         path: PathBuf,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        let (tx, cancel) = self.runs.begin();
+        self.job.set_notify(Some(Arc::new(repaint)));
         self.status = ReportStatus::Running {
             fraction: 0.0,
             what: "starting".into(),
         };
-        let spawned = std::thread::Builder::new()
-            .name("fullcircle-report".into())
-            .spawn(move || {
-                let status = (|| {
-                    let mut renderer =
-                        report::media::Renderer::headless().map_err(|e| e.to_string())?;
-                    let progress = |f: f32, what: &str| {
-                        tx.send(Msg::Progress(f, what.to_string()));
-                        repaint();
-                    };
-                    let r = match report::build(
-                        &inputs,
-                        &settings,
-                        &mut renderer,
-                        &progress,
-                        &cancel,
-                    ) {
-                        Ok(r) => r,
-                        Err(report::ReportError::Cancelled) => return Ok(ReportStatus::Cancelled),
-                        Err(e) => return Err(e.to_string()),
-                    };
-                    if cancel.load(Ordering::Relaxed) {
-                        return Ok(ReportStatus::Cancelled);
-                    }
-                    crate::files::write_atomic(&path, r.html.as_bytes())
-                        .map_err(|e| format!("could not save {}: {e}", path.display()))?;
-                    Ok(ReportStatus::Done {
-                        path: path.display().to_string(),
-                        bytes: r.html.len(),
-                    })
-                })()
-                .unwrap_or_else(ReportStatus::Failed);
-                tx.send(Msg::Finished(status));
-                repaint();
-            });
-        if let Err(e) = spawned {
-            self.status = ReportStatus::Failed(format!("could not start the worker: {e}"));
+        let started = self.job.start((), move |ctx| {
+            let status = (|| {
+                let mut renderer =
+                    report::media::Renderer::headless().map_err(|e| e.to_string())?;
+                let progress = |f: f32, what: &str| ctx.progress((f, what.to_string()));
+                let r = match report::build(
+                    &inputs,
+                    &settings,
+                    &mut renderer,
+                    &progress,
+                    ctx.cancel_flag(),
+                ) {
+                    Ok(r) => r,
+                    Err(report::ReportError::Cancelled) => return Ok(ReportStatus::Cancelled),
+                    Err(e) => return Err(e.to_string()),
+                };
+                if ctx.cancelled() {
+                    return Ok(ReportStatus::Cancelled);
+                }
+                crate::files::write_atomic(&path, r.html.as_bytes())
+                    .map_err(|e| format!("could not save {}: {e}", path.display()))?;
+                Ok(ReportStatus::Done {
+                    path: path.display().to_string(),
+                    bytes: r.html.len(),
+                })
+            })();
+            match status {
+                Ok(ReportStatus::Cancelled) => Outcome::Cancelled,
+                Ok(s) => Outcome::Done(s),
+                Err(e) => Outcome::Failed(e),
+            }
+        });
+        if let Err(e) = started {
+            self.status = ReportStatus::Failed(e);
         }
     }
 
     /// Cancels the export in progress (nothing is written).
     pub fn cancel(&mut self) {
-        if self.runs.cancel() && self.running() {
+        if self.job.cancel() && self.running() {
             self.status = ReportStatus::Cancelled;
         }
     }
@@ -106,17 +98,18 @@ impl ReportWorker {
 
     /// Drains the worker's messages (an earlier run's are ignored).
     pub fn poll(&mut self) {
-        for msg in self.runs.drain() {
-            match msg {
-                Msg::Progress(fraction, what) if self.running() => {
+        for u in self.job.poll(&()) {
+            match u {
+                Update::Progress((fraction, what)) if self.running() => {
                     self.status = ReportStatus::Running { fraction, what };
                 }
-                Msg::Finished(status) => {
-                    self.runs.finished();
-                    if self.status != ReportStatus::Cancelled {
-                        self.status = status;
-                    }
+                Update::Done(status) if self.status != ReportStatus::Cancelled => {
+                    self.status = status;
                 }
+                Update::Failed(e) if self.status != ReportStatus::Cancelled => {
+                    self.status = ReportStatus::Failed(e);
+                }
+                Update::Cancelled => self.status = ReportStatus::Cancelled,
                 _ => {}
             }
         }

@@ -519,10 +519,11 @@ impl AppState {
     pub fn set_design(&mut self, design: Design) {
         self.design = design;
         self.design_rev += 1;
-        self.worker.cancel();
-        self.mc.cancel();
-        self.opt.cancel();
-        self.calib.design_changed(self.design_rev);
+        // The one rule for every job (jobs::DesignBound).
+        let rev = self.design_rev;
+        for job in self.design_bound_jobs() {
+            job.design_changed(rev);
+        }
         self.recompute.request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));
@@ -545,6 +546,16 @@ impl AppState {
                 outcome.removed.join(", ")
             ));
         }
+    }
+
+    /// Every job whose runs are computed for a design (what a design change tells).
+    fn design_bound_jobs(&mut self) -> [&mut dyn super::jobs::DesignBound; 4] {
+        [
+            &mut self.worker,
+            &mut self.mc,
+            &mut self.opt,
+            &mut self.calib,
+        ]
     }
 
     /// The repaint callback of the design recomputation (kept across File ▸ New).
@@ -628,7 +639,7 @@ impl AppState {
 
     /// Starts the GA on the worker (cancelling any run in progress); not while the
     /// design's analysis is being recomputed (its problem would be the old design's).
-    pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + 'static) {
+    pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + Sync + 'static) {
         if self.recomputing() {
             return;
         }

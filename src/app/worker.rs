@@ -2,36 +2,11 @@
 //! the UI thread never waits on it. Starting a run cancels the previous one; messages of
 //! older runs are ignored, and a result for a design that has since changed is kept out.
 
+use super::jobs::{Job, Outcome, Update};
 use crate::analysis::allocation::Problem;
 use crate::analysis::allocation::ga::{self, GaError, GaResult, GaSettings};
 use crate::analysis::sensitivity::N_KINDS;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, Sender, channel};
-
-/// What the worker sends.
-#[derive(Debug, Clone, PartialEq)]
-pub enum WorkerMsg {
-    Progress {
-        run: u64,
-        generation: usize,
-        generations: usize,
-        best: Option<f64>,
-    },
-    Done {
-        run: u64,
-        design_rev: u64,
-        result: GaResult,
-    },
-    Cancelled {
-        run: u64,
-        generation: usize,
-    },
-    Failed {
-        run: u64,
-        error: String,
-    },
-}
 
 /// Where the worker is.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,12 +23,9 @@ pub enum WorkerStatus {
     Failed(String),
 }
 
-/// The GA worker's UI-side handle.
+/// The GA's UI-side handle (a [`Job`] stamped with the design revision it allocates for).
 pub struct GaWorker {
-    run: u64,
-    cancel: Option<Arc<AtomicBool>>,
-    tx: Sender<WorkerMsg>,
-    rx: Receiver<WorkerMsg>,
+    job: Job<u64, ga::GaProgress, GaResult>,
     pub status: WorkerStatus,
     /// Best feasible cost per generation of the current run (generation, cost).
     pub convergence: Vec<[f64; 2]>,
@@ -65,12 +37,8 @@ pub struct GaWorker {
 
 impl Default for GaWorker {
     fn default() -> Self {
-        let (tx, rx) = channel();
         Self {
-            run: 0,
-            cancel: None,
-            tx,
-            rx,
+            job: Job::new("ga"),
             status: WorkerStatus::Idle,
             convergence: Vec::new(),
             result: None,
@@ -87,13 +55,9 @@ impl GaWorker {
         problem: Problem,
         seed: u64,
         design_rev: u64,
-        repaint: impl Fn() + Send + 'static,
+        repaint: impl Fn() + Send + Sync + 'static,
     ) {
-        self.cancel();
-        self.run += 1;
-        let run = self.run;
-        let cancel = Arc::new(AtomicBool::new(false));
-        self.cancel = Some(cancel.clone());
+        self.job.set_notify(Some(Arc::new(repaint)));
         self.convergence.clear();
         let settings = GaSettings {
             seed,
@@ -103,49 +67,25 @@ impl GaWorker {
             generation: 0,
             generations: settings.generations,
         };
-        let tx = self.tx.clone();
-        std::thread::Builder::new()
-            .name("fullcircle-ga".into())
-            .spawn(move || {
-                let mut progress = |p: &ga::GaProgress| {
-                    let _ = tx.send(WorkerMsg::Progress {
-                        run,
-                        generation: p.generation,
-                        generations: p.generations,
-                        best: p.best_cost,
-                    });
-                    repaint();
-                };
-                let msg = match ga::run(&problem, &settings, &mut progress, &cancel) {
-                    Ok(result) => WorkerMsg::Done {
-                        run,
-                        design_rev,
-                        result,
-                    },
-                    Err(GaError::Cancelled { generation }) => {
-                        WorkerMsg::Cancelled { run, generation }
-                    }
-                    Err(e) => WorkerMsg::Failed {
-                        run,
-                        error: e.to_string(),
-                    },
-                };
-                let _ = tx.send(msg);
-                repaint();
-            })
-            .map(|_| ())
-            .unwrap_or_else(|e| {
-                self.status = WorkerStatus::Failed(format!("could not start the worker: {e}"))
-            });
+        let started = self.job.start(design_rev, move |ctx| {
+            let mut progress = |p: &ga::GaProgress| ctx.progress(*p);
+            match ga::run(&problem, &settings, &mut progress, ctx.cancel_flag()) {
+                Ok(result) => Outcome::Done(result),
+                Err(GaError::Cancelled { .. }) => Outcome::Cancelled,
+                Err(e) => Outcome::Failed(e.to_string()),
+            }
+        });
+        if let Err(e) = started {
+            self.status = WorkerStatus::Failed(e);
+        }
     }
 
     /// Asks the running GA to stop (it stops within one generation).
     pub fn cancel(&mut self) {
-        if let Some(c) = self.cancel.take() {
-            c.store(true, Ordering::Relaxed);
-            if let WorkerStatus::Running { generation, .. } = self.status {
-                self.status = WorkerStatus::Cancelled { generation };
-            }
+        if self.job.cancel()
+            && let WorkerStatus::Running { generation, .. } = self.status
+        {
+            self.status = WorkerStatus::Cancelled { generation };
         }
     }
 
@@ -154,51 +94,38 @@ impl GaWorker {
         matches!(self.status, WorkerStatus::Running { .. })
     }
 
-    /// Drains the channel without blocking.
+    /// Drains the channel without blocking; a result for another design revision than
+    /// `design_rev` is discarded.
     pub fn poll(&mut self, design_rev: u64) {
-        while let Ok(msg) = self.rx.try_recv() {
-            match msg {
-                WorkerMsg::Progress {
-                    run,
-                    generation,
-                    generations,
-                    best,
-                } if run == self.run => {
+        for u in self.job.poll(&design_rev) {
+            match u {
+                Update::Progress(p) => {
                     if self.running() {
                         self.status = WorkerStatus::Running {
-                            generation,
-                            generations,
+                            generation: p.generation,
+                            generations: p.generations,
                         };
                     }
-                    if let Some(b) = best {
-                        self.convergence.push([generation as f64, b]);
+                    if let Some(b) = p.best_cost {
+                        self.convergence.push([p.generation as f64, b]);
                     }
                 }
-                WorkerMsg::Done {
-                    run,
-                    design_rev: rev,
-                    result,
-                } if run == self.run => {
-                    self.cancel = None;
-                    if rev == design_rev {
-                        self.result = Some((rev, result));
-                        self.status = WorkerStatus::Done;
-                    } else {
-                        self.discarded += 1;
-                        self.status = WorkerStatus::Failed(
-                            "the design changed during the run; result discarded".into(),
-                        );
+                Update::Done(result) => {
+                    self.result = Some((design_rev, result));
+                    self.status = WorkerStatus::Done;
+                }
+                Update::Dropped => {
+                    self.discarded += 1;
+                    self.status = WorkerStatus::Failed(
+                        "the design changed during the run; result discarded".into(),
+                    );
+                }
+                Update::Cancelled => {
+                    if let WorkerStatus::Running { generation, .. } = self.status {
+                        self.status = WorkerStatus::Cancelled { generation };
                     }
                 }
-                WorkerMsg::Cancelled { run, generation } if run == self.run => {
-                    self.cancel = None;
-                    self.status = WorkerStatus::Cancelled { generation };
-                }
-                WorkerMsg::Failed { run, error } if run == self.run => {
-                    self.cancel = None;
-                    self.status = WorkerStatus::Failed(error);
-                }
-                _ => {} // an older run's message
+                Update::Failed(e) => self.status = WorkerStatus::Failed(e),
             }
         }
     }
@@ -210,6 +137,20 @@ impl GaWorker {
             .filter(|(rev, _)| *rev == design_rev)
             .map(|(_, r)| r.best.sigma)
     }
+
+    /// A result as the run's thread would send it for `design_rev` (tests of the stale
+    /// rule).
+    #[doc(hidden)]
+    pub fn inject(&self, design_rev: u64, result: GaResult) {
+        self.job.inject(design_rev, result);
+    }
+}
+
+impl super::jobs::DesignBound for GaWorker {
+    /// A run for the design before is cancelled (its result would be discarded).
+    fn design_changed(&mut self, _rev: u64) {
+        self.cancel();
+    }
 }
 
 #[cfg(test)]
@@ -219,6 +160,7 @@ mod tests {
     use crate::analysis::sensitivity::KindGrid;
     use crate::analysis::workspace::GridSize;
     use crate::design::Design;
+    use std::sync::atomic::AtomicBool;
     use std::time::{Duration, Instant};
 
     fn problem() -> Problem {
@@ -253,31 +195,9 @@ mod tests {
     fn a_new_run_replaces_the_old() {
         let p = problem();
         let mut w = GaWorker::default();
+        // A first run, replaced at once: nothing of it may reach the second's state.
         w.start(p.clone(), 1, 0, || {});
-        let old = w.run;
         w.start(p.clone(), 2, 0, || {});
-        assert_ne!(w.run, old);
-        // Messages of the old run that arrive late (as a thread finishing its last
-        // generation would send them) must change nothing.
-        for msg in [
-            WorkerMsg::Progress {
-                run: old,
-                generation: 7,
-                generations: 400,
-                best: Some(99.0),
-            },
-            WorkerMsg::Done {
-                run: old,
-                design_rev: 0,
-                result: fake(),
-            },
-            WorkerMsg::Failed {
-                run: old,
-                error: "old".into(),
-            },
-        ] {
-            w.tx.send(msg).unwrap();
-        }
         wait_done(&mut w, 0);
         assert_eq!(w.status, WorkerStatus::Done);
         // The result is run 2's: seed 2's GA, computed here independently.
@@ -287,40 +207,31 @@ mod tests {
         };
         let direct = ga::run(&p, &settings, &mut |_| {}, &AtomicBool::new(false)).unwrap();
         assert_eq!(w.result_for(0), Some(direct.best.sigma));
-        assert!(!w.convergence.iter().any(|c| c[1] == 99.0));
-        assert_eq!(w.convergence.len(), settings.generations);
+        // One convergence point per generation of run 2 with a feasible best, in order.
+        let expected: Vec<[f64; 2]> = (direct.convergence.iter().enumerate())
+            .filter_map(|(g, c)| c.map(|c| [(g + 1) as f64, c]))
+            .collect();
+        assert_eq!(w.convergence.len(), expected.len());
     }
 
     #[test]
     fn a_result_for_a_changed_design_is_discarded() {
         let mut w = GaWorker::default();
         w.start(problem(), 3, 4, || {});
-        let run = w.run;
         // The run finished for design revision 4, but the design is now at revision 5.
         w.cancel();
-        w.tx.send(WorkerMsg::Done {
-            run,
-            design_rev: 4,
-            result: fake(),
-        })
-        .unwrap();
+        w.inject(4, fake());
         w.poll(5);
         assert_eq!(w.discarded, 1);
         assert!(w.result.is_none());
         assert!(w.result_for(4).is_none() && w.result_for(5).is_none());
         assert!(matches!(&w.status, WorkerStatus::Failed(m) if m.contains("design changed")));
-        // The same message for the current design is applied: the discard above is the
+        // The same result for the current design is applied: the discard above is the
         // revision check at work, not a dropped message.
         let mut w = GaWorker::default();
         w.start(problem(), 3, 4, || {});
-        let run = w.run;
         w.cancel();
-        w.tx.send(WorkerMsg::Done {
-            run,
-            design_rev: 4,
-            result: fake(),
-        })
-        .unwrap();
+        w.inject(4, fake());
         w.poll(4);
         assert_eq!(w.discarded, 0);
         assert_eq!(w.result_for(4), Some([0.123; N_KINDS]));

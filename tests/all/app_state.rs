@@ -253,3 +253,29 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
         fullcircle::scene::RingField::compute(&s.design, &truth.ring_kinds, s.field, &s.sigma);
     assert_eq!(s.ring, ring);
 }
+
+#[test]
+fn two_hundred_undo_steps_over_ten_thousand_measurements_stay_small() {
+    use fullcircle::app::history::History;
+    let d = Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 100, 100);
+    assert_eq!(poses.len(), 10_000);
+    let m = fullcircle::calibration::measure(&d, &poses, &[0.5; 60], 0.0, 0).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("m.csv");
+    std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
+    let mut s = AppState::new(d);
+    assert!(s.load_measurements(&csv));
+    let before = crate::common::heap::net_bytes();
+    let mut history = History::new(s.document());
+    for step in 0..200 {
+        // An edit of the review (its name), one undo step each.
+        s.review.name = format!("review {step}");
+        assert!(history.observe(&s.document(), true));
+    }
+    assert_eq!(history.undo_len(), 200);
+    let held = crate::common::heap::net_bytes() - before;
+    // Each step's document shares the 10,000 rows (480 kB) instead of copying them.
+    assert!(held < 50 << 20, "{} MB", held >> 20);
+    eprintln!("200 undo steps over 10,000 rows hold {} kB", held >> 10);
+}

@@ -217,3 +217,68 @@ fn calibration_panel_snapshot() {
     let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
     h.snapshot_options("panel-calibration", &options);
 }
+
+/// The whole window (menus, side panel, history), as the user has it.
+fn window() -> Harness<'static, FullCircleApp> {
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = Tab::Calibration;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 1800.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    h
+}
+
+#[test]
+fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 4, 3);
+    let m = calibration::measure(&d, &poses, &calibration::random_body(2, 10.0), 0.0, 0).unwrap();
+    let csv = dir.path().join("machine.csv");
+    std::fs::write(&csv, io::write_csv(&m)).unwrap();
+    let mut h = window();
+    assert!(h.state_mut().state.load_measurements(&csv));
+    h.run();
+    // Toggle the switch on (an undoable edit of the review), then undo it.
+    h.get_by_label("register the measuring frame").click();
+    h.run();
+    assert_eq!(
+        h.state()
+            .state
+            .review
+            .calibration
+            .as_ref()
+            .map(|c| c.register),
+        Some(true)
+    );
+    h.state_mut().undo();
+    h.run();
+    assert_eq!(
+        h.state()
+            .state
+            .review
+            .calibration
+            .as_ref()
+            .map(|c| c.register),
+        Some(false)
+    );
+    // The switch shows the undone value, and the run uses it.
+    use egui_kittest::kittest::NodeT;
+    let shown = h.get_by_label("register the measuring frame");
+    assert_eq!(
+        shown.accesskit_node().toggled(),
+        Some(egui::accesskit::Toggled::False)
+    );
+    h.state_mut().state.start_calibration(false);
+    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    let run = h.state().state.calib.result.clone().unwrap();
+    match &run.input {
+        fullcircle::app::calibration::CalInput::Measured(c) => assert!(!c.register),
+        other => panic!("{other:?}"),
+    }
+    assert!(run.cal.register.is_none(), "the frame was registered");
+}

@@ -58,3 +58,44 @@ pub fn reopens_equal(app: &FullCircleApp, path: &Path) -> fullcircle::review::Re
     assert_eq!(back, expect, "{text}");
     back
 }
+
+/// Bytes allocated and not yet freed by the current thread (a counting allocator over the
+/// system's, for memory bounds measured in a test).
+pub mod heap {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    struct Counting;
+
+    thread_local! {
+        static NET: Cell<isize> = const { Cell::new(0) };
+    }
+
+    // SAFETY: every call is forwarded to the system allocator unchanged; the thread-local
+    // counter needs no allocation of its own (a const-initialised Cell).
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            let _ = NET.try_with(|n| n.set(n.get() + layout.size() as isize));
+            // SAFETY: the caller's layout, forwarded.
+            unsafe { System.alloc(layout) }
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            let _ = NET.try_with(|n| n.set(n.get() - layout.size() as isize));
+            // SAFETY: `ptr` came from `alloc` with this layout.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new: usize) -> *mut u8 {
+            let _ = NET.try_with(|n| n.set(n.get() + new as isize - layout.size() as isize));
+            // SAFETY: as `alloc` and `dealloc`.
+            unsafe { System.realloc(ptr, layout, new) }
+        }
+    }
+
+    #[global_allocator]
+    static COUNTING: Counting = Counting;
+
+    /// The current thread's net allocated bytes so far.
+    pub fn net_bytes() -> isize {
+        NET.with(Cell::get)
+    }
+}

@@ -32,13 +32,17 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
         if ui.button("browse…").clicked() {
             s.review.request = Some(ReviewRequest::MeasurementsDialog);
         }
+        // One value: the review's (saved with the measurements, `register = true`, an
+        // undoable edit); before any measurements are loaded, what the next load takes.
+        let mut register = s.register();
         if ui
-            .checkbox(&mut s.calib.register, "register the measuring frame")
+            .checkbox(&mut register, "register the measuring frame")
             .changed()
-            && let Some(c) = &mut s.review.calibration
         {
-            // Saved with the measurements (`register = true`): an undoable edit.
-            c.register = s.calib.register;
+            match &mut s.review.calibration {
+                Some(c) => c.register = register,
+                None => s.calib.register = register,
+            }
         }
     });
     match &s.review.calibration {

@@ -242,8 +242,9 @@ pub struct ReviewCalibration {
     pub measurements: std::path::PathBuf,
     /// `register = true`: identify the measuring frame too.
     pub register: bool,
-    /// The rows, read when the review was read.
-    pub rows: Vec<Measurement>,
+    /// The rows, read when the review was read; shared (copies of the document, such as
+    /// the app's undo steps, hold one list).
+    pub rows: std::sync::Arc<Vec<Measurement>>,
 }
 
 impl ReviewCalibration {
@@ -254,7 +255,7 @@ impl ReviewCalibration {
         Ok(Self {
             measurements: path.to_path_buf(),
             register,
-            rows,
+            rows: std::sync::Arc::new(rows),
         })
     }
 }

@@ -1,0 +1,383 @@
+//! One background job for every long task of the app (the GA, Monte Carlo, a compared
+//! design's analyses, a calibration, the design search, the report, a design's recompute):
+//! an input moved to its own thread, progress, a cancel flag, a run id, a result, the stale
+//! rule and a repaint notice — one mechanism, so every task behaves alike.
+//!
+//! - **Run id.** Starting a run cancels the one before; messages of earlier runs are dropped
+//!   when drained, so a late message never overwrites a newer state.
+//! - **Stale rule.** Each run is stamped with what it was computed for (the design revision,
+//!   or a key such as a Monte Carlo run's σ and settings); a result whose stamp is not the
+//!   caller's current one is dropped and counted, never shown.
+//! - **Latest wins.** A task that cannot stop part-way (a design's analysis) is started with
+//!   [`Job::request`]: while a run is in flight the newest request waits (replacing any
+//!   older waiting one) and starts when the run ends, so a slider drag costs one
+//!   computation at a time.
+//! - **Repaint.** The worker calls the job's notice after every message (the app asks egui
+//!   for a frame), so the UI thread only ever drains a channel.
+//!
+//! A task is a closure `FnOnce(&Ctx<P>) -> Outcome<R>`; adding one is its own module with a
+//! status type and one `Job` field where it is held.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, Sender, channel};
+
+/// The one rule for a design change, which every holder of a job follows: a run computing
+/// for the design before is cancelled (or, for one that cannot stop part-way, left to the
+/// stale rule), and a finished result that belongs to the design before is let go.
+pub trait DesignBound {
+    /// The design changed; `rev` is its new revision.
+    fn design_changed(&mut self, rev: u64);
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome<R> {
+    Done(R),
+    Cancelled,
+    Failed(String),
+}
+
+/// What the UI side learns from a poll, for the current run only.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Update<P, R> {
+    Progress(P),
+    /// The run finished for the stamp the caller has now.
+    Done(R),
+    /// The run finished for another stamp: dropped (and counted).
+    Dropped,
+    Cancelled,
+    Failed(String),
+}
+
+enum Event<S, P, R> {
+    Progress(P),
+    Finished(S, Outcome<R>),
+}
+
+/// The repaint notice.
+pub type Notify = Arc<dyn Fn() + Send + Sync>;
+
+/// What a run's thread reports with and checks.
+pub struct Ctx<S, P, R> {
+    run: u64,
+    tx: Sender<(u64, Event<S, P, R>)>,
+    cancel: Arc<AtomicBool>,
+    notify: Option<Notify>,
+}
+
+impl<S, P, R> Ctx<S, P, R> {
+    /// Reports progress (ignored once the UI side is gone or a newer run started).
+    pub fn progress(&self, p: P) {
+        let _ = self.tx.send((self.run, Event::Progress(p)));
+        self.repaint();
+    }
+
+    /// Whether the run was asked to stop.
+    pub fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
+    /// The cancel flag, for library calls that take one.
+    pub fn cancel_flag(&self) -> &AtomicBool {
+        &self.cancel
+    }
+
+    fn repaint(&self) {
+        if let Some(n) = &self.notify {
+            n();
+        }
+    }
+}
+
+type Work<S, P, R> = Box<dyn FnOnce(&Ctx<S, P, R>) -> Outcome<R> + Send>;
+
+/// The UI side of one kind of background task: stamp `S` (what a run is for), progress
+/// `P`, result `R`.
+pub struct Job<S, P, R> {
+    name: &'static str,
+    run: u64,
+    cancel: Option<Arc<AtomicBool>>,
+    tx: Sender<(u64, Event<S, P, R>)>,
+    rx: Receiver<(u64, Event<S, P, R>)>,
+    notify: Option<Notify>,
+    /// A request waiting for the run in flight to end ([`Self::request`]).
+    waiting: Option<(S, Work<S, P, R>)>,
+    /// A thread that could not be started, reported at the next poll.
+    failed: Option<String>,
+    /// Results that arrived for a stamp that was no longer current (dropped).
+    pub dropped: usize,
+}
+
+impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S, P, R> {
+    /// A job whose threads are named `fullcircle-{name}`.
+    pub fn new(name: &'static str) -> Self {
+        let (tx, rx) = channel();
+        Self {
+            name,
+            run: 0,
+            cancel: None,
+            tx,
+            rx,
+            notify: None,
+            waiting: None,
+            failed: None,
+            dropped: 0,
+        }
+    }
+
+    /// Sets the repaint notice the worker calls after every message.
+    pub fn set_notify(&mut self, notify: Option<Notify>) {
+        self.notify = notify;
+    }
+
+    /// The repaint notice, if set.
+    pub fn notify(&self) -> Option<Notify> {
+        self.notify.clone()
+    }
+
+    /// Starts `work` for `stamp` on its own thread, cancelling the run in progress (whose
+    /// messages are dropped from now on). An error says the thread could not be started.
+    pub fn start(
+        &mut self,
+        stamp: S,
+        work: impl FnOnce(&Ctx<S, P, R>) -> Outcome<R> + Send + 'static,
+    ) -> Result<(), String> {
+        self.waiting = None;
+        self.launch(stamp, Box::new(work))
+    }
+
+    /// Latest wins: starts `work` for `stamp` now if nothing is in flight, else keeps it
+    /// (replacing any request still waiting) to start when the run in flight ends. The run
+    /// in flight is not cancelled; its result is dropped by the stale rule if its stamp is
+    /// no longer current.
+    pub fn request(
+        &mut self,
+        stamp: S,
+        work: impl FnOnce(&Ctx<S, P, R>) -> Outcome<R> + Send + 'static,
+    ) {
+        if self.running() {
+            self.waiting = Some((stamp, Box::new(work)));
+        } else if let Err(e) = self.launch(stamp, Box::new(work)) {
+            self.failed = Some(e);
+        }
+    }
+
+    fn launch(&mut self, stamp: S, work: Work<S, P, R>) -> Result<(), String> {
+        self.cancel();
+        self.run += 1;
+        let cancel = Arc::new(AtomicBool::new(false));
+        self.cancel = Some(cancel.clone());
+        let ctx = Ctx {
+            run: self.run,
+            tx: self.tx.clone(),
+            cancel,
+            notify: self.notify.clone(),
+        };
+        std::thread::Builder::new()
+            .name(format!("fullcircle-{}", self.name))
+            .spawn(move || {
+                let outcome = work(&ctx);
+                let _ = ctx.tx.send((ctx.run, Event::Finished(stamp, outcome)));
+                ctx.repaint();
+            })
+            .map(|_| ())
+            .map_err(|e| {
+                self.cancel = None;
+                format!("could not start the {} worker: {e}", self.name)
+            })
+    }
+
+    /// Asks the run in progress to stop (and forgets a waiting request); whether one was
+    /// in progress.
+    pub fn cancel(&mut self) -> bool {
+        self.waiting = None;
+        match self.cancel.take() {
+            Some(c) => {
+                c.store(true, Ordering::Relaxed);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Whether a run is in flight (started and neither finished nor cancelled).
+    pub fn running(&self) -> bool {
+        self.cancel.is_some()
+    }
+
+    /// Drains the current run's messages without blocking. A finished run's result is
+    /// [`Update::Done`] when its stamp is `current`, else [`Update::Dropped`]; a waiting
+    /// request starts once the run in flight has ended.
+    pub fn poll(&mut self, current: &S) -> Vec<Update<P, R>> {
+        let mut out: Vec<Update<P, R>> =
+            self.failed.take().map(Update::Failed).into_iter().collect();
+        while let Ok((run, event)) = self.rx.try_recv() {
+            if run != self.run {
+                continue;
+            }
+            match event {
+                Event::Progress(p) => {
+                    if self.running() {
+                        out.push(Update::Progress(p));
+                    }
+                }
+                Event::Finished(stamp, outcome) => {
+                    self.cancel = None;
+                    out.push(match outcome {
+                        Outcome::Done(r) if stamp == *current => Update::Done(r),
+                        Outcome::Done(_) => {
+                            self.dropped += 1;
+                            Update::Dropped
+                        }
+                        Outcome::Cancelled => Update::Cancelled,
+                        Outcome::Failed(e) => Update::Failed(e),
+                    });
+                }
+            }
+        }
+        if !self.running()
+            && let Some((stamp, work)) = self.waiting.take()
+            && let Err(e) = self.launch(stamp, work)
+        {
+            out.push(Update::Failed(e));
+        }
+        out
+    }
+
+    /// A result as the current run's thread would send it for `stamp` (tests of the stale
+    /// rule).
+    #[doc(hidden)]
+    pub fn inject(&self, stamp: S, result: R) {
+        let _ = self
+            .tx
+            .send((self.run, Event::Finished(stamp, Outcome::Done(result))));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicUsize;
+    use std::time::{Duration, Instant};
+
+    /// Polls until `what` holds for the updates gathered so far (at most 60 s).
+    fn gather<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static>(
+        job: &mut Job<S, P, R>,
+        current: &S,
+        what: impl Fn(&[Update<P, R>]) -> bool,
+    ) -> Vec<Update<P, R>> {
+        let t0 = Instant::now();
+        let mut all = Vec::new();
+        while !what(&all) {
+            assert!(t0.elapsed() < Duration::from_secs(60), "timed out");
+            all.extend(job.poll(current));
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        all
+    }
+
+    /// A task that reports 1, 2, 3 … until it is cancelled, then says how far it got.
+    fn counting(ctx: &Ctx<u64, usize, usize>) -> Outcome<usize> {
+        let mut n = 0;
+        while !ctx.cancelled() {
+            n += 1;
+            ctx.progress(n);
+            std::thread::sleep(Duration::from_millis(1));
+            if n == 100_000 {
+                return Outcome::Done(n);
+            }
+        }
+        Outcome::Cancelled
+    }
+
+    #[test]
+    fn progress_then_cancel_and_the_repaint_notice() {
+        let notices = Arc::new(AtomicUsize::new(0));
+        let mut job: Job<u64, usize, usize> = Job::new("test");
+        let n = notices.clone();
+        job.set_notify(Some(Arc::new(move || {
+            n.fetch_add(1, Ordering::Relaxed);
+        })));
+        job.start(1, counting).unwrap();
+        assert!(job.running());
+        let seen = gather(&mut job, &1, |u| u.len() >= 3);
+        assert!(matches!(
+            seen[..3],
+            [
+                Update::Progress(1),
+                Update::Progress(2),
+                Update::Progress(3)
+            ]
+        ));
+        assert!(job.cancel());
+        assert!(!job.running());
+        // The run stops and says so; no progress is reported after the cancel.
+        let after = gather(&mut job, &1, |u| u.contains(&Update::Cancelled));
+        assert!(
+            after.iter().all(|u| !matches!(u, Update::Progress(_))),
+            "{after:?}"
+        );
+        assert!(notices.load(Ordering::Relaxed) >= 4);
+    }
+
+    #[test]
+    fn a_result_for_another_stamp_is_dropped_and_a_new_run_replaces_the_old() {
+        let mut job: Job<u64, (), u64> = Job::new("test");
+        // A run for revision 1 finishing after the design moved to revision 2.
+        job.start(1, |_| Outcome::Done(10)).unwrap();
+        let got = gather(&mut job, &2, |u| !u.is_empty());
+        assert_eq!(got, vec![Update::Dropped]);
+        assert_eq!(job.dropped, 1);
+        // The same result for the current revision is applied.
+        job.start(2, |_| Outcome::Done(20)).unwrap();
+        assert_eq!(
+            gather(&mut job, &2, |u| !u.is_empty()),
+            vec![Update::Done(20)]
+        );
+        // A run replaced by a newer one: only the newer one's messages come through.
+        let gate = Arc::new(AtomicBool::new(false));
+        let g = gate.clone();
+        job.start(2, move |ctx| {
+            while !g.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            ctx.progress(());
+            Outcome::Done(30)
+        })
+        .unwrap();
+        job.start(2, |_| Outcome::Done(40)).unwrap();
+        gate.store(true, Ordering::Relaxed);
+        let got = gather(&mut job, &2, |u| u.contains(&Update::Done(40)));
+        assert_eq!(got, vec![Update::Done(40)]);
+        std::thread::sleep(Duration::from_millis(50));
+        assert!(
+            job.poll(&2).is_empty(),
+            "the replaced run's result came through"
+        );
+    }
+
+    #[test]
+    fn latest_request_wins_one_computation_at_a_time() {
+        let running = Arc::new(AtomicUsize::new(0));
+        let most = Arc::new(AtomicUsize::new(0));
+        let done = Arc::new(AtomicUsize::new(0));
+        let mut job: Job<u64, (), u64> = Job::new("test");
+        for rev in 1..=5u64 {
+            let (r, m, d) = (running.clone(), most.clone(), done.clone());
+            job.request(rev, move |_| {
+                let now = r.fetch_add(1, Ordering::SeqCst) + 1;
+                m.fetch_max(now, Ordering::SeqCst);
+                std::thread::sleep(Duration::from_millis(30));
+                r.fetch_sub(1, Ordering::SeqCst);
+                d.fetch_add(1, Ordering::SeqCst);
+                Outcome::Done(rev * 100)
+            });
+        }
+        let got = gather(&mut job, &5, |u| u.contains(&Update::Done(500)));
+        // Revision 1 ran (and was dropped as stale); 2–4 were replaced before they started.
+        assert!(got.contains(&Update::Dropped), "{got:?}");
+        assert_eq!(done.load(Ordering::SeqCst), 2);
+        assert_eq!(most.load(Ordering::SeqCst), 1, "two computations at once");
+    }
+}
