@@ -575,12 +575,8 @@ impl FullCircleApp {
     fn perform(&mut self, action: Pending) {
         match action {
             Pending::New => {
-                let notify = self.state.recompute_notify();
-                self.state = AppState::new(Design::embedded());
-                if let Some(n) = notify {
-                    self.state.recompute.set_notify(n.clone());
-                    self.state.compare_worker.set_notify(n);
-                }
+                // Nothing is computed here: the analysis is kept, or recomputed on its job.
+                self.state = self.state.renew(Design::embedded());
                 self.state.review.view_request = Some(View::Preset(ViewPreset::Iso));
                 self.chrome.history = History::new(self.state.document());
                 self.chrome.has_file = false;

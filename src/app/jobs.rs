@@ -255,6 +255,15 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
     }
 }
 
+impl<S, P, R> Drop for Job<S, P, R> {
+    /// A job let go (its holder replaced, the app closed) stops its run.
+    fn drop(&mut self) {
+        if let Some(c) = self.cancel.take() {
+            c.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

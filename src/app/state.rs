@@ -302,6 +302,9 @@ pub struct AppState {
     /// The Calibration panel: measurements or a simulation, the run on its worker, the
     /// calibrated machine to command through.
     pub calib: super::calibration::CalibState,
+    /// σ becomes the certified optimum of the analysis that arrives next (File ▸ New on
+    /// another design).
+    pub adopt_optimum: bool,
 }
 
 /// What the error glyphs show.
@@ -328,6 +331,33 @@ impl AppState {
     /// The state for a design, tolerances at the certified optimum.
     pub fn new(design: Design) -> Self {
         let analysis = Analysis::new(&design);
+        Self::with_analysis(design, analysis)
+    }
+
+    /// A fresh state for `design` (File ▸ New) without computing on the UI thread: the
+    /// current state's analysis is kept when it is of the same design, else it stands in
+    /// (marked out of date, [`Self::recomputing`]) while the design's own is computed on
+    /// the recompute job, and σ becomes that analysis's certified optimum when it arrives.
+    /// The jobs' repaint notices are kept.
+    pub fn renew(&self, design: Design) -> Self {
+        let same = self.design == design && !self.recomputing();
+        // A copy of the grids (milliseconds), not their computation.
+        let mut s = Self::with_analysis(design, self.analysis.clone());
+        if let Some(n) = self.recompute_notify() {
+            s.recompute.set_notify(n.clone());
+            s.compare_worker.set_notify(n);
+        }
+        if !same {
+            s.design_rev = 1;
+            s.adopt_optimum = true;
+            s.recompute.request(s.design_rev, s.design.clone());
+        }
+        s
+    }
+
+    /// The state for a design and its analysis, tolerances at the analysis's certified
+    /// optimum.
+    fn with_analysis(design: Design, analysis: Analysis) -> Self {
         let sigma = analysis
             .optimum
             .as_ref()
@@ -377,6 +407,7 @@ impl AppState {
             opt: Default::default(),
             opt_settings: Default::default(),
             calib: Default::default(),
+            adopt_optimum: false,
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -573,6 +604,11 @@ impl AppState {
         if let Some(analysis) = self.recompute.poll(self.design_rev) {
             self.analysis = *analysis;
             self.analysis_rev = self.design_rev;
+            if std::mem::take(&mut self.adopt_optimum)
+                && let Some(o) = &self.analysis.optimum
+            {
+                self.sigma = o.evaluation.sigma;
+            }
             self.refresh_ring();
             self.refresh_contributions();
         }

@@ -279,3 +279,23 @@ fn two_hundred_undo_steps_over_ten_thousand_measurements_stay_small() {
     assert!(held < 50 << 20, "{} MB", held >> 20);
     eprintln!("200 undo steps over 10,000 rows hold {} kB", held >> 10);
 }
+
+#[test]
+fn file_new_computes_nothing_on_the_ui_thread_and_takes_the_optimum_when_it_arrives() {
+    let mut other = Design::default();
+    other.chain12.active_length = 335.0;
+    let s = AppState::new(other);
+    // New on another design: the old analysis stands in, marked out of date.
+    let mut fresh = s.renew(Design::default());
+    assert!(fresh.recomputing());
+    assert_eq!(fresh.design, Design::default());
+    wait_until(&mut fresh, |s| !s.recomputing());
+    // Then everything is the default design's, as if computed directly.
+    let direct = AppState::new(Design::default());
+    assert_eq!(fresh.sigma, direct.sigma);
+    assert_eq!(fresh.analysis.problem, direct.analysis.problem);
+    // New on the same design reuses its analysis: nothing to recompute.
+    let again = fresh.renew(Design::default());
+    assert!(!again.recomputing());
+    assert_eq!(again.sigma, direct.sigma);
+}
