@@ -7,15 +7,12 @@
 //! Configuration panel's pose through the compensated IK.
 
 use super::jobs::{Job, Outcome, Update};
-use super::state::AppState;
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::calibration::compensate::{ErrorSummary, before_after_observed};
 use crate::calibration::{self, Calibration, N_PARAMS, Options};
 use crate::design::Design;
 use crate::review::ReviewCalibration;
-use crate::scene::{FieldKind, RingField};
 use rayon::prelude::*;
-use std::path::Path;
 
 /// Azimuths of the before/after maps (as `calibrate --simulate`).
 pub const AZIMUTHS: usize = 8;
@@ -240,7 +237,7 @@ impl CalibState {
 
     /// Drains the messages; whether a result for revision `current` arrived (one for
     /// another revision is dropped).
-    fn poll(&mut self, current: u64) -> bool {
+    pub(crate) fn poll(&mut self, current: u64) -> bool {
         let mut arrived = false;
         for u in self.job.poll(&current) {
             match u {
@@ -285,148 +282,6 @@ impl super::jobs::DesignBound for CalibState {
                 self.status = CalStatus::Idle;
             }
         }
-    }
-}
-
-impl AppState {
-    /// The register switch: the review's measurements' when loaded, else the default the
-    /// next load takes.
-    pub fn register(&self) -> bool {
-        (self.review.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
-    }
-
-    /// Reads a measurements CSV into the review (an undoable edit); a bad file changes
-    /// nothing and the panel names the line.
-    pub fn load_measurements(&mut self, path: &Path) -> bool {
-        match ReviewCalibration::read(path, self.calib.register) {
-            Ok(c) => {
-                self.calib.message = Some(format!(
-                    "{} measured poses from {}",
-                    c.rows.len(),
-                    path.display()
-                ));
-                self.calib.path = path.display().to_string();
-                self.review.calibration = Some(c);
-                true
-            }
-            Err(e) => {
-                self.calib.message = Some(e);
-                false
-            }
-        }
-    }
-
-    /// Starts calibrating the review's measurements, or a simulation.
-    pub fn start_calibration(&mut self, simulate: bool) {
-        let input = if simulate {
-            CalInput::Simulated {
-                seed: self.calib.seed,
-                noise_um: self.calib.noise_um.clamp(0.0, 1e4),
-                poses: self.calib.poses.clamp(2, calibration::io::MAX_ROWS),
-            }
-        } else {
-            match &self.review.calibration {
-                // The review's register switch (the one value the panel shows and undo
-                // restores).
-                Some(c) => CalInput::Measured(c.clone()),
-                None => {
-                    self.calib.message = Some("load measurements first".into());
-                    return;
-                }
-            }
-        };
-        let notify = self.recompute_notify();
-        self.calib.start(
-            self.design.clone(),
-            self.design_rev,
-            input,
-            self.analysis.ring_kinds.grid.size,
-            move || {
-                if let Some(n) = &notify {
-                    n();
-                }
-            },
-        );
-    }
-
-    /// Applies a finished run: the before/after maps follow it.
-    pub(super) fn poll_calibration(&mut self) {
-        if self.calib.poll(self.design_rev) && matches!(self.field, FieldKind::Calibration { .. }) {
-            self.refresh_ring();
-        }
-    }
-
-    /// The ring's before/after field of the last run (uncoloured without one, or on
-    /// another grid).
-    pub(super) fn calibration_ring(&self, after: bool) -> RingField {
-        let kind = FieldKind::Calibration { after };
-        match &self.calib.result {
-            Some(r) if r.grid == self.analysis.ring_kinds.grid.size => RingField::from_values(
-                kind,
-                r.grid,
-                if after {
-                    r.nodes_after.clone()
-                } else {
-                    r.nodes_before.clone()
-                },
-            ),
-            _ => RingField::compute(&self.design, &self.analysis.ring_kinds, kind, &self.sigma),
-        }
-    }
-
-    /// Writes the run's calibrated machine as TOML (atomically).
-    pub fn save_calibration(&mut self, path: &Path) {
-        let Some(r) = &self.calib.result else {
-            self.calib.message = Some("nothing to save: run a calibration first".into());
-            return;
-        };
-        let text = calibration::io::write_toml(&r.cal);
-        self.calib.message = Some(match crate::files::write_atomic(path, text.as_bytes()) {
-            Ok(()) => format!("saved the calibrated machine to {}", path.display()),
-            Err(e) => format!("{}: {e}", path.display()),
-        });
-    }
-
-    /// Reads a calibrated machine (a `calibrate --out` TOML) to command through.
-    pub fn load_calibration(&mut self, path: &Path) {
-        let read = std::fs::read_to_string(path)
-            .map_err(|e| e.to_string())
-            .and_then(|t| calibration::io::read_toml(&t));
-        match read {
-            Ok(body) => {
-                self.calib.loaded = Some((path.display().to_string(), body));
-                // The loaded machine is the one to command through now.
-                self.calib.result = None;
-                self.calib.command_through = true;
-                self.calib.message =
-                    Some(format!("loaded the calibrated machine {}", path.display()));
-            }
-            Err(e) => self.calib.message = Some(format!("{}: {e}", path.display())),
-        }
-    }
-
-    /// For the Configuration panel: the compensated motor angles (degrees) for the pose
-    /// shown, and the calibrated machine's P (mm) at the nominal and at the compensated
-    /// angles; `None` without a calibrated machine.
-    pub fn compensation(&self) -> Option<Result<Compensation, String>> {
-        let body = self.calib.body()?;
-        let c = &self.config.config;
-        let target = c.frame.to_world(&c.local.p);
-        Some((|| {
-            let phi =
-                calibration::compensated_ik(&self.design, body, [target.x, target.y, target.z])?;
-            let cc = crate::kinematics::forward(&self.design, phi).map_err(|e| e.to_string())?;
-            let at = |c: &crate::kinematics::Configuration| {
-                calibration::exact_p(&self.design, c, body).map_err(|e| e.to_string())
-            };
-            Ok(Compensation {
-                target: [target.x, target.y, target.z],
-                nominal_deg: c.motors().0.map(f64::to_degrees),
-                compensated_deg: phi.0.map(f64::to_degrees),
-                p_nominal: at(c)?.into(),
-                p_compensated: at(&cc)?.into(),
-            })
-        })())
     }
 }
 

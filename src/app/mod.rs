@@ -4,6 +4,7 @@
 pub mod calibration;
 pub mod chrome;
 pub mod compare;
+pub mod derived;
 pub mod document;
 pub mod history;
 pub mod jobs;

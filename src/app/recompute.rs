@@ -4,8 +4,8 @@
 //! result for a design revision that is no longer current is dropped, never shown; the UI
 //! thread only ever posts a request and drains a channel.
 
+use super::derived::Analysis;
 use super::jobs::{Job, Notify, Outcome, Update};
-use super::state::Analysis;
 use crate::analysis::compare::Comparison;
 use crate::analysis::workspace::TaskGrid;
 use crate::design::Design;

@@ -16,6 +16,7 @@ mod compare;
 mod design_opt;
 mod docs;
 mod headless;
+mod layering;
 mod report;
 mod review;
 mod tolerance_app;

@@ -3,15 +3,19 @@
 //! derived maps and readouts, the design and everything downstream of it.
 
 use super::worker::GaWorker;
-use crate::analysis::allocation::{Problem, optimum};
-use crate::analysis::sensitivity::{GlobalIndices, KindGrid, N_KINDS, PoseField};
-use crate::analysis::workspace::{DEFAULT_GRID, GridSize};
+use crate::analysis::sensitivity::{N_KINDS, PoseField};
+use crate::analysis::workspace::GridSize;
 use crate::design::Design;
 use crate::kinematics::{self, Configuration, MotorAngles, Pose};
 use crate::scene::interference::{self, Collision, SweepHit};
 use crate::scene::{FieldKind, RingField, Scene};
 
+pub use super::derived::Analysis;
 pub use crate::scene::ring::RING_GRID;
+
+mod calibration;
+mod compare;
+mod document;
 
 /// How the configuration is driven.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -194,42 +198,6 @@ fn fallback_config(design: &Design) -> Configuration {
             )
             .expect("default design reaches mid task section")
         })
-}
-
-/// Everything computed from the design alone.
-#[derive(Debug, Clone)]
-pub struct Analysis {
-    /// `∂f*/∂dimension` of the certified optimal cost (per mm, docs/model.md §11).
-    pub gradient: Option<[f64; crate::analysis::design_opt::N_DIMENSIONS]>,
-    /// Squared sensitivities on the ring's grid (for the map).
-    pub ring_kinds: KindGrid,
-    /// The per-kind sums of the contributions on the default 71×41 grid (docs/model.md §7).
-    pub contrib: crate::analysis::contributions::ContributionGrid,
-    /// The allocation problem on the default 71×41 grid (readouts, GA, optimum).
-    pub problem: Problem,
-    pub optimum: Option<optimum::Optimum>,
-    pub indices: GlobalIndices,
-}
-
-impl Analysis {
-    /// Computes the design's grids, problem, certified optimum and indices.
-    pub fn new(design: &Design) -> Self {
-        let problem = Problem::default_for(design);
-        let optimum = optimum::solve(&problem).ok();
-        Self {
-            gradient: optimum
-                .as_ref()
-                .map(|o| crate::analysis::design_opt::design_gradient(design, &problem, o)),
-            ring_kinds: KindGrid::compute(design, RING_GRID),
-            contrib: crate::analysis::contributions::ContributionGrid::compute(
-                design,
-                DEFAULT_GRID,
-            ),
-            optimum,
-            indices: GlobalIndices::compute(design, DEFAULT_GRID),
-            problem,
-        }
-    }
 }
 
 /// The design editor: a working copy with per-field validation messages.

@@ -1,0 +1,118 @@
+//! The app's files import each other without a cycle (every `super::…` and `crate::app::…`
+//! path of a file is an edge to the module it names; a module's declaring its own child
+//! modules is not an import).
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The module path of a file below `root` (`state::calibration`; `mod.rs` is its folder).
+fn module(root: &Path, f: &Path) -> Vec<String> {
+    let rel = f.strip_prefix(root).unwrap().with_extension("");
+    let mut parts: Vec<String> = rel
+        .iter()
+        .map(|p| p.to_string_lossy().into_owned())
+        .collect();
+    if parts.last().is_some_and(|p| p == "mod") {
+        parts.pop();
+    }
+    parts
+}
+
+/// The app's import graph: module → the modules its code names.
+fn graph() -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/app");
+    let mut files = Vec::new();
+    rust_files(&root, &mut files);
+    let mods: BTreeSet<Vec<String>> = files.iter().map(|f| module(&root, f)).collect();
+    let mut edges = BTreeMap::new();
+    for f in &files {
+        let me = module(&root, f);
+        let text = std::fs::read_to_string(f).unwrap();
+        let mut deps = BTreeSet::new();
+        for line in text.lines().filter(|l| !l.trim_start().starts_with("//")) {
+            let mut rest = line;
+            while let Some(i) = rest.find("super::").or_else(|| rest.find("crate::app::")) {
+                let (base, tail) = if rest[i..].starts_with("crate::app::") {
+                    (Vec::new(), &rest[i + "crate::app::".len()..])
+                } else {
+                    // A file module's `super` is its parent.
+                    let mut base = me.clone();
+                    let mut tail = &rest[i..];
+                    while let Some(t) = tail.strip_prefix("super::") {
+                        base.pop();
+                        tail = t;
+                    }
+                    (base, tail)
+                };
+                // The longest module path named (at most two segments).
+                let segs: Vec<&str> = tail
+                    .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == ':'))
+                    .next()
+                    .unwrap_or("")
+                    .split("::")
+                    .take(2)
+                    .collect();
+                for k in (1..=segs.len()).rev() {
+                    let mut cand = base.clone();
+                    cand.extend(segs[..k].iter().map(|s| s.to_string()));
+                    if mods.contains(&cand) && cand != me && !cand.starts_with(&me) {
+                        deps.insert(cand);
+                        break;
+                    }
+                }
+                rest = &rest[i + 1..];
+            }
+        }
+        edges.insert(me, deps);
+    }
+    edges
+}
+
+#[test]
+fn the_app_files_import_each_other_without_a_cycle() {
+    let g = graph();
+    assert!(g.len() > 20, "{} modules", g.len());
+    // Depth-first search for a back edge.
+    fn visit(
+        v: &Vec<String>,
+        g: &BTreeMap<Vec<String>, BTreeSet<Vec<String>>>,
+        state: &mut BTreeMap<Vec<String>, u8>,
+        path: &mut Vec<Vec<String>>,
+    ) {
+        state.insert(v.clone(), 1);
+        path.push(v.clone());
+        for w in &g[v] {
+            match state.get(w).copied().unwrap_or(0) {
+                0 => visit(w, g, state, path),
+                1 => {
+                    let start = path.iter().position(|p| p == w).unwrap();
+                    let cycle: Vec<String> = path[start..].iter().map(|p| p.join("::")).collect();
+                    panic!("import cycle: {} -> {}", cycle.join(" -> "), w.join("::"));
+                }
+                _ => {}
+            }
+        }
+        path.pop();
+        state.insert(v.clone(), 2);
+    }
+    let mut state = BTreeMap::new();
+    for v in g.keys() {
+        if !state.contains_key(v) {
+            visit(v, &g, &mut state, &mut Vec::new());
+        }
+    }
+    // The scanner sees edges (it would pass vacuously otherwise).
+    let edges: usize = g.values().map(BTreeSet::len).sum();
+    assert!(edges > 30, "{edges} edges");
+}
