@@ -10,6 +10,7 @@
 use super::state::AppState;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
+use crate::kinematics::Configuration;
 use crate::review::NamedConfiguration;
 use crate::scene::FieldKind;
 
@@ -22,8 +23,8 @@ pub struct Document {
     pub design: Design,
     pub sigma: [f64; N_KINDS],
     pub field: FieldKind,
-    /// The configuration shown, by its motor angles (degrees).
-    pub motors_deg: [f64; 3],
+    /// The configuration shown (restored exactly: no round trip through degrees).
+    pub shown: Configuration,
     pub configurations: Vec<NamedConfiguration>,
     pub current: Option<String>,
     pub name: String,
@@ -31,9 +32,12 @@ pub struct Document {
     pub compare: Option<super::compare::CompareSpec>,
     /// The design file A came from (a swap exchanges it with B's).
     pub design_file: Option<(String, Design)>,
-    /// The tolerance set's Cp and per-kind distributions.
+    /// The tolerance set's Cp, per-kind distributions and mean shifts.
     pub cp: Option<f64>,
     pub distribution: [Option<crate::analysis::distributions::Distribution>; N_KINDS],
+    pub shift: [f64; N_KINDS],
+    /// The design search behind design B (`[optimisation]`) and the design it found.
+    pub optimisation: Option<(crate::review::Optimisation, Design)>,
     /// The built machine's measurements (`[calibration]`).
     pub calibration: Option<crate::review::ReviewCalibration>,
 }
@@ -57,12 +61,16 @@ impl Document {
             "tolerance change"
         } else if self.configurations != next.configurations {
             "named configurations"
-        } else if self.motors_deg != next.motors_deg {
+        } else if self.shown != next.shown {
             "configuration move"
         } else if self.cp != next.cp {
             "Cp change"
         } else if self.distribution != next.distribution {
             "distribution change"
+        } else if self.shift != next.shift {
+            "mean shift change"
+        } else if self.optimisation != next.optimisation {
+            "design search"
         } else if self.field != next.field {
             "map change"
         } else if self.calibration != next.calibration {
@@ -82,7 +90,7 @@ impl AppState {
             design: self.design.clone(),
             sigma: self.sigma,
             field: self.field,
-            motors_deg: self.config.motors_deg,
+            shown: self.config.config,
             configurations: self.review.configurations.clone(),
             current: self.review.current.clone(),
             name: self.review.name.clone(),
@@ -90,6 +98,8 @@ impl AppState {
             design_file: self.review.design_file.clone(),
             cp: self.review.cp,
             distribution: self.review.distribution,
+            shift: self.review.shift,
+            optimisation: self.review.optimisation.clone(),
             calibration: self.review.calibration.clone(),
         }
     }
@@ -103,8 +113,8 @@ impl AppState {
         if doc.field != self.field {
             self.set_field(doc.field);
         }
-        if doc.motors_deg != self.config.motors_deg {
-            self.config.set_motors(&self.design, doc.motors_deg);
+        if doc.shown != self.config.config {
+            self.config.show(&self.design, doc.shown);
             self.refresh_collisions();
         }
         self.review.configurations = doc.configurations.clone();
@@ -116,6 +126,8 @@ impl AppState {
         }
         self.review.design_file = doc.design_file.clone();
         self.review.distribution = doc.distribution;
+        self.review.shift = doc.shift;
+        self.review.optimisation = doc.optimisation.clone();
         self.review.calibration = doc.calibration.clone();
         if doc.cp != self.review.cp {
             self.set_cp(doc.cp);
@@ -220,7 +232,11 @@ mod tests {
             design: Design::default(),
             sigma,
             field: FieldKind::Pose(crate::analysis::sensitivity::PoseField::Alpha),
-            motors_deg: [95.0, 325.0, 65.0],
+            shown: crate::kinematics::forward(
+                &Design::default(),
+                crate::kinematics::MotorAngles([95f64, 325.0, 65.0].map(f64::to_radians)),
+            )
+            .unwrap(),
             configurations: Vec::new(),
             current: None,
             name: "r".into(),
@@ -228,6 +244,8 @@ mod tests {
             design_file: None,
             cp: None,
             distribution: [None; N_KINDS],
+            shift: [0.0; N_KINDS],
+            optimisation: None,
             calibration: None,
         }
     }

@@ -299,3 +299,112 @@ fn file_new_computes_nothing_on_the_ui_thread_and_takes_the_optimum_when_it_arri
     assert!(!again.recomputing());
     assert_eq!(again.sigma, direct.sigma);
 }
+
+#[test]
+fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
+    use fullcircle::analysis::distributions::Distribution;
+    use fullcircle::app::compare::CompareSpec;
+    use fullcircle::app::history::History;
+    use std::path::Path;
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 4, 3);
+    let m = fullcircle::calibration::measure(&d, &poses, &[0.5; 60], 0.0, 0).unwrap();
+    let csv = dir.path().join("m.csv");
+    std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
+    let target = dir.path().join("review.toml");
+    let saved = |s: &AppState| {
+        s.to_review_at(Path::new(&target), true)
+            .to_toml_string()
+            .unwrap()
+    };
+    let mut variant = Design::default();
+    variant.chain12.active_length = 330.0;
+    type Edit = Box<dyn Fn(&mut AppState)>;
+    let edits: Vec<(&str, Edit)> = vec![
+        (
+            "sigma",
+            Box::new(|s| {
+                let mut x = s.sigma;
+                x[0] *= 0.9;
+                s.set_sigma(x);
+            }),
+        ),
+        (
+            "map",
+            Box::new(|s| s.set_field(FieldKind::parse("phi").unwrap())),
+        ),
+        (
+            "configuration shown",
+            Box::new(|s| {
+                let d = s.design.clone();
+                let mut m = s.config.motors_deg;
+                m[0] += 3.0;
+                assert!(s.config.set_motors(&d, m));
+            }),
+        ),
+        (
+            "bookmark added",
+            Box::new(|s| assert!(s.add_configuration("b1"))),
+        ),
+        (
+            "bookmark renamed",
+            Box::new(|s| assert!(s.rename_configuration(0, "b2"))),
+        ),
+        ("review name", Box::new(|s| s.review.name = "other".into())),
+        ("Cp", Box::new(|s| s.set_cp(Some(1.33)))),
+        (
+            "distribution",
+            Box::new(|s| s.review.distribution[0] = Some(Distribution::Uniform)),
+        ),
+        ("mean shift", Box::new(|s| s.review.shift[1] = 0.25)),
+        (
+            "measurements",
+            Box::new(move |s| assert!(s.load_measurements(&csv))),
+        ),
+        (
+            "register switch",
+            Box::new(|s| {
+                s.review.calibration.as_mut().unwrap().register = true;
+            }),
+        ),
+        (
+            "comparison",
+            Box::new(move |s| {
+                s.set_compare(Some(CompareSpec::new(variant.clone(), None)));
+            }),
+        ),
+        (
+            "comparison view",
+            Box::new(|s| s.set_compare_view(false, true)),
+        ),
+        (
+            "design",
+            Box::new(|s| {
+                let mut d = s.design.clone();
+                d.platform.half_length = 62.0;
+                s.set_design(d);
+            }),
+        ),
+        ("bookmark deleted", Box::new(|s| s.delete_configuration(0))),
+    ];
+    let mut s = AppState::new(Design::default());
+    let mut history = History::new(s.document());
+    for (what, edit) in &edits {
+        let before = saved(&s);
+        edit(&mut s);
+        s.tick(0.0);
+        let after = saved(&s);
+        assert_ne!(before, after, "{what}: nothing saved changed");
+        assert!(
+            history.observe(&s.document(), true),
+            "{what} is no undo step"
+        );
+        let doc = history.undo(&s.document()).unwrap();
+        s.restore(&doc);
+        assert_eq!(saved(&s), before, "undo of {what}");
+        let doc = history.redo(&s.document()).unwrap();
+        s.restore(&doc);
+        assert_eq!(saved(&s), after, "redo of {what}");
+    }
+}

@@ -133,6 +133,13 @@ impl ConfigState {
         ok
     }
 
+    /// Shows `config` exactly as it is (undo, redo): the inputs follow it.
+    pub fn show(&mut self, design: &Design, config: Configuration) {
+        self.config = config;
+        self.sync_inputs_from_config();
+        self.update_status(design);
+    }
+
     /// Sets θ0 (deg), ρ, z and solves IK; the motor inputs follow a success.
     pub fn set_pose(&mut self, design: &Design, pose: [f64; 3]) -> bool {
         self.pose = pose;
