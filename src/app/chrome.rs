@@ -750,9 +750,9 @@ impl FullCircleApp {
             self.chrome.recent = recent.lines().map(str::to_string).collect();
         }
         if let Some(tab) = storage.get_string(KEY_TAB)
-            && let Some(t) = Tab::ALL.iter().find(|t| format!("{t:?}") == tab)
+            && let Some(t) = (self.panels.iter().map(|p| p.tab())).find(|t| format!("{t:?}") == tab)
         {
-            self.tab = *t;
+            self.tab = t;
         }
         let (Some(text), Some(path)) =
             (storage.get_string(KEY_REVIEW), storage.get_string(KEY_PATH))

@@ -39,18 +39,8 @@ pub enum Tab {
 }
 
 impl Tab {
-    const ALL: [Tab; 9] = [
-        Tab::Configuration,
-        Tab::Tolerances,
-        Tab::Allocation,
-        Tab::Sensitivity,
-        Tab::Compare,
-        Tab::Interference,
-        Tab::Design,
-        Tab::Calibration,
-        Tab::Export,
-    ];
-    fn name(&self) -> &'static str {
+    /// Its name on the tab strip.
+    pub fn name(&self) -> &'static str {
         match self {
             Tab::Configuration => "Configuration",
             Tab::Tolerances => "Tolerances",
@@ -80,6 +70,8 @@ pub struct FullCircleApp {
     /// With `--verbose`: repaint continuously and log frame rates on stderr.
     pub verbose: bool,
     stats: (std::time::Instant, u32, f32),
+    /// The side panels ([`panels::all`]).
+    pub(crate) panels: Vec<Box<dyn panels::Panel>>,
 }
 
 impl FullCircleApp {
@@ -103,27 +95,28 @@ impl FullCircleApp {
             interval_ms: 0.0,
             verbose: false,
             stats: (std::time::Instant::now(), 0, 0.0),
+            panels: panels::all(),
         }
     }
 
     /// The side panel's contents (everything but the viewport).
     pub fn side(&mut self, ui: &mut egui::Ui) {
         ui.horizontal_wrapped(|ui| {
-            for t in Tab::ALL {
+            for p in &self.panels {
+                let t = p.tab();
                 ui.selectable_value(&mut self.tab, t, t.name());
             }
         });
         ui.separator();
-        egui::ScrollArea::vertical().show(ui, |ui| match self.tab {
-            Tab::Configuration => panels::configuration(ui, &mut self.state),
-            Tab::Tolerances => panels::tolerances(ui, &mut self.state),
-            Tab::Allocation => panels::allocation(ui, &mut self.state),
-            Tab::Sensitivity => panels::sensitivity(ui, &self.state),
-            Tab::Compare => panels::compare(ui, &mut self.state),
-            Tab::Interference => panels::interference(ui, &mut self.state),
-            Tab::Design => panels::design(ui, &mut self.state),
-            Tab::Calibration => panels::calibration(ui, &mut self.state),
-            Tab::Export => panels::export(ui, &mut self.state, self.viewport.is_some()),
+        let cx = panels::PanelContext {
+            has_viewport: self.viewport.is_some(),
+        };
+        let tab = self.tab;
+        let state = &mut self.state;
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            if let Some(p) = self.panels.iter_mut().find(|p| p.tab() == tab) {
+                p.ui(ui, state, &cx);
+            }
         });
     }
 }

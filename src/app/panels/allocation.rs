@@ -138,3 +138,16 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
         ui.label(format!("certified optimum cost {c:.4}"));
     }
 }
+
+/// The Allocation tab.
+pub struct AllocationPanel;
+
+impl super::Panel for AllocationPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Allocation
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        allocation(ui, s);
+    }
+}

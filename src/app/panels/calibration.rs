@@ -340,3 +340,16 @@ fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
             p.bar_chart(BarChart::new(name.to_string(), bars).color(color));
         });
 }
+
+/// The Calibration tab.
+pub struct CalibrationPanel;
+
+impl super::Panel for CalibrationPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Calibration
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        calibration(ui, s);
+    }
+}

@@ -200,3 +200,16 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
         );
     }
 }
+
+/// The Compare tab.
+pub struct ComparePanel;
+
+impl super::Panel for ComparePanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Compare
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        compare(ui, s);
+    }
+}

@@ -297,3 +297,16 @@ fn readout(ui: &mut egui::Ui, s: &AppState) {
         s.design.limits.beta12_max_deg, s.design.limits.beta3_min_deg
     ));
 }
+
+/// The Configuration tab.
+pub struct ConfigurationPanel;
+
+impl super::Panel for ConfigurationPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Configuration
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        configuration(ui, s);
+    }
+}

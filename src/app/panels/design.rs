@@ -223,3 +223,16 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
         });
     }
 }
+
+/// The Design tab.
+pub struct DesignPanel;
+
+impl super::Panel for DesignPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Design
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        design(ui, s);
+    }
+}

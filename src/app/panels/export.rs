@@ -91,3 +91,16 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
         }
     }
 }
+
+/// The Export tab.
+pub struct ExportPanel;
+
+impl super::Panel for ExportPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Export
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &super::PanelContext) {
+        export(ui, s, cx.has_viewport);
+    }
+}

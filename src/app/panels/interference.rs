@@ -66,3 +66,16 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
 }
+
+/// The Interference tab.
+pub struct InterferencePanel;
+
+impl super::Panel for InterferencePanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Interference
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        interference(ui, s);
+    }
+}

@@ -1,6 +1,7 @@
-//! The side panels, one file each, each a function drawing [`AppState`] with egui
-//! (immediate mode), so they can be tested with egui_kittest without a window. The state
-//! is the app state's; a panel keeps none of its own and does no file I/O.
+//! The side panels, one file each, behind one small trait ([`Panel`], the egui_demo_lib
+//! way): a panel has its tab and a `ui` that draws the app state with egui (immediate
+//! mode), so it can be tested with egui_kittest without a window. [`all`] registers them,
+//! in tab order: adding a panel is its file and one line there (and its [`Tab`]).
 
 mod allocation;
 mod calibration;
@@ -24,10 +25,41 @@ pub use sensitivity::sensitivity;
 pub use tolerance_analysis::shares_line;
 pub use tolerances::tolerances;
 
+use super::Tab;
+use super::state::AppState;
 use crate::analysis::sensitivity::PoseField;
 use crate::error_model::sources::{self, N_SOURCES};
 use crate::scene::FieldKind;
 use egui::Color32;
+
+/// What a panel may know of the window around it.
+pub struct PanelContext {
+    /// A 3D viewport is drawn (not in UI tests).
+    pub has_viewport: bool,
+}
+
+/// One side panel.
+pub trait Panel {
+    /// The tab it is shown under.
+    fn tab(&self) -> Tab;
+    /// Draws the panel for the app state.
+    fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState, cx: &PanelContext);
+}
+
+/// Every panel, in tab order: the one place a panel is registered.
+pub fn all() -> Vec<Box<dyn Panel>> {
+    vec![
+        Box::new(configuration::ConfigurationPanel),
+        Box::new(tolerances::TolerancesPanel),
+        Box::new(allocation::AllocationPanel),
+        Box::new(sensitivity::SensitivityPanel),
+        Box::new(compare::ComparePanel),
+        Box::new(interference::InterferencePanel),
+        Box::new(design::DesignPanel),
+        Box::new(calibration::CalibrationPanel),
+        Box::new(export::ExportPanel),
+    ]
+}
 
 /// Says, while a design edit is being recomputed, that the figures below are the previous
 /// design's.

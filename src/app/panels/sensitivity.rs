@@ -180,3 +180,16 @@ fn differences(
             }
         });
 }
+
+/// The Sensitivity tab.
+pub struct SensitivityPanel;
+
+impl super::Panel for SensitivityPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Sensitivity
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        sensitivity(ui, s);
+    }
+}

@@ -154,3 +154,16 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
         .default_open(true)
         .show(ui, |ui| super::tolerance_analysis::montecarlo(ui, s));
 }
+
+/// The Tolerances tab.
+pub struct TolerancesPanel;
+
+impl super::Panel for TolerancesPanel {
+    fn tab(&self) -> crate::app::Tab {
+        crate::app::Tab::Tolerances
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+        tolerances(ui, s);
+    }
+}
