@@ -25,9 +25,37 @@ use std::sync::mpsc::{Receiver, Sender, channel};
 /// The one rule for a design change, which every holder of a job follows: a run computing
 /// for the design before is cancelled (or, for one that cannot stop part-way, left to the
 /// stale rule), and a finished result that belongs to the design before is let go.
-pub trait DesignBound {
+pub trait DesignBound: std::any::Any {
     /// The design changed; `rev` is its new revision.
     fn design_changed(&mut self, rev: u64);
+}
+
+/// Jobs registered with the app state beyond its own (a tool's, a test's): they follow
+/// the same design-change rule as the state's jobs, and are reached again by their index.
+#[derive(Default)]
+pub struct Registered {
+    jobs: Vec<Box<dyn DesignBound>>,
+}
+
+impl Registered {
+    /// Registers a job holder; returns its index.
+    pub fn register(&mut self, job: Box<dyn DesignBound>) -> usize {
+        self.jobs.push(job);
+        self.jobs.len() - 1
+    }
+
+    /// The holder registered at `index`, if it is a `T`.
+    pub fn get_mut<T: DesignBound>(&mut self, index: usize) -> Option<&mut T> {
+        let job: &mut dyn std::any::Any = self.jobs.get_mut(index)?.as_mut();
+        job.downcast_mut::<T>()
+    }
+
+    /// Every registered holder.
+    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut dyn DesignBound> {
+        self.jobs
+            .iter_mut()
+            .map(|j| j.as_mut() as &mut dyn DesignBound)
+    }
 }
 
 /// How a run ended.

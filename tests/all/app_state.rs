@@ -408,3 +408,71 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         assert_eq!(saved(&s), after, "redo of {what}");
     }
 }
+
+#[test]
+fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result() {
+    use fullcircle::app::jobs::{DesignBound, Job, Outcome, Update};
+    /// A job holder as the app's own are: a Job stamped with the design revision, and the
+    /// design-change rule.
+    struct Probe {
+        job: Job<u64, usize, u64>,
+    }
+    impl DesignBound for Probe {
+        fn design_changed(&mut self, _rev: u64) {
+            self.job.cancel();
+        }
+    }
+    let mut s = AppState::new(Design::default());
+    let id = s.jobs.register(Box::new(Probe {
+        job: Job::new("probe"),
+    }));
+    let rev = s.design_rev;
+    // A run that counts until it is cancelled.
+    let probe = s.jobs.get_mut::<Probe>(id).unwrap();
+    probe
+        .job
+        .start(rev, |ctx| {
+            let mut n = 0;
+            while !ctx.cancelled() {
+                n += 1;
+                ctx.progress(n);
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            Outcome::Cancelled
+        })
+        .unwrap();
+    let t0 = Instant::now();
+    let mut progress = 0;
+    while progress < 3 {
+        assert!(t0.elapsed() < Duration::from_secs(60));
+        for u in s.jobs.get_mut::<Probe>(id).unwrap().job.poll(&rev) {
+            if let Update::Progress(n) = u {
+                progress = n;
+            }
+        }
+    }
+    // A design change cancels it through the one rule the state's own jobs follow.
+    let mut d = s.design.clone();
+    d.platform.half_length = 61.0;
+    s.set_design(d);
+    let probe = s.jobs.get_mut::<Probe>(id).unwrap();
+    assert!(!probe.job.running());
+    let t0 = Instant::now();
+    loop {
+        assert!(t0.elapsed() < Duration::from_secs(60));
+        let got = probe.job.poll(&s.design_rev);
+        assert!(
+            got.iter().all(|u| !matches!(u, Update::Progress(_))),
+            "{got:?}"
+        );
+        if got.contains(&Update::Cancelled) {
+            break;
+        }
+    }
+    // A result computed for the design before is dropped, one for the current applied.
+    probe.job.inject(rev, 7);
+    assert_eq!(probe.job.poll(&s.design_rev), vec![Update::Dropped]);
+    assert_eq!(probe.job.dropped, 1);
+    probe.job.inject(s.design_rev, 8);
+    assert_eq!(probe.job.poll(&s.design_rev), vec![Update::Done(8)]);
+}

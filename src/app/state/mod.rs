@@ -280,6 +280,8 @@ pub struct AppState {
     /// σ becomes the certified optimum of the analysis that arrives next (File ▸ New on
     /// another design).
     pub adopt_optimum: bool,
+    /// Jobs registered beyond the state's own ([`super::jobs::Registered`]).
+    pub jobs: super::jobs::Registered,
 }
 
 /// What the error glyphs show.
@@ -383,6 +385,7 @@ impl AppState {
             opt_settings: Default::default(),
             calib: Default::default(),
             adopt_optimum: false,
+            jobs: Default::default(),
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -525,9 +528,12 @@ impl AppState {
     pub fn set_design(&mut self, design: Design) {
         self.design = design;
         self.design_rev += 1;
-        // The one rule for every job (jobs::DesignBound).
+        // The one rule for every job (jobs::DesignBound), the state's and the registered.
         let rev = self.design_rev;
         for job in self.design_bound_jobs() {
+            job.design_changed(rev);
+        }
+        for job in self.jobs.iter_mut() {
             job.design_changed(rev);
         }
         self.recompute.request(self.design_rev, self.design.clone());
