@@ -500,7 +500,7 @@ impl FullCircleApp {
                 }
             }
             DialogPurpose::ExportPng => {
-                self.state.pending_png = Some(shown);
+                self.state.controls.pending_png = Some(shown);
             }
             DialogPurpose::ExportIndices => {
                 let text = self.state.indices_csv();

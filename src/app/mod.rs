@@ -161,10 +161,10 @@ impl eframe::App for FullCircleApp {
         }
         self.state.tick(dt);
         let animating = self.state.config.playing
-            || self.state.worker.running()
-            || self.state.mc.running()
-            || self.state.report.running()
-            || self.state.opt.running();
+            || self.state.tasks.worker.running()
+            || self.state.tasks.mc.running()
+            || self.state.tasks.report.running()
+            || self.state.tasks.opt.running();
         if animating {
             ui.ctx().request_repaint();
         }
@@ -207,7 +207,7 @@ impl eframe::App for FullCircleApp {
                     ));
                 }
                 let highlight =
-                    crate::scene::interference::highlighted(&scene, &self.state.collisions);
+                    crate::scene::interference::highlighted(&scene, &self.state.derived.collisions);
                 if let Some(vp) = &mut self.viewport {
                     if let Some(view) = self.state.review.view_request.take() {
                         vp.take_view(view);
@@ -229,8 +229,8 @@ impl eframe::App for FullCircleApp {
                     vp.show(ui, &scene, caption.clone(), &highlight);
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
-                    if let Some(path) = self.state.pending_png.take() {
-                        self.state.export_message =
+                    if let Some(path) = self.state.controls.pending_png.take() {
+                        self.state.controls.export_message =
                             Some(match vp.read_back(&render_state, caption) {
                                 Ok(img) => {
                                     match crate::files::write_png(std::path::Path::new(&path), &img)
@@ -319,8 +319,8 @@ pub fn run(
             let ctx = cc.egui_ctx.clone();
             let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
                 std::sync::Arc::new(move || ctx.request_repaint());
-            app.state.recompute.set_notify(notify.clone());
-            app.state.compare_worker.set_notify(notify);
+            app.state.tasks.recompute.set_notify(notify.clone());
+            app.state.tasks.compare_worker.set_notify(notify);
             match (&review, cc.storage) {
                 // --review overrides what the last session left.
                 (Some((_, path)), storage) => {

@@ -7,7 +7,7 @@ use super::state::AppState;
 impl AppState {
     /// Recomputes the contributions for the current σ and Cp (a few µs a node).
     pub fn refresh_contributions(&mut self) {
-        self.contributions = self
+        self.derived.contributions = self
             .analysis
             .contrib
             .evaluate(&self.sigma, self.review.cp.unwrap_or(1.0));
@@ -26,8 +26,8 @@ impl AppState {
             design_rev: self.design_rev,
             sigma: self.sigma,
             settings: crate::analysis::montecarlo::MonteCarloSettings {
-                samples: self.mc_samples,
-                seed: self.mc_seed,
+                samples: self.controls.mc_samples,
+                seed: self.controls.mc_seed,
                 distribution: self
                     .review
                     .distribution
@@ -44,7 +44,7 @@ impl AppState {
             return;
         }
         let key = self.mc_key();
-        self.mc.start(self.design.clone(), key, repaint);
+        self.tasks.mc.start(self.design.clone(), key, repaint);
     }
 
     /// Starts the review report of what is on screen, written to `path` (docs/cli.md
@@ -83,7 +83,7 @@ impl AppState {
             ),
         };
         let notify = self.recompute_notify();
-        self.report.start(
+        self.tasks.report.start(
             inputs,
             crate::report::Settings::default(),
             path.to_path_buf(),
@@ -101,10 +101,10 @@ impl AppState {
             return;
         }
         let notify = self.recompute_notify();
-        self.opt.start(
+        self.tasks.opt.start(
             self.design.clone(),
             self.design_rev,
-            self.opt_settings.clone(),
+            self.controls.opt_settings.clone(),
             move || {
                 if let Some(n) = &notify {
                     n();
@@ -125,6 +125,6 @@ impl AppState {
 
     /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
     pub fn montecarlo(&self) -> Option<&crate::analysis::montecarlo::MonteCarloResult> {
-        self.mc.result_for(&self.mc_key())
+        self.tasks.mc.result_for(&self.mc_key())
     }
 }

@@ -15,7 +15,7 @@ fn wait_until(state: &mut AppState, what: impl Fn(&AppState) -> bool) {
         assert!(
             t0.elapsed() < Duration::from_secs(120),
             "timed out; status {:?}",
-            state.worker.status
+            state.tasks.worker.status
         );
         std::thread::sleep(Duration::from_millis(5));
         state.tick(0.0);
@@ -95,16 +95,16 @@ fn tolerances_update_the_map_and_the_readouts() {
     // At the certified optimum both bounds are met.
     assert!(a0 <= s.design.allocation.sigma_alpha_max_urad * (1.0 + 1e-6));
     assert!(p0 <= s.design.allocation.sigma_phi_max_urad * (1.0 + 1e-6));
-    let ring0 = s.ring.clone();
+    let ring0 = s.derived.ring.clone();
     let mut sigma = s.sigma;
     sigma[0] *= 2.0; // dld12
     s.set_sigma(sigma);
     let (a1, _) = s.max_sigmas();
     assert!(a1 > a0);
-    assert_ne!(s.ring.values, ring0.values);
-    assert!(s.ring.max > ring0.max);
+    assert_ne!(s.derived.ring.values, ring0.values);
+    assert!(s.derived.ring.max > ring0.max);
     s.set_field(FieldKind::Pose(PoseField::Phi));
-    assert_eq!(s.ring.kind, FieldKind::Pose(PoseField::Phi));
+    assert_eq!(s.derived.ring.kind, FieldKind::Pose(PoseField::Phi));
     // NaN or out-of-range input is clamped, never stored.
     s.set_sigma([f64::NAN; 9]);
     assert!(
@@ -119,9 +119,9 @@ fn ga_worker_completes_and_applies() {
     let mut s = AppState::new(Design::default());
     s.set_sigma([1.0; 9]);
     s.start_ga(3, || {});
-    assert!(s.worker.running());
-    wait_until(&mut s, |s| s.worker.status == WorkerStatus::Done);
-    assert_eq!(s.worker.convergence.len(), 400);
+    assert!(s.tasks.worker.running());
+    wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
+    assert_eq!(s.tasks.worker.convergence.len(), 400);
     let before = s.sigma;
     assert!(s.apply_ga_result());
     assert_ne!(s.sigma, before);
@@ -135,15 +135,18 @@ fn ga_worker_completes_and_applies() {
 fn ga_worker_cancel_stops_the_run() {
     let mut s = AppState::new(Design::default());
     s.start_ga(1, || {});
-    s.worker.cancel();
+    s.tasks.worker.cancel();
     // The thread answers the cancel within a generation: no result ever arrives.
     wait_until(&mut s, |s| {
-        matches!(s.worker.status, WorkerStatus::Cancelled { .. })
+        matches!(s.tasks.worker.status, WorkerStatus::Cancelled { .. })
     });
     std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
-    assert!(matches!(s.worker.status, WorkerStatus::Cancelled { .. }));
-    assert!(s.worker.result.is_none());
+    assert!(matches!(
+        s.tasks.worker.status,
+        WorkerStatus::Cancelled { .. }
+    ));
+    assert!(s.tasks.worker.result.is_none());
     assert!(!s.apply_ga_result());
 }
 
@@ -153,18 +156,18 @@ fn a_design_change_cancels_the_run_and_nothing_applies() {
     s.start_ga(5, || {});
     let mut d = Design::default();
     d.chain12.active_length = 330.0;
-    s.editor.draft = d;
+    s.controls.editor.draft = d;
     assert!(s.apply_draft());
     assert_eq!(s.design_rev, 1);
     std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
-    assert!(s.worker.result.is_none());
+    assert!(s.tasks.worker.result.is_none());
     assert!(!s.apply_ga_result());
     // A run started for the new design (once its analysis is in) applies to it.
     wait_until(&mut s, |s| !s.recomputing());
     s.start_ga(5, || {});
-    wait_until(&mut s, |s| s.worker.status == WorkerStatus::Done);
-    assert!(s.worker.result_for(1).is_some());
+    wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
+    assert!(s.tasks.worker.result_for(1).is_some());
     assert!(s.apply_ga_result());
 }
 
@@ -173,9 +176,9 @@ fn invalid_design_edit_names_the_field_and_keeps_the_design() {
     let mut s = AppState::new(Design::default());
     let mut d = Design::default();
     d.platform.joint_spacing = 900.0;
-    s.editor.draft = d;
+    s.controls.editor.draft = d;
     assert!(!s.apply_draft());
-    let (field, msg) = s.editor.error.clone().unwrap();
+    let (field, msg) = s.controls.editor.error.clone().unwrap();
     assert_eq!(field, "platform.joint_spacing");
     assert!(msg.contains("900"));
     assert_eq!(s.design, Design::default());
@@ -197,28 +200,35 @@ fn exports_are_csv() {
 fn interference_follows_the_clearance() {
     let mut s = AppState::new(Design::default());
     // The default design is free of interference at its mid pose and over the section.
-    assert!(s.collisions.is_empty(), "{:?}", s.collisions);
+    assert!(
+        s.derived.collisions.is_empty(),
+        "{:?}",
+        s.derived.collisions
+    );
     s.sweep_collisions();
-    assert_eq!(s.sweep.as_deref(), Some(&[][..]));
+    assert_eq!(s.derived.sweep.as_deref(), Some(&[][..]));
     // 40 mm of clearance catches links 1 and 2 passing under link 3's pivot (50 mm up).
     s.set_clearance(40.0);
-    assert!(s.sweep.is_none(), "a sweep at another clearance is dropped");
-    let names: Vec<_> = s.collisions.iter().map(|c| c.names()).collect();
+    assert!(
+        s.derived.sweep.is_none(),
+        "a sweep at another clearance is dropped"
+    );
+    let names: Vec<_> = s.derived.collisions.iter().map(|c| c.names()).collect();
     assert!(
         names.contains(&("active link 1".into(), "active link 3".into())),
         "{names:?}"
     );
-    assert!(s.collisions.iter().all(|c| c.distance_mm <= 40.0));
+    assert!(s.derived.collisions.iter().all(|c| c.distance_mm <= 40.0));
     s.sweep_collisions();
-    let hits = s.sweep.as_ref().unwrap();
+    let hits = s.derived.sweep.as_ref().unwrap();
     assert_eq!(
         hits.len(),
         fullcircle::app::state::RING_GRID.nodes(),
         "every node"
     );
     s.set_clearance(f32::NAN);
-    assert_eq!(s.clearance_mm, 0.0);
-    assert!(s.collisions.is_empty());
+    assert_eq!(s.controls.clearance_mm, 0.0);
+    assert!(s.derived.collisions.is_empty());
 }
 
 #[test]
@@ -230,7 +240,7 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     for l1 in [326.0, 327.0, 328.0] {
         let mut d = s.design.clone();
         d.chain12.active_length = l1;
-        s.editor.draft = d;
+        s.controls.editor.draft = d;
         assert!(s.apply_draft());
     }
     // The design is in use at once; its analysis is still the old one, marked so.
@@ -240,9 +250,9 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     assert_eq!(cost(&s), before);
     // No GA on the old analysis.
     s.start_ga(0, || {});
-    assert!(!s.worker.running());
+    assert!(!s.tasks.worker.running());
     wait_until(&mut s, |s| !s.recomputing());
-    assert_eq!(s.analysis_rev, 3);
+    assert_eq!(s.derived.analysis_rev, 3);
     // What arrived is the latest design's analysis, computed here independently, and the
     // ring's field follows it.
     let truth = fullcircle::app::state::Analysis::new(&s.design);
@@ -251,7 +261,7 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     assert_ne!(cost(&s), before);
     let ring =
         fullcircle::scene::RingField::compute(&s.design, &truth.ring_kinds, s.field, &s.sigma);
-    assert_eq!(s.ring, ring);
+    assert_eq!(s.derived.ring, ring);
 }
 
 #[test]
@@ -423,12 +433,12 @@ fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result(
         }
     }
     let mut s = AppState::new(Design::default());
-    let id = s.jobs.register(Box::new(Probe {
+    let id = s.tasks.registered.register(Box::new(Probe {
         job: Job::new("probe"),
     }));
     let rev = s.design_rev;
     // A run that counts until it is cancelled.
-    let probe = s.jobs.get_mut::<Probe>(id).unwrap();
+    let probe = s.tasks.registered.get_mut::<Probe>(id).unwrap();
     probe
         .job
         .start(rev, |ctx| {
@@ -445,7 +455,14 @@ fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result(
     let mut progress = 0;
     while progress < 3 {
         assert!(t0.elapsed() < Duration::from_secs(60));
-        for u in s.jobs.get_mut::<Probe>(id).unwrap().job.poll(&rev) {
+        for u in s
+            .tasks
+            .registered
+            .get_mut::<Probe>(id)
+            .unwrap()
+            .job
+            .poll(&rev)
+        {
             if let Update::Progress(n) = u {
                 progress = n;
             }
@@ -455,7 +472,7 @@ fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result(
     let mut d = s.design.clone();
     d.platform.half_length = 61.0;
     s.set_design(d);
-    let probe = s.jobs.get_mut::<Probe>(id).unwrap();
+    let probe = s.tasks.registered.get_mut::<Probe>(id).unwrap();
     assert!(!probe.job.running());
     let t0 = Instant::now();
     loop {

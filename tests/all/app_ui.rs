@@ -24,7 +24,9 @@ fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    common::step_until(h, 120, what, |a| format!("{:?}", a.state.worker.status));
+    common::step_until(h, 120, what, |a| {
+        format!("{:?}", a.state.tasks.worker.status)
+    });
     h.run();
 }
 
@@ -85,9 +87,12 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     // One frame: the worker repaints on every generation, so `run` would wait for it.
     h.step();
     assert!(
-        h.state().state.worker.running() || h.state().state.worker.status == WorkerStatus::Done
+        h.state().state.tasks.worker.running()
+            || h.state().state.tasks.worker.status == WorkerStatus::Done
     );
-    step_until(&mut h, |a| a.state.worker.status == WorkerStatus::Done);
+    step_until(&mut h, |a| {
+        a.state.tasks.worker.status == WorkerStatus::Done
+    });
     assert!(
         !h.query_all_by_label_contains("certified optimum")
             .collect::<Vec<_>>()
@@ -98,7 +103,7 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.run();
     let after = h.state().state.sigma;
     assert_ne!(before, after);
-    assert_eq!(Some(after), h.state().state.worker.result_for(0));
+    assert_eq!(Some(after), h.state().state.tasks.worker.result_for(0));
     // The tolerance panel's slider shows the applied σ.
     h.state_mut().tab = Tab::Tolerances;
     h.run();
@@ -116,14 +121,14 @@ fn cancel_stops_the_ga() {
     // One frame only: the worker repaints the UI on every generation, so `run` (which waits
     // for the UI to settle) would wait for the whole GA.
     h.step();
-    assert!(h.state().state.worker.running());
+    assert!(h.state().state.tasks.worker.running());
     h.get_by_label("cancel").click();
     h.step();
     step_until(&mut h, |a| {
-        matches!(a.state.worker.status, WorkerStatus::Cancelled { .. })
+        matches!(a.state.tasks.worker.status, WorkerStatus::Cancelled { .. })
     });
     assert!(h.query_by_label_contains("cancelled after").is_some());
-    assert!(h.state().state.worker.result_for(0).is_none());
+    assert!(h.state().state.tasks.worker.result_for(0).is_none());
 }
 
 #[test]
@@ -152,7 +157,7 @@ fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
     let s = &h.state().state;
     assert_eq!(s.design, before, "the design in use is unchanged");
     assert_eq!(
-        s.editor.draft.chain12.active_length, -5.0,
+        s.controls.editor.draft.chain12.active_length, -5.0,
         "the draft keeps the edit"
     );
     assert!(
@@ -165,7 +170,7 @@ fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
         .set_value_accesskit(330.0);
     h.run();
     assert_eq!(h.state().state.design.chain12.active_length, 330.0);
-    assert!(h.state().state.editor.error.is_none());
+    assert!(h.state().state.controls.editor.error.is_none());
     assert_eq!(h.state().state.design_rev, 1);
 }
 
@@ -178,7 +183,7 @@ fn the_interference_panel_lists_pairs_within_the_clearance() {
     );
     h.get_by_label("clearance").set_value_accesskit(40.0);
     h.run();
-    assert_eq!(h.state().state.clearance_mm, 40.0);
+    assert_eq!(h.state().state.controls.clearance_mm, 40.0);
     assert!(
         h.query_by_label_contains("active link 1 <-> active link 3")
             .is_some()

@@ -67,7 +67,13 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     h.run();
     let s = &h.state().state;
     assert_eq!(s.field, FieldKind::Calibration { after: true });
-    let shown: Vec<Option<f64>> = s.ring.values.iter().map(|v| v.map(f64::from)).collect();
+    let shown: Vec<Option<f64>> = s
+        .derived
+        .ring
+        .values
+        .iter()
+        .map(|v| v.map(f64::from))
+        .collect();
     for (a, b) in shown.iter().zip(&run.nodes_after) {
         match (a, b) {
             (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-3)),

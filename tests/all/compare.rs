@@ -244,10 +244,10 @@ fn the_compare_panel_shows_what_the_command_line_prints_for_b() {
     let s = &h.state().state;
     let fa = s.analysis.ring_kinds.field(PoseField::Alpha, &s.sigma);
     let fb = cmp.ring.field(PoseField::Alpha, &s.sigma);
-    assert_eq!(s.ring.kind, FieldKind::Ratio(PoseField::Alpha));
+    assert_eq!(s.derived.ring.kind, FieldKind::Ratio(PoseField::Alpha));
     for i in 0..fa.len() {
         if let (Some(x), Some(y)) = (fa[i], fb[i]) {
-            assert_eq!(s.ring.values[i], Some((y / x) as f32));
+            assert_eq!(s.derived.ring.values[i], Some((y / x) as f32));
         }
     }
     // The Sensitivity panel pairs the bars and lists the largest differences.
@@ -446,11 +446,12 @@ fn a_refused_file_changes_nothing_and_says_why() {
 fn a_result_for_an_earlier_design_b_is_dropped() {
     let mut s = fullcircle::app::state::AppState::new(Design::default());
     s.set_compare(Some(CompareSpec::new(variant(), None)));
-    let stale_rev = s.compare_rev;
+    let stale_rev = s.derived.compare_rev;
     s.set_compare(Some(CompareSpec::new(short_reach(), None)));
     // The earlier B's result arrives late: it is not shown.
     let grid = TaskGrid::new(&s.design, RING_GRID);
-    s.compare_worker
+    s.tasks
+        .compare_worker
         .inject(stale_rev, Comparison::new(&variant(), grid));
     let t0 = Instant::now();
     while s.comparing() {
@@ -458,7 +459,7 @@ fn a_result_for_an_earlier_design_b_is_dropped() {
         std::thread::sleep(Duration::from_millis(5));
         s.tick(0.0);
     }
-    assert!(s.compare_worker.dropped >= 1);
+    assert!(s.tasks.compare_worker.dropped >= 1);
     let got = s.comparison().unwrap();
     let truth = Comparison::new(&short_reach(), grid);
     assert_eq!(got.indices, truth.indices);

@@ -240,7 +240,7 @@ mod app {
     }
 
     fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-        crate::common::step_until(h, 300, what, |a| format!("{:?}", a.state.opt.status));
+        crate::common::step_until(h, 300, what, |a| format!("{:?}", a.state.tasks.opt.status));
     }
 
     #[test]
@@ -250,24 +250,24 @@ mod app {
         // The gradient beside each dimension.
         assert!(h.query_all_by_label_contains("+1 mm: cost").count() >= 9);
         // Cancel a long search.
-        h.state_mut().state.opt_settings.evaluations = 100_000;
+        h.state_mut().state.controls.opt_settings.evaluations = 100_000;
         h.get_by_label("optimise dimensions").click();
         step_until(
             &mut h,
-            |a| matches!(a.state.opt.status, OptStatus::Running { iteration, .. } if iteration > 0),
+            |a| matches!(a.state.tasks.opt.status, OptStatus::Running { iteration, .. } if iteration > 0),
         );
         h.get_by_label("cancel the search").click();
         h.step();
-        assert_eq!(h.state().state.opt.status, OptStatus::Cancelled);
+        assert_eq!(h.state().state.tasks.opt.status, OptStatus::Cancelled);
         // A short one: its result opens as design B in Compare.
-        h.state_mut().state.opt_settings.evaluations = 60;
+        h.state_mut().state.controls.opt_settings.evaluations = 60;
         h.step();
         h.get_by_label("optimise dimensions").click();
-        step_until(&mut h, |a| a.state.opt.status == OptStatus::Done);
+        step_until(&mut h, |a| a.state.tasks.opt.status == OptStatus::Done);
         step_until(&mut h, |a| a.state.comparison().is_some());
         h.step();
-        let (_, outcome) = h.state().state.opt.result.clone().unwrap();
-        assert!(!h.state().state.opt.convergence.is_empty());
+        let (_, outcome) = h.state().state.tasks.opt.result.clone().unwrap();
+        assert!(!h.state().state.tasks.opt.convergence.is_empty());
         assert_eq!(
             h.state().state.compare.as_ref().map(|c| c.design.clone()),
             Some(outcome.best.clone())

@@ -377,14 +377,17 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
         .click();
     h.step();
     assert!(
-        matches!(h.state().state.report.status, ReportStatus::Running { .. }),
+        matches!(
+            h.state().state.tasks.report.status,
+            ReportStatus::Running { .. }
+        ),
         "{:?}",
-        h.state().state.report.status
+        h.state().state.tasks.report.status
     );
     // Frames go on while it builds (a slider can move meanwhile).
     let t0 = std::time::Instant::now();
     let mut frames = 0;
-    while h.state().state.report.running() {
+    while h.state().state.tasks.report.running() {
         assert!(
             t0.elapsed() < std::time::Duration::from_secs(300),
             "the report never finished"
@@ -397,7 +400,7 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     assert!(frames > 3, "the UI drew {frames} frames meanwhile");
     let out = dir.path().join("review.html");
     assert_eq!(
-        h.state().state.report.status,
+        h.state().state.tasks.report.status,
         ReportStatus::Done {
             path: out.display().to_string(),
             bytes: std::fs::metadata(&out).unwrap().len() as usize

@@ -28,13 +28,13 @@ fn harness() -> Harness<'static, FullCircleApp> {
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    common::step_until(h, 300, what, |a| format!("{:?}", a.state.mc.status));
+    common::step_until(h, 300, what, |a| format!("{:?}", a.state.tasks.mc.status));
 }
 
 #[test]
 fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
     let mut h = harness();
-    let before = h.state().state.contributions.clone().unwrap();
+    let before = h.state().state.derived.contributions.clone().unwrap();
     let line = |h: &Harness<'_, FullCircleApp>, c: &Contributions| {
         fullcircle::app::panels::shares_line(&h.state().state, &c.alpha)
     };
@@ -67,7 +67,7 @@ fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
     h.get_by_role_and_label(Role::Slider, "σ dld12 (µm)")
         .set_value_accesskit(1.5);
     h.run();
-    let after = h.state().state.contributions.clone().unwrap();
+    let after = h.state().state.derived.contributions.clone().unwrap();
     assert!(after.alpha.at_worst[0] > before.alpha.at_worst[0] + 0.05);
     let shown_after = line(&h, &after);
     assert_ne!(shown, shown_after);
@@ -84,22 +84,22 @@ fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
 #[test]
 fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
     let mut h = harness();
-    h.state_mut().state.mc_samples = 200_000;
+    h.state_mut().state.controls.mc_samples = 200_000;
     h.run();
     h.get_by_label("run Monte Carlo").click();
     h.step();
-    assert!(h.state().state.mc.running());
+    assert!(h.state().state.tasks.mc.running());
     // Progress arrives while the UI keeps drawing frames.
     step_until(
         &mut h,
-        |a| matches!(a.state.mc.status, McStatus::Running { done, .. } if done > 0),
+        |a| matches!(a.state.tasks.mc.status, McStatus::Running { done, .. } if done > 0),
     );
     h.get_by_label("cancel Monte Carlo").click();
     h.step();
-    assert_eq!(h.state().state.mc.status, McStatus::Cancelled);
+    assert_eq!(h.state().state.tasks.mc.status, McStatus::Cancelled);
     assert!(h.state().state.montecarlo().is_none());
     // A short run completes; its histograms and yield appear.
-    h.state_mut().state.mc_samples = 400;
+    h.state_mut().state.controls.mc_samples = 400;
     h.step();
     h.get_by_label("run Monte Carlo").click();
     step_until(&mut h, |a| a.state.montecarlo().is_some());
@@ -134,8 +134,9 @@ fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
     h.step();
     let s = &h.state().state;
     assert_eq!(s.field, FieldKind::Yield);
-    assert_eq!(s.ring.kind, FieldKind::Yield);
+    assert_eq!(s.derived.ring.kind, FieldKind::Yield);
     let worst = s
+        .derived
         .ring
         .values
         .iter()
@@ -147,7 +148,7 @@ fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
 #[test]
 fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
     let mut s = fullcircle::app::state::AppState::new(Design::default());
-    s.mc_samples = 50;
+    s.controls.mc_samples = 50;
     let old_key = s.mc_key();
     // σ moves on before the run's result arrives.
     let mut sigma = s.sigma;
@@ -161,9 +162,9 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
         &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
-    s.mc.inject(old_key, stale);
+    s.tasks.mc.inject(old_key, stale);
     s.tick(0.0);
-    assert_eq!(s.mc.dropped, 1);
+    assert_eq!(s.tasks.mc.dropped, 1);
     assert!(s.montecarlo().is_none());
     // A result for the current key is taken.
     let key = s.mc_key();
@@ -175,7 +176,7 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
         &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
-    s.mc.inject(key, fresh.clone());
+    s.tasks.mc.inject(key, fresh.clone());
     s.tick(0.0);
     assert_eq!(s.montecarlo(), Some(&fresh));
 }
@@ -183,7 +184,7 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
 #[test]
 fn the_ellipsoid_follows_the_sliders_and_the_configuration() {
     let mut h = harness();
-    h.state_mut().state.glyphs.show = true;
+    h.state_mut().state.controls.glyphs.show = true;
     h.run();
     let e0 = h.state().state.error_at().unwrap();
     assert_eq!(
@@ -215,7 +216,7 @@ fn the_ellipsoid_follows_the_sliders_and_the_configuration() {
 #[test]
 fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
     let mut h = harness();
-    h.state_mut().state.mc_samples = 40;
+    h.state_mut().state.controls.mc_samples = 40;
     let old = h.state().state.mc_key();
     let stale = montecarlo::run(
         &h.state().state.design,
@@ -229,10 +230,10 @@ fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
     h.get_by_role_and_label(Role::Slider, "σ dg12 (µm)")
         .set_value_accesskit(0.9);
     h.run();
-    h.state().state.mc.inject(old, stale);
+    h.state().state.tasks.mc.inject(old, stale);
     h.state_mut().state.tick(0.0);
     h.run();
-    assert_eq!(h.state().state.mc.dropped, 1);
+    assert_eq!(h.state().state.tasks.mc.dropped, 1);
     assert!(h.state().state.montecarlo().is_none());
     assert!(h.query_by_label_contains("PPM out").is_none());
 }

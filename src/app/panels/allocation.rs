@@ -13,23 +13,23 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
     super::recomputing_note(ui, s);
     ui.horizontal(|ui| {
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.ga_seed))
+        ui.add(egui::DragValue::new(&mut s.controls.ga_seed))
             .labelled_by(label.id);
         if ui
             .add_enabled(!s.recomputing(), egui::Button::new("run GA"))
             .clicked()
         {
             let ctx = ui.ctx().clone();
-            s.start_ga(s.ga_seed, move || ctx.request_repaint());
+            s.start_ga(s.controls.ga_seed, move || ctx.request_repaint());
         }
         if ui
-            .add_enabled(s.worker.running(), egui::Button::new("cancel"))
+            .add_enabled(s.tasks.worker.running(), egui::Button::new("cancel"))
             .clicked()
         {
-            s.worker.cancel();
+            s.tasks.worker.cancel();
         }
     });
-    match &s.worker.status {
+    match &s.tasks.worker.status {
         WorkerStatus::Idle => {
             ui.label("population 50, 400 generations, crossover 0.4, mutation 0.04 (the article's Table 3)");
         }
@@ -52,7 +52,7 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
             ui.colored_label(RED, e.clone());
         }
     }
-    if !s.worker.convergence.is_empty() {
+    if !s.tasks.worker.convergence.is_empty() {
         let plot = Plot::new("convergence")
             .height(150.0)
             .x_axis_label("generation")
@@ -62,6 +62,7 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
             // costs are orders of magnitude above the end, where the interest lies.
             Some(opt) if opt > 0.0 => {
                 let pts: PlotPoints = s
+                    .tasks
                     .worker
                     .convergence
                     .iter()
@@ -87,14 +88,14 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
                     });
             }
             _ => {
-                let pts: PlotPoints = s.worker.convergence.iter().copied().collect();
+                let pts: PlotPoints = s.tasks.worker.convergence.iter().copied().collect();
                 plot.y_axis_label("best cost")
                     .show(ui, |p| p.line(Line::new("GA best feasible cost", pts)));
             }
         }
     }
     let opt_cost = s.analysis.optimum.as_ref().map(|o| o.evaluation.cost);
-    if let Some(sigma) = s.worker.result_for(s.design_rev) {
+    if let Some(sigma) = s.tasks.worker.result_for(s.design_rev) {
         let e = s.analysis.problem.evaluate(sigma);
         egui::Grid::new("ga result")
             .striped(true)

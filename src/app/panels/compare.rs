@@ -112,15 +112,15 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
         });
         return;
     };
-    if s.ring.reach.is_empty() && spec.ratio && s.field.ratio().is_none() {
+    if s.derived.ring.reach.is_empty() && spec.ratio && s.field.ratio().is_none() {
         ui.small("the ring shows A's source map (a ratio is drawn for σ maps only)");
     }
-    if !s.ring.reach.is_empty() {
-        let count = |r: Reach| s.ring.reach.iter().filter(|x| **x == r).count();
+    if !s.derived.ring.reach.is_empty() {
+        let count = |r: Reach| s.derived.ring.reach.iter().filter(|x| **x == r).count();
         ui.label(format!(
             "ratio map B/A: {:.3} … {:.3}; nodes only A reaches {}, only B {}",
-            s.ring.min,
-            s.ring.max,
+            s.derived.ring.min,
+            s.derived.ring.max,
             count(Reach::OnlyA),
             count(Reach::OnlyB)
         ));

@@ -20,8 +20,9 @@ fn unit_suffix(unit: &str) -> &'static str {
 
 /// The design's dimensions with validation next to the field; load, save, reset.
 pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
-    let mut draft = s.editor.draft.clone();
+    let mut draft = s.controls.editor.draft.clone();
     let err_field = s
+        .controls
         .editor
         .error
         .as_ref()
@@ -69,7 +70,7 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
                 }
                 ui.end_row();
                 if err_field == name
-                    && let Some((_, msg)) = &s.editor.error
+                    && let Some((_, msg)) = &s.controls.editor.error
                 {
                     ui.label("");
                     ui.colored_label(RED, msg);
@@ -78,17 +79,17 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
             }
         });
     if edited {
-        s.editor.draft = draft;
+        s.controls.editor.draft = draft;
         s.apply_draft();
     }
-    if let Some((f, msg)) = &s.editor.error
+    if let Some((f, msg)) = &s.controls.editor.error
         && f.is_empty()
     {
         ui.colored_label(RED, msg);
     }
     ui.horizontal(|ui| {
         let label = ui.label("file");
-        ui.text_edit_singleline(&mut s.editor.path)
+        ui.text_edit_singleline(&mut s.controls.editor.path)
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
@@ -99,11 +100,11 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
             s.save_design_file();
         }
         if ui.button("reset to default").clicked() {
-            s.editor.draft = crate::design::Design::default();
+            s.controls.editor.draft = crate::design::Design::default();
             s.apply_draft();
         }
     });
-    if let Some(m) = &s.editor.message {
+    if let Some(m) = &s.controls.editor.message {
         ui.small(m);
     }
     ui.separator();
@@ -121,7 +122,7 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
          interference; the best design opens as B in Compare.",
     );
     ui.horizontal(|ui| {
-        let mut pct = 100.0 * s.opt_settings.range;
+        let mut pct = 100.0 * s.controls.opt_settings.range;
         let label = ui.label("range ±");
         if ui
             .add(
@@ -132,19 +133,19 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
             .labelled_by(label.id)
             .changed()
         {
-            s.opt_settings.range = pct / 100.0;
+            s.controls.opt_settings.range = pct / 100.0;
         }
         let label = ui.label("evaluations");
-        ui.add(egui::DragValue::new(&mut s.opt_settings.evaluations).range(20..=100_000))
+        ui.add(egui::DragValue::new(&mut s.controls.opt_settings.evaluations).range(20..=100_000))
             .labelled_by(label.id);
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.opt_settings.seed))
+        ui.add(egui::DragValue::new(&mut s.controls.opt_settings.seed))
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui
             .add_enabled(
-                !s.opt.running() && !s.recomputing(),
+                !s.tasks.opt.running() && !s.recomputing(),
                 egui::Button::new("optimise dimensions"),
             )
             .clicked()
@@ -152,16 +153,19 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
             s.start_optimise();
         }
         if ui
-            .add_enabled(s.opt.running(), egui::Button::new("cancel the search"))
+            .add_enabled(
+                s.tasks.opt.running(),
+                egui::Button::new("cancel the search"),
+            )
             .clicked()
         {
-            s.opt.cancel();
+            s.tasks.opt.cancel();
         }
     });
-    match &s.opt.status {
+    match &s.tasks.opt.status {
         OptStatus::Running { iteration, best } => {
-            let done =
-                (s.opt.convergence.len() * 10) as f32 / s.opt_settings.evaluations.max(1) as f32;
+            let done = (s.tasks.opt.convergence.len() * 10) as f32
+                / s.controls.opt_settings.evaluations.max(1) as f32;
             ui.add(
                 egui::ProgressBar::new(done.min(1.0))
                     .text(format!("iteration {iteration}, best cost {best:.4}")),
@@ -175,8 +179,9 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
         }
         OptStatus::Idle | OptStatus::Done => {}
     }
-    if !s.opt.convergence.is_empty() {
+    if !s.tasks.opt.convergence.is_empty() {
         let pts: egui_plot::PlotPoints = s
+            .tasks
             .opt
             .convergence
             .iter()
@@ -190,7 +195,7 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
             .y_axis_label("best cost")
             .show(ui, |p| p.line(egui_plot::Line::new("best valid cost", pts)));
     }
-    if let Some((rev, o)) = s.opt.result.clone()
+    if let Some((rev, o)) = s.tasks.opt.result.clone()
         && rev == s.design_rev
     {
         ui.label(format!(
@@ -216,9 +221,9 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
                 s.apply_compare();
             }
             if ui.button("save it as the design file").clicked() {
-                s.editor.draft = o.best.clone();
+                s.controls.editor.draft = o.best.clone();
                 s.save_draft_file();
-                s.editor.draft = s.design.clone();
+                s.controls.editor.draft = s.design.clone();
             }
         });
     }

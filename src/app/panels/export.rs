@@ -32,14 +32,14 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
     ui.strong("exports");
     ui.horizontal(|ui| {
         let label = ui.label("file stem");
-        ui.text_edit_singleline(&mut s.export_path)
+        ui.text_edit_singleline(&mut s.controls.export_path)
             .labelled_by(label.id);
     });
     if ui.button("save viewport PNG").clicked() {
-        s.export_message = Some(if has_viewport {
+        s.controls.export_message = Some(if has_viewport {
             // Saved at the end of the frame, after the viewport rendered.
-            let path = format!("{}.png", s.export_path);
-            s.pending_png = Some(path.clone());
+            let path = format!("{}.png", s.controls.export_path);
+            s.controls.pending_png = Some(path.clone());
             format!("saving {path} …")
         } else {
             "no viewport to save".into()
@@ -51,7 +51,7 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
     if ui.button("save tolerances CSV").clicked() {
         s.export_tolerances_csv();
     }
-    if let Some(m) = &s.export_message {
+    if let Some(m) = &s.controls.export_message {
         ui.small(m);
     }
     ui.separator();
@@ -60,7 +60,7 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
     ui.horizontal(|ui| {
         if ui
             .add_enabled(
-                !s.report.running(),
+                !s.tasks.report.running(),
                 egui::Button::new("save review report…"),
             )
             .clicked()
@@ -68,14 +68,14 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
             s.review.request = Some(ReviewRequest::ReportDialog);
         }
         if ui
-            .add_enabled(s.report.running(), egui::Button::new("cancel report"))
+            .add_enabled(s.tasks.report.running(), egui::Button::new("cancel report"))
             .clicked()
         {
-            s.report.cancel();
+            s.tasks.report.cancel();
         }
     });
     use super::super::report::ReportStatus;
-    match &s.report.status {
+    match &s.tasks.report.status {
         ReportStatus::Idle => {}
         ReportStatus::Running { fraction, what } => {
             ui.add(egui::ProgressBar::new(*fraction).text(format!("{what}…")));

@@ -7,7 +7,7 @@ use super::{GREEN, RED};
 pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         let label = ui.label("clearance");
-        let mut c = s.clearance_mm;
+        let mut c = s.controls.clearance_mm;
         if ui
             .add(
                 egui::DragValue::new(&mut c)
@@ -29,10 +29,10 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         r.strut_radius_mm,
         r.axis_radius_mm()
     ));
-    if s.collisions.is_empty() {
+    if s.derived.collisions.is_empty() {
         ui.colored_label(GREEN, "no interference between links and struts here");
     } else {
-        for c in &s.collisions {
+        for c in &s.derived.collisions {
             ui.colored_label(
                 RED,
                 format!("{} <-> {}: {:.1} mm", c.a.name(), c.b.name(), c.distance_mm),
@@ -42,7 +42,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
     if ui.button("sweep the task section").clicked() {
         s.sweep_collisions();
     }
-    if let Some(hits) = &s.sweep {
+    if let Some(hits) = &s.derived.sweep {
         if hits.is_empty() {
             ui.colored_label(GREEN, "sweep: no interference anywhere on the task section");
         } else {

@@ -128,10 +128,10 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
         ui.small("(drawing tolerance ±3·Cp·σ)");
     });
     ui.checkbox(
-        &mut s.mark_worst,
+        &mut s.controls.mark_worst,
         "mark the worst node of σ(δα) on the section plane",
     );
-    let Some(c) = s.contributions.clone() else {
+    let Some(c) = s.derived.contributions.clone() else {
         ui.colored_label(RED, "no node of the task section is reachable");
         return;
     };
@@ -166,26 +166,26 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
 /// The error ellipsoid and tilt cone at the configuration drawn.
 pub fn glyphs(ui: &mut egui::Ui, s: &mut AppState) {
     ui.checkbox(
-        &mut s.glyphs.show,
+        &mut s.controls.glyphs.show,
         "show the 3σ position ellipsoid and tilt cone at P",
     );
     ui.horizontal(|ui| {
         let label = ui.label("magnification ×");
         ui.add(
-            egui::DragValue::new(&mut s.glyphs.magnification)
+            egui::DragValue::new(&mut s.controls.glyphs.magnification)
                 .range(1.0..=1e6)
                 .speed(10.0),
         )
         .labelled_by(label.id);
         ui.small(format!(
             "(cone ×{:.0})",
-            crate::scene::CONE_FACTOR * s.glyphs.magnification
+            crate::scene::CONE_FACTOR * s.controls.glyphs.magnification
         ));
     });
     ui.horizontal(|ui| {
         let label = ui.label("σ of the position-only sources");
         ui.add(
-            egui::Slider::new(&mut s.glyphs.position_sigma, 0.0..=50.0)
+            egui::Slider::new(&mut s.controls.glyphs.position_sigma, 0.0..=50.0)
                 .suffix(" µm / µrad")
                 .fixed_decimals(1),
         )
@@ -265,13 +265,13 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         let label = ui.label("samples");
         ui.add(
-            egui::DragValue::new(&mut s.mc_samples)
+            egui::DragValue::new(&mut s.controls.mc_samples)
                 .range(2..=MAX_SAMPLES.min(200_000))
                 .speed(50),
         )
         .labelled_by(label.id);
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.mc_seed))
+        ui.add(egui::DragValue::new(&mut s.controls.mc_seed))
             .labelled_by(label.id);
     });
     egui::CollapsingHeader::new("distribution per kind")
@@ -308,13 +308,16 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
             s.start_montecarlo(move || ctx.request_repaint());
         }
         if ui
-            .add_enabled(s.mc.running(), egui::Button::new("cancel Monte Carlo"))
+            .add_enabled(
+                s.tasks.mc.running(),
+                egui::Button::new("cancel Monte Carlo"),
+            )
             .clicked()
         {
-            s.mc.cancel();
+            s.tasks.mc.cancel();
         }
     });
-    match &s.mc.status {
+    match &s.tasks.mc.status {
         McStatus::Running { done, samples } => {
             ui.add(
                 egui::ProgressBar::new(*done as f32 / (*samples).max(1) as f32)
@@ -330,7 +333,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
         McStatus::Idle | McStatus::Done => {}
     }
     let Some(r) = s.montecarlo().cloned() else {
-        if s.mc.result.is_some() {
+        if s.tasks.mc.result.is_some() {
             ui.small("the last result was for another design, tolerance set or settings");
         }
         return;

@@ -21,13 +21,15 @@ impl AppState {
             spec.as_ref().map(|s| &s.design) != self.compare.as_ref().map(|s| &s.design);
         self.compare = spec;
         if new_design {
-            self.compare_rev += 1;
-            self.compare_result = None;
-            self.compare_grid = None;
+            self.derived.compare_rev += 1;
+            self.derived.compare_result = None;
+            self.derived.compare_grid = None;
             if let Some(s) = &self.compare {
                 let job = (s.design.clone(), self.ring_grid());
-                self.compare_grid = Some(job.1);
-                self.compare_worker.request(self.compare_rev, job);
+                self.derived.compare_grid = Some(job.1);
+                self.tasks
+                    .compare_worker
+                    .request(self.derived.compare_rev, job);
             }
         }
         self.refresh_ring();
@@ -40,19 +42,21 @@ impl AppState {
         // for the same grid still computing is left to finish).
         if let Some(s) = &self.compare {
             let job = (s.design.clone(), self.ring_grid());
-            if self.compare_grid != Some(job.1) {
-                self.compare_rev += 1;
-                self.compare_result = None;
-                self.compare_grid = Some(job.1);
-                self.compare_worker.request(self.compare_rev, job);
+            if self.derived.compare_grid != Some(job.1) {
+                self.derived.compare_rev += 1;
+                self.derived.compare_result = None;
+                self.derived.compare_grid = Some(job.1);
+                self.tasks
+                    .compare_worker
+                    .request(self.derived.compare_rev, job);
             }
         }
     }
 
     /// Applies B's analysis when it arrives for the comparison still current.
     pub(in crate::app) fn poll_compare(&mut self) {
-        if let Some(c) = self.compare_worker.poll(self.compare_rev) {
-            self.compare_result = Some(c);
+        if let Some(c) = self.tasks.compare_worker.poll(self.derived.compare_rev) {
+            self.derived.compare_result = Some(c);
             self.refresh_ring();
         }
     }
@@ -60,12 +64,12 @@ impl AppState {
     /// B's analyses, once computed for the current comparison.
     pub fn comparison(&self) -> Option<&Comparison> {
         self.compare.as_ref()?;
-        self.compare_result.as_deref()
+        self.derived.compare_result.as_deref()
     }
 
     /// Whether B's analysis is still being computed.
     pub fn comparing(&self) -> bool {
-        self.compare.is_some() && self.compare_result.is_none()
+        self.compare.is_some() && self.derived.compare_result.is_none()
     }
 
     /// Design B at A's pose (θ0, ρ, z), or why B cannot reach it.

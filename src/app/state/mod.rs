@@ -217,27 +217,75 @@ pub struct DesignEditor {
     pub message: Option<String>,
 }
 
-/// The app's whole state.
+/// The app's whole state: the document's parts (design, review, configuration, σ, map,
+/// comparison, calibration), what is derived from them, the background tasks and the
+/// controls' inputs.
 pub struct AppState {
     pub design: Design,
     /// Incremented on every design change (results of older designs are discarded).
     pub design_rev: u64,
-    /// The design revision [`Self::analysis`] (and the ring's field) belongs to: behind
-    /// [`Self::design_rev`] while a design edit is recomputed off the UI thread.
-    pub analysis_rev: u64,
-    /// The worker recomputing the analysis after design edits.
-    pub recompute: super::recompute::Recompute,
     /// The review being edited (name, file, configurations, view).
     pub review: super::document::ReviewState,
     pub config: ConfigState,
     /// σ per kind, µm / µrad.
     pub sigma: [f64; N_KINDS],
     pub field: FieldKind,
+    /// The design's analysis (of [`Derived::analysis_rev`]).
     pub analysis: Analysis,
+    /// A second design B beside A (`None`: no comparison).
+    pub compare: Option<super::compare::CompareSpec>,
+    /// The Calibration panel: measurements or a simulation, the run on its worker, the
+    /// calibrated machine to command through.
+    pub calib: super::calibration::CalibState,
+    /// What is derived from the document (kept up to date by the state's methods).
+    pub derived: Derived,
+    /// The background tasks.
+    pub tasks: Tasks,
+    /// The inputs of the panels' controls.
+    pub controls: Controls,
+}
+
+/// What the app derives from its document: the ring's field, interference, contributions,
+/// design B's analyses.
+pub struct Derived {
+    /// The design revision [`AppState::analysis`] (and the ring's field) belongs to: behind
+    /// [`AppState::design_rev`] while a design edit is recomputed off the UI thread.
+    pub analysis_rev: u64,
     pub ring: RingField,
-    pub worker: GaWorker,
+    /// The Monte Carlo key the yield map was drawn for.
+    pub ring_key: Option<super::montecarlo::McKey>,
     pub collisions: Vec<Collision>,
     pub sweep: Option<Vec<SweepHit>>,
+    /// The contributions on 71×41 for the current σ and Cp (live with the sliders).
+    pub contributions: Option<crate::analysis::contributions::Contributions>,
+    /// Incremented whenever B (or the grid it is evaluated on) changes.
+    pub compare_rev: u64,
+    /// B's analyses for [`Self::compare_rev`], once they arrived.
+    pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
+    /// A's ring grid B's analyses were last asked for.
+    pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
+}
+
+/// The background tasks, each on the one job type ([`super::jobs::Job`]).
+pub struct Tasks {
+    /// The recompute of the analysis after design edits.
+    pub recompute: super::recompute::Recompute,
+    /// The GA.
+    pub worker: GaWorker,
+    /// B's analyses.
+    pub compare_worker: super::recompute::CompareWorker,
+    /// Monte Carlo.
+    pub mc: super::montecarlo::McWorker,
+    /// Export ▸ Review report….
+    pub report: super::report::ReportWorker,
+    /// "Optimise dimensions…".
+    pub opt: super::optimise::OptWorker,
+    /// Jobs registered beyond these ([`super::jobs::Registered`]).
+    pub registered: super::jobs::Registered,
+}
+
+/// The inputs of the panels' controls (not saved in the review).
+pub struct Controls {
     /// Pairs closer than this (mm, ≥ 0) count as interfering.
     pub clearance_mm: f32,
     pub editor: DesignEditor,
@@ -247,41 +295,18 @@ pub struct AppState {
     /// What the last export did (shown in the Export panel).
     pub export_message: Option<String>,
     pub ga_seed: u64,
-    /// A second design B beside A (`None`: no comparison).
-    pub compare: Option<super::compare::CompareSpec>,
-    /// Incremented whenever B (or the grid it is evaluated on) changes.
-    pub compare_rev: u64,
-    /// B's analyses for [`Self::compare_rev`], once they arrived.
-    pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
-    /// The worker computing B's analyses.
-    pub compare_worker: super::recompute::CompareWorker,
-    /// A's ring grid B's analyses were last asked for.
-    pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
-    /// The contributions on 71×41 for the current σ and Cp (live with the sliders).
-    pub contributions: Option<crate::analysis::contributions::Contributions>,
-    /// Monte Carlo on its worker, and the run's sample count and seed.
-    pub mc: super::montecarlo::McWorker,
+    /// The Monte Carlo run's sample count and seed.
     pub mc_samples: usize,
     pub mc_seed: u64,
     /// The error ellipsoid and tilt cone at the configuration drawn.
     pub glyphs: GlyphSettings,
     /// Mark the worst node of σ(δα) on the section plane.
     pub mark_worst: bool,
-    /// Export ▸ Review report… on its worker.
-    pub report: super::report::ReportWorker,
-    /// The Monte Carlo key the yield map was drawn for.
-    pub ring_key: Option<super::montecarlo::McKey>,
-    /// "Optimise dimensions…": the search on its worker and its settings.
-    pub opt: super::optimise::OptWorker,
+    /// The design search's settings.
     pub opt_settings: crate::analysis::design_opt::Settings,
-    /// The Calibration panel: measurements or a simulation, the run on its worker, the
-    /// calibrated machine to command through.
-    pub calib: super::calibration::CalibState,
     /// σ becomes the certified optimum of the analysis that arrives next (File ▸ New on
     /// another design).
     pub adopt_optimum: bool,
-    /// Jobs registered beyond the state's own ([`super::jobs::Registered`]).
-    pub jobs: super::jobs::Registered,
 }
 
 /// What the error glyphs show.
@@ -321,13 +346,13 @@ impl AppState {
         // A copy of the grids (milliseconds), not their computation.
         let mut s = Self::with_analysis(design, self.analysis.clone());
         if let Some(n) = self.recompute_notify() {
-            s.recompute.set_notify(n.clone());
-            s.compare_worker.set_notify(n);
+            s.tasks.recompute.set_notify(n.clone());
+            s.tasks.compare_worker.set_notify(n);
         }
         if !same {
             s.design_rev = 1;
-            s.adopt_optimum = true;
-            s.recompute.request(s.design_rev, s.design.clone());
+            s.controls.adopt_optimum = true;
+            s.tasks.recompute.request(s.design_rev, s.design.clone());
         }
         s
     }
@@ -344,48 +369,54 @@ impl AppState {
         let ring = RingField::compute(&design, &analysis.ring_kinds, field, &sigma);
         let config = ConfigState::new(&design);
         let mut s = Self {
-            editor: DesignEditor {
-                draft: design.clone(),
-                error: None,
-                path: "design.toml".into(),
-                message: None,
+            controls: Controls {
+                clearance_mm: 0.0,
+                editor: DesignEditor {
+                    draft: design.clone(),
+                    error: None,
+                    path: "design.toml".into(),
+                    message: None,
+                },
+                export_path: "fullcircle".into(),
+                pending_png: None,
+                export_message: None,
+                ga_seed: 0,
+                mc_samples: crate::analysis::montecarlo::DEFAULT_SAMPLES,
+                mc_seed: 0,
+                glyphs: GlyphSettings::default(),
+                mark_worst: true,
+                opt_settings: Default::default(),
+                adopt_optimum: false,
             },
             design,
             design_rev: 0,
-            analysis_rev: 0,
-            recompute: Default::default(),
             review: Default::default(),
             config,
             sigma,
             field,
             analysis,
-            ring,
-            worker: GaWorker::default(),
-            collisions: Vec::new(),
-            sweep: None,
-            clearance_mm: 0.0,
-            export_path: "fullcircle".into(),
-            pending_png: None,
-            export_message: None,
-            ga_seed: 0,
             compare: None,
-            compare_rev: 0,
-            compare_result: None,
-            compare_worker: Default::default(),
-            compare_grid: None,
-            contributions: None,
-            mc: Default::default(),
-            mc_samples: crate::analysis::montecarlo::DEFAULT_SAMPLES,
-            mc_seed: 0,
-            glyphs: GlyphSettings::default(),
-            mark_worst: true,
-            report: Default::default(),
-            ring_key: None,
-            opt: Default::default(),
-            opt_settings: Default::default(),
             calib: Default::default(),
-            adopt_optimum: false,
-            jobs: Default::default(),
+            derived: Derived {
+                analysis_rev: 0,
+                ring,
+                ring_key: None,
+                collisions: Vec::new(),
+                sweep: None,
+                contributions: None,
+                compare_rev: 0,
+                compare_result: None,
+                compare_grid: None,
+            },
+            tasks: Tasks {
+                recompute: Default::default(),
+                worker: GaWorker::default(),
+                compare_worker: Default::default(),
+                mc: Default::default(),
+                report: Default::default(),
+                opt: Default::default(),
+                registered: Default::default(),
+            },
         };
         s.refresh_contributions();
         s.refresh_collisions();
@@ -395,8 +426,8 @@ impl AppState {
     /// Sets the tolerances and recomputes the map (a Monte Carlo run for other tolerances
     /// is cancelled: its result would be dropped).
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
-        if self.mc.running() && self.mc_key().sigma != sigma {
-            self.mc.cancel();
+        if self.tasks.mc.running() && self.mc_key().sigma != sigma {
+            self.tasks.mc.cancel();
         }
         let upper = self.design.allocation.sigma_upper;
         self.sigma = sigma.map(|s| {
@@ -420,12 +451,12 @@ impl AppState {
     /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
     pub(super) fn refresh_ring(&mut self) {
         if let FieldKind::Calibration { after } = self.field {
-            self.ring = self.calibration_ring(after);
+            self.derived.ring = self.calibration_ring(after);
             return;
         }
         if self.field == FieldKind::Yield {
             let key = self.mc_key();
-            self.ring = match self.mc.result_for(&key) {
+            self.derived.ring = match self.tasks.mc.result_for(&key) {
                 Some(r) => RingField::yield_of(r),
                 None => RingField::compute(
                     &self.design,
@@ -440,9 +471,9 @@ impl AppState {
             .compare
             .as_ref()
             .filter(|s| s.ratio)
-            .and(self.compare_result.as_deref())
+            .and(self.derived.compare_result.as_deref())
             .map(|c| &c.ring);
-        self.ring = RingField::for_view(
+        self.derived.ring = RingField::for_view(
             &self.design,
             &self.analysis.ring_kinds,
             b,
@@ -458,42 +489,46 @@ impl AppState {
 
     /// Recomputes the colliding pairs of the current configuration.
     pub fn refresh_collisions(&mut self) {
-        self.collisions = interference::Parts::new(&self.design, &self.config.config)
-            .collisions(f64::from(self.clearance_mm));
+        self.derived.collisions = interference::Parts::new(&self.design, &self.config.config)
+            .collisions(f64::from(self.controls.clearance_mm));
     }
 
     /// Sets the interference clearance (mm; negative or non-finite reads as 0) and
     /// rechecks; an earlier sweep no longer applies.
     pub fn set_clearance(&mut self, mm: f32) {
-        self.clearance_mm = if mm.is_finite() { mm.max(0.0) } else { 0.0 };
+        self.controls.clearance_mm = if mm.is_finite() { mm.max(0.0) } else { 0.0 };
         self.refresh_collisions();
-        self.sweep = None;
+        self.derived.sweep = None;
     }
 
     /// Sweeps the task section for collisions.
     pub fn sweep_collisions(&mut self) {
-        self.sweep = Some(interference::sweep(
+        self.derived.sweep = Some(interference::sweep(
             &self.design,
             RING_GRID,
-            f64::from(self.clearance_mm),
+            f64::from(self.controls.clearance_mm),
         ));
     }
 
     /// The scene to draw: with a comparison, design B as a ghost at A's pose where B
     /// reaches it.
     pub fn scene(&self) -> Scene {
-        let mut scene = Scene::new(&self.design, &self.config.config, Some(self.ring.clone()));
+        let mut scene = Scene::new(
+            &self.design,
+            &self.config.config,
+            Some(self.derived.ring.clone()),
+        );
         scene = match (&self.compare, self.compare_config()) {
             (Some(spec), Some(Ok(b))) if spec.ghost => scene.with_ghost(&spec.design, &b),
             _ => scene,
         };
-        if self.glyphs.show
+        if self.controls.glyphs.show
             && let Some(e) = self.error_at()
         {
-            scene = scene.with_error_glyphs(&e, self.glyphs.magnification);
+            scene = scene.with_error_glyphs(&e, self.controls.glyphs.magnification);
         }
-        if self.mark_worst
-            && let Some(c) = &self.contributions
+        if self.controls.mark_worst
+            && let Some(c) = &self.derived.contributions
         {
             let w = &c.alpha;
             scene = scene.with_marker(
@@ -515,7 +550,7 @@ impl AppState {
             &self.design,
             &self.config.config,
             &self.sigma,
-            self.glyphs.position_sigma,
+            self.controls.glyphs.position_sigma,
         )
         .ok()
     }
@@ -533,17 +568,19 @@ impl AppState {
         for job in self.design_bound_jobs() {
             job.design_changed(rev);
         }
-        for job in self.jobs.iter_mut() {
+        for job in self.tasks.registered.iter_mut() {
             job.design_changed(rev);
         }
-        self.recompute.request(self.design_rev, self.design.clone());
+        self.tasks
+            .recompute
+            .request(self.design_rev, self.design.clone());
         let upper = self.design.allocation.sigma_upper;
         self.sigma = self.sigma.map(|s| s.min(upper));
         self.config.redesign(&self.design);
-        self.editor.draft = self.design.clone();
-        self.editor.error = None;
+        self.controls.editor.draft = self.design.clone();
+        self.controls.editor.error = None;
         self.refresh_collisions();
-        self.sweep = None;
+        self.derived.sweep = None;
         self.recompare();
         // The one bookmark rule (docs/cli.md "Review files"): a bookmark this design cannot
         // reach is removed, so what is saved can be reopened (undo brings it back).
@@ -563,29 +600,29 @@ impl AppState {
     /// Every job whose runs are computed for a design (what a design change tells).
     fn design_bound_jobs(&mut self) -> [&mut dyn super::jobs::DesignBound; 4] {
         [
-            &mut self.worker,
-            &mut self.mc,
-            &mut self.opt,
+            &mut self.tasks.worker,
+            &mut self.tasks.mc,
+            &mut self.tasks.opt,
             &mut self.calib,
         ]
     }
 
     /// The repaint callback of the design recomputation (kept across File ▸ New).
     pub fn recompute_notify(&self) -> Option<std::sync::Arc<dyn Fn() + Send + Sync>> {
-        self.recompute.notify()
+        self.tasks.recompute.notify()
     }
 
     /// Whether the analysis shown belongs to an earlier design (being recomputed).
     pub fn recomputing(&self) -> bool {
-        self.analysis_rev != self.design_rev
+        self.derived.analysis_rev != self.design_rev
     }
 
     /// Applies a recomputed analysis if one arrived for the current design.
     fn poll_recompute(&mut self) {
-        if let Some(analysis) = self.recompute.poll(self.design_rev) {
+        if let Some(analysis) = self.tasks.recompute.poll(self.design_rev) {
             self.analysis = *analysis;
-            self.analysis_rev = self.design_rev;
-            if std::mem::take(&mut self.adopt_optimum)
+            self.derived.analysis_rev = self.design_rev;
+            if std::mem::take(&mut self.controls.adopt_optimum)
                 && let Some(o) = &self.analysis.optimum
             {
                 self.sigma = o.evaluation.sigma;
@@ -595,17 +632,19 @@ impl AppState {
         }
         self.poll_compare();
         let key = self.mc_key();
-        let arrived = self.mc.poll(&key);
+        let arrived = self.tasks.mc.poll(&key);
         // The yield map follows its result, and clears when the settings it was for change.
-        if self.field == FieldKind::Yield && (arrived || self.ring_key.as_ref() != Some(&key)) {
-            self.ring_key = Some(key);
+        if self.field == FieldKind::Yield
+            && (arrived || self.derived.ring_key.as_ref() != Some(&key))
+        {
+            self.derived.ring_key = Some(key);
             self.refresh_ring();
         }
-        self.report.poll();
+        self.tasks.report.poll();
         self.poll_calibration();
         // A search's result opens as design B in Compare.
-        if let Some(o) = self.opt.poll(self.design_rev) {
-            let st = &self.opt_settings;
+        if let Some(o) = self.tasks.opt.poll(self.design_rev) {
+            let st = &self.controls.opt_settings;
             let record = crate::review::Optimisation {
                 vary: st
                     .vary
@@ -627,28 +666,29 @@ impl AppState {
 
     /// Validates the editor's draft and, when valid and reachable, applies it.
     pub fn apply_draft(&mut self) -> bool {
-        match self.editor.draft.validate() {
+        match self.controls.editor.draft.validate() {
             Err(e) => {
-                self.editor.error = Some((e.field().unwrap_or("").to_string(), e.to_string()));
+                self.controls.editor.error =
+                    Some((e.field().unwrap_or("").to_string(), e.to_string()));
                 false
             }
             Ok(()) => {
                 let grid = crate::analysis::workspace::TaskGrid::new(
-                    &self.editor.draft,
+                    &self.controls.editor.draft,
                     GridSize { nr: 11, nz: 7 },
                 );
                 let reachable = grid
-                    .nodes(&self.editor.draft)
+                    .nodes(&self.controls.editor.draft)
                     .iter()
                     .any(|n| n.result.is_ok());
                 if !reachable {
-                    self.editor.error = Some((
+                    self.controls.editor.error = Some((
                         "task.rho_min".into(),
                         "no node of the task section is reachable".into(),
                     ));
                     return false;
                 }
-                self.set_design(self.editor.draft.clone());
+                self.set_design(self.controls.editor.draft.clone());
                 true
             }
         }
@@ -660,7 +700,7 @@ impl AppState {
         if self.recomputing() {
             return;
         }
-        self.worker.start(
+        self.tasks.worker.start(
             self.analysis.problem.clone(),
             seed,
             self.design_rev,
@@ -670,7 +710,7 @@ impl AppState {
 
     /// Applies the GA's result to the tolerances, if it belongs to the current design.
     pub fn apply_ga_result(&mut self) -> bool {
-        match self.worker.result_for(self.design_rev) {
+        match self.tasks.worker.result_for(self.design_rev) {
             Some(sigma) => {
                 self.set_sigma(sigma);
                 true
@@ -683,7 +723,7 @@ impl AppState {
     pub fn tick(&mut self, dt: f64) {
         self.poll_recompute();
         self.follow_configuration();
-        self.worker.poll(self.design_rev);
+        self.tasks.worker.poll(self.design_rev);
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;
             self.config.set_path(&self.design, t);
@@ -701,25 +741,25 @@ impl AppState {
     /// Loads the design file at the editor's path into the editor and applies it when
     /// valid; the outcome goes to the editor's message.
     pub fn load_design_file(&mut self) {
-        let path = self.editor.path.clone();
+        let path = self.controls.editor.path.clone();
         match Design::from_file(std::path::Path::new(&path)) {
             Ok(d) => {
-                self.editor.draft = d;
+                self.controls.editor.draft = d;
                 if self.apply_draft() {
-                    self.editor.message = Some(format!("loaded {path}"));
+                    self.controls.editor.message = Some(format!("loaded {path}"));
                 }
             }
-            Err(e) => self.editor.message = Some(e.to_string()),
+            Err(e) => self.controls.editor.message = Some(e.to_string()),
         }
     }
 
     /// Saves the editor's draft (not the design in use) at the editor's path, atomically.
     pub fn save_draft_file(&mut self) {
-        let path = &self.editor.path;
-        self.editor.message = Some(
+        let path = &self.controls.editor.path;
+        self.controls.editor.message = Some(
             match crate::files::write_atomic(
                 std::path::Path::new(path),
-                self.editor.draft.to_toml_string().as_bytes(),
+                self.controls.editor.draft.to_toml_string().as_bytes(),
             ) {
                 Ok(()) => format!("saved {path}"),
                 Err(e) => format!("could not save '{path}': {e}"),
@@ -729,8 +769,8 @@ impl AppState {
 
     /// Saves the current design at the editor's path, atomically.
     pub fn save_design_file(&mut self) {
-        let path = &self.editor.path;
-        self.editor.message = Some(
+        let path = &self.controls.editor.path;
+        self.controls.editor.message = Some(
             match crate::files::write_atomic(
                 std::path::Path::new(path),
                 self.design.to_toml_string().as_bytes(),
@@ -743,7 +783,7 @@ impl AppState {
 
     /// Writes `text` to `path` atomically and says how it went in the export message.
     pub fn export_text(&mut self, path: String, text: &str) {
-        self.export_message = Some(
+        self.controls.export_message = Some(
             match crate::files::write_atomic(std::path::Path::new(&path), text.as_bytes()) {
                 Ok(()) => format!("saved {path}"),
                 Err(e) => format!("could not save {path}: {e}"),
@@ -753,13 +793,13 @@ impl AppState {
 
     /// Exports the global indices as `<stem>-indices.csv`.
     pub fn export_indices_csv(&mut self) {
-        let path = format!("{}-indices.csv", self.export_path);
+        let path = format!("{}-indices.csv", self.controls.export_path);
         self.export_text(path, &self.indices_csv());
     }
 
     /// Exports the tolerances as `<stem>-tolerances.csv`.
     pub fn export_tolerances_csv(&mut self) {
-        let path = format!("{}-tolerances.csv", self.export_path);
+        let path = format!("{}-tolerances.csv", self.controls.export_path);
         self.export_text(path, &self.tolerances_csv());
     }
 
