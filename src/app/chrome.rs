@@ -60,6 +60,14 @@ impl DialogPurpose {
     }
 }
 
+/// The file dialog: the one open, with what it is for, and its filter switch.
+#[derive(Default)]
+pub struct Dialog {
+    pub open: Option<(DialogPurpose, egui_file::FileDialog)>,
+    /// The dialog lists every file, not only those of its purpose's extension.
+    pub show_all_files: bool,
+}
+
 /// What waits for the answer to "save the unsaved changes?".
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pending {
@@ -71,9 +79,8 @@ pub enum Pending {
 /// The editor's own state beside the app state.
 pub struct Chrome {
     pub history: History,
-    pub dialog: Option<(DialogPurpose, egui_file::FileDialog)>,
-    /// The file dialog lists every file, not only those of its purpose's extension.
-    pub show_all_files: bool,
+    /// The file dialog.
+    pub dialog: Dialog,
     pub recent: Vec<String>,
     /// An action held back by the unsaved-changes prompt.
     pub pending: Option<Pending>,
@@ -102,8 +109,7 @@ impl Chrome {
     pub fn new(state: &AppState, has_file: bool) -> Self {
         Self {
             history: History::new(state.document()),
-            dialog: None,
-            show_all_files: false,
+            dialog: Dialog::default(),
             recent: Vec::new(),
             pending: None,
             allow_close: false,
@@ -394,7 +400,7 @@ impl FullCircleApp {
     }
 
     /// Opens a file dialog for `purpose` in `folder`, listing the purpose's files (or every
-    /// file, with [`Chrome::show_all_files`]).
+    /// file, with [`Dialog::show_all_files`]).
     fn open_dialog_in(&mut self, purpose: DialogPurpose, folder: PathBuf) {
         let mut d = match purpose {
             DialogPurpose::Open
@@ -427,18 +433,18 @@ impl FullCircleApp {
             DialogPurpose::SaveCalibration => "Save the calibrated machine as",
             _ => "Export to",
         });
-        if !self.chrome.show_all_files {
+        if !self.chrome.dialog.show_all_files {
             let ext = purpose.extension();
             d = d.show_files_filter(Box::new(move |p: &Path| {
                 p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
             }));
         }
         d.open();
-        self.chrome.dialog = Some((purpose, d));
+        self.chrome.dialog.open = Some((purpose, d));
     }
 
     fn dialogs(&mut self, ctx: &egui::Context) {
-        let Some((purpose, dialog)) = &mut self.chrome.dialog else {
+        let Some((purpose, dialog)) = &mut self.chrome.dialog.open else {
             return;
         };
         let purpose = *purpose;
@@ -446,7 +452,7 @@ impl FullCircleApp {
         // The filter switch, in a strip of its own under the dialog: toggling it lists the
         // folder again with the other filter.
         let folder = dialog.directory().to_path_buf();
-        let mut all = self.chrome.show_all_files;
+        let mut all = self.chrome.dialog.show_all_files;
         let toggled = egui::Area::new(egui::Id::unique("file dialog filter"))
             .anchor(egui::Align2::CENTER_BOTTOM, egui::vec2(0.0, -12.0))
             .order(egui::Order::Foreground)
@@ -463,20 +469,20 @@ impl FullCircleApp {
             })
             .inner;
         if toggled {
-            self.chrome.show_all_files = all;
+            self.chrome.dialog.show_all_files = all;
             self.open_dialog_in(purpose, folder);
             return;
         }
         match dialog.state() {
             egui_file::State::Selected => {
                 let path = dialog.path().map(Path::to_path_buf);
-                self.chrome.dialog = None;
+                self.chrome.dialog.open = None;
                 if let Some(p) = path {
                     self.dialog_chose(purpose, p);
                 }
             }
             egui_file::State::Cancelled | egui_file::State::Closed => {
-                self.chrome.dialog = None;
+                self.chrome.dialog.open = None;
                 // Cancelling the Save As of the prompt cancels what waited for it.
                 self.chrome.after_save = None;
             }

@@ -444,12 +444,12 @@ fn the_file_dialog_shows_its_icons_and_lists_the_files_it_is_opening() {
     h.get_by_label("show every file (not only .toml)").click();
     h.run();
     assert!(listed(&h, "machine-7.csv") && listed(&h, "notes.txt"));
-    assert!(h.state().chrome.show_all_files);
+    assert!(h.state().chrome.dialog.show_all_files);
     h.get_by_label("show every file (not only .toml)").click();
     h.run();
     assert!(!listed(&h, "notes.txt"));
     // The measurements dialog lists .csv files.
-    h.state_mut().chrome.dialog = None;
+    h.state_mut().chrome.dialog.open = None;
     h.state_mut()
         .open_dialog(fullcircle::app::chrome::DialogPurpose::Measurements);
     h.run();
