@@ -3,6 +3,7 @@
 
 pub mod calibration;
 pub mod chrome;
+pub mod commands;
 pub mod compare;
 pub mod derived;
 pub mod document;
@@ -108,16 +109,21 @@ impl FullCircleApp {
             }
         });
         ui.separator();
-        let cx = panels::PanelContext {
+        let mut cx = panels::PanelContext {
             has_viewport: self.viewport.is_some(),
+            commands: Vec::new(),
         };
         let tab = self.tab;
         let state = &mut self.state;
         egui::ScrollArea::vertical().show(ui, |ui| {
             if let Some(p) = self.panels.iter_mut().find(|p| p.tab() == tab) {
-                p.ui(ui, state, &cx);
+                p.ui(ui, state, &mut cx);
             }
         });
+        // What the panel asked for, applied once it is drawn.
+        for c in cx.commands {
+            self.state.apply(c);
+        }
     }
 }
 

@@ -116,3 +116,41 @@ fn the_app_files_import_each_other_without_a_cycle() {
     let edges: usize = g.values().map(BTreeSet::len).sum();
     assert!(edges > 30, "{edges} edges");
 }
+
+#[test]
+fn no_panel_touches_a_file() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/app/panels");
+    let mut files = Vec::new();
+    rust_files(&dir, &mut files);
+    assert!(files.len() >= 9);
+    // File access, and the state's methods that read or write files (a panel pushes a
+    // command instead).
+    let banned = [
+        "std::fs",
+        "write_atomic",
+        "from_file(",
+        "read_to_string(",
+        "save_tolerances(",
+        "load_tolerances(",
+        "save_design_file(",
+        "load_design_file(",
+        "save_draft_file(",
+        "export_indices_csv(",
+        "export_tolerances_csv(",
+        "export_text(",
+        "save_calibration(",
+        "load_calibration(",
+        "load_measurements(",
+    ];
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (no, line) in text.lines().enumerate() {
+            if line.trim_start().starts_with("//") {
+                continue;
+            }
+            for b in banned {
+                assert!(!line.contains(b), "{}:{}: {line}", f.display(), no + 1);
+            }
+        }
+    }
+}

@@ -148,7 +148,7 @@ impl super::Panel for AllocationPanel {
         crate::app::Tab::Allocation
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         allocation(ui, s);
     }
 }

@@ -349,7 +349,7 @@ impl super::Panel for CalibrationPanel {
         crate::app::Tab::Calibration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         calibration(ui, s);
     }
 }

@@ -209,7 +209,7 @@ impl super::Panel for ComparePanel {
         crate::app::Tab::Compare
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         compare(ui, s);
     }
 }

@@ -306,7 +306,7 @@ impl super::Panel for ConfigurationPanel {
         crate::app::Tab::Configuration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         configuration(ui, s);
     }
 }

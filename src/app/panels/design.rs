@@ -1,6 +1,7 @@
 //! The Design panel: every dimension from the design's field table, validated as it is
 //! edited, with the message next to the field it names; load, save, reset.
 
+use super::super::commands::Command;
 use super::super::optimise::OptStatus;
 use super::super::state::AppState;
 use super::RED;
@@ -19,7 +20,7 @@ fn unit_suffix(unit: &str) -> &'static str {
 }
 
 /// The design's dimensions with validation next to the field; load, save, reset.
-pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn design(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     let mut draft = s.controls.editor.draft.clone();
     let err_field = s
         .controls
@@ -94,10 +95,10 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
-            s.load_design_file();
+            cx.commands.push(Command::LoadDesignFile);
         }
         if ui.button("save").clicked() {
-            s.save_design_file();
+            cx.commands.push(Command::SaveDesignFile);
         }
         if ui.button("reset to default").clicked() {
             s.controls.editor.draft = crate::design::Design::default();
@@ -110,12 +111,12 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState) {
     ui.separator();
     egui::CollapsingHeader::new("Optimise dimensions…")
         .default_open(true)
-        .show(ui, |ui| optimise(ui, s));
+        .show(ui, |ui| optimise(ui, s, cx));
 }
 
 /// The design search: settings, run and cancel on the worker, the live convergence, the
 /// result (opened as design B in Compare), apply or save it.
-fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
+fn optimise(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     ui.label(
         "Searches the nine dimensions within ±range for the smallest certified optimal \
          tolerance cost, keeping every node reachable, β within its limits and no \
@@ -221,9 +222,8 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState) {
                 s.apply_compare();
             }
             if ui.button("save it as the design file").clicked() {
-                s.controls.editor.draft = o.best.clone();
-                s.save_draft_file();
-                s.controls.editor.draft = s.design.clone();
+                cx.commands
+                    .push(Command::SaveDesignAs(Box::new(o.best.clone())));
             }
         });
     }
@@ -237,7 +237,7 @@ impl super::Panel for DesignPanel {
         crate::app::Tab::Design
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
-        design(ui, s);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+        design(ui, s, cx);
     }
 }

@@ -1,11 +1,12 @@
 //! The Export panel: the viewport as PNG, the indices and the tolerances as CSV (written
 //! by the state, atomically).
 
+use super::super::commands::Command;
 use super::super::document::ReviewRequest;
 use super::super::state::AppState;
 
-/// The export buttons; `has_viewport` says whether there is a 3D view to save.
-pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
+/// The export buttons; the context says whether there is a 3D view to save.
+pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
@@ -36,7 +37,7 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
             .labelled_by(label.id);
     });
     if ui.button("save viewport PNG").clicked() {
-        s.controls.export_message = Some(if has_viewport {
+        s.controls.export_message = Some(if cx.has_viewport {
             // Saved at the end of the frame, after the viewport rendered.
             let path = format!("{}.png", s.controls.export_path);
             s.controls.pending_png = Some(path.clone());
@@ -46,10 +47,10 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, has_viewport: bool) {
         });
     }
     if ui.button("save indices CSV").clicked() {
-        s.export_indices_csv();
+        cx.commands.push(Command::ExportIndicesCsv);
     }
     if ui.button("save tolerances CSV").clicked() {
-        s.export_tolerances_csv();
+        cx.commands.push(Command::ExportTolerancesCsv);
     }
     if let Some(m) = &s.controls.export_message {
         ui.small(m);
@@ -100,7 +101,7 @@ impl super::Panel for ExportPanel {
         crate::app::Tab::Export
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &super::PanelContext) {
-        export(ui, s, cx.has_viewport);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+        export(ui, s, cx);
     }
 }

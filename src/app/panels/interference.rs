@@ -75,7 +75,7 @@ impl super::Panel for InterferencePanel {
         crate::app::Tab::Interference
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         interference(ui, s);
     }
 }

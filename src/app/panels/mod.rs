@@ -32,10 +32,12 @@ use crate::error_model::sources::{self, N_SOURCES};
 use crate::scene::FieldKind;
 use egui::Color32;
 
-/// What a panel may know of the window around it.
+/// What a panel may know of the window around it, and where it puts its commands.
 pub struct PanelContext {
     /// A 3D viewport is drawn (not in UI tests).
     pub has_viewport: bool,
+    /// What the panel asks the app to do after it is drawn (file reads and writes).
+    pub commands: Vec<super::commands::Command>,
 }
 
 /// One side panel.
@@ -43,7 +45,7 @@ pub trait Panel {
     /// The tab it is shown under.
     fn tab(&self) -> Tab;
     /// Draws the panel for the app state.
-    fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState, cx: &PanelContext);
+    fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState, cx: &mut PanelContext);
 }
 
 /// Every panel, in tab order: the one place a panel is registered.

@@ -189,7 +189,7 @@ impl super::Panel for SensitivityPanel {
         crate::app::Tab::Sensitivity
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
         sensitivity(ui, s);
     }
 }

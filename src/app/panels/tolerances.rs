@@ -1,6 +1,7 @@
 //! The Tolerances panel: nine log-scale σ sliders, the map's field, max σ against the
 //! bounds.
 
+use super::super::commands::Command;
 use super::super::state::AppState;
 use super::{GREEN, RED, field_choices};
 use crate::analysis::sensitivity::{N_KINDS, PoseField};
@@ -9,7 +10,7 @@ use crate::scene::FieldKind;
 use egui::{Color32, RichText};
 
 /// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.
-pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     super::recomputing_note(ui, s);
     ui.spacing_mut().slider_width = 170.0;
     let upper = s.design.allocation.sigma_upper;
@@ -134,10 +135,10 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState) {
     });
     ui.horizontal(|ui| {
         if ui.button("save tolerance set").clicked() {
-            s.save_tolerances();
+            cx.commands.push(Command::SaveTolerances);
         }
         if ui.button("load tolerance set").clicked() {
-            s.load_tolerances();
+            cx.commands.push(Command::LoadTolerances);
         }
     });
     if let Some(m) = &s.review.message {
@@ -163,7 +164,7 @@ impl super::Panel for TolerancesPanel {
         crate::app::Tab::Tolerances
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &super::PanelContext) {
-        tolerances(ui, s);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+        tolerances(ui, s, cx);
     }
 }
