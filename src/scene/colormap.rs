@@ -77,35 +77,3 @@ pub fn diverging(t: f32) -> [f32; 3] {
 pub const ONLY_A: [f32; 3] = [0.10, 0.10, 0.12];
 /// sRGB colour of a node that only design B reaches: gold.
 pub const ONLY_B: [f32; 3] = [0.96, 0.78, 0.10];
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn table_is_complete_and_ordered_in_lightness() {
-        let t = viridis_table();
-        assert_eq!(t.len(), 256);
-        let lum = |c: [f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-        assert!(t.windows(2).all(|w| lum(w[1]) >= lum(w[0]) - 1e-3));
-        assert_eq!(viridis(0.0), t[0]);
-        assert_eq!(viridis(1.0), t[255]);
-        assert_eq!(viridis(f32::NAN), t[0]);
-    }
-
-    #[test]
-    fn the_diverging_map_is_light_in_the_middle_and_dark_at_both_ends() {
-        let lum = |c: [f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-        let mid = diverging(0.5);
-        assert!(mid.iter().all(|c| *c > 0.96));
-        // Lightness falls monotonically away from the middle on both sides.
-        for i in 0..50 {
-            let (t0, t1) = (0.5 - i as f32 / 100.0, 0.5 - (i + 1) as f32 / 100.0);
-            assert!(lum(diverging(t1)) <= lum(diverging(t0)) + 1e-6);
-            assert!(lum(diverging(1.0 - t1)) <= lum(diverging(1.0 - t0)) + 1e-6);
-        }
-        // Blue below, red above.
-        let (lo, hi) = (diverging(0.1), diverging(0.9));
-        assert!(lo[2] > lo[0] && hi[0] > hi[2]);
-    }
-}

@@ -154,3 +154,18 @@ fn no_panel_touches_a_file() {
         }
     }
 }
+
+#[test]
+fn the_root_sources_hold_no_unit_tests() {
+    // The library and the binary build no test binary (Cargo.toml: test = false), so a
+    // #[cfg(test)] module there would never run: the root's tests live in tests/all.
+    let mut files = Vec::new();
+    rust_files(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src"),
+        &mut files,
+    );
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        assert!(!text.contains("#[cfg(test)]"), "{}", f.display());
+    }
+}

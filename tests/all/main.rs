@@ -20,3 +20,4 @@ mod layering;
 mod report;
 mod review;
 mod tolerance_app;
+mod units;

@@ -97,26 +97,11 @@ pub fn field_choices() -> Vec<(FieldKind, String)> {
 }
 
 /// A percentage with as many digits as its size needs (0.001 % … 1000 %).
-fn percent(p: f64) -> String {
+pub fn percent(p: f64) -> String {
     if p >= 10.0 {
         format!("{p:.0} %")
     } else {
         let digits = (1.0 - p.log10().floor()).clamp(0.0, 6.0) as usize;
         format!("{p:.digits$} %")
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::percent;
-
-    #[test]
-    fn percentages_keep_two_significant_digits_below_ten() {
-        assert_eq!(percent(1234.0), "1234 %");
-        assert_eq!(percent(10.0), "10 %");
-        assert_eq!(percent(9.6), "9.6 %");
-        assert_eq!(percent(1.0), "1.0 %");
-        assert_eq!(percent(0.1), "0.10 %");
-        assert_eq!(percent(0.012), "0.012 %");
     }
 }
