@@ -4,6 +4,8 @@
 //! unsaved mark, the unsaved-changes prompt, undo and redo, keyboard shortcuts, and
 //! persistence through eframe's storage.
 
+pub use super::Pending;
+pub use super::dialog::{Dialog, DialogPurpose};
 use super::history::History;
 use super::opening::opens_review;
 pub use super::opening::{compare_drop_label, drop_label};
@@ -17,64 +19,6 @@ use std::path::{Path, PathBuf};
 
 /// Files kept in File ▸ Open Recent.
 const RECENT: usize = 8;
-
-/// What a file dialog is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DialogPurpose {
-    Open,
-    SaveAs,
-    ExportPng,
-    ExportIndices,
-    ExportTolerancesCsv,
-    ExportToleranceSet,
-    /// Design B of a comparison.
-    Compare,
-    /// The review report (HTML).
-    ExportReport,
-    /// The measurements CSV of a calibration.
-    Measurements,
-    /// Where the calibrated machine (TOML) goes.
-    SaveCalibration,
-    /// A calibrated machine (TOML) to command through.
-    LoadCalibration,
-}
-
-impl DialogPurpose {
-    /// The file extension the dialog lists (its other files are shown by the dialog's
-    /// "show every file" switch): `.toml` for reviews, designs, tolerance sets and
-    /// calibrated machines, `.csv` for measurements and tables, and so on.
-    pub fn extension(&self) -> &'static str {
-        match self {
-            DialogPurpose::Open
-            | DialogPurpose::SaveAs
-            | DialogPurpose::Compare
-            | DialogPurpose::ExportToleranceSet
-            | DialogPurpose::SaveCalibration
-            | DialogPurpose::LoadCalibration => "toml",
-            DialogPurpose::ExportPng => "png",
-            DialogPurpose::ExportIndices
-            | DialogPurpose::ExportTolerancesCsv
-            | DialogPurpose::Measurements => "csv",
-            DialogPurpose::ExportReport => "html",
-        }
-    }
-}
-
-/// The file dialog: the one open, with what it is for, and its filter switch.
-#[derive(Default)]
-pub struct Dialog {
-    pub open: Option<(DialogPurpose, egui_file::FileDialog)>,
-    /// The dialog lists every file, not only those of its purpose's extension.
-    pub show_all_files: bool,
-}
-
-/// What waits for the answer to "save the unsaved changes?".
-#[derive(Debug, Clone, PartialEq)]
-pub enum Pending {
-    New,
-    Open(PathBuf),
-    Close,
-}
 
 /// The editor's own state beside the app state.
 pub struct Chrome {
@@ -389,156 +333,6 @@ impl FullCircleApp {
         });
     }
 
-    /// Opens a file dialog for `purpose`, in the review's folder.
-    pub fn open_dialog(&mut self, purpose: DialogPurpose) {
-        let folder = Path::new(&self.state.review.path)
-            .parent()
-            .filter(|p| p.is_dir())
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| PathBuf::from("."));
-        self.open_dialog_in(purpose, folder);
-    }
-
-    /// Opens a file dialog for `purpose` in `folder`, listing the purpose's files (or every
-    /// file, with [`Dialog::show_all_files`]).
-    fn open_dialog_in(&mut self, purpose: DialogPurpose, folder: PathBuf) {
-        let mut d = match purpose {
-            DialogPurpose::Open
-            | DialogPurpose::Compare
-            | DialogPurpose::Measurements
-            | DialogPurpose::LoadCalibration => {
-                egui_file::FileDialog::open_file().initial_path(folder)
-            }
-            _ => {
-                let name = match purpose {
-                    DialogPurpose::SaveAs => "review.toml",
-                    DialogPurpose::ExportPng => "fullcircle.png",
-                    DialogPurpose::ExportIndices => "fullcircle-indices.csv",
-                    DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
-                    DialogPurpose::ExportReport => "review.html",
-                    DialogPurpose::SaveCalibration => "calibration.toml",
-                    _ => "tolerances.toml",
-                };
-                egui_file::FileDialog::save_file()
-                    .initial_path(folder)
-                    .default_filename(name)
-            }
-        }
-        .title(match purpose {
-            DialogPurpose::Open => "Open a review, design or tolerance set",
-            DialogPurpose::SaveAs => "Save the review as",
-            DialogPurpose::Compare => "Compare with design B (a design or a review)",
-            DialogPurpose::Measurements => "Measurements of the built machine (CSV)",
-            DialogPurpose::LoadCalibration => "A calibrated machine (calibrate --out TOML)",
-            DialogPurpose::SaveCalibration => "Save the calibrated machine as",
-            _ => "Export to",
-        });
-        if !self.chrome.dialog.show_all_files {
-            let ext = purpose.extension();
-            d = d.show_files_filter(Box::new(move |p: &Path| {
-                p.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
-            }));
-        }
-        d.open();
-        self.chrome.dialog.open = Some((purpose, d));
-    }
-
-    fn dialogs(&mut self, ctx: &egui::Context) {
-        let Some((purpose, dialog)) = &mut self.chrome.dialog.open else {
-            return;
-        };
-        let purpose = *purpose;
-        dialog.show(ctx);
-        // The filter switch, in a strip of its own under the dialog: toggling it lists the
-        // folder again with the other filter.
-        let folder = dialog.directory().to_path_buf();
-        let mut all = self.chrome.dialog.show_all_files;
-        let toggled = egui::Area::new(egui::Id::unique("file dialog filter"))
-            .anchor(egui::Align2::CENTER_BOTTOM, egui::vec2(0.0, -12.0))
-            .order(egui::Order::Foreground)
-            .show(ctx, |ui| {
-                egui::Frame::popup(ui.style())
-                    .show(ui, |ui| {
-                        ui.checkbox(
-                            &mut all,
-                            format!("show every file (not only .{})", purpose.extension()),
-                        )
-                        .changed()
-                    })
-                    .inner
-            })
-            .inner;
-        if toggled {
-            self.chrome.dialog.show_all_files = all;
-            self.open_dialog_in(purpose, folder);
-            return;
-        }
-        match dialog.state() {
-            egui_file::State::Selected => {
-                let path = dialog.path().map(Path::to_path_buf);
-                self.chrome.dialog.open = None;
-                if let Some(p) = path {
-                    self.dialog_chose(purpose, p);
-                }
-            }
-            egui_file::State::Cancelled | egui_file::State::Closed => {
-                self.chrome.dialog.open = None;
-                // Cancelling the Save As of the prompt cancels what waited for it.
-                self.chrome.after_save = None;
-            }
-            egui_file::State::Open => {}
-        }
-    }
-
-    fn dialog_chose(&mut self, purpose: DialogPurpose, path: PathBuf) {
-        let shown = path.display().to_string();
-        match purpose {
-            DialogPurpose::Open => self.request(Pending::Open(path)),
-            DialogPurpose::Compare => self.compare_with(&path),
-            DialogPurpose::SaveAs => {
-                self.state.review.path = shown;
-                self.chrome.has_file = true;
-                self.save();
-                if !self.unsaved()
-                    && let Some(action) = self.chrome.after_save.take()
-                {
-                    self.perform(action);
-                }
-            }
-            DialogPurpose::ExportPng => {
-                self.state.controls.pending_png = Some(shown);
-            }
-            DialogPurpose::ExportIndices => {
-                let text = self.state.indices_csv();
-                self.state.export_text(shown, &text);
-            }
-            DialogPurpose::ExportTolerancesCsv => {
-                let text = self.state.tolerances_csv();
-                self.state.export_text(shown, &text);
-            }
-            DialogPurpose::ExportToleranceSet => {
-                let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma);
-                self.state.export_text(shown, &text);
-            }
-            DialogPurpose::ExportReport => {
-                self.state.start_report(&path);
-                self.tab = Tab::Export;
-            }
-            DialogPurpose::Measurements => {
-                self.state.load_measurements(&path);
-                self.tab = Tab::Calibration;
-            }
-            DialogPurpose::SaveCalibration => {
-                self.state.calib.save_path = shown;
-                self.state.save_calibration(&path);
-            }
-            DialogPurpose::LoadCalibration => {
-                self.state.load_calibration(&path);
-                self.tab = Tab::Calibration;
-            }
-        }
-    }
-
     /// Saves the review at its file (asks for one first when there is none).
     pub fn save(&mut self) {
         if !self.chrome.has_file {
@@ -578,7 +372,7 @@ impl FullCircleApp {
         }
     }
 
-    fn perform(&mut self, action: Pending) {
+    pub(super) fn perform(&mut self, action: Pending) {
         match action {
             Pending::New => {
                 // Nothing is computed here: the analysis is kept, or recomputed on its job.

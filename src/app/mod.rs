@@ -6,6 +6,7 @@ pub mod chrome;
 pub mod commands;
 pub mod compare;
 pub mod derived;
+pub mod dialog;
 pub mod document;
 pub mod history;
 pub mod jobs;
@@ -54,6 +55,14 @@ impl Tab {
             Tab::Export => "Export",
         }
     }
+}
+
+/// What waits for the answer to "save the unsaved changes?".
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    New,
+    Open(std::path::PathBuf),
+    Close,
 }
 
 /// The eframe app.
