@@ -684,8 +684,8 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
     }
     // Interference with the parts' solids (docs/model.md §13), over the same grid.
     let radii = fullcircle::clearance::Radii::of(&design);
-    let hits = fullcircle::clearance::sweep(&design, size, 0.0);
-    let closest = fullcircle::clearance::closest(&design, size);
+    let fullcircle::clearance::Survey { hits, closest } =
+        fullcircle::clearance::survey(&design, size, 0.0);
     if !hits.is_empty() {
         warnings.push(format!(
             "{} reachable nodes have interfering parts (first at ρ = {} mm, z = {} mm: {})",

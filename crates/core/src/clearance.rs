@@ -182,13 +182,6 @@ impl Parts {
         d.retain(|c| c.distance_mm <= clearance_mm);
         d
     }
-
-    /// The closest paired couple.
-    pub fn closest(&self) -> Option<Collision> {
-        self.distances()
-            .into_iter()
-            .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
-    }
 }
 
 /// Two paired solids and their surface distance (mm, 0 when they overlap).
@@ -214,25 +207,65 @@ pub struct SweepHit {
     pub pairs: Vec<(String, String)>,
 }
 
+/// Interference over a grid of the task section, every reachable node checked once: the
+/// colliding nodes at a clearance and the closest approach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Survey {
+    /// Nodes where some couple is within the clearance, by ρ then z.
+    pub hits: Vec<SweepHit>,
+    /// The closest couple over the reachable nodes (`None`: none is reachable).
+    pub closest: Option<Closest>,
+}
+
 /// Checks every reachable node of a grid over the task section (the local frame is the
-/// same at every θ0, so one azimuth stands for the ring).
-pub fn sweep(design: &Design, size: GridSize, clearance_mm: f64) -> Vec<SweepHit> {
+/// same at every θ0, so one azimuth stands for the ring) at `clearance_mm`.
+pub fn survey(design: &Design, size: GridSize, clearance_mm: f64) -> Survey {
     let grid = TaskGrid::new(design, size);
-    let mut hits: Vec<SweepHit> = (0..size.nodes())
+    let nodes: Vec<(f64, f64, Vec<Collision>)> = (0..size.nodes())
         .into_par_iter()
         .filter_map(|k| {
             let (rho, z) = grid.point(k);
             let config = TaskGrid::configuration(design, rho, z).ok()?;
-            let c = Parts::new(design, &config).collisions(clearance_mm);
-            (!c.is_empty()).then(|| SweepHit {
-                rho,
-                z,
-                pairs: c.iter().map(Collision::names).collect(),
+            Some((rho, z, Parts::new(design, &config).distances()))
+        })
+        .collect();
+    let mut hits: Vec<SweepHit> = (nodes.iter())
+        .filter_map(|(rho, z, d)| {
+            let pairs: Vec<(String, String)> = (d.iter())
+                .filter(|c| c.distance_mm <= clearance_mm)
+                .map(Collision::names)
+                .collect();
+            (!pairs.is_empty()).then_some(SweepHit {
+                rho: *rho,
+                z: *z,
+                pairs,
             })
         })
         .collect();
     hits.sort_by(|a, b| a.rho.total_cmp(&b.rho).then(a.z.total_cmp(&b.z)));
-    hits
+    let closest = (nodes.iter())
+        .filter_map(|(rho, z, d)| {
+            d.iter()
+                .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
+                .map(|c| Closest {
+                    rho: *rho,
+                    z: *z,
+                    names: c.names(),
+                    distance_mm: c.distance_mm,
+                })
+        })
+        .min_by(|a, b| {
+            a.distance_mm
+                .total_cmp(&b.distance_mm)
+                .then(a.rho.total_cmp(&b.rho))
+                .then(a.z.total_cmp(&b.z))
+        });
+    Survey { hits, closest }
+}
+
+/// The colliding nodes of [`survey`].
+pub fn sweep(design: &Design, size: GridSize, clearance_mm: f64) -> Vec<SweepHit> {
+    survey(design, size, clearance_mm).hits
 }
 
 /// The closest couple over a sweep of the task section: where, which parts, how far.
@@ -244,26 +277,8 @@ pub struct Closest {
     pub distance_mm: f64,
 }
 
-/// The smallest distance between any paired couple over every reachable node of a grid;
-/// `None` when no node is reachable.
+/// The smallest distance between any paired couple over every reachable node of a grid
+/// (ties to the lower ρ, then z); `None` when no node is reachable.
 pub fn closest(design: &Design, size: GridSize) -> Option<Closest> {
-    let grid = TaskGrid::new(design, size);
-    (0..size.nodes())
-        .into_par_iter()
-        .filter_map(|k| {
-            let (rho, z) = grid.point(k);
-            let config = TaskGrid::configuration(design, rho, z).ok()?;
-            Parts::new(design, &config).closest().map(|c| Closest {
-                rho,
-                z,
-                names: c.names(),
-                distance_mm: c.distance_mm,
-            })
-        })
-        .min_by(|a, b| {
-            a.distance_mm
-                .total_cmp(&b.distance_mm)
-                .then(a.rho.total_cmp(&b.rho))
-                .then(a.z.total_cmp(&b.z))
-        })
+    survey(design, size, 0.0).closest
 }
