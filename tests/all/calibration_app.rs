@@ -246,32 +246,20 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
     let m = calibration::measure(&d, &poses, &calibration::random_body(2, 10.0), 0.0, 0).unwrap();
     let csv = dir.path().join("machine.csv");
     std::fs::write(&csv, io::write_csv(&m)).unwrap();
+    // The register value saved with the review's measurements.
+    let review_register = |h: &Harness<'_, FullCircleApp>| {
+        (h.state().state.review.calibration.as_ref()).map(|c| c.register)
+    };
     let mut h = window();
     assert!(h.state_mut().state.load_measurements(&csv));
     h.run();
     // Toggle the switch on (an undoable edit of the review), then undo it.
     h.get_by_label("register the measuring frame").click();
     h.run();
-    assert_eq!(
-        h.state()
-            .state
-            .review
-            .calibration
-            .as_ref()
-            .map(|c| c.register),
-        Some(true)
-    );
+    assert_eq!(review_register(&h), Some(true));
     h.state_mut().undo();
     h.run();
-    assert_eq!(
-        h.state()
-            .state
-            .review
-            .calibration
-            .as_ref()
-            .map(|c| c.register),
-        Some(false)
-    );
+    assert_eq!(review_register(&h), Some(false));
     // The switch shows the undone value, and the run uses it.
     use egui_kittest::kittest::NodeT;
     let shown = h.get_by_label("register the measuring frame");

@@ -27,6 +27,21 @@ pub fn step_until(
     }
 }
 
+/// Every file below `dir` (recursively) whose extension is one of `extensions`.
+pub fn source_files(dir: &Path, extensions: &[&str], out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_dir() {
+            source_files(&p, extensions, out);
+        } else if p
+            .extension()
+            .is_some_and(|e| extensions.iter().any(|x| e == *x))
+        {
+            out.push(p);
+        }
+    }
+}
+
 /// A file dropped on the window.
 #[derive(Debug)]
 pub struct Dropped(pub PathBuf);

@@ -4,15 +4,9 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
+/// The Rust and WGSL files below `dir`.
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let p = entry.unwrap().path();
-        if p.is_dir() {
-            rust_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "rs" || e == "wgsl") {
-            out.push(p);
-        }
-    }
+    crate::common::source_files(dir, &["rs", "wgsl"], out);
 }
 
 fn root() -> PathBuf {
