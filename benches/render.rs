@@ -36,7 +36,7 @@ fn render(c: &mut Criterion) {
     g.bench_function("slider_step_840x740", |b| {
         b.iter(|| {
             step += 1;
-            let mut sigma = state.sigma;
+            let mut sigma = state.sigma();
             sigma[0] = 0.05 + 0.01 * (step % 100) as f64;
             state.set_sigma(sigma);
             let scene = state.scene();

@@ -178,7 +178,7 @@ impl FullCircleApp {
         format!(
             "{}{} ({file}) — fullcircle",
             if self.unsaved() { "* " } else { "" },
-            self.state.review.name
+            self.state.doc.name
         )
     }
 
@@ -272,7 +272,7 @@ impl FullCircleApp {
                 if ui.button("Compare with…").clicked() {
                     self.open_dialog(DialogPurpose::Compare);
                 }
-                if self.state.compare.is_some() {
+                if self.state.compare().is_some() {
                     if ui.button("Swap A and B").clicked() {
                         self.state.swap_compare();
                     }
@@ -461,7 +461,7 @@ impl FullCircleApp {
             ui.heading("Save the changes to the review?");
             ui.label(format!(
                 "'{}' has unsaved changes ({}).",
-                self.state.review.name,
+                self.state.doc.name,
                 self.chrome.history.undo_label().unwrap_or("edits")
             ));
             ui.horizontal(|ui| {
@@ -570,7 +570,9 @@ impl FullCircleApp {
         if let Some(m) = storage.get_string(KEY_MOTORS) {
             let v: Vec<f64> = m.split(',').filter_map(|x| x.trim().parse().ok()).collect();
             if let [a, b, c] = v[..] {
-                self.state.config.set_motors(&self.state.design, [a, b, c]);
+                self.state
+                    .config
+                    .set_motors(self.state.doc.design.as_design(), [a, b, c]);
                 self.state.refresh_collisions();
             }
         }

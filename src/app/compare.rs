@@ -1,66 +1,46 @@
 //! Comparing the review's design A with a second design B (docs/cli.md "Comparing two
 //! designs"): B's analyses on a worker of their own (latest wins, stale results dropped),
 //! B drawn as a ghost at A's pose, the ring's ratio map, swap and close. What the user
-//! chose ([`CompareSpec`]) is part of the undoable document and of the saved review.
+//! chose is the review's own `[compare]` ([`Compare`]), part of the undoable document; in
+//! the app B's file is kept absolute and written relative to the review's folder.
 
 use crate::design::Design;
 use crate::review::{Compare, DesignSource};
 use std::path::Path;
 
-/// The comparison the user has: design B, the file it came from, and what is shown.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CompareSpec {
-    pub design: Design,
-    /// B's design file (absolute), written to the review as a path.
-    pub file: Option<String>,
-    /// B drawn as a ghost at A's pose.
-    pub ghost: bool,
-    /// The ring shows σ_B/σ_A (else A's own map).
-    pub ratio: bool,
+/// A comparison with `design` (from the absolute `file`, if any), ghost and ratio shown.
+pub fn with(design: Design, file: Option<String>) -> Compare {
+    Compare::of(match file {
+        Some(path) => DesignSource::File { path, design },
+        None => DesignSource::Inline(design),
+    })
 }
 
-impl CompareSpec {
-    /// A comparison with `design` (from `file`, if any), ghost and ratio shown.
-    pub fn new(design: Design, file: Option<String>) -> Self {
-        Self {
-            design,
-            file,
-            ghost: true,
-            ratio: true,
-        }
-    }
-
-    /// The spec of a review's `[compare]` table (`review_path` is the review's file).
-    pub fn of_review(c: &Compare, review_path: &Path) -> Self {
-        let file = match &c.design {
-            DesignSource::File { path, .. } => {
-                let base = review_path.parent().unwrap_or(Path::new("."));
-                Some(super::document::absolute(&base.join(path)))
+/// A review's `[compare]` table as the app keeps it (`review_path` is the review's file):
+/// B's file made absolute.
+pub fn of_review(c: &Compare, review_path: &Path) -> Compare {
+    let design = match &c.design {
+        DesignSource::File { path, design } => {
+            let base = review_path.parent().unwrap_or(Path::new("."));
+            DesignSource::File {
+                path: super::document::absolute(&base.join(path)),
+                design: design.clone(),
             }
-            _ => None,
-        };
-        Self {
-            design: c.design.design(),
-            file,
-            ghost: c.ghost,
-            ratio: c.ratio,
         }
-    }
+        other => DesignSource::Inline(other.design()),
+    };
+    Compare { design, ..*c }
+}
 
-    /// The `[compare]` table of a review written at `target`: B's file (relative to the
-    /// review's folder when below it), else B inline.
-    pub fn to_review_at(&self, target: &Path) -> Compare {
-        let design = match &self.file {
-            Some(f) => DesignSource::File {
-                path: super::document::relative_to_folder(Path::new(f), target),
-                design: self.design.clone(),
-            },
-            None => DesignSource::Inline(self.design.clone()),
-        };
-        Compare {
-            design,
-            ghost: self.ghost,
-            ratio: self.ratio,
-        }
-    }
+/// The `[compare]` table of a review written at `target`: B's file (relative to the
+/// review's folder when below it), else B inline.
+pub fn to_review_at(c: &Compare, target: &Path) -> Compare {
+    let design = match &c.design {
+        DesignSource::File { path, design } => DesignSource::File {
+            path: super::document::relative_to_folder(Path::new(path), target),
+            design: design.clone(),
+        },
+        other => DesignSource::Inline(other.design()),
+    };
+    Compare { design, ..*c }
 }

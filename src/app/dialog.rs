@@ -183,7 +183,7 @@ impl FullCircleApp {
                 self.state.export_text(shown, &text);
             }
             DialogPurpose::ExportToleranceSet => {
-                let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma);
+                let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma());
                 self.state.export_text(shown, &text);
             }
             DialogPurpose::ExportReport => {

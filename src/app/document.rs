@@ -1,12 +1,23 @@
-//! The review the app edits (docs/cli.md "Review files"): its name and file, the named
-//! configurations, the view, and the tolerance-set file. What the user has on screen — the
-//! design, σ, the configurations, the configuration shown, the map and the view — is exactly
-//! what [`AppState::to_review`] gives and Save writes; opening a review restores all of it.
+//! The review the app edits (docs/cli.md "Review files"). The document is the core's
+//! [`Review`](crate::review::Review) itself, held as [`AppState::doc`] in the app's normal
+//! form:
+//!
+//! - the design is a design file (its path absolute) or inline, never "the default";
+//! - σ and the map are always given (what a review leaves out is resolved on opening);
+//! - B's design file and the measurements file are absolute paths;
+//! - the view is not in it: the viewport owns the view (it moves with every drag, which is
+//!   no edit), and Save writes the view the user has;
+//! - `[optimisation]` is there only while B is the design the search found.
+//!
+//! Save writes the document with paths made relative to the review's folder, the default
+//! design as no design, and the configuration shown as a bookmark when it is none; opening
+//! a review normalises it back. Undo snapshots the document whole ([`super::history`]), so a
+//! field added to the review is undoable and saved by construction.
+//!
+//! [`AppState::doc`]: super::state::AppState::doc
 
-use crate::analysis::sensitivity::N_KINDS;
-use crate::design::Design;
 use crate::render::camera::ViewPreset;
-use crate::review::{NamedConfiguration, View};
+use crate::review::View;
 use std::path::Path;
 
 /// The name Save gives the configuration shown when it is not one of the bookmarks (so a
@@ -59,19 +70,14 @@ pub(crate) fn relative_to_folder(path: &Path, target: &Path) -> String {
     }
 }
 
-/// The review's own state in the app.
+/// The review's file and the controls around the document (the saved content itself is
+/// [`super::state::AppState::doc`]).
 #[derive(Debug, Clone)]
 pub struct ReviewState {
-    pub name: String,
     /// The review file's path (the text box of the Export panel).
     pub path: String,
-    /// The design file the review refers to and the design read from it: written back as
-    /// the path while the design is unchanged, inline once edited.
-    pub design_file: Option<(String, Design)>,
-    pub configurations: Vec<NamedConfiguration>,
-    /// The bookmark shown (cleared when the configuration is moved away from it).
-    pub current: Option<String>,
-    /// The view the user has (the viewport keeps it up to date).
+    /// The view the user has (the viewport keeps it up to date; saved with the review, not
+    /// an undo step).
     pub view: View,
     /// A view for the viewport to take at its next frame (after a review is opened).
     pub view_request: Option<View>,
@@ -86,29 +92,15 @@ pub struct ReviewState {
     /// Open or Save asked for by a panel button; the editor carries it out (with the
     /// unsaved-changes prompt and the saved mark) at the end of the frame.
     pub request: Option<ReviewRequest>,
-    /// The review's Cp, distributions and shifts (kept as opened: the app does not edit
-    /// them yet).
-    pub cp: Option<f64>,
-    pub distribution: [Option<crate::analysis::distributions::Distribution>; N_KINDS],
-    pub shift: [f64; N_KINDS],
     /// The Compare panel's file box (design B) and what its last action did.
     pub compare_path: String,
     pub compare_message: Option<String>,
-    /// The design search behind design B, with the design it found (saved as
-    /// `[optimisation]` while B is that design).
-    pub optimisation: Option<(crate::review::Optimisation, Design)>,
-    /// The built machine's measurements (`[calibration]`), loaded in the Calibration panel.
-    pub calibration: Option<crate::review::ReviewCalibration>,
 }
 
 impl Default for ReviewState {
     fn default() -> Self {
         Self {
-            name: "review".into(),
             path: "review.toml".into(),
-            design_file: None,
-            configurations: Vec::new(),
-            current: None,
             view: View::Preset(ViewPreset::Iso),
             view_request: None,
             tolerance_path: "tolerances.toml".into(),
@@ -116,13 +108,8 @@ impl Default for ReviewState {
             renaming: None,
             message: None,
             request: None,
-            cp: None,
-            distribution: [None; N_KINDS],
-            shift: [0.0; N_KINDS],
             compare_path: "design-b.toml".into(),
             compare_message: None,
-            optimisation: None,
-            calibration: None,
         }
     }
 }

@@ -1,5 +1,5 @@
-//! Undo and redo over what a review is made of: the design, the tolerance set, the map, the
-//! configuration shown, the named configurations and the review's name.
+//! Undo and redo over the document: the review the app edits (everything it saves) and the
+//! configuration shown.
 //!
 //! The app shows its state as a [`Document`] once per frame; when the user is not in the
 //! middle of a gesture (no pointer button held, no text field being typed in) and the
@@ -8,77 +8,61 @@
 //! against the document last saved gives the unsaved-changes mark.
 
 use super::state::AppState;
-use crate::analysis::sensitivity::N_KINDS;
-use crate::design::Design;
 use crate::kinematics::Configuration;
-use crate::review::NamedConfiguration;
-use crate::scene::FieldKind;
+use crate::review::Review;
 
 /// Steps kept (the oldest are forgotten first).
 pub const LIMIT: usize = 200;
 
-/// The undoable content of the app.
+/// The undoable content of the app: the review (the app's document, [`AppState::doc`])
+/// and the configuration shown (restored exactly: no round trip through degrees). The
+/// measurements are shared between copies, not copied per step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Document {
-    pub design: Design,
-    pub sigma: [f64; N_KINDS],
-    pub field: FieldKind,
-    /// The configuration shown (restored exactly: no round trip through degrees).
+    pub review: Review,
     pub shown: Configuration,
-    pub configurations: Vec<NamedConfiguration>,
-    pub current: Option<String>,
-    pub name: String,
-    /// The compared design B and what is shown of it.
-    pub compare: Option<super::compare::CompareSpec>,
-    /// The design file A came from (a swap exchanges it with B's).
-    pub design_file: Option<(String, Design)>,
-    /// The tolerance set's Cp, per-kind distributions and mean shifts.
-    pub cp: Option<f64>,
-    pub distribution: [Option<crate::analysis::distributions::Distribution>; N_KINDS],
-    pub shift: [f64; N_KINDS],
-    /// The design search behind design B (`[optimisation]`) and the design it found.
-    pub optimisation: Option<(crate::review::Optimisation, Design)>,
-    /// The built machine's measurements (`[calibration]`).
-    pub calibration: Option<crate::review::ReviewCalibration>,
 }
 
 impl Document {
     /// What kind of edit turns `self` into `next`, for the Edit menu.
     fn describe(&self, next: &Document) -> &'static str {
-        if self.design != next.design && self.compare != next.compare {
+        let (a, b) = (&self.review, &next.review);
+        if a.design != b.design && a.compare != b.compare {
             "swap of A and B"
-        } else if self.design != next.design {
+        } else if a.design != b.design {
             "design edit"
-        } else if self.compare.is_some() != next.compare.is_some() {
-            if next.compare.is_some() {
+        } else if a.compare.is_some() != b.compare.is_some() {
+            if b.compare.is_some() {
                 "comparison opened"
             } else {
                 "comparison closed"
             }
-        } else if self.compare != next.compare {
+        } else if a.compare != b.compare {
             "comparison change"
-        } else if self.sigma != next.sigma {
+        } else if a.sigma != b.sigma {
             "tolerance change"
-        } else if self.configurations != next.configurations {
+        } else if a.configurations != b.configurations {
             "named configurations"
         } else if self.shown != next.shown {
             "configuration move"
-        } else if self.cp != next.cp {
+        } else if a.cp != b.cp {
             "Cp change"
-        } else if self.distribution != next.distribution {
+        } else if a.distribution != b.distribution {
             "distribution change"
-        } else if self.shift != next.shift {
+        } else if a.shift != b.shift {
             "mean shift change"
-        } else if self.optimisation != next.optimisation {
+        } else if a.optimisation != b.optimisation {
             "design search"
-        } else if self.field != next.field {
+        } else if a.map != b.map {
             "map change"
-        } else if self.calibration != next.calibration {
+        } else if a.calibration != b.calibration {
             "measurements"
-        } else if self.name != next.name {
+        } else if a.name != b.name {
             "review name"
-        } else {
+        } else if a.current != b.current {
             "bookmark shown"
+        } else {
+            "review edit"
         }
     }
 }
@@ -87,51 +71,39 @@ impl AppState {
     /// The document on screen.
     pub fn document(&self) -> Document {
         Document {
-            design: self.design.clone(),
-            sigma: self.sigma,
-            field: self.field,
+            review: self.doc.clone(),
             shown: self.config.config,
-            configurations: self.review.configurations.clone(),
-            current: self.review.current.clone(),
-            name: self.review.name.clone(),
-            compare: self.compare.clone(),
-            design_file: self.review.design_file.clone(),
-            cp: self.review.cp,
-            distribution: self.review.distribution,
-            shift: self.review.shift,
-            optimisation: self.review.optimisation.clone(),
-            calibration: self.review.calibration.clone(),
         }
     }
 
-    /// Puts a document on screen (undo, redo).
+    /// Puts a document on screen (undo, redo): what is derived from a part that changed
+    /// follows it, and then the whole review is the document's (a field the steps below do
+    /// not name is restored all the same).
     pub fn restore(&mut self, doc: &Document) {
-        if doc.design != self.design {
-            self.set_design(doc.design.clone());
+        let r = &doc.review;
+        if r.design.as_design() != self.design() {
+            self.set_design_source(r.design.clone());
         }
-        self.set_sigma(doc.sigma);
-        if doc.field != self.field {
-            self.set_field(doc.field);
+        if let Some(sigma) = r.sigma {
+            self.set_sigma(sigma);
+        }
+        if r.map != self.doc.map
+            && let Some(f) = r.map
+        {
+            self.set_field(f);
         }
         if doc.shown != self.config.config {
-            self.config.show(&self.design, doc.shown);
+            self.config.show(self.doc.design.as_design(), doc.shown);
             self.refresh_collisions();
         }
-        self.review.configurations = doc.configurations.clone();
-        self.review.current = doc.current.clone();
-        self.review.name = doc.name.clone();
+        if r.compare != self.doc.compare {
+            self.set_compare(r.compare.clone());
+        }
+        if r.cp != self.doc.cp {
+            self.set_cp(r.cp);
+        }
+        self.doc = r.clone();
         self.review.renaming = None;
-        if doc.compare != self.compare {
-            self.set_compare(doc.compare.clone());
-        }
-        self.review.design_file = doc.design_file.clone();
-        self.review.distribution = doc.distribution;
-        self.review.shift = doc.shift;
-        self.review.optimisation = doc.optimisation.clone();
-        self.review.calibration = doc.calibration.clone();
-        if doc.cp != self.review.cp {
-            self.set_cp(doc.cp);
-        }
     }
 }
 

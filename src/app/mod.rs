@@ -197,7 +197,7 @@ impl eframe::App for FullCircleApp {
                 }
                 ui.label(text);
                 ui.separator();
-                ui.label(format!("design '{}'", self.state.design.name));
+                ui.label(format!("design '{}'", self.state.design().name));
             });
         });
         self.frame_ui(ui);
@@ -210,14 +210,14 @@ impl eframe::App for FullCircleApp {
                 };
                 let scene = self.state.scene();
                 let mut caption = crate::render::overlay::caption_lines(
-                    &self.state.design,
+                    self.state.design(),
                     &self.state.config.config,
                 );
                 if let (Some(spec), Some(at_pose)) =
-                    (&self.state.compare, self.state.compare_config())
+                    (self.state.compare(), self.state.compare_config())
                 {
                     caption.push(crate::render::overlay::compare_caption(
-                        &spec.design,
+                        spec.design.as_design(),
                         &at_pose,
                     ));
                 }
@@ -272,7 +272,7 @@ impl eframe::App for FullCircleApp {
                     self.stats.1 as f32 / dt,
                     self.stats.2,
                     self.viewport.as_ref().map(|v| v.renders).unwrap_or(0),
-                    self.state.sigma[0]
+                    self.state.sigma()[0]
                 );
                 self.stats = (std::time::Instant::now(), 0, 0.0);
             }

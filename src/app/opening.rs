@@ -47,8 +47,11 @@ impl FullCircleApp {
                     ));
                 }
                 Ok(d) => {
-                    self.state.set_design(d.clone());
-                    self.state.review.design_file = Some((super::document::absolute(path), d));
+                    self.state
+                        .set_design_source(crate::review::DesignSource::File {
+                            path: super::document::absolute(path),
+                            design: d,
+                        });
                     self.state.review.message = Some(format!("opened design {shown}"));
                 }
                 Err(e) => self.state.review.message = Some(format!("design file '{shown}': {e}")),
@@ -100,8 +103,7 @@ impl FullCircleApp {
                 self.state.review.compare_message = Some(format!("comparing with {shown}"));
                 self.state.review.compare_path = shown;
                 let file = is_file.then(|| super::document::absolute(path));
-                self.state
-                    .set_compare(Some(super::compare::CompareSpec::new(d, file)));
+                self.state.set_compare(Some(super::compare::with(d, file)));
                 self.tab = Tab::Compare;
             }
             Err(e) => self.state.review.compare_message = Some(e),

@@ -10,12 +10,12 @@ impl AppState {
         self.derived.contributions = self
             .analysis
             .contrib
-            .evaluate(&self.sigma, self.review.cp.unwrap_or(1.0));
+            .evaluate(&self.sigma(), self.doc.cp.unwrap_or(1.0));
     }
 
     /// Sets the process capability (drawing tolerances ±3·Cp·σ); `None` is 1.
     pub fn set_cp(&mut self, cp: Option<f64>) {
-        self.review.cp = cp.filter(|c| c.is_finite() && *c > 0.0);
+        self.doc.cp = cp.filter(|c| c.is_finite() && *c > 0.0);
         self.refresh_contributions();
     }
 
@@ -24,15 +24,15 @@ impl AppState {
         use crate::analysis::distributions::Distribution;
         super::montecarlo::McKey {
             design_rev: self.design_rev,
-            sigma: self.sigma,
+            sigma: self.sigma(),
             settings: crate::analysis::montecarlo::MonteCarloSettings {
                 samples: self.controls.mc_samples,
                 seed: self.controls.mc_seed,
                 distribution: self
-                    .review
+                    .doc
                     .distribution
                     .map(|d| d.unwrap_or(Distribution::Normal)),
-                shift: self.review.shift,
+                shift: self.doc.shift,
                 ..Default::default()
             },
         }
@@ -44,7 +44,7 @@ impl AppState {
             return;
         }
         let key = self.mc_key();
-        self.tasks.mc.start(self.design.clone(), key, repaint);
+        self.tasks.mc.start(self.design().clone(), key, repaint);
     }
 
     /// Starts the review report of what is on screen, written to `path` (docs/cli.md
@@ -60,13 +60,9 @@ impl AppState {
         }
         // Only the files that hold what is on screen: the design file while the design is
         // unchanged, B's file.
-        for p in self
-            .review
-            .design_file
-            .iter()
-            .filter(|(_, d)| *d == self.design)
-            .map(|(p, _)| p.clone())
-            .chain(self.compare.iter().filter_map(|c| c.file.clone()))
+        for p in (self.doc.design.file().into_iter())
+            .chain(self.compare().and_then(|c| c.design.file()))
+            .map(str::to_string)
         {
             if let Ok(bytes) = std::fs::read(&p) {
                 files.push((p, bytes));
@@ -102,7 +98,7 @@ impl AppState {
         }
         let notify = self.recompute_notify();
         self.tasks.opt.start(
-            self.design.clone(),
+            self.design().clone(),
             self.design_rev,
             self.controls.opt_settings.clone(),
             move || {
@@ -116,9 +112,8 @@ impl AppState {
     /// Makes the compared design B the review's design (an undoable edit; A's file is let
     /// go, B keeps being compared until closed).
     pub fn apply_compare(&mut self) {
-        if let Some(spec) = self.compare.clone() {
-            self.set_design(spec.design.clone());
-            self.review.design_file = spec.file.clone().map(|f| (f, spec.design.clone()));
+        if let Some(spec) = self.doc.compare.clone() {
+            self.set_design_source(spec.design);
             self.set_compare(None);
         }
     }

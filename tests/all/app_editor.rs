@@ -81,9 +81,9 @@ fn a_review_opens_through_the_file_dialog() {
     h.get_by_role_and_label(Role::Button, "Open").click();
     h.run();
     let s = &h.state().state;
-    assert_eq!(s.review.name, "bracket review");
-    assert_eq!(s.design.platform.half_length, 64.0);
-    assert_eq!(s.review.current.as_deref(), Some("corner"));
+    assert_eq!(s.doc.name, "bracket review");
+    assert_eq!(s.design().platform.half_length, 64.0);
+    assert_eq!(s.doc.current.as_deref(), Some("corner"));
     assert_eq!(s.review.path, review.display().to_string());
     assert!(!h.state().unsaved());
     assert!(h.state().window_title().contains("bracket review"));
@@ -128,10 +128,10 @@ fn each_kind_of_file_can_be_dropped() {
     // A tolerance set goes into the document.
     drop_file(&mut h, &set);
     let t4 = fullcircle::analysis::allocation::read_tolerances(&set).unwrap();
-    assert_eq!(h.state().state.sigma, t4);
+    assert_eq!(h.state().state.sigma(), t4);
     // A design too.
     drop_file(&mut h, &design);
-    assert_eq!(h.state().state.design.platform.half_length, 64.0);
+    assert_eq!(h.state().state.design().platform.half_length, 64.0);
     assert!(h.state().unsaved());
     // A review replaces the document, after the prompt (there are unsaved edits).
     drop_file(&mut h, &review);
@@ -141,13 +141,13 @@ fn each_kind_of_file_can_be_dropped() {
     );
     h.get_by_label("discard").click();
     h.run();
-    assert_eq!(h.state().state.review.name, "bracket review");
+    assert_eq!(h.state().state.doc.name, "bracket review");
     assert!(!h.state().unsaved());
     // The review has no tolerance set: σ is its design's certified optimum again, not
     // the set dropped before.
-    let d = &h.state().state.design;
+    let d = &h.state().state.design();
     let optimum = fullcircle::analysis::allocation::optimum::default_sigma(d).unwrap();
-    assert_eq!(h.state().state.sigma, optimum);
+    assert_eq!(h.state().state.sigma(), optimum);
 }
 
 #[test]
@@ -162,7 +162,7 @@ fn save_as_elsewhere_keeps_the_design_file_reachable() {
     a.state.review.path = target.display().to_string();
     a.save();
     let back = Review::read(&target).unwrap();
-    assert_eq!(back.design.design(), a.state.design);
+    assert_eq!(back.design.design(), *a.state.design());
     assert_eq!(back.design.design().platform.half_length, 64.0);
     // And below the review's folder the path stays relative.
     let target = dir.path().join("again.toml");
@@ -179,7 +179,7 @@ fn a_slider_drag_is_one_undo_step() {
     let mut h = harness(app());
     h.state_mut().tab = fullcircle::app::Tab::Tolerances;
     h.run();
-    let before = h.state().state.sigma;
+    let before = h.state().state.sigma();
     let slider = h.get_by_role_and_label(Role::Slider, "σ dld12 (µm)").rect();
     let y = slider.center().y;
     // Press, move over several frames, release: one gesture.
@@ -191,7 +191,7 @@ fn a_slider_drag_is_one_undo_step() {
     }
     h.drop_at(egui::pos2(slider.center().x + 50.0, y));
     h.run();
-    let after = h.state().state.sigma;
+    let after = h.state().state.sigma();
     assert_ne!(after, before, "the drag moved the slider");
     assert_eq!(
         h.state().chrome.history.undo_len(),
@@ -211,20 +211,20 @@ fn a_slider_drag_is_one_undo_step() {
     // Ctrl+Z undoes it, Ctrl+Shift+Z and Ctrl+Y redo it.
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
-    assert_eq!(h.state().state.sigma, before);
+    assert_eq!(h.state().state.sigma(), before);
     common::reopens_equal(h.state(), &saved);
     h.key_press_modifiers(
         egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
         egui::Key::Z,
     );
     h.run();
-    assert_eq!(h.state().state.sigma, after);
+    assert_eq!(h.state().state.sigma(), after);
     common::reopens_equal(h.state(), &saved);
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
     h.run();
-    assert_eq!(h.state().state.sigma, after);
+    assert_eq!(h.state().state.sigma(), after);
     common::reopens_equal(h.state(), &saved);
     assert!(h.state().unsaved());
 }
@@ -233,7 +233,7 @@ fn a_slider_drag_is_one_undo_step() {
 fn new_with_unsaved_changes_asks_first() {
     let mut h = harness(app());
     assert!(h.query_by_label("* unsaved changes").is_none());
-    let mut sigma = h.state().state.sigma;
+    let mut sigma = h.state().state.sigma();
     sigma[0] = 0.5;
     h.state_mut().state.set_sigma(sigma);
     h.run();
@@ -250,7 +250,7 @@ fn new_with_unsaved_changes_asks_first() {
     // Cancel keeps everything.
     h.get_by_label("cancel").click();
     h.run();
-    assert_eq!(h.state().state.sigma, sigma);
+    assert_eq!(h.state().state.sigma(), sigma);
     assert!(h.state().unsaved());
     // Discard starts afresh.
     h.get_by_label("File").click();
@@ -259,7 +259,7 @@ fn new_with_unsaved_changes_asks_first() {
     h.run();
     h.get_by_label("discard").click();
     h.run();
-    assert_ne!(h.state().state.sigma, sigma);
+    assert_ne!(h.state().state.sigma(), sigma);
     assert!(!h.state().unsaved());
     assert!(h.query_by_label("* unsaved changes").is_none());
 }
@@ -317,7 +317,7 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     a.open_path(&review);
     assert!(!a.unsaved());
     // Unsaved edits: a tolerance and a new bookmark.
-    let mut sigma = a.state.sigma;
+    let mut sigma = a.state.sigma();
     sigma[2] = 0.75;
     a.state.set_sigma(sigma);
     a.state.add_configuration("second look");
@@ -330,13 +330,7 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     b.restore_from(&storage);
     assert_eq!(b.state.document(), a.state.document());
     // The configuration shown came back as it was, not as an extra bookmark.
-    assert!(
-        !b.state
-            .review
-            .configurations
-            .iter()
-            .any(|c| c.name == "shown")
-    );
+    assert!(!b.state.doc.configurations.iter().any(|c| c.name == "shown"));
     assert_eq!(b.state.review.path, review.display().to_string());
     assert!(b.unsaved());
     assert_eq!(b.tab, fullcircle::app::Tab::Tolerances);
@@ -372,7 +366,7 @@ fn a_design_edit_that_leaves_a_bookmark_unreachable_removes_it_by_the_one_rule()
     let mut shorter = d.clone();
     shorter.chain3.active_length = 200.0;
     let rule =
-        fullcircle::review::unreachable_bookmarks(&shorter, &h.state().state.review.configurations);
+        fullcircle::review::unreachable_bookmarks(&shorter, &h.state().state.doc.configurations);
     assert_eq!(
         rule.iter().map(|r| r.0).collect::<Vec<_>>(),
         [1],
@@ -381,7 +375,7 @@ fn a_design_edit_that_leaves_a_bookmark_unreachable_removes_it_by_the_one_rule()
     h.state_mut().state.set_design(shorter.clone());
     h.run();
     let s = &h.state().state;
-    let names: Vec<&str> = (s.review.configurations.iter())
+    let names: Vec<&str> = (s.doc.configurations.iter())
         .map(|c| c.name.as_str())
         .collect();
     // The rule's outcome: "far" is removed (with the current mark it had), "near" stays.
@@ -395,7 +389,7 @@ fn a_design_edit_that_leaves_a_bookmark_unreachable_removes_it_by_the_one_rule()
     // Undo brings the design and the bookmark back; that document reopens too.
     h.state_mut().undo();
     h.run();
-    let names: Vec<String> = (h.state().state.review.configurations.iter())
+    let names: Vec<String> = (h.state().state.doc.configurations.iter())
         .map(|c| c.name.clone())
         .collect();
     assert_eq!(names, ["near", "far"]);

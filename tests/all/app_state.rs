@@ -93,10 +93,10 @@ fn tolerances_update_the_map_and_the_readouts() {
     let mut s = AppState::new(Design::default());
     let (a0, p0) = s.max_sigmas();
     // At the certified optimum both bounds are met.
-    assert!(a0 <= s.design.allocation.sigma_alpha_max_urad * (1.0 + 1e-6));
-    assert!(p0 <= s.design.allocation.sigma_phi_max_urad * (1.0 + 1e-6));
+    assert!(a0 <= s.design().allocation.sigma_alpha_max_urad * (1.0 + 1e-6));
+    assert!(p0 <= s.design().allocation.sigma_phi_max_urad * (1.0 + 1e-6));
     let ring0 = s.derived.ring.clone();
-    let mut sigma = s.sigma;
+    let mut sigma = s.sigma();
     sigma[0] *= 2.0; // dld12
     s.set_sigma(sigma);
     let (a1, _) = s.max_sigmas();
@@ -108,9 +108,9 @@ fn tolerances_update_the_map_and_the_readouts() {
     // NaN or out-of-range input is clamped, never stored.
     s.set_sigma([f64::NAN; 9]);
     assert!(
-        s.sigma
+        s.sigma()
             .iter()
-            .all(|v| v.is_finite() && *v <= s.design.allocation.sigma_upper)
+            .all(|v| v.is_finite() && *v <= s.design().allocation.sigma_upper)
     );
 }
 
@@ -122,10 +122,10 @@ fn ga_worker_completes_and_applies() {
     assert!(s.tasks.worker.running());
     wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
     assert_eq!(s.tasks.worker.convergence.len(), 400);
-    let before = s.sigma;
+    let before = s.sigma();
     assert!(s.apply_ga_result());
-    assert_ne!(s.sigma, before);
-    let e = s.analysis.problem.evaluate(s.sigma);
+    assert_ne!(s.sigma(), before);
+    let e = s.analysis.problem.evaluate(s.sigma());
     assert!(e.feasible);
     let opt = s.analysis.optimum.as_ref().unwrap().evaluation.cost;
     assert!(e.cost <= 1.05 * opt);
@@ -181,7 +181,7 @@ fn invalid_design_edit_names_the_field_and_keeps_the_design() {
     let (field, msg) = s.controls.editor.error.clone().unwrap();
     assert_eq!(field, "platform.joint_spacing");
     assert!(msg.contains("900"));
-    assert_eq!(s.design, Design::default());
+    assert_eq!(*s.design(), Design::default());
     assert_eq!(s.design_rev, 0);
 }
 
@@ -238,13 +238,13 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     let before = cost(&s);
     // Three edits in a row, as a drag would make them: each returns at once.
     for l1 in [326.0, 327.0, 328.0] {
-        let mut d = s.design.clone();
+        let mut d = s.design().clone();
         d.chain12.active_length = l1;
         s.controls.editor.draft = d;
         assert!(s.apply_draft());
     }
     // The design is in use at once; its analysis is still the old one, marked so.
-    assert_eq!(s.design.chain12.active_length, 328.0);
+    assert_eq!(s.design().chain12.active_length, 328.0);
     assert_eq!(s.design_rev, 3);
     assert!(s.recomputing());
     assert_eq!(cost(&s), before);
@@ -255,12 +255,12 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     assert_eq!(s.derived.analysis_rev, 3);
     // What arrived is the latest design's analysis, computed here independently, and the
     // ring's field follows it.
-    let truth = fullcircle::app::state::Analysis::new(&s.design);
+    let truth = fullcircle::app::state::Analysis::new(s.design());
     assert_eq!(s.analysis.indices, truth.indices);
     assert_eq!(s.analysis.problem, truth.problem);
     assert_ne!(cost(&s), before);
     let ring =
-        fullcircle::scene::RingField::compute(&s.design, &truth.ring_kinds, s.field, &s.sigma);
+        fullcircle::scene::RingField::compute(s.design(), &truth.ring_kinds, s.field(), &s.sigma());
     assert_eq!(s.derived.ring, ring);
 }
 
@@ -280,7 +280,7 @@ fn two_hundred_undo_steps_over_ten_thousand_measurements_stay_small() {
     let mut history = History::new(s.document());
     for step in 0..200 {
         // An edit of the review (its name), one undo step each.
-        s.review.name = format!("review {step}");
+        s.doc.name = format!("review {step}");
         assert!(history.observe(&s.document(), true));
     }
     assert_eq!(history.undo_len(), 200);
@@ -298,22 +298,22 @@ fn file_new_computes_nothing_on_the_ui_thread_and_takes_the_optimum_when_it_arri
     // New on another design: the old analysis stands in, marked out of date.
     let mut fresh = s.renew(Design::default());
     assert!(fresh.recomputing());
-    assert_eq!(fresh.design, Design::default());
+    assert_eq!(*fresh.design(), Design::default());
     wait_until(&mut fresh, |s| !s.recomputing());
     // Then everything is the default design's, as if computed directly.
     let direct = AppState::new(Design::default());
-    assert_eq!(fresh.sigma, direct.sigma);
+    assert_eq!(fresh.sigma(), direct.sigma());
     assert_eq!(fresh.analysis.problem, direct.analysis.problem);
     // New on the same design reuses its analysis: nothing to recompute.
     let again = fresh.renew(Design::default());
     assert!(!again.recomputing());
-    assert_eq!(again.sigma, direct.sigma);
+    assert_eq!(again.sigma(), direct.sigma());
 }
 
 #[test]
 fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
     use fullcircle::analysis::distributions::Distribution;
-    use fullcircle::app::compare::CompareSpec;
+    use fullcircle::app::compare;
     use fullcircle::app::history::History;
     use std::path::Path;
     let dir = tempfile::tempdir().unwrap();
@@ -335,7 +335,7 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         (
             "sigma",
             Box::new(|s| {
-                let mut x = s.sigma;
+                let mut x = s.sigma();
                 x[0] *= 0.9;
                 s.set_sigma(x);
             }),
@@ -347,7 +347,7 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         (
             "configuration shown",
             Box::new(|s| {
-                let d = s.design.clone();
+                let d = s.design().clone();
                 let mut m = s.config.motors_deg;
                 m[0] += 3.0;
                 assert!(s.config.set_motors(&d, m));
@@ -361,13 +361,13 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
             "bookmark renamed",
             Box::new(|s| assert!(s.rename_configuration(0, "b2"))),
         ),
-        ("review name", Box::new(|s| s.review.name = "other".into())),
+        ("review name", Box::new(|s| s.doc.name = "other".into())),
         ("Cp", Box::new(|s| s.set_cp(Some(1.33)))),
         (
             "distribution",
-            Box::new(|s| s.review.distribution[0] = Some(Distribution::Uniform)),
+            Box::new(|s| s.doc.distribution[0] = Some(Distribution::Uniform)),
         ),
-        ("mean shift", Box::new(|s| s.review.shift[1] = 0.25)),
+        ("mean shift", Box::new(|s| s.doc.shift[1] = 0.25)),
         (
             "measurements",
             Box::new(move |s| assert!(s.load_measurements(&csv))),
@@ -375,13 +375,13 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         (
             "register switch",
             Box::new(|s| {
-                s.review.calibration.as_mut().unwrap().register = true;
+                s.doc.calibration.as_mut().unwrap().register = true;
             }),
         ),
         (
             "comparison",
             Box::new(move |s| {
-                s.set_compare(Some(CompareSpec::new(variant.clone(), None)));
+                s.set_compare(Some(compare::with(variant.clone(), None)));
             }),
         ),
         (
@@ -391,7 +391,7 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         (
             "design",
             Box::new(|s| {
-                let mut d = s.design.clone();
+                let mut d = s.design().clone();
                 d.platform.half_length = 62.0;
                 s.set_design(d);
             }),
@@ -469,7 +469,7 @@ fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result(
         }
     }
     // A design change cancels it through the one rule the state's own jobs follow.
-    let mut d = s.design.clone();
+    let mut d = s.design().clone();
     d.platform.half_length = 61.0;
     s.set_design(d);
     let probe = s.tasks.registered.get_mut::<Probe>(id).unwrap();

@@ -98,10 +98,10 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
             .collect::<Vec<_>>()
             .is_empty()
     );
-    let before = h.state().state.sigma;
+    let before = h.state().state.sigma();
     h.get_by_label("apply to the tolerance sliders").click();
     h.run();
-    let after = h.state().state.sigma;
+    let after = h.state().state.sigma();
     assert_ne!(before, after);
     assert_eq!(Some(after), h.state().state.tasks.worker.result_for(0));
     // The tolerance panel's slider shows the applied σ.
@@ -150,12 +150,12 @@ fn ui_snapshots() {
 #[test]
 fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
     let mut h = harness(Tab::Design);
-    let before = h.state().state.design.clone();
+    let before = h.state().state.design().clone();
     h.get_by_label("chain12.active_length")
         .set_value_accesskit(-5.0);
     h.run();
     let s = &h.state().state;
-    assert_eq!(s.design, before, "the design in use is unchanged");
+    assert_eq!(*s.design(), before, "the design in use is unchanged");
     assert_eq!(
         s.controls.editor.draft.chain12.active_length, -5.0,
         "the draft keeps the edit"
@@ -169,7 +169,7 @@ fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
     h.get_by_label("chain12.active_length")
         .set_value_accesskit(330.0);
     h.run();
-    assert_eq!(h.state().state.design.chain12.active_length, 330.0);
+    assert_eq!(h.state().state.design().chain12.active_length, 330.0);
     assert!(h.state().state.controls.editor.error.is_none());
     assert_eq!(h.state().state.design_rev, 1);
 }
@@ -204,7 +204,7 @@ fn named_configurations_are_added_renamed_and_gone_to() {
     h.run();
     let home = h.state().state.config.motors_deg;
     {
-        let r = &h.state().state.review;
+        let r = &h.state().state.doc;
         assert_eq!(r.configurations.len(), 1);
         assert_eq!(r.configurations[0].name, "home");
         assert_eq!(r.current.as_deref(), Some("home"));
@@ -217,7 +217,7 @@ fn named_configurations_are_added_renamed_and_gone_to() {
     h.get_by_label("add current").click();
     h.run();
     assert_eq!(
-        h.state().state.review.configurations[1].name,
+        h.state().state.doc.configurations[1].name,
         "configuration 2"
     );
     // Rename the second one: type in its field, then leave it.
@@ -227,16 +227,13 @@ fn named_configurations_are_added_renamed_and_gone_to() {
     h.run();
     h.get_by_label("name").focus();
     h.run();
-    assert_eq!(h.state().state.review.configurations[1].name, "far corner");
-    assert_eq!(
-        h.state().state.review.current.as_deref(),
-        Some("far corner")
-    );
+    assert_eq!(h.state().state.doc.configurations[1].name, "far corner");
+    assert_eq!(h.state().state.doc.current.as_deref(), Some("far corner"));
     // Go back to "home": the configuration shown is the bookmarked one.
     h.get_all_by_label("go to").next().unwrap().click();
     h.run();
     let s = &h.state().state;
-    assert_eq!(s.review.current.as_deref(), Some("home"));
+    assert_eq!(s.doc.current.as_deref(), Some("home"));
     for k in 0..3 {
         let d = (s.config.motors_deg[k] - home[k]).rem_euclid(360.0);
         assert!(
@@ -257,7 +254,7 @@ fn named_configurations_are_added_renamed_and_gone_to() {
         .collect();
     assert_eq!(names, ["home", "far corner"]);
     assert_eq!(back.current.as_deref(), Some("home"));
-    assert_eq!(back.sigma, Some(s.sigma));
+    assert_eq!(back.sigma, Some(s.sigma()));
 }
 
 #[test]
@@ -265,7 +262,7 @@ fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
     let mut h = harness(Tab::Tolerances);
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("set.toml");
-    let mut sigma = h.state().state.sigma;
+    let mut sigma = h.state().state.sigma();
     sigma[0] = 0.3125;
     sigma[8] = 2.0 / 3.0;
     h.state_mut().state.set_sigma(sigma);
@@ -275,7 +272,7 @@ fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
     h.get_by_label("save tolerance set").click();
     h.run();
     let read = fullcircle::analysis::allocation::read_tolerances(&path).unwrap();
-    assert_eq!(read, h.state().state.sigma);
+    assert_eq!(read, h.state().state.sigma());
     // And the CLI takes it as --tolerances.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_fullcircle"))
         .args([
@@ -299,5 +296,5 @@ fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
     h.state_mut().state.set_sigma([1.0; 9]);
     h.get_by_label("load tolerance set").click();
     h.run();
-    assert_eq!(h.state().state.sigma, read);
+    assert_eq!(h.state().state.sigma(), read);
 }

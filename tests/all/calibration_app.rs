@@ -66,7 +66,7 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     h.get_by_label("after").click();
     h.run();
     let s = &h.state().state;
-    assert_eq!(s.field, FieldKind::Calibration { after: true });
+    assert_eq!(s.field(), FieldKind::Calibration { after: true });
     let shown: Vec<Option<f64>> = s
         .derived
         .ring
@@ -101,7 +101,7 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     assert!((p0 - target).norm() * 1e3 > 10.0);
     assert!(h.query_by_label_contains("|P − target|").is_some());
     // A design edit lets the result go: it was for the design before.
-    let mut edited = h.state().state.design.clone();
+    let mut edited = h.state().state.design().clone();
     edited.platform.half_length += 1.0;
     h.state_mut().state.set_design(edited);
     h.run();
@@ -124,7 +124,7 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     h.state_mut().state.calib.poses = 60;
     h.get_by_label("simulate a calibration").click();
     h.step();
-    let mut d = h.state().state.design.clone();
+    let mut d = h.state().state.design().clone();
     d.platform.half_length += 1.0;
     h.state_mut().state.set_design(d);
     step_until(&mut h, |a| !a.state.calib.running());
@@ -170,7 +170,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     h.run();
     assert_eq!(h.state().tab, Tab::Calibration);
     assert!(same_rows(
-        &h.state().state.review.calibration.as_ref().unwrap().rows,
+        &h.state().state.doc.calibration.as_ref().unwrap().rows,
         &m
     ));
     assert!(h.state().unsaved(), "loading measurements is an edit");
@@ -206,7 +206,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
             .is_some()
     );
     assert!(same_rows(
-        &h.state().state.review.calibration.as_ref().unwrap().rows,
+        &h.state().state.doc.calibration.as_ref().unwrap().rows,
         &m
     ));
 }
@@ -248,7 +248,7 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
     std::fs::write(&csv, io::write_csv(&m)).unwrap();
     // The register value saved with the review's measurements.
     let review_register = |h: &Harness<'_, FullCircleApp>| {
-        (h.state().state.review.calibration.as_ref()).map(|c| c.register)
+        (h.state().state.doc.calibration.as_ref()).map(|c| c.register)
     };
     let mut h = window();
     assert!(h.state_mut().state.load_measurements(&csv));

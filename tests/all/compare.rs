@@ -12,7 +12,7 @@ use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::analysis::compare::Comparison;
 use fullcircle::analysis::sensitivity::{KindGrid, PoseField};
 use fullcircle::analysis::workspace::TaskGrid;
-use fullcircle::app::compare::CompareSpec;
+use fullcircle::app::compare;
 use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::design::Design;
 use fullcircle::review::{Compare, DesignSource, Review};
@@ -242,8 +242,8 @@ fn the_compare_panel_shows_what_the_command_line_prints_for_b() {
     }
     // The ring shows the ratio B/A of the map (σ(δα)), equal to the two maps' ratio.
     let s = &h.state().state;
-    let fa = s.analysis.ring_kinds.field(PoseField::Alpha, &s.sigma);
-    let fb = cmp.ring.field(PoseField::Alpha, &s.sigma);
+    let fa = s.analysis.ring_kinds.field(PoseField::Alpha, &s.sigma());
+    let fb = cmp.ring.field(PoseField::Alpha, &s.sigma());
     assert_eq!(s.derived.ring.kind, FieldKind::Ratio(PoseField::Alpha));
     for i in 0..fa.len() {
         if let (Some(x), Some(y)) = (fa[i], fb[i]) {
@@ -278,7 +278,7 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     h.step();
     assert_eq!(h.state().tab, Tab::Compare);
     assert_eq!(
-        h.state().state.compare.as_ref().map(|c| c.design.clone()),
+        h.state().state.compare().map(|c| c.design.design()),
         Some(variant())
     );
     assert_eq!(
@@ -289,9 +289,9 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     // Swap: B becomes the review's design, A the compared one.
     h.get_by_label("swap A and B").click();
     wait_for_b(&mut h);
-    assert_eq!(h.state().state.design, variant());
+    assert_eq!(*h.state().state.design(), variant());
     assert_eq!(
-        h.state().state.compare.as_ref().unwrap().design,
+        h.state().state.compare().unwrap().design.design(),
         Design::default()
     );
     assert_eq!(
@@ -300,19 +300,22 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     );
     h.state_mut().undo();
     wait_for_b(&mut h);
-    assert_eq!(h.state().state.design, Design::default());
-    assert_eq!(h.state().state.compare.as_ref().unwrap().design, variant());
+    assert_eq!(*h.state().state.design(), Design::default());
+    assert_eq!(
+        h.state().state.compare().unwrap().design.design(),
+        variant()
+    );
     common::reopens_equal(h.state(), &dir.path().join("undone.toml"));
     // Close, undo, redo.
     h.get_by_label("close the comparison").click();
     h.run();
-    assert!(h.state().state.compare.is_none());
+    assert!(h.state().state.compare().is_none());
     h.state_mut().undo();
     wait_for_b(&mut h);
-    assert!(h.state().state.compare.is_some());
+    assert!(h.state().state.compare().is_some());
     h.state_mut().redo();
     h.run();
-    assert!(h.state().state.compare.is_none());
+    assert!(h.state().state.compare().is_none());
     common::reopens_equal(h.state(), &dir.path().join("redone.toml"));
     // A design dropped on the Compare panel becomes B.
     let drop = |h: &mut Harness<'_, FullCircleApp>, p: &Path| {
@@ -331,11 +334,14 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
         wait_for_b(h);
     };
     drop(&mut h, &b_file);
-    assert_eq!(h.state().state.compare.as_ref().unwrap().design, variant());
+    assert_eq!(
+        h.state().state.compare().unwrap().design.design(),
+        variant()
+    );
     // A view toggle is undoable too.
     h.get_by_label("B as a ghost at A's pose").click();
     h.run();
-    assert!(!h.state().state.compare.as_ref().unwrap().ghost);
+    assert!(!h.state().state.compare().unwrap().ghost);
     assert_eq!(
         h.state().chrome.history.undo_label(),
         Some("comparison change")
@@ -352,10 +358,10 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     let review = Review::read(&path).unwrap();
     let mut again = harness(FullCircleApp::new(Design::default(), None));
     again.state_mut().state.apply_review(&review, &path);
-    let spec = again.state().state.compare.clone().unwrap();
-    assert_eq!(spec.design, variant());
+    let spec = again.state().state.compare().cloned().unwrap();
+    assert_eq!(spec.design.design(), variant());
     assert!(!spec.ghost && spec.ratio);
-    assert_eq!(spec.file.as_deref(), Some(b_file.to_str().unwrap()));
+    assert_eq!(spec.design.file(), Some(b_file.to_str().unwrap()));
 }
 
 #[test]
@@ -374,10 +380,10 @@ fn a_review_as_design_b_is_saved_inline_and_reopens_after_a_swap() {
     let mut h = harness(app);
     h.state_mut().compare_with(&other);
     wait_for_b(&mut h);
-    let spec = h.state().state.compare.clone().unwrap();
-    assert_eq!(spec.design, variant());
+    let spec = h.state().state.compare().cloned().unwrap();
+    assert_eq!(spec.design.design(), variant());
     // The review file is no design file: B goes in inline.
-    assert!(spec.file.is_none());
+    assert!(spec.design.file().is_none());
     for swap in [false, true] {
         if swap {
             h.state_mut().state.swap_compare();
@@ -409,7 +415,7 @@ fn where_b_cannot_reach_the_pose_the_panel_and_caption_say_so_and_no_ghost_is_dr
         .set_pose(&Design::default(), [30.0, 645.0, 195.0]);
     h.state_mut()
         .state
-        .set_compare(Some(CompareSpec::new(short_reach(), None)));
+        .set_compare(Some(compare::with(short_reach(), None)));
     wait_for_b(&mut h);
     let s = &h.state().state;
     assert!(matches!(s.compare_config(), Some(Err(_))));
@@ -435,7 +441,7 @@ fn a_refused_file_changes_nothing_and_says_why() {
         h.state_mut().compare_with(&p);
         h.run();
         let s = &h.state().state;
-        assert!(s.compare.is_none());
+        assert!(s.compare().is_none());
         let m = s.review.compare_message.clone().unwrap();
         assert!(m.contains(says), "{m}");
     }
@@ -445,11 +451,11 @@ fn a_refused_file_changes_nothing_and_says_why() {
 #[test]
 fn a_result_for_an_earlier_design_b_is_dropped() {
     let mut s = fullcircle::app::state::AppState::new(Design::default());
-    s.set_compare(Some(CompareSpec::new(variant(), None)));
+    s.set_compare(Some(compare::with(variant(), None)));
     let stale_rev = s.derived.compare_rev;
-    s.set_compare(Some(CompareSpec::new(short_reach(), None)));
+    s.set_compare(Some(compare::with(short_reach(), None)));
     // The earlier B's result arrives late: it is not shown.
-    let grid = TaskGrid::new(&s.design, RING_GRID);
+    let grid = TaskGrid::new(s.design(), RING_GRID);
     s.tasks
         .compare_worker
         .inject(stale_rev, Comparison::new(&variant(), grid));
@@ -475,7 +481,7 @@ fn compare_panel_snapshot() {
         .build_ui_state(|ui, app: &mut FullCircleApp| app.side(ui), app);
     fullcircle::app::style(&h.ctx);
     // A fixed path, so the snapshot does not depend on where the repository lies.
-    h.state_mut().state.set_compare(Some(CompareSpec::new(
+    h.state_mut().state.set_compare(Some(compare::with(
         variant(),
         Some("designs/variant-b.toml".into()),
     )));

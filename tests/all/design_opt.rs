@@ -269,7 +269,7 @@ mod app {
         let (_, outcome) = h.state().state.tasks.opt.result.clone().unwrap();
         assert!(!h.state().state.tasks.opt.convergence.is_empty());
         assert_eq!(
-            h.state().state.compare.as_ref().map(|c| c.design.clone()),
+            h.state().state.compare().map(|c| c.design.design()),
             Some(outcome.best.clone())
         );
         // Saved in the review with its [optimisation] record, and read back.
@@ -283,11 +283,11 @@ mod app {
         // Apply: the optimised design becomes the review's, undoably.
         h.get_by_label("apply the optimised design").click();
         h.step();
-        assert_eq!(h.state().state.design, outcome.best);
+        assert_eq!(*h.state().state.design(), outcome.best);
         crate::common::reopens_equal(h.state(), &dir.path().join("applied.toml"));
         h.state_mut().undo();
         h.step();
-        assert_eq!(h.state().state.design, Design::default());
+        assert_eq!(*h.state().state.design(), Design::default());
         crate::common::reopens_equal(h.state(), &dir.path().join("undone.toml"));
     }
 }

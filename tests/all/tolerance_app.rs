@@ -75,7 +75,7 @@ fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
     assert!(h.query_by_label(&shown).is_none());
     // The live update is the subcommand's computation for the new σ.
     let s = &h.state().state;
-    let direct = Contributions::compute(&s.design, DEFAULT_GRID, &s.sigma, 1.0).unwrap();
+    let direct = Contributions::compute(s.design(), DEFAULT_GRID, &s.sigma(), 1.0).unwrap();
     assert_eq!(after, direct);
     // Inert kinds are named as such in the chart.
     assert!(h.query_by_label_contains("dg3 (inert)").is_some());
@@ -115,8 +115,8 @@ fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
         ..Default::default()
     };
     let direct = montecarlo::run(
-        &s.design,
-        &s.sigma,
+        s.design(),
+        &s.sigma(),
         &settings,
         &|_| {},
         &std::sync::atomic::AtomicBool::new(false),
@@ -133,7 +133,7 @@ fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
     h.step();
     h.step();
     let s = &h.state().state;
-    assert_eq!(s.field, FieldKind::Yield);
+    assert_eq!(s.field(), FieldKind::Yield);
     assert_eq!(s.derived.ring.kind, FieldKind::Yield);
     let worst = s
         .derived
@@ -151,11 +151,11 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
     s.controls.mc_samples = 50;
     let old_key = s.mc_key();
     // σ moves on before the run's result arrives.
-    let mut sigma = s.sigma;
+    let mut sigma = s.sigma();
     sigma[0] *= 1.5;
     s.set_sigma(sigma);
     let stale = montecarlo::run(
-        &s.design,
+        s.design(),
         &old_key.sigma,
         &old_key.settings,
         &|_| {},
@@ -169,7 +169,7 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
     // A result for the current key is taken.
     let key = s.mc_key();
     let fresh = montecarlo::run(
-        &s.design,
+        s.design(),
         &key.sigma,
         &key.settings,
         &|_| {},
@@ -219,7 +219,7 @@ fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
     h.state_mut().state.controls.mc_samples = 40;
     let old = h.state().state.mc_key();
     let stale = montecarlo::run(
-        &h.state().state.design,
+        h.state().state.design(),
         &old.sigma,
         &old.settings,
         &|_| {},

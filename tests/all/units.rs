@@ -229,24 +229,20 @@ mod history {
         let mut sigma = [1.0; N_KINDS];
         sigma[0] = s;
         Document {
-            design: Design::default(),
-            sigma,
-            field: FieldKind::Pose(fullcircle::analysis::sensitivity::PoseField::Alpha),
+            review: fullcircle::review::Review {
+                name: "r".into(),
+                design: fullcircle::review::DesignSource::Inline(Design::default()),
+                sigma: Some(sigma),
+                map: Some(FieldKind::Pose(
+                    fullcircle::analysis::sensitivity::PoseField::Alpha,
+                )),
+                ..Default::default()
+            },
             shown: fullcircle::kinematics::forward(
                 &Design::default(),
                 fullcircle::kinematics::MotorAngles([95f64, 325.0, 65.0].map(f64::to_radians)),
             )
             .unwrap(),
-            configurations: Vec::new(),
-            current: None,
-            name: "r".into(),
-            compare: None,
-            design_file: None,
-            cp: None,
-            distribution: [None; N_KINDS],
-            shift: [0.0; N_KINDS],
-            optimisation: None,
-            calibration: None,
         }
     }
 

@@ -89,9 +89,23 @@ pub enum DesignSource {
 impl DesignSource {
     /// The design.
     pub fn design(&self) -> Design {
+        self.as_design().clone()
+    }
+
+    /// The design, borrowed (the embedded default is read once).
+    pub fn as_design(&self) -> &Design {
+        static EMBEDDED: std::sync::LazyLock<Design> = std::sync::LazyLock::new(Design::embedded);
         match self {
-            DesignSource::Default => Design::embedded(),
-            DesignSource::File { design, .. } | DesignSource::Inline(design) => design.clone(),
+            DesignSource::Default => &EMBEDDED,
+            DesignSource::File { design, .. } | DesignSource::Inline(design) => design,
+        }
+    }
+
+    /// The design file's path, if the design is one.
+    pub fn file(&self) -> Option<&str> {
+        match self {
+            DesignSource::File { path, .. } => Some(path),
+            _ => None,
         }
     }
 }

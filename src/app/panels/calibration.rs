@@ -39,13 +39,13 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
             .checkbox(&mut register, "register the measuring frame")
             .changed()
         {
-            match &mut s.review.calibration {
+            match &mut s.doc.calibration {
                 Some(c) => c.register = register,
                 None => s.calib.register = register,
             }
         }
     });
-    match &s.review.calibration {
+    match &s.doc.calibration {
         Some(c) => {
             ui.small(format!(
                 "{} poses from {} (saved in the review's [calibration])",
@@ -61,7 +61,7 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     let idle = !s.calib.running();
-    ui.add_enabled_ui(idle && s.review.calibration.is_some(), |ui| {
+    ui.add_enabled_ui(idle && s.doc.calibration.is_some(), |ui| {
         if ui.button("calibrate the measurements").clicked() {
             s.start_calibration(false);
         }
@@ -167,7 +167,7 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
     // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
     let mut pick = None;
     if let Some(r) = &s.calib.result {
-        draw_result(ui, r, s.field, &mut pick);
+        draw_result(ui, r, s.field(), &mut pick);
     }
     if let Some(after) = pick {
         s.set_field(FieldKind::Calibration { after });

@@ -47,7 +47,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
     if let Some(m) = &s.review.compare_message {
         ui.small(m);
     }
-    let Some(spec) = s.compare.clone() else {
+    let Some(spec) = s.compare().cloned() else {
         ui.label(
             "No comparison. Open design B with Compare with… in the File menu, the buttons above, or drop \
              a design file on this panel.",
@@ -59,12 +59,12 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
         .num_columns(2)
         .show(ui, |ui| {
             ui.colored_label(COLOR_A, RichText::new("A").strong());
-            ui.label(format!("'{}' (the review's design)", s.design.name));
+            ui.label(format!("'{}' (the review's design)", s.design().name));
             ui.end_row();
             ui.colored_label(COLOR_B, RichText::new("B").strong());
-            ui.label(match &spec.file {
-                Some(f) => format!("'{}' ({f})", spec.design.name),
-                None => format!("'{}' (inline)", spec.design.name),
+            ui.label(match spec.design.file() {
+                Some(f) => format!("'{}' ({f})", spec.design.as_design().name),
+                None => format!("'{}' (inline)", spec.design.as_design().name),
             });
             ui.end_row();
         });
@@ -92,7 +92,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
                 "B at A's pose: φ = ({:.2}°, {:.2}°, {:.2}°)",
                 phi[0], phi[1], phi[2]
             ));
-            let ok = c.beta_ok(&spec.design);
+            let ok = c.beta_ok(spec.design.as_design());
             if ok.contains(&false) {
                 ui.colored_label(AMBER, "B exceeds a β limit at this pose");
             }
@@ -112,7 +112,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
         });
         return;
     };
-    if s.derived.ring.reach.is_empty() && spec.ratio && s.field.ratio().is_none() {
+    if s.derived.ring.reach.is_empty() && spec.ratio && s.field().ratio().is_none() {
         ui.small("the ring shows A's source map (a ratio is drawn for σ maps only)");
     }
     if !s.derived.ring.reach.is_empty() {
@@ -187,7 +187,7 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
     }
     ui.separator();
     ui.label(RichText::new("the tolerance set under review on B").strong());
-    let (ma, mp) = cmp.problem.max_sigmas(&s.sigma);
+    let (ma, mp) = cmp.problem.max_sigmas(&s.sigma());
     let (ba, bp) = (cmp.problem.sigma_alpha_max, cmp.problem.sigma_phi_max);
     for (what, v, bound) in [("σ(δα)", ma, ba), ("σ(δφ)", mp, bp)] {
         let ok = v <= bound * (1.0 + 1e-9);

@@ -27,11 +27,11 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
                     .changed();
             }
             if changed {
-                s.config.set_motors(&s.design, deg);
+                s.config.set_motors(s.doc.design.as_design(), deg);
             }
         }
         DriveMode::Pose => {
-            let t = s.design.task;
+            let t = s.design().task;
             let mut p = s.config.pose;
             changed |= ui
                 .add(
@@ -57,7 +57,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
                 )
                 .changed();
             if changed {
-                s.config.set_pose(&s.design, p);
+                s.config.set_pose(s.doc.design.as_design(), p);
             }
         }
     }
@@ -79,7 +79,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
             )
             .changed()
         {
-            s.config.set_path(&s.design, t);
+            s.config.set_path(s.doc.design.as_design(), t);
             changed = true;
         }
     });
@@ -181,10 +181,10 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
     ui.strong("named configurations");
     let mut action: Option<(usize, &str)> = None;
     let mut rename: Option<(usize, String)> = None;
-    let n = s.review.configurations.len();
+    let n = s.doc.configurations.len();
     for i in 0..n {
-        let name = s.review.configurations[i].name.clone();
-        let shown = s.review.current.as_deref() == Some(name.as_str());
+        let name = s.doc.configurations[i].name.clone();
+        let shown = s.doc.current.as_deref() == Some(name.as_str());
         // While a name is being typed it lives in the review state's edit buffer; it
         // becomes the new name when the field loses focus.
         let editing = s.review.renaming.as_ref().filter(|(j, _)| *j == i);
@@ -246,7 +246,7 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
         if ui.button("add current").clicked() {
             let name = std::mem::take(&mut s.review.new_name);
             let name = if name.trim().is_empty() {
-                format!("configuration {}", s.review.configurations.len() + 1)
+                format!("configuration {}", s.doc.configurations.len() + 1)
             } else {
                 name
             };
@@ -259,7 +259,7 @@ fn readout(ui: &mut egui::Ui, s: &AppState) {
     let c = &s.config.config;
     let p = c.pose.xyz();
     let beta = c.betas().map(f64::to_degrees);
-    let ok = c.beta_ok(&s.design);
+    let ok = c.beta_ok(s.design());
     egui::Grid::new("readout")
         .num_columns(4)
         .striped(true)
@@ -294,7 +294,8 @@ fn readout(ui: &mut egui::Ui, s: &AppState) {
         });
     ui.small(format!(
         "limits: β1, β2 ≤ {}°, β3 ≥ {}°",
-        s.design.limits.beta12_max_deg, s.design.limits.beta3_min_deg
+        s.design().limits.beta12_max_deg,
+        s.design().limits.beta3_min_deg
     ));
 }
 

@@ -206,19 +206,13 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
             o.best_cost / o.start_cost,
             o.evaluations
         ));
-        let shown = s.compare.as_ref().is_some_and(|c| c.design == o.best);
+        let shown = s.compare().is_some_and(|c| *c.design.as_design() == o.best);
         ui.horizontal(|ui| {
             if !shown && ui.button("compare with it").clicked() {
-                s.set_compare(Some(super::super::compare::CompareSpec::new(
-                    o.best.clone(),
-                    None,
-                )));
+                s.set_compare(Some(super::super::compare::with(o.best.clone(), None)));
             }
             if ui.button("apply the optimised design").clicked() {
-                s.set_compare(Some(super::super::compare::CompareSpec::new(
-                    o.best.clone(),
-                    None,
-                )));
+                s.set_compare(Some(super::super::compare::with(o.best.clone(), None)));
                 s.apply_compare();
             }
             if ui.button("save it as the design file").clicked() {

@@ -10,7 +10,7 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
-        ui.text_edit_singleline(&mut s.review.name)
+        ui.text_edit_singleline(&mut s.doc.name)
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {

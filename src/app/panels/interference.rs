@@ -22,7 +22,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         }
         ui.small("links and struts (capsules) closer than this interfere");
     });
-    let r = crate::clearance::Radii::of(&s.design);
+    let r = crate::clearance::Radii::of(s.design());
     ui.small(format!(
         "radii: link {:.2} mm, strut {:.2} mm, Z axis {:.2} mm (the design's [clearance] table, else its formulas)",
         r.link_radius_mm,

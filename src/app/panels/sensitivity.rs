@@ -17,10 +17,14 @@ pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
         g.size, g.unreachable
     ));
     let other = s.comparison().map(|c| &c.indices);
-    if let (Some(b), Some(spec)) = (other, s.compare.as_ref()) {
+    if let (Some(b), Some(spec)) = (other, s.compare()) {
         ui.horizontal(|ui| {
-            swatch(ui, COLOR_A, &format!("A '{}'", s.design.name));
-            swatch(ui, COLOR_B, &format!("B '{}'", spec.design.name));
+            swatch(ui, COLOR_A, &format!("A '{}'", s.design().name));
+            swatch(
+                ui,
+                COLOR_B,
+                &format!("B '{}'", spec.design.as_design().name),
+            );
         });
         if b.size != g.size || b.unreachable != g.unreachable {
             ui.small(format!(

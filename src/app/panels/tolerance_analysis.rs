@@ -112,7 +112,7 @@ fn ui_text_color() -> Color32 {
 pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         let label = ui.label("process capability Cp");
-        let mut cp = s.review.cp.unwrap_or(1.0);
+        let mut cp = s.doc.cp.unwrap_or(1.0);
         if ui
             .add(
                 egui::DragValue::new(&mut cp)
@@ -137,7 +137,7 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
     };
     share_chart(ui, s, "shares alpha", "σ(δα) tilt", &c.alpha);
     share_chart(ui, s, "shares phi", "σ(δφ) spin", &c.phi);
-    let cp = s.review.cp.unwrap_or(1.0);
+    let cp = s.doc.cp.unwrap_or(1.0);
     egui::Grid::new("stacks")
         .num_columns(3)
         .striped(true)
@@ -282,7 +282,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
                 .show(ui, |ui| {
                     for k in 0..N_KINDS {
                         ui.label(kind_name(s, k));
-                        let current = s.review.distribution[k].unwrap_or(Distribution::Normal);
+                        let current = s.doc.distribution[k].unwrap_or(Distribution::Normal);
                         let mut chosen = current;
                         egui::ComboBox::from_id_salt(("distribution", k))
                             .selected_text(current.name())
@@ -292,7 +292,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
                                 }
                             });
                         if chosen != current {
-                            s.review.distribution[k] =
+                            s.doc.distribution[k] =
                                 (chosen != Distribution::Normal).then_some(chosen);
                         }
                         ui.end_row();
@@ -364,7 +364,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
     );
     if ui
         .add_enabled(
-            s.field != FieldKind::Yield,
+            s.field() != FieldKind::Yield,
             egui::Button::new("show the yield on the ring"),
         )
         .clicked()

@@ -13,8 +13,8 @@ use egui::{Color32, RichText};
 pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     super::recomputing_note(ui, s);
     ui.spacing_mut().slider_width = 170.0;
-    let upper = s.design.allocation.sigma_upper;
-    let mut sigma = s.sigma;
+    let upper = s.design().allocation.sigma_upper;
+    let mut sigma = s.sigma();
     let mut changed = false;
     egui::Grid::new("tolerances").num_columns(3).show(ui, |ui| {
         for k in 0..N_KINDS {
@@ -46,8 +46,8 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
     }
     let (a, p) = s.max_sigmas();
     let (ba, bp) = (
-        s.design.allocation.sigma_alpha_max_urad,
-        s.design.allocation.sigma_phi_max_urad,
+        s.design().allocation.sigma_alpha_max_urad,
+        s.design().allocation.sigma_phi_max_urad,
     );
     let line = |ui: &mut egui::Ui, name: &str, v: f64, bound: f64| {
         let color = if v <= bound * (1.0 + 1e-9) {
@@ -69,15 +69,18 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
     };
     line(ui, "σ(δα)", a, ba);
     line(ui, "σ(δφ)", p, bp);
-    ui.label(format!("cost f = {:.4}", s.analysis.problem.cost(&s.sigma)));
-    let mut field = s.field;
+    ui.label(format!(
+        "cost f = {:.4}",
+        s.analysis.problem.cost(&s.sigma())
+    ));
+    let mut field = s.field();
     ui.horizontal(|ui| {
         let choices = field_choices();
         let shown = choices
             .iter()
-            .find(|(k, _)| *k == s.field)
+            .find(|(k, _)| *k == s.field())
             .map(|(_, l)| l.clone())
-            .unwrap_or_else(|| s.field.label());
+            .unwrap_or_else(|| s.field().label());
         egui::ComboBox::from_label("map on the ring")
             .selected_text(shown)
             .width(150.0)
@@ -89,14 +92,14 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
                 }
             });
         // Beside it: the share of one kind in the variance of the tilt or the spin.
-        let share_of = match s.field {
+        let share_of = match s.field() {
             FieldKind::Share(_, k) => Some(k),
             _ => None,
         };
         egui::ComboBox::from_label("share of kind")
             .selected_text(share_of.map_or("—", |k| KINDS[k]))
             .show_ui(ui, |ui| {
-                let pose = match s.field {
+                let pose = match s.field() {
                     FieldKind::Pose(PoseField::Phi) | FieldKind::Share(PoseField::Phi, _) => {
                         PoseField::Phi
                     }
@@ -109,7 +112,7 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
                 }
             });
     });
-    if field != s.field {
+    if field != s.field() {
         s.set_field(field);
     }
     ui.horizontal(|ui| {

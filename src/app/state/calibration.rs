@@ -12,7 +12,7 @@ impl AppState {
     /// The register switch: the review's measurements' when loaded, else the default the
     /// next load takes.
     pub fn register(&self) -> bool {
-        (self.review.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
+        (self.doc.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
     }
 
     /// Reads a measurements CSV into the review (an undoable edit); a bad file changes
@@ -26,7 +26,7 @@ impl AppState {
                     path.display()
                 ));
                 self.calib.path = path.display().to_string();
-                self.review.calibration = Some(c);
+                self.doc.calibration = Some(c);
                 true
             }
             Err(e) => {
@@ -45,7 +45,7 @@ impl AppState {
                 poses: self.calib.poses.clamp(2, calibration::io::MAX_ROWS),
             }
         } else {
-            match &self.review.calibration {
+            match &self.doc.calibration {
                 // The review's register switch (the one value the panel shows and undo
                 // restores).
                 Some(c) => CalInput::Measured(c.clone()),
@@ -57,7 +57,7 @@ impl AppState {
         };
         let notify = self.recompute_notify();
         self.calib.start(
-            self.design.clone(),
+            self.design().clone(),
             self.design_rev,
             input,
             self.analysis.ring_kinds.grid.size,
@@ -71,7 +71,8 @@ impl AppState {
 
     /// Applies a finished run: the before/after maps follow it.
     pub(in crate::app) fn poll_calibration(&mut self) {
-        if self.calib.poll(self.design_rev) && matches!(self.field, FieldKind::Calibration { .. }) {
+        if self.calib.poll(self.design_rev) && matches!(self.field(), FieldKind::Calibration { .. })
+        {
             self.refresh_ring();
         }
     }
@@ -90,7 +91,12 @@ impl AppState {
                     r.nodes_before.clone()
                 },
             ),
-            _ => RingField::compute(&self.design, &self.analysis.ring_kinds, kind, &self.sigma),
+            _ => RingField::compute(
+                self.design(),
+                &self.analysis.ring_kinds,
+                kind,
+                &self.sigma(),
+            ),
         }
     }
 
@@ -134,10 +140,10 @@ impl AppState {
         let target = c.frame.to_world(&c.local.p);
         Some((|| {
             let phi =
-                calibration::compensated_ik(&self.design, body, [target.x, target.y, target.z])?;
-            let cc = crate::kinematics::forward(&self.design, phi).map_err(|e| e.to_string())?;
+                calibration::compensated_ik(self.design(), body, [target.x, target.y, target.z])?;
+            let cc = crate::kinematics::forward(self.design(), phi).map_err(|e| e.to_string())?;
             let at = |c: &crate::kinematics::Configuration| {
-                calibration::exact_p(&self.design, c, body).map_err(|e| e.to_string())
+                calibration::exact_p(self.design(), c, body).map_err(|e| e.to_string())
             };
             Ok(Compensation {
                 target: [target.x, target.y, target.z],

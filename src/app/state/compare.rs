@@ -3,29 +3,31 @@
 use super::AppState;
 use crate::analysis::compare::{self, Comparison};
 use crate::analysis::workspace::TaskGrid;
-use crate::app::compare::CompareSpec;
 use crate::kinematics::{Configuration, KinematicsError};
+use crate::review::{Compare, DesignSource};
 use crate::scene::ring::RING_GRID;
 
 impl AppState {
     /// Design A's ring grid (the nodes B is evaluated on for the ratio map).
     fn ring_grid(&self) -> TaskGrid {
-        TaskGrid::new(&self.design, RING_GRID)
+        TaskGrid::new(self.design(), RING_GRID)
     }
 
     /// Sets the comparison (`None` closes it). A new design B (or a moved task section of
     /// A) is analysed on the compare worker; until its result arrives the ring shows A's
-    /// own map and [`Self::comparing`] says so.
-    pub fn set_compare(&mut self, spec: Option<CompareSpec>) {
-        let new_design =
-            spec.as_ref().map(|s| &s.design) != self.compare.as_ref().map(|s| &s.design);
-        self.compare = spec;
+    /// own map and [`Self::comparing`] says so. A new design B is no longer the one a design
+    /// search found: the search's record goes.
+    pub fn set_compare(&mut self, spec: Option<Compare>) {
+        let design_of = |c: &Option<Compare>| c.as_ref().map(|s| s.design.as_design().clone());
+        let new_design = design_of(&spec) != design_of(&self.doc.compare);
+        self.doc.compare = spec;
         if new_design {
+            self.doc.optimisation = None;
             self.derived.compare_rev += 1;
             self.derived.compare_result = None;
             self.derived.compare_grid = None;
-            if let Some(s) = &self.compare {
-                let job = (s.design.clone(), self.ring_grid());
+            if let Some(s) = &self.doc.compare {
+                let job = (s.design.design(), self.ring_grid());
                 self.derived.compare_grid = Some(job.1);
                 self.tasks
                     .compare_worker
@@ -40,8 +42,8 @@ impl AppState {
     pub(in crate::app) fn recompare(&mut self) {
         // Asked again only when A's ring grid moved from the one last asked for (a request
         // for the same grid still computing is left to finish).
-        if let Some(s) = &self.compare {
-            let job = (s.design.clone(), self.ring_grid());
+        if let Some(s) = &self.doc.compare {
+            let job = (s.design.design(), self.ring_grid());
             if self.derived.compare_grid != Some(job.1) {
                 self.derived.compare_rev += 1;
                 self.derived.compare_result = None;
@@ -63,46 +65,44 @@ impl AppState {
 
     /// B's analyses, once computed for the current comparison.
     pub fn comparison(&self) -> Option<&Comparison> {
-        self.compare.as_ref()?;
+        self.doc.compare.as_ref()?;
         self.derived.compare_result.as_deref()
     }
 
     /// Whether B's analysis is still being computed.
     pub fn comparing(&self) -> bool {
-        self.compare.is_some() && self.derived.compare_result.is_none()
+        self.doc.compare.is_some() && self.derived.compare_result.is_none()
     }
 
     /// Design B at A's pose (θ0, ρ, z), or why B cannot reach it.
     pub fn compare_config(&self) -> Option<Result<Configuration, KinematicsError>> {
-        let s = self.compare.as_ref()?;
-        Some(compare::same_pose(&s.design, &self.config.config))
+        let s = self.doc.compare.as_ref()?;
+        Some(compare::same_pose(
+            s.design.as_design(),
+            &self.config.config,
+        ))
     }
 
     /// Swaps A and B: B becomes the review's design (with its file), A the compared one;
     /// the tolerance set and the pose stay.
     pub fn swap_compare(&mut self) {
-        let Some(spec) = self.compare.clone() else {
+        let Some(spec) = self.doc.compare.clone() else {
             return;
         };
-        let old_a = self.design.clone();
-        let old_file = self
-            .review
-            .design_file
-            .as_ref()
-            .filter(|(_, d)| *d == old_a)
-            .map(|(p, _)| p.clone());
-        self.set_design(spec.design.clone());
-        self.review.design_file = spec.file.clone().map(|f| (f, spec.design.clone()));
-        self.set_compare(Some(CompareSpec {
+        let old_a = match self.doc.design.clone() {
+            DesignSource::Default => DesignSource::Inline(self.design().clone()),
+            a => a,
+        };
+        self.set_design_source(spec.design.clone());
+        self.set_compare(Some(Compare {
             design: old_a,
-            file: old_file,
             ..spec
         }));
     }
 
     /// Shows or hides B's ghost and the ratio map.
     pub fn set_compare_view(&mut self, ghost: bool, ratio: bool) {
-        if let Some(s) = &mut self.compare {
+        if let Some(s) = &mut self.doc.compare {
             s.ghost = ghost;
             s.ratio = ratio;
         }

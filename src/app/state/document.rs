@@ -18,52 +18,51 @@ impl AppState {
     }
 
     /// Takes a review's design, tolerance set, configurations, configuration shown, map and
-    /// view.
+    /// view: the review becomes the document, in the app's normal form
+    /// ([`crate::app::document`]).
     pub fn apply_review(&mut self, review: &Review, path: &Path) {
-        let design = review.design.design();
-        if design != self.design {
-            self.set_design(design);
-        }
-        self.review = ReviewState {
-            name: review.name.clone(),
-            path: path.display().to_string(),
-            // Kept absolute: a Save As elsewhere writes it relative to the new folder.
-            design_file: match &review.design {
-                DesignSource::File { path: p, design } => {
-                    let base = path.parent().unwrap_or(Path::new("."));
-                    Some((absolute(&base.join(p)), design.clone()))
-                }
-                _ => None,
+        let base = path.parent().unwrap_or(Path::new("."));
+        // Kept absolute: a Save As elsewhere writes it relative to the new folder.
+        let source = match &review.design {
+            DesignSource::File { path: p, design } => DesignSource::File {
+                path: absolute(&base.join(p)),
+                design: design.clone(),
             },
-            configurations: review.configurations.clone(),
-            current: review.current.clone(),
-            view: review.view.unwrap_or(View::Preset(ViewPreset::Iso)),
-            view_request: Some(review.view.unwrap_or(View::Preset(ViewPreset::Iso))),
-            tolerance_path: self.review.tolerance_path.clone(),
-            new_name: String::new(),
-            renaming: None,
-            message: Some(format!("opened {}", path.display())),
-            request: None,
-            cp: review.cp,
-            distribution: review.distribution,
-            shift: review.shift,
-            compare_path: self.review.compare_path.clone(),
-            compare_message: None,
-            optimisation: review
-                .optimisation
-                .clone()
-                .zip(review.compare.as_ref().map(|c| c.design.design())),
-            // Resolved against the review's folder when it was read; kept absolute.
-            calibration: review.calibration.clone().map(|mut c| {
-                self.calib.register = c.register;
-                c.measurements = absolute(&c.measurements).into();
-                c
-            }),
+            other => DesignSource::Inline(other.design()),
         };
+        if source.as_design() != self.design() {
+            self.set_design_source(source);
+        } else {
+            self.doc.design = source;
+        }
+        let view = review.view.unwrap_or(View::Preset(ViewPreset::Iso));
+        self.review = ReviewState {
+            path: path.display().to_string(),
+            view,
+            view_request: Some(view),
+            tolerance_path: self.review.tolerance_path.clone(),
+            message: Some(format!("opened {}", path.display())),
+            compare_path: self.review.compare_path.clone(),
+            ..ReviewState::default()
+        };
+        self.doc.name = review.name.clone();
+        self.doc.configurations = review.configurations.clone();
+        self.doc.current = review.current.clone();
+        self.doc.distribution = review.distribution;
+        self.doc.shift = review.shift;
+        self.doc.from_tolerance_table = false;
+        self.doc.view = None;
+        // Resolved against the review's folder when it was read; kept absolute.
+        self.doc.calibration = review.calibration.clone().map(|mut c| {
+            self.calib.register = c.register;
+            c.measurements = absolute(&c.measurements).into();
+            c
+        });
         // What the review leaves out takes the defaults of the one resolve the command line
         // and the report use: the certified optimum, the alpha map, the design's default
         // pose.
         let resolved = review.resolve(&Overrides::default());
+        self.doc.cp = review.cp;
         if let Ok(r) = &resolved {
             self.set_sigma(r.sigma);
             self.set_field(r.field);
@@ -72,12 +71,17 @@ impl AppState {
             review
                 .compare
                 .as_ref()
-                .map(|c| crate::app::compare::CompareSpec::of_review(c, path)),
+                .map(|c| crate::app::compare::of_review(c, path)),
         );
+        // After B is set (a new B clears it): the search that found B.
+        self.doc.optimisation = review
+            .optimisation
+            .clone()
+            .filter(|_| review.compare.is_some());
         match (review.current_configuration(), resolved) {
             (Some(c), _) => {
                 if let Some(i) = self
-                    .review
+                    .doc
                     .configurations
                     .iter()
                     .position(|n| n.name == c.name)
@@ -87,8 +91,9 @@ impl AppState {
             }
             (None, Ok(r)) => {
                 let p = r.config.pose;
+                let design = self.doc.design.as_design();
                 self.config
-                    .set_pose(&self.design, [p.theta0.to_degrees(), p.rho, p.z]);
+                    .set_pose(design, [p.theta0.to_degrees(), p.rho, p.z]);
                 self.refresh_collisions();
             }
             (None, Err(_)) => {}
@@ -102,7 +107,7 @@ impl AppState {
 
     /// Whether a bookmark stands for the configuration shown (its motor angles, mod 360°).
     fn is_shown(&self, c: &NamedConfiguration) -> bool {
-        let Ok(config) = c.solve(&self.design) else {
+        let Ok(config) = c.solve(self.design()) else {
             return false;
         };
         let (a, b) = (config.motors().0, self.config.config.motors().0);
@@ -112,35 +117,35 @@ impl AppState {
         })
     }
 
-    /// The review of what the user has: the design (as the file while unchanged), σ, the
-    /// configurations with the one shown (added as [`SHOWN`] when it is no bookmark), the
-    /// map and the view.
+    /// The review of what the user has: the document, the configuration shown (added as
+    /// [`SHOWN`] when it is no bookmark) and the view.
     pub fn to_review(&self) -> Review {
         self.to_review_at(Path::new(&self.review.path), true)
     }
 
-    /// [`Self::to_review`] for a file written at `target`: the design file's path relative
-    /// to `target`'s folder when it lies below it (absolute otherwise). Without `add_shown`
-    /// the configuration shown is not added as a bookmark (the session store keeps it apart).
+    /// [`Self::to_review`] for a file written at `target`: the files' paths relative to
+    /// `target`'s folder when they lie below it (absolute otherwise), the embedded design
+    /// as none. Without `add_shown` the configuration shown is not added as a bookmark (the
+    /// session store keeps it apart).
     pub fn to_review_at(&self, target: &Path, add_shown: bool) -> Review {
-        let design = match &self.review.design_file {
-            Some((path, d)) if *d == self.design => DesignSource::File {
+        let mut review = self.doc.clone();
+        review.design = match &self.doc.design {
+            DesignSource::File { path, design } => DesignSource::File {
                 path: relative_to_folder(Path::new(path), target),
-                design: d.clone(),
+                design: design.clone(),
             },
-            _ if self.design == Design::embedded() => DesignSource::Default,
-            _ => DesignSource::Inline(self.design.clone()),
+            d if *d.as_design() == Design::embedded() => DesignSource::Default,
+            d => DesignSource::Inline(d.design()),
         };
-        let mut configurations = self.review.configurations.clone();
-        let named = |name: &str| configurations.iter().find(|n| n.name == name);
-        let current = match self.review.current.as_deref().and_then(named) {
+        let named = |name: &str| review.configurations.iter().find(|n| n.name == name);
+        review.current = match self.doc.current.as_deref().and_then(named) {
             Some(c) if self.is_shown(c) => Some(c.name.clone()),
-            _ => match configurations.iter().find(|n| self.is_shown(n)) {
+            _ => match review.configurations.iter().find(|n| self.is_shown(n)) {
                 Some(c) => Some(c.name.clone()),
                 None if !add_shown => None,
                 None => {
-                    configurations.retain(|n| n.name != SHOWN);
-                    configurations.push(NamedConfiguration {
+                    review.configurations.retain(|n| n.name != SHOWN);
+                    review.configurations.push(NamedConfiguration {
                         name: SHOWN.into(),
                         place: self.shown_place(),
                     });
@@ -148,46 +153,31 @@ impl AppState {
                 }
             },
         };
-        Review {
-            name: self.review.name.clone(),
-            design,
-            sigma: Some(self.sigma),
-            cp: self.review.cp,
-            distribution: self.review.distribution,
-            shift: self.review.shift,
-            // Written as [sigma]: σ itself.
-            from_tolerance_table: false,
-            map: Some(self.field.saved()),
-            view: Some(self.review.view),
-            configurations,
-            current,
-            compare: self.compare.as_ref().map(|c| c.to_review_at(target)),
-            optimisation: self
-                .review
-                .optimisation
-                .as_ref()
-                .filter(|(_, d)| self.compare.as_ref().is_some_and(|c| c.design == *d))
-                .map(|(o, _)| o.clone()),
-            calibration: self.review.calibration.as_ref().map(|c| {
-                let mut c = c.clone();
-                c.measurements = relative_to_folder(&c.measurements, target).into();
-                c
-            }),
+        review.sigma = Some(self.sigma());
+        // Written as [sigma]: σ itself.
+        review.from_tolerance_table = false;
+        review.map = Some(self.field().saved());
+        review.view = Some(self.review.view);
+        review.compare =
+            (self.doc.compare.as_ref()).map(|c| crate::app::compare::to_review_at(c, target));
+        if let Some(c) = &mut review.calibration {
+            c.measurements = relative_to_folder(&c.measurements, target).into();
         }
+        review
     }
 
     /// Bookmarks the configuration shown under `name` (trimmed; a name in use is refused).
     pub fn add_configuration(&mut self, name: &str) -> bool {
         let name = name.trim();
-        if name.is_empty() || self.review.configurations.iter().any(|c| c.name == name) {
+        if name.is_empty() || self.doc.configurations.iter().any(|c| c.name == name) {
             self.review.message = Some(format!("'{name}': give a name not in use"));
             return false;
         }
-        self.review.configurations.push(NamedConfiguration {
+        self.doc.configurations.push(NamedConfiguration {
             name: name.to_string(),
             place: self.shown_place(),
         });
-        self.review.current = Some(name.to_string());
+        self.doc.current = Some(name.to_string());
         true
     }
 
@@ -195,57 +185,58 @@ impl AppState {
     pub fn rename_configuration(&mut self, i: usize, name: &str) -> bool {
         let name = name.trim();
         let taken = self
-            .review
+            .doc
             .configurations
             .iter()
             .enumerate()
             .any(|(j, c)| j != i && c.name == name);
-        if name.is_empty() || taken || i >= self.review.configurations.len() {
+        if name.is_empty() || taken || i >= self.doc.configurations.len() {
             self.review.message = Some(format!("'{name}': give a name not in use"));
             return false;
         }
-        let old = std::mem::replace(&mut self.review.configurations[i].name, name.to_string());
-        if self.review.current.as_deref() == Some(old.as_str()) {
-            self.review.current = Some(name.to_string());
+        let old = std::mem::replace(&mut self.doc.configurations[i].name, name.to_string());
+        if self.doc.current.as_deref() == Some(old.as_str()) {
+            self.doc.current = Some(name.to_string());
         }
         true
     }
 
     /// Deletes configuration `i`.
     pub fn delete_configuration(&mut self, i: usize) {
-        if i < self.review.configurations.len() {
-            let c = self.review.configurations.remove(i);
-            if self.review.current.as_deref() == Some(c.name.as_str()) {
-                self.review.current = None;
+        if i < self.doc.configurations.len() {
+            let c = self.doc.configurations.remove(i);
+            if self.doc.current.as_deref() == Some(c.name.as_str()) {
+                self.doc.current = None;
             }
         }
     }
 
     /// Moves configuration `i` one place up (`up`) or down.
     pub fn move_configuration(&mut self, i: usize, up: bool) {
-        let n = self.review.configurations.len();
+        let n = self.doc.configurations.len();
         let j = if up { i.checked_sub(1) } else { Some(i + 1) };
         if let Some(j) = j.filter(|j| *j < n && i < n) {
-            self.review.configurations.swap(i, j);
+            self.doc.configurations.swap(i, j);
         }
     }
 
     /// Shows configuration `i` (false, with the reason in the status, if it is unreachable
     /// for the current design).
     pub fn goto_configuration(&mut self, i: usize) -> bool {
-        let Some(c) = self.review.configurations.get(i).cloned() else {
+        let Some(c) = self.doc.configurations.get(i).cloned() else {
             return false;
         };
         let ok = match c.place {
-            Place::Angles(a) => self.config.set_motors(&self.design, a),
+            Place::Angles(a) => self.config.set_motors(self.doc.design.as_design(), a),
             Place::Pose([x, y, z]) => {
                 let rho = x.hypot(y);
                 let theta0 = y.atan2(x).to_degrees();
-                self.config.set_pose(&self.design, [theta0, rho, z])
+                self.config
+                    .set_pose(self.doc.design.as_design(), [theta0, rho, z])
             }
         };
         if ok {
-            self.review.current = Some(c.name.clone());
+            self.doc.current = Some(c.name.clone());
             self.refresh_collisions();
         }
         ok
@@ -253,14 +244,14 @@ impl AppState {
 
     /// Clears the bookmark shown when the configuration has moved away from it.
     pub fn follow_configuration(&mut self) {
-        if let Some(cur) = &self.review.current
+        if let Some(cur) = &self.doc.current
             && !self
-                .review
+                .doc
                 .configurations
                 .iter()
                 .any(|c| &c.name == cur && self.is_shown(c))
         {
-            self.review.current = None;
+            self.doc.current = None;
         }
     }
 
@@ -270,7 +261,7 @@ impl AppState {
         self.review.message = Some(
             match crate::files::write_atomic(
                 Path::new(&path),
-                allocation::tolerances_toml(&self.sigma).as_bytes(),
+                allocation::tolerances_toml(&self.sigma()).as_bytes(),
             ) {
                 Ok(()) => format!("saved {path}"),
                 Err(e) => format!("could not save {path}: {e}"),

@@ -6,6 +6,7 @@ use super::worker::GaWorker;
 use crate::analysis::sensitivity::{N_KINDS, PoseField};
 use crate::analysis::workspace::GridSize;
 use crate::design::Design;
+use crate::review::{Compare, DesignSource, Review};
 use crate::scene::interference::{self, Collision, SweepHit};
 use crate::scene::{FieldKind, RingField, Scene};
 
@@ -29,23 +30,19 @@ pub struct DesignEditor {
     pub message: Option<String>,
 }
 
-/// The app's whole state: the document's parts (design, review, configuration, σ, map,
-/// comparison, calibration), what is derived from them, the background tasks and the
-/// controls' inputs.
+/// The app's whole state: the document (the review, the core's type), the configuration
+/// shown, what is derived from them, the background tasks and the controls' inputs.
 pub struct AppState {
-    pub design: Design,
+    /// The document: the review the app edits, undoes and saves, in the app's normal form
+    /// (see [`super::document`]): every saved field lives here and nowhere else.
+    pub doc: Review,
     /// Incremented on every design change (results of older designs are discarded).
     pub design_rev: u64,
-    /// The review being edited (name, file, configurations, view).
+    /// The review's file and the controls around it (path, view, messages, name boxes).
     pub review: super::document::ReviewState,
     pub config: ConfigState,
-    /// σ per kind, µm / µrad.
-    pub sigma: [f64; N_KINDS],
-    pub field: FieldKind,
     /// The design's analysis (of [`Derived::analysis_rev`]).
     pub analysis: Analysis,
-    /// A second design B beside A (`None`: no comparison).
-    pub compare: Option<super::compare::CompareSpec>,
     /// The Calibration panel: measurements or a simulation, the run on its worker, the
     /// calibrated machine to command through.
     pub calib: super::calibration::CalibState,
@@ -142,6 +139,28 @@ impl Default for GlyphSettings {
 }
 
 impl AppState {
+    /// The design (A).
+    pub fn design(&self) -> &Design {
+        self.doc.design.as_design()
+    }
+
+    /// σ per kind, µm / µrad.
+    pub fn sigma(&self) -> [f64; N_KINDS] {
+        self.doc
+            .sigma
+            .unwrap_or([self.design().allocation.sigma_upper; N_KINDS])
+    }
+
+    /// The map on the ring.
+    pub fn field(&self) -> FieldKind {
+        self.doc.map.unwrap_or(FieldKind::Pose(PoseField::Alpha))
+    }
+
+    /// The comparison with a design B, if one is open.
+    pub fn compare(&self) -> Option<&Compare> {
+        self.doc.compare.as_ref()
+    }
+
     /// The state for a design, tolerances at the certified optimum.
     pub fn new(design: Design) -> Self {
         let analysis = Analysis::new(&design);
@@ -154,7 +173,7 @@ impl AppState {
     /// the recompute job, and σ becomes that analysis's certified optimum when it arrives.
     /// The jobs' repaint notices are kept.
     pub fn renew(&self, design: Design) -> Self {
-        let same = self.design == design && !self.recomputing();
+        let same = *self.design() == design && !self.recomputing();
         // A copy of the grids (milliseconds), not their computation.
         let mut s = Self::with_analysis(design, self.analysis.clone());
         if let Some(n) = self.recompute_notify() {
@@ -164,7 +183,7 @@ impl AppState {
         if !same {
             s.design_rev = 1;
             s.controls.adopt_optimum = true;
-            s.tasks.recompute.request(s.design_rev, s.design.clone());
+            s.tasks.recompute.request(s.design_rev, s.design().clone());
         }
         s
     }
@@ -200,14 +219,16 @@ impl AppState {
                 opt_settings: Default::default(),
                 adopt_optimum: false,
             },
-            design,
+            doc: Review {
+                design: DesignSource::Inline(design),
+                sigma: Some(sigma),
+                map: Some(field),
+                ..Review::default()
+            },
             design_rev: 0,
             review: Default::default(),
             config,
-            sigma,
-            field,
             analysis,
-            compare: None,
             calib: Default::default(),
             derived: Derived {
                 analysis_rev: 0,
@@ -241,67 +262,67 @@ impl AppState {
         if self.tasks.mc.running() && self.mc_key().sigma != sigma {
             self.tasks.mc.cancel();
         }
-        let upper = self.design.allocation.sigma_upper;
-        self.sigma = sigma.map(|s| {
+        let upper = self.design().allocation.sigma_upper;
+        self.doc.sigma = Some(sigma.map(|s| {
             if s.is_finite() {
                 s.clamp(1e-4, upper)
             } else {
                 upper
             }
-        });
+        }));
         self.refresh_ring();
         self.refresh_contributions();
     }
 
     /// Sets the field shown on the ring.
     pub fn set_field(&mut self, field: FieldKind) {
-        self.field = field;
+        self.doc.map = Some(field);
         self.refresh_ring();
     }
 
     /// The ring's field: with a comparison whose ratio is shown and B's analysis in for
     /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
     pub(super) fn refresh_ring(&mut self) {
-        if let FieldKind::Calibration { after } = self.field {
+        let field = self.field();
+        if let FieldKind::Calibration { after } = field {
             self.derived.ring = self.calibration_ring(after);
             return;
         }
-        if self.field == FieldKind::Yield {
+        if field == FieldKind::Yield {
             let key = self.mc_key();
             self.derived.ring = match self.tasks.mc.result_for(&key) {
                 Some(r) => RingField::yield_of(r),
                 None => RingField::compute(
-                    &self.design,
+                    self.design(),
                     &self.analysis.ring_kinds,
                     FieldKind::Yield,
-                    &self.sigma,
+                    &self.sigma(),
                 ),
             };
             return;
         }
         let b = self
-            .compare
-            .as_ref()
+            .compare()
             .filter(|s| s.ratio)
             .and(self.derived.compare_result.as_deref())
             .map(|c| &c.ring);
         self.derived.ring = RingField::for_view(
-            &self.design,
+            self.design(),
             &self.analysis.ring_kinds,
             b,
-            self.field,
-            &self.sigma,
+            field,
+            &self.sigma(),
         );
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
     pub fn max_sigmas(&self) -> (f64, f64) {
-        self.analysis.problem.max_sigmas(&self.sigma)
+        self.analysis.problem.max_sigmas(&self.sigma())
     }
 
     /// Recomputes the colliding pairs of the current configuration.
     pub fn refresh_collisions(&mut self) {
-        self.derived.collisions = interference::Parts::new(&self.design, &self.config.config)
+        self.derived.collisions = interference::Parts::new(self.design(), &self.config.config)
             .collisions(f64::from(self.controls.clearance_mm));
     }
 
@@ -316,7 +337,7 @@ impl AppState {
     /// Sweeps the task section for collisions.
     pub fn sweep_collisions(&mut self) {
         self.derived.sweep = Some(interference::sweep(
-            &self.design,
+            self.design(),
             RING_GRID,
             f64::from(self.controls.clearance_mm),
         ));
@@ -326,12 +347,14 @@ impl AppState {
     /// reaches it.
     pub fn scene(&self) -> Scene {
         let mut scene = Scene::new(
-            &self.design,
+            self.design(),
             &self.config.config,
             Some(self.derived.ring.clone()),
         );
-        scene = match (&self.compare, self.compare_config()) {
-            (Some(spec), Some(Ok(b))) if spec.ghost => scene.with_ghost(&spec.design, &b),
+        scene = match (self.compare(), self.compare_config()) {
+            (Some(spec), Some(Ok(b))) if spec.ghost => {
+                scene.with_ghost(spec.design.as_design(), &b)
+            }
             _ => scene,
         };
         if self.controls.glyphs.show
@@ -359,9 +382,9 @@ impl AppState {
     /// the position-only σ of [`Self::glyphs`].
     pub fn error_at(&self) -> Option<crate::analysis::contributions::ErrorAt> {
         crate::analysis::contributions::ErrorAt::of(
-            &self.design,
+            self.design(),
             &self.config.config,
-            &self.sigma,
+            &self.sigma(),
             self.controls.glyphs.position_sigma,
         )
         .ok()
@@ -373,7 +396,36 @@ impl AppState {
     /// arrives for the design still current ([`Self::recomputing`] until then). A GA run
     /// for the old design is cancelled and its result will be discarded.
     pub fn set_design(&mut self, design: Design) {
-        self.design = design;
+        // The design file stays the source while the design is the file's.
+        let source = match &self.doc.design {
+            DesignSource::File { design: d, .. } if *d == design => self.doc.design.clone(),
+            _ => DesignSource::Inline(design),
+        };
+        self.set_design_source(source);
+    }
+
+    /// [`Self::set_design`] with where the design comes from (a design file, or inline).
+    pub fn set_design_source(&mut self, source: DesignSource) {
+        self.doc.design = source;
+        self.follow_design();
+        // The one bookmark rule (docs/cli.md "Review files"): a bookmark this design cannot
+        // reach is removed, so what is saved can be reopened (undo brings it back).
+        let outcome = crate::review::apply_bookmark_rule(
+            self.doc.design.as_design(),
+            &mut self.doc.configurations,
+            &mut self.doc.current,
+        );
+        if !outcome.is_empty() {
+            self.review.message = Some(format!(
+                "removed the bookmarks this design cannot reach: {}",
+                outcome.removed.join(", ")
+            ));
+        }
+    }
+
+    /// What follows a new design: the jobs told, the analysis asked for, σ within the
+    /// new bound, the configuration, the editor, interference and B's analyses.
+    fn follow_design(&mut self) {
         self.design_rev += 1;
         // The one rule for every job (jobs::DesignBound), the state's and the registered.
         let rev = self.design_rev;
@@ -383,30 +435,18 @@ impl AppState {
         for job in self.tasks.registered.iter_mut() {
             job.design_changed(rev);
         }
+        let design = self.design().clone();
         self.tasks
             .recompute
-            .request(self.design_rev, self.design.clone());
-        let upper = self.design.allocation.sigma_upper;
-        self.sigma = self.sigma.map(|s| s.min(upper));
-        self.config.redesign(&self.design);
-        self.controls.editor.draft = self.design.clone();
+            .request(self.design_rev, design.clone());
+        let upper = design.allocation.sigma_upper;
+        self.doc.sigma = Some(self.sigma().map(|s| s.min(upper)));
+        self.config.redesign(&design);
+        self.controls.editor.draft = design;
         self.controls.editor.error = None;
         self.refresh_collisions();
         self.derived.sweep = None;
         self.recompare();
-        // The one bookmark rule (docs/cli.md "Review files"): a bookmark this design cannot
-        // reach is removed, so what is saved can be reopened (undo brings it back).
-        let outcome = crate::review::apply_bookmark_rule(
-            &self.design,
-            &mut self.review.configurations,
-            &mut self.review.current,
-        );
-        if !outcome.is_empty() {
-            self.review.message = Some(format!(
-                "removed the bookmarks this design cannot reach: {}",
-                outcome.removed.join(", ")
-            ));
-        }
     }
 
     /// Every job whose runs are computed for a design (what a design change tells).
@@ -437,7 +477,7 @@ impl AppState {
             if std::mem::take(&mut self.controls.adopt_optimum)
                 && let Some(o) = &self.analysis.optimum
             {
-                self.sigma = o.evaluation.sigma;
+                self.doc.sigma = Some(o.evaluation.sigma);
             }
             self.refresh_ring();
             self.refresh_contributions();
@@ -446,7 +486,7 @@ impl AppState {
         let key = self.mc_key();
         let arrived = self.tasks.mc.poll(&key);
         // The yield map follows its result, and clears when the settings it was for change.
-        if self.field == FieldKind::Yield
+        if self.field() == FieldKind::Yield
             && (arrived || self.derived.ring_key.as_ref() != Some(&key))
         {
             self.derived.ring_key = Some(key);
@@ -471,8 +511,8 @@ impl AppState {
                 start_cost: o.start_cost,
                 best_cost: o.best_cost,
             };
-            self.review.optimisation = Some((record, o.best.clone()));
-            self.set_compare(Some(super::compare::CompareSpec::new(o.best, None)));
+            self.set_compare(Some(Compare::of(DesignSource::Inline(o.best))));
+            self.doc.optimisation = Some(record);
         }
     }
 
@@ -538,7 +578,8 @@ impl AppState {
         self.tasks.worker.poll(self.design_rev);
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;
-            self.config.set_path(&self.design, t);
+            let design = self.doc.design.as_design();
+            self.config.set_path(design, t);
             self.refresh_collisions();
         }
     }
@@ -585,7 +626,7 @@ impl AppState {
         self.controls.editor.message = Some(
             match crate::files::write_atomic(
                 std::path::Path::new(path),
-                self.design.to_toml_string().as_bytes(),
+                self.design().to_toml_string().as_bytes(),
             ) {
                 Ok(()) => format!("saved {path}"),
                 Err(e) => format!("could not save '{path}': {e}"),
@@ -618,13 +659,13 @@ impl AppState {
     /// The current tolerances as CSV (kind, unit, σ, ±3σ).
     pub fn tolerances_csv(&self) -> String {
         let mut out = String::from("kind,unit,sigma,tolerance\n");
-        for k in 0..N_KINDS {
+        for (k, s) in self.sigma().into_iter().enumerate() {
             out.push_str(&format!(
                 "{},{},{},{}\n",
                 crate::error_model::sources::KINDS[k],
                 crate::error_model::sources::kind_unit(k),
-                self.sigma[k],
-                3.0 * self.sigma[k]
+                s,
+                3.0 * s
             ));
         }
         out
