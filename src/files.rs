@@ -7,9 +7,14 @@ use std::path::Path;
 
 /// Encodes `image` as PNG in memory and writes it atomically.
 pub fn write_png(path: &Path, image: &image::RgbaImage) -> io::Result<()> {
+    write_atomic(path, &encode_png(image)?)
+}
+
+/// An image as PNG bytes.
+pub fn encode_png(image: &image::RgbaImage) -> io::Result<Vec<u8>> {
     let mut png = Vec::new();
     image
         .write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(io::Error::other)?;
-    write_atomic(path, &png)
+    Ok(png)
 }

@@ -7,8 +7,6 @@
 pub use super::Pending;
 pub use super::dialog::{Dialog, DialogPurpose};
 use super::history::History;
-use super::opening::opens_review;
-pub use super::opening::{compare_drop_label, drop_label};
 use super::state::AppState;
 use super::{FullCircleApp, Tab};
 use crate::design::Design;
@@ -40,8 +38,8 @@ pub struct Chrome {
     pub stored: Option<super::history::Document>,
     /// An action that waits for a Save As the prompt started.
     pub after_save: Option<Pending>,
-    /// Where the side panel was last drawn (drops onto it).
-    pub side_rect: Option<egui::Rect>,
+    /// Where the side panel is and what a hovering file will do.
+    pub drops: super::opening::Drops,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the
@@ -63,7 +61,7 @@ impl Chrome {
             frame_request: false,
             stored: None,
             after_save: None,
-            side_rect: None,
+            drops: Default::default(),
         }
     }
 }
@@ -92,6 +90,7 @@ impl FullCircleApp {
     /// Everything but the 3D view and the status bar: menu bar, side panel, dialogs,
     /// prompts, drops, shortcuts, title, undo bookkeeping (what the UI tests drive).
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
+        self.poll_files();
         self.shortcuts(ui.ctx());
         egui::Panel::top("menu")
             .frame(egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 4)))
@@ -102,7 +101,7 @@ impl FullCircleApp {
             .min_size(380.0)
             .resizable(true)
             .show(ui, |ui| self.side(ui));
-        self.chrome.side_rect = Some(side.response.rect);
+        self.chrome.drops.side_rect = Some(side.response.rect);
         let ctx = ui.ctx().clone();
         match self.state.review.request.take() {
             Some(super::document::ReviewRequest::Save) => {
@@ -111,14 +110,7 @@ impl FullCircleApp {
             }
             Some(super::document::ReviewRequest::Open) => {
                 let path = PathBuf::from(&self.state.review.path);
-                if opens_review(&path) {
-                    self.request(Pending::Open(path));
-                } else {
-                    self.state.review.message = Some(format!(
-                        "'{}' is not a review file (File ▸ Open takes designs and tolerance sets)",
-                        path.display()
-                    ));
-                }
+                self.state.tasks.files.read(&path, super::io::Read::Review);
             }
             Some(super::document::ReviewRequest::CompareFile) => {
                 let path = PathBuf::from(&self.state.review.compare_path);
@@ -286,7 +278,7 @@ impl FullCircleApp {
                     }
                     for p in self.chrome.recent.clone() {
                         if ui.button(&p).clicked() {
-                            self.request(Pending::Open(PathBuf::from(p)));
+                            self.open_path(Path::new(&p));
                         }
                     }
                 });
@@ -339,21 +331,8 @@ impl FullCircleApp {
             self.open_dialog(DialogPurpose::SaveAs);
             return;
         }
-        let path = self.state.review.path.clone();
-        let review = self.state.to_review_at(Path::new(&path), true);
-        // What is saved must reopen: the document's own check, the same one reading runs.
-        if let Err(e) = review.validate() {
-            self.state.review.message = Some(format!("not saved: {e}"));
-            return;
-        }
-        match review.write(Path::new(&path)) {
-            Ok(()) => {
-                self.state.review.message = Some(format!("saved {path}"));
-                self.chrome.history.mark_saved(&self.state.document());
-                self.remember(&path);
-            }
-            Err(e) => self.state.review.message = Some(e.to_string()),
-        }
+        let path = PathBuf::from(&self.state.review.path);
+        self.write_review(&path);
     }
 
     pub(super) fn remember(&mut self, path: &str) {
@@ -362,10 +341,10 @@ impl FullCircleApp {
         self.chrome.recent.truncate(RECENT);
     }
 
-    /// New, Open and Close go through here: with unsaved changes they wait for the prompt.
+    /// New, opening a review and Close go through here: with unsaved changes they wait for
+    /// the prompt.
     pub fn request(&mut self, action: Pending) {
-        let needs_prompt = !matches!(&action, Pending::Open(p) if !opens_review(p));
-        if self.unsaved() && needs_prompt {
+        if self.unsaved() {
             self.chrome.pending = Some(action);
         } else {
             self.perform(action);
@@ -376,12 +355,15 @@ impl FullCircleApp {
         match action {
             Pending::New => {
                 // Nothing is computed here: the analysis is kept, or recomputed on its job.
+                // The file requests in flight stay (with their repaint notice).
+                let files = std::mem::take(&mut self.state.tasks.files);
                 self.state = self.state.renew(Design::embedded());
+                self.state.tasks.files = files;
                 self.state.review.view_request = Some(View::Preset(ViewPreset::Iso));
                 self.chrome.history = History::new(self.state.document());
                 self.chrome.has_file = false;
             }
-            Pending::Open(path) => self.open_path(&path),
+            Pending::Open(review, path) => self.show_review(&review, &path),
             Pending::Close => {
                 self.chrome.allow_close = true;
             }
@@ -400,15 +382,19 @@ impl FullCircleApp {
         // (where the window reports it during the drag).
         let pointer = ctx.input(|i| i.pointer.hover_pos());
         let to_compare = self.tab == Tab::Compare
-            && pointer.is_none_or(|p| self.chrome.side_rect.is_none_or(|r| r.contains(p)));
-        if let Some(p) = hovered.first() {
-            let what = if super::opening::is_measurements(p) {
-                super::opening::measurements_drop_label(p)
-            } else if to_compare {
-                compare_drop_label(p)
-            } else {
-                drop_label(p)
-            };
+            && pointer.is_none_or(|p| (self.chrome.drops.side_rect).is_none_or(|r| r.contains(p)));
+        // What a hovering file will do is told by the file job (once per file and place).
+        let asked = (self.chrome.drops.hovered.as_ref()).map(|h| (h.0.clone(), h.1));
+        match hovered.first() {
+            Some(p) if asked.as_ref() != Some(&(p.clone(), to_compare)) => {
+                self.chrome.drops.hovered = Some((p.clone(), to_compare, None));
+                let what = super::io::Read::Describe { to_compare };
+                self.state.tasks.files.read(p, what);
+            }
+            Some(_) => {}
+            None => self.chrome.drops.hovered = None,
+        }
+        if let Some((_, _, Some(what))) = &self.chrome.drops.hovered {
             egui::Area::new(egui::Id::unique("drop label"))
                 .anchor(egui::Align2::CENTER_CENTER, egui::Vec2::ZERO)
                 .order(egui::Order::Foreground)
@@ -426,16 +412,14 @@ impl FullCircleApp {
                 .collect()
         });
         for p in dropped {
-            if super::opening::is_measurements(&p) {
-                // A measurements CSV, wherever it is dropped, goes to the Calibration panel.
-                self.state.load_measurements(&p);
-                self.tab = Tab::Calibration;
-            } else if to_compare {
-                // Dropped on the Compare panel: the file is design B.
-                self.compare_with(&p);
-            } else {
-                self.request(Pending::Open(p));
-            }
+            // A measurements CSV, wherever it is dropped, goes to the Calibration panel;
+            // dropped on the Compare panel a file is design B; else it is opened.
+            let register = self.state.calib.register;
+            let what = super::io::Read::Dropped {
+                to_compare,
+                register,
+            };
+            self.state.tasks.files.read(&p, what);
         }
     }
 
@@ -479,16 +463,9 @@ impl FullCircleApp {
         match answer {
             Some("save") => {
                 self.chrome.pending = None;
-                if self.chrome.has_file {
-                    self.save();
-                    if !self.unsaved() {
-                        self.perform(action);
-                    }
-                } else {
-                    // No file yet: Save As first, then the action.
-                    self.chrome.after_save = Some(action);
-                    self.save();
-                }
+                // The action once the review is written (no file yet: Save As first).
+                self.chrome.after_save = Some(action);
+                self.save();
             }
             Some("discard") => {
                 self.chrome.pending = None;

@@ -1,7 +1,7 @@
 //! The file dialog (egui_file; code moved from chrome.rs): what it is for, the files it
 //! lists (by the purpose's extension, or every file), and what a chosen file does.
 
-use super::{FullCircleApp, Pending, Tab};
+use super::{FullCircleApp, Tab};
 use std::path::{Path, PathBuf};
 
 /// What a file dialog is for.
@@ -159,17 +159,13 @@ impl FullCircleApp {
     fn dialog_chose(&mut self, purpose: DialogPurpose, path: PathBuf) {
         let shown = path.display().to_string();
         match purpose {
-            DialogPurpose::Open => self.request(Pending::Open(path)),
+            DialogPurpose::Open => self.open_path(&path),
             DialogPurpose::Compare => self.compare_with(&path),
             DialogPurpose::SaveAs => {
                 self.state.review.path = shown;
                 self.chrome.has_file = true;
+                // What waited for the Save As follows once the review is written.
                 self.save();
-                if !self.unsaved()
-                    && let Some(action) = self.chrome.after_save.take()
-                {
-                    self.perform(action);
-                }
             }
             DialogPurpose::ExportPng => {
                 self.state.controls.pending_png = Some(shown);

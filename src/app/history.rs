@@ -191,4 +191,10 @@ impl History {
         self.observe(now, true);
         self.saved = now.clone();
     }
+
+    /// Marks `doc` as what the file holds (a write of it finished; edits made meanwhile
+    /// stay unsaved).
+    pub fn saved_as(&mut self, doc: Document) {
+        self.saved = doc;
+    }
 }

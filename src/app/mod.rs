@@ -9,6 +9,7 @@ pub mod derived;
 pub mod dialog;
 pub mod document;
 pub mod history;
+pub mod io;
 pub mod jobs;
 pub mod montecarlo;
 pub mod opening;
@@ -61,7 +62,8 @@ impl Tab {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Pending {
     New,
-    Open(std::path::PathBuf),
+    /// A review read from its file, to put on screen.
+    Open(Box<crate::review::Review>, std::path::PathBuf),
     Close,
 }
 
@@ -245,17 +247,18 @@ impl eframe::App for FullCircleApp {
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.controls.pending_png.take() {
-                        self.state.controls.export_message =
-                            Some(match vp.read_back(&render_state, caption) {
-                                Ok(img) => {
-                                    match crate::files::write_png(std::path::Path::new(&path), &img)
-                                    {
-                                        Ok(()) => format!("saved {path}"),
-                                        Err(e) => format!("could not save {path}: {e}"),
-                                    }
-                                }
-                                Err(e) => format!("could not read the viewport back: {e}"),
-                            });
+                        match vp.read_back(&render_state, caption) {
+                            // Encoded and written on the file job.
+                            Ok(img) => self.state.tasks.files.write_with(
+                                std::path::Path::new(&path),
+                                io::Wrote::Export,
+                                move || crate::files::encode_png(&img).map_err(|e| e.to_string()),
+                            ),
+                            Err(e) => {
+                                self.state.controls.export_message =
+                                    Some(format!("could not read the viewport back: {e}"));
+                            }
+                        }
                     }
                 }
             });
@@ -335,7 +338,8 @@ pub fn run(
             let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
                 std::sync::Arc::new(move || ctx.request_repaint());
             app.state.tasks.recompute.set_notify(notify.clone());
-            app.state.tasks.compare_worker.set_notify(notify);
+            app.state.tasks.compare_worker.set_notify(notify.clone());
+            app.state.tasks.files.set_notify(notify);
             match (&review, cc.storage) {
                 // --review overrides what the last session left.
                 (Some((_, path)), storage) => {

@@ -1,177 +1,173 @@
-//! Opening files by what they hold (File ▸ Open…, drops, Compare with…): a review replaces
-//! the document, a design or a tolerance set goes into it, and a design (or a review's) can
-//! be design B of a comparison; what a hovering file will do, for the drop label.
+//! Opening files by what they hold (File ▸ Open…, drops, Compare with…) and saving the
+//! review: the app asks the file job ([`super::io`]) and takes what comes back. A review
+//! replaces the document (after the unsaved-changes prompt), a design or a tolerance set
+//! goes into it, and a design (or a review's) can be design B of a comparison.
 
-use super::FullCircleApp;
-use super::Tab;
-use super::history::History;
-use crate::design::Design;
-use crate::review::{self, FileKind, Review};
-use std::io::Read as _;
-use std::path::Path;
+use super::history::{Document, History};
+use super::io::{Done, Loaded, Read, Wrote};
+use super::{FullCircleApp, Pending, Tab};
+use crate::review::DesignSource;
+use std::path::{Path, PathBuf};
 
 impl FullCircleApp {
     /// Opens a file by what it holds: a review replaces the document; a design or a
     /// tolerance set goes into it (an undoable edit). A file that is refused changes
     /// nothing and the message names the file, line and field.
     pub fn open_path(&mut self, path: &Path) {
-        let shown = path.display().to_string();
-        let text = match std::fs::read_to_string(path) {
-            Ok(t) => t,
-            Err(e) => {
-                self.state.review.message = Some(format!("'{shown}': {e}"));
-                return;
-            }
-        };
-        let kind = match review::classify(&text) {
-            Ok(k) => k,
-            Err(e) => {
-                self.state.review.message = Some(format!("'{shown}': {e}"));
-                return;
-            }
-        };
-        match kind {
-            FileKind::Review => match Review::read(path) {
-                Ok(r) => {
-                    self.state.apply_review(&r, path);
-                    self.chrome.history = History::new(self.state.document());
-                    self.chrome.has_file = true;
-                    self.remember(&shown);
-                }
-                Err(e) => self.state.review.message = Some(e.to_string()),
-            },
-            FileKind::Design => match Design::from_toml_str(&text) {
-                Ok(d) if no_reachable_node(&d) => {
-                    self.state.review.message = Some(format!(
-                        "design file '{shown}': no node of its task section is reachable"
-                    ));
-                }
-                Ok(d) => {
-                    self.state
-                        .set_design_source(crate::review::DesignSource::File {
-                            path: super::document::absolute(path),
-                            design: d,
-                        });
-                    self.state.review.message = Some(format!("opened design {shown}"));
-                }
-                Err(e) => self.state.review.message = Some(format!("design file '{shown}': {e}")),
-            },
-            FileKind::Tolerances => {
-                match crate::analysis::allocation::parse_tolerances(&text, &shown) {
-                    Ok(sigma) => {
-                        self.state.set_sigma(sigma);
-                        self.state.review.message = Some(format!("opened tolerance set {shown}"));
-                    }
-                    Err(e) => self.state.review.message = Some(e.to_string()),
-                }
-            }
-        }
+        self.state.tasks.files.read(path, Read::Open);
     }
 
     /// Opens `path` as design B of a comparison (an undoable edit): a design file, or a
     /// review's design. A file that is refused changes nothing; the Compare panel says why.
     pub fn compare_with(&mut self, path: &Path) {
-        let shown = path.display().to_string();
-        let result = std::fs::read_to_string(path)
-            .map_err(|e| format!("'{shown}': {e}"))
-            .and_then(|text| {
-                // A design file is kept as B's file; a review's design goes in inline (the
-                // review file is no design file to refer to).
-                match review::classify(&text).map_err(|e| format!("'{shown}': {e}"))? {
-                    FileKind::Design => Design::from_toml_str(&text)
-                        .map(|d| (d, true))
-                        .map_err(|e| format!("design file '{shown}': {e}")),
-                    FileKind::Review => Review::read(path)
-                        .map(|r| (r.design.design(), false))
-                        .map_err(|e| e.to_string()),
-                    FileKind::Tolerances => Err(format!(
-                        "'{shown}' is a tolerance set; compare with a design or a review"
-                    )),
-                }
-            })
-            .and_then(|(d, is_file)| {
-                if review::reaches_task_section(&d) {
-                    Ok((d, is_file))
-                } else {
-                    Err(format!(
-                        "design file '{shown}': no node of its task section is reachable"
-                    ))
-                }
-            });
-        match result {
-            Ok((d, is_file)) => {
-                self.state.review.compare_message = Some(format!("comparing with {shown}"));
-                self.state.review.compare_path = shown;
-                let file = is_file.then(|| super::document::absolute(path));
-                self.state.set_compare(Some(super::compare::with(d, file)));
-                self.tab = Tab::Compare;
+        self.state.tasks.files.read(path, Read::Compare);
+    }
+
+    /// Saves the review at `path` (on the file job); the saved mark follows once written.
+    pub(super) fn write_review(&mut self, path: &Path) {
+        let review = self.state.to_review_at(path, true);
+        // What is saved must reopen: the document's own check, the same one reading runs.
+        if let Err(e) = review.validate() {
+            self.state.review.message = Some(format!("not saved: {e}"));
+            self.chrome.after_save = None;
+            return;
+        }
+        let text = match review.to_toml_string() {
+            Ok(t) => t,
+            Err(e) => {
+                self.state.review.message = Some(e.to_string());
+                self.chrome.after_save = None;
+                return;
             }
-            Err(e) => self.state.review.compare_message = Some(e),
+        };
+        let now = self.state.document();
+        // The edits so far are one step; the saved mark waits for the write.
+        self.chrome.history.observe(&now, true);
+        let what = Wrote::Review(Box::new((now.review, now.shown)));
+        self.state.tasks.files.write(path, what, text.into_bytes());
+    }
+
+    /// Applies what the file job finished since the last frame.
+    pub fn poll_files(&mut self) {
+        for done in self.state.tasks.files.poll() {
+            self.take_file(done);
         }
     }
-}
 
-/// Whether a design reaches no node of an 11×7 grid of its task section (such a design is
-/// refused, as the Design panel refuses it).
-fn no_reachable_node(d: &Design) -> bool {
-    !review::reaches_task_section(d)
-}
-
-/// Whether opening `path` replaces the document (a review) rather than editing it.
-pub(super) fn opens_review(path: &Path) -> bool {
-    file_kind(path).1 == Ok(FileKind::Review)
-}
-
-/// A file's name and what it holds (or why it cannot be told).
-fn file_kind(path: &Path) -> (String, Result<FileKind, String>) {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let kind = std::fs::read_to_string(path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| review::classify(&t));
-    (name, kind)
-}
-
-/// What dropping a file will do.
-pub fn drop_label(path: &Path) -> String {
-    match file_kind(path) {
-        (name, Ok(FileKind::Review)) => format!("drop to open the review '{name}'"),
-        (name, Ok(FileKind::Design)) => format!("drop to use the design '{name}'"),
-        (name, Ok(FileKind::Tolerances)) => format!("drop to use the tolerance set '{name}'"),
-        (name, Err(e)) => format!("'{name}' cannot be opened: {e}"),
-    }
-}
-
-/// What dropping a file on the Compare panel will do.
-pub fn compare_drop_label(path: &Path) -> String {
-    match file_kind(path) {
-        (name, Ok(FileKind::Design)) => format!("drop to compare with the design '{name}'"),
-        (name, Ok(FileKind::Review)) => {
-            format!("drop to compare with the design of the review '{name}'")
+    /// Waits for every file request (at most 30 s) and applies it (tests, scripts).
+    pub fn wait_files(&mut self) {
+        for done in self
+            .state
+            .tasks
+            .files
+            .wait(std::time::Duration::from_secs(30))
+        {
+            self.take_file(done);
         }
-        (name, Ok(FileKind::Tolerances)) => format!("'{name}' is a tolerance set, not a design"),
-        (name, Err(e)) => format!("'{name}' cannot be opened: {e}"),
+        // What a request's outcome asked for (a save before an action) is carried out too.
+        if self.state.tasks.files.busy() {
+            self.wait_files();
+        }
+    }
+
+    fn take_file(&mut self, done: Done) {
+        if let Done::Read {
+            what: Read::Measurements { .. },
+            ..
+        } = &done
+        {
+            // Measurements, from a drop, the dialog or the panel, are the Calibration tab's.
+            self.tab = Tab::Calibration;
+        }
+        if let Some(done) = self.state.apply_file(done) {
+            self.take_app_file(done);
+        }
+    }
+
+    /// The requests that are the app's: opening, comparing, drop labels, the review saved.
+    fn take_app_file(&mut self, done: Done) {
+        match done {
+            Done::Read { path, what, result } => {
+                let shown = path.display().to_string();
+                match (what, result) {
+                    (Read::Describe { .. }, Ok(Loaded::Label(l))) => {
+                        if let Some(h) = &mut self.chrome.drops.hovered
+                            && h.0 == path
+                        {
+                            h.2 = Some(l);
+                        }
+                    }
+                    (Read::Describe { .. }, _) => {}
+                    (Read::Compare, Ok(Loaded::CompareDesign(d, is_file))) => {
+                        self.state.review.compare_message = Some(format!("comparing with {shown}"));
+                        self.state.review.compare_path = shown;
+                        let file = is_file.then(|| super::document::absolute(&path));
+                        (self.state).set_compare(Some(super::compare::with(*d, file)));
+                        self.tab = Tab::Compare;
+                    }
+                    (Read::Compare, Ok(_)) => {}
+                    (Read::Compare, Err(e)) => self.state.review.compare_message = Some(e),
+                    (_, Ok(Loaded::Review(r))) => self.request(Pending::Open(r, path)),
+                    (_, Ok(Loaded::Design(d))) => {
+                        self.state.set_design_source(DesignSource::File {
+                            path: super::document::absolute(&path),
+                            design: *d,
+                        });
+                        self.state.review.message = Some(format!("opened design {shown}"));
+                    }
+                    (_, Ok(Loaded::Tolerances(sigma))) => {
+                        self.state.set_sigma(sigma);
+                        self.state.review.message = Some(format!("opened tolerance set {shown}"));
+                    }
+                    (_, Ok(_)) => {}
+                    (_, Err(e)) => self.state.review.message = Some(e),
+                }
+            }
+            Done::Wrote {
+                path,
+                what: Wrote::Review(saved),
+                result,
+            } => {
+                let shown = path.display().to_string();
+                match result {
+                    Ok(()) => {
+                        self.state.review.message = Some(format!("saved {shown}"));
+                        let (review, shown_config) = *saved;
+                        self.chrome.history.saved_as(Document {
+                            review,
+                            shown: shown_config,
+                        });
+                        self.remember(&shown);
+                        if !self.unsaved()
+                            && let Some(action) = self.chrome.after_save.take()
+                        {
+                            self.perform(action);
+                        }
+                    }
+                    Err(e) => {
+                        self.state.review.message = Some(format!("review file '{shown}': {e}"));
+                        self.chrome.after_save = None;
+                    }
+                }
+            }
+            Done::Wrote { .. } => {}
+        }
+    }
+
+    /// Puts a review read from `path` on screen: a new document, saved as it is.
+    pub(super) fn show_review(&mut self, review: &crate::review::Review, path: &Path) {
+        self.state.apply_review(review, path);
+        self.chrome.history = History::new(self.state.document());
+        self.chrome.has_file = true;
+        self.remember(&path.display().to_string());
     }
 }
 
-/// Whether a file is a measurements CSV (its first line is the calibration header).
-pub fn is_measurements(path: &Path) -> bool {
-    use std::io::BufRead;
-    let Ok(f) = std::fs::File::open(path) else {
-        return false;
-    };
-    let mut first = String::new();
-    let _ = std::io::BufReader::new(f).take(4096).read_line(&mut first);
-    first.trim().trim_start_matches('\u{feff}') == crate::calibration::io::HEADER
-}
-
-/// What dropping a measurements CSV will do.
-pub fn measurements_drop_label(path: &Path) -> String {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    format!("drop to calibrate with the measurements '{name}'")
+/// Where a hovering file is and what dropping it will do, once told.
+#[derive(Debug, Default)]
+pub struct Drops {
+    /// Where the side panel was last drawn (drops onto it).
+    pub side_rect: Option<egui::Rect>,
+    /// The file hovering, whether it is over the Compare panel, and its label.
+    pub hovered: Option<(PathBuf, bool, Option<String>)>,
 }

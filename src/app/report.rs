@@ -34,10 +34,12 @@ impl Default for ReportWorker {
 
 impl ReportWorker {
     /// Builds the report of `inputs` into `path` on a new thread (cancelling any export in
-    /// progress); `repaint` is called when there is news.
+    /// progress); `repaint` is called when there is news. The files named in `read` (those
+    /// that exist) are read there too and go into the inputs' hashed files.
     pub fn start(
         &mut self,
-        inputs: Inputs,
+        mut inputs: Inputs,
+        read: Vec<String>,
         settings: Settings,
         path: PathBuf,
         repaint: impl Fn() + Send + Sync + 'static,
@@ -48,6 +50,11 @@ impl ReportWorker {
             what: "starting".into(),
         };
         let started = self.job.start((), move |ctx| {
+            for p in read {
+                if let Ok(bytes) = std::fs::read(&p) {
+                    inputs.files.push((p, bytes));
+                }
+            }
             let status = (|| {
                 let mut renderer =
                     report::media::Renderer::headless().map_err(|e| e.to_string())?;

@@ -51,26 +51,16 @@ impl AppState {
     /// "report"), on its worker.
     pub fn start_report(&mut self, path: &std::path::Path) {
         let review = self.to_review();
-        let mut files = Vec::new();
-        let review_file = std::path::Path::new(&self.review.path);
-        if review_file.is_file()
-            && let Ok(bytes) = std::fs::read(review_file)
-        {
-            files.push((self.review.path.clone(), bytes));
-        }
-        // Only the files that hold what is on screen: the design file while the design is
-        // unchanged, B's file.
-        for p in (self.doc.design.file().into_iter())
+        // Read on the report's thread: the review file, and only the files that hold what
+        // is on screen (the design file while the design is unchanged, B's file).
+        let read = std::iter::once(self.review.path.as_str())
+            .chain(self.doc.design.file())
             .chain(self.compare().and_then(|c| c.design.file()))
             .map(str::to_string)
-        {
-            if let Ok(bytes) = std::fs::read(&p) {
-                files.push((p, bytes));
-            }
-        }
+            .collect();
         let inputs = crate::report::Inputs {
             review,
-            files,
+            files: Vec::new(),
             command: format!(
                 "fullcircle report --review '{}' --out '{}' (the review as saved; this report \
                  is of the app's review on screen)",
@@ -81,6 +71,7 @@ impl AppState {
         let notify = self.recompute_notify();
         self.tasks.report.start(
             inputs,
+            read,
             crate::report::Settings::default(),
             path.to_path_buf(),
             move || {

@@ -80,6 +80,7 @@ fn a_review_opens_through_the_file_dialog() {
     h.run();
     h.get_by_role_and_label(Role::Button, "Open").click();
     h.run();
+    common::files_done(&mut h);
     let s = &h.state().state;
     assert_eq!(s.doc.name, "bracket review");
     assert_eq!(s.design().platform.half_length, 64.0);
@@ -103,6 +104,7 @@ fn drop_file(h: &mut Harness<'_, FullCircleApp>, p: &Path) {
         .dropped_files
         .push(Arc::new(Dropped(p.to_path_buf())));
     h.run();
+    common::files_done(h);
 }
 
 #[test]
@@ -112,12 +114,14 @@ fn each_kind_of_file_can_be_dropped() {
     let mut h = harness(app());
     // The hover label names what the drop does (the window keeps reporting the hovered
     // file every frame; a new area shows from its second frame).
-    for _ in 0..2 {
+    // (The label is told by the file job: it shows once that has read the file.)
+    for _ in 0..3 {
         h.input_mut().hovered_files.push(egui::HoveredFile {
             path: Some(set.clone()),
             ..Default::default()
         });
         h.step();
+        h.state_mut().wait_files();
     }
     assert!(
         h.query_by_label("drop to use the tolerance set 'set.toml'")
@@ -156,11 +160,13 @@ fn save_as_elsewhere_keeps_the_design_file_reachable() {
     let (review, ..) = files(dir.path());
     let mut a = app();
     a.open_path(&review);
+    a.wait_files();
     let other = dir.path().join("minutes/2026");
     std::fs::create_dir_all(&other).unwrap();
     let target = other.join("copy.toml");
     a.state.review.path = target.display().to_string();
     a.save();
+    a.wait_files();
     let back = Review::read(&target).unwrap();
     assert_eq!(back.design.design(), *a.state.design());
     assert_eq!(back.design.design().platform.half_length, 64.0);
@@ -168,6 +174,7 @@ fn save_as_elsewhere_keeps_the_design_file_reachable() {
     let target = dir.path().join("again.toml");
     a.state.review.path = target.display().to_string();
     a.save();
+    a.wait_files();
     let text = std::fs::read_to_string(&target).unwrap();
     assert!(text.contains("design = \"wide.toml\""), "{text}");
 }
@@ -280,7 +287,7 @@ fn a_malformed_file_changes_nothing_and_names_the_problem() {
         (&moved, vec!["moved.toml", "review.design", "gone/v1.toml"]),
     ] {
         h.state_mut().open_path(file);
-        h.run();
+        common::files_done(&mut h);
         assert_eq!(
             h.state().state.document(),
             before,
@@ -315,6 +322,7 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     let (review, ..) = files(dir.path());
     let mut a = app();
     a.open_path(&review);
+    a.wait_files();
     assert!(!a.unsaved());
     // Unsaved edits: a tolerance and a new bookmark.
     let mut sigma = a.state.sigma();
@@ -337,6 +345,7 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     assert_eq!(b.chrome.recent.first(), Some(&review.display().to_string()));
     // Saved, it comes back as saved.
     b.save();
+    b.wait_files();
     let mut storage = Memory::default();
     eframe::App::save(&mut b, &mut storage);
     let mut c = app();
@@ -449,4 +458,41 @@ fn the_file_dialog_shows_its_icons_and_lists_the_files_it_is_opening() {
     h.run();
     assert!(listed(&h, "machine-7.csv"));
     assert!(!listed(&h, "variant-b.toml"));
+}
+
+#[test]
+fn save_is_written_on_the_file_job_and_the_saved_mark_follows_the_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = app();
+    let mut sigma = a.state.sigma();
+    sigma[1] = 0.5;
+    a.state.set_sigma(sigma);
+    assert!(a.unsaved());
+    // A folder that does not exist: the write fails, the edits stay unsaved, the message
+    // names the file.
+    let nowhere = dir.path().join("no/such/folder/r.toml");
+    a.state.review.path = nowhere.display().to_string();
+    a.chrome.has_file = true;
+    a.save();
+    // Asked, not yet written: nothing is marked saved before the write is done.
+    assert!(a.unsaved());
+    a.wait_files();
+    assert!(a.unsaved());
+    let msg = a.state.review.message.clone().unwrap();
+    assert!(msg.contains("no/such/folder/r.toml"), "{msg}");
+    assert!(!nowhere.exists());
+    // Written: saved, and an edit made after the request stays unsaved.
+    let target = dir.path().join("r.toml");
+    a.state.review.path = target.display().to_string();
+    a.save();
+    sigma[1] = 0.25;
+    a.state.set_sigma(sigma);
+    a.wait_files();
+    assert!(target.exists());
+    assert!(a.unsaved(), "the edit after the save is not in the file");
+    let back = Review::read(&target).unwrap();
+    assert_eq!(back.sigma.unwrap()[1], 0.5);
+    a.save();
+    a.wait_files();
+    assert!(!a.unsaved());
 }

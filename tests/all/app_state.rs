@@ -275,7 +275,9 @@ fn two_hundred_undo_steps_over_ten_thousand_measurements_stay_small() {
     let csv = dir.path().join("m.csv");
     std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
     let mut s = AppState::new(d);
-    assert!(s.load_measurements(&csv));
+    s.load_measurements(&csv);
+    s.wait_files();
+    assert!(s.doc.calibration.is_some());
     let before = crate::common::heap::net_bytes();
     let mut history = History::new(s.document());
     for step in 0..200 {
@@ -370,7 +372,11 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         ("mean shift", Box::new(|s| s.doc.shift[1] = 0.25)),
         (
             "measurements",
-            Box::new(move |s| assert!(s.load_measurements(&csv))),
+            Box::new(move |s| {
+                s.load_measurements(&csv);
+                s.wait_files();
+                assert!(s.doc.calibration.is_some());
+            }),
         ),
         (
             "register switch",

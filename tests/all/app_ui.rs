@@ -271,6 +271,7 @@ fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
     h.run();
     h.get_by_label("save tolerance set").click();
     h.run();
+    common::files_done(&mut h);
     let read = fullcircle::analysis::allocation::read_tolerances(&path).unwrap();
     assert_eq!(read, h.state().state.sigma());
     // And the CLI takes it as --tolerances.
@@ -296,5 +297,6 @@ fn a_saved_tolerance_set_reads_back_with_the_cli_loader() {
     h.state_mut().state.set_sigma([1.0; 9]);
     h.get_by_label("load tolerance set").click();
     h.run();
+    common::files_done(&mut h);
     assert_eq!(h.state().state.sigma(), read);
 }

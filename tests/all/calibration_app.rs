@@ -152,12 +152,14 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
         .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
     fullcircle::app::style(&h.ctx);
     h.run();
-    for _ in 0..2 {
+    // (The label is told by the file job: it shows once that has read the file.)
+    for _ in 0..3 {
         h.input_mut().hovered_files.push(egui::HoveredFile {
             path: Some(csv.clone()),
             ..Default::default()
         });
         h.step();
+        h.state_mut().wait_files();
     }
     assert!(
         h.query_by_label("drop to calibrate with the measurements 'measured.csv'")
@@ -168,6 +170,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
         .dropped_files
         .push(Arc::new(Dropped(csv.clone())));
     h.run();
+    crate::common::files_done(&mut h);
     assert_eq!(h.state().tab, Tab::Calibration);
     assert!(same_rows(
         &h.state().state.doc.calibration.as_ref().unwrap().rows,
@@ -201,6 +204,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     h.state_mut().state.calib.path = bad.display().to_string();
     h.get_by_label("load").click();
     h.run();
+    crate::common::files_done(&mut h);
     assert!(
         h.query_by_label_contains("line 2 (row 1): 5 fields")
             .is_some()
@@ -251,7 +255,9 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
         (h.state().state.doc.calibration.as_ref()).map(|c| c.register)
     };
     let mut h = window();
-    assert!(h.state_mut().state.load_measurements(&csv));
+    h.state_mut().state.load_measurements(&csv);
+    h.state_mut().wait_files();
+    assert!(h.state().state.doc.calibration.is_some());
     h.run();
     // Toggle the switch on (an undoable edit of the review), then undo it.
     h.get_by_label("register the measuring frame").click();

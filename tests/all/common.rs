@@ -27,6 +27,13 @@ pub fn step_until(
     }
 }
 
+/// Lets the file job carry out what was asked (reads, writes) and draws the frames that
+/// follow, as the app does once the job's repaint notice arrives.
+pub fn files_done(h: &mut Harness<'_, FullCircleApp>) {
+    h.state_mut().wait_files();
+    h.run();
+}
+
 /// Every file below `dir` (recursively) whose extension is one of `extensions`.
 pub fn source_files(dir: &Path, extensions: &[&str], out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {

@@ -191,6 +191,8 @@ fn harness(app: FullCircleApp) -> Harness<'static, FullCircleApp> {
 
 /// Runs the frame that takes the queued input, then steps until B's analysis has arrived.
 fn wait_for_b(h: &mut Harness<'_, FullCircleApp>) {
+    // B's file, read on the file job, first.
+    h.state_mut().wait_files();
     h.step();
     let t0 = Instant::now();
     while h.state().state.comparing() {
@@ -276,6 +278,8 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     h.run();
     h.get_by_role_and_label(Role::Button, "Open").click();
     h.step();
+    h.state_mut().wait_files();
+    h.step();
     assert_eq!(h.state().tab, Tab::Compare);
     assert_eq!(
         h.state().state.compare().map(|c| c.design.design()),
@@ -324,6 +328,9 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
             ..Default::default()
         });
         h.step();
+        // The label is told by the file job, then shown.
+        h.state_mut().wait_files();
+        h.step();
         h.step();
         assert!(h.query_by_label_contains("drop to compare with").is_some());
         h.input_mut().hovered_files.clear();
@@ -349,6 +356,7 @@ fn compare_opens_by_dialog_and_drop_swaps_closes_undoes_and_is_saved() {
     // Saved in the review with B's file relative to it, and reopened.
     h.state_mut().chrome.has_file = true;
     h.state_mut().save();
+    h.state_mut().wait_files();
     let path = dir.path().join("review.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(
@@ -391,6 +399,7 @@ fn a_review_as_design_b_is_saved_inline_and_reopens_after_a_swap() {
         }
         h.state_mut().chrome.has_file = true;
         h.state_mut().save();
+        h.state_mut().wait_files();
         let path = dir.path().join("review.toml");
         let reopened = Review::read(&path).unwrap();
         let (a, b) = if swap {
@@ -439,7 +448,7 @@ fn a_refused_file_changes_nothing_and_says_why() {
     let mut h = harness(FullCircleApp::new(Design::default(), None));
     for (p, says) in [(set, "tolerance set"), (far, "no node of its task section")] {
         h.state_mut().compare_with(&p);
-        h.run();
+        common::files_done(&mut h);
         let s = &h.state().state;
         assert!(s.compare().is_none());
         let m = s.review.compare_message.clone().unwrap();

@@ -275,6 +275,7 @@ mod app {
         // Saved in the review with its [optimisation] record, and read back.
         h.state_mut().chrome.has_file = true;
         h.state_mut().save();
+        h.state_mut().wait_files();
         let path = dir.path().join("review.toml");
         let r = Review::read(&path).unwrap();
         let rec = r.optimisation.clone().unwrap();

@@ -150,6 +150,59 @@ fn no_panel_touches_a_file() {
 }
 
 #[test]
+fn the_app_reads_and_writes_files_only_on_its_jobs() {
+    // The UI thread asks the file job (app/io.rs) for every read and write: no other file
+    // of the app touches the file system, but for the two named here, each off a frame:
+    // the report's job reads its inputs and writes the report on its own thread, and the
+    // session store reads the review on disk once, when the window opens.
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/app");
+    let mut files = Vec::new();
+    rust_files(&dir, &mut files);
+    assert!(files.len() >= 30, "{} files", files.len());
+    let banned = [
+        "std::fs",
+        "write_atomic",
+        "write_png",
+        "File::open",
+        "from_file(",
+        "read_to_string(",
+        "read_tolerances(",
+        "Review::read(",
+        "ReviewCalibration::read(",
+    ];
+    let allowed = [
+        ("report.rs", "std::fs"),
+        ("report.rs", "write_atomic"),
+        ("chrome.rs", "Review::read("),
+    ];
+    let mut seen_io = false;
+    for f in files {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        let text = std::fs::read_to_string(&f).unwrap();
+        if name == "io.rs" {
+            seen_io = text.contains("std::fs::read_to_string") && text.contains("write_atomic");
+            continue;
+        }
+        for (no, line) in text.lines().enumerate() {
+            if line.trim_start().starts_with("//") {
+                continue;
+            }
+            for b in banned {
+                let ok = allowed.contains(&(name.as_str(), b));
+                assert!(
+                    ok || !line.contains(b),
+                    "{}:{}: {line}",
+                    f.display(),
+                    no + 1
+                );
+            }
+        }
+    }
+    // The job itself does the reading and writing (the check would pass vacuously else).
+    assert!(seen_io);
+}
+
+#[test]
 fn the_root_sources_hold_no_unit_tests() {
     // The library and the binary build no test binary (Cargo.toml: test = false), so a
     // #[cfg(test)] module there would never run: the root's tests live in tests/all.

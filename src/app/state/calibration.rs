@@ -3,6 +3,7 @@
 
 use super::AppState;
 use crate::app::calibration::{CalInput, Compensation};
+use crate::app::io::{Read, Wrote};
 use crate::calibration;
 use crate::review::ReviewCalibration;
 use crate::scene::{FieldKind, RingField};
@@ -15,10 +16,20 @@ impl AppState {
         (self.doc.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
     }
 
-    /// Reads a measurements CSV into the review (an undoable edit); a bad file changes
-    /// nothing and the panel names the line.
-    pub fn load_measurements(&mut self, path: &Path) -> bool {
-        match ReviewCalibration::read(path, self.calib.register) {
+    /// Reads a measurements CSV into the review (an undoable edit, once read on the file
+    /// job); a bad file changes nothing and the panel names the line.
+    pub fn load_measurements(&mut self, path: &Path) {
+        let register = self.calib.register;
+        (self.tasks.files).read(path, Read::Measurements { register });
+    }
+
+    /// Takes measurements read from `path` (or says why they were not).
+    pub(in crate::app) fn put_measurements(
+        &mut self,
+        path: &Path,
+        read: Result<ReviewCalibration, String>,
+    ) -> bool {
+        match read {
             Ok(c) => {
                 self.calib.message = Some(format!(
                     "{} measured poses from {}",
@@ -100,24 +111,27 @@ impl AppState {
         }
     }
 
-    /// Writes the run's calibrated machine as TOML (atomically).
+    /// Writes the run's calibrated machine as TOML (atomically, on the file job).
     pub fn save_calibration(&mut self, path: &Path) {
         let Some(r) = &self.calib.result else {
             self.calib.message = Some("nothing to save: run a calibration first".into());
             return;
         };
         let text = calibration::io::write_toml(&r.cal);
-        self.calib.message = Some(match crate::files::write_atomic(path, text.as_bytes()) {
-            Ok(()) => format!("saved the calibrated machine to {}", path.display()),
-            Err(e) => format!("{}: {e}", path.display()),
-        });
+        (self.tasks.files).write(path, Wrote::Machine, text.into_bytes());
     }
 
     /// Reads a calibrated machine (a `calibrate --out` TOML) to command through.
     pub fn load_calibration(&mut self, path: &Path) {
-        let read = std::fs::read_to_string(path)
-            .map_err(|e| e.to_string())
-            .and_then(|t| calibration::io::read_toml(&t));
+        self.tasks.files.read(path, Read::Machine);
+    }
+
+    /// Takes a calibrated machine read from `path` (or says why it was not).
+    pub(in crate::app) fn put_machine(
+        &mut self,
+        path: &Path,
+        read: Result<[f64; calibration::N_PARAMS], String>,
+    ) {
         match read {
             Ok(body) => {
                 self.calib.loaded = Some((path.display().to_string(), body));
@@ -127,7 +141,7 @@ impl AppState {
                 self.calib.message =
                     Some(format!("loaded the calibrated machine {}", path.display()));
             }
-            Err(e) => self.calib.message = Some(format!("{}: {e}", path.display())),
+            Err(e) => self.calib.message = Some(e),
         }
     }
 

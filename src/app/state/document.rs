@@ -2,8 +2,9 @@
 //! edited, its tolerance set saved and loaded.
 
 use super::AppState;
-use crate::analysis::allocation::{self, read_tolerances};
+use crate::analysis::allocation;
 use crate::app::document::{ReviewState, SHOWN, absolute, relative_to_folder};
+use crate::app::io::{Read, Wrote};
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
 use crate::review::{DesignSource, NamedConfiguration, Overrides, Place, Review, View};
@@ -255,29 +256,17 @@ impl AppState {
         }
     }
 
-    /// Saves σ as a tolerances file (the `--tolerances` schema), atomically.
+    /// Saves σ as a tolerances file (the `--tolerances` schema), atomically (on the file
+    /// job).
     pub fn save_tolerances(&mut self) {
-        let path = self.review.tolerance_path.clone();
-        self.review.message = Some(
-            match crate::files::write_atomic(
-                Path::new(&path),
-                allocation::tolerances_toml(&self.sigma()).as_bytes(),
-            ) {
-                Ok(()) => format!("saved {path}"),
-                Err(e) => format!("could not save {path}: {e}"),
-            },
-        );
+        let path = std::path::PathBuf::from(&self.review.tolerance_path);
+        let text = allocation::tolerances_toml(&self.sigma());
+        (self.tasks.files).write(&path, Wrote::Tolerances, text.into_bytes());
     }
 
-    /// Loads σ from a tolerances file.
+    /// Loads σ from a tolerances file (on the file job).
     pub fn load_tolerances(&mut self) {
-        let path = self.review.tolerance_path.clone();
-        match read_tolerances(Path::new(&path)) {
-            Ok(sigma) => {
-                self.set_sigma(sigma);
-                self.review.message = Some(format!("loaded {path}"));
-            }
-            Err(e) => self.review.message = Some(e.to_string()),
-        }
+        let path = std::path::PathBuf::from(&self.review.tolerance_path);
+        self.tasks.files.read(&path, Read::Tolerances);
     }
 }

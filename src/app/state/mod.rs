@@ -17,6 +17,7 @@ mod calibration;
 mod compare;
 mod config;
 mod document;
+mod files;
 
 pub use config::{ConfigState, ConfigStatus, DriveMode};
 
@@ -89,6 +90,8 @@ pub struct Tasks {
     pub report: super::report::ReportWorker,
     /// "Optimise dimensions…".
     pub opt: super::optimise::OptWorker,
+    /// File reads and writes ([`super::io`]).
+    pub files: super::io::FileJobs,
     /// Jobs registered beyond these ([`super::jobs::Registered`]).
     pub registered: super::jobs::Registered,
 }
@@ -248,6 +251,7 @@ impl AppState {
                 mc: Default::default(),
                 report: Default::default(),
                 opt: Default::default(),
+                files: Default::default(),
                 registered: Default::default(),
             },
         };
@@ -591,57 +595,36 @@ impl AppState {
         self.analysis.indices.to_csv()
     }
 
-    /// Loads the design file at the editor's path into the editor and applies it when
-    /// valid; the outcome goes to the editor's message.
+    /// Loads the design file at the editor's path into the editor (on the file job) and
+    /// applies it when valid; the outcome goes to the editor's message.
     pub fn load_design_file(&mut self) {
-        let path = self.controls.editor.path.clone();
-        match Design::from_file(std::path::Path::new(&path)) {
-            Ok(d) => {
-                self.controls.editor.draft = d;
-                if self.apply_draft() {
-                    self.controls.editor.message = Some(format!("loaded {path}"));
-                }
-            }
-            Err(e) => self.controls.editor.message = Some(e.to_string()),
-        }
+        let path = std::path::PathBuf::from(&self.controls.editor.path);
+        (self.tasks.files).read(&path, super::io::Read::EditorDesign);
     }
 
     /// Saves the editor's draft (not the design in use) at the editor's path, atomically.
     pub fn save_draft_file(&mut self) {
-        let path = &self.controls.editor.path;
-        self.controls.editor.message = Some(
-            match crate::files::write_atomic(
-                std::path::Path::new(path),
-                self.controls.editor.draft.to_toml_string().as_bytes(),
-            ) {
-                Ok(()) => format!("saved {path}"),
-                Err(e) => format!("could not save '{path}': {e}"),
-            },
-        );
+        let text = self.controls.editor.draft.to_toml_string();
+        self.write_editor_file(text);
     }
 
     /// Saves the current design at the editor's path, atomically.
     pub fn save_design_file(&mut self) {
-        let path = &self.controls.editor.path;
-        self.controls.editor.message = Some(
-            match crate::files::write_atomic(
-                std::path::Path::new(path),
-                self.design().to_toml_string().as_bytes(),
-            ) {
-                Ok(()) => format!("saved {path}"),
-                Err(e) => format!("could not save '{path}': {e}"),
-            },
-        );
+        let text = self.design().to_toml_string();
+        self.write_editor_file(text);
     }
 
-    /// Writes `text` to `path` atomically and says how it went in the export message.
+    fn write_editor_file(&mut self, text: String) {
+        let path = std::path::PathBuf::from(&self.controls.editor.path);
+        let what = super::io::Wrote::EditorDesign;
+        self.tasks.files.write(&path, what, text.into_bytes());
+    }
+
+    /// Writes `text` to `path` atomically (on the file job); the export message says how
+    /// it went.
     pub fn export_text(&mut self, path: String, text: &str) {
-        self.controls.export_message = Some(
-            match crate::files::write_atomic(std::path::Path::new(&path), text.as_bytes()) {
-                Ok(()) => format!("saved {path}"),
-                Err(e) => format!("could not save {path}: {e}"),
-            },
-        );
+        let what = super::io::Wrote::Export;
+        (self.tasks.files).write(std::path::Path::new(&path), what, text.as_bytes().to_vec());
     }
 
     /// Exports the global indices as `<stem>-indices.csv`.
