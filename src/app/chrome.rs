@@ -103,44 +103,6 @@ impl FullCircleApp {
             .show(ui, |ui| self.side(ui));
         self.chrome.drops.side_rect = Some(side.response.rect);
         let ctx = ui.ctx().clone();
-        match self.state.review.request.take() {
-            Some(super::document::ReviewRequest::Save) => {
-                self.chrome.has_file = true;
-                self.save();
-            }
-            Some(super::document::ReviewRequest::Open) => {
-                let path = PathBuf::from(&self.state.review.path);
-                self.state.tasks.files.read(&path, super::io::Read::Review);
-            }
-            Some(super::document::ReviewRequest::CompareFile) => {
-                let path = PathBuf::from(&self.state.review.compare_path);
-                self.compare_with(&path);
-            }
-            Some(super::document::ReviewRequest::CompareDialog) => {
-                self.open_dialog(DialogPurpose::Compare);
-            }
-            Some(super::document::ReviewRequest::ReportDialog) => {
-                self.open_dialog(DialogPurpose::ExportReport);
-            }
-            Some(super::document::ReviewRequest::MeasurementsFile) => {
-                let path = PathBuf::from(&self.state.calib.path);
-                self.state.load_measurements(&path);
-            }
-            Some(super::document::ReviewRequest::MeasurementsDialog) => {
-                self.open_dialog(DialogPurpose::Measurements);
-            }
-            Some(super::document::ReviewRequest::CalibrationSave) => {
-                let path = PathBuf::from(&self.state.calib.save_path);
-                self.state.save_calibration(&path);
-            }
-            Some(super::document::ReviewRequest::CalibrationSaveDialog) => {
-                self.open_dialog(DialogPurpose::SaveCalibration);
-            }
-            Some(super::document::ReviewRequest::CalibrationLoadDialog) => {
-                self.open_dialog(DialogPurpose::LoadCalibration);
-            }
-            None => {}
-        }
         self.dialogs(&ctx);
         self.drops(&ctx);
         self.close_request(&ctx);

@@ -1,9 +1,14 @@
-//! What a panel asks for that is more than an edit of the state in front of it: reading
-//! and writing files. A panel pushes a [`Command`] into its context; the app applies it
-//! after the panel is drawn ([`AppState::apply`]), so no panel touches a file.
+//! What a panel asks for beyond an edit of the state in front of it: reading and writing
+//! files, opening a dialog, the review's Open and Save. A panel pushes a [`Command`] into
+//! its context; once the panel is drawn the app applies it ([`FullCircleApp::apply`]:
+//! the window's own, the rest through [`AppState::apply`]), so no panel touches a file or
+//! the window.
 
+use super::FullCircleApp;
+use super::dialog::DialogPurpose;
 use super::state::AppState;
 use crate::design::Design;
+use std::path::PathBuf;
 
 /// A request from a panel.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,18 +19,49 @@ pub enum Command {
     SaveDesignFile,
     /// Write this design (a search's result) at the Design panel's path.
     SaveDesignAs(Box<Design>),
-    /// Write σ as a tolerance set at the Tolerances panel's path.
-    SaveTolerances,
-    /// Read σ from the tolerance set at the Tolerances panel's path.
-    LoadTolerances,
+    /// Write σ as a tolerance set at this path.
+    SaveTolerances(PathBuf),
+    /// Read σ from the tolerance set at this path.
+    LoadTolerances(PathBuf),
     /// Write the global indices as `<stem>-indices.csv`.
-    ExportIndicesCsv,
+    ExportIndicesCsv(String),
     /// Write the tolerances as `<stem>-tolerances.csv`.
-    ExportTolerancesCsv,
+    ExportTolerancesCsv(String),
+    /// Read the measurements CSV at this path into the review.
+    LoadMeasurements(PathBuf),
+    /// Write the calibrated machine at this path.
+    SaveCalibration(PathBuf),
+    /// Open the review at the review file's path (after the unsaved-changes prompt).
+    OpenReview,
+    /// Save the review at its file.
+    SaveReview,
+    /// Compare with the design (or review) at this path.
+    CompareWith(PathBuf),
+    /// Open the file dialog for this purpose.
+    Dialog(DialogPurpose),
+}
+
+impl FullCircleApp {
+    /// Carries out a panel's command.
+    pub fn apply(&mut self, command: Command) {
+        match command {
+            Command::OpenReview => {
+                let path = PathBuf::from(&self.state.review.path);
+                self.state.tasks.files.read(&path, super::io::Read::Review);
+            }
+            Command::SaveReview => {
+                self.chrome.has_file = true;
+                self.save();
+            }
+            Command::CompareWith(path) => self.compare_with(&path),
+            Command::Dialog(purpose) => self.open_dialog(purpose),
+            other => self.state.apply(other),
+        }
+    }
 }
 
 impl AppState {
-    /// Carries out a panel's command.
+    /// Carries out a command of the state's own (the window's are the app's).
     pub fn apply(&mut self, command: Command) {
         match command {
             Command::LoadDesignFile => self.load_design_file(),
@@ -35,10 +71,16 @@ impl AppState {
                 self.save_draft_file();
                 self.controls.editor.draft = draft;
             }
-            Command::SaveTolerances => self.save_tolerances(),
-            Command::LoadTolerances => self.load_tolerances(),
-            Command::ExportIndicesCsv => self.export_indices_csv(),
-            Command::ExportTolerancesCsv => self.export_tolerances_csv(),
+            Command::SaveTolerances(path) => self.save_tolerances(&path),
+            Command::LoadTolerances(path) => self.load_tolerances(&path),
+            Command::ExportIndicesCsv(stem) => self.export_indices_csv(&stem),
+            Command::ExportTolerancesCsv(stem) => self.export_tolerances_csv(&stem),
+            Command::LoadMeasurements(path) => self.load_measurements(&path),
+            Command::SaveCalibration(path) => self.save_calibration(&path),
+            Command::OpenReview
+            | Command::SaveReview
+            | Command::CompareWith(_)
+            | Command::Dialog(_) => {}
         }
     }
 }

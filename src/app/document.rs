@@ -24,29 +24,6 @@ use std::path::Path;
 /// reopened review shows it again).
 pub const SHOWN: &str = "shown";
 
-/// What a panel asks the editor to do with the review file at [`ReviewState::path`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ReviewRequest {
-    Open,
-    Save,
-    /// Compare with the design in [`ReviewState::compare_path`].
-    CompareFile,
-    /// Choose design B in the file dialog.
-    CompareDialog,
-    /// Choose where the review report goes.
-    ReportDialog,
-    /// Load the measurements CSV in the Calibration panel's box.
-    MeasurementsFile,
-    /// Choose the measurements CSV in the file dialog.
-    MeasurementsDialog,
-    /// Save the calibrated machine at the Calibration panel's box.
-    CalibrationSave,
-    /// Choose where the calibrated machine goes.
-    CalibrationSaveDialog,
-    /// Choose a calibrated machine (TOML) to load.
-    CalibrationLoadDialog,
-}
-
 /// `path` made absolute against the working directory (as text).
 pub fn absolute(path: &Path) -> String {
     let p = if path.is_absolute() {
@@ -81,17 +58,8 @@ pub struct ReviewState {
     pub view: View,
     /// A view for the viewport to take at its next frame (after a review is opened).
     pub view_request: Option<View>,
-    /// The tolerance-set file (the Tolerances panel's text box).
-    pub tolerance_path: String,
-    /// The name box of "add current".
-    pub new_name: String,
-    /// A configuration's name being typed: its index and the text so far.
-    pub renaming: Option<(usize, String)>,
     /// What the last review or tolerance-set action did.
     pub message: Option<String>,
-    /// Open or Save asked for by a panel button; the editor carries it out (with the
-    /// unsaved-changes prompt and the saved mark) at the end of the frame.
-    pub request: Option<ReviewRequest>,
     /// The Compare panel's file box (design B) and what its last action did.
     pub compare_path: String,
     pub compare_message: Option<String>,
@@ -103,11 +71,7 @@ impl Default for ReviewState {
             path: "review.toml".into(),
             view: View::Preset(ViewPreset::Iso),
             view_request: None,
-            tolerance_path: "tolerances.toml".into(),
-            new_name: String::new(),
-            renaming: None,
             message: None,
-            request: None,
             compare_path: "design-b.toml".into(),
             compare_message: None,
         }

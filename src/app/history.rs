@@ -103,7 +103,6 @@ impl AppState {
             self.set_cp(r.cp);
         }
         self.doc = r.clone();
-        self.review.renaming = None;
     }
 }
 

@@ -133,7 +133,7 @@ impl FullCircleApp {
         });
         // What the panel asked for, applied once it is drawn.
         for c in cx.commands {
-            self.state.apply(c);
+            self.apply(c);
         }
     }
 }

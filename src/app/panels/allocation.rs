@@ -9,18 +9,17 @@ use crate::error_model::sources::{KINDS, kind_unit};
 use egui_plot::{Line, Plot, PlotPoints};
 
 /// The GA on the worker: run / cancel, progress, convergence, result table, apply.
-pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn allocation(ui: &mut egui::Ui, s: &mut AppState, seed: &mut u64) {
     super::recomputing_note(ui, s);
     ui.horizontal(|ui| {
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.controls.ga_seed))
-            .labelled_by(label.id);
+        ui.add(egui::DragValue::new(seed)).labelled_by(label.id);
         if ui
             .add_enabled(!s.recomputing(), egui::Button::new("run GA"))
             .clicked()
         {
             let ctx = ui.ctx().clone();
-            s.start_ga(s.controls.ga_seed, move || ctx.request_repaint());
+            s.start_ga(*seed, move || ctx.request_repaint());
         }
         if ui
             .add_enabled(s.tasks.worker.running(), egui::Button::new("cancel"))
@@ -141,7 +140,11 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState) {
 }
 
 /// The Allocation tab.
-pub struct AllocationPanel;
+/// The Allocation tab, with the GA's seed box.
+#[derive(Default)]
+pub struct AllocationPanel {
+    seed: u64,
+}
 
 impl super::Panel for AllocationPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -149,6 +152,6 @@ impl super::Panel for AllocationPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        allocation(ui, s);
+        allocation(ui, s, &mut self.seed);
     }
 }

@@ -3,10 +3,11 @@
 //! the run on its worker with progress and cancel; rank, the unidentifiable parameters and
 //! what each is confounded with, o1–o4, the residuals before and after as histograms, the
 //! before/after maps on the ring; saving and loading the calibrated machine. Files are
-//! opened by the editor (a request), not here.
+//! opened by the app (a command), not here.
 
 use super::super::calibration::{CalInput, CalStatus};
-use super::super::document::ReviewRequest;
+use super::super::commands::Command;
+use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
 use super::{AMBER, GREEN, RED};
 use crate::calibration::{N_PARAMS, param_names};
@@ -18,7 +19,7 @@ use egui_plot::{Bar, BarChart, Plot};
 const BINS: usize = 16;
 
 /// The Calibration panel.
-pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn calibration(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     ui.label(RichText::new("Measurements of the built machine").strong());
     ui.horizontal(|ui| {
         let label = ui.label("CSV");
@@ -27,10 +28,12 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
-            s.review.request = Some(ReviewRequest::MeasurementsFile);
+            let path = std::path::PathBuf::from(&s.calib.path);
+            cx.commands.push(Command::LoadMeasurements(path));
         }
         if ui.button("browse…").clicked() {
-            s.review.request = Some(ReviewRequest::MeasurementsDialog);
+            cx.commands
+                .push(Command::Dialog(DialogPurpose::Measurements));
         }
         // One value: the review's (saved with the measurements, `register = true`, an
         // undoable edit); before any measurements are loaded, what the next load takes.
@@ -116,14 +119,17 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState) {
     ui.horizontal(|ui| {
         ui.add_enabled_ui(s.calib.result.is_some(), |ui| {
             if ui.button("save").clicked() {
-                s.review.request = Some(ReviewRequest::CalibrationSave);
+                let path = std::path::PathBuf::from(&s.calib.save_path);
+                cx.commands.push(Command::SaveCalibration(path));
             }
             if ui.button("save as…").clicked() {
-                s.review.request = Some(ReviewRequest::CalibrationSaveDialog);
+                cx.commands
+                    .push(Command::Dialog(DialogPurpose::SaveCalibration));
             }
         });
         if ui.button("load…").clicked() {
-            s.review.request = Some(ReviewRequest::CalibrationLoadDialog);
+            cx.commands
+                .push(Command::Dialog(DialogPurpose::LoadCalibration));
         }
     });
     if let Some((file, _)) = &s.calib.loaded
@@ -349,7 +355,7 @@ impl super::Panel for CalibrationPanel {
         crate::app::Tab::Calibration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        calibration(ui, s);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+        calibration(ui, s, cx);
     }
 }

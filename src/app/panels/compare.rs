@@ -3,7 +3,8 @@
 //! (σ per kind, cost, the ratio B/A, the active bounds) and the tolerance set under review
 //! checked against B's bounds. Files are opened by the editor (a request), not here.
 
-use super::super::document::ReviewRequest;
+use super::super::commands::Command;
+use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
 use super::{AMBER, GREEN, RED};
 use crate::analysis::compare::{self, ratio};
@@ -30,7 +31,7 @@ pub fn ratio_text(r: Option<f64>) -> String {
 }
 
 /// The Compare panel.
-pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn compare(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("design B file");
         ui.text_edit_singleline(&mut s.review.compare_path)
@@ -38,10 +39,11 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState) {
     });
     ui.horizontal(|ui| {
         if ui.button("compare with this file").clicked() {
-            s.review.request = Some(ReviewRequest::CompareFile);
+            let path = std::path::PathBuf::from(&s.review.compare_path);
+            cx.commands.push(Command::CompareWith(path));
         }
         if ui.button("browse…").clicked() {
-            s.review.request = Some(ReviewRequest::CompareDialog);
+            cx.commands.push(Command::Dialog(DialogPurpose::Compare));
         }
     });
     if let Some(m) = &s.review.compare_message {
@@ -209,7 +211,7 @@ impl super::Panel for ComparePanel {
         crate::app::Tab::Compare
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        compare(ui, s);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+        compare(ui, s, cx);
     }
 }

@@ -6,7 +6,7 @@ use super::{AMBER, GREEN, RED};
 use egui::RichText;
 
 /// Motor angles / pose sliders, the readout, the play path.
-pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn configuration(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
     ui.spacing_mut().slider_width = 230.0;
     ui.horizontal(|ui| {
         ui.label("drive by");
@@ -107,7 +107,7 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState) {
     }
     readout(ui, s);
     calibrated(ui, s);
-    bookmarks(ui, s);
+    bookmarks(ui, s, names);
 }
 
 /// With a calibrated machine (the Calibration panel's): the pose shown commanded through
@@ -175,20 +175,35 @@ fn calibrated(ui: &mut egui::Ui, s: &mut AppState) {
     }
 }
 
+/// The Configuration panel's own text: the name box of "add current" and a bookmark's
+/// name while it is typed.
+#[derive(Debug, Default)]
+pub struct Names {
+    pub new_name: String,
+    /// The bookmark being renamed: its index, its name when the typing began, the text.
+    pub renaming: Option<(usize, String, String)>,
+}
+
 /// The review's named configurations: go to, rename, reorder, delete; add the one shown.
-fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
+fn bookmarks(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
     ui.separator();
     ui.strong("named configurations");
     let mut action: Option<(usize, &str)> = None;
     let mut rename: Option<(usize, String)> = None;
     let n = s.doc.configurations.len();
+    // A name being typed whose bookmark is gone or renamed (an undo) is let go.
+    if let Some((i, was, _)) = &names.renaming
+        && s.doc.configurations.get(*i).is_none_or(|c| c.name != *was)
+    {
+        names.renaming = None;
+    }
     for i in 0..n {
         let name = s.doc.configurations[i].name.clone();
         let shown = s.doc.current.as_deref() == Some(name.as_str());
-        // While a name is being typed it lives in the review state's edit buffer; it
-        // becomes the new name when the field loses focus.
-        let editing = s.review.renaming.as_ref().filter(|(j, _)| *j == i);
-        let mut text = editing.map_or_else(|| name.clone(), |(_, t)| t.clone());
+        // While a name is being typed it lives in the panel's buffer; it becomes the new
+        // name when the field loses focus.
+        let editing = names.renaming.as_ref().filter(|(j, ..)| *j == i);
+        let mut text = editing.map_or_else(|| name.clone(), |(.., t)| t.clone());
         ui.horizontal(|ui| {
             let label = ui.label(format!("#{}", i + 1));
             let edit = ui
@@ -199,12 +214,12 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
                 )
                 .labelled_by(label.id);
             if edit.lost_focus() {
-                s.review.renaming = None;
+                names.renaming = None;
                 if text != name {
                     rename = Some((i, text.clone()));
                 }
             } else if edit.has_focus() {
-                s.review.renaming = Some((i, text.clone()));
+                names.renaming = Some((i, name.clone(), text.clone()));
             }
             if ui
                 .selectable_label(shown, "go to")
@@ -241,10 +256,10 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState) {
     }
     ui.horizontal(|ui| {
         let label = ui.label("name");
-        ui.add(egui::TextEdit::singleline(&mut s.review.new_name).desired_width(130.0))
+        ui.add(egui::TextEdit::singleline(&mut names.new_name).desired_width(130.0))
             .labelled_by(label.id);
         if ui.button("add current").clicked() {
-            let name = std::mem::take(&mut s.review.new_name);
+            let name = std::mem::take(&mut names.new_name);
             let name = if name.trim().is_empty() {
                 format!("configuration {}", s.doc.configurations.len() + 1)
             } else {
@@ -300,7 +315,10 @@ fn readout(ui: &mut egui::Ui, s: &AppState) {
 }
 
 /// The Configuration tab.
-pub struct ConfigurationPanel;
+#[derive(Default)]
+pub struct ConfigurationPanel {
+    names: Names,
+}
 
 impl super::Panel for ConfigurationPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -308,6 +326,6 @@ impl super::Panel for ConfigurationPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        configuration(ui, s);
+        configuration(ui, s, &mut self.names);
     }
 }

@@ -2,11 +2,16 @@
 //! by the state, atomically).
 
 use super::super::commands::Command;
-use super::super::document::ReviewRequest;
+use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
 
 /// The export buttons; the context says whether there is a 3D view to save.
-pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub fn export(
+    ui: &mut egui::Ui,
+    s: &mut AppState,
+    stem: &mut String,
+    cx: &mut super::PanelContext,
+) {
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
@@ -20,10 +25,10 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     });
     ui.horizontal(|ui| {
         if ui.button("open review").clicked() {
-            s.review.request = Some(ReviewRequest::Open);
+            cx.commands.push(Command::OpenReview);
         }
         if ui.button("save review").clicked() {
-            s.review.request = Some(ReviewRequest::Save);
+            cx.commands.push(Command::SaveReview);
         }
     });
     if let Some(m) = &s.review.message {
@@ -33,13 +38,12 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     ui.strong("exports");
     ui.horizontal(|ui| {
         let label = ui.label("file stem");
-        ui.text_edit_singleline(&mut s.controls.export_path)
-            .labelled_by(label.id);
+        ui.text_edit_singleline(stem).labelled_by(label.id);
     });
     if ui.button("save viewport PNG").clicked() {
         s.controls.export_message = Some(if cx.has_viewport {
             // Saved at the end of the frame, after the viewport rendered.
-            let path = format!("{}.png", s.controls.export_path);
+            let path = format!("{stem}.png");
             s.controls.pending_png = Some(path.clone());
             format!("saving {path} …")
         } else {
@@ -47,10 +51,10 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
         });
     }
     if ui.button("save indices CSV").clicked() {
-        cx.commands.push(Command::ExportIndicesCsv);
+        cx.commands.push(Command::ExportIndicesCsv(stem.clone()));
     }
     if ui.button("save tolerances CSV").clicked() {
-        cx.commands.push(Command::ExportTolerancesCsv);
+        cx.commands.push(Command::ExportTolerancesCsv(stem.clone()));
     }
     if let Some(m) = &s.controls.export_message {
         ui.small(m);
@@ -66,7 +70,8 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
             )
             .clicked()
         {
-            s.review.request = Some(ReviewRequest::ReportDialog);
+            cx.commands
+                .push(Command::Dialog(DialogPurpose::ExportReport));
         }
         if ui
             .add_enabled(s.tasks.report.running(), egui::Button::new("cancel report"))
@@ -93,8 +98,18 @@ pub fn export(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     }
 }
 
-/// The Export tab.
-pub struct ExportPanel;
+/// The Export tab, with its file stem box.
+pub struct ExportPanel {
+    stem: String,
+}
+
+impl Default for ExportPanel {
+    fn default() -> Self {
+        Self {
+            stem: "fullcircle".into(),
+        }
+    }
+}
 
 impl super::Panel for ExportPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -102,6 +117,6 @@ impl super::Panel for ExportPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        export(ui, s, cx);
+        export(ui, s, &mut self.stem, cx);
     }
 }

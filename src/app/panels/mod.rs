@@ -1,7 +1,11 @@
 //! The side panels, one file each, behind one small trait ([`Panel`], the egui_demo_lib
-//! way): a panel has its tab and a `ui` that draws the app state with egui (immediate
-//! mode), so it can be tested with egui_kittest without a window. [`all`] registers them,
-//! in tab order: adding a panel is its file and one line there (and its [`Tab`]).
+//! way): a panel has its tab, owns its UI-only state (its text boxes, a name being typed, a
+//! seed), and its `ui` reads the document and the derived results, edits the document, and
+//! pushes [`Command`](super::commands::Command)s for what is more (a file read or written,
+//! a dialog, the review's Open and Save), which the app applies once the panel is drawn.
+//! Immediate mode, so it can be tested with egui_kittest without a window. [`all`]
+//! registers them, in tab order: adding a panel is its file and one line there (and its
+//! [`Tab`]).
 
 mod allocation;
 mod calibration;
@@ -36,7 +40,7 @@ use egui::Color32;
 pub struct PanelContext {
     /// A 3D viewport is drawn (not in UI tests).
     pub has_viewport: bool,
-    /// What the panel asks the app to do after it is drawn (file reads and writes).
+    /// What the panel asks the app to do after it is drawn (files, dialogs, Open, Save).
     pub commands: Vec<super::commands::Command>,
 }
 
@@ -51,15 +55,15 @@ pub trait Panel {
 /// Every panel, in tab order: the one place a panel is registered.
 pub fn all() -> Vec<Box<dyn Panel>> {
     vec![
-        Box::new(configuration::ConfigurationPanel),
-        Box::new(tolerances::TolerancesPanel),
-        Box::new(allocation::AllocationPanel),
+        Box::new(configuration::ConfigurationPanel::default()),
+        Box::new(tolerances::TolerancesPanel::default()),
+        Box::new(allocation::AllocationPanel::default()),
         Box::new(sensitivity::SensitivityPanel),
         Box::new(compare::ComparePanel),
         Box::new(interference::InterferencePanel),
         Box::new(design::DesignPanel),
         Box::new(calibration::CalibrationPanel),
-        Box::new(export::ExportPanel),
+        Box::new(export::ExportPanel::default()),
     ]
 }
 

@@ -10,7 +10,12 @@ use crate::scene::FieldKind;
 use egui::{Color32, RichText};
 
 /// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.
-pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub fn tolerances(
+    ui: &mut egui::Ui,
+    s: &mut AppState,
+    set_file: &mut String,
+    cx: &mut super::PanelContext,
+) {
     super::recomputing_note(ui, s);
     ui.spacing_mut().slider_width = 170.0;
     let upper = s.design().allocation.sigma_upper;
@@ -133,15 +138,16 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
     // The tolerance set as a file of the `--tolerances` schema (the CSV is an export).
     ui.horizontal(|ui| {
         let label = ui.label("tolerance set file");
-        ui.text_edit_singleline(&mut s.review.tolerance_path)
-            .labelled_by(label.id);
+        ui.text_edit_singleline(set_file).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("save tolerance set").clicked() {
-            cx.commands.push(Command::SaveTolerances);
+            cx.commands
+                .push(Command::SaveTolerances(set_file.as_str().into()));
         }
         if ui.button("load tolerance set").clicked() {
-            cx.commands.push(Command::LoadTolerances);
+            cx.commands
+                .push(Command::LoadTolerances(set_file.as_str().into()));
         }
     });
     if let Some(m) = &s.review.message {
@@ -160,7 +166,18 @@ pub fn tolerances(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCont
 }
 
 /// The Tolerances tab.
-pub struct TolerancesPanel;
+/// The Tolerances tab, with its tolerance-set file box.
+pub struct TolerancesPanel {
+    set_file: String,
+}
+
+impl Default for TolerancesPanel {
+    fn default() -> Self {
+        Self {
+            set_file: "tolerances.toml".into(),
+        }
+    }
+}
 
 impl super::Panel for TolerancesPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -168,6 +185,6 @@ impl super::Panel for TolerancesPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        tolerances(ui, s, cx);
+        tolerances(ui, s, &mut self.set_file, cx);
     }
 }

@@ -41,7 +41,6 @@ impl AppState {
             path: path.display().to_string(),
             view,
             view_request: Some(view),
-            tolerance_path: self.review.tolerance_path.clone(),
             message: Some(format!("opened {}", path.display())),
             compare_path: self.review.compare_path.clone(),
             ..ReviewState::default()
@@ -258,15 +257,13 @@ impl AppState {
 
     /// Saves σ as a tolerances file (the `--tolerances` schema), atomically (on the file
     /// job).
-    pub fn save_tolerances(&mut self) {
-        let path = std::path::PathBuf::from(&self.review.tolerance_path);
+    pub fn save_tolerances(&mut self, path: &Path) {
         let text = allocation::tolerances_toml(&self.sigma());
-        (self.tasks.files).write(&path, Wrote::Tolerances, text.into_bytes());
+        (self.tasks.files).write(path, Wrote::Tolerances, text.into_bytes());
     }
 
     /// Loads σ from a tolerances file (on the file job).
-    pub fn load_tolerances(&mut self) {
-        let path = std::path::PathBuf::from(&self.review.tolerance_path);
-        self.tasks.files.read(&path, Read::Tolerances);
+    pub fn load_tolerances(&mut self, path: &Path) {
+        self.tasks.files.read(path, Read::Tolerances);
     }
 }

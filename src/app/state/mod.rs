@@ -101,12 +101,10 @@ pub struct Controls {
     /// Pairs closer than this (mm, ≥ 0) count as interfering.
     pub clearance_mm: f32,
     pub editor: DesignEditor,
-    pub export_path: String,
     /// A viewport PNG to save after the next render.
     pub pending_png: Option<String>,
     /// What the last export did (shown in the Export panel).
     pub export_message: Option<String>,
-    pub ga_seed: u64,
     /// The Monte Carlo run's sample count and seed.
     pub mc_samples: usize,
     pub mc_seed: u64,
@@ -211,10 +209,8 @@ impl AppState {
                     path: "design.toml".into(),
                     message: None,
                 },
-                export_path: "fullcircle".into(),
                 pending_png: None,
                 export_message: None,
-                ga_seed: 0,
                 mc_samples: crate::analysis::montecarlo::DEFAULT_SAMPLES,
                 mc_seed: 0,
                 glyphs: GlyphSettings::default(),
@@ -628,14 +624,14 @@ impl AppState {
     }
 
     /// Exports the global indices as `<stem>-indices.csv`.
-    pub fn export_indices_csv(&mut self) {
-        let path = format!("{}-indices.csv", self.controls.export_path);
+    pub fn export_indices_csv(&mut self, stem: &str) {
+        let path = format!("{stem}-indices.csv");
         self.export_text(path, &self.indices_csv());
     }
 
     /// Exports the tolerances as `<stem>-tolerances.csv`.
-    pub fn export_tolerances_csv(&mut self) {
-        let path = format!("{}-tolerances.csv", self.controls.export_path);
+    pub fn export_tolerances_csv(&mut self, stem: &str) {
+        let path = format!("{stem}-tolerances.csv");
         self.export_text(path, &self.tolerances_csv());
     }
 
