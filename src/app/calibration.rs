@@ -66,9 +66,8 @@ pub struct CalibState {
     pub result: Option<CalRun>,
     /// Results dropped because the design changed while they were computed.
     pub dropped: usize,
-    /// The measurements file box, and the register switch's value while no measurements are
-    /// loaded (the next load takes it; once loaded, the review's `register` is the value).
-    pub path: String,
+    /// The register switch's value while no measurements are loaded (the next load takes
+    /// it; once loaded, the review's `register` is the value).
     pub register: bool,
     /// The simulation's settings.
     pub seed: u64,
@@ -78,8 +77,6 @@ pub struct CalibState {
     pub loaded: Option<(String, [f64; N_PARAMS])>,
     /// The Configuration panel commands through the calibrated machine.
     pub command_through: bool,
-    /// The save box of the calibrated machine.
-    pub save_path: String,
     pub message: Option<String>,
 }
 
@@ -90,14 +87,12 @@ impl Default for CalibState {
             status: CalStatus::Idle,
             result: None,
             dropped: 0,
-            path: "measurements.csv".into(),
             register: false,
             seed: 0,
             noise_um: 0.0,
             poses: 60,
             loaded: None,
             command_through: false,
-            save_path: "calibration.toml".into(),
             message: None,
         }
     }

@@ -13,12 +13,12 @@ use std::path::PathBuf;
 /// A request from a panel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
-    /// Read the design file at the Design panel's path into the editor, and apply it.
-    LoadDesignFile,
-    /// Write the design in use at the Design panel's path.
-    SaveDesignFile,
-    /// Write this design (a search's result) at the Design panel's path.
-    SaveDesignAs(Box<Design>),
+    /// Read the design file at this path into the editor, and apply it.
+    LoadDesignFile(PathBuf),
+    /// Write the design in use at this path.
+    SaveDesignFile(PathBuf),
+    /// Write this design (a search's result) at this path.
+    SaveDesignAs(Box<Design>, PathBuf),
     /// Write σ as a tolerance set at this path.
     SaveTolerances(PathBuf),
     /// Read σ from the tolerance set at this path.
@@ -64,13 +64,12 @@ impl AppState {
     /// Carries out a command of the state's own (the window's are the app's).
     pub fn apply(&mut self, command: Command) {
         match command {
-            Command::LoadDesignFile => self.load_design_file(),
-            Command::SaveDesignFile => self.save_design_file(),
-            Command::SaveDesignAs(d) => {
-                let draft = std::mem::replace(&mut self.controls.editor.draft, *d);
-                self.save_draft_file();
-                self.controls.editor.draft = draft;
+            Command::LoadDesignFile(path) => self.load_design_file(&path),
+            Command::SaveDesignFile(path) => {
+                let design = self.design().clone();
+                self.save_design_file(&design, &path);
             }
+            Command::SaveDesignAs(d, path) => self.save_design_file(&d, &path),
             Command::SaveTolerances(path) => self.save_tolerances(&path),
             Command::LoadTolerances(path) => self.load_tolerances(&path),
             Command::ExportIndicesCsv(stem) => self.export_indices_csv(&stem),

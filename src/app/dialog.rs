@@ -191,7 +191,6 @@ impl FullCircleApp {
                 self.tab = Tab::Calibration;
             }
             DialogPurpose::SaveCalibration => {
-                self.state.calib.save_path = shown;
                 self.state.save_calibration(&path);
             }
             DialogPurpose::LoadCalibration => {

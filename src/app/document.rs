@@ -60,8 +60,7 @@ pub struct ReviewState {
     pub view_request: Option<View>,
     /// What the last review or tolerance-set action did.
     pub message: Option<String>,
-    /// The Compare panel's file box (design B) and what its last action did.
-    pub compare_path: String,
+    /// What the Compare panel's last action did.
     pub compare_message: Option<String>,
 }
 
@@ -72,7 +71,6 @@ impl Default for ReviewState {
             view: View::Preset(ViewPreset::Iso),
             view_request: None,
             message: None,
-            compare_path: "design-b.toml".into(),
             compare_message: None,
         }
     }

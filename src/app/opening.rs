@@ -100,7 +100,6 @@ impl FullCircleApp {
                     (Read::Describe { .. }, _) => {}
                     (Read::Compare, Ok(Loaded::CompareDesign(d, is_file))) => {
                         self.state.review.compare_message = Some(format!("comparing with {shown}"));
-                        self.state.review.compare_path = shown;
                         let file = is_file.then(|| super::document::absolute(&path));
                         (self.state).set_compare(Some(super::compare::with(*d, file)));
                         self.tab = Tab::Compare;

@@ -201,7 +201,10 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     // A malformed CSV changes nothing and names the line.
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, format!("{}\n1,2,3,4,5\n", io::HEADER)).unwrap();
-    h.state_mut().state.calib.path = bad.display().to_string();
+    // Typed into the panel's CSV box (the panel's own text).
+    h.get_by_label("CSV")
+        .set_text_value_accesskit(bad.to_str().unwrap());
+    h.run();
     h.get_by_label("load").click();
     h.run();
     crate::common::files_done(&mut h);

@@ -737,6 +737,24 @@ impl Review {
 
     /// The file this document is saved as ([`Self::from_file`] of it gives it back).
     pub fn to_file(&self) -> ReviewFile {
+        // Every field is named here, so a field added to the review does not build until it
+        // is written (from_file's struct literal does the same for reading).
+        let Review {
+            name: _,
+            design: _,
+            sigma: _,
+            cp: _,
+            distribution: _,
+            shift: _,
+            from_tolerance_table: _,
+            map: _,
+            view: _,
+            configurations: _,
+            current: _,
+            compare: _,
+            optimisation: _,
+            calibration: _,
+        } = self;
         let kind_map = |f: &dyn Fn(usize) -> Option<f64>| -> BTreeMap<String, f64> {
             (0..N_KINDS)
                 .filter_map(|k| f(k).map(|v| (KINDS[k].to_string(), v)))

@@ -19,16 +19,21 @@ use egui_plot::{Bar, BarChart, Plot};
 const BINS: usize = 16;
 
 /// The Calibration panel.
-pub fn calibration(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub fn calibration(
+    ui: &mut egui::Ui,
+    s: &mut AppState,
+    files: &mut Files,
+    cx: &mut super::PanelContext,
+) {
     ui.label(RichText::new("Measurements of the built machine").strong());
     ui.horizontal(|ui| {
         let label = ui.label("CSV");
-        ui.text_edit_singleline(&mut s.calib.path)
+        ui.text_edit_singleline(&mut files.csv)
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
-            let path = std::path::PathBuf::from(&s.calib.path);
+            let path = std::path::PathBuf::from(&files.csv);
             cx.commands.push(Command::LoadMeasurements(path));
         }
         if ui.button("browse…").clicked() {
@@ -113,13 +118,13 @@ pub fn calibration(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelCon
     ui.label(RichText::new("The calibrated machine").strong());
     ui.horizontal(|ui| {
         let label = ui.label("TOML");
-        ui.text_edit_singleline(&mut s.calib.save_path)
+        ui.text_edit_singleline(&mut files.machine)
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         ui.add_enabled_ui(s.calib.result.is_some(), |ui| {
             if ui.button("save").clicked() {
-                let path = std::path::PathBuf::from(&s.calib.save_path);
+                let path = std::path::PathBuf::from(&files.machine);
                 cx.commands.push(Command::SaveCalibration(path));
             }
             if ui.button("save as…").clicked() {
@@ -347,8 +352,27 @@ fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
         });
 }
 
+/// The Calibration panel's file boxes: the measurements CSV and the calibrated machine.
+#[derive(Debug)]
+pub struct Files {
+    pub csv: String,
+    pub machine: String,
+}
+
+impl Default for Files {
+    fn default() -> Self {
+        Self {
+            csv: "measurements.csv".into(),
+            machine: "calibration.toml".into(),
+        }
+    }
+}
+
 /// The Calibration tab.
-pub struct CalibrationPanel;
+#[derive(Default)]
+pub struct CalibrationPanel {
+    files: Files,
+}
 
 impl super::Panel for CalibrationPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -356,6 +380,6 @@ impl super::Panel for CalibrationPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        calibration(ui, s, cx);
+        calibration(ui, s, &mut self.files, cx);
     }
 }

@@ -31,15 +31,19 @@ pub fn ratio_text(r: Option<f64>) -> String {
 }
 
 /// The Compare panel.
-pub fn compare(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub fn compare(
+    ui: &mut egui::Ui,
+    s: &mut AppState,
+    file: &mut String,
+    cx: &mut super::PanelContext,
+) {
     ui.horizontal(|ui| {
         let label = ui.label("design B file");
-        ui.text_edit_singleline(&mut s.review.compare_path)
-            .labelled_by(label.id);
+        ui.text_edit_singleline(file).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("compare with this file").clicked() {
-            let path = std::path::PathBuf::from(&s.review.compare_path);
+            let path = std::path::PathBuf::from(file.as_str());
             cx.commands.push(Command::CompareWith(path));
         }
         if ui.button("browse…").clicked() {
@@ -203,8 +207,18 @@ pub fn compare(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext
     }
 }
 
-/// The Compare tab.
-pub struct ComparePanel;
+/// The Compare tab, with its design B file box.
+pub struct ComparePanel {
+    file: String,
+}
+
+impl Default for ComparePanel {
+    fn default() -> Self {
+        Self {
+            file: "design-b.toml".into(),
+        }
+    }
+}
 
 impl super::Panel for ComparePanel {
     fn tab(&self) -> crate::app::Tab {
@@ -212,6 +226,6 @@ impl super::Panel for ComparePanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        compare(ui, s, cx);
+        compare(ui, s, &mut self.file, cx);
     }
 }

@@ -20,7 +20,12 @@ fn unit_suffix(unit: &str) -> &'static str {
 }
 
 /// The design's dimensions with validation next to the field; load, save, reset.
-pub fn design(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub fn design(
+    ui: &mut egui::Ui,
+    s: &mut AppState,
+    file: &mut String,
+    cx: &mut super::PanelContext,
+) {
     let mut draft = s.controls.editor.draft.clone();
     let err_field = s
         .controls
@@ -90,15 +95,16 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     }
     ui.horizontal(|ui| {
         let label = ui.label("file");
-        ui.text_edit_singleline(&mut s.controls.editor.path)
-            .labelled_by(label.id);
+        ui.text_edit_singleline(file).labelled_by(label.id);
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
-            cx.commands.push(Command::LoadDesignFile);
+            cx.commands
+                .push(Command::LoadDesignFile(file.as_str().into()));
         }
         if ui.button("save").clicked() {
-            cx.commands.push(Command::SaveDesignFile);
+            cx.commands
+                .push(Command::SaveDesignFile(file.as_str().into()));
         }
         if ui.button("reset to default").clicked() {
             s.controls.editor.draft = crate::design::Design::default();
@@ -111,12 +117,12 @@ pub fn design(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext)
     ui.separator();
     egui::CollapsingHeader::new("Optimise dimensions…")
         .default_open(true)
-        .show(ui, |ui| optimise(ui, s, cx));
+        .show(ui, |ui| optimise(ui, s, file, cx));
 }
 
 /// The design search: settings, run and cancel on the worker, the live convergence, the
 /// result (opened as design B in Compare), apply or save it.
-fn optimise(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::PanelContext) {
     ui.label(
         "Searches the nine dimensions within ±range for the smallest certified optimal \
          tolerance cost, keeping every node reachable, β within its limits and no \
@@ -216,15 +222,25 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
                 s.apply_compare();
             }
             if ui.button("save it as the design file").clicked() {
-                cx.commands
-                    .push(Command::SaveDesignAs(Box::new(o.best.clone())));
+                let d = Box::new(o.best.clone());
+                cx.commands.push(Command::SaveDesignAs(d, file.into()));
             }
         });
     }
 }
 
-/// The Design tab.
-pub struct DesignPanel;
+/// The Design tab, with its design file box.
+pub struct DesignPanel {
+    file: String,
+}
+
+impl Default for DesignPanel {
+    fn default() -> Self {
+        Self {
+            file: "design.toml".into(),
+        }
+    }
+}
 
 impl super::Panel for DesignPanel {
     fn tab(&self) -> crate::app::Tab {
@@ -232,6 +248,6 @@ impl super::Panel for DesignPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        design(ui, s, cx);
+        design(ui, s, &mut self.file, cx);
     }
 }

@@ -59,10 +59,10 @@ pub fn all() -> Vec<Box<dyn Panel>> {
         Box::new(tolerances::TolerancesPanel::default()),
         Box::new(allocation::AllocationPanel::default()),
         Box::new(sensitivity::SensitivityPanel),
-        Box::new(compare::ComparePanel),
+        Box::new(compare::ComparePanel::default()),
         Box::new(interference::InterferencePanel),
-        Box::new(design::DesignPanel),
-        Box::new(calibration::CalibrationPanel),
+        Box::new(design::DesignPanel::default()),
+        Box::new(calibration::CalibrationPanel::default()),
         Box::new(export::ExportPanel::default()),
     ]
 }

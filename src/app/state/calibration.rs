@@ -36,7 +36,6 @@ impl AppState {
                     c.rows.len(),
                     path.display()
                 ));
-                self.calib.path = path.display().to_string();
                 self.doc.calibration = Some(c);
                 true
             }

@@ -42,7 +42,6 @@ impl AppState {
             view,
             view_request: Some(view),
             message: Some(format!("opened {}", path.display())),
-            compare_path: self.review.compare_path.clone(),
             ..ReviewState::default()
         };
         self.doc.name = review.name.clone();

@@ -27,7 +27,6 @@ pub struct DesignEditor {
     pub draft: Design,
     /// The validation message and the field it names.
     pub error: Option<(String, String)>,
-    pub path: String,
     pub message: Option<String>,
 }
 
@@ -206,7 +205,6 @@ impl AppState {
                 editor: DesignEditor {
                     draft: design.clone(),
                     error: None,
-                    path: "design.toml".into(),
                     message: None,
                 },
                 pending_png: None,
@@ -591,29 +589,18 @@ impl AppState {
         self.analysis.indices.to_csv()
     }
 
-    /// Loads the design file at the editor's path into the editor (on the file job) and
-    /// applies it when valid; the outcome goes to the editor's message.
-    pub fn load_design_file(&mut self) {
-        let path = std::path::PathBuf::from(&self.controls.editor.path);
-        (self.tasks.files).read(&path, super::io::Read::EditorDesign);
+    /// Loads the design file at `path` into the editor (on the file job) and applies it
+    /// when valid; the outcome goes to the editor's message.
+    pub fn load_design_file(&mut self, path: &std::path::Path) {
+        (self.tasks.files).read(path, super::io::Read::EditorDesign);
     }
 
-    /// Saves the editor's draft (not the design in use) at the editor's path, atomically.
-    pub fn save_draft_file(&mut self) {
-        let text = self.controls.editor.draft.to_toml_string();
-        self.write_editor_file(text);
-    }
-
-    /// Saves the current design at the editor's path, atomically.
-    pub fn save_design_file(&mut self) {
-        let text = self.design().to_toml_string();
-        self.write_editor_file(text);
-    }
-
-    fn write_editor_file(&mut self, text: String) {
-        let path = std::path::PathBuf::from(&self.controls.editor.path);
+    /// Saves `design` (the one in use, the editor's draft, a search's result) at `path`,
+    /// atomically (on the file job); the outcome goes to the editor's message.
+    pub fn save_design_file(&mut self, design: &Design, path: &std::path::Path) {
+        let text = design.to_toml_string();
         let what = super::io::Wrote::EditorDesign;
-        self.tasks.files.write(&path, what, text.into_bytes());
+        self.tasks.files.write(path, what, text.into_bytes());
     }
 
     /// Writes `text` to `path` atomically (on the file job); the export message says how
