@@ -75,7 +75,10 @@ pub struct Derived {
     pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
 }
 
-/// The background tasks, each on the one job type ([`super::jobs::Job`]).
+/// The background tasks, each on the one job type ([`super::jobs::Job`]). Adding one is its
+/// module and a field here (and, if its runs are for a design, a line in
+/// `design_bound_jobs`).
+#[derive(Default)]
 pub struct Tasks {
     /// The recompute of the analysis after design edits.
     pub recompute: super::recompute::Recompute,
@@ -238,16 +241,7 @@ impl AppState {
                 compare_result: None,
                 compare_grid: None,
             },
-            tasks: Tasks {
-                recompute: Default::default(),
-                worker: GaWorker::default(),
-                compare_worker: Default::default(),
-                mc: Default::default(),
-                report: Default::default(),
-                opt: Default::default(),
-                files: Default::default(),
-                registered: Default::default(),
-            },
+            tasks: Tasks::default(),
         };
         s.refresh_contributions();
         s.refresh_collisions();
