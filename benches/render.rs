@@ -54,6 +54,28 @@ fn render(c: &mut Criterion) {
                 .expect("the frame completes");
         })
     });
+    // The frame's CPU side of a slider step, as the app does it each frame of a drag: σ
+    // set (the ring's colours and the contributions), the scene built, and the renderer's
+    // uploads (uniforms, instances, the field texture); no drawing, no wait.
+    let mut renderer =
+        fullcircle::render::Renderer::new(&gpu.device, fullcircle::render::COLOR_FORMAT, 1);
+    g.bench_function("frame_cpu_side", |b| {
+        b.iter(|| {
+            step += 1;
+            let mut sigma = state.sigma();
+            sigma[0] = 0.05 + 0.01 * (step % 100) as f64;
+            state.set_sigma(sigma);
+            let scene = state.scene();
+            renderer.prepare(
+                &gpu.device,
+                &gpu.queue,
+                &scene,
+                &camera,
+                (w, h),
+                &RenderOptions::default(),
+            );
+        })
+    });
     let mut headless = Offscreen::new(&gpu.device, gpu.samples);
     let full = OrbitCamera::preset(ViewPreset::Iso, scene.center, scene.radius, 1.6);
     g.bench_function("snapshot_1280x800", |b| {

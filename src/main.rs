@@ -88,6 +88,18 @@ pub struct Cli {
     /// Tolerances file for the map (default: the review's set, else the certified optimum).
     #[arg(long, value_name = "FILE")]
     pub tolerances: Option<PathBuf>,
+    /// Open the window, sweep the dld12 slider for --seconds and print one JSON line of
+    /// frame rates (docs/cli.md "The UI benchmark").
+    #[arg(long)]
+    pub benchmark_ui: bool,
+    /// Seconds the UI benchmark counts [default: 10].
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "benchmark_ui",
+        allow_hyphen_values = true
+    )]
+    pub seconds: Option<f64>,
     /// Print more (the GPU adapter, timings) on stderr.
     #[arg(long, global = true)]
     pub verbose: bool,

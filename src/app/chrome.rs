@@ -150,7 +150,9 @@ impl FullCircleApp {
         // when it stops).
         let settled = !ctx.input(|i| i.pointer.any_down())
             && !ctx.egui_wants_keyboard_input()
-            && !self.state.config.playing;
+            && !self.state.config.playing
+            // The benchmark's sweep is one long drag.
+            && self.bench.is_none();
         self.chrome.history.observe(&self.state.document(), settled);
     }
 

@@ -1,6 +1,7 @@
 //! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
 //! panels on the left, a status bar below.
 
+pub mod bench;
 pub mod calibration;
 pub mod chrome;
 pub mod commands;
@@ -84,6 +85,8 @@ pub struct FullCircleApp {
     stats: (std::time::Instant, u32, f32),
     /// The side panels ([`panels::all`]).
     pub(crate) panels: Vec<Box<dyn panels::Panel>>,
+    /// `--benchmark-ui`: the sweep and its timings.
+    pub bench: Option<bench::Bench>,
 }
 
 impl FullCircleApp {
@@ -108,6 +111,7 @@ impl FullCircleApp {
             verbose: false,
             stats: (std::time::Instant::now(), 0, 0.0),
             panels: panels::all(),
+            bench: None,
         }
     }
 
@@ -152,6 +156,10 @@ pub fn style(ctx: &egui::Context) {
 
 impl eframe::App for FullCircleApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        // A benchmark leaves the last session as it was.
+        if self.bench.is_some() {
+            return;
+        }
         self.save_to(storage);
         self.chrome.stored = Some(self.state.document());
     }
@@ -175,6 +183,14 @@ impl eframe::App for FullCircleApp {
         }
         if let Some(cpu) = frame.info().cpu_usage.filter(|c| c.is_finite()) {
             self.frame_ms = 0.9 * self.frame_ms + 0.1 * cpu * 1e3;
+        }
+        if let Some(b) = &mut self.bench {
+            if let Some(f) = b.frame(&mut self.state) {
+                println!("{}", f.json(&self.adapter));
+                self.chrome.allow_close = true;
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            ui.ctx().request_repaint();
         }
         self.state.tick(dt);
         let animating = self.state.config.playing
@@ -270,10 +286,15 @@ impl eframe::App for FullCircleApp {
             let dt = self.stats.0.elapsed().as_secs_f32();
             if dt >= 2.0 {
                 eprintln!(
-                    "frames: {} in {dt:.2} s = {:.1} fps; slowest ui() {:.1} ms; 3D renders so far {}; σ dld12 = {:.4}",
+                    "frames: {} in {dt:.2} s = {:.1} fps; slowest ui() {:.1} ms; 3D images drawn so far {} (of {} frames with the view); σ dld12 = {:.4}",
                     self.stats.1,
                     self.stats.1 as f32 / dt,
                     self.stats.2,
+                    frame.wgpu_render_state().map_or(0, |r| {
+                        (r.renderer.read().callback_resources)
+                            .get::<crate::render::cached::CachedView>()
+                            .map_or(0, |c| c.renders)
+                    }),
                     self.viewport.as_ref().map(|v| v.renders).unwrap_or(0),
                     self.state.sigma()[0]
                 );
@@ -290,13 +311,14 @@ pub fn run(
     restore: bool,
     verbose: bool,
     compare: Option<std::path::PathBuf>,
+    benchmark: Option<f64>,
 ) -> anyhow::Result<()> {
     if let Some(why) = no_display() {
         anyhow::bail!("{why}; {HEADLESS_HINT}");
     }
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
-        // The 3D view draws inside egui's pass and needs a depth buffer there.
+        // The 3D view draws inside egui's pass while it moves and needs a depth buffer there.
         depth_buffer: 32,
         // Dithering costs a pow() per pixel, which a software rasteriser feels.
         dithering: false,
@@ -310,7 +332,12 @@ pub fn run(
                         "immediate" => egui_wgpu::wgpu::PresentMode::Immediate,
                         _ => egui_wgpu::wgpu::PresentMode::AutoNoVsync,
                     })
-                    .unwrap_or(egui_wgpu::wgpu::PresentMode::AutoVsync),
+                    .unwrap_or(if benchmark.is_some() {
+                        // Immediate or mailbox: the benchmark measures the app, not vsync.
+                        egui_wgpu::wgpu::PresentMode::AutoNoVsync
+                    } else {
+                        egui_wgpu::wgpu::PresentMode::AutoVsync
+                    }),
                 desired_maximum_frame_latency: std::env::var("FULLCIRCLE_LATENCY")
                     .ok()
                     .and_then(|v| v.parse().ok())
@@ -321,6 +348,8 @@ pub fn run(
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
             .with_title("fullcircle — accuracy design of a full-circle parallel manipulator"),
+        // A benchmark's window is always 1280×800, wherever the last one was.
+        persist_window: benchmark.is_none(),
         ..Default::default()
     };
     eframe::run_native(
@@ -359,6 +388,17 @@ pub fn run(
             // --compare opens design B beside the review's design (an unsaved edit).
             if let Some(p) = &compare {
                 app.compare_with(p);
+            }
+            if let Some(seconds) = benchmark {
+                // The Tolerances panel with the contributor chart and the ellipsoid (the
+                // Compare view with --compare).
+                app.tab = if compare.is_some() {
+                    Tab::Compare
+                } else {
+                    Tab::Tolerances
+                };
+                app.state.controls.glyphs.show = true;
+                app.bench = Some(bench::Bench::new(seconds));
             }
             app.verbose = verbose;
             if verbose {

@@ -1,11 +1,12 @@
 //! The 3D viewport inside the app. The scene is drawn by the same [`Renderer`] as
-//! `--headless` (same meshes, shaders and draw order), recorded into egui's own render pass
-//! through a paint callback (a full-window texture blit costs a software rasteriser more
-//! than the whole scene); the overlay (legend) is painted on top with the same
-//! [`overlay::paint`]. "Save PNG" renders the view through the off-screen path, exactly as
+//! `--headless` (same meshes, shaders and draw order) through a paint callback: straight
+//! into egui's render pass while the view changes, and once it holds still into a texture
+//! of its own that later frames copy ([`CachedView`]), so hovering, scrolling and typing
+//! draw no 3D. The overlay (legend) is painted on top with the same [`overlay::paint`]. "Save PNG" renders the view through the off-screen path, exactly as
 //! the headless snapshot. Orbit, pan, zoom, double-click to frame, presets, and hover
 //! picking by ray cast (parry3d).
 
+use crate::render::cached::CachedView;
 use crate::render::camera::{OrbitCamera, ViewPreset};
 use crate::render::{self, Offscreen, RenderOptions, Renderer, overlay};
 use crate::review::View;
@@ -53,16 +54,17 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         _screen: &egui_wgpu::ScreenDescriptor,
-        _encoder: &mut wgpu::CommandEncoder,
+        encoder: &mut wgpu::CommandEncoder,
         resources: &mut egui_wgpu::CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        if let Some(r) = resources.get_mut::<Renderer>() {
-            r.prepare(
+        if let Some(c) = resources.get_mut::<CachedView>() {
+            c.prepare(
                 device,
                 queue,
+                encoder,
                 &self.scene,
                 &self.camera,
-                (self.size[0], self.size[1]),
+                self.size,
                 &self.options,
             );
         }
@@ -71,12 +73,13 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
 
     fn paint(
         &self,
-        _info: egui::PaintCallbackInfo,
+        info: egui::PaintCallbackInfo,
         pass: &mut wgpu::RenderPass<'static>,
         resources: &egui_wgpu::CallbackResources,
     ) {
-        if let Some(r) = resources.get::<Renderer>() {
-            r.draw(pass);
+        if let Some(c) = resources.get::<CachedView>() {
+            let v = info.viewport_in_pixels();
+            c.paint(pass, v.left_px as f32, v.top_px as f32);
         }
     }
 }
@@ -86,8 +89,8 @@ impl Viewport {
     /// paint callbacks find it.
     pub fn new(state: &egui_wgpu::RenderState) -> Self {
         let samples = 1; // egui's pass is not multisampled (NativeOptions::multisampling = 0)
-        let renderer = Renderer::new(&state.device, state.target_format, samples);
-        state.renderer.write().callback_resources.insert(renderer);
+        let cached = render::cached::CachedView::new(&state.device, state.target_format);
+        state.renderer.write().callback_resources.insert(cached);
         Self {
             samples,
             export: None,

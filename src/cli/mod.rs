@@ -141,13 +141,28 @@ pub fn run(cli: Cli) -> Result<()> {
             }
             _ => None,
         };
-        // The last session's review is reopened unless a review or a design is given.
-        let restore = cli.design.is_none();
+        // The UI benchmark: a duration in (0, 3600] s.
+        let benchmark = match (cli.benchmark_ui, cli.seconds) {
+            (false, _) => None,
+            (true, None) => Some(10.0),
+            (true, Some(s)) if s.is_finite() && s > 0.0 && s <= 3600.0 => Some(s),
+            (true, Some(s)) => bail!("--seconds {s}: give a duration in (0, 3600] seconds"),
+        };
+        // The last session's review is reopened unless a review or a design is given (or
+        // this is a benchmark, which starts from what it is given).
+        let restore = cli.design.is_none() && benchmark.is_none();
         // A --compare file that cannot be design B is refused before the window opens.
         if let Some(p) = cli.compare.as_deref() {
             compare_design(p)?;
         }
-        return fullcircle::app::run(design, review, restore, cli.verbose, cli.compare.clone());
+        return fullcircle::app::run(
+            design,
+            review,
+            restore,
+            cli.verbose,
+            cli.compare.clone(),
+            benchmark,
+        );
     };
     handle_interrupts();
     let report = match command {

@@ -13,6 +13,7 @@
 //!   app's "save PNG". A window's [`Renderer`] has no off-screen path at all, so it cannot
 //!   be used with the wrong format.
 
+pub mod cached;
 pub mod camera;
 pub mod frame;
 pub mod gpu;

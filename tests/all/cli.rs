@@ -736,3 +736,23 @@ fn check_design_and_the_optimiser_see_parts_that_touch_and_a_tenth_of_a_millimet
     assert_eq!(v["clearance"]["link_radius_mm"], 0.12 * 80.0);
     assert_eq!(v["interference"]["colliding_nodes"], 0);
 }
+
+#[test]
+fn the_ui_benchmark_refuses_a_bad_duration_before_opening_a_window() {
+    for s in ["0", "-1", "nan", "4000"] {
+        let out = bin()
+            .args(["--benchmark-ui", "--seconds", s])
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{s}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains("--seconds"), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    // --seconds belongs to the benchmark.
+    let out = bin().args(["--seconds", "5"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -426,3 +426,35 @@ mod worker {
         assert_eq!(w.result_for(4), Some([0.123; N_KINDS]));
     }
 }
+
+mod bench {
+    use fullcircle::app::bench::figures;
+
+    #[test]
+    fn the_figures_are_the_median_of_one_second_windows_and_the_95th_percentile() {
+        // 3 s: 50, 60 and 70 frames in the windows, evenly spread; one slow frame.
+        let mut frames = Vec::new();
+        for (w, n) in [(0, 50), (1, 60), (2, 70)] {
+            for i in 0..n {
+                let ms = if w == 1 && i == 0 {
+                    100.0
+                } else {
+                    1000.0 / n as f64
+                };
+                frames.push((w as f64 + i as f64 / n as f64, ms));
+            }
+        }
+        let f = figures(&frames, 3.0);
+        assert_eq!(f.frames, 180);
+        assert_eq!(f.fps_median, 60.0);
+        // The nearest-rank 95th percentile of 180 frame times: the 171st smallest.
+        let mut ms: Vec<f64> = frames.iter().map(|f| f.1).collect();
+        ms.sort_by(f64::total_cmp);
+        assert_eq!(f.frame_ms_p95, ms[170]);
+        assert!((f.frame_ms_p95 - 20.0).abs() < 1e-12, "{}", f.frame_ms_p95);
+        let line: serde_json::Value = serde_json::from_str(&f.json("an adapter")).unwrap();
+        for key in ["frames", "seconds", "fps_median", "frame_ms_p95", "adapter"] {
+            assert!(line.get(key).is_some(), "{key}");
+        }
+    }
+}
