@@ -290,6 +290,16 @@ pub enum Command {
         /// With --simulate: also write the simulated measurements as a measurements CSV.
         #[arg(long, value_name = "FILE")]
         save_measurements: Option<PathBuf>,
+        /// A foreign header's names: phi1=NAME,phi2=NAME,phi3=NAME,x=NAME,y=NAME,z=NAME
+        /// [,u=NAME | ,ux=NAME,uy=NAME,uz=NAME][,id=NAME].
+        #[arg(long, value_name = "MAP")]
+        columns: Option<String>,
+        /// Unit of x, y, z in the measurements: mm, m or in [default: mm].
+        #[arg(long, value_name = "UNIT")]
+        length_unit: Option<String>,
+        /// Unit of the motor angles in the measurements: deg or rad [default: deg].
+        #[arg(long, value_name = "UNIT")]
+        angle_unit: Option<String>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

@@ -6,7 +6,7 @@ use super::table::Table;
 use super::{Report, pose_config};
 use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
-use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
+use fullcircle::calibration::{self, Calibration, N_PARAMS, Options, io, plan};
 use fullcircle::design::Design;
 use fullcircle::kinematics::{self, Configuration};
 use serde_json::{Value, json};
@@ -24,6 +24,8 @@ pub struct CalibrateArgs<'a> {
     pub grid: Option<&'a str>,
     pub out: Option<&'a Path>,
     pub save_measurements: Option<&'a Path>,
+    /// How the measurements file is read (`--columns`, `--length-unit`, `--angle-unit`).
+    pub layout: io::Layout,
 }
 
 /// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
@@ -32,11 +34,37 @@ const BEFORE_AFTER_AZIMUTHS: usize = 8;
 /// Default grid of the plan's candidates.
 pub const PLAN_GRID: &str = "36x21";
 
-/// Reads a measurements CSV, errors naming the file and the row.
-pub fn read_measurements(path: &Path) -> Result<Vec<Measurement>> {
+/// Reads a measurements file by its header and `layout`, errors naming the file, the line
+/// and the column.
+pub fn read_measurements_as(path: &Path, layout: &io::Layout) -> Result<io::Parsed> {
     let text =
         io::read_file(path).map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
-    io::parse_csv(&text).map_err(|e| anyhow!("--measurements {}: {e}", path.display()))
+    io::parse_measurements(&text, layout)
+        .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))
+}
+
+/// `--columns`, `--length-unit` and `--angle-unit` as a layout (each error names its flag).
+pub fn layout(
+    columns: Option<&str>,
+    length_unit: Option<&str>,
+    angle_unit: Option<&str>,
+) -> Result<io::Layout> {
+    Ok(io::Layout {
+        columns: match columns {
+            Some(c) => io::Layout::parse_columns(c).map_err(|e| anyhow!("--columns: {e}"))?,
+            None => Default::default(),
+        },
+        length_unit: match length_unit {
+            Some(u) => io::LengthUnit::parse(u)
+                .ok_or_else(|| anyhow!("--length-unit {u}: give mm, m or in"))?,
+            None => io::LengthUnit::Mm,
+        },
+        angle_unit: match angle_unit {
+            Some(u) => io::AngleUnit::parse(u)
+                .ok_or_else(|| anyhow!("--angle-unit {u}: give deg or rad"))?,
+            None => io::AngleUnit::Deg,
+        },
+    })
 }
 
 /// Reads a calibrated machine (the TOML of `calibrate --out`).
@@ -64,6 +92,9 @@ pub fn command(
         grid,
         out,
         save_measurements,
+        columns,
+        length_unit,
+        angle_unit,
     } = command
     else {
         bail!("not a calibrate command");
@@ -88,6 +119,11 @@ pub fn command(
             grid: grid.as_deref(),
             out: out.as_deref(),
             save_measurements: save_measurements.as_deref(),
+            layout: layout(
+                columns.as_deref(),
+                length_unit.as_deref(),
+                angle_unit.as_deref(),
+            )?,
         },
     )
 }
@@ -111,6 +147,9 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     if args.save_measurements.is_some() && !args.simulate {
         bail!("--save-measurements goes with --simulate");
     }
+    if args.layout != io::Layout::default() && args.measurements.is_none() {
+        bail!("--columns, --length-unit and --angle-unit go with --measurements");
+    }
     if args.register && args.measurements.is_none() {
         bail!("--register goes with --measurements (the measuring frame of real data)");
     }
@@ -127,17 +166,26 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
         return simulate(design, &args);
     }
     let path = args.measurements.expect("one mode");
-    let m = read_measurements(path)?;
+    let read = read_measurements_as(path, &args.layout)?;
     let cal = calibration::calibrate_with(
         design,
-        &m,
+        &read.rows,
         Options {
             register: args.register,
         },
     )
     .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
     write_out(args.out, &cal)?;
-    Ok(calibration_report(&cal, json!({})))
+    let mut r = calibration_report(&cal, json!({ "ignored_columns": read.ignored_columns }));
+    if !read.ignored_columns.is_empty() {
+        r.text.push_str(&format!(
+            "
+ignored columns: {}
+",
+            read.ignored_columns.join(", ")
+        ));
+    }
+    Ok(r)
 }
 
 fn write_out(out: Option<&Path>, cal: &Calibration) -> Result<()> {
@@ -245,6 +293,11 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
             calibration::combination(combo)
         ));
     }
+    if let Some(c) = cal.chi2_per_dof {
+        text.push_str(&format!(
+            "\nweighted by the stated uncertainties: χ²/dof {c:.3}\n"
+        ));
+    }
     if let Some(r) = &cal.register {
         let (t, w) = io::register_parts(r);
         text.push_str(&format!(
@@ -279,6 +332,10 @@ pub fn calibration_json(cal: &Calibration) -> Value {
     if let Some(r) = &cal.register {
         let (t, w) = io::register_parts(r);
         j["register"] = json!({"translation_mm": t, "rotation_deg": w});
+    }
+    // Where the poses state their uncertainties (the fit is weighted by them).
+    if let Some(c) = cal.chi2_per_dof {
+        j["chi2_per_dof"] = json!(c.is_finite().then_some(c));
     }
     j
 }

@@ -143,6 +143,7 @@ fn measurements_register_and_plan_through_the_cli() {
             calibration::Measurement {
                 motors: r.motors,
                 p_mm: [q.x, q.y, q.z],
+                u_um: r.u_um,
             }
         })
         .collect();
@@ -230,5 +231,109 @@ fn bad_calibration_input_gives_one_line() {
     fails(
         &["calibrate", "--review", review.to_str().unwrap()],
         "calibration.measurements",
+    );
+}
+
+#[test]
+fn an_instrument_export_calibrates_as_its_plain_file_with_columns_and_units() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 6, 4);
+    let m = calibration::measure(&d, &poses, &calibration::random_body(3, 20.0), 0.5, 1).unwrap();
+    let plain = dir.path().join("plain.csv");
+    std::fs::write(&plain, io::write_csv(&m)).unwrap();
+    // Semicolons, decimal commas, metres, comments, extra columns, its own names.
+    let mut text = String::from("# tracker export\nPt;J1;J2;J3;X;Y;Z;Temp\n");
+    for (i, r) in m.iter().enumerate() {
+        let a = r.motors.map(f64::to_degrees);
+        let c = |v: f64| format!("{v:e}").replace('.', ",");
+        text.push_str(&format!(
+            "p{i};{};{};{};{};{};{};20,5\n",
+            c(a[0]),
+            c(a[1]),
+            c(a[2]),
+            c(r.p_mm[0] / 1e3),
+            c(r.p_mm[1] / 1e3),
+            c(r.p_mm[2] / 1e3)
+        ));
+    }
+    let export = dir.path().join("export.csv");
+    std::fs::write(&export, text).unwrap();
+    let a = json(&[
+        "calibrate",
+        "--measurements",
+        plain.to_str().unwrap(),
+        "--json",
+    ]);
+    let b = json(&[
+        "calibrate",
+        "--measurements",
+        export.to_str().unwrap(),
+        "--columns",
+        "phi1=J1,phi2=J2,phi3=J3,x=X,y=Y,z=Z,id=Pt",
+        "--length-unit",
+        "m",
+        "--json",
+    ]);
+    assert_eq!(a["ignored_columns"], serde_json::json!([]));
+    assert_eq!(b["ignored_columns"], serde_json::json!(["Temp"]));
+    assert_eq!(a["rank"], b["rank"]);
+    assert!(b.get("chi2_per_dof").is_none(), "no uncertainties stated");
+    let (ra, rb) = (
+        a["residual_um"]["rms"].as_f64().unwrap(),
+        b["residual_um"]["rms"].as_f64().unwrap(),
+    );
+    assert!((ra - rb).abs() < 1e-6, "{ra} {rb}");
+    for (x, y) in a["identified"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(b["identified"].as_array().unwrap())
+    {
+        assert_eq!(x["name"], y["name"]);
+        let (vx, vy, s) = (
+            x["value"].as_f64().unwrap(),
+            y["value"].as_f64().unwrap(),
+            x["std"].as_f64().unwrap(),
+        );
+        assert!((vx - vy).abs() < 1e-3 * s, "{x} {y}");
+    }
+    // With an uncertainty column: weighted, χ²/dof reported.
+    let mut with_u = String::from("phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm,u_um\n");
+    for r in &m {
+        let a = r.motors.map(f64::to_degrees);
+        with_u.push_str(&format!(
+            "{},{},{},{},{},{},0.5\n",
+            a[0], a[1], a[2], r.p_mm[0], r.p_mm[1], r.p_mm[2]
+        ));
+    }
+    let weighted = dir.path().join("weighted.csv");
+    std::fs::write(&weighted, with_u).unwrap();
+    let w = json(&[
+        "calibrate",
+        "--measurements",
+        weighted.to_str().unwrap(),
+        "--json",
+    ]);
+    let chi2 = w["chi2_per_dof"].as_f64().unwrap();
+    assert!((0.4..1.8).contains(&chi2), "χ²/dof {chi2}");
+    // Bad flags name themselves; the file's own column is named on a bad value.
+    let e = export.to_str().unwrap();
+    fails(
+        &["calibrate", "--measurements", e, "--length-unit", "km"],
+        "--length-unit km",
+    );
+    fails(
+        &["calibrate", "--measurements", e, "--angle-unit", "grad"],
+        "--angle-unit grad",
+    );
+    fails(
+        &["calibrate", "--measurements", e, "--columns", "phi1"],
+        "--columns",
+    );
+    fails(&["calibrate", "--measurements", e], "no column 'phi1_deg'");
+    fails(
+        &["calibrate", "--simulate", "--length-unit", "m"],
+        "go with --measurements",
     );
 }

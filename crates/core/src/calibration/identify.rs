@@ -188,6 +188,9 @@ pub struct Calibration {
     /// noise estimate times `(JᵀJ)⁻¹`: what the prediction of P after calibration is
     /// uncertain by ([`Calibration::p_sigma`]).
     pub covariance: DMatrix<f64>,
+    /// Where every pose states its uncertainty (the fit is weighted by them): the weighted
+    /// residual's square over the degrees of freedom, 1 when the stated noise is the noise.
+    pub chi2_per_dof: Option<f64>,
 }
 
 impl Calibration {
@@ -287,6 +290,30 @@ pub fn calibrate_observed(
             });
         }
     }
+    // The weights: 1/u per coordinate where every pose states its uncertainty.
+    let weights: Option<Vec<f64>> = match m.iter().filter(|r| r.u_um.is_some()).count() {
+        0 => None,
+        n if n == m.len() => Some(
+            m.iter()
+                .flat_map(|r| r.u_um.unwrap_or([1.0; 3]).map(|u| 1.0 / u))
+                .collect(),
+        ),
+        _ => {
+            let row = m.iter().position(|r| r.u_um.is_none()).unwrap_or(0) + 1;
+            return Err(CalibrationError::Row {
+                row,
+                message: "states no uncertainty where other rows do".into(),
+            });
+        }
+    };
+    if let Some(w) = &weights
+        && let Some(i) = w.iter().position(|w| !(w.is_finite() && *w > 0.0))
+    {
+        return Err(CalibrationError::Row {
+            row: i / 3 + 1,
+            message: "an uncertainty is not a positive number".into(),
+        });
+    }
     let (configs, nominal) = nominal_poses(design, m)?;
     let measured: Vec<Vec3> = m
         .iter()
@@ -351,13 +378,14 @@ pub fn calibrate_observed(
     let id = identifiability_against(&analysed, m.len(), Some(reference));
     let base = id.base.clone();
     let n_frame = if options.register { 6 } else { 0 };
-    let problem = Problem::new(
+    let mut problem = Problem::new(
         design,
         (&configs, &nominal, &target),
         &base,
         options.register,
         observe,
     );
+    problem.weights = weights.as_deref();
     let residual_before = problem.residual_vector(&DVector::zeros(base.len() + n_frame));
     let (problem, report) = if base.len() + n_frame == 0 {
         // Nothing to fit (no column of the regressor is live).
@@ -389,13 +417,31 @@ pub fn calibrate_observed(
     let iterations = problem.jacobians.get().min(MAX_ITERATIONS);
     // Standard deviations: σ² = cost / (rows − unknowns), Cov = σ² (JᵀJ)⁻¹ at the solution.
     // Without a spare row the noise cannot be estimated: the std is NaN (null in JSON).
+    // Weighted by stated uncertainties: Cov = (Jᵀ W J)⁻¹, and χ²/dof says how the residual
+    // compares with them.
     let unknowns = base.len() + n_frame;
-    let sigma2 = if rows > unknowns {
-        res.norm_squared() / (rows - unknowns) as f64
+    let weighted_sq = |r: &DVector<f64>| -> f64 {
+        match &weights {
+            Some(w) => r.iter().zip(w).map(|(r, w)| (r * w).powi(2)).sum(),
+            None => r.norm_squared(),
+        }
+    };
+    let dof = rows.saturating_sub(unknowns);
+    let chi2_per_dof = weights.as_ref().map(|_| {
+        if dof > 0 {
+            weighted_sq(&res) / dof as f64
+        } else {
+            f64::NAN
+        }
+    });
+    let sigma2 = if weights.is_some() {
+        1.0
+    } else if dof > 0 {
+        res.norm_squared() / dof as f64
     } else {
         f64::NAN
     };
-    let cov = match problem.jacobian_at(&x) {
+    let cov = match problem.jacobian_at(&x).map(|j| problem.weigh(j)) {
         Some(j) if unknowns > 0 => {
             let jtj = j.transpose() * &j;
             let top = jtj.diagonal().max().max(f64::MIN_POSITIVE);
@@ -457,6 +503,7 @@ pub fn calibrate_observed(
         body,
         register,
         covariance,
+        chi2_per_dof,
     })
 }
 
@@ -475,6 +522,8 @@ struct Problem<'a> {
     jacobians: std::cell::Cell<usize>,
     /// Told each iteration; false stops the fit (cancel).
     observe: &'a dyn Fn(usize) -> bool,
+    /// 1/u per residual row (µm⁻¹) where the poses state their uncertainty.
+    weights: Option<&'a [f64]>,
 }
 
 /// Forward-difference step of the exact model's Jacobian, µm or µrad.
@@ -500,7 +549,18 @@ impl<'a> Problem<'a> {
             register,
             jacobians: std::cell::Cell::new(0),
             observe,
+            weights: None,
         }
+    }
+
+    /// Rows scaled by the weights (the residual or the Jacobian the fit minimises with).
+    fn weigh(&self, mut a: DMatrix<f64>) -> DMatrix<f64> {
+        if let Some(w) = self.weights {
+            for (i, w) in w.iter().enumerate() {
+                a.row_mut(i).scale_mut(*w);
+            }
+        }
+        a
     }
 
     fn body(&self, x: &DVector<f64>) -> [f64; N_PARAMS] {
@@ -611,6 +671,10 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         Some(
             self.residual_vector(&self.x)
                 .map(|r| -r)
+                .map(|r| match self.weights {
+                    Some(w) => r.component_mul(&DVector::from_column_slice(w)),
+                    None => r,
+                })
                 .unwrap_or_else(|| DVector::from_element(3 * self.configs.len(), 1e12)),
         )
     }
@@ -623,7 +687,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         if self.jacobians.get() > MAX_ITERATIONS || !(self.observe)(self.jacobians.get()) {
             return None;
         }
-        self.jacobian_at(&self.x).map(|j| -j)
+        self.jacobian_at(&self.x).map(|j| -self.weigh(j))
     }
 }
 

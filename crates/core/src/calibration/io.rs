@@ -26,30 +26,252 @@ pub fn read_file(path: &std::path::Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| e.to_string())
 }
 
-/// Parses a measurements CSV: the header, then one row per pose (blank lines skipped).
-/// Errors name the line and the column.
+/// What a column of a measurements file holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Role {
+    Phi1,
+    Phi2,
+    Phi3,
+    X,
+    Y,
+    Z,
+    /// One 1σ uncertainty for the three coordinates (µm).
+    U,
+    Ux,
+    Uy,
+    Uz,
+    /// A label of the pose (messages, rejected poses).
+    Id,
+}
+
+impl Role {
+    /// Every role, in the order of the contract's names.
+    pub const ALL: [Role; 11] = [
+        Role::Phi1,
+        Role::Phi2,
+        Role::Phi3,
+        Role::X,
+        Role::Y,
+        Role::Z,
+        Role::U,
+        Role::Ux,
+        Role::Uy,
+        Role::Uz,
+        Role::Id,
+    ];
+
+    /// The column's name in the contract's header.
+    pub fn column(self) -> &'static str {
+        match self {
+            Role::Phi1 => "phi1_deg",
+            Role::Phi2 => "phi2_deg",
+            Role::Phi3 => "phi3_deg",
+            Role::X => "x_mm",
+            Role::Y => "y_mm",
+            Role::Z => "z_mm",
+            Role::U => "u_um",
+            Role::Ux => "ux_um",
+            Role::Uy => "uy_um",
+            Role::Uz => "uz_um",
+            Role::Id => "id",
+        }
+    }
+
+    /// The role's key in `--columns` (`phi1=NAME,…`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Role::Phi1 => "phi1",
+            Role::Phi2 => "phi2",
+            Role::Phi3 => "phi3",
+            Role::X => "x",
+            Role::Y => "y",
+            Role::Z => "z",
+            Role::U => "u",
+            Role::Ux => "ux",
+            Role::Uy => "uy",
+            Role::Uz => "uz",
+            Role::Id => "id",
+        }
+    }
+}
+
+/// The unit of x, y, z in a measurements file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LengthUnit {
+    #[default]
+    Mm,
+    M,
+    In,
+}
+
+impl LengthUnit {
+    /// Parses `mm`, `m` or `in`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "mm" => Some(Self::Mm),
+            "m" => Some(Self::M),
+            "in" => Some(Self::In),
+            _ => None,
+        }
+    }
+
+    /// Millimetres per unit.
+    pub fn mm(self) -> f64 {
+        match self {
+            Self::Mm => 1.0,
+            Self::M => 1000.0,
+            Self::In => 25.4,
+        }
+    }
+}
+
+/// The unit of the motor angles in a measurements file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AngleUnit {
+    #[default]
+    Deg,
+    Rad,
+}
+
+impl AngleUnit {
+    /// Parses `deg` or `rad`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "deg" => Some(Self::Deg),
+            "rad" => Some(Self::Rad),
+            _ => None,
+        }
+    }
+}
+
+/// How a measurements file is read: a foreign header's names (`--columns`) and the units
+/// (`--length-unit`, `--angle-unit`). The default reads the contract's own files.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Layout {
+    /// The file's column name for a role (roles not named keep the contract's name).
+    pub columns: BTreeMap<Role, String>,
+    pub length_unit: LengthUnit,
+    pub angle_unit: AngleUnit,
+}
+
+impl Layout {
+    /// Parses `--columns`: `phi1=NAME,phi2=NAME,phi3=NAME,x=NAME,y=NAME,z=NAME[,u=NAME]
+    /// [,ux=NAME,uy=NAME,uz=NAME][,id=NAME]`; an error names the entry.
+    pub fn parse_columns(text: &str) -> Result<BTreeMap<Role, String>, String> {
+        let mut out = BTreeMap::new();
+        for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
+            let Some((k, v)) = entry.split_once('=') else {
+                return Err(format!("'{entry}': give ROLE=NAME"));
+            };
+            let (k, v) = (k.trim(), v.trim());
+            let role = Role::ALL.iter().find(|r| r.key() == k).ok_or_else(|| {
+                let keys: Vec<&str> = Role::ALL.iter().map(|r| r.key()).collect();
+                format!("'{k}' is not one of {}", keys.join(", "))
+            })?;
+            if v.is_empty() {
+                return Err(format!("'{entry}': the column name is empty"));
+            }
+            if out.insert(*role, v.to_string()).is_some() {
+                return Err(format!("'{k}' is given twice"));
+            }
+        }
+        Ok(out)
+    }
+
+    /// The column name the file uses for `role`.
+    fn name(&self, role: Role) -> &str {
+        self.columns
+            .get(&role)
+            .map_or(role.column(), String::as_str)
+    }
+}
+
+/// A measurements file as read: the poses, their labels (empty where the file has no `id`
+/// column), and the columns that were not used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parsed {
+    pub rows: Vec<Measurement>,
+    pub ids: Vec<String>,
+    pub ignored_columns: Vec<String>,
+}
+
+/// Parses a measurements CSV of the contract's own header (the file `--save-measurements`
+/// and the measurement template write); errors name the line and the column.
 pub fn parse_csv(text: &str) -> Result<Vec<Measurement>, String> {
+    parse_measurements(text, &Layout::default()).map(|p| p.rows)
+}
+
+/// Parses a measurements file by its header (docs/cli.md "Measurements file"): the six
+/// columns in any order, optional `id` and uncertainties, other columns ignored (and named);
+/// `#` lines are comments; the delimiter (`,`, `;` or a tab) is told from the header line,
+/// and with `;` a decimal comma is read as a point. Errors name the line and the column.
+pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String> {
     let mut lines = text
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty());
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let Some((_, header)) = lines.next() else {
         return Err(format!("empty file: expected the header {HEADER}"));
     };
     let header = header.trim_start_matches('\u{feff}');
-    let names: Vec<&str> = HEADER.split(',').collect();
-    let got: Vec<&str> = header.split(',').map(str::trim).collect();
-    if got != names {
-        return Err(format!("header '{header}': expected {HEADER}"));
+    let delimiter = if header.contains('\t') {
+        '\t'
+    } else if header.contains(';') {
+        ';'
+    } else {
+        ','
+    };
+    let unquote = |f: &str| f.trim().trim_matches('"').trim().to_string();
+    let names: Vec<String> = header.split(delimiter).map(unquote).collect();
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            return Err(format!("header '{header}': the column '{n}' appears twice"));
+        }
     }
-    let mut out = Vec::new();
+    let index = |role: Role| names.iter().position(|n| n == layout.name(role));
+    let mut at: BTreeMap<Role, usize> = BTreeMap::new();
+    for role in Role::ALL {
+        if let Some(i) = index(role) {
+            at.insert(role, i);
+        }
+    }
+    for role in &Role::ALL[..6] {
+        if !at.contains_key(role) {
+            return Err(format!(
+                "header '{header}': no column '{}' ({}); map a foreign header's names to the columns",
+                layout.name(*role),
+                role.key()
+            ));
+        }
+    }
+    let per_axis = [Role::Ux, Role::Uy, Role::Uz];
+    let some_axes = per_axis.iter().filter(|r| at.contains_key(r)).count();
+    if some_axes != 0 && some_axes != 3 {
+        return Err(format!(
+            "header '{header}': give all of ux_um, uy_um, uz_um or none"
+        ));
+    }
+    if some_axes == 3 && at.contains_key(&Role::U) {
+        return Err(format!(
+            "header '{header}': give u_um or ux_um, uy_um, uz_um, not both"
+        ));
+    }
+    let used: Vec<usize> = at.values().copied().collect();
+    let ignored_columns: Vec<String> = (0..names.len())
+        .filter(|i| !used.contains(i))
+        .map(|i| names[i].clone())
+        .collect();
+    let decimal_comma = delimiter == ';';
+    let length = layout.length_unit.mm();
+    let mut rows = Vec::new();
+    let mut ids = Vec::new();
     for (line, text) in lines {
-        let row = out.len() + 1;
+        let row = rows.len() + 1;
         if row > MAX_ROWS {
             return Err(format!("more than {MAX_ROWS} rows (line {line})"));
         }
-        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        let fields: Vec<String> = text.split(delimiter).map(unquote).collect();
         if fields.len() != names.len() {
             return Err(format!(
                 "line {line} (row {row}): {} fields, expected {}",
@@ -57,35 +279,78 @@ pub fn parse_csv(text: &str) -> Result<Vec<Measurement>, String> {
                 names.len()
             ));
         }
-        let mut v = [0.0; 6];
-        for (k, f) in fields.iter().enumerate() {
-            let x: f64 = f.parse().map_err(|_| {
-                if f.is_empty() {
-                    format!("line {line} (row {row}): {} is empty", names[k])
-                } else {
-                    format!(
-                        "line {line} (row {row}): {} '{f}' is not a number",
-                        names[k]
-                    )
-                }
-            })?;
+        let number = |role: Role| -> Result<f64, String> {
+            let name = &names[at[&role]];
+            let raw = &fields[at[&role]];
+            let f = if decimal_comma {
+                raw.replace(',', ".")
+            } else {
+                raw.clone()
+            };
+            if f.is_empty() {
+                return Err(format!("line {line} (row {row}): {name} is empty"));
+            }
+            let x: f64 = f
+                .parse()
+                .map_err(|_| format!("line {line} (row {row}): {name} '{raw}' is not a number"))?;
             if !x.is_finite() {
                 return Err(format!(
-                    "line {line} (row {row}): {} '{f}' is not a finite number",
-                    names[k]
+                    "line {line} (row {row}): {name} '{raw}' is not a finite number"
                 ));
             }
-            v[k] = x;
-        }
-        out.push(Measurement {
-            motors: [v[0], v[1], v[2]].map(f64::to_radians),
-            p_mm: [v[3], v[4], v[5]],
+            Ok(x)
+        };
+        let angle = |role: Role| -> Result<f64, String> {
+            let a = number(role)?;
+            Ok(match layout.angle_unit {
+                AngleUnit::Deg => a.to_radians(),
+                AngleUnit::Rad => a,
+            })
+        };
+        let uncertainty = |role: Role| -> Result<f64, String> {
+            let u = number(role)?;
+            if u <= 0.0 {
+                let name = &names[at[&role]];
+                return Err(format!(
+                    "line {line} (row {row}): {name} {u} must be positive (µm)"
+                ));
+            }
+            Ok(u)
+        };
+        let u_um = if some_axes == 3 {
+            Some([
+                uncertainty(Role::Ux)?,
+                uncertainty(Role::Uy)?,
+                uncertainty(Role::Uz)?,
+            ])
+        } else if at.contains_key(&Role::U) {
+            let u = uncertainty(Role::U)?;
+            Some([u; 3])
+        } else {
+            None
+        };
+        rows.push(Measurement {
+            motors: [angle(Role::Phi1)?, angle(Role::Phi2)?, angle(Role::Phi3)?],
+            p_mm: [
+                number(Role::X)? * length,
+                number(Role::Y)? * length,
+                number(Role::Z)? * length,
+            ],
+            u_um,
         });
+        ids.push(
+            at.get(&Role::Id)
+                .map_or_else(String::new, |i| fields[*i].clone()),
+        );
     }
-    if out.len() < 2 {
-        return Err(format!("{} data rows: at least 2 are needed", out.len()));
+    if rows.len() < 2 {
+        return Err(format!("{} data rows: at least 2 are needed", rows.len()));
     }
-    Ok(out)
+    Ok(Parsed {
+        rows,
+        ids,
+        ignored_columns,
+    })
 }
 
 /// Measurements as CSV (the motor angles in degrees), full precision.

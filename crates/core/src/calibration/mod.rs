@@ -159,11 +159,13 @@ pub fn regressor(design: &Design, config: &Configuration) -> Option<DMatrix<f64>
     Some(out)
 }
 
-/// One measured pose: the commanded motor angles (rad) and the measured P (mm, world).
+/// One measured pose: the commanded motor angles (rad), the measured P (mm, world) and,
+/// where the file states it, the 1σ uncertainty of each coordinate (µm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {
     pub motors: [f64; 3],
     pub p_mm: [f64; 3],
+    pub u_um: Option<[f64; 3]>,
 }
 
 /// The regressor at θ0 from the one at θ0 = 0 of the same (ρ, z): every local quantity is
@@ -227,6 +229,7 @@ pub fn measure(
             Ok(Measurement {
                 motors: c.motors().0,
                 p_mm: [p.x + n[0], p.y + n[1], p.z + n[2]],
+                u_um: None,
             })
         })
         .collect()

@@ -389,6 +389,7 @@ fn register_recovers_a_known_measuring_frame() {
                 calibration::Measurement {
                     motors: r.motors,
                     p_mm: [q.x, q.y, q.z],
+                    u_um: r.u_um,
                 }
             })
             .collect()
@@ -518,4 +519,180 @@ fn before_and_after_over_the_task_section() {
     .unwrap();
     let e = calibration::exact_dp_um(&d, &c, &truth).unwrap().norm();
     assert!(ba.nodes_before[0] >= e - 1e-9);
+}
+
+#[test]
+fn an_instrument_export_reads_to_the_same_fit_as_the_plain_file() {
+    let d = Design::default();
+    let truth = calibration::random_body(5, 20.0);
+    let poses = calibration::default_poses(&d, 6, 4);
+    let m = calibration::measure(&d, &poses, &truth, 0.5, 3).unwrap();
+    let plain = io::parse_csv(&io::write_csv(&m)).unwrap();
+    // As a laser tracker's software writes it: a comment block, `;` with decimal commas,
+    // metres, the columns in another order under their own names, a point id, an
+    // uncertainty, a temperature and a time stamp.
+    let mut text = String::from("# AT960 export\n# job 17, operator ab\n");
+    text.push_str("Point;X [m];J2;Y [m];J1;Z [m];J3;sigma;Temp C;Time\n");
+    for (i, r) in m.iter().enumerate() {
+        let deg = r.motors.map(f64::to_degrees);
+        let comma = |v: f64| format!("{v:e}").replace('.', ",");
+        text.push_str(&format!(
+            "P{};{};{};{};{};{};{};1,5;20,1;12:00:{:02}\n",
+            i + 1,
+            comma(r.p_mm[0] / 1000.0),
+            comma(deg[1]),
+            comma(r.p_mm[1] / 1000.0),
+            comma(deg[0]),
+            comma(r.p_mm[2] / 1000.0),
+            comma(deg[2]),
+            i % 60
+        ));
+        if i == 5 {
+            text.push_str("# beam re-acquired\n");
+        }
+    }
+    let layout = io::Layout {
+        columns: io::Layout::parse_columns(
+            "phi1=J1,phi2=J2,phi3=J3,x=X [m],y=Y [m],z=Z [m],u=sigma,id=Point",
+        )
+        .unwrap(),
+        length_unit: io::LengthUnit::M,
+        angle_unit: io::AngleUnit::Deg,
+    };
+    let read = io::parse_measurements(&text, &layout).unwrap();
+    assert_eq!(read.ignored_columns, ["Temp C", "Time"]);
+    assert_eq!(read.ids[0], "P1");
+    assert_eq!(read.rows.len(), plain.len());
+    for (a, b) in read.rows.iter().zip(&plain) {
+        assert_eq!(a.u_um, Some([1.5; 3]));
+        for k in 0..3 {
+            assert!((a.motors[k] - b.motors[k]).abs() < 1e-12);
+            assert!((a.p_mm[k] - b.p_mm[k]).abs() < 1e-9, "{a:?} {b:?}");
+        }
+    }
+    // The same fit (the instrument's rows carry one uncertainty for all: the same weights).
+    let strip = |rows: &[calibration::Measurement]| -> Vec<calibration::Measurement> {
+        rows.iter()
+            .map(|r| calibration::Measurement { u_um: None, ..*r })
+            .collect()
+    };
+    let a = calibration::calibrate(&d, &strip(&read.rows)).unwrap();
+    let b = calibration::calibrate(&d, &plain).unwrap();
+    assert_eq!(a.rank, b.rank);
+    assert!((a.residual_rms - b.residual_rms).abs() < 1e-6);
+    for (x, y) in a.identified.iter().zip(&b.identified) {
+        assert_eq!(x.0, y.0);
+        // Equal to a thousandth of the value's own standard deviation (the inputs differ by
+        // the decimal round trip, ~1e-9 mm; the fit stops at its convergence tolerance).
+        assert!((x.1 - y.1).abs() < 1e-3 * y.2, "{x:?} {y:?}");
+    }
+    // Tabs, radians and inches; per-axis uncertainties; the contract's names in any order.
+    let mut tabbed =
+        String::from("z_mm\tid\tphi3_deg\tux_um\tx_mm\tuy_um\tphi1_deg\tuz_um\ty_mm\tphi2_deg\n");
+    for (i, r) in m.iter().enumerate() {
+        let p = r.p_mm.map(|v| v / 25.4);
+        tabbed.push_str(&format!(
+            "{}\tq{i}\t{}\t1\t{}\t2\t{}\t3\t{}\t{}\n",
+            p[2], r.motors[2], p[0], r.motors[0], p[1], r.motors[1]
+        ));
+    }
+    let inches = io::Layout {
+        length_unit: io::LengthUnit::In,
+        angle_unit: io::AngleUnit::Rad,
+        ..Default::default()
+    };
+    let read = io::parse_measurements(&tabbed, &inches).unwrap();
+    assert!(read.ignored_columns.is_empty());
+    assert_eq!(read.rows[0].u_um, Some([1.0, 2.0, 3.0]));
+    for (a, b) in read.rows.iter().zip(&plain) {
+        for k in 0..3 {
+            assert!((a.motors[k] - b.motors[k]).abs() < 1e-12);
+            assert!((a.p_mm[k] - b.p_mm[k]).abs() < 1e-9);
+        }
+    }
+    // Errors name the line and the file's own column.
+    let bad = text.replacen("P3;", "P3;abc", 1);
+    let e = io::parse_measurements(&bad, &layout).unwrap_err();
+    assert!(e.contains("line 6 (row 3): X [m]"), "{e}");
+    let e = io::parse_measurements(&text, &io::Layout::default()).unwrap_err();
+    assert!(e.contains("no column 'phi1_deg'"), "{e}");
+    for (cols, says) in [
+        ("phi1=J1,phi1=J2", "twice"),
+        ("theta=J1", "not one of"),
+        ("phi1", "ROLE=NAME"),
+    ] {
+        let e = io::Layout::parse_columns(cols).unwrap_err();
+        assert!(e.contains(says), "{cols}: {e}");
+    }
+    let e = io::parse_measurements(&text.replace(";1,5;", ";-1;"), &layout).unwrap_err();
+    assert!(e.contains("sigma -1 must be positive"), "{e}");
+}
+
+/// The rms (µm) over `poses` of the calibrated machine's P against the true machine's.
+fn held_out_rms(
+    d: &Design,
+    poses: &[kinematics::Configuration],
+    body: &[f64],
+    truth: &[f64],
+) -> f64 {
+    let sq: f64 = poses
+        .iter()
+        .map(|c| {
+            let a = calibration::exact_p(d, c, body).unwrap();
+            let b = calibration::exact_p(d, c, truth).unwrap();
+            ((a - b) * 1e3).norm_squared()
+        })
+        .sum();
+    (sq / poses.len() as f64).sqrt()
+}
+
+#[test]
+fn stated_uncertainties_weight_the_fit_and_chi2_says_they_hold() {
+    let d = Design::default();
+    let truth = calibration::random_body(7, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let held_out = calibration::default_poses(&d, 7, 5);
+    let (mut better, mut n) = (0, 0);
+    for seed in 0..4u64 {
+        // A third of the poses measured ten times worse, and said so.
+        let lo = calibration::measure(&d, &poses, &truth, 1.0, 2 * seed + 1).unwrap();
+        let hi = calibration::measure(&d, &poses, &truth, 10.0, 2 * seed + 2).unwrap();
+        let stated: Vec<calibration::Measurement> = (0..poses.len())
+            .map(|i| {
+                let (r, u) = if i % 3 == 0 {
+                    (hi[i], 10.0)
+                } else {
+                    (lo[i], 1.0)
+                };
+                calibration::Measurement {
+                    u_um: Some([u; 3]),
+                    ..r
+                }
+            })
+            .collect();
+        let unstated: Vec<calibration::Measurement> = stated
+            .iter()
+            .map(|r| calibration::Measurement { u_um: None, ..*r })
+            .collect();
+        let weighted = calibration::calibrate(&d, &stated).unwrap();
+        let plain = calibration::calibrate(&d, &unstated).unwrap();
+        assert!(plain.chi2_per_dof.is_none());
+        let chi2 = weighted.chi2_per_dof.unwrap();
+        assert!((0.6..1.6).contains(&chi2), "χ²/dof {chi2}");
+        let w = held_out_rms(&d, &held_out, &weighted.body, &truth);
+        let p = held_out_rms(&d, &held_out, &plain.body, &truth);
+        better += usize::from(w < p);
+        n += 1;
+    }
+    assert_eq!(
+        better, n,
+        "the weighted fit predicts the held-out poses better every time"
+    );
+    // Stated for some rows only: the row without is named.
+    let mut m = calibration::measure(&d, &poses[..10], &truth, 0.0, 0).unwrap();
+    for r in &mut m[..4] {
+        r.u_um = Some([1.0; 3]);
+    }
+    let e = calibration::calibrate(&d, &m).unwrap_err().to_string();
+    assert!(e.starts_with("row 5:") && e.contains("uncertainty"), "{e}");
 }
