@@ -300,6 +300,12 @@ pub enum Command {
         /// Unit of the motor angles in the measurements: deg or rad [default: deg].
         #[arg(long, value_name = "UNIT")]
         angle_unit: Option<String>,
+        /// The outlier rule: on (set gross errors aside and fit again) or off.
+        #[arg(long, value_name = "on|off", default_value = "on")]
+        robust: String,
+        /// With --simulate: this many poses get a gross error of 1 mm in a random direction.
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        outliers: Option<u64>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

@@ -6,7 +6,7 @@ use super::table::Table;
 use super::{Report, pose_config};
 use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
-use fullcircle::calibration::{self, Calibration, N_PARAMS, Options, io, plan};
+use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
 use fullcircle::design::Design;
 use fullcircle::kinematics::{self, Configuration};
 use serde_json::{Value, json};
@@ -26,6 +26,10 @@ pub struct CalibrateArgs<'a> {
     pub save_measurements: Option<&'a Path>,
     /// How the measurements file is read (`--columns`, `--length-unit`, `--angle-unit`).
     pub layout: io::Layout,
+    /// The outlier rule (`--robust`).
+    pub robust: bool,
+    /// `--outliers N` (with `--simulate`).
+    pub outliers: Option<u64>,
 }
 
 /// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
@@ -95,6 +99,8 @@ pub fn command(
         columns,
         length_unit,
         angle_unit,
+        robust,
+        outliers,
     } = command
     else {
         bail!("not a calibrate command");
@@ -124,6 +130,12 @@ pub fn command(
                 length_unit.as_deref(),
                 angle_unit.as_deref(),
             )?,
+            robust: match robust.as_str() {
+                "on" => true,
+                "off" => false,
+                other => bail!("--robust {other}: give on or off"),
+            },
+            outliers,
         },
     )
 }
@@ -143,6 +155,9 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     }
     if args.plan.is_none() && args.grid.is_some() {
         bail!("--grid goes with --plan");
+    }
+    if args.outliers.is_some() && !args.simulate {
+        bail!("--outliers goes with --simulate");
     }
     if args.save_measurements.is_some() && !args.simulate {
         bail!("--save-measurements goes with --simulate");
@@ -167,16 +182,28 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     }
     let path = args.measurements.expect("one mode");
     let read = read_measurements_as(path, &args.layout)?;
-    let cal = calibration::calibrate_with(
+    let fit = calibration::calibrate_robust(
         design,
         &read.rows,
         Options {
             register: args.register,
         },
+        args.robust,
+        &|_| true,
     )
     .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
-    write_out(args.out, &cal)?;
-    let mut r = calibration_report(&cal, json!({ "ignored_columns": read.ignored_columns }));
+    let cal = &fit.cal;
+    write_out(args.out, cal)?;
+    let mut r = calibration_report(
+        cal,
+        json!({
+            "ignored_columns": read.ignored_columns,
+            "robust": args.robust,
+            "measured_poses": read.rows.len(),
+            "rejected": rejected_json(&fit.rejected, &read.ids),
+        }),
+    );
+    rejected_text(&mut r.text, &fit.rejected, &read.ids);
     if !read.ignored_columns.is_empty() {
         r.text.push_str(&format!(
             "
@@ -186,6 +213,36 @@ ignored columns: {}
         ));
     }
     Ok(r)
+}
+
+/// The poses the outlier rule set aside, as the JSON has them (`id` the file's label, ""
+/// without an id column).
+fn rejected_json(rejected: &[calibration::Rejected], ids: &[String]) -> Value {
+    let id = |row: usize| ids.get(row - 1).cloned().unwrap_or_default();
+    rejected
+        .iter()
+        .map(|r| json!({"row": r.row, "id": id(r.row), "residual_um": r.residual_um}))
+        .collect()
+}
+
+/// The rejected poses under the table.
+fn rejected_text(text: &mut String, rejected: &[calibration::Rejected], ids: &[String]) {
+    if rejected.is_empty() {
+        return;
+    }
+    text.push_str(&format!(
+        "\nset aside as outliers ({} poses; the fit is of the rest):\n",
+        rejected.len()
+    ));
+    for r in rejected {
+        let id = ids.get(r.row - 1).filter(|s| !s.is_empty());
+        text.push_str(&format!(
+            "  row {}{}: residual {:.3} µm\n",
+            r.row,
+            id.map(|s| format!(" ({s})")).unwrap_or_default(),
+            r.residual_um
+        ));
+    }
 }
 
 fn write_out(out: Option<&Path>, cal: &Calibration) -> Result<()> {
@@ -212,10 +269,19 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
     if poses.len() < 2 {
         bail!("--poses {n}: fewer than 2 poses of the task section are reachable");
     }
-    let m = calibration::measure(design, &poses, &truth, noise, args.seed)
+    let mut m = calibration::measure(design, &poses, &truth, noise, args.seed)
         .map_err(|e| anyhow!("--simulate: the exact model: {e}"))?;
-    let cal = calibration::calibrate(design, &m).map_err(|e| anyhow!("--simulate: {e}"))?;
-    let projected = calibration::identify::true_identified_exact(design, &cal, &m, &truth)
+    let outliers = args.outliers.unwrap_or(0);
+    if outliers as usize > poses.len() {
+        bail!("--outliers {outliers}: at most the {} poses", poses.len());
+    }
+    let outlier_rows = calibration::add_gross_errors(&mut m, outliers as usize, 1.0, args.seed);
+    let fit = calibration::calibrate_robust(design, &m, Options::default(), args.robust, &|_| true)
+        .map_err(|e| anyhow!("--simulate: {e}"))?;
+    // The true values against the poses the fit used.
+    let used: Vec<Measurement> = fit.kept.iter().map(|&i| m[i]).collect();
+    let cal = fit.cal.clone();
+    let projected = calibration::identify::true_identified_exact(design, &cal, &used, &truth)
         .map_err(|e| anyhow!("--simulate: {e}"))?;
     let linear = calibration::true_identified(&cal, &truth);
     let ba = calibration::before_after(
@@ -242,8 +308,12 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         "after": {"rms_um": ba.after.rms_um, "max_um": ba.after.max_um},
         "before_after_poses": ba.poses,
         "before_after_failed_nodes": ba.failed_nodes,
+        "robust": args.robust,
+        "outlier_rows": outlier_rows.iter().map(|i| i + 1).collect::<Vec<_>>(),
+        "rejected": rejected_json(&fit.rejected, &[]),
     });
     let mut r = calibration_report(&cal, extra);
+    rejected_text(&mut r.text, &fit.rejected, &[]);
     r.text.push_str(&format!(
         "\nsimulated machine (seed {}, noise {noise} µm), over 71x41 × 8 azimuths ({} poses):\n  \
          nominal IK     rms {:.3} µm   max {:.3} µm\n  compensated IK rms {:.3} µm   max {:.3} µm\n",
@@ -334,8 +404,9 @@ pub fn calibration_json(cal: &Calibration) -> Value {
         j["register"] = json!({"translation_mm": t, "rotation_deg": w});
     }
     // Where the poses state their uncertainties (the fit is weighted by them).
-    if let Some(c) = cal.chi2_per_dof {
-        j["chi2_per_dof"] = json!(c.is_finite().then_some(c));
+    // (Without a spare row there is no χ²/dof: the key is left out.)
+    if let Some(c) = cal.chi2_per_dof.filter(|c| c.is_finite()) {
+        j["chi2_per_dof"] = json!(c);
     }
     j
 }

@@ -337,3 +337,99 @@ fn an_instrument_export_calibrates_as_its_plain_file_with_columns_and_units() {
         "go with --measurements",
     );
 }
+
+#[test]
+fn gross_errors_are_set_aside_named_and_the_fit_redone() {
+    let j = json(&[
+        "calibrate",
+        "--simulate",
+        "--noise",
+        "1",
+        "--outliers",
+        "3",
+        "--seed",
+        "4",
+        "--json",
+    ]);
+    let truth: Vec<u64> = (j["outlier_rows"].as_array().unwrap())
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    let mut rejected: Vec<u64> = (j["rejected"].as_array().unwrap())
+        .iter()
+        .map(|r| r["row"].as_u64().unwrap())
+        .collect();
+    rejected.sort();
+    assert_eq!(truth.len(), 3);
+    assert_eq!(rejected, truth);
+    assert_eq!(j["poses"], 57);
+    assert_eq!(j["robust"], true);
+    for r in j["rejected"].as_array().unwrap() {
+        let res = r["residual_um"].as_f64().unwrap();
+        assert!((900.0..1100.0).contains(&res), "{r}");
+    }
+    let after = j["after"]["rms_um"].as_f64().unwrap();
+    // Off: nothing is set aside, and the compensation is spoilt.
+    let off = json(&[
+        "calibrate",
+        "--simulate",
+        "--noise",
+        "1",
+        "--outliers",
+        "3",
+        "--seed",
+        "4",
+        "--robust",
+        "off",
+        "--json",
+    ]);
+    assert_eq!(off["rejected"], serde_json::json!([]));
+    assert!(off["after"]["rms_um"].as_f64().unwrap() > 5.0 * after);
+    // Measured data: the rejected rows carry the file's ids.
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 10, 6);
+    let mut m =
+        calibration::measure(&d, &poses, &calibration::random_body(2, 20.0), 1.0, 2).unwrap();
+    let rows = calibration::add_gross_errors(&mut m, 2, 1.0, 9);
+    let mut text = String::from("id,phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm\n");
+    for (i, r) in m.iter().enumerate() {
+        let a = r.motors.map(f64::to_degrees);
+        text.push_str(&format!(
+            "pt{},{},{},{},{},{},{}\n",
+            i + 1,
+            a[0],
+            a[1],
+            a[2],
+            r.p_mm[0],
+            r.p_mm[1],
+            r.p_mm[2]
+        ));
+    }
+    let f = dir.path().join("m.csv");
+    std::fs::write(&f, text).unwrap();
+    let j = json(&["calibrate", "--measurements", f.to_str().unwrap(), "--json"]);
+    let mut ids: Vec<String> = (j["rejected"].as_array().unwrap())
+        .iter()
+        .map(|r| r["id"].as_str().unwrap().to_string())
+        .collect();
+    ids.sort();
+    let mut want: Vec<String> = rows.iter().map(|i| format!("pt{}", i + 1)).collect();
+    want.sort();
+    assert_eq!(ids, want);
+    assert_eq!(j["measured_poses"], 60);
+    fails(
+        &["calibrate", "--simulate", "--robust", "maybe"],
+        "--robust maybe",
+    );
+    fails(
+        &[
+            "calibrate",
+            "--measurements",
+            f.to_str().unwrap(),
+            "--outliers",
+            "2",
+        ],
+        "--outliers goes with --simulate",
+    );
+}

@@ -191,6 +191,9 @@ pub struct Calibration {
     /// Where every pose states its uncertainty (the fit is weighted by them): the weighted
     /// residual's square over the degrees of freedom, 1 when the stated noise is the noise.
     pub chi2_per_dof: Option<f64>,
+    /// Each pose's standardised residual, `|(I − H_kk)^(−½) r_k|`: µm, or in units of the
+    /// pose's stated σ where the fit is weighted.
+    pub loo: Vec<f64>,
 }
 
 impl Calibration {
@@ -441,9 +444,10 @@ pub fn calibrate_observed(
     } else {
         f64::NAN
     };
-    let cov = match problem.jacobian_at(&x).map(|j| problem.weigh(j)) {
+    let jw = problem.jacobian_at(&x).map(|j| problem.weigh(j));
+    let cov = match &jw {
         Some(j) if unknowns > 0 => {
-            let jtj = j.transpose() * &j;
+            let jtj = j.transpose() * j;
             let top = jtj.diagonal().max().max(f64::MIN_POSITIVE);
             jtj.pseudo_inverse(1e-14 * top)
                 .unwrap_or_else(|_| DMatrix::from_element(unknowns, unknowns, f64::NAN))
@@ -466,6 +470,37 @@ pub fn calibrate_observed(
             .collect()
     };
     let residuals = per_pose(&res);
+    // Each pose's standardised residual at the solution: (I − H_kk)^(−½) r_k with
+    // H = J (JᵀJ)⁺ Jᵀ (weighted: in units of the stated σ), of unit variance per coordinate
+    // under the noise model whatever the pose's leverage (a pose that alone fixes a
+    // direction is not tested along it); the outlier rule ranks poses by it.
+    let rw: DVector<f64> = match &weights {
+        Some(w) => res.component_mul(&DVector::from_column_slice(w)),
+        None => res.clone(),
+    };
+    let loo: Vec<f64> = (0..m.len())
+        .map(|i| {
+            let r = rw.fixed_rows::<3>(3 * i).into_owned();
+            let h = match &jw {
+                Some(j) if unknowns > 0 && cov.iter().all(|v| v.is_finite()) => {
+                    let jk = j.rows(3 * i, 3);
+                    jk * &cov * jk.transpose()
+                }
+                _ => DMatrix::zeros(3, 3),
+            };
+            let i_h = Matrix3::identity() - Matrix3::from_iterator(h.iter().copied());
+            let eig = nalgebra::SymmetricEigen::new(0.5 * (i_h + i_h.transpose()));
+            let mut t = Vec3::zeros();
+            for e in 0..3 {
+                let lambda = eig.eigenvalues[e];
+                if lambda > 1e-6 {
+                    let v = eig.eigenvectors.column(e);
+                    t[e] = v.dot(&r) / lambda.sqrt();
+                }
+            }
+            t.norm()
+        })
+        .collect();
     let residuals_before = match residual_before {
         Some(before) if !options.register => per_pose(&before),
         // Registered: the nominal machine in the fitted frame.
@@ -504,6 +539,7 @@ pub fn calibrate_observed(
         register,
         covariance,
         chi2_per_dof,
+        loo,
     })
 }
 
@@ -758,4 +794,102 @@ pub fn true_identified_exact(
         }
     }
     Ok(x.iter().copied().collect())
+}
+
+/// The outlier rule's multiple of the robust scale (docs/model.md §12.4 "Outliers").
+pub const OUTLIER_K: f64 = 5.0;
+/// The most poses the rule sets aside, as a share of all.
+pub const MAX_REJECTED_SHARE: f64 = 0.2;
+/// The floor of the robust scale without stated uncertainties, µm (noise-free data is
+/// never rejected); with them the floor is the stated σ (1 in its units).
+pub const SCALE_FLOOR_UM: f64 = 0.01;
+/// The median of a χ variable with 3 degrees of freedom: a 3-D residual's norm over σ.
+const CHI3_MEDIAN: f64 = 1.538_172;
+
+/// A pose the outlier rule set aside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rejected {
+    /// Its row in the measurements (from 1).
+    pub row: usize,
+    /// |measured − calibrated model| at it, the model fitted without it (µm).
+    pub residual_um: f64,
+}
+
+/// A fit with the outlier rule: the calibration of the poses kept, and those set aside.
+#[derive(Debug, Clone)]
+pub struct RobustFit {
+    pub cal: Calibration,
+    pub rejected: Vec<Rejected>,
+    /// The rows kept (indices into the measurements).
+    pub kept: Vec<usize>,
+}
+
+/// [`calibrate_observed`] with the outlier rule when `robust` (docs/model.md §12.4): fit,
+/// then while the pose with the largest standardised residual exceeds [`OUTLIER_K`] times
+/// the robust scale of the others (their median over that of a χ₃, floored at
+/// [`SCALE_FLOOR_UM`] or the stated σ), set it aside and fit again; at most
+/// [`MAX_REJECTED_SHARE`] of the poses.
+pub fn calibrate_robust(
+    design: &Design,
+    m: &[Measurement],
+    options: Options,
+    robust: bool,
+    observe: &dyn Fn(usize) -> bool,
+) -> Result<RobustFit, CalibrationError> {
+    let mut kept: Vec<usize> = (0..m.len()).collect();
+    let mut set_aside: Vec<usize> = Vec::new();
+    let limit = (m.len() as f64 * MAX_REJECTED_SHARE).floor() as usize;
+    let weighted = m.first().is_some_and(|r| r.u_um.is_some());
+    let floor = if weighted { 1.0 } else { SCALE_FLOOR_UM };
+    loop {
+        let rows: Vec<Measurement> = kept.iter().map(|&i| m[i]).collect();
+        let cal = calibrate_observed(design, &rows, options, observe)?;
+        let worst = (0..cal.loo.len())
+            .filter(|i| cal.loo[*i].is_finite())
+            .max_by(|a, b| cal.loo[*a].total_cmp(&cal.loo[*b]));
+        let outlier = worst.filter(|&w| {
+            let mut others: Vec<f64> = (cal.loo.iter().enumerate())
+                .filter(|(i, v)| *i != w && v.is_finite())
+                .map(|(_, v)| *v)
+                .collect();
+            if others.is_empty() {
+                return false;
+            }
+            others.sort_by(f64::total_cmp);
+            let median = others[others.len() / 2];
+            let scale = (median / CHI3_MEDIAN).max(floor);
+            cal.loo[w] > OUTLIER_K * scale
+        });
+        match outlier {
+            Some(w) if robust && set_aside.len() < limit && kept.len() > 2 => {
+                set_aside.push(kept.remove(w));
+            }
+            _ => {
+                // Each pose set aside, against the model fitted without it.
+                let rejected = set_aside
+                    .iter()
+                    .map(|&i| Rejected {
+                        row: i + 1,
+                        residual_um: model_residual_um(design, &m[i], &cal).unwrap_or(f64::NAN),
+                    })
+                    .collect();
+                return Ok(RobustFit {
+                    cal,
+                    rejected,
+                    kept,
+                });
+            }
+        }
+    }
+}
+
+/// |measured − model| (µm) of a pose under a calibration (its measuring frame applied).
+fn model_residual_um(design: &Design, m: &Measurement, cal: &Calibration) -> Option<f64> {
+    let c = crate::kinematics::forward(design, crate::kinematics::MotorAngles(m.motors)).ok()?;
+    let p = super::exact_p(design, &c, &cal.body).ok()?;
+    let p = match &cal.register {
+        Some(r) => r.rotation * p + r.translation_mm,
+        None => p,
+    };
+    Some((Vec3::from(m.p_mm) - p).norm() * 1e3)
 }

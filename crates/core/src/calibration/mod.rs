@@ -17,7 +17,8 @@ pub mod plan;
 
 pub use compensate::{BeforeAfter, ErrorSummary, before_after, compensated_ik};
 pub use identify::{
-    Calibration, Options, Register, calibrate, calibrate_observed, calibrate_with, true_identified,
+    Calibration, Options, Register, Rejected, RobustFit, calibrate, calibrate_observed,
+    calibrate_robust, calibrate_with, true_identified,
 };
 
 use crate::design::Design;
@@ -200,6 +201,30 @@ pub enum CalibrationError {
     Row { row: usize, message: String },
     #[error("cancelled")]
     Cancelled,
+}
+
+/// Gives `n` of the measurements (rows chosen by `seed`, at most all) a gross error of `mm`
+/// in a random direction, as a beam break or a wrong reflector would; the rows (from 0),
+/// ascending.
+pub fn add_gross_errors(m: &mut [Measurement], n: usize, mm: f64, seed: u64) -> Vec<usize> {
+    use rand::seq::SliceRandom;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x0bad_f00d);
+    let mut rows: Vec<usize> = (0..m.len()).collect();
+    rows.shuffle(&mut rng);
+    rows.truncate(n.min(m.len()));
+    rows.sort_unstable();
+    for &i in &rows {
+        // A uniform direction: z uniform in [−1, 1], the azimuth uniform.
+        let z: f64 = rng.random_range(-1.0..=1.0);
+        let a: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+        let r = (1.0 - z * z).max(0.0).sqrt();
+        let dir = [r * a.cos(), r * a.sin(), z];
+        for (p, d) in m[i].p_mm.iter_mut().zip(dir) {
+            *p += mm * d;
+        }
+    }
+    rows
 }
 
 /// Synthetic measurements of a machine with body errors `truth` at the poses of `configs`

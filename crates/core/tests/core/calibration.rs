@@ -696,3 +696,84 @@ fn stated_uncertainties_weight_the_fit_and_chi2_says_they_hold() {
     let e = calibration::calibrate(&d, &m).unwrap_err().to_string();
     assert!(e.starts_with("row 5:") && e.contains("uncertainty"), "{e}");
 }
+
+/// `m` with a gross error of `mm` in a random direction at each of `rows`.
+fn with_gross_errors(
+    m: &[calibration::Measurement],
+    rows: &[usize],
+    mm: f64,
+    seed: u64,
+) -> Vec<calibration::Measurement> {
+    let mut out = m.to_vec();
+    for (j, &i) in rows.iter().enumerate() {
+        // A direction from the seed (golden-angle spiral, no RNG needed).
+        let t = (seed as f64 + 1.0) * 2.399_963 * (j as f64 + 1.0);
+        let z = ((j as f64 + 0.5) / rows.len() as f64) * 2.0 - 1.0;
+        let r = (1.0 - z * z).sqrt();
+        let dir = [r * t.cos(), r * t.sin(), z];
+        for (p, d) in out[i].p_mm.iter_mut().zip(dir) {
+            *p += mm * d;
+        }
+    }
+    out
+}
+
+#[test]
+fn three_gross_errors_among_sixty_poses_are_exactly_the_ones_rejected() {
+    let d = Design::default();
+    let truth = calibration::random_body(9, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let held_out = calibration::default_poses(&d, 7, 5);
+    let never = |_: usize| true;
+    for seed in 0..3u64 {
+        let clean = calibration::measure(&d, &poses, &truth, 1.0, seed).unwrap();
+        let bad_rows = [7 + seed as usize, 31, 52 - seed as usize];
+        let m = with_gross_errors(&clean, &bad_rows, 1.0, seed);
+        let fit = calibration::calibrate_robust(&d, &m, Options::default(), true, &never).unwrap();
+        let mut rows: Vec<usize> = fit.rejected.iter().map(|r| r.row - 1).collect();
+        rows.sort();
+        assert_eq!(rows, bad_rows, "seed {seed}: {:?}", fit.rejected);
+        for r in &fit.rejected {
+            assert!((900.0..1100.0).contains(&r.residual_um), "{r:?}");
+        }
+        // As good on held-out poses as the fit to the 57 clean ones.
+        let kept: Vec<calibration::Measurement> = (0..60)
+            .filter(|i| !bad_rows.contains(i))
+            .map(|i| clean[i])
+            .collect();
+        let reference = calibration::calibrate(&d, &kept).unwrap();
+        let a = held_out_rms(&d, &held_out, &fit.cal.body, &truth);
+        let b = held_out_rms(&d, &held_out, &reference.body, &truth);
+        assert!(
+            (a - b).abs() <= 0.1 * b,
+            "seed {seed}: held-out {a} vs {b} µm"
+        );
+        // Without the rule the gross errors spoil it.
+        let off = calibration::calibrate_robust(&d, &m, Options::default(), false, &never).unwrap();
+        assert!(off.rejected.is_empty());
+        assert!(held_out_rms(&d, &held_out, &off.cal.body, &truth) > 5.0 * b);
+    }
+}
+
+#[test]
+fn clean_data_of_its_stated_noise_and_noise_free_data_are_never_rejected() {
+    let d = Design::default();
+    let poses = calibration::default_poses(&d, 10, 6);
+    let never = |_: usize| true;
+    for seed in 0..20u64 {
+        let truth = calibration::random_body(100 + seed, 20.0);
+        let m: Vec<calibration::Measurement> = calibration::measure(&d, &poses, &truth, 0.5, seed)
+            .unwrap()
+            .into_iter()
+            .map(|r| calibration::Measurement {
+                u_um: Some([0.5; 3]),
+                ..r
+            })
+            .collect();
+        let fit = calibration::calibrate_robust(&d, &m, Options::default(), true, &never).unwrap();
+        assert!(fit.rejected.is_empty(), "seed {seed}: {:?}", fit.rejected);
+    }
+    let m = calibration::measure(&d, &poses, &calibration::random_body(3, 20.0), 0.0, 0).unwrap();
+    let fit = calibration::calibrate_robust(&d, &m, Options::default(), true, &never).unwrap();
+    assert!(fit.rejected.is_empty(), "{:?}", fit.rejected);
+}
