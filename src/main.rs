@@ -109,8 +109,9 @@ pub struct Cli {
     pub cp: Option<f64>,
 }
 
-/// The subcommands of docs/cli.md.
+/// The subcommands of docs/cli.md. (Parsed once per run: a large variant costs nothing.)
 #[derive(Debug, Subcommand)]
+#[allow(clippy::large_enum_variant)]
 pub enum Command {
     /// Inverse kinematics of a pose.
     Ik {
@@ -306,6 +307,13 @@ pub enum Command {
         /// With --simulate: this many poses get a gross error of 1 mm in a random direction.
         #[arg(long, value_name = "N", allow_hyphen_values = true)]
         outliers: Option<u64>,
+        /// Held-out measurements (read as --measurements is), not used in the fit: the
+        /// nominal and the calibrated machine against them.
+        #[arg(long, value_name = "FILE")]
+        validate: Option<PathBuf>,
+        /// With --simulate: this many extra random poses measured and held out.
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        validate_poses: Option<u64>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

@@ -30,6 +30,9 @@ pub struct CalibrateArgs<'a> {
     pub robust: bool,
     /// `--outliers N` (with `--simulate`).
     pub outliers: Option<u64>,
+    /// `--validate FILE` (with `--measurements`), `--validate-poses N` (with `--simulate`).
+    pub validate: Option<&'a Path>,
+    pub validate_poses: Option<u64>,
 }
 
 /// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
@@ -101,6 +104,8 @@ pub fn command(
         angle_unit,
         robust,
         outliers,
+        validate,
+        validate_poses,
     } = command
     else {
         bail!("not a calibrate command");
@@ -136,6 +141,8 @@ pub fn command(
                 other => bail!("--robust {other}: give on or off"),
             },
             outliers,
+            validate: validate.as_deref(),
+            validate_poses,
         },
     )
 }
@@ -155,6 +162,12 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     }
     if args.plan.is_none() && args.grid.is_some() {
         bail!("--grid goes with --plan");
+    }
+    if args.validate.is_some() && args.measurements.is_none() {
+        bail!("--validate goes with --measurements (with --simulate: --validate-poses N)");
+    }
+    if args.validate_poses.is_some() && !args.simulate {
+        bail!("--validate-poses goes with --simulate");
     }
     if args.outliers.is_some() && !args.simulate {
         bail!("--outliers goes with --simulate");
@@ -193,17 +206,36 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     )
     .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
     let cal = &fit.cal;
+    let validation = match args.validate {
+        Some(v) => {
+            let held = read_measurements_as(v, &args.layout).map_err(|e| {
+                anyhow!(
+                    "{}",
+                    e.to_string().replacen("--measurements", "--validate", 1)
+                )
+            })?;
+            Some(
+                calibration::validate(design, cal, &held.rows)
+                    .map_err(|e| anyhow!("--validate {}: {e}", v.display()))?,
+            )
+        }
+        None => None,
+    };
     write_out(args.out, cal)?;
-    let mut r = calibration_report(
-        cal,
-        json!({
-            "ignored_columns": read.ignored_columns,
-            "robust": args.robust,
-            "measured_poses": read.rows.len(),
-            "rejected": rejected_json(&fit.rejected, &read.ids),
-        }),
-    );
+    let mut extra = json!({
+        "ignored_columns": read.ignored_columns,
+        "robust": args.robust,
+        "measured_poses": read.rows.len(),
+        "rejected": rejected_json(&fit.rejected, &read.ids),
+    });
+    if let Some(v) = &validation {
+        extra["validation"] = validation_json(v);
+    }
+    let mut r = calibration_report(cal, extra);
     rejected_text(&mut r.text, &fit.rejected, &read.ids);
+    if let Some(v) = &validation {
+        validation_text(&mut r.text, v);
+    }
     if !read.ignored_columns.is_empty() {
         r.text.push_str(&format!(
             "
@@ -213,6 +245,29 @@ ignored columns: {}
         ));
     }
     Ok(r)
+}
+
+/// The validation's JSON (docs/cli.md "calibrate").
+fn validation_json(v: &calibration::Validation) -> Value {
+    json!({
+        "poses": v.poses,
+        "nominal": {"rms_um": v.nominal.rms_um, "max_um": v.nominal.max_um},
+        "calibrated": {"rms_um": v.calibrated.rms_um, "max_um": v.calibrated.max_um},
+        "improvement": v.improvement,
+    })
+}
+
+/// The validation under the table.
+fn validation_text(text: &mut String, v: &calibration::Validation) {
+    text.push_str(&format!(
+        "\nheld-out validation ({} poses):\n  nominal    rms {:.3} µm   max {:.3} µm\n           calibrated rms {:.3} µm   max {:.3} µm   improvement {:.1} %\n",
+        v.poses,
+        v.nominal.rms_um,
+        v.nominal.max_um,
+        v.calibrated.rms_um,
+        v.calibrated.max_um,
+        100.0 * v.improvement
+    ));
 }
 
 /// The poses the outlier rule set aside, as the JSON has them (`id` the file's label, ""
@@ -281,6 +336,23 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
     // The true values against the poses the fit used.
     let used: Vec<Measurement> = fit.kept.iter().map(|&i| m[i]).collect();
     let cal = fit.cal.clone();
+    // Held-out poses: random candidates of the plan's grid, measured with the same noise.
+    let validation = match args.validate_poses {
+        Some(0) | None => None,
+        Some(k) if k as usize > io::MAX_ROWS => {
+            bail!("--validate-poses {k}: at most {}", io::MAX_ROWS)
+        }
+        Some(k) => {
+            let grid = GridSize::parse(PLAN_GRID).map_err(|e| anyhow!("{e}"))?;
+            let held = plan::random_poses(design, grid, k as usize, args.seed ^ 0x5eed);
+            let hm = calibration::measure(design, &held, &truth, noise, args.seed ^ 0x5eed)
+                .map_err(|e| anyhow!("--validate-poses: the exact model: {e}"))?;
+            Some(
+                calibration::validate(design, &cal, &hm)
+                    .map_err(|e| anyhow!("--validate-poses: {e}"))?,
+            )
+        }
+    };
     let projected = calibration::identify::true_identified_exact(design, &cal, &used, &truth)
         .map_err(|e| anyhow!("--simulate: {e}"))?;
     let linear = calibration::true_identified(&cal, &truth);
@@ -312,8 +384,15 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         "outlier_rows": outlier_rows.iter().map(|i| i + 1).collect::<Vec<_>>(),
         "rejected": rejected_json(&fit.rejected, &[]),
     });
+    let mut extra = extra;
+    if let Some(v) = &validation {
+        extra["validation"] = validation_json(v);
+    }
     let mut r = calibration_report(&cal, extra);
     rejected_text(&mut r.text, &fit.rejected, &[]);
+    if let Some(v) = &validation {
+        validation_text(&mut r.text, v);
+    }
     r.text.push_str(&format!(
         "\nsimulated machine (seed {}, noise {noise} µm), over 71x41 × 8 azimuths ({} poses):\n  \
          nominal IK     rms {:.3} µm   max {:.3} µm\n  compensated IK rms {:.3} µm   max {:.3} µm\n",
@@ -404,6 +483,12 @@ pub fn calibration_json(cal: &Calibration) -> Value {
         j["register"] = json!({"translation_mm": t, "rotation_deg": w});
     }
     // Where the poses state their uncertainties (the fit is weighted by them).
+    // The pairs of identified values the poses cannot tell well apart.
+    j["correlated"] = calibration::correlated(cal, 0.8)
+        .into_iter()
+        .map(|(a, b, rho)| json!({"a": names[a], "b": names[b], "rho": rho}))
+        .collect::<Vec<_>>()
+        .into();
     // (Without a spare row there is no χ²/dof: the key is left out.)
     if let Some(c) = cal.chi2_per_dof.filter(|c| c.is_finite()) {
         j["chi2_per_dof"] = json!(c);

@@ -433,3 +433,75 @@ fn gross_errors_are_set_aside_named_and_the_fit_redone() {
         "--outliers goes with --simulate",
     );
 }
+
+#[test]
+fn held_out_measurements_validate_the_calibration() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let truth = calibration::random_body(6, 20.0);
+    let fit_poses = calibration::default_poses(&d, 10, 6);
+    let held = calibration::plan::random_poses(
+        &d,
+        fullcircle::analysis::workspace::GridSize { nr: 36, nz: 21 },
+        30,
+        3,
+    );
+    let (a, b) = (dir.path().join("fit.csv"), dir.path().join("held.csv"));
+    let m = calibration::measure(&d, &fit_poses, &truth, 0.5, 1).unwrap();
+    std::fs::write(&a, io::write_csv(&m)).unwrap();
+    let h = calibration::measure(&d, &held, &truth, 0.5, 2).unwrap();
+    std::fs::write(&b, io::write_csv(&h)).unwrap();
+    let j = json(&[
+        "calibrate",
+        "--measurements",
+        a.to_str().unwrap(),
+        "--validate",
+        b.to_str().unwrap(),
+        "--json",
+    ]);
+    let v = &j["validation"];
+    assert_eq!(v["poses"], 30);
+    assert!(v["improvement"].as_f64().unwrap() > 0.9, "{v}");
+    assert!(v["calibrated"]["rms_um"].as_f64().unwrap() < v["nominal"]["rms_um"].as_f64().unwrap());
+    for p in j["correlated"].as_array().unwrap() {
+        assert!(p["rho"].as_f64().unwrap().abs() > 0.8);
+    }
+    // Simulated: the held-out poses are drawn too.
+    let s = json(&[
+        "calibrate",
+        "--simulate",
+        "--noise",
+        "1",
+        "--validate-poses",
+        "20",
+        "--json",
+    ]);
+    assert_eq!(s["validation"]["poses"], 20);
+    assert!(s["validation"]["improvement"].as_f64().unwrap() > 0.9);
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm\n1,2,3\n").unwrap();
+    fails(
+        &[
+            "calibrate",
+            "--measurements",
+            a.to_str().unwrap(),
+            "--validate",
+            bad.to_str().unwrap(),
+        ],
+        "--validate",
+    );
+    fails(
+        &["calibrate", "--simulate", "--validate", b.to_str().unwrap()],
+        "--validate goes with",
+    );
+    fails(
+        &[
+            "calibrate",
+            "--measurements",
+            a.to_str().unwrap(),
+            "--validate-poses",
+            "3",
+        ],
+        "--validate-poses goes with --simulate",
+    );
+}

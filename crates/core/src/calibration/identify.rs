@@ -893,3 +893,81 @@ fn model_residual_um(design: &Design, m: &Measurement, cal: &Calibration) -> Opt
     };
     Some((Vec3::from(m.p_mm) - p).norm() * 1e3)
 }
+
+/// Held-out measurements against the nominal and the calibrated model
+/// (docs/model.md §12.4 "Validation").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Validation {
+    pub poses: usize,
+    /// |measured − model| over the held-out poses, the nominal machine (µm).
+    pub nominal: super::ErrorSummary,
+    /// The same for the calibrated machine.
+    pub calibrated: super::ErrorSummary,
+    /// `1 − calibrated.rms / nominal.rms`.
+    pub improvement: f64,
+}
+
+/// Compares held-out measurements `m` (not used in the fit) with the nominal machine's and
+/// the calibrated machine's exact forward kinematics at the commanded angles, both in the
+/// calibration's measuring frame where it identified one. A row whose angles have no
+/// assembly is refused by its row.
+pub fn validate(
+    design: &Design,
+    cal: &Calibration,
+    m: &[Measurement],
+) -> Result<Validation, CalibrationError> {
+    let nominal_body = [0.0; N_PARAMS];
+    let mut nominal = Vec::with_capacity(m.len());
+    let mut calibrated = Vec::with_capacity(m.len());
+    for (i, r) in m.iter().enumerate() {
+        let row = |message: String| CalibrationError::Row {
+            row: i + 1,
+            message,
+        };
+        let c = crate::kinematics::forward(design, crate::kinematics::MotorAngles(r.motors))
+            .map_err(|e| row(format!("the motor angles are unreachable: {e}")))?;
+        let at = |body: &[f64]| -> Result<f64, CalibrationError> {
+            let p = super::exact_p(design, &c, body).map_err(|e| row(e.to_string()))?;
+            let p = match &cal.register {
+                Some(f) => f.rotation * p + f.translation_mm,
+                None => p,
+            };
+            Ok((Vec3::from(r.p_mm) - p).norm() * 1e3)
+        };
+        nominal.push(at(&nominal_body)?);
+        calibrated.push(at(&cal.body)?);
+    }
+    let nominal = super::ErrorSummary::of(&nominal);
+    let calibrated = super::ErrorSummary::of(&calibrated);
+    let improvement = if nominal.rms_um > 0.0 {
+        1.0 - calibrated.rms_um / nominal.rms_um
+    } else {
+        0.0
+    };
+    Ok(Validation {
+        poses: m.len(),
+        nominal,
+        calibrated,
+        improvement,
+    })
+}
+
+/// The identified values' correlations beyond `limit` in magnitude, largest first:
+/// `(a, b, ρ)` with `a`, `b` parameter indices (into the 60).
+pub fn correlated(cal: &Calibration, limit: f64) -> Vec<(usize, usize, f64)> {
+    let n = cal.identified.len().min(cal.covariance.nrows());
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (cal.covariance[(i, i)], cal.covariance[(j, j)]);
+            if a > 0.0 && b > 0.0 {
+                let rho = cal.covariance[(i, j)] / (a * b).sqrt();
+                if rho.is_finite() && rho.abs() > limit {
+                    out.push((cal.identified[i].0, cal.identified[j].0, rho));
+                }
+            }
+        }
+    }
+    out.sort_by(|x, y| y.2.abs().total_cmp(&x.2.abs()));
+    out
+}

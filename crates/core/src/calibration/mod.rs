@@ -17,8 +17,8 @@ pub mod plan;
 
 pub use compensate::{BeforeAfter, ErrorSummary, before_after, compensated_ik};
 pub use identify::{
-    Calibration, Options, Register, Rejected, RobustFit, calibrate, calibrate_observed,
-    calibrate_robust, calibrate_with, true_identified,
+    Calibration, Options, Register, Rejected, RobustFit, Validation, calibrate, calibrate_observed,
+    calibrate_robust, calibrate_with, correlated, true_identified, validate,
 };
 
 use crate::design::Design;

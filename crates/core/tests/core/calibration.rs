@@ -777,3 +777,55 @@ fn clean_data_of_its_stated_noise_and_noise_free_data_are_never_rejected() {
     let fit = calibration::calibrate_robust(&d, &m, Options::default(), true, &never).unwrap();
     assert!(fit.rejected.is_empty(), "{:?}", fit.rejected);
 }
+
+#[test]
+fn held_out_validation_and_the_correlated_pairs() {
+    let d = Design::default();
+    let truth = calibration::random_body(21, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let m = calibration::measure(&d, &poses, &truth, 1.0, 4).unwrap();
+    let cal = calibration::calibrate(&d, &m).unwrap();
+    let held = plan::random_poses(&d, GridSize { nr: 36, nz: 21 }, 40, 7);
+    let hm = calibration::measure(&d, &held, &truth, 1.0, 8).unwrap();
+    let v = calibration::validate(&d, &cal, &hm).unwrap();
+    assert_eq!(v.poses, 40);
+    assert!(v.improvement > 0.9, "{v:?}");
+    // The nominal figures are the exact model's forward kinematics at the commanded angles,
+    // computed here from the kinematics alone.
+    let nominal: Vec<f64> = hm
+        .iter()
+        .map(|r| {
+            let c = kinematics::forward(&d, kinematics::MotorAngles(r.motors)).unwrap();
+            let p = c.frame.to_world(&c.local.p);
+            (Vec3::from(r.p_mm) - p).norm() * 1e3
+        })
+        .collect();
+    let rms = (nominal.iter().map(|x| x * x).sum::<f64>() / nominal.len() as f64).sqrt();
+    let max = nominal.iter().copied().fold(0.0, f64::max);
+    assert!(
+        (v.nominal.rms_um - rms).abs() < 1e-9 * rms,
+        "{} {rms}",
+        v.nominal.rms_um
+    );
+    assert!((v.nominal.max_um - max).abs() < 1e-9 * max);
+    assert_eq!(v.improvement, 1.0 - v.calibrated.rms_um / v.nominal.rms_um);
+    // Correlated pairs: ρ from the covariance, beyond 0.8, largest first, and every such
+    // pair listed.
+    let pairs = calibration::correlated(&cal, 0.8);
+    let n = cal.identified.len();
+    let mut count = 0;
+    for i in 0..n {
+        for j in i + 1..n {
+            let c = &cal.covariance;
+            let rho = c[(i, j)] / (c[(i, i)] * c[(j, j)]).sqrt();
+            if rho.abs() > 0.8 {
+                count += 1;
+                let (a, b) = (cal.identified[i].0, cal.identified[j].0);
+                assert!(pairs.iter().any(|p| p.0 == a && p.1 == b && p.2 == rho));
+            }
+        }
+    }
+    assert_eq!(pairs.len(), count);
+    assert!(count > 0, "the default poses leave some pairs correlated");
+    assert!(pairs.windows(2).all(|w| w[0].2.abs() >= w[1].2.abs()));
+}
