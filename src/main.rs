@@ -314,6 +314,15 @@ pub enum Command {
         /// With --simulate: this many extra random poses measured and held out.
         #[arg(long, value_name = "N", allow_hyphen_values = true)]
         validate_poses: Option<u64>,
+        /// A prior on the 60 primitives: UM,URAD (σ of the lengths and the angles), auto
+        /// (chosen by 5-fold cross-validation) or none.
+        #[arg(
+            long,
+            value_name = "UM,URAD|auto|none",
+            default_value = "none",
+            allow_hyphen_values = true
+        )]
+        prior: String,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

@@ -119,12 +119,20 @@ fn run(
             (m, Some(truth), false)
         }
     };
-    let cal = calibration::calibrate_observed(design, &m, Options { register }, &|it| {
-        progress(
-            "fit",
-            0.3 * it as f64 / calibration::identify::MAX_ITERATIONS as f64,
-        )
-    })
+    let cal = calibration::calibrate_observed(
+        design,
+        &m,
+        Options {
+            register,
+            ..Default::default()
+        },
+        &|it| {
+            progress(
+                "fit",
+                0.3 * it as f64 / calibration::identify::MAX_ITERATIONS as f64,
+            )
+        },
+    )
     .map_err(|e| e.to_string())?;
     let observe = |f: f64| progress("before and after", 0.3 + 0.7 * f);
     // Before: the machine (true, else calibrated) commanded by the nominal IK; after: the

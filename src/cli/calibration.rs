@@ -33,6 +33,41 @@ pub struct CalibrateArgs<'a> {
     /// `--validate FILE` (with `--measurements`), `--validate-poses N` (with `--simulate`).
     pub validate: Option<&'a Path>,
     pub validate_poses: Option<u64>,
+    /// `--prior` (`None`: none; `Some(None)`: auto).
+    pub prior: Option<Option<[f64; 2]>>,
+}
+
+/// Parses `--prior UM,URAD | auto | none`.
+fn parse_prior(text: &str) -> Result<Option<Option<[f64; 2]>>> {
+    match text {
+        "none" => Ok(None),
+        "auto" => Ok(Some(None)),
+        t => {
+            let v: Vec<f64> = t
+                .split(',')
+                .map(|x| x.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| anyhow!("--prior {t}: give UM,URAD, auto or none"))?;
+            match v[..] {
+                [um, urad] if [um, urad].iter().all(|x| x.is_finite() && *x > 0.0) => {
+                    Ok(Some(Some([um, urad])))
+                }
+                _ => bail!("--prior {t}: give two positive numbers UM,URAD, auto or none"),
+            }
+        }
+    }
+}
+
+/// The prior's JSON (`"given"` or `"cross_validation"`).
+fn prior_json(prior: Option<[f64; 2]>, auto: bool) -> Value {
+    match prior {
+        Some([um, urad]) => json!({
+            "um": um,
+            "urad": urad,
+            "chosen_by": if auto { "cross_validation" } else { "given" },
+        }),
+        None => json!("none"),
+    }
 }
 
 /// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
@@ -106,6 +141,7 @@ pub fn command(
         outliers,
         validate,
         validate_poses,
+        prior,
     } = command
     else {
         bail!("not a calibrate command");
@@ -143,6 +179,7 @@ pub fn command(
             outliers,
             validate: validate.as_deref(),
             validate_poses,
+            prior: parse_prior(&prior)?,
         },
     )
 }
@@ -195,16 +232,14 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     }
     let path = args.measurements.expect("one mode");
     let read = read_measurements_as(path, &args.layout)?;
-    let fit = calibration::calibrate_robust(
-        design,
-        &read.rows,
-        Options {
-            register: args.register,
-        },
-        args.robust,
-        &|_| true,
-    )
-    .map_err(|e| anyhow!("--measurements {}: {e}", path.display()))?;
+    let on_file =
+        |e: calibration::CalibrationError| anyhow!("--measurements {}: {e}", path.display());
+    let options = Options {
+        register: args.register,
+        prior: None,
+    };
+    let (fit, prior) =
+        fit_with_prior(design, &read.rows, options, args.robust, args.prior).map_err(on_file)?;
     let cal = &fit.cal;
     let validation = match args.validate {
         Some(v) => {
@@ -223,6 +258,7 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     };
     write_out(args.out, cal)?;
     let mut extra = json!({
+        "prior": prior_json(prior, matches!(args.prior, Some(None))),
         "ignored_columns": read.ignored_columns,
         "robust": args.robust,
         "measured_poses": read.rows.len(),
@@ -245,6 +281,47 @@ ignored columns: {}
         ));
     }
     Ok(r)
+}
+
+/// The fit with the outlier rule and the prior: a given prior in every fit; `auto` chosen
+/// by cross-validation on the poses the rule kept, then the final fit with it. The fit and
+/// the prior used.
+fn fit_with_prior(
+    design: &Design,
+    m: &[Measurement],
+    options: Options,
+    robust: bool,
+    prior: Option<Option<[f64; 2]>>,
+) -> std::result::Result<(calibration::RobustFit, Option<[f64; 2]>), calibration::CalibrationError>
+{
+    let never = |_: usize| true;
+    match prior {
+        None => Ok((
+            calibration::calibrate_robust(design, m, options, robust, &never)?,
+            None,
+        )),
+        Some(Some(p)) => {
+            let o = Options {
+                prior: Some(p),
+                ..options
+            };
+            Ok((
+                calibration::calibrate_robust(design, m, o, robust, &never)?,
+                Some(p),
+            ))
+        }
+        Some(None) => {
+            let first = calibration::calibrate_robust(design, m, options, robust, &never)?;
+            let kept: Vec<Measurement> = first.kept.iter().map(|&i| m[i]).collect();
+            let (p, _) = calibration::choose_prior(design, &kept, options, &never)?;
+            let o = Options {
+                prior: Some(p),
+                ..options
+            };
+            let cal = calibration::calibrate_with(design, &kept, o)?;
+            Ok((calibration::RobustFit { cal, ..first }, Some(p)))
+        }
+    }
 }
 
 /// The validation's JSON (docs/cli.md "calibrate").
@@ -331,7 +408,7 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         bail!("--outliers {outliers}: at most the {} poses", poses.len());
     }
     let outlier_rows = calibration::add_gross_errors(&mut m, outliers as usize, 1.0, args.seed);
-    let fit = calibration::calibrate_robust(design, &m, Options::default(), args.robust, &|_| true)
+    let (fit, prior) = fit_with_prior(design, &m, Options::default(), args.robust, args.prior)
         .map_err(|e| anyhow!("--simulate: {e}"))?;
     // The true values against the poses the fit used.
     let used: Vec<Measurement> = fit.kept.iter().map(|&i| m[i]).collect();
@@ -381,6 +458,7 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         "before_after_poses": ba.poses,
         "before_after_failed_nodes": ba.failed_nodes,
         "robust": args.robust,
+        "prior": prior_json(prior, matches!(args.prior, Some(None))),
         "outlier_rows": outlier_rows.iter().map(|i| i + 1).collect::<Vec<_>>(),
         "rejected": rejected_json(&fit.rejected, &[]),
     });

@@ -26,6 +26,7 @@ pub(super) fn section(
         &c.rows,
         Options {
             register: c.register,
+            ..Default::default()
         },
     )
     .map_err(|e| ReportError::Input(format!("calibration.measurements: {e}")))?;

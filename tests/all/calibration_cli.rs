@@ -505,3 +505,49 @@ fn held_out_measurements_validate_the_calibration() {
         "--validate-poses goes with --simulate",
     );
 }
+
+#[test]
+fn a_prior_given_or_chosen_bounds_the_std_and_is_reported() {
+    let j = json(&[
+        "calibrate",
+        "--simulate",
+        "--noise",
+        "1",
+        "--prior",
+        "5,8",
+        "--json",
+    ]);
+    assert_eq!(j["prior"]["um"], 5.0);
+    assert_eq!(j["prior"]["urad"], 8.0);
+    assert_eq!(j["prior"]["chosen_by"], "given");
+    let ids = j["identified"].as_array().unwrap();
+    assert_eq!(ids.len(), 60, "the MAP fit estimates all 60");
+    let names = calibration::param_names();
+    for x in ids {
+        let s = x["std"].as_f64().unwrap();
+        let k = names
+            .iter()
+            .position(|n| n == x["name"].as_str().unwrap())
+            .unwrap();
+        // The posterior std never exceeds the prior's.
+        let tau = if calibration::is_angle(k) { 8.0 } else { 5.0 };
+        assert!(s <= tau * (1.0 + 1e-9), "{x}");
+    }
+    let auto = json(&[
+        "calibrate",
+        "--simulate",
+        "--noise",
+        "1",
+        "--prior",
+        "auto",
+        "--json",
+    ]);
+    assert_eq!(auto["prior"]["chosen_by"], "cross_validation");
+    let tau = auto["prior"]["um"].as_f64().unwrap();
+    assert!(calibration::identify::PRIOR_GRID.contains(&tau));
+    let none = json(&["calibrate", "--simulate", "--json"]);
+    assert_eq!(none["prior"], "none");
+    for bad in ["0,1", "x", "1,2,3", "-1,2"] {
+        fails(&["calibrate", "--simulate", "--prior", bad], "--prior");
+    }
+}

@@ -155,6 +155,17 @@ impl Register {
 pub struct Options {
     /// Identify the measuring frame's rigid transform too.
     pub register: bool,
+    /// A zero-mean Gaussian prior of σ = `[µm, µrad]` on every length and angle primitive:
+    /// the fit is then the MAP estimate of all 60 (docs/model.md §12.4 "Prior").
+    pub prior: Option<[f64; 2]>,
+}
+
+/// Whether parameter `k` (of the 60) is an angle (µrad; else a length, µm).
+pub fn is_angle(k: usize) -> bool {
+    super::param_names()
+        .get(k)
+        .and_then(|n| n.split('.').nth(1).map(str::to_string))
+        .is_some_and(|n| n.starts_with('u'))
 }
 
 /// What identifiability and identification found.
@@ -317,6 +328,31 @@ pub fn calibrate_observed(
             message: "an uncertainty is not a positive number".into(),
         });
     }
+    // With a prior and no stated uncertainties the data are weighted by the noise of the
+    // unregularised fit (W = I/σ̂²), so data and prior are in the same units.
+    let weights = match (options.prior, weights) {
+        (Some(_), None) => {
+            let plain = calibrate_observed(
+                design,
+                m,
+                Options {
+                    prior: None,
+                    ..options
+                },
+                observe,
+            )?;
+            let frame = if options.register { 6 } else { 0 };
+            let dof = (3 * m.len()).saturating_sub(plain.identified.len() + frame);
+            let sq: f64 = plain.residuals.iter().map(|r| r * r).sum();
+            let sigma = if dof > 0 {
+                (sq / dof as f64).sqrt()
+            } else {
+                0.0
+            };
+            Some(vec![1.0 / sigma.max(1e-4); 3 * m.len()])
+        }
+        (_, w) => w,
+    };
     let (configs, nominal) = nominal_poses(design, m)?;
     let measured: Vec<Vec3> = m
         .iter()
@@ -379,7 +415,11 @@ pub fn calibrate_observed(
         .map(|k| a.column(k).norm())
         .fold(0.0, f64::max);
     let id = identifiability_against(&analysed, m.len(), Some(reference));
-    let base = id.base.clone();
+    // With a prior every parameter is estimated (the prior fixes what the poses cannot).
+    let base: Vec<usize> = match options.prior {
+        Some(_) => (0..N_PARAMS).collect(),
+        None => id.base.clone(),
+    };
     let n_frame = if options.register { 6 } else { 0 };
     let mut problem = Problem::new(
         design,
@@ -389,6 +429,12 @@ pub fn calibrate_observed(
         observe,
     );
     problem.weights = weights.as_deref();
+    let prior_rows: Option<Vec<f64>> = options.prior.map(|[um, urad]| {
+        base.iter()
+            .map(|&k| 1.0 / if is_angle(k) { urad } else { um })
+            .collect()
+    });
+    problem.prior = prior_rows.as_deref();
     let residual_before = problem.residual_vector(&DVector::zeros(base.len() + n_frame));
     let (problem, report) = if base.len() + n_frame == 0 {
         // Nothing to fit (no column of the regressor is live).
@@ -430,7 +476,8 @@ pub fn calibrate_observed(
         }
     };
     let dof = rows.saturating_sub(unknowns);
-    let chi2_per_dof = weights.as_ref().map(|_| {
+    let stated = m.iter().all(|r| r.u_um.is_some());
+    let chi2_per_dof = weights.as_ref().filter(|_| stated).map(|_| {
         if dof > 0 {
             weighted_sq(&res) / dof as f64
         } else {
@@ -447,7 +494,13 @@ pub fn calibrate_observed(
     let jw = problem.jacobian_at(&x).map(|j| problem.weigh(j));
     let cov = match &jw {
         Some(j) if unknowns > 0 => {
-            let jtj = j.transpose() * j;
+            let mut jtj = j.transpose() * j;
+            // The posterior: (Jᵀ W J + T⁻²)⁻¹.
+            if let Some(p) = &prior_rows {
+                for (b, w) in p.iter().enumerate() {
+                    jtj[(b, b)] += w * w;
+                }
+            }
             let top = jtj.diagonal().max().max(f64::MIN_POSITIVE);
             jtj.pseudo_inverse(1e-14 * top)
                 .unwrap_or_else(|_| DMatrix::from_element(unknowns, unknowns, f64::NAN))
@@ -560,6 +613,8 @@ struct Problem<'a> {
     observe: &'a dyn Fn(usize) -> bool,
     /// 1/u per residual row (µm⁻¹) where the poses state their uncertainty.
     weights: Option<&'a [f64]>,
+    /// 1/τ per base unknown: the prior's rows `x_b / τ_b` after the data's.
+    prior: Option<&'a [f64]>,
 }
 
 /// Forward-difference step of the exact model's Jacobian, µm or µrad.
@@ -586,6 +641,7 @@ impl<'a> Problem<'a> {
             jacobians: std::cell::Cell::new(0),
             observe,
             weights: None,
+            prior: None,
         }
     }
 
@@ -704,15 +760,26 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         // The crate minimises ½‖r‖²; its sign convention is r = model − data. Where the
         // exact model has no solution (a trial step far too long), a huge residual makes the
         // step rejected and the trust region shrink, instead of ending the fit.
-        Some(
-            self.residual_vector(&self.x)
-                .map(|r| -r)
-                .map(|r| match self.weights {
-                    Some(w) => r.component_mul(&DVector::from_column_slice(w)),
-                    None => r,
-                })
-                .unwrap_or_else(|| DVector::from_element(3 * self.configs.len(), 1e12)),
-        )
+        let data = self
+            .residual_vector(&self.x)
+            .map(|r| -r)
+            .map(|r| match self.weights {
+                Some(w) => r.component_mul(&DVector::from_column_slice(w)),
+                None => r,
+            })
+            .unwrap_or_else(|| DVector::from_element(3 * self.configs.len(), 1e12));
+        Some(match self.prior {
+            Some(p) => {
+                let n = data.len();
+                let mut all = DVector::zeros(n + p.len());
+                all.rows_mut(0, n).copy_from(&data);
+                for (b, w) in p.iter().enumerate() {
+                    all[n + b] = self.x[b] * w;
+                }
+                all
+            }
+            None => data,
+        })
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
@@ -723,7 +790,21 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         if self.jacobians.get() > MAX_ITERATIONS || !(self.observe)(self.jacobians.get()) {
             return None;
         }
-        self.jacobian_at(&self.x).map(|j| -self.weigh(j))
+        self.jacobian_at(&self.x).map(|j| {
+            let data = -self.weigh(j);
+            match self.prior {
+                Some(p) => {
+                    let (n, c) = data.shape();
+                    let mut all = DMatrix::zeros(n + p.len(), c);
+                    all.view_mut((0, 0), (n, c)).copy_from(&data);
+                    for (b, w) in p.iter().enumerate() {
+                        all[(n + b, b)] = *w;
+                    }
+                    all
+                }
+                None => data,
+            }
+        })
     }
 }
 
@@ -970,4 +1051,52 @@ pub fn correlated(cal: &Calibration, limit: f64) -> Vec<(usize, usize, f64)> {
     }
     out.sort_by(|x, y| y.2.abs().total_cmp(&x.2.abs()));
     out
+}
+
+/// The prior scales `auto` tries (µm and µrad together), a log grid.
+pub const PRIOR_GRID: &[f64] = &[0.1, 0.3, 1.0, 3.0, 10.0, 30.0, 100.0, 300.0, 1000.0];
+
+/// `--prior auto`: the prior scale (the same in µm and µrad) of [`PRIOR_GRID`] whose MAP
+/// fits predict held-out poses best, by 5-fold cross-validation over the poses (pose `i`
+/// in fold `i mod 5`); the scale and its held-out rms (µm).
+pub fn choose_prior(
+    design: &Design,
+    m: &[Measurement],
+    options: Options,
+    observe: &dyn Fn(usize) -> bool,
+) -> Result<([f64; 2], f64), CalibrationError> {
+    const FOLDS: usize = 5;
+    if m.len() < 2 * FOLDS {
+        return Err(CalibrationError::Input(format!(
+            "{} poses: the prior's cross-validation needs at least {}",
+            m.len(),
+            2 * FOLDS
+        )));
+    }
+    let mut best: Option<([f64; 2], f64)> = None;
+    for &tau in PRIOR_GRID {
+        let mut sq = 0.0;
+        for f in 0..FOLDS {
+            let fit: Vec<Measurement> = (0..m.len())
+                .filter(|i| i % FOLDS != f)
+                .map(|i| m[i])
+                .collect();
+            let held: Vec<Measurement> = (0..m.len())
+                .filter(|i| i % FOLDS == f)
+                .map(|i| m[i])
+                .collect();
+            let o = Options {
+                prior: Some([tau, tau]),
+                ..options
+            };
+            let cal = calibrate_observed(design, &fit, o, observe)?;
+            let v = validate(design, &cal, &held)?;
+            sq += v.calibrated.rms_um.powi(2) * held.len() as f64;
+        }
+        let rms = (sq / m.len() as f64).sqrt();
+        if best.is_none_or(|(_, b)| rms < b) {
+            best = Some(([tau, tau], rms));
+        }
+    }
+    best.ok_or_else(|| CalibrationError::Input("no prior scale to try".into()))
 }

@@ -18,7 +18,8 @@ pub mod plan;
 pub use compensate::{BeforeAfter, ErrorSummary, before_after, compensated_ik};
 pub use identify::{
     Calibration, Options, Register, Rejected, RobustFit, Validation, calibrate, calibrate_observed,
-    calibrate_robust, calibrate_with, correlated, true_identified, validate,
+    calibrate_robust, calibrate_with, choose_prior, correlated, is_angle, true_identified,
+    validate,
 };
 
 use crate::design::Design;

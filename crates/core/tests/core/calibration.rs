@@ -396,7 +396,15 @@ fn register_recovers_a_known_measuring_frame() {
     };
     // The nominal machine: the frame comes back exactly.
     let m = into_frame(calibration::measure(&d, &poses, &[0.0; N_PARAMS], 0.0, 0).unwrap());
-    let cal = calibration::calibrate_with(&d, &m, Options { register: true }).unwrap();
+    let cal = calibration::calibrate_with(
+        &d,
+        &m,
+        Options {
+            register: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let r = cal.register.unwrap();
     assert!(
         (r.translation_mm - shift).norm() < 1e-6,
@@ -409,7 +417,15 @@ fn register_recovers_a_known_measuring_frame() {
     // frame is right to the size of the errors, and P is fitted as without the frame.
     let truth = calibration::random_body(11, 20.0);
     let m = into_frame(calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap());
-    let cal = calibration::calibrate_with(&d, &m, Options { register: true }).unwrap();
+    let cal = calibration::calibrate_with(
+        &d,
+        &m,
+        Options {
+            register: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let r = cal.register.unwrap();
     assert!(
         (r.translation_mm - shift).norm() < 0.2,
@@ -423,7 +439,15 @@ fn register_recovers_a_known_measuring_frame() {
     assert!(calibration::calibrate(&d, &m).unwrap().residual_rms > 1000.0);
     // Two poses leave a rotation about their line unobservable: the frame's five independent
     // directions take all but one of the six rows, and no round-off column is "identified".
-    let two = calibration::calibrate_with(&d, &m[..2], Options { register: true }).unwrap();
+    let two = calibration::calibrate_with(
+        &d,
+        &m[..2],
+        Options {
+            register: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     assert!(two.rank <= 1, "rank {}", two.rank);
     assert!(
         two.identified
@@ -828,4 +852,79 @@ fn held_out_validation_and_the_correlated_pairs() {
     assert_eq!(pairs.len(), count);
     assert!(count > 0, "the default poses leave some pairs correlated");
     assert!(pairs.windows(2).all(|w| w[0].2.abs() >= w[1].2.abs()));
+}
+
+#[test]
+fn the_prior_bounds_every_std_and_costs_no_accuracy() {
+    let d = Design::default();
+    let truth = calibration::random_body(13, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let held = plan::random_poses(&d, GridSize { nr: 36, nz: 21 }, 40, 5);
+    let never = |_: usize| true;
+    let m = calibration::measure(&d, &poses, &truth, 1.0, 6).unwrap();
+    let hm = calibration::measure(&d, &held, &truth, 1.0, 7).unwrap();
+    let plain = calibration::calibrate(&d, &m).unwrap();
+    // Without a prior the weakest directions are noise: thousands of µm/µrad.
+    let worst = plain.identified.iter().map(|x| x.2).fold(0.0, f64::max);
+    assert!(worst > 100.0, "{worst}");
+    let (tau, cv_rms) = calibration::choose_prior(&d, &m, Options::default(), &never).unwrap();
+    assert!(calibration::identify::PRIOR_GRID.contains(&tau[0]) && tau[0] == tau[1]);
+    assert!(cv_rms.is_finite() && cv_rms > 0.0);
+    let map = calibration::calibrate_with(
+        &d,
+        &m,
+        Options {
+            prior: Some(tau),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        map.identified.len(),
+        N_PARAMS,
+        "the MAP fit estimates all 60"
+    );
+    for (k, v, s) in &map.identified {
+        assert!(
+            s.is_finite() && *s < 100.0,
+            "{}: {v} ± {s}",
+            calibration::param_names()[*k]
+        );
+    }
+    let a = calibration::validate(&d, &map, &hm)
+        .unwrap()
+        .calibrated
+        .rms_um;
+    let b = calibration::validate(&d, &plain, &hm)
+        .unwrap()
+        .calibrated
+        .rms_um;
+    assert!(
+        a <= 1.05 * b,
+        "held-out rms with the prior {a} µm, without {b} µm"
+    );
+    // Noise-free data: the prior `auto` chooses for it changes the held-out rms by under
+    // 0.01 µm.
+    let clean = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    let clean_held = calibration::measure(&d, &held, &truth, 0.0, 0).unwrap();
+    let plain = calibration::calibrate(&d, &clean).unwrap();
+    let (tau, _) = calibration::choose_prior(&d, &clean, Options::default(), &never).unwrap();
+    let map = calibration::calibrate_with(
+        &d,
+        &clean,
+        Options {
+            prior: Some(tau),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let a = calibration::validate(&d, &map, &clean_held)
+        .unwrap()
+        .calibrated
+        .rms_um;
+    let b = calibration::validate(&d, &plain, &clean_held)
+        .unwrap()
+        .calibrated
+        .rms_um;
+    assert!((a - b).abs() < 0.01, "noise-free: {a} vs {b} µm");
 }
