@@ -301,9 +301,10 @@ pub enum Command {
         /// Unit of the motor angles in the measurements: deg or rad [default: deg].
         #[arg(long, value_name = "UNIT")]
         angle_unit: Option<String>,
-        /// The outlier rule: on (set gross errors aside and fit again) or off.
-        #[arg(long, value_name = "on|off", default_value = "on")]
-        robust: String,
+        /// The outlier rule: on (set gross errors aside and fit again) or off [default: on,
+        /// or the review's].
+        #[arg(long, value_name = "on|off")]
+        robust: Option<String>,
         /// With --simulate: this many poses get a gross error of 1 mm in a random direction.
         #[arg(long, value_name = "N", allow_hyphen_values = true)]
         outliers: Option<u64>,
@@ -315,14 +316,9 @@ pub enum Command {
         #[arg(long, value_name = "N", allow_hyphen_values = true)]
         validate_poses: Option<u64>,
         /// A prior on the 60 primitives: UM,URAD (σ of the lengths and the angles), auto
-        /// (chosen by 5-fold cross-validation) or none.
-        #[arg(
-            long,
-            value_name = "UM,URAD|auto|none",
-            default_value = "none",
-            allow_hyphen_values = true
-        )]
-        prior: String,
+        /// (chosen by 5-fold cross-validation) or none [default: none, or the review's].
+        #[arg(long, value_name = "UM,URAD|auto|none", allow_hyphen_values = true)]
+        prior: Option<String>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

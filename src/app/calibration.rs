@@ -9,7 +9,7 @@
 use super::jobs::{Job, Outcome, Update};
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::calibration::compensate::{ErrorSummary, before_after_observed};
-use crate::calibration::{self, Calibration, N_PARAMS, Options};
+use crate::calibration::{self, Calibration, N_PARAMS, Settings, Study};
 use crate::design::Design;
 use crate::review::ReviewCalibration;
 use rayon::prelude::*;
@@ -23,12 +23,27 @@ pub enum CalInput {
     /// The review's measurements.
     Measured(ReviewCalibration),
     /// A random machine (±20 µm / µrad from the seed) measured at `poses` poses with
-    /// Gaussian noise, as `calibrate --simulate`.
+    /// Gaussian noise, `outliers` of them with a gross error of 1 mm, and `held_out` more
+    /// random poses held out, as `calibrate --simulate --outliers --validate-poses`.
     Simulated {
         seed: u64,
         noise_um: f64,
         poses: usize,
+        outliers: usize,
+        held_out: usize,
+        /// The outlier rule and the prior (no measuring frame to register).
+        settings: Settings,
     },
+}
+
+impl CalInput {
+    /// The label of row `row` (from 1) of the measurements: the file's id, else "".
+    pub fn id(&self, row: usize) -> &str {
+        match self {
+            Self::Measured(c) => c.id(row),
+            Self::Simulated { .. } => "",
+        }
+    }
 }
 
 /// A finished run.
@@ -37,9 +52,13 @@ pub struct CalRun {
     /// The design revision it was computed for (a later design edit makes it stale).
     pub design_rev: u64,
     pub input: CalInput,
-    pub cal: Calibration,
+    /// The fit (of the poses the outlier rule kept), the prior, the held-out validation and
+    /// the correlated pairs.
+    pub study: Study,
     /// The simulated true machine.
     pub truth: Option<[f64; N_PARAMS]>,
+    /// The simulated rows given a gross error (from 1).
+    pub planted: Vec<usize>,
     /// Per ring node, worst over the azimuths (µm): before and after calibration.
     pub grid: GridSize,
     pub nodes_before: Vec<Option<f64>>,
@@ -66,13 +85,18 @@ pub struct CalibState {
     pub result: Option<CalRun>,
     /// Results dropped because the design changed while they were computed.
     pub dropped: usize,
-    /// The register switch's value while no measurements are loaded (the next load takes
-    /// it; once loaded, the review's `register` is the value).
-    pub register: bool,
+    /// How to calibrate while no measurements are loaded (the next load takes it; once
+    /// loaded, the review's `[calibration]` holds it); the simulation's outlier rule and
+    /// prior.
+    pub settings: Settings,
     /// The simulation's settings.
     pub seed: u64,
     pub noise_um: f64,
     pub poses: usize,
+    pub outliers: usize,
+    pub held_out: usize,
+    /// A foreign measurements file waiting for its column mapping to be checked.
+    pub mapping: Option<Mapping>,
     /// A calibrated machine read from a TOML (its file), used when there is no run.
     pub loaded: Option<(String, [f64; N_PARAMS])>,
     /// The Configuration panel commands through the calibrated machine.
@@ -87,15 +111,29 @@ impl Default for CalibState {
             status: CalStatus::Idle,
             result: None,
             dropped: 0,
-            register: false,
+            settings: Settings::default(),
             seed: 0,
             noise_um: 0.0,
             poses: 60,
+            outliers: 0,
+            held_out: 0,
+            mapping: None,
             loaded: None,
             command_through: false,
             message: None,
         }
     }
+}
+
+/// A measurements file whose columns are being mapped before it is loaded.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mapping {
+    pub path: std::path::PathBuf,
+    pub preview: calibration::io::Preview,
+    /// The mapping as the user has it (guessed from the names at first).
+    pub layout: calibration::io::Layout,
+    /// Why the file was not read as it is, or why the last mapping failed.
+    pub message: String,
 }
 
 /// The whole run, on the worker thread.
@@ -105,35 +143,53 @@ fn run(
     grid: GridSize,
     progress: &(dyn Fn(&'static str, f64) -> bool + Sync),
 ) -> Result<CalRun, String> {
-    let (m, truth, register) = match &input {
-        CalInput::Measured(c) => (c.rows.to_vec(), None, c.register),
+    let simulated;
+    let held_sim;
+    let mut planted = Vec::new();
+    let (m, truth, settings, held): (&[calibration::Measurement], _, _, _) = match &input {
+        CalInput::Measured(c) => (c.rows(), None, c.settings, c.held_rows()),
         CalInput::Simulated {
             seed,
             noise_um,
             poses,
+            outliers,
+            held_out,
+            settings,
         } => {
             let truth = calibration::random_body(*seed, 20.0);
             let configs = calibration::simulated_poses(design, *poses);
-            let m = calibration::measure(design, &configs, &truth, *noise_um, *seed)
+            let mut m = calibration::measure(design, &configs, &truth, *noise_um, *seed)
                 .map_err(|e| format!("the exact model: {e}"))?;
-            (m, Some(truth), false)
+            let n = (*outliers).min(m.len());
+            planted = calibration::add_gross_errors(&mut m, n, 1.0, *seed)
+                .into_iter()
+                .map(|i| i + 1)
+                .collect();
+            simulated = m;
+            // Held-out poses as `calibrate --simulate --validate-poses`: random candidates
+            // of the plan's grid, measured with the same noise.
+            held_sim = if *held_out > 0 {
+                let grid = calibration::plan::CANDIDATE_GRID;
+                let p = calibration::plan::random_poses(design, grid, *held_out, seed ^ 0x5eed);
+                Some(
+                    calibration::measure(design, &p, &truth, *noise_um, seed ^ 0x5eed)
+                        .map_err(|e| format!("the exact model: {e}"))?,
+                )
+            } else {
+                None
+            };
+            let s = Settings {
+                register: false,
+                ..*settings
+            };
+            (&simulated[..], Some(truth), s, held_sim.as_deref())
         }
     };
-    let cal = calibration::calibrate_observed(
-        design,
-        &m,
-        Options {
-            register,
-            ..Default::default()
-        },
-        &|it| {
-            progress(
-                "fit",
-                0.3 * it as f64 / calibration::identify::MAX_ITERATIONS as f64,
-            )
-        },
-    )
+    let study = calibration::study(design, m, settings, held, &|stage, f| {
+        progress(stage, 0.3 * f)
+    })
     .map_err(|e| e.to_string())?;
+    let cal = &study.fit.cal;
     let observe = |f: f64| progress("before and after", 0.3 + 0.7 * f);
     // Before: the machine (true, else calibrated) commanded by the nominal IK; after: the
     // true machine by the compensated IK, or without a truth the calibrated prediction's σ.
@@ -179,14 +235,22 @@ fn run(
     Ok(CalRun {
         design_rev: 0,
         input,
-        cal,
+        study,
         truth,
+        planted,
         grid,
         nodes_before,
         nodes_after,
         before: ba.before,
         after,
     })
+}
+
+impl CalRun {
+    /// The calibration.
+    pub fn cal(&self) -> &Calibration {
+        &self.study.fit.cal
+    }
 }
 
 impl CalibState {
@@ -266,7 +330,7 @@ impl CalibState {
     pub fn body(&self) -> Option<&[f64; N_PARAMS]> {
         self.result
             .as_ref()
-            .map(|r| &r.cal.body)
+            .map(|r| &r.cal().body)
             .or(self.loaded.as_ref().map(|l| &l.1))
     }
 }

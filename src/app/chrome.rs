@@ -378,11 +378,7 @@ impl FullCircleApp {
         for p in dropped {
             // A measurements CSV, wherever it is dropped, goes to the Calibration panel;
             // dropped on the Compare panel a file is design B; else it is opened.
-            let register = self.state.calib.register;
-            let what = super::io::Read::Dropped {
-                to_compare,
-                register,
-            };
+            let what = super::io::Read::Dropped { to_compare };
             self.state.tasks.files.read(&p, what);
         }
     }

@@ -29,6 +29,10 @@ pub enum Command {
     ExportTolerancesCsv(String),
     /// Read the measurements CSV at this path into the review.
     LoadMeasurements(PathBuf),
+    /// Read a measurements file by this column mapping and units.
+    LoadMeasurementsAs(PathBuf, crate::calibration::io::Layout),
+    /// Read held-out measurements (validation) into the review's calibration.
+    LoadHeldOut(PathBuf),
     /// Write the calibrated machine at this path.
     SaveCalibration(PathBuf),
     /// Open the review at the review file's path (after the unsaved-changes prompt).
@@ -75,6 +79,8 @@ impl AppState {
             Command::ExportIndicesCsv(stem) => self.export_indices_csv(&stem),
             Command::ExportTolerancesCsv(stem) => self.export_tolerances_csv(&stem),
             Command::LoadMeasurements(path) => self.load_measurements(&path),
+            Command::LoadMeasurementsAs(path, layout) => self.load_measurements_as(&path, layout),
+            Command::LoadHeldOut(path) => self.load_held_out(&path),
             Command::SaveCalibration(path) => self.save_calibration(&path),
             Command::OpenReview
             | Command::SaveReview

@@ -19,6 +19,8 @@ pub enum DialogPurpose {
     ExportReport,
     /// The measurements CSV of a calibration.
     Measurements,
+    /// Held-out measurements (validation) of a calibration.
+    HeldOut,
     /// Where the calibrated machine (TOML) goes.
     SaveCalibration,
     /// A calibrated machine (TOML) to command through.
@@ -40,7 +42,8 @@ impl DialogPurpose {
             DialogPurpose::ExportPng => "png",
             DialogPurpose::ExportIndices
             | DialogPurpose::ExportTolerancesCsv
-            | DialogPurpose::Measurements => "csv",
+            | DialogPurpose::Measurements
+            | DialogPurpose::HeldOut => "csv",
             DialogPurpose::ExportReport => "html",
         }
     }
@@ -72,6 +75,7 @@ impl FullCircleApp {
             DialogPurpose::Open
             | DialogPurpose::Compare
             | DialogPurpose::Measurements
+            | DialogPurpose::HeldOut
             | DialogPurpose::LoadCalibration => {
                 egui_file::FileDialog::open_file().initial_path(folder)
             }
@@ -95,6 +99,7 @@ impl FullCircleApp {
             DialogPurpose::SaveAs => "Save the review as",
             DialogPurpose::Compare => "Compare with design B (a design or a review)",
             DialogPurpose::Measurements => "Measurements of the built machine (CSV)",
+            DialogPurpose::HeldOut => "Held-out measurements to validate against (CSV)",
             DialogPurpose::LoadCalibration => "A calibrated machine (calibrate --out TOML)",
             DialogPurpose::SaveCalibration => "Save the calibrated machine as",
             _ => "Export to",
@@ -188,6 +193,10 @@ impl FullCircleApp {
             }
             DialogPurpose::Measurements => {
                 self.state.load_measurements(&path);
+                self.tab = Tab::Calibration;
+            }
+            DialogPurpose::HeldOut => {
+                self.state.load_held_out(&path);
                 self.tab = Tab::Calibration;
             }
             DialogPurpose::SaveCalibration => {

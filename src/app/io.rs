@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 
 /// What a file is read for.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Read {
     /// File ▸ Open and drops: a review replaces the document, a design or a tolerance set
     /// goes into it (by what the file holds).
@@ -27,14 +27,22 @@ pub enum Read {
     Review,
     /// Design B of a comparison: a design file, or a review's design.
     Compare,
-    /// A dropped file: a measurements CSV goes to calibration (with the register switch),
-    /// else onto the Compare panel (`to_compare`) it is design B, else it is opened. The
-    /// result comes back as the read it turned out to be.
-    Dropped { to_compare: bool, register: bool },
+    /// A dropped file: a measurements file (a CSV, or a text file whose header names the
+    /// six columns) goes to calibration, else onto the Compare panel (`to_compare`) it is
+    /// design B, else it is opened. The result comes back as the read it turned out to be.
+    Dropped { to_compare: bool },
     /// What dropping a hovering file would do (a label).
     Describe { to_compare: bool },
-    /// A measurements CSV for the Calibration panel (with the register switch it takes).
-    Measurements { register: bool },
+    /// A measurements file for the Calibration panel: read by `layout`, or (`None`) by its
+    /// header — a foreign header comes back as [`Loaded::Foreign`] for the column mapping
+    /// to be checked first; with held-out poses read the same way.
+    Measurements {
+        layout: Option<crate::calibration::io::Layout>,
+        validate: Option<PathBuf>,
+    },
+    /// A measurements file's header and first rows for the column mapping, starting from
+    /// this layout (to change the mapping of loaded measurements): a [`Loaded::Foreign`].
+    Preview(crate::calibration::io::Layout),
     /// A calibrated machine (`calibrate --out` TOML) to command through.
     Machine,
     /// A design file into the Design panel's editor.
@@ -53,6 +61,13 @@ pub enum Loaded {
     CompareDesign(Box<Design>, bool),
     Tolerances([f64; N_KINDS]),
     Measurements(ReviewCalibration),
+    /// A measurements file whose header does not name the contract's columns: its header
+    /// and first rows, the mapping guessed from the names, and why the plain read failed.
+    Foreign {
+        preview: crate::calibration::io::Preview,
+        guess: crate::calibration::io::Layout,
+        message: String,
+    },
     Machine(Box<[f64; N_PARAMS]>),
     /// For [`Read::Describe`].
     Label(String),
@@ -167,7 +182,7 @@ impl FileJobs {
         let failure = match &op {
             Op::Read(path, what) => Done::Read {
                 path: path.clone(),
-                what: *what,
+                what: what.clone(),
                 result: Err(String::new()),
             },
             Op::Write(path, what, _) => Done::Wrote {
@@ -233,16 +248,17 @@ fn carry_out(op: Op) -> Done {
     match op {
         Op::Read(path, what) => {
             let what = match what {
-                Read::Dropped { register, .. } if is_measurements(&path) => {
-                    Read::Measurements { register }
-                }
+                Read::Dropped { .. } if is_measurements(&path) => Read::Measurements {
+                    layout: None,
+                    validate: None,
+                },
                 Read::Dropped {
                     to_compare: true, ..
                 } => Read::Compare,
                 Read::Dropped { .. } => Read::Open,
                 other => other,
             };
-            let result = read(&path, what);
+            let result = read(&path, what.clone());
             Done::Read { path, what, result }
         }
         Op::Write(path, what, bytes) => {
@@ -269,8 +285,15 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
                 "'{shown}' is not a review file (File ▸ Open takes designs and tolerance sets)"
             )),
         },
-        Read::Measurements { register } => {
-            ReviewCalibration::read(path, register).map(Loaded::Measurements)
+        Read::Measurements { layout, validate } => measurements(path, layout, validate),
+        Read::Preview(layout) => {
+            let text = crate::calibration::io::read_file(path)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            Ok(Loaded::Foreign {
+                preview: crate::calibration::io::preview(&text, 5),
+                guess: layout,
+                message: String::new(),
+            })
         }
         Read::Machine => std::fs::read_to_string(path)
             .map_err(|e| e.to_string())
@@ -332,13 +355,53 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
 
 /// Whether a file is a measurements CSV (its first line is the calibration header).
 fn is_measurements(path: &Path) -> bool {
-    use std::io::{BufRead, Read as _};
+    use std::io::Read as _;
+    let by_name = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| ["csv", "tsv", "txt"].contains(&e.to_ascii_lowercase().as_str()));
     let Ok(f) = std::fs::File::open(path) else {
         return false;
     };
-    let mut first = String::new();
-    let _ = std::io::BufReader::new(f).take(4096).read_line(&mut first);
-    first.trim().trim_start_matches('\u{feff}') == crate::calibration::io::HEADER
+    let mut head = Vec::new();
+    let _ = f.take(4096).read_to_end(&mut head);
+    let head = String::from_utf8_lossy(&head);
+    let preview = crate::calibration::io::preview(&head, 0);
+    by_name || crate::calibration::io::Layout::default().covers(&preview.columns)
+}
+
+/// Reads a measurements file (and its held-out poses) by `layout`, or by its header: a
+/// header that does not name the six columns is a [`Loaded::Foreign`] with its preview.
+fn measurements(
+    path: &Path,
+    layout: Option<crate::calibration::io::Layout>,
+    validate: Option<PathBuf>,
+) -> Result<Loaded, String> {
+    use crate::calibration::io::{self, Layout};
+    let settings = crate::calibration::Settings::default();
+    let read = |layout: Layout| {
+        ReviewCalibration::read(path, layout, settings, validate.as_deref()).map_err(|e| e.message)
+    };
+    match layout {
+        Some(l) => read(l).map(Loaded::Measurements),
+        None => {
+            let text = io::read_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let preview = io::preview(&text, 5);
+            if Layout::default().covers(&preview.columns) {
+                return read(Layout::default()).map(Loaded::Measurements);
+            }
+            let message = match io::parse_measurements(&text, &Layout::default()) {
+                Err(e) => format!("{}: {e}", path.display()),
+                Ok(_) => String::new(),
+            };
+            let guess = Layout::guess(&preview.columns);
+            Ok(Loaded::Foreign {
+                preview,
+                guess,
+                message,
+            })
+        }
+    }
 }
 
 /// A file's name and what it holds (or why it cannot be told).

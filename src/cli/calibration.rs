@@ -6,7 +6,7 @@ use super::table::Table;
 use super::{Report, pose_config};
 use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
-use fullcircle::calibration::{self, Calibration, Measurement, N_PARAMS, Options, io, plan};
+use fullcircle::calibration::{self, Calibration, N_PARAMS, Prior, Settings, io, plan};
 use fullcircle::design::Design;
 use fullcircle::kinematics::{self, Configuration};
 use serde_json::{Value, json};
@@ -33,38 +33,22 @@ pub struct CalibrateArgs<'a> {
     /// `--validate FILE` (with `--measurements`), `--validate-poses N` (with `--simulate`).
     pub validate: Option<&'a Path>,
     pub validate_poses: Option<u64>,
-    /// `--prior` (`None`: none; `Some(None)`: auto).
-    pub prior: Option<Option<[f64; 2]>>,
+    /// `--prior`.
+    pub prior: Prior,
 }
 
 /// Parses `--prior UM,URAD | auto | none`.
-fn parse_prior(text: &str) -> Result<Option<Option<[f64; 2]>>> {
-    match text {
-        "none" => Ok(None),
-        "auto" => Ok(Some(None)),
-        t => {
-            let v: Vec<f64> = t
-                .split(',')
-                .map(|x| x.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| anyhow!("--prior {t}: give UM,URAD, auto or none"))?;
-            match v[..] {
-                [um, urad] if [um, urad].iter().all(|x| x.is_finite() && *x > 0.0) => {
-                    Ok(Some(Some([um, urad])))
-                }
-                _ => bail!("--prior {t}: give two positive numbers UM,URAD, auto or none"),
-            }
-        }
-    }
+fn parse_prior(text: &str) -> Result<Prior> {
+    Prior::parse(text).map_err(|e| anyhow!("--prior {e}"))
 }
 
 /// The prior's JSON (`"given"` or `"cross_validation"`).
-fn prior_json(prior: Option<[f64; 2]>, auto: bool) -> Value {
-    match prior {
+fn prior_json(s: &calibration::Study) -> Value {
+    match s.prior {
         Some([um, urad]) => json!({
             "um": um,
             "urad": urad,
-            "chosen_by": if auto { "cross_validation" } else { "given" },
+            "chosen_by": if s.prior_chosen { "cross_validation" } else { "given" },
         }),
         None => json!("none"),
     }
@@ -146,12 +130,33 @@ pub fn command(
     else {
         bail!("not a calibrate command");
     };
-    let review_cal = review.and_then(|r| r.calibration.as_ref());
-    let register = register || (measurements.is_none() && review_cal.is_some_and(|c| c.register));
-    let measurements = match (measurements, simulate || plan.is_some()) {
-        (Some(m), _) => Some(m),
-        (None, false) => review_cal.map(|c| c.measurements.clone()),
-        (None, true) => None,
+    // The review's measurements stand in for --measurements, with its choices as the
+    // defaults of the flags.
+    let review_cal = review
+        .and_then(|r| r.calibration.as_ref())
+        .filter(|_| measurements.is_none() && !simulate && plan.is_none());
+    let register = register || review_cal.is_some_and(|c| c.settings.register);
+    let measurements = measurements.or_else(|| review_cal.map(|c| c.measurements.clone()));
+    let validate = validate.or_else(|| review_cal.and_then(|c| c.validate.clone()));
+    let flags_layout = layout(
+        columns.as_deref(),
+        length_unit.as_deref(),
+        angle_unit.as_deref(),
+    )?;
+    let given_layout = columns.is_some() || length_unit.is_some() || angle_unit.is_some();
+    let layout = match review_cal {
+        Some(c) if !given_layout => c.layout.clone(),
+        _ => flags_layout,
+    };
+    let robust = match robust.as_deref() {
+        Some("on") => true,
+        Some("off") => false,
+        Some(other) => bail!("--robust {other}: give on or off"),
+        None => review_cal.is_none_or(|c| c.settings.robust),
+    };
+    let prior = match prior.as_deref() {
+        Some(p) => parse_prior(p)?,
+        None => review_cal.map_or(Prior::None, |c| c.settings.prior),
     };
     calibrate(
         design,
@@ -166,20 +171,12 @@ pub fn command(
             grid: grid.as_deref(),
             out: out.as_deref(),
             save_measurements: save_measurements.as_deref(),
-            layout: layout(
-                columns.as_deref(),
-                length_unit.as_deref(),
-                angle_unit.as_deref(),
-            )?,
-            robust: match robust.as_str() {
-                "on" => true,
-                "off" => false,
-                other => bail!("--robust {other}: give on or off"),
-            },
+            layout,
+            robust,
             outliers,
             validate: validate.as_deref(),
             validate_poses,
-            prior: parse_prior(&prior)?,
+            prior,
         },
     )
 }
@@ -234,31 +231,41 @@ pub fn calibrate(design: &Design, args: CalibrateArgs<'_>) -> Result<Report> {
     let read = read_measurements_as(path, &args.layout)?;
     let on_file =
         |e: calibration::CalibrationError| anyhow!("--measurements {}: {e}", path.display());
-    let options = Options {
-        register: args.register,
-        prior: None,
-    };
-    let (fit, prior) =
-        fit_with_prior(design, &read.rows, options, args.robust, args.prior).map_err(on_file)?;
-    let cal = &fit.cal;
-    let validation = match args.validate {
-        Some(v) => {
-            let held = read_measurements_as(v, &args.layout).map_err(|e| {
-                anyhow!(
-                    "{}",
-                    e.to_string().replacen("--measurements", "--validate", 1)
-                )
-            })?;
-            Some(
-                calibration::validate(design, cal, &held.rows)
-                    .map_err(|e| anyhow!("--validate {}: {e}", v.display()))?,
+    let held = match args.validate {
+        Some(v) => Some(read_measurements_as(v, &args.layout).map_err(|e| {
+            anyhow!(
+                "{}",
+                e.to_string().replacen("--measurements", "--validate", 1)
             )
-        }
+        })?),
         None => None,
     };
+    let settings = Settings {
+        register: args.register,
+        robust: args.robust,
+        prior: args.prior,
+    };
+    let study = calibration::study(
+        design,
+        &read.rows,
+        settings,
+        held.as_ref().map(|h| h.rows.as_slice()),
+        &|_, _| !super::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst),
+    )
+    .map_err(|e| match (e, args.validate) {
+        (calibration::CalibrationError::Cancelled, _) => anyhow::Error::from(super::Interrupted),
+        // A held-out row the model cannot reach names the held-out file.
+        (e @ calibration::CalibrationError::HeldOut { .. }, Some(v)) => {
+            anyhow!("--validate {}: {e}", v.display())
+        }
+        (e, _) => on_file(e),
+    })?;
+    let fit = &study.fit;
+    let cal = &fit.cal;
+    let validation = study.validation.clone();
     write_out(args.out, cal)?;
     let mut extra = json!({
-        "prior": prior_json(prior, matches!(args.prior, Some(None))),
+        "prior": prior_json(&study),
         "ignored_columns": read.ignored_columns,
         "robust": args.robust,
         "measured_poses": read.rows.len(),
@@ -281,47 +288,6 @@ ignored columns: {}
         ));
     }
     Ok(r)
-}
-
-/// The fit with the outlier rule and the prior: a given prior in every fit; `auto` chosen
-/// by cross-validation on the poses the rule kept, then the final fit with it. The fit and
-/// the prior used.
-fn fit_with_prior(
-    design: &Design,
-    m: &[Measurement],
-    options: Options,
-    robust: bool,
-    prior: Option<Option<[f64; 2]>>,
-) -> std::result::Result<(calibration::RobustFit, Option<[f64; 2]>), calibration::CalibrationError>
-{
-    let never = |_: usize| true;
-    match prior {
-        None => Ok((
-            calibration::calibrate_robust(design, m, options, robust, &never)?,
-            None,
-        )),
-        Some(Some(p)) => {
-            let o = Options {
-                prior: Some(p),
-                ..options
-            };
-            Ok((
-                calibration::calibrate_robust(design, m, o, robust, &never)?,
-                Some(p),
-            ))
-        }
-        Some(None) => {
-            let first = calibration::calibrate_robust(design, m, options, robust, &never)?;
-            let kept: Vec<Measurement> = first.kept.iter().map(|&i| m[i]).collect();
-            let (p, _) = calibration::choose_prior(design, &kept, options, &never)?;
-            let o = Options {
-                prior: Some(p),
-                ..options
-            };
-            let cal = calibration::calibrate_with(design, &kept, o)?;
-            Ok((calibration::RobustFit { cal, ..first }, Some(p)))
-        }
-    }
 }
 
 /// The validation's JSON (docs/cli.md "calibrate").
@@ -408,28 +374,38 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         bail!("--outliers {outliers}: at most the {} poses", poses.len());
     }
     let outlier_rows = calibration::add_gross_errors(&mut m, outliers as usize, 1.0, args.seed);
-    let (fit, prior) = fit_with_prior(design, &m, Options::default(), args.robust, args.prior)
-        .map_err(|e| anyhow!("--simulate: {e}"))?;
-    // The true values against the poses the fit used.
-    let used: Vec<Measurement> = fit.kept.iter().map(|&i| m[i]).collect();
-    let cal = fit.cal.clone();
     // Held-out poses: random candidates of the plan's grid, measured with the same noise.
-    let validation = match args.validate_poses {
+    let held = match args.validate_poses {
         Some(0) | None => None,
         Some(k) if k as usize > io::MAX_ROWS => {
             bail!("--validate-poses {k}: at most {}", io::MAX_ROWS)
         }
         Some(k) => {
-            let grid = GridSize::parse(PLAN_GRID).map_err(|e| anyhow!("{e}"))?;
-            let held = plan::random_poses(design, grid, k as usize, args.seed ^ 0x5eed);
-            let hm = calibration::measure(design, &held, &truth, noise, args.seed ^ 0x5eed)
-                .map_err(|e| anyhow!("--validate-poses: the exact model: {e}"))?;
+            let held =
+                plan::random_poses(design, plan::CANDIDATE_GRID, k as usize, args.seed ^ 0x5eed);
             Some(
-                calibration::validate(design, &cal, &hm)
-                    .map_err(|e| anyhow!("--validate-poses: {e}"))?,
+                calibration::measure(design, &held, &truth, noise, args.seed ^ 0x5eed)
+                    .map_err(|e| anyhow!("--validate-poses: the exact model: {e}"))?,
             )
         }
     };
+    let settings = Settings {
+        register: false,
+        robust: args.robust,
+        prior: args.prior,
+    };
+    let study = calibration::study(design, &m, settings, held.as_deref(), &|_, _| {
+        !super::INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+    })
+    .map_err(|e| match e {
+        calibration::CalibrationError::Cancelled => anyhow::Error::from(super::Interrupted),
+        e => anyhow!("--simulate: {e}"),
+    })?;
+    let fit = &study.fit;
+    // The true values against the poses the fit used.
+    let used: Vec<calibration::Measurement> = fit.kept.iter().map(|&i| m[i]).collect();
+    let cal = fit.cal.clone();
+    let validation = study.validation.clone();
     let projected = calibration::identify::true_identified_exact(design, &cal, &used, &truth)
         .map_err(|e| anyhow!("--simulate: {e}"))?;
     let linear = calibration::true_identified(&cal, &truth);
@@ -458,7 +434,7 @@ fn simulate(design: &Design, args: &CalibrateArgs<'_>) -> Result<Report> {
         "before_after_poses": ba.poses,
         "before_after_failed_nodes": ba.failed_nodes,
         "robust": args.robust,
-        "prior": prior_json(prior, matches!(args.prior, Some(None))),
+        "prior": prior_json(&study),
         "outlier_rows": outlier_rows.iter().map(|i| i + 1).collect::<Vec<_>>(),
         "rejected": rejected_json(&fit.rejected, &[]),
     });
@@ -562,7 +538,7 @@ pub fn calibration_json(cal: &Calibration) -> Value {
     }
     // Where the poses state their uncertainties (the fit is weighted by them).
     // The pairs of identified values the poses cannot tell well apart.
-    j["correlated"] = calibration::correlated(cal, 0.8)
+    j["correlated"] = calibration::correlated(cal, calibration::study::CORRELATED)
         .into_iter()
         .map(|(a, b, rho)| json!({"a": names[a], "b": names[b], "rho": rho}))
         .collect::<Vec<_>>()

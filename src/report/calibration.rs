@@ -5,7 +5,7 @@
 use super::ReportError;
 use super::charts;
 use super::html::{esc, num};
-use crate::calibration::{self, Options, param_names};
+use crate::calibration::{self, param_names};
 use crate::review::Review;
 use std::fmt::Write as _;
 
@@ -21,33 +21,57 @@ pub(super) fn section(
     let Some(c) = &review.calibration else {
         return Ok(false);
     };
-    let cal = calibration::calibrate_with(
-        design,
-        &c.rows,
-        Options {
-            register: c.register,
-            ..Default::default()
-        },
-    )
-    .map_err(|e| ReportError::Input(format!("calibration.measurements: {e}")))?;
+    let study = calibration::study(design, c.rows(), c.settings, c.held_rows(), &|_, _| true)
+        .map_err(|e| match e {
+            calibration::CalibrationError::HeldOut { .. } => {
+                ReportError::Input(format!("calibration.validate: {e}"))
+            }
+            e => ReportError::Input(format!("calibration.measurements: {e}")),
+        })?;
+    let cal = study.cal();
     let names = param_names();
-    let file = c
-        .measurements
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name_of = |p: &std::path::Path| {
+        p.file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    let file = name_of(&c.measurements);
+    // The command that gives the same figures.
+    let mut flags = String::new();
+    if c.settings.register {
+        flags.push_str(" --register");
+    }
+    if !c.layout.columns.is_empty() {
+        let _ = write!(flags, " --columns '{}'", c.layout.columns_arg());
+    }
+    if c.layout.length_unit != Default::default() {
+        let _ = write!(flags, " --length-unit {}", c.layout.length_unit.name());
+    }
+    if c.layout.angle_unit != Default::default() {
+        let _ = write!(flags, " --angle-unit {}", c.layout.angle_unit.name());
+    }
+    if !c.settings.robust {
+        flags.push_str(" --robust off");
+    }
+    if c.settings.prior != calibration::Prior::None {
+        let _ = write!(flags, " --prior {}", c.settings.prior.arg());
+    }
+    if let Some(v) = &c.validate {
+        let _ = write!(flags, " --validate {}", name_of(v));
+    }
     let _ = write!(
         html,
         "<section id=\"calibration\"><h2>9. Calibration of the built machine</h2><p class=\"how\">\
          The measured poses of <code>{}</code> (commanded motor angles, measured P) identify the \
          60 body-fixed primitives as far as they can be told apart: the column-scaled regressor's \
          rank by QR with column pivoting, then Levenberg–Marquardt on the exact model over the \
-         identified base parameters (docs/model.md §12). The same figures as \
+         identified base parameters (docs/model.md §12); poses whose residual is an outlier \
+         by the rule of §12.4 are set aside and the fit redone. The same figures as \
          <code>fullcircle calibrate --measurements {}{} --json</code>.</p>\
          <table id=\"calibration-figures\"><tr><th>figure</th><th>value</th></tr>",
         esc(&file),
         esc(&file),
-        if c.register { " --register" } else { "" }
+        esc(&flags)
     );
     let rms = |v: &[f64]| calibration::ErrorSummary::of(v).rms_um;
     let figures: [(&str, f64, usize); 11] = [
@@ -79,26 +103,135 @@ pub(super) fn section(
             t[0], t[1], t[2], w[0], w[1], w[2]
         );
     }
-    html.push_str("</table>");
-    for (title, v) in [
-        (
-            "Residual per pose before calibration",
-            &cal.residuals_before,
+    let text_row = |html: &mut String, a: &str, b: &str| {
+        let _ = write!(html, "<tr><td>{a}</td><td>{}</td></tr>", esc(b));
+    };
+    let l = &c.layout;
+    let mut read = format!(
+        "x, y, z in {}, angles in {}",
+        l.length_unit.name(),
+        l.angle_unit.name()
+    );
+    if !l.columns.is_empty() {
+        let _ = write!(
+            read,
+            "; columns {}",
+            (l.columns.iter())
+                .map(|(r, n)| format!("{} = {n}", r.key()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    if !c.data.ignored_columns.is_empty() {
+        let _ = write!(read, "; ignored {}", c.data.ignored_columns.join(", "));
+    }
+    text_row(html, "file read as", &read);
+    text_row(
+        html,
+        "weights",
+        &match cal.chi2_per_dof {
+            Some(x) if x.is_finite() => format!("by the stated uncertainties, χ²/dof {x:.4}"),
+            Some(_) => "by the stated uncertainties".into(),
+            None => "equal (no uncertainty stated)".into(),
+        },
+    );
+    text_row(
+        html,
+        "prior",
+        &match study.prior {
+            Some([um, urad]) => format!(
+                "{um} µm, {urad} µrad ({})",
+                if study.prior_chosen {
+                    "chosen by 5-fold cross-validation"
+                } else {
+                    "given"
+                }
+            ),
+            None => "none".into(),
+        },
+    );
+    text_row(
+        html,
+        "poses set aside as outliers",
+        &format!(
+            "{} of {}{}",
+            study.fit.rejected.len(),
+            study.fit.kept.len() + study.fit.rejected.len(),
+            if c.settings.robust {
+                ""
+            } else {
+                " (the rule is off)"
+            }
         ),
-        ("Residual per pose after calibration", &cal.residuals),
-    ] {
-        // Each on its own scale: after is usually orders of magnitude below before.
-        let bins: Vec<(f64, f64, f64)> = calibration::residual_bins(v, BINS)
-            .into_iter()
-            .map(|(centre, w, c)| (centre, w, c as f64))
-            .collect();
-        html.push_str(&charts::histogram_of(
-            title,
-            ("|measured − model| (µm)", "poses", "poses"),
-            &bins,
-            &[],
-            &[],
-        ));
+    );
+    if let Some(v) = &study.validation {
+        let _ = write!(
+            html,
+            "<tr><td>held-out poses ({})</td><td>nominal rms {:.4} µm, max {:.4} µm; \
+             calibrated rms {:.4} µm, max {:.4} µm; improvement {:.2} %</td></tr>",
+            v.poses,
+            v.nominal.rms_um,
+            v.nominal.max_um,
+            v.calibrated.rms_um,
+            v.calibrated.max_um,
+            100.0 * v.improvement
+        );
+    }
+    html.push_str("</table>");
+    // Each on its own scale: after is usually orders of magnitude below before.
+    let bins: Vec<(f64, f64, f64)> = calibration::residual_bins(&cal.residuals_before, BINS)
+        .into_iter()
+        .map(|(centre, w, c)| (centre, w, c as f64))
+        .collect();
+    html.push_str(&charts::histogram_of(
+        "Residual per pose before calibration",
+        ("|measured − model| (µm)", "poses", "poses"),
+        &bins,
+        &[],
+        &[],
+    ));
+    let rejected: Vec<f64> = study.fit.rejected.iter().map(|x| x.residual_um).collect();
+    let marked = calibration::residual_bins_marked(&cal.residuals, &rejected, BINS);
+    let mut bins: Vec<(f64, f64, f64)> = (marked.bins.iter())
+        .map(|(centre, w, k, _)| (*centre, *w, *k as f64))
+        .collect();
+    let mut counts: Vec<f64> = marked.bins.iter().map(|b| b.3 as f64).collect();
+    // Gross errors beyond the fitted poses' range: one bar past the axis' end.
+    let x_label = if marked.beyond > 0
+        && let Some(last) = marked.bins.last()
+    {
+        bins.push((last.0 + 2.0 * last.1, last.1, 0.0));
+        counts.push(marked.beyond as f64);
+        let (lo, hi) = marked.beyond_range;
+        format!(
+            "|measured − model| (µm); the last bar: {} set aside of {lo:.1}–{hi:.1} µm",
+            marked.beyond
+        )
+    } else {
+        "|measured − model| (µm)".to_string()
+    };
+    html.push_str(&charts::histogram_marked(
+        "Residual per pose after calibration",
+        (&x_label, "poses", "poses fitted"),
+        &bins,
+        &counts,
+        "set aside as outliers",
+    ));
+    if !study.fit.rejected.is_empty() {
+        html.push_str(
+            "<h3>Poses set aside as outliers</h3><table id=\"calibration-rejected\"><tr>\
+             <th>row</th><th>id</th><th>residual (µm), against the fit without it</th></tr>",
+        );
+        for x in &study.fit.rejected {
+            let _ = write!(
+                html,
+                "<tr><td>{}</td><td>{}</td>{}</tr>",
+                x.row,
+                esc(c.id(x.row)),
+                num(x.residual_um, 3)
+            );
+        }
+        html.push_str("</table>");
     }
     html.push_str(
         "<h3>Identified base parameters</h3><table id=\"calibration-identified\"><tr><th>parameter</th><th>value \
@@ -131,6 +264,26 @@ pub(super) fn section(
             esc(&calibration::combination(combo))
         );
     }
-    html.push_str("</table></section>\n");
+    html.push_str("</table>");
+    if !study.correlated.is_empty() {
+        let _ = write!(
+            html,
+            "<h3>Correlated pairs</h3><p class=\"how\">Identified values the poses tell apart \
+             poorly: |ρ| &gt; {} in the estimate's covariance.</p><table \
+             id=\"calibration-correlated\"><tr><th>a</th><th>b</th><th>ρ</th></tr>",
+            calibration::study::CORRELATED
+        );
+        for (a, b, rho) in &study.correlated {
+            let _ = write!(
+                html,
+                "<tr><td><code>{}</code></td><td><code>{}</code></td>{}</tr>",
+                names[*a],
+                names[*b],
+                num(*rho, 4)
+            );
+        }
+        html.push_str("</table>");
+    }
+    html.push_str("</section>\n");
     Ok(true)
 }

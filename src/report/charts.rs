@@ -265,7 +265,33 @@ pub fn histogram_of(
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
-        let _ = draw_histogram(&root, title, labels, bins, curve, bounds);
+        let _ = draw_histogram(&root, title, labels, bins, curve, bounds, None);
+        let _ = root.present();
+    }
+    out
+}
+
+/// [`histogram_of`] with a second count per bin stacked on the first in red and named in
+/// the legend (the poses set aside as outliers among the kept ones).
+pub fn histogram_marked(
+    title: &str,
+    labels: (&str, &str, &str),
+    bins: &[(f64, f64, f64)],
+    marked: &[f64],
+    marked_label: &str,
+) -> String {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
+        let _ = draw_histogram(
+            &root,
+            title,
+            labels,
+            bins,
+            &[],
+            &[],
+            Some((marked, marked_label)),
+        );
         let _ = root.present();
     }
     out
@@ -278,8 +304,10 @@ fn draw_histogram(
     bins: &[(f64, f64, f64)],
     curve: &[(f64, f64)],
     bounds: &[f64],
+    marked: Option<(&[f64], &str)>,
 ) -> Result<(), Box<dyn std::error::Error>> {
     root.fill(&WHITE)?;
+    let on_top = |i: usize| marked.and_then(|m| m.0.get(i).copied()).unwrap_or(0.0);
     let lo = bins
         .iter()
         .map(|b| b.0 - 0.5 * b.1)
@@ -297,7 +325,8 @@ fn draw_histogram(
     };
     let top = bins
         .iter()
-        .map(|b| b.2)
+        .enumerate()
+        .map(|(i, b)| b.2 + on_top(i))
         .chain(curve.iter().map(|c| c.1))
         .fold(0.0, f64::max)
         .max(1e-12)
@@ -329,6 +358,24 @@ fn draw_histogram(
                 RGBColor(120, 150, 210).filled(),
             )
         });
+    if let Some((counts, label)) = marked.filter(|m| m.0.iter().any(|c| *c > 0.0)) {
+        chart
+            .draw_series(bins.iter().zip(counts).filter(|(_, m)| **m > 0.0).map(
+                |((c, w, d), m)| {
+                    Rectangle::new(
+                        [(c - 0.5 * w, *d), (c + 0.5 * w, d + m)],
+                        RGBColor(200, 40, 40).filled(),
+                    )
+                },
+            ))?
+            .label(label)
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 14, y + 5)],
+                    RGBColor(200, 40, 40).filled(),
+                )
+            });
+    }
     if !curve.is_empty() {
         chart
             .draw_series(LineSeries::new(curve.iter().copied(), RED.stroke_width(2)))?

@@ -381,7 +381,7 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
         (
             "register switch",
             Box::new(|s| {
-                s.doc.calibration.as_mut().unwrap().register = true;
+                s.doc.calibration.as_mut().unwrap().settings.register = true;
             }),
         ),
         (

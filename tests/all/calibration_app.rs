@@ -54,8 +54,8 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     let poses = calibration::default_poses(&d, 10, 6);
     let m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
     let cal = calibration::calibrate(&d, &m).unwrap();
-    assert_eq!(run.cal.rank, cal.rank);
-    assert_eq!(run.cal.identified, cal.identified);
+    assert_eq!(run.cal().rank, cal.rank);
+    assert_eq!(run.cal().identified, cal.identified);
     assert_eq!(run.truth, Some(truth));
     assert!(h.query_by_label_contains("rank").is_some());
     assert!(
@@ -173,7 +173,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     crate::common::files_done(&mut h);
     assert_eq!(h.state().tab, Tab::Calibration);
     assert!(same_rows(
-        &h.state().state.doc.calibration.as_ref().unwrap().rows,
+        h.state().state.doc.calibration.as_ref().unwrap().rows(),
         &m
     ));
     assert!(h.state().unsaved(), "loading measurements is an edit");
@@ -181,7 +181,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     h.step();
     step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
     let run = h.state().state.calib.result.clone().unwrap();
-    assert!(run.cal.residual_rms < 0.01);
+    assert!(run.cal().residual_rms < 0.01);
     assert!(run.truth.is_none());
     // Without a truth, "after" is the calibrated prediction's σ: tiny for noise-free data.
     assert!(run.after.max_um < 0.01, "{:?}", run.after);
@@ -197,7 +197,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     );
     std::fs::write(dir.path().join("r.toml"), &text).unwrap();
     let back = Review::read(&dir.path().join("r.toml")).unwrap();
-    assert!(same_rows(&back.calibration.unwrap().rows, &m));
+    assert!(same_rows(back.calibration.unwrap().rows(), &m));
     // A malformed CSV changes nothing and names the line.
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, format!("{}\n1,2,3,4,5\n", io::HEADER)).unwrap();
@@ -213,7 +213,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
             .is_some()
     );
     assert!(same_rows(
-        &h.state().state.doc.calibration.as_ref().unwrap().rows,
+        h.state().state.doc.calibration.as_ref().unwrap().rows(),
         &m
     ));
 }
@@ -221,12 +221,26 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
 #[test]
 fn calibration_panel_snapshot() {
     let mut h = side(Tab::Calibration, 1500.0);
-    // With noise, so the residual histograms show a distribution, not round-off.
+    // With noise, so the residual histograms show a distribution, not round-off; three
+    // gross errors the outlier rule sets aside (red in the histogram, listed), and held-out
+    // poses to validate against.
     h.state_mut().state.calib.noise_um = 0.5;
+    h.state_mut().state.calib.outliers = 3;
+    h.state_mut().state.calib.held_out = 20;
     h.get_by_label("simulate a calibration").click();
     h.step();
     step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
     h.run();
+    let run = h.state().state.calib.result.clone().unwrap();
+    let rejected: Vec<usize> = run.study.fit.rejected.iter().map(|r| r.row).collect();
+    assert_eq!(rejected.len(), 3);
+    let mut sorted = rejected.clone();
+    sorted.sort();
+    assert_eq!(sorted, run.planted, "the planted gross errors, exactly");
+    let v = run.study.validation.as_ref().expect("held-out poses");
+    assert_eq!(v.poses, 20);
+    assert!(v.improvement > 0.9, "{v:?}");
+    assert!(h.query_by_label("set aside as outliers (3)").is_some());
     let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
     h.snapshot_options("panel-calibration", &options);
 }
@@ -255,7 +269,7 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
     std::fs::write(&csv, io::write_csv(&m)).unwrap();
     // The register value saved with the review's measurements.
     let review_register = |h: &Harness<'_, FullCircleApp>| {
-        (h.state().state.doc.calibration.as_ref()).map(|c| c.register)
+        (h.state().state.doc.calibration.as_ref()).map(|c| c.settings.register)
     };
     let mut h = window();
     h.state_mut().state.load_measurements(&csv);
@@ -280,8 +294,8 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
     step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
     let run = h.state().state.calib.result.clone().unwrap();
     match &run.input {
-        fullcircle::app::calibration::CalInput::Measured(c) => assert!(!c.register),
+        fullcircle::app::calibration::CalInput::Measured(c) => assert!(!c.settings.register),
         other => panic!("{other:?}"),
     }
-    assert!(run.cal.register.is_none(), "the frame was registered");
+    assert!(run.cal().register.is_none(), "the frame was registered");
 }

@@ -51,7 +51,16 @@ fn a_review_round_trips_through_its_file() {
     let m = fullcircle::calibration::measure(&d, &poses, &[1.0; 60], 0.0, 0).unwrap();
     let csv = dir.path().join("machine 7.csv");
     std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
-    let calibration = fullcircle::review::ReviewCalibration::read(&csv, true).unwrap();
+    let calibration = fullcircle::review::ReviewCalibration::read(
+        &csv,
+        Default::default(),
+        fullcircle::calibration::Settings {
+            register: true,
+            ..Default::default()
+        },
+        None,
+    )
+    .unwrap();
     let reviews = [
         Review {
             name: "bracket review".into(),

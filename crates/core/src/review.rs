@@ -289,6 +289,125 @@ pub struct CalibrationFile {
     pub measurements: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub register: Option<bool>,
+    /// A foreign header's names: `{ phi1 = "J1", … }` (the keys of `--columns`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub columns: Option<BTreeMap<String, String>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_unit: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_unit: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robust: Option<bool>,
+    /// `[UM, URAD]`, `"auto"` or `"none"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prior: Option<toml::Value>,
+    /// Held-out measurements (relative to the review file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validate: Option<String>,
+}
+
+impl CalibrationFile {
+    /// How the table says to read and calibrate its measurements; an error names the key.
+    pub fn layout_and_settings(
+        &self,
+    ) -> Result<(crate::calibration::io::Layout, crate::calibration::Settings), Invalid> {
+        use crate::calibration::io::{AngleUnit, Layout, LengthUnit, Role};
+        use crate::calibration::{Prior, Settings};
+        let mut layout = Layout::default();
+        for (k, name) in self.columns.iter().flatten() {
+            let role = Role::ALL.iter().find(|r| r.key() == k).ok_or_else(|| {
+                let keys: Vec<&str> = Role::ALL.iter().map(|r| r.key()).collect();
+                Invalid::new(
+                    &format!("calibration.columns.{k}"),
+                    format!("not one of {}", keys.join(", ")),
+                )
+            })?;
+            if name.trim().is_empty() {
+                return Err(Invalid::new(
+                    &format!("calibration.columns.{k}"),
+                    "the column name is empty",
+                ));
+            }
+            layout.columns.insert(*role, name.clone());
+        }
+        if let Some(u) = &self.length_unit {
+            layout.length_unit = LengthUnit::parse(u).ok_or_else(|| {
+                Invalid::new(
+                    "calibration.length_unit",
+                    format!("'{u}': give mm, m or in"),
+                )
+            })?;
+        }
+        if let Some(u) = &self.angle_unit {
+            layout.angle_unit = AngleUnit::parse(u).ok_or_else(|| {
+                Invalid::new("calibration.angle_unit", format!("'{u}': give deg or rad"))
+            })?;
+        }
+        let prior = match &self.prior {
+            None => Prior::None,
+            Some(toml::Value::String(s)) if s == "auto" => Prior::Auto,
+            Some(toml::Value::String(s)) if s == "none" => Prior::None,
+            Some(toml::Value::Array(a)) => {
+                let v: Option<Vec<f64>> = a
+                    .iter()
+                    .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+                    .collect();
+                match v.as_deref() {
+                    Some([um, urad]) => Prior::given(*um, *urad)
+                        .map_err(|e| Invalid::new("calibration.prior", e))?,
+                    _ => {
+                        return Err(Invalid::new(
+                            "calibration.prior",
+                            "give [UM, URAD], \"auto\" or \"none\"",
+                        ));
+                    }
+                }
+            }
+            Some(_) => {
+                return Err(Invalid::new(
+                    "calibration.prior",
+                    "give [UM, URAD], \"auto\" or \"none\"",
+                ));
+            }
+        };
+        Ok((
+            layout,
+            Settings {
+                register: self.register.unwrap_or(false),
+                robust: self.robust.unwrap_or(true),
+                prior,
+            },
+        ))
+    }
+
+    /// The table of a review's calibration (defaults left out).
+    pub fn of(c: &ReviewCalibration) -> Self {
+        use crate::calibration::Prior;
+        let l = &c.layout;
+        Self {
+            measurements: c.measurements.display().to_string(),
+            register: Some(c.settings.register),
+            columns: (!l.columns.is_empty()).then(|| {
+                (l.columns.iter())
+                    .map(|(r, n)| (r.key().to_string(), n.clone()))
+                    .collect()
+            }),
+            length_unit: (l.length_unit != Default::default())
+                .then(|| l.length_unit.name().to_string()),
+            angle_unit: (l.angle_unit != Default::default())
+                .then(|| l.angle_unit.name().to_string()),
+            robust: (!c.settings.robust).then_some(false),
+            prior: match c.settings.prior {
+                Prior::None => None,
+                Prior::Auto => Some(toml::Value::String("auto".into())),
+                Prior::Given([um, urad]) => Some(toml::Value::Array(vec![
+                    toml::Value::Float(um),
+                    toml::Value::Float(urad),
+                ])),
+            },
+            validate: c.validate.as_ref().map(|v| v.display().to_string()),
+        }
+    }
 }
 
 /// The `[compare]` table.
@@ -350,13 +469,18 @@ impl ReviewFile {
             ),
             _ => None,
         };
-        let calibration = (self.calibration.as_ref())
-            .map(|c| {
+        let calibration = match self.calibration.as_ref() {
+            Some(c) => {
+                let (layout, settings) = c.layout_and_settings()?;
                 let path = relative_to(base, &c.measurements);
-                ReviewCalibration::read(&path, c.register.unwrap_or(false))
-            })
-            .transpose()
-            .map_err(|m| Invalid::new("calibration.measurements", m))?;
+                let validate = c.validate.as_deref().map(|v| relative_to(base, v));
+                Some(
+                    ReviewCalibration::read(&path, layout, settings, validate.as_deref())
+                        .map_err(|e| Invalid::new(&format!("calibration.{}", e.key), e.message))?,
+                )
+            }
+            None => None,
+        };
         Ok(Inputs {
             design,
             compare,
@@ -811,10 +935,7 @@ impl Review {
                 },
             }),
             optimisation: self.optimisation.clone(),
-            calibration: self.calibration.as_ref().map(|c| CalibrationFile {
-                measurements: c.measurements.display().to_string(),
-                register: Some(c.register),
-            }),
+            calibration: self.calibration.as_ref().map(CalibrationFile::of),
             configuration: (self.configurations.iter())
                 .map(|c| ConfigurationFile {
                     name: c.name.clone(),

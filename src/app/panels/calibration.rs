@@ -2,8 +2,11 @@
 //! browse, drop a CSV on the window) or a simulated calibration of a random known machine;
 //! the run on its worker with progress and cancel; rank, the unidentifiable parameters and
 //! what each is confounded with, o1–o4, the residuals before and after as histograms, the
-//! before/after maps on the ring; saving and loading the calibrated machine. Files are
-//! opened by the app (a command), not here.
+//! before/after maps on the ring; saving and loading the calibrated machine. A foreign
+//! file's columns and units are mapped before it loads (and kept in the review); the
+//! weights, the outlier rule (the poses set aside marked in the histogram and listed), the
+//! prior, the held-out validation and the correlated pairs are shown with the fit. Files
+//! are opened by the app (a command), not here.
 
 use super::super::calibration::{CalInput, CalStatus};
 use super::super::commands::Command;
@@ -40,34 +43,34 @@ pub fn calibration(
             cx.commands
                 .push(Command::Dialog(DialogPurpose::Measurements));
         }
-        // One value: the review's (saved with the measurements, `register = true`, an
-        // undoable edit); before any measurements are loaded, what the next load takes.
-        let mut register = s.register();
-        if ui
-            .checkbox(&mut register, "register the measuring frame")
-            .changed()
-        {
-            match &mut s.doc.calibration {
-                Some(c) => c.register = register,
-                None => s.calib.register = register,
-            }
-        }
     });
+    mapping(ui, s, cx);
     match &s.doc.calibration {
         Some(c) => {
             ui.small(format!(
                 "{} poses from {} (saved in the review's [calibration])",
-                c.rows.len(),
+                c.rows().len(),
                 c.measurements.display()
             ));
+            read_as(ui, c);
+            if ui
+                .small_button("change the column mapping…")
+                .on_hover_text("the file's header and first rows, and which column is which")
+                .clicked()
+            {
+                s.remap_measurements();
+            }
         }
         None => {
             ui.small(
-                "No measurements: load a CSV (phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm), drop \
-                 one on the window, or simulate a calibration below.",
+                "No measurements: load a CSV (phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm, or an \
+                 instrument's export: its columns are mapped before loading), drop one on the \
+                 window, or simulate a calibration below.",
             );
         }
     }
+    settings(ui, s);
+    held_out(ui, s, files, cx);
     let idle = !s.calib.running();
     ui.add_enabled_ui(idle && s.doc.calibration.is_some(), |ui| {
         if ui.button("calibrate the measurements").clicked() {
@@ -90,6 +93,17 @@ pub fn calibration(
         let l = ui.label("seed");
         ui.add(egui::DragValue::new(&mut s.calib.seed))
             .labelled_by(l.id);
+    });
+    ui.horizontal(|ui| {
+        let poses = s.calib.poses;
+        let l = ui.label("gross errors (1 mm)");
+        ui.add(egui::DragValue::new(&mut s.calib.outliers).range(0..=poses))
+            .labelled_by(l.id)
+            .on_hover_text("this many poses mis-measured by 1 mm, as a beam break would");
+        let l = ui.label("held-out poses");
+        ui.add(egui::DragValue::new(&mut s.calib.held_out).range(0..=10_000))
+            .labelled_by(l.id)
+            .on_hover_text("extra random poses measured and not fitted: the validation");
     });
     ui.add_enabled_ui(idle, |ui| {
         if ui
@@ -191,7 +205,8 @@ fn draw_result(
     field: FieldKind,
     pick: &mut Option<bool>,
 ) {
-    let cal = &r.cal;
+    let cal = r.cal();
+    let study = &r.study;
     let names = param_names();
     ui.separator();
     ui.label(
@@ -201,7 +216,16 @@ fn draw_result(
                 seed,
                 noise_um,
                 poses,
-            } => format!("Simulated: seed {seed}, {poses} poses, noise {noise_um} µm"),
+                outliers,
+                ..
+            } => format!(
+                "Simulated: seed {seed}, {poses} poses, noise {noise_um} µm{}",
+                if *outliers > 0 {
+                    format!(", {outliers} gross errors")
+                } else {
+                    String::new()
+                }
+            ),
         })
         .strong(),
     );
@@ -250,6 +274,88 @@ fn draw_result(
                 ),
             );
             row(ui, "iterations", cal.iterations.to_string());
+            row(
+                ui,
+                "weights",
+                match cal.chi2_per_dof {
+                    Some(c) if c.is_finite() => {
+                        format!("by the stated uncertainties: χ²/dof {c:.3}")
+                    }
+                    Some(_) => "by the stated uncertainties (no spare row for χ²/dof)".into(),
+                    None => "equal (the poses state no uncertainty)".into(),
+                },
+            );
+            row(
+                ui,
+                "prior",
+                match study.prior {
+                    Some([um, urad]) => format!(
+                        "{um} µm, {urad} µrad ({})",
+                        if study.prior_chosen {
+                            "chosen by 5-fold cross-validation"
+                        } else {
+                            "given"
+                        }
+                    ),
+                    None => "none (the identifiable combinations only)".into(),
+                },
+            );
+            row(
+                ui,
+                "outliers",
+                if study.fit.rejected.is_empty() {
+                    format!("none set aside of {} poses", study.fit.kept.len())
+                } else {
+                    format!(
+                        "{} set aside (rows {}); the fit is of the other {}",
+                        study.fit.rejected.len(),
+                        (study.fit.rejected.iter())
+                            .map(|x| x.row.to_string())
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        study.fit.kept.len()
+                    )
+                },
+            );
+            if !r.planted.is_empty() {
+                row(
+                    ui,
+                    "gross errors planted",
+                    format!(
+                        "rows {}",
+                        (r.planted.iter())
+                            .map(usize::to_string)
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                );
+            }
+            if let Some(v) = &study.validation {
+                row(
+                    ui,
+                    &format!("held out ({} poses), nominal", v.poses),
+                    format!(
+                        "rms {:.3}, max {:.3} µm",
+                        v.nominal.rms_um, v.nominal.max_um
+                    ),
+                );
+                row(
+                    ui,
+                    "held out, calibrated",
+                    format!(
+                        "rms {:.4}, max {:.4} µm",
+                        v.calibrated.rms_um, v.calibrated.max_um
+                    ),
+                );
+                row(
+                    ui,
+                    "improvement",
+                    format!(
+                        "{:.1} % (1 − calibrated / nominal rms)",
+                        100.0 * v.improvement
+                    ),
+                );
+            }
             if let Some(reg) = &cal.register {
                 let t = reg.translation_mm;
                 let w = reg.rotation_deg();
@@ -297,7 +403,56 @@ fn draw_result(
         &cal.residuals_before,
         egui::Color32::from_rgb(200, 90, 40),
     );
-    histogram(ui, "after", &cal.residuals, GREEN);
+    let rejected: Vec<f64> = study.fit.rejected.iter().map(|x| x.residual_um).collect();
+    histogram_marked(ui, "after", &cal.residuals, &rejected);
+    if !study.fit.rejected.is_empty() {
+        egui::CollapsingHeader::new(format!(
+            "set aside as outliers ({})",
+            study.fit.rejected.len()
+        ))
+        .id_salt("rejected")
+        .default_open(true)
+        .show(ui, |ui| {
+            egui::Grid::new("rejected table")
+                .num_columns(3)
+                .striped(true)
+                .show(ui, |ui| {
+                    ui.label(RichText::new("row").strong());
+                    ui.label(RichText::new("id").strong());
+                    ui.label(RichText::new("residual (µm)").strong());
+                    ui.end_row();
+                    for x in &study.fit.rejected {
+                        ui.label(x.row.to_string());
+                        ui.label(r.input.id(x.row));
+                        ui.colored_label(RED, format!("{:.3}", x.residual_um));
+                        ui.end_row();
+                    }
+                });
+            ui.small("each against the model fitted without it");
+        });
+    }
+    egui::CollapsingHeader::new(format!(
+        "correlated pairs, |ρ| > {} ({})",
+        crate::calibration::study::CORRELATED,
+        study.correlated.len()
+    ))
+    .id_salt("correlated")
+    .show(ui, |ui| {
+        if study.correlated.is_empty() {
+            ui.small("the poses tell every identified value apart");
+        }
+        egui::Grid::new("correlated table")
+            .num_columns(3)
+            .striped(true)
+            .show(ui, |ui| {
+                for (a, b, rho) in &study.correlated {
+                    ui.label(&names[*a]);
+                    ui.label(&names[*b]);
+                    ui.label(format!("ρ = {rho:+.3}"));
+                    ui.end_row();
+                }
+            });
+    });
     egui::CollapsingHeader::new(format!("identified ({})", cal.identified.len()))
         .id_salt("identified")
         .show(ui, |ui| {
@@ -335,6 +490,283 @@ fn draw_result(
         });
 }
 
+/// A histogram of the kept poses' residuals on their own scale, those set aside as
+/// outliers in red: in their bin, or as one bar past the axis' end (their values listed).
+fn histogram_marked(ui: &mut egui::Ui, name: &str, v: &[f64], marked: &[f64]) {
+    let m = crate::calibration::residual_bins_marked(v, marked, BINS);
+    let kept: Vec<Bar> = (m.bins.iter())
+        .map(|(centre, width, c, _)| Bar::new(*centre, *c as f64).width(width * 0.9))
+        .collect();
+    let mut set_aside: Vec<Bar> = (m.bins.iter())
+        .filter(|b| b.3 > 0)
+        .map(|(centre, width, c, k)| {
+            Bar::new(*centre, *k as f64)
+                .base_offset(*c as f64)
+                .width(width * 0.9)
+        })
+        .collect();
+    if m.beyond > 0
+        && let Some(last) = m.bins.last()
+    {
+        set_aside.push(Bar::new(last.0 + 2.0 * last.1, m.beyond as f64).width(last.1 * 0.9));
+    }
+    Plot::new(format!("residuals {name}"))
+        .height(90.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .x_axis_label(format!("{name} (µm)"))
+        .show(ui, |p| {
+            p.bar_chart(BarChart::new(name.to_string(), kept).color(GREEN));
+            if !set_aside.is_empty() {
+                p.bar_chart(BarChart::new("set aside", set_aside).color(RED));
+            }
+        });
+    if m.beyond > 0 {
+        let (lo, hi) = m.beyond_range;
+        ui.small(format!(
+            "red: set aside as outliers; the bar past the axis' end stands for {} pose(s) of \
+             {lo:.3}–{hi:.3} µm",
+            m.beyond
+        ));
+    }
+}
+
+/// How the loaded file was read: its columns (where foreign), units, ignored columns,
+/// weights.
+fn read_as(ui: &mut egui::Ui, c: &crate::review::ReviewCalibration) {
+    let l = &c.layout;
+    if !l.columns.is_empty() {
+        ui.small(format!(
+            "columns: {}",
+            (l.columns.iter())
+                .map(|(r, n)| format!("{} ← {n}", r.key()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    ui.small(format!(
+        "x, y, z in {}, angles in {}",
+        l.length_unit.name(),
+        l.angle_unit.name()
+    ));
+    if !c.data.ignored_columns.is_empty() {
+        ui.small(format!(
+            "ignored columns: {}",
+            c.data.ignored_columns.join(", ")
+        ));
+    }
+    let u: Vec<f64> = (c.rows().iter()).filter_map(|m| m.u_um).flatten().collect();
+    if u.is_empty() {
+        ui.small("weights: equal (the file states no uncertainty)");
+    } else {
+        let (lo, hi) = u
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+        ui.small(format!(
+            "weights: 1/u² by the stated uncertainties, u from {lo:.3} to {hi:.3} µm"
+        ));
+    }
+}
+
+/// The column mapping of a foreign file, before it is loaded: its header and first rows,
+/// a column for each role, the units.
+fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+    use crate::calibration::io::{AngleUnit, LengthUnit, Role};
+    let Some(m) = &mut s.calib.mapping else {
+        return;
+    };
+    let mut close = false;
+    egui::Frame::group(ui.style()).show(ui, |ui| {
+        ui.label(RichText::new(format!("Columns of {}", m.path.display())).strong());
+        if !m.message.is_empty() {
+            ui.colored_label(AMBER, &m.message);
+        }
+        egui::ScrollArea::horizontal()
+            .id_salt("mapping preview")
+            .show(ui, |ui| {
+                egui::Grid::new("mapping preview grid")
+                    .striped(true)
+                    .show(ui, |ui| {
+                        for c in &m.preview.columns {
+                            ui.label(RichText::new(c).strong());
+                        }
+                        ui.end_row();
+                        for r in &m.preview.rows {
+                            for f in r {
+                                ui.label(RichText::new(f).small());
+                            }
+                            ui.end_row();
+                        }
+                    });
+            });
+        let optional = [Role::U, Role::Id];
+        egui::Grid::new("mapping roles")
+            .num_columns(2)
+            .show(ui, |ui| {
+                for role in Role::ALL
+                    .iter()
+                    .filter(|r| !matches!(r, Role::Ux | Role::Uy | Role::Uz))
+                {
+                    ui.label(role.column());
+                    let current = m.layout.name(*role).to_string();
+                    let present = m.preview.columns.contains(&current);
+                    let shown = if present {
+                        current.clone()
+                    } else {
+                        "—".into()
+                    };
+                    egui::ComboBox::from_id_salt(("mapping", role.key()))
+                        .selected_text(shown)
+                        .show_ui(ui, |ui| {
+                            if optional.contains(role)
+                                && ui.selectable_label(!present, "—").clicked()
+                            {
+                                // Not in the file: the contract's name, which it lacks.
+                                m.layout.columns.remove(role);
+                            }
+                            for c in &m.preview.columns {
+                                if ui.selectable_label(*c == current, c).clicked() {
+                                    if c == role.column() {
+                                        m.layout.columns.remove(role);
+                                    } else {
+                                        m.layout.columns.insert(*role, c.clone());
+                                    }
+                                }
+                            }
+                        });
+                    ui.end_row();
+                }
+                ui.label("x, y, z in");
+                egui::ComboBox::from_id_salt("mapping length unit")
+                    .selected_text(m.layout.length_unit.name())
+                    .show_ui(ui, |ui| {
+                        for u in [LengthUnit::Mm, LengthUnit::M, LengthUnit::In] {
+                            ui.selectable_value(&mut m.layout.length_unit, u, u.name());
+                        }
+                    });
+                ui.end_row();
+                ui.label("angles in");
+                egui::ComboBox::from_id_salt("mapping angle unit")
+                    .selected_text(m.layout.angle_unit.name())
+                    .show_ui(ui, |ui| {
+                        for u in [AngleUnit::Deg, AngleUnit::Rad] {
+                            ui.selectable_value(&mut m.layout.angle_unit, u, u.name());
+                        }
+                    });
+                ui.end_row();
+            });
+        ui.horizontal(|ui| {
+            let ready = m.layout.covers(&m.preview.columns);
+            if ui
+                .add_enabled(ready, egui::Button::new("load with these columns"))
+                .on_disabled_hover_text("map each of the six columns first")
+                .clicked()
+            {
+                (cx.commands).push(Command::LoadMeasurementsAs(
+                    m.path.clone(),
+                    m.layout.clone(),
+                ));
+            }
+            if ui.button("cancel").clicked() {
+                close = true;
+            }
+        });
+        ui.small("kept in the review's [calibration] (columns, length_unit, angle_unit)");
+    });
+    if close {
+        s.calib.mapping = None;
+    }
+}
+
+/// How to calibrate: the measuring frame, the outlier rule, the prior (an undoable edit
+/// of the review's `[calibration]` once measurements are loaded).
+fn settings(ui: &mut egui::Ui, s: &mut AppState) {
+    use crate::calibration::Prior;
+    let mut set = s.cal_settings();
+    let before = set;
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut set.register, "register the measuring frame");
+        ui.checkbox(&mut set.robust, "set outliers aside")
+            .on_hover_text(
+                "the pose with the largest standardised residual is set aside while it exceeds 5× \
+                 the others' robust scale (at most 20 % of the poses), and the fit redone",
+            );
+    });
+    ui.horizontal(|ui| {
+        ui.label("prior");
+        let is_given = matches!(set.prior, Prior::Given(_));
+        if ui
+            .selectable_label(set.prior == Prior::None, "none")
+            .clicked()
+        {
+            set.prior = Prior::None;
+        }
+        if ui.selectable_label(is_given, "given").clicked() && !is_given {
+            set.prior = Prior::Given([10.0, 10.0]);
+        }
+        if ui
+            .selectable_label(set.prior == Prior::Auto, "auto")
+            .on_hover_text("the scale chosen by 5-fold cross-validation over 0.1 … 1000")
+            .clicked()
+        {
+            set.prior = Prior::Auto;
+        }
+        if let Prior::Given([um, urad]) = &mut set.prior {
+            ui.add(
+                egui::DragValue::new(um)
+                    .range(0.001..=1e6)
+                    .speed(0.1)
+                    .suffix(" µm"),
+            );
+            ui.add(
+                egui::DragValue::new(urad)
+                    .range(0.001..=1e6)
+                    .speed(0.1)
+                    .suffix(" µrad"),
+            );
+        }
+    });
+    if set != before {
+        s.set_cal_settings(set);
+    }
+}
+
+/// The held-out measurements the calibration is validated against.
+fn held_out(ui: &mut egui::Ui, s: &mut AppState, files: &mut Files, cx: &mut super::PanelContext) {
+    let Some(c) = &s.doc.calibration else {
+        return;
+    };
+    ui.horizontal(|ui| {
+        let label = ui.label("held-out CSV");
+        ui.text_edit_singleline(&mut files.held_out)
+            .labelled_by(label.id);
+        if ui.button("load held-out").clicked() {
+            let path = std::path::PathBuf::from(&files.held_out);
+            cx.commands.push(Command::LoadHeldOut(path));
+        }
+        if ui.button("browse…").clicked() {
+            cx.commands.push(Command::Dialog(DialogPurpose::HeldOut));
+        }
+    });
+    let shown = match (&c.validate, &c.held) {
+        (Some(v), Some(h)) => Some(format!(
+            "{} held-out poses from {}: not fitted, the calibration validated against them",
+            h.rows.len(),
+            v.display()
+        )),
+        _ => None,
+    };
+    if let Some(text) = shown {
+        ui.horizontal(|ui| {
+            ui.small(text);
+            if ui.small_button("clear").clicked() {
+                s.clear_held_out();
+            }
+        });
+    }
+}
+
 /// A histogram of per-pose residuals.
 fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
     let bars: Vec<Bar> = crate::calibration::residual_bins(v, BINS)
@@ -357,6 +789,7 @@ fn histogram(ui: &mut egui::Ui, name: &str, v: &[f64], color: egui::Color32) {
 pub struct Files {
     pub csv: String,
     pub machine: String,
+    pub held_out: String,
 }
 
 impl Default for Files {
@@ -364,6 +797,7 @@ impl Default for Files {
         Self {
             csv: "measurements.csv".into(),
             machine: "calibration.toml".into(),
+            held_out: "held-out.csv".into(),
         }
     }
 }

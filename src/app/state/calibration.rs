@@ -2,45 +2,132 @@
 //! the before/after maps, the calibrated machine saved, loaded and commanded through.
 
 use super::AppState;
-use crate::app::calibration::{CalInput, Compensation};
-use crate::app::io::{Read, Wrote};
-use crate::calibration;
-use crate::review::ReviewCalibration;
+use crate::app::calibration::{CalInput, Compensation, Mapping};
+use crate::app::io::{Loaded, Read, Wrote};
+use crate::calibration::{self, Settings, io::Layout};
 use crate::scene::{FieldKind, RingField};
 use std::path::Path;
 
 impl AppState {
-    /// The register switch: the review's measurements' when loaded, else the default the
-    /// next load takes.
-    pub fn register(&self) -> bool {
-        (self.doc.calibration.as_ref()).map_or(self.calib.register, |c| c.register)
+    /// How the measurements are calibrated: the review's `[calibration]` when loaded, else
+    /// the defaults the next load takes.
+    pub fn cal_settings(&self) -> Settings {
+        (self.doc.calibration.as_ref()).map_or(self.calib.settings, |c| c.settings)
     }
 
-    /// Reads a measurements CSV into the review (an undoable edit, once read on the file
-    /// job); a bad file changes nothing and the panel names the line.
+    /// Sets how to calibrate: an undoable edit of the review's `[calibration]` when
+    /// measurements are loaded, else the defaults the next load takes.
+    pub fn set_cal_settings(&mut self, settings: Settings) {
+        match &mut self.doc.calibration {
+            Some(c) => c.settings = settings,
+            None => self.calib.settings = settings,
+        }
+    }
+
+    /// Reads a measurements file into the review by its header (an undoable edit, once
+    /// read on the file job); a foreign header opens the column mapping first; a bad file
+    /// changes nothing and the panel names the line.
     pub fn load_measurements(&mut self, path: &Path) {
-        let register = self.calib.register;
-        (self.tasks.files).read(path, Read::Measurements { register });
+        let what = Read::Measurements {
+            layout: None,
+            validate: None,
+        };
+        self.tasks.files.read(path, what);
     }
 
-    /// Takes measurements read from `path` (or says why they were not).
+    /// Reads a measurements file by a column mapping and units (the mapping's "load"): the
+    /// held-out file, if the review has one for this file, is read the same way.
+    pub fn load_measurements_as(&mut self, path: &Path, layout: Layout) {
+        let validate = (self.doc.calibration.as_ref())
+            .filter(|c| c.measurements == path)
+            .and_then(|c| c.validate.clone());
+        let what = Read::Measurements {
+            layout: Some(layout),
+            validate,
+        };
+        self.tasks.files.read(path, what);
+    }
+
+    /// Opens the column mapping of the loaded measurements (to change it).
+    pub fn remap_measurements(&mut self) {
+        if let Some(c) = &self.doc.calibration {
+            self.calib.mapping = None;
+            let path = c.measurements.clone();
+            let layout = c.layout.clone();
+            self.tasks.files.read(&path, Read::Preview(layout));
+        }
+    }
+
+    /// Reads held-out measurements (the same layout as the measurements) into the review.
+    pub fn load_held_out(&mut self, path: &Path) {
+        let Some(c) = &self.doc.calibration else {
+            self.calib.message = Some("load the measurements first".into());
+            return;
+        };
+        let what = Read::Measurements {
+            layout: Some(c.layout.clone()),
+            validate: Some(path.to_path_buf()),
+        };
+        let measurements = c.measurements.clone();
+        self.tasks.files.read(&measurements, what);
+    }
+
+    /// Drops the held-out measurements from the review.
+    pub fn clear_held_out(&mut self) {
+        if let Some(c) = &mut self.doc.calibration {
+            c.validate = None;
+            c.held = None;
+        }
+    }
+
+    /// Takes measurements read from `path` (or a foreign header to map, or says why they
+    /// were not read); `mapped`: the read was by a mapping the user chose.
     pub(in crate::app) fn put_measurements(
         &mut self,
         path: &Path,
-        read: Result<ReviewCalibration, String>,
+        mapped: bool,
+        read: Result<Loaded, String>,
     ) -> bool {
         match read {
-            Ok(c) => {
+            Ok(Loaded::Measurements(mut c)) => {
                 self.calib.message = Some(format!(
-                    "{} measured poses from {}",
-                    c.rows.len(),
-                    path.display()
+                    "{} measured poses from {}{}",
+                    c.rows().len(),
+                    path.display(),
+                    match &c.held {
+                        Some(h) => format!(", {} held out", h.rows.len()),
+                        None => String::new(),
+                    }
                 ));
+                c.settings = self.cal_settings();
+                self.calib.mapping = None;
                 self.doc.calibration = Some(c);
                 true
             }
+            Ok(Loaded::Foreign {
+                preview,
+                guess,
+                message,
+            }) => {
+                self.calib.message = None;
+                self.calib.mapping = Some(Mapping {
+                    path: path.to_path_buf(),
+                    preview,
+                    layout: guess,
+                    message,
+                });
+                false
+            }
+            Ok(_) => {
+                self.calib.message = Some(format!("'{}' holds no measurements", path.display()));
+                false
+            }
             Err(e) => {
-                self.calib.message = Some(e);
+                // A mapping that did not read stays open with the reason.
+                match &mut self.calib.mapping {
+                    Some(m) if mapped && m.path == path => m.message = e,
+                    _ => self.calib.message = Some(e),
+                }
                 false
             }
         }
@@ -49,15 +136,18 @@ impl AppState {
     /// Starts calibrating the review's measurements, or a simulation.
     pub fn start_calibration(&mut self, simulate: bool) {
         let input = if simulate {
+            let c = &self.calib;
             CalInput::Simulated {
-                seed: self.calib.seed,
-                noise_um: self.calib.noise_um.clamp(0.0, 1e4),
-                poses: self.calib.poses.clamp(2, calibration::io::MAX_ROWS),
+                seed: c.seed,
+                noise_um: c.noise_um.clamp(0.0, 1e4),
+                poses: c.poses.clamp(2, calibration::io::MAX_ROWS),
+                outliers: c.outliers.min(c.poses),
+                held_out: c.held_out.min(calibration::io::MAX_ROWS),
+                settings: c.settings,
             }
         } else {
             match &self.doc.calibration {
-                // The review's register switch (the one value the panel shows and undo
-                // restores).
+                // The review's settings (the values the panel shows and undo restores).
                 Some(c) => CalInput::Measured(c.clone()),
                 None => {
                     self.calib.message = Some("load measurements first".into());
@@ -116,7 +206,7 @@ impl AppState {
             self.calib.message = Some("nothing to save: run a calibration first".into());
             return;
         };
-        let text = calibration::io::write_toml(&r.cal);
+        let text = calibration::io::write_toml(r.cal());
         (self.tasks.files).write(path, Wrote::Machine, text.into_bytes());
     }
 

@@ -53,8 +53,9 @@ impl AppState {
         self.doc.view = None;
         // Resolved against the review's folder when it was read; kept absolute.
         self.doc.calibration = review.calibration.clone().map(|mut c| {
-            self.calib.register = c.register;
+            self.calib.settings = c.settings;
             c.measurements = absolute(&c.measurements).into();
+            c.validate = c.validate.as_deref().map(|v| absolute(v).into());
             c
         });
         // What the review leaves out takes the defaults of the one resolve the command line
@@ -161,6 +162,7 @@ impl AppState {
             (self.doc.compare.as_ref()).map(|c| crate::app::compare::to_review_at(c, target));
         if let Some(c) = &mut review.calibration {
             c.measurements = relative_to_folder(&c.measurements, target).into();
+            c.validate = (c.validate.as_deref()).map(|v| relative_to_folder(v, target).into());
         }
         review
     }

@@ -12,7 +12,7 @@ impl AppState {
         match done {
             Done::Read { path, what, result } => {
                 let shown = path.display().to_string();
-                match (what, result) {
+                match (what.clone(), result) {
                     (
                         Read::Open
                         | Read::Review
@@ -23,12 +23,11 @@ impl AppState {
                     ) => {
                         return Some(Done::Read { path, what, result });
                     }
-                    (Read::Measurements { .. }, r) => {
-                        let r = r.and_then(|l| match l {
-                            Loaded::Measurements(c) => Ok(c),
-                            _ => Err(format!("'{shown}' holds no measurements")),
-                        });
-                        self.put_measurements(&path, r);
+                    (Read::Measurements { layout, .. }, r) => {
+                        self.put_measurements(&path, layout.is_some(), r);
+                    }
+                    (Read::Preview(_), r) => {
+                        self.put_measurements(&path, false, r);
                     }
                     (Read::Machine, r) => {
                         let r = r.and_then(|l| match l {

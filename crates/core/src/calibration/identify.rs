@@ -897,7 +897,7 @@ pub struct Rejected {
 }
 
 /// A fit with the outlier rule: the calibration of the poses kept, and those set aside.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RobustFit {
     pub cal: Calibration,
     pub rejected: Vec<Rejected>,

@@ -179,7 +179,7 @@ impl Layout {
     }
 
     /// The column name the file uses for `role`.
-    fn name(&self, role: Role) -> &str {
+    pub fn name(&self, role: Role) -> &str {
         self.columns
             .get(&role)
             .map_or(role.column(), String::as_str)
@@ -215,13 +215,7 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
         return Err(format!("empty file: expected the header {HEADER}"));
     };
     let header = header.trim_start_matches('\u{feff}');
-    let delimiter = if header.contains('\t') {
-        '\t'
-    } else if header.contains(';') {
-        ';'
-    } else {
-        ','
-    };
+    let delimiter = delimiter_of(header);
     let unquote = |f: &str| f.trim().trim_matches('"').trim().to_string();
     let names: Vec<String> = header.split(delimiter).map(unquote).collect();
     for (i, n) in names.iter().enumerate() {
@@ -499,28 +493,245 @@ pub fn register_parts(r: &Register) -> ([f64; 3], [f64; 3]) {
 }
 
 /// The `[calibration]` table: the measurements of the built machine (docs/cli.md
-/// "Calibration"), a CSV relative to the review file, and whether the measuring frame is
-/// registered.
+/// "Calibration"), a CSV relative to the review file, how it is read, how it is calibrated,
+/// and the held-out poses to validate against.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReviewCalibration {
     /// The CSV, resolved against the review file's folder.
     pub measurements: std::path::PathBuf,
-    /// `register = true`: identify the measuring frame too.
-    pub register: bool,
-    /// The rows, read when the review was read; shared (copies of the document, such as
-    /// the app's undo steps, hold one list).
-    pub rows: std::sync::Arc<Vec<Measurement>>,
+    /// Its column names and units.
+    pub layout: Layout,
+    /// Register the measuring frame, the outlier rule, the prior.
+    pub settings: super::Settings,
+    /// Held-out measurements (the same layout), resolved like `measurements`.
+    pub validate: Option<std::path::PathBuf>,
+    /// The file as read when the review was read; shared (copies of the document, such as
+    /// the app's undo steps, hold one).
+    pub data: std::sync::Arc<Parsed>,
+    /// The held-out file as read.
+    pub held: Option<std::sync::Arc<Parsed>>,
+}
+
+/// Which file of a `[calibration]` table could not be read, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadError {
+    /// `"measurements"` or `"validate"`.
+    pub key: &'static str,
+    pub message: String,
+}
+
+impl std::fmt::Display for ReadError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
 }
 
 impl ReviewCalibration {
-    /// Reads and checks a measurements file.
-    pub fn read(path: &std::path::Path, register: bool) -> Result<Self, String> {
-        let text = read_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let rows = parse_csv(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    /// Reads and checks a measurements file (and the held-out one) by `layout`; the message
+    /// names the file, the line and the column.
+    pub fn read(
+        path: &std::path::Path,
+        layout: Layout,
+        settings: super::Settings,
+        validate: Option<&std::path::Path>,
+    ) -> Result<Self, ReadError> {
+        let parse = |key: &'static str, path: &std::path::Path| {
+            read_file(path)
+                .and_then(|text| parse_measurements(&text, &layout))
+                .map_err(|e| ReadError {
+                    key,
+                    message: format!("{}: {e}", path.display()),
+                })
+        };
+        let data = parse("measurements", path)?;
+        let held = validate.map(|v| parse("validate", v)).transpose()?;
         Ok(Self {
             measurements: path.to_path_buf(),
-            register,
-            rows: std::sync::Arc::new(rows),
+            settings,
+            validate: validate.map(std::path::Path::to_path_buf),
+            held: held.map(std::sync::Arc::new),
+            layout,
+            data: std::sync::Arc::new(data),
         })
+    }
+
+    /// The measured rows.
+    pub fn rows(&self) -> &[Measurement] {
+        &self.data.rows
+    }
+
+    /// The held-out rows.
+    pub fn held_rows(&self) -> Option<&[Measurement]> {
+        self.held.as_ref().map(|h| h.rows.as_slice())
+    }
+
+    /// The label of row `row` (from 1): the file's id, else "".
+    pub fn id(&self, row: usize) -> &str {
+        row.checked_sub(1)
+            .and_then(|i| self.data.ids.get(i))
+            .map_or("", String::as_str)
+    }
+}
+
+/// What a file's header looks like to the column mapping (shown before loading a foreign
+/// file): the delimiter's columns, and the first few rows as text.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Preview {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+/// The header and the first `n` data rows of a measurements file (comments skipped).
+pub fn preview(text: &str, n: usize) -> Preview {
+    let mut lines = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'));
+    let Some(header) = lines.next() else {
+        return Preview::default();
+    };
+    let header = header.trim_start_matches('\u{feff}');
+    let delimiter = delimiter_of(header);
+    let split = |l: &str| -> Vec<String> {
+        l.split(delimiter)
+            .map(|f| f.trim().trim_matches('"').trim().to_string())
+            .collect()
+    };
+    Preview {
+        columns: split(header),
+        rows: lines.take(n).map(split).collect(),
+    }
+}
+
+/// The delimiter a header line uses: a tab, else `;`, else `,`.
+fn delimiter_of(header: &str) -> char {
+    if header.contains('\t') {
+        '\t'
+    } else if header.contains(';') {
+        ';'
+    } else {
+        ','
+    }
+}
+
+impl Layout {
+    /// A layout for a foreign header: each role the contract names (the six, `id`, `u`)
+    /// mapped to the column whose name best suggests it (`J1`/`phi1`/`axis1` …, `X`/`x_m` …,
+    /// `point`/`name` …, `u`/`sigma`/`unc` …); roles with no likely column keep the
+    /// contract's name. The user checks it before loading.
+    pub fn guess(columns: &[String]) -> Self {
+        let norm = |s: &str| -> String {
+            s.to_lowercase()
+                .chars()
+                .filter(|c| c.is_ascii_alphanumeric())
+                .collect()
+        };
+        let mut out = Layout::default();
+        let mut taken: Vec<usize> = Vec::new();
+        let mut take = |role: Role, good: &dyn Fn(&str) -> bool| {
+            if let Some(i) =
+                (0..columns.len()).find(|i| !taken.contains(i) && good(&norm(&columns[*i])))
+            {
+                taken.push(i);
+                if columns[i] != role.column() {
+                    out.columns.insert(role, columns[i].clone());
+                }
+            }
+        };
+        // The contract's own names first, so a partly foreign header keeps them.
+        for role in Role::ALL {
+            let own = norm(role.column());
+            take(role, &|n| n == own);
+        }
+        for (role, k) in [(Role::Phi1, '1'), (Role::Phi2, '2'), (Role::Phi3, '3')] {
+            take(role, &|n| {
+                let stem = n.trim_end_matches("deg").trim_end_matches("rad");
+                stem.ends_with(k)
+                    && ["phi", "j", "joint", "axis", "motor", "a", "q", "theta"]
+                        .iter()
+                        .any(|p| stem.strip_suffix(k) == Some(*p))
+            });
+        }
+        for (role, k) in [(Role::X, "x"), (Role::Y, "y"), (Role::Z, "z")] {
+            take(role, &|n| {
+                let stem = n
+                    .trim_end_matches("mm")
+                    .trim_end_matches('m')
+                    .trim_end_matches("in");
+                stem == k
+                    || stem == format!("p{k}")
+                    || stem == format!("pos{k}")
+                    || stem == format!("meas{k}")
+                    || stem == format!("measured{k}")
+            });
+        }
+        take(Role::Id, &|n| {
+            ["id", "point", "pointid", "name", "label", "pose"].contains(&n)
+        });
+        take(Role::U, &|n| {
+            [
+                "u",
+                "uum",
+                "sigma",
+                "sigmaum",
+                "unc",
+                "uncertainty",
+                "uncertaintyum",
+                "std",
+                "stdum",
+            ]
+            .contains(&n)
+        });
+        // Units from the chosen columns' names.
+        let named = |role: Role| out.columns.get(&role).map(|s| s.to_lowercase());
+        if let Some(x) = named(Role::X) {
+            if x.ends_with("_m") || x.ends_with("[m]") || x.ends_with("(m)") {
+                out.length_unit = LengthUnit::M;
+            } else if x.ends_with("_in") || x.ends_with("[in]") || x.ends_with("(in)") {
+                out.length_unit = LengthUnit::In;
+            }
+        }
+        if let Some(a) = named(Role::Phi1)
+            && (a.ends_with("rad") || a.ends_with("[rad]") || a.ends_with("(rad)"))
+        {
+            out.angle_unit = AngleUnit::Rad;
+        }
+        out
+    }
+
+    /// Whether a header of `columns` has the six columns this layout names.
+    pub fn covers(&self, columns: &[String]) -> bool {
+        Role::ALL[..6]
+            .iter()
+            .all(|r| columns.iter().any(|c| c == self.name(*r)))
+    }
+
+    /// `--columns`' text for this layout (roles in the contract's order).
+    pub fn columns_arg(&self) -> String {
+        (self.columns.iter())
+            .map(|(r, n)| format!("{}={n}", r.key()))
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+}
+
+impl LengthUnit {
+    /// The name [`LengthUnit::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Mm => "mm",
+            Self::M => "m",
+            Self::In => "in",
+        }
+    }
+}
+
+impl AngleUnit {
+    /// The name [`AngleUnit::parse`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Deg => "deg",
+            Self::Rad => "rad",
+        }
     }
 }

@@ -8,12 +8,14 @@
 //! The rooms: this file holds the model (names, the change of frame, the exact position of
 //! P, the regressor); [`identify`] the identifiability analysis and the fit; [`compensate`]
 //! the compensated inverse kinematics and the before/after comparison; [`plan`] the
-//! D-optimal pose planning; [`io`] the measurement CSV and the calibrated machine's TOML.
+//! D-optimal pose planning; [`io`] the measurement CSV and the calibrated machine's TOML;
+//! [`study`] the whole calibration a review asks for (outliers, prior, validation).
 
 pub mod compensate;
 pub mod identify;
 pub mod io;
 pub mod plan;
+pub mod study;
 
 pub use compensate::{BeforeAfter, ErrorSummary, before_after, compensated_ik};
 pub use identify::{
@@ -21,6 +23,7 @@ pub use identify::{
     calibrate_robust, calibrate_with, choose_prior, correlated, is_angle, true_identified,
     validate,
 };
+pub use study::{Prior, Settings, Study, study};
 
 use crate::design::Design;
 use crate::error_model::ErrorMaps;
@@ -200,6 +203,9 @@ pub enum CalibrationError {
     Input(String),
     #[error("row {row}: {message}")]
     Row { row: usize, message: String },
+    /// A row of the held-out measurements (a study's validation).
+    #[error("row {row}: {message}")]
+    HeldOut { row: usize, message: String },
     #[error("cancelled")]
     Cancelled,
 }
@@ -316,6 +322,45 @@ pub fn residual_bins(v: &[f64], bins: usize) -> Vec<(f64, f64, usize)> {
         .enumerate()
         .map(|(i, c)| ((i as f64 + 0.5) * width, width, c))
         .collect()
+}
+
+/// A histogram of the kept poses' residuals with the poses set aside marked
+/// ([`residual_bins_marked`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarkedBins {
+    /// Over `[0, max of the kept]`: `(centre, width, kept, set aside)` each.
+    pub bins: Vec<(f64, f64, usize, usize)>,
+    /// The poses set aside whose residual is beyond the kept ones' range, and their range
+    /// (µm): drawn as one bar past the axis' end.
+    pub beyond: usize,
+    pub beyond_range: (f64, f64),
+}
+
+/// The residuals `v` of the poses kept in `bins` equal bins over their own range (a gross
+/// error would squeeze them into one), the poses set aside (`marked`) counted in the bin
+/// they fall in, or beyond the range.
+pub fn residual_bins_marked(v: &[f64], marked: &[f64], bins: usize) -> MarkedBins {
+    let base = residual_bins(v, bins);
+    let top = base.last().map_or(0.0, |b| b.0 + 0.5 * b.1);
+    let mut out: Vec<(f64, f64, usize, usize)> =
+        base.iter().map(|&(c, w, n)| (c, w, n, 0)).collect();
+    let (mut beyond, mut lo, mut hi) = (0, f64::INFINITY, 0.0f64);
+    for x in marked.iter().filter(|x| x.is_finite()) {
+        if *x <= top && !out.is_empty() {
+            let w = out[0].1;
+            let k = ((x / w) as usize).min(out.len() - 1);
+            out[k].3 += 1;
+        } else {
+            beyond += 1;
+            lo = lo.min(*x);
+            hi = hi.max(*x);
+        }
+    }
+    MarkedBins {
+        bins: out,
+        beyond,
+        beyond_range: if beyond > 0 { (lo, hi) } else { (0.0, 0.0) },
+    }
 }
 
 /// An unidentifiable parameter's combination as text: "0.5 chain1.db_x − 1.2 chain2.uB_z",

@@ -13,6 +13,8 @@ use rayon::prelude::*;
 
 /// Azimuths of the candidate set: θ0 = k·360°/AZIMUTHS.
 pub const AZIMUTHS: usize = 12;
+/// The default grid of the candidates (`calibrate --plan`), and of simulated held-out poses.
+pub const CANDIDATE_GRID: GridSize = GridSize { nr: 36, nz: 21 };
 /// The most poses a plan may have (each greedy step scans every candidate).
 pub const MAX_POSES: usize = 2_000;
 /// The most candidates (grid nodes × azimuths): each keeps its 3 × L block (under 1 KiB).
