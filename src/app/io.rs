@@ -391,7 +391,7 @@ fn measurements(
                 return read(Layout::default()).map(Loaded::Measurements);
             }
             let message = match io::parse_measurements(&text, &Layout::default()) {
-                Err(e) => format!("{}: {e}", path.display()),
+                Err(e) => e,
                 Ok(_) => String::new(),
             };
             let guess = Layout::guess(&preview.columns);

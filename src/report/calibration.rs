@@ -164,20 +164,32 @@ pub(super) fn section(
             }
         ),
     );
+    html.push_str("</table>");
     if let Some(v) = &study.validation {
         let _ = write!(
             html,
-            "<tr><td>held-out poses ({})</td><td>nominal rms {:.4} µm, max {:.4} µm; \
-             calibrated rms {:.4} µm, max {:.4} µm; improvement {:.2} %</td></tr>",
-            v.poses,
-            v.nominal.rms_um,
-            v.nominal.max_um,
-            v.calibrated.rms_um,
-            v.calibrated.max_um,
-            100.0 * v.improvement
+            "<h3>Held-out validation</h3><p class=\"how\">Poses of <code>{}</code>, not used \
+             in the fit: measured P against the nominal and the calibrated machine's exact \
+             forward kinematics at the commanded angles.</p><table \
+             id=\"calibration-validation\"><tr><th>figure</th><th>value</th></tr>",
+            esc(&c.validate.as_deref().map(name_of).unwrap_or_default())
         );
+        for (a, x, digits) in [
+            ("held-out poses", v.poses as f64, 0),
+            ("nominal machine, rms µm", v.nominal.rms_um, 4),
+            ("nominal machine, max µm", v.nominal.max_um, 4),
+            ("calibrated machine, rms µm", v.calibrated.rms_um, 4),
+            ("calibrated machine, max µm", v.calibrated.max_um, 4),
+            (
+                "improvement (1 − calibrated / nominal rms)",
+                v.improvement,
+                4,
+            ),
+        ] {
+            let _ = write!(html, "<tr><td>{a}</td>{}</tr>", num(x, digits));
+        }
+        html.push_str("</table>");
     }
-    html.push_str("</table>");
     // Each on its own scale: after is usually orders of magnitude below before.
     let bins: Vec<(f64, f64, f64)> = calibration::residual_bins(&cal.residuals_before, BINS)
         .into_iter()

@@ -299,3 +299,156 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
     }
     assert!(run.cal().register.is_none(), "the frame was registered");
 }
+
+#[test]
+fn a_foreign_file_is_mapped_before_it_loads_and_the_choices_are_kept_in_the_review() {
+    use fullcircle::calibration::io::{Layout, LengthUnit, Role};
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let truth = calibration::random_body(6, 20.0);
+    // An instrument's export: its own names and metres, semicolons and decimal commas.
+    let export = |poses: &[kinematics::Configuration], seed: u64| {
+        let m = calibration::measure(&d, poses, &truth, 0.2, seed).unwrap();
+        let mut text = String::from("# laser tracker\nPoint;J1;J2;J3;X [m];Y [m];Z [m];Temp\n");
+        for (i, r) in m.iter().enumerate() {
+            let a = r.motors.map(f64::to_degrees);
+            let c = |v: f64| format!("{v:e}").replace('.', ",");
+            text.push_str(&format!(
+                "P{i};{};{};{};{};{};{};20,1\n",
+                c(a[0]),
+                c(a[1]),
+                c(a[2]),
+                c(r.p_mm[0] / 1e3),
+                c(r.p_mm[1] / 1e3),
+                c(r.p_mm[2] / 1e3)
+            ));
+        }
+        (m, text)
+    };
+    let (m, text) = export(&calibration::default_poses(&d, 6, 4), 1);
+    let csv = dir.path().join("tracker.csv");
+    std::fs::write(&csv, text).unwrap();
+    let (_, held) = export(&calibration::default_poses(&d, 4, 3), 2);
+    let held_csv = dir.path().join("held.csv");
+    std::fs::write(&held_csv, held).unwrap();
+    let mut h = window();
+    h.state_mut().state.load_measurements(&csv);
+    h.state_mut().wait_files();
+    h.run();
+    // Not loaded yet: the mapping is shown first, guessed from the names.
+    assert!(h.state().state.doc.calibration.is_none());
+    let mapping = h.state().state.calib.mapping.clone().expect("the mapping");
+    let expected = Layout {
+        columns: [
+            (Role::Phi1, "J1"),
+            (Role::Phi2, "J2"),
+            (Role::Phi3, "J3"),
+            (Role::X, "X [m]"),
+            (Role::Y, "Y [m]"),
+            (Role::Z, "Z [m]"),
+            (Role::Id, "Point"),
+        ]
+        .into_iter()
+        .map(|(r, n)| (r, n.to_string()))
+        .collect(),
+        length_unit: LengthUnit::M,
+        ..Default::default()
+    };
+    assert_eq!(mapping.layout, expected);
+    assert_eq!(mapping.preview.rows.len(), 5);
+    assert!(h.query_by_label_contains("Columns of").is_some());
+    assert!(h.query_by_label("Temp").is_some(), "the header is shown");
+    h.get_by_label("load with these columns").click();
+    h.run();
+    crate::common::files_done(&mut h);
+    h.run();
+    let c = h.state().state.doc.calibration.clone().expect("loaded");
+    assert_eq!(c.layout, expected);
+    assert_eq!(c.data.ignored_columns, ["Temp"]);
+    assert_eq!(c.id(3), "P2");
+    for (a, b) in c.rows().iter().zip(&m) {
+        for k in 0..3 {
+            assert!((a.p_mm[k] - b.p_mm[k]).abs() < 1e-9);
+            assert!((a.motors[k] - b.motors[k]).abs() < 1e-12);
+        }
+    }
+    assert!(h.state().state.calib.mapping.is_none());
+    assert!(h.query_by_label("ignored columns: Temp").is_some());
+    // The prior (an undoable edit of the review), and held-out poses read the same way.
+    h.get_by_label("auto").click();
+    h.run();
+    assert_eq!(
+        h.state().state.cal_settings().prior,
+        calibration::Prior::Auto
+    );
+    h.state_mut().undo();
+    h.run();
+    assert_eq!(
+        h.state().state.cal_settings().prior,
+        calibration::Prior::None
+    );
+    h.state_mut().state.set_cal_settings(calibration::Settings {
+        prior: calibration::Prior::Given([7.0, 7.0]),
+        ..Default::default()
+    });
+    h.state_mut().state.load_held_out(&held_csv);
+    h.state_mut().wait_files();
+    h.run();
+    let c = h.state().state.doc.calibration.clone().unwrap();
+    assert_eq!(c.held_rows().map(<[_]>::len), Some(12));
+    assert_eq!(c.settings.prior, calibration::Prior::Given([7.0, 7.0]));
+    // Saved in the review with its choices; read back the same.
+    let review = h
+        .state()
+        .state
+        .to_review_at(&dir.path().join("r.toml"), true);
+    let text = review.to_toml_string().unwrap();
+    for key in [
+        "measurements = \"tracker.csv\"",
+        "validate = \"held.csv\"",
+        "length_unit = \"m\"",
+        "prior = [7.0, 7.0]",
+        "phi1 = \"J1\"",
+    ] {
+        assert!(text.contains(key), "{key} not in {text}");
+    }
+    std::fs::write(dir.path().join("r.toml"), &text).unwrap();
+    let back = Review::read(&dir.path().join("r.toml")).unwrap();
+    let b = back.calibration.unwrap();
+    assert_eq!(b.layout, expected);
+    assert_eq!(b.settings, c.settings);
+    assert_eq!(b.data, c.data);
+    assert_eq!(b.held, c.held);
+    // The run uses all of it: the held-out poses validate the fit.
+    h.state_mut().state.start_calibration(false);
+    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    let run = h.state().state.calib.result.clone().unwrap();
+    assert_eq!(run.study.prior, Some([7.0, 7.0]));
+    let v = run.study.validation.as_ref().expect("validated");
+    assert_eq!(v.poses, 12);
+    assert!(v.improvement > 0.9, "{v:?}");
+}
+
+#[test]
+fn calibration_mapping_snapshot() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("export.txt");
+    std::fs::write(
+        &csv,
+        "# CMM export\nname\tA1 (rad)\tA2 (rad)\tA3 (rad)\tX\tY\tZ\tsigma\ttime\n\
+         p1\t1.5\t5.6\t1.1\t560.1\t120.2\t150.3\t0.8\t10:01\n\
+         p2\t1.6\t5.5\t1.2\t540.1\t110.2\t140.3\t0.8\t10:02\n",
+    )
+    .unwrap();
+    let mut h = side(Tab::Calibration, 900.0);
+    h.state_mut().state.load_measurements(&csv);
+    h.state_mut().state.wait_files();
+    h.run();
+    let m = h.state().state.calib.mapping.clone().expect("the mapping");
+    // Radians told from the names; the id and the uncertainty found.
+    assert_eq!(m.layout.angle_unit, io::AngleUnit::Rad);
+    assert_eq!(m.layout.name(io::Role::U), "sigma");
+    assert_eq!(m.layout.name(io::Role::Id), "name");
+    let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
+    h.snapshot_options("panel-calibration-mapping", &options);
+}

@@ -551,3 +551,83 @@ fn a_prior_given_or_chosen_bounds_the_std_and_is_reported() {
         fails(&["calibrate", "--simulate", "--prior", bad], "--prior");
     }
 }
+
+#[test]
+fn a_review_keeps_the_calibration_choices_and_calibrate_uses_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let truth = calibration::random_body(8, 20.0);
+    // An instrument's export: its own names, metres, semicolons with decimal commas.
+    let export = |poses: &[kinematics::Configuration], seed: u64| {
+        let m = calibration::measure(&d, poses, &truth, 0.5, seed).unwrap();
+        let mut text = String::from("Pt;J1;J2;J3;X;Y;Z\n");
+        for (i, r) in m.iter().enumerate() {
+            let a = r.motors.map(f64::to_degrees);
+            let c = |v: f64| format!("{v:e}").replace('.', ",");
+            text.push_str(&format!(
+                "p{i};{};{};{};{};{};{}\n",
+                c(a[0]),
+                c(a[1]),
+                c(a[2]),
+                c(r.p_mm[0] / 1e3),
+                c(r.p_mm[1] / 1e3),
+                c(r.p_mm[2] / 1e3)
+            ));
+        }
+        text
+    };
+    std::fs::create_dir(dir.path().join("data")).unwrap();
+    let measured = dir.path().join("data/run 1.csv");
+    std::fs::write(&measured, export(&calibration::default_poses(&d, 6, 4), 1)).unwrap();
+    let held = dir.path().join("data/held.csv");
+    std::fs::write(&held, export(&calibration::default_poses(&d, 4, 3), 2)).unwrap();
+    let review = dir.path().join("r.toml");
+    let table = "[calibration]\nmeasurements = \"data/run 1.csv\"\nvalidate = \"data/held.csv\"\n\
+         columns = { phi1 = \"J1\", phi2 = \"J2\", phi3 = \"J3\", x = \"X\", y = \"Y\", z = \"Z\", id = \"Pt\" }\n\
+         length_unit = \"m\"\nrobust = false\nprior = [5.0, 5.0]\n";
+    std::fs::write(&review, table).unwrap();
+    let r = review.to_str().unwrap();
+    let from_review = json(&["calibrate", "--review", r, "--json"]);
+    let by_flags = json(&[
+        "calibrate",
+        "--measurements",
+        measured.to_str().unwrap(),
+        "--columns",
+        "phi1=J1,phi2=J2,phi3=J3,x=X,y=Y,z=Z,id=Pt",
+        "--length-unit",
+        "m",
+        "--robust",
+        "off",
+        "--prior",
+        "5,5",
+        "--validate",
+        held.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(from_review, by_flags);
+    assert_eq!(from_review["robust"], false);
+    assert_eq!(from_review["prior"]["um"], 5.0);
+    assert_eq!(from_review["validation"]["poses"], 12);
+    // A flag given wins over the review's choice.
+    let robust = json(&["calibrate", "--review", r, "--robust", "on", "--json"]);
+    assert_eq!(robust["robust"], true);
+    // Each bad choice is refused naming its key.
+    for (bad, key) in [
+        ("prior = [5.0, 5.0]", "prior = \"sometimes\""),
+        ("length_unit = \"m\"", "length_unit = \"km\""),
+        ("phi1 = \"J1\"", "phi9 = \"J1\""),
+        (
+            "validate = \"data/held.csv\"",
+            "validate = \"data/none.csv\"",
+        ),
+    ] {
+        std::fs::write(&review, table.replace(bad, key)).unwrap();
+        let name = key.split(' ').next().unwrap();
+        let expect = if name == "phi9" {
+            "calibration.columns.phi9".to_string()
+        } else {
+            format!("calibration.{name}")
+        };
+        fails(&["calibrate", "--review", r, "--json"], &expect);
+    }
+}

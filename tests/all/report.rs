@@ -424,7 +424,7 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
         "[review]\nname = \"minutes\"\ncp = 1.33\nmap = \"phi\"\n\n[tolerance]\n\
          dld12 = 1.2\ndg12 = 2.4\nc12_r = 4.5\nc12_t = 4.5\ndld3 = 1.2\ndg3 = 9.0\n\
          c3_r = 4.5\nc3_t = 9.0\nc3_z = 3.9\n\n[compare]\ndesign = \"b.toml\"\n\n\
-         [calibration]\nmeasurements = \"m.csv\"\n\n\
+         [calibration]\nmeasurements = \"m.csv\"\nvalidate = \"h.csv\"\nprior = [10.0, 10.0]\n\n\
          [[configuration]]\nname = \"far\"\npose_mm = [560.0, 120.0, 150.0]\n",
     )
     .unwrap();
@@ -432,10 +432,19 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
     let d = fullcircle::design::Design::default();
     let poses = fullcircle::calibration::default_poses(&d, 10, 6);
     let truth = fullcircle::calibration::random_body(5, 20.0);
-    let m = fullcircle::calibration::measure(&d, &poses, &truth, 0.3, 1).unwrap();
+    let mut m = fullcircle::calibration::measure(&d, &poses, &truth, 0.3, 1).unwrap();
+    // Two mis-measured poses (1 mm), and held-out poses of the same machine.
+    let planted = fullcircle::calibration::add_gross_errors(&mut m, 2, 1.0, 4);
     std::fs::write(
         dir.path().join("m.csv"),
         fullcircle::calibration::io::write_csv(&m),
+    )
+    .unwrap();
+    let held = fullcircle::calibration::default_poses(&d, 5, 3);
+    let h = fullcircle::calibration::measure(&d, &held, &truth, 0.3, 2).unwrap();
+    std::fs::write(
+        dir.path().join("h.csv"),
+        fullcircle::calibration::io::write_csv(&h),
     )
     .unwrap();
     let out = dir.path().join("r.html");
@@ -503,7 +512,37 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
     // Section 9 equals `calibrate --review` (the review's measurements).
     let cal = json(&["calibrate", "--review", r, "--json"]);
     let fig = column(&doc, "calibration-figures", 1);
-    assert_eq!(fig[0], 60.0);
+    // The poses the outlier rule kept: the two gross errors set aside, listed as the
+    // command lists them.
+    assert_eq!(fig[0], 58.0);
+    let rejected = cal["rejected"].as_array().unwrap();
+    let mut rows: Vec<usize> = rejected
+        .iter()
+        .map(|r| r["row"].as_u64().unwrap() as usize - 1)
+        .collect();
+    rows.sort();
+    assert_eq!(rows, planted);
+    let residuals: Vec<f64> = rejected
+        .iter()
+        .map(|r| r["residual_um"].as_f64().unwrap())
+        .collect();
+    assert_eq!(column(&doc, "calibration-rejected", 2), residuals);
+    // The review's prior and held-out poses, as the command applies them.
+    assert_eq!(cal["prior"]["chosen_by"], "given");
+    assert!(text.contains("10 µm, 10 µrad (given)"));
+    let v = &cal["validation"];
+    assert_eq!(
+        column(&doc, "calibration-validation", 1),
+        [
+            v["poses"].as_f64().unwrap(),
+            v["nominal"]["rms_um"].as_f64().unwrap(),
+            v["nominal"]["max_um"].as_f64().unwrap(),
+            v["calibrated"]["rms_um"].as_f64().unwrap(),
+            v["calibrated"]["max_um"].as_f64().unwrap(),
+            v["improvement"].as_f64().unwrap(),
+        ]
+    );
+    assert!(v["improvement"].as_f64().unwrap() > 0.9, "{v}");
     assert_eq!(fig[1], cal["rank"].as_f64().unwrap());
     assert_eq!(fig[2], cal["condition"].as_f64().unwrap());
     assert_eq!(fig[3], cal["observability"]["o1"].as_f64().unwrap());

@@ -578,7 +578,12 @@ fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
     };
     let mut close = false;
     egui::Frame::group(ui.style()).show(ui, |ui| {
-        ui.label(RichText::new(format!("Columns of {}", m.path.display())).strong());
+        let name = (m.path.file_name()).map_or_else(
+            || m.path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        ui.label(RichText::new(format!("Columns of {name}")).strong())
+            .on_hover_text(m.path.display().to_string());
         if !m.message.is_empty() {
             ui.colored_label(AMBER, &m.message);
         }
@@ -608,7 +613,7 @@ fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
                     .iter()
                     .filter(|r| !matches!(r, Role::Ux | Role::Uy | Role::Uz))
                 {
-                    ui.label(role.column());
+                    let label = ui.label(role.column());
                     let current = m.layout.name(*role).to_string();
                     let present = m.preview.columns.contains(&current);
                     let shown = if present {
@@ -634,26 +639,32 @@ fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
                                     }
                                 }
                             }
-                        });
+                        })
+                        .response
+                        .labelled_by(label.id);
                     ui.end_row();
                 }
-                ui.label("x, y, z in");
+                let label = ui.label("x, y, z in");
                 egui::ComboBox::from_id_salt("mapping length unit")
                     .selected_text(m.layout.length_unit.name())
                     .show_ui(ui, |ui| {
                         for u in [LengthUnit::Mm, LengthUnit::M, LengthUnit::In] {
                             ui.selectable_value(&mut m.layout.length_unit, u, u.name());
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(label.id);
                 ui.end_row();
-                ui.label("angles in");
+                let label = ui.label("angles in");
                 egui::ComboBox::from_id_salt("mapping angle unit")
                     .selected_text(m.layout.angle_unit.name())
                     .show_ui(ui, |ui| {
                         for u in [AngleUnit::Deg, AngleUnit::Rad] {
                             ui.selectable_value(&mut m.layout.angle_unit, u, u.name());
                         }
-                    });
+                    })
+                    .response
+                    .labelled_by(label.id);
                 ui.end_row();
             });
         ui.horizontal(|ui| {
