@@ -103,6 +103,10 @@ pub struct Cli {
     /// Print more (the GPU adapter, timings) on stderr.
     #[arg(long, global = true)]
     pub verbose: bool,
+    /// A TOML file with a [correlation] table of the orientation sources (docs/cli.md
+    /// "Correlated errors"); it wins over the --tolerances file's and the review's.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub correlation: Option<PathBuf>,
     /// Process capability Cp: drawing tolerances are ±3·Cp·σ wherever tolerances are read
     /// or printed [default: the tolerance file's cp, else 1].
     #[arg(long, global = true, value_name = "CP", allow_hyphen_values = true)]

@@ -9,6 +9,7 @@ use fullcircle::analysis::allocation::{
     optimum::{self, Constraint, Optimum},
 };
 use fullcircle::analysis::contributions::Contributions;
+use fullcircle::analysis::correlation::Correlation;
 use fullcircle::analysis::distributions::Distribution;
 use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
 use fullcircle::analysis::sensitivity::{GlobalIndices, N_KINDS};
@@ -96,7 +97,7 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
 }
 
 /// Builds the allocation problem over a grid.
-fn problem(design: &Design, size: GridSize) -> Result<Problem> {
+fn problem(design: &Design, size: GridSize, correlation: &Correlation) -> Result<Problem> {
     if size.nodes() > allocation::MAX_ALLOCATION_NODES {
         bail!(
             "--grid {size}: {} nodes is more than the {} an allocation accepts (memory)",
@@ -104,7 +105,14 @@ fn problem(design: &Design, size: GridSize) -> Result<Problem> {
             allocation::MAX_ALLOCATION_NODES
         );
     }
-    let problem = Problem::compute(design, size);
+    if correlation.across_kinds() && size.nodes() > allocation::MAX_CORRELATED_NODES {
+        bail!(
+            "--grid {size}: {} nodes is more than the {} an allocation under a correlation across kinds accepts (memory)",
+            size.nodes(),
+            allocation::MAX_CORRELATED_NODES
+        );
+    }
+    let problem = Problem::compute_with(design, size, correlation);
     if problem.alpha.is_empty() {
         bail!("--grid {size}: no node of the task section is reachable");
     }
@@ -252,11 +260,34 @@ pub struct AllocateArgs<'a> {
     pub population: usize,
     pub generations: usize,
     pub quiet: bool,
+    /// The correlation of the orientation sources (the GA, the optimum and its gradient).
+    pub correlation: Correlation,
 }
 
+/// `allocate`: under a correlation, every JSON object of the output (the optimum's too)
+/// echoes it.
 pub fn allocate(design: &Design, args: AllocateArgs) -> Result<Report> {
+    let correlation = args.correlation.clone();
+    let mut r = allocate_with(design, args)?;
+    if !correlation.is_independent() {
+        let c = correlation.json();
+        r.json["correlation"] = c.clone();
+        if let Some(o) = r.json.get_mut("optimum") {
+            o["correlation"] = c;
+        }
+        r.text.push_str(&format!(
+            "
+under the correlation of the orientation sources: {}
+",
+            correlation.describe()
+        ));
+    }
+    Ok(r)
+}
+
+fn allocate_with(design: &Design, args: AllocateArgs) -> Result<Report> {
     let size = GridSize::parse(args.grid).map_err(|e| anyhow!("--grid {e}"))?;
-    let problem = problem(design, size)?;
+    let problem = problem(design, size, &args.correlation)?;
     let t0 = Instant::now();
     let opt = optimum::solve(&problem).map_err(|e| anyhow!("certified optimum: {e}"))?;
     let opt_seconds = t0.elapsed().as_secs_f64();
@@ -385,6 +416,8 @@ pub struct MonteCarloArgs<'a> {
     /// `--distribution`: every kind's, unless the set names one.
     pub distribution: &'a str,
     pub quiet: bool,
+    /// The correlation of the orientation sources.
+    pub correlation: Correlation,
 }
 
 pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
@@ -410,6 +443,7 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         grid: size,
         distribution,
         shift: args.set.shift,
+        correlation: args.correlation.clone(),
     };
     let bar = progress_bar(args.samples as u64, "Monte Carlo", args.quiet);
     let t0 = Instant::now();
@@ -450,10 +484,21 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         "distribution": distribution_name,
         "distributions": KINDS.iter().zip(distribution).map(|(k, d)| (k.to_string(), json!(d.name()))).collect::<serde_json::Map<_, _>>(),
         "shift": KINDS.iter().zip(args.set.shift).map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
-        "yield": {"worst": r.yield_worst, "mean": r.yield_mean, "ppm_out": r.ppm_out},
+        "yield": {"worst": r.yield_worst, "mean": r.yield_mean, "ppm_out": r.ppm_out, "worst_ci95": r.yield_worst_ci95},
         "memory_bytes": r.memory_bytes,
         "seconds": seconds,
     });
+    let mut json = json;
+    if !args.correlation.is_independent() {
+        json["correlation"] = args.correlation.json();
+        // Exact for normal kinds; the others through a Gaussian copula.
+        json["correlated_draws"] =
+            json!(if distribution.iter().all(|d| *d == Distribution::Normal) {
+                "exact"
+            } else {
+                "gaussian_copula"
+            });
+    }
     let mut t = Table::new(&["quantity (µrad)", "first order", "Monte Carlo", "bound"]);
     t.row(vec![
         "max σ(δα)".into(),
@@ -507,6 +552,7 @@ pub fn contributions(
     grid: &str,
     set: &allocation::ToleranceSet,
     source: &str,
+    correlation: &Correlation,
 ) -> Result<Report> {
     let size = GridSize::parse(grid).map_err(|e| anyhow!("--grid {e}"))?;
     if size.nodes() > allocation::MAX_ALLOCATION_NODES {
@@ -516,7 +562,7 @@ pub fn contributions(
             allocation::MAX_ALLOCATION_NODES
         );
     }
-    let c = Contributions::compute(design, size, &set.sigma, set.cp)
+    let c = Contributions::compute_with(design, size, &set.sigma, set.cp, correlation)
         .ok_or_else(|| anyhow!("--grid {size}: no node of the task section is reachable"))?;
     let sorted = |s: &[f64; N_KINDS]| -> Vec<(usize, f64)> {
         let mut v: Vec<(usize, f64)> = s.iter().copied().enumerate().collect();
@@ -544,6 +590,11 @@ pub fn contributions(
         "worst_case": {"alpha": c.worst_case_alpha, "phi": c.worst_case_phi},
         "rss3": {"alpha": c.rss3_alpha, "phi": c.rss3_phi},
     });
+    let mut json = json;
+    if !correlation.is_independent() {
+        json["correlation"] = correlation.json();
+        json["shares_are"] = json!("euler");
+    }
     let mut text = format!(
         "contributions of {source} (drawing tolerances ±3·Cp·σ, Cp = {}) on grid {size}\n",
         set.cp
@@ -582,6 +633,8 @@ pub struct OptimizeArgs<'a> {
     pub evaluations: usize,
     pub out: Option<&'a Path>,
     pub quiet: bool,
+    /// The correlation of the orientation sources the optimal cost is under.
+    pub correlation: Correlation,
 }
 
 /// The design's sections and keys as JSON (`{section: {key: value}}`).
@@ -638,6 +691,7 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
         clearance_mm: args.clearance,
         seed: args.seed,
         evaluations: args.evaluations,
+        correlation: args.correlation.clone(),
     };
     let bar = (!args.quiet).then(|| {
         let b = indicatif::ProgressBar::new_spinner();
@@ -695,6 +749,10 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
     text.push_str(&t.render());
     if let Some(out) = args.out {
         text.push_str(&format!("wrote {}\n", out.display()));
+    }
+    let mut json = json;
+    if !args.correlation.is_independent() {
+        json["correlation"] = args.correlation.json();
     }
     Ok(Report { json, text })
 }

@@ -10,6 +10,7 @@ mod table;
 use crate::{Cli, Command};
 use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation;
+use fullcircle::analysis::correlation::Correlation;
 use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
 use fullcircle::design::Design;
 use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCES};
@@ -180,15 +181,25 @@ pub fn run(cli: Cli) -> Result<()> {
                 Some(p) => tolerance_set(Some(p), None, cli.cp)?.0,
                 None => None,
             };
-            errmap(&design, &pose, set.as_ref(), position_sigma)?
+            let corr = correlation_for(
+                cli.correlation.as_deref(),
+                tolerances.as_deref(),
+                review.as_ref(),
+            )?;
+            errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?
         }
         Command::Contributions { tolerances, grid } => {
+            let corr = correlation_for(
+                cli.correlation.as_deref(),
+                tolerances.as_deref(),
+                review.as_ref(),
+            )?;
             let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
             let set = match set {
                 Some(s) => s,
-                None => default_set(&design, cli.cp)?,
+                None => default_set_with(&design, cli.cp, &corr)?,
             };
-            analysis::contributions(&design, &grid, &set, &source)?
+            analysis::contributions(&design, &grid, &set, &source, &corr)?
         }
         Command::Exact {
             pose,
@@ -210,6 +221,7 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::optimize_design(
             &design,
             analysis::OptimizeArgs {
+                correlation: correlation_for(cli.correlation.as_deref(), None, review.as_ref())?,
                 vary: vary.as_deref(),
                 range,
                 grid: &grid,
@@ -257,6 +269,11 @@ pub fn run(cli: Cli) -> Result<()> {
         } => analysis::allocate(
             &design,
             analysis::AllocateArgs {
+                correlation: correlation_for(
+                    cli.correlation.as_deref(),
+                    tolerances.as_deref(),
+                    review.as_ref(),
+                )?,
                 // --cp, else the review's (the report prints the allocation at it too).
                 cp: match cli.cp {
                     Some(c) => Some(allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?),
@@ -278,14 +295,20 @@ pub fn run(cli: Cli) -> Result<()> {
             tolerances,
             distribution,
         } => {
+            let corr = correlation_for(
+                cli.correlation.as_deref(),
+                tolerances.as_deref(),
+                review.as_ref(),
+            )?;
             let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
             let set = match set {
                 Some(s) => s,
-                None => default_set(&design, cli.cp)?,
+                None => default_set_with(&design, cli.cp, &corr)?,
             };
             analysis::montecarlo(
                 &design,
                 analysis::MonteCarloArgs {
+                    correlation: corr,
                     samples: samples as usize,
                     seed,
                     grid: &grid,
@@ -420,6 +443,51 @@ fn tolerance_set(
     Ok((None, "the certified optimum".into()))
 }
 
+/// The correlation of the orientation sources: `--correlation FILE`'s (which must hold a
+/// `[correlation]` table), else the `--tolerances` file's, else the review's, else none.
+pub fn correlation_for(
+    file: Option<&Path>,
+    tolerances: Option<&Path>,
+    review: Option<&Review>,
+) -> Result<Correlation> {
+    if let Some(f) = file {
+        return fullcircle::analysis::correlation::read_correlation(f)
+            .map_err(|e| anyhow!("--correlation {e}"))?
+            .ok_or_else(|| anyhow!("--correlation '{}': no [correlation] table", f.display()));
+    }
+    if let Some(t) = tolerances
+        && let Some(c) = fullcircle::analysis::correlation::read_correlation(t)
+            .map_err(|e| anyhow!("--tolerances {e}"))?
+    {
+        return Ok(c);
+    }
+    Ok(review.map(|r| r.correlation.clone()).unwrap_or_default())
+}
+
+/// The certified optimum under a correlation as a tolerance set, at `--cp` (default 1).
+fn default_set_with(
+    design: &Design,
+    cp: Option<f64>,
+    correlation: &Correlation,
+) -> Result<allocation::ToleranceSet> {
+    if correlation.is_independent() {
+        return default_set(design, cp);
+    }
+    let problem = allocation::Problem::compute_with(
+        design,
+        fullcircle::analysis::workspace::DEFAULT_GRID,
+        correlation,
+    );
+    let sigma = fullcircle::analysis::allocation::optimum::solve(&problem)
+        .map_err(|e| anyhow!("certified optimum: {e}"))?
+        .evaluation
+        .sigma;
+    Ok(allocation::ToleranceSet {
+        cp: cp.unwrap_or(1.0),
+        ..allocation::ToleranceSet::of_sigma(sigma)
+    })
+}
+
 /// The certified optimum as a tolerance set, at `--cp` (default 1).
 fn default_set(design: &Design, cp: Option<f64>) -> Result<allocation::ToleranceSet> {
     let sigma = fullcircle::analysis::allocation::optimum::default_sigma(design)
@@ -499,6 +567,7 @@ fn errmap(
     pose: &str,
     set: Option<&allocation::ToleranceSet>,
     position_sigma: f64,
+    correlation: &Correlation,
 ) -> Result<Report> {
     if !(position_sigma.is_finite() && position_sigma >= 0.0) {
         bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
@@ -530,14 +599,18 @@ fn errmap(
         "inert_here": inert,
     });
     let ellipsoid = set.map(|s| {
-        fullcircle::analysis::contributions::PositionEllipsoid::of(
+        fullcircle::analysis::contributions::PositionEllipsoid::of_correlated(
             &maps,
             &config.frame,
             &s.sigma,
             position_sigma,
+            correlation,
         )
     });
     let mut json = json;
+    if set.is_some() && !correlation.is_independent() {
+        json["correlation"] = correlation.json();
+    }
     if let Some(e) = &ellipsoid {
         let m = |c: &nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> {
             (0..3)

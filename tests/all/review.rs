@@ -116,6 +116,14 @@ fn a_review_round_trips_through_its_file() {
                 best_cost: 20.25,
             }),
             calibration: Some(calibration),
+            correlation: fullcircle::analysis::correlation::Correlation {
+                within_kind: 0.6,
+                pairs: vec![fullcircle::analysis::correlation::Pair {
+                    a: 0,
+                    b: 10,
+                    rho: 0.3,
+                }],
+            },
         },
         Review {
             name: "inline".into(),

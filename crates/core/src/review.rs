@@ -211,6 +211,9 @@ pub struct Review {
     pub optimisation: Option<Optimisation>,
     /// The built machine's measurements (`[calibration]`).
     pub calibration: Option<ReviewCalibration>,
+    /// The correlation of the orientation sources (`[correlation]`; independent by
+    /// default).
+    pub correlation: crate::analysis::correlation::Correlation,
 }
 
 impl Default for Review {
@@ -230,6 +233,7 @@ impl Default for Review {
             compare: None,
             optimisation: None,
             calibration: None,
+            correlation: Default::default(),
         }
     }
 }
@@ -260,6 +264,9 @@ pub struct ReviewFile {
     pub optimisation: Option<Optimisation>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<CalibrationFile>,
+    /// The correlation of the orientation sources (docs/model.md §11).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation: Option<crate::analysis::correlation::CorrelationTable>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub configuration: Vec<ConfigurationFile>,
 }
@@ -678,6 +685,12 @@ impl Review {
             sigma: raw.sigma,
             distribution: raw.distribution,
             shift: raw.shift,
+            correlation: None,
+        };
+        let correlation = match &raw.correlation {
+            Some(t) => crate::analysis::correlation::Correlation::from_table(t)
+                .map_err(|e| invalid(&e.key, e.message))?,
+            None => Default::default(),
         };
         let set = if tables.is_empty() {
             if extras {
@@ -802,6 +815,7 @@ impl Review {
             compare,
             optimisation: raw.optimisation,
             calibration: inputs.calibration,
+            correlation,
         })
     }
 
@@ -878,6 +892,7 @@ impl Review {
             compare: _,
             optimisation: _,
             calibration: _,
+            correlation: _,
         } = self;
         let kind_map = |f: &dyn Fn(usize) -> Option<f64>| -> BTreeMap<String, f64> {
             (0..N_KINDS)
@@ -936,6 +951,7 @@ impl Review {
             }),
             optimisation: self.optimisation.clone(),
             calibration: self.calibration.as_ref().map(CalibrationFile::of),
+            correlation: (!self.correlation.is_independent()).then(|| self.correlation.to_table()),
             configuration: (self.configurations.iter())
                 .map(|c| ConfigurationFile {
                     name: c.name.clone(),
@@ -999,7 +1015,7 @@ impl Review {
         let (sigma, sigma_source) = match overrides.sigma.or(self.sigma) {
             Some(s) => (s, "the review's tolerance set".to_string()),
             None => (
-                optimum::default_sigma(&design)
+                optimum::default_sigma_with(&design, &self.correlation)
                     .map_err(|e| ResolveError::Optimum(e.to_string()))?,
                 "the certified optimum".to_string(),
             ),

@@ -6,6 +6,7 @@
 //! drawing tolerances `T = 3·Cp·σ` (every source at its limit, in the worst direction) — never
 //! below the RSS since `Σ|aᵢ| ≥ √Σaᵢ²`.
 
+use super::correlation::{Correlation, Quad, quad_times};
 use super::sensitivity::N_KINDS;
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
@@ -72,11 +73,19 @@ pub struct NodeSums {
     pub m_phi: [f64; N_KINDS],
     pub l_alpha: [f64; N_KINDS],
     pub l_phi: [f64; N_KINDS],
+    /// Under a correlation (docs/model.md §11): the kind matrices `B^α_p`, `B^φ_p`, whose
+    /// Euler shares `σ_k (B σ)_k` replace `M_pk σ_k²`.
+    pub quads: Option<(Quad, Quad)>,
 }
 
 impl NodeSums {
     /// The sums at one `(ρ, z)`; `None` where unreachable or singular.
     pub fn at(design: &Design, rho: f64, z: f64) -> Option<Self> {
+        Self::at_with(design, rho, z, &Correlation::default())
+    }
+
+    /// [`NodeSums::at`] under a correlation of the orientation sources.
+    pub fn at_with(design: &Design, rho: f64, z: f64, correlation: &Correlation) -> Option<Self> {
         let maps = TaskGrid::orientation_maps(design, rho, z)?;
         let mut n = Self {
             rho,
@@ -85,6 +94,10 @@ impl NodeSums {
             m_phi: [0.0; N_KINDS],
             l_alpha: [0.0; N_KINDS],
             l_phi: [0.0; N_KINDS],
+            quads: (!correlation.is_independent()).then(|| {
+                let q = correlation.kind_quads(&maps);
+                (q.alpha, q.phi)
+            }),
         };
         for (s, kind) in kind_of_source().iter().enumerate() {
             let Some(k) = *kind else { continue };
@@ -98,14 +111,27 @@ impl NodeSums {
         Some(n)
     }
 
-    fn node(&self, s2: &[f64; N_KINDS], t: &[f64; N_KINDS]) -> Node {
+    fn node(&self, sigma: &[f64; N_KINDS], s2: &[f64; N_KINDS], t: &[f64; N_KINDS]) -> Node {
         let dot =
             |a: &[f64; N_KINDS], b: &[f64; N_KINDS]| a.iter().zip(b).map(|(x, y)| x * y).sum();
+        let (alpha, phi) = match &self.quads {
+            Some((qa, qp)) => {
+                let euler = |q: &Quad| -> [f64; N_KINDS] {
+                    let b = quad_times(q, sigma);
+                    std::array::from_fn(|k| sigma[k] * b[k])
+                };
+                (euler(qa), euler(qp))
+            }
+            None => (
+                std::array::from_fn(|k| self.m_alpha[k] * s2[k]),
+                std::array::from_fn(|k| self.m_phi[k] * s2[k]),
+            ),
+        };
         Node {
             rho: self.rho,
             z: self.z,
-            alpha: std::array::from_fn(|k| self.m_alpha[k] * s2[k]),
-            phi: std::array::from_fn(|k| self.m_phi[k] * s2[k]),
+            alpha,
+            phi,
             stack_alpha: dot(&self.l_alpha, t),
             stack_phi: dot(&self.l_phi, t),
         }
@@ -123,13 +149,19 @@ pub struct ContributionGrid {
 impl ContributionGrid {
     /// The sums over `design`'s task section on a grid of `size`, in parallel.
     pub fn compute(design: &Design, size: GridSize) -> Self {
+        Self::compute_with(design, size, &Correlation::default())
+    }
+
+    /// [`ContributionGrid::compute`] under a correlation: the shares are then Euler shares
+    /// `σ_k (B σ)_k / σᵀ B σ`, which still sum to 1.
+    pub fn compute_with(design: &Design, size: GridSize, correlation: &Correlation) -> Self {
         let grid = TaskGrid::new(design, size);
         let nodes = (0..size.nodes())
             .into_par_iter()
             .with_min_len(64)
             .filter_map(|k| {
                 let (rho, z) = grid.point(k);
-                NodeSums::at(design, rho, z)
+                NodeSums::at_with(design, rho, z, correlation)
             })
             .collect();
         Self { size, nodes }
@@ -143,7 +175,7 @@ impl ContributionGrid {
         }
         let s2 = sigma.map(|s| s * s);
         let t = sigma.map(|s| 3.0 * cp * s);
-        let nodes: Vec<Node> = self.nodes.iter().map(|n| n.node(&s2, &t)).collect();
+        let nodes: Vec<Node> = self.nodes.iter().map(|n| n.node(sigma, &s2, &t)).collect();
         let max = |f: &dyn Fn(&Node) -> f64| nodes.iter().map(f).fold(0.0, f64::max);
         Some(Contributions {
             size: self.size,
@@ -195,6 +227,17 @@ impl Contributions {
     ) -> Option<Self> {
         ContributionGrid::compute(design, size).evaluate(sigma, cp)
     }
+
+    /// [`Contributions::compute`] under a correlation of the orientation sources.
+    pub fn compute_with(
+        design: &Design,
+        size: GridSize,
+        sigma: &[f64; N_KINDS],
+        cp: f64,
+        correlation: &Correlation,
+    ) -> Option<Self> {
+        ContributionGrid::compute_with(design, size, correlation).evaluate(sigma, cp)
+    }
 }
 
 /// The position error's covariance at one configuration and its 3σ ellipsoid
@@ -236,6 +279,45 @@ impl PositionEllipsoid {
             let c = j.column(s);
             local += c * c.transpose() * *v;
         }
+        Self::of_local(local, frame)
+    }
+
+    /// [`PositionEllipsoid::of`] under a correlation of the orientation sources: their block
+    /// of `C` is `Σ_ij R_ij σ_k(i) σ_k(j) J_i J_jᵀ`.
+    pub fn of_correlated(
+        maps: &crate::error_model::ErrorMaps,
+        frame: &crate::kinematics::LocalFrame,
+        sigma: &[f64; N_KINDS],
+        position_sigma: f64,
+        correlation: &Correlation,
+    ) -> Self {
+        use crate::error_model::sources::N_POSITION;
+        if correlation.is_independent() {
+            return Self::of(maps, frame, sigma, position_sigma);
+        }
+        let kinds = kind_of_source();
+        let r = correlation.matrix();
+        let j = &maps.position;
+        let mut local = nalgebra::Matrix3::zeros();
+        for s in 0..N_POSITION {
+            let c = j.column(s);
+            local += c * c.transpose() * (position_sigma * position_sigma);
+        }
+        for (a, ka) in kinds.iter().enumerate() {
+            let Some(ka) = *ka else { continue };
+            for (b, kb) in kinds.iter().enumerate() {
+                let Some(kb) = *kb else { continue };
+                if r[a][b] == 0.0 {
+                    continue;
+                }
+                let (ca, cb) = (j.column(N_POSITION + a), j.column(N_POSITION + b));
+                local += ca * cb.transpose() * (r[a][b] * sigma[ka] * sigma[kb]);
+            }
+        }
+        Self::of_local(0.5 * (local + local.transpose()), frame)
+    }
+
+    fn of_local(local: nalgebra::Matrix3<f64>, frame: &crate::kinematics::LocalFrame) -> Self {
         let r = nalgebra::Matrix3::from_columns(&[
             frame.to_world(&nalgebra::Vector3::x()),
             frame.to_world(&nalgebra::Vector3::y()),

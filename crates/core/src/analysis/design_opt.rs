@@ -16,7 +16,8 @@
 
 use super::allocation::Problem;
 use super::allocation::optimum::{self, Constraint, Optimum};
-use super::sensitivity::{KindGrid, KindRows, N_KINDS};
+use super::correlation::Correlation;
+use super::sensitivity::{KindGrid, KindRows};
 use super::workspace::{DEFAULT_GRID, GridSize, TaskGrid};
 use crate::clearance::Parts;
 use crate::design::{Design, FIELDS};
@@ -102,6 +103,16 @@ impl DesignEval {
 /// Evaluates a design on a grid: one configuration per node (IK), its β, its interference
 /// at `clearance_mm`, its kind rows, then the certified optimum over the rows.
 pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEval {
+    evaluate_with(design, size, clearance_mm, &Correlation::default())
+}
+
+/// [`evaluate`] with the optimum under a correlation of the orientation sources.
+pub fn evaluate_with(
+    design: &Design,
+    size: GridSize,
+    clearance_mm: f64,
+    correlation: &Correlation,
+) -> DesignEval {
     let nodes = size.nodes();
     let empty = Check {
         nodes,
@@ -116,7 +127,8 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEva
         };
     }
     let grid = TaskGrid::new(design, size);
-    let per_node: Vec<(Option<KindRows>, bool, bool, bool)> = (0..nodes)
+    type Rows = Option<(KindRows, Option<crate::analysis::correlation::KindQuads>)>;
+    let per_node: Vec<(Rows, bool, bool, bool)> = (0..nodes)
         .into_par_iter()
         .with_min_len(16)
         .map(|k| {
@@ -130,7 +142,7 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEva
                 .is_empty();
             let rows = crate::error_model::first_order::OrientationMaps::new(design, &config)
                 .ok()
-                .map(|m| KindRows::of(&m));
+                .map(|m| KindRows::of_correlated(&m, correlation));
             (rows, true, beta, hit)
         })
         .collect();
@@ -143,11 +155,14 @@ pub fn evaluate(design: &Design, size: GridSize, clearance_mm: f64) -> DesignEva
     if !check.ok() {
         return DesignEval { check, cost: None };
     }
+    let across = correlation.across_kinds();
+    let quads = across.then(|| per_node.iter().map(|n| n.0.and_then(|r| r.1)).collect());
     let kinds = KindGrid {
         grid,
-        rows: per_node.into_iter().map(|n| n.0).collect(),
+        rows: per_node.into_iter().map(|n| n.0.map(|r| r.0)).collect(),
+        quads,
     };
-    let problem = Problem::new(design, &kinds);
+    let problem = Problem::new_with(design, &kinds, correlation);
     let cost = optimum::solve(&problem).ok().map(|o| o.evaluation.cost);
     DesignEval { check, cost }
 }
@@ -162,10 +177,20 @@ pub fn design_gradient(design: &Design, problem: &Problem, opt: &Optimum) -> [f6
         .filter(|(c, l, _)| *l > 0.0 && !matches!(c, Constraint::Upper(_)))
         .map(|(c, l, _)| (*c, *l))
         .collect();
-    let rows_at = |d: &Design, rho: f64, z: f64| -> Option<KindRows> {
-        TaskGrid::orientation_maps(d, rho, z).map(|m| KindRows::of(&m))
+    // Each active row's value σᵀ B_p σ (M_p · x when the rows tell it) at a design.
+    let sigma = opt.evaluation.sigma;
+    let corr = &problem.correlation;
+    let value_at = |d: &Design, rho: f64, z: f64, alpha: bool| -> Option<f64> {
+        let m = TaskGrid::orientation_maps(d, rho, z)?;
+        if problem.quads.is_some() {
+            let q = corr.kind_quads(&m);
+            let q = if alpha { q.alpha } else { q.phi };
+            return Some(crate::analysis::correlation::quad_value(&q, &sigma));
+        }
+        let (k, _) = KindRows::of_correlated(&m, corr);
+        let row = if alpha { k.alpha } else { k.phi };
+        Some(row.iter().zip(&x).map(|(p, q)| p * q).sum::<f64>())
     };
-    let dot = |a: &[f64; N_KINDS]| a.iter().zip(&x).map(|(p, q)| p * q).sum::<f64>();
     std::array::from_fn(|j| {
         let v = get(design, DIMENSIONS[j]).unwrap_or(0.0);
         let h = 1e-4 * v.abs().max(1.0);
@@ -178,18 +203,14 @@ pub fn design_gradient(design: &Design, problem: &Problem, opt: &Optimum) -> [f6
                 let (Constraint::Alpha(r) | Constraint::Phi(r)) = *c else {
                     return 0.0;
                 };
+                let alpha = matches!(c, Constraint::Alpha(_));
                 let (rho, z) = problem.row_point(r);
-                let (Some(a), Some(b)) = (rows_at(&up, rho, z), rows_at(&down, rho, z)) else {
+                let (Some(a), Some(b)) =
+                    (value_at(&up, rho, z, alpha), value_at(&down, rho, z, alpha))
+                else {
                     return 0.0;
                 };
-                let pick = |k: &KindRows| {
-                    if matches!(c, Constraint::Alpha(_)) {
-                        k.alpha
-                    } else {
-                        k.phi
-                    }
-                };
-                lambda * (dot(&pick(&a)) - dot(&pick(&b))) / (2.0 * h)
+                lambda * (a - b) / (2.0 * h)
             })
             .sum()
     })
@@ -213,6 +234,8 @@ pub struct Settings {
     pub clearance_mm: f64,
     pub seed: u64,
     pub evaluations: usize,
+    /// The correlation of the orientation sources the optimal cost is under.
+    pub correlation: Correlation,
 }
 
 impl Default for Settings {
@@ -224,6 +247,7 @@ impl Default for Settings {
             clearance_mm: 0.0,
             seed: 0,
             evaluations: 1200,
+            correlation: Correlation::default(),
         }
     }
 }
@@ -278,7 +302,7 @@ pub fn optimise(
     start
         .validate()
         .map_err(|e| OptimiseError::Start(e.to_string()))?;
-    let first = evaluate(start, s.grid, s.clearance_mm);
+    let first = evaluate_with(start, s.grid, s.clearance_mm, &s.correlation);
     let start_cost = match (first.valid(), first.cost) {
         (true, Some(c)) => c,
         _ => {
@@ -296,7 +320,12 @@ pub fn optimise(
     let penalty = 1e3 * start_cost;
     let objective = |u: &[f64]| -> (f64, Option<f64>) {
         let outside: f64 = u.iter().map(|v| (v.abs() - 1.0).max(0.0).powi(2)).sum();
-        let e = evaluate(&design_at(start, s, u), s.grid, s.clearance_mm);
+        let e = evaluate_with(
+            &design_at(start, s, u),
+            s.grid,
+            s.clearance_mm,
+            &s.correlation,
+        );
         match (e.valid(), e.cost) {
             (true, Some(c)) if outside == 0.0 => (c, Some(c)),
             (true, Some(c)) => (c + penalty * outside, None),
@@ -340,7 +369,7 @@ pub fn optimise(
                 return Err(OptimiseError::Cancelled);
             }
             let d = design_at(start, s, &best_u);
-            let problem = Problem::compute(&d, s.grid);
+            let problem = Problem::compute_with(&d, s.grid, &s.correlation);
             let Ok(opt) = optimum::solve(&problem) else {
                 break;
             };
@@ -382,13 +411,13 @@ pub fn optimise(
         kept.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
     // The start's cost on the full grid, to compare like with like.
-    let start_cost = evaluate(start, DEFAULT_GRID, s.clearance_mm)
+    let start_cost = evaluate_with(start, DEFAULT_GRID, s.clearance_mm, &s.correlation)
         .cost
         .unwrap_or(start_cost);
     // The final check on the full grid: the best candidate that passes it.
     for (_, u) in &kept {
         let d = design_at(start, s, u);
-        let full = evaluate(&d, DEFAULT_GRID, s.clearance_mm);
+        let full = evaluate_with(&d, DEFAULT_GRID, s.clearance_mm, &s.correlation);
         if let (true, Some(c)) = (full.valid(), full.cost) {
             let mut best = d;
             if best != *start {

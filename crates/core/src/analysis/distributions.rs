@@ -74,6 +74,30 @@ impl Distribution {
         }
     }
 
+    /// The draw of standard deviation `sigma` (mean 0) at the standard normal value `z`
+    /// through the Gaussian copula: the distribution's quantile at `Φ(z)` (for the normal
+    /// itself, `σ z`: exact).
+    pub fn from_normal(&self, z: f64, sigma: f64) -> f64 {
+        let u = normal_cdf(z).clamp(1e-300, 1.0 - 1e-16);
+        match self {
+            Distribution::Normal => z * sigma,
+            Distribution::Uniform => (2.0 * u - 1.0) * 3f64.sqrt() * sigma,
+            Distribution::Triangular => {
+                let c = 6f64.sqrt() * sigma;
+                if u < 0.5 {
+                    c * (-1.0 + (2.0 * u).sqrt())
+                } else {
+                    c * (1.0 - (2.0 * (1.0 - u)).sqrt())
+                }
+            }
+            Distribution::TruncNormal => {
+                let a = truncnormal_a();
+                let (lo, hi) = (normal_cdf(-a), normal_cdf(a));
+                3.0 * sigma / a * normal_quantile(lo + u * (hi - lo))
+            }
+        }
+    }
+
     /// The probability that a draw lies within ±`k`σ of the mean (for the analytic yield
     /// of a one-source case).
     pub fn within(&self, k: f64) -> f64 {
@@ -125,6 +149,90 @@ pub fn truncnormal_a() -> f64 {
         }
         0.5 * (lo + hi)
     })
+}
+
+/// The standard normal CDF `Φ(z)`.
+pub fn normal_cdf(z: f64) -> f64 {
+    0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)
+}
+
+/// The standard normal quantile `Φ⁻¹(u)` for `u` in (0, 1): Acklam's rational
+/// approximation, refined by one Halley step on `Φ` (to about 1e-15).
+pub fn normal_quantile(u: f64) -> f64 {
+    const A: [f64; 6] = [
+        -3.969683028665376e1,
+        2.209460984245205e2,
+        -2.759285104469687e2,
+        1.383_577_518_672_69e2,
+        -3.066479806614716e1,
+        2.506628277459239,
+    ];
+    const B: [f64; 5] = [
+        -5.447609879822406e1,
+        1.615858368580409e2,
+        -1.556989798598866e2,
+        6.680131188771972e1,
+        -1.328068155288572e1,
+    ];
+    const C: [f64; 6] = [
+        -7.784894002430293e-3,
+        -3.223964580411365e-1,
+        -2.400758277161838,
+        -2.549732539343734,
+        4.374664141464968,
+        2.938163982698783,
+    ];
+    const D: [f64; 4] = [
+        7.784695709041462e-3,
+        3.224671290700398e-1,
+        2.445134137142996,
+        3.754408661907416,
+    ];
+    if u <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    if u >= 1.0 {
+        return f64::INFINITY;
+    }
+    let low = 0.02425;
+    let x = if u < low {
+        let q = (-2.0 * u.ln()).sqrt();
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    } else if u <= 1.0 - low {
+        let q = u - 0.5;
+        let r = q * q;
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
+            / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
+    } else {
+        let q = (-2.0 * (1.0 - u).ln()).sqrt();
+        -(((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    };
+    // One Halley step.
+    let e = normal_cdf(x) - u;
+    let g = e * (2.0 * std::f64::consts::PI).sqrt() * (x * x / 2.0).exp();
+    x - g / (1.0 + x * g / 2.0)
+}
+
+/// The Wilson score interval (95 %) of a proportion of `good` in `n` trials.
+pub fn wilson_95(good: usize, n: usize) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let z = 1.959_963_984_540_054;
+    let (n, p) = (n as f64, good as f64 / n as f64);
+    let d = 1.0 + z * z / n;
+    let c = (p + z * z / (2.0 * n)) / d;
+    let h = z * ((p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt()) / d;
+    // At the ends the interval reaches 0 or 1 exactly (the rounding would leave it short).
+    let lo = if good == 0 { 0.0 } else { (c - h).max(0.0) };
+    let hi = if good as f64 == n {
+        1.0
+    } else {
+        (c + h).min(1.0)
+    };
+    [lo, hi]
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 pub mod allocation;
 pub mod compare;
 pub mod contributions;
+pub mod correlation;
 pub mod design_opt;
 pub mod distributions;
 pub mod montecarlo;

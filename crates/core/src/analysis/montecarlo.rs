@@ -9,6 +9,7 @@
 //! on the thread count. Statistics are streamed: memory is bounded by the node count and the
 //! quantile's tail, never by every sample of every node.
 
+use super::correlation::Correlation;
 use super::distributions::Distribution;
 use super::sensitivity::{KindGrid, N_KINDS, PoseField};
 use super::workspace::{GridSize, TaskGrid};
@@ -28,7 +29,7 @@ pub const DEFAULT_SAMPLES: usize = 2000;
 pub const MAX_SAMPLES: usize = 10_000_000;
 
 /// Settings of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MonteCarloSettings {
     pub samples: usize,
     pub seed: u64,
@@ -37,6 +38,10 @@ pub struct MonteCarloSettings {
     pub distribution: [Distribution; N_KINDS],
     /// The mean shift of each kind, µm / µrad.
     pub shift: [f64; N_KINDS],
+    /// The correlation of the orientation sources (docs/model.md §11): draws `z ~ N(0, R)`
+    /// by an eigen factor of `R`, each source `σ z` for a normal kind, through the
+    /// Gaussian copula otherwise.
+    pub correlation: Correlation,
 }
 
 impl Default for MonteCarloSettings {
@@ -47,6 +52,7 @@ impl Default for MonteCarloSettings {
             grid: DEFAULT_GRID,
             distribution: [Distribution::Normal; N_KINDS],
             shift: [0.0; N_KINDS],
+            correlation: Correlation::default(),
         }
     }
 }
@@ -109,6 +115,8 @@ pub struct MonteCarloResult {
     pub yield_mean: f64,
     /// `10⁶ × (1 − yield_mean)`.
     pub ppm_out: f64,
+    /// The Wilson score 95 % interval of the worst node's yield over its samples.
+    pub yield_worst_ci95: [f64; 2],
     /// The yield of every node of the grid (ρ-major; `None` where unreachable).
     pub yield_nodes: Vec<Option<f64>>,
     /// `|δα|` at the node of largest first-order σ(δα), and `θ_z` at the node of largest
@@ -263,6 +271,52 @@ pub fn sample_errors_with(
     e
 }
 
+/// A factor `F` of a correlation matrix, `R = F Fᵀ` (eigen: `R` may be singular).
+pub fn correlation_factor(c: &Correlation) -> [[f64; N_ORIENTATION]; N_ORIENTATION] {
+    let r = c.matrix();
+    let m = nalgebra::SMatrix::<f64, N_ORIENTATION, N_ORIENTATION>::from_fn(|i, j| r[i][j]);
+    let e = m.symmetric_eigen();
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| e.eigenvectors[(i, j)] * e.eigenvalues[j].max(0.0).sqrt())
+    })
+}
+
+/// Realises sample `n`'s correlated draw on primitives: `z = F w` over the 15 orientation
+/// sources with `w` standard normal, source `i` of kind `k` is `shift_k + σ_k z_i` (normal)
+/// or the kind's distribution at `Φ(z_i)` (the Gaussian copula); `c1_z`, `c2_z` are 0.
+pub fn sample_errors_correlated(
+    sigma: &[f64; N_KINDS],
+    distribution: &[Distribution; N_KINDS],
+    shift: &[f64; N_KINDS],
+    factor: &[[f64; N_ORIENTATION]; N_ORIENTATION],
+    seed: u64,
+    n: usize,
+) -> PrimitiveErrors {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(n as u64);
+    use rand_distr::Distribution as _;
+    let w: [f64; N_ORIENTATION] =
+        std::array::from_fn(|_| rand_distr::StandardNormal.sample(&mut rng));
+    let kinds = super::contributions::kind_of_source();
+    let v: [f64; N_ORIENTATION] = std::array::from_fn(|i| {
+        let Some(k) = kinds[i] else { return 0.0 };
+        let z: f64 = (0..N_ORIENTATION).map(|j| factor[i][j] * w[j]).sum();
+        shift[k] + distribution[k].from_normal(z, sigma[k])
+    });
+    let mut e = PrimitiveErrors::default();
+    for i in 0..3 {
+        let s = &v[5 * i..5 * i + 5];
+        let c = e.chain_mut(i);
+        c.dl2_1 = s[0] / 2.0;
+        c.dl2_2 = -s[0] / 2.0;
+        c.de_c = s[1];
+        c.uc_r = s[2];
+        c.uc_t = s[3];
+        c.uc_z = s[4];
+    }
+    e
+}
+
 /// The largest values seen, at most `k` of them (a min-heap): enough for a nearest-rank
 /// upper quantile of a stream whose length is known, in `k` values of memory.
 #[derive(Debug, Clone)]
@@ -408,8 +462,30 @@ pub fn run(
     // First-order (θ_r, θ_t) covariance and σ(δφ)² per node, for the worst nodes and the
     // histograms' densities.
     let kinds_of = super::contributions::kind_of_source();
+    let correlated = !settings.correlation.is_independent();
+    let r = settings.correlation.matrix();
+    let factor = correlated.then(|| correlation_factor(&settings.correlation));
     let first_order = |maps: &crate::error_model::ErrorMaps| {
         let mut c = [0.0; 4];
+        if correlated {
+            // Σ_ij R_ij σ_i σ_j J_i J_jᵀ.
+            for (i, ki) in kinds_of.iter().enumerate() {
+                let Some(ki) = *ki else { continue };
+                for (j, kj) in kinds_of.iter().enumerate() {
+                    let Some(kj) = *kj else { continue };
+                    if r[i][j] == 0.0 {
+                        continue;
+                    }
+                    let s2 = r[i][j] * sigma[ki] * sigma[kj];
+                    let (a, b) = (maps.orientation.column(i), maps.orientation.column(j));
+                    c[0] += a[0] * b[0] * s2;
+                    c[1] += a[0] * b[1] * s2;
+                    c[2] += a[1] * b[1] * s2;
+                    c[3] += a[2] * b[2] * s2;
+                }
+            }
+            return c;
+        }
         for (src, kind) in kinds_of.iter().enumerate() {
             let Some(kind) = *kind else { continue };
             let s2 = sigma[kind] * sigma[kind];
@@ -460,13 +536,23 @@ pub fn run(
         let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, N_ORIENTATION>)> = (done..end)
             .into_par_iter()
             .map(|s| {
-                let e = sample_errors_with(
-                    sigma,
-                    &settings.distribution,
-                    &settings.shift,
-                    settings.seed,
-                    s,
-                );
+                let e = match &factor {
+                    Some(f) => sample_errors_correlated(
+                        sigma,
+                        &settings.distribution,
+                        &settings.shift,
+                        f,
+                        settings.seed,
+                        s,
+                    ),
+                    None => sample_errors_with(
+                        sigma,
+                        &settings.distribution,
+                        &settings.shift,
+                        settings.seed,
+                        s,
+                    ),
+                };
                 let o = nalgebra::SVector::<f64, N_ORIENTATION>::from_column_slice(
                     &e.orientation_sources(),
                 );
@@ -552,6 +638,7 @@ pub fn run(
         yield_worst: 1.0,
         yield_mean: 0.0,
         ppm_out: 0.0,
+        yield_worst_ci95: [0.0, 1.0],
         yield_nodes: vec![None; settings.grid.nodes()],
         histogram_alpha: Histogram::new(0.0, 0.0, 0.0, false),
         histogram_phi: Histogram::new(0.0, 0.0, 0.0, true),
@@ -585,7 +672,9 @@ pub fn run(
             r.nonlinearity = r.nonlinearity.max((dev / lin).sqrt());
         }
     }
-    let kinds = KindGrid::compute(design, settings.grid);
+    let worst_good = stats.iter().map(|st| st.good).min().unwrap_or(0);
+    result.yield_worst_ci95 = super::distributions::wilson_95(worst_good, n);
+    let kinds = KindGrid::compute_with(design, settings.grid, &settings.correlation);
     result.predicted_max_sigma_alpha = kinds.max(PoseField::Alpha, sigma);
     result.predicted_max_sigma_phi = kinds.max(PoseField::Phi, sigma);
     let good: usize = stats.iter().map(|st| st.good).sum();

@@ -5,6 +5,7 @@
 //! The maps are evaluated from precomputed squared sensitivities per allocation kind
 //! (`M_pk = Σ_{s∈k} μ_s(p)²`), so a tolerance change costs 27 multiply-adds per node.
 
+use super::correlation::{Correlation, KindQuads, quad_value};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
 use crate::error_model::ErrorMaps;
@@ -53,6 +54,20 @@ pub struct KindRows {
 }
 
 impl KindRows {
+    /// The rows under a correlation (docs/model.md §11): independent, the rows of
+    /// [`KindRows::of`]; else the diagonals of the kind matrices, with the matrices
+    /// themselves where a ρ joins two kinds (the diagonals do not tell σᵀBσ then).
+    pub fn of_correlated(
+        maps: &OrientationMaps,
+        correlation: &Correlation,
+    ) -> (Self, Option<KindQuads>) {
+        if correlation.is_independent() {
+            return (Self::of(maps), None);
+        }
+        let q = correlation.kind_quads(maps);
+        (q.diagonal(), correlation.across_kinds().then_some(q))
+    }
+
     /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (docs/model.md §7) from the node's orientation maps.
     pub fn of(maps: &OrientationMaps) -> Self {
         let mut out = Self::default();
@@ -246,8 +261,12 @@ impl PoseField {
 #[derive(Debug, Clone)]
 pub struct KindGrid {
     pub grid: TaskGrid,
-    /// `None` at unreachable or singular nodes (ρ-major order).
+    /// `None` at unreachable or singular nodes (ρ-major order). Under a correlation the
+    /// diagonals of the kind matrices.
     pub rows: Vec<Option<KindRows>>,
+    /// The kind matrices of every node where a correlation joins two kinds (docs/model.md
+    /// §11); `None` otherwise (the rows tell every σ).
+    pub quads: Option<Vec<Option<KindQuads>>>,
 }
 
 impl KindGrid {
@@ -259,15 +278,30 @@ impl KindGrid {
     /// Evaluates `design`'s maps at the nodes of `grid`, which may be another design's
     /// task section (a comparison evaluates design B on design A's nodes).
     pub fn compute_on(design: &Design, grid: TaskGrid) -> Self {
+        Self::compute_on_with(design, grid, &Correlation::default())
+    }
+
+    /// [`KindGrid::compute`] under a correlation of the orientation sources.
+    pub fn compute_with(design: &Design, size: GridSize, correlation: &Correlation) -> Self {
+        Self::compute_on_with(design, TaskGrid::new(design, size), correlation)
+    }
+
+    /// [`KindGrid::compute_on`] under a correlation of the orientation sources.
+    pub fn compute_on_with(design: &Design, grid: TaskGrid, correlation: &Correlation) -> Self {
         let size = grid.size;
-        let rows = (0..size.nodes())
+        let both: Vec<Option<(KindRows, Option<KindQuads>)>> = (0..size.nodes())
             .into_par_iter()
             .map(|k| {
                 let (rho, z) = grid.point(k);
-                TaskGrid::orientation_maps(design, rho, z).map(|maps| KindRows::of(&maps))
+                TaskGrid::orientation_maps(design, rho, z)
+                    .map(|maps| KindRows::of_correlated(&maps, correlation))
             })
             .collect();
-        Self { grid, rows }
+        let quads = correlation
+            .across_kinds()
+            .then(|| both.iter().map(|n| n.as_ref().and_then(|n| n.1)).collect());
+        let rows = both.into_iter().map(|n| n.map(|n| n.0)).collect();
+        Self { grid, rows, quads }
     }
 
     /// Unreachable node count.
@@ -276,10 +310,24 @@ impl KindGrid {
     }
 
     /// Fills `out` (one value per node, NaN-free: unreachable nodes get `None`) with the
-    /// field `σ = √(Σ_k M_pk σ_k²)` for kind standard deviations `sigma` (µm / µrad).
+    /// field `σ = √(Σ_k M_pk σ_k²)` for kind standard deviations `sigma` (µm / µrad), or
+    /// `√(σᵀ B_p σ)` under a correlation that joins kinds.
     pub fn field_into(&self, field: PoseField, sigma: &[f64; N_KINDS], out: &mut Vec<Option<f64>>) {
         let s2 = sigma.map(|s| s * s);
         out.clear();
+        if let Some(quads) = &self.quads {
+            out.par_extend(quads.par_iter().with_min_len(4096).map(|q| {
+                q.as_ref().map(|q| {
+                    let m = match field {
+                        PoseField::Alpha => &q.alpha,
+                        PoseField::Phi => &q.phi,
+                        PoseField::Position => &q.r,
+                    };
+                    quad_value(m, sigma).max(0.0).sqrt()
+                })
+            }));
+            return;
+        }
         out.par_extend(self.rows.par_iter().with_min_len(4096).map(|r| {
             r.as_ref().map(|r| {
                 let m = match field {

@@ -4,6 +4,7 @@
 mod analysis;
 mod calibration;
 mod clearance;
+mod correlation;
 mod error_model;
 mod kinematics;
 mod layering;

@@ -158,6 +158,7 @@ fn one_source_case(dist: Distribution, shift: f64) -> (montecarlo::MonteCarloRes
         grid: size,
         distribution: [dist; N_KINDS],
         shift: shifts,
+        ..Default::default()
     };
     let r = montecarlo::run(&d, &sigma, &s, &|_| {}, &AtomicBool::new(false)).unwrap();
     (r, worst)

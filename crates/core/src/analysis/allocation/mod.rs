@@ -10,6 +10,7 @@ pub mod ga;
 pub mod optimum;
 pub mod rows;
 
+use super::correlation::{Correlation, KindQuads, N_QUAD, Quad, products};
 use super::distributions::Distribution;
 use super::sensitivity::{KindGrid, N_KINDS};
 use super::workspace::{GridSize, TaskGrid};
@@ -44,7 +45,17 @@ pub struct Problem {
     pub grid: TaskGrid,
     /// The grid node (ρ-major index) of each row; the same for both families.
     pub node_of_row: Vec<u32>,
+    /// The correlation of the orientation sources the rows are for (docs/model.md §11;
+    /// independent by default). Within kinds alone it changes only the rows (the kind
+    /// matrices' diagonals); across kinds the constraints are `σᵀ B_p σ ≤ b²`:
+    pub correlation: Correlation,
+    /// the kind matrices of each row's node, tilt and spin, against [`products`]`(σ)`.
+    pub quads: Option<(RowSet<N_QUAD>, RowSet<N_QUAD>)>,
 }
+
+/// Most grid nodes an allocation under a correlation across kinds accepts: its kind
+/// matrices take 720 bytes a node.
+pub const MAX_CORRELATED_NODES: usize = 250_000;
 
 /// Most grid nodes an allocation accepts: its rows take 144 bytes a node, twice over while
 /// they are gathered, which keeps the peak well under 1 GiB.
@@ -53,17 +64,37 @@ pub const MAX_ALLOCATION_NODES: usize = 2_000_000;
 impl Problem {
     /// The problem of a design's allocation settings over the rows of a kind grid.
     pub fn new(design: &Design, kinds: &KindGrid) -> Self {
+        Self::new_with(design, kinds, &Correlation::default())
+    }
+
+    /// [`Problem::new`] for rows computed under `correlation` ([`KindGrid::compute_with`]).
+    pub fn new_with(design: &Design, kinds: &KindGrid, correlation: &Correlation) -> Self {
         let mut nodes = Vec::new();
         let mut alpha = Vec::new();
         let mut phi = Vec::new();
+        let mut quads: Vec<KindQuads> = Vec::new();
         for (k, r) in kinds.rows.iter().enumerate() {
             if let Some(r) = r {
                 nodes.push(k as u32);
                 alpha.push(r.alpha);
                 phi.push(r.phi);
+                if let Some(q) = kinds.quads.as_ref().and_then(|q| q[k]) {
+                    quads.push(q);
+                }
             }
         }
-        Self::from_rows(design, kinds.grid, nodes, alpha, phi)
+        let mut p = Self::from_rows(design, kinds.grid, nodes, alpha, phi);
+        p.set_quads(correlation, kinds.quads.is_some().then_some(quads));
+        p
+    }
+
+    /// Takes the correlation and, across kinds, the nodes' kind matrices (in row order).
+    fn set_quads(&mut self, correlation: &Correlation, quads: Option<Vec<KindQuads>>) {
+        self.correlation = correlation.clone();
+        self.quads = quads.map(|q| {
+            let (a, p): (Vec<Quad>, Vec<Quad>) = q.iter().map(|q| (q.alpha, q.phi)).unzip();
+            (RowSet::new(a), RowSet::new(p))
+        });
     }
 
     /// The problem on the default 71×41 grid (the app's readouts and GA, the default
@@ -87,6 +118,19 @@ impl Problem {
             })
             .unzip();
         Self::from_rows(design, grid, nodes, alpha, phi)
+    }
+
+    /// [`Problem::compute`] under a correlation of the orientation sources (independent:
+    /// the same problem).
+    pub fn compute_with(design: &Design, size: GridSize, correlation: &Correlation) -> Self {
+        if correlation.is_independent() {
+            return Self::compute(design, size);
+        }
+        Self::new_with(
+            design,
+            &KindGrid::compute_with(design, size, correlation),
+            correlation,
+        )
     }
 
     fn from_rows(
@@ -120,6 +164,8 @@ impl Problem {
                 }
             }),
             inert,
+            correlation: Correlation::default(),
+            quads: None,
         }
     }
 
@@ -149,6 +195,10 @@ impl Problem {
 
     /// `max_p σ(δα)(p)` and `max_p σ(δφ)(p)` for kind σ.
     pub fn max_sigmas(&self, sigma: &[f64; N_KINDS]) -> (f64, f64) {
+        if let Some((qa, qp)) = &self.quads {
+            let x = products(sigma);
+            return (qa.max_dot(&x).sqrt(), qp.max_dot(&x).sqrt());
+        }
         let x = sigma.map(|s| s * s);
         (self.alpha.max_dot(&x).sqrt(), self.phi.max_dot(&x).sqrt())
     }
@@ -224,6 +274,9 @@ pub struct ToleranceTables {
     pub distribution: Option<BTreeMap<String, String>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift: Option<BTreeMap<String, f64>>,
+    /// `[correlation]` (docs/model.md §11), read by [`ToleranceTables::correlation`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correlation: Option<super::correlation::CorrelationTable>,
 }
 
 /// A tolerance set: σ per kind, the process capability its drawing tolerances are read and

@@ -19,6 +19,7 @@
 
 use super::rows::{Row, RowSet};
 use super::{Evaluation, Problem};
+use crate::analysis::correlation::{N_QUAD, Quad, products, quad_index};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::error_model::sources::KINDS;
 use clarabel::algebra::CscMatrix;
@@ -118,7 +119,13 @@ pub fn seed_rows(rows: &RowSet) -> Vec<usize> {
 
 /// Rows violated at `x` by more than [`VIOLATION_TOL`] and not in the working set, most
 /// violated first (at most `n`), and the largest relative violation over every row.
-fn violated(rows: &RowSet, x: &Row, bound: f64, work: &[bool], n: usize) -> (Vec<usize>, f64) {
+fn violated<const N: usize>(
+    rows: &RowSet<N>,
+    x: &[f64; N],
+    bound: f64,
+    work: &[bool],
+    n: usize,
+) -> (Vec<usize>, f64) {
     let b = bound * bound;
     let worst = rows.max_dot(x) / b - 1.0;
     let mut v: Vec<(usize, f64)> = rows
@@ -134,6 +141,22 @@ fn violated(rows: &RowSet, x: &Row, bound: f64, work: &[bool], n: usize) -> (Vec
 /// when none is given): the certified optimum on the default 71×41 grid.
 pub fn default_sigma(design: &crate::design::Design) -> Result<[f64; N_KINDS], OptimumError> {
     Ok(solve(&Problem::default_for(design))?.evaluation.sigma)
+}
+
+/// [`default_sigma`] under a correlation of the orientation sources.
+pub fn default_sigma_with(
+    design: &crate::design::Design,
+    correlation: &crate::analysis::correlation::Correlation,
+) -> Result<[f64; N_KINDS], OptimumError> {
+    if correlation.is_independent() {
+        return default_sigma(design);
+    }
+    let p = Problem::compute_with(
+        design,
+        crate::analysis::workspace::DEFAULT_GRID,
+        correlation,
+    );
+    Ok(solve(&p)?.evaluation.sigma)
 }
 
 /// The certified optimum, starting from [`seed_rows`].
@@ -173,23 +196,40 @@ pub fn solve_from(
     let scale = Scale::of(problem);
     let mut iterations = 0;
     for round in 1..=MAX_ROUNDS {
-        let mut o = solve_subset(problem, &scale, &work_a, &work_p)?;
+        let mut o = match &problem.quads {
+            Some(q) => solve_subset_quad(problem, q, &scale, &work_a, &work_p)?,
+            None => solve_subset(problem, &scale, &work_a, &work_p)?,
+        };
         iterations += o.iterations;
-        let x = o.evaluation.sigma.map(|s| s * s);
-        let (va, wa) = violated(
-            &problem.alpha,
-            &x,
-            problem.sigma_alpha_max,
-            &in_a,
-            ADD_PER_ROUND,
-        );
-        let (vp, wp) = violated(
-            &problem.phi,
-            &x,
-            problem.sigma_phi_max,
-            &in_p,
-            ADD_PER_ROUND,
-        );
+        let ((va, wa), (vp, wp)) = match &problem.quads {
+            // Across kinds: the rows are the kind matrices against the products σ_k σ_l.
+            Some((qa, qp)) => {
+                let x = products(&o.evaluation.sigma);
+                (
+                    violated(qa, &x, problem.sigma_alpha_max, &in_a, ADD_PER_ROUND),
+                    violated(qp, &x, problem.sigma_phi_max, &in_p, ADD_PER_ROUND),
+                )
+            }
+            None => {
+                let x = o.evaluation.sigma.map(|s| s * s);
+                (
+                    violated(
+                        &problem.alpha,
+                        &x,
+                        problem.sigma_alpha_max,
+                        &in_a,
+                        ADD_PER_ROUND,
+                    ),
+                    violated(
+                        &problem.phi,
+                        &x,
+                        problem.sigma_phi_max,
+                        &in_p,
+                        ADD_PER_ROUND,
+                    ),
+                )
+            }
+        };
         if va.is_empty() && vp.is_empty() {
             o.iterations = iterations;
             o.rounds = round;
@@ -389,6 +429,187 @@ fn solve_subset(
             (*c, sol.z[i].max(0.0) * to_original[i], slack.max(0.0))
         })
         .collect();
+    Ok(Optimum {
+        evaluation,
+        multipliers,
+        duality_gap: scale.w * (sol.obj_val - sol.obj_val_dual).abs(),
+        iterations: sol.iterations,
+        rounds: 1,
+        working_rows: rows_a.len() + rows_p.len(),
+        max_violation: 0.0,
+    })
+}
+
+/// The cone programme on the working rows when a correlation joins kinds (docs/model.md
+/// §11): in scaled variables `y_k = σ_k / √γ_k`, `min Σ w_k t_k` with `t_k ≥ v_k²` and
+/// `v_k y_k ≥ 1` (so `t_k ≥ 1/y_k²`; both rotated cones written as `SOC₃`), each working
+/// node's `‖L_pᵀ y‖ ≤ 1` with `L_p L_pᵀ = S B_p S / b²` (an eigen factor: `B_p` may be
+/// singular) a cone `SOC_{1+r}`, and `y_k ≤ 1`. The multipliers are reported for the
+/// constraints in squared form, `σᵀ B_p σ ≤ b²` and `σ_k² ≤ γ_k`, as the independent
+/// programme reports them, so the design gradient and the KKT check read them alike.
+fn solve_subset_quad(
+    problem: &Problem,
+    quads: &(RowSet<N_QUAD>, RowSet<N_QUAD>),
+    scale: &Scale,
+    rows_a: &[usize],
+    rows_p: &[usize],
+) -> Result<Optimum, OptimumError> {
+    let n = N_KINDS;
+    let g = &scale.gamma;
+    let sk: [f64; N_KINDS] = std::array::from_fn(|k| g[k].sqrt());
+    // Variables z = [y (9), v (9), t (9)].
+    let nvar = 3 * n;
+    let mut q = vec![0.0; nvar];
+    for k in 0..n {
+        q[2 * n + k] = scale.weight(k, problem.cost_weights[k]);
+    }
+    let p = CscMatrix::zeros((nvar, nvar));
+    let (mut ri, mut ci, mut vals, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut row = 0usize;
+    let push = |r: usize,
+                c: usize,
+                v: f64,
+                ri: &mut Vec<usize>,
+                ci: &mut Vec<usize>,
+                vals: &mut Vec<f64>| {
+        if v != 0.0 {
+            ri.push(r);
+            ci.push(c);
+            vals.push(v);
+        }
+    };
+    // y_k ≤ 1.
+    for k in 0..n {
+        push(row, k, 1.0, &mut ri, &mut ci, &mut vals);
+        b.push(1.0);
+        row += 1;
+    }
+    let mut cones = vec![SupportedConeT::NonnegativeConeT(n)];
+    // v_k y_k ≥ 1: (v + y, v − y, 2) ∈ SOC₃; t_k ≥ v_k²: (t + 1, t − 1, 2v) ∈ SOC₃.
+    for k in 0..n {
+        let (y, v, t) = (k, n + k, 2 * n + k);
+        push(row, v, -1.0, &mut ri, &mut ci, &mut vals);
+        push(row, y, -1.0, &mut ri, &mut ci, &mut vals);
+        push(row + 1, v, -1.0, &mut ri, &mut ci, &mut vals);
+        push(row + 1, y, 1.0, &mut ri, &mut ci, &mut vals);
+        b.extend([0.0, 0.0, 2.0]);
+        row += 3;
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+        push(row, t, -1.0, &mut ri, &mut ci, &mut vals);
+        push(row + 1, t, -1.0, &mut ri, &mut ci, &mut vals);
+        push(row + 2, v, -2.0, &mut ri, &mut ci, &mut vals);
+        b.extend([1.0, -1.0, 0.0]);
+        row += 3;
+        cones.push(SupportedConeT::SecondOrderConeT(3));
+    }
+    // Each working node: (1, L_pᵀ y) ∈ SOC.
+    let mut node_cones: Vec<(Constraint, usize, f64)> = Vec::new();
+    let families = [
+        (quads.0.rows(), rows_a, problem.sigma_alpha_max, true),
+        (quads.1.rows(), rows_p, problem.sigma_phi_max, false),
+    ];
+    for (rows, idx, bound, is_alpha) in families {
+        let b2 = bound * bound;
+        for &i in idx {
+            let m = nalgebra::SMatrix::<f64, N_KINDS, N_KINDS>::from_fn(|k, l| {
+                rows[i][quad_index(k, l)] * sk[k] * sk[l] / b2
+            });
+            let e = m.symmetric_eigen();
+            let top = e.eigenvalues.iter().fold(0.0f64, |a, v| a.max(*v));
+            let start = row;
+            b.push(1.0);
+            row += 1;
+            for (c, lam) in e.eigenvalues.iter().enumerate() {
+                if *lam <= 1e-14 * top {
+                    continue;
+                }
+                let f = lam.sqrt();
+                for k in 0..n {
+                    push(
+                        row,
+                        k,
+                        -f * e.eigenvectors[(k, c)],
+                        &mut ri,
+                        &mut ci,
+                        &mut vals,
+                    );
+                }
+                b.push(0.0);
+                row += 1;
+            }
+            cones.push(SupportedConeT::SecondOrderConeT(row - start));
+            let label = if is_alpha {
+                Constraint::Alpha(i)
+            } else {
+                Constraint::Phi(i)
+            };
+            node_cones.push((label, start, b2));
+        }
+    }
+    let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        max_iter: 200,
+        ..DefaultSettings::default()
+    };
+    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
+        .map_err(|e| OptimumError::Setup(e.to_string()))?;
+    solver.solve();
+    let sol = &solver.solution;
+    if !matches!(
+        sol.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
+        let sigma_low = g.iter().fold(f64::INFINITY, |m, v| m.min(*v)).sqrt();
+        return Err(OptimumError::Numerical {
+            status: format!("{:?}", sol.status),
+            iterations: sol.iterations,
+            sigma_alpha: problem.sigma_alpha_max,
+            sigma_phi: problem.sigma_phi_max,
+            sigma_low,
+            sigma_upper: problem.sigma_upper,
+            spread: problem.sigma_upper / sigma_low,
+        });
+    }
+    let sup = problem.sigma_upper;
+    let sigma: [f64; N_KINDS] =
+        std::array::from_fn(|k| (sol.x[k] * sk[k]).clamp(f64::MIN_POSITIVE.sqrt(), sup));
+    let evaluation = problem.evaluate(sigma);
+    let x_sol = products(&sigma);
+    let mut multipliers = Vec::new();
+    for (label, start, b2) in node_cones {
+        // ‖L ᵀy‖ ≤ 1 with multiplier z₀ is, in squared form (h = yᵀ B̃ y − 1 = (σᵀBσ − b²)/b²),
+        // z₀ / (2‖Lᵀy‖); back in cost units and in σᵀBσ ≤ b²: × W / b².
+        let value = {
+            let (Constraint::Alpha(i) | Constraint::Phi(i)) = label else {
+                unreachable!()
+            };
+            let rows: &[Quad] = if matches!(label, Constraint::Alpha(_)) {
+                quads.0.rows()
+            } else {
+                quads.1.rows()
+            };
+            rows[i].iter().zip(&x_sol).map(|(a, b)| a * b).sum::<f64>()
+        };
+        let norm = (value / b2).max(0.0).sqrt().max(1e-300);
+        let lambda = sol.z[start].max(0.0) / (2.0 * norm) * scale.w / b2;
+        multipliers.push((label, lambda, (1.0 - value / b2).max(0.0)));
+    }
+    for k in 0..n {
+        // y_k ≤ 1 with multiplier z: in σ_k ≤ √γ_k it is z W / √γ_k; in σ_k² ≤ γ_k that
+        // over 2σ_k.
+        let s_k = problem.cost_weights[k];
+        let to_sigma = s_k / g[k] / scale.weight(k, s_k) / sk[k];
+        let lambda = sol.z[k].max(0.0) * to_sigma / (2.0 * sigma[k]);
+        multipliers.push((
+            Constraint::Upper(k),
+            lambda,
+            (1.0 - sigma[k] * sigma[k] / g[k]).max(0.0),
+        ));
+    }
     Ok(Optimum {
         evaluation,
         multipliers,

@@ -17,21 +17,24 @@ const FAN: usize = 16;
 /// One row of squared sensitivities per kind.
 pub type Row = [f64; N_KINDS];
 
-/// Rows with their envelope tree.
+/// Rows with their envelope tree: rows of `N` entries (the nine kinds' squared
+/// sensitivities, or under a correlation the 45 entries of a kind matrix against the
+/// products `σ_k σ_l`); the bounds hold for `x ≥ 0` whatever the rows' signs, as the
+/// envelope starts from 0.
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct RowSet {
-    rows: Vec<Row>,
+pub struct RowSet<const N: usize = N_KINDS> {
+    rows: Vec<[f64; N]>,
     /// `levels[0]` envelopes chunks of `FAN` rows, `levels[l + 1]` chunks of `levels[l]`;
     /// the last level has at most `FAN` entries.
-    levels: Vec<Vec<Row>>,
+    levels: Vec<Vec<[f64; N]>>,
 }
 
-fn dot(r: &Row, x: &Row) -> f64 {
+fn dot<const N: usize>(r: &[f64; N], x: &[f64; N]) -> f64 {
     r.iter().zip(x).map(|(a, b)| a * b).sum()
 }
 
-fn envelope(rows: &[Row]) -> Row {
-    let mut e = [0.0f64; N_KINDS];
+fn envelope<const N: usize>(rows: &[[f64; N]]) -> [f64; N] {
+    let mut e = [0.0f64; N];
     for r in rows {
         for (a, b) in e.iter_mut().zip(r) {
             *a = a.max(*b);
@@ -40,14 +43,14 @@ fn envelope(rows: &[Row]) -> Row {
     e
 }
 
-impl RowSet {
-    /// Builds the tree over `rows` (entries ≥ 0, in grid order).
-    pub fn new(rows: Vec<Row>) -> Self {
-        let mut levels: Vec<Vec<Row>> = Vec::new();
+impl<const N: usize> RowSet<N> {
+    /// Builds the tree over `rows` (in grid order).
+    pub fn new(rows: Vec<[f64; N]>) -> Self {
+        let mut levels: Vec<Vec<[f64; N]>> = Vec::new();
         let mut len = rows.len();
         while len > FAN {
-            let below: &[Row] = levels.last().map_or(&rows, |l| l);
-            let next: Vec<Row> = below.chunks(FAN).map(envelope).collect();
+            let below: &[[f64; N]] = levels.last().map_or(&rows, |l| l);
+            let next: Vec<[f64; N]> = below.chunks(FAN).map(envelope).collect();
             len = next.len();
             levels.push(next);
         }
@@ -55,7 +58,7 @@ impl RowSet {
     }
 
     /// The rows, in grid order.
-    pub fn rows(&self) -> &[Row] {
+    pub fn rows(&self) -> &[[f64; N]] {
         &self.rows
     }
 
@@ -69,19 +72,19 @@ impl RowSet {
         self.rows.is_empty()
     }
 
-    /// The componentwise maximum of every row (zeros when empty).
-    pub fn envelope(&self) -> Row {
+    /// The componentwise maximum of every row and 0 (zeros when empty).
+    pub fn envelope(&self) -> [f64; N] {
         envelope(self.levels.last().map_or(&self.rows, |l| l))
     }
 
     /// Bytes held (rows and envelopes).
     pub fn memory_bytes(&self) -> usize {
         let n: usize = self.rows.len() + self.levels.iter().map(Vec::len).sum::<usize>();
-        n * std::mem::size_of::<Row>()
+        n * std::mem::size_of::<[f64; N]>()
     }
 
     /// Entries at depth `d` (0: the rows).
-    fn depth(&self, d: usize) -> &[Row] {
+    fn depth(&self, d: usize) -> &[[f64; N]] {
         if d == 0 {
             &self.rows
         } else {
@@ -96,7 +99,7 @@ impl RowSet {
         &self,
         d: usize,
         range: std::ops::Range<usize>,
-        x: &Row,
+        x: &[f64; N],
         floor: &mut dyn FnMut() -> f64,
         visit: &mut dyn FnMut(usize, f64),
     ) {
@@ -133,7 +136,7 @@ impl RowSet {
     }
 
     /// `max_p M_p · x` and its row (`None` for no rows), exactly, for `x ≥ 0`.
-    pub fn argmax(&self, x: &Row) -> Option<(usize, f64)> {
+    pub fn argmax(&self, x: &[f64; N]) -> Option<(usize, f64)> {
         let best = std::cell::Cell::new((usize::MAX, f64::NEG_INFINITY));
         let (d, range) = self.top();
         self.descend(d, range, x, &mut || best.get().1, &mut |i, v| {
@@ -144,12 +147,12 @@ impl RowSet {
     }
 
     /// `max_p M_p · x` (0 for no rows).
-    pub fn max_dot(&self, x: &Row) -> f64 {
+    pub fn max_dot(&self, x: &[f64; N]) -> f64 {
         self.argmax(x).map_or(0.0, |(_, v)| v.max(0.0))
     }
 
     /// Every row with `M_p · x > threshold`, as `(index, value)` in grid order.
-    pub fn above(&self, x: &Row, threshold: f64) -> Vec<(usize, f64)> {
+    pub fn above(&self, x: &[f64; N], threshold: f64) -> Vec<(usize, f64)> {
         let mut out = Vec::new();
         let (d, range) = self.top();
         self.descend(d, range, x, &mut || threshold, &mut |i, v| out.push((i, v)));
@@ -177,7 +180,7 @@ mod tests {
                     })
                 })
                 .collect();
-            let set = RowSet::new(rows.clone());
+            let set: RowSet = RowSet::new(rows.clone());
             for _ in 0..20 {
                 let x: Row = std::array::from_fn(|_| rng.random::<f64>());
                 let full = rows
