@@ -1,8 +1,9 @@
-//! What the app derives from the design alone (computed on the recompute job, docs/model.md
+//! What the app derives from the design (and the correlation of its sources) (computed on the recompute job, docs/model.md
 //! §6, §7, §11): the ring's and the allocation's grids, the certified optimum, the indices
 //! and the design gradient.
 
 use crate::analysis::allocation::{Problem, optimum};
+use crate::analysis::correlation::Correlation;
 use crate::analysis::sensitivity::{GlobalIndices, KindGrid};
 use crate::analysis::workspace::DEFAULT_GRID;
 use crate::design::Design;
@@ -26,16 +27,23 @@ pub struct Analysis {
 impl Analysis {
     /// Computes the design's grids, problem, certified optimum and indices.
     pub fn new(design: &Design) -> Self {
-        let problem = Problem::default_for(design);
+        Self::with(design, &Correlation::default())
+    }
+
+    /// [`Analysis::new`] under a correlation of the orientation sources (docs/model.md §11):
+    /// the ring's maps, the contributions, the problem and its optimum follow it.
+    pub fn with(design: &Design, correlation: &Correlation) -> Self {
+        let problem = Problem::compute_with(design, DEFAULT_GRID, correlation);
         let optimum = optimum::solve(&problem).ok();
         Self {
             gradient: optimum
                 .as_ref()
                 .map(|o| crate::analysis::design_opt::design_gradient(design, &problem, o)),
-            ring_kinds: KindGrid::compute(design, RING_GRID),
-            contrib: crate::analysis::contributions::ContributionGrid::compute(
+            ring_kinds: KindGrid::compute_with(design, RING_GRID, correlation),
+            contrib: crate::analysis::contributions::ContributionGrid::compute_with(
                 design,
                 DEFAULT_GRID,
+                correlation,
             ),
             optimum,
             indices: GlobalIndices::compute(design, DEFAULT_GRID),

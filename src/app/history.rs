@@ -57,6 +57,8 @@ impl Document {
             "map change"
         } else if a.calibration != b.calibration {
             "measurements"
+        } else if a.correlation != b.correlation {
+            "correlation"
         } else if a.name != b.name {
             "review name"
         } else if a.current != b.current {
@@ -101,6 +103,9 @@ impl AppState {
         }
         if r.cp != self.doc.cp {
             self.set_cp(r.cp);
+        }
+        if r.correlation != self.doc.correlation {
+            self.set_correlation(r.correlation.clone());
         }
         self.doc = r.clone();
     }

@@ -19,15 +19,15 @@ pub struct Latest<J, R> {
     pub dropped: usize,
 }
 
-/// A design's analysis after an edit.
-pub type Recompute = Latest<Design, Analysis>;
+/// A design's analysis (under the review's correlation) after an edit of either.
+pub type Recompute = Latest<(Design, crate::analysis::correlation::Correlation), Analysis>;
 
 /// A compared design B's analyses, with design A's ring grid (the ratio map's nodes).
 pub type CompareWorker = Latest<(Design, TaskGrid), Comparison>;
 
 impl Default for Recompute {
     fn default() -> Self {
-        Latest::new("design", Analysis::new)
+        Latest::new("design", |(d, c)| Analysis::with(d, c))
     }
 }
 

@@ -33,6 +33,7 @@ impl AppState {
                     .distribution
                     .map(|d| d.unwrap_or(Distribution::Normal)),
                 shift: self.doc.shift,
+                correlation: self.doc.correlation.clone(),
                 ..Default::default()
             },
         }

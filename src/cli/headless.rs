@@ -38,7 +38,7 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
             parent.display()
         );
     }
-    let kinds = KindGrid::compute(design, RING_GRID);
+    let kinds = KindGrid::compute_with(design, RING_GRID, &view.correlation);
     let mut caption = fullcircle::render::overlay::caption_lines(design, &config);
     let scene = match &view.compare {
         None => Scene::new(
@@ -192,6 +192,8 @@ pub struct ReportArgs<'a> {
     pub cp: Option<f64>,
     /// `--json`: no progress bar on stderr.
     pub quiet: bool,
+    /// `--correlation FILE`'s, which wins over the review's.
+    pub correlation: Option<fullcircle::analysis::correlation::Correlation>,
 }
 
 /// `fullcircle report --out FILE`: the review report (docs/cli.md "report").
@@ -249,6 +251,9 @@ pub fn report(
     if let Some(c) = &review.calibration {
         // Resolved against the review's folder when it was read.
         read(&c.measurements)?;
+    }
+    if let Some(c) = &args.correlation {
+        review.correlation = c.clone();
     }
     if let Some(cp) = args.cp {
         fullcircle::analysis::allocation::check_cp(cp).map_err(|m| anyhow::anyhow!("--cp: {m}"))?;

@@ -250,6 +250,10 @@ pub fn run(cli: Cli) -> Result<()> {
                 review: cli.review.as_deref(),
                 cp: cli.cp,
                 quiet: cli.json,
+                correlation: match cli.correlation.as_deref() {
+                    Some(f) => Some(correlation_for(Some(f), None, None)?),
+                    None => None,
+                },
             },
         )?,
         Command::Sensitivity { grid, csv } => {
@@ -372,6 +376,13 @@ fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolve
                 .map_err(|e| anyhow!("--tolerances: {e}"))?
                 .sigma,
         );
+    }
+    if cli.correlation.is_some() || cli.tolerances.is_some() {
+        o.correlation = Some(correlation_for(
+            cli.correlation.as_deref(),
+            cli.tolerances.as_deref(),
+            Some(&review),
+        )?);
     }
     // Explicit motor angles or pose replace the review's current configuration.
     o.config = match (cli.angles.as_deref(), cli.pose.as_deref()) {

@@ -176,7 +176,8 @@ pub fn build(
     check()?;
     progress(0.1, "sensitivity");
     let indices = GlobalIndices::compute(design, grid);
-    let problem = Problem::compute(design, grid);
+    let corr = &review.correlation;
+    let problem = Problem::compute_with(design, grid, corr);
     if problem.alpha.is_empty() {
         return Err(ReportError::Input(format!(
             "--grid {grid}: no node of the task section is reachable"
@@ -208,8 +209,8 @@ pub fn build(
          small, yellow large; grey nodes are unreachable. The section plane stands at the \
          platform's azimuth.</p>",
     );
-    let kinds = KindGrid::compute(design, RING_GRID);
-    let contrib = ContributionGrid::compute(design, grid)
+    let kinds = KindGrid::compute_with(design, RING_GRID, corr);
+    let contrib = ContributionGrid::compute_with(design, grid, corr)
         .evaluate(&sigma, cp)
         .ok_or_else(|| ReportError::Input("no node of the task section is reachable".into()))?;
     let config = resolved.config;
@@ -629,6 +630,20 @@ pub fn build(
         },
         problem.cost(&sigma)
     );
+    let _ = write!(
+        html,
+        "<p id=\"correlation\">Correlation of the orientation sources: {}.</p>",
+        if corr.is_independent() {
+            "none (the sources are independent)".to_string()
+        } else {
+            format!(
+                "{} (smallest eigenvalue of R {:.4}); the maps, the allocation, the shares \
+                 (Euler shares σ_k (Bσ)_k / σᵀBσ) and Monte Carlo are under it",
+                esc(&corr.describe()),
+                corr.min_eigenvalue()
+            )
+        }
+    );
     for (what, s) in [("σ(δα) tilt", &contrib.alpha), ("σ(δφ) spin", &contrib.phi)] {
         let mut order: Vec<usize> = (0..N_KINDS).collect();
         order.sort_by(|a, b| s.at_worst[*b].total_cmp(&s.at_worst[*a]));
@@ -667,6 +682,7 @@ pub fn build(
             .distribution
             .map(|d| d.unwrap_or(Distribution::Normal)),
         shift: review.shift,
+        correlation: corr.clone(),
         ..MonteCarloSettings::default()
     };
     let samples = settings.samples;
@@ -690,8 +706,8 @@ pub fn build(
         html,
         "<h3>Monte Carlo</h3><p>{} samples on {} ({} nodes) through the exact model: max σ(δα) \
          {:.4} (first order {:.4}), max σ(δφ) {:.4} (first order {:.4}) µrad — <span class=\"{}\">{}</span>. \
-         Yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node <b>{:.3} %</b>, mean <b>{:.3} %</b>, \
-         <b>{:.0} PPM</b> out.</p>",
+         Yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node <b>{:.3} %</b> (95 % Wilson \
+         interval {:.3}–{:.3} %), mean <b>{:.3} %</b>, <b>{:.0} PPM</b> out.</p>",
         mc.samples,
         mc.grid,
         mc.nodes,
@@ -706,6 +722,8 @@ pub fn build(
             "beyond the bounds"
         },
         100.0 * mc.yield_worst,
+        100.0 * mc.yield_worst_ci95[0],
+        100.0 * mc.yield_worst_ci95[1],
         100.0 * mc.yield_mean,
         mc.ppm_out
     );
@@ -714,12 +732,15 @@ pub fn build(
         "<table id=\"montecarlo-table\"><tr><th>Monte Carlo</th><th>value</th></tr>\
          <tr><td>max σ(δα), µrad</td>{}</tr><tr><td>max σ(δφ), µrad</td>{}</tr>\
          <tr><td>yield at the worst node</td>{}</tr><tr><td>mean yield</td>{}</tr>\
-         <tr><td>PPM out</td>{}</tr></table>",
+         <tr><td>PPM out</td>{}</tr><tr><td>worst node's yield, 95 % Wilson low</td>{}</tr>\
+         <tr><td>worst node's yield, 95 % Wilson high</td>{}</tr></table>",
         num(mc.empirical_max_sigma_alpha, 4),
         num(mc.empirical_max_sigma_phi, 4),
         num(mc.yield_worst, 6),
         num(mc.yield_mean, 6),
-        num(mc.ppm_out, 1)
+        num(mc.ppm_out, 1),
+        num(mc.yield_worst_ci95[0], 6),
+        num(mc.yield_worst_ci95[1], 6)
     );
     for (h, what, bounds) in [
         (

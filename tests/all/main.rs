@@ -13,6 +13,7 @@ mod calibration_app;
 mod calibration_cli;
 mod cli;
 mod compare;
+mod correlation_cli;
 mod design_opt;
 mod docs;
 mod headless;

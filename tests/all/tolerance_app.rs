@@ -237,3 +237,102 @@ fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
     assert!(h.state().state.montecarlo().is_none());
     assert!(h.query_by_label_contains("PPM out").is_none());
 }
+
+#[test]
+fn the_correlation_editor_is_an_undoable_review_edit_that_the_analyses_follow() {
+    use fullcircle::analysis::correlation::Correlation;
+    let mut app = FullCircleApp::new(Design::default(), None);
+    app.tab = Tab::Tolerances;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 1800.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    fullcircle::app::style(&h.ctx);
+    h.run();
+    let before = h.state().state.analysis.optimum.clone().unwrap().evaluation;
+    h.get_by_label("correlation of the orientation sources: independent")
+        .click();
+    h.run();
+    // A pair of ρ 0 is a draft row, not a change of the matrix.
+    h.get_by_label("add a pair").click();
+    h.run();
+    assert!(h.state().state.doc.correlation.pairs.is_empty());
+    assert!(
+        h.query_by_label("smallest eigenvalue of R: 1.0000")
+            .is_some()
+    );
+    // Matched pairs (ρ 0.6 within kinds): recomputed off the UI thread, then the
+    // optimum, the maps and the contributions are under it.
+    let c = Correlation {
+        within_kind: 0.6,
+        pairs: Vec::new(),
+    };
+    h.state_mut().state.set_correlation(c.clone());
+    assert!(h.state().state.recomputing());
+    for _ in 0..600 {
+        h.state_mut().state.tick(0.0);
+        h.step();
+        if !h.state().state.recomputing() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    h.run();
+    assert!(!h.state().state.recomputing());
+    let s = &h.state().state;
+    assert_eq!(s.analysis.problem.correlation, c);
+    let truth = fullcircle::analysis::allocation::optimum::solve(
+        &fullcircle::analysis::allocation::Problem::compute_with(
+            s.design(),
+            fullcircle::analysis::workspace::DEFAULT_GRID,
+            &c,
+        ),
+    )
+    .unwrap();
+    let after = s.analysis.optimum.clone().unwrap().evaluation;
+    assert_eq!(after.sigma, truth.evaluation.sigma);
+    assert!(
+        after.cost < before.cost * 0.9,
+        "{} vs {}",
+        after.cost,
+        before.cost
+    );
+    assert!(
+        h.query_by_label_contains("correlation of the orientation sources: within kinds ρ = 0.6")
+            .is_some()
+    );
+    // Saved in the review, and undone as one step.
+    let text = h.state().state.to_review().to_toml_string().unwrap();
+    assert!(text.contains("[correlation]\nwithin_kind = 0.6"), "{text}");
+    h.state_mut().undo();
+    h.run();
+    assert!(h.state().state.doc.correlation.is_independent());
+    for _ in 0..600 {
+        h.state_mut().state.tick(0.0);
+        h.step();
+        if !h.state().state.recomputing() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert!(
+        h.state()
+            .state
+            .analysis
+            .problem
+            .correlation
+            .is_independent()
+    );
+    assert_eq!(
+        h.state()
+            .state
+            .analysis
+            .optimum
+            .clone()
+            .unwrap()
+            .evaluation
+            .sigma,
+        before.sigma
+    );
+}

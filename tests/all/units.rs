@@ -316,7 +316,7 @@ mod recompute {
     fn the_latest_request_wins_and_stale_results_are_dropped() {
         let mut r = Recompute::default();
         for (rev, l1) in [(1, 321.0), (2, 322.0), (3, 323.0), (4, 324.0)] {
-            r.request(rev, design(l1));
+            r.request(rev, (design(l1), Default::default()));
         }
         // A result for revision 2 arriving late is not the current one.
         r.inject(2, Analysis::new(&design(322.0)));

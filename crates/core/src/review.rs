@@ -591,6 +591,8 @@ pub struct Overrides {
     pub view: Option<View>,
     pub sigma: Option<[f64; N_KINDS]>,
     pub compare: Option<Compare>,
+    /// A correlation of the orientation sources that wins over the review's.
+    pub correlation: Option<crate::analysis::correlation::Correlation>,
 }
 
 /// What a review gives the scene: everything resolved, nothing left to look up.
@@ -606,6 +608,8 @@ pub struct Resolved {
     pub view: View,
     /// The compared design B with what is shown of it (ghost, ratio).
     pub compare: Option<Compare>,
+    /// The correlation of the orientation sources the maps are under.
+    pub correlation: crate::analysis::correlation::Correlation,
 }
 
 /// Why a review could not be resolved.
@@ -1012,10 +1016,12 @@ impl Review {
     /// the report all resolve here.
     pub fn resolve(&self, overrides: &Overrides) -> Result<Resolved, ResolveError> {
         let design = overrides.design.as_ref().unwrap_or(&self.design).design();
+        let correlation =
+            (overrides.correlation.clone()).unwrap_or_else(|| self.correlation.clone());
         let (sigma, sigma_source) = match overrides.sigma.or(self.sigma) {
             Some(s) => (s, "the review's tolerance set".to_string()),
             None => (
-                optimum::default_sigma_with(&design, &self.correlation)
+                optimum::default_sigma_with(&design, &correlation)
                     .map_err(|e| ResolveError::Optimum(e.to_string()))?,
                 "the certified optimum".to_string(),
             ),
@@ -1037,6 +1043,7 @@ impl Review {
             field: overrides.map.or(self.map).unwrap_or_default(),
             view: overrides.view.or(self.view).unwrap_or_default(),
             compare: overrides.compare.clone().or_else(|| self.compare.clone()),
+            correlation,
         })
     }
 }

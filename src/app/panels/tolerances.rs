@@ -4,6 +4,7 @@
 use super::super::commands::Command;
 use super::super::state::AppState;
 use super::{GREEN, RED, field_choices};
+use crate::analysis::correlation::Correlation;
 use crate::analysis::sensitivity::{N_KINDS, PoseField};
 use crate::error_model::sources::{KINDS, kind_unit};
 use crate::scene::FieldKind;
@@ -14,6 +15,7 @@ pub fn tolerances(
     ui: &mut egui::Ui,
     s: &mut AppState,
     set_file: &mut String,
+    draft: &mut CorrelationDraft,
     cx: &mut super::PanelContext,
 ) {
     super::recomputing_note(ui, s);
@@ -153,6 +155,17 @@ pub fn tolerances(
     if let Some(m) = &s.review.message {
         ui.small(m);
     }
+    let title = if s.doc.correlation.is_independent() {
+        "correlation of the orientation sources: independent".to_string()
+    } else {
+        format!(
+            "correlation of the orientation sources: {}",
+            s.doc.correlation.describe()
+        )
+    };
+    egui::CollapsingHeader::new(title)
+        .id_salt("correlation")
+        .show(ui, |ui| correlation(ui, s, draft));
     ui.separator();
     egui::CollapsingHeader::new("contributions at the worst node")
         .default_open(true)
@@ -165,16 +178,110 @@ pub fn tolerances(
         .show(ui, |ui| super::tolerance_analysis::montecarlo(ui, s));
 }
 
-/// The Tolerances tab.
-/// The Tolerances tab, with its tolerance-set file box.
+/// The correlation editor's draft: what the user is editing (a matrix that is not
+/// positive semidefinite is kept here, shown, and not applied), and the document's value it
+/// was taken from (an undo or an opened review replaces the draft).
+#[derive(Debug, Default)]
+pub struct CorrelationDraft {
+    draft: Correlation,
+    from: Correlation,
+}
+
+/// The correlation editor (docs/model.md §11): ρ within the shared kinds, and pairs of any
+/// two orientation sources; applied (an undoable edit of the review's `[correlation]`) while
+/// the matrix stays positive semidefinite.
+fn correlation(ui: &mut egui::Ui, s: &mut AppState, d: &mut CorrelationDraft) {
+    use crate::error_model::sources::ORIENTATION_SOURCES;
+    if s.doc.correlation != d.from {
+        d.draft = s.doc.correlation.clone();
+        d.from = s.doc.correlation.clone();
+    }
+    let c = &mut d.draft;
+    ui.horizontal(|ui| {
+        let l = ui.label("ρ within kinds");
+        // Shown to 3 decimals; the value is never rounded by showing it.
+        ui.add(
+            egui::Slider::new(&mut c.within_kind, -1.0..=1.0)
+                .custom_formatter(|v, _| egui::emath::format_with_decimals_in_range(v, 1..=3)),
+        )
+        .labelled_by(l.id)
+        .on_hover_text("between dld1–dld2, dg1–dg2, c1_r–c2_r, c1_t–c2_t (matched parts)");
+    });
+    let mut remove = None;
+    egui::Grid::new("correlation pairs")
+        .num_columns(4)
+        .show(ui, |ui| {
+            for (n, p) in c.pairs.iter_mut().enumerate() {
+                for (which, v) in [("a", &mut p.a), ("b", &mut p.b)] {
+                    egui::ComboBox::from_id_salt(("pair", n, which))
+                        .selected_text(ORIENTATION_SOURCES[*v])
+                        .width(70.0)
+                        .show_ui(ui, |ui| {
+                            for (i, name) in ORIENTATION_SOURCES.iter().enumerate() {
+                                ui.selectable_value(v, i, *name);
+                            }
+                        })
+                        .response
+                        .on_hover_text(format!("source {which} of pair {}", n + 1));
+                }
+                ui.add(
+                    egui::DragValue::new(&mut p.rho)
+                        .range(-1.0..=1.0)
+                        .speed(0.01)
+                        .prefix("ρ "),
+                );
+                if ui.small_button("remove").clicked() {
+                    remove = Some(n);
+                }
+                ui.end_row();
+            }
+        });
+    if let Some(n) = remove {
+        c.pairs.remove(n);
+    }
+    ui.horizontal(|ui| {
+        if ui.button("add a pair").clicked() {
+            c.pairs.push(crate::analysis::correlation::Pair {
+                a: 0,
+                b: 10,
+                rho: 0.0,
+            });
+        }
+        if ui.button("independent").clicked() {
+            *c = Correlation::default();
+        }
+    });
+    // Applied while valid: a source paired with itself or twice, or a matrix that is not
+    // positive semidefinite, stays a draft with the reason.
+    match Correlation::from_table(&c.to_table()) {
+        Ok(valid) => {
+            let valid = valid.normalized();
+            ui.small(format!(
+                "smallest eigenvalue of R: {:.4}",
+                valid.min_eigenvalue()
+            ));
+            if valid != s.doc.correlation {
+                s.set_correlation(valid);
+                d.from = s.doc.correlation.clone();
+            }
+        }
+        Err(e) => {
+            ui.colored_label(RED, format!("not applied: {e}"));
+        }
+    }
+}
+
+/// The Tolerances tab, with its tolerance-set file box and the correlation's draft.
 pub struct TolerancesPanel {
     set_file: String,
+    draft: CorrelationDraft,
 }
 
 impl Default for TolerancesPanel {
     fn default() -> Self {
         Self {
             set_file: "tolerances.toml".into(),
+            draft: CorrelationDraft::default(),
         }
     }
 }
@@ -185,6 +292,6 @@ impl super::Panel for TolerancesPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        tolerances(ui, s, &mut self.set_file, cx);
+        tolerances(ui, s, &mut self.set_file, &mut self.draft, cx);
     }
 }

@@ -51,6 +51,7 @@ impl AppState {
         self.doc.shift = review.shift;
         self.doc.from_tolerance_table = false;
         self.doc.view = None;
+        self.set_correlation(review.correlation.clone());
         // Resolved against the review's folder when it was read; kept absolute.
         self.doc.calibration = review.calibration.clone().map(|mut c| {
             self.calib.settings = c.settings;

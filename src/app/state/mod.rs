@@ -186,7 +186,10 @@ impl AppState {
         if !same {
             s.design_rev = 1;
             s.controls.adopt_optimum = true;
-            s.tasks.recompute.request(s.design_rev, s.design().clone());
+            s.tasks.recompute.request(
+                s.design_rev,
+                (s.design().clone(), s.doc.correlation.clone()),
+            );
         }
         s
     }
@@ -428,9 +431,10 @@ impl AppState {
             job.design_changed(rev);
         }
         let design = self.design().clone();
-        self.tasks
-            .recompute
-            .request(self.design_rev, design.clone());
+        self.tasks.recompute.request(
+            self.design_rev,
+            (design.clone(), self.doc.correlation.clone()),
+        );
         let upper = design.allocation.sigma_upper;
         self.doc.sigma = Some(self.sigma().map(|s| s.min(upper)));
         self.config.redesign(&design);
@@ -438,6 +442,33 @@ impl AppState {
         self.controls.editor.error = None;
         self.refresh_collisions();
         self.derived.sweep = None;
+        self.recompare();
+    }
+
+    /// Sets the correlation of the orientation sources (an undoable edit of the review's
+    /// `[correlation]`): the analysis is recomputed under it off the UI thread, as after a
+    /// design edit, and the GA, Monte Carlo and design runs for the old one are let go; a
+    /// finished calibration (which does not depend on it) is kept.
+    pub fn set_correlation(&mut self, correlation: crate::analysis::correlation::Correlation) {
+        if correlation == self.doc.correlation {
+            return;
+        }
+        self.doc.correlation = correlation;
+        self.design_rev += 1;
+        let rev = self.design_rev;
+        for job in [
+            &mut self.tasks.worker as &mut dyn super::jobs::DesignBound,
+            &mut self.tasks.mc,
+            &mut self.tasks.opt,
+        ] {
+            job.design_changed(rev);
+        }
+        if let Some(r) = &mut self.calib.result {
+            r.design_rev = rev;
+        }
+        self.tasks
+            .recompute
+            .request(rev, (self.design().clone(), self.doc.correlation.clone()));
         self.recompare();
     }
 

@@ -231,6 +231,19 @@ impl Correlation {
         }
     }
 
+    /// The same matrix without the pairs of ρ = 0 (what a document keeps).
+    pub fn normalized(&self) -> Self {
+        Self {
+            within_kind: self.within_kind,
+            pairs: self
+                .pairs
+                .iter()
+                .copied()
+                .filter(|p| p.rho != 0.0)
+                .collect(),
+        }
+    }
+
     /// Whether `R = I` (every ρ 0).
     pub fn is_independent(&self) -> bool {
         self.within_kind == 0.0 && self.pairs.iter().all(|p| p.rho == 0.0)
