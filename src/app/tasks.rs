@@ -34,6 +34,7 @@ impl AppState {
                     .map(|d| d.unwrap_or(Distribution::Normal)),
                 shift: self.doc.shift,
                 correlation: self.doc.correlation.clone(),
+                parts: self.doc.parts.clone(),
                 ..Default::default()
             },
         }

@@ -418,6 +418,8 @@ pub struct MonteCarloArgs<'a> {
     pub quiet: bool,
     /// The correlation of the orientation sources.
     pub correlation: Correlation,
+    /// Kinds drawn from measured parts (the tolerance set's `[distribution]` files).
+    pub parts: [Option<fullcircle::analysis::distributions::PartsSample>; N_KINDS],
 }
 
 pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
@@ -428,7 +430,14 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
             args.distribution
         )
     })?;
-    let sigma = args.set.sigma;
+    // A kind drawn from measured parts: its σ is the sample's (the first-order prediction),
+    // not the table's.
+    let mut sigma = args.set.sigma;
+    for (k, p) in args.parts.iter().enumerate() {
+        if let Some(p) = p {
+            sigma[k] = p.sigma();
+        }
+    }
     let source = args.source.clone();
     let distribution: [Distribution; N_KINDS] =
         std::array::from_fn(|k| args.set.distribution[k].unwrap_or(flag));
@@ -444,6 +453,7 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         distribution,
         shift: args.set.shift,
         correlation: args.correlation.clone(),
+        parts: args.parts.clone(),
     };
     let bar = progress_bar(args.samples as u64, "Monte Carlo", args.quiet);
     let t0 = Instant::now();
@@ -489,6 +499,23 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         "seconds": seconds,
     });
     let mut json = json;
+    if args.parts.iter().any(Option::is_some) {
+        json["parts"] = (0..N_KINDS)
+            .filter_map(|k| args.parts[k].as_ref().map(|p| (k, p)))
+            .map(|(k, p)| {
+                (
+                    KINDS[k].to_string(),
+                    json!({"file": p.file, "n": p.values.len(), "mean": p.mean(), "sigma": p.sigma()}),
+                )
+            })
+            .collect::<serde_json::Map<_, _>>()
+            .into();
+        for (k, p) in args.parts.iter().enumerate() {
+            if p.is_some() {
+                json["distributions"][KINDS[k]] = json!("parts");
+            }
+        }
+    }
     if !args.correlation.is_independent() {
         json["correlation"] = args.correlation.json();
         // Exact for normal kinds; the others through a Gaussian copula.

@@ -309,10 +309,17 @@ pub fn run(cli: Cli) -> Result<()> {
                 Some(s) => s,
                 None => default_set_with(&design, cli.cp, &corr)?,
             };
+            let parts = match tolerances.as_deref() {
+                Some(p) => {
+                    allocation::read_tolerance_parts(p).map_err(|e| anyhow!("--tolerances: {e}"))?
+                }
+                None => review.as_ref().map(|r| r.parts.clone()).unwrap_or_default(),
+            };
             analysis::montecarlo(
                 &design,
                 analysis::MonteCarloArgs {
                     correlation: corr,
+                    parts,
                     samples: samples as usize,
                     seed,
                     grid: &grid,

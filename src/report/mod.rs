@@ -683,6 +683,7 @@ pub fn build(
             .map(|d| d.unwrap_or(Distribution::Normal)),
         shift: review.shift,
         correlation: corr.clone(),
+        parts: review.parts.clone(),
         ..MonteCarloSettings::default()
     };
     let samples = settings.samples;

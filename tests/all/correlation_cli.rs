@@ -178,4 +178,58 @@ fn correlation_through_the_cli() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(needle), "'{needle}' not in {err}");
     }
+    // Measured parts: drawn with replacement, named with their mean and σ; from a
+    // tolerances file and from a review, relative to the file that names them.
+    file(
+        "parts.csv",
+        "deviation\n0.31\n-0.12\n0.05\n0.22\n-0.3\n0.1\n",
+    );
+    let with_parts = file(
+        "parts-tol.toml",
+        &format!("{sigma}\n[distribution]\ndld3 = {{ file = \"parts.csv\" }}\n"),
+    );
+    let m = json(&[
+        "montecarlo",
+        "--tolerances",
+        &with_parts,
+        "--samples",
+        "200",
+        "--grid",
+        "9x5",
+        "--json",
+    ]);
+    let p = &m["parts"]["dld3"];
+    assert_eq!(p["n"], 6);
+    let v = [0.31, -0.12, 0.05, 0.22, -0.3, 0.1];
+    let mean = v.iter().sum::<f64>() / 6.0;
+    assert!((p["mean"].as_f64().unwrap() - mean).abs() < 1e-15);
+    assert_eq!(m["distributions"]["dld3"], "parts");
+    assert_eq!(m["sigma"]["dld3"], p["sigma"]);
+    let review = file(
+        "parts-review.toml",
+        &format!(
+            "[review]\nname = \"batch\"\n\n{sigma}\n[distribution]\ndld3 = {{ file = \"parts.csv\" }}\n"
+        ),
+    );
+    let r = json(&[
+        "montecarlo",
+        "--review",
+        &review,
+        "--samples",
+        "200",
+        "--grid",
+        "9x5",
+        "--json",
+    ]);
+    assert_eq!(r["parts"], m["parts"]);
+    file("bad-parts.csv", "deviation\n0.3\nabc\n");
+    let bad = file(
+        "bad-parts.toml",
+        &format!("{sigma}\n[distribution]\ndld3 = {{ file = \"bad-parts.csv\" }}\n"),
+    );
+    let out = run(&["montecarlo", "--tolerances", &bad, "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("line 3") && err.contains("dld3"), "{err}");
 }

@@ -93,6 +93,7 @@ fn a_review_round_trips_through_its_file() {
                 s[4] = 0.25;
                 s
             },
+            parts: Default::default(),
             from_tolerance_table: false,
             compare: Some(fullcircle::review::Compare {
                 design: DesignSource::File {

@@ -195,6 +195,9 @@ pub struct Review {
     /// (`[distribution]`) and mean shifts (`[shift]`).
     pub cp: Option<f64>,
     pub distribution: [Option<Distribution>; N_KINDS],
+    /// Kinds drawn from measured parts (`[distribution] kind = { file = … }`) in Monte
+    /// Carlo, the file resolved against the review's folder when read.
+    pub parts: [Option<crate::analysis::distributions::PartsSample>; N_KINDS],
     pub shift: [f64; N_KINDS],
     /// The set came from a `[tolerance]` table (σ = T/(3·cp)), so another Cp reads it anew.
     pub from_tolerance_table: bool,
@@ -224,6 +227,7 @@ impl Default for Review {
             sigma: None,
             cp: None,
             distribution: [None; N_KINDS],
+            parts: Default::default(),
             shift: [0.0; N_KINDS],
             from_tolerance_table: false,
             map: None,
@@ -253,7 +257,7 @@ pub struct ReviewFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<BTreeMap<String, f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub distribution: Option<BTreeMap<String, String>>,
+    pub distribution: Option<BTreeMap<String, crate::analysis::distributions::DistributionEntry>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift: Option<BTreeMap<String, f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -488,10 +492,23 @@ impl ReviewFile {
             }
             None => None,
         };
+        let mut parts = Vec::new();
+        for (key, entry) in self.distribution.iter().flatten() {
+            if let crate::analysis::distributions::DistributionEntry::File { file } = entry {
+                let Some(k) = crate::error_model::sources::kind_index(key) else {
+                    continue;
+                };
+                let sample =
+                    crate::analysis::distributions::read_parts(&relative_to(base, file), file)
+                        .map_err(|m| Invalid::new(&format!("distribution.{key}"), m))?;
+                parts.push((k, sample));
+            }
+        }
         Ok(Inputs {
             design,
             compare,
             calibration,
+            parts,
         })
     }
 }
@@ -505,6 +522,8 @@ pub struct Inputs {
     pub compare: Option<Design>,
     /// The measurements (`[calibration]`).
     pub calibration: Option<ReviewCalibration>,
+    /// The parts files of `[distribution]` (kind, sample).
+    pub parts: Vec<(usize, crate::analysis::distributions::PartsSample)>,
 }
 
 /// A value that is not valid, with the key it belongs to (dotted, as in the file).
@@ -810,6 +829,14 @@ impl Review {
             sigma: set.map(|s| s.sigma),
             cp: header.cp,
             distribution: set.map_or([None; N_KINDS], |s| s.distribution),
+            parts: {
+                let mut p: [Option<crate::analysis::distributions::PartsSample>; N_KINDS] =
+                    Default::default();
+                for (k, sample) in inputs.parts {
+                    p[k] = Some(sample);
+                }
+                p
+            },
             shift: set.map_or([0.0; N_KINDS], |s| s.shift),
             from_tolerance_table,
             map,
@@ -887,6 +914,7 @@ impl Review {
             sigma: _,
             cp: _,
             distribution: _,
+            parts: _,
             shift: _,
             from_tolerance_table: _,
             map: _,
@@ -919,14 +947,27 @@ impl Review {
             cp: self.cp,
         };
         let sigma = self.sigma.map(|s| kind_map(&|k| Some(s[k])));
-        let distribution = (self.sigma.is_some() && self.distribution.iter().any(Option::is_some))
-            .then(|| {
-                (0..N_KINDS)
-                    .filter_map(|k| {
-                        self.distribution[k].map(|d| (KINDS[k].to_string(), d.name().to_string()))
-                    })
-                    .collect()
-            });
+        use crate::analysis::distributions::DistributionEntry;
+        let distribution = (self.sigma.is_some()
+            && (self.distribution.iter().any(Option::is_some)
+                || self.parts.iter().any(Option::is_some)))
+        .then(|| {
+            (0..N_KINDS)
+                .filter_map(|k| match (&self.parts[k], self.distribution[k]) {
+                    (Some(p), _) => Some((
+                        KINDS[k].to_string(),
+                        DistributionEntry::File {
+                            file: p.file.clone(),
+                        },
+                    )),
+                    (None, Some(d)) => Some((
+                        KINDS[k].to_string(),
+                        DistributionEntry::Name(d.name().to_string()),
+                    )),
+                    (None, None) => None,
+                })
+                .collect()
+        });
         let shift = (self.sigma.is_some() && self.shift.iter().any(|s| *s != 0.0))
             .then(|| kind_map(&|k| (self.shift[k] != 0.0).then_some(self.shift[k])));
         ReviewFile {

@@ -48,6 +48,7 @@ impl AppState {
         self.doc.configurations = review.configurations.clone();
         self.doc.current = review.current.clone();
         self.doc.distribution = review.distribution;
+        self.doc.parts = review.parts.clone();
         self.doc.shift = review.shift;
         self.doc.from_tolerance_table = false;
         self.doc.view = None;

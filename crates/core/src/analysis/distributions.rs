@@ -151,6 +151,94 @@ pub fn truncnormal_a() -> f64 {
     })
 }
 
+/// Measured deviations of one kind's parts (a `[distribution]` entry `{ file = … }`):
+/// drawn with replacement in Monte Carlo instead of a distribution of the kind's σ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PartsSample {
+    /// The file as the table names it (relative to the tolerances file or the review).
+    pub file: String,
+    /// The deviations (µm or µrad), in file order.
+    pub values: std::sync::Arc<Vec<f64>>,
+}
+
+impl PartsSample {
+    /// The sample's mean.
+    pub fn mean(&self) -> f64 {
+        self.values.iter().sum::<f64>() / self.values.len().max(1) as f64
+    }
+
+    /// The sample's standard deviation (about its mean, `n − 1`).
+    pub fn sigma(&self) -> f64 {
+        let n = self.values.len();
+        if n < 2 {
+            return 0.0;
+        }
+        let m = self.mean();
+        (self.values.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+    }
+}
+
+/// The most rows a parts file may have.
+pub const MAX_PARTS: usize = 1_000_000;
+
+/// Parses a parts file: a one-column CSV with the header `deviation`, then one number a
+/// line (`#` lines and blank lines skipped), at least 2; errors name the line.
+pub fn parse_parts(text: &str) -> Result<Vec<f64>, String> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    match lines.next() {
+        Some((_, h)) if h.trim_start_matches('\u{feff}').trim_matches('"') == "deviation" => {}
+        Some((n, h)) => {
+            return Err(format!(
+                "line {n}: '{h}': expected the header 'deviation' (one column of measured deviations, µm or µrad)"
+            ));
+        }
+        None => return Err("empty file: expected the header 'deviation'".into()),
+    }
+    let mut out = Vec::new();
+    for (n, l) in lines {
+        if out.len() >= MAX_PARTS {
+            return Err(format!("line {n}: more than {MAX_PARTS} parts"));
+        }
+        let v: f64 = l
+            .trim_matches('"')
+            .parse()
+            .map_err(|_| format!("line {n}: '{l}' is not a number"))?;
+        if !v.is_finite() {
+            return Err(format!("line {n}: '{l}' is not a finite number"));
+        }
+        out.push(v);
+    }
+    if out.len() < 2 {
+        return Err(format!(
+            "{} measured part(s): at least 2 are needed",
+            out.len()
+        ));
+    }
+    Ok(out)
+}
+
+/// Reads a parts file ([`parse_parts`]); errors name the file.
+pub fn read_parts(path: &std::path::Path, named: &str) -> Result<PartsSample, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("'{}': {e}", path.display()))?;
+    let values = parse_parts(&text).map_err(|e| format!("'{}': {e}", path.display()))?;
+    Ok(PartsSample {
+        file: named.to_string(),
+        values: std::sync::Arc::new(values),
+    })
+}
+
+/// A `[distribution]` entry: a distribution's name, or a file of measured parts.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(untagged)]
+pub enum DistributionEntry {
+    Name(String),
+    File { file: String },
+}
+
 /// The standard normal CDF `Φ(z)`.
 pub fn normal_cdf(z: f64) -> f64 {
     0.5 * libm::erfc(-z / std::f64::consts::SQRT_2)

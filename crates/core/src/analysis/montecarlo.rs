@@ -10,7 +10,7 @@
 //! quantile's tail, never by every sample of every node.
 
 use super::correlation::Correlation;
-use super::distributions::Distribution;
+use super::distributions::{Distribution, PartsSample};
 use super::sensitivity::{KindGrid, N_KINDS, PoseField};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
@@ -42,6 +42,9 @@ pub struct MonteCarloSettings {
     /// by an eigen factor of `R`, each source `σ z` for a normal kind, through the
     /// Gaussian copula otherwise.
     pub correlation: Correlation,
+    /// Kinds drawn from measured parts, with replacement (through the copula under a
+    /// correlation), instead of their distribution and σ.
+    pub parts: [Option<PartsSample>; N_KINDS],
 }
 
 impl Default for MonteCarloSettings {
@@ -53,6 +56,7 @@ impl Default for MonteCarloSettings {
             distribution: [Distribution::Normal; N_KINDS],
             shift: [0.0; N_KINDS],
             correlation: Correlation::default(),
+            parts: Default::default(),
         }
     }
 }
@@ -240,10 +244,30 @@ pub fn sample_errors_with(
     seed: u64,
     n: usize,
 ) -> PrimitiveErrors {
+    sample_errors_parts(sigma, distribution, shift, &Default::default(), seed, n)
+}
+
+/// [`sample_errors_with`] with kinds drawn from measured parts (with replacement, one
+/// uniform index a source) where `parts` has them; the other kinds draw as before, from
+/// the same stream.
+pub fn sample_errors_parts(
+    sigma: &[f64; N_KINDS],
+    distribution: &[Distribution; N_KINDS],
+    shift: &[f64; N_KINDS],
+    parts: &[Option<PartsSample>; N_KINDS],
+    seed: u64,
+    n: usize,
+) -> PrimitiveErrors {
+    use rand::Rng as _;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(n as u64);
     // Each call draws the next source of the kind given by its position in `KINDS`.
-    let mut kind_draw = |k: usize| -> f64 { shift[k] + distribution[k].sample(&mut rng, sigma[k]) };
+    let mut kind_draw = |k: usize| -> f64 {
+        match &parts[k] {
+            Some(p) => p.values[rng.random_range(0..p.values.len())],
+            None => shift[k] + distribution[k].sample(&mut rng, sigma[k]),
+        }
+    };
     let mut e = PrimitiveErrors::default();
     // Kinds: dld12, dg12, c12_r, c12_t, dld3, dg3, c3_r, c3_t, c3_z.
     for i in 0..2 {
@@ -292,6 +316,29 @@ pub fn sample_errors_correlated(
     seed: u64,
     n: usize,
 ) -> PrimitiveErrors {
+    sample_errors_correlated_parts(
+        sigma,
+        distribution,
+        shift,
+        &[const { None }; N_KINDS],
+        factor,
+        seed,
+        n,
+    )
+}
+
+/// [`sample_errors_correlated`] with kinds drawn from measured parts through the copula:
+/// source `i` of such a kind is the sample's value at `Φ(z_i)` (`sorted`: each kind's
+/// values in ascending order).
+pub fn sample_errors_correlated_parts(
+    sigma: &[f64; N_KINDS],
+    distribution: &[Distribution; N_KINDS],
+    shift: &[f64; N_KINDS],
+    sorted: &[Option<Vec<f64>>; N_KINDS],
+    factor: &[[f64; N_ORIENTATION]; N_ORIENTATION],
+    seed: u64,
+    n: usize,
+) -> PrimitiveErrors {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(n as u64);
     use rand_distr::Distribution as _;
@@ -301,7 +348,13 @@ pub fn sample_errors_correlated(
     let v: [f64; N_ORIENTATION] = std::array::from_fn(|i| {
         let Some(k) = kinds[i] else { return 0.0 };
         let z: f64 = (0..N_ORIENTATION).map(|j| factor[i][j] * w[j]).sum();
-        shift[k] + distribution[k].from_normal(z, sigma[k])
+        match &sorted[k] {
+            Some(v) => {
+                let u = super::distributions::normal_cdf(z);
+                v[((u * v.len() as f64) as usize).min(v.len() - 1)]
+            }
+            None => shift[k] + distribution[k].from_normal(z, sigma[k]),
+        }
     });
     let mut e = PrimitiveErrors::default();
     for i in 0..3 {
@@ -437,6 +490,14 @@ pub fn run(
     if !(2..=MAX_SAMPLES).contains(&n) {
         return Err(MonteCarloError::Samples(n));
     }
+    // A kind drawn from measured parts has the sample's σ (the first-order prediction's).
+    let mut sigma = *sigma;
+    for (k, p) in settings.parts.iter().enumerate() {
+        if let Some(p) = p {
+            sigma[k] = p.sigma();
+        }
+    }
+    let sigma = &sigma;
     let bytes = memory_estimate(n, settings.grid.nodes());
     if bytes > MEMORY_LIMIT_BYTES {
         return Err(MonteCarloError::Memory {
@@ -465,6 +526,13 @@ pub fn run(
     let correlated = !settings.correlation.is_independent();
     let r = settings.correlation.matrix();
     let factor = correlated.then(|| correlation_factor(&settings.correlation));
+    let sorted: [Option<Vec<f64>>; N_KINDS] = std::array::from_fn(|k| {
+        settings.parts[k].as_ref().map(|p| {
+            let mut v = p.values.to_vec();
+            v.sort_by(f64::total_cmp);
+            v
+        })
+    });
     let first_order = |maps: &crate::error_model::ErrorMaps| {
         let mut c = [0.0; 4];
         if correlated {
@@ -537,18 +605,20 @@ pub fn run(
             .into_par_iter()
             .map(|s| {
                 let e = match &factor {
-                    Some(f) => sample_errors_correlated(
+                    Some(f) => sample_errors_correlated_parts(
                         sigma,
                         &settings.distribution,
                         &settings.shift,
+                        &sorted,
                         f,
                         settings.seed,
                         s,
                     ),
-                    None => sample_errors_with(
+                    None => sample_errors_parts(
                         sigma,
                         &settings.distribution,
                         &settings.shift,
+                        &settings.parts,
                         settings.seed,
                         s,
                     ),

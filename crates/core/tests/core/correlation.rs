@@ -476,3 +476,60 @@ fn the_default_tolerance_set_follows_a_review_correlation() {
         .unwrap();
     assert_eq!(plain.sigma, optimum::default_sigma(&d).unwrap());
 }
+
+#[test]
+fn measured_parts_are_drawn_with_replacement_and_bad_files_name_the_line() {
+    use fullcircle_core::analysis::distributions::{PartsSample, parse_parts};
+    // Bad files: text, one row, no header.
+    let e = parse_parts("deviation\n0.5\nabc\n").unwrap_err();
+    assert!(e.contains("line 3") && e.contains("'abc'"), "{e}");
+    let e = parse_parts("deviation\n0.5\n").unwrap_err();
+    assert!(e.contains("1 measured part"), "{e}");
+    let e = parse_parts("0.5\n0.7\n").unwrap_err();
+    assert!(e.contains("line 1") && e.contains("deviation"), "{e}");
+    assert_eq!(
+        parse_parts("# a batch\ndeviation\n1.5\n-0.5\n\n2.0\n").unwrap(),
+        [1.5, -0.5, 2.0]
+    );
+    // Drawn with replacement: only the file's values, each of them, about equally often.
+    let parts = PartsSample {
+        file: "p.csv".into(),
+        values: std::sync::Arc::new(vec![1.0, 3.0]),
+    };
+    assert_eq!(parts.mean(), 2.0);
+    assert!((parts.sigma() - 2f64.sqrt()).abs() < 1e-15);
+    let mut by_kind: [Option<PartsSample>; N_KINDS] = Default::default();
+    by_kind[4] = Some(parts.clone());
+    let sigma = [1.0; N_KINDS];
+    let normal = [Distribution::Normal; N_KINDS];
+    let mut threes = 0;
+    for s in 0..2000 {
+        let e = montecarlo::sample_errors_parts(&sigma, &normal, &[0.0; N_KINDS], &by_kind, 1, s);
+        // dld3 as strut lengths ±Δld/2.
+        let dld3 = e.orientation_sources()[10];
+        assert!(dld3 == 1.0 || dld3 == 3.0, "{dld3}");
+        threes += (dld3 == 3.0) as usize;
+    }
+    assert!((900..1100).contains(&threes), "{threes}");
+    // The other kinds draw exactly as without parts.
+    let a = montecarlo::sample_errors_parts(&sigma, &normal, &[0.0; N_KINDS], &by_kind, 1, 7);
+    let b = montecarlo::sample_errors_with(&sigma, &normal, &[0.0; N_KINDS], 1, 7);
+    assert_eq!(a.orientation_sources()[0], b.orientation_sources()[0]);
+    // Through the copula: still only the file's values.
+    let mut sorted: [Option<Vec<f64>>; N_KINDS] = Default::default();
+    sorted[4] = Some(vec![1.0, 3.0]);
+    let f = montecarlo::correlation_factor(&within(0.5));
+    for s in 0..200 {
+        let e = montecarlo::sample_errors_correlated_parts(
+            &sigma,
+            &normal,
+            &[0.0; N_KINDS],
+            &sorted,
+            &f,
+            2,
+            s,
+        );
+        let v = e.orientation_sources()[10];
+        assert!(v == 1.0 || v == 3.0);
+    }
+}

@@ -11,7 +11,7 @@ pub mod optimum;
 pub mod rows;
 
 use super::correlation::{Correlation, KindQuads, N_QUAD, Quad, products};
-use super::distributions::Distribution;
+use super::distributions::{Distribution, DistributionEntry};
 use super::sensitivity::{KindGrid, N_KINDS};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
@@ -271,7 +271,7 @@ pub struct ToleranceTables {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sigma: Option<BTreeMap<String, f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub distribution: Option<BTreeMap<String, String>>,
+    pub distribution: Option<BTreeMap<String, DistributionEntry>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift: Option<BTreeMap<String, f64>>,
     /// `[correlation]` (docs/model.md §11), read by [`ToleranceTables::correlation`].
@@ -320,6 +320,18 @@ fn kind_key(which: &str, key: &str) -> Result<usize, String> {
 }
 
 impl ToleranceTables {
+    /// The kinds whose `[distribution]` entry is a file of measured parts, with the file as
+    /// named (relative to the file that names it).
+    pub fn part_files(&self) -> Result<Vec<(usize, String)>, String> {
+        let mut out = Vec::new();
+        for (key, entry) in self.distribution.iter().flatten() {
+            if let DistributionEntry::File { file } = entry {
+                out.push((kind_key("distribution", key)?, file.clone()));
+            }
+        }
+        Ok(out)
+    }
+
     /// Whether neither σ table is given.
     pub fn is_empty(&self) -> bool {
         self.tolerance.is_none() && self.sigma.is_none()
@@ -361,17 +373,27 @@ impl ToleranceTables {
             sigma[k] = v * factor;
         }
         let mut distribution = [None; N_KINDS];
-        for (key, name) in self.distribution.iter().flatten() {
+        for (key, entry) in self.distribution.iter().flatten() {
             let k = kind_key("distribution", key)?;
+            let DistributionEntry::Name(name) = entry else {
+                // Measured parts ([`ToleranceTables::part_files`]).
+                continue;
+            };
             distribution[k] = Some(Distribution::parse(name).ok_or_else(|| {
                 format!(
-                    "[distribution]: {key} = '{name}': expected normal, uniform, triangular or truncnormal"
+                    "[distribution]: {key} = '{name}': expected normal, uniform, triangular, truncnormal or {{ file = \"parts.csv\" }}"
                 )
             })?);
         }
+        let parts: Vec<usize> = self.part_files()?.into_iter().map(|(k, _)| k).collect();
         let mut shift = [0.0; N_KINDS];
         for (key, v) in self.shift.iter().flatten() {
             let k = kind_key("shift", key)?;
+            if parts.contains(&k) {
+                return Err(format!(
+                    "[shift]: {key}: its distribution is a file of measured parts, whose values carry their own mean"
+                ));
+            }
             if !v.is_finite() {
                 return Err(format!("[shift]: {key} = {v} must be a finite number"));
             }
@@ -429,6 +451,31 @@ pub fn parse_tolerance_set(
         }
     })?;
     tables.set(cp).map_err(err)
+}
+
+/// The measured parts a tolerances file's `[distribution]` names (`{ file = … }`), read
+/// relative to the file's folder: per kind, `None` where the kind has none.
+pub fn read_tolerance_parts(
+    path: &Path,
+) -> Result<[Option<super::distributions::PartsSample>; N_KINDS], TolerancesError> {
+    let origin = path.display().to_string();
+    let err = |message: String| TolerancesError::File {
+        path: origin.clone(),
+        message,
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let tables: ToleranceTables = toml::from_str(&text).map_err(|e| {
+        let (where_, message) = crate::design::toml_error_parts(&text, &e);
+        err(format!("{}{message}", where_.trim_start_matches(", ")))
+    })?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    let mut out: [Option<super::distributions::PartsSample>; N_KINDS] = Default::default();
+    for (k, file) in tables.part_files().map_err(&err)? {
+        let sample = super::distributions::read_parts(&base.join(&file), &file)
+            .map_err(|m| err(format!("[distribution] {}: {m}", KINDS[k])))?;
+        out[k] = Some(sample);
+    }
+    Ok(out)
 }
 
 /// Reads a tolerances file's σ.
