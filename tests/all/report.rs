@@ -424,6 +424,7 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
         "[review]\nname = \"minutes\"\ncp = 1.33\nmap = \"phi\"\n\n[tolerance]\n\
          dld12 = 1.2\ndg12 = 2.4\nc12_r = 4.5\nc12_t = 4.5\ndld3 = 1.2\ndg3 = 9.0\n\
          c3_r = 4.5\nc3_t = 9.0\nc3_z = 3.9\n\n[compare]\ndesign = \"b.toml\"\n\n\
+         [correlation]\nwithin_kind = 0.6\n\n\
          [calibration]\nmeasurements = \"m.csv\"\nvalidate = \"h.csv\"\nprior = [10.0, 10.0]\n\n\
          [[configuration]]\nname = \"far\"\npose_mm = [560.0, 120.0, 150.0]\n",
     )
@@ -496,6 +497,12 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
     let m = json(&["montecarlo", "--review", r, "--samples", "300", "--json"]);
     let mc = column(&doc, "montecarlo-table", 1);
     assert_eq!(mc[2], m["yield"]["worst"].as_f64().unwrap());
+    // Under the review's correlation, stated, with the worst node's interval.
+    assert_eq!(m["correlation"]["within_kind"], 0.6);
+    assert_eq!(c["correlation"]["within_kind"], 0.6);
+    assert!(text.contains("Correlation of the orientation sources: within kinds ρ = 0.6"));
+    assert_eq!(mc[5], m["yield"]["worst_ci95"][0].as_f64().unwrap());
+    assert_eq!(mc[6], m["yield"]["worst_ci95"][1].as_f64().unwrap());
     assert_eq!(mc[3], m["yield"]["mean"].as_f64().unwrap());
     assert_eq!(mc[4], m["yield"]["ppm_out"].as_f64().unwrap());
     // The drawing table: the review's ±T at its Cp, as `allocate --tolerances` reads it.
