@@ -158,6 +158,9 @@ pub enum Command {
         /// Grid NRxNZ over the task section.
         #[arg(long, default_value = "71x41")]
         grid: String,
+        /// Print the shares as CSV instead of a table.
+        #[arg(long)]
+        csv: bool,
     },
     /// Exact perturbed pose for given primitive errors.
     Exact {
@@ -200,6 +203,9 @@ pub enum Command {
         /// GA generations.
         #[arg(long, default_value_t = 400, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
         generations: u64,
+        /// Print the tolerances as CSV instead of a table.
+        #[arg(long)]
+        csv: bool,
     },
     /// Monte Carlo check of an allocation through the exact solver.
     Montecarlo {
@@ -219,6 +225,9 @@ pub enum Command {
         /// tolerance file's [distribution] table wins).
         #[arg(long, value_name = "NAME", default_value = "normal")]
         distribution: String,
+        /// Print the figures as CSV instead of a table.
+        #[arg(long)]
+        csv: bool,
     },
     /// Validates a design file and reports the reachable share of its task section.
     CheckDesign {

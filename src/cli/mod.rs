@@ -188,7 +188,11 @@ pub fn run(cli: Cli) -> Result<()> {
             )?;
             errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?
         }
-        Command::Contributions { tolerances, grid } => {
+        Command::Contributions {
+            tolerances,
+            grid,
+            csv,
+        } => {
             let corr = correlation_for(
                 cli.correlation.as_deref(),
                 tolerances.as_deref(),
@@ -199,7 +203,14 @@ pub fn run(cli: Cli) -> Result<()> {
                 Some(s) => s,
                 None => default_set_with(&design, cli.cp, &corr)?,
             };
-            analysis::contributions(&design, &grid, &set, &source, &corr)?
+            let mut r = analysis::contributions(&design, &grid, &set, &source, &corr)?;
+            if csv {
+                r.text = analysis::contributions_csv(&r.json);
+                if !cli.json {
+                    return emit(&r.text);
+                }
+            }
+            r
         }
         Command::Exact {
             pose,
@@ -270,34 +281,45 @@ pub fn run(cli: Cli) -> Result<()> {
             tolerances,
             population,
             generations,
-        } => analysis::allocate(
-            &design,
-            analysis::AllocateArgs {
-                correlation: correlation_for(
-                    cli.correlation.as_deref(),
-                    tolerances.as_deref(),
-                    review.as_ref(),
-                )?,
-                // --cp, else the review's (the report prints the allocation at it too).
-                cp: match cli.cp {
-                    Some(c) => Some(allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?),
-                    None => review.as_ref().and_then(|r| r.cp),
+            csv,
+        } => {
+            let mut r = analysis::allocate(
+                &design,
+                analysis::AllocateArgs {
+                    correlation: correlation_for(
+                        cli.correlation.as_deref(),
+                        tolerances.as_deref(),
+                        review.as_ref(),
+                    )?,
+                    // --cp, else the review's (the report prints the allocation at it too).
+                    cp: match cli.cp {
+                        Some(c) => Some(allocation::check_cp(c).map_err(|m| anyhow!("--cp: {m}"))?),
+                        None => review.as_ref().and_then(|r| r.cp),
+                    },
+                    method,
+                    seed,
+                    grid: &grid,
+                    tolerances: tolerances.as_deref(),
+                    population: population as usize,
+                    generations: generations as usize,
+                    quiet: cli.json || csv,
                 },
-                method,
-                seed,
-                grid: &grid,
-                tolerances: tolerances.as_deref(),
-                population: population as usize,
-                generations: generations as usize,
-                quiet: cli.json,
-            },
-        )?,
+            )?;
+            if csv {
+                r.text = analysis::allocate_csv(&r.json);
+                if !cli.json {
+                    return emit(&r.text);
+                }
+            }
+            r
+        }
         Command::Montecarlo {
             samples,
             seed,
             grid,
             tolerances,
             distribution,
+            csv,
         } => {
             let corr = correlation_for(
                 cli.correlation.as_deref(),
@@ -315,7 +337,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 }
                 None => review.as_ref().map(|r| r.parts.clone()).unwrap_or_default(),
             };
-            analysis::montecarlo(
+            let mut r = analysis::montecarlo(
                 &design,
                 analysis::MonteCarloArgs {
                     correlation: corr,
@@ -326,9 +348,16 @@ pub fn run(cli: Cli) -> Result<()> {
                     set,
                     source,
                     distribution: &distribution,
-                    quiet: cli.json,
+                    quiet: cli.json || csv,
                 },
-            )?
+            )?;
+            if csv {
+                r.text = analysis::montecarlo_csv(&r.json);
+                if !cli.json {
+                    return emit(&r.text);
+                }
+            }
+            r
         }
     };
     check_interrupted()?;

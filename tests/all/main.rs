@@ -20,5 +20,6 @@ mod headless;
 mod layering;
 mod report;
 mod review;
+mod tables_cli;
 mod tolerance_app;
 mod units;
