@@ -30,7 +30,7 @@ impl Analysis {
         Self::with(design, &Correlation::default())
     }
 
-    /// [`Analysis::new`] under a correlation of the orientation sources (docs/model.md §11):
+    /// [`Analysis::new`] under a correlation of the orientation sources (docs/model.md §14):
     /// the ring's maps, the contributions, the problem and its optimum follow it.
     pub fn with(design: &Design, correlation: &Correlation) -> Self {
         let problem = Problem::compute_with(design, DEFAULT_GRID, correlation);

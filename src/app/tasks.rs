@@ -90,10 +90,15 @@ impl AppState {
             return;
         }
         let notify = self.recompute_notify();
+        // The search's optimal cost is under the review's correlation.
+        let settings = crate::analysis::design_opt::Settings {
+            correlation: self.doc.correlation.clone(),
+            ..self.controls.opt_settings.clone()
+        };
         self.tasks.opt.start(
             self.design().clone(),
             self.design_rev,
-            self.controls.opt_settings.clone(),
+            settings,
             move || {
                 if let Some(n) = &notify {
                     n();

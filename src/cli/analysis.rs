@@ -589,6 +589,13 @@ pub fn contributions(
             allocation::MAX_ALLOCATION_NODES
         );
     }
+    if !correlation.is_independent() && size.nodes() > allocation::MAX_CORRELATED_NODES {
+        bail!(
+            "--grid {size}: {} nodes is more than the {} contributions under a correlation accept (memory)",
+            size.nodes(),
+            allocation::MAX_CORRELATED_NODES
+        );
+    }
     let c = Contributions::compute_with(design, size, &set.sigma, set.cp, correlation)
         .ok_or_else(|| anyhow!("--grid {size}: no node of the task section is reachable"))?;
     let sorted = |s: &[f64; N_KINDS]| -> Vec<(usize, f64)> {
@@ -711,6 +718,13 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
         );
     }
     let grid = GridSize::parse(args.grid).map_err(|e| anyhow!("--grid {e}"))?;
+    if !args.correlation.is_independent() && grid.nodes() > allocation::MAX_CORRELATED_NODES {
+        bail!(
+            "--grid {grid}: {} nodes is more than the {} a search under a correlation accepts (memory)",
+            grid.nodes(),
+            allocation::MAX_CORRELATED_NODES
+        );
+    }
     let settings = Settings {
         vary,
         range: args.range / 100.0,

@@ -63,11 +63,12 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
     };
     let scene = match args.ellipsoid {
         Some((position_sigma, magnification)) => {
-            let error = fullcircle::analysis::contributions::ErrorAt::of(
+            let error = fullcircle::analysis::contributions::ErrorAt::of_correlated(
                 design,
                 &config,
                 &view.sigma,
                 position_sigma,
+                &view.correlation,
             )
             .map_err(|e| anyhow::anyhow!("--ellipsoid: the error maps at this pose: {e}"))?;
             scene.with_error_glyphs(&error, magnification)
@@ -254,6 +255,13 @@ pub fn report(
     }
     if let Some(c) = &args.correlation {
         review.correlation = c.clone();
+    }
+    let limit = fullcircle::analysis::allocation::MAX_CORRELATED_NODES;
+    if !review.correlation.is_independent() && grid.nodes() > limit {
+        bail!(
+            "--grid {grid}: {} nodes is more than the {limit} a report under a correlation accepts (memory)",
+            grid.nodes()
+        );
     }
     if let Some(cp) = args.cp {
         fullcircle::analysis::allocation::check_cp(cp).map_err(|m| anyhow::anyhow!("--cp: {m}"))?;

@@ -12,14 +12,15 @@ use std::fmt::Write as _;
 /// Bins of the residual histograms.
 const BINS: usize = 16;
 
-/// Writes the section when the review holds measurements; whether it did.
+/// Writes the section when the review holds measurements; its sheet when it did.
 pub(super) fn section(
     html: &mut String,
     review: &Review,
     design: &crate::design::Design,
-) -> Result<bool, ReportError> {
+) -> Result<Option<super::workbook::Sheet>, ReportError> {
+    use super::workbook::{Cell, Sheet};
     let Some(c) = &review.calibration else {
-        return Ok(false);
+        return Ok(None);
     };
     let study = calibration::study(design, c.rows(), c.settings, c.held_rows(), &|_, _| true)
         .map_err(|e| match e {
@@ -297,5 +298,50 @@ pub(super) fn section(
         html.push_str("</table>");
     }
     html.push_str("</section>\n");
-    Ok(true)
+    // The sheet: the figures of `calibrate --json`, then each identified value.
+    let mut sheet = Sheet::new("calibration", &["item", "name", "value", "std"]);
+    let e = || Cell::Empty;
+    let fig =
+        |s: &mut Sheet, n: &str, v: f64| s.row(vec!["figure".into(), n.into(), v.into(), e()]);
+    fig(&mut sheet, "poses", cal.poses as f64);
+    fig(&mut sheet, "rank", cal.rank as f64);
+    fig(&mut sheet, "condition", cal.condition);
+    for (i, o) in cal.o.iter().enumerate() {
+        fig(&mut sheet, ["o1", "o2", "o3", "o4"][i], *o);
+    }
+    fig(&mut sheet, "residual_rms_um", cal.residual_rms);
+    fig(&mut sheet, "residual_max_um", cal.residual_max);
+    fig(&mut sheet, "iterations", cal.iterations as f64);
+    if let Some(x) = cal.chi2_per_dof.filter(|x| x.is_finite()) {
+        fig(&mut sheet, "chi2_per_dof", x);
+    }
+    if let Some(v) = &study.validation {
+        fig(&mut sheet, "validation_nominal_rms_um", v.nominal.rms_um);
+        fig(
+            &mut sheet,
+            "validation_calibrated_rms_um",
+            v.calibrated.rms_um,
+        );
+        fig(&mut sheet, "validation_improvement", v.improvement);
+    }
+    for x in &study.fit.rejected {
+        sheet.row(vec![
+            "rejected".into(),
+            format!("row {} {}", x.row, c.id(x.row))
+                .trim()
+                .to_string()
+                .into(),
+            x.residual_um.into(),
+            e(),
+        ]);
+    }
+    for (k, v, sd) in &cal.identified {
+        sheet.row(vec![
+            "identified".into(),
+            names[*k].as_str().into(),
+            (*v).into(),
+            (*sd).into(),
+        ]);
+    }
+    Ok(Some(sheet))
 }

@@ -113,6 +113,22 @@ impl RingField {
     /// The share (%) of kind `k` in the variance of `field` at every node.
     pub fn share(kinds: &KindGrid, field: PoseField, k: usize, sigma: &[f64; N_KINDS]) -> Self {
         let s2 = sigma.map(|s| s * s);
+        if let Some(quads) = &kinds.quads {
+            // Across kinds: the Euler share σ_k (B σ)_k / σᵀ B σ (docs/model.md §14).
+            let values = quads
+                .iter()
+                .map(|q| {
+                    let q = q.as_ref()?;
+                    let b = if field == PoseField::Phi {
+                        &q.phi
+                    } else {
+                        &q.alpha
+                    };
+                    Some(100.0 * crate::analysis::correlation::euler_shares(b, sigma)[k])
+                })
+                .collect();
+            return Self::from_values(FieldKind::Share(field, k), kinds.grid.size, values);
+        }
         let values = kinds
             .rows
             .iter()

@@ -268,7 +268,7 @@ pub struct ReviewFile {
     pub optimisation: Option<Optimisation>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub calibration: Option<CalibrationFile>,
-    /// The correlation of the orientation sources (docs/model.md §11).
+    /// The correlation of the orientation sources (docs/model.md §14).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation: Option<crate::analysis::correlation::CorrelationTable>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -187,7 +187,7 @@ pub struct CorrelationDraft {
     from: Correlation,
 }
 
-/// The correlation editor (docs/model.md §11): ρ within the shared kinds, and pairs of any
+/// The correlation editor (docs/model.md §14): ρ within the shared kinds, and pairs of any
 /// two orientation sources; applied (an undoable edit of the review's `[correlation]`) while
 /// the matrix stays positive semidefinite.
 fn correlation(ui: &mut egui::Ui, s: &mut AppState, d: &mut CorrelationDraft) {

@@ -376,11 +376,12 @@ impl AppState {
     /// The pose error at the configuration drawn (ellipsoid, tilt and spin σ), for σ and
     /// the position-only σ of [`Self::glyphs`].
     pub fn error_at(&self) -> Option<crate::analysis::contributions::ErrorAt> {
-        crate::analysis::contributions::ErrorAt::of(
+        crate::analysis::contributions::ErrorAt::of_correlated(
             self.design(),
             &self.config.config,
             &self.sigma(),
             self.controls.glyphs.position_sigma,
+            &self.doc.correlation,
         )
         .ok()
     }

@@ -73,7 +73,7 @@ pub struct NodeSums {
     pub m_phi: [f64; N_KINDS],
     pub l_alpha: [f64; N_KINDS],
     pub l_phi: [f64; N_KINDS],
-    /// Under a correlation (docs/model.md §11): the kind matrices `B^α_p`, `B^φ_p`, whose
+    /// Under a correlation (docs/model.md §14): the kind matrices `B^α_p`, `B^φ_p`, whose
     /// Euler shares `σ_k (B σ)_k` replace `M_pk σ_k²`.
     pub quads: Option<(Quad, Quad)>,
 }
@@ -359,6 +359,37 @@ impl ErrorAt {
     ) -> Result<Self, crate::error_model::FirstOrderError> {
         let maps = crate::error_model::ErrorMaps::new(design, config)?;
         Ok(Self::of_maps(&maps, &config.frame, sigma, position_sigma))
+    }
+
+    /// [`ErrorAt::of`] under a correlation of the orientation sources (docs/model.md §14).
+    pub fn of_correlated(
+        design: &Design,
+        config: &crate::kinematics::Configuration,
+        sigma: &[f64; N_KINDS],
+        position_sigma: f64,
+        correlation: &Correlation,
+    ) -> Result<Self, crate::error_model::FirstOrderError> {
+        let maps = crate::error_model::ErrorMaps::new(design, config)?;
+        if correlation.is_independent() {
+            return Ok(Self::of_maps(&maps, &config.frame, sigma, position_sigma));
+        }
+        let om = crate::error_model::first_order::OrientationMaps::new(design, config)?;
+        let q = correlation.kind_quads(&om);
+        Ok(Self {
+            ellipsoid: PositionEllipsoid::of_correlated(
+                &maps,
+                &config.frame,
+                sigma,
+                position_sigma,
+                correlation,
+            ),
+            tilt_sigma_urad: super::correlation::quad_value(&q.alpha, sigma)
+                .max(0.0)
+                .sqrt(),
+            spin_sigma_urad: super::correlation::quad_value(&q.phi, sigma)
+                .max(0.0)
+                .sqrt(),
+        })
     }
 
     /// The same from maps already computed at a configuration with local frame `frame`.

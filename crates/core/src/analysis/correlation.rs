@@ -1,4 +1,4 @@
-//! Correlated orientation sources (docs/model.md §11): a correlation matrix `R` among the
+//! Correlated orientation sources (docs/model.md §14): a correlation matrix `R` among the
 //! 15 orientation sources (a tolerances file's or review's `[correlation]`: `within_kind`,
 //! the ρ between the two sources of each shared kind, and `pairs` of any two sources),
 //! checked positive semidefinite; per node the kind matrices

@@ -38,7 +38,7 @@ pub struct MonteCarloSettings {
     pub distribution: [Distribution; N_KINDS],
     /// The mean shift of each kind, µm / µrad.
     pub shift: [f64; N_KINDS],
-    /// The correlation of the orientation sources (docs/model.md §11): draws `z ~ N(0, R)`
+    /// The correlation of the orientation sources (docs/model.md §14): draws `z ~ N(0, R)`
     /// by an eigen factor of `R`, each source `σ z` for a normal kind, through the
     /// Gaussian copula otherwise.
     pub correlation: Correlation,

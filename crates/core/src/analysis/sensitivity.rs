@@ -54,7 +54,7 @@ pub struct KindRows {
 }
 
 impl KindRows {
-    /// The rows under a correlation (docs/model.md §11): independent, the rows of
+    /// The rows under a correlation (docs/model.md §14): independent, the rows of
     /// [`KindRows::of`]; else the diagonals of the kind matrices, with the matrices
     /// themselves where a ρ joins two kinds (the diagonals do not tell σᵀBσ then).
     pub fn of_correlated(
@@ -265,7 +265,7 @@ pub struct KindGrid {
     /// diagonals of the kind matrices.
     pub rows: Vec<Option<KindRows>>,
     /// The kind matrices of every node where a correlation joins two kinds (docs/model.md
-    /// §11); `None` otherwise (the rows tell every σ).
+    /// §14); `None` otherwise (the rows tell every σ).
     pub quads: Option<Vec<Option<KindQuads>>>,
 }
 

@@ -1,4 +1,4 @@
-//! Correlated orientation sources (docs/model.md §11): the kind matrices against the maps
+//! Correlated orientation sources (docs/model.md §14): the kind matrices against the maps
 //! they come from, a hand-derived value at `within_kind = 1`, `R = I` against the
 //! independent formulas, Euler shares, the certified optimum under correlation against a
 //! dense solve of every row and its KKT conditions (within kinds, and across kinds where it
@@ -198,7 +198,26 @@ fn the_certified_optimum_under_correlation_is_certified_and_equals_a_dense_solve
     let d = Design::default();
     let size = GridSize { nr: 36, nz: 21 };
     let independent = optimum::solve(&Problem::compute(&d, size)).unwrap();
-    for (name, c) in [("within kinds", within(0.6)), ("across kinds", across())] {
+    let cancelling = Correlation {
+        within_kind: 0.0,
+        pairs: vec![
+            Pair {
+                a: 0,
+                b: 10,
+                rho: -0.8,
+            },
+            Pair {
+                a: 1,
+                b: 11,
+                rho: 0.7,
+            },
+        ],
+    };
+    for (name, c) in [
+        ("within kinds", within(0.6)),
+        ("across kinds", across()),
+        ("cancelling across kinds", cancelling),
+    ] {
         let p = Problem::compute_with(&d, size, &c);
         assert_eq!(p.quads.is_some(), c.across_kinds(), "{name}");
         let o = optimum::solve(&p).unwrap();

@@ -45,7 +45,7 @@ pub struct Problem {
     pub grid: TaskGrid,
     /// The grid node (ρ-major index) of each row; the same for both families.
     pub node_of_row: Vec<u32>,
-    /// The correlation of the orientation sources the rows are for (docs/model.md §11;
+    /// The correlation of the orientation sources the rows are for (docs/model.md §14;
     /// independent by default). Within kinds alone it changes only the rows (the kind
     /// matrices' diagonals); across kinds the constraints are `σᵀ B_p σ ≤ b²`:
     pub correlation: Correlation,
@@ -274,7 +274,7 @@ pub struct ToleranceTables {
     pub distribution: Option<BTreeMap<String, DistributionEntry>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shift: Option<BTreeMap<String, f64>>,
-    /// `[correlation]` (docs/model.md §11), read by [`ToleranceTables::correlation`].
+    /// `[correlation]` (docs/model.md §14), read by [`ToleranceTables::correlation`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation: Option<super::correlation::CorrelationTable>,
 }

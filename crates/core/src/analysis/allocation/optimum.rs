@@ -441,11 +441,11 @@ fn solve_subset(
 }
 
 /// The cone programme on the working rows when a correlation joins kinds (docs/model.md
-/// §11): in scaled variables `y_k = σ_k / √γ_k`, `min Σ w_k t_k` with `t_k ≥ v_k²` and
+/// §14): in scaled variables `y_k = σ_k / √γ_k`, `min Σ w_k t_k` with `t_k ≥ v_k²` and
 /// `v_k y_k ≥ 1` (so `t_k ≥ 1/y_k²`; both rotated cones written as `SOC₃`), each working
 /// node's `‖L_pᵀ y‖ ≤ 1` with `L_p L_pᵀ = S B_p S / b²` (an eigen factor: `B_p` may be
-/// singular) a cone `SOC_{1+r}`, and `y_k ≤ 1`. The multipliers are reported for the
-/// constraints in squared form, `σᵀ B_p σ ≤ b²` and `σ_k² ≤ γ_k`, as the independent
+/// singular) a cone `SOC_{1+r}`, and `σ_k ≤ sup`. The multipliers are reported for the
+/// constraints in squared form, `σᵀ B_p σ ≤ b²` and `σ_k² ≤ sup²`, as the independent
 /// programme reports them, so the design gradient and the KKT check read them alike.
 fn solve_subset_quad(
     problem: &Problem,
@@ -478,10 +478,12 @@ fn solve_subset_quad(
             vals.push(v);
         }
     };
-    // y_k ≤ 1.
-    for k in 0..n {
+    // σ_k ≤ sup, i.e. y_k ≤ sup/√γ_k: across kinds a kind alone at √γ_k is not the most
+    // it may take (another's error may cancel part of its own), so only sup bounds it.
+    let sup = problem.sigma_upper;
+    for (k, s) in sk.iter().enumerate() {
         push(row, k, 1.0, &mut ri, &mut ci, &mut vals);
-        b.push(1.0);
+        b.push(sup / s);
         row += 1;
     }
     let mut cones = vec![SupportedConeT::NonnegativeConeT(n)];
@@ -574,7 +576,6 @@ fn solve_subset_quad(
             spread: problem.sigma_upper / sigma_low,
         });
     }
-    let sup = problem.sigma_upper;
     let sigma: [f64; N_KINDS] =
         std::array::from_fn(|k| (sol.x[k] * sk[k]).clamp(f64::MIN_POSITIVE.sqrt(), sup));
     let evaluation = problem.evaluate(sigma);
@@ -599,15 +600,15 @@ fn solve_subset_quad(
         multipliers.push((label, lambda, (1.0 - value / b2).max(0.0)));
     }
     for k in 0..n {
-        // y_k ≤ 1 with multiplier z: in σ_k ≤ √γ_k it is z W / √γ_k; in σ_k² ≤ γ_k that
-        // over 2σ_k.
+        // y_k ≤ sup/√γ_k with multiplier z: in σ_k ≤ sup it is z W / √γ_k; in σ_k² ≤ sup²
+        // that over 2σ_k.
         let s_k = problem.cost_weights[k];
         let to_sigma = s_k / g[k] / scale.weight(k, s_k) / sk[k];
         let lambda = sol.z[k].max(0.0) * to_sigma / (2.0 * sigma[k]);
         multipliers.push((
             Constraint::Upper(k),
             lambda,
-            (1.0 - sigma[k] * sigma[k] / g[k]).max(0.0),
+            (1.0 - sigma[k] * sigma[k] / (sup * sup)).max(0.0),
         ));
     }
     Ok(Optimum {
