@@ -337,7 +337,10 @@ pub enum Command {
     Report {
         /// The HTML file to write (its folder must exist).
         #[arg(long, value_name = "FILE")]
-        out: PathBuf,
+        out: Option<PathBuf>,
+        /// The workbook of the report's tables to write (.xlsx; its folder must exist).
+        #[arg(long, value_name = "FILE")]
+        xlsx: Option<PathBuf>,
         /// Grid NRxNZ of the analyses.
         #[arg(long, default_value = "71x41")]
         grid: String,

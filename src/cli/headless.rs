@@ -183,7 +183,8 @@ pub fn animate(
 
 /// Arguments of `report`.
 pub struct ReportArgs<'a> {
-    pub out: &'a Path,
+    pub out: Option<&'a Path>,
+    pub xlsx: Option<&'a Path>,
     pub grid: &'a str,
     pub samples: usize,
     pub seed: u64,
@@ -204,7 +205,15 @@ pub fn report(
 ) -> Result<super::Report> {
     use fullcircle::review::DesignSource;
     let t0 = Instant::now();
-    check_folder("--out", args.out)?;
+    if args.out.is_none() && args.xlsx.is_none() {
+        bail!("report: give --out FILE.html, --xlsx FILE.xlsx or both");
+    }
+    if let Some(out) = args.out {
+        check_folder("--out", out)?;
+    }
+    if let Some(x) = args.xlsx {
+        check_folder("--xlsx", x)?;
+    }
     let grid = fullcircle::analysis::workspace::GridSize::parse(args.grid)
         .map_err(|e| anyhow::anyhow!("--grid {e}"))?;
     if grid.nodes() > fullcircle::analysis::allocation::MAX_ALLOCATION_NODES {
@@ -321,23 +330,54 @@ pub fn report(
         b.finish_and_clear();
     }
     super::check_interrupted()?;
-    fullcircle::files::write_atomic(args.out, report.html.as_bytes())
-        .with_context(|| format!("--out '{}'", args.out.display()))?;
+    // The workbook first: a failure leaves neither file new.
+    let workbook = match args.xlsx {
+        Some(x) => {
+            let bytes = fullcircle::report::workbook::to_xlsx(&report.sheets)
+                .map_err(|e| anyhow::anyhow!("--xlsx '{}': {e}", x.display()))?;
+            Some((x, bytes))
+        }
+        None => None,
+    };
+    if let Some((x, bytes)) = &workbook {
+        fullcircle::files::write_atomic(x, bytes)
+            .with_context(|| format!("--xlsx '{}'", x.display()))?;
+    }
+    if let Some(out) = args.out {
+        fullcircle::files::write_atomic(out, report.html.as_bytes())
+            .with_context(|| format!("--out '{}'", out.display()))?;
+    }
     let seconds = t0.elapsed().as_secs_f64();
     let bytes = report.html.len();
-    Ok(super::Report {
-        json: serde_json::json!({
-            "out": args.out.display().to_string(),
-            "bytes": bytes,
-            "seconds": seconds,
-            "sections": report.sections,
-        }),
-        text: format!(
+    let mut json = serde_json::json!({
+        "seconds": seconds,
+        "sections": report.sections,
+    });
+    let mut text = String::new();
+    if let Some(out) = args.out {
+        json["out"] = serde_json::json!(out.display().to_string());
+        json["bytes"] = serde_json::json!(bytes);
+        text.push_str(&format!(
             "wrote {} ({} bytes, {} sections) in {:.1} s\n",
-            args.out.display(),
+            out.display(),
             bytes,
             report.sections.len(),
             seconds
-        ),
-    })
+        ));
+    }
+    if let Some((x, b)) = &workbook {
+        let names: Vec<&str> = report.sheets.iter().map(|s| s.name).collect();
+        json["xlsx"] = serde_json::json!({
+            "path": x.display().to_string(),
+            "bytes": b.len(),
+            "sheets": names,
+        });
+        text.push_str(&format!(
+            "wrote the workbook {} ({} bytes, sheets {})\n",
+            x.display(),
+            b.len(),
+            names.join(", ")
+        ));
+    }
+    Ok(super::Report { json, text })
 }

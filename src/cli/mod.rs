@@ -245,6 +245,7 @@ pub fn run(cli: Cli) -> Result<()> {
         )?,
         Command::Report {
             out,
+            xlsx,
             grid,
             samples,
             seed,
@@ -252,7 +253,8 @@ pub fn run(cli: Cli) -> Result<()> {
         } => headless::report(
             review,
             headless::ReportArgs {
-                out: &out,
+                out: out.as_deref(),
+                xlsx: xlsx.as_deref(),
                 grid: &grid,
                 samples: samples as usize,
                 seed,

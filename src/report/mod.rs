@@ -295,10 +295,10 @@ pub fn build(
             ],
         );
         for (method, e) in [("ga", &ga.best), ("optimum", &opt.evaluation)] {
-            for k in 0..N_KINDS {
+            for (k, kind) in KINDS.iter().enumerate() {
                 alloc.row(vec![
                     method.into(),
-                    KINDS[k].into(),
+                    (*kind).into(),
                     kind_unit(k).into(),
                     e.sigma[k].into(),
                     (3.0 * cp * e.sigma[k]).into(),
@@ -850,10 +850,10 @@ pub fn build(
                 contrib.rss3_phi,
             ),
         ] {
-            for k in 0..N_KINDS {
+            for (k, kind) in KINDS.iter().enumerate() {
                 c.row(vec![
                     e.into(),
-                    KINDS[k].into(),
+                    (*kind).into(),
                     sh.at_worst[k].into(),
                     sh.mean[k].into(),
                     sh.worst_rho_mm.into(),
@@ -1029,6 +1029,54 @@ pub fn build(
     // 9. The calibration of the built machine, when the review holds measurements.
     check()?;
     progress(0.97, "calibration");
+    // The comparison's and the design search's sheets, when the review has them.
+    if let Some(c) = &review.compare {
+        let b = c.design.design();
+        let pb = Problem::compute_with(&b, grid, corr);
+        let ob = optimum::solve(&pb).map_err(|e| ReportError::Input(format!("compare: {e}")))?;
+        let mut sheet = Sheet::new(
+            "compare",
+            &[
+                "design",
+                "name",
+                "kind",
+                "unit",
+                "optimum_sigma_um_or_urad",
+                "optimum_cost",
+                "review_set_max_sigma_alpha_urad",
+                "review_set_max_sigma_phi_urad",
+            ],
+        );
+        for (which, d, p, o) in [("A", design, &problem, &opt), ("B", &b, &pb, &ob)] {
+            let (ma, mp) = p.max_sigmas(&sigma);
+            for (k, kind) in KINDS.iter().enumerate() {
+                sheet.row(vec![
+                    which.into(),
+                    d.name.as_str().into(),
+                    (*kind).into(),
+                    kind_unit(k).into(),
+                    o.evaluation.sigma[k].into(),
+                    o.evaluation.cost.into(),
+                    ma.into(),
+                    mp.into(),
+                ]);
+            }
+        }
+        sheets.push(sheet);
+    }
+    if let Some(o) = &review.optimisation {
+        let mut sheet = Sheet::new("optimisation", &["item", "value"]);
+        sheet.row(vec!["vary".into(), o.vary.join(", ").into()]);
+        sheet.row(vec!["range_pct".into(), o.range_pct.into()]);
+        sheet.row(vec!["grid".into(), o.grid.as_str().into()]);
+        sheet.row(vec!["clearance_mm".into(), o.clearance_mm.into()]);
+        sheet.row(vec!["seed".into(), (o.seed as f64).into()]);
+        sheet.row(vec!["evaluations".into(), o.evaluations.into()]);
+        sheet.row(vec!["start_cost".into(), o.start_cost.into()]);
+        sheet.row(vec!["best_cost".into(), o.best_cost.into()]);
+        sheet.row(vec!["ratio".into(), (o.best_cost / o.start_cost).into()]);
+        sheets.push(sheet);
+    }
     if let Some(sheet) = calibration::section(&mut html, review, design)? {
         sections.push("calibration");
         sheets.push(sheet);

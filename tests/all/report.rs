@@ -570,3 +570,265 @@ fn a_review_reports_its_own_set_cp_configurations_and_comparison_as_the_subcomma
         assert_eq!(tol_ga[k], a["kinds"][k]["tolerance"].as_f64().unwrap());
     }
 }
+
+#[test]
+fn the_workbook_holds_every_table_with_the_subcommands_numbers() {
+    use calamine::{Data, Reader, Xlsx};
+    let dir = tempfile::tempdir().unwrap();
+    // A review with a tolerance set and the built machine's measurements.
+    let d = fullcircle::design::Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 10, 6);
+    let truth = fullcircle::calibration::random_body(5, 20.0);
+    let m = fullcircle::calibration::measure(&d, &poses, &truth, 0.3, 1).unwrap();
+    std::fs::write(
+        dir.path().join("m.csv"),
+        fullcircle::calibration::io::write_csv(&m),
+    )
+    .unwrap();
+    let review = dir.path().join("r.toml");
+    std::fs::write(
+        &review,
+        "[review]\nname = \"workbook\"\ncp = 1.33\n\n[tolerance]\n\
+         dld12 = 1.2\ndg12 = 2.4\nc12_r = 4.5\nc12_t = 4.5\ndld3 = 1.2\ndg3 = 9.0\n\
+         c3_r = 4.5\nc3_t = 9.0\nc3_z = 3.9\n\n[calibration]\nmeasurements = \"m.csv\"\n\n\
+         [compare]\ndesign = \"b.toml\"\n\n[optimisation]\nvary = [\"chain12.active_length\"]\n\
+         range_pct = 10.0\ngrid = \"36x21\"\nclearance_mm = 0.0\nseed = 3\nevaluations = 100\n\
+         start_cost = 54.7\nbest_cost = 50.25\n",
+    )
+    .unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/variant-b.toml"),
+        dir.path().join("b.toml"),
+    )
+    .unwrap();
+    let r = review.to_str().unwrap();
+    let x = dir.path().join("w.xlsx");
+    // The workbook alone (no --out).
+    let o = bin()
+        .args(["report", "--review", r, "--xlsx"])
+        .arg(&x)
+        .args([
+            "--grid",
+            GRID,
+            "--samples",
+            "300",
+            "--frames",
+            "3",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(j.get("out").is_none());
+    assert!(!dir.path().join("r.html").exists());
+    let mut book: Xlsx<_> = calamine::open_workbook(&x).unwrap();
+    let names = book.sheet_names().to_vec();
+    assert_eq!(
+        names,
+        [
+            "about",
+            "design",
+            "sensitivity",
+            "allocation",
+            "table4",
+            "contributions",
+            "montecarlo",
+            "compare",
+            "optimisation",
+            "calibration"
+        ]
+    );
+    assert_eq!(j["xlsx"]["sheets"], serde_json::json!(names));
+    let sheet = |book: &mut Xlsx<std::io::BufReader<std::fs::File>>, name: &str| {
+        book.worksheet_range(name).unwrap()
+    };
+    let f = |c: &Data| match c {
+        Data::Float(v) => *v,
+        Data::Int(v) => *v as f64,
+        other => panic!("{other:?} is not a number"),
+    };
+    let s = |c: &Data| c.to_string();
+    let json = |args: &[&str]| -> Value {
+        let o = bin().args(args).output().unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    // sensitivity: the 48 indices of `sensitivity --json` on the report's grid.
+    let sens = json(&["sensitivity", "--grid", GRID, "--json"]);
+    let rows = sheet(&mut book, "sensitivity");
+    assert_eq!(s(&rows[(0, 0)]), "source");
+    assert_eq!(rows.height(), 49);
+    for (i, src) in sens["sources"].as_array().unwrap().iter().enumerate() {
+        assert_eq!(s(&rows[(i + 1, 0)]), src["name"].as_str().unwrap());
+        assert_eq!(f(&rows[(i + 1, 2)]), src["mu_alpha"].as_f64().unwrap());
+        assert_eq!(f(&rows[(i + 1, 4)]), src["mu_r"].as_f64().unwrap());
+    }
+    // allocation: the GA's and the optimum's kinds of `allocate --review`.
+    let a = json(&["allocate", "--review", r, "--grid", GRID, "--json"]);
+    let rows = sheet(&mut book, "allocation");
+    for i in 0..18 {
+        let src = if i < 9 { &a } else { &a["optimum"] };
+        let k = &src["kinds"][i % 9];
+        assert_eq!(s(&rows[(i + 1, 1)]), k["name"].as_str().unwrap());
+        assert_eq!(f(&rows[(i + 1, 3)]), k["sigma"].as_f64().unwrap());
+        assert_eq!(f(&rows[(i + 1, 4)]), k["tolerance"].as_f64().unwrap());
+        assert_eq!(f(&rows[(i + 1, 6)]), src["cost"].as_f64().unwrap());
+    }
+    // table4: `allocate --tolerances` of the article's set.
+    let t4 = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/article-table4.toml");
+    let t = json(&[
+        "allocate",
+        "--tolerances",
+        t4.to_str().unwrap(),
+        "--grid",
+        GRID,
+        "--json",
+    ]);
+    let rows = sheet(&mut book, "table4");
+    for k in 0..9 {
+        assert_eq!(
+            f(&rows[(k + 1, 2)]),
+            t["kinds"][k]["sigma"].as_f64().unwrap()
+        );
+        assert_eq!(f(&rows[(k + 1, 5)]), t["cost"].as_f64().unwrap());
+    }
+    // contributions and montecarlo of the review's set.
+    let c = json(&["contributions", "--review", r, "--grid", GRID, "--json"]);
+    let rows = sheet(&mut book, "contributions");
+    for i in 1..rows.height() {
+        let e = s(&rows[(i, 0)]);
+        let kind = s(&rows[(i, 1)]);
+        let share = c[&e]["shares"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|x| x["name"] == kind.as_str())
+            .unwrap()["share"]
+            .as_f64()
+            .unwrap();
+        assert_eq!(f(&rows[(i, 2)]), share, "{e} {kind}");
+        assert_eq!(f(&rows[(i, 8)]), c["rss3"][&e].as_f64().unwrap());
+    }
+    let mc = json(&["montecarlo", "--review", r, "--samples", "300", "--json"]);
+    let rows = sheet(&mut book, "montecarlo");
+    let at = |q: &str| (1..rows.height()).find(|i| s(&rows[(*i, 0)]) == q).unwrap();
+    assert_eq!(
+        f(&rows[(at("max_sigma_alpha"), 3)]),
+        mc["empirical"]["max_sigma_alpha"].as_f64().unwrap()
+    );
+    assert_eq!(
+        f(&rows[(at("yield_worst"), 3)]),
+        mc["yield"]["worst"].as_f64().unwrap()
+    );
+    assert_eq!(
+        f(&rows[(at("ppm_out"), 3)]),
+        mc["yield"]["ppm_out"].as_f64().unwrap()
+    );
+    // calibration: `calibrate --review`.
+    let cal = json(&["calibrate", "--review", r, "--json"]);
+    let rows = sheet(&mut book, "calibration");
+    let find = |item: &str, name: &str| {
+        (1..rows.height())
+            .find(|i| s(&rows[(*i, 0)]) == item && s(&rows[(*i, 1)]) == name)
+            .unwrap_or_else(|| panic!("{item} {name}"))
+    };
+    assert_eq!(
+        f(&rows[(find("figure", "rank"), 2)]),
+        cal["rank"].as_f64().unwrap()
+    );
+    assert_eq!(
+        f(&rows[(find("figure", "residual_rms_um"), 2)]),
+        cal["residual_um"]["rms"].as_f64().unwrap()
+    );
+    for id in cal["identified"].as_array().unwrap() {
+        let i = find("identified", id["name"].as_str().unwrap());
+        assert_eq!(f(&rows[(i, 2)]), id["value"].as_f64().unwrap());
+    }
+    // compare: each design's certified optimum, as `allocate --method optimum` prints it.
+    let b = dir.path().join("b.toml");
+    let ob = json(&[
+        "allocate",
+        "--method",
+        "optimum",
+        "--design",
+        b.to_str().unwrap(),
+        "--grid",
+        GRID,
+        "--json",
+    ]);
+    let rows = sheet(&mut book, "compare");
+    for k in 0..9 {
+        assert_eq!(s(&rows[(k + 1, 0)]), "A");
+        assert_eq!(
+            f(&rows[(k + 1, 4)]),
+            a["optimum"]["kinds"][k]["sigma"].as_f64().unwrap()
+        );
+        assert_eq!(s(&rows[(k + 10, 0)]), "B");
+        assert_eq!(
+            f(&rows[(k + 10, 4)]),
+            ob["kinds"][k]["sigma"].as_f64().unwrap()
+        );
+        assert_eq!(f(&rows[(k + 10, 5)]), ob["cost"].as_f64().unwrap());
+    }
+    // optimisation: the review's table.
+    let rows = sheet(&mut book, "optimisation");
+    let item = |q: &str| (1..rows.height()).find(|i| s(&rows[(*i, 0)]) == q).unwrap();
+    assert_eq!(f(&rows[(item("best_cost"), 1)]), 50.25);
+    assert_eq!(f(&rows[(item("seed"), 1)]), 3.0);
+    // design: every dimension of the design file.
+    let rows = sheet(&mut book, "design");
+    let i = (1..rows.height())
+        .find(|i| s(&rows[(*i, 0)]) == "chain12" && s(&rows[(*i, 1)]) == "strut_length")
+        .unwrap();
+    assert_eq!(f(&rows[(i, 2)]), d.chain12.strut_length);
+    // A folder that does not exist, or a read-only one: one line, exit 1, no file left.
+    let missing = dir.path().join("nope/w.xlsx");
+    let o = bin()
+        .args(["report", "--review", r, "--xlsx"])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--xlsx") && err.contains("does not exist"),
+        "{err}"
+    );
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    let mut perm = std::fs::metadata(&ro).unwrap().permissions();
+    use std::os::unix::fs::PermissionsExt;
+    perm.set_mode(0o555);
+    std::fs::set_permissions(&ro, perm).unwrap();
+    // (root writes anywhere: only where the folder really is read-only.)
+    if std::fs::write(ro.join("probe"), b"").is_err() {
+        let o = bin()
+            .args([
+                "report",
+                "--review",
+                r,
+                "--grid",
+                GRID,
+                "--samples",
+                "300",
+                "--frames",
+                "3",
+                "--xlsx",
+            ])
+            .arg(ro.join("w.xlsx"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1));
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
+    }
+    let o = bin().args(["report", "--review", r]).output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--xlsx"));
+}
