@@ -253,6 +253,7 @@ impl FullCircleApp {
                         ("tolerances CSV…", DialogPurpose::ExportTolerancesCsv),
                         ("tolerance set (TOML)…", DialogPurpose::ExportToleranceSet),
                         ("Review report…", DialogPurpose::ExportReport),
+                        ("Workbook…", DialogPurpose::ExportWorkbook),
                     ] {
                         if ui.button(label).clicked() {
                             self.open_dialog(purpose);

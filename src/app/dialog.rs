@@ -17,6 +17,8 @@ pub enum DialogPurpose {
     Compare,
     /// The review report (HTML).
     ExportReport,
+    /// The workbook of the report's tables (xlsx).
+    ExportWorkbook,
     /// The measurements CSV of a calibration.
     Measurements,
     /// Held-out measurements (validation) of a calibration.
@@ -45,6 +47,7 @@ impl DialogPurpose {
             | DialogPurpose::Measurements
             | DialogPurpose::HeldOut => "csv",
             DialogPurpose::ExportReport => "html",
+            DialogPurpose::ExportWorkbook => "xlsx",
         }
     }
 }
@@ -86,6 +89,7 @@ impl FullCircleApp {
                     DialogPurpose::ExportIndices => "fullcircle-indices.csv",
                     DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
                     DialogPurpose::ExportReport => "review.html",
+                    DialogPurpose::ExportWorkbook => "review.xlsx",
                     DialogPurpose::SaveCalibration => "calibration.toml",
                     _ => "tolerances.toml",
                 };
@@ -186,6 +190,10 @@ impl FullCircleApp {
             DialogPurpose::ExportToleranceSet => {
                 let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma());
                 self.state.export_text(shown, &text);
+            }
+            DialogPurpose::ExportWorkbook => {
+                self.state.start_workbook(&path);
+                self.tab = Tab::Export;
             }
             DialogPurpose::ExportReport => {
                 self.state.start_report(&path);

@@ -1,4 +1,5 @@
-//! Export ▸ Review report… in the app: the report of the review on screen, built on its own
+//! Export ▸ Review report… and Export ▸ Workbook… in the app: the report (or its tables as
+//! a workbook) of the review on screen, built on its own
 //! thread (its own headless renderer) with progress and cancel, written atomically; the UI
 //! stays live. A later export cancels an earlier one, whose messages are ignored.
 
@@ -15,6 +16,15 @@ pub enum ReportStatus {
     Done { path: String, bytes: usize },
     Cancelled,
     Failed(String),
+}
+
+/// What an export writes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ReportTarget {
+    /// The review report (HTML).
+    Html(PathBuf),
+    /// The workbook of the report's tables (xlsx).
+    Workbook(PathBuf),
 }
 
 /// The UI side of the report's export (a [`Job`]; a later export cancels an earlier one).
@@ -41,7 +51,7 @@ impl ReportWorker {
         mut inputs: Inputs,
         read: Vec<String>,
         settings: Settings,
-        path: PathBuf,
+        target: ReportTarget,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
         self.job.set_notify(Some(Arc::new(repaint)));
@@ -73,11 +83,15 @@ impl ReportWorker {
                 if ctx.cancelled() {
                     return Ok(ReportStatus::Cancelled);
                 }
-                crate::files::write_atomic(&path, r.html.as_bytes())
+                let (path, bytes) = match &target {
+                    ReportTarget::Html(p) => (p, r.html.into_bytes()),
+                    ReportTarget::Workbook(p) => (p, report::workbook::to_xlsx(&r.sheets)?),
+                };
+                crate::files::write_atomic(path, &bytes)
                     .map_err(|e| format!("could not save {}: {e}", path.display()))?;
                 Ok(ReportStatus::Done {
                     path: path.display().to_string(),
-                    bytes: r.html.len(),
+                    bytes: bytes.len(),
                 })
             })();
             match status {

@@ -52,6 +52,20 @@ impl AppState {
     /// Starts the review report of what is on screen, written to `path` (docs/cli.md
     /// "report"), on its worker.
     pub fn start_report(&mut self, path: &std::path::Path) {
+        self.start_export(super::report::ReportTarget::Html(path.to_path_buf()));
+    }
+
+    /// Starts the workbook of the report's tables (docs/cli.md "report", `--xlsx`) of what
+    /// is on screen, written to `path`, on the report's worker.
+    pub fn start_workbook(&mut self, path: &std::path::Path) {
+        self.start_export(super::report::ReportTarget::Workbook(path.to_path_buf()));
+    }
+
+    fn start_export(&mut self, target: super::report::ReportTarget) {
+        let (path, flag) = match &target {
+            super::report::ReportTarget::Html(p) => (p.clone(), "--out"),
+            super::report::ReportTarget::Workbook(p) => (p.clone(), "--xlsx"),
+        };
         let review = self.to_review();
         // Read on the report's thread: the review file, and only the files that hold what
         // is on screen (the design file while the design is unchanged, B's file).
@@ -64,7 +78,7 @@ impl AppState {
             review,
             files: Vec::new(),
             command: format!(
-                "fullcircle report --review '{}' --out '{}' (the review as saved; this report \
+                "fullcircle report --review '{}' {flag} '{}' (the review as saved; this report \
                  is of the app's review on screen)",
                 self.review.path,
                 path.display()
@@ -75,7 +89,7 @@ impl AppState {
             inputs,
             read,
             crate::report::Settings::default(),
-            path.to_path_buf(),
+            target,
             move || {
                 if let Some(n) = &notify {
                     n();

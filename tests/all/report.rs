@@ -408,6 +408,39 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     );
     let doc = Html::parse_document(&std::fs::read_to_string(&out).unwrap());
     assert_eq!(doc.select(&sel("section")).count(), 7);
+    // File ▸ Export ▸ Workbook…: the same tables as a workbook, on the same worker.
+    h.get_by_label("File").click();
+    h.run();
+    h.get_all_by_label("Export").next().unwrap().hover();
+    h.run();
+    h.get_by_label("Workbook…").click();
+    h.run();
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
+        .click();
+    h.step();
+    let t0 = std::time::Instant::now();
+    while h.state().state.tasks.report.running() {
+        assert!(t0.elapsed() < std::time::Duration::from_secs(300));
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        h.state_mut().state.tick(0.0);
+        h.step();
+    }
+    let x = dir.path().join("review.xlsx");
+    assert!(
+        matches!(&h.state().state.tasks.report.status, ReportStatus::Done { path, .. } if *path == x.display().to_string()),
+        "{:?}",
+        h.state().state.tasks.report.status
+    );
+    use calamine::Reader;
+    let mut book: calamine::Xlsx<_> = calamine::open_workbook(&x).unwrap();
+    assert!(book.sheet_names().iter().any(|n| n == "allocation"));
+    let rows = book.worksheet_range("allocation").unwrap();
+    let optimum = h.state().state.analysis.optimum.clone().unwrap().evaluation;
+    for k in 0..9 {
+        assert_eq!(rows[(k + 10, 0)].to_string(), "optimum");
+        // The report's grid is the default 71×41, as the app's analysis.
+        assert_eq!(rows[(k + 10, 3)], calamine::Data::Float(optimum.sigma[k]));
+    }
 }
 
 #[test]

@@ -74,6 +74,17 @@ pub fn export(
                 .push(Command::Dialog(DialogPurpose::ExportReport));
         }
         if ui
+            .add_enabled(
+                !s.tasks.report.running(),
+                egui::Button::new("save workbook…"),
+            )
+            .on_hover_text("the report's tables, one sheet each (xlsx)")
+            .clicked()
+        {
+            cx.commands
+                .push(Command::Dialog(DialogPurpose::ExportWorkbook));
+        }
+        if ui
             .add_enabled(s.tasks.report.running(), egui::Button::new("cancel report"))
             .clicked()
         {
