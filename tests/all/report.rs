@@ -862,6 +862,31 @@ fn the_workbook_holds_every_table_with_the_subcommands_numbers() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert_eq!(std::fs::read_dir(&ro).unwrap().count(), 0);
     }
+    // A folder no one may write into, whoever runs the test (/proc refuses new files even
+    // to root): the write fails after the report was built, in one line, nothing left.
+    let o = bin()
+        .args([
+            "report",
+            "--review",
+            r,
+            "--grid",
+            GRID,
+            "--samples",
+            "300",
+            "--frames",
+            "3",
+        ])
+        .args(["--xlsx", "/proc/fullcircle-workbook.xlsx"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--xlsx '/proc/fullcircle-workbook.xlsx'"),
+        "{err}"
+    );
+    assert!(!Path::new("/proc/fullcircle-workbook.xlsx").exists());
     let o = bin().args(["report", "--review", r]).output().unwrap();
     assert!(String::from_utf8_lossy(&o.stderr).contains("--xlsx"));
 }
