@@ -90,11 +90,7 @@ pub struct CalibState {
     /// prior.
     pub settings: Settings,
     /// The simulation's settings.
-    pub seed: u64,
-    pub noise_um: f64,
-    pub poses: usize,
-    pub outliers: usize,
-    pub held_out: usize,
+    pub sim: Simulation,
     /// A foreign measurements file waiting for its column mapping to be checked.
     pub mapping: Option<Mapping>,
     /// A calibrated machine read from a TOML (its file), used when there is no run.
@@ -112,15 +108,35 @@ impl Default for CalibState {
             result: None,
             dropped: 0,
             settings: Settings::default(),
+            sim: Simulation::default(),
+            mapping: None,
+            loaded: None,
+            command_through: false,
+            message: None,
+        }
+    }
+}
+
+/// A simulated calibration's settings (the panel's "Before building").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    pub seed: u64,
+    pub noise_um: f64,
+    pub poses: usize,
+    /// Poses given a gross error of 1 mm.
+    pub outliers: usize,
+    /// Extra random poses measured and held out.
+    pub held_out: usize,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Self {
             seed: 0,
             noise_um: 0.0,
             poses: 60,
             outliers: 0,
             held_out: 0,
-            mapping: None,
-            loaded: None,
-            command_through: false,
-            message: None,
         }
     }
 }

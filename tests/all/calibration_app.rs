@@ -112,7 +112,7 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
 #[test]
 fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     let mut h = side(Tab::Calibration, 1400.0);
-    h.state_mut().state.calib.poses = 400;
+    h.state_mut().state.calib.sim.poses = 400;
     h.get_by_label("simulate a calibration").click();
     h.step();
     h.get_by_label("cancel").click();
@@ -121,7 +121,7 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     assert_eq!(h.state().state.calib.status, CalStatus::Cancelled);
     assert!(h.query_by_label("calibration cancelled").is_some());
     // A run whose design changes under it is dropped.
-    h.state_mut().state.calib.poses = 60;
+    h.state_mut().state.calib.sim.poses = 60;
     h.get_by_label("simulate a calibration").click();
     h.step();
     let mut d = h.state().state.design().clone();
@@ -224,9 +224,9 @@ fn calibration_panel_snapshot() {
     // With noise, so the residual histograms show a distribution, not round-off; three
     // gross errors the outlier rule sets aside (red in the histogram, listed), and held-out
     // poses to validate against.
-    h.state_mut().state.calib.noise_um = 0.5;
-    h.state_mut().state.calib.outliers = 3;
-    h.state_mut().state.calib.held_out = 20;
+    h.state_mut().state.calib.sim.noise_um = 0.5;
+    h.state_mut().state.calib.sim.outliers = 3;
+    h.state_mut().state.calib.sim.held_out = 20;
     h.get_by_label("simulate a calibration").click();
     h.step();
     step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);

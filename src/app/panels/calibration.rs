@@ -81,27 +81,27 @@ pub fn calibration(
     ui.label(RichText::new("Before building: a simulated calibration").strong());
     ui.horizontal(|ui| {
         let l = ui.label("poses");
-        ui.add(egui::DragValue::new(&mut s.calib.poses).range(2..=10_000))
+        ui.add(egui::DragValue::new(&mut s.calib.sim.poses).range(2..=10_000))
             .labelled_by(l.id);
         let l = ui.label("noise (µm)");
         ui.add(
-            egui::DragValue::new(&mut s.calib.noise_um)
+            egui::DragValue::new(&mut s.calib.sim.noise_um)
                 .range(0.0..=100.0)
                 .speed(0.01),
         )
         .labelled_by(l.id);
         let l = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.calib.seed))
+        ui.add(egui::DragValue::new(&mut s.calib.sim.seed))
             .labelled_by(l.id);
     });
     ui.horizontal(|ui| {
-        let poses = s.calib.poses;
+        let poses = s.calib.sim.poses;
         let l = ui.label("gross errors (1 mm)");
-        ui.add(egui::DragValue::new(&mut s.calib.outliers).range(0..=poses))
+        ui.add(egui::DragValue::new(&mut s.calib.sim.outliers).range(0..=poses))
             .labelled_by(l.id)
             .on_hover_text("this many poses mis-measured by 1 mm, as a beam break would");
         let l = ui.label("held-out poses");
-        ui.add(egui::DragValue::new(&mut s.calib.held_out).range(0..=10_000))
+        ui.add(egui::DragValue::new(&mut s.calib.sim.held_out).range(0..=10_000))
             .labelled_by(l.id)
             .on_hover_text("extra random poses measured and not fitted: the validation");
     });

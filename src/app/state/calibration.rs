@@ -136,14 +136,14 @@ impl AppState {
     /// Starts calibrating the review's measurements, or a simulation.
     pub fn start_calibration(&mut self, simulate: bool) {
         let input = if simulate {
-            let c = &self.calib;
+            let c = &self.calib.sim;
             CalInput::Simulated {
                 seed: c.seed,
                 noise_um: c.noise_um.clamp(0.0, 1e4),
                 poses: c.poses.clamp(2, calibration::io::MAX_ROWS),
                 outliers: c.outliers.min(c.poses),
                 held_out: c.held_out.min(calibration::io::MAX_ROWS),
-                settings: c.settings,
+                settings: self.calib.settings,
             }
         } else {
             match &self.doc.calibration {
