@@ -22,8 +22,10 @@ pub struct Latest<J, R> {
 /// A design's analysis (under the review's correlation) after an edit of either.
 pub type Recompute = Latest<(Design, crate::analysis::correlation::Correlation), Analysis>;
 
-/// A compared design B's analyses, with design A's ring grid (the ratio map's nodes).
-pub type CompareWorker = Latest<(Design, TaskGrid), Comparison>;
+/// A compared design B's analyses, with design A's ring grid (the ratio map's nodes) and the
+/// correlation A's analyses are under.
+pub type CompareWorker =
+    Latest<(Design, TaskGrid, crate::analysis::correlation::Correlation), Comparison>;
 
 impl Default for Recompute {
     fn default() -> Self {
@@ -33,7 +35,7 @@ impl Default for Recompute {
 
 impl Default for CompareWorker {
     fn default() -> Self {
-        Latest::new("compare", |(b, grid)| Comparison::new(b, *grid))
+        Latest::new("compare", |(b, grid, c)| Comparison::new_with(b, *grid, c))
     }
 }
 

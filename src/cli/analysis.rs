@@ -520,7 +520,9 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
         json["correlation"] = args.correlation.json();
         // Exact for normal kinds; the others through a Gaussian copula.
         json["correlated_draws"] =
-            json!(if distribution.iter().all(|d| *d == Distribution::Normal) {
+            json!(if distribution.iter().all(|d| *d == Distribution::Normal)
+                && args.parts.iter().all(Option::is_none)
+            {
                 "exact"
             } else {
                 "gaussian_copula"

@@ -49,7 +49,9 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         Some(c) => {
             // Design B on A's ring nodes; the ring shows σ_B/σ_A of the map's pose field.
             let b = c.design.design();
-            let kinds_b = c.ratio.then(|| KindGrid::compute_on(&b, kinds.grid));
+            let kinds_b = c
+                .ratio
+                .then(|| KindGrid::compute_on_with(&b, kinds.grid, &view.correlation));
             let field =
                 RingField::for_view(design, &kinds, kinds_b.as_ref(), view.field, &view.sigma);
             let scene = Scene::new(design, &config, Some(field));
@@ -194,8 +196,9 @@ pub struct ReportArgs<'a> {
     pub cp: Option<f64>,
     /// `--json`: no progress bar on stderr.
     pub quiet: bool,
-    /// `--correlation FILE`'s, which wins over the review's.
+    /// `--correlation FILE`'s, which wins over the review's, and the file.
     pub correlation: Option<fullcircle::analysis::correlation::Correlation>,
+    pub correlation_file: Option<&'a Path>,
 }
 
 /// `fullcircle report --out FILE`: the review report (docs/cli.md "report").
@@ -261,6 +264,15 @@ pub fn report(
     if let Some(c) = &review.calibration {
         // Resolved against the review's folder when it was read.
         read(&c.measurements)?;
+        if let Some(v) = &c.validate {
+            read(v)?;
+        }
+    }
+    for p in review.parts.iter().flatten() {
+        read(&base.join(&p.file))?;
+    }
+    if let Some(f) = args.correlation_file {
+        read(f)?;
     }
     if let Some(c) = &args.correlation {
         review.correlation = c.clone();
@@ -343,9 +355,14 @@ pub fn report(
         fullcircle::files::write_atomic(x, bytes)
             .with_context(|| format!("--xlsx '{}'", x.display()))?;
     }
-    if let Some(out) = args.out {
-        fullcircle::files::write_atomic(out, report.html.as_bytes())
-            .with_context(|| format!("--out '{}'", out.display()))?;
+    if let Some(out) = args.out
+        && let Err(e) = fullcircle::files::write_atomic(out, report.html.as_bytes())
+    {
+        // Both files or neither: the workbook just written goes again.
+        if let Some((x, _)) = &workbook {
+            let _ = std::fs::remove_file(x);
+        }
+        return Err(anyhow::Error::from(e).context(format!("--out '{}'", out.display())));
     }
     let seconds = t0.elapsed().as_secs_f64();
     let bytes = report.html.len();

@@ -267,6 +267,7 @@ pub fn run(cli: Cli) -> Result<()> {
                     Some(f) => Some(correlation_for(Some(f), None, None)?),
                     None => None,
                 },
+                correlation_file: cli.correlation.as_deref(),
             },
         )?,
         Command::Sensitivity { grid, csv } => {

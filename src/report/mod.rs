@@ -474,7 +474,9 @@ pub fn build(
     if let Some(cmp) = &review.compare {
         check()?;
         let b = cmp.design.design();
-        let kinds_b = cmp.ratio.then(|| KindGrid::compute_on(&b, kinds.grid));
+        let kinds_b = cmp
+            .ratio
+            .then(|| KindGrid::compute_on_with(&b, kinds.grid, corr));
         let ring = RingField::for_view(design, &kinds, kinds_b.as_ref(), field, &sigma);
         let mut scene = Scene::new(design, &config, Some(ring));
         let at = compare::same_pose(&b, &config);
@@ -1033,36 +1035,38 @@ pub fn build(
     if let Some(c) = &review.compare {
         let b = c.design.design();
         let pb = Problem::compute_with(&b, grid, corr);
-        let ob = optimum::solve(&pb).map_err(|e| ReportError::Input(format!("compare: {e}")))?;
-        let mut sheet = Sheet::new(
-            "compare",
-            &[
-                "design",
-                "name",
-                "kind",
-                "unit",
-                "optimum_sigma_um_or_urad",
-                "optimum_cost",
-                "review_set_max_sigma_alpha_urad",
-                "review_set_max_sigma_phi_urad",
-            ],
-        );
-        for (which, d, p, o) in [("A", design, &problem, &opt), ("B", &b, &pb, &ob)] {
-            let (ma, mp) = p.max_sigmas(&sigma);
-            for (k, kind) in KINDS.iter().enumerate() {
-                sheet.row(vec![
-                    which.into(),
-                    d.name.as_str().into(),
-                    (*kind).into(),
-                    kind_unit(k).into(),
-                    o.evaluation.sigma[k].into(),
-                    o.evaluation.cost.into(),
-                    ma.into(),
-                    mp.into(),
-                ]);
+        // B's optimum may not exist (its bounds unreachable): then no sheet, the report goes on.
+        if let Ok(ob) = optimum::solve(&pb) {
+            let mut sheet = Sheet::new(
+                "compare",
+                &[
+                    "design",
+                    "name",
+                    "kind",
+                    "unit",
+                    "optimum_sigma_um_or_urad",
+                    "optimum_cost",
+                    "review_set_max_sigma_alpha_urad",
+                    "review_set_max_sigma_phi_urad",
+                ],
+            );
+            for (which, d, p, o) in [("A", design, &problem, &opt), ("B", &b, &pb, &ob)] {
+                let (ma, mp) = p.max_sigmas(&sigma);
+                for (k, kind) in KINDS.iter().enumerate() {
+                    sheet.row(vec![
+                        which.into(),
+                        d.name.as_str().into(),
+                        (*kind).into(),
+                        kind_unit(k).into(),
+                        o.evaluation.sigma[k].into(),
+                        o.evaluation.cost.into(),
+                        ma.into(),
+                        mp.into(),
+                    ]);
+                }
             }
+            sheets.push(sheet);
         }
-        sheets.push(sheet);
     }
     if let Some(o) = &review.optimisation {
         let mut sheet = Sheet::new("optimisation", &["item", "value"]);

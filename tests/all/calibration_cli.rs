@@ -332,6 +332,19 @@ fn an_instrument_export_calibrates_as_its_plain_file_with_columns_and_units() {
         "--columns",
     );
     fails(&["calibrate", "--measurements", e], "no column 'phi1_deg'");
+    // One column, one role.
+    fails(
+        &[
+            "calibrate",
+            "--measurements",
+            e,
+            "--columns",
+            "phi1=J1,phi2=J2,phi3=J3,x=X,y=X,z=Z",
+            "--length-unit",
+            "m",
+        ],
+        "the column 'X' is given to both x and y",
+    );
     fails(
         &["calibrate", "--simulate", "--length-unit", "m"],
         "go with --measurements",

@@ -397,7 +397,7 @@ impl CalibrationFile {
         let l = &c.layout;
         Self {
             measurements: c.measurements.display().to_string(),
-            register: Some(c.settings.register),
+            register: c.settings.register.then_some(true),
             columns: (!l.columns.is_empty()).then(|| {
                 (l.columns.iter())
                     .map(|(r, n)| (r.key().to_string(), n.clone()))

@@ -192,6 +192,17 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
     // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
     let mut pick = None;
     if let Some(r) = &s.calib.result {
+        // A run of measurements or settings since changed (or undone) is marked, not shown
+        // as current.
+        if let CalInput::Measured(c) = &r.input
+            && s.doc.calibration.as_ref() != Some(c)
+        {
+            ui.colored_label(
+                AMBER,
+                "the measurements or how they are calibrated changed since this run: \
+                 calibrate again",
+            );
+        }
         draw_result(ui, r, s.field(), &mut pick);
     }
     if let Some(after) = pick {

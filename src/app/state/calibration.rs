@@ -143,7 +143,12 @@ impl AppState {
                 poses: c.poses.clamp(2, calibration::io::MAX_ROWS),
                 outliers: c.outliers.min(c.poses),
                 held_out: c.held_out.min(calibration::io::MAX_ROWS),
-                settings: self.calib.settings,
+                // The settings the panel shows (the review's once measurements are loaded);
+                // a simulation has no measuring frame to register.
+                settings: Settings {
+                    register: false,
+                    ..self.cal_settings()
+                },
             }
         } else {
             match &self.doc.calibration {

@@ -27,8 +27,12 @@ impl AppState {
             self.derived.compare_result = None;
             self.derived.compare_grid = None;
             if let Some(s) = &self.doc.compare {
-                let job = (s.design.design(), self.ring_grid());
-                self.derived.compare_grid = Some(job.1);
+                let job = (
+                    s.design.design(),
+                    self.ring_grid(),
+                    self.doc.correlation.clone(),
+                );
+                self.derived.compare_grid = Some((job.1, job.2.clone()));
                 self.tasks
                     .compare_worker
                     .request(self.derived.compare_rev, job);
@@ -40,14 +44,19 @@ impl AppState {
     /// Asks for B's analysis anew for the current design A (A's task section may have
     /// moved under the ratio map's nodes).
     pub(in crate::app) fn recompare(&mut self) {
-        // Asked again only when A's ring grid moved from the one last asked for (a request
-        // for the same grid still computing is left to finish).
+        // Asked again only when A's ring grid or the correlation moved from the one last
+        // asked for (a request for the same still computing is left to finish).
         if let Some(s) = &self.doc.compare {
-            let job = (s.design.design(), self.ring_grid());
-            if self.derived.compare_grid != Some(job.1) {
+            let job = (
+                s.design.design(),
+                self.ring_grid(),
+                self.doc.correlation.clone(),
+            );
+            let key = (job.1, job.2.clone());
+            if self.derived.compare_grid.as_ref() != Some(&key) {
                 self.derived.compare_rev += 1;
                 self.derived.compare_result = None;
-                self.derived.compare_grid = Some(job.1);
+                self.derived.compare_grid = Some(key);
                 self.tasks
                     .compare_worker
                     .request(self.derived.compare_rev, job);

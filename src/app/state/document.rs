@@ -48,7 +48,14 @@ impl AppState {
         self.doc.configurations = review.configurations.clone();
         self.doc.current = review.current.clone();
         self.doc.distribution = review.distribution;
-        self.doc.parts = review.parts.clone();
+        // Kept absolute, as the measurements are: a Save As elsewhere writes them relative
+        // to the new folder.
+        self.doc.parts = review.parts.clone().map(|p| {
+            p.map(|mut p| {
+                p.file = absolute(&base.join(&p.file));
+                p
+            })
+        });
         self.doc.shift = review.shift;
         self.doc.from_tolerance_table = false;
         self.doc.view = None;
@@ -165,6 +172,9 @@ impl AppState {
         if let Some(c) = &mut review.calibration {
             c.measurements = relative_to_folder(&c.measurements, target).into();
             c.validate = (c.validate.as_deref()).map(|v| relative_to_folder(v, target).into());
+        }
+        for p in review.parts.iter_mut().flatten() {
+            p.file = relative_to_folder(Path::new(&p.file), target);
         }
         review
     }

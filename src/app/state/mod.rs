@@ -72,7 +72,10 @@ pub struct Derived {
     /// B's analyses for [`Self::compare_rev`], once they arrived.
     pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
     /// A's ring grid B's analyses were last asked for.
-    pub compare_grid: Option<crate::analysis::workspace::TaskGrid>,
+    pub compare_grid: Option<(
+        crate::analysis::workspace::TaskGrid,
+        crate::analysis::correlation::Correlation,
+    )>,
 }
 
 /// The background tasks, each on the one job type ([`super::jobs::Job`]). Adding one is its

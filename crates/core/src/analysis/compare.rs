@@ -28,11 +28,21 @@ impl Comparison {
     /// Computes design B's analyses; `ring_grid` is design A's ring grid (the nodes the
     /// ratio map is drawn on).
     pub fn new(b: &Design, ring_grid: TaskGrid) -> Self {
-        let problem = Problem::compute(b, DEFAULT_GRID);
+        Self::new_with(b, ring_grid, &Default::default())
+    }
+
+    /// [`Comparison::new`] under a correlation of the orientation sources (the one A's
+    /// analyses are under, so the ratio map and the costs compare one model).
+    pub fn new_with(
+        b: &Design,
+        ring_grid: TaskGrid,
+        correlation: &crate::analysis::correlation::Correlation,
+    ) -> Self {
+        let problem = Problem::compute_with(b, DEFAULT_GRID, correlation);
         Self {
             optimum: optimum::solve(&problem).map_err(|e| e.to_string()),
             indices: GlobalIndices::compute(b, DEFAULT_GRID),
-            ring: KindGrid::compute_on(b, ring_grid),
+            ring: KindGrid::compute_on_with(b, ring_grid, correlation),
             problem,
         }
     }

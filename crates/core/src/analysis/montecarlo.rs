@@ -261,11 +261,16 @@ pub fn sample_errors_parts(
     use rand::Rng as _;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(n as u64);
+    // The parts' indices come from a stream of their own, and a kind of parts still takes
+    // its draw from the main one: every other kind draws exactly as without parts.
+    let mut pick = ChaCha8Rng::seed_from_u64(seed ^ 0x7061_7274_7321);
+    pick.set_stream(n as u64);
     // Each call draws the next source of the kind given by its position in `KINDS`.
     let mut kind_draw = |k: usize| -> f64 {
+        let drawn = shift[k] + distribution[k].sample(&mut rng, sigma[k]);
         match &parts[k] {
-            Some(p) => p.values[rng.random_range(0..p.values.len())],
-            None => shift[k] + distribution[k].sample(&mut rng, sigma[k]),
+            Some(p) => p.values[pick.random_range(0..p.values.len())],
+            None => drawn,
         }
     };
     let mut e = PrimitiveErrors::default();

@@ -227,6 +227,15 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
     let mut at: BTreeMap<Role, usize> = BTreeMap::new();
     for role in Role::ALL {
         if let Some(i) = index(role) {
+            // One column, one role: x and y read from the same column would load silently.
+            if let Some((other, _)) = at.iter().find(|(_, j)| **j == i) {
+                return Err(format!(
+                    "header '{header}': the column '{}' is given to both {} and {}",
+                    names[i],
+                    other.key(),
+                    role.key()
+                ));
+            }
             at.insert(role, i);
         }
     }

@@ -47,7 +47,8 @@ fn across() -> Correlation {
 #[test]
 fn at_rho_one_a_kinds_two_sources_add_the_hand_derived_term() {
     let d = Design::default();
-    let (rho, z) = (560.0, 120.0);
+    // A node of the 3×3 grid below (ρ 300…650, z 0…200), so the map is checked there too.
+    let (rho, z) = (475.0, 100.0);
     let maps = TaskGrid::orientation_maps(&d, rho, z).unwrap();
     let j = &maps.orientation;
     let sigma = [0.7, 1.1, 1.3, 0.9, 0.4, 2.0, 0.8, 1.7, 1.2];
@@ -82,9 +83,10 @@ fn at_rho_one_a_kinds_two_sources_add_the_hand_derived_term() {
             (r - rho).abs() < 1e-9 && (zz - z).abs() < 1e-9
         })
         .map(|k| f[k]);
-    if let Some(Some(s)) = node {
-        assert!((s * s - by_hand).abs() <= 1e-12 * by_hand);
-    }
+    let s = node
+        .flatten()
+        .expect("the node is on the grid and reachable");
+    assert!((s * s - by_hand).abs() <= 1e-12 * by_hand);
 }
 
 #[test]
@@ -531,9 +533,15 @@ fn measured_parts_are_drawn_with_replacement_and_bad_files_name_the_line() {
     }
     assert!((900..1100).contains(&threes), "{threes}");
     // The other kinds draw exactly as without parts.
-    let a = montecarlo::sample_errors_parts(&sigma, &normal, &[0.0; N_KINDS], &by_kind, 1, 7);
-    let b = montecarlo::sample_errors_with(&sigma, &normal, &[0.0; N_KINDS], 1, 7);
-    assert_eq!(a.orientation_sources()[0], b.orientation_sources()[0]);
+    for s in 0..50 {
+        let a = montecarlo::sample_errors_parts(&sigma, &normal, &[0.0; N_KINDS], &by_kind, 1, s);
+        let b = montecarlo::sample_errors_with(&sigma, &normal, &[0.0; N_KINDS], 1, s);
+        let (a, b) = (a.orientation_sources(), b.orientation_sources());
+        // Every source but dld3 (index 10), before it and after it.
+        for i in (0..15).filter(|i| *i != 10) {
+            assert_eq!(a[i], b[i], "sample {s}, source {i}");
+        }
+    }
     // Through the copula: still only the file's values.
     let mut sorted: [Option<Vec<f64>>; N_KINDS] = Default::default();
     sorted[4] = Some(vec![1.0, 3.0]);
