@@ -499,3 +499,43 @@ fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result(
     probe.job.inject(s.design_rev, 8);
     assert_eq!(probe.job.poll(&s.design_rev), vec![Update::Done(8)]);
 }
+
+#[test]
+fn measured_parts_and_the_correlation_survive_a_save_as_elsewhere() {
+    let root = tempfile::tempdir().unwrap();
+    let (a, b) = (root.path().join("a"), root.path().join("b"));
+    std::fs::create_dir_all(a.join("parts")).unwrap();
+    std::fs::create_dir_all(&b).unwrap();
+    std::fs::write(a.join("parts/dld3.csv"), "deviation\n0.2\n-0.1\n0.05\n").unwrap();
+    std::fs::write(
+        a.join("r.toml"),
+        "[review]\nname = \"batch\"\n\n[sigma]\ndld12 = 0.3\ndg12 = 0.6\nc12_r = 1.0\n\
+         c12_t = 1.0\ndld3 = 0.25\ndg3 = 6.0\nc3_r = 0.9\nc3_t = 6.0\nc3_z = 1.4\n\n\
+         [distribution]\ndld3 = { file = \"parts/dld3.csv\" }\n\n[correlation]\nwithin_kind = 0.5\n",
+    )
+    .unwrap();
+    let review = fullcircle::review::Review::read(&a.join("r.toml")).unwrap();
+    let mut s = AppState::new(Design::default());
+    s.apply_review(&review, &a.join("r.toml"));
+    assert_eq!(s.doc.correlation.within_kind, 0.5);
+    // Saved in another folder: the parts file is named so that it reads from there (as the
+    // measurements are: relative below the review's folder, else absolute).
+    let target = b.join("r.toml");
+    let text = s.to_review_at(&target, true).to_toml_string().unwrap();
+    assert!(!text.contains("file = \"parts/dld3.csv\""), "{text}");
+    let inside = s
+        .to_review_at(&a.join("r2.toml"), true)
+        .to_toml_string()
+        .unwrap();
+    assert!(inside.contains("file = \"parts/dld3.csv\""), "{inside}");
+    std::fs::write(&target, &text).unwrap();
+    let back = fullcircle::review::Review::read(&target).unwrap();
+    let p = back.parts[4].as_ref().expect("the parts read back");
+    assert_eq!(*p.values, vec![0.2, -0.1, 0.05]);
+    assert_eq!(back.correlation, review.correlation);
+    // And Monte Carlo on screen draws them.
+    assert_eq!(
+        s.mc_key().settings.parts[4].as_ref().unwrap().values,
+        p.values
+    );
+}
