@@ -13,6 +13,7 @@ pub mod charts;
 mod html;
 pub mod media;
 mod sections;
+mod sheets;
 pub mod workbook;
 
 use crate::analysis::allocation::{self, Problem, ga, optimum};
@@ -32,18 +33,7 @@ use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
 pub use html::kind_part;
 use html::{STYLE, esc, kind_row, num, today};
-use workbook::{Cell, Sheet};
 
-/// A design value as a cell: numbers as numbers.
-fn toml_cell(v: &toml::Value) -> Cell {
-    match v {
-        toml::Value::Float(f) => Cell::from(*f),
-        toml::Value::Integer(i) => Cell::Num(*i as f64),
-        toml::Value::Boolean(b) => Cell::Bool(*b),
-        toml::Value::String(t) => Cell::Text(t.clone()),
-        other => Cell::Text(other.to_string()),
-    }
-}
 use media::Renderer;
 use sections::{design_section, drawing_table, optimisation};
 use sha2::Digest;
@@ -163,74 +153,28 @@ pub fn build(
         settings.seed,
         esc(&inputs.command)
     );
-    let mut sheets: Vec<Sheet> = Vec::new();
-    {
-        let mut about = Sheet::new("about", &["item", "value", "bytes", "sha256"]);
-        for (k, v) in [
-            ("review", review.name.clone()),
-            ("design", design.name.clone()),
-            ("date", today()),
-            ("fullcircle", env!("CARGO_PKG_VERSION").to_string()),
-            ("grid", grid.to_string()),
-            ("command", inputs.command.clone()),
-        ] {
-            about.row(vec![k.into(), v.into(), Cell::Empty, Cell::Empty]);
-        }
-        about.row(vec![
-            "samples".into(),
-            settings.samples.into(),
-            Cell::Empty,
-            Cell::Empty,
-        ]);
-        about.row(vec![
-            "seed".into(),
-            (settings.seed as f64).into(),
-            Cell::Empty,
-            Cell::Empty,
-        ]);
-        for (name, bytes) in &inputs.files {
+    // Each input file's name, size and SHA-256, for the inputs table and the about sheet.
+    let hashed: Vec<(&str, usize, String)> = (inputs.files.iter())
+        .map(|(name, bytes)| {
             let hash = sha2::Sha256::digest(bytes);
-            let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
-            about.row(vec![
-                "input file".into(),
-                name.as_str().into(),
-                bytes.len().into(),
-                hex.into(),
-            ]);
-        }
-        sheets.push(about);
-        let mut d = Sheet::new("design", &["section", "key", "value"]);
-        if let Ok(toml::Value::Table(t)) = toml::Value::try_from(design) {
-            for (section, v) in &t {
-                match v {
-                    toml::Value::Table(keys) => {
-                        for (key, x) in keys {
-                            d.row(vec![
-                                section.as_str().into(),
-                                key.as_str().into(),
-                                toml_cell(x),
-                            ]);
-                        }
-                    }
-                    x => d.row(vec!["".into(), section.as_str().into(), toml_cell(x)]),
-                }
-            }
-        }
-        sheets.push(d);
-    }
+            let hex = hash.iter().map(|b| format!("{b:02x}")).collect();
+            (name.as_str(), bytes.len(), hex)
+        })
+        .collect();
+    let mut sheets = vec![
+        sheets::about(review, design, grid, settings, &inputs.command, &hashed),
+        sheets::design(design),
+    ];
     html.push_str("<h2>1. Inputs</h2>");
     if inputs.files.is_empty() {
         html.push_str("<p>none: the embedded default design and the certified optimum</p>");
     } else {
         html.push_str("<table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>");
-        for (name, bytes) in &inputs.files {
-            let hash = sha2::Sha256::digest(bytes);
-            let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
+        for (name, bytes, hex) in &hashed {
             let _ = write!(
                 html,
-                "<tr><td>{}</td><td class=\"n\">{}</td><td><code>{hex}</code></td></tr>",
-                esc(name),
-                bytes.len()
+                "<tr><td>{}</td><td class=\"n\">{bytes}</td><td><code>{hex}</code></td></tr>",
+                esc(name)
             );
         }
         html.push_str("</table>");
@@ -263,54 +207,12 @@ pub fn build(
         ga::GaError::Cancelled { .. } => ReportError::Cancelled,
         e => ReportError::Input(e.to_string()),
     })?;
-    {
-        let mut sens = Sheet::new(
-            "sensitivity",
-            &["source", "unit", "mu_alpha", "mu_phi", "mu_r", "inert"],
-        );
-        for k in 0..N_SOURCES {
-            sens.row(vec![
-                sources::source_name(k).into(),
-                sources::source_unit(k).into(),
-                indices.mu_alpha[k].into(),
-                indices.mu_phi[k].into(),
-                indices.mu_r[k].into(),
-                indices.inert[k].into(),
-            ]);
-        }
-        sheets.push(sens);
-        let cp = review.cp.unwrap_or(1.0);
-        let mut alloc = Sheet::new(
-            "allocation",
-            &[
-                "method",
-                "kind",
-                "unit",
-                "sigma_um_or_urad",
-                "tolerance_um_or_urad",
-                "inert",
-                "cost",
-                "max_sigma_alpha_urad",
-                "max_sigma_phi_urad",
-            ],
-        );
-        for (method, e) in [("ga", &ga.best), ("optimum", &opt.evaluation)] {
-            for (k, kind) in KINDS.iter().enumerate() {
-                alloc.row(vec![
-                    method.into(),
-                    (*kind).into(),
-                    kind_unit(k).into(),
-                    e.sigma[k].into(),
-                    (3.0 * cp * e.sigma[k]).into(),
-                    problem.inert[k].into(),
-                    e.cost.into(),
-                    e.max_sigma_alpha.into(),
-                    e.max_sigma_phi.into(),
-                ]);
-            }
-        }
-        sheets.push(alloc);
-    }
+    sheets.push(sheets::sensitivity(&indices));
+    sheets.push(sheets::allocation(
+        &problem,
+        &[("ga", &ga.best), ("optimum", &opt.evaluation)],
+        review.cp.unwrap_or(1.0),
+    ));
     let review_sigma = review.sigma;
     // The set under review as every subcommand takes it: the review's, else the certified
     // optimum on the default 71×41 grid (whatever --grid the report's analyses use).
@@ -678,34 +580,7 @@ pub fn build(
     // The article's Table 4 under this model.
     if let Ok(t4) = allocation::parse_tolerances(allocation::ARTICLE_TABLE4_TOML, "table 4") {
         let e = problem.evaluate(t4);
-        let mut t = Sheet::new(
-            "table4",
-            &[
-                "kind",
-                "unit",
-                "sigma_um_or_urad",
-                "tolerance_3sigma_um_or_urad",
-                "sigma_over_optimum",
-                "cost",
-                "max_sigma_alpha_urad",
-                "max_sigma_phi_urad",
-                "feasible",
-            ],
-        );
-        for k in 0..N_KINDS {
-            t.row(vec![
-                KINDS[k].into(),
-                kind_unit(k).into(),
-                t4[k].into(),
-                (3.0 * t4[k]).into(),
-                (t4[k] / so[k]).into(),
-                e.cost.into(),
-                e.max_sigma_alpha.into(),
-                e.max_sigma_phi.into(),
-                e.feasible.into(),
-            ]);
-        }
-        sheets.push(t);
+        sheets.push(sheets::table4(&t4, &e, &so));
         html.push_str(
             "<h3>The article's Table 4 under this model</h3><table><tr><th>kind</th><th>σ</th>\
              <th>±3σ</th><th>σ / optimum</th></tr>",
@@ -823,51 +698,7 @@ pub fn build(
         num(contrib.worst_case_phi, 3),
         num(contrib.rss3_phi, 3)
     );
-    {
-        let mut c = Sheet::new(
-            "contributions",
-            &[
-                "error",
-                "kind",
-                "share_at_worst",
-                "mean_share",
-                "worst_rho_mm",
-                "worst_z_mm",
-                "worst_sigma_urad",
-                "worst_case_stack_urad",
-                "rss3_urad",
-            ],
-        );
-        for (e, sh, stack, rss) in [
-            (
-                "alpha",
-                &contrib.alpha,
-                contrib.worst_case_alpha,
-                contrib.rss3_alpha,
-            ),
-            (
-                "phi",
-                &contrib.phi,
-                contrib.worst_case_phi,
-                contrib.rss3_phi,
-            ),
-        ] {
-            for (k, kind) in KINDS.iter().enumerate() {
-                c.row(vec![
-                    e.into(),
-                    (*kind).into(),
-                    sh.at_worst[k].into(),
-                    sh.mean[k].into(),
-                    sh.worst_rho_mm.into(),
-                    sh.worst_z_mm.into(),
-                    sh.worst_sigma.into(),
-                    stack.into(),
-                    rss.into(),
-                ]);
-            }
-        }
-        sheets.push(c);
-    }
+    sheets.push(sheets::contributions(&contrib));
     let mc_settings = MonteCarloSettings {
         samples: settings.samples,
         seed: settings.seed,
@@ -936,53 +767,7 @@ pub fn build(
         num(mc.yield_worst_ci95[0], 6),
         num(mc.yield_worst_ci95[1], 6)
     );
-    {
-        let mut m = Sheet::new(
-            "montecarlo",
-            &["quantity", "unit", "first_order", "monte_carlo", "bound"],
-        );
-        let e = Cell::Empty;
-        for (q, u, f, v, b) in [
-            (
-                "max_sigma_alpha",
-                "µrad",
-                Cell::from(mc.predicted_max_sigma_alpha),
-                mc.empirical_max_sigma_alpha,
-                Cell::from(mc.bound_alpha),
-            ),
-            (
-                "max_sigma_phi",
-                "µrad",
-                Cell::from(mc.predicted_max_sigma_phi),
-                mc.empirical_max_sigma_phi,
-                Cell::from(mc.bound_phi),
-            ),
-            ("q9973_alpha", "µrad", e.clone(), mc.q9973_alpha, e.clone()),
-            ("q9973_phi", "µrad", e.clone(), mc.q9973_phi, e.clone()),
-            ("nonlinearity", "", e.clone(), mc.nonlinearity, e.clone()),
-            ("yield_worst", "", e.clone(), mc.yield_worst, e.clone()),
-            (
-                "yield_worst_ci95_low",
-                "",
-                e.clone(),
-                mc.yield_worst_ci95[0],
-                e.clone(),
-            ),
-            (
-                "yield_worst_ci95_high",
-                "",
-                e.clone(),
-                mc.yield_worst_ci95[1],
-                e.clone(),
-            ),
-            ("yield_mean", "", e.clone(), mc.yield_mean, e.clone()),
-            ("ppm_out", "", e.clone(), mc.ppm_out, e.clone()),
-            ("samples", "", e.clone(), mc.samples as f64, e.clone()),
-        ] {
-            m.row(vec![q.into(), u.into(), f, v.into(), b]);
-        }
-        sheets.push(m);
-    }
+    sheets.push(sheets::montecarlo(&mc));
     for (h, what, bounds) in [
         (
             &mc.histogram_alpha,
@@ -1031,55 +816,20 @@ pub fn build(
     // 9. The calibration of the built machine, when the review holds measurements.
     check()?;
     progress(0.97, "calibration");
-    // The comparison's and the design search's sheets, when the review has them.
+    // The comparison's and the design search's sheets, when the review has them (B's
+    // optimum may not exist, its bounds unreachable: then no sheet, the report goes on).
     if let Some(c) = &review.compare {
         let b = c.design.design();
         let pb = Problem::compute_with(&b, grid, corr);
-        // B's optimum may not exist (its bounds unreachable): then no sheet, the report goes on.
         if let Ok(ob) = optimum::solve(&pb) {
-            let mut sheet = Sheet::new(
-                "compare",
-                &[
-                    "design",
-                    "name",
-                    "kind",
-                    "unit",
-                    "optimum_sigma_um_or_urad",
-                    "optimum_cost",
-                    "review_set_max_sigma_alpha_urad",
-                    "review_set_max_sigma_phi_urad",
-                ],
-            );
-            for (which, d, p, o) in [("A", design, &problem, &opt), ("B", &b, &pb, &ob)] {
-                let (ma, mp) = p.max_sigmas(&sigma);
-                for (k, kind) in KINDS.iter().enumerate() {
-                    sheet.row(vec![
-                        which.into(),
-                        d.name.as_str().into(),
-                        (*kind).into(),
-                        kind_unit(k).into(),
-                        o.evaluation.sigma[k].into(),
-                        o.evaluation.cost.into(),
-                        ma.into(),
-                        mp.into(),
-                    ]);
-                }
-            }
-            sheets.push(sheet);
+            sheets.push(sheets::compare(
+                &[(design, &problem, &opt), (&b, &pb, &ob)],
+                &sigma,
+            ));
         }
     }
     if let Some(o) = &review.optimisation {
-        let mut sheet = Sheet::new("optimisation", &["item", "value"]);
-        sheet.row(vec!["vary".into(), o.vary.join(", ").into()]);
-        sheet.row(vec!["range_pct".into(), o.range_pct.into()]);
-        sheet.row(vec!["grid".into(), o.grid.as_str().into()]);
-        sheet.row(vec!["clearance_mm".into(), o.clearance_mm.into()]);
-        sheet.row(vec!["seed".into(), (o.seed as f64).into()]);
-        sheet.row(vec!["evaluations".into(), o.evaluations.into()]);
-        sheet.row(vec!["start_cost".into(), o.start_cost.into()]);
-        sheet.row(vec!["best_cost".into(), o.best_cost.into()]);
-        sheet.row(vec!["ratio".into(), (o.best_cost / o.start_cost).into()]);
-        sheets.push(sheet);
+        sheets.push(sheets::optimisation(o));
     }
     if let Some(sheet) = calibration::section(&mut html, review, design)? {
         sections.push("calibration");

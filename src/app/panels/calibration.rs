@@ -12,6 +12,7 @@ use super::super::calibration::{CalInput, CalStatus};
 use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
+use super::calibration_input;
 use super::{AMBER, GREEN, RED};
 use crate::calibration::{N_PARAMS, param_names};
 use crate::scene::FieldKind;
@@ -44,7 +45,7 @@ pub fn calibration(
                 .push(Command::Dialog(DialogPurpose::Measurements));
         }
     });
-    mapping(ui, s, cx);
+    calibration_input::mapping(ui, s, cx);
     match &s.doc.calibration {
         Some(c) => {
             ui.small(format!(
@@ -52,7 +53,7 @@ pub fn calibration(
                 c.rows().len(),
                 c.measurements.display()
             ));
-            read_as(ui, c);
+            calibration_input::read_as(ui, c);
             if ui
                 .small_button("change the column mapping…")
                 .on_hover_text("the file's header and first rows, and which column is which")
@@ -69,8 +70,8 @@ pub fn calibration(
             );
         }
     }
-    settings(ui, s);
-    held_out(ui, s, files, cx);
+    calibration_input::settings(ui, s);
+    calibration_input::held_out(ui, s, &mut files.held_out, cx);
     let idle = !s.calib.running();
     ui.add_enabled_ui(idle && s.doc.calibration.is_some(), |ui| {
         if ui.button("calibrate the measurements").clicked() {
@@ -540,252 +541,6 @@ fn histogram_marked(ui: &mut egui::Ui, name: &str, v: &[f64], marked: &[f64]) {
              {lo:.3}–{hi:.3} µm",
             m.beyond
         ));
-    }
-}
-
-/// How the loaded file was read: its columns (where foreign), units, ignored columns,
-/// weights.
-fn read_as(ui: &mut egui::Ui, c: &crate::review::ReviewCalibration) {
-    let l = &c.layout;
-    if !l.columns.is_empty() {
-        ui.small(format!(
-            "columns: {}",
-            (l.columns.iter())
-                .map(|(r, n)| format!("{} ← {n}", r.key()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
-    ui.small(format!(
-        "x, y, z in {}, angles in {}",
-        l.length_unit.name(),
-        l.angle_unit.name()
-    ));
-    if !c.data.ignored_columns.is_empty() {
-        ui.small(format!(
-            "ignored columns: {}",
-            c.data.ignored_columns.join(", ")
-        ));
-    }
-    let u: Vec<f64> = (c.rows().iter()).filter_map(|m| m.u_um).flatten().collect();
-    if u.is_empty() {
-        ui.small("weights: equal (the file states no uncertainty)");
-    } else {
-        let (lo, hi) = u
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
-        ui.small(format!(
-            "weights: 1/u² by the stated uncertainties, u from {lo:.3} to {hi:.3} µm"
-        ));
-    }
-}
-
-/// The column mapping of a foreign file, before it is loaded: its header and first rows,
-/// a column for each role, the units.
-fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-    use crate::calibration::io::{AngleUnit, LengthUnit, Role};
-    let Some(m) = &mut s.calib.mapping else {
-        return;
-    };
-    let mut close = false;
-    egui::Frame::group(ui.style()).show(ui, |ui| {
-        let name = (m.path.file_name()).map_or_else(
-            || m.path.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        );
-        ui.label(RichText::new(format!("Columns of {name}")).strong())
-            .on_hover_text(m.path.display().to_string());
-        if !m.message.is_empty() {
-            ui.colored_label(AMBER, &m.message);
-        }
-        egui::ScrollArea::horizontal()
-            .id_salt("mapping preview")
-            .show(ui, |ui| {
-                egui::Grid::new("mapping preview grid")
-                    .striped(true)
-                    .show(ui, |ui| {
-                        for c in &m.preview.columns {
-                            ui.label(RichText::new(c).strong());
-                        }
-                        ui.end_row();
-                        for r in &m.preview.rows {
-                            for f in r {
-                                ui.label(RichText::new(f).small());
-                            }
-                            ui.end_row();
-                        }
-                    });
-            });
-        let optional = [Role::U, Role::Id];
-        egui::Grid::new("mapping roles")
-            .num_columns(2)
-            .show(ui, |ui| {
-                for role in Role::ALL
-                    .iter()
-                    .filter(|r| !matches!(r, Role::Ux | Role::Uy | Role::Uz))
-                {
-                    let label = ui.label(role.column());
-                    let current = m.layout.name(*role).to_string();
-                    let present = m.preview.columns.contains(&current);
-                    let shown = if present {
-                        current.clone()
-                    } else {
-                        "—".into()
-                    };
-                    egui::ComboBox::from_id_salt(("mapping", role.key()))
-                        .selected_text(shown)
-                        .show_ui(ui, |ui| {
-                            if optional.contains(role)
-                                && ui.selectable_label(!present, "—").clicked()
-                            {
-                                // Not in the file: the contract's name, which it lacks.
-                                m.layout.columns.remove(role);
-                            }
-                            for c in &m.preview.columns {
-                                if ui.selectable_label(*c == current, c).clicked() {
-                                    if c == role.column() {
-                                        m.layout.columns.remove(role);
-                                    } else {
-                                        m.layout.columns.insert(*role, c.clone());
-                                    }
-                                }
-                            }
-                        })
-                        .response
-                        .labelled_by(label.id);
-                    ui.end_row();
-                }
-                let label = ui.label("x, y, z in");
-                egui::ComboBox::from_id_salt("mapping length unit")
-                    .selected_text(m.layout.length_unit.name())
-                    .show_ui(ui, |ui| {
-                        for u in [LengthUnit::Mm, LengthUnit::M, LengthUnit::In] {
-                            ui.selectable_value(&mut m.layout.length_unit, u, u.name());
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id);
-                ui.end_row();
-                let label = ui.label("angles in");
-                egui::ComboBox::from_id_salt("mapping angle unit")
-                    .selected_text(m.layout.angle_unit.name())
-                    .show_ui(ui, |ui| {
-                        for u in [AngleUnit::Deg, AngleUnit::Rad] {
-                            ui.selectable_value(&mut m.layout.angle_unit, u, u.name());
-                        }
-                    })
-                    .response
-                    .labelled_by(label.id);
-                ui.end_row();
-            });
-        ui.horizontal(|ui| {
-            let ready = m.layout.covers(&m.preview.columns);
-            if ui
-                .add_enabled(ready, egui::Button::new("load with these columns"))
-                .on_disabled_hover_text("map each of the six columns first")
-                .clicked()
-            {
-                (cx.commands).push(Command::LoadMeasurementsAs(
-                    m.path.clone(),
-                    m.layout.clone(),
-                ));
-            }
-            if ui.button("cancel").clicked() {
-                close = true;
-            }
-        });
-        ui.small("kept in the review's [calibration] (columns, length_unit, angle_unit)");
-    });
-    if close {
-        s.calib.mapping = None;
-    }
-}
-
-/// How to calibrate: the measuring frame, the outlier rule, the prior (an undoable edit
-/// of the review's `[calibration]` once measurements are loaded).
-fn settings(ui: &mut egui::Ui, s: &mut AppState) {
-    use crate::calibration::Prior;
-    let mut set = s.cal_settings();
-    let before = set;
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut set.register, "register the measuring frame");
-        ui.checkbox(&mut set.robust, "set outliers aside")
-            .on_hover_text(
-                "the pose with the largest standardised residual is set aside while it exceeds 5× \
-                 the others' robust scale (at most 20 % of the poses), and the fit redone",
-            );
-    });
-    ui.horizontal(|ui| {
-        ui.label("prior");
-        let is_given = matches!(set.prior, Prior::Given(_));
-        if ui
-            .selectable_label(set.prior == Prior::None, "none")
-            .clicked()
-        {
-            set.prior = Prior::None;
-        }
-        if ui.selectable_label(is_given, "given").clicked() && !is_given {
-            set.prior = Prior::Given([10.0, 10.0]);
-        }
-        if ui
-            .selectable_label(set.prior == Prior::Auto, "auto")
-            .on_hover_text("the scale chosen by 5-fold cross-validation over 0.1 … 1000")
-            .clicked()
-        {
-            set.prior = Prior::Auto;
-        }
-        if let Prior::Given([um, urad]) = &mut set.prior {
-            ui.add(
-                egui::DragValue::new(um)
-                    .range(0.001..=1e6)
-                    .speed(0.1)
-                    .suffix(" µm"),
-            );
-            ui.add(
-                egui::DragValue::new(urad)
-                    .range(0.001..=1e6)
-                    .speed(0.1)
-                    .suffix(" µrad"),
-            );
-        }
-    });
-    if set != before {
-        s.set_cal_settings(set);
-    }
-}
-
-/// The held-out measurements the calibration is validated against.
-fn held_out(ui: &mut egui::Ui, s: &mut AppState, files: &mut Files, cx: &mut super::PanelContext) {
-    let Some(c) = &s.doc.calibration else {
-        return;
-    };
-    ui.horizontal(|ui| {
-        let label = ui.label("held-out CSV");
-        ui.text_edit_singleline(&mut files.held_out)
-            .labelled_by(label.id);
-        if ui.button("load held-out").clicked() {
-            let path = std::path::PathBuf::from(&files.held_out);
-            cx.commands.push(Command::LoadHeldOut(path));
-        }
-        if ui.button("browse…").clicked() {
-            cx.commands.push(Command::Dialog(DialogPurpose::HeldOut));
-        }
-    });
-    let shown = match (&c.validate, &c.held) {
-        (Some(v), Some(h)) => Some(format!(
-            "{} held-out poses from {}: not fitted, the calibration validated against them",
-            h.rows.len(),
-            v.display()
-        )),
-        _ => None,
-    };
-    if let Some(text) = shown {
-        ui.horizontal(|ui| {
-            ui.small(text);
-            if ui.small_button("clear").clicked() {
-                s.clear_held_out();
-            }
-        });
     }
 }
 

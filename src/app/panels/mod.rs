@@ -9,6 +9,7 @@
 
 mod allocation;
 mod calibration;
+mod calibration_input;
 pub mod compare;
 mod configuration;
 mod design;

@@ -336,7 +336,6 @@ fn solve_subset(
     for k in 0..n {
         q[n + k] = scale.weight(k, problem.cost_weights[k]);
     }
-    let p = CscMatrix::zeros((nvar, nvar));
 
     // A row M_p · x ≤ b² reads (M_pk γ_k / b²) · y ≤ 1; its multiplier z maps back to
     // λ = z W / b² for the original constraint (the cost was divided by W).
@@ -391,33 +390,7 @@ fn solve_subset(
     let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
     let mut cones = vec![SupportedConeT::NonnegativeConeT(n_linear)];
     cones.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-10,
-        tol_gap_rel: 1e-10,
-        tol_feas: 1e-10,
-        max_iter: 200,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| OptimumError::Setup(e.to_string()))?;
-    solver.solve();
-    let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        let sigma_low = g.iter().fold(f64::INFINITY, |m, v| m.min(*v)).sqrt();
-        return Err(OptimumError::Numerical {
-            status: format!("{:?}", sol.status),
-            iterations: sol.iterations,
-            sigma_alpha: problem.sigma_alpha_max,
-            sigma_phi: problem.sigma_phi_max,
-            sigma_low,
-            sigma_upper: problem.sigma_upper,
-            spread: problem.sigma_upper / sigma_low,
-        });
-    }
+    let sol = &run_clarabel(problem, scale, &q, &a, &b, &cones)?;
     let sigma: [f64; N_KINDS] =
         std::array::from_fn(|k| (sol.x[k] * g[k]).clamp(f64::MIN_POSITIVE, sup2).sqrt());
     let evaluation = problem.evaluate(sigma);
@@ -438,6 +411,50 @@ fn solve_subset(
         working_rows: rows_a.len() + rows_p.len(),
         max_violation: 0.0,
     })
+}
+
+/// Solves `min qᵀz` s.t. `b − A z ∈ cones` (no quadratic term) with Clarabel at the
+/// tolerances the certificate needs; a solve that stops short of them is
+/// [`OptimumError::Numerical`], naming the spread of σ the bounds ask for.
+fn run_clarabel(
+    problem: &Problem,
+    scale: &Scale,
+    q: &[f64],
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+) -> Result<clarabel::solver::DefaultSolution<f64>, OptimumError> {
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-10,
+        tol_gap_rel: 1e-10,
+        tol_feas: 1e-10,
+        max_iter: 200,
+        ..DefaultSettings::default()
+    };
+    let p = CscMatrix::zeros((q.len(), q.len()));
+    let mut solver = DefaultSolver::new(&p, q, a, b, cones, settings)
+        .map_err(|e| OptimumError::Setup(e.to_string()))?;
+    solver.solve();
+    let sol = solver.solution;
+    if !matches!(
+        sol.status,
+        SolverStatus::Solved | SolverStatus::AlmostSolved
+    ) {
+        let sigma_low = (scale.gamma.iter())
+            .fold(f64::INFINITY, |m, v| m.min(*v))
+            .sqrt();
+        return Err(OptimumError::Numerical {
+            status: format!("{:?}", sol.status),
+            iterations: sol.iterations,
+            sigma_alpha: problem.sigma_alpha_max,
+            sigma_phi: problem.sigma_phi_max,
+            sigma_low,
+            sigma_upper: problem.sigma_upper,
+            spread: problem.sigma_upper / sigma_low,
+        });
+    }
+    Ok(sol)
 }
 
 /// The cone programme on the working rows when a correlation joins kinds (docs/model.md
@@ -463,7 +480,6 @@ fn solve_subset_quad(
     for k in 0..n {
         q[2 * n + k] = scale.weight(k, problem.cost_weights[k]);
     }
-    let p = CscMatrix::zeros((nvar, nvar));
     let (mut ri, mut ci, mut vals, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut row = 0usize;
     let push = |r: usize,
@@ -549,33 +565,7 @@ fn solve_subset_quad(
         }
     }
     let a = CscMatrix::new_from_triplets(row, nvar, ri, ci, vals);
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-10,
-        tol_gap_rel: 1e-10,
-        tol_feas: 1e-10,
-        max_iter: 200,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| OptimumError::Setup(e.to_string()))?;
-    solver.solve();
-    let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        let sigma_low = g.iter().fold(f64::INFINITY, |m, v| m.min(*v)).sqrt();
-        return Err(OptimumError::Numerical {
-            status: format!("{:?}", sol.status),
-            iterations: sol.iterations,
-            sigma_alpha: problem.sigma_alpha_max,
-            sigma_phi: problem.sigma_phi_max,
-            sigma_low,
-            sigma_upper: problem.sigma_upper,
-            spread: problem.sigma_upper / sigma_low,
-        });
-    }
+    let sol = &run_clarabel(problem, scale, &q, &a, &b, &cones)?;
     let sigma: [f64; N_KINDS] =
         std::array::from_fn(|k| (sol.x[k] * sk[k]).clamp(f64::MIN_POSITIVE.sqrt(), sup));
     let evaluation = problem.evaluate(sigma);
