@@ -11,6 +11,7 @@ pub use fullcircle_core::{
 
 pub mod app;
 pub mod files;
+pub mod gltf;
 pub mod render;
 pub mod report;
 pub mod scene;

@@ -40,6 +40,9 @@ pub struct Cli {
     /// PNG file the headless mode writes.
     #[arg(long, value_name = "FILE")]
     pub snapshot: Option<PathBuf>,
+    /// Binary glTF 2.0 file (.glb) of the scene the headless mode writes (docs/cli.md "glTF").
+    #[arg(long, value_name = "FILE")]
+    pub gltf: Option<PathBuf>,
     /// Image size WIDTHxHEIGHT for --snapshot [default: 1280x800].
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,

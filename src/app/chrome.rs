@@ -254,6 +254,7 @@ impl FullCircleApp {
                         ("tolerance set (TOML)…", DialogPurpose::ExportToleranceSet),
                         ("Review report…", DialogPurpose::ExportReport),
                         ("Workbook…", DialogPurpose::ExportWorkbook),
+                        ("Scene as glTF…", DialogPurpose::ExportGltf),
                     ] {
                         if ui.button(label).clicked() {
                             self.open_dialog(purpose);

@@ -19,6 +19,8 @@ pub enum DialogPurpose {
     ExportReport,
     /// The workbook of the report's tables (xlsx).
     ExportWorkbook,
+    /// The scene as binary glTF (glb).
+    ExportGltf,
     /// The measurements CSV of a calibration.
     Measurements,
     /// Held-out measurements (validation) of a calibration.
@@ -48,6 +50,7 @@ impl DialogPurpose {
             | DialogPurpose::HeldOut => "csv",
             DialogPurpose::ExportReport => "html",
             DialogPurpose::ExportWorkbook => "xlsx",
+            DialogPurpose::ExportGltf => "glb",
         }
     }
 }
@@ -90,6 +93,7 @@ impl FullCircleApp {
                     DialogPurpose::ExportTolerancesCsv => "fullcircle-tolerances.csv",
                     DialogPurpose::ExportReport => "review.html",
                     DialogPurpose::ExportWorkbook => "review.xlsx",
+                    DialogPurpose::ExportGltf => "fullcircle.glb",
                     DialogPurpose::SaveCalibration => "calibration.toml",
                     _ => "tolerances.toml",
                 };
@@ -190,6 +194,9 @@ impl FullCircleApp {
             DialogPurpose::ExportToleranceSet => {
                 let text = crate::analysis::allocation::tolerances_toml(&self.state.sigma());
                 self.state.export_text(shown, &text);
+            }
+            DialogPurpose::ExportGltf => {
+                self.state.export_gltf(shown);
             }
             DialogPurpose::ExportWorkbook => {
                 self.state.start_workbook(&path);

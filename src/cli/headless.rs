@@ -27,8 +27,6 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
     // Everything that can be wrong with the input is checked before the GPU is touched
     // and before any file is written.
     let size = render::parse_size(args.size)?;
-    let design = &view.design;
-    let config = view.config;
     if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty())
         && !parent.is_dir()
     {
@@ -38,45 +36,7 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
             parent.display()
         );
     }
-    let kinds = KindGrid::compute_with(design, RING_GRID, &view.correlation);
-    let mut caption = fullcircle::render::overlay::caption_lines(design, &config);
-    let scene = match &view.compare {
-        None => Scene::new(
-            design,
-            &config,
-            Some(RingField::compute(design, &kinds, view.field, &view.sigma)),
-        ),
-        Some(c) => {
-            // Design B on A's ring nodes; the ring shows σ_B/σ_A of the map's pose field.
-            let b = c.design.design();
-            let kinds_b = c
-                .ratio
-                .then(|| KindGrid::compute_on_with(&b, kinds.grid, &view.correlation));
-            let field =
-                RingField::for_view(design, &kinds, kinds_b.as_ref(), view.field, &view.sigma);
-            let scene = Scene::new(design, &config, Some(field));
-            let at_pose = compare::same_pose(&b, &config);
-            caption.push(fullcircle::render::overlay::compare_caption(&b, &at_pose));
-            match at_pose {
-                Ok(cb) if c.ghost => scene.with_ghost(&b, &cb),
-                _ => scene,
-            }
-        }
-    };
-    let scene = match args.ellipsoid {
-        Some((position_sigma, magnification)) => {
-            let error = fullcircle::analysis::contributions::ErrorAt::of_correlated(
-                design,
-                &config,
-                &view.sigma,
-                position_sigma,
-                &view.correlation,
-            )
-            .map_err(|e| anyhow::anyhow!("--ellipsoid: the error maps at this pose: {e}"))?;
-            scene.with_error_glyphs(&error, magnification)
-        }
-        None => scene,
-    };
+    let (scene, caption) = scene_of(view, args.ellipsoid)?;
     let camera = fullcircle::render::camera::OrbitCamera::of_view(
         &view.view,
         scene.center,
@@ -111,6 +71,91 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
             (t_render - t_scene).as_secs_f64() * 1e3,
             t0.elapsed().as_secs_f64() * 1e3,
             args.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// The scene a snapshot (and the glTF export) shows for the resolved review: its design at
+/// its configuration with the ring of its map; with a comparison, B's ghost and the ratio
+/// ring; with `ellipsoid`, the error glyphs. Also the overlay's caption lines.
+pub fn scene_of(view: &Resolved, ellipsoid: Option<(f64, f64)>) -> Result<(Scene, Vec<String>)> {
+    let design = &view.design;
+    let config = view.config;
+    let kinds = KindGrid::compute_with(design, RING_GRID, &view.correlation);
+    let mut caption = fullcircle::render::overlay::caption_lines(design, &config);
+    let scene = match &view.compare {
+        None => Scene::new(
+            design,
+            &config,
+            Some(RingField::compute(design, &kinds, view.field, &view.sigma)),
+        ),
+        Some(c) => {
+            // Design B on A's ring nodes; the ring shows σ_B/σ_A of the map's pose field.
+            let b = c.design.design();
+            let kinds_b = c
+                .ratio
+                .then(|| KindGrid::compute_on_with(&b, kinds.grid, &view.correlation));
+            let field =
+                RingField::for_view(design, &kinds, kinds_b.as_ref(), view.field, &view.sigma);
+            let scene = Scene::new(design, &config, Some(field));
+            let at_pose = compare::same_pose(&b, &config);
+            caption.push(fullcircle::render::overlay::compare_caption(&b, &at_pose));
+            match at_pose {
+                Ok(cb) if c.ghost => scene.with_ghost(&b, &cb),
+                _ => scene,
+            }
+        }
+    };
+    let scene = match ellipsoid {
+        Some((position_sigma, magnification)) => {
+            let error = fullcircle::analysis::contributions::ErrorAt::of_correlated(
+                design,
+                &config,
+                &view.sigma,
+                position_sigma,
+                &view.correlation,
+            )
+            .map_err(|e| anyhow::anyhow!("--ellipsoid: the error maps at this pose: {e}"))?;
+            scene.with_error_glyphs(&error, magnification)
+        }
+        None => scene,
+    };
+    Ok((scene, caption))
+}
+
+/// `--headless --gltf OUT.glb`: the scene a snapshot would show, minus the overlay, as
+/// binary glTF 2.0 (docs/cli.md "glTF"), written atomically; `--json` prints what it holds.
+pub fn gltf(view: &Resolved, out: &Path, ellipsoid: Option<(f64, f64)>, json: bool) -> Result<()> {
+    check_folder("--gltf", out)?;
+    let (scene, _) = scene_of(view, ellipsoid)?;
+    let glb = fullcircle::gltf::to_glb(
+        &scene,
+        &fullcircle::gltf::Meta::of(&view.design, &view.config),
+    )
+    .map_err(|e| anyhow::anyhow!("--gltf: {e}"))?;
+    super::check_interrupted()?;
+    fullcircle::files::write_atomic(out, &glb.bytes)
+        .with_context(|| format!("--gltf '{}'", out.display()))?;
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({
+                "out": out.display().to_string(),
+                "bytes": glb.bytes.len(),
+                "nodes": glb.nodes,
+                "meshes": glb.meshes,
+                "triangles": glb.triangles,
+            })
+        );
+    } else {
+        eprintln!(
+            "wrote {} ({} bytes, {} nodes, {} meshes, {} triangles)",
+            out.display(),
+            glb.bytes.len(),
+            glb.nodes,
+            glb.meshes,
+            glb.triangles
         );
     }
     Ok(())

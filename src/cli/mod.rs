@@ -92,14 +92,14 @@ pub fn run(cli: Cli) -> Result<()> {
     if cli.frames.is_some() {
         bail!("--frames goes with --animate (the report takes its own: report --frames N)");
     }
-    if cli.headless || cli.snapshot.is_some() {
+    if cli.headless || cli.snapshot.is_some() || cli.gltf.is_some() {
         handle_interrupts();
         if cli.command.is_some() {
             bail!("--headless renders a snapshot and takes no subcommand");
         }
-        let Some(out) = cli.snapshot.as_deref() else {
-            bail!("--headless needs --snapshot FILE.png (or --animate FILE.gif)");
-        };
+        if cli.snapshot.is_none() && cli.gltf.is_none() {
+            bail!("--headless needs --snapshot FILE.png, --gltf FILE.glb or --animate FILE.gif");
+        }
         let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
         let ellipsoid = if cli.ellipsoid {
             if !(cli.magnification.is_finite() && cli.magnification > 0.0) {
@@ -118,15 +118,21 @@ pub fn run(cli: Cli) -> Result<()> {
         } else {
             None
         };
-        return headless::snapshot(
-            &view,
-            headless::SnapshotArgs {
-                out,
-                size: cli.size.as_deref().unwrap_or("1280x800"),
-                verbose: cli.verbose,
-                ellipsoid,
-            },
-        );
+        if let Some(out) = cli.gltf.as_deref() {
+            headless::gltf(&view, out, ellipsoid, cli.json)?;
+        }
+        if let Some(out) = cli.snapshot.as_deref() {
+            headless::snapshot(
+                &view,
+                headless::SnapshotArgs {
+                    out,
+                    size: cli.size.as_deref().unwrap_or("1280x800"),
+                    verbose: cli.verbose,
+                    ellipsoid,
+                },
+            )?;
+        }
+        return Ok(());
     }
     let Some(command) = cli.command else {
         let review = match (review, cli.review.as_deref()) {

@@ -16,6 +16,7 @@ mod compare;
 mod correlation_cli;
 mod design_opt;
 mod docs;
+mod gltf;
 mod headless;
 mod layering;
 mod report;

@@ -639,6 +639,19 @@ impl AppState {
         (self.tasks.files).write(std::path::Path::new(&path), what, text.as_bytes().to_vec());
     }
 
+    /// Writes the scene drawn (minus the overlay) as binary glTF to `path` (on the file job;
+    /// docs/cli.md "glTF"): the same file `--headless --gltf` writes for this review.
+    pub fn export_gltf(&mut self, path: String) {
+        let meta = crate::gltf::Meta::of(self.design(), &self.config.config);
+        match crate::gltf::to_glb(&self.scene(), &meta) {
+            Ok(glb) => {
+                let what = super::io::Wrote::Export;
+                (self.tasks.files).write(std::path::Path::new(&path), what, glb.bytes);
+            }
+            Err(e) => self.controls.export_message = Some(format!("{path}: {e}")),
+        }
+    }
+
     /// Exports the global indices as `<stem>-indices.csv`.
     pub fn export_indices_csv(&mut self, stem: &str) {
         let path = format!("{stem}-indices.csv");
