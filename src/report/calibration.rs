@@ -4,7 +4,7 @@
 
 use super::ReportError;
 use super::charts;
-use super::html::{esc, num};
+use super::html::{Html, Sci, fx, html, num};
 use crate::calibration::{self, param_names};
 use crate::review::Review;
 use std::fmt::Write as _;
@@ -14,7 +14,7 @@ const BINS: usize = 16;
 
 /// Writes the section when the review holds measurements; its sheet when it did.
 pub(super) fn section(
-    html: &mut String,
+    page: &mut Html,
     review: &Review,
     design: &crate::design::Design,
 ) -> Result<Option<super::workbook::Sheet>, ReportError> {
@@ -60,19 +60,20 @@ pub(super) fn section(
     if let Some(v) = &c.validate {
         let _ = write!(flags, " --validate {}", name_of(v));
     }
-    let _ = write!(
-        html,
+    html!(
+        page,
         "<section id=\"calibration\"><h2>9. Calibration of the built machine</h2><p class=\"how\">\
-         The measured poses of <code>{}</code> (commanded motor angles, measured P) identify the \
+         The measured poses of <code>",
+        file,
+        "</code> (commanded motor angles, measured P) identify the \
          60 body-fixed primitives as far as they can be told apart: the column-scaled regressor's \
          rank by QR with column pivoting, then Levenberg–Marquardt on the exact model over the \
          identified base parameters (docs/model.md §12); poses whose residual is an outlier \
          by the rule of §12.4 are set aside and the fit redone. The same figures as \
-         <code>fullcircle calibrate --measurements {}{} --json</code>.</p>\
-         <table id=\"calibration-figures\"><tr><th>figure</th><th>value</th></tr>",
-        esc(&file),
-        esc(&file),
-        esc(&flags)
+         <code>fullcircle calibrate --measurements ",
+        file,
+        flags,
+        " --json</code>.</p><table id=\"calibration-figures\"><tr><th>figure</th><th>value</th></tr>"
     );
     let rms = |v: &[f64]| calibration::ErrorSummary::of(v).rms_um;
     let figures: [(&str, f64, usize); 11] = [
@@ -93,19 +94,29 @@ pub(super) fn section(
         ("Levenberg–Marquardt iterations", cal.iterations as f64, 0),
     ];
     for (a, v, digits) in figures {
-        let _ = write!(html, "<tr><td>{a}</td>{}</tr>", num(v, digits));
+        html!(page, "<tr><td>", a, "</td>", num(v, digits), "</tr>");
     }
     if let Some(r) = &cal.register {
         let (t, w) = calibration::io::register_parts(r);
-        let _ = write!(
-            html,
-            "<tr><td>measuring frame</td><td>translation [{:.4}, {:.4}, {:.4}] mm, rotation \
-             [{:.5}, {:.5}, {:.5}]°</td></tr>",
-            t[0], t[1], t[2], w[0], w[1], w[2]
+        html!(
+            page,
+            "<tr><td>measuring frame</td><td>translation [",
+            fx(t[0], 4),
+            ", ",
+            fx(t[1], 4),
+            ", ",
+            fx(t[2], 4),
+            "] mm, rotation [",
+            fx(w[0], 5),
+            ", ",
+            fx(w[1], 5),
+            ", ",
+            fx(w[2], 5),
+            "]°</td></tr>"
         );
     }
-    let text_row = |html: &mut String, a: &str, b: &str| {
-        let _ = write!(html, "<tr><td>{a}</td><td>{}</td></tr>", esc(b));
+    let text_row = |page: &mut Html, a: &str, b: &str| {
+        html!(page, "<tr><td>", a, "</td><td>", b, "</td></tr>");
     };
     let l = &c.layout;
     let mut read = format!(
@@ -126,9 +137,9 @@ pub(super) fn section(
     if !c.data.ignored_columns.is_empty() {
         let _ = write!(read, "; ignored {}", c.data.ignored_columns.join(", "));
     }
-    text_row(html, "file read as", &read);
+    text_row(page, "file read as", &read);
     text_row(
-        html,
+        page,
         "weights",
         &match cal.chi2_per_dof {
             Some(x) if x.is_finite() => format!("by the stated uncertainties, χ²/dof {x:.4}"),
@@ -137,7 +148,7 @@ pub(super) fn section(
         },
     );
     text_row(
-        html,
+        page,
         "prior",
         &match study.prior {
             Some([um, urad]) => format!(
@@ -152,7 +163,7 @@ pub(super) fn section(
         },
     );
     text_row(
-        html,
+        page,
         "poses set aside as outliers",
         &format!(
             "{} of {}{}",
@@ -165,15 +176,15 @@ pub(super) fn section(
             }
         ),
     );
-    html.push_str("</table>");
+    page.markup("</table>");
     if let Some(v) = &study.validation {
-        let _ = write!(
-            html,
-            "<h3>Held-out validation</h3><p class=\"how\">Poses of <code>{}</code>, not used \
-             in the fit: measured P against the nominal and the calibrated machine's exact \
-             forward kinematics at the commanded angles.</p><table \
-             id=\"calibration-validation\"><tr><th>figure</th><th>value</th></tr>",
-            esc(&c.validate.as_deref().map(name_of).unwrap_or_default())
+        html!(
+            page,
+            "<h3>Held-out validation</h3><p class=\"how\">Poses of <code>",
+            c.validate.as_deref().map(name_of).unwrap_or_default(),
+            "</code>, not used in the fit: measured P against the nominal and the calibrated \
+             machine's exact forward kinematics at the commanded angles.</p><table \
+             id=\"calibration-validation\"><tr><th>figure</th><th>value</th></tr>"
         );
         for (a, x, digits) in [
             ("held-out poses", v.poses as f64, 0),
@@ -187,16 +198,16 @@ pub(super) fn section(
                 4,
             ),
         ] {
-            let _ = write!(html, "<tr><td>{a}</td>{}</tr>", num(x, digits));
+            html!(page, "<tr><td>", a, "</td>", num(x, digits), "</tr>");
         }
-        html.push_str("</table>");
+        page.markup("</table>");
     }
     // Each on its own scale: after is usually orders of magnitude below before.
     let bins: Vec<(f64, f64, f64)> = calibration::residual_bins(&cal.residuals_before, BINS)
         .into_iter()
         .map(|(centre, w, c)| (centre, w, c as f64))
         .collect();
-    html.push_str(&charts::histogram_of(
+    page.push(&charts::histogram_of(
         "Residual per pose before calibration",
         ("|measured − model| (µm)", "poses", "poses"),
         &bins,
@@ -223,7 +234,7 @@ pub(super) fn section(
     } else {
         "|measured − model| (µm)".to_string()
     };
-    html.push_str(&charts::histogram_marked(
+    page.push(&charts::histogram_marked(
         "Residual per pose after calibration",
         (&x_label, "poses", "poses fitted"),
         &bins,
@@ -231,73 +242,87 @@ pub(super) fn section(
         "set aside as outliers",
     ));
     if !study.fit.rejected.is_empty() {
-        html.push_str(
+        page.markup(
             "<h3>Poses set aside as outliers</h3><table id=\"calibration-rejected\"><tr>\
              <th>row</th><th>id</th><th>residual (µm), against the fit without it</th></tr>",
         );
         for x in &study.fit.rejected {
-            let _ = write!(
-                html,
-                "<tr><td>{}</td><td>{}</td>{}</tr>",
+            html!(
+                page,
+                "<tr><td>",
                 x.row,
-                esc(c.id(x.row)),
-                num(x.residual_um, 3)
+                "</td><td>",
+                c.id(x.row),
+                "</td>",
+                num(x.residual_um, 3),
+                "</tr>"
             );
         }
-        html.push_str("</table>");
+        page.markup("</table>");
     }
-    html.push_str(
+    page.markup(
         "<h3>Identified base parameters</h3><table id=\"calibration-identified\"><tr><th>parameter</th><th>value \
          (µm, µrad)</th><th>std</th></tr>",
     );
     for (k, v, sd) in &cal.identified {
-        let sd = if sd.is_finite() {
-            format!("{sd:.3e}")
+        let mut sd_text = Html::new();
+        if sd.is_finite() {
+            sd_text.push(&Sci(*sd, 3));
         } else {
-            "— (no spare row)".into()
-        };
-        let _ = write!(
-            html,
-            "<tr><td><code>{}</code></td>{}<td>{sd}</td></tr>",
+            sd_text.markup("— (no spare row)");
+        }
+        html!(
+            page,
+            "<tr><td><code>",
             names[*k],
+            "</code></td>",
             num(*v, 4),
+            "<td>",
+            sd_text,
+            "</td></tr>"
         );
     }
-    html.push_str(
+    page.markup(
         "</table><h3>Unidentifiable parameters</h3><p class=\"how\">Held at 0 (the \
          rank leaves them out); each acts on P \
          as the combination of identified ones shown (to first order), so the identified values \
          carry it.</p><table><tr><th>parameter</th><th>confounded with</th></tr>",
     );
     for (k, combo) in &cal.unidentifiable {
-        let _ = write!(
-            html,
-            "<tr><td><code>{}</code></td><td>{}</td></tr>",
+        html!(
+            page,
+            "<tr><td><code>",
             names[*k],
-            esc(&calibration::combination(combo))
+            "</code></td><td>",
+            calibration::combination(combo),
+            "</td></tr>"
         );
     }
-    html.push_str("</table>");
+    page.markup("</table>");
     if !study.correlated.is_empty() {
-        let _ = write!(
-            html,
+        html!(
+            page,
             "<h3>Correlated pairs</h3><p class=\"how\">Identified values the poses tell apart \
-             poorly: |ρ| &gt; {} in the estimate's covariance.</p><table \
-             id=\"calibration-correlated\"><tr><th>a</th><th>b</th><th>ρ</th></tr>",
-            calibration::study::CORRELATED
+             poorly: |ρ| &gt; ",
+            calibration::study::CORRELATED,
+            " in the estimate's covariance.</p><table \
+             id=\"calibration-correlated\"><tr><th>a</th><th>b</th><th>ρ</th></tr>"
         );
         for (a, b, rho) in &study.correlated {
-            let _ = write!(
-                html,
-                "<tr><td><code>{}</code></td><td><code>{}</code></td>{}</tr>",
+            html!(
+                page,
+                "<tr><td><code>",
                 names[*a],
+                "</code></td><td><code>",
                 names[*b],
-                num(*rho, 4)
+                "</code></td>",
+                num(*rho, 4),
+                "</tr>"
             );
         }
-        html.push_str("</table>");
+        page.markup("</table>");
     }
-    html.push_str("</section>\n");
+    page.markup("</section>\n");
     // The sheet: the figures of `calibrate --json`, then each identified value.
     let mut sheet = Sheet::new("calibration", &["item", "name", "value", "std"]);
     let e = || Cell::Empty;

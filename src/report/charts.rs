@@ -3,7 +3,11 @@
 //! convergence), and histograms with a density curve and bound lines. Every axis is labelled
 //! with its unit.
 
+use super::html::Html;
 use plotters::prelude::*;
+
+/// What made the charts' markup: plotters' SVG backend escapes the text it writes.
+const PLOTTERS: &str = "plotters' SVG backend (escapes its text)";
 
 /// Width and height of a chart, px.
 pub const WIDTH: u32 = 760;
@@ -25,14 +29,14 @@ fn font(size: u32) -> TextStyle<'static> {
 }
 
 /// A vertical bar chart of named categories (`y_label` with its unit).
-pub fn bars(title: &str, y_label: &str, items: &[BarItem], height: u32) -> String {
+pub fn bars(title: &str, y_label: &str, items: &[BarItem], height: u32) -> Html {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
         let _ = draw_bars(&root, title, y_label, items);
         let _ = root.present();
     }
-    out
+    Html::vetted(PLOTTERS, out)
 }
 
 fn draw_bars(
@@ -81,7 +85,7 @@ fn draw_bars(
 }
 
 /// A horizontal bar chart of shares (%), largest first, each bar labelled at its end.
-pub fn shares(title: &str, items: &[BarItem]) -> String {
+pub fn shares(title: &str, items: &[BarItem]) -> Html {
     hbars(
         title,
         "share of the variance at the worst node (%)",
@@ -99,7 +103,7 @@ pub fn hbars(
     items: &[BarItem],
     x_max: Option<f64>,
     value: fn(f64) -> String,
-) -> String {
+) -> Html {
     let mut out = String::new();
     {
         let height = 60 + 22 * items.len() as u32;
@@ -107,7 +111,7 @@ pub fn hbars(
         let _ = draw_hbars(&root, title, x_label, items, x_max, value);
         let _ = root.present();
     }
-    out
+    Html::vetted(PLOTTERS, out)
 }
 
 fn draw_hbars(
@@ -163,14 +167,14 @@ pub fn line(
     y_label: &str,
     points: &[(f64, f64)],
     reference: Option<(f64, &str)>,
-) -> String {
+) -> Html {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, 320)).into_drawing_area();
         let _ = draw_line(&root, title, x_label, y_label, points, reference);
         let _ = root.present();
     }
-    out
+    Html::vetted(PLOTTERS, out)
 }
 
 fn draw_line(
@@ -244,7 +248,7 @@ pub fn histogram(
     bins: &[(f64, f64, f64)],
     curve: &[(f64, f64)],
     bounds: &[f64],
-) -> String {
+) -> Html {
     histogram_of(
         title,
         (x_label, "density (1/µrad)", "Monte Carlo samples"),
@@ -261,14 +265,14 @@ pub fn histogram_of(
     bins: &[(f64, f64, f64)],
     curve: &[(f64, f64)],
     bounds: &[f64],
-) -> String {
+) -> Html {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
         let _ = draw_histogram(&root, title, labels, bins, curve, bounds, None);
         let _ = root.present();
     }
-    out
+    Html::vetted(PLOTTERS, out)
 }
 
 /// [`histogram_of`] with a second count per bin stacked on the first in red and named in
@@ -279,7 +283,7 @@ pub fn histogram_marked(
     bins: &[(f64, f64, f64)],
     marked: &[f64],
     marked_label: &str,
-) -> String {
+) -> Html {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (WIDTH, 300)).into_drawing_area();
@@ -294,7 +298,7 @@ pub fn histogram_marked(
         );
         let _ = root.present();
     }
-    out
+    Html::vetted(PLOTTERS, out)
 }
 
 fn draw_histogram(

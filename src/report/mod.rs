@@ -10,7 +10,7 @@
 
 mod calibration;
 pub mod charts;
-mod html;
+pub mod html;
 pub mod media;
 mod sections;
 mod sheets;
@@ -32,12 +32,11 @@ use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 use charts::BarItem;
 pub use html::kind_part;
-use html::{STYLE, esc, kind_row, num, today};
+use html::{Html, STYLE, Sci, frag, fx, html, kind_row, num, today};
 
 use media::Renderer;
 use sections::{design_section, drawing_table, optimisation};
 use sha2::Digest;
-use std::fmt::Write as _;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// The report's settings (docs/cli.md "report").
@@ -123,35 +122,44 @@ pub fn build(
         .map_err(|e| ReportError::Input(e.to_string()))?;
     let design = &resolved.design;
     let grid = settings.grid;
-    let mut html = String::new();
+    let mut page = Html::new();
     let mut sections = Vec::new();
     let title = format!("Review '{}' of design '{}'", review.name, design.name);
-    let _ = write!(
-        html,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{STYLE}</style></head><body>\n",
-        esc(&title)
+    html!(
+        page,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>",
+        title,
+        "</title><style>",
+        Html::vetted("the stylesheet, a constant", STYLE.to_string()),
+        "</style></head><body>\n"
     );
 
     // 1. Header.
     progress(0.02, "header");
     sections.push("header");
-    let _ = write!(
-        html,
-        "<section id=\"header\"><h1>{}</h1><p class=\"how\">The minutes of a design review: what was \
+    html!(
+        page,
+        "<section id=\"header\"><h1>",
+        title,
+        "</h1><p class=\"how\">The minutes of a design review: what was \
          looked at, from which files, and how to make this page again.</p><table>\
-         <tr><th>review</th><td>{}</td></tr><tr><th>design</th><td>{}</td></tr>\
-         <tr><th>date</th><td>{}</td></tr><tr><th>fullcircle</th><td>{}</td></tr>\
-         <tr><th>grid</th><td>{} (Monte Carlo {} samples, seed {})</td></tr>\
-         <tr><th>regenerate with</th><td><code>{}</code></td></tr></table>",
-        esc(&title),
-        esc(&review.name),
-        esc(&design.name),
+         <tr><th>review</th><td>",
+        review.name,
+        "</td></tr><tr><th>design</th><td>",
+        design.name,
+        "</td></tr><tr><th>date</th><td>",
         today(),
+        "</td></tr><tr><th>fullcircle</th><td>",
         env!("CARGO_PKG_VERSION"),
-        grid,
+        "</td></tr><tr><th>grid</th><td>",
+        grid.to_string(),
+        " (Monte Carlo ",
         settings.samples,
+        " samples, seed ",
         settings.seed,
-        esc(&inputs.command)
+        ")</td></tr><tr><th>regenerate with</th><td><code>",
+        inputs.command,
+        "</code></td></tr></table>"
     );
     // Each input file's name, size and SHA-256, for the inputs table and the about sheet.
     let hashed: Vec<(&str, usize, String)> = (inputs.files.iter())
@@ -165,27 +173,32 @@ pub fn build(
         sheets::about(review, design, grid, settings, &inputs.command, &hashed),
         sheets::design(design),
     ];
-    html.push_str("<h2>1. Inputs</h2>");
+    page.markup("<h2>1. Inputs</h2>");
     if inputs.files.is_empty() {
-        html.push_str("<p>none: the embedded default design and the certified optimum</p>");
+        page.markup("<p>none: the embedded default design and the certified optimum</p>");
     } else {
-        html.push_str("<table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>");
+        page.markup("<table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>");
         for (name, bytes, hex) in &hashed {
-            let _ = write!(
-                html,
-                "<tr><td>{}</td><td class=\"n\">{bytes}</td><td><code>{hex}</code></td></tr>",
-                esc(name)
+            html!(
+                page,
+                "<tr><td>",
+                name,
+                "</td><td class=\"n\">",
+                bytes,
+                "</td><td><code>",
+                hex,
+                "</code></td></tr>"
             );
         }
-        html.push_str("</table>");
+        page.markup("</table>");
     }
-    html.push_str("</section>\n");
+    page.markup("</section>\n");
 
     // 2. The design.
     check()?;
     progress(0.05, "design");
     sections.push("design");
-    design_section(&mut html, design, grid);
+    design_section(&mut page, design, grid);
     // The analyses the later sections show.
     check()?;
     progress(0.1, "sensitivity");
@@ -223,7 +236,7 @@ pub fn build(
     check()?;
     progress(0.2, "views");
     sections.push("views");
-    html.push_str(
+    page.markup(
         "<section id=\"views\"><h2>3. Views</h2><p class=\"how\">The mechanism at the review's \
          configurations with the task ring coloured by a field (legend bottom right): dark is \
          small, yellow large; grey nodes are unreachable. The section plane stands at the \
@@ -242,7 +255,7 @@ pub fn build(
             settings.view_size.0 as f32 / settings.view_size.1 as f32,
         )
     };
-    let figure = |html: &mut String,
+    let figure = |page: &mut Html,
                   renderer: &mut Renderer,
                   scene: &Scene,
                   camera: &OrbitCamera,
@@ -252,12 +265,15 @@ pub fn build(
         let img = renderer
             .render(scene, camera, settings.view_size, caption_lines)
             .map_err(|e| ReportError::Render(e.to_string()))?;
-        let _ = write!(
-            html,
-            "<figure><img alt=\"{}\" src=\"{}\"><figcaption>{}</figcaption></figure>",
-            esc(text),
+        html!(
+            page,
+            "<figure><img alt=\"",
+            text,
+            "\" src=\"",
             media::data_uri("image/png", &media::png(&img)),
-            esc(text)
+            "\"><figcaption>",
+            text,
+            "</figcaption></figure>"
         );
         Ok(())
     };
@@ -270,7 +286,7 @@ pub fn build(
         Some(ring_of(FieldKind::Pose(PoseField::Alpha))),
     );
     figure(
-        &mut html,
+        &mut page,
         renderer,
         &scene,
         &view_of(ViewPreset::Iso, &scene),
@@ -284,7 +300,7 @@ pub fn build(
         Some(ring_of(FieldKind::Pose(PoseField::Phi))),
     );
     figure(
-        &mut html,
+        &mut page,
         renderer,
         &scene,
         &view_of(ViewPreset::Top, &scene),
@@ -333,7 +349,7 @@ pub fn build(
         settings.view_size.0 as f32 / settings.view_size.1 as f32,
     );
     figure(
-        &mut html,
+        &mut page,
         renderer,
         &scene,
         &cam,
@@ -349,10 +365,11 @@ pub fn build(
     for named in &review.configurations {
         check()?;
         let Ok(c) = named.solve(design) else {
-            let _ = write!(
-                html,
-                "<p class=\"bad\">Configuration '{}' is unreachable for this design.</p>",
-                esc(&named.name)
+            html!(
+                page,
+                "<p class=\"bad\">Configuration '",
+                named.name,
+                "' is unreachable for this design.</p>"
             );
             continue;
         };
@@ -364,7 +381,7 @@ pub fn build(
             settings.view_size.0 as f32 / settings.view_size.1 as f32,
         );
         figure(
-            &mut html,
+            &mut page,
             renderer,
             &scene,
             &cam,
@@ -394,7 +411,7 @@ pub fn build(
             settings.view_size.0 as f32 / settings.view_size.1 as f32,
         );
         figure(
-            &mut html,
+            &mut page,
             renderer,
             &scene,
             &cam,
@@ -436,20 +453,21 @@ pub fn build(
         },
         cancel,
     )?;
-    let _ = write!(
-        html,
-        "<figure><img alt=\"the play path\" src=\"{}\"><figcaption>The play path: a full turn in \
-         θ0 while ρ and z trace a loop across the task section ({} frames; a printed page shows \
-         the first).</figcaption></figure></section>",
+    html!(
+        page,
+        "<figure><img alt=\"the play path\" src=\"",
         media::data_uri("image/gif", &gif),
-        settings.frames
+        "\"><figcaption>The play path: a full turn in \
+         θ0 while ρ and z trace a loop across the task section (",
+        settings.frames,
+        " frames; a printed page shows the first).</figcaption></figure></section>"
     );
 
     // 4. Sensitivity.
     check()?;
     progress(0.62, "sensitivity charts");
     sections.push("sensitivity");
-    html.push_str(
+    page.markup(
         "<section id=\"sensitivity\"><h2>4. Sensitivity</h2><p class=\"how\">The global index of \
          each error source over the task section (the mean of its sensitivity coefficient, \
          docs/model.md §6): a tall bar is a part whose error moves the platform most. Grey bars \
@@ -498,63 +516,81 @@ pub fn build(
         } else {
             charts::bars(title, unit, &items(range, values), 300)
         };
-        let _ = write!(
-            html,
-            "<figure>{chart}<figcaption>{title} ({unit}), grid {grid}</figcaption></figure>"
+        html!(
+            page,
+            "<figure>",
+            chart,
+            "<figcaption>",
+            title,
+            " (",
+            unit,
+            "), grid ",
+            grid.to_string(),
+            "</figcaption></figure>"
         );
     }
-    html.push_str("</section>\n");
+    page.markup("</section>\n");
 
     // 5. Allocation.
     check()?;
     progress(0.66, "allocation");
     sections.push("allocation");
-    html.push_str(
+    page.markup(
         "<section id=\"allocation\"><h2>5. Allocation</h2><p class=\"how\">The cheapest standard \
          deviations σ that keep σ(δα) and σ(δφ) within their bounds everywhere: the article's \
          genetic algorithm beside the certified optimum of the convex problem (docs/model.md §7). \
          ±T is the drawing tolerance 3·Cp·σ; the cost is Σ s_k/σ_k. A ratio near 1 says the GA \
          found the optimum.</p>",
     );
-    let _ = write!(
-        html,
+    page.markup(
         "<table id=\"allocation-table\"><tr><th>kind</th><th>unit</th><th>σ GA</th><th>±T GA</th>\
-         <th>σ optimum</th><th>±T optimum</th><th>GA / optimum</th></tr>"
+         <th>σ optimum</th><th>±T optimum</th><th>GA / optimum</th></tr>",
     );
     let (sg, so) = (ga.best.sigma, opt.evaluation.sigma);
     for k in 0..N_KINDS {
-        let _ = write!(
-            html,
-            "{}<td>{}</td>{}{}{}{}{}</tr>",
+        html!(
+            page,
             kind_row(KINDS[k], problem.inert[k]),
+            "<td>",
             kind_unit(k),
+            "</td>",
             num(sg[k], 4),
             num(3.0 * cp * sg[k], 3),
             num(so[k], 4),
             num(3.0 * cp * so[k], 3),
-            num(sg[k] / so[k], 4)
+            num(sg[k] / so[k], 4),
+            "</tr>"
         );
     }
-    let _ = write!(
-        html,
-        "<tr><td><b>cost</b></td><td></td>{}<td></td>{}<td></td>{}</tr></table>",
+    html!(
+        page,
+        "<tr><td><b>cost</b></td><td></td>",
         num(ga.best.cost, 6),
+        "<td></td>",
         num(opt.evaluation.cost, 6),
-        num(ga.best.cost / opt.evaluation.cost, 6)
+        "<td></td>",
+        num(ga.best.cost / opt.evaluation.cost, 6),
+        "</tr></table>"
     );
-    let _ = write!(
-        html,
-        "<p>Max σ(δα): GA {:.4}, optimum {:.4} µrad (bound {:.4}); max σ(δφ): GA {:.4}, optimum \
-         {:.4} µrad (bound {:.4}). The optimum's duality gap is {:.2e}.</p><p>Active constraints \
-         of the optimum: {}.</p>",
-        ga.best.max_sigma_alpha,
-        opt.evaluation.max_sigma_alpha,
-        problem.sigma_alpha_max,
-        ga.best.max_sigma_phi,
-        opt.evaluation.max_sigma_phi,
-        problem.sigma_phi_max,
-        opt.duality_gap,
-        esc(&compare::active_bounds(&problem, &opt).join("; "))
+    html!(
+        page,
+        "<p>Max σ(δα): GA ",
+        fx(ga.best.max_sigma_alpha, 4),
+        ", optimum ",
+        fx(opt.evaluation.max_sigma_alpha, 4),
+        " µrad (bound ",
+        fx(problem.sigma_alpha_max, 4),
+        "); max σ(δφ): GA ",
+        fx(ga.best.max_sigma_phi, 4),
+        ", optimum ",
+        fx(opt.evaluation.max_sigma_phi, 4),
+        " µrad (bound ",
+        fx(problem.sigma_phi_max, 4),
+        "). The optimum's duality gap is ",
+        Sci(opt.duality_gap, 2),
+        ".</p><p>Active constraints of the optimum: ",
+        compare::active_bounds(&problem, &opt).join("; "),
+        ".</p>"
     );
     let conv: Vec<(f64, f64)> = ga
         .convergence
@@ -562,10 +598,9 @@ pub fn build(
         .enumerate()
         .filter_map(|(g, c)| c.map(|c| ((g + 1) as f64, c)))
         .collect();
-    let _ = write!(
-        html,
-        "<figure>{}<figcaption>The GA's best feasible cost per generation (population {}, {} \
-         generations, seed {}), with the certified optimum.</figcaption></figure>",
+    html!(
+        page,
+        "<figure>",
         charts::line(
             "GA convergence",
             "generation",
@@ -573,43 +608,48 @@ pub fn build(
             &conv,
             Some((opt.evaluation.cost, "certified optimum")),
         ),
+        "<figcaption>The GA's best feasible cost per generation (population ",
         ga_settings.population,
+        ", ",
         ga_settings.generations,
-        settings.seed
+        " generations, seed ",
+        settings.seed,
+        "), with the certified optimum.</figcaption></figure>"
     );
     // The article's Table 4 under this model.
     if let Ok(t4) = allocation::parse_tolerances(allocation::ARTICLE_TABLE4_TOML, "table 4") {
         let e = problem.evaluate(t4);
         sheets.push(sheets::table4(&t4, &e, &so));
-        html.push_str(
+        page.markup(
             "<h3>The article's Table 4 under this model</h3><table><tr><th>kind</th><th>σ</th>\
              <th>±3σ</th><th>σ / optimum</th></tr>",
         );
         for k in 0..N_KINDS {
-            let _ = write!(
-                html,
-                "{}{}{}{}</tr>",
+            html!(
+                page,
                 kind_row(KINDS[k], problem.inert[k]),
                 num(t4[k], 4),
                 num(3.0 * t4[k], 3),
-                num(t4[k] / so[k], 3)
+                num(t4[k] / so[k], 3),
+                "</tr>"
             );
         }
-        let _ = write!(
-            html,
-            "</table><p>Cost {:.4} ({:.3} × the optimum); max σ(δα) {:.3}, max σ(δφ) {:.3} µrad: {}.</p>",
-            e.cost,
-            e.cost / opt.evaluation.cost,
-            e.max_sigma_alpha,
-            e.max_sigma_phi,
-            if e.feasible {
-                "<span class=\"ok\">within the bounds</span>"
-            } else {
-                "<span class=\"bad\">beyond the bounds</span>"
-            }
+        html!(
+            page,
+            "</table><p>Cost ",
+            fx(e.cost, 4),
+            " (",
+            fx(e.cost / opt.evaluation.cost, 3),
+            " × the optimum); max σ(δα) ",
+            fx(e.max_sigma_alpha, 3),
+            ", max σ(δφ) ",
+            fx(e.max_sigma_phi, 3),
+            " µrad: ",
+            verdict(e.feasible, "within the bounds", "beyond the bounds"),
+            ".</p>"
         );
     }
-    html.push_str("</section>\n");
+    page.markup("</section>\n");
 
     // 6. The tolerance set under review.
     check()?;
@@ -621,51 +661,52 @@ pub fn build(
         "the certified optimum (the review gives no tolerance set)"
     };
     let (ma, mp) = problem.max_sigmas(&sigma);
-    let _ = write!(
-        html,
+    html!(
+        page,
         "<section id=\"tolerance-set\"><h2>6. The tolerance set under review</h2><p class=\"how\">\
-         How {source} performs: its largest σ against the bounds, which kinds eat the error \
+         How ",
+        source,
+        " performs: its largest σ against the bounds, which kinds eat the error \
          budget at the worst node, the worst-case stack beside the statistical ±3σ, and a Monte \
-         Carlo run through the exact model with its yield.</p><p>Max σ(δα) = {ma:.4} µrad \
-         (bound {:.4}) <span class=\"{}\">{}</span>; max σ(δφ) = {mp:.4} µrad (bound {:.4}) \
-         <span class=\"{}\">{}</span>; cost {:.4}.</p>",
-        problem.sigma_alpha_max,
-        if ma <= problem.sigma_alpha_max * (1.0 + 1e-9) {
-            "ok"
-        } else {
-            "bad"
-        },
-        if ma <= problem.sigma_alpha_max * (1.0 + 1e-9) {
-            "met"
-        } else {
+         Carlo run through the exact model with its yield.</p><p>Max σ(δα) = ",
+        fx(ma, 4),
+        " µrad (bound ",
+        fx(problem.sigma_alpha_max, 4),
+        ") ",
+        verdict(
+            ma <= problem.sigma_alpha_max * (1.0 + 1e-9),
+            "met",
             "exceeded"
-        },
-        problem.sigma_phi_max,
-        if mp <= problem.sigma_phi_max * (1.0 + 1e-9) {
-            "ok"
-        } else {
-            "bad"
-        },
-        if mp <= problem.sigma_phi_max * (1.0 + 1e-9) {
-            "met"
-        } else {
+        ),
+        "; max σ(δφ) = ",
+        fx(mp, 4),
+        " µrad (bound ",
+        fx(problem.sigma_phi_max, 4),
+        ") ",
+        verdict(
+            mp <= problem.sigma_phi_max * (1.0 + 1e-9),
+            "met",
             "exceeded"
-        },
-        problem.cost(&sigma)
+        ),
+        "; cost ",
+        fx(problem.cost(&sigma), 4),
+        ".</p>"
     );
-    let _ = write!(
-        html,
-        "<p id=\"correlation\">Correlation of the orientation sources: {}.</p>",
+    html!(
+        page,
+        "<p id=\"correlation\">Correlation of the orientation sources: ",
         if corr.is_independent() {
-            "none (the sources are independent)".to_string()
+            frag!("none (the sources are independent)")
         } else {
-            format!(
-                "{} (smallest eigenvalue of R {:.4}); the maps, the allocation, the shares \
-                 (Euler shares σ_k (Bσ)_k / σᵀBσ) and Monte Carlo are under it",
-                esc(&corr.describe()),
-                corr.min_eigenvalue()
+            frag!(
+                corr.describe(),
+                " (smallest eigenvalue of R ",
+                fx(corr.min_eigenvalue(), 4),
+                "); the maps, the allocation, the shares \
+                 (Euler shares σ_k (Bσ)_k / σᵀBσ) and Monte Carlo are under it"
             )
-        }
+        },
+        ".</p>"
     );
     for (what, s) in [("σ(δα) tilt", &contrib.alpha), ("σ(δφ) spin", &contrib.phi)] {
         let mut order: Vec<usize> = (0..N_KINDS).collect();
@@ -678,25 +719,33 @@ pub fn build(
                 muted: problem.inert[*k],
             })
             .collect();
-        let _ = write!(
-            html,
-            "<figure>{}<figcaption>Shares of the variance of {what} at its worst node (ρ = {:.1} mm, \
-             z = {:.1} mm, σ = {:.3} µrad).</figcaption></figure>",
+        html!(
+            page,
+            "<figure>",
             charts::shares(&format!("contributions to {what}"), &items),
-            s.worst_rho_mm,
-            s.worst_z_mm,
-            s.worst_sigma
+            "<figcaption>Shares of the variance of ",
+            what,
+            " at its worst node (ρ = ",
+            fx(s.worst_rho_mm, 1),
+            " mm, z = ",
+            fx(s.worst_z_mm, 1),
+            " mm, σ = ",
+            fx(s.worst_sigma, 3),
+            " µrad).</figcaption></figure>"
         );
     }
-    let _ = write!(
-        html,
+    html!(
+        page,
         "<table id=\"stacks-table\"><tr><th>max over the grid</th><th>worst case Σ μ T (µrad)</th><th>±3σ RSS (µrad)</th></tr>\
-         <tr><td>δα tilt</td>{}{}</tr><tr><td>δφ spin</td>{}{}</tr></table><p>At Cp = {cp:.2}: the \
-         stack puts every source at its limit in the worst direction; the RSS adds them in quadrature.</p>",
+         <tr><td>δα tilt</td>",
         num(contrib.worst_case_alpha, 3),
         num(contrib.rss3_alpha, 3),
+        "</tr><tr><td>δφ spin</td>",
         num(contrib.worst_case_phi, 3),
-        num(contrib.rss3_phi, 3)
+        num(contrib.rss3_phi, 3),
+        "</tr></table><p>At Cp = ",
+        fx(cp, 2),
+        ": the stack puts every source at its limit in the worst direction; the RSS adds them in quadrature.</p>"
     );
     sheets.push(sheets::contributions(&contrib));
     let mc_settings = MonteCarloSettings {
@@ -727,45 +776,54 @@ pub fn build(
         montecarlo::MonteCarloError::Cancelled => ReportError::Cancelled,
         e => ReportError::Input(e.to_string()),
     })?;
-    let _ = write!(
-        html,
-        "<h3>Monte Carlo</h3><p>{} samples on {} ({} nodes) through the exact model: max σ(δα) \
-         {:.4} (first order {:.4}), max σ(δφ) {:.4} (first order {:.4}) µrad — <span class=\"{}\">{}</span>. \
-         Yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node <b>{:.3} %</b> (95 % Wilson \
-         interval {:.3}–{:.3} %), mean <b>{:.3} %</b>, <b>{:.0} PPM</b> out.</p>",
+    html!(
+        page,
+        "<h3>Monte Carlo</h3><p>",
         mc.samples,
-        mc.grid,
+        " samples on ",
+        mc.grid.to_string(),
+        " (",
         mc.nodes,
-        mc.empirical_max_sigma_alpha,
-        mc.predicted_max_sigma_alpha,
-        mc.empirical_max_sigma_phi,
-        mc.predicted_max_sigma_phi,
-        if mc.ok { "ok" } else { "bad" },
-        if mc.ok {
-            "within the bounds"
-        } else {
-            "beyond the bounds"
-        },
-        100.0 * mc.yield_worst,
-        100.0 * mc.yield_worst_ci95[0],
-        100.0 * mc.yield_worst_ci95[1],
-        100.0 * mc.yield_mean,
-        mc.ppm_out
+        " nodes) through the exact model: max σ(δα) ",
+        fx(mc.empirical_max_sigma_alpha, 4),
+        " (first order ",
+        fx(mc.predicted_max_sigma_alpha, 4),
+        "), max σ(δφ) ",
+        fx(mc.empirical_max_sigma_phi, 4),
+        " (first order ",
+        fx(mc.predicted_max_sigma_phi, 4),
+        ") µrad — ",
+        verdict(mc.ok, "within the bounds", "beyond the bounds"),
+        ". Yield (|δα| ≤ 3[σ_α] and |θ_z| ≤ 3[σ_φ]): worst node <b>",
+        fx(100.0 * mc.yield_worst, 3),
+        " %</b> (95 % Wilson interval ",
+        fx(100.0 * mc.yield_worst_ci95[0], 3),
+        "–",
+        fx(100.0 * mc.yield_worst_ci95[1], 3),
+        " %), mean <b>",
+        fx(100.0 * mc.yield_mean, 3),
+        " %</b>, <b>",
+        fx(mc.ppm_out, 0),
+        " PPM</b> out.</p>"
     );
-    let _ = write!(
-        html,
+    html!(
+        page,
         "<table id=\"montecarlo-table\"><tr><th>Monte Carlo</th><th>value</th></tr>\
-         <tr><td>max σ(δα), µrad</td>{}</tr><tr><td>max σ(δφ), µrad</td>{}</tr>\
-         <tr><td>yield at the worst node</td>{}</tr><tr><td>mean yield</td>{}</tr>\
-         <tr><td>PPM out</td>{}</tr><tr><td>worst node's yield, 95 % Wilson low</td>{}</tr>\
-         <tr><td>worst node's yield, 95 % Wilson high</td>{}</tr></table>",
+         <tr><td>max σ(δα), µrad</td>",
         num(mc.empirical_max_sigma_alpha, 4),
+        "</tr><tr><td>max σ(δφ), µrad</td>",
         num(mc.empirical_max_sigma_phi, 4),
+        "</tr><tr><td>yield at the worst node</td>",
         num(mc.yield_worst, 6),
+        "</tr><tr><td>mean yield</td>",
         num(mc.yield_mean, 6),
+        "</tr><tr><td>PPM out</td>",
         num(mc.ppm_out, 1),
+        "</tr><tr><td>worst node's yield, 95 % Wilson low</td>",
         num(mc.yield_worst_ci95[0], 6),
-        num(mc.yield_worst_ci95[1], 6)
+        "</tr><tr><td>worst node's yield, 95 % Wilson high</td>",
+        num(mc.yield_worst_ci95[1], 6),
+        "</tr></table>"
     );
     sheets.push(sheets::montecarlo(&mc));
     for (h, what, bounds) in [
@@ -788,10 +846,9 @@ pub fn build(
         let curve: Vec<(f64, f64)> = (0..h.density.len())
             .map(|i| (h.centre(i), h.density[i]))
             .collect();
-        let _ = write!(
-            html,
-            "<figure>{}<figcaption>{what} at ρ = {:.1} mm, z = {:.1} mm: the samples' density, the \
-             first-order density and the bound 3[σ] (green).</figcaption></figure>",
+        html!(
+            page,
+            "<figure>",
             charts::histogram(
                 &format!("{what} at the worst node"),
                 what,
@@ -799,18 +856,23 @@ pub fn build(
                 &curve,
                 &bounds
             ),
-            h.rho_mm,
-            h.z_mm
+            "<figcaption>",
+            what,
+            " at ρ = ",
+            fx(h.rho_mm, 1),
+            " mm, z = ",
+            fx(h.z_mm, 1),
+            " mm: the samples' density, the first-order density and the bound 3[σ] (green).</figcaption></figure>"
         );
     }
-    html.push_str("</section>\n");
+    page.markup("</section>\n");
 
     // 7. The drawing-ready tolerance table.
     sections.push("tolerance-table");
-    drawing_table(&mut html, &problem, &sigma, cp, source);
+    drawing_table(&mut page, &problem, &sigma, cp, source);
 
     // 8. The design optimisation behind design B, when the review holds one.
-    if optimisation(&mut html, review, design) {
+    if optimisation(&mut page, review, design) {
         sections.push("optimisation");
     }
     // 9. The calibration of the built machine, when the review holds measurements.
@@ -831,15 +893,24 @@ pub fn build(
     if let Some(o) = &review.optimisation {
         sheets.push(sheets::optimisation(o));
     }
-    if let Some(sheet) = calibration::section(&mut html, review, design)? {
+    if let Some(sheet) = calibration::section(&mut page, review, design)? {
         sections.push("calibration");
         sheets.push(sheet);
     }
-    html.push_str("</body></html>\n");
+    page.markup("</body></html>\n");
     progress(1.0, "done");
     Ok(Report {
-        html,
+        html: page.into_string(),
         sections,
         sheets,
     })
+}
+
+/// A verdict in its colour: `<span class="ok">yes</span>` when `ok`, else the `bad` one.
+fn verdict(ok: bool, yes: &'static str, no: &'static str) -> Html {
+    if ok {
+        frag!("<span class=\"ok\">", yes, "</span>")
+    } else {
+        frag!("<span class=\"bad\">", no, "</span>")
+    }
 }
