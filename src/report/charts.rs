@@ -1,5 +1,5 @@
 //! The report's charts as inline SVG, drawn with plotters' SVG backend (its text is left
-//! to the browser's fonts): bar charts with named categories, a line chart (GA
+//! to the browser's fonts): horizontal bar charts of named categories, each bar labelled at its end, a line chart (GA
 //! convergence), and histograms with a density curve and bound lines. Every axis is labelled
 //! with its unit.
 
@@ -8,6 +8,12 @@ use plotters::prelude::*;
 
 /// What made the charts' markup: plotters' SVG backend escapes the text it writes.
 const PLOTTERS: &str = "plotters' SVG backend (escapes its text)";
+
+/// Sizes of the charts' text, px at 100 % zoom: titles, axis labels, tick labels and legends
+/// (at least 11 px, to be read on screen and in print).
+const TITLE: f64 = 16.0;
+const AXIS: f64 = 13.0;
+const TICK: f64 = 12.0;
 
 /// Width and height of a chart, px.
 pub const WIDTH: u32 = 760;
@@ -24,64 +30,10 @@ const GREY: RGBColor = RGBColor(170, 170, 170);
 const RED: RGBColor = RGBColor(200, 60, 40);
 const GREEN: RGBColor = RGBColor(30, 140, 60);
 
-fn font(size: u32) -> TextStyle<'static> {
-    ("sans-serif", size).into_font().color(&BLACK)
-}
-
-/// A vertical bar chart of named categories (`y_label` with its unit).
-pub fn bars(title: &str, y_label: &str, items: &[BarItem], height: u32) -> Html {
-    let mut out = String::new();
-    {
-        let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
-        let _ = draw_bars(&root, title, y_label, items);
-        let _ = root.present();
-    }
-    Html::vetted(PLOTTERS, out)
-}
-
-fn draw_bars(
-    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
-    title: &str,
-    y_label: &str,
-    items: &[BarItem],
-) -> Result<(), Box<dyn std::error::Error>> {
-    root.fill(&WHITE)?;
-    let max = items.iter().map(|i| i.value).fold(0.0, f64::max);
-    let top = if max > 0.0 { max * 1.1 } else { 1.0 };
-    let n = items.len().max(1);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, font(16))
-        .margin(8)
-        .x_label_area_size(70)
-        .y_label_area_size(64)
-        .build_cartesian_2d((0..n).into_segmented(), 0f64..top)?;
-    let labels: Vec<String> = items.iter().map(|i| i.label.clone()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| match x {
-            SegmentValue::CenterOf(i) => labels.get(*i).cloned().unwrap_or_default(),
-            _ => String::new(),
-        })
-        .x_label_style(font(10).transform(FontTransform::Rotate90))
-        .y_desc(y_label)
-        .label_style(font(11))
-        .axis_desc_style(font(12))
-        .draw()?;
-    chart.draw_series(items.iter().enumerate().map(|(i, item)| {
-        let color = if item.muted { GREY } else { BLUE };
-        let mut bar = Rectangle::new(
-            [
-                (SegmentValue::Exact(i), 0.0),
-                (SegmentValue::Exact(i + 1), item.value),
-            ],
-            color.filled(),
-        );
-        bar.set_margin(0, 0, 3, 3);
-        bar
-    }))?;
-    Ok(())
+/// Text `px` pixels high on the page at 100 % zoom (a chart is drawn at its own width, at
+/// most the page's): plotters' SVG backend writes `font-size` as the style's size / 1.24.
+fn font(px: f64) -> TextStyle<'static> {
+    ("sans-serif", px * 1.24).into_font().color(&BLACK)
 }
 
 /// A horizontal bar chart of shares (%), largest first, each bar labelled at its end.
@@ -106,7 +58,7 @@ pub fn hbars(
 ) -> Html {
     let mut out = String::new();
     {
-        let height = 60 + 22 * items.len() as u32;
+        let height = 72 + 24 * items.len() as u32;
         let root = SVGBackend::with_string(&mut out, (WIDTH, height)).into_drawing_area();
         let _ = draw_hbars(&root, title, x_label, items, x_max, value);
         let _ = root.present();
@@ -130,9 +82,9 @@ fn draw_hbars(
         .fold(x_max.unwrap_or(0.0), f64::max)
         .max(1e-12);
     let mut chart = ChartBuilder::on(root)
-        .caption(title, font(15))
+        .caption(title, font(TITLE))
         .margin(8)
-        .x_label_area_size(40)
+        .x_label_area_size(50)
         .y_label_area_size(16)
         // Room at the right for the labels.
         .build_cartesian_2d(0f64..1.3 * max, 0f64..n as f64)?;
@@ -141,8 +93,8 @@ fn draw_hbars(
         .disable_y_mesh()
         .y_labels(0)
         .x_desc(x_label)
-        .label_style(font(11))
-        .axis_desc_style(font(12))
+        .label_style(font(TICK))
+        .axis_desc_style(font(AXIS))
         .draw()?;
     for (i, item) in items.iter().enumerate() {
         let y = (n - 1 - i) as f64;
@@ -154,7 +106,7 @@ fn draw_hbars(
         chart.draw_series(std::iter::once(Text::new(
             format!("{} {}", item.label, value(item.value)),
             (item.value + 0.01 * max, y + 0.75),
-            font(12),
+            font(TICK),
         )))?;
     }
     Ok(())
@@ -203,17 +155,17 @@ fn draw_line(
         (1e-3, y_max.max(1.0))
     };
     let mut chart = ChartBuilder::on(root)
-        .caption(title, font(16))
+        .caption(title, font(TITLE))
         .margin(8)
-        .x_label_area_size(44)
-        .y_label_area_size(64)
+        .x_label_area_size(56)
+        .y_label_area_size(84)
         .build_cartesian_2d(0f64..x_max, (y_min..y_max).log_scale())?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .label_style(font(11))
-        .axis_desc_style(font(12))
+        .label_style(font(TICK))
+        .axis_desc_style(font(AXIS))
         .draw()?;
     chart
         .draw_series(LineSeries::new(
@@ -235,7 +187,7 @@ fn draw_line(
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(font(11))
+        .label_font(font(TICK))
         .draw()?;
     Ok(())
 }
@@ -336,17 +288,17 @@ fn draw_histogram(
         .max(1e-12)
         * 1.1;
     let mut chart = ChartBuilder::on(root)
-        .caption(title, font(15))
+        .caption(title, font(TITLE))
         .margin(8)
-        .x_label_area_size(44)
-        .y_label_area_size(72)
+        .x_label_area_size(56)
+        .y_label_area_size(90)
         .build_cartesian_2d(lo..hi, 0f64..top)?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .label_style(font(11))
-        .axis_desc_style(font(12))
+        .label_style(font(TICK))
+        .axis_desc_style(font(AXIS))
         .draw()?;
     chart
         .draw_series(bins.iter().map(|(c, w, d)| {
@@ -396,7 +348,7 @@ fn draw_histogram(
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
-        .label_font(font(11))
+        .label_font(font(TICK))
         .draw()?;
     Ok(())
 }

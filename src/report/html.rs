@@ -212,6 +212,7 @@ td.n { text-align: right; font-family: "DejaVu Sans Mono", monospace; }
 tr.inert td { color: #888; }
 figure { margin: 1em 0; }
 figure img, figure svg { max-width: 100%; height: auto; border: 1px solid #ccd; }
+model-viewer { display: block; width: 100%; height: 560px; background: #fff; border: 1px solid #ccd; }
 figcaption { font-size: 0.9em; color: #445; }
 .ok { color: #1e8c3c; } .bad { color: #c82828; }
 code { background: #eef; padding: 0 0.2em; }
@@ -220,6 +221,7 @@ code { background: #eef; padding: 0 0.2em; }
   body { max-width: none; margin: 0; font-size: 10pt; }
   section, figure, table { break-inside: avoid; page-break-inside: avoid; }
   h2 { break-after: avoid; page-break-after: avoid; }
+  #viewer { display: none !important; }
 }
 "#;
 

@@ -14,6 +14,7 @@ pub mod html;
 pub mod media;
 mod sections;
 mod sheets;
+pub mod viewer;
 pub mod workbook;
 
 use crate::analysis::allocation::{self, Problem, ga, optimum};
@@ -279,6 +280,30 @@ pub fn build(
     };
     let ring_of = |field: FieldKind| RingField::compute(design, &kinds, field, &sigma);
     let caption = |c: &Configuration| crate::render::overlay::caption_lines(design, c);
+    // The interactive view: the review's configuration and map (with design B's ghost when
+    // the review compares), as the glTF export writes it.
+    {
+        let mut scene = Scene::new(design, &config, Some(ring_of(resolved.field.plain())));
+        if let Some(cmp) = review.compare.as_ref().filter(|c| c.ghost) {
+            let b = cmp.design.design();
+            if let Ok(cb) = compare::same_pose(&b, &config) {
+                scene = scene.with_ghost(&b, &cb);
+            }
+        }
+        let glb = crate::gltf::to_glb(&scene, &crate::gltf::Meta::of(design, &config))
+            .map_err(|e| ReportError::Render(e.to_string()))?;
+        let what = format!(
+            "The mechanism in 3D at the review's configuration, the ring coloured by {} ({}){}.",
+            resolved.field.plain().label(),
+            resolved.field.plain().unit(),
+            if scene.ghost.is_empty() {
+                ""
+            } else {
+                ", design B as the magenta ghost"
+            }
+        );
+        viewer::figure(&mut page, &glb.bytes, &what);
+    }
     // Iso with σ(δα), top with σ(δφ).
     let scene = Scene::new(
         design,
@@ -508,14 +533,10 @@ pub fn build(
             &indices.mu_r,
         ),
     ] {
-        // Many sources read best as rows, labelled at their ends.
-        let chart = if range.len() > 20 {
-            charts::hbars(title, unit, &items(range, values), None, |v| {
-                format!("{v:.3}")
-            })
-        } else {
-            charts::bars(title, unit, &items(range, values), 300)
-        };
+        // Rows labelled at their ends: every source's name reads whole, however many.
+        let chart = charts::hbars(title, unit, &items(range, values), None, |v| {
+            format!("{v:.3}")
+        });
         html!(
             page,
             "<figure>",
@@ -897,6 +918,7 @@ pub fn build(
         sections.push("calibration");
         sheets.push(sheet);
     }
+    viewer::script(&mut page);
     page.markup("</body></html>\n");
     progress(1.0, "done");
     Ok(Report {

@@ -121,3 +121,22 @@ pub mod heap {
         NET.with(Cell::get)
     }
 }
+
+/// A real browser for the report's tests: Debian's chromium-headless-shell (or chromium).
+pub fn browser() -> String {
+    ["chromium-headless-shell", "chromium"]
+        .iter()
+        .find_map(|b| {
+            std::process::Command::new("which")
+                .arg(b)
+                .output()
+                .ok()
+                .filter(|o| o.status.success())
+                .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        })
+        .unwrap_or_else(|| {
+            panic!(
+                "no browser: install Debian's chromium-headless-shell (.ci/run does) to check the report"
+            )
+        })
+}

@@ -20,6 +20,7 @@ mod gltf;
 mod headless;
 mod layering;
 mod report;
+mod report_browser;
 mod review;
 mod tables_cli;
 mod tolerance_app;

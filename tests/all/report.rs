@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-fn bin() -> Command {
+pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_fullcircle"))
 }
 
 const GRID: &str = "24x14";
 
 /// The report of the default design on a small grid, made once for the tests.
-fn report() -> &'static (tempfile::TempDir, PathBuf, Value) {
+pub fn report() -> &'static (tempfile::TempDir, PathBuf, Value) {
     static R: OnceLock<(tempfile::TempDir, PathBuf, Value)> = OnceLock::new();
     R.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
@@ -83,11 +83,23 @@ fn the_report_is_self_contained_html_with_decodable_images() {
             s.value().attr("id")
         );
     }
-    // Nothing external: no scripts, stylesheets or frames, every src a data: URI.
+    // Nothing external: no stylesheets or frames, every src a data: URI, and the only
+    // scripts inline: the vendored 3D viewer exactly as vendored, and the line showing it.
     assert!(
-        doc.select(&sel("script, link, iframe, object, embed"))
+        doc.select(&sel("link, iframe, object, embed"))
             .next()
             .is_none()
+    );
+    let scripts: Vec<_> = doc.select(&sel("script")).collect();
+    assert_eq!(scripts.len(), 2, "the viewer and the line that shows it");
+    assert!(scripts.iter().all(|s| s.value().attr("src").is_none()));
+    assert!(
+        scripts[0].text().collect::<String>() == fullcircle::report::viewer::MODEL_VIEWER_JS,
+        "the first script is the vendored model-viewer, byte for byte"
+    );
+    assert_eq!(
+        scripts[1].text().collect::<String>(),
+        "document.getElementById(\"viewer\").hidden = false;"
     );
     for el in doc.select(&sel("[src]")) {
         let src = el.value().attr("src").unwrap();
@@ -205,21 +217,7 @@ fn the_allocation_table_equals_allocate_json() {
 
 #[test]
 fn the_report_renders_in_a_real_browser_taller_than_one_screen() {
-    let browser = ["chromium-headless-shell", "chromium"]
-        .iter()
-        .find_map(|b| {
-            Command::new("which")
-                .arg(b)
-                .output()
-                .ok()
-                .filter(|o| o.status.success())
-                .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        })
-        .unwrap_or_else(|| {
-            panic!(
-                "no browser: install Debian's chromium-headless-shell (.ci/run does) to check the report"
-            )
-        });
+    let browser = super::common::browser();
     let (dir, out, _) = report();
     let shot = dir.path().join("shot.png");
     let profile = tempfile::tempdir().unwrap();
