@@ -287,3 +287,54 @@ fn a_bad_gltf_path_fails_in_one_line_and_writes_nothing() {
     }
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
 }
+
+#[test]
+fn the_app_exports_the_scene_on_screen_as_the_cli_writes_it() {
+    use egui_kittest::{Harness, kittest::Queryable};
+    use fullcircle::app::FullCircleApp;
+    let dir = tempfile::tempdir().unwrap();
+    let mut app = FullCircleApp::new(fullcircle::design::Design::default(), None);
+    app.state.review.path = dir.path().join("review.toml").display().to_string();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 800.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    h.run();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_all_by_label("Export").next().unwrap().hover();
+    h.run();
+    h.get_by_label("Scene as glTF…").click();
+    h.run();
+    // The save dialog offers fullcircle.glb in the review's folder.
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
+        .click();
+    h.step();
+    super::common::files_done(&mut h);
+    let from_app = std::fs::read(dir.path().join("fullcircle.glb")).unwrap();
+    let doc = gltf::Gltf::from_slice(&from_app).unwrap();
+    let scene = h.state().state.scene();
+    let root = doc.default_scene().unwrap().nodes().next().unwrap();
+    assert_eq!(
+        root.children().count(),
+        scene.parts.len() + 1 + scene.glyphs.len(),
+        "the parts, the ring and the glyphs on screen"
+    );
+    // The app's default view is the CLI's default: the same parts at the same places and
+    // the same ring, node for node (the app marks the worst node too).
+    let cli = dir.path().join("cli.glb");
+    export(&cli, &[]);
+    let cli = std::fs::read(&cli).unwrap();
+    let cli = gltf::Gltf::from_slice(&cli).unwrap();
+    let cli_root = cli.default_scene().unwrap().nodes().next().unwrap();
+    for (a, b) in cli_root.children().zip(root.children()) {
+        assert_eq!(a.name(), b.name());
+        let (pa, pb) = (positions(&cli, &a), positions(&doc, &b));
+        assert_eq!(pa, pb, "{:?}", a.name());
+    }
+    let extras = |r: &gltf::Node| -> Value {
+        serde_json::from_str(r.extras().as_ref().unwrap().get()).unwrap()
+    };
+    assert_eq!(extras(&cli_root), extras(&root));
+}
