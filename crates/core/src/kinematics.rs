@@ -206,9 +206,19 @@ impl ChainGeometry {
 
 /// Chain angle θ1 of chains 1/2 (elbow-out, docs/model.md §2).
 fn theta1(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
+    let (_, arg) = chain12_reach(design, rho, z)?;
+    let t1 = design.l0().atan2(rho) + arg.acos();
+    if !(t1 > 0.0 && t1 < PI) {
+        return Err(theta1_range(t1));
+    }
+    Ok(t1)
+}
+
+/// Chains 1–2's triangle at `(ρ, z)`: `d = √(ρ² + l0²)` and `cos β`, where
+/// `θ1 = atan2(l0, ρ) + β` (docs/model.md §2); out of reach when `|cos β| > 1`.
+fn chain12_reach(design: &Design, rho: f64, z: f64) -> Result<(f64, f64), KinematicsError> {
     let (l0, l1, l2) = (design.l0(), design.l1(), design.l2());
     let d = rho.hypot(l0);
-    let alpha = l0.atan2(rho);
     let arg = (rho * rho + l0 * l0 + z * z + l1 * l1 - l2 * l2) / (2.0 * l1 * d);
     if !(-1.0..=1.0).contains(&arg) {
         return Err(KinematicsError::OutOfReach {
@@ -217,20 +227,25 @@ fn theta1(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
             z_mm: z,
         });
     }
-    let t1 = alpha + arg.acos();
-    if !(t1 > 0.0 && t1 < PI) {
-        return Err(KinematicsError::AngleOutOfRange {
-            chain: Chain::Chains12,
-            angle: "theta1",
-            value_deg: t1.to_degrees(),
-            range: "(0°, 180°)",
-        });
-    }
-    Ok(t1)
+    Ok((d, arg))
 }
 
-/// Chain angle θ3 (elbow-up, docs/model.md §2).
-fn theta3(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
+fn theta1_range(t1: f64) -> KinematicsError {
+    KinematicsError::AngleOutOfRange {
+        chain: Chain::Chains12,
+        angle: "theta1",
+        value_deg: t1.to_degrees(),
+        range: "(0°, 180°)",
+    }
+}
+
+/// Chain 3's triangle at `(ρ, z)`: its offsets `x = ρ − s`, `y = z + b0 − h`, `d3 = |(x, y)|`
+/// and `cos β3`, where `θ3 = atan2(y, x) + β3` (docs/model.md §2).
+fn chain3_reach(
+    design: &Design,
+    rho: f64,
+    z: f64,
+) -> Result<(f64, f64, f64, f64), KinematicsError> {
     let (l13, l23) = (design.l13(), design.l23());
     let x = rho - design.s();
     let y = z + design.b0() - design.h();
@@ -243,30 +258,93 @@ fn theta3(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
             z_mm: z,
         });
     }
+    Ok((x, y, d3, arg))
+}
+
+fn theta3_range(t3: f64) -> KinematicsError {
+    KinematicsError::AngleOutOfRange {
+        chain: Chain::Chain3,
+        angle: "theta3",
+        value_deg: t3.to_degrees(),
+        range: "(0°, 180°)",
+    }
+}
+
+/// Chain angle θ3 (elbow-up, docs/model.md §2).
+fn theta3(design: &Design, rho: f64, z: f64) -> Result<f64, KinematicsError> {
+    let (x, y, _, arg) = chain3_reach(design, rho, z)?;
     let t3 = y.atan2(x) + arg.acos();
     if !(t3 > 0.0 && t3 < PI) {
-        return Err(KinematicsError::AngleOutOfRange {
-            chain: Chain::Chain3,
-            angle: "theta3",
-            value_deg: t3.to_degrees(),
-            range: "(0°, 180°)",
-        });
+        return Err(theta3_range(t3));
     }
     Ok(t3)
 }
 
 /// The local geometry of §1 for chain angles θ1, θ3 at `(ρ, z)` (θ2 = 2π − θ1).
 pub fn local_geometry(design: &Design, rho: f64, z: f64, t1: f64, t3: f64) -> ChainGeometry {
+    let t2 = TAU - t1;
+    geometry_of(
+        design,
+        rho,
+        z,
+        [
+            Vec3::new(t1.cos(), t1.sin(), 0.0),
+            Vec3::new(t2.cos(), t2.sin(), 0.0),
+            Vec3::new(t3.cos(), 0.0, t3.sin()),
+        ],
+    )
+}
+
+/// The local geometry at `(ρ, z)` of the elbow-up solution, as [`inverse`] gives it
+/// (`inverse(…).local`, to rounding), with the same reach and angle checks, but without a
+/// transcendental call: `cos θ1`, `sin θ1` from `cos(α + β)` and `sin(α + β)` of the
+/// triangle's sides, likewise for θ3; `θ ∈ (0, π)` is `sin θ > 0` (α ∈ (0, π/2), β ∈ [0, π]).
+/// What the grid analyses evaluate at every node.
+#[inline]
+pub fn local_at(design: &Design, rho: f64, z: f64) -> Result<ChainGeometry, KinematicsError> {
+    if !(rho.is_finite() && z.is_finite()) {
+        let (field, value) = if rho.is_finite() {
+            ("z", z)
+        } else {
+            ("rho", rho)
+        };
+        return Err(KinematicsError::NotFinite { field, value });
+    }
+    if rho <= 0.0 {
+        return Err(KinematicsError::OnAxis { rho_mm: rho });
+    }
+    let l0 = design.l0();
+    let (d, arg) = chain12_reach(design, rho, z)?;
+    let sb = (1.0 - arg * arg).max(0.0).sqrt();
+    let (c1, s1) = ((rho * arg - l0 * sb) / d, (l0 * arg + rho * sb) / d);
+    if s1.is_nan() || s1 <= 0.0 {
+        return Err(theta1_range(l0.atan2(rho) + arg.acos()));
+    }
+    let (x, y, d3, arg3) = chain3_reach(design, rho, z)?;
+    let sb3 = (1.0 - arg3 * arg3).max(0.0).sqrt();
+    let (c3, s3) = ((x * arg3 - y * sb3) / d3, (y * arg3 + x * sb3) / d3);
+    if s3.is_nan() || s3 <= 0.0 {
+        return Err(theta3_range(y.atan2(x) + arg3.acos()));
+    }
+    Ok(geometry_of(
+        design,
+        rho,
+        z,
+        [
+            Vec3::new(c1, s1, 0.0),
+            Vec3::new(c1, -s1, 0.0),
+            Vec3::new(c3, 0.0, s3),
+        ],
+    ))
+}
+
+/// The joint points and directions of §1 from the active links' unit vectors `u`.
+#[inline]
+fn geometry_of(design: &Design, rho: f64, z: f64, u: [Vec3; 3]) -> ChainGeometry {
     let (l0, l1, l13) = (design.l0(), design.l1(), design.l13());
     let l2 = design.l2();
     let l23 = design.l23();
     let p = Vec3::new(rho, 0.0, z);
-    let t2 = TAU - t1;
-    let u = [
-        Vec3::new(t1.cos(), t1.sin(), 0.0),
-        Vec3::new(t2.cos(), t2.sin(), 0.0),
-        Vec3::new(t3.cos(), 0.0, t3.sin()),
-    ];
     let b = [
         Vec3::zeros(),
         Vec3::zeros(),

@@ -140,8 +140,9 @@ pub fn evaluate_with(
             let hit = !Parts::new(design, &config)
                 .collisions(clearance_mm)
                 .is_empty();
-            let rows = crate::error_model::first_order::OrientationMaps::new(design, &config)
-                .ok()
+            // The rows as the allocation forms them (TaskGrid::orientation_maps), so the
+            // cost is the certified optimum `allocate` prints for the design.
+            let rows = TaskGrid::orientation_maps(design, rho, z)
                 .map(|m| KindRows::of_correlated(&m, correlation));
             (rows, true, beta, hit)
         })

@@ -9,8 +9,9 @@ use super::correlation::{Correlation, KindQuads, quad_value};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
 use crate::error_model::ErrorMaps;
-use crate::error_model::first_order::OrientationMaps;
+use crate::error_model::first_order::{MapFactors, OrientationFactors, OrientationMaps};
 use crate::error_model::sources::{KIND_MEMBERS, N_ORIENTATION, N_POSITION, N_SOURCES};
+use crate::kinematics;
 use rayon::prelude::*;
 
 /// Number of allocation kinds (spelled once, with the kinds' names).
@@ -68,6 +69,23 @@ impl KindRows {
         (q.diagonal(), correlation.across_kinds().then_some(q))
     }
 
+    /// The tilt and spin rows `M^α_k`, `M^φ_k` of a node from the factors of its orientation
+    /// map: each member source's column `A_θ⁻¹[:, i] b` formed as the map forms it, so the
+    /// rows are [`KindRows::of`]'s bit for bit, without the position map `J_rθ J_θ` (the
+    /// allocation's per-node path).
+    #[inline]
+    pub fn tilt_spin(f: &OrientationFactors) -> ([f64; N_KINDS], [f64; N_KINDS]) {
+        let (mut alpha, mut phi) = ([0.0; N_KINDS], [0.0; N_KINDS]);
+        for (k, members) in KIND_MEMBERS.iter().enumerate() {
+            for &m in *members {
+                let c = f.a_inv.column(m / 5) * f.b[m / 5][m % 5];
+                alpha[k] += c[0] * c[0] + c[1] * c[1];
+                phi[k] += c[2] * c[2];
+            }
+        }
+        (alpha, phi)
+    }
+
     /// `M_pk = Σ_{s ∈ k} μ_s(p)²` (docs/model.md §7) from the node's orientation maps.
     pub fn of(maps: &OrientationMaps) -> Self {
         let mut out = Self::default();
@@ -104,6 +122,9 @@ struct Partial {
     phi: [f64; N_SOURCES],
     r: [f64; N_SOURCES],
     zero: [bool; N_SOURCES],
+    /// How many of `zero` are still true, and which (the first `zeros` entries).
+    zeros: usize,
+    zero_list: [u8; N_SOURCES],
 }
 
 impl Partial {
@@ -114,40 +135,92 @@ impl Partial {
             phi: [0.0; N_SOURCES],
             r: [0.0; N_SOURCES],
             zero: [true; N_SOURCES],
+            zeros: N_SOURCES,
+            zero_list: std::array::from_fn(|k| k as u8),
         }
     }
-    /// Adds one node's `μ_α, μ_φ, μ_r` (the same as [`NodeSensitivity::of`]) and its zero
-    /// columns (the same as [`ErrorMaps::zero_columns`]), straight from the maps' storage
-    /// (column-major, three rows).
-    fn add_node(&mut self, maps: &ErrorMaps) {
-        let pos = maps.position.as_slice();
-        let ori = maps.orientation.as_slice();
-        let amax = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    /// Adds one node's `μ_α, μ_φ, μ_r` and zero columns from the maps' factors
+    /// ([`MapFactors`]: each column a 3 × 3 matrix's column times a scalar `v`, so its norm
+    /// is `|v|` times that column's, its largest entry `|v|` times that column's largest):
+    /// the same as [`NodeSensitivity::of`] and [`ErrorMaps::zero_columns`] to rounding,
+    /// without forming the 3 × 48 map.
+    #[allow(clippy::needless_range_loop)] // chain i indexes the factors and the sums
+    fn add_factors(&mut self, f: &MapFactors) {
         self.count += 1;
-        for k in 0..N_SOURCES {
-            let c = &pos[3 * k..3 * k + 3];
-            self.r[k] += (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+        // Per chain i: the norms (and largest entries) of the 3 × 3 columns the chain's
+        // source columns are multiples of.
+        let mut amax = [[0.0f64; 3]; 3];
+        for i in 0..3 {
+            let (w, a, p) = (f.w_inv.column(i), f.a_inv.column(i), f.jr_a_inv.column(i));
+            let nw = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt();
+            let nxy = (a[0] * a[0] + a[1] * a[1]).sqrt();
+            let nz = a[2].abs();
+            let np = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
+            for (r, e) in self.r[11 * i..11 * i + 11].iter_mut().zip(&f.e[i]) {
+                *r += e.abs() * nw;
+            }
+            let k = N_POSITION + 5 * i;
+            for (m, b) in f.b[i].iter().enumerate() {
+                let b = b.abs();
+                self.alpha[k + m] += b * nxy;
+                self.phi[k + m] += b * nz;
+                self.r[k + m] += b * np;
+            }
+            let am = |c: nalgebra::VectorView3<f64>| c[0].abs().max(c[1].abs()).max(c[2].abs());
+            amax[i] = [am(w), am(a), am(p)];
         }
-        for k in 0..N_ORIENTATION {
-            let o = &ori[3 * k..3 * k + 3];
-            self.alpha[N_POSITION + k] += (o[0] * o[0] + o[1] * o[1]).sqrt();
-            self.phi[N_POSITION + k] += o[2].abs();
+        // A column already seen non-zero at some node is not inert: test only the others,
+        // against the node's largest entry of `J_r` and of `J_θ`.
+        if self.zeros > 0 {
+            self.test_zero(f, &amax);
         }
-        // A column already seen non-zero at some node is not inert: test only the others.
-        if self.zero.contains(&true) {
-            let tol_r = 1e-12 * amax(pos);
-            let tol_t = 1e-12 * amax(ori);
-            for k in 0..N_SOURCES {
-                if self.zero[k] {
-                    let mut zero = amax(&pos[3 * k..3 * k + 3]) <= tol_r;
-                    if k >= N_POSITION {
-                        let o = 3 * (k - N_POSITION);
-                        zero &= amax(&ori[o..o + 3]) <= tol_t;
+    }
+
+    /// The zero-column test of [`ErrorMaps::zero_columns`] on the factors: `amax[i]` are the
+    /// largest entries of column `i` of `W⁻¹`, `A_θ⁻¹` and `J_rθ A_θ⁻¹`. A column whose
+    /// scalar is exactly 0 is zero whatever the tolerance (the structurally inert sources,
+    /// all that is left after the first nodes): the tolerances are formed only when a
+    /// candidate's scalar is not 0.
+    #[allow(clippy::needless_range_loop)] // chain i indexes the factors and `amax`
+    fn test_zero(&mut self, f: &MapFactors, amax: &[[f64; 3]; 3]) {
+        let scalar = |k: usize| {
+            if k < N_POSITION {
+                (k / 11, f.e[k / 11][k % 11].abs(), false)
+            } else {
+                let o = k - N_POSITION;
+                (o / 5, f.b[o / 5][o % 5].abs(), true)
+            }
+        };
+        let mut tol: Option<(f64, f64)> = None;
+        let mut kept = 0;
+        for n in 0..self.zeros {
+            let k = self.zero_list[n] as usize;
+            let (i, v, orientation) = scalar(k);
+            let zero = v == 0.0 || {
+                let (tol_r, tol_t) = *tol.get_or_insert_with(|| {
+                    let most = |row: &[f64]| row.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let (mut top_r, mut top_t) = (0.0f64, 0.0f64);
+                    for i in 0..3 {
+                        let (e, b) = (most(&f.e[i]), most(&f.b[i]));
+                        top_r = top_r.max(e * amax[i][0]).max(b * amax[i][2]);
+                        top_t = top_t.max(b * amax[i][1]);
                     }
-                    self.zero[k] = zero;
+                    (1e-12 * top_r, 1e-12 * top_t)
+                });
+                if orientation {
+                    v * amax[i][2] <= tol_r && v * amax[i][1] <= tol_t
+                } else {
+                    v * amax[i][0] <= tol_r
                 }
+            };
+            if zero {
+                self.zero_list[kept] = k as u8;
+                kept += 1;
+            } else {
+                self.zero[k] = false;
             }
         }
+        self.zeros = kept;
     }
 
     fn add(&mut self, other: &Partial) {
@@ -157,6 +230,13 @@ impl Partial {
             self.phi[k] += other.phi[k];
             self.r[k] += other.r[k];
             self.zero[k] &= other.zero[k];
+        }
+        self.zeros = 0;
+        for k in 0..N_SOURCES {
+            if self.zero[k] {
+                self.zero_list[self.zeros] = k as u8;
+                self.zeros += 1;
+            }
         }
     }
 }
@@ -172,13 +252,13 @@ impl GlobalIndices {
                 let mut p = Partial::empty();
                 let rho = grid.rho(i);
                 for j in 0..size.nz {
-                    let Ok(config) = TaskGrid::configuration(design, rho, grid.z(j)) else {
+                    let Ok(g) = kinematics::local_at(design, rho, grid.z(j)) else {
                         continue;
                     };
-                    let Ok(maps) = ErrorMaps::new(design, &config) else {
+                    let Ok(f) = MapFactors::of_local(design, &g) else {
                         continue;
                     };
-                    p.add_node(&maps);
+                    p.add_factors(&f);
                 }
                 p
             })

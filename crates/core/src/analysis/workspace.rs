@@ -159,8 +159,8 @@ impl TaskGrid {
     /// The orientation maps at one `(ρ, z)` (θ0 = 0), `None` where unreachable or
     /// singular: what the allocation rows and the contributions are made of.
     pub fn orientation_maps(design: &Design, rho: f64, z: f64) -> Option<OrientationMaps> {
-        let config = Self::configuration(design, rho, z).ok()?;
-        OrientationMaps::new(design, &config).ok()
+        let g = kinematics::local_at(design, rho, z).ok()?;
+        OrientationMaps::of_local(design, &g).ok()
     }
 
     /// The configuration and maps at one `(ρ, z)` (θ0 = 0).

@@ -7,7 +7,7 @@
 
 use super::sources::{N_ORIENTATION, N_POSITION, N_SOURCES};
 use crate::design::Design;
-use crate::kinematics::{Configuration, Vec3};
+use crate::kinematics::{ChainGeometry, Configuration, Vec3};
 use nalgebra::{Matrix3, SMatrix};
 
 /// `J_θ`: 3 × 15, orientation error per orientation source.
@@ -54,6 +54,7 @@ fn inverse_and_condition(m: &Matrix3<f64>) -> Option<(Matrix3<f64>, f64)> {
     cond.is_finite().then_some((inv, cond))
 }
 
+#[inline]
 fn checked_inverse(
     m: &Matrix3<f64>,
     matrix: &'static str,
@@ -91,11 +92,13 @@ struct PositionSolve {
     position_from_orientation: Matrix3<f64>,
 }
 
-fn orientation_map(
+/// `A_θ⁻¹` and `B_θ`'s one entry per (chain, source) of the orientation map: the column of
+/// chain `i`'s source `m` is `J_θ[:, 5i + m] = A_θ⁻¹[:, i] b[i][m]`.
+#[inline]
+fn orientation_factors(
     design: &Design,
-    config: &Configuration,
-) -> Result<OrientationMap, FirstOrderError> {
-    let g = &config.local;
+    g: &ChainGeometry,
+) -> Result<(Matrix3<f64>, [[f64; 5]; 3]), FirstOrderError> {
     let e = design.e();
     let nxw: [Vec3; 3] = std::array::from_fn(|i| g.n[i].cross(&g.w[i]));
     // Orientation: A_θ θ = B_θ e_θ, A_θ = e [n_i × w_i]ᵀ.
@@ -105,28 +108,108 @@ fn orientation_map(
         (e * nxw[2]).transpose(),
     ]);
     let a_inv = checked_inverse(&a_theta, "orientation (A_theta)")?;
-    let mut orientation = OrientationMap::zeros();
-    #[allow(clippy::needless_range_loop)] // chain i indexes several arrays and columns
-    for i in 0..3 {
-        // Column of B_θ for chain i's sources has its only entry in row i, so
-        // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].
-        let col = a_inv.column(i);
-        let b_row = [
+    // Column of B_θ for chain i's sources has its only entry in row i, so
+    // J_θ[:, k] = A_θ⁻¹[:, i] × B_θ[i, k].
+    let b = std::array::from_fn(|i| {
+        [
             ORIENT_PER_LENGTH,                       // Δld
             ORIENT_PER_LENGTH * g.w[i].dot(&g.n[i]), // Δg (w·n)
             ORIENT_PER_ANGLE * e * nxw[i].x,         // c_r
             ORIENT_PER_ANGLE * e * nxw[i].y,         // c_t
             ORIENT_PER_ANGLE * e * nxw[i].z,         // c_z
-        ];
-        for (m, b) in b_row.iter().enumerate() {
+        ]
+    });
+    Ok((a_inv, b))
+}
+
+fn orientation_map(design: &Design, g: &ChainGeometry) -> Result<OrientationMap, FirstOrderError> {
+    let (a_inv, b) = orientation_factors(design, g)?;
+    let mut orientation = OrientationMap::zeros();
+    for (i, row) in b.iter().enumerate() {
+        let col = a_inv.column(i);
+        for (m, b) in row.iter().enumerate() {
             orientation.set_column(5 * i + m, &(col * *b));
         }
     }
     Ok(orientation)
 }
 
-fn position_solve(config: &Configuration) -> Result<PositionSolve, FirstOrderError> {
-    let g = &config.local;
+/// `J'_rr`'s one entry per (chain, source) of the position-only map: the column of chain
+/// `i`'s source `m` is `J_rr[:, 11i + m] = W⁻¹[:, i] e[i][m]`.
+#[inline]
+fn position_entries(g: &ChainGeometry) -> [[f64; 11]; 3] {
+    std::array::from_fn(|i| {
+        let wi = g.w[i];
+        let arm = (g.c[i] - g.b[i]).cross(&wi);
+        [
+            POS_PER_LENGTH,                   // Δla
+            POS_PER_LENGTH * wi.x,            // Δb_r
+            POS_PER_LENGTH * wi.y,            // Δb_t
+            POS_PER_LENGTH * wi.z,            // Δb_z
+            -POS_PER_LENGTH * wi.x,           // Δa_r
+            -POS_PER_LENGTH * wi.y,           // Δa_t
+            -POS_PER_LENGTH * wi.z,           // Δa_z
+            POS_PER_LENGTH * wi.dot(&g.u[i]), // Δl1
+            POS_PER_ANGLE * arm.x,            // u_B,r
+            POS_PER_ANGLE * arm.y,            // u_B,t
+            POS_PER_ANGLE * arm.z,            // u_B,z
+        ]
+    })
+}
+
+/// The maps in factored form (docs/model.md §5): every column of `J_θ`, `J_rr` and
+/// `J_rθ J_θ` is a column of a 3 × 3 matrix times one scalar, which is all the column
+/// norms of the sensitivity indices need (no 3 × 48 matrix is formed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapFactors {
+    /// `A_θ⁻¹`: `J_θ[:, 5i + m] = A_θ⁻¹[:, i] b[i][m]`.
+    pub a_inv: Matrix3<f64>,
+    pub b: [[f64; 5]; 3],
+    /// `W⁻¹`: `J_rr[:, 11i + m] = W⁻¹[:, i] e[i][m]`.
+    pub w_inv: Matrix3<f64>,
+    pub e: [[f64; 11]; 3],
+    /// `J_rθ A_θ⁻¹`: `(J_rθ J_θ)[:, 5i + m] = (J_rθ A_θ⁻¹)[:, i] b[i][m]`.
+    pub jr_a_inv: Matrix3<f64>,
+}
+
+impl MapFactors {
+    /// At the local geometry of a configuration; the same singularity checks as
+    /// [`ErrorMaps::new`]. (Inlined: the grid loop builds it in place.)
+    #[inline(always)]
+    pub fn of_local(design: &Design, g: &ChainGeometry) -> Result<Self, FirstOrderError> {
+        let (a_inv, b) = orientation_factors(design, g)?;
+        let ps = position_solve(g)?;
+        Ok(Self {
+            a_inv,
+            b,
+            w_inv: ps.w_inv,
+            e: position_entries(g),
+            jr_a_inv: ps.position_from_orientation * a_inv,
+        })
+    }
+}
+
+/// The orientation map in factored form, `J_θ[:, 5i + m] = A_θ⁻¹[:, i] b[i][m]`, with the
+/// singularity checks of [`OrientationMaps::new`] (`A_θ` and `W`): what the allocation's
+/// rows `M^α`, `M^φ` are made of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrientationFactors {
+    pub a_inv: Matrix3<f64>,
+    pub b: [[f64; 5]; 3],
+}
+
+impl OrientationFactors {
+    #[inline]
+    pub fn of_local(design: &Design, g: &ChainGeometry) -> Result<Self, FirstOrderError> {
+        let (a_inv, b) = orientation_factors(design, g)?;
+        let w = Matrix3::from_rows(&[g.w[0].transpose(), g.w[1].transpose(), g.w[2].transpose()]);
+        checked_inverse(&w, "position (W)")?;
+        Ok(Self { a_inv, b })
+    }
+}
+
+#[inline]
+fn position_solve(g: &ChainGeometry) -> Result<PositionSolve, FirstOrderError> {
     // Position: W Δr = J'_rr e_r − K θ.
     let w = Matrix3::from_rows(&[g.w[0].transpose(), g.w[1].transpose(), g.w[2].transpose()]);
     let w_inv = checked_inverse(&w, "position (W)")?;
@@ -145,8 +228,13 @@ impl OrientationMaps {
     /// `J_θ` and `J_rθ J_θ` at a configuration (docs/model.md §5), without the 33
     /// position-only columns.
     pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
-        let orientation = orientation_map(design, config)?;
-        let ps = position_solve(config)?;
+        Self::of_local(design, &config.local)
+    }
+
+    /// The same from the local geometry alone (what the grid analyses evaluate).
+    pub fn of_local(design: &Design, g: &ChainGeometry) -> Result<Self, FirstOrderError> {
+        let orientation = orientation_map(design, g)?;
+        let ps = position_solve(g)?;
         Ok(Self {
             position: ps.position_from_orientation * orientation,
             orientation,
@@ -157,31 +245,20 @@ impl OrientationMaps {
 impl ErrorMaps {
     /// Computes `J_θ`, `J_rr`, `J_rθ` and `J_r` at a configuration (docs/model.md §5).
     pub fn new(design: &Design, config: &Configuration) -> Result<Self, FirstOrderError> {
-        let g = &config.local;
-        let orientation = orientation_map(design, config)?;
+        Self::of_local(design, &config.local)
+    }
+
+    /// The same from the local geometry alone.
+    pub fn of_local(design: &Design, g: &ChainGeometry) -> Result<Self, FirstOrderError> {
+        let orientation = orientation_map(design, g)?;
         let PositionSolve {
             w_inv,
             position_from_orientation,
-        } = position_solve(config)?;
+        } = position_solve(g)?;
         let mut position_only = PositionOnlyMap::zeros();
-        for i in 0..3 {
+        for (i, row) in position_entries(g).iter().enumerate() {
             let col = w_inv.column(i);
-            let wi = g.w[i];
-            let arm = (g.c[i] - g.b[i]).cross(&wi);
-            let entries = [
-                POS_PER_LENGTH,                   // Δla
-                POS_PER_LENGTH * wi.x,            // Δb_r
-                POS_PER_LENGTH * wi.y,            // Δb_t
-                POS_PER_LENGTH * wi.z,            // Δb_z
-                -POS_PER_LENGTH * wi.x,           // Δa_r
-                -POS_PER_LENGTH * wi.y,           // Δa_t
-                -POS_PER_LENGTH * wi.z,           // Δa_z
-                POS_PER_LENGTH * wi.dot(&g.u[i]), // Δl1
-                POS_PER_ANGLE * arm.x,            // u_B,r
-                POS_PER_ANGLE * arm.y,            // u_B,t
-                POS_PER_ANGLE * arm.z,            // u_B,z
-            ];
-            for (m, v) in entries.iter().enumerate() {
+            for (m, v) in row.iter().enumerate() {
                 position_only.set_column(11 * i + m, &(col * *v));
             }
         }

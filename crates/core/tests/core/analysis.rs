@@ -552,3 +552,43 @@ fn monte_carlo_memory_limit_is_refused_up_front() {
     assert!(t0.elapsed().as_secs_f64() < 1.0);
     assert!(montecarlo::memory_estimate(10_000_000, 15 * 9) < montecarlo::MEMORY_LIMIT_BYTES);
 }
+
+/// The allocation's per-node rows from the orientation map's factors equal the rows of the
+/// formed maps (`KindRows::of`) bit for bit on the same geometry, and the inverse
+/// kinematics' maps to rounding, at every node of the default grid.
+#[test]
+fn the_factored_tilt_and_spin_rows_equal_the_formed_maps_rows() {
+    use fullcircle_core::analysis::sensitivity::KindRows;
+    use fullcircle_core::error_model::first_order::{OrientationFactors, OrientationMaps};
+    let d = Design::default();
+    let grid = fullcircle_core::analysis::workspace::TaskGrid::new(&d, DEFAULT_GRID);
+    let mut n = 0;
+    for k in 0..DEFAULT_GRID.nodes() {
+        let (rho, z) = grid.point(k);
+        let c = kinematics::inverse(
+            &d,
+            Pose {
+                theta0: 0.0,
+                rho,
+                z,
+            },
+        )
+        .unwrap();
+        let formed = KindRows::of(&OrientationMaps::new(&d, &c).unwrap());
+        let f =
+            OrientationFactors::of_local(&d, &kinematics::local_at(&d, rho, z).unwrap()).unwrap();
+        let (a, p) = KindRows::tilt_spin(&f);
+        for q in 0..N_KINDS {
+            assert!(
+                (a[q] - formed.alpha[q]).abs() <= 1e-12 * (1.0 + formed.alpha[q]),
+                "{q}"
+            );
+            assert!(
+                (p[q] - formed.phi[q]).abs() <= 1e-12 * (1.0 + formed.phi[q]),
+                "{q}"
+            );
+        }
+        n += 1;
+    }
+    assert_eq!(n, DEFAULT_GRID.nodes());
+}

@@ -242,3 +242,66 @@ fn default_task_section_matches_model_beta_ranges() {
     );
     assert!((r.beta3_range_deg.1 - 148.0).abs() < 0.05);
 }
+
+/// The grid analyses' transcendental-free geometry (`local_at`) is the inverse kinematics'
+/// (`inverse(…).local`) to rounding, and reaches exactly the same nodes — over a grid
+/// reaching past the task section on every side, for the default design and variant B.
+#[test]
+fn local_at_is_the_inverse_kinematics_geometry_and_reaches_the_same_nodes() {
+    let b = fullcircle_core::design::Design::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/variant-b.toml"),
+    )
+    .unwrap();
+    for d in [Design::default(), b] {
+        let (mut reached, mut refused) = (0, 0);
+        for i in 0..=60 {
+            for j in 0..=40 {
+                let rho = -50.0 + 900.0 * i as f64 / 60.0;
+                let z = -300.0 + 800.0 * j as f64 / 40.0;
+                let exact = kinematics::inverse(
+                    &d,
+                    Pose {
+                        theta0: 0.0,
+                        rho,
+                        z,
+                    },
+                );
+                match (exact, kinematics::local_at(&d, rho, z)) {
+                    (Ok(c), Ok(g)) => {
+                        reached += 1;
+                        let (x, y) = (&c.local, &g);
+                        for (p, q) in [(x.p, y.p)]
+                            .into_iter()
+                            .chain(x.a.iter().copied().zip(y.a))
+                            .chain(x.c.iter().copied().zip(y.c))
+                            .chain(x.u.iter().copied().zip(y.u))
+                            .chain(x.w.iter().copied().zip(y.w))
+                        {
+                            assert!(
+                                (p - q).norm() <= 1e-9 * (1.0 + p.norm()),
+                                "({rho}, {z}): {p} vs {q}"
+                            );
+                        }
+                    }
+                    (Err(e), Err(f)) => {
+                        refused += 1;
+                        assert_eq!(
+                            std::mem::discriminant(&e),
+                            std::mem::discriminant(&f),
+                            "({rho}, {z})"
+                        );
+                    }
+                    (a, b) => panic!(
+                        "({rho}, {z}): inverse {:?} but local_at {:?}",
+                        a.is_ok(),
+                        b.is_ok()
+                    ),
+                }
+            }
+        }
+        assert!(
+            reached > 500 && refused > 100,
+            "{reached} reached, {refused} refused"
+        );
+    }
+}

@@ -15,6 +15,7 @@ use super::distributions::{Distribution, DistributionEntry};
 use super::sensitivity::{KindGrid, N_KINDS};
 use super::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
+use crate::error_model::first_order::OrientationFactors;
 use crate::error_model::sources::{KINDS, kind_index, kind_is_angle};
 use rayon::prelude::*;
 use rows::{Row, RowSet};
@@ -112,9 +113,9 @@ impl Problem {
             .with_min_len(256)
             .filter_map(|k| {
                 let (rho, z) = grid.point(k);
-                let maps = TaskGrid::orientation_maps(design, rho, z)?;
-                let r = super::sensitivity::KindRows::of(&maps);
-                Some((k as u32, (r.alpha, r.phi)))
+                let g = crate::kinematics::local_at(design, rho, z).ok()?;
+                let f = OrientationFactors::of_local(design, &g).ok()?;
+                Some((k as u32, super::sensitivity::KindRows::tilt_spin(&f)))
             })
             .unzip();
         Self::from_rows(design, grid, nodes, alpha, phi)
