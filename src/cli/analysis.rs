@@ -6,7 +6,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation::{
     self, Evaluation, Problem,
     ga::{self, GaSettings},
-    optimum::{self, Constraint, Optimum},
+    optimum::{self, Constraint},
 };
 use fullcircle::analysis::contributions::Contributions;
 use fullcircle::analysis::correlation::Correlation;
@@ -16,6 +16,7 @@ use fullcircle::analysis::sensitivity::{GlobalIndices, N_KINDS};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::design::Design;
 use fullcircle::error_model::sources::{self, KINDS, N_SOURCES, kind_unit};
+use fullcircle::json::{evaluation as evaluation_json, optimum as optimum_json};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -49,19 +50,7 @@ pub fn sensitivity(design: &Design, grid: &str, csv: bool) -> Result<Report> {
     if g.reachable() == 0 {
         bail!("--grid {size}: no node of the task section is reachable");
     }
-    let list: Vec<Value> = (0..N_SOURCES)
-        .map(|k| {
-            json!({
-                "name": sources::source_name(k),
-                "unit": sources::source_unit(k),
-                "mu_alpha": g.mu_alpha[k],
-                "mu_phi": g.mu_phi[k],
-                "mu_r": g.mu_r[k],
-                "inert": g.inert[k],
-            })
-        })
-        .collect();
-    let json = json!({"grid": [size.nr, size.nz], "unreachable": g.unreachable, "sources": list});
+    let json = fullcircle::json::sensitivity(size, &g);
     let text = if csv {
         g.to_csv()
     } else {
@@ -117,97 +106,6 @@ fn problem(design: &Design, size: GridSize, correlation: &Correlation) -> Result
         bail!("--grid {size}: no node of the task section is reachable");
     }
     Ok(problem)
-}
-
-fn kinds_json(problem: &Problem, sigma: &[f64; N_KINDS], cp: f64) -> Vec<Value> {
-    (0..N_KINDS)
-        .map(|k| {
-            json!({
-                "name": KINDS[k],
-                "unit": kind_unit(k),
-                "sigma": sigma[k],
-                "tolerance": 3.0 * cp * sigma[k],
-                "inert": problem.inert[k],
-            })
-        })
-        .collect()
-}
-
-fn evaluation_json(
-    cp: f64,
-    method: &str,
-    problem: &Problem,
-    e: &Evaluation,
-    opt_cost: f64,
-    seconds: f64,
-    convergence: &[Option<f64>],
-) -> Value {
-    json!({
-        "method": method,
-        "kinds": kinds_json(problem, &e.sigma, cp),
-        "cp": cp,
-        "cost": e.cost,
-        "max_sigma_alpha": e.max_sigma_alpha,
-        "max_sigma_phi": e.max_sigma_phi,
-        "feasible": e.feasible,
-        "slack_alpha": 1.0 - e.max_sigma_alpha / problem.sigma_alpha_max,
-        "slack_phi": 1.0 - e.max_sigma_phi / problem.sigma_phi_max,
-        "optimum_cost": opt_cost,
-        "cost_ratio": e.cost / opt_cost,
-        "seconds": seconds,
-        "convergence": convergence,
-    })
-}
-
-fn active_json(problem: &Problem, o: &Optimum) -> Vec<Value> {
-    o.active()
-        .iter()
-        .map(|c| match c {
-            Constraint::Alpha(r) | Constraint::Phi(r) => {
-                let (rho, z) = problem.row_point(*r);
-                json!({
-                    "bound": if matches!(c, Constraint::Alpha(_)) { "sigma_alpha" } else { "sigma_phi" },
-                    "rho_mm": rho,
-                    "z_mm": z,
-                })
-            }
-            Constraint::Upper(k) => json!({"bound": "sigma_upper", "kind": KINDS[*k]}),
-        })
-        .collect()
-}
-
-fn optimum_json(cp: f64, design: &Design, problem: &Problem, o: &Optimum, seconds: f64) -> Value {
-    let mut v = evaluation_json(
-        cp,
-        "optimum",
-        problem,
-        &o.evaluation,
-        o.evaluation.cost,
-        seconds,
-        &[],
-    );
-    v["duality_gap"] = json!(o.duality_gap);
-    v["active_constraints"] = json!(
-        o.active()
-            .iter()
-            .map(optimum::constraint_name)
-            .collect::<Vec<_>>()
-    );
-    v["active"] = json!(active_json(problem, o));
-    v["max_violation"] = json!(o.max_violation);
-    // ∂f*/∂dimension by the envelope theorem (docs/model.md §11).
-    v["design_gradient"] = json!(
-        fullcircle::analysis::design_opt::design_gradient(design, problem, o)
-            .iter()
-            .zip(fullcircle::analysis::design_opt::DIMENSIONS)
-            .map(|(g, name)| json!({"name": name, "d_cost_per_mm": g}))
-            .collect::<Vec<_>>()
-    );
-    v["rounds"] = json!(o.rounds);
-    v["working_rows"] = json!(o.working_rows);
-    v["rows_kept"] = json!(problem.rows_before_pruning);
-    v["rows_before_pruning"] = json!(problem.rows_before_pruning);
-    v
 }
 
 fn allocation_table(
@@ -474,60 +372,21 @@ pub fn montecarlo(design: &Design, args: MonteCarloArgs) -> Result<Report> {
     })?;
     bar.finish_and_clear();
     let seconds = t0.elapsed().as_secs_f64();
-    let json = json!({
-        "samples": r.samples,
-        "seed": args.seed,
-        "grid": [size.nr, size.nz],
-        "nodes": r.nodes,
-        "tolerances": source,
-        "sigma": KINDS.iter().zip(sigma).map(|(k, s)| (k.to_string(), json!(s))).collect::<serde_json::Map<_, _>>(),
-        "predicted": {"max_sigma_alpha": r.predicted_max_sigma_alpha, "max_sigma_phi": r.predicted_max_sigma_phi},
-        "empirical": {
-            "max_sigma_alpha": r.empirical_max_sigma_alpha,
-            "max_sigma_phi": r.empirical_max_sigma_phi,
-            "q9973_alpha": r.q9973_alpha,
-            "q9973_phi": r.q9973_phi,
+    let json = fullcircle::json::montecarlo(
+        &r,
+        &fullcircle::json::MonteCarloInputs {
+            seed: args.seed,
+            grid: size,
+            source: &source,
+            sigma: &sigma,
+            distribution: &distribution,
+            flag,
+            shift: &args.set.shift,
+            correlation: &args.correlation,
+            parts: &args.parts,
+            seconds,
         },
-        "bounds": {"sigma_alpha": r.bound_alpha, "sigma_phi": r.bound_phi},
-        "nonlinearity": r.nonlinearity,
-        "ok": r.ok,
-        "distribution": distribution_name,
-        "distributions": KINDS.iter().zip(distribution).map(|(k, d)| (k.to_string(), json!(d.name()))).collect::<serde_json::Map<_, _>>(),
-        "shift": KINDS.iter().zip(args.set.shift).map(|(k, v)| (k.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
-        "yield": {"worst": r.yield_worst, "mean": r.yield_mean, "ppm_out": r.ppm_out, "worst_ci95": r.yield_worst_ci95},
-        "memory_bytes": r.memory_bytes,
-        "seconds": seconds,
-    });
-    let mut json = json;
-    if args.parts.iter().any(Option::is_some) {
-        json["parts"] = (0..N_KINDS)
-            .filter_map(|k| args.parts[k].as_ref().map(|p| (k, p)))
-            .map(|(k, p)| {
-                (
-                    KINDS[k].to_string(),
-                    json!({"file": p.file, "n": p.values.len(), "mean": p.mean(), "sigma": p.sigma()}),
-                )
-            })
-            .collect::<serde_json::Map<_, _>>()
-            .into();
-        for (k, p) in args.parts.iter().enumerate() {
-            if p.is_some() {
-                json["distributions"][KINDS[k]] = json!("parts");
-            }
-        }
-    }
-    if !args.correlation.is_independent() {
-        json["correlation"] = args.correlation.json();
-        // Exact for normal kinds; the others through a Gaussian copula.
-        json["correlated_draws"] =
-            json!(if distribution.iter().all(|d| *d == Distribution::Normal)
-                && args.parts.iter().all(Option::is_none)
-            {
-                "exact"
-            } else {
-                "gaussian_copula"
-            });
-    }
+    );
     let mut t = Table::new(&["quantity (µrad)", "first order", "Monte Carlo", "bound"]);
     t.row(vec![
         "max σ(δα)".into(),

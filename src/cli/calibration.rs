@@ -8,6 +8,10 @@ use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::calibration::{self, Calibration, N_PARAMS, Prior, Settings, io, plan};
 use fullcircle::design::Design;
+use fullcircle::json::{
+    calibration as calibration_json, prior as prior_json, rejected as rejected_json,
+    validation as validation_json,
+};
 use fullcircle::kinematics::{self, Configuration};
 use serde_json::{Value, json};
 use std::path::Path;
@@ -40,18 +44,6 @@ pub struct CalibrateArgs<'a> {
 /// Parses `--prior UM,URAD | auto | none`.
 fn parse_prior(text: &str) -> Result<Prior> {
     Prior::parse(text).map_err(|e| anyhow!("--prior {e}"))
-}
-
-/// The prior's JSON (`"given"` or `"cross_validation"`).
-fn prior_json(s: &calibration::Study) -> Value {
-    match s.prior {
-        Some([um, urad]) => json!({
-            "um": um,
-            "urad": urad,
-            "chosen_by": if s.prior_chosen { "cross_validation" } else { "given" },
-        }),
-        None => json!("none"),
-    }
 }
 
 /// Grid of the before/after comparison and its azimuths (docs/cli.md "calibrate").
@@ -290,16 +282,6 @@ ignored columns: {}
     Ok(r)
 }
 
-/// The validation's JSON (docs/cli.md "calibrate").
-fn validation_json(v: &calibration::Validation) -> Value {
-    json!({
-        "poses": v.poses,
-        "nominal": {"rms_um": v.nominal.rms_um, "max_um": v.nominal.max_um},
-        "calibrated": {"rms_um": v.calibrated.rms_um, "max_um": v.calibrated.max_um},
-        "improvement": v.improvement,
-    })
-}
-
 /// The validation under the table.
 fn validation_text(text: &mut String, v: &calibration::Validation) {
     text.push_str(&format!(
@@ -311,16 +293,6 @@ fn validation_text(text: &mut String, v: &calibration::Validation) {
         v.calibrated.max_um,
         100.0 * v.improvement
     ));
-}
-
-/// The poses the outlier rule set aside, as the JSON has them (`id` the file's label, ""
-/// without an id column).
-fn rejected_json(rejected: &[calibration::Rejected], ids: &[String]) -> Value {
-    let id = |row: usize| ids.get(row - 1).cloned().unwrap_or_default();
-    rejected
-        .iter()
-        .map(|r| json!({"row": r.row, "id": id(r.row), "residual_um": r.residual_um}))
-        .collect()
 }
 
 /// The rejected poses under the table.
@@ -509,45 +481,6 @@ pub fn calibration_report(cal: &Calibration, extra: Value) -> Report {
         ));
     }
     Report { json, text }
-}
-
-/// The contract's JSON of a calibration.
-pub fn calibration_json(cal: &Calibration) -> Value {
-    let names = calibration::param_names();
-    let before = calibration::ErrorSummary::of(&cal.residuals_before);
-    let mut j = json!({
-        "poses": cal.poses,
-        "parameters": N_PARAMS,
-        "rank": cal.rank,
-        // A std without a noise estimate (no spare row) is null.
-        "identified": cal.identified.iter().map(|(k, v, s)| json!({"name": names[*k], "value": v, "std": s.is_finite().then_some(*s)})).collect::<Vec<_>>(),
-        "unidentifiable": cal.unidentifiable.iter().map(|(k, _)| names[*k].clone()).collect::<Vec<_>>(),
-        "confounded": cal.unidentifiable.iter().map(|(k, combo)| json!({
-            "name": names[*k],
-            "with": combo.iter().map(|(b, c)| json!({"name": names[*b], "coefficient": c})).collect::<Vec<_>>(),
-        })).collect::<Vec<_>>(),
-        "observability": {"o1": cal.o[0], "o2": cal.o[1], "o3": cal.o[2], "o4": cal.o[3]},
-        "condition": cal.condition,
-        "residual_um": {"rms": cal.residual_rms, "max": cal.residual_max},
-        "residual_before_um": {"rms": before.rms_um, "max": before.max_um},
-        "iterations": cal.iterations,
-    });
-    if let Some(r) = &cal.register {
-        let (t, w) = io::register_parts(r);
-        j["register"] = json!({"translation_mm": t, "rotation_deg": w});
-    }
-    // Where the poses state their uncertainties (the fit is weighted by them).
-    // The pairs of identified values the poses cannot tell well apart.
-    j["correlated"] = calibration::correlated(cal, calibration::study::CORRELATED)
-        .into_iter()
-        .map(|(a, b, rho)| json!({"a": names[a], "b": names[b], "rho": rho}))
-        .collect::<Vec<_>>()
-        .into();
-    // (Without a spare row there is no χ²/dof: the key is left out.)
-    if let Some(c) = cal.chi2_per_dof.filter(|c| c.is_finite()) {
-        j["chi2_per_dof"] = json!(c);
-    }
-    j
 }
 
 fn plan_cmd(design: &Design, n: u64, grid: &str, seed: u64, out: Option<&Path>) -> Result<Report> {

@@ -11,6 +11,7 @@ pub mod design;
 pub mod error_model;
 pub mod field;
 pub mod files;
+pub mod json;
 pub mod kinematics;
 pub mod review;
 pub mod view;
