@@ -547,29 +547,7 @@ fn errmap(
     let config = pose_config(design, pose)?;
     let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
     let zero = maps.zero_columns();
-    let rows3 = |m: &dyn Fn(usize, usize) -> f64, ncols: usize| -> Vec<Vec<f64>> {
-        (0..3)
-            .map(|r| (0..ncols).map(|c| m(r, c)).collect())
-            .collect()
-    };
-    let inert: Vec<&str> = (0..N_SOURCES)
-        .filter(|&k| zero[k])
-        .map(sources::source_name)
-        .collect();
-    let json = json!({
-        "pose": {"theta0_deg": wrapped_deg(config.pose.theta0), "rho_mm": config.pose.rho, "z_mm": config.pose.z},
-        "orientation": {
-            "rows": ["theta_r", "theta_t", "theta_z"],
-            "sources": sources::ORIENTATION_SOURCES,
-            "J": rows3(&|r, c| maps.orientation[(r, c)], N_ORIENTATION),
-        },
-        "position": {
-            "rows": ["dr_r", "dr_t", "dr_z"],
-            "sources": sources::all_sources().collect::<Vec<_>>(),
-            "J": rows3(&|r, c| maps.position[(r, c)], N_SOURCES),
-        },
-        "inert_here": inert,
-    });
+    let json = fullcircle::json::error_maps(&config, &maps);
     let ellipsoid = set.map(|s| {
         fullcircle::analysis::contributions::PositionEllipsoid::of_correlated(
             &maps,

@@ -5,17 +5,14 @@ use super::table::Table;
 use super::{Report, angles_config, pose_config};
 use anyhow::Result;
 use fullcircle::design::Design;
-use fullcircle::kinematics::{Configuration, wrap_2pi};
+use fullcircle::kinematics::Configuration;
 use serde_json::json;
 
 fn deg3(a: [f64; 3]) -> [f64; 3] {
     a.map(f64::to_degrees)
 }
 
-pub(super) fn wrapped_deg(a: f64) -> f64 {
-    let d = wrap_2pi(a).to_degrees();
-    if d >= 360.0 { 0.0 } else { d }
-}
+pub(super) use fullcircle::json::wrapped_deg;
 
 pub(crate) fn ik(design: &Design, pose: &str) -> Result<Report> {
     let config = pose_config(design, pose)?;
@@ -29,17 +26,7 @@ pub(crate) fn config_report(design: &Design, config: &Configuration) -> Report {
     let beta = deg3(config.betas());
     let ok = config.beta_ok(design);
     let p = config.pose.xyz();
-    let json = json!({
-        "theta0_deg": wrapped_deg(config.pose.theta0),
-        "rho_mm": config.pose.rho,
-        "z_mm": config.pose.z,
-        "x_mm": p.x,
-        "y_mm": p.y,
-        "phi_deg": phi,
-        "theta_deg": theta,
-        "beta_deg": beta,
-        "beta_ok": ok,
-    });
+    let json = fullcircle::json::configuration(design, config);
     let mut text = format!(
         "pose   x = {:.4} mm   y = {:.4} mm   z = {:.4} mm   θ0 = {:.4}°   ρ = {:.4} mm\n\n",
         p.x,

@@ -294,3 +294,58 @@ pub fn study(s: &calibration::Study, read: &io::Parsed, robust: bool) -> Value {
     }
     j
 }
+
+/// An angle in degrees wrapped to [0, 360).
+pub fn wrapped_deg(a: f64) -> f64 {
+    let d = crate::kinematics::wrap_2pi(a).to_degrees();
+    if d >= 360.0 { 0.0 } else { d }
+}
+
+/// `ik --json` / `fk --json` of a configuration: the pose, the motor angles φ, the chain
+/// angles θ, the joint angles β and whether each is within its limit.
+pub fn configuration(design: &Design, config: &crate::kinematics::Configuration) -> Value {
+    let p = config.pose.xyz();
+    json!({
+        "theta0_deg": wrapped_deg(config.pose.theta0),
+        "rho_mm": config.pose.rho,
+        "z_mm": config.pose.z,
+        "x_mm": p.x,
+        "y_mm": p.y,
+        "phi_deg": config.motors().0.map(wrapped_deg),
+        "theta_deg": config.theta.map(wrapped_deg),
+        "beta_deg": config.betas().map(f64::to_degrees),
+        "beta_ok": config.beta_ok(design),
+    })
+}
+
+/// `errmap --json` of the maps at a configuration: `J_θ` (3 × 15) and `J_r` (3 × 48) with
+/// their row and source names, and the sources inert here.
+pub fn error_maps(
+    config: &crate::kinematics::Configuration,
+    maps: &crate::error_model::ErrorMaps,
+) -> Value {
+    let zero = maps.zero_columns();
+    let rows3 = |m: &dyn Fn(usize, usize) -> f64, ncols: usize| -> Vec<Vec<f64>> {
+        (0..3)
+            .map(|r| (0..ncols).map(|c| m(r, c)).collect())
+            .collect()
+    };
+    let inert: Vec<&str> = (0..N_SOURCES)
+        .filter(|&k| zero[k])
+        .map(sources::source_name)
+        .collect();
+    json!({
+        "pose": {"theta0_deg": wrapped_deg(config.pose.theta0), "rho_mm": config.pose.rho, "z_mm": config.pose.z},
+        "orientation": {
+            "rows": ["theta_r", "theta_t", "theta_z"],
+            "sources": sources::ORIENTATION_SOURCES,
+            "J": rows3(&|r, c| maps.orientation[(r, c)], sources::N_ORIENTATION),
+        },
+        "position": {
+            "rows": ["dr_r", "dr_t", "dr_z"],
+            "sources": sources::all_sources().collect::<Vec<_>>(),
+            "J": rows3(&|r, c| maps.position[(r, c)], N_SOURCES),
+        },
+        "inert_here": inert,
+    })
+}
