@@ -102,3 +102,8 @@ def calibrate(
     register: bool = False,
 ) -> Dict[str, Any]:
     """``calibrate --measurements FILE --json``; an (N, 6) array or a measurements file."""
+
+def check_design(
+    design: Design, grid: Optional[Grid] = None, clearance_mm: float = 0.0
+) -> Dict[str, Any]:
+    """``{"nodes", "reachable", "beta_violations", "collisions", "feasible"}`` on a grid."""

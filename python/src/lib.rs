@@ -43,16 +43,27 @@ fn detached<T: Send>(py: Python<'_>, f: impl FnOnce(&AtomicBool) -> T + Send) ->
     let cancel = AtomicBool::new(false);
     py.detach(|| {
         std::thread::scope(|s| {
-            let h = s.spawn(|| f(&cancel));
-            while !h.is_finished() {
-                std::thread::sleep(Duration::from_millis(20));
-                if let Err(e) = Python::attach(|py| py.check_signals()) {
-                    cancel.store(true, Ordering::SeqCst);
-                    let _ = h.join();
-                    return Err(e);
+            let (tx, rx) = std::sync::mpsc::channel();
+            let cancel = &cancel;
+            s.spawn(move || {
+                let _ = tx.send(f(cancel));
+            });
+            loop {
+                match rx.recv_timeout(Duration::from_millis(20)) {
+                    Ok(v) => return Ok(v),
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                            cancel.store(true, Ordering::SeqCst);
+                            return Err(e);
+                        }
+                    }
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                        return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                            "the computation stopped without a result",
+                        ));
+                    }
                 }
             }
-            Ok(h.join().expect("the worker does not panic"))
         })
     })
 }
@@ -538,6 +549,35 @@ fn calibrate<'py>(
     to_dict(py, &v)
 }
 
+/// Whether a design works over its task section on a grid (what `check-design` and the
+/// design search count): `{"nodes", "reachable", "beta_violations", "collisions",
+/// "feasible"}` — feasible when every node is reachable and every β within its limits.
+#[pyfunction]
+#[pyo3(signature = (design, grid = None, clearance_mm = 0.0))]
+fn check_design<'py>(
+    py: Python<'py>,
+    design: &Design,
+    grid: Option<&Bound<'py, PyAny>>,
+    clearance_mm: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let size = match grid {
+        Some(g) => grid_of(g)?,
+        None => fullcircle_core::analysis::workspace::DEFAULT_GRID,
+    };
+    let d = design.inner.clone();
+    let c = detached(py, move |_| {
+        fullcircle_core::analysis::design_opt::evaluate(&d, size, clearance_mm).check
+    })?;
+    let v = serde_json::json!({
+        "nodes": c.nodes,
+        "reachable": c.reachable,
+        "beta_violations": c.beta_violations,
+        "collisions": c.collisions,
+        "feasible": c.reachable == c.nodes && c.beta_violations == 0,
+    });
+    to_dict(py, &v)
+}
+
 /// A review file (docs/cli.md "Review file"): its design, tolerance set and configurations.
 #[pyclass(module = "fullcircle", name = "Review", frozen)]
 struct Review {
@@ -611,6 +651,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(allocate, m)?)?;
     m.add_function(wrap_pyfunction!(montecarlo, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(check_design, m)?)?;
     m.add("SOURCES", sources::all_sources().collect::<Vec<_>>())?;
     m.add("KINDS", KINDS.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
