@@ -130,8 +130,9 @@ def heat_map(path, dims, axes, results, steps):
     fig.colorbar(mesh, ax=ax, label="certified optimal cost Σ s_k/σ_k (log)")
     xs, ys = np.meshgrid(axes[0], axes[1])
     ax.scatter(xs[~ok], ys[~ok], marker="x", c="white", s=30, label="infeasible")
-    if ok.any():
-        i = np.nanargmin(np.where(ok, cost, np.nan))
+    feasible_cost = np.where(ok, cost, np.nan)
+    if np.isfinite(feasible_cost).any():
+        i = np.nanargmin(feasible_cost)
         ax.plot(xs.flat[i], ys.flat[i], "r*", ms=14, label="cheapest feasible")
     ax.legend(loc="upper right")
     ax.set_xlabel(f"{dims[0]} (mm)")

@@ -97,8 +97,34 @@ fn to_py(py: Python<'_>, v: &Value) -> PyResult<Py<PyAny>> {
     })
 }
 
+/// A result as a dict, refused as the command line refuses it when a number is not finite.
 fn to_dict<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyDict>> {
+    json::check_finite(v).map_err(err)?;
     Ok(to_py(py, v)?.into_bound(py).cast_into::<PyDict>()?)
+}
+
+/// Any array-like (a numpy array of any number type, nested lists) as a 2-D float64 array
+/// of `cols` columns; `what` names it in the message.
+fn matrix<'py>(
+    obj: &Bound<'py, PyAny>,
+    cols: usize,
+    what: &str,
+) -> PyResult<numpy::ndarray::Array2<f64>> {
+    let np = obj.py().import("numpy")?;
+    let a = np
+        .call_method1("asarray", (obj, "float64"))
+        .map_err(|e| err(format!("{what}: not an array of numbers ({e})")))?;
+    let a: PyReadonlyArray2<'py, f64> = a
+        .extract()
+        .map_err(|_| err(format!("{what}: expected an (N, {cols}) array")))?;
+    let a = a.as_array().to_owned();
+    if a.ncols() != cols {
+        return Err(err(format!(
+            "{what}: expected an (N, {cols}) array, got {:?}",
+            a.shape()
+        )));
+    }
+    Ok(a)
 }
 
 /// A grid as `(NR, NZ)` or `"NRxNZ"`; errors as `--grid`'s.
@@ -239,17 +265,9 @@ type AnglesAndReach<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>
 fn ik_many<'py>(
     py: Python<'py>,
     design: &Design,
-    poses: PyReadonlyArray2<'py, f64>,
+    poses: &Bound<'py, PyAny>,
 ) -> PyResult<AnglesAndReach<'py>> {
-    let view = poses.as_array();
-    let shape = view.shape().to_vec();
-    if shape.len() != 2 || shape[1] != 3 {
-        return Err(err(format!(
-            "poses: expected an (N, 3) array, got {:?}",
-            shape
-        )));
-    }
-    let flat: Vec<f64> = view.iter().copied().collect();
+    let flat: Vec<f64> = matrix(poses, 3, "poses")?.iter().copied().collect();
     let d = design.inner.clone();
     let (angles, ok) = detached(py, move |_| {
         use rayon::prelude::*;
@@ -356,9 +374,18 @@ fn allocate<'py>(
         Some(g) => grid_of(g)?,
         None => fullcircle_core::analysis::workspace::DEFAULT_GRID,
     };
+    let in_range = |flag: &str, v: Option<usize>, lo: usize, hi: usize| match v {
+        Some(v) if !(lo..=hi).contains(&v) => Err(err(format!(
+            "invalid value '{v}' for '--{flag} <{}>': {v} is not in {lo}..={hi}",
+            flag.to_uppercase()
+        ))),
+        _ => Ok(()),
+    };
+    in_range("population", population, 2, 100_000)?;
+    in_range("generations", generations, 1, 1_000_000)?;
+    let cp = allocation::check_cp(cp.unwrap_or(1.0)).map_err(|m| err(format!("--cp: {m}")))?;
     let d = design.inner.clone();
     let method = method.to_string();
-    let cp = cp.unwrap_or(1.0);
     let defaults = ga::GaSettings::default();
     let settings = ga::GaSettings {
         seed,
@@ -399,6 +426,12 @@ fn allocate<'py>(
     to_dict(py, &v)
 }
 
+/// A number as TOML writes it (`nan`, `inf` included, so the tolerances parser's own checks
+/// name it).
+fn toml_number(v: f64) -> String {
+    toml::Value::from(v).to_string()
+}
+
 /// σ of the nine kinds from a dict `{kind: σ}` (every kind, as a tolerances file's
 /// `[sigma]`) or a sequence of nine numbers; errors as a tolerances file's.
 fn sigma_of(sigma: &Bound<'_, PyAny>) -> PyResult<[f64; N_KINDS]> {
@@ -407,7 +440,11 @@ fn sigma_of(sigma: &Bound<'_, PyAny>) -> PyResult<[f64; N_KINDS]> {
         for (k, v) in map.iter() {
             let k: String = k.extract()?;
             let v: f64 = v.extract()?;
-            text.push_str(&format!("{} = {v:?}\n", toml::Value::from(k.as_str())));
+            text.push_str(&format!(
+                "{} = {}\n",
+                toml::Value::from(k.as_str()),
+                toml_number(v)
+            ));
         }
         return allocation::parse_tolerances(&text, "sigma")
             .map_err(|e| err(format!("--tolerances: {e}")));
@@ -421,7 +458,7 @@ fn sigma_of(sigma: &Bound<'_, PyAny>) -> PyResult<[f64; N_KINDS]> {
     })?;
     let mut text = String::from("[sigma]\n");
     for (k, s) in KINDS.iter().zip(a) {
-        text.push_str(&format!("{k} = {s:?}\n"));
+        text.push_str(&format!("{k} = {}\n", toml_number(s)));
     }
     allocation::parse_tolerances(&text, "sigma").map_err(|e| err(format!("--tolerances: {e}")))
 }
@@ -508,14 +545,10 @@ fn calibrate<'py>(
     register: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let prior = Prior::parse(prior).map_err(|e| err(format!("--prior {e}")))?;
-    let read = if let Ok(a) = measurements.extract::<PyReadonlyArray2<'py, f64>>() {
-        let a = a.as_array();
-        if a.ncols() != 6 {
-            return Err(err(format!(
-                "measurements: expected an (N, 6) array, got {:?}",
-                a.shape()
-            )));
-        }
+    let is_path = measurements.is_instance_of::<pyo3::types::PyString>()
+        || measurements.hasattr("__fspath__")?;
+    let read = if !is_path {
+        let a = matrix(measurements, 6, "measurements")?;
         let mut text = String::from("phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm\n");
         for row in a.rows() {
             let cells: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
@@ -549,9 +582,10 @@ fn calibrate<'py>(
     to_dict(py, &v)
 }
 
-/// Whether a design works over its task section on a grid (what `check-design` and the
-/// design search count): `{"nodes", "reachable", "beta_violations", "collisions",
-/// "feasible"}` — feasible when every node is reachable and every β within its limits.
+/// Whether a design works over its task section on a grid, as the design search counts it
+/// (`optimize-design`; not `check-design --json`'s shape): `{"nodes", "reachable",
+/// "beta_violations", "collisions", "feasible"}` — feasible when every node is reachable and
+/// every β within its limits.
 #[pyfunction]
 #[pyo3(signature = (design, grid = None, clearance_mm = 0.0))]
 fn check_design<'py>(
@@ -564,6 +598,11 @@ fn check_design<'py>(
         Some(g) => grid_of(g)?,
         None => fullcircle_core::analysis::workspace::DEFAULT_GRID,
     };
+    if !(clearance_mm.is_finite() && clearance_mm >= 0.0) {
+        return Err(err(format!(
+            "--clearance {clearance_mm}: must be a number ≥ 0 (mm)"
+        )));
+    }
     let d = design.inner.clone();
     let c = detached(py, move |_| {
         fullcircle_core::analysis::design_opt::evaluate(&d, size, clearance_mm).check

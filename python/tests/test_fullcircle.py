@@ -239,6 +239,7 @@ def test_a_long_call_releases_the_gil():
         ticks += 1
         time.sleep(0.001)
     t.join()
+    assert done.is_set(), "the call failed"
     # The main thread ran all along (with the GIL held it would not have run at all).
     assert ticks > 20, ticks
 
@@ -285,3 +286,25 @@ def test_the_dask_sweep_costs_equal_allocate_design_by_design(tmp_path):
         check = cli("check-design", f, "--grid", "36x21", "--json")
         ok = check["reachable_share"] == 1.0 and check["beta_limit_violations"] == 0
         assert (feasible == "true") == ok, (line, check)
+
+
+def test_out_of_range_settings_and_shapes_are_refused_as_the_cli_refuses_them():
+    d = fc.Design.default()
+    with pytest.raises(fc.Error) as e:
+        fc.allocate(d, method="ga", generations=10**11)
+    first = cli("allocate", "--generations", 10**11, ok=False).splitlines()[0]
+    assert str(e.value) == first.removeprefix("error: ")
+    with pytest.raises(fc.Error) as e:
+        fc.allocate(d, cp=-1.0)
+    assert str(e.value) == cli_error("--cp", "-1", "allocate", "--method", "optimum")
+    for call in (
+        lambda: fc.ik_many(d, [[1.0, 2.0]]),
+        lambda: fc.calibrate(d, [[1.0, 2.0, 3.0]]),
+        lambda: fc.montecarlo(d, [float("nan")] * 9),
+        lambda: fc.check_design(d, clearance_mm=-1.0),
+    ):
+        with pytest.raises(fc.Error):
+            call()
+    # An integer array is an array of numbers like any other.
+    angles, ok = fc.ik_many(d, np.array([[500, 0, 100]], dtype=np.int64))
+    assert ok.tolist() == [True]

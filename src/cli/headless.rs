@@ -162,7 +162,7 @@ pub fn gltf(view: &Resolved, out: &Path, ellipsoid: Option<(f64, f64)>, json: bo
 }
 
 /// Checks that the folder of an output file exists (before anything is computed).
-fn check_folder(flag: &str, out: &Path) -> Result<()> {
+pub fn check_folder(flag: &str, out: &Path) -> Result<()> {
     if out.is_dir() {
         bail!("{flag} '{}': is a folder; give a file name", out.display());
     }

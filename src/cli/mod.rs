@@ -77,8 +77,8 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     if let Some(out) = cli.animate.as_deref() {
         handle_interrupts();
-        if cli.command.is_some() || cli.snapshot.is_some() {
-            bail!("--animate renders an animation and takes no subcommand or --snapshot");
+        if cli.command.is_some() || cli.snapshot.is_some() || cli.gltf.is_some() {
+            bail!("--animate renders an animation and takes no subcommand, --snapshot or --gltf");
         }
         let view = review_for_flags(&cli, review.unwrap_or_default(), design)?;
         return headless::animate(
@@ -118,8 +118,10 @@ pub fn run(cli: Cli) -> Result<()> {
         } else {
             None
         };
+        // Every input is checked before either file is written: the .glb's folder here,
+        // the snapshot's size and GPU by the snapshot, which comes first.
         if let Some(out) = cli.gltf.as_deref() {
-            headless::gltf(&view, out, ellipsoid, cli.json)?;
+            headless::check_folder("--gltf", out)?;
         }
         if let Some(out) = cli.snapshot.as_deref() {
             headless::snapshot(
@@ -131,6 +133,9 @@ pub fn run(cli: Cli) -> Result<()> {
                     ellipsoid,
                 },
             )?;
+        }
+        if let Some(out) = cli.gltf.as_deref() {
+            headless::gltf(&view, out, ellipsoid, cli.json)?;
         }
         return Ok(());
     }
@@ -480,15 +485,7 @@ pub fn load_design(path: Option<&Path>) -> Result<Design> {
 
 /// Refuses to print a JSON document with a non-finite number (serde_json writes null).
 fn check_finite(v: &Value) -> Result<()> {
-    match v {
-        Value::Null => bail!("internal error: a result is not a finite number"),
-        Value::Array(a) => a.iter().try_for_each(check_finite),
-        Value::Object(o) => o
-            .iter()
-            .filter(|(k, _)| k.as_str() != "convergence")
-            .try_for_each(|(_, v)| check_finite(v)),
-        _ => Ok(()),
-    }
+    fullcircle::json::check_finite(v).map_err(|e| anyhow!("{e}"))
 }
 
 /// Parses `a,b,c` into three finite numbers; `flag` names the option in errors.

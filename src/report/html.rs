@@ -30,7 +30,7 @@ impl Html {
     /// The output of a generator that escapes the text it writes (plotters' SVG backend
     /// escapes `<`, `>`, `&`, quotes in its text and attributes) or writes none (a base64
     /// `data:` URI). `what` names the generator for the reader of the code.
-    pub fn vetted(what: &'static str, s: String) -> Self {
+    pub(super) fn vetted(what: &'static str, s: String) -> Self {
         let _ = what;
         Self(s)
     }

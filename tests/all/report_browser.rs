@@ -256,7 +256,7 @@ fn hostile_names_show_as_text_and_make_no_element_or_attribute() {
         let doc = Html::parse_document(dom);
         // The two scripts of the viewer, no other; no img but the report's renders.
         let scripts = doc.select(&sel("script")).count();
-        assert!(scripts <= 2, "{what}: {scripts} scripts");
+        assert_eq!(scripts, 2, "{what}: {scripts} scripts");
         for img in doc.select(&sel("img")) {
             let src = img.value().attr("src").unwrap_or("");
             assert!(

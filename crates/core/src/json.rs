@@ -349,3 +349,17 @@ pub fn error_maps(
         "inert_here": inert,
     })
 }
+
+/// Refuses a JSON document with a non-finite number (serde_json writes it as null; the
+/// GA's `convergence` holds nulls for generations without a feasible member).
+pub fn check_finite(v: &Value) -> Result<(), String> {
+    match v {
+        Value::Null => Err("internal error: a result is not a finite number".into()),
+        Value::Array(a) => a.iter().try_for_each(check_finite),
+        Value::Object(o) => o
+            .iter()
+            .filter(|(k, _)| k.as_str() != "convergence")
+            .try_for_each(|(_, v)| check_finite(v)),
+        _ => Ok(()),
+    }
+}
