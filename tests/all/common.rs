@@ -140,3 +140,32 @@ pub fn browser() -> String {
             )
         })
 }
+
+/// The app on the default design with its review in `dir` (where save dialogs open).
+pub fn app_in(dir: &Path) -> Harness<'static, FullCircleApp> {
+    let mut app = FullCircleApp::new(fullcircle::design::Design::default(), None);
+    app.state.review.path = dir.join("review.toml").display().to_string();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1100.0, 800.0))
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
+    h.run();
+    h
+}
+
+/// File ▸ Export ▸ `item`, then Save in the dialog (its offered name, in the review's
+/// folder), and one frame.
+pub fn export_from_menu(h: &mut Harness<'_, FullCircleApp>, item: &str) {
+    use egui_kittest::kittest::Queryable;
+    h.get_by_label("File").click();
+    h.run();
+    // The File menu's Export submenu (the side panel has an Export tab too).
+    h.get_all_by_label("Export").next().unwrap().hover();
+    h.run();
+    h.get_by_label(item).click();
+    h.run();
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
+        .click();
+    h.step();
+}

@@ -290,27 +290,10 @@ fn a_bad_gltf_path_fails_in_one_line_and_writes_nothing() {
 
 #[test]
 fn the_app_exports_the_scene_on_screen_as_the_cli_writes_it() {
-    use egui_kittest::{Harness, kittest::Queryable};
-    use fullcircle::app::FullCircleApp;
     let dir = tempfile::tempdir().unwrap();
-    let mut app = FullCircleApp::new(fullcircle::design::Design::default(), None);
-    app.state.review.path = dir.path().join("review.toml").display().to_string();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1100.0, 800.0))
-        .allow_missing_glyphs()
-        .with_accessibility_check(false)
-        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
-    h.run();
-    h.get_by_label("File").click();
-    h.run();
-    h.get_all_by_label("Export").next().unwrap().hover();
-    h.run();
-    h.get_by_label("Scene as glTF…").click();
-    h.run();
+    let mut h = super::common::app_in(dir.path());
     // The save dialog offers fullcircle.glb in the review's folder.
-    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
-        .click();
-    h.step();
+    super::common::export_from_menu(&mut h, "Scene as glTF…");
     super::common::files_done(&mut h);
     let from_app = std::fs::read(dir.path().join("fullcircle.glb")).unwrap();
     let doc = gltf::Gltf::from_slice(&from_app).unwrap();

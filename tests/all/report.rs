@@ -351,29 +351,11 @@ fn bad_output_paths_give_one_line_and_leave_nothing() {
 
 #[test]
 fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
-    use egui_kittest::{Harness, kittest::Queryable};
-    use fullcircle::app::FullCircleApp;
     use fullcircle::app::report::ReportStatus;
     let dir = tempfile::tempdir().unwrap();
-    let mut app = FullCircleApp::new(fullcircle::design::Design::default(), None);
-    app.state.review.path = dir.path().join("review.toml").display().to_string();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1100.0, 800.0))
-        .allow_missing_glyphs()
-        .with_accessibility_check(false)
-        .build_ui_state(|ui, app: &mut FullCircleApp| app.frame_ui(ui), app);
-    h.run();
-    h.get_by_label("File").click();
-    h.run();
-    // The File menu's Export submenu (the side panel has an Export tab too).
-    h.get_all_by_label("Export").next().unwrap().hover();
-    h.run();
-    h.get_by_label("Review report…").click();
-    h.run();
+    let mut h = super::common::app_in(dir.path());
     // The save dialog offers review.html in the review's folder.
-    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
-        .click();
-    h.step();
+    super::common::export_from_menu(&mut h, "Review report…");
     assert!(
         matches!(
             h.state().state.tasks.report.status,
@@ -407,15 +389,7 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     let doc = Html::parse_document(&std::fs::read_to_string(&out).unwrap());
     assert_eq!(doc.select(&sel("section")).count(), 7);
     // File ▸ Export ▸ Workbook…: the same tables as a workbook, on the same worker.
-    h.get_by_label("File").click();
-    h.run();
-    h.get_all_by_label("Export").next().unwrap().hover();
-    h.run();
-    h.get_by_label("Workbook…").click();
-    h.run();
-    h.get_by_role_and_label(egui::accesskit::Role::Button, "Save")
-        .click();
-    h.step();
+    super::common::export_from_menu(&mut h, "Workbook…");
     let t0 = std::time::Instant::now();
     while h.state().state.tasks.report.running() {
         assert!(t0.elapsed() < std::time::Duration::from_secs(300));
