@@ -137,3 +137,70 @@ fn nothing_points_outside_the_repository() {
         }
     }
 }
+
+/// vendor/egui-wgpu/PATCH.md ends with the diff from egui-wgpu 0.37.0 as published to the
+/// vendored copy: every hunk's new side (context and added lines) is in the vendored file
+/// at the line the hunk names, the hunks' line counts add up, and every file the vendored
+/// copy differs in is named (the diff applied to the published package gives this copy).
+#[test]
+fn the_egui_wgpu_patch_is_the_diff_of_the_vendored_copy() {
+    let vendor = root().join("vendor/egui-wgpu");
+    let doc = std::fs::read_to_string(vendor.join("PATCH.md")).unwrap();
+    let start = doc.find("```diff\n").expect("PATCH.md has a ```diff block") + 8;
+    let end = start + doc[start..].find("```\n").unwrap();
+    let diff = &doc[start..end];
+    let mut files = Vec::new();
+    let mut lines = diff.lines().peekable();
+    let mut hunks = 0;
+    while let Some(line) = lines.next() {
+        if let Some(path) = line.strip_prefix("+++ b/") {
+            files.push(path.to_string());
+            continue;
+        }
+        let Some(header) = line.strip_prefix("@@ -") else {
+            continue;
+        };
+        hunks += 1;
+        let file = files.last().expect("a hunk after its file");
+        let text = std::fs::read_to_string(vendor.join(file)).unwrap();
+        let vendored: Vec<&str> = text.lines().collect();
+        // "@@ -a,b +c,d @@"
+        let (old, new) = header.split_once(" +").unwrap();
+        let count = |s: &str| -> (usize, usize) {
+            let s = s.split(' ').next().unwrap();
+            let (at, n) = s.split_once(',').unwrap_or((s, "1"));
+            (at.parse().unwrap(), n.parse().unwrap())
+        };
+        let (_, old_n) = count(old);
+        let (new_at, new_n) = count(new);
+        let (mut o, mut n) = (0, 0);
+        while o < old_n || n < new_n {
+            let l = lines.next().expect("the hunk's lines");
+            match l.chars().next() {
+                Some('-') => o += 1,
+                Some('+') | Some(' ') | None => {
+                    if !l.starts_with('+') {
+                        o += 1;
+                    }
+                    let want = l.get(1..).unwrap_or("");
+                    assert_eq!(
+                        vendored[new_at - 1 + n],
+                        want,
+                        "{file}: line {} differs from the diff",
+                        new_at + n
+                    );
+                    n += 1;
+                }
+                Some('\\') => {}
+                Some(c) => panic!("{file}: unexpected diff line start {c:?}"),
+            }
+        }
+    }
+    assert!(hunks >= 3, "{hunks} hunks");
+    files.sort();
+    assert_eq!(
+        files,
+        ["src/egui.wgsl", "src/renderer.rs", "src/winit.rs"],
+        "the files the patch changes"
+    );
+}

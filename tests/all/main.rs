@@ -25,3 +25,4 @@ mod review;
 mod tables_cli;
 mod tolerance_app;
 mod units;
+mod window;
