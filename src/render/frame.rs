@@ -224,6 +224,12 @@ impl Renderer {
             self.ring.count = ring.indices.len() as u32;
             self.ring.key = Some(ring_key);
         }
+        // Before the ring only the ground grid writes depth, in the plane z = ground. Seen
+        // from above that plane, a ring wholly above it is never behind it (the segment from
+        // the eye to any point of the ring stays above the plane), so its depth test cannot
+        // fail and is skipped: the same pixels, no depth read per ring pixel.
+        self.ring_unoccluded = !options.ring_depth_test
+            && (!options.grid || (eye.z > ground && scene.task[2].min(scene.task[3]) >= ground));
         match scene.ring.as_ref().filter(|_| options.ring) {
             Some(field) => self.field.upload(device, queue, field),
             None => self.field.clear(),
@@ -262,9 +268,14 @@ impl Renderer {
                 self.ring.indices.buffer.slice(..),
                 wgpu::IndexFormat::Uint32,
             );
-            pass.set_pipeline(&p.ring_walls);
+            let (walls, section) = if self.ring_unoccluded {
+                (&p.ring_walls_untested, &p.ring_section_untested)
+            } else {
+                (&p.ring_walls, &p.ring_section)
+            };
+            pass.set_pipeline(walls);
             pass.draw_indexed(0..self.ring_walls, 0, 0..1);
-            pass.set_pipeline(&p.ring_section);
+            pass.set_pipeline(section);
             pass.draw_indexed(self.ring_walls..self.ring.count, 0, 0..1);
         }
         // 3. The mechanism and the triad.

@@ -96,6 +96,9 @@ pub struct RenderOptions {
     pub highlight: Option<usize>,
     /// Parts drawn in the warning colour (bit `i` for part `i`: colliding pairs).
     pub warn_mask: u64,
+    /// Test the ring's depth even in a view where nothing can hide it (for tests: the
+    /// pixels are the same, the test is skipped there for speed).
+    pub ring_depth_test: bool,
 }
 
 impl Default for RenderOptions {
@@ -109,6 +112,7 @@ impl Default for RenderOptions {
             background: false,
             highlight: None,
             warn_mask: 0,
+            ring_depth_test: false,
         }
     }
 }
@@ -148,6 +152,9 @@ pub struct Renderer {
     /// The ring's walls and section plane; `ring_walls` indices are the walls.
     ring: Geometry<[u32; 5]>,
     ring_walls: u32,
+    /// Nothing drawn before the ring can hide it in the prepared view: its depth test is
+    /// skipped (see [`Self::draw`]).
+    ring_unoccluded: bool,
     field: FieldTexture,
     /// The options of the last [`Self::prepare`].
     prepared: RenderOptions,
@@ -170,6 +177,7 @@ impl Renderer {
             grid: Geometry::new(device, "grid"),
             ring: Geometry::new(device, "ring"),
             ring_walls: 0,
+            ring_unoccluded: false,
             field: FieldTexture::new(device, field_layout),
             prepared: RenderOptions::default(),
         }

@@ -31,6 +31,11 @@ pub struct Pipelines {
     /// The ring's walls (back faces culled) and the section plane (two-sided).
     pub ring_walls: wgpu::RenderPipeline,
     pub ring_section: wgpu::RenderPipeline,
+    /// The same without the depth test, for a view in which nothing drawn before the ring
+    /// can hide it (see `Renderer::draw`): a software rasteriser then reads no depth for
+    /// the ring's pixels.
+    pub ring_walls_untested: wgpu::RenderPipeline,
+    pub ring_section_untested: wgpu::RenderPipeline,
     pub background: wgpu::RenderPipeline,
     pub globals: wgpu::Buffer,
     pub bind_group: wgpu::BindGroup,
@@ -134,6 +139,7 @@ impl Pipelines {
             fragment: &'a str,
             buffers: &'a [wgpu::VertexBufferLayout<'a>],
             depth_write: bool,
+            depth_test: bool,
             blend: Option<wgpu::BlendState>,
             cull: Option<wgpu::Face>,
         }
@@ -156,7 +162,11 @@ impl Pipelines {
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
                     depth_write_enabled: Some(spec.depth_write),
-                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    depth_compare: Some(if spec.depth_test {
+                        wgpu::CompareFunction::LessEqual
+                    } else {
+                        wgpu::CompareFunction::Always
+                    }),
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
@@ -186,6 +196,7 @@ impl Pipelines {
             fragment: "fs_main",
             buffers: &[],
             depth_write: false,
+            depth_test: true,
             blend: None,
             cull: None,
         });
@@ -210,6 +221,7 @@ impl Pipelines {
             fragment,
             buffers: &solid_buffers,
             depth_write: true,
+            depth_test: true,
             blend: None,
             cull: Some(wgpu::Face::Back),
         };
@@ -217,6 +229,7 @@ impl Pipelines {
         let solid_flat = make(solid("solids (flat ids)", "fs_flat"));
         let solid_ghost = make(Spec {
             depth_write: false,
+            depth_test: true,
             blend,
             ..solid("ghost solids", "fs_main")
         });
@@ -231,6 +244,7 @@ impl Pipelines {
                 &line_attrs,
             )],
             depth_write: true,
+            depth_test: true,
             blend: None,
             cull: None,
         });
@@ -246,11 +260,20 @@ impl Pipelines {
             fragment: "fs_main",
             buffers: &ring_buffers,
             depth_write: false,
+            depth_test: true,
             blend,
             cull,
         };
         let ring_walls_pipeline = make(ring("ring walls", Some(wgpu::Face::Back)));
         let ring_section_pipeline = make(ring("section plane", None));
+        let ring_walls_untested = make(Spec {
+            depth_test: false,
+            ..ring("ring walls (no depth test)", Some(wgpu::Face::Back))
+        });
+        let ring_section_untested = make(Spec {
+            depth_test: false,
+            ..ring("section plane (no depth test)", None)
+        });
         Self {
             solid: solid_pipeline,
             solid_ghost,
@@ -258,6 +281,8 @@ impl Pipelines {
             grid: grid_pipeline,
             ring_walls: ring_walls_pipeline,
             ring_section: ring_section_pipeline,
+            ring_walls_untested,
+            ring_section_untested,
             background,
             globals,
             bind_group,

@@ -17,7 +17,7 @@ use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
 use fullcircle::render::camera::{OrbitCamera, ViewPreset};
 use fullcircle::render::mesh::id_color_srgb8;
 use fullcircle::render::overlay::legend_rect;
-use fullcircle::render::{self, Gpu, Offscreen, RenderOptions};
+use fullcircle::render::{self, Gpu, Offscreen, RenderOptions, Renderer};
 use fullcircle::scene::{FieldKind, RingField, Role, Scene};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
@@ -823,4 +823,38 @@ fn golden_ellipsoid_view() {
         "ellipsoid-iso",
         &snapshot_cli("ellipsoid-iso", &["--ellipsoid", "--pose", "450,250,120"]),
     );
+}
+
+/// The ring's depth test is skipped where nothing drawn before it (the ground grid) can hide
+/// it: seen from above the ground, every preset gives exactly the pixels of the tested
+/// ring; seen from below the ground, where the grid is in front of the ring, the test is
+/// kept (the same pixels as the tested ring, which the grid's lines cut).
+#[test]
+fn the_ring_without_its_depth_test_draws_the_same_pixels() {
+    let s = scene(&mid_config(), FieldKind::Pose(PoseField::Alpha));
+    let tested = RenderOptions {
+        ring_depth_test: true,
+        ..RenderOptions::default()
+    };
+    let aspect = SIZE.0 as f32 / SIZE.1 as f32;
+    for preset in [
+        ViewPreset::Iso,
+        ViewPreset::Top,
+        ViewPreset::Front,
+        ViewPreset::Side,
+    ] {
+        let cam = OrbitCamera::preset(preset, s.center, s.radius, aspect);
+        let fast = render(&s, &cam, RenderOptions::default());
+        let slow = render(&s, &cam, tested);
+        assert!(fast == slow, "{preset:?}: the pixels differ");
+    }
+    let mut below = camera(&s);
+    below.pitch = -25f32.to_radians();
+    assert!(
+        below.eye().z < Renderer::ground_z(&s),
+        "the camera is below the ground"
+    );
+    let fast = render(&s, &below, RenderOptions::default());
+    let slow = render(&s, &below, tested);
+    assert!(fast == slow, "from below the ground: the pixels differ");
 }
