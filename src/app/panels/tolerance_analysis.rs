@@ -42,66 +42,107 @@ pub fn shares_line(s: &AppState, shares: &Shares) -> String {
         }
 }
 
-fn share_chart(ui: &mut egui::Ui, s: &AppState, id: &str, what: &str, shares: &Shares) {
+fn share_chart(ui: &mut egui::Ui, s: &AppState, what: &str, shares: &Shares) {
     ui.label(format!(
         "{what}: worst node ρ = {:.1} mm, z = {:.1} mm, σ = {:.3} µrad",
         shares.worst_rho_mm, shares.worst_z_mm, shares.worst_sigma
     ));
+    share_bars(ui, s, what, shares);
+    ui.small(shares_line(s, shares));
+}
+
+/// The bars' axis runs to this share (%), leaving room for the labels at the bars' ends.
+const SHARE_AXIS_MAX: f64 = 125.0;
+
+/// The shares at the worst node as horizontal bars, largest first, each labelled at its end
+/// with the kind and its share, grid lines every 25 %, the axis below; a row's kind and
+/// share on hover, and all of them for a screen reader. Drawn with the painter: a slider
+/// being dragged redraws it every frame, and a plot widget's layout, grid and tessellation
+/// cost a software rasteriser several times as much for the same picture.
+fn share_bars(ui: &mut egui::Ui, s: &AppState, what: &str, shares: &Shares) {
+    use egui::{Align2, FontId, Rect, Sense, Stroke, StrokeKind, pos2, vec2};
     let order = sorted(shares);
     let names: Vec<String> = order.iter().map(|k| kind_name(s, *k)).collect();
-    let bars: Vec<Bar> = order
+    let size = vec2(ui.available_width(), 170.0);
+    let (rect, response) = ui.allocate_exact_size(size, Sense::hover());
+    let described: Vec<String> = order
         .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            let inert = s.analysis.problem.inert[*k];
-            Bar::new((N_KINDS - 1 - i) as f64, 100.0 * shares.at_worst[*k])
-                .name(&names[i])
-                .fill(if inert {
-                    Color32::from_gray(170)
-                } else {
-                    Color32::from_rgb(60, 110, 200)
-                })
-                .width(0.7)
-        })
+        .zip(&names)
+        .map(|(k, name)| format!("{name} {:.1} %", 100.0 * shares.at_worst[*k]))
         .collect();
-    // Each bar labelled at its end with the kind and its share (the plot's own axis labels
-    // are dropped when rows are this close).
-    let labels: Vec<(f64, f64, String)> = order
-        .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            let v = 100.0 * shares.at_worst[*k];
-            (
-                (N_KINDS - 1 - i) as f64,
-                v,
-                format!("{} {v:.1} %", names[i]),
-            )
-        })
-        .collect();
-    Plot::new(id)
-        .height(170.0)
-        .allow_scroll(false)
-        .allow_drag(false)
-        .allow_zoom(false)
-        .include_x(0.0)
-        .include_x(125.0)
-        .show_axes([true, false])
-        .x_axis_label("share of the variance at the worst node (%)")
-        .show(ui, |p| {
-            p.bar_chart(BarChart::new(what, bars).horizontal());
-            for (y, v, text) in labels {
-                p.text(
-                    egui_plot::Text::new(
-                        text.clone(),
-                        egui_plot::PlotPoint::new(v + 1.5, y),
-                        RichText::new(text).size(11.0),
-                    )
-                    .anchor(egui::Align2::LEFT_CENTER)
-                    .color(ui_text_color()),
-                );
-            }
-        });
-    ui.small(shares_line(s, shares));
+    response.widget_info(|| {
+        egui::WidgetInfo::labeled(
+            egui::Role::Figure,
+            true,
+            format!("{what} shares: {}", described.join(", ")),
+        )
+    });
+    if !ui.is_rect_visible(rect) {
+        return;
+    }
+    let painter = ui.painter_at(rect);
+    let line = Color32::from_gray(200);
+    let text = ui_text_color();
+    // The bars' area, with the axis's ticks and title below it.
+    let area = Rect::from_min_max(
+        rect.min + vec2(20.0, 2.0),
+        pos2(rect.max.x - 2.0, rect.max.y - 34.0),
+    );
+    let x_of = |v: f64| area.left() + (v / SHARE_AXIS_MAX) as f32 * area.width();
+    for tick in [0.0, 25.0, 50.0, 75.0, 100.0, 125.0] {
+        let x = x_of(tick);
+        let color = if tick == 0.0 || tick == 100.0 {
+            Color32::from_gray(120)
+        } else {
+            line
+        };
+        painter.vline(x, area.y_range(), Stroke::new(1.0, color));
+        if tick <= 100.0 {
+            painter.text(
+                pos2(x, area.bottom() + 3.0),
+                Align2::CENTER_TOP,
+                format!("{tick:.0}"),
+                FontId::proportional(11.0),
+                text,
+            );
+        }
+    }
+    painter.rect_stroke(area, 0.0, Stroke::new(1.0, line), StrokeKind::Inside);
+    painter.text(
+        pos2(area.center().x, rect.bottom()),
+        Align2::CENTER_BOTTOM,
+        "share of the variance at the worst node (%)",
+        FontId::proportional(12.0),
+        text,
+    );
+    let pitch = area.height() / N_KINDS as f32;
+    for (i, k) in order.iter().enumerate() {
+        let v = 100.0 * shares.at_worst[*k];
+        let y = area.top() + (i as f32 + 0.5) * pitch;
+        let fill = if s.analysis.problem.inert[*k] {
+            Color32::from_gray(170)
+        } else {
+            Color32::from_rgb(60, 110, 200)
+        };
+        let bar = Rect::from_min_max(
+            pos2(x_of(0.0), y - 0.35 * pitch),
+            pos2(x_of(v.clamp(0.0, SHARE_AXIS_MAX)), y + 0.35 * pitch),
+        );
+        painter.rect_filled(bar, 0.0, fill);
+        painter.text(
+            pos2(x_of(v.clamp(0.0, 100.0) + 1.5), y),
+            Align2::LEFT_CENTER,
+            &described[i],
+            FontId::proportional(11.0),
+            text,
+        );
+    }
+    if let Some(p) = response.hover_pos() {
+        let row = ((p.y - area.top()) / pitch).floor();
+        if (0.0..N_KINDS as f32).contains(&row) {
+            response.on_hover_text_at_pointer(&described[row as usize]);
+        }
+    }
 }
 
 fn ui_text_color() -> Color32 {
@@ -135,8 +176,8 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
         ui.colored_label(RED, "no node of the task section is reachable");
         return;
     };
-    share_chart(ui, s, "shares alpha", "σ(δα) tilt", &c.alpha);
-    share_chart(ui, s, "shares phi", "σ(δφ) spin", &c.phi);
+    share_chart(ui, s, "σ(δα) tilt", &c.alpha);
+    share_chart(ui, s, "σ(δφ) spin", &c.phi);
     let cp = s.doc.cp.unwrap_or(1.0);
     egui::Grid::new("stacks")
         .num_columns(3)
