@@ -77,8 +77,21 @@ fn the_contributor_chart_follows_a_slider_and_equals_the_command_line() {
     let s = &h.state().state;
     let direct = Contributions::compute(s.design(), DEFAULT_GRID, &s.sigma(), 1.0).unwrap();
     assert_eq!(after, direct);
-    // Inert kinds are named as such in the chart.
-    assert!(h.query_by_label_contains("dg3 (inert)").is_some());
+    // The chart reads out every kind's share, largest first, inert kinds named as such.
+    use egui_kittest::kittest::NodeT;
+    let chart = h.get_by_label_contains("σ(δα) tilt shares: ");
+    let text = chart.accesskit_node().label().unwrap_or_default();
+    let mut order: Vec<usize> = (0..9).collect();
+    order.sort_by(|a, b| after.alpha.at_worst[*b].total_cmp(&after.alpha.at_worst[*a]));
+    let first = fullcircle::error_model::sources::KINDS[order[0]];
+    assert!(
+        text.contains(&format!(
+            "shares: {first} {:.1} %",
+            100.0 * after.alpha.at_worst[order[0]]
+        )),
+        "{text}"
+    );
+    assert!(text.contains("dg3 (inert) 0.0 %"), "{text}");
 }
 
 #[test]
