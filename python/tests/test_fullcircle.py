@@ -245,8 +245,12 @@ def test_a_long_call_releases_the_gil():
 
 
 def test_ctrl_c_stops_a_long_call():
+    # The child installs Python's own Ctrl+C handler, as an interactive session has it: a
+    # process started in the background by a non-interactive shell (CI run with `&`)
+    # inherits SIGINT ignored, and Python then leaves it ignored.
     code = (
-        "import fullcircle as fc, sys\n"
+        "import fullcircle as fc, signal, sys\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "print('start', flush=True)\n"
         "try:\n"
         "    fc.montecarlo(fc.Design.default(), samples=200000, grid=(71, 41))\n"
