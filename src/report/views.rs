@@ -50,13 +50,9 @@ pub(super) fn section(
     let corr = &review.correlation;
     let kinds = KindGrid::compute_with(design, RING_GRID, corr);
     let config = resolved.config;
+    let aspect = settings.view_size.0 as f32 / settings.view_size.1 as f32;
     let view_of = |preset: ViewPreset, scene: &Scene| {
-        OrbitCamera::preset(
-            preset,
-            scene.center,
-            scene.radius,
-            settings.view_size.0 as f32 / settings.view_size.1 as f32,
-        )
+        OrbitCamera::preset(preset, scene.center, scene.radius, aspect)
     };
     let figure = |page: &mut Html,
                   renderer: &mut Renderer,
@@ -173,7 +169,7 @@ pub(super) fn section(
     cam.frame(
         glam::Vec3::new(rho_mid * th.cos(), rho_mid * th.sin(), z_mid),
         1.25 * half,
-        settings.view_size.0 as f32 / settings.view_size.1 as f32,
+        aspect,
     );
     figure(
         page,
@@ -189,6 +185,9 @@ pub(super) fn section(
     // One per named configuration.
     let field = resolved.field;
     let view = resolved.view;
+    // The review's own view (its preset or camera) of a scene.
+    let review_view =
+        |scene: &Scene| OrbitCamera::of_view(&view, scene.center, scene.radius, aspect);
     for named in &review.configurations {
         check()?;
         let Ok(c) = named.solve(design) else {
@@ -201,12 +200,7 @@ pub(super) fn section(
             continue;
         };
         let scene = Scene::new(design, &c, Some(ring_of(field.plain())));
-        let cam = crate::render::camera::OrbitCamera::of_view(
-            &view,
-            scene.center,
-            scene.radius,
-            settings.view_size.0 as f32 / settings.view_size.1 as f32,
-        );
+        let cam = review_view(&scene);
         figure(
             page,
             renderer,
@@ -231,12 +225,7 @@ pub(super) fn section(
         if let (Ok(cb), true) = (&at, cmp.ghost) {
             scene = scene.with_ghost(&b, cb);
         }
-        let cam = crate::render::camera::OrbitCamera::of_view(
-            &view,
-            scene.center,
-            scene.radius,
-            settings.view_size.0 as f32 / settings.view_size.1 as f32,
-        );
+        let cam = review_view(&scene);
         figure(
             page,
             renderer,
