@@ -144,6 +144,9 @@ impl Figures {
             "fps_median": self.fps_median,
             "frame_ms_p95": self.frame_ms_p95,
             "adapter": adapter,
+            // How the frames reached the window: "softbuffer" (a software adapter on X11,
+            // vendor/egui-wgpu/PATCH.md) or "swapchain".
+            "present": if egui_wgpu::winit::software_present() { "softbuffer" } else { "swapchain" },
         })
         .to_string()
     }

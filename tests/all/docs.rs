@@ -200,7 +200,12 @@ fn the_egui_wgpu_patch_is_the_diff_of_the_vendored_copy() {
     files.sort();
     assert_eq!(
         files,
-        ["src/egui.wgsl", "src/renderer.rs", "src/winit.rs"],
+        [
+            "Cargo.toml",
+            "src/egui.wgsl",
+            "src/renderer.rs",
+            "src/winit.rs"
+        ],
         "the files the patch changes"
     );
 }

@@ -1,9 +1,10 @@
 //! The app in a real window: `--benchmark-ui` on an X server of the test's own (Xvfb), with
-//! the window's real presentation path (the present thread egui-wgpu uses on a software
-//! adapter, vendor/egui-wgpu/PATCH.md), for the Tolerances panel and the Compare view.
-//! No figure is asserted (timings are the benchmark's to report, not a test's); what is
-//! checked is that frames are drawn and presented, the JSON line is whole, and the app
-//! exits by itself.
+//! the window's real presentation path (on a software adapter egui-wgpu presents on a
+//! thread of its own through softbuffer, vendor/egui-wgpu/PATCH.md), for the Tolerances
+//! panel and the Compare view. No figure is asserted (timings are the benchmark's to
+//! report, not a test's); what is checked is that frames are drawn and presented, the JSON
+//! line is whole, and the app exits by itself. And the pixels the server holds for the
+//! window are the same whichever way the frames reached it (softbuffer or the swapchain).
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
@@ -100,7 +101,15 @@ fn check(v: &serde_json::Value) {
     let p95 = v["frame_ms_p95"].as_f64().unwrap();
     // A frame's time is positive and no longer than the counted second.
     assert!(p95 > 0.0 && p95 <= 1000.0, "{v}");
-    assert!(!v["adapter"].as_str().unwrap().is_empty(), "{v}");
+    let adapter = v["adapter"].as_str().unwrap();
+    assert!(!adapter.is_empty(), "{v}");
+    // A software adapter's frames go through softbuffer on X11; others through the swapchain.
+    let soft = adapter.contains("Cpu");
+    assert_eq!(
+        v["present"],
+        if soft { "softbuffer" } else { "swapchain" },
+        "{v}"
+    );
 }
 
 #[test]
@@ -108,4 +117,103 @@ fn the_ui_benchmark_draws_and_presents_frames_in_a_real_window() {
     check(&benchmark(&[]));
     // The Compare view: design B's ghost and the ratio map.
     check(&benchmark(&["--compare", "assets/default-design.toml"]));
+}
+
+/// The app at rest on the default design (no session) on an X server of its own, with
+/// `env`: the window's pixels as the server holds them (BGRX rows), read back until two
+/// reads half a second apart agree.
+fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
+    use x11rb::connection::Connection as _;
+    use x11rb::protocol::xproto::{ConnectionExt as _, ImageFormat, MapState};
+    let x = Xvfb::start();
+    let dir = tempfile::tempdir().unwrap();
+    let child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("HOME", dir.path())
+        .env("XDG_DATA_HOME", dir.path())
+        .envs(env.iter().copied())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    struct Kill(Child);
+    impl Drop for Kill {
+        fn drop(&mut self) {
+            self.0.kill().ok();
+            self.0.wait().ok();
+        }
+    }
+    let mut child = Kill(child);
+    let (conn, screen) = x11rb::connect(Some(&x.display)).unwrap();
+    let root = conn.setup().roots[screen].root;
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut last: Option<(u16, u16, Vec<u8>)> = None;
+    loop {
+        assert!(
+            child.0.try_wait().unwrap().is_none(),
+            "the app exited before its window held still ({env:?})"
+        );
+        assert!(
+            Instant::now() < deadline,
+            "the window did not hold still within two minutes ({env:?})"
+        );
+        std::thread::sleep(Duration::from_millis(500));
+        // The app's window: the largest mapped child of the root (no window manager).
+        let mut window = None;
+        for w in conn.query_tree(root).unwrap().reply().unwrap().children {
+            let viewable = conn
+                .get_window_attributes(w)
+                .unwrap()
+                .reply()
+                .is_ok_and(|a| a.map_state == MapState::VIEWABLE);
+            let Ok(g) = conn.get_geometry(w).unwrap().reply() else {
+                continue;
+            };
+            let area = u32::from(g.width) * u32::from(g.height);
+            if viewable && window.is_none_or(|(_, _, _, a)| area > a) {
+                window = Some((w, g.width, g.height, area));
+            }
+        }
+        let Some((w, width, height, _)) = window else {
+            continue;
+        };
+        let image = conn
+            .get_image(ImageFormat::Z_PIXMAP, w, 0, 0, width, height, !0)
+            .unwrap()
+            .reply()
+            .unwrap();
+        let now = (width, height, image.data);
+        // Drawn (not one colour) and holding still.
+        let drawn = now.2.chunks_exact(4).any(|p| p[..3] != now.2[..3]);
+        if drawn && last.as_ref() == Some(&now) {
+            return now;
+        }
+        last = Some(now);
+    }
+}
+
+#[test]
+fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain() {
+    let (w, h, soft) = window_pixels(&[]);
+    let (w2, h2, chain) = window_pixels(&[("EGUI_WGPU_SOFTWARE_PRESENT", "0")]);
+    assert_eq!((w, h), (w2, h2), "the same window size");
+    assert!(w >= 1000 && h >= 600, "the app's window: {w}×{h}");
+    // The status bar's last 40 rows show the frame's CPU time, which differs between runs.
+    let rows = usize::from(h) - 40;
+    let stride = soft.len() / usize::from(h);
+    let differ = (0..rows * stride)
+        .step_by(4)
+        .filter(|&i| soft[i..i + 3] != chain[i..i + 3])
+        .count();
+    assert_eq!(
+        differ, 0,
+        "pixels that differ between the two ways ({w}×{h})"
+    );
+    // And the image is the app's: the side panel, the 3D view and the ring's colours.
+    let colours: std::collections::HashSet<&[u8]> = soft[..rows * stride]
+        .chunks_exact(4)
+        .map(|p| &p[..3])
+        .collect();
+    assert!(colours.len() > 500, "{} colours", colours.len());
 }
