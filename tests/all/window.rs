@@ -119,12 +119,16 @@ fn the_ui_benchmark_draws_and_presents_frames_in_a_real_window() {
     check(&benchmark(&["--compare", "assets/default-design.toml"]));
 }
 
+/// The size the window is grown to once it has first held still (the frame after a resize is
+/// the last one before the app rests: it must reach the window too).
+const GROWN: (u16, u16) = (1333, 777);
+
 /// The app at rest on the default design (no session) on an X server of its own, with
-/// `env`: the window's pixels as the server holds them (BGRX rows), read back until two
-/// reads half a second apart agree.
+/// `env`, its window grown to [`GROWN`] once it has held still: the window's pixels as the
+/// server holds them (BGRX rows), read back until two reads half a second apart agree.
 fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
     use x11rb::connection::Connection as _;
-    use x11rb::protocol::xproto::{ConnectionExt as _, ImageFormat, MapState};
+    use x11rb::protocol::xproto::{ConfigureWindowAux, ConnectionExt as _, ImageFormat, MapState};
     let x = Xvfb::start();
     let dir = tempfile::tempdir().unwrap();
     let child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
@@ -149,6 +153,7 @@ fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
     let root = conn.setup().roots[screen].root;
     let deadline = Instant::now() + Duration::from_secs(120);
     let mut last: Option<(u16, u16, Vec<u8>)> = None;
+    let mut grown = false;
     loop {
         assert!(
             child.0.try_wait().unwrap().is_none(),
@@ -187,7 +192,17 @@ fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
         // Drawn (not one colour) and holding still.
         let drawn = now.2.chunks_exact(4).any(|p| p[..3] != now.2[..3]);
         if drawn && last.as_ref() == Some(&now) {
-            return now;
+            if grown {
+                return now;
+            }
+            let size = ConfigureWindowAux::new()
+                .width(u32::from(GROWN.0))
+                .height(u32::from(GROWN.1));
+            conn.configure_window(w, &size).unwrap();
+            conn.flush().unwrap();
+            grown = true;
+            last = None;
+            continue;
         }
         last = Some(now);
     }
@@ -198,7 +213,7 @@ fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain(
     let (w, h, soft) = window_pixels(&[]);
     let (w2, h2, chain) = window_pixels(&[("EGUI_WGPU_SOFTWARE_PRESENT", "0")]);
     assert_eq!((w, h), (w2, h2), "the same window size");
-    assert!(w >= 1000 && h >= 600, "the app's window: {w}×{h}");
+    assert_eq!((w, h), GROWN, "the app's window, grown");
     // The status bar's last 40 rows show the frame's CPU time, which differs between runs.
     let rows = usize::from(h) - 40;
     let stride = soft.len() / usize::from(h);
@@ -216,4 +231,10 @@ fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain(
         .map(|p| &p[..3])
         .collect();
     assert!(colours.len() > 500, "{} colours", colours.len());
+    // The part of the window the growth uncovered was drawn (the X server leaves it black).
+    let black = (0..rows)
+        .flat_map(|y| (1290..usize::from(w)).map(move |x| y * stride + 4 * x))
+        .filter(|&i| soft[i..i + 3] == [0, 0, 0])
+        .count();
+    assert_eq!(black, 0, "black pixels right of the first frame's width");
 }
