@@ -4,7 +4,9 @@
 //! panel and the Compare view. No figure is asserted (timings are the benchmark's to
 //! report, not a test's); what is checked is that frames are drawn and presented, the JSON
 //! line is whole, and the app exits by itself. And the pixels the server holds for the
-//! window are the same whichever way the frames reached it (softbuffer or the swapchain).
+//! window are the same whichever way the frames reached it (softbuffer or the swapchain),
+//! also after the window is grown, and a frame softbuffer cannot send (no MIT-SHM, a very
+//! large window) reaches the window through the swapchain.
 
 use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
@@ -17,17 +19,24 @@ struct Xvfb {
 }
 
 impl Xvfb {
+    /// With a 1400×900 screen.
     fn start() -> Xvfb {
+        Xvfb::start_with("1400x900x24", &[])
+    }
+
+    /// With a screen of `screen` (`WxHxD`) and `extra` arguments.
+    fn start_with(screen: &str, extra: &[&str]) -> Xvfb {
         let mut child = Command::new("Xvfb")
             .args([
                 "-displayfd",
                 "1",
                 "-screen",
                 "0",
-                "1400x900x24",
+                screen,
                 "-nolisten",
                 "tcp",
             ])
+            .args(extra)
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
@@ -61,6 +70,11 @@ impl Drop for Xvfb {
 /// Runs the benchmark for one counted second and returns its JSON line; fails if the app
 /// does not exit by itself within two minutes (a debug build on a software rasteriser).
 fn benchmark(extra: &[&str]) -> serde_json::Value {
+    benchmark_with(extra, &[])
+}
+
+/// [`benchmark`] with `env` set.
+fn benchmark_with(extra: &[&str], env: &[(&str, &str)]) -> serde_json::Value {
     let x = Xvfb::start();
     let dir = tempfile::tempdir().unwrap();
     let mut child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
@@ -71,6 +85,7 @@ fn benchmark(extra: &[&str]) -> serde_json::Value {
         // Where eframe would keep a session: the benchmark neither reads nor writes one.
         .env("HOME", dir.path())
         .env("XDG_DATA_HOME", dir.path())
+        .envs(env.iter().copied())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -123,13 +138,44 @@ fn the_ui_benchmark_draws_and_presents_frames_in_a_real_window() {
 /// the last one before the app rests: it must reach the window too).
 const GROWN: (u16, u16) = (1333, 777);
 
+/// The corner of the window that growing it leaves where it was (the window opens at
+/// 1280×800; a margin for its border).
+const KEPT: (usize, usize) = (1290, 810);
+
+/// Whether the part of the window that growing it uncovered, above the status bar, is drawn:
+/// under 1 % of it black (what the X server leaves there until the app draws; the app's own
+/// black is a little text at most).
+fn uncovered_drawn(width: u16, height: u16, data: &[u8]) -> bool {
+    let stride = data.len() / usize::from(height);
+    let (mut area, mut black) = (0, 0);
+    for y in 0..usize::from(height).saturating_sub(40) {
+        for x in 0..usize::from(width) {
+            if x < KEPT.0 && y < KEPT.1 {
+                continue;
+            }
+            area += 1;
+            let i = y * stride + 4 * x;
+            if data[i..i + 3] == [0, 0, 0] {
+                black += 1;
+            }
+        }
+    }
+    black * 100 < area
+}
+
 /// The app at rest on the default design (no session) on an X server of its own, with
 /// `env`, its window grown to [`GROWN`] once it has held still: the window's pixels as the
-/// server holds them (BGRX rows), read back until two reads half a second apart agree.
+/// server holds them (BGRX rows), read back until two reads half a second apart agree (and,
+/// once grown, until the uncovered part is drawn: a slow machine may take a while to redraw;
+/// a frame that never reaches the window fails at the deadline).
 fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
+    window_pixels_on(&Xvfb::start(), env, GROWN)
+}
+
+/// [`window_pixels`] on the server `x`, the window grown to `grown`.
+fn window_pixels_on(x: &Xvfb, env: &[(&str, &str)], grown_to: (u16, u16)) -> (u16, u16, Vec<u8>) {
     use x11rb::connection::Connection as _;
     use x11rb::protocol::xproto::{ConfigureWindowAux, ConnectionExt as _, ImageFormat, MapState};
-    let x = Xvfb::start();
     let dir = tempfile::tempdir().unwrap();
     let child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
         .env("DISPLAY", &x.display)
@@ -161,7 +207,12 @@ fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
         );
         assert!(
             Instant::now() < deadline,
-            "the window did not hold still within two minutes ({env:?})"
+            "the window did not hold still{} within two minutes ({env:?})",
+            if grown {
+                ", grown and drawn where the growth uncovered it,"
+            } else {
+                ""
+            }
         );
         std::thread::sleep(Duration::from_millis(500));
         // The app's window: the largest mapped child of the root (no window manager).
@@ -193,11 +244,15 @@ fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
         let drawn = now.2.chunks_exact(4).any(|p| p[..3] != now.2[..3]);
         if drawn && last.as_ref() == Some(&now) {
             if grown {
-                return now;
+                if (now.0, now.1) == grown_to && uncovered_drawn(now.0, now.1, &now.2) {
+                    return now;
+                }
+                last = Some(now);
+                continue;
             }
             let size = ConfigureWindowAux::new()
-                .width(u32::from(GROWN.0))
-                .height(u32::from(GROWN.1));
+                .width(u32::from(grown_to.0))
+                .height(u32::from(grown_to.1));
             conn.configure_window(w, &size).unwrap();
             conn.flush().unwrap();
             grown = true;
@@ -210,6 +265,13 @@ fn window_pixels(env: &[(&str, &str)]) -> (u16, u16, Vec<u8>) {
 
 #[test]
 fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain() {
+    // The two ways are the ones compared (on a software adapter; others have only one).
+    let v = benchmark_with(&[], &[]);
+    if v["adapter"].as_str().unwrap().contains("Cpu") {
+        assert_eq!(v["present"], "softbuffer", "{v}");
+    }
+    let v = benchmark_with(&[], &[("EGUI_WGPU_SOFTWARE_PRESENT", "0")]);
+    assert_eq!(v["present"], "swapchain", "{v}");
     let (w, h, soft) = window_pixels(&[]);
     let (w2, h2, chain) = window_pixels(&[("EGUI_WGPU_SOFTWARE_PRESENT", "0")]);
     assert_eq!((w, h), (w2, h2), "the same window size");
@@ -232,9 +294,22 @@ fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain(
         .collect();
     assert!(colours.len() > 500, "{} colours", colours.len());
     // The part of the window the growth uncovered was drawn (the X server leaves it black).
-    let black = (0..rows)
-        .flat_map(|y| (1290..usize::from(w)).map(move |x| y * stride + 4 * x))
-        .filter(|&i| soft[i..i + 3] == [0, 0, 0])
-        .count();
-    assert_eq!(black, 0, "black pixels right of the first frame's width");
+    assert!(
+        uncovered_drawn(w, h, &soft),
+        "black pixels right of the first frame's width"
+    );
+}
+
+/// Without MIT-SHM softbuffer sends the image in one request, which a window this large
+/// (17 MB) exceeds (the server takes 16 MiB at most): the window's frames go back to the
+/// swapchain, and the grown window is drawn all over.
+#[test]
+fn a_frame_softbuffer_cannot_send_reaches_the_window_through_the_swapchain() {
+    let x = Xvfb::start_with("2200x2100x24", &["-extension", "MIT-SHM"]);
+    let (w, h, pixels) = window_pixels_on(&x, &[], (2100, 2050));
+    assert_eq!((w, h), (2100, 2050));
+    assert!(uncovered_drawn(w, h, &pixels));
+    let colours: std::collections::HashSet<&[u8]> =
+        pixels.chunks_exact(4).map(|p| &p[..3]).collect();
+    assert!(colours.len() > 500, "{} colours", colours.len());
 }
