@@ -67,6 +67,18 @@ impl Drop for Xvfb {
     }
 }
 
+/// The app on the server `x`, with `home` as its home and data folder (where eframe would
+/// keep a session) and `env` set.
+fn app(x: &Xvfb, home: &std::path::Path, env: &[(&str, &str)]) -> Command {
+    let mut app = Command::new(env!("CARGO_BIN_EXE_fullcircle"));
+    app.env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("HOME", home)
+        .env("XDG_DATA_HOME", home)
+        .envs(env.iter().copied());
+    app
+}
+
 /// Runs the benchmark for one counted second and returns its JSON line; fails if the app
 /// does not exit by itself within two minutes (a debug build on a software rasteriser).
 fn benchmark(extra: &[&str]) -> serde_json::Value {
@@ -77,15 +89,10 @@ fn benchmark(extra: &[&str]) -> serde_json::Value {
 fn benchmark_with(extra: &[&str], env: &[(&str, &str)]) -> serde_json::Value {
     let x = Xvfb::start();
     let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
+    // The benchmark neither reads nor writes a session.
+    let mut child = app(&x, dir.path(), env)
         .args(["--benchmark-ui", "--seconds", "1"])
         .args(extra)
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        // Where eframe would keep a session: the benchmark neither reads nor writes one.
-        .env("HOME", dir.path())
-        .env("XDG_DATA_HOME", dir.path())
-        .envs(env.iter().copied())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
@@ -163,6 +170,13 @@ fn uncovered_drawn(width: u16, height: u16, data: &[u8]) -> bool {
     black * 100 < area
 }
 
+/// The number of distinct colours among BGRX `pixels`.
+fn colours(pixels: &[u8]) -> usize {
+    let colours: std::collections::HashSet<&[u8]> =
+        pixels.chunks_exact(4).map(|p| &p[..3]).collect();
+    colours.len()
+}
+
 /// The app at rest on the default design (no session) on an X server of its own, with
 /// `env`, its window grown to [`GROWN`] once it has held still: the window's pixels as the
 /// server holds them (BGRX rows), read back until two reads half a second apart agree (and,
@@ -177,12 +191,7 @@ fn window_pixels_on(x: &Xvfb, env: &[(&str, &str)], grown_to: (u16, u16)) -> (u1
     use x11rb::connection::Connection as _;
     use x11rb::protocol::xproto::{ConfigureWindowAux, ConnectionExt as _, ImageFormat, MapState};
     let dir = tempfile::tempdir().unwrap();
-    let child = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .env("HOME", dir.path())
-        .env("XDG_DATA_HOME", dir.path())
-        .envs(env.iter().copied())
+    let child = app(x, dir.path(), env)
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -288,11 +297,8 @@ fn the_window_shows_the_same_pixels_through_softbuffer_as_through_the_swapchain(
         "pixels that differ between the two ways ({w}×{h})"
     );
     // And the image is the app's: the side panel, the 3D view and the ring's colours.
-    let colours: std::collections::HashSet<&[u8]> = soft[..rows * stride]
-        .chunks_exact(4)
-        .map(|p| &p[..3])
-        .collect();
-    assert!(colours.len() > 500, "{} colours", colours.len());
+    let n = colours(&soft[..rows * stride]);
+    assert!(n > 500, "{n} colours");
     // The part of the window the growth uncovered was drawn (the X server leaves it black).
     assert!(
         uncovered_drawn(w, h, &soft),
@@ -309,7 +315,6 @@ fn a_frame_softbuffer_cannot_send_reaches_the_window_through_the_swapchain() {
     let (w, h, pixels) = window_pixels_on(&x, &[], (2100, 2050));
     assert_eq!((w, h), (2100, 2050));
     assert!(uncovered_drawn(w, h, &pixels));
-    let colours: std::collections::HashSet<&[u8]> =
-        pixels.chunks_exact(4).map(|p| &p[..3]).collect();
-    assert!(colours.len() > 500, "{} colours", colours.len());
+    let n = colours(&pixels);
+    assert!(n > 500, "{n} colours");
 }
