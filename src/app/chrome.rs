@@ -5,7 +5,7 @@
 //! persistence through eframe's storage.
 
 pub use super::Pending;
-pub use super::dialog::{Dialog, DialogPurpose};
+pub use super::dialog::{Dialog, DialogPurpose, with_toml_extension};
 use super::history::History;
 use super::state::AppState;
 use super::{FullCircleApp, Tab};
@@ -36,10 +36,22 @@ pub struct Chrome {
     pub frame_request: bool,
     /// The document as eframe's storage last received it.
     pub stored: Option<super::history::Document>,
-    /// An action that waits for a Save As the prompt started.
-    pub after_save: Option<Pending>,
+    /// The review's saves: what waits for one, and what waits for the writes to finish.
+    pub saves: Saves,
     /// Where the side panel is and what a hovering file will do.
     pub drops: super::opening::Drops,
+}
+
+/// What waits for the review's saves and the other writes.
+#[derive(Debug, Default)]
+pub struct Saves {
+    /// The action the prompt's "save" holds back: for the Save As dialog it opened
+    /// (`None`), then for the write of that number.
+    pub after: Option<(Option<u64>, Pending)>,
+    /// Review writes asked for so far (each write's number).
+    pub writes: u64,
+    /// New, Open or Close, waiting for the writes and exports in flight ("saving …").
+    pub waiting: Option<Pending>,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the
@@ -60,7 +72,7 @@ impl Chrome {
             title: String::new(),
             frame_request: false,
             stored: None,
-            after_save: None,
+            saves: Saves::default(),
             drops: Default::default(),
         }
     }
@@ -91,6 +103,8 @@ impl FullCircleApp {
     /// prompts, drops, shortcuts, title, undo bookkeeping (what the UI tests drive).
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         self.poll_files();
+        self.resume_waiting();
+        self.status_bar(ui);
         self.shortcuts(ui.ctx());
         egui::Panel::top("menu")
             .frame(egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 4)))
@@ -107,19 +121,83 @@ impl FullCircleApp {
         self.drops(&ctx);
         self.close_request(&ctx);
         self.prompt(&ctx);
+        self.replace_prompt(&ctx);
+        self.waiting_note(&ctx);
         self.shortcut_window(&ctx);
         self.observe(&ctx);
         self.title(&ctx);
         // An idle app draws no frames, and eframe saves the session only after one: while
         // the stored session is behind, ask for a frame after the autosave interval.
-        if self.chrome.stored.as_ref() != Some(&self.state.document()) {
+        let behind = (self.chrome.stored.as_ref())
+            .is_none_or(|d| d.review != self.state.doc || d.shown != self.state.config.config);
+        if behind {
             ctx.request_repaint_after(AUTOSAVE + std::time::Duration::from_millis(500));
         }
     }
 
     /// Whether the document differs from what was last opened or saved.
     pub fn unsaved(&self) -> bool {
-        self.chrome.history.unsaved(&self.state.document())
+        self.chrome.history.unsaved_state(&self.state)
+    }
+
+    /// What is being written (the file job's queue, the report or workbook, a viewport PNG
+    /// still to read back): New, Open and Close wait for it.
+    pub fn writing(&self) -> Vec<&'static str> {
+        let s = &self.state;
+        let mut what = Vec::new();
+        if s.tasks.files.busy() {
+            what.push("the files being written");
+        }
+        if s.tasks.report.running() {
+            what.push("the report");
+        }
+        if s.controls.pending_png.is_some() {
+            what.push("the viewport PNG");
+        }
+        what
+    }
+
+    /// Carries out New, Open or Close once nothing is being written any more.
+    pub(super) fn resume_waiting(&mut self) {
+        if self.chrome.saves.waiting.is_some() && self.writing().is_empty() {
+            let action = self.chrome.saves.waiting.take().expect("checked");
+            self.perform(action);
+        }
+    }
+
+    /// The status bar: the adapter and frame time, the design, and what failed (until
+    /// dismissed).
+    fn status_bar(&mut self, ui: &mut egui::Ui) {
+        let bare = egui::Frame::NONE.inner_margin(egui::Margin::same(8));
+        let mut dismiss = None;
+        egui::Panel::bottom("status").frame(bare).show(ui, |ui| {
+            for (i, e) in self.state.review.errors.iter().enumerate() {
+                ui.horizontal(|ui| {
+                    ui.colored_label(super::panels::RED, format!("failed: {e}"));
+                    if ui.small_button("dismiss").clicked() {
+                        dismiss = Some(i);
+                    }
+                });
+            }
+            ui.horizontal(|ui| {
+                ui.label(format!("adapter: {}", self.adapter));
+                ui.separator();
+                let mut text = format!("frame CPU {:.1} ms", self.frame_ms);
+                if self.continuous(ui.ctx()) && self.interval_ms > 0.0 {
+                    text += &format!(" · {:.0} fps", 1000.0 / self.interval_ms);
+                }
+                ui.label(text);
+                ui.separator();
+                ui.label(format!("design '{}'", self.state.design().name));
+                if let Some(w) = &self.chrome.saves.waiting {
+                    ui.separator();
+                    ui.label(format!("saving … ({} waits)", w.name()));
+                }
+            });
+        });
+        if let Some(i) = dismiss {
+            self.apply(super::commands::Command::DismissError(i));
+        }
     }
 
     /// The window title: the review's name and file, and a leading * while unsaved.
@@ -144,16 +222,20 @@ impl FullCircleApp {
         }
     }
 
-    /// Records a step when the user is not mid-gesture.
+    /// Ends a drag's gesture when the pointer is released, and records what changed
+    /// outside the commands (a job's result, the path played) as a step when the user is
+    /// not mid-gesture.
     fn observe(&mut self, ctx: &egui::Context) {
-        // Mid-gesture: a button held, a field being typed, or the path playing (one step
-        // when it stops).
-        let settled = !ctx.input(|i| i.pointer.any_down())
-            && !ctx.egui_wants_keyboard_input()
+        let down = ctx.input(|i| i.pointer.any_down());
+        if !down {
+            self.chrome.history.end_gesture();
+        }
+        // Mid-gesture: a button held, or the path playing (one step when it stops).
+        let settled = !down
             && !self.state.config.playing
             // The benchmark's sweep is one long drag.
             && self.bench.is_none();
-        self.chrome.history.observe(&self.state.document(), settled);
+        self.chrome.history.observe_state(&self.state, settled);
     }
 
     /// Undoes the last step.
@@ -206,7 +288,7 @@ impl FullCircleApp {
             }
         }
         if take(plain(Key::Space)) {
-            self.state.config.playing = !self.state.config.playing;
+            self.apply(super::commands::Command::TogglePlay);
         }
     }
 
@@ -230,10 +312,10 @@ impl FullCircleApp {
                 }
                 if self.state.compare().is_some() {
                     if ui.button("Swap A and B").clicked() {
-                        self.state.swap_compare();
+                        self.apply(super::commands::Command::SwapCompare);
                     }
                     if ui.button("Close comparison").clicked() {
-                        self.state.set_compare(None);
+                        self.apply(super::commands::Command::SetCompare(None));
                     }
                 }
                 ui.menu_button("Open Recent", |ui| {
@@ -291,14 +373,98 @@ impl FullCircleApp {
         });
     }
 
-    /// Saves the review at its file (asks for one first when there is none).
+    /// Saves the review at its file; a review never saved is saved as (the dialog).
     pub fn save(&mut self) {
+        self.save_then(None);
+    }
+
+    /// [`Self::save`], and `then` once the review is written (the prompt's "save").
+    fn save_then(&mut self, then: Option<Pending>) {
         if !self.chrome.has_file {
             self.open_dialog(DialogPurpose::SaveAs);
+            // After open_dialog, which lets go of what waited for another dialog.
+            self.chrome.saves.after = then.map(|t| (None, t));
             return;
         }
         let path = PathBuf::from(&self.state.review.path);
-        self.write_review(&path);
+        let id = self.write_review(&path, true);
+        if let (Some(id), Some(t)) = (id, then) {
+            self.chrome.saves.after = Some((Some(id), t));
+        }
+    }
+
+    /// Save As onto `path` (`.toml` added to a name without an extension): an existing
+    /// file is replaced only once the user says so.
+    pub fn save_as(&mut self, path: PathBuf) {
+        let path = with_toml_extension(path);
+        let id = self.write_review(&path, false);
+        // What waited for the dialog waits for this write.
+        if let Some((None, t)) = self.chrome.saves.after.take() {
+            if let Some(id) = id {
+                self.chrome.saves.after = Some((Some(id), t));
+            }
+        }
+    }
+
+    /// "Replace the existing file?" after a Save As onto one.
+    fn replace_prompt(&mut self, ctx: &egui::Context) {
+        let Some(path) = self.chrome.dialog.replace.clone() else {
+            return;
+        };
+        let mut answer = None;
+        egui::Modal::new(egui::Id::unique("replace prompt")).show(ctx, |ui| {
+            ui.heading("Replace the existing file?");
+            ui.label(format!(
+                "'{}' already exists. Replacing it loses what it holds.",
+                path.display()
+            ));
+            ui.horizontal(|ui| {
+                if ui.button("replace").clicked() {
+                    answer = Some(true);
+                }
+                if ui.button("cancel").clicked() {
+                    answer = Some(false);
+                }
+            });
+        });
+        match answer {
+            Some(true) => {
+                self.chrome.dialog.replace = None;
+                let id = self.write_review(&path, true);
+                if let Some((Some(_), t)) = self.chrome.saves.after.take()
+                    && let Some(id) = id
+                {
+                    self.chrome.saves.after = Some((Some(id), t));
+                }
+            }
+            Some(false) => {
+                self.chrome.dialog.replace = None;
+                // What waited for the save is not done.
+                self.chrome.saves.after = None;
+            }
+            None => {}
+        }
+    }
+
+    /// While New, Open or Close waits for writes: what it waits for, and a way out.
+    fn waiting_note(&mut self, ctx: &egui::Context) {
+        let Some(action) = &self.chrome.saves.waiting else {
+            return;
+        };
+        let name = action.name();
+        let what = self.writing().join(", ");
+        let mut stop = false;
+        egui::Modal::new(egui::Id::unique("saving note")).show(ctx, |ui| {
+            ui.heading("saving …");
+            ui.label(format!("{name} waits for {what} to be written."));
+            if ui.button(format!("cancel the {name}")).clicked() {
+                stop = true;
+            }
+        });
+        if stop {
+            self.chrome.saves.waiting = None;
+        }
+        ctx.request_repaint_after(std::time::Duration::from_millis(50));
     }
 
     pub(super) fn remember(&mut self, path: &str) {
@@ -317,14 +483,29 @@ impl FullCircleApp {
         }
     }
 
+    /// Carries out New, Open or Close; while something is being written it waits for it
+    /// ("saving …").
     pub(super) fn perform(&mut self, action: Pending) {
+        if !self.writing().is_empty() {
+            self.chrome.saves.waiting = Some(action);
+            return;
+        }
         match action {
             Pending::New => {
                 // Nothing is computed here: the analysis is kept, or recomputed on its job.
                 // The file requests in flight stay (with their repaint notice).
                 let files = std::mem::take(&mut self.state.tasks.files);
+                let errors = std::mem::take(&mut self.state.review.errors);
+                // The dialogs open where the last review was.
+                let folder = Path::new(&self.state.review.path)
+                    .parent()
+                    .map(Path::to_path_buf);
                 self.state = self.state.renew(Design::embedded());
                 self.state.tasks.files = files;
+                self.state.review.errors = errors;
+                if let Some(f) = folder {
+                    self.state.review.path = f.join("review.toml").display().to_string();
+                }
                 self.state.review.view_request = Some(View::Preset(ViewPreset::Iso));
                 self.chrome.history = History::new(self.state.document());
                 self.chrome.has_file = false;
@@ -386,12 +567,16 @@ impl FullCircleApp {
     }
 
     fn close_request(&mut self, ctx: &egui::Context) {
+        // With unsaved edits the prompt asks; with writes in flight the close waits for
+        // them.
         if ctx.input(|i| i.viewport().close_requested())
-            && self.unsaved()
             && !self.chrome.allow_close
+            && (self.unsaved() || !self.writing().is_empty())
         {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
-            self.chrome.pending = Some(Pending::Close);
+            if self.chrome.pending.is_none() && self.chrome.saves.waiting.is_none() {
+                self.request(Pending::Close);
+            }
         }
         if self.chrome.allow_close && self.chrome.pending.is_none() {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
@@ -426,8 +611,7 @@ impl FullCircleApp {
             Some("save") => {
                 self.chrome.pending = None;
                 // The action once the review is written (no file yet: Save As first).
-                self.chrome.after_save = Some(action);
-                self.save();
+                self.save_then(Some(action));
             }
             Some("discard") => {
                 self.chrome.pending = None;

@@ -1,18 +1,113 @@
-//! What a panel asks for beyond an edit of the state in front of it: reading and writing
-//! files, opening a dialog, the review's Open and Save. A panel pushes a [`Command`] into
-//! its context; once the panel is drawn the app applies it ([`FullCircleApp::apply`]:
-//! the window's own, the rest through [`AppState::apply`]), so no panel touches a file or
-//! the window.
+//! Every change a panel asks for, as a value ([`Command`]): an edit of the document, a
+//! control's setting, a job started or cancelled, a file read or written, a dialog. A
+//! panel reads the state (`&AppState`) and pushes commands into its context; once the
+//! panel is drawn the app applies them in [`FullCircleApp::apply`], the one function
+//! that changes the document and the one place undo records a step (one step a command;
+//! the commands of one slider drag, which carry the drag's widget as their gesture, are
+//! one step together). Rerun's `SystemCommand` and helix's transactions are the models: a
+//! change is a value before it is an effect, so it can be logged, undone, tested and
+//! refused.
 
 use super::FullCircleApp;
+use super::calibration::Simulation;
 use super::dialog::DialogPurpose;
-use super::state::AppState;
+use super::state::{AppState, DriveMode, GlyphSettings};
+use crate::analysis::correlation::Correlation;
+use crate::analysis::distributions::Distribution;
+use crate::analysis::sensitivity::N_KINDS;
 use crate::design::Design;
+use crate::review::Compare;
+use crate::scene::FieldKind;
 use std::path::PathBuf;
 
-/// A request from a panel.
+/// A request from a panel (or the menus, the shortcuts, a job's arrival).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Command {
+    // The document's edits (each an undo step when it changes the document).
+    /// The review's name.
+    SetName(String),
+    /// The nine tolerances (clamped to the design's bounds).
+    SetSigma([f64; N_KINDS]),
+    /// The map on the ring.
+    SetField(FieldKind),
+    /// The process capability (`None`: 1).
+    SetCp(Option<f64>),
+    /// The distribution of kind `k` for Monte Carlo (`None`: normal).
+    SetDistribution(usize, Option<Distribution>),
+    /// The correlation of the orientation sources (valid and normalised by the caller).
+    SetCorrelation(Correlation),
+    /// The design editor's draft, validated and (when valid and reachable) applied.
+    ApplyDraft(Box<Design>),
+    /// The configuration by motor angles (degrees).
+    SetMotors([f64; 3]),
+    /// The configuration by pose (θ0 in degrees, ρ, z in mm).
+    SetPose([f64; 3]),
+    /// The configuration at this point of the play path (0 … 1).
+    SetPath(f64),
+    /// Bookmarks the configuration shown under this name.
+    AddConfiguration(String),
+    RenameConfiguration(usize, String),
+    DeleteConfiguration(usize),
+    /// Moves a bookmark one place up (`true`) or down.
+    MoveConfiguration(usize, bool),
+    /// Shows a bookmark.
+    GotoConfiguration(usize),
+    /// Opens (or closes, `None`) a comparison with design B.
+    SetCompare(Option<Box<Compare>>),
+    SwapCompare,
+    /// B becomes the review's design.
+    ApplyCompare,
+    /// A design search's result becomes the review's design (any comparison closed).
+    ApplySearchResult(Box<Design>),
+    /// B's ghost and the ratio map on or off.
+    SetCompareView {
+        ghost: bool,
+        ratio: bool,
+    },
+    /// How the measurements are calibrated.
+    SetCalSettings(crate::calibration::Settings),
+    /// Lets the held-out measurements go.
+    ClearHeldOut,
+    /// σ becomes the GA's result (when it is the current design's).
+    ApplyGaResult,
+
+    // The controls around the document (no undo step: not saved).
+    SetDriveMode(DriveMode),
+    TogglePlay,
+    /// The interference clearance (mm).
+    SetClearance(f32),
+    SweepCollisions,
+    StartGa(u64),
+    CancelGa,
+    /// The Monte Carlo run's sample count and seed.
+    SetMonteCarlo {
+        samples: usize,
+        seed: u64,
+    },
+    StartMonteCarlo,
+    CancelMonteCarlo,
+    SetGlyphs(GlyphSettings),
+    SetMarkWorst(bool),
+    /// A simulated calibration (`true`) or one of the measurements.
+    StartCalibration(bool),
+    CancelCalibration,
+    SetSimulation(Simulation),
+    SetCommandThrough(bool),
+    /// Opens the column mapping of the loaded measurements.
+    RemapMeasurements,
+    /// The column mapping being chosen (before loading).
+    SetMapping(crate::calibration::io::Layout),
+    CloseMapping,
+    SetOptSettings(Box<crate::analysis::design_opt::Settings>),
+    StartOptimise,
+    CancelOptimise,
+    CancelReport,
+    /// The viewport as PNG at this path, after the next render.
+    ExportPng(String),
+    /// Dismisses the status bar's error `i`.
+    DismissError(usize),
+
+    // Files and the window.
     /// Read the design file at this path into the editor, and apply it.
     LoadDesignFile(PathBuf),
     /// Write the design in use at this path.
@@ -35,9 +130,10 @@ pub enum Command {
     LoadHeldOut(PathBuf),
     /// Write the calibrated machine at this path.
     SaveCalibration(PathBuf),
-    /// Open the review at the review file's path (after the unsaved-changes prompt).
+    /// File ▸ Open (the dialog; the review's file changes only through it, Save As or a
+    /// drop).
     OpenReview,
-    /// Save the review at its file.
+    /// Save the review at its file (Save As when it has none yet).
     SaveReview,
     /// Compare with the design (or review) at this path.
     CompareWith(PathBuf),
@@ -45,29 +141,180 @@ pub enum Command {
     Dialog(DialogPurpose),
 }
 
+impl Command {
+    /// What undoing it undoes, for the Edit menu (`None`: told by what changed).
+    pub fn label(&self) -> Option<&'static str> {
+        Some(match self {
+            Command::SetName(_) => "review name",
+            Command::SetSigma(_) | Command::ApplyGaResult => "tolerance change",
+            Command::SetField(_) => "map change",
+            Command::SetCp(_) => "Cp change",
+            Command::SetDistribution(..) => "distribution change",
+            Command::SetCorrelation(_) => "correlation",
+            Command::ApplyDraft(_) | Command::ApplyCompare | Command::ApplySearchResult(_) => {
+                "design edit"
+            }
+            Command::SetMotors(_) | Command::SetPose(_) | Command::SetPath(_) => {
+                "configuration move"
+            }
+            Command::AddConfiguration(_)
+            | Command::RenameConfiguration(..)
+            | Command::DeleteConfiguration(_)
+            | Command::MoveConfiguration(..) => "named configurations",
+            Command::GotoConfiguration(_) => "configuration move",
+            Command::SwapCompare => "swap of A and B",
+            Command::SetCompareView { .. } => "comparison change",
+            Command::SetCalSettings(_) | Command::ClearHeldOut => "measurements",
+            _ => return None,
+        })
+    }
+}
+
+/// A command and the gesture it belongs to: the widget being dragged, whose commands make
+/// one undo step together.
+pub type Gesture = Option<egui::Id>;
+
 impl FullCircleApp {
-    /// Carries out a panel's command.
+    /// Carries out a command: the one function that changes the document, and where undo
+    /// records it (a step when the document changed; a command of the gesture the last
+    /// step was made by joins that step).
     pub fn apply(&mut self, command: Command) {
+        self.apply_in(command, None);
+    }
+
+    /// [`Self::apply`] as part of `gesture` (a drag: one step however many commands).
+    pub fn apply_in(&mut self, command: Command, gesture: Gesture) {
+        // A change made outside the commands (a job's arrival) is a step of its own first.
+        self.chrome.history.observe_state(&self.state, true);
+        let label = command.label();
+        let before = self.state.document();
         match command {
-            Command::OpenReview => {
-                let path = PathBuf::from(&self.state.review.path);
-                self.state.tasks.files.read(&path, super::io::Read::Review);
-            }
-            Command::SaveReview => {
-                self.chrome.has_file = true;
-                self.save();
-            }
+            Command::OpenReview => self.open_dialog(DialogPurpose::Open),
+            Command::SaveReview => self.save(),
             Command::CompareWith(path) => self.compare_with(&path),
             Command::Dialog(purpose) => self.open_dialog(purpose),
+            Command::ExportPng(path) => {
+                self.state.controls.export_message = Some(if self.viewport.is_some() {
+                    // Saved at the end of the frame, after the viewport rendered.
+                    self.state.controls.pending_png = Some(path.clone());
+                    format!("saving {path} …")
+                } else {
+                    "no viewport to save".into()
+                });
+            }
             other => self.state.apply(other),
+        }
+        let after = self.state.document();
+        if after != before {
+            let label = label.unwrap_or_else(|| before.describe(&after));
+            self.chrome.history.record(label, before, after, gesture);
         }
     }
 }
 
 impl AppState {
-    /// Carries out a command of the state's own (the window's are the app's).
+    /// Carries out a command of the state's own (the window's are the app's). Called by
+    /// [`FullCircleApp::apply`], which records the undo step.
     pub fn apply(&mut self, command: Command) {
         match command {
+            Command::SetName(name) => self.doc.name = name,
+            Command::SetSigma(sigma) => self.set_sigma(sigma),
+            Command::SetField(field) => self.set_field(field),
+            Command::SetCp(cp) => self.set_cp(cp),
+            Command::SetDistribution(k, d) => {
+                if k < N_KINDS {
+                    self.doc.distribution[k] = d.filter(|d| *d != Distribution::Normal);
+                }
+            }
+            Command::SetCorrelation(c) => self.set_correlation(c),
+            Command::ApplyDraft(draft) => {
+                self.controls.editor.draft = *draft;
+                self.apply_draft();
+            }
+            Command::SetMotors(deg) => {
+                self.config.set_motors(self.doc.design.as_design(), deg);
+                self.refresh_collisions();
+            }
+            Command::SetPose(pose) => {
+                self.config.set_pose(self.doc.design.as_design(), pose);
+                self.refresh_collisions();
+            }
+            Command::SetPath(t) => {
+                self.config.set_path(self.doc.design.as_design(), t);
+                self.refresh_collisions();
+            }
+            Command::AddConfiguration(name) => {
+                self.add_configuration(&name);
+            }
+            Command::RenameConfiguration(i, name) => {
+                self.rename_configuration(i, &name);
+            }
+            Command::DeleteConfiguration(i) => self.delete_configuration(i),
+            Command::MoveConfiguration(i, up) => self.move_configuration(i, up),
+            Command::GotoConfiguration(i) => {
+                self.goto_configuration(i);
+            }
+            Command::SetCompare(spec) => self.set_compare(spec.map(|b| *b)),
+            Command::SwapCompare => self.swap_compare(),
+            Command::ApplyCompare => self.apply_compare(),
+            Command::ApplySearchResult(best) => {
+                self.set_compare(Some(super::compare::with(*best, None)));
+                self.apply_compare();
+            }
+            Command::SetCompareView { ghost, ratio } => self.set_compare_view(ghost, ratio),
+            Command::SetCalSettings(set) => self.set_cal_settings(set),
+            Command::ClearHeldOut => self.clear_held_out(),
+            Command::ApplyGaResult => {
+                self.apply_ga_result();
+            }
+            Command::SetDriveMode(mode) => self.config.mode = mode,
+            Command::TogglePlay => self.config.playing = !self.config.playing,
+            Command::SetClearance(mm) => self.set_clearance(mm),
+            Command::SweepCollisions => self.sweep_collisions(),
+            Command::StartGa(seed) => {
+                let notify = self.recompute_notify();
+                self.start_ga(seed, move || {
+                    if let Some(n) = &notify {
+                        n();
+                    }
+                });
+            }
+            Command::CancelGa => self.tasks.worker.cancel(),
+            Command::SetMonteCarlo { samples, seed } => {
+                self.controls.mc_samples = samples;
+                self.controls.mc_seed = seed;
+            }
+            Command::StartMonteCarlo => {
+                let notify = self.recompute_notify();
+                self.start_montecarlo(move || {
+                    if let Some(n) = &notify {
+                        n();
+                    }
+                });
+            }
+            Command::CancelMonteCarlo => self.tasks.mc.cancel(),
+            Command::SetGlyphs(g) => self.controls.glyphs = g,
+            Command::SetMarkWorst(on) => self.controls.mark_worst = on,
+            Command::StartCalibration(simulate) => self.start_calibration(simulate),
+            Command::CancelCalibration => self.calib.cancel(),
+            Command::SetSimulation(sim) => self.calib.sim = sim,
+            Command::SetCommandThrough(on) => self.calib.command_through = on,
+            Command::RemapMeasurements => self.remap_measurements(),
+            Command::SetMapping(layout) => {
+                if let Some(m) = &mut self.calib.mapping {
+                    m.layout = layout;
+                }
+            }
+            Command::CloseMapping => self.calib.mapping = None,
+            Command::SetOptSettings(settings) => self.controls.opt_settings = *settings,
+            Command::StartOptimise => self.start_optimise(),
+            Command::CancelOptimise => self.tasks.opt.cancel(),
+            Command::CancelReport => self.tasks.report.cancel(),
+            Command::DismissError(i) => {
+                if i < self.review.errors.len() {
+                    self.review.errors.remove(i);
+                }
+            }
             Command::LoadDesignFile(path) => self.load_design_file(&path),
             Command::SaveDesignFile(path) => {
                 let design = self.design().clone();
@@ -82,10 +329,12 @@ impl AppState {
             Command::LoadMeasurementsAs(path, layout) => self.load_measurements_as(&path, layout),
             Command::LoadHeldOut(path) => self.load_held_out(&path),
             Command::SaveCalibration(path) => self.save_calibration(&path),
+            // The window's (the app carries them out).
             Command::OpenReview
             | Command::SaveReview
             | Command::CompareWith(_)
-            | Command::Dialog(_) => {}
+            | Command::Dialog(_)
+            | Command::ExportPng(_) => {}
         }
     }
 }

@@ -61,11 +61,17 @@ pub struct Dialog {
     pub open: Option<(DialogPurpose, egui_file::FileDialog)>,
     /// The dialog lists every file, not only those of its purpose's extension.
     pub show_all_files: bool,
+    /// A Save As onto this existing file, waiting for "replace?" to be answered.
+    pub replace: Option<PathBuf>,
 }
 
 impl FullCircleApp {
-    /// Opens a file dialog for `purpose`, in the review's folder.
+    /// Opens a file dialog for `purpose`, in the review's folder (what waited for another
+    /// dialog is let go: that dialog is gone).
     pub fn open_dialog(&mut self, purpose: DialogPurpose) {
+        if let Some((None, _)) = &self.chrome.saves.after {
+            self.chrome.saves.after = None;
+        }
         let folder = Path::new(&self.state.review.path)
             .parent()
             .filter(|p| p.is_dir())
@@ -162,8 +168,13 @@ impl FullCircleApp {
             }
             egui_file::State::Cancelled | egui_file::State::Closed => {
                 self.chrome.dialog.open = None;
-                // Cancelling the Save As of the prompt cancels what waited for it.
-                self.chrome.after_save = None;
+                // Cancelling the Save As of the prompt cancels what waited for it (another
+                // dialog's cancel leaves a save in flight and what waits for it alone).
+                if purpose == DialogPurpose::SaveAs
+                    && let Some((None, _)) = &self.chrome.saves.after
+                {
+                    self.chrome.saves.after = None;
+                }
             }
             egui_file::State::Open => {}
         }
@@ -174,12 +185,8 @@ impl FullCircleApp {
         match purpose {
             DialogPurpose::Open => self.open_path(&path),
             DialogPurpose::Compare => self.compare_with(&path),
-            DialogPurpose::SaveAs => {
-                self.state.review.path = shown;
-                self.chrome.has_file = true;
-                // What waited for the Save As follows once the review is written.
-                self.save();
-            }
+            // What waited for the Save As follows once the review is written.
+            DialogPurpose::SaveAs => self.save_as(path),
             DialogPurpose::ExportPng => {
                 self.state.controls.pending_png = Some(shown);
             }
@@ -199,11 +206,11 @@ impl FullCircleApp {
                 self.state.export_gltf(shown);
             }
             DialogPurpose::ExportWorkbook => {
-                self.state.start_workbook(&path);
+                self.state.start_workbook(&path, self.chrome.has_file);
                 self.tab = Tab::Export;
             }
             DialogPurpose::ExportReport => {
-                self.state.start_report(&path);
+                self.state.start_report(&path, self.chrome.has_file);
                 self.tab = Tab::Export;
             }
             DialogPurpose::Measurements => {
@@ -222,5 +229,17 @@ impl FullCircleApp {
                 self.tab = Tab::Calibration;
             }
         }
+    }
+}
+
+/// `path` with `.toml` added when its name has no extension (Save As "minutes" writes
+/// `minutes.toml`).
+pub fn with_toml_extension(path: PathBuf) -> PathBuf {
+    if path.extension().is_some() {
+        path
+    } else {
+        let mut name = path.file_name().unwrap_or_default().to_os_string();
+        name.push(".toml");
+        path.with_file_name(name)
     }
 }

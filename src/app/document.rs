@@ -51,7 +51,9 @@ pub(crate) fn relative_to_folder(path: &Path, target: &Path) -> String {
 /// [`super::state::AppState::doc`]).
 #[derive(Debug, Clone)]
 pub struct ReviewState {
-    /// The review file's path (the text box of the Export panel).
+    /// The review file's path: changed only by File ▸ Open, Save As and a dropped review
+    /// (never by a text box). Meaningful once the review has a file
+    /// ([`crate::app::chrome::Chrome::has_file`]).
     pub path: String,
     /// The view the user has (the viewport keeps it up to date; saved with the review, not
     /// an undo step).
@@ -62,6 +64,8 @@ pub struct ReviewState {
     pub message: Option<String>,
     /// What the Compare panel's last action did.
     pub compare_message: Option<String>,
+    /// What failed (a save, an export, a job), shown in the status bar until dismissed.
+    pub errors: Vec<String>,
 }
 
 impl Default for ReviewState {
@@ -72,6 +76,7 @@ impl Default for ReviewState {
             view_request: None,
             message: None,
             compare_message: None,
+            errors: Vec::new(),
         }
     }
 }

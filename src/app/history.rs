@@ -1,11 +1,15 @@
 //! Undo and redo over the document: the review the app edits (everything it saves) and the
 //! configuration shown.
 //!
-//! The app shows its state as a [`Document`] once per frame; when the user is not in the
-//! middle of a gesture (no pointer button held, no text field being typed in) and the
-//! document differs from the last one committed, the last one goes on the undo stack. A
-//! slider drag is therefore one step however many frames it lasts. The same comparison
-//! against the document last saved gives the unsaved-changes mark.
+//! A step is recorded where the document is changed: [`crate::app::FullCircleApp::apply`]
+//! carries out a command and, when the document differs afterwards, records the document
+//! before it with the command's label ([`History::record`]). The commands of one drag carry
+//! the dragged widget as their gesture and make one step however many frames it lasts; a
+//! text field commits on Enter or when it loses focus, so typing is one step too. What
+//! changes the document outside a command (a job's result arriving, the path playing) is
+//! recorded as a step of its own when the user is not mid-gesture
+//! ([`History::observe_state`]). The comparison against the document last saved gives the
+//! unsaved-changes mark.
 
 use super::state::AppState;
 use crate::kinematics::Configuration;
@@ -25,7 +29,7 @@ pub struct Document {
 
 impl Document {
     /// What kind of edit turns `self` into `next`, for the Edit menu.
-    fn describe(&self, next: &Document) -> &'static str {
+    pub fn describe(&self, next: &Document) -> &'static str {
         let (a, b) = (&self.review, &next.review);
         if a.design != b.design && a.compare != b.compare {
             "swap of A and B"
@@ -84,7 +88,7 @@ impl AppState {
     pub fn restore(&mut self, doc: &Document) {
         let r = &doc.review;
         if r.design.as_design() != self.design() {
-            self.set_design_source(r.design.clone());
+            self.restore_design_source(r.design.clone());
         }
         if let Some(sigma) = r.sigma {
             self.set_sigma(sigma);
@@ -118,6 +122,8 @@ pub struct History {
     redo: Vec<(&'static str, Document)>,
     committed: Document,
     saved: Document,
+    /// The gesture (a dragged widget) the last step was made by, while it goes on.
+    gesture: Option<egui::Id>,
 }
 
 impl History {
@@ -128,7 +134,56 @@ impl History {
             redo: Vec::new(),
             committed: doc.clone(),
             saved: doc,
+            gesture: None,
         }
+    }
+
+    /// Records the change `before` → `after` a command made, labelled `label`: a new step,
+    /// or, for a command of the gesture the last step was made by (a drag still going on,
+    /// nothing else changed since), part of that step.
+    pub fn record(
+        &mut self,
+        label: &'static str,
+        before: Document,
+        after: Document,
+        gesture: Option<egui::Id>,
+    ) {
+        let joins = gesture.is_some() && gesture == self.gesture && before == self.committed;
+        if !joins {
+            if before != self.committed {
+                // What changed outside the commands since the last step is a step of its own.
+                self.observe(&before, true);
+            }
+            self.undo.push((label, before));
+            if self.undo.len() > LIMIT {
+                self.undo.remove(0);
+            }
+        }
+        self.redo.clear();
+        self.committed = after;
+        self.gesture = gesture;
+    }
+
+    /// The gesture is over (the pointer was released): the next command is a new step.
+    pub fn end_gesture(&mut self) {
+        self.gesture = None;
+    }
+
+    /// Whether the state's document differs from the last step, without copying it.
+    fn differs(&self, state: &AppState) -> bool {
+        state.doc != self.committed.review || state.config.config != self.committed.shown
+    }
+
+    /// Records what changed outside the commands (a job's result, the path played) as a
+    /// step, when the user is not mid-gesture (`settled`).
+    pub fn observe_state(&mut self, state: &AppState, settled: bool) -> bool {
+        settled && self.differs(state) && self.observe(&state.document(), true)
+    }
+
+    /// Whether the state's document differs from what was last saved or opened (without
+    /// copying it).
+    pub fn unsaved_state(&self, state: &AppState) -> bool {
+        state.doc != self.saved.review || state.config.config != self.saved.shown
     }
 
     /// Records `now` as a step when the user is not mid-gesture (`settled`) and it differs
@@ -139,6 +194,7 @@ impl History {
         }
         let label = self.committed.describe(now);
         let prev = std::mem::replace(&mut self.committed, now.clone());
+        self.gesture = None;
         self.undo.push((label, prev));
         if self.undo.len() > LIMIT {
             self.undo.remove(0);
@@ -152,6 +208,7 @@ impl History {
         // An edit not yet recorded (mid-gesture, a field being typed) is a step of its own.
         self.observe(now, true);
         let (label, prev) = self.undo.pop()?;
+        self.gesture = None;
         self.redo.push((label, now.clone()));
         self.committed = prev.clone();
         Some(prev)
@@ -165,6 +222,7 @@ impl History {
             return None;
         }
         let (label, next) = self.redo.pop()?;
+        self.gesture = None;
         self.undo.push((label, now.clone()));
         self.committed = next.clone();
         Some(next)

@@ -77,8 +77,14 @@ pub enum Loaded {
 #[derive(Debug, Clone)]
 pub enum Wrote {
     /// The review, with the document it was written from (what the saved mark compares
-    /// with once the write succeeded): the app's review and the configuration shown.
-    Review(Box<(Review, crate::kinematics::Configuration)>),
+    /// with once the write succeeded): the app's review and the configuration shown; the
+    /// write's number (what waits for it is keyed by it); whether an existing file may be
+    /// replaced (a Save As onto one asks first: the write gives [`EXISTS`] back).
+    Review {
+        saved: Box<(Review, crate::kinematics::Configuration)>,
+        id: u64,
+        replace: bool,
+    },
     /// The Design panel's file.
     EditorDesign,
     /// The Tolerances panel's tolerance set.
@@ -104,6 +110,9 @@ pub enum Done {
         result: Result<(), String>,
     },
 }
+
+/// What a write that may not replace a file gives back when the file exists.
+pub const EXISTS: &str = "the file exists";
 
 /// The bytes of a write, made on the worker (a PNG is encoded there).
 type Bytes = Box<dyn FnOnce() -> Result<Vec<u8>, String> + Send>;
@@ -262,6 +271,15 @@ fn carry_out(op: Op) -> Done {
             Done::Read { path, what, result }
         }
         Op::Write(path, what, bytes) => {
+            if let Wrote::Review { replace: false, .. } = what
+                && std::fs::symlink_metadata(&path).is_ok()
+            {
+                return Done::Wrote {
+                    path,
+                    what,
+                    result: Err(EXISTS.into()),
+                };
+            }
             // The error as the file system says it; the app words the message.
             let result = bytes()
                 .and_then(|b| crate::files::write_atomic(&path, &b).map_err(|e| e.to_string()));

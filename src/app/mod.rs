@@ -68,6 +68,17 @@ pub enum Pending {
     Close,
 }
 
+impl Pending {
+    /// Its name, for "saving … (the close waits)".
+    pub fn name(&self) -> &'static str {
+        match self {
+            Pending::New => "new review",
+            Pending::Open(..) => "opening",
+            Pending::Close => "close",
+        }
+    }
+}
+
 /// The eframe app.
 pub struct FullCircleApp {
     /// The document editor around the state: undo, files, prompts.
@@ -90,6 +101,21 @@ pub struct FullCircleApp {
 }
 
 impl FullCircleApp {
+    /// Whether the app moves by itself (the path playing, a job running): it repaints.
+    fn animating(&self) -> bool {
+        let t = &self.state.tasks;
+        self.state.config.playing
+            || t.worker.running()
+            || t.mc.running()
+            || t.report.running()
+            || t.opt.running()
+    }
+
+    /// Whether frames follow each other (the frame rate means something).
+    pub(crate) fn continuous(&self, ctx: &egui::Context) -> bool {
+        self.animating() || self.verbose || ctx.input(|i| i.pointer.any_down())
+    }
+
     /// The app for a design; `render_state` is eframe's wgpu state (None in UI tests).
     pub fn new(design: Design, render_state: Option<&egui_wgpu::RenderState>) -> Self {
         Self::with_state(AppState::new(design), render_state)
@@ -126,18 +152,23 @@ impl FullCircleApp {
         ui.separator();
         let mut cx = panels::PanelContext {
             has_viewport: self.viewport.is_some(),
+            review_file: self.chrome.has_file.then(|| self.state.review.path.clone()),
             commands: Vec::new(),
         };
         let tab = self.tab;
-        let state = &mut self.state;
+        let state = &self.state;
         egui::ScrollArea::vertical().show(ui, |ui| {
             if let Some(p) = self.panels.iter_mut().find(|p| p.tab() == tab) {
                 p.ui(ui, state, &mut cx);
             }
         });
-        // What the panel asked for, applied once it is drawn.
-        for c in cx.commands {
-            self.apply(c);
+        // What the panel asked for, applied once it is drawn (where undo records it); the
+        // next frame shows it.
+        if !cx.commands.is_empty() {
+            ui.ctx().request_repaint();
+        }
+        for (c, gesture) in cx.commands {
+            self.apply_in(c, gesture);
         }
     }
 }
@@ -193,31 +224,11 @@ impl eframe::App for FullCircleApp {
             ui.ctx().request_repaint();
         }
         self.state.tick(dt);
-        let animating = self.state.config.playing
-            || self.state.tasks.worker.running()
-            || self.state.tasks.mc.running()
-            || self.state.tasks.report.running()
-            || self.state.tasks.opt.running();
-        if animating {
+        if self.animating() {
             ui.ctx().request_repaint();
         }
-        let continuous = animating || self.verbose || ui.input(|i| i.pointer.any_down());
         // Panels paint no background rectangle: the frame is cleared to the panel colour
-        // instead (see `style` and `clear_color`).
-        let bare = egui::Frame::NONE.inner_margin(egui::Margin::same(8));
-        egui::Panel::bottom("status").frame(bare).show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.label(format!("adapter: {}", self.adapter));
-                ui.separator();
-                let mut text = format!("frame CPU {:.1} ms", self.frame_ms);
-                if continuous && self.interval_ms > 0.0 {
-                    text += &format!(" · {:.0} fps", 1000.0 / self.interval_ms);
-                }
-                ui.label(text);
-                ui.separator();
-                ui.label(format!("design '{}'", self.state.design().name));
-            });
-        });
+        // instead (see `style` and `clear_color`). The status bar is drawn by `frame_ui`.
         self.frame_ui(ui);
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -271,8 +282,8 @@ impl eframe::App for FullCircleApp {
                                 move || crate::files::encode_png(&img).map_err(|e| e.to_string()),
                             ),
                             Err(e) => {
-                                self.state.controls.export_message =
-                                    Some(format!("could not read the viewport back: {e}"));
+                                let m = format!("could not read the viewport back: {e}");
+                                self.state.controls.export_message = Some(self.state.failed(m));
                             }
                         }
                     }

@@ -23,28 +23,36 @@ impl FullCircleApp {
         self.state.tasks.files.read(path, Read::Compare);
     }
 
-    /// Saves the review at `path` (on the file job); the saved mark follows once written.
-    pub(super) fn write_review(&mut self, path: &Path) {
+    /// Saves the review at `path` (on the file job; an existing file is replaced only with
+    /// `replace`); the saved mark, and the review's file, follow once written. Gives the
+    /// write's number (what waits for it is keyed by it), or `None` when the review cannot
+    /// be saved (the status bar says why).
+    pub(super) fn write_review(&mut self, path: &Path, replace: bool) -> Option<u64> {
         let review = self.state.to_review_at(path, true);
         // What is saved must reopen: the document's own check, the same one reading runs.
-        if let Err(e) = review.validate() {
-            self.state.review.message = Some(format!("not saved: {e}"));
-            self.chrome.after_save = None;
-            return;
-        }
-        let text = match review.to_toml_string() {
+        let text = review
+            .validate()
+            .map_err(|e| format!("not saved: {e}"))
+            .and_then(|()| review.to_toml_string().map_err(|e| e.to_string()));
+        let text = match text {
             Ok(t) => t,
             Err(e) => {
-                self.state.review.message = Some(e.to_string());
-                self.chrome.after_save = None;
-                return;
+                self.state.review.message = Some(self.state.failed(e));
+                return None;
             }
         };
         let now = self.state.document();
         // The edits so far are one step; the saved mark waits for the write.
         self.chrome.history.observe(&now, true);
-        let what = Wrote::Review(Box::new((now.review, now.shown)));
+        self.chrome.saves.writes += 1;
+        let id = self.chrome.saves.writes;
+        let what = Wrote::Review {
+            saved: Box::new((now.review, now.shown)),
+            id,
+            replace,
+        };
         self.state.tasks.files.write(path, what, text.into_bytes());
+        Some(id)
     }
 
     /// Applies what the file job finished since the last frame.
@@ -64,10 +72,12 @@ impl FullCircleApp {
         {
             self.take_file(done);
         }
-        // What a request's outcome asked for (a save before an action) is carried out too.
+        // What a request's outcome asked for (a save before an action) is carried out too,
+        // and what waited for the writes.
         if self.state.tasks.files.busy() {
             self.wait_files();
         }
+        self.resume_waiting();
     }
 
     fn take_file(&mut self, done: Done) {
@@ -124,28 +134,47 @@ impl FullCircleApp {
             }
             Done::Wrote {
                 path,
-                what: Wrote::Review(saved),
+                what: Wrote::Review { saved, id, .. },
                 result,
             } => {
                 let shown = path.display().to_string();
+                // What waited for this write (the prompt's save before New, Open or Close).
+                let then = match self.chrome.saves.after.take() {
+                    Some((Some(w), action)) if w == id => Some(action),
+                    other => {
+                        self.chrome.saves.after = other;
+                        None
+                    }
+                };
                 match result {
                     Ok(()) => {
                         self.state.review.message = Some(format!("saved {shown}"));
+                        // The review's file is where it was written.
+                        self.state.review.path = shown.clone();
+                        self.chrome.has_file = true;
                         let (review, shown_config) = *saved;
                         self.chrome.history.saved_as(Document {
                             review,
                             shown: shown_config,
                         });
                         self.remember(&shown);
-                        if !self.unsaved()
-                            && let Some(action) = self.chrome.after_save.take()
-                        {
-                            self.perform(action);
+                        match then {
+                            // Edited while the save was written: the prompt asks again.
+                            Some(action) if self.unsaved() => self.chrome.pending = Some(action),
+                            Some(action) => self.perform(action),
+                            None => {}
+                        }
+                    }
+                    Err(e) if e == super::io::EXISTS => {
+                        // A Save As onto an existing file: asked first.
+                        self.chrome.dialog.replace = Some(path);
+                        if let Some(action) = then {
+                            self.chrome.saves.after = Some((Some(id), action));
                         }
                     }
                     Err(e) => {
-                        self.state.review.message = Some(format!("review file '{shown}': {e}"));
-                        self.chrome.after_save = None;
+                        let message = format!("could not save the review '{shown}': {e}");
+                        self.state.review.message = Some(self.state.failed(message));
                     }
                 }
             }
@@ -153,8 +182,19 @@ impl FullCircleApp {
         }
     }
 
-    /// Puts a review read from `path` on screen: a new document, saved as it is.
+    /// Puts a review read from `path` on screen: a new document, saved as it is, on a
+    /// fresh state (nothing of the previous review stays: results, calibration runs, a
+    /// loaded machine, "command through"). Nothing is computed here: the analysis is kept
+    /// when the design is the same, else recomputed on its job.
     pub(super) fn show_review(&mut self, review: &crate::review::Review, path: &Path) {
+        let files = std::mem::take(&mut self.state.tasks.files);
+        let errors = std::mem::take(&mut self.state.review.errors);
+        self.state = self.state.renew(review.design.design());
+        // σ is the review's (or its resolved optimum), not the optimum of the analysis to
+        // come.
+        self.state.controls.adopt_optimum = false;
+        self.state.tasks.files = files;
+        self.state.review.errors = errors;
         self.state.apply_review(review, path);
         self.chrome.history = History::new(self.state.document());
         self.chrome.has_file = true;

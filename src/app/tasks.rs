@@ -51,17 +51,22 @@ impl AppState {
 
     /// Starts the review report of what is on screen, written to `path` (docs/cli.md
     /// "report"), on its worker.
-    pub fn start_report(&mut self, path: &std::path::Path) {
-        self.start_export(super::report::ReportTarget::Html(path.to_path_buf()));
+    /// `saved`: the review has a file (its hash goes in; a review never saved is
+    /// "unsaved").
+    pub fn start_report(&mut self, path: &std::path::Path, saved: bool) {
+        self.start_export(super::report::ReportTarget::Html(path.to_path_buf()), saved);
     }
 
     /// Starts the workbook of the report's tables (docs/cli.md "report", `--xlsx`) of what
     /// is on screen, written to `path`, on the report's worker.
-    pub fn start_workbook(&mut self, path: &std::path::Path) {
-        self.start_export(super::report::ReportTarget::Workbook(path.to_path_buf()));
+    pub fn start_workbook(&mut self, path: &std::path::Path, saved: bool) {
+        self.start_export(
+            super::report::ReportTarget::Workbook(path.to_path_buf()),
+            saved,
+        );
     }
 
-    fn start_export(&mut self, target: super::report::ReportTarget) {
+    fn start_export(&mut self, target: super::report::ReportTarget, saved: bool) {
         let (path, flag) = match &target {
             super::report::ReportTarget::Html(p) => (p.clone(), "--out"),
             super::report::ReportTarget::Workbook(p) => (p.clone(), "--xlsx"),
@@ -69,7 +74,9 @@ impl AppState {
         let review = self.to_review();
         // Read on the report's thread: the review file, and only the files that hold what
         // is on screen (the design file while the design is unchanged, B's file).
-        let read = std::iter::once(self.review.path.as_str())
+        // A review never saved has no file: whatever lies at its default path is not it.
+        let review_file = saved.then_some(self.review.path.as_str());
+        let read = (review_file.into_iter())
             .chain(self.doc.design.file())
             .chain(self.compare().and_then(|c| c.design.file()))
             .map(str::to_string)
@@ -77,12 +84,19 @@ impl AppState {
         let inputs = crate::report::Inputs {
             review,
             files: Vec::new(),
-            command: format!(
-                "fullcircle report --review '{}' {flag} '{}' (the review as saved; this report \
-                 is of the app's review on screen)",
-                self.review.path,
-                path.display()
-            ),
+            command: match review_file {
+                Some(f) => format!(
+                    "fullcircle report --review '{f}' {flag} '{}' (the review as saved; this \
+                     report is of the app's review on screen)",
+                    path.display()
+                ),
+                None => format!(
+                    "none: the review is unsaved (save it, then fullcircle report --review \
+                     FILE {flag} '{}')",
+                    path.display()
+                ),
+            },
+            unsaved: !saved,
         };
         let notify = self.recompute_notify();
         self.tasks.report.start(

@@ -373,6 +373,7 @@ pub fn report(
             review,
             files,
             command,
+            unsaved: false,
         },
         &settings,
         &mut renderer,

@@ -72,6 +72,9 @@ pub struct Inputs {
     pub files: Vec<(String, Vec<u8>)>,
     /// The command that regenerates the report.
     pub command: String,
+    /// The review was never saved (the app's new document): there is no review file, and
+    /// the inputs table says so.
+    pub unsaved: bool,
 }
 
 /// A finished report.
@@ -172,10 +175,16 @@ pub fn build(
         sheets::design(design),
     ];
     page.markup("<h2>1. Inputs</h2>");
-    if inputs.files.is_empty() {
+    if inputs.files.is_empty() && !inputs.unsaved {
         page.markup("<p>none: the embedded default design and the certified optimum</p>");
     } else {
         page.markup("<table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>");
+        if inputs.unsaved {
+            page.markup(
+                "<tr><td>the review</td><td class=\"n\">—</td><td>unsaved (never saved: \
+                 no file to hash; the report is of the review on screen)</td></tr>",
+            );
+        }
         for (name, bytes, hex) in &hashed {
             html!(
                 page,

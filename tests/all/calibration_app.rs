@@ -114,6 +114,8 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     let mut h = side(Tab::Calibration, 1400.0);
     h.state_mut().state.calib.sim.poses = 400;
     h.get_by_label("simulate a calibration").click();
+    // The click's command is applied once the panel is drawn; the next frame shows it.
+    h.step();
     h.step();
     h.get_by_label("cancel").click();
     h.step();

@@ -6,6 +6,7 @@
 #[allow(dead_code)]
 mod common;
 
+mod app_document;
 mod app_editor;
 mod app_state;
 mod app_ui;

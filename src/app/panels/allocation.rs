@@ -1,6 +1,7 @@
 //! The Allocation panel: the GA on the worker (run, cancel, progress, convergence), the
 //! certified optimum beside it, and applying a result.
 
+use super::super::commands::Command;
 use super::super::state::AppState;
 use super::super::worker::WorkerStatus;
 use super::{AMBER, GREEN, RED, percent};
@@ -9,7 +10,7 @@ use crate::error_model::sources::{KINDS, kind_unit};
 use egui_plot::{Line, Plot, PlotPoints};
 
 /// The GA on the worker: run / cancel, progress, convergence, result table, apply.
-pub fn allocation(ui: &mut egui::Ui, s: &mut AppState, seed: &mut u64) {
+pub fn allocation(ui: &mut egui::Ui, s: &AppState, seed: &mut u64, cx: &mut super::PanelContext) {
     super::recomputing_note(ui, s);
     ui.horizontal(|ui| {
         let label = ui.label("seed");
@@ -18,14 +19,13 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState, seed: &mut u64) {
             .add_enabled(!s.recomputing(), egui::Button::new("run GA"))
             .clicked()
         {
-            let ctx = ui.ctx().clone();
-            s.start_ga(*seed, move || ctx.request_repaint());
+            cx.push(Command::StartGa(*seed));
         }
         if ui
             .add_enabled(s.tasks.worker.running(), egui::Button::new("cancel"))
             .clicked()
         {
-            s.tasks.worker.cancel();
+            cx.push(Command::CancelGa);
         }
     });
     match &s.tasks.worker.status {
@@ -132,7 +132,7 @@ pub fn allocation(ui: &mut egui::Ui, s: &mut AppState, seed: &mut u64) {
             e.max_sigma_alpha, e.max_sigma_phi
         ));
         if ui.button("apply to the tolerance sliders").clicked() {
-            s.apply_ga_result();
+            cx.push(Command::ApplyGaResult);
         }
     } else if let Some(c) = opt_cost {
         ui.label(format!("certified optimum cost {c:.4}"));
@@ -151,7 +151,7 @@ impl super::Panel for AllocationPanel {
         crate::app::Tab::Allocation
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        allocation(ui, s, &mut self.seed);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+        allocation(ui, s, &mut self.seed, cx);
     }
 }

@@ -25,7 +25,7 @@ const BINS: usize = 16;
 /// The Calibration panel.
 pub fn calibration(
     ui: &mut egui::Ui,
-    s: &mut AppState,
+    s: &AppState,
     files: &mut Files,
     cx: &mut super::PanelContext,
 ) {
@@ -38,11 +38,10 @@ pub fn calibration(
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
             let path = std::path::PathBuf::from(&files.csv);
-            cx.commands.push(Command::LoadMeasurements(path));
+            cx.push(Command::LoadMeasurements(path));
         }
         if ui.button("browse…").clicked() {
-            cx.commands
-                .push(Command::Dialog(DialogPurpose::Measurements));
+            cx.push(Command::Dialog(DialogPurpose::Measurements));
         }
     });
     calibration_input::mapping(ui, s, cx);
@@ -59,7 +58,7 @@ pub fn calibration(
                 .on_hover_text("the file's header and first rows, and which column is which")
                 .clicked()
             {
-                s.remap_measurements();
+                cx.push(Command::RemapMeasurements);
             }
         }
         None => {
@@ -70,42 +69,46 @@ pub fn calibration(
             );
         }
     }
-    calibration_input::settings(ui, s);
+    calibration_input::settings(ui, s, cx);
     calibration_input::held_out(ui, s, &mut files.held_out, cx);
     let idle = !s.calib.running();
     ui.add_enabled_ui(idle && s.doc.calibration.is_some(), |ui| {
         if ui.button("calibrate the measurements").clicked() {
-            s.start_calibration(false);
+            cx.push(Command::StartCalibration(false));
         }
     });
     ui.separator();
     ui.label(RichText::new("Before building: a simulated calibration").strong());
+    let mut sim = s.calib.sim.clone();
     ui.horizontal(|ui| {
         let l = ui.label("poses");
-        ui.add(egui::DragValue::new(&mut s.calib.sim.poses).range(2..=10_000))
+        ui.add(egui::DragValue::new(&mut sim.poses).range(2..=10_000))
             .labelled_by(l.id);
         let l = ui.label("noise (µm)");
         ui.add(
-            egui::DragValue::new(&mut s.calib.sim.noise_um)
+            egui::DragValue::new(&mut sim.noise_um)
                 .range(0.0..=100.0)
                 .speed(0.01),
         )
         .labelled_by(l.id);
         let l = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.calib.sim.seed))
+        ui.add(egui::DragValue::new(&mut sim.seed))
             .labelled_by(l.id);
     });
     ui.horizontal(|ui| {
-        let poses = s.calib.sim.poses;
+        let poses = sim.poses;
         let l = ui.label("gross errors (1 mm)");
-        ui.add(egui::DragValue::new(&mut s.calib.sim.outliers).range(0..=poses))
+        ui.add(egui::DragValue::new(&mut sim.outliers).range(0..=poses))
             .labelled_by(l.id)
             .on_hover_text("this many poses mis-measured by 1 mm, as a beam break would");
         let l = ui.label("held-out poses");
-        ui.add(egui::DragValue::new(&mut s.calib.sim.held_out).range(0..=10_000))
+        ui.add(egui::DragValue::new(&mut sim.held_out).range(0..=10_000))
             .labelled_by(l.id)
             .on_hover_text("extra random poses measured and not fitted: the validation");
     });
+    if sim != s.calib.sim {
+        cx.push(Command::SetSimulation(sim));
+    }
     ui.add_enabled_ui(idle, |ui| {
         if ui
             .button("simulate a calibration")
@@ -115,10 +118,10 @@ pub fn calibration(
             )
             .clicked()
         {
-            s.start_calibration(true);
+            cx.push(Command::StartCalibration(true));
         }
     });
-    status(ui, s);
+    status(ui, s, cx);
     if let Some(m) = &s.calib.message {
         ui.small(m);
     }
@@ -128,7 +131,7 @@ pub fn calibration(
             s.calib.dropped
         ));
     }
-    result(ui, s);
+    result(ui, s, cx);
     ui.separator();
     ui.label(RichText::new("The calibrated machine").strong());
     ui.horizontal(|ui| {
@@ -140,16 +143,14 @@ pub fn calibration(
         ui.add_enabled_ui(s.calib.result.is_some(), |ui| {
             if ui.button("save").clicked() {
                 let path = std::path::PathBuf::from(&files.machine);
-                cx.commands.push(Command::SaveCalibration(path));
+                cx.push(Command::SaveCalibration(path));
             }
             if ui.button("save as…").clicked() {
-                cx.commands
-                    .push(Command::Dialog(DialogPurpose::SaveCalibration));
+                cx.push(Command::Dialog(DialogPurpose::SaveCalibration));
             }
         });
         if ui.button("load…").clicked() {
-            cx.commands
-                .push(Command::Dialog(DialogPurpose::LoadCalibration));
+            cx.push(Command::Dialog(DialogPurpose::LoadCalibration));
         }
     });
     if let Some((file, _)) = &s.calib.loaded
@@ -158,14 +159,20 @@ pub fn calibration(
         ui.small(format!("loaded {file}"));
     }
     ui.add_enabled_ui(s.calib.body().is_some(), |ui| {
-        ui.checkbox(
-            &mut s.calib.command_through,
-            "command the Configuration panel's pose through it",
-        );
+        let mut through = s.calib.command_through;
+        if ui
+            .checkbox(
+                &mut through,
+                "command the Configuration panel's pose through it",
+            )
+            .changed()
+        {
+            cx.push(Command::SetCommandThrough(through));
+        }
     });
 }
 
-fn status(ui: &mut egui::Ui, s: &mut AppState) {
+fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     match s.calib.status.clone() {
         CalStatus::Running { stage, fraction } => {
             ui.horizontal(|ui| {
@@ -175,7 +182,7 @@ fn status(ui: &mut egui::Ui, s: &mut AppState) {
                         .text(format!("{stage} {:.0} %", 100.0 * fraction)),
                 );
                 if ui.button("cancel").clicked() {
-                    s.calib.cancel();
+                    cx.push(Command::CancelCalibration);
                 }
             });
         }
@@ -189,7 +196,7 @@ fn status(ui: &mut egui::Ui, s: &mut AppState) {
     }
 }
 
-fn result(ui: &mut egui::Ui, s: &mut AppState) {
+fn result(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
     let mut pick = None;
     if let Some(r) = &s.calib.result {
@@ -207,7 +214,7 @@ fn result(ui: &mut egui::Ui, s: &mut AppState) {
         draw_result(ui, r, s.field(), &mut pick);
     }
     if let Some(after) = pick {
-        s.set_field(FieldKind::Calibration { after });
+        cx.push(Command::SetField(FieldKind::Calibration { after }));
     }
 }
 
@@ -590,7 +597,7 @@ impl super::Panel for CalibrationPanel {
         crate::app::Tab::Calibration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
         calibration(ui, s, &mut self.files, cx);
     }
 }

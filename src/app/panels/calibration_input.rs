@@ -68,11 +68,13 @@ pub(super) fn read_as(ui: &mut egui::Ui, c: &crate::review::ReviewCalibration) {
 
 /// The column mapping of a foreign file, before it is loaded: its header and first rows,
 /// a column for each role, the units.
-pub(super) fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+pub(super) fn mapping(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     use crate::calibration::io::{AngleUnit, LengthUnit, Role};
-    let Some(m) = &mut s.calib.mapping else {
+    let Some(shown) = &s.calib.mapping else {
         return;
     };
+    // The mapping being chosen, edited here and set by a command when it changes.
+    let mut m = shown.clone();
     let mut close = false;
     egui::Frame::group(ui.style()).show(ui, |ui| {
         let name = (m.path.file_name()).map_or_else(
@@ -163,7 +165,7 @@ pub(super) fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::Panel
                 .on_disabled_hover_text("map each of the six columns first")
                 .clicked()
             {
-                (cx.commands).push(Command::LoadMeasurementsAs(
+                cx.push(Command::LoadMeasurementsAs(
                     m.path.clone(),
                     m.layout.clone(),
                 ));
@@ -175,13 +177,15 @@ pub(super) fn mapping(ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::Panel
         ui.small("kept in the review's [calibration] (columns, length_unit, angle_unit)");
     });
     if close {
-        s.calib.mapping = None;
+        cx.push(Command::CloseMapping);
+    } else if m.layout != shown.layout {
+        cx.push(Command::SetMapping(m.layout));
     }
 }
 
 /// How to calibrate: the measuring frame, the outlier rule, the prior (an undoable edit
 /// of the review's `[calibration]` once measurements are loaded).
-pub(super) fn settings(ui: &mut egui::Ui, s: &mut AppState) {
+pub(super) fn settings(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     use crate::calibration::Prior;
     let mut set = s.cal_settings();
     let before = set;
@@ -217,25 +221,27 @@ pub(super) fn settings(ui: &mut egui::Ui, s: &mut AppState) {
                 egui::DragValue::new(um)
                     .range(0.001..=1e6)
                     .speed(0.1)
+                    .update_while_editing(false)
                     .suffix(" µm"),
             );
             ui.add(
                 egui::DragValue::new(urad)
                     .range(0.001..=1e6)
                     .speed(0.1)
+                    .update_while_editing(false)
                     .suffix(" µrad"),
             );
         }
     });
     if set != before {
-        s.set_cal_settings(set);
+        cx.push(Command::SetCalSettings(set));
     }
 }
 
 /// The held-out measurements the calibration is validated against.
 pub(super) fn held_out(
     ui: &mut egui::Ui,
-    s: &mut AppState,
+    s: &AppState,
     file: &mut String,
     cx: &mut super::PanelContext,
 ) {
@@ -247,10 +253,10 @@ pub(super) fn held_out(
         ui.text_edit_singleline(file).labelled_by(label.id);
         if ui.button("load held-out").clicked() {
             let path = std::path::PathBuf::from(file.as_str());
-            cx.commands.push(Command::LoadHeldOut(path));
+            cx.push(Command::LoadHeldOut(path));
         }
         if ui.button("browse…").clicked() {
-            cx.commands.push(Command::Dialog(DialogPurpose::HeldOut));
+            cx.push(Command::Dialog(DialogPurpose::HeldOut));
         }
     });
     let shown = match (&c.validate, &c.held) {
@@ -265,7 +271,7 @@ pub(super) fn held_out(
         ui.horizontal(|ui| {
             ui.small(text);
             if ui.small_button("clear").clicked() {
-                s.clear_held_out();
+                cx.push(Command::ClearHeldOut);
             }
         });
     }

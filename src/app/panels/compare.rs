@@ -31,12 +31,7 @@ pub fn ratio_text(r: Option<f64>) -> String {
 }
 
 /// The Compare panel.
-pub fn compare(
-    ui: &mut egui::Ui,
-    s: &mut AppState,
-    file: &mut String,
-    cx: &mut super::PanelContext,
-) {
+pub fn compare(ui: &mut egui::Ui, s: &AppState, file: &mut String, cx: &mut super::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("design B file");
         ui.text_edit_singleline(file).labelled_by(label.id);
@@ -44,10 +39,10 @@ pub fn compare(
     ui.horizontal(|ui| {
         if ui.button("compare with this file").clicked() {
             let path = std::path::PathBuf::from(file.as_str());
-            cx.commands.push(Command::CompareWith(path));
+            cx.push(Command::CompareWith(path));
         }
         if ui.button("browse…").clicked() {
-            cx.commands.push(Command::Dialog(DialogPurpose::Compare));
+            cx.push(Command::Dialog(DialogPurpose::Compare));
         }
     });
     if let Some(m) = &s.review.compare_message {
@@ -76,20 +71,23 @@ pub fn compare(
         });
     ui.horizontal(|ui| {
         if ui.button("swap A and B").clicked() {
-            s.swap_compare();
+            cx.push(Command::SwapCompare);
         }
         if ui.button("close the comparison").clicked() {
-            s.set_compare(None);
+            cx.push(Command::SetCompare(None));
         }
         if ui.button("apply B as the design").clicked() {
-            s.apply_compare();
+            cx.push(Command::ApplyCompare);
         }
     });
     let (mut ghost, mut show_ratio) = (spec.ghost, spec.ratio);
     let a = ui.checkbox(&mut ghost, "B as a ghost at A's pose");
     let b = ui.checkbox(&mut show_ratio, "ring: ratio σ_B/σ_A of the map");
     if a.changed() || b.changed() {
-        s.set_compare_view(ghost, show_ratio);
+        cx.push(Command::SetCompareView {
+            ghost,
+            ratio: show_ratio,
+        });
     }
     match s.compare_config() {
         Some(Ok(c)) => {
@@ -225,7 +223,7 @@ impl super::Panel for ComparePanel {
         crate::app::Tab::Compare
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
         compare(ui, s, &mut self.file, cx);
     }
 }

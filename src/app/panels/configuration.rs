@@ -1,63 +1,79 @@
 //! The Configuration panel: motor-angle or pose sliders, the live readout with the β
 //! limits coloured, the play path across the task section.
 
+use super::super::commands::Command;
 use super::super::state::{AppState, ConfigStatus, DriveMode};
 use super::{AMBER, GREEN, RED};
 use egui::RichText;
 
 /// Motor angles / pose sliders, the readout, the play path.
-pub fn configuration(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
+pub fn configuration(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    names: &mut Names,
+    cx: &mut super::PanelContext,
+) {
     ui.spacing_mut().slider_width = 230.0;
     ui.horizontal(|ui| {
         ui.label("drive by");
-        ui.selectable_value(&mut s.config.mode, DriveMode::Motors, "motor angles (FK)");
-        ui.selectable_value(&mut s.config.mode, DriveMode::Pose, "pose (IK)");
+        let mut mode = s.config.mode;
+        ui.selectable_value(&mut mode, DriveMode::Motors, "motor angles (FK)");
+        ui.selectable_value(&mut mode, DriveMode::Pose, "pose (IK)");
+        if mode != s.config.mode {
+            cx.push(Command::SetDriveMode(mode));
+        }
     });
-    let mut changed = false;
+    // The slider that moved (its response: a drag is one gesture).
+    let mut moved: Option<egui::Response> = None;
+    let mut track = |r: egui::Response| {
+        if r.changed() {
+            moved = Some(r);
+        }
+    };
     match s.config.mode {
         DriveMode::Motors => {
             let mut deg = s.config.motors_deg;
             for (i, d) in deg.iter_mut().enumerate() {
-                changed |= ui
-                    .add(
+                track(
+                    ui.add(
                         egui::Slider::new(d, 0.0..=360.0)
                             .text(format!("φ{} (°)", i + 1))
                             .custom_formatter(|v, _| format!("{v:.2}")),
-                    )
-                    .changed();
+                    ),
+                );
             }
-            if changed {
-                s.config.set_motors(s.doc.design.as_design(), deg);
+            if let Some(r) = moved.take() {
+                cx.push_from(Command::SetMotors(deg), &r);
             }
         }
         DriveMode::Pose => {
             let t = s.design().task;
             let mut p = s.config.pose;
-            changed |= ui
-                .add(
+            track(
+                ui.add(
                     egui::Slider::new(&mut p[0], 0.0..=360.0)
                         .text("θ0 (°)")
                         .custom_formatter(|v, _| format!("{v:.2}")),
-                )
-                .changed();
+                ),
+            );
             let pad_r = 0.15 * (t.rho_max - t.rho_min);
             let pad_z = 0.25 * (t.z_max - t.z_min);
-            changed |= ui
-                .add(
+            track(
+                ui.add(
                     egui::Slider::new(&mut p[1], (t.rho_min - pad_r).max(1.0)..=t.rho_max + pad_r)
                         .text("ρ (mm)")
                         .custom_formatter(|v, _| format!("{v:.2}")),
-                )
-                .changed();
-            changed |= ui
-                .add(
+                ),
+            );
+            track(
+                ui.add(
                     egui::Slider::new(&mut p[2], t.z_min - pad_z..=t.z_max + pad_z)
                         .text("z (mm)")
                         .custom_formatter(|v, _| format!("{v:.2}")),
-                )
-                .changed();
-            if changed {
-                s.config.set_pose(s.doc.design.as_design(), p);
+                ),
+            );
+            if let Some(r) = moved.take() {
+                cx.push_from(Command::SetPose(p), &r);
             }
         }
     }
@@ -68,24 +84,18 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
             "play path"
         };
         if ui.button(label).clicked() {
-            s.config.playing = !s.config.playing;
+            cx.push(Command::TogglePlay);
         }
         let mut t = s.config.path_t;
-        if ui
-            .add(
-                egui::Slider::new(&mut t, 0.0..=1.0)
-                    .text("path")
-                    .custom_formatter(|v, _| format!("{v:.3}")),
-            )
-            .changed()
-        {
-            s.config.set_path(s.doc.design.as_design(), t);
-            changed = true;
+        let r = ui.add(
+            egui::Slider::new(&mut t, 0.0..=1.0)
+                .text("path")
+                .custom_formatter(|v, _| format!("{v:.3}")),
+        );
+        if r.changed() {
+            cx.push_from(Command::SetPath(t), &r);
         }
     });
-    if changed {
-        s.refresh_collisions();
-    }
     match &s.config.status {
         ConfigStatus::Ok => {}
         ConfigStatus::BetaWarning(ok) => {
@@ -106,22 +116,25 @@ pub fn configuration(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
         }
     }
     readout(ui, s);
-    calibrated(ui, s);
-    bookmarks(ui, s, names);
+    calibrated(ui, s, cx);
+    bookmarks(ui, s, names, cx);
 }
 
 /// With a calibrated machine (the Calibration panel's): the pose shown commanded through
 /// it — the compensated motor angles beside the nominal ones, and where the calibrated
 /// machine puts P with each.
-fn calibrated(ui: &mut egui::Ui, s: &mut AppState) {
+fn calibrated(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     if s.calib.body().is_none() {
         return;
     }
     ui.separator();
-    ui.checkbox(
-        &mut s.calib.command_through,
-        "command through the calibrated machine",
-    );
+    let mut through = s.calib.command_through;
+    if ui
+        .checkbox(&mut through, "command through the calibrated machine")
+        .changed()
+    {
+        cx.push(Command::SetCommandThrough(through));
+    }
     if !s.calib.command_through {
         return;
     }
@@ -185,7 +198,7 @@ pub struct Names {
 }
 
 /// The review's named configurations: go to, rename, reorder, delete; add the one shown.
-fn bookmarks(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
+fn bookmarks(ui: &mut egui::Ui, s: &AppState, names: &mut Names, cx: &mut super::PanelContext) {
     ui.separator();
     ui.strong("named configurations");
     let mut action: Option<(usize, &str)> = None;
@@ -243,15 +256,13 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
         });
     }
     if let Some((i, name)) = rename {
-        s.rename_configuration(i, &name);
+        cx.push(Command::RenameConfiguration(i, name));
     }
     match action {
-        Some((i, "go")) => {
-            s.goto_configuration(i);
-        }
-        Some((i, "up")) => s.move_configuration(i, true),
-        Some((i, "down")) => s.move_configuration(i, false),
-        Some((i, "delete")) => s.delete_configuration(i),
+        Some((i, "go")) => cx.push(Command::GotoConfiguration(i)),
+        Some((i, "up")) => cx.push(Command::MoveConfiguration(i, true)),
+        Some((i, "down")) => cx.push(Command::MoveConfiguration(i, false)),
+        Some((i, "delete")) => cx.push(Command::DeleteConfiguration(i)),
         _ => {}
     }
     ui.horizontal(|ui| {
@@ -265,7 +276,7 @@ fn bookmarks(ui: &mut egui::Ui, s: &mut AppState, names: &mut Names) {
             } else {
                 name
             };
-            s.add_configuration(&name);
+            cx.push(Command::AddConfiguration(name));
         }
     });
 }
@@ -325,7 +336,7 @@ impl super::Panel for ConfigurationPanel {
         crate::app::Tab::Configuration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        configuration(ui, s, &mut self.names);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+        configuration(ui, s, &mut self.names, cx);
     }
 }

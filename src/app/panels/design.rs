@@ -20,12 +20,7 @@ fn unit_suffix(unit: &str) -> &'static str {
 }
 
 /// The design's dimensions with validation next to the field; load, save, reset.
-pub fn design(
-    ui: &mut egui::Ui,
-    s: &mut AppState,
-    file: &mut String,
-    cx: &mut super::PanelContext,
-) {
+pub fn design(ui: &mut egui::Ui, s: &AppState, file: &mut String, cx: &mut super::PanelContext) {
     let mut draft = s.controls.editor.draft.clone();
     let err_field = s
         .controls
@@ -34,7 +29,9 @@ pub fn design(
         .as_ref()
         .map(|(f, _)| f.clone())
         .unwrap_or_default();
-    let mut edited = false;
+    // The field that changed (a drag is one gesture; typed text commits on Enter or when
+    // the field loses focus, not per keystroke).
+    let mut edited: Option<egui::Response> = None;
     let gradient = s.analysis.gradient;
     egui::Grid::new("design")
         .num_columns(3)
@@ -51,18 +48,18 @@ pub fn design(
                     continue;
                 };
                 let mut v = *slot;
-                if ui
+                let r = ui
                     .add(
                         egui::DragValue::new(&mut v)
                             .speed(0.5)
                             .max_decimals(4)
+                            .update_while_editing(false)
                             .suffix(unit_suffix(spec.unit)),
                     )
-                    .labelled_by(label.id)
-                    .changed()
-                {
+                    .labelled_by(label.id);
+                if r.changed() {
                     *slot = v;
-                    edited = true;
+                    edited = Some(r);
                 }
                 // What one more millimetre here does to the certified optimal cost.
                 match slope {
@@ -84,9 +81,8 @@ pub fn design(
                 }
             }
         });
-    if edited {
-        s.controls.editor.draft = draft;
-        s.apply_draft();
+    if let Some(r) = edited {
+        cx.push_from(Command::ApplyDraft(Box::new(draft)), &r);
     }
     if let Some((f, msg)) = &s.controls.editor.error
         && f.is_empty()
@@ -99,16 +95,13 @@ pub fn design(
     });
     ui.horizontal(|ui| {
         if ui.button("load").clicked() {
-            cx.commands
-                .push(Command::LoadDesignFile(file.as_str().into()));
+            cx.push(Command::LoadDesignFile(file.as_str().into()));
         }
         if ui.button("save").clicked() {
-            cx.commands
-                .push(Command::SaveDesignFile(file.as_str().into()));
+            cx.push(Command::SaveDesignFile(file.as_str().into()));
         }
         if ui.button("reset to default").clicked() {
-            s.controls.editor.draft = crate::design::Design::default();
-            s.apply_draft();
+            cx.push(Command::ApplyDraft(Box::default()));
         }
     });
     if let Some(m) = &s.controls.editor.message {
@@ -122,14 +115,15 @@ pub fn design(
 
 /// The design search: settings, run and cancel on the worker, the live convergence, the
 /// result (opened as design B in Compare), apply or save it.
-fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::PanelContext) {
+fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::PanelContext) {
     ui.label(
         "Searches the nine dimensions within ±range for the smallest certified optimal \
          tolerance cost, keeping every node reachable, β within its limits and no \
          interference; the best design opens as B in Compare.",
     );
+    let mut st = s.controls.opt_settings.clone();
     ui.horizontal(|ui| {
-        let mut pct = 100.0 * s.controls.opt_settings.range;
+        let mut pct = 100.0 * st.range;
         let label = ui.label("range ±");
         if ui
             .add(
@@ -140,15 +134,18 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::Pan
             .labelled_by(label.id)
             .changed()
         {
-            s.controls.opt_settings.range = pct / 100.0;
+            st.range = pct / 100.0;
         }
         let label = ui.label("evaluations");
-        ui.add(egui::DragValue::new(&mut s.controls.opt_settings.evaluations).range(20..=100_000))
+        ui.add(egui::DragValue::new(&mut st.evaluations).range(20..=100_000))
             .labelled_by(label.id);
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.controls.opt_settings.seed))
+        ui.add(egui::DragValue::new(&mut st.seed))
             .labelled_by(label.id);
     });
+    if st != s.controls.opt_settings {
+        cx.push(Command::SetOptSettings(Box::new(st)));
+    }
     ui.horizontal(|ui| {
         if ui
             .add_enabled(
@@ -157,7 +154,7 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::Pan
             )
             .clicked()
         {
-            s.start_optimise();
+            cx.push(Command::StartOptimise);
         }
         if ui
             .add_enabled(
@@ -166,7 +163,7 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::Pan
             )
             .clicked()
         {
-            s.tasks.opt.cancel();
+            cx.push(Command::CancelOptimise);
         }
     });
     match &s.tasks.opt.status {
@@ -215,15 +212,15 @@ fn optimise(ui: &mut egui::Ui, s: &mut AppState, file: &str, cx: &mut super::Pan
         let shown = s.compare().is_some_and(|c| *c.design.as_design() == o.best);
         ui.horizontal(|ui| {
             if !shown && ui.button("compare with it").clicked() {
-                s.set_compare(Some(super::super::compare::with(o.best.clone(), None)));
+                let b = super::super::compare::with(o.best.clone(), None);
+                cx.push(Command::SetCompare(Some(Box::new(b))));
             }
             if ui.button("apply the optimised design").clicked() {
-                s.set_compare(Some(super::super::compare::with(o.best.clone(), None)));
-                s.apply_compare();
+                cx.push(Command::ApplySearchResult(Box::new(o.best.clone())));
             }
             if ui.button("save it as the design file").clicked() {
                 let d = Box::new(o.best.clone());
-                cx.commands.push(Command::SaveDesignAs(d, file.into()));
+                cx.push(Command::SaveDesignAs(d, file.into()));
             }
         });
     }
@@ -247,7 +244,7 @@ impl super::Panel for DesignPanel {
         crate::app::Tab::Design
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
         design(ui, s, &mut self.file, cx);
     }
 }

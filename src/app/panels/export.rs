@@ -5,30 +5,41 @@ use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
 
-/// The export buttons; the context says whether there is a 3D view to save.
-pub fn export(
-    ui: &mut egui::Ui,
-    s: &mut AppState,
-    stem: &mut String,
-    cx: &mut super::PanelContext,
-) {
+/// The export buttons; the context says whether there is a 3D view to save. The review's
+/// file is shown, not edited: it changes only through File ▸ Open, Save As and a drop.
+pub fn export(ui: &mut egui::Ui, s: &AppState, boxes: &mut Boxes, cx: &mut super::PanelContext) {
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
-        ui.text_edit_singleline(&mut s.doc.name)
-            .labelled_by(label.id);
+        // Typed into the panel's buffer; the name is one edit when the field loses focus
+        // (or Enter is pressed).
+        let mut text = boxes.name.clone().unwrap_or_else(|| s.doc.name.clone());
+        let edit = ui.text_edit_singleline(&mut text).labelled_by(label.id);
+        if edit.lost_focus() {
+            boxes.name = None;
+            if text != s.doc.name {
+                cx.push(Command::SetName(text));
+            }
+        } else if edit.has_focus() {
+            boxes.name = Some(text);
+        }
     });
     ui.horizontal(|ui| {
-        let label = ui.label("review file");
-        ui.text_edit_singleline(&mut s.review.path)
-            .labelled_by(label.id);
+        ui.label("review file");
+        match &cx.review_file {
+            Some(f) => ui.monospace(f),
+            None => ui.weak("not saved yet"),
+        };
     });
     ui.horizontal(|ui| {
-        if ui.button("open review").clicked() {
-            cx.commands.push(Command::OpenReview);
+        if ui.button("open review…").clicked() {
+            cx.push(Command::OpenReview);
         }
         if ui.button("save review").clicked() {
-            cx.commands.push(Command::SaveReview);
+            cx.push(Command::SaveReview);
+        }
+        if ui.button("save review as…").clicked() {
+            cx.push(Command::Dialog(DialogPurpose::SaveAs));
         }
     });
     if let Some(m) = &s.review.message {
@@ -38,23 +49,18 @@ pub fn export(
     ui.strong("exports");
     ui.horizontal(|ui| {
         let label = ui.label("file stem");
-        ui.text_edit_singleline(stem).labelled_by(label.id);
+        ui.text_edit_singleline(&mut boxes.stem)
+            .labelled_by(label.id);
     });
+    let stem = &boxes.stem;
     if ui.button("save viewport PNG").clicked() {
-        s.controls.export_message = Some(if cx.has_viewport {
-            // Saved at the end of the frame, after the viewport rendered.
-            let path = format!("{stem}.png");
-            s.controls.pending_png = Some(path.clone());
-            format!("saving {path} …")
-        } else {
-            "no viewport to save".into()
-        });
+        cx.push(Command::ExportPng(format!("{stem}.png")));
     }
     if ui.button("save indices CSV").clicked() {
-        cx.commands.push(Command::ExportIndicesCsv(stem.clone()));
+        cx.push(Command::ExportIndicesCsv(stem.clone()));
     }
     if ui.button("save tolerances CSV").clicked() {
-        cx.commands.push(Command::ExportTolerancesCsv(stem.clone()));
+        cx.push(Command::ExportTolerancesCsv(stem.clone()));
     }
     if let Some(m) = &s.controls.export_message {
         ui.small(m);
@@ -70,8 +76,7 @@ pub fn export(
             )
             .clicked()
         {
-            cx.commands
-                .push(Command::Dialog(DialogPurpose::ExportReport));
+            cx.push(Command::Dialog(DialogPurpose::ExportReport));
         }
         if ui
             .add_enabled(
@@ -81,14 +86,13 @@ pub fn export(
             .on_hover_text("the report's tables, one sheet each (xlsx)")
             .clicked()
         {
-            cx.commands
-                .push(Command::Dialog(DialogPurpose::ExportWorkbook));
+            cx.push(Command::Dialog(DialogPurpose::ExportWorkbook));
         }
         if ui
             .add_enabled(s.tasks.report.running(), egui::Button::new("cancel report"))
             .clicked()
         {
-            s.tasks.report.cancel();
+            cx.push(Command::CancelReport);
         }
     });
     use super::super::report::ReportStatus;
@@ -109,15 +113,24 @@ pub fn export(
     }
 }
 
-/// The Export tab, with its file stem box.
-pub struct ExportPanel {
+/// The Export tab's boxes: the file stem, and the review's name while it is typed.
+pub struct Boxes {
     stem: String,
+    name: Option<String>,
+}
+
+/// The Export tab, with its boxes.
+pub struct ExportPanel {
+    boxes: Boxes,
 }
 
 impl Default for ExportPanel {
     fn default() -> Self {
         Self {
-            stem: "fullcircle".into(),
+            boxes: Boxes {
+                stem: "fullcircle".into(),
+                name: None,
+            },
         }
     }
 }
@@ -127,7 +140,7 @@ impl super::Panel for ExportPanel {
         crate::app::Tab::Export
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
-        export(ui, s, &mut self.stem, cx);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+        export(ui, s, &mut self.boxes, cx);
     }
 }

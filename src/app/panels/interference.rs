@@ -1,24 +1,25 @@
 //! The Interference panel: colliding pairs now and over a sweep of the task section.
 
+use super::super::commands::Command;
 use super::super::state::AppState;
 use super::{GREEN, RED};
 
 /// Colliding pairs now, and over a sweep of the task section.
-pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("clearance");
         let mut c = s.controls.clearance_mm;
-        if ui
+        let r = ui
             .add(
                 egui::DragValue::new(&mut c)
                     .range(0.0..=200.0)
                     .speed(0.5)
+                    .update_while_editing(false)
                     .suffix(" mm"),
             )
-            .labelled_by(label.id)
-            .changed()
-        {
-            s.set_clearance(c);
+            .labelled_by(label.id);
+        if r.changed() {
+            cx.push_from(Command::SetClearance(c), &r);
         }
         ui.small("links and struts (capsules) closer than this interfere");
     });
@@ -40,7 +41,7 @@ pub fn interference(ui: &mut egui::Ui, s: &mut AppState) {
         }
     }
     if ui.button("sweep the task section").clicked() {
-        s.sweep_collisions();
+        cx.push(Command::SweepCollisions);
     }
     if let Some(hits) = &s.derived.sweep {
         if hits.is_empty() {
@@ -75,7 +76,7 @@ impl super::Panel for InterferencePanel {
         crate::app::Tab::Interference
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
-        interference(ui, s);
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+        interference(ui, s, cx);
     }
 }

@@ -1,8 +1,9 @@
 //! The side panels, one file each, behind one small trait ([`Panel`], the egui_demo_lib
 //! way): a panel has its tab, owns its UI-only state (its text boxes, a name being typed, a
-//! seed), and its `ui` reads the document and the derived results, edits the document, and
-//! pushes [`Command`](super::commands::Command)s for what is more (a file read or written,
-//! a dialog, the review's Open and Save), which the app applies once the panel is drawn.
+//! seed), and its `ui` reads the document and the derived results (`&AppState`) and pushes
+//! a [`Command`](super::commands::Command) for every change — an edit, a setting, a job, a
+//! file read or written, a dialog — which the app applies once the panel is drawn
+//! ([`crate::app::FullCircleApp::apply`], where undo records it).
 //! Immediate mode, so it can be tested with egui_kittest without a window. [`all`]
 //! registers them, in tab order: adding a panel is its file and one line there (and its
 //! [`Tab`]).
@@ -31,6 +32,7 @@ pub use tolerance_analysis::shares_line;
 pub use tolerances::tolerances;
 
 use super::Tab;
+use super::commands::{Command, Gesture};
 use super::state::AppState;
 use crate::analysis::sensitivity::PoseField;
 use crate::error_model::sources::{self, N_SOURCES};
@@ -41,16 +43,33 @@ use egui::Color32;
 pub struct PanelContext {
     /// A 3D viewport is drawn (not in UI tests).
     pub has_viewport: bool,
-    /// What the panel asks the app to do after it is drawn (files, dialogs, Open, Save).
-    pub commands: Vec<super::commands::Command>,
+    /// The review's file, once it has one (opened or saved).
+    pub review_file: Option<String>,
+    /// What the panel asks the app to do after it is drawn, each with the gesture it is
+    /// part of (a drag's commands are one undo step).
+    pub commands: Vec<(Command, Gesture)>,
+}
+
+impl PanelContext {
+    /// Asks for `command` (a step of its own).
+    pub fn push(&mut self, command: Command) {
+        self.commands.push((command, None));
+    }
+
+    /// Asks for `command` made by the widget of `response`: while it is being dragged its
+    /// commands are one gesture (one undo step).
+    pub fn push_from(&mut self, command: Command, response: &egui::Response) {
+        let gesture = (response.dragged() || response.drag_stopped()).then_some(response.id);
+        self.commands.push((command, gesture));
+    }
 }
 
 /// One side panel.
 pub trait Panel {
     /// The tab it is shown under.
     fn tab(&self) -> Tab;
-    /// Draws the panel for the app state.
-    fn ui(&mut self, ui: &mut egui::Ui, state: &mut AppState, cx: &mut PanelContext);
+    /// Draws the panel for the app state (read only: changes are commands in `cx`).
+    fn ui(&mut self, ui: &mut egui::Ui, state: &AppState, cx: &mut PanelContext);
 }
 
 /// Every panel, in tab order: the one place a panel is registered.

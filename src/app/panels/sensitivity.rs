@@ -193,7 +193,7 @@ impl super::Panel for SensitivityPanel {
         crate::app::Tab::Sensitivity
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, _cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, _cx: &mut super::PanelContext) {
         sensitivity(ui, s);
     }
 }

@@ -3,6 +3,7 @@
 //! Cp, the error ellipsoid and tilt cone, and Monte Carlo on its worker with histograms and
 //! the yield per node. Inert kinds are marked wherever a kind is listed.
 
+use super::super::commands::Command;
 use super::super::montecarlo::McStatus;
 use super::super::state::AppState;
 use super::{AMBER, GREEN, RED};
@@ -150,28 +151,34 @@ fn ui_text_color() -> Color32 {
 }
 
 /// The contributor chart, the stacks and the Cp setting.
-pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn contributions(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("process capability Cp");
         let mut cp = s.doc.cp.unwrap_or(1.0);
-        if ui
+        let r = ui
             .add(
                 egui::DragValue::new(&mut cp)
                     .range(0.1..=10.0)
                     .speed(0.01)
+                    .update_while_editing(false)
                     .fixed_decimals(2),
             )
-            .labelled_by(label.id)
-            .changed()
-        {
-            s.set_cp(Some(cp));
+            .labelled_by(label.id);
+        if r.changed() {
+            cx.push_from(Command::SetCp(Some(cp)), &r);
         }
         ui.small("(drawing tolerance ±3·Cp·σ)");
     });
-    ui.checkbox(
-        &mut s.controls.mark_worst,
-        "mark the worst node of σ(δα) on the section plane",
-    );
+    let mut mark = s.controls.mark_worst;
+    if ui
+        .checkbox(
+            &mut mark,
+            "mark the worst node of σ(δα) on the section plane",
+        )
+        .changed()
+    {
+        cx.push(Command::SetMarkWorst(mark));
+    }
     let Some(c) = s.derived.contributions.clone() else {
         ui.colored_label(RED, "no node of the task section is reachable");
         return;
@@ -205,33 +212,37 @@ pub fn contributions(ui: &mut egui::Ui, s: &mut AppState) {
 }
 
 /// The error ellipsoid and tilt cone at the configuration drawn.
-pub fn glyphs(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn glyphs(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    let mut g = s.controls.glyphs;
     ui.checkbox(
-        &mut s.controls.glyphs.show,
+        &mut g.show,
         "show the 3σ position ellipsoid and tilt cone at P",
     );
     ui.horizontal(|ui| {
         let label = ui.label("magnification ×");
         ui.add(
-            egui::DragValue::new(&mut s.controls.glyphs.magnification)
+            egui::DragValue::new(&mut g.magnification)
                 .range(1.0..=1e6)
                 .speed(10.0),
         )
         .labelled_by(label.id);
         ui.small(format!(
             "(cone ×{:.0})",
-            crate::scene::CONE_FACTOR * s.controls.glyphs.magnification
+            crate::scene::CONE_FACTOR * g.magnification
         ));
     });
     ui.horizontal(|ui| {
         let label = ui.label("σ of the position-only sources");
         ui.add(
-            egui::Slider::new(&mut s.controls.glyphs.position_sigma, 0.0..=50.0)
+            egui::Slider::new(&mut g.position_sigma, 0.0..=50.0)
                 .suffix(" µm / µrad")
                 .fixed_decimals(1),
         )
         .labelled_by(label.id);
     });
+    if g != s.controls.glyphs {
+        cx.push(Command::SetGlyphs(g));
+    }
     match s.error_at() {
         Some(e) => {
             let a = e.ellipsoid.axes_um;
@@ -302,19 +313,23 @@ fn histogram(
 }
 
 /// Monte Carlo: settings, run and cancel on the worker, results.
-pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
+pub fn montecarlo(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    let (mut samples, mut seed) = (s.controls.mc_samples, s.controls.mc_seed);
     ui.horizontal(|ui| {
         let label = ui.label("samples");
         ui.add(
-            egui::DragValue::new(&mut s.controls.mc_samples)
+            egui::DragValue::new(&mut samples)
                 .range(2..=MAX_SAMPLES.min(200_000))
                 .speed(50),
         )
         .labelled_by(label.id);
         let label = ui.label("seed");
-        ui.add(egui::DragValue::new(&mut s.controls.mc_seed))
+        ui.add(egui::DragValue::new(&mut seed))
             .labelled_by(label.id);
     });
+    if (samples, seed) != (s.controls.mc_samples, s.controls.mc_seed) {
+        cx.push(Command::SetMonteCarlo { samples, seed });
+    }
     egui::CollapsingHeader::new("distribution per kind")
         .default_open(false)
         .show(ui, |ui| {
@@ -333,8 +348,8 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
                                 }
                             });
                         if chosen != current {
-                            s.doc.distribution[k] =
-                                (chosen != Distribution::Normal).then_some(chosen);
+                            let d = (chosen != Distribution::Normal).then_some(chosen);
+                            cx.push(Command::SetDistribution(k, d));
                         }
                         ui.end_row();
                     }
@@ -345,8 +360,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
             .add_enabled(!s.recomputing(), egui::Button::new("run Monte Carlo"))
             .clicked()
         {
-            let ctx = ui.ctx().clone();
-            s.start_montecarlo(move || ctx.request_repaint());
+            cx.push(Command::StartMonteCarlo);
         }
         if ui
             .add_enabled(
@@ -355,7 +369,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
             )
             .clicked()
         {
-            s.tasks.mc.cancel();
+            cx.push(Command::CancelMonteCarlo);
         }
     });
     match &s.tasks.mc.status {
@@ -410,7 +424,7 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &mut AppState) {
         )
         .clicked()
     {
-        s.set_field(FieldKind::Yield);
+        cx.push(Command::SetField(FieldKind::Yield));
     }
     let ba = 3.0 * r.bound_alpha;
     let bp = 3.0 * r.bound_phi;

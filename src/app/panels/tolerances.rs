@@ -13,7 +13,7 @@ use egui::{Color32, RichText};
 /// Nine log-scale tolerance sliders, the field selector, max σ against the bounds.
 pub fn tolerances(
     ui: &mut egui::Ui,
-    s: &mut AppState,
+    s: &AppState,
     set_file: &mut String,
     draft: &mut CorrelationDraft,
     cx: &mut super::PanelContext,
@@ -22,7 +22,8 @@ pub fn tolerances(
     ui.spacing_mut().slider_width = 170.0;
     let upper = s.design().allocation.sigma_upper;
     let mut sigma = s.sigma();
-    let mut changed = false;
+    // The slider that moved (a drag is one gesture: one undo step).
+    let mut moved: Option<egui::Response> = None;
     egui::Grid::new("tolerances").num_columns(3).show(ui, |ui| {
         for k in 0..N_KINDS {
             let inert = s.analysis.problem.inert[k];
@@ -32,24 +33,23 @@ pub fn tolerances(
             } else {
                 ui.visuals().text_color()
             }));
-            changed |= ui
-                .add(
-                    egui::Slider::new(&mut sigma[k], 0.01..=upper)
-                        .logarithmic(true)
-                        .text(format!("σ {} ({})", KINDS[k], kind_unit(k)))
-                        // Shown to 4 decimals; the value itself is never rounded (a
-                        // rounding slider would move the certified optimum's σ).
-                        .custom_formatter(|v, _| {
-                            egui::emath::format_with_decimals_in_range(v, 1..=4)
-                        }),
-                )
-                .changed();
+            let r = ui.add(
+                egui::Slider::new(&mut sigma[k], 0.01..=upper)
+                    .logarithmic(true)
+                    .text(format!("σ {} ({})", KINDS[k], kind_unit(k)))
+                    // Shown to 4 decimals; the value itself is never rounded (a
+                    // rounding slider would move the certified optimum's σ).
+                    .custom_formatter(|v, _| egui::emath::format_with_decimals_in_range(v, 1..=4)),
+            );
+            if r.changed() {
+                moved = Some(r);
+            }
             ui.monospace(format!("±{:.3} {}", 3.0 * sigma[k], kind_unit(k)));
             ui.end_row();
         }
     });
-    if changed {
-        s.set_sigma(sigma);
+    if let Some(r) = moved {
+        cx.push_from(Command::SetSigma(sigma), &r);
     }
     let (a, p) = s.max_sigmas();
     let (ba, bp) = (
@@ -120,13 +120,13 @@ pub fn tolerances(
             });
     });
     if field != s.field() {
-        s.set_field(field);
+        cx.push(Command::SetField(field));
     }
     ui.horizontal(|ui| {
         if let Some(o) = &s.analysis.optimum
             && ui.button("set to the certified optimum").clicked()
         {
-            s.set_sigma(o.evaluation.sigma);
+            cx.push(Command::SetSigma(o.evaluation.sigma));
         }
         if ui.button("set to the article's Table 4").clicked()
             && let Ok(t) = crate::analysis::allocation::parse_tolerances(
@@ -134,7 +134,7 @@ pub fn tolerances(
                 "table 4",
             )
         {
-            s.set_sigma(t);
+            cx.push(Command::SetSigma(t));
         }
     });
     // The tolerance set as a file of the `--tolerances` schema (the CSV is an export).
@@ -144,12 +144,10 @@ pub fn tolerances(
     });
     ui.horizontal(|ui| {
         if ui.button("save tolerance set").clicked() {
-            cx.commands
-                .push(Command::SaveTolerances(set_file.as_str().into()));
+            cx.push(Command::SaveTolerances(set_file.as_str().into()));
         }
         if ui.button("load tolerance set").clicked() {
-            cx.commands
-                .push(Command::LoadTolerances(set_file.as_str().into()));
+            cx.push(Command::LoadTolerances(set_file.as_str().into()));
         }
     });
     if let Some(m) = &s.review.message {
@@ -165,17 +163,17 @@ pub fn tolerances(
     };
     egui::CollapsingHeader::new(title)
         .id_salt("correlation")
-        .show(ui, |ui| correlation(ui, s, draft));
+        .show(ui, |ui| correlation(ui, s, draft, cx));
     ui.separator();
     egui::CollapsingHeader::new("contributions at the worst node")
         .default_open(true)
-        .show(ui, |ui| super::tolerance_analysis::contributions(ui, s));
+        .show(ui, |ui| super::tolerance_analysis::contributions(ui, s, cx));
     egui::CollapsingHeader::new("error ellipsoid and tilt cone")
         .default_open(true)
-        .show(ui, |ui| super::tolerance_analysis::glyphs(ui, s));
+        .show(ui, |ui| super::tolerance_analysis::glyphs(ui, s, cx));
     egui::CollapsingHeader::new("Monte Carlo")
         .default_open(true)
-        .show(ui, |ui| super::tolerance_analysis::montecarlo(ui, s));
+        .show(ui, |ui| super::tolerance_analysis::montecarlo(ui, s, cx));
 }
 
 /// The correlation editor's draft: what the user is editing (a matrix that is not
@@ -190,22 +188,33 @@ pub struct CorrelationDraft {
 /// The correlation editor (docs/model.md §14): ρ within the shared kinds, and pairs of any
 /// two orientation sources; applied (an undoable edit of the review's `[correlation]`) while
 /// the matrix stays positive semidefinite.
-fn correlation(ui: &mut egui::Ui, s: &mut AppState, d: &mut CorrelationDraft) {
+fn correlation(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    d: &mut CorrelationDraft,
+    cx: &mut super::PanelContext,
+) {
     use crate::error_model::sources::ORIENTATION_SOURCES;
     if s.doc.correlation != d.from {
         d.draft = s.doc.correlation.clone();
         d.from = s.doc.correlation.clone();
     }
     let c = &mut d.draft;
+    // The control that changed last (a drag is one gesture: one undo step).
+    let mut moved: Option<egui::Response> = None;
     ui.horizontal(|ui| {
         let l = ui.label("ρ within kinds");
         // Shown to 3 decimals; the value is never rounded by showing it.
-        ui.add(
-            egui::Slider::new(&mut c.within_kind, -1.0..=1.0)
-                .custom_formatter(|v, _| egui::emath::format_with_decimals_in_range(v, 1..=3)),
-        )
-        .labelled_by(l.id)
-        .on_hover_text("between dld1–dld2, dg1–dg2, c1_r–c2_r, c1_t–c2_t (matched parts)");
+        let r = ui
+            .add(
+                egui::Slider::new(&mut c.within_kind, -1.0..=1.0)
+                    .custom_formatter(|v, _| egui::emath::format_with_decimals_in_range(v, 1..=3)),
+            )
+            .labelled_by(l.id)
+            .on_hover_text("between dld1–dld2, dg1–dg2, c1_r–c2_r, c1_t–c2_t (matched parts)");
+        if r.changed() {
+            moved = Some(r);
+        }
     });
     let mut remove = None;
     egui::Grid::new("correlation pairs")
@@ -224,12 +233,16 @@ fn correlation(ui: &mut egui::Ui, s: &mut AppState, d: &mut CorrelationDraft) {
                         .response
                         .on_hover_text(format!("source {which} of pair {}", n + 1));
                 }
-                ui.add(
+                let r = ui.add(
                     egui::DragValue::new(&mut p.rho)
                         .range(-1.0..=1.0)
                         .speed(0.01)
+                        .update_while_editing(false)
                         .prefix("ρ "),
                 );
+                if r.changed() {
+                    moved = Some(r);
+                }
                 if ui.small_button("remove").clicked() {
                     remove = Some(n);
                 }
@@ -261,8 +274,12 @@ fn correlation(ui: &mut egui::Ui, s: &mut AppState, d: &mut CorrelationDraft) {
                 valid.min_eigenvalue()
             ));
             if valid != s.doc.correlation {
-                s.set_correlation(valid);
-                d.from = s.doc.correlation.clone();
+                d.from = valid.clone();
+                let command = Command::SetCorrelation(valid);
+                match &moved {
+                    Some(r) => cx.push_from(command, r),
+                    None => cx.push(command),
+                }
             }
         }
         Err(e) => {
@@ -291,7 +308,7 @@ impl super::Panel for TolerancesPanel {
         crate::app::Tab::Tolerances
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &mut AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
         tolerances(ui, s, &mut self.set_file, &mut self.draft, cx);
     }
 }

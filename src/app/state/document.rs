@@ -42,6 +42,7 @@ impl AppState {
             view,
             view_request: Some(view),
             message: Some(format!("opened {}", path.display())),
+            errors: std::mem::take(&mut self.review.errors),
             ..ReviewState::default()
         };
         self.doc.name = review.name.clone();

@@ -55,35 +55,42 @@ impl AppState {
             Done::Wrote { path, what, result } => {
                 let shown = path.display().to_string();
                 match what {
-                    Wrote::Review(_) => return Some(Done::Wrote { path, what, result }),
+                    Wrote::Review { .. } => return Some(Done::Wrote { path, what, result }),
                     Wrote::EditorDesign => {
                         self.controls.editor.message = Some(match result {
                             Ok(()) => format!("saved {shown}"),
-                            Err(e) => format!("could not save '{shown}': {e}"),
+                            Err(e) => self.failed(format!("could not save '{shown}': {e}")),
                         });
                     }
                     Wrote::Tolerances => {
                         self.review.message = Some(match result {
                             Ok(()) => format!("saved {shown}"),
-                            Err(e) => format!("could not save {shown}: {e}"),
+                            Err(e) => self.failed(format!("could not save {shown}: {e}")),
                         });
                     }
                     Wrote::Export => {
                         self.controls.export_message = Some(match result {
                             Ok(()) => format!("saved {shown}"),
-                            Err(e) => format!("could not save {shown}: {e}"),
+                            Err(e) => self.failed(format!("could not save {shown}: {e}")),
                         });
                     }
                     Wrote::Machine => {
                         self.calib.message = Some(match result {
                             Ok(()) => format!("saved the calibrated machine to {shown}"),
-                            Err(e) => format!("{shown}: {e}"),
+                            Err(e) => self.failed(format!("could not save {shown}: {e}")),
                         });
                     }
                 }
             }
         }
         None
+    }
+
+    /// Puts a failure in the status bar (until dismissed) and gives its message back (for
+    /// the panel that asked).
+    pub fn failed(&mut self, message: String) -> String {
+        self.review.errors.push(message.clone());
+        message
     }
 
     /// Applies what the file job finished since the last frame; gives back the app's.

@@ -21,6 +21,9 @@ mod files;
 
 pub use config::{ConfigState, ConfigStatus, DriveMode};
 
+/// How the message of a design edit that removed bookmarks begins.
+const BOOKMARKS_REMOVED: &str = "removed the bookmarks this design cannot reach";
+
 /// The design editor: a working copy with per-field validation messages.
 #[derive(Debug, Clone)]
 pub struct DesignEditor {
@@ -416,9 +419,20 @@ impl AppState {
         );
         if !outcome.is_empty() {
             self.review.message = Some(format!(
-                "removed the bookmarks this design cannot reach: {}",
+                "{BOOKMARKS_REMOVED}: {}",
                 outcome.removed.join(", ")
             ));
+        }
+    }
+
+    /// Puts a design back as undo and redo do: what follows a new design follows, but not
+    /// the bookmark rule (the document restored carries its own bookmarks) and no message
+    /// about bookmarks.
+    pub(crate) fn restore_design_source(&mut self, source: DesignSource) {
+        self.doc.design = source;
+        self.follow_design();
+        if (self.review.message.as_deref()).is_some_and(|m| m.starts_with(BOOKMARKS_REMOVED)) {
+            self.review.message = None;
         }
     }
 
@@ -598,8 +612,45 @@ impl AppState {
         }
     }
 
-    /// Per-frame bookkeeping: worker messages, the play path.
+    /// What the jobs say failed (each job's last run).
+    fn job_failures(&self) -> Vec<String> {
+        use super::calibration::CalStatus;
+        use super::montecarlo::McStatus;
+        use super::optimise::OptStatus;
+        use super::report::ReportStatus;
+        use super::worker::WorkerStatus;
+        let mut out = Vec::new();
+        if let WorkerStatus::Failed(e) = &self.tasks.worker.status {
+            out.push(format!("the GA: {e}"));
+        }
+        if let McStatus::Failed(e) = &self.tasks.mc.status {
+            out.push(format!("Monte Carlo: {e}"));
+        }
+        if let OptStatus::Failed(e) = &self.tasks.opt.status {
+            out.push(format!("the design search: {e}"));
+        }
+        if let CalStatus::Failed(e) = &self.calib.status {
+            out.push(format!("the calibration: {e}"));
+        }
+        if let ReportStatus::Failed(e) = &self.tasks.report.status {
+            out.push(format!("the export: {e}"));
+        }
+        out
+    }
+
+    /// Per-frame bookkeeping: worker messages, the play path; a job that failed since the
+    /// last frame is put in the status bar.
     pub fn tick(&mut self, dt: f64) {
+        let failed = self.job_failures();
+        self.tick_jobs(dt);
+        for f in self.job_failures() {
+            if !failed.contains(&f) {
+                self.review.errors.push(f);
+            }
+        }
+    }
+
+    fn tick_jobs(&mut self, dt: f64) {
         self.poll_recompute();
         self.follow_configuration();
         self.tasks.worker.poll(self.design_rev);
