@@ -65,6 +65,11 @@ fn close_window(h: &mut Harness<'_, FullCircleApp>) {
         .or_default()
         .events
         .push(egui::ViewportEvent::Close);
+    h.step();
+    // The window reports the request once.
+    for v in h.input_mut().viewports.values_mut() {
+        v.events.clear();
+    }
     h.run();
 }
 
@@ -180,7 +185,8 @@ fn closing_waits_for_the_writes_in_flight() {
     close_window(&mut h);
     // Unsaved: the prompt asks; "discard" waits for the write before the window closes.
     h.get_by_label("discard").click();
-    h.run();
+    h.step();
+    h.step();
     assert!(!slow.exists(), "the write was quicker than the test");
     assert!(
         !h.state().chrome.allow_close,
