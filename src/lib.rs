@@ -6,7 +6,8 @@
 //! own names, so `fullcircle::design` is `fullcircle_core::design`.
 
 pub use fullcircle_core::{
-    analysis, calibration, clearance, design, error_model, field, json, kinematics, review, view,
+    analysis, calibration, clearance, delimited, design, error_model, field, json, kinematics,
+    review, view,
 };
 
 pub mod app;

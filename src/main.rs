@@ -317,6 +317,11 @@ pub enum Command {
         /// Unit of the motor angles in the measurements: deg or rad [default: deg].
         #[arg(long, value_name = "UNIT")]
         angle_unit: Option<String>,
+        /// Unit of an uncertainty column mapped by --columns (u=NAME, ux=NAME …): um, mm, m
+        /// or in [default: um]. The contract's own columns carry theirs in the name (u_um,
+        /// u_mm).
+        #[arg(long, value_name = "UNIT")]
+        u_unit: Option<String>,
         /// The outlier rule: on (set gross errors aside and fit again) or off [default: on,
         /// or the review's].
         #[arg(long, value_name = "on|off")]

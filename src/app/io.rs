@@ -291,7 +291,10 @@ fn carry_out(op: Op) -> Done {
 /// Reads and parses a file for `what`; a refusal names the file (and line and field).
 fn read(path: &Path, what: Read) -> Result<Loaded, String> {
     let shown = path.display().to_string();
-    let text = || std::fs::read_to_string(path).map_err(|e| format!("'{shown}': {e}"));
+    let text = || {
+        crate::files::read_text(path, crate::files::INPUT_LIMIT)
+            .map_err(|e| format!("'{shown}': {e}"))
+    };
     match what {
         Read::Dropped { .. } => Err(format!("'{shown}': not told what it is")),
         Read::Describe { to_compare } => Ok(Loaded::Label(describe(path, to_compare))),
@@ -313,7 +316,7 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
                 message: String::new(),
             })
         }
-        Read::Machine => std::fs::read_to_string(path)
+        Read::Machine => crate::files::read_text(path, crate::files::INPUT_LIMIT)
             .map_err(|e| e.to_string())
             .and_then(|t| crate::calibration::io::read_toml(&t))
             .map(|b| Loaded::Machine(Box::new(b)))
@@ -383,8 +386,10 @@ fn is_measurements(path: &Path) -> bool {
     };
     let mut head = Vec::new();
     let _ = f.take(4096).read_to_end(&mut head);
+    // The header's lines only (a cut at the last line end, not inside a field).
     let head = String::from_utf8_lossy(&head);
-    let preview = crate::calibration::io::preview(&head, 0);
+    let head = head.rfind('\n').map_or(&head[..], |i| &head[..i]);
+    let preview = crate::calibration::io::preview(head, 0);
     by_name || crate::calibration::io::Layout::default().covers(&preview.columns)
 }
 
@@ -428,7 +433,7 @@ fn file_kind(path: &Path) -> (String, Result<FileKind, String>) {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let kind = std::fs::read_to_string(path)
+    let kind = crate::files::read_text(path, crate::files::INPUT_LIMIT)
         .map_err(|e| e.to_string())
         .and_then(|t| review::classify(&t));
     (name, kind)

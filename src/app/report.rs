@@ -5,7 +5,7 @@
 
 use super::jobs::{Job, Outcome, Update};
 use crate::report::{self, Inputs, Settings};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Where an export is.
@@ -61,7 +61,9 @@ impl ReportWorker {
         };
         let started = self.job.start((), move |ctx| {
             for p in read {
-                if let Ok(bytes) = std::fs::read(&p) {
+                if let Ok(bytes) =
+                    crate::files::read_bytes(Path::new(&p), crate::files::MEASUREMENTS_LIMIT)
+                {
                     inputs.files.push((p, bytes));
                 }
             }

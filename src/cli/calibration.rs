@@ -66,6 +66,7 @@ pub fn layout(
     columns: Option<&str>,
     length_unit: Option<&str>,
     angle_unit: Option<&str>,
+    u_unit: Option<&str>,
 ) -> Result<io::Layout> {
     Ok(io::Layout {
         columns: match columns {
@@ -82,12 +83,17 @@ pub fn layout(
                 .ok_or_else(|| anyhow!("--angle-unit {u}: give deg or rad"))?,
             None => io::AngleUnit::Deg,
         },
+        u_unit: match u_unit {
+            Some(u) => io::UncertaintyUnit::parse(u)
+                .ok_or_else(|| anyhow!("--u-unit {u}: give um, mm, m or in"))?,
+            None => io::UncertaintyUnit::Um,
+        },
     })
 }
 
 /// Reads a calibrated machine (the TOML of `calibrate --out`).
 pub fn read_calibration(path: &Path) -> Result<[f64; N_PARAMS]> {
-    let text = std::fs::read_to_string(path)
+    let text = fullcircle::files::read_text(path, fullcircle::files::INPUT_LIMIT)
         .map_err(|e| anyhow!("--calibration {}: {e}", path.display()))?;
     io::read_toml(&text).map_err(|e| anyhow!("--calibration {}: {e}", path.display()))
 }
@@ -113,6 +119,7 @@ pub fn command(
         columns,
         length_unit,
         angle_unit,
+        u_unit,
         robust,
         outliers,
         validate,
@@ -134,8 +141,10 @@ pub fn command(
         columns.as_deref(),
         length_unit.as_deref(),
         angle_unit.as_deref(),
+        u_unit.as_deref(),
     )?;
-    let given_layout = columns.is_some() || length_unit.is_some() || angle_unit.is_some();
+    let given_layout =
+        columns.is_some() || length_unit.is_some() || angle_unit.is_some() || u_unit.is_some();
     let layout = match review_cal {
         Some(c) if !given_layout => c.layout.clone(),
         _ => flags_layout,

@@ -274,7 +274,8 @@ pub fn report(
     let mut review = review.unwrap_or_default();
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     let mut read = |p: &Path| -> Result<()> {
-        let bytes = std::fs::read(p).with_context(|| format!("'{}'", p.display()))?;
+        let bytes = fullcircle::files::read_bytes(p, fullcircle::files::MEASUREMENTS_LIMIT)
+            .with_context(|| format!("'{}'", p.display()))?;
         files.push((p.display().to_string(), bytes));
         Ok(())
     };

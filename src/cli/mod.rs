@@ -449,7 +449,7 @@ fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolve
 /// Design B of `--compare`: a design file, or a review file's design; it must reach its
 /// task section.
 fn compare_design(path: &Path) -> Result<Design> {
-    let text = std::fs::read_to_string(path)
+    let text = fullcircle::files::read_text(path, fullcircle::files::INPUT_LIMIT)
         .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?;
     let design = match fullcircle::review::classify(&text)
         .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?
@@ -628,8 +628,8 @@ fn errmap(
 }
 
 fn read_errors(path: &Path) -> Result<PrimitiveErrors> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("--errors '{}'", path.display()))?;
+    let text = fullcircle::files::read_text(path, fullcircle::files::INPUT_LIMIT)
+        .with_context(|| format!("--errors '{}'", path.display()))?;
     let is_json = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))

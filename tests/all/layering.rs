@@ -169,10 +169,13 @@ fn the_app_reads_and_writes_files_only_on_its_jobs() {
         "read_tolerances(",
         "Review::read(",
         "ReviewCalibration::read(",
+        "read_text(",
+        "read_bytes(",
     ];
     let allowed = [
         ("report.rs", "std::fs"),
         ("report.rs", "write_atomic"),
+        ("report.rs", "read_bytes("),
         ("chrome.rs", "Review::read("),
     ];
     let mut seen_io = false;
@@ -180,7 +183,7 @@ fn the_app_reads_and_writes_files_only_on_its_jobs() {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(&f).unwrap();
         if name == "io.rs" {
-            seen_io = text.contains("std::fs::read_to_string") && text.contains("write_atomic");
+            seen_io = text.contains("files::read_text(") && text.contains("write_atomic");
             continue;
         }
         for (no, line) in text.lines().enumerate() {

@@ -370,9 +370,11 @@ impl Design {
 
     /// Reads, parses and validates a design file.
     pub fn from_file(path: &Path) -> Result<Self, DesignError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        let text = crate::files::read_text(path, crate::files::INPUT_LIMIT).map_err(|e| {
+            DesignError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            }
         })?;
         Self::from_toml_str(&text).map_err(|e| match e {
             DesignError::Parse { where_, message } => DesignError::Parse {

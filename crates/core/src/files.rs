@@ -1,11 +1,56 @@
-//! Atomic file writes: the new content goes to a temporary file in the target's folder,
-//! is flushed to disk, and is renamed over the target only once complete. A failure at any
-//! step leaves the old file byte for byte and no temporary file behind (the temporary is
-//! removed when it is dropped unwritten).
+//! Reading and writing files, once for every input and output.
+//!
+//! - **Bounded reads** ([`read_text`], [`read_bytes`]): every input file is read through one
+//!   limited reader. The limit is enforced on what is read, not on what the file system
+//!   says its size is, so a pipe, a FIFO or a device (`/dev/zero`, whose size reads as 0)
+//!   stops at the limit with one line naming it, and memory stays bounded.
+//! - **Atomic writes**: the new content goes to a temporary file in the target's folder,
+//!   is flushed to disk, and is renamed over the target only once complete. A failure at
+//!   any step leaves the old file byte for byte and no temporary file behind (the temporary
+//!   is removed when it is dropped unwritten).
 
 use std::fs::File;
-use std::io::{self, Write};
+use std::io::{self, Read, Write};
 use std::path::Path;
+
+/// The most bytes a measurements file may have (10,000 rows of full-precision numbers).
+pub const MEASUREMENTS_LIMIT: u64 = 16 << 20;
+/// The most bytes every other input file may have (designs, reviews, tolerance sets,
+/// parts, correlation tables, calibrated machines, error tables).
+pub const INPUT_LIMIT: u64 = 4 << 20;
+
+/// A limit in words ("4 MiB").
+pub fn limit_text(limit: u64) -> String {
+    if limit % (1 << 20) == 0 {
+        format!("{} MiB", limit >> 20)
+    } else {
+        format!("{limit} bytes")
+    }
+}
+
+/// Reads at most `limit` bytes of `path`; a file (or pipe, FIFO, device) holding more is
+/// refused once `limit + 1` bytes have been read: "more than 4 MiB, the limit of …".
+pub fn read_bytes(path: &Path, limit: u64) -> io::Result<Vec<u8>> {
+    let f = File::open(path)?;
+    if f.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(io::Error::other("is a folder, not a file"));
+    }
+    let mut out = Vec::new();
+    f.take(limit + 1).read_to_end(&mut out)?;
+    if out.len() as u64 > limit {
+        return Err(io::Error::other(format!(
+            "more than {}, the limit of the file it is read as",
+            limit_text(limit)
+        )));
+    }
+    Ok(out)
+}
+
+/// [`read_bytes`] as UTF-8 text.
+pub fn read_text(path: &Path, limit: u64) -> io::Result<String> {
+    String::from_utf8(read_bytes(path, limit)?)
+        .map_err(|e| io::Error::new(io::ErrorKind::InvalidData, format!("not UTF-8 text ({e})")))
+}
 
 /// Writes `bytes` to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {

@@ -7,6 +7,7 @@
 pub mod analysis;
 pub mod calibration;
 pub mod clearance;
+pub mod delimited;
 pub mod design;
 pub mod error_model;
 pub mod field;

@@ -307,6 +307,9 @@ pub struct CalibrationFile {
     pub length_unit: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub angle_unit: Option<String>,
+    /// The unit of a mapped uncertainty column (`um`, `mm`, `m`, `in`; `--u-unit`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub u_unit: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robust: Option<bool>,
     /// `[UM, URAD]`, `"auto"` or `"none"`.
@@ -322,7 +325,7 @@ impl CalibrationFile {
     pub fn layout_and_settings(
         &self,
     ) -> Result<(crate::calibration::io::Layout, crate::calibration::Settings), Invalid> {
-        use crate::calibration::io::{AngleUnit, Layout, LengthUnit, Role};
+        use crate::calibration::io::{AngleUnit, Layout, LengthUnit, Role, UncertaintyUnit};
         use crate::calibration::{Prior, Settings};
         let mut layout = Layout::default();
         for (k, name) in self.columns.iter().flatten() {
@@ -352,6 +355,11 @@ impl CalibrationFile {
         if let Some(u) = &self.angle_unit {
             layout.angle_unit = AngleUnit::parse(u).ok_or_else(|| {
                 Invalid::new("calibration.angle_unit", format!("'{u}': give deg or rad"))
+            })?;
+        }
+        if let Some(u) = &self.u_unit {
+            layout.u_unit = UncertaintyUnit::parse(u).ok_or_else(|| {
+                Invalid::new("calibration.u_unit", format!("'{u}': give um, mm, m or in"))
             })?;
         }
         let prior = match &self.prior {
@@ -407,6 +415,7 @@ impl CalibrationFile {
                 .then(|| l.length_unit.name().to_string()),
             angle_unit: (l.angle_unit != Default::default())
                 .then(|| l.angle_unit.name().to_string()),
+            u_unit: (l.u_unit != Default::default()).then(|| l.u_unit.name().to_string()),
             robust: (!c.settings.robust).then_some(false),
             prior: match c.settings.prior {
                 Prior::None => None,
@@ -654,9 +663,11 @@ fn relative_to(base: &Path, path: &str) -> PathBuf {
 impl Review {
     /// Reads and checks a review file; relative paths in it are taken from its folder.
     pub fn read(path: &Path) -> Result<Self, ReviewError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ReviewError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
+        let text = crate::files::read_text(path, crate::files::INPUT_LIMIT).map_err(|e| {
+            ReviewError::Io {
+                path: path.display().to_string(),
+                message: e.to_string(),
+            }
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         Self::parse(&text, &path.display().to_string(), base)

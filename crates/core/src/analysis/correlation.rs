@@ -101,7 +101,8 @@ pub struct CorrelationError {
 /// its own): `None` where the file has none; errors name the file and the key.
 pub fn read_correlation(path: &std::path::Path) -> Result<Option<Correlation>, String> {
     let shown = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("'{shown}': {e}"))?;
+    let text = crate::files::read_text(path, crate::files::INPUT_LIMIT)
+        .map_err(|e| format!("'{shown}': {e}"))?;
     let table: toml::Table = toml::from_str(&text).map_err(|e| {
         let (where_, message) = crate::design::toml_error_parts(&text, &e);
         format!("'{shown}'{where_}: {message}")

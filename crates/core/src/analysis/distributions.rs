@@ -181,37 +181,28 @@ impl PartsSample {
 /// The most rows a parts file may have.
 pub const MAX_PARTS: usize = 1_000_000;
 
-/// Parses a parts file: a one-column CSV with the header `deviation`, then one number a
-/// line (`#` lines and blank lines skipped), at least 2; errors name the line.
+/// Parses a parts file through the one delimited reader ([`crate::delimited`]): a column
+/// with the header `deviation` (other columns, such as a part's id, ignored), one number a
+/// row, at least 2; errors name the line (and the column).
 pub fn parse_parts(text: &str) -> Result<Vec<f64>, String> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    match lines.next() {
-        Some((_, h)) if h.trim_start_matches('\u{feff}').trim_matches('"') == "deviation" => {}
-        Some((n, h)) => {
-            return Err(format!(
-                "line {n}: '{h}': expected the header 'deviation' (one column of measured deviations, µm or µrad)"
-            ));
+    let table = crate::delimited::read(text, MAX_PARTS).map_err(|e| {
+        if e.starts_with("empty file") {
+            "empty file: expected the header 'deviation'".to_string()
+        } else {
+            e
         }
-        None => return Err("empty file: expected the header 'deviation'".into()),
-    }
-    let mut out = Vec::new();
-    for (n, l) in lines {
-        if out.len() >= MAX_PARTS {
-            return Err(format!("line {n}: more than {MAX_PARTS} parts"));
-        }
-        let v: f64 = l
-            .trim_matches('"')
-            .parse()
-            .map_err(|_| format!("line {n}: '{l}' is not a number"))?;
-        if !v.is_finite() {
-            return Err(format!("line {n}: '{l}' is not a finite number"));
-        }
-        out.push(v);
-    }
+    })?;
+    let Some(col) = table.header.iter().position(|h| h == "deviation") else {
+        return Err(format!(
+            "line {}: '{}': expected the header 'deviation' (a column of measured deviations, µm or µrad)",
+            table.header_line,
+            table.header.join(&(table.delimiter as char).to_string())
+        ));
+    };
+    let mut numbers = crate::delimited::Numbers::new(table.delimiter);
+    let out = (table.rows.iter())
+        .map(|r| numbers.parse(&r.fields[col], r, "deviation"))
+        .collect::<Result<Vec<f64>, String>>()?;
     if out.len() < 2 {
         return Err(format!(
             "{} measured part(s): at least 2 are needed",
@@ -221,9 +212,10 @@ pub fn parse_parts(text: &str) -> Result<Vec<f64>, String> {
     Ok(out)
 }
 
-/// Reads a parts file ([`parse_parts`]); errors name the file.
+/// Reads a parts file ([`parse_parts`]) through the bounded reader; errors name the file.
 pub fn read_parts(path: &std::path::Path, named: &str) -> Result<PartsSample, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("'{}': {e}", path.display()))?;
+    let text = crate::files::read_text(path, crate::files::INPUT_LIMIT)
+        .map_err(|e| format!("'{}': {e}", path.display()))?;
     let values = parse_parts(&text).map_err(|e| format!("'{}': {e}", path.display()))?;
     Ok(PartsSample {
         file: named.to_string(),

@@ -13,17 +13,12 @@ pub const HEADER: &str = "phi1_deg,phi2_deg,phi3_deg,x_mm,y_mm,z_mm";
 pub const MAX_ROWS: usize = 10_000;
 
 /// The largest measurements file read (bytes): 10,000 rows of full-precision numbers.
-pub const MAX_BYTES: u64 = 16 << 20;
+pub const MAX_BYTES: u64 = crate::files::MEASUREMENTS_LIMIT;
 
-/// Reads a measurements file, refusing one larger than [`MAX_BYTES`] before reading it.
+/// Reads a measurements file through the bounded reader: one larger than [`MAX_BYTES`]
+/// (a file, a pipe, a FIFO or a device) is refused once that much has been read.
 pub fn read_file(path: &std::path::Path) -> Result<String, String> {
-    let size = std::fs::metadata(path).map_err(|e| e.to_string())?.len();
-    if size > MAX_BYTES {
-        return Err(format!(
-            "{size} bytes is more than the {MAX_BYTES} a measurements file may have"
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| e.to_string())
+    crate::files::read_text(path, MAX_BYTES).map_err(|e| e.to_string())
 }
 
 /// What a column of a measurements file holds.
@@ -152,6 +147,52 @@ pub struct Layout {
     pub columns: BTreeMap<Role, String>,
     pub length_unit: LengthUnit,
     pub angle_unit: AngleUnit,
+    /// The unit of a mapped uncertainty column (`u=NAME`, `ux=NAME` …; `--u-unit`): µm
+    /// unless said otherwise. The contract's own columns carry theirs in the name.
+    pub u_unit: UncertaintyUnit,
+}
+
+/// The unit of a mapped uncertainty column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UncertaintyUnit {
+    #[default]
+    Um,
+    Mm,
+    M,
+    In,
+}
+
+impl UncertaintyUnit {
+    /// Parses `um`, `mm`, `m` or `in`.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "um" => Some(Self::Um),
+            "mm" => Some(Self::Mm),
+            "m" => Some(Self::M),
+            "in" => Some(Self::In),
+            _ => None,
+        }
+    }
+
+    /// Its name as `--u-unit` and a review's `u_unit` write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Um => "um",
+            Self::Mm => "mm",
+            Self::M => "m",
+            Self::In => "in",
+        }
+    }
+
+    /// Micrometres per unit.
+    pub fn um(self) -> f64 {
+        match self {
+            Self::Um => 1.0,
+            Self::Mm => 1e3,
+            Self::M => 1e6,
+            Self::In => 25.4e3,
+        }
+    }
 }
 
 impl Layout {
@@ -201,32 +242,57 @@ pub fn parse_csv(text: &str) -> Result<Vec<Measurement>, String> {
     parse_measurements(text, &Layout::default()).map(|p| p.rows)
 }
 
-/// Parses a measurements file by its header (docs/cli.md "Measurements file"): the six
-/// columns in any order, optional `id` and uncertainties, other columns ignored (and named);
-/// `#` lines are comments; the delimiter (`,`, `;` or a tab) is told from the header line,
-/// and with `;` a decimal comma is read as a point. Errors name the line and the column.
-pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let Some((_, header)) = lines.next() else {
-        return Err(format!("empty file: expected the header {HEADER}"));
-    };
-    let header = header.trim_start_matches('\u{feff}');
-    let delimiter = delimiter_of(header);
-    let unquote = |f: &str| f.trim().trim_matches('"').trim().to_string();
-    let names: Vec<String> = header.split(delimiter).map(unquote).collect();
-    for (i, n) in names.iter().enumerate() {
-        if names[..i].contains(n) {
-            return Err(format!("header '{header}': the column '{n}' appears twice"));
-        }
+/// The contract's name of an uncertainty column in millimetres (`u_mm` beside `u_um`).
+fn mm_column(role: Role) -> Option<&'static str> {
+    match role {
+        Role::U => Some("u_mm"),
+        Role::Ux => Some("ux_mm"),
+        Role::Uy => Some("uy_mm"),
+        Role::Uz => Some("uz_mm"),
+        _ => None,
     }
-    let index = |role: Role| names.iter().position(|n| n == layout.name(role));
+}
+
+/// Parses a measurements file by its header (docs/cli.md "Measurements file", "Reading
+/// files"), through the one delimited reader ([`crate::delimited`]): the six columns in
+/// any order, optional `id` and uncertainties (`u_um`/`ux_um`… in µm, `u_mm`/`ux_mm`… in
+/// mm, a mapped `u=NAME` in the layout's `u_unit`), other columns ignored (and named).
+/// A file whose header is the contract's own is read as such whatever the layout maps.
+/// Errors name the line and the column; duplicate ids name both lines.
+pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String> {
+    let table = crate::delimited::read(text, MAX_ROWS).map_err(|e| {
+        if e.starts_with("empty file") {
+            format!("{e}: expected the header {HEADER}")
+        } else {
+            e
+        }
+    })?;
+    let names = &table.header;
+    let header = names.join(&(table.delimiter as char).to_string());
+    // A file of the contract's own header that the mapping does not fit is read as the
+    // contract's (a held-out file in the standard form beside an instrument's export).
+    let standard = Layout::default();
+    let layout = if !layout.covers(names) && standard.covers(names) {
+        &standard
+    } else {
+        layout
+    };
     let mut at: BTreeMap<Role, usize> = BTreeMap::new();
+    // µm per unit of each uncertainty column found.
+    let mut u_factor: BTreeMap<Role, f64> = BTreeMap::new();
     for role in Role::ALL {
-        if let Some(i) = index(role) {
+        let mapped = layout.columns.contains_key(&role);
+        let mut found = names
+            .iter()
+            .position(|n| n == layout.name(role))
+            .map(|i| (i, if mapped { layout.u_unit.um() } else { 1.0 }));
+        if found.is_none()
+            && !mapped
+            && let Some(mm) = mm_column(role)
+        {
+            found = names.iter().position(|n| n == mm).map(|i| (i, 1000.0));
+        }
+        if let Some((i, factor)) = found {
             // One column, one role: x and y read from the same column would load silently.
             if let Some((other, _)) = at.iter().find(|(_, j)| **j == i) {
                 return Err(format!(
@@ -237,6 +303,7 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
                 ));
             }
             at.insert(role, i);
+            u_factor.insert(role, factor);
         }
     }
     for role in &Role::ALL[..6] {
@@ -252,7 +319,7 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
     let some_axes = per_axis.iter().filter(|r| at.contains_key(r)).count();
     if some_axes != 0 && some_axes != 3 {
         return Err(format!(
-            "header '{header}': give all of ux_um, uy_um, uz_um or none"
+            "header '{header}': give all of ux_um, uy_um, uz_um (or ux_mm, uy_mm, uz_mm) or none"
         ));
     }
     if some_axes == 3 && at.contains_key(&Role::U) {
@@ -262,60 +329,41 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
     }
     let used: Vec<usize> = at.values().copied().collect();
     let ignored_columns: Vec<String> = (0..names.len())
-        .filter(|i| !used.contains(i))
+        .filter(|i| !used.contains(i) && !names[*i].is_empty())
         .map(|i| names[i].clone())
         .collect();
-    let decimal_comma = delimiter == ';';
     let length = layout.length_unit.mm();
+    let mut numbers = crate::delimited::Numbers::new(table.delimiter);
     let mut rows = Vec::new();
     let mut ids = Vec::new();
-    for (line, text) in lines {
-        let row = rows.len() + 1;
-        if row > MAX_ROWS {
-            return Err(format!("more than {MAX_ROWS} rows (line {line})"));
-        }
-        let fields: Vec<String> = text.split(delimiter).map(unquote).collect();
-        if fields.len() != names.len() {
-            return Err(format!(
-                "line {line} (row {row}): {} fields, expected {}",
-                fields.len(),
-                names.len()
-            ));
-        }
-        let number = |role: Role| -> Result<f64, String> {
-            let name = &names[at[&role]];
-            let raw = &fields[at[&role]];
-            let f = if decimal_comma {
-                raw.replace(',', ".")
-            } else {
-                raw.clone()
-            };
-            if f.is_empty() {
-                return Err(format!("line {line} (row {row}): {name} is empty"));
-            }
-            let x: f64 = f
-                .parse()
-                .map_err(|_| format!("line {line} (row {row}): {name} '{raw}' is not a number"))?;
-            if !x.is_finite() {
-                return Err(format!(
-                    "line {line} (row {row}): {name} '{raw}' is not a finite number"
-                ));
-            }
-            Ok(x)
+    let mut id_lines: std::collections::HashMap<String, usize> = Default::default();
+    for r in &table.rows {
+        let line = r.line;
+        let mut number = |role: Role| -> Result<f64, String> {
+            let i = at[&role];
+            numbers.parse(&r.fields[i], r, &names[i])
         };
-        let angle = |role: Role| -> Result<f64, String> {
+        let mut angle = |role: Role| -> Result<f64, String> {
             let a = number(role)?;
             Ok(match layout.angle_unit {
                 AngleUnit::Deg => a.to_radians(),
                 AngleUnit::Rad => a,
             })
         };
-        let uncertainty = |role: Role| -> Result<f64, String> {
-            let u = number(role)?;
+        let motors = [angle(Role::Phi1)?, angle(Role::Phi2)?, angle(Role::Phi3)?];
+        let p_mm = [
+            number(Role::X)? * length,
+            number(Role::Y)? * length,
+            number(Role::Z)? * length,
+        ];
+        let mut uncertainty = |role: Role| -> Result<f64, String> {
+            let u = number(role)? * u_factor[&role];
             if u <= 0.0 {
                 let name = &names[at[&role]];
                 return Err(format!(
-                    "line {line} (row {row}): {name} {u} must be positive (µm)"
+                    "{}: {name} {} must be positive",
+                    r.at(),
+                    r.fields[at[&role]]
                 ));
             }
             Ok(u)
@@ -332,19 +380,19 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
         } else {
             None
         };
-        rows.push(Measurement {
-            motors: [angle(Role::Phi1)?, angle(Role::Phi2)?, angle(Role::Phi3)?],
-            p_mm: [
-                number(Role::X)? * length,
-                number(Role::Y)? * length,
-                number(Role::Z)? * length,
-            ],
-            u_um,
-        });
-        ids.push(
-            at.get(&Role::Id)
-                .map_or_else(String::new, |i| fields[*i].clone()),
-        );
+        rows.push(Measurement { motors, p_mm, u_um });
+        let id = at
+            .get(&Role::Id)
+            .map_or_else(String::new, |i| r.fields[*i].clone());
+        if !id.is_empty() {
+            if let Some(first) = id_lines.get(&id) {
+                return Err(format!(
+                    "line {line}: the id '{id}' is also on line {first} (each pose needs an id of its own)"
+                ));
+            }
+            id_lines.insert(id.clone(), line);
+        }
+        ids.push(id);
     }
     if rows.len() < 2 {
         return Err(format!("{} data rows: at least 2 are needed", rows.len()));
@@ -590,36 +638,15 @@ pub struct Preview {
     pub rows: Vec<Vec<String>>,
 }
 
-/// The header and the first `n` data rows of a measurements file (comments skipped).
+/// The header and the first `n` data rows of a measurements file, read by the one
+/// delimited reader (a file it refuses previews as nothing: loading it says why).
 pub fn preview(text: &str, n: usize) -> Preview {
-    let mut lines = text
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('#'));
-    let Some(header) = lines.next() else {
-        return Preview::default();
-    };
-    let header = header.trim_start_matches('\u{feff}');
-    let delimiter = delimiter_of(header);
-    let split = |l: &str| -> Vec<String> {
-        l.split(delimiter)
-            .map(|f| f.trim().trim_matches('"').trim().to_string())
-            .collect()
-    };
-    Preview {
-        columns: split(header),
-        rows: lines.take(n).map(split).collect(),
-    }
-}
-
-/// The delimiter a header line uses: a tab, else `;`, else `,`.
-fn delimiter_of(header: &str) -> char {
-    if header.contains('\t') {
-        '\t'
-    } else if header.contains(';') {
-        ';'
-    } else {
-        ','
+    match crate::delimited::read(text, MAX_ROWS) {
+        Ok(t) => Preview {
+            columns: t.header,
+            rows: t.rows.into_iter().take(n).map(|r| r.fields).collect(),
+        },
+        Err(_) => Preview::default(),
     }
 }
 

@@ -582,6 +582,7 @@ fn an_instrument_export_reads_to_the_same_fit_as_the_plain_file() {
         .unwrap(),
         length_unit: io::LengthUnit::M,
         angle_unit: io::AngleUnit::Deg,
+        u_unit: io::UncertaintyUnit::Um,
     };
     let read = io::parse_measurements(&text, &layout).unwrap();
     assert_eq!(read.ignored_columns, ["Temp C", "Time"]);

@@ -8,5 +8,6 @@ mod correlation;
 mod error_model;
 mod kinematics;
 mod layering;
+mod reading;
 mod review;
 mod tolerance_analysis;

@@ -464,7 +464,8 @@ pub fn read_tolerance_parts(
         path: origin.clone(),
         message,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+    let text =
+        crate::files::read_text(path, crate::files::INPUT_LIMIT).map_err(|e| err(e.to_string()))?;
     let tables: ToleranceTables = toml::from_str(&text).map_err(|e| {
         let (where_, message) = crate::design::toml_error_parts(&text, &e);
         err(format!("{}{message}", where_.trim_start_matches(", ")))
@@ -487,9 +488,11 @@ pub fn read_tolerances(path: &Path) -> Result<[f64; N_KINDS], TolerancesError> {
 /// Reads a whole tolerance set; `cp` (from `--cp`) wins over the file's own.
 pub fn read_tolerance_set(path: &Path, cp: Option<f64>) -> Result<ToleranceSet, TolerancesError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| TolerancesError::File {
-        path: origin.clone(),
-        message: e.to_string(),
+    let text = crate::files::read_text(path, crate::files::INPUT_LIMIT).map_err(|e| {
+        TolerancesError::File {
+            path: origin.clone(),
+            message: e.to_string(),
+        }
     })?;
     parse_tolerance_set(&text, &origin, cp)
 }
