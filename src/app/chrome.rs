@@ -646,7 +646,7 @@ impl FullCircleApp {
         let review = self
             .state
             .to_review_at(Path::new(&self.state.review.path), false);
-        if let Ok(text) = review.to_toml_string() {
+        if let Ok(text) = review.to_toml_at(Path::new(&self.state.review.path)) {
             storage.set_string(KEY_REVIEW, text);
         }
         let m = self.state.config.motors_deg;

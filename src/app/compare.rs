@@ -2,7 +2,7 @@
 //! designs"): B's analyses on a worker of their own (latest wins, stale results dropped),
 //! B drawn as a ghost at A's pose, the ring's ratio map, swap and close. What the user
 //! chose is the review's own `[compare]` ([`Compare`]), part of the undoable document; in
-//! the app B's file is kept absolute and written relative to the review's folder.
+//! the app B's file is kept absolute (the core writes it relative to the review's folder).
 
 use crate::design::Design;
 use crate::review::{Compare, DesignSource};
@@ -32,14 +32,11 @@ pub fn of_review(c: &Compare, review_path: &Path) -> Compare {
     Compare { design, ..*c }
 }
 
-/// The `[compare]` table of a review written at `target`: B's file (relative to the
-/// review's folder when below it), else B inline.
-pub fn to_review_at(c: &Compare, target: &Path) -> Compare {
+/// The `[compare]` table of a review to save: B's file (written relative to the review's
+/// folder by the core, [`crate::review::Review::to_toml_at`]), else B inline.
+pub fn to_review(c: &Compare) -> Compare {
     let design = match &c.design {
-        DesignSource::File { path, design } => DesignSource::File {
-            path: super::document::relative_to_folder(Path::new(path), target),
-            design: design.clone(),
-        },
+        DesignSource::File { .. } => c.design.clone(),
         other => DesignSource::Inline(other.design()),
     };
     Compare { design, ..*c }

@@ -36,17 +36,6 @@ pub fn absolute(path: &Path) -> String {
     p.display().to_string()
 }
 
-/// `path` as a review written at `target` should refer to it: relative to `target`'s folder
-/// when it lies below it, absolute otherwise.
-pub(crate) fn relative_to_folder(path: &Path, target: &Path) -> String {
-    let folder = Path::new(&absolute(target.parent().unwrap_or(Path::new(".")))).to_path_buf();
-    let abs = Path::new(&absolute(path)).to_path_buf();
-    match abs.strip_prefix(&folder) {
-        Ok(rel) => rel.display().to_string(),
-        Err(_) => abs.display().to_string(),
-    }
-}
-
 /// The review's file and the controls around the document (the saved content itself is
 /// [`super::state::AppState::doc`]).
 #[derive(Debug, Clone)]

@@ -33,7 +33,7 @@ impl FullCircleApp {
         let text = review
             .validate()
             .map_err(|e| format!("not saved: {e}"))
-            .and_then(|()| review.to_toml_string().map_err(|e| e.to_string()));
+            .and_then(|()| review.to_toml_at(path).map_err(|e| e.to_string()));
         let text = match text {
             Ok(t) => t,
             Err(e) => {

@@ -719,15 +719,18 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
     }
     // Interference with the parts' solids (docs/model.md §13), over the same grid.
     let radii = fullcircle::clearance::Radii::of(&design);
-    let fullcircle::clearance::Survey { hits, closest } =
-        fullcircle::clearance::survey(&design, size, 0.0);
-    if !hits.is_empty() {
+    // Folded as the nodes come (bounded memory on any grid).
+    let fullcircle::clearance::SurveySummary {
+        colliding,
+        first,
+        closest,
+    } = fullcircle::clearance::survey_summary(&design, size, 0.0);
+    if let Some(first) = &first {
         warnings.push(format!(
-            "{} reachable nodes have interfering parts (first at ρ = {} mm, z = {} mm: {})",
-            hits.len(),
-            hits[0].rho,
-            hits[0].z,
-            hits[0]
+            "{colliding} reachable nodes have interfering parts (first at ρ = {} mm, z = {} mm: {})",
+            first.rho,
+            first.z,
+            first
                 .pairs
                 .iter()
                 .map(|(a, b)| format!("{a} <-> {b}"))
@@ -747,7 +750,7 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
         "beta_limit_violations": r.beta_warnings,
         "clearance": radii,
         "interference": {
-            "colliding_nodes": hits.len(),
+            "colliding_nodes": colliding,
             "closest": closest.as_ref().map(|c| json!({
                 "distance_mm": c.distance_mm,
                 "rho_mm": c.rho,

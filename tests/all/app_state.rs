@@ -327,7 +327,7 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
     let target = dir.path().join("review.toml");
     let saved = |s: &AppState| {
         s.to_review_at(Path::new(&target), true)
-            .to_toml_string()
+            .to_toml_at(Path::new(&target))
             .unwrap()
     };
     let mut variant = Design::default();
@@ -521,11 +521,11 @@ fn measured_parts_and_the_correlation_survive_a_save_as_elsewhere() {
     // Saved in another folder: the parts file is named so that it reads from there (as the
     // measurements are: relative below the review's folder, else absolute).
     let target = b.join("r.toml");
-    let text = s.to_review_at(&target, true).to_toml_string().unwrap();
+    let text = s.to_review_at(&target, true).to_toml_at(&target).unwrap();
     assert!(!text.contains("file = \"parts/dld3.csv\""), "{text}");
     let inside = s
         .to_review_at(&a.join("r2.toml"), true)
-        .to_toml_string()
+        .to_toml_at(&a.join("r2.toml"))
         .unwrap();
     assert!(inside.contains("file = \"parts/dld3.csv\""), "{inside}");
     std::fs::write(&target, &text).unwrap();

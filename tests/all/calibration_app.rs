@@ -192,7 +192,7 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
         .state()
         .state
         .to_review_at(&dir.path().join("r.toml"), true);
-    let text = review.to_toml_string().unwrap();
+    let text = review.to_toml_at(&dir.path().join("r.toml")).unwrap();
     assert!(
         text.contains("[calibration]\nmeasurements = \"measured.csv\""),
         "{text}"
@@ -404,7 +404,7 @@ fn a_foreign_file_is_mapped_before_it_loads_and_the_choices_are_kept_in_the_revi
         .state()
         .state
         .to_review_at(&dir.path().join("r.toml"), true);
-    let text = review.to_toml_string().unwrap();
+    let text = review.to_toml_at(&dir.path().join("r.toml")).unwrap();
     for key in [
         "measurements = \"tracker.csv\"",
         "validate = \"held.csv\"",

@@ -119,8 +119,9 @@ fn the_compare_table_of_a_review_round_trips_and_bad_ones_are_named() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("b.toml"), variant().to_toml_string()).unwrap();
     for compare in [
+        // A read review holds its paths absolute (and writes them relative to its file).
         Compare::of(DesignSource::File {
-            path: "b.toml".into(),
+            path: dir.path().join("b.toml").display().to_string(),
             design: variant(),
         }),
         Compare {

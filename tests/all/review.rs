@@ -61,11 +61,13 @@ fn a_review_round_trips_through_its_file() {
         None,
     )
     .unwrap();
+    // A read review holds its paths absolute; it writes them relative to its file.
+    let v3 = dir.path().join("designs/v3.toml").display().to_string();
     let reviews = [
         Review {
             name: "bracket review".into(),
             design: DesignSource::File {
-                path: "designs/v3.toml".into(),
+                path: v3.clone(),
                 design: other_design(),
             },
             sigma: Some(table4()),
@@ -94,10 +96,10 @@ fn a_review_round_trips_through_its_file() {
                 s
             },
             parts: Default::default(),
-            from_tolerance_table: false,
+            tolerance: None,
             compare: Some(fullcircle::review::Compare {
                 design: DesignSource::File {
-                    path: "designs/v3.toml".into(),
+                    path: v3.clone(),
                     design: other_design(),
                 },
                 ghost: false,
@@ -147,7 +149,9 @@ fn a_review_round_trips_through_its_file() {
         let path = dir.path().join("r.toml");
         r.write(&path).unwrap();
         let back = Review::read(&path).unwrap();
-        assert_eq!(back, r, "{}", std::fs::read_to_string(&path).unwrap());
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(back, r, "{text}");
+        assert!(!text.contains(&dir.path().display().to_string()), "{text}");
     }
 }
 

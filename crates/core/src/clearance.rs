@@ -217,50 +217,114 @@ pub struct Survey {
     pub closest: Option<Closest>,
 }
 
-/// Checks every reachable node of a grid over the task section (the local frame is the
-/// same at every θ0, so one azimuth stands for the ring) at `clearance_mm`.
-pub fn survey(design: &Design, size: GridSize, clearance_mm: f64) -> Survey {
-    let grid = TaskGrid::new(design, size);
-    let nodes: Vec<(f64, f64, Vec<Collision>)> = (0..size.nodes())
-        .into_par_iter()
-        .filter_map(|k| {
-            let (rho, z) = grid.point(k);
-            let config = TaskGrid::configuration(design, rho, z).ok()?;
-            Some((rho, z, Parts::new(design, &config).distances()))
-        })
+/// What one reachable node of a sweep gives: its hit (couples within the clearance) and
+/// its closest couple.
+fn node_check(
+    design: &Design,
+    grid: &TaskGrid,
+    k: usize,
+    clearance_mm: f64,
+) -> Option<(Option<SweepHit>, Option<Closest>)> {
+    let (rho, z) = grid.point(k);
+    let config = TaskGrid::configuration(design, rho, z).ok()?;
+    let d = Parts::new(design, &config).distances();
+    let pairs: Vec<(String, String)> = (d.iter())
+        .filter(|c| c.distance_mm <= clearance_mm)
+        .map(Collision::names)
         .collect();
-    let mut hits: Vec<SweepHit> = (nodes.iter())
-        .filter_map(|(rho, z, d)| {
-            let pairs: Vec<(String, String)> = (d.iter())
-                .filter(|c| c.distance_mm <= clearance_mm)
-                .map(Collision::names)
-                .collect();
-            (!pairs.is_empty()).then_some(SweepHit {
-                rho: *rho,
-                z: *z,
-                pairs,
-            })
-        })
-        .collect();
-    hits.sort_by(|a, b| a.rho.total_cmp(&b.rho).then(a.z.total_cmp(&b.z)));
-    let closest = (nodes.iter())
-        .filter_map(|(rho, z, d)| {
-            d.iter()
-                .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
-                .map(|c| Closest {
-                    rho: *rho,
-                    z: *z,
-                    names: c.names(),
-                    distance_mm: c.distance_mm,
-                })
-        })
-        .min_by(|a, b| {
-            a.distance_mm
+    let hit = (!pairs.is_empty()).then_some(SweepHit { rho, z, pairs });
+    let closest = (d.iter())
+        .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
+        .map(|c| Closest {
+            rho,
+            z,
+            names: c.names(),
+            distance_mm: c.distance_mm,
+        });
+    Some((hit, closest))
+}
+
+/// The closer of two closest couples (ties to the lower ρ, then z).
+fn closer(a: Option<Closest>, b: Option<Closest>) -> Option<Closest> {
+    match (a, b) {
+        (Some(a), Some(b)) => {
+            let order = a
+                .distance_mm
                 .total_cmp(&b.distance_mm)
                 .then(a.rho.total_cmp(&b.rho))
-                .then(a.z.total_cmp(&b.z))
-        });
+                .then(a.z.total_cmp(&b.z));
+            Some(if order.is_le() { a } else { b })
+        }
+        (a, b) => a.or(b),
+    }
+}
+
+/// Checks every reachable node of a grid over the task section (the local frame is the
+/// same at every θ0, so one azimuth stands for the ring) at `clearance_mm`. Memory: the
+/// colliding nodes only (each node's distances are folded as they come).
+pub fn survey(design: &Design, size: GridSize, clearance_mm: f64) -> Survey {
+    let grid = TaskGrid::new(design, size);
+    let (mut hits, closest) = (0..size.nodes())
+        .into_par_iter()
+        .filter_map(|k| node_check(design, &grid, k, clearance_mm))
+        .fold(
+            || (Vec::new(), None),
+            |(mut hits, best): (Vec<SweepHit>, Option<Closest>), (hit, c)| {
+                hits.extend(hit);
+                (hits, closer(best, c))
+            },
+        )
+        .reduce(
+            || (Vec::new(), None),
+            |(mut a, ca), (b, cb)| {
+                a.extend(b);
+                (a, closer(ca, cb))
+            },
+        );
+    hits.sort_by(|a, b| a.rho.total_cmp(&b.rho).then(a.z.total_cmp(&b.z)));
     Survey { hits, closest }
+}
+
+/// A sweep's figures without its list (bounded memory on any grid): how many nodes
+/// interfere, the first of them (by ρ then z) and the closest couple.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurveySummary {
+    pub colliding: usize,
+    pub first: Option<SweepHit>,
+    pub closest: Option<Closest>,
+}
+
+/// [`survey`]'s figures, folded as the nodes come: memory independent of the grid.
+pub fn survey_summary(design: &Design, size: GridSize, clearance_mm: f64) -> SurveySummary {
+    let grid = TaskGrid::new(design, size);
+    let first_of = |a: Option<SweepHit>, b: Option<SweepHit>| match (a, b) {
+        (Some(a), Some(b)) => Some(
+            if a.rho.total_cmp(&b.rho).then(a.z.total_cmp(&b.z)).is_le() {
+                a
+            } else {
+                b
+            },
+        ),
+        (a, b) => a.or(b),
+    };
+    let empty = || SurveySummary {
+        colliding: 0,
+        first: None,
+        closest: None,
+    };
+    (0..size.nodes())
+        .into_par_iter()
+        .filter_map(|k| node_check(design, &grid, k, clearance_mm))
+        .fold(empty, |s, (hit, c)| SurveySummary {
+            colliding: s.colliding + usize::from(hit.is_some()),
+            first: first_of(s.first, hit),
+            closest: closer(s.closest, c),
+        })
+        .reduce(empty, |a, b| SurveySummary {
+            colliding: a.colliding + b.colliding,
+            first: first_of(a.first, b.first),
+            closest: closer(a.closest, b.closest),
+        })
 }
 
 /// The colliding nodes of [`survey`].

@@ -350,14 +350,20 @@ pub fn error_maps(
     })
 }
 
-/// Refuses a JSON document with a non-finite number (serde_json writes it as null; the
-/// GA's `convergence` holds nulls for generations without a feasible member).
+/// The keys whose `null` the contract documents (docs/cli.md): the GA's `convergence`
+/// before its first feasible member, an identified parameter's `std` without a spare
+/// residual row, `interference.closest` where no node is reachable.
+pub const NULLABLE: [&str; 3] = ["convergence", "std", "closest"];
+
+/// Refuses a JSON document with a non-finite number (serde_json writes it as null) where
+/// the contract documents none ([`NULLABLE`]).
 pub fn check_finite(v: &Value) -> Result<(), String> {
     match v {
         Value::Null => Err("internal error: a result is not a finite number".into()),
         Value::Array(a) => a.iter().try_for_each(check_finite),
         Value::Object(o) => o
             .iter()
+            .filter(|(k, v)| !(NULLABLE.contains(&k.as_str()) && v.is_null()))
             .filter(|(k, _)| k.as_str() != "convergence")
             .try_for_each(|(_, v)| check_finite(v)),
         _ => Ok(()),

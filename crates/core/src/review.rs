@@ -199,8 +199,9 @@ pub struct Review {
     /// Carlo, the file resolved against the review's folder when read.
     pub parts: [Option<crate::analysis::distributions::PartsSample>; N_KINDS],
     pub shift: [f64; N_KINDS],
-    /// The set came from a `[tolerance]` table (σ = T/(3·cp)), so another Cp reads it anew.
-    pub from_tolerance_table: bool,
+    /// The `[tolerance]` table the set came from (±T per kind, σ = T/(3·cp)), so another Cp
+    /// reads it anew; written back as it was read while σ is still what it gives.
+    pub tolerance: Option<[f64; N_KINDS]>,
     /// The map (`None`: alpha).
     pub map: Option<FieldKind>,
     /// `None`: the iso preset.
@@ -229,7 +230,7 @@ impl Default for Review {
             distribution: [None; N_KINDS],
             parts: Default::default(),
             shift: [0.0; N_KINDS],
-            from_tolerance_table: false,
+            tolerance: None,
             map: None,
             view: None,
             configurations: Vec::new(),
@@ -507,9 +508,11 @@ impl ReviewFile {
                 let Some(k) = crate::error_model::sources::kind_index(key) else {
                     continue;
                 };
-                let sample =
-                    crate::analysis::distributions::read_parts(&relative_to(base, file), file)
-                        .map_err(|m| Invalid::new(&format!("distribution.{key}"), m))?;
+                let sample = crate::analysis::distributions::read_parts(
+                    &absolute(&relative_to(base, file)),
+                    file,
+                )
+                .map_err(|m| Invalid::new(&format!("distribution.{key}"), m))?;
                 parts.push((k, sample));
             }
         }
@@ -660,6 +663,117 @@ fn relative_to(base: &Path, path: &str) -> PathBuf {
     }
 }
 
+/// `path` made absolute against the working directory, `.` and `..` resolved lexically
+/// (no link is followed): the form every path of a read review takes, so a review is the
+/// same document wherever it was read from.
+pub fn absolute(path: &Path) -> PathBuf {
+    let joined = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir()
+            .map(|d| d.join(path))
+            .unwrap_or_else(|_| path.to_path_buf())
+    };
+    let mut out = PathBuf::new();
+    for c in joined.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                if !out.pop() {
+                    out.push(c);
+                }
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// `path` as a file in `folder` refers to it: relative (with `..` where it climbs), or as
+/// it is where the two share no root.
+pub fn relative_from(folder: &Path, path: &Path) -> String {
+    let (folder, path) = (absolute(folder), absolute(path));
+    let a: Vec<_> = folder.components().collect();
+    let b: Vec<_> = path.components().collect();
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    if common == 0 {
+        return path.display().to_string();
+    }
+    let mut rel = PathBuf::new();
+    for _ in common..a.len() {
+        rel.push("..");
+    }
+    for c in &b[common..] {
+        rel.push(c);
+    }
+    rel.display().to_string()
+}
+
+/// The folder a review written at `target` refers from.
+fn folder_of(target: &Path) -> PathBuf {
+    match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+impl ReviewFile {
+    /// Every path the file names, rewritten: `f(path)` for the design files of A and B,
+    /// the measurements, the held-out measurements and (with `parts`) the parts files.
+    fn map_paths(&mut self, f: &dyn Fn(&str) -> String, parts: bool) {
+        if let Some(h) = &mut self.review
+            && let Some(d) = &mut h.design
+        {
+            *d = f(d);
+        }
+        if let Some(c) = &mut self.compare
+            && let Some(toml::Value::String(d)) = &mut c.design
+        {
+            *d = f(d);
+        }
+        if let Some(c) = &mut self.calibration {
+            c.measurements = f(&c.measurements);
+            if let Some(v) = &mut c.validate {
+                *v = f(v);
+            }
+        }
+        for entry in (self.distribution.iter_mut())
+            .flat_map(|d| d.values_mut())
+            .filter(|_| parts)
+        {
+            if let crate::analysis::distributions::DistributionEntry::File { file } = entry {
+                *file = f(file);
+            }
+        }
+    }
+
+    /// Its paths made absolute against `base`, the folder the file is read from (a parts
+    /// file keeps the name the table gives it, which `--json` shows; it is read from its
+    /// absolute path, [`Self::load`]).
+    pub fn resolve_paths(&mut self, base: &Path) {
+        self.map_paths(
+            &|p| absolute(&relative_to(base, p)).display().to_string(),
+            false,
+        );
+    }
+
+    /// Its absolute paths (as a read review holds them) made relative to `folder`, where
+    /// the file is written; a relative one (a document built by hand) is already relative
+    /// to the file and stays as it is.
+    pub fn relative_paths(&mut self, folder: &Path) {
+        self.map_paths(
+            &|p| {
+                if Path::new(p).is_absolute() {
+                    relative_from(folder, Path::new(p))
+                } else {
+                    p.to_string()
+                }
+            },
+            true,
+        );
+    }
+}
+
 impl Review {
     /// Reads and checks a review file; relative paths in it are taken from its folder.
     pub fn read(path: &Path) -> Result<Self, ReviewError> {
@@ -678,7 +792,9 @@ impl Review {
     /// what it refers to ([`ReviewFile::load`]), build ([`Self::from_file`]) and check
     /// ([`Self::validate`]).
     pub fn parse(text: &str, origin: &str, base: &Path) -> Result<Self, ReviewError> {
-        let file = ReviewFile::from_toml(text, origin)?;
+        let mut file = ReviewFile::from_toml(text, origin)?;
+        // Every path absolute: the document is the same wherever it was read from.
+        file.resolve_paths(base);
         let inputs = file.load(base).map_err(|e| e.in_file(origin))?;
         let review = Self::from_file(file, inputs).map_err(|e| e.in_file(origin))?;
         review.validate().map_err(|e| e.in_file(origin))?;
@@ -712,7 +828,10 @@ impl Review {
             crate::analysis::allocation::check_cp(cp).map_err(|m| invalid("review.cp", m))?;
         }
         let extras = raw.distribution.is_some() || raw.shift.is_some();
-        let from_tolerance_table = raw.tolerance.is_some();
+        let tolerance_table = raw
+            .tolerance
+            .as_ref()
+            .map(|t| std::array::from_fn(|k| t.get(KINDS[k]).copied().unwrap_or(f64::NAN)));
         let tables = ToleranceTables {
             cp: header.cp,
             tolerance: raw.tolerance,
@@ -849,7 +968,7 @@ impl Review {
                 p
             },
             shift: set.map_or([0.0; N_KINDS], |s| s.shift),
-            from_tolerance_table,
+            tolerance: tolerance_table,
             map,
             view,
             configurations,
@@ -927,7 +1046,7 @@ impl Review {
             distribution: _,
             parts: _,
             shift: _,
-            from_tolerance_table: _,
+            tolerance: _,
             map: _,
             view: _,
             configurations: _,
@@ -957,7 +1076,16 @@ impl Review {
             current: self.current.clone(),
             cp: self.cp,
         };
-        let sigma = self.sigma.map(|s| kind_map(&|k| Some(s[k])));
+        // The `[tolerance]` table as read, while σ is still what it gives at the review's
+        // Cp (σ = T·(1/(3·cp)), as reading computes it); else `[sigma]`.
+        let factor = 1.0 / (3.0 * self.cp.unwrap_or(1.0));
+        let tolerance = self
+            .tolerance
+            .filter(|t| self.sigma == Some(t.map(|v| v * factor)));
+        let sigma = match tolerance {
+            Some(_) => None,
+            None => self.sigma.map(|s| kind_map(&|k| Some(s[k]))),
+        };
         use crate::analysis::distributions::DistributionEntry;
         let distribution = (self.sigma.is_some()
             && (self.distribution.iter().any(Option::is_some)
@@ -968,7 +1096,7 @@ impl Review {
                     (Some(p), _) => Some((
                         KINDS[k].to_string(),
                         DistributionEntry::File {
-                            file: p.file.clone(),
+                            file: p.path.display().to_string(),
                         },
                     )),
                     (None, Some(d)) => Some((
@@ -988,7 +1116,7 @@ impl Review {
                 _ => None,
             },
             sigma,
-            tolerance: None,
+            tolerance: tolerance.map(|t| kind_map(&|k| Some(t[k]))),
             distribution,
             shift,
             camera: match &self.view {
@@ -1033,14 +1161,30 @@ impl Review {
         })
     }
 
-    /// Writes the review atomically (a failed write leaves the old file as it was).
-    pub fn write(&self, path: &Path) -> Result<(), ReviewError> {
-        let io = |message: String| ReviewError::Io {
+    /// The review as the TOML text of a file at `target`: its paths relative to `target`'s
+    /// folder (with `..` where they climb), so reading it back there gives this document.
+    pub fn to_toml_at(&self, target: &Path) -> Result<String, ReviewError> {
+        let mut file = self.to_file();
+        file.relative_paths(&folder_of(target));
+        file.to_toml().map_err(|e| ReviewError::Io {
+            path: target.display().to_string(),
+            message: format!("cannot be written as TOML: {e}"),
+        })
+    }
+
+    /// Saves the review at `path`, atomically (a failed write leaves the old file as it
+    /// was), its paths written relative to where it is saved ([`Self::to_toml_at`]).
+    pub fn save_to(&self, path: &Path) -> Result<(), ReviewError> {
+        let text = self.to_toml_at(path)?;
+        crate::files::write_atomic(path, text.as_bytes()).map_err(|e| ReviewError::Io {
             path: path.display().to_string(),
-            message,
-        };
-        let text = self.to_file().to_toml().map_err(|e| io(e.to_string()))?;
-        crate::files::write_atomic(path, text.as_bytes()).map_err(|e| io(e.to_string()))
+            message: e.to_string(),
+        })
+    }
+
+    /// [`Self::save_to`].
+    pub fn write(&self, path: &Path) -> Result<(), ReviewError> {
+        self.save_to(path)
     }
 
     /// The review's σ read at process capability `cp`: a `[tolerance]` table (±T) means
@@ -1048,7 +1192,7 @@ impl Review {
     pub fn sigma_at_cp(&self, cp: f64) -> Option<[f64; N_KINDS]> {
         let sigma = self.sigma?;
         let own = self.cp.unwrap_or(1.0);
-        Some(if self.from_tolerance_table {
+        Some(if self.tolerance.is_some() {
             sigma.map(|s| s * own / cp)
         } else {
             sigma

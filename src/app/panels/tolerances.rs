@@ -226,8 +226,11 @@ fn correlation(
                         .selected_text(ORIENTATION_SOURCES[*v])
                         .width(70.0)
                         .show_ui(ui, |ui| {
+                            // c1_z and c2_z belong to no kind (they change no number).
                             for (i, name) in ORIENTATION_SOURCES.iter().enumerate() {
-                                ui.selectable_value(v, i, *name);
+                                if crate::analysis::correlation::kind_of(i).is_some() {
+                                    ui.selectable_value(v, i, *name);
+                                }
                             }
                         })
                         .response

@@ -3,7 +3,7 @@
 
 use super::AppState;
 use crate::analysis::allocation;
-use crate::app::document::{ReviewState, SHOWN, absolute, relative_to_folder};
+use crate::app::document::{ReviewState, SHOWN, absolute};
 use crate::app::io::{Read, Wrote};
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
@@ -49,16 +49,11 @@ impl AppState {
         self.doc.configurations = review.configurations.clone();
         self.doc.current = review.current.clone();
         self.doc.distribution = review.distribution;
-        // Kept absolute, as the measurements are: a Save As elsewhere writes them relative
-        // to the new folder.
-        self.doc.parts = review.parts.clone().map(|p| {
-            p.map(|mut p| {
-                p.file = absolute(&base.join(&p.file));
-                p
-            })
-        });
+        // Read from absolute paths (the core's form): a Save As elsewhere writes them
+        // relative to the new folder.
+        self.doc.parts = review.parts.clone();
         self.doc.shift = review.shift;
-        self.doc.from_tolerance_table = false;
+        self.doc.tolerance = None;
         self.doc.view = None;
         self.set_correlation(review.correlation.clone());
         // Resolved against the review's folder when it was read; kept absolute.
@@ -133,17 +128,14 @@ impl AppState {
         self.to_review_at(Path::new(&self.review.path), true)
     }
 
-    /// [`Self::to_review`] for a file written at `target`: the files' paths relative to
-    /// `target`'s folder when they lie below it (absolute otherwise), the embedded design
-    /// as none. Without `add_shown` the configuration shown is not added as a bookmark (the
-    /// session store keeps it apart).
-    pub fn to_review_at(&self, target: &Path, add_shown: bool) -> Review {
+    /// [`Self::to_review`] for a file written at `target` (the core's
+    /// [`Review::to_toml_at`] writes its paths relative to `target`'s folder): the embedded
+    /// design as none. Without `add_shown` the configuration shown is not added as a
+    /// bookmark (the session store keeps it apart).
+    pub fn to_review_at(&self, _target: &Path, add_shown: bool) -> Review {
         let mut review = self.doc.clone();
         review.design = match &self.doc.design {
-            DesignSource::File { path, design } => DesignSource::File {
-                path: relative_to_folder(Path::new(path), target),
-                design: design.clone(),
-            },
+            DesignSource::File { .. } => self.doc.design.clone(),
             d if *d.as_design() == Design::embedded() => DesignSource::Default,
             d => DesignSource::Inline(d.design()),
         };
@@ -165,18 +157,10 @@ impl AppState {
         };
         review.sigma = Some(self.sigma());
         // Written as [sigma]: σ itself.
-        review.from_tolerance_table = false;
+        review.tolerance = None;
         review.map = Some(self.field().saved());
         review.view = Some(self.review.view);
-        review.compare =
-            (self.doc.compare.as_ref()).map(|c| crate::app::compare::to_review_at(c, target));
-        if let Some(c) = &mut review.calibration {
-            c.measurements = relative_to_folder(&c.measurements, target).into();
-            c.validate = (c.validate.as_deref()).map(|v| relative_to_folder(v, target).into());
-        }
-        for p in review.parts.iter_mut().flatten() {
-            p.file = relative_to_folder(Path::new(&p.file), target);
-        }
+        review.compare = (self.doc.compare.as_ref()).map(crate::app::compare::to_review);
         review
     }
 

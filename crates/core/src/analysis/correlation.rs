@@ -177,7 +177,7 @@ impl Correlation {
         for (n, p) in t.pairs.iter().flatten().enumerate() {
             let key = |f: &str| format!("correlation.pairs[{n}].{f}");
             let named = |f: &str, s: &str| {
-                source(s).ok_or_else(|| {
+                let i = source(s).ok_or_else(|| {
                     (
                         key(f),
                         format!(
@@ -185,7 +185,19 @@ impl Correlation {
                             ORIENTATION_SOURCES.join(", ")
                         ),
                     )
-                })
+                })?;
+                // c1_z and c2_z change no number (docs/model.md §14): a pair of them would
+                // only enter the semidefiniteness check.
+                match kind_of(i) {
+                    Some(_) => Ok(i),
+                    None => Err((
+                        key(f),
+                        format!(
+                            "'{s}' belongs to no kind: it is a rotation about the joint line, \
+                             which changes no pose error"
+                        ),
+                    )),
+                }
             };
             let (a, b) = (named("a", &p.a)?, named("b", &p.b)?);
             if a == b {

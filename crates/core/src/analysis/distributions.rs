@@ -153,12 +153,24 @@ pub fn truncnormal_a() -> f64 {
 
 /// Measured deviations of one kind's parts (a `[distribution]` entry `{ file = … }`):
 /// drawn with replacement in Monte Carlo instead of a distribution of the kind's σ.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct PartsSample {
-    /// The file as the table names it (relative to the tolerances file or the review).
+    /// The file as the table names it (relative to the tolerances file or the review):
+    /// what messages and `--json` show.
     pub file: String,
+    /// Where it was read from (a review's is absolute, so the review saves it relative to
+    /// wherever it is saved).
+    pub path: std::path::PathBuf,
     /// The deviations (µm or µrad), in file order.
     pub values: std::sync::Arc<Vec<f64>>,
+}
+
+/// Two samples are the same when read from the same file with the same values (the name
+/// a table gives it depends on where the table is).
+impl PartialEq for PartsSample {
+    fn eq(&self, other: &Self) -> bool {
+        self.path == other.path && self.values == other.values
+    }
 }
 
 impl PartsSample {
@@ -219,16 +231,48 @@ pub fn read_parts(path: &std::path::Path, named: &str) -> Result<PartsSample, St
     let values = parse_parts(&text).map_err(|e| format!("'{}': {e}", path.display()))?;
     Ok(PartsSample {
         file: named.to_string(),
+        path: path.to_path_buf(),
         values: std::sync::Arc::new(values),
     })
 }
 
-/// A `[distribution]` entry: a distribution's name, or a file of measured parts.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+/// A `[distribution]` entry: a distribution's name, or a file of measured parts
+/// (`{ file = "parts.csv" }`; any other key is refused, naming it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub enum DistributionEntry {
     Name(String),
     File { file: String },
+}
+
+impl<'de> serde::Deserialize<'de> for DistributionEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        #[derive(serde::Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Name(String),
+            Table(std::collections::BTreeMap<String, toml::Value>),
+        }
+        match Raw::deserialize(d).map_err(|_| {
+            D::Error::custom("expected a distribution's name or { file = \"parts.csv\" }")
+        })? {
+            Raw::Name(n) => Ok(Self::Name(n)),
+            Raw::Table(t) => {
+                if let Some(k) = t.keys().find(|k| k.as_str() != "file") {
+                    return Err(D::Error::custom(format!(
+                        "unknown key '{k}' (an entry of measured parts has only 'file')"
+                    )));
+                }
+                match t.get("file") {
+                    Some(toml::Value::String(f)) => Ok(Self::File { file: f.clone() }),
+                    _ => Err(D::Error::custom(
+                        "give the parts file as file = \"parts.csv\"",
+                    )),
+                }
+            }
+        }
+    }
 }
 
 /// The standard normal CDF `Φ(z)`.

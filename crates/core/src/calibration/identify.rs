@@ -205,6 +205,10 @@ pub struct Calibration {
     /// Each pose's standardised residual, `|(I − H_kk)^(−½) r_k|`: µm, or in units of the
     /// pose's stated σ where the fit is weighted.
     pub loo: Vec<f64>,
+    /// µm per unit of [`Self::loo`] where no pose states its uncertainty: 1, or the noise
+    /// σ̂ of the unregularised fit where a prior weighs the data by it (with stated
+    /// uncertainties the unit is each pose's own σ: NaN).
+    pub loo_unit_um: f64,
 }
 
 impl Calibration {
@@ -330,6 +334,7 @@ pub fn calibrate_observed(
     }
     // With a prior and no stated uncertainties the data are weighted by the noise of the
     // unregularised fit (W = I/σ̂²), so data and prior are in the same units.
+    let mut loo_unit_um = if weights.is_some() { f64::NAN } else { 1.0 };
     let weights = match (options.prior, weights) {
         (Some(_), None) => {
             let plain = calibrate_observed(
@@ -349,7 +354,8 @@ pub fn calibrate_observed(
             } else {
                 0.0
             };
-            Some(vec![1.0 / sigma.max(1e-4); 3 * m.len()])
+            loo_unit_um = sigma.max(1e-4);
+            Some(vec![1.0 / loo_unit_um; 3 * m.len()])
         }
         (_, w) => w,
     };
@@ -593,6 +599,7 @@ pub fn calibrate_observed(
         covariance,
         chi2_per_dof,
         loo,
+        loo_unit_um,
     })
 }
 
@@ -921,10 +928,16 @@ pub fn calibrate_robust(
     let mut set_aside: Vec<usize> = Vec::new();
     let limit = (m.len() as f64 * MAX_REJECTED_SHARE).floor() as usize;
     let weighted = m.first().is_some_and(|r| r.u_um.is_some());
-    let floor = if weighted { 1.0 } else { SCALE_FLOOR_UM };
     loop {
         let rows: Vec<Measurement> = kept.iter().map(|&i| m[i]).collect();
         let cal = calibrate_observed(design, &rows, options, observe)?;
+        // The floor in the residuals' units: µm (a prior weighs the data by σ̂, so it is
+        // 0.01 µm over σ̂ there), or the stated σ.
+        let floor = if weighted {
+            1.0
+        } else {
+            SCALE_FLOOR_UM / cal.loo_unit_um
+        };
         let worst = (0..cal.loo.len())
             .filter(|i| cal.loo[*i].is_finite())
             .max_by(|a, b| cal.loo[*a].total_cmp(&cal.loo[*b]));

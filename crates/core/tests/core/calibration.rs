@@ -929,3 +929,27 @@ fn the_prior_bounds_every_std_and_costs_no_accuracy() {
         .rms_um;
     assert!((a - b).abs() < 0.01, "noise-free: {a} vs {b} µm");
 }
+
+#[test]
+fn with_a_prior_and_no_stated_uncertainty_the_outlier_floor_is_in_micrometres() {
+    // Noise-free measurements of a known machine, one pose off by 0.003 µm: far below the
+    // rule's floor of 0.01 µm (× 5), so nothing is set aside. On 7656c81 the floor was
+    // applied in units of the fit's σ̂ (here ~1e-4 µm), and the pose was rejected.
+    let d = Design::default();
+    let truth = calibration::random_body(21, 20.0);
+    let poses = calibration::default_poses(&d, 10, 6);
+    let mut m = calibration::measure(&d, &poses, &truth, 0.0, 0).unwrap();
+    m[17].p_mm[0] += 0.003e-3;
+    let never = |_: usize| true;
+    let options = Options {
+        prior: Some([20.0, 20.0]),
+        ..Options::default()
+    };
+    let fit = calibration::calibrate_robust(&d, &m, options, true, &never).unwrap();
+    assert!(fit.rejected.is_empty(), "{:?}", fit.rejected);
+    assert!(fit.cal.loo_unit_um > 0.0 && fit.cal.loo_unit_um < 0.01);
+    // A gross error is still found with the prior.
+    m[17].p_mm[0] += 1.0;
+    let fit = calibration::calibrate_robust(&d, &m, options, true, &never).unwrap();
+    assert_eq!(fit.rejected.iter().map(|r| r.row).collect::<Vec<_>>(), [18]);
+}

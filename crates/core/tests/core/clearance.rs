@@ -376,3 +376,21 @@ fn the_sweep_reports_exactly_the_colliding_nodes() {
         }
     }
 }
+
+#[test]
+fn the_folded_summary_of_a_sweep_equals_the_sweep() {
+    // The check-design figures come from a fold of bounded memory: the same count, first
+    // colliding node and closest couple as the full survey, on a grid with interference.
+    let d = Design::default();
+    let size = GridSize { nr: 23, nz: 13 };
+    for clearance_mm in [0.0, 20.0, 60.0] {
+        let full = clearance::survey(&d, size, clearance_mm);
+        let s = clearance::survey_summary(&d, size, clearance_mm);
+        assert_eq!(s.colliding, full.hits.len(), "{clearance_mm}");
+        assert_eq!(s.first.as_ref(), full.hits.first(), "{clearance_mm}");
+        assert_eq!(s.closest, full.closest, "{clearance_mm}");
+        if clearance_mm >= 60.0 {
+            assert!(s.colliding > 0, "the test needs colliding nodes");
+        }
+    }
+}

@@ -515,6 +515,7 @@ fn measured_parts_are_drawn_with_replacement_and_bad_files_name_the_line() {
     // Drawn with replacement: only the file's values, each of them, about equally often.
     let parts = PartsSample {
         file: "p.csv".into(),
+        path: "p.csv".into(),
         values: std::sync::Arc::new(vec![1.0, 3.0]),
     };
     assert_eq!(parts.mean(), 2.0);
@@ -559,4 +560,31 @@ fn measured_parts_are_drawn_with_replacement_and_bad_files_name_the_line() {
         let v = e.orientation_sources()[10];
         assert!(v == 1.0 || v == 3.0);
     }
+}
+
+#[test]
+fn a_pair_naming_c1_z_or_c2_z_is_refused_as_belonging_to_no_kind() {
+    for (a, b, field) in [("c1_z", "dld1", "a"), ("dg2", "c2_z", "b")] {
+        let t = CorrelationTable {
+            within_kind: None,
+            pairs: Some(vec![PairTable {
+                a: a.into(),
+                b: b.into(),
+                rho: 0.5,
+            }]),
+        };
+        let e = Correlation::from_table(&t).unwrap_err();
+        assert_eq!(e.key, format!("correlation.pairs[0].{field}"));
+        assert!(e.message.contains("belongs to no kind"), "{}", e.message);
+    }
+    // The sources of a kind pair as before.
+    let t = CorrelationTable {
+        within_kind: None,
+        pairs: Some(vec![PairTable {
+            a: "c1_t".into(),
+            b: "dld2".into(),
+            rho: 0.5,
+        }]),
+    };
+    assert!(Correlation::from_table(&t).is_ok());
 }

@@ -10,4 +10,5 @@ mod kinematics;
 mod layering;
 mod reading;
 mod review;
+mod review_roundtrip;
 mod tolerance_analysis;
