@@ -644,3 +644,25 @@ fn a_review_keeps_the_calibration_choices_and_calibrate_uses_them() {
         fails(&["calibrate", "--review", r, "--json"], &expect);
     }
 }
+
+#[test]
+fn without_a_spare_row_the_std_is_null_and_the_command_succeeds() {
+    // Two poses: six residual rows, fewer than the unknowns — no noise estimate. The
+    // contract's "std": null (docs/cli.md), exit 0; on 7656c81 the command refused its own
+    // JSON ("internal error: a result is not a finite number").
+    let j = json(&["calibrate", "--simulate", "--poses", "2", "--json"]);
+    let identified = j["identified"].as_array().unwrap();
+    assert!(!identified.is_empty());
+    assert!(
+        identified.iter().all(|p| p["std"].is_null()),
+        "{identified:?}"
+    );
+    assert!(identified.iter().all(|p| p["value"].is_f64()));
+    // The text table says so too, and exits 0.
+    let out = run(&["calibrate", "--simulate", "--poses", "2"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

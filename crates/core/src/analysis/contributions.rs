@@ -65,7 +65,7 @@ pub(crate) fn kind_of_source() -> [Option<usize>; N_ORIENTATION] {
 /// One node's per-kind sums, independent of σ: `M^α_pk = Σ_{s∈k} (J_r,s² + J_t,s²)`,
 /// `M^φ_pk = Σ_{s∈k} J_z,s²` and the stacks' coefficients `L^α_pk = Σ_{s∈k} μ_α,s`,
 /// `L^φ_pk = Σ_{s∈k} |J_z,s|`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct NodeSums {
     pub rho: f64,
     pub z: f64,
@@ -74,8 +74,9 @@ pub struct NodeSums {
     pub l_alpha: [f64; N_KINDS],
     pub l_phi: [f64; N_KINDS],
     /// Under a correlation (docs/model.md §14): the kind matrices `B^α_p`, `B^φ_p`, whose
-    /// Euler shares `σ_k (B σ)_k` replace `M_pk σ_k²`.
-    pub quads: Option<(Quad, Quad)>,
+    /// Euler shares `σ_k (B σ)_k` replace `M_pk σ_k²`. Boxed: 720 bytes a node only where
+    /// there is a correlation (a grid of independent sources holds 8).
+    pub quads: Option<Box<(Quad, Quad)>>,
 }
 
 impl NodeSums {
@@ -96,7 +97,7 @@ impl NodeSums {
             l_phi: [0.0; N_KINDS],
             quads: (!correlation.is_independent()).then(|| {
                 let q = correlation.kind_quads(&maps);
-                (q.alpha, q.phi)
+                Box::new((q.alpha, q.phi))
             }),
         };
         for (s, kind) in kind_of_source().iter().enumerate() {
@@ -114,7 +115,7 @@ impl NodeSums {
     fn node(&self, sigma: &[f64; N_KINDS], s2: &[f64; N_KINDS], t: &[f64; N_KINDS]) -> Node {
         let dot =
             |a: &[f64; N_KINDS], b: &[f64; N_KINDS]| a.iter().zip(b).map(|(x, y)| x * y).sum();
-        let (alpha, phi) = match &self.quads {
+        let (alpha, phi) = match self.quads.as_deref() {
             Some((qa, qp)) => {
                 let euler = |q: &Quad| -> [f64; N_KINDS] {
                     let b = quad_times(q, sigma);
@@ -156,14 +157,22 @@ impl ContributionGrid {
     /// `σ_k (B σ)_k / σᵀ B σ`, which still sum to 1.
     pub fn compute_with(design: &Design, size: GridSize, correlation: &Correlation) -> Self {
         let grid = TaskGrid::new(design, size);
-        let nodes = (0..size.nodes())
-            .into_par_iter()
-            .with_min_len(64)
-            .filter_map(|k| {
-                let (rho, z) = grid.point(k);
-                NodeSums::at_with(design, rho, z, correlation)
-            })
-            .collect();
+        // Memory once: the nodes go into one allocation of the grid's size, computed in
+        // parallel a chunk at a time (a parallel collect of the whole grid holds it twice).
+        const CHUNK: usize = 1 << 16;
+        let mut nodes = Vec::with_capacity(size.nodes());
+        for start in (0..size.nodes()).step_by(CHUNK) {
+            let end = (start + CHUNK).min(size.nodes());
+            let part: Vec<Option<NodeSums>> = (start..end)
+                .into_par_iter()
+                .with_min_len(64)
+                .map(|k| {
+                    let (rho, z) = grid.point(k);
+                    NodeSums::at_with(design, rho, z, correlation)
+                })
+                .collect();
+            nodes.extend(part.into_iter().flatten());
+        }
         Self { size, nodes }
     }
 
