@@ -399,9 +399,10 @@ impl FullCircleApp {
         let path = with_toml_extension(path);
         let id = self.write_review(&path, false);
         // What waited for the dialog waits for this write.
-        if let Some((None, t)) = self.chrome.saves.after.take() {
-            if let Some(id) = id {
-                self.chrome.saves.after = Some((Some(id), t));
+        if let Some((waiting @ None, _)) = &mut self.chrome.saves.after {
+            match id {
+                Some(id) => *waiting = Some(id),
+                None => self.chrome.saves.after = None,
             }
         }
     }

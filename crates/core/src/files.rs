@@ -21,7 +21,7 @@ pub const INPUT_LIMIT: u64 = 4 << 20;
 
 /// A limit in words ("4 MiB").
 pub fn limit_text(limit: u64) -> String {
-    if limit % (1 << 20) == 0 {
+    if limit.is_multiple_of(1 << 20) {
         format!("{} MiB", limit >> 20)
     } else {
         format!("{limit} bytes")
