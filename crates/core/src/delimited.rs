@@ -42,58 +42,106 @@ impl Row {
     }
 }
 
-/// The delimiter a header line uses: a tab, else `;`, else `,`.
+/// The delimiter a header line uses, looking outside quotes: a tab, else `;`, else `,`.
 pub fn delimiter_of(header: &str) -> u8 {
-    if header.contains('\t') {
+    let mut quoted = false;
+    let (mut tab, mut semi) = (false, false);
+    for c in header.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '\t' if !quoted => tab = true,
+            ';' if !quoted => semi = true,
+            _ => {}
+        }
+    }
+    if tab {
         b'\t'
-    } else if header.contains(';') {
+    } else if semi {
         b';'
     } else {
         b','
     }
 }
 
-/// Whether a line is blank or a comment (outside any quoted field).
+/// Whether a line is blank or a comment.
 fn skipped(line: &str) -> bool {
     let t = line.trim();
     t.is_empty() || t.starts_with('#')
 }
 
+/// How many data rows to read, and what more rows mean.
+#[derive(Debug, Clone, Copy)]
+enum Limit {
+    /// At most this many: one more is refused.
+    Refuse(usize),
+    /// The first this many: the rest is not read (a preview).
+    Stop(usize),
+}
+
 /// Reads a delimited file: the header (the first line that is neither blank nor a
 /// comment) and at most `max_rows` data rows. Errors name the line (and the column).
 pub fn read(text: &str, max_rows: usize) -> Result<Table, String> {
+    read_with(text, Limit::Refuse(max_rows))
+}
+
+/// The header and the first `rows` data rows of a delimited file, as [`read`] reads them:
+/// what comes after them is neither read nor checked (a file whose later rows are wrong
+/// still previews).
+pub fn read_head(text: &str, rows: usize) -> Result<Table, String> {
+    // Enough lines for the header, the rows and comments among them, cut at a line end.
+    let mut end = text.len();
+    let mut lines = 0usize;
+    for (i, c) in text.char_indices() {
+        if c == '\n' {
+            lines += 1;
+            if lines > 4 * rows + 64 {
+                end = i + 1;
+                break;
+            }
+        }
+    }
+    read_with(&text[..end], Limit::Stop(rows))
+}
+
+fn read_with(text: &str, limit: Limit) -> Result<Table, String> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let Some(header_text) = text.lines().find(|l| !skipped(l)) else {
         return Err("empty file: no header line".into());
     };
     let delimiter = delimiter_of(header_text);
-    check_quotes(text, delimiter)?;
+    // Quotes checked and comment lines blanked (their line ends kept, so line numbers
+    // stay), as the csv crate reads what is left.
+    let text = &prepare(text, delimiter)?;
     let line_starts: Vec<usize> = std::iter::once(0)
         .chain(text.match_indices('\n').map(|(i, _)| i + 1))
         .collect();
+    let bytes = text.as_bytes();
     let mut reader = csv::ReaderBuilder::new()
         .delimiter(delimiter)
         .has_headers(false)
         .flexible(true)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+        .from_reader(bytes);
     let mut header: Option<(usize, Vec<String>)> = None;
     let mut rows = Vec::new();
     let mut record = csv::StringRecord::new();
     loop {
         let more = reader.read_record(&mut record).map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
+            let line = e
+                .position()
+                .map_or(0, |p| line_of(&line_starts, p.byte() as usize));
             format!("line {line}: {e}")
         })?;
         if !more {
             break;
         }
         // The line a record starts on, counted in the text (the csv crate's own count
-        // leaves comment lines out).
-        let mut line = record
-            .position()
-            .map_or(0, |p| line_of(&line_starts, p.byte() as usize));
-        // A record's position can be that of the comment or blank lines skipped before it.
+        // differs): its position can be at the line end before it (CRLF) or at blank lines
+        // skipped before it.
+        let mut at = record.position().map_or(0, |p| p.byte() as usize);
+        while at < bytes.len() && matches!(bytes[at], b'\r' | b'\n') {
+            at += 1;
+        }
+        let mut line = line_of(&line_starts, at);
         while line >= 1 && line < line_starts.len() && skipped(line_text(text, &line_starts, line))
         {
             line += 1;
@@ -112,8 +160,12 @@ pub fn read(text: &str, max_rows: usize) -> Result<Table, String> {
                 header = Some((line, names));
             }
             Some((_, names)) => {
-                if rows.len() == max_rows {
-                    return Err(format!("line {line}: more than {max_rows} rows"));
+                match limit {
+                    Limit::Refuse(max) if rows.len() == max => {
+                        return Err(format!("line {line}: more than {max} rows"));
+                    }
+                    Limit::Stop(n) if rows.len() == n => break,
+                    _ => {}
                 }
                 let mut fields = fields;
                 // Trailing empty columns are ignored; a value beyond the header is not.
@@ -160,9 +212,10 @@ fn line_of(line_starts: &[usize], at: usize) -> usize {
     line_starts.partition_point(|s| *s <= at)
 }
 
-/// Refuses a malformed quote (RFC 4180), naming where it is: a quote never closed, a quote
-/// inside an unquoted field, text after a closing quote.
-fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
+/// Checks the quoting (RFC 4180) and blanks the comment lines: a line whose first
+/// character outside a quoted field, spaces aside, is `#`. Refused, naming where: a quote
+/// never closed, a quote inside an unquoted field, text after a closing quote.
+fn prepare(text: &str, delimiter: u8) -> Result<String, String> {
     #[derive(PartialEq)]
     enum State {
         FieldStart,
@@ -175,11 +228,21 @@ fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
     let (mut line, mut column) = (1usize, 1usize);
     let mut opened = (1usize, 1usize);
     let mut state = State::FieldStart;
+    // Only spaces so far on a line that starts a record.
     let mut record_start = true;
+    // Spaces before the first field of a record (a quote after them is the csv crate's
+    // literal, so it is refused here rather than read differently).
+    let mut spaced = false;
+    let mut out = String::with_capacity(text.len());
+    // Where the current line began in `out` (a comment is cut back to it).
+    let mut line_begin = 0usize;
     for c in text.chars() {
         match state {
             State::Comment => {
                 if c == '\n' {
+                    out.truncate(line_begin);
+                    out.push('\n');
+                    line_begin = out.len();
                     line += 1;
                     state = State::FieldStart;
                     record_start = true;
@@ -188,9 +251,10 @@ fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
                 continue;
             }
             State::FieldStart | State::Unquoted => {
-                if c == '"' && state == State::FieldStart {
+                if c == '"' && state == State::FieldStart && !spaced {
                     opened = (line, column);
                     state = State::Quoted;
+                    record_start = false;
                 } else if c == '"' {
                     return Err(format!(
                         "line {line}, column {column}: a quote inside an unquoted field \
@@ -198,17 +262,25 @@ fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
                     ));
                 } else if c == '#' && record_start {
                     state = State::Comment;
+                    continue;
                 } else if c == d {
                     column += 1;
                     state = State::FieldStart;
                     record_start = false;
+                    spaced = false;
                 } else if c == '\n' {
+                    out.push(c);
+                    line_begin = out.len();
                     line += 1;
                     column = 1;
                     state = State::FieldStart;
                     record_start = true;
-                } else if c == '\r' {
-                } else {
+                    spaced = false;
+                    continue;
+                } else if c == ' ' && record_start {
+                    // Spaces before a comment's `#` (and before a first field: trimmed).
+                    spaced = true;
+                } else if c != '\r' {
                     state = State::Unquoted;
                     record_start = false;
                 }
@@ -227,10 +299,13 @@ fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
                     column += 1;
                     state = State::FieldStart;
                 } else if c == '\n' {
+                    out.push(c);
+                    line_begin = out.len();
                     line += 1;
                     column = 1;
                     state = State::FieldStart;
                     record_start = true;
+                    continue;
                 } else if c == ' ' || c == '\r' {
                 } else {
                     return Err(format!(
@@ -240,14 +315,19 @@ fn check_quotes(text: &str, delimiter: u8) -> Result<(), String> {
                 }
             }
         }
+        out.push(c);
     }
-    if state == State::Quoted {
-        return Err(format!(
+    match state {
+        State::Quoted => Err(format!(
             "line {}, column {}: the quote opened here is never closed",
             opened.0, opened.1
-        ));
+        )),
+        State::Comment => {
+            out.truncate(line_begin);
+            Ok(out)
+        }
+        _ => Ok(out),
     }
-    Ok(())
 }
 
 /// Reads the numbers of one file under one rule: the decimal mark the file uses (a comma

@@ -689,10 +689,15 @@ pub fn absolute(path: &Path) -> PathBuf {
     out
 }
 
+/// A folder made absolute with its links followed (lexically where it does not exist).
+fn real_folder(folder: &Path) -> PathBuf {
+    std::fs::canonicalize(folder).unwrap_or_else(|_| absolute(folder))
+}
+
 /// `path` as a file in `folder` refers to it: relative (with `..` where it climbs), or as
 /// it is where the two share no root.
 pub fn relative_from(folder: &Path, path: &Path) -> String {
-    let (folder, path) = (absolute(folder), absolute(path));
+    let (folder, path) = (real_folder(folder), absolute(path));
     let a: Vec<_> = folder.components().collect();
     let b: Vec<_> = path.components().collect();
     let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
@@ -751,8 +756,11 @@ impl ReviewFile {
     /// file keeps the name the table gives it, which `--json` shows; it is read from its
     /// absolute path, [`Self::load`]).
     pub fn resolve_paths(&mut self, base: &Path) {
+        // The folder as the file system has it (links followed), so a `..` after it means
+        // what it means to the OS.
+        let base = real_folder(base);
         self.map_paths(
-            &|p| absolute(&relative_to(base, p)).display().to_string(),
+            &|p| absolute(&relative_to(&base, p)).display().to_string(),
             false,
         );
     }

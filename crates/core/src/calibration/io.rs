@@ -639,9 +639,11 @@ pub struct Preview {
 }
 
 /// The header and the first `n` data rows of a measurements file, read by the one
-/// delimited reader (a file it refuses previews as nothing: loading it says why).
+/// delimited reader ([`crate::delimited::read_head`]: later rows are not read, so a file
+/// with a bad row further down still previews; one it refuses previews as nothing, and
+/// loading it says why).
 pub fn preview(text: &str, n: usize) -> Preview {
-    match crate::delimited::read(text, MAX_ROWS) {
+    match crate::delimited::read_head(text, n) {
         Ok(t) => Preview {
             columns: t.header,
             rows: t.rows.into_iter().take(n).map(|r| r.fields).collect(),

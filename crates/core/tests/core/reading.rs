@@ -258,3 +258,63 @@ fn a_fifo_and_a_device_stop_at_the_limit() {
     assert!(e.contains("more than 16 MiB"), "{e}");
     writer.join().unwrap();
 }
+
+#[test]
+fn crlf_files_name_the_right_line() {
+    // A Windows export: every message names the line the row is on.
+    let text = format!("# tracker\r\n{H}\r\n90,270,45,500,0,100\r\n\r\n91,271,46,x,1,99\r\n");
+    let e = read(&text).unwrap_err();
+    assert!(e.contains("line 5 (row 2): x_mm 'x'"), "{e}");
+    let text = format!("{H},id\r\n90,270,45,500,0,100,A\r\n# again\r\n91,271,46,501,1,99,A\r\n");
+    let e = read(&text).unwrap_err();
+    assert!(e.contains("line 4: the id 'A' is also on line 2"), "{e}");
+    let text = format!("{H}\r\n90,270,45,500,0,100\r\n91,271,46,501,1\r\n");
+    let e = read(&text).unwrap_err();
+    assert!(e.contains("line 3 (row 2): 5 fields"), "{e}");
+}
+
+#[test]
+fn tab_files_take_a_decimal_comma_and_comments_may_be_indented() {
+    let text = "  # indented note\nphi1_deg\tphi2_deg\tphi3_deg\tx_mm\ty_mm\tz_mm\n90\t270\t45\t500,25\t0\t100\n   # another\n91\t271\t46\t501\t1\t99\n";
+    let p = read(text).unwrap();
+    assert_eq!(p.rows[0].p_mm[0], 500.25);
+    assert_eq!(p.rows.len(), 2);
+}
+
+#[test]
+fn a_quoted_first_field_and_a_quoted_delimiter_in_the_header_are_read() {
+    // `#` after a quoted first field is data, not a comment; `;` inside a quoted header
+    // name does not make the file `;`-separated.
+    let text = format!(
+        "\"id\",\"note; x\",{H}\n\"P1\",#a,90,270,45,500,0,100\n\"P2\",\"x\ny\",91,271,46,501,1,99\n"
+    );
+    let p = read(&text).unwrap();
+    assert_eq!(p.ids, ["P1", "P2"]);
+    assert_eq!(p.ignored_columns, ["note; x"]);
+    let t = delimited::read(&text, 10).unwrap();
+    assert_eq!(t.rows[0].fields[1], "#a");
+    assert_eq!(t.rows[1].fields[1], "x\ny");
+    // A quote after spaces is not a quoted field (the csv crate would read it literally).
+    let e = read(&format!(
+        "{H}\n  \"90\",270,45,500,0,100\n91,271,46,501,1,99\n"
+    ))
+    .unwrap_err();
+    assert!(
+        e.contains("line 2, column 1: a quote inside an unquoted field"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_preview_shows_a_file_whose_later_rows_are_wrong() {
+    let mut text = format!("{H}\n90,270,45,500,0,100\n");
+    for _ in 0..100 {
+        text.push_str("91,271,46,501,1,99\n");
+    }
+    text.push_str("1,2,\"3\n");
+    let p = io::preview(&text, 5);
+    assert_eq!(p.columns.len(), 6);
+    assert_eq!(p.rows.len(), 5);
+    // Loading it says why.
+    assert!(read(&text).unwrap_err().contains("never closed"));
+}
