@@ -50,8 +50,9 @@ pub struct Saves {
     pub after: Option<(Option<u64>, Pending)>,
     /// Review writes asked for so far (each write's number).
     pub writes: u64,
-    /// New, Open or Close, waiting for the writes and exports in flight ("saving …").
-    pub waiting: Option<Pending>,
+    /// New, Open or Close, waiting for the writes and exports in flight ("saving …"),
+    /// with the document as it was when the wait began (edited meanwhile, it asks again).
+    pub waiting: Option<(Pending, super::history::Document)>,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the
@@ -160,8 +161,13 @@ impl FullCircleApp {
     /// Carries out New, Open or Close once nothing is being written any more.
     pub(super) fn resume_waiting(&mut self) {
         if self.chrome.saves.waiting.is_some() && self.writing().is_empty() {
-            let action = self.chrome.saves.waiting.take().expect("checked");
-            self.perform(action);
+            let (action, then) = self.chrome.saves.waiting.take().expect("checked");
+            // Edited while it waited (undo, the path played): the prompt asks again.
+            if self.state.doc != then.review || self.state.config.config != then.shown {
+                self.request(action);
+            } else {
+                self.perform(action);
+            }
         }
     }
 
@@ -189,7 +195,7 @@ impl FullCircleApp {
                 ui.label(text);
                 ui.separator();
                 ui.label(format!("design '{}'", self.state.design().name));
-                if let Some(w) = &self.chrome.saves.waiting {
+                if let Some((w, _)) = &self.chrome.saves.waiting {
                     ui.separator();
                     ui.label(format!("saving … ({} waits)", w.name()));
                 }
@@ -227,7 +233,8 @@ impl FullCircleApp {
     /// not mid-gesture.
     fn observe(&mut self, ctx: &egui::Context) {
         let down = ctx.input(|i| i.pointer.any_down());
-        if !down {
+        // A drag ends when the pointer is released; typing into a field, when it loses focus.
+        if !down && !ctx.egui_wants_keyboard_input() {
             self.chrome.history.end_gesture();
         }
         // Mid-gesture: a button held, or the path playing (one step when it stops).
@@ -409,7 +416,7 @@ impl FullCircleApp {
 
     /// "Replace the existing file?" after a Save As onto one.
     fn replace_prompt(&mut self, ctx: &egui::Context) {
-        let Some(path) = self.chrome.dialog.replace.clone() else {
+        let Some((path, refused)) = self.chrome.dialog.replace.clone() else {
             return;
         };
         let mut answer = None;
@@ -432,16 +439,22 @@ impl FullCircleApp {
             Some(true) => {
                 self.chrome.dialog.replace = None;
                 let id = self.write_review(&path, true);
-                if let Some((Some(_), t)) = self.chrome.saves.after.take()
-                    && let Some(id) = id
+                // What waited for the refused write waits for this one.
+                if let Some((waiting @ Some(_), _)) = &mut self.chrome.saves.after
+                    && *waiting == Some(refused)
                 {
-                    self.chrome.saves.after = Some((Some(id), t));
+                    *waiting = id;
+                    if id.is_none() {
+                        self.chrome.saves.after = None;
+                    }
                 }
             }
             Some(false) => {
                 self.chrome.dialog.replace = None;
-                // What waited for the save is not done.
-                self.chrome.saves.after = None;
+                // What waited for this save is not done (another write's stays).
+                if matches!(&self.chrome.saves.after, Some((Some(w), _)) if *w == refused) {
+                    self.chrome.saves.after = None;
+                }
             }
             None => {}
         }
@@ -449,7 +462,7 @@ impl FullCircleApp {
 
     /// While New, Open or Close waits for writes: what it waits for, and a way out.
     fn waiting_note(&mut self, ctx: &egui::Context) {
-        let Some(action) = &self.chrome.saves.waiting else {
+        let Some((action, _)) = &self.chrome.saves.waiting else {
             return;
         };
         let name = action.name();
@@ -488,11 +501,15 @@ impl FullCircleApp {
     /// ("saving …").
     pub(super) fn perform(&mut self, action: Pending) {
         if !self.writing().is_empty() {
-            self.chrome.saves.waiting = Some(action);
+            self.chrome.saves.waiting = Some((action, self.state.document()));
             return;
         }
         match action {
             Pending::New => {
+                // A "replace?" or a save's follow-up of the review before is not the new
+                // one's.
+                self.chrome.dialog.replace = None;
+                self.chrome.saves.after = None;
                 // Nothing is computed here: the analysis is kept, or recomputed on its job.
                 // The file requests in flight stay (with their repaint notice).
                 let files = std::mem::take(&mut self.state.tasks.files);

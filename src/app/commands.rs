@@ -184,8 +184,11 @@ impl FullCircleApp {
 
     /// [`Self::apply`] as part of `gesture` (a drag: one step however many commands).
     pub fn apply_in(&mut self, command: Command, gesture: Gesture) {
-        // A change made outside the commands (a job's arrival) is a step of its own first.
-        self.chrome.history.observe_state(&self.state, true);
+        // A change made outside the commands (a job's arrival) is a step of its own first;
+        // during a gesture it joins the gesture's step.
+        self.chrome
+            .history
+            .observe_state(&self.state, gesture.is_none());
         let label = command.label();
         let before = self.state.document();
         match command {
@@ -231,17 +234,22 @@ impl AppState {
                 self.controls.editor.draft = *draft;
                 self.apply_draft();
             }
+            // A move lets go of the bookmark shown when it leaves it (in the command, so a
+            // drag is one step).
             Command::SetMotors(deg) => {
                 self.config.set_motors(self.doc.design.as_design(), deg);
                 self.refresh_collisions();
+                self.follow_configuration();
             }
             Command::SetPose(pose) => {
                 self.config.set_pose(self.doc.design.as_design(), pose);
                 self.refresh_collisions();
+                self.follow_configuration();
             }
             Command::SetPath(t) => {
                 self.config.set_path(self.doc.design.as_design(), t);
                 self.refresh_collisions();
+                self.follow_configuration();
             }
             Command::AddConfiguration(name) => {
                 self.add_configuration(&name);

@@ -61,8 +61,9 @@ pub struct Dialog {
     pub open: Option<(DialogPurpose, egui_file::FileDialog)>,
     /// The dialog lists every file, not only those of its purpose's extension.
     pub show_all_files: bool,
-    /// A Save As onto this existing file, waiting for "replace?" to be answered.
-    pub replace: Option<PathBuf>,
+    /// A Save As onto this existing file (refused by the write of this number), waiting
+    /// for "replace?" to be answered.
+    pub replace: Option<(PathBuf, u64)>,
 }
 
 impl FullCircleApp {

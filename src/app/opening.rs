@@ -167,7 +167,7 @@ impl FullCircleApp {
                     }
                     Err(e) if e == super::io::EXISTS => {
                         // A Save As onto an existing file: asked first.
-                        self.chrome.dialog.replace = Some(path);
+                        self.chrome.dialog.replace = Some((path, id));
                         if let Some(action) = then {
                             self.chrome.saves.after = Some((Some(id), action));
                         }
@@ -187,6 +187,9 @@ impl FullCircleApp {
     /// loaded machine, "command through"). Nothing is computed here: the analysis is kept
     /// when the design is the same, else recomputed on its job.
     pub(super) fn show_review(&mut self, review: &crate::review::Review, path: &Path) {
+        // A "replace?" or a save's follow-up of the review before is not this one's.
+        self.chrome.dialog.replace = None;
+        self.chrome.saves.after = None;
         let files = std::mem::take(&mut self.state.tasks.files);
         let errors = std::mem::take(&mut self.state.review.errors);
         self.state = self.state.renew(review.design.design());

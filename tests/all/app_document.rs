@@ -206,7 +206,10 @@ fn closing_waits_for_the_writes_in_flight() {
     let mut h = window(a);
     close_window(&mut h);
     assert!(!h.state().chrome.allow_close);
-    assert_eq!(h.state().chrome.saves.waiting, Some(Pending::Close));
+    assert_eq!(
+        h.state().chrome.saves.waiting.as_ref().map(|w| &w.0),
+        Some(&Pending::Close)
+    );
     common::step_until(&mut h, 30, |a| a.chrome.allow_close, |_| String::new());
 }
 
@@ -246,6 +249,8 @@ fn the_prompts_save_carries_out_its_action_for_its_own_save_only() {
     h.state_mut().apply(Command::SetName("third".into()));
     h.state_mut().request(Pending::New);
     h.run();
+    // A slow write ahead of it keeps the save in flight while the dialog comes and goes.
+    slow_write(h.state_mut(), &dir.path().join("slow.csv"), 1500);
     h.get_by_label("save").click();
     h.step();
     h.state_mut().apply(Command::Dialog(
@@ -254,6 +259,11 @@ fn the_prompts_save_carries_out_its_action_for_its_own_save_only() {
     h.run();
     h.get_by_role_and_label(Role::Button, "Cancel").click();
     h.run();
+    assert!(
+        h.state().state.tasks.files.busy(),
+        "the save was quicker than the test"
+    );
+    assert!(h.state().chrome.saves.after.is_some(), "the New was let go");
     settle(&mut h);
     assert_eq!(Review::read(&r).unwrap().name, "third");
     assert!(
@@ -423,4 +433,98 @@ fn a_design_edit_undoes_without_a_false_message_and_typing_a_value_is_one_edit()
     assert_eq!(h.state().state.design().allocation.length_cost, 12.5);
     assert_eq!(h.state().chrome.history.undo_len(), steps + 1);
     assert_eq!(h.state().chrome.history.undo_label(), Some("design edit"));
+}
+
+#[test]
+fn a_drag_while_a_bookmark_is_shown_is_one_step() {
+    let mut a = FullCircleApp::new(Design::default(), None);
+    a.apply(Command::AddConfiguration("home".into()));
+    let mut h = window(a);
+    let steps = h.state().chrome.history.undo_len();
+    let slider = h.get_by_role_and_label(Role::Slider, "φ1 (°)").rect();
+    let y = slider.center().y;
+    h.drag_at(egui::pos2(slider.center().x, y));
+    h.step();
+    for dx in [10.0, 20.0, 35.0] {
+        // The frame's bookkeeping runs between the drag's frames, as in the window.
+        h.state_mut().state.tick(0.0);
+        h.hover_at(egui::pos2(slider.center().x + dx, y));
+        h.step();
+    }
+    h.drop_at(egui::pos2(slider.center().x + 35.0, y));
+    h.run();
+    h.state_mut().state.tick(0.0);
+    h.run();
+    assert_eq!(h.state().state.doc.current, None, "the bookmark was left");
+    assert_eq!(
+        h.state().chrome.history.undo_len(),
+        steps + 1,
+        "{:?}",
+        h.state().chrome.history.undo_label()
+    );
+    h.state_mut().undo();
+    assert_eq!(h.state().state.doc.current.as_deref(), Some("home"));
+}
+
+#[test]
+fn an_edit_made_while_new_waits_for_a_write_is_asked_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = review(dir.path(), "r.toml", "r");
+    let mut a = opened(&r);
+    a.apply(Command::SetName("edited".into()));
+    slow_write(&mut a, &dir.path().join("slow.csv"), 1000);
+    let mut h = window(a);
+    h.state_mut().request(Pending::New);
+    h.run();
+    h.get_by_label("discard").click();
+    h.step();
+    h.step();
+    assert!(h.state().chrome.saves.waiting.is_some());
+    // An edit while it waits (the wait's note leaves the shortcuts alive).
+    h.state_mut()
+        .apply(Command::SetName("made while waiting".into()));
+    settle(&mut h);
+    assert_eq!(
+        h.state().state.doc.name,
+        "made while waiting",
+        "lost unasked"
+    );
+    assert!(
+        h.query_by_label("Save the changes to the review?")
+            .is_some()
+    );
+}
+
+#[test]
+fn measurements_loaded_by_a_relative_path_are_saved_to_reopen() {
+    // A path typed into the Calibration panel is relative to the working directory, not
+    // to the review's folder: it is kept absolute, and written relative to the review.
+    let here = tempfile::tempdir_in(".").unwrap();
+    let name = here
+        .path()
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .into_owned();
+    let d = Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 3, 2);
+    let m = fullcircle::calibration::measure(&d, &poses, &[0.0; 60], 0.0, 0).unwrap();
+    std::fs::write(
+        here.path().join("m.csv"),
+        fullcircle::calibration::io::write_csv(&m),
+    )
+    .unwrap();
+    let mut a = FullCircleApp::new(d, None);
+    a.apply(Command::LoadMeasurements(PathBuf::from(format!(
+        "{name}/m.csv"
+    ))));
+    a.wait_files();
+    let c = a.state.doc.calibration.as_ref().expect("measurements");
+    assert!(c.measurements.is_absolute(), "{}", c.measurements.display());
+    let elsewhere = tempfile::tempdir().unwrap();
+    let target = elsewhere.path().join("r.toml");
+    a.save_as(target.clone());
+    a.wait_files();
+    let back = Review::read(&target).unwrap();
+    assert_eq!(back.calibration.unwrap().rows().len(), 6);
 }

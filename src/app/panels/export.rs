@@ -11,17 +11,12 @@ pub fn export(ui: &mut egui::Ui, s: &AppState, boxes: &mut Boxes, cx: &mut super
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
-        // Typed into the panel's buffer; the name is one edit when the field loses focus
-        // (or Enter is pressed).
-        let mut text = boxes.name.clone().unwrap_or_else(|| s.doc.name.clone());
+        // The name follows each keystroke (so a save or a close never misses what was
+        // typed); the typing is one gesture, one undo step, until the field loses focus.
+        let mut text = s.doc.name.clone();
         let edit = ui.text_edit_singleline(&mut text).labelled_by(label.id);
-        if edit.lost_focus() {
-            boxes.name = None;
-            if text != s.doc.name {
-                cx.push(Command::SetName(text));
-            }
-        } else if edit.has_focus() {
-            boxes.name = Some(text);
+        if edit.changed() {
+            cx.push_typed(Command::SetName(text), &edit);
         }
     });
     ui.horizontal(|ui| {
@@ -113,10 +108,9 @@ pub fn export(ui: &mut egui::Ui, s: &AppState, boxes: &mut Boxes, cx: &mut super
     }
 }
 
-/// The Export tab's boxes: the file stem, and the review's name while it is typed.
+/// The Export tab's boxes: the file stem.
 pub struct Boxes {
     stem: String,
-    name: Option<String>,
 }
 
 /// The Export tab, with its boxes.
@@ -129,7 +123,6 @@ impl Default for ExportPanel {
         Self {
             boxes: Boxes {
                 stem: "fullcircle".into(),
-                name: None,
             },
         }
     }

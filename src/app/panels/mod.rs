@@ -56,6 +56,12 @@ impl PanelContext {
         self.commands.push((command, None));
     }
 
+    /// Asks for `command` typed into the field of `response`: while it has focus its
+    /// commands are one gesture (one undo step).
+    pub fn push_typed(&mut self, command: Command, response: &egui::Response) {
+        self.commands.push((command, Some(response.id)));
+    }
+
     /// Asks for `command` made by the widget of `response`: while it is being dragged its
     /// commands are one gesture (one undo step).
     pub fn push_from(&mut self, command: Command, response: &egui::Response) {

@@ -53,7 +53,8 @@ impl AppState {
         // relative to the new folder.
         self.doc.parts = review.parts.clone();
         self.doc.shift = review.shift;
-        self.doc.tolerance = None;
+        // The [tolerance] table stays: the core writes it back while σ is what it gives.
+        self.doc.tolerance = review.tolerance;
         self.doc.view = None;
         self.set_correlation(review.correlation.clone());
         // Resolved against the review's folder when it was read; kept absolute.
@@ -157,7 +158,6 @@ impl AppState {
         };
         review.sigma = Some(self.sigma());
         // Written as [sigma]: σ itself.
-        review.tolerance = None;
         review.map = Some(self.field().saved());
         review.view = Some(self.review.view);
         review.compare = (self.doc.compare.as_ref()).map(crate::app::compare::to_review);
