@@ -352,18 +352,23 @@ impl CalibState {
 }
 
 impl super::jobs::DesignBound for CalibState {
-    /// A design edit: a finished run belongs to the design before it and is let go (the
-    /// panel says so); a run in flight is dropped when it arrives.
+    /// A design edit (`rev`: the design's key): a finished run belongs to the design it
+    /// was computed for — kept, but neither shown as current, saved nor commanded through
+    /// until that design is back (an undo); a run in flight is dropped when it arrives.
     fn design_changed(&mut self, rev: u64) {
-        if self.result.as_ref().is_some_and(|r| r.design_rev != rev) {
-            self.result = None;
-            self.message = Some(
-                "the design changed: calibrate again (the last result was for the design before)"
-                    .into(),
-            );
-            if matches!(self.status, CalStatus::Done) {
-                self.status = CalStatus::Idle;
+        match &self.result {
+            Some(r) if r.design_rev != rev => {
+                self.message = Some(
+                    "the design changed: calibrate again (the last result is for the design \
+                     before; undo brings it back)"
+                        .into(),
+                );
+                if matches!(self.status, CalStatus::Done) {
+                    self.status = CalStatus::Idle;
+                }
             }
+            Some(_) => self.message = None,
+            None => {}
         }
     }
 }

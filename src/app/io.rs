@@ -130,6 +130,8 @@ pub struct FileJobs {
     open: usize,
     /// Requests whose thread could not be started, reported at the next poll.
     failed: Vec<Done>,
+    /// The request in flight, as a failure to report if its run panics.
+    current: Option<Done>,
 }
 
 impl Default for FileJobs {
@@ -139,6 +141,7 @@ impl Default for FileJobs {
             queue: VecDeque::new(),
             open: 0,
             failed: Vec::new(),
+            current: None,
         }
     }
 }
@@ -200,7 +203,9 @@ impl FileJobs {
                 result: Err(String::new()),
             },
         };
+        self.current = Some(failure.clone());
         if let Err(e) = self.job.start((), move |_| Outcome::Done(carry_out(op))) {
+            self.current = None;
             // No thread: the request is reported failed, nothing read or written.
             self.failed.push(match failure {
                 Done::Read { path, what, .. } => Done::Read {
@@ -225,10 +230,18 @@ impl FileJobs {
             match u {
                 Update::Done(d) => {
                     self.open = self.open.saturating_sub(1);
+                    self.current = None;
                     out.push(d);
                 }
-                Update::Failed(_) | Update::Cancelled | Update::Dropped => {
+                // A request whose run panicked is reported failed with what it said (the
+                // queue goes on).
+                Update::Failed(e) => {
                     self.open = self.open.saturating_sub(1);
+                    out.extend(self.current.take().map(|d| with_error(d, e)));
+                }
+                Update::Cancelled | Update::Dropped => {
+                    self.open = self.open.saturating_sub(1);
+                    self.current = None;
                 }
                 Update::Progress(()) => {}
             }
@@ -249,6 +262,22 @@ impl FileJobs {
             out.extend(self.poll());
         }
         out
+    }
+}
+
+/// A request's report with `e` as its error.
+fn with_error(d: Done, e: String) -> Done {
+    match d {
+        Done::Read { path, what, .. } => Done::Read {
+            path,
+            what,
+            result: Err(e),
+        },
+        Done::Wrote { path, what, .. } => Done::Wrote {
+            path,
+            what,
+            result: Err(e),
+        },
     }
 }
 

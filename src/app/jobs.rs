@@ -205,7 +205,10 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
         std::thread::Builder::new()
             .name(format!("fullcircle-{}", self.name))
             .spawn(move || {
-                let outcome = work(&ctx);
+                // A run that panics ends as a failure, so its holder is never left waiting
+                // for it (and the message says what the panic said).
+                let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| work(&ctx)))
+                    .unwrap_or_else(|p| Outcome::Failed(panic_message(p.as_ref())));
                 let _ = ctx.tx.send((ctx.run, Event::Finished(stamp, outcome)));
                 ctx.repaint();
             })
@@ -281,6 +284,16 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
             .tx
             .send((self.run, Event::Finished(stamp, Outcome::Done(result))));
     }
+}
+
+/// What a panic said, as a failure's message: "panicked: …".
+pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    let what = p
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "no message".into());
+    format!("panicked: {what}")
 }
 
 impl<S, P, R> Drop for Job<S, P, R> {

@@ -31,6 +31,10 @@ pub struct OptWorker {
     pub result: Option<(u64, Outcome)>,
     /// Results dropped because the design changed while they were computed.
     pub dropped: usize,
+    /// What the run in flight (or the last one) started from: its settings (what its
+    /// `[optimisation]` record says, whatever the panel's fields say by the time it ends)
+    /// and design B then (a result never replaces a B opened meanwhile).
+    pub started: Option<(Settings, Option<crate::review::Compare>)>,
 }
 
 impl Default for OptWorker {
@@ -41,19 +45,23 @@ impl Default for OptWorker {
             convergence: Vec::new(),
             result: None,
             dropped: 0,
+            started: None,
         }
     }
 }
 
 impl OptWorker {
-    /// Starts a search from `design` (revision `rev`), cancelling any search in progress.
+    /// Starts a search from `design` (revision `rev`, design B `compare`), cancelling any
+    /// search in progress.
     pub fn start(
         &mut self,
         design: Design,
         rev: u64,
         settings: Settings,
+        compare: Option<crate::review::Compare>,
         repaint: impl Fn() + Send + Sync + 'static,
     ) {
+        self.started = Some((settings.clone(), compare));
         self.job.set_notify(Some(Arc::new(repaint)));
         self.convergence.clear();
         self.status = OptStatus::Running {

@@ -127,6 +127,7 @@ impl AppState {
             self.design().clone(),
             self.design_rev,
             settings,
+            self.doc.compare.clone(),
             move || {
                 if let Some(n) = &notify {
                     n();

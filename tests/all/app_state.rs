@@ -158,7 +158,12 @@ fn a_design_change_cancels_the_run_and_nothing_applies() {
     d.chain12.active_length = 330.0;
     s.controls.editor.draft = d;
     assert!(s.apply_draft());
-    assert_eq!(s.design_rev, 1);
+    // The results' key is the new design's content.
+    let rev = s.design_rev;
+    assert_eq!(
+        rev,
+        fullcircle::app::state::content_key(s.design(), Some(&s.doc.correlation))
+    );
     std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
     assert!(s.tasks.worker.result.is_none());
@@ -167,7 +172,7 @@ fn a_design_change_cancels_the_run_and_nothing_applies() {
     wait_until(&mut s, |s| !s.recomputing());
     s.start_ga(5, || {});
     wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
-    assert!(s.tasks.worker.result_for(1).is_some());
+    assert!(s.tasks.worker.result_for(rev).is_some());
     assert!(s.apply_ga_result());
 }
 
@@ -182,7 +187,7 @@ fn invalid_design_edit_names_the_field_and_keeps_the_design() {
     assert_eq!(field, "platform.joint_spacing");
     assert!(msg.contains("900"));
     assert_eq!(*s.design(), Design::default());
-    assert_eq!(s.design_rev, 0);
+    assert_eq!(s.design_rev, AppState::new(Design::default()).design_rev);
 }
 
 #[test]
@@ -245,14 +250,15 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     }
     // The design is in use at once; its analysis is still the old one, marked so.
     assert_eq!(s.design().chain12.active_length, 328.0);
-    assert_eq!(s.design_rev, 3);
+    let latest = fullcircle::app::state::content_key(s.design(), Some(&s.doc.correlation));
+    assert_eq!(s.design_rev, latest);
     assert!(s.recomputing());
     assert_eq!(cost(&s), before);
     // No GA on the old analysis.
     s.start_ga(0, || {});
     assert!(!s.tasks.worker.running());
     wait_until(&mut s, |s| !s.recomputing());
-    assert_eq!(s.derived.analysis_rev, 3);
+    assert_eq!(s.derived.analysis_rev, latest);
     // What arrived is the latest design's analysis, computed here independently, and the
     // ring's field follows it.
     let truth = fullcircle::app::state::Analysis::new(s.design());

@@ -103,7 +103,8 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.run();
     let after = h.state().state.sigma();
     assert_ne!(before, after);
-    assert_eq!(Some(after), h.state().state.tasks.worker.result_for(0));
+    let key = h.state().state.design_rev;
+    assert_eq!(Some(after), h.state().state.tasks.worker.result_for(key));
     // The tolerance panel's slider shows the applied σ.
     h.state_mut().tab = Tab::Tolerances;
     h.run();
@@ -128,7 +129,8 @@ fn cancel_stops_the_ga() {
         matches!(a.state.tasks.worker.status, WorkerStatus::Cancelled { .. })
     });
     assert!(h.query_by_label_contains("cancelled after").is_some());
-    assert!(h.state().state.tasks.worker.result_for(0).is_none());
+    let key = h.state().state.design_rev;
+    assert!(h.state().state.tasks.worker.result_for(key).is_none());
 }
 
 #[test]
@@ -171,7 +173,10 @@ fn a_bad_design_value_is_named_next_to_its_field_and_not_applied() {
     h.run();
     assert_eq!(h.state().state.design().chain12.active_length, 330.0);
     assert!(h.state().state.controls.editor.error.is_none());
-    assert_eq!(h.state().state.design_rev, 1);
+    assert_ne!(
+        h.state().state.design_rev,
+        fullcircle::app::state::AppState::new(Design::default()).design_rev
+    );
 }
 
 #[test]

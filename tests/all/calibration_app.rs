@@ -100,12 +100,13 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     let p0 = calibration::exact_p(&d, &kinematics::forward(&d, phi0).unwrap(), &truth).unwrap();
     assert!((p0 - target).norm() * 1e3 > 10.0);
     assert!(h.query_by_label_contains("|P − target|").is_some());
-    // A design edit lets the result go: it was for the design before.
+    // A design edit: the result is the design before's, no longer current (kept for an
+    // undo to bring back).
     let mut edited = h.state().state.design().clone();
     edited.platform.half_length += 1.0;
     h.state_mut().state.set_design(edited);
     h.run();
-    assert!(h.state().state.calib.result.is_none());
+    assert!(h.state().state.current_run().is_none());
     assert!(h.state().state.compensation().is_none());
 }
 

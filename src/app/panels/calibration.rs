@@ -140,7 +140,7 @@ pub fn calibration(
             .labelled_by(label.id);
     });
     ui.horizontal(|ui| {
-        ui.add_enabled_ui(s.calib.result.is_some(), |ui| {
+        ui.add_enabled_ui(s.current_run().is_some(), |ui| {
             if ui.button("save").clicked() {
                 let path = std::path::PathBuf::from(&files.machine);
                 cx.push(Command::SaveCalibration(path));
@@ -158,7 +158,7 @@ pub fn calibration(
     {
         ui.small(format!("loaded {file}"));
     }
-    ui.add_enabled_ui(s.calib.body().is_some(), |ui| {
+    ui.add_enabled_ui(s.calibrated_body().is_some(), |ui| {
         let mut through = s.calib.command_through;
         if ui
             .checkbox(
@@ -202,7 +202,12 @@ fn result(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     if let Some(r) = &s.calib.result {
         // A run of measurements or settings since changed (or undone) is marked, not shown
         // as current.
-        if let CalInput::Measured(c) = &r.input
+        if r.design_rev != s.design_key() {
+            ui.colored_label(
+                AMBER,
+                "the design changed since this run: calibrate again (undo brings it back)",
+            );
+        } else if let CalInput::Measured(c) = &r.input
             && s.doc.calibration.as_ref() != Some(c)
         {
             ui.colored_label(

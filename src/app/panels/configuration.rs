@@ -124,7 +124,7 @@ pub fn configuration(
 /// it — the compensated motor angles beside the nominal ones, and where the calibrated
 /// machine puts P with each.
 fn calibrated(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
-    if s.calib.body().is_none() {
+    if s.calibrated_body().is_none() {
         return;
     }
     ui.separator();

@@ -100,6 +100,10 @@ impl AppState {
                     }
                 ));
                 c.settings = self.cal_settings();
+                // Absolute, as every path of the document is (a box's path is relative to
+                // the working directory, not to the review's folder).
+                c.measurements = crate::review::absolute(&c.measurements);
+                c.validate = c.validate.as_deref().map(crate::review::absolute);
                 self.calib.mapping = None;
                 self.doc.calibration = Some(c);
                 true
@@ -163,7 +167,7 @@ impl AppState {
         let notify = self.recompute_notify();
         self.calib.start(
             self.design().clone(),
-            self.design_rev,
+            self.design_key(),
             input,
             self.analysis.ring_kinds.grid.size,
             move || {
@@ -176,7 +180,8 @@ impl AppState {
 
     /// Applies a finished run: the before/after maps follow it.
     pub(in crate::app) fn poll_calibration(&mut self) {
-        if self.calib.poll(self.design_rev) && matches!(self.field(), FieldKind::Calibration { .. })
+        if self.calib.poll(self.design_key())
+            && matches!(self.field(), FieldKind::Calibration { .. })
         {
             self.refresh_ring();
         }
@@ -186,7 +191,7 @@ impl AppState {
     /// another grid).
     pub(in crate::app) fn calibration_ring(&self, after: bool) -> RingField {
         let kind = FieldKind::Calibration { after };
-        match &self.calib.result {
+        match self.current_run() {
             Some(r) if r.grid == self.analysis.ring_kinds.grid.size => RingField::from_values(
                 kind,
                 r.grid,
@@ -205,8 +210,38 @@ impl AppState {
         }
     }
 
+    /// The calibration run, when it is of the measurements the review holds now (a run of
+    /// measurements or settings since changed — or undone — is out of date: shown as such,
+    /// never saved or commanded through).
+    pub fn current_run(&self) -> Option<&crate::app::calibration::CalRun> {
+        let key = self.design_key();
+        self.calib.result.as_ref().filter(|r| {
+            r.design_rev == key
+                && match &r.input {
+                    CalInput::Measured(c) => self.doc.calibration.as_ref() == Some(c),
+                    _ => true,
+                }
+        })
+    }
+
+    /// The calibrated machine to command through: the current run's, else the loaded one.
+    pub fn calibrated_body(&self) -> Option<&[f64; calibration::N_PARAMS]> {
+        match &self.calib.result {
+            Some(_) => self.current_run().map(|r| &r.cal().body),
+            None => self.calib.loaded.as_ref().map(|l| &l.1),
+        }
+    }
+
     /// Writes the run's calibrated machine as TOML (atomically, on the file job).
     pub fn save_calibration(&mut self, path: &Path) {
+        if self.calib.result.is_some() && self.current_run().is_none() {
+            self.calib.message = Some(
+                "not saved: the measurements or how they are calibrated changed since this \
+                 run (calibrate again)"
+                    .into(),
+            );
+            return;
+        }
         let Some(r) = &self.calib.result else {
             self.calib.message = Some("nothing to save: run a calibration first".into());
             return;
@@ -243,7 +278,7 @@ impl AppState {
     /// shown, and the calibrated machine's P (mm) at the nominal and at the compensated
     /// angles; `None` without a calibrated machine.
     pub fn compensation(&self) -> Option<Result<Compensation, String>> {
-        let body = self.calib.body()?;
+        let body = self.calibrated_body()?;
         let c = &self.config.config;
         let target = c.frame.to_world(&c.local.p);
         Some((|| {

@@ -21,6 +21,21 @@ mod files;
 
 pub use config::{ConfigState, ConfigStatus, DriveMode};
 
+/// The content key of a design and the correlation of its sources: a hash of their exact
+/// values (Debug prints every float so that it reads back the same).
+pub fn content_key(
+    design: &Design,
+    correlation: Option<&crate::analysis::correlation::Correlation>,
+) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    format!("{design:?}").hash(&mut h);
+    if let Some(c) = correlation {
+        format!("{c:?}").hash(&mut h);
+    }
+    h.finish()
+}
+
 /// How the message of a design edit that removed bookmarks begins.
 const BOOKMARKS_REMOVED: &str = "removed the bookmarks this design cannot reach";
 
@@ -39,7 +54,10 @@ pub struct AppState {
     /// The document: the review the app edits, undoes and saves, in the app's normal form
     /// (see [`super::document`]): every saved field lives here and nowhere else.
     pub doc: Review,
-    /// Incremented on every design change (results of older designs are discarded).
+    /// The key of what the design's results depend on: a hash of the design and the
+    /// correlation of its sources ([`content_key`]). Results are stamped with it, so a
+    /// result applies only to the state it was computed for, and an undo that brings the
+    /// design back brings its results back with it.
     pub design_rev: u64,
     /// The review's file and the controls around it (path, view, messages, name boxes).
     pub review: super::document::ReviewState,
@@ -190,7 +208,8 @@ impl AppState {
             s.tasks.compare_worker.set_notify(n);
         }
         if !same {
-            s.design_rev = 1;
+            // The analysis is the previous design's until its own arrives.
+            s.derived.analysis_rev = content_key(self.design(), Some(&self.doc.correlation));
             s.controls.adopt_optimum = true;
             s.tasks.recompute.request(
                 s.design_rev,
@@ -211,6 +230,7 @@ impl AppState {
         let field = FieldKind::Pose(PoseField::Alpha);
         let ring = RingField::compute(&design, &analysis.ring_kinds, field, &sigma);
         let config = ConfigState::new(&design);
+        let key = content_key(&design, Some(&Default::default()));
         let mut s = Self {
             controls: Controls {
                 clearance_mm: 0.0,
@@ -234,13 +254,13 @@ impl AppState {
                 map: Some(field),
                 ..Review::default()
             },
-            design_rev: 0,
+            design_rev: key,
             review: Default::default(),
             config,
             analysis,
             calib: Default::default(),
             derived: Derived {
-                analysis_rev: 0,
+                analysis_rev: key,
                 ring,
                 ring_key: None,
                 collisions: Vec::new(),
@@ -260,6 +280,8 @@ impl AppState {
     /// Sets the tolerances and recomputes the map (a Monte Carlo run for other tolerances
     /// is cancelled: its result would be dropped).
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
+        // σ chosen: the optimum of an analysis still to come no longer replaces it.
+        self.controls.adopt_optimum = false;
         if self.tasks.mc.running() && self.mc_key().sigma != sigma {
             self.tasks.mc.cancel();
         }
@@ -439,7 +461,7 @@ impl AppState {
     /// What follows a new design: the jobs told, the analysis asked for, σ within the
     /// new bound, the configuration, the editor, interference and B's analyses.
     fn follow_design(&mut self) {
-        self.design_rev += 1;
+        self.design_rev = content_key(self.design(), Some(&self.doc.correlation));
         // The one rule for every job (jobs::DesignBound), the state's and the registered.
         let rev = self.design_rev;
         for job in self.design_bound_jobs() {
@@ -448,11 +470,17 @@ impl AppState {
         for job in self.tasks.registered.iter_mut() {
             job.design_changed(rev);
         }
+        // The calibration belongs to the design alone (not its correlation).
+        let key = self.design_key();
+        super::jobs::DesignBound::design_changed(&mut self.calib, key);
         let design = self.design().clone();
-        self.tasks.recompute.request(
-            self.design_rev,
-            (design.clone(), self.doc.correlation.clone()),
-        );
+        // Back to the design the analysis shown is of (an undo): nothing to recompute.
+        if self.recomputing() {
+            self.tasks.recompute.request(
+                self.design_rev,
+                (design.clone(), self.doc.correlation.clone()),
+            );
+        }
         let upper = design.allocation.sigma_upper;
         self.doc.sigma = Some(self.sigma().map(|s| s.min(upper)));
         self.config.redesign(&design);
@@ -472,32 +500,32 @@ impl AppState {
             return;
         }
         self.doc.correlation = correlation;
-        self.design_rev += 1;
+        self.design_rev = content_key(self.design(), Some(&self.doc.correlation));
         let rev = self.design_rev;
-        for job in [
-            &mut self.tasks.worker as &mut dyn super::jobs::DesignBound,
-            &mut self.tasks.mc,
-            &mut self.tasks.opt,
-        ] {
+        for job in self.design_bound_jobs() {
             job.design_changed(rev);
         }
-        if let Some(r) = &mut self.calib.result {
-            r.design_rev = rev;
+        if self.recomputing() {
+            self.tasks
+                .recompute
+                .request(rev, (self.design().clone(), self.doc.correlation.clone()));
         }
-        self.tasks
-            .recompute
-            .request(rev, (self.design().clone(), self.doc.correlation.clone()));
         self.recompare();
     }
 
-    /// Every job whose runs are computed for a design (what a design change tells).
-    fn design_bound_jobs(&mut self) -> [&mut dyn super::jobs::DesignBound; 4] {
+    /// Every job whose runs are computed for a design and its correlation (what a change
+    /// of either tells; the calibration, of the design alone, is told apart).
+    fn design_bound_jobs(&mut self) -> [&mut dyn super::jobs::DesignBound; 3] {
         [
             &mut self.tasks.worker,
             &mut self.tasks.mc,
             &mut self.tasks.opt,
-            &mut self.calib,
         ]
+    }
+
+    /// The content key of the design alone (what a calibration run belongs to).
+    pub fn design_key(&self) -> u64 {
+        content_key(self.design(), None)
     }
 
     /// The repaint callback of the design recomputation (kept across File ▸ New).
@@ -535,9 +563,21 @@ impl AppState {
         }
         self.tasks.report.poll();
         self.poll_calibration();
-        // A search's result opens as design B in Compare.
+        // A search's result opens as design B in Compare, recorded with the settings it
+        // ran with; a design B opened while it ran stays (the result waits in the Design
+        // panel: "compare with it").
         if let Some(o) = self.tasks.opt.poll(self.design_rev) {
-            let st = &self.controls.opt_settings;
+            let Some((st, compare_then)) = self.tasks.opt.started.clone() else {
+                return;
+            };
+            if self.doc.compare != compare_then {
+                self.review.compare_message = Some(
+                    "the design search finished; design B was changed while it ran, so its \
+                     result waits in the Design panel (compare with it)"
+                        .into(),
+                );
+                return;
+            }
             let record = crate::review::Optimisation {
                 vary: st
                     .vary

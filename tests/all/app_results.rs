@@ -1,0 +1,184 @@
+//! Results that belong to their inputs (docs/cli.md "The document in the app"): what a job
+//! computed applies only to the document state it was started from, comes back with it on
+//! undo, and a job that panics ends as a failure with the queue going on.
+
+use fullcircle::app::commands::Command;
+use fullcircle::app::io::Wrote;
+use fullcircle::app::{FullCircleApp, Pending};
+use fullcircle::design::Design;
+use std::time::{Duration, Instant};
+
+/// Ticks the app until `what` holds (at most `limit_s` seconds), as frames would.
+fn until(a: &mut FullCircleApp, limit_s: u64, what: impl Fn(&FullCircleApp) -> bool) {
+    let t0 = Instant::now();
+    while !what(a) {
+        assert!(t0.elapsed() < Duration::from_secs(limit_s), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+        a.state.tick(0.0);
+        a.poll_files();
+    }
+}
+
+fn variant() -> Design {
+    let mut d = Design::default();
+    d.chain12.active_length = 330.0;
+    d
+}
+
+#[test]
+fn after_new_a_tolerance_chosen_before_the_analysis_arrives_stays() {
+    // On another design, File ▸ New recomputes the default design's analysis off the UI
+    // thread, and σ was to become its optimum when it arrives. A slider moved meanwhile
+    // wins (on 7656c81 the optimum replaced it).
+    let mut a = FullCircleApp::new(variant(), None);
+    a.request(Pending::New);
+    assert!(a.state.recomputing());
+    let chosen = [1.25; 9];
+    a.apply(Command::SetSigma(chosen));
+    until(&mut a, 120, |a| !a.state.recomputing());
+    assert_eq!(a.state.sigma(), chosen);
+    // Without an edit, New's σ is the new design's optimum.
+    let mut b = FullCircleApp::new(variant(), None);
+    b.request(Pending::New);
+    until(&mut b, 120, |a| !a.state.recomputing());
+    let optimum = b.state.analysis.optimum.as_ref().unwrap().evaluation.sigma;
+    assert_eq!(b.state.sigma(), optimum);
+}
+
+#[test]
+fn a_design_search_is_recorded_as_it_ran_and_never_replaces_a_b_opened_meanwhile() {
+    let mut a = FullCircleApp::new(Design::default(), None);
+    let mut settings = a.state.controls.opt_settings.clone();
+    settings.evaluations = 40;
+    settings.seed = 7;
+    a.apply(Command::SetOptSettings(Box::new(settings.clone())));
+    a.apply(Command::StartOptimise);
+    // The seed field edited while it runs: the record says the seed it ran with.
+    settings.seed = 99;
+    a.apply(Command::SetOptSettings(Box::new(settings.clone())));
+    until(&mut a, 300, |a| !a.state.tasks.opt.running());
+    let record = a
+        .state
+        .doc
+        .optimisation
+        .clone()
+        .expect("the search's record");
+    assert_eq!(record.seed, 7);
+    assert!(a.state.compare().is_some());
+    // A design B opened while a search runs stays B.
+    a.apply(Command::SetCompare(None));
+    a.apply(Command::StartOptimise);
+    let b = fullcircle::app::compare::with(variant(), None);
+    a.apply(Command::SetCompare(Some(Box::new(b.clone()))));
+    until(&mut a, 300, |a| !a.state.tasks.opt.running());
+    assert_eq!(a.state.compare(), Some(&b), "the result replaced B");
+    assert!(a.state.doc.optimisation.is_none());
+    // The result waits in the Design panel.
+    assert!(a.state.tasks.opt.result.is_some());
+}
+
+#[test]
+fn a_file_job_that_panics_fails_in_the_status_bar_and_the_queue_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = FullCircleApp::new(Design::default(), None);
+    let bad = dir.path().join("bad.png");
+    a.state
+        .tasks
+        .files
+        .write_with(&bad, Wrote::Export, || panic!("an encoder bug"));
+    // The review's save is queued behind it.
+    a.state.review.path = dir.path().join("r.toml").display().to_string();
+    a.chrome.has_file = true;
+    a.apply(Command::SetName("after the panic".into()));
+    a.save();
+    until(&mut a, 30, |a| !a.state.tasks.files.busy());
+    assert!(!bad.exists());
+    assert!(
+        a.state
+            .review
+            .errors
+            .iter()
+            .any(|e| e.contains("panicked: an encoder bug")),
+        "{:?}",
+        a.state.review.errors
+    );
+    let back = fullcircle::review::Review::read(&dir.path().join("r.toml")).unwrap();
+    assert_eq!(back.name, "after the panic");
+    assert!(!a.unsaved());
+}
+
+#[test]
+fn undo_of_a_design_edit_brings_its_results_back() {
+    let mut a = FullCircleApp::new(Design::default(), None);
+    // Monte Carlo and a simulated calibration for the design.
+    a.apply(Command::SetMonteCarlo {
+        samples: 200,
+        seed: 3,
+    });
+    a.apply(Command::StartMonteCarlo);
+    let mut sim = a.state.calib.sim.clone();
+    sim.poses = 12;
+    sim.held_out = 0;
+    a.apply(Command::SetSimulation(sim));
+    until(&mut a, 120, |a| !a.state.tasks.mc.running());
+    a.apply(Command::StartCalibration(true));
+    until(&mut a, 120, |a| !a.state.calib.running());
+    let mc = a.state.montecarlo().cloned().expect("a Monte Carlo result");
+    assert!(a.state.current_run().is_some());
+    assert!(a.state.compensation().is_some());
+    // A design edit: they are the design before's, not shown as current.
+    a.apply(Command::ApplyDraft(Box::new(variant())));
+    assert!(a.state.montecarlo().is_none());
+    assert!(a.state.current_run().is_none());
+    assert!(a.state.compensation().is_none());
+    // Undo: the design is back, and so are its results (on 7656c81 a counter went on and
+    // both were gone).
+    a.undo();
+    assert_eq!(*a.state.design(), Design::default());
+    assert_eq!(a.state.montecarlo(), Some(&mc));
+    assert!(a.state.current_run().is_some());
+    assert!(a.state.compensation().is_some());
+    assert!(
+        !a.state.recomputing(),
+        "the analysis shown is the design's own"
+    );
+}
+
+#[test]
+fn a_calibration_run_of_changed_measurements_is_not_saved_or_commanded_through() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = Design::default();
+    let poses = fullcircle::calibration::default_poses(&d, 4, 3);
+    let body = fullcircle::calibration::random_body(5, 10.0);
+    let m = fullcircle::calibration::measure(&d, &poses, &body, 0.0, 0).unwrap();
+    let csv = dir.path().join("m.csv");
+    std::fs::write(&csv, fullcircle::calibration::io::write_csv(&m)).unwrap();
+    let mut a = FullCircleApp::new(d, None);
+    a.apply(Command::LoadMeasurements(csv.clone()));
+    a.wait_files();
+    assert!(a.state.doc.calibration.is_some());
+    a.apply(Command::StartCalibration(false));
+    until(&mut a, 120, |a| !a.state.calib.running());
+    assert!(a.state.current_run().is_some());
+    a.apply(Command::SetCommandThrough(true));
+    assert!(a.state.compensation().is_some());
+    // The measurements' settings change: the run is out of date.
+    let mut set = a.state.cal_settings();
+    set.register = !set.register;
+    a.apply(Command::SetCalSettings(set));
+    assert!(a.state.current_run().is_none());
+    assert!(
+        a.state.compensation().is_none(),
+        "commanded through a stale run"
+    );
+    let out = dir.path().join("machine.toml");
+    a.apply(Command::SaveCalibration(out.clone()));
+    a.wait_files();
+    assert!(!out.exists(), "a stale run was saved");
+    // Undone, it is current again, and saves.
+    a.undo();
+    assert!(a.state.current_run().is_some());
+    a.apply(Command::SaveCalibration(out.clone()));
+    a.wait_files();
+    assert!(out.exists());
+}
