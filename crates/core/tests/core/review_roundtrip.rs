@@ -374,3 +374,22 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn an_unknown_key_is_refused_in_a_distribution_entry() {
+    // On 7656c81 `{ file = …, mean = 1 }` read as the file alone, the key dropped.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("p.csv"), "deviation\n1\n2\n").unwrap();
+    let sigma = (0..9)
+        .map(|k| format!("{} = 1.0\n", KINDS[k]))
+        .collect::<String>();
+    let text = format!(
+        "[review]\nname = \"x\"\n\n[sigma]\n{sigma}\n[distribution]\ndld3 = {{ file = \"p.csv\", mean = 1.0 }}\n"
+    );
+    let e = Review::parse(&text, "r.toml", dir.path())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown key 'mean'"), "{e}");
+    let ok = text.replace(", mean = 1.0", "");
+    assert!(Review::parse(&ok, "r.toml", dir.path()).is_ok());
+}
