@@ -234,7 +234,7 @@ impl FullCircleApp {
     fn observe(&mut self, ctx: &egui::Context) {
         let down = ctx.input(|i| i.pointer.any_down());
         // A drag ends when the pointer is released; typing into a field, when it loses focus.
-        if !down && !ctx.egui_wants_keyboard_input() {
+        if !down && !ctx.text_edit_focused() {
             self.chrome.history.end_gesture();
         }
         // Mid-gesture: a button held, or the path playing (one step when it stops).

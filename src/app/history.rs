@@ -90,7 +90,9 @@ impl AppState {
         if r.design.as_design() != self.design() {
             self.restore_design_source(r.design.clone());
         }
-        if let Some(sigma) = r.sigma {
+        if r.sigma != self.doc.sigma
+            && let Some(sigma) = r.sigma
+        {
             self.set_sigma(sigma);
         }
         if r.map != self.doc.map
@@ -148,7 +150,9 @@ impl History {
         after: Document,
         gesture: Option<egui::Id>,
     ) {
-        let joins = gesture.is_some() && gesture == self.gesture && before == self.committed;
+        // A change made outside the commands during the gesture (the path playing, a job's
+        // result) joins its step.
+        let joins = gesture.is_some() && gesture == self.gesture;
         if !joins {
             if before != self.committed {
                 // What changed outside the commands since the last step is a step of its own.

@@ -17,6 +17,8 @@ pub struct Latest<J, R> {
     compute: fn(&J) -> R,
     /// Results that arrived for a revision that was no longer current (dropped).
     pub dropped: usize,
+    /// Why the last computation failed (a panic), until one succeeds.
+    failed: Option<String>,
 }
 
 /// A design's analysis (under the review's correlation) after an edit of either.
@@ -46,6 +48,7 @@ impl<J: Send + 'static, R: Send + 'static> Latest<J, R> {
             job: Job::new(name),
             compute,
             dropped: 0,
+            failed: None,
         }
     }
 
@@ -72,12 +75,23 @@ impl<J: Send + 'static, R: Send + 'static> Latest<J, R> {
     pub fn poll(&mut self, current: u64) -> Option<Box<R>> {
         let mut out = None;
         for u in self.job.poll(&current) {
-            if let Update::Done(r) = u {
-                out = Some(r);
+            match u {
+                Update::Done(r) => {
+                    out = Some(r);
+                    self.failed = None;
+                }
+                // A computation that panicked: said, not waited for forever.
+                Update::Failed(e) => self.failed = Some(e),
+                _ => {}
             }
         }
         self.dropped = self.job.dropped;
         out
+    }
+
+    /// Why the last computation failed (it panicked), if it did.
+    pub fn failure(&self) -> Option<&str> {
+        self.failed.as_deref()
     }
 
     /// A result as the worker would send it (tests of the stale-result rule).

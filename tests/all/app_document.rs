@@ -528,3 +528,21 @@ fn measurements_loaded_by_a_relative_path_are_saved_to_reopen() {
     let back = Review::read(&target).unwrap();
     assert_eq!(back.calibration.unwrap().rows().len(), 6);
 }
+
+#[test]
+fn two_drags_of_one_slider_are_two_steps() {
+    let mut a = FullCircleApp::new(Design::default(), None);
+    a.tab = Tab::Tolerances;
+    let mut h = window(a);
+    let slider = h.get_by_role_and_label(Role::Slider, "σ dld12 (µm)").rect();
+    let y = slider.center().y;
+    for (from, to) in [(0.0, 30.0), (30.0, 60.0)] {
+        h.drag_at(egui::pos2(slider.center().x + from, y));
+        h.step();
+        h.hover_at(egui::pos2(slider.center().x + to, y));
+        h.step();
+        h.drop_at(egui::pos2(slider.center().x + to, y));
+        h.run();
+    }
+    assert_eq!(h.state().chrome.history.undo_len(), 2);
+}

@@ -182,3 +182,16 @@ fn a_calibration_run_of_changed_measurements_is_not_saved_or_commanded_through()
     a.wait_files();
     assert!(out.exists());
 }
+
+#[test]
+fn new_twice_before_the_analysis_arrives_still_recomputes() {
+    // The second New carries the first design's analysis, still standing in: it stays
+    // marked out of date (a GA would otherwise run on the old design's problem).
+    let mut a = FullCircleApp::new(variant(), None);
+    a.request(Pending::New);
+    a.request(Pending::New);
+    assert!(a.state.recomputing());
+    until(&mut a, 120, |a| !a.state.recomputing());
+    let truth = fullcircle::app::state::Analysis::new(&Design::embedded());
+    assert_eq!(a.state.analysis.problem, truth.problem);
+}

@@ -697,7 +697,14 @@ fn real_folder(folder: &Path) -> PathBuf {
 /// `path` as a file in `folder` refers to it: relative (with `..` where it climbs), or as
 /// it is where the two share no root.
 pub fn relative_from(folder: &Path, path: &Path) -> String {
-    let (folder, path) = (real_folder(folder), absolute(path));
+    // Both with their links followed (a folder reached through a link, `/tmp` on some
+    // systems), so the relative path is the short one the file system agrees with.
+    let path = absolute(path);
+    let path = match (path.parent(), path.file_name()) {
+        (Some(p), Some(n)) => real_folder(p).join(n),
+        _ => path,
+    };
+    let folder = real_folder(folder);
     let a: Vec<_> = folder.components().collect();
     let b: Vec<_> = path.components().collect();
     let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();

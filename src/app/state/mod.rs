@@ -200,16 +200,15 @@ impl AppState {
     /// the recompute job, and σ becomes that analysis's certified optimum when it arrives.
     /// The jobs' repaint notices are kept.
     pub fn renew(&self, design: Design) -> Self {
-        let same = *self.design() == design && !self.recomputing();
-        // A copy of the grids (milliseconds), not their computation.
+        // A copy of the grids (milliseconds), not their computation; it keeps the key of
+        // what it was computed for (an analysis still standing in stays marked so).
         let mut s = Self::with_analysis(design, self.analysis.clone());
+        s.derived.analysis_rev = self.derived.analysis_rev;
         if let Some(n) = self.recompute_notify() {
             s.tasks.recompute.set_notify(n.clone());
             s.tasks.compare_worker.set_notify(n);
         }
-        if !same {
-            // The analysis is the previous design's until its own arrives.
-            s.derived.analysis_rev = content_key(self.design(), Some(&self.doc.correlation));
+        if s.recomputing() {
             s.controls.adopt_optimum = true;
             s.tasks.recompute.request(
                 s.design_rev,
@@ -570,7 +569,9 @@ impl AppState {
             let Some((st, compare_then)) = self.tasks.opt.started.clone() else {
                 return;
             };
-            if self.doc.compare != compare_then {
+            if self.doc.compare.as_ref().map(|c| &c.design)
+                != compare_then.as_ref().map(|c| &c.design)
+            {
                 self.review.compare_message = Some(
                     "the design search finished; design B was changed while it ran, so its \
                      result waits in the Design panel (compare with it)"
@@ -674,6 +675,12 @@ impl AppState {
         }
         if let ReportStatus::Failed(e) = &self.tasks.report.status {
             out.push(format!("the export: {e}"));
+        }
+        if let Some(e) = self.tasks.recompute.failure() {
+            out.push(format!("the design's analysis: {e}"));
+        }
+        if let Some(e) = self.tasks.compare_worker.failure() {
+            out.push(format!("design B's analyses: {e}"));
         }
         out
     }
