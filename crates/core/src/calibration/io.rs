@@ -332,7 +332,17 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
         .filter(|i| !used.contains(i) && !names[*i].is_empty())
         .map(|i| names[i].clone())
         .collect();
-    let length = layout.length_unit.mm();
+    // Units follow the column: the contract's own columns are in mm and degrees whatever
+    // the flags say; a column mapped by `--columns` takes `--length-unit`, `--angle-unit`.
+    let length = |role: Role| {
+        if layout.columns.contains_key(&role) {
+            layout.length_unit.mm()
+        } else {
+            1.0
+        }
+    };
+    let in_degrees =
+        |role: Role| !layout.columns.contains_key(&role) || layout.angle_unit == AngleUnit::Deg;
     let mut numbers = crate::delimited::Numbers::new(table.delimiter);
     let mut rows = Vec::new();
     let mut ids = Vec::new();
@@ -345,16 +355,13 @@ pub fn parse_measurements(text: &str, layout: &Layout) -> Result<Parsed, String>
         };
         let mut angle = |role: Role| -> Result<f64, String> {
             let a = number(role)?;
-            Ok(match layout.angle_unit {
-                AngleUnit::Deg => a.to_radians(),
-                AngleUnit::Rad => a,
-            })
+            Ok(if in_degrees(role) { a.to_radians() } else { a })
         };
         let motors = [angle(Role::Phi1)?, angle(Role::Phi2)?, angle(Role::Phi3)?];
         let p_mm = [
-            number(Role::X)? * length,
-            number(Role::Y)? * length,
-            number(Role::Z)? * length,
+            number(Role::X)? * length(Role::X),
+            number(Role::Y)? * length(Role::Y),
+            number(Role::Z)? * length(Role::Z),
         ];
         let mut uncertainty = |role: Role| -> Result<f64, String> {
             let u = number(role)? * u_factor[&role];

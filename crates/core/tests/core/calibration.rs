@@ -611,14 +611,16 @@ fn an_instrument_export_reads_to_the_same_fit_as_the_plain_file() {
         // the decimal round trip, ~1e-9 mm; the fit stops at its convergence tolerance).
         assert!((x.1 - y.1).abs() < 1e-3 * y.2, "{x:?} {y:?}");
     }
-    // Tabs, radians and inches; per-axis uncertainties; the contract's names in any order.
+    // Tabs; per-axis uncertainties; the contract's names in any order. Units follow the
+    // column (docs/cli.md "Reading files"): x_mm is in mm and phi1_deg in degrees whatever
+    // --length-unit and --angle-unit say (they are for mapped columns).
     let mut tabbed =
         String::from("z_mm\tid\tphi3_deg\tux_um\tx_mm\tuy_um\tphi1_deg\tuz_um\ty_mm\tphi2_deg\n");
     for (i, r) in m.iter().enumerate() {
-        let p = r.p_mm.map(|v| v / 25.4);
+        let (p, a) = (r.p_mm, r.motors.map(f64::to_degrees));
         tabbed.push_str(&format!(
-            "{}\tq{i}\t{}\t1\t{}\t2\t{}\t3\t{}\t{}\n",
-            p[2], r.motors[2], p[0], r.motors[0], p[1], r.motors[1]
+            "{:?}\tq{i}\t{:?}\t1\t{:?}\t2\t{:?}\t3\t{:?}\t{:?}\n",
+            p[2], a[2], p[0], a[0], p[1], a[1]
         ));
     }
     let inches = io::Layout {
