@@ -207,18 +207,7 @@ impl FileJobs {
         if let Err(e) = self.job.start((), move |_| Outcome::Done(carry_out(op))) {
             self.current = None;
             // No thread: the request is reported failed, nothing read or written.
-            self.failed.push(match failure {
-                Done::Read { path, what, .. } => Done::Read {
-                    path,
-                    what,
-                    result: Err(e),
-                },
-                Done::Wrote { path, what, .. } => Done::Wrote {
-                    path,
-                    what,
-                    result: Err(e),
-                },
-            });
+            self.failed.push(with_error(failure, e));
         }
     }
 
