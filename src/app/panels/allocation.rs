@@ -4,14 +4,19 @@
 use super::super::commands::Command;
 use super::super::state::AppState;
 use super::super::worker::WorkerStatus;
-use super::{AMBER, GREEN, RED, percent};
+use super::panel::{AMBER, GREEN, RED, percent};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::error_model::sources::{KINDS, kind_unit};
 use egui_plot::{Line, Plot, PlotPoints};
 
 /// The GA on the worker: run / cancel, progress, convergence, result table, apply.
-pub fn allocation(ui: &mut egui::Ui, s: &AppState, seed: &mut u64, cx: &mut super::PanelContext) {
-    super::recomputing_note(ui, s);
+pub fn allocation(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    seed: &mut u64,
+    cx: &mut super::panel::PanelContext,
+) {
+    super::panel::recomputing_note(ui, s);
     ui.horizontal(|ui| {
         let label = ui.label("seed");
         ui.add(egui::DragValue::new(seed)).labelled_by(label.id);
@@ -146,12 +151,12 @@ pub struct AllocationPanel {
     seed: u64,
 }
 
-impl super::Panel for AllocationPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Allocation
+impl super::panel::Panel for AllocationPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Allocation
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         allocation(ui, s, &mut self.seed, cx);
     }
 }

@@ -13,7 +13,7 @@ use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
 use super::calibration_input;
-use super::{AMBER, GREEN, RED};
+use super::panel::{AMBER, GREEN, RED};
 use crate::calibration::{N_PARAMS, param_names};
 use crate::scene::FieldKind;
 use egui::RichText;
@@ -27,7 +27,7 @@ pub fn calibration(
     ui: &mut egui::Ui,
     s: &AppState,
     files: &mut Files,
-    cx: &mut super::PanelContext,
+    cx: &mut super::panel::PanelContext,
 ) {
     ui.label(RichText::new("Measurements of the built machine").strong());
     ui.horizontal(|ui| {
@@ -172,7 +172,7 @@ pub fn calibration(
     });
 }
 
-fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     match s.calib.status.clone() {
         CalStatus::Running { stage, fraction } => {
             ui.horizontal(|ui| {
@@ -196,7 +196,7 @@ fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
     }
 }
 
-fn result(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+fn result(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
     let mut pick = None;
     if let Some(r) = &s.calib.result {
@@ -597,12 +597,12 @@ pub struct CalibrationPanel {
     files: Files,
 }
 
-impl super::Panel for CalibrationPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Calibration
+impl super::panel::Panel for CalibrationPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Calibration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         calibration(ui, s, &mut self.files, cx);
     }
 }

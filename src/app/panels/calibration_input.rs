@@ -5,7 +5,7 @@
 use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
-use super::AMBER;
+use super::panel::AMBER;
 use egui::RichText;
 
 /// A labelled choice of a unit in the mapping's grid (one row).
@@ -68,7 +68,7 @@ pub(super) fn read_as(ui: &mut egui::Ui, c: &crate::review::ReviewCalibration) {
 
 /// The column mapping of a foreign file, before it is loaded: its header and first rows,
 /// a column for each role, the units.
-pub(super) fn mapping(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub(super) fn mapping(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     use crate::calibration::io::{AngleUnit, LengthUnit, Role};
     let Some(shown) = &s.calib.mapping else {
         return;
@@ -185,7 +185,7 @@ pub(super) fn mapping(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelCont
 
 /// How to calibrate: the measuring frame, the outlier rule, the prior (an undoable edit
 /// of the review's `[calibration]` once measurements are loaded).
-pub(super) fn settings(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub(super) fn settings(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     use crate::calibration::Prior;
     let mut set = s.cal_settings();
     let before = set;
@@ -243,7 +243,7 @@ pub(super) fn held_out(
     ui: &mut egui::Ui,
     s: &AppState,
     file: &mut String,
-    cx: &mut super::PanelContext,
+    cx: &mut super::panel::PanelContext,
 ) {
     let Some(c) = &s.doc.calibration else {
         return;

@@ -6,7 +6,7 @@
 use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
-use super::{AMBER, GREEN, RED};
+use super::panel::{AMBER, GREEN, RED};
 use crate::analysis::compare::{self, ratio};
 use crate::error_model::sources::{KINDS, kind_unit};
 use crate::scene::ring::Reach;
@@ -31,7 +31,12 @@ pub fn ratio_text(r: Option<f64>) -> String {
 }
 
 /// The Compare panel.
-pub fn compare(ui: &mut egui::Ui, s: &AppState, file: &mut String, cx: &mut super::PanelContext) {
+pub fn compare(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    file: &mut String,
+    cx: &mut super::panel::PanelContext,
+) {
     ui.horizontal(|ui| {
         let label = ui.label("design B file");
         ui.text_edit_singleline(file).labelled_by(label.id);
@@ -218,12 +223,12 @@ impl Default for ComparePanel {
     }
 }
 
-impl super::Panel for ComparePanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Compare
+impl super::panel::Panel for ComparePanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Compare
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         compare(ui, s, &mut self.file, cx);
     }
 }

@@ -3,7 +3,7 @@
 
 use super::super::commands::Command;
 use super::super::state::{AppState, ConfigStatus, DriveMode};
-use super::{AMBER, GREEN, RED};
+use super::panel::{AMBER, GREEN, RED};
 use egui::RichText;
 
 /// Motor angles / pose sliders, the readout, the play path.
@@ -11,7 +11,7 @@ pub fn configuration(
     ui: &mut egui::Ui,
     s: &AppState,
     names: &mut Names,
-    cx: &mut super::PanelContext,
+    cx: &mut super::panel::PanelContext,
 ) {
     ui.spacing_mut().slider_width = 230.0;
     ui.horizontal(|ui| {
@@ -123,7 +123,7 @@ pub fn configuration(
 /// With a calibrated machine (the Calibration panel's): the pose shown commanded through
 /// it — the compensated motor angles beside the nominal ones, and where the calibrated
 /// machine puts P with each.
-fn calibrated(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+fn calibrated(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     if s.calibrated_body().is_none() {
         return;
     }
@@ -198,7 +198,12 @@ pub struct Names {
 }
 
 /// The review's named configurations: go to, rename, reorder, delete; add the one shown.
-fn bookmarks(ui: &mut egui::Ui, s: &AppState, names: &mut Names, cx: &mut super::PanelContext) {
+fn bookmarks(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    names: &mut Names,
+    cx: &mut super::panel::PanelContext,
+) {
     ui.separator();
     ui.strong("named configurations");
     let mut action: Option<(usize, &str)> = None;
@@ -331,12 +336,12 @@ pub struct ConfigurationPanel {
     names: Names,
 }
 
-impl super::Panel for ConfigurationPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Configuration
+impl super::panel::Panel for ConfigurationPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Configuration
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         configuration(ui, s, &mut self.names, cx);
     }
 }

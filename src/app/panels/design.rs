@@ -4,7 +4,7 @@
 use super::super::commands::Command;
 use super::super::optimise::OptStatus;
 use super::super::state::AppState;
-use super::RED;
+use super::panel::RED;
 use crate::analysis::design_opt::DIMENSIONS;
 use crate::design::FIELDS;
 
@@ -20,7 +20,12 @@ fn unit_suffix(unit: &str) -> &'static str {
 }
 
 /// The design's dimensions with validation next to the field; load, save, reset.
-pub fn design(ui: &mut egui::Ui, s: &AppState, file: &mut String, cx: &mut super::PanelContext) {
+pub fn design(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    file: &mut String,
+    cx: &mut super::panel::PanelContext,
+) {
     let mut draft = s.controls.editor.draft.clone();
     let err_field = s
         .controls
@@ -115,7 +120,7 @@ pub fn design(ui: &mut egui::Ui, s: &AppState, file: &mut String, cx: &mut super
 
 /// The design search: settings, run and cancel on the worker, the live convergence, the
 /// result (opened as design B in Compare), apply or save it.
-fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::PanelContext) {
+fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::panel::PanelContext) {
     ui.label(
         "Searches the nine dimensions within ±range for the smallest certified optimal \
          tolerance cost, keeping every node reachable, β within its limits and no \
@@ -176,7 +181,7 @@ fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::PanelCo
             );
         }
         OptStatus::Cancelled => {
-            ui.colored_label(super::AMBER, "search cancelled");
+            ui.colored_label(super::panel::AMBER, "search cancelled");
         }
         OptStatus::Failed(e) => {
             ui.colored_label(RED, e.clone());
@@ -239,12 +244,12 @@ impl Default for DesignPanel {
     }
 }
 
-impl super::Panel for DesignPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Design
+impl super::panel::Panel for DesignPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Design
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         design(ui, s, &mut self.file, cx);
     }
 }

@@ -7,7 +7,12 @@ use super::super::state::AppState;
 
 /// The export buttons; the context says whether there is a 3D view to save. The review's
 /// file is shown, not edited: it changes only through File ▸ Open, Save As and a drop.
-pub fn export(ui: &mut egui::Ui, s: &AppState, boxes: &mut Boxes, cx: &mut super::PanelContext) {
+pub fn export(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    boxes: &mut Boxes,
+    cx: &mut super::panel::PanelContext,
+) {
     ui.strong("review");
     ui.horizontal(|ui| {
         let label = ui.label("review name");
@@ -97,13 +102,13 @@ pub fn export(ui: &mut egui::Ui, s: &AppState, boxes: &mut Boxes, cx: &mut super
             ui.add(egui::ProgressBar::new(*fraction).text(format!("{what}…")));
         }
         ReportStatus::Done { path, bytes } => {
-            ui.colored_label(super::GREEN, format!("saved {path} ({bytes} bytes)"));
+            ui.colored_label(super::panel::GREEN, format!("saved {path} ({bytes} bytes)"));
         }
         ReportStatus::Cancelled => {
-            ui.colored_label(super::AMBER, "report cancelled; nothing written");
+            ui.colored_label(super::panel::AMBER, "report cancelled; nothing written");
         }
         ReportStatus::Failed(e) => {
-            ui.colored_label(super::RED, e.clone());
+            ui.colored_label(super::panel::RED, e.clone());
         }
     }
 }
@@ -128,12 +133,12 @@ impl Default for ExportPanel {
     }
 }
 
-impl super::Panel for ExportPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Export
+impl super::panel::Panel for ExportPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Export
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         export(ui, s, &mut self.boxes, cx);
     }
 }

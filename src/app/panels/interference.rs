@@ -2,10 +2,10 @@
 
 use super::super::commands::Command;
 use super::super::state::AppState;
-use super::{GREEN, RED};
+use super::panel::{GREEN, RED};
 
 /// Colliding pairs now, and over a sweep of the task section.
-pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("clearance");
         let mut c = s.controls.clearance_mm;
@@ -71,12 +71,12 @@ pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContex
 /// The Interference tab.
 pub struct InterferencePanel;
 
-impl super::Panel for InterferencePanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Interference
+impl super::panel::Panel for InterferencePanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Interference
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         interference(ui, s, cx);
     }
 }

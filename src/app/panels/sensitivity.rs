@@ -10,7 +10,7 @@ use egui_plot::{Bar, BarChart, Plot};
 
 /// Bar charts of the global indices (the article's figures 5–8), inert sources marked.
 pub fn sensitivity(ui: &mut egui::Ui, s: &AppState) {
-    super::recomputing_note(ui, s);
+    super::panel::recomputing_note(ui, s);
     let g = &s.analysis.indices;
     ui.label(format!(
         "global indices over the task section, grid {} ({} unreachable)",
@@ -188,12 +188,12 @@ fn differences(
 /// The Sensitivity tab.
 pub struct SensitivityPanel;
 
-impl super::Panel for SensitivityPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Sensitivity
+impl super::panel::Panel for SensitivityPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Sensitivity
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, _cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, _cx: &mut super::panel::PanelContext) {
         sensitivity(ui, s);
     }
 }

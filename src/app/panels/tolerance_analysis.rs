@@ -6,7 +6,7 @@
 use super::super::commands::Command;
 use super::super::montecarlo::McStatus;
 use super::super::state::AppState;
-use super::{AMBER, GREEN, RED};
+use super::panel::{AMBER, GREEN, RED};
 use crate::analysis::contributions::Shares;
 use crate::analysis::distributions::Distribution;
 use crate::analysis::montecarlo::{Histogram, MAX_SAMPLES};
@@ -151,7 +151,7 @@ fn ui_text_color() -> Color32 {
 }
 
 /// The contributor chart, the stacks and the Cp setting.
-pub fn contributions(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub fn contributions(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     ui.horizontal(|ui| {
         let label = ui.label("process capability Cp");
         let mut cp = s.doc.cp.unwrap_or(1.0);
@@ -212,7 +212,7 @@ pub fn contributions(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelConte
 }
 
 /// The error ellipsoid and tilt cone at the configuration drawn.
-pub fn glyphs(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub fn glyphs(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     let mut g = s.controls.glyphs;
     ui.checkbox(
         &mut g.show,
@@ -313,7 +313,7 @@ fn histogram(
 }
 
 /// Monte Carlo: settings, run and cancel on the worker, results.
-pub fn montecarlo(ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+pub fn montecarlo(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     let (mut samples, mut seed) = (s.controls.mc_samples, s.controls.mc_seed);
     ui.horizontal(|ui| {
         let label = ui.label("samples");

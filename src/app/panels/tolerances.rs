@@ -3,7 +3,7 @@
 
 use super::super::commands::Command;
 use super::super::state::AppState;
-use super::{GREEN, RED, field_choices};
+use super::panel::{GREEN, RED, field_choices};
 use crate::analysis::correlation::Correlation;
 use crate::analysis::sensitivity::{N_KINDS, PoseField};
 use crate::error_model::sources::{KINDS, kind_unit};
@@ -16,9 +16,9 @@ pub fn tolerances(
     s: &AppState,
     set_file: &mut String,
     draft: &mut CorrelationDraft,
-    cx: &mut super::PanelContext,
+    cx: &mut super::panel::PanelContext,
 ) {
-    super::recomputing_note(ui, s);
+    super::panel::recomputing_note(ui, s);
     ui.spacing_mut().slider_width = 170.0;
     let upper = s.design().allocation.sigma_upper;
     let mut sigma = s.sigma();
@@ -192,7 +192,7 @@ fn correlation(
     ui: &mut egui::Ui,
     s: &AppState,
     d: &mut CorrelationDraft,
-    cx: &mut super::PanelContext,
+    cx: &mut super::panel::PanelContext,
 ) {
     use crate::error_model::sources::ORIENTATION_SOURCES;
     if s.doc.correlation != d.from {
@@ -306,12 +306,12 @@ impl Default for TolerancesPanel {
     }
 }
 
-impl super::Panel for TolerancesPanel {
-    fn tab(&self) -> crate::app::Tab {
-        crate::app::Tab::Tolerances
+impl super::panel::Panel for TolerancesPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Tolerances
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::PanelContext) {
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
         tolerances(ui, s, &mut self.set_file, &mut self.draft, cx);
     }
 }

@@ -1,7 +1,7 @@
 //! The app state's calibration: measurements into the review, a run started and applied,
 //! the before/after maps, the calibrated machine saved, loaded and commanded through.
 
-use super::AppState;
+use super::app_state::AppState;
 use crate::app::calibration::{CalInput, Compensation, Mapping};
 use crate::app::io::{Loaded, Read, Wrote};
 use crate::calibration::{self, Settings, io::Layout};

@@ -1,6 +1,6 @@
 //! The app state's comparison with a design B: set, recomputed on its job, swapped, shown.
 
-use super::AppState;
+use super::app_state::AppState;
 use crate::analysis::compare::{self, Comparison};
 use crate::analysis::workspace::TaskGrid;
 use crate::kinematics::{Configuration, KinematicsError};

@@ -1,7 +1,7 @@
 //! The app state as a review document: opened from a review, written as one, its bookmarks
 //! edited, its tolerance set saved and loaded.
 
-use super::AppState;
+use super::app_state::AppState;
 use crate::analysis::allocation;
 use crate::app::document::{ReviewState, SHOWN, absolute};
 use crate::app::io::{Read, Wrote};

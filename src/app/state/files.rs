@@ -2,7 +2,7 @@
 //! a read goes where it was asked for, a write's outcome into the message of the panel
 //! that asked.
 
-use super::AppState;
+use super::app_state::AppState;
 use crate::app::io::{Done, Loaded, Read, Wrote};
 
 impl AppState {
