@@ -6,7 +6,8 @@
 //! machine — the run's, or one loaded from a `calibrate --out` TOML — can command the
 //! Configuration panel's pose through the compensated IK.
 
-use super::jobs::{Job, Outcome, Update};
+use super::jobs::Outcome;
+use super::task::{Run, Task};
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::calibration::compensate::{ErrorSummary, before_after_observed};
 use crate::calibration::{self, Calibration, N_PARAMS, Settings, Study};
@@ -67,24 +68,9 @@ pub struct CalRun {
     pub after: ErrorSummary,
 }
 
-/// Where a run is.
-#[derive(Debug, Clone, PartialEq)]
-pub enum CalStatus {
-    Idle,
-    Running { stage: &'static str, fraction: f64 },
-    Cancelled,
-    Done,
-    Failed(String),
-}
-
 /// The panel's state.
+#[derive(Default)]
 pub struct CalibState {
-    /// The run: a [`Job`] stamped with the design revision it calibrates.
-    job: Job<u64, (&'static str, f64), Box<CalRun>>,
-    pub status: CalStatus,
-    pub result: Option<CalRun>,
-    /// Results dropped because the design changed while they were computed.
-    pub dropped: usize,
     /// How to calibrate while no measurements are loaded (the next load takes it; once
     /// loaded, the review's `[calibration]` holds it); the simulation's outlier rule and
     /// prior.
@@ -98,23 +84,6 @@ pub struct CalibState {
     /// The Configuration panel commands through the calibrated machine.
     pub command_through: bool,
     pub message: Option<String>,
-}
-
-impl Default for CalibState {
-    fn default() -> Self {
-        Self {
-            job: Job::new("calibrate"),
-            status: CalStatus::Idle,
-            result: None,
-            dropped: 0,
-            settings: Settings::default(),
-            sim: Simulation::default(),
-            mapping: None,
-            loaded: None,
-            command_through: false,
-            message: None,
-        }
-    }
 }
 
 /// A simulated calibration's settings (the panel's "Before building").
@@ -269,107 +238,46 @@ impl CalRun {
     }
 }
 
-impl CalibState {
-    /// Starts a run for `design` (revision `rev`), cancelling any in progress.
-    pub fn start(
-        &mut self,
-        design: Design,
-        rev: u64,
-        input: CalInput,
-        grid: GridSize,
-        repaint: impl Fn() + Send + Sync + 'static,
-    ) {
-        self.job.set_notify(Some(std::sync::Arc::new(repaint)));
-        self.status = CalStatus::Running {
-            stage: "fit",
-            fraction: 0.0,
+/// The calibration's task: keyed by the design's content key (the design alone); its
+/// progress is the stage and the fraction of it done.
+pub type CalTask = Task<u64, (&'static str, f64), Box<CalRun>>;
+
+/// The task, keeping the runs of the last four designs.
+pub fn task() -> CalTask {
+    Task::new("calibrate", "the calibration").keeping(4)
+}
+
+/// A run for `design` (key `rev`).
+pub fn work(
+    design: Design,
+    rev: u64,
+    input: CalInput,
+    grid: GridSize,
+) -> impl Run<u64, (&'static str, f64), Box<CalRun>> {
+    move |ctx| {
+        let progress = |stage: &'static str, f: f64| {
+            ctx.progress((stage, f));
+            !ctx.cancelled()
         };
-        let started = self.job.start(rev, move |ctx| {
-            let progress = |stage: &'static str, f: f64| {
-                ctx.progress((stage, f));
-                !ctx.cancelled()
-            };
-            let r = run(&design, input, grid, &progress);
-            if ctx.cancelled() {
-                return Outcome::Cancelled;
-            }
-            match r {
-                Ok(mut run) => {
-                    run.design_rev = rev;
-                    Outcome::Done(Box::new(run))
-                }
-                Err(e) => Outcome::Failed(e),
-            }
-        });
-        if let Err(e) = started {
-            self.status = CalStatus::Failed(e);
+        let r = run(&design, input, grid, &progress);
+        if ctx.cancelled() {
+            return Outcome::Cancelled;
         }
-    }
-
-    /// Cancels the run in progress.
-    pub fn cancel(&mut self) {
-        if self.job.cancel() && self.running() {
-            self.status = CalStatus::Cancelled;
-        }
-    }
-
-    /// Whether a run is in progress.
-    pub fn running(&self) -> bool {
-        matches!(self.status, CalStatus::Running { .. })
-    }
-
-    /// Drains the messages; whether a result for revision `current` arrived (one for
-    /// another revision is dropped).
-    pub(crate) fn poll(&mut self, current: u64) -> bool {
-        let mut arrived = false;
-        for u in self.job.poll(&current) {
-            match u {
-                Update::Progress((stage, fraction)) if self.running() => {
-                    self.status = CalStatus::Running { stage, fraction };
-                }
-                Update::Done(run) => {
-                    self.status = CalStatus::Done;
-                    self.result = Some(*run);
-                    arrived = true;
-                }
-                Update::Dropped => self.status = CalStatus::Idle,
-                Update::Cancelled => self.status = CalStatus::Cancelled,
-                Update::Failed(e) => self.status = CalStatus::Failed(e),
-                Update::Progress(_) => {}
+        match r {
+            Ok(mut run) => {
+                run.design_rev = rev;
+                Outcome::Done(Box::new(run))
             }
+            Err(e) => Outcome::Failed(e),
         }
-        self.dropped = self.job.dropped;
-        arrived
-    }
-
-    /// The calibrated machine to command through: the run's, else the loaded one.
-    pub fn body(&self) -> Option<&[f64; N_PARAMS]> {
-        self.result
-            .as_ref()
-            .map(|r| &r.cal().body)
-            .or(self.loaded.as_ref().map(|l| &l.1))
     }
 }
 
-impl super::jobs::DesignBound for CalibState {
-    /// A design edit (`rev`: the design's key): a finished run belongs to the design it
-    /// was computed for — kept, but neither shown as current, saved nor commanded through
-    /// until that design is back (an undo); a run in flight is dropped when it arrives.
-    fn design_changed(&mut self, rev: u64) {
-        match &self.result {
-            Some(r) if r.design_rev != rev => {
-                self.message = Some(
-                    "the design changed: calibrate again (the last result is for the design \
-                     before; undo brings it back)"
-                        .into(),
-                );
-                if matches!(self.status, CalStatus::Done) {
-                    self.status = CalStatus::Idle;
-                }
-            }
-            Some(_) => self.message = None,
-            None => {}
-        }
+impl CalibState {
+    /// The calibrated machine to command through: the run's, else the loaded one.
+    pub fn body<'a>(&'a self, run: Option<&'a CalRun>) -> Option<&'a [f64; N_PARAMS]> {
+        run.map(|r| &r.cal().body)
+            .or(self.loaded.as_ref().map(|l| &l.1))
     }
 }
 

@@ -196,17 +196,14 @@ impl AppState {
             // drag is one step).
             Command::SetMotors(deg) => {
                 self.config.set_motors(self.doc.design.as_design(), deg);
-                self.refresh_collisions();
                 self.follow_configuration();
             }
             Command::SetPose(pose) => {
                 self.config.set_pose(self.doc.design.as_design(), pose);
-                self.refresh_collisions();
                 self.follow_configuration();
             }
             Command::SetPath(t) => {
                 self.config.set_path(self.doc.design.as_design(), t);
-                self.refresh_collisions();
                 self.follow_configuration();
             }
             Command::AddConfiguration(name) => {
@@ -238,31 +235,37 @@ impl AppState {
             Command::SetClearance(mm) => self.set_clearance(mm),
             Command::SweepCollisions => self.sweep_collisions(),
             Command::StartGa(seed) => {
-                let notify = self.recompute_notify();
+                let notify = self.notify();
                 self.start_ga(seed, move || {
                     if let Some(n) = &notify {
                         n();
                     }
                 });
             }
-            Command::CancelGa => self.tasks.worker.cancel(),
+            Command::CancelGa => {
+                self.tasks.ga.cancel();
+            }
             Command::SetMonteCarlo { samples, seed } => {
                 self.controls.mc_samples = samples;
                 self.controls.mc_seed = seed;
             }
             Command::StartMonteCarlo => {
-                let notify = self.recompute_notify();
+                let notify = self.notify();
                 self.start_montecarlo(move || {
                     if let Some(n) = &notify {
                         n();
                     }
                 });
             }
-            Command::CancelMonteCarlo => self.tasks.mc.cancel(),
+            Command::CancelMonteCarlo => {
+                self.tasks.mc.cancel();
+            }
             Command::SetGlyphs(g) => self.controls.glyphs = g,
             Command::SetMarkWorst(on) => self.controls.mark_worst = on,
             Command::StartCalibration(simulate) => self.start_calibration(simulate),
-            Command::CancelCalibration => self.calib.cancel(),
+            Command::CancelCalibration => {
+                self.tasks.calibrate.cancel();
+            }
             Command::SetSimulation(sim) => self.calib.sim = sim,
             Command::SetCommandThrough(on) => self.calib.command_through = on,
             Command::RemapMeasurements => self.remap_measurements(),
@@ -274,8 +277,12 @@ impl AppState {
             Command::CloseMapping => self.calib.mapping = None,
             Command::SetOptSettings(settings) => self.controls.opt_settings = *settings,
             Command::StartOptimise => self.start_optimise(),
-            Command::CancelOptimise => self.tasks.opt.cancel(),
-            Command::CancelReport => self.tasks.report.cancel(),
+            Command::CancelOptimise => {
+                self.tasks.opt.cancel();
+            }
+            Command::CancelReport => {
+                self.tasks.report.cancel();
+            }
             Command::DismissError(i) => {
                 if i < self.review.errors.len() {
                     self.review.errors.remove(i);
@@ -302,5 +309,7 @@ impl AppState {
             | Command::Dialog(_)
             | Command::ExportPng(_) => {}
         }
+        // What follows from the change follows by content.
+        self.settle();
     }
 }

@@ -30,6 +30,26 @@ impl Analysis {
         Self::with(design, &Correlation::default())
     }
 
+    /// A coarse stand-in while the design's own analysis is computed off the UI thread (at
+    /// start-up): the ring's grid as it is, the problem, contributions and indices on a
+    /// 5×3 grid, no optimum. Always shown marked out of date.
+    pub fn stand_in(design: &Design) -> Self {
+        let coarse = crate::analysis::workspace::GridSize { nr: 5, nz: 3 };
+        let correlation = Correlation::default();
+        Self {
+            gradient: None,
+            ring_kinds: KindGrid::compute_with(design, RING_GRID, &correlation),
+            contrib: crate::analysis::contributions::ContributionGrid::compute_with(
+                design,
+                coarse,
+                &correlation,
+            ),
+            problem: Problem::compute_with(design, coarse, &correlation),
+            optimum: None,
+            indices: GlobalIndices::compute(design, coarse),
+        }
+    }
+
     /// [`Analysis::new`] under a correlation of the orientation sources (docs/model.md §14):
     /// the ring's maps, the contributions, the problem and its optimum follow it.
     pub fn with(design: &Design, correlation: &Correlation) -> Self {

@@ -36,12 +36,7 @@ pub struct FullCircleApp {
 impl FullCircleApp {
     /// Whether the app moves by itself (the path playing, a job running): it repaints.
     fn animating(&self) -> bool {
-        let t = &self.state.tasks;
-        self.state.config.playing
-            || t.worker.running()
-            || t.mc.running()
-            || t.report.running()
-            || t.opt.running()
+        self.state.config.playing || self.state.tasks.all().iter().any(|t| t.busy())
     }
 
     /// Whether frames follow each other (the frame rate means something).
@@ -302,17 +297,16 @@ pub fn run(
         Box::new(move |cc| {
             style(&cc.egui_ctx);
             let state = match &review {
-                Some((r, path)) => AppState::from_review(r, path),
-                None => AppState::new(design),
+                // Nothing computed here: the analyses come from their tasks.
+                Some((r, path)) => AppState::opening(r, path),
+                None => AppState::standing_in(design),
             };
             let mut app = FullCircleApp::with_state(state, cc.wgpu_render_state.as_ref());
             // The workers' repaint callback, before anything restored asks them for work.
             let ctx = cc.egui_ctx.clone();
             let notify: std::sync::Arc<dyn Fn() + Send + Sync> =
                 std::sync::Arc::new(move || ctx.request_repaint());
-            app.state.tasks.recompute.set_notify(notify.clone());
-            app.state.tasks.compare_worker.set_notify(notify.clone());
-            app.state.tasks.files.set_notify(notify);
+            app.state.set_notify(Some(notify));
             match (&review, cc.storage) {
                 // --review overrides what the last session left.
                 (Some((_, path)), storage) => {

@@ -102,7 +102,6 @@ impl AppState {
         }
         if doc.shown != self.config.config {
             self.config.show(self.doc.design.as_design(), doc.shown);
-            self.refresh_collisions();
         }
         if r.compare != self.doc.compare {
             self.set_compare(r.compare.clone());
@@ -114,6 +113,7 @@ impl AppState {
             self.set_correlation(r.correlation.clone());
         }
         self.doc = r.clone();
+        self.settle();
     }
 }
 

@@ -9,7 +9,8 @@
 //! layering test checks it); the file dialog's folder listing and the session store are
 //! the window's own.
 
-use super::jobs::{Job, Notify, Outcome, Update};
+use super::jobs::{Notify, Outcome};
+use super::task::{AnyTask, Status, Task};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::calibration::N_PARAMS;
 use crate::design::Design;
@@ -124,7 +125,7 @@ enum Op {
 
 /// The file requests and the one job that carries them out.
 pub struct FileJobs {
-    job: Job<(), (), Done>,
+    task: Task<(), (), Done>,
     queue: VecDeque<Op>,
     /// Requests made and not yet reported.
     open: usize,
@@ -137,7 +138,7 @@ pub struct FileJobs {
 impl Default for FileJobs {
     fn default() -> Self {
         Self {
-            job: Job::new("files"),
+            task: Task::new("files", "the file job"),
             queue: VecDeque::new(),
             open: 0,
             failed: Vec::new(),
@@ -147,9 +148,10 @@ impl Default for FileJobs {
 }
 
 impl FileJobs {
-    /// Sets the repaint notice (a finished request asks for a frame).
-    pub fn set_notify(&mut self, notify: Notify) {
-        self.job.set_notify(Some(notify));
+    /// The state's tasks are followed every frame; the file queue is drained by the window
+    /// instead ([`Self::poll`]), which takes what each request gave.
+    pub fn follow(&mut self, _: &()) -> bool {
+        false
     }
 
     /// Reads `path` for `what`.
@@ -185,7 +187,7 @@ impl FileJobs {
 
     /// Starts the next request if none is in flight.
     fn next(&mut self) {
-        if self.job.running() {
+        if self.task.running() {
             return;
         }
         let Some(op) = self.queue.pop_front() else {
@@ -204,10 +206,13 @@ impl FileJobs {
             },
         };
         self.current = Some(failure.clone());
-        if let Err(e) = self.job.start((), move |_| Outcome::Done(carry_out(op))) {
+        self.task
+            .start((), (), move |_| Outcome::Done(carry_out(op)));
+        if let Status::Failed(e) = &self.task.status {
             self.current = None;
             // No thread: the request is reported failed, nothing read or written.
-            self.failed.push(with_error(failure, e));
+            self.failed.push(with_error(failure, e.clone()));
+            self.task.status = Status::Idle;
         }
     }
 
@@ -215,25 +220,26 @@ impl FileJobs {
     pub fn poll(&mut self) -> Vec<Done> {
         self.open -= self.failed.len();
         let mut out: Vec<Done> = std::mem::take(&mut self.failed);
-        for u in self.job.poll(&()) {
-            match u {
-                Update::Done(d) => {
-                    self.open = self.open.saturating_sub(1);
-                    self.current = None;
-                    out.push(d);
-                }
-                // A request whose run panicked is reported failed with what it said (the
-                // queue goes on).
-                Update::Failed(e) => {
-                    self.open = self.open.saturating_sub(1);
-                    out.extend(self.current.take().map(|d| with_error(d, e)));
-                }
-                Update::Cancelled | Update::Dropped => {
-                    self.open = self.open.saturating_sub(1);
-                    self.current = None;
-                }
-                Update::Progress(()) => {}
+        let was_failed = matches!(self.task.status, Status::Failed(_));
+        if self.task.follow(&()) {
+            self.open = self.open.saturating_sub(1);
+            self.current = None;
+            out.extend(self.task.take(&()));
+        }
+        match &self.task.status {
+            // A request whose run panicked is reported failed with what it said (the queue
+            // goes on).
+            Status::Failed(e) if !was_failed => {
+                self.open = self.open.saturating_sub(1);
+                let e = e.clone();
+                out.extend(self.current.take().map(|d| with_error(d, e)));
             }
+            Status::Cancelled(()) | Status::Stale => {
+                self.open = self.open.saturating_sub(1);
+                self.current = None;
+                self.task.status = Status::Idle;
+            }
+            _ => {}
         }
         self.next();
         if !self.failed.is_empty() {
@@ -267,6 +273,27 @@ fn with_error(d: Done, e: String) -> Done {
             what,
             result: Err(e),
         },
+    }
+}
+
+impl AnyTask for FileJobs {
+    fn what(&self) -> &'static str {
+        self.task.what()
+    }
+
+    /// A failed request is reported with the request (the status bar has it from there).
+    fn failure(&self) -> Option<String> {
+        None
+    }
+
+    fn busy(&self) -> bool {
+        self.busy()
+    }
+
+    fn stop(&mut self) {}
+
+    fn set_notify(&mut self, notify: Option<Notify>) {
+        self.task.set_notify(notify);
     }
 }
 

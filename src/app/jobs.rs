@@ -15,48 +15,13 @@
 //! - **Repaint.** The worker calls the job's notice after every message (the app asks egui
 //!   for a frame), so the UI thread only ever drains a channel.
 //!
-//! A task is a closure `FnOnce(&Ctx<P>) -> Outcome<R>`; adding one is its own module with a
-//! status type and one `Job` field where it is held.
+//! A run is a closure `FnOnce(&Ctx<S, P, R>) -> Outcome<R>`. The app holds every job through
+//! the one task type ([`super::task::Task`]), which adds the status, the results kept by
+//! their key and the stale rule's bookkeeping.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
-
-/// The one rule for a design change, which every holder of a job follows: a run computing
-/// for the design before is cancelled (or, for one that cannot stop part-way, left to the
-/// stale rule), and a finished result that belongs to the design before is let go.
-pub trait DesignBound: std::any::Any {
-    /// The design changed; `rev` is its new revision.
-    fn design_changed(&mut self, rev: u64);
-}
-
-/// Jobs registered with the app state beyond its own (a tool's, a test's): they follow
-/// the same design-change rule as the state's jobs, and are reached again by their index.
-#[derive(Default)]
-pub struct Registered {
-    jobs: Vec<Box<dyn DesignBound>>,
-}
-
-impl Registered {
-    /// Registers a job holder; returns its index.
-    pub fn register(&mut self, job: Box<dyn DesignBound>) -> usize {
-        self.jobs.push(job);
-        self.jobs.len() - 1
-    }
-
-    /// The holder registered at `index`, if it is a `T`.
-    pub fn get_mut<T: DesignBound>(&mut self, index: usize) -> Option<&mut T> {
-        let job: &mut dyn std::any::Any = self.jobs.get_mut(index)?.as_mut();
-        job.downcast_mut::<T>()
-    }
-
-    /// Every registered holder.
-    pub fn iter_mut(&mut self) -> impl Iterator<Item = &mut dyn DesignBound> {
-        self.jobs
-            .iter_mut()
-            .map(|j| j.as_mut() as &mut dyn DesignBound)
-    }
-}
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,6 +100,9 @@ pub struct Job<S, P, R> {
     failed: Option<String>,
     /// Results that arrived for a stamp that was no longer current (dropped).
     pub dropped: usize,
+    /// The last of them with its stamp, for a holder that keeps results by what they were
+    /// computed for ([`Self::take_stale`]).
+    stale: Option<(S, R)>,
 }
 
 impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S, P, R> {
@@ -151,6 +119,7 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
             waiting: None,
             failed: None,
             dropped: 0,
+            stale: None,
         }
     }
 
@@ -257,8 +226,9 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
                     self.cancel = None;
                     out.push(match outcome {
                         Outcome::Done(r) if stamp == *current => Update::Done(r),
-                        Outcome::Done(_) => {
+                        Outcome::Done(r) => {
                             self.dropped += 1;
+                            self.stale = Some((stamp, r));
                             Update::Dropped
                         }
                         Outcome::Cancelled => Update::Cancelled,
@@ -274,6 +244,12 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
             out.push(Update::Failed(e));
         }
         out
+    }
+
+    /// The last result that arrived for a stamp no longer current (counted in
+    /// [`Self::dropped`]), with its stamp.
+    pub fn take_stale(&mut self) -> Option<(S, R)> {
+        self.stale.take()
     }
 
     /// A result as the current run's thread would send it for `stamp` (tests of the stale

@@ -1,140 +1,89 @@
 //! Export ▸ Review report… and Export ▸ Workbook… in the app: the report (or its tables as
-//! a workbook) of the review on screen, built on its own
-//! thread (its own headless renderer) with progress and cancel, written atomically; the UI
-//! stays live. A later export cancels an earlier one, whose messages are ignored.
+//! a workbook) of the review on screen, built as a task (its own headless renderer) with
+//! progress and cancel, written atomically; the UI stays live. A later export cancels an
+//! earlier one, whose messages are ignored.
 
-use super::jobs::{Job, Outcome, Update};
+use super::jobs::Outcome;
+use super::task::{Run, Task};
 use crate::report::{self, Inputs, Settings};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-
-/// Where an export is.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ReportStatus {
-    Idle,
-    Running { fraction: f32, what: String },
-    Done { path: String, bytes: usize },
-    Cancelled,
-    Failed(String),
-}
 
 /// What an export writes.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ReportTarget {
-    /// The review report (HTML).
     Html(PathBuf),
-    /// The workbook of the report's tables (xlsx).
     Workbook(PathBuf),
 }
 
-/// The UI side of the report's export (a [`Job`]; a later export cancels an earlier one).
-pub struct ReportWorker {
-    job: Job<(), (f32, String), ReportStatus>,
-    pub status: ReportStatus,
+/// What a finished export wrote: the file and its size in bytes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Written {
+    pub path: String,
+    pub bytes: usize,
 }
 
-impl Default for ReportWorker {
-    fn default() -> Self {
-        Self {
-            job: Job::new("report"),
-            status: ReportStatus::Idle,
+/// The export's task: progress is the fraction done and what it is doing. It belongs to
+/// no document state (it is of what was on screen when it started).
+pub type ReportTask = Task<(), (f32, String), Written>;
+
+/// The task.
+pub fn task() -> ReportTask {
+    Task::new("report", "the export")
+}
+
+/// Where a run starts.
+pub fn first() -> (f32, String) {
+    (0.0, "starting".into())
+}
+
+/// The export: reads the files named in `read` (on its thread), builds the report and
+/// writes `target` atomically.
+pub fn work(
+    mut inputs: Inputs,
+    read: Vec<String>,
+    settings: Settings,
+    target: ReportTarget,
+) -> impl Run<(), (f32, String), Written> {
+    move |ctx| {
+        for p in read {
+            if let Ok(bytes) =
+                crate::files::read_bytes(Path::new(&p), crate::files::MEASUREMENTS_LIMIT)
+            {
+                inputs.files.push((p, bytes));
+            }
         }
-    }
-}
-
-impl ReportWorker {
-    /// Builds the report of `inputs` into `path` on a new thread (cancelling any export in
-    /// progress); `repaint` is called when there is news. The files named in `read` (those
-    /// that exist) are read there too and go into the inputs' hashed files.
-    pub fn start(
-        &mut self,
-        mut inputs: Inputs,
-        read: Vec<String>,
-        settings: Settings,
-        target: ReportTarget,
-        repaint: impl Fn() + Send + Sync + 'static,
-    ) {
-        self.job.set_notify(Some(Arc::new(repaint)));
-        self.status = ReportStatus::Running {
-            fraction: 0.0,
-            what: "starting".into(),
+        let mut renderer = match report::media::Renderer::headless() {
+            Ok(r) => r,
+            Err(e) => return Outcome::Failed(e.to_string()),
         };
-        let started = self.job.start((), move |ctx| {
-            for p in read {
-                if let Ok(bytes) =
-                    crate::files::read_bytes(Path::new(&p), crate::files::MEASUREMENTS_LIMIT)
-                {
-                    inputs.files.push((p, bytes));
-                }
-            }
-            let status = (|| {
-                let mut renderer =
-                    report::media::Renderer::headless().map_err(|e| e.to_string())?;
-                let progress = |f: f32, what: &str| ctx.progress((f, what.to_string()));
-                let r = match report::build(
-                    &inputs,
-                    &settings,
-                    &mut renderer,
-                    &progress,
-                    ctx.cancel_flag(),
-                ) {
-                    Ok(r) => r,
-                    Err(report::ReportError::Cancelled) => return Ok(ReportStatus::Cancelled),
-                    Err(e) => return Err(e.to_string()),
-                };
-                if ctx.cancelled() {
-                    return Ok(ReportStatus::Cancelled);
-                }
-                let (path, bytes) = match &target {
-                    ReportTarget::Html(p) => (p, r.html.into_bytes()),
-                    ReportTarget::Workbook(p) => (p, report::workbook::to_xlsx(&r.sheets)?),
-                };
-                crate::files::write_atomic(path, &bytes)
-                    .map_err(|e| format!("could not save {}: {e}", path.display()))?;
-                Ok(ReportStatus::Done {
-                    path: path.display().to_string(),
-                    bytes: bytes.len(),
-                })
-            })();
-            match status {
-                Ok(ReportStatus::Cancelled) => Outcome::Cancelled,
-                Ok(s) => Outcome::Done(s),
-                Err(e) => Outcome::Failed(e),
-            }
-        });
-        if let Err(e) = started {
-            self.status = ReportStatus::Failed(e);
+        let progress = |f: f32, what: &str| ctx.progress((f, what.to_string()));
+        let r = match report::build(
+            &inputs,
+            &settings,
+            &mut renderer,
+            &progress,
+            ctx.cancel_flag(),
+        ) {
+            Ok(r) => r,
+            Err(report::ReportError::Cancelled) => return Outcome::Cancelled,
+            Err(e) => return Outcome::Failed(e.to_string()),
+        };
+        if ctx.cancelled() {
+            return Outcome::Cancelled;
         }
-    }
-
-    /// Cancels the export in progress (nothing is written).
-    pub fn cancel(&mut self) {
-        if self.job.cancel() && self.running() {
-            self.status = ReportStatus::Cancelled;
-        }
-    }
-
-    /// Whether an export is in progress.
-    pub fn running(&self) -> bool {
-        matches!(self.status, ReportStatus::Running { .. })
-    }
-
-    /// Drains the worker's messages (an earlier run's are ignored).
-    pub fn poll(&mut self) {
-        for u in self.job.poll(&()) {
-            match u {
-                Update::Progress((fraction, what)) if self.running() => {
-                    self.status = ReportStatus::Running { fraction, what };
-                }
-                Update::Done(status) if self.status != ReportStatus::Cancelled => {
-                    self.status = status;
-                }
-                Update::Failed(e) if self.status != ReportStatus::Cancelled => {
-                    self.status = ReportStatus::Failed(e);
-                }
-                Update::Cancelled => self.status = ReportStatus::Cancelled,
-                _ => {}
-            }
+        let (path, bytes) = match &target {
+            ReportTarget::Html(p) => (p, r.html.into_bytes()),
+            ReportTarget::Workbook(p) => match report::workbook::to_xlsx(&r.sheets) {
+                Ok(b) => (p, b),
+                Err(e) => return Outcome::Failed(e),
+            },
+        };
+        match crate::files::write_atomic(path, &bytes) {
+            Ok(()) => Outcome::Done(Written {
+                path: path.display().to_string(),
+                bytes: bytes.len(),
+            }),
+            Err(e) => Outcome::Failed(format!("could not save {}: {e}", path.display())),
         }
     }
 }

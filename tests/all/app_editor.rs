@@ -149,6 +149,8 @@ fn each_kind_of_file_can_be_dropped() {
     assert!(!h.state().unsaved());
     // The review has no tolerance set: σ is its design's certified optimum again, not
     // the set dropped before.
+    // (The design's analysis, and with it the optimum, comes from its task.)
+    super::common::step_until(&mut h, 120, |a| !a.state.recomputing(), |_| String::new());
     let d = &h.state().state.design();
     let optimum = fullcircle::analysis::allocation::optimum::default_sigma(d).unwrap();
     assert_eq!(h.state().state.sigma(), optimum);

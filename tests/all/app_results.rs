@@ -74,7 +74,7 @@ fn a_design_search_is_recorded_as_it_ran_and_never_replaces_a_b_opened_meanwhile
     assert_eq!(a.state.compare(), Some(&b), "the result replaced B");
     assert!(a.state.doc.optimisation.is_none());
     // The result waits in the Design panel.
-    assert!(a.state.tasks.opt.result.is_some());
+    assert!(a.state.tasks.opt.latest().is_some());
 }
 
 #[test]
@@ -122,7 +122,7 @@ fn undo_of_a_design_edit_brings_its_results_back() {
     a.apply(Command::SetSimulation(sim));
     until(&mut a, 120, |a| !a.state.tasks.mc.running());
     a.apply(Command::StartCalibration(true));
-    until(&mut a, 120, |a| !a.state.calib.running());
+    until(&mut a, 120, |a| !a.state.tasks.calibrate.running());
     let mc = a.state.montecarlo().cloned().expect("a Monte Carlo result");
     assert!(a.state.current_run().is_some());
     assert!(a.state.compensation().is_some());
@@ -158,7 +158,7 @@ fn a_calibration_run_of_changed_measurements_is_not_saved_or_commanded_through()
     a.wait_files();
     assert!(a.state.doc.calibration.is_some());
     a.apply(Command::StartCalibration(false));
-    until(&mut a, 120, |a| !a.state.calib.running());
+    until(&mut a, 120, |a| !a.state.tasks.calibrate.running());
     assert!(a.state.current_run().is_some());
     a.apply(Command::SetCommandThrough(true));
     assert!(a.state.compensation().is_some());

@@ -3,7 +3,7 @@
 
 use fullcircle::analysis::sensitivity::PoseField;
 use fullcircle::app::state::{AppState, ConfigStatus, DriveMode};
-use fullcircle::app::worker::WorkerStatus;
+use fullcircle::app::task::Status;
 use fullcircle::design::Design;
 use fullcircle::kinematics;
 use fullcircle::scene::FieldKind;
@@ -15,7 +15,7 @@ fn wait_until(state: &mut AppState, what: impl Fn(&AppState) -> bool) {
         assert!(
             t0.elapsed() < Duration::from_secs(120),
             "timed out; status {:?}",
-            state.tasks.worker.status
+            state.tasks.ga.status
         );
         std::thread::sleep(Duration::from_millis(5));
         state.tick(0.0);
@@ -99,11 +99,13 @@ fn tolerances_update_the_map_and_the_readouts() {
     let mut sigma = s.sigma();
     sigma[0] *= 2.0; // dld12
     s.set_sigma(sigma);
+    s.settle();
     let (a1, _) = s.max_sigmas();
     assert!(a1 > a0);
     assert_ne!(s.derived.ring.values, ring0.values);
     assert!(s.derived.ring.max > ring0.max);
     s.set_field(FieldKind::Pose(PoseField::Phi));
+    s.settle();
     assert_eq!(s.derived.ring.kind, FieldKind::Pose(PoseField::Phi));
     // NaN or out-of-range input is clamped, never stored.
     s.set_sigma([f64::NAN; 9]);
@@ -119,9 +121,9 @@ fn ga_worker_completes_and_applies() {
     let mut s = AppState::new(Design::default());
     s.set_sigma([1.0; 9]);
     s.start_ga(3, || {});
-    assert!(s.tasks.worker.running());
-    wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
-    assert_eq!(s.tasks.worker.convergence.len(), 400);
+    assert!(s.tasks.ga.running());
+    wait_until(&mut s, |s| s.tasks.ga.status == Status::Done);
+    assert_eq!(fullcircle::app::ga::convergence(&s.tasks.ga).len(), 400);
     let before = s.sigma();
     assert!(s.apply_ga_result());
     assert_ne!(s.sigma(), before);
@@ -135,18 +137,15 @@ fn ga_worker_completes_and_applies() {
 fn ga_worker_cancel_stops_the_run() {
     let mut s = AppState::new(Design::default());
     s.start_ga(1, || {});
-    s.tasks.worker.cancel();
+    s.tasks.ga.cancel();
     // The thread answers the cancel within a generation: no result ever arrives.
     wait_until(&mut s, |s| {
-        matches!(s.tasks.worker.status, WorkerStatus::Cancelled { .. })
+        matches!(s.tasks.ga.status, Status::Cancelled(_))
     });
     std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
-    assert!(matches!(
-        s.tasks.worker.status,
-        WorkerStatus::Cancelled { .. }
-    ));
-    assert!(s.tasks.worker.result.is_none());
+    assert!(matches!(s.tasks.ga.status, Status::Cancelled(_)));
+    assert!(s.tasks.ga.latest().is_none());
     assert!(!s.apply_ga_result());
 }
 
@@ -166,13 +165,15 @@ fn a_design_change_cancels_the_run_and_nothing_applies() {
     );
     std::thread::sleep(Duration::from_millis(300));
     s.tick(0.0);
-    assert!(s.tasks.worker.result.is_none());
+    // Whatever the run for the design before gave is kept for it, never for this one.
+    assert!(s.tasks.ga.result_for(&rev).is_none());
+    assert!(!s.tasks.ga.running());
     assert!(!s.apply_ga_result());
     // A run started for the new design (once its analysis is in) applies to it.
     wait_until(&mut s, |s| !s.recomputing());
     s.start_ga(5, || {});
-    wait_until(&mut s, |s| s.tasks.worker.status == WorkerStatus::Done);
-    assert!(s.tasks.worker.result_for(rev).is_some());
+    wait_until(&mut s, |s| s.tasks.ga.status == Status::Done);
+    assert!(s.tasks.ga.result_for(&rev).is_some());
     assert!(s.apply_ga_result());
 }
 
@@ -210,13 +211,17 @@ fn interference_follows_the_clearance() {
         "{:?}",
         s.derived.collisions
     );
+    // The sweep runs on its task; the UI thread only starts it.
     s.sweep_collisions();
-    assert_eq!(s.derived.sweep.as_deref(), Some(&[][..]));
+    assert!(s.tasks.sweep.running());
+    wait_until(&mut s, |s| s.sweep().is_some());
+    assert_eq!(s.sweep(), Some(&[][..]));
     // 40 mm of clearance catches links 1 and 2 passing under link 3's pivot (50 mm up).
     s.set_clearance(40.0);
+    s.settle();
     assert!(
-        s.derived.sweep.is_none(),
-        "a sweep at another clearance is dropped"
+        s.sweep().is_none(),
+        "a sweep at another clearance is not shown"
     );
     let names: Vec<_> = s.derived.collisions.iter().map(|c| c.names()).collect();
     assert!(
@@ -225,13 +230,15 @@ fn interference_follows_the_clearance() {
     );
     assert!(s.derived.collisions.iter().all(|c| c.distance_mm <= 40.0));
     s.sweep_collisions();
-    let hits = s.derived.sweep.as_ref().unwrap();
+    wait_until(&mut s, |s| s.sweep().is_some());
+    let hits = s.sweep().unwrap();
     assert_eq!(
         hits.len(),
         fullcircle::app::state::RING_GRID.nodes(),
         "every node"
     );
     s.set_clearance(f32::NAN);
+    s.settle();
     assert_eq!(s.controls.clearance_mm, 0.0);
     assert!(s.derived.collisions.is_empty());
 }
@@ -256,7 +263,7 @@ fn design_edits_are_recomputed_off_the_ui_thread() {
     assert_eq!(cost(&s), before);
     // No GA on the old analysis.
     s.start_ga(0, || {});
-    assert!(!s.tasks.worker.running());
+    assert!(!s.tasks.ga.running());
     wait_until(&mut s, |s| !s.recomputing());
     assert_eq!(s.derived.analysis_rev, latest);
     // What arrived is the latest design's analysis, computed here independently, and the
@@ -432,78 +439,77 @@ fn undo_and_redo_of_every_kind_of_edit_restore_the_saved_review_exactly() {
 }
 
 #[test]
-fn a_job_registered_in_a_test_reports_progress_cancels_and_drops_a_stale_result() {
-    use fullcircle::app::jobs::{DesignBound, Job, Outcome, Update};
-    /// A job holder as the app's own are: a Job stamped with the design revision, and the
-    /// design-change rule.
-    struct Probe {
-        job: Job<u64, usize, u64>,
-    }
-    impl DesignBound for Probe {
-        fn design_changed(&mut self, _rev: u64) {
-            self.job.cancel();
-        }
-    }
-    let mut s = AppState::new(Design::default());
-    let id = s.tasks.registered.register(Box::new(Probe {
-        job: Job::new("probe"),
-    }));
+fn a_task_reports_progress_cancels_a_stale_run_keeps_results_by_key_and_says_it_panicked() {
+    use fullcircle::app::jobs::Outcome;
+    use fullcircle::app::task::{AnyTask, Status, Task};
+    // A task as the app's own are: keyed by the design's content, stale runs cancelled.
+    let mut t: Task<u64, usize, u64> = Task::new("probe", "the probe")
+        .keeping(2)
+        .cancelling_stale();
+    let s = AppState::new(Design::default());
     let rev = s.design_rev;
-    // A run that counts until it is cancelled.
-    let probe = s.tasks.registered.get_mut::<Probe>(id).unwrap();
-    probe
-        .job
-        .start(rev, |ctx| {
-            let mut n = 0;
-            while !ctx.cancelled() {
-                n += 1;
-                ctx.progress(n);
-                std::thread::sleep(Duration::from_millis(1));
-            }
-            Outcome::Cancelled
-        })
-        .unwrap();
-    let t0 = Instant::now();
-    let mut progress = 0;
-    while progress < 3 {
-        assert!(t0.elapsed() < Duration::from_secs(60));
-        for u in s
-            .tasks
-            .registered
-            .get_mut::<Probe>(id)
-            .unwrap()
-            .job
-            .poll(&rev)
-        {
-            if let Update::Progress(n) = u {
-                progress = n;
-            }
+    t.start(rev, 0, |ctx| {
+        let mut n = 0;
+        while !ctx.cancelled() {
+            n += 1;
+            ctx.progress(n);
+            std::thread::sleep(Duration::from_millis(1));
         }
-    }
-    // A design change cancels it through the one rule the state's own jobs follow.
-    let mut d = s.design().clone();
-    d.platform.half_length = 61.0;
-    s.set_design(d);
-    let probe = s.tasks.registered.get_mut::<Probe>(id).unwrap();
-    assert!(!probe.job.running());
+        Outcome::Cancelled
+    });
     let t0 = Instant::now();
-    loop {
+    while !matches!(t.status, Status::Running(n) if n >= 3) {
         assert!(t0.elapsed() < Duration::from_secs(60));
-        let got = probe.job.poll(&s.design_rev);
-        assert!(
-            got.iter().all(|u| !matches!(u, Update::Progress(_))),
-            "{got:?}"
-        );
-        if got.contains(&Update::Cancelled) {
-            break;
-        }
+        t.follow(&rev);
+        std::thread::sleep(Duration::from_millis(1));
     }
-    // A result computed for the design before is dropped, one for the current applied.
-    probe.job.inject(rev, 7);
-    assert_eq!(probe.job.poll(&s.design_rev), vec![Update::Dropped]);
-    assert_eq!(probe.job.dropped, 1);
-    probe.job.inject(s.design_rev, 8);
-    assert_eq!(probe.job.poll(&s.design_rev), vec![Update::Done(8)]);
+    assert!(t.trace.len() >= 3);
+    // The key changes (a design edit): the run is cancelled when the task is followed.
+    let other = rev ^ 1;
+    t.follow(&other);
+    assert!(
+        matches!(t.status, Status::Cancelled(n) if n >= 3),
+        "{:?}",
+        t.status
+    );
+    assert!(!t.running());
+    // A result for the key before is kept under it (counted as dropped), not shown now;
+    // back to that key (an undo) it shows again.
+    t.inject(rev, 7);
+    t.follow(&other);
+    assert_eq!(t.dropped, 1);
+    assert_eq!(t.status, Status::Stale);
+    assert_eq!(t.result_for(&other), None);
+    assert_eq!(t.result_for(&rev), Some(&7));
+    t.inject(other, 8);
+    assert!(t.follow(&other));
+    assert_eq!(t.result_for(&other), Some(&8));
+    assert_eq!(t.result_for(&rev), Some(&7));
+    // A run that panics ends as a failure worded for the status bar, and the task takes
+    // the next run.
+    t.start(other, 0, |_| panic!("boom"));
+    let t0 = Instant::now();
+    while t.running() {
+        assert!(t0.elapsed() < Duration::from_secs(60));
+        t.follow(&other);
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    assert_eq!(t.failure().as_deref(), Some("the probe: panicked: boom"));
+    t.start(other, 0, |_| Outcome::Done(9));
+    let t0 = Instant::now();
+    while t.running() {
+        assert!(t0.elapsed() < Duration::from_secs(60));
+        t.follow(&other);
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    assert_eq!(t.result_for(&other), Some(&9));
+    assert_eq!(t.failure(), None);
+    // Two kept: a third key's result pushes the oldest out.
+    t.inject(rev ^ 2, 10);
+    t.follow(&(rev ^ 2));
+    assert_eq!(t.result_for(&(rev ^ 2)), Some(&10));
+    assert_eq!(t.result_for(&other), Some(&9));
+    assert_eq!(t.result_for(&rev), None);
 }
 
 #[test]

@@ -8,7 +8,7 @@ use crate::common;
 use egui::accesskit::Role;
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
 use fullcircle::app::state::ConfigStatus;
-use fullcircle::app::worker::WorkerStatus;
+use fullcircle::app::task::Status;
 use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::design::Design;
 
@@ -24,9 +24,7 @@ fn harness(tab: Tab) -> Harness<'static, FullCircleApp> {
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    common::step_until(h, 120, what, |a| {
-        format!("{:?}", a.state.tasks.worker.status)
-    });
+    common::step_until(h, 120, what, |a| format!("{:?}", a.state.tasks.ga.status));
     h.run();
 }
 
@@ -86,13 +84,8 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.get_by_label("run GA").click();
     // One frame: the worker repaints on every generation, so `run` would wait for it.
     h.step();
-    assert!(
-        h.state().state.tasks.worker.running()
-            || h.state().state.tasks.worker.status == WorkerStatus::Done
-    );
-    step_until(&mut h, |a| {
-        a.state.tasks.worker.status == WorkerStatus::Done
-    });
+    assert!(h.state().state.tasks.ga.running() || h.state().state.tasks.ga.status == Status::Done);
+    step_until(&mut h, |a| a.state.tasks.ga.status == Status::Done);
     assert!(
         !h.query_all_by_label_contains("certified optimum")
             .collect::<Vec<_>>()
@@ -104,7 +97,15 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     let after = h.state().state.sigma();
     assert_ne!(before, after);
     let key = h.state().state.design_rev;
-    assert_eq!(Some(after), h.state().state.tasks.worker.result_for(key));
+    assert_eq!(
+        Some(after),
+        h.state()
+            .state
+            .tasks
+            .ga
+            .result_for(&key)
+            .map(|r| r.best.sigma)
+    );
     // The tolerance panel's slider shows the applied σ.
     h.state_mut().tab = Tab::Tolerances;
     h.run();
@@ -122,15 +123,23 @@ fn cancel_stops_the_ga() {
     // One frame only: the worker repaints the UI on every generation, so `run` (which waits
     // for the UI to settle) would wait for the whole GA.
     h.step();
-    assert!(h.state().state.tasks.worker.running());
+    assert!(h.state().state.tasks.ga.running());
     h.get_by_label("cancel").click();
     h.step();
     step_until(&mut h, |a| {
-        matches!(a.state.tasks.worker.status, WorkerStatus::Cancelled { .. })
+        matches!(a.state.tasks.ga.status, Status::Cancelled(_))
     });
     assert!(h.query_by_label_contains("cancelled after").is_some());
     let key = h.state().state.design_rev;
-    assert!(h.state().state.tasks.worker.result_for(key).is_none());
+    assert!(
+        h.state()
+            .state
+            .tasks
+            .ga
+            .result_for(&key)
+            .map(|r| r.best.sigma)
+            .is_none()
+    );
 }
 
 #[test]
@@ -194,6 +203,14 @@ fn the_interference_panel_lists_pairs_within_the_clearance() {
             .is_some()
     );
     h.get_by_label("sweep the task section").click();
+    h.run();
+    // The sweep runs on its task: frames go on until it is in.
+    super::common::step_until(
+        &mut h,
+        120,
+        |a| a.state.sweep().is_some(),
+        |_| String::new(),
+    );
     h.run();
     assert!(h.query_by_label_contains("colliding nodes").is_some());
 }

@@ -7,7 +7,7 @@
 use crate::common;
 
 use egui_kittest::{Harness, SnapshotOptions, kittest::Queryable};
-use fullcircle::app::calibration::CalStatus;
+use fullcircle::app::task::Status;
 use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::calibration::{self, io};
 use fullcircle::design::Design;
@@ -36,7 +36,9 @@ fn same_rows(a: &[calibration::Measurement], b: &[calibration::Measurement]) -> 
 }
 
 fn step_until(h: &mut Harness<'_, FullCircleApp>, what: impl Fn(&FullCircleApp) -> bool) {
-    common::step_until(h, 300, what, |a| format!("{:?}", a.state.calib.status));
+    common::step_until(h, 300, what, |a| {
+        format!("{:?}", a.state.tasks.calibrate.status)
+    });
 }
 
 #[test]
@@ -44,10 +46,10 @@ fn a_simulated_calibration_runs_on_the_worker_and_commands_the_pose() {
     let mut h = side(Tab::Calibration, 1800.0);
     h.get_by_label("simulate a calibration").click();
     h.step();
-    assert!(h.state().state.calib.running());
-    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    assert!(h.state().state.tasks.calibrate.running());
+    step_until(&mut h, |a| a.state.tasks.calibrate.status == Status::Done);
     h.run();
-    let run = h.state().state.calib.result.clone().unwrap();
+    let run = h.state().state.calibration_run().cloned().unwrap();
     // The same as the library's calibration of the same simulated machine.
     let d = Design::default();
     let truth = calibration::random_body(0, 20.0);
@@ -121,7 +123,10 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     h.get_by_label("cancel").click();
     h.step();
     h.step();
-    assert_eq!(h.state().state.calib.status, CalStatus::Cancelled);
+    assert!(matches!(
+        h.state().state.tasks.calibrate.status,
+        Status::Cancelled(_)
+    ));
     assert!(h.query_by_label("calibration cancelled").is_some());
     // A run whose design changes under it is dropped.
     h.state_mut().state.calib.sim.poses = 60;
@@ -130,9 +135,9 @@ fn cancel_stops_a_calibration_and_a_stale_result_is_dropped() {
     let mut d = h.state().state.design().clone();
     d.platform.half_length += 1.0;
     h.state_mut().state.set_design(d);
-    step_until(&mut h, |a| !a.state.calib.running());
-    assert!(h.state().state.calib.result.is_none());
-    assert_eq!(h.state().state.calib.dropped, 1);
+    step_until(&mut h, |a| !a.state.tasks.calibrate.running());
+    assert!(h.state().state.calibration_run().is_none());
+    assert_eq!(h.state().state.tasks.calibrate.dropped, 1);
 }
 
 use common::Dropped;
@@ -182,8 +187,8 @@ fn dropped_measurements_calibrate_and_are_saved_in_the_review() {
     assert!(h.state().unsaved(), "loading measurements is an edit");
     h.get_by_label("calibrate the measurements").click();
     h.step();
-    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
-    let run = h.state().state.calib.result.clone().unwrap();
+    step_until(&mut h, |a| a.state.tasks.calibrate.status == Status::Done);
+    let run = h.state().state.calibration_run().cloned().unwrap();
     assert!(run.cal().residual_rms < 0.01);
     assert!(run.truth.is_none());
     // Without a truth, "after" is the calibrated prediction's σ: tiny for noise-free data.
@@ -232,9 +237,9 @@ fn calibration_panel_snapshot() {
     h.state_mut().state.calib.sim.held_out = 20;
     h.get_by_label("simulate a calibration").click();
     h.step();
-    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
+    step_until(&mut h, |a| a.state.tasks.calibrate.status == Status::Done);
     h.run();
-    let run = h.state().state.calib.result.clone().unwrap();
+    let run = h.state().state.calibration_run().cloned().unwrap();
     let rejected: Vec<usize> = run.study.fit.rejected.iter().map(|r| r.row).collect();
     assert_eq!(rejected.len(), 3);
     let mut sorted = rejected.clone();
@@ -294,8 +299,8 @@ fn the_register_switch_is_one_value_that_undo_restores_and_the_run_uses() {
         Some(egui::accesskit::Toggled::False)
     );
     h.state_mut().state.start_calibration(false);
-    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
-    let run = h.state().state.calib.result.clone().unwrap();
+    step_until(&mut h, |a| a.state.tasks.calibrate.status == Status::Done);
+    let run = h.state().state.calibration_run().cloned().unwrap();
     match &run.input {
         fullcircle::app::calibration::CalInput::Measured(c) => assert!(!c.settings.register),
         other => panic!("{other:?}"),
@@ -424,8 +429,8 @@ fn a_foreign_file_is_mapped_before_it_loads_and_the_choices_are_kept_in_the_revi
     assert_eq!(b.held, c.held);
     // The run uses all of it: the held-out poses validate the fit.
     h.state_mut().state.start_calibration(false);
-    step_until(&mut h, |a| a.state.calib.status == CalStatus::Done);
-    let run = h.state().state.calib.result.clone().unwrap();
+    step_until(&mut h, |a| a.state.tasks.calibrate.status == Status::Done);
+    let run = h.state().state.calibration_run().cloned().unwrap();
     assert_eq!(run.study.prior, Some([7.0, 7.0]));
     let v = run.study.validation.as_ref().expect("validated");
     assert_eq!(v.poses, 12);

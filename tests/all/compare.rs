@@ -462,20 +462,21 @@ fn a_refused_file_changes_nothing_and_says_why() {
 fn a_result_for_an_earlier_design_b_is_dropped() {
     let mut s = fullcircle::app::state::AppState::new(Design::default());
     s.set_compare(Some(compare::with(variant(), None)));
-    let stale_rev = s.derived.compare_rev;
+    let stale_rev = s.compare_key();
     s.set_compare(Some(compare::with(short_reach(), None)));
     // The earlier B's result arrives late: it is not shown.
     let grid = TaskGrid::new(s.design(), RING_GRID);
-    s.tasks
-        .compare_worker
-        .inject(stale_rev, Comparison::new(&variant(), grid));
+    s.tasks.compare.inject(
+        stale_rev,
+        std::sync::Arc::new(Comparison::new(&variant(), grid)),
+    );
     let t0 = Instant::now();
     while s.comparing() {
         assert!(t0.elapsed() < Duration::from_secs(120));
         std::thread::sleep(Duration::from_millis(5));
         s.tick(0.0);
     }
-    assert!(s.tasks.compare_worker.dropped >= 1);
+    assert!(s.tasks.compare.dropped >= 1);
     let got = s.comparison().unwrap();
     let truth = Comparison::new(&short_reach(), grid);
     assert_eq!(got.indices, truth.indices);

@@ -221,7 +221,7 @@ fn bad_input_is_refused_with_one_line_and_nothing_written() {
 
 mod app {
     use egui_kittest::{Harness, kittest::Queryable};
-    use fullcircle::app::optimise::OptStatus;
+    use fullcircle::app::task::Status;
     use fullcircle::app::{FullCircleApp, Tab};
     use fullcircle::design::Design;
     use fullcircle::review::Review;
@@ -254,20 +254,32 @@ mod app {
         h.get_by_label("optimise dimensions").click();
         step_until(
             &mut h,
-            |a| matches!(a.state.tasks.opt.status, OptStatus::Running { iteration, .. } if iteration > 0),
+            |a| matches!(a.state.tasks.opt.status, Status::Running((iteration, _)) if iteration > 0),
         );
         h.get_by_label("cancel the search").click();
         h.step();
-        assert_eq!(h.state().state.tasks.opt.status, OptStatus::Cancelled);
+        assert!(matches!(
+            h.state().state.tasks.opt.status,
+            Status::Cancelled(_)
+        ));
         // A short one: its result opens as design B in Compare.
         h.state_mut().state.controls.opt_settings.evaluations = 60;
         h.step();
         h.get_by_label("optimise dimensions").click();
-        step_until(&mut h, |a| a.state.tasks.opt.status == OptStatus::Done);
+        step_until(&mut h, |a| a.state.tasks.opt.status == Status::Done);
         step_until(&mut h, |a| a.state.comparison().is_some());
         h.step();
-        let (_, outcome) = h.state().state.tasks.opt.result.clone().unwrap();
-        assert!(!h.state().state.tasks.opt.convergence.is_empty());
+        let outcome = h
+            .state()
+            .state
+            .tasks
+            .opt
+            .latest()
+            .unwrap()
+            .1
+            .outcome
+            .clone();
+        assert!(!h.state().state.tasks.opt.trace.is_empty());
         assert_eq!(
             h.state().state.compare().map(|c| c.design.design()),
             Some(outcome.best.clone())

@@ -351,16 +351,13 @@ fn bad_output_paths_give_one_line_and_leave_nothing() {
 
 #[test]
 fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
-    use fullcircle::app::report::ReportStatus;
+    use fullcircle::app::task::Status;
     let dir = tempfile::tempdir().unwrap();
     let mut h = super::common::app_in(dir.path());
     // The save dialog offers review.html in the review's folder.
     super::common::export_from_menu(&mut h, "Review report…");
     assert!(
-        matches!(
-            h.state().state.tasks.report.status,
-            ReportStatus::Running { .. }
-        ),
+        matches!(h.state().state.tasks.report.status, Status::Running(_)),
         "{:?}",
         h.state().state.tasks.report.status
     );
@@ -379,9 +376,10 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     }
     assert!(frames > 3, "the UI drew {frames} frames meanwhile");
     let out = dir.path().join("review.html");
+    assert_eq!(h.state().state.tasks.report.status, Status::Done);
     assert_eq!(
-        h.state().state.tasks.report.status,
-        ReportStatus::Done {
+        h.state().state.tasks.report.latest().unwrap().1,
+        fullcircle::app::report::Written {
             path: out.display().to_string(),
             bytes: std::fs::metadata(&out).unwrap().len() as usize
         }
@@ -399,7 +397,8 @@ fn the_app_exports_the_report_on_a_worker_while_the_ui_stays_live() {
     }
     let x = dir.path().join("review.xlsx");
     assert!(
-        matches!(&h.state().state.tasks.report.status, ReportStatus::Done { path, .. } if *path == x.display().to_string()),
+        h.state().state.tasks.report.status == Status::Done
+            && h.state().state.tasks.report.latest().unwrap().1.path == x.display().to_string(),
         "{:?}",
         h.state().state.tasks.report.status
     );

@@ -10,7 +10,7 @@ use egui_kittest::{Harness, kittest::Queryable};
 use fullcircle::analysis::contributions::Contributions;
 use fullcircle::analysis::montecarlo::{self, MonteCarloSettings};
 use fullcircle::analysis::workspace::DEFAULT_GRID;
-use fullcircle::app::montecarlo::McStatus;
+use fullcircle::app::task::Status;
 use fullcircle::app::{FullCircleApp, Tab};
 use fullcircle::design::Design;
 use fullcircle::scene::FieldKind;
@@ -105,11 +105,14 @@ fn monte_carlo_runs_on_the_worker_cancels_and_shows_its_histograms() {
     // Progress arrives while the UI keeps drawing frames.
     step_until(
         &mut h,
-        |a| matches!(a.state.tasks.mc.status, McStatus::Running { done, .. } if done > 0),
+        |a| matches!(a.state.tasks.mc.status, Status::Running((done, _)) if done > 0),
     );
     h.get_by_label("cancel Monte Carlo").click();
     h.step();
-    assert_eq!(h.state().state.tasks.mc.status, McStatus::Cancelled);
+    assert!(matches!(
+        h.state().state.tasks.mc.status,
+        Status::Cancelled(_)
+    ));
     assert!(h.state().state.montecarlo().is_none());
     // A short run completes; its histograms and yield appear.
     h.state_mut().state.controls.mc_samples = 400;
@@ -175,9 +178,18 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
         &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
-    s.tasks.mc.inject(old_key, stale);
+    s.tasks
+        .mc
+        .inject(old_key.clone(), std::sync::Arc::new(stale.clone()));
     s.tick(0.0);
     assert_eq!(s.tasks.mc.dropped, 1);
+    assert!(s.montecarlo().is_none());
+    // Kept under its own key: σ back (an undo) shows it again, with nothing run.
+    s.set_sigma(old_key.sigma);
+    s.tick(0.0);
+    assert_eq!(s.montecarlo(), Some(&stale));
+    s.set_sigma(sigma);
+    s.tick(0.0);
     assert!(s.montecarlo().is_none());
     // A result for the current key is taken.
     let key = s.mc_key();
@@ -189,7 +201,7 @@ fn a_monte_carlo_result_for_another_tolerance_set_is_dropped() {
         &std::sync::atomic::AtomicBool::new(false),
     )
     .unwrap();
-    s.tasks.mc.inject(key, fresh.clone());
+    s.tasks.mc.inject(key, std::sync::Arc::new(fresh.clone()));
     s.tick(0.0);
     assert_eq!(s.montecarlo(), Some(&fresh));
 }
@@ -243,7 +255,11 @@ fn a_stale_monte_carlo_result_is_dropped_in_the_panel() {
     h.get_by_role_and_label(Role::Slider, "σ dg12 (µm)")
         .set_value_accesskit(0.9);
     h.run();
-    h.state().state.tasks.mc.inject(old, stale);
+    h.state()
+        .state
+        .tasks
+        .mc
+        .inject(old, std::sync::Arc::new(stale));
     h.state_mut().state.tick(0.0);
     h.run();
     assert_eq!(h.state().state.tasks.mc.dropped, 1);

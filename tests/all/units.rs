@@ -304,6 +304,7 @@ mod recompute {
     use fullcircle::app::derived::Analysis;
     use fullcircle::app::recompute::*;
     use fullcircle::design::Design;
+    use std::sync::Arc;
     use std::time::{Duration, Instant};
 
     fn design(l1: f64) -> Design {
@@ -314,29 +315,28 @@ mod recompute {
 
     #[test]
     fn the_latest_request_wins_and_stale_results_are_dropped() {
-        let mut r = Recompute::default();
+        let mut r = analysis_task();
         for (rev, l1) in [(1, 321.0), (2, 322.0), (3, 323.0), (4, 324.0)] {
-            r.request(rev, (design(l1), Default::default()));
+            r.request(rev, (), analysis(design(l1), Default::default()));
         }
         // A result for revision 2 arriving late is not the current one.
-        r.inject(2, Analysis::new(&design(322.0)));
+        r.inject(2, Arc::new(Analysis::new(&design(322.0))));
         let t0 = Instant::now();
-        let got = loop {
-            if let Some(a) = r.poll(4) {
-                break a;
-            }
+        while !r.follow(&4) {
             assert!(t0.elapsed() < Duration::from_secs(120));
             std::thread::sleep(Duration::from_millis(2));
-        };
+        }
         assert!(r.dropped >= 1, "the stale result was dropped");
         // The result is revision 4's design, computed here independently.
+        let got = r.result_for(&4).unwrap().clone();
         let truth = Analysis::new(&design(324.0));
         assert_eq!(got.indices, truth.indices);
         assert_eq!(got.problem, truth.problem);
         // Nothing more for revision 4 is pending: the worker took the latest request, not
         // all four (requests 1–3 were replaced before or while it computed).
         std::thread::sleep(Duration::from_millis(200));
-        assert!(r.poll(4).is_none());
+        assert!(!r.follow(&4));
+        assert!(!r.running());
     }
 }
 
@@ -347,7 +347,8 @@ mod worker {
     use fullcircle::analysis::sensitivity::KindGrid;
     use fullcircle::analysis::sensitivity::N_KINDS;
     use fullcircle::analysis::workspace::GridSize;
-    use fullcircle::app::worker::*;
+    use fullcircle::app::ga::{self as app_ga, GaTask};
+    use fullcircle::app::task::Status;
     use fullcircle::design::Design;
     use std::sync::atomic::AtomicBool;
     use std::time::{Duration, Instant};
@@ -371,59 +372,76 @@ mod worker {
         }
     }
 
-    fn wait_done(w: &mut GaWorker, rev: u64) {
+    fn wait_done(w: &mut GaTask, rev: u64) {
         let t0 = Instant::now();
         while w.running() {
             assert!(t0.elapsed() < Duration::from_secs(120), "{:?}", w.status);
             std::thread::sleep(Duration::from_millis(2));
-            w.poll(rev);
+            w.follow(&rev);
         }
+    }
+
+    fn start(w: &mut GaTask, seed: u64, rev: u64) {
+        let settings = app_ga::settings(seed);
+        w.start(
+            rev,
+            app_ga::first(&settings),
+            app_ga::work(problem(), settings),
+        );
     }
 
     #[test]
     fn a_new_run_replaces_the_old() {
         let p = problem();
-        let mut w = GaWorker::default();
+        let mut w = app_ga::task();
         // A first run, replaced at once: nothing of it may reach the second's state.
-        w.start(p.clone(), 1, 0, || {});
-        w.start(p.clone(), 2, 0, || {});
+        start(&mut w, 1, 0);
+        start(&mut w, 2, 0);
         wait_done(&mut w, 0);
-        assert_eq!(w.status, WorkerStatus::Done);
+        assert_eq!(w.status, Status::Done);
         // The result is run 2's: seed 2's GA, computed here independently.
         let settings = GaSettings {
             seed: 2,
             ..GaSettings::default()
         };
         let direct = ga::run(&p, &settings, &mut |_| {}, &AtomicBool::new(false)).unwrap();
-        assert_eq!(w.result_for(0), Some(direct.best.sigma));
+        assert_eq!(
+            w.result_for(&0).map(|r| r.best.sigma),
+            Some(direct.best.sigma)
+        );
         // One convergence point per generation of run 2 with a feasible best, in order.
         let expected: Vec<[f64; 2]> = (direct.convergence.iter().enumerate())
             .filter_map(|(g, c)| c.map(|c| [(g + 1) as f64, c]))
             .collect();
-        assert_eq!(w.convergence.len(), expected.len());
+        assert_eq!(app_ga::convergence(&w), expected);
     }
 
     #[test]
-    fn a_result_for_a_changed_design_is_discarded() {
-        let mut w = GaWorker::default();
-        w.start(problem(), 3, 4, || {});
-        // The run finished for design revision 4, but the design is now at revision 5.
-        w.cancel();
+    fn a_result_for_a_changed_design_is_kept_for_it_and_not_shown() {
+        let mut w = app_ga::task();
+        start(&mut w, 3, 4);
+        // The run finished for design key 4, but the design is now at key 5: following
+        // with 5 cancels the run and keeps its result under 4.
         w.inject(4, fake());
-        w.poll(5);
-        assert_eq!(w.discarded, 1);
-        assert!(w.result.is_none());
-        assert!(w.result_for(4).is_none() && w.result_for(5).is_none());
-        assert!(matches!(&w.status, WorkerStatus::Failed(m) if m.contains("design changed")));
-        // The same result for the current design is applied: the discard above is the
-        // revision check at work, not a dropped message.
-        let mut w = GaWorker::default();
-        w.start(problem(), 3, 4, || {});
-        w.cancel();
+        w.follow(&5);
+        assert_eq!(w.dropped, 1);
+        assert_eq!(w.status, Status::Stale);
+        assert!(w.result_for(&5).is_none());
+        // Back at key 4 (an undo) it is the result: the check above is the key at work,
+        // not a dropped message.
+        assert_eq!(
+            w.result_for(&4).map(|r| r.best.sigma),
+            Some([0.123; N_KINDS])
+        );
+        let mut w = app_ga::task();
+        start(&mut w, 3, 4);
         w.inject(4, fake());
-        w.poll(4);
-        assert_eq!(w.discarded, 0);
-        assert_eq!(w.result_for(4), Some([0.123; N_KINDS]));
+        assert!(w.follow(&4));
+        assert_eq!(w.dropped, 0);
+        assert_eq!(
+            w.result_for(&4).map(|r| r.best.sigma),
+            Some([0.123; N_KINDS])
+        );
     }
 }
 

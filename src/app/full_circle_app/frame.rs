@@ -628,7 +628,6 @@ impl FullCircleApp {
                 self.state
                     .config
                     .set_motors(self.state.doc.design.as_design(), [a, b, c]);
-                self.state.refresh_collisions();
             }
         }
         self.state.review.message = Some("reopened the last session's review".into());

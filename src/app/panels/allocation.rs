@@ -3,8 +3,9 @@
 
 use super::super::commands::Command;
 use super::super::state::AppState;
-use super::super::worker::WorkerStatus;
+use super::super::task::Status;
 use super::panel::{AMBER, GREEN, RED, percent};
+use crate::analysis::allocation::ga::GaProgress;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::error_model::sources::{KINDS, kind_unit};
 use egui_plot::{Line, Plot, PlotPoints};
@@ -27,36 +28,44 @@ pub fn allocation(
             cx.push(Command::StartGa(*seed));
         }
         if ui
-            .add_enabled(s.tasks.worker.running(), egui::Button::new("cancel"))
+            .add_enabled(s.tasks.ga.running(), egui::Button::new("cancel"))
             .clicked()
         {
             cx.push(Command::CancelGa);
         }
     });
-    match &s.tasks.worker.status {
-        WorkerStatus::Idle => {
+    match &s.tasks.ga.status {
+        Status::Idle => {
             ui.label("population 50, 400 generations, crossover 0.4, mutation 0.04 (the article's Table 3)");
         }
-        WorkerStatus::Running {
+        Status::Running(GaProgress {
             generation,
             generations,
-        } => {
+            ..
+        }) => {
             ui.add(
                 egui::ProgressBar::new(*generation as f32 / *generations as f32)
                     .text(format!("generation {generation} / {generations}")),
             );
         }
-        WorkerStatus::Cancelled { generation } => {
+        Status::Cancelled(GaProgress { generation, .. }) => {
             ui.colored_label(AMBER, format!("cancelled after {generation} generations"));
         }
-        WorkerStatus::Done => {
+        Status::Done => {
             ui.colored_label(GREEN, "done");
         }
-        WorkerStatus::Failed(e) => {
+        Status::Stale => {
+            ui.colored_label(
+                AMBER,
+                "the design changed during the run: its result is kept for that design (undo brings it back)",
+            );
+        }
+        Status::Failed(e) => {
             ui.colored_label(RED, e.clone());
         }
     }
-    if !s.tasks.worker.convergence.is_empty() {
+    let convergence = crate::app::ga::convergence(&s.tasks.ga);
+    if !convergence.is_empty() {
         let plot = Plot::new("convergence")
             .height(150.0)
             .x_axis_label("generation")
@@ -65,10 +74,7 @@ pub fn allocation(
             // The gap to the certified optimum on a log axis: the early generations'
             // costs are orders of magnitude above the end, where the interest lies.
             Some(opt) if opt > 0.0 => {
-                let pts: PlotPoints = s
-                    .tasks
-                    .worker
-                    .convergence
+                let pts: PlotPoints = convergence
                     .iter()
                     .map(|&[g, c]| [g, (100.0 * (c - opt) / opt).max(1e-4).log10()])
                     .collect();
@@ -92,14 +98,14 @@ pub fn allocation(
                     });
             }
             _ => {
-                let pts: PlotPoints = s.tasks.worker.convergence.iter().copied().collect();
+                let pts: PlotPoints = convergence.iter().copied().collect();
                 plot.y_axis_label("best cost")
                     .show(ui, |p| p.line(Line::new("GA best feasible cost", pts)));
             }
         }
     }
     let opt_cost = s.analysis.optimum.as_ref().map(|o| o.evaluation.cost);
-    if let Some(sigma) = s.tasks.worker.result_for(s.design_rev) {
+    if let Some(sigma) = s.ga_result() {
         let e = s.analysis.problem.evaluate(sigma);
         egui::Grid::new("ga result")
             .striped(true)

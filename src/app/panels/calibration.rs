@@ -8,10 +8,11 @@
 //! prior, the held-out validation and the correlated pairs are shown with the fit. Files
 //! are opened by the app (a command), not here.
 
-use super::super::calibration::{CalInput, CalStatus};
+use super::super::calibration::CalInput;
 use super::super::commands::Command;
 use super::super::dialog::DialogPurpose;
 use super::super::state::AppState;
+use super::super::task::Status;
 use super::calibration_input;
 use super::panel::{AMBER, GREEN, RED};
 use crate::calibration::{N_PARAMS, param_names};
@@ -71,7 +72,7 @@ pub fn calibration(
     }
     calibration_input::settings(ui, s, cx);
     calibration_input::held_out(ui, s, &mut files.held_out, cx);
-    let idle = !s.calib.running();
+    let idle = !s.tasks.calibrate.running();
     ui.add_enabled_ui(idle && s.doc.calibration.is_some(), |ui| {
         if ui.button("calibrate the measurements").clicked() {
             cx.push(Command::StartCalibration(false));
@@ -125,10 +126,11 @@ pub fn calibration(
     if let Some(m) = &s.calib.message {
         ui.small(m);
     }
-    if s.calib.dropped > 0 {
+    if s.tasks.calibrate.dropped > 0 {
         ui.small(format!(
-            "{} result(s) dropped: the design changed while they were computed",
-            s.calib.dropped
+            "{} result(s) kept for the design they were computed for: the design changed \
+             while they ran",
+            s.tasks.calibrate.dropped
         ));
     }
     result(ui, s, cx);
@@ -154,7 +156,7 @@ pub fn calibration(
         }
     });
     if let Some((file, _)) = &s.calib.loaded
-        && s.calib.result.is_none()
+        && s.calibration_run().is_none()
     {
         ui.small(format!("loaded {file}"));
     }
@@ -173,8 +175,8 @@ pub fn calibration(
 }
 
 fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
-    match s.calib.status.clone() {
-        CalStatus::Running { stage, fraction } => {
+    match s.tasks.calibrate.status.clone() {
+        Status::Running((stage, fraction)) => {
             ui.horizontal(|ui| {
                 ui.add(
                     egui::ProgressBar::new(fraction as f32)
@@ -186,20 +188,22 @@ fn status(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) 
                 }
             });
         }
-        CalStatus::Cancelled => {
+        Status::Cancelled(_) => {
             ui.colored_label(AMBER, "calibration cancelled");
         }
-        CalStatus::Failed(e) => {
+        Status::Failed(e) => {
             ui.colored_label(RED, format!("calibration failed: {e}"));
         }
-        CalStatus::Idle | CalStatus::Done => {}
+        Status::Idle | Status::Done | Status::Stale => {}
     }
 }
 
 fn result(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
     // Borrowed, not cloned each frame: a click on the ring's before/after is applied after.
     let mut pick = None;
-    if let Some(r) = &s.calib.result {
+    // The design's run, else the last one (of another design: marked).
+    let last = s.tasks.calibrate.latest().map(|(_, r)| r.as_ref());
+    if let Some(r) = s.calibration_run().or(last) {
         // A run of measurements or settings since changed (or undone) is marked, not shown
         // as current.
         if r.design_rev != s.design_key() {

@@ -2,8 +2,8 @@
 //! edited, with the message next to the field it names; load, save, reset.
 
 use super::super::commands::Command;
-use super::super::optimise::OptStatus;
 use super::super::state::AppState;
+use super::super::task::Status;
 use super::panel::RED;
 use crate::analysis::design_opt::DIMENSIONS;
 use crate::design::FIELDS;
@@ -172,30 +172,36 @@ fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::panel::
         }
     });
     match &s.tasks.opt.status {
-        OptStatus::Running { iteration, best } => {
-            let done = (s.tasks.opt.convergence.len() * 10) as f32
+        Status::Running((iteration, best)) => {
+            let done = (s.tasks.opt.trace.len() * 10) as f32
                 / s.controls.opt_settings.evaluations.max(1) as f32;
             ui.add(
                 egui::ProgressBar::new(done.min(1.0))
                     .text(format!("iteration {iteration}, best cost {best:.4}")),
             );
         }
-        OptStatus::Cancelled => {
+        Status::Cancelled(_) => {
             ui.colored_label(super::panel::AMBER, "search cancelled");
         }
-        OptStatus::Failed(e) => {
+        Status::Failed(e) => {
             ui.colored_label(RED, e.clone());
         }
-        OptStatus::Idle | OptStatus::Done => {}
+        Status::Stale => {
+            ui.colored_label(
+                super::panel::AMBER,
+                "the design changed during the search: its result is kept for that design",
+            );
+        }
+        Status::Idle | Status::Done => {}
     }
-    if !s.tasks.opt.convergence.is_empty() {
+    if !s.tasks.opt.trace.is_empty() {
         let pts: egui_plot::PlotPoints = s
             .tasks
             .opt
-            .convergence
+            .trace
             .iter()
             .enumerate()
-            .map(|(i, c)| [(i + 1) as f64, *c])
+            .map(|(i, (_, c))| [(i + 1) as f64, *c])
             .collect();
         egui_plot::Plot::new("design search")
             .height(120.0)
@@ -204,8 +210,11 @@ fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::panel::
             .y_axis_label("best cost")
             .show(ui, |p| p.line(egui_plot::Line::new("best valid cost", pts)));
     }
-    if let Some((rev, o)) = s.tasks.opt.result.clone()
-        && rev == s.design_rev
+    if let Some(o) = s
+        .tasks
+        .opt
+        .result_for(&s.design_rev)
+        .map(|r| r.outcome.clone())
     {
         ui.label(format!(
             "certified optimal cost {:.4} down to {:.4} (× {:.3}) in {} evaluations, checked on 71×41",

@@ -95,19 +95,22 @@ pub fn export(
             cx.push(Command::CancelReport);
         }
     });
-    use super::super::report::ReportStatus;
+    use super::super::task::Status;
     match &s.tasks.report.status {
-        ReportStatus::Idle => {}
-        ReportStatus::Running { fraction, what } => {
+        Status::Idle | Status::Stale => {}
+        Status::Running((fraction, what)) => {
             ui.add(egui::ProgressBar::new(*fraction).text(format!("{what}…")));
         }
-        ReportStatus::Done { path, bytes } => {
-            ui.colored_label(super::panel::GREEN, format!("saved {path} ({bytes} bytes)"));
+        Status::Done => {
+            if let Some((_, w)) = s.tasks.report.latest() {
+                let (path, bytes) = (&w.path, w.bytes);
+                ui.colored_label(super::panel::GREEN, format!("saved {path} ({bytes} bytes)"));
+            }
         }
-        ReportStatus::Cancelled => {
+        Status::Cancelled(_) => {
             ui.colored_label(super::panel::AMBER, "report cancelled; nothing written");
         }
-        ReportStatus::Failed(e) => {
+        Status::Failed(e) => {
             ui.colored_label(super::panel::RED, e.clone());
         }
     }

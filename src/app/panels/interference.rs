@@ -43,7 +43,10 @@ pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::Pane
     if ui.button("sweep the task section").clicked() {
         cx.push(Command::SweepCollisions);
     }
-    if let Some(hits) = &s.derived.sweep {
+    if s.tasks.sweep.running() {
+        ui.label("sweeping the task section…");
+    }
+    if let Some(hits) = s.sweep() {
         if hits.is_empty() {
             ui.colored_label(GREEN, "sweep: no interference anywhere on the task section");
         } else {

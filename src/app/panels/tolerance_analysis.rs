@@ -4,8 +4,8 @@
 //! the yield per node. Inert kinds are marked wherever a kind is listed.
 
 use super::super::commands::Command;
-use super::super::montecarlo::McStatus;
 use super::super::state::AppState;
+use super::super::task::Status;
 use super::panel::{AMBER, GREEN, RED};
 use crate::analysis::contributions::Shares;
 use crate::analysis::distributions::Distribution;
@@ -373,22 +373,22 @@ pub fn montecarlo(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelC
         }
     });
     match &s.tasks.mc.status {
-        McStatus::Running { done, samples } => {
+        Status::Running((done, samples)) => {
             ui.add(
                 egui::ProgressBar::new(*done as f32 / (*samples).max(1) as f32)
                     .text(format!("{done} / {samples} samples")),
             );
         }
-        McStatus::Cancelled => {
+        Status::Cancelled(_) => {
             ui.colored_label(AMBER, "Monte Carlo cancelled");
         }
-        McStatus::Failed(e) => {
+        Status::Failed(e) => {
             ui.colored_label(RED, e.clone());
         }
-        McStatus::Idle | McStatus::Done => {}
+        Status::Idle | Status::Done | Status::Stale => {}
     }
     let Some(r) = s.montecarlo().cloned() else {
-        if s.tasks.mc.result.is_some() {
+        if s.tasks.mc.latest().is_some() {
             ui.small("the last result was for another design, tolerance set or settings");
         }
         return;

@@ -10,8 +10,6 @@ use crate::analysis::workspace::GridSize;
 use crate::app::derived::Analysis;
 use crate::design::Design;
 use crate::review::{Compare, DesignSource, Review};
-use crate::scene::interference;
-use crate::scene::ring::RING_GRID;
 use crate::scene::{FieldKind, RingField, Scene};
 
 /// How the message of a design edit that removed bookmarks begins.
@@ -32,7 +30,7 @@ pub struct AppState {
     pub review: crate::app::document::ReviewState,
     pub config: ConfigState,
     /// The design's analysis (of [`Derived::analysis_rev`]).
-    pub analysis: Analysis,
+    pub analysis: std::sync::Arc<Analysis>,
     /// The Calibration panel: measurements or a simulation, the run on its worker, the
     /// calibrated machine to command through.
     pub calib: crate::app::calibration::CalibState,
@@ -67,39 +65,68 @@ impl AppState {
         self.doc.compare.as_ref()
     }
 
-    /// The state for a design, tolerances at the certified optimum.
+    /// The state for a design, tolerances at the certified optimum (its analysis computed
+    /// here, on the caller's thread: tools and tests; the window stands in instead,
+    /// [`Self::standing_in`]).
     pub fn new(design: Design) -> Self {
-        let analysis = Analysis::new(&design);
-        Self::with_analysis(design, analysis)
+        let analysis = std::sync::Arc::new(Analysis::new(&design));
+        let mut s = Self::with_analysis(design, analysis.clone());
+        s.tasks.analysis.insert(s.design_rev, analysis);
+        s.derive();
+        s
+    }
+
+    /// The state for a design with nothing computed on the caller's thread (the window at
+    /// start-up): a coarse stand-in analysis, marked out of date ([`Self::recomputing`]),
+    /// while the design's own is computed on its task; σ becomes its certified optimum
+    /// when it arrives.
+    pub fn standing_in(design: Design) -> Self {
+        let analysis = std::sync::Arc::new(Analysis::stand_in(&design));
+        let mut s = Self::with_analysis(design, analysis);
+        s.derived.analysis_rev = 0;
+        s.controls.adopt_optimum = true;
+        s.derive();
+        s
     }
 
     /// A fresh state for `design` (File ▸ New) without computing on the UI thread: the
-    /// current state's analysis is kept when it is of the same design, else it stands in
-    /// (marked out of date, [`Self::recomputing`]) while the design's own is computed on
-    /// the recompute job, and σ becomes that analysis's certified optimum when it arrives.
-    /// The jobs' repaint notices are kept.
+    /// design's analysis when this state has it (by content), else the current one stands
+    /// in (marked out of date, [`Self::recomputing`]) while the design's own is computed on
+    /// its task, and σ becomes that analysis's certified optimum when it arrives. The
+    /// tasks' repaint notice is kept.
     pub fn renew(&self, design: Design) -> Self {
-        // A copy of the grids (milliseconds), not their computation; it keeps the key of
-        // what it was computed for (an analysis still standing in stays marked so).
-        let mut s = Self::with_analysis(design, self.analysis.clone());
-        s.derived.analysis_rev = self.derived.analysis_rev;
-        if let Some(n) = self.recompute_notify() {
-            s.tasks.recompute.set_notify(n.clone());
-            s.tasks.compare_worker.set_notify(n);
+        let key = content_key(&design, Some(&Default::default()));
+        let (analysis, rev) = match self.tasks.analysis.result_for(&key) {
+            Some(a) => (a.clone(), key),
+            // A stand-in keeps the key of what it was computed for.
+            None => (self.analysis.clone(), self.derived.analysis_rev),
+        };
+        let mut s = Self::with_analysis(design, analysis.clone());
+        s.derived.analysis_rev = rev;
+        if rev == key {
+            s.tasks.analysis.insert(key, analysis);
         }
-        if s.recomputing() {
-            s.controls.adopt_optimum = true;
-            s.tasks.recompute.request(
-                s.design_rev,
-                (s.design().clone(), s.doc.correlation.clone()),
-            );
-        }
+        s.set_notify(self.notify());
+        s.controls.adopt_optimum = s.recomputing();
+        s.derive();
         s
+    }
+
+    /// Gives every task the repaint notice (the window asks egui for a frame).
+    pub fn set_notify(&mut self, notify: Option<std::sync::Arc<dyn Fn() + Send + Sync>>) {
+        for t in self.tasks.all_mut() {
+            t.set_notify(notify.clone());
+        }
+    }
+
+    /// The tasks' repaint notice, if set.
+    pub fn notify(&self) -> Option<std::sync::Arc<dyn Fn() + Send + Sync>> {
+        self.tasks.analysis.notify()
     }
 
     /// The state for a design and its analysis, tolerances at the analysis's certified
     /// optimum.
-    fn with_analysis(design: Design, analysis: Analysis) -> Self {
+    fn with_analysis(design: Design, analysis: std::sync::Arc<Analysis>) -> Self {
         let sigma = analysis
             .optimum
             .as_ref()
@@ -109,7 +136,7 @@ impl AppState {
         let ring = RingField::compute(&design, &analysis.ring_kinds, field, &sigma);
         let config = ConfigState::new(&design);
         let key = content_key(&design, Some(&Default::default()));
-        let mut s = Self {
+        Self {
             controls: Controls {
                 clearance_mm: 0.0,
                 editor: DesignEditor {
@@ -137,32 +164,17 @@ impl AppState {
             config,
             analysis,
             calib: Default::default(),
-            derived: Derived {
-                analysis_rev: key,
-                ring,
-                ring_key: None,
-                collisions: Vec::new(),
-                sweep: None,
-                contributions: None,
-                compare_rev: 0,
-                compare_result: None,
-                compare_grid: None,
-            },
+            derived: Derived::new(key, ring),
             tasks: Tasks::default(),
-        };
-        s.refresh_contributions();
-        s.refresh_collisions();
-        s
+        }
     }
 
-    /// Sets the tolerances and recomputes the map (a Monte Carlo run for other tolerances
-    /// is cancelled: its result would be dropped).
+    /// Sets the tolerances (non-finite or out-of-range values are clamped). What follows
+    /// from them follows by content ([`Self::derive`]); a Monte Carlo run for other
+    /// tolerances is cancelled when its task is next followed.
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
         // σ chosen: the optimum of an analysis still to come no longer replaces it.
         self.controls.adopt_optimum = false;
-        if self.tasks.mc.running() && self.mc_key().sigma != sigma {
-            self.tasks.mc.cancel();
-        }
         let upper = self.design().allocation.sigma_upper;
         self.doc.sigma = Some(sigma.map(|s| {
             if s.is_finite() {
@@ -171,49 +183,11 @@ impl AppState {
                 upper
             }
         }));
-        self.refresh_ring();
-        self.refresh_contributions();
     }
 
     /// Sets the field shown on the ring.
     pub fn set_field(&mut self, field: FieldKind) {
         self.doc.map = Some(field);
-        self.refresh_ring();
-    }
-
-    /// The ring's field: with a comparison whose ratio is shown and B's analysis in for
-    /// A's current ring grid, σ_B/σ_A ([`RingField::for_view`]); else the map.
-    pub(super) fn refresh_ring(&mut self) {
-        let field = self.field();
-        if let FieldKind::Calibration { after } = field {
-            self.derived.ring = self.calibration_ring(after);
-            return;
-        }
-        if field == FieldKind::Yield {
-            let key = self.mc_key();
-            self.derived.ring = match self.tasks.mc.result_for(&key) {
-                Some(r) => RingField::yield_of(r),
-                None => RingField::compute(
-                    self.design(),
-                    &self.analysis.ring_kinds,
-                    FieldKind::Yield,
-                    &self.sigma(),
-                ),
-            };
-            return;
-        }
-        let b = self
-            .compare()
-            .filter(|s| s.ratio)
-            .and(self.derived.compare_result.as_deref())
-            .map(|c| &c.ring);
-        self.derived.ring = RingField::for_view(
-            self.design(),
-            &self.analysis.ring_kinds,
-            b,
-            field,
-            &self.sigma(),
-        );
     }
 
     /// `max_p σ(δα)`, `max_p σ(δφ)` over the 71×41 grid for the current tolerances.
@@ -221,27 +195,17 @@ impl AppState {
         self.analysis.problem.max_sigmas(&self.sigma())
     }
 
-    /// Recomputes the colliding pairs of the current configuration.
-    pub fn refresh_collisions(&mut self) {
-        self.derived.collisions = interference::Parts::new(self.design(), &self.config.config)
-            .collisions(f64::from(self.controls.clearance_mm));
-    }
-
-    /// Sets the interference clearance (mm; negative or non-finite reads as 0) and
-    /// rechecks; an earlier sweep no longer applies.
+    /// Sets the interference clearance (mm; negative or non-finite reads as 0); a sweep
+    /// at another clearance no longer shows.
     pub fn set_clearance(&mut self, mm: f32) {
         self.controls.clearance_mm = if mm.is_finite() { mm.max(0.0) } else { 0.0 };
-        self.refresh_collisions();
-        self.derived.sweep = None;
     }
 
-    /// Sweeps the task section for collisions.
+    /// Sweeps the task section for collisions, on its task ([`Self::sweep`] once in).
     pub fn sweep_collisions(&mut self) {
-        self.derived.sweep = Some(interference::sweep(
-            self.design(),
-            RING_GRID,
-            f64::from(self.controls.clearance_mm),
-        ));
+        let work =
+            crate::app::sweep::work(self.design().clone(), f64::from(self.controls.clearance_mm));
+        self.tasks.sweep.start(self.sweep_key(), (), work);
     }
 
     /// The scene to draw: with a comparison, design B as a ghost at A's pose where B
@@ -336,69 +300,25 @@ impl AppState {
         }
     }
 
-    /// What follows a new design: the jobs told, the analysis asked for, σ within the
-    /// new bound, the configuration, the editor, interference and B's analyses.
+    /// What follows a new design: its key, σ within the new bound, the configuration and
+    /// the editor. The rest follows by content: the tasks with the new key, the derived
+    /// values ([`Self::derive`]).
     fn follow_design(&mut self) {
         self.design_rev = content_key(self.design(), Some(&self.doc.correlation));
-        // The one rule for every job (jobs::DesignBound), the state's and the registered.
-        let rev = self.design_rev;
-        for job in self.design_bound_jobs() {
-            job.design_changed(rev);
-        }
-        for job in self.tasks.registered.iter_mut() {
-            job.design_changed(rev);
-        }
-        // The calibration belongs to the design alone (not its correlation).
-        let key = self.design_key();
-        crate::app::jobs::DesignBound::design_changed(&mut self.calib, key);
         let design = self.design().clone();
-        // Back to the design the analysis shown is of (an undo): nothing to recompute.
-        if self.recomputing() {
-            self.tasks.recompute.request(
-                self.design_rev,
-                (design.clone(), self.doc.correlation.clone()),
-            );
-        }
         let upper = design.allocation.sigma_upper;
         self.doc.sigma = Some(self.sigma().map(|s| s.min(upper)));
         self.config.redesign(&design);
         self.controls.editor.draft = design;
         self.controls.editor.error = None;
-        self.refresh_collisions();
-        self.derived.sweep = None;
-        self.recompare();
     }
 
     /// Sets the correlation of the orientation sources (an undoable edit of the review's
-    /// `[correlation]`): the analysis is recomputed under it off the UI thread, as after a
-    /// design edit, and the GA, Monte Carlo and design runs for the old one are let go; a
-    /// finished calibration (which does not depend on it) is kept.
+    /// `[correlation]`): the analysis is computed under it off the UI thread, as after a
+    /// design edit; a finished calibration (which does not depend on it) is kept.
     pub fn set_correlation(&mut self, correlation: crate::analysis::correlation::Correlation) {
-        if correlation == self.doc.correlation {
-            return;
-        }
         self.doc.correlation = correlation;
         self.design_rev = content_key(self.design(), Some(&self.doc.correlation));
-        let rev = self.design_rev;
-        for job in self.design_bound_jobs() {
-            job.design_changed(rev);
-        }
-        if self.recomputing() {
-            self.tasks
-                .recompute
-                .request(rev, (self.design().clone(), self.doc.correlation.clone()));
-        }
-        self.recompare();
-    }
-
-    /// Every job whose runs are computed for a design and its correlation (what a change
-    /// of either tells; the calibration, of the design alone, is told apart).
-    fn design_bound_jobs(&mut self) -> [&mut dyn crate::app::jobs::DesignBound; 3] {
-        [
-            &mut self.tasks.worker,
-            &mut self.tasks.mc,
-            &mut self.tasks.opt,
-        ]
     }
 
     /// The content key of the design alone (what a calibration run belongs to).
@@ -406,75 +326,48 @@ impl AppState {
         content_key(self.design(), None)
     }
 
-    /// The repaint callback of the design recomputation (kept across File ▸ New).
-    pub fn recompute_notify(&self) -> Option<std::sync::Arc<dyn Fn() + Send + Sync>> {
-        self.tasks.recompute.notify()
-    }
-
     /// Whether the analysis shown belongs to an earlier design (being recomputed).
     pub fn recomputing(&self) -> bool {
         self.derived.analysis_rev != self.design_rev
     }
 
-    /// Applies a recomputed analysis if one arrived for the current design.
-    fn poll_recompute(&mut self) {
-        if let Some(analysis) = self.tasks.recompute.poll(self.design_rev) {
-            self.analysis = *analysis;
-            self.derived.analysis_rev = self.design_rev;
-            if std::mem::take(&mut self.controls.adopt_optimum)
-                && let Some(o) = &self.analysis.optimum
-            {
-                self.doc.sigma = Some(o.evaluation.sigma);
-            }
-            self.refresh_ring();
-            self.refresh_contributions();
+    /// A design search's result that arrived: it opens as design B in Compare, recorded
+    /// with the settings it ran with; a design B opened while it ran stays (the result
+    /// waits in the Design panel: "compare with it").
+    fn take_search(&mut self) {
+        if !self.tasks.opt.take_arrived() {
+            return;
         }
-        self.poll_compare();
-        let key = self.mc_key();
-        let arrived = self.tasks.mc.poll(&key);
-        // The yield map follows its result, and clears when the settings it was for change.
-        if self.field() == FieldKind::Yield
-            && (arrived || self.derived.ring_key.as_ref() != Some(&key))
+        let Some(search) = self.tasks.opt.result_for(&self.design_rev).cloned() else {
+            return;
+        };
+        if self.doc.compare.as_ref().map(|c| &c.design)
+            != search.compare.as_ref().map(|c| &c.design)
         {
-            self.derived.ring_key = Some(key);
-            self.refresh_ring();
+            self.review.compare_message = Some(
+                "the design search finished; design B was changed while it ran, so its \
+                 result waits in the Design panel (compare with it)"
+                    .into(),
+            );
+            return;
         }
-        self.tasks.report.poll();
-        self.poll_calibration();
-        // A search's result opens as design B in Compare, recorded with the settings it
-        // ran with; a design B opened while it ran stays (the result waits in the Design
-        // panel: "compare with it").
-        if let Some(o) = self.tasks.opt.poll(self.design_rev) {
-            let Some((st, compare_then)) = self.tasks.opt.started.clone() else {
-                return;
-            };
-            if self.doc.compare.as_ref().map(|c| &c.design)
-                != compare_then.as_ref().map(|c| &c.design)
-            {
-                self.review.compare_message = Some(
-                    "the design search finished; design B was changed while it ran, so its \
-                     result waits in the Design panel (compare with it)"
-                        .into(),
-                );
-                return;
-            }
-            let record = crate::review::Optimisation {
-                vary: st
-                    .vary
-                    .iter()
-                    .map(|j| crate::analysis::design_opt::DIMENSIONS[*j].to_string())
-                    .collect(),
-                range_pct: 100.0 * st.range,
-                grid: st.grid.to_string(),
-                clearance_mm: st.clearance_mm,
-                seed: st.seed,
-                evaluations: o.evaluations,
-                start_cost: o.start_cost,
-                best_cost: o.best_cost,
-            };
-            self.set_compare(Some(Compare::of(DesignSource::Inline(o.best))));
-            self.doc.optimisation = Some(record);
-        }
+        let (st, o) = (&search.settings, &search.outcome);
+        let record = crate::review::Optimisation {
+            vary: st
+                .vary
+                .iter()
+                .map(|j| crate::analysis::design_opt::DIMENSIONS[*j].to_string())
+                .collect(),
+            range_pct: 100.0 * st.range,
+            grid: st.grid.to_string(),
+            clearance_mm: st.clearance_mm,
+            seed: st.seed,
+            evaluations: o.evaluations,
+            start_cost: o.start_cost,
+            best_cost: o.best_cost,
+        };
+        self.set_compare(Some(Compare::of(DesignSource::Inline(o.best.clone()))));
+        self.doc.optimisation = Some(record);
     }
 
     /// Validates the editor's draft and, when valid and reachable, applies it.
@@ -507,84 +400,69 @@ impl AppState {
         }
     }
 
-    /// Starts the GA on the worker (cancelling any run in progress); not while the
+    /// Starts the GA on its task (cancelling any run in progress); not while the
     /// design's analysis is being recomputed (its problem would be the old design's).
     pub fn start_ga(&mut self, seed: u64, repaint: impl Fn() + Send + Sync + 'static) {
         if self.recomputing() {
             return;
         }
-        self.tasks.worker.start(
-            self.analysis.problem.clone(),
-            seed,
-            self.design_rev,
-            repaint,
-        );
+        use crate::app::task::AnyTask;
+        self.tasks.ga.set_notify(Some(std::sync::Arc::new(repaint)));
+        let settings = crate::app::ga::settings(seed);
+        let first = crate::app::ga::first(&settings);
+        let work = crate::app::ga::work(self.analysis.problem.clone(), settings);
+        self.tasks.ga.start(self.design_rev, first, work);
+    }
+
+    /// The GA's σ for the current design, if a run for it finished.
+    pub fn ga_result(&self) -> Option<[f64; N_KINDS]> {
+        (self.tasks.ga.result_for(&self.design_rev)).map(|r| r.best.sigma)
     }
 
     /// Applies the GA's result to the tolerances, if it belongs to the current design.
     pub fn apply_ga_result(&mut self) -> bool {
-        match self.tasks.worker.result_for(self.design_rev) {
+        match self.ga_result() {
             Some(sigma) => {
                 self.set_sigma(sigma);
+                self.derive();
                 true
             }
             None => false,
         }
     }
 
-    /// What the jobs say failed (each job's last run).
+    /// What the tasks say failed (each task's last run).
     fn job_failures(&self) -> Vec<String> {
-        use crate::app::calibration::CalStatus;
-        use crate::app::montecarlo::McStatus;
-        use crate::app::optimise::OptStatus;
-        use crate::app::report::ReportStatus;
-        use crate::app::worker::WorkerStatus;
-        let mut out = Vec::new();
-        if let WorkerStatus::Failed(e) = &self.tasks.worker.status {
-            out.push(format!("the GA: {e}"));
-        }
-        if let McStatus::Failed(e) = &self.tasks.mc.status {
-            out.push(format!("Monte Carlo: {e}"));
-        }
-        if let OptStatus::Failed(e) = &self.tasks.opt.status {
-            out.push(format!("the design search: {e}"));
-        }
-        if let CalStatus::Failed(e) = &self.calib.status {
-            out.push(format!("the calibration: {e}"));
-        }
-        if let ReportStatus::Failed(e) = &self.tasks.report.status {
-            out.push(format!("the export: {e}"));
-        }
-        if let Some(e) = self.tasks.recompute.failure() {
-            out.push(format!("the design's analysis: {e}"));
-        }
-        if let Some(e) = self.tasks.compare_worker.failure() {
-            out.push(format!("design B's analyses: {e}"));
-        }
-        out
+        self.tasks
+            .all()
+            .iter()
+            .filter_map(|t| t.failure())
+            .collect()
     }
 
-    /// Per-frame bookkeeping: worker messages, the play path; a job that failed since the
-    /// last frame is put in the status bar.
+    /// Follows the tasks and derives what changed: what every change of the document is
+    /// followed by (a command, a frame).
+    pub fn settle(&mut self) {
+        self.follow_tasks();
+        self.take_search();
+        self.derive();
+    }
+
+    /// Per-frame bookkeeping: the tasks followed, the play path, the derived values; a task
+    /// that failed since the last frame is put in the status bar.
     pub fn tick(&mut self, dt: f64) {
         let failed = self.job_failures();
-        self.tick_jobs(dt);
-        for f in self.job_failures() {
-            if !failed.contains(&f) {
-                self.review.errors.push(f);
-            }
-        }
-    }
-
-    fn tick_jobs(&mut self, dt: f64) {
-        self.poll_recompute();
         self.follow_configuration();
-        self.tasks.worker.poll(self.design_rev);
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;
             let design = self.doc.design.as_design();
             self.config.set_path(design, t);
-            self.refresh_collisions();
+        }
+        self.settle();
+        for f in self.job_failures() {
+            if !failed.contains(&f) {
+                self.review.errors.push(f);
+            }
         }
     }
 }

@@ -164,27 +164,21 @@ impl AppState {
                 }
             }
         };
-        let notify = self.recompute_notify();
-        self.calib.start(
+        let work = crate::app::calibration::work(
             self.design().clone(),
             self.design_key(),
             input,
             self.analysis.ring_kinds.grid.size,
-            move || {
-                if let Some(n) = &notify {
-                    n();
-                }
-            },
         );
+        self.tasks
+            .calibrate
+            .start(self.design_key(), ("fit", 0.0), work);
     }
 
-    /// Applies a finished run: the before/after maps follow it.
-    pub(in crate::app) fn poll_calibration(&mut self) {
-        if self.calib.poll(self.design_key())
-            && matches!(self.field(), FieldKind::Calibration { .. })
-        {
-            self.refresh_ring();
-        }
+    /// The last calibration run of the design as it is (kept by the design's key: after an
+    /// edit it is the design before's, and an undo brings it back).
+    pub fn calibration_run(&self) -> Option<&crate::app::calibration::CalRun> {
+        (self.tasks.calibrate.result_for(&self.design_key())).map(|r| r.as_ref())
     }
 
     /// The ring's before/after field of the last run (uncoloured without one, or on
@@ -215,7 +209,7 @@ impl AppState {
     /// never saved or commanded through).
     pub fn current_run(&self) -> Option<&crate::app::calibration::CalRun> {
         let key = self.design_key();
-        self.calib.result.as_ref().filter(|r| {
+        self.calibration_run().filter(|r| {
             r.design_rev == key
                 && match &r.input {
                     CalInput::Measured(c) => self.doc.calibration.as_ref() == Some(c),
@@ -226,7 +220,7 @@ impl AppState {
 
     /// The calibrated machine to command through: the current run's, else the loaded one.
     pub fn calibrated_body(&self) -> Option<&[f64; calibration::N_PARAMS]> {
-        match &self.calib.result {
+        match self.calibration_run() {
             Some(_) => self.current_run().map(|r| &r.cal().body),
             None => self.calib.loaded.as_ref().map(|l| &l.1),
         }
@@ -234,7 +228,7 @@ impl AppState {
 
     /// Writes the run's calibrated machine as TOML (atomically, on the file job).
     pub fn save_calibration(&mut self, path: &Path) {
-        if self.calib.result.is_some() && self.current_run().is_none() {
+        if self.calibration_run().is_some() && self.current_run().is_none() {
             self.calib.message = Some(
                 "not saved: the measurements or how they are calibrated changed since this \
                  run (calibrate again)"
@@ -242,7 +236,7 @@ impl AppState {
             );
             return;
         }
-        let Some(r) = &self.calib.result else {
+        let Some(r) = self.calibration_run() else {
             self.calib.message = Some("nothing to save: run a calibration first".into());
             return;
         };
@@ -265,7 +259,7 @@ impl AppState {
             Ok(body) => {
                 self.calib.loaded = Some((path.display().to_string(), body));
                 // The loaded machine is the one to command through now.
-                self.calib.result = None;
+                self.tasks.calibrate.clear();
                 self.calib.command_through = true;
                 self.calib.message =
                     Some(format!("loaded the calibrated machine {}", path.display()));

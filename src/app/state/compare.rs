@@ -9,78 +9,47 @@ use crate::scene::ring::RING_GRID;
 
 impl AppState {
     /// Design A's ring grid (the nodes B is evaluated on for the ratio map).
-    fn ring_grid(&self) -> TaskGrid {
+    pub(super) fn ring_grid(&self) -> TaskGrid {
         TaskGrid::new(self.design(), RING_GRID)
     }
 
     /// Sets the comparison (`None` closes it). A new design B (or a moved task section of
-    /// A) is analysed on the compare worker; until its result arrives the ring shows A's
-    /// own map and [`Self::comparing`] says so. A new design B is no longer the one a design
-    /// search found: the search's record goes.
+    /// A) is analysed on its task ([`Self::derive`] asks); until its result arrives the
+    /// ring shows A's own map and [`Self::comparing`] says so. A new design B is no longer
+    /// the one a design search found: the search's record goes.
     pub fn set_compare(&mut self, spec: Option<Compare>) {
         let design_of = |c: &Option<Compare>| c.as_ref().map(|s| s.design.as_design().clone());
-        let new_design = design_of(&spec) != design_of(&self.doc.compare);
-        self.doc.compare = spec;
-        if new_design {
+        if design_of(&spec) != design_of(&self.doc.compare) {
             self.doc.optimisation = None;
-            self.derived.compare_rev += 1;
-            self.derived.compare_result = None;
-            self.derived.compare_grid = None;
-            if let Some(s) = &self.doc.compare {
-                let job = (
-                    s.design.design(),
-                    self.ring_grid(),
-                    self.doc.correlation.clone(),
-                );
-                self.derived.compare_grid = Some((job.1, job.2.clone()));
-                self.tasks
-                    .compare_worker
-                    .request(self.derived.compare_rev, job);
-            }
         }
-        self.refresh_ring();
+        self.doc.compare = spec;
     }
 
-    /// Asks for B's analysis anew for the current design A (A's task section may have
-    /// moved under the ratio map's nodes).
-    pub(in crate::app) fn recompare(&mut self) {
-        // Asked again only when A's ring grid or the correlation moved from the one last
-        // asked for (a request for the same still computing is left to finish).
-        if let Some(s) = &self.doc.compare {
-            let job = (
-                s.design.design(),
+    /// What B's analyses are keyed by: B, A's ring grid (the ratio map's nodes) and the
+    /// correlation A's analyses are under.
+    pub fn compare_key(&self) -> u64 {
+        match &self.doc.compare {
+            Some(s) => super::key::hash_of(&(
+                s.design.as_design(),
                 self.ring_grid(),
-                self.doc.correlation.clone(),
-            );
-            let key = (job.1, job.2.clone());
-            if self.derived.compare_grid.as_ref() != Some(&key) {
-                self.derived.compare_rev += 1;
-                self.derived.compare_result = None;
-                self.derived.compare_grid = Some(key);
-                self.tasks
-                    .compare_worker
-                    .request(self.derived.compare_rev, job);
-            }
-        }
-    }
-
-    /// Applies B's analysis when it arrives for the comparison still current.
-    pub(in crate::app) fn poll_compare(&mut self) {
-        if let Some(c) = self.tasks.compare_worker.poll(self.derived.compare_rev) {
-            self.derived.compare_result = Some(c);
-            self.refresh_ring();
+                &self.doc.correlation,
+            )),
+            None => 0,
         }
     }
 
     /// B's analyses, once computed for the current comparison.
     pub fn comparison(&self) -> Option<&Comparison> {
         self.doc.compare.as_ref()?;
-        self.derived.compare_result.as_deref()
+        self.tasks
+            .compare
+            .result_for(&self.compare_key())
+            .map(|c| c.as_ref())
     }
 
     /// Whether B's analysis is still being computed.
     pub fn comparing(&self) -> bool {
-        self.doc.compare.is_some() && self.derived.compare_result.is_none()
+        self.doc.compare.is_some() && self.comparison().is_none()
     }
 
     /// Design B at A's pose (θ0, ρ, z), or why B cannot reach it.
@@ -115,6 +84,5 @@ impl AppState {
             s.ghost = ghost;
             s.ratio = ratio;
         }
-        self.refresh_ring();
     }
 }

@@ -1,28 +1,35 @@
-//! What the app derives from its document.
+//! What the app derives from its document, by content: each derived value is kept with
+//! the key of the inputs it was made from (a hash of them), and `AppState::derive` makes
+//! again only what a changed key says is out of date — no setter refreshes anything by
+//! hand. The expensive results come from tasks, kept there under their own keys: the
+//! design's analysis, B's analyses, the sweep, Monte Carlo, the calibration.
 
 use crate::scene::RingField;
-use crate::scene::interference::{Collision, SweepHit};
+use crate::scene::interference::Collision;
 
-/// What the app derives from its document: the ring's field, interference, contributions,
-/// design B's analyses.
+/// What the app derives from its document: the ring's field, interference, contributions.
 pub struct Derived {
-    /// The design revision [`AppState::analysis`] (and the ring's field) belongs to: behind
-    /// [`AppState::design_rev`] while a design edit is recomputed off the UI thread.
+    /// The design key `AppState::analysis` (and so the ring's field) belongs to: behind
+    /// `AppState::design_rev` while a design edit is computed off the UI thread.
     pub analysis_rev: u64,
     pub ring: RingField,
-    /// The Monte Carlo key the yield map was drawn for.
-    pub ring_key: Option<crate::app::montecarlo::McKey>,
+    /// The colliding pairs of the configuration drawn.
     pub collisions: Vec<Collision>,
-    pub sweep: Option<Vec<SweepHit>>,
     /// The contributions on 71×41 for the current σ and Cp (live with the sliders).
     pub contributions: Option<crate::analysis::contributions::Contributions>,
-    /// Incremented whenever B (or the grid it is evaluated on) changes.
-    pub compare_rev: u64,
-    /// B's analyses for [`Self::compare_rev`], once they arrived.
-    pub compare_result: Option<Box<crate::analysis::compare::Comparison>>,
-    /// A's ring grid B's analyses were last asked for.
-    pub compare_grid: Option<(
-        crate::analysis::workspace::TaskGrid,
-        crate::analysis::correlation::Correlation,
-    )>,
+    /// The keys the three above were made for.
+    pub(super) keys: [u64; 3],
+}
+
+impl Derived {
+    /// Derived values not made yet (the first `AppState::derive` makes them).
+    pub fn new(analysis_rev: u64, ring: RingField) -> Self {
+        Self {
+            analysis_rev,
+            ring,
+            collisions: Vec::new(),
+            contributions: None,
+            keys: [0; 3],
+        }
+    }
 }

@@ -18,6 +18,15 @@ impl AppState {
         s
     }
 
+    /// The state of a review opened from `path` with nothing computed on the caller's thread
+    /// (the window at start-up): the analyses come from their tasks, and σ, where the review
+    /// leaves it out, becomes the certified optimum when the analysis arrives.
+    pub fn opening(review: &Review, path: &Path) -> Self {
+        let mut s = AppState::standing_in(review.design.design());
+        s.apply_review(review, path);
+        s
+    }
+
     /// Takes a review's design, tolerance set, configurations, configuration shown, map and
     /// view: the review becomes the document, in the app's normal form
     /// ([`crate::app::document`]).
@@ -67,12 +76,19 @@ impl AppState {
         // What the review leaves out takes the defaults of the one resolve the command line
         // and the report use: the certified optimum, the alpha map, the design's default
         // pose.
-        let resolved = review.resolve(&Overrides::default());
+        // While the design's analysis is still to come, σ left out waits for its optimum
+        // (computed on its task, not here).
+        let waiting = self.recomputing() && review.sigma.is_none();
+        let resolved = review.resolve(&Overrides {
+            sigma: waiting.then(|| self.sigma()),
+            ..Overrides::default()
+        });
         self.doc.cp = review.cp;
         if let Ok(r) = &resolved {
             self.set_sigma(r.sigma);
             self.set_field(r.field);
         }
+        self.controls.adopt_optimum = waiting;
         self.set_compare(
             review
                 .compare
@@ -100,7 +116,6 @@ impl AppState {
                 let design = self.doc.design.as_design();
                 self.config
                     .set_pose(design, [p.theta0.to_degrees(), p.rho, p.z]);
-                self.refresh_collisions();
             }
             (None, Err(_)) => {}
         }
@@ -235,7 +250,6 @@ impl AppState {
         };
         if ok {
             self.doc.current = Some(c.name.clone());
-            self.refresh_collisions();
         }
         ok
     }

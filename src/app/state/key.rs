@@ -16,3 +16,12 @@ pub fn content_key(
     }
     h.finish()
 }
+
+/// A hash of `value`'s exact content (its Debug form prints every float so that it reads
+/// back the same): the key of a derived value's inputs.
+pub fn hash_of<T: std::fmt::Debug>(value: &T) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    format!("{value:?}").hash(&mut h);
+    h.finish()
+}

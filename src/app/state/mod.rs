@@ -7,10 +7,12 @@ mod calibration;
 mod compare;
 mod config;
 mod controls;
+mod derive;
 mod derived;
 mod document;
 mod files;
 mod key;
+mod runs;
 mod tasks;
 
 pub use crate::app::derived::Analysis;

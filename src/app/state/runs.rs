@@ -1,28 +1,19 @@
 //! The app state's analyses that run beside the editing: the live contributions and the
 //! process capability, Monte Carlo, the review report and the design search on their
-//! workers, and applying a compared design (docs/cli.md "The desktop app").
+//! tasks, and applying a compared design (docs/cli.md "The desktop app").
 
-use super::state::AppState;
+use super::app_state::AppState;
 
 impl AppState {
-    /// Recomputes the contributions for the current σ and Cp (a few µs a node).
-    pub fn refresh_contributions(&mut self) {
-        self.derived.contributions = self
-            .analysis
-            .contrib
-            .evaluate(&self.sigma(), self.doc.cp.unwrap_or(1.0));
-    }
-
     /// Sets the process capability (drawing tolerances ±3·Cp·σ); `None` is 1.
     pub fn set_cp(&mut self, cp: Option<f64>) {
         self.doc.cp = cp.filter(|c| c.is_finite() && *c > 0.0);
-        self.refresh_contributions();
     }
 
     /// What a Monte Carlo run for the current state is keyed by.
-    pub fn mc_key(&self) -> super::montecarlo::McKey {
+    pub fn mc_key(&self) -> crate::app::montecarlo::McKey {
         use crate::analysis::distributions::Distribution;
-        super::montecarlo::McKey {
+        crate::app::montecarlo::McKey {
             design_rev: self.design_rev,
             sigma: self.sigma(),
             settings: crate::analysis::montecarlo::MonteCarloSettings {
@@ -45,8 +36,12 @@ impl AppState {
         if self.recomputing() {
             return;
         }
+        use crate::app::task::AnyTask;
+        self.tasks.mc.set_notify(Some(std::sync::Arc::new(repaint)));
         let key = self.mc_key();
-        self.tasks.mc.start(self.design().clone(), key, repaint);
+        let first = (0, key.settings.samples);
+        let work = crate::app::montecarlo::work(self.design().clone(), key.clone());
+        self.tasks.mc.start(key, first, work);
     }
 
     /// Starts the review report of what is on screen, written to `path` (docs/cli.md
@@ -54,22 +49,25 @@ impl AppState {
     /// `saved`: the review has a file (its hash goes in; a review never saved is
     /// "unsaved").
     pub fn start_report(&mut self, path: &std::path::Path, saved: bool) {
-        self.start_export(super::report::ReportTarget::Html(path.to_path_buf()), saved);
+        self.start_export(
+            crate::app::report::ReportTarget::Html(path.to_path_buf()),
+            saved,
+        );
     }
 
     /// Starts the workbook of the report's tables (docs/cli.md "report", `--xlsx`) of what
     /// is on screen, written to `path`, on the report's worker.
     pub fn start_workbook(&mut self, path: &std::path::Path, saved: bool) {
         self.start_export(
-            super::report::ReportTarget::Workbook(path.to_path_buf()),
+            crate::app::report::ReportTarget::Workbook(path.to_path_buf()),
             saved,
         );
     }
 
-    fn start_export(&mut self, target: super::report::ReportTarget, saved: bool) {
+    fn start_export(&mut self, target: crate::app::report::ReportTarget, saved: bool) {
         let (path, flag) = match &target {
-            super::report::ReportTarget::Html(p) => (p.clone(), "--out"),
-            super::report::ReportTarget::Workbook(p) => (p.clone(), "--xlsx"),
+            crate::app::report::ReportTarget::Html(p) => (p.clone(), "--out"),
+            crate::app::report::ReportTarget::Workbook(p) => (p.clone(), "--xlsx"),
         };
         let review = self.to_review();
         // Read on the report's thread: the review file, and only the files that hold what
@@ -98,18 +96,11 @@ impl AppState {
             },
             unsaved: !saved,
         };
-        let notify = self.recompute_notify();
-        self.tasks.report.start(
-            inputs,
-            read,
-            crate::report::Settings::default(),
-            target,
-            move || {
-                if let Some(n) = &notify {
-                    n();
-                }
-            },
-        );
+        let work =
+            crate::app::report::work(inputs, read, crate::report::Settings::default(), target);
+        self.tasks
+            .report
+            .start((), crate::app::report::first(), work);
     }
 
     /// Starts "Optimise dimensions…" from the current design on its worker.
@@ -117,23 +108,14 @@ impl AppState {
         if self.recomputing() {
             return;
         }
-        let notify = self.recompute_notify();
         // The search's optimal cost is under the review's correlation.
         let settings = crate::analysis::design_opt::Settings {
             correlation: self.doc.correlation.clone(),
             ..self.controls.opt_settings.clone()
         };
-        self.tasks.opt.start(
-            self.design().clone(),
-            self.design_rev,
-            settings,
-            self.doc.compare.clone(),
-            move || {
-                if let Some(n) = &notify {
-                    n();
-                }
-            },
-        );
+        let work =
+            crate::app::optimise::work(self.design().clone(), settings, self.doc.compare.clone());
+        self.tasks.opt.start(self.design_rev, (0, f64::NAN), work);
     }
 
     /// Makes the compared design B the review's design (an undoable edit; A's file is let
@@ -147,6 +129,6 @@ impl AppState {
 
     /// The last Monte Carlo result, when it belongs to the current design, σ and settings.
     pub fn montecarlo(&self) -> Option<&crate::analysis::montecarlo::MonteCarloResult> {
-        self.tasks.mc.result_for(&self.mc_key())
+        self.tasks.mc.result_for(&self.mc_key()).map(|r| r.as_ref())
     }
 }
