@@ -29,7 +29,7 @@ pub struct Chrome {
     /// The camera should frame the scene at the next frame (shortcut F).
     pub frame_request: bool,
     /// The document as eframe's storage last received it.
-    pub stored: Option<super::history::Document>,
+    pub stored: Option<super::document::Document>,
     /// The review's saves: what waits for one, and what waits for the writes to finish.
     pub saves: Saves,
     /// Where the side panel is and what a hovering file will do.
@@ -46,7 +46,7 @@ pub struct Saves {
     pub writes: u64,
     /// New, Open or Close, waiting for the writes and exports in flight ("saving …"),
     /// with the document as it was when the wait began (edited meanwhile, it asks again).
-    pub waiting: Option<(Pending, super::history::Document)>,
+    pub waiting: Option<(Pending, super::document::Document)>,
 }
 
 /// How often eframe saves the session (it saves after a frame once this has passed; the

@@ -16,7 +16,9 @@
 //!
 //! [`AppState::doc`]: super::state::AppState::doc
 
+use crate::kinematics::Configuration;
 use crate::render::camera::ViewPreset;
+use crate::review::Review;
 use crate::review::View;
 use std::path::Path;
 
@@ -55,6 +57,9 @@ pub struct ReviewState {
     pub compare_message: Option<String>,
     /// What failed (a save, an export, a job), shown in the status bar until dismissed.
     pub errors: Vec<String>,
+    /// σ became the certified optimum it was left to (no edit: the window's history takes
+    /// it as it was all along).
+    pub adopted: bool,
 }
 
 impl Default for ReviewState {
@@ -66,6 +71,62 @@ impl Default for ReviewState {
             message: None,
             compare_message: None,
             errors: Vec::new(),
+            adopted: false,
+        }
+    }
+}
+
+/// The undoable content of the app: the review (the app's document, [`AppState::doc`])
+/// and the configuration shown (restored exactly: no round trip through degrees). The
+/// measurements are shared between copies, not copied per step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Document {
+    pub review: Review,
+    pub shown: Configuration,
+}
+
+impl Document {
+    /// What kind of edit turns `self` into `next`, for the Edit menu.
+    pub fn describe(&self, next: &Document) -> &'static str {
+        let (a, b) = (&self.review, &next.review);
+        if a.design != b.design && a.compare != b.compare {
+            "swap of A and B"
+        } else if a.design != b.design {
+            "design edit"
+        } else if a.compare.is_some() != b.compare.is_some() {
+            if b.compare.is_some() {
+                "comparison opened"
+            } else {
+                "comparison closed"
+            }
+        } else if a.compare != b.compare {
+            "comparison change"
+        } else if a.sigma != b.sigma {
+            "tolerance change"
+        } else if a.configurations != b.configurations {
+            "named configurations"
+        } else if self.shown != next.shown {
+            "configuration move"
+        } else if a.cp != b.cp {
+            "Cp change"
+        } else if a.distribution != b.distribution {
+            "distribution change"
+        } else if a.shift != b.shift {
+            "mean shift change"
+        } else if a.optimisation != b.optimisation {
+            "design search"
+        } else if a.map != b.map {
+            "map change"
+        } else if a.calibration != b.calibration {
+            "measurements"
+        } else if a.correlation != b.correlation {
+            "correlation"
+        } else if a.name != b.name {
+            "review name"
+        } else if a.current != b.current {
+            "bookmark shown"
+        } else {
+            "review edit"
         }
     }
 }

@@ -39,6 +39,26 @@ impl FullCircleApp {
         self.state.config.playing || self.state.tasks.all().iter().any(|t| t.busy())
     }
 
+    /// Takes what the last session's file holds once the start-up task built it (what
+    /// counts as saved, and the step before the oldest); whether it arrived.
+    pub fn take_loaded(&mut self) -> bool {
+        match self.state.tasks.load.take(&()) {
+            Some(saved) => {
+                self.chrome.history.saved_below(*saved);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// σ became the certified optimum it was left to: no edit, so the history takes it as
+    /// it was all along.
+    pub fn take_adopted(&mut self) {
+        if std::mem::take(&mut self.state.review.adopted) {
+            self.chrome.history.adopt_sigma(self.state.doc.sigma);
+        }
+    }
+
     /// Whether frames follow each other (the frame rate means something).
     pub(crate) fn continuous(&self, ctx: &egui::Context) -> bool {
         self.animating() || self.verbose || ctx.input(|i| i.pointer.any_down())
@@ -152,12 +172,17 @@ impl eframe::App for FullCircleApp {
             ui.ctx().request_repaint();
         }
         self.state.tick(dt);
+        self.take_loaded();
+        self.take_adopted();
         if self.animating() {
             ui.ctx().request_repaint();
         }
         // Panels paint no background rectangle: the frame is cleared to the panel colour
         // instead (see `style` and `clear_color`). The status bar is drawn by `frame_ui`.
         self.frame_ui(ui);
+        // What the menus, prompts and drops changed, derived before the 3D view draws it.
+        self.state.derive();
+        self.take_adopted();
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {

@@ -11,111 +11,11 @@
 //! ([`History::observe_state`]). The comparison against the document last saved gives the
 //! unsaved-changes mark.
 
+use super::document::Document;
 use super::state::AppState;
-use crate::kinematics::Configuration;
-use crate::review::Review;
 
 /// Steps kept (the oldest are forgotten first).
 pub const LIMIT: usize = 200;
-
-/// The undoable content of the app: the review (the app's document, [`AppState::doc`])
-/// and the configuration shown (restored exactly: no round trip through degrees). The
-/// measurements are shared between copies, not copied per step.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Document {
-    pub review: Review,
-    pub shown: Configuration,
-}
-
-impl Document {
-    /// What kind of edit turns `self` into `next`, for the Edit menu.
-    pub fn describe(&self, next: &Document) -> &'static str {
-        let (a, b) = (&self.review, &next.review);
-        if a.design != b.design && a.compare != b.compare {
-            "swap of A and B"
-        } else if a.design != b.design {
-            "design edit"
-        } else if a.compare.is_some() != b.compare.is_some() {
-            if b.compare.is_some() {
-                "comparison opened"
-            } else {
-                "comparison closed"
-            }
-        } else if a.compare != b.compare {
-            "comparison change"
-        } else if a.sigma != b.sigma {
-            "tolerance change"
-        } else if a.configurations != b.configurations {
-            "named configurations"
-        } else if self.shown != next.shown {
-            "configuration move"
-        } else if a.cp != b.cp {
-            "Cp change"
-        } else if a.distribution != b.distribution {
-            "distribution change"
-        } else if a.shift != b.shift {
-            "mean shift change"
-        } else if a.optimisation != b.optimisation {
-            "design search"
-        } else if a.map != b.map {
-            "map change"
-        } else if a.calibration != b.calibration {
-            "measurements"
-        } else if a.correlation != b.correlation {
-            "correlation"
-        } else if a.name != b.name {
-            "review name"
-        } else if a.current != b.current {
-            "bookmark shown"
-        } else {
-            "review edit"
-        }
-    }
-}
-
-impl AppState {
-    /// The document on screen.
-    pub fn document(&self) -> Document {
-        Document {
-            review: self.doc.clone(),
-            shown: self.config.config,
-        }
-    }
-
-    /// Puts a document on screen (undo, redo): what is derived from a part that changed
-    /// follows it, and then the whole review is the document's (a field the steps below do
-    /// not name is restored all the same).
-    pub fn restore(&mut self, doc: &Document) {
-        let r = &doc.review;
-        if r.design.as_design() != self.design() {
-            self.restore_design_source(r.design.clone());
-        }
-        if r.sigma != self.doc.sigma
-            && let Some(sigma) = r.sigma
-        {
-            self.set_sigma(sigma);
-        }
-        if r.map != self.doc.map
-            && let Some(f) = r.map
-        {
-            self.set_field(f);
-        }
-        if doc.shown != self.config.config {
-            self.config.show(self.doc.design.as_design(), doc.shown);
-        }
-        if r.compare != self.doc.compare {
-            self.set_compare(r.compare.clone());
-        }
-        if r.cp != self.doc.cp {
-            self.set_cp(r.cp);
-        }
-        if r.correlation != self.doc.correlation {
-            self.set_correlation(r.correlation.clone());
-        }
-        self.doc = r.clone();
-        self.settle();
-    }
-}
 
 /// The undo and redo stacks.
 #[derive(Debug, Clone)]
@@ -126,6 +26,9 @@ pub struct History {
     saved: Document,
     /// The gesture (a dragged widget) the last step was made by, while it goes on.
     gesture: Option<egui::Id>,
+    /// What counts as saved is still being built ([`Self::saved_below`] puts it in):
+    /// until then the document counts as unsaved.
+    pending: bool,
 }
 
 impl History {
@@ -137,6 +40,7 @@ impl History {
             committed: doc.clone(),
             saved: doc,
             gesture: None,
+            pending: false,
         }
     }
 
@@ -187,7 +91,7 @@ impl History {
     /// Whether the state's document differs from what was last saved or opened (without
     /// copying it).
     pub fn unsaved_state(&self, state: &AppState) -> bool {
-        state.doc != self.saved.review || state.config.config != self.saved.shown
+        self.pending || state.doc != self.saved.review || state.config.config != self.saved.shown
     }
 
     /// Records `now` as a step when the user is not mid-gesture (`settled`) and it differs
@@ -249,18 +153,54 @@ impl History {
 
     /// Whether `now` differs from what was last saved or opened.
     pub fn unsaved(&self, now: &Document) -> bool {
-        *now != self.saved
+        self.pending || *now != self.saved
     }
 
     /// Marks `now` as saved.
     pub fn mark_saved(&mut self, now: &Document) {
         self.observe(now, true);
+        self.pending = false;
         self.saved = now.clone();
     }
 
     /// Marks `doc` as what the file holds (a write of it finished; edits made meanwhile
     /// stay unsaved).
     pub fn saved_as(&mut self, doc: Document) {
+        self.pending = false;
         self.saved = doc;
+    }
+
+    /// σ left to the certified optimum became `sigma`: every snapshot that left it so
+    /// takes it (it was no edit, so no step and no unsaved change).
+    pub fn adopt_sigma(&mut self, sigma: Option<[f64; crate::analysis::sensitivity::N_KINDS]>) {
+        let docs = (self.undo.iter_mut().chain(self.redo.iter_mut()))
+            .map(|(_, d)| d)
+            .chain([&mut self.committed, &mut self.saved]);
+        for d in docs {
+            if d.review.sigma.is_none() {
+                d.review.sigma = sigma;
+            }
+        }
+    }
+
+    /// What counts as saved is being built (at session restore): until
+    /// [`Self::saved_below`], the document counts as unsaved.
+    pub fn saved_pending(&mut self) {
+        self.pending = true;
+    }
+
+    /// What the file holds, known now: it counts as saved, and, when it differs from where
+    /// the history begins, it is the step before the oldest (an undo goes back to it).
+    pub fn saved_below(&mut self, saved: Document) {
+        let first = self.undo.first().map(|(_, d)| d).unwrap_or(&self.committed);
+        if *first != saved {
+            let label = saved.describe(first);
+            self.undo.insert(0, (label, saved.clone()));
+        }
+        // A save made meanwhile is what the file holds now.
+        if self.pending {
+            self.pending = false;
+            self.saved = saved;
+        }
     }
 }

@@ -103,9 +103,11 @@ pub struct Job<S, P, R> {
     /// The last of them with its stamp, for a holder that keeps results by what they were
     /// computed for ([`Self::take_stale`]).
     stale: Option<(S, R)>,
+    /// The stamp of the run in flight.
+    flying: Option<S>,
 }
 
-impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S, P, R> {
+impl<S: PartialEq + Clone + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S, P, R> {
     /// A job whose threads are named `fullcircle-{name}`.
     pub fn new(name: &'static str) -> Self {
         let (tx, rx) = channel();
@@ -120,6 +122,7 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
             failed: None,
             dropped: 0,
             stale: None,
+            flying: None,
         }
     }
 
@@ -165,6 +168,7 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
         self.run += 1;
         let cancel = Arc::new(AtomicBool::new(false));
         self.cancel = Some(cancel.clone());
+        self.flying = Some(stamp.clone());
         let ctx = Ctx {
             run: self.run,
             tx: self.tx.clone(),
@@ -199,6 +203,16 @@ impl<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static> Job<S,
             }
             None => false,
         }
+    }
+
+    /// The stamp of the run in flight, if one is.
+    pub fn flying(&self) -> Option<&S> {
+        self.flying.as_ref().filter(|_| self.running())
+    }
+
+    /// Forgets the request waiting, if any (the run in flight goes on).
+    pub fn forget_waiting(&mut self) {
+        self.waiting = None;
     }
 
     /// Whether a run is in flight (started and neither finished nor cancelled).

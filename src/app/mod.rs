@@ -14,6 +14,7 @@ pub mod ga;
 pub mod history;
 pub mod io;
 pub mod jobs;
+pub mod load;
 pub mod montecarlo;
 pub mod opening;
 pub mod optimise;

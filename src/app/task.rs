@@ -68,6 +68,9 @@ pub struct Task<K, P, R> {
     first: Option<P>,
     /// Results that arrived for a key that was no longer current.
     pub dropped: usize,
+    /// Why the last run that failed failed, until a run succeeds (the status may already
+    /// be the next run's).
+    failed: Option<String>,
 }
 
 impl<K, P, R> Task<K, P, R>
@@ -91,6 +94,7 @@ where
             arrived: false,
             first: None,
             dropped: 0,
+            failed: None,
         }
     }
 
@@ -122,6 +126,7 @@ where
         self.started = Some(key.clone());
         self.status = Status::Running(first);
         if let Err(e) = self.job.start(key, work) {
+            self.failed = Some(e.clone());
             self.status = Status::Failed(e);
         }
     }
@@ -135,8 +140,14 @@ where
         work: impl FnOnce(&Ctx<K, P, R>) -> Outcome<R> + Send + 'static,
     ) {
         self.started = Some(key.clone());
-        self.status = Status::Running(first.clone());
-        self.first = Some(first);
+        self.first = Some(first.clone());
+        // Back to the key of the run in flight (an undo while it computes): that run's
+        // result is the one wanted, and nothing more.
+        if self.job.flying() == Some(&key) {
+            self.job.forget_waiting();
+            return;
+        }
+        self.status = Status::Running(first);
         self.job.request(key, work);
     }
 
@@ -178,6 +189,7 @@ where
                 // A run cancelled is not applied, whatever it had finished.
                 Update::Done(_) if matches!(self.status, Status::Cancelled(_)) => {}
                 Update::Done(r) => {
+                    self.failed = None;
                     self.keep_result(current.clone(), r);
                     arrived = true;
                     if !self.job.running() {
@@ -197,7 +209,10 @@ where
                         self.status = Status::Cancelled(p.clone());
                     }
                 }
-                Update::Failed(e) => self.status = Status::Failed(e),
+                Update::Failed(e) => {
+                    self.failed = Some(e.clone());
+                    self.status = Status::Failed(e);
+                }
             }
         }
         // A request that was waiting has started.
@@ -273,10 +288,7 @@ where
     }
 
     fn failure(&self) -> Option<String> {
-        match &self.status {
-            Status::Failed(e) => Some(format!("{}: {e}", self.what)),
-            _ => None,
-        }
+        self.failed.as_ref().map(|e| format!("{}: {e}", self.what))
     }
 
     fn busy(&self) -> bool {

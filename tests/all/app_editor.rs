@@ -343,6 +343,30 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     assert!(!b.state.doc.configurations.iter().any(|c| c.name == "shown"));
     assert_eq!(b.state.review.path, review.display().to_string());
     assert!(b.unsaved());
+    // What the file holds is built on the start-up task: once in, the review is still
+    // unsaved, and undoing the restored edits goes back to the file (saved).
+    let t0 = std::time::Instant::now();
+    loop {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(120),
+            "timed out"
+        );
+        b.state.tick(0.0);
+        if b.take_loaded() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    assert!(b.unsaved());
+    let restored = b.state.document();
+    b.undo();
+    assert!(
+        !b.unsaved(),
+        "one undo goes back to the file as it is on disk"
+    );
+    b.redo();
+    assert_eq!(b.state.document(), restored);
+    assert!(b.unsaved());
     assert_eq!(b.tab, fullcircle::app::Tab::Tolerances);
     assert_eq!(b.chrome.recent.first(), Some(&review.display().to_string()));
     // Saved, it comes back as saved.

@@ -195,3 +195,110 @@ fn new_twice_before_the_analysis_arrives_still_recomputes() {
     let truth = fullcircle::app::state::Analysis::new(&Design::embedded());
     assert_eq!(a.state.analysis.problem, truth.problem);
 }
+
+#[test]
+fn an_undo_brings_back_the_analysis_of_the_design_before_without_computing_it() {
+    // Derived state by content: the analysis is kept by the key of the design it is of, so
+    // an undo back to a design shows its analysis at once (no task runs, no frame waits).
+    let mut a = FullCircleApp::new(Design::default(), None);
+    let before = a.state.analysis.clone();
+    let ring = a.state.derived.ring.clone();
+    a.apply(Command::ApplyDraft(Box::new(variant())));
+    assert!(a.state.recomputing());
+    until(&mut a, 120, |a| !a.state.recomputing());
+    let after = a.state.analysis.clone();
+    assert_ne!(after.problem, before.problem);
+    assert_ne!(a.state.derived.ring.values, ring.values);
+    a.undo();
+    assert!(
+        !a.state.recomputing(),
+        "the design before's analysis is back at once"
+    );
+    assert!(std::sync::Arc::ptr_eq(&a.state.analysis, &before));
+    assert!(!a.state.tasks.analysis.running());
+    // What is derived from it follows by content, at once.
+    assert_eq!(a.state.derived.ring.values, ring.values);
+    a.redo();
+    assert!(!a.state.recomputing());
+    assert!(std::sync::Arc::ptr_eq(&a.state.analysis, &after));
+}
+
+#[test]
+fn the_window_starts_on_a_stand_in_and_the_analysis_comes_from_its_task() {
+    use fullcircle::app::state::AppState;
+    // What the window opens on: nothing computed on its thread. The stand-in is marked out
+    // of date, the design's own analysis is asked of its task, and σ becomes its certified
+    // optimum when it arrives (as a state computed here has it).
+    let truth = AppState::new(Design::default());
+    let mut s = AppState::standing_in(Design::default());
+    assert!(s.recomputing());
+    assert!(s.tasks.analysis.running());
+    assert!(s.analysis.optimum.is_none());
+    let t0 = Instant::now();
+    while s.recomputing() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+        s.tick(0.0);
+    }
+    assert_eq!(s.analysis.problem, truth.analysis.problem);
+    assert_eq!(s.sigma(), truth.sigma());
+    assert_eq!(s.derived.ring.values, truth.derived.ring.values);
+    // A review opened at start-up: one without a tolerance set takes the optimum when the
+    // analysis arrives; one with a set keeps its own.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("r.toml");
+    std::fs::write(&path, "[review]\nname = \"start\"\n").unwrap();
+    let review = fullcircle::review::Review::read(&path).unwrap();
+    let mut s = AppState::opening(&review, &path);
+    assert!(s.recomputing());
+    let t0 = Instant::now();
+    while s.recomputing() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+        s.tick(0.0);
+    }
+    assert_eq!(s.sigma(), truth.sigma());
+    assert_eq!(s.doc.name, "start");
+    std::fs::write(
+        &path,
+        "[review]\nname = \"set\"\n\n[sigma]\ndld12 = 0.3\ndg12 = 0.6\nc12_r = 1.0\n\
+         c12_t = 1.0\ndld3 = 0.25\ndg3 = 6.0\nc3_r = 0.9\nc3_t = 6.0\nc3_z = 1.4\n",
+    )
+    .unwrap();
+    let review = fullcircle::review::Review::read(&path).unwrap();
+    let mut s = AppState::opening(&review, &path);
+    let t0 = Instant::now();
+    while s.recomputing() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+        s.tick(0.0);
+    }
+    assert_eq!(s.sigma(), review.sigma.unwrap());
+}
+
+#[test]
+fn sigma_left_to_the_optimum_is_no_edit_when_it_arrives() {
+    use fullcircle::app::state::AppState;
+    // A fresh window on a stand-in: σ is left to the certified optimum. When the analysis
+    // arrives σ becomes it, and that is no edit: no undo step, nothing unsaved.
+    let mut a = FullCircleApp::with_state(AppState::standing_in(Design::default()), None);
+    assert_eq!(a.state.doc.sigma, None);
+    assert!(!a.unsaved());
+    // Written before it arrives, the review leaves σ to the optimum (no placeholder).
+    assert_eq!(a.state.to_review().sigma, None);
+    until(&mut a, 120, |a| !a.state.recomputing());
+    a.poll_files();
+    let optimum = a.state.analysis.optimum.as_ref().unwrap().evaluation.sigma;
+    assert_eq!(a.state.doc.sigma, Some(optimum));
+    assert!(!a.unsaved());
+    assert_eq!(a.chrome.history.undo_len(), 0);
+    // An edit after it is one step, and its undo goes back to the optimum.
+    let mut sigma = optimum;
+    sigma[0] *= 1.5;
+    a.apply(Command::SetSigma(sigma));
+    assert!(a.unsaved());
+    assert_eq!(a.chrome.history.undo_len(), 1);
+    a.undo();
+    assert_eq!(a.state.sigma(), optimum);
+    assert!(!a.unsaved());
+}

@@ -263,8 +263,8 @@ fn no_panel_touches_a_file() {
 fn the_app_reads_and_writes_files_only_on_its_jobs() {
     // The UI thread asks the file job (app/io.rs) for every read and write: no other file
     // of the app touches the file system, but for the two named here, each off a frame:
-    // the report's job reads its inputs and writes the report on its own thread, and the
-    // session store reads the review on disk once, when the window opens.
+    // the report's task reads its inputs and writes the report on its own thread, and the
+    // start-up task (load.rs) reads the last session's review on disk.
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/app");
     let mut files = Vec::new();
     rust_files(&dir, &mut files);
@@ -286,7 +286,7 @@ fn the_app_reads_and_writes_files_only_on_its_jobs() {
         ("report.rs", "std::fs"),
         ("report.rs", "write_atomic"),
         ("report.rs", "read_bytes("),
-        ("frame.rs", "Review::read("),
+        ("load.rs", "Review::read("),
     ];
     let mut seen_io = false;
     for f in files {

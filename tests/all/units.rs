@@ -99,7 +99,7 @@ mod jobs {
     use std::time::{Duration, Instant};
 
     /// Polls until `what` holds for the updates gathered so far (at most 60 s).
-    fn gather<S: PartialEq + Send + 'static, P: Send + 'static, R: Send + 'static>(
+    fn gather<S: PartialEq + Clone + Send + 'static, P: Send + 'static, R: Send + 'static>(
         job: &mut Job<S, P, R>,
         current: &S,
         what: impl Fn(&[Update<P, R>]) -> bool,
@@ -221,6 +221,7 @@ mod jobs {
 
 mod history {
     use fullcircle::analysis::sensitivity::N_KINDS;
+    use fullcircle::app::document::Document;
     use fullcircle::app::history::*;
     use fullcircle::design::Design;
     use fullcircle::scene::FieldKind;

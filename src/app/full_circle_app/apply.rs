@@ -14,6 +14,7 @@ impl FullCircleApp {
 
     /// [`Self::apply`] as part of `gesture` (a drag: one step however many commands).
     pub fn apply_in(&mut self, command: Command, gesture: Gesture) {
+        self.take_adopted();
         // A change made outside the commands (a job's arrival) is a step of its own first;
         // during a gesture it joins the gesture's step.
         self.chrome
@@ -42,5 +43,6 @@ impl FullCircleApp {
             let label = label.unwrap_or_else(|| before.describe(&after));
             self.chrome.history.record(label, before, after, gesture);
         }
+        self.take_adopted();
     }
 }

@@ -632,25 +632,16 @@ impl FullCircleApp {
         }
         self.state.review.message = Some("reopened the last session's review".into());
         self.chrome.has_file = has_file;
+        self.chrome.history = History::new(self.state.document());
         // Unsaved edits stay unsaved: what counts as saved is the file as it is on disk (or
-        // nothing, for a review never saved).
-        let saved = if unsaved && !has_file {
-            AppState::new(Design::embedded()).document()
-        } else if unsaved {
-            match Review::read(&path) {
-                Ok(on_disk) => {
-                    let mut s = AppState::new(on_disk.design.design());
-                    s.apply_review(&on_disk, &path);
-                    s.document()
-                }
-                Err(_) => AppState::new(Design::embedded()).document(),
-            }
-        } else {
-            self.state.document()
-        };
-        self.chrome.history = History::new(saved);
-        // The restored state is one step ahead of what is saved.
-        self.chrome.history.observe(&self.state.document(), true);
+        // nothing, for a review never saved), built on the start-up task; until it is in,
+        // the review counts as unsaved, and then it is the step before the oldest.
+        if unsaved {
+            self.chrome.history.saved_pending();
+            let work =
+                crate::app::load::saved(has_file.then(|| path.clone()), AppState::saved_document);
+            self.state.tasks.load.start((), (), work);
+        }
     }
 }
 

@@ -1,7 +1,8 @@
 //! The app's opening (the `impl` of [`FullCircleApp`] moved from opening.rs, where its types stay).
 
+use crate::app::document::Document;
 use crate::app::full_circle_app::FullCircleApp;
-use crate::app::history::{Document, History};
+use crate::app::history::History;
 use crate::app::io::{Done, Loaded, Read, Wrote};
 use crate::app::pending::Pending;
 use crate::app::tab::Tab;
@@ -56,6 +57,7 @@ impl FullCircleApp {
 
     /// Applies what the file job finished since the last frame.
     pub fn poll_files(&mut self) {
+        self.take_adopted();
         for done in self.state.tasks.files.poll() {
             self.take_file(done);
         }
@@ -192,9 +194,6 @@ impl FullCircleApp {
         let files = std::mem::take(&mut self.state.tasks.files);
         let errors = std::mem::take(&mut self.state.review.errors);
         self.state = self.state.renew(review.design.design());
-        // σ is the review's (or its resolved optimum), not the optimum of the analysis to
-        // come.
-        self.state.controls.adopt_optimum = false;
         self.state.tasks.files = files;
         self.state.review.errors = errors;
         self.state.apply_review(review, path);

@@ -156,7 +156,7 @@ pub fn calibration(
         }
     });
     if let Some((file, _)) = &s.calib.loaded
-        && s.calibration_run().is_none()
+        && s.tasks.calibrate.latest().is_none()
     {
         ui.small(format!("loaded {file}"));
     }

@@ -84,7 +84,8 @@ impl AppState {
         let analysis = std::sync::Arc::new(Analysis::stand_in(&design));
         let mut s = Self::with_analysis(design, analysis);
         s.derived.analysis_rev = 0;
-        s.controls.adopt_optimum = true;
+        // σ is the certified optimum, once the analysis is in.
+        s.doc.sigma = None;
         s.derive();
         s
     }
@@ -107,7 +108,9 @@ impl AppState {
             s.tasks.analysis.insert(key, analysis);
         }
         s.set_notify(self.notify());
-        s.controls.adopt_optimum = s.recomputing();
+        if s.recomputing() {
+            s.doc.sigma = None;
+        }
         s.derive();
         s
     }
@@ -151,7 +154,6 @@ impl AppState {
                 glyphs: GlyphSettings::default(),
                 mark_worst: true,
                 opt_settings: Default::default(),
-                adopt_optimum: false,
             },
             doc: Review {
                 design: DesignSource::Inline(design),
@@ -173,8 +175,7 @@ impl AppState {
     /// from them follows by content ([`Self::derive`]); a Monte Carlo run for other
     /// tolerances is cancelled when its task is next followed.
     pub fn set_sigma(&mut self, sigma: [f64; N_KINDS]) {
-        // σ chosen: the optimum of an analysis still to come no longer replaces it.
-        self.controls.adopt_optimum = false;
+        // σ chosen (Some): the optimum of an analysis still to come no longer replaces it.
         let upper = self.design().allocation.sigma_upper;
         self.doc.sigma = Some(sigma.map(|s| {
             if s.is_finite() {
@@ -307,7 +308,7 @@ impl AppState {
         self.design_rev = content_key(self.design(), Some(&self.doc.correlation));
         let design = self.design().clone();
         let upper = design.allocation.sigma_upper;
-        self.doc.sigma = Some(self.sigma().map(|s| s.min(upper)));
+        self.doc.sigma = (self.doc.sigma).map(|sigma| sigma.map(|s| s.min(upper)));
         self.config.redesign(&design);
         self.controls.editor.draft = design;
         self.controls.editor.error = None;
@@ -440,18 +441,23 @@ impl AppState {
             .collect()
     }
 
-    /// Follows the tasks and derives what changed: what every change of the document is
-    /// followed by (a command, a frame).
+    /// Follows the tasks (what arrived is taken, stale runs cancelled; a task that failed
+    /// is put in the status bar) and derives what changed. Once a frame: a result never
+    /// arrives in the middle of a command (it would join the command's undo step).
     pub fn settle(&mut self) {
+        let failed = self.job_failures();
         self.follow_tasks();
         self.take_search();
         self.derive();
+        for f in self.job_failures() {
+            if !failed.contains(&f) {
+                self.review.errors.push(f);
+            }
+        }
     }
 
-    /// Per-frame bookkeeping: the tasks followed, the play path, the derived values; a task
-    /// that failed since the last frame is put in the status bar.
+    /// Per-frame bookkeeping: the play path, the tasks followed, the derived values.
     pub fn tick(&mut self, dt: f64) {
-        let failed = self.job_failures();
         self.follow_configuration();
         if self.config.playing {
             let t = self.config.path_t + dt / 20.0;
@@ -459,11 +465,6 @@ impl AppState {
             self.config.set_path(design, t);
         }
         self.settle();
-        for f in self.job_failures() {
-            if !failed.contains(&f) {
-                self.review.errors.push(f);
-            }
-        }
     }
 }
 

@@ -220,7 +220,9 @@ impl AppState {
 
     /// The calibrated machine to command through: the current run's, else the loaded one.
     pub fn calibrated_body(&self) -> Option<&[f64; calibration::N_PARAMS]> {
-        match self.calibration_run() {
+        // A run made (for this design or another) is what commands; the loaded machine
+        // only while there is none.
+        match self.tasks.calibrate.latest() {
             Some(_) => self.current_run().map(|r| &r.cal().body),
             None => self.calib.loaded.as_ref().map(|l| &l.1),
         }

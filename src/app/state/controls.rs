@@ -29,9 +29,6 @@ pub struct Controls {
     pub mark_worst: bool,
     /// The design search's settings.
     pub opt_settings: crate::analysis::design_opt::Settings,
-    /// σ becomes the certified optimum of the analysis that arrives next (File ▸ New on
-    /// another design).
-    pub adopt_optimum: bool,
 }
 
 /// What the error glyphs show.

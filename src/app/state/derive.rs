@@ -18,11 +18,6 @@ impl AppState {
             if let Some(a) = self.tasks.analysis.result_for(&key) {
                 self.analysis = a.clone();
                 self.derived.analysis_rev = key;
-                if std::mem::take(&mut self.controls.adopt_optimum)
-                    && let Some(o) = &self.analysis.optimum
-                {
-                    self.doc.sigma = Some(o.evaluation.sigma);
-                }
             } else if self.tasks.analysis.started() != Some(&key) {
                 let work = crate::app::recompute::analysis(
                     self.design().clone(),
@@ -30,6 +25,16 @@ impl AppState {
                 );
                 self.tasks.analysis.request(key, (), work);
             }
+        }
+        // σ left to the certified optimum (File ▸ New, start-up, a review without a
+        // tolerance set) becomes it once the design's analysis is in; the window rebases
+        // its history on it (it is no edit).
+        if self.doc.sigma.is_none() && !self.recomputing() {
+            let upper = self.design().allocation.sigma_upper;
+            let optimum = self.analysis.optimum.as_ref().map(|o| o.evaluation.sigma);
+            self.doc.sigma =
+                Some(optimum.unwrap_or([upper; crate::analysis::sensitivity::N_KINDS]));
+            self.review.adopted = true;
         }
         if let Some(spec) = &self.doc.compare {
             let key = self.compare_key();

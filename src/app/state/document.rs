@@ -18,6 +18,16 @@ impl AppState {
         s
     }
 
+    /// The document a review read from `path` makes (what counts as saved of the file; for
+    /// `None`, a new review of the embedded design). Computes the design's analysis: on the
+    /// start-up task, not a frame.
+    pub fn saved_document(review: Option<(&Review, &Path)>) -> crate::app::document::Document {
+        match review {
+            Some((r, p)) => AppState::from_review(r, p).document(),
+            None => AppState::new(Design::embedded()).document(),
+        }
+    }
+
     /// The state of a review opened from `path` with nothing computed on the caller's thread
     /// (the window at start-up): the analyses come from their tasks, and σ, where the review
     /// leaves it out, becomes the certified optimum when the analysis arrives.
@@ -88,7 +98,10 @@ impl AppState {
             self.set_sigma(r.sigma);
             self.set_field(r.field);
         }
-        self.controls.adopt_optimum = waiting;
+        if waiting {
+            // The certified optimum, once the analysis is in.
+            self.doc.sigma = None;
+        }
         self.set_compare(
             review
                 .compare
@@ -171,7 +184,8 @@ impl AppState {
                 }
             },
         };
-        review.sigma = Some(self.sigma());
+        // σ still to become the certified optimum is written as none: the optimum.
+        review.sigma = self.doc.sigma.map(|_| self.sigma());
         // Written as [sigma]: σ itself.
         review.map = Some(self.field().saved());
         review.view = Some(self.review.view);

@@ -3,6 +3,7 @@
 //! derived maps and readouts, the design and everything downstream of it.
 
 mod app_state;
+mod apply;
 mod calibration;
 mod compare;
 mod config;
@@ -14,6 +15,7 @@ mod files;
 mod key;
 mod runs;
 mod tasks;
+mod undo;
 
 pub use crate::app::derived::Analysis;
 pub use crate::scene::ring::RING_GRID;

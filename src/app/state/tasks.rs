@@ -88,6 +88,8 @@ tasks! {
         key |k: &Keys| k.sweep;
     /// Export ▸ Review report… and Workbook….
     report: crate::app::report::ReportTask = crate::app::report::task(), key |_: &Keys| ();
+    /// Start-up loading: the saved document of the session restored.
+    load: crate::app::load::LoadTask = crate::app::load::task(), key |_: &Keys| ();
     /// File reads and writes ([`crate::app::io`]), drained by the window.
     files: crate::app::io::FileJobs = Default::default(), key |_: &Keys| ();
 }
