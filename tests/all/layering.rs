@@ -329,3 +329,51 @@ fn the_root_sources_hold_no_unit_tests() {
         assert!(!text.contains("#[cfg(test)]"), "{}", f.display());
     }
 }
+
+#[test]
+fn no_app_or_state_type_has_more_than_twelve_fields() {
+    // A type past a dozen fields holds more than one thing: split it (the state's are
+    // its document, controls, derived values and tasks, each a type of its own).
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("src/app");
+    let mut files = Vec::new();
+    rust_files(&dir, &mut files);
+    let mut seen = 0;
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let mut lines = text.lines();
+        while let Some(line) = lines.next() {
+            let Some(rest) = line.strip_prefix("pub struct ") else {
+                continue;
+            };
+            if !line.trim_end().ends_with('{') {
+                continue;
+            }
+            let name: String = rest.chars().take_while(|c| c.is_alphanumeric()).collect();
+            // Fields: lines at one indent naming `name: Type` (docs and attributes aside).
+            let mut fields = 0;
+            for l in lines.by_ref() {
+                if l == "}" {
+                    break;
+                }
+                let t = l.strip_prefix("    ").unwrap_or("");
+                let t = t.strip_prefix("pub(crate) ").unwrap_or(t);
+                let t = t.strip_prefix("pub(super) ").unwrap_or(t);
+                let t = t.strip_prefix("pub ").unwrap_or(t);
+                if !t.starts_with(' ')
+                    && let Some((field, _)) = t.split_once(": ")
+                    && !field.is_empty()
+                    && field.chars().all(|c| c.is_alphanumeric() || c == '_')
+                {
+                    fields += 1;
+                }
+            }
+            seen += 1;
+            assert!(
+                fields <= 12,
+                "{}: {name} has {fields} fields",
+                f.display()
+            );
+        }
+    }
+    assert!(seen > 20, "{seen} structs seen");
+}
