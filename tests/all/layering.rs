@@ -368,11 +368,7 @@ fn no_app_or_state_type_has_more_than_twelve_fields() {
                 }
             }
             seen += 1;
-            assert!(
-                fields <= 12,
-                "{}: {name} has {fields} fields",
-                f.display()
-            );
+            assert!(fields <= 12, "{}: {name} has {fields} fields", f.display());
         }
     }
     assert!(seen > 20, "{seen} structs seen");

@@ -499,13 +499,14 @@ impl AppState {
     /// docs/cli.md "glTF"): the same file `--headless --gltf` writes for this review.
     pub fn export_gltf(&mut self, path: String) {
         let meta = crate::gltf::Meta::of(self.design(), &self.config.config);
-        match crate::gltf::to_glb(&self.scene(), &meta) {
-            Ok(glb) => {
-                let what = crate::app::io::Wrote::Export;
-                (self.tasks.files).write(std::path::Path::new(&path), what, glb.bytes);
-            }
-            Err(e) => self.controls.export_message = Some(format!("{path}: {e}")),
-        }
+        let scene = self.scene();
+        // Encoded on the file job.
+        let what = crate::app::io::Wrote::Export;
+        (self.tasks.files).write_with(std::path::Path::new(&path), what, move || {
+            crate::gltf::to_glb(&scene, &meta)
+                .map(|glb| glb.bytes)
+                .map_err(|e| e.to_string())
+        });
     }
 
     /// Exports the global indices as `<stem>-indices.csv`.

@@ -15,6 +15,7 @@ impl AppState {
     pub fn from_review(review: &Review, path: &Path) -> Self {
         let mut s = AppState::new(review.design.design());
         s.apply_review(review, path);
+        s.derive();
         s
     }
 
@@ -86,9 +87,9 @@ impl AppState {
         // What the review leaves out takes the defaults of the one resolve the command line
         // and the report use: the certified optimum, the alpha map, the design's default
         // pose.
-        // While the design's analysis is still to come, σ left out waits for its optimum
-        // (computed on its task, not here).
-        let waiting = self.recomputing() && review.sigma.is_none();
+        // σ left out is left to the certified optimum of the design's analysis (taken from
+        // its task when it is in, [`AppState::derive`]), never solved for here.
+        let waiting = review.sigma.is_none();
         let resolved = review.resolve(&Overrides {
             sigma: waiting.then(|| self.sigma()),
             ..Overrides::default()
