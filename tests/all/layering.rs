@@ -261,7 +261,7 @@ fn no_panel_touches_a_file() {
 
 #[test]
 fn the_app_reads_and_writes_files_only_on_its_jobs() {
-    // The UI thread asks the file job (app/io.rs) for every read and write: no other file
+    // The UI thread asks the file job (app/io/) for every read and write: no other file
     // of the app touches the file system, but for the two named here, each off a frame:
     // the report's task reads its inputs and writes the report on its own thread, and the
     // start-up task (load.rs) reads the last session's review on disk.
@@ -292,8 +292,9 @@ fn the_app_reads_and_writes_files_only_on_its_jobs() {
     for f in files {
         let name = f.file_name().unwrap().to_string_lossy().into_owned();
         let text = std::fs::read_to_string(&f).unwrap();
-        if name == "io.rs" {
-            seen_io = text.contains("files::read_text(") && text.contains("write_atomic");
+        // The file job's own files (app/io/).
+        if f.parent().is_some_and(|p| p.ends_with("io")) {
+            seen_io |= text.contains("files::read_text(") && text.contains("write_atomic");
             continue;
         }
         for (no, line) in text.lines().enumerate() {

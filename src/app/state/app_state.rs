@@ -1,8 +1,10 @@
 //! The app's whole state and its core logic.
 
 use super::config::ConfigState;
-use super::controls::{Controls, DesignEditor, GlyphSettings};
+use super::controls::Controls;
 use super::derived::Derived;
+use super::editor::DesignEditor;
+use super::glyphs::GlyphSettings;
 use super::key::content_key;
 use super::tasks::Tasks;
 use crate::analysis::sensitivity::{N_KINDS, PoseField};

@@ -1,15 +1,7 @@
-//! The inputs of the panels' controls (not saved in the review) and the design editor.
+//! The inputs of the panels' controls (not saved in the review).
 
-use crate::design::Design;
-
-/// The design editor: a working copy with per-field validation messages.
-#[derive(Debug, Clone)]
-pub struct DesignEditor {
-    pub draft: Design,
-    /// The validation message and the field it names.
-    pub error: Option<(String, String)>,
-    pub message: Option<String>,
-}
+use super::editor::DesignEditor;
+use super::glyphs::GlyphSettings;
 
 /// The inputs of the panels' controls (not saved in the review).
 pub struct Controls {
@@ -29,24 +21,4 @@ pub struct Controls {
     pub mark_worst: bool,
     /// The design search's settings.
     pub opt_settings: crate::analysis::design_opt::Settings,
-}
-
-/// What the error glyphs show.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GlyphSettings {
-    pub show: bool,
-    /// µm drawn as µm × this (the tilt cone ten times more).
-    pub magnification: f64,
-    /// σ of the 33 position-only sources, µm or µrad.
-    pub position_sigma: f64,
-}
-
-impl Default for GlyphSettings {
-    fn default() -> Self {
-        Self {
-            show: false,
-            magnification: crate::scene::DEFAULT_MAGNIFICATION,
-            position_sigma: 10.0,
-        }
-    }
 }
