@@ -301,6 +301,94 @@ mod panels {
     }
 }
 
+mod task {
+    use fullcircle::app::jobs::Outcome;
+    use fullcircle::app::task::{AnyTask, Status, Task};
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::time::{Duration, Instant};
+
+    fn follow_until(
+        t: &mut Task<u64, (), u64>,
+        key: u64,
+        what: impl Fn(&Task<u64, (), u64>) -> bool,
+    ) {
+        let t0 = Instant::now();
+        while !what(t) {
+            assert!(
+                t0.elapsed() < Duration::from_secs(60),
+                "timed out: {:?}",
+                t.status
+            );
+            t.follow(&key);
+            std::thread::sleep(Duration::from_millis(1));
+        }
+    }
+
+    #[test]
+    fn a_request_back_to_the_key_in_flight_runs_nothing_more() {
+        // Key 1 computing, key 2 asked (waiting), then key 1 again (an undo while it
+        // computes): key 1's run is the one wanted, and key 2's never starts.
+        let runs = Arc::new(AtomicUsize::new(0));
+        let gate = Arc::new(AtomicBool::new(false));
+        let mut t: Task<u64, (), u64> = Task::new("probe", "the probe").keeping(4);
+        let work = |n: u64| {
+            let (runs, gate) = (runs.clone(), gate.clone());
+            move |_: &fullcircle::app::jobs::Ctx<u64, (), u64>| {
+                runs.fetch_add(1, Ordering::SeqCst);
+                while !gate.load(Ordering::SeqCst) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                Outcome::Done(n * 10)
+            }
+        };
+        t.request(1, (), work(1));
+        t.request(2, (), work(2));
+        t.request(1, (), work(1));
+        gate.store(true, Ordering::SeqCst);
+        follow_until(&mut t, 1, |t| t.result_for(&1).is_some());
+        assert_eq!(t.result_for(&1), Some(&10));
+        std::thread::sleep(Duration::from_millis(100));
+        t.follow(&1);
+        assert!(!t.running());
+        assert_eq!(runs.load(Ordering::SeqCst), 1, "one computation");
+        assert_eq!(t.result_for(&2), None);
+    }
+
+    #[test]
+    fn a_failure_stays_reported_while_the_next_request_runs() {
+        // A run that panics with a request waiting: the next starts at once, and the
+        // failure is still what the status bar reads until a run succeeds.
+        let gate = Arc::new(AtomicBool::new(false));
+        let mut t: Task<u64, (), u64> = Task::new("probe", "the probe");
+        let g = gate.clone();
+        t.request(1, (), move |_| {
+            while !g.load(Ordering::SeqCst) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            panic!("bad input")
+        });
+        let g = gate.clone();
+        t.request(2, (), move |_| {
+            while !g.load(Ordering::SeqCst) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            std::thread::sleep(Duration::from_millis(200));
+            Outcome::Done(20)
+        });
+        gate.store(true, Ordering::SeqCst);
+        follow_until(&mut t, 2, |t| t.failure().is_some());
+        assert_eq!(
+            t.failure().as_deref(),
+            Some("the probe: panicked: bad input")
+        );
+        assert!(t.running(), "the waiting request started: {:?}", t.status);
+        follow_until(&mut t, 2, |t| t.status == Status::Done);
+        assert_eq!(t.result_for(&2), Some(&20));
+        assert_eq!(t.failure(), None);
+    }
+}
+
 mod recompute {
     use fullcircle::app::derived::Analysis;
     use fullcircle::app::recompute::*;
