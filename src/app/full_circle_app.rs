@@ -39,12 +39,14 @@ impl FullCircleApp {
         self.state.config.playing || self.state.tasks.all().iter().any(|t| t.busy())
     }
 
-    /// Takes what the last session's file holds once the start-up task built it (what
-    /// counts as saved, and the step before the oldest); whether it arrived.
+    /// Puts the last session on screen once the start-up task read it back; whether it
+    /// arrived.
     pub fn take_loaded(&mut self) -> bool {
         match self.state.tasks.load.take(&()) {
-            Some(saved) => {
-                self.chrome.history.saved_below(*saved);
+            Some(session) => {
+                if let Some(s) = *session {
+                    self.put_session(s);
+                }
                 true
             }
             None => false,

@@ -26,9 +26,6 @@ pub struct History {
     saved: Document,
     /// The gesture (a dragged widget) the last step was made by, while it goes on.
     gesture: Option<egui::Id>,
-    /// What counts as saved is still being built ([`Self::saved_below`] puts it in):
-    /// until then the document counts as unsaved.
-    pending: bool,
 }
 
 impl History {
@@ -40,7 +37,6 @@ impl History {
             committed: doc.clone(),
             saved: doc,
             gesture: None,
-            pending: false,
         }
     }
 
@@ -91,7 +87,7 @@ impl History {
     /// Whether the state's document differs from what was last saved or opened (without
     /// copying it).
     pub fn unsaved_state(&self, state: &AppState) -> bool {
-        self.pending || state.doc != self.saved.review || state.config.config != self.saved.shown
+        state.doc != self.saved.review || state.config.config != self.saved.shown
     }
 
     /// Records `now` as a step when the user is not mid-gesture (`settled`) and it differs
@@ -153,20 +149,18 @@ impl History {
 
     /// Whether `now` differs from what was last saved or opened.
     pub fn unsaved(&self, now: &Document) -> bool {
-        self.pending || *now != self.saved
+        *now != self.saved
     }
 
     /// Marks `now` as saved.
     pub fn mark_saved(&mut self, now: &Document) {
         self.observe(now, true);
-        self.pending = false;
         self.saved = now.clone();
     }
 
     /// Marks `doc` as what the file holds (a write of it finished; edits made meanwhile
     /// stay unsaved).
     pub fn saved_as(&mut self, doc: Document) {
-        self.pending = false;
         self.saved = doc;
     }
 
@@ -180,27 +174,6 @@ impl History {
             if d.review.sigma.is_none() {
                 d.review.sigma = sigma;
             }
-        }
-    }
-
-    /// What counts as saved is being built (at session restore): until
-    /// [`Self::saved_below`], the document counts as unsaved.
-    pub fn saved_pending(&mut self) {
-        self.pending = true;
-    }
-
-    /// What the file holds, known now: it counts as saved, and, when it differs from where
-    /// the history begins, it is the step before the oldest (an undo goes back to it).
-    pub fn saved_below(&mut self, saved: Document) {
-        let first = self.undo.first().map(|(_, d)| d).unwrap_or(&self.committed);
-        if *first != saved {
-            let label = saved.describe(first);
-            self.undo.insert(0, (label, saved.clone()));
-        }
-        // A save made meanwhile is what the file holds now.
-        if self.pending {
-            self.pending = false;
-            self.saved = saved;
         }
     }
 }

@@ -318,6 +318,22 @@ impl eframe::Storage for Memory {
     fn flush(&mut self) {}
 }
 
+/// Frames until the last session, read back on the start-up task, is on screen.
+fn reopened(a: &mut FullCircleApp) {
+    let t0 = std::time::Instant::now();
+    loop {
+        assert!(
+            t0.elapsed() < std::time::Duration::from_secs(120),
+            "timed out"
+        );
+        a.state.tick(0.0);
+        if a.take_loaded() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}
+
 #[test]
 fn the_last_review_comes_back_with_its_unsaved_edits() {
     let dir = tempfile::tempdir().unwrap();
@@ -338,26 +354,13 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     // A new session restores them, still marked unsaved, with the file and the tab.
     let mut b = app();
     b.restore_from(&storage);
+    reopened(&mut b);
     assert_eq!(b.state.document(), a.state.document());
     // The configuration shown came back as it was, not as an extra bookmark.
     assert!(!b.state.doc.configurations.iter().any(|c| c.name == "shown"));
     assert_eq!(b.state.review.path, review.display().to_string());
     assert!(b.unsaved());
-    // What the file holds is built on the start-up task: once in, the review is still
-    // unsaved, and undoing the restored edits goes back to the file (saved).
-    let t0 = std::time::Instant::now();
-    loop {
-        assert!(
-            t0.elapsed() < std::time::Duration::from_secs(120),
-            "timed out"
-        );
-        b.state.tick(0.0);
-        if b.take_loaded() {
-            break;
-        }
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    assert!(b.unsaved());
+    // Once more: undoing the restored edits goes back to the file as it is on disk.
     let restored = b.state.document();
     b.undo();
     assert!(
@@ -376,6 +379,7 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     eframe::App::save(&mut b, &mut storage);
     let mut c = app();
     c.restore_from(&storage);
+    reopened(&mut c);
     assert!(!c.unsaved());
     assert_eq!(Review::read(&review).unwrap().configurations.len(), 2);
 }

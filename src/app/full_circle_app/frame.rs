@@ -9,7 +9,7 @@ use crate::app::state::AppState;
 use crate::app::tab::Tab;
 use crate::design::Design;
 use crate::render::camera::ViewPreset;
-use crate::review::{Review, View};
+use crate::review::View;
 use egui::{Key, KeyboardShortcut, Modifiers};
 use std::path::{Path, PathBuf};
 
@@ -20,7 +20,15 @@ impl FullCircleApp {
         self.poll_files();
         self.resume_waiting();
         self.status_bar(ui);
-        self.shortcuts(ui.ctx());
+        // The last session being read back (the start-up task): no edits meanwhile.
+        let loading = self.state.tasks.load.running();
+        if loading {
+            egui::Modal::new(egui::Id::unique("reopening")).show(ui.ctx(), |ui| {
+                ui.heading("reopening the last session …");
+            });
+        } else {
+            self.shortcuts(ui.ctx());
+        }
         egui::Panel::top("menu")
             .frame(egui::Frame::NONE.inner_margin(egui::Margin::symmetric(8, 4)))
             .show(ui, |ui| self.menu_bar(ui));
@@ -33,7 +41,9 @@ impl FullCircleApp {
         self.chrome.drops.side_rect = Some(side.response.rect);
         let ctx = ui.ctx().clone();
         self.dialogs(&ctx);
-        self.drops(&ctx);
+        if !loading {
+            self.drops(&ctx);
+        }
         self.close_request(&ctx);
         self.prompt(&ctx);
         self.replace_prompt(&ctx);
@@ -614,34 +624,41 @@ impl FullCircleApp {
         else {
             return;
         };
-        let path = PathBuf::from(path);
-        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-        let Ok(review) = Review::parse(&text, "the last session's review", &base) else {
-            return;
-        };
-        let has_file = storage.get_string(KEY_HAS_FILE).as_deref() == Some("true");
-        let unsaved = storage.get_string(KEY_UNSAVED).as_deref() == Some("true");
-        self.state.apply_review(&review, &path);
-        if let Some(m) = storage.get_string(KEY_MOTORS) {
+        let motors = storage.get_string(KEY_MOTORS).and_then(|m| {
             let v: Vec<f64> = m.split(',').filter_map(|x| x.trim().parse().ok()).collect();
-            if let [a, b, c] = v[..] {
-                self.state
-                    .config
-                    .set_motors(self.state.doc.design.as_design(), [a, b, c]);
-            }
+            <[f64; 3]>::try_from(v).ok()
+        });
+        let stored = crate::app::load::Stored {
+            text,
+            path: PathBuf::from(path),
+            has_file: storage.get_string(KEY_HAS_FILE).as_deref() == Some("true"),
+            unsaved: storage.get_string(KEY_UNSAVED).as_deref() == Some("true"),
+            motors,
+        };
+        // Read and parsed (with the files it names, and what the file holds as saved) on
+        // the start-up task; the window says so meanwhile and takes no edits.
+        let work = crate::app::load::session(stored, AppState::saved_document);
+        self.state.tasks.load.start((), (), work);
+    }
+
+    /// Puts the last session's review on screen once the start-up task read it
+    /// ([`Self::restore_from`]): its edits still unsaved (an undo goes back to the file as
+    /// it is on disk), the configuration shown, the file.
+    pub(crate) fn put_session(&mut self, s: crate::app::load::Session) {
+        self.state.apply_review(&s.review, &s.stored.path);
+        if let Some(m) = s.stored.motors {
+            self.state
+                .config
+                .set_motors(self.state.doc.design.as_design(), m);
         }
         self.state.review.message = Some("reopened the last session's review".into());
-        self.chrome.has_file = has_file;
-        self.chrome.history = History::new(self.state.document());
+        self.chrome.has_file = s.stored.has_file;
+        let now = self.state.document();
         // Unsaved edits stay unsaved: what counts as saved is the file as it is on disk (or
-        // nothing, for a review never saved), built on the start-up task; until it is in,
-        // the review counts as unsaved, and then it is the step before the oldest.
-        if unsaved {
-            self.chrome.history.saved_pending();
-            let work =
-                crate::app::load::saved(has_file.then(|| path.clone()), AppState::saved_document);
-            self.state.tasks.load.start((), (), work);
-        }
+        // nothing, for a review never saved), and the restored state is one step ahead.
+        self.chrome.history = History::new(s.saved.unwrap_or_else(|| now.clone()));
+        self.chrome.history.observe(&now, true);
+        self.state.derive();
     }
 }
 
