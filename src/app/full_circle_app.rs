@@ -31,6 +31,8 @@ pub struct FullCircleApp {
     pub(crate) panels: Vec<Box<dyn super::panels::Panel>>,
     /// `--benchmark-ui`: the sweep and its timings.
     pub bench: Option<super::bench::Bench>,
+    /// `--compare`'s file, opened once the last session is back (it would replace B).
+    then_compare: Option<std::path::PathBuf>,
 }
 
 impl FullCircleApp {
@@ -39,13 +41,16 @@ impl FullCircleApp {
         self.state.config.playing || self.state.tasks.all().iter().any(|t| t.busy())
     }
 
-    /// Puts the last session on screen once the start-up task read it back; whether it
-    /// arrived.
+    /// Puts the last session on screen once the start-up task read it back (and then
+    /// opens the design B `--compare` named); whether it arrived.
     pub fn take_loaded(&mut self) -> bool {
         match self.state.tasks.load.take(&()) {
             Some(session) => {
                 if let Some(s) = *session {
                     self.put_session(s);
+                }
+                if let Some(p) = self.then_compare.take() {
+                    self.compare_with(&p);
                 }
                 true
             }
@@ -56,8 +61,18 @@ impl FullCircleApp {
     /// σ became the certified optimum it was left to: no edit, so the history takes it as
     /// it was all along.
     pub fn take_adopted(&mut self) {
-        if std::mem::take(&mut self.state.review.adopted) {
-            self.chrome.history.adopt_sigma(self.state.doc.sigma);
+        if std::mem::take(&mut self.state.review.adopted)
+            && let Some(sigma) = self.state.doc.sigma
+        {
+            let key = self.state.design_rev;
+            self.chrome.history.adopt_sigma(key, sigma);
+            // A save's follow-up holds the document as it was asked.
+            if let Some((_, d)) = &mut self.chrome.saves.waiting
+                && d.review.sigma.is_none()
+                && crate::app::history::key_of(d) == key
+            {
+                d.review.sigma = Some(sigma);
+            }
         }
     }
 
@@ -88,6 +103,7 @@ impl FullCircleApp {
             stats: (std::time::Instant::now(), 0, 0.0),
             panels: super::panels::all(),
             bench: None,
+            then_compare: None,
         }
     }
 
@@ -137,8 +153,9 @@ pub fn style(ctx: &egui::Context) {
 
 impl eframe::App for FullCircleApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        // A benchmark leaves the last session as it was.
-        if self.bench.is_some() {
+        // A benchmark leaves the last session as it was, and so does a window still
+        // reading it back (what it holds is not the session yet).
+        if self.bench.is_some() || self.state.tasks.load.running() {
             return;
         }
         self.save_to(storage);
@@ -352,7 +369,11 @@ pub fn run(
             }
             // --compare opens design B beside the review's design (an unsaved edit).
             if let Some(p) = &compare {
-                app.compare_with(p);
+                if app.state.tasks.load.running() {
+                    app.then_compare = Some(p.clone());
+                } else {
+                    app.compare_with(p);
+                }
             }
             if let Some(seconds) = benchmark {
                 // The Tolerances panel with the contributor chart and the ellipsoid (the

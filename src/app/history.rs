@@ -13,6 +13,7 @@
 
 use super::document::Document;
 use super::state::AppState;
+use crate::analysis::sensitivity::N_KINDS;
 
 /// Steps kept (the oldest are forgotten first).
 pub const LIMIT: usize = 200;
@@ -26,6 +27,8 @@ pub struct History {
     saved: Document,
     /// The gesture (a dragged widget) the last step was made by, while it goes on.
     gesture: Option<egui::Id>,
+    /// The last σ taken as the certified optimum, with the content key it is of.
+    adopted: Option<(u64, [f64; N_KINDS])>,
 }
 
 impl History {
@@ -37,6 +40,7 @@ impl History {
             committed: doc.clone(),
             saved: doc,
             gesture: None,
+            adopted: None,
         }
     }
 
@@ -160,20 +164,35 @@ impl History {
 
     /// Marks `doc` as what the file holds (a write of it finished; edits made meanwhile
     /// stay unsaved).
-    pub fn saved_as(&mut self, doc: Document) {
+    pub fn saved_as(&mut self, mut doc: Document) {
+        // Written while σ was still left to the optimum that has since come.
+        if let Some((key, sigma)) = self.adopted
+            && doc.review.sigma.is_none()
+            && key_of(&doc) == key
+        {
+            doc.review.sigma = Some(sigma);
+        }
         self.saved = doc;
     }
 
-    /// σ left to the certified optimum became `sigma`: every snapshot that left it so
-    /// takes it (it was no edit, so no step and no unsaved change).
-    pub fn adopt_sigma(&mut self, sigma: Option<[f64; crate::analysis::sensitivity::N_KINDS]>) {
+    /// σ left to the certified optimum became `sigma` for the design and correlation of
+    /// content key `key`: every snapshot of them that left it so takes it (it was no edit,
+    /// so no step and no unsaved change); a snapshot of another design keeps it left, to be
+    /// taken when it is back.
+    pub fn adopt_sigma(&mut self, key: u64, sigma: [f64; N_KINDS]) {
+        self.adopted = Some((key, sigma));
         let docs = (self.undo.iter_mut().chain(self.redo.iter_mut()))
             .map(|(_, d)| d)
             .chain([&mut self.committed, &mut self.saved]);
         for d in docs {
-            if d.review.sigma.is_none() {
-                d.review.sigma = sigma;
+            if d.review.sigma.is_none() && key_of(d) == key {
+                d.review.sigma = Some(sigma);
             }
         }
     }
+}
+
+/// The content key of a snapshot's design and correlation (what its σ's optimum is of).
+pub fn key_of(doc: &Document) -> u64 {
+    crate::app::state::content_key(doc.review.design.as_design(), Some(&doc.review.correlation))
 }

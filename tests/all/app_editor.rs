@@ -354,6 +354,11 @@ fn the_last_review_comes_back_with_its_unsaved_edits() {
     // A new session restores them, still marked unsaved, with the file and the tab.
     let mut b = app();
     b.restore_from(&storage);
+    // Stored again (an autosave, a close) before it is back: the session is left as it
+    // was, not overwritten with what the window shows meanwhile.
+    let mut meanwhile = Memory::default();
+    eframe::App::save(&mut b, &mut meanwhile);
+    assert!(meanwhile.0.is_empty(), "{:?}", meanwhile.0.keys());
     reopened(&mut b);
     assert_eq!(b.state.document(), a.state.document());
     // The configuration shown came back as it was, not as an extra bookmark.

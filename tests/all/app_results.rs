@@ -302,3 +302,29 @@ fn sigma_left_to_the_optimum_is_no_edit_when_it_arrives() {
     assert_eq!(a.state.sigma(), optimum);
     assert!(!a.unsaved());
 }
+
+#[test]
+fn sigma_left_to_the_optimum_is_taken_per_design() {
+    use fullcircle::app::state::AppState;
+    // Start-up with σ left to the optimum, and a design edit before the first analysis is
+    // in: the edit's design takes its own optimum, and an undo back to the first design
+    // takes that design's (not the other's), with the redo kept.
+    let truth = AppState::new(Design::default());
+    let other = AppState::new(variant());
+    let mut a = FullCircleApp::with_state(AppState::standing_in(Design::default()), None);
+    a.apply(Command::ApplyDraft(Box::new(variant())));
+    until(&mut a, 120, |a| {
+        !a.state.recomputing() && a.state.doc.sigma.is_some()
+    });
+    a.poll_files();
+    assert_eq!(a.state.sigma(), other.sigma());
+    a.undo();
+    until(&mut a, 120, |a| {
+        !a.state.recomputing() && a.state.doc.sigma.is_some()
+    });
+    a.poll_files();
+    assert_eq!(a.state.sigma(), truth.sigma());
+    assert!(a.chrome.history.redo_label().is_some(), "the redo is kept");
+    a.redo();
+    assert_eq!(a.state.sigma(), other.sigma());
+}

@@ -171,15 +171,19 @@ impl FullCircleApp {
 
     /// Undoes the last step.
     pub fn undo(&mut self) {
+        self.take_adopted();
         if let Some(doc) = self.chrome.history.undo(&self.state.document()) {
             self.state.restore(&doc);
+            self.take_adopted();
         }
     }
 
     /// Redoes the last undone step.
     pub fn redo(&mut self) {
+        self.take_adopted();
         if let Some(doc) = self.chrome.history.redo(&self.state.document()) {
             self.state.restore(&doc);
+            self.take_adopted();
         }
     }
 

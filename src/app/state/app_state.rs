@@ -50,11 +50,26 @@ impl AppState {
         self.doc.design.as_design()
     }
 
-    /// σ per kind, µm / µrad.
+    /// σ per kind, µm / µrad. While σ is left to the certified optimum still to come (the
+    /// document's σ is none), the optimum of the analysis shown stands in (within the
+    /// design's bound; the bound without one).
     pub fn sigma(&self) -> [f64; N_KINDS] {
+        let upper = self.design().allocation.sigma_upper;
         self.doc
             .sigma
-            .unwrap_or([self.design().allocation.sigma_upper; N_KINDS])
+            .unwrap_or_else(|| match &self.analysis.optimum {
+                Some(o) => o.evaluation.sigma.map(|s| s.min(upper)),
+                None => [upper; N_KINDS],
+            })
+    }
+
+    /// Why σ cannot be written yet: it is left to the certified optimum of an analysis
+    /// still being computed.
+    pub fn sigma_pending(&self) -> Option<&'static str> {
+        self.doc.sigma.is_none().then_some(
+            "σ becomes the certified optimum once the design's analysis is in: try again in a \
+             moment",
+        )
     }
 
     /// The map on the ring.
@@ -519,6 +534,10 @@ impl AppState {
 
     /// Exports the tolerances as `<stem>-tolerances.csv`.
     pub fn export_tolerances_csv(&mut self, stem: &str) {
+        if let Some(why) = self.sigma_pending() {
+            self.controls.export_message = Some(why.into());
+            return;
+        }
         let path = format!("{stem}-tolerances.csv");
         self.export_text(path, &self.tolerances_csv());
     }

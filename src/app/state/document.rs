@@ -285,6 +285,10 @@ impl AppState {
     /// Saves σ as a tolerances file (the `--tolerances` schema), atomically (on the file
     /// job).
     pub fn save_tolerances(&mut self, path: &Path) {
+        if let Some(why) = self.sigma_pending() {
+            self.review.message = Some(why.into());
+            return;
+        }
         let text = allocation::tolerances_toml(&self.sigma());
         (self.tasks.files).write(path, Wrote::Tolerances, text.into_bytes());
     }
