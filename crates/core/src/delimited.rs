@@ -246,6 +246,7 @@ fn prepare(text: &str, delimiter: u8) -> Result<String, String> {
                     line += 1;
                     state = State::FieldStart;
                     record_start = true;
+                    spaced = false;
                     column = 1;
                 }
                 continue;

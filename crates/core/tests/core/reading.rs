@@ -318,3 +318,14 @@ fn a_preview_shows_a_file_whose_later_rows_are_wrong() {
     // Loading it says why.
     assert!(read(&text).unwrap_err().contains("never closed"));
 }
+
+#[test]
+fn a_quoted_field_after_an_indented_comment_line_is_read() {
+    // The spaces before an indented comment's `#` belong to that line: the next line's
+    // first field may be quoted.
+    let text = "id,note\n  # indented comment\n\"p1\",\"ok\"\n";
+    let t = delimited::read(text, 10).unwrap();
+    assert_eq!(t.rows.len(), 1);
+    assert_eq!(t.rows[0].fields[0], "p1");
+    assert_eq!(t.rows[0].fields[1], "ok");
+}
