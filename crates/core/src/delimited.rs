@@ -237,20 +237,23 @@ fn prepare(text: &str, delimiter: u8) -> Result<String, String> {
     // Where the current line began in `out` (a comment is cut back to it).
     let mut line_begin = 0usize;
     for c in text.chars() {
-        match state {
-            State::Comment => {
-                if c == '\n' {
-                    out.truncate(line_begin);
-                    out.push('\n');
-                    line_begin = out.len();
-                    line += 1;
-                    state = State::FieldStart;
-                    record_start = true;
-                    spaced = false;
-                    column = 1;
-                }
-                continue;
+        // A line end outside a quoted field ends the record (a comment line is cut back to
+        // its start, so it reads as a blank line).
+        if c == '\n' && state != State::Quoted {
+            if state == State::Comment {
+                out.truncate(line_begin);
             }
+            out.push('\n');
+            line_begin = out.len();
+            line += 1;
+            column = 1;
+            state = State::FieldStart;
+            record_start = true;
+            spaced = false;
+            continue;
+        }
+        match state {
+            State::Comment => continue,
             State::FieldStart | State::Unquoted => {
                 if c == '"' && state == State::FieldStart && !spaced {
                     opened = (line, column);
@@ -269,15 +272,6 @@ fn prepare(text: &str, delimiter: u8) -> Result<String, String> {
                     state = State::FieldStart;
                     record_start = false;
                     spaced = false;
-                } else if c == '\n' {
-                    out.push(c);
-                    line_begin = out.len();
-                    line += 1;
-                    column = 1;
-                    state = State::FieldStart;
-                    record_start = true;
-                    spaced = false;
-                    continue;
                 } else if c == ' ' && record_start {
                     // Spaces before a comment's `#` (and before a first field: trimmed).
                     spaced = true;
@@ -299,14 +293,6 @@ fn prepare(text: &str, delimiter: u8) -> Result<String, String> {
                 } else if c == d {
                     column += 1;
                     state = State::FieldStart;
-                } else if c == '\n' {
-                    out.push(c);
-                    line_begin = out.len();
-                    line += 1;
-                    column = 1;
-                    state = State::FieldStart;
-                    record_start = true;
-                    continue;
                 } else if c == ' ' || c == '\r' {
                 } else {
                     return Err(format!(
