@@ -19,6 +19,16 @@ fn until(a: &mut FullCircleApp, limit_s: u64, what: impl Fn(&FullCircleApp) -> b
     }
 }
 
+/// Ticks a state until the design's analysis is in (at most 120 s), as frames would.
+fn analysed(s: &mut fullcircle::app::state::AppState) {
+    let t0 = Instant::now();
+    while s.recomputing() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
+        std::thread::sleep(Duration::from_millis(5));
+        s.tick(0.0);
+    }
+}
+
 fn variant() -> Design {
     let mut d = Design::default();
     d.chain12.active_length = 330.0;
@@ -234,12 +244,7 @@ fn the_window_starts_on_a_stand_in_and_the_analysis_comes_from_its_task() {
     assert!(s.recomputing());
     assert!(s.tasks.analysis.running());
     assert!(s.analysis.optimum.is_none());
-    let t0 = Instant::now();
-    while s.recomputing() {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
-        std::thread::sleep(Duration::from_millis(5));
-        s.tick(0.0);
-    }
+    analysed(&mut s);
     assert_eq!(s.analysis.problem, truth.analysis.problem);
     assert_eq!(s.sigma(), truth.sigma());
     assert_eq!(s.derived.ring.values, truth.derived.ring.values);
@@ -251,12 +256,7 @@ fn the_window_starts_on_a_stand_in_and_the_analysis_comes_from_its_task() {
     let review = fullcircle::review::Review::read(&path).unwrap();
     let mut s = AppState::opening(&review, &path);
     assert!(s.recomputing());
-    let t0 = Instant::now();
-    while s.recomputing() {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
-        std::thread::sleep(Duration::from_millis(5));
-        s.tick(0.0);
-    }
+    analysed(&mut s);
     assert_eq!(s.sigma(), truth.sigma());
     assert_eq!(s.doc.name, "start");
     std::fs::write(
@@ -267,12 +267,7 @@ fn the_window_starts_on_a_stand_in_and_the_analysis_comes_from_its_task() {
     .unwrap();
     let review = fullcircle::review::Review::read(&path).unwrap();
     let mut s = AppState::opening(&review, &path);
-    let t0 = Instant::now();
-    while s.recomputing() {
-        assert!(t0.elapsed() < Duration::from_secs(120), "timed out");
-        std::thread::sleep(Duration::from_millis(5));
-        s.tick(0.0);
-    }
+    analysed(&mut s);
     assert_eq!(s.sigma(), review.sigma.unwrap());
 }
 

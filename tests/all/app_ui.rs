@@ -96,16 +96,7 @@ fn ga_runs_on_the_worker_and_apply_changes_the_sliders() {
     h.run();
     let after = h.state().state.sigma();
     assert_ne!(before, after);
-    let key = h.state().state.design_rev;
-    assert_eq!(
-        Some(after),
-        h.state()
-            .state
-            .tasks
-            .ga
-            .result_for(&key)
-            .map(|r| r.best.sigma)
-    );
+    assert_eq!(Some(after), h.state().state.ga_result());
     // The tolerance panel's slider shows the applied σ.
     h.state_mut().tab = Tab::Tolerances;
     h.run();
@@ -130,16 +121,7 @@ fn cancel_stops_the_ga() {
         matches!(a.state.tasks.ga.status, Status::Cancelled(_))
     });
     assert!(h.query_by_label_contains("cancelled after").is_some());
-    let key = h.state().state.design_rev;
-    assert!(
-        h.state()
-            .state
-            .tasks
-            .ga
-            .result_for(&key)
-            .map(|r| r.best.sigma)
-            .is_none()
-    );
+    assert!(h.state().state.ga_result().is_none());
 }
 
 #[test]
