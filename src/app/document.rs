@@ -26,16 +26,10 @@ use std::path::Path;
 /// reopened review shows it again).
 pub const SHOWN: &str = "shown";
 
-/// `path` made absolute against the working directory (as text).
+/// `path` made absolute against the working directory (as text), as the core makes every
+/// path of a review it reads ([`crate::review::absolute`]).
 pub fn absolute(path: &Path) -> String {
-    let p = if path.is_absolute() {
-        path.to_path_buf()
-    } else {
-        std::env::current_dir()
-            .map(|d| d.join(path))
-            .unwrap_or_else(|_| path.to_path_buf())
-    };
-    p.display().to_string()
+    crate::review::absolute(path).display().to_string()
 }
 
 /// The review's file and the controls around the document (the saved content itself is
