@@ -14,5 +14,6 @@ pub mod field;
 pub mod files;
 pub mod json;
 pub mod kinematics;
+pub mod paths;
 pub mod review;
 pub mod view;

@@ -25,10 +25,8 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-mod paths;
-
-pub use paths::{absolute, relative_from};
-use paths::{folder_of, real_folder, relative_to};
+pub use crate::paths::{absolute, relative_from};
+use crate::paths::{folder_of, real_folder, relative_to};
 
 /// Why a review was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -1,10 +1,11 @@
-//! The paths of a review: made absolute when it is read (the same document wherever it was
-//! read from), and relative to the folder it is written to.
+//! Paths of the documents (reviews, designs and the files they name): made absolute when a
+//! document is read (the same document wherever it was read from), and relative to the
+//! folder it is written to.
 
 use std::path::{Path, PathBuf};
 
 /// `path` taken from `base` (as it is when absolute).
-pub(super) fn relative_to(base: &Path, path: &str) -> PathBuf {
+pub fn relative_to(base: &Path, path: &str) -> PathBuf {
     let p = Path::new(path);
     if p.is_absolute() {
         p.to_path_buf()
@@ -40,7 +41,7 @@ pub fn absolute(path: &Path) -> PathBuf {
 }
 
 /// A folder made absolute with its links followed (lexically where it does not exist).
-pub(super) fn real_folder(folder: &Path) -> PathBuf {
+pub fn real_folder(folder: &Path) -> PathBuf {
     std::fs::canonicalize(folder).unwrap_or_else(|_| absolute(folder))
 }
 
@@ -72,7 +73,7 @@ pub fn relative_from(folder: &Path, path: &Path) -> String {
 }
 
 /// The folder a review written at `target` refers from.
-pub(super) fn folder_of(target: &Path) -> PathBuf {
+pub fn folder_of(target: &Path) -> PathBuf {
     match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
