@@ -17,7 +17,7 @@
 use crate::render::mesh::{self, Mesh, Solid, Vertex};
 use crate::scene::colormap;
 use crate::scene::ring::Reach;
-use crate::scene::{FieldKind, GlyphShape, Part, Role, Scene, srgb_to_linear};
+use crate::scene::{FieldKind, GlyphShape, Part, Scene, srgb_to_linear};
 use glam::{Mat3, Mat4, Vec3};
 use gltf::json;
 use json::validation::Checked::Valid;
@@ -77,32 +77,9 @@ pub enum GltfError {
     Encode(String),
 }
 
-/// The stable node name of a part: `chainN.`-prefixed for a chain's parts (the hover name
-/// stays in the node's `extras`).
+/// The stable node name of a part ([`Part::id`]).
 pub fn part_id(part: &Part) -> String {
-    let chain = |i: usize| format!("chain{}", i + 1);
-    match part.role {
-        Role::Base => "base".into(),
-        Role::Axis => "z_axis".into(),
-        Role::Carrier => "chain3.carrier".into(),
-        Role::Pivot(i) => format!("{}.pivot", chain(i)),
-        Role::ActiveLink(i) => format!("{}.active_link", chain(i)),
-        Role::Strut(i, j) => format!("{}.strut_{}", chain(i), j + 1),
-        Role::Joint(i) => {
-            // "spherical joint C12" → joint_C2; "link-side joint pair 1" → joint_pair.
-            match part.name.strip_prefix("spherical joint ") {
-                Some(rest) => {
-                    let side = rest.get(..1).unwrap_or("?");
-                    let j = rest.get(2..).unwrap_or("");
-                    format!("{}.joint_{side}{j}", chain(i))
-                }
-                None => format!("{}.joint_pair", chain(i)),
-            }
-        }
-        Role::Platform if part.name.contains("bracket") => "platform.bracket".into(),
-        Role::Platform => "platform".into(),
-        Role::Spindle => "spindle".into(),
-    }
+    part.id()
 }
 
 /// One triangle mesh in metres with normals and, for the ring, vertex colours.

@@ -6,25 +6,17 @@ pub use fullcircle_core::clearance::{
     Closest, Collision, Parts, Radii, Solid, SweepHit, closest, paired, sweep,
 };
 
-use super::{Role, Scene};
+use super::Scene;
 
-/// The scene role a solid is drawn as.
-pub fn role(solid: Solid) -> Role {
-    match solid {
-        Solid::Axis => Role::Axis,
-        Solid::ActiveLink(i) => Role::ActiveLink(i),
-        Solid::Strut(i, j) => Role::Strut(i, j),
-    }
-}
-
-/// The indices into `scene.parts` of the parts drawn for the solids of `collisions`.
+/// The indices into `scene.parts` of the parts drawn for the solids of `collisions` (by
+/// their stable ids).
 pub fn highlighted(scene: &Scene, collisions: &[Collision]) -> Vec<usize> {
-    let roles: Vec<Role> = collisions
+    let ids: Vec<String> = collisions
         .iter()
-        .flat_map(|c| [role(c.a), role(c.b)])
+        .flat_map(|c| [c.a.id(), c.b.id()])
         .collect();
     (scene.parts.iter().enumerate())
-        .filter(|(_, p)| roles.contains(&p.role))
+        .filter(|(_, p)| ids.contains(&p.id()))
         .map(|(i, _)| i)
         .collect()
 }

@@ -57,6 +57,36 @@ pub struct Part {
     pub info: String,
 }
 
+impl Part {
+    /// The stable id of the part (the glTF node name, docs/model.md §14): `chainN.`-prefixed for a chain's parts (the hover name
+    /// stays in the node's `extras`).
+    pub fn id(&self) -> String {
+        let chain = |i: usize| format!("chain{}", i + 1);
+        match self.role {
+            Role::Base => "base".into(),
+            Role::Axis => "z_axis".into(),
+            Role::Carrier => "chain3.carrier".into(),
+            Role::Pivot(i) => format!("{}.pivot", chain(i)),
+            Role::ActiveLink(i) => format!("{}.active_link", chain(i)),
+            Role::Strut(i, j) => format!("{}.strut_{}", chain(i), j + 1),
+            Role::Joint(i) => {
+                // "spherical joint C12" → joint_C2; "link-side joint pair 1" → joint_pair.
+                match self.name.strip_prefix("spherical joint ") {
+                    Some(rest) => {
+                        let side = rest.get(..1).unwrap_or("?");
+                        let j = rest.get(2..).unwrap_or("");
+                        format!("{}.joint_{side}{j}", chain(i))
+                    }
+                    None => format!("{}.joint_pair", chain(i)),
+                }
+            }
+            Role::Platform if self.name.contains("bracket") => "platform.bracket".into(),
+            Role::Platform => "platform".into(),
+            Role::Spindle => "spindle".into(),
+        }
+    }
+}
+
 /// Part colours (sRGB, converted to linear when used).
 pub mod palette {
     pub const BASE: [f32; 3] = [0.42, 0.44, 0.48];

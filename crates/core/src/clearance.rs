@@ -18,9 +18,8 @@
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
 use crate::kinematics::{Configuration, Vec3};
-use parry3d_f64::math::{Pose, Vector};
-use parry3d_f64::query::details::distance_segment_segment;
-use parry3d_f64::shape::Segment;
+use crate::mesh::query;
+pub use crate::mesh::query::Shape;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -57,130 +56,327 @@ impl Radii {
     }
 }
 
-/// Which part a solid is (chains 0-based).
+/// A part of the mechanism, by its stable id (docs/model.md §14; the glTF export's node
+/// names). Chains and struts 0-based.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Solid {
-    /// The common Z axis.
+    /// The base drum (ground).
+    Base,
+    /// The common Z axis (ground).
     Axis,
+    /// Chain 3's carrier, turning with θ0.
+    Carrier,
+    /// The pivot (active joint) of chain `i`.
+    Pivot(usize),
     /// Active link of chain `i`.
     ActiveLink(usize),
+    /// The link-side joint pair of chain `i`.
+    JointPair(usize),
+    /// The link-side spherical joint of strut `j` of chain `i` (`C_ij`).
+    JointC(usize, usize),
+    /// The platform-side spherical joint of strut `j` of chain `i` (`A_ij`).
+    JointA(usize, usize),
     /// Strut `j` of chain `i`.
     Strut(usize, usize),
+    Platform,
+    /// The platform's bracket to chain 3.
+    Bracket,
+    Spindle,
+}
+
+/// How many parts the mechanism has (stable ids, [`Solid::ALL`]).
+pub const N_PARTS: usize = 3 + 3 * 9 + 3;
+
+/// The rigid bodies the parts belong to (docs/model.md §14).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Body {
+    Ground,
+    Carrier,
+    Link(usize),
+    Strut(usize, usize),
+    Platform,
 }
 
 impl Solid {
-    /// Its name for people (`active link 1`, `strut 2.1`, `Z axis`).
+    /// Every part, in the order parts are checked: the ground, the carrier, each chain's
+    /// pivot, link, struts and joints, the platform's parts.
+    pub const ALL: [Solid; N_PARTS] = {
+        use Solid::*;
+        [
+            Base,
+            Axis,
+            Carrier,
+            Pivot(0),
+            ActiveLink(0),
+            Strut(0, 0),
+            Strut(0, 1),
+            JointPair(0),
+            JointC(0, 0),
+            JointC(0, 1),
+            JointA(0, 0),
+            JointA(0, 1),
+            Pivot(1),
+            ActiveLink(1),
+            Strut(1, 0),
+            Strut(1, 1),
+            JointPair(1),
+            JointC(1, 0),
+            JointC(1, 1),
+            JointA(1, 0),
+            JointA(1, 1),
+            Pivot(2),
+            ActiveLink(2),
+            Strut(2, 0),
+            Strut(2, 1),
+            JointPair(2),
+            JointC(2, 0),
+            JointC(2, 1),
+            JointA(2, 0),
+            JointA(2, 1),
+            Platform,
+            Bracket,
+            Spindle,
+        ]
+    };
+
+    /// Its stable id (`chain1.active_link`, `chain3.strut_2`, `platform.bracket`, `z_axis`).
+    pub fn id(&self) -> String {
+        let c = |i: &usize| format!("chain{}", i + 1);
+        match self {
+            Solid::Base => "base".into(),
+            Solid::Axis => "z_axis".into(),
+            Solid::Carrier => "chain3.carrier".into(),
+            Solid::Pivot(i) => format!("{}.pivot", c(i)),
+            Solid::ActiveLink(i) => format!("{}.active_link", c(i)),
+            Solid::JointPair(i) => format!("{}.joint_pair", c(i)),
+            Solid::JointC(i, j) => format!("{}.joint_C{}", c(i), j + 1),
+            Solid::JointA(i, j) => format!("{}.joint_A{}", c(i), j + 1),
+            Solid::Strut(i, j) => format!("{}.strut_{}", c(i), j + 1),
+            Solid::Platform => "platform".into(),
+            Solid::Bracket => "platform.bracket".into(),
+            Solid::Spindle => "spindle".into(),
+        }
+    }
+
+    /// The part of a stable id.
+    pub fn from_id(id: &str) -> Option<Solid> {
+        Solid::ALL.into_iter().find(|s| s.id() == id)
+    }
+
+    /// Its name for people (`active link 1`, `strut 2.1`, `Z axis`, `spherical joint C12`).
     pub fn name(&self) -> String {
         match self {
+            Solid::Base => "base".into(),
             Solid::Axis => "Z axis".into(),
+            Solid::Carrier => "carrier".into(),
+            Solid::Pivot(i) => format!("pivot {}", i + 1),
             Solid::ActiveLink(i) => format!("active link {}", i + 1),
+            Solid::JointPair(i) => format!("joint pair {}", i + 1),
+            Solid::JointC(i, j) => format!("spherical joint C{}{}", i + 1, j + 1),
+            Solid::JointA(i, j) => format!("spherical joint A{}{}", i + 1, j + 1),
             Solid::Strut(i, j) => format!("strut {}.{}", i + 1, j + 1),
+            Solid::Platform => "platform".into(),
+            Solid::Bracket => "platform bracket".into(),
+            Solid::Spindle => "spindle".into(),
         }
     }
 
-    fn chain(&self) -> Option<usize> {
+    /// The rigid body it belongs to.
+    pub fn body(&self) -> Body {
         match self {
-            Solid::ActiveLink(i) | Solid::Strut(i, _) => Some(*i),
-            Solid::Axis => None,
+            Solid::Base | Solid::Axis => Body::Ground,
+            Solid::Carrier => Body::Carrier,
+            Solid::Pivot(i) | Solid::ActiveLink(i) | Solid::JointPair(i) | Solid::JointC(i, _) => {
+                Body::Link(*i)
+            }
+            Solid::Strut(i, j) => Body::Strut(*i, *j),
+            Solid::JointA(..) | Solid::Platform | Solid::Bracket | Solid::Spindle => Body::Platform,
         }
     }
-}
 
-/// Whether two solids are checked against each other (the module's pairing rule).
-pub fn paired(a: Solid, b: Solid) -> bool {
-    match (a, b) {
-        (Solid::ActiveLink(0), Solid::ActiveLink(1))
-        | (Solid::ActiveLink(1), Solid::ActiveLink(0)) => false,
-        (Solid::Axis, other) | (other, Solid::Axis) => matches!(other, Solid::Strut(..)),
-        _ => match (a.chain(), b.chain()) {
-            (Some(i), Some(j)) => i != j,
-            _ => false,
-        },
+    /// Whether it has a primitive solid (a capsule) when it has no mesh: the Z axis, the
+    /// active links and the struts (docs/model.md §13).
+    pub fn has_primitive(&self) -> bool {
+        matches!(self, Solid::Axis | Solid::ActiveLink(_) | Solid::Strut(..))
     }
 }
 
-/// A capsule: the segment `a → b` (world, mm) swept by a ball of `radius_mm`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Capsule {
+/// Two bodies joined by design (docs/model.md §14), never checked against each other.
+fn joined(a: Body, b: Body) -> bool {
+    use Body::*;
+    a == b
+        || match (a, b) {
+            (Ground, Link(_)) | (Link(_), Ground) => true,
+            (Link(0), Link(1)) | (Link(1), Link(0)) => true,
+            (Ground, Carrier) | (Carrier, Ground) => true,
+            (Carrier, Link(2)) | (Link(2), Carrier) => true,
+            (Link(i), Strut(j, _)) | (Strut(j, _), Link(i)) => i == j,
+            (Strut(i, _), Strut(j, _)) => i == j,
+            (Strut(..), Platform) | (Platform, Strut(..)) => true,
+            _ => false,
+        }
+}
+
+/// Whether two parts are checked against each other (the pairing rule of docs/model.md
+/// §14: every pair of bodies but those joined by design).
+pub fn paired(a: Solid, b: Solid) -> bool {
+    !joined(a.body(), b.body())
+}
+
+/// One part's solid at a configuration.
+#[derive(Debug, Clone)]
+pub struct PartSolid {
     pub solid: Solid,
-    pub a: Vec3,
-    pub b: Vec3,
-    pub radius_mm: f64,
+    pub shape: Shape,
+}
+
+impl PartSolid {
+    /// A mesh, not a primitive.
+    pub fn is_mesh(&self) -> bool {
+        matches!(self.shape, Shape::Mesh { .. })
+    }
 }
 
 /// The checked parts of the mechanism at one configuration.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Parts {
     pub radii: Radii,
-    /// The Z axis, then per chain its link and its two struts.
-    pub capsules: Vec<Capsule>,
+    /// Every part that is a solid, in [`Solid::ALL`]'s order: those with a mesh, and the Z
+    /// axis, links and struts without one as capsules.
+    pub solids: Vec<PartSolid>,
+}
+
+/// Which parts of a design are checked as meshes and which as primitives (ids).
+pub fn solids_of(design: &Design) -> (Vec<String>, Vec<String>) {
+    let loaded = design.meshes.loaded.as_deref();
+    let mesh = |s: &Solid| loaded.is_some_and(|l| l.parts.contains_key(s));
+    let meshes = Solid::ALL
+        .iter()
+        .filter(|s| mesh(s))
+        .map(Solid::id)
+        .collect();
+    let primitives = (Solid::ALL.iter())
+        .filter(|s| !mesh(s) && s.has_primitive())
+        .map(Solid::id)
+        .collect();
+    (meshes, primitives)
 }
 
 impl Parts {
     /// The solids at `config` (docs/model.md §1 joint points; a strut's ends are the joint
-    /// centres `C_i ± ½ e n̂_i`, `A_i ± ½ e n̂_i`).
+    /// centres `C_i ± ½ e n̂_i`, `A_i ± ½ e n̂_i`; a mesh at its part's frame, §14).
     pub fn new(design: &Design, config: &Configuration) -> Self {
         let radii = Radii::of(design);
         let g = config.world();
         let column = radii.column_radius_mm;
         let top = design.task.z_max.max(design.h()) + 0.4 * column;
-        let mut capsules = vec![Capsule {
-            solid: Solid::Axis,
-            a: Vec3::new(0.0, 0.0, -0.1 * column),
-            b: Vec3::new(0.0, 0.0, top),
-            radius_mm: radii.axis_radius_mm(),
-        }];
         let half_e = 0.5 * design.e();
-        for i in 0..3 {
-            capsules.push(Capsule {
-                solid: Solid::ActiveLink(i),
-                a: g.b[i],
-                b: g.c[i],
-                radius_mm: radii.link_radius_mm,
-            });
-            let half = half_e * g.n[i];
-            for (j, sign) in [1.0, -1.0].into_iter().enumerate() {
-                capsules.push(Capsule {
-                    solid: Solid::Strut(i, j),
-                    a: g.c[i] + sign * half,
-                    b: g.a[i] + sign * half,
-                    radius_mm: radii.strut_radius_mm,
-                });
-            }
+        let loaded = design.meshes.loaded.as_deref();
+        let mut solids = Vec::new();
+        for solid in Solid::ALL {
+            let shape = match (loaded.and_then(|l| l.parts.get(&solid)), solid) {
+                (Some(mesh), _) => Shape::Mesh {
+                    mesh: mesh.clone(),
+                    pose: crate::mesh::frames::frame(design, config, solid).pose(),
+                },
+                (None, Solid::Axis) => Shape::Capsule {
+                    a: Vec3::new(0.0, 0.0, -0.1 * column),
+                    b: Vec3::new(0.0, 0.0, top),
+                    radius_mm: radii.axis_radius_mm(),
+                },
+                (None, Solid::ActiveLink(i)) => Shape::Capsule {
+                    a: g.b[i],
+                    b: g.c[i],
+                    radius_mm: radii.link_radius_mm,
+                },
+                (None, Solid::Strut(i, j)) => {
+                    let half = [1.0, -1.0][j] * half_e * g.n[i];
+                    Shape::Capsule {
+                        a: g.c[i] + half,
+                        b: g.a[i] + half,
+                        radius_mm: radii.strut_radius_mm,
+                    }
+                }
+                _ => continue,
+            };
+            solids.push(PartSolid { solid, shape });
         }
-        Self { radii, capsules }
+        Self { radii, solids }
+    }
+
+    /// The paired couples (indices into `solids`), in order.
+    fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let n = self.solids.len();
+        (0..n)
+            .flat_map(move |i| (i + 1..n).map(move |j| (i, j)))
+            .filter(|&(i, j)| paired(self.solids[i].solid, self.solids[j].solid))
+    }
+
+    fn collision(&self, i: usize, j: usize, distance_mm: f64) -> Collision {
+        Collision {
+            a: self.solids[i].solid,
+            b: self.solids[j].solid,
+            distance_mm,
+        }
     }
 
     /// Every paired couple with its surface distance (mm, ≥ 0).
     pub fn distances(&self) -> Vec<Collision> {
-        let v = |p: &Vec3| Vector::new(p.x, p.y, p.z);
-        let mut out = Vec::new();
-        for (n, ci) in self.capsules.iter().enumerate() {
-            for cj in &self.capsules[n + 1..] {
-                if !paired(ci.solid, cj.solid) {
-                    continue;
-                }
-                let axes = distance_segment_segment(
-                    &Pose::IDENTITY,
-                    &Segment::new(v(&ci.a), v(&ci.b)),
-                    &Segment::new(v(&cj.a), v(&cj.b)),
-                );
-                out.push(Collision {
-                    a: ci.solid,
-                    b: cj.solid,
-                    distance_mm: (axes - ci.radius_mm - cj.radius_mm).max(0.0),
-                });
-            }
-        }
-        out
+        (self.pairs())
+            .filter_map(|(i, j)| {
+                let d =
+                    query::distance(&self.solids[i].shape, &self.solids[j].shape, f64::INFINITY)?;
+                Some(self.collision(i, j, d))
+            })
+            .collect()
     }
 
     /// The paired couples whose surfaces are at most `clearance_mm` apart (0: touching or
-    /// overlapping).
+    /// overlapping), in order.
     pub fn collisions(&self, clearance_mm: f64) -> Vec<Collision> {
-        let mut d = self.distances();
-        d.retain(|c| c.distance_mm <= clearance_mm);
-        d
+        (self.pairs())
+            .filter_map(|(i, j)| {
+                let d =
+                    query::distance(&self.solids[i].shape, &self.solids[j].shape, clearance_mm)?;
+                Some(self.collision(i, j, d))
+            })
+            .collect()
+    }
+
+    /// The couples within `clearance_mm` and the closest couple (the first in order of
+    /// those equally close) with its two closest points, each pair's distance computed only
+    /// where its boxes' gap could beat what is known.
+    pub fn survey(&self, clearance_mm: f64) -> (Vec<Collision>, Option<(Collision, [Vec3; 2])>) {
+        let boxes: Vec<_> = self.solids.iter().map(|s| s.shape.aabb()).collect();
+        let mut order: Vec<(f64, usize, (usize, usize))> = (self.pairs().enumerate())
+            .map(|(k, (i, j))| (query::aabb_gap(&boxes[i], &boxes[j]), k, (i, j)))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut hits: Vec<(usize, Collision)> = Vec::new();
+        let mut best: Option<(f64, usize, (usize, usize))> = None;
+        for &(gap, k, (i, j)) in &order {
+            let known = best.map_or(f64::INFINITY, |b| b.0);
+            let cutoff = clearance_mm.max(known);
+            if gap > cutoff {
+                break;
+            }
+            let Some(d) = query::distance(&self.solids[i].shape, &self.solids[j].shape, cutoff)
+            else {
+                continue;
+            };
+            if d <= clearance_mm {
+                hits.push((k, self.collision(i, j, d)));
+            }
+            if best.is_none_or(|b| (d, k) < (b.0, b.1)) {
+                best = Some((d, k, (i, j)));
+            }
+        }
+        hits.sort_by_key(|h| h.0);
+        let closest = best.map(|(d, _, (i, j))| {
+            let pts = query::closest_points(&self.solids[i].shape, &self.solids[j].shape);
+            (self.collision(i, j, d), pts)
+        });
+        (hits.into_iter().map(|h| h.1).collect(), closest)
     }
 }
 
@@ -227,20 +423,16 @@ fn node_check(
 ) -> Option<(Option<SweepHit>, Option<Closest>)> {
     let (rho, z) = grid.point(k);
     let config = TaskGrid::configuration(design, rho, z).ok()?;
-    let d = Parts::new(design, &config).distances();
-    let pairs: Vec<(String, String)> = (d.iter())
-        .filter(|c| c.distance_mm <= clearance_mm)
-        .map(Collision::names)
-        .collect();
+    let (within, closest) = Parts::new(design, &config).survey(clearance_mm);
+    let pairs: Vec<(String, String)> = within.iter().map(Collision::names).collect();
     let hit = (!pairs.is_empty()).then_some(SweepHit { rho, z, pairs });
-    let closest = (d.iter())
-        .min_by(|a, b| a.distance_mm.total_cmp(&b.distance_mm))
-        .map(|c| Closest {
-            rho,
-            z,
-            names: c.names(),
-            distance_mm: c.distance_mm,
-        });
+    let closest = closest.map(|(c, [p, q])| Closest {
+        rho,
+        z,
+        names: c.names(),
+        distance_mm: c.distance_mm,
+        points_mm: [[p.x, p.y, p.z], [q.x, q.y, q.z]],
+    });
     Some((hit, closest))
 }
 
@@ -339,6 +531,9 @@ pub struct Closest {
     pub z: f64,
     pub names: (String, String),
     pub distance_mm: f64,
+    /// The two closest points (world at θ0 = 0, mm): on each part's surface; one point
+    /// twice where they touch, overlap or one holds the other.
+    pub points_mm: [[f64; 3]; 2],
 }
 
 /// The smallest distance between any paired couple over every reachable node of a grid

@@ -20,6 +20,9 @@ pub enum DesignError {
     /// The file is not valid TOML or has an unknown key / a value of the wrong type.
     #[error("design file{where_}: {message}")]
     Parse { where_: String, message: String },
+    /// A mesh of `[meshes]` could not be read (the message names the key and the file).
+    #[error("{0}")]
+    Mesh(String),
     /// A value is NaN or infinite.
     #[error("design field '{field}' = {value} is not a finite number")]
     NotFinite { field: &'static str, value: f64 },
@@ -62,7 +65,7 @@ impl DesignError {
             DesignError::TaskRho { .. } => Some("task.rho_min"),
             DesignError::TaskZ { .. } => Some("task.z_min"),
             DesignError::BetaLimits { .. } => Some("limits.beta3_min_deg"),
-            DesignError::Io { .. } | DesignError::Parse { .. } => None,
+            DesignError::Io { .. } | DesignError::Parse { .. } | DesignError::Mesh(_) => None,
         }
     }
 }
@@ -152,6 +155,10 @@ pub struct Design {
     /// the design's dimensions ([`crate::clearance::Radii::of`]).
     #[serde(skip_serializing_if = "ClearanceTable::is_empty")]
     pub clearance: ClearanceTable,
+    /// The parts' CAD meshes (docs/model.md §14), by stable id: the files as the table
+    /// names them and, once [`Design::load_meshes`] read them, the meshes.
+    #[serde(skip_serializing_if = "crate::mesh::spec::MeshTable::is_empty")]
+    pub meshes: crate::mesh::spec::MeshTable,
 }
 
 /// The optional `[clearance]` table: the radii of the solids the interference check uses
@@ -256,6 +263,7 @@ impl Default for Design {
             limits: Limits::default(),
             allocation: AllocationSettings::default(),
             clearance: ClearanceTable::default(),
+            meshes: Default::default(),
         }
     }
 }
@@ -376,13 +384,54 @@ impl Design {
                 message: e.to_string(),
             }
         })?;
-        Self::from_toml_str(&text).map_err(|e| match e {
+        let mut design = Self::from_toml_str(&text).map_err(|e| match e {
             DesignError::Parse { where_, message } => DesignError::Parse {
                 where_: format!(" '{}'{}", path.display(), where_),
                 message,
             },
             other => other,
-        })
+        })?;
+        // The meshes' paths absolute (the design is the same wherever it was read from),
+        // then read.
+        let folder = crate::paths::absolute(path.parent().unwrap_or(Path::new(".")));
+        design.meshes.map_paths(&|p| {
+            crate::paths::absolute(&crate::paths::relative_to(&folder, p))
+                .display()
+                .to_string()
+        });
+        design.load_meshes(&folder).map_err(|e| match e {
+            DesignError::Mesh(m) => {
+                DesignError::Mesh(format!("design file '{}': {m}", path.display()))
+            }
+            other => other,
+        })?;
+        Ok(design)
+    }
+
+    /// Reads the meshes `[meshes]` names (relative paths taken from `folder`); nothing to
+    /// do without the table. A design read by [`Design::from_file`] has its meshes read.
+    pub fn load_meshes(&mut self, folder: &Path) -> Result<(), DesignError> {
+        if self.meshes.parts.is_empty() {
+            self.meshes.loaded = None;
+            return Ok(());
+        }
+        let loaded = crate::mesh::load(&self.meshes, folder)
+            .map_err(|e| DesignError::Mesh(e.to_string()))?;
+        self.meshes.loaded = Some(std::sync::Arc::new(loaded));
+        Ok(())
+    }
+
+    /// The design as TOML for a file in `folder`: the meshes' paths relative to it.
+    pub fn to_toml_in(&self, folder: &Path) -> String {
+        let mut d = self.clone();
+        d.meshes.map_paths(&|p| {
+            if Path::new(p).is_absolute() {
+                crate::paths::relative_from(folder, Path::new(p))
+            } else {
+                p.to_string()
+            }
+        });
+        d.to_toml_string()
     }
 
     /// Serialises the design to TOML.

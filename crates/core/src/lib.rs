@@ -1,7 +1,7 @@
 //! fullcircle-core: the mathematics and the documents of fullcircle, with no GPU and no UI.
 //!
 //! Data flows one way: design → kinematics → error model → analysis → calibration →
-//! clearance → review. Nothing lower imports anything higher; the renderer, the scene, the
+//! clearance (with the parts' meshes, `mesh`) → review. Nothing lower imports anything higher; the renderer, the scene, the
 //! report, the app and the command line live in the `fullcircle` package above this crate.
 
 pub mod analysis;
@@ -14,6 +14,7 @@ pub mod field;
 pub mod files;
 pub mod json;
 pub mod kinematics;
+pub mod mesh;
 pub mod paths;
 pub mod review;
 pub mod view;

@@ -71,7 +71,7 @@ fn segment_distance(p1: V, q1: V, p2: V, q2: V) -> f64 {
 fn paired(a: Solid, b: Solid) -> bool {
     let chain = |r: Solid| match r {
         Solid::ActiveLink(i) | Solid::Strut(i, _) => Some(i),
-        Solid::Axis => None,
+        _ => None,
     };
     match (a, b) {
         (Solid::Axis, Solid::Strut(..)) | (Solid::Strut(..), Solid::Axis) => true,

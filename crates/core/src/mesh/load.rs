@@ -1,0 +1,355 @@
+//! Reading mesh files: STL (binary and ASCII, `stl_io`), Wavefront OBJ (`tobj`) and glTF 2.0
+//! / GLB (the `gltf` crate's model; every mesh of the default scene with its node
+//! transforms). Every read is bounded: a file over [`FILE_LIMIT`] is refused before it is
+//! parsed, and the triangles a file declares are counted against what is left of
+//! [`TRIANGLE_LIMIT`] before they are read.
+
+use std::collections::HashMap;
+use std::io::Cursor;
+use std::path::Path;
+
+/// The most bytes one mesh file (or a glTF's buffer file) may have.
+pub const FILE_LIMIT: u64 = 64 << 20;
+/// The most triangles the meshes of one design may have in all.
+pub const TRIANGLE_LIMIT: usize = 2_000_000;
+
+/// A mesh as read: vertices in the file's unit, each triangle three vertex indices, every
+/// vertex shared by the triangles that meet there (exact duplicates merged).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Raw {
+    pub vertices: Vec<[f64; 3]>,
+    pub triangles: Vec<[u32; 3]>,
+    /// A digest of the file's bytes.
+    pub digest: u64,
+}
+
+/// The limit message.
+pub fn limit_message() -> String {
+    "more than 2,000,000 triangles in all, the limit of a design's meshes".into()
+}
+
+/// Reads `path` by its extension; `budget` is how many triangles may still be read.
+pub fn read(path: &Path, budget: usize) -> Result<Raw, String> {
+    let ext = (path.extension())
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "stl" | "obj" | "gltf" | "glb") {
+        return Err(format!(
+            "unknown mesh format '.{ext}': give a .stl, .obj, .gltf or .glb file"
+        ));
+    }
+    let bytes = crate::files::read_bytes(path, FILE_LIMIT).map_err(|e| e.to_string())?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut raw = match ext.as_str() {
+        "stl" => stl(&bytes, budget)?,
+        "obj" => obj(&bytes, budget)?,
+        _ => gltf(&bytes, folder, budget)?,
+    };
+    check(&raw)?;
+    raw.digest = crate::mesh::digest_of(&bytes);
+    Ok(raw)
+}
+
+/// The checks every format shares: some triangle, finite vertices, indices in range.
+fn check(raw: &Raw) -> Result<(), String> {
+    if raw.triangles.is_empty() {
+        return Err("the file holds no triangles".into());
+    }
+    if let Some((i, v)) =
+        (raw.vertices.iter().enumerate()).find(|(_, v)| !v.iter().all(|x| x.is_finite()))
+    {
+        return Err(format!(
+            "vertex {i} is not finite ({}, {}, {})",
+            v[0], v[1], v[2]
+        ));
+    }
+    let n = raw.vertices.len() as u64;
+    if let Some((t, tri)) =
+        (raw.triangles.iter().enumerate()).find(|(_, t)| t.iter().any(|&i| u64::from(i) >= n))
+    {
+        return Err(format!(
+            "triangle {t} names vertex {:?} of {n}",
+            tri.iter().max().copied().unwrap_or(0)
+        ));
+    }
+    Ok(())
+}
+
+/// Builds a [`Raw`] from triangles given by their corners, merging exact duplicates.
+#[derive(Default)]
+struct Builder {
+    raw: Raw,
+    index: HashMap<[u64; 3], u32>,
+}
+
+impl Builder {
+    fn vertex(&mut self, v: [f64; 3]) -> u32 {
+        // NaN keeps its bit pattern as its identity; the check after reading names it.
+        let key = v.map(|x| (x + 0.0).to_bits());
+        let n = self.raw.vertices.len() as u32;
+        *self.index.entry(key).or_insert_with(|| {
+            self.raw.vertices.push(v);
+            n
+        })
+    }
+
+    fn triangle(&mut self, corners: [[f64; 3]; 3]) {
+        let t = corners.map(|c| self.vertex(c));
+        self.raw.triangles.push(t);
+    }
+}
+
+fn stl(bytes: &[u8], budget: usize) -> Result<Raw, String> {
+    let ascii = bytes.starts_with(b"solid ") || bytes.starts_with(b"solid\n");
+    // A binary file whose 80-byte header happens to begin with "solid" (some exporters write
+    // that) is told by its size: 84 bytes and 50 a triangle, exactly.
+    let declared = (bytes.len() >= 84)
+        .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64);
+    let binary_sized = declared.is_some_and(|n| 84 + 50 * n == bytes.len() as u64);
+    let patched;
+    let data: &[u8] = if ascii && binary_sized {
+        let mut b = bytes.to_vec();
+        b[0] = b'_';
+        patched = b;
+        &patched
+    } else {
+        bytes
+    };
+    let binary = !ascii || binary_sized;
+    if binary {
+        let Some(n) = declared else {
+            return Err(format!(
+                "truncated STL: {} bytes, shorter than a binary STL's 84-byte header",
+                bytes.len()
+            ));
+        };
+        if n > budget as u64 {
+            return Err(limit_message());
+        }
+        let needed = 84 + 50 * n;
+        if (bytes.len() as u64) < needed {
+            return Err(format!(
+                "truncated STL: the header gives {n} triangles ({needed} bytes), the file has {}",
+                bytes.len()
+            ));
+        }
+    }
+    let mut cursor = Cursor::new(data);
+    let reader =
+        stl_io::create_stl_reader(&mut cursor).map_err(|e| format!("malformed STL: {e}"))?;
+    let mut b = Builder::default();
+    for (t, tri) in reader.enumerate() {
+        let tri = tri.map_err(|e| format!("malformed or truncated STL at triangle {t}: {e}"))?;
+        if t >= budget {
+            return Err(limit_message());
+        }
+        b.triangle(tri.vertices.map(|v| v.0.map(f64::from)));
+    }
+    Ok(b.raw)
+}
+
+fn obj(bytes: &[u8], budget: usize) -> Result<Raw, String> {
+    // The triangles the faces will give, counted before tobj builds them.
+    let mut declared = 0usize;
+    for line in bytes.split(|&c| c == b'\n') {
+        let line = line.trim_ascii_start();
+        if line.starts_with(b"f ") || line.starts_with(b"f\t") {
+            let corners = line[2..]
+                .split(|c| c.is_ascii_whitespace())
+                .filter(|t| !t.is_empty())
+                .count();
+            declared += corners.saturating_sub(2);
+            if declared > budget {
+                return Err(limit_message());
+            }
+        }
+    }
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: false,
+        ignore_points: true,
+        ignore_lines: true,
+    };
+    let mut reader = std::io::BufReader::new(Cursor::new(bytes));
+    // Materials are not read (a missing .mtl is no error).
+    let (models, _) = tobj::load_obj_buf(&mut reader, &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| format!("malformed OBJ: {e}"))?;
+    let mut raw = Raw::default();
+    for m in models {
+        let base = raw.vertices.len() as u32;
+        let p = &m.mesh.positions;
+        raw.vertices.extend(
+            p.chunks_exact(3)
+                .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]),
+        );
+        for t in m.mesh.indices.chunks_exact(3) {
+            raw.triangles.push([base + t[0], base + t[1], base + t[2]]);
+        }
+    }
+    Ok(merged(raw))
+}
+
+/// `raw` with exact duplicate vertices merged (the triangles renumbered).
+fn merged(raw: Raw) -> Raw {
+    let mut b = Builder::default();
+    let n = raw.vertices.len();
+    for t in &raw.triangles {
+        if t.iter().any(|&i| i as usize >= n) {
+            // Left for [`check`] to name.
+            b.raw.triangles.push(*t);
+            continue;
+        }
+        b.triangle(t.map(|i| raw.vertices[i as usize]));
+    }
+    b.raw
+}
+
+fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
+    use gltf::buffer::Source;
+    let g = gltf::Gltf::from_slice(bytes).map_err(|e| format!("malformed glTF: {e}"))?;
+    let mut buffers: Vec<Vec<u8>> = Vec::new();
+    for (i, b) in g.buffers().enumerate() {
+        let data = match b.source() {
+            Source::Bin => g
+                .blob
+                .clone()
+                .ok_or_else(|| format!("glTF buffer {i}: the GLB has no binary chunk"))?,
+            Source::Uri(uri) if uri.starts_with("data:") => {
+                use base64::Engine as _;
+                let payload = uri
+                    .split_once(',')
+                    .map(|(_, p)| p)
+                    .ok_or_else(|| format!("glTF buffer {i}: a data URI without data"))?;
+                base64::engine::general_purpose::STANDARD
+                    .decode(payload)
+                    .map_err(|e| format!("glTF buffer {i}: its data URI is not base64 ({e})"))?
+            }
+            Source::Uri(uri) => {
+                let p = folder.join(uri.replace("%20", " "));
+                crate::files::read_bytes(&p, FILE_LIMIT)
+                    .map_err(|e| format!("glTF buffer {i} '{}': {e}", p.display()))?
+            }
+        };
+        if data.len() < b.length() {
+            return Err(format!(
+                "truncated glTF: buffer {i} has {} of its {} bytes",
+                data.len(),
+                b.length()
+            ));
+        }
+        buffers.push(data);
+    }
+    let scene = (g.default_scene())
+        .or_else(|| g.scenes().next())
+        .ok_or("glTF: the file has no scene")?;
+    let mut out = Builder::default();
+    let mut count = 0usize;
+    let mut stack: Vec<(gltf::Node, [[f64; 4]; 4])> =
+        scene.nodes().map(|n| (n, IDENTITY)).collect();
+    let mut visited = 0usize;
+    while let Some((node, parent)) = stack.pop() {
+        visited += 1;
+        if visited > 1_000_000 {
+            return Err("malformed glTF: its node hierarchy does not end".into());
+        }
+        let local = node.transform().matrix().map(|c| c.map(f64::from));
+        let m = mul(&parent, &local);
+        for child in node.children() {
+            stack.push((child, m));
+        }
+        let Some(mesh) = node.mesh() else { continue };
+        for (k, prim) in mesh.primitives().enumerate() {
+            if prim.mode() != gltf::mesh::Mode::Triangles {
+                continue;
+            }
+            let name = format!("glTF mesh {} primitive {k}", mesh.index());
+            let positions = prim
+                .get(&gltf::Semantic::Positions)
+                .ok_or_else(|| format!("{name}: no POSITION"))?;
+            check_accessor(&positions, &buffers, &name)?;
+            let n_idx = match prim.indices() {
+                Some(a) => {
+                    check_accessor(&a, &buffers, &name)?;
+                    a.count()
+                }
+                None => positions.count(),
+            };
+            count += n_idx / 3;
+            if count > budget {
+                return Err(limit_message());
+            }
+            let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+            let pos: Vec<[f64; 3]> = reader
+                .read_positions()
+                .ok_or_else(|| format!("{name}: its positions cannot be read"))?
+                .map(|p| apply(&m, p.map(f64::from)))
+                .collect();
+            let idx: Vec<u32> = match reader.read_indices() {
+                Some(i) => i.into_u32().collect(),
+                None => (0..pos.len() as u32).collect(),
+            };
+            for t in idx.chunks_exact(3) {
+                let corner = |i: u32| {
+                    pos.get(i as usize)
+                        .copied()
+                        .ok_or_else(|| format!("{name}: index {i} of {} positions", pos.len()))
+                };
+                out.triangle([corner(t[0])?, corner(t[1])?, corner(t[2])?]);
+            }
+        }
+    }
+    Ok(out.raw)
+}
+
+/// An accessor's bytes lie inside its view and its view inside its buffer (the reader
+/// would otherwise read past them); sparse accessors are refused.
+fn check_accessor(a: &gltf::Accessor, buffers: &[Vec<u8>], name: &str) -> Result<(), String> {
+    if a.sparse().is_some() {
+        return Err(format!("{name}: sparse accessors are not read"));
+    }
+    let Some(view) = a.view() else {
+        return Err(format!("{name}: accessor {} has no buffer view", a.index()));
+    };
+    let buffer = buffers
+        .get(view.buffer().index())
+        .map(Vec::len)
+        .unwrap_or(0);
+    let elem = a.size();
+    let stride = view.stride().unwrap_or(elem);
+    let need = match a.count() {
+        0 => 0,
+        n => a.offset() + (n - 1) * stride + elem,
+    };
+    if view.offset() + view.length() > buffer || need > view.length() {
+        return Err(format!(
+            "truncated glTF: accessor {} reaches past its buffer",
+            a.index()
+        ));
+    }
+    Ok(())
+}
+
+const IDENTITY: [[f64; 4]; 4] = [
+    [1.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+    [0.0, 0.0, 0.0, 1.0],
+];
+
+/// `a · b` of column-major 4×4 matrices.
+fn mul(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
+    let mut out = [[0.0; 4]; 4];
+    for (c, col) in out.iter_mut().enumerate() {
+        for (r, v) in col.iter_mut().enumerate() {
+            *v = (0..4).map(|k| a[k][r] * b[c][k]).sum();
+        }
+    }
+    out
+}
+
+fn apply(m: &[[f64; 4]; 4], p: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|r| m[0][r] * p[0] + m[1][r] * p[1] + m[2][r] * p[2] + m[3][r])
+}
