@@ -179,9 +179,14 @@ impl Design {
     /// A design from the text of a design file.
     #[staticmethod]
     fn loads(text: &str) -> PyResult<Self> {
-        let inner = CoreDesign::from_toml_str(text).map_err(|e| err(format!("--design: {e}")))?;
+        let mut inner =
+            CoreDesign::from_toml_str(text).map_err(|e| err(format!("--design: {e}")))?;
         inner
             .validate()
+            .map_err(|e| err(format!("--design: {e}")))?;
+        // Mesh files relative to the working directory.
+        inner
+            .load_meshes(&fullcircle_core::paths::absolute(std::path::Path::new(".")))
             .map_err(|e| err(format!("--design: {e}")))?;
         Ok(Self { inner })
     }
@@ -227,7 +232,9 @@ impl Design {
 
     /// Writes the design file (atomically).
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        fullcircle_core::files::write_atomic(&path, self.inner.to_toml_string().as_bytes())
+        // The meshes' paths relative to the file written.
+        let folder = fullcircle_core::paths::absolute(path.parent().unwrap_or(std::path::Path::new(".")));
+        fullcircle_core::files::write_atomic(&path, self.inner.to_toml_in(&folder).as_bytes())
             .map_err(|e| err(format!("{}: {e}", path.display())))
     }
 

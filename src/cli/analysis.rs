@@ -617,7 +617,9 @@ pub fn optimize_design(design: &Design, args: OptimizeArgs) -> Result<Report> {
     }
     super::check_interrupted()?;
     if let Some(out) = args.out {
-        fullcircle::files::write_atomic(out, outcome.best.to_toml_string().as_bytes())
+        let folder =
+            fullcircle::review::absolute(out.parent().unwrap_or(std::path::Path::new(".")));
+        fullcircle::files::write_atomic(out, outcome.best.to_toml_in(&folder).as_bytes())
             .with_context(|| format!("--out '{}'", out.display()))?;
     }
     let seconds = t0.elapsed().as_secs_f64();

@@ -719,6 +719,7 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
     }
     // Interference with the parts' solids (docs/model.md §13), over the same grid.
     let radii = fullcircle::clearance::Radii::of(&design);
+    let solids = fullcircle::clearance::solids_of(&design);
     // Folded as the nodes come (bounded memory on any grid).
     let fullcircle::clearance::SurveySummary {
         colliding,
@@ -756,8 +757,10 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
                 "rho_mm": c.rho,
                 "z_mm": c.z,
                 "parts": [c.names.0, c.names.1],
+                "points_mm": c.points_mm,
             })),
         },
+        "solids": { "mesh": solids.0, "primitive": solids.1 },
         "warnings": warnings,
     });
     let mut text = format!(
@@ -786,6 +789,19 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
         radii.platform_radius_mm,
         radii.column_radius_mm
     ));
+    if !solids.0.is_empty() {
+        let loaded = design.meshes.loaded.as_deref();
+        text.push_str(&format!(
+            "meshes: {} ({} triangles); primitives: {}\n",
+            solids.0.join(", "),
+            loaded.map_or(0, |l| l.triangles),
+            if solids.1.is_empty() {
+                "none".to_string()
+            } else {
+                solids.1.join(", ")
+            }
+        ));
+    }
     if let Some(c) = &closest {
         text.push_str(&format!(
             "closest approach: {:.3} mm between {} and {} at ρ = {:.1} mm, z = {:.1} mm\n",

@@ -150,6 +150,15 @@ pub(super) fn design_section(page: &mut Html, design: &crate::design::Design, gr
         }
         None => page.markup("<p>Interference sweep: no node is reachable.</p>"),
     }
+    let (meshes, _) = crate::clearance::solids_of(design);
+    if !meshes.is_empty() {
+        html!(
+            page,
+            "<p>Parts checked as their CAD meshes: ",
+            meshes.join(", "),
+            "; the others as primitives of the [clearance] radii.</p>"
+        );
+    }
     page.markup("</section>\n");
 }
 

@@ -384,13 +384,23 @@ impl Design {
                 message: e.to_string(),
             }
         })?;
-        let mut design = Self::from_toml_str(&text).map_err(|e| match e {
+        Self::from_toml_at(&text, path).map_err(|e| match e {
             DesignError::Parse { where_, message } => DesignError::Parse {
                 where_: format!(" '{}'{}", path.display(), where_),
                 message,
             },
+            DesignError::Mesh(m) => {
+                DesignError::Mesh(format!("design file '{}': {m}", path.display()))
+            }
             other => other,
-        })?;
+        })
+    }
+
+    /// Parses, validates and reads the meshes of the text of the design file `path` (read
+    /// already): the meshes' paths are taken from its folder. Errors do not name `path`
+    /// ([`Design::from_file`]'s do).
+    pub fn from_toml_at(text: &str, path: &Path) -> Result<Self, DesignError> {
+        let mut design = Self::from_toml_str(text)?;
         // The meshes' paths absolute (the design is the same wherever it was read from),
         // then read.
         let folder = crate::paths::absolute(path.parent().unwrap_or(Path::new(".")));
@@ -399,12 +409,7 @@ impl Design {
                 .display()
                 .to_string()
         });
-        design.load_meshes(&folder).map_err(|e| match e {
-            DesignError::Mesh(m) => {
-                DesignError::Mesh(format!("design file '{}': {m}", path.display()))
-            }
-            other => other,
-        })?;
+        design.load_meshes(&folder)?;
         Ok(design)
     }
 

@@ -493,6 +493,29 @@ impl ReviewFile {
             ),
             _ => None,
         };
+        // The meshes of inline designs A and B.
+        let design_meshes = match &self.design {
+            Some(d) if !d.meshes.parts.is_empty() => {
+                let mut d = d.clone();
+                d.load_meshes(base)
+                    .map_err(|e| Invalid::new("design.meshes", e))?;
+                d.meshes.loaded
+            }
+            _ => None,
+        };
+        let compare_meshes = match self.compare.as_ref().and_then(|c| c.design.as_ref()) {
+            Some(toml::Value::Table(t)) if t.contains_key("meshes") => {
+                let mut d = Design {
+                    meshes: crate::mesh::spec::MeshTable::from_value(&t["meshes"])
+                        .map_err(|m| Invalid::new("compare.design", m))?,
+                    ..Design::default()
+                };
+                d.load_meshes(base)
+                    .map_err(|e| Invalid::new("compare.design.meshes", e))?;
+                d.meshes.loaded
+            }
+            _ => None,
+        };
         let calibration = match self.calibration.as_ref() {
             Some(c) => {
                 let (layout, settings) = c.layout_and_settings()?;
@@ -524,6 +547,8 @@ impl ReviewFile {
             compare,
             calibration,
             parts,
+            design_meshes,
+            compare_meshes,
         })
     }
 }
@@ -539,6 +564,10 @@ pub struct Inputs {
     pub calibration: Option<ReviewCalibration>,
     /// The parts files of `[distribution]` (kind, sample).
     pub parts: Vec<(usize, crate::analysis::distributions::PartsSample)>,
+    /// The meshes of an inline design A (`[design.meshes]`).
+    pub design_meshes: Option<std::sync::Arc<crate::mesh::Loaded>>,
+    /// The meshes of an inline design B (`[compare.design.meshes]`).
+    pub compare_meshes: Option<std::sync::Arc<crate::mesh::Loaded>>,
 }
 
 /// A value that is not valid, with the key it belongs to (dotted, as in the file).
@@ -671,6 +700,26 @@ impl ReviewFile {
         {
             *d = f(d);
         }
+        // The mesh files of inline designs (a design file's own are relative to it).
+        if let Some(d) = &mut self.design {
+            d.meshes.map_paths(f);
+        }
+        if let Some(c) = &mut self.compare
+            && let Some(toml::Value::Table(t)) = &mut c.design
+            && let Some(toml::Value::Table(meshes)) = t.get_mut("meshes")
+        {
+            for (key, v) in meshes.iter_mut() {
+                match v {
+                    toml::Value::String(p) if key != "unit" => *p = f(p),
+                    toml::Value::Table(e) => {
+                        if let Some(toml::Value::String(p)) = e.get_mut("file") {
+                            *p = f(p);
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
         if let Some(c) = &mut self.calibration {
             c.measurements = f(&c.measurements);
             if let Some(v) = &mut c.validate {
@@ -760,9 +809,10 @@ impl Review {
                 Some(design) => DesignSource::File { path: p, design },
                 None => return Err(invalid("review.design", format!("'{p}' was not read"))),
             },
-            (None, Some(d)) => {
+            (None, Some(mut d)) => {
                 d.validate()
                     .map_err(|e: DesignError| invalid("design", e.to_string()))?;
+                d.meshes.loaded = inputs.design_meshes.clone();
                 DesignSource::Inline(d)
             }
             (None, None) => DesignSource::Default,
@@ -866,7 +916,7 @@ impl Review {
                         }
                     },
                     Some(toml::Value::Table(t)) => {
-                        let d: Design =
+                        let mut d: Design =
                             toml::Value::Table(t)
                                 .try_into()
                                 .map_err(|e: toml::de::Error| {
@@ -874,6 +924,7 @@ impl Review {
                                 })?;
                         d.validate()
                             .map_err(|e| invalid("compare.design", e.to_string()))?;
+                        d.meshes.loaded = inputs.compare_meshes.clone();
                         DesignSource::Inline(d)
                     }
                     Some(other) => {

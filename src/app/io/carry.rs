@@ -87,7 +87,7 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
                 FileKind::Review => Review::read(path)
                     .map(|r| Loaded::Review(Box::new(r)))
                     .map_err(|e| e.to_string()),
-                FileKind::Design => match Design::from_toml_str(&text) {
+                FileKind::Design => match Design::from_toml_at(&text, path) {
                     Ok(d) if !review::reaches_task_section(&d) => Err(format!(
                         "design file '{shown}': no node of its task section is reachable"
                     )),
@@ -105,7 +105,7 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
             let text = text()?;
             let (d, is_file) =
                 match review::classify(&text).map_err(|e| format!("'{shown}': {e}"))? {
-                    FileKind::Design => Design::from_toml_str(&text)
+                    FileKind::Design => Design::from_toml_at(&text, path)
                         .map(|d| (d, true))
                         .map_err(|e| format!("design file '{shown}': {e}"))?,
                     FileKind::Review => Review::read(path)

@@ -500,7 +500,9 @@ impl AppState {
     /// Saves `design` (the one in use, the editor's draft, a search's result) at `path`,
     /// atomically (on the file job); the outcome goes to the editor's message.
     pub fn save_design_file(&mut self, design: &Design, path: &std::path::Path) {
-        let text = design.to_toml_string();
+        // The meshes' paths relative to the file written.
+        let folder = crate::review::absolute(path.parent().unwrap_or(std::path::Path::new(".")));
+        let text = design.to_toml_in(&folder);
         let what = crate::app::io::Wrote::EditorDesign;
         self.tasks.files.write(path, what, text.into_bytes());
     }

@@ -140,13 +140,40 @@ fn stl(bytes: &[u8], budget: usize) -> Result<Raw, String> {
         stl_io::create_stl_reader(&mut cursor).map_err(|e| format!("malformed STL: {e}"))?;
     let mut b = Builder::default();
     for (t, tri) in reader.enumerate() {
-        let tri = tri.map_err(|e| format!("malformed or truncated STL at triangle {t}: {e}"))?;
+        let tri = tri.map_err(|e| match non_finite_ascii(bytes) {
+            Some(m) => m,
+            None => format!("malformed or truncated STL at triangle {t}: {e}"),
+        })?;
         if t >= budget {
             return Err(limit_message());
         }
         b.triangle(tri.vertices.map(|v| v.0.map(f64::from)));
     }
     Ok(b.raw)
+}
+
+/// The first `vertex` line of an ASCII STL with a value that is not finite (stl_io refuses
+/// it without saying where), as the message naming its index.
+fn non_finite_ascii(bytes: &[u8]) -> Option<String> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    let corners = text
+        .lines()
+        .map(str::trim_start)
+        .filter(|l| l.starts_with("vertex"));
+    for (k, line) in corners.enumerate() {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .skip(1)
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        if v.iter().any(|x| !x.is_finite()) {
+            return Some(format!(
+                "vertex {k} is not finite (triangle {}, {line})",
+                k / 3
+            ));
+        }
+    }
+    None
 }
 
 fn obj(bytes: &[u8], budget: usize) -> Result<Raw, String> {

@@ -7,14 +7,17 @@
 //! tree; a configuration only moves it (a pose per part). A closed mesh (every edge shared by
 //! exactly two triangles, consistently wound) is the solid it bounds.
 
+pub mod exact;
 pub mod frames;
 pub mod load;
 pub mod query;
 pub mod spec;
+pub mod synthetic;
+pub mod tree;
 
 use crate::clearance::Solid;
-use parry3d_f64::math::Vector;
-use parry3d_f64::shape::TriMesh;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::shape::Triangle;
 use spec::{MeshEntry, MeshTable, Unit};
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{Hash, Hasher};
@@ -32,7 +35,16 @@ pub struct MeshError {
 
 /// One part's mesh in its part's frame (mm).
 pub struct PartMesh {
-    pub mesh: TriMesh,
+    /// Its vertices (mm, the part's frame) and triangles (wound outwards when closed).
+    pub vertices: Vec<Vector>,
+    pub triangles: Vec<[u32; 3]>,
+    /// The triangles by their corners, in the order of `triangles` (what the queries read).
+    pub pieces: Vec<Triangle>,
+    /// The tree over the pieces ([`tree`]).
+    pub tree: tree::Tree,
+    /// Its box in its frame.
+    pub lo: Vector,
+    pub hi: Vector,
     /// Every edge shared by exactly two triangles, wound alike: a solid (its triangles
     /// turned outwards when read).
     pub closed: bool,
@@ -44,9 +56,38 @@ impl std::fmt::Debug for PartMesh {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PartMesh")
             .field("file", &self.file)
-            .field("triangles", &self.mesh.num_triangles())
+            .field("triangles", &self.triangles.len())
             .field("closed", &self.closed)
             .finish()
+    }
+}
+
+impl PartMesh {
+    /// Its box in the world at `pose` (the box of its frame's box's corners).
+    pub fn aabb(&self, pose: &Pose) -> parry3d_f64::bounding_volume::Aabb {
+        let (mut lo, mut hi) = (
+            Vector::splat(f64::INFINITY),
+            Vector::splat(f64::NEG_INFINITY),
+        );
+        for k in 0..8 {
+            let c = Vector::new(
+                if k & 1 == 0 { self.lo.x } else { self.hi.x },
+                if k & 2 == 0 { self.lo.y } else { self.hi.y },
+                if k & 4 == 0 { self.lo.z } else { self.hi.z },
+            );
+            let w = pose.transform_point(c);
+            lo = lo.min(w);
+            hi = hi.max(w);
+        }
+        parry3d_f64::bounding_volume::Aabb::new(lo, hi)
+    }
+
+    /// Bytes held (vertices, triangles, pieces, tree).
+    pub fn bytes(&self) -> usize {
+        self.vertices.capacity() * std::mem::size_of::<Vector>()
+            + self.triangles.capacity() * 12
+            + self.pieces.capacity() * std::mem::size_of::<Triangle>()
+            + self.tree.bytes()
     }
 }
 
@@ -71,41 +112,47 @@ pub fn digest_of(bytes: &[u8]) -> u64 {
     h
 }
 
-/// Reads every file of `table` (each once), paths relative to `base`.
+/// Reads every file of `table` (each once), paths relative to `base`: every file first, the
+/// triangles counted over the parts (the limit refused before any tree is built), then each
+/// entry placed (an entry placed alike shares its mesh).
 pub fn load(table: &MeshTable, base: &Path) -> Result<Loaded, MeshError> {
+    let fail = |solid: &Solid, entry: &MeshEntry, message: String| MeshError {
+        key: solid.id(),
+        file: entry.file.clone(),
+        message,
+    };
     let mut files: HashMap<PathBuf, Arc<load::Raw>> = HashMap::new();
-    let mut placed: HashMap<(PathBuf, Placement), Arc<PartMesh>> = HashMap::new();
-    let mut parts = BTreeMap::new();
+    let mut read = Vec::new();
     let mut total = 0usize;
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
     for (solid, entry) in &table.parts {
-        let fail = |message: String| MeshError {
-            key: solid.id(),
-            file: entry.file.clone(),
-            message,
-        };
         let path = crate::paths::relative_to(base, &entry.file);
         let raw = match files.get(&path) {
             Some(r) => r.clone(),
             None => {
-                let r = Arc::new(
-                    load::read(&path, load::TRIANGLE_LIMIT.saturating_sub(total)).map_err(fail)?,
-                );
+                let budget = load::TRIANGLE_LIMIT.saturating_sub(total);
+                let r = Arc::new(load::read(&path, budget).map_err(|m| fail(solid, entry, m))?);
                 files.insert(path.clone(), r.clone());
                 r
             }
         };
         total += raw.triangles.len();
         if total > load::TRIANGLE_LIMIT {
-            return Err(fail(load::limit_message()));
+            return Err(fail(solid, entry, load::limit_message()));
         }
+        read.push((solid, entry, path, raw));
+    }
+    let mut placed: HashMap<(PathBuf, Placement), Arc<PartMesh>> = HashMap::new();
+    let mut parts = BTreeMap::new();
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    for (solid, entry, path, raw) in read {
         let placement = Placement::of(table.unit_of(entry), entry);
         (solid.id(), raw.digest, placement.bits()).hash(&mut hasher);
         let key = (path, placement);
         let mesh = match placed.get(&key) {
             Some(m) => m.clone(),
             None => {
-                let m = Arc::new(PartMesh::new(&raw, &key.1, &entry.file).map_err(fail)?);
+                let m = PartMesh::new(&raw, &key.1, &entry.file);
+                let m = Arc::new(m.map_err(|m| fail(solid, entry, m))?);
                 placed.insert(key, m.clone());
                 m
             }
@@ -185,10 +232,35 @@ impl PartMesh {
                 t.swap(1, 2);
             }
         }
-        let mesh =
-            TriMesh::new(vertices, triangles).map_err(|e| format!("not a triangle mesh: {e}"))?;
+        let (mut lo, mut hi) = (
+            Vector::splat(f64::INFINITY),
+            Vector::splat(f64::NEG_INFINITY),
+        );
+        for v in &vertices {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+        let pieces: Vec<Triangle> = (triangles.iter())
+            .map(|t| {
+                let [a, b, c] = t.map(|i| vertices[i as usize]);
+                Triangle::new(a, b, c)
+            })
+            .collect();
+        let tree = tree::Tree::new(
+            pieces.len(),
+            |k| {
+                let t = &pieces[k as usize];
+                [t.a, t.b, t.c]
+            },
+            0.0,
+        );
         Ok(Self {
-            mesh,
+            vertices,
+            triangles,
+            pieces,
+            tree,
+            lo,
+            hi,
             closed,
             file: file.to_string(),
         })

@@ -3,10 +3,9 @@
 //!
 //! - capsule–capsule: the axis segments' distance less both radii (parry's
 //!   segment–segment query);
-//! - capsule–mesh: parry's capsule–triangle-mesh distance over the mesh's tree;
-//! - mesh–mesh: both trees traversed together (parry's leaf pairs), a pair of nodes skipped
-//!   when their boxes are farther apart than the best distance found so far, each pair of
-//!   leaves by GJK on the two triangles.
+//! - capsule–mesh and mesh–mesh: two trees descended together best first ([`super::tree`];
+//!   a capsule is cut into pieces about its diameter long), each pair of leaves by the
+//!   closed-form triangle–triangle or segment–triangle distance ([`super::exact`]).
 //!
 //! Surfaces at a positive distance may still be one inside the other: a closed mesh is a
 //! solid, so when the other part's box lies inside its box, one of the other part's points
@@ -14,12 +13,12 @@
 //! interferes (distance 0).
 
 use super::PartMesh;
+use super::exact;
 use crate::kinematics::Vec3;
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::{Capsule, Segment};
-use std::cell::Cell;
+use parry3d_f64::shape::Segment;
 use std::sync::Arc;
 
 /// A part's solid in the world.
@@ -47,7 +46,7 @@ impl Shape {
                 let r = Vector::splat(*radius_mm);
                 Aabb::new(v(a).min(v(b)) - r, v(a).max(v(b)) + r)
             }
-            Shape::Mesh { mesh, pose } => mesh.mesh.aabb(pose),
+            Shape::Mesh { mesh, pose } => mesh.aabb(pose),
         }
     }
 
@@ -55,7 +54,7 @@ impl Shape {
     fn some_point(&self) -> Vector {
         match self {
             Shape::Capsule { a, .. } => v(a),
-            Shape::Mesh { mesh, pose } => pose.transform_point(mesh.mesh.vertices()[0]),
+            Shape::Mesh { mesh, pose } => pose.transform_point(mesh.vertices[0]),
         }
     }
 }
@@ -96,22 +95,22 @@ pub fn distance(a: &Shape, b: &Shape, cutoff: f64) -> Option<f64> {
             return (d <= cutoff).then_some(d);
         }
         _ if aabb_gap(&ba, &bb) > cutoff => None,
-        (Shape::Mesh { mesh, pose }, c @ Shape::Capsule { .. })
-        | (c @ Shape::Capsule { .. }, Shape::Mesh { mesh, pose }) => {
-            let Shape::Capsule {
+        (
+            Shape::Mesh { mesh, pose },
+            Shape::Capsule {
                 a: p,
                 b: q,
                 radius_mm,
-            } = c
-            else {
-                unreachable!()
-            };
-            let cap = Capsule::new(v(p), v(q), *radius_mm);
-            let d = query::distance(pose, &mesh.mesh, &Pose::IDENTITY, &cap)
-                .map(|d| d.distance.max(0.0))
-                .unwrap_or(f64::INFINITY);
-            (d <= cutoff).then_some(d)
-        }
+            },
+        )
+        | (
+            Shape::Capsule {
+                a: p,
+                b: q,
+                radius_mm,
+            },
+            Shape::Mesh { mesh, pose },
+        ) => mesh_capsule(mesh, pose, p, q, *radius_mm, cutoff).map(|(d, _)| d),
         (Shape::Mesh { mesh: m1, pose: p1 }, Shape::Mesh { mesh: m2, pose: p2 }) => {
             mesh_mesh(m1, p1, m2, p2, cutoff).map(|(d, _)| d)
         }
@@ -139,8 +138,7 @@ fn holds(outer: &Shape, outer_box: &Aabb, inner: &Shape, inner_box: &Aabb) -> bo
 /// skew directions, the majority deciding, so a ray through an edge does not mislead).
 pub fn contains(mesh: &PartMesh, pose: &Pose, p: Vector) -> bool {
     let local = pose.inverse_transform_point(p);
-    let lb = mesh.mesh.local_aabb();
-    if !(lb.mins.cmple(local).all() && local.cmple(lb.maxs).all()) {
+    if !(mesh.lo.cmple(local).all() && local.cmple(mesh.hi).all()) {
         return false;
     }
     const DIRECTIONS: [[f64; 3]; 3] = [
@@ -152,13 +150,14 @@ pub fn contains(mesh: &PartMesh, pose: &Pose, p: Vector) -> bool {
         .filter(|d| {
             let dir = Vector::from_array(**d).normalize();
             let inv = Vector::ONE / dir;
-            let crossings = (mesh.mesh.bvh())
-                .leaves(|node| ray_hits_box(local, inv, node.mins(), node.maxs()))
-                .filter(|&t| {
-                    let tri = mesh.mesh.triangle(t);
-                    ray_crosses(local, dir, tri.a, tri.b, tri.c)
-                })
-                .count();
+            let mut crossings = 0usize;
+            mesh.tree.visit(
+                |lo, hi| ray_hits_box(local, inv, lo, hi),
+                |k| {
+                    let t = &mesh.pieces[k as usize];
+                    crossings += usize::from(ray_crosses(local, dir, t.a, t.b, t.c));
+                },
+            );
             crossings % 2 == 1
         })
         .count();
@@ -196,50 +195,79 @@ fn ray_crosses(o: Vector, d: Vector, a: Vector, b: Vector, c: Vector) -> bool {
     e2.dot(q) * inv > 0.0
 }
 
-/// The box `b` (in its frame) as a box of the frame `pos12` maps it into.
-fn moved(b: &Aabb, rot_abs: &[[f64; 3]; 3], pos12: &Pose) -> Aabb {
-    let c = pos12.transform_point(b.center());
-    let h = b.half_extents();
-    let e = Vector::new(
-        rot_abs[0][0] * h.x + rot_abs[0][1] * h.y + rot_abs[0][2] * h.z,
-        rot_abs[1][0] * h.x + rot_abs[1][1] * h.y + rot_abs[1][2] * h.z,
-        rot_abs[2][0] * h.x + rot_abs[2][1] * h.y + rot_abs[2][2] * h.z,
-    );
-    Aabb::new(c - e, c + e)
-}
-
-/// The closest distance of two meshes' surfaces when at most `cutoff`, with the two
-/// triangles it is between.
+/// The closest points of two meshes' surfaces when at most `cutoff` apart (the first
+/// mesh's frame): `(distance, (x1, x2))`.
 fn mesh_mesh(
     m1: &PartMesh,
     p1: &Pose,
     m2: &PartMesh,
     p2: &Pose,
     cutoff: f64,
-) -> Option<(f64, (u32, u32))> {
+) -> Option<(f64, (Vector, Vector))> {
     let pos12 = p1.inv_mul(p2);
-    let r = parry3d_f64::math::Mat3::from_quat(pos12.rotation);
-    // Row-major |R|.
-    let rot_abs: [[f64; 3]; 3] =
-        std::array::from_fn(|i| std::array::from_fn(|j| r.col(j)[i].abs()));
-    let best = Cell::new(cutoff);
-    let mut found = None;
-    let pairs = m1.mesh.bvh().leaf_pairs(m2.mesh.bvh(), |n1, n2| {
-        aabb_gap(&n1.aabb(), &moved(&n2.aabb(), &rot_abs, &pos12)) <= best.get()
-    });
-    for (i, j) in pairs {
-        let t1 = m1.mesh.triangle(i);
-        let t2 = m2.mesh.triangle(j);
-        let d = query::details::distance_support_map_support_map(&pos12, &t1, &t2).max(0.0);
-        if d <= best.get() && found.is_none_or(|(fd, _)| d < fd) {
-            best.set(d);
-            found = Some((d, (i, j)));
-            if d == 0.0 {
-                break;
-            }
+    let tri = |t: &parry3d_f64::shape::Triangle| [t.a, t.b, t.c];
+    let moved = |t: &parry3d_f64::shape::Triangle| tri(t).map(|x| pos12.transform_point(x));
+    let (d, (i, j)) = super::tree::closest(&m1.tree, &m2.tree, &pos12, cutoff, |i, j, best| {
+        let (t1, t2) = (tri(&m1.pieces[i as usize]), moved(&m2.pieces[j as usize]));
+        // The triangles' boxes first.
+        let (lo1, hi1) = (t1[0].min(t1[1]).min(t1[2]), t1[0].max(t1[1]).max(t1[2]));
+        let (lo2, hi2) = (t2[0].min(t2[1]).min(t2[2]), t2[0].max(t2[1]).max(t2[2]));
+        let gap = (lo1 - hi2).max(lo2 - hi1).max(Vector::ZERO).length();
+        if gap > best {
+            return None;
         }
-    }
-    found
+        let (x, y) = exact::triangle_triangle(t1, t2);
+        Some(x.distance(y))
+    })?;
+    let pts = exact::triangle_triangle(tri(&m1.pieces[i as usize]), moved(&m2.pieces[j as usize]));
+    Some((d, pts))
+}
+
+/// The closest points of a mesh's surface and a capsule when at most `cutoff` apart (the
+/// mesh's frame): `(distance, (on the mesh, on the capsule))`. The capsule is cut into
+/// pieces about its diameter long (at most 256), with a tree of their own.
+fn mesh_capsule(
+    mesh: &PartMesh,
+    pose: &Pose,
+    a: &Vec3,
+    b: &Vec3,
+    r: f64,
+    cutoff: f64,
+) -> Option<(f64, (Vector, Vector))> {
+    let (a, b) = (
+        pose.inverse_transform_point(v(a)),
+        pose.inverse_transform_point(v(b)),
+    );
+    let n = (((b - a).length() / (2.0 * r.max(1e-3))).ceil() as usize).clamp(1, 256);
+    let segs: Vec<(Vector, Vector)> = (0..n)
+        .map(|k| {
+            let (s, t) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            (a + (b - a) * s, a + (b - a) * t)
+        })
+        .collect();
+    let tree = super::tree::Tree::new(
+        segs.len(),
+        |k| {
+            let (p, q) = segs[k as usize];
+            [p, q, q]
+        },
+        r,
+    );
+    let seg_tri = |i: u32, k: u32| {
+        let t = &mesh.pieces[i as usize];
+        let (p, q) = segs[k as usize];
+        exact::segment_triangle(p, q, [t.a, t.b, t.c])
+    };
+    let (d, (i, k)) =
+        super::tree::closest(&mesh.tree, &tree, &Pose::IDENTITY, cutoff, |i, k, _| {
+            let (x, y) = seg_tri(i, k);
+            Some((x.distance(y) - r).max(0.0))
+        })?;
+    let (x, y) = seg_tri(i, k);
+    // x on the axis, y on the mesh: the capsule's surface point towards y.
+    let gap = x.distance(y);
+    let on_capsule = if gap > r { x + (y - x) * (r / gap) } else { y };
+    Some((d, (y, on_capsule)))
 }
 
 /// The two closest points of two solids (world, mm): on each surface; where they touch or
@@ -281,10 +309,7 @@ pub fn closest_points(a: &Shape, b: &Shape) -> [Vec3; 2] {
         }
         (Shape::Mesh { mesh: m1, pose: p1 }, Shape::Mesh { mesh: m2, pose: p2 }) => {
             match mesh_mesh(m1, p1, m2, p2, f64::INFINITY) {
-                Some((_, (i, j))) => {
-                    let (t1, t2) = (m1.mesh.triangle(i), m2.mesh.triangle(j));
-                    points(p1, &t1, p2, &t2)
-                }
+                Some((_, (x, y))) => [p1.transform_point(x), p1.transform_point(y)],
                 None => [a.some_point(); 2],
             }
         }
@@ -295,10 +320,10 @@ pub fn closest_points(a: &Shape, b: &Shape) -> [Vec3; 2] {
                 b: q,
                 radius_mm,
             },
-        ) => {
-            let cap = Capsule::new(v(p), v(q), *radius_mm);
-            points(pose, &mesh.mesh, &Pose::IDENTITY, &cap)
-        }
+        ) => match mesh_capsule(mesh, pose, p, q, *radius_mm, f64::INFINITY) {
+            Some((_, (x, y))) => [pose.transform_point(x), pose.transform_point(y)],
+            None => [a.some_point(); 2],
+        },
         (
             Shape::Capsule {
                 a: p,
@@ -306,10 +331,10 @@ pub fn closest_points(a: &Shape, b: &Shape) -> [Vec3; 2] {
                 radius_mm,
             },
             Shape::Mesh { mesh, pose },
-        ) => {
-            let cap = Capsule::new(v(p), v(q), *radius_mm);
-            points(&Pose::IDENTITY, &cap, pose, &mesh.mesh)
-        }
+        ) => match mesh_capsule(mesh, pose, p, q, *radius_mm, f64::INFINITY) {
+            Some((_, (x, y))) => [pose.transform_point(y), pose.transform_point(x)],
+            None => [b.some_point(); 2],
+        },
     };
     let surface = (pts[1] - pts[0]).length();
     let (ba, bb) = (a.aabb(), b.aabb());
@@ -322,23 +347,4 @@ pub fn closest_points(a: &Shape, b: &Shape) -> [Vec3; 2] {
         }
     }
     pts.map(nv)
-}
-
-/// parry's closest points; where the shapes intersect, the middle of their contact points.
-fn points(
-    p1: &Pose,
-    g1: &dyn parry3d_f64::shape::Shape,
-    p2: &Pose,
-    g2: &dyn parry3d_f64::shape::Shape,
-) -> [Vector; 2] {
-    match query::closest_points(p1, g1, p2, g2, f64::MAX) {
-        Ok(ClosestPoints::WithinMargin(x, y)) => [x, y],
-        _ => match query::contact(p1, g1, p2, g2, 0.0) {
-            Ok(Some(c)) => {
-                let m = 0.5 * (c.point1 + c.point2);
-                [m, m]
-            }
-            _ => [p1.translation, p1.translation],
-        },
-    }
 }

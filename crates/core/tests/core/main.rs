@@ -8,6 +8,7 @@ mod correlation;
 mod error_model;
 mod kinematics;
 mod layering;
+mod meshes;
 mod reading;
 mod review;
 mod review_roundtrip;
