@@ -758,6 +758,7 @@ fn check_design(file: &Path, grid: &str) -> Result<Report> {
                 "z_mm": c.z,
                 "parts": [c.names.0, c.names.1],
                 "points_mm": c.points_mm,
+                "theta0_deg": c.theta0_deg,
             })),
         },
         "solids": { "mesh": solids.0, "primitive": solids.1 },

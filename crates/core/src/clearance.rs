@@ -347,8 +347,18 @@ impl Parts {
     /// those equally close) with its two closest points, each pair's distance computed only
     /// where its boxes' gap could beat what is known.
     pub fn survey(&self, clearance_mm: f64) -> (Vec<Collision>, Option<(Collision, [Vec3; 2])>) {
+        self.survey_of(clearance_mm, &|_, _| true)
+    }
+
+    /// [`Parts::survey`] over the couples `which` takes.
+    pub fn survey_of(
+        &self,
+        clearance_mm: f64,
+        which: &dyn Fn(Solid, Solid) -> bool,
+    ) -> (Vec<Collision>, Option<(Collision, [Vec3; 2])>) {
         let boxes: Vec<_> = self.solids.iter().map(|s| s.shape.aabb()).collect();
         let mut order: Vec<(f64, usize, (usize, usize))> = (self.pairs().enumerate())
+            .filter(|(_, (i, j))| which(self.solids[*i].solid, self.solids[*j].solid))
             .map(|(k, (i, j))| (query::aabb_gap(&boxes[i], &boxes[j]), k, (i, j)))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
@@ -423,18 +433,50 @@ fn node_check(
 ) -> Option<(Option<SweepHit>, Option<Closest>)> {
     let (rho, z) = grid.point(k);
     let config = TaskGrid::configuration(design, rho, z).ok()?;
-    let (within, closest) = Parts::new(design, &config).survey(clearance_mm);
+    let (mut within, closest) = Parts::new(design, &config).survey(clearance_mm);
+    let mut closest = closest.map(|c| (c, 0.0));
+    // The mechanism turns with θ0 but the ground does not: a ground mesh (the base, the
+    // Z axis) is checked against the rest at every 10° of θ0 too.
+    let ground_mesh = (design.meshes.loaded.as_deref())
+        .is_some_and(|l| l.parts.keys().any(|s| s.body() == Body::Ground));
+    if ground_mesh {
+        let ground = |a: Solid, b: Solid| a.body() == Body::Ground || b.body() == Body::Ground;
+        for step in 1..GROUND_AZIMUTHS {
+            let theta0 = std::f64::consts::TAU * step as f64 / GROUND_AZIMUTHS as f64;
+            let pose = crate::kinematics::Pose { theta0, rho, z };
+            let Ok(config) = crate::kinematics::inverse(design, pose) else {
+                continue;
+            };
+            let (w, c) = Parts::new(design, &config).survey_of(clearance_mm, &ground);
+            for hit in w {
+                if !within.iter().any(|x| (x.a, x.b) == (hit.a, hit.b)) {
+                    within.push(hit);
+                }
+            }
+            if let Some(c) = c
+                && closest
+                    .as_ref()
+                    .is_none_or(|(b, _)| c.0.distance_mm < b.0.distance_mm)
+            {
+                closest = Some((c, theta0));
+            }
+        }
+    }
     let pairs: Vec<(String, String)> = within.iter().map(Collision::names).collect();
     let hit = (!pairs.is_empty()).then_some(SweepHit { rho, z, pairs });
-    let closest = closest.map(|(c, [p, q])| Closest {
+    let closest = closest.map(|((c, [p, q]), theta0)| Closest {
         rho,
         z,
+        theta0_deg: theta0.to_degrees(),
         names: c.names(),
         distance_mm: c.distance_mm,
         points_mm: [[p.x, p.y, p.z], [q.x, q.y, q.z]],
     });
     Some((hit, closest))
 }
+
+/// The azimuths a ground mesh is checked at, over the full turn (every 10°).
+pub const GROUND_AZIMUTHS: usize = 36;
 
 /// The closer of two closest couples (ties to the lower ρ, then z).
 fn closer(a: Option<Closest>, b: Option<Closest>) -> Option<Closest> {
@@ -451,8 +493,9 @@ fn closer(a: Option<Closest>, b: Option<Closest>) -> Option<Closest> {
     }
 }
 
-/// Checks every reachable node of a grid over the task section (the local frame is the
-/// same at every θ0, so one azimuth stands for the ring) at `clearance_mm`. Memory: the
+/// Checks every reachable node of a grid over the task section at `clearance_mm`: the
+/// mechanism turns with θ0 as a whole, so one azimuth (θ0 = 0) stands for the ring, but for
+/// a ground mesh, checked against the rest at every 10° ([`GROUND_AZIMUTHS`]). Memory: the
 /// colliding nodes only (each node's distances are folded as they come).
 pub fn survey(design: &Design, size: GridSize, clearance_mm: f64) -> Survey {
     let grid = TaskGrid::new(design, size);
@@ -531,7 +574,9 @@ pub struct Closest {
     pub z: f64,
     pub names: (String, String),
     pub distance_mm: f64,
-    /// The two closest points (world at θ0 = 0, mm): on each part's surface; one point
+    /// The azimuth it is at: 0, but for a ground mesh (checked at every 10°).
+    pub theta0_deg: f64,
+    /// The two closest points (world at that θ0, mm): on each part's surface; one point
     /// twice where they touch, overlap or one holds the other.
     pub points_mm: [[f64; 3]; 2],
 }

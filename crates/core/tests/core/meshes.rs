@@ -594,3 +594,31 @@ fn a_design_with_meshes_round_trips_and_names_its_files_relative_to_where_it_is_
         d.meshes.parts
     );
 }
+
+#[test]
+fn a_ground_mesh_is_checked_at_every_azimuth_the_mechanism_turns_to() {
+    let dir = tempfile::tempdir().unwrap();
+    // A post standing on the base at azimuth 90°, 480 mm out, up to 150 mm high.
+    std::fs::write(
+        dir.path().join("post.stl"),
+        stl_binary(&cuboid([-20.0, 460.0, -50.0], [20.0, 500.0, 150.0])),
+    )
+    .unwrap();
+    let d = design_in(dir.path(), "[meshes]\nbase = \"post.stl\"\n").unwrap();
+    let size = GridSize::new(12, 6).unwrap();
+    let s = clearance::survey(&d, size, 0.0);
+    let with_base: Vec<_> = (s.hits.iter())
+        .filter(|h| h.pairs.iter().any(|(a, b)| a == "base" || b == "base"))
+        .collect();
+    assert!(!with_base.is_empty(), "{s:?}");
+    // None of them at θ0 = 0, where the post is a quarter turn away.
+    for h in &with_base {
+        let cfg = TaskGrid::configuration(&d, h.rho, h.z).unwrap();
+        let c = Parts::new(&d, &cfg).collisions(0.0);
+        assert!(!c.iter().any(|x| x.a == Solid::Base), "{c:?}");
+    }
+    let c = s.closest.unwrap();
+    assert_eq!(c.distance_mm, 0.0);
+    assert!(c.names.0 == "base" || c.names.1 == "base", "{c:?}");
+    assert!((60.0..=120.0).contains(&c.theta0_deg), "{c:?}");
+}

@@ -3,7 +3,8 @@
 //! document, for generated reviews that use every table: names with quotes, newlines and
 //! non-ASCII, bookmarks of both kinds, the view, `[tolerance]` with `cp` or `[sigma]`,
 //! distributions with a parts file, shifts, correlation, compare with its optimisation
-//! record, and calibration with columns, units and held-out measurements.
+//! record, calibration with columns, units and held-out measurements, and `[meshes]` in
+//! designs A and B (files and inline) with units and placements.
 
 use fullcircle_core::analysis::distributions::Distribution;
 use fullcircle_core::calibration;
@@ -47,6 +48,8 @@ struct Spec {
     measurements: Measurements,
     validate: bool,
     prior: u8,
+    /// `[meshes]` in designs A and B: the table's unit, a part's unit and rotation.
+    meshes: Option<(u8, u8, [f64; 3])>,
 }
 
 fn spec() -> impl Strategy<Value = Spec> {
@@ -81,6 +84,7 @@ fn spec() -> impl Strategy<Value = Spec> {
             ],
             any::<bool>(),
             0u8..3,
+            prop::option::of((0u8..4, 0u8..4, prop::array::uniform3(-180.0f64..180.0))),
         ),
     )
         .prop_map(
@@ -95,6 +99,7 @@ fn spec() -> impl Strategy<Value = Spec> {
                     measurements,
                     validate,
                     prior,
+                    meshes,
                 ),
             )| Spec {
                 name,
@@ -112,8 +117,38 @@ fn spec() -> impl Strategy<Value = Spec> {
                 measurements,
                 validate,
                 prior,
+                meshes,
             },
         )
+}
+
+/// `d` with the spec's `[meshes]` (the file named as `file`, relative to where the design
+/// is written).
+fn with_meshes(mut d: Design, s: &Spec, file: &str) -> Design {
+    use fullcircle_core::clearance::Solid;
+    use fullcircle_core::mesh::spec::{MeshEntry, Unit};
+    let Some((table_unit, unit, rotate_deg)) = s.meshes else {
+        return d;
+    };
+    let unit_of = |k: u8| [None, Some(Unit::Mm), Some(Unit::M), Some(Unit::In)][k as usize];
+    d.meshes.unit = unit_of(table_unit);
+    d.meshes.parts.insert(
+        Solid::Strut(0, 0),
+        MeshEntry {
+            file: file.into(),
+            ..MeshEntry::default()
+        },
+    );
+    d.meshes.parts.insert(
+        Solid::Bracket,
+        MeshEntry {
+            file: file.into(),
+            unit: unit_of(unit),
+            rotate_deg,
+            translate_mm: [1.5, -2.0, 0.25],
+        },
+    );
+    d
 }
 
 fn other_design() -> Design {
@@ -178,15 +213,22 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
         cp: s.tolerance_cp,
         ..Header::default()
     };
+    std::fs::create_dir_all(dir.join("cad")).unwrap();
+    std::fs::write(
+        dir.join("cad/part.stl"),
+        "solid p\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid p\n",
+    )
+    .unwrap();
     if s.design_file {
-        std::fs::write(dir.join("designs/a.toml"), design.to_toml_string()).unwrap();
+        let a = with_meshes(design.clone(), s, "../cad/part.stl");
+        std::fs::write(dir.join("designs/a.toml"), a.to_toml_string()).unwrap();
         header.design = Some("designs/a.toml".into());
     }
     let kinds = |f: &dyn Fn(usize) -> f64| -> BTreeMap<String, f64> {
         (0..9).map(|k| (KINDS[k].to_string(), f(k))).collect()
     };
     let mut file = ReviewFile {
-        design: (!s.design_file).then(|| design.clone()),
+        design: (!s.design_file).then(|| with_meshes(design.clone(), s, "cad/part.stl")),
         ..ReviewFile::default()
     };
     match s.tolerance_cp {
@@ -262,12 +304,12 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
         }]),
     });
     if let Some(b_file) = s.compare {
-        let b = other_design();
         let design = if b_file {
+            let b = with_meshes(other_design(), s, "../cad/part.stl");
             std::fs::write(dir.join("designs/b.toml"), b.to_toml_string()).unwrap();
             toml::Value::String("designs/b.toml".into())
         } else {
-            toml::Value::try_from(&b).unwrap()
+            toml::Value::try_from(with_meshes(other_design(), s, "cad/part.stl")).unwrap()
         };
         file.compare = Some(CompareFile {
             design: Some(design),
@@ -357,6 +399,13 @@ proptest! {
             prop_assert!((at1[0] - s.sigma[0]).abs() <= 1e-12 * s.sigma[0]);
             let sigma = first.sigma.unwrap();
             prop_assert!((sigma[0] - s.sigma[0] / cp).abs() <= 1e-12 * sigma[0]);
+        }
+        if s.meshes.is_some() {
+            // The meshes were read (designs A and B, files and inline).
+            prop_assert!(first.design.as_design().meshes.loaded.is_some());
+            if let Some(c) = &first.compare {
+                prop_assert!(c.design.as_design().meshes.loaded.is_some());
+            }
         }
         // Beside it, in a folder below, and in another folder altogether.
         for target in [
