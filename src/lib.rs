@@ -7,7 +7,7 @@
 
 pub use fullcircle_core::{
     analysis, calibration, clearance, delimited, design, error_model, field, json, kinematics,
-    review, view,
+    mesh, paths, review, view,
 };
 
 pub mod app;

@@ -233,7 +233,8 @@ impl Design {
     /// Writes the design file (atomically).
     fn save(&self, path: PathBuf) -> PyResult<()> {
         // The meshes' paths relative to the file written.
-        let folder = fullcircle_core::paths::absolute(path.parent().unwrap_or(std::path::Path::new(".")));
+        let folder =
+            fullcircle_core::paths::absolute(path.parent().unwrap_or(std::path::Path::new(".")));
         fullcircle_core::files::write_atomic(&path, self.inner.to_toml_in(&folder).as_bytes())
             .map_err(|e| err(format!("{}: {e}", path.display())))
     }

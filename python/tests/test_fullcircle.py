@@ -312,3 +312,43 @@ def test_out_of_range_settings_and_shapes_are_refused_as_the_cli_refuses_them():
     # An integer array is an array of numbers like any other.
     angles, ok = fc.ik_many(d, np.array([[500, 0, 100]], dtype=np.int64))
     assert ok.tolist() == [True]
+
+
+def _box_stl(lo, hi):
+    """A closed box as binary STL bytes (written here, not by the package)."""
+    import struct
+
+    c = lambda i: (hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2])
+    quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    tris = [t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
+    out = bytearray(80) + struct.pack("<I", len(tris))
+    for t in tris:
+        out += struct.pack("<3f", 0, 0, 0)
+        for i in t:
+            out += struct.pack("<3f", *c(i))
+        out += b"\0\0"
+    return bytes(out)
+
+
+def test_a_design_reads_its_meshes_and_checks_them(tmp_path):
+    (tmp_path / "cad").mkdir()
+    # A bracket reaching from P past the Z axis: it meets the axis at every node.
+    (tmp_path / "cad" / "bracket.stl").write_bytes(_box_stl((-700, -5, -5), (-20, 5, 5)))
+    text = fc.Design.default().dumps() + '\n[meshes]\n"platform.bracket" = "cad/bracket.stl"\n'
+    p = tmp_path / "d.toml"
+    p.write_text(text)
+    d = fc.Design.load(p)
+    plain = fc.check_design(fc.Design.default(), grid="6x4")
+    c = fc.check_design(d, grid="6x4")
+    assert plain["collisions"] == 0
+    assert c["collisions"] == c["reachable"] > 0
+    # Saved elsewhere, it names the file relative to itself and reads back the same.
+    (tmp_path / "out").mkdir()
+    d.save(tmp_path / "out" / "d.toml")
+    assert "../cad/bracket.stl" in (tmp_path / "out" / "d.toml").read_text()
+    assert fc.Design.load(tmp_path / "out" / "d.toml") == d
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace("cad/bracket.stl", "cad/missing.stl"))
+    with pytest.raises(fc.Error) as e:
+        fc.Design.load(bad)
+    assert 'meshes."platform.bracket"' in str(e.value) and "missing.stl" in str(e.value)

@@ -756,3 +756,81 @@ fn the_ui_benchmark_refuses_a_bad_duration_before_opening_a_window() {
     let out = bin().args(["--seconds", "5"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn check_design_names_the_solids_and_the_closest_points_and_refuses_a_bad_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = fullcircle::design::Design::default();
+    let table = fullcircle::mesh::synthetic::mechanism(&d, dir.path(), 24, 6).unwrap();
+    let path = dir.path().join("meshes.toml");
+    std::fs::write(&path, format!("{}\n{table}", d.to_toml_string())).unwrap();
+    let v = json(&[
+        "check-design",
+        path.to_str().unwrap(),
+        "--grid",
+        "6x4",
+        "--json",
+    ]);
+    let ids = |k: &str| -> Vec<String> {
+        (v["solids"][k].as_array().unwrap().iter())
+            .map(|x| x.as_str().unwrap().to_string())
+            .collect()
+    };
+    let mesh = ids("mesh");
+    assert_eq!(mesh.len(), 12, "{mesh:?}");
+    assert!(
+        mesh.contains(&"platform.bracket".to_string())
+            && mesh.contains(&"chain3.strut_2".to_string())
+    );
+    assert_eq!(ids("primitive"), vec!["z_axis".to_string()]);
+    let c = &v["interference"]["closest"];
+    let p: Vec<Vec<f64>> = (c["points_mm"].as_array().unwrap().iter())
+        .map(|p| {
+            p.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!((p.len(), p[0].len(), p[1].len()), (2, 3, 3), "{c}");
+    let gap =
+        ((p[0][0] - p[1][0]).powi(2) + (p[0][1] - p[1][1]).powi(2) + (p[0][2] - p[1][2]).powi(2))
+            .sqrt();
+    let dist = c["distance_mm"].as_f64().unwrap();
+    assert!(
+        (gap - dist).abs() < 1e-6,
+        "points {gap} mm apart, distance {dist} mm: {c}"
+    );
+    // Without meshes: every primitive, no mesh.
+    let (_p, plain) = temp_file("plain.toml", &d.to_toml_string());
+    let v = json(&[
+        "check-design",
+        plain.to_str().unwrap(),
+        "--grid",
+        "6x4",
+        "--json",
+    ]);
+    assert_eq!(v["solids"]["mesh"].as_array().unwrap().len(), 0);
+    assert_eq!(
+        v["solids"]["primitive"].as_array().unwrap().len(),
+        10,
+        "{v}"
+    );
+    // A bad mesh: one line naming the key and the file, no output.
+    std::fs::write(
+        dir.path().join("bad.toml"),
+        format!(
+            "{}\n[meshes]\nplatform = \"nowhere.stl\"\n",
+            d.to_toml_string()
+        ),
+    )
+    .unwrap();
+    fails(
+        &[
+            "check-design",
+            dir.path().join("bad.toml").to_str().unwrap(),
+        ],
+        "meshes.\"platform\" = ",
+    );
+}

@@ -21,8 +21,22 @@ pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::Pane
         if r.changed() {
             cx.push_from(Command::SetClearance(c), &r);
         }
-        ui.small("links and struts (capsules) closer than this interfere");
+        ui.small("parts closer than this interfere");
     });
+    let (meshes, primitives) = crate::clearance::solids_of(s.design());
+    if meshes.is_empty() {
+        ui.small("checked as capsules: the Z axis, the links and the struts");
+    } else {
+        ui.small(format!(
+            "checked as CAD meshes: {}; as capsules: {}",
+            meshes.join(", "),
+            if primitives.is_empty() {
+                "none".to_string()
+            } else {
+                primitives.join(", ")
+            }
+        ));
+    }
     let r = crate::clearance::Radii::of(s.design());
     ui.small(format!(
         "radii: link {:.2} mm, strut {:.2} mm, Z axis {:.2} mm (the design's [clearance] table, else its formulas)",
@@ -31,7 +45,14 @@ pub fn interference(ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::Pane
         r.axis_radius_mm()
     ));
     if s.derived.collisions.is_empty() {
-        ui.colored_label(GREEN, "no interference between links and struts here");
+        ui.colored_label(
+            GREEN,
+            if meshes.is_empty() {
+                "no interference between links and struts here"
+            } else {
+                "no interference between the parts here"
+            },
+        );
     } else {
         for c in &s.derived.collisions {
             ui.colored_label(
