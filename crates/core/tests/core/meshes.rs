@@ -622,3 +622,89 @@ fn a_ground_mesh_is_checked_at_every_azimuth_the_mechanism_turns_to() {
     assert!(c.names.0 == "base" || c.names.1 == "base", "{c:?}");
     assert!((60.0..=120.0).contains(&c.theta0_deg), "{c:?}");
 }
+
+/// A glTF document with one triangle under a translated parent and a scaled child node;
+/// `uri` the buffer's (None: the GLB's binary chunk).
+fn gltf_json(uri: Option<&str>) -> String {
+    let buffer = match uri {
+        Some(u) => format!("{{\"byteLength\": 36, \"uri\": \"{u}\"}}"),
+        None => "{\"byteLength\": 36}".to_string(),
+    };
+    format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0]}}],
+"nodes": [{{"translation": [10, 0, 0], "children": [1]}}, {{"mesh": 0, "scale": [2, 2, 2]}}],
+"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
+"buffers": [{buffer}], "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}}]}}"#
+    )
+}
+
+fn triangle_bytes() -> Vec<u8> {
+    [0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect()
+}
+
+#[test]
+fn gltf_and_glb_meshes_are_read_with_their_node_transforms_and_unit() {
+    use base64::Engine as _;
+    let dir = tempfile::tempdir().unwrap();
+    let data = base64::engine::general_purpose::STANDARD.encode(triangle_bytes());
+    std::fs::write(
+        dir.path().join("t.gltf"),
+        gltf_json(Some(&format!(
+            "data:application/octet-stream;base64,{data}"
+        ))),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("t.bin"), triangle_bytes()).unwrap();
+    std::fs::write(dir.path().join("u.gltf"), gltf_json(Some("t.bin"))).unwrap();
+    // The GLB: header, JSON chunk (padded with spaces), BIN chunk.
+    let mut json = gltf_json(None).into_bytes();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let bin = triangle_bytes();
+    let mut glb = Vec::new();
+    glb.extend(b"glTF");
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(((12 + 8 + json.len() + 8 + bin.len()) as u32).to_le_bytes());
+    glb.extend((json.len() as u32).to_le_bytes());
+    glb.extend(0x4E4F_534Au32.to_le_bytes());
+    glb.extend(&json);
+    glb.extend((bin.len() as u32).to_le_bytes());
+    glb.extend(0x004E_4942u32.to_le_bytes());
+    glb.extend(&bin);
+    std::fs::write(dir.path().join("t.glb"), &glb).unwrap();
+    // Truncated: the binary chunk cut short.
+    std::fs::write(dir.path().join("short.glb"), &glb[..glb.len() - 8]).unwrap();
+    for (file, unit, scale) in [
+        ("t.gltf", "m", 1000.0),
+        ("u.gltf", "mm", 1.0),
+        ("t.glb", "in", 25.4),
+    ] {
+        let d = design_in(
+            dir.path(),
+            &format!("[meshes]\nplatform = {{ file = \"{file}\", unit = \"{unit}\" }}\n"),
+        )
+        .unwrap_or_else(|e| panic!("{file}: {e}"));
+        let m = &d.meshes.loaded.as_ref().unwrap().parts[&Solid::Platform];
+        // (0,0,0), (1,0,0), (0,1,0) scaled by 2, then moved by 10 along x.
+        let want = [[10.0, 0.0, 0.0], [12.0, 0.0, 0.0], [10.0, 2.0, 0.0]];
+        assert_eq!(m.vertices.len(), 3, "{file}");
+        for (v, w) in m.vertices.iter().zip(want) {
+            let w = Vec3::from(w) * scale;
+            assert!(
+                (Vec3::new(v.x, v.y, v.z) - w).norm() < 1e-9,
+                "{file}: {v:?} vs {w}"
+            );
+        }
+        assert!(!m.closed);
+    }
+    let e = design_in(dir.path(), "[meshes]\nplatform = \"short.glb\"\n").unwrap_err();
+    assert!(
+        e.contains("short.glb") && (e.contains("malformed") || e.contains("truncated")),
+        "{e}"
+    );
+}
