@@ -662,7 +662,7 @@ fn gltf_and_glb_meshes_are_read_with_their_node_transforms_and_unit() {
     std::fs::write(dir.path().join("u.gltf"), gltf_json(Some("t.bin"))).unwrap();
     // The GLB: header, JSON chunk (padded with spaces), BIN chunk.
     let mut json = gltf_json(None).into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let bin = triangle_bytes();
