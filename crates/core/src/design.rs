@@ -403,7 +403,9 @@ impl Design {
         let mut design = Self::from_toml_str(text)?;
         // The meshes' paths absolute (the design is the same wherever it was read from),
         // then read.
-        let folder = crate::paths::absolute(path.parent().unwrap_or(Path::new(".")));
+        // The folder as the file system has it (links followed), so a `..` in a mesh path
+        // means what it means to the OS, as a review's paths do.
+        let folder = crate::paths::real_folder(path.parent().unwrap_or(Path::new(".")));
         design.meshes.map_paths(&|p| {
             crate::paths::absolute(&crate::paths::relative_to(&folder, p))
                 .display()

@@ -101,7 +101,9 @@ impl Builder {
 }
 
 fn stl(bytes: &[u8], budget: usize) -> Result<Raw, String> {
-    let ascii = bytes.starts_with(b"solid ") || bytes.starts_with(b"solid\n");
+    // "solid" and a space or a line end: ASCII (stl_io wants the space, so a bare
+    // "solid" line gets one).
+    let ascii = bytes.starts_with(b"solid") && bytes.get(5).is_none_or(|c| c.is_ascii_whitespace());
     // A binary file whose 80-byte header happens to begin with "solid" (some exporters write
     // that) is told by its size: 84 bytes and 50 a triangle, exactly.
     let declared = (bytes.len() >= 84)
@@ -111,6 +113,11 @@ fn stl(bytes: &[u8], budget: usize) -> Result<Raw, String> {
     let data: &[u8] = if ascii && binary_sized {
         let mut b = bytes.to_vec();
         b[0] = b'_';
+        patched = b;
+        &patched
+    } else if ascii && !bytes.starts_with(b"solid ") {
+        let mut b = b"solid ".to_vec();
+        b.extend_from_slice(&bytes[5..]);
         patched = b;
         &patched
     } else {
@@ -238,8 +245,22 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
     use gltf::buffer::Source;
     let g = gltf::Gltf::from_slice(bytes).map_err(|e| format!("malformed glTF: {e}"))?;
     let mut buffers: Vec<Vec<u8>> = Vec::new();
+    let mut total = 0u64;
     for (i, b) in g.buffers().enumerate() {
+        // A file's buffers may hold four times the file limit in all.
+        total += b.length() as u64;
+        if total > 4 * FILE_LIMIT {
+            return Err(format!(
+                "its buffers hold more than {} in all",
+                crate::files::limit_text(4 * FILE_LIMIT)
+            ));
+        }
         let data = match b.source() {
+            Source::Bin if i > 0 => {
+                return Err(format!(
+                    "malformed glTF: buffer {i} has no uri (only buffer 0 is the GLB's chunk)"
+                ));
+            }
             Source::Bin => g
                 .blob
                 .clone()
@@ -276,11 +297,18 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
     let mut count = 0usize;
     let mut stack: Vec<(gltf::Node, [[f64; 4]; 4])> =
         scene.nodes().map(|n| (n, IDENTITY)).collect();
-    let mut visited = 0usize;
+    let mut positions_read = 0usize;
+    let mut seen = vec![false; g.nodes().len()];
     while let Some((node, parent)) = stack.pop() {
-        visited += 1;
-        if visited > 1_000_000 {
-            return Err("malformed glTF: its node hierarchy does not end".into());
+        // A scene is a tree: a node reached twice (a cycle, or two parents) is refused.
+        match seen.get_mut(node.index()) {
+            Some(s) if !*s => *s = true,
+            _ => {
+                return Err(format!(
+                    "malformed glTF: node {} is reached twice (a scene's nodes form a tree)",
+                    node.index()
+                ));
+            }
         }
         let local = node.transform().matrix().map(|c| c.map(f64::from));
         let m = mul(&parent, &local);
@@ -297,15 +325,31 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
                 .get(&gltf::Semantic::Positions)
                 .ok_or_else(|| format!("{name}: no POSITION"))?;
             check_accessor(&positions, &buffers, &name)?;
+            if positions.data_type() != gltf::accessor::DataType::F32
+                || positions.dimensions() != gltf::accessor::Dimensions::Vec3
+                || positions.normalized()
+            {
+                return Err(format!("{name}: POSITION must be three 32-bit floats"));
+            }
             let n_idx = match prim.indices() {
                 Some(a) => {
                     check_accessor(&a, &buffers, &name)?;
+                    use gltf::accessor::DataType as T;
+                    if !matches!(a.data_type(), T::U8 | T::U16 | T::U32)
+                        || a.dimensions() != gltf::accessor::Dimensions::Scalar
+                    {
+                        return Err(format!(
+                            "{name}: indices must be unsigned 8-, 16- or 32-bit scalars"
+                        ));
+                    }
                     a.count()
                 }
                 None => positions.count(),
             };
             count += n_idx / 3;
-            if count > budget {
+            // The positions read count too (a mesh reused by many nodes is read for each).
+            positions_read += positions.count();
+            if count > budget || positions_read > 3 * TRIANGLE_LIMIT {
                 return Err(limit_message());
             }
             let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
@@ -346,11 +390,21 @@ fn check_accessor(a: &gltf::Accessor, buffers: &[Vec<u8>], name: &str) -> Result
         .unwrap_or(0);
     let elem = a.size();
     let stride = view.stride().unwrap_or(elem);
-    let need = match a.count() {
-        0 => 0,
-        n => a.offset() + (n - 1) * stride + elem,
-    };
-    if view.offset() + view.length() > buffer || need > view.length() {
+    if stride < elem {
+        return Err(format!(
+            "malformed glTF: accessor {} has a stride of {stride} bytes, less than its {elem}-byte elements",
+            a.index()
+        ));
+    }
+    if a.count() == 0 {
+        return Err(format!("{name}: accessor {} is empty", a.index()));
+    }
+    let need = (a.count() - 1)
+        .checked_mul(stride)
+        .and_then(|x| x.checked_add(a.offset()))
+        .and_then(|x| x.checked_add(elem));
+    let end = view.offset().checked_add(view.length());
+    if end.is_none_or(|e| e > buffer) || need.is_none_or(|n| n > view.length()) {
         return Err(format!(
             "truncated glTF: accessor {} reaches past its buffer",
             a.index()

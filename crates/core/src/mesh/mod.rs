@@ -186,7 +186,8 @@ impl Placement {
     fn bits(&self) -> [u64; 7] {
         let [a, b, c] = self.rotate_deg;
         let [x, y, z] = self.translate_mm;
-        [self.scale, a, b, c, x, y, z].map(f64::to_bits)
+        // (+ 0.0: −0.0 and 0.0 are the same placement.)
+        [self.scale, a, b, c, x, y, z].map(|v| (v + 0.0).to_bits())
     }
 
     /// `R_off = Rz(γ) Ry(β) Rx(α)` (docs/model.md §14).
@@ -271,14 +272,19 @@ impl PartMesh {
 /// surface).
 fn is_closed(triangles: &[[u32; 3]]) -> bool {
     let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * triangles.len());
-    for t in triangles {
+    // A triangle with two corners merged (a sliver of an export) has no area and bounds
+    // nothing: it is left out.
+    for t in triangles
+        .iter()
+        .filter(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0])
+    {
         for k in 0..3 {
             let (a, b) = (t[k], t[(k + 1) % 3]);
-            if a == b {
-                return false;
-            }
             *edges.entry((a, b)).or_default() += 1;
         }
+    }
+    if edges.is_empty() {
+        return false;
     }
     edges
         .iter()

@@ -8,9 +8,9 @@
 //!   closed-form triangle–triangle or segment–triangle distance ([`super::exact`]).
 //!
 //! Surfaces at a positive distance may still be one inside the other: a closed mesh is a
-//! solid, so when the other part's box lies inside its box, one of the other part's points
-//! is tested inside it (ray parity, three directions, majority), and a part inside another
-//! interferes (distance 0).
+//! solid, so one of the other part's points is tested inside it (first against its own box,
+//! then by ray parity along three directions, the majority deciding), and a part inside
+//! another interferes (distance 0).
 
 use super::PartMesh;
 use super::exact;
@@ -65,10 +65,6 @@ pub fn aabb_gap(a: &Aabb, b: &Aabb) -> f64 {
     gap.length()
 }
 
-fn inside(outer: &Aabb, inner: &Aabb) -> bool {
-    outer.mins.cmple(inner.mins).all() && inner.maxs.cmple(outer.maxs).all()
-}
-
 /// The surface distance of two solids (mm, 0 when they touch, overlap or one holds the
 /// other) when it is at most `cutoff`; `None` when it is more.
 pub fn distance(a: &Shape, b: &Shape, cutoff: f64) -> Option<f64> {
@@ -118,18 +114,19 @@ pub fn distance(a: &Shape, b: &Shape, cutoff: f64) -> Option<f64> {
     if surface == Some(0.0) {
         return surface;
     }
-    if holds(a, &ba, b, &bb) || holds(b, &bb, a, &ba) {
+    if holds(a, b) || holds(b, a) {
         return Some(0.0);
     }
     surface
 }
 
 /// `outer` is a closed mesh and holds `inner` (their surfaces apart).
-fn holds(outer: &Shape, outer_box: &Aabb, inner: &Shape, inner_box: &Aabb) -> bool {
+fn holds(outer: &Shape, inner: &Shape) -> bool {
     match outer {
-        Shape::Mesh { mesh, pose } if mesh.closed && inside(outer_box, inner_box) => {
-            contains(mesh, pose, inner.some_point())
-        }
+        // (Not the boxes first: a mesh's world box is its frame's box turned, looser than
+        // the mesh, so a part wholly inside could poke out of it; `contains` rejects a
+        // point outside the outer mesh's own box at once.)
+        Shape::Mesh { mesh, pose } if mesh.closed => contains(mesh, pose, inner.some_point()),
         _ => false,
     }
 }
@@ -337,12 +334,11 @@ pub fn closest_points(a: &Shape, b: &Shape) -> [Vec3; 2] {
         },
     };
     let surface = (pts[1] - pts[0]).length();
-    let (ba, bb) = (a.aabb(), b.aabb());
     if surface > 0.0 {
-        if holds(a, &ba, b, &bb) {
+        if holds(a, b) {
             return [nv(b.some_point()); 2];
         }
-        if holds(b, &bb, a, &ba) {
+        if holds(b, a) {
             return [nv(a.some_point()); 2];
         }
     }

@@ -708,3 +708,105 @@ fn gltf_and_glb_meshes_are_read_with_their_node_transforms_and_unit() {
         "{e}"
     );
 }
+
+#[test]
+fn a_round_part_wholly_inside_near_a_face_interferes_whatever_its_turn() {
+    use fullcircle_core::mesh::query::{self, Shape as S};
+    use parry3d_f64::math::{Pose, Rot3, Vector};
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("block.stl"),
+        stl_binary(&cuboid([-100.0; 3], [100.0; 3])),
+    )
+    .unwrap();
+    // A ball of radius 10 (a capsule of no length).
+    std::fs::write(
+        dir.path().join("ball.stl"),
+        stl_binary(&capsule(0.0, 10.0, 32, 8)),
+    )
+    .unwrap();
+    let table = fullcircle_core::mesh::spec::MeshTable::from_value(
+        &toml::from_str("platform = \"block.stl\"\nspindle = \"ball.stl\"\n").unwrap(),
+    )
+    .unwrap();
+    let l = fullcircle_core::mesh::load(&table, dir.path()).unwrap();
+    let (block, ball) = (&l.parts[&Solid::Platform], &l.parts[&Solid::Spindle]);
+    assert!(block.closed && ball.closed);
+    let outer = S::Mesh {
+        mesh: block.clone(),
+        pose: Pose::IDENTITY,
+    };
+    for turn in [0.0f64, 45.0] {
+        // 12 mm inside the face x = 100: its surface 2 mm from the face; turned by 45° its
+        // frame's box reaches past the face, the ball does not.
+        let pose = Pose::from_parts(
+            Vector::new(88.0, 0.0, 0.0),
+            Rot3::from_rotation_z(turn.to_radians()),
+        );
+        let inner = S::Mesh {
+            mesh: ball.clone(),
+            pose,
+        };
+        assert_eq!(
+            query::distance(&outer, &inner, f64::INFINITY),
+            Some(0.0),
+            "turned {turn}°"
+        );
+        assert_eq!(
+            query::distance(&inner, &outer, 0.0),
+            Some(0.0),
+            "turned {turn}°"
+        );
+        // Just outside: 1 mm beyond the face (its surface), not held.
+        let out = S::Mesh {
+            mesh: ball.clone(),
+            pose: Pose::from_parts(
+                Vector::new(111.0, 0.0, 0.0),
+                Rot3::from_rotation_z(turn.to_radians()),
+            ),
+        };
+        let d = query::distance(&outer, &out, f64::INFINITY).unwrap();
+        assert!((d - 1.0).abs() < 0.05, "turned {turn}°: {d}");
+    }
+}
+
+#[test]
+fn gltf_files_with_bad_accessors_or_nodes_are_refused_not_read() {
+    use base64::Engine as _;
+    let dir = tempfile::tempdir().unwrap();
+    let data = base64::engine::general_purpose::STANDARD.encode(triangle_bytes());
+    let uri = format!("data:application/octet-stream;base64,{data}");
+    let good = gltf_json(Some(&uri));
+    let cases = [
+        // Float indices (the crate's reader would reach unreachable!()).
+        (
+            good.replace(
+                r#""attributes": {"POSITION": 0}"#,
+                r#""attributes": {"POSITION": 0}, "indices": 1"#,
+            )
+            .replace(
+                r#""min": [0, 0, 0], "max": [1, 1, 0]}]"#,
+                r#""min": [0, 0, 0], "max": [1, 1, 0]}, {"bufferView": 0, "componentType": 5126, "count": 3, "type": "SCALAR"}]"#,
+            ),
+            "indices must be",
+        ),
+        // A stride shorter than the element.
+        (
+            good.replace(r#"{"buffer": 0, "byteLength": 36}"#, r#"{"buffer": 0, "byteLength": 36, "byteStride": 4}"#),
+            "stride",
+        ),
+        // No positions at all.
+        (good.replace(r#""count": 3"#, r#""count": 0"#), "glTF"),
+        // A node that is its own child.
+        (good.replace(r#""scale": [2, 2, 2]}"#, r#""scale": [2, 2, 2], "children": [1]}"#), "glTF"),
+        // Positions as two numbers.
+        (good.replace(r#""type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]"#, r#""type": "VEC2", "min": [0, 0], "max": [1, 1]"#), "glTF"),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let name = format!("bad{k}.gltf");
+        std::fs::write(dir.path().join(&name), text).unwrap();
+        let e = design_in(dir.path(), &format!("[meshes]\nplatform = \"{name}\"\n")).unwrap_err();
+        assert!(e.contains(&name) && e.contains(needle), "case {k}: {e}");
+        assert!(!e.contains('\n'), "{e}");
+    }
+}
