@@ -352,3 +352,14 @@ def test_a_design_reads_its_meshes_and_checks_them(tmp_path):
     with pytest.raises(fc.Error) as e:
         fc.Design.load(bad)
     assert 'meshes."platform.bracket"' in str(e.value) and "missing.stl" in str(e.value)
+
+
+def test_a_design_from_text_names_its_meshes_rightly_when_saved(tmp_path, monkeypatch):
+    (tmp_path / "cad").mkdir()
+    (tmp_path / "cad" / "b.stl").write_bytes(_box_stl((0, 0, 0), (1, 1, 1)))
+    monkeypatch.chdir(tmp_path)
+    d = fc.Design.loads(fc.Design.default().dumps() + '\n[meshes]\nplatform = "cad/b.stl"\n')
+    (tmp_path / "out").mkdir()
+    d.save(tmp_path / "out" / "d.toml")
+    assert "../cad/b.stl" in (tmp_path / "out" / "d.toml").read_text()
+    assert fc.Design.load(tmp_path / "out" / "d.toml") == d

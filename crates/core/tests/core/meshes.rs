@@ -810,3 +810,41 @@ fn gltf_files_with_bad_accessors_or_nodes_are_refused_not_read() {
         assert!(!e.contains('\n'), "{e}");
     }
 }
+
+#[test]
+fn slivers_signed_zeros_bare_solid_headers_and_linked_folders_read_as_meant() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path();
+    std::fs::create_dir_all(p.join("real/designs")).unwrap();
+    std::fs::create_dir_all(p.join("real/cad")).unwrap();
+    // A closed box with one degenerate triangle (two corners the same point) is still closed.
+    let mut b = cuboid([0.0; 3], [10.0; 3]);
+    b.push([[0.0; 3], [0.0; 3], [10.0, 0.0, 0.0]]);
+    std::fs::write(p.join("real/cad/box.stl"), stl_binary(&b)).unwrap();
+    // An ASCII STL whose first line is a bare "solid".
+    std::fs::write(
+        p.join("real/cad/bare.stl"),
+        "solid\r\nfacet normal 0 0 1\r\nouter loop\r\nvertex 0 0 0\r\nvertex 1 0 0\r\nvertex 0 1 0\r\nendloop\r\nendfacet\r\nendsolid\r\n",
+    )
+    .unwrap();
+    let text = format!(
+        "{}\n[meshes]\nplatform = {{ file = \"../cad/box.stl\", rotate_deg = [-0.0, 0, 0] }}\nspindle = \"../cad/bare.stl\"\n",
+        Design::default().to_toml_string()
+    );
+    std::fs::write(p.join("real/designs/d.toml"), &text).unwrap();
+    // Read through a link to the designs folder: "../cad" is the real folder's sibling.
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(p.join("real/designs"), p.join("link")).unwrap();
+    #[cfg(unix)]
+    let path = p.join("link/d.toml");
+    #[cfg(not(unix))]
+    let path = p.join("real/designs/d.toml");
+    let d = Design::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    let l = d.meshes.loaded.as_ref().unwrap();
+    assert!(l.parts[&Solid::Platform].closed);
+    assert_eq!(l.parts[&Solid::Spindle].triangles.len(), 1);
+    // −0.0 is written as a plain path and reads back as the same design.
+    let again = p.join("real/again.toml");
+    std::fs::write(&again, d.to_toml_in(&p.join("real"))).unwrap();
+    assert_eq!(Design::from_file(&again).unwrap(), d);
+}
