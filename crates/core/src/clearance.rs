@@ -56,7 +56,7 @@ impl Radii {
     }
 }
 
-/// A part of the mechanism, by its stable id (docs/model.md §14; the glTF export's node
+/// A part of the mechanism, by its stable id (docs/model.md §15; the glTF export's node
 /// names). Chains and struts 0-based.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Solid {
@@ -87,7 +87,7 @@ pub enum Solid {
 /// How many parts the mechanism has (stable ids, [`Solid::ALL`]).
 pub const N_PARTS: usize = 3 + 3 * 9 + 3;
 
-/// The rigid bodies the parts belong to (docs/model.md §14).
+/// The rigid bodies the parts belong to (docs/model.md §15).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Body {
     Ground,
@@ -201,7 +201,7 @@ impl Solid {
     }
 }
 
-/// Two bodies joined by design (docs/model.md §14), never checked against each other.
+/// Two bodies joined by design (docs/model.md §15), never checked against each other.
 fn joined(a: Body, b: Body) -> bool {
     use Body::*;
     a == b
@@ -218,7 +218,7 @@ fn joined(a: Body, b: Body) -> bool {
 }
 
 /// Whether two parts are checked against each other (the pairing rule of docs/model.md
-/// §14: every pair of bodies but those joined by design).
+/// §15: every pair of bodies but those joined by design).
 pub fn paired(a: Solid, b: Solid) -> bool {
     !joined(a.body(), b.body())
 }
@@ -264,7 +264,7 @@ pub fn solids_of(design: &Design) -> (Vec<String>, Vec<String>) {
 
 impl Parts {
     /// The solids at `config` (docs/model.md §1 joint points; a strut's ends are the joint
-    /// centres `C_i ± ½ e n̂_i`, `A_i ± ½ e n̂_i`; a mesh at its part's frame, §14).
+    /// centres `C_i ± ½ e n̂_i`, `A_i ± ½ e n̂_i`; a mesh at its part's frame, §15).
     pub fn new(design: &Design, config: &Configuration) -> Self {
         let radii = Radii::of(design);
         let g = config.world();

@@ -155,7 +155,7 @@ pub struct Design {
     /// the design's dimensions ([`crate::clearance::Radii::of`]).
     #[serde(skip_serializing_if = "ClearanceTable::is_empty")]
     pub clearance: ClearanceTable,
-    /// The parts' CAD meshes (docs/model.md §14), by stable id: the files as the table
+    /// The parts' CAD meshes (docs/model.md §15), by stable id: the files as the table
     /// names them and, once [`Design::load_meshes`] read them, the meshes.
     #[serde(skip_serializing_if = "crate::mesh::spec::MeshTable::is_empty")]
     pub meshes: crate::mesh::spec::MeshTable,

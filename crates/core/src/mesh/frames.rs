@@ -1,4 +1,4 @@
-//! Each part's frame in the world at a configuration (docs/model.md §14): its origin and
+//! Each part's frame in the world at a configuration (docs/model.md §15): its origin and
 //! its axes x, y, z as unit vectors, the pose a mesh given in that frame is placed by.
 
 use crate::clearance::Solid;
@@ -42,7 +42,7 @@ impl Frame {
     }
 }
 
-/// The frame of `solid` at `config` (docs/model.md §14's table).
+/// The frame of `solid` at `config` (docs/model.md §15's table).
 pub fn frame(design: &Design, config: &Configuration, solid: Solid) -> Frame {
     let g = config.world();
     let f = &config.frame;

@@ -1,4 +1,4 @@
-//! CAD meshes of the parts (docs/model.md §14, docs/cli.md "CAD meshes"): the `[meshes]`
+//! CAD meshes of the parts (docs/model.md §15, docs/cli.md "CAD meshes"): the `[meshes]`
 //! table of a design ([`spec`]), the files read ([`load`]), each part's frame at a
 //! configuration ([`frames`]) and the queries interference is decided on ([`query`]).
 //!
@@ -190,7 +190,7 @@ impl Placement {
         [self.scale, a, b, c, x, y, z].map(|v| (v + 0.0).to_bits())
     }
 
-    /// `R_off = Rz(γ) Ry(β) Rx(α)` (docs/model.md §14).
+    /// `R_off = Rz(γ) Ry(β) Rx(α)` (docs/model.md §15).
     pub fn rotation(&self) -> nalgebra::Rotation3<f64> {
         let [a, b, c] = self.rotate_deg.map(f64::to_radians);
         nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), c)

@@ -51,7 +51,7 @@ impl Unit {
 }
 
 /// One part's mesh: a file, its unit (the table's when left out) and its placement in the
-/// part's frame, `p = R_off q + t_off` with `R_off = Rz(γ) Ry(β) Rx(α)` (docs/model.md §14).
+/// part's frame, `p = R_off q + t_off` with `R_off = Rz(γ) Ry(β) Rx(α)` (docs/model.md §15).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MeshEntry {
     /// As written: relative to the file that names it, or absolute.

@@ -1,4 +1,4 @@
-//! CAD meshes (docs/model.md §14) against independent truths: tessellated capsules against
+//! CAD meshes (docs/model.md §15) against independent truths: tessellated capsules against
 //! the primitives they approximate, a bracket against a direct segment–box check, a mesh
 //! inside another, each part's frame against the table of §14, and every refusal.
 
@@ -346,7 +346,7 @@ fn a_part_inside_a_closed_mesh_interferes_and_inside_an_open_one_does_not() {
 }
 
 #[test]
-fn every_part_frame_is_placed_as_model_section_14_states_at_three_configurations() {
+fn every_part_frame_is_placed_as_model_section_15_states_at_three_configurations() {
     let dir = tempfile::tempdir().unwrap();
     let s = 10.0;
     // One triangle with a vertex on each axis of the frame.
