@@ -8,21 +8,9 @@ use fullcircle_core::design::Design;
 use fullcircle_core::kinematics::{self, Configuration, MotorAngles, Pose, Vec3};
 use std::path::Path;
 
-type Tri = [[f64; 3]; 3];
-
-/// A binary STL of `tris` (written here, not by the reader's crate).
-fn stl_binary(tris: &[Tri]) -> Vec<u8> {
-    let mut b = vec![0u8; 80];
-    b.extend((tris.len() as u32).to_le_bytes());
-    for t in tris {
-        b.extend([0f32; 3].iter().flat_map(|x| x.to_le_bytes()));
-        for v in t {
-            b.extend(v.iter().flat_map(|x| (*x as f32).to_le_bytes()));
-        }
-        b.extend([0u8; 2]);
-    }
-    b
-}
+// The meshes are made by the core's own generator (closed capsules and boxes, a binary
+// STL writer of its own: not the reader's crate).
+use fullcircle_core::mesh::synthetic::{Tri, capsule, cuboid, stl_binary};
 
 /// The same triangles as OBJ text.
 fn obj_text(tris: &[Tri]) -> String {
@@ -36,71 +24,6 @@ fn obj_text(tris: &[Tri]) -> String {
         s.push_str(&format!("f {} {} {}\n", 3 * k + 1, 3 * k + 2, 3 * k + 3));
     }
     s
-}
-
-/// A closed capsule along z from 0 to `len`, radius `r`: `n` facets around, `m` rings per
-/// cap; every vertex on the true surface (the mesh lies inside the capsule).
-fn capsule(len: f64, r: f64, n: usize, m: usize) -> Vec<Tri> {
-    use std::f64::consts::{FRAC_PI_2, TAU};
-    // Rings from the south pole to the north pole: (z, radius).
-    let mut rings = vec![];
-    // The poles exactly on the axis (one vertex each once merged).
-    let ring = |phi: f64| {
-        if phi.abs() == FRAC_PI_2 {
-            0.0
-        } else {
-            r * phi.cos()
-        }
-    };
-    for k in 0..=m {
-        let phi = -FRAC_PI_2 + FRAC_PI_2 * k as f64 / m as f64;
-        rings.push((r * phi.sin(), ring(phi)));
-    }
-    for k in 0..=m {
-        let phi = FRAC_PI_2 * k as f64 / m as f64;
-        rings.push((len + r * phi.sin(), ring(phi)));
-    }
-    let at = |(z, rr): (f64, f64), j: usize| {
-        let a = TAU * (j % n) as f64 / n as f64;
-        [rr * a.cos(), rr * a.sin(), z]
-    };
-    let mut tris = vec![];
-    for w in rings.windows(2) {
-        for j in 0..n {
-            let (a, b) = (at(w[0], j), at(w[0], j + 1));
-            let (c, d) = (at(w[1], j), at(w[1], j + 1));
-            if w[0].1 > 0.0 {
-                tris.push([a, b, d]);
-            }
-            if w[1].1 > 0.0 {
-                tris.push([a, d, c]);
-            }
-        }
-    }
-    tris
-}
-
-/// A closed box.
-fn cuboid(lo: [f64; 3], hi: [f64; 3]) -> Vec<Tri> {
-    let c = |i: usize| {
-        [
-            if i & 1 == 0 { lo[0] } else { hi[0] },
-            if i & 2 == 0 { lo[1] } else { hi[1] },
-            if i & 4 == 0 { lo[2] } else { hi[2] },
-        ]
-    };
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    quads
-        .iter()
-        .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
-        .collect()
 }
 
 /// A design file in `dir` with `extra` appended (a `[meshes]` table), read back.
