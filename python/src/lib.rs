@@ -187,11 +187,9 @@ impl Design {
         // Mesh files relative to the working directory, held absolute (as a design read
         // from a file holds them), so a save elsewhere names them rightly.
         let cwd = fullcircle_core::paths::real_folder(std::path::Path::new("."));
-        inner.meshes.map_paths(&|p| {
-            fullcircle_core::paths::absolute(&fullcircle_core::paths::relative_to(&cwd, p))
-                .display()
-                .to_string()
-        });
+        inner
+            .meshes
+            .map_paths(&|p| fullcircle_core::paths::resolved(&cwd, p));
         inner
             .load_meshes(&cwd)
             .map_err(|e| err(format!("--design: {e}")))?;

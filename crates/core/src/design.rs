@@ -406,11 +406,9 @@ impl Design {
         // The folder as the file system has it (links followed), so a `..` in a mesh path
         // means what it means to the OS, as a review's paths do.
         let folder = crate::paths::real_folder(path.parent().unwrap_or(Path::new(".")));
-        design.meshes.map_paths(&|p| {
-            crate::paths::absolute(&crate::paths::relative_to(&folder, p))
-                .display()
-                .to_string()
-        });
+        design
+            .meshes
+            .map_paths(&|p| crate::paths::resolved(&folder, p));
         design.load_meshes(&folder)?;
         Ok(design)
     }
@@ -431,13 +429,8 @@ impl Design {
     /// The design as TOML for a file in `folder`: the meshes' paths relative to it.
     pub fn to_toml_in(&self, folder: &Path) -> String {
         let mut d = self.clone();
-        d.meshes.map_paths(&|p| {
-            if Path::new(p).is_absolute() {
-                crate::paths::relative_from(folder, Path::new(p))
-            } else {
-                p.to_string()
-            }
-        });
+        d.meshes
+            .map_paths(&|p| crate::paths::relative_for(folder, p));
         d.to_toml_string()
     }
 

@@ -14,6 +14,22 @@ pub fn relative_to(base: &Path, path: &str) -> PathBuf {
     }
 }
 
+/// `path` as a document read from `base` names it, made absolute (the form a read
+/// document holds its paths in).
+pub fn resolved(base: &Path, path: &str) -> String {
+    absolute(&relative_to(base, path)).display().to_string()
+}
+
+/// An absolute `path` made relative to `folder`, where a document is written; a relative
+/// one (a document built by hand) is already relative to the file and stays as it is.
+pub fn relative_for(folder: &Path, path: &str) -> String {
+    if Path::new(path).is_absolute() {
+        relative_from(folder, Path::new(path))
+    } else {
+        path.to_string()
+    }
+}
+
 /// `path` made absolute against the working directory, `.` and `..` resolved lexically
 /// (no link is followed): the form every path of a read review takes, so a review is the
 /// same document wherever it was read from.

@@ -743,26 +743,14 @@ impl ReviewFile {
         // The folder as the file system has it (links followed), so a `..` after it means
         // what it means to the OS.
         let base = real_folder(base);
-        self.map_paths(
-            &|p| absolute(&relative_to(&base, p)).display().to_string(),
-            false,
-        );
+        self.map_paths(&|p| crate::paths::resolved(&base, p), false);
     }
 
     /// Its absolute paths (as a read review holds them) made relative to `folder`, where
     /// the file is written; a relative one (a document built by hand) is already relative
     /// to the file and stays as it is.
     pub fn relative_paths(&mut self, folder: &Path) {
-        self.map_paths(
-            &|p| {
-                if Path::new(p).is_absolute() {
-                    relative_from(folder, Path::new(p))
-                } else {
-                    p.to_string()
-                }
-            },
-            true,
-        );
+        self.map_paths(&|p| crate::paths::relative_for(folder, p), true);
     }
 }
 
