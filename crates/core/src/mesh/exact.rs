@@ -102,28 +102,32 @@ pub fn segment_segment(p1: Vector, q1: Vector, p2: Vector, q2: Vector) -> (Vecto
     (p1 + d1 * s, p2 + d2 * t)
 }
 
-/// Whether the segment `p → q` meets the triangle `a b c` (Möller–Trumbore on the segment).
-fn segment_crosses(p: Vector, q: Vector, a: Vector, b: Vector, c: Vector) -> bool {
-    let d = q - p;
+/// Möller–Trumbore: where the line `o + s d` crosses the triangle `a b c`, as its `s`
+/// (`None` when it passes by or runs parallel).
+pub fn crossing(o: Vector, d: Vector, a: Vector, b: Vector, c: Vector) -> Option<f64> {
     let (e1, e2) = (b - a, c - a);
     let h = d.cross(e2);
     let det = e1.dot(h);
     if det.abs() < 1e-300 {
-        return false;
+        return None;
     }
     let inv = 1.0 / det;
-    let s = p - a;
+    let s = o - a;
     let u = s.dot(h) * inv;
     if !(0.0..=1.0).contains(&u) {
-        return false;
+        return None;
     }
-    let qv = s.cross(e1);
-    let v = d.dot(qv) * inv;
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
     if v < 0.0 || u + v > 1.0 {
-        return false;
+        return None;
     }
-    let t = e2.dot(qv) * inv;
-    (0.0..=1.0).contains(&t)
+    Some(e2.dot(q) * inv)
+}
+
+/// Whether the segment `p → q` meets the triangle `a b c`.
+fn segment_crosses(p: Vector, q: Vector, a: Vector, b: Vector, c: Vector) -> bool {
+    crossing(p, q - p, a, b, c).is_some_and(|s| (0.0..=1.0).contains(&s))
 }
 
 /// The closest points of the segment `p → q` and the triangle `t` (one point twice where

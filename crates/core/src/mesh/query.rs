@@ -152,7 +152,9 @@ pub fn contains(mesh: &PartMesh, pose: &Pose, p: Vector) -> bool {
                 |lo, hi| ray_hits_box(local, inv, lo, hi),
                 |k| {
                     let t = &mesh.pieces[k as usize];
-                    crossings += usize::from(ray_crosses(local, dir, t.a, t.b, t.c));
+                    crossings += usize::from(
+                        exact::crossing(local, dir, t.a, t.b, t.c).is_some_and(|s| s > 0.0),
+                    );
                 },
             );
             crossings % 2 == 1
@@ -168,28 +170,6 @@ fn ray_hits_box(o: Vector, inv: Vector, mins: Vector, maxs: Vector) -> bool {
     let near = t1.min(t2).max_element();
     let far = t1.max(t2).min_element();
     far >= near.max(0.0)
-}
-
-/// Möller–Trumbore: the ray from `o` along `d` crosses the triangle at some `s > 0`.
-fn ray_crosses(o: Vector, d: Vector, a: Vector, b: Vector, c: Vector) -> bool {
-    let (e1, e2) = (b - a, c - a);
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-300 {
-        return false;
-    }
-    let inv = 1.0 / det;
-    let s = o - a;
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return false;
-    }
-    let q = s.cross(e1);
-    let w = d.dot(q) * inv;
-    if w < 0.0 || u + w > 1.0 {
-        return false;
-    }
-    e2.dot(q) * inv > 0.0
 }
 
 /// The closest points of two meshes' surfaces when at most `cutoff` apart (the first
