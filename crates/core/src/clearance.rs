@@ -356,6 +356,18 @@ impl Parts {
         clearance_mm: f64,
         which: &dyn Fn(Solid, Solid) -> bool,
     ) -> (Vec<Collision>, Option<(Collision, [Vec3; 2])>) {
+        self.survey_below(clearance_mm, which, f64::INFINITY)
+    }
+
+    /// [`Parts::survey_of`] where only a couple at most `bound` apart may be the closest
+    /// (a closer one is known elsewhere): a couple farther than both `bound` and the
+    /// clearance is not measured, and the closest is `None` when none is that close.
+    pub fn survey_below(
+        &self,
+        clearance_mm: f64,
+        which: &dyn Fn(Solid, Solid) -> bool,
+        bound: f64,
+    ) -> (Vec<Collision>, Option<(Collision, [Vec3; 2])>) {
         let boxes: Vec<_> = self.solids.iter().map(|s| s.shape.aabb()).collect();
         let mut order: Vec<(f64, usize, (usize, usize))> = (self.pairs().enumerate())
             .filter(|(_, (i, j))| which(self.solids[*i].solid, self.solids[*j].solid))
@@ -365,7 +377,7 @@ impl Parts {
         let mut hits: Vec<(usize, Collision)> = Vec::new();
         let mut best: Option<(f64, usize, (usize, usize))> = None;
         for &(gap, k, (i, j)) in &order {
-            let known = best.map_or(f64::INFINITY, |b| b.0);
+            let known = best.map_or(bound, |b| b.0.min(bound));
             let cutoff = clearance_mm.max(known);
             if gap > cutoff {
                 break;
@@ -377,7 +389,7 @@ impl Parts {
             if d <= clearance_mm {
                 hits.push((k, self.collision(i, j, d)));
             }
-            if best.is_none_or(|b| (d, k) < (b.0, b.1)) {
+            if d <= bound && best.is_none_or(|b| (d, k) < (b.0, b.1)) {
                 best = Some((d, k, (i, j)));
             }
         }
@@ -447,7 +459,9 @@ fn node_check(
             let Ok(config) = crate::kinematics::inverse(design, pose) else {
                 continue;
             };
-            let (w, c) = Parts::new(design, &config).survey_of(clearance_mm, &ground);
+            // Only a ground couple closer than the closest known can change it.
+            let bound = closest.as_ref().map_or(f64::INFINITY, |(c, _)| c.0.distance_mm);
+            let (w, c) = Parts::new(design, &config).survey_below(clearance_mm, &ground, bound);
             for hit in w {
                 if !within.iter().any(|x| (x.a, x.b) == (hit.a, hit.b)) {
                     within.push(hit);
