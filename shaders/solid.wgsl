@@ -64,6 +64,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
 }
 
+// An open mesh, drawn without culling: a back face is lit as seen from its side.
+@fragment
+fn fs_two_sided(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    let n = select(-in.normal, in.normal, front);
+    let c = shade(in.world, n, in.color.rgb);
+    return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
 // Unlit identification colours (sRGB-encoded already), for tests that segment a render.
 @fragment
 fn fs_flat(in: VertexOut) -> @location(0) vec4<f32> {

@@ -114,7 +114,28 @@ struct Units {
     cone: Mesh<Vertex>,
 }
 
+/// A part as drawn: its mesh where it has one (placed in the world, mm → m), else its
+/// primitive.
 fn solid_geometry(units: &Units, part: &Part) -> Geometry {
+    // (A mesh of slivers only draws nothing: its primitive stands in.)
+    if let Some(m) = part
+        .mesh
+        .as_ref()
+        .filter(|m| !m.mesh.drawable().indices.is_empty())
+    {
+        let d = m.mesh.drawable();
+        let rot = Mat3::from_mat4(m.model);
+        return Geometry {
+            positions: (d.positions.iter())
+                .map(|p| (m.model.transform_point3(Vec3::from(*p)) * 1e-3).to_array())
+                .collect(),
+            normals: (d.normals.iter())
+                .map(|n| (rot * Vec3::from(*n)).normalize_or(Vec3::Z).to_array())
+                .collect(),
+            colors: Vec::new(),
+            indices: d.indices.clone(),
+        };
+    }
     let (solid, inst) = mesh::instance(&part.shape, part.color);
     let model = Mat4::from_cols_array_2d(&inst.model);
     let n = |c: [f32; 4]| Vec3::new(c[0], c[1], c[2]);
@@ -485,7 +506,10 @@ pub fn to_glb(scene: &Scene, meta: &Meta) -> Result<Glb, GltfError> {
     let part_node = |b: &mut Builder, p: &Part, id: String| {
         let g = solid_geometry(&units, p);
         let m = b.material(p.color, false);
-        let extras = serde_json::json!({"label": p.name, "info": p.info});
+        let mut extras = serde_json::json!({"label": p.name, "info": p.info});
+        if let Some(m) = &p.mesh {
+            extras["mesh"] = m.mesh.file.clone().into();
+        }
         b.node(id, &g, m, Some(extras))
     };
     for p in &scene.parts {

@@ -68,6 +68,10 @@ pub struct Cli {
     /// the snapshot draws B as a ghost at the same pose and the ring as σ_B/σ_A.
     #[arg(long, value_name = "FILE")]
     pub compare: Option<PathBuf>,
+    /// Draw every part as its primitive, even where the design gives it a CAD mesh (the
+    /// snapshot and the glTF export).
+    #[arg(long)]
+    pub primitives: bool,
     /// Draw the 3σ position-error ellipsoid at P and the 3σ(δα) tilt cone about the spindle
     /// (the snapshot), magnified --magnification times.
     #[arg(long)]

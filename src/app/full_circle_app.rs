@@ -242,6 +242,7 @@ impl eframe::App for FullCircleApp {
                             "drag: orbit · right-drag: pan · wheel: zoom · double-click: frame",
                         );
                     });
+                    vp.primitives = self.state.controls.primitives;
                     vp.show(ui, &scene, caption.clone(), &highlight);
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();

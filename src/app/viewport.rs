@@ -38,6 +38,9 @@ pub struct Viewport {
     pub renders: u64,
     /// The last frame's view (for export).
     last: Option<(Scene, [u32; 2], RenderOptions)>,
+    /// Draw (and pick) the primitives even where the design gives meshes (View ▸ show
+    /// meshes, off).
+    pub primitives: bool,
 }
 
 /// The paint callback: uploads in `prepare`, records the draws in `paint`.
@@ -103,6 +106,7 @@ impl Viewport {
             render_ms: 0.0,
             renders: 0,
             last: None,
+            primitives: false,
         }
     }
 
@@ -193,7 +197,7 @@ impl Viewport {
         self.hovered = response.hover_pos().and_then(|p| {
             let local = (p - rect.min) * ppp;
             let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
-            pick(scene, o, dir)
+            pick(scene, o, dir, self.primitives)
         });
 
         let warn_mask = highlight
@@ -203,6 +207,7 @@ impl Viewport {
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,
+            primitives: self.primitives,
             // The window is cleared to the scene's background colour (`app::style`).
             background: false,
             ..Default::default()
@@ -273,12 +278,40 @@ impl Viewport {
     }
 }
 
-/// The part whose surface a ray meets first.
-pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
+/// The part whose surface a ray meets first: its mesh where it has one (unless
+/// `primitives`), else its primitive as drawn.
+pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3, primitives: bool) -> Option<usize> {
     let ray = Ray::new(origin, dir);
     let mut best: Option<(usize, f32)> = None;
     for (i, part) in scene.parts.iter().enumerate() {
-        let t = match part.shape {
+        let mesh = part.mesh.as_ref().filter(|_| !primitives);
+        let t = match (mesh, part.shape) {
+            (Some(m), _) => pick_mesh(m, origin, dir),
+            (None, shape) => pick_shape(&ray, shape),
+        };
+        if let Some(t) = t
+            && best.is_none_or(|(_, b)| t < b)
+        {
+            best = Some((i, t));
+        }
+    }
+    best.map(|(i, _)| i)
+}
+
+/// Where the ray first meets a placed mesh (the core's exact ray cast, in f64).
+fn pick_mesh(m: &crate::scene::PlacedMesh, origin: Vec3, dir: Vec3) -> Option<f32> {
+    // Into the part's frame (the model is a rotation and a translation).
+    let inv = m.model.as_dmat4().inverse();
+    let o = inv.transform_point3(origin.as_dvec3());
+    let d = inv.transform_vector3(dir.as_dvec3());
+    crate::mesh::query::ray_in_frame(&m.mesh, o, d).map(|s| s as f32)
+}
+
+/// Where the ray first meets a primitive as drawn.
+fn pick_shape(ray: &Ray, shape: Shape) -> Option<f32> {
+    {
+        let ray = *ray;
+        match shape {
             // A flat-ended cylinder, as drawn (a capsule's caps would reach a whole
             // radius past the ends: over the links for the wide base disc).
             Shape::Cylinder { a, b, radius } => {
@@ -309,12 +342,6 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3) -> Option<usize> {
                 f32::MAX,
                 true,
             ),
-        };
-        if let Some(t) = t
-            && best.is_none_or(|(_, b)| t < b)
-        {
-            best = Some((i, t));
         }
     }
-    best.map(|(i, _)| i)
 }

@@ -18,6 +18,8 @@ pub struct SnapshotArgs<'a> {
     pub verbose: bool,
     /// Draw the error ellipsoid and tilt cone: the position-only σ and the magnification.
     pub ellipsoid: Option<(f64, f64)>,
+    /// Draw the primitives even where the design gives meshes (`--primitives`).
+    pub primitives: bool,
 }
 
 /// Renders the resolved review's scene (its design, configuration, field, tolerance set
@@ -36,7 +38,7 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
             parent.display()
         );
     }
-    let (scene, caption) = scene_of(view, args.ellipsoid)?;
+    let (scene, caption) = scene_of(view, args.ellipsoid, args.primitives)?;
     let camera = fullcircle::render::camera::OrbitCamera::of_view(
         &view.view,
         scene.center,
@@ -79,7 +81,14 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
 /// The scene a snapshot (and the glTF export) shows for the resolved review: its design at
 /// its configuration with the ring of its map; with a comparison, B's ghost and the ratio
 /// ring; with `ellipsoid`, the error glyphs. Also the overlay's caption lines.
-pub fn scene_of(view: &Resolved, ellipsoid: Option<(f64, f64)>) -> Result<(Scene, Vec<String>)> {
+///
+/// The parts that interfere at the configuration are drawn in the warning colour; with
+/// `primitives`, every part as its primitive even where the design gives a mesh.
+pub fn scene_of(
+    view: &Resolved,
+    ellipsoid: Option<(f64, f64)>,
+    primitives: bool,
+) -> Result<(Scene, Vec<String>)> {
     let design = &view.design;
     let config = view.config;
     let kinds = KindGrid::compute_with(design, RING_GRID, &view.correlation);
@@ -121,14 +130,26 @@ pub fn scene_of(view: &Resolved, ellipsoid: Option<(f64, f64)>) -> Result<(Scene
         }
         None => scene,
     };
+    let scene = scene.with_interference(design, &config);
+    let scene = if primitives {
+        scene.without_meshes()
+    } else {
+        scene
+    };
     Ok((scene, caption))
 }
 
 /// `--headless --gltf OUT.glb`: the scene a snapshot would show, minus the overlay, as
 /// binary glTF 2.0 (docs/cli.md "glTF"), written atomically; `--json` prints what it holds.
-pub fn gltf(view: &Resolved, out: &Path, ellipsoid: Option<(f64, f64)>, json: bool) -> Result<()> {
+pub fn gltf(
+    view: &Resolved,
+    out: &Path,
+    ellipsoid: Option<(f64, f64)>,
+    primitives: bool,
+    json: bool,
+) -> Result<()> {
     check_folder("--gltf", out)?;
-    let (scene, _) = scene_of(view, ellipsoid)?;
+    let (scene, _) = scene_of(view, ellipsoid, primitives)?;
     let glb = fullcircle::gltf::to_glb(
         &scene,
         &fullcircle::gltf::Meta::of(&view.design, &view.config),

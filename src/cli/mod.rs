@@ -131,11 +131,12 @@ pub fn run(cli: Cli) -> Result<()> {
                     size: cli.size.as_deref().unwrap_or("1280x800"),
                     verbose: cli.verbose,
                     ellipsoid,
+                    primitives: cli.primitives,
                 },
             )?;
         }
         if let Some(out) = cli.gltf.as_deref() {
-            headless::gltf(&view, out, ellipsoid, cli.json)?;
+            headless::gltf(&view, out, ellipsoid, cli.primitives, cli.json)?;
         }
         return Ok(());
     }

@@ -129,7 +129,11 @@ impl Renderer {
                 .push(instance);
         };
         let mut groups: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
-        let mut push = |shape: &Shape, color: [f32; 4]| bucket(&mut groups, shape, color);
+        let (mut mesh_opaque, mut mesh_translucent) = (Vec::new(), Vec::new());
+        fn placed(p: &crate::scene::Part, primitives: bool) -> Option<&crate::scene::PlacedMesh> {
+            p.mesh.as_ref().filter(|_| !primitives)
+        }
+        let mesh_of = |p| placed(p, options.primitives);
         if options.mechanism {
             for (i, p) in scene.parts.iter().enumerate() {
                 let color = if options.flat_ids {
@@ -142,9 +146,15 @@ impl Renderer {
                 } else {
                     p.color
                 };
-                push(&p.shape, color);
+                match mesh_of(p) {
+                    Some(m) => {
+                        mesh_opaque.push((m.mesh.clone(), mesh::placed_instance(m.model, color)))
+                    }
+                    None => bucket(&mut groups, &p.shape, color),
+                }
             }
         }
+        let mut push = |shape: &Shape, color: [f32; 4]| bucket(&mut groups, shape, color);
         if options.grid && !options.flat_ids {
             let (o, len) = Self::triad(scene);
             for (axis, c) in [
@@ -165,7 +175,11 @@ impl Renderer {
         let mut ghost: PerUnit<Vec<Instance>> = PerUnit::new(|_| Vec::new());
         if options.mechanism && !options.flat_ids {
             for p in &scene.ghost {
-                bucket(&mut ghost, &p.shape, p.color);
+                match mesh_of(p) {
+                    Some(m) => mesh_translucent
+                        .push((m.mesh.clone(), mesh::placed_instance(m.model, p.color))),
+                    None => bucket(&mut ghost, &p.shape, p.color),
+                }
             }
         }
         if !options.flat_ids {
@@ -186,6 +200,8 @@ impl Renderer {
             }
         }
         self.translucent.upload(device, queue, &ghost);
+        self.meshes
+            .upload(device, queue, mesh_opaque, mesh_translucent);
 
         // The grid and the ring's geometry are rebuilt only when their inputs change; the
         // field (what a tolerance slider changes) is only a texture upload.
@@ -285,12 +301,22 @@ impl Renderer {
             &p.solid
         });
         self.solids.draw(pass, &self.units);
+        if options.flat_ids {
+            self.meshes
+                .draw(pass, false, &p.solid_flat, &p.solid_flat_open);
+        } else {
+            self.meshes.draw(pass, false, &p.solid, &p.solid_open);
+        }
         // 4. The ghost: after every opaque solid, tested against their depth, not
         //    writing its own (so it veils what lies behind it and hides behind A's parts).
         //    The error glyphs go the same way.
         if !self.translucent.is_empty() {
             pass.set_pipeline(&p.solid_ghost);
             self.translucent.draw(pass, &self.units);
+        }
+        if self.meshes.has_translucent() {
+            self.meshes
+                .draw(pass, true, &p.solid_ghost, &p.solid_ghost_open);
         }
     }
 }

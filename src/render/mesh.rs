@@ -104,6 +104,17 @@ pub fn linear_instance(axes: Mat3, origin: Vec3, color: [f32; 4]) -> Instance {
     }
 }
 
+/// The instance of a part's mesh placed by `model` (a rotation and a translation: the
+/// normals turn by its rotation).
+pub fn placed_instance(model: Mat4, color: [f32; 4]) -> Instance {
+    let col = |c: glam::Vec4| [c.x, c.y, c.z, 0.0];
+    Instance {
+        model: model.to_cols_array_2d(),
+        normal: [col(model.x_axis), col(model.y_axis), col(model.z_axis)],
+        color,
+    }
+}
+
 /// Unit cylinder along +Z from z = 0 to 1, radius 1, with caps.
 pub fn unit_cylinder(segments: u32) -> Mesh<Vertex> {
     let mut m = Mesh::default();

@@ -30,7 +30,7 @@ pub use target::Target;
 
 use egui_wgpu::wgpu;
 use pipelines::Pipelines;
-use resources::{FieldTexture, GrowBuffer, Instances, PerUnit, UnitMesh};
+use resources::{FieldTexture, GrowBuffer, Instances, Meshes, PerUnit, UnitMesh};
 
 /// The colour format of every off-screen target.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -96,6 +96,8 @@ pub struct RenderOptions {
     pub highlight: Option<usize>,
     /// Parts drawn in the warning colour (bit `i` for part `i`: colliding pairs).
     pub warn_mask: u64,
+    /// Draw every part as its primitive, even where the design gives it a mesh.
+    pub primitives: bool,
     /// Test the ring's depth even in a view where nothing can hide it (for tests: the
     /// pixels are the same, the test is skipped there for speed).
     pub ring_depth_test: bool,
@@ -112,6 +114,7 @@ impl Default for RenderOptions {
             background: false,
             highlight: None,
             warn_mask: 0,
+            primitives: false,
             ring_depth_test: false,
         }
     }
@@ -148,6 +151,8 @@ pub struct Renderer {
     solids: Instances,
     /// The translucent instances (a compared design's ghost, the glyphs), drawn after.
     translucent: Instances,
+    /// The parts' CAD meshes and their instances.
+    meshes: Meshes,
     grid: Geometry<[u32; 2]>,
     /// The ring's walls and section plane; `ring_walls` indices are the walls.
     ring: Geometry<[u32; 5]>,
@@ -174,6 +179,7 @@ impl Renderer {
             units: PerUnit::new(|u| UnitMesh::upload(device, u)),
             solids: Instances::new(device, "instances"),
             translucent: Instances::new(device, "translucent instances"),
+            meshes: Meshes::new(device),
             grid: Geometry::new(device, "grid"),
             ring: Geometry::new(device, "ring"),
             ring_walls: 0,

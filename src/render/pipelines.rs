@@ -27,6 +27,10 @@ pub struct Pipelines {
     pub solid_ghost: wgpu::RenderPipeline,
     /// Solids in flat identification colours (tests).
     pub solid_flat: wgpu::RenderPipeline,
+    /// The same three for open meshes: no face culled, a back face lit from its side.
+    pub solid_open: wgpu::RenderPipeline,
+    pub solid_ghost_open: wgpu::RenderPipeline,
+    pub solid_flat_open: wgpu::RenderPipeline,
     pub grid: wgpu::RenderPipeline,
     /// The ring's walls (back faces culled) and the section plane (two-sided).
     pub ring_walls: wgpu::RenderPipeline,
@@ -233,6 +237,21 @@ impl Pipelines {
             blend,
             ..solid("ghost solids", "fs_main")
         });
+        let solid_open = make(Spec {
+            cull: None,
+            ..solid("open meshes", "fs_two_sided")
+        });
+        let solid_flat_open = make(Spec {
+            cull: None,
+            ..solid("open meshes (flat ids)", "fs_flat")
+        });
+        let solid_ghost_open = make(Spec {
+            depth_write: false,
+            depth_test: true,
+            blend,
+            cull: None,
+            ..solid("open ghost meshes", "fs_two_sided")
+        });
         let grid_pipeline = make(Spec {
             label: "grid",
             layout: &layout,
@@ -278,6 +297,9 @@ impl Pipelines {
             solid: solid_pipeline,
             solid_ghost,
             solid_flat,
+            solid_open,
+            solid_ghost_open,
+            solid_flat_open,
             grid: grid_pipeline,
             ring_walls: ring_walls_pipeline,
             ring_section: ring_section_pipeline,

@@ -378,3 +378,158 @@ impl Instances {
         }
     }
 }
+
+/// The parts' CAD meshes on the GPU, one vertex and index buffer per mesh (parts placed
+/// alike share one), uploaded when first drawn and dropped once a frame no longer draws
+/// them; and each frame's instances of them.
+pub struct Meshes {
+    uploaded: std::collections::HashMap<usize, GpuMesh>,
+    /// The frame's instances, drawn per mesh (opaque and translucent apart).
+    opaque: MeshInstances,
+    translucent: MeshInstances,
+}
+
+struct GpuMesh {
+    /// Held so the address keying it is not reused while it is uploaded.
+    _mesh: std::sync::Arc<crate::mesh::PartMesh>,
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+    closed: bool,
+}
+
+/// One frame's instances of the meshes: the buffer and, per mesh, its range.
+struct MeshInstances {
+    buffer: GrowBuffer,
+    draws: Vec<(usize, std::ops::Range<u32>)>,
+}
+
+/// Instances of meshes gathered for a frame: (mesh, instance) pairs.
+pub type MeshBatch = Vec<(std::sync::Arc<crate::mesh::PartMesh>, mesh::Instance)>;
+
+impl Meshes {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let bytes = 64 * std::mem::size_of::<mesh::Instance>() as u64;
+        let list = |label| MeshInstances {
+            buffer: GrowBuffer::new(device, label, wgpu::BufferUsages::VERTEX, bytes),
+            draws: Vec::new(),
+        };
+        Self {
+            uploaded: Default::default(),
+            opaque: list("mesh instances"),
+            translucent: list("translucent mesh instances"),
+        }
+    }
+
+    /// Replaces the frame's instances (uploading the meshes not yet on the GPU, dropping
+    /// those no longer drawn).
+    pub fn upload(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        opaque: MeshBatch,
+        translucent: MeshBatch,
+    ) {
+        let key = |m: &std::sync::Arc<crate::mesh::PartMesh>| std::sync::Arc::as_ptr(m) as usize;
+        let used: std::collections::HashSet<usize> = opaque
+            .iter()
+            .chain(&translucent)
+            .map(|(m, _)| key(m))
+            .collect();
+        self.uploaded.retain(|k, _| used.contains(k));
+        for (m, _) in opaque.iter().chain(&translucent) {
+            self.uploaded.entry(key(m)).or_insert_with(|| {
+                let d = m.drawable();
+                let vertices: Vec<mesh::Vertex> = (d.positions.iter().zip(&d.normals))
+                    .map(|(p, n)| mesh::Vertex {
+                        position: *p,
+                        normal: *n,
+                    })
+                    .collect();
+                // A mesh with nothing to draw still gets (empty-drawn) buffers.
+                let bytes = |b: &[u8]| {
+                    if b.is_empty() {
+                        vec![0u8; 4]
+                    } else {
+                        b.to_vec()
+                    }
+                };
+                GpuMesh {
+                    _mesh: m.clone(),
+                    vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("part mesh"),
+                        contents: &bytes(bytemuck::cast_slice(&vertices)),
+                        usage: wgpu::BufferUsages::VERTEX,
+                    }),
+                    indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some("part mesh"),
+                        contents: &bytes(bytemuck::cast_slice(&d.indices)),
+                        usage: wgpu::BufferUsages::INDEX,
+                    }),
+                    count: d.indices.len() as u32,
+                    closed: m.closed,
+                }
+            });
+        }
+        for (list, mut batch) in [
+            (&mut self.opaque, opaque),
+            (&mut self.translucent, translucent),
+        ] {
+            // Instances of one mesh side by side: one draw each.
+            batch.sort_by_key(|(m, _)| key(m));
+            list.draws.clear();
+            let mut start = 0u32;
+            for (i, (m, _)) in batch.iter().enumerate() {
+                let k = key(m);
+                let last = batch.get(i + 1).is_none_or(|(n, _)| key(n) != k);
+                if last {
+                    list.draws.push((k, start..i as u32 + 1));
+                    start = i as u32 + 1;
+                }
+            }
+            let instances: Vec<mesh::Instance> = batch.into_iter().map(|(_, i)| i).collect();
+            list.buffer
+                .write(device, queue, bytemuck::cast_slice(&instances));
+        }
+    }
+
+    /// Whether a frame draws translucent meshes.
+    pub fn has_translucent(&self) -> bool {
+        !self.translucent.draws.is_empty()
+    }
+
+    /// Draws the frame's opaque (`false`) or translucent instances: the closed meshes with
+    /// `culled` (back faces culled), the open ones with `two_sided`.
+    pub fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        translucent: bool,
+        culled: &wgpu::RenderPipeline,
+        two_sided: &wgpu::RenderPipeline,
+    ) {
+        let list = if translucent {
+            &self.translucent
+        } else {
+            &self.opaque
+        };
+        for closed in [true, false] {
+            let mut set = false;
+            for (k, range) in &list.draws {
+                let Some(m) = self.uploaded.get(k).filter(|m| m.closed == closed) else {
+                    continue;
+                };
+                if m.count == 0 {
+                    continue;
+                }
+                if !set {
+                    pass.set_pipeline(if closed { culled } else { two_sided });
+                    set = true;
+                }
+                pass.set_vertex_buffer(0, m.vertices.slice(..));
+                pass.set_vertex_buffer(1, list.buffer.buffer.slice(..));
+                pass.set_index_buffer(m.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..m.count, 0, range.clone());
+            }
+        }
+    }
+}

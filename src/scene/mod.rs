@@ -6,10 +6,13 @@ pub mod colormap;
 pub mod interference;
 pub mod ring;
 
+use crate::clearance::Solid;
 use crate::design::Design;
 use crate::kinematics::{Configuration, Vec3 as DVec3};
+use crate::mesh::PartMesh;
 use glam::{Quat, Vec3};
 pub use ring::{FieldKind, RingField};
+use std::sync::Arc;
 
 /// A solid primitive, in world coordinates (mm).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,7 +53,12 @@ pub enum Role {
 pub struct Part {
     pub name: String,
     pub role: Role,
+    /// Which of the mechanism's parts it is (its stable id, docs/model.md §14).
+    pub solid: Solid,
+    /// The primitive drawn when the part has no mesh, or primitives are asked for.
     pub shape: Shape,
+    /// The part's CAD mesh where the design gives one (docs/model.md §15), placed.
+    pub mesh: Option<PlacedMesh>,
     /// Linear RGBA.
     pub color: [f32; 4],
     /// Shown on hover: length, joint angle.
@@ -61,29 +69,48 @@ impl Part {
     /// The stable id of the part (the glTF node name, docs/model.md §14): `chainN.`-prefixed for a chain's parts (the hover name
     /// stays in the node's `extras`).
     pub fn id(&self) -> String {
-        let chain = |i: usize| format!("chain{}", i + 1);
-        match self.role {
-            Role::Base => "base".into(),
-            Role::Axis => "z_axis".into(),
-            Role::Carrier => "chain3.carrier".into(),
-            Role::Pivot(i) => format!("{}.pivot", chain(i)),
-            Role::ActiveLink(i) => format!("{}.active_link", chain(i)),
-            Role::Strut(i, j) => format!("{}.strut_{}", chain(i), j + 1),
-            Role::Joint(i) => {
-                // "spherical joint C12" → joint_C2; "link-side joint pair 1" → joint_pair.
-                match self.name.strip_prefix("spherical joint ") {
-                    Some(rest) => {
-                        let side = rest.get(..1).unwrap_or("?");
-                        let j = rest.get(2..).unwrap_or("");
-                        format!("{}.joint_{side}{j}", chain(i))
-                    }
-                    None => format!("{}.joint_pair", chain(i)),
-                }
-            }
-            Role::Platform if self.name.contains("bracket") => "platform.bracket".into(),
-            Role::Platform => "platform".into(),
-            Role::Spindle => "spindle".into(),
-        }
+        self.solid.id()
+    }
+}
+
+/// A part's mesh at a configuration: the mesh in its part's frame and the frame's
+/// transform into the world (mm; a rotation and a translation).
+#[derive(Clone)]
+pub struct PlacedMesh {
+    pub mesh: Arc<PartMesh>,
+    pub model: glam::Mat4,
+}
+
+impl PlacedMesh {
+    /// Of `solid`'s mesh in `design`, at `config` (`None` without one).
+    pub fn of(design: &Design, config: &Configuration, solid: Solid) -> Option<Self> {
+        let mesh = design.meshes.loaded.as_ref()?.parts.get(&solid)?.clone();
+        let f = crate::mesh::frames::frame(design, config, solid);
+        let c = |v: &DVec3| glam::Vec4::new(v.x as f32, v.y as f32, v.z as f32, 0.0);
+        let mut o = c(&f.origin);
+        o.w = 1.0;
+        let model = glam::Mat4::from_cols(c(&f.x), c(&f.y), c(&f.z), o);
+        Some(Self { mesh, model })
+    }
+
+    /// The same mesh placed alike (the file's contents and placement, within 1 µm).
+    pub fn same_as(&self, other: &PlacedMesh) -> bool {
+        self.mesh.digest == other.mesh.digest && self.model.abs_diff_eq(other.model, 1e-3)
+    }
+}
+
+impl PartialEq for PlacedMesh {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.mesh, &other.mesh) && self.model == other.model
+    }
+}
+
+impl std::fmt::Debug for PlacedMesh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PlacedMesh")
+            .field("file", &self.mesh.file)
+            .field("model", &self.model)
+            .finish()
     }
 }
 
@@ -247,6 +274,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "base".into()),
             role: Role::Base,
+            solid: Solid::Base,
+            mesh: None,
             shape: Shape::Cylinder {
                 a: Vec3::new(0.0, 0.0, -0.5 * base_r),
                 b: Vec3::new(0.0, 0.0, -0.1 * base_r),
@@ -259,6 +288,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "Z axis".into()),
             role: Role::Axis,
+            solid: Solid::Axis,
+            mesh: None,
             shape: Shape::Cylinder {
                 a: Vec3::new(0.0, 0.0, -0.1 * base_r),
                 b: Vec3::new(0.0, 0.0, top),
@@ -272,6 +303,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "carrier".into()),
             role: Role::Carrier,
+            solid: Solid::Carrier,
+            mesh: None,
             shape: Shape::Cuboid {
                 center: b3 - 0.5 * sz.link * z_hat,
                 half: Vec3::new(1.2 * sz.link, 1.2 * sz.link, 0.5 * sz.link),
@@ -293,6 +326,8 @@ impl Scene {
             parts.push(Part {
                 name: text(&|| format!("pivot {chain}")),
                 role: Role::Pivot(i),
+                solid: Solid::Pivot(i),
+                mesh: None,
                 shape: Shape::Sphere {
                     center: b,
                     radius: 1.2 * sz.joint,
@@ -308,6 +343,8 @@ impl Scene {
             parts.push(Part {
                 name: text(&|| format!("active link {chain}")),
                 role: Role::ActiveLink(i),
+                solid: Solid::ActiveLink(i),
+                mesh: None,
                 shape: Shape::Cylinder {
                     a: b,
                     b: c,
@@ -346,6 +383,8 @@ impl Scene {
             parts.push(Part {
                 name: text(&|| format!("link-side joint pair {chain}")),
                 role: Role::Joint(i),
+                solid: Solid::JointPair(i),
+                mesh: None,
                 shape: Shape::Cylinder {
                     a: c - half,
                     b: c + half,
@@ -362,6 +401,8 @@ impl Scene {
                 parts.push(Part {
                     name: text(&|| format!("strut {chain}.{}", j + 1)),
                     role: Role::Strut(i, j),
+                    solid: Solid::Strut(i, j),
+                    mesh: None,
                     shape: Shape::Cylinder {
                         a: cj,
                         b: aj,
@@ -374,6 +415,12 @@ impl Scene {
                     parts.push(Part {
                         name: text(&|| format!("spherical joint {side}{chain}{}", j + 1)),
                         role: Role::Joint(i),
+                        solid: if side == "C" {
+                            Solid::JointC(i, j)
+                        } else {
+                            Solid::JointA(i, j)
+                        },
+                        mesh: None,
                         shape: Shape::Sphere {
                             center: p,
                             radius: sz.joint,
@@ -394,6 +441,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "platform".into()),
             role: Role::Platform,
+            solid: Solid::Platform,
+            mesh: None,
             shape: Shape::Cuboid {
                 center: p,
                 half: Vec3::new(1.6 * sz.link, l0 + sz.joint, thick),
@@ -414,6 +463,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "platform bracket".into()),
             role: Role::Platform,
+            solid: Solid::Bracket,
+            mesh: None,
             shape: Shape::Cylinder {
                 a: p - 0.2 * sz.link * r_hat,
                 b: a3,
@@ -432,6 +483,8 @@ impl Scene {
         parts.push(Part {
             name: text(&|| "spindle".into()),
             role: Role::Spindle,
+            solid: Solid::Spindle,
+            mesh: None,
             shape: Shape::Cylinder {
                 a: p,
                 b: p - spindle_len * z_hat,
@@ -440,6 +493,13 @@ impl Scene {
             color: linear_rgba(palette::SPINDLE),
             info: text(&|| format!("spindle axis through P, {:.1} mm shown", spindle_len)),
         });
+
+        // Each part with a mesh in the design carries it, placed in its frame.
+        if design.meshes.loaded.is_some() {
+            for p in &mut parts {
+                p.mesh = PlacedMesh::of(design, config, p.solid);
+            }
+        }
 
         let task_arr = [
             task.rho_min as f32,
@@ -512,7 +572,16 @@ impl Scene {
             .parts
             .into_iter()
             .enumerate()
-            .filter(|(i, p)| self.parts.get(*i).is_none_or(|a| !same(&a.shape, &p.shape)))
+            .filter(|(i, p)| {
+                self.parts.get(*i).is_none_or(|a| {
+                    let meshes = match (&a.mesh, &p.mesh) {
+                        (None, None) => true,
+                        (Some(x), Some(y)) => x.same_as(y),
+                        _ => false,
+                    };
+                    !(same(&a.shape, &p.shape) && meshes)
+                })
+            })
             .map(|(_, mut p)| {
                 p.name = format!("B: {}", p.name);
                 p.color = color;
@@ -606,6 +675,25 @@ impl Scene {
             color: marker_color(),
         });
         self.glyph_notes.push((marker_color(), label));
+        self
+    }
+
+    /// The parts that interfere at `config` (docs/model.md §14: pairs of different bodies
+    /// closer than nothing, meshes where the design gives them) drawn in the warning colour.
+    pub fn with_interference(mut self, design: &Design, config: &Configuration) -> Self {
+        let hits = crate::clearance::Parts::new(design, config).collisions(0.0);
+        let warn = linear_rgba(palette::WARNING);
+        for i in interference::highlighted(&self, &hits) {
+            self.parts[i].color = warn;
+        }
+        self
+    }
+
+    /// Every part (and the ghost's) drawn as its primitive.
+    pub fn without_meshes(mut self) -> Self {
+        for p in self.parts.iter_mut().chain(&mut self.ghost) {
+            p.mesh = None;
+        }
         self
     }
 

@@ -460,7 +460,9 @@ fn node_check(
                 continue;
             };
             // Only a ground couple closer than the closest known can change it.
-            let bound = closest.as_ref().map_or(f64::INFINITY, |(c, _)| c.0.distance_mm);
+            let bound = closest
+                .as_ref()
+                .map_or(f64::INFINITY, |(c, _)| c.0.distance_mm);
             let (w, c) = Parts::new(design, &config).survey_below(clearance_mm, &ground, bound);
             for hit in w {
                 if !within.iter().any(|x| (x.a, x.b) == (hit.a, hit.b)) {

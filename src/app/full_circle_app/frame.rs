@@ -296,6 +296,18 @@ impl FullCircleApp {
                 if ui.button("frame the mechanism").clicked() {
                     self.chrome.frame_request = true;
                 }
+                ui.separator();
+                let mut meshes = !self.state.controls.primitives;
+                let has = self.state.design().meshes.loaded.is_some();
+                let toggle = ui
+                    .add_enabled(has, egui::Checkbox::new(&mut meshes, "show meshes"))
+                    .on_hover_text(
+                        "the parts' CAD meshes (off: the primitives the design's dimensions make)",
+                    )
+                    .on_disabled_hover_text("the design gives no part a mesh (Design ▸ Meshes)");
+                if toggle.changed() {
+                    self.state.controls.primitives = !meshes;
+                }
             });
             ui.menu_button("Help", |ui| {
                 if ui.button("Shortcuts").clicked() {

@@ -159,6 +159,7 @@ impl AppState {
         Self {
             controls: Controls {
                 clearance_mm: 0.0,
+                primitives: false,
                 editor: DesignEditor {
                     draft: design.clone(),
                     error: None,

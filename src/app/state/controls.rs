@@ -7,6 +7,9 @@ use super::glyphs::GlyphSettings;
 pub struct Controls {
     /// Pairs closer than this (mm, ≥ 0) count as interfering.
     pub clearance_mm: f32,
+    /// Draw the parts' primitives even where the design gives meshes (View ▸ show meshes
+    /// off).
+    pub primitives: bool,
     pub editor: DesignEditor,
     /// A viewport PNG to save after the next render.
     pub pending_png: Option<String>,

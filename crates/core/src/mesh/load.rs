@@ -19,6 +19,10 @@ pub const TRIANGLE_LIMIT: usize = 2_000_000;
 pub struct Raw {
     pub vertices: Vec<[f64; 3]>,
     pub triangles: Vec<[u32; 3]>,
+    /// The file's normals at each triangle's corners, in the order of `triangles` (a zero
+    /// vector where the file gives none); empty when the file gives none at all (STL's
+    /// facet normals are not read: a facet's own plane is the better normal).
+    pub normals: Vec<[[f32; 3]; 3]>,
     /// A digest of the file's bytes.
     pub digest: u64,
 }
@@ -81,6 +85,8 @@ fn check(raw: &Raw) -> Result<(), String> {
 struct Builder {
     raw: Raw,
     index: HashMap<[u64; 3], u32>,
+    /// Some triangle came with normals: every one has its entry in `raw.normals`.
+    normals: bool,
 }
 
 impl Builder {
@@ -95,8 +101,31 @@ impl Builder {
     }
 
     fn triangle(&mut self, corners: [[f64; 3]; 3]) {
+        self.triangle_with(corners, [[0.0; 3]; 3]);
+    }
+
+    /// A triangle with the file's normals at its corners (zero where it gives none).
+    fn triangle_with(&mut self, corners: [[f64; 3]; 3], normals: [[f32; 3]; 3]) {
+        // The normals of the triangles before the first that has any are zero.
+        if !self.normals && normals != [[0.0; 3]; 3] {
+            self.normals = true;
+            self.raw
+                .normals
+                .resize(self.raw.triangles.len(), [[0.0; 3]; 3]);
+        }
         let t = corners.map(|c| self.vertex(c));
         self.raw.triangles.push(t);
+        if self.normals {
+            self.raw.normals.push(normals);
+        }
+    }
+
+    /// The mesh, every triangle given normals once one is (zero where none is).
+    fn done(mut self) -> Raw {
+        if self.normals {
+            (self.raw.normals).resize(self.raw.triangles.len(), [[0.0; 3]; 3]);
+        }
+        self.raw
     }
 }
 
@@ -156,7 +185,7 @@ fn stl(bytes: &[u8], budget: usize) -> Result<Raw, String> {
         }
         b.triangle(tri.vertices.map(|v| v.0.map(f64::from)));
     }
-    Ok(b.raw)
+    Ok(b.done())
 }
 
 /// The first `vertex` line of an ASCII STL with a value that is not finite (stl_io refuses
@@ -211,34 +240,38 @@ fn obj(bytes: &[u8], budget: usize) -> Result<Raw, String> {
         Err(tobj::LoadError::OpenFileFailed)
     })
     .map_err(|e| format!("malformed OBJ: {e}"))?;
-    let mut raw = Raw::default();
-    for m in models {
-        let base = raw.vertices.len() as u32;
-        let p = &m.mesh.positions;
-        raw.vertices.extend(
-            p.chunks_exact(3)
-                .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]),
-        );
-        for t in m.mesh.indices.chunks_exact(3) {
-            raw.triangles.push([base + t[0], base + t[1], base + t[2]]);
-        }
-    }
-    Ok(merged(raw))
-}
-
-/// `raw` with exact duplicate vertices merged (the triangles renumbered).
-fn merged(raw: Raw) -> Raw {
     let mut b = Builder::default();
-    let n = raw.vertices.len();
-    for t in &raw.triangles {
-        if t.iter().any(|&i| i as usize >= n) {
-            // Left for [`check`] to name.
-            b.raw.triangles.push(*t);
-            continue;
+    for m in models {
+        let (p, n) = (&m.mesh.positions, &m.mesh.normals);
+        let position = |i: u32| {
+            let i = 3 * i as usize;
+            p.get(i..i + 3).map(|c| [c[0], c[1], c[2]].map(f64::from))
+        };
+        // Normals per corner when every corner names one (`vn` in the faces).
+        let normal_of = |k: usize| {
+            let i = 3 * *m.mesh.normal_indices.get(k)? as usize;
+            let c = n.get(i..i + 3)?;
+            Some([c[0], c[1], c[2]])
+        };
+        let with_normals = m.mesh.normal_indices.len() == m.mesh.indices.len();
+        for (t, idx) in m.mesh.indices.chunks_exact(3).enumerate() {
+            let Some(corners) = idx.iter().map(|&i| position(i)).collect::<Option<Vec<_>>>() else {
+                return Err(format!(
+                    "triangle {t} names vertex {:?} of {}",
+                    idx.iter().max().copied().unwrap_or(0),
+                    p.len() / 3
+                ));
+            };
+            let corners = [corners[0], corners[1], corners[2]];
+            if with_normals {
+                let normal = |c: usize| normal_of(3 * t + c).unwrap_or([0.0; 3]);
+                b.triangle_with(corners, [normal(0), normal(1), normal(2)]);
+            } else {
+                b.triangle(corners);
+            }
         }
-        b.triangle(t.map(|i| raw.vertices[i as usize]));
     }
-    b.raw
+    Ok(b.done())
 }
 
 fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
@@ -358,6 +391,26 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
                 .ok_or_else(|| format!("{name}: its positions cannot be read"))?
                 .map(|p| apply(&m, p.map(f64::from)))
                 .collect();
+            // The normals, turned by the node's transform (the inverse transpose of its
+            // linear part) and normalised when drawn.
+            let normals: Option<Vec<[f32; 3]>> = match prim.get(&gltf::Semantic::Normals) {
+                Some(a) => {
+                    check_accessor(&a, &buffers, &name)?;
+                    if a.data_type() != gltf::accessor::DataType::F32
+                        || a.dimensions() != gltf::accessor::Dimensions::Vec3
+                        || a.count() != positions.count()
+                    {
+                        return Err(format!(
+                            "{name}: NORMAL must be three 32-bit floats for each position"
+                        ));
+                    }
+                    let nm = normal_matrix(&m);
+                    reader
+                        .read_normals()
+                        .map(|n| n.map(|v| turn(&nm, v)).collect())
+                }
+                None => None,
+            };
             let idx: Vec<u32> = match reader.read_indices() {
                 Some(i) => i.into_u32().collect(),
                 None => (0..pos.len() as u32).collect(),
@@ -368,11 +421,18 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
                         .copied()
                         .ok_or_else(|| format!("{name}: index {i} of {} positions", pos.len()))
                 };
-                out.triangle([corner(t[0])?, corner(t[1])?, corner(t[2])?]);
+                let corners = [corner(t[0])?, corner(t[1])?, corner(t[2])?];
+                match &normals {
+                    Some(n) => {
+                        let at = |i: u32| n.get(i as usize).copied().unwrap_or([0.0; 3]);
+                        out.triangle_with(corners, [at(t[0]), at(t[1]), at(t[2])]);
+                    }
+                    None => out.triangle(corners),
+                }
             }
         }
     }
-    Ok(out.raw)
+    Ok(out.done())
 }
 
 /// An accessor's bytes lie inside its view and its view inside its buffer (the reader
@@ -429,6 +489,21 @@ fn mul(a: &[[f64; 4]; 4], b: &[[f64; 4]; 4]) -> [[f64; 4]; 4] {
         }
     }
     out
+}
+
+/// The inverse transpose of a transform's linear part (rows of the inverse as columns):
+/// what turns its normals. A singular one (a node scaled to nothing) leaves them as they
+/// are.
+fn normal_matrix(m: &[[f64; 4]; 4]) -> nalgebra::Matrix3<f64> {
+    let a = nalgebra::Matrix3::from_fn(|r, c| m[c][r]);
+    a.try_inverse()
+        .map(|i| i.transpose())
+        .unwrap_or_else(nalgebra::Matrix3::identity)
+}
+
+fn turn(nm: &nalgebra::Matrix3<f64>, n: [f32; 3]) -> [f32; 3] {
+    let v = nm * nalgebra::Vector3::from(n.map(f64::from));
+    [v.x as f32, v.y as f32, v.z as f32]
 }
 
 fn apply(m: &[[f64; 4]; 4], p: [f64; 3]) -> [f64; 3] {

@@ -7,10 +7,12 @@
 //! tree; a configuration only moves it (a pose per part). A closed mesh (every edge shared by
 //! exactly two triangles, consistently wound) is the solid it bounds.
 
+pub mod draw;
 pub mod exact;
 pub mod frames;
 pub mod load;
 pub mod query;
+pub mod sample;
 pub mod spec;
 pub mod synthetic;
 pub mod tree;
@@ -50,6 +52,13 @@ pub struct PartMesh {
     pub closed: bool,
     /// The file, as the table names it.
     pub file: String,
+    /// The file's normals at the triangles' corners, turned into the part's frame (empty
+    /// when it gives none; [`load::Raw::normals`]).
+    pub normals: Vec<[[f32; 3]; 3]>,
+    /// A digest of the file's bytes and the placement: two meshes alike have the same.
+    pub digest: u64,
+    /// What the renderer draws, made when first asked for ([`Self::drawable`]).
+    drawable: std::sync::OnceLock<draw::Drawable>,
 }
 
 impl std::fmt::Debug for PartMesh {
@@ -80,6 +89,12 @@ impl PartMesh {
             hi = hi.max(w);
         }
         parry3d_f64::bounding_volume::Aabb::new(lo, hi)
+    }
+
+    /// The triangles to draw, with a normal at each vertex ([`draw::Drawable::of`]), made
+    /// once.
+    pub fn drawable(&self) -> &draw::Drawable {
+        self.drawable.get_or_init(|| draw::Drawable::of(self))
     }
 
     /// Bytes held (vertices, triangles, pieces, tree).
@@ -227,12 +242,23 @@ impl PartMesh {
             })
             .collect();
         let mut triangles = raw.triangles.clone();
+        // The normals turned as the points are (a rotation: no inverse transpose needed).
+        let turn = |n: [f32; 3]| {
+            let v = r * nalgebra::Vector3::from(n.map(f64::from));
+            [v.x as f32, v.y as f32, v.z as f32]
+        };
+        let mut normals: Vec<[[f32; 3]; 3]> = (raw.normals.iter()).map(|c| c.map(turn)).collect();
         let closed = is_closed(&triangles);
         if closed && signed_volume(&vertices, &triangles) < 0.0 {
             for t in &mut triangles {
                 t.swap(1, 2);
             }
+            for n in &mut normals {
+                n.swap(1, 2);
+            }
         }
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (raw.digest, placement.bits()).hash(&mut h);
         let (mut lo, mut hi) = (
             Vector::splat(f64::INFINITY),
             Vector::splat(f64::NEG_INFINITY),
@@ -264,6 +290,9 @@ impl PartMesh {
             hi,
             closed,
             file: file.to_string(),
+            normals,
+            digest: h.finish(),
+            drawable: std::sync::OnceLock::new(),
         })
     }
 }

@@ -163,6 +163,39 @@ pub fn contains(mesh: &PartMesh, pose: &Pose, p: Vector) -> bool {
     votes >= 2
 }
 
+/// Where the world ray `o + s d` (s ≥ 0) first meets the surface of `mesh` at `pose`, as
+/// its `s` (picking a part in the view).
+pub fn ray(mesh: &PartMesh, pose: &Pose, o: Vector, d: Vector) -> Option<f64> {
+    ray_in_frame(
+        mesh,
+        pose.inverse_transform_point(o),
+        pose.rotation.inverse() * d,
+    )
+}
+
+/// [`ray`] with the ray given in the mesh's own frame.
+pub fn ray_in_frame(mesh: &PartMesh, lo: Vector, ld: Vector) -> Option<f64> {
+    let inv = Vector::ONE / ld;
+    let best = std::cell::Cell::new(f64::INFINITY);
+    mesh.tree.visit(
+        |a, b| ray_hits_box(lo, inv, a, b) && box_near(lo, inv, a, b) <= best.get(),
+        |k| {
+            let t = &mesh.pieces[k as usize];
+            if let Some(s) = exact::crossing(lo, ld, t.a, t.b, t.c).filter(|s| *s >= 0.0) {
+                best.set(best.get().min(s));
+            }
+        },
+    );
+    Some(best.get()).filter(|s| s.is_finite())
+}
+
+/// Where the ray enters the box (0 when it starts inside).
+fn box_near(o: Vector, inv: Vector, mins: Vector, maxs: Vector) -> f64 {
+    let t1 = (mins - o) * inv;
+    let t2 = (maxs - o) * inv;
+    t1.min(t2).max_element().max(0.0)
+}
+
 /// The ray `o + s d` (s ≥ 0; `inv` = 1/d) meets the box.
 fn ray_hits_box(o: Vector, inv: Vector, mins: Vector, maxs: Vector) -> bool {
     let t1 = (mins - o) * inv;

@@ -771,3 +771,108 @@ fn slivers_signed_zeros_bare_solid_headers_and_linked_folders_read_as_meant() {
     std::fs::write(&again, d.to_toml_in(&p.join("real"))).unwrap();
     assert_eq!(Design::from_file(&again).unwrap(), d);
 }
+
+#[test]
+fn what_is_drawn_keeps_a_files_normals_and_gives_flat_ones_where_it_has_none() {
+    let dir = tempfile::tempdir().unwrap();
+    // A quad of two triangles in z = 0 whose OBJ normals lean (not the plane's), one of
+    // them given against the winding; and the same quad as STL (no normals read).
+    let s = 0.6f32.sqrt();
+    std::fs::write(
+        dir.path().join("q.obj"),
+        format!(
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn {s} 0 {s}\nvn 0 0 -1\n\
+             f 1//1 2//2 3//1\nf 1//3 3//1 4//1\n"
+        ),
+    )
+    .unwrap();
+    let quad = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
+        [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ];
+    std::fs::write(dir.path().join("q.stl"), stl_binary(&quad)).unwrap();
+    let d = design_in(
+        dir.path(),
+        "[meshes]\nplatform = \"q.obj\"\nspindle = { file = \"q.stl\", rotate_deg = [90, 0, 0] }\n",
+    )
+    .unwrap();
+    let loaded = d.meshes.loaded.as_ref().unwrap();
+    let obj = loaded.parts[&Solid::Platform].drawable();
+    assert_eq!(obj.triangles(), 2);
+    // Corner 2 of the first triangle keeps its leaning normal (normalised); the one given
+    // against the winding is turned round (to (0, 0, 1), its neighbours' normal); corners
+    // with the same point and normal are one vertex (four: the quad's corners).
+    let n_at = |i: usize| obj.normals[obj.indices[i] as usize];
+    let close = |a: [f32; 3], b: [f32; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-6);
+    let lean = [s / (2.0 * 0.6f32).sqrt(), 0.0, s / (2.0 * 0.6f32).sqrt()];
+    assert!(close(n_at(1), lean), "{:?}", n_at(1));
+    assert!(close(n_at(3), [0.0, 0.0, 1.0]), "{:?}", n_at(3));
+    assert_eq!(obj.positions.len(), 4, "{obj:?}");
+    // The STL, turned 90° about x: flat, the plane's normal turned (0, 0, 1) → (0, −1, 0).
+    let stl = loaded.parts[&Solid::Spindle].drawable();
+    assert_eq!(stl.triangles(), 2);
+    for n in &stl.normals {
+        assert!(close(*n, [0.0, -1.0, 0.0]), "{n:?}");
+    }
+    assert_eq!(stl.positions.len(), 4);
+}
+
+#[test]
+fn a_ray_meets_a_mesh_where_it_meets_the_box_it_tessellates() {
+    use fullcircle_core::mesh::query;
+    use parry3d_f64::math::{Pose, Rot3, Vector};
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("box.stl"),
+        stl_binary(&cuboid([-10.0, -20.0, -5.0], [10.0, 20.0, 5.0])),
+    )
+    .unwrap();
+    let d = design_in(dir.path(), "[meshes]\nplatform = \"box.stl\"\n").unwrap();
+    let m = &d.meshes.loaded.as_ref().unwrap().parts[&Solid::Platform];
+    // Turned 90° about z and moved: its x half-extent (10) now lies along y.
+    let pose = Pose::from_parts(
+        Vector::new(100.0, 0.0, 0.0),
+        Rot3::from_axis_angle(Vector::Z, std::f64::consts::FRAC_PI_2),
+    );
+    let hit = |o: [f64; 3], d: [f64; 3]| {
+        query::ray(m, &pose, Vector::from_array(o), Vector::from_array(d))
+    };
+    let s = hit([100.0, -50.0, 1.0], [0.0, 1.0, 0.0]).unwrap();
+    assert!((s - 40.0).abs() < 1e-9, "{s}");
+    // Along x the box is 40 wide: from x = 0 it meets x = 80 (s = 80 for a unit ray, 40
+    // for one twice as long).
+    let s = hit([0.0, 3.0, -2.0], [2.0, 0.0, 0.0]).unwrap();
+    assert!((s - 40.0).abs() < 1e-9, "{s}");
+    // From inside it meets the far wall; beside it, nothing.
+    let s = hit([100.0, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap();
+    assert!((s - 5.0).abs() < 1e-9, "{s}");
+    assert_eq!(hit([100.0, 50.0, 6.0], [1.0, 0.0, 0.0]), None);
+    assert_eq!(hit([100.0, -50.0, 0.0], [0.0, -1.0, 0.0]), None);
+}
+
+#[test]
+fn the_sample_cad_parts_are_what_their_generator_makes_closed_and_apart() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/sample-cad");
+    let (files, table) = fullcircle_core::mesh::sample::files(&Design::embedded()).unwrap();
+    for (name, bytes) in &files {
+        let committed = std::fs::read(root.join(name)).unwrap();
+        assert!(
+            committed == *bytes,
+            "assets/sample-cad/{name} is not what mesh::sample makes: run `cargo run -p fullcircle-core --example sample_cad -- assets/sample-cad`"
+        );
+    }
+    let d = Design::from_file(&root.join("design.toml")).unwrap();
+    let loaded = d.meshes.loaded.as_ref().unwrap();
+    assert_eq!(loaded.parts.len(), table.len());
+    for (solid, file) in &table {
+        let m = &loaded.parts[solid];
+        assert!(m.closed, "{file} is not closed");
+        assert!(m.file.ends_with(file.as_str()), "{} vs {file}", m.file);
+        assert_eq!(m.drawable().triangles(), m.triangles.len(), "{file}");
+    }
+    // Every part a mesh where the sample gives one, and no two bodies meet at the nodes of
+    // a coarse grid.
+    let survey = clearance::survey(&d, GridSize { nr: 8, nz: 5 }, 0.0);
+    assert!(survey.hits.is_empty(), "{:?}", survey.hits.first());
+    assert!(survey.closest.unwrap().distance_mm > 5.0);
+}
