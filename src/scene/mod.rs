@@ -560,7 +560,7 @@ impl Scene {
                         rotation: q2,
                     },
                 ) => {
-                    close(*center, *c2) && close(*half, *h2) && rotation.dot(*q2).abs() > 1.0 - 1e-9
+                    close(*center, *c2) && close(*half, *h2) && rotation.dot(*q2).abs() > 1.0 - 1e-6
                 }
                 _ => false,
             }
