@@ -26,7 +26,7 @@ use std::sync::{Mutex, OnceLock};
 
 const SIZE: (u32, u32) = (640, 400);
 
-fn gpu() -> &'static Mutex<(Gpu, Offscreen)> {
+pub(crate) fn gpu() -> &'static Mutex<(Gpu, Offscreen)> {
     static GPU: OnceLock<Mutex<(Gpu, Offscreen)>> = OnceLock::new();
     GPU.get_or_init(|| {
         let gpu = Gpu::headless()
@@ -37,7 +37,7 @@ fn gpu() -> &'static Mutex<(Gpu, Offscreen)> {
     })
 }
 
-fn config(phi_deg: [f64; 3]) -> Configuration {
+pub(crate) fn config(phi_deg: [f64; 3]) -> Configuration {
     kinematics::forward(
         &Design::default(),
         MotorAngles(phi_deg.map(f64::to_radians)),
@@ -45,7 +45,7 @@ fn config(phi_deg: [f64; 3]) -> Configuration {
     .unwrap()
 }
 
-fn mid_config() -> Configuration {
+pub(crate) fn mid_config() -> Configuration {
     kinematics::inverse(
         &Design::default(),
         Pose {
@@ -57,7 +57,7 @@ fn mid_config() -> Configuration {
     .unwrap()
 }
 
-fn scene(config: &Configuration, field: FieldKind) -> Scene {
+pub(crate) fn scene(config: &Configuration, field: FieldKind) -> Scene {
     let d = Design::default();
     let kinds = KindGrid::compute(
         &d,
@@ -72,7 +72,7 @@ fn scene(config: &Configuration, field: FieldKind) -> Scene {
     Scene::new(&d, config, Some(ring))
 }
 
-fn render(scene: &Scene, camera: &OrbitCamera, options: RenderOptions) -> RgbaImage {
+pub(crate) fn render(scene: &Scene, camera: &OrbitCamera, options: RenderOptions) -> RgbaImage {
     let mut g = gpu().lock().unwrap_or_else(|e| e.into_inner());
     let (gpu, renderer) = &mut *g;
     render::snapshot(
@@ -87,7 +87,7 @@ fn render(scene: &Scene, camera: &OrbitCamera, options: RenderOptions) -> RgbaIm
     .unwrap()
 }
 
-fn camera(scene: &Scene) -> OrbitCamera {
+pub(crate) fn camera(scene: &Scene) -> OrbitCamera {
     OrbitCamera::preset(
         ViewPreset::Iso,
         scene.center,
@@ -96,7 +96,7 @@ fn camera(scene: &Scene) -> OrbitCamera {
     )
 }
 
-fn flat() -> RenderOptions {
+pub(crate) fn flat() -> RenderOptions {
     RenderOptions {
         flat_ids: true,
         ..Default::default()
@@ -338,11 +338,11 @@ fn beta_beyond_its_limit_is_drawn_in_the_warning_colour() {
 
 // --- golden images through the binary ---------------------------------------------------
 
-fn golden_dir() -> PathBuf {
+pub(crate) fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn compare_golden(name: &str, img: &RgbaImage) {
+pub(crate) fn compare_golden(name: &str, img: &RgbaImage) {
     let reference = golden_dir().join(format!("{name}.png"));
     if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
         std::fs::create_dir_all(golden_dir()).unwrap();
@@ -397,7 +397,7 @@ fn compare_golden(name: &str, img: &RgbaImage) {
     }
 }
 
-fn snapshot_cli(name: &str, args: &[&str]) -> RgbaImage {
+pub(crate) fn snapshot_cli(name: &str, args: &[&str]) -> RgbaImage {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join(format!("{name}.png"));
     let status = Command::new(env!("CARGO_BIN_EXE_fullcircle"))
@@ -519,7 +519,7 @@ fn hover_pick_agrees_with_the_rendered_parts() {
     }
 }
 
-fn check_pick(s: &Scene, cam: &OrbitCamera) {
+pub(crate) fn check_pick(s: &Scene, cam: &OrbitCamera) -> f64 {
     let ids = render(s, cam, flat());
     let id_at = |x: u32, y: u32| {
         let p = &ids.get_pixel(x, y).0[..3];
@@ -542,7 +542,7 @@ fn check_pick(s: &Scene, cam: &OrbitCamera) {
                 continue;
             }
             let (o, dir) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, SIZE.0, SIZE.1);
-            let picked = fullcircle::app::viewport::pick(s, o, dir);
+            let picked = fullcircle::app::viewport::pick(s, o, dir, false);
             if here == bg {
                 bg_px += 1;
                 bg_ok += picked.is_none() as u32;
@@ -567,6 +567,7 @@ fn check_pick(s: &Scene, cam: &OrbitCamera) {
     assert!(part_px > 1500, "only {part_px} part pixels");
     assert!(part_ok as f64 >= 0.99 * part_px as f64, "{misses:?}");
     assert!(bg_ok as f64 >= 0.999 * bg_px as f64, "{bg_ok}/{bg_px}");
+    part_ok as f64 / part_px as f64
 }
 
 /// `--review r.toml --headless --snapshot` renders the same pixels as the equivalent

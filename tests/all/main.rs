@@ -21,6 +21,7 @@ mod docs;
 mod gltf;
 mod headless;
 mod layering;
+mod meshes_drawn;
 mod report;
 mod report_browser;
 mod review;
