@@ -46,8 +46,9 @@ pub fn work(
 ) -> impl Run<(), (f32, String), Written> {
     move |ctx| {
         for p in read {
+            // (A mesh file may be as large as a mesh may be.)
             if let Ok(bytes) =
-                crate::files::read_bytes(Path::new(&p), crate::files::MEASUREMENTS_LIMIT)
+                crate::files::read_bytes(Path::new(&p), crate::mesh::load::FILE_LIMIT)
             {
                 inputs.files.push((p, bytes));
             }

@@ -294,14 +294,14 @@ pub fn report(
     }
     let mut review = review.unwrap_or_default();
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
-    let mut read = |p: &Path| -> Result<()> {
-        let bytes = fullcircle::files::read_bytes(p, fullcircle::files::MEASUREMENTS_LIMIT)
+    let mut read_up_to = |p: &Path, limit: u64| -> Result<()> {
+        let bytes = fullcircle::files::read_bytes(p, limit)
             .with_context(|| format!("'{}'", p.display()))?;
         files.push((p.display().to_string(), bytes));
         Ok(())
     };
     if let Some(p) = args.review {
-        read(p)?;
+        read_up_to(p, fullcircle::files::MEASUREMENTS_LIMIT)?;
     }
     let base = args
         .review
@@ -311,7 +311,7 @@ pub fn report(
     match args.design {
         Some(p) => {
             let d = super::load_design(Some(p))?;
-            read(p)?;
+            read_up_to(p, fullcircle::files::MEASUREMENTS_LIMIT)?;
             review.design = DesignSource::File {
                 path: p.display().to_string(),
                 design: d,
@@ -319,27 +319,37 @@ pub fn report(
         }
         None => {
             if let DesignSource::File { path, .. } = &review.design {
-                read(&base.join(path))?;
+                read_up_to(&base.join(path), fullcircle::files::MEASUREMENTS_LIMIT)?;
             }
         }
     }
     if let Some(c) = &review.compare
         && let DesignSource::File { path, .. } = &c.design
     {
-        read(&base.join(path))?;
+        read_up_to(&base.join(path), fullcircle::files::MEASUREMENTS_LIMIT)?;
     }
     if let Some(c) = &review.calibration {
         // Resolved against the review's folder when it was read.
-        read(&c.measurements)?;
+        read_up_to(&c.measurements, fullcircle::files::MEASUREMENTS_LIMIT)?;
         if let Some(v) = &c.validate {
-            read(v)?;
+            read_up_to(v, fullcircle::files::MEASUREMENTS_LIMIT)?;
         }
     }
     for p in review.parts.iter().flatten() {
-        read(&base.join(&p.file))?;
+        read_up_to(&base.join(&p.file), fullcircle::files::MEASUREMENTS_LIMIT)?;
+    }
+    // The CAD meshes of the designs shown (their paths absolute once read).
+    let mut meshes = review.design.design().meshes.files();
+    if let Some(c) = &review.compare {
+        meshes.extend(c.design.design().meshes.files());
+    }
+    for (k, f) in meshes.iter().enumerate() {
+        if !meshes[..k].contains(f) {
+            read_up_to(Path::new(f), fullcircle::mesh::load::FILE_LIMIT)?;
+        }
     }
     if let Some(f) = args.correlation_file {
-        read(f)?;
+        read_up_to(f, fullcircle::files::MEASUREMENTS_LIMIT)?;
     }
     if let Some(c) = &args.correlation {
         review.correlation = c.clone();

@@ -321,3 +321,52 @@ fn the_app_exports_the_scene_on_screen_as_the_cli_writes_it() {
     };
     assert_eq!(extras(&cli_root), extras(&root));
 }
+
+#[test]
+fn the_sample_cad_designs_glb_holds_every_mesh_in_metres_and_validates() {
+    let design = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/sample-cad/design.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sample.glb");
+    let json = export(&out, &["--design", design.to_str().unwrap()]);
+    validate(&out);
+    let doc = gltf::Gltf::open(&out).unwrap();
+    // Each mesh part's node holds its mesh's triangles, placed as the scene places it.
+    let d = fullcircle::design::Design::from_file(&design).unwrap();
+    let view = Review::default().resolve(&Overrides::default()).unwrap();
+    let scene = Scene::new(&d, &view.config, None);
+    let mut meshes = 0;
+    for part in &scene.parts {
+        let node = node_named(&doc, &part.id());
+        let Some(m) = &part.mesh else {
+            assert!(
+                node.extras().is_none()
+                    || !node.extras().as_ref().unwrap().get().contains("\"mesh\"")
+            );
+            continue;
+        };
+        meshes += 1;
+        let d = m.mesh.drawable();
+        let prim = node.mesh().unwrap().primitives().next().unwrap();
+        assert_eq!(
+            prim.indices().unwrap().count(),
+            d.indices.len(),
+            "{}",
+            part.id()
+        );
+        let got = positions(&doc, &node);
+        assert_eq!(got.len(), d.positions.len());
+        for (g, p) in got.iter().zip(&d.positions) {
+            let want = m.model.transform_point3(Vec3::from(*p)) * 1e-3;
+            assert!((*g - want).length() < 1e-6, "{}: {g} vs {want}", part.id());
+        }
+        assert!(
+            node.extras()
+                .as_ref()
+                .unwrap()
+                .get()
+                .contains(&m.mesh.file.replace('\\', "\\\\"))
+        );
+    }
+    assert_eq!(meshes, 12);
+    assert!(json["triangles"].as_u64().unwrap() > 13_000, "{json}");
+}

@@ -861,3 +861,44 @@ fn the_workbook_holds_every_table_with_the_subcommands_numbers() {
     let o = bin().args(["report", "--review", r]).output().unwrap();
     assert!(String::from_utf8_lossy(&o.stderr).contains("--xlsx"));
 }
+
+#[test]
+fn a_report_of_the_sample_cad_design_names_and_hashes_every_mesh_file() {
+    use sha2::Digest as _;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/sample-cad");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.html");
+    let o = bin()
+        .args(["report", "--design"])
+        .arg(root.join("design.toml"))
+        .arg("--out")
+        .arg(&out)
+        .args(["--grid", "12x8", "--samples", "100", "--frames", "2"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let doc = Html::parse_document(&std::fs::read_to_string(&out).unwrap());
+    let rows: Vec<Vec<String>> = doc
+        .select(&sel("table tr"))
+        .map(|r| r.select(&sel("td")).map(|c| c.text().collect()).collect())
+        .collect();
+    for file in [
+        "base.obj",
+        "link1.obj",
+        "strut12.obj",
+        "platform.obj",
+        "bracket.stl",
+    ] {
+        let bytes = std::fs::read(root.join(file)).unwrap();
+        let hex: String = sha2::Sha256::digest(&bytes)
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        let row = rows
+            .iter()
+            .find(|r| r.first().is_some_and(|n| n.ends_with(file)))
+            .unwrap_or_else(|| panic!("no inputs row for {file}"));
+        assert_eq!(row[1], bytes.len().to_string(), "{file}");
+        assert_eq!(row[2], hex, "{file}");
+    }
+}

@@ -74,11 +74,18 @@ impl AppState {
         // is on screen (the design file while the design is unchanged, B's file).
         // A review never saved has no file: whatever lies at its default path is not it.
         let review_file = saved.then_some(self.review.path.as_str());
-        let read = (review_file.into_iter())
+        let mut read: Vec<String> = (review_file.into_iter())
             .chain(self.doc.design.file())
             .chain(self.compare().and_then(|c| c.design.file()))
             .map(str::to_string)
             .collect();
+        // And the CAD meshes of the designs on screen.
+        let b = self.compare().map(|c| c.design.as_design().meshes.files());
+        for f in (self.design().meshes.files().into_iter()).chain(b.into_iter().flatten()) {
+            if !read.contains(&f) {
+                read.push(f);
+            }
+        }
         let inputs = crate::report::Inputs {
             review,
             files: Vec::new(),

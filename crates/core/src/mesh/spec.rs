@@ -81,6 +81,18 @@ pub struct MeshTable {
 }
 
 impl MeshTable {
+    /// The files the table names, each once, in the order of its parts (as held: absolute
+    /// once the design was read from a file).
+    pub fn files(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for e in self.parts.values() {
+            if !out.contains(&e.file) {
+                out.push(e.file.clone());
+            }
+        }
+        out
+    }
+
     /// No part is given a mesh (the table is not written).
     pub fn is_empty(&self) -> bool {
         self.parts.is_empty() && self.unit.is_none()
