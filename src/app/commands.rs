@@ -69,6 +69,18 @@ pub enum Command {
     ClearHeldOut,
     /// σ becomes the GA's result (when it is the current design's).
     ApplyGaResult,
+    /// A part's mesh: the entry set and the meshes read on their task (the design gets
+    /// them when they arrive: an edit of its own), or (`None`) the part's mesh cleared.
+    SetMesh(
+        crate::clearance::Solid,
+        Option<Box<crate::mesh::spec::MeshEntry>>,
+    ),
+    /// Every mesh cleared.
+    ClearMeshes,
+    /// The meshes read again from their files (changed on disk).
+    ReloadMeshes,
+    /// Cancels the meshes being read.
+    CancelMeshes,
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -164,6 +176,7 @@ impl Command {
             Command::SwapCompare => "swap of A and B",
             Command::SetCompareView { .. } => "comparison change",
             Command::SetCalSettings(_) | Command::ClearHeldOut => "measurements",
+            Command::SetMesh(_, None) | Command::ClearMeshes => "mesh cleared",
             _ => return None,
         })
     }

@@ -8,6 +8,7 @@ mod common;
 
 mod app_document;
 mod app_editor;
+mod app_meshes;
 mod app_results;
 mod app_state;
 mod app_ui;

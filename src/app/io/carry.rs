@@ -195,6 +195,13 @@ fn file_kind(path: &Path) -> (String, Result<FileKind, String>) {
 
 /// What dropping a file will do (onto the Compare panel: `to_compare`).
 fn describe(path: &Path, to_compare: bool) -> String {
+    if crate::mesh::load::is_mesh_path(path) {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        return format!("drop to give a part the mesh '{name}'");
+    }
     if is_measurements(path) {
         let name = path
             .file_name()

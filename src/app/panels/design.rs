@@ -6,7 +6,9 @@ use super::super::state::AppState;
 use super::super::task::Status;
 use super::panel::RED;
 use crate::analysis::design_opt::DIMENSIONS;
+use crate::clearance::Solid;
 use crate::design::FIELDS;
+use crate::mesh::spec::{MeshEntry, Unit};
 
 /// The suffix shown after a value of a field's unit.
 fn unit_suffix(unit: &str) -> &'static str {
@@ -24,6 +26,7 @@ pub fn design(
     ui: &mut egui::Ui,
     s: &AppState,
     file: &mut String,
+    mesh: &mut MeshDraft,
     cx: &mut super::panel::PanelContext,
 ) {
     let mut draft = s.controls.editor.draft.clone();
@@ -113,9 +116,196 @@ pub fn design(
         ui.small(m);
     }
     ui.separator();
+    egui::CollapsingHeader::new("Meshes")
+        .default_open(!s.design().meshes.parts.is_empty())
+        .show(ui, |ui| meshes(ui, s, mesh, cx));
     egui::CollapsingHeader::new("Optimise dimensions…")
         .default_open(true)
         .show(ui, |ui| optimise(ui, s, file, cx));
+}
+
+/// What the Meshes section's "add" row holds: the part and the file typed.
+pub struct MeshDraft {
+    pub part: Solid,
+    pub file: String,
+}
+
+impl Default for MeshDraft {
+    fn default() -> Self {
+        Self {
+            part: Solid::Platform,
+            file: String::new(),
+        }
+    }
+}
+
+/// The Meshes section: each part's mesh with its file, unit, placement and triangles
+/// (clear it, change how it is placed), a part given a file, reload and clear all; the
+/// reading's progress and failure.
+fn meshes(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    draft: &mut MeshDraft,
+    cx: &mut super::panel::PanelContext,
+) {
+    let design = s.design();
+    let table = &design.meshes;
+    let loaded = table.loaded.as_deref();
+    ui.label(
+        "Each part drawn and checked for interference as its CAD mesh (STL, OBJ, glTF) in \
+         its part's frame (docs/model.md §15); the others as primitives.",
+    );
+    if !table.parts.is_empty() {
+        egui::Grid::new("meshes")
+            .num_columns(5)
+            .striped(true)
+            .show(ui, |ui| {
+                ui.strong("part");
+                ui.strong("file");
+                ui.strong("unit");
+                ui.strong("rotate ° / translate mm");
+                ui.strong("triangles");
+                ui.end_row();
+                for (solid, entry) in &table.parts {
+                    ui.label(solid.name()).on_hover_text(solid.id());
+                    let name = std::path::Path::new(&entry.file)
+                        .file_name()
+                        .map(|n| n.to_string_lossy().into_owned())
+                        .unwrap_or_else(|| entry.file.clone());
+                    ui.label(name).on_hover_text(&entry.file);
+                    let mut e = entry.clone();
+                    let mut changed = false;
+                    let unit = e.unit.map_or("(table)", |u| u.name());
+                    egui::ComboBox::from_id_salt(("mesh unit", solid.id()))
+                        .selected_text(unit)
+                        .width(64.0)
+                        .show_ui(ui, |ui| {
+                            for u in [None, Some(Unit::Mm), Some(Unit::M), Some(Unit::In)] {
+                                let text = u.map_or("(table)", |u| u.name());
+                                changed |= ui.selectable_value(&mut e.unit, u, text).changed();
+                            }
+                        });
+                    ui.vertical(|ui| {
+                        // A placement applies when the drag ends or the typing is done (each
+                        // one reads the meshes again).
+                        for (values, suffix) in
+                            [(&mut e.rotate_deg, "°"), (&mut e.translate_mm, " mm")]
+                        {
+                            ui.horizontal(|ui| {
+                                for v in values.iter_mut() {
+                                    let r = ui.add(
+                                        egui::DragValue::new(v)
+                                            .speed(0.5)
+                                            .max_decimals(3)
+                                            .update_while_editing(false)
+                                            .suffix(suffix),
+                                    );
+                                    changed |= r.drag_stopped() || (r.changed() && !r.dragged());
+                                }
+                            });
+                        }
+                    });
+                    ui.horizontal(|ui| {
+                        let n = loaded
+                            .and_then(|l| l.parts.get(solid))
+                            .map(|m| m.triangles.len());
+                        ui.label(n.map_or("—".into(), |n| n.to_string()));
+                        if ui
+                            .small_button("clear")
+                            .on_hover_text("draw and check this part as its primitive")
+                            .clicked()
+                        {
+                            cx.push(Command::SetMesh(*solid, None));
+                        }
+                    });
+                    ui.end_row();
+                    if changed && e != *entry {
+                        cx.push(Command::SetMesh(*solid, Some(Box::new(e))));
+                    }
+                }
+            });
+        if let Some(l) = loaded {
+            ui.label(format!(
+                "{} parts as meshes, {} triangles in all",
+                l.parts.len(),
+                l.triangles
+            ));
+        }
+    }
+    ui.horizontal(|ui| {
+        egui::ComboBox::from_id_salt("mesh part")
+            .selected_text(draft.part.name())
+            .show_ui(ui, |ui| {
+                for solid in Solid::ALL {
+                    ui.selectable_value(&mut draft.part, solid, solid.name());
+                }
+            });
+        let label = ui.label("file");
+        ui.add(
+            egui::TextEdit::singleline(&mut draft.file)
+                .hint_text("part.stl")
+                .desired_width(140.0),
+        )
+        .labelled_by(label.id);
+        if ui
+            .add_enabled(!draft.file.trim().is_empty(), egui::Button::new("load"))
+            .on_hover_text("read the file as this part's mesh (or drop a mesh file on the window)")
+            .clicked()
+        {
+            let entry = MeshEntry {
+                file: draft.file.trim().to_string(),
+                unit: None,
+                rotate_deg: [0.0; 3],
+                translate_mm: [0.0; 3],
+            };
+            cx.push(Command::SetMesh(draft.part, Some(Box::new(entry))));
+        }
+    });
+    ui.horizontal(|ui| {
+        let some = !table.parts.is_empty();
+        if ui
+            .add_enabled(some, egui::Button::new("reload all"))
+            .on_hover_text("read every mesh file again (changed on disk)")
+            .clicked()
+        {
+            cx.push(Command::ReloadMeshes);
+        }
+        if ui
+            .add_enabled(some, egui::Button::new("clear all"))
+            .clicked()
+        {
+            cx.push(Command::ClearMeshes);
+        }
+    });
+    match &s.tasks.meshes.status {
+        Status::Running((i, n)) => {
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::ProgressBar::new(*i as f32 / (*n).max(1) as f32)
+                        .text(format!("reading mesh files: {i} of {n}")),
+                );
+                if ui.button("cancel").clicked() {
+                    cx.push(Command::CancelMeshes);
+                }
+            });
+        }
+        Status::Failed(e) => {
+            ui.colored_label(RED, e);
+        }
+        Status::Cancelled(_) => {
+            ui.colored_label(
+                super::panel::AMBER,
+                "reading the meshes cancelled: the design keeps its meshes",
+            );
+        }
+        Status::Stale => {
+            ui.colored_label(
+                super::panel::AMBER,
+                "the design changed while its meshes were read: they were not applied",
+            );
+        }
+        Status::Idle | Status::Done => {}
+    }
 }
 
 /// The design search: settings, run and cancel on the worker, the live convergence, the
@@ -243,12 +433,14 @@ fn optimise(ui: &mut egui::Ui, s: &AppState, file: &str, cx: &mut super::panel::
 /// The Design tab, with its design file box.
 pub struct DesignPanel {
     file: String,
+    mesh: MeshDraft,
 }
 
 impl Default for DesignPanel {
     fn default() -> Self {
         Self {
             file: "design.toml".into(),
+            mesh: MeshDraft::default(),
         }
     }
 }
@@ -259,6 +451,6 @@ impl super::panel::Panel for DesignPanel {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut super::panel::PanelContext) {
-        design(ui, s, &mut self.file, cx);
+        design(ui, s, &mut self.file, &mut self.mesh, cx);
     }
 }

@@ -160,6 +160,7 @@ impl AppState {
             controls: Controls {
                 clearance_mm: 0.0,
                 primitives: false,
+                mesh_drop: None,
                 editor: DesignEditor {
                     draft: design.clone(),
                     error: None,
@@ -459,6 +460,56 @@ impl AppState {
             .collect()
     }
 
+    /// Reads the design's meshes as `change` leaves its table, on the mesh task (what
+    /// arrives becomes the design's meshes: [`Self::take_meshes`]).
+    pub fn load_meshes_with(&mut self, change: impl FnOnce(&mut crate::mesh::spec::MeshTable)) {
+        let mut table = self.design().meshes.clone();
+        change(&mut table);
+        table.loaded = None;
+        if table.parts.is_empty() {
+            return self.clear_meshes(None);
+        }
+        let n = table.files().len();
+        let work = crate::app::meshes::work(table);
+        self.tasks.meshes.start(self.design_key(), (0, n), work);
+    }
+
+    /// Clears one part's mesh (`Some`) or all: nothing is read again.
+    pub fn clear_meshes(&mut self, solid: Option<crate::clearance::Solid>) {
+        let mut d = self.design().clone();
+        match solid {
+            Some(s) => {
+                d.meshes.parts.remove(&s);
+                d.meshes.loaded = (d.meshes.loaded.as_ref())
+                    .filter(|_| !d.meshes.parts.is_empty())
+                    .map(|l| std::sync::Arc::new(l.without(s)));
+            }
+            None => {
+                d.meshes.parts.clear();
+                d.meshes.loaded = None;
+            }
+        }
+        self.adopt_meshes(d);
+    }
+
+    /// The design with its meshes changed becomes the design (the editor's draft follows).
+    fn adopt_meshes(&mut self, d: Design) {
+        self.controls.editor.draft.meshes = d.meshes.clone();
+        self.set_design(d);
+    }
+
+    /// Meshes that arrived for the design shown become its meshes.
+    fn take_meshes(&mut self) {
+        if !self.tasks.meshes.take_arrived() {
+            return;
+        }
+        if let Some(t) = self.tasks.meshes.result_for(&self.design_key()).cloned() {
+            let mut d = self.design().clone();
+            d.meshes = (*t).clone();
+            self.adopt_meshes(d);
+        }
+    }
+
     /// Follows the tasks (what arrived is taken, stale runs cancelled; a task that failed
     /// is put in the status bar) and derives what changed. Once a frame: a result never
     /// arrives in the middle of a command (it would join the command's undo step).
@@ -466,6 +517,7 @@ impl AppState {
         let failed = self.job_failures();
         self.follow_tasks();
         self.take_search();
+        self.take_meshes();
         self.derive();
         for f in self.job_failures() {
             if !failed.contains(&f) {

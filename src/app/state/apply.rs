@@ -20,6 +20,21 @@ impl AppState {
                 }
             }
             Command::SetCorrelation(c) => self.set_correlation(c),
+            Command::SetMesh(solid, Some(entry)) => {
+                let mut entry = *entry;
+                entry.file = crate::paths::absolute(std::path::Path::new(&entry.file))
+                    .display()
+                    .to_string();
+                self.load_meshes_with(move |t| {
+                    t.parts.insert(solid, entry);
+                });
+            }
+            Command::SetMesh(solid, None) => self.clear_meshes(Some(solid)),
+            Command::ClearMeshes => self.clear_meshes(None),
+            Command::ReloadMeshes => self.load_meshes_with(|_| {}),
+            Command::CancelMeshes => {
+                self.tasks.meshes.cancel();
+            }
             Command::ApplyDraft(draft) => {
                 self.controls.editor.draft = *draft;
                 self.apply_draft();

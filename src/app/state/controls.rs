@@ -10,6 +10,9 @@ pub struct Controls {
     /// Draw the parts' primitives even where the design gives meshes (View ▸ show meshes
     /// off).
     pub primitives: bool,
+    /// A mesh file dropped on the window and the part chosen for it so far (the prompt
+    /// asks which part it is).
+    pub mesh_drop: Option<(std::path::PathBuf, crate::clearance::Solid)>,
     pub editor: DesignEditor,
     /// A viewport PNG to save after the next render.
     pub pending_png: Option<String>,

@@ -83,6 +83,9 @@ tasks! {
     /// The calibration (of the design alone).
     calibrate: crate::app::calibration::CalTask = crate::app::calibration::task(),
         key |k: &Keys| k.design_alone;
+    /// The Design panel's meshes read.
+    meshes: crate::app::meshes::MeshTask = crate::app::meshes::task(),
+        key |k: &Keys| k.design_alone;
     /// The interference sweep.
     sweep: crate::app::sweep::SweepTask = crate::app::sweep::task(),
         key |k: &Keys| k.sweep;

@@ -32,6 +32,12 @@ pub fn limit_message() -> String {
     "more than 2,000,000 triangles in all, the limit of a design's meshes".into()
 }
 
+/// Whether a path names a mesh file by its extension (`.stl`, `.obj`, `.gltf`, `.glb`).
+pub fn is_mesh_path(path: &Path) -> bool {
+    (path.extension().and_then(|e| e.to_str()))
+        .is_some_and(|e| ["stl", "obj", "gltf", "glb"].contains(&e.to_ascii_lowercase().as_str()))
+}
+
 /// Reads `path` by its extension; `budget` is how many triangles may still be read.
 pub fn read(path: &Path, budget: usize) -> Result<Raw, String> {
     let ext = (path.extension())

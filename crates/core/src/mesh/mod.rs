@@ -131,6 +131,17 @@ pub fn digest_of(bytes: &[u8]) -> u64 {
 /// triangles counted over the parts (the limit refused before any tree is built), then each
 /// entry placed (an entry placed alike shares its mesh).
 pub fn load(table: &MeshTable, base: &Path) -> Result<Loaded, MeshError> {
+    load_with(table, base, &|_, _| true)
+}
+
+/// [`load`], telling `progress(files read, files)` before each file is read (the app's
+/// loading bar); it stops, naming the part it stopped at, where `progress` says `false`
+/// (cancelled).
+pub fn load_with(
+    table: &MeshTable,
+    base: &Path,
+    progress: &dyn Fn(usize, usize) -> bool,
+) -> Result<Loaded, MeshError> {
     let fail = |solid: &Solid, entry: &MeshEntry, message: String| MeshError {
         key: solid.id(),
         file: entry.file.clone(),
@@ -139,11 +150,15 @@ pub fn load(table: &MeshTable, base: &Path) -> Result<Loaded, MeshError> {
     let mut files: HashMap<PathBuf, Arc<load::Raw>> = HashMap::new();
     let mut read = Vec::new();
     let mut total = 0usize;
+    let n_files = table.files().len();
     for (solid, entry) in &table.parts {
         let path = crate::paths::relative_to(base, &entry.file);
         let raw = match files.get(&path) {
             Some(r) => r.clone(),
             None => {
+                if !progress(files.len(), n_files) {
+                    return Err(fail(solid, entry, "cancelled".into()));
+                }
                 let budget = load::TRIANGLE_LIMIT.saturating_sub(total);
                 let r = Arc::new(load::read(&path, budget).map_err(|m| fail(solid, entry, m))?);
                 files.insert(path.clone(), r.clone());
@@ -156,12 +171,11 @@ pub fn load(table: &MeshTable, base: &Path) -> Result<Loaded, MeshError> {
         }
         read.push((solid, entry, path, raw));
     }
+    let _ = progress(n_files, n_files);
     let mut placed: HashMap<(PathBuf, Placement), Arc<PartMesh>> = HashMap::new();
     let mut parts = BTreeMap::new();
-    let mut hasher = std::collections::hash_map::DefaultHasher::new();
     for (solid, entry, path, raw) in read {
         let placement = Placement::of(table.unit_of(entry), entry);
-        (solid.id(), raw.digest, placement.bits()).hash(&mut hasher);
         let key = (path, placement);
         let mesh = match placed.get(&key) {
             Some(m) => m.clone(),
@@ -174,11 +188,29 @@ pub fn load(table: &MeshTable, base: &Path) -> Result<Loaded, MeshError> {
         };
         parts.insert(*solid, mesh);
     }
-    Ok(Loaded {
-        parts,
-        triangles: total,
-        digest: hasher.finish(),
-    })
+    Ok(Loaded::from_parts(parts))
+}
+
+impl Loaded {
+    /// The meshes of some parts (their triangles counted, their digest taken).
+    pub fn from_parts(parts: BTreeMap<Solid, Arc<PartMesh>>) -> Self {
+        let mut hasher = std::collections::hash_map::DefaultHasher::new();
+        for (solid, m) in &parts {
+            (solid.id(), m.digest).hash(&mut hasher);
+        }
+        Self {
+            triangles: parts.values().map(|m| m.triangles.len()).sum(),
+            digest: hasher.finish(),
+            parts,
+        }
+    }
+
+    /// The same meshes but `solid`'s (nothing read again).
+    pub fn without(&self, solid: Solid) -> Self {
+        let mut parts = self.parts.clone();
+        parts.remove(&solid);
+        Self::from_parts(parts)
+    }
 }
 
 /// How an entry's file is placed in its part's frame: the unit's scale, `R_off` and `t_off`.
