@@ -1,6 +1,7 @@
 //! CAD meshes (issue: release, 2 cores): the interference sweep over the 36 × 21 task
 //! section with meshes of 50,000 triangles in all (≤ 2 s), and reading 50,000 triangles
-//! from a binary STL (≤ 0.2 s). The meshes are made here (`mesh::synthetic`): every link,
+//! from a binary STL (≤ 0.2 s); what the renderer draws of them (no target: figures in
+//! the note). The meshes are made here (`mesh::synthetic`): every link,
 //! strut and the platform's parts as tessellated capsules, 4,096 triangles each, 12 parts
 //! (49,152 triangles).
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -33,6 +34,25 @@ fn meshes(c: &mut Criterion) {
     std::fs::write(&one, "[meshes]\nplatform = \"big.stl\"\n").unwrap();
     g.bench_function("load_stl_49152_triangles", |b| {
         b.iter(|| Design::from_file(&one).unwrap())
+    });
+    // What the renderer draws of it (flat normals: a vertex per corner and plane), and
+    // the sample design's parts read and made drawable (the app's first frame with them).
+    let loaded = Design::from_file(&one).unwrap();
+    let m = &loaded.meshes.loaded.as_ref().unwrap().parts[&clearance::Solid::Platform];
+    g.bench_function("drawable_49152_triangles", |b| {
+        b.iter(|| fullcircle_core::mesh::draw::Drawable::of(m))
+    });
+    let sample = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/sample-cad/design.toml");
+    g.bench_function("sample_cad_read_and_drawable", |b| {
+        b.iter(|| {
+            let d = Design::from_file(&sample).unwrap();
+            let l = d.meshes.loaded.unwrap();
+            l.parts
+                .values()
+                .map(|m| m.drawable().triangles())
+                .sum::<usize>()
+        })
     });
     g.finish();
 }
