@@ -38,8 +38,8 @@ pub struct Viewport {
     pub renders: u64,
     /// The last frame's view (for export).
     last: Option<(Scene, [u32; 2], RenderOptions)>,
-    /// Draw (and pick) the primitives even where the design gives meshes (View ▸ show
-    /// meshes, off).
+    /// Draw (and pick) the primitives even where the design gives meshes (View ▸
+    /// Primitives).
     pub primitives: bool,
 }
 

@@ -1,7 +1,7 @@
 //! The app's meshes (docs/cli.md "CAD meshes"): a mesh file dropped on the window asks
 //! which part it is; the Design panel's Meshes section loads, places and clears meshes
 //! on the mesh task, each an undoable edit; a file that cannot be read says so where the
-//! user looks and leaves the design as it was; View ▸ show meshes.
+//! user looks and leaves the design as it was; View ▸ Primitives.
 
 use crate::common::{self, Dropped};
 use egui_kittest::{Harness, kittest::Queryable};
@@ -200,7 +200,7 @@ fn a_mesh_that_cannot_be_read_says_so_and_leaves_the_design() {
 }
 
 #[test]
-fn view_show_meshes_switches_to_the_primitives_and_back() {
+fn view_primitives_switches_to_the_primitives() {
     let dir = tempfile::tempdir().unwrap();
     let a = plate(dir.path(), "a.stl");
     let mut h = harness();
@@ -209,7 +209,7 @@ fn view_show_meshes_switches_to_the_primitives_and_back() {
     meshes_read(&mut h);
     h.get_by_label("View").click();
     h.run();
-    h.get_by_label("show meshes").click();
+    h.get_by_label("Primitives").click();
     h.run();
     assert!(h.state().state.controls.primitives);
     // Not a document edit: nothing to undo or save for it.

@@ -298,16 +298,17 @@ impl FullCircleApp {
                     self.chrome.frame_request = true;
                 }
                 ui.separator();
-                let mut meshes = !self.state.controls.primitives;
+                // Meshes or primitives (the interference check is not changed by it).
+                let mut primitives = self.state.controls.primitives;
                 let has = self.state.design().meshes.loaded.is_some();
                 let toggle = ui
-                    .add_enabled(has, egui::Checkbox::new(&mut meshes, "show meshes"))
+                    .add_enabled(has, egui::Checkbox::new(&mut primitives, "Primitives"))
                     .on_hover_text(
-                        "the parts' CAD meshes (off: the primitives the design's dimensions make)",
+                        "draw the primitives the design's dimensions make instead of the parts' CAD meshes",
                     )
                     .on_disabled_hover_text("the design gives no part a mesh (Design ▸ Meshes)");
                 if toggle.changed() {
-                    self.state.controls.primitives = !meshes;
+                    self.state.controls.primitives = primitives;
                 }
             });
             ui.menu_button("Help", |ui| {

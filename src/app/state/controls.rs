@@ -7,8 +7,7 @@ use super::glyphs::GlyphSettings;
 pub struct Controls {
     /// Pairs closer than this (mm, ≥ 0) count as interfering.
     pub clearance_mm: f32,
-    /// Draw the parts' primitives even where the design gives meshes (View ▸ show meshes
-    /// off).
+    /// Draw the parts' primitives even where the design gives meshes (View ▸ Primitives).
     pub primitives: bool,
     /// A mesh file dropped on the window and the part chosen for it so far (the prompt
     /// asks which part it is).
