@@ -28,7 +28,7 @@ impl Drawable {
             let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
             let g = (b - a).cross(c - a);
             let len = g.length();
-            if !(len > 0.0) {
+            if len.is_nan() || len <= 0.0 {
                 continue;
             }
             let face = (g / len).to_array().map(|x| x as f32);
