@@ -114,15 +114,16 @@ struct Units {
     cone: Mesh<Vertex>,
 }
 
+/// The mesh a part is exported as (a mesh of slivers only draws nothing: its primitive
+/// stands in).
+fn drawn_mesh(part: &Part) -> Option<&crate::scene::PlacedMesh> {
+    (part.mesh.as_ref()).filter(|m| !m.mesh.drawable().indices.is_empty())
+}
+
 /// A part as drawn: its mesh where it has one (placed in the world, mm → m), else its
 /// primitive.
 fn solid_geometry(units: &Units, part: &Part) -> Geometry {
-    // (A mesh of slivers only draws nothing: its primitive stands in.)
-    if let Some(m) = part
-        .mesh
-        .as_ref()
-        .filter(|m| !m.mesh.drawable().indices.is_empty())
-    {
+    if let Some(m) = drawn_mesh(part) {
         let d = m.mesh.drawable();
         let rot = Mat3::from_mat4(m.model);
         return Geometry {
@@ -286,7 +287,7 @@ struct Builder {
     root: json::Root,
     bin: Vec<u8>,
     buffer: json::Index<json::Buffer>,
-    materials: BTreeMap<([u32; 4], bool), json::Index<json::Material>>,
+    materials: BTreeMap<([u32; 4], bool, bool), json::Index<json::Material>>,
     triangles: usize,
 }
 
@@ -358,7 +359,18 @@ impl Builder {
     /// A material of a linear RGBA colour (blended when translucent), or the ring's: unlit,
     /// white, coloured by its vertices.
     fn material(&mut self, color: [f32; 4], ring: bool) -> json::Index<json::Material> {
-        let key = (color.map(f32::to_bits), ring);
+        self.material_sided(color, ring, false)
+    }
+
+    /// [`Self::material`], double-sided when `two_sided` (an open mesh: seen from behind
+    /// too, as the renderer draws it).
+    fn material_sided(
+        &mut self,
+        color: [f32; 4],
+        ring: bool,
+        two_sided: bool,
+    ) -> json::Index<json::Material> {
+        let key = (color.map(f32::to_bits), ring, two_sided);
         if let Some(m) = self.materials.get(&key) {
             return *m;
         }
@@ -374,7 +386,7 @@ impl Builder {
             } else {
                 json::material::AlphaMode::Opaque
             }),
-            double_sided: ring || blend,
+            double_sided: ring || blend || two_sided,
             name: Some(name),
             pbr_metallic_roughness: json::material::PbrMetallicRoughness {
                 base_color_factor: json::material::PbrBaseColorFactor(if ring {
@@ -505,9 +517,10 @@ pub fn to_glb(scene: &Scene, meta: &Meta) -> Result<Glb, GltfError> {
     let mut children = Vec::new();
     let part_node = |b: &mut Builder, p: &Part, id: String| {
         let g = solid_geometry(&units, p);
-        let m = b.material(p.color, false);
+        let mesh = drawn_mesh(p);
+        let m = b.material_sided(p.color, false, mesh.is_some_and(|m| !m.mesh.closed));
         let mut extras = serde_json::json!({"label": p.name, "info": p.info});
-        if let Some(m) = &p.mesh {
+        if let Some(m) = mesh {
             extras["mesh"] = m.mesh.file.clone().into();
         }
         b.node(id, &g, m, Some(extras))

@@ -30,6 +30,8 @@ pub fn work(mut table: MeshTable) -> impl Run<u64, Progress, Arc<MeshTable>> {
         };
         match crate::mesh::load_with(&table, std::path::Path::new("."), &progress) {
             Ok(loaded) => {
+                // What the renderer draws is made here, not in the first frame.
+                loaded.prepare_drawables();
                 table.loaded = Some(Arc::new(loaded));
                 Outcome::Done(Arc::new(table))
             }

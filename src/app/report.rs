@@ -47,9 +47,12 @@ pub fn work(
     move |ctx| {
         for p in read {
             // (A mesh file may be as large as a mesh may be.)
-            if let Ok(bytes) =
-                crate::files::read_bytes(Path::new(&p), crate::mesh::load::FILE_LIMIT)
-            {
+            let limit = if crate::mesh::load::is_mesh_path(Path::new(&p)) {
+                crate::mesh::load::FILE_LIMIT
+            } else {
+                crate::files::MEASUREMENTS_LIMIT
+            };
+            if let Ok(bytes) = crate::files::read_bytes(Path::new(&p), limit) {
                 inputs.files.push((p, bytes));
             }
         }

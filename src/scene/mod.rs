@@ -93,9 +93,20 @@ impl PlacedMesh {
         Some(Self { mesh, model })
     }
 
-    /// The same mesh placed alike (the file's contents and placement, within 1 µm).
+    /// The same mesh placed alike: the file's contents and placement, and every point of
+    /// it within 1 µm (the frames' origins, and their axes times the mesh's reach).
     pub fn same_as(&self, other: &PlacedMesh) -> bool {
-        self.mesh.digest == other.mesh.digest && self.model.abs_diff_eq(other.model, 1e-3)
+        let reach = (self.mesh.lo.abs().max(self.mesh.hi.abs()).length() as f32).max(1.0);
+        let (a, b) = (self.model, other.model);
+        self.mesh.digest == other.mesh.digest
+            && a.w_axis.distance(b.w_axis) < 1e-3
+            && [
+                (a.x_axis, b.x_axis),
+                (a.y_axis, b.y_axis),
+                (a.z_axis, b.z_axis),
+            ]
+            .iter()
+            .all(|(u, v)| u.distance(*v) * reach < 1e-3)
     }
 }
 
@@ -560,7 +571,11 @@ impl Scene {
                         rotation: q2,
                     },
                 ) => {
-                    close(*center, *c2) && close(*half, *h2) && rotation.dot(*q2).abs() > 1.0 - 1e-6
+                    // Every corner within 1 µm: the centres, and each half-axis turned.
+                    close(*center, *c2)
+                        && [Vec3::X, Vec3::Y, Vec3::Z]
+                            .iter()
+                            .all(|e| close(*rotation * (*e * *half), *q2 * (*e * *h2)))
                 }
                 _ => false,
             }
@@ -573,13 +588,12 @@ impl Scene {
             .into_iter()
             .enumerate()
             .filter(|(i, p)| {
-                self.parts.get(*i).is_none_or(|a| {
-                    let meshes = match (&a.mesh, &p.mesh) {
-                        (None, None) => true,
-                        (Some(x), Some(y)) => x.same_as(y),
-                        _ => false,
-                    };
-                    !(same(&a.shape, &p.shape) && meshes)
+                // What is drawn is compared: the meshes where both have one, else the
+                // primitives.
+                self.parts.get(*i).is_none_or(|a| match (&a.mesh, &p.mesh) {
+                    (None, None) => !same(&a.shape, &p.shape),
+                    (Some(x), Some(y)) => !x.same_as(y),
+                    _ => true,
                 })
             })
             .map(|(_, mut p)| {

@@ -215,3 +215,31 @@ fn view_primitives_switches_to_the_primitives() {
     // Not a document edit: nothing to undo or save for it.
     assert_eq!(h.state().chrome.history.undo_len(), 1);
 }
+
+#[test]
+fn two_edits_in_a_row_both_arrive_and_two_dropped_files_are_each_asked_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (plate(dir.path(), "a.stl"), plate(dir.path(), "b.stl"));
+    let mut h = harness();
+    // The second edit starts before the first has arrived: it applies to what is read.
+    h.state_mut()
+        .apply(Command::SetMesh(Solid::Platform, Some(entry(&a))));
+    h.state_mut()
+        .apply(Command::SetMesh(Solid::Bracket, Some(entry(&b))));
+    meshes_read(&mut h);
+    assert_eq!(mesh_parts(&h), vec![Solid::Platform, Solid::Bracket]);
+    // Two files dropped at once: asked about one after the other.
+    for p in [&a, &b] {
+        h.input_mut()
+            .dropped_files
+            .push(Arc::new(Dropped(p.to_path_buf())));
+    }
+    h.run();
+    assert!(h.query_by_label("Which part is 'a.stl'?").is_some());
+    h.get_by_label("cancel").click();
+    h.run();
+    assert!(h.query_by_label("Which part is 'b.stl'?").is_some());
+    h.get_by_label("cancel").click();
+    h.run();
+    assert!(h.state().state.controls.mesh_drop.is_empty());
+}

@@ -521,7 +521,7 @@ impl FullCircleApp {
         for p in dropped {
             // A mesh file asks which part it is.
             if crate::mesh::load::is_mesh_path(&p) {
-                self.state.controls.mesh_drop = Some((p, crate::clearance::Solid::Platform));
+                (self.state.controls.mesh_drop).push((p, crate::clearance::Solid::Platform));
                 continue;
             }
             // A measurements CSV, wherever it is dropped, goes to the Calibration panel;
@@ -534,7 +534,7 @@ impl FullCircleApp {
     /// A mesh file dropped on the window: which part it belongs to (its mesh then read on
     /// the mesh task), or cancel.
     fn mesh_prompt(&mut self, ctx: &egui::Context) {
-        let Some((path, mut part)) = self.state.controls.mesh_drop.clone() else {
+        let Some((path, mut part)) = self.state.controls.mesh_drop.first().cloned() else {
             return;
         };
         let mut answer = None;
@@ -568,7 +568,7 @@ impl FullCircleApp {
         });
         match answer {
             Some(true) => {
-                self.state.controls.mesh_drop = None;
+                self.state.controls.mesh_drop.remove(0);
                 let entry = crate::mesh::spec::MeshEntry {
                     file: path.display().to_string(),
                     unit: None,
@@ -580,8 +580,10 @@ impl FullCircleApp {
                     Some(Box::new(entry)),
                 ));
             }
-            Some(false) => self.state.controls.mesh_drop = None,
-            None => self.state.controls.mesh_drop = Some((path, part)),
+            Some(false) => {
+                self.state.controls.mesh_drop.remove(0);
+            }
+            None => self.state.controls.mesh_drop[0].1 = part,
         }
     }
 

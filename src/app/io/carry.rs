@@ -22,6 +22,10 @@ pub(super) fn carry_out(op: Op) -> Done {
                 other => other,
             };
             let result = read(&path, what.clone());
+            // The meshes' drawables are made here, not in the window's first frame.
+            if let Ok(loaded) = &result {
+                prepare_drawables(loaded);
+            }
             Done::Read { path, what, result }
         }
         Op::Write(path, what, bytes) => {
@@ -39,6 +43,25 @@ pub(super) fn carry_out(op: Op) -> Done {
                 .and_then(|b| crate::files::write_atomic(&path, &b).map_err(|e| e.to_string()));
             Done::Wrote { path, what, result }
         }
+    }
+}
+
+/// Makes the drawables of the meshes of the designs a read gave.
+fn prepare_drawables(loaded: &Loaded) {
+    let prepare = |d: &Design| {
+        if let Some(l) = &d.meshes.loaded {
+            l.prepare_drawables();
+        }
+    };
+    match loaded {
+        Loaded::Design(d) | Loaded::CompareDesign(d, _) => prepare(d),
+        Loaded::Review(r) => {
+            prepare(r.design.as_design());
+            if let Some(c) = &r.compare {
+                prepare(c.design.as_design());
+            }
+        }
+        _ => {}
     }
 }
 

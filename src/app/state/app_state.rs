@@ -160,7 +160,8 @@ impl AppState {
             controls: Controls {
                 clearance_mm: 0.0,
                 primitives: false,
-                mesh_drop: None,
+                mesh_drop: Vec::new(),
+                meshes_reading: None,
                 editor: DesignEditor {
                     draft: design.clone(),
                     error: None,
@@ -462,20 +463,38 @@ impl AppState {
 
     /// Reads the design's meshes as `change` leaves its table, on the mesh task (what
     /// arrives becomes the design's meshes: [`Self::take_meshes`]).
+    ///
+    /// While a reading runs, the change applies to the table it reads (which it replaces):
+    /// two edits in a row both arrive.
     pub fn load_meshes_with(&mut self, change: impl FnOnce(&mut crate::mesh::spec::MeshTable)) {
-        let mut table = self.design().meshes.clone();
+        let mut table = (self.controls.meshes_reading.clone())
+            .filter(|_| self.tasks.meshes.running())
+            .unwrap_or_else(|| self.design().meshes.clone());
         change(&mut table);
         table.loaded = None;
         if table.parts.is_empty() {
+            self.tasks.meshes.cancel();
+            self.controls.meshes_reading = None;
             return self.clear_meshes(None);
         }
         let n = table.files().len();
+        self.controls.meshes_reading = Some(table.clone());
         let work = crate::app::meshes::work(table);
         self.tasks.meshes.start(self.design_key(), (0, n), work);
     }
 
-    /// Clears one part's mesh (`Some`) or all: nothing is read again.
+    /// Clears one part's mesh (`Some`) or all: nothing is read again (but while a reading
+    /// runs, the part leaves the table it reads).
     pub fn clear_meshes(&mut self, solid: Option<crate::clearance::Solid>) {
+        if let Some(s) = solid
+            && self.tasks.meshes.running()
+        {
+            return self.load_meshes_with(|t| {
+                t.parts.remove(&s);
+            });
+        }
+        self.tasks.meshes.cancel();
+        self.controls.meshes_reading = None;
         let mut d = self.design().clone();
         match solid {
             Some(s) => {
@@ -492,14 +511,21 @@ impl AppState {
         self.adopt_meshes(d);
     }
 
-    /// The design with its meshes changed becomes the design (the editor's draft follows).
+    /// The design with its meshes changed becomes the design; the editor keeps what is
+    /// being typed in it (and its message), with the new meshes.
     fn adopt_meshes(&mut self, d: Design) {
-        self.controls.editor.draft.meshes = d.meshes.clone();
+        let editor = self.controls.editor.clone();
+        let meshes = d.meshes.clone();
         self.set_design(d);
+        self.controls.editor = editor;
+        self.controls.editor.draft.meshes = meshes;
     }
 
     /// Meshes that arrived for the design shown become its meshes.
     fn take_meshes(&mut self) {
+        if !self.tasks.meshes.running() {
+            self.controls.meshes_reading = None;
+        }
         if !self.tasks.meshes.take_arrived() {
             return;
         }

@@ -9,9 +9,11 @@ pub struct Controls {
     pub clearance_mm: f32,
     /// Draw the parts' primitives even where the design gives meshes (View ▸ Primitives).
     pub primitives: bool,
-    /// A mesh file dropped on the window and the part chosen for it so far (the prompt
-    /// asks which part it is).
-    pub mesh_drop: Option<(std::path::PathBuf, crate::clearance::Solid)>,
+    /// Mesh files dropped on the window, the first with the part chosen for it so far (the
+    /// prompt asks which part each is, in turn).
+    pub mesh_drop: Vec<(std::path::PathBuf, crate::clearance::Solid)>,
+    /// The `[meshes]` table being read on the mesh task (what a further edit applies to).
+    pub meshes_reading: Option<crate::mesh::spec::MeshTable>,
     pub editor: DesignEditor,
     /// A viewport PNG to save after the next render.
     pub pending_png: Option<String>,

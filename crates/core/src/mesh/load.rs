@@ -417,6 +417,7 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
                 }
                 None => None,
             };
+            let mirrored = nalgebra::Matrix3::from_fn(|r, c| m[c][r]).determinant() < 0.0;
             let idx: Vec<u32> = match reader.read_indices() {
                 Some(i) => i.into_u32().collect(),
                 None => (0..pos.len() as u32).collect(),
@@ -426,6 +427,12 @@ fn gltf(bytes: &[u8], folder: &Path, budget: usize) -> Result<Raw, String> {
                     pos.get(i as usize)
                         .copied()
                         .ok_or_else(|| format!("{name}: index {i} of {} positions", pos.len()))
+                };
+                // A mirroring node turns the winding round (glTF 2.0 §3.7.4): turned back.
+                let t = if mirrored {
+                    [t[0], t[2], t[1]]
+                } else {
+                    [t[0], t[1], t[2]]
                 };
                 let corners = [corner(t[0])?, corner(t[1])?, corner(t[2])?];
                 match &normals {

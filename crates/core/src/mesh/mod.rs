@@ -205,6 +205,14 @@ impl Loaded {
         }
     }
 
+    /// Makes every part's drawable ([`PartMesh::drawable`]) now (off the UI thread, where a
+    /// design is read for the app).
+    pub fn prepare_drawables(&self) {
+        for m in self.parts.values() {
+            m.drawable();
+        }
+    }
+
     /// The same meshes but `solid`'s (nothing read again).
     pub fn without(&self, solid: Solid) -> Self {
         let mut parts = self.parts.clone();

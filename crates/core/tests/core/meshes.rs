@@ -876,3 +876,61 @@ fn the_sample_cad_parts_are_what_their_generator_makes_closed_and_apart() {
     assert!(survey.hits.is_empty(), "{:?}", survey.hits.first());
     assert!(survey.closest.unwrap().distance_mm > 5.0);
 }
+
+#[test]
+fn a_mirroring_gltf_node_keeps_its_triangles_facing_out() {
+    use base64::Engine as _;
+    let dir = tempfile::tempdir().unwrap();
+    let data = base64::engine::general_purpose::STANDARD.encode(triangle_bytes());
+    // The triangle (0,0,0), (1,0,0), (0,1,0) faces +z; a node scaled by −1 along x
+    // mirrors it, and glTF then turns its winding round, so it still faces +z.
+    let text = gltf_json(Some(&format!(
+        "data:application/octet-stream;base64,{data}"
+    )))
+    .replace("\"scale\": [2, 2, 2]", "\"scale\": [-1, 1, 1]");
+    std::fs::write(dir.path().join("m.gltf"), text).unwrap();
+    let d = design_in(
+        dir.path(),
+        "[meshes]\nplatform = { file = \"m.gltf\", unit = \"m\" }\n",
+    )
+    .unwrap();
+    let m = &d.meshes.loaded.as_ref().unwrap().parts[&Solid::Platform];
+    let n = m.drawable().normals[0];
+    assert!(n[2] > 0.999, "{n:?}");
+}
+
+#[test]
+fn a_ground_couples_check_below_a_bound_finds_what_the_full_check_finds_under_it() {
+    let dir = tempfile::tempdir().unwrap();
+    // The base drum as a mesh, wide enough to come near the links.
+    std::fs::write(
+        dir.path().join("drum.stl"),
+        stl_binary(&cuboid([-160.0, -160.0, -40.0], [160.0, 160.0, -12.0])),
+    )
+    .unwrap();
+    let d = design_in(dir.path(), "[meshes]\nbase = \"drum.stl\"\n").unwrap();
+    let ground = |a: Solid, b: Solid| {
+        a.body() == clearance::Body::Ground || b.body() == clearance::Body::Ground
+    };
+    for c in configs(&d) {
+        let parts = Parts::new(&d, &c);
+        let (hits, closest) = parts.survey_of(0.0, &ground);
+        let (best, _) = closest.unwrap();
+        // (Just above the closest: a distance found again under another cutoff may differ
+        // in its last bits, and one equal to the bound would not replace it anyway.)
+        for bound in [
+            f64::INFINITY,
+            best.distance_mm + 1.0,
+            best.distance_mm + 1e-9,
+            0.5 * best.distance_mm,
+        ] {
+            let (h2, c2) = parts.survey_below(0.0, &ground, bound);
+            assert_eq!(h2, hits);
+            if bound >= best.distance_mm {
+                assert_eq!(c2.unwrap().0, best, "bound {bound}");
+            } else {
+                assert!(c2.is_none(), "bound {bound}: {c2:?}");
+            }
+        }
+    }
+}
