@@ -8,6 +8,9 @@ struct Globals {
     // y: ambient (x, z, w unused)
     params: vec4<f32>,
     background: vec4<f32>,
+    // The section cut: what lies where dot(xyz, p) > w is removed (the section pipelines
+    // only).
+    clip: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
@@ -15,6 +18,11 @@ struct Globals {
 // True when the target is an sRGB format (the GPU encodes on store): shaders then output
 // linear colour. Set per pipeline, so the branch costs nothing at run time.
 override SRGB_TARGET: bool = false;
+
+// Whether a world point lies on the removed side of the section cut.
+fn clipped(p: vec3<f32>) -> bool {
+    return dot(globals.clip.xyz, p) > globals.clip.w;
+}
 
 // Linear colour → what the target stores. For a linear-format target this is the sRGB
 // encode, computed with three square roots instead of a pow per channel (a software

@@ -21,6 +21,7 @@ struct VertexOut {
     // x: brightness, applied to the sRGB-encoded colour (k^(1/2.2) for a linear factor k);
     // y: opacity.
     @location(1) shade: vec2<f32>,
+    @location(2) world: vec3<f32>,
 };
 
 @vertex
@@ -35,11 +36,25 @@ fn vs_main(v: VertexIn) -> VertexOut {
     let nv = select(-n, n, dot(n, view) >= 0.0);
     let diffuse = max(dot(nv, normalize(globals.light_dir.xyz)), 0.0);
     out.shade = vec2<f32>(pow(0.55 + 0.45 * diffuse, 1.0 / 2.2), v.alpha);
+    out.world = v.position;
     return out;
+}
+
+fn field_colour(in: VertexOut) -> vec4<f32> {
+    let c = textureSample(field_tex, field_sampler, in.uv);
+    return vec4<f32>(srgb_to_target(c.rgb * in.shade.x), c.a * in.shade.y);
 }
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let c = textureSample(field_tex, field_sampler, in.uv);
-    return vec4<f32>(srgb_to_target(c.rgb * in.shade.x), c.a * in.shade.y);
+    return field_colour(in);
+}
+
+// The ring's walls with a section cut: the removed side discarded.
+@fragment
+fn fs_section(in: VertexOut) -> @location(0) vec4<f32> {
+    if (clipped(in.world)) {
+        discard;
+    }
+    return field_colour(in);
 }

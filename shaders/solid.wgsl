@@ -58,10 +58,14 @@ fn shade(world: vec3<f32>, normal: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
     return base * (ambient + (1.0 - ambient) * (diffuse + fill)) + vec3<f32>(spec);
 }
 
-@fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+fn lit(in: VertexOut) -> vec4<f32> {
     let c = shade(in.world, in.normal, in.color.rgb);
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    return lit(in);
 }
 
 // An open mesh, drawn without culling: a back face is lit as seen from its side.
@@ -70,6 +74,40 @@ fn fs_two_sided(in: VertexOut, @builtin(front_facing) front: bool) -> @location(
     let n = select(-in.normal, in.normal, front);
     let c = shade(in.world, n, in.color.rgb);
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
+// With a section cut: the removed side discarded, and a back face seen through the cut
+// (the inside of a solid) drawn as the cap, lit as the cutting plane facing the viewer.
+@fragment
+fn fs_section(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    if (clipped(in.world)) {
+        discard;
+    }
+    var c: vec3<f32>;
+    if (front) {
+        c = shade(in.world, in.normal, in.color.rgb);
+    } else {
+        c = shade(in.world, globals.clip.xyz, 0.72 * in.color.rgb);
+    }
+    return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
+// Translucent solids with a section cut (their removed side discarded; no caps).
+@fragment
+fn fs_ghost_section(in: VertexOut) -> @location(0) vec4<f32> {
+    if (clipped(in.world)) {
+        discard;
+    }
+    return lit(in);
+}
+
+// Identification colours with a section cut (caps in the part's colour).
+@fragment
+fn fs_flat_section(in: VertexOut) -> @location(0) vec4<f32> {
+    if (clipped(in.world)) {
+        discard;
+    }
+    return vec4<f32>(srgb_to_target(in.color.rgb), 1.0);
 }
 
 // Unlit identification colours (sRGB-encoded already), for tests that segment a render.

@@ -68,6 +68,10 @@ pub struct Cli {
     /// the snapshot draws B as a ghost at the same pose and the ring as σ_B/σ_A.
     #[arg(long, value_name = "FILE")]
     pub compare: Option<PathBuf>,
+    /// A section cut PSI_DEG[,OFFSET_MM]: the plane through the Z axis at azimuth ψ, shifted
+    /// by the offset; the far side removed, the cut solids capped (the snapshot).
+    #[arg(long, value_name = "PSI_DEG[,OFFSET_MM]", allow_hyphen_values = true)]
+    pub section: Option<String>,
     /// Draw every part as its primitive, even where the design gives it a CAD mesh (the
     /// snapshot and the glTF export).
     #[arg(long)]
@@ -132,6 +136,25 @@ pub enum Command {
         /// A calibrated machine (calibrate --out): print the compensated motor angles.
         #[arg(long, value_name = "FILE")]
         calibration: Option<PathBuf>,
+    },
+    /// Every checked couple of parts at one configuration (--angles or --pose, else the
+    /// review's, else the start pose) with its distance and two closest points, closest
+    /// first; or the couple --parts names.
+    Clearance {
+        /// Two stable part ids A,B (docs/cli.md "CAD meshes"): that couple only.
+        #[arg(long, value_name = "A,B")]
+        parts: Option<String>,
+        /// Motor angles φ1,φ2,φ3 in degrees.
+        #[arg(
+            long,
+            value_name = "φ1,φ2,φ3",
+            allow_hyphen_values = true,
+            conflicts_with = "pose"
+        )]
+        angles: Option<String>,
+        /// Platform position x,y,z in mm.
+        #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
+        pose: Option<String>,
     },
     /// Forward kinematics of motor angles.
     Fk {

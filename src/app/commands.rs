@@ -81,6 +81,8 @@ pub enum Command {
     ReloadMeshes,
     /// Cancels the meshes being read.
     CancelMeshes,
+    /// The view's section cut (`None`: none), as the review saves it.
+    SetSection(Option<crate::review::Section>),
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -177,6 +179,7 @@ impl Command {
             Command::SetCompareView { .. } => "comparison change",
             Command::SetCalSettings(_) | Command::ClearHeldOut => "measurements",
             Command::SetMesh(_, None) | Command::ClearMeshes => "mesh cleared",
+            Command::SetSection(_) => "section change",
             _ => return None,
         })
     }

@@ -224,6 +224,7 @@ impl eframe::App for FullCircleApp {
                 }
                 let highlight =
                     crate::scene::interference::highlighted(&scene, &self.state.derived.collisions);
+                let mut section_request = None;
                 if let Some(vp) = &mut self.viewport {
                     if let Some(view) = self.state.review.view_request.take() {
                         vp.take_view(view);
@@ -243,7 +244,25 @@ impl eframe::App for FullCircleApp {
                         );
                     });
                     vp.primitives = self.state.controls.primitives;
+                    vp.section = self.state.doc.section;
                     vp.show(ui, &scene, caption.clone(), &highlight);
+                    // A click of the measuring mode: measured with the design shown.
+                    if let Some((o, d, shift)) = vp.measure_click.take() {
+                        let cut = vp.section.map(crate::render::section_plane);
+                        let config = self.state.config.config;
+                        vp.measure.click(
+                            &scene,
+                            o,
+                            d,
+                            shift,
+                            vp.primitives,
+                            cut,
+                            self.state.design(),
+                            &config,
+                        );
+                    }
+                    // The section's handle dragged (applied below: one undo step a drag).
+                    section_request = vp.section_request.take();
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.controls.pending_png.take() {
@@ -260,6 +279,11 @@ impl eframe::App for FullCircleApp {
                             }
                         }
                     }
+                }
+                if let Some((s, id)) = section_request
+                    && Some(s) != self.state.doc.section
+                {
+                    self.apply_in(crate::app::commands::Command::SetSection(Some(s)), Some(id));
                 }
             });
         let ms = t0.elapsed().as_secs_f32() * 1e3;

@@ -15,6 +15,7 @@ pub mod history;
 pub mod io;
 pub mod jobs;
 pub mod load;
+pub mod measure;
 pub mod meshes;
 pub mod montecarlo;
 pub mod opening;

@@ -41,6 +41,27 @@ pub struct Viewport {
     /// Draw (and pick) the primitives even where the design gives meshes (View ▸
     /// Primitives).
     pub primitives: bool,
+    /// The review's section cut, drawn and picked through.
+    pub section: Option<crate::review::Section>,
+    /// The section's handle is being dragged.
+    handle_drag: bool,
+    /// The section the handle was dragged to this frame, with the drag's widget (one
+    /// undo step a drag), for the app to apply.
+    pub section_request: Option<(crate::review::Section, egui::Id)>,
+    /// The measuring mode (View ▸ Measure).
+    pub measure: super::measure::Measure,
+    /// A click in the measuring mode this frame: the ray and whether Shift was held, for
+    /// the app to measure with its design and configuration.
+    pub measure_click: Option<(Vec3, Vec3, bool)>,
+}
+
+/// Where the section's handle stands: just outside the ring's outer top edge, on the
+/// cutting plane.
+pub fn section_handle(s: crate::review::Section, scene: &Scene) -> Vec3 {
+    let (n, d) = s.plane();
+    let (sin, cos) = (s.psi_deg.to_radians() as f32).sin_cos();
+    let n = Vec3::new(n[0] as f32, n[1] as f32, n[2] as f32);
+    Vec3::new(cos, sin, 0.0) * (1.06 * scene.task[1]) + n * d as f32 + Vec3::Z * scene.task[3]
 }
 
 /// The paint callback: uploads in `prepare`, records the draws in `paint`.
@@ -107,6 +128,11 @@ impl Viewport {
             renders: 0,
             last: None,
             primitives: false,
+            section: None,
+            handle_drag: false,
+            section_request: None,
+            measure: Default::default(),
+            measure_click: None,
         }
     }
 
@@ -169,8 +195,41 @@ impl Viewport {
             self.framed = true;
         }
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        // Camera interaction.
-        if response.dragged_by(egui::PointerButton::Primary) {
+        // The section's handle: a drag that starts on it turns the plane about Z (the
+        // handle follows the pointer round the axis, at its height).
+        let handle = self.section.map(|s| (s, section_handle(s, scene)));
+        let screen = move |camera: OrbitCamera, p: Vec3| {
+            (camera.project(p, size[0], size[1])).map(|(x, y)| rect.min + egui::vec2(x, y) / ppp)
+        };
+        let before = self.camera;
+        let on_screen = move |p: Vec3| screen(before, p);
+        if response.drag_started_by(egui::PointerButton::Primary) {
+            let pointer = response.interact_pointer_pos();
+            self.handle_drag = handle
+                .and_then(|(_, h)| on_screen(h))
+                .zip(pointer)
+                .is_some_and(|(h, p)| h.distance(p) < 14.0);
+        }
+        if !response.dragged() {
+            self.handle_drag = false;
+        }
+        self.section_request = None;
+        if self.handle_drag {
+            if let (Some((s, h)), Some(p)) = (handle, response.interact_pointer_pos()) {
+                let local = (p - rect.min) * ppp;
+                let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
+                if dir.z.abs() > 1e-6 {
+                    let t = (h.z - o.z) / dir.z;
+                    let q = o + dir * t;
+                    if t > 0.0 && q.truncate().length() > 1.0 {
+                        let psi = (q.y.atan2(q.x) as f64).to_degrees();
+                        let psi = (psi * 100.0).round() / 100.0;
+                        self.section_request =
+                            Some((crate::review::Section { psi_deg: psi, ..s }, response.id));
+                    }
+                }
+            }
+        } else if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             self.camera.orbit(-d.x * 0.008, d.y * 0.008);
             self.custom = true;
@@ -193,11 +252,25 @@ impl Viewport {
             self.camera.frame(scene.center, scene.radius, aspect);
             self.custom = true;
         }
+        // The measuring mode: a click picks (Shift: a part), Esc leaves.
+        self.measure_click = None;
+        if self.measure.on {
+            if ui.input(|i| i.key_pressed(egui::Key::Escape)) {
+                self.measure.leave();
+            } else if response.clicked()
+                && let Some(p) = response.interact_pointer_pos()
+            {
+                let local = (p - rect.min) * ppp;
+                let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
+                self.measure_click = Some((o, dir, ui.input(|i| i.modifiers.shift)));
+            }
+        }
         // Hover picking.
         self.hovered = response.hover_pos().and_then(|p| {
             let local = (p - rect.min) * ppp;
             let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
-            pick(scene, o, dir, self.primitives)
+            let cut = self.section.map(render::section_plane);
+            pick(scene, o, dir, self.primitives, cut)
         });
 
         let warn_mask = highlight
@@ -208,6 +281,7 @@ impl Viewport {
             highlight: self.hovered,
             warn_mask,
             primitives: self.primitives,
+            section: self.section.map(render::section_plane),
             // The window is cleared to the scene's background colour (`app::style`).
             background: false,
             ..Default::default()
@@ -237,6 +311,31 @@ impl Viewport {
             ..ov
         };
         overlay::paint(&painter, rect, &scaled);
+        let now = self.camera;
+        let on_screen = move |p: Vec3| screen(now, p);
+        // What is being measured: the points picked, the dimension line and its figure.
+        if self.measure.on {
+            self.paint_measure(&painter, &on_screen);
+        }
+        // The section's handle, and its line down to the ring.
+        if let Some((s, h)) = handle
+            && let Some(at) = on_screen(h)
+        {
+            let color = egui::Color32::from_rgb(230, 120, 20);
+            let foot = h - Vec3::Z * (scene.task[3] - scene.task[2]);
+            if let Some(f) = on_screen(foot) {
+                painter.line_segment([at, f], egui::Stroke::new(1.5, color));
+            }
+            let r = if self.handle_drag { 9.0 } else { 7.0 };
+            painter.circle(at, r, color, egui::Stroke::new(1.5, egui::Color32::WHITE));
+            painter.text(
+                at + egui::vec2(10.0, -10.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("ψ {:.1}°", s.psi_deg),
+                egui::FontId::proportional(13.0),
+                egui::Color32::from_rgb(60, 60, 60),
+            );
+        }
         if let Some(i) = self.hovered {
             let part = &scene.parts[i];
             response.on_hover_ui_at_pointer(|ui| {
@@ -244,6 +343,81 @@ impl Viewport {
                 ui.label(&part.info);
             });
         }
+    }
+
+    /// The measuring mode's marks: the first point picked, the last measurement's line
+    /// between its two points with the figure at its middle.
+    fn paint_measure(
+        &self,
+        painter: &egui::Painter,
+        on_screen: &dyn Fn(Vec3) -> Option<egui::Pos2>,
+    ) {
+        use super::measure::Measurement;
+        let ink = egui::Color32::from_rgb(20, 20, 30);
+        let mark = |p: egui::Pos2| {
+            painter.circle(
+                p,
+                4.0,
+                egui::Color32::from_rgb(250, 200, 40),
+                egui::Stroke::new(1.5, ink),
+            );
+        };
+        if let Some(p) = self.measure.first_point.and_then(on_screen) {
+            mark(p);
+        }
+        let line = match &self.measure.last {
+            Some(Measurement::Points { a, b, .. }) => Some((*a, *b)),
+            Some(Measurement::Clearance {
+                points_mm: [p, q], ..
+            }) => Some((
+                Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32),
+                Vec3::new(q[0] as f32, q[1] as f32, q[2] as f32),
+            )),
+            _ => None,
+        };
+        let text = self.measure.last.as_ref().map(|m| m.text());
+        if let Some((a, b)) = line
+            && let (Some(pa), Some(pb)) = (on_screen(a), on_screen(b))
+        {
+            painter.line_segment([pa, pb], egui::Stroke::new(2.0, ink));
+            // End ticks across the line.
+            let d = (pb - pa).normalized().rot90() * 6.0;
+            for p in [pa, pb] {
+                painter.line_segment([p - d, p + d], egui::Stroke::new(2.0, ink));
+                mark(p);
+            }
+            if let Some(t) = &text {
+                let mid = pa + (pb - pa) * 0.5;
+                painter.text(
+                    mid + egui::vec2(8.0, -8.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    t,
+                    egui::FontId::proportional(14.0),
+                    ink,
+                );
+            }
+        } else if let Some(t) = &text {
+            // A refusal (joined parts): at the top of the view.
+            painter.text(
+                painter.clip_rect().center_top() + egui::vec2(0.0, 40.0),
+                egui::Align2::CENTER_TOP,
+                t,
+                egui::FontId::proportional(14.0),
+                egui::Color32::from_rgb(180, 30, 30),
+            );
+        }
+        let hint = match (self.measure.first_point, self.measure.first_part) {
+            (Some(_), _) => "click the second point",
+            (_, Some(_)) => "Shift-click the second part",
+            _ => "measure: click two points, or Shift-click two parts; Esc leaves",
+        };
+        painter.text(
+            painter.clip_rect().left_bottom() + egui::vec2(10.0, -10.0),
+            egui::Align2::LEFT_BOTTOM,
+            hint,
+            egui::FontId::proportional(13.0),
+            ink,
+        );
     }
 
     /// Renders the last frame's view off-screen (the headless path, with the overlay) and
@@ -279,8 +453,26 @@ impl Viewport {
 }
 
 /// The part whose surface a ray meets first: its mesh where it has one (unless
-/// `primitives`), else its primitive as drawn.
-pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3, primitives: bool) -> Option<usize> {
+/// `primitives`), else its primitive as drawn; with a section cut `(n, d)`, a surface on
+/// the removed side (`n·p > d`) is not met.
+pub fn pick(
+    scene: &Scene,
+    origin: Vec3,
+    dir: Vec3,
+    primitives: bool,
+    cut: Option<[f32; 4]>,
+) -> Option<usize> {
+    pick_at(scene, origin, dir, primitives, cut).map(|(i, _)| i)
+}
+
+/// [`pick`] with where along the ray the part is met (`origin + t dir`).
+pub fn pick_at(
+    scene: &Scene,
+    origin: Vec3,
+    dir: Vec3,
+    primitives: bool,
+    cut: Option<[f32; 4]>,
+) -> Option<(usize, f32)> {
     let ray = Ray::new(origin, dir);
     let mut best: Option<(usize, f32)> = None;
     for (i, part) in scene.parts.iter().enumerate() {
@@ -289,13 +481,15 @@ pub fn pick(scene: &Scene, origin: Vec3, dir: Vec3, primitives: bool) -> Option<
             (Some(m), _) => pick_mesh(m, origin, dir),
             (None, shape) => pick_shape(&ray, shape),
         };
-        if let Some(t) = t
+        let removed =
+            |t: f32| cut.is_some_and(|c| Vec3::new(c[0], c[1], c[2]).dot(origin + dir * t) > c[3]);
+        if let Some(t) = t.filter(|t| !removed(*t))
             && best.is_none_or(|(_, b)| t < b)
         {
             best = Some((i, t));
         }
     }
-    best.map(|(i, _)| i)
+    best
 }
 
 /// Where the ray first meets a placed mesh (the core's exact ray cast, in f64).

@@ -58,7 +58,10 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
         &scene,
         &camera,
         size,
-        &RenderOptions::default(),
+        &RenderOptions {
+            section: view.section.map(render::section_plane),
+            ..Default::default()
+        },
         caption,
     )?;
     let t_render = t0.elapsed();

@@ -3,6 +3,7 @@
 
 pub mod analysis;
 pub mod calibration;
+mod clearance;
 mod csv;
 pub mod headless;
 mod poses;
@@ -187,6 +188,31 @@ pub fn run(cli: Cli) -> Result<()> {
             None => poses::ik(&design, &pose)?,
         },
         Command::Fk { angles } => poses::fk(&design, &angles)?,
+        Command::Clearance {
+            parts,
+            angles,
+            pose,
+        } => {
+            // The configuration: the flags', else the review's, else the start pose.
+            let angles = angles.as_deref().or(cli.angles.as_deref());
+            let pose = pose.as_deref().or(cli.pose.as_deref());
+            let config = match (angles, pose) {
+                (Some(a), _) => angles_config(&design, a)?,
+                (None, Some(p)) => pose_config(&design, p)?,
+                (None, None) => match &review {
+                    Some(r) => {
+                        let o = Overrides {
+                            design: Some(DesignSource::Inline(design.clone())),
+                            ..Default::default()
+                        };
+                        r.resolve(&o).map_err(|e| anyhow!("--review: {e}"))?.config
+                    }
+                    None => kinematics::inverse(&design, Pose::default_for(&design))
+                        .map_err(|e| anyhow!("the start pose: {e}"))?,
+                },
+            };
+            clearance::clearance(&design, &config, parts.as_deref())?
+        }
         Command::Errmap {
             pose,
             tolerances,
@@ -412,6 +438,14 @@ fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolve
     }
     if let Some(m) = &cli.map {
         o.map = Some(FieldKind::parse(m).map_err(|e| anyhow!("--map {e}"))?);
+    }
+    if let Some(s) = &cli.section {
+        let section =
+            fullcircle::review::Section::parse(s).map_err(|e| anyhow!("--section {e}"))?;
+        section
+            .check(design.task.rho_max)
+            .map_err(|e| anyhow!("--section '{s}': {e}"))?;
+        o.section = Some(section);
     }
     if let Some(v) = &cli.view {
         let preset = ViewPreset::parse(v)

@@ -113,6 +113,7 @@ impl Renderer {
             eye: eye.extend(1.0).into(),
             light_dir: light.normalize().extend(0.0).into(),
             params: [0.0, 0.32, 0.0, 0.0],
+            clip: options.section.unwrap_or([0.0, 0.0, 0.0, 1.0]),
             background: if self.srgb_target {
                 linear_rgba(BACKGROUND)
             } else {
@@ -284,7 +285,10 @@ impl Renderer {
                 self.ring.indices.buffer.slice(..),
                 wgpu::IndexFormat::Uint32,
             );
-            let (walls, section) = if self.ring_unoccluded {
+            let (walls, section) = if options.section.is_some() {
+                // The walls cut; the field's own section plane (at θ0) is not.
+                (&p.ring_walls_section, &p.ring_section)
+            } else if self.ring_unoccluded {
                 (&p.ring_walls_untested, &p.ring_section_untested)
             } else {
                 (&p.ring_walls, &p.ring_section)
@@ -295,28 +299,36 @@ impl Renderer {
             pass.draw_indexed(self.ring_walls..self.ring.count, 0, 0..1);
         }
         // 3. The mechanism and the triad.
-        pass.set_pipeline(if options.flat_ids {
-            &p.solid_flat
-        } else {
-            &p.solid
-        });
+        // With a section cut no face is culled (a back face seen through the cut is the
+        // cap), the closed meshes and the open alike.
+        let cut = options.section.is_some();
+        let (solid, closed, open) = match (options.flat_ids, cut) {
+            (true, false) => (&p.solid_flat, &p.solid_flat, &p.solid_flat_open),
+            (true, true) => (
+                &p.solid_flat_section,
+                &p.solid_flat_section,
+                &p.solid_flat_section,
+            ),
+            (false, false) => (&p.solid, &p.solid, &p.solid_open),
+            (false, true) => (&p.solid_section, &p.solid_section, &p.solid_section),
+        };
+        pass.set_pipeline(solid);
         self.solids.draw(pass, &self.units);
-        if options.flat_ids {
-            self.meshes
-                .draw(pass, false, &p.solid_flat, &p.solid_flat_open);
-        } else {
-            self.meshes.draw(pass, false, &p.solid, &p.solid_open);
-        }
+        self.meshes.draw(pass, false, closed, open);
         // 4. The ghost: after every opaque solid, tested against their depth, not
         //    writing its own (so it veils what lies behind it and hides behind A's parts).
         //    The error glyphs go the same way.
+        let (ghost, ghost_open) = if cut {
+            (&p.solid_ghost_section, &p.solid_ghost_section)
+        } else {
+            (&p.solid_ghost, &p.solid_ghost_open)
+        };
         if !self.translucent.is_empty() {
-            pass.set_pipeline(&p.solid_ghost);
+            pass.set_pipeline(ghost);
             self.translucent.draw(pass, &self.units);
         }
         if self.meshes.has_translucent() {
-            self.meshes
-                .draw(pass, true, &p.solid_ghost, &p.solid_ghost_open);
+            self.meshes.draw(pass, true, ghost, ghost_open);
         }
     }
 }

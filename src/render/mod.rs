@@ -60,6 +60,12 @@ pub enum RenderError {
     Gpu(String),
 }
 
+/// A section cut's plane as the renderer takes it: `(n, d)`, removed where `n·p > d`.
+pub fn section_plane(s: crate::review::Section) -> [f32; 4] {
+    let (n, d) = s.plane();
+    [n[0] as f32, n[1] as f32, n[2] as f32, d as f32]
+}
+
 /// Parses `WIDTHxHEIGHT`.
 pub fn parse_size(text: &str) -> Result<(u32, u32), RenderError> {
     let bad = || RenderError::Size(text.to_string());
@@ -98,6 +104,8 @@ pub struct RenderOptions {
     pub warn_mask: u64,
     /// Draw every part as its primitive, even where the design gives it a mesh.
     pub primitives: bool,
+    /// The section cut `(n, d)`: what lies where `n·p > d` is removed, solids capped.
+    pub section: Option<[f32; 4]>,
     /// Test the ring's depth even in a view where nothing can hide it (for tests: the
     /// pixels are the same, the test is skipped there for speed).
     pub ring_depth_test: bool,
@@ -115,6 +123,7 @@ impl Default for RenderOptions {
             highlight: None,
             warn_mask: 0,
             primitives: false,
+            section: None,
             ring_depth_test: false,
         }
     }

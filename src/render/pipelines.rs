@@ -18,6 +18,9 @@ pub struct Globals {
     pub params: [f32; 4],
     /// Background colour as the target stores it (sRGB-encoded unless the target encodes).
     pub background: [f32; 4],
+    /// The section cut's plane `(n, d)`: removed where `n·p > d` (read by the section
+    /// pipelines only).
+    pub clip: [f32; 4],
 }
 
 /// Every pipeline of the scene, with the globals' buffer and bind group.
@@ -31,6 +34,12 @@ pub struct Pipelines {
     pub solid_open: wgpu::RenderPipeline,
     pub solid_ghost_open: wgpu::RenderPipeline,
     pub solid_flat_open: wgpu::RenderPipeline,
+    /// With a section cut: the solids (no face culled, back faces drawn as caps), the
+    /// translucent ones, the identification colours, and the ring's walls.
+    pub solid_section: wgpu::RenderPipeline,
+    pub solid_ghost_section: wgpu::RenderPipeline,
+    pub solid_flat_section: wgpu::RenderPipeline,
+    pub ring_walls_section: wgpu::RenderPipeline,
     pub grid: wgpu::RenderPipeline,
     /// The ring's walls (back faces culled) and the section plane (two-sided).
     pub ring_walls: wgpu::RenderPipeline,
@@ -252,6 +261,20 @@ impl Pipelines {
             cull: None,
             ..solid("open ghost meshes", "fs_two_sided")
         });
+        let solid_section = make(Spec {
+            cull: None,
+            ..solid("solids (section)", "fs_section")
+        });
+        let solid_flat_section = make(Spec {
+            cull: None,
+            ..solid("solids (flat ids, section)", "fs_flat_section")
+        });
+        let solid_ghost_section = make(Spec {
+            depth_write: false,
+            depth_test: true,
+            blend,
+            ..solid("ghost solids (section)", "fs_ghost_section")
+        });
         let grid_pipeline = make(Spec {
             label: "grid",
             layout: &layout,
@@ -285,6 +308,10 @@ impl Pipelines {
         };
         let ring_walls_pipeline = make(ring("ring walls", Some(wgpu::Face::Back)));
         let ring_section_pipeline = make(ring("section plane", None));
+        let ring_walls_section = make(Spec {
+            fragment: "fs_section",
+            ..ring("ring walls (section)", Some(wgpu::Face::Back))
+        });
         let ring_walls_untested = make(Spec {
             depth_test: false,
             ..ring("ring walls (no depth test)", Some(wgpu::Face::Back))
@@ -300,6 +327,10 @@ impl Pipelines {
             solid_open,
             solid_ghost_open,
             solid_flat_open,
+            solid_section,
+            solid_ghost_section,
+            solid_flat_section,
+            ring_walls_section,
             grid: grid_pipeline,
             ring_walls: ring_walls_pipeline,
             ring_section: ring_section_pipeline,

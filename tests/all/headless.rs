@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Mutex, OnceLock};
 
-const SIZE: (u32, u32) = (640, 400);
+pub(crate) const SIZE: (u32, u32) = (640, 400);
 
 pub(crate) fn gpu() -> &'static Mutex<(Gpu, Offscreen)> {
     static GPU: OnceLock<Mutex<(Gpu, Offscreen)>> = OnceLock::new();
@@ -542,7 +542,7 @@ pub(crate) fn check_pick(s: &Scene, cam: &OrbitCamera) -> f64 {
                 continue;
             }
             let (o, dir) = cam.ray(x as f32 + 0.5, y as f32 + 0.5, SIZE.0, SIZE.1);
-            let picked = fullcircle::app::viewport::pick(s, o, dir, false);
+            let picked = fullcircle::app::viewport::pick(s, o, dir, false, None);
             if here == bg {
                 bg_px += 1;
                 bg_ok += picked.is_none() as u32;

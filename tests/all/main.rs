@@ -22,6 +22,7 @@ mod docs;
 mod gltf;
 mod headless;
 mod layering;
+mod measure_cut;
 mod meshes_drawn;
 mod report;
 mod report_browser;

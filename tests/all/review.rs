@@ -73,6 +73,10 @@ fn a_review_round_trips_through_its_file() {
             sigma: Some(table4()),
             map: Some(fullcircle::field::FieldKind::parse("source:dld3").unwrap()),
             view: Some(View::Preset(ViewPreset::Top)),
+            section: Some(fullcircle::review::Section {
+                psi_deg: -12.5,
+                offset_mm: 35.25,
+            }),
             configurations: vec![
                 NamedConfiguration {
                     name: "far corner".into(),

@@ -343,6 +343,62 @@ impl Parts {
             .collect()
     }
 
+    /// Every checked couple with its distance and its two closest points (world, mm),
+    /// closest first (ties in the order of [`Solid::ALL`]): `fullcircle clearance`.
+    pub fn clearances(&self) -> Vec<(Collision, [Vec3; 2])> {
+        let mut out: Vec<(usize, Collision, [Vec3; 2])> = (self.pairs().enumerate())
+            .filter_map(|(k, (i, j))| {
+                let (a, b) = (&self.solids[i].shape, &self.solids[j].shape);
+                let d = query::distance(a, b, f64::INFINITY)?;
+                Some((k, self.collision(i, j, d), query::closest_points(a, b)))
+            })
+            .collect();
+        out.sort_by(|x, y| {
+            x.1.distance_mm
+                .total_cmp(&y.1.distance_mm)
+                .then(x.0.cmp(&y.0))
+        });
+        out.into_iter().map(|(_, c, p)| (c, p)).collect()
+    }
+
+    /// The clearance of two parts with its two closest points, or why it is not measured:
+    /// the two are one body or joined by design, or one has no solid (neither a mesh nor a
+    /// checked primitive).
+    pub fn between(&self, a: Solid, b: Solid) -> Result<(Collision, [Vec3; 2]), String> {
+        if a == b {
+            return Err(format!("'{}' twice: name two parts", a.id()));
+        }
+        if !paired(a, b) {
+            return Err(format!(
+                "'{}' and '{}' are joined by design ({}): their clearance is not checked",
+                a.id(),
+                b.id(),
+                if a.body() == b.body() {
+                    "parts of one body"
+                } else {
+                    "a joint between their bodies"
+                }
+            ));
+        }
+        let find = |s: Solid| {
+            self.solids.iter().position(|p| p.solid == s).ok_or_else(|| {
+                format!(
+                    "'{}' has no solid to measure (no mesh, and its primitive is not checked): give it a mesh in [meshes]",
+                    s.id()
+                )
+            })
+        };
+        let (i, j) = (find(a)?, find(b)?);
+        let (sa, sb) = (&self.solids[i].shape, &self.solids[j].shape);
+        let d = query::distance(sa, sb, f64::INFINITY).unwrap_or(f64::INFINITY);
+        Ok((self.collision(i, j, d), query::closest_points(sa, sb)))
+    }
+
+    /// Whether a part is measured as its mesh.
+    pub fn is_mesh(&self, s: Solid) -> bool {
+        self.solids.iter().any(|p| p.solid == s && p.is_mesh())
+    }
+
     /// The couples within `clearance_mm` and the closest couple (the first in order of
     /// those equally close) with its two closest points, each pair's distance computed only
     /// where its boxes' gap could beat what is known.

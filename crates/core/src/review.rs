@@ -20,7 +20,7 @@ use crate::design::{Design, DesignError};
 use crate::error_model::sources::KINDS;
 use crate::field::FieldKind;
 use crate::kinematics::{self, Configuration, MotorAngles, Pose};
-pub use crate::view::{CameraSpec, View, ViewPreset};
+pub use crate::view::{CameraSpec, Section, View, ViewPreset};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -209,6 +209,8 @@ pub struct Review {
     pub map: Option<FieldKind>,
     /// `None`: the iso preset.
     pub view: Option<View>,
+    /// The section cut of the view (`[review] section`; `None`: none).
+    pub section: Option<Section>,
     pub configurations: Vec<NamedConfiguration>,
     /// The configuration shown (a name in [`Self::configurations`]).
     pub current: Option<String>,
@@ -236,6 +238,7 @@ impl Default for Review {
             tolerance: None,
             map: None,
             view: None,
+            section: None,
             configurations: Vec::new(),
             current: None,
             compare: None,
@@ -291,6 +294,8 @@ pub struct Header {
     pub map: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub view: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub section: Option<Section>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub current: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -652,6 +657,7 @@ pub struct Overrides {
     pub config: Option<Configuration>,
     pub map: Option<FieldKind>,
     pub view: Option<View>,
+    pub section: Option<Section>,
     pub sigma: Option<[f64; N_KINDS]>,
     pub compare: Option<Compare>,
     /// A correlation of the orientation sources that wins over the review's.
@@ -669,6 +675,8 @@ pub struct Resolved {
     pub config: Configuration,
     pub field: FieldKind,
     pub view: View,
+    /// The section cut (`None`: the whole scene).
+    pub section: Option<Section>,
     /// The compared design B with what is shown of it (ghost, ratio).
     pub compare: Option<Compare>,
     /// The correlation of the orientation sources the maps are under.
@@ -841,6 +849,14 @@ impl Review {
             .map(FieldKind::parse)
             .transpose()
             .map_err(|e| invalid("review.map", e.to_string()))?;
+        let section = match header.section {
+            Some(s) => {
+                s.check(design.as_design().task.rho_max)
+                    .map_err(|m| invalid("review.section", m))?;
+                Some(s)
+            }
+            None => None,
+        };
         let view = match (header.view, raw.camera) {
             (Some(_), Some(_)) => {
                 return Err(invalid(
@@ -953,6 +969,7 @@ impl Review {
             tolerance: tolerance_table,
             map,
             view,
+            section,
             configurations,
             current: header.current,
             compare,
@@ -1031,6 +1048,7 @@ impl Review {
             tolerance: _,
             map: _,
             view: _,
+            section: _,
             configurations: _,
             current: _,
             compare: _,
@@ -1055,6 +1073,7 @@ impl Review {
                 Some(View::Preset(p)) => Some(p.name().to_string()),
                 _ => None,
             },
+            section: self.section,
             current: self.current.clone(),
             cp: self.cp,
         };
@@ -1220,6 +1239,7 @@ impl Review {
             config,
             field: overrides.map.or(self.map).unwrap_or_default(),
             view: overrides.view.or(self.view).unwrap_or_default(),
+            section: overrides.section.or(self.section),
             compare: overrides.compare.clone().or_else(|| self.compare.clone()),
             correlation,
         })

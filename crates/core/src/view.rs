@@ -77,3 +77,69 @@ impl Default for View {
         View::Preset(ViewPreset::Iso)
     }
 }
+
+/// A section cut (docs/cli.md "Review mark-up"): the plane through the Z axis at the
+/// azimuth ψ, shifted by `offset_mm` along its normal `(−sin ψ, cos ψ, 0)`; what lies
+/// beyond it (`n·p > offset`) is removed and the solids it cuts are capped.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Section {
+    pub psi_deg: f64,
+    #[serde(default)]
+    pub offset_mm: f64,
+}
+
+impl Section {
+    /// Parses `PSI_DEG[,OFFSET_MM]`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let mut it = text.split(',').map(str::trim);
+        let num = |s: Option<&str>, what: &str| -> Result<Option<f64>, String> {
+            match s {
+                None => Ok(None),
+                Some(s) => s
+                    .parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| format!("'{text}': the {what} '{s}' is not a number")),
+            }
+        };
+        let psi = num(it.next(), "angle")?
+            .ok_or_else(|| format!("'{text}': give PSI_DEG[,OFFSET_MM]"))?;
+        let offset = num(it.next(), "offset")?.unwrap_or(0.0);
+        if it.next().is_some() {
+            return Err(format!(
+                "'{text}': give PSI_DEG[,OFFSET_MM], two numbers at most"
+            ));
+        }
+        Ok(Self {
+            psi_deg: psi,
+            offset_mm: offset,
+        })
+    }
+
+    /// Refused: a non-finite angle or offset, an offset beyond the ring (`|offset| >
+    /// rho_max`: the plane would miss the task ring altogether).
+    pub fn check(&self, rho_max_mm: f64) -> Result<(), String> {
+        if !self.psi_deg.is_finite() {
+            return Err(format!("the angle {} is not a finite number", self.psi_deg));
+        }
+        if !self.offset_mm.is_finite() {
+            return Err(format!(
+                "the offset {} is not a finite number",
+                self.offset_mm
+            ));
+        }
+        if self.offset_mm.abs() > rho_max_mm {
+            return Err(format!(
+                "the offset {} mm is beyond the ring (|offset| ≤ ρ_max = {rho_max_mm} mm)",
+                self.offset_mm
+            ));
+        }
+        Ok(())
+    }
+
+    /// The plane `(n, d)`: removed where `n·p > d`.
+    pub fn plane(&self) -> ([f64; 3], f64) {
+        let (s, c) = self.psi_deg.to_radians().sin_cos();
+        ([-s, c, 0.0], self.offset_mm)
+    }
+}

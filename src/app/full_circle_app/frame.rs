@@ -310,6 +310,49 @@ impl FullCircleApp {
                 if toggle.changed() {
                     self.state.controls.primitives = primitives;
                 }
+                if let Some(vp) = &mut self.viewport {
+                    ui.checkbox(&mut vp.measure.on, "Measure")
+                        .on_hover_text("click two points for their distance, Shift-click two parts for their clearance; Esc leaves");
+                }
+                ui.separator();
+                // The section cut: on at the platform's azimuth, its angle and offset.
+                let now = self.state.doc.section;
+                let mut on = now.is_some();
+                let theta0 = self.state.config.config.pose.theta0.to_degrees();
+                let mut s = now.unwrap_or(crate::review::Section {
+                    psi_deg: (theta0 * 100.0).round() / 100.0,
+                    offset_mm: 0.0,
+                });
+                let mut changed = ui
+                    .checkbox(&mut on, "Section")
+                    .on_hover_text("cut the view by the plane through Z at azimuth ψ (drag its handle in the view to turn it)")
+                    .changed();
+                let rho = self.state.design().task.rho_max;
+                ui.add_enabled_ui(on, |ui| {
+                    ui.horizontal(|ui| {
+                        let label = ui.label("ψ");
+                        let r = ui
+                            .add(egui::DragValue::new(&mut s.psi_deg).speed(0.5).suffix("°").max_decimals(2))
+                            .labelled_by(label.id);
+                        changed |= r.changed();
+                        let label = ui.label("offset");
+                        let r = ui
+                            .add(
+                                egui::DragValue::new(&mut s.offset_mm)
+                                    .speed(1.0)
+                                    .range(-rho..=rho)
+                                    .suffix(" mm"),
+                            )
+                            .labelled_by(label.id);
+                        changed |= r.changed();
+                    });
+                });
+                if changed {
+                    let next = on.then_some(s);
+                    if next != now {
+                        self.apply(crate::app::commands::Command::SetSection(next));
+                    }
+                }
             });
             ui.menu_button("Help", |ui| {
                 if ui.button("Shortcuts").clicked() {

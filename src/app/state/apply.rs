@@ -35,6 +35,11 @@ impl AppState {
             Command::CancelMeshes => {
                 self.tasks.meshes.cancel();
             }
+            Command::SetSection(s) => {
+                // Checked as a review's is (a finite plane that meets the ring).
+                let rho_max = self.design().task.rho_max;
+                self.doc.section = s.filter(|s| s.check(rho_max).is_ok());
+            }
             Command::ApplyDraft(draft) => {
                 self.controls.editor.draft = *draft;
                 self.apply_draft();

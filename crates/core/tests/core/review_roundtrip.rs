@@ -295,6 +295,13 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
         header.view = Some("top".into());
     }
     header.map = Some("phi".into());
+    // A section cut when the view is a camera, its numbers drawn from the camera's.
+    header.section = s
+        .camera
+        .map(|(yaw, pitch, _)| fullcircle_core::review::Section {
+            psi_deg: 1.7 * yaw,
+            offset_mm: pitch / 3.0,
+        });
     file.correlation = Some(fullcircle_core::analysis::correlation::CorrelationTable {
         within_kind: Some(s.within_kind),
         pairs: Some(vec![fullcircle_core::analysis::correlation::PairTable {
