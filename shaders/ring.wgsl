@@ -50,6 +50,17 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     return field_colour(in);
 }
 
+// The field's section plane (at θ0) and the ring's cut faces with a section cut: removed
+// only where they lie beyond the cut by more than half a millimetre (a cut face lies in it,
+// and the plane at θ0 does when the cut is there).
+@fragment
+fn fs_section_plane(in: VertexOut) -> @location(0) vec4<f32> {
+    if (dot(globals.clip.xyz, in.world) > globals.clip.w + 0.5) {
+        discard;
+    }
+    return field_colour(in);
+}
+
 // The ring's walls with a section cut: the removed side discarded.
 @fragment
 fn fs_section(in: VertexOut) -> @location(0) vec4<f32> {

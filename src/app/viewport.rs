@@ -204,7 +204,8 @@ impl Viewport {
         let before = self.camera;
         let on_screen = move |p: Vec3| screen(before, p);
         if response.drag_started_by(egui::PointerButton::Primary) {
-            let pointer = response.interact_pointer_pos();
+            // Where the button went down (the drag is told some pixels later).
+            let pointer = ui.input(|i| i.pointer.press_origin());
             self.handle_drag = handle
                 .and_then(|(_, h)| on_screen(h))
                 .zip(pointer)
@@ -387,14 +388,20 @@ impl Viewport {
                 mark(p);
             }
             if let Some(t) = &text {
-                let mid = pa + (pb - pa) * 0.5;
-                painter.text(
-                    mid + egui::vec2(8.0, -8.0),
-                    egui::Align2::LEFT_BOTTOM,
-                    t,
-                    egui::FontId::proportional(14.0),
-                    ink,
+                // On a light box, kept inside the view.
+                let font = egui::FontId::proportional(14.0);
+                let galley = painter.layout_no_wrap(t.clone(), font, ink);
+                let size = galley.size();
+                let mid = pa + (pb - pa) * 0.5 + egui::vec2(10.0, -10.0 - size.y);
+                let view = painter.clip_rect().shrink(6.0);
+                let at = egui::pos2(
+                    mid.x.min(view.max.x - size.x).max(view.min.x),
+                    mid.y.min(view.max.y - size.y).max(view.min.y),
                 );
+                let back = egui::Color32::from_rgba_unmultiplied(255, 255, 255, 220);
+                let r = egui::Rect::from_min_size(at, size).expand(3.0);
+                painter.rect_filled(r, 3.0, back);
+                painter.galley(at, galley, ink);
             }
         } else if let Some(t) = &text {
             // A refusal (joined parts): at the top of the view.

@@ -56,11 +56,12 @@ pub fn clearance(design: &Design, config: &Configuration, parts: Option<&str>) -
         })
         .collect();
     let p = config.world().p;
+    let phi = config.motors().0.map(f64::to_degrees);
     let mut text = format!(
         "clearance at φ = ({:.3}, {:.3}, {:.3})°, P = ({:.3}, {:.3}, {:.3}) mm: {} couples\n",
-        config.theta[0].to_degrees(),
-        config.theta[1].to_degrees(),
-        config.theta[2].to_degrees(),
+        phi[0],
+        phi[1],
+        phi[2],
         p.x,
         p.y,
         p.z,
@@ -83,7 +84,7 @@ pub fn clearance(design: &Design, config: &Configuration, parts: Option<&str>) -
     }
     Ok(Report {
         json: json!({
-            "angles_deg": config.theta.map(f64::to_degrees),
+            "angles_deg": phi,
             "pose_mm": [p.x, p.y, p.z],
             "pairs": pairs,
         }),

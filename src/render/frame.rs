@@ -222,15 +222,27 @@ impl Renderer {
             self.grid.count = grid.indices.len() as u32;
             self.grid.key = Some(grid_key);
         }
+        let cut = options.section.unwrap_or([0.0; 4]).map(f32::to_bits);
         let ring_key = [
             scene.task[0].to_bits(),
             scene.task[1].to_bits(),
             scene.task[2].to_bits(),
             scene.task[3].to_bits(),
             scene.theta0.to_bits(),
+            cut[0],
+            cut[1],
+            cut[2],
+            cut[3],
         ];
         if self.ring.key != Some(ring_key) {
-            let (ring, walls) = mesh::ring_mesh(scene);
+            let (mut ring, walls) = mesh::ring_mesh(scene);
+            // With a section cut, the ring's cut faces (drawn as its section plane is).
+            if let Some(plane) = options.section {
+                let cap = mesh::ring_cap(scene, plane);
+                let base = ring.vertices.len() as u32;
+                ring.vertices.extend(cap.vertices);
+                ring.indices.extend(cap.indices.iter().map(|i| i + base));
+            }
             self.ring
                 .vertices
                 .write(device, queue, bytemuck::cast_slice(&ring.vertices));
@@ -286,8 +298,9 @@ impl Renderer {
                 wgpu::IndexFormat::Uint32,
             );
             let (walls, section) = if options.section.is_some() {
-                // The walls cut; the field's own section plane (at θ0) is not.
-                (&p.ring_walls_section, &p.ring_section)
+                // The walls cut; the field's own section plane (at θ0) and the cut faces
+                // kept where they lie in the cut.
+                (&p.ring_walls_section, &p.ring_section_cut)
             } else if self.ring_unoccluded {
                 (&p.ring_walls_untested, &p.ring_section_untested)
             } else {

@@ -439,6 +439,52 @@ pub fn ring_mesh(scene: &Scene) -> (Mesh<RingVertex>, usize) {
     (m, walls)
 }
 
+/// Where a section cut `(n, d)` (n horizontal) meets the ring: its cut faces, as strips
+/// across the task section with the field's grid coordinates at each vertex (ρ is not
+/// linear along a cut off the axis, so each face is 48 strips), drawn as the section
+/// plane is.
+pub fn ring_cap(scene: &Scene, plane: [f32; 4]) -> Mesh<RingVertex> {
+    let [r0, r1, z0, z1] = scene.task;
+    let n = Vec3::new(plane[0], plane[1], 0.0).normalize_or(Vec3::Y);
+    let d = plane[3];
+    // The plane's points d n + s a + z ẑ, a the horizontal direction in it.
+    let a = Vec3::new(n.y, -n.x, 0.0);
+    let mut m = Mesh::default();
+    if d.abs() >= r1 {
+        return m;
+    }
+    let s1 = (r1 * r1 - d * d).sqrt();
+    let s0 = (r0 * r0 - d * d).max(0.0).sqrt();
+    // One face through the hole's side or two beside it.
+    let spans: Vec<(f32, f32)> = if d.abs() < r0 {
+        vec![(-s1, -s0), (s0, s1)]
+    } else {
+        vec![(-s1, s1)]
+    };
+    const STRIPS: u32 = 48;
+    for (lo, hi) in spans {
+        let base = m.vertices.len() as u32;
+        for k in 0..=STRIPS {
+            let s = lo + (hi - lo) * k as f32 / STRIPS as f32;
+            let rho = (d * d + s * s).sqrt();
+            let u = ((rho - r0) / (r1 - r0)).clamp(0.0, 1.0);
+            for (z, w) in [(z0, 0.0), (z1, 1.0)] {
+                m.vertices.push(RingVertex {
+                    position: (n * d + a * s + Vec3::Z * z).into(),
+                    normal: n.into(),
+                    uv: [u, w],
+                    alpha: SECTION_ALPHA,
+                });
+            }
+        }
+        for k in 0..STRIPS {
+            let i = base + 2 * k;
+            m.indices.extend([i, i + 2, i + 1, i + 1, i + 2, i + 3]);
+        }
+    }
+    m
+}
+
 /// The ground grid at height `z`: thin unlit quads every `step` mm, every fifth darker
 /// and wider.
 pub fn ground_grid(extent: f32, step: f32, z: f32) -> Mesh<LineVertex> {

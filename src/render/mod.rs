@@ -164,7 +164,7 @@ pub struct Renderer {
     meshes: Meshes,
     grid: Geometry<[u32; 2]>,
     /// The ring's walls and section plane; `ring_walls` indices are the walls.
-    ring: Geometry<[u32; 5]>,
+    ring: Geometry<[u32; 9]>,
     ring_walls: u32,
     /// Nothing drawn before the ring can hide it in the prepared view: its depth test is
     /// skipped (see [`Self::draw`]).

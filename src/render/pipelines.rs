@@ -40,6 +40,7 @@ pub struct Pipelines {
     pub solid_ghost_section: wgpu::RenderPipeline,
     pub solid_flat_section: wgpu::RenderPipeline,
     pub ring_walls_section: wgpu::RenderPipeline,
+    pub ring_section_cut: wgpu::RenderPipeline,
     pub grid: wgpu::RenderPipeline,
     /// The ring's walls (back faces culled) and the section plane (two-sided).
     pub ring_walls: wgpu::RenderPipeline,
@@ -312,6 +313,10 @@ impl Pipelines {
             fragment: "fs_section",
             ..ring("ring walls (section)", Some(wgpu::Face::Back))
         });
+        let ring_section_cut = make(Spec {
+            fragment: "fs_section_plane",
+            ..ring("section plane (section cut)", None)
+        });
         let ring_walls_untested = make(Spec {
             depth_test: false,
             ..ring("ring walls (no depth test)", Some(wgpu::Face::Back))
@@ -331,6 +336,7 @@ impl Pipelines {
             solid_ghost_section,
             solid_flat_section,
             ring_walls_section,
+            ring_section_cut,
             grid: grid_pipeline,
             ring_walls: ring_walls_pipeline,
             ring_section: ring_section_pipeline,
