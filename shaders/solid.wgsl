@@ -92,6 +92,18 @@ fn fs_section(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0)
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
 }
 
+// An open mesh with a section cut: the removed side discarded, both sides lit as
+// fs_two_sided (an open surface has no inside to cap).
+@fragment
+fn fs_section_open(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    if (clipped(in.world)) {
+        discard;
+    }
+    let n = select(-in.normal, in.normal, front);
+    let c = shade(in.world, n, in.color.rgb);
+    return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
 // Translucent solids with a section cut (their removed side discarded; no caps).
 @fragment
 fn fs_ghost_section(in: VertexOut) -> @location(0) vec4<f32> {

@@ -243,26 +243,26 @@ impl eframe::App for FullCircleApp {
                             "drag: orbit · right-drag: pan · wheel: zoom · double-click: frame",
                         );
                     });
-                    vp.primitives = self.state.controls.primitives;
-                    vp.section = self.state.doc.section;
+                    vp.tools.primitives = self.state.controls.primitives;
+                    vp.tools.section = self.state.doc.section;
                     vp.show(ui, &scene, caption.clone(), &highlight);
                     // A click of the measuring mode: measured with the design shown.
-                    if let Some((o, d, shift)) = vp.measure_click.take() {
-                        let cut = vp.section.map(crate::render::section_plane);
+                    if let Some((o, d, shift)) = vp.tools.measure_click.take() {
+                        let cut = vp.tools.section.map(crate::render::section_plane);
                         let config = self.state.config.config;
-                        vp.measure.click(
+                        vp.tools.measure.click(
                             &scene,
                             o,
                             d,
                             shift,
-                            vp.primitives,
+                            vp.tools.primitives,
                             cut,
                             self.state.design(),
                             &config,
                         );
                     }
                     // The section's handle dragged (applied below: one undo step a drag).
-                    section_request = vp.section_request.take();
+                    section_request = vp.tools.section_request.take();
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.controls.pending_png.take() {

@@ -72,7 +72,7 @@ impl Measure {
         design: &Design,
         config: &Configuration,
     ) {
-        let Some((i, t)) = super::viewport::pick_at(scene, origin, dir, primitives, cut) else {
+        let Some((i, t)) = super::pick::pick_at(scene, origin, dir, primitives, cut) else {
             return;
         };
         if shift {

@@ -22,12 +22,14 @@ pub mod opening;
 pub mod optimise;
 pub mod panels;
 pub mod pending;
+pub mod pick;
 pub mod recompute;
 pub mod report;
 pub mod state;
 pub mod sweep;
 pub mod tab;
 pub mod task;
+pub mod view_tools;
 pub mod viewport;
 
 pub use full_circle_app::{FullCircleApp, run, style};

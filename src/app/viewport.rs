@@ -6,16 +6,14 @@
 //! the headless snapshot. Orbit, pan, zoom, double-click to frame, presets, and hover
 //! picking by ray cast (parry3d).
 
+pub use super::pick::{pick, pick_at};
 use crate::render::cached::CachedView;
 use crate::render::camera::{OrbitCamera, ViewPreset};
 use crate::render::{self, Offscreen, RenderOptions, Renderer, overlay};
 use crate::review::View;
-use crate::scene::{Scene, Shape};
+use crate::scene::Scene;
 use egui_wgpu::wgpu;
 use glam::Vec3;
-use parry3d::math::Pose as PPose;
-use parry3d::query::{Ray, RayCast};
-use parry3d::shape::{Ball, Cuboid, Cylinder};
 
 /// The viewport's GPU side and camera.
 pub struct Viewport {
@@ -38,21 +36,8 @@ pub struct Viewport {
     pub renders: u64,
     /// The last frame's view (for export).
     last: Option<(Scene, [u32; 2], RenderOptions)>,
-    /// Draw (and pick) the primitives even where the design gives meshes (View ▸
-    /// Primitives).
-    pub primitives: bool,
-    /// The review's section cut, drawn and picked through.
-    pub section: Option<crate::review::Section>,
-    /// The section's handle is being dragged.
-    handle_drag: bool,
-    /// The section the handle was dragged to this frame, with the drag's widget (one
-    /// undo step a drag), for the app to apply.
-    pub section_request: Option<(crate::review::Section, egui::Id)>,
-    /// The measuring mode (View ▸ Measure).
-    pub measure: super::measure::Measure,
-    /// A click in the measuring mode this frame: the ray and whether Shift was held, for
-    /// the app to measure with its design and configuration.
-    pub measure_click: Option<(Vec3, Vec3, bool)>,
+    /// What the View menu's tools set: primitives, the section cut, the measuring mode.
+    pub tools: super::view_tools::ViewTools,
 }
 
 /// Where the section's handle stands: just outside the ring's outer top edge, on the
@@ -127,12 +112,7 @@ impl Viewport {
             render_ms: 0.0,
             renders: 0,
             last: None,
-            primitives: false,
-            section: None,
-            handle_drag: false,
-            section_request: None,
-            measure: Default::default(),
-            measure_click: None,
+            tools: Default::default(),
         }
     }
 
@@ -197,7 +177,7 @@ impl Viewport {
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         // The section's handle: a drag that starts on it turns the plane about Z (the
         // handle follows the pointer round the axis, at its height).
-        let handle = self.section.map(|s| (s, section_handle(s, scene)));
+        let handle = self.tools.section.map(|s| (s, section_handle(s, scene)));
         let screen = move |camera: OrbitCamera, p: Vec3| {
             (camera.project(p, size[0], size[1])).map(|(x, y)| rect.min + egui::vec2(x, y) / ppp)
         };
@@ -206,16 +186,16 @@ impl Viewport {
         if response.drag_started_by(egui::PointerButton::Primary) {
             // Where the button went down (the drag is told some pixels later).
             let pointer = ui.input(|i| i.pointer.press_origin());
-            self.handle_drag = handle
+            self.tools.handle_drag = handle
                 .and_then(|(_, h)| on_screen(h))
                 .zip(pointer)
                 .is_some_and(|(h, p)| h.distance(p) < 14.0);
         }
         if !response.dragged() {
-            self.handle_drag = false;
+            self.tools.handle_drag = false;
         }
-        self.section_request = None;
-        if self.handle_drag {
+        self.tools.section_request = None;
+        if self.tools.handle_drag {
             if let (Some((s, h)), Some(p)) = (handle, response.interact_pointer_pos()) {
                 let local = (p - rect.min) * ppp;
                 let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
@@ -223,9 +203,11 @@ impl Viewport {
                     let t = (h.z - o.z) / dir.z;
                     let q = o + dir * t;
                     if t > 0.0 && q.truncate().length() > 1.0 {
-                        let psi = (q.y.atan2(q.x) as f64).to_degrees();
+                        // The handle stands off the plane's radial line by its offset.
+                        let lead = (s.offset_mm as f32).atan2(1.06 * scene.task[1]);
+                        let psi = ((q.y.atan2(q.x) - lead) as f64).to_degrees();
                         let psi = (psi * 100.0).round() / 100.0;
-                        self.section_request =
+                        self.tools.section_request =
                             Some((crate::review::Section { psi_deg: psi, ..s }, response.id));
                     }
                 }
@@ -249,29 +231,32 @@ impl Viewport {
                 self.custom = true;
             }
         }
-        if response.double_clicked() || std::mem::take(&mut self.frame_pending) {
+        // (A double-click in the measuring mode is two clicks, not a reframe.)
+        if (response.double_clicked() && !self.tools.measure.on)
+            || std::mem::take(&mut self.frame_pending)
+        {
             self.camera.frame(scene.center, scene.radius, aspect);
             self.custom = true;
         }
         // The measuring mode: a click picks (Shift: a part), Esc leaves.
-        self.measure_click = None;
-        if self.measure.on {
-            if ui.input(|i| i.key_pressed(egui::Key::Escape)) {
-                self.measure.leave();
+        self.tools.measure_click = None;
+        if self.tools.measure.on {
+            if response.hovered() && ui.input(|i| i.key_pressed(egui::Key::Escape)) {
+                self.tools.measure.leave();
             } else if response.clicked()
                 && let Some(p) = response.interact_pointer_pos()
             {
                 let local = (p - rect.min) * ppp;
                 let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
-                self.measure_click = Some((o, dir, ui.input(|i| i.modifiers.shift)));
+                self.tools.measure_click = Some((o, dir, ui.input(|i| i.modifiers.shift)));
             }
         }
         // Hover picking.
         self.hovered = response.hover_pos().and_then(|p| {
             let local = (p - rect.min) * ppp;
             let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
-            let cut = self.section.map(render::section_plane);
-            pick(scene, o, dir, self.primitives, cut)
+            let cut = self.tools.section.map(render::section_plane);
+            pick(scene, o, dir, self.tools.primitives, cut)
         });
 
         let warn_mask = highlight
@@ -281,8 +266,8 @@ impl Viewport {
         let options = RenderOptions {
             highlight: self.hovered,
             warn_mask,
-            primitives: self.primitives,
-            section: self.section.map(render::section_plane),
+            primitives: self.tools.primitives,
+            section: self.tools.section.map(render::section_plane),
             // The window is cleared to the scene's background colour (`app::style`).
             background: false,
             ..Default::default()
@@ -315,7 +300,7 @@ impl Viewport {
         let now = self.camera;
         let on_screen = move |p: Vec3| screen(now, p);
         // What is being measured: the points picked, the dimension line and its figure.
-        if self.measure.on {
+        if self.tools.measure.on {
             self.paint_measure(&painter, &on_screen);
         }
         // The section's handle, and its line down to the ring.
@@ -327,7 +312,7 @@ impl Viewport {
             if let Some(f) = on_screen(foot) {
                 painter.line_segment([at, f], egui::Stroke::new(1.5, color));
             }
-            let r = if self.handle_drag { 9.0 } else { 7.0 };
+            let r = if self.tools.handle_drag { 9.0 } else { 7.0 };
             painter.circle(at, r, color, egui::Stroke::new(1.5, egui::Color32::WHITE));
             painter.text(
                 at + egui::vec2(10.0, -10.0),
@@ -363,10 +348,10 @@ impl Viewport {
                 egui::Stroke::new(1.5, ink),
             );
         };
-        if let Some(p) = self.measure.first_point.and_then(on_screen) {
+        if let Some(p) = self.tools.measure.first_point.and_then(on_screen) {
             mark(p);
         }
-        let line = match &self.measure.last {
+        let line = match &self.tools.measure.last {
             Some(Measurement::Points { a, b, .. }) => Some((*a, *b)),
             Some(Measurement::Clearance {
                 points_mm: [p, q], ..
@@ -376,7 +361,7 @@ impl Viewport {
             )),
             _ => None,
         };
-        let text = self.measure.last.as_ref().map(|m| m.text());
+        let text = self.tools.measure.last.as_ref().map(|m| m.text());
         if let Some((a, b)) = line
             && let (Some(pa), Some(pb)) = (on_screen(a), on_screen(b))
         {
@@ -413,7 +398,10 @@ impl Viewport {
                 egui::Color32::from_rgb(180, 30, 30),
             );
         }
-        let hint = match (self.measure.first_point, self.measure.first_part) {
+        let hint = match (
+            self.tools.measure.first_point,
+            self.tools.measure.first_part,
+        ) {
             (Some(_), _) => "click the second point",
             (_, Some(_)) => "Shift-click the second part",
             _ => "measure: click two points, or Shift-click two parts; Esc leaves",
@@ -456,93 +444,5 @@ impl Viewport {
             Some(&overlay),
         );
         r.read_back(&state.device, &state.queue)
-    }
-}
-
-/// The part whose surface a ray meets first: its mesh where it has one (unless
-/// `primitives`), else its primitive as drawn; with a section cut `(n, d)`, a surface on
-/// the removed side (`n·p > d`) is not met.
-pub fn pick(
-    scene: &Scene,
-    origin: Vec3,
-    dir: Vec3,
-    primitives: bool,
-    cut: Option<[f32; 4]>,
-) -> Option<usize> {
-    pick_at(scene, origin, dir, primitives, cut).map(|(i, _)| i)
-}
-
-/// [`pick`] with where along the ray the part is met (`origin + t dir`).
-pub fn pick_at(
-    scene: &Scene,
-    origin: Vec3,
-    dir: Vec3,
-    primitives: bool,
-    cut: Option<[f32; 4]>,
-) -> Option<(usize, f32)> {
-    let ray = Ray::new(origin, dir);
-    let mut best: Option<(usize, f32)> = None;
-    for (i, part) in scene.parts.iter().enumerate() {
-        let mesh = part.mesh.as_ref().filter(|_| !primitives);
-        let t = match (mesh, part.shape) {
-            (Some(m), _) => pick_mesh(m, origin, dir),
-            (None, shape) => pick_shape(&ray, shape),
-        };
-        let removed =
-            |t: f32| cut.is_some_and(|c| Vec3::new(c[0], c[1], c[2]).dot(origin + dir * t) > c[3]);
-        if let Some(t) = t.filter(|t| !removed(*t))
-            && best.is_none_or(|(_, b)| t < b)
-        {
-            best = Some((i, t));
-        }
-    }
-    best
-}
-
-/// Where the ray first meets a placed mesh (the core's exact ray cast, in f64).
-fn pick_mesh(m: &crate::scene::PlacedMesh, origin: Vec3, dir: Vec3) -> Option<f32> {
-    // Into the part's frame (the model is a rotation and a translation).
-    let inv = m.model.as_dmat4().inverse();
-    let o = inv.transform_point3(origin.as_dvec3());
-    let d = inv.transform_vector3(dir.as_dvec3());
-    crate::mesh::query::ray_in_frame(&m.mesh, o, d).map(|s| s as f32)
-}
-
-/// Where the ray first meets a primitive as drawn.
-fn pick_shape(ray: &Ray, shape: Shape) -> Option<f32> {
-    {
-        let ray = *ray;
-        match shape {
-            // A flat-ended cylinder, as drawn (a capsule's caps would reach a whole
-            // radius past the ends: over the links for the wide base disc).
-            Shape::Cylinder { a, b, radius } => {
-                let axis = b - a;
-                let len = axis.length();
-                if len > 1e-6 {
-                    let rot = glam::Quat::from_rotation_arc(Vec3::Y, axis / len);
-                    Cylinder::new(0.5 * len, radius).cast_ray(
-                        &PPose::from_parts(0.5 * (a + b), rot),
-                        &ray,
-                        f32::MAX,
-                        true,
-                    )
-                } else {
-                    Ball::new(radius).cast_ray(&PPose::from_translation(a), &ray, f32::MAX, true)
-                }
-            }
-            Shape::Sphere { center, radius } => {
-                Ball::new(radius).cast_ray(&PPose::from_translation(center), &ray, f32::MAX, true)
-            }
-            Shape::Cuboid {
-                center,
-                half,
-                rotation,
-            } => Cuboid::new(half).cast_ray(
-                &PPose::from_parts(center, rotation),
-                &ray,
-                f32::MAX,
-                true,
-            ),
-        }
     }
 }

@@ -76,6 +76,11 @@ pub fn run(cli: Cli) -> Result<()> {
         (None, Some(r)) => r.design.design(),
         (None, None) => Design::embedded(),
     };
+    if cli.section.is_some() && cli.snapshot.is_none() {
+        bail!(
+            "--section cuts the --snapshot: give --snapshot FILE.png (the app's View ▸ Section, a review's section)"
+        );
+    }
     if let Some(out) = cli.animate.as_deref() {
         handle_interrupts();
         if cli.command.is_some() || cli.snapshot.is_some() || cli.gltf.is_some() {
@@ -194,6 +199,13 @@ pub fn run(cli: Cli) -> Result<()> {
             pose,
         } => {
             // The configuration: the flags', else the review's, else the start pose.
+            let given = [&angles, &pose, &cli.angles, &cli.pose]
+                .iter()
+                .filter(|f| f.is_some())
+                .count();
+            if given > 1 {
+                bail!("clearance: give the configuration once, --angles or --pose");
+            }
             let angles = angles.as_deref().or(cli.angles.as_deref());
             let pose = pose.as_deref().or(cli.pose.as_deref());
             let config = match (angles, pose) {

@@ -323,7 +323,7 @@ impl Renderer {
                 &p.solid_flat_section,
             ),
             (false, false) => (&p.solid, &p.solid, &p.solid_open),
-            (false, true) => (&p.solid_section, &p.solid_section, &p.solid_section),
+            (false, true) => (&p.solid_section, &p.solid_section, &p.solid_section_open),
         };
         pass.set_pipeline(solid);
         self.solids.draw(pass, &self.units);

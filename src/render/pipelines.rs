@@ -37,6 +37,7 @@ pub struct Pipelines {
     /// With a section cut: the solids (no face culled, back faces drawn as caps), the
     /// translucent ones, the identification colours, and the ring's walls.
     pub solid_section: wgpu::RenderPipeline,
+    pub solid_section_open: wgpu::RenderPipeline,
     pub solid_ghost_section: wgpu::RenderPipeline,
     pub solid_flat_section: wgpu::RenderPipeline,
     pub ring_walls_section: wgpu::RenderPipeline,
@@ -266,6 +267,10 @@ impl Pipelines {
             cull: None,
             ..solid("solids (section)", "fs_section")
         });
+        let solid_section_open = make(Spec {
+            cull: None,
+            ..solid("open meshes (section)", "fs_section_open")
+        });
         let solid_flat_section = make(Spec {
             cull: None,
             ..solid("solids (flat ids, section)", "fs_flat_section")
@@ -333,6 +338,7 @@ impl Pipelines {
             solid_ghost_open,
             solid_flat_open,
             solid_section,
+            solid_section_open,
             solid_ghost_section,
             solid_flat_section,
             ring_walls_section,

@@ -429,7 +429,13 @@ fn the_measuring_mode_measures_points_and_the_clearance_clearance_prints() {
     };
     assert!((a.truncate() - l1.truncate()).length() < 1e-3);
     assert!((b.truncate() - l3.truncate()).length() < 1e-3);
-    assert!((distance_mm - a.as_dvec3().distance(b.as_dvec3())).abs() < 1e-9);
+    // The picked points lie on the links' upper surfaces above their middles: about the
+    // middles' distance apart (within the links' radii).
+    let r = Radii::of(&d).link_radius_mm;
+    assert!(
+        (distance_mm - l1.as_dvec3().distance(l3.as_dvec3())).abs() < 2.0 * r,
+        "{distance_mm}"
+    );
     // Joined parts are refused as clearance refuses them; Esc leaves the mode.
     let strut = middle("chain1.strut_1");
     m.click(&s, above(l1), down, true, false, None, &d, &c);
@@ -441,4 +447,84 @@ fn the_measuring_mode_measures_points_and_the_clearance_clearance_prints() {
     );
     m.leave();
     assert!(!m.on && m.last.is_none());
+}
+
+#[test]
+fn a_part_cut_open_is_picked_on_its_cap_and_the_removed_side_is_not() {
+    let c = mid_config();
+    let s = Scene::new(&Design::default(), &c, None);
+    let plane = fullcircle::render::section_plane(cut());
+    let n = Vec3::new(plane[0], plane[1], plane[2]);
+    let p = s.parts.iter().position(|p| p.id() == "platform").unwrap();
+    let Shape::Cuboid { center, half, .. } = s.parts[p].shape else {
+        panic!()
+    };
+    let r_hat = Vec3::new(30f32.to_radians().cos(), 30f32.to_radians().sin(), 0.0);
+    // From the removed side straight at the plate's cut face, beside the spindle.
+    let target = center + r_hat * (0.8 * half.x) + Vec3::Z * (0.5 * half.z);
+    let origin = target + n * 400.0;
+    let pick = |cut| fullcircle::app::viewport::pick_at(&s, origin, -n, false, cut);
+    // Whole, the ray meets the plate's far half's face first; cut, the cap on the plane.
+    let (i, t) = pick(None).unwrap();
+    assert_eq!(i, p);
+    assert!(t < 400.0 - 1.0, "{t}");
+    let (i, t) = pick(Some(plane)).unwrap();
+    assert_eq!(s.parts[i].id(), "platform");
+    assert!((t - 400.0).abs() < 1e-2, "the cap is on the plane: {t}");
+    // A part wholly on the removed side is not met at all.
+    let gone = s
+        .parts
+        .iter()
+        .position(|q| kept(&q.shape, -n, 0.0) && matches!(q.shape, Shape::Sphere { .. }))
+        .unwrap();
+    let Shape::Sphere { center, .. } = s.parts[gone].shape else {
+        panic!()
+    };
+    let hit = fullcircle::app::viewport::pick_at(
+        &s,
+        center + Vec3::Z * 500.0,
+        -Vec3::Z,
+        false,
+        Some(plane),
+    );
+    assert!(hit.is_none_or(|(i, _)| i != gone), "{hit:?}");
+}
+
+#[test]
+fn the_section_flag_and_a_reviews_section_cut_the_snapshot_alike() {
+    use super::headless::snapshot_cli;
+    let whole = snapshot_cli("whole", &[]);
+    let flag = snapshot_cli("flag", &["--section", "30,0"]);
+    let dir = tempfile::tempdir().unwrap();
+    let review = dir.path().join("r.toml");
+    std::fs::write(
+        &review,
+        "[review]\nsection = { psi_deg = 30.0, offset_mm = 0.0 }\n",
+    )
+    .unwrap();
+    let from_review = snapshot_cli("review", &["--review", review.to_str().unwrap()]);
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+    };
+    assert!(differ(&whole, &flag) > 2000, "the cut changes the picture");
+    assert_eq!(
+        differ(&flag, &from_review),
+        0,
+        "the review's section is the flag's"
+    );
+    // Without a snapshot the flag is refused.
+    fails(
+        &["--section", "30", "ik", "--pose", "400,100,100"],
+        "--section cuts the --snapshot",
+    );
+    fails(
+        &[
+            "--angles",
+            "100,310,70",
+            "clearance",
+            "--pose",
+            "400,100,100",
+        ],
+        "give the configuration once",
+    );
 }

@@ -1232,6 +1232,7 @@ impl Review {
             (None, None) => kinematics::inverse(&design, Pose::default_for(&design))
                 .map_err(|e| ResolveError::DefaultPose(e.to_string()))?,
         };
+        let rho_max = design.task.rho_max;
         Ok(Resolved {
             design,
             sigma,
@@ -1239,7 +1240,11 @@ impl Review {
             config,
             field: overrides.map.or(self.map).unwrap_or_default(),
             view: overrides.view.or(self.view).unwrap_or_default(),
-            section: overrides.section.or(self.section),
+            // (Within the resolved design's ring: an override of the design may shrink it.)
+            section: overrides.section.or(self.section).map(|mut s| {
+                s.offset_mm = s.offset_mm.clamp(-rho_max, rho_max);
+                s
+            }),
             compare: overrides.compare.clone().or_else(|| self.compare.clone()),
             correlation,
         })

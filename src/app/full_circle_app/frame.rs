@@ -311,8 +311,11 @@ impl FullCircleApp {
                     self.state.controls.primitives = primitives;
                 }
                 if let Some(vp) = &mut self.viewport {
-                    ui.checkbox(&mut vp.measure.on, "Measure")
+                    let toggle = ui.checkbox(&mut vp.tools.measure.on, "Measure")
                         .on_hover_text("click two points for their distance, Shift-click two parts for their clearance; Esc leaves");
+                    if toggle.changed() && !vp.tools.measure.on {
+                        vp.tools.measure.leave();
+                    }
                 }
                 ui.separator();
                 // The section cut: on at the platform's azimuth, its angle and offset.
@@ -323,6 +326,8 @@ impl FullCircleApp {
                     psi_deg: (theta0 * 100.0).round() / 100.0,
                     offset_mm: 0.0,
                 });
+                // A drag of ψ or the offset is one undo step (its widget the gesture).
+                let mut gesture = None;
                 let mut changed = ui
                     .checkbox(&mut on, "Section")
                     .on_hover_text("cut the view by the plane through Z at azimuth ψ (drag its handle in the view to turn it)")
@@ -334,7 +339,10 @@ impl FullCircleApp {
                         let r = ui
                             .add(egui::DragValue::new(&mut s.psi_deg).speed(0.5).suffix("°").max_decimals(2))
                             .labelled_by(label.id);
-                        changed |= r.changed();
+                        if r.changed() {
+                            changed = true;
+                            gesture = Some(r.id);
+                        }
                         let label = ui.label("offset");
                         let r = ui
                             .add(
@@ -344,13 +352,16 @@ impl FullCircleApp {
                                     .suffix(" mm"),
                             )
                             .labelled_by(label.id);
-                        changed |= r.changed();
+                        if r.changed() {
+                            changed = true;
+                            gesture = Some(r.id);
+                        }
                     });
                 });
                 if changed {
                     let next = on.then_some(s);
                     if next != now {
-                        self.apply(crate::app::commands::Command::SetSection(next));
+                        self.apply_in(crate::app::commands::Command::SetSection(next), gesture);
                     }
                 }
             });

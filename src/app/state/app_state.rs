@@ -294,6 +294,11 @@ impl AppState {
     /// [`Self::set_design`] with where the design comes from (a design file, or inline).
     pub fn set_design_source(&mut self, source: DesignSource) {
         self.doc.design = source;
+        // A section cut stays within the new design's ring (so the review saves readable).
+        let rho_max = self.doc.design.as_design().task.rho_max;
+        if let Some(s) = &mut self.doc.section {
+            s.offset_mm = s.offset_mm.clamp(-rho_max, rho_max);
+        }
         self.follow_design();
         // The one bookmark rule (docs/cli.md "Review files"): a bookmark this design cannot
         // reach is removed, so what is saved can be reopened (undo brings it back).

@@ -37,8 +37,11 @@ impl AppState {
             }
             Command::SetSection(s) => {
                 // Checked as a review's is (a finite plane that meets the ring).
+                // (One that does not check is refused: the section stays as it is.)
                 let rho_max = self.design().task.rho_max;
-                self.doc.section = s.filter(|s| s.check(rho_max).is_ok());
+                if s.is_none_or(|s| s.check(rho_max).is_ok()) {
+                    self.doc.section = s;
+                }
             }
             Command::ApplyDraft(draft) => {
                 self.controls.editor.draft = *draft;

@@ -134,7 +134,11 @@ fn holds(outer: &Shape, inner: &Shape) -> bool {
 /// Whether the closed `mesh` at `pose` holds the world point `p` (ray parity along three
 /// skew directions, the majority deciding, so a ray through an edge does not mislead).
 pub fn contains(mesh: &PartMesh, pose: &Pose, p: Vector) -> bool {
-    let local = pose.inverse_transform_point(p);
+    contains_in_frame(mesh, pose.inverse_transform_point(p))
+}
+
+/// [`contains`] with the point given in the mesh's own frame.
+pub fn contains_in_frame(mesh: &PartMesh, local: Vector) -> bool {
     if !(mesh.lo.cmple(local).all() && local.cmple(mesh.hi).all()) {
         return false;
     }

@@ -1,0 +1,24 @@
+//! What the View menu's tools hold for the 3D view: the primitives switch, the section cut
+//! with its handle, and the measuring mode, with what each asked for this frame.
+
+use glam::Vec3;
+
+/// The view's tools (not the document: the section is the review's, copied in each frame).
+#[derive(Debug, Clone, Default)]
+pub struct ViewTools {
+    /// Draw (and pick) the primitives even where the design gives meshes (View ▸
+    /// Primitives).
+    pub primitives: bool,
+    /// The review's section cut, drawn and picked through.
+    pub section: Option<crate::review::Section>,
+    /// The section's handle is being dragged.
+    pub handle_drag: bool,
+    /// The section the handle was dragged to this frame, with the drag's widget (one undo
+    /// step a drag), for the app to apply.
+    pub section_request: Option<(crate::review::Section, egui::Id)>,
+    /// The measuring mode (View ▸ Measure).
+    pub measure: super::measure::Measure,
+    /// A click in the measuring mode this frame: the ray and whether Shift was held, for
+    /// the app to measure with its design and configuration.
+    pub measure_click: Option<(Vec3, Vec3, bool)>,
+}
