@@ -69,11 +69,15 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
 }
 
 // An open mesh, drawn without culling: a back face is lit as seen from its side.
-@fragment
-fn fs_two_sided(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+fn two_sided(in: VertexOut, front: bool) -> vec4<f32> {
     let n = select(-in.normal, in.normal, front);
     let c = shade(in.world, n, in.color.rgb);
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+}
+
+@fragment
+fn fs_two_sided(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return two_sided(in, front);
 }
 
 // With a section cut: the removed side discarded, and a back face seen through the cut
@@ -83,12 +87,10 @@ fn fs_section(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0)
     if (clipped(in.world)) {
         discard;
     }
-    var c: vec3<f32>;
     if (front) {
-        c = shade(in.world, in.normal, in.color.rgb);
-    } else {
-        c = shade(in.world, globals.clip.xyz, 0.72 * in.color.rgb);
+        return lit(in);
     }
+    let c = shade(in.world, globals.clip.xyz, 0.72 * in.color.rgb);
     return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
 }
 
@@ -99,9 +101,7 @@ fn fs_section_open(in: VertexOut, @builtin(front_facing) front: bool) -> @locati
     if (clipped(in.world)) {
         discard;
     }
-    let n = select(-in.normal, in.normal, front);
-    let c = shade(in.world, n, in.color.rgb);
-    return vec4<f32>(linear_to_target(clamp(c, vec3<f32>(0.0), vec3<f32>(1.0))), in.color.a);
+    return two_sided(in, front);
 }
 
 // Translucent solids with a section cut (their removed side discarded; no caps).

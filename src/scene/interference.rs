@@ -8,15 +8,10 @@ pub use fullcircle_core::clearance::{
 
 use super::Scene;
 
-/// The indices into `scene.parts` of the parts drawn for the solids of `collisions` (by
-/// their stable ids).
+/// The indices into `scene.parts` of the parts drawn for the solids of `collisions`.
 pub fn highlighted(scene: &Scene, collisions: &[Collision]) -> Vec<usize> {
-    let ids: Vec<String> = collisions
-        .iter()
-        .flat_map(|c| [c.a.id(), c.b.id()])
-        .collect();
     (scene.parts.iter().enumerate())
-        .filter(|(_, p)| ids.contains(&p.id()))
+        .filter(|(_, p)| collisions.iter().any(|c| c.a == p.solid || c.b == p.solid))
         .map(|(i, _)| i)
         .collect()
 }

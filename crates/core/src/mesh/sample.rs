@@ -92,15 +92,7 @@ impl Shells {
             let s = |b: usize| if i & b == 0 { -1.0 } else { 1.0 };
             c + axes[0] * s(1) + axes[1] * s(2) + axes[2] * s(4)
         };
-        let quads = [
-            [0, 2, 3, 1],
-            [4, 5, 7, 6],
-            [0, 1, 5, 4],
-            [2, 6, 7, 3],
-            [0, 4, 6, 2],
-            [1, 3, 7, 5],
-        ];
-        for q in quads {
+        for q in super::synthetic::CUBOID_QUADS {
             let [a, b, cc, d] = q.map(corner);
             self.flat(a, b, cc);
             self.flat(a, cc, d);

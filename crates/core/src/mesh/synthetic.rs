@@ -45,6 +45,17 @@ pub fn capsule(len: f64, r: f64, n: usize, m: usize) -> Vec<Tri> {
     tris
 }
 
+/// A box's faces as quads of its corners (corner `i` takes the high end along axis `k`
+/// where bit `k` of `i` is set), each wound outwards.
+pub const CUBOID_QUADS: [[usize; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
 /// A closed box `[lo, hi]`.
 pub fn cuboid(lo: [f64; 3], hi: [f64; 3]) -> Vec<Tri> {
     let c = |i: usize| {
@@ -54,15 +65,7 @@ pub fn cuboid(lo: [f64; 3], hi: [f64; 3]) -> Vec<Tri> {
             if i & 4 == 0 { lo[2] } else { hi[2] },
         ]
     };
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    (quads.iter())
+    (CUBOID_QUADS.iter())
         .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
         .collect()
 }
