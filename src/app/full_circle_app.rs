@@ -4,6 +4,7 @@
 mod apply;
 mod dialogs;
 mod frame;
+mod mesh_prompt;
 mod opening;
 
 use super::state::AppState;
