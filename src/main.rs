@@ -259,6 +259,58 @@ pub enum Command {
         #[arg(long)]
         csv: bool,
     },
+    /// Selective assembly of the parallelogram struts: measured struts paired into machines
+    /// (--struts), or how loose matching lets the struts be (--plan); docs/model.md §15.
+    Assemble {
+        /// The measured struts (CSV: id, chain = 12 or 3, length_mm or deviation_um)
+        /// [default: the review's [assembly] struts].
+        #[arg(long, value_name = "FILE.csv", conflicts_with = "plan")]
+        struts: Option<PathBuf>,
+        /// Plan instead: the largest strut σ matched pairs allow, against random pairing.
+        #[arg(long)]
+        plan: bool,
+        /// Machines to build [default: the review's, else the most the file allows].
+        #[arg(long, value_name = "M", allow_hyphen_values = true)]
+        machines: Option<i64>,
+        /// What the pairing minimises: max (the largest |Δld|) or rss (Σ Δld²) [default:
+        /// the review's, else rss].
+        #[arg(long, value_name = "max|rss")]
+        objective: Option<String>,
+        /// Tolerances the machines are judged with and the plan allocates from (default:
+        /// the review's set, else the certified optimum).
+        #[arg(long, value_name = "FILE")]
+        tolerances: Option<PathBuf>,
+        /// Monte Carlo samples a machine (0: none).
+        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
+        samples: u64,
+        /// Seed of the random streams (the machines' Monte Carlo, the plan's batches).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Grid NRxNZ of the worst node.
+        #[arg(long, default_value = "36x21")]
+        grid: String,
+        /// Write the assignment as CSV (machine,chain,strut_a,strut_b,dld_um,dla_um).
+        #[arg(long, value_name = "pairs.csv")]
+        out: Option<PathBuf>,
+        /// Plan: struts measured in a batch [default: the review's, else 24].
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        batch: Option<i64>,
+        /// Plan: the share of a batch that may be spare, a number or a fraction such as 1/6
+        /// [default: the review's, else 1/6].
+        #[arg(long, value_name = "F", allow_hyphen_values = true)]
+        spares: Option<String>,
+        /// Plan: the measurement's standard uncertainty, µm [default: the review's, else 0].
+        #[arg(long, value_name = "U", allow_hyphen_values = true)]
+        u_um: Option<f64>,
+        /// Plan: batches simulated.
+        #[arg(
+            long,
+            value_name = "K",
+            default_value_t = 2000,
+            allow_hyphen_values = true
+        )]
+        batches: i64,
+    },
     /// Validates a design file and reports the reachable share of its task section.
     CheckDesign {
         /// The design file.

@@ -30,7 +30,7 @@ pub enum Method {
     Both,
 }
 
-fn progress_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
+pub(super) fn progress_bar(len: u64, what: &str, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }

@@ -2,6 +2,7 @@
 //! anything is printed, so a failure prints nothing on stdout.
 
 pub mod analysis;
+mod assemble;
 pub mod calibration;
 mod clearance;
 mod csv;
@@ -272,6 +273,53 @@ pub fn run(cli: Cli) -> Result<()> {
         } => exact_cmd(&design, &pose, errors.as_deref(), calibration.as_deref())?,
         command @ Command::Calibrate { .. } => {
             calibration::command(&design, review.as_ref(), command)?
+        }
+        Command::Assemble {
+            struts,
+            plan,
+            machines,
+            objective,
+            tolerances,
+            samples,
+            seed,
+            grid,
+            out,
+            batch,
+            spares,
+            u_um,
+            batches,
+        } => {
+            let corr = correlation_for(
+                cli.correlation.as_deref(),
+                tolerances.as_deref(),
+                review.as_ref(),
+            )?;
+            let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
+            let set = match set {
+                Some(s) => s,
+                None => default_set_with(&design, cli.cp, &corr)?,
+            };
+            assemble::assemble(
+                &design,
+                review.as_ref().and_then(|r| r.assembly.as_ref()),
+                assemble::AssembleArgs {
+                    struts,
+                    plan,
+                    machines,
+                    objective,
+                    samples,
+                    seed,
+                    grid,
+                    out,
+                    batch,
+                    spares,
+                    u_um,
+                    batches,
+                    set,
+                    source,
+                    quiet: cli.json,
+                },
+            )?
         }
         Command::CheckDesign { file, grid } => check_design(&file, &grid)?,
         Command::OptimizeDesign {

@@ -353,7 +353,16 @@ pub fn error_maps(
 /// The keys whose `null` the contract documents (docs/cli.md): the GA's `convergence`
 /// before its first feasible member, an identified parameter's `std` without a spare
 /// residual row, `interference.closest` where no node is reachable.
-pub const NULLABLE: [&str; 3] = ["convergence", "std", "closest"];
+pub const NULLABLE: [&str; 7] = [
+    "convergence",
+    "std",
+    "closest",
+    // A machine of `assemble --samples 0` has no Monte Carlo.
+    "yield",
+    "yield_mean",
+    "mc_rms_alpha_worst_urad",
+    "mc_rms_phi_worst_urad",
+];
 
 /// Refuses a JSON document with a non-finite number (serde_json writes it as null) where
 /// the contract documents none ([`NULLABLE`]).
@@ -368,4 +377,94 @@ pub fn check_finite(v: &Value) -> Result<(), String> {
             .try_for_each(|(_, v)| check_finite(v)),
         _ => Ok(()),
     }
+}
+
+/// One assembly of `assemble --json` (docs/cli.md "Selective assembly"): its machines, the
+/// unused struts and each type's objective; ids are the struts file's.
+pub fn assembly(a: &crate::assembly::Assembly, struts: &[crate::assembly::Strut]) -> Value {
+    let id = |i: usize| struts[i].id.clone();
+    let machines: Vec<Value> = (a.machines.iter().enumerate())
+        .map(|(m, machine)| {
+            let pairs: Vec<Value> = (machine.pairs.iter())
+                .map(|p| {
+                    json!({
+                        "chain": p.chain,
+                        "struts": [id(p.struts[0]), id(p.struts[1])],
+                        "dld_um": p.dld_um,
+                        "dla_um": p.dla_um,
+                    })
+                })
+                .collect();
+            let mc = machine.monte_carlo.as_ref();
+            json!({
+                "machine": m + 1,
+                "pairs": pairs,
+                "rms_alpha_worst_urad": machine.rms_alpha_worst_urad,
+                "rms_phi_worst_urad": machine.rms_phi_worst_urad,
+                "yield": mc.map(|m| m.yield_worst),
+                "yield_mean": mc.map(|m| m.yield_mean),
+                "mc_rms_alpha_worst_urad": mc.map(|m| m.rms_alpha_worst_urad),
+                "mc_rms_phi_worst_urad": mc.map(|m| m.rms_phi_worst_urad),
+            })
+        })
+        .collect();
+    json!({
+        "machines": machines,
+        "unused": a.unused.iter().map(|&i| id(i)).collect::<Vec<_>>(),
+        "objective_value": {"chain12": a.objective_value[0], "chain3": a.objective_value[1]},
+    })
+}
+
+/// `assemble --struts --json`: the optimal assembly, and the same figures for pairing in
+/// file order under `file_order`.
+pub fn assemble(r: &crate::assembly::AssemblyResult, struts: &[crate::assembly::Strut]) -> Value {
+    let mut out = assembly(&r.matched, struts);
+    out["objective"] = json!(r.objective.name());
+    out["file_order"] = assembly(&r.file_order, struts);
+    out["sigma"] = kind_values(&r.sigma);
+    out
+}
+
+/// σ per kind as `{name: σ}`.
+fn kind_values(sigma: &[f64; N_KINDS]) -> Value {
+    Value::Object(
+        (0..N_KINDS)
+            .map(|k| (KINDS[k].to_string(), json!(sigma[k])))
+            .collect(),
+    )
+}
+
+/// `assemble --plan --json`.
+pub fn plan(p: &crate::assembly::Plan) -> Value {
+    let kind = |k: &crate::assembly::PlanKind| {
+        json!({
+            "sigma_star_um": k.sigma_star_um,
+            "strut_sigma_random_um": k.strut_sigma_random_um,
+            "strut_sigma_matched_um": k.strut_sigma_matched_um,
+            "loosening": k.loosening,
+            "dla_sigma_random_um": k.dla_sigma_random_um,
+            "dla_sigma_matched_um": k.dla_sigma_matched_um,
+        })
+    };
+    let s = &p.settings;
+    json!({
+        "batch": s.batch,
+        "spares": s.spares,
+        "u_um": s.u_um,
+        "batches": s.batches,
+        "seed": s.seed,
+        "pairs_per_batch": s.pairs(),
+        "dld12": kind(&p.dld12),
+        "dld3": kind(&p.dld3),
+        "position": {
+            "rms_r_worst_um_random": p.rms_r_worst_um_random,
+            "rms_r_worst_um_matched": p.rms_r_worst_um_matched,
+        },
+        "table": p.table.iter().map(|c| json!({
+            "batch": c.batch,
+            "spares": c.spares,
+            "loosening12": c.loosening12,
+            "loosening3": c.loosening3,
+        })).collect::<Vec<_>>(),
+    })
 }

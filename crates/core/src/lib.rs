@@ -5,6 +5,7 @@
 //! report, the app and the command line live in the `fullcircle` package above this crate.
 
 pub mod analysis;
+pub mod assembly;
 pub mod calibration;
 pub mod clearance;
 pub mod delimited;

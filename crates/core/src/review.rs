@@ -223,6 +223,8 @@ pub struct Review {
     /// The correlation of the orientation sources (`[correlation]`; independent by
     /// default).
     pub correlation: crate::analysis::correlation::Correlation,
+    /// The selective assembly of the struts (`[assembly]`).
+    pub assembly: Option<crate::assembly::ReviewAssembly>,
 }
 
 impl Default for Review {
@@ -245,6 +247,7 @@ impl Default for Review {
             optimisation: None,
             calibration: None,
             correlation: Default::default(),
+            assembly: None,
         }
     }
 }
@@ -278,6 +281,9 @@ pub struct ReviewFile {
     /// The correlation of the orientation sources (docs/model.md §14).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation: Option<crate::analysis::correlation::CorrelationTable>,
+    /// The selective assembly (docs/model.md §15).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assembly: Option<crate::assembly::AssemblyFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub configuration: Vec<ConfigurationFile>,
 }
@@ -533,6 +539,13 @@ impl ReviewFile {
             }
             None => None,
         };
+        let struts = match self.assembly.as_ref().and_then(|a| a.struts.as_deref()) {
+            Some(p) => Some(
+                crate::assembly::StrutsFile::read(&absolute(&relative_to(base, p)))
+                    .map_err(|m| Invalid::new("assembly.struts", m))?,
+            ),
+            None => None,
+        };
         let mut parts = Vec::new();
         for (key, entry) in self.distribution.iter().flatten() {
             if let crate::analysis::distributions::DistributionEntry::File { file } = entry {
@@ -551,6 +564,7 @@ impl ReviewFile {
             design,
             compare,
             calibration,
+            struts,
             parts,
             design_meshes,
             compare_meshes,
@@ -567,6 +581,8 @@ pub struct Inputs {
     pub compare: Option<Design>,
     /// The measurements (`[calibration]`).
     pub calibration: Option<ReviewCalibration>,
+    /// The `[assembly]` struts file.
+    pub struts: Option<crate::assembly::StrutsFile>,
     /// The parts files of `[distribution]` (kind, sample).
     pub parts: Vec<(usize, crate::analysis::distributions::PartsSample)>,
     /// The meshes of an inline design A (`[design.meshes]`).
@@ -727,6 +743,11 @@ impl ReviewFile {
                     _ => {}
                 }
             }
+        }
+        if let Some(a) = &mut self.assembly
+            && let Some(p) = &mut a.struts
+        {
+            *p = f(p);
         }
         if let Some(c) = &mut self.calibration {
             c.measurements = f(&c.measurements);
@@ -951,6 +972,13 @@ impl Review {
         if let Some(o) = &raw.optimisation {
             o.check()?;
         }
+        let assembly = match &raw.assembly {
+            Some(a) => Some(
+                crate::assembly::ReviewAssembly::from_file(a, inputs.struts)
+                    .map_err(|(key, m)| invalid(&key, m))?,
+            ),
+            None => None,
+        };
         Ok(Self {
             name: header.name.unwrap_or_else(|| "review".into()),
             design,
@@ -976,6 +1004,7 @@ impl Review {
             optimisation: raw.optimisation,
             calibration: inputs.calibration,
             correlation,
+            assembly,
         })
     }
 
@@ -1055,6 +1084,7 @@ impl Review {
             optimisation: _,
             calibration: _,
             correlation: _,
+            assembly: _,
         } = self;
         let kind_map = |f: &dyn Fn(usize) -> Option<f64>| -> BTreeMap<String, f64> {
             (0..N_KINDS)
@@ -1137,6 +1167,10 @@ impl Review {
             optimisation: self.optimisation.clone(),
             calibration: self.calibration.as_ref().map(CalibrationFile::of),
             correlation: (!self.correlation.is_independent()).then(|| self.correlation.to_table()),
+            assembly: self
+                .assembly
+                .as_ref()
+                .map(crate::assembly::ReviewAssembly::to_file),
             configuration: (self.configurations.iter())
                 .map(|c| ConfigurationFile {
                     name: c.name.clone(),
@@ -1303,6 +1337,7 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         "compare",
         "optimisation",
         "calibration",
+        "assembly",
     ];
     let design = [
         "name",

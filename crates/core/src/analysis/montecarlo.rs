@@ -491,6 +491,32 @@ pub fn run(
     progress: &(dyn Fn(usize) + Sync),
     cancel: &AtomicBool,
 ) -> Result<MonteCarloResult, MonteCarloError> {
+    run_inner(design, sigma, settings, None, progress, cancel)
+}
+
+/// [`run`] for one built machine whose struts are known (docs/model.md §15): every sample
+/// draws as [`run`] does, then takes the strut length errors `Δl2_1, Δl2_2` of chain `i`
+/// from `struts[i]` (µm) instead of its drawn `±Δld/2`, so the machine's `Δld` (and `Δla`)
+/// are fixed and every other source is random.
+pub fn run_with_struts(
+    design: &Design,
+    sigma: &[f64; N_KINDS],
+    settings: &MonteCarloSettings,
+    struts: &[[f64; 2]; 3],
+    progress: &(dyn Fn(usize) + Sync),
+    cancel: &AtomicBool,
+) -> Result<MonteCarloResult, MonteCarloError> {
+    run_inner(design, sigma, settings, Some(struts), progress, cancel)
+}
+
+fn run_inner(
+    design: &Design,
+    sigma: &[f64; N_KINDS],
+    settings: &MonteCarloSettings,
+    struts: Option<&[[f64; 2]; 3]>,
+    progress: &(dyn Fn(usize) + Sync),
+    cancel: &AtomicBool,
+) -> Result<MonteCarloResult, MonteCarloError> {
     let n = settings.samples;
     if !(2..=MAX_SAMPLES).contains(&n) {
         return Err(MonteCarloError::Samples(n));
@@ -609,7 +635,7 @@ pub fn run(
         let block: Vec<(PrimitiveErrors, nalgebra::SVector<f64, N_ORIENTATION>)> = (done..end)
             .into_par_iter()
             .map(|s| {
-                let e = match &factor {
+                let mut e = match &factor {
                     Some(f) => sample_errors_correlated_parts(
                         sigma,
                         &settings.distribution,
@@ -628,6 +654,13 @@ pub fn run(
                         s,
                     ),
                 };
+                if let Some(struts) = struts {
+                    for (i, [a, b]) in struts.iter().enumerate() {
+                        let c = e.chain_mut(i);
+                        c.dl2_1 = *a;
+                        c.dl2_2 = *b;
+                    }
+                }
                 let o = nalgebra::SVector::<f64, N_ORIENTATION>::from_column_slice(
                     &e.orientation_sources(),
                 );
