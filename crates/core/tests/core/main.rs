@@ -2,6 +2,7 @@
 //! and run without the GPU and UI stack (`cargo test -p fullcircle-core`).
 
 mod analysis;
+mod assembly;
 mod calibration;
 mod clearance;
 mod correlation;

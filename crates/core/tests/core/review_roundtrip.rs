@@ -3,8 +3,9 @@
 //! document, for generated reviews that use every table: names with quotes, newlines and
 //! non-ASCII, bookmarks of both kinds, the view, `[tolerance]` with `cp` or `[sigma]`,
 //! distributions with a parts file, shifts, correlation, compare with its optimisation
-//! record, calibration with columns, units and held-out measurements, and `[meshes]` in
-//! designs A and B (files and inline) with units and placements.
+//! record, calibration with columns, units and held-out measurements, `[meshes]` in
+//! designs A and B (files and inline) with units and placements, and `[assembly]` with its
+//! struts file.
 
 use fullcircle_core::analysis::distributions::Distribution;
 use fullcircle_core::calibration;
@@ -50,7 +51,19 @@ struct Spec {
     prior: u8,
     /// `[meshes]` in designs A and B: the table's unit, a part's unit and rotation.
     meshes: Option<(u8, u8, [f64; 3])>,
+    /// `[assembly]`: a struts file (in a folder of its own), machines, objective (max?),
+    /// batch, spares, u_um — each key present or not.
+    assembly: Option<Assembly>,
 }
+
+type Assembly = (
+    bool,
+    Option<u64>,
+    Option<bool>,
+    Option<u64>,
+    Option<f64>,
+    Option<f64>,
+);
 
 fn spec() -> impl Strategy<Value = Spec> {
     (
@@ -86,6 +99,14 @@ fn spec() -> impl Strategy<Value = Spec> {
             0u8..3,
             prop::option::of((0u8..4, 0u8..4, prop::array::uniform3(-180.0f64..180.0))),
         ),
+        prop::option::of((
+            any::<bool>(),
+            prop::option::of(1u64..3),
+            prop::option::of(any::<bool>()),
+            prop::option::of(6u64..100),
+            prop::option::of(0.0f64..0.5),
+            prop::option::of(0.0f64..5.0),
+        )),
     )
         .prop_map(
             |(
@@ -101,6 +122,7 @@ fn spec() -> impl Strategy<Value = Spec> {
                     prior,
                     meshes,
                 ),
+                assembly,
             )| Spec {
                 name,
                 design_file,
@@ -118,6 +140,7 @@ fn spec() -> impl Strategy<Value = Spec> {
                 validate,
                 prior,
                 meshes,
+                assembly,
             },
         )
 }
@@ -383,6 +406,27 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
             validate: s.validate.then(|| "data/held.csv".into()),
         });
     }
+    if let Some((struts, machines, objective, batch, spares, u_um)) = s.assembly {
+        if struts {
+            std::fs::create_dir_all(dir.join("data/struts")).unwrap();
+            let mut text = "id,chain,deviation_um\n".to_string();
+            for i in 0..8 {
+                text.push_str(&format!("\"s, {i}\",12,{}\n", 0.25 * i as f64 - 1.0));
+            }
+            for i in 0..4 {
+                text.push_str(&format!("t{i},3,{}\n", 0.5 * i as f64));
+            }
+            std::fs::write(dir.join("data/struts/batch 1.csv"), text).unwrap();
+        }
+        file.assembly = Some(fullcircle_core::assembly::AssemblyFile {
+            struts: struts.then(|| "data/struts/batch 1.csv".into()),
+            machines,
+            objective: objective.map(|m| if m { "max" } else { "rss" }.into()),
+            batch,
+            spares,
+            u_um,
+        });
+    }
     file.review = Some(header);
     let path = dir.join("review.toml");
     std::fs::write(&path, file.to_toml().unwrap()).unwrap();
@@ -406,6 +450,14 @@ proptest! {
             prop_assert!((at1[0] - s.sigma[0]).abs() <= 1e-12 * s.sigma[0]);
             let sigma = first.sigma.unwrap();
             prop_assert!((sigma[0] - s.sigma[0] / cp).abs() <= 1e-12 * sigma[0]);
+        }
+        if let Some((struts, ..)) = s.assembly {
+            // The struts were read, with their quoted ids.
+            let a = first.assembly.as_ref().unwrap();
+            prop_assert_eq!(a.struts.as_ref().map(|f| f.struts.len()), struts.then_some(12));
+            if struts {
+                prop_assert_eq!(&a.struts.as_ref().unwrap().struts[1].id, "s, 1");
+            }
         }
         if s.meshes.is_some() {
             // The meshes were read (designs A and B, files and inline).
