@@ -131,6 +131,14 @@ fn a_review_round_trips_through_its_file() {
                     rho: 0.3,
                 }],
             },
+            assembly: Some(fullcircle::assembly::ReviewAssembly {
+                struts: None,
+                machines: Some(3),
+                objective: Some(fullcircle::assembly::Objective::Max),
+                batch: Some(48),
+                spares: Some(0.25),
+                u_um: Some(0.05),
+            }),
         },
         Review {
             name: "inline".into(),
