@@ -83,6 +83,11 @@ pub enum Command {
     CancelMeshes,
     /// The view's section cut (`None`: none), as the review saves it.
     SetSection(Option<crate::review::Section>),
+    /// The review's `[assembly]` settings (the struts file kept as it is; `None` removes
+    /// the table).
+    SetAssembly(Option<Box<crate::assembly::ReviewAssembly>>),
+    /// Reads a struts file into the review's `[assembly]`.
+    LoadStruts(PathBuf),
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -99,6 +104,11 @@ pub enum Command {
     },
     StartMonteCarlo,
     CancelMonteCarlo,
+    /// The assembly of the inputs now, unless it is in (the Assembly panel, while shown).
+    RequestAssembly,
+    /// The machines' Monte Carlo, this many samples a machine.
+    StartAssemblyMonteCarlo(usize),
+    CancelAssembly,
     SetGlyphs(GlyphSettings),
     SetMarkWorst(bool),
     /// A simulated calibration (`true`) or one of the measurements.
@@ -180,6 +190,7 @@ impl Command {
             Command::SetCalSettings(_) | Command::ClearHeldOut => "measurements",
             Command::SetMesh(_, None) | Command::ClearMeshes => "mesh cleared",
             Command::SetSection(_) => "section change",
+            Command::SetAssembly(_) => "assembly settings",
             _ => return None,
         })
     }

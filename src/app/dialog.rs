@@ -28,6 +28,8 @@ pub enum DialogPurpose {
     SaveCalibration,
     /// A calibrated machine (TOML) to command through.
     LoadCalibration,
+    /// Measured struts (CSV) of a selective assembly.
+    Struts,
 }
 
 impl DialogPurpose {
@@ -46,6 +48,7 @@ impl DialogPurpose {
             DialogPurpose::ExportIndices
             | DialogPurpose::ExportTolerancesCsv
             | DialogPurpose::Measurements
+            | DialogPurpose::Struts
             | DialogPurpose::HeldOut => "csv",
             DialogPurpose::ExportReport => "html",
             DialogPurpose::ExportWorkbook => "xlsx",

@@ -1,6 +1,7 @@
 //! The desktop app (eframe with its wgpu renderer): the 3D viewport in the centre, the
 //! panels on the left, a status bar below.
 
+pub mod assembly;
 pub mod bench;
 pub mod calibration;
 pub mod chrome;

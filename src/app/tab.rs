@@ -11,6 +11,7 @@ pub enum Tab {
     Interference,
     Design,
     Calibration,
+    Assembly,
     Export,
 }
 
@@ -26,6 +27,7 @@ impl Tab {
             Tab::Interference => "Interference",
             Tab::Design => "Design",
             Tab::Calibration => "Calibration",
+            Tab::Assembly => "Assembly",
             Tab::Export => "Export",
         }
     }

@@ -28,6 +28,7 @@ impl FullCircleApp {
             | DialogPurpose::Compare
             | DialogPurpose::Measurements
             | DialogPurpose::HeldOut
+            | DialogPurpose::Struts
             | DialogPurpose::LoadCalibration => {
                 egui_file::FileDialog::open_file().initial_path(folder)
             }
@@ -54,6 +55,7 @@ impl FullCircleApp {
             DialogPurpose::Compare => "Compare with design B (a design or a review)",
             DialogPurpose::Measurements => "Measurements of the built machine (CSV)",
             DialogPurpose::HeldOut => "Held-out measurements to validate against (CSV)",
+            DialogPurpose::Struts => "Measured struts (CSV: id, chain, length_mm or deviation_um)",
             DialogPurpose::LoadCalibration => "A calibrated machine (calibrate --out TOML)",
             DialogPurpose::SaveCalibration => "Save the calibrated machine as",
             _ => "Export to",
@@ -163,6 +165,13 @@ impl FullCircleApp {
             }
             DialogPurpose::SaveCalibration => {
                 self.state.save_calibration(&path);
+            }
+            DialogPurpose::Struts => {
+                self.state
+                    .tasks
+                    .files
+                    .read(&path, crate::app::io::Read::Struts);
+                self.tab = Tab::Assembly;
             }
             DialogPurpose::LoadCalibration => {
                 self.state.load_calibration(&path);

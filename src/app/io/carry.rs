@@ -101,6 +101,9 @@ fn read(path: &Path, what: Read) -> Result<Loaded, String> {
         Read::EditorDesign => Design::from_file(path)
             .map(|d| Loaded::Design(Box::new(d)))
             .map_err(|e| e.to_string()),
+        Read::Struts => {
+            crate::assembly::StrutsFile::read(&crate::paths::absolute(path)).map(Loaded::Struts)
+        }
         Read::Tolerances => crate::analysis::allocation::read_tolerances(path)
             .map(Loaded::Tolerances)
             .map_err(|e| e.to_string()),

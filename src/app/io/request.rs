@@ -38,6 +38,8 @@ pub enum Read {
     EditorDesign,
     /// A tolerance set (the Tolerances panel's load).
     Tolerances,
+    /// Measured struts for the Assembly panel.
+    Struts,
 }
 
 /// What a read gave.
@@ -58,6 +60,7 @@ pub enum Loaded {
         message: String,
     },
     Machine(Box<[f64; N_PARAMS]>),
+    Struts(crate::assembly::StrutsFile),
     /// For [`Read::Describe`].
     Label(String),
 }

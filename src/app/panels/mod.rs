@@ -9,6 +9,7 @@
 //! [`Tab`]).
 
 mod allocation;
+mod assembly;
 mod calibration;
 mod calibration_input;
 pub mod compare;

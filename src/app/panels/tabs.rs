@@ -2,8 +2,8 @@
 
 use super::panel::Panel;
 use super::{
-    allocation, calibration, compare, configuration, design, export, interference, sensitivity,
-    tolerances,
+    allocation, assembly, calibration, compare, configuration, design, export, interference,
+    sensitivity, tolerances,
 };
 
 /// Every panel, in tab order: the one place a panel is registered.
@@ -17,6 +17,7 @@ pub fn all() -> Vec<Box<dyn Panel>> {
         Box::new(interference::InterferencePanel),
         Box::new(design::DesignPanel::default()),
         Box::new(calibration::CalibrationPanel::default()),
+        Box::new(assembly::AssemblyPanel::default()),
         Box::new(export::ExportPanel::default()),
     ]
 }

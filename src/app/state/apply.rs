@@ -43,6 +43,17 @@ impl AppState {
                     self.doc.section = s;
                 }
             }
+            Command::SetAssembly(a) => {
+                // The struts stay what was read; the settings are checked as a review's.
+                let struts = self.doc.assembly.as_ref().and_then(|a| a.struts.clone());
+                self.doc.assembly = a.map(|a| crate::assembly::ReviewAssembly { struts, ..*a });
+            }
+            Command::LoadStruts(path) => self.tasks.files.read(&path, crate::app::io::Read::Struts),
+            Command::RequestAssembly => self.request_assembly(),
+            Command::StartAssemblyMonteCarlo(samples) => self.start_assembly_mc(samples),
+            Command::CancelAssembly => {
+                self.tasks.assembly.cancel();
+            }
             Command::ApplyDraft(draft) => {
                 self.controls.editor.draft = *draft;
                 self.apply_draft();

@@ -131,7 +131,69 @@ impl AppState {
             compare: self.compare_key(),
             mc: self.mc_key(),
             sweep: self.sweep_key(),
+            assembly: self.assembly_key_now(),
         }
+    }
+
+    /// The assembly's key with Monte Carlo of `samples` a machine (0: none).
+    pub fn assembly_key(&self, samples: usize) -> crate::app::assembly::AssemblyKey {
+        use crate::analysis::distributions::Distribution;
+        crate::app::assembly::AssemblyKey {
+            design: self.design_key(),
+            sigma: self.sigma(),
+            assembly: self.doc.assembly.clone().unwrap_or_default(),
+            monte_carlo: crate::analysis::montecarlo::MonteCarloSettings {
+                samples,
+                seed: self.controls.mc_seed,
+                distribution: self
+                    .doc
+                    .distribution
+                    .map(|d| d.unwrap_or(Distribution::Normal)),
+                shift: self.doc.shift,
+                ..Default::default()
+            },
+        }
+    }
+
+    /// The assembly's key now: the run asked for last (with its Monte Carlo) while its
+    /// inputs are the document's, else the one without Monte Carlo.
+    pub fn assembly_key_now(&self) -> crate::app::assembly::AssemblyKey {
+        let base = self.assembly_key(0);
+        match self.tasks.assembly.started() {
+            Some(k) if k.same_inputs(&base) => k.clone(),
+            _ => base,
+        }
+    }
+
+    /// What the Assembly panel shows: the result for the key now, else (while the
+    /// machines' Monte Carlo runs) the one without it.
+    pub fn assembly_view(&self) -> Option<&crate::app::assembly::AssemblyView> {
+        let t = &self.tasks.assembly;
+        t.result_for(&self.assembly_key_now())
+            .or_else(|| t.result_for(&self.assembly_key(0)))
+            .map(|v| v.as_ref())
+    }
+
+    /// Asks for the assembly of the inputs now (without Monte Carlo unless it was asked
+    /// for), unless it is in or on its way: the Assembly panel asks while it is shown.
+    pub fn request_assembly(&mut self) {
+        let key = self.assembly_key_now();
+        let t = &self.tasks.assembly;
+        if t.result_for(&key).is_some() || t.started() == Some(&key) {
+            return;
+        }
+        let work = crate::app::assembly::work(self.design().clone(), key.clone());
+        self.tasks.assembly.request(key, (0, 0), work);
+    }
+
+    /// Starts the machines' Monte Carlo of `samples` each.
+    pub fn start_assembly_mc(&mut self, samples: usize) {
+        if samples < 2 {
+            return;
+        }
+        let key = self.assembly_key(samples);
+        let work = crate::app::assembly::work(self.design().clone(), key.clone());
+        self.tasks.assembly.start(key, (0, 0), work);
     }
 
     /// Follows every task with the document's keys ([`super::tasks::Tasks::follow`]).

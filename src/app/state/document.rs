@@ -73,6 +73,8 @@ impl AppState {
         // relative to the new folder.
         self.doc.parts = review.parts.clone();
         self.doc.shift = review.shift;
+        // The struts file's path is absolute, as the core reads it.
+        self.doc.assembly = review.assembly.clone();
         // The [tolerance] table stays: the core writes it back while σ is what it gives.
         self.doc.tolerance = review.tolerance;
         self.doc.view = None;

@@ -45,6 +45,16 @@ impl AppState {
                     (Read::EditorDesign, r) => {
                         self.controls.editor.message = r.err();
                     }
+                    (Read::Struts, Ok(Loaded::Struts(file))) => {
+                        self.review.message =
+                            Some(format!("read {} struts from {shown}", file.struts.len()));
+                        self.doc.assembly.get_or_insert_default().struts = Some(file);
+                    }
+                    (Read::Struts, r) => {
+                        if let Err(e) = r {
+                            self.failed(format!("struts: {e}"));
+                        }
+                    }
                     (Read::Tolerances, Ok(Loaded::Tolerances(sigma))) => {
                         self.set_sigma(sigma);
                         self.review.message = Some(format!("loaded {shown}"));

@@ -24,6 +24,8 @@ pub struct Keys {
     pub mc: McKey,
     /// The design and the clearance.
     pub sweep: u64,
+    /// The selective assembly's design, σ, `[assembly]` and Monte Carlo.
+    pub assembly: crate::app::assembly::AssemblyKey,
 }
 
 macro_rules! tasks {
@@ -89,6 +91,9 @@ tasks! {
     /// The interference sweep.
     sweep: crate::app::sweep::SweepTask = crate::app::sweep::task(),
         key |k: &Keys| k.sweep;
+    /// The Assembly panel's pairing and plan.
+    assembly: crate::app::assembly::AssemblyTask = crate::app::assembly::task(),
+        key |k: &Keys| k.assembly.clone();
     /// Export ▸ Review report… and Workbook….
     report: crate::app::report::ReportTask = crate::app::report::task(), key |_: &Keys| ();
     /// Start-up loading: the saved document of the session restored.
