@@ -12,6 +12,7 @@ mod app_meshes;
 mod app_results;
 mod app_state;
 mod app_ui;
+mod assembly_app;
 mod assembly_cli;
 mod calibration_app;
 mod calibration_cli;

@@ -91,13 +91,14 @@ fn assembly(ui: &mut egui::Ui, s: &AppState, panel: &mut AssemblyPanel, cx: &mut
     match &a.struts {
         Some(f) => {
             let count = |k: StrutType| f.struts.iter().filter(|x| x.kind == k).count();
+            let name = f.path.file_name().unwrap_or_default().to_string_lossy();
             ui.small(format!(
-                "{} chain-12 and {} chain-3 struts from {} (the review's [assembly]): {} machines at most",
+                "{} chain-12 and {} chain-3 struts from {name} (the review's [assembly]): {} machines at most",
                 count(StrutType::Chain12),
                 count(StrutType::Chain3),
-                f.path.display(),
                 most.unwrap_or(0)
-            ));
+            ))
+            .on_hover_text(f.path.display().to_string());
         }
         None => {
             ui.small("no struts yet: id, chain (12 or 3), length_mm or deviation_um");
