@@ -260,7 +260,7 @@ pub enum Command {
         csv: bool,
     },
     /// Selective assembly of the parallelogram struts: measured struts paired into machines
-    /// (--struts), or how loose matching lets the struts be (--plan); docs/model.md §15.
+    /// (--struts), or how loose matching lets the struts be (--plan); docs/model.md §16.
     Assemble {
         /// The measured struts (CSV: id, chain = 12 or 3, length_mm or deviation_um)
         /// [default: the review's [assembly] struts].

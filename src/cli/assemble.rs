@@ -1,4 +1,4 @@
-//! `fullcircle assemble` (docs/cli.md "Selective assembly", docs/model.md §15): measured
+//! `fullcircle assemble` (docs/cli.md "Selective assembly", docs/model.md §16): measured
 //! struts paired into machines (`--struts`), or how loose matching lets the struts be
 //! (`--plan`).
 

@@ -352,3 +352,126 @@ fn draw_histogram(
         .draw()?;
     Ok(())
 }
+
+/// One named series of a [`series`] chart, in its colour.
+pub struct Series {
+    pub name: String,
+    pub points: Vec<(f64, f64)>,
+    /// Joined by a line (else points alone).
+    pub joined: bool,
+    pub color: RGBColor,
+}
+
+/// The colours of [`series`] charts, in order.
+pub const SERIES_COLORS: [RGBColor; 4] = [GREY, BLUE, RED, GREEN];
+
+/// Several series of `(x, y)` points (log axes with `log`), each marked, with horizontal
+/// reference lines (`(y, name)`, green) and a legend.
+pub fn series(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    references: &[(f64, &str)],
+    log: bool,
+) -> Html {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, 340)).into_drawing_area();
+        let _ = draw_series(&root, title, x_label, y_label, series, references, log);
+        let _ = root.present();
+    }
+    Html::vetted(PLOTTERS, out)
+}
+
+fn draw_series(
+    root: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    references: &[(f64, &str)],
+    log: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    root.fill(&WHITE)?;
+    let points = series.iter().flat_map(|s| s.points.iter().copied());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (x, y) in points.chain(references.iter().map(|r| (f64::NAN, r.0))) {
+        if x.is_finite() {
+            (x0, x1) = (x0.min(x), x1.max(x));
+        }
+        (y0, y1) = (y0.min(y), y1.max(y));
+    }
+    if !(x0.is_finite() && y0.is_finite()) {
+        (x0, x1, y0, y1) = (1.0, 10.0, 1.0, 10.0);
+    }
+    let mut chart = ChartBuilder::on(root);
+    chart
+        .caption(title, font(TITLE))
+        .margin(8)
+        .x_label_area_size(56)
+        .y_label_area_size(84);
+    macro_rules! mesh {
+        ($chart:ident) => {
+            $chart
+                .configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .label_style(font(TICK))
+                .axis_desc_style(font(AXIS))
+                .draw()?;
+        };
+    }
+    macro_rules! plot {
+        ($chart:ident, $xr:expr) => {{
+            for s in series {
+                let c = s.color;
+                let pts = s.points.clone();
+                if s.joined {
+                    $chart.draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))?;
+                }
+                $chart
+                    .draw_series(pts.iter().map(|p| Circle::new(*p, 4, c.filled())))?
+                    .label(s.name.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+            }
+            for (i, (r, name)) in references.iter().enumerate() {
+                let series = $chart.draw_series(LineSeries::new(
+                    [($xr.start, *r), ($xr.end, *r)],
+                    GREEN.stroke_width(2),
+                ))?;
+                // One legend entry for a ± pair.
+                if i == 0 || references[i - 1].1 != *name {
+                    series.label(*name).legend(|(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 18, y)], GREEN.stroke_width(2))
+                    });
+                }
+            }
+            $chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font(font(TICK))
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()?;
+        }};
+    }
+    if log {
+        let (xr, yr) = (x0 / 1.2..x1 * 1.2, (y0 / 1.3).max(1e-12)..y1 * 1.3);
+        let mut c = chart.build_cartesian_2d(xr.clone().log_scale(), yr.log_scale())?;
+        mesh!(c);
+        plot!(c, xr);
+    } else {
+        let pad = 0.1 * (y1 - y0).abs().max(1e-9);
+        let (xr, yr) = (x0 - 1.0..x1 + 1.0, y0 - pad..y1 + pad);
+        let mut c = chart.build_cartesian_2d(xr.clone(), yr)?;
+        mesh!(c);
+        plot!(c, xr);
+    }
+    Ok(())
+}

@@ -8,6 +8,7 @@
 //!
 //! It sits above the analyses and the renderer and below the command line and the app.
 
+mod assembly;
 mod calibration;
 pub mod charts;
 pub mod html;
@@ -693,6 +694,13 @@ pub fn build(
     }
     if let Some(sheet) = calibration::section(&mut page, review, design)? {
         sections.push("calibration");
+        sheets.push(sheet);
+    }
+    // 10. The selective assembly, when the review has an [assembly].
+    check()?;
+    progress(0.98, "assembly");
+    if let Some(sheet) = assembly::section(&mut page, review, design, &sigma, settings, cancel)? {
+        sections.push("assembly");
         sheets.push(sheet);
     }
     viewer::script(&mut page);

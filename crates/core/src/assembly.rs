@@ -1,4 +1,4 @@
-//! Selective assembly of the parallelogram struts (docs/model.md §15): the measured struts
+//! Selective assembly of the parallelogram struts (docs/model.md §16): the measured struts
 //! ([`struts`]), their optimal pairing ([`pairing`]), the machines they build and each
 //! machine's accuracy ([`machines`]), how loose matching lets the struts be ([`plan`]),
 //! and a review's `[assembly]` table ([`settings`]).

@@ -281,7 +281,7 @@ pub struct ReviewFile {
     /// The correlation of the orientation sources (docs/model.md §14).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub correlation: Option<crate::analysis::correlation::CorrelationTable>,
-    /// The selective assembly (docs/model.md §15).
+    /// The selective assembly (docs/model.md §16).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub assembly: Option<crate::assembly::AssemblyFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

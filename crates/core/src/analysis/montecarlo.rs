@@ -494,7 +494,7 @@ pub fn run(
     run_inner(design, sigma, settings, None, progress, cancel)
 }
 
-/// [`run`] for one built machine whose struts are known (docs/model.md §15): every sample
+/// [`run`] for one built machine whose struts are known (docs/model.md §16): every sample
 /// draws as [`run`] does, then takes the strut length errors `Δl2_1, Δl2_2` of chain `i`
 /// from `struts[i]` (µm) instead of its drawn `±Δld/2`, so the machine's `Δld` (and `Δla`)
 /// are fixed and every other source is random.

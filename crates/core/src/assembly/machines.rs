@@ -1,4 +1,4 @@
-//! The machines a set of measured struts builds (docs/model.md §15): the pairs of each type
+//! The machines a set of measured struts builds (docs/model.md §16): the pairs of each type
 //! chosen ([`super::pairing`]), dealt to machines in sorted order, each pair oriented to
 //! minimise the machine's worst-node tilt error, and each machine's accuracy with its
 //! `Δld` fixed and every other source random at the tolerance set.
@@ -91,7 +91,7 @@ pub struct MachineMonteCarlo {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Machine {
     pub pairs: [MachinePair; 3],
-    /// `max_p √(|m_α|² + Σ_{i∉ld} σ² |J_α[·,i]|²)`, µrad (docs/model.md §15).
+    /// `max_p √(|m_α|² + Σ_{i∉ld} σ² |J_α[·,i]|²)`, µrad (docs/model.md §16).
     pub rms_alpha_worst_urad: f64,
     /// The same for the spin `θ_z`.
     pub rms_phi_worst_urad: f64,

@@ -1,4 +1,4 @@
-//! Optimal pairing of measured struts of one type (docs/model.md §15): choose `P` disjoint
+//! Optimal pairing of measured struts of one type (docs/model.md §16): choose `P` disjoint
 //! pairs minimising `max |Δld|` or `Σ Δld²`. Some optimum of either pairs only neighbours
 //! in sorted order, so `max` is a threshold search over the neighbour gaps and `rss` a
 //! dynamic programme over (strut, pairs made); both are exact.

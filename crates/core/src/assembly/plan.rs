@@ -1,4 +1,4 @@
-//! How loose the struts may be when they are matched (docs/model.md §15): batches of `N`
+//! How loose the struts may be when they are matched (docs/model.md §16): batches of `N`
 //! struts drawn `d ~ N(0, σ_s²)`, measured with noise `N(0, u²)`, `P = ⌊N(1 − F)/2⌋` pairs
 //! chosen by the `rss` rule on the measured values; the largest `σ_s` whose pooled 99.73 %
 //! quantile of the true `|Δld|` stays within `3σ*`, against `σ*/√2` for random pairing.

@@ -1,4 +1,4 @@
-//! The measured struts of a selective assembly (docs/model.md §15, docs/cli.md "Selective
+//! The measured struts of a selective assembly (docs/model.md §16, docs/cli.md "Selective
 //! assembly"): a file read by the one delimited reader ([`crate::delimited`]).
 
 use crate::design::Design;
@@ -84,7 +84,7 @@ pub struct Strut {
 }
 
 impl Strut {
-    /// Its deviation from `design`'s nominal length, µm (`d` of docs/model.md §15).
+    /// Its deviation from `design`'s nominal length, µm (`d` of docs/model.md §16).
     pub fn deviation_um(&self, design: &Design) -> f64 {
         match self.measured {
             Measured::DeviationUm(d) => d,

@@ -1,6 +1,6 @@
-//! Selective assembly (docs/model.md §15): the pairing against a brute force over every
+//! Selective assembly (docs/model.md §16): the pairing against a brute force over every
 //! pairing and an independent implementation, the plan against an independent simulation,
-//! a machine's accuracy against the sum of §15 computed from the error maps and against its
+//! a machine's accuracy against the sum of docs/model.md §16 computed from the error maps and against its
 //! Monte Carlo, and the struts file's bad input.
 
 use fullcircle_core::analysis::montecarlo::MonteCarloSettings;
@@ -237,7 +237,7 @@ fn the_plans_loosening_agrees_with_an_independent_simulation() {
         "loosening {} against {want}",
         got.loosening
     );
-    // The reference simulation of docs/model.md §15: about 11.8 (and 2.6 with no spares).
+    // The reference simulation of docs/model.md §16: about 11.8 (and 2.6 with no spares).
     assert!((10.5..13.5).contains(&got.loosening), "{}", got.loosening);
     let none = assembly::plan::plan_kind(
         sigma_star,
@@ -337,7 +337,7 @@ fn a_machines_rms_error_is_the_sum_of_model_15_and_its_monte_carlo_agrees() {
             assert_eq!(p.dld_um, d[p.struts[0]] - d[p.struts[1]]);
             assert_eq!(p.dla_um, 0.5 * (d[p.struts[0]] + d[p.struts[1]]));
         }
-        // §15 from errmap's maps at every node: m_α = Σ J_α[·,ld] Δld, the rest's variance.
+        // §16 from errmap's maps at every node: m_α = Σ J_α[·,ld] Δld, the rest's variance.
         let (mut worst_a, mut worst_p) = (0.0f64, 0.0f64);
         for k in 0..grid.nodes() {
             let (rho, z) = g.point(k);
