@@ -280,9 +280,9 @@ pub enum Command {
         /// the review's set, else the certified optimum).
         #[arg(long, value_name = "FILE")]
         tolerances: Option<PathBuf>,
-        /// Monte Carlo samples a machine (0: none).
-        #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
-        samples: u64,
+        /// Monte Carlo samples a machine (0: none) [default: 2000].
+        #[arg(long, value_parser = clap::value_parser!(u64).range(0..=10_000_000))]
+        samples: Option<u64>,
         /// Seed of the random streams (the machines' Monte Carlo, the plan's batches).
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -302,14 +302,9 @@ pub enum Command {
         /// Plan: the measurement's standard uncertainty, µm [default: the review's, else 0].
         #[arg(long, value_name = "U", allow_hyphen_values = true)]
         u_um: Option<f64>,
-        /// Plan: batches simulated.
-        #[arg(
-            long,
-            value_name = "K",
-            default_value_t = 2000,
-            allow_hyphen_values = true
-        )]
-        batches: i64,
+        /// Plan: batches simulated [default: 2000].
+        #[arg(long, value_name = "K", allow_hyphen_values = true)]
+        batches: Option<i64>,
     },
     /// Validates a design file and reports the reachable share of its task section.
     CheckDesign {

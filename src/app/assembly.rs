@@ -33,6 +33,7 @@ impl AssemblyKey {
             && self.assembly == other.assembly
             && self.monte_carlo.distribution == other.monte_carlo.distribution
             && self.monte_carlo.shift == other.monte_carlo.shift
+            && self.monte_carlo.parts == other.monte_carlo.parts
     }
 }
 

@@ -8,6 +8,7 @@ use anyhow::{Result, anyhow, bail};
 use fullcircle::analysis::allocation::ToleranceSet;
 use fullcircle::analysis::distributions::Distribution;
 use fullcircle::analysis::montecarlo::MonteCarloSettings;
+use fullcircle::analysis::sensitivity::N_KINDS;
 use fullcircle::analysis::workspace::GridSize;
 use fullcircle::assembly::{
     self, AssembleSettings, AssemblyError, Objective, PlanSettings, ReviewAssembly, StrutsFile,
@@ -22,15 +23,17 @@ pub struct AssembleArgs {
     pub plan: bool,
     pub machines: Option<i64>,
     pub objective: Option<String>,
-    pub samples: u64,
+    pub samples: Option<u64>,
     pub seed: u64,
     pub grid: String,
     pub out: Option<PathBuf>,
     pub batch: Option<i64>,
     pub spares: Option<String>,
     pub u_um: Option<f64>,
-    pub batches: i64,
+    pub batches: Option<i64>,
     pub set: ToleranceSet,
+    /// Kinds drawn from measured parts in the machines' Monte Carlo (the tolerance set's).
+    pub parts: [Option<fullcircle::analysis::distributions::PartsSample>; N_KINDS],
     /// Where the tolerance set came from, for the text.
     pub source: String,
     pub quiet: bool,
@@ -69,6 +72,16 @@ pub fn assemble(
     let from = review.cloned().unwrap_or_default();
     let grid = GridSize::parse(&a.grid).map_err(|e| anyhow!("--grid {e}"))?;
     if a.plan {
+        for (given, flag) in [
+            (a.machines.is_some(), "--machines"),
+            (a.objective.is_some(), "--objective"),
+            (a.samples.is_some(), "--samples"),
+            (a.out.is_some(), "--out"),
+        ] {
+            if given {
+                bail!("{flag} is a setting of an assembly of measured struts: leave out --plan");
+            }
+        }
         let d = from.plan_settings();
         let batch = match a.batch {
             Some(b) if !(2..=10_000).contains(&b) => {
@@ -83,14 +96,15 @@ pub fn assemble(
             })?,
             None => d.spares,
         };
-        if a.batches < 1 {
-            bail!("--batches {}: simulate at least one batch", a.batches);
+        let batches = a.batches.unwrap_or(d.batches as i64);
+        if batches < 1 {
+            bail!("--batches {batches}: simulate at least one batch");
         }
         let settings = PlanSettings {
             batch,
             spares,
             u_um: a.u_um.unwrap_or(d.u_um),
-            batches: a.batches as usize,
+            batches: batches as usize,
             seed: a.seed,
         };
         settings
@@ -102,6 +116,7 @@ pub fn assemble(
         (a.batch.is_some(), "--batch"),
         (a.spares.is_some(), "--spares"),
         (a.u_um.is_some(), "--u-um"),
+        (a.batches.is_some(), "--batches"),
     ] {
         if given {
             bail!("{flag} is a setting of the plan: give --plan");
@@ -125,7 +140,8 @@ pub fn assemble(
         Some(m) => Some(m as usize),
         None => from.machines,
     };
-    if a.samples == 1 {
+    let samples = a.samples.unwrap_or(2000);
+    if samples == 1 {
         bail!("--samples 1: give 0 (no Monte Carlo) or 2 to 10,000,000");
     }
     let struts = &file.struts[..];
@@ -134,12 +150,13 @@ pub fn assemble(
         machines,
         grid,
         monte_carlo: MonteCarloSettings {
-            samples: a.samples as usize,
+            samples: samples as usize,
             seed: a.seed,
             distribution: std::array::from_fn(|k| {
                 a.set.distribution[k].unwrap_or(Distribution::Normal)
             }),
             shift: a.set.shift,
+            parts: a.parts.clone(),
             ..MonteCarloSettings::default()
         },
     };
@@ -150,12 +167,17 @@ pub fn assemble(
         } => {
             anyhow!("--struts '{}': {message}", file.path.display())
         }
+        // The count came from the review's [assembly], not a flag.
+        AssemblyError::Setting {
+            key: "machines",
+            message,
+        } if a.machines.is_none() => anyhow!("--review: assembly.machines {message}"),
         e => error(e),
     })?;
     let bar = super::analysis::progress_bar(
-        if a.samples > 0 { 2 * count as u64 } else { 0 },
+        if samples > 0 { 2 * count as u64 } else { 0 },
         "machines' Monte Carlo",
-        a.quiet || a.samples == 0,
+        a.quiet || samples == 0,
     );
     let r = assembly::assemble(
         design,
@@ -203,9 +225,14 @@ fn text(
         Objective::Rss => "µm²",
     };
     let mut s = format!(
-        "selective assembly ({} of Δld), {} machines, judged at {source}\n\n",
+        "selective assembly ({} of Δld), {} machine{}, judged at {source}\n\n",
         r.objective.name(),
-        r.matched.machines.len()
+        r.matched.machines.len(),
+        if r.matched.machines.len() == 1 {
+            ""
+        } else {
+            "s"
+        }
     );
     let mut t = Table::new(&[
         "machine",

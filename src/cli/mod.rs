@@ -289,15 +289,23 @@ pub fn run(cli: Cli) -> Result<()> {
             u_um,
             batches,
         } => {
-            let corr = correlation_for(
-                cli.correlation.as_deref(),
-                tolerances.as_deref(),
-                review.as_ref(),
-            )?;
+            // The assembly treats the sources as independent (docs/model.md §16): a
+            // correlation is refused, and the default set is the independent optimum.
+            if cli.correlation.is_some() {
+                bail!(
+                    "--correlation: assemble treats the error sources as independent (docs/model.md §16)"
+                );
+            }
             let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
             let set = match set {
                 Some(s) => s,
-                None => default_set_with(&design, cli.cp, &corr)?,
+                None => default_set_with(&design, cli.cp, &Correlation::default())?,
+            };
+            let parts = match tolerances.as_deref() {
+                Some(p) => {
+                    allocation::read_tolerance_parts(p).map_err(|e| anyhow!("--tolerances: {e}"))?
+                }
+                None => review.as_ref().map(|r| r.parts.clone()).unwrap_or_default(),
             };
             assemble::assemble(
                 &design,
@@ -317,6 +325,7 @@ pub fn run(cli: Cli) -> Result<()> {
                     batches,
                     set,
                     source,
+                    parts,
                     quiet: cli.json,
                 },
             )?

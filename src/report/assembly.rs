@@ -56,6 +56,7 @@ pub(super) fn section(
                         .distribution
                         .map(|d| d.unwrap_or(crate::analysis::distributions::Distribution::Normal)),
                     shift: review.shift,
+                    parts: review.parts.clone(),
                     ..MonteCarloSettings::default()
                 },
                 ..a.assemble_settings()

@@ -300,6 +300,46 @@ fn bad_assembly_input_is_one_line_naming_the_field() {
         "--batch is a setting of the plan",
     );
     fails(&["assemble"], "give --struts FILE.csv");
+    fails(
+        &["assemble", "--plan", "--machines", "2"],
+        "--machines is a setting of an assembly of measured struts",
+    );
+    fails(
+        &["assemble", "--plan", "--out", "x.csv"],
+        "--out is a setting of an assembly",
+    );
+    fails(
+        &["assemble", "--struts", good, "--batches", "10"],
+        "--batches is a setting of the plan",
+    );
+    fails(
+        &["assemble", "--plan", "--batch", "6", "--batches", "30000"],
+        "(the table's batches of 96)",
+    );
+    let corr = file("c.toml", "[correlation]\nwithin_kind = 0.5\n");
+    fails(
+        &["--correlation", &corr, "assemble", "--plan"],
+        "assemble treats the error sources as independent",
+    );
+    // A review's machine count is named as the review's, not a flag.
+    let review = file(
+        "r.toml",
+        &format!("[review]\nname = \"r\"\n\n[assembly]\nstruts = \"{good}\"\nmachines = 9\n"),
+    );
+    fails(
+        &["--review", &review, "assemble"],
+        "--review: assembly.machines 9: the file's",
+    );
+    // A review whose plan would be too big with the default batches still opens.
+    let big = file(
+        "b.toml",
+        "[review]\nname = \"r\"\n\n[assembly]\nbatch = 5000\n",
+    );
+    assert!(
+        run(&["--review", &big, "ik", "--pose", "400,0,100"])
+            .status
+            .success()
+    );
     // Nothing is written when the run fails.
     let out = dir.path().join("pairs.csv");
     let o = run(&[

@@ -27,6 +27,7 @@ mod layering;
 mod measure_cut;
 mod meshes_drawn;
 mod report;
+mod report_assembly;
 mod report_browser;
 mod review;
 mod tables_cli;

@@ -134,6 +134,12 @@ fn assembly(ui: &mut egui::Ui, s: &AppState, panel: &mut AssemblyPanel, cx: &mut
             }
         });
     }
+    if !s.doc.correlation.is_independent() {
+        ui.colored_label(
+            AMBER,
+            "the assembly treats the error sources as independent (the review's correlation is not modelled)",
+        );
+    }
     let view = s.assembly_view();
     status(ui, s);
     if let Some(v) = view {

@@ -150,6 +150,7 @@ impl AppState {
                     .distribution
                     .map(|d| d.unwrap_or(Distribution::Normal)),
                 shift: self.doc.shift,
+                parts: self.doc.parts.clone(),
                 ..Default::default()
             },
         }

@@ -49,7 +49,9 @@ pub struct AssembleSettings {
     /// The grid of the worst node (default 36×21), also the Monte Carlo's.
     pub grid: GridSize,
     /// Monte Carlo samples a machine (0: none), its seed, and the tolerance set's
-    /// distributions and shifts (its grid is `grid`).
+    /// distributions, mean shifts and measured parts (its grid is `grid`; the sources are
+    /// independent: a correlation is not modelled). The shifts and the parts' σ enter the
+    /// first-order figures too.
     pub monte_carlo: MonteCarloSettings,
 }
 
@@ -91,7 +93,8 @@ pub struct MachineMonteCarlo {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Machine {
     pub pairs: [MachinePair; 3],
-    /// `max_p √(|m_α|² + Σ_{i∉ld} σ² |J_α[·,i]|²)`, µrad (docs/model.md §16).
+    /// `max_p √(|m_α|² + Σ_{i∉ld} σ² |J_α[·,i]|²)`, µrad (docs/model.md §16; `m_α` with
+    /// the other sources' mean shifts, if any).
     pub rms_alpha_worst_urad: f64,
     /// The same for the spin `θ_z`.
     pub rms_phi_worst_urad: f64,
@@ -132,6 +135,9 @@ pub struct NodeTerms {
     /// `Σ_{i∉ld} σ_k(i)² |J_α[·,i]|²` and the same for the spin.
     pub rest_alpha: f64,
     pub rest_phi: f64,
+    /// The mean error of the other sources' mean shifts, `Σ_{i∉ld} J_θ[·,i] shift_k(i)`
+    /// (tilt r, t and spin; zero without shifts).
+    pub rest_mean: [f64; 3],
 }
 
 /// The terms of every reachable node of a grid for the tolerance set `sigma`.
@@ -141,10 +147,12 @@ pub struct AccuracyGrid {
 }
 
 impl AccuracyGrid {
+    /// The terms for kind standard deviations `sigma` and mean shifts `shift`.
     pub fn new(
         design: &Design,
         size: GridSize,
         sigma: &[f64; N_KINDS],
+        shift: &[f64; N_KINDS],
     ) -> Result<Self, AssemblyError> {
         let grid = TaskGrid::new(design, size);
         let mut kind_of = [None; N_ORIENTATION];
@@ -166,6 +174,7 @@ impl AccuracyGrid {
                     ld_phi: [0.0; 3],
                     rest_alpha: 0.0,
                     rest_phi: 0.0,
+                    rest_mean: [0.0; 3],
                 };
                 for (i, &c) in DLD_COLUMNS.iter().enumerate() {
                     t.ld_alpha[i] = [j[(0, c)], j[(1, c)]];
@@ -179,6 +188,9 @@ impl AccuracyGrid {
                     let s2 = sigma[kind] * sigma[kind];
                     t.rest_alpha += s2 * (j[(0, src)].powi(2) + j[(1, src)].powi(2));
                     t.rest_phi += s2 * j[(2, src)].powi(2);
+                    for row in 0..3 {
+                        t.rest_mean[row] += j[(row, src)] * shift[kind];
+                    }
                 }
                 Some(t)
             })
@@ -189,10 +201,11 @@ impl AccuracyGrid {
         Ok(Self { nodes })
     }
 
-    /// The root-mean-square tilt and spin error at one node with the chains' `Δld` fixed.
+    /// The root-mean-square tilt and spin error at one node with the chains' `Δld` fixed:
+    /// the mean (of the `Δld` and the other sources' shifts) squared plus the variance.
     pub fn rms_at(t: &NodeTerms, dld: [f64; 3]) -> (f64, f64) {
-        let mut m = [0.0; 2];
-        let mut mz = 0.0;
+        let mut m = [t.rest_mean[0], t.rest_mean[1]];
+        let mut mz = t.rest_mean[2];
         for i in 0..3 {
             m[0] += t.ld_alpha[i][0] * dld[i];
             m[1] += t.ld_alpha[i][1] * dld[i];
@@ -253,7 +266,15 @@ pub fn assemble(
 ) -> Result<AssemblyResult, AssemblyError> {
     let deviations = struts::deviations(struts, design).map_err(AssemblyError::Input)?;
     let machines = machines_to_build(struts, settings.machines)?;
-    let grid = AccuracyGrid::new(design, settings.grid, sigma)?;
+    // A kind drawn from measured parts has the sample's σ (as `montecarlo` takes it).
+    let mut sigma = *sigma;
+    for (k, p) in settings.monte_carlo.parts.iter().enumerate() {
+        if let Some(p) = p {
+            sigma[k] = p.sigma();
+        }
+    }
+    let sigma = &sigma;
+    let grid = AccuracyGrid::new(design, settings.grid, sigma, &settings.monte_carlo.shift)?;
     let of_type = |k: StrutType| -> Vec<usize> {
         (0..struts.len()).filter(|&i| struts[i].kind == k).collect()
     };
@@ -313,6 +334,7 @@ pub fn assemble(
     if settings.monte_carlo.samples > 0 {
         let mc = MonteCarloSettings {
             grid: settings.grid,
+            correlation: Default::default(),
             ..settings.monte_carlo.clone()
         };
         let mut done = 0;

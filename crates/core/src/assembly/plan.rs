@@ -19,9 +19,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The table's batch sizes and spare fractions.
 pub const TABLE_BATCHES: [usize; 5] = [6, 12, 24, 48, 96];
 pub const TABLE_SPARES: [f64; 3] = [0.0, 1.0 / 6.0, 1.0 / 3.0];
-/// The most struts a plan simulates (`--batches × --batch`): its pooled differences are
-/// held to take their quantile (at most 40 MB).
-pub const MAX_SIMULATED: usize = 10_000_000;
+/// The most struts a plan simulates (batches × batch): their two draws (true deviation and
+/// noise) and the pooled differences of their pairs are held, 20 bytes a strut (40 MB).
+pub const MAX_SIMULATED: usize = 2_000_000;
 /// The most steps of the pairing's dynamic programme a trial may take (`K · N · P`): about
 /// a second on one core; a plan with an uncertain measurement takes some 40 trials.
 pub const MAX_WORK: f64 = 1e9;
@@ -59,9 +59,16 @@ impl PlanSettings {
         ((self.batch as f64 * (1.0 - self.spares)) / 2.0 + 1e-9).floor() as usize
     }
 
-    /// Checks every setting: the setting's name (`batch`, `spares`, `u_um`, `batches`) and
-    /// why, the message starting with the value given.
+    /// Checks every setting: [`Self::check_values`] and the size of the simulation.
     pub fn check(&self) -> Result<(), (&'static str, String)> {
+        self.check_values()?;
+        self.check_size()
+    }
+
+    /// Checks the batch, the spares and the uncertainty each on its own (what a review's
+    /// `[assembly]` holds): the setting's name (`batch`, `spares`, `u_um`) and why, the
+    /// message starting with the value given.
+    pub fn check_values(&self) -> Result<(), (&'static str, String)> {
         if !(2..=10_000).contains(&self.batch) {
             return Err((
                 "batch",
@@ -86,6 +93,21 @@ impl PlanSettings {
                 ),
             ));
         }
+        if self.pairs() == 0 {
+            return Err((
+                "spares",
+                format!(
+                    "{} of a batch of {}: no pair is made",
+                    self.spares, self.batch
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks the size of the simulation (`batches`): at most [`MAX_SIMULATED`] struts and
+    /// [`MAX_WORK`] steps a trial.
+    pub fn check_size(&self) -> Result<(), (&'static str, String)> {
         if self.batches == 0 {
             return Err(("batches", "0: simulate at least one batch".into()));
         }
@@ -108,16 +130,20 @@ impl PlanSettings {
                 ),
             ));
         }
-        if self.pairs() == 0 {
-            return Err((
-                "spares",
-                format!(
-                    "{} of a batch of {}: no pair is made",
-                    self.spares, self.batch
-                ),
-            ));
-        }
         Ok(())
+    }
+
+    /// Checks the size of the table's largest cell (batches of the table's largest size,
+    /// no spares) with these batches.
+    pub fn check_table(&self) -> Result<(), (&'static str, String)> {
+        let largest = TABLE_BATCHES.iter().copied().max().unwrap_or(self.batch);
+        PlanSettings {
+            batch: largest,
+            spares: 0.0,
+            ..*self
+        }
+        .check_size()
+        .map_err(|(key, m)| (key, format!("{m} (the table's batches of {largest})")))
     }
 }
 
@@ -254,12 +280,18 @@ fn plan_kind_on(
         let q = |s: f64| draws.quantile(s, u).0;
         let (mut lo, mut hi) = (random, random);
         while q(hi) <= target {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(AssemblyError::Cancelled);
+            }
             hi *= 2.0;
             if hi > 1e9 * random {
                 break;
             }
         }
         while q(lo) > target {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(AssemblyError::Cancelled);
+            }
             lo /= 2.0;
             if lo < 1e-9 * random {
                 break;
@@ -310,6 +342,13 @@ pub fn plan(
 ) -> Result<Plan, AssemblyError> {
     settings
         .check()
+        .and_then(|()| {
+            if table {
+                settings.check_table()
+            } else {
+                Ok(())
+            }
+        })
         .map_err(|(key, message)| AssemblyError::Setting { key, message })?;
     let star = |name: &str| sigma[KINDS.iter().position(|k| *k == name).expect("a kind")];
     let (s12, s3) = (star("dld12"), star("dld3"));

@@ -69,7 +69,7 @@ impl ReviewAssembly {
             u_um: raw.u_um,
         };
         out.plan_settings()
-            .check()
+            .check_values()
             .map_err(|(key, m)| (format!("assembly.{key}"), m))?;
         Ok(out)
     }

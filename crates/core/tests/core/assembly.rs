@@ -301,11 +301,15 @@ fn struts(n12: usize, n3: usize, spread: f64, seed: u64) -> Vec<Strut> {
 }
 
 #[test]
-fn a_machines_rms_error_is_the_sum_of_model_15_and_its_monte_carlo_agrees() {
+fn a_machines_rms_error_is_the_models_sum_from_the_maps_and_its_monte_carlo_agrees() {
     let design = Design::default();
     let sigma = fullcircle_core::analysis::allocation::optimum::default_sigma(&design).unwrap();
     let list = struts(12, 6, 1.0, 11);
     let grid = GridSize { nr: 12, nz: 7 };
+    // A mean shift of dg12 (a bias of the other sources): it enters the mean with the Δld.
+    let mut shift = [0.0; KINDS.len()];
+    let dg12 = KINDS.iter().position(|k| *k == "dg12").unwrap();
+    shift[dg12] = 0.4;
     let settings = AssembleSettings {
         objective: Objective::Rss,
         machines: None,
@@ -313,6 +317,7 @@ fn a_machines_rms_error_is_the_sum_of_model_15_and_its_monte_carlo_agrees() {
         monte_carlo: MonteCarloSettings {
             samples: 2000,
             seed: 5,
+            shift,
             ..MonteCarloSettings::default()
         },
     };
@@ -337,7 +342,8 @@ fn a_machines_rms_error_is_the_sum_of_model_15_and_its_monte_carlo_agrees() {
             assert_eq!(p.dld_um, d[p.struts[0]] - d[p.struts[1]]);
             assert_eq!(p.dla_um, 0.5 * (d[p.struts[0]] + d[p.struts[1]]));
         }
-        // §16 from errmap's maps at every node: m_α = Σ J_α[·,ld] Δld, the rest's variance.
+        // §16 from errmap's maps at every node: m_α = Σ J_α[·,ld] Δld (and the shift's
+        // mean), the rest's variance.
         let (mut worst_a, mut worst_p) = (0.0f64, 0.0f64);
         for k in 0..grid.nodes() {
             let (rho, z) = g.point(k);
@@ -359,6 +365,9 @@ fn a_machines_rms_error_is_the_sum_of_model_15_and_its_monte_carlo_agrees() {
                 {
                     va += sigma[kind].powi(2) * (j[(0, src)].powi(2) + j[(1, src)].powi(2));
                     vp += sigma[kind].powi(2) * j[(2, src)].powi(2);
+                    for row in 0..3 {
+                        m[row] += j[(row, src)] * shift[kind];
+                    }
                 }
             }
             worst_a = worst_a.max((m[0] * m[0] + m[1] * m[1] + va).sqrt());
@@ -412,7 +421,7 @@ fn each_machine_takes_the_orientation_of_least_worst_tilt_and_the_sorted_pairs()
     assert_eq!(r.matched.machines.len(), 4);
     assert_eq!(r.matched.unused.len(), 2);
     let d = assembly::struts::deviations(&list, &design).unwrap();
-    let grid = AccuracyGrid::new(&design, settings.grid, &sigma).unwrap();
+    let grid = AccuracyGrid::new(&design, settings.grid, &sigma, &Default::default()).unwrap();
     let mut last = [f64::NEG_INFINITY; 2];
     for m in &r.matched.machines {
         let dld: [f64; 3] = std::array::from_fn(|c| m.pairs[c].dld_um);
