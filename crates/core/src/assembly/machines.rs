@@ -206,10 +206,10 @@ impl AccuracyGrid {
     pub fn rms_at(t: &NodeTerms, dld: [f64; 3]) -> (f64, f64) {
         let mut m = [t.rest_mean[0], t.rest_mean[1]];
         let mut mz = t.rest_mean[2];
-        for i in 0..3 {
-            m[0] += t.ld_alpha[i][0] * dld[i];
-            m[1] += t.ld_alpha[i][1] * dld[i];
-            mz += t.ld_phi[i] * dld[i];
+        for ((a, z), d) in t.ld_alpha.iter().zip(&t.ld_phi).zip(dld) {
+            m[0] += a[0] * d;
+            m[1] += a[1] * d;
+            mz += z * d;
         }
         (
             (m[0] * m[0] + m[1] * m[1] + t.rest_alpha).sqrt(),

@@ -177,6 +177,6 @@ mod tests {
         let m = pair(&v, 2, Objective::Max).unwrap();
         assert_eq!(m.value, 1.0);
         assert!(pair(&v, 3, Objective::Rss).is_none());
-        assert_eq!(pair(&v, 0, Objective::Max).unwrap().pairs, vec![]);
+        assert!(pair(&v, 0, Objective::Max).unwrap().pairs.is_empty());
     }
 }
