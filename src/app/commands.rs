@@ -88,6 +88,8 @@ pub enum Command {
     SetAssembly(Option<Box<crate::assembly::ReviewAssembly>>),
     /// Reads a struts file into the review's `[assembly]`.
     LoadStruts(PathBuf),
+    /// The review's `[assembly]` keeps no struts file.
+    ClearStruts,
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -191,6 +193,7 @@ impl Command {
             Command::SetMesh(_, None) | Command::ClearMeshes => "mesh cleared",
             Command::SetSection(_) => "section change",
             Command::SetAssembly(_) => "assembly settings",
+            Command::ClearStruts => "struts cleared",
             _ => return None,
         })
     }

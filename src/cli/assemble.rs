@@ -1,4 +1,4 @@
-//! `fullcircle assemble` (docs/cli.md "Selective assembly", docs/model.md §16): measured
+//! `fullcircle assemble` (docs/cli.md "assemble", docs/model.md §16): measured
 //! struts paired into machines (`--struts`), or how loose matching lets the struts be
 //! (`--plan`).
 
@@ -225,14 +225,11 @@ fn text(
         Objective::Rss => "µm²",
     };
     let mut s = format!(
-        "selective assembly ({} of Δld), {} machine{}, judged at {source}\n\n",
+        "selective assembly ({} of Δld), {}, judged at {source}
+
+",
         r.objective.name(),
-        r.matched.machines.len(),
-        if r.matched.machines.len() == 1 {
-            ""
-        } else {
-            "s"
-        }
+        assembly::struts::machines_text(r.matched.machines.len())
     );
     let mut t = Table::new(&[
         "machine",

@@ -290,7 +290,9 @@ pub fn run(cli: Cli) -> Result<()> {
             batches,
         } => {
             // The assembly treats the sources as independent (docs/model.md §16): a
-            // correlation is refused, and the default set is the independent optimum.
+            // correlation is refused. The set judged by is the review's set as it resolves
+            // (the certified optimum under the review's correlation, as the report and the
+            // app take it).
             if cli.correlation.is_some() {
                 bail!(
                     "--correlation: assemble treats the error sources as independent (docs/model.md §16)"
@@ -299,7 +301,14 @@ pub fn run(cli: Cli) -> Result<()> {
             let (set, source) = tolerance_set(tolerances.as_deref(), review.as_ref(), cli.cp)?;
             let set = match set {
                 Some(s) => s,
-                None => default_set_with(&design, cli.cp, &Correlation::default())?,
+                None => default_set_with(
+                    &design,
+                    cli.cp,
+                    &review
+                        .as_ref()
+                        .map(|r| r.correlation.clone())
+                        .unwrap_or_default(),
+                )?,
             };
             let parts = match tolerances.as_deref() {
                 Some(p) => {

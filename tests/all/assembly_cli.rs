@@ -1,4 +1,4 @@
-//! `fullcircle assemble` (docs/cli.md "Selective assembly"): the JSON of both modes, the
+//! `fullcircle assemble` (docs/cli.md "assemble"): the JSON of both modes, the
 //! pairs file, a review's `[assembly]` as the defaults, and bad input.
 
 use super::cli::{fails, json, run};

@@ -379,7 +379,7 @@ pub fn check_finite(v: &Value) -> Result<(), String> {
     }
 }
 
-/// One assembly of `assemble --json` (docs/cli.md "Selective assembly"): its machines, the
+/// One assembly of `assemble --json` (docs/cli.md "assemble"): its machines, the
 /// unused struts and each type's objective; ids are the struts file's.
 pub fn assembly(a: &crate::assembly::Assembly, struts: &[crate::assembly::Strut]) -> Value {
     let id = |i: usize| struts[i].id.clone();

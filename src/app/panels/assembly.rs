@@ -78,10 +78,7 @@ fn assembly(ui: &mut egui::Ui, s: &AppState, panel: &mut AssemblyPanel, cx: &mut
                 .on_hover_text("the review keeps no struts file")
                 .clicked()
         {
-            cx.push(Command::SetAssembly(Some(Box::new(ReviewAssembly {
-                struts: None,
-                ..a.clone()
-            }))));
+            cx.push(Command::ClearStruts);
         }
     });
     let most = a
@@ -93,10 +90,10 @@ fn assembly(ui: &mut egui::Ui, s: &AppState, panel: &mut AssemblyPanel, cx: &mut
             let count = |k: StrutType| f.struts.iter().filter(|x| x.kind == k).count();
             let name = f.path.file_name().unwrap_or_default().to_string_lossy();
             ui.small(format!(
-                "{} chain-12 and {} chain-3 struts from {name} (the review's [assembly]): {} machines at most",
+                "{} chain-12 and {} chain-3 struts from {name} (the review's [assembly]): {} at most",
                 count(StrutType::Chain12),
                 count(StrutType::Chain3),
-                most.unwrap_or(0)
+                crate::assembly::struts::machines_text(most.unwrap_or(0))
             ))
             .on_hover_text(f.path.display().to_string());
         }
@@ -201,7 +198,12 @@ fn machines(
     let id = |i: usize| file.struts[i].id.as_str();
     let bound_a = 3.0 * s.design().allocation.sigma_alpha_max_urad;
     let bound_p = 3.0 * s.design().allocation.sigma_phi_max_urad;
-    ui.label(RichText::new(format!("{} machines", r.matched.machines.len())).strong());
+    ui.label(
+        RichText::new(crate::assembly::struts::machines_text(
+            r.matched.machines.len(),
+        ))
+        .strong(),
+    );
     egui::ScrollArea::horizontal()
         .id_salt("assembly table")
         .show(ui, |ui| {

@@ -44,9 +44,14 @@ impl AppState {
                 }
             }
             Command::SetAssembly(a) => {
-                // The struts stay what was read; the settings are checked as a review's.
+                // The struts stay what was read (only a read or ClearStruts changes them).
                 let struts = self.doc.assembly.as_ref().and_then(|a| a.struts.clone());
                 self.doc.assembly = a.map(|a| crate::assembly::ReviewAssembly { struts, ..*a });
+            }
+            Command::ClearStruts => {
+                if let Some(a) = &mut self.doc.assembly {
+                    a.struts = None;
+                }
             }
             Command::LoadStruts(path) => self.tasks.files.read(&path, crate::app::io::Read::Struts),
             Command::RequestAssembly => self.request_assembly(),

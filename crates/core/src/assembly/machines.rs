@@ -266,15 +266,18 @@ pub fn assemble(
 ) -> Result<AssemblyResult, AssemblyError> {
     let deviations = struts::deviations(struts, design).map_err(AssemblyError::Input)?;
     let machines = machines_to_build(struts, settings.machines)?;
-    // A kind drawn from measured parts has the sample's σ (as `montecarlo` takes it).
+    // A kind drawn from measured parts has the sample's σ (as `montecarlo` takes it) and
+    // the sample's mean (its values are drawn as they are, not shifted).
     let mut sigma = *sigma;
+    let mut mean = settings.monte_carlo.shift;
     for (k, p) in settings.monte_carlo.parts.iter().enumerate() {
         if let Some(p) = p {
             sigma[k] = p.sigma();
+            mean[k] = p.mean();
         }
     }
     let sigma = &sigma;
-    let grid = AccuracyGrid::new(design, settings.grid, sigma, &settings.monte_carlo.shift)?;
+    let grid = AccuracyGrid::new(design, settings.grid, sigma, &mean)?;
     let of_type = |k: StrutType| -> Vec<usize> {
         (0..struts.len()).filter(|&i| struts[i].kind == k).collect()
     };

@@ -1,4 +1,4 @@
-//! A review's `[assembly]` table (docs/cli.md "Selective assembly"): the struts file, the
+//! A review's `[assembly]` table (docs/cli.md "assemble"): the struts file, the
 //! machines to build, the objective and the plan's batch, spares and uncertainty. What was
 //! written is kept as written (an absent key stays absent), so the file round-trips.
 

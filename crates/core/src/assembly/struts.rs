@@ -232,6 +232,11 @@ pub fn parse_struts(text: &str) -> Result<Vec<Strut>, String> {
     Ok(out)
 }
 
+/// `n machine` or `n machines`.
+pub fn machines_text(n: usize) -> String {
+    format!("{n} machine{}", if n == 1 { "" } else { "s" })
+}
+
 /// The most machines the struts allow: each takes four chain-12 and two chain-3 struts.
 pub fn most_machines(struts: &[Strut]) -> usize {
     let count = |k: StrutType| struts.iter().filter(|s| s.kind == k).count();
