@@ -113,6 +113,8 @@ impl Document {
             "map change"
         } else if a.calibration != b.calibration {
             "measurements"
+        } else if a.notes != b.notes {
+            "notes"
         } else if a.assembly != b.assembly {
             "assembly settings"
         } else if a.correlation != b.correlation {

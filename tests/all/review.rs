@@ -139,6 +139,7 @@ fn a_review_round_trips_through_its_file() {
                 spares: Some(0.25),
                 u_um: Some(0.05),
             }),
+            notes: Vec::new(),
         },
         Review {
             name: "inline".into(),

@@ -16,6 +16,7 @@ pub mod files;
 pub mod json;
 pub mod kinematics;
 pub mod mesh;
+pub mod notes;
 pub mod paths;
 pub mod review;
 pub mod view;

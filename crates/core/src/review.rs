@@ -225,6 +225,8 @@ pub struct Review {
     pub correlation: crate::analysis::correlation::Correlation,
     /// The selective assembly of the struts (`[assembly]`).
     pub assembly: Option<crate::assembly::ReviewAssembly>,
+    /// The review's notes (`[[note]]`), in order.
+    pub notes: Vec<crate::notes::Note>,
 }
 
 impl Default for Review {
@@ -248,6 +250,7 @@ impl Default for Review {
             calibration: None,
             correlation: Default::default(),
             assembly: None,
+            notes: Vec::new(),
         }
     }
 }
@@ -286,6 +289,9 @@ pub struct ReviewFile {
     pub assembly: Option<crate::assembly::AssemblyFile>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub configuration: Vec<ConfigurationFile>,
+    /// The notes (docs/cli.md "Review mark-up").
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub note: Vec<crate::notes::NoteFile>,
 }
 
 /// The `[review]` table.
@@ -897,6 +903,10 @@ impl Review {
             }
             (None, None) => None,
         };
+        let notes = {
+            let names: Vec<&str> = raw.configuration.iter().map(|c| c.name.as_str()).collect();
+            crate::notes::check_notes(&raw.note, &names).map_err(|(key, m)| invalid(&key, m))?
+        };
         let mut configurations: Vec<NamedConfiguration> = Vec::new();
         for (i, c) in raw.configuration.into_iter().enumerate() {
             let key = configuration_key(i, &c.name);
@@ -1005,6 +1015,7 @@ impl Review {
             calibration: inputs.calibration,
             correlation,
             assembly,
+            notes,
         })
     }
 
@@ -1045,6 +1056,23 @@ impl Review {
                 "needs the [compare] table that holds its result",
             ));
         }
+        let mut ids = std::collections::HashSet::new();
+        for n in &self.notes {
+            if !ids.insert(n.id.as_str()) {
+                return Err(Invalid::new(
+                    &format!("note '{}'.id", n.id),
+                    "the id is given twice (a note's id is unique in the review)",
+                ));
+            }
+            if let Some(c) = &n.configuration
+                && !self.configurations.iter().any(|b| &b.name == c)
+            {
+                return Err(Invalid::new(
+                    &format!("note '{}'.configuration", n.id),
+                    format!("'{c}' names no [[configuration]]"),
+                ));
+            }
+        }
         if let Some(cur) = &self.current
             && !self.configurations.iter().any(|c| &c.name == cur)
         {
@@ -1056,10 +1084,24 @@ impl Review {
         Ok(())
     }
 
-    /// Applies the bookmark rule after design A changed ([`apply_bookmark_rule`]).
+    /// Applies the bookmark rule after design A changed ([`apply_bookmark_rule`]); a note
+    /// about a bookmark removed keeps its anchor and is about no configuration.
     pub fn apply_bookmark_rule(&mut self) -> BookmarkOutcome {
         let design = self.design.design();
-        apply_bookmark_rule(&design, &mut self.configurations, &mut self.current)
+        let outcome = apply_bookmark_rule(&design, &mut self.configurations, &mut self.current);
+        self.forget_gone_bookmarks_in_notes();
+        outcome
+    }
+
+    /// A note about a bookmark the review no longer has is about no configuration.
+    pub fn forget_gone_bookmarks_in_notes(&mut self) {
+        for n in &mut self.notes {
+            if let Some(c) = &n.configuration
+                && !self.configurations.iter().any(|b| &b.name == c)
+            {
+                n.configuration = None;
+            }
+        }
     }
 
     /// The file this document is saved as ([`Self::from_file`] of it gives it back).
@@ -1085,6 +1127,7 @@ impl Review {
             calibration: _,
             correlation: _,
             assembly: _,
+            notes: _,
         } = self;
         let kind_map = |f: &dyn Fn(usize) -> Option<f64>| -> BTreeMap<String, f64> {
             (0..N_KINDS)
@@ -1171,6 +1214,7 @@ impl Review {
                 .assembly
                 .as_ref()
                 .map(crate::assembly::ReviewAssembly::to_file),
+            note: self.notes.iter().map(crate::notes::Note::to_file).collect(),
             configuration: (self.configurations.iter())
                 .map(|c| ConfigurationFile {
                     name: c.name.clone(),
@@ -1338,6 +1382,7 @@ pub fn classify(text: &str) -> Result<FileKind, String> {
         "optimisation",
         "calibration",
         "assembly",
+        "note",
     ];
     let design = [
         "name",

@@ -307,6 +307,7 @@ impl AppState {
             &mut self.doc.configurations,
             &mut self.doc.current,
         );
+        self.doc.forget_gone_bookmarks_in_notes();
         if !outcome.is_empty() {
             self.review.message = Some(format!(
                 "{BOOKMARKS_REMOVED}: {}",

@@ -75,6 +75,7 @@ impl AppState {
         self.doc.shift = review.shift;
         // The struts file's path is absolute, as the core reads it.
         self.doc.assembly = review.assembly.clone();
+        self.doc.notes = review.notes.clone();
         // The [tolerance] table stays: the core writes it back while σ is what it gives.
         self.doc.tolerance = review.tolerance;
         self.doc.view = None;
@@ -228,6 +229,12 @@ impl AppState {
         if self.doc.current.as_deref() == Some(old.as_str()) {
             self.doc.current = Some(name.to_string());
         }
+        // The notes about it follow the new name.
+        for n in &mut self.doc.notes {
+            if n.configuration.as_deref() == Some(old.as_str()) {
+                n.configuration = Some(name.to_string());
+            }
+        }
         true
     }
 
@@ -238,6 +245,7 @@ impl AppState {
             if self.doc.current.as_deref() == Some(c.name.as_str()) {
                 self.doc.current = None;
             }
+            self.doc.forget_gone_bookmarks_in_notes();
         }
     }
 

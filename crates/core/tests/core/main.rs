@@ -10,6 +10,7 @@ mod error_model;
 mod kinematics;
 mod layering;
 mod meshes;
+mod notes;
 mod reading;
 mod review;
 mod review_roundtrip;

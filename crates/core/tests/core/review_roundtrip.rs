@@ -4,8 +4,8 @@
 //! non-ASCII, bookmarks of both kinds, the view, `[tolerance]` with `cp` or `[sigma]`,
 //! distributions with a parts file, shifts, correlation, compare with its optimisation
 //! record, calibration with columns, units and held-out measurements, `[meshes]` in
-//! designs A and B (files and inline) with units and placements, and `[assembly]` with its
-//! struts file.
+//! designs A and B (files and inline) with units and placements, `[assembly]` with its
+//! struts file, and `[[note]]`s of every anchor kind with hostile text.
 
 use fullcircle_core::analysis::distributions::Distribution;
 use fullcircle_core::calibration;
@@ -54,6 +54,9 @@ struct Spec {
     /// `[assembly]`: a struts file (in a folder of its own), machines, objective (max?),
     /// batch, spares, u_um — each key present or not.
     assembly: Option<Assembly>,
+    /// `[[note]]`s: text, anchor kind (0 part, 1 point, 2 node), resolved?, a view preset?,
+    /// about the first bookmark?
+    notes: Vec<(String, u8, bool, bool, bool)>,
 }
 
 type Assembly = (
@@ -99,6 +102,16 @@ fn spec() -> impl Strategy<Value = Spec> {
             0u8..3,
             prop::option::of((0u8..4, 0u8..4, prop::array::uniform3(-180.0f64..180.0))),
         ),
+        prop::collection::vec(
+            (
+                "[a-zA-Z0-9 \"'<>&\\\n\té中😀#=\\[\\]-]{0,40}",
+                0u8..3,
+                any::<bool>(),
+                any::<bool>(),
+                any::<bool>(),
+            ),
+            0..4,
+        ),
         prop::option::of((
             any::<bool>(),
             prop::option::of(1u64..3),
@@ -122,6 +135,7 @@ fn spec() -> impl Strategy<Value = Spec> {
                     prior,
                     meshes,
                 ),
+                notes,
                 assembly,
             )| Spec {
                 name,
@@ -141,6 +155,7 @@ fn spec() -> impl Strategy<Value = Spec> {
                 prior,
                 meshes,
                 assembly,
+                notes,
             },
         )
 }
@@ -427,6 +442,24 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
             u_um,
         });
     }
+    for (i, (text, anchor, resolved, preset, about)) in s.notes.iter().enumerate() {
+        let parts = fullcircle_core::clearance::Solid::ALL;
+        file.note.push(fullcircle_core::notes::NoteFile {
+            id: format!("n{i} \"{text}\""),
+            text: text.clone(),
+            author: format!("reviewer {i}"),
+            status: if *resolved { "resolved" } else { "open" }.into(),
+            created: format!("2026-12-{:02}T15:04:05Z", 10 + i),
+            part: (*anchor == 0).then(|| parts[i * 7 % parts.len()].id()),
+            at_mm: (*anchor == 0).then_some([0.5 * i as f64, -1.25, 160.0]),
+            point_mm: (*anchor == 1).then_some([400.0, 20.0 + i as f64, 90.0]),
+            node: (*anchor == 2).then_some([650.0, 200.0 - 10.0 * i as f64]),
+            configuration: about
+                .then(|| file.configuration.first().map(|c| c.name.clone()))
+                .flatten(),
+            view: preset.then(|| toml::Value::String("side".into())),
+        });
+    }
     file.review = Some(header);
     let path = dir.join("review.toml");
     std::fs::write(&path, file.to_toml().unwrap()).unwrap();
@@ -451,6 +484,7 @@ proptest! {
             let sigma = first.sigma.unwrap();
             prop_assert!((sigma[0] - s.sigma[0] / cp).abs() <= 1e-12 * sigma[0]);
         }
+        prop_assert_eq!(first.notes.len(), s.notes.len());
         if let Some((struts, ..)) = s.assembly {
             // The struts were read, with their quoted ids.
             let a = first.assembly.as_ref().unwrap();
