@@ -565,6 +565,29 @@ pub fn to_glb(scene: &Scene, meta: &Meta) -> Result<Glb, GltfError> {
         );
         children.push(n);
     }
+    // The notes: a node each (at its pin, no mesh) under `notes`.
+    if !scene.pins.is_empty() {
+        let pins: Vec<_> = (scene.pins.iter())
+            .map(|p| {
+                b.root.push(json::Node {
+                    name: Some(p.id.clone()),
+                    translation: Some((p.position * 1e-3).to_array()),
+                    extras: raw(serde_json::json!({
+                        "id": p.id,
+                        "text": p.text,
+                        "status": if p.open { "open" } else { "resolved" },
+                    })),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        let node = b.root.push(json::Node {
+            name: Some("notes".into()),
+            children: Some(pins),
+            ..Default::default()
+        });
+        children.push(node);
+    }
     let field = scene.ring.as_ref();
     let extras = serde_json::json!({
         "field": field.map(|f| f.kind.label()),

@@ -7,7 +7,7 @@
 
 pub use fullcircle_core::{
     analysis, assembly, calibration, clearance, delimited, design, error_model, field, json,
-    kinematics, mesh, paths, review, view,
+    kinematics, mesh, notes, paths, review, view,
 };
 
 pub mod app;

@@ -76,6 +76,10 @@ pub struct Cli {
     /// snapshot and the glTF export).
     #[arg(long)]
     pub primitives: bool,
+    /// The review's notes pinned in the snapshot and the glTF export: on or off [default:
+    /// on].
+    #[arg(long, value_name = "on|off")]
+    pub notes: Option<String>,
     /// Draw the 3σ position-error ellipsoid at P and the 3σ(δα) tilt cone about the spindle
     /// (the snapshot), magnified --magnification times.
     #[arg(long)]

@@ -20,6 +20,8 @@ pub struct SnapshotArgs<'a> {
     pub ellipsoid: Option<(f64, f64)>,
     /// Draw the primitives even where the design gives meshes (`--primitives`).
     pub primitives: bool,
+    /// Pin the review's notes (`--notes on`, the default).
+    pub notes: bool,
 }
 
 /// Renders the resolved review's scene (its design, configuration, field, tolerance set
@@ -38,7 +40,10 @@ pub fn snapshot(view: &Resolved, args: SnapshotArgs) -> Result<()> {
             parent.display()
         );
     }
-    let (scene, caption) = scene_of(view, args.ellipsoid, args.primitives)?;
+    let (mut scene, caption) = scene_of(view, args.ellipsoid, args.primitives)?;
+    if args.notes {
+        scene = scene.with_notes(&view.design, &view.config, &view.notes, None);
+    }
     let camera = fullcircle::render::camera::OrbitCamera::of_view(
         &view.view,
         scene.center,
@@ -149,10 +154,14 @@ pub fn gltf(
     out: &Path,
     ellipsoid: Option<(f64, f64)>,
     primitives: bool,
+    notes: bool,
     json: bool,
 ) -> Result<()> {
     check_folder("--gltf", out)?;
-    let (scene, _) = scene_of(view, ellipsoid, primitives)?;
+    let (mut scene, _) = scene_of(view, ellipsoid, primitives)?;
+    if notes {
+        scene = scene.with_notes(&view.design, &view.config, &view.notes, None);
+    }
     let glb = fullcircle::gltf::to_glb(
         &scene,
         &fullcircle::gltf::Meta::of(&view.design, &view.config),

@@ -82,6 +82,9 @@ pub fn run(cli: Cli) -> Result<()> {
             "--section cuts the --snapshot: give --snapshot FILE.png (the app's View ▸ Section, a review's section)"
         );
     }
+    if cli.notes.is_some() && cli.snapshot.is_none() && cli.gltf.is_none() {
+        bail!("--notes pins the review's notes in the --snapshot or the --gltf: give one of them");
+    }
     if let Some(out) = cli.animate.as_deref() {
         handle_interrupts();
         if cli.command.is_some() || cli.snapshot.is_some() || cli.gltf.is_some() {
@@ -125,6 +128,11 @@ pub fn run(cli: Cli) -> Result<()> {
         } else {
             None
         };
+        let notes = match cli.notes.as_deref() {
+            None | Some("on") => true,
+            Some("off") => false,
+            Some(other) => bail!("--notes '{other}': expected on or off"),
+        };
         // Every input is checked before either file is written: the .glb's folder here,
         // the snapshot's size and GPU by the snapshot, which comes first.
         if let Some(out) = cli.gltf.as_deref() {
@@ -139,11 +147,12 @@ pub fn run(cli: Cli) -> Result<()> {
                     verbose: cli.verbose,
                     ellipsoid,
                     primitives: cli.primitives,
+                    notes,
                 },
             )?;
         }
         if let Some(out) = cli.gltf.as_deref() {
-            headless::gltf(&view, out, ellipsoid, cli.primitives, cli.json)?;
+            headless::gltf(&view, out, ellipsoid, cli.primitives, notes, cli.json)?;
         }
         return Ok(());
     }

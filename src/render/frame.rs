@@ -77,10 +77,24 @@ impl Renderer {
                 labels.push((egui::pos2(x, y), name.to_string(), color));
             }
         }
+        let pins = (scene.pins.iter())
+            .filter_map(|p| {
+                camera
+                    .project(p.position, width, height)
+                    .map(|(x, y)| overlay::OverlayPin {
+                        at: egui::pos2(x, y),
+                        number: p.number,
+                        open: p.open,
+                        highlighted: p.highlighted,
+                        text: p.text.clone(),
+                    })
+            })
+            .collect();
         Overlay {
             legend,
             caption,
             labels,
+            pins,
         }
     }
 

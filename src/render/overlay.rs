@@ -27,6 +27,72 @@ pub struct Overlay {
     pub caption: Vec<String>,
     /// Screen-space labels (pixels, y down).
     pub labels: Vec<(Pos2, String, Color32)>,
+    /// The notes' pins (pixels, y down).
+    pub pins: Vec<OverlayPin>,
+}
+
+/// A note's pin where it falls on the screen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverlayPin {
+    pub at: Pos2,
+    pub number: usize,
+    pub open: bool,
+    pub highlighted: bool,
+    /// Shown beside a highlighted pin.
+    pub text: String,
+}
+
+/// The colour of an open note's pin, and of a resolved one's.
+pub const PIN_OPEN: Color32 = Color32::from_rgb(226, 96, 20);
+pub const PIN_RESOLVED: Color32 = Color32::from_rgb(110, 120, 130);
+
+/// A pin's radius on screen, px (a highlighted one's is larger).
+pub fn pin_radius(highlighted: bool) -> f32 {
+    if highlighted { 13.0 } else { 10.0 }
+}
+
+/// Paints the pins: a disc in the note's colour with its number, a stem to the point it is
+/// anchored at; a highlighted one larger, ringed, with its text beside it.
+fn paint_pins(painter: &egui::Painter, origin: Vec2, pins: &[OverlayPin]) {
+    // The highlighted one last, on top.
+    let mut order: Vec<&OverlayPin> = pins.iter().collect();
+    order.sort_by_key(|p| p.highlighted);
+    for p in order {
+        let r = pin_radius(p.highlighted);
+        let tip = p.at + origin;
+        let centre = tip - vec2(0.0, r + 8.0);
+        let fill = if p.open { PIN_OPEN } else { PIN_RESOLVED };
+        painter.line_segment([tip, centre], Stroke::new(2.0, fill));
+        painter.circle_filled(tip, 2.5, fill);
+        painter.circle(centre, r, fill, Stroke::new(2.0, Color32::WHITE));
+        if p.highlighted {
+            painter.circle_stroke(
+                centre,
+                r + 3.0,
+                Stroke::new(2.0, Color32::from_rgb(20, 20, 20)),
+            );
+        }
+        painter.text(
+            centre,
+            Align2::CENTER_CENTER,
+            p.number.to_string(),
+            FontId::proportional(if p.highlighted { 14.0 } else { 12.0 }),
+            Color32::WHITE,
+        );
+        if p.highlighted && !p.text.is_empty() {
+            let font = FontId::proportional(13.0);
+            let galley = painter.layout(p.text.clone(), font, Color32::from_rgb(30, 32, 38), 320.0);
+            let at = centre + vec2(r + 10.0, -galley.size().y / 2.0);
+            let frame = Rect::from_min_size(at, galley.size()).expand(6.0);
+            painter.rect_filled(
+                frame,
+                4.0,
+                Color32::from_rgba_unmultiplied(255, 255, 255, 235),
+            );
+            painter.rect_stroke(frame, 4.0, Stroke::new(1.0, fill), StrokeKind::Inside);
+            painter.galley(at, galley, Color32::from_rgb(30, 32, 38));
+        }
+    }
 }
 
 /// The legend's rectangle in a viewport of `size` points (bottom right).
@@ -86,6 +152,7 @@ pub fn paint(painter: &egui::Painter, rect: Rect, overlay: &Overlay) {
             *color,
         );
     }
+    paint_pins(painter, origin, &overlay.pins);
     let Some(legend) = &overlay.legend else {
         return;
     };

@@ -230,6 +230,8 @@ pub struct Scene {
     pub glyphs: Vec<Glyph>,
     /// Legend lines for the glyphs: a linear colour and its text.
     pub glyph_notes: Vec<([f32; 4], String)>,
+    /// The review's notes pinned where they are anchored (drawn by the overlay).
+    pub pins: Vec<Pin>,
     pub ring: Option<RingField>,
     /// Platform azimuth θ0 (rad): the section plane is drawn there.
     pub theta0: f32,
@@ -238,6 +240,19 @@ pub struct Scene {
     /// Centre and radius of a sphere holding the mechanism and the ring.
     pub center: Vec3,
     pub radius: f32,
+}
+
+/// A note's pin: where it stands (world, mm), its number, whether it is open, whether it is
+/// the one highlighted (drawn larger, with its text).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pin {
+    /// The note's id.
+    pub id: String,
+    pub position: Vec3,
+    pub number: usize,
+    pub open: bool,
+    pub highlighted: bool,
+    pub text: String,
 }
 
 /// Sizes of the drawn solids relative to the design (mm).
@@ -528,6 +543,7 @@ impl Scene {
             ghost_name: None,
             glyphs: Vec::new(),
             glyph_notes: Vec::new(),
+            pins: Vec::new(),
             ring,
             theta0: config.pose.theta0 as f32,
             task: task_arr,
@@ -673,6 +689,30 @@ impl Scene {
                 3.0 * error.tilt_sigma_urad
             ),
         ));
+        self
+    }
+
+    /// Pins the review's `notes` (numbered from 1 in their order) where they are anchored
+    /// at `config`; `highlight` is the note (by index) drawn larger with its text.
+    pub fn with_notes(
+        mut self,
+        design: &Design,
+        config: &Configuration,
+        notes: &[crate::notes::Note],
+        highlight: Option<usize>,
+    ) -> Self {
+        self.pins = notes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| Pin {
+                id: n.id.clone(),
+                position: v(&n.world_point(design, config)),
+                number: i + 1,
+                open: n.status == crate::notes::NoteStatus::Open,
+                highlighted: highlight == Some(i),
+                text: n.text.clone(),
+            })
+            .collect();
         self
     }
 

@@ -240,7 +240,7 @@ fn design_b_is_a_translucent_node_of_its_own() {
 }
 
 /// Runs the Khronos validator on a file and asserts no error.
-fn validate(file: &Path) {
+pub fn validate(file: &Path) {
     let tools = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/node");
     assert!(
         tools.join("node_modules/gltf-validator").is_dir(),

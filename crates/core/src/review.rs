@@ -703,6 +703,8 @@ pub struct Resolved {
     pub compare: Option<Compare>,
     /// The correlation of the orientation sources the maps are under.
     pub correlation: crate::analysis::correlation::Correlation,
+    /// The review's notes (pinned in the snapshot unless `--notes off`).
+    pub notes: Vec<crate::notes::Note>,
 }
 
 /// Why a review could not be resolved.
@@ -1325,6 +1327,7 @@ impl Review {
             }),
             compare: overrides.compare.clone().or_else(|| self.compare.clone()),
             correlation,
+            notes: self.notes.clone(),
         })
     }
 }
