@@ -214,6 +214,12 @@ figure { margin: 1em 0; }
 figure img, figure svg { max-width: 100%; height: auto; border: 1px solid #ccd; }
 model-viewer { display: block; width: 100%; height: 560px; background: #fff; border: 1px solid #ccd; }
 figcaption { font-size: 0.9em; color: #445; }
+.hotspot { background: #fff; border: 2px solid #e26014; border-radius: 12px; padding: 1px 8px;
+           font-size: 12px; max-width: 240px; text-align: left; cursor: default; }
+.hotspot.resolved { border-color: #6e7882; color: #445; }
+.hotspot .pin { font-weight: bold; color: #e26014; margin-right: 0.3em; }
+.hotspot.resolved .pin { color: #6e7882; }
+.note-open { color: #e26014; font-weight: bold; } .note-resolved { color: #6e7882; }
 .ok { color: #1e8c3c; } .bad { color: #c82828; }
 code { background: #eef; padding: 0 0.2em; }
 @media print {

@@ -13,6 +13,7 @@ mod calibration;
 pub mod charts;
 pub mod html;
 pub mod media;
+mod notes;
 mod sections;
 mod sheets;
 pub mod viewer;
@@ -701,6 +702,13 @@ pub fn build(
     progress(0.98, "assembly");
     if let Some(sheet) = assembly::section(&mut page, review, design, &sigma, settings, cancel)? {
         sections.push("assembly");
+        sheets.push(sheet);
+    }
+    // 11. The review's notes, when it has some.
+    check()?;
+    progress(0.99, "notes");
+    if let Some(sheet) = notes::section(&mut page, renderer, review, &resolved, settings, cancel)? {
+        sections.push("notes");
         sheets.push(sheet);
     }
     viewer::script(&mut page);

@@ -81,7 +81,8 @@ pub(super) fn section(
     // The interactive view: the review's configuration and map (with design B's ghost when
     // the review compares), as the glTF export writes it.
     {
-        let mut scene = Scene::new(design, &config, Some(ring_of(resolved.field.plain())));
+        let mut scene = Scene::new(design, &config, Some(ring_of(resolved.field.plain())))
+            .with_notes(design, &config, &review.notes, None);
         if let Some(cmp) = review.compare.as_ref().filter(|c| c.ghost) {
             let b = cmp.design.design();
             if let Ok(cb) = compare::same_pose(&b, &config) {
@@ -100,7 +101,12 @@ pub(super) fn section(
                 ", design B as the magenta ghost"
             }
         );
-        viewer::figure(page, &glb.bytes, &what);
+        viewer::figure(
+            page,
+            &glb.bytes,
+            &what,
+            &viewer::Hotspot::of_pins(&scene.pins),
+        );
     }
     // Iso with σ(δα), top with σ(δφ).
     let scene = Scene::new(

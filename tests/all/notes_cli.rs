@@ -185,3 +185,43 @@ fn bad_notes_flags_are_one_line() {
         "--notes pins the review's notes in the --snapshot or the --gltf",
     );
 }
+
+#[test]
+fn the_workbook_has_a_notes_sheet_of_every_note() {
+    use calamine::{Data, Reader, Xlsx};
+    let dir = tempfile::tempdir().unwrap();
+    let review = dir.path().join("r.toml");
+    std::fs::write(&review, REVIEW).unwrap();
+    let x = dir.path().join("r.xlsx");
+    let o = run(&[
+        "--review",
+        review.to_str().unwrap(),
+        "report",
+        "--xlsx",
+        x.to_str().unwrap(),
+        "--grid",
+        "24x14",
+        "--samples",
+        "200",
+        "--frames",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut book: Xlsx<_> = calamine::open_workbook(&x).unwrap();
+    let rows: Vec<Vec<Data>> = book
+        .worksheet_range("notes")
+        .unwrap()
+        .rows()
+        .map(|r| r.to_vec())
+        .collect();
+    assert_eq!(rows.len(), 3, "a header and two notes");
+    assert_eq!(rows[1][1], Data::String("n1".into()));
+    assert_eq!(rows[1][2], Data::String("open".into()));
+    assert_eq!(
+        rows[1][5],
+        Data::String("bracket 3 mm from strut 3.1 here <b>&</b>".into())
+    );
+    assert_eq!(rows[1][7], Data::String("chain3.strut_1".into()));
+    assert_eq!(rows[2][2], Data::String("resolved".into()));
+    assert_eq!(rows[2][12], Data::Float(400.0));
+}

@@ -293,3 +293,85 @@ fn hostile_names_show_as_text_and_make_no_element_or_attribute() {
     );
     check(&String::from_utf8_lossy(&o.stdout), "the browser's DOM");
 }
+
+#[test]
+fn each_note_is_a_hotspot_of_the_3d_view_in_a_real_browser() {
+    let dir = tempfile::tempdir().unwrap();
+    let review = dir.path().join("r.toml");
+    let hostile = "<img src=x onerror=alert(1)> \"quoted\" & more";
+    std::fs::write(
+        &review,
+        format!(
+            "[review]\nname = \"notes\"\n\n[[note]]\nid = \"n1\"\ntext = '{hostile}'\n\
+             part = \"chain3.strut_1\"\nat_mm = [0.0, 0.0, 160.0]\n\n\
+             [[note]]\nid = \"n2\"\ntext = \"resolved: radius raised\"\nstatus = \"resolved\"\n\
+             point_mm = [400.0, 20.0, 90.0]\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("r.html");
+    let o = bin()
+        .args(["--review", review.to_str().unwrap(), "report", "--out"])
+        .arg(&out)
+        .args(["--grid", "24x14", "--samples", "200", "--frames", "3"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // In the page: a static button per note inside the viewer, its text escaped.
+    let text = std::fs::read_to_string(&out).unwrap();
+    let doc = Html::parse_document(&text);
+    let buttons: Vec<_> = doc
+        .select(&sel("model-viewer#scene-3d button[slot^='hotspot-']"))
+        .collect();
+    assert_eq!(buttons.len(), 2);
+    assert_eq!(buttons[0].value().attr("slot"), Some("hotspot-n1"));
+    assert!(buttons[0].text().collect::<String>().ends_with(hostile));
+    assert_eq!(doc.select(&sel("model-viewer img")).count(), 0);
+    // The Notes section: each note's text, a render each.
+    let notes = doc.select(&sel("section#notes")).next().unwrap();
+    assert!(notes.text().collect::<String>().contains(hostile));
+    assert_eq!(notes.select(&sel("article.note figure img")).count(), 2);
+    assert_eq!(notes.select(&sel("img[onerror]")).count(), 0);
+    // In the browser: the viewer shows both hotspots inside it, as text.
+    let shots = tempfile::tempdir().unwrap();
+    let v = cdp(&out, shots.path(), "hotspots");
+    let spots = v["hotspots"].as_array().unwrap();
+    assert_eq!(spots.len(), 2, "{v}");
+    let (w, h) = (
+        v["rect"]["width"].as_f64().unwrap(),
+        v["rect"]["height"].as_f64().unwrap(),
+    );
+    for s in spots {
+        assert_eq!(s["visible"], true, "model-viewer shows it: {s}");
+        let (x, y) = (s["x"].as_f64().unwrap(), s["y"].as_f64().unwrap());
+        assert!(
+            x >= 0.0 && y >= 0.0 && x + s["width"].as_f64().unwrap() <= w + 1.0 && y <= h,
+            "inside the viewer: {s}"
+        );
+        assert!(s["width"].as_f64().unwrap() > 10.0 && s["height"].as_f64().unwrap() > 5.0);
+        assert_eq!(s["elements"], 1, "the number's span and nothing else: {s}");
+    }
+    assert!(spots[0]["text"].as_str().unwrap().ends_with(hostile));
+    // The hotspot is drawn where it says: its border's orange shows in the screenshot.
+    let img = png(&shots.path().join("hotspots.png"));
+    let _ = img.save(std::env::temp_dir().join("fullcircle-hotspots.png"));
+    let (x0, y0) = (
+        spots[0]["x"].as_f64().unwrap() as u32,
+        spots[0]["y"].as_f64().unwrap() as u32,
+    );
+    let (bw, bh) = (
+        spots[0]["width"].as_f64().unwrap() as u32,
+        spots[0]["height"].as_f64().unwrap() as u32,
+    );
+    let orange = (x0..(x0 + bw).min(img.width()))
+        .flat_map(|x| (y0..(y0 + bh).min(img.height())).map(move |y| (x, y)))
+        .filter(|&(x, y)| {
+            let p = img.get_pixel(x, y).0;
+            p[0] > 180 && (60..140).contains(&p[1]) && p[2] < 80
+        })
+        .count();
+    assert!(
+        orange > 20,
+        "the open note's orange border: {orange} pixels"
+    );
+}

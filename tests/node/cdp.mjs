@@ -7,6 +7,8 @@
 //                                              input pipeline, then again (viewer-after.png)
 //   node cdp.mjs BROWSER URL OUT_DIR noscript  scripting disabled: the first screen
 //                                              (noscript.png)
+//   node cdp.mjs BROWSER URL OUT_DIR hotspots  the 3D viewer once loaded (hotspots.png) and
+//                                              where each note's hotspot shows in it
 //
 // Prints one JSON line: {"ok": true, ...} or {"ok": false, "error": "..."}; exit 0 either way
 // once the browser ran.
@@ -16,8 +18,8 @@ import { tmpdir } from "node:os";
 import { join } from "node:path";
 
 const [browser, url, outDir, mode] = process.argv.slice(2);
-if (!browser || !url || !outDir || !["viewer", "noscript"].includes(mode)) {
-  console.error("usage: node cdp.mjs BROWSER URL OUT_DIR viewer|noscript");
+if (!browser || !url || !outDir || !["viewer", "noscript", "hotspots"].includes(mode)) {
+  console.error("usage: node cdp.mjs BROWSER URL OUT_DIR viewer|noscript|hotspots");
   process.exit(2);
 }
 const profile = mkdtempSync(join(tmpdir(), "fullcircle-cdp-"));
@@ -141,6 +143,30 @@ async function main() {
   }
   const rect = ready.result.value;
   const clip = { x: rect.x, y: rect.y, width: rect.width, height: rect.height };
+  if (mode === "hotspots") {
+    // Each hotspot: its slot, its text, whether model-viewer shows it (data-visible), and
+    // where it stands relative to the viewer.
+    const spots = await send(
+      "Runtime.evaluate",
+      {
+        returnByValue: true,
+        expression: `(() => {
+          const mv = document.getElementById("scene-3d");
+          const r = mv.getBoundingClientRect();
+          return [...mv.querySelectorAll("[slot^='hotspot-']")].map((h) => {
+            const b = h.getBoundingClientRect();
+            return { slot: h.getAttribute("slot"), text: h.textContent,
+                     elements: h.querySelectorAll("*").length,
+                     visible: h.hasAttribute("data-visible"),
+                     x: b.left - r.left, y: b.top - r.top, width: b.width, height: b.height };
+          });
+        })()`,
+      },
+      s,
+    );
+    const file = await shot("hotspots.png", clip);
+    return { ok: true, rect, hotspots: spots.result.value, files: [file] };
+  }
   const before = await shot("viewer-before.png", clip);
   // A drag from the middle to the right and down, as a mouse makes it.
   const x0 = rect.vx + rect.width / 2;
