@@ -90,6 +90,13 @@ pub enum Command {
     LoadStruts(PathBuf),
     /// The review's `[assembly]` keeps no struts file.
     ClearStruts,
+    /// A note pinned to a part where a right-click met it (a world point, mm).
+    AddNote(crate::clearance::Solid, [f64; 3]),
+    /// Note `i` edited (its text, author, status …).
+    EditNote(usize, Box<crate::notes::Note>),
+    DeleteNote(usize),
+    /// Shows note `i`'s configuration and view.
+    GotoNote(usize),
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -194,6 +201,10 @@ impl Command {
             Command::SetSection(_) => "section change",
             Command::SetAssembly(_) => "assembly settings",
             Command::ClearStruts => "struts cleared",
+            Command::AddNote(..) => "note added",
+            Command::EditNote(..) => "note edit",
+            Command::DeleteNote(_) => "note deleted",
+            Command::GotoNote(_) => "configuration move",
             _ => return None,
         })
     }

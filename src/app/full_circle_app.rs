@@ -226,6 +226,7 @@ impl eframe::App for FullCircleApp {
                 let highlight =
                     crate::scene::interference::highlighted(&scene, &self.state.derived.collisions);
                 let mut section_request = None;
+                let mut note_request = None;
                 if let Some(vp) = &mut self.viewport {
                     if let Some(view) = self.state.review.view_request.take() {
                         vp.take_view(view);
@@ -264,6 +265,12 @@ impl eframe::App for FullCircleApp {
                     }
                     // The section's handle dragged (applied below: one undo step a drag).
                     section_request = vp.tools.section_request.take();
+                    // "add a note here": the part met and the point, in the scene shown.
+                    note_request = vp
+                        .tools
+                        .note_request
+                        .take()
+                        .and_then(|(i, at)| scene.parts.get(i).map(|p| (p.solid, at)));
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.controls.pending_png.take() {
@@ -280,6 +287,11 @@ impl eframe::App for FullCircleApp {
                             }
                         }
                     }
+                }
+                if let Some((solid, at)) = note_request {
+                    let at = [at.x as f64, at.y as f64, at.z as f64];
+                    self.apply_in(crate::app::commands::Command::AddNote(solid, at), None);
+                    self.tab = crate::app::Tab::Notes;
                 }
                 if let Some((s, id)) = section_request
                     && Some(s) != self.state.doc.section

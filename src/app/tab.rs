@@ -12,6 +12,7 @@ pub enum Tab {
     Design,
     Calibration,
     Assembly,
+    Notes,
     Export,
 }
 
@@ -28,6 +29,7 @@ impl Tab {
             Tab::Design => "Design",
             Tab::Calibration => "Calibration",
             Tab::Assembly => "Assembly",
+            Tab::Notes => "Notes",
             Tab::Export => "Export",
         }
     }

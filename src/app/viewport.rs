@@ -251,6 +251,29 @@ impl Viewport {
                 self.tools.measure_click = Some((o, dir, ui.input(|i| i.modifiers.shift)));
             }
         }
+        // A right-click on a part: the context menu offers a note there.
+        if response.secondary_clicked()
+            && let Some(p) = response.interact_pointer_pos()
+        {
+            let local = (p - rect.min) * ppp;
+            let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
+            let cut = self.tools.section.map(render::section_plane);
+            self.tools.note_pick =
+                pick_at(scene, o, dir, self.tools.primitives, cut).map(|(i, t)| (i, o + dir * t));
+        }
+        self.tools.note_request = None;
+        response.context_menu(|ui| match self.tools.note_pick {
+            Some((i, at)) => {
+                let name = scene.parts.get(i).map_or("the part", |p| p.name.as_str());
+                if ui.button(format!("add a note here ({name})")).clicked() {
+                    self.tools.note_request = Some((i, at));
+                    ui.close();
+                }
+            }
+            None => {
+                ui.label("no part here: right-click a part to pin a note to it");
+            }
+        });
         // Hover picking.
         self.hovered = response.hover_pos().and_then(|p| {
             let local = (p - rect.min) * ppp;
@@ -287,13 +310,29 @@ impl Viewport {
         self.last = Some((scene.clone(), size, options));
         let painter = ui.painter_at(rect);
         let ov = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
-        // The overlay is laid out in texture pixels; scale to points.
+        // The overlay is laid out in texture pixels; scale to points. The pin under the
+        // pointer is highlighted, with its text.
+        let pointer = response.hover_pos().map(|p| p - rect.min.to_vec2());
+        let pins = (ov.pins.iter())
+            .map(|p| {
+                let at = egui::pos2(p.at.x / ppp, p.at.y / ppp);
+                let disc = at - egui::vec2(0.0, overlay::pin_radius(false) + 8.0);
+                let hovered =
+                    pointer.is_some_and(|q| q.distance(disc) <= overlay::pin_radius(false) + 2.0);
+                overlay::OverlayPin {
+                    at,
+                    highlighted: p.highlighted || hovered,
+                    ..p.clone()
+                }
+            })
+            .collect();
         let scaled = overlay::Overlay {
             labels: ov
                 .labels
                 .iter()
                 .map(|(p, t, c)| (egui::pos2(p.x / ppp, p.y / ppp), t.clone(), *c))
                 .collect(),
+            pins,
             ..ov
         };
         overlay::paint(&painter, rect, &scaled);

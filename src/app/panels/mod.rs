@@ -17,6 +17,7 @@ mod configuration;
 mod design;
 mod export;
 mod interference;
+mod notes;
 pub mod panel;
 mod sensitivity;
 pub mod tabs;

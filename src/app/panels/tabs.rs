@@ -2,7 +2,7 @@
 
 use super::panel::Panel;
 use super::{
-    allocation, assembly, calibration, compare, configuration, design, export, interference,
+    allocation, assembly, calibration, compare, configuration, design, export, interference, notes,
     sensitivity, tolerances,
 };
 
@@ -18,6 +18,7 @@ pub fn all() -> Vec<Box<dyn Panel>> {
         Box::new(design::DesignPanel::default()),
         Box::new(calibration::CalibrationPanel::default()),
         Box::new(assembly::AssemblyPanel::default()),
+        Box::new(notes::NotesPanel::default()),
         Box::new(export::ExportPanel::default()),
     ]
 }

@@ -236,7 +236,8 @@ impl AppState {
             self.design(),
             &self.config.config,
             Some(self.derived.ring.clone()),
-        );
+        )
+        .with_notes(self.design(), &self.config.config, &self.doc.notes, None);
         scene = match (self.compare(), self.compare_config()) {
             (Some(spec), Some(Ok(b))) if spec.ghost => {
                 scene.with_ghost(spec.design.as_design(), &b)

@@ -53,6 +53,14 @@ impl AppState {
                     a.struts = None;
                 }
             }
+            Command::AddNote(solid, world) => {
+                self.add_note(solid, world);
+            }
+            Command::EditNote(i, note) => {
+                self.edit_note(i, *note);
+            }
+            Command::DeleteNote(i) => self.delete_note(i),
+            Command::GotoNote(i) => self.goto_note(i),
             Command::LoadStruts(path) => self.tasks.files.read(&path, crate::app::io::Read::Struts),
             Command::RequestAssembly => self.request_assembly(),
             Command::StartAssemblyMonteCarlo(samples) => self.start_assembly_mc(samples),

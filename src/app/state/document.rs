@@ -143,6 +143,15 @@ impl AppState {
         Place::Angles(self.config.config.motors().0.map(f64::to_degrees))
     }
 
+    /// The bookmark shown, if the configuration is still at it.
+    pub fn shown_bookmark(&self) -> Option<String> {
+        let named = |name: &str| self.doc.configurations.iter().find(|n| n.name == name);
+        (self.doc.current.as_deref())
+            .and_then(named)
+            .filter(|c| self.is_shown(c))
+            .map(|c| c.name.clone())
+    }
+
     /// Whether a bookmark stands for the configuration shown (its motor angles, mod 360°).
     fn is_shown(&self, c: &NamedConfiguration) -> bool {
         let Ok(config) = c.solve(self.design()) else {

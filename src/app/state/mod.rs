@@ -15,6 +15,7 @@ mod editor;
 mod files;
 mod glyphs;
 mod key;
+mod notes;
 mod runs;
 mod tasks;
 mod undo;

@@ -1,0 +1,183 @@
+//! The Notes panel (docs/cli.md "Review mark-up"): the review's notes, filtered by status;
+//! each one's number (its pin's), status, id, text and author edited in place, resolved or
+//! reopened, deleted, or gone to (its configuration and view) — every change an undoable
+//! command. A note is added by right-clicking a part in the 3D view.
+
+use super::super::commands::Command;
+use super::super::state::AppState;
+use super::panel::PanelContext;
+use crate::notes::{Anchor, Note, NoteStatus};
+use crate::render::overlay::{PIN_OPEN, PIN_RESOLVED};
+use egui::RichText;
+
+/// Which notes the list shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Filter {
+    #[default]
+    All,
+    Open,
+    Resolved,
+}
+
+/// The panel and what only it holds: the filter, the texts being typed.
+#[derive(Default)]
+pub struct NotesPanel {
+    filter: Filter,
+    /// The text and author being typed into note `i` (committed when the field loses
+    /// focus: one undo step an edit).
+    typing: Option<(usize, String, String)>,
+}
+
+impl super::panel::Panel for NotesPanel {
+    fn tab(&self) -> crate::app::tab::Tab {
+        crate::app::tab::Tab::Notes
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, s: &AppState, cx: &mut PanelContext) {
+        notes(ui, s, self, cx);
+    }
+}
+
+/// What a note is pinned to, in words.
+pub fn anchor_text(n: &Note) -> String {
+    match n.anchor {
+        Anchor::Part { solid, at_mm } => format!(
+            "on {} at ({:.1}, {:.1}, {:.1}) mm in its frame",
+            solid.name(),
+            at_mm[0],
+            at_mm[1],
+            at_mm[2]
+        ),
+        Anchor::Point { point_mm } => format!(
+            "at the point ({:.1}, {:.1}, {:.1}) mm",
+            point_mm[0], point_mm[1], point_mm[2]
+        ),
+        Anchor::Node { rho_mm, z_mm } => format!("at the node ρ {rho_mm:.1}, z {z_mm:.1} mm"),
+    }
+}
+
+fn notes(ui: &mut egui::Ui, s: &AppState, panel: &mut NotesPanel, cx: &mut PanelContext) {
+    let all = &s.doc.notes;
+    let open = all.iter().filter(|n| n.status == NoteStatus::Open).count();
+    ui.label(
+        RichText::new(format!(
+            "{} notes: {open} open, {} resolved",
+            all.len(),
+            all.len() - open
+        ))
+        .strong(),
+    );
+    ui.small(
+        "right-click a part in the 3D view: \"add a note here\" (the pin moves with the part)",
+    );
+    ui.horizontal(|ui| {
+        ui.label("show");
+        ui.radio_value(&mut panel.filter, Filter::All, "all");
+        ui.radio_value(&mut panel.filter, Filter::Open, "open");
+        ui.radio_value(&mut panel.filter, Filter::Resolved, "resolved");
+    });
+    ui.separator();
+    // A text being typed into a note that is gone (undo, delete) is let go.
+    if panel.typing.as_ref().is_some_and(|(i, ..)| *i >= all.len()) {
+        panel.typing = None;
+    }
+    for (i, n) in all.iter().enumerate() {
+        let shown = match panel.filter {
+            Filter::All => true,
+            Filter::Open => n.status == NoteStatus::Open,
+            Filter::Resolved => n.status == NoteStatus::Resolved,
+        };
+        if !shown {
+            continue;
+        }
+        ui.push_id(("note", i), |ui| note(ui, s, panel, cx, i, n));
+        ui.separator();
+    }
+}
+
+fn note(
+    ui: &mut egui::Ui,
+    s: &AppState,
+    panel: &mut NotesPanel,
+    cx: &mut PanelContext,
+    i: usize,
+    n: &Note,
+) {
+    let colour = if n.status == NoteStatus::Open {
+        PIN_OPEN
+    } else {
+        PIN_RESOLVED
+    };
+    ui.horizontal(|ui| {
+        ui.label(RichText::new(format!("{}", i + 1)).strong().color(colour));
+        ui.label(RichText::new(n.status.name()).color(colour));
+        ui.label(RichText::new(&n.id).monospace());
+        if !n.created.is_empty() {
+            ui.small(&n.created);
+        }
+    });
+    let (mut text, mut author) = match &panel.typing {
+        Some((j, t, a)) if *j == i => (t.clone(), a.clone()),
+        _ => (n.text.clone(), n.author.clone()),
+    };
+    let r_text = ui.add(
+        egui::TextEdit::multiline(&mut text)
+            .hint_text("what this note says")
+            .desired_rows(2)
+            .desired_width(f32::INFINITY),
+    );
+    let r_author = ui
+        .horizontal(|ui| {
+            let label = ui.label("author");
+            ui.text_edit_singleline(&mut author).labelled_by(label.id)
+        })
+        .inner;
+    if r_text.changed() || r_author.changed() {
+        panel.typing = Some((i, text.clone(), author.clone()));
+    }
+    // Committed once the field lets go of the focus (one undo step an edit).
+    if (r_text.lost_focus() || r_author.lost_focus()) && (text != n.text || author != n.author) {
+        panel.typing = None;
+        cx.push(Command::EditNote(
+            i,
+            Box::new(Note {
+                text,
+                author,
+                ..n.clone()
+            }),
+        ));
+    }
+    ui.small(anchor_text(n));
+    ui.horizontal(|ui| {
+        let about = match &n.configuration {
+            Some(c) => format!("go to '{c}'"),
+            None => "go to its view".to_string(),
+        };
+        if ui
+            .add_enabled(
+                n.configuration.is_some() || n.view.is_some(),
+                egui::Button::new(about),
+            )
+            .clicked()
+        {
+            cx.push(Command::GotoNote(i));
+        }
+        let (verb, status) = match n.status {
+            NoteStatus::Open => ("resolve", NoteStatus::Resolved),
+            NoteStatus::Resolved => ("reopen", NoteStatus::Open),
+        };
+        if ui.button(verb).clicked() {
+            cx.push(Command::EditNote(
+                i,
+                Box::new(Note {
+                    status,
+                    ..n.clone()
+                }),
+            ));
+        }
+        if ui.button("delete").clicked() {
+            cx.push(Command::DeleteNote(i));
+        }
+    });
+    let _ = s;
+}
