@@ -26,6 +26,7 @@ mod headless;
 mod layering;
 mod measure_cut;
 mod meshes_drawn;
+mod notes_app;
 mod notes_cli;
 mod report;
 mod report_assembly;
