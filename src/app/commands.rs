@@ -95,6 +95,8 @@ pub enum Command {
     /// Note `i` edited (its text, author, status …).
     EditNote(usize, Box<crate::notes::Note>),
     DeleteNote(usize),
+    /// A note at a world point (mm) with this text (a measurement kept).
+    AddPointNote([f64; 3], String),
     /// Shows note `i`'s configuration and view.
     GotoNote(usize),
 
@@ -201,7 +203,7 @@ impl Command {
             Command::SetSection(_) => "section change",
             Command::SetAssembly(_) => "assembly settings",
             Command::ClearStruts => "struts cleared",
-            Command::AddNote(..) => "note added",
+            Command::AddNote(..) | Command::AddPointNote(..) => "note added",
             Command::EditNote(..) => "note edit",
             Command::DeleteNote(_) => "note deleted",
             Command::GotoNote(_) => "configuration move",

@@ -27,6 +27,28 @@ pub enum Measurement {
 }
 
 impl Measurement {
+    /// What a note keeps of it: the middle of its two points (world, mm) and its line;
+    /// `None` for a refusal.
+    pub fn note(&self) -> Option<([f64; 3], String)> {
+        let (a, b) = match self {
+            Measurement::Points { a, b, .. } => (
+                [a.x, a.y, a.z].map(f64::from),
+                [b.x, b.y, b.z].map(f64::from),
+            ),
+            Measurement::Clearance { points_mm, .. } => (points_mm[0], points_mm[1]),
+            Measurement::Refused(_) => return None,
+        };
+        let mid = std::array::from_fn(|k| 0.5 * (a[k] + b[k]));
+        let text = match self {
+            Measurement::Points { distance_mm, .. } => format!(
+                "measured {distance_mm:.3} mm from ({:.1}, {:.1}, {:.1}) to ({:.1}, {:.1}, {:.1}) mm",
+                a[0], a[1], a[2], b[0], b[1], b[2]
+            ),
+            other => format!("measured {}", other.text()),
+        };
+        Some((mid, text))
+    }
+
     /// The line the viewport shows (and a note could keep).
     pub fn text(&self) -> String {
         match self {

@@ -316,6 +316,18 @@ impl FullCircleApp {
                     if toggle.changed() && !vp.tools.measure.on {
                         vp.tools.measure.leave();
                     }
+                    // The last measurement kept as a note at its middle (an undo step).
+                    let kept = vp.tools.measure.last.as_ref().and_then(|m| m.note());
+                    if ui
+                        .add_enabled(kept.is_some(), egui::Button::new("Keep the measurement as a note"))
+                        .on_disabled_hover_text("measure two points or two parts first (View ▸ Measure)")
+                        .clicked()
+                        && let Some((at, text)) = kept
+                    {
+                        self.apply(crate::app::commands::Command::AddPointNote(at, text));
+                        self.tab = crate::app::Tab::Notes;
+                        ui.close();
+                    }
                 }
                 ui.separator();
                 // The section cut: on at the platform's azimuth, its angle and offset.

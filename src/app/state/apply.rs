@@ -4,6 +4,7 @@ use super::app_state::AppState;
 use crate::analysis::distributions::Distribution;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::app::commands::Command;
+use crate::notes::Anchor;
 
 impl AppState {
     /// Carries out a command of the state's own (the window's are the app's). Called by
@@ -60,6 +61,10 @@ impl AppState {
                 self.edit_note(i, *note);
             }
             Command::DeleteNote(i) => self.delete_note(i),
+            Command::AddPointNote(at, text) => {
+                let i = self.add_note_at(Anchor::Point { point_mm: at });
+                self.doc.notes[i].text = text;
+            }
             Command::GotoNote(i) => self.goto_note(i),
             Command::LoadStruts(path) => self.tasks.files.read(&path, crate::app::io::Read::Struts),
             Command::RequestAssembly => self.request_assembly(),

@@ -16,6 +16,11 @@ impl AppState {
         let f = crate::mesh::frames::frame(self.design(), &self.config.config, solid);
         let d = Vec3::from(world_mm) - f.origin;
         let at_mm = [d.dot(&f.x), d.dot(&f.y), d.dot(&f.z)];
+        self.add_note_at(Anchor::Part { solid, at_mm })
+    }
+
+    /// Adds an empty note pinned by `anchor` (as [`Self::add_note`] does); gives its index.
+    pub fn add_note_at(&mut self, anchor: Anchor) -> usize {
         let id = (1..)
             .map(|k| format!("n{k}"))
             .find(|id| !self.doc.notes.iter().any(|n| &n.id == id))
@@ -32,7 +37,7 @@ impl AppState {
             author,
             status: NoteStatus::Open,
             created: crate::notes::now_rfc3339(),
-            anchor: Anchor::Part { solid, at_mm },
+            anchor,
             configuration,
             view: Some(self.review.view),
         });
