@@ -570,7 +570,7 @@ pub fn to_glb(scene: &Scene, meta: &Meta) -> Result<Glb, GltfError> {
         let pins: Vec<_> = (scene.pins.iter())
             .map(|p| {
                 b.root.push(json::Node {
-                    name: Some(p.id.clone()),
+                    name: Some(format!("note.{}", p.id)),
                     translation: Some((p.position * 1e-3).to_array()),
                     extras: raw(serde_json::json!({
                         "id": p.id,

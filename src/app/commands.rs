@@ -91,14 +91,23 @@ pub enum Command {
     /// The review's `[assembly]` keeps no struts file.
     ClearStruts,
     /// A note pinned to a part where a right-click met it (a world point, mm).
+    /// A note pinned to a part at a point of the part's frame (mm): where a right-click met
+    /// it, turned into the frame of the configuration drawn then.
     AddNote(crate::clearance::Solid, [f64; 3]),
-    /// Note `i` edited (its text, author, status …).
-    EditNote(usize, Box<crate::notes::Note>),
-    DeleteNote(usize),
+    /// The note of this id gets this text and author.
+    EditNote {
+        id: String,
+        text: String,
+        author: String,
+    },
+    /// The note of this id resolved or reopened.
+    SetNoteStatus(String, crate::notes::NoteStatus),
+    /// The note of this id deleted.
+    DeleteNote(String),
     /// A note at a world point (mm) with this text (a measurement kept).
     AddPointNote([f64; 3], String),
     /// Shows note `i`'s configuration and view.
-    GotoNote(usize),
+    GotoNote(String),
 
     // The controls around the document (no undo step: not saved).
     SetDriveMode(DriveMode),
@@ -204,7 +213,8 @@ impl Command {
             Command::SetAssembly(_) => "assembly settings",
             Command::ClearStruts => "struts cleared",
             Command::AddNote(..) | Command::AddPointNote(..) => "note added",
-            Command::EditNote(..) => "note edit",
+            Command::EditNote { .. } => "note edit",
+            Command::SetNoteStatus(..) => "note status",
             Command::DeleteNote(_) => "note deleted",
             Command::GotoNote(_) => "configuration move",
             _ => return None,

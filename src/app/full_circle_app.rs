@@ -247,7 +247,10 @@ impl eframe::App for FullCircleApp {
                     });
                     vp.tools.primitives = self.state.controls.primitives;
                     vp.tools.section = self.state.doc.section;
-                    vp.show(ui, &scene, caption.clone(), &highlight);
+                    let state = &self.state;
+                    vp.show(ui, &scene, caption.clone(), &highlight, &|solid, world| {
+                        state.point_in_part(solid, world)
+                    });
                     // A click of the measuring mode: measured with the design shown.
                     if let Some((o, d, shift)) = vp.tools.measure_click.take() {
                         let cut = vp.tools.section.map(crate::render::section_plane);
@@ -266,11 +269,7 @@ impl eframe::App for FullCircleApp {
                     // The section's handle dragged (applied below: one undo step a drag).
                     section_request = vp.tools.section_request.take();
                     // "add a note here": the part met and the point, in the scene shown.
-                    note_request = vp
-                        .tools
-                        .note_request
-                        .take()
-                        .and_then(|(i, at)| scene.parts.get(i).map(|p| (p.solid, at)));
+                    note_request = vp.tools.note_request.take();
                     // The view the user has is the review's (what Save writes).
                     self.state.review.view = vp.view();
                     if let Some(path) = self.state.controls.pending_png.take() {
@@ -289,7 +288,6 @@ impl eframe::App for FullCircleApp {
                     }
                 }
                 if let Some((solid, at)) = note_request {
-                    let at = [at.x as f64, at.y as f64, at.z as f64];
                     self.apply_in(crate::app::commands::Command::AddNote(solid, at), None);
                     self.tab = crate::app::Tab::Notes;
                 }

@@ -21,9 +21,10 @@ pub struct ViewTools {
     /// A click in the measuring mode this frame: the ray and whether Shift was held, for
     /// the app to measure with its design and configuration.
     pub measure_click: Option<(Vec3, Vec3, bool)>,
-    /// Where the last right-click met a part (its index in the scene, the world point),
-    /// for the context menu's "add a note here".
-    pub note_pick: Option<(usize, Vec3)>,
-    /// "add a note here" chosen this frame, for the app to add.
-    pub note_request: Option<(usize, Vec3)>,
+    /// Where the last right-click met a part: the part, the point in its frame (at the
+    /// configuration drawn then) and its name, for the context menu's "add a note here".
+    pub note_pick: Option<(crate::clearance::Solid, [f64; 3], String)>,
+    /// "add a note here" chosen this frame (the part and the point in its frame), for the
+    /// app to add.
+    pub note_request: Option<(crate::clearance::Solid, [f64; 3])>,
 }

@@ -162,6 +162,7 @@ impl Viewport {
         scene: &Scene,
         caption: Vec<String>,
         highlight: &[usize],
+        in_part: &dyn Fn(crate::clearance::Solid, [f64; 3]) -> [f64; 3],
     ) {
         let rect = ui.available_rect_before_wrap();
         let ppp = ui.ctx().pixels_per_point();
@@ -258,15 +259,18 @@ impl Viewport {
             let local = (p - rect.min) * ppp;
             let (o, dir) = self.camera.ray(local.x, local.y, size[0], size[1]);
             let cut = self.tools.section.map(render::section_plane);
-            self.tools.note_pick =
-                pick_at(scene, o, dir, self.tools.primitives, cut).map(|(i, t)| (i, o + dir * t));
+            self.tools.note_pick = pick_at(scene, o, dir, self.tools.primitives, cut)
+                .and_then(|(i, t)| scene.parts.get(i).map(|p| (p, o + dir * t)))
+                .map(|(p, w)| {
+                    let at = in_part(p.solid, [w.x, w.y, w.z].map(f64::from));
+                    (p.solid, at, p.name.clone())
+                });
         }
         self.tools.note_request = None;
-        response.context_menu(|ui| match self.tools.note_pick {
-            Some((i, at)) => {
-                let name = scene.parts.get(i).map_or("the part", |p| p.name.as_str());
+        response.context_menu(|ui| match &self.tools.note_pick {
+            Some((solid, at, name)) => {
                 if ui.button(format!("add a note here ({name})")).clicked() {
-                    self.tools.note_request = Some((i, at));
+                    self.tools.note_request = Some((*solid, *at));
                     ui.close();
                 }
             }
@@ -311,21 +315,25 @@ impl Viewport {
         let painter = ui.painter_at(rect);
         let ov = Renderer::overlay_for(scene, &self.camera, size[0], size[1], caption);
         // The overlay is laid out in texture pixels; scale to points. The pin under the
-        // pointer is highlighted, with its text.
+        // pointer (the nearest, where pins overlap) is highlighted, with its text.
         let pointer = response.hover_pos().map(|p| p - rect.min.to_vec2());
-        let pins = (ov.pins.iter())
-            .map(|p| {
-                let at = egui::pos2(p.at.x / ppp, p.at.y / ppp);
-                let disc = at - egui::vec2(0.0, overlay::pin_radius(false) + 8.0);
-                let hovered =
-                    pointer.is_some_and(|q| q.distance(disc) <= overlay::pin_radius(false) + 2.0);
-                overlay::OverlayPin {
-                    at,
-                    highlighted: p.highlighted || hovered,
-                    ..p.clone()
-                }
+        let disc = |at: egui::Pos2| at - egui::vec2(0.0, overlay::pin_radius(false) + 8.0);
+        let mut pins: Vec<overlay::OverlayPin> = (ov.pins.iter())
+            .map(|p| overlay::OverlayPin {
+                at: egui::pos2(p.at.x / ppp, p.at.y / ppp),
+                ..p.clone()
             })
             .collect();
+        let under = pointer.and_then(|q| {
+            (0..pins.len())
+                .map(|i| (i, q.distance(disc(pins[i].at))))
+                .filter(|(_, d)| *d <= overlay::pin_radius(false) + 2.0)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i)
+        });
+        if let Some(i) = under {
+            pins[i].highlighted = true;
+        }
         let scaled = overlay::Overlay {
             labels: ov
                 .labels

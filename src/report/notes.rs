@@ -6,12 +6,12 @@ use super::html::{Html, fx, html};
 use super::media::{self, Renderer};
 use super::workbook::{Cell, Sheet};
 use super::{ReportError, Settings};
-use crate::analysis::sensitivity::{KindGrid, PoseField};
+use crate::analysis::sensitivity::KindGrid;
 use crate::notes::{Anchor, NoteStatus};
 use crate::render::camera::OrbitCamera;
 use crate::review::{Resolved, Review};
 use crate::scene::ring::RING_GRID;
-use crate::scene::{FieldKind, RingField, Scene};
+use crate::scene::{RingField, Scene};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Writes the section when the review has notes; its sheet when it did.
@@ -28,12 +28,8 @@ pub(super) fn section(
     }
     let design = &resolved.design;
     let kinds = KindGrid::compute_with(design, RING_GRID, &review.correlation);
-    let ring = RingField::compute(
-        design,
-        &kinds,
-        FieldKind::Pose(PoseField::Alpha),
-        &resolved.sigma,
-    );
+    // The review's map, as the views show it.
+    let ring = RingField::compute(design, &kinds, resolved.field.plain(), &resolved.sigma);
     let aspect = settings.view_size.0 as f32 / settings.view_size.1 as f32;
     let open = review
         .notes

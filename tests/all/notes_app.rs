@@ -38,7 +38,10 @@ fn notes_are_added_edited_resolved_deleted_and_undone_each_as_one_step() {
     h.state_mut()
         .apply(Command::AddConfiguration("outer top".into()));
     h.run();
-    let at = on_strut(&h);
+    let at = h
+        .state()
+        .state
+        .point_in_part(Solid::Strut(2, 0), on_strut(&h));
     h.state_mut()
         .apply(Command::AddNote(Solid::Strut(2, 0), at));
     h.run();
@@ -128,7 +131,10 @@ fn notes_panel_snapshot() {
     let mut h = side(700.0);
     h.state_mut()
         .apply(Command::AddConfiguration("outer top".into()));
-    let at = on_strut(&h);
+    let at = h
+        .state()
+        .state
+        .point_in_part(Solid::Strut(2, 0), on_strut(&h));
     for (text, author) in [
         ("bracket 3 mm from strut 3.1 here", "M. Reviewer"),
         ("check the joint angle here", "J. Checker"),
@@ -136,17 +142,94 @@ fn notes_panel_snapshot() {
         h.state_mut()
             .apply(Command::AddNote(Solid::Strut(2, 0), at));
         let i = h.state().state.doc.notes.len() - 1;
-        let mut n = h.state().state.doc.notes[i].clone();
-        n.text = text.into();
-        n.author = author.into();
+        let id = h.state().state.doc.notes[i].id.clone();
+        h.state_mut().apply(Command::EditNote {
+            id,
+            text: text.into(),
+            author: author.into(),
+        });
         // A fixed time, for the picture.
-        n.created = "2026-12-23T15:04:05Z".into();
-        h.state_mut().apply(Command::EditNote(i, Box::new(n)));
+        h.state_mut().state.doc.notes[i].created = "2026-12-23T15:04:05Z".into();
     }
-    let mut n = h.state().state.doc.notes[1].clone();
-    n.status = NoteStatus::Resolved;
-    h.state_mut().apply(Command::EditNote(1, Box::new(n)));
+    h.state_mut()
+        .apply(Command::SetNoteStatus("n2".into(), NoteStatus::Resolved));
     h.run();
     let options = SnapshotOptions::new().threshold(2.0).max_failed_pixels(400);
     h.snapshot_options("panel-notes", &options);
+}
+
+#[test]
+fn what_is_typed_is_kept_when_resolving_filtering_or_deleting_another_note() {
+    use egui::accesskit::Role;
+    let mut h = side(1200.0);
+    let at = h
+        .state()
+        .state
+        .point_in_part(Solid::Strut(2, 0), on_strut(&h));
+    for _ in 0..3 {
+        h.state_mut()
+            .apply(Command::AddNote(Solid::Strut(2, 0), at));
+    }
+    h.run();
+    let text_of = |h: &Harness<'_, FullCircleApp>, id: &str| {
+        let n = h
+            .state()
+            .state
+            .doc
+            .notes
+            .iter()
+            .find(|n| n.id == id)
+            .cloned();
+        n.map(|n| (n.text, n.status))
+    };
+    // Typed into n1, then its "resolve" clicked straight away: both kept.
+    h.get_all_by_role(Role::MultilineTextInput)
+        .next()
+        .unwrap()
+        .click();
+    h.run();
+    h.get_all_by_role(Role::MultilineTextInput)
+        .next()
+        .unwrap()
+        .type_text("first");
+    h.run();
+    h.get_all_by_label("resolve").next().unwrap().click();
+    h.run();
+    assert_eq!(
+        text_of(&h, "n1"),
+        Some(("first".into(), NoteStatus::Resolved))
+    );
+    // Typed into n3, then n2 deleted (drawn before it): the text goes to n3.
+    h.get_all_by_role(Role::MultilineTextInput)
+        .nth(2)
+        .unwrap()
+        .click();
+    h.run();
+    h.get_all_by_role(Role::MultilineTextInput)
+        .nth(2)
+        .unwrap()
+        .type_text("third");
+    h.run();
+    h.get_all_by_label("delete").nth(1).unwrap().click();
+    h.run();
+    assert!(text_of(&h, "n2").is_none());
+    assert_eq!(text_of(&h, "n3"), Some(("third".into(), NoteStatus::Open)));
+    // Typed into n3 again, then the filter hides it: what was typed is kept.
+    h.get_all_by_role(Role::MultilineTextInput)
+        .nth(1)
+        .unwrap()
+        .click();
+    h.run();
+    h.get_all_by_role(Role::MultilineTextInput)
+        .nth(1)
+        .unwrap()
+        .type_text(" again");
+    h.run();
+    h.get_by_role_and_label(Role::RadioButton, "resolved")
+        .click();
+    h.run();
+    assert_eq!(
+        text_of(&h, "n3"),
+        Some(("third again".into(), NoteStatus::Open))
+    );
 }

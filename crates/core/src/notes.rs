@@ -148,6 +148,15 @@ impl NoteFile {
         if self.id.trim().is_empty() {
             return Err(("note.id".into(), "a note needs an id".into()));
         }
+        if !is_note_id(&self.id) {
+            return Err((
+                "note.id".into(),
+                format!(
+                    "{:?}: an id is letters, digits, '.', '_' and '-' (it names the note in the report and the glTF)",
+                    self.id
+                ),
+            ));
+        }
         let status = NoteStatus::parse(&self.status).ok_or_else(|| {
             (
                 key("status"),
@@ -245,7 +254,7 @@ impl NoteFile {
                 return err(
                     "view",
                     format!(
-                        "expected a preset's name or a camera table, found a {}",
+                        "expected a preset's name or a camera table, found {}",
                         other.type_str()
                     ),
                 );
@@ -262,6 +271,16 @@ impl NoteFile {
             view,
         })
     }
+}
+
+/// Whether `id` can be a note's: ASCII letters, digits, `.`, `_` and `-`, at most 64 (it
+/// names the note's element in the report and its node in the glTF).
+pub fn is_note_id(id: &str) -> bool {
+    !id.is_empty()
+        && id.len() <= 64
+        && id
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'_' | b'-'))
 }
 
 /// Checks a review's notes: each note, and no id twice.

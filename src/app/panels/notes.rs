@@ -19,13 +19,21 @@ pub enum Filter {
     Resolved,
 }
 
-/// The panel and what only it holds: the filter, the texts being typed.
+/// What is being typed into a note: its id, its text and author when typing began, and
+/// as typed (committed when the field lets go of the focus: one undo step an edit).
+#[derive(Debug, Clone, PartialEq)]
+struct Typing {
+    id: String,
+    base: (String, String),
+    text: String,
+    author: String,
+}
+
+/// The panel and what only it holds: the filter, what is being typed.
 #[derive(Default)]
 pub struct NotesPanel {
     filter: Filter,
-    /// The text and author being typed into note `i` (committed when the field loses
-    /// focus: one undo step an edit).
-    typing: Option<(usize, String, String)>,
+    typing: Option<Typing>,
 }
 
 impl super::panel::Panel for NotesPanel {
@@ -70,17 +78,27 @@ fn notes(ui: &mut egui::Ui, s: &AppState, panel: &mut NotesPanel, cx: &mut Panel
     ui.small(
         "right-click a part in the 3D view: \"add a note here\" (the pin moves with the part)",
     );
+    // What is being typed is let go when its note is gone or was changed meanwhile (an
+    // undo, a delete, another document opened): it belongs to what it was typed into.
+    if let Some(t) = &panel.typing
+        && !all
+            .iter()
+            .any(|n| n.id == t.id && (n.text.clone(), n.author.clone()) == t.base)
+    {
+        panel.typing = None;
+    }
+    let filter = panel.filter;
     ui.horizontal(|ui| {
         ui.label("show");
         ui.radio_value(&mut panel.filter, Filter::All, "all");
         ui.radio_value(&mut panel.filter, Filter::Open, "open");
         ui.radio_value(&mut panel.filter, Filter::Resolved, "resolved");
     });
-    ui.separator();
-    // A text being typed into a note that is gone (undo, delete) is let go.
-    if panel.typing.as_ref().is_some_and(|(i, ..)| *i >= all.len()) {
-        panel.typing = None;
+    // A filter changed while typing: what was typed is kept first.
+    if panel.filter != filter {
+        commit(panel, cx);
     }
+    ui.separator();
     for (i, n) in all.iter().enumerate() {
         let shown = match panel.filter {
             Filter::All => true,
@@ -117,7 +135,7 @@ fn note(
         }
     });
     let (mut text, mut author) = match &panel.typing {
-        Some((j, t, a)) if *j == i => (t.clone(), a.clone()),
+        Some(t) if t.id == n.id => (t.text.clone(), t.author.clone()),
         _ => (n.text.clone(), n.author.clone()),
     };
     let r_text = ui.add(
@@ -133,19 +151,16 @@ fn note(
         })
         .inner;
     if r_text.changed() || r_author.changed() {
-        panel.typing = Some((i, text.clone(), author.clone()));
+        panel.typing = Some(Typing {
+            id: n.id.clone(),
+            base: (n.text.clone(), n.author.clone()),
+            text,
+            author,
+        });
     }
     // Committed once the field lets go of the focus (one undo step an edit).
-    if (r_text.lost_focus() || r_author.lost_focus()) && (text != n.text || author != n.author) {
-        panel.typing = None;
-        cx.push(Command::EditNote(
-            i,
-            Box::new(Note {
-                text,
-                author,
-                ..n.clone()
-            }),
-        ));
+    if r_text.lost_focus() || r_author.lost_focus() {
+        commit(panel, cx);
     }
     ui.small(anchor_text(n));
     ui.horizontal(|ui| {
@@ -160,24 +175,31 @@ fn note(
             )
             .clicked()
         {
-            cx.push(Command::GotoNote(i));
+            cx.push(Command::GotoNote(n.id.clone()));
         }
         let (verb, status) = match n.status {
             NoteStatus::Open => ("resolve", NoteStatus::Resolved),
             NoteStatus::Resolved => ("reopen", NoteStatus::Open),
         };
         if ui.button(verb).clicked() {
-            cx.push(Command::EditNote(
-                i,
-                Box::new(Note {
-                    status,
-                    ..n.clone()
-                }),
-            ));
+            cx.push(Command::SetNoteStatus(n.id.clone(), status));
         }
         if ui.button("delete").clicked() {
-            cx.push(Command::DeleteNote(i));
+            cx.push(Command::DeleteNote(n.id.clone()));
         }
     });
-    let _ = s;
+    let _ = (s, i);
+}
+
+/// What is being typed, committed as the note's edit (when it changed it) and let go.
+fn commit(panel: &mut NotesPanel, cx: &mut PanelContext) {
+    if let Some(t) = panel.typing.take()
+        && (t.text.clone(), t.author.clone()) != t.base
+    {
+        cx.push(Command::EditNote {
+            id: t.id,
+            text: t.text,
+            author: t.author,
+        });
+    }
 }

@@ -54,18 +54,26 @@ impl AppState {
                     a.struts = None;
                 }
             }
-            Command::AddNote(solid, world) => {
-                self.add_note(solid, world);
+            Command::AddNote(solid, at_mm) => {
+                self.add_note_at(Anchor::Part { solid, at_mm });
             }
-            Command::EditNote(i, note) => {
-                self.edit_note(i, *note);
+            Command::EditNote { id, text, author } => {
+                if let Some(n) = self.doc.notes.iter_mut().find(|n| n.id == id) {
+                    n.text = text;
+                    n.author = author;
+                }
             }
-            Command::DeleteNote(i) => self.delete_note(i),
+            Command::SetNoteStatus(id, status) => {
+                if let Some(n) = self.doc.notes.iter_mut().find(|n| n.id == id) {
+                    n.status = status;
+                }
+            }
+            Command::DeleteNote(id) => self.doc.notes.retain(|n| n.id != id),
             Command::AddPointNote(at, text) => {
                 let i = self.add_note_at(Anchor::Point { point_mm: at });
                 self.doc.notes[i].text = text;
             }
-            Command::GotoNote(i) => self.goto_note(i),
+            Command::GotoNote(id) => self.goto_note(&id),
             Command::LoadStruts(path) => self.tasks.files.read(&path, crate::app::io::Read::Struts),
             Command::RequestAssembly => self.request_assembly(),
             Command::StartAssemblyMonteCarlo(samples) => self.start_assembly_mc(samples),

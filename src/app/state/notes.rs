@@ -8,18 +8,18 @@ use crate::kinematics::Vec3;
 use crate::notes::{Anchor, Note, NoteStatus};
 
 impl AppState {
-    /// Adds a note pinned to `solid` at the world point `world_mm` (where the click met it),
-    /// kept in the part's frame so it moves with the part; about the bookmark shown (if one
-    /// is) and the view the user has. Its id is the first `nK` free; its author the last
-    /// note's, else the user's login name. Gives its index.
-    pub fn add_note(&mut self, solid: Solid, world_mm: [f64; 3]) -> usize {
+    /// The point `world_mm` (where a right-click met `solid` at the configuration shown) in
+    /// the part's frame there, mm: what a note keeps so that its pin moves with the part.
+    pub fn point_in_part(&self, solid: Solid, world_mm: [f64; 3]) -> [f64; 3] {
         let f = crate::mesh::frames::frame(self.design(), &self.config.config, solid);
         let d = Vec3::from(world_mm) - f.origin;
-        let at_mm = [d.dot(&f.x), d.dot(&f.y), d.dot(&f.z)];
-        self.add_note_at(Anchor::Part { solid, at_mm })
+        [d.dot(&f.x), d.dot(&f.y), d.dot(&f.z)]
     }
 
-    /// Adds an empty note pinned by `anchor` (as [`Self::add_note`] does); gives its index.
+    /// Adds an empty note pinned by `anchor`, about the bookmark shown (if one is; not the
+    /// `shown` bookmark Save makes, which moves with every save) and the view the user has.
+    /// Its id is the first `nK` free; its author the last note's, else the user's login
+    /// name. Gives its index.
     pub fn add_note_at(&mut self, anchor: Anchor) -> usize {
         let id = (1..)
             .map(|k| format!("n{k}"))
@@ -30,7 +30,9 @@ impl AppState {
             .or_else(|| std::env::var("USER").ok())
             .or_else(|| std::env::var("USERNAME").ok())
             .unwrap_or_default();
-        let configuration = self.shown_bookmark();
+        let configuration = self
+            .shown_bookmark()
+            .filter(|b| b != crate::app::document::SHOWN);
         self.doc.notes.push(Note {
             id,
             text: String::new(),
@@ -44,26 +46,9 @@ impl AppState {
         self.doc.notes.len() - 1
     }
 
-    /// Note `i` becomes `note` (its id kept unique: an id in use by another is refused).
-    pub fn edit_note(&mut self, i: usize, note: Note) -> bool {
-        let taken = (self.doc.notes.iter().enumerate()).any(|(j, n)| j != i && n.id == note.id);
-        if i >= self.doc.notes.len() || taken || note.id.trim().is_empty() {
-            self.review.message = Some(format!("note '{}': give an id not in use", note.id));
-            return false;
-        }
-        self.doc.notes[i] = note;
-        true
-    }
-
-    pub fn delete_note(&mut self, i: usize) {
-        if i < self.doc.notes.len() {
-            self.doc.notes.remove(i);
-        }
-    }
-
-    /// Shows note `i`: its bookmark (if it names one) and its view (if it has one).
-    pub fn goto_note(&mut self, i: usize) {
-        let Some(n) = self.doc.notes.get(i).cloned() else {
+    /// Shows the note of `id`: its bookmark (if it names one) and its view (if it has one).
+    pub fn goto_note(&mut self, id: &str) {
+        let Some(n) = self.doc.notes.iter().find(|n| n.id == id).cloned() else {
             return;
         };
         if let Some(b) = (n.configuration.as_deref())

@@ -151,6 +151,10 @@ fn each_bad_note_is_one_line_naming_its_id_and_field() {
             "[[note]]\nid = \"l\"\nnode = [600.0, 10.0]\ncolour = \"red\"\n",
             "unknown field `colour`",
         ),
+        (
+            "[[note]]\nid = \"two words\"\nnode = [600.0, 10.0]\n",
+            "note.id: \"two words\": an id is letters, digits",
+        ),
     ];
     for (text, want) in cases {
         let e = parse(text).unwrap_err();

@@ -445,7 +445,7 @@ fn write_review(dir: &Path, s: &Spec) -> std::path::PathBuf {
     for (i, (text, anchor, resolved, preset, about)) in s.notes.iter().enumerate() {
         let parts = fullcircle_core::clearance::Solid::ALL;
         file.note.push(fullcircle_core::notes::NoteFile {
-            id: format!("n{i} \"{text}\""),
+            id: format!("n-{i}.{}", text.len()),
             text: text.clone(),
             author: format!("reviewer {i}"),
             status: if *resolved { "resolved" } else { "open" }.into(),
