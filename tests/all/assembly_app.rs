@@ -234,6 +234,15 @@ fn the_machines_monte_carlo_runs_with_progress_and_a_bad_file_says_so() {
         .as_ref()
         .unwrap();
     assert_eq!(kept.path.file_name().unwrap(), "struts.csv");
+    // "clear": the review keeps no struts file (an undo step), the settings stay.
+    h.get_by_label("clear").click();
+    h.run();
+    let a = h.state().state.doc.assembly.clone().unwrap();
+    assert!(a.struts.is_none());
+    assert_eq!(a.machines, Some(2));
+    h.state_mut().undo();
+    h.run();
+    assert!(h.state().state.doc.assembly.as_ref().unwrap().struts.is_some());
 }
 
 #[test]

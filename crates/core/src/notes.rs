@@ -404,7 +404,7 @@ pub fn note_configuration(
         .as_deref()
         .and_then(|name| bookmarks.iter().find(|b| b.name == name))
         .and_then(|b| b.solve(design).ok())
-        .unwrap_or_else(|| shown.clone())
+        .unwrap_or(*shown)
 }
 
 /// The start pose's configuration (where a note without a bookmark is seen when nothing
