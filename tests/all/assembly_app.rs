@@ -242,7 +242,16 @@ fn the_machines_monte_carlo_runs_with_progress_and_a_bad_file_says_so() {
     assert_eq!(a.machines, Some(2));
     h.state_mut().undo();
     h.run();
-    assert!(h.state().state.doc.assembly.as_ref().unwrap().struts.is_some());
+    assert!(
+        h.state()
+            .state
+            .doc
+            .assembly
+            .as_ref()
+            .unwrap()
+            .struts
+            .is_some()
+    );
 }
 
 #[test]
