@@ -11,7 +11,7 @@ use crate::analysis::montecarlo::MonteCarloSettings;
 use crate::analysis::sensitivity::N_KINDS;
 use crate::assembly::plan::{TABLE_BATCHES, TABLE_SPARES};
 use crate::assembly::{self, AssemblyResult, Plan, Strut};
-use crate::error_model::sources::KINDS;
+use crate::error_model::sources::kind_index;
 use crate::review::Review;
 use std::sync::atomic::AtomicBool;
 
@@ -90,6 +90,15 @@ pub(super) fn section(
     plan_html(page, &plan, &mut sheet);
     page.markup("</section>\n");
     Ok(Some(sheet))
+}
+
+/// A row of the sheet holding one figure: its item, its machine (if it is a machine's) and
+/// its value; the pair's columns empty.
+fn figure_row(sheet: &mut Sheet, item: String, machine: Option<usize>, value: f64) {
+    let mut row = vec![item.into(), machine.map_or(Cell::Empty, Cell::from)];
+    row.extend(std::iter::repeat_n(Cell::Empty, 5));
+    row.push(value.into());
+    sheet.row(row);
 }
 
 fn machines_html(
@@ -202,16 +211,7 @@ fn machines_html(
             ("file_order_rms_phi_worst_urad", f.rms_phi_worst_urad),
             ("file_order_yield", yield_of(f)),
         ] {
-            sheet.row(vec![
-                what.into(),
-                (k + 1).into(),
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-                Cell::Empty,
-                v.into(),
-            ]);
+            figure_row(sheet, what.into(), Some(k + 1), v);
         }
     }
     let unit = if r.objective == assembly::Objective::Max {
@@ -236,19 +236,10 @@ fn machines_html(
         ".</p>"
     );
     for (t, v) in ["chain12", "chain3"].iter().zip(r.matched.objective_value) {
-        sheet.row(vec![
-            format!("objective_{objective}_{t}").into(),
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            v.into(),
-        ]);
+        figure_row(sheet, format!("objective_{objective}_{t}"), None, v);
     }
     // Each pair's Δld against ±3σ* of its kind.
-    let star = |kind: &str| 3.0 * sigma[KINDS.iter().position(|k| *k == kind).expect("a kind")];
+    let star = |kind: &str| 3.0 * sigma[kind_index(kind).expect("a kind")];
     let mut s12 = Vec::new();
     let mut s3 = Vec::new();
     for (k, m) in r.matched.machines.iter().enumerate() {
@@ -388,16 +379,7 @@ fn plan_html(page: &mut Html, p: &Plan, sheet: &mut Sheet) {
         ("rms_r_worst_um_random", p.rms_r_worst_um_random),
         ("rms_r_worst_um_matched", p.rms_r_worst_um_matched),
     ] {
-        sheet.row(vec![
-            what.into(),
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            Cell::Empty,
-            v.into(),
-        ]);
+        figure_row(sheet, what.into(), None, v);
     }
     let chart = charts::series(
         "Loosening of the strut tolerance by matching (chains 1, 2)",

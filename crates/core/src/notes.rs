@@ -6,7 +6,7 @@
 
 use crate::clearance::Solid;
 use crate::design::Design;
-use crate::kinematics::{self, Configuration, Pose, Vec3};
+use crate::kinematics::{Configuration, Vec3};
 use crate::view::{CameraSpec, View, ViewPreset};
 use serde::{Deserialize, Serialize};
 
@@ -405,12 +405,6 @@ pub fn note_configuration(
         .and_then(|name| bookmarks.iter().find(|b| b.name == name))
         .and_then(|b| b.solve(design).ok())
         .unwrap_or(*shown)
-}
-
-/// The start pose's configuration (where a note without a bookmark is seen when nothing
-/// else is shown).
-pub fn start_configuration(design: &Design) -> Option<Configuration> {
-    kinematics::inverse(design, Pose::default_for(design)).ok()
 }
 
 #[cfg(test)]

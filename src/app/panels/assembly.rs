@@ -13,7 +13,6 @@ use super::super::task::Status;
 use super::panel::{AMBER, GREEN, PanelContext, RED};
 use crate::assembly::plan::{TABLE_BATCHES, TABLE_SPARES};
 use crate::assembly::{AssemblyResult, Machine, Objective, Plan, ReviewAssembly, StrutType};
-use crate::error_model::sources::KINDS;
 use egui::{Color32, RichText};
 use egui_plot::{Bar, BarChart, HLine, Legend, Line, Plot, PlotPoints, Points};
 
@@ -44,7 +43,7 @@ impl super::panel::Panel for AssemblyPanel {
 
 /// σ* of a kind in the tolerance set.
 fn sigma_star(s: &AppState, kind: &str) -> f64 {
-    s.sigma()[KINDS.iter().position(|k| *k == kind).expect("a kind")]
+    s.sigma()[crate::error_model::sources::kind_index(kind).expect("a kind")]
 }
 
 /// The review's `[assembly]` with one setting changed, as a command.

@@ -12,8 +12,7 @@ impl AppState {
     /// the part's frame there, mm: what a note keeps so that its pin moves with the part.
     pub fn point_in_part(&self, solid: Solid, world_mm: [f64; 3]) -> [f64; 3] {
         let f = crate::mesh::frames::frame(self.design(), &self.config.config, solid);
-        let d = Vec3::from(world_mm) - f.origin;
-        [d.dot(&f.x), d.dot(&f.y), d.dot(&f.z)]
+        f.to_local(&Vec3::from(world_mm)).into()
     }
 
     /// Adds an empty note pinned by `anchor`, about the bookmark shown (if one is; not the

@@ -9,7 +9,6 @@ use crate::analysis::montecarlo::{self, MonteCarloError, MonteCarloSettings};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
-use crate::error_model::sources::{KIND_MEMBERS, N_ORIENTATION};
 use rayon::prelude::*;
 use std::sync::atomic::AtomicBool;
 
@@ -155,12 +154,7 @@ impl AccuracyGrid {
         shift: &[f64; N_KINDS],
     ) -> Result<Self, AssemblyError> {
         let grid = TaskGrid::new(design, size);
-        let mut kind_of = [None; N_ORIENTATION];
-        for (k, members) in KIND_MEMBERS.iter().enumerate() {
-            for &m in *members {
-                kind_of[m] = Some(k);
-            }
-        }
+        let kind_of = crate::analysis::contributions::kind_of_source();
         let nodes: Vec<NodeTerms> = (0..size.nodes())
             .into_par_iter()
             .filter_map(|k| {

@@ -9,7 +9,7 @@ use crate::analysis::montecarlo::{QUANTILE, top_count};
 use crate::analysis::sensitivity::N_KINDS;
 use crate::analysis::workspace::{GridSize, TaskGrid};
 use crate::design::Design;
-use crate::error_model::sources::{KINDS, source_index};
+use crate::error_model::sources::{kind_index, source_index};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution as _, StandardNormal};
@@ -350,7 +350,7 @@ pub fn plan(
             }
         })
         .map_err(|(key, message)| AssemblyError::Setting { key, message })?;
-    let star = |name: &str| sigma[KINDS.iter().position(|k| *k == name).expect("a kind")];
+    let star = |name: &str| sigma[kind_index(name).expect("a kind")];
     let (s12, s3) = (star("dld12"), star("dld3"));
     for (name, s) in [("dld12", s12), ("dld3", s3)] {
         if !(s.is_finite() && s > 0.0) {

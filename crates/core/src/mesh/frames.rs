@@ -33,6 +33,13 @@ impl Frame {
         self.origin + self.x * q.x + self.y * q.y + self.z * q.z
     }
 
+    /// A world point in the frame: its components along x, y, z from the origin (the
+    /// inverse of [`Self::to_world`]; the axes are orthonormal).
+    pub fn to_local(&self, p: &Vec3) -> Vec3 {
+        let d = p - self.origin;
+        Vec3::new(d.dot(&self.x), d.dot(&self.y), d.dot(&self.z))
+    }
+
     /// As parry's pose (rotation by the axes as columns, then the origin).
     pub fn pose(&self) -> parry3d_f64::math::Pose {
         use parry3d_f64::math::{Mat3, Pose, Rot3, Vector};
