@@ -10,14 +10,27 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// `fullcircle --version`: the version and the commit the binary was built from (build.rs).
+const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (",
+    env!("FULLCIRCLE_COMMIT"),
+    ")"
+);
+
 /// Accuracy design of a 3-DOF parallel manipulator with full-circle rotation.
 ///
-/// With no subcommand, opens the desktop app on the design (default: the embedded one).
+/// With no subcommand, opens the desktop app on the design (default: the embedded one), or
+/// on the review or design FILE.
 #[derive(Debug, Parser)]
-#[command(name = "fullcircle", version, about)]
+#[command(name = "fullcircle", version = VERSION, about)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// A review or a design file to open the app on (what the desktop entry's
+    /// `Exec=fullcircle %f` runs).
+    #[arg(value_name = "FILE")]
+    pub file: Option<PathBuf>,
     /// A TOML design file (default: the review's design, else the embedded default).
     #[arg(long, global = true, value_name = "FILE")]
     pub design: Option<PathBuf>,
@@ -418,6 +431,20 @@ pub enum Command {
         /// (chosen by 5-fold cross-validation) or none [default: none, or the review's].
         #[arg(long, value_name = "UM,URAD|auto|none", allow_hyphen_values = true)]
         prior: Option<String>,
+    },
+    /// Prints the shell completion script for bash, zsh or fish (the package installs
+    /// them; docs/cli.md "Packaging").
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: cli::pkg::Shell,
+    },
+    /// Writes the man pages, fullcircle(1) and one per subcommand, as roff (without --out:
+    /// the main page on stdout).
+    Man {
+        /// The folder to write fullcircle.1 and fullcircle-SUB.1 into (it must exist).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Writes the review report: one self-contained HTML file.
     Report {

@@ -323,6 +323,22 @@ impl eframe::App for FullCircleApp {
     }
 }
 
+/// The window's icon: the package's 48 px icon (pkg/icons).
+fn window_icon() -> egui::IconData {
+    let png = include_bytes!("../../pkg/icons/48x48/fullcircle.png");
+    match image::load_from_memory_with_format(png, image::ImageFormat::Png) {
+        Ok(img) => {
+            let img = img.to_rgba8();
+            egui::IconData {
+                width: img.width(),
+                height: img.height(),
+                rgba: img.into_raw(),
+            }
+        }
+        Err(_) => egui::IconData::default(),
+    }
+}
+
 /// Opens the window on a design.
 pub fn run(
     design: Design,
@@ -366,7 +382,10 @@ pub fn run(
         },
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
-            .with_title("fullcircle — accuracy design of a full-circle parallel manipulator"),
+            .with_title("fullcircle — accuracy design of a full-circle parallel manipulator")
+            // The desktop entry's name (pkg/fullcircle.desktop) and the package's icon.
+            .with_app_id("fullcircle")
+            .with_icon(window_icon()),
         // A benchmark's window is always 1280×800, wherever the last one was.
         persist_window: benchmark.is_none(),
         ..Default::default()

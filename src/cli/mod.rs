@@ -7,6 +7,7 @@ pub mod calibration;
 mod clearance;
 mod csv;
 pub mod headless;
+pub mod pkg;
 mod poses;
 mod sets;
 mod table;
@@ -26,7 +27,7 @@ use fullcircle::scene::FieldKind;
 use poses::wrapped_deg;
 use serde_json::{Value, json};
 use sets::{correlation_for, default_set_with, tolerance_set};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use table::Table;
 
@@ -66,7 +67,22 @@ pub struct Report {
 }
 
 /// Runs the parsed command line.
-pub fn run(cli: Cli) -> Result<()> {
+pub fn run(mut cli: Cli) -> Result<()> {
+    // What the package ships: no design, no review.
+    match &cli.command {
+        Some(Command::Completions { shell }) => {
+            print!("{}", pkg::completions(*shell));
+            return Ok(());
+        }
+        Some(Command::Man { out }) => {
+            print!("{}", pkg::man(out.as_deref())?);
+            return Ok(());
+        }
+        _ => {}
+    }
+    if let Some(file) = cli.file.take() {
+        open_file(&mut cli, file)?;
+    }
     let review = match cli.review.as_deref() {
         Some(p) => Some(Review::read(p).map_err(|e| anyhow!("--review: {e}"))?),
         None => None,
@@ -198,6 +214,8 @@ pub fn run(cli: Cli) -> Result<()> {
     };
     handle_interrupts();
     let report = match command {
+        // Printed before the design was read.
+        Command::Completions { .. } | Command::Man { .. } => return Ok(()),
         Command::Ik { pose, calibration } => match calibration.as_deref() {
             Some(file) => calibration::ik(&design, &pose, file)?,
             None => poses::ik(&design, &pose)?,
@@ -566,6 +584,48 @@ fn review_for_flags(cli: &Cli, review: Review, design: Design) -> Result<Resolve
         (None, None) => None,
     };
     review.resolve(&o).map_err(|e| anyhow!("{e}"))
+}
+
+/// `fullcircle FILE` (the desktop entry's `%f`): FILE is the review or the design the app
+/// opens on, as `--review FILE` or `--design FILE` would be, by what the file holds.
+fn open_file(cli: &mut Cli, file: PathBuf) -> Result<()> {
+    if cli.command.is_some() {
+        bail!(
+            "'{}': a file opens the app and takes no subcommand (give subcommands --review or --design)",
+            file.display()
+        );
+    }
+    if !file.exists() {
+        bail!(
+            "'{}': no such file, and not a subcommand (fullcircle --help lists them)",
+            file.display()
+        );
+    }
+    let text = fullcircle::files::read_text(&file, fullcircle::files::INPUT_LIMIT)
+        .map_err(|e| anyhow!("'{}': {e}", file.display()))?;
+    let kind =
+        fullcircle::review::classify(&text).map_err(|e| anyhow!("'{}': {e}", file.display()))?;
+    let (slot, flag) = match kind {
+        fullcircle::review::FileKind::Review => (&mut cli.review, "--review"),
+        fullcircle::review::FileKind::Design => (&mut cli.design, "--design"),
+        fullcircle::review::FileKind::Tolerances => bail!(
+            "'{}': a tolerance set, not a review or a design (open it with --tolerances)",
+            file.display()
+        ),
+    };
+    if slot.is_some() {
+        bail!(
+            "'{}' is a {} file, and {flag} is given too: give it once",
+            file.display(),
+            if flag == "--review" {
+                "review"
+            } else {
+                "design"
+            }
+        );
+    }
+    *slot = Some(file);
+    Ok(())
 }
 
 /// Design B of `--compare`: a design file, or a review file's design; it must reach its

@@ -28,6 +28,7 @@ mod measure_cut;
 mod meshes_drawn;
 mod notes_app;
 mod notes_cli;
+mod packaging;
 mod report;
 mod report_assembly;
 mod report_browser;
