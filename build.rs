@@ -1,20 +1,30 @@
 //! Names the commit the binary is built from, for `fullcircle --version` (docs/cli.md
-//! "Packaging"): `FULLCIRCLE_COMMIT` is git's short hash with `+dirty` when the tree had
-//! changes, or `unknown` outside a git checkout (a source tarball).
+//! "Packaging"): `FULLCIRCLE_COMMIT` is git's short hash, with `+dirty` when tracked files
+//! had uncommitted changes, or `unknown` outside a git checkout of this repository (a
+//! source tarball, even one unpacked inside another repository).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn git(args: &[&str]) -> Option<String> {
-    let out = Command::new("git").args(args).output().ok()?;
+    // No optional locks: `git status` must not rewrite the index (and so rerun this).
+    let out = Command::new("git")
+        .arg("--no-optional-locks")
+        .args(args)
+        .output()
+        .ok()?;
     out.status
         .success()
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 fn main() {
+    let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
+    let ours = git(&["rev-parse", "--show-toplevel"])
+        .and_then(|top| Path::new(&top).canonicalize().ok())
+        .is_some_and(|top| manifest.canonicalize().is_ok_and(|m| m == top));
     let commit = match git(&["rev-parse", "--short=12", "HEAD"]) {
-        Some(hash) if !hash.is_empty() => {
+        Some(hash) if ours && !hash.is_empty() => {
             // Tracked files changed (untracked ones, such as build outputs, do not count).
             let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
                 .is_some_and(|s| !s.is_empty());
@@ -23,14 +33,18 @@ fn main() {
         _ => "unknown".to_string(),
     };
     println!("cargo:rustc-env=FULLCIRCLE_COMMIT={commit}");
-    // Re-run when the commit or the tree changes: HEAD, the branch it names, the index, and
-    // the sources.
-    if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
-        let dir = Path::new(&dir);
-        println!("cargo:rerun-if-changed={}", dir.join("HEAD").display());
-        println!("cargo:rerun-if-changed={}", dir.join("index").display());
-        if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
-            println!("cargo:rerun-if-changed={}", dir.join(head).display());
+    // Re-run when the commit changes (HEAD, HEAD's log, the branch, loose or packed) or the
+    // sources do; only paths that exist (a missing one would re-run it on every build).
+    let mut watch: Vec<String> = ["HEAD", "logs/HEAD", "packed-refs"]
+        .iter()
+        .filter_map(|p| git(&["rev-parse", "--git-path", p]))
+        .collect();
+    if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        watch.extend(git(&["rev-parse", "--git-path", &head]));
+    }
+    if ours {
+        for path in watch.iter().filter(|p| Path::new(p).exists()) {
+            println!("cargo:rerun-if-changed={path}");
         }
     }
     for path in [
@@ -38,8 +52,6 @@ fn main() {
         "crates/core/src",
         "Cargo.toml",
         "Cargo.lock",
-        "assets",
-        "shaders",
         "vendor",
     ] {
         println!("cargo:rerun-if-changed={path}");

@@ -68,20 +68,14 @@ pub struct Report {
 
 /// Runs the parsed command line.
 pub fn run(mut cli: Cli) -> Result<()> {
-    // What the package ships: no design, no review.
-    match &cli.command {
-        Some(Command::Completions { shell }) => {
-            print!("{}", pkg::completions(*shell));
-            return Ok(());
-        }
-        Some(Command::Man { out }) => {
-            print!("{}", pkg::man(out.as_deref())?);
-            return Ok(());
-        }
-        _ => {}
-    }
     if let Some(file) = cli.file.take() {
         open_file(&mut cli, file)?;
+    }
+    // What the package ships: no design, no review.
+    match &cli.command {
+        Some(Command::Completions { shell }) => return emit(&pkg::completions(*shell)),
+        Some(Command::Man { out }) => return emit(&pkg::man(out.as_deref())?),
+        _ => {}
     }
     let review = match cli.review.as_deref() {
         Some(p) => Some(Review::read(p).map_err(|e| anyhow!("--review: {e}"))?),

@@ -438,7 +438,9 @@ fn montecarlo_json_shape() {
 #[test]
 fn a_closed_stdout_is_a_quiet_exit_not_a_panic() {
     use std::process::Stdio;
-    let cases: [&[&str]; 5] = [
+    let cases: [&[&str]; 7] = [
+        &["completions", "bash"],
+        &["man"],
         &["ik", "--pose", "500,0,100"],
         &["ik", "--pose", "500,0,100", "--json"],
         &["errmap", "--pose", "500,0,100"],

@@ -248,6 +248,7 @@ fn a_file_opens_the_app_as_its_review_or_its_design() {
     fails(&["no-such-file.toml"], "no such file, and not a subcommand");
     fails(&["errmpa", "--pose", "1,2,3"], "'errmpa': no such file");
     fails(&[design, "ik", "--pose", "0,0,0"], "takes no subcommand");
+    fails(&[design, "man"], "takes no subcommand");
     fails(&[review, "--review", review], "--review is given too");
     let broken = tmp.path().join("broken.toml");
     std::fs::write(&broken, "[review\n").unwrap();
@@ -265,6 +266,10 @@ fn the_desktop_entry_icons_and_package_assets_are_in_place() {
     assert_eq!(keys["Type"], "Application");
     assert_eq!(keys["Exec"], "fullcircle %f");
     assert_eq!(keys["Icon"], "fullcircle");
+    assert_eq!(
+        keys["MimeType"], "application/toml;",
+        "it opens review and design files"
+    );
     assert_eq!(keys["Name"], "fullcircle");
     assert!(!keys["GenericName"].is_empty() && !keys["Comment"].is_empty());
     let categories: Vec<&str> = keys["Categories"].split(';').collect();
