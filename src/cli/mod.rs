@@ -595,11 +595,7 @@ fn open_file(cli: &mut Cli, file: PathBuf) -> Result<()> {
             file.display()
         );
     }
-    let text = fullcircle::files::read_text(&file, fullcircle::files::INPUT_LIMIT)
-        .map_err(|e| anyhow!("'{}': {e}", file.display()))?;
-    let kind =
-        fullcircle::review::classify(&text).map_err(|e| anyhow!("'{}': {e}", file.display()))?;
-    let (slot, flag) = match kind {
+    let (slot, flag) = match file_kind(&file, "")? {
         fullcircle::review::FileKind::Review => (&mut cli.review, "--review"),
         fullcircle::review::FileKind::Design => (&mut cli.design, "--design"),
         fullcircle::review::FileKind::Tolerances => bail!(
@@ -622,14 +618,18 @@ fn open_file(cli: &mut Cli, file: PathBuf) -> Result<()> {
     Ok(())
 }
 
+/// What a review, design or tolerance file holds (read within the input limit); errors
+/// begin with `flag` (`"--compare "`, or nothing) and the file's name.
+fn file_kind(path: &Path, flag: &str) -> Result<fullcircle::review::FileKind> {
+    let text = fullcircle::files::read_text(path, fullcircle::files::INPUT_LIMIT)
+        .map_err(|e| anyhow!("{flag}'{}': {e}", path.display()))?;
+    fullcircle::review::classify(&text).map_err(|e| anyhow!("{flag}'{}': {e}", path.display()))
+}
+
 /// Design B of `--compare`: a design file, or a review file's design; it must reach its
 /// task section.
 fn compare_design(path: &Path) -> Result<Design> {
-    let text = fullcircle::files::read_text(path, fullcircle::files::INPUT_LIMIT)
-        .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?;
-    let design = match fullcircle::review::classify(&text)
-        .map_err(|e| anyhow!("--compare '{}': {e}", path.display()))?
-    {
+    let design = match file_kind(path, "--compare ")? {
         fullcircle::review::FileKind::Review => Review::read(path)
             .map_err(|e| anyhow!("--compare: {e}"))?
             .design

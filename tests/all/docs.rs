@@ -9,7 +9,8 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     crate::common::source_files(dir, &["rs", "wgsl"], out);
 }
 
-fn root() -> PathBuf {
+/// The repository's root (the root package's folder).
+pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 

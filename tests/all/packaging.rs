@@ -6,12 +6,9 @@
 //! `UPDATE_SNAPSHOTS=1` rewrites the generated files under pkg/.
 
 use crate::cli::{bin, fails, run};
+use crate::docs::root;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+use std::path::Path;
 
 fn stdout(args: &[&str]) -> String {
     let out = run(args);
