@@ -13,6 +13,7 @@ pub mod design;
 pub mod error_model;
 pub mod field;
 pub mod files;
+pub mod generic;
 pub mod json;
 pub mod kinematics;
 pub mod mesh;

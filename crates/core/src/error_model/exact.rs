@@ -105,7 +105,8 @@ impl ChainPrimitives {
     fn ua(&self) -> Vec3 {
         Vec3::new(self.ua_r, self.ua_t, self.ua_z)
     }
-    fn values(&self) -> [(&'static str, f64); 20] {
+    /// The 20 values with their names (`db_r`, …, `dl2_2`), in docs/model.md §4's order.
+    pub fn values(&self) -> [(&'static str, f64); 20] {
         [
             ("db_r", self.db_r),
             ("db_t", self.db_t),

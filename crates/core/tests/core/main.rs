@@ -9,6 +9,7 @@ mod correlation;
 mod error_model;
 mod kinematics;
 mod layering;
+mod mechanisms;
 mod meshes;
 mod notes;
 mod reading;

@@ -1,0 +1,390 @@
+//! The numeric engine on mechanism files (docs/mechanisms.md) against the closed forms and
+//! the hand-derived maps: every column of J_θ and J_r at every reachable node of a 36 × 21
+//! section at θ0 ∈ {0, 2 rad}, for the default design and others; IK/FK round trips; the
+//! numeric exact solution against today's exact solver; the file's one-line refusals.
+
+use fullcircle_core::design::Design;
+use fullcircle_core::error_model::exact::{self, ChainPrimitives};
+use fullcircle_core::error_model::{ErrorMaps, PrimitiveErrors};
+use fullcircle_core::generic::{self, Mechanism, MechanismError, MechanismFile, Solution};
+use fullcircle_core::kinematics::{self, Pose, Vec3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::TAU;
+use std::path::PathBuf;
+
+fn asset(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/mechanisms")
+        .join(name)
+}
+
+/// A design's mechanism, through the file's text (so the reader is on the path).
+fn mechanism_of(design: &Design) -> Mechanism {
+    let text = generic::export(design).unwrap().to_toml();
+    Mechanism::from_toml(&text).unwrap()
+}
+
+/// Designs other than the default: every geometric field moved, each still mostly
+/// reachable over its task section.
+fn other_designs() -> Vec<Design> {
+    let mut a = Design {
+        name: "longer links, wider platform".into(),
+        ..Default::default()
+    };
+    a.chain12.active_length = 350.0;
+    a.chain12.strut_length = 440.0;
+    a.platform.half_length = 75.0;
+    a.platform.joint_spacing = 60.0;
+    let mut b = Design {
+        name: "raised chain 3".into(),
+        ..Default::default()
+    };
+    b.chain3.pivot_height = 90.0;
+    b.chain3.active_length = 320.0;
+    b.chain3.strut_length = 340.0;
+    b.platform.attach_height = 55.0;
+    b.platform.attach_setback = 60.0;
+    vec![a, b]
+}
+
+#[test]
+fn the_shipped_file_is_the_default_designs_export() {
+    let text = generic::export(&Design::default()).unwrap().to_toml();
+    let path = asset("fullcircle.toml");
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &text).unwrap();
+    }
+    let shipped = std::fs::read_to_string(&path).expect("assets/mechanisms/fullcircle.toml");
+    assert_eq!(shipped, text, "regenerate with UPDATE_SNAPSHOTS=1");
+    let file = MechanismFile::parse(&shipped).unwrap();
+    assert_eq!(file.primitive.len(), 60);
+    assert_eq!(file.source.len(), 48);
+    let m = file.build().unwrap();
+    assert!(m.has_model_sources());
+    // The file round-trips through its own writer.
+    assert_eq!(MechanismFile::parse(&file.to_toml()).unwrap(), file);
+}
+
+/// Compares the numeric maps with the hand-derived ones, column by column, relative to
+/// each map's largest entry; returns the worst relative difference.
+fn compare(num: &ErrorMaps, hand: &ErrorMaps) -> f64 {
+    let t = (num.orientation - hand.orientation).amax() / hand.orientation.amax();
+    let r = (num.position - hand.position).amax() / hand.position.amax();
+    t.max(r)
+}
+
+/// Sweeps a 36 × 21 section at θ0: the closed form and the numeric engine must agree on
+/// which nodes are reachable, and their maps at every reachable one. Returns the count.
+fn sweep(design: &Design, m: &Mechanism, theta0: f64) -> usize {
+    let t = &design.task;
+    let mut warm: Option<Solution> = None;
+    let mut reached = 0;
+    let mut worst = 0.0f64;
+    for a in 0..36 {
+        for b in 0..21 {
+            // A serpentine order, so each node warm-starts from its neighbour.
+            let b = if a % 2 == 0 { b } else { 20 - b };
+            let rho = t.rho_min + (t.rho_max - t.rho_min) * a as f64 / 35.0;
+            let z = t.z_min + (t.z_max - t.z_min) * b as f64 / 20.0;
+            let pose = Pose { theta0, rho, z };
+            let closed = kinematics::inverse(design, pose)
+                .ok()
+                .and_then(|c| ErrorMaps::new(design, &c).ok().map(|maps| (c, maps)));
+            let numeric = m.ik(pose.xyz(), warm.as_ref());
+            let (Some((config, hand)), Ok(sol)) = (&closed, &numeric) else {
+                assert_eq!(
+                    closed.is_some(),
+                    numeric.is_ok(),
+                    "{}: reachability differs at ρ = {rho}, z = {z}, θ0 = {theta0}: {:?}",
+                    design.name,
+                    numeric.as_ref().err()
+                );
+                continue;
+            };
+            warm = Some(*sol);
+            // The numeric IK gives the closed form's motor angles.
+            for k in 0..3 {
+                let d = (sol.motors[k] - config.motors().0[k]).rem_euclid(TAU);
+                assert!(d.min(TAU - d) < 1e-9, "motor {k} at ρ = {rho}, z = {z}");
+            }
+            let maps = m.maps(sol).unwrap();
+            assert!(
+                maps.lumping_residual < 1e-12,
+                "lumping {}",
+                maps.lumping_residual
+            );
+            let num = maps.to_error_maps(m).unwrap();
+            let rel = compare(&num, hand);
+            assert!(
+                rel <= 1e-9,
+                "{}: maps differ by {rel:e} of the largest entry at ρ = {rho}, z = {z}, θ0 = {theta0}",
+                design.name
+            );
+            // The same inert columns (docs/model.md §5) where the hand maps have them.
+            assert_eq!(num.zero_columns(), hand.zero_columns());
+            worst = worst.max(rel);
+            reached += 1;
+        }
+    }
+    eprintln!(
+        "{}: θ0 = {theta0}: {reached} nodes, worst {worst:.2e}",
+        design.name
+    );
+    reached
+}
+
+#[test]
+fn numeric_maps_equal_the_hand_derived_columns_of_the_default_design() {
+    let design = Design::default();
+    let m =
+        Mechanism::from_toml(&std::fs::read_to_string(asset("fullcircle.toml")).unwrap()).unwrap();
+    for theta0 in [0.0, 2.0] {
+        // The default's task section is wholly reachable.
+        assert_eq!(sweep(&design, &m, theta0), 36 * 21);
+    }
+}
+
+#[test]
+fn numeric_maps_equal_the_hand_derived_columns_of_other_designs() {
+    for design in other_designs() {
+        design.validate().unwrap();
+        let m = mechanism_of(&design);
+        for theta0 in [0.0, 2.0] {
+            assert!(sweep(&design, &m, theta0) > 36 * 21 / 2, "{}", design.name);
+        }
+    }
+}
+
+#[test]
+fn reachability_agrees_beyond_the_task_section() {
+    // A section twice as large as the task's: nodes out of reach of either chain, or past
+    // a joint range, are unreachable for both engines.
+    let mut design = Design::default();
+    let m = mechanism_of(&design);
+    let t = design.task;
+    design.task.rho_min = 0.5 * t.rho_min;
+    design.task.rho_max = t.rho_max + 0.8 * (t.rho_max - t.rho_min);
+    design.task.z_min = t.z_min - 250.0;
+    design.task.z_max = t.z_max + 250.0;
+    let n = sweep(&design, &m, 1.0);
+    assert!(n > 100 && n < 36 * 21, "{n} reachable");
+}
+
+#[test]
+fn ik_and_fk_round_trip() {
+    let design = Design::default();
+    let m = mechanism_of(&design);
+    let mut rng = ChaCha8Rng::seed_from_u64(47);
+    let t = &design.task;
+    for _ in 0..60 {
+        let pose = Pose {
+            theta0: rng.random_range(0.0..TAU),
+            rho: rng.random_range(t.rho_min..=t.rho_max),
+            z: rng.random_range(t.z_min..=t.z_max),
+        };
+        let sol = m.ik(pose.xyz(), None).unwrap();
+        // FK(IK(p)) = p, from the home configuration (not from the answer).
+        let back = m.fk(sol.motors).unwrap();
+        assert!((back.position - pose.xyz()).amax() < 1e-9, "{pose:?}");
+        // The platform turns with θ0 only (docs/model.md §1).
+        let rz = nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), pose.theta0);
+        assert!((back.orientation - rz.matrix()).amax() < 1e-9);
+        // IK(FK(φ)) = φ, against the closed form too.
+        let closed = kinematics::forward(
+            &design,
+            kinematics::MotorAngles(sol.motors.map(|a| a.rem_euclid(TAU))),
+        )
+        .unwrap();
+        assert!((closed.pose.xyz() - back.position).amax() < 1e-9);
+        let again = m.ik(back.position, Some(&back)).unwrap();
+        for k in 0..3 {
+            let d = (again.motors[k] - sol.motors[k]).rem_euclid(TAU);
+            assert!(d.min(TAU - d) < 1e-9);
+        }
+        let r = m.report(&back);
+        let c = closed.betas();
+        #[allow(clippy::needless_range_loop)]
+        for k in 0..3 {
+            assert!((r.beta[k] - c[k]).abs() < 1e-9);
+            let d = (r.theta[k] - closed.theta[k]).rem_euclid(TAU);
+            assert!(d.min(TAU - d) < 1e-9);
+        }
+    }
+}
+
+fn random_primitives(rng: &mut ChaCha8Rng) -> PrimitiveErrors {
+    let mut e = PrimitiveErrors::default();
+    for i in 0..3 {
+        let mut c = ChainPrimitives::default();
+        let values = c.values();
+        let mut set = |name: &str, v: f64| match name {
+            "db_r" => c.db_r = v,
+            "db_t" => c.db_t = v,
+            "db_z" => c.db_z = v,
+            "uB_r" => c.ub_r = v,
+            "uB_t" => c.ub_t = v,
+            "uB_z" => c.ub_z = v,
+            "dl1" => c.dl1 = v,
+            "uC_r" => c.uc_r = v,
+            "uC_t" => c.uc_t = v,
+            "uC_z" => c.uc_z = v,
+            "deC" => c.de_c = v,
+            "da_r" => c.da_r = v,
+            "da_t" => c.da_t = v,
+            "da_z" => c.da_z = v,
+            "uA_r" => c.ua_r = v,
+            "uA_t" => c.ua_t = v,
+            "uA_z" => c.ua_z = v,
+            "deA" => c.de_a = v,
+            "dl2_1" => c.dl2_1 = v,
+            "dl2_2" => c.dl2_2 = v,
+            other => panic!("{other}"),
+        };
+        for (name, _) in values {
+            // Lengths ±50 µm, angles ±200 µrad.
+            let v = if name.starts_with('u') { 200.0 } else { 50.0 };
+            set(name, rng.random_range(-v..=v));
+        }
+        *e.chain_mut(i) = c;
+    }
+    e
+}
+
+#[test]
+fn the_numeric_exact_solution_is_the_exact_solvers() {
+    let design = Design::default();
+    let m = mechanism_of(&design);
+    let names = m.primitive_names();
+    let mut rng = ChaCha8Rng::seed_from_u64(4747);
+    let t = &design.task;
+    let mut worst = (0.0f64, 0.0f64);
+    for _ in 0..20 {
+        let errors = random_primitives(&mut rng);
+        let pose = Pose {
+            theta0: rng.random_range(0.0..TAU),
+            rho: rng.random_range(t.rho_min..=t.rho_max),
+            z: rng.random_range(t.z_min..=t.z_max),
+        };
+        let config = kinematics::inverse(&design, pose).unwrap();
+        let truth = exact::solve(&design, &config, &errors).unwrap();
+        let mut values = vec![0.0; names.len()];
+        for (i, chain) in errors.chains().iter().enumerate() {
+            for (name, v) in chain.values() {
+                values[m
+                    .primitive_index(&format!("chain{}.{name}", i + 1))
+                    .unwrap()] = v;
+            }
+        }
+        let sol = m.ik(pose.xyz(), None).unwrap();
+        let num = m.exact(&sol, &values).unwrap();
+        // 1e-12 mm = 1e-9 µm; the rotation likewise where it acts, at the platform's joints
+        // (≤ 100 mm from P): 1e-12 mm there is 1e-8 µrad.
+        let dr = (num.dr_um - truth.dr_um).amax();
+        let th = (num.theta_urad - truth.theta_urad).amax();
+        assert!(dr <= 1e-9, "Δr differs by {dr:e} µm");
+        assert!(th <= 1e-8, "θ differs by {th:e} µrad");
+        worst = (worst.0.max(dr), worst.1.max(th));
+    }
+    eprintln!(
+        "worst differences: Δr {:.2e} µm, θ {:.2e} µrad",
+        worst.0, worst.1
+    );
+}
+
+fn refusal(text: &str) -> String {
+    let msg = match Mechanism::from_toml(text) {
+        Ok(_) => panic!("the file was accepted"),
+        Err(e) => e.to_string(),
+    };
+    assert!(!msg.contains('\n'), "one line: {msg}");
+    msg
+}
+
+/// The refusal of a file (a `Mechanism` has no short Debug form to unwrap through).
+fn build_err(f: &MechanismFile) -> String {
+    match f.build() {
+        Ok(_) => panic!("the file was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn shipped() -> String {
+    std::fs::read_to_string(asset("fullcircle.toml")).unwrap()
+}
+
+#[test]
+fn bad_files_are_refused_in_one_line_naming_the_field() {
+    let base = shipped();
+    // An unknown joint type.
+    let t = base.replacen("type = \"revolute\"", "type = \"prismatic\"", 1);
+    let msg = refusal(&t);
+    assert!(
+        msg.contains("chain[0] (chain1).actuator.type")
+            && msg.contains("prismatic")
+            && msg.contains("unknown joint type"),
+        "{msg}"
+    );
+    let t = base.replacen("joint = \"spherical\"", "joint = \"universal\"", 1);
+    assert!(refusal(&t).contains("parallelogram.joint"));
+    // A source naming an unknown primitive.
+    let t = base.replacen("\"chain1.dl2_1\" = 0.5", "\"chain1.dl2_3\" = 0.5", 1);
+    let msg = refusal(&t);
+    assert!(
+        msg.contains("source 'dla1'") && msg.contains("unknown primitive 'chain1.dl2_3'"),
+        "{msg}"
+    );
+    // A closure that does not close at home: its residual.
+    let file = MechanismFile::parse(&base).unwrap();
+    let mut f = file.clone();
+    f.chain[1].parallelogram.strut_mm += 0.25;
+    let msg = build_err(&f);
+    assert!(
+        msg.contains("does not close at the home pose")
+            && msg.contains("chain2")
+            && msg.contains("2.500e-1 mm"),
+        "{msg}"
+    );
+    // Another version.
+    let msg = refusal(&base.replacen("format = 0", "format = 1", 1));
+    assert!(msg.contains("format") && msg.contains("format 0"), "{msg}");
+    // An unknown primitive kind, a missing axis.
+    let msg = refusal(&base.replacen("kind = \"pivot.offset\"", "kind = \"pivot.wobble\"", 1));
+    assert!(msg.contains("primitive[0] (chain1.db_r).kind"), "{msg}");
+    // Not three chains.
+    let mut f = file.clone();
+    f.chain.pop();
+    assert!(build_err(&f).contains("three parallelogram chains"));
+    // Joint lines that do not make a parallelogram.
+    let mut f = file.clone();
+    f.chain[0].parallelogram.joint_line = [0.0, 0.3, 1.0];
+    let msg = build_err(&f);
+    assert!(msg.contains("chain1") && msg.contains("home pose"), "{msg}");
+    // Dependent sources.
+    let mut f = file.clone();
+    f.source[1].of = f.source[0].of.clone();
+    assert!(build_err(&f).contains("not independent"));
+}
+
+#[test]
+fn a_singular_configuration_is_refused() {
+    // Every joint line along Z: no parallelogram resists a turn of the platform about Z, so
+    // the closure's Jacobian is singular. Chain 3's link-side line is given at motor angle
+    // 0 and turns with the link about −t̂: at home it is Z when it starts as
+    // (sin θ3, 0, cos θ3).
+    let mut f = MechanismFile::parse(&shipped()).unwrap();
+    let t3 = f.home.motors_deg[2].to_radians();
+    f.chain[2].link.joint_line = [t3.sin(), 0.0, t3.cos()];
+    f.chain[2].parallelogram.joint_line = [0.0, 0.0, 1.0];
+    let msg = build_err(&f);
+    assert!(
+        msg.starts_with("singular configuration at the file's home pose"),
+        "{msg}"
+    );
+    assert!(!msg.contains('\n'));
+    // On the axis, where θ0 is undefined: a typed error, never NaN.
+    let m = mechanism_of(&Design::default());
+    let e = m.ik(Vec3::new(0.0, 0.0, 100.0), None).unwrap_err();
+    assert!(matches!(e, MechanismError::OnAxis { .. }), "{e}");
+}
