@@ -6,6 +6,7 @@ mod assemble;
 pub mod calibration;
 mod clearance;
 mod csv;
+mod errmap;
 pub mod headless;
 pub mod pkg;
 mod poses;
@@ -15,16 +16,13 @@ mod table;
 use crate::{Cli, Command};
 use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation;
-use fullcircle::analysis::correlation::Correlation;
 use fullcircle::analysis::workspace::{GridSize, Reachability, TaskGrid};
 use fullcircle::design::Design;
-use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCES};
 use fullcircle::error_model::{ErrorMaps, PrimitiveErrors, exact};
 use fullcircle::kinematics::{self, Configuration, MotorAngles, Pose};
 use fullcircle::render::camera::ViewPreset;
 use fullcircle::review::{DesignSource, Overrides, Resolved, Review, View};
 use fullcircle::scene::FieldKind;
-use poses::wrapped_deg;
 use serde_json::{Value, json};
 use sets::{correlation_for, default_set_with, tolerance_set};
 use std::path::{Path, PathBuf};
@@ -261,7 +259,7 @@ pub fn run(mut cli: Cli) -> Result<()> {
                 tolerances.as_deref(),
                 review.as_ref(),
             )?;
-            errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?
+            errmap::errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?
         }
         Command::Contributions {
             tolerances,
@@ -705,102 +703,6 @@ pub fn angles_config(design: &Design, text: &str) -> Result<Configuration> {
 
 fn maps_at(design: &Design, config: &Configuration, what: &str) -> Result<ErrorMaps> {
     ErrorMaps::new(design, config).map_err(|e| anyhow!("{what}: {e}"))
-}
-
-fn errmap(
-    design: &Design,
-    pose: &str,
-    set: Option<&allocation::ToleranceSet>,
-    position_sigma: f64,
-    correlation: &Correlation,
-) -> Result<Report> {
-    if !(position_sigma.is_finite() && position_sigma >= 0.0) {
-        bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
-    }
-    let config = pose_config(design, pose)?;
-    let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
-    let zero = maps.zero_columns();
-    let json = fullcircle::json::error_maps(&config, &maps);
-    let ellipsoid = set.map(|s| {
-        fullcircle::analysis::contributions::PositionEllipsoid::of_correlated(
-            &maps,
-            &config.frame,
-            &s.sigma,
-            position_sigma,
-            correlation,
-        )
-    });
-    let mut json = json;
-    if set.is_some() && !correlation.is_independent() {
-        json["correlation"] = correlation.json();
-    }
-    if let Some(e) = &ellipsoid {
-        let m = |c: &nalgebra::Matrix3<f64>| -> Vec<Vec<f64>> {
-            (0..3)
-                .map(|r| (0..3).map(|k| c[(r, k)]).collect())
-                .collect()
-        };
-        json["covariance_um2"] = json!(m(&e.covariance_um2));
-        json["covariance_local_um2"] = json!(m(&e.covariance_local_um2));
-        json["position_sigma"] = json!(position_sigma);
-        json["ellipsoid"] = json!({
-            "axes_um": e.axes_um,
-            "directions": e.directions.iter().map(|d| [d.x, d.y, d.z]).collect::<Vec<_>>(),
-        });
-    }
-    let mut text = format!(
-        "first-order error maps at θ0 = {:.4}°, ρ = {:.4} mm, z = {:.4} mm (local frame r, t, z)\n\n",
-        wrapped_deg(config.pose.theta0),
-        config.pose.rho,
-        config.pose.z
-    );
-    text.push_str("orientation J_θ (µrad per source unit)\n");
-    let mut t = Table::new(&["source", "unit", "θ_r", "θ_t", "θ_z", ""]);
-    for k in 0..N_ORIENTATION {
-        let s = N_POSITION + k;
-        t.row(vec![
-            sources::ORIENTATION_SOURCES[k].to_string(),
-            sources::source_unit(s).to_string(),
-            format!("{:.6}", maps.orientation[(0, k)]),
-            format!("{:.6}", maps.orientation[(1, k)]),
-            format!("{:.6}", maps.orientation[(2, k)]),
-            if zero[s] {
-                "inert".into()
-            } else {
-                String::new()
-            },
-        ]);
-    }
-    text.push_str(&t.render());
-    text.push_str("\nposition J_r (µm per source unit)\n");
-    let mut t = Table::new(&["source", "unit", "Δr_r", "Δr_t", "Δr_z", ""]);
-    for k in 0..N_SOURCES {
-        t.row(vec![
-            sources::source_name(k).to_string(),
-            sources::source_unit(k).to_string(),
-            format!("{:.6}", maps.position[(0, k)]),
-            format!("{:.6}", maps.position[(1, k)]),
-            format!("{:.6}", maps.position[(2, k)]),
-            if zero[k] {
-                "inert".into()
-            } else {
-                String::new()
-            },
-        ]);
-    }
-    text.push_str(&t.render());
-    if let Some(e) = &ellipsoid {
-        text.push_str(&format!(
-            "\nposition error, 3σ ellipsoid (world frame; position-only sources at σ = {position_sigma}):\n"
-        ));
-        for (a, d) in e.axes_um.iter().zip(&e.directions) {
-            text.push_str(&format!(
-                "  semi-axis {a:.4} µm along ({:.4}, {:.4}, {:.4})\n",
-                d.x, d.y, d.z
-            ));
-        }
-    }
-    Ok(Report { json, text })
 }
 
 fn read_errors(path: &Path) -> Result<PrimitiveErrors> {
