@@ -6,8 +6,8 @@
 //! own names, so `fullcircle::design` is `fullcircle_core::design`.
 
 pub use fullcircle_core::{
-    analysis, assembly, calibration, clearance, delimited, design, error_model, field, json,
-    kinematics, mesh, notes, paths, review, view,
+    analysis, assembly, calibration, clearance, delimited, design, error_model, field, generic,
+    json, kinematics, mesh, notes, paths, review, view,
 };
 
 pub mod app;

@@ -141,6 +141,18 @@ pub struct Cli {
     pub cp: Option<f64>,
 }
 
+/// `fullcircle mechanism …`.
+#[derive(Debug, Subcommand)]
+pub enum MechanismCommand {
+    /// Writes the mechanism file of the design (--design, else the review's, else the
+    /// embedded default): docs/model.md's geometry, its 60 primitives and 48 sources.
+    Export {
+        /// The file to write (atomically) [default: stdout].
+        #[arg(long, value_name = "FILE.toml")]
+        out: Option<PathBuf>,
+    },
+}
+
 /// The subcommands of docs/cli.md. (Parsed once per run: a large variant costs nothing.)
 #[derive(Debug, Subcommand)]
 #[allow(clippy::large_enum_variant)]
@@ -151,8 +163,12 @@ pub enum Command {
         #[arg(long, value_name = "x,y,z", allow_hyphen_values = true)]
         pose: String,
         /// A calibrated machine (calibrate --out): print the compensated motor angles.
-        #[arg(long, value_name = "FILE")]
+        #[arg(long, value_name = "FILE", conflicts_with = "mechanism")]
         calibration: Option<PathBuf>,
+        /// A mechanism file (docs/mechanisms.md): the same report from the numeric engine
+        /// (not with --design).
+        #[arg(long, value_name = "FILE")]
+        mechanism: Option<PathBuf>,
     },
     /// Every checked couple of parts at one configuration (--angles or --pose, else the
     /// review's, else the start pose) with its distance and two closest points, closest
@@ -178,6 +194,10 @@ pub enum Command {
         /// φ1,φ2,φ3, degrees.
         #[arg(long, value_name = "φ1,φ2,φ3", allow_hyphen_values = true)]
         angles: String,
+        /// A mechanism file (docs/mechanisms.md): the same report from the numeric engine
+        /// (not with --design).
+        #[arg(long, value_name = "FILE")]
+        mechanism: Option<PathBuf>,
     },
     /// First-order error maps J_θ and J_r at one configuration.
     Errmap {
@@ -195,6 +215,10 @@ pub enum Command {
             allow_hyphen_values = true
         )]
         position_sigma: f64,
+        /// A mechanism file (docs/mechanisms.md): the same report from the numeric engine
+        /// (not with --design).
+        #[arg(long, value_name = "FILE")]
+        mechanism: Option<PathBuf>,
     },
     /// The kinds' shares of the variance at the worst node and over the ring; the
     /// worst-case stack beside 3σ RSS.
@@ -432,6 +456,12 @@ pub enum Command {
         #[arg(long, value_name = "UM,URAD|auto|none", allow_hyphen_values = true)]
         prior: Option<String>,
     },
+    /// Mechanism files (docs/mechanisms.md): the numeric engine's description of a
+    /// mechanism.
+    Mechanism {
+        #[command(subcommand)]
+        command: MechanismCommand,
+    },
     /// Prints the shell completion script for bash, zsh or fish (the package installs
     /// them; docs/cli.md "Packaging").
     Completions {
@@ -487,9 +517,30 @@ fn ensure_runtime_dir() {
     }
 }
 
+/// The usage rules clap cannot state: `--mechanism` (on `ik`, `fk`, `errmap`) replaces the
+/// design, so the global `--design` with it is a usage error (exit 2, docs/cli.md).
+fn check_usage(cli: Cli) -> Result<Cli, clap::Error> {
+    use clap::CommandFactory;
+    let mechanism = match &cli.command {
+        Some(
+            Command::Ik { mechanism, .. }
+            | Command::Fk { mechanism, .. }
+            | Command::Errmap { mechanism, .. },
+        ) => mechanism.is_some(),
+        _ => false,
+    };
+    if mechanism && cli.design.is_some() {
+        return Err(Cli::command().error(
+            clap::error::ErrorKind::ArgumentConflict,
+            "the argument '--design <FILE>' cannot be used with '--mechanism <FILE>' (the mechanism file describes the machine)",
+        ));
+    }
+    Ok(cli)
+}
+
 fn main() -> ExitCode {
     ensure_runtime_dir();
-    let cli = match Cli::try_parse() {
+    let cli = match Cli::try_parse().and_then(check_usage) {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;

@@ -55,6 +55,9 @@ _fullcircle() {
             fullcircle,man)
                 cmd="fullcircle__subcmd__man"
                 ;;
+            fullcircle,mechanism)
+                cmd="fullcircle__subcmd__mechanism"
+                ;;
             fullcircle,montecarlo)
                 cmd="fullcircle__subcmd__montecarlo"
                 ;;
@@ -106,6 +109,9 @@ _fullcircle() {
             fullcircle__subcmd__help,man)
                 cmd="fullcircle__subcmd__help__subcmd__man"
                 ;;
+            fullcircle__subcmd__help,mechanism)
+                cmd="fullcircle__subcmd__help__subcmd__mechanism"
+                ;;
             fullcircle__subcmd__help,montecarlo)
                 cmd="fullcircle__subcmd__help__subcmd__montecarlo"
                 ;;
@@ -118,6 +124,21 @@ _fullcircle() {
             fullcircle__subcmd__help,sensitivity)
                 cmd="fullcircle__subcmd__help__subcmd__sensitivity"
                 ;;
+            fullcircle__subcmd__help__subcmd__mechanism,export)
+                cmd="fullcircle__subcmd__help__subcmd__mechanism__subcmd__export"
+                ;;
+            fullcircle__subcmd__mechanism,export)
+                cmd="fullcircle__subcmd__mechanism__subcmd__export"
+                ;;
+            fullcircle__subcmd__mechanism,help)
+                cmd="fullcircle__subcmd__mechanism__subcmd__help"
+                ;;
+            fullcircle__subcmd__mechanism__subcmd__help,export)
+                cmd="fullcircle__subcmd__mechanism__subcmd__help__subcmd__export"
+                ;;
+            fullcircle__subcmd__mechanism__subcmd__help,help)
+                cmd="fullcircle__subcmd__mechanism__subcmd__help__subcmd__help"
+                ;;
             *)
                 ;;
         esac
@@ -125,7 +146,7 @@ _fullcircle() {
 
     case "${cmd}" in
         fullcircle)
-            opts="-h -V --design --review --json --headless --animate --frames --snapshot --gltf --size --angles --pose --map --view --compare --section --primitives --notes --ellipsoid --magnification --position-sigma --tolerances --benchmark-ui --seconds --verbose --correlation --cp --help --version ik clearance fk errmap contributions exact sensitivity allocate montecarlo assemble check-design optimize-design calibrate completions man report help"
+            opts="-h -V --design --review --json --headless --animate --frames --snapshot --gltf --size --angles --pose --map --view --compare --section --primitives --notes --ellipsoid --magnification --position-sigma --tolerances --benchmark-ui --seconds --verbose --correlation --cp --help --version ik clearance fk errmap contributions exact sensitivity allocate montecarlo assemble check-design optimize-design calibrate mechanism completions man report help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 1 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -593,7 +614,7 @@ _fullcircle() {
             return 0
             ;;
         fullcircle__subcmd__errmap)
-            opts="-h --pose --tolerances --position-sigma --design --review --json --verbose --correlation --cp --help"
+            opts="-h --pose --tolerances --position-sigma --mechanism --design --review --json --verbose --correlation --cp --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -608,6 +629,10 @@ _fullcircle() {
                     return 0
                     ;;
                 --position-sigma)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --mechanism)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
@@ -677,13 +702,17 @@ _fullcircle() {
             return 0
             ;;
         fullcircle__subcmd__fk)
-            opts="-h --angles --design --review --json --verbose --correlation --cp --help"
+            opts="-h --angles --mechanism --design --review --json --verbose --correlation --cp --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
             fi
             case "${prev}" in
                 --angles)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --mechanism)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
@@ -711,7 +740,7 @@ _fullcircle() {
             return 0
             ;;
         fullcircle__subcmd__help)
-            opts="ik clearance fk errmap contributions exact sensitivity allocate montecarlo assemble check-design optimize-design calibrate completions man report help"
+            opts="ik clearance fk errmap contributions exact sensitivity allocate montecarlo assemble check-design optimize-design calibrate mechanism completions man report help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -906,6 +935,34 @@ _fullcircle() {
             COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
             return 0
             ;;
+        fullcircle__subcmd__help__subcmd__mechanism)
+            opts="export"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__help__subcmd__mechanism__subcmd__export)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
         fullcircle__subcmd__help__subcmd__montecarlo)
             opts=""
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
@@ -963,7 +1020,7 @@ _fullcircle() {
             return 0
             ;;
         fullcircle__subcmd__ik)
-            opts="-h --pose --calibration --design --review --json --verbose --correlation --cp --help"
+            opts="-h --pose --calibration --mechanism --design --review --json --verbose --correlation --cp --help"
             if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
                 COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
                 return 0
@@ -974,6 +1031,10 @@ _fullcircle() {
                     return 0
                     ;;
                 --calibration)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --mechanism)
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
@@ -1027,6 +1088,112 @@ _fullcircle() {
                     COMPREPLY=($(compgen -f "${cur}"))
                     return 0
                     ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__mechanism)
+            opts="-h --design --review --json --verbose --correlation --cp --help export help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 2 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                --design)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --review)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --correlation)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --cp)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__mechanism__subcmd__export)
+            opts="-h --out --design --review --json --verbose --correlation --cp --help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                --out)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --design)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --review)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --correlation)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                --cp)
+                    COMPREPLY=($(compgen -f "${cur}"))
+                    return 0
+                    ;;
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__mechanism__subcmd__help)
+            opts="export help"
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 3 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__mechanism__subcmd__help__subcmd__export)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
+                *)
+                    COMPREPLY=()
+                    ;;
+            esac
+            COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+            return 0
+            ;;
+        fullcircle__subcmd__mechanism__subcmd__help__subcmd__help)
+            opts=""
+            if [[ ${cur} == -* || ${COMP_CWORD} -eq 4 ]] ; then
+                COMPREPLY=( $(compgen -W "${opts}" -- "${cur}") )
+                return 0
+            fi
+            case "${prev}" in
                 *)
                     COMPREPLY=()
                     ;;

@@ -8,6 +8,7 @@ mod clearance;
 mod csv;
 mod errmap;
 pub mod headless;
+mod mechanism;
 pub mod pkg;
 mod poses;
 mod sets;
@@ -208,11 +209,22 @@ pub fn run(mut cli: Cli) -> Result<()> {
     let report = match command {
         // Printed before the design was read.
         Command::Completions { .. } | Command::Man { .. } => return Ok(()),
-        Command::Ik { pose, calibration } => match calibration.as_deref() {
-            Some(file) => calibration::ik(&design, &pose, file)?,
-            None => poses::ik(&design, &pose)?,
+        Command::Ik {
+            pose,
+            calibration,
+            mechanism,
+        } => match (calibration.as_deref(), mechanism.as_deref()) {
+            (Some(file), _) => calibration::ik(&design, &pose, file)?,
+            (None, Some(file)) => mechanism::ik(&mechanism::load(file)?, &pose)?,
+            (None, None) => poses::ik(&design, &pose)?,
         },
-        Command::Fk { angles } => poses::fk(&design, &angles)?,
+        Command::Fk { angles, mechanism } => match mechanism.as_deref() {
+            Some(file) => mechanism::fk(&mechanism::load(file)?, &angles)?,
+            None => poses::fk(&design, &angles)?,
+        },
+        Command::Mechanism {
+            command: crate::MechanismCommand::Export { out },
+        } => mechanism::export(&design, out.as_deref())?,
         Command::Clearance {
             parts,
             angles,
@@ -249,6 +261,7 @@ pub fn run(mut cli: Cli) -> Result<()> {
             pose,
             tolerances,
             position_sigma,
+            mechanism,
         } => {
             let set = match tolerances.as_deref() {
                 Some(p) => tolerance_set(Some(p), None, cli.cp)?.0,
@@ -259,7 +272,16 @@ pub fn run(mut cli: Cli) -> Result<()> {
                 tolerances.as_deref(),
                 review.as_ref(),
             )?;
-            errmap::errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?
+            match mechanism.as_deref() {
+                Some(file) => mechanism::errmap(
+                    &mechanism::load(file)?,
+                    &pose,
+                    set.as_ref(),
+                    position_sigma,
+                    &corr,
+                )?,
+                None => errmap::errmap(&design, &pose, set.as_ref(), position_sigma, &corr)?,
+            }
         }
         Command::Contributions {
             tolerances,

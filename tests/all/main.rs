@@ -25,6 +25,7 @@ mod gltf;
 mod headless;
 mod layering;
 mod measure_cut;
+mod mechanism_cli;
 mod meshes_drawn;
 mod notes_app;
 mod notes_cli;

@@ -67,7 +67,7 @@ fn check_generated(dir: &Path, generated: &BTreeMap<String, String>) {
 fn the_man_pages_and_completions_under_pkg_are_up_to_date() {
     let tmp = tempfile::tempdir().unwrap();
     let out = stdout(&["man", "--out", tmp.path().to_str().unwrap()]);
-    assert!(out.starts_with("wrote 17 man pages"), "{out}");
+    assert!(out.starts_with("wrote 18 man pages"), "{out}");
     let pages = files_in(tmp.path());
     check_generated(&root().join("pkg/man"), &pages);
     // fullcircle(1) and one page per subcommand that --help lists.

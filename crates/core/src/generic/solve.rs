@@ -7,7 +7,7 @@ use super::vec3::{self as v, Num, V};
 use super::{Effect, Mechanism, MechanismError, Mount, PoseKind, SourceGroup};
 use crate::error_model::ErrorMaps;
 use crate::error_model::sources::{N_ORIENTATION, N_POSITION, N_SOURCES, all_sources};
-use crate::kinematics::{SIGMA, Vec3, wrap_2pi};
+use crate::kinematics::{ChainGeometry, Configuration, LocalFrame, Pose, SIGMA, Vec3, wrap_2pi};
 use nalgebra::{DMatrix, Matrix3, Rotation3, SMatrix, SVector};
 use num_dual::Dual64;
 use std::f64::consts::TAU;
@@ -711,6 +711,14 @@ impl Mechanism {
         }
         if self.kind == PoseKind::Cylindrical {
             sol.psi = wrap_2pi(sol.psi);
+            // The follow joint's equation holds with P on either side of the axis; the
+            // platform's azimuth is ψ only on the near side (ρ > 0).
+            let (s, c) = sol.psi.sin_cos();
+            if self.follows && sol.position.x * c + sol.position.y * s <= 0.0 {
+                return Err(MechanismError::NoAssembly {
+                    why: "the closure holds only with the platform across the Z axis from its carrier".into(),
+                });
+            }
             if !self.follows {
                 sol.psi = wrap_2pi(sol.position.y.atan2(sol.position.x));
             }
@@ -798,6 +806,51 @@ impl Mechanism {
                 && ch.beta_min.is_none_or(|m| r.beta[i] >= m);
         }
         r
+    }
+
+    /// A solution as the closed-form engine's configuration type (what the reports take):
+    /// the pose in cylindrical coordinates of `P`, the chain angles, the task frame, and the
+    /// joint points on it.
+    pub fn configuration(&self, sol: &Solution) -> Configuration {
+        let t = self.task_frame(sol.psi);
+        let tt = t.transpose();
+        let p = sol.position;
+        let theta0 = match self.kind {
+            PoseKind::Cylindrical => wrap_2pi(sol.psi),
+            PoseKind::Cartesian => wrap_2pi(p.y.atan2(p.x)),
+        };
+        let frame = LocalFrame::new(match self.kind {
+            PoseKind::Cylindrical => theta0,
+            PoseKind::Cartesian => 0.0,
+        });
+        let mut g = ChainGeometry {
+            p: tt * p,
+            b: [Vec3::zeros(); 3],
+            c: [Vec3::zeros(); 3],
+            a: [Vec3::zeros(); 3],
+            u: [Vec3::zeros(); 3],
+            n: [Vec3::zeros(); 3],
+            w: [Vec3::zeros(); 3],
+        };
+        for i in 0..3 {
+            let (leg, c, a) = self.centres(i, sol);
+            g.b[i] = tt * Vec3::from(leg.b);
+            g.c[i] = tt * c;
+            g.a[i] = tt * a;
+            g.u[i] = tt * Vec3::from(leg.u);
+            g.n[i] = tt * Vec3::from(leg.n);
+            g.w[i] = (g.a[i] - g.c[i]) / self.chains[i].strut;
+        }
+        Configuration {
+            pose: Pose {
+                theta0,
+                rho: p.xy().norm(),
+                z: p.z,
+            },
+            theta: self.report(sol).theta,
+            frame,
+            local: g,
+        }
     }
 
     /// The closure Jacobian at a nominal configuration, `∂F/∂(Δr, δθ)`, checked for

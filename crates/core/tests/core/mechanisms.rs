@@ -109,6 +109,24 @@ fn sweep(design: &Design, m: &Mechanism, theta0: f64) -> usize {
                 let d = (sol.motors[k] - config.motors().0[k]).rem_euclid(TAU);
                 assert!(d.min(TAU - d) < 1e-9, "motor {k} at ρ = {rho}, z = {z}");
             }
+            // And its joint points on the task frame are §1's.
+            let (g, h) = (m.configuration(sol).local, &config.local);
+            assert!((g.p - h.p).amax() < 1e-9);
+            for k in 0..3 {
+                for (x, y) in [
+                    (g.b, h.b),
+                    (g.c, h.c),
+                    (g.a, h.a),
+                    (g.u, h.u),
+                    (g.n, h.n),
+                    (g.w, h.w),
+                ] {
+                    assert!(
+                        (x[k] - y[k]).amax() < 1e-9,
+                        "chain {k} at ρ = {rho}, z = {z}"
+                    );
+                }
+            }
             let maps = m.maps(sol).unwrap();
             assert!(
                 maps.lumping_residual < 1e-12,
@@ -387,4 +405,53 @@ fn a_singular_configuration_is_refused() {
     let m = mechanism_of(&Design::default());
     let e = m.ik(Vec3::new(0.0, 0.0, 100.0), None).unwrap_err();
     assert!(matches!(e, MechanismError::OnAxis { .. }), "{e}");
+}
+
+#[test]
+fn forward_kinematics_reaches_what_the_closed_form_reaches() {
+    // Random motor angles, each anywhere on its circle: the numeric FK
+    // (continued from home) finds an assembly exactly where the closed form does, the same.
+    let design = Design::default();
+    let m = mechanism_of(&design);
+    let mut rng = ChaCha8Rng::seed_from_u64(470);
+    let (mut both, mut neither, mut second) = (0, 0, 0);
+    for _ in 0..400 {
+        let motors: [f64; 3] = std::array::from_fn(|_| rng.random_range(0.0..TAU));
+        let closed = kinematics::forward(&design, kinematics::MotorAngles(motors));
+        let numeric = m.fk(motors);
+        match (&closed, &numeric) {
+            (Ok(c), Ok(n)) if (c.pose.xyz() - n.position).amax() < 1e-9 => both += 1,
+            (Ok(c), Ok(n)) => {
+                // The closure has a second assembly on the same chain branches (the two
+                // circles of docs/model.md §3 both give the motors back): the closed form
+                // takes the first intersection, the numeric engine the one connected to its
+                // home. Both must be true configurations, and away from the task ring.
+                let other = m.ik(c.pose.xyz(), Some(n)).unwrap();
+                for k in 0..3 {
+                    let d = (other.motors[k] - motors[k]).rem_euclid(TAU);
+                    assert!(d.min(TAU - d) < 1e-9, "{motors:?}");
+                }
+                let p =
+                    kinematics::Pose::from_xyz(n.position.x, n.position.y, n.position.z).unwrap();
+                let back = kinematics::inverse(&design, p).unwrap().motors().0;
+                for k in 0..3 {
+                    let d = (back[k] - motors[k]).rem_euclid(TAU);
+                    assert!(d.min(TAU - d) < 1e-9, "{motors:?}");
+                }
+                assert!(c.pose.rho.min(p.rho) < design.task.rho_min, "{motors:?}");
+                second += 1;
+            }
+            (Err(_), Err(_)) => neither += 1,
+            _ => panic!(
+                "{motors:?}: closed form {:?}, numeric {:?}",
+                closed.map(|c| c.pose),
+                numeric.map(|n| n.position)
+            ),
+        }
+    }
+    eprintln!("{both} reached alike, {second} in two assemblies, {neither} by neither");
+    assert!(
+        both > 50 && neither > 50 && second < both / 10,
+        "{both}, {second}, {neither}"
+    );
 }
