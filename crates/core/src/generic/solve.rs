@@ -138,6 +138,25 @@ impl<D: Num> Pert<D> {
     }
 }
 
+impl<D: Num> Pert<D> {
+    /// Adds one primitive's value (user units) to the chain's errors (task frame `t`).
+    fn add(&mut self, effect: &Effect, t: &Matrix3<f64>, x: D) {
+        const UM: f64 = 1e-3;
+        const URAD: f64 = 1e-6;
+        match *effect {
+            Effect::PivotOffset(a) => add_to(&mut self.db, &(t * a), x * UM),
+            Effect::PivotRotation(a) => add_to(&mut self.ub, &(t * a), x * URAD),
+            Effect::LinkLength => self.dl1 += x * UM,
+            Effect::LinkJointsRotation(a) => add_to(&mut self.uc, &(t * a), x * URAD),
+            Effect::LinkJointsSpacing => self.dec += x * UM,
+            Effect::PlatformOffset(a) => add_to(&mut self.da, &(t * a), x * UM),
+            Effect::PlatformRotation(a) => add_to(&mut self.ua, &(t * a), x * URAD),
+            Effect::PlatformSpacing => self.dea += x * UM,
+            Effect::StrutLength(j) => self.dl2[j] += x * UM,
+        }
+    }
+}
+
 impl Pert<f64> {
     fn lift<D: Num>(&self) -> Pert<D> {
         let l = |x: &V<f64>| v::lift::<D>(&Vec3::from(*x));
@@ -234,24 +253,10 @@ impl Mechanism {
 
     /// One chain's primitives (values in user units by index), as world vectors.
     fn pert<D: Num>(&self, chain: usize, t: &Matrix3<f64>, value: impl Fn(usize) -> D) -> Pert<D> {
-        const UM: f64 = 1e-3;
-        const URAD: f64 = 1e-6;
         let mut p = Pert::<D>::zero();
         for (k, prim) in self.primitives.iter().enumerate() {
-            if prim.chain != chain {
-                continue;
-            }
-            let x = value(k);
-            match prim.effect {
-                Effect::PivotOffset(a) => add_to(&mut p.db, &(t * a), x * UM),
-                Effect::PivotRotation(a) => add_to(&mut p.ub, &(t * a), x * URAD),
-                Effect::LinkLength => p.dl1 += x * UM,
-                Effect::LinkJointsRotation(a) => add_to(&mut p.uc, &(t * a), x * URAD),
-                Effect::LinkJointsSpacing => p.dec += x * UM,
-                Effect::PlatformOffset(a) => add_to(&mut p.da, &(t * a), x * UM),
-                Effect::PlatformRotation(a) => add_to(&mut p.ua, &(t * a), x * URAD),
-                Effect::PlatformSpacing => p.dea += x * UM,
-                Effect::StrutLength(j) => p.dl2[j] += x * UM,
+            if prim.chain == chain {
+                p.add(&prim.effect, t, value(k));
             }
         }
         p
@@ -906,22 +911,25 @@ impl Mechanism {
         let mut fp = DMatrix::<f64>::zeros(6, np);
         let p = v::lift::<Dual64>(&sol.position);
         let (legs, a, n) = &nominal;
+        let lifted: [_; 3] = std::array::from_fn(|i| {
+            (
+                legs[i].lift::<Dual64>(),
+                v::lift::<Dual64>(&Vec3::from(a[i])),
+                v::lift::<Dual64>(&Vec3::from(n[i])),
+            )
+        });
         for (k, prim) in self.primitives.iter().enumerate() {
             let i = prim.chain;
-            let pert = self.pert(i, &t, |j| {
-                if j == k {
-                    Dual64::new(0.0, 1.0)
-                } else {
-                    Dual64::from(0.0)
-                }
-            });
+            let mut pert = Pert::<Dual64>::zero();
+            pert.add(&prim.effect, &t, Dual64::new(0.0, 1.0));
+            let (leg, a, n) = &lifted[i];
             let r = self.struts(
                 i,
-                &legs[i].lift(),
+                leg,
                 &pert,
                 &p,
-                &v::lift(&Vec3::from(a[i])),
-                &v::lift(&Vec3::from(n[i])),
+                a,
+                n,
                 &Matrix3::identity(),
                 &[Dual64::from(0.0); 3],
             );
