@@ -139,7 +139,11 @@ pub(super) fn errmap(
     let maps = m.maps(&sol).map_err(|e| anyhow!("--pose {pose}: {e}"))?;
     let config = m.configuration(&sol);
     let mut report = match maps.to_error_maps(m) {
-        Some(model) => super::errmap::report(&config, &model, set, position_sigma, correlation),
+        Some(model) => {
+            let mut r = super::errmap::report(&config, &model, set, position_sigma, correlation);
+            r.text = format!("mechanism '{}' (numeric engine)\n{}", m.name(), r.text);
+            r
+        }
         None if set.is_some() => bail!(
             "--tolerances: mechanism '{}' does not have the 48 sources of docs/model.md §5, which a tolerance set is given for",
             m.name()
@@ -185,18 +189,25 @@ fn general_report(
             .map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect())
             .collect()
     };
+    // The task frame's axes: the local radial frame, or the world's for a platform that
+    // never turns.
+    let axes = match m.kind() {
+        generic::PoseKind::Cylindrical => ["r", "t", "z"],
+        generic::PoseKind::Cartesian => ["x", "y", "z"],
+    };
     let json = json!({
         "pose": {"theta0_deg": wrapped_deg(config.pose.theta0), "rho_mm": config.pose.rho, "z_mm": config.pose.z},
-        "orientation": {"rows": ["theta_r", "theta_t", "theta_z"], "sources": orient_names, "J": rows(&orientation)},
-        "position": {"rows": ["dr_r", "dr_t", "dr_z"], "sources": names, "J": rows(&position)},
+        "orientation": {"rows": axes.map(|a| format!("theta_{a}")), "sources": orient_names, "J": rows(&orientation)},
+        "position": {"rows": axes.map(|a| format!("dr_{a}")), "sources": names, "J": rows(&position)},
         "inert_here": inert,
     });
     let mut text = format!(
-        "first-order error maps of mechanism '{}' (numeric engine) at θ0 = {:.4}°, ρ = {:.4} mm, z = {:.4} mm (task frame)\n\n",
+        "first-order error maps of mechanism '{}' (numeric engine) at θ0 = {:.4}°, ρ = {:.4} mm, z = {:.4} mm (task frame {})\n\n",
         m.name(),
         wrapped_deg(config.pose.theta0),
         config.pose.rho,
-        config.pose.z
+        config.pose.z,
+        axes.join(", ")
     );
     for (title, j, names) in [
         (
@@ -208,7 +219,7 @@ fn general_report(
     ] {
         text.push_str(title);
         text.push('\n');
-        let mut t = Table::new(&["source", "1", "2", "3"]);
+        let mut t = Table::new(&["source", axes[0], axes[1], axes[2]]);
         for (c, name) in names.iter().enumerate() {
             t.row(vec![
                 name.to_string(),

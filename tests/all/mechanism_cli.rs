@@ -238,3 +238,61 @@ fn bad_mechanism_files_are_one_line_errors() {
         "not a finite number",
     );
 }
+
+#[test]
+fn a_delta_robots_file_runs_through_the_same_commands() {
+    let delta = "assets/mechanisms/delta.toml";
+    let ik = json(&[
+        "ik",
+        "--pose",
+        "60,-40,-450",
+        "--json",
+        "--mechanism",
+        delta,
+    ]);
+    let phi = numbers(&ik["phi_deg"]);
+    let angles = format!("{},{},{}", phi[0], phi[1], phi[2]);
+    let fk = json(&["fk", "--angles", &angles, "--json", "--mechanism", delta]);
+    for (k, want) in [("x_mm", 60.0), ("y_mm", -40.0), ("z_mm", -450.0)] {
+        assert!(
+            (fk[k].as_f64().unwrap() - want).abs() < 1e-9,
+            "{k}: {}",
+            fk[k]
+        );
+    }
+    let e = json(&[
+        "errmap",
+        "--pose",
+        "60,-40,-450",
+        "--json",
+        "--mechanism",
+        delta,
+    ]);
+    assert_eq!(
+        e["position"]["rows"],
+        serde_json::json!(["dr_x", "dr_y", "dr_z"])
+    );
+    assert_eq!(e["position"]["sources"].as_array().unwrap().len(), 48);
+    assert_eq!(e["orientation"]["J"][0].as_array().unwrap().len(), 15);
+    // The joint-line rotations are inert, as for fullcircle.
+    let inert: Vec<&str> = e["inert_here"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert!(inert.contains(&"c1_x"), "{inert:?}");
+    // A tolerance set is given for the 48 sources of docs/model.md, not the Delta's.
+    fails(
+        &[
+            "errmap",
+            "--pose",
+            "60,-40,-450",
+            "--mechanism",
+            delta,
+            "--tolerances",
+            "assets/article-table4.toml",
+        ],
+        "does not have the 48 sources",
+    );
+}

@@ -455,3 +455,80 @@ fn forward_kinematics_reaches_what_the_closed_form_reaches() {
         "{both}, {second}, {neither}"
     );
 }
+
+/// The Delta robot of `assets/mechanisms/delta.toml` (the stretch of docs/mechanisms.md).
+fn delta() -> Mechanism {
+    Mechanism::from_toml(&std::fs::read_to_string(asset("delta.toml")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_delta_robot_round_trips_ik_and_fk() {
+    let m = delta();
+    assert_eq!(m.kind(), generic::PoseKind::Cartesian);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let mut n = 0;
+    for _ in 0..80 {
+        let p = Vec3::new(
+            rng.random_range(-120.0..120.0),
+            rng.random_range(-120.0..120.0),
+            rng.random_range(-520.0..-300.0),
+        );
+        let Ok(sol) = m.ik(p, None) else { continue };
+        n += 1;
+        let back = m.fk(sol.motors).unwrap();
+        assert!((back.position - p).amax() < 1e-9, "{p}");
+        // The parallelograms keep the platform level.
+        assert!((back.orientation - nalgebra::Matrix3::identity()).amax() < 1e-9);
+        let again = m.ik(back.position, Some(&back)).unwrap();
+        for k in 0..3 {
+            let d = (again.motors[k] - sol.motors[k]).rem_euclid(TAU);
+            assert!(d.min(TAU - d) < 1e-9);
+        }
+    }
+    assert!(n > 40, "{n} of 80 reachable");
+}
+
+#[test]
+fn the_delta_robots_maps_are_central_differences_of_its_exact_solution() {
+    let m = delta();
+    let np = m.primitive_names().len();
+    let mut worst = 0.0f64;
+    for p in [
+        Vec3::new(0.0, 0.0, -400.0),
+        Vec3::new(60.0, -40.0, -450.0),
+        Vec3::new(-90.0, 30.0, -360.0),
+    ] {
+        let sol = m.ik(p, None).unwrap();
+        let maps = m.maps(&sol).unwrap();
+        // Its sources carry the primitives' first-order effect (the lumping of
+        // docs/model.md §5 holds for every chain of this structure).
+        assert!(maps.lumping_residual < 1e-12, "{}", maps.lumping_residual);
+        let j = &maps.primitives;
+        let (scale_r, scale_t) = (j.rows(0, 3).amax(), j.rows(3, 3).amax());
+        let h = 1.0;
+        for k in 0..np {
+            let mut v = vec![0.0; np];
+            v[k] = h;
+            let plus = m.exact(&sol, &v).unwrap();
+            v[k] = -h;
+            let minus = m.exact(&sol, &v).unwrap();
+            let dr = (plus.dr_um - minus.dr_um) / (2.0 * h);
+            let th = (plus.theta_urad - minus.theta_urad) / (2.0 * h);
+            for r in 0..3 {
+                worst = worst.max((j[(r, k)] - dr[r]).abs() / scale_r);
+                worst = worst.max((j[(3 + r, k)] - th[r]).abs() / scale_t);
+                assert!(
+                    (j[(r, k)] - dr[r]).abs() <= 1e-8 * scale_r,
+                    "Δr row {r}, {}",
+                    m.primitive_names()[k]
+                );
+                assert!(
+                    (j[(3 + r, k)] - th[r]).abs() <= 1e-8 * scale_t,
+                    "θ row {r}, {}",
+                    m.primitive_names()[k]
+                );
+            }
+        }
+    }
+    eprintln!("delta: maps against central differences, worst {worst:.2e} of the largest entry");
+}
