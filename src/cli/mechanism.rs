@@ -1,6 +1,7 @@
 //! `--mechanism FILE` on `ik`, `fk` and `errmap` (the numeric engine, docs/mechanisms.md) and
 //! `mechanism export`: the same JSON shapes as the closed-form commands.
 
+use super::poses::{ChainRow, pose_text};
 use super::table::Table;
 use super::{Report, parse_triple};
 use anyhow::{Context, Result, anyhow, bail};
@@ -47,44 +48,27 @@ fn configuration_json(m: &Mechanism, sol: &Solution) -> Value {
 fn configuration_text(m: &Mechanism, sol: &Solution) -> String {
     let c = m.configuration(sol);
     let r = m.report(sol);
-    let p = sol.position;
-    let mut text = format!(
-        "pose   x = {:.4} mm   y = {:.4} mm   z = {:.4} mm   θ0 = {:.4}°   ρ = {:.4} mm   (mechanism '{}', numeric engine)\n\n",
-        p.x,
-        p.y,
-        p.z,
-        wrapped_deg(c.pose.theta0),
-        c.pose.rho,
-        m.name()
-    );
-    let mut t = Table::new(&["chain", "θ (°)", "φ motor (°)", "β (°)", "β limit"]);
-    for (i, ((name, (lo, hi)), ok)) in m
+    let rows: Vec<ChainRow> = m
         .chain_names()
         .iter()
         .zip(m.beta_limits())
-        .zip(r.beta_ok)
         .enumerate()
-    {
-        let limit = match (lo, hi) {
-            (Some(lo), Some(hi)) => format!("{} to {}", lo.to_degrees(), hi.to_degrees()),
-            (Some(lo), None) => format!("≥ {}", lo.to_degrees()),
-            (None, Some(hi)) => format!("≤ {}", hi.to_degrees()),
-            (None, None) => "none".into(),
-        };
-        t.row(vec![
-            name.to_string(),
-            format!("{:.6}", wrapped_deg(r.theta[i])),
-            format!("{:.6}", wrapped_deg(sol.motors[i])),
-            format!("{:.4}", r.beta[i].to_degrees()),
-            if ok {
-                limit
-            } else {
-                format!("{limit}  VIOLATED")
+        .map(|(i, (name, (lo, hi)))| ChainRow {
+            chain: name.to_string(),
+            theta_deg: wrapped_deg(r.theta[i]),
+            phi_deg: wrapped_deg(sol.motors[i]),
+            beta_deg: r.beta[i].to_degrees(),
+            limit: match (lo, hi) {
+                (Some(lo), Some(hi)) => format!("{} to {}", lo.to_degrees(), hi.to_degrees()),
+                (Some(lo), None) => format!("≥ {}", lo.to_degrees()),
+                (None, Some(hi)) => format!("≤ {}", hi.to_degrees()),
+                (None, None) => "none".into(),
             },
-        ]);
-    }
-    text.push_str(&t.render());
-    text
+            ok: r.beta_ok[i],
+        })
+        .collect();
+    let note = format!("   (mechanism '{}', numeric engine)", m.name());
+    pose_text(&sol.position, c.pose.theta0, c.pose.rho, &note, &rows)
 }
 
 /// `ik --mechanism FILE --pose x,y,z`.
@@ -152,6 +136,12 @@ pub(super) fn errmap(
     };
     report.json["mechanism"] = json!(m.name());
     report.json["lumping_residual"] = json!(maps.lumping_residual);
+    if maps.lumping_residual > 1e-9 {
+        report.text.push_str(&format!(
+            "\nwarning: the file's sources carry the primitives' first-order effect only to {:.3e} of the largest entry: its source columns are a least-squares fit\n",
+            maps.lumping_residual
+        ));
+    }
     Ok(report)
 }
 

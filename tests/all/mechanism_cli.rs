@@ -99,6 +99,18 @@ fn ik_fk_and_errmap_give_the_closed_forms_json_from_the_numeric_engine() {
             .zip(&b)
             .all(|(x, y)| (x - y).abs() < 1e-9 * x.abs())
     );
+    // The axes' directions, each up to its sign.
+    for k in 0..3 {
+        let (u, v) = (
+            numbers(&closed["ellipsoid"]["directions"][k]),
+            numbers(&numeric["ellipsoid"]["directions"][k]),
+        );
+        let dot: f64 = u.iter().zip(&v).map(|(x, y)| x * y).sum();
+        assert!(
+            (dot.abs() - 1.0).abs() < 1e-9,
+            "direction {k}: {u:?} vs {v:?}"
+        );
+    }
 }
 
 #[test]
@@ -295,4 +307,37 @@ fn a_delta_robots_file_runs_through_the_same_commands() {
         ],
         "does not have the 48 sources",
     );
+}
+
+#[test]
+fn sources_that_miss_a_primitive_are_reported() {
+    // c1_r without its −uA_r term: the platform-side joint pair's rotation is then carried by
+    // no source, and errmap says so (the maps stay a least-squares fit).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(MECHANISM).unwrap();
+    let term = "\"chain1.uA_r\" = -1.0\n";
+    let at = text.find("name = \"c1_r\"").unwrap();
+    let cut = text[at..].find(term).unwrap() + at;
+    let text = format!("{}{}", &text[..cut], &text[cut + term.len()..]);
+    let p = dir.path().join("m.toml");
+    std::fs::write(&p, text).unwrap();
+    let file = p.to_str().unwrap();
+    let o = run(&["errmap", "--pose", "400,200,80", "--mechanism", file]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains(
+            "warning: the file's sources carry the primitives' first-order effect only to"
+        ),
+        "{out}"
+    );
+    let e = json(&[
+        "errmap",
+        "--pose",
+        "400,200,80",
+        "--json",
+        "--mechanism",
+        file,
+    ]);
+    assert!(e["lumping_residual"].as_f64().unwrap() > 1e-3);
 }

@@ -413,7 +413,7 @@ fn circle_intersections(c1: (f64, f64), r1: f64, c2: (f64, f64), r2: f64) -> Vec
 }
 
 /// Angle difference wrapped to (−π, π].
-fn angle_diff(a: f64, b: f64) -> f64 {
+pub fn angle_diff(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(TAU);
     if d > PI { d - TAU } else { d }
 }

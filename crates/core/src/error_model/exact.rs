@@ -130,6 +130,31 @@ impl ChainPrimitives {
             ("dl2_2", self.dl2_2),
         ]
     }
+    /// The same 20, to set by name.
+    pub fn values_mut(&mut self) -> [(&'static str, &mut f64); 20] {
+        [
+            ("db_r", &mut self.db_r),
+            ("db_t", &mut self.db_t),
+            ("db_z", &mut self.db_z),
+            ("uB_r", &mut self.ub_r),
+            ("uB_t", &mut self.ub_t),
+            ("uB_z", &mut self.ub_z),
+            ("dl1", &mut self.dl1),
+            ("uC_r", &mut self.uc_r),
+            ("uC_t", &mut self.uc_t),
+            ("uC_z", &mut self.uc_z),
+            ("deC", &mut self.de_c),
+            ("da_r", &mut self.da_r),
+            ("da_t", &mut self.da_t),
+            ("da_z", &mut self.da_z),
+            ("uA_r", &mut self.ua_r),
+            ("uA_t", &mut self.ua_t),
+            ("uA_z", &mut self.ua_z),
+            ("deA", &mut self.de_a),
+            ("dl2_1", &mut self.dl2_1),
+            ("dl2_2", &mut self.dl2_2),
+        ]
+    }
 }
 
 impl PrimitiveErrors {

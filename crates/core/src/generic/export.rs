@@ -6,9 +6,10 @@ use super::file::{
     PoseSpec, PrimitiveSpec, SourceSpec,
 };
 use crate::design::Design;
-use crate::error_model::sources::{ORIENTATION_SOURCES, POSITION_SOURCES};
+use crate::error_model::exact::{ChainPrimitives, PrimitiveErrors};
+use crate::error_model::sources::{N_POSITION, N_SOURCES, all_sources};
 use crate::kinematics::{self, Pose};
-use std::collections::BTreeMap;
+use nalgebra::DMatrix;
 
 const R: [f64; 3] = [1.0, 0.0, 0.0];
 const T: [f64; 3] = [0.0, 1.0, 0.0];
@@ -87,84 +88,53 @@ fn chain(
     }
 }
 
-/// The 20 primitives of one chain (docs/model.md §4), named as `exact --errors` names them.
-fn primitives(chain: &str) -> Vec<PrimitiveSpec> {
-    let mut out = Vec::new();
-    let mut push = |name: String, kind: &str, axis: Option<[f64; 3]>, strut: Option<u8>| {
-        out.push(PrimitiveSpec {
-            name: format!("{chain}.{name}"),
-            chain: chain.into(),
-            kind: kind.into(),
-            axis,
-            strut,
-        })
+/// What the primitive of `exact --errors` named `name` (`db_r`, …, `dl2_2`) moves.
+fn primitive(chain: &str, name: &str) -> PrimitiveSpec {
+    let axis = |a: &str| AXES.iter().find(|(n, _)| *n == a).map(|(_, d)| *d);
+    let (kind, axis, strut) = match name.split_once('_') {
+        Some(("db", a)) => ("pivot.offset", axis(a), None),
+        Some(("uB", a)) => ("pivot.rotation", axis(a), None),
+        Some(("uC", a)) => ("link_joints.rotation", axis(a), None),
+        Some(("da", a)) => ("platform_joints.offset", axis(a), None),
+        Some(("uA", a)) => ("platform_joints.rotation", axis(a), None),
+        Some(("dl2", j)) => ("strut.length", None, j.parse().ok()),
+        _ => match name {
+            "dl1" => ("link.length", None, None),
+            "deC" => ("link_joints.spacing", None, None),
+            "deA" => ("platform_joints.spacing", None, None),
+            other => unreachable!("a primitive of docs/model.md §4: {other}"),
+        },
     };
-    for (prefix, kind) in [("db", "pivot.offset"), ("uB", "pivot.rotation")] {
-        for (a, dir) in AXES {
-            push(format!("{prefix}_{a}"), kind, Some(dir), None);
-        }
+    PrimitiveSpec {
+        name: format!("{chain}.{name}"),
+        chain: chain.into(),
+        kind: kind.into(),
+        axis,
+        strut,
     }
-    push("dl1".into(), "link.length", None, None);
-    for (a, dir) in AXES {
-        push(format!("uC_{a}"), "link_joints.rotation", Some(dir), None);
-    }
-    push("deC".into(), "link_joints.spacing", None, None);
-    for (prefix, kind) in [
-        ("da", "platform_joints.offset"),
-        ("uA", "platform_joints.rotation"),
-    ] {
-        for (a, dir) in AXES {
-            push(format!("{prefix}_{a}"), kind, Some(dir), None);
-        }
-    }
-    push("deA".into(), "platform_joints.spacing", None, None);
-    push("dl2_1".into(), "strut.length", None, Some(1));
-    push("dl2_2".into(), "strut.length", None, Some(2));
-    out
 }
 
-/// The 16 sources of chain `i` (0-based) as combinations of its primitives (docs/model.md
-/// §5): position sources first, then orientation sources, by the model's names.
-fn sources(i: usize) -> (Vec<SourceSpec>, Vec<SourceSpec>) {
-    let c = format!("chain{}", i + 1);
-    let of = |terms: &[(&str, f64)]| -> BTreeMap<String, f64> {
-        terms
-            .iter()
-            .map(|(n, k)| (format!("{c}.{n}"), *k))
-            .collect()
-    };
-    let src = |name: &str, group: &str, of| SourceSpec {
-        name: name.into(),
-        group: group.into(),
-        of,
-    };
-    let p = &POSITION_SOURCES[11 * i..11 * i + 11];
-    let mut position = vec![src(p[0], "position", of(&[("dl2_1", 0.5), ("dl2_2", 0.5)]))];
-    for (k, a) in ["r", "t", "z"].iter().enumerate() {
-        position.push(src(p[1 + k], "position", of(&[(&format!("db_{a}"), 1.0)])));
+/// The primitives of docs/model.md §4 by name (`chain1.db_r`, …, in `exact --errors`'
+/// order) and the coefficients of §5's sources on them (sources × primitives, in the maps'
+/// order): `PrimitiveErrors::sources` of each primitive alone.
+pub(crate) fn model_combination() -> (Vec<String>, DMatrix<f64>) {
+    let per_chain = ChainPrimitives::default().values().len();
+    let mut names = Vec::new();
+    let mut s = DMatrix::zeros(N_SOURCES, 3 * per_chain);
+    for i in 0..3 {
+        for k in 0..per_chain {
+            let mut e = PrimitiveErrors::default();
+            let values = e.chain_mut(i).values_mut();
+            *values[k].1 = 1.0;
+            let name = values[k].0;
+            let col = names.len();
+            names.push(format!("chain{}.{name}", i + 1));
+            for (r, v) in e.sources().iter().enumerate() {
+                s[(r, col)] = *v;
+            }
+        }
     }
-    for (k, a) in ["r", "t", "z"].iter().enumerate() {
-        position.push(src(p[4 + k], "position", of(&[(&format!("da_{a}"), 1.0)])));
-    }
-    position.push(src(p[7], "position", of(&[("dl1", 1.0)])));
-    for (k, a) in ["r", "t", "z"].iter().enumerate() {
-        position.push(src(p[8 + k], "position", of(&[(&format!("uB_{a}"), 1.0)])));
-    }
-    let o = &ORIENTATION_SOURCES[5 * i..5 * i + 5];
-    let mut orientation = vec![
-        src(o[0], "orientation", of(&[("dl2_1", 1.0), ("dl2_2", -1.0)])),
-        src(o[1], "orientation", of(&[("deC", 1.0), ("deA", -1.0)])),
-    ];
-    for (k, a) in ["r", "t", "z"].iter().enumerate() {
-        let terms = [
-            (format!("uB_{a}"), 1.0),
-            (format!("uC_{a}"), 1.0),
-            (format!("uA_{a}"), -1.0),
-        ];
-        let terms: Vec<(&str, f64)> = terms.iter().map(|(n, k)| (n.as_str(), *k)).collect();
-        orientation.push(src(o[2 + k], "orientation", of(&terms)));
-    }
-    (position, orientation)
+    (names, s)
 }
 
 /// The mechanism file of a design: the home pose at θ0 = 0 in the middle of its task
@@ -208,15 +178,32 @@ pub fn export(design: &Design) -> Result<MechanismFile, String> {
     chains[0].beta_max_deg = Some(design.limits.beta12_max_deg);
     chains[1].beta_max_deg = Some(design.limits.beta12_max_deg);
     chains[2].beta_min_deg = Some(design.limits.beta3_min_deg);
-    let mut primitive = Vec::new();
-    let (mut position, mut orientation) = (Vec::new(), Vec::new());
-    for i in 0..3 {
-        primitive.extend(primitives(&format!("chain{}", i + 1)));
-        let (p, o) = sources(i);
-        position.extend(p);
-        orientation.extend(o);
-    }
-    position.extend(orientation);
+    let (names, combination) = model_combination();
+    let primitive: Vec<PrimitiveSpec> = names
+        .iter()
+        .map(|n| {
+            let (chain, name) = n.split_once('.').expect("chainN.name");
+            primitive(chain, name)
+        })
+        .collect();
+    let source: Vec<SourceSpec> = all_sources()
+        .enumerate()
+        .map(|(r, name)| SourceSpec {
+            name: name.into(),
+            group: if r < N_POSITION {
+                "position"
+            } else {
+                "orientation"
+            }
+            .into(),
+            of: names
+                .iter()
+                .enumerate()
+                .filter(|(c, _)| combination[(r, *c)] != 0.0)
+                .map(|(c, n)| (n.clone(), combination[(r, c)]))
+                .collect(),
+        })
+        .collect();
     Ok(MechanismFile {
         format: super::FORMAT,
         name: design.name.clone(),
@@ -234,6 +221,6 @@ pub fn export(design: &Design) -> Result<MechanismFile, String> {
         }],
         chain: chains,
         primitive,
-        source: position,
+        source,
     })
 }

@@ -147,7 +147,7 @@ pub struct SourceSpec {
     pub of: BTreeMap<String, f64>,
 }
 
-const PRIMITIVE_KINDS: [&str; 9] = [
+const PRIMITIVE_KINDS: &[&str] = &[
     "pivot.offset",
     "pivot.rotation",
     "link.length",
@@ -170,7 +170,7 @@ fn finite(name: &str, v: f64) -> Result<f64, MechanismError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(field(name, format!("{v} is not a finite number")))
+        Err(field(name, format!("= {v} is not a finite number")))
     }
 }
 
@@ -183,11 +183,24 @@ fn vec3(name: &str, v: [f64; 3]) -> Result<Vec3, MechanismError> {
 
 fn unit(name: &str, v: [f64; 3]) -> Result<Vec3, MechanismError> {
     let v = vec3(name, v)?;
-    let n = v.norm();
-    if n.is_nan() || n <= 1e-12 {
+    // Scaled by its largest component first, so that no size overflows the norm.
+    let big = v.amax();
+    if big <= 1e-12 {
         return Err(field(name, "is a zero vector (a direction is needed)"));
     }
-    Ok(v / n)
+    let v = v / big;
+    Ok(v / v.norm())
+}
+
+/// A name: not empty, no control characters (it goes into one-line messages and tables).
+fn name(at: &str, n: &str) -> Result<(), MechanismError> {
+    if n.trim().is_empty() || n.chars().any(char::is_control) {
+        return Err(field(
+            format!("{at}.name"),
+            format!("{n:?}: give a name without control characters"),
+        ));
+    }
+    Ok(())
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, MechanismError> {
@@ -269,7 +282,24 @@ impl MechanismFile {
                 ));
             }
         };
+        if self.primitive.is_empty() || self.source.is_empty() {
+            return Err(field(
+                if self.primitive.is_empty() {
+                    "primitive"
+                } else {
+                    "source"
+                },
+                "is empty: a mechanism file lists its error primitives and its sources",
+            ));
+        }
         for (k, f) in self.follow.iter().enumerate() {
+            name(&format!("follow[{k}]"), &f.name)?;
+            if self.follow[..k].iter().any(|o| o.name == f.name) {
+                return Err(field(
+                    format!("follow[{k}].name"),
+                    format!("'{}' is given twice", f.name),
+                ));
+            }
             joint_type(
                 &format!("follow[{k}].type ({})", f.name),
                 &f.kind,
@@ -305,6 +335,7 @@ impl MechanismFile {
         }
         let mut primitives: Vec<Primitive> = Vec::with_capacity(self.primitive.len());
         for (k, p) in self.primitive.iter().enumerate() {
+            name(&format!("primitive[{k}]"), &p.name)?;
             let at = format!("primitive[{k}] ({})", p.name);
             if primitives.iter().any(|o| o.name == p.name) {
                 return Err(field(format!("{at}.name"), "is given twice"));
@@ -356,6 +387,26 @@ impl MechanismFile {
                     ));
                 }
             };
+            let vector = matches!(
+                effect,
+                Effect::PivotOffset(_)
+                    | Effect::PivotRotation(_)
+                    | Effect::LinkJointsRotation(_)
+                    | Effect::PlatformOffset(_)
+                    | Effect::PlatformRotation(_)
+            );
+            if !vector && p.axis.is_some() {
+                return Err(field(
+                    format!("{at}.axis"),
+                    format!("a {} has no direction: leave it out", p.kind),
+                ));
+            }
+            if !matches!(effect, Effect::StrutLength(_)) && p.strut.is_some() {
+                return Err(field(
+                    format!("{at}.strut"),
+                    format!("only a strut.length names a strut, not a {}", p.kind),
+                ));
+            }
             primitives.push(Primitive {
                 name: p.name.clone(),
                 chain,
@@ -365,6 +416,7 @@ impl MechanismFile {
         let mut sources: Vec<Source> = Vec::with_capacity(self.source.len());
         let mut s = DMatrix::zeros(self.source.len(), primitives.len());
         for (k, src) in self.source.iter().enumerate() {
+            name(&format!("source[{k}]"), &src.name)?;
             let at = format!("source[{k}] ({})", src.name);
             if sources.iter().any(|o| o.name == src.name) {
                 return Err(field(format!("{at}.name"), "is given twice"));
@@ -392,7 +444,26 @@ impl MechanismFile {
                         primitive: name.clone(),
                     });
                 };
-                s[(k, j)] = finite(&format!("{at}.of.\"{name}\""), *coef)?;
+                let c = finite(&format!("{at}.of.\"{name}\""), *coef)?;
+                if c.abs() > 1e6 {
+                    return Err(field(
+                        format!("{at}.of.\"{name}\""),
+                        format!("{c} is beyond ±1e6"),
+                    ));
+                }
+                s[(k, j)] = c;
+            }
+            let units: Vec<bool> = primitives
+                .iter()
+                .zip(s.row(k).iter())
+                .filter(|(_, c)| **c != 0.0)
+                .map(|(p, _)| p.effect.is_angle())
+                .collect();
+            if units.iter().any(|&a| a) && units.iter().any(|&a| !a) {
+                return Err(field(
+                    format!("{at}.of"),
+                    "combines µm and µrad primitives: a source has one unit",
+                ));
             }
             sources.push(Source {
                 name: src.name.clone(),
@@ -442,6 +513,7 @@ impl MechanismFile {
     }
 
     fn chain_of(&self, i: usize, c: &ChainSpec, kind: PoseKind) -> Result<Chain, MechanismError> {
+        name(&format!("chain[{i}]"), &c.name)?;
         let at = format!("chain[{i}] ({})", c.name);
         let mount = if c.mount == "base" {
             Mount::Base
@@ -511,6 +583,14 @@ impl MechanismFile {
                     format!("{b} is not in (0°, 180°)"),
                 ));
             }
+        }
+        if let (Some(lo), Some(hi)) = (c.beta_min_deg, c.beta_max_deg)
+            && lo >= hi
+        {
+            return Err(field(
+                format!("{at}.beta_min_deg"),
+                format!("{lo} must be < beta_max_deg ({hi})"),
+            ));
         }
         Ok(Chain {
             name: c.name.clone(),

@@ -7,13 +7,21 @@ use super::vec3::{self as v, Num, V};
 use super::{Effect, Mechanism, MechanismError, Mount, PoseKind, SourceGroup};
 use crate::error_model::ErrorMaps;
 use crate::error_model::sources::{N_ORIENTATION, N_POSITION, N_SOURCES, all_sources};
-use crate::kinematics::{ChainGeometry, Configuration, LocalFrame, Pose, SIGMA, Vec3, wrap_2pi};
+use crate::kinematics::{
+    ChainGeometry, Configuration, LocalFrame, Pose, SIGMA, Vec3, angle_diff, wrap_2pi,
+};
 use nalgebra::{DMatrix, Matrix3, Rotation3, SMatrix, SVector};
 use num_dual::Dual64;
 use std::f64::consts::TAU;
 
 /// Closure residual below which a configuration counts as solved, mm (as docs/model.md §4).
 pub const RESIDUAL_TOL_MM: f64 = 1e-12;
+/// The residual tolerance at a configuration: 1e-12 mm, or a few roundings of its largest
+/// coordinate where the geometry is so large (metres) that 1e-12 mm is below rounding.
+fn tolerance(scale: f64) -> f64 {
+    RESIDUAL_TOL_MM.max(8.0 * f64::EPSILON * scale)
+}
+
 /// Newton iterations before giving up.
 pub const MAX_ITERATIONS: usize = 50;
 /// How far the file's home motor angles may leave the closure open, mm.
@@ -195,12 +203,6 @@ fn jacobian<const N: usize, const M: usize>(
 /// `x` wrapped into `[lo, lo + 2π)`.
 fn wrap_from(x: f64, lo: f64) -> f64 {
     lo + (x - lo).rem_euclid(TAU)
-}
-
-/// Angle difference wrapped to (−π, π].
-fn wrapped_diff(a: f64, b: f64) -> f64 {
-    let d = (a - b).rem_euclid(TAU);
-    if d > std::f64::consts::PI { d - TAU } else { d }
 }
 
 fn add_to<D: Num>(acc: &mut V<D>, dir: &Vec3, value: D) {
@@ -478,13 +480,27 @@ impl Mechanism {
             }
         }
         self.home = home;
-        self.maps(&home).map_err(|e| match e {
+        let maps = self.maps(&home).map_err(|e| match e {
             MechanismError::Singular { condition, .. } => MechanismError::Singular {
                 at: " at the file's home pose".into(),
                 condition,
             },
             e => e,
         })?;
+        // A position source must not turn the platform (it has no column in J_θ).
+        let turns = maps.sources.rows(3, 3);
+        let largest = turns.amax();
+        for (k, src) in self.sources.iter().enumerate() {
+            let t = turns.column(k).amax();
+            if src.group == SourceGroup::Position && t > 1e-9 * largest {
+                return Err(MechanismError::Field {
+                    field: format!("source[{k}] ({}).group", src.name),
+                    message: format!(
+                        "= \"position\", but it turns the platform at the home pose ({t:.3e} µrad per unit): make it an orientation source"
+                    ),
+                });
+            }
+        }
         Ok(())
     }
 
@@ -538,7 +554,7 @@ impl Mechanism {
             if !(f.re.is_finite() && f.eps.is_finite()) {
                 return None;
             }
-            if f.re.abs() <= RESIDUAL_TOL_MM {
+            if f.re.abs() <= tolerance(sol.position.norm()) {
                 return Some(phi);
             }
             if f.eps == 0.0 {
@@ -559,7 +575,7 @@ impl Mechanism {
     pub fn ik(&self, position: Vec3, warm: Option<&Solution>) -> Result<Solution, MechanismError> {
         let (psi, orientation) = self.platform_at(&position)?;
         let from = warm.unwrap_or(&self.home);
-        let start = self.turned(from, wrapped_diff(psi, from.psi));
+        let start = self.turned(from, angle_diff(psi, from.psi));
         let mut sol = Solution {
             position,
             orientation,
@@ -648,11 +664,9 @@ impl Mechanism {
                 base.iter().all(|&i| self.in_range(i, motors[i], psi))
             })
             .collect();
-        if ok.iter().all(|&b| b) {
-            return Ok(self.home.psi);
-        }
+        // Every azimuth (no base chain, or ranges of 360°): the home's.
         let Some(first_bad) = ok.iter().position(|&b| !b) else {
-            unreachable!()
+            return Ok(self.home.psi);
         };
         let (mut best, mut run, mut best_end) = (0, 0, 0);
         for k in 1..=N {
@@ -700,7 +714,7 @@ impl Mechanism {
 
     /// [`Self::fk`] continued from a known configuration.
     pub fn fk_from(&self, start: &Solution, motors: [f64; 3]) -> Result<Solution, MechanismError> {
-        let delta: [f64; 3] = std::array::from_fn(|i| wrapped_diff(motors[i], start.motors[i]));
+        let delta: [f64; 3] = std::array::from_fn(|i| angle_diff(motors[i], start.motors[i]));
         let largest = delta.iter().fold(0.0f64, |m, d| m.max(d.abs()));
         let steps = ((largest / PATH_STEP).ceil() as usize).max(1);
         let mut sol = *start;
@@ -708,7 +722,7 @@ impl Mechanism {
             let f = k as f64 / steps as f64;
             let target = std::array::from_fn(|i| start.motors[i] + delta[i] * f);
             let tol = if k == steps {
-                RESIDUAL_TOL_MM
+                tolerance(sol.position.norm())
             } else {
                 PATH_TOL_MM
             };
@@ -725,6 +739,11 @@ impl Mechanism {
                 });
             }
             if !self.follows {
+                if sol.position.xy().norm() <= 0.0 {
+                    return Err(MechanismError::NoAssembly {
+                        why: "the platform point closes on the Z axis, where its azimuth is undefined".into(),
+                    });
+                }
                 sol.psi = wrap_2pi(sol.position.y.atan2(sol.position.x));
             }
         }
@@ -784,7 +803,7 @@ impl Mechanism {
                 break;
             };
             p += step.fixed_rows::<3>(0);
-            rot = v::rotation_matrix(&step.fixed_rows::<3>(3).into_owned()) * rot;
+            rot = Rotation3::new(step.fixed_rows::<3>(3).into_owned()).into_inner() * rot;
             psi += step[6];
         }
         Err(MechanismError::NoAssembly {
@@ -993,7 +1012,7 @@ impl Mechanism {
                     "the closure residual is not a finite number at iteration {iteration}"
                 )));
             }
-            if residual <= RESIDUAL_TOL_MM {
+            if residual <= tolerance(sol.position.norm()) {
                 let theta = crate::error_model::exact::rotation_vector(
                     &Rotation3::from_matrix_unchecked(rot),
                 );
@@ -1016,16 +1035,20 @@ impl Mechanism {
                 )));
             };
             dr += step.fixed_rows::<3>(0);
-            rot = v::rotation_matrix(&step.fixed_rows::<3>(3).into_owned()) * rot;
+            rot = Rotation3::new(step.fixed_rows::<3>(3).into_owned()).into_inner() * rot;
         }
         Err(MechanismError::Exact(format!(
             "did not converge in {MAX_ITERATIONS} iterations (residual {residual:.3e} mm)"
         )))
     }
 
-    /// Whether the file's sources are the 48 of docs/model.md §5, in their order.
+    /// Whether the file is one of docs/model.md's machines as the maps of §5 see it: a
+    /// cylindrical mechanism with §4's primitives (by name, in `exact --errors`' order) and
+    /// §5's 48 sources, by name and group in the maps' order and with §5's coefficients.
     pub fn has_model_sources(&self) -> bool {
-        self.sources.len() == N_SOURCES
+        let (names, combination) = super::export::model_combination();
+        self.kind == PoseKind::Cylindrical
+            && self.sources.len() == N_SOURCES
             && self
                 .sources
                 .iter()
@@ -1034,6 +1057,13 @@ impl Mechanism {
                 .all(|(k, (s, name))| {
                     s.name == name && (s.group == SourceGroup::Orientation) == (k >= N_POSITION)
                 })
+            && self.primitives.len() == names.len()
+            && self
+                .primitives
+                .iter()
+                .zip(&names)
+                .all(|(p, n)| &p.name == n)
+            && self.combination == combination
     }
 }
 

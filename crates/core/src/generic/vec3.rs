@@ -17,10 +17,6 @@ pub fn lift<D: Num>(v: &Vec3) -> V<D> {
     [D::from(v.x), D::from(v.y), D::from(v.z)]
 }
 
-pub fn re<D: Num>(v: &V<D>) -> Vec3 {
-    Vec3::new(v[0].re(), v[1].re(), v[2].re())
-}
-
 pub fn add<D: Num>(a: &V<D>, b: &V<D>) -> V<D> {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
@@ -92,25 +88,22 @@ pub fn rz(theta: f64) -> Matrix3<f64> {
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
 }
 
-/// The rotation matrix of a rotation vector (Rodrigues, in f64).
-pub fn rotation_matrix(v: &Vec3) -> Matrix3<f64> {
-    let cols: [Vec3; 3] =
-        std::array::from_fn(|k| re(&rotate(&lift::<f64>(v), &lift(&Vec3::ith(k, 1.0)))));
-    Matrix3::from_columns(&cols)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::Rotation3;
     use num_dual::Dual64;
 
+    fn re(v: &V<f64>) -> Vec3 {
+        Vec3::new(v[0], v[1], v[2])
+    }
+
     #[test]
     fn rodrigues_matches_nalgebra_on_both_branches() {
         for v in [Vec3::new(1e-5, -2e-5, 3e-6), Vec3::new(0.3, -0.2, 0.9)] {
-            let m = rotation_matrix(&v);
-            let r = Rotation3::new(v);
-            assert!((m - r.matrix()).amax() < 1e-15, "{v}");
+            let x = Vec3::new(0.4, -1.2, 2.5);
+            let y = re(&rotate(&lift::<f64>(&v), &lift(&x)));
+            assert!((y - Rotation3::new(v) * x).amax() < 1e-15, "{v}");
         }
     }
 

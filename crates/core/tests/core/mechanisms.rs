@@ -67,11 +67,30 @@ fn the_shipped_file_is_the_default_designs_export() {
     assert_eq!(MechanismFile::parse(&file.to_toml()).unwrap(), file);
 }
 
-/// Compares the numeric maps with the hand-derived ones, column by column, relative to
-/// each map's largest entry; returns the worst relative difference.
+/// Compares the numeric maps with the hand-derived ones: every entry relative to its map's
+/// largest entry (the measure), the worst returned; and every column that is not
+/// inert relative to its own largest entry, to 1e-9.
 fn compare(num: &ErrorMaps, hand: &ErrorMaps) -> f64 {
     let t = (num.orientation - hand.orientation).amax() / hand.orientation.amax();
     let r = (num.position - hand.position).amax() / hand.position.amax();
+    for k in 0..hand.orientation.ncols() {
+        let h = hand.orientation.column(k);
+        if h.amax() > 1e-6 * hand.orientation.amax() {
+            assert!(
+                (num.orientation.column(k) - h).amax() <= 1e-9 * h.amax(),
+                "J_θ column {k}"
+            );
+        }
+    }
+    for k in 0..hand.position.ncols() {
+        let h = hand.position.column(k);
+        if h.amax() > 1e-6 * hand.position.amax() {
+            assert!(
+                (num.position.column(k) - h).amax() <= 1e-9 * h.amax(),
+                "J_r column {k}"
+            );
+        }
+    }
     t.max(r)
 }
 
@@ -216,7 +235,8 @@ fn ik_and_fk_round_trip() {
         )
         .unwrap();
         assert!((closed.pose.xyz() - back.position).amax() < 1e-9);
-        let again = m.ik(back.position, Some(&back)).unwrap();
+        // From home, not from the answer: the warm start and the branch check at work.
+        let again = m.ik(back.position, None).unwrap();
         for k in 0..3 {
             let d = (again.motors[k] - sol.motors[k]).rem_euclid(TAU);
             assert!(d.min(TAU - d) < 1e-9);
@@ -322,10 +342,15 @@ fn refusal(text: &str) -> String {
 
 /// The refusal of a file (a `Mechanism` has no short Debug form to unwrap through).
 fn build_err(f: &MechanismFile) -> String {
-    match f.build() {
+    let msg = match f.build() {
         Ok(_) => panic!("the file was accepted"),
         Err(e) => e.to_string(),
-    }
+    };
+    assert!(
+        !msg.contains('\n') && !msg.contains("NaN"),
+        "one line: {msg}"
+    );
+    msg
 }
 
 fn shipped() -> String {
@@ -367,7 +392,7 @@ fn bad_files_are_refused_in_one_line_naming_the_field() {
     // Another version.
     let msg = refusal(&base.replacen("format = 0", "format = 1", 1));
     assert!(msg.contains("format") && msg.contains("format 0"), "{msg}");
-    // An unknown primitive kind, a missing axis.
+    // An unknown primitive kind.
     let msg = refusal(&base.replacen("kind = \"pivot.offset\"", "kind = \"pivot.wobble\"", 1));
     assert!(msg.contains("primitive[0] (chain1.db_r).kind"), "{msg}");
     // Not three chains.
@@ -531,4 +556,80 @@ fn the_delta_robots_maps_are_central_differences_of_its_exact_solution() {
         }
     }
     eprintln!("delta: maps against central differences, worst {worst:.2e} of the largest entry");
+}
+
+#[test]
+fn under_specified_files_are_refused_too() {
+    let base = shipped();
+    let file = MechanismFile::parse(&base).unwrap();
+    let check = |f: &MechanismFile, needle: &str| {
+        let msg = build_err(f);
+        assert!(msg.contains(needle), "'{needle}' not in: {msg}");
+    };
+    // No primitives or no sources (an empty list is valid TOML).
+    let mut f = file.clone();
+    f.source.clear();
+    check(&f, "source is empty");
+    let mut f = file.clone();
+    f.primitive.clear();
+    f.source.clear();
+    check(&f, "primitive is empty");
+    // A vector primitive without its axis, a scalar one with an axis, a strut elsewhere.
+    let mut f = file.clone();
+    f.primitive[0].axis = None;
+    check(&f, "primitive[0] (chain1.db_r).axis missing");
+    let mut f = file.clone();
+    f.primitive[6].axis = Some([1.0, 0.0, 0.0]);
+    check(&f, "primitive[6] (chain1.dl1).axis");
+    let mut f = file.clone();
+    f.primitive[6].strut = Some(1);
+    check(&f, "primitive[6] (chain1.dl1).strut");
+    // Zero and huge directions; zero not perpendicular to the axis.
+    let mut f = file.clone();
+    f.chain[0].actuator.axis = [0.0; 3];
+    check(&f, "chain[0] (chain1).actuator.axis is a zero vector");
+    let mut f = file.clone();
+    f.chain[0].actuator.zero = [1e300, 0.0, 0.0];
+    assert!(f.build().is_ok(), "a huge direction is still a direction");
+    let mut f = file.clone();
+    f.chain[0].actuator.zero = [1.0, 0.0, 0.5];
+    check(&f, "not perpendicular");
+    // Ranges: empty, or wider than a turn.
+    let mut f = file.clone();
+    f.chain[2].actuator.range_deg = [10.0, 10.0];
+    check(&f, "chain[2] (chain3).actuator.range_deg");
+    let mut f = file.clone();
+    f.chain[2].actuator.range_deg = [0.0, 400.0];
+    check(&f, "at most 360°");
+    // β limits the wrong way round.
+    let mut f = file.clone();
+    f.chain[0].beta_min_deg = Some(150.0);
+    check(&f, "beta_min_deg");
+    // A source mixing µm and µrad; a position source that turns the platform.
+    let mut f = file.clone();
+    f.source[0].of.insert("chain1.uC_r".into(), 1.0);
+    check(&f, "combines µm and µrad");
+    let mut f = file.clone();
+    let dld1 = f.source.iter().position(|s| s.name == "dld1").unwrap();
+    f.source[dld1].group = "position".into();
+    check(&f, "source[33] (dld1).group");
+    // Names: empty, with a control character, twice.
+    let mut f = file.clone();
+    f.chain[1].name = "two\nlines".into();
+    check(&f, "chain[1].name");
+    let mut f = file.clone();
+    f.follow.push(f.follow[0].clone());
+    check(&f, "follow[1].name");
+    // Non-finite numbers written as TOML's nan and inf.
+    let msg = refusal(&base.replacen("strut_mm = 425.0", "strut_mm = nan", 1));
+    assert!(
+        msg.contains("strut_mm") && msg.contains("not a finite number"),
+        "{msg}"
+    );
+    let msg = refusal(&base.replacen("length_mm = 325.0", "length_mm = inf", 1));
+    assert!(msg.contains("length_mm"), "{msg}");
+    // A home on the Z axis.
+    let mut f = file.clone();
+    f.home.position_mm = [0.0, 0.0, 100.0];
+    check(&f, "home.position_mm");
 }
