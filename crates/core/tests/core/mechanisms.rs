@@ -633,3 +633,56 @@ fn under_specified_files_are_refused_too() {
     f.home.position_mm = [0.0, 0.0, 100.0];
     check(&f, "home.position_mm");
 }
+
+#[test]
+fn random_edits_of_the_file_never_panic() {
+    // Every number of the shipped file, one at a time, replaced by a hostile value: the
+    // reader answers a mechanism or a one-line refusal, never a panic, and a mechanism it
+    // accepts solves its home pose without NaN.
+    let base = shipped();
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let numbers: Vec<(usize, usize)> = {
+        let mut out = Vec::new();
+        let bytes = base.as_bytes();
+        let mut i = 0;
+        while i < bytes.len() {
+            let starts = (bytes[i].is_ascii_digit() || bytes[i] == b'-')
+                && i > 0
+                && matches!(bytes[i - 1], b' ' | b'[');
+            if starts {
+                let j = (i + 1..bytes.len())
+                    .find(|&j| {
+                        !(bytes[j].is_ascii_digit() || matches!(bytes[j], b'.' | b'e' | b'-'))
+                    })
+                    .unwrap_or(bytes.len());
+                out.push((i, j));
+                i = j;
+            } else {
+                i += 1;
+            }
+        }
+        out
+    };
+    assert!(numbers.len() > 250, "{} numbers", numbers.len());
+    let hostile = [
+        "0", "-0.0", "1e308", "-1e308", "1e-300", "nan", "inf", "-inf", "3", "-1", "0.5", "2",
+    ];
+    for _ in 0..400 {
+        let (i, j) = numbers[rng.random_range(0..numbers.len())];
+        let v = hostile[rng.random_range(0..hostile.len())];
+        let text = format!("{}{v}{}", &base[..i], &base[j..]);
+        match Mechanism::from_toml(&text) {
+            Ok(m) => {
+                let h = *m.home();
+                assert!(
+                    h.position.iter().all(|x| x.is_finite())
+                        && h.motors.iter().all(|x| x.is_finite())
+                );
+                if let Ok(maps) = m.maps(&h) {
+                    assert!(maps.sources.iter().all(|x| x.is_finite()), "{v} at {i}");
+                }
+            }
+            Err(e) => assert!(!e.to_string().contains('\n'), "{e}"),
+        }
+    }
+}
