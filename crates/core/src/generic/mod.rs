@@ -10,14 +10,17 @@
 //! is what the hand-derived maps are checked against, column by column; it is not yet wired
 //! to the analyses.
 
+mod closure;
 mod export;
 pub mod file;
+mod maps;
 mod solve;
 mod vec3;
 
 pub use export::export;
 pub use file::{FORMAT, MechanismFile};
-pub use solve::{ChainReport, NumericExact, NumericMaps, Solution};
+pub use maps::{NumericExact, NumericMaps};
+pub use solve::{ChainReport, Solution};
 
 use crate::kinematics::Vec3;
 use nalgebra::DMatrix;
