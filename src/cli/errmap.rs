@@ -13,6 +13,14 @@ use fullcircle::error_model::sources::{self, N_ORIENTATION, N_POSITION, N_SOURCE
 use fullcircle::kinematics::Configuration;
 use serde_json::json;
 
+/// `--position-sigma`: a finite number ≥ 0.
+pub(super) fn check_position_sigma(position_sigma: f64) -> Result<()> {
+    if !(position_sigma.is_finite() && position_sigma >= 0.0) {
+        bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
+    }
+    Ok(())
+}
+
 pub(super) fn errmap(
     design: &Design,
     pose: &str,
@@ -20,9 +28,7 @@ pub(super) fn errmap(
     position_sigma: f64,
     correlation: &Correlation,
 ) -> Result<Report> {
-    if !(position_sigma.is_finite() && position_sigma >= 0.0) {
-        bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
-    }
+    check_position_sigma(position_sigma)?;
     let config = pose_config(design, pose)?;
     let maps = maps_at(design, &config, &format!("--pose {pose}"))?;
     Ok(report(&config, &maps, set, position_sigma, correlation))

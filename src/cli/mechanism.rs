@@ -116,9 +116,7 @@ pub(super) fn errmap(
     position_sigma: f64,
     correlation: &Correlation,
 ) -> Result<Report> {
-    if !(position_sigma.is_finite() && position_sigma >= 0.0) {
-        bail!("--position-sigma {position_sigma}: must be a finite number ≥ 0");
-    }
+    super::errmap::check_position_sigma(position_sigma)?;
     let sol = solve_pose(m, pose)?;
     let maps = m.maps(&sol).map_err(|e| anyhow!("--pose {pose}: {e}"))?;
     let config = m.configuration(&sol);
