@@ -686,3 +686,37 @@ fn random_edits_of_the_file_never_panic() {
         }
     }
 }
+
+#[test]
+fn a_warm_start_on_the_other_branch_is_caught() {
+    // Warm starts exactly at the elbow-in roots of chains 1 and 3 (θ = 2α − θ_out, with α
+    // the direction to the platform point): Newton converges there at once, the branch
+    // check refuses it, and the starts across the range find the home's branch. The links'
+    // ranges are opened to a full turn, so that the branch check alone tells the two apart
+    // (in (0°, 180°) these elbow-in roots lie outside the range).
+    let design = Design::default();
+    let mut file = generic::export(&design).unwrap();
+    file.chain[0].actuator.range_deg = [-180.0, 180.0];
+    file.chain[2].actuator.range_deg = [-180.0, 180.0];
+    let m = file.build().unwrap();
+    let pose = Pose {
+        theta0: 0.7,
+        rho: 500.0,
+        z: 100.0,
+    };
+    let closed = kinematics::inverse(&design, pose).unwrap();
+    let mut warm = m.ik(pose.xyz(), None).unwrap();
+    let alpha1 = design.l0().atan2(pose.rho);
+    warm.motors[0] = pose.theta0 + 2.0 * alpha1 - closed.theta[0];
+    let (x, y) = (pose.rho - design.s(), pose.z + design.b0() - design.h());
+    warm.motors[2] = 2.0 * y.atan2(x) - closed.theta[2];
+    // Those are closures too (the other assembly), just not the home's.
+    for i in [0, 2] {
+        assert!((warm.motors[i] - closed.motors().0[i]).abs() > 0.1);
+    }
+    let sol = m.ik(pose.xyz(), Some(&warm)).unwrap();
+    for k in 0..3 {
+        let d = (sol.motors[k] - closed.motors().0[k]).rem_euclid(TAU);
+        assert!(d.min(TAU - d) < 1e-9, "chain {}", k + 1);
+    }
+}
