@@ -8,7 +8,7 @@ use anyhow::{Context, Result, anyhow, bail};
 use fullcircle::analysis::allocation;
 use fullcircle::analysis::correlation::Correlation;
 use fullcircle::design::Design;
-use fullcircle::generic::{self, Mechanism, Solution, SourceGroup};
+use fullcircle::generic::{self, Mechanism, Solution, SourceGroup, degrees};
 use fullcircle::json::wrapped_deg;
 use serde_json::{Value, json};
 use std::path::Path;
@@ -59,9 +59,9 @@ fn configuration_text(m: &Mechanism, sol: &Solution) -> String {
             phi_deg: wrapped_deg(sol.motors[i]),
             beta_deg: r.beta[i].to_degrees(),
             limit: match (lo, hi) {
-                (Some(lo), Some(hi)) => format!("{} to {}", lo.to_degrees(), hi.to_degrees()),
-                (Some(lo), None) => format!("≥ {}", lo.to_degrees()),
-                (None, Some(hi)) => format!("≤ {}", hi.to_degrees()),
+                (Some(lo), Some(hi)) => format!("{} to {}", degrees(lo), degrees(hi)),
+                (Some(lo), None) => format!("≥ {}", degrees(lo)),
+                (None, Some(hi)) => format!("≤ {}", degrees(hi)),
                 (None, None) => "none".into(),
             },
             ok: r.beta_ok[i],

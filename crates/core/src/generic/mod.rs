@@ -25,6 +25,11 @@ pub use solve::{ChainReport, Solution};
 use crate::kinematics::Vec3;
 use nalgebra::DMatrix;
 
+/// Radians as the degrees a file gave (`-60`, not `-59.99999999999999`): rounded to 1e-9°.
+pub fn degrees(rad: f64) -> f64 {
+    (rad.to_degrees() * 1e9).round() / 1e9
+}
+
 /// How a task pose is given and how the platform is nominally oriented there.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PoseKind {

@@ -126,8 +126,8 @@ impl Mechanism {
                         "puts {}'s link at {:.4}°, outside its range ({}°, {}°)",
                         self.chains[i].name,
                         self.chain_angle(i, home.motors[i], psi).to_degrees(),
-                        lo.to_degrees(),
-                        hi.to_degrees()
+                        super::degrees(lo),
+                        super::degrees(hi)
                     ),
                 });
             }
@@ -281,8 +281,8 @@ impl Mechanism {
                         p.x,
                         p.y,
                         p.z,
-                        lo.to_degrees(),
-                        hi.to_degrees()
+                        super::degrees(lo),
+                        super::degrees(hi)
                     )
                 } else {
                     format!("cannot reach ({:.3}, {:.3}, {:.3}) mm", p.x, p.y, p.z)
