@@ -2,20 +2,10 @@
 //! "Mechanism files"): the same JSON shapes and values as the closed-form commands, the
 //! usage error with `--design`, one-line refusals of bad files.
 
-use super::cli::{fails, run};
+use super::cli::{fails, json, run};
 use serde_json::Value;
 
 const MECHANISM: &str = "assets/mechanisms/fullcircle.toml";
-
-fn json(args: &[&str]) -> Value {
-    let o = run(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).unwrap()
-}
 
 /// Every number of `a` equals `b`'s to `tol` of the largest magnitude in `a`; every key of
 /// `a` is in `b` with the same shape (strings and booleans equal).
